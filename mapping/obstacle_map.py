@@ -1,0 +1,170 @@
+"""The obstacle map: rectangles, polygons and an optional closed boundary.
+
+Every obstacle is seen by the planner as its sides (paper footnote 1: a polygon is the set of
+its sides). A boundary, when present, is a closed ring the path must stay inside; its sides are
+obstacles like any other, so the path keeps rho from it too.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import shapely
+
+from mapping.rectangle import Rectangle
+
+Ring = tuple[tuple[float, float], ...]
+
+
+def ring_sides(ring: np.ndarray) -> np.ndarray:
+    """Sides of a closed ring given as (K, 2) points (closing point optional) -> (K, 4)."""
+    pts = np.asarray(ring, dtype=float)
+    if len(pts) > 1 and np.array_equal(pts[0], pts[-1]):
+        pts = pts[:-1]
+    nxt = np.roll(pts, -1, axis=0)
+    sides = np.hstack([pts, nxt])
+    keep = np.any(sides[:, :2] != sides[:, 2:], axis=1)  # zero-length sides carry nothing
+    return sides[keep]
+
+
+@dataclass(frozen=True)
+class PolygonObstacle:
+    """A polygonal obstacle: an exterior ring and optional holes (courtyards: free space)."""
+
+    exterior: Ring
+    holes: tuple[Ring, ...] = ()
+
+    def rings(self) -> tuple[Ring, ...]:
+        return (self.exterior, *self.holes)
+
+    def to_shapely(self) -> shapely.Polygon:
+        return shapely.Polygon(self.exterior, self.holes)
+
+    def to_dict(self) -> dict:
+        out = {"exterior": [list(p) for p in self.exterior]}
+        if self.holes:
+            out["holes"] = [[list(p) for p in h] for h in self.holes]
+        return out
+
+    @classmethod
+    def from_dict(cls, data) -> "PolygonObstacle":
+        if isinstance(data, dict):
+            ext, holes = data["exterior"], data.get("holes", [])
+        else:  # the world file's bare ring [[x, y], ...]
+            ext, holes = data, []
+        as_ring = lambda r: tuple((float(x), float(y)) for x, y in r)  # noqa: E731
+        return cls(as_ring(ext), tuple(as_ring(h) for h in holes))
+
+
+def box_ring(xmin: float, ymin: float, xmax: float, ymax: float) -> Ring:
+    """The counter-clockwise ring of an axis-aligned box."""
+    return ((xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax))
+
+
+@dataclass(frozen=True)
+class ObstacleMap:
+    """Obstacles (rectangles and polygons) and an optional boundary ring, in metres (ENU).
+
+    Overlapping and touching obstacles are normal input.
+    """
+
+    rectangles: tuple[Rectangle, ...] = ()
+    polygons: tuple[PolygonObstacle, ...] = ()
+    boundary: Ring | None = None
+
+    # -- the planner's view -------------------------------------------------------------
+    def segments(self) -> np.ndarray:
+        """Every side as an (S, 4) float array of rows ``x1, y1, x2, y2``.
+
+        Order: rectangles (4 sides each), polygons (every ring), then the boundary.
+        """
+        return self._segments_and_owners[0]
+
+    def side_owners(self) -> np.ndarray:
+        """For each row of :meth:`segments`, the index into :meth:`obstacle_names`."""
+        return self._segments_and_owners[1]
+
+    def obstacle_names(self) -> list[str]:
+        """Names a user can find in the input: ``rectangles[3]``, ``polygons[0]``, ``boundary``."""
+        names = [f"rectangles[{i}]" for i in range(len(self.rectangles))]
+        names += [f"polygons[{i}]" for i in range(len(self.polygons))]
+        if self.boundary is not None:
+            names.append("boundary")
+        return names
+
+    @cached_property
+    def _segments_and_owners(self) -> tuple[np.ndarray, np.ndarray]:
+        parts, owners = [], []
+        for i, r in enumerate(self.rectangles):
+            parts.append(r.sides())
+            owners.append(np.full(4, i))
+        base = len(self.rectangles)
+        for j, poly in enumerate(self.polygons):
+            for ring in poly.rings():
+                s = ring_sides(np.asarray(ring))
+                parts.append(s)
+                owners.append(np.full(len(s), base + j))
+        if self.boundary is not None:
+            s = ring_sides(np.asarray(self.boundary))
+            parts.append(s)
+            owners.append(np.full(len(s), base + len(self.polygons)))
+        if not parts:
+            return np.zeros((0, 4)), np.zeros(0, dtype=np.int64)
+        segs = np.ascontiguousarray(np.vstack(parts), dtype=float)
+        segs.setflags(write=False)
+        return segs, np.concatenate(owners).astype(np.int64)
+
+    # -- geometry a user asks about ------------------------------------------------------
+    def obstacle_geometries(self) -> np.ndarray:
+        """The obstacles as an array of shapely polygons (index = obstacle, boundary excluded)."""
+        return self._geometries
+
+    @cached_property
+    def _geometries(self) -> np.ndarray:
+        rects = shapely.polygons(np.array([r.corners() for r in self.rectangles]).reshape(-1, 4, 2))
+        polys = [p.to_shapely() for p in self.polygons]
+        return np.concatenate([np.atleast_1d(rects), np.array(polys, dtype=object)]).astype(object)
+
+    def containing_obstacle(self, point) -> int | None:
+        """Index of an obstacle whose closed area holds ``point``, or None."""
+        geoms = self.obstacle_geometries()
+        if len(geoms) == 0:
+            return None
+        hits = np.flatnonzero(shapely.covers(geoms, shapely.Point(point)))
+        return int(hits[0]) if len(hits) else None
+
+    def inside_boundary(self, xy: np.ndarray) -> np.ndarray:
+        """Boolean mask: which of the (K, 2) points lie inside the boundary (all, if none)."""
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        if self.boundary is None:
+            return np.ones(len(xy), dtype=bool)
+        return shapely.contains_xy(shapely.Polygon(self.boundary), xy[:, 0], xy[:, 1])
+
+    def extent(self) -> tuple[float, float, float, float]:
+        """(xmin, ymin, xmax, ymax) of every side; (0, 0, 0, 0) for an empty map."""
+        s = self.segments()
+        if len(s) == 0:
+            return (0.0, 0.0, 0.0, 0.0)
+        xs, ys = s[:, [0, 2]], s[:, [1, 3]]
+        return (float(xs.min()), float(ys.min()), float(xs.max()), float(ys.max()))
+
+    # -- files ---------------------------------------------------------------------------
+    def to_dict(self) -> dict:
+        out: dict = {
+            "rectangles": [r.to_dict() for r in self.rectangles],
+            "polygons": [p.to_dict() for p in self.polygons],
+        }
+        if self.boundary is not None:
+            out["boundary"] = [list(p) for p in self.boundary]
+        return out
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "ObstacleMap":
+        boundary = data.get("boundary")
+        return cls(
+            rectangles=tuple(Rectangle.from_dict(r) for r in data.get("rectangles", [])),
+            polygons=tuple(PolygonObstacle.from_dict(p) for p in data.get("polygons", [])),
+            boundary=None if boundary is None else tuple((float(x), float(y)) for x, y in boundary),
+        )

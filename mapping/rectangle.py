@@ -1,0 +1,62 @@
+"""A rotated rectangle, the paper's obstacle model (section IV-A)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+
+@dataclass(frozen=True)
+class Rectangle:
+    """A rectangle in the local ENU frame.
+
+    Parameters
+    ----------
+    center : tuple of float
+        (x, y) of the centre, metres.
+    width : float
+        Extent along the rectangle's own x axis, metres (> 0).
+    length : float
+        Extent along the rectangle's own y axis, metres (> 0).
+    angle : float
+        Rotation of the own x axis, radians, counter-clockwise from east.
+    """
+
+    center: tuple[float, float]
+    width: float
+    length: float
+    angle: float = 0.0
+
+    def corners(self) -> np.ndarray:
+        """The four corners, (4, 2), counter-clockwise."""
+        c, s = math.cos(self.angle), math.sin(self.angle)
+        hw, hl = self.width / 2.0, self.length / 2.0
+        local = np.array([[-hw, -hl], [hw, -hl], [hw, hl], [-hw, hl]])
+        rot = np.array([[c, -s], [s, c]])
+        return local @ rot.T + np.asarray(self.center, dtype=float)
+
+    def sides(self) -> np.ndarray:
+        """The four sides as (4, 4) rows ``x1, y1, x2, y2`` (paper: C_i D_i)."""
+        p = self.corners()
+        return np.hstack([p, np.roll(p, -1, axis=0)])
+
+    def to_dict(self) -> dict:
+        """The file form: ``{"center", "width", "length", "angle_deg"}``."""
+        return {
+            "center": [float(self.center[0]), float(self.center[1])],
+            "width": float(self.width),
+            "length": float(self.length),
+            "angle_deg": math.degrees(self.angle),
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "Rectangle":
+        """Inverse of :meth:`to_dict` (no validation: see ``mapping.world_file``)."""
+        return cls(
+            center=(float(data["center"][0]), float(data["center"][1])),
+            width=float(data["width"]),
+            length=float(data["length"]),
+            angle=math.radians(float(data.get("angle_deg", 0.0))),
+        )

@@ -1,0 +1,82 @@
+"""Seeded random worlds of rectangles, for tests, benchmarks and experiments.
+
+``random_rectangle_world(n)`` spreads n rectangles over a square whose side grows with
+sqrt(n), so the covered share of the area stays constant (10 % by default): the N = 10 ... 3000
+series of the planner benchmark compares like with like.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from mapping.obstacle_map import ObstacleMap, box_ring
+from mapping.rectangle import Rectangle
+from mapping.world_file import PlanningProblem
+
+
+def random_rectangle_world(
+    n: int,
+    seed: int = 0,
+    *,
+    coverage: float = 0.10,
+    rho: float = 10.0,
+    speed: float = 7.0,
+    size_range: tuple[float, float] = (20.0, 100.0),
+    bounded: bool = True,
+) -> PlanningProblem:
+    """n random rectangles (sizes uniform in ``size_range`` m, any angle) at constant density.
+
+    Start and goal sit near opposite corners, with 3 rho of margin kept free around them
+    (rectangles that would come closer are drawn again).
+    """
+    rng = np.random.default_rng(seed)
+    lo, hi = size_range
+    mean_area = ((lo + hi) / 2.0) ** 2
+    side = math.sqrt(n * mean_area / coverage) + 2 * hi
+    start = np.array([4 * rho, 4 * rho])
+    goal = np.array([side - 4 * rho, side - 4 * rho])
+    rects: list[Rectangle] = []
+    while len(rects) < n:
+        w, l = rng.uniform(lo, hi, 2)
+        c = rng.uniform(0, side, 2)
+        r = Rectangle((float(c[0]), float(c[1])), float(w), float(l), float(rng.uniform(0, math.pi)))
+        reach = math.hypot(w, l) / 2 + 3 * rho
+        if np.hypot(*(c - start)) < reach or np.hypot(*(c - goal)) < reach:
+            continue
+        rects.append(r)
+    boundary = box_ring(0.0, 0.0, side, side) if bounded else None
+    return PlanningProblem(ObstacleMap(tuple(rects), (), boundary), tuple(start), tuple(goal), rho, speed)
+
+
+PAPER_START = (10.0, 50.0)
+PAPER_GOALS = tuple((float(c), float(c)) for c in (2500, 5000, 7500, 10000, 12500, 15000, 17500, 19000))
+"""Table III: the eight destinations, all from the start (10, 50)."""
+
+
+def paper_like_world(goal: tuple[float, float] = PAPER_GOALS[-1], seed: int = 19) -> PlanningProblem:
+    """19 rectangles in a 20000 m x 20000 m area obstructing the diagonal (paper Table II, III).
+
+    The paper does not publish its obstacles; these are drawn (seeded) along the diagonal that
+    every Table III destination lies on, 300-2500 m a side, so each start-goal line is
+    obstructed. Every Table III goal and the start keep at least 3 rho from all obstacles.
+    The start is exactly rho from the area's west edge, as (10, 50) is with rho = 10 m.
+    """
+    rho = 10.0
+    rng = np.random.default_rng(seed)
+    ends = np.array([PAPER_START, *PAPER_GOALS])
+    rects: list[Rectangle] = []
+    while len(rects) < 19:
+        along = rng.uniform(1200.0, 18500.0)
+        across = rng.uniform(-1500.0, 1500.0)
+        c = np.array([along - across, along + across]) / 1.0
+        w, l = rng.uniform(300.0, 2500.0, 2)
+        r = Rectangle((float(c[0]), float(c[1])), float(w), float(l), float(rng.uniform(0, math.pi)))
+        if np.min(np.hypot(*(ends - c).T)) < math.hypot(w, l) / 2 + 3 * rho:
+            continue
+        if not (0 < c[0] < 20000 and 0 < c[1] < 20000):
+            continue
+        rects.append(r)
+    boundary = box_ring(0.0, 0.0, 20000.0, 20000.0)
+    return PlanningProblem(ObstacleMap(tuple(rects), (), boundary), PAPER_START, tuple(goal), rho, 7.0)

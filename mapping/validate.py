@@ -1,0 +1,81 @@
+"""Small validators for file input: each names the field and the bad value."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from mapping.errors import InputError
+
+
+class Fields:
+    """Validates the values of one JSON object, naming ``source`` and the field path."""
+
+    def __init__(self, data: Any, source: str | None, path: str = ""):
+        self.source = source
+        self.path = path
+        if not isinstance(data, dict):
+            raise InputError(f"expected a JSON object, got {_kind(data)}", source, path or None)
+        self.data = data
+
+    def where(self, key: str | int) -> str:
+        if isinstance(key, int):
+            return f"{self.path}[{key}]"
+        return f"{self.path}.{key}" if self.path else key
+
+    def fail(self, key: str, message: str) -> InputError:
+        return InputError(message, self.source, self.where(key))
+
+    def reject_unknown(self, allowed: set[str]) -> None:
+        for key in self.data:
+            if key not in allowed:
+                raise self.fail(key, f"unknown key (allowed: {', '.join(sorted(allowed))})")
+
+    def has(self, key: str) -> bool:
+        return key in self.data and self.data[key] is not None
+
+    def number(self, key: str, default: float | None = None, *, positive: bool = False) -> float:
+        if key not in self.data:
+            if default is None:
+                raise self.fail(key, "missing (a number is required)")
+            return float(default)
+        return check_number(self.data[key], self.source, self.where(key), positive=positive)
+
+    def point(self, key: str) -> tuple[float, float]:
+        if key not in self.data:
+            raise self.fail(key, "missing (expected [x, y] in metres)")
+        return check_point(self.data[key], self.source, self.where(key))
+
+    def list(self, key: str) -> list:
+        value = self.data.get(key, [])
+        if not isinstance(value, list):
+            raise self.fail(key, f"expected a list, got {_kind(value)}")
+        return value
+
+
+def check_number(value: Any, source: str | None, field: str, *, positive: bool = False) -> float:
+    """A finite number (and > 0 when ``positive``), else an InputError naming ``field``."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InputError(f"expected a number, got {_kind(value)} {value!r}", source, field)
+    v = float(value)
+    if not math.isfinite(v):
+        raise InputError(f"must be finite, got {value!r}", source, field)
+    if positive and v <= 0:
+        raise InputError(f"must be > 0, got {value!r}", source, field)
+    return v
+
+
+def check_point(value: Any, source: str | None, field: str) -> tuple[float, float]:
+    """An [x, y] pair of finite numbers."""
+    if not isinstance(value, (list, tuple)) or len(value) != 2:
+        raise InputError(f"expected [x, y], got {value!r}", source, field)
+    return (
+        check_number(value[0], source, f"{field}[0]"),
+        check_number(value[1], source, f"{field}[1]"),
+    )
+
+
+def _kind(value: Any) -> str:
+    return {dict: "an object", list: "a list", str: "a string", bool: "a boolean"}.get(
+        type(value), "null" if value is None else type(value).__name__
+    )

@@ -1,0 +1,153 @@
+"""The world file of DESIGN.md (one planning problem) and its validation.
+
+``{"rho": 10, "speed": 7, "start": [x, y], "goal": [x, y], "bounds": [xmin, ymin, xmax, ymax],
+"rectangles": [{"center": [x, y], "width": w, "length": l, "angle_deg": a}],
+"polygons": [[[x, y], ...], ...]}`` with ``speed``, ``bounds``, ``rectangles``, ``polygons``
+optional. Parsing is pure: the caller reads the file (``pipeline``) and passes its name as
+``source`` so every error names the file and the field.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from mapping.errors import InputError
+from mapping.obstacle_map import ObstacleMap, PolygonObstacle, box_ring
+from mapping.rectangle import Rectangle
+from mapping.validate import Fields, check_number, check_point
+
+DEFAULT_SPEED = 7.0  # m/s, the paper's figure 10 speed
+WORLD_KEYS = {"rho", "speed", "start", "goal", "bounds", "rectangles", "polygons", "name", "description"}
+RECTANGLE_KEYS = {"center", "width", "length", "angle_deg", "height", "name"}
+
+
+@dataclass(frozen=True)
+class PlanningProblem:
+    """One planning problem: obstacles, start A, goal B, safety distance rho (m), speed v (m/s)."""
+
+    obstacle_map: ObstacleMap
+    start: tuple[float, float]
+    goal: tuple[float, float]
+    rho: float
+    speed: float = DEFAULT_SPEED
+
+    def to_dict(self) -> dict:
+        return {
+            "rho": self.rho,
+            "speed": self.speed,
+            "start": list(self.start),
+            "goal": list(self.goal),
+            "map": self.obstacle_map.to_dict(),
+        }
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "PlanningProblem":
+        return cls(
+            obstacle_map=ObstacleMap.from_dict(data["map"]),
+            start=tuple(data["start"]),
+            goal=tuple(data["goal"]),
+            rho=float(data["rho"]),
+            speed=float(data["speed"]),
+        )
+
+
+def parse_rectangle(data, source: str | None, path: str) -> Rectangle:
+    """A rectangle from its file form, validated (sizes finite and > 0)."""
+    f = Fields(data, source, path)
+    f.reject_unknown(RECTANGLE_KEYS)
+    return Rectangle(
+        center=f.point("center"),
+        width=f.number("width", positive=True),
+        length=f.number("length", positive=True),
+        angle=math.radians(f.number("angle_deg", 0.0)),
+    )
+
+
+def parse_ring(value, source: str | None, path: str) -> tuple[tuple[float, float], ...]:
+    """A simple polygon ring [[x, y], ...] (closing point optional), at least 3 corners."""
+    if not isinstance(value, list):
+        raise InputError(f"expected a list of [x, y] points, got {value!r}", source, path)
+    pts = [check_point(p, source, f"{path}[{i}]") for i, p in enumerate(value)]
+    if len(pts) > 1 and pts[0] == pts[-1]:
+        pts = pts[:-1]
+    dedup = [p for i, p in enumerate(pts) if i == 0 or p != pts[i - 1]]
+    if len(set(dedup)) < 3:
+        raise InputError(f"a polygon needs at least 3 distinct corners, got {len(set(dedup))}", source, path)
+    poly = shapely.Polygon(dedup)
+    if not poly.is_valid:
+        raise InputError(f"not a simple polygon: {shapely.is_valid_reason(poly)}", source, path)
+    if poly.area <= 0:
+        raise InputError("polygon has zero area", source, path)
+    return tuple(dedup)
+
+
+def parse_bounds(value, source: str | None, path: str = "bounds"):
+    """``[xmin, ymin, xmax, ymax]`` with xmin < xmax and ymin < ymax."""
+    if not isinstance(value, list) or len(value) != 4:
+        raise InputError(f"expected [xmin, ymin, xmax, ymax], got {value!r}", source, path)
+    xmin, ymin, xmax, ymax = (check_number(v, source, f"{path}[{i}]") for i, v in enumerate(value))
+    if not (xmin < xmax and ymin < ymax):
+        raise InputError(f"needs xmin < xmax and ymin < ymax, got {value!r}", source, path)
+    return xmin, ymin, xmax, ymax
+
+
+def parse_world(
+    data, source: str | None = None, *, rho: float | None = None, speed: float | None = None
+) -> PlanningProblem:
+    """Validate a world object and build the :class:`PlanningProblem`.
+
+    Parameters
+    ----------
+    data : dict
+        The decoded JSON object.
+    source : str, optional
+        The file name, used in every error message.
+    rho, speed : float, optional
+        Overrides (the command line's ``--rho`` / ``--speed``); validated the same way.
+
+    Raises
+    ------
+    InputError
+        Naming the file, the field and the bad value.
+    """
+    f = Fields(data, source)
+    f.reject_unknown(WORLD_KEYS)
+    overrides = Fields({"rho": rho, "speed": speed}, "command line")
+    rho_v = overrides.number("rho", positive=True) if rho is not None else f.number("rho", positive=True)
+    speed_v = (
+        overrides.number("speed", positive=True)
+        if speed is not None
+        else f.number("speed", DEFAULT_SPEED, positive=True)
+    )
+    start, goal = f.point("start"), f.point("goal")
+    rectangles = tuple(
+        parse_rectangle(r, source, f"rectangles[{i}]") for i, r in enumerate(f.list("rectangles"))
+    )
+    polygons = tuple(
+        PolygonObstacle(parse_ring(p, source, f"polygons[{i}]")) for i, p in enumerate(f.list("polygons"))
+    )
+    boundary = None
+    if f.has("bounds"):
+        xmin, ymin, xmax, ymax = parse_bounds(data["bounds"], source)
+        boundary = box_ring(xmin, ymin, xmax, ymax)
+        for name, p in (("start", start), ("goal", goal)):
+            if not (xmin < p[0] < xmax and ymin < p[1] < ymax):
+                raise InputError(f"{list(p)} lies outside bounds {data['bounds']}", source, name)
+    return PlanningProblem(ObstacleMap(rectangles, polygons, boundary), start, goal, rho_v, speed_v)
+
+
+def world_to_dict(problem: PlanningProblem) -> dict:
+    """The world file form of a problem whose boundary (if any) is an axis-aligned box."""
+    m = problem.obstacle_map
+    out: dict = {"rho": problem.rho, "speed": problem.speed, "start": list(problem.start), "goal": list(problem.goal)}
+    if m.boundary is not None:
+        b = np.asarray(m.boundary)
+        out["bounds"] = [float(b[:, 0].min()), float(b[:, 1].min()), float(b[:, 0].max()), float(b[:, 1].max())]
+    out["rectangles"] = [r.to_dict() for r in m.rectangles]
+    if m.polygons:
+        out["polygons"] = [[list(p) for p in poly.exterior] for poly in m.polygons]
+    return out

@@ -1,0 +1,1 @@
+"""The orchestrator and all I/O: files, the ``uavplan`` command line, plots, benchmarks."""

@@ -1,0 +1,16 @@
+"""Path planning with a guaranteed safety distance rho (Bashir et al., section IV).
+
+The public entry point is :func:`planning.planner.plan`; each equation of the paper lives in
+the module named for it (``interest_points`` for eq. 13, ``admissible_edges`` for eq. 9,
+``lazy_search`` for theorem 2 and eq. 10).
+"""
+
+from planning.errors import GoalTooCloseError, NoPathError, OutsideBoundaryError, PlanningError, StartTooCloseError
+from planning.planner import ALGORITHMS, plan
+from planning.result import PlanResult, PlanStats
+from planning.tolerance import RHO_RTOL, clearance_floor, is_clear
+
+__all__ = [
+    "ALGORITHMS", "plan", "PlanResult", "PlanStats", "PlanningError", "StartTooCloseError",
+    "GoalTooCloseError", "OutsideBoundaryError", "NoPathError", "RHO_RTOL", "clearance_floor", "is_clear",
+]

@@ -1,0 +1,110 @@
+"""Eq. (9): an edge P1P2 is admissible iff its segment keeps ``>= rho`` from every side.
+
+Two implementations of the same rule:
+
+- :func:`edge_blocked` (compiled): walks the grid cells the segment crosses, from P1 towards
+  P2, and tests the sides registered there with the exact segment distance; it stops at the
+  first side closer than rho. Used by the lazy search, one edge at a time.
+- :func:`admissible_mask` (numpy): every edge against every side at once; the obvious,
+  exhaustive form, used as the benchmark baseline and in tests.
+
+Both compare against ``clearance_floor(rho)`` (``planning.tolerance``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from planning.segment_distance import point_segment_distance, segment_distance, segment_distances
+from planning.tolerance import clearance_floor
+
+_CELL_EPS = 1e-9  # in cells: include the neighbour when the segment runs along a cell border
+
+
+@njit(cache=True)
+def _sides_block(ax, ay, bx, by, k, segs, start, items, floor_d, stamp, stamp_id):
+    for j in range(start[k], start[k + 1]):
+        s = items[j]
+        if stamp[s] == stamp_id:
+            continue
+        stamp[s] = stamp_id
+        if segment_distance(ax, ay, bx, by, segs[s, 0], segs[s, 1], segs[s, 2], segs[s, 3]) < floor_d:
+            return True
+    return False
+
+
+@njit(cache=True)
+def edge_blocked(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, floor_d, stamp, stamp_id):
+    """True when segment AB comes closer than ``floor_d`` to a side (eq. 9 fails).
+
+    ``stamp`` (one int per side) and a fresh ``stamp_id`` per call keep a side that is
+    registered in several cells from being tested twice.
+    """
+    fx0, fy0 = (ax - x0) / cell, (ay - y0) / cell
+    fx1, fy1 = (bx - x0) / cell, (by - y0) / cell
+    ix_first = min(max(int(math.floor(min(fx0, fx1) - _CELL_EPS)), 0), nx - 1)
+    ix_last = min(max(int(math.floor(max(fx0, fx1) + _CELL_EPS)), 0), nx - 1)
+    step = 1
+    ix_begin, ix_end = ix_first, ix_last
+    if fx1 < fx0:  # walk from A towards B so that near blockers end the walk early
+        step = -1
+        ix_begin, ix_end = ix_last, ix_first
+    ydir = 1 if fy1 >= fy0 else -1
+    dxf = fx1 - fx0
+    ix = ix_begin
+    while True:
+        if dxf != 0.0:
+            xa = max(min(fx0, fx1), ix - _CELL_EPS)
+            xb = min(max(fx0, fx1), ix + 1 + _CELL_EPS)
+            ya = fy0 + (xa - fx0) * (fy1 - fy0) / dxf
+            yb = fy0 + (xb - fx0) * (fy1 - fy0) / dxf
+        else:
+            ya, yb = fy0, fy1
+        ylo = min(max(int(math.floor(min(ya, yb) - _CELL_EPS)), 0), ny - 1)
+        yhi = min(max(int(math.floor(max(ya, yb) + _CELL_EPS)), 0), ny - 1)
+        if ydir > 0:
+            for iy in range(ylo, yhi + 1):
+                if _sides_block(ax, ay, bx, by, iy * nx + ix, segs, start, items, floor_d, stamp, stamp_id):
+                    return True
+        else:
+            for iy in range(yhi, ylo - 1, -1):
+                if _sides_block(ax, ay, bx, by, iy * nx + ix, segs, start, items, floor_d, stamp, stamp_id):
+                    return True
+        if ix == ix_end:
+            return False
+        ix += step
+
+
+@njit(cache=True)
+def points_clear(points, segs, x0, y0, cell, nx, ny, start, items, floor_d):
+    """Mask of the points at ``>= floor_d`` from every side (their own cell lists the candidates)."""
+    out = np.ones(points.shape[0], np.bool_)
+    for i in range(points.shape[0]):
+        px, py = points[i, 0], points[i, 1]
+        ix = int(math.floor((px - x0) / cell))
+        iy = int(math.floor((py - y0) / cell))
+        if ix < 0 or iy < 0 or ix >= nx or iy >= ny:
+            continue  # outside the grid: farther than rho from every side by construction
+        k = iy * nx + ix
+        for j in range(start[k], start[k + 1]):
+            s = items[j]
+            if point_segment_distance(px, py, segs[s, 0], segs[s, 1], segs[s, 2], segs[s, 3]) < floor_d:
+                out[i] = False
+                break
+    return out
+
+
+def admissible_mask(edges: np.ndarray, segments: np.ndarray, rho: float, chunk: int = 512) -> np.ndarray:
+    """Eq. (9) for every edge (K, 4) against every side (S, 4), exhaustively -> bool (K,)."""
+    e = np.asarray(edges, dtype=float).reshape(-1, 4)
+    s = np.asarray(segments, dtype=float).reshape(-1, 4)
+    if len(s) == 0:
+        return np.ones(len(e), dtype=bool)
+    floor_d = clearance_floor(rho)
+    out = np.empty(len(e), dtype=bool)
+    for i in range(0, len(e), chunk):
+        out[i : i + chunk] = segment_distances(e[i : i + chunk], s).min(axis=1) >= floor_d
+    return out

@@ -1,0 +1,113 @@
+"""Dijkstra (theorem 2) or A* over the interest-point graph, with lazy edge evaluation.
+
+The graph of section IV-B has up to ``V (V - 1) / 2`` edges; building it whole costs a
+distance test per edge and side. Here an edge is evaluated only when the search expands one
+of its ends (as networkx's weight callback may hide an edge on demand), and only if it could
+improve the other end:
+
+1. the other end is not closed, and ``g(U) + |UP| / v`` beats both its current label and the
+   best path to the goal found so far (minus the A* heuristic, which is consistent);
+2. the visibility bound (``planning.visibility_bound``) does not prove it blocked;
+3. then the exact test of eq. (9) (``planning.admissible_edges.edge_blocked``).
+
+Each step drops only edges that cannot shorten the path, so the result equals Dijkstra on the
+full graph; the tests check that against a brute-force graph on hypothesis-generated worlds.
+Weights are travel times ``d / v`` (eq. 10).
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+
+import numpy as np
+from numba import njit
+
+from planning.admissible_edges import edge_blocked
+from planning.visibility_bound import cell_hidden, visibility_bounds
+
+START, GOAL = 0, 1  # vertex indices of the root A and the sink B
+
+
+@njit(cache=True)
+def lazy_search(
+    pts, segs, x0, y0, cell, nx, ny, s_start, s_items, v_start, v_items, group, g_start, g_sides,
+    floor_d, r_bound, inv_speed, use_heuristic, prune, n_bins,
+):
+    """Shortest travel times from A (vertex 0); stops when B (vertex 1) is settled.
+
+    Returns ``(g, prev, expansions, edges_tested, edges_pruned)``: ``g`` the travel time (s)
+    of each settled or labelled vertex (``inf`` if unreached), ``prev`` its predecessor.
+    """
+    n = pts.shape[0]
+    g = np.full(n, np.inf)
+    prev = np.full(n, -1, np.int64)
+    closed = np.zeros(n, np.bool_)
+    h = np.zeros(n)
+    if use_heuristic:
+        for i in range(n):
+            h[i] = math.hypot(pts[i, 0] - pts[GOAL, 0], pts[i, 1] - pts[GOAL, 1]) * inv_speed
+    stamp = np.zeros(segs.shape[0], np.int64)
+    seen = np.zeros(segs.shape[0], np.int64)
+    g_seen = np.zeros(max(g_start.shape[0] - 1, 1), np.int64)
+    bound = np.empty(n_bins)
+    width = 2.0 * math.pi / n_bins
+    g[START] = 0.0
+    heap = [(h[START], np.int64(START))]
+    expansions = tested = pruned = 0
+    stamp_id = 0
+    while len(heap) > 0:
+        _, u = heapq.heappop(heap)
+        if closed[u]:
+            continue
+        closed[u] = True
+        expansions += 1
+        if u == GOAL:
+            break
+        ux, uy = pts[u, 0], pts[u, 1]
+        reach = np.inf
+        if prune:
+            reach = visibility_bounds(
+                ux, uy, segs, x0, y0, cell, nx, ny, s_start, s_items, group, g_start, g_sides,
+                r_bound, bound, seen, g_seen, expansions,
+            )
+        ci = min(max(int(math.floor((ux - x0) / cell)), 0), nx - 1)
+        cj = min(max(int(math.floor((uy - y0) / cell)), 0), ny - 1)
+        rad = max(nx, ny) if reach == np.inf else int(math.ceil(reach / cell)) + 1
+        for iy in range(max(cj - rad, 0), min(cj + rad, ny - 1) + 1):
+            for ix in range(max(ci - rad, 0), min(ci + rad, nx - 1) + 1):
+                if prune and cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
+                    continue
+                k = iy * nx + ix
+                for j in range(v_start[k], v_start[k + 1]):
+                    v = v_items[j]
+                    if closed[v]:
+                        continue
+                    dx, dy = pts[v, 0] - ux, pts[v, 1] - uy
+                    d = math.hypot(dx, dy)
+                    gv = g[u] + d * inv_speed
+                    if gv >= g[v] or gv + h[v] >= g[GOAL]:
+                        continue
+                    if prune:
+                        b = min(int((math.atan2(dy, dx) + math.pi) / width), n_bins - 1)
+                        if d > bound[b]:
+                            pruned += 1
+                            continue
+                    stamp_id += 1
+                    tested += 1
+                    if edge_blocked(ux, uy, pts[v, 0], pts[v, 1], segs, x0, y0, cell, nx, ny, s_start, s_items, floor_d, stamp, stamp_id):
+                        continue
+                    g[v] = gv
+                    prev[v] = u
+                    heapq.heappush(heap, (gv + h[v], v))
+    return g, prev, expansions, tested, pruned
+
+
+def path_indices(prev: np.ndarray, goal: int = GOAL) -> list[int]:
+    """Vertex indices from A to ``goal`` following ``prev`` (empty if unreached)."""
+    if goal != START and prev[goal] < 0:
+        return []
+    out = [goal]
+    while out[-1] != START:
+        out.append(int(prev[out[-1]]))
+    return out[::-1]

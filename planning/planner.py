@@ -1,0 +1,122 @@
+"""The interest-point planner of the paper (section IV): problem in, safe path out.
+
+``plan`` checks the problem (assumption 5 for start and goal), builds the vertex set of
+eq. (13), runs Dijkstra (theorem 2) or A* with lazy eq. (9) edge tests, and measures the
+returned polyline's clearance. Failure is a typed exception, never an empty path.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from mapping.world_file import PlanningProblem
+from planning.errors import GoalTooCloseError, NoPathError, OutsideBoundaryError, StartTooCloseError
+from planning.graph import build_interest_graph
+from planning.lazy_search import GOAL, lazy_search, path_indices
+from planning.result import PlanResult, PlanStats
+from planning.segment_distance import min_distance_to_segments, point_segment_distances, polyline_segments
+from planning.tolerance import clearance_floor
+from planning.visibility_bound import N_BINS
+
+ALGORITHMS = ("dijkstra", "astar")
+
+
+def check_endpoints(problem: PlanningProblem) -> None:
+    """Raise if start or goal is outside the boundary, inside an obstacle or closer than rho to one."""
+    m = problem.obstacle_map
+    segs = m.segments()
+    names, owners = m.obstacle_names(), m.side_owners()
+    for which, point, error in (("start", problem.start, StartTooCloseError), ("goal", problem.goal, GoalTooCloseError)):
+        if not m.inside_boundary(np.array([point]))[0]:
+            raise OutsideBoundaryError(f"{which} ({point[0]:.3f}, {point[1]:.3f}) lies outside the map's boundary")
+        inside = m.containing_obstacle(point)
+        if inside is not None:
+            raise error(which, point, names[inside], 0.0, problem.rho, inside=True)
+        if len(segs):
+            d = point_segment_distances(np.array([point]), segs)[0]
+            i = int(np.argmin(d))
+            if d[i] < clearance_floor(problem.rho):
+                raise error(which, point, names[owners[i]], float(d[i]), problem.rho)
+
+
+def plan(problem: PlanningProblem, algorithm: str = "dijkstra", *, prune: bool = True) -> PlanResult:
+    """Plan the fastest admissible path from ``problem.start`` to ``problem.goal``.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        Obstacles, start, goal, rho (m) and speed (m/s).
+    algorithm : {"dijkstra", "astar"}
+        Dijkstra as in the paper, or A* with the Euclidean heuristic (same length, fewer
+        expansions).
+    prune : bool
+        Use the visibility bound to skip edges that are certainly blocked (sound; off only to
+        check it).
+
+    Returns
+    -------
+    PlanResult
+
+    Raises
+    ------
+    StartTooCloseError, GoalTooCloseError
+        An endpoint is inside an obstacle or closer than rho to one (names it and the distance).
+    OutsideBoundaryError
+        An endpoint lies outside the map's boundary.
+    NoPathError
+        No admissible path exists (enclosed goal, or passages narrower than 2 rho).
+
+    Examples
+    --------
+    >>> from mapping import ObstacleMap, PlanningProblem, Rectangle
+    >>> box = Rectangle(center=(50.0, 0.0), width=20.0, length=20.0)
+    >>> result = plan(PlanningProblem(ObstacleMap((box,)), (0.0, 0.0), (100.0, 0.0), rho=10.0))
+    >>> round(result.length_m, 3), result.min_clearance_m >= 10.0 - 1e-8
+    (112.111, True)
+    """
+    if algorithm not in ALGORITHMS:
+        raise ValueError(f"algorithm must be one of {ALGORITHMS}, got {algorithm!r}")
+    if not (math.isfinite(problem.rho) and problem.rho > 0):
+        raise ValueError(f"rho must be finite and > 0, got {problem.rho!r}")
+    if not (math.isfinite(problem.speed) and problem.speed > 0):
+        raise ValueError(f"speed must be finite and > 0, got {problem.speed!r}")
+    t0 = time.perf_counter()
+    check_endpoints(problem)
+    graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
+    g = graph.sides.geometry
+    floor_d = clearance_floor(problem.rho)
+    times, prev, expansions, tested, pruned = lazy_search(
+        graph.points, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
+        graph.sides.start, graph.sides.items, graph.vertices.start, graph.vertices.items,
+        graph.convex.group, graph.convex.start, graph.convex.sides,
+        floor_d, floor_d * (1 - 1e-6), 1.0 / problem.speed, algorithm == "astar", prune, N_BINS,
+    )
+    order = path_indices(prev)
+    if not order:
+        raise NoPathError(problem.start, problem.goal, problem.rho, int(np.isfinite(times).sum()), len(graph.points))
+    path = graph.points[order]
+    path[0], path[-1] = problem.start, problem.goal  # exact input coordinates at the ends
+    legs = polyline_segments(path)
+    length = float(np.hypot(legs[:, 2] - legs[:, 0], legs[:, 3] - legs[:, 1]).sum())
+    seconds = time.perf_counter() - t0
+    return PlanResult(
+        path=tuple((float(x), float(y)) for x, y in path),
+        length_m=length,
+        flight_time_s=length / problem.speed,
+        min_clearance_m=min_distance_to_segments(legs, graph.segments),
+        rho=problem.rho,
+        speed=problem.speed,
+        algorithm=algorithm,
+        stats=PlanStats(
+            vertices=len(graph.points),
+            interest_points=graph.candidates,
+            dropped_points=graph.dropped,
+            expansions=int(expansions),
+            edges_tested=int(tested),
+            edges_pruned=int(pruned),
+            plan_seconds=seconds,
+        ),
+    )

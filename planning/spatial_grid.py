@@ -1,0 +1,103 @@
+"""A uniform grid over the plane that lists which items (sides, points) touch each cell.
+
+Stored compressed (CSR): the items of cell ``k = iy * nx + ix`` are
+``items[start[k]:start[k + 1]]``. Sides are registered in every cell their bounding box grown
+by ``rho`` overlaps, so any point within rho of a side finds that side in its own cell: walking
+the cells a candidate edge crosses finds every side that could make it inadmissible.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+MAX_CELLS = 4_000_000
+
+
+@dataclass(frozen=True)
+class GridGeometry:
+    """Origin (m), cell size (m) and the number of cells along x and y."""
+
+    x0: float
+    y0: float
+    cell: float
+    nx: int
+    ny: int
+
+    @classmethod
+    def covering(cls, xmin: float, ymin: float, xmax: float, ymax: float, n_items: int) -> "GridGeometry":
+        """A grid over the box with about one cell per four items (its cost does not grow with area).
+
+        Measured on the planner benchmark: four times more cells doubles the plan time (the
+        sweeps pay per cell), four times fewer changes little.
+        """
+        w, h = max(xmax - xmin, 1e-6), max(ymax - ymin, 1e-6)
+        cell = max(2.0 * math.sqrt(w * h / max(n_items, 1)), 1e-3 * max(w, h))
+        cell = max(cell, math.sqrt(w * h / MAX_CELLS))
+        nx, ny = int(w // cell) + 1, int(h // cell) + 1
+        return cls(xmin, ymin, cell, nx, ny)
+
+
+@njit(cache=True)
+def build_cells(boxes, x0, y0, cell, nx, ny):
+    """CSR lists of the items whose box ``(xmin, ymin, xmax, ymax)`` overlaps each cell."""
+    m = boxes.shape[0]
+    lo = np.empty((m, 2), np.int64)
+    hi = np.empty((m, 2), np.int64)
+    counts = np.zeros(nx * ny + 1, np.int64)
+    for i in range(m):
+        ix0 = min(max(int(math.floor((boxes[i, 0] - x0) / cell)), 0), nx - 1)
+        iy0 = min(max(int(math.floor((boxes[i, 1] - y0) / cell)), 0), ny - 1)
+        ix1 = min(max(int(math.floor((boxes[i, 2] - x0) / cell)), 0), nx - 1)
+        iy1 = min(max(int(math.floor((boxes[i, 3] - y0) / cell)), 0), ny - 1)
+        lo[i, 0], lo[i, 1], hi[i, 0], hi[i, 1] = ix0, iy0, ix1, iy1
+        for iy in range(iy0, iy1 + 1):
+            for ix in range(ix0, ix1 + 1):
+                counts[iy * nx + ix + 1] += 1
+    start = np.cumsum(counts)
+    fill = start[:-1].copy()
+    items = np.empty(start[-1], np.int64)
+    for i in range(m):
+        for iy in range(lo[i, 1], hi[i, 1] + 1):
+            for ix in range(lo[i, 0], hi[i, 0] + 1):
+                k = iy * nx + ix
+                items[fill[k]] = i
+                fill[k] += 1
+    return start, items
+
+
+@dataclass(frozen=True)
+class CellIndex:
+    """A grid and the CSR item lists of its cells."""
+
+    geometry: GridGeometry
+    start: np.ndarray
+    items: np.ndarray
+
+    @classmethod
+    def of_boxes(cls, geometry: GridGeometry, boxes: np.ndarray) -> "CellIndex":
+        g = geometry
+        start, items = build_cells(np.ascontiguousarray(boxes, dtype=np.float64), g.x0, g.y0, g.cell, g.nx, g.ny)
+        return cls(geometry, start, items)
+
+    @classmethod
+    def of_segments(cls, geometry: GridGeometry, segments: np.ndarray, grow: float) -> "CellIndex":
+        """Index sides by their bounding box grown by ``grow`` (m) on every side."""
+        s = np.asarray(segments, dtype=float).reshape(-1, 4)
+        boxes = np.column_stack(
+            [
+                np.minimum(s[:, 0], s[:, 2]) - grow,
+                np.minimum(s[:, 1], s[:, 3]) - grow,
+                np.maximum(s[:, 0], s[:, 2]) + grow,
+                np.maximum(s[:, 1], s[:, 3]) + grow,
+            ]
+        )
+        return cls.of_boxes(geometry, boxes)
+
+    @classmethod
+    def of_points(cls, geometry: GridGeometry, points: np.ndarray) -> "CellIndex":
+        p = np.asarray(points, dtype=float).reshape(-1, 2)
+        return cls.of_boxes(geometry, np.hstack([p, p]))

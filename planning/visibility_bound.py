@@ -1,0 +1,204 @@
+"""A sound bound on how far a vertex can see, per direction, to skip hopeless candidate edges.
+
+From the vertex U being expanded, the obstacles nearby are swept ring of grid cells by ring.
+An obstacle grown by r hides an angular cone from U: every ray strictly inside that cone comes
+closer than r to one of the obstacle's sides before it has gone ``max |U corner| + r``.
+Directions are split into bins; a bin lying wholly inside a cone keeps the smallest such
+distance. A candidate P farther than its bin's distance has ``d(UP, side) < r`` for some side,
+so the edge fails eq. (9) without an exact test.
+
+- A convex obstacle (a rectangle) counts as one cone: the set of points closer than r to it is
+  the convex hull of its corner disks, and a ray from outside that enters it passes within r
+  of a side (distance to the obstacle falls continuously from >= r to below r while outside).
+- Any other side (polygon sides, the boundary) counts as its own capsule cone.
+
+Sound, not tight; r is set slightly below the clearance floor, so every bound is a certain
+block, never a guess. The planner study in DESIGN.md found this removes over 99 % of
+candidate edges.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from planning.segment_distance import point_segment_distance
+
+N_BINS = 720  # half-degree bins
+_ANGLE_MARGIN = 1e-9  # rad: a bin must be inside a cone by this much
+
+
+@njit(cache=True)
+def _wrap(a):
+    if a > math.pi:
+        return a - 2.0 * math.pi
+    if a <= -math.pi:
+        return a + 2.0 * math.pi
+    return a
+
+
+@njit(cache=True)
+def _apply_cone(phi0, lo, hi, far, bound):
+    """Lower the bound of every bin wholly inside ``phi0 + [lo, hi]`` to ``far``."""
+    if hi - lo >= math.pi - 1e-6:
+        return  # a half-plane or more: no cone
+    n_bins = bound.shape[0]
+    width = 2.0 * math.pi / n_bins
+    b0 = int(math.ceil((phi0 + lo + _ANGLE_MARGIN + math.pi) / width))
+    b1 = int(math.floor((phi0 + hi - _ANGLE_MARGIN + math.pi) / width)) - 1
+    for b in range(b0, b1 + 1):
+        k = b % n_bins
+        if k < 0:
+            k += n_bins
+        if far < bound[k]:
+            bound[k] = far
+
+
+@njit(cache=True)
+def _add_side(ux, uy, s, segs, r, bound):
+    """The cone of one side's capsule (the hull of its two end disks)."""
+    cx, cy = segs[s, 0] - ux, segs[s, 1] - uy
+    dx, dy = segs[s, 2] - ux, segs[s, 3] - uy
+    if point_segment_distance(0.0, 0.0, cx, cy, dx, dy) <= r * (1.0 + 1e-9):
+        return  # U on or in the capsule: no cone; leave it to the exact test
+    dc, dd = math.hypot(cx, cy), math.hypot(dx, dy)
+    phi_c = math.atan2(cy, cx)
+    delta = _wrap(math.atan2(dy, dx) - phi_c)
+    a_c, a_d = math.asin(r / dc), math.asin(r / dd)
+    _apply_cone(phi_c, min(-a_c, delta - a_d), max(a_c, delta + a_d), max(dc, dd) + r, bound)
+    _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound)
+
+
+@njit(cache=True)
+def _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound):
+    """Tighter bounds where a ray meets the side itself: at ``p / cos(theta - theta_n)``.
+
+    ``p`` is U's distance to the side's line and ``theta_n`` the direction of its foot. That
+    distance is convex in theta, so over a bin its maximum is at one of the bin's edges. A
+    point beyond it along the ray puts the side across the edge (distance 0). This matters for
+    long sides (the boundary), whose far end bounds a bin only loosely.
+    """
+    ex, ey = dx - cx, dy - cy
+    ee = ex * ex + ey * ey
+    t = -(cx * ex + cy * ey) / ee
+    fx, fy = cx + t * ex, cy + t * ey  # foot of the perpendicular from U on the line
+    p = math.hypot(fx, fy)
+    if p <= 0.0:
+        return
+    theta_n = math.atan2(fy, fx)
+    n_bins = bound.shape[0]
+    width = 2.0 * math.pi / n_bins
+    lo, hi = min(0.0, delta), max(0.0, delta)
+    b0 = int(math.ceil((phi_c + lo + _ANGLE_MARGIN + math.pi) / width))
+    b1 = int(math.floor((phi_c + hi - _ANGLE_MARGIN + math.pi) / width)) - 1
+    for b in range(b0, b1 + 1):
+        k = b % n_bins
+        if k < 0:
+            k += n_bins
+        edge_lo = b * width - math.pi
+        c = min(math.cos(edge_lo - theta_n), math.cos(edge_lo + width - theta_n))
+        if c <= 1e-12:
+            continue
+        hit = p / c * (1.0 + 1e-9) + 1e-9
+        if hit < bound[k]:
+            bound[k] = hit
+
+
+@njit(cache=True)
+def _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound):
+    """The cone of a convex obstacle grown by r (the hull of its corner disks)."""
+    first = g_sides[g_start[gid]]
+    phi0 = math.atan2(segs[first, 1] - uy, segs[first, 0] - ux)
+    lo, hi, far = np.inf, -np.inf, 0.0
+    for j in range(g_start[gid], g_start[gid + 1]):
+        s = g_sides[j]
+        cx, cy = segs[s, 0] - ux, segs[s, 1] - uy
+        if point_segment_distance(0.0, 0.0, cx, cy, segs[s, 2] - ux, segs[s, 3] - uy) <= r * (1.0 + 1e-9):
+            return
+        d = math.hypot(cx, cy)
+        a = math.asin(r / d)
+        delta = _wrap(math.atan2(cy, cx) - phi0)
+        lo = min(lo, delta - a)
+        hi = max(hi, delta + a)
+        far = max(far, d)
+    _apply_cone(phi0, lo, hi, far + r, bound)
+
+
+@njit(cache=True)
+def cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
+    """True when every point of cell (ix, iy) lies beyond the bound of its direction bin.
+
+    The cell's points lie in its circumscribed circle, so their directions from U fall in
+    ``theta +- alpha``; if even the cell's nearest point is beyond the largest bound of those
+    bins, nothing in the cell is visible from U. Only cells at least two cells away are tested,
+    so the circle never contains U.
+    """
+    cx0, cy0 = x0 + ix * cell, y0 + iy * cell
+    ddx = max(cx0 - ux, 0.0, ux - (cx0 + cell))
+    ddy = max(cy0 - uy, 0.0, uy - (cy0 + cell))
+    near = math.hypot(ddx, ddy)
+    if near <= 2.0 * cell:
+        return False
+    ccx, ccy = cx0 + 0.5 * cell - ux, cy0 + 0.5 * cell - uy
+    alpha = math.asin(0.70711 * cell / math.hypot(ccx, ccy))
+    theta = math.atan2(ccy, ccx) + math.pi
+    n_bins = bound.shape[0]
+    width = 2.0 * math.pi / n_bins
+    for b in range(int(math.floor((theta - alpha) / width)), int(math.floor((theta + alpha) / width)) + 1):
+        k = b % n_bins
+        if k < 0:
+            k += n_bins
+        if bound[k] >= near:
+            return False
+    return True
+
+
+@njit(cache=True)
+def _sweep_cell(ux, uy, k, segs, start, items, group, g_start, g_sides, r, bound, seen, g_seen, seen_id):
+    for j in range(start[k], start[k + 1]):
+        s = items[j]
+        if seen[s] == seen_id:
+            continue
+        seen[s] = seen_id
+        gid = group[s]
+        if gid < 0:
+            _add_side(ux, uy, s, segs, r, bound)
+        elif g_seen[gid] != seen_id:
+            g_seen[gid] = seen_id
+            _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound)
+
+
+@njit(cache=True)
+def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, group, g_start, g_sides, r, bound, seen, g_seen, seen_id):
+    """Fill ``bound`` (one distance per direction bin, m) seen from U; return its maximum.
+
+    Sweeps rings of cells around U, skipping cells already hidden, until no unseen obstacle
+    can lower any bound (every one lies beyond the ring) or the grid is exhausted; ``inf``
+    means some direction is open as far as the map goes.
+    """
+    n_bins = bound.shape[0]
+    for b in range(n_bins):
+        bound[b] = np.inf
+    ci = min(max(int(math.floor((ux - x0) / cell)), 0), nx - 1)
+    cj = min(max(int(math.floor((uy - y0) / cell)), 0), ny - 1)
+    k = 0
+    while True:
+        for iy in range(max(cj - k, 0), min(cj + k, ny - 1) + 1):
+            if iy == cj - k or iy == cj + k:  # the ring's top and bottom rows: every cell
+                lo, hi, step = max(ci - k, 0), min(ci + k, nx - 1), 1
+            else:  # rows in between: only the ring's two end cells
+                lo, hi, step = ci - k, ci + k, max(2 * k, 1)
+            for ix in range(lo, hi + 1, step):
+                if 0 <= ix < nx and not cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
+                    _sweep_cell(ux, uy, iy * nx + ix, segs, start, items, group, g_start, g_sides, r, bound, seen, g_seen, seen_id)
+        worst = 0.0
+        for b in range(n_bins):
+            if bound[b] > worst:
+                worst = bound[b]
+        if worst <= k * cell:
+            return worst
+        if ci - k <= 0 and cj - k <= 0 and ci + k >= nx - 1 and cj + k >= ny - 1:
+            return worst
+        k += 1
