@@ -70,12 +70,12 @@ def paper_like_world(goal: tuple[float, float] = PAPER_GOALS[-1], seed: int = 19
     while len(rects) < 19:
         along = rng.uniform(1200.0, 18500.0)
         across = rng.uniform(-1500.0, 1500.0)
-        c = np.array([along - across, along + across]) / 1.0
+        c = np.array([along - across, along + across])
         w, l = rng.uniform(300.0, 2500.0, 2)
         r = Rectangle((float(c[0]), float(c[1])), float(w), float(l), float(rng.uniform(0, math.pi)))
         if np.min(np.hypot(*(ends - c).T)) < math.hypot(w, l) / 2 + 3 * rho:
             continue
-        if not (0 < c[0] < 20000 and 0 < c[1] < 20000):
+        if not (np.all(r.corners() > 0) and np.all(r.corners() < 20000)):
             continue
         rects.append(r)
     boundary = box_ring(0.0, 0.0, 20000.0, 20000.0)

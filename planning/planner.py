@@ -120,3 +120,17 @@ def plan(problem: PlanningProblem, algorithm: str = "dijkstra", *, prune: bool =
             plan_seconds=seconds,
         ),
     )
+
+
+def warm_up() -> None:
+    """Compile the numba kernels (or load them from numba's cache) before anything is timed.
+
+    The first call in a fresh install compiles for several seconds; later processes load the
+    cache in a fraction of a second. ``plan_seconds`` never includes either.
+    """
+    from mapping.obstacle_map import ObstacleMap, box_ring
+    from mapping.rectangle import Rectangle
+
+    box = ObstacleMap((Rectangle((50.0, 0.0), 20.0, 20.0),), (), box_ring(-50.0, -80.0, 150.0, 80.0))
+    for algorithm in ALGORITHMS:
+        plan(PlanningProblem(box, (0.0, 0.0), (100.0, 0.0), rho=10.0), algorithm)

@@ -1,0 +1,38 @@
+"""Reading and writing the project's JSON files; every failure names the file and the problem."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from mapping.errors import InputError
+from mapping.world_file import PlanningProblem, parse_world
+
+
+def read_json(path: str | Path) -> object:
+    """Decode a JSON file, or raise :class:`InputError` naming the file, line and column."""
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise InputError("no such file", str(path)) from None
+    except IsADirectoryError:
+        raise InputError("is a directory, expected a JSON file", str(path)) from None
+    except UnicodeDecodeError as e:
+        raise InputError(f"not UTF-8 text ({e.reason} at byte {e.start})", str(path)) from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as e:
+        raise InputError(f"malformed JSON at line {e.lineno}, column {e.colno}: {e.msg}", str(path)) from None
+
+
+def load_world(path: str | Path, *, rho: float | None = None, speed: float | None = None) -> PlanningProblem:
+    """Read and validate a world file (DESIGN.md, File formats)."""
+    return parse_world(read_json(path), str(path), rho=rho, speed=speed)
+
+
+def write_json(path: str | Path, data: object) -> None:
+    """Write ``data`` as indented JSON (parent folders are created)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")

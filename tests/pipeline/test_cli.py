@@ -1,0 +1,66 @@
+"""The ``uavplan`` command as a user runs it: outputs, plots, exit codes, messages."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from mapping.world_file import parse_world
+from pipeline.bundled_worlds import paper_world_files
+from pipeline.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
+PAPER = ROOT / "data" / "worlds" / "paper19_to_19000_19000.json"
+
+
+def test_plan_json_has_the_documented_keys(capsys):
+    assert main(["plan", str(PAPER), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    for key in ("path", "length_m", "min_clearance_m", "flight_time_s", "plan_seconds", "vertices", "edges_tested"):
+        assert key in out
+    assert out["path"][0] == [10.0, 50.0] and out["path"][-1] == [19000.0, 19000.0]
+    assert out["min_clearance_m"] >= 10.0 * (1 - 1e-9)
+    assert out["flight_time_s"] == pytest.approx(out["length_m"] / 7.0)
+
+
+def test_plan_overrides_and_plot(tmp_path, capsys):
+    png = tmp_path / "plan.png"
+    assert main(["plan", str(PAPER), "--rho", "8", "--speed", "9", "--algorithm", "astar", "--plot", str(png)]) == 0
+    text = capsys.readouterr().out
+    assert "rho = 8 m" in text and "at 9 m/s" in text and "astar" in text
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
+
+
+def test_bad_input_exits_2_naming_the_field(tmp_path, capsys):
+    world = json.loads(PAPER.read_text())
+    world["rectangles"][2]["width"] = 0
+    f = tmp_path / "bad.json"
+    f.write_text(json.dumps(world))
+    assert main(["plan", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert "bad.json: rectangles[2].width: must be > 0, got 0" in err
+
+
+def test_start_too_close_exits_3(tmp_path, capsys):
+    world = json.loads(PAPER.read_text())
+    world["start"] = [5.0, 50.0]  # 5 m from the west edge of the area
+    f = tmp_path / "close.json"
+    f.write_text(json.dumps(world))
+    assert main(["plan", str(f)]) == 3
+    assert "start (5.000, 50.000) is 5.000 m from boundary" in capsys.readouterr().err
+
+
+def test_no_path_exits_3(tmp_path, capsys):
+    world = {"rho": 5, "start": [-200, 0], "goal": [0, 0],
+             "rectangles": [{"center": [0, y], "width": 100, "length": 10} for y in (-45, 45)]
+             + [{"center": [x, 0], "width": 10, "length": 100} for x in (-45, 45)]}
+    f = tmp_path / "enclosed.json"
+    f.write_text(json.dumps(world))
+    assert main(["plan", str(f)]) == 3
+    assert "the goal is enclosed" in capsys.readouterr().err
+
+
+def test_bundled_worlds_match_their_generator():
+    for name, world in paper_world_files().items():
+        on_disk = json.loads((ROOT / "data" / "worlds" / name).read_text())
+        assert parse_world(on_disk) == parse_world(json.loads(json.dumps(world))), name

@@ -1,0 +1,77 @@
+"""Eq. (9): the grid-walking edge test agrees with the exhaustive one and with GEOS."""
+
+import math
+
+import numpy as np
+import shapely
+from hypothesis import given
+from hypothesis import strategies as st
+
+from mapping import ObstacleMap, Rectangle
+from planning.admissible_edges import admissible_mask, edge_blocked, points_clear
+from planning.graph import build_interest_graph
+from planning.tolerance import clearance_floor
+
+from tests.helpers import rectangle_worlds
+
+
+def grid_blocked(graph, edge, rho):
+    g = graph.sides.geometry
+    stamp = np.zeros(len(graph.segments), np.int64)
+    return edge_blocked(*edge, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
+                        graph.sides.start, graph.sides.items, clearance_floor(rho), stamp, 1)
+
+
+@given(rectangle_worlds(max_rectangles=6), st.lists(st.tuples(*[st.floats(-80, 380)] * 4), min_size=1, max_size=20))
+def test_grid_walk_matches_exhaustive_and_geos(problem, edges):
+    m = problem.obstacle_map
+    graph = build_interest_graph(m, problem.start, problem.goal, problem.rho)
+    edges = np.array(edges)
+    exhaustive = admissible_mask(edges, m.segments(), problem.rho)
+    sides = [shapely.LineString([s[:2], s[2:]]) for s in m.segments()]
+    for e, ok in zip(edges, exhaustive):
+        assert grid_blocked(graph, e, problem.rho) == (not ok)
+        if sides and e[0:2].tolist() != e[2:].tolist():
+            d = min(shapely.LineString([e[:2], e[2:]]).distance(s) for s in sides)
+            # GEOS and our kernel may round differently within 1e-9 of the floor
+            if abs(d - clearance_floor(problem.rho)) > 1e-7:
+                assert ok == (d >= clearance_floor(problem.rho))
+
+
+def test_edge_at_exactly_rho_along_a_side_is_admissible():
+    rho = 10.0
+    r = Rectangle((0.0, 0.0), 40.0, 20.0)  # sides at y = +-10
+    m = ObstacleMap((r,))
+    graph = build_interest_graph(m, (-100.0, 50.0), (100.0, 50.0), rho)
+    along = (-30.0, 20.0, 30.0, 20.0)  # exactly rho above the top side
+    assert admissible_mask(np.array([along]), m.segments(), rho)[0]
+    assert not grid_blocked(graph, along, rho)
+    closer = (-30.0, 20.0 - 1e-6, 30.0, 20.0 - 1e-6)
+    assert not admissible_mask(np.array([closer]), m.segments(), rho)[0]
+    assert grid_blocked(graph, closer, rho)
+
+
+def test_rounding_below_rho_within_tolerance_still_counts():
+    rho = 10.0
+    m = ObstacleMap((Rectangle((0.0, 0.0), 40.0, 20.0),))
+    graph = build_interest_graph(m, (-100.0, 50.0), (100.0, 50.0), rho)
+    y = 10.0 + rho * (1 - 1e-12)  # rho minus a rounding error
+    assert not grid_blocked(graph, (-30.0, y, 30.0, y), rho)
+
+
+def test_long_edge_across_many_cells():
+    rects = tuple(Rectangle((float(x), 0.0), 10.0, 10.0) for x in range(0, 1000, 50))
+    m = ObstacleMap(rects)
+    graph = build_interest_graph(m, (-100.0, 100.0), (1100.0, 100.0), 5.0)
+    assert not grid_blocked(graph, (-100.0, 10.0, 1100.0, 10.0), 5.0)  # 5 m above every top side
+    assert grid_blocked(graph, (-100.0, 9.0, 1100.0, 9.0), 5.0)
+    assert grid_blocked(graph, (1100.0, -30.0, -100.0, 30.0), 5.0)  # crosses them all, walked backwards
+
+
+def test_points_clear_drops_points_closer_than_rho():
+    m = ObstacleMap((Rectangle((0.0, 0.0), 20.0, 20.0),))
+    graph = build_interest_graph(m, (-100.0, 0.0), (100.0, 0.0), 5.0)
+    g = graph.sides.geometry
+    pts = np.array([[0.0, 15.0], [0.0, 14.9], [15.0, 15.0], [math.nan, 0.0]])[:3]
+    mask = points_clear(pts, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny, graph.sides.start, graph.sides.items, clearance_floor(5.0))
+    assert mask.tolist() == [True, False, True]

@@ -1,0 +1,182 @@
+"""The planner end to end: safe (checked by GEOS), optimal on its graph, clear failures."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+
+from mapping import ObstacleMap, PlanningProblem, PolygonObstacle, Rectangle
+from mapping.obstacle_map import box_ring
+from mapping.synthetic_worlds import PAPER_GOALS, paper_like_world, random_rectangle_world
+from planning import (
+    GoalTooCloseError,
+    NoPathError,
+    OutsideBoundaryError,
+    StartTooCloseError,
+    plan,
+)
+from planning.exhaustive import exhaustive_plan
+
+from tests.helpers import assert_safe, brute_force_length, rectangle_worlds
+
+
+def close(a, b):
+    return a == b or abs(a - b) <= 1e-9 * max(1.0, abs(b))
+
+
+@settings(max_examples=60)
+@given(rectangle_worlds())
+def test_random_worlds_safe_and_equal_to_brute_force(problem):
+    expected = brute_force_length(problem)
+    for algorithm in ("dijkstra", "astar"):
+        try:
+            result = plan(problem, algorithm)
+        except NoPathError:
+            assert expected == math.inf
+            continue
+        assert_safe(problem, result)
+        assert close(result.length_m, expected), (algorithm, result.length_m, expected)
+        assert close(result.flight_time_s, result.length_m / problem.speed)
+
+
+@pytest.mark.parametrize("n, seed", [(20, s) for s in range(4)] + [(60, s) for s in range(2)])
+def test_denser_worlds_equal_exhaustive_graph(n, seed):
+    problem = random_rectangle_world(n, seed)
+    reference = exhaustive_plan(problem)
+    results = [plan(problem, a, prune=p) for a in ("dijkstra", "astar") for p in (True, False)]
+    for r in results:
+        assert close(r.length_m, reference.length_m)
+        assert_safe(problem, r)
+    pruned, unpruned = results[0].stats, results[1].stats
+    assert pruned.edges_pruned > 0 and unpruned.edges_pruned == 0
+    assert pruned.edges_tested < unpruned.edges_tested
+    assert results[2].stats.expansions <= results[0].stats.expansions  # A* expands no more
+
+
+@pytest.mark.parametrize("goal", PAPER_GOALS)
+def test_paper_worlds(goal):
+    problem = paper_like_world(goal)
+    result = plan(problem)
+    assert_safe(problem, result)
+    assert close(result.length_m, exhaustive_plan(problem).length_m)
+    assert result.length_m >= math.dist(problem.start, goal)
+
+
+def test_straight_segment_when_admissible():
+    m = ObstacleMap((Rectangle((50.0, 40.0), 20.0, 20.0),))
+    result = plan(PlanningProblem(m, (0.0, 0.0), (100.0, 0.0), 10.0))
+    assert result.path == ((0.0, 0.0), (100.0, 0.0))
+    assert result.length_m == 100.0
+    assert result.min_clearance_m == pytest.approx(30.0)  # bottom side at y = 30
+
+
+def test_empty_world_is_a_straight_line():
+    result = plan(PlanningProblem(ObstacleMap(), (0.0, 0.0), (3.0, 4.0), 1.0))
+    assert result.path == ((0.0, 0.0), (3.0, 4.0)) and result.length_m == 5.0
+
+
+def test_start_equals_goal():
+    m = ObstacleMap((Rectangle((50.0, 0.0), 20.0, 20.0),))
+    result = plan(PlanningProblem(m, (0.0, 0.0), (0.0, 0.0), 10.0))
+    assert result.length_m == 0.0 and result.path == ((0.0, 0.0), (0.0, 0.0))
+
+
+def test_enclosed_goal_raises_no_path():
+    ring = [Rectangle((0.0, y), 100.0, 10.0) for y in (-45.0, 45.0)]
+    ring += [Rectangle((x, 0.0), 10.0, 100.0) for x in (-45.0, 45.0)]
+    m = ObstacleMap(tuple(ring))
+    with pytest.raises(NoPathError, match="enclosed.*narrower than 2 rho = 10 m"):
+        plan(PlanningProblem(m, (-200.0, 0.0), (0.0, 0.0), 5.0))
+
+
+@pytest.mark.parametrize("gap, passes", [(9.5, False), (10.0, True), (10.5, True)])
+def test_passage_must_be_2_rho_wide(gap, passes):
+    """Two walls from the boundary's edges leave a gap on the direct line; rho = 5 m."""
+    rho, top, bottom = 5.0, 250.0, -150.0
+    upper_lo, lower_hi = 50.0 + gap / 2, 50.0 - gap / 2
+    walls = (
+        Rectangle((0.0, (upper_lo + top) / 2), 10.0, top - upper_lo),
+        Rectangle((0.0, (bottom + lower_hi) / 2), 10.0, lower_hi - bottom),
+    )
+    m = ObstacleMap(walls, (), box_ring(-100.0, bottom, 100.0, top))
+    problem = PlanningProblem(m, (-50.0, 50.0), (50.0, 50.0), rho)
+    if passes:  # 10.0 is exactly 2 rho: the path runs at exactly rho from both wall ends
+        result = plan(problem)
+        assert_safe(problem, result)
+        assert result.length_m == pytest.approx(100.0)
+    else:
+        with pytest.raises(NoPathError, match="narrower than 2 rho = 10 m"):
+            plan(problem)
+
+
+def test_start_too_close_names_obstacle_and_distance():
+    m = ObstacleMap((Rectangle((0.0, 0.0), 10.0, 10.0), Rectangle((50.0, 0.0), 10.0, 10.0)))
+    with pytest.raises(StartTooCloseError, match=r"start \(58\.000, 0\.000\) is 3\.000 m from rectangles\[1\]"):
+        plan(PlanningProblem(m, (58.0, 0.0), (200.0, 0.0), 10.0))
+
+
+def test_goal_inside_obstacle_is_named():
+    m = ObstacleMap((), (PolygonObstacle(((0.0, 0.0), (100.0, 0.0), (50.0, 80.0))),))
+    with pytest.raises(GoalTooCloseError, match=r"goal .* inside polygons\[0\]"):
+        plan(PlanningProblem(m, (-50.0, -50.0), (50.0, 30.0), 5.0))
+
+
+def test_endpoint_outside_boundary():
+    m = ObstacleMap((), (), box_ring(0.0, 0.0, 100.0, 100.0))
+    with pytest.raises(OutsideBoundaryError, match="goal"):
+        plan(PlanningProblem(m, (50.0, 50.0), (150.0, 50.0), 5.0))
+
+
+def test_start_exactly_rho_from_a_side_is_accepted():
+    # paper assumption (5) with equality: the paper world's start is 10 m from the west edge
+    problem = paper_like_world(PAPER_GOALS[0])
+    assert problem.start == (10.0, 50.0) and problem.rho == 10.0
+    assert_safe(problem, plan(problem))
+
+
+def test_path_stays_rho_inside_bounds():
+    m = ObstacleMap((Rectangle((50.0, 50.0), 60.0, 98.0),), (), box_ring(0.0, 0.0, 100.0, 130.0))
+    problem = PlanningProblem(m, (10.0, 10.0), (90.0, 10.0), 5.0)
+    result = plan(problem)
+    assert_safe(problem, result)
+    assert max(y for _, y in result.path) <= 125.0 + 1e-9  # went over the top, rho below the edge
+
+
+def test_overlapping_and_touching_rectangles_are_normal_input():
+    rects = (Rectangle((0.0, 0.0), 40.0, 40.0), Rectangle((20.0, 20.0), 40.0, 40.0), Rectangle((60.0, 0.0), 40.0, 40.0))
+    problem = PlanningProblem(ObstacleMap(rects), (-60.0, -60.0), (120.0, 80.0), 5.0)
+    result = plan(problem)
+    assert_safe(problem, result)
+    assert close(result.length_m, brute_force_length(problem))
+
+
+def test_polygon_obstacle_with_a_courtyard():
+    outer = ((0.0, 0.0), (100.0, 0.0), (100.0, 100.0), (0.0, 100.0))
+    hole = ((30.0, 30.0), (30.0, 70.0), (70.0, 70.0), (70.0, 30.0))
+    m = ObstacleMap((), (PolygonObstacle(outer, (hole,)),))
+    problem = PlanningProblem(m, (-20.0, 50.0), (120.0, 50.0), 5.0)
+    result = plan(problem)
+    assert_safe(problem, result)
+    assert close(result.length_m, brute_force_length(problem))
+    with pytest.raises(NoPathError):  # the courtyard is free but walled in
+        plan(PlanningProblem(m, (-20.0, 50.0), (50.0, 50.0), 5.0))
+
+
+@pytest.mark.parametrize("bad", [0.0, -1.0, math.nan, math.inf])
+def test_bad_rho(bad):
+    with pytest.raises(ValueError, match="rho"):
+        plan(PlanningProblem(ObstacleMap(), (0.0, 0.0), (1.0, 1.0), bad))
+
+
+def test_unknown_algorithm():
+    with pytest.raises(ValueError, match="algorithm"):
+        plan(PlanningProblem(ObstacleMap(), (0.0, 0.0), (1.0, 1.0), 1.0), "bfs")
+
+
+def test_result_round_trips_through_dict():
+    from planning import PlanResult
+
+    result = plan(paper_like_world(PAPER_GOALS[2]))
+    assert PlanResult.from_dict(result.to_dict()) == result
+    assert np.isfinite(result.stats.plan_seconds)
