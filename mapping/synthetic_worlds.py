@@ -55,28 +55,36 @@ PAPER_GOALS = tuple((float(c), float(c)) for c in (2500, 5000, 7500, 10000, 1250
 """Table III: the eight destinations, all from the start (10, 50)."""
 
 
-def paper_like_world(goal: tuple[float, float] = PAPER_GOALS[-1], seed: int = 19) -> PlanningProblem:
+def paper_like_world(
+    goal: tuple[float, float] = PAPER_GOALS[-1], seed: int = 19, area: float = 20000.0
+) -> PlanningProblem:
     """19 rectangles in a 20000 m x 20000 m area obstructing the diagonal (paper Table II, III).
 
     The paper does not publish its obstacles; these are drawn (seeded) along the diagonal that
     every Table III destination lies on, 300-2500 m a side, so each start-goal line is
     obstructed. Every Table III goal and the start keep at least 3 rho from all obstacles.
     The start is exactly rho from the area's west edge, as (10, 50) is with rho = 10 m.
+
+    ``area`` (m, the square's side) scales the layout, the obstacles and the goal together
+    (rho and the start stay), for the paper's figure 15 question: does plan time depend on
+    the size of the area?
     """
     rho = 10.0
+    k = area / 20000.0
     rng = np.random.default_rng(seed)
-    ends = np.array([PAPER_START, *PAPER_GOALS])
+    goal = (goal[0] * k, goal[1] * k)
+    ends = np.array([PAPER_START, *PAPER_GOALS]) * np.array([[1.0, 1.0]] + [[k, k]] * len(PAPER_GOALS))
     rects: list[Rectangle] = []
     while len(rects) < 19:
-        along = rng.uniform(1200.0, 18500.0)
-        across = rng.uniform(-1500.0, 1500.0)
+        along = rng.uniform(1200.0, 18500.0) * k
+        across = rng.uniform(-1500.0, 1500.0) * k
         c = np.array([along - across, along + across])
-        w, l = rng.uniform(300.0, 2500.0, 2)
+        w, l = rng.uniform(300.0, 2500.0, 2) * k
         r = Rectangle((float(c[0]), float(c[1])), float(w), float(l), float(rng.uniform(0, math.pi)))
         if np.min(np.hypot(*(ends - c).T)) < math.hypot(w, l) / 2 + 3 * rho:
             continue
-        if not (np.all(r.corners() > 0) and np.all(r.corners() < 20000)):
+        if not (np.all(r.corners() > 0) and np.all(r.corners() < area)):
             continue
         rects.append(r)
-    boundary = box_ring(0.0, 0.0, 20000.0, 20000.0)
+    boundary = box_ring(0.0, 0.0, area, area)
     return PlanningProblem(ObstacleMap(tuple(rects), (), boundary), PAPER_START, tuple(goal), rho, 7.0)

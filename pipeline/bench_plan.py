@@ -1,0 +1,160 @@
+"""``uavplan bench plan``: plan time of the interest-point planner, as ratios to baselines.
+
+Every figure is measured in the same run as its baseline (absolute times on shared machines
+are noisy): the exhaustive full-graph build (``planning.exhaustive``) where it is affordable,
+otherwise our own Dijkstra against our A*. Lengths are checked to agree to 1e-9 wherever two
+methods ran. With ``--peers``, extremitypathfinder plans the same worlds on mitre offsets.
+"""
+
+from __future__ import annotations
+
+import math
+import statistics
+import time
+import warnings
+
+import numpy as np
+from tqdm import tqdm
+
+from mapping.synthetic_worlds import PAPER_GOALS, paper_like_world, random_rectangle_world
+from pipeline.files import write_json
+from planning.exhaustive import exhaustive_plan
+from planning.planner import plan, warm_up
+
+REPEATS_SMALL = 7  # worlds that plan in milliseconds are timed several times (median)
+
+
+def _timed_plan(problem, algorithm: str, repeats: int):
+    results = [plan(problem, algorithm) for _ in range(repeats)]
+    return results[0], statistics.median(r.stats.plan_seconds for r in results)
+
+
+def _agree(a: float, b: float) -> bool:
+    return a == b or abs(a - b) <= 1e-9 * max(1.0, abs(b))
+
+
+def _peer(problem):
+    from pipeline.peers import extremitypathfinder_plan
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        return extremitypathfinder_plan(problem)
+
+
+def _measure(world: str, n: int, problem, *, dijkstra: bool, exhaustive: bool, peers: bool) -> dict:
+    astar, t_astar = _timed_plan(problem, "astar", REPEATS_SMALL if n <= 100 else 1)
+    row = {"world": world, "n": n, "vertices": astar.stats.vertices, "length_m": astar.length_m,
+           "astar_s": t_astar, "astar_expanded": astar.stats.expansions / astar.stats.vertices,
+           "astar_edges_tested": astar.stats.edges_tested, "astar_edges_pruned": astar.stats.edges_pruned}
+    if dijkstra:
+        dij, t_dij = _timed_plan(problem, "dijkstra", REPEATS_SMALL if n <= 100 else 1)
+        row.update(dijkstra_s=t_dij, dijkstra_agrees=_agree(dij.length_m, astar.length_m))
+    if exhaustive:
+        ref = exhaustive_plan(problem)
+        row.update(exhaustive_s=ref.seconds, exhaustive_agrees=_agree(ref.length_m, astar.length_m))
+    if peers:
+        length, seconds = _peer(problem)
+        row.update(peer_s=seconds, peer_length_m=length, peer_not_shorter=astar.length_m <= length + 1e-6)
+    return row
+
+
+def _fmt_s(x) -> str:
+    if x is None or (isinstance(x, float) and math.isnan(x)):
+        return "-"
+    return f"{x * 1e3:.2f} ms" if x < 1 else f"{x:.2f} s"
+
+
+def _ratio(num, den) -> str:
+    return "-" if num is None or den is None else f"{num / den:.1f}x"
+
+
+def _median_rows(rows: list[dict]) -> dict:
+    """One row per size: medians of the times, all() of the agreement flags."""
+    out = dict(rows[0])
+    for key in rows[0]:
+        values = [r.get(key) for r in rows]
+        if key.endswith("_s") or key in ("vertices", "length_m", "astar_expanded", "peer_length_m"):
+            out[key] = statistics.median(values)
+        elif isinstance(values[0], bool):
+            out[key] = all(values)
+    out["seeds"] = len(rows)
+    return out
+
+
+def print_table(rows: list[dict], peers: bool) -> None:
+    head = ["world", "N", "vertices", "A*", "Dijkstra", "Dijkstra/A*", "exhaustive", "exhaustive/A*", "expanded", "lengths"]
+    if peers:
+        head += ["peer", "peer/A*"]
+    lines = [head]
+    for r in rows:
+        agree = [r.get("dijkstra_agrees"), r.get("exhaustive_agrees")]
+        ok = "equal" if all(a in (None, True) for a in agree) else "DIFFER"
+        line = [r["world"], str(r["n"]), f"{r['vertices']:.0f}", _fmt_s(r["astar_s"]), _fmt_s(r.get("dijkstra_s")),
+                _ratio(r.get("dijkstra_s"), r["astar_s"]), _fmt_s(r.get("exhaustive_s")),
+                _ratio(r.get("exhaustive_s"), r["astar_s"]), f"{100 * r['astar_expanded']:.1f} %", ok]
+        if peers:
+            tag = "" if r.get("peer_not_shorter", True) else " (ours longer!)"
+            line += [_fmt_s(r.get("peer_s")) + tag, _ratio(r.get("peer_s"), r["astar_s"])]
+        lines.append(line)
+    widths = [max(len(l[i]) for l in lines) for i in range(len(head))]
+    for i, l in enumerate(lines):
+        print("  ".join(c.rjust(w) if j else c.ljust(w) for j, (c, w) in enumerate(zip(l, widths))))
+        if i == 0:
+            print("  ".join("-" * w for w in widths))
+
+
+def growth_exponent(rows: list[dict], key: str = "astar_s", min_n: int = 100) -> float:
+    """Least-squares slope of log(time) against log(N) over the random worlds with N >= min_n."""
+    pts = [(math.log(r["n"]), math.log(r[key])) for r in rows if r["world"] == "random" and r["n"] >= min_n and r.get(key)]
+    if len(pts) < 2:
+        return math.nan
+    x, y = np.array(pts).T
+    return float(np.polyfit(x, y, 1)[0])
+
+
+def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, baseline_max_n: int = 100,
+                   dijkstra_max_n: int = 1000, json_out: str | None = None) -> int:
+    if peers:
+        try:
+            import extremitypathfinder  # noqa: F401
+        except ImportError:
+            print("--peers needs extremitypathfinder: pip install --no-deps extremitypathfinder "
+                  "(its numpy<2 pin is stricter than it needs; pip install '.[bench]' resolves to numpy 1.x)")
+            return 2
+    t0 = time.perf_counter()
+    warm_up()
+    jobs = [("paper", 19, g, None) for g in PAPER_GOALS]
+    jobs += [("random", n, None, s) for n in sizes for s in range(seeds)]
+    jobs += [("paper-area", 19, None, area) for area in (1000.0, 2000.0, 5000.0, 10000.0, 20000.0)]
+    measured: list[dict] = []
+    for world, n, goal, extra in tqdm(jobs, desc="bench plan", unit="world"):
+        if world == "paper":
+            problem, label = paper_like_world(goal), f"paper to {int(goal[0])}"
+        elif world == "random":
+            problem, label = random_rectangle_world(n, seed=extra), "random"
+        else:
+            problem, label = paper_like_world(area=extra), f"paper {int(extra)} m"
+        row = _measure(label, n, problem, dijkstra=n <= dijkstra_max_n, exhaustive=n <= baseline_max_n,
+                       peers=peers and n <= 300)
+        row["kind"] = world
+        measured.append(row)
+    rows = [r for r in measured if r["kind"] != "random"]
+    for n in sizes:
+        rows.append(_median_rows([r for r in measured if r["kind"] == "random" and r["n"] == n]))
+    rows.sort(key=lambda r: ({"paper": 0, "random": 1, "paper-area": 2}[r["kind"]], r["n"]))
+    print()
+    print_table(rows, peers)
+    exp_astar = growth_exponent(rows)
+    exp_dij = growth_exponent(rows, "dijkstra_s")
+    print()
+    print(f"growth, random worlds N >= 100 (time ~ N^k): A* k = {exp_astar:.2f}, Dijkstra k = {exp_dij:.2f}")
+    area_rows = [r for r in rows if r["kind"] == "paper-area"]
+    if area_rows:
+        ts = [r["astar_s"] for r in area_rows]
+        print(f"area 1 km -> 20 km (same 19-obstacle layout scaled): A* time max/min = {max(ts) / min(ts):.2f}")
+    bad = [r for r in rows if r.get("dijkstra_agrees") is False or r.get("exhaustive_agrees") is False
+           or r.get("peer_not_shorter") is False]
+    print(f"lengths: {'all agree' if not bad else f'{len(bad)} rows DIFFER'}; bench wall time {time.perf_counter() - t0:.0f} s")
+    if json_out:
+        write_json(json_out, {"rows": rows, "growth_exponent_astar": exp_astar, "growth_exponent_dijkstra": exp_dij})
+    return 1 if bad else 0
