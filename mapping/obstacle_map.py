@@ -135,6 +135,17 @@ class ObstacleMap:
         hits = np.flatnonzero(shapely.covers(geoms, shapely.Point(point)))
         return int(hits[0]) if len(hits) else None
 
+    def inside_any_obstacle(self, xy: np.ndarray) -> np.ndarray:
+        """Boolean mask: which of the (K, 2) points lie inside (or on) some obstacle."""
+        xy = np.asarray(xy, dtype=float).reshape(-1, 2)
+        geoms = self.obstacle_geometries()
+        if len(geoms) == 0 or len(xy) == 0:
+            return np.zeros(len(xy), dtype=bool)
+        hits, _ = shapely.STRtree(geoms).query(shapely.points(xy), predicate="intersects")
+        mask = np.zeros(len(xy), dtype=bool)
+        mask[hits] = True
+        return mask
+
     def inside_boundary(self, xy: np.ndarray) -> np.ndarray:
         """Boolean mask: which of the (K, 2) points lie inside the boundary (all, if none)."""
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)

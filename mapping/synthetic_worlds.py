@@ -88,3 +88,30 @@ def paper_like_world(
         rects.append(r)
     boundary = box_ring(0.0, 0.0, area, area)
     return PlanningProblem(ObstacleMap(tuple(rects), (), boundary), PAPER_START, tuple(goal), rho, 7.0)
+
+
+def synthetic_city(n_buildings: int = 2000, seed: int = 0, *, rho: float = 10.0, street: float = 30.0) -> PlanningProblem:
+    """A Manhattan-like city: square blocks of 4 buildings each, streets ``street`` m wide.
+
+    Buildings are 20-40 m a side with a little jitter in size and angle (up to 5 degrees), so the
+    streets stay wider than 2 rho and the city is crossable. Start and goal are street
+    crossings at opposite corners.
+    """
+    rng = np.random.default_rng(seed)
+    block = 90.0  # m, 2 x 2 buildings per block
+    per_side = max(1, math.ceil(math.sqrt(n_buildings / 4)))
+    pitch = block + street
+    rects: list[Rectangle] = []
+    for bx in range(per_side):
+        for by in range(per_side):
+            x0, y0 = street + bx * pitch, street + by * pitch
+            for qx in (0, 1):
+                for qy in (0, 1):
+                    if len(rects) >= n_buildings:
+                        break
+                    w, l = rng.uniform(20.0, 40.0, 2)
+                    c = (x0 + block / 4 + qx * block / 2 + rng.uniform(-1, 1), y0 + block / 4 + qy * block / 2 + rng.uniform(-1, 1))
+                    rects.append(Rectangle((float(c[0]), float(c[1])), float(w), float(l), float(rng.uniform(-0.087, 0.087))))
+    side = street + per_side * pitch
+    start, goal = (street / 2, street / 2), (side - street / 2, side - street / 2)
+    return PlanningProblem(ObstacleMap(tuple(rects), (), box_ring(0.0, 0.0, side, side)), start, goal, rho, 7.0)

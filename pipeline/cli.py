@@ -11,41 +11,131 @@ import json
 import sys
 
 from mapping.errors import InputError
-from planning.errors import PlanningError
+from planning.errors import PlanningError, StartTooCloseError
 
 EXIT_INPUT, EXIT_PLANNING = 2, 3
 
 
+def _lonlat(text: str | None, flag: str) -> tuple[float, float]:
+    """``"LON,LAT"`` in degrees -> (lon, lat), or an InputError naming the flag."""
+    from mapping.validate import check_number
+
+    parts = (text or "").split(",")
+    if len(parts) != 2:
+        raise InputError(f"expected LON,LAT in degrees, got {text!r}", "command line", flag)
+    try:
+        lon, lat = (float(p) for p in parts)
+    except ValueError:
+        raise InputError(f"expected LON,LAT in degrees, got {text!r}", "command line", flag) from None
+    lon, lat = check_number(lon, "command line", flag), check_number(lat, "command line", flag)
+    if not (-180 <= lon <= 180 and -90 < lat < 90):
+        raise InputError(f"longitude must be in [-180, 180] and latitude in (-90, 90), got {text!r}", "command line", flag)
+    return lon, lat
+
+
+def _load_problem(args: argparse.Namespace):
+    """(problem, local frame or None, extra JSON keys) from a world file or a GeoJSON map."""
+    from mapping.geodesy import LocalFrame
+    from mapping.world_file import PlanningProblem, parse_world
+    from pipeline.files import load_world, read_json
+
+    if args.geojson:
+        from mapping.geojson import footprints_from_geojson
+
+        if args.world:
+            raise InputError("give either WORLD.json or --geojson FILE, not both", "command line", "plan")
+        start, goal = _lonlat(args.start, "--start"), _lonlat(args.goal, "--goal")
+        frame = LocalFrame(*start)  # the local frame's origin is the mission's start (DESIGN.md)
+        footprints = footprints_from_geojson(read_json(args.geojson), frame, model=args.obstacles, pad=args.pad,
+                                             source=args.geojson)
+        # rho and speed go through the world validator so that bad values are named the same way
+        checked = parse_world({"rho": 10.0, "start": [0, 0], "goal": [0, 0]}, "command line", rho=args.rho, speed=args.speed)
+        problem = PlanningProblem(footprints.obstacle_map, (0.0, 0.0), frame.xy(goal), checked.rho, checked.speed)
+        inside = footprints.obstacle_map.inside_boundary([problem.start, problem.goal])
+        for flag, ok in zip(("--start", "--goal"), inside):
+            if not ok:
+                raise InputError("lies outside the footprints' bounding box, where nothing is known "
+                                 "(widen the area with --pad M)", args.geojson, flag)
+        extra = {"buildings": footprints.buildings, "repaired": list(footprints.repaired),
+                 "skipped": [{"id": i, "reason": r} for i, r in footprints.skipped], "obstacles": args.obstacles}
+        return problem, frame, extra, footprints.summary()
+    if not args.world:
+        raise InputError("give a WORLD.json file or --geojson FILE --start LON,LAT --goal LON,LAT", "command line", "plan")
+    if args.start or args.goal:
+        raise InputError("--start and --goal go with --geojson; a world file has its own", "command line", "plan")
+    problem = load_world(args.world, rho=args.rho, speed=args.speed)
+    frame = LocalFrame(*_lonlat(args.origin, "--origin")) if args.origin else None
+    return problem, frame, {}, None
+
+
+def _export(args: argparse.Namespace, problem, result, frame) -> list[str]:
+    from pipeline import autopilot_export as ax
+    from pipeline.files import write_json
+
+    wanted = [f for f in (args.export_plan, args.export_waypoints, args.export_geojson) if f]
+    if not wanted:
+        return []
+    if frame is None:
+        raise InputError("exports need geographic coordinates: use --geojson, or give the world file's "
+                         "origin with --origin LON,LAT", "command line", "--export-*")
+    path_lonlat = [frame.lonlat(p) for p in result.path]
+    if args.export_plan:
+        write_json(args.export_plan, ax.qgc_plan(path_lonlat, args.altitude, problem.speed))
+    if args.export_waypoints:
+        from pathlib import Path
+
+        Path(args.export_waypoints).write_text(ax.qgc_wpl(path_lonlat, args.altitude), encoding="utf-8")
+    if args.export_geojson:
+        write_json(args.export_geojson, ax.path_geojson(result.path, problem.rho, frame))
+    return wanted
+
+
 def _plan(args: argparse.Namespace) -> int:
-    from pipeline.files import load_world
     from planning.graph import build_interest_graph
     from planning.planner import plan, warm_up
 
-    problem = load_world(args.world, rho=args.rho, speed=args.speed)
+    problem, frame, extra, summary = _load_problem(args)
+    if not (args.altitude > 0 and args.altitude < 10_000):
+        raise InputError(f"must be in (0, 10000) m, got {args.altitude!r}", "command line", "--altitude")
     warm_up()
-    result = plan(problem, args.algorithm)
+    try:
+        result = plan(problem, args.algorithm)
+    except StartTooCloseError as e:
+        if args.geojson and e.obstacle == "boundary":
+            raise PlanningError(f"{e}; the boundary is the footprints' bounding box: widen it with --pad M") from None
+        raise
+    exported = _export(args, problem, result, frame)
+    name = args.geojson or args.world
     if args.plot:
         from pipeline.plots import plot_plan
 
         graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
+        credit = "\nbuildings: (c) OpenStreetMap contributors, ODbL" if args.geojson else ""
         plot_plan(
             args.plot, problem.obstacle_map, problem.start, problem.goal, problem.rho,
             path=result.path, interest_points=graph.points[2:],
-            title=f"{args.world}: {result.length_m:.1f} m, min clearance {result.min_clearance_m:.3f} m "
-            f"(rho = {problem.rho:g} m), {result.algorithm}",
+            title=f"{name}: {result.length_m:.1f} m, min clearance {result.min_clearance_m:.3f} m "
+            f"(rho = {problem.rho:g} m), {result.algorithm}{credit}",
         )
     if args.json:
-        print(json.dumps(result.to_dict()))
+        out = result.to_dict()
+        if frame is not None:
+            out["path_lonlat"] = [list(frame.lonlat(p)) for p in result.path]
+        out.update(extra)
+        print(json.dumps(out))
     else:
         s = result.stats
+        if summary:
+            print(f"map: {summary}")
         print(f"path: {len(result.path)} waypoints, {result.length_m:.2f} m, "
               f"{result.flight_time_s:.1f} s at {result.speed:g} m/s")
         print(f"min clearance: {result.min_clearance_m:.6f} m (rho = {result.rho:g} m)")
         print(f"work: {s.vertices} vertices ({s.dropped_points} of {s.interest_points} interest points dropped), "
               f"{s.expansions} expansions, {s.edges_tested} edges tested, {s.edges_pruned} pruned, "
               f"{s.plan_seconds * 1e3:.2f} ms ({result.algorithm})")
-        if args.plot:
-            print(f"plot: {args.plot}")
+        for f in [args.plot, *exported]:
+            if f:
+                print(f"wrote: {f}")
     return 0
 
 
@@ -56,6 +146,10 @@ def _bench(args: argparse.Namespace) -> int:
         sizes = [int(x) for x in args.sizes.split(",")]
         return run_plan_bench(sizes, seeds=args.seeds, peers=args.peers, baseline_max_n=args.baseline_max_n,
                               json_out=args.json, dijkstra_max_n=args.dijkstra_max_n)
+    if args.what == "real":
+        from pipeline.bench_real import run_real_bench
+
+        return run_real_bench(json_out=args.json)
     raise InputError(f"unknown benchmark {args.what!r}", "command line", "bench")
 
 
@@ -63,18 +157,33 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="uavplan", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
 
-    p = sub.add_parser("plan", help="plan a safe path on a world file")
-    p.add_argument("world", help="world JSON file (see README, File formats)")
-    p.add_argument("--rho", type=float, help="safety distance in metres (overrides the file)")
-    p.add_argument("--speed", type=float, help="speed in m/s (overrides the file)")
+    p = sub.add_parser("plan", help="plan a safe path on a world file or a GeoJSON map of buildings")
+    p.add_argument("world", nargs="?", help="world JSON file (see README, World file)")
+    p.add_argument("--geojson", metavar="FILE", help="building footprints (GeoJSON, WGS84) instead of a world file")
+    p.add_argument("--start", metavar="LON,LAT", help="with --geojson: start in degrees (the local frame's origin)")
+    p.add_argument("--goal", metavar="LON,LAT", help="with --geojson: goal in degrees")
+    p.add_argument("--as", dest="obstacles", choices=("polygons", "rectangles"), default="polygons",
+                   help="with --geojson: buildings as polygon sides (default) or minimum rotated rectangles")
+    p.add_argument("--pad", type=float, default=0.0, metavar="M",
+                   help="with --geojson: widen the planning area (the footprints' bounding box) by M metres")
+    p.add_argument("--origin", metavar="LON,LAT", help="with a world file: WGS84 of its (0, 0), for the exports")
+    p.add_argument("--rho", type=float, help="safety distance in metres (overrides the file; 10 with --geojson)")
+    p.add_argument("--speed", type=float, help="speed in m/s (overrides the file; 7 with --geojson)")
     p.add_argument("--algorithm", choices=("dijkstra", "astar"), default="dijkstra",
                    help="graph search: dijkstra as in the paper (default) or astar (same length, faster)")
     p.add_argument("--json", action="store_true", help="print the result as one JSON object")
     p.add_argument("--plot", metavar="FILE.png", help="write a plot of the map and the path")
+    p.add_argument("--altitude", type=float, default=15.0, metavar="M",
+                   help="flight altitude above home for the exports (default 15 m)")
+    p.add_argument("--export-plan", metavar="FILE.plan", help="write a QGroundControl plan")
+    p.add_argument("--export-waypoints", metavar="FILE.waypoints", help="write a QGC WPL 110 waypoint file")
+    p.add_argument("--export-geojson", metavar="FILE", help="write the path and its rho contour as GeoJSON")
     p.set_defaults(func=_plan)
 
     b = sub.add_parser("bench", help="benchmarks (ratios against a baseline measured in the same run)")
-    b.add_argument("what", choices=("plan",), help="plan: the planner against the exhaustive graph build")
+    b.add_argument("what", choices=("plan", "real"),
+                   help="plan: random and paper worlds against the exhaustive graph build; "
+                        "real: Helsinki OSM footprints and a 2000-building synthetic city")
     b.add_argument("--sizes", default="10,30,100,300,1000,3000", help="numbers of rectangles (comma-separated)")
     b.add_argument("--seeds", type=int, default=3, help="random worlds per size (median reported)")
     b.add_argument("--baseline-max-n", type=int, default=100,

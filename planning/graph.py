@@ -1,8 +1,9 @@
 """The vertices of the paper's graph: A (root), B (sink) and the usable eq. (13) points.
 
 Interest points closer than rho to any side are dropped (no admissible edge can leave them),
-as are exact duplicates (neighbouring sides of a rectangle share their mitre corner) and points
-outside the map's boundary. A uniform grid indexes the sides (grown by rho) and the vertices,
+as are exact duplicates (neighbouring sides of a rectangle share their mitre corner), points
+outside the map's boundary and points inside an obstacle (deeper than rho: unreachable, since
+every edge to them crosses a side). A uniform grid indexes the sides (grown by rho) and the vertices,
 so that neither dropping nor the search compares everything with everything.
 """
 
@@ -81,7 +82,8 @@ def usable_interest_points(obstacle_map: ObstacleMap, rho: float, sides: CellInd
     g = sides.geometry
     keep = points_clear(np.ascontiguousarray(pts), segs, g.x0, g.y0, g.cell, g.nx, g.ny, sides.start, sides.items, clearance_floor(rho))
     pts = pts[keep]
-    return pts[obstacle_map.inside_boundary(pts)], n
+    pts = pts[obstacle_map.inside_boundary(pts)]
+    return pts[~obstacle_map.inside_any_obstacle(pts)], n
 
 
 def build_interest_graph(obstacle_map: ObstacleMap, start, goal, rho: float) -> InterestGraph:

@@ -51,6 +51,7 @@ def lazy_search(
     seen = np.zeros(segs.shape[0], np.int64)
     g_seen = np.zeros(max(g_start.shape[0] - 1, 1), np.int64)
     bound = np.empty(n_bins)
+    visible = np.empty(nx * ny, np.int64)
     width = 2.0 * math.pi / n_bins
     g[START] = 0.0
     heap = [(h[START], np.int64(START))]
@@ -65,41 +66,41 @@ def lazy_search(
         if u == GOAL:
             break
         ux, uy = pts[u, 0], pts[u, 1]
-        reach = np.inf
         if prune:
-            reach = visibility_bounds(
+            n_cells = visibility_bounds(
                 ux, uy, segs, x0, y0, cell, nx, ny, s_start, s_items, group, g_start, g_sides,
-                r_bound, bound, seen, g_seen, expansions,
+                r_bound, bound, seen, g_seen, expansions, visible,
             )
-        ci = min(max(int(math.floor((ux - x0) / cell)), 0), nx - 1)
-        cj = min(max(int(math.floor((uy - y0) / cell)), 0), ny - 1)
-        rad = max(nx, ny) if reach == np.inf else int(math.ceil(reach / cell)) + 1
-        for iy in range(max(cj - rad, 0), min(cj + rad, ny - 1) + 1):
-            for ix in range(max(ci - rad, 0), min(ci + rad, nx - 1) + 1):
-                if prune and cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
+        else:
+            n_cells = 0
+            for k in range(nx * ny):
+                visible[n_cells] = k
+                n_cells += 1
+        for c in range(n_cells):
+            k = visible[c]
+            if prune and cell_hidden(ux, uy, k % nx, k // nx, x0, y0, cell, bound):
+                continue
+            for j in range(v_start[k], v_start[k + 1]):
+                v = v_items[j]
+                if closed[v]:
                     continue
-                k = iy * nx + ix
-                for j in range(v_start[k], v_start[k + 1]):
-                    v = v_items[j]
-                    if closed[v]:
+                dx, dy = pts[v, 0] - ux, pts[v, 1] - uy
+                d = math.hypot(dx, dy)
+                gv = g[u] + d * inv_speed
+                if gv >= g[v] or gv + h[v] >= g[GOAL]:
+                    continue
+                if prune:
+                    b = min(int((math.atan2(dy, dx) + math.pi) / width), n_bins - 1)
+                    if d > bound[b]:
+                        pruned += 1
                         continue
-                    dx, dy = pts[v, 0] - ux, pts[v, 1] - uy
-                    d = math.hypot(dx, dy)
-                    gv = g[u] + d * inv_speed
-                    if gv >= g[v] or gv + h[v] >= g[GOAL]:
-                        continue
-                    if prune:
-                        b = min(int((math.atan2(dy, dx) + math.pi) / width), n_bins - 1)
-                        if d > bound[b]:
-                            pruned += 1
-                            continue
-                    stamp_id += 1
-                    tested += 1
-                    if edge_blocked(ux, uy, pts[v, 0], pts[v, 1], segs, x0, y0, cell, nx, ny, s_start, s_items, floor_d, stamp, stamp_id):
-                        continue
-                    g[v] = gv
-                    prev[v] = u
-                    heapq.heappush(heap, (gv + h[v], v))
+                stamp_id += 1
+                tested += 1
+                if edge_blocked(ux, uy, pts[v, 0], pts[v, 1], segs, x0, y0, cell, nx, ny, s_start, s_items, floor_d, stamp, stamp_id):
+                    continue
+                g[v] = gv
+                prev[v] = u
+                heapq.heappush(heap, (gv + h[v], v))
     return g, prev, expansions, tested, pruned
 
 

@@ -171,12 +171,14 @@ def _sweep_cell(ux, uy, k, segs, start, items, group, g_start, g_sides, r, bound
 
 
 @njit(cache=True)
-def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, group, g_start, g_sides, r, bound, seen, g_seen, seen_id):
-    """Fill ``bound`` (one distance per direction bin, m) seen from U; return its maximum.
+def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, group, g_start, g_sides, r, bound, seen, g_seen, seen_id, visible):
+    """Fill ``bound`` (one distance per direction bin, m) seen from U; return the number of
+    cells written to ``visible``.
 
     Sweeps rings of cells around U, skipping cells already hidden, until no unseen obstacle
-    can lower any bound (every one lies beyond the ring) or the grid is exhausted; ``inf``
-    means some direction is open as far as the map goes.
+    can lower any bound and every point within the largest bound lies in a swept ring, or the
+    grid is exhausted. Cells not hidden when swept are listed in ``visible`` (a cell hidden
+    then stays hidden: bounds only shrink), so the caller need look for candidates nowhere else.
     """
     n_bins = bound.shape[0]
     for b in range(n_bins):
@@ -184,6 +186,7 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, group, g
     ci = min(max(int(math.floor((ux - x0) / cell)), 0), nx - 1)
     cj = min(max(int(math.floor((uy - y0) / cell)), 0), ny - 1)
     k = 0
+    n_visible = 0
     while True:
         for iy in range(max(cj - k, 0), min(cj + k, ny - 1) + 1):
             if iy == cj - k or iy == cj + k:  # the ring's top and bottom rows: every cell
@@ -193,12 +196,15 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, group, g
             for ix in range(lo, hi + 1, step):
                 if 0 <= ix < nx and not cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
                     _sweep_cell(ux, uy, iy * nx + ix, segs, start, items, group, g_start, g_sides, r, bound, seen, g_seen, seen_id)
+                    visible[n_visible] = iy * nx + ix
+                    n_visible += 1
         worst = 0.0
         for b in range(n_bins):
             if bound[b] > worst:
                 worst = bound[b]
-        if worst <= k * cell:
-            return worst
+        # a point within ``worst`` of U lies in ring floor(worst / cell) + 1 at most
+        if worst <= (k - 1) * cell:
+            return n_visible
         if ci - k <= 0 and cj - k <= 0 and ci + k >= nx - 1 and cj + k >= ny - 1:
-            return worst
+            return n_visible
         k += 1

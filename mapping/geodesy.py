@@ -1,0 +1,52 @@
+"""WGS84 lon/lat <-> the local metric frame (x east, y north, metres), through pyproj.
+
+The frame is a transverse Mercator projection centred on the origin (scale 1 there): conformal,
+so rectangles stay rectangles, and within a few km of the origin it agrees with the ENU tangent
+plane of REP-103 to well under a millimetre. The origin is the mission's start (DESIGN.md).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+from pyproj import Transformer
+
+from mapping.errors import InputError
+
+
+@dataclass(frozen=True)
+class LocalFrame:
+    """A local metric frame with its origin at (``lon``, ``lat``) degrees WGS84."""
+
+    lon: float
+    lat: float
+
+    def __post_init__(self):
+        if not (math.isfinite(self.lon) and math.isfinite(self.lat) and -180 <= self.lon <= 180 and -90 < self.lat < 90):
+            raise InputError(f"origin must be a finite lon in [-180, 180] and lat in (-90, 90), got ({self.lon}, {self.lat})")
+
+    @cached_property
+    def _forward(self) -> Transformer:
+        proj = f"+proj=tmerc +lat_0={self.lat!r} +lon_0={self.lon!r} +k=1 +x_0=0 +y_0=0 +ellps=WGS84 +units=m"
+        return Transformer.from_crs("EPSG:4326", proj, always_xy=True)
+
+    def to_local(self, lon, lat) -> tuple[np.ndarray, np.ndarray]:
+        """Degrees -> metres (arrays or scalars)."""
+        return self._forward.transform(lon, lat)
+
+    def to_lonlat(self, x, y) -> tuple[np.ndarray, np.ndarray]:
+        """Metres -> degrees (arrays or scalars)."""
+        return self._forward.transform(x, y, direction="INVERSE")
+
+    def xy(self, lonlat) -> tuple[float, float]:
+        """One (lon, lat) point -> (x, y) metres."""
+        x, y = self.to_local(lonlat[0], lonlat[1])
+        return float(x), float(y)
+
+    def lonlat(self, xy) -> tuple[float, float]:
+        """One (x, y) point -> (lon, lat) degrees."""
+        lon, lat = self.to_lonlat(xy[0], xy[1])
+        return float(lon), float(lat)

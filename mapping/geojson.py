@@ -1,0 +1,149 @@
+"""Building footprints from GeoJSON (WGS84) as obstacles in the local metric frame.
+
+Each building becomes either its polygon's sides, holes included (a courtyard is free space
+walled in), or its minimum rotated rectangle (the paper's obstacle model). Invalid geometry is
+repaired with GEOS ``make_valid`` and reported by feature id; empty, degenerate and
+non-polygonal features are skipped and counted. The planning area is the footprints' bounding
+box (optionally padded): outside it nothing is known, so the path keeps rho inside it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from mapping.errors import InputError
+from mapping.geodesy import LocalFrame
+from mapping.obstacle_map import ObstacleMap, PolygonObstacle, box_ring
+from mapping.rectangle import Rectangle
+
+OBSTACLE_MODELS = ("polygons", "rectangles")
+
+
+@dataclass(frozen=True)
+class FootprintMap:
+    """The obstacle map made from a GeoJSON file and what happened to each feature."""
+
+    obstacle_map: ObstacleMap
+    frame: LocalFrame
+    buildings: int  # features turned into obstacles
+    repaired: tuple[str, ...]  # ids of features whose geometry was repaired
+    skipped: tuple[tuple[str, str], ...]  # (id, reason)
+
+    def summary(self) -> str:
+        m = self.obstacle_map
+        text = (f"{self.buildings} buildings -> {len(m.rectangles)} rectangles, {len(m.polygons)} polygons, "
+                f"{len(m.segments())} sides; {len(self.repaired)} repaired, {len(self.skipped)} skipped")
+        return text
+
+
+def _feature_id(feature: dict, index: int) -> str:
+    props = feature.get("properties") or {}
+    fid = feature.get("id", props.get("id"))
+    return str(fid) if fid is not None else f"features[{index}]"
+
+
+def _polygon_parts(geom) -> list[shapely.Polygon]:
+    if isinstance(geom, shapely.Polygon):
+        return [geom] if not geom.is_empty else []
+    if isinstance(geom, (shapely.MultiPolygon, shapely.GeometryCollection)):
+        return [p for g in geom.geoms for p in _polygon_parts(g)]
+    return []  # lines and points left by make_valid carry no area
+
+
+def min_rotated_rectangle(poly: shapely.Polygon) -> Rectangle | None:
+    """The minimum-area rotated rectangle around ``poly`` (None if it has no area)."""
+    env = shapely.oriented_envelope(poly)
+    if not isinstance(env, shapely.Polygon) or env.area <= 0:
+        return None
+    p = np.asarray(env.exterior.coords)[:4]
+    u, v = p[1] - p[0], p[2] - p[1]
+    center = p.mean(axis=0)
+    return Rectangle((float(center[0]), float(center[1])), float(np.hypot(*u)), float(np.hypot(*v)),
+                     float(math.atan2(u[1], u[0])))
+
+
+def footprints_from_geojson(
+    data, frame: LocalFrame, *, model: str = "polygons", pad: float = 0.0, source: str | None = None
+) -> FootprintMap:
+    """Obstacles from a GeoJSON FeatureCollection of Polygon / MultiPolygon footprints.
+
+    Parameters
+    ----------
+    data : dict
+        The decoded GeoJSON.
+    frame : LocalFrame
+        The metric frame the obstacles are expressed in (origin: the mission's start).
+    model : {"polygons", "rectangles"}
+        Polygon sides (holes included), or each polygon's minimum rotated rectangle.
+    pad : float
+        Metres added on every side of the footprints' bounding box to make the planning area.
+    source : str, optional
+        File name for error messages.
+
+    Raises
+    ------
+    InputError
+        Not a FeatureCollection, a malformed feature, or no usable footprint at all.
+    """
+    if model not in OBSTACLE_MODELS:
+        raise InputError(f"must be one of {', '.join(OBSTACLE_MODELS)}, got {model!r}", source, "--as")
+    if not (math.isfinite(pad) and pad >= 0):
+        raise InputError(f"must be a finite number >= 0, got {pad!r}", source, "--pad")
+    if not isinstance(data, dict) or data.get("type") != "FeatureCollection":
+        kind = data.get("type") if isinstance(data, dict) else type(data).__name__
+        raise InputError(f"expected a GeoJSON FeatureCollection, got {kind!r}", source, "type")
+    features = data.get("features")
+    if not isinstance(features, list):
+        raise InputError("expected a list of features", source, "features")
+
+    def project(coords: np.ndarray) -> np.ndarray:
+        return np.column_stack(frame.to_local(coords[:, 0], coords[:, 1]))
+
+    rects: list[Rectangle] = []
+    polys: list[PolygonObstacle] = []
+    repaired: list[str] = []
+    skipped: list[tuple[str, str]] = []
+    used = 0
+    for i, feature in enumerate(features):
+        fid = _feature_id(feature, i) if isinstance(feature, dict) else f"features[{i}]"
+        geometry = feature.get("geometry") if isinstance(feature, dict) else None
+        if not isinstance(geometry, dict) or geometry.get("type") not in ("Polygon", "MultiPolygon"):
+            kind = geometry.get("type") if isinstance(geometry, dict) else geometry
+            skipped.append((fid, f"not a Polygon or MultiPolygon ({kind})"))
+            continue
+        try:
+            geom = shapely.geometry.shape(geometry)
+        except Exception as e:  # shapely raises several types for bad coordinate arrays
+            raise InputError(f"malformed {geometry['type']} coordinates: {e}", source, f"features[{i}] ({fid})") from None
+        if geom.is_empty or not np.all(np.isfinite(shapely.get_coordinates(geom))):
+            skipped.append((fid, "empty or non-finite coordinates"))
+            continue
+        geom = shapely.transform(geom, project)
+        if not geom.is_valid:
+            geom = shapely.make_valid(geom)
+            repaired.append(fid)
+        parts = [p for p in _polygon_parts(geom) if p.area > 0.0]
+        if not parts:
+            skipped.append((fid, "degenerate (no area)"))
+            continue
+        used += 1
+        for part in parts:
+            if model == "rectangles":
+                rect = min_rotated_rectangle(part)
+                if rect is not None:
+                    rects.append(rect)
+            else:
+                polys.append(PolygonObstacle(
+                    tuple(map(tuple, np.asarray(part.exterior.coords)[:-1].tolist())),
+                    tuple(tuple(map(tuple, np.asarray(h.coords)[:-1].tolist())) for h in part.interiors),
+                ))
+    if used == 0:
+        raise InputError(f"no usable building footprint among {len(features)} features", source, "features")
+    obstacles = ObstacleMap(tuple(rects), tuple(polys))
+    xmin, ymin, xmax, ymax = obstacles.extent()
+    boundary = box_ring(xmin - pad, ymin - pad, xmax + pad, ymax + pad)
+    return FootprintMap(ObstacleMap(tuple(rects), tuple(polys), boundary), frame, used, tuple(repaired), tuple(skipped))
