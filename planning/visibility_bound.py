@@ -40,18 +40,29 @@ def _wrap(a):
 
 
 @njit(cache=True)
+def bin_of(b, n_bins):
+    """Bin b wrapped into 0 .. n_bins - 1 (b may be any integer: angles wrap)."""
+    k = b % n_bins
+    return k + n_bins if k < 0 else k
+
+
+@njit(cache=True)
+def _bins_inside(lo, hi, width):
+    """First and last (unwrapped) bins lying wholly inside the angle interval [lo, hi] (rad)."""
+    b0 = int(math.ceil((lo + _ANGLE_MARGIN + math.pi) / width))
+    b1 = int(math.floor((hi - _ANGLE_MARGIN + math.pi) / width)) - 1
+    return b0, b1
+
+
+@njit(cache=True)
 def _apply_cone(phi0, lo, hi, far, bound):
     """Lower the bound of every bin wholly inside ``phi0 + [lo, hi]`` to ``far``."""
     if hi - lo >= math.pi - 1e-6:
         return  # a half-plane or more: no cone
     n_bins = bound.shape[0]
-    width = 2.0 * math.pi / n_bins
-    b0 = int(math.ceil((phi0 + lo + _ANGLE_MARGIN + math.pi) / width))
-    b1 = int(math.floor((phi0 + hi - _ANGLE_MARGIN + math.pi) / width)) - 1
+    b0, b1 = _bins_inside(phi0 + lo, phi0 + hi, 2.0 * math.pi / n_bins)
     for b in range(b0, b1 + 1):
-        k = b % n_bins
-        if k < 0:
-            k += n_bins
+        k = bin_of(b, n_bins)
         if far < bound[k]:
             bound[k] = far
 
@@ -90,13 +101,9 @@ def _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound):
     theta_n = math.atan2(fy, fx)
     n_bins = bound.shape[0]
     width = 2.0 * math.pi / n_bins
-    lo, hi = min(0.0, delta), max(0.0, delta)
-    b0 = int(math.ceil((phi_c + lo + _ANGLE_MARGIN + math.pi) / width))
-    b1 = int(math.floor((phi_c + hi - _ANGLE_MARGIN + math.pi) / width)) - 1
+    b0, b1 = _bins_inside(phi_c + min(0.0, delta), phi_c + max(0.0, delta), width)
     for b in range(b0, b1 + 1):
-        k = b % n_bins
-        if k < 0:
-            k += n_bins
+        k = bin_of(b, n_bins)
         edge_lo = b * width - math.pi
         c = min(math.cos(edge_lo - theta_n), math.cos(edge_lo + width - theta_n))
         if c <= 1e-12:
@@ -147,10 +154,7 @@ def cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
     n_bins = bound.shape[0]
     width = 2.0 * math.pi / n_bins
     for b in range(int(math.floor((theta - alpha) / width)), int(math.floor((theta + alpha) / width)) + 1):
-        k = b % n_bins
-        if k < 0:
-            k += n_bins
-        if bound[k] >= near:
+        if bound[bin_of(b, n_bins)] >= near:
             return False
     return True
 
