@@ -115,3 +115,30 @@ def synthetic_city(n_buildings: int = 2000, seed: int = 0, *, rho: float = 10.0,
     side = street + per_side * pitch
     start, goal = (street / 2, street / 2), (side - street / 2, side - street / 2)
     return PlanningProblem(ObstacleMap(tuple(rects), (), box_ring(0.0, 0.0, side, side)), start, goal, rho, 7.0)
+
+
+def turn_world(turn_deg: float, *, rho: float = 10.0, speed: float = 7.0, leg: float = 250.0) -> PlanningProblem:
+    """Five obstacles, built so the shortest path turns by ``turn_deg`` at one vertex (figure 10).
+
+    The path comes in along +x to the vertex P = (0, 0) and leaves at ``turn_deg`` to the left.
+    A 300 m block fills the inside of the turn with its corner rho*sqrt(2) from P along the
+    turn's inner bisector, so P is the block's mitre interest point, the path only touches it
+    there, and going round its far side is much longer; four more rectangles stand on the
+    outside of the turn, clear of the path, as in the paper's figure.
+    """
+    theta = math.radians(turn_deg)
+    d1, d2 = np.array([1.0, 0.0]), np.array([math.cos(theta), math.sin(theta)])
+    b = (d2 - d1) / np.linalg.norm(d2 - d1) if turn_deg > 0 else np.array([0.0, 1.0])
+    side = 300.0
+    corner = rho * math.sqrt(2) * b
+    center = corner + side / math.sqrt(2) * b
+    square = Rectangle((float(center[0]), float(center[1])), side, side, math.atan2(b[1], b[0]) - math.pi / 4)
+    start, goal = -leg * d1, leg * d2
+    out1, out2 = np.array([d1[1], -d1[0]]), np.array([d2[1], -d2[0]])  # the outside of the turn
+    others = [
+        Rectangle(tuple(map(float, -0.7 * leg * d1 + 60 * out1)), 50.0, 30.0, 0.3),
+        Rectangle(tuple(map(float, -0.3 * leg * d1 + 75 * out1)), 35.0, 60.0, -0.2),
+        Rectangle(tuple(map(float, 0.35 * leg * d2 + 70 * out2)), 45.0, 25.0, 0.6),
+        Rectangle(tuple(map(float, 0.7 * leg * d2 + 60 * out2)), 30.0, 40.0, 1.1),
+    ]
+    return PlanningProblem(ObstacleMap((square, *others)), tuple(map(float, start)), tuple(map(float, goal)), rho, speed)

@@ -1,4 +1,9 @@
-"""The mission loop of paper section III: Bug1 targets, energy budget, flight simulation.
+"""The mission of paper section III: flying the plan, and (issue 6) the loop around it.
 
-Not built yet (issues 4 and 6). May import `mapping`, `planning` and `perception`.
+- ``virtual_point``: V(t), the path travelled at a speed no greater than v (eqs. 1, 15-17).
+- ``flight``: a multirotor following V(t), its tracking error and its clearance (assumption 2).
+- ``turn_speed``: where and how much V slows before each vertex to keep the error under e_max.
+
+Bug1 targets, the energy budget and the mission state machine are not built yet (issue 6).
+May import `mapping`, `planning` and `perception`.
 """

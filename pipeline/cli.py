@@ -153,6 +153,21 @@ def _bench(args: argparse.Namespace) -> int:
     raise InputError(f"unknown benchmark {args.what!r}", "command line", "bench")
 
 
+def _experiments(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from pipeline.experiments_flight import EXPERIMENTS
+    from planning.planner import warm_up
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    warm_up()
+    names = list(EXPERIMENTS) if args.name == "all" else [args.name]
+    held = [EXPERIMENTS[n](out, quick=args.quick) for n in names]
+    print(f"wrote: {out}/")
+    return 0 if all(held) else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="uavplan", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
@@ -194,6 +209,14 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also run extremitypathfinder on shapely mitre buffers (pip install '.[bench]')")
     b.add_argument("--json", metavar="FILE", help="also write the table as JSON")
     b.set_defaults(func=_bench)
+
+    e = sub.add_parser("experiments", help="reproduce the paper's figures: PNG plots and DIR/NAME.json tables")
+    e.add_argument("name", choices=("fig12", "fig14", "turns", "all"),
+                   help="fig12: error vs turning angle; fig14: error vs speed; turns: angle x speed grid "
+                        "with and without the turn speed profile; all: every one")
+    e.add_argument("--out", default="out/experiments", metavar="DIR", help="output folder (default out/experiments)")
+    e.add_argument("--quick", action="store_true", help="a small size (for the tests)")
+    e.set_defaults(func=_experiments)
     return parser
 
 

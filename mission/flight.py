@@ -1,0 +1,208 @@
+"""A multirotor following V(t): the check of the paper's assumption (2), d(V(t), D(t)) < rho.
+
+The model is the one that makes tracking error real, in the horizontal plane at constant
+altitude:
+
+- a point mass driven by a tilted thrust vector: holding altitude, a tilt ``phi`` gives a
+  horizontal acceleration ``g tan(phi)`` in the tilt direction, minus linear drag
+  ``drag * (velocity - wind)``;
+- attitude that follows its command with a first-order time constant ``tilt_time_constant``;
+  the commanded tilt is limited to ``tilt_limit`` (the paper: roll limit 45 degrees);
+- a position controller with feed-forward of V's velocity: ``v_cmd = V'(t) + kp (V - D_hat)``,
+  capped at ``max_speed``, then ``a_cmd = kv (v_cmd - v) + drag * v`` (drag compensated
+  with the wind unknown);
+- optional wind (constant plus Ornstein-Uhlenbeck gusts) and GNSS noise (Ornstein-Uhlenbeck,
+  as a receiver's error wanders slowly) on the fed-back position.
+
+Fixed time step, semi-implicit Euler, every random sequence drawn from the given seed:
+the same inputs give the same trajectory, bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+import shapely
+from numba import njit
+
+from mapping.obstacle_map import ObstacleMap
+from mission.virtual_point import SpeedProfile, constant_speed, sample
+
+G = 9.81  # m/s^2
+
+
+@dataclass(frozen=True)
+class Multirotor:
+    """Vehicle limits and response (SI units, angles in radians)."""
+
+    tilt_limit: float = math.radians(45.0)
+    tilt_time_constant: float = 0.15  # s
+    max_speed: float = 20.0  # m/s
+    drag: float = 0.25  # 1/s, linear drag per unit mass
+
+    @property
+    def max_accel(self) -> float:
+        """Largest horizontal acceleration the tilt limit allows (m/s^2)."""
+        return G * math.tan(self.tilt_limit)
+
+
+@dataclass(frozen=True)
+class Controller:
+    """Cascaded gains: position error -> velocity (kp, 1/s), velocity error -> acceleration (kv, 1/s)."""
+
+    kp: float = 1.2
+    kv: float = 3.0
+
+
+@dataclass(frozen=True)
+class Disturbances:
+    """Wind (m/s, ENU), gusts (m/s RMS, correlation time s), GNSS noise (m RMS, correlation s)."""
+
+    wind: tuple[float, float] = (0.0, 0.0)
+    gust_sigma: float = 0.0
+    gust_time: float = 2.0
+    gnss_sigma: float = 0.0
+    gnss_time: float = 5.0
+    seed: int = 0
+
+
+@dataclass(frozen=True)
+class FlightInput:
+    """Everything one flight needs: the path (m), cruise speed (m/s), V's speed profile."""
+
+    path: tuple[tuple[float, float], ...]
+    speed: float
+    profile: SpeedProfile | None = None  # None: the paper's constant speed
+    vehicle: Multirotor = field(default_factory=Multirotor)
+    controller: Controller = field(default_factory=Controller)
+    disturbances: Disturbances = field(default_factory=Disturbances)
+    dt: float = 0.01  # s
+    ramp_accel: float = 2.0  # m/s^2, V's start and stop (constant-speed profile)
+    settle_s: float = 3.0  # s of hovering at B after V stops
+
+    def to_dict(self) -> dict:
+        out = asdict(self)
+        out["path"] = [list(p) for p in self.path]
+        return out
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "FlightInput":
+        d = dict(data)
+        profile = d.pop("profile")
+        dist = dict(d.pop("disturbances"))
+        dist["wind"] = tuple(dist["wind"])
+        return cls(
+            path=tuple(tuple(p) for p in d.pop("path")),
+            profile=None if profile is None else SpeedProfile(profile["speed"], profile["accel"], tuple(profile["vertex_speeds"])),
+            vehicle=Multirotor(**d.pop("vehicle")),
+            controller=Controller(**d.pop("controller")),
+            disturbances=Disturbances(**dist),
+            **d,
+        )
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """The flight: time (s), UAV position D(t) and V(t) (m, (K, 2)), error |V - D| (m)."""
+
+    t: np.ndarray
+    uav: np.ndarray
+    virtual: np.ndarray
+    error: np.ndarray
+    flight_time_s: float  # when V reached B
+
+    @property
+    def max_error(self) -> float:
+        return float(self.error.max())
+
+    def to_dict(self) -> dict:
+        return {"t": self.t.tolist(), "uav": self.uav.tolist(), "virtual": self.virtual.tolist(),
+                "error": self.error.tolist(), "flight_time_s": self.flight_time_s, "max_error_m": self.max_error}
+
+
+def _ou(rng: np.random.Generator, n: int, sigma: float, tau: float, dt: float) -> np.ndarray:
+    """n samples of a 2D Ornstein-Uhlenbeck process (stationary RMS ``sigma``, correlation ``tau``)."""
+    out = np.zeros((n, 2))
+    if sigma <= 0 or n == 0:
+        return out
+    decay = math.exp(-dt / tau)
+    kick = sigma * math.sqrt(1 - decay * decay)
+    noise = rng.standard_normal((n, 2))
+    out[0] = sigma * noise[0]
+    for k in range(1, n):
+        out[k] = decay * out[k - 1] + kick * noise[k]
+    return out
+
+
+@njit(cache=True)
+def _integrate(ref_pos, ref_vel, dt, p0, v0, a_max, tau, v_max, drag, kp, kv, wind, gnss):
+    n = ref_pos.shape[0]
+    pos = np.empty((n, 2))
+    px, py, vx, vy = p0[0], p0[1], v0[0], v0[1]
+    ax, ay = drag * vx, drag * vy  # steady flight: tilt already balances the drag
+    for k in range(n):
+        pos[k, 0], pos[k, 1] = px, py
+        mx, my = px + gnss[k, 0], py + gnss[k, 1]  # the position the controller believes
+        cx = ref_vel[k, 0] + kp * (ref_pos[k, 0] - mx)
+        cy = ref_vel[k, 1] + kp * (ref_pos[k, 1] - my)
+        c = math.hypot(cx, cy)
+        if c > v_max:
+            cx, cy = cx * v_max / c, cy * v_max / c
+        qx = kv * (cx - vx) + drag * vx
+        qy = kv * (cy - vy) + drag * vy
+        q = math.hypot(qx, qy)
+        if q > a_max:
+            qx, qy = qx * a_max / q, qy * a_max / q
+        ax += dt / tau * (qx - ax)
+        ay += dt / tau * (qy - ay)
+        vx += dt * (ax - drag * (vx - wind[k, 0]))
+        vy += dt * (ay - drag * (vy - wind[k, 1]))
+        px += dt * vx
+        py += dt * vy
+    return pos
+
+
+def fly(flight: FlightInput) -> Trajectory:
+    """Simulate the UAV following V(t) along ``flight.path`` from rest at A to rest at B."""
+    path = np.asarray(flight.path, dtype=float)
+    profile = flight.profile or constant_speed(path, flight.speed, flight.ramp_accel)
+    t, ref_pos, ref_vel = sample(path, profile, flight.dt)
+    extra = int(round(flight.settle_s / flight.dt))
+    ref_pos = np.vstack([ref_pos, np.repeat(ref_pos[-1:], extra, axis=0)])
+    ref_vel = np.vstack([ref_vel, np.zeros((extra, 2))])
+    n = len(ref_pos)
+    d = flight.disturbances
+    rng = np.random.default_rng(d.seed)
+    wind = np.asarray(d.wind, dtype=float) + _ou(rng, n, d.gust_sigma, d.gust_time, flight.dt)
+    gnss = _ou(rng, n, d.gnss_sigma, d.gnss_time, flight.dt)
+    v = flight.vehicle
+    uav = _integrate(ref_pos, ref_vel, flight.dt, ref_pos[0], ref_vel[0], v.max_accel, v.tilt_time_constant,
+                     v.max_speed, v.drag, flight.controller.kp, flight.controller.kv, wind, gnss)
+    error = np.hypot(*(ref_pos - uav).T)
+    return Trajectory(np.arange(n) * flight.dt, uav, ref_pos, error, float(t[-1]))
+
+
+@dataclass(frozen=True)
+class Clearance:
+    """How close the flown UAV came to the ground-truth obstacles (m); collision if inside one."""
+
+    min_distance_m: float
+    collision: bool
+    first_collision_s: float | None
+
+
+def clearance(trajectory: Trajectory, obstacles: ObstacleMap) -> Clearance:
+    """The UAV's own distance to the obstacles along its track (never hidden: 0 means inside)."""
+    geoms = obstacles.obstacle_geometries()
+    if len(geoms) == 0:
+        return Clearance(math.inf, False, None)
+    union = shapely.union_all(geoms)
+    track = shapely.LineString(trajectory.uav) if len(trajectory.uav) > 1 else shapely.Point(trajectory.uav[0])
+    dist = float(union.distance(track))
+    if dist > 0:
+        return Clearance(dist, False, None)
+    inside = shapely.intersects_xy(union, trajectory.uav[:, 0], trajectory.uav[:, 1])
+    first = float(trajectory.t[np.argmax(inside)]) if inside.any() else float(trajectory.t[0])
+    return Clearance(0.0, True, first)

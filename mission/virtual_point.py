@@ -1,0 +1,88 @@
+"""V(t): the virtual point moving along the planned path (paper eqs. 15-17).
+
+The path is parameterised by arc length s. The speed along it is a profile v(s) that never
+exceeds the cruise speed v (eq. 1: V moves at a speed no greater than v): it starts from rest
+at A and stops at B with a bounded acceleration, and may slow to a given speed at each
+vertex. With every vertex speed equal to v this is the paper's constant-speed V(t), ramps at
+the two ends aside.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import math
+
+import numpy as np
+from numba import njit
+
+
+@dataclass(frozen=True)
+class SpeedProfile:
+    """v(s) = min(v, min_i sqrt(c_i^2 + 2 a |s - S_i|)) over the stops i (m/s).
+
+    ``vertex_speeds`` holds one speed per path vertex (c_0 = c_last = 0: start and stop at
+    rest); ``accel`` (m/s^2) is how hard V speeds up and slows down.
+    """
+
+    speed: float
+    accel: float
+    vertex_speeds: tuple[float, ...]
+
+    def speed_at(self, s: np.ndarray, vertex_s: np.ndarray) -> np.ndarray:
+        c = np.asarray(self.vertex_speeds, dtype=float)
+        s = np.asarray(s, dtype=float)[..., None]
+        reach = np.sqrt(c**2 + 2.0 * self.accel * np.abs(s - vertex_s))
+        return np.minimum(self.speed, reach.min(axis=-1))
+
+
+def constant_speed(path, speed: float, accel: float) -> SpeedProfile:
+    """The paper's V(t): cruise at ``speed`` through every vertex, at rest only at A and B."""
+    n = len(path)
+    return SpeedProfile(speed, accel, tuple([0.0] + [speed] * (n - 2) + [0.0]) if n > 1 else (0.0,))
+
+
+def arc_lengths(path) -> np.ndarray:
+    """Arc length (m) of each vertex from the start."""
+    p = np.asarray(path, dtype=float)
+    return np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(p, axis=0).T))])
+
+
+@njit(cache=True)
+def _speed(s, vertex_s, c, speed, accel):
+    best = speed
+    for i in range(vertex_s.shape[0]):
+        v = math.sqrt(c[i] * c[i] + 2.0 * accel * abs(s - vertex_s[i]))
+        if v < best:
+            best = v
+    return best
+
+
+@njit(cache=True)
+def _arc_samples(vertex_s, c, speed, accel, dt):
+    total = vertex_s[-1]
+    out = [0.0]
+    s, v = 0.0, 0.0
+    min_step = accel * dt * dt / 2.0  # the step from rest: never stalls at v = 0
+    while s < total:
+        v_next = _speed(min(s + max(v, accel * dt) * dt, total), vertex_s, c, speed, accel)
+        s = min(total, s + max(0.5 * (v + v_next) * dt, min_step))
+        v = _speed(s, vertex_s, c, speed, accel)
+        out.append(s)
+    return np.array(out)
+
+
+def sample(path, profile: SpeedProfile, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """V(t) at t = 0, dt, 2 dt ... until it rests at B: (t (K,), position (K, 2), velocity (K, 2)).
+
+    The arc length advances by the trapezoid rule on v(s); the last sample is exactly B.
+    """
+    p = np.asarray(path, dtype=float)
+    vertex_s = arc_lengths(p)
+    if vertex_s[-1] == 0.0:
+        return np.zeros(1), p[:1].copy(), np.zeros((1, 2))
+    s_arr = _arc_samples(vertex_s, np.asarray(profile.vertex_speeds, dtype=float), profile.speed, profile.accel, dt)
+    pos = np.column_stack([np.interp(s_arr, vertex_s, p[:, 0]), np.interp(s_arr, vertex_s, p[:, 1])])
+    vel = np.gradient(pos, dt, axis=0) if len(pos) > 1 else np.zeros_like(pos)
+    vel[0], vel[-1] = 0.0, 0.0
+    return np.arange(len(s_arr)) * dt, pos, vel

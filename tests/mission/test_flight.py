@@ -1,0 +1,126 @@
+"""The flight model and the turn speed profile: the paper's trends, and where the profile helps."""
+
+import math
+
+import numpy as np
+import pytest
+
+from mapping import ObstacleMap, Rectangle
+from mission.flight import G, Disturbances, FlightInput, Multirotor, clearance, fly
+from mission.turn_speed import plan_turn_speeds, turning_angles
+from mission.virtual_point import arc_lengths, constant_speed, sample
+
+
+def corner(theta_deg, leg=200.0):
+    a = math.radians(theta_deg)
+    return ((-leg, 0.0), (0.0, 0.0), (leg * math.cos(a), leg * math.sin(a)))
+
+
+def test_virtual_point_obeys_eq_1():
+    path = corner(90)
+    t, pos, vel = sample(path, constant_speed(path, 7.0, 2.0), 0.01)
+    speeds = np.hypot(*np.diff(pos, axis=0).T) / 0.01
+    assert speeds.max() <= 7.0 + 1e-9  # eq. (1): never faster than v
+    assert tuple(pos[0]) == path[0] and tuple(pos[-1]) == pytest.approx(path[-1], abs=1e-9)
+    assert np.all(vel[0] == 0) and np.all(vel[-1] == 0)
+    # cruise time plus the two 2 m/s^2 ramps (3.5 s each, 12.25 m each)
+    assert t[-1] == pytest.approx(400 / 7 + 2 * (3.5 - 12.25 / 7), abs=0.05)
+
+
+def test_straight_line_error_converges_to_zero():
+    tr = fly(FlightInput(((0.0, 0.0), (500.0, 0.0)), 7.0))
+    cruise = (tr.t > 20) & (tr.t < 60)
+    assert tr.error[cruise].max() < 1e-3
+    assert tr.error[-1] < 1e-2  # settled over B after V stopped
+
+
+def test_error_grows_with_turning_angle_and_speed():
+    by_angle = [fly(FlightInput(corner(a), 7.0)).max_error for a in (15, 30, 45, 60, 75)]
+    assert all(a < b for a, b in zip(by_angle, by_angle[1:]))
+    by_speed = [fly(FlightInput(corner(60), v)).max_error for v in (5.0, 6.0, 7.0, 8.0, 9.0)]
+    assert all(a < b for a, b in zip(by_speed, by_speed[1:]))
+
+
+@pytest.mark.parametrize("theta", [0, 30, 45, 60, 75])
+def test_paper_settings_stay_within_rho(theta):
+    # 7 m/s, rho = 10 m, roll limit 45 degrees (paper Table II, section VI-B)
+    assert fly(FlightInput(corner(theta), 7.0)).max_error < 10.0
+
+
+def test_profile_keeps_sharp_fast_turns_under_budget():
+    path = corner(150)
+    plain = fly(FlightInput(path, 15.0))
+    turn = plan_turn_speeds(path, 15.0, e_max=8.0)
+    slowed = fly(FlightInput(path, 15.0, profile=turn.profile))
+    assert plain.max_error > 10.0  # constant speed breaks rho here
+    assert slowed.max_error <= 8.0
+    assert 0 < turn.corner_speeds[0] < 15.0
+    assert turn.slow_down_before_m[0] == pytest.approx((15.0**2 - turn.corner_speeds[0] ** 2) / 4.0)
+    assert turn.time_cost_s > 0
+
+
+def test_profile_leaves_gentle_turns_alone():
+    turn = plan_turn_speeds(corner(20), 7.0, e_max=8.0)
+    assert turn.corner_speeds == (7.0,) and turn.time_cost_s == pytest.approx(0.0, abs=0.02)
+
+
+def test_profile_needs_a_budget_above_the_slowing_lag():
+    with pytest.raises(ValueError, match="cannot cover the lag"):
+        plan_turn_speeds(corner(90), 7.0, e_max=0.5)
+
+
+def test_tilt_limit_bounds_the_acceleration():
+    vehicle = Multirotor(tilt_limit=math.radians(20))
+    tr = fly(FlightInput(corner(120), 12.0, vehicle=vehicle))
+    v = np.diff(tr.uav, axis=0) / 0.01
+    a = np.diff(v, axis=0) / 0.01 + vehicle.drag * v[:-1]  # the integrator drags with the old velocity
+    assert np.hypot(*a.T).max() <= G * math.tan(math.radians(20)) * 1.001
+
+
+def test_same_seed_same_flight_and_noise_matters():
+    noisy = Disturbances(wind=(2.0, -1.0), gust_sigma=1.5, gnss_sigma=0.8, seed=7)
+    a = fly(FlightInput(corner(60), 7.0, disturbances=noisy))
+    b = fly(FlightInput(corner(60), 7.0, disturbances=noisy))
+    c = fly(FlightInput(corner(60), 7.0, disturbances=Disturbances(wind=(2.0, -1.0), gust_sigma=1.5, gnss_sigma=0.8, seed=8)))
+    assert np.array_equal(a.uav, b.uav)
+    assert not np.array_equal(a.uav, c.uav)
+    calm = fly(FlightInput(corner(60), 7.0))
+    assert a.max_error != calm.max_error
+
+
+def test_steady_wind_leaves_the_expected_offset():
+    # with the wind unknown to the controller, the drag it causes is rejected by the
+    # cascaded P-P loop only up to drag * w / (kp kv)
+    wind = 3.0
+    tr = fly(FlightInput(((0.0, 0.0), (0.0, 400.0)), 7.0, disturbances=Disturbances(wind=(wind, 0.0))))
+    cruise = (tr.t > 30) & (tr.t < 50)
+    expected = 0.25 * wind / (1.2 * 3.0)
+    assert np.median(tr.error[cruise]) == pytest.approx(expected, rel=0.05)
+
+
+def test_collision_is_reported_not_hidden():
+    tr = fly(FlightInput(((0.0, 0.0), (100.0, 0.0)), 7.0))
+    wall = ObstacleMap((Rectangle((50.0, 0.0), 4.0, 40.0),))
+    gap = clearance(tr, wall)
+    assert gap.collision and gap.min_distance_m == 0.0
+    assert gap.first_collision_s == pytest.approx(tr.t[np.argmax(tr.uav[:, 0] >= 48.0)], abs=0.05)
+    clear = clearance(tr, ObstacleMap((Rectangle((50.0, 30.0), 4.0, 20.0),)))
+    assert not clear.collision and clear.min_distance_m == pytest.approx(20.0, abs=0.05)
+
+
+def test_turning_angles():
+    assert np.degrees(turning_angles(corner(75))) == pytest.approx([75.0])
+    assert np.degrees(turning_angles(((0, 0), (1, 0), (1, 1), (0, 1)))) == pytest.approx([90.0, 90.0])
+    assert arc_lengths(((0, 0), (3, 4), (3, 10))).tolist() == [0.0, 5.0, 11.0]
+
+
+def test_flight_input_round_trips_through_dict():
+    import json
+
+    from mission.flight import FlightInput
+
+    turn = plan_turn_speeds(corner(120), 9.0, e_max=8.0)
+    flight = FlightInput(corner(120), 9.0, profile=turn.profile, disturbances=Disturbances(wind=(1.0, 2.0), seed=3))
+    again = FlightInput.from_dict(json.loads(json.dumps(flight.to_dict())))
+    assert again == flight
+    assert np.array_equal(fly(again).uav, fly(flight).uav)
