@@ -56,7 +56,7 @@ PAPER_GOALS = tuple((float(c), float(c)) for c in (2500, 5000, 7500, 10000, 1250
 
 
 def paper_like_world(
-    goal: tuple[float, float] = PAPER_GOALS[-1], seed: int = 19, area: float = 20000.0
+    goal: tuple[float, float] = PAPER_GOALS[-1], seed: int = 19, area: float = 20000.0, height: float | None = None
 ) -> PlanningProblem:
     """19 rectangles in a 20000 m x 20000 m area obstructing the diagonal (paper Table II, III).
 
@@ -65,28 +65,30 @@ def paper_like_world(
     obstructed. Every Table III goal and the start keep at least 3 rho from all obstacles.
     The start is exactly rho from the area's west edge, as (10, 50) is with rho = 10 m.
 
-    ``area`` (m, the square's side) scales the layout, the obstacles and the goal together
-    (rho and the start stay), for the paper's figure 15 question: does plan time depend on
-    the size of the area?
+    ``area`` (m, the square's side; ``height`` for a rectangle) scales the layout, the
+    obstacles and the goal together (rho and the start stay), for the paper's figure 15
+    question: does plan time depend on the size of the area?
     """
     rho = 10.0
-    k = area / 20000.0
+    height = area if height is None else height
+    kx, ky = area / 20000.0, height / 20000.0
+    k = math.sqrt(kx * ky)
     rng = np.random.default_rng(seed)
-    goal = (goal[0] * k, goal[1] * k)
-    ends = np.array([PAPER_START, *PAPER_GOALS]) * np.array([[1.0, 1.0]] + [[k, k]] * len(PAPER_GOALS))
+    goal = (goal[0] * kx, goal[1] * ky)
+    ends = np.array([PAPER_START, *PAPER_GOALS]) * np.array([[1.0, 1.0]] + [[kx, ky]] * len(PAPER_GOALS))
     rects: list[Rectangle] = []
     while len(rects) < 19:
-        along = rng.uniform(1200.0, 18500.0) * k
-        across = rng.uniform(-1500.0, 1500.0) * k
-        c = np.array([along - across, along + across])
+        along = rng.uniform(1200.0, 18500.0)
+        across = rng.uniform(-1500.0, 1500.0)
+        c = np.array([(along - across) * kx, (along + across) * ky])
         w, l = rng.uniform(300.0, 2500.0, 2) * k
         r = Rectangle((float(c[0]), float(c[1])), float(w), float(l), float(rng.uniform(0, math.pi)))
         if np.min(np.hypot(*(ends - c).T)) < math.hypot(w, l) / 2 + 3 * rho:
             continue
-        if not (np.all(r.corners() > 0) and np.all(r.corners() < area)):
+        if not (np.all(r.corners() > 0) and np.all(r.corners() < [area, height])):
             continue
         rects.append(r)
-    boundary = box_ring(0.0, 0.0, area, area)
+    boundary = box_ring(0.0, 0.0, area, height)
     return PlanningProblem(ObstacleMap(tuple(rects), (), boundary), PAPER_START, tuple(goal), rho, 7.0)
 
 
@@ -142,3 +144,28 @@ def turn_world(turn_deg: float, *, rho: float = 10.0, speed: float = 7.0, leg: f
         Rectangle(tuple(map(float, 0.7 * leg * d2 + 60 * out2)), 30.0, 40.0, 1.1),
     ]
     return PlanningProblem(ObstacleMap((square, *others)), tuple(map(float, start)), tuple(map(float, goal)), rho, speed)
+
+
+def obstructed_world(n: int, seed: int, *, side: float = 1000.0, rho: float = 10.0, speed: float = 7.0) -> PlanningProblem:
+    """n rectangles (40-200 m, any angle) in a ``side`` square, the start-goal diagonal obstructed.
+
+    For the APF comparison (figures 8 and 9): half the rectangles are drawn near the diagonal
+    so that they stand in the direct path; start and goal keep 3 rho from every obstacle (the
+    goal far enough for APF's field to have its minimum there, as the paper requires).
+    """
+    rng = np.random.default_rng(seed)
+    start, goal = np.array([0.05 * side, 0.05 * side]), np.array([0.95 * side, 0.95 * side])
+    rects: list[Rectangle] = []
+    while len(rects) < n:
+        if len(rects) < n // 2:
+            t = rng.uniform(0.15, 0.85)
+            c = start + t * (goal - start) + rng.uniform(-0.08, 0.08, 2) * side
+        else:
+            c = rng.uniform(0.0, side, 2)
+        w, l = rng.uniform(40.0, 200.0, 2)
+        r = Rectangle((float(c[0]), float(c[1])), float(w), float(l), float(rng.uniform(0, math.pi)))
+        reach = math.hypot(w, l) / 2 + 3 * rho
+        if np.hypot(*(c - start)) < reach or np.hypot(*(c - goal)) < reach:
+            continue
+        rects.append(r)
+    return PlanningProblem(ObstacleMap(tuple(rects), (), box_ring(0.0, 0.0, side, side)), tuple(start), tuple(goal), rho, speed)

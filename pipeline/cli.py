@@ -156,16 +156,15 @@ def _bench(args: argparse.Namespace) -> int:
 def _experiments(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from pipeline.experiments_flight import EXPERIMENTS
-    from planning.planner import warm_up
+    from pipeline.experiments import run_experiments
 
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
-    warm_up()
-    names = list(EXPERIMENTS) if args.name == "all" else [args.name]
-    held = [EXPERIMENTS[n](out, quick=args.quick) for n in names]
-    print(f"wrote: {out}/")
-    return 0 if all(held) else 1
+    if args.runs is not None and args.runs < 1:
+        raise InputError(f"must be >= 1, got {args.runs}", "command line", "--runs")
+    if args.workers < 1:
+        raise InputError(f"must be >= 1, got {args.workers}", "command line", "--workers")
+    held = run_experiments(args.name, Path(args.out), runs=args.runs, seed=args.seed, workers=args.workers,
+                           scheduler=args.scheduler, quick=args.quick)
+    return 0 if held else 1
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -211,11 +210,16 @@ def build_parser() -> argparse.ArgumentParser:
     b.set_defaults(func=_bench)
 
     e = sub.add_parser("experiments", help="reproduce the paper's figures: PNG plots and DIR/NAME.json tables")
-    e.add_argument("name", choices=("fig12", "fig14", "turns", "all"),
-                   help="fig12: error vs turning angle; fig14: error vs speed; turns: angle x speed grid "
-                        "with and without the turn speed profile; all: every one")
+    e.add_argument("name", choices=("fig8", "fig9", "fig15", "fig16", "fig12", "fig14", "turns", "all"),
+                   help="fig8: APF success vs obstacles; fig9: path lengths and energy; fig15: time vs area; "
+                        "fig16: time vs distance; fig12: error vs turning angle; fig14: error vs speed; "
+                        "turns: angle x speed grid with and without the turn speed profile; all: every one + index.md")
     e.add_argument("--out", default="out/experiments", metavar="DIR", help="output folder (default out/experiments)")
-    e.add_argument("--quick", action="store_true", help="a small size (for the tests)")
+    e.add_argument("--runs", type=int, metavar="N", help="fig8/fig9 worlds (default 2600, the paper's count)")
+    e.add_argument("--seed", type=int, default=0, help="first seed of the random worlds (default 0)")
+    e.add_argument("--workers", type=int, default=1, metavar="K", help="local processes (default 1)")
+    e.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask distributed cluster at ADDRESS")
+    e.add_argument("--quick", action="store_true", help="a small size (each experiment under a minute)")
     e.set_defaults(func=_experiments)
     return parser
 

@@ -20,7 +20,7 @@ from mapping.synthetic_worlds import turn_world  # noqa: E402
 from mission.flight import FlightInput, clearance, fly  # noqa: E402
 from mission.turn_speed import plan_turn_speeds, turning_angles  # noqa: E402
 from pipeline.files import write_json  # noqa: E402
-from pipeline.plots import draw_map, draw_path  # noqa: E402
+from pipeline.plots import draw_map, draw_path, save_figure  # noqa: E402
 from planning.planner import plan  # noqa: E402
 
 RHO = 10.0
@@ -57,13 +57,7 @@ def _error_plot(runs: list[dict], label_key: str, unit: str, png: Path, title: s
         tr = run["trajectory"]
         ax.plot(tr.t, tr.error, linewidth=1.0, label=f"{run['row'][label_key]:g} {unit}")
     ax.axhline(RHO, color="red", linestyle="--", linewidth=1, label=f"rho = {RHO:g} m")
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("tracking error d(V(t), D(t)) (m)")
-    ax.set_title(title, fontsize=9)
-    ax.legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(png)
-    plt.close(fig)
+    save_figure(fig, ax, png, xlabel="time (s)", ylabel="tracking error d(V(t), D(t)) (m)", title=title, legend_size=7)
 
 
 def _zoom_plot(runs: list[dict], png: Path) -> None:

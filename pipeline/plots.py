@@ -60,3 +60,14 @@ def plot_plan(path_png: str | Path, obstacle_map: ObstacleMap, start, goal, rho:
     Path(path_png).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path_png)
     plt.close(fig)
+
+
+def save_figure(fig, ax, png, *, xlabel: str, ylabel: str, title: str, legend_size: int = 8) -> None:
+    """Label, title and legend ``ax``, then write ``fig`` to ``png`` and close it."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=legend_size)
+    fig.tight_layout()
+    fig.savefig(png)
+    plt.close(fig)

@@ -39,5 +39,6 @@ class NoPathError(PlanningError):
         super().__init__(
             f"no admissible path from ({start[0]:.3f}, {start[1]:.3f}) to ({goal[0]:.3f}, {goal[1]:.3f}) "
             f"with rho = {rho:g} m: the goal is enclosed, or every passage toward it is narrower than "
-            f"2 rho = {2 * rho:g} m ({reachable} of {vertices} graph vertices are reachable from the start)"
+            f"2 rho = {2 * rho:g} m (or so little wider that no interest point lies in it; "
+            f"{reachable} of {vertices} graph vertices are reachable from the start)"
         )

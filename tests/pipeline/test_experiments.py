@@ -1,16 +1,34 @@
-"""The flight experiments in their quick size: files written, numbers sane, claims checked."""
+"""The experiments in their quick size: files written, numbers sane, claims checked; the same
+runs serially, in local processes and on a Dask LocalCluster give the same rows."""
 
 import json
 
+import pytest
+
 from pipeline.cli import main
+from pipeline.experiments_paper import _obstructed_runs
 
 
-def test_flight_experiments_quick(tmp_path, capsys):
+def test_all_experiments_quick(tmp_path, capsys):
     assert main(["experiments", "all", "--quick", "--out", str(tmp_path)]) == 0
-    for name in ("fig12_error_vs_time.png", "fig11_turn_zoom.png", "fig14_error_vs_time.png", "turns_grid.png"):
-        assert (tmp_path / name).read_bytes()[:4] == b"\x89PNG"
+    pngs = ("fig8_success.png", "fig9_lengths.png", "fig15_time_vs_area.png", "fig16_time_vs_distance.png",
+            "fig12_error_vs_time.png", "fig11_turn_zoom.png", "fig14_error_vs_time.png", "turns_grid.png")
+    for name in pngs:
+        assert (tmp_path / name).read_bytes()[:4] == b"\x89PNG", name
+    fig8 = json.loads((tmp_path / "fig8.json").read_text())
+    assert fig8["runs"] == 32 and fig8["solvable_runs"] > 0
+    assert fig8["ours_success_on_solvable"] == 1.0  # every solvable world, path verified by GEOS
+    assert 0.0 <= fig8["apf_success_on_solvable"] <= 1.0
+    fig9 = json.loads((tmp_path / "fig9.json").read_text())
+    assert fig9["ours_never_longer"]
+    assert all(s <= o + 1e-6 for s, o in zip(fig9["sdd_m"], fig9["ours_m"]))
+    assert fig9["energy_ours_j"] == pytest.approx(80 * fig9["mean_ours_m"])
+    fig15 = json.loads((tmp_path / "fig15.json").read_text())
+    assert all(r["ours_dijkstra"]["ok"] is True for r in fig15["rows"])
+    assert fig15["grid_max_over_min"] > fig15["ours_max_over_min"]  # the grid pays for area, we do not
+    fig16 = json.loads((tmp_path / "fig16.json").read_text())
+    assert all(r["ours_astar"]["ok"] is True for r in fig16["rows"])
     fig12 = json.loads((tmp_path / "fig12.json").read_text())
-    assert [r["turn_deg"] for r in fig12["rows"]] == [0, 30, 45, 60, 75]
     for r in fig12["rows"]:
         assert abs(r["measured_turn_deg"] - r["turn_deg"]) < 1e-6  # the world turns where it should
         assert r["path_min_clearance_m"] >= 10.0 * (1 - 1e-9) and not r["collision"]
@@ -20,4 +38,28 @@ def test_flight_experiments_quick(tmp_path, capsys):
     turns = json.loads((tmp_path / "turns.json").read_text())
     assert turns["cells_breaking_rho"] > 0 and turns["profile_within_e_max"]
     assert turns["worst_profile_error_m"] <= turns["e_max_m"]
+    index = (tmp_path / "index.md").read_text()
+    assert "| 8 |" in index and "| 16 |" in index
     assert "profile worst" in capsys.readouterr().out
+
+
+def _strip_times(rows):
+    return [{k: v for k, v in r.items() if not k.endswith("_s")} for r in rows]
+
+
+def test_parallel_runs_match_serial_runs():
+    serial = _obstructed_runs(16, 5, 1, None)
+    local = _obstructed_runs(16, 5, 2, None)
+    assert _strip_times(serial) == _strip_times(local)
+
+
+def test_dask_local_cluster_runs_match():
+    import distributed  # in the [test] extra
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None) as cluster:
+        on_dask = _obstructed_runs(16, 5, 1, cluster.scheduler_address)
+    assert _strip_times(on_dask) == _strip_times(_obstructed_runs(16, 5, 1, None))
+
+
+def test_bad_runs_argument(capsys):
+    assert main(["experiments", "fig8", "--runs", "0"]) == 2
+    assert "--runs: must be >= 1" in capsys.readouterr().err

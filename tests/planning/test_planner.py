@@ -180,3 +180,16 @@ def test_result_round_trips_through_dict():
     result = plan(paper_like_world(PAPER_GOALS[2]))
     assert PlanResult.from_dict(result.to_dict()) == result
     assert np.isfinite(result.stats.plan_seconds)
+
+
+def test_known_limit_a_passage_barely_wider_than_2_rho():
+    """The paper's vertex set is incomplete: here the only way out is a gap 20.18 m wide
+    between a rectangle's corner and the area's edge (rho = 10 m), and no eq. (13) point lies
+    in the 0.18 m window a path would need. The planner must say so, not hang or collide."""
+    from mapping.synthetic_worlds import obstructed_world
+    from pipeline.experiments_paper import solvable
+
+    problem = obstructed_world(10, 142)
+    assert solvable(problem)  # the rho-free space (GEOS) does connect start and goal
+    with pytest.raises(NoPathError, match="narrower than 2 rho"):
+        plan(problem)

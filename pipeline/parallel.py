@@ -1,0 +1,36 @@
+"""Run many independent experiment runs: in this process, in local processes, or on Dask.
+
+``map_runs(fn, items)`` returns ``[fn(item) for item in items]`` in order, with a progress
+bar. ``workers > 1`` uses a local process pool; ``scheduler`` (an address such as
+``tcp://10.0.0.5:8786``) sends the same runs to a Dask distributed cluster, whose workers
+must have this package installed. ``fn`` must be a module-level function (picklable).
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import ProcessPoolExecutor, as_completed
+
+from tqdm import tqdm
+
+
+def map_runs(fn, items: list, *, workers: int = 1, scheduler: str | None = None, desc: str = "runs") -> list:
+    if scheduler:
+        try:
+            from distributed import Client, as_completed as dask_completed
+        except ImportError:
+            raise RuntimeError("--scheduler needs dask distributed: pip install 'uavplan[cluster]'") from None
+        with Client(scheduler) as client:
+            futures = client.map(fn, items, pure=False)
+            index = {f.key: i for i, f in enumerate(futures)}
+            out = [None] * len(items)
+            for f in tqdm(dask_completed(futures), total=len(items), desc=desc, unit="run"):
+                out[index[f.key]] = f.result()
+            return out
+    if workers <= 1:
+        return [fn(item) for item in tqdm(items, desc=desc, unit="run")]
+    out = [None] * len(items)
+    with ProcessPoolExecutor(max_workers=workers) as pool:
+        futures = {pool.submit(fn, item): i for i, item in enumerate(items)}
+        for f in tqdm(as_completed(futures), total=len(items), desc=desc, unit="run"):
+            out[futures[f]] = f.result()
+    return out
