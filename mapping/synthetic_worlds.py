@@ -169,3 +169,33 @@ def obstructed_world(n: int, seed: int, *, side: float = 1000.0, rho: float = 10
             continue
         rects.append(r)
     return PlanningProblem(ObstacleMap(tuple(rects), (), box_ring(0.0, 0.0, side, side)), tuple(start), tuple(goal), rho, speed)
+
+
+def town_scenario(seed: int = 0, *, blocks: int = 6, target_east_m: float = 700.0, name: str | None = None) -> dict:
+    """A seeded synthetic town in the scenario file form (DESIGN.md): a grid of blocks with
+    2-4 buildings each, 8-45 m tall (some below the 15 m flight altitude), streets 30-40 m
+    wide, the start at the origin on a street crossing and the target ``target_east_m`` east
+    and a little north, several 150 m horizons away."""
+    rng = np.random.default_rng(seed)
+    pitch = 110.0  # block + street
+    buildings = []
+    for bx in range(-1, blocks):
+        for by in range(-2, 3):
+            x0, y0 = 20.0 + bx * pitch, -55.0 + by * pitch
+            for _ in range(int(rng.integers(2, 5))):
+                w, l = rng.uniform(12.0, 35.0, 2)
+                cx, cy = x0 + rng.uniform(w / 2, 75 - w / 2), y0 + rng.uniform(l / 2, 75 - l / 2)
+                buildings.append({"center": [round(float(cx), 2), round(float(cy), 2)], "width": round(float(w), 2),
+                                  "length": round(float(l), 2), "angle_deg": round(float(rng.uniform(-8, 8)), 2),
+                                  "height": round(float(rng.uniform(8.0, 45.0)), 1)})
+    origin = {"lat": 48.8566, "lon": 2.3522}
+    ty = float(rng.uniform(-20.0, 20.0))
+    target_lat = origin["lat"] + ty / 111_200.0
+    target_lon = origin["lon"] + target_east_m / (111_320.0 * math.cos(math.radians(origin["lat"])))
+    scenario = {
+        "name": name or f"synthetic town {seed}",
+        "origin": origin, "start": [0.0, 0.0], "target": {"lat": target_lat, "lon": target_lon},
+        "rho": 10, "speed": 7, "altitude": 15, "horizon": 150, "battery_j": 400000, "energy_per_m": 80,
+        "seed": seed, "buildings": buildings,
+    }
+    return scenario

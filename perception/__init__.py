@@ -1,4 +1,5 @@
-"""Seeing: the camera model, synthetic rendering and conservative obstacle extraction.
+"""Seeing: a pinhole camera, a synthetic renderer of a `World`, and the extractor that turns
+photos into conservative obstacle rectangles (paper section III, step 2).
 
-Not built yet (issue 5). May import `mapping`, numpy and OpenCV; never `planning`.
+May import `mapping`, numpy and OpenCV; never `planning` (the map is the contract).
 """

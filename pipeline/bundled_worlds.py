@@ -1,7 +1,8 @@
-"""Writes the bundled paper-like worlds under ``data/worlds/`` (run: ``python -m pipeline.bundled_worlds``).
+"""Writes the bundled files under ``data/`` (run: ``python -m pipeline.bundled_worlds``).
 
-One file per Table III destination, all sharing the same 19 obstacles
-(``mapping.synthetic_worlds.paper_like_world``); a test checks the files still match.
+``data/worlds``: one file per Table III destination, all sharing the same 19 obstacles
+(``mapping.synthetic_worlds.paper_like_world``). ``data/scenarios``: seeded synthetic towns
+(``town_scenario``). A test checks the files still match their generators.
 """
 
 from __future__ import annotations
@@ -9,7 +10,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from mapping.synthetic_worlds import PAPER_GOALS, paper_like_world
+from mapping.synthetic_worlds import PAPER_GOALS, paper_like_world, town_scenario
 from mapping.world_file import world_to_dict
 from pipeline.files import write_json
 
@@ -28,11 +29,21 @@ def paper_world_files() -> dict[str, dict]:
     return out
 
 
+SCENARIO_SEEDS = {"default_town.json": (0, "default town: 6 x 5 blocks, target 700 m east"),
+                  "town_1.json": (1, "town 1"), "town_2.json": (2, "town 2"), "town_3.json": (3, "town 3")}
+
+
+def scenario_files() -> dict[str, dict]:
+    """File name -> scenario content (``data/scenarios``), from ``town_scenario``."""
+    return {name: town_scenario(seed, name=label) for name, (seed, label) in SCENARIO_SEEDS.items()}
+
+
 def main(argv: list[str] | None = None) -> int:
-    folder = Path((argv or sys.argv[1:] or ["data/worlds"])[0])
-    for name, world in paper_world_files().items():
-        write_json(folder / name, world)
-        print(folder / name)
+    root = Path((argv or sys.argv[1:] or ["data"])[0])
+    for folder, files in (("worlds", paper_world_files()), ("scenarios", scenario_files())):
+        for name, content in files.items():
+            write_json(root / folder / name, content)
+            print(root / folder / name)
     return 0
 
 

@@ -146,11 +146,53 @@ def _bench(args: argparse.Namespace) -> int:
         sizes = [int(x) for x in args.sizes.split(",")]
         return run_plan_bench(sizes, seeds=args.seeds, peers=args.peers, baseline_max_n=args.baseline_max_n,
                               json_out=args.json, dijkstra_max_n=args.dijkstra_max_n)
+    if args.what == "perceive":
+        from pipeline.bench_perceive import run_perceive_bench
+
+        return run_perceive_bench(args.scenario, json_out=args.json)
     if args.what == "real":
         from pipeline.bench_real import run_real_bench
 
         return run_real_bench(json_out=args.json)
     raise InputError(f"unknown benchmark {args.what!r}", "command line", "bench")
+
+
+def _perceive(args: argparse.Namespace) -> int:
+    from pipeline.files import load_scenario
+    from pipeline.perceive import perceive, plot_perception
+
+    scenario = load_scenario(args.scenario)
+    at = None
+    if args.at:
+        from mapping.validate import check_number
+
+        parts = args.at.split(",")
+        if len(parts) != 2:
+            raise InputError(f"expected X,Y in metres, got {args.at!r}", "command line", "--at")
+        try:
+            at = tuple(check_number(float(p), "command line", "--at") for p in parts)
+        except ValueError:
+            raise InputError(f"expected X,Y in metres, got {args.at!r}", "command line", "--at") from None
+    extraction, report, _ = perceive(scenario, at, args.save_images)
+    if args.plot:
+        plot_perception(args.plot, scenario, extraction,
+                        f"{args.scenario} at ({extraction.center[0]:.0f}, {extraction.center[1]:.0f}): "
+                        f"{len(extraction.rectangles)} rectangles, free share {report['free_share']:.2f}, "
+                        f"missed {report['missed_obstacle_area_m2']:.2f} m2")
+    if args.json:
+        print(json.dumps({**extraction.to_dict(), "evaluation": report}))
+    else:
+        print(f"capture: {scenario.camera.photos} photos {scenario.camera.width} x {scenario.camera.height} "
+              f"in {report['render_s']:.2f} s; extraction {report['extract_s']:.3f} s")
+        print(f"rectangles: {len(extraction.rectangles)} within the {extraction.horizon_m:g} m horizon; "
+              f"free share {report['free_share']:.2f}")
+        print(f"against the ground truth: missed obstacle area {report['missed_obstacle_area_m2']:.3f} m2; "
+              f"covered / true area {report['covered_over_true'] or float('nan'):.2f}; "
+              f"tall buildings seen {report['tall_buildings_seen']} of {report['tall_buildings_in_horizon']}")
+        for f in (args.plot, args.save_images):
+            if f:
+                print(f"wrote: {f}")
+    return 0
 
 
 def _experiments(args: argparse.Namespace) -> int:
@@ -195,9 +237,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_plan)
 
     b = sub.add_parser("bench", help="benchmarks (ratios against a baseline measured in the same run)")
-    b.add_argument("what", choices=("plan", "real"),
+    b.add_argument("what", choices=("plan", "real", "perceive"),
                    help="plan: random and paper worlds against the exhaustive graph build; "
-                        "real: Helsinki OSM footprints and a 2000-building synthetic city")
+                        "real: Helsinki OSM footprints and a 2000-building synthetic city; "
+                        "perceive: rendering and extraction of one capture")
+    b.add_argument("--scenario", default="data/scenarios/default_town.json", help="perceive: the scenario file")
     b.add_argument("--sizes", default="10,30,100,300,1000,3000", help="numbers of rectangles (comma-separated)")
     b.add_argument("--seeds", type=int, default=3, help="random worlds per size (median reported)")
     b.add_argument("--baseline-max-n", type=int, default=100,
@@ -208,6 +252,15 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also run extremitypathfinder on shapely mitre buffers (pip install '.[bench]')")
     b.add_argument("--json", metavar="FILE", help="also write the table as JSON")
     b.set_defaults(func=_bench)
+
+    c = sub.add_parser("perceive", help="photograph from a pose in a scenario and extract obstacle rectangles")
+    c.add_argument("scenario", help="scenario JSON file (see README, Scenario file)")
+    c.add_argument("--at", metavar="X,Y", help="the UAV's position in metres (default: the scenario's start)")
+    c.add_argument("--json", action="store_true",
+                   help="print {rectangles, horizon_m, ..., evaluation} as one JSON object")
+    c.add_argument("--plot", metavar="FILE.png", help="the rectangles over the ground truth")
+    c.add_argument("--save-images", metavar="DIR", help="write the photos as PNG files")
+    c.set_defaults(func=_perceive)
 
     e = sub.add_parser("experiments", help="reproduce the paper's figures: PNG plots and DIR/NAME.json tables")
     e.add_argument("name", choices=("fig8", "fig9", "fig15", "fig16", "fig12", "fig14", "turns", "all"),

@@ -36,3 +36,10 @@ def write_json(path: str | Path, data: object) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+
+
+def load_scenario(path: str | Path):
+    """Read and validate a scenario file (DESIGN.md, File formats)."""
+    from mapping.scenario import parse_scenario
+
+    return parse_scenario(read_json(path), str(path))

@@ -25,6 +25,19 @@ _py_point_seg = point_segment_distance.py_func
 _py_seg_seg = segment_distance.py_func
 
 
+def with_changes(base: dict, **changes) -> dict:
+    """A deep copy of a JSON object with keys replaced, or removed where the value is KeyError."""
+    import copy
+
+    out = copy.deepcopy(base)
+    for key, value in changes.items():
+        if value is KeyError:
+            out.pop(key)
+        else:
+            out[key] = value
+    return out
+
+
 def shapely_clearance(problem: PlanningProblem, path) -> float:
     """Smallest GEOS distance from the path polyline to any obstacle side or obstacle area."""
     line = shapely.LineString(path) if len(path) > 1 else shapely.Point(path[0])

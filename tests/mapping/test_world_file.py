@@ -9,6 +9,8 @@ import pytest
 from mapping import InputError, ObstacleMap, PlanningProblem, Rectangle, parse_world
 from pipeline.files import load_world
 
+from tests.helpers import with_changes
+
 GOOD = {
     "rho": 10,
     "speed": 7,
@@ -21,13 +23,7 @@ GOOD = {
 
 
 def bad(**changes):
-    world = json.loads(json.dumps(GOOD))
-    for key, value in changes.items():
-        if value is KeyError:
-            world.pop(key)
-        else:
-            world[key] = value
-    return world
+    return with_changes(GOOD, **changes)
 
 
 def test_good_world_loads():

@@ -1,0 +1,155 @@
+"""The scenario file of DESIGN.md: one mission in a synthetic town.
+
+``{"origin": {"lat", "lon"}, "start": [x, y], "target": {"lat", "lon"}, "rho": 10, "speed": 7,
+"altitude": 15, "horizon": 150, "battery_j": 400000, "energy_per_m": 80, "buildings": [...]}``;
+each building is a rectangle (``center``, ``width``, ``length``, ``angle_deg``) or a
+``polygon`` ([[x, y], ...]) with a ``height`` (m). Optional keys and their defaults:
+``camera`` (``width`` 640, ``height`` 480, ``hfov_deg`` 90, ``pitch_deg`` 30, ``photos`` 8),
+``noise`` (``pixel_sigma`` 4 grey levels, ``gnss_sigma_m`` 0.5, ``heading_sigma_deg`` 1),
+``wind`` ([wx, wy] m/s, default calm), ``seed`` (0), ``name``, ``description``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from mapping.errors import InputError
+from mapping.geodesy import LocalFrame
+from mapping.obstacle_map import PolygonObstacle
+from mapping.validate import Fields, check_point
+from mapping.world import Building, World
+from mapping.world_file import RECTANGLE_KEYS, parse_rectangle, parse_ring
+
+SCENARIO_KEYS = {"origin", "start", "target", "rho", "speed", "altitude", "horizon", "battery_j", "energy_per_m",
+                 "buildings", "camera", "noise", "wind", "seed", "name", "description"}
+
+
+@dataclass(frozen=True)
+class CameraSettings:
+    width: int = 640
+    height: int = 480
+    hfov_deg: float = 90.0
+    pitch_deg: float = 30.0  # downward: the ground from about 6 m out is in view at 15 m altitude
+    photos: int = 8
+
+
+@dataclass(frozen=True)
+class NoiseSettings:
+    pixel_sigma: float = 4.0  # grey levels of sensor noise
+    gnss_sigma_m: float = 0.5
+    heading_sigma_deg: float = 1.0
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A mission: the town, where it starts, where it goes, and the UAV's budget (SI units)."""
+
+    origin_lonlat: tuple[float, float]
+    start: tuple[float, float]
+    target_lonlat: tuple[float, float]
+    rho: float
+    speed: float
+    altitude: float
+    horizon: float
+    battery_j: float
+    energy_per_m: float
+    world: World
+    camera: CameraSettings = field(default_factory=CameraSettings)
+    noise: NoiseSettings = field(default_factory=NoiseSettings)
+    wind: tuple[float, float] = (0.0, 0.0)
+    seed: int = 0
+    name: str = ""
+
+    @property
+    def frame(self) -> LocalFrame:
+        return LocalFrame(*self.origin_lonlat)
+
+    @property
+    def target(self) -> tuple[float, float]:
+        """The target in the local frame (m)."""
+        return self.frame.xy(self.target_lonlat)
+
+
+def _lonlat(f: Fields, key: str) -> tuple[float, float]:
+    if key not in f.data:
+        raise f.fail(key, 'missing (expected {"lat": .., "lon": ..} in degrees)')
+    sub = Fields(f.data[key], f.source, f.where(key))
+    sub.reject_unknown({"lat", "lon"})
+    lat, lon = sub.number("lat"), sub.number("lon")
+    if not (-90 < lat < 90 and -180 <= lon <= 180):
+        raise f.fail(key, f"lat must be in (-90, 90) and lon in [-180, 180], got lat {lat}, lon {lon}")
+    return lon, lat
+
+
+def _building(data, source, path) -> Building:
+    f = Fields(data, source, path)
+    height = f.number("height", positive=True)
+    if "polygon" in f.data:
+        f.reject_unknown({"polygon", "height", "name"})
+        return Building(PolygonObstacle(parse_ring(f.data["polygon"], source, f.where("polygon"))), height)
+    f.reject_unknown(RECTANGLE_KEYS)
+    return Building(parse_rectangle({k: v for k, v in f.data.items() if k != "height"}, source, path), height)
+
+
+def _settings(cls, data, source, path, ints=()):
+    if data is None:
+        return cls()
+    f = Fields(data, source, path)
+    f.reject_unknown(set(cls.__dataclass_fields__))
+    values = {}
+    for key, spec in cls.__dataclass_fields__.items():
+        if key in f.data:
+            v = f.number(key, positive=key not in ("pitch_deg", "pixel_sigma", "gnss_sigma_m", "heading_sigma_deg"))
+            if key in ints:
+                if v != int(v):
+                    raise f.fail(key, f"must be a whole number, got {v}")
+                v = int(v)
+            if v < 0:
+                raise f.fail(key, f"must be >= 0, got {v}")
+            values[key] = v
+    return cls(**values)
+
+
+def parse_scenario(data, source: str | None = None) -> Scenario:
+    """Validate a scenario object; every error names the file and the field."""
+    f = Fields(data, source)
+    f.reject_unknown(SCENARIO_KEYS)
+    origin, target = _lonlat(f, "origin"), _lonlat(f, "target")
+    buildings = tuple(_building(b, source, f"buildings[{i}]") for i, b in enumerate(f.list("buildings")))
+    camera = _settings(CameraSettings, data.get("camera"), source, "camera", ints=("width", "height", "photos"))
+    if not (10 <= camera.hfov_deg <= 170):
+        raise InputError(f"must be in [10, 170], got {camera.hfov_deg}", source, "camera.hfov_deg")
+    if not (0 <= camera.pitch_deg < 80):
+        raise InputError(f"must be in [0, 80), got {camera.pitch_deg}", source, "camera.pitch_deg")
+    if camera.width < 16 or camera.height < 16 or camera.photos < 3:
+        raise InputError("needs width and height >= 16 pixels and at least 3 photos", source, "camera")
+    seed = f.data.get("seed", 0)
+    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+        raise f.fail("seed", f"must be a whole number >= 0, got {seed!r}")
+    scenario = Scenario(
+        origin_lonlat=origin,
+        start=f.point("start"),
+        target_lonlat=target,
+        rho=f.number("rho", positive=True),
+        speed=f.number("speed", positive=True),
+        altitude=f.number("altitude", positive=True),
+        horizon=f.number("horizon", positive=True),
+        battery_j=f.number("battery_j", positive=True),
+        energy_per_m=f.number("energy_per_m", positive=True),
+        world=World(buildings),
+        camera=camera,
+        noise=_settings(NoiseSettings, data.get("noise"), source, "noise"),
+        wind=check_point(f.data["wind"], source, "wind") if "wind" in f.data else (0.0, 0.0),
+        seed=seed,
+        name=str(f.data.get("name", "")),
+    )
+    if scenario.horizon <= 2 * scenario.rho:
+        raise InputError(f"must exceed 2 rho = {2 * scenario.rho:g} m, got {scenario.horizon:g}", source, "horizon")
+    for which, point in (("start", scenario.start), ("target", scenario.target)):
+        inside = scenario.world.building_at(point)
+        if inside is not None:
+            x, y = point
+            raise InputError(f"({x:.2f}, {y:.2f}) m lies inside buildings[{inside}]", source, which)
+    return scenario
+
+

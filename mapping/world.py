@@ -1,0 +1,100 @@
+"""The ground truth of a synthetic town: buildings (footprint + height) on flat ground.
+
+Only ``perception.synthetic`` (the camera's view) and the evaluation see it; the planner sees
+what perception made of it. Buildings lower than the flight altitude are not obstacles.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from mapping.obstacle_map import ObstacleMap, PolygonObstacle
+from mapping.rectangle import Rectangle
+
+
+@dataclass(frozen=True)
+class Building:
+    """A footprint (rectangle or polygon, m) extruded from the ground to ``height`` (m)."""
+
+    footprint: Rectangle | PolygonObstacle
+    height: float
+
+    def outline(self) -> np.ndarray:
+        """The footprint's exterior corners (K, 2), counter-clockwise."""
+        if isinstance(self.footprint, Rectangle):
+            return self.footprint.corners()
+        ring = np.asarray(self.footprint.exterior, dtype=float)
+        return ring if shapely.LinearRing(ring).is_ccw else ring[::-1]
+
+    def to_shapely(self) -> shapely.Polygon:
+        return shapely.Polygon(self.outline())
+
+    def to_dict(self) -> dict:
+        if isinstance(self.footprint, Rectangle):
+            return {**self.footprint.to_dict(), "height": self.height}
+        return {"polygon": [list(p) for p in self.footprint.exterior], "height": self.height}
+
+
+@dataclass(frozen=True)
+class World:
+    """Buildings on a flat ground plane (z = 0), local ENU metres."""
+
+    buildings: tuple[Building, ...]
+
+    def obstacles(self, altitude: float) -> ObstacleMap:
+        """The buildings at least as tall as ``altitude`` (m), as an obstacle map."""
+        tall = [b for b in self.buildings if b.height >= altitude]
+        rects = tuple(b.footprint for b in tall if isinstance(b.footprint, Rectangle))
+        polys = tuple(b.footprint for b in tall if isinstance(b.footprint, PolygonObstacle))
+        return ObstacleMap(rects, polys)
+
+    def building_at(self, xy) -> int | None:
+        """Index of a building whose footprint holds the point (x, y), or None."""
+        p = shapely.Point(xy)
+        for i, b in enumerate(self.buildings):
+            if b.to_shapely().covers(p):
+                return i
+        return None
+
+    def to_trimesh(self):
+        """The town as a trimesh Scene (ground plate and extruded buildings), e.g. to export GLB."""
+        import trimesh
+
+        scene = trimesh.Scene()
+        for i, b in enumerate(self.buildings):
+            mesh = prism_mesh(b.to_shapely(), b.height)
+            mesh.visual.face_colors = [200, 90, 60, 255] if i % 2 else [70, 110, 200, 255]
+            scene.add_geometry(mesh, geom_name=f"building_{i}")
+        if self.buildings:
+            xy = np.vstack([b.outline() for b in self.buildings])
+            lo, hi = xy.min(axis=0) - 50, xy.max(axis=0) + 50
+            ground = trimesh.creation.box(extents=[*(hi - lo), 0.2])
+            ground.apply_translation([*(lo + hi) / 2, -0.1])
+            ground.visual.face_colors = [90, 150, 70, 255]
+            scene.add_geometry(ground, geom_name="ground")
+        return scene
+
+
+def prism_mesh(footprint: shapely.Polygon, height: float):
+    """A closed trimesh prism: the footprint extruded from z = 0 to ``height`` (m).
+
+    The caps are triangulated with GEOS (constrained Delaunay), so no triangulation engine is
+    needed beside shapely.
+    """
+    import trimesh
+
+    ring = np.asarray(footprint.exterior.coords)[:-1]
+    n = len(ring)
+    tris = [np.asarray(t.exterior.coords)[:3] for t in shapely.constrained_delaunay_triangles(footprint).geoms]
+    index = {tuple(p): k for k, p in enumerate(ring.tolist())}
+    cap = np.array([[index[tuple(p)] for p in t.tolist()] for t in tris])
+    cap = np.array([t if shapely.LinearRing(ring[t]).is_ccw else t[::-1] for t in cap])
+    vertices = np.vstack([np.column_stack([ring, np.zeros(n)]), np.column_stack([ring, np.full(n, height)])])
+    k = np.arange(n)
+    j = (k + 1) % n
+    sides = np.vstack([np.column_stack([k, j, j + n]), np.column_stack([k, j + n, k + n])])
+    faces = np.vstack([cap[:, ::-1], cap + n, sides])
+    return trimesh.Trimesh(vertices, faces, process=False)

@@ -1,0 +1,49 @@
+"""Ground or not, per pixel (OpenCV): the only class the extractor trusts is "ground".
+
+A pixel is ground when, after a Gaussian blur, its hue is grass green and it is saturated and
+bright enough (see the palette in ``perception.synthetic``); the ground mask is then eroded
+by ``erode_px`` pixels, because one false ground pixel would clear a whole ray (DESIGN.md).
+Everything uncertain (grey, dark, washed out, any other hue) counts as obstacle: errors only
+ever shrink the certified free space.
+"""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+from mapping.errors import InputError
+
+HUE_RANGE = (40, 65)  # OpenCV hue (0-180): 80-130 degrees; grass is 105, the nearest other colour
+#                        (orange facades) 31 and the sky 208
+MIN_SATURATION = 80
+MIN_VALUE = 50
+
+
+def check_image(rgb, name: str = "image", shape: tuple[int, int] | None = None) -> np.ndarray:
+    """An (H, W, 3) uint8 image, not empty, not blank; else an InputError naming it."""
+    a = np.asarray(rgb)
+    if a.ndim != 3 or a.shape[2] != 3 or a.size == 0:
+        raise InputError(f"expected an (H, W, 3) RGB image, got shape {a.shape}", None, name)
+    if shape is not None and a.shape[:2] != shape:
+        raise InputError(f"expected {shape[0]} x {shape[1]} pixels (the camera's), got {a.shape[0]} x {a.shape[1]}",
+                         None, name)
+    if a.dtype != np.uint8:
+        raise InputError(f"expected 8-bit pixels, got {a.dtype}", None, name)
+    if int(a.max()) == int(a.min()):
+        raise InputError(f"blank image (every pixel {int(a.max())})", None, name)
+    return a
+
+
+def ground_mask(rgb: np.ndarray, *, blur_px: int = 5, erode_px: int = 3) -> np.ndarray:
+    """Boolean (H, W): pixels certainly showing the ground."""
+    a = check_image(rgb)
+    if blur_px > 1:
+        a = cv2.GaussianBlur(a, (blur_px | 1, blur_px | 1), 0)
+    hsv = cv2.cvtColor(a, cv2.COLOR_RGB2HSV)
+    mask = cv2.inRange(hsv, (HUE_RANGE[0], MIN_SATURATION, MIN_VALUE), (HUE_RANGE[1], 255, 255))
+    if erode_px > 0:
+        # outside the frame is unknown, so not ground: OpenCV's default border would keep the edges
+        mask = cv2.erode(mask, np.ones((2 * erode_px + 1, 2 * erode_px + 1), np.uint8),
+                         borderType=cv2.BORDER_CONSTANT, borderValue=0)
+    return mask > 0

@@ -1,0 +1,174 @@
+"""Synthetic photos of a `World` from the UAV: sky, textured ground, shaded facades, noise.
+
+Rendering is ray casting, one ray per pixel centre, compiled with numba (parallel over rows):
+every ray is tested against every wall (vertical quads of the footprints), roof and the
+ground plane. Buildings farther than ``max_range`` (horizon + 50 m by default) are left
+out: nothing the extractor certifies lies beyond the horizon, so they cannot matter.
+
+The palette (RGB), chosen so that only the ground is green:
+
+- ground: grass green (80, 140, 60) in 2 m tiles of +-15 % brightness;
+- sky: light blue (150, 195, 235) fading to (205, 225, 245) upwards;
+- facades: one of red (185, 60, 50), orange (205, 125, 40), blue (60, 85, 175),
+  purple (125, 60, 145), light grey (200, 200, 205), dark grey (95, 95, 100), shaded by
+  the wall's angle to the sun; roofs: dark brown (110, 80, 60).
+
+A depth image (distance along the ray, m) and a label image (-2 sky, -1 ground, else the
+building index) come out too, for evaluation only: the extractor never reads them.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from numba import njit, prange
+
+from mapping.errors import InputError
+from mapping.world import World
+from perception.camera import Camera
+
+FACADES = np.array([[185, 60, 50], [205, 125, 40], [60, 85, 175], [125, 60, 145], [200, 200, 205], [95, 95, 100]], float)
+ROOF = np.array([110.0, 80.0, 60.0])
+GROUND = np.array([80.0, 140.0, 60.0])
+SKY_LOW, SKY_HIGH = np.array([150.0, 195.0, 235.0]), np.array([205.0, 225.0, 245.0])
+SUN = (math.cos(0.6), math.sin(0.6))
+
+
+@dataclass(frozen=True)
+class Photo:
+    """One image and the pose it was taken from (position m, yaw rad)."""
+
+    rgb: np.ndarray  # (H, W, 3) uint8
+    position: tuple[float, float, float]
+    yaw: float
+    depth: np.ndarray | None = None  # (H, W) m, evaluation only
+    label: np.ndarray | None = None  # (H, W) int, evaluation only
+
+
+def pack_buildings(world: World, center, max_range: float):
+    """Walls (M, 4), wall owner (M,), heights (B,), outline CSR (start, xy) of nearby buildings."""
+    walls, owner, heights, starts, xy, index = [], [], [], [0], [], []
+    cx, cy = center
+    for i, b in enumerate(world.buildings):
+        ring = b.outline()
+        if b.to_shapely().distance(shapely.Point(center)) > max_range:
+            continue
+        k = len(heights)
+        nxt = np.roll(ring, -1, axis=0)
+        walls.append(np.hstack([ring, nxt]))
+        owner.append(np.full(len(ring), k))
+        heights.append(b.height)
+        xy.append(ring)
+        starts.append(starts[-1] + len(ring))
+        index.append(i)
+    if not heights:
+        return np.zeros((0, 4)), np.zeros(0, np.int64), np.zeros(0), np.zeros(1, np.int64), np.zeros((0, 2)), np.zeros(0, np.int64)
+    return (np.vstack(walls), np.concatenate(owner).astype(np.int64), np.array(heights), np.array(starts, np.int64),
+            np.vstack(xy), np.array(index, np.int64))
+
+
+@njit(cache=True)
+def _inside(px, py, xy, a, b):
+    inside = False
+    j = b - 1
+    for i in range(a, b):
+        xi, yi, xj, yj = xy[i, 0], xy[i, 1], xy[j, 0], xy[j, 1]
+        if (yi > py) != (yj > py) and px < (xj - xi) * (py - yi) / (yj - yi) + xi:
+            inside = not inside
+        j = i
+    return inside
+
+
+@njit(cache=True, parallel=True)
+def _cast(dirs, pos, walls, owner, heights, starts, xy, facade_of, facades, roof, ground, sky_lo, sky_hi, sun_x, sun_y):
+    h, w = dirs.shape[0], dirs.shape[1]
+    rgb = np.empty((h, w, 3))
+    depth = np.full((h, w), np.inf)
+    label = np.full((h, w), -2, np.int64)
+    px, py, pz = pos[0], pos[1], pos[2]
+    for r in prange(h):
+        for c in range(w):
+            dx, dy, dz = dirs[r, c, 0], dirs[r, c, 1], dirs[r, c, 2]
+            best, kind, hit = np.inf, -2, -1
+            if dz < 0:
+                best, kind = -pz / dz, -1
+            for k in range(walls.shape[0]):
+                ax, ay, bx, by = walls[k, 0], walls[k, 1], walls[k, 2], walls[k, 3]
+                ex, ey = bx - ax, by - ay
+                den = dx * ey - dy * ex
+                if abs(den) < 1e-12:
+                    continue
+                t = ((ax - px) * ey - (ay - py) * ex) / den
+                if t <= 1e-9 or t >= best:
+                    continue
+                s = ((ax - px) * dy - (ay - py) * dx) / den
+                if s < 0.0 or s > 1.0:
+                    continue
+                z = pz + t * dz
+                if 0.0 <= z <= heights[owner[k]]:
+                    best, kind, hit = t, owner[k], k
+            if dz < 0:
+                for b in range(heights.shape[0]):
+                    if heights[b] < pz:
+                        t = (heights[b] - pz) / dz
+                        if t < best and _inside(px + t * dx, py + t * dy, xy, starts[b], starts[b + 1]):
+                            best, kind, hit = t, b, -1
+            depth[r, c] = best
+            label[r, c] = kind
+            if kind == -2:
+                mix = min(1.0, max(0.0, dz * 3.0))
+                for ch in range(3):
+                    rgb[r, c, ch] = sky_lo[ch] * (1 - mix) + sky_hi[ch] * mix
+            elif kind == -1:
+                gx, gy = px + best * dx, py + best * dy
+                tile = int(math.floor(gx / 2.0)) * 73856093 ^ int(math.floor(gy / 2.0)) * 19349663
+                shade = 0.85 + 0.3 * ((tile & 1023) / 1023.0)
+                for ch in range(3):
+                    rgb[r, c, ch] = ground[ch] * shade
+            elif hit < 0:
+                for ch in range(3):
+                    rgb[r, c, ch] = roof[ch]
+            else:
+                ex, ey = walls[hit, 2] - walls[hit, 0], walls[hit, 3] - walls[hit, 1]
+                n = math.hypot(ex, ey)
+                shade = 0.55 + 0.45 * abs((ey * sun_x - ex * sun_y) / n)
+                for ch in range(3):
+                    rgb[r, c, ch] = facades[facade_of[kind], ch] * shade
+    return rgb, depth, label
+
+
+def render(world: World, position, yaw: float, camera: Camera, *, pixel_sigma: float = 4.0, seed: int = 0,
+           max_range: float = 200.0) -> Photo:
+    """The photo the camera takes at ``position`` (x, y, z m) looking along ``yaw`` (rad)."""
+    pos = np.asarray(position, dtype=float)
+    walls, owner, heights, starts, xy, index = pack_buildings(world, pos[:2], max_range)
+    facade_of = (index % len(FACADES)).astype(np.int64)
+    rgb, depth, label = _cast(camera.rays(yaw), pos, walls, owner, heights, starts, xy, facade_of, FACADES, ROOF,
+                              GROUND, SKY_LOW, SKY_HIGH, *SUN)
+    if pixel_sigma > 0:
+        rgb = rgb + np.random.default_rng(seed).normal(0.0, pixel_sigma, rgb.shape)
+    label = np.where(label >= 0, index[np.clip(label, 0, None)] if len(index) else label, label)
+    return Photo(np.clip(np.rint(rgb), 0, 255).astype(np.uint8), tuple(map(float, pos)), float(yaw), depth, label)
+
+
+def capture(world: World, xy, altitude: float, camera: Camera, photos: int = 8, *, pixel_sigma: float = 4.0,
+            seed: int = 0, max_range: float = 200.0) -> list[Photo]:
+    """Rotate in place (paper step 2): ``photos`` images at equal yaw steps covering 360 degrees.
+
+    Raises
+    ------
+    InputError
+        The pose is not finite, or lies inside a building at least as tall as the altitude.
+    """
+    pos = (float(xy[0]), float(xy[1]), float(altitude))
+    if not all(math.isfinite(v) for v in pos) or altitude <= 0:
+        raise InputError(f"must be finite with altitude > 0, got {pos}", None, "pose")
+    inside = world.building_at(pos[:2])
+    if inside is not None and world.buildings[inside].height >= altitude:
+        raise InputError(f"({pos[0]:.2f}, {pos[1]:.2f}) at {altitude:g} m is inside buildings[{inside}] "
+                         f"({world.buildings[inside].height:g} m tall)", None, "pose")
+    return [render(world, pos, 2 * math.pi * k / photos, camera, pixel_sigma=pixel_sigma, seed=seed * 1000 + k,
+                   max_range=max_range) for k in range(photos)]

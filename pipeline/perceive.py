@@ -1,0 +1,90 @@
+"""``uavplan perceive``: one capture at a pose, the extracted rectangles, and how they compare
+with the ground truth (safety: missed obstacle area; tightness: covered area / true area)."""
+
+from __future__ import annotations
+
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+import shapely
+
+from mapping.scenario import Scenario
+from perception.camera import Camera
+from perception.extract import Extraction, ExtractionSettings, extract
+from perception.synthetic import capture
+
+
+def camera_of(scenario: Scenario) -> Camera:
+    c = scenario.camera
+    return Camera(c.width, c.height, math.radians(c.hfov_deg), math.radians(c.pitch_deg))
+
+
+def settings_of(scenario: Scenario) -> ExtractionSettings:
+    return ExtractionSettings(gnss_sigma_m=scenario.noise.gnss_sigma_m, heading_sigma_deg=scenario.noise.heading_sigma_deg)
+
+
+def evaluate(scenario: Scenario, extraction: Extraction, photos) -> dict:
+    """Missed obstacle area (must be 0), covered / true area, buildings seen, free share."""
+    disk = shapely.Point(extraction.center).buffer(extraction.horizon_m, quad_segs=64)
+    tall = [b.to_shapely() for b in scenario.world.buildings if b.height >= scenario.altitude]
+    truth = shapely.union_all(tall).intersection(disk) if tall else shapely.Polygon()
+    cover = shapely.union_all([shapely.Polygon(r.corners()) for r in extraction.rectangles]).intersection(disk)
+    seen = set(np.unique(np.concatenate([p.label.ravel() for p in photos])).tolist()) - {-1, -2}
+    in_disk = [i for i, b in enumerate(scenario.world.buildings)
+               if b.height >= scenario.altitude and b.to_shapely().intersects(disk)]
+    return {"missed_obstacle_area_m2": float(truth.difference(cover).area), "true_obstacle_area_m2": float(truth.area),
+            "covered_area_m2": float(cover.area), "covered_over_true": float(cover.area / truth.area) if truth.area else None,
+            "free_share": extraction.free_share(), "tall_buildings_in_horizon": len(in_disk),
+            "tall_buildings_seen": len([i for i in in_disk if i in seen])}
+
+
+def perceive(scenario: Scenario, at=None, save_images: str | None = None) -> tuple[Extraction, dict, list]:
+    xy = scenario.start if at is None else at
+    cam = camera_of(scenario)
+    t0 = time.perf_counter()
+    photos = capture(scenario.world, xy, scenario.altitude, cam, scenario.camera.photos,
+                     pixel_sigma=scenario.noise.pixel_sigma, seed=scenario.seed, max_range=scenario.horizon + 50)
+    t1 = time.perf_counter()
+    extraction = extract(photos, cam, scenario.horizon, settings_of(scenario))
+    t2 = time.perf_counter()
+    report = evaluate(scenario, extraction, photos)
+    report.update(render_s=t1 - t0, extract_s=t2 - t1)
+    if save_images:
+        import cv2
+
+        folder = Path(save_images)
+        folder.mkdir(parents=True, exist_ok=True)
+        for k, p in enumerate(photos):
+            cv2.imwrite(str(folder / f"photo_{k}_yaw{math.degrees(p.yaw):03.0f}.png"), cv2.cvtColor(p.rgb, cv2.COLOR_RGB2BGR))
+    return extraction, report, photos
+
+
+def plot_perception(png, scenario: Scenario, extraction: Extraction, title: str) -> None:
+    import matplotlib.pyplot as plt
+
+    from pipeline.plots import save_figure
+
+    fig, ax = plt.subplots(figsize=(8, 8), dpi=120)
+    cx, cy = extraction.center
+    for r in extraction.rectangles:
+        c = np.vstack([r.corners(), r.corners()[:1]])
+        ax.fill(c[:, 0], c[:, 1], color="red", alpha=0.08, zorder=1)
+        ax.plot(c[:, 0], c[:, 1], color="red", linewidth=0.5, zorder=2)
+    for b in scenario.world.buildings:
+        o = b.outline()
+        tall = b.height >= scenario.altitude
+        ax.fill(o[:, 0], o[:, 1], color="#3d5a80" if tall else "#c9d6e3", zorder=3)
+    t = np.linspace(0, 2 * np.pi, 361)
+    ax.plot(cx + extraction.horizon_m * np.cos(t), cy + extraction.horizon_m * np.sin(t), "k--", linewidth=0.8,
+            label="horizon")
+    ax.plot([], [], color="red", label="extracted rectangles")
+    ax.fill([], [], color="#3d5a80", label=f"buildings >= {scenario.altitude:g} m (obstacles)")
+    ax.fill([], [], color="#c9d6e3", label="lower buildings")
+    ax.plot(cx, cy, "o", color="orange", zorder=5, label="UAV")
+    pad = extraction.horizon_m * 1.25
+    ax.set_xlim(cx - pad, cx + pad)
+    ax.set_ylim(cy - pad, cy + pad)
+    ax.set_aspect("equal")
+    save_figure(fig, ax, png, xlabel="east (m)", ylabel="north (m)", title=title, legend_size=7)

@@ -1,0 +1,155 @@
+"""Camera, renderer, segmenter and extractor; above all the safety property: no true obstacle
+point inside the horizon lies in the map's free space (checked with GEOS)."""
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import assume, given
+from hypothesis import strategies as st
+
+from mapping import InputError, Rectangle
+from mapping.world import Building, World
+from perception.camera import Camera, ground_point
+from perception.extract import ExtractionSettings, extract
+from perception.segment import MIN_SATURATION, ground_mask
+from perception.synthetic import FACADES, GROUND, ROOF, SKY_HIGH, SKY_LOW, capture, render
+
+SMALL = Camera(320, 240, math.radians(90), math.radians(30))
+
+
+def test_projection_and_back_projection_agree():
+    cam = Camera()
+    u, v = np.array([10.5, 320.0, 600.25]), np.array([470.0, 300.0, 200.5])
+    rays = cam.rays(0.7, u, v)
+    ground = ground_point((3.0, -2.0, 15.0), rays)
+    pu, pv = cam.project(np.column_stack([ground, np.zeros(3)]), (3.0, -2.0, 15.0), 0.7)
+    assert pu == pytest.approx(u, abs=1e-9) and pv == pytest.approx(v, abs=1e-9)
+
+
+def test_horizon_row_separates_ground_from_sky():
+    cam = Camera()
+    row = cam.horizon_row()
+    assert cam.rays(0.0, [320.0], [row - 1])[0, 2] > 0 > cam.rays(0.0, [320.0], [row + 1])[0, 2]
+
+
+def test_render_depth_of_a_wall():
+    wall = World((Building(Rectangle((20.0, 0.0), 2.0, 40.0), 40.0),))  # its face at x = 19
+    photo = render(wall, (0.0, 0.0, 15.0), 0.0, SMALL, pixel_sigma=0.0)
+    r, c = SMALL.height // 2, SMALL.width // 2
+    ray = SMALL.rays(0.0, [c + 0.5], [r + 0.5])[0]
+    assert photo.label[r, c] == 0  # 30 degrees down, the ray is still 4 m up at x = 19
+    assert photo.depth[r, c] == pytest.approx(19.0 / ray[0], rel=1e-9)
+    assert photo.label[-1, c] == -1  # the bottom row sees the ground in front of the wall
+    assert photo.label[0, c] == 0  # the wall (40 m tall) fills the top row straight ahead
+
+
+def patch(rgb, noise=4.0, seed=0):
+    img = np.full((40, 40, 3), rgb, float) + np.random.default_rng(seed).normal(0, noise, (40, 40, 3))
+    return np.clip(np.rint(img), 0, 255).astype(np.uint8)
+
+
+@pytest.mark.parametrize("colour", list(FACADES) + [ROOF, SKY_LOW, SKY_HIGH])
+def test_no_facade_roof_or_sky_colour_is_ground(colour):
+    assert not ground_mask(patch(colour * 0.55)).any()  # the darkest shading
+    assert not ground_mask(patch(np.minimum(colour * 1.0, 255))).any()
+
+
+def test_ground_is_ground_and_doubt_is_obstacle():
+    assert ground_mask(patch(GROUND, noise=8.0)).mean() > 0.5
+    washed_out = GROUND + (255 - GROUND) * 0.8  # a pale green: saturation too low to trust
+    assert not ground_mask(patch(washed_out)).any()
+    dark = GROUND * 0.25
+    assert not ground_mask(patch(dark)).any()
+    mask = ground_mask(patch(GROUND, noise=0.0), erode_px=3)
+    assert not mask[:3].any() and mask[10:30, 10:30].all()  # erosion eats the borders
+    assert MIN_SATURATION > 0
+
+
+@st.composite
+def worlds_and_poses(draw):
+    n = draw(st.integers(1, 7))
+    coord = st.floats(-120.0, 120.0)
+    buildings = tuple(
+        Building(Rectangle((draw(coord), draw(coord)), draw(st.floats(5.0, 40.0)), draw(st.floats(5.0, 40.0)),
+                           draw(st.floats(0.0, math.pi))), draw(st.floats(5.0, 40.0)))
+        for _ in range(n))
+    world = World(buildings)
+    pose = (draw(st.floats(-30.0, 30.0)), draw(st.floats(-30.0, 30.0)))
+    tall = [b.to_shapely() for b in buildings if b.height >= 15.0]
+    assume(all(g.distance(shapely.Point(pose)) > 2.0 for g in tall))
+    return world, pose, draw(st.integers(0, 1000))
+
+
+@given(worlds_and_poses())
+def test_free_space_is_free_for_certain(case):
+    world, pose, seed = case
+    photos = capture(world, pose, 15.0, SMALL, 8, pixel_sigma=4.0, seed=seed)
+    ex = extract(photos, SMALL, 100.0)
+    disk = shapely.Point(pose).buffer(100.0, quad_segs=64)
+    truth = shapely.union_all([b.to_shapely() for b in world.buildings if b.height >= 15.0])
+    cover = shapely.union_all([shapely.Polygon(r.corners()) for r in ex.rectangles])
+    missed = truth.intersection(disk).difference(cover)
+    assert missed.area <= 1e-6, missed.area
+    for r in ex.rectangles:  # nothing reported beyond the horizon (plus the GNSS margin and hull)
+        assert shapely.Polygon(r.corners()).distance(shapely.Point(pose)) < 100.0
+
+
+def test_tightness_is_measured_and_low_buildings_cost_nothing():
+    low = World((Building(Rectangle((40.0, 0.0), 20.0, 20.0), 8.0),))
+    photos = capture(low, (0.0, 0.0), 15.0, SMALL, 8, seed=1)
+    ex = extract(photos, SMALL, 100.0)
+    # a building below the flight altitude is seen over: the way east stays open
+    assert ex.sector_ranges_m[0] > 60.0 and ex.free_share() > 0.5
+    tall = World((Building(Rectangle((40.0, 0.0), 20.0, 20.0), 30.0),))
+    ex_tall = extract(capture(tall, (0.0, 0.0), 15.0, SMALL, 8, seed=1), SMALL, 100.0)
+    assert ex_tall.sector_ranges_m[0] < 30.0 and ex_tall.free_share() < ex.free_share()
+
+
+def test_bad_images_and_poses_are_named():
+    world = World((Building(Rectangle((40.0, 0.0), 20.0, 20.0), 30.0),))
+    photos = capture(world, (0.0, 0.0), 15.0, SMALL, 4, seed=1)
+    blank = type(photos[0])(np.zeros_like(photos[0].rgb), photos[0].position, photos[0].yaw)
+    with pytest.raises(InputError, match=r"photos\[0\]: blank image"):
+        extract([blank, *photos[1:]], SMALL, 100.0)
+    wrong = type(photos[0])(photos[0].rgb[:100], photos[0].position, photos[0].yaw)
+    with pytest.raises(InputError, match=r"photos\[0\]: expected 240 x 320 pixels"):
+        extract([wrong], SMALL, 100.0)
+    empty = type(photos[0])(np.zeros((0, 0, 3), np.uint8), photos[0].position, photos[0].yaw)
+    with pytest.raises(InputError, match="expected an \\(H, W, 3\\) RGB image"):
+        extract([empty], SMALL, 100.0)
+    nan_pose = type(photos[0])(photos[0].rgb, (math.nan, 0.0, 15.0), 0.0)
+    with pytest.raises(InputError, match="pose must be finite"):
+        extract([nan_pose], SMALL, 100.0)
+    with pytest.raises(InputError, match=r"inside buildings\[0\] \(30 m tall\)"):
+        capture(world, (40.0, 0.0), 15.0, SMALL, 4)
+    with pytest.raises(InputError, match="no photos"):
+        extract([], SMALL, 100.0)
+    # over a building lower than the altitude is fine
+    capture(World((Building(Rectangle((40.0, 0.0), 20.0, 20.0), 8.0),)), (40.0, 0.0), 15.0, SMALL, 3)
+
+
+def test_settings_widen_for_pose_uncertainty():
+    world = World((Building(Rectangle((40.0, 0.0), 20.0, 20.0), 30.0),))
+    photos = capture(world, (0.0, 0.0), 15.0, SMALL, 8, seed=1)
+    sure = extract(photos, SMALL, 100.0, ExtractionSettings(gnss_sigma_m=0.0, heading_sigma_deg=0.0))
+    unsure = extract(photos, SMALL, 100.0, ExtractionSettings(gnss_sigma_m=2.0, heading_sigma_deg=3.0))
+    assert unsure.free_share() < sure.free_share()
+
+
+def test_world_exports_a_glb():
+    import trimesh
+
+    world = World((Building(Rectangle((0.0, 0.0), 10.0, 20.0, 0.3), 25.0), Building(Rectangle((40.0, 0.0), 8.0, 8.0), 9.0)))
+    data = world.to_trimesh().export(file_type="glb")
+    back = trimesh.load(trimesh.util.wrap_as_stream(data), file_type="glb")
+    assert len(back.geometry) == 3 and back.bounds[1][2] == pytest.approx(25.0)
+
+
+def test_prism_of_a_concave_footprint_is_closed_with_the_right_volume():
+    from mapping.world import prism_mesh
+
+    l_shape = shapely.Polygon([(0, 0), (10, 0), (10, 10), (5, 4), (0, 10)])
+    mesh = prism_mesh(l_shape, 7.0)
+    assert mesh.is_watertight and mesh.volume == pytest.approx(l_shape.area * 7.0)
