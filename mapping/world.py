@@ -66,14 +66,15 @@ class World:
         scene = trimesh.Scene()
         for i, b in enumerate(self.buildings):
             mesh = prism_mesh(b.to_shapely(), b.height)
-            mesh.visual.face_colors = [200, 90, 60, 255] if i % 2 else [70, 110, 200, 255]
+            # vertex colours: face colours make trimesh convert through scipy when writing GLB
+            mesh.visual.vertex_colors = [200, 90, 60, 255] if i % 2 else [70, 110, 200, 255]
             scene.add_geometry(mesh, geom_name=f"building_{i}")
         if self.buildings:
             xy = np.vstack([b.outline() for b in self.buildings])
             lo, hi = xy.min(axis=0) - 50, xy.max(axis=0) + 50
             ground = trimesh.creation.box(extents=[*(hi - lo), 0.2])
             ground.apply_translation([*(lo + hi) / 2, -0.1])
-            ground.visual.face_colors = [90, 150, 70, 255]
+            ground.visual.vertex_colors = [90, 150, 70, 255]
             scene.add_geometry(ground, geom_name="ground")
         return scene
 
