@@ -149,7 +149,8 @@ def cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
     if near <= 2.0 * cell:
         return False
     ccx, ccy = cx0 + 0.5 * cell - ux, cy0 + 0.5 * cell - uy
-    alpha = math.asin(0.70711 * cell / math.hypot(ccx, ccy))
+    # asin(x) <= 1.03 x for x <= 0.36 (here x <= 0.354): a slightly wider range, never narrower
+    alpha = 1.03 * 0.70711 * cell / math.hypot(ccx, ccy)
     theta = math.atan2(ccy, ccx) + math.pi
     n_bins = bound.shape[0]
     width = 2.0 * math.pi / n_bins
