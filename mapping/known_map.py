@@ -1,0 +1,94 @@
+"""What the UAV knows so far: the union of everything it has certified free (DESIGN.md).
+
+Each capture certifies a star-shaped region around the UAV (``perception.extract``: per
+sector, free out to a range). Views are merged by the union of their free regions, never by
+adding up blocked ones: a later view can only shrink an obstacle's possible extent where it
+saw free space, and it can never lose part of one. The known area is the union of the
+horizon disks seen from; inside it, everything not certified free is blocked.
+
+Both regions are drawn inside their true extents (chords under arcs, inscribed disks), so
+the map errs on the blocked side. For planning, the known area's outline is the boundary and
+every blocked part a polygon obstacle (holes in the known area, never seen, are obstacles).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+from mapping.obstacle_map import ObstacleMap, PolygonObstacle
+
+DISK_SEGMENTS = 64  # per quarter circle: the inscribed polygon is within 0.01 % of the radius
+
+
+def free_region(center, sector_ranges_m, sector_deg: float) -> shapely.Polygon:
+    """The star polygon certified free by one view: sector s free out to its range (m)."""
+    cx, cy = center
+    pts = []
+    for s, r in enumerate(sector_ranges_m):
+        if r <= 0:
+            pts.append((cx, cy))
+            continue
+        for a in (math.radians(s * sector_deg), math.radians((s + 1) * sector_deg)):
+            pts.append((cx + r * math.cos(a), cy + r * math.sin(a)))  # chords stay inside the arc
+    poly = shapely.Polygon(pts)
+    return poly if poly.is_valid else shapely.make_valid(poly).buffer(0)
+
+
+@dataclass(frozen=True)
+class KnownMap:
+    """The certified free region and the known area (shapely geometries, local metres)."""
+
+    free: shapely.Geometry
+    area: shapely.Geometry
+
+    def to_dict(self) -> dict:
+        return {"free_wkt": shapely.to_wkt(self.free, rounding_precision=-1),
+                "area_wkt": shapely.to_wkt(self.area, rounding_precision=-1)}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "KnownMap":
+        return cls(shapely.from_wkt(data["free_wkt"]), shapely.from_wkt(data["area_wkt"]))
+
+    def blocked(self) -> shapely.Geometry:
+        """Everything inside the known area that no view certified free."""
+        return self.area.difference(self.free)
+
+
+def merge_view(known: KnownMap | None, center, horizon_m: float, sector_ranges_m, sector_deg: float) -> KnownMap:
+    """Add one view (its certified ranges around ``center``) to what is known."""
+    free = free_region(center, np.minimum(sector_ranges_m, horizon_m), sector_deg)
+    disk = shapely.Point(center).buffer(horizon_m, quad_segs=DISK_SEGMENTS)
+    free = free.intersection(disk)
+    if known is None:
+        return KnownMap(free, disk)
+    return KnownMap(shapely.union(known.free, free), shapely.union(known.area, disk))
+
+
+def _polygons(geom) -> list[shapely.Polygon]:
+    if isinstance(geom, shapely.Polygon):
+        return [] if geom.is_empty else [geom]
+    return [p for g in getattr(geom, "geoms", []) for p in _polygons(g)]
+
+
+def planning_map(known: KnownMap, position) -> ObstacleMap:
+    """The obstacle map to plan in: the known area's outline as boundary, blocked parts as polygons.
+
+    Where the known area is several pieces (it never is when views overlap), the piece holding
+    ``position`` is used; everything else is outside the boundary anyway.
+    """
+    pieces = _polygons(known.area)
+    here = shapely.Point(position)
+    piece = min(pieces, key=lambda p: p.distance(here))
+    boundary = tuple(map(tuple, np.asarray(piece.exterior.coords)[:-1].tolist()))
+    blocked = _polygons(piece.difference(known.free))
+    holes = [shapely.Polygon(h) for h in piece.interiors]  # never seen: blocked
+    obstacles = tuple(
+        PolygonObstacle(tuple(map(tuple, np.asarray(p.exterior.coords)[:-1].tolist())),
+                        tuple(tuple(map(tuple, np.asarray(h.coords)[:-1].tolist())) for h in p.interiors))
+        for p in blocked + holes if p.area > 0
+    )
+    return ObstacleMap((), obstacles, boundary)
