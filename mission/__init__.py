@@ -8,3 +8,8 @@
 The mission state machine and its recording are not built yet (issue 6).
 May import `mapping`, `planning` and `perception`.
 """
+
+from mapping.jit_cache import configure as _configure_jit_cache
+
+_configure_jit_cache()
+

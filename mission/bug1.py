@@ -13,6 +13,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
 import shapely
 from shapely.ops import nearest_points
 
@@ -59,3 +60,14 @@ def choose_target(known: KnownMap, position, target, rho: float) -> Target:
         return Target((float(target[0]), float(target[1])), "target", 0.0)
     point = nearest_points(region, goal)[0]
     return Target((float(point.x), float(point.y)), "temporary", float(point.distance(goal)))
+
+
+def closest_reachable_target(problem, target) -> Target:
+    """Fallback when the graph cannot reach the Bug1 point: its reachable vertex closest to the
+    real ``target`` (``problem`` holds the map, the UAV's position as start, the Bug1 point as goal)."""
+    from planning.planner import reachable_points
+
+    pts = reachable_points(problem)
+    d = np.hypot(pts[:, 0] - target[0], pts[:, 1] - target[1])
+    best = int(np.argmin(d))
+    return Target((float(pts[best, 0]), float(pts[best, 1])), "temporary (reachable vertex)", float(d[best]))

@@ -65,6 +65,11 @@ class Extraction:
                 "center": list(self.center), "sector_deg": self.sector_deg,
                 "sector_ranges_m": list(self.sector_ranges_m), "free_share": self.free_share()}
 
+    @classmethod
+    def from_dict(cls, data: dict) -> "Extraction":
+        return cls(tuple(data["center"]), data["horizon_m"], tuple(Rectangle.from_dict(r) for r in data["rectangles"]),
+                   tuple(data["sector_ranges_m"]), data["sector_deg"])
+
 
 def fine_bin_deg(camera: Camera, settings: ExtractionSettings) -> float:
     """The fine direction bin (deg): as set, or 2.5 pixels of azimuth at the image centre,

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 
 from mapping.errors import InputError
@@ -195,6 +196,96 @@ def _perceive(args: argparse.Namespace) -> int:
     return 0
 
 
+def _default_scenario() -> tuple[dict, str]:
+    """The embedded default town (the same as data/scenarios/default_town.json, tested)."""
+    from mapping.synthetic_worlds import town_scenario
+
+    return town_scenario(0, name="default town: 6 x 5 blocks, target 700 m east"), "default town (embedded)"
+
+
+def _mission(args: argparse.Namespace) -> int:
+    from mapping.scenario import parse_scenario
+    from pipeline.files import read_json
+    from pipeline.mission_run import run_recorded
+    from planning.planner import warm_up
+
+    raw, source = (read_json(args.scenario), args.scenario) if args.scenario else _default_scenario()
+    if args.seed is not None:
+        if args.seed < 0:
+            raise InputError(f"must be >= 0, got {args.seed}", "command line", "--seed")
+        raw = {**raw, "seed": args.seed}
+    scenario = parse_scenario(raw, source)
+    warm_up()
+    say = None if args.json else print
+    if say:
+        tx, ty = scenario.target
+        say(f"mission: {source}; target ({tx:.1f}, {ty:.1f}) m, {math.dist(scenario.start, scenario.target):.0f} m away; "
+            f"log {args.log}")
+    summary, timings = run_recorded(scenario, raw, args.log, progress=say)
+    out = {**summary.to_dict(), "wall_s": timings["total"], "stage_seconds": timings, "log": args.log}
+    if args.plot:
+        from pipeline.plots import plot_mission
+
+        plot_mission(args.plot, scenario, summary, f"{source}: {summary.outcome}, {summary.iterations} iterations, "
+                     f"{summary.distance_m:.0f} m")
+    if args.json:
+        for key in ("planned_paths", "flown_tracks"):
+            out.pop(key)
+        print(json.dumps(out))
+    else:
+        print(f"outcome: {summary.outcome} ({summary.reason})")
+        print(f"iterations {summary.iterations}, distance {summary.distance_m:.1f} m, energy used "
+              f"{summary.energy_used_j:.0f} J, left {summary.energy_left_j:.0f} J")
+        mc = summary.min_clearance_m
+        print(f"UAV's minimum distance to the real buildings {mc:.2f} m; maximum tracking error "
+              f"{summary.max_tracking_error_m:.2f} m; wall time {timings['total']:.1f} s "
+              f"({', '.join(f'{k} {v:.2f} s' for k, v in timings.items() if k != 'total')})")
+        for f in (args.log, args.plot):
+            if f:
+                print(f"wrote: {f}")
+    return 0 if summary.outcome in ("reached", "energy") else EXIT_PLANNING
+
+
+def _replay(args: argparse.Namespace) -> int:
+    from pipeline.replay import replay
+
+    if not __import__("os").path.exists(args.log):
+        raise InputError("no such file", args.log)
+    rows, ending = replay(args.log, args.stage, args.iteration)
+    print(f"{'stage':<14}{'iteration':>10}{'call':>6}{'match':>8}{'max difference':>16}  note")
+    for r in rows:
+        print(f"{r.stage:<14}{r.iteration:>10}{r.call:>6}{'yes' if r.match else 'NO':>8}{r.max_difference:>16.3g}  {r.note}")
+    bad = [r for r in rows if not r.match and "log ends here" not in r.note]
+    print(f"{len(rows)} stage calls replayed, {len(bad)} mismatches; {ending}")
+    return 1 if bad or not rows else 0
+
+
+def _log(args: argparse.Namespace) -> int:
+    from collections import Counter
+
+    from pipeline.mcap_log import read_log
+
+    if not __import__("os").path.exists(args.log):
+        raise InputError("no such file", args.log)
+    contents = read_log(args.log)
+    counts = Counter((m[0], m[1]) for m in contents.messages)
+    print(f"{args.log}: {len(contents.messages)} messages, "
+          f"{'complete' if contents.complete else f'truncated ({contents.error})'}")
+    for (topic, schema), n in sorted(counts.items()):
+        print(f"  {topic:<28} {schema:<26} {n}")
+    stages = contents.on("/stage/")
+    print(f"iterations: {max((m[2]['iteration'] for m in stages), default=0)}")
+    summary = contents.on("/mission/summary")
+    if summary:
+        s = summary[-1][2]
+        print(f"summary: {s['outcome']} ({s['reason']}); {s['iterations']} iterations, {s['distance_m']:.1f} m, "
+              f"energy used {s['energy_used_j']:.0f} J, min clearance {s['min_clearance_m']}")
+    elif stages:
+        last = stages[-1][2]
+        print(f"no summary: the mission ended early; last record: {last['stage']} of iteration {last['iteration']}")
+    return 0
+
+
 def _experiments(args: argparse.Namespace) -> int:
     from pathlib import Path
 
@@ -252,6 +343,25 @@ def build_parser() -> argparse.ArgumentParser:
                    help="also run extremitypathfinder on shapely mitre buffers (pip install '.[bench]')")
     b.add_argument("--json", metavar="FILE", help="also write the table as JSON")
     b.set_defaults(func=_bench)
+
+    m = sub.add_parser("mission", help="fly the whole mission loop on a synthetic town, recorded to MCAP")
+    m.add_argument("--scenario", metavar="FILE", help="scenario JSON (default: the embedded default town)")
+    m.add_argument("--log", default="mission.mcap", metavar="FILE.mcap", help="the MCAP log (default mission.mcap)")
+    m.add_argument("--plot", metavar="FILE.png", help="ground truth, temporary targets, planned and flown paths")
+    m.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    m.add_argument("--seed", type=int, help="override the scenario's seed")
+    m.set_defaults(func=_mission)
+
+    r = sub.add_parser("replay", help="re-run every recorded stage from its recorded input and compare")
+    r.add_argument("log", help="an MCAP log written by uavplan mission")
+    r.add_argument("--stage", choices=("capture", "extract", "build_map", "choose_target", "check_energy",
+                                        "reachable_target", "plan", "fly"))
+    r.add_argument("--iteration", type=int, metavar="K")
+    r.set_defaults(func=_replay)
+
+    lg = sub.add_parser("log", help="what a mission log holds: topics, counts, iterations, the summary")
+    lg.add_argument("log", help="an MCAP log")
+    lg.set_defaults(func=_log)
 
     c = sub.add_parser("perceive", help="photograph from a pose in a scenario and extract obstacle rectangles")
     c.add_argument("scenario", help="scenario JSON file (see README, Scenario file)")

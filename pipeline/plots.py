@@ -71,3 +71,24 @@ def save_figure(fig, ax, png, *, xlabel: str, ylabel: str, title: str, legend_si
     fig.tight_layout()
     fig.savefig(png)
     plt.close(fig)
+
+
+def plot_mission(path_png, scenario, summary, title: str) -> None:
+    """The town (obstacles dark, low buildings light), temporary targets, planned and flown paths."""
+    fig, ax = plt.subplots(figsize=(11, 6), dpi=120)
+    for b in scenario.world.buildings:
+        o = b.outline()
+        ax.fill(o[:, 0], o[:, 1], color="#3d5a80" if b.height >= scenario.altitude else "#c9d6e3", zorder=1)
+    for i, path in enumerate(summary.planned_paths):
+        p = np.asarray(path)
+        ax.plot(p[:, 0], p[:, 1], "-", color="black", linewidth=1.0, zorder=3, label="planned" if i == 0 else None)
+    for i, track in enumerate(summary.flown_tracks):
+        t = np.asarray(track)
+        ax.plot(t[:, 0], t[:, 1], "-", color="orange", linewidth=0.8, zorder=4, label="flown" if i == 0 else None)
+    if summary.temporary_targets:
+        tt = np.asarray(summary.temporary_targets)
+        ax.plot(tt[:, 0], tt[:, 1], "x", color="red", zorder=5, label="temporary targets")
+    ax.plot(*scenario.start, "o", color="red", zorder=6, label="start")
+    ax.plot(*scenario.target, "o", color="green", zorder=6, label="target")
+    ax.set_aspect("equal")
+    save_figure(fig, ax, path_png, xlabel="east (m)", ylabel="north (m)", title=title, legend_size=7)

@@ -5,6 +5,11 @@ the module named for it (``interest_points`` for eq. 13, ``admissible_edges`` fo
 ``lazy_search`` for theorem 2 and eq. 10).
 """
 
+from mapping.jit_cache import configure as _configure_jit_cache
+
+_configure_jit_cache()
+
+
 from planning.errors import GoalTooCloseError, NoPathError, OutsideBoundaryError, PlanningError, StartTooCloseError
 from planning.planner import ALGORITHMS, plan
 from planning.result import PlanResult, PlanStats

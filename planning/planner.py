@@ -122,6 +122,28 @@ def plan(problem: PlanningProblem, algorithm: str = "dijkstra", *, prune: bool =
     )
 
 
+def reachable_points(problem: PlanningProblem) -> np.ndarray:
+    """Every graph vertex (m, (K, 2)) an admissible path joins to ``problem.start``, start included.
+
+    Meant for a goal the graph cannot reach (``plan`` raised NoPathError): the search then runs
+    to exhaustion and the set is complete. (Were the goal reachable, the search would stop when
+    it settles the goal, and the set would hold only what it had labelled by then.) The mission
+    uses it for a temporary target the graph cannot reach: the reachable vertex closest to the
+    target is the best the paper's graph offers.
+    """
+    check_endpoints(problem)
+    graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
+    g = graph.sides.geometry
+    floor_d = clearance_floor(problem.rho)
+    times, *_ = lazy_search(
+        graph.points, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
+        graph.sides.start, graph.sides.items, graph.vertices.start, graph.vertices.items,
+        graph.convex.group, graph.convex.start, graph.convex.sides,
+        floor_d, floor_d * (1 - 1e-6), 1.0 / problem.speed, False, True, N_BINS,
+    )
+    return graph.points[np.isfinite(times)]
+
+
 def warm_up() -> None:
     """Compile the numba kernels (or load them from numba's cache) before anything is timed.
 

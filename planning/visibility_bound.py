@@ -93,6 +93,8 @@ def _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound):
     """
     ex, ey = dx - cx, dy - cy
     ee = ex * ex + ey * ey
+    if ee <= 0.0:
+        return  # a side shorter than rounding (unions leave them): its end disks already count
     t = -(cx * ex + cy * ey) / ee
     fx, fy = cx + t * ex, cy + t * ey  # foot of the perpendicular from U on the line
     p = math.hypot(fx, fy)

@@ -58,3 +58,14 @@ def test_bound_prunes_most_candidates_in_dense_worlds():
     rng = np.random.default_rng(0)
     pruned = sum(check_vertex(graph, int(u)) for u in rng.integers(0, len(graph.points), 12))
     assert pruned > 0.8 * 12 * (len(graph.points) - 1)
+
+
+def test_sides_shorter_than_rounding_are_harmless():
+    """Shapely unions leave sides of 1e-14 m; relative to a far vertex they vanish entirely."""
+    from mapping import ObstacleMap, PlanningProblem, PolygonObstacle
+    from planning import plan
+
+    sliver = ((24.9981081, -6.1e-15), (24.9981081, 0.0), (60.0, 0.0), (60.0, 30.0), (25.0, 30.0))
+    problem = PlanningProblem(ObstacleMap((), (PolygonObstacle(sliver),)), (-300.0, 15.0), (300.0, 15.0), 5.0)
+    result = plan(problem, "astar")
+    assert result.min_clearance_m >= 5.0 * (1 - 1e-9)

@@ -1,0 +1,269 @@
+"""The mission's stages as pure functions of one serialisable input (DESIGN.md, data flow).
+
+Each stage is ``fn(input) -> output`` where both sides have ``to_dict`` / ``from_dict``, so the
+orchestrator (``pipeline.mission_run``) can record them to MCAP and ``uavplan replay`` can run
+any stage again from its recorded input and compare. No stage does I/O, reads a clock or
+global random state: seeds are inputs.
+"""
+
+from __future__ import annotations
+
+import base64
+import hashlib
+import math
+from dataclasses import asdict, dataclass
+
+import cv2
+import numpy as np
+
+from mapping.known_map import KnownMap, merge_view
+from mapping.obstacle_map import ObstacleMap
+from mapping.world import Building, World
+from mapping.world_file import PlanningProblem
+from mission.bug1 import Target, choose_target, closest_reachable_target
+from mission.energy import EnergyVerdict, check_energy
+from mission.flight import FlightInput, clearance, fly
+from perception.camera import Camera
+from perception.extract import Extraction, ExtractionSettings, extract
+from perception.synthetic import Photo, capture
+from planning.planner import plan
+from planning.result import PlanResult
+
+# ---- serialisation helpers --------------------------------------------------------------
+
+
+def world_to_dict(world: World) -> dict:
+    return {"buildings": [b.to_dict() for b in world.buildings]}
+
+
+def world_from_dict(data: dict) -> World:
+    from mapping.scenario import _building
+
+    return World(tuple(_building(b, None, f"buildings[{i}]") for i, b in enumerate(data["buildings"])))
+
+
+def photo_to_dict(photo: Photo) -> dict:
+    ok, png = cv2.imencode(".png", cv2.cvtColor(photo.rgb, cv2.COLOR_RGB2BGR))
+    return {"png_base64": base64.b64encode(png.tobytes()).decode("ascii"), "position": list(photo.position),
+            "yaw": photo.yaw}
+
+
+def photo_from_dict(data: dict) -> Photo:
+    png = np.frombuffer(base64.b64decode(data["png_base64"]), np.uint8)
+    rgb = cv2.cvtColor(cv2.imdecode(png, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
+    return Photo(rgb, tuple(data["position"]), data["yaw"])
+
+
+# ---- the stages -------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class CaptureInput:
+    world: World
+    position: tuple[float, float]
+    altitude: float
+    camera: Camera
+    photos: int
+    pixel_sigma: float
+    seed: int
+    max_range: float
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["world"] = world_to_dict(self.world)
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "CaptureInput":
+        return cls(world_from_dict(d["world"]), tuple(d["position"]), d["altitude"], Camera(**d["camera"]),
+                   d["photos"], d["pixel_sigma"], d["seed"], d["max_range"])
+
+
+@dataclass(frozen=True)
+class Photos:
+    """The capture's photos. ``to_dict`` records a SHA-256 of each photo's pixels (photos are
+    noisy, so they hardly compress, and capture is deterministic: replay renders them again
+    and compares); ``to_full_dict`` carries the pixels (PNG)."""
+
+    photos: tuple[Photo, ...]
+
+    def to_dict(self) -> dict:
+        return {"photos": [{"sha256": hashlib.sha256(p.rgb.tobytes()).hexdigest(), "shape": list(p.rgb.shape),
+                            "position": list(p.position), "yaw": p.yaw} for p in self.photos]}
+
+    def to_full_dict(self) -> dict:
+        return {"photos": [photo_to_dict(p) for p in self.photos]}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "Photos":
+        return cls(tuple(photo_from_dict(p) for p in d["photos"]))
+
+
+def capture_stage(i: CaptureInput) -> Photos:
+    """Paper step 2, first half: rotate in place and photograph."""
+    return Photos(tuple(capture(i.world, i.position, i.altitude, i.camera, i.photos, pixel_sigma=i.pixel_sigma,
+                                seed=i.seed, max_range=i.max_range)))
+
+
+@dataclass(frozen=True)
+class ExtractInput:
+    photos: Photos
+    camera: Camera
+    horizon: float
+    settings: ExtractionSettings
+
+    def to_dict(self) -> dict:
+        return {"photos": self.photos.to_full_dict()["photos"], "camera": asdict(self.camera), "horizon": self.horizon,
+                "settings": asdict(self.settings)}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "ExtractInput":
+        return cls(Photos.from_dict(d), Camera(**d["camera"]), d["horizon"], ExtractionSettings(**d["settings"]))
+
+
+def extract_stage(i: ExtractInput) -> Extraction:
+    """Paper step 2, second half: conservative rectangles within the horizon."""
+    return extract(list(i.photos.photos), i.camera, i.horizon, i.settings)
+
+
+@dataclass(frozen=True)
+class MapInput:
+    known: KnownMap | None
+    extraction: Extraction
+
+    def to_dict(self) -> dict:
+        return {"known": None if self.known is None else self.known.to_dict(), "extraction": self.extraction.to_dict()}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "MapInput":
+        return cls(None if d["known"] is None else KnownMap.from_dict(d["known"]), Extraction.from_dict(d["extraction"]))
+
+
+def build_map_stage(i: MapInput) -> KnownMap:
+    """Merge the new view into what is known (union of certified free space)."""
+    e = i.extraction
+    return merge_view(i.known, e.center, e.horizon_m, e.sector_ranges_m, e.sector_deg)
+
+
+@dataclass(frozen=True)
+class TargetInput:
+    known: KnownMap
+    position: tuple[float, float]
+    target: tuple[float, float]
+    rho: float
+
+    def to_dict(self) -> dict:
+        return {"known": self.known.to_dict(), "position": list(self.position), "target": list(self.target), "rho": self.rho}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "TargetInput":
+        return cls(KnownMap.from_dict(d["known"]), tuple(d["position"]), tuple(d["target"]), d["rho"])
+
+
+def choose_target_stage(i: TargetInput) -> Target:
+    """Paper step 3: the Bug1 temporary target."""
+    return choose_target(i.known, i.position, i.target, i.rho)
+
+
+@dataclass(frozen=True)
+class EnergyInput:
+    available_j: float
+    leg_m: float
+    home_route_m: float
+    energy_per_m: float
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "EnergyInput":
+        return cls(**d)
+
+
+def check_energy_stage(i: EnergyInput) -> EnergyVerdict:
+    """Paper step 4: enough to reach the temporary target and get back home?"""
+    return check_energy(i.available_j, i.leg_m, i.home_route_m, i.energy_per_m)
+
+
+@dataclass(frozen=True)
+class ReachableInput:
+    problem: PlanningProblem
+    target: tuple[float, float]
+
+    def to_dict(self) -> dict:
+        return {"problem": self.problem.to_dict(), "target": list(self.target)}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "ReachableInput":
+        return cls(PlanningProblem.from_dict(d["problem"]), tuple(d["target"]))
+
+
+def reachable_target_stage(i: ReachableInput) -> Target:
+    """When the graph cannot reach the Bug1 point: the reachable vertex closest to the target."""
+    return closest_reachable_target(i.problem, i.target)
+
+
+def plan_stage(i: PlanningProblem) -> PlanResult:
+    """Paper step 5: the interest-point planner, A* (same path as Dijkstra, fewer expansions)."""
+    return plan(i, "astar")
+
+
+@dataclass(frozen=True)
+class FlyInput:
+    flight: FlightInput
+    obstacles: ObstacleMap  # the ground truth, to measure the UAV's own clearance
+
+    def to_dict(self) -> dict:
+        return {"flight": self.flight.to_dict(), "obstacles": self.obstacles.to_dict()}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "FlyInput":
+        return cls(FlightInput.from_dict(d["flight"]), ObstacleMap.from_dict(d["obstacles"]))
+
+
+@dataclass(frozen=True)
+class FlightReport:
+    """Where the flight ended and how it went (m): the UAV's track every 0.5 s."""
+
+    end: tuple[float, float]
+    track: tuple[tuple[float, float], ...]
+    length_m: float
+    max_error_m: float
+    min_clearance_m: float
+    collision: bool
+    flight_time_s: float
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["track"] = [list(p) for p in self.track]
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "FlightReport":
+        return cls(tuple(d["end"]), tuple(tuple(p) for p in d["track"]), d["length_m"], d["max_error_m"],
+                   d["min_clearance_m"], d["collision"], d["flight_time_s"])
+
+
+def fly_stage(i: FlyInput) -> FlightReport:
+    """Paper step 6: fly the path; the UAV's real position at the end is the next pose."""
+    tr = fly(i.flight)
+    gap = clearance(tr, i.obstacles)
+    step = max(1, int(round(0.5 / i.flight.dt)))
+    track = tr.uav[::step].tolist() + [tr.uav[-1].tolist()]
+    length = float(np.hypot(*np.diff(tr.uav, axis=0).T).sum())
+    return FlightReport(tuple(map(float, tr.uav[-1])), tuple(map(tuple, track)), length, tr.max_error,
+                        gap.min_distance_m if math.isfinite(gap.min_distance_m) else 1e9, gap.collision, tr.flight_time_s)
+
+
+STAGES = {
+    "capture": (capture_stage, CaptureInput, Photos),
+    "extract": (extract_stage, ExtractInput, Extraction),
+    "build_map": (build_map_stage, MapInput, KnownMap),
+    "choose_target": (choose_target_stage, TargetInput, Target),
+    "check_energy": (check_energy_stage, EnergyInput, EnergyVerdict),
+    "reachable_target": (reachable_target_stage, ReachableInput, Target),
+    "plan": (plan_stage, PlanningProblem, PlanResult),
+    "fly": (fly_stage, FlyInput, FlightReport),
+}
+"""name -> (function, input type, output type): the registry replay uses."""
+

@@ -1,0 +1,103 @@
+"""The mission log: one MCAP file, JSON messages with JSON Schemas, written as they happen.
+
+Records are written unchunked and the file is flushed after every message, so a mission that
+dies (even killed) leaves a log readable up to its last completed stage; the reader tolerates
+a file without footer. Stage topics are ``/stage/<name>/input`` and ``/stage/<name>/output``;
+viewing topics use Foxglove's schema names so the log opens in Foxglove.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from mcap.stream_reader import StreamReader
+from mcap.writer import CompressionType, Writer
+
+STAGE_SCHEMA = {
+    "title": "uavplan.StageRecord", "type": "object",
+    "properties": {"iteration": {"type": "integer"}, "call": {"type": "integer"}, "stage": {"type": "string"},
+                   "data": {"type": "object"}, "error": {"type": "object"}},
+    "required": ["iteration", "call", "stage"],
+}
+_TIME = {"type": "object", "properties": {"sec": {"type": "integer"}, "nsec": {"type": "integer"}}}
+FOXGLOVE = {
+    "foxglove.CompressedImage": {"title": "foxglove.CompressedImage", "type": "object", "properties": {
+        "timestamp": _TIME, "frame_id": {"type": "string"},
+        "data": {"type": "string", "contentEncoding": "base64"}, "format": {"type": "string"}}},
+    "foxglove.LocationFix": {"title": "foxglove.LocationFix", "type": "object", "properties": {
+        "timestamp": _TIME, "frame_id": {"type": "string"}, "latitude": {"type": "number"},
+        "longitude": {"type": "number"}, "altitude": {"type": "number"},
+        "position_covariance": {"type": "array", "items": {"type": "number"}},
+        "position_covariance_type": {"type": "integer"}}},
+    "foxglove.GeoJSON": {"title": "foxglove.GeoJSON", "type": "object", "properties": {"geojson": {"type": "string"}}},
+    "foxglove.SceneUpdate": {"title": "foxglove.SceneUpdate", "type": "object", "properties": {
+        "deletions": {"type": "array"}, "entities": {"type": "array"}}},
+}
+MISSION_SCHEMA = {"title": "uavplan.MissionRecord", "type": "object"}
+
+
+class MissionLog:
+    """Writes one mission's MCAP file; ``write`` appends a JSON message and flushes."""
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._file = open(self.path, "wb")
+        self._writer = Writer(self._file, use_chunking=False, compression=CompressionType.NONE)
+        self._writer.start(profile="", library="uavplan")
+        self._channels: dict[str, int] = {}
+        self._schemas: dict[str, int] = {}
+        self._sequence = 0
+        self._file.flush()
+
+    def write(self, topic: str, schema_name: str, schema: dict, message: dict) -> None:
+        if topic not in self._channels:
+            if schema_name not in self._schemas:
+                self._schemas[schema_name] = self._writer.register_schema(
+                    schema_name, "jsonschema", json.dumps(schema).encode())
+            self._channels[topic] = self._writer.register_channel(topic, "json", self._schemas[schema_name])
+        now = time.time_ns()
+        self._sequence += 1
+        self._writer.add_message(self._channels[topic], now, json.dumps(message).encode(), now, self._sequence)
+        self._file.flush()
+
+    def close(self) -> None:
+        self._writer.finish()
+        self._file.close()
+
+
+@dataclass
+class LogContents:
+    """Every message read (topic, schema name, decoded JSON, log time ns) and how the file ended."""
+
+    messages: list = field(default_factory=list)
+    complete: bool = False
+    error: str | None = None
+
+    def on(self, prefix: str) -> list:
+        return [m for m in self.messages if m[0].startswith(prefix)]
+
+
+def read_log(path: str | Path) -> LogContents:
+    """Read what the file holds; a missing footer or a cut record ends the read, not the program."""
+    out = LogContents()
+    schemas, channels = {}, {}
+    with open(path, "rb") as f:
+        try:
+            for record in StreamReader(f).records:
+                kind = type(record).__name__
+                if kind == "Schema":
+                    schemas[record.id] = record.name
+                elif kind == "Channel":
+                    channels[record.id] = (record.topic, schemas.get(record.schema_id, ""))
+                elif kind == "Message":
+                    topic, schema = channels[record.channel_id]
+                    out.messages.append((topic, schema, json.loads(record.data), record.log_time))
+                elif kind == "Footer":
+                    out.complete = True
+        except Exception as e:  # a truncated log: keep what was read
+            out.error = f"{type(e).__name__}: {e}" if str(e) else type(e).__name__
+    return out

@@ -1,0 +1,158 @@
+"""The orchestrator: runs the mission loop, recording every stage call and the viewing topics.
+
+``/stage/<name>/input`` and ``/stage/<name>/output`` carry ``{"iteration", "call", "stage",
+"data"}`` (or ``"error"`` when the stage raised); ``/mission/scenario`` opens the log and
+``/mission/summary`` closes it. Viewing topics (Foxglove schemas): ``/camera/photo``
+(foxglove.CompressedImage, JPEG), ``/map/scene`` (foxglove.SceneUpdate: the blocked map, the
+planned path and the flown track), ``/uav/fix`` (foxglove.LocationFix, WGS84 via pyproj),
+``/map/geojson`` (foxglove.GeoJSON: the known map and paths in lon/lat).
+"""
+
+from __future__ import annotations
+
+import base64
+import json
+import time
+from collections import defaultdict
+
+import cv2
+import numpy as np
+import shapely
+
+from mapping.scenario import Scenario
+from mission.mission_loop import MissionSummary, run_mission
+from mission.stages import STAGES
+from pipeline.mcap_log import FOXGLOVE, MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
+
+
+def _stamp() -> dict:
+    ns = time.time_ns()
+    return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
+
+
+def _line(entity_id: str, points, rgba, z: float, thickness: float = 1.0) -> dict:
+    return {"type": 0, "pose": {"position": {"x": 0, "y": 0, "z": 0}, "orientation": {"x": 0, "y": 0, "z": 0, "w": 1}},
+            "thickness": thickness, "scale_invariant": False,
+            "points": [{"x": float(x), "y": float(y), "z": z} for x, y in points],
+            "color": dict(zip("rgba", rgba)), "colors": [], "indices": []}
+
+
+class Recorder:
+    """The ``run(name, input)`` callback of the mission loop, recording as it goes."""
+
+    def __init__(self, scenario: Scenario, log: MissionLog | None, progress=None):
+        self.scenario, self.log, self.progress = scenario, log, progress
+        self.iteration = 0
+        self.calls = defaultdict(int)
+        self.timings = defaultdict(float)
+        self.blocked = None
+
+    def _write(self, topic, schema_name, schema, message):
+        if self.log is not None:
+            self.log.write(topic, schema_name, schema, message)
+
+    def __call__(self, name: str, stage_input):
+        if name == "capture":
+            self.iteration += 1
+        call = self.calls[(self.iteration, name)]
+        self.calls[(self.iteration, name)] += 1
+        head = {"iteration": self.iteration, "call": call, "stage": name}
+        if name == "extract":  # its photos are the last capture's output: refer to it, do not copy
+            data = {k: v for k, v in stage_input.to_dict().items() if k != "photos"}
+            data["photos_from"] = {"iteration": self.iteration, "call": self.calls[(self.iteration, "capture")] - 1}
+        else:
+            data = stage_input.to_dict()
+        self._write(f"/stage/{name}/input", "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": data})
+        t0 = time.perf_counter()
+        try:
+            out = STAGES[name][0](stage_input)
+        except Exception as e:
+            self._write(f"/stage/{name}/output", "uavplan.StageRecord", STAGE_SCHEMA,
+                        {**head, "error": {"type": type(e).__name__, "message": str(e)}})
+            raise
+        finally:
+            self.timings[name] += time.perf_counter() - t0
+        self._write(f"/stage/{name}/output", "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": out.to_dict()})
+        self._view(name, stage_input, out)
+        return out
+
+    # -- what a person looks at in Foxglove --------------------------------------------------
+    def _view(self, name, stage_input, out):
+        if self.log is None:
+            return
+        if name == "capture":
+            for k, p in enumerate(out.photos):
+                ok, jpg = cv2.imencode(".jpg", cv2.cvtColor(p.rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, 80])
+                self._write("/camera/photo", "foxglove.CompressedImage", FOXGLOVE["foxglove.CompressedImage"],
+                            {"timestamp": _stamp(), "frame_id": f"camera_{k}", "format": "jpeg",
+                             "data": base64.b64encode(jpg.tobytes()).decode("ascii")})
+            self._fix(stage_input.position)
+        elif name == "build_map":
+            self.blocked = out.blocked()
+            self._scene([])
+            self._geojson(out)
+        elif name == "plan":
+            self._scene([_line("planned", out.path, (0.0, 0.0, 0.0, 1.0), self.scenario.altitude, 1.5)])
+        elif name == "fly":
+            self._scene([_line("flown", out.track, (1.0, 0.55, 0.0, 1.0), self.scenario.altitude, 1.0)])
+            self._fix(out.end)
+
+    def _fix(self, xy):
+        lon, lat = self.scenario.frame.lonlat(xy)
+        sigma2 = self.scenario.noise.gnss_sigma_m ** 2
+        self._write("/uav/fix", "foxglove.LocationFix", FOXGLOVE["foxglove.LocationFix"],
+                    {"timestamp": _stamp(), "frame_id": "uav", "latitude": lat, "longitude": lon,
+                     "altitude": self.scenario.altitude, "position_covariance_type": 1,
+                     "position_covariance": [sigma2, 0, 0, 0, sigma2, 0, 0, 0, sigma2]})
+
+    def _scene(self, extra_lines):
+        lines = []
+        for poly in getattr(self.blocked, "geoms", [self.blocked]) if self.blocked is not None else []:
+            if isinstance(poly, shapely.Polygon) and not poly.is_empty:
+                lines.append(_line("blocked", np.asarray(poly.exterior.coords), (0.9, 0.1, 0.1, 0.8), 0.0))
+        entity = {"timestamp": _stamp(), "frame_id": "map", "id": f"iteration_{self.iteration}",
+                  "lifetime": {"sec": 0, "nsec": 0}, "frame_locked": False, "metadata": [], "arrows": [], "cubes": [],
+                  "spheres": [], "cylinders": [], "lines": lines + extra_lines, "triangles": [], "texts": [],
+                  "models": []}
+        self._write("/map/scene", "foxglove.SceneUpdate", FOXGLOVE["foxglove.SceneUpdate"],
+                    {"deletions": [], "entities": [entity]})
+
+    def _geojson(self, known):
+        frame = self.scenario.frame
+
+        def to_lonlat(c):
+            lon, lat = frame.to_lonlat(c[:, 0], c[:, 1])
+            return np.column_stack([lon, lat])
+
+        fc = {"type": "FeatureCollection", "features": [
+            {"type": "Feature", "properties": {"name": "certified free", "iteration": self.iteration},
+             "geometry": shapely.geometry.mapping(shapely.transform(known.free, to_lonlat))}]}
+        self._write("/map/geojson", "foxglove.GeoJSON", FOXGLOVE["foxglove.GeoJSON"], {"geojson": json.dumps(fc)})
+
+
+def run_recorded(scenario: Scenario, raw_scenario: dict, log_path=None, *, max_iterations: int = 30,
+                 progress=print) -> tuple[MissionSummary, dict]:
+    """Fly the mission, recording to ``log_path`` (none if None); (summary, wall time per stage)."""
+    log = MissionLog(log_path) if log_path else None
+    rec = Recorder(scenario, log)
+    if log is not None:
+        log.write("/mission/scenario", "uavplan.MissionRecord", MISSION_SCHEMA, raw_scenario)
+    t0 = time.perf_counter()
+
+    def run(name, stage_input):
+        out = rec(name, stage_input)
+        if name == "fly" and progress:
+            s = rec.iteration
+            progress(f"iteration {s}: flew {out.length_m:.0f} m to ({out.end[0]:.1f}, {out.end[1]:.1f}), "
+                     f"tracking error <= {out.max_error_m:.2f} m, clearance to buildings {out.min_clearance_m:.1f} m")
+        return out
+
+    summary = run_mission(scenario, run, max_iterations=max_iterations)  # a crash leaves the log as it is
+    wall = time.perf_counter() - t0
+    timings = dict(rec.timings)
+    timings["total"] = wall
+    if log is not None:
+        log.write("/mission/summary", "uavplan.MissionRecord", MISSION_SCHEMA,
+                  {**summary.to_dict(), "wall_s": wall, "stage_seconds": timings})
+        log.close()
+    return summary, timings

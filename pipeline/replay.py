@@ -1,0 +1,113 @@
+"""``uavplan replay``: run every recorded stage again from its recorded input and compare.
+
+Outputs must match exactly except floats, which may differ by 1e-9 relative (none do in
+practice: every stage is deterministic); keys naming seconds (measured times) are skipped.
+A truncated log is replayed as far as it is complete, and the report says where it ends.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+
+from mission.stages import STAGES
+from pipeline.mcap_log import read_log
+
+FLOAT_RTOL = 1e-9
+
+
+def difference(a, b) -> float:
+    """Largest relative difference between two JSON values; inf when their shape differs."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        keys = {k for k in a.keys() | b.keys() if "seconds" not in k}
+        if any(k not in a or k not in b for k in keys):
+            return math.inf
+        return max((difference(a[k], b[k]) for k in keys), default=0.0)
+    if isinstance(a, list) and isinstance(b, list):
+        if len(a) != len(b):
+            return math.inf
+        return max((difference(x, y) for x, y in zip(a, b)), default=0.0)
+    if isinstance(a, bool) or isinstance(b, bool) or isinstance(a, str) or a is None or b is None:
+        return 0.0 if a == b else math.inf
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        if a == b:
+            return 0.0
+        return abs(a - b) / max(1.0, abs(b))
+    return 0.0 if a == b else math.inf
+
+
+@dataclass(frozen=True)
+class ReplayRow:
+    stage: str
+    iteration: int
+    call: int
+    match: bool
+    max_difference: float
+    note: str = ""
+
+
+class UnresolvedInput(ValueError):
+    """A recorded input refers to a record the log does not hold, or that does not reproduce."""
+
+
+def _resolve(name: str, data: dict, inputs: dict, outputs: dict, rendered: dict | None = None):
+    """The stage input object; extract's photos come from re-running the capture it names
+    (``rendered`` caches captures already re-run in this replay)."""
+    fn, in_type, _ = STAGES[name]
+    if name != "extract" or "photos_from" not in data:
+        return in_type.from_dict(data)
+    ref = (data["photos_from"]["iteration"], "capture", data["photos_from"]["call"])
+    if ref not in inputs or ref not in outputs or "data" not in outputs[ref]:
+        raise UnresolvedInput(f"extract's photos come from capture {ref[0]}/{ref[2]}, which the log lacks")
+    capture_fn, capture_in, _ = STAGES["capture"]
+    rendered = {} if rendered is None else rendered
+    if ref not in rendered:
+        rendered[ref] = capture_fn(capture_in.from_dict(inputs[ref]["data"]))
+    photos = rendered[ref]
+    if photos.to_dict() != outputs[ref]["data"]:
+        raise UnresolvedInput(f"capture {ref[0]}/{ref[2]} no longer renders the recorded photos")
+    full = dict(data)
+    full["photos"] = photos.to_full_dict()["photos"]
+    return in_type.from_dict(full)
+
+
+def replay(path, stage: str | None = None, iteration: int | None = None) -> tuple[list[ReplayRow], str]:
+    """(rows, how the log ended)."""
+    contents = read_log(path)
+    inputs, outputs = {}, {}
+    for topic, _, msg, _ in contents.on("/stage/"):
+        key = (msg["iteration"], msg["stage"], msg["call"])
+        (inputs if topic.endswith("/input") else outputs)[key] = msg
+    rows, rendered = [], {}
+    for key in sorted(inputs):
+        it, name, call = key
+        if (stage and name != stage) or (iteration is not None and it != iteration):
+            continue
+        fn, in_type, _ = STAGES[name]
+        if key not in outputs:
+            rows.append(ReplayRow(name, it, call, False, math.nan, "no recorded output: the log ends here"))
+            continue
+        recorded = outputs[key]
+        try:
+            stage_input = _resolve(name, inputs[key]["data"], inputs, outputs, rendered)
+            result = fn(stage_input)
+            if name == "capture":
+                rendered[key] = result
+            got = json.loads(json.dumps(result.to_dict()))  # tuples become lists, as recorded
+        except Exception as e:
+            same = "error" in recorded and recorded["error"]["type"] == type(e).__name__
+            rows.append(ReplayRow(name, it, call, same, 0.0 if same else math.inf, f"raised {type(e).__name__}"))
+            continue
+        if "error" in recorded:
+            rows.append(ReplayRow(name, it, call, False, math.inf, f"recorded {recorded['error']['type']}, replay returned"))
+            continue
+        d = difference(got, recorded["data"])
+        rows.append(ReplayRow(name, it, call, d <= FLOAT_RTOL, d))
+    if contents.complete:
+        ending = "the log is complete"
+    else:
+        last = max(inputs) if inputs else None
+        where = f"iteration {last[0]}, stage {last[1]}" if last else "before any stage"
+        ending = f"the log is truncated ({contents.error}): it ends at {where}"
+    return rows, ending

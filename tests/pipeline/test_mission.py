@@ -1,0 +1,146 @@
+"""The mission loop end to end, its MCAP log, replay, and a mission killed midway."""
+
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import shapely
+
+from mapping.scenario import parse_scenario
+from mapping.synthetic_worlds import town_scenario
+from pipeline.cli import main
+from pipeline.mcap_log import read_log
+from pipeline.mission_run import run_recorded
+from pipeline.replay import replay
+from planning.tolerance import RHO_RTOL
+
+ROOT = Path(__file__).resolve().parents[2]
+SMALL_CAMERA = {"width": 320, "height": 240}
+
+
+def small(seed, **changes):
+    raw = town_scenario(seed)
+    raw["camera"] = SMALL_CAMERA
+    raw.update(changes)
+    return raw
+
+
+def assert_safe_mission(scenario, summary):
+    tall = shapely.union_all([b.to_shapely() for b in scenario.world.buildings if b.height >= scenario.altitude])
+    for path in summary.planned_paths:  # V(t) keeps rho from every real building
+        assert tall.distance(shapely.LineString(path)) >= scenario.rho * (1 - RHO_RTOL)
+    for track in summary.flown_tracks:  # the UAV itself is never inside one
+        assert tall.distance(shapely.LineString(track)) > 0
+    assert summary.min_clearance_m > 0
+
+
+def test_default_mission_reaches_the_target(tmp_path, capsys):
+    log = tmp_path / "m.mcap"
+    assert main(["mission", "--json", "--log", str(log), "--plot", str(tmp_path / "m.png")]) == 0
+    out = json.loads(capsys.readouterr().out)
+    for key in ("outcome", "iterations", "distance_m", "energy_used_j", "min_clearance_m", "max_tracking_error_m"):
+        assert key in out
+    assert out["outcome"] == "reached" and out["iterations"] >= 3  # several horizons away
+    assert out["min_clearance_m"] > 0 and out["max_tracking_error_m"] < 10.0
+    assert out["energy_used_j"] == pytest.approx(80 * out["distance_m"])
+    rows, ending = replay(log, stage="plan")
+    assert rows and all(r.match for r in rows) and ending == "the log is complete"
+    raw = json.loads((ROOT / "data" / "scenarios" / "default_town.json").read_text())
+    assert read_log(log).on("/mission/scenario")[0][2] == raw  # the embedded default is the bundled file
+
+
+@pytest.mark.parametrize("seed", range(10, 30))
+def test_twenty_seeded_towns(seed):
+    raw = small(seed)
+    scenario = parse_scenario(raw)
+    summary, _ = run_recorded(scenario, raw, None, progress=None)
+    assert summary.outcome == "reached", summary.reason
+    assert math.dist(summary.position, scenario.target) <= 1.0
+    assert_safe_mission(scenario, summary)
+
+
+def test_small_battery_returns_home_and_says_why():
+    raw = small(3, battery_j=30_000)
+    scenario = parse_scenario(raw)
+    summary, _ = run_recorded(scenario, raw, None, progress=None)
+    assert summary.outcome == "energy" and "not enough energy" in summary.reason
+    assert summary.energy_used_j <= scenario.battery_j  # never started a leg it could not finish and come back from
+    assert math.dist(summary.position, scenario.start) < 1.0
+    assert_safe_mission(scenario, summary)
+
+
+def test_every_recorded_stage_replays(tmp_path):
+    raw = small(4)
+    log = tmp_path / "m.mcap"
+    run_recorded(parse_scenario(raw), raw, log, progress=None)
+    rows, ending = replay(log)
+    assert {r.stage for r in rows} == {"capture", "extract", "build_map", "choose_target", "check_energy", "plan", "fly"}
+    assert all(r.match for r in rows), [r for r in rows if not r.match]
+    assert main(["replay", str(log), "--iteration", "2"]) == 0
+    assert main(["log", str(log)]) == 0
+
+
+def test_replay_catches_a_changed_output(tmp_path):
+    raw = small(5)
+    log = tmp_path / "m.mcap"
+    run_recorded(parse_scenario(raw), raw, log, progress=None)
+    data = log.read_bytes()
+    needle = b'"kind": "temporary"'
+    assert needle in data
+    tampered = tmp_path / "t.mcap"
+    tampered.write_bytes(data.replace(needle, b'"kind": "xemporary"', 1))
+    rows, _ = replay(tampered, stage="choose_target")
+    assert any(not r.match for r in rows)
+    assert main(["replay", str(tampered), "--stage", "choose_target"]) == 1
+
+
+def test_killed_mission_leaves_a_readable_log(tmp_path):
+    scenario_file = tmp_path / "town.json"
+    scenario_file.write_text(json.dumps(small(6)))
+    log = tmp_path / "killed.mcap"
+    proc = subprocess.Popen([sys.executable, "-m", "pipeline.cli", "mission", "--scenario", str(scenario_file),
+                             "--log", str(log)], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline:  # wait for the first flight, then kill it in the middle of the mission
+        if log.exists() and b"/stage/fly/output" in log.read_bytes():
+            break
+        time.sleep(0.2)
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    contents = read_log(log)
+    assert not contents.complete and contents.on("/stage/fly/output")
+    rows, ending = replay(log)
+    assert rows and all(r.match for r in rows if "log ends here" not in r.note)
+    assert "truncated" in ending
+    assert main(["log", str(log)]) == 0
+    assert main(["replay", str(log)]) == 0
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"rho": KeyError}, "rho: missing"),
+    ({"start": [50.0, 0.0]}, r"start: \(50.00, 0.00\) m lies inside buildings\[26\]"),
+])
+def test_bad_scenario_files_exit_2(tmp_path, capsys, change, message):
+    raw = town_scenario(0)
+    for k, v in change.items():
+        if v is KeyError:
+            raw.pop(k)
+        else:
+            raw[k] = v
+    f = tmp_path / "bad.json"
+    f.write_text(json.dumps(raw))
+    assert main(["mission", "--scenario", str(f), "--log", str(tmp_path / "x.mcap")]) == 2
+    import re
+
+    assert re.search(message, capsys.readouterr().err)
+
+
+def test_missing_log_file(capsys, tmp_path):
+    assert main(["log", str(tmp_path / "none.mcap")]) == 2
+    assert main(["replay", str(tmp_path / "none.mcap")]) == 2
