@@ -147,6 +147,10 @@ def _bench(args: argparse.Namespace) -> int:
         sizes = [int(x) for x in args.sizes.split(",")]
         return run_plan_bench(sizes, seeds=args.seeds, peers=args.peers, baseline_max_n=args.baseline_max_n,
                               json_out=args.json, dijkstra_max_n=args.dijkstra_max_n)
+    if args.what == "mission":
+        from pipeline.bench_mission import run_mission_bench
+
+        return run_mission_bench(json_out=args.json)
     if args.what == "perceive":
         from pipeline.bench_perceive import run_perceive_bench
 
@@ -328,10 +332,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_plan)
 
     b = sub.add_parser("bench", help="benchmarks (ratios against a baseline measured in the same run)")
-    b.add_argument("what", choices=("plan", "real", "perceive"),
+    b.add_argument("what", choices=("plan", "real", "perceive", "mission"),
                    help="plan: random and paper worlds against the exhaustive graph build; "
                         "real: Helsinki OSM footprints and a 2000-building synthetic city; "
-                        "perceive: rendering and extraction of one capture")
+                        "perceive: rendering and extraction of one capture; "
+                        "mission: the default mission's wall time by stage")
     b.add_argument("--scenario", default="data/scenarios/default_town.json", help="perceive: the scenario file")
     b.add_argument("--sizes", default="10,30,100,300,1000,3000", help="numbers of rectangles (comma-separated)")
     b.add_argument("--seeds", type=int, default=3, help="random worlds per size (median reported)")

@@ -1,0 +1,40 @@
+"""``uavplan bench mission``: the default mission's wall time, broken down by stage.
+
+Each stage's time is reported with its share of the whole mission measured in the same run
+(absolute times on shared machines are noisy; the shares say where the time goes).
+"""
+
+from __future__ import annotations
+
+import tempfile
+from pathlib import Path
+
+from mapping.scenario import parse_scenario
+from mapping.synthetic_worlds import town_scenario
+from pipeline.files import write_json
+from pipeline.mission_run import run_recorded
+from planning.planner import warm_up
+
+
+def run_mission_bench(json_out: str | None = None, runs: int = 3) -> int:
+    raw = town_scenario(0, name="default town: 6 x 5 blocks, target 700 m east")
+    scenario = parse_scenario(raw)
+    warm_up()
+    results = []
+    with tempfile.TemporaryDirectory() as tmp:
+        for k in range(runs):
+            summary, timings = run_recorded(scenario, raw, Path(tmp) / f"m{k}.mcap", progress=None)
+            results.append(timings)
+            log_mb = (Path(tmp) / f"m{k}.mcap").stat().st_size / 1e6
+    total = sorted(r["total"] for r in results)[len(results) // 2]
+    median = {k: sorted(r[k] for r in results)[len(results) // 2] for k in results[0]}
+    print(f"default mission: {summary.outcome} in {summary.iterations} iterations; median of {runs} runs: "
+          f"{total:.2f} s wall, log {log_mb:.1f} MB")
+    for name, t in sorted(median.items(), key=lambda kv: -kv[1]):
+        if name != "total":
+            print(f"  {name:<16} {t:7.3f} s  {100 * t / total:5.1f} %")
+    recorded = total - sum(v for k, v in median.items() if k != "total")
+    print(f"  {'recording etc.':<16} {recorded:7.3f} s  {100 * recorded / total:5.1f} %")
+    if json_out:
+        write_json(json_out, {"runs": results, "median": median, "outcome": summary.outcome})
+    return 0
