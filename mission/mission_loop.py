@@ -57,16 +57,10 @@ class MissionSummary:
         return d
 
 
-def camera_of(scenario: Scenario) -> Camera:
-    c = scenario.camera
-    return Camera(c.width, c.height, math.radians(c.hfov_deg), math.radians(c.pitch_deg))
-
-
 def run_mission(scenario: Scenario, run, *, max_iterations: int = 30, turn_profile: bool = False) -> MissionSummary:
     """Fly the scenario's mission; ``run(stage_name, input)`` executes (and records) a stage."""
-    cam = camera_of(scenario)
-    settings = ExtractionSettings(gnss_sigma_m=scenario.noise.gnss_sigma_m,
-                                  heading_sigma_deg=scenario.noise.heading_sigma_deg)
+    cam = Camera.of_settings(scenario.camera)
+    settings = ExtractionSettings.for_noise(scenario.noise)
     truth = scenario.world.obstacles(scenario.altitude)
     target = scenario.target
     s = MissionSummary(energy_left_j=scenario.battery_j, position=tuple(scenario.start))

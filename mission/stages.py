@@ -18,7 +18,7 @@ import numpy as np
 
 from mapping.known_map import KnownMap, merge_view
 from mapping.obstacle_map import ObstacleMap
-from mapping.world import Building, World
+from mapping.world import World
 from mapping.world_file import PlanningProblem
 from mission.bug1 import Target, choose_target, closest_reachable_target
 from mission.energy import EnergyVerdict, check_energy

@@ -23,6 +23,11 @@ class Camera:
     hfov: float = math.radians(90.0)
     pitch: float = math.radians(30.0)
 
+    @classmethod
+    def of_settings(cls, settings) -> "Camera":
+        """From a scenario's ``CameraSettings`` (degrees in the file, radians here)."""
+        return cls(settings.width, settings.height, math.radians(settings.hfov_deg), math.radians(settings.pitch_deg))
+
     @property
     def focal(self) -> float:
         """Focal length in pixels."""

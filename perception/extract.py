@@ -43,6 +43,11 @@ class ExtractionSettings:
     blur_px: int = 5
     corner_margin_m: float = 1.0
 
+    @classmethod
+    def for_noise(cls, noise) -> "ExtractionSettings":
+        """The pose uncertainty of a scenario's ``NoiseSettings``; the rest as default."""
+        return cls(gnss_sigma_m=noise.gnss_sigma_m, heading_sigma_deg=noise.heading_sigma_deg)
+
 
 @dataclass(frozen=True)
 class Extraction:

@@ -7,14 +7,14 @@ photos alone (the floor any extractor pays). Target: extraction under 0.5 s.
 
 from __future__ import annotations
 
-import math
 import statistics
 import time
 
 import numpy as np
 
 from pipeline.files import load_scenario, write_json
-from pipeline.perceive import camera_of, settings_of
+from perception.camera import Camera
+from perception.extract import ExtractionSettings
 from perception.extract import extract
 from perception.segment import ground_mask
 from perception.synthetic import capture
@@ -47,8 +47,8 @@ def numpy_depth(scenario, xy, cam, yaw: float = 0.0, rows_per_chunk: int = 40) -
 
 def run_perceive_bench(scenario_path: str, json_out: str | None = None) -> int:
     scenario = load_scenario(scenario_path)
-    cam = camera_of(scenario)
-    settings = settings_of(scenario)
+    cam = Camera.of_settings(scenario.camera)
+    settings = ExtractionSettings.for_noise(scenario.noise)
     capture(scenario.world, POSES[0], scenario.altitude, cam, 2)  # compile before timing
     rows = []
     for xy in POSES:

@@ -116,7 +116,7 @@ def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, bas
                    dijkstra_max_n: int = 1000, json_out: str | None = None) -> int:
     if peers:
         try:
-            import extremitypathfinder  # noqa: F401
+            import extremitypathfinder  # noqa: F401  (only: is it installed?)
         except ImportError:
             print("--peers needs extremitypathfinder: pip install --no-deps extremitypathfinder "
                   "(its numpy<2 pin is stricter than it needs; pip install '.[bench]' resolves to numpy 1.x)")

@@ -17,6 +17,13 @@ from planning.errors import PlanningError, StartTooCloseError
 EXIT_INPUT, EXIT_PLANNING = 2, 3
 
 
+def _wrote(*files) -> None:
+    """Tell the user which files were written (None entries skipped)."""
+    for f in files:
+        if f:
+            print(f"wrote: {f}")
+
+
 def _lonlat(text: str | None, flag: str) -> tuple[float, float]:
     """``"LON,LAT"`` in degrees -> (lon, lat), or an InputError naming the flag."""
     from mapping.validate import check_number
@@ -134,9 +141,7 @@ def _plan(args: argparse.Namespace) -> int:
         print(f"work: {s.vertices} vertices ({s.dropped_points} of {s.interest_points} interest points dropped), "
               f"{s.expansions} expansions, {s.edges_tested} edges tested, {s.edges_pruned} pruned, "
               f"{s.plan_seconds * 1e3:.2f} ms ({result.algorithm})")
-        for f in [args.plot, *exported]:
-            if f:
-                print(f"wrote: {f}")
+        _wrote(args.plot, *exported)
     return 0
 
 
@@ -194,9 +199,7 @@ def _perceive(args: argparse.Namespace) -> int:
         print(f"against the ground truth: missed obstacle area {report['missed_obstacle_area_m2']:.3f} m2; "
               f"covered / true area {report['covered_over_true'] or float('nan'):.2f}; "
               f"tall buildings seen {report['tall_buildings_seen']} of {report['tall_buildings_in_horizon']}")
-        for f in (args.plot, args.save_images):
-            if f:
-                print(f"wrote: {f}")
+        _wrote(args.plot, args.save_images)
     return 0
 
 
@@ -244,9 +247,7 @@ def _mission(args: argparse.Namespace) -> int:
         print(f"UAV's minimum distance to the real buildings {mc:.2f} m; maximum tracking error "
               f"{summary.max_tracking_error_m:.2f} m; wall time {timings['total']:.1f} s "
               f"({', '.join(f'{k} {v:.2f} s' for k, v in timings.items() if k != 'total')})")
-        for f in (args.log, args.plot):
-            if f:
-                print(f"wrote: {f}")
+        _wrote(args.log, args.plot)
     return 0 if summary.outcome in ("reached", "energy") else EXIT_PLANNING
 
 

@@ -16,15 +16,6 @@ from perception.extract import Extraction, ExtractionSettings, extract
 from perception.synthetic import capture
 
 
-def camera_of(scenario: Scenario) -> Camera:
-    c = scenario.camera
-    return Camera(c.width, c.height, math.radians(c.hfov_deg), math.radians(c.pitch_deg))
-
-
-def settings_of(scenario: Scenario) -> ExtractionSettings:
-    return ExtractionSettings(gnss_sigma_m=scenario.noise.gnss_sigma_m, heading_sigma_deg=scenario.noise.heading_sigma_deg)
-
-
 def evaluate(scenario: Scenario, extraction: Extraction, photos) -> dict:
     """Missed obstacle area (must be 0), covered / true area, buildings seen, free share."""
     disk = shapely.Point(extraction.center).buffer(extraction.horizon_m, quad_segs=64)
@@ -42,12 +33,12 @@ def evaluate(scenario: Scenario, extraction: Extraction, photos) -> dict:
 
 def perceive(scenario: Scenario, at=None, save_images: str | None = None) -> tuple[Extraction, dict, list]:
     xy = scenario.start if at is None else at
-    cam = camera_of(scenario)
+    cam = Camera.of_settings(scenario.camera)
     t0 = time.perf_counter()
     photos = capture(scenario.world, xy, scenario.altitude, cam, scenario.camera.photos,
                      pixel_sigma=scenario.noise.pixel_sigma, seed=scenario.seed, max_range=scenario.horizon + 50)
     t1 = time.perf_counter()
-    extraction = extract(photos, cam, scenario.horizon, settings_of(scenario))
+    extraction = extract(photos, cam, scenario.horizon, ExtractionSettings.for_noise(scenario.noise))
     t2 = time.perf_counter()
     report = evaluate(scenario, extraction, photos)
     report.update(render_s=t1 - t0, extract_s=t2 - t1)

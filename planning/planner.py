@@ -15,7 +15,7 @@ import numpy as np
 from mapping.world_file import PlanningProblem
 from planning.errors import GoalTooCloseError, NoPathError, OutsideBoundaryError, StartTooCloseError
 from planning.graph import build_interest_graph
-from planning.lazy_search import GOAL, lazy_search, path_indices
+from planning.lazy_search import lazy_search, path_indices
 from planning.result import PlanResult, PlanStats
 from planning.segment_distance import min_distance_to_segments, point_segment_distances, polyline_segments
 from planning.tolerance import clearance_floor
