@@ -29,7 +29,12 @@ from perception.camera import Camera
 from perception.extract import ExtractionSettings
 from planning.errors import NoPathError, PlanningError
 
-REACHED_M = 1.0  # the UAV is at the target when it stops this close
+REACHED_M = 1.0  # the UAV is at the target when it stops this close, plus 3 sigma of its GNSS error
+
+
+def arrival_tolerance(scenario: Scenario) -> float:
+    """How close (m) counts as arrived: the UAV steers on its GNSS fix, which wanders by sigma."""
+    return REACHED_M + 3 * scenario.noise.gnss_sigma_m
 
 
 @dataclass
@@ -70,9 +75,8 @@ def run_mission(scenario: Scenario, run, *, max_iterations: int = 30, turn_profi
     disturbances = Disturbances(wind=scenario.wind, seed=scenario.seed)
 
     def fly_path(path, iteration_seed):
-        report = run("fly", FlyInput(FlightInput(tuple(map(tuple, path)), scenario.speed,
-                                                 disturbances=Disturbances(wind=scenario.wind, seed=iteration_seed)),
-                                     truth))
+        noise = Disturbances(wind=scenario.wind, gnss_sigma=scenario.noise.gnss_sigma_m, seed=iteration_seed)
+        report = run("fly", FlyInput(FlightInput(tuple(map(tuple, path)), scenario.speed, disturbances=noise), truth))
         s.distance_m += report.length_m
         s.energy_used_j += scenario.energy_per_m * report.length_m
         s.energy_left_j = scenario.battery_j - s.energy_used_j
@@ -143,6 +147,6 @@ def run_mission(scenario: Scenario, run, *, max_iterations: int = 30, turn_profi
         fly_path(result.path, disturbances.seed + k)
         route.extend(tuple(p) for p in result.path[1:])
         route_m += result.length_m
-        if goal.kind == "target" and math.dist(s.position, target) <= REACHED_M:
+        if goal.kind == "target" and math.dist(s.position, target) <= arrival_tolerance(scenario):
             s.outcome, s.reason = "reached", f"at the target after {k} iterations"
             return s

@@ -14,6 +14,7 @@ import shapely
 
 from mapping.scenario import parse_scenario
 from mapping.synthetic_worlds import town_scenario
+from mission.mission_loop import arrival_tolerance
 from pipeline.cli import main
 from pipeline.mcap_log import read_log
 from pipeline.mission_run import run_recorded
@@ -61,7 +62,7 @@ def test_twenty_seeded_towns(seed):
     scenario = parse_scenario(raw)
     summary, _ = run_recorded(scenario, raw, None, progress=None)
     assert summary.outcome == "reached", summary.reason
-    assert math.dist(summary.position, scenario.target) <= 1.0
+    assert math.dist(summary.position, scenario.target) <= arrival_tolerance(scenario)
     assert_safe_mission(scenario, summary)
 
 
@@ -71,7 +72,7 @@ def test_small_battery_returns_home_and_says_why():
     summary, _ = run_recorded(scenario, raw, None, progress=None)
     assert summary.outcome == "energy" and "not enough energy" in summary.reason
     assert summary.energy_used_j <= scenario.battery_j  # never started a leg it could not finish and come back from
-    assert math.dist(summary.position, scenario.start) < 1.0
+    assert math.dist(summary.position, scenario.start) < arrival_tolerance(scenario)  # home, to GNSS accuracy
     assert_safe_mission(scenario, summary)
 
 
