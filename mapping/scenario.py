@@ -81,7 +81,8 @@ def _lonlat(f: Fields, key: str) -> tuple[float, float]:
     return lon, lat
 
 
-def _building(data, source, path) -> Building:
+def parse_building(data, source, path) -> Building:
+    """A building from its file form: a rectangle or ``polygon``, with ``height`` (m)."""
     f = Fields(data, source, path)
     height = f.number("height", positive=True)
     if "polygon" in f.data:
@@ -115,7 +116,7 @@ def parse_scenario(data, source: str | None = None) -> Scenario:
     f = Fields(data, source)
     f.reject_unknown(SCENARIO_KEYS)
     origin, target = _lonlat(f, "origin"), _lonlat(f, "target")
-    buildings = tuple(_building(b, source, f"buildings[{i}]") for i, b in enumerate(f.list("buildings")))
+    buildings = tuple(parse_building(b, source, f"buildings[{i}]") for i, b in enumerate(f.list("buildings")))
     camera = _settings(CameraSettings, data.get("camera"), source, "camera", ints=("width", "height", "photos"))
     if not (10 <= camera.hfov_deg <= 170):
         raise InputError(f"must be in [10, 170], got {camera.hfov_deg}", source, "camera.hfov_deg")

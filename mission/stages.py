@@ -37,9 +37,9 @@ def world_to_dict(world: World) -> dict:
 
 
 def world_from_dict(data: dict) -> World:
-    from mapping.scenario import _building
+    from mapping.scenario import parse_building
 
-    return World(tuple(_building(b, None, f"buildings[{i}]") for i, b in enumerate(data["buildings"])))
+    return World(tuple(parse_building(b, None, f"buildings[{i}]") for i, b in enumerate(data["buildings"])))
 
 
 def photo_to_dict(photo: Photo) -> dict:

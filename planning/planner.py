@@ -42,6 +42,18 @@ def check_endpoints(problem: PlanningProblem) -> None:
                 raise error(which, point, names[owners[i]], float(d[i]), problem.rho)
 
 
+def _search(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool):
+    """The compiled lazy search over ``graph`` (A* with the heuristic, else Dijkstra)."""
+    g = graph.sides.geometry
+    floor_d = clearance_floor(problem.rho)
+    return lazy_search(
+        graph.points, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
+        graph.sides.start, graph.sides.items, graph.vertices.start, graph.vertices.items,
+        graph.convex.group, graph.convex.start, graph.convex.sides,
+        floor_d, floor_d * (1 - 1e-6), 1.0 / problem.speed, use_heuristic, prune, N_BINS,
+    )
+
+
 def plan(problem: PlanningProblem, algorithm: str = "dijkstra", *, prune: bool = True) -> PlanResult:
     """Plan the fastest admissible path from ``problem.start`` to ``problem.goal``.
 
@@ -86,14 +98,7 @@ def plan(problem: PlanningProblem, algorithm: str = "dijkstra", *, prune: bool =
     t0 = time.perf_counter()
     check_endpoints(problem)
     graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
-    g = graph.sides.geometry
-    floor_d = clearance_floor(problem.rho)
-    times, prev, expansions, tested, pruned = lazy_search(
-        graph.points, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
-        graph.sides.start, graph.sides.items, graph.vertices.start, graph.vertices.items,
-        graph.convex.group, graph.convex.start, graph.convex.sides,
-        floor_d, floor_d * (1 - 1e-6), 1.0 / problem.speed, algorithm == "astar", prune, N_BINS,
-    )
+    times, prev, expansions, tested, pruned = _search(graph, problem, algorithm == "astar", prune)
     order = path_indices(prev)
     if not order:
         raise NoPathError(problem.start, problem.goal, problem.rho, int(np.isfinite(times).sum()), len(graph.points))
@@ -133,14 +138,7 @@ def reachable_points(problem: PlanningProblem) -> np.ndarray:
     """
     check_endpoints(problem)
     graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
-    g = graph.sides.geometry
-    floor_d = clearance_floor(problem.rho)
-    times, *_ = lazy_search(
-        graph.points, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
-        graph.sides.start, graph.sides.items, graph.vertices.start, graph.vertices.items,
-        graph.convex.group, graph.convex.start, graph.convex.sides,
-        floor_d, floor_d * (1 - 1e-6), 1.0 / problem.speed, False, True, N_BINS,
-    )
+    times, *_ = _search(graph, problem, False, True)
     return graph.points[np.isfinite(times)]
 
 
