@@ -100,4 +100,6 @@ def read_log(path: str | Path) -> LogContents:
                     out.complete = True
         except Exception as e:  # a truncated log: keep what was read
             out.error = f"{type(e).__name__}: {e}" if str(e) else type(e).__name__
+            if type(e).__name__ == "InvalidMagic":
+                out.error = "not an MCAP file (no MCAP magic at its start)"
     return out

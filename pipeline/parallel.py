@@ -18,7 +18,9 @@ def map_runs(fn, items: list, *, workers: int = 1, scheduler: str | None = None,
         try:
             from distributed import Client, as_completed as dask_completed
         except ImportError:
-            raise RuntimeError("--scheduler needs dask distributed: pip install 'uavplan[cluster]'") from None
+            from mapping.errors import InputError
+
+            raise InputError("needs dask distributed: pip install 'uavplan[cluster]'", "command line", "--scheduler") from None
         with Client(scheduler) as client:
             futures = client.map(fn, items, pure=False)
             index = {f.key: i for i, f in enumerate(futures)}

@@ -64,3 +64,22 @@ def test_bundled_worlds_match_their_generator():
     for name, world in paper_world_files().items():
         on_disk = json.loads((ROOT / "data" / "worlds" / name).read_text())
         assert parse_world(on_disk) == parse_world(json.loads(json.dumps(world))), name
+
+
+@pytest.mark.parametrize("args, message", [
+    (["plan", str(PAPER), "--geojson", "x.geojson", "--start", "1,1", "--goal", "2,2"], "not both"),
+    (["plan", str(PAPER), "--start", "1,1"], "--start and --goal go with --geojson"),
+    (["plan"], "give a WORLD.json file or --geojson FILE"),
+])
+def test_plan_argument_mistakes_exit_2(args, message, capsys):
+    assert main(args) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_not_an_mcap_file(tmp_path, capsys):
+    junk = tmp_path / "junk.mcap"
+    junk.write_text("hello, not a log")
+    assert main(["log", str(junk)]) == 0
+    assert "not an MCAP file" in capsys.readouterr().out
+    assert main(["replay", str(junk)]) == 1
+    assert "0 stage calls replayed" in capsys.readouterr().out

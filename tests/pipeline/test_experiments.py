@@ -63,3 +63,11 @@ def test_dask_local_cluster_runs_match():
 def test_bad_runs_argument(capsys):
     assert main(["experiments", "fig8", "--runs", "0"]) == 2
     assert "--runs: must be >= 1" in capsys.readouterr().err
+
+
+def test_scheduler_without_dask_says_what_to_install(monkeypatch, capsys, tmp_path):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "distributed", None)  # as if it were not installed
+    assert main(["experiments", "fig8", "--runs", "16", "--scheduler", "tcp://127.0.0.1:1", "--out", str(tmp_path)]) == 2
+    assert "--scheduler: needs dask distributed: pip install 'uavplan[cluster]'" in capsys.readouterr().err
