@@ -72,7 +72,6 @@ def run_mission(scenario: Scenario, run, *, max_iterations: int = 30, turn_profi
     route = [tuple(scenario.start)]  # the way flown, planned vertices: the known-safe way home
     route_m = 0.0
     known = None
-    disturbances = Disturbances(wind=scenario.wind, seed=scenario.seed)
 
     def fly_path(path, iteration_seed):
         noise = Disturbances(wind=scenario.wind, gnss_sigma=scenario.noise.gnss_sigma_m, seed=iteration_seed)
@@ -89,7 +88,7 @@ def run_mission(scenario: Scenario, run, *, max_iterations: int = 30, turn_profi
     def go_home(reason: str):
         s.outcome, s.reason = "energy", reason
         if len(route) > 1:
-            fly_path(list(reversed(route)), disturbances.seed + 10_000)
+            fly_path(list(reversed(route)), scenario.seed + 10_000)
 
     last_target, last_distance = None, math.inf
     while True:
@@ -144,7 +143,7 @@ def run_mission(scenario: Scenario, run, *, max_iterations: int = 30, turn_profi
             go_home(verdict.reason)
             return s
         s.planned_paths.append([list(p) for p in result.path])
-        fly_path(result.path, disturbances.seed + k)
+        fly_path(result.path, scenario.seed + k)
         route.extend(tuple(p) for p in result.path[1:])
         route_m += result.length_m
         if goal.kind == "target" and math.dist(s.position, target) <= arrival_tolerance(scenario):

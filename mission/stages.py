@@ -236,12 +236,15 @@ class FlightReport:
     def to_dict(self) -> dict:
         d = asdict(self)
         d["track"] = [list(p) for p in self.track]
+        if not math.isfinite(d["min_clearance_m"]):  # no obstacle at all: JSON has no infinity
+            d["min_clearance_m"] = None
         return d
 
     @classmethod
     def from_dict(cls, d: dict) -> "FlightReport":
+        clearance = math.inf if d["min_clearance_m"] is None else d["min_clearance_m"]
         return cls(tuple(d["end"]), tuple(tuple(p) for p in d["track"]), d["length_m"], d["max_error_m"],
-                   d["min_clearance_m"], d["collision"], d["flight_time_s"])
+                   clearance, d["collision"], d["flight_time_s"])
 
 
 def fly_stage(i: FlyInput) -> FlightReport:
@@ -252,7 +255,7 @@ def fly_stage(i: FlyInput) -> FlightReport:
     track = tr.uav[::step].tolist() + [tr.uav[-1].tolist()]
     length = float(np.hypot(*np.diff(tr.uav, axis=0).T).sum())
     return FlightReport(tuple(map(float, tr.uav[-1])), tuple(map(tuple, track)), length, tr.max_error,
-                        gap.min_distance_m if math.isfinite(gap.min_distance_m) else 1e9, gap.collision, tr.flight_time_s)
+                        gap.min_distance_m, gap.collision, tr.flight_time_s)
 
 
 STAGES = {

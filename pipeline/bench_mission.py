@@ -10,14 +10,14 @@ import tempfile
 from pathlib import Path
 
 from mapping.scenario import parse_scenario
-from mapping.synthetic_worlds import town_scenario
+from pipeline.bundled_worlds import default_scenario
 from pipeline.files import write_json
 from pipeline.mission_run import run_recorded
 from planning.planner import warm_up
 
 
 def run_mission_bench(json_out: str | None = None, runs: int = 3) -> int:
-    raw = town_scenario(0, name="default town: 6 x 5 blocks, target 700 m east")
+    raw = default_scenario()
     scenario = parse_scenario(raw)
     warm_up()
     results = []

@@ -33,6 +33,12 @@ SCENARIO_SEEDS = {"default_town.json": (0, "default town: 6 x 5 blocks, target 7
                   "town_1.json": (1, "town 1"), "town_2.json": (2, "town 2"), "town_3.json": (3, "town 3")}
 
 
+def default_scenario() -> dict:
+    """The default town (``uavplan mission`` with no --scenario; data/scenarios/default_town.json)."""
+    seed, label = SCENARIO_SEEDS["default_town.json"]
+    return town_scenario(seed, name=label)
+
+
 def scenario_files() -> dict[str, dict]:
     """File name -> scenario content (``data/scenarios``), from ``town_scenario``."""
     return {name: town_scenario(seed, name=label) for name, (seed, label) in SCENARIO_SEEDS.items()}

@@ -205,9 +205,9 @@ def _perceive(args: argparse.Namespace) -> int:
 
 def _default_scenario() -> tuple[dict, str]:
     """The embedded default town (the same as data/scenarios/default_town.json, tested)."""
-    from mapping.synthetic_worlds import town_scenario
+    from pipeline.bundled_worlds import default_scenario
 
-    return town_scenario(0, name="default town: 6 x 5 blocks, target 700 m east"), "default town (embedded)"
+    return default_scenario(), "default town (embedded)"
 
 
 def _mission(args: argparse.Namespace) -> int:

@@ -30,7 +30,7 @@ def _stamp() -> dict:
     return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
 
 
-def _line(entity_id: str, points, rgba, z: float, thickness: float = 1.0) -> dict:
+def _line(points, rgba, z: float, thickness: float = 1.0) -> dict:
     return {"type": 0, "pose": {"position": {"x": 0, "y": 0, "z": 0}, "orientation": {"x": 0, "y": 0, "z": 0, "w": 1}},
             "thickness": thickness, "scale_invariant": False,
             "points": [{"x": float(x), "y": float(y), "z": z} for x, y in points],
@@ -92,9 +92,9 @@ class Recorder:
             self._scene([])
             self._geojson(out)
         elif name == "plan":
-            self._scene([_line("planned", out.path, (0.0, 0.0, 0.0, 1.0), self.scenario.altitude, 1.5)])
+            self._scene([_line(out.path, (0.0, 0.0, 0.0, 1.0), self.scenario.altitude, 1.5)])
         elif name == "fly":
-            self._scene([_line("flown", out.track, (1.0, 0.55, 0.0, 1.0), self.scenario.altitude, 1.0)])
+            self._scene([_line(out.track, (1.0, 0.55, 0.0, 1.0), self.scenario.altitude, 1.0)])
             self._fix(out.end)
 
     def _fix(self, xy):
@@ -109,7 +109,7 @@ class Recorder:
         lines = []
         for poly in getattr(self.blocked, "geoms", [self.blocked]) if self.blocked is not None else []:
             if isinstance(poly, shapely.Polygon) and not poly.is_empty:
-                lines.append(_line("blocked", np.asarray(poly.exterior.coords), (0.9, 0.1, 0.1, 0.8), 0.0))
+                lines.append(_line(np.asarray(poly.exterior.coords), (0.9, 0.1, 0.1, 0.8), 0.0))
         entity = {"timestamp": _stamp(), "frame_id": "map", "id": f"iteration_{self.iteration}",
                   "lifetime": {"sec": 0, "nsec": 0}, "frame_locked": False, "metadata": [], "arrows": [], "cubes": [],
                   "spheres": [], "cylinders": [], "lines": lines + extra_lines, "triangles": [], "texts": [],

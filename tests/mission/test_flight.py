@@ -124,3 +124,15 @@ def test_flight_input_round_trips_through_dict():
     again = FlightInput.from_dict(json.loads(json.dumps(flight.to_dict())))
     assert again == flight
     assert np.array_equal(fly(again).uav, fly(flight).uav)
+
+
+def test_flight_report_without_obstacles_round_trips():
+    import json
+
+    from mapping import ObstacleMap
+    from mission.stages import FlightReport, FlyInput, fly_stage
+
+    report = fly_stage(FlyInput(FlightInput(((0.0, 0.0), (50.0, 0.0)), 7.0), ObstacleMap()))
+    assert report.min_clearance_m == math.inf and not report.collision
+    data = json.loads(json.dumps(report.to_dict()))  # strict JSON: no Infinity
+    assert data["min_clearance_m"] is None and FlightReport.from_dict(data) == report
