@@ -171,9 +171,11 @@ def obstructed_world(n: int, seed: int, *, side: float = 1000.0, rho: float = 10
     return PlanningProblem(ObstacleMap(tuple(rects), (), box_ring(0.0, 0.0, side, side)), tuple(start), tuple(goal), rho, speed)
 
 
-def town_scenario(seed: int = 0, *, blocks: int = 6, target_east_m: float = 700.0, name: str | None = None) -> dict:
+def town_scenario(seed: int = 0, *, blocks: int = 6, target_east_m: float = 700.0, name: str | None = None,
+                  buildings_per_block: tuple[int, int] = (2, 5)) -> dict:
     """A seeded synthetic town in the scenario file form (DESIGN.md): a grid of blocks with
-    2-4 buildings each, 8-45 m tall (some below the 15 m flight altitude), streets 30-40 m
+    ``buildings_per_block`` [lo, hi) buildings each (2-4 by default), 8-45 m tall (some below
+    the 15 m flight altitude), streets 30-40 m
     wide, the start at the origin on a street crossing and the target ``target_east_m`` east
     and a little north, several 150 m horizons away."""
     rng = np.random.default_rng(seed)
@@ -182,7 +184,7 @@ def town_scenario(seed: int = 0, *, blocks: int = 6, target_east_m: float = 700.
     for bx in range(-1, blocks):
         for by in range(-2, 3):
             x0, y0 = 20.0 + bx * pitch, -55.0 + by * pitch
-            for _ in range(int(rng.integers(2, 5))):
+            for _ in range(int(rng.integers(*buildings_per_block))):
                 w, l = rng.uniform(12.0, 35.0, 2)
                 cx, cy = x0 + rng.uniform(w / 2, 75 - w / 2), y0 + rng.uniform(l / 2, 75 - l / 2)
                 buildings.append({"center": [round(float(cx), 2), round(float(cy), 2)], "width": round(float(w), 2),

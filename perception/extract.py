@@ -42,11 +42,13 @@ class ExtractionSettings:
     erode_px: int = 3
     blur_px: int = 5
     corner_margin_m: float = 1.0
+    pixel_sigma: float = 4.0  # grey levels of sensor noise (perception.evidence: one surface per run)
 
     @classmethod
     def for_noise(cls, noise) -> "ExtractionSettings":
-        """The pose uncertainty of a scenario's ``NoiseSettings``; the rest as default."""
-        return cls(gnss_sigma_m=noise.gnss_sigma_m, heading_sigma_deg=noise.heading_sigma_deg)
+        """The pose and pixel uncertainty of a scenario's ``NoiseSettings``; the rest as default."""
+        return cls(gnss_sigma_m=noise.gnss_sigma_m, heading_sigma_deg=noise.heading_sigma_deg,
+                   pixel_sigma=noise.pixel_sigma)
 
 
 @dataclass(frozen=True)

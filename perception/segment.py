@@ -47,3 +47,28 @@ def ground_mask(rgb: np.ndarray, *, blur_px: int = 5, erode_px: int = 3) -> np.n
         mask = cv2.erode(mask, np.ones((2 * erode_px + 1, 2 * erode_px + 1), np.uint8),
                          borderType=cv2.BORDER_CONSTANT, borderValue=0)
     return mask > 0
+
+
+ROOF_RGB = (110, 80, 60)  # the synthetic town's roofs (perception.synthetic)
+ROOF_DISTANCE = 38.0  # RGB distance counted as "could be a roof": generous, it only withholds evidence
+GROUND_LIKE_HUE = (30, 85)  # wider than HUE_RANGE: anything that could be grass is not a certain facade
+
+
+def roof_or_sky_mask(rgb: np.ndarray) -> np.ndarray:
+    """Boolean (H, W): pixels that could show a roof or the sky (raw pixels, no blur).
+
+    Used by ``perception.evidence``: a roof seen means a low building (the UAV sees it from
+    above), the sky means nothing stands there; either withholds evidence of a wall.
+    """
+    a = check_image(rgb).astype(np.int32)
+    roof = np.sum((a - np.array(ROOF_RGB)) ** 2, axis=2) <= ROOF_DISTANCE ** 2
+    sky = (a[..., 2] >= 200) & (a[..., 2] - a[..., 0] >= 25)
+    return roof | sky
+
+
+def facade_mask(rgb: np.ndarray) -> np.ndarray:
+    """Boolean (H, W): pixels that certainly show a facade: not ground-like, not roof or sky."""
+    a = check_image(rgb)
+    hsv = cv2.cvtColor(a, cv2.COLOR_RGB2HSV)
+    ground_like = cv2.inRange(hsv, (GROUND_LIKE_HUE[0], 60, 30), (GROUND_LIKE_HUE[1], 255, 255)) > 0
+    return ~ground_like & ~roof_or_sky_mask(a)

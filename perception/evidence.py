@@ -1,0 +1,163 @@
+"""Evidence of obstacles: where a certified range ends at a wall the camera saw, not at a blind spot.
+
+The certified free space (``perception.extract``) says where the UAV may fly; it cannot say
+where it may not, because a range ends for many reasons: a wall, the image's edge, the
+horizon, the shadow of a building, an uncertain pixel. Only a wall seen is evidence that a
+way is closed, and the mission's no-path proof (``mission.no_path``) needs exactly that.
+
+Per image column, from the bottom up: the topmost ground pixel (of the eroded ground mask)
+at row ``v_g``, then transition rows (blur and erosion: neither roof- nor sky-like), then
+rows that certainly show a facade (neither ground-like, nor sky-like, nor roof-like) all the
+way up to above the horizon row. Then:
+
+- the centre ray of row ``v_f`` (the lowest certain facade row) is higher than the ray of
+  ``v_g`` at every distance, so it passed over everything that ray passed over: it met the
+  facade at a horizontal distance of at least ``r(v_g)`` (less the extractor's corner
+  margin: the two rays differ a little in azimuth), and at most where it would have met the
+  ground, ``r(v_f)``;
+- the neighbouring columns continue the same wall foot (``continuous``: no vertical edge
+  next to the column, where the ground below a facade can lie beside it);
+- the facade reaches above the horizon row, i.e. above the flight altitude: a tall building
+  (an obstacle), not a low one flown over. A roof-coloured pixel anywhere in the column
+  rejects it (a low building's roof is seen from above), and so does a change of colour or
+  shade in the facade run (``one_surface``): a low building seen at its corner, with a tall
+  one behind it and no roof between, shows two surfaces.
+
+The evidence is the midpoint of that range, with an uncertainty radius ``u`` (m) that covers
+half the range, the pixel's and the pose's azimuth error (3 sigma of heading) and 3 sigma of
+GNSS: a true obstacle point lies within ``u`` of it. The proof then forbids only the disk of
+radius ``rho - u`` round it, which every rho-safe path must avoid.
+
+Assumption (stated, not provable from one column): a low building seen without its roof
+(thinner than a pixel, or passed at its corner) in front of a tall one of the same colour and
+the same shade would pass for the tall one. In the synthetic town that needs two buildings of
+one of six colours with walls facing the same way, one within a metre or so of the altitude
+or seen exactly at its corner; the tests measure how often evidence lands off a tall building.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from perception.camera import Camera, ground_point
+from perception.segment import facade_mask, ground_mask, roof_or_sky_mask
+
+MAX_UNCERTAINTY_SHARE = 0.6  # evidence more uncertain than 0.6 rho would forbid too little to matter
+
+
+def column_evidence(rgb: np.ndarray, position, yaw: float, camera: Camera, settings) -> np.ndarray:
+    """Evidence points (K, 3) of one photo: x, y (m, world) and uncertainty radius u (m)."""
+    h, w = rgb.shape[:2]
+    ground = ground_mask(rgb, blur_px=settings.blur_px, erode_px=settings.erode_px)
+    horizon = camera.horizon_row()
+    top = int(math.floor(horizon)) - 1  # the last row strictly above the horizon line
+    if top < 0:
+        return np.zeros((0, 3))
+    rows = np.arange(h)
+    ground[rows <= horizon + 1] = False
+    has_ground = ground.any(axis=0)
+    v_g = np.argmax(ground, axis=0)  # topmost ground row per column
+    not_facade = ~facade_mask(rgb)
+    not_facade[h - 1] = True  # a sentinel: every column has a first non-facade row
+    v_f = top + np.argmax(not_facade[top:], axis=0) - 1  # rows top .. v_f certainly facade
+    v_f = np.minimum(v_f, v_g - 1)
+    cols = np.flatnonzero(has_ground & (v_f >= top))
+    if len(cols) == 0:
+        return np.zeros((0, 3))
+    bad_other = np.vstack([np.zeros((1, w), int), np.cumsum(roof_or_sky_mask(rgb), axis=0)])
+    c, g, f = cols, v_g[cols], v_f[cols]
+    keep = (bad_other[g, c] - bad_other[top, c]) == 0  # no roof nor sky from the top row to v_g - 1
+    keep &= one_surface(rgb, top, f, c, settings)
+    keep &= continuous(c, g, f, keep, w)
+    c, g, f = c[keep], g[keep], f[keep]
+    if len(c) == 0:
+        return np.zeros((0, 3))
+    u = c + 0.5
+    near = ground_point(position, camera.rays(yaw, u, g + 0.5)) - np.asarray(position[:2])
+    far = ground_point(position, camera.rays(yaw, u, f + 0.5)) - np.asarray(position[:2])
+    r_far = np.hypot(*far.T)
+    az_near, az_far = np.arctan2(near[:, 1], near[:, 0]), np.arctan2(far[:, 1], far[:, 0])
+    daz = np.abs(np.angle(np.exp(1j * (az_far - az_near))))
+    pixel = math.atan(1.0 / camera.focal)  # a pixel's azimuth width at most (at the centre)
+    # the two rays differ a little in azimuth (a pinhole's columns fan out): a corner may poke
+    # between them, by at most the extractor's corner margin (perception.extract)
+    r_near = np.maximum(0.0, np.hypot(*near.T) - settings.corner_margin_m - np.hypot(*near.T) * (daz + 2 * pixel))
+    r_near = np.minimum(r_near, r_far)
+    mid = (r_near + r_far) / 2
+    az = az_far
+    sigma_az = math.radians(3 * settings.heading_sigma_deg)
+    radius = (r_far - r_near) / 2 + r_far * (pixel + sigma_az) + 3 * settings.gnss_sigma_m
+    x = position[0] + mid * np.cos(az)
+    y = position[1] + mid * np.sin(az)
+    return np.column_stack([x, y, radius])
+
+
+def one_surface(rgb: np.ndarray, top: int, v_f: np.ndarray, cols: np.ndarray, settings) -> np.ndarray:
+    """Per column in ``cols``: do rows ``top .. v_f`` show one surface (one colour, one shade)?
+
+    A low building seen at its corner can stand in the lower rows with a tall one behind it
+    in the upper rows and no roof between: two surfaces, and the ground contact belongs to the
+    low one. Every pixel must stay within ``max(12, 5.5 pixel sigma)`` grey levels (each
+    channel) of the mean of the run's three lowest rows.
+    """
+    if len(cols) == 0:
+        return np.zeros(0, bool)
+    sub = rgb[:, cols].astype(np.float32)  # (H, K, 3)
+    k = np.arange(len(cols))
+    ref = np.mean([sub[np.maximum(v_f - d, top), k] for d in range(3)], axis=0)  # (K, 3)
+    rows = np.arange(rgb.shape[0])[:, None]
+    inside = (rows >= top) & (rows <= v_f[None, :])
+    deviation = np.max(np.abs(sub - ref[None]), axis=2)
+    limit = max(12.0, 5.5 * getattr(settings, "pixel_sigma", 4.0))
+    return ~np.any(inside & (deviation > limit), axis=0)
+
+
+NEIGHBOURS = 3  # columns each side that must continue the same wall
+
+
+def continuous(cols: np.ndarray, v_g: np.ndarray, v_f: np.ndarray, ok: np.ndarray, width: int) -> np.ndarray:
+    """Per candidate column: do the ``NEIGHBOURS`` columns each side show the same wall foot?
+
+    A pinhole's columns fan out a little from row to row, so right at a wall's vertical edge
+    the ground below the facade can lie beside the wall instead of in front of it (seen: the
+    facade 20 m away, the ground under it 31 m). Away from edges the ground-to-facade rows of
+    neighbouring columns differ by a pixel or two; at an edge they jump.
+    """
+    gg = np.full(width, -10_000)
+    ff = np.full(width, -10_000)
+    gg[cols[ok]], ff[cols[ok]] = v_g[ok], v_f[ok]
+    out = np.ones(len(cols), bool)
+    for j in range(1, NEIGHBOURS + 1):
+        for side in (-j, j):
+            n = np.clip(cols + side, 0, width - 1)
+            inside = (cols + side >= 0) & (cols + side < width)
+            out &= inside & (np.abs(gg[n] - v_g) <= 1 + j) & (np.abs(ff[n] - v_f) <= 1 + j)
+    return out
+
+
+def capture_evidence(photos, camera: Camera, settings, horizon: float, rho: float | None = None) -> np.ndarray:
+    """Evidence (K, 3) of a whole capture within the horizon, thinned to one point per 0.5 m cell
+    (the least uncertain); points more uncertain than ``MAX_UNCERTAINTY_SHARE * rho`` dropped."""
+    parts = [column_evidence(p.rgb, p.position, p.yaw, camera, settings) for p in photos]
+    ev = np.vstack(parts) if parts else np.zeros((0, 3))
+    if len(ev) == 0:
+        return ev
+    c = np.asarray(photos[0].position[:2])
+    ev = ev[np.hypot(ev[:, 0] - c[0], ev[:, 1] - c[1]) <= horizon]
+    if rho is not None:
+        ev = ev[ev[:, 2] <= MAX_UNCERTAINTY_SHARE * rho]
+    return thin_evidence(ev)
+
+
+def thin_evidence(ev: np.ndarray, cell: float = 0.5) -> np.ndarray:
+    """One point per ``cell`` (m) square, the one with the smallest uncertainty."""
+    if len(ev) == 0:
+        return np.zeros((0, 3))
+    key = np.floor(ev[:, :2] / cell).astype(np.int64)
+    order = np.lexsort((ev[:, 2], key[:, 1], key[:, 0]))
+    k = key[order]
+    first = np.ones(len(k), bool)
+    first[1:] = np.any(k[1:] != k[:-1], axis=1)
+    return np.round(ev[order][first], 3)
