@@ -9,12 +9,17 @@ horizon disks seen from; inside it, everything not certified free is blocked.
 Both regions are drawn inside their true extents (chords under arcs, inscribed disks), so
 the map errs on the blocked side. For planning, the known area's outline is the boundary and
 every blocked part a polygon obstacle (holes in the known area, never seen, are obstacles).
+
+Beside them, the map keeps the *evidence* of walls seen (``perception.evidence``): points
+(x, y) with an uncertainty radius u (m) such that a tall obstacle lies within u of each. They
+are what the no-path proof (``mission.no_path``) and the free-space strategy
+(``mission.free_space``) use; blocked space is not evidence (it may be a shadow).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
@@ -38,34 +43,63 @@ def free_region(center, sector_ranges_m, sector_deg: float) -> shapely.Polygon:
     return poly if poly.is_valid else shapely.make_valid(poly).buffer(0)
 
 
-@dataclass(frozen=True)
+EVIDENCE_CELL_M = 0.5  # one evidence point per 0.5 m square: a wall seen again adds nothing
+
+
+def no_evidence() -> np.ndarray:
+    """An empty (0, 3) evidence array."""
+    return np.zeros((0, 3))
+
+
+def thin_evidence(evidence, cell: float = EVIDENCE_CELL_M) -> np.ndarray:
+    """Evidence (K, 3) thinned to one point per ``cell`` (m) square: the least uncertain one,
+    rounded to the millimetre (so a recorded map reads back exactly)."""
+    ev = np.asarray(evidence, dtype=float).reshape(-1, 3)
+    if len(ev) == 0:
+        return no_evidence()
+    key = np.floor(ev[:, :2] / cell).astype(np.int64)
+    order = np.lexsort((ev[:, 2], key[:, 1], key[:, 0]))
+    k = key[order]
+    first = np.ones(len(k), bool)
+    first[1:] = np.any(k[1:] != k[:-1], axis=1)
+    return np.round(ev[order][first], 3)
+
+
+@dataclass(frozen=True, eq=False)
 class KnownMap:
-    """The certified free region and the known area (shapely geometries, local metres)."""
+    """The certified free region and the known area (shapely geometries, local metres), and
+    the evidence of walls seen: (K, 3) rows x, y, u (m)."""
 
     free: shapely.Geometry
     area: shapely.Geometry
+    evidence: np.ndarray = field(default_factory=no_evidence)
 
     def to_dict(self) -> dict:
         return {"free_wkt": shapely.to_wkt(self.free, rounding_precision=-1),
-                "area_wkt": shapely.to_wkt(self.area, rounding_precision=-1)}
+                "area_wkt": shapely.to_wkt(self.area, rounding_precision=-1),
+                "evidence": np.asarray(self.evidence).round(3).tolist()}
 
     @classmethod
     def from_dict(cls, data: dict) -> "KnownMap":
-        return cls(shapely.from_wkt(data["free_wkt"]), shapely.from_wkt(data["area_wkt"]))
+        return cls(shapely.from_wkt(data["free_wkt"]), shapely.from_wkt(data["area_wkt"]),
+                   np.asarray(data.get("evidence", []), dtype=float).reshape(-1, 3))
 
     def blocked(self) -> shapely.Geometry:
         """Everything inside the known area that no view certified free."""
         return self.area.difference(self.free)
 
 
-def merge_view(known: KnownMap | None, center, horizon_m: float, sector_ranges_m, sector_deg: float) -> KnownMap:
-    """Add one view (its certified ranges around ``center``) to what is known."""
+def merge_view(known: KnownMap | None, center, horizon_m: float, sector_ranges_m, sector_deg: float,
+               evidence=None) -> KnownMap:
+    """Add one view (its certified ranges around ``center`` and its evidence) to what is known."""
     free = free_region(center, np.minimum(sector_ranges_m, horizon_m), sector_deg)
     disk = shapely.Point(center).buffer(horizon_m, quad_segs=DISK_SEGMENTS)
     free = free.intersection(disk)
+    seen = no_evidence() if evidence is None else np.asarray(evidence, dtype=float).reshape(-1, 3)
     if known is None:
-        return KnownMap(free, disk)
-    return KnownMap(shapely.union(known.free, free), shapely.union(known.area, disk))
+        return KnownMap(free, disk, thin_evidence(seen))
+    return KnownMap(shapely.union(known.free, free), shapely.union(known.area, disk),
+                    thin_evidence(np.vstack([known.evidence, seen])))
 
 
 def _polygons(geom) -> list[shapely.Polygon]:

@@ -3,8 +3,9 @@
 Each is a town in the scenario file form (``mapping.scenario``) where a UAV that always heads
 for the reachable point closest to the target stops in a local minimum: the exact shapes
 Bug1 (Lumelsky and Stepanov 1987) was made for. All walls are 30 m tall (the UAV flies at
-15 m), 10-15 m thick; rho is 10 m and the horizon 150 m, as in the default town. The start is
-the origin; the target is given in the local frame (m) and written as lat/lon.
+15 m), 10-14 m thick, each a polygon building; rho is 10 m and the horizon 150 m, as in the
+default town. The start is the origin; the target is given in the local frame (m) and
+written as lat/lon.
 
 - ``u_open_away``: a U whose open side faces away from the UAV, the target inside it;
 - ``long_wall``: one straight wall of 420 m across the line to the target (almost three
@@ -30,10 +31,14 @@ def _lat_lon(x: float, y: float) -> dict:
     return {"lat": lat, "lon": lon}
 
 
-def _box(x0: float, y0: float, x1: float, y1: float, height: float = WALL_HEIGHT) -> dict:
-    """An axis-aligned wall block [x0, x1] x [y0, y1] (m) in the scenario's rectangle form."""
-    return {"center": [(x0 + x1) / 2, (y0 + y1) / 2], "width": abs(x1 - x0), "length": abs(y1 - y0),
-            "angle_deg": 0.0, "height": height}
+def _wall(points, thickness: float, height: float = WALL_HEIGHT) -> dict:
+    """A wall along the polyline ``points`` (m), ``thickness`` wide, as one polygon building
+    (flat ends, mitred corners: one colour, no faces shared between buildings)."""
+    import shapely
+
+    poly = shapely.LineString(points).buffer(thickness / 2, cap_style="flat", join_style="mitre")
+    ring = [[round(x, 3), round(y, 3)] for x, y in list(poly.exterior.coords)[:-1]]
+    return {"polygon": ring, "height": height}
 
 
 def _scenario(name: str, description: str, target_xy, buildings: list[dict], **extra) -> dict:
@@ -44,49 +49,42 @@ def _scenario(name: str, description: str, target_xy, buildings: list[dict], **e
 
 def u_open_away() -> dict:
     """Back wall 200 m across the way at x = 150, arms 200 m long going away, target inside."""
-    t = 15.0
-    walls = [_box(150, -100, 150 + t, 100), _box(150, 100 - t, 350, 100), _box(150, -100, 350, -100 + t)]
+    walls = [_wall([(350, 95), (155, 95), (155, -95), (350, -95)], 10.0)]
     return _scenario("u_open_away", "a U open away from the UAV, the target inside it", (230.0, 0.0), walls)
 
 
 def long_wall() -> dict:
     """A 420 m wall across the line to the target; the target 200 m behind it."""
     return _scenario("long_wall", "one wall of 420 m across the way, a way round both ends", (420.0, 10.0),
-                     [_box(200, -210, 215, 210)])
+                     [_wall([(207, -210), (207, 210)], 14.0)])
 
 
 def spiral() -> dict:
-    """A square spiral: walls 10 m thick, corridors 45 m; its mouth faces the UAV's west."""
+    """A square spiral of walls 10 m thick, corridors 45 m wide: its mouth at the south-west
+    corner opens south; the way goes north, east, south, then west under the inner wall's end
+    into the centre, where the target is."""
     t, c = 10.0, 45.0
-    x0 = 120.0  # the spiral's west edge
-    walls = [
-        _box(x0, -150, x0 + t, 150),  # outer west wall
-        _box(x0, 150 - t, x0 + 300, 150),  # outer north
-        _box(x0 + 300 - t, -150, x0 + 300, 150),  # outer east
-        _box(x0 + t + c, -150, x0 + 300, -150 + t),  # outer south, open at its west end: the mouth
-        _box(x0 + t + c, -150 + t, x0 + t + c + t, 150 - t - c),  # inner west
-        _box(x0 + t + c, 150 - t - c - t, x0 + 300 - t - c, 150 - t - c),  # inner north
-        _box(x0 + 300 - t - c - t, -150 + t + c, x0 + 300 - t - c, 150 - t - c),  # inner east
-    ]
-    centre = (x0 + t + c + t + 40.0, -10.0)
-    return _scenario("spiral", "a square spiral of walls, the target near its centre", centre, walls)
+    x0, y0, x1, y1 = 125.0, -145.0, 415.0, 145.0  # the outer walls' centre lines
+    d = t + c  # from one wall's centre line to the next
+    outer = [(x0, y0 - t / 2), (x0, y1), (x1, y1), (x1, y0), (x0 + d, y0)]
+    inner = [(x0 + d, y0), (x0 + d, y1 - d), (x1 - d, y1 - d), (x1 - d, y0 + d)]
+    return _scenario("spiral", "a square spiral of walls, the target at its centre", (x0 + d + 60.0, 0.0),
+                     [_wall(outer, t), _wall(inner, t)])
 
 
 def dead_end() -> dict:
-    """Two long blocks making a street toward the target, closed by a block at its end."""
-    walls = [_box(60, 22.5, 360, 90), _box(60, -90, 360, -22.5), _box(360, -90, 390, 90)]
-    return _scenario("dead_end", "a dead-end street pointing at the target", (520.0, 0.0), walls)
+    """A street 45 m wide toward the target, closed at its far end: one U-shaped block."""
+    block = _wall([(60, 56), (375, 56), (375, -56), (60, -56)], 67.0)
+    return _scenario("dead_end", "a dead-end street pointing at the target", (540.0, 0.0), [block])
 
 
 def _courtyard(gap: float) -> list[dict]:
-    """A 220 m square courtyard at x = 200 .. 420, walls 12 m thick; a gap in its east wall."""
-    x0, x1, y0, y1, t = 200.0, 420.0, -110.0, 110.0, 12.0
-    walls = [_box(x0, y0, x0 + t, y1), _box(x0, y1 - t, x1, y1), _box(x0, y0, x1, y0 + t)]
-    if gap > 0:
-        walls += [_box(x1 - t, y0, x1, -gap / 2), _box(x1 - t, gap / 2, x1, y1)]
-    else:
-        walls.append(_box(x1 - t, y0, x1, y1))
-    return walls
+    """A 220 m square courtyard (wall centre lines x 206 .. 414, y -104 .. 104), walls 12 m
+    thick, as two U-shaped halves; with ``gap`` (m), an opening in the middle of its east wall."""
+    x0, x1, y0, y1, t = 206.0, 414.0, -104.0, 104.0, 12.0
+    north = [(x1, gap / 2), (x1, y1), (x0, y1), (x0, 0.0)]
+    south = [(x0, 0.0), (x0, y0), (x1, y0), (x1, -gap / 2)]
+    return [_wall(north, t), _wall(south, t)]
 
 
 def courtyard_gap() -> dict:

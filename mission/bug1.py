@@ -1,73 +1,122 @@
-"""The temporary target of paper section III, step 3 (after the Bug1 algorithm).
+"""Bug1 (Lumelsky and Stepanov, Algorithmica 1987) for a UAV that sees only to its horizon.
 
-If the actual target is known free and reachable with rho to spare, it is the target.
-Otherwise: with nothing in the way, the temporary target is the reachable point closest to
-the target; with an obstacle in the way, the closest point to the target among the points rho
-away from that obstacle's contour. Both are the point of the *reachable region* closest to the
-target, where the reachable region is the certified free space shrunk by rho (its edge is
-exactly the points rho away from the obstacles' and the known area's contours), taken in the
-piece that holds the UAV.
+Move toward the target; on meeting an obstacle, go all the way round it, remembering the
+point of its boundary closest to the target; go back to that point and leave toward the
+target from there. If the way toward the target is blocked again at that leave point, Bug1
+says the target is unreachable (here the no-path proof, ``mission.no_path``, must confirm it
+from the walls seen before the mission says so).
+
+For this UAV the "boundary" is the rho-contour of what is not certified free: the edge of
+the reachable region (``mission.targets.reachable_region``), which keeps rho from every
+obstacle and from the edge of the known area. Each iteration the temporary target walks
+along that contour (obstacle on the right) from the UAV's position, as far as the known map
+allows: it stops where the contour meets the edge of the known area (the next capture will
+show more of the obstacle), after ``STEP_HORIZONS`` horizons, or when the lap is done. The
+state (mode, hit point, closest point so far, distance travelled along the contour) is an
+input and an output of the ``choose_target`` stage, so a replay is exact.
+
+One deliberate shortcut, which keeps Bug1 complete: whenever the target itself lies in the
+reachable region, the UAV goes there (Bug1 proper would finish the lap first and then leave
+from the closest point, which would be the target).
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import enum
+import math
+from dataclasses import dataclass, replace
 
 import numpy as np
 import shapely
-from shapely.ops import nearest_points
+from shapely.geometry.polygon import orient
 
-from mapping.known_map import KnownMap
+from mapping.codec import Codec
+from mission.targets import MARGIN
 
-MARGIN = 1.01  # the offset is drawn with chords, which cut inside its arcs by < 0.2 %: keep 1 % spare
+STEP_HORIZONS = 0.6  # the farthest a follow step walks along the contour, in horizons
+WALK_SAMPLE_M = 1.0
+LAP_MIN_RHO = 6.0  # a lap counts only after this many rho travelled along the contour
+LAP_CLOSE_RHO = 1.5  # ... and when the walk comes back within this many rho of the hit point
+FRONTIER_SLACK_M = 1.0
+
+
+class Bug1Mode(str, enum.Enum):
+    TOWARD = "toward"  # motion to the target
+    FOLLOW = "follow"  # round the obstacle met
+    RETURN = "return"  # back to the closest point, to leave from there
+    LEAVE = "leave"  # at the closest point: one more try toward the target
 
 
 @dataclass(frozen=True)
-class Target:
-    """Where to go this iteration (m) and why: ``target`` (the real one) or ``temporary``."""
+class Bug1State(Codec):
+    """Bug1's memory (m): where the obstacle was met, the contour's point closest to the
+    target so far, and how far the UAV has gone round."""
 
-    point: tuple[float, float]
-    kind: str
-    distance_to_target_m: float
-
-    def to_dict(self) -> dict:
-        return {"point": list(self.point), "kind": self.kind, "distance_to_target_m": self.distance_to_target_m}
-
-    @classmethod
-    def from_dict(cls, data: dict) -> "Target":
-        return cls(tuple(data["point"]), data["kind"], data["distance_to_target_m"])
+    mode: Bug1Mode = Bug1Mode.TOWARD
+    hit: tuple[float, float] | None = None
+    closest: tuple[float, float] | None = None
+    closest_distance_m: float | None = None
+    travelled_m: float = 0.0
+    laps: int = 0
 
 
-class NoReachableRegion(ValueError):
-    """The UAV's position keeps less than rho from what it knows: it cannot move safely."""
-
-
-def reachable_region(known: KnownMap, position, rho: float) -> shapely.Geometry:
-    """The piece of the rho-shrunk free space that holds (or is nearest to) the UAV."""
-    shrunk = known.free.buffer(-rho * MARGIN, quad_segs=16)
-    pieces = [p for p in getattr(shrunk, "geoms", [shrunk]) if not p.is_empty]
-    if not pieces:
-        raise NoReachableRegion(f"no point of the known free space keeps rho = {rho:g} m from every obstacle")
+def contour_near(region: shapely.Geometry, position) -> shapely.LinearRing:
+    """The reachable region's boundary ring nearest to ``position``, oriented so that walking
+    along it keeps the region on the left and the obstacle on the right."""
+    poly = orient(region, 1.0)
+    rings = [poly.exterior, *poly.interiors]
     here = shapely.Point(position)
-    return min(pieces, key=lambda p: p.distance(here))
+    return min(rings, key=lambda r: r.distance(here))
 
 
-def choose_target(known: KnownMap, position, target, rho: float) -> Target:
-    """The paper's step 3: the real target if reachable, else the closest reachable point to it."""
-    region = reachable_region(known, position, rho)
-    goal = shapely.Point(target)
-    if region.covers(goal):
-        return Target((float(target[0]), float(target[1])), "target", 0.0)
-    point = nearest_points(region, goal)[0]
-    return Target((float(point.x), float(point.y)), "temporary", float(point.distance(goal)))
+@dataclass(frozen=True)
+class Walk:
+    """A walk along the contour: where it stopped (m), how far it went, and why."""
+
+    stop: tuple[float, float]
+    walked_m: float
+    closest: tuple[float, float]
+    closest_distance_m: float
+    lap_done: bool
+    why: str
 
 
-def closest_reachable_target(problem, target) -> Target:
-    """Fallback when the graph cannot reach the Bug1 point: its reachable vertex closest to the
-    real ``target`` (``problem`` holds the map, the UAV's position as start, the Bug1 point as goal)."""
-    from planning.planner import reachable_points
+def walk_contour(region, area_edge, position, target, rho: float, margin_m: float, horizon_m: float,
+                 state: Bug1State) -> Walk:
+    """Walk the contour from the UAV's projection on it, obstacle on the right."""
+    ring = contour_near(region, position)
+    length = ring.length
+    s0 = ring.project(shapely.Point(position))
+    limit = min(STEP_HORIZONS * horizon_m, length)
+    s = np.arange(0.0, limit + WALK_SAMPLE_M / 2, WALK_SAMPLE_M)
+    pts = shapely.get_coordinates(shapely.line_interpolate_point(ring, (s0 + s) % length))
+    frontier = shapely.distance(area_edge, shapely.points(pts)) <= rho * MARGIN + margin_m + FRONTIER_SLACK_M
+    dist = np.hypot(pts[:, 0] - target[0], pts[:, 1] - target[1])
+    hit = np.asarray(state.hit if state.hit is not None else position)
+    back = (state.travelled_m + s >= LAP_MIN_RHO * rho) & (np.hypot(*(pts - hit).T) <= LAP_CLOSE_RHO * rho)
+    stop, why = len(s) - 1, f"walked {limit:.0f} m"
+    events = [(int(np.argmax(back)), "back at the hit point: lap done") if back.any() else None,
+              (int(np.argmax(frontier[1:])) + 1, "the contour leaves the known map") if frontier[1:].any() else None]
+    for e in sorted([e for e in events if e is not None]):
+        stop, why = e
+        break
+    best = int(np.argmin(dist[: stop + 1]))
+    return Walk(tuple(map(float, pts[stop])), float(s[stop]), tuple(map(float, pts[best])), float(dist[best]),
+                why.startswith("back"), why)
 
-    pts = reachable_points(problem)
-    d = np.hypot(pts[:, 0] - target[0], pts[:, 1] - target[1])
-    best = int(np.argmin(d))
-    return Target((float(pts[best, 0]), float(pts[best, 1])), "temporary (reachable vertex)", float(d[best]))
+
+def after_walk(state: Bug1State, walk: Walk) -> Bug1State:
+    """The state once the UAV goes to ``walk.stop``."""
+    closest, d = state.closest, state.closest_distance_m
+    if d is None or walk.closest_distance_m < d:
+        closest, d = walk.closest, walk.closest_distance_m
+    mode = Bug1Mode.RETURN if walk.lap_done else Bug1Mode.FOLLOW
+    return replace(state, mode=mode, closest=closest, closest_distance_m=d,
+                   travelled_m=state.travelled_m + walk.walked_m, laps=state.laps + int(walk.lap_done))
+
+
+def hit_state(state: Bug1State, position, target) -> Bug1State:
+    """Meeting an obstacle: remember where, start going round."""
+    p = (float(position[0]), float(position[1]))
+    return replace(state, mode=Bug1Mode.FOLLOW, hit=p, closest=p, closest_distance_m=math.dist(p, target),
+                   travelled_m=0.0)

@@ -1,35 +1,56 @@
-"""The mission of paper section III, steps 1-7, as a state machine over the stages.
+"""The mission of paper section III, steps 1-7, as a sequence of named steps over the stages.
 
-``run_mission(scenario, run)`` drives the stages through ``run(name, input) -> output``,
-which the orchestrator (``pipeline.mission_run``) provides to record every call; the loop
-itself does no I/O. Each iteration: capture and extract at the current pose, merge into the
-known map, choose the temporary target (Bug1), check the energy on the straight distance,
-plan, check the energy again on the planned length, fly; the UAV's real position after the
-leg is the next pose. It ends when the target is reached, or for a stated reason:
+``run_mission(scenario, run, ...)`` drives the stages through ``run(stage_name, input) ->
+output``, which the orchestrator (``pipeline.mission_run``) provides to record every call;
+the loop itself does no I/O. Each iteration (``Mission.iterate``):
 
-- ``energy``: the leg there and the way home no longer fit; the UAV flies home along the way
-  it came (a route known to be safe) before it would start a leg it could not finish;
-- ``no_path``: nothing in the known map joins the UAV to its temporary target;
-- ``stuck``: the same temporary target again without getting closer;
-- ``iteration_limit``.
+1. ``look``: capture and extract at the current pose, merge into the known map;
+2. ``choose``: the temporary target by the strategy (``mission.navigation``), or a stop;
+3. ``check the energy`` on the straight distance there plus the straight way home;
+4. ``plan``: from the UAV (out of rho first, by the shortest way, if a leg ended a little
+   inside it: ``escape``) to the temporary target in the certified map; where the paper's
+   graph cannot reach it, its reachable vertex closest to the target;
+5. the way home from there: planned in the certified map, or back along the route flown if
+   that is shorter; ``check the energy`` for the leg and that way home;
+6. ``fly``; the UAV's real position after the leg is the next pose.
+
+It ends (``Outcome``) ``reached``; ``energy`` (the next leg and the way home no longer fit:
+the UAV flies home first, by the shorter of the planned way and the route flown);
+``no_path`` (proven from the walls seen); ``unresolved`` (no way found, none proven closed:
+the reason says why); or ``iteration_limit``.
 """
 
 from __future__ import annotations
 
+import enum
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 
-from mapping.known_map import planning_map
+from mapping.known_map import KnownMap, planning_map
 from mapping.scenario import Scenario
 from mapping.world_file import PlanningProblem
-from mission.bug1 import NoReachableRegion
+from mission.energy import EnergyInput
 from mission.flight import Disturbances, FlightInput
-from mission.stages import CaptureInput, EnergyInput, ExtractInput, FlyInput, MapInput, ReachableInput, TargetInput
+from mission.navigation import NavigationState, Strategy, TargetInput, Verdict
+from mission.stages import CaptureInput, ExtractInput, FlyInput, MapInput, ReachableInput, StageName
+from mission.targets import EscapeInput, Target, TargetKind
 from perception.camera import Camera
 from perception.extract import ExtractionSettings
-from planning.errors import NoPathError, PlanningError
+from planning.errors import NoPathError, PlanningError, StartTooCloseError
 
 REACHED_M = 1.0  # the UAV is at the target when it stops this close, plus 3 sigma of its GNSS error
+TRACKING_MARGIN_M = 1.0  # kept beyond rho at a temporary target, plus 3 sigma GNSS
+TURN_ERROR_RHO = 0.5  # with the turn profile, V slows so that the tracking error stays under rho / 2
+HOME_SEED = 10_000  # the flight home draws its noise from seed + HOME_SEED
+
+
+class Outcome(str, enum.Enum):
+    RUNNING = "running"
+    REACHED = "reached"
+    ENERGY = "energy"
+    NO_PATH = "no_path"
+    UNRESOLVED = "unresolved"
+    ITERATION_LIMIT = "iteration_limit"
 
 
 def arrival_tolerance(scenario: Scenario) -> float:
@@ -37,12 +58,18 @@ def arrival_tolerance(scenario: Scenario) -> float:
     return REACHED_M + 3 * scenario.noise.gnss_sigma_m
 
 
+def capture_seed(scenario: Scenario, iteration: int) -> int:
+    """The photos' noise seed of an iteration: distinct per iteration and per scenario seed."""
+    return scenario.seed * 1000 + iteration
+
+
 @dataclass
 class MissionSummary:
     """What happened (SI units); ``iterations`` counts the captures."""
 
-    outcome: str = "running"
+    outcome: Outcome = Outcome.RUNNING
     reason: str = ""
+    strategy: Strategy = Strategy.FREE_SPACE
     iterations: int = 0
     distance_m: float = 0.0
     energy_used_j: float = 0.0
@@ -50,102 +77,207 @@ class MissionSummary:
     min_clearance_m: float = math.inf
     max_tracking_error_m: float = 0.0
     position: tuple[float, float] = (0.0, 0.0)
+    escapes: int = 0
     temporary_targets: list = field(default_factory=list)
+    target_kinds: list = field(default_factory=list)
     planned_paths: list = field(default_factory=list)
     flown_tracks: list = field(default_factory=list)
+    known: KnownMap | None = None  # the map at the end (for plots; not in to_dict)
 
     def to_dict(self) -> dict:
-        d = asdict(self)
+        d = {k: v for k, v in self.__dict__.items() if k != "known"}
+        d["outcome"], d["strategy"] = self.outcome.value, self.strategy.value
         d["position"] = list(self.position)
         if not math.isfinite(d["min_clearance_m"]):
             d["min_clearance_m"] = None
         return d
 
 
-def run_mission(scenario: Scenario, run, *, max_iterations: int = 30, turn_profile: bool = False) -> MissionSummary:
-    """Fly the scenario's mission; ``run(stage_name, input)`` executes (and records) a stage."""
-    cam = Camera.of_settings(scenario.camera)
-    settings = ExtractionSettings.for_noise(scenario.noise)
-    truth = scenario.world.obstacles(scenario.altitude)
-    target = scenario.target
-    s = MissionSummary(energy_left_j=scenario.battery_j, position=tuple(scenario.start))
-    route = [tuple(scenario.start)]  # the way flown, planned vertices: the known-safe way home
-    route_m = 0.0
-    known = None
+class Mission:
+    """One mission's state; each method is a named step of the loop (``run_mission``)."""
 
-    def fly_path(path, iteration_seed):
-        noise = Disturbances(wind=scenario.wind, gnss_sigma=scenario.noise.gnss_sigma_m, seed=iteration_seed)
-        report = run("fly", FlyInput(FlightInput(tuple(map(tuple, path)), scenario.speed, disturbances=noise), truth))
+    def __init__(self, scenario: Scenario, run, strategy: Strategy, turn_profile: bool):
+        self.sc, self.run, self.turn_profile = scenario, run, turn_profile
+        self.camera = Camera.of_settings(scenario.camera)
+        self.settings = ExtractionSettings.for_noise(scenario.noise)
+        self.truth = scenario.world.obstacles(scenario.altitude)
+        self.target = scenario.target
+        self.s = MissionSummary(strategy=strategy, energy_left_j=scenario.battery_j, position=tuple(scenario.start))
+        self.route = [tuple(scenario.start)]  # the way flown (planned vertices): known safe
+        self.route_m = 0.0
+        self.known: KnownMap | None = None
+        self.state = NavigationState(strategy)
+
+    # -- endings -------------------------------------------------------------------------------
+    def end(self, outcome: Outcome, reason: str) -> None:
+        self.s.outcome, self.s.reason = outcome, reason
+        self.s.known = self.known
+
+    @property
+    def done(self) -> bool:
+        return self.s.outcome != Outcome.RUNNING
+
+    # -- the steps -----------------------------------------------------------------------------
+    def look(self) -> None:
+        """Paper step 2 and the map: photograph on the spot, extract, merge."""
+        sc, k = self.sc, self.s.iterations
+        photos = self.run(StageName.CAPTURE, CaptureInput(sc.world, self.s.position, sc.altitude, self.camera,
+                                                          sc.camera.photos, sc.noise.pixel_sigma,
+                                                          capture_seed(sc, k), sc.horizon + 50))
+        extraction = self.run(StageName.EXTRACT, ExtractInput(photos, self.camera, sc.horizon, self.settings))
+        self.known = self.run(StageName.BUILD_MAP, MapInput(self.known, extraction))
+
+    def margin_m(self) -> float:
+        """Kept beyond rho at a temporary target: the worst tracking error so far, at least
+        ``TRACKING_MARGIN_M``, plus 3 sigma of GNSS."""
+        return max(TRACKING_MARGIN_M, self.s.max_tracking_error_m) + 3 * self.sc.noise.gnss_sigma_m
+
+    def choose(self) -> Target | None:
+        """Paper step 3, by the strategy; None when the mission must stop (and why)."""
+        choice = self.run(StageName.CHOOSE_TARGET, TargetInput(self.known, self.s.position, self.target, self.sc.rho,
+                                                               self.margin_m(), self.sc.horizon, self.state))
+        self.state = choice.state
+        if choice.verdict == Verdict.NO_PATH:
+            self.end(Outcome.NO_PATH, choice.reason)
+            return None
+        if choice.verdict == Verdict.UNRESOLVED:
+            self.end(Outcome.UNRESOLVED, choice.reason)
+            return None
+        self.s.temporary_targets.append(list(choice.target.point))
+        self.s.target_kinds.append(choice.target.kind.value)
+        return choice.target
+
+    def energy_allows(self, leg_m: float, home_m: float) -> bool:
+        """Paper step 4: go iff the leg and the way home from its end fit in what is left."""
+        verdict = self.run(StageName.CHECK_ENERGY, EnergyInput(self.s.energy_left_j, leg_m, home_m,
+                                                               self.sc.energy_per_m))
+        if not verdict.go:
+            self.go_home(verdict.reason)
+        return verdict.go
+
+    def problem(self, start, goal) -> PlanningProblem:
+        return PlanningProblem(planning_map(self.known, self.s.position), tuple(start), tuple(goal), self.sc.rho,
+                               self.sc.speed)
+
+    def start_point(self) -> tuple[tuple[float, float], list]:
+        """Where to plan from, and the straight way out first when the UAV stands inside rho."""
+        here = tuple(self.s.position)
+        problem = self.problem(here, here)
+        from planning.planner import check_endpoints
+
+        try:
+            check_endpoints(problem)
+            return here, []
+        except StartTooCloseError:
+            out = self.run(StageName.ESCAPE, EscapeInput(self.known, here, self.sc.rho))
+            self.s.escapes += 1
+            return out.point, [here]
+        except PlanningError:
+            return here, []
+
+    def plan(self, goal: Target):
+        """Paper step 5 (the leg, planned in the certified map); (path, goal) or None."""
+        start, lead = self.start_point()
+        problem = self.problem(start, goal.point)
+        try:
+            result = self.run(StageName.PLAN, problem)
+        except NoPathError:
+            # the point lies where the interest-point graph cannot go (a passage barely wider than
+            # 2 rho): take the graph's reachable vertex closest to the target instead
+            goal = self.run(StageName.REACHABLE_TARGET, ReachableInput(problem, self.target))
+            self.s.temporary_targets[-1], self.s.target_kinds[-1] = list(goal.point), goal.kind.value
+            if math.dist(goal.point, start) < REACHED_M:
+                self.end(Outcome.UNRESOLVED, "the interest-point graph reaches no point closer to the target")
+                return None
+            try:
+                result = self.run(StageName.PLAN, PlanningProblem(problem.obstacle_map, start, goal.point,
+                                                                  self.sc.rho, self.sc.speed))
+            except PlanningError as e:
+                self.end(Outcome.UNRESOLVED, f"cannot plan to the temporary target: {e}")
+                return None
+        except PlanningError as e:
+            self.end(Outcome.UNRESOLVED, f"cannot plan to the temporary target: {e}")
+            return None
+        path = [*lead, *result.path]
+        length = result.length_m + (math.dist(lead[0], start) if lead else 0.0)
+        return path, length, goal
+
+    def way_home_m(self, frm, leg_m: float) -> tuple[float, list | None]:
+        """The way home from ``frm`` (the leg's end): planned in the certified map, or the
+        leg back and the route flown, whichever is shorter; (length m, planned path or None)."""
+        back = leg_m + self.route_m
+        if math.dist(frm, self.sc.start) < REACHED_M:
+            return 0.0, None
+        try:
+            home = self.run(StageName.PLAN, self.problem(frm, self.sc.start))
+        except PlanningError:
+            return back, None
+        return (home.length_m, list(home.path)) if home.length_m < back else (back, None)
+
+    def fly(self, path, seed: int) -> None:
+        """Paper step 6: fly the path; the real end position is the next pose."""
+        sc = self.sc
+        noise = Disturbances(wind=sc.wind, gnss_sigma=sc.noise.gnss_sigma_m, seed=seed)
+        turn = TURN_ERROR_RHO * sc.rho if self.turn_profile else None
+        report = self.run(StageName.FLY, FlyInput(FlightInput(tuple(map(tuple, path)), sc.speed, disturbances=noise),
+                                                  self.truth, turn))
+        s = self.s
         s.distance_m += report.length_m
-        s.energy_used_j += scenario.energy_per_m * report.length_m
-        s.energy_left_j = scenario.battery_j - s.energy_used_j
+        s.energy_used_j += sc.energy_per_m * report.length_m
+        s.energy_left_j = sc.battery_j - s.energy_used_j
         s.min_clearance_m = min(s.min_clearance_m, report.min_clearance_m)
         s.max_tracking_error_m = max(s.max_tracking_error_m, report.max_error_m)
         s.flown_tracks.append([list(p) for p in report.track])
         s.position = report.end
-        return report
 
-    def go_home(reason: str):
-        s.outcome, s.reason = "energy", reason
-        if len(route) > 1:
-            fly_path(list(reversed(route)), scenario.seed + 10_000)
+    def go_home(self, reason: str) -> None:
+        """Energy: home by the shorter of the planned way and the route flown, then stop."""
+        self.end(Outcome.ENERGY, reason)
+        if len(self.route) <= 1:
+            return
+        home_m, planned = self.way_home_m(self.s.position, 0.0)
+        path = planned if planned is not None else list(reversed(self.route))
+        if planned is None:
+            path[0] = tuple(self.s.position)
+        self.fly(path, self.sc.seed + HOME_SEED)
 
-    last_target, last_distance = None, math.inf
-    while True:
-        if s.iterations >= max_iterations:
-            s.outcome, s.reason = "iteration_limit", f"{max_iterations} iterations without reaching the target"
-            return s
-        s.iterations += 1
-        k = s.iterations
-        photos = run("capture", CaptureInput(scenario.world, s.position, scenario.altitude, cam, scenario.camera.photos,
-                                             scenario.noise.pixel_sigma, scenario.seed * 1000 + k, scenario.horizon + 50))
-        extraction = run("extract", ExtractInput(photos, cam, scenario.horizon, settings))
-        known = run("build_map", MapInput(known, extraction))
-        try:
-            goal = run("choose_target", TargetInput(known, s.position, target, scenario.rho))
-        except NoReachableRegion as e:
-            s.outcome, s.reason = "no_path", str(e)
-            return s
-        s.temporary_targets.append(list(goal.point))
-        progress = math.dist(s.position, target)
-        if last_target is not None and math.dist(goal.point, last_target) < REACHED_M and progress >= last_distance - REACHED_M:
-            s.outcome, s.reason = "stuck", f"the same temporary target {goal.point} again, no closer to the target"
-            return s
-        last_target, last_distance = goal.point, progress
-        verdict = run("check_energy", EnergyInput(s.energy_left_j, math.dist(s.position, goal.point), route_m,
-                                                  scenario.energy_per_m))
-        if not verdict.go:
-            go_home(verdict.reason)
-            return s
-        problem = PlanningProblem(planning_map(known, s.position), tuple(s.position), goal.point, scenario.rho,
-                                  scenario.speed)
-        try:
-            result = run("plan", problem)
-        except NoPathError:
-            # the Bug1 point lies where the interest-point graph cannot go (a passage barely
-            # wider than 2 rho): take the graph's reachable vertex closest to the target instead
-            goal = run("reachable_target", ReachableInput(problem, target))
-            s.temporary_targets[-1] = list(goal.point)
-            if math.dist(goal.point, s.position) < REACHED_M:
-                s.outcome, s.reason = "no_path", "no point reachable from here is closer to the target"
-                return s
-            problem = PlanningProblem(problem.obstacle_map, problem.start, goal.point, scenario.rho, scenario.speed)
-            try:
-                result = run("plan", problem)
-            except PlanningError as e:
-                s.outcome, s.reason = "no_path", str(e)
-                return s
-        except PlanningError as e:
-            s.outcome, s.reason = "no_path", str(e)
-            return s
-        verdict = run("check_energy", EnergyInput(s.energy_left_j, result.length_m, route_m, scenario.energy_per_m))
-        if not verdict.go:
-            go_home(verdict.reason)
-            return s
-        s.planned_paths.append([list(p) for p in result.path])
-        fly_path(result.path, scenario.seed + k)
-        route.extend(tuple(p) for p in result.path[1:])
-        route_m += result.length_m
-        if goal.kind == "target" and math.dist(s.position, target) <= arrival_tolerance(scenario):
-            s.outcome, s.reason = "reached", f"at the target after {k} iterations"
-            return s
+    def iterate(self) -> None:
+        """One capture, one decision, one leg."""
+        self.s.iterations += 1
+        self.look()
+        goal = self.choose()
+        if goal is None:
+            return
+        straight_home = math.dist(goal.point, self.sc.start)
+        if not self.energy_allows(math.dist(self.s.position, goal.point), straight_home):
+            return
+        planned = self.plan(goal)
+        if planned is None:
+            return
+        path, length, goal = planned
+        home_m, _ = self.way_home_m(goal.point, length)
+        if not self.energy_allows(length, home_m):
+            return
+        self.s.planned_paths.append([list(p) for p in path])
+        self.fly(path, self.sc.seed + self.s.iterations)
+        self.route.extend(tuple(p) for p in path[1:])
+        self.route_m += length
+        if goal.kind == TargetKind.TARGET and math.dist(self.s.position, self.target) <= arrival_tolerance(self.sc):
+            self.end(Outcome.REACHED, f"at the target after {self.s.iterations} iterations")
+
+
+def run_mission(scenario: Scenario, run, *, strategy: Strategy = Strategy.FREE_SPACE, max_iterations: int = 60,
+                turn_profile: bool = False) -> MissionSummary:
+    """Fly the scenario's mission; ``run(stage_name, input)`` executes (and records) a stage.
+
+    ``strategy`` picks the temporary target (``mission.navigation``); ``turn_profile`` flies
+    the turn speed profile (``mission.turn_speed``) instead of the paper's constant speed.
+    """
+    mission = Mission(scenario, run, Strategy(strategy), turn_profile)
+    while not mission.done:
+        if mission.s.iterations >= max_iterations:
+            mission.end(Outcome.ITERATION_LIMIT, f"{max_iterations} iterations without reaching the target")
+            break
+        mission.iterate()
+    mission.s.known = mission.known
+    return mission.s

@@ -1,9 +1,10 @@
-"""The mission's stages as pure functions of one serialisable input (DESIGN.md, data flow).
+"""The mission's stages as pure functions of one serialisable input (docs/ARCHITECTURE.md).
 
 Each stage is ``fn(input) -> output`` where both sides have ``to_dict`` / ``from_dict``, so the
 orchestrator (``pipeline.mission_run``) can record them to MCAP and ``uavplan replay`` can run
-any stage again from its recorded input and compare. No stage does I/O, reads a clock or
-global random state: seeds are inputs.
+any stage again from its recorded input and compare. No stage does I/O or reads global
+random state: seeds are inputs. ``STAGES`` maps each ``StageName`` to its ``Stage`` record;
+the mission loop, the recorder, replay and the command line take names from there.
 """
 
 from __future__ import annotations
@@ -11,7 +12,9 @@ from __future__ import annotations
 import base64
 import hashlib
 import math
-from dataclasses import asdict, dataclass
+import enum
+from dataclasses import asdict, dataclass, replace
+from typing import Callable
 
 import cv2
 import numpy as np
@@ -20,9 +23,11 @@ from mapping.known_map import KnownMap, merge_view
 from mapping.obstacle_map import ObstacleMap
 from mapping.world import World
 from mapping.world_file import PlanningProblem
-from mission.bug1 import Target, choose_target, closest_reachable_target
-from mission.energy import EnergyVerdict, check_energy
+from mission.energy import EnergyInput, EnergyVerdict, check_energy
 from mission.flight import FlightInput, clearance, fly
+from mission.navigation import TargetChoice, TargetInput, choose_target, closest_reachable_target
+from mission.targets import Escape, EscapeInput, Target, escape_point
+from mission.turn_speed import plan_turn_speeds
 from perception.camera import Camera
 from perception.extract import Extraction, ExtractionSettings, extract
 from perception.synthetic import Photo, capture
@@ -142,47 +147,22 @@ class MapInput:
 def build_map_stage(i: MapInput) -> KnownMap:
     """Merge the new view into what is known (union of certified free space)."""
     e = i.extraction
-    return merge_view(i.known, e.center, e.horizon_m, e.sector_ranges_m, e.sector_deg)
+    return merge_view(i.known, e.center, e.horizon_m, e.sector_ranges_m, e.sector_deg, e.evidence)
 
 
-@dataclass(frozen=True)
-class TargetInput:
-    known: KnownMap
-    position: tuple[float, float]
-    target: tuple[float, float]
-    rho: float
-
-    def to_dict(self) -> dict:
-        return {"known": self.known.to_dict(), "position": list(self.position), "target": list(self.target), "rho": self.rho}
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "TargetInput":
-        return cls(KnownMap.from_dict(d["known"]), tuple(d["position"]), tuple(d["target"]), d["rho"])
+def choose_target_stage(i: TargetInput) -> TargetChoice:
+    """Paper step 3: the temporary target by the mission's strategy (or a reasoned stop)."""
+    return choose_target(i)
 
 
-def choose_target_stage(i: TargetInput) -> Target:
-    """Paper step 3: the Bug1 temporary target."""
-    return choose_target(i.known, i.position, i.target, i.rho)
-
-
-@dataclass(frozen=True)
-class EnergyInput:
-    available_j: float
-    leg_m: float
-    home_route_m: float
-    energy_per_m: float
-
-    def to_dict(self) -> dict:
-        return asdict(self)
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "EnergyInput":
-        return cls(**d)
+def escape_stage(i: EscapeInput) -> Escape:
+    """The UAV ended a leg a little inside rho: the shortest way out to where it may plan from."""
+    return escape_point(i.known, i.position, i.rho)
 
 
 def check_energy_stage(i: EnergyInput) -> EnergyVerdict:
     """Paper step 4: enough to reach the temporary target and get back home?"""
-    return check_energy(i.available_j, i.leg_m, i.home_route_m, i.energy_per_m)
+    return check_energy(i.available_j, i.leg_m, i.home_m, i.energy_per_m)
 
 
 @dataclass(frozen=True)
@@ -199,7 +179,7 @@ class ReachableInput:
 
 
 def reachable_target_stage(i: ReachableInput) -> Target:
-    """When the graph cannot reach the Bug1 point: the reachable vertex closest to the target."""
+    """When the graph cannot reach the chosen point: the reachable vertex closest to the target."""
     return closest_reachable_target(i.problem, i.target)
 
 
@@ -212,13 +192,15 @@ def plan_stage(i: PlanningProblem) -> PlanResult:
 class FlyInput:
     flight: FlightInput
     obstacles: ObstacleMap  # the ground truth, to measure the UAV's own clearance
+    turn_error_m: float | None = None  # fly the turn speed profile with this error budget (m)
 
     def to_dict(self) -> dict:
-        return {"flight": self.flight.to_dict(), "obstacles": self.obstacles.to_dict()}
+        return {"flight": self.flight.to_dict(), "obstacles": self.obstacles.to_dict(),
+                "turn_error_m": self.turn_error_m}
 
     @classmethod
     def from_dict(cls, d: dict) -> "FlyInput":
-        return cls(FlightInput.from_dict(d["flight"]), ObstacleMap.from_dict(d["obstacles"]))
+        return cls(FlightInput.from_dict(d["flight"]), ObstacleMap.from_dict(d["obstacles"]), d.get("turn_error_m"))
 
 
 @dataclass(frozen=True)
@@ -248,8 +230,15 @@ class FlightReport:
 
 
 def fly_stage(i: FlyInput) -> FlightReport:
-    """Paper step 6: fly the path; the UAV's real position at the end is the next pose."""
-    tr = fly(i.flight)
+    """Paper step 6: fly the path; the UAV's real position at the end is the next pose. With
+    ``turn_error_m``, V slows before each vertex to the corner speed that keeps the tracking
+    error within it (``mission.turn_speed``: assumption 2 at sharp turns)."""
+    flight = i.flight
+    if i.turn_error_m is not None and len(flight.path) > 2:
+        profile = plan_turn_speeds(flight.path, flight.speed, i.turn_error_m, vehicle=flight.vehicle,
+                                   controller=flight.controller, dt=flight.dt).profile
+        flight = replace(flight, profile=profile)
+    tr = fly(flight)
     gap = clearance(tr, i.obstacles)
     step = max(1, int(round(0.5 / i.flight.dt)))
     track = tr.uav[::step].tolist() + [tr.uav[-1].tolist()]
@@ -258,15 +247,41 @@ def fly_stage(i: FlyInput) -> FlightReport:
                         gap.min_distance_m, gap.collision, tr.flight_time_s)
 
 
-STAGES = {
-    "capture": (capture_stage, CaptureInput, Photos),
-    "extract": (extract_stage, ExtractInput, Extraction),
-    "build_map": (build_map_stage, MapInput, KnownMap),
-    "choose_target": (choose_target_stage, TargetInput, Target),
-    "check_energy": (check_energy_stage, EnergyInput, EnergyVerdict),
-    "reachable_target": (reachable_target_stage, ReachableInput, Target),
-    "plan": (plan_stage, PlanningProblem, PlanResult),
-    "fly": (fly_stage, FlyInput, FlightReport),
-}
-"""name -> (function, input type, output type): the registry replay uses."""
+class StageName(str, enum.Enum):
+    """The stages, in the order an iteration calls them (``escape`` and ``reachable_target``
+    only when needed; ``plan`` also plans the way home)."""
 
+    CAPTURE = "capture"
+    EXTRACT = "extract"
+    BUILD_MAP = "build_map"
+    CHOOSE_TARGET = "choose_target"
+    CHECK_ENERGY = "check_energy"
+    ESCAPE = "escape"
+    PLAN = "plan"
+    REACHABLE_TARGET = "reachable_target"
+    FLY = "fly"
+
+
+@dataclass(frozen=True)
+class Stage:
+    """One stage: its pure function and the types of its input and output (both with
+    ``to_dict`` / ``from_dict``)."""
+
+    name: StageName
+    run: Callable
+    input_type: type
+    output_type: type
+
+
+STAGES = {s.name: s for s in (
+    Stage(StageName.CAPTURE, capture_stage, CaptureInput, Photos),
+    Stage(StageName.EXTRACT, extract_stage, ExtractInput, Extraction),
+    Stage(StageName.BUILD_MAP, build_map_stage, MapInput, KnownMap),
+    Stage(StageName.CHOOSE_TARGET, choose_target_stage, TargetInput, TargetChoice),
+    Stage(StageName.CHECK_ENERGY, check_energy_stage, EnergyInput, EnergyVerdict),
+    Stage(StageName.ESCAPE, escape_stage, EscapeInput, Escape),
+    Stage(StageName.PLAN, plan_stage, PlanningProblem, PlanResult),
+    Stage(StageName.REACHABLE_TARGET, reachable_target_stage, ReachableInput, Target),
+    Stage(StageName.FLY, fly_stage, FlyInput, FlightReport),
+)}
+"""StageName -> Stage: the registry the mission loop, the recorder and replay use."""

@@ -19,9 +19,9 @@ way up to above the horizon row. Then:
   next to the column, where the ground below a facade can lie beside it);
 - the facade reaches above the horizon row, i.e. above the flight altitude: a tall building
   (an obstacle), not a low one flown over. A roof-coloured pixel anywhere in the column
-  rejects it (a low building's roof is seen from above), and so does a change of colour or
-  shade in the facade run (``one_surface``): a low building seen at its corner, with a tall
-  one behind it and no roof between, shows two surfaces.
+  rejects it (a low building's roof is seen from above), and so does a change of colour in
+  the facade run (``one_colour``): a low building seen at its corner, with a tall one behind
+  it and no roof between, shows two colours (two faces of one building differ only in shade).
 
 The evidence is the midpoint of that range, with an uncertainty radius ``u`` (m) that covers
 half the range, the pixel's and the pose's azimuth error (3 sigma of heading) and 3 sigma of
@@ -29,10 +29,11 @@ GNSS: a true obstacle point lies within ``u`` of it. The proof then forbids only
 radius ``rho - u`` round it, which every rho-safe path must avoid.
 
 Assumption (stated, not provable from one column): a low building seen without its roof
-(thinner than a pixel, or passed at its corner) in front of a tall one of the same colour and
-the same shade would pass for the tall one. In the synthetic town that needs two buildings of
-one of six colours with walls facing the same way, one within a metre or so of the altitude
-or seen exactly at its corner; the tests measure how often evidence lands off a tall building.
+(thinner than a pixel, or passed at its corner) in front of a tall one of the same colour
+would pass for the tall one. In the synthetic town that needs two buildings of the same one of
+six colours (light and dark grey count as one), the low one within a metre or so of the
+altitude or seen exactly at its corner; the tests measure how often evidence lands off a tall
+building.
 """
 
 from __future__ import annotations
@@ -41,6 +42,7 @@ import math
 
 import numpy as np
 
+from mapping.known_map import thin_evidence
 from perception.camera import Camera, ground_point
 from perception.segment import facade_mask, ground_mask, roof_or_sky_mask
 
@@ -69,7 +71,7 @@ def column_evidence(rgb: np.ndarray, position, yaw: float, camera: Camera, setti
     bad_other = np.vstack([np.zeros((1, w), int), np.cumsum(roof_or_sky_mask(rgb), axis=0)])
     c, g, f = cols, v_g[cols], v_f[cols]
     keep = (bad_other[g, c] - bad_other[top, c]) == 0  # no roof nor sky from the top row to v_g - 1
-    keep &= one_surface(rgb, top, f, c, settings)
+    keep &= one_colour(rgb, top, f, c, settings)
     keep &= continuous(c, g, f, keep, w)
     c, g, f = c[keep], g[keep], f[keep]
     if len(c) == 0:
@@ -94,26 +96,31 @@ def column_evidence(rgb: np.ndarray, position, yaw: float, camera: Camera, setti
     return np.column_stack([x, y, radius])
 
 
-def one_surface(rgb: np.ndarray, top: int, v_f: np.ndarray, cols: np.ndarray, settings) -> np.ndarray:
-    """Per column in ``cols``: do rows ``top .. v_f`` show one surface (one colour, one shade)?
+def one_colour(rgb: np.ndarray, top: int, v_f: np.ndarray, cols: np.ndarray, settings) -> np.ndarray:
+    """Per column in ``cols``: do rows ``top .. v_f`` show one facade colour (any shade)?
 
     A low building seen at its corner can stand in the lower rows with a tall one behind it
-    in the upper rows and no roof between: two surfaces, and the ground contact belongs to the
-    low one. Every pixel must stay within ``max(12, 5.5 pixel sigma)`` grey levels (each
-    channel) of the mean of the run's three lowest rows.
+    in the upper rows and no roof between: two buildings, and the ground contact belongs to
+    the low one. The two faces at one building's corner differ in shade but not in colour
+    (the sun scales all three channels), so the test is on chromaticity, rgb / (r + g + b):
+    every pixel within ``CHROMA_TOLERANCE`` (plus 4 sigma of pixel noise) of the mean of the
+    run's three lowest rows.
     """
     if len(cols) == 0:
         return np.zeros(0, bool)
     sub = rgb[:, cols].astype(np.float32)  # (H, K, 3)
+    total = np.maximum(sub.sum(axis=2, keepdims=True), 1.0)
+    chroma = sub / total
     k = np.arange(len(cols))
-    ref = np.mean([sub[np.maximum(v_f - d, top), k] for d in range(3)], axis=0)  # (K, 3)
+    ref = np.mean([chroma[np.maximum(v_f - d, top), k] for d in range(3)], axis=0)  # (K, 3)
     rows = np.arange(rgb.shape[0])[:, None]
     inside = (rows >= top) & (rows <= v_f[None, :])
-    deviation = np.max(np.abs(sub - ref[None]), axis=2)
-    limit = max(12.0, 5.5 * getattr(settings, "pixel_sigma", 4.0))
+    deviation = np.max(np.abs(chroma - ref[None]), axis=2)
+    limit = CHROMA_TOLERANCE + 4 * getattr(settings, "pixel_sigma", 4.0) / total[..., 0]
     return ~np.any(inside & (deviation > limit), axis=0)
 
 
+CHROMA_TOLERANCE = 0.04
 NEIGHBOURS = 3  # columns each side that must continue the same wall
 
 
@@ -138,8 +145,9 @@ def continuous(cols: np.ndarray, v_g: np.ndarray, v_f: np.ndarray, ok: np.ndarra
 
 
 def capture_evidence(photos, camera: Camera, settings, horizon: float, rho: float | None = None) -> np.ndarray:
-    """Evidence (K, 3) of a whole capture within the horizon, thinned to one point per 0.5 m cell
-    (the least uncertain); points more uncertain than ``MAX_UNCERTAINTY_SHARE * rho`` dropped."""
+    """Evidence (K, 3) of a whole capture within the horizon, thinned to one point per 0.5 m
+    square (the least uncertain); with ``rho``, points more uncertain than
+    ``MAX_UNCERTAINTY_SHARE * rho`` are dropped."""
     parts = [column_evidence(p.rgb, p.position, p.yaw, camera, settings) for p in photos]
     ev = np.vstack(parts) if parts else np.zeros((0, 3))
     if len(ev) == 0:
@@ -149,15 +157,3 @@ def capture_evidence(photos, camera: Camera, settings, horizon: float, rho: floa
     if rho is not None:
         ev = ev[ev[:, 2] <= MAX_UNCERTAINTY_SHARE * rho]
     return thin_evidence(ev)
-
-
-def thin_evidence(ev: np.ndarray, cell: float = 0.5) -> np.ndarray:
-    """One point per ``cell`` (m) square, the one with the smallest uncertainty."""
-    if len(ev) == 0:
-        return np.zeros((0, 3))
-    key = np.floor(ev[:, :2] / cell).astype(np.int64)
-    order = np.lexsort((ev[:, 2], key[:, 1], key[:, 0]))
-    k = key[order]
-    first = np.ones(len(k), bool)
-    first[1:] = np.any(k[1:] != k[:-1], axis=1)
-    return np.round(ev[order][first], 3)

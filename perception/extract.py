@@ -13,20 +13,24 @@ neighbours within the heading uncertainty), less a margin for GNSS error and for
 corner poking between two rays. Everything else inside the horizon is blocked, and each
 sector's blocked part, out to the horizon, is covered by OpenCV's minimum-area rectangle of
 it: so the map's free space is free for certain, and the shadows behind what is seen are
-covered too. Nothing beyond the horizon is reported.
+covered too. Nothing beyond the horizon is reported. Beside the free space, the extraction
+carries the evidence of walls seen (``perception.evidence``), the only proof that a way is
+closed.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
 
 from mapping.errors import InputError
+from mapping.known_map import no_evidence
 from mapping.rectangle import Rectangle
 from perception.camera import Camera, ground_point
+from perception.evidence import capture_evidence
 from perception.segment import check_image, ground_mask
 from perception.synthetic import Photo
 
@@ -51,7 +55,7 @@ class ExtractionSettings:
                    pixel_sigma=noise.pixel_sigma)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Extraction:
     """Rectangles covering every possible obstacle position inside the horizon, and the
     certified free range per sector (m; the UAV at ``center``)."""
@@ -61,6 +65,7 @@ class Extraction:
     rectangles: tuple[Rectangle, ...]
     sector_ranges_m: tuple[float, ...]
     sector_deg: float
+    evidence: np.ndarray = field(default_factory=no_evidence)  # (K, 3) x, y, u: walls seen
 
     def free_share(self) -> float:
         """Share of the horizon disk certified free (sectors out to their ranges)."""
@@ -70,12 +75,14 @@ class Extraction:
     def to_dict(self) -> dict:
         return {"rectangles": [r.to_dict() for r in self.rectangles], "horizon_m": self.horizon_m,
                 "center": list(self.center), "sector_deg": self.sector_deg,
-                "sector_ranges_m": list(self.sector_ranges_m), "free_share": self.free_share()}
+                "sector_ranges_m": list(self.sector_ranges_m), "free_share": self.free_share(),
+                "evidence": np.asarray(self.evidence).round(3).tolist()}
 
     @classmethod
     def from_dict(cls, data: dict) -> "Extraction":
         return cls(tuple(data["center"]), data["horizon_m"], tuple(Rectangle.from_dict(r) for r in data["rectangles"]),
-                   tuple(data["sector_ranges_m"]), data["sector_deg"])
+                   tuple(data["sector_ranges_m"]), data["sector_deg"],
+                   np.asarray(data.get("evidence", []), dtype=float).reshape(-1, 3))
 
 
 def fine_bin_deg(camera: Camera, settings: ExtractionSettings) -> float:
@@ -147,4 +154,6 @@ def extract(photos: list[Photo], camera: Camera, horizon: float,
             a0 = math.radians(s * settings.sector_deg - 3 * settings.heading_sigma_deg)
             a1 = math.radians((s + 1) * settings.sector_deg + 3 * settings.heading_sigma_deg)
             rects.append(sector_rectangle(center, r, horizon + 3 * settings.gnss_sigma_m, a0, a1))
-    return Extraction(tuple(map(float, center)), float(horizon), tuple(rects), tuple(ranges), settings.sector_deg)
+    evidence = capture_evidence(photos, camera, settings, horizon)
+    return Extraction(tuple(map(float, center)), float(horizon), tuple(rects), tuple(ranges), settings.sector_deg,
+                      evidence)

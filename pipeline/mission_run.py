@@ -21,7 +21,8 @@ import shapely
 
 from mapping.scenario import Scenario
 from mission.mission_loop import MissionSummary, run_mission
-from mission.stages import STAGES
+from mission.navigation import Strategy
+from mission.stages import STAGES, StageName
 from pipeline.mcap_log import FOXGLOVE, MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
 
 
@@ -51,7 +52,8 @@ class Recorder:
         if self.log is not None:
             self.log.write(topic, schema_name, schema, message)
 
-    def __call__(self, name: str, stage_input):
+    def __call__(self, stage: StageName, stage_input):
+        name = StageName(stage).value
         if name == "capture":
             self.iteration += 1
         call = self.calls[(self.iteration, name)]
@@ -65,7 +67,7 @@ class Recorder:
         self._write(f"/stage/{name}/input", "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": data})
         t0 = time.perf_counter()
         try:
-            out = STAGES[name][0](stage_input)
+            out = STAGES[StageName(name)].run(stage_input)
         except Exception as e:
             self._write(f"/stage/{name}/output", "uavplan.StageRecord", STAGE_SCHEMA,
                         {**head, "error": {"type": type(e).__name__, "message": str(e)}})
@@ -130,8 +132,8 @@ class Recorder:
         self._write("/map/geojson", "foxglove.GeoJSON", FOXGLOVE["foxglove.GeoJSON"], {"geojson": json.dumps(fc)})
 
 
-def run_recorded(scenario: Scenario, raw_scenario: dict, log_path=None, *, max_iterations: int = 30,
-                 progress=print) -> tuple[MissionSummary, dict]:
+def run_recorded(scenario: Scenario, raw_scenario: dict, log_path=None, *, strategy: Strategy = Strategy.FREE_SPACE,
+                 max_iterations: int = 60, turn_profile: bool = False, progress=print) -> tuple[MissionSummary, dict]:
     """Fly the mission, recording to ``log_path`` (none if None); (summary, wall time per stage)."""
     log = MissionLog(log_path) if log_path else None
     rec = Recorder(scenario, log)
@@ -141,13 +143,14 @@ def run_recorded(scenario: Scenario, raw_scenario: dict, log_path=None, *, max_i
 
     def run(name, stage_input):
         out = rec(name, stage_input)
-        if name == "fly" and progress:
+        if name == StageName.FLY and progress:
             s = rec.iteration
             progress(f"iteration {s}: flew {out.length_m:.0f} m to ({out.end[0]:.1f}, {out.end[1]:.1f}), "
                      f"tracking error <= {out.max_error_m:.2f} m, clearance to buildings {out.min_clearance_m:.1f} m")
         return out
 
-    summary = run_mission(scenario, run, max_iterations=max_iterations)  # a crash leaves the log as it is
+    summary = run_mission(scenario, run, strategy=strategy, max_iterations=max_iterations,
+                          turn_profile=turn_profile)  # a crash leaves the log as it is
     wall = time.perf_counter() - t0
     timings = dict(rec.timings)
     timings["total"] = wall

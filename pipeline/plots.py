@@ -73,22 +73,57 @@ def save_figure(fig, ax, png, *, xlabel: str, ylabel: str, title: str, legend_si
     plt.close(fig)
 
 
+def _fill(ax, geom, **style) -> None:
+    """Fill a shapely (multi)polygon, holes left open."""
+    from matplotlib.patches import PathPatch
+    from matplotlib.path import Path as MplPath
+
+    for poly in getattr(geom, "geoms", [geom]):
+        if not isinstance(poly, shapely.Polygon) or poly.is_empty:
+            continue
+        rings = [np.asarray(poly.exterior.coords)] + [np.asarray(h.coords) for h in poly.interiors]
+        codes = np.concatenate([[MplPath.MOVETO] + [MplPath.LINETO] * (len(r) - 2) + [MplPath.CLOSEPOLY] for r in rings])
+        ax.add_patch(PathPatch(MplPath(np.vstack(rings), codes), **style))
+        style.pop("label", None)
+
+
+KIND_MARKERS = {"leave point": ("D", "#7b2cbf"), "boundary": ("^", "#c1121f"), "bug1 closest point": ("*", "#e85d04"),
+                "reachable vertex": ("s", "#555555")}
+
+
 def plot_mission(path_png, scenario, summary, title: str) -> None:
-    """The town (obstacles dark, low buildings light), temporary targets, planned and flown paths."""
-    fig, ax = plt.subplots(figsize=(11, 6), dpi=120)
+    """What the UAV knew and did: the certified free region (green) and the blocked part of the
+    known area (grey) as it knew them at the end, the walls seen (evidence, black dots), the
+    real town (tall buildings dark, low ones light), temporary targets by kind (Bug1's hit and
+    closest points marked), planned and flown paths."""
+    fig, ax = plt.subplots(figsize=(11, 7), dpi=120)
+    known = summary.known
+    if known is not None:
+        _fill(ax, known.area.difference(known.free), facecolor="#d9d9d9", edgecolor="none", zorder=0,
+              label="known, not certified free")
+        _fill(ax, known.free, facecolor="#d8f3dc", edgecolor="#95d5b2", linewidth=0.4, zorder=0,
+              label="certified free")
     for b in scenario.world.buildings:
         o = b.outline()
-        ax.fill(o[:, 0], o[:, 1], color="#3d5a80" if b.height >= scenario.altitude else "#c9d6e3", zorder=1)
+        ax.fill(o[:, 0], o[:, 1], color="#3d5a80" if b.height >= scenario.altitude else "#c9d6e3", zorder=1,
+                alpha=0.85)
+    if known is not None and len(known.evidence):
+        ax.plot(known.evidence[:, 0], known.evidence[:, 1], ".", color="black", markersize=1.0, zorder=2,
+                label="walls seen (evidence)")
     for i, path in enumerate(summary.planned_paths):
         p = np.asarray(path)
         ax.plot(p[:, 0], p[:, 1], "-", color="black", linewidth=1.0, zorder=3, label="planned" if i == 0 else None)
     for i, track in enumerate(summary.flown_tracks):
         t = np.asarray(track)
         ax.plot(t[:, 0], t[:, 1], "-", color="orange", linewidth=0.8, zorder=4, label="flown" if i == 0 else None)
-    if summary.temporary_targets:
-        tt = np.asarray(summary.temporary_targets)
-        ax.plot(tt[:, 0], tt[:, 1], "x", color="red", zorder=5, label="temporary targets")
+    kinds = list(getattr(summary, "target_kinds", [])) or ["temporary"] * len(summary.temporary_targets)
+    seen = set()
+    for point, kind in zip(summary.temporary_targets, kinds):
+        marker, colour = KIND_MARKERS.get(kind, ("x", "red"))
+        ax.plot(*point, marker, color=colour, markersize=5, zorder=5, label=kind if kind not in seen else None)
+        seen.add(kind)
     ax.plot(*scenario.start, "o", color="red", zorder=6, label="start")
     ax.plot(*scenario.target, "o", color="green", zorder=6, label="target")
     ax.set_aspect("equal")
+    ax.autoscale_view()
     save_figure(fig, ax, path_png, xlabel="east (m)", ylabel="north (m)", title=title, legend_size=7)

@@ -11,7 +11,7 @@ import json
 import math
 from dataclasses import dataclass
 
-from mission.stages import STAGES
+from mission.stages import STAGES, StageName
 from pipeline.mcap_log import read_log
 
 FLOAT_RTOL = 1e-9
@@ -54,13 +54,14 @@ class UnresolvedInput(ValueError):
 def _resolve(name: str, data: dict, inputs: dict, outputs: dict, rendered: dict | None = None):
     """The stage input object; extract's photos come from re-running the capture it names
     (``rendered`` caches captures already re-run in this replay)."""
-    fn, in_type, _ = STAGES[name]
+    in_type = STAGES[StageName(name)].input_type
     if name != "extract" or "photos_from" not in data:
         return in_type.from_dict(data)
     ref = (data["photos_from"]["iteration"], "capture", data["photos_from"]["call"])
     if ref not in inputs or ref not in outputs or "data" not in outputs[ref]:
         raise UnresolvedInput(f"extract's photos come from capture {ref[0]}/{ref[2]}, which the log lacks")
-    capture_fn, capture_in, _ = STAGES["capture"]
+    capture = STAGES[StageName.CAPTURE]
+    capture_fn, capture_in = capture.run, capture.input_type
     rendered = {} if rendered is None else rendered
     if ref not in rendered:
         rendered[ref] = capture_fn(capture_in.from_dict(inputs[ref]["data"]))
@@ -84,7 +85,7 @@ def replay(path, stage: str | None = None, iteration: int | None = None) -> tupl
         it, name, call = key
         if (stage and name != stage) or (iteration is not None and it != iteration):
             continue
-        fn, in_type, _ = STAGES[name]
+        fn = STAGES[StageName(name)].run
         if key not in outputs:
             rows.append(ReplayRow(name, it, call, False, math.nan, "no recorded output: the log ends here"))
             continue

@@ -1,0 +1,130 @@
+"""The free-space strategy: plan as if the unseen were free, fly only where it is certified.
+
+Koenig, Tovey and Smirnov ("Performance bounds for planning in unknown terrain", Artificial
+Intelligence 2003): plan the shortest way to the target on an *optimistic* map, where only
+what is known to be blocked is blocked, follow it as far as it is known to be safe, look
+again, plan again. Here the optimistic map forbids exactly what the no-path proof forbids
+(``mission.no_path``: disks of radius rho - u round the evidence of walls seen) plus the
+places given up (below); the flight itself is planned by the interest-point planner in the
+certified map (``mission.mission_loop``), so safety never rests on optimism.
+
+The optimistic way is planned twice over if need be: first keeping from each wall seen what
+a certified way would keep (rho, the tracking margin and ``SHORTFALL_M``, what the camera's
+margins cost next to a wall: ``flyable_keep_m``), so that the way runs where the certified
+region can follow it; only where no such way exists, keeping just what the proof forbids
+(``rho - u``), so that a narrower gap is still tried before anything is declared.
+
+The temporary target is where the optimistic path leaves the reachable region for the last
+time (``leave_point``): the farthest point along the optimistic way that the UAV can reach
+through certified space. When that point is no farther than ``PROGRESS_M`` from the UAV, the
+way beyond cannot be certified from here (over a roof just below the flight altitude, or a
+gap the camera's margins cannot open): the place just past it is *given up* (a disk of
+``GIVE_UP_RADIUS_RHO * rho``, kept in the mission's state) and the optimistic path is planned
+again. The optimistic path uses a raster (``OPTIMISTIC_CELL_M`` cells) and the compiled grid
+search of ``planning.grid_search``: the evidence is a cloud of points, and the path is only a
+guide, never flown.
+"""
+
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+import shapely
+
+from planning.grid_search import _grid_search
+
+OPTIMISTIC_CELL_M = 2.0
+MAX_CELLS = 4_000_000  # the raster's cell grows past this (very large scenes)
+GIVE_UP_RADIUS_RHO = 1.5
+SAMPLE_M = 1.0  # the optimistic path is read every metre
+SHORTFALL_M = 4.0  # how far short of a wall seen the certified free space ends, typically (m)
+
+
+def flyable_keep_m(rho: float, margin_m: float) -> float:
+    """What a way the certified region can follow keeps from a wall seen (m)."""
+    from mission.targets import MARGIN
+
+    return rho * MARGIN + margin_m + SHORTFALL_M
+
+
+def _raster(evidence: np.ndarray, zones, position, target, rho: float, keep_m: float | None = None):
+    """Blocked cells (ny, nx), origin (x0, y0) and cell (m) of the optimistic map: disks of
+    ``keep_m`` round every evidence point, or (None) of ``rho - u``, the proof's."""
+    ev = np.asarray(evidence, dtype=float).reshape(-1, 3)
+    ev = ev[ev[:, 2] < rho]
+    z = np.asarray(zones, dtype=float).reshape(-1, 2)
+    pts = np.vstack([ev[:, :2], z, [position, target]])
+    lo = pts.min(axis=0) - 4 * rho - 4 * OPTIMISTIC_CELL_M
+    hi = pts.max(axis=0) + 4 * rho + 4 * OPTIMISTIC_CELL_M
+    cell = max(OPTIMISTIC_CELL_M, math.sqrt(float(np.prod(hi - lo)) / MAX_CELLS))
+    nx, ny = (np.ceil((hi - lo) / cell)).astype(int)
+    blocked = np.zeros((ny, nx), np.uint8)
+    for x, y, u in ev:  # radius rounded down: the raster never forbids more than asked
+        r = int(((rho - u) if keep_m is None else keep_m) / cell - 0.5)
+        cv2.circle(blocked, (int((x - lo[0]) / cell), int((y - lo[1]) / cell)), max(r, 0), 1, -1)
+    for x, y in z:
+        cv2.circle(blocked, (int((x - lo[0]) / cell), int((y - lo[1]) / cell)),
+                   int(math.ceil(GIVE_UP_RADIUS_RHO * rho / cell)), 1, -1)
+    return blocked.astype(bool), float(lo[0]), float(lo[1]), cell
+
+
+def _free_cell(blocked: np.ndarray, x0: float, y0: float, cell: float, point, reach: int = 8) -> int | None:
+    """The point's cell if free, else the nearest free cell within ``reach`` cells."""
+    ny, nx = blocked.shape
+    i = min(max(int((point[0] - x0) // cell), 0), nx - 1)
+    j = min(max(int((point[1] - y0) // cell), 0), ny - 1)
+    if not blocked[j, i]:
+        return j * nx + i
+    jj, ii = np.mgrid[max(j - reach, 0):min(j + reach + 1, ny), max(i - reach, 0):min(i + reach + 1, nx)]
+    free = ~blocked[jj, ii]
+    if not free.any():
+        return None
+    d = np.hypot(ii[free] - i, jj[free] - j)
+    k = int(np.argmin(d))
+    return int(jj[free][k] * nx + ii[free][k])
+
+
+def optimistic_path(evidence: np.ndarray, zones, position, target, rho: float,
+                    keep_m: float | None = None) -> np.ndarray | None:
+    """The shortest way (K, 2) from ``position`` to ``target`` on the optimistic map keeping
+    ``keep_m`` from the walls seen (None: only what the no-path proof forbids), or None."""
+    blocked, x0, y0, cell = _raster(evidence, zones, position, target, rho, keep_m)
+    ny, nx = blocked.shape
+    s = _free_cell(blocked, x0, y0, cell, position)
+    t = _free_cell(blocked, x0, y0, cell, target, reach=1)
+    if s is None or t is None:
+        return None
+    g, prev, _, _ = _grid_search(blocked, s, t, True)
+    if not np.isfinite(g[t]):
+        return None
+    cells = [t]
+    while cells[-1] != s:
+        cells.append(int(prev[cells[-1]]))
+    cells = np.array(cells[::-1])
+    centres = np.column_stack([x0 + (cells % nx + 0.5) * cell, y0 + (cells // nx + 0.5) * cell])
+    return np.vstack([position, centres, target])
+
+
+def leave_point(path: np.ndarray, region: shapely.Geometry) -> tuple[np.ndarray, float, np.ndarray | None]:
+    """(the last point of ``path`` inside ``region``, its distance along the path (m), the path's
+    first point after it, or None when the path ends inside)."""
+    line = shapely.LineString(path)
+    s = np.append(np.arange(0.0, line.length, SAMPLE_M), line.length)
+    pts = shapely.get_coordinates(shapely.line_interpolate_point(line, s))
+    inside = shapely.contains_xy(region, pts[:, 0], pts[:, 1])
+    if not inside.any():
+        return pts[0], 0.0, pts[min(1, len(pts) - 1)]
+    last = int(np.flatnonzero(inside)[-1])
+    after = pts[last + 1] if last + 1 < len(pts) else None
+    return pts[last], float(s[last]), after
+
+
+def give_up_place(path: np.ndarray, point, rho: float) -> tuple[float, float]:
+    """The centre of the place given up past ``point`` along ``path``: far enough along that
+    its disk (``GIVE_UP_RADIUS_RHO * rho``) leaves ``point`` itself, and the UAV, outside."""
+    line = shapely.LineString(path)
+    s = line.project(shapely.Point(point)) + (GIVE_UP_RADIUS_RHO + 0.5) * rho
+    q = line.interpolate(min(s, line.length))
+    return (float(q.x), float(q.y))

@@ -1,0 +1,201 @@
+"""Paper step 3, the temporary target, by one of three strategies, with a proven ``no_path``.
+
+- ``free-space`` (the default; ``mission.free_space``): plan on the optimistic map (unknown
+  = free, walls seen kept) and go to where that way leaves the certified-safe region;
+- ``bug1`` (``mission.bug1``): Lumelsky and Stepanov's Bug1 on the rho-contour of what is not
+  certified free, its memory kept in the mission's state;
+- ``closest``: the paper's step 3 taken literally, the reachable point closest to the target
+  each iteration. It has no memory, so a U or a long wall is a local minimum: kept to show
+  that in ``uavplan bench missions``, not for flying.
+
+Whatever the strategy, the real target is taken as soon as it lies in the reachable region,
+and the mission ends ``no_path`` only with a proof from the walls seen (``mission.no_path``);
+when a strategy can go no further without one, the verdict is ``unresolved`` and the reason
+says why. The state is an input and an output of the ``choose_target`` stage, so the log
+replays exactly.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+import shapely
+from shapely.ops import nearest_points
+
+from mapping.codec import Codec
+from mapping.known_map import KnownMap
+from mission.bug1 import Bug1Mode, Bug1State, after_walk, hit_state, walk_contour
+from mission.free_space import flyable_keep_m, give_up_place, leave_point, optimistic_path
+from mission.no_path import prove_no_path
+from mission.targets import NoReachableRegion, Target, TargetKind, reachable_region, target_of
+
+PROGRESS_RHO = 0.5  # a step shorter than half of rho (m) toward the target is no progress
+MAX_GIVE_UPS = 12  # places given up in one iteration before the free-space strategy says unresolved
+MARGIN_REACH = 3.0  # the target point moves inward by the tracking margin when that costs < 3 margins
+
+
+class Strategy(str, enum.Enum):
+    FREE_SPACE = "free-space"
+    BUG1 = "bug1"
+    CLOSEST = "closest"
+
+
+class Verdict(str, enum.Enum):
+    GO = "go"
+    NO_PATH = "no_path"  # proven from the walls seen
+    UNRESOLVED = "unresolved"  # no way found, none proven closed
+
+
+@dataclass(frozen=True)
+class NavigationState(Codec):
+    """What the strategy remembers between iterations (m)."""
+
+    strategy: Strategy = Strategy.FREE_SPACE
+    given_up: tuple[tuple[float, float], ...] = ()
+    bug1: Bug1State = field(default_factory=Bug1State)
+
+
+@dataclass(frozen=True)
+class TargetInput(Codec):
+    """The ``choose_target`` stage's input: the map, where the UAV is, where it goes, its state."""
+
+    known: KnownMap
+    position: tuple[float, float]
+    target: tuple[float, float]
+    rho: float
+    margin_m: float  # kept beyond rho at the temporary target: tracking error and GNSS
+    horizon_m: float
+    state: NavigationState
+
+
+@dataclass(frozen=True)
+class TargetChoice(Codec):
+    """Go to ``target``, or stop (``no_path`` proven, or ``unresolved``) and why; the new state."""
+
+    verdict: Verdict
+    target: Target | None
+    state: NavigationState
+    reason: str
+
+
+def _stop(i: TargetInput, state: NavigationState, why: str) -> TargetChoice:
+    """No way on: ``no_path`` if the walls seen prove it, else ``unresolved``."""
+    proof = prove_no_path(i.known.evidence, i.position, i.target, i.rho)
+    if proof.separated:
+        return TargetChoice(Verdict.NO_PATH, None, state, f"proven: {proof.reason}")
+    return TargetChoice(Verdict.UNRESOLVED, None, state, f"{why}; not proven closed: {proof.reason}")
+
+
+def _with_margin(i: TargetInput, point) -> tuple[float, float]:
+    """``point`` moved into the region that keeps the tracking margin too, if that is near."""
+    if i.margin_m <= 0:
+        return point
+    try:
+        inner = reachable_region(i.known, i.position, i.rho, i.margin_m)
+    except NoReachableRegion:
+        return point
+    q = nearest_points(inner, shapely.Point(point))[0]
+    if math.dist((q.x, q.y), point) <= MARGIN_REACH * i.margin_m:
+        return (float(q.x), float(q.y))
+    return point
+
+
+def _go(i: TargetInput, point, kind: TargetKind, state: NavigationState, reason: str) -> TargetChoice:
+    return TargetChoice(Verdict.GO, target_of(_with_margin(i, point), kind, i.target), state, reason)
+
+
+def _closest_point(region, target) -> tuple[float, float]:
+    p = nearest_points(region, shapely.Point(target))[0]
+    return (float(p.x), float(p.y))
+
+
+def _progress(i: TargetInput, point) -> float:
+    return math.dist(i.position, i.target) - math.dist(point, i.target)
+
+
+def free_space_step(i: TargetInput, region) -> TargetChoice:
+    zones = list(i.state.given_up)
+    for _ in range(MAX_GIVE_UPS):
+        path = None
+        for keep in (flyable_keep_m(i.rho, i.margin_m), None):  # a followable way first, then any
+            path = optimistic_path(i.known.evidence, zones, i.position, i.target, i.rho, keep)
+            if path is not None:
+                break
+        if path is None:
+            state = replace(i.state, given_up=tuple(zones))
+            if zones and optimistic_path(i.known.evidence, (), i.position, i.target, i.rho) is not None:
+                return TargetChoice(Verdict.UNRESOLVED, None, state,
+                                    f"every way left passes one of {len(zones)} places the camera could not "
+                                    f"certify from where the UAV went (not proven closed)")
+            return _stop(i, state, "no way on the optimistic map")
+        point, along, after = leave_point(path, region)
+        if math.dist(point, i.position) >= PROGRESS_RHO * i.rho or after is None:
+            state = replace(i.state, given_up=tuple(zones))
+            return _go(i, point, TargetKind.LEAVE_POINT, state,
+                       f"the optimistic way ({shapely.LineString(path).length:.0f} m) leaves certified space "
+                       f"after {along:.0f} m")
+        zones.append(give_up_place(path, point, i.rho))
+    return _stop(i, replace(i.state, given_up=tuple(zones)),
+                 f"gave up {MAX_GIVE_UPS} places in one iteration, none certifiable from here")
+
+
+def bug1_step(i: TargetInput, region) -> TargetChoice:
+    b = i.state.bug1
+    if b.mode in (Bug1Mode.TOWARD, Bug1Mode.LEAVE):
+        p = _closest_point(region, i.target)
+        if _progress(i, p) > PROGRESS_RHO * i.rho:
+            state = replace(i.state, bug1=replace(b, mode=Bug1Mode.TOWARD))
+            return _go(i, p, TargetKind.CLOSEST, state, "toward the target")
+        if b.mode == Bug1Mode.LEAVE:
+            return _stop(i, i.state, "Bug1 went round the obstacle and its closest point leads no closer")
+        b = hit_state(b, i.position, i.target)
+    if b.mode == Bug1Mode.RETURN:
+        if math.dist(i.position, b.closest) > PROGRESS_RHO * i.rho:
+            return _go(i, b.closest, TargetKind.BUG1_CLOSEST, replace(i.state, bug1=b),
+                       "lap done: back to the contour's point closest to the target")
+        return bug1_step(replace(i, state=replace(i.state, bug1=replace(b, mode=Bug1Mode.LEAVE))), region)
+    walk = walk_contour(region, i.known.area.boundary, i.position, i.target, i.rho, i.margin_m, i.horizon_m, b)
+    after = after_walk(b, walk)
+    if walk.lap_done:
+        return _go(i, after.closest, TargetKind.BUG1_CLOSEST, replace(i.state, bug1=after),
+                   f"lap done after {after.travelled_m:.0f} m: back to the closest point")
+    if walk.walked_m < PROGRESS_RHO * i.rho:
+        return _stop(i, replace(i.state, bug1=after), "the contour ends where the UAV stands")
+    return _go(i, walk.stop, TargetKind.BOUNDARY, replace(i.state, bug1=after),
+               f"following the obstacle: {walk.why}, {after.travelled_m:.0f} m round so far")
+
+
+def closest_step(i: TargetInput, region) -> TargetChoice:
+    p = _closest_point(region, i.target)
+    if _progress(i, p) <= PROGRESS_RHO * i.rho:
+        return _stop(i, i.state, "the reachable point closest to the target leads no closer (a local minimum)")
+    return _go(i, p, TargetKind.CLOSEST, i.state, "the reachable point closest to the target")
+
+
+STEPS = {Strategy.FREE_SPACE: free_space_step, Strategy.BUG1: bug1_step, Strategy.CLOSEST: closest_step}
+
+
+def choose_target(i: TargetInput) -> TargetChoice:
+    """Paper step 3: the temporary target by ``i.state.strategy``, or a reasoned stop."""
+    try:
+        region = reachable_region(i.known, i.position, i.rho)
+    except NoReachableRegion as e:
+        return _stop(i, i.state, str(e))
+    if region.covers(shapely.Point(i.target)):
+        t = (float(i.target[0]), float(i.target[1]))
+        return TargetChoice(Verdict.GO, Target(t, TargetKind.TARGET, 0.0), i.state, "the target is reachable")
+    return STEPS[i.state.strategy](i, region)
+
+
+def closest_reachable_target(problem, target) -> Target:
+    """When the graph cannot reach the chosen point: its reachable vertex closest to the real
+    ``target`` (``problem`` holds the map, the UAV's position as start, the point as goal)."""
+    from planning.planner import reachable_points
+
+    pts = reachable_points(problem)
+    d = np.hypot(pts[:, 0] - target[0], pts[:, 1] - target[1])
+    best = int(np.argmin(d))
+    return Target((float(pts[best, 0]), float(pts[best, 1])), TargetKind.REACHABLE_VERTEX, float(d[best]))

@@ -1,0 +1,69 @@
+"""The no-path proof: no rho-safe way joins the UAV to the target, from what it has seen.
+
+Assume every place not proven blocked is free (the free-space assumption, the most
+optimistic world consistent with the photos). What is proven blocked comes only from the
+evidence of walls seen (``perception.evidence``): each point (x, y, u) has a tall obstacle
+within u of it, so every point closer than ``rho - u`` to (x, y) is closer than rho to that
+obstacle. A rho-safe path avoids the union of those disks (drawn inscribed, so the union is
+inside the true forbidden region). If the disks separate the UAV from the target, no rho-safe
+path exists in *any* world that agrees with the photos: ``no_path`` is proven.
+
+The check is GEOS (shapely) on the plane (a box around everything, with room to go round),
+independent of the interest-point graph and of the free-space strategy's raster.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+
+PROOF_QUAD_SEGS = 4  # 16-gons inscribed in each disk: inside the disk, so the proof stays sound
+
+
+@dataclass(frozen=True)
+class Proof:
+    """Whether the evidence separates the UAV from the target, and what that rests on."""
+
+    separated: bool
+    evidence_points: int
+    reason: str
+
+    def to_dict(self) -> dict:
+        return {"separated": self.separated, "evidence_points": self.evidence_points, "reason": self.reason}
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "Proof":
+        return cls(d["separated"], d["evidence_points"], d["reason"])
+
+
+def forbidden_region(evidence: np.ndarray, rho: float) -> shapely.Geometry:
+    """The union of the disks of radius ``rho - u`` round the evidence (points with u >= rho
+    forbid nothing), inscribed polygons."""
+    ev = np.asarray(evidence, dtype=float).reshape(-1, 3)
+    ev = ev[ev[:, 2] < rho]
+    if len(ev) == 0:
+        return shapely.Polygon()
+    disks = shapely.buffer(shapely.points(ev[:, :2]), rho - ev[:, 2], quad_segs=PROOF_QUAD_SEGS)
+    return shapely.union_all(disks)
+
+
+def prove_no_path(evidence: np.ndarray, position, target, rho: float) -> Proof:
+    """Do the walls seen separate ``position`` from ``target`` for a UAV keeping ``rho`` (m)?"""
+    ev = np.asarray(evidence, dtype=float).reshape(-1, 3)
+    forbidden = forbidden_region(ev, rho)
+    n = int(np.sum(ev[:, 2] < rho))
+    goal = shapely.Point(target)
+    if forbidden.covers(goal):
+        return Proof(True, n, f"the target is closer than rho = {rho:g} m to a wall seen")
+    pts = np.vstack([ev[:, :2], [position, target]])
+    lo, hi = pts.min(axis=0) - 4 * rho, pts.max(axis=0) + 4 * rho
+    free = shapely.box(*lo, *hi).difference(forbidden)
+    pieces = [p for p in getattr(free, "geoms", [free]) if not p.is_empty]
+    here = shapely.Point(position)
+    mine = min(pieces, key=lambda p: p.distance(here))  # the UAV may stand a little inside rho
+    if mine.covers(goal):
+        return Proof(False, n, "the walls seen leave a way open (assuming the unseen free)")
+    return Proof(True, n, f"every way from the UAV to the target passes closer than rho = {rho:g} m to the "
+                          f"walls seen ({n} points of evidence), even assuming every unseen place free")
