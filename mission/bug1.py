@@ -6,12 +6,15 @@ target from there. If the way toward the target is blocked again at that leave p
 says the target is unreachable (here the no-path proof, ``mission.no_path``, must confirm it
 from the walls seen before the mission says so).
 
-For this UAV the "boundary" is the rho-contour of what is not certified free: the edge of
-the reachable region (``mission.targets.reachable_region``), which keeps rho from every
-obstacle and from the edge of the known area. Each iteration the temporary target walks
-along that contour (obstacle on the right) from the UAV's position, as far as the known map
-allows: it stops where the contour meets the edge of the known area (the next capture will
-show more of the obstacle), after ``STEP_HORIZONS`` horizons, or when the lap is done. The
+For this UAV "the obstacle" is the connected piece of the walls seen (``perception.evidence``)
+nearest to where it was met, each wall point grown by what a flyable way keeps from it
+(``mission.free_space.flyable_keep_m``); its contour is the outline of that piece. Each
+iteration the temporary target walks along the contour (obstacle on the right) from the
+UAV's projection on it, as far as the known map allows: it stops where the contour leaves
+the reachable region (``mission.targets.reachable_region``: the next capture will show more
+of the obstacle), after ``STEP_HORIZONS`` horizons, or when the lap is done. The obstacle
+grows as more of it is seen; a different obstacle met on the way toward the target is gone
+round in turn. The
 state (mode, hit point, closest point so far, distance travelled along the contour) is an
 input and an output of the ``choose_target`` stage, so a replay is exact.
 
@@ -29,15 +32,15 @@ from dataclasses import dataclass, replace
 import numpy as np
 import shapely
 from shapely.geometry.polygon import orient
+from shapely.ops import nearest_points
 
 from mapping.codec import Codec
-from mission.targets import MARGIN
 
-STEP_HORIZONS = 0.6  # the farthest a follow step walks along the contour, in horizons
+STEP_HORIZONS = 0.35  # the farthest a follow step walks along the contour, in horizons
 WALK_SAMPLE_M = 1.0
 LAP_MIN_RHO = 6.0  # a lap counts only after this many rho travelled along the contour
 LAP_CLOSE_RHO = 1.5  # ... and when the walk comes back within this many rho of the hit point
-FRONTIER_SLACK_M = 1.0
+WALK_SLACK_M = 3.0  # a contour point this close to the reachable region still counts as walkable
 
 
 class Bug1Mode(str, enum.Enum):
@@ -60,10 +63,11 @@ class Bug1State(Codec):
     laps: int = 0
 
 
-def contour_near(region: shapely.Geometry, position) -> shapely.LinearRing:
-    """The reachable region's boundary ring nearest to ``position``, oriented so that walking
-    along it keeps the region on the left and the obstacle on the right."""
-    poly = orient(region, 1.0)
+def contour_of(obstacle: shapely.Geometry, position) -> shapely.LinearRing:
+    """The obstacle's contour nearest to ``position``: its outline, or the edge of a hole in it
+    (a courtyard, or a spiral whose mouth the walls seen close), oriented so that walking along
+    it keeps the obstacle on the right."""
+    poly = orient(obstacle, -1.0)
     rings = [poly.exterior, *poly.interiors]
     here = shapely.Point(position)
     return min(rings, key=lambda r: r.distance(here))
@@ -81,27 +85,32 @@ class Walk:
     why: str
 
 
-def walk_contour(region, area_edge, position, target, rho: float, margin_m: float, horizon_m: float,
-                 state: Bug1State) -> Walk:
-    """Walk the contour from the UAV's projection on it, obstacle on the right."""
-    ring = contour_near(region, position)
+def walk_contour(obstacle, region, position, target, rho: float, horizon_m: float, state: Bug1State) -> Walk:
+    """Walk the obstacle's contour (the walls seen, grown by what a flyable way keeps) from the
+    UAV's projection on it, obstacle on the right, while it stays in (or within
+    ``WALK_SLACK_M`` of) the reachable region; each point walked is taken into the region."""
+    ring = contour_of(obstacle, position)
     length = ring.length
     s0 = ring.project(shapely.Point(position))
     limit = min(STEP_HORIZONS * horizon_m, length)
     s = np.arange(0.0, limit + WALK_SAMPLE_M / 2, WALK_SAMPLE_M)
     pts = shapely.get_coordinates(shapely.line_interpolate_point(ring, (s0 + s) % length))
-    frontier = shapely.distance(area_edge, shapely.points(pts)) <= rho * MARGIN + margin_m + FRONTIER_SLACK_M
-    dist = np.hypot(pts[:, 0] - target[0], pts[:, 1] - target[1])
+    walkable = shapely.distance(region, shapely.points(pts)) <= WALK_SLACK_M
     hit = np.asarray(state.hit if state.hit is not None else position)
     back = (state.travelled_m + s >= LAP_MIN_RHO * rho) & (np.hypot(*(pts - hit).T) <= LAP_CLOSE_RHO * rho)
     stop, why = len(s) - 1, f"walked {limit:.0f} m"
     events = [(int(np.argmax(back)), "back at the hit point: lap done") if back.any() else None,
-              (int(np.argmax(frontier[1:])) + 1, "the contour leaves the known map") if frontier[1:].any() else None]
+              (int(np.argmax(~walkable[1:])), "the contour leaves what is known to be free") if (~walkable[1:]).any()
+              else None]
     for e in sorted([e for e in events if e is not None]):
         stop, why = e
         break
-    best = int(np.argmin(dist[: stop + 1]))
-    return Walk(tuple(map(float, pts[stop])), float(s[stop]), tuple(map(float, pts[best])), float(dist[best]),
+    taken = [nearest_points(region, shapely.Point(p))[0] for p in pts[: stop + 1: 5]] + \
+        [nearest_points(region, shapely.Point(pts[stop]))[0]]
+    xy = np.array([(q.x, q.y) for q in taken])
+    dist = np.hypot(xy[:, 0] - target[0], xy[:, 1] - target[1])
+    best = int(np.argmin(dist))
+    return Walk(tuple(map(float, xy[-1])), float(s[stop]), tuple(map(float, xy[best])), float(dist[best]),
                 why.startswith("back"), why)
 
 
@@ -120,3 +129,42 @@ def hit_state(state: Bug1State, position, target) -> Bug1State:
     p = (float(position[0]), float(position[1]))
     return replace(state, mode=Bug1Mode.FOLLOW, hit=p, closest=p, closest_distance_m=math.dist(p, target),
                    travelled_m=0.0)
+
+
+def obstacle_of(evidence: np.ndarray, point, keep_m: float) -> shapely.Geometry | None:
+    """The obstacle nearest to ``point`` as the UAV knows it: the connected piece of the walls
+    seen, each point grown by ``keep_m`` (m), or None when no wall was seen."""
+    ev = np.asarray(evidence, dtype=float).reshape(-1, 3)
+    if len(ev) == 0:
+        return None
+    grown = shapely.union_all(shapely.buffer(shapely.points(ev[:, :2]), keep_m, quad_segs=4))
+    pieces = list(getattr(grown, "geoms", [grown]))
+    here = shapely.Point(point)
+    return min(pieces, key=lambda p: p.distance(here))
+
+
+def same_obstacle(evidence: np.ndarray, hit, ahead, keep_m: float) -> bool:
+    """Is the obstacle in the way at ``ahead`` the one met at ``hit`` (Bug1's unreachability
+    test), or another one, to be gone round in turn?"""
+    a, b = obstacle_of(evidence, hit, keep_m), obstacle_of(evidence, ahead, keep_m)
+    return a is None or b is None or a.equals(b)
+
+
+def closest_on_contour(obstacle, region, target) -> tuple[tuple[float, float], float] | None:
+    """The walkable point of the obstacle's contours (as now known) closest to the target,
+    taken into the reachable region, and its distance (m); None if no point is walkable.
+
+    The obstacle grows while the UAV goes round it (a spiral's inner faces are seen only
+    from its mouth): before Bug1 says the target is unreachable, the closest point is looked
+    for again on the whole contour as it is known now."""
+    poly = orient(obstacle, -1.0)
+    pts = np.vstack([shapely.get_coordinates(shapely.line_interpolate_point(r, np.arange(0.0, r.length,
+                                                                                          2 * WALK_SAMPLE_M)))
+                     for r in [poly.exterior, *poly.interiors]])
+    ok = shapely.distance(region, shapely.points(pts)) <= WALK_SLACK_M
+    if not ok.any():
+        return None
+    pts = pts[ok]
+    d = np.hypot(pts[:, 0] - target[0], pts[:, 1] - target[1])
+    q = nearest_points(region, shapely.Point(pts[int(np.argmin(d))]))[0]
+    return (float(q.x), float(q.y)), float(q.distance(shapely.Point(target)))

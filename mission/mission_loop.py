@@ -266,7 +266,7 @@ class Mission:
             self.end(Outcome.REACHED, f"at the target after {self.s.iterations} iterations")
 
 
-def run_mission(scenario: Scenario, run, *, strategy: Strategy = Strategy.FREE_SPACE, max_iterations: int = 60,
+def run_mission(scenario: Scenario, run, *, strategy: Strategy = Strategy.FREE_SPACE, max_iterations: int = 100,
                 turn_profile: bool = False) -> MissionSummary:
     """Fly the scenario's mission; ``run(stage_name, input)`` executes (and records) a stage.
 

@@ -27,7 +27,7 @@ from shapely.ops import nearest_points
 
 from mapping.codec import Codec
 from mapping.known_map import KnownMap
-from mission.bug1 import Bug1Mode, Bug1State, after_walk, hit_state, walk_contour
+from mission.bug1 import Bug1Mode, Bug1State, after_walk, closest_on_contour, hit_state, obstacle_of, same_obstacle, walk_contour
 from mission.free_space import flyable_keep_m, give_up_place, leave_point, optimistic_path
 from mission.no_path import prove_no_path
 from mission.targets import NoReachableRegion, Target, TargetKind, reachable_region, target_of
@@ -104,12 +104,14 @@ def _with_margin(i: TargetInput, point) -> tuple[float, float]:
 
 
 def _go(i: TargetInput, point, kind: TargetKind, state: NavigationState, reason: str) -> TargetChoice:
-    return TargetChoice(Verdict.GO, target_of(_with_margin(i, point), kind, i.target), state, reason)
+    """Go to ``point`` (already moved in by the tracking margin)."""
+    return TargetChoice(Verdict.GO, target_of(point, kind, i.target), state, reason)
 
 
-def _closest_point(region, target) -> tuple[float, float]:
-    p = nearest_points(region, shapely.Point(target))[0]
-    return (float(p.x), float(p.y))
+def _closest_point(i: TargetInput, region) -> tuple[float, float]:
+    """The region's point closest to the target, moved in by the tracking margin."""
+    p = nearest_points(region, shapely.Point(i.target))[0]
+    return _with_margin(i, (float(p.x), float(p.y)))
 
 
 def _progress(i: TargetInput, point) -> float:
@@ -132,6 +134,7 @@ def free_space_step(i: TargetInput, region) -> TargetChoice:
                                     f"certify from where the UAV went (not proven closed)")
             return _stop(i, state, "no way on the optimistic map")
         point, along, after = leave_point(path, region)
+        point = _with_margin(i, point)
         if math.dist(point, i.position) >= PROGRESS_RHO * i.rho or after is None:
             state = replace(i.state, given_up=tuple(zones))
             return _go(i, point, TargetKind.LEAVE_POINT, state,
@@ -142,34 +145,50 @@ def free_space_step(i: TargetInput, region) -> TargetChoice:
                  f"gave up {MAX_GIVE_UPS} places in one iteration, none certifiable from here")
 
 
+def _ahead(i: TargetInput) -> tuple[float, float]:
+    """A point 2 rho from the UAV toward the target: where the obstacle in the way is."""
+    d = math.dist(i.position, i.target)
+    k = min(1.0, 2 * i.rho / d) if d > 0 else 0.0
+    return (i.position[0] + k * (i.target[0] - i.position[0]), i.position[1] + k * (i.target[1] - i.position[1]))
+
+
 def bug1_step(i: TargetInput, region) -> TargetChoice:
     b = i.state.bug1
     if b.mode in (Bug1Mode.TOWARD, Bug1Mode.LEAVE):
-        p = _closest_point(region, i.target)
+        p = _closest_point(i, region)
         if _progress(i, p) > PROGRESS_RHO * i.rho:
             state = replace(i.state, bug1=replace(b, mode=Bug1Mode.TOWARD))
             return _go(i, p, TargetKind.CLOSEST, state, "toward the target")
-        if b.mode == Bug1Mode.LEAVE:
+        keep = flyable_keep_m(i.rho, i.margin_m)
+        if b.mode == Bug1Mode.LEAVE and same_obstacle(i.known.evidence, b.hit, _ahead(i), keep):
+            better = closest_on_contour(obstacle_of(i.known.evidence, b.hit, keep), region, i.target)
+            if better is not None and better[1] < b.closest_distance_m - PROGRESS_RHO * i.rho:
+                b = replace(b, mode=Bug1Mode.RETURN, closest=better[0], closest_distance_m=better[1])
+                return _go(i, _with_margin(i, better[0]), TargetKind.BUG1_CLOSEST, replace(i.state, bug1=b),
+                           "the obstacle grew while going round: back to its new closest point")
             return _stop(i, i.state, "Bug1 went round the obstacle and its closest point leads no closer")
-        b = hit_state(b, i.position, i.target)
+        b = hit_state(b, i.position, i.target)  # a new obstacle (or the first)
     if b.mode == Bug1Mode.RETURN:
         if math.dist(i.position, b.closest) > PROGRESS_RHO * i.rho:
-            return _go(i, b.closest, TargetKind.BUG1_CLOSEST, replace(i.state, bug1=b),
+            return _go(i, _with_margin(i, b.closest), TargetKind.BUG1_CLOSEST, replace(i.state, bug1=b),
                        "lap done: back to the contour's point closest to the target")
         return bug1_step(replace(i, state=replace(i.state, bug1=replace(b, mode=Bug1Mode.LEAVE))), region)
-    walk = walk_contour(region, i.known.area.boundary, i.position, i.target, i.rho, i.margin_m, i.horizon_m, b)
+    obstacle = obstacle_of(i.known.evidence, b.hit, flyable_keep_m(i.rho, i.margin_m))
+    if obstacle is None:
+        return _stop(i, replace(i.state, bug1=b), "Bug1 met an obstacle but no wall was seen to go round")
+    walk = walk_contour(obstacle, region, i.position, i.target, i.rho, i.horizon_m, b)
     after = after_walk(b, walk)
     if walk.lap_done:
-        return _go(i, after.closest, TargetKind.BUG1_CLOSEST, replace(i.state, bug1=after),
+        return _go(i, _with_margin(i, after.closest), TargetKind.BUG1_CLOSEST, replace(i.state, bug1=after),
                    f"lap done after {after.travelled_m:.0f} m: back to the closest point")
     if walk.walked_m < PROGRESS_RHO * i.rho:
         return _stop(i, replace(i.state, bug1=after), "the contour ends where the UAV stands")
-    return _go(i, walk.stop, TargetKind.BOUNDARY, replace(i.state, bug1=after),
+    return _go(i, _with_margin(i, walk.stop), TargetKind.BOUNDARY, replace(i.state, bug1=after),
                f"following the obstacle: {walk.why}, {after.travelled_m:.0f} m round so far")
 
 
 def closest_step(i: TargetInput, region) -> TargetChoice:
-    p = _closest_point(region, i.target)
+    p = _closest_point(i, region)
     if _progress(i, p) <= PROGRESS_RHO * i.rho:
         return _stop(i, i.state, "the reachable point closest to the target leads no closer (a local minimum)")
     return _go(i, p, TargetKind.CLOSEST, i.state, "the reachable point closest to the target")

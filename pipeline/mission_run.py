@@ -133,7 +133,7 @@ class Recorder:
 
 
 def run_recorded(scenario: Scenario, raw_scenario: dict, log_path=None, *, strategy: Strategy = Strategy.FREE_SPACE,
-                 max_iterations: int = 60, turn_profile: bool = False, progress=print) -> tuple[MissionSummary, dict]:
+                 max_iterations: int = 100, turn_profile: bool = False, progress=print) -> tuple[MissionSummary, dict]:
     """Fly the mission, recording to ``log_path`` (none if None); (summary, wall time per stage)."""
     log = MissionLog(log_path) if log_path else None
     rec = Recorder(scenario, log)
