@@ -2,7 +2,8 @@
 
 ``data/worlds``: one file per Table III destination, all sharing the same 19 obstacles
 (``mapping.synthetic_worlds.paper_like_world``). ``data/scenarios``: seeded synthetic towns
-(``town_scenario``). A test checks the files still match their generators.
+(``town_scenario``), the navigation traps and 20 seeded random towns
+(``mapping.trap_scenarios``). A test checks the files still match their generators.
 """
 
 from __future__ import annotations
@@ -11,6 +12,7 @@ import sys
 from pathlib import Path
 
 from mapping.synthetic_worlds import PAPER_GOALS, paper_like_world, town_scenario
+from mapping.trap_scenarios import DENSITIES, TRAPS, random_town
 from mapping.world_file import world_to_dict
 from pipeline.files import write_json
 
@@ -39,9 +41,30 @@ def default_scenario() -> dict:
     return town_scenario(seed, name=label)
 
 
+RANDOM_TOWNS = 20  # data/scenarios/random_town_NN.json, densities in turn sparse, medium, dense
+
+
+def random_town_files() -> dict[str, dict]:
+    """``random_town_NN.json`` -> a seeded random town (``mapping.trap_scenarios.random_town``)."""
+    densities = list(DENSITIES)
+    return {f"random_town_{k:02d}.json": random_town(100 + k, densities[k % len(densities)]) for k in range(RANDOM_TOWNS)}
+
+
 def scenario_files() -> dict[str, dict]:
-    """File name -> scenario content (``data/scenarios``), from ``town_scenario``."""
-    return {name: town_scenario(seed, name=label) for name, (seed, label) in SCENARIO_SEEDS.items()}
+    """File name -> scenario content (``data/scenarios``): the towns of ``town_scenario``, the
+    navigation traps (``mapping.trap_scenarios``) and the seeded random towns."""
+    out = {name: town_scenario(seed, name=label) for name, (seed, label) in SCENARIO_SEEDS.items()}
+    out.update({f"{name}.json": build() for name, build in TRAPS.items()})
+    out.update(random_town_files())
+    return out
+
+
+def scenario_class(file_name: str) -> str:
+    """The class a bundled scenario belongs to, for ``uavplan bench missions``."""
+    stem = file_name.removesuffix(".json")
+    if stem in TRAPS:
+        return stem
+    return "random town" if stem.startswith("random_town") else "town"
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -160,6 +160,13 @@ def _bench(args: argparse.Namespace) -> int:
         from pipeline.bench_perceive import run_perceive_bench
 
         return run_perceive_bench(args.scenario, json_out=args.json)
+    if args.what == "missions":
+        from pipeline.bench_missions import run_missions_bench
+
+        if args.workers < 1:
+            raise InputError(f"must be >= 1, got {args.workers}", "command line", "--workers")
+        return run_missions_bench(strategies=args.strategy, towns=args.towns, workers=args.workers,
+                                  scheduler=args.scheduler, out=args.out, quick=args.quick)
     if args.what == "real":
         from pipeline.bench_real import run_real_bench
 
@@ -212,6 +219,7 @@ def _default_scenario() -> tuple[dict, str]:
 
 def _mission(args: argparse.Namespace) -> int:
     from mapping.scenario import parse_scenario
+    from mission.mission_loop import Outcome
     from pipeline.files import read_json
     from pipeline.mission_run import run_recorded
     from planning.planner import warm_up
@@ -228,19 +236,22 @@ def _mission(args: argparse.Namespace) -> int:
         tx, ty = scenario.target
         say(f"mission: {source}; target ({tx:.1f}, {ty:.1f}) m, {math.dist(scenario.start, scenario.target):.0f} m away; "
             f"log {args.log}")
-    summary, timings = run_recorded(scenario, raw, args.log, progress=say)
+    if args.max_iterations < 1:
+        raise InputError(f"must be >= 1, got {args.max_iterations}", "command line", "--max-iterations")
+    summary, timings = run_recorded(scenario, raw, args.log, strategy=args.strategy, max_iterations=args.max_iterations,
+                                    turn_profile=args.turn_profile, progress=say)
     out = {**summary.to_dict(), "wall_s": timings["total"], "stage_seconds": timings, "log": args.log}
     if args.plot:
         from pipeline.plots import plot_mission
 
-        plot_mission(args.plot, scenario, summary, f"{source}: {summary.outcome}, {summary.iterations} iterations, "
-                     f"{summary.distance_m:.0f} m")
+        plot_mission(args.plot, scenario, summary, f"{source}: {summary.outcome.value} ({summary.strategy.value}), "
+                     f"{summary.iterations} iterations, {summary.distance_m:.0f} m")
     if args.json:
         for key in ("planned_paths", "flown_tracks"):
             out.pop(key)
         print(json.dumps(out))
     else:
-        print(f"outcome: {summary.outcome} ({summary.reason})")
+        print(f"outcome: {summary.outcome.value} ({summary.reason})")
         print(f"iterations {summary.iterations}, distance {summary.distance_m:.1f} m, energy used "
               f"{summary.energy_used_j:.0f} J, left {summary.energy_left_j:.0f} J")
         mc = summary.min_clearance_m
@@ -248,7 +259,7 @@ def _mission(args: argparse.Namespace) -> int:
               f"{summary.max_tracking_error_m:.2f} m; wall time {timings['total']:.1f} s "
               f"({', '.join(f'{k} {v:.2f} s' for k, v in timings.items() if k != 'total')})")
         _wrote(args.log, args.plot)
-    return 0 if summary.outcome in ("reached", "energy") else EXIT_PLANNING
+    return 0 if summary.outcome in (Outcome.REACHED, Outcome.ENERGY) else EXIT_PLANNING
 
 
 def _replay(args: argparse.Namespace) -> int:
@@ -306,6 +317,9 @@ def _experiments(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    from mission.navigation import Strategy
+    from mission.stages import STAGES
+
     parser = argparse.ArgumentParser(prog="uavplan", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
 
@@ -333,11 +347,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_plan)
 
     b = sub.add_parser("bench", help="benchmarks (ratios against a baseline measured in the same run)")
-    b.add_argument("what", choices=("plan", "real", "perceive", "mission"),
+    b.add_argument("what", choices=("plan", "real", "perceive", "mission", "missions"),
                    help="plan: random and paper worlds against the exhaustive graph build; "
                         "real: Helsinki OSM footprints and a 2000-building synthetic city; "
                         "perceive: rendering and extraction of one capture; "
-                        "mission: the default mission's wall time by stage")
+                        "mission: the default mission's wall time by stage; "
+                        "missions: every bundled scenario and seeded towns, strategies side by side")
     b.add_argument("--scenario", default="data/scenarios/default_town.json", help="perceive: the scenario file")
     b.add_argument("--sizes", default="10,30,100,300,1000,3000", help="numbers of rectangles (comma-separated)")
     b.add_argument("--seeds", type=int, default=3, help="random worlds per size (median reported)")
@@ -348,6 +363,14 @@ def build_parser() -> argparse.ArgumentParser:
     b.add_argument("--peers", action="store_true",
                    help="also run extremitypathfinder on shapely mitre buffers (pip install '.[bench]')")
     b.add_argument("--json", metavar="FILE", help="also write the table as JSON")
+    b.add_argument("--strategy", action="append", choices=[st.value for st in Strategy],
+                   help="missions: a strategy to run (repeat; default free-space and bug1)")
+    b.add_argument("--towns", type=int, default=20, metavar="N", help="missions: seeded random towns (default 20)")
+    b.add_argument("--workers", type=int, default=1, metavar="K", help="missions: local processes (default 1)")
+    b.add_argument("--scheduler", metavar="ADDRESS", help="missions: run on a Dask distributed cluster at ADDRESS")
+    b.add_argument("--out", default="out/bench_missions", metavar="DIR",
+                   help="missions: folder for missions.json and missions.png (default out/bench_missions)")
+    b.add_argument("--quick", action="store_true", help="missions: 320 x 240 photos (about 4x faster)")
     b.set_defaults(func=_bench)
 
     m = sub.add_parser("mission", help="fly the whole mission loop on a synthetic town, recorded to MCAP")
@@ -356,12 +379,17 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--plot", metavar="FILE.png", help="ground truth, temporary targets, planned and flown paths")
     m.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     m.add_argument("--seed", type=int, help="override the scenario's seed")
+    m.add_argument("--strategy", choices=[st.value for st in Strategy], default=Strategy.FREE_SPACE.value,
+                   help="the temporary target: free-space (default: plan as if the unseen were free), bug1 "
+                        "(Lumelsky-Stepanov, go round what blocks), closest (the paper's step 3 literally)")
+    m.add_argument("--turn-profile", action="store_true",
+                   help="fly the turn speed profile (slow before sharp turns) instead of constant speed")
+    m.add_argument("--max-iterations", type=int, default=100, metavar="K", help="captures at most (default 100)")
     m.set_defaults(func=_mission)
 
     r = sub.add_parser("replay", help="re-run every recorded stage from its recorded input and compare")
     r.add_argument("log", help="an MCAP log written by uavplan mission")
-    r.add_argument("--stage", choices=("capture", "extract", "build_map", "choose_target", "check_energy",
-                                        "reachable_target", "plan", "fly"))
+    r.add_argument("--stage", choices=[name.value for name in STAGES])
     r.add_argument("--iteration", type=int, metavar="K")
     r.set_defaults(func=_replay)
 

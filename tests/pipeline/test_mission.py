@@ -9,6 +9,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import shapely
 
@@ -66,12 +67,19 @@ def test_twenty_seeded_towns(seed):
     assert_safe_mission(scenario, summary)
 
 
+def energy_from_tracks(scenario, summary) -> float:
+    """The energy the flown tracks cost (J), recomputed from the tracks, not from the summary."""
+    return scenario.energy_per_m * sum(float(np.hypot(*np.diff(np.asarray(t), axis=0).T).sum())
+                                       for t in summary.flown_tracks)
+
+
 def test_small_battery_returns_home_and_says_why():
     raw = small(3, battery_j=30_000)
     scenario = parse_scenario(raw)
     summary, _ = run_recorded(scenario, raw, None, progress=None)
     assert summary.outcome == "energy" and "not enough energy" in summary.reason
     assert summary.energy_used_j <= scenario.battery_j  # never started a leg it could not finish and come back from
+    assert energy_from_tracks(scenario, summary) == pytest.approx(summary.energy_used_j, rel=0.02)
     assert math.dist(summary.position, scenario.start) < arrival_tolerance(scenario)  # home, to GNSS accuracy
     assert_safe_mission(scenario, summary)
 
@@ -81,7 +89,7 @@ def test_every_recorded_stage_replays(tmp_path):
     log = tmp_path / "m.mcap"
     run_recorded(parse_scenario(raw), raw, log, progress=None)
     rows, ending = replay(log)
-    assert {r.stage for r in rows} == {"capture", "extract", "build_map", "choose_target", "check_energy", "plan", "fly"}
+    assert {"capture", "extract", "build_map", "choose_target", "check_energy", "plan", "fly"} <= {r.stage for r in rows}
     assert all(r.match for r in rows), [r for r in rows if not r.match]
     assert main(["replay", str(log), "--iteration", "2"]) == 0
     assert main(["log", str(log)]) == 0
@@ -92,10 +100,10 @@ def test_replay_catches_a_changed_output(tmp_path):
     log = tmp_path / "m.mcap"
     run_recorded(parse_scenario(raw), raw, log, progress=None)
     data = log.read_bytes()
-    needle = b'"kind": "temporary"'
+    needle = b'"kind": "leave point"'
     assert needle in data
     tampered = tmp_path / "t.mcap"
-    tampered.write_bytes(data.replace(needle, b'"kind": "xemporary"', 1))
+    tampered.write_bytes(data.replace(needle, b'"kind": "xeave point"', 1))
     rows, _ = replay(tampered, stage="choose_target")
     assert any(not r.match for r in rows)
     assert main(["replay", str(tampered), "--stage", "choose_target"]) == 1
@@ -145,3 +153,62 @@ def test_bad_scenario_files_exit_2(tmp_path, capsys, change, message):
 def test_missing_log_file(capsys, tmp_path):
     assert main(["log", str(tmp_path / "none.mcap")]) == 2
     assert main(["replay", str(tmp_path / "none.mcap")]) == 2
+
+
+TRAP_SECONDS_CAMERA = SMALL_CAMERA
+
+
+def trap(name, **changes):
+    from mapping.trap_scenarios import TRAPS
+
+    raw = TRAPS[name]()
+    raw["camera"] = TRAP_SECONDS_CAMERA
+    raw.update(changes)
+    return raw
+
+
+def true_way_exists(scenario) -> bool:
+    from pipeline.bench_missions import way_exists
+
+    return way_exists(scenario)
+
+
+@pytest.mark.parametrize("name", ["u_open_away", "long_wall", "spiral", "dead_end", "courtyard_gap"])
+def test_every_trap_with_a_way_is_reached(name):
+    """The textbook Bug1 scenes: the default strategy (free-space) reaches the target safely."""
+    raw = trap(name)
+    scenario = parse_scenario(raw)
+    assert true_way_exists(scenario)  # judged independently (GEOS on the true buildings)
+    summary, _ = run_recorded(scenario, raw, None, progress=None)
+    assert summary.outcome == "reached", summary.reason
+    assert math.dist(summary.position, scenario.target) <= arrival_tolerance(scenario)
+    assert_safe_mission(scenario, summary)
+
+
+def test_the_closed_courtyard_ends_no_path_with_a_proof():
+    raw = trap("courtyard_closed")
+    scenario = parse_scenario(raw)
+    assert not true_way_exists(scenario)
+    summary, _ = run_recorded(scenario, raw, None, progress=None)
+    assert summary.outcome == "no_path" and summary.reason.startswith("proven")
+    assert_safe_mission(scenario, summary)
+
+
+def test_bug1_goes_round_the_u_and_its_log_replays(tmp_path):
+    raw = trap("u_open_away")
+    scenario = parse_scenario(raw)
+    log = tmp_path / "bug1.mcap"
+    summary, _ = run_recorded(scenario, raw, log, strategy="bug1", progress=None)
+    assert summary.outcome == "reached", summary.reason
+    assert "boundary" in summary.target_kinds  # it went round, following the wall
+    assert_safe_mission(scenario, summary)
+    rows, ending = replay(log, stage="choose_target")
+    assert rows and all(r.match for r in rows) and ending == "the log is complete"
+    states = [m[2]["data"]["state"]["bug1"] for m in read_log(log).on("/stage/choose_target/output")]
+    assert any(s["mode"] == "follow" and s["hit"] is not None for s in states)  # the state is in the log
+
+
+def test_the_papers_rule_stops_in_the_u_without_claiming_no_path():
+    raw = trap("u_open_away")
+    summary, _ = run_recorded(parse_scenario(raw), raw, None, strategy="closest", progress=None)
+    assert summary.outcome == "unresolved" and "local minimum" in summary.reason

@@ -1,0 +1,166 @@
+"""``uavplan bench missions``: every bundled scenario and N seeded towns, strategies side by side.
+
+Per scenario and strategy: the outcome, iterations, distance flown, energy, the omniscient
+optimum (the same planner on the true buildings, with nothing unknown), the ratio flown /
+optimum, the UAV's smallest distance to a real building (a contact is <= 0), and whether a
+rho-safe way exists in the true world, judged independently with GEOS (the true tall
+buildings grown by rho; start and target in one piece of what is left). Writes
+``DIR/missions.json`` and ``DIR/missions.png`` (the ratio by scenario class) and prints a
+table with, per strategy, how often it was right (reached where a way exists and the battery
+allows, ``no_path`` only where none exists) and the median and worst ratio.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+import shapely
+
+from mapping.scenario import parse_scenario
+from mapping.world_file import PlanningProblem
+from mission.mission_loop import Outcome
+from mission.navigation import Strategy
+from pipeline.bundled_worlds import scenario_class
+from pipeline.files import write_json
+from pipeline.parallel import map_runs
+
+ROOT = Path(__file__).resolve().parents[1]
+QUICK_CAMERA = {"width": 320, "height": 240}
+
+
+def way_exists(scenario) -> bool:
+    """Is there a rho-safe way from start to target among the true tall buildings? (GEOS)"""
+    tall = [b.to_shapely() for b in scenario.world.buildings if b.height >= scenario.altitude]
+    if not tall:
+        return True
+    forbidden = shapely.union_all(tall).buffer(scenario.rho, quad_segs=32)
+    pts = np.vstack([np.asarray(shapely.get_coordinates(forbidden)), [scenario.start, scenario.target]])
+    box = shapely.box(*(pts.min(axis=0) - 2 * scenario.rho), *(pts.max(axis=0) + 2 * scenario.rho))
+    free = box.difference(forbidden)
+    start, goal = shapely.Point(scenario.start), shapely.Point(scenario.target)
+    return any(p.covers(start) and p.covers(goal) for p in getattr(free, "geoms", [free]))
+
+
+def omniscient_length(scenario) -> float | None:
+    """The interest-point planner's length (m) on the true buildings, or None without a path."""
+    from planning.errors import PlanningError
+    from planning.planner import plan
+
+    problem = PlanningProblem(scenario.world.obstacles(scenario.altitude), tuple(scenario.start),
+                              tuple(scenario.target), scenario.rho, scenario.speed)
+    try:
+        return plan(problem, "astar").length_m
+    except PlanningError:
+        return None
+
+
+def one_mission(item: dict) -> dict:
+    """One (scenario, strategy) run: the row of the table (module level: picklable)."""
+    from pipeline.mission_run import run_recorded
+    from planning.planner import warm_up
+
+    warm_up()
+    raw = item["scenario"]
+    scenario = parse_scenario(raw, item["name"])
+    t0 = time.perf_counter()
+    summary, _ = run_recorded(scenario, raw, None, strategy=item["strategy"], progress=None)
+    optimum = omniscient_length(scenario)
+    reached = summary.outcome == Outcome.REACHED
+    return {"scenario": item["name"], "class": item["class"], "strategy": item["strategy"],
+            "outcome": summary.outcome.value, "reason": summary.reason, "iterations": summary.iterations,
+            "distance_m": summary.distance_m, "energy_used_j": summary.energy_used_j,
+            "battery_j": scenario.battery_j, "optimum_m": optimum,
+            "ratio": summary.distance_m / optimum if reached and optimum else None,
+            "min_clearance_m": None if not math.isfinite(summary.min_clearance_m) else summary.min_clearance_m,
+            "way_exists": way_exists(scenario), "wall_s": time.perf_counter() - t0}
+
+
+def right(row: dict) -> bool:
+    """Reached where a way exists (and the battery allowed), no_path only where none exists."""
+    if row["way_exists"]:
+        return row["outcome"] == "reached" or (row["outcome"] == "energy" and row["optimum_m"] is not None
+                                               and 2 * row["optimum_m"] * 80 > row["battery_j"])
+    return row["outcome"] == "no_path"
+
+
+def scenarios(towns: int, quick: bool) -> list[tuple[str, str, dict]]:
+    """(name, class, raw scenario): the bundled files, then ``towns`` seeded random towns."""
+    from mapping.trap_scenarios import DENSITIES, random_town
+
+    out = []
+    for f in sorted((ROOT / "data" / "scenarios").glob("*.json")):
+        out.append((f.stem, scenario_class(f.name), json.loads(f.read_text(encoding="utf-8"))))
+    densities = list(DENSITIES)
+    for k in range(towns):
+        out.append((f"seeded_town_{k}", "random town", random_town(1000 + k, densities[k % len(densities)])))
+    if quick:
+        out = [(n, c, {**raw, "camera": {**raw.get("camera", {}), **QUICK_CAMERA}}) for n, c, raw in out]
+    return out
+
+
+def plot(rows: list[dict], png: Path) -> None:
+    """The ratio flown / optimum by scenario class, one marker colour per strategy; misses on top."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    classes = sorted({r["class"] for r in rows})
+    strategies = sorted({r["strategy"] for r in rows})
+    fig, ax = plt.subplots(figsize=(10, 5), dpi=120)
+    for j, st in enumerate(strategies):
+        for i, c in enumerate(classes):
+            sel = [r for r in rows if r["class"] == c and r["strategy"] == st]
+            x = i + (j - (len(strategies) - 1) / 2) * 0.25
+            ratios = [r["ratio"] for r in sel if r["ratio"] is not None]
+            ax.plot([x] * len(ratios), ratios, "o", color=f"C{j}", alpha=0.7, label=st if i == 0 else None)
+            wrong = sum(not right(r) for r in sel)
+            if wrong:
+                ax.annotate(f"{wrong} wrong", (x, 1.0), textcoords="offset points", xytext=(0, -14), ha="center",
+                            fontsize=7, color=f"C{j}")
+    ax.set_xticks(range(len(classes)), classes, rotation=20, fontsize=8)
+    ax.axhline(1.0, color="0.5", linewidth=0.8)
+    ax.set_ylabel("distance flown / omniscient optimum")
+    ax.set_title("uavplan bench missions: the ratio by scenario class (reached missions)", fontsize=9)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(png)
+    plt.close(fig)
+
+
+def run_missions_bench(strategies=None, towns: int = 10, workers: int = 1, scheduler: str | None = None,
+                       out: str = "out/bench_missions", quick: bool = False) -> int:
+    strategies = strategies or [Strategy.FREE_SPACE.value, Strategy.BUG1.value]
+    items = [{"name": n, "class": c, "scenario": raw, "strategy": st}
+             for n, c, raw in scenarios(towns, quick) for st in strategies]
+    rows = map_runs(one_mission, items, workers=workers, scheduler=scheduler, desc="missions")
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    print(f"{'scenario':<22}{'strategy':<12}{'outcome':<17}{'iter':>5}{'flown m':>9}{'optimum m':>10}{'ratio':>7}"
+          f"{'clear m':>8}{'way':>5}{'right':>6}")
+    for r in rows:
+        opt = f"{r['optimum_m']:.0f}" if r["optimum_m"] else "-"
+        ratio = f"{r['ratio']:.2f}" if r["ratio"] else "-"
+        clear = f"{r['min_clearance_m']:.1f}" if r["min_clearance_m"] is not None else "-"
+        print(f"{r['scenario']:<22}{r['strategy']:<12}{r['outcome']:<17}{r['iterations']:>5}{r['distance_m']:>9.0f}"
+              f"{opt:>10}{ratio:>7}{clear:>8}{'yes' if r['way_exists'] else 'no':>5}{'yes' if right(r) else 'NO':>6}")
+    summary = {}
+    for st in strategies:
+        sel = [r for r in rows if r["strategy"] == st]
+        ratios = sorted(r["ratio"] for r in sel if r["ratio"] is not None)
+        summary[st] = {"missions": len(sel), "right": sum(right(r) for r in sel),
+                       "contacts": sum(1 for r in sel if r["min_clearance_m"] is not None and r["min_clearance_m"] <= 0),
+                       "median_ratio": float(np.median(ratios)) if ratios else None,
+                       "worst_ratio": ratios[-1] if ratios else None,
+                       "iterations": int(sum(r["iterations"] for r in sel))}
+        s = summary[st]
+        print(f"{st}: right {s['right']} of {s['missions']}, contacts {s['contacts']}, ratio flown/optimum median "
+              f"{s['median_ratio'] or float('nan'):.2f}, worst {s['worst_ratio'] or float('nan'):.2f}")
+    write_json(folder / "missions.json", {"rows": rows, "summary": summary, "quick": quick})
+    plot(rows, folder / "missions.png")
+    print(f"wrote: {folder / 'missions.json'}, {folder / 'missions.png'}")
+    return 0 if all(right(r) for r in rows) and not any(s["contacts"] for s in summary.values()) else 1

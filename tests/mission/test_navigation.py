@@ -1,0 +1,203 @@
+"""The choose_target stage on hand-made known maps (no rendering): the U, the long wall, the
+spiral, the closed courtyard; the no-path proof's soundness; the escape; the energy rule."""
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from mapping.known_map import KnownMap, free_region, merge_view, planning_map
+from mission.energy import check_energy
+from mission.navigation import NavigationState, Strategy, TargetChoice, TargetInput, Verdict, choose_target
+from mission.no_path import prove_no_path
+from mission.bug1 import Bug1Mode
+from mission.targets import TargetKind, escape_point, reachable_region
+
+RHO, HORIZON = 10.0, 150.0
+SHORTFALL = 3.0  # the hand-made maps certify free space up to 3 m short of every wall
+
+
+def disk(c, r):
+    return shapely.Point(c).buffer(r, quad_segs=64)
+
+
+def wall_evidence(walls, step=0.5, u=1.0) -> np.ndarray:
+    """Evidence points along every side of the wall polygons (x, y, u)."""
+    pts = []
+    for w in walls:
+        ring = w.exterior
+        s = np.arange(0.0, ring.length, step)
+        pts.append(shapely.get_coordinates(shapely.line_interpolate_point(ring, s)))
+    xy = np.vstack(pts)
+    return np.column_stack([xy, np.full(len(xy), u)])
+
+
+def known_around(position, walls, horizon=HORIZON, evidence=None) -> KnownMap:
+    """A view from ``position``: the horizon disk certified free except within SHORTFALL of
+    the walls and behind them (their shadows, out to the horizon), evidence on their sides."""
+    area = disk(position, horizon)
+    blocked = []
+    for w in walls:
+        grown = w.buffer(SHORTFALL)
+        far = [(position[0] + 5 * (x - position[0]), position[1] + 5 * (y - position[1]))
+               for x, y in shapely.get_coordinates(grown)]
+        blocked.append(shapely.MultiPoint(shapely.get_coordinates(grown).tolist() + far).convex_hull
+                       if not grown.contains(shapely.Point(position)) else grown)
+    free = area.difference(shapely.union_all(blocked)) if blocked else area
+    ev = wall_evidence(walls) if evidence is None else evidence
+    return KnownMap(free, area, ev)
+
+
+def choice(known, position, target, strategy=Strategy.FREE_SPACE, state=None) -> TargetChoice:
+    i = TargetInput(known, tuple(position), tuple(target), RHO, 2.5, HORIZON, state or NavigationState(strategy))
+    return choose_target(i)
+
+
+U = [shapely.box(150, -100, 160, 100), shapely.box(150, 90, 350, 100), shapely.box(150, -100, 350, -90)]
+WALL = [shapely.box(200, -210, 214, 210)]
+
+
+def test_target_inside_the_reachable_region_is_the_target():
+    known = KnownMap(disk((0, 0), 150), disk((0, 0), 150))
+    for strategy in Strategy:
+        c = choice(known, (0, 0), (50, 20), strategy)
+        assert c.verdict == Verdict.GO and c.target.kind == TargetKind.TARGET and c.target.point == (50, 20)
+
+
+def test_the_papers_rule_gives_the_closest_reachable_point():
+    known = KnownMap(disk((0, 0), 150), disk((0, 0), 150))
+    c = choice(known, (0, 0), (700, 0), Strategy.CLOSEST)
+    assert c.target.kind == TargetKind.CLOSEST
+    assert c.target.point[0] == pytest.approx(150 - 10.0 * 1.01 - 2.5, abs=0.1) and abs(c.target.point[1]) < 0.1
+
+
+def test_the_u_is_a_local_minimum_for_the_papers_rule_but_not_for_free_space():
+    at = (135.0, 0.0)  # at the back of the U, the target inside it
+    known = known_around(at, U)
+    stuck = choice(known, at, (230, 0), Strategy.CLOSEST)
+    assert stuck.verdict == Verdict.UNRESOLVED and "local minimum" in stuck.reason  # not a false no_path
+    go = choice(known, at, (230, 0), Strategy.FREE_SPACE)
+    assert go.verdict == Verdict.GO and go.target.kind == TargetKind.LEAVE_POINT
+    p = go.target.point
+    assert abs(p[1]) > 60 and math.dist(p, at) > 50  # heads for an end of the back wall, not into it
+    region = reachable_region(known, at, RHO)
+    assert region.buffer(1e-6).covers(shapely.Point(p))
+
+
+def test_free_space_goes_round_a_wall_longer_than_the_horizon():
+    at = (180.0, 0.0)
+    known = known_around(at, WALL)
+    c = choice(known, at, (420, 10))
+    assert c.verdict == Verdict.GO and c.target.kind == TargetKind.LEAVE_POINT
+    assert abs(c.target.point[1]) > 80  # along the wall toward an end
+    assert shapely.Point(c.target.point).distance(WALL[0]) >= RHO  # and never closer than rho to it
+
+
+def test_bug1_remembers_the_hit_and_follows_the_wall():
+    at = (180.0, 0.0)
+    known = known_around(at, WALL)
+    c = choice(known, at, (420, 10), Strategy.BUG1)
+    b = c.state.bug1
+    assert c.verdict == Verdict.GO and c.target.kind == TargetKind.BOUNDARY
+    assert b.mode == Bug1Mode.FOLLOW and b.hit == at and b.travelled_m > 20
+    assert shapely.Point(c.target.point).distance(WALL[0]) >= RHO and c.target.point[0] < 200
+    again = TargetChoice.from_dict(c.to_dict())  # the state survives the log exactly
+    assert again.to_dict() == c.to_dict() and again.state.bug1 == b
+
+
+def test_a_spiral_is_not_declared_closed():
+    walls = [shapely.box(120, -150, 130, 150), shapely.box(120, 140, 420, 150), shapely.box(410, -150, 420, 150),
+             shapely.box(175, -150, 420, -140), shapely.box(175, -140, 185, 95), shapely.box(175, 85, 365, 95),
+             shapely.box(355, -95, 365, 95)]
+    at = (100.0, 0.0)
+    known = known_around(at, walls)
+    for strategy in (Strategy.FREE_SPACE, Strategy.BUG1):
+        c = choice(known, at, (240, 0), strategy)
+        assert c.verdict == Verdict.GO, c.reason
+
+
+def test_a_closed_courtyard_is_proven_closed():
+    ring = shapely.box(200, -110, 420, 110).difference(shapely.box(212, -98, 408, 98))
+    at = (180.0, 0.0)
+    known = known_around(at, [shapely.box(200, -110, 420, 110)], evidence=wall_evidence([ring]))
+    c = choice(known, at, (300, 0))
+    assert c.verdict == Verdict.NO_PATH and c.reason.startswith("proven")
+
+
+def test_a_courtyard_with_a_gap_is_not():
+    north = shapely.box(200, 22.5, 420, 110).difference(shapely.box(212, 22.5, 408, 98))
+    south = shapely.box(200, -110, 420, -22.5).difference(shapely.box(212, -98, 408, -22.5))
+    west = shapely.box(200, -22.5, 212, 22.5)
+    assert not prove_no_path(wall_evidence([north, south, west]), (180, 0), (300, 0), RHO).separated
+
+
+@pytest.mark.parametrize("gap, separated", [(2 * RHO + 4.0, False), (2 * RHO - 4.0, True)])
+def test_proof_of_a_gap(gap, separated):
+    """A gap wider than 2 rho (plus the evidence's uncertainty) is open; narrower than
+    2 (rho - u) is closed: the proof only ever says closed where it is."""
+    walls = [shapely.box(-5, gap / 2, 5, 200), shapely.box(-5, -200, 5, -gap / 2),
+             shapely.box(-5, 195, 300, 205), shapely.box(-5, -205, 300, -195), shapely.box(295, -205, 305, 205)]
+    proof = prove_no_path(wall_evidence(walls, u=1.0), (-50, 0), (150, 0), RHO)
+    assert proof.separated is separated
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.lists(st.tuples(st.floats(-150, 150), st.floats(-150, 150), st.floats(5, 60), st.floats(5, 60),
+                          st.floats(0, math.pi)), min_size=1, max_size=8),
+       st.floats(0.0, 4.0), st.integers(0, 2**16))
+def test_the_proof_is_sound(rects, u, seed):
+    """Evidence drawn within u of true walls: if the proof says closed, GEOS on the true walls
+    (grown by rho) says closed too."""
+    rng = np.random.default_rng(seed)
+    truth = [shapely.affinity.rotate(shapely.box(x - w / 2, y - h / 2, x + w / 2, y + h / 2), a, use_radians=True)
+             for x, y, w, h, a in rects]
+    ev = wall_evidence(truth, step=1.0, u=0.0)
+    angle = rng.uniform(0, 2 * np.pi, len(ev))
+    r = u * np.sqrt(rng.uniform(0, 1, len(ev)))
+    ev = np.column_stack([ev[:, 0] + r * np.cos(angle), ev[:, 1] + r * np.sin(angle), np.full(len(ev), u)])
+    start, goal = (-250.0, 0.0), (0.0, 0.0)
+    proof = prove_no_path(ev, start, goal, RHO)
+    forbidden = shapely.union_all(truth).buffer(RHO * (1 - 1e-9))
+    free = shapely.box(-400, -400, 400, 400).difference(forbidden)
+    connected = any(p.covers(shapely.Point(start)) and p.covers(shapely.Point(goal))
+                    for p in getattr(free, "geoms", [free]))
+    if proof.separated:
+        assert not connected
+
+
+def test_escape_from_a_little_inside_rho():
+    known = KnownMap(disk((0, 0), 150).difference(shapely.box(10, -50, 40, 50)), disk((0, 0), 150))
+    out = escape_point(known, (1.0, 0.0), RHO)  # 9 m from the blocked box
+    assert out.distance_m == pytest.approx(10 * 1.01 - 9.0, abs=0.05) and out.point[0] < 1.0
+    assert escape_point(known, (-30.0, 0.0), RHO).distance_m == 0.0
+
+
+def test_merging_views_only_adds_free_space_and_keeps_evidence():
+    a = merge_view(None, (0, 0), 150, [100.0] * 60, 6.0, [[100.0, 0.0, 1.0]])
+    b = merge_view(a, (80, 0), 150, [20.0] * 60, 6.0, [[100.1, 0.1, 0.5], [0.0, 100.0, 2.0]])
+    assert b.free.covers(a.free.buffer(-1e-6))  # what a certified stays certified
+    assert b.area.covers(a.area.buffer(-1e-6))
+    assert len(b.evidence) == 2 and min(b.evidence[:, 2]) == 0.5  # one point per 0.5 m cell: the surest
+    m = planning_map(b, (80, 0))
+    assert m.boundary is not None and len(m.polygons) >= 1
+    assert KnownMap.from_dict(b.to_dict()).to_dict() == b.to_dict()
+
+
+def test_free_region_is_inside_the_arcs():
+    star = free_region((0, 0), [50.0] * 60, 6.0)
+    corners = shapely.get_coordinates(star)
+    assert max(math.hypot(x, y) for x, y in corners) <= 50.0 + 1e-9  # chords lie inside the circle
+    assert star.area > 0.99 * math.pi * 50**2
+
+
+def test_energy_needs_the_way_back():
+    ok = check_energy(100_000, leg_m=300, home_m=700, energy_per_m=80)
+    assert ok.go and ok.needed_j == 80 * (300 + 700)
+    short = check_energy(79_999, leg_m=300, home_m=700, energy_per_m=80)
+    assert not short.go and "needs 80000 J, 79999 J left" in short.reason
+    assert check_energy(0, 0, 0).go
+    with pytest.raises(ValueError):
+        check_energy(-1, 0, 0)
