@@ -38,6 +38,9 @@ def _line(points, rgba, z: float, thickness: float = 1.0) -> dict:
             "color": dict(zip("rgba", rgba)), "colors": [], "indices": []}
 
 
+SHARED_OUTPUTS = ("extract", "build_map")  # outputs that later inputs refer to instead of copying
+
+
 class Recorder:
     """The ``run(name, input)`` callback of the mission loop, recording as it goes."""
 
@@ -47,6 +50,7 @@ class Recorder:
         self.calls = defaultdict(int)
         self.timings = defaultdict(float)
         self.blocked = None
+        self.shared = {}  # id -> (an output later inputs hold, where it is recorded)
 
     def _write(self, topic, schema_name, schema, message):
         if self.log is not None:
@@ -59,11 +63,7 @@ class Recorder:
         call = self.calls[(self.iteration, name)]
         self.calls[(self.iteration, name)] += 1
         head = {"iteration": self.iteration, "call": call, "stage": name}
-        if name == "extract":  # its photos are the last capture's output: refer to it, do not copy
-            data = {k: v for k, v in stage_input.to_dict().items() if k != "photos"}
-            data["photos_from"] = {"iteration": self.iteration, "call": self.calls[(self.iteration, "capture")] - 1}
-        else:
-            data = stage_input.to_dict()
+        data = self._input_record(name, stage_input)
         self._write(f"/stage/{name}/input", "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": data})
         t0 = time.perf_counter()
         try:
@@ -75,8 +75,27 @@ class Recorder:
         finally:
             self.timings[name] += time.perf_counter() - t0
         self._write(f"/stage/{name}/output", "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": out.to_dict()})
+        if name in SHARED_OUTPUTS:
+            self.shared[id(out)] = (out, {"stage": name, "iteration": self.iteration, "call": call})
         self._view(name, stage_input, out)
         return out
+
+    def _input_record(self, name: str, stage_input) -> dict:
+        """The input as recorded: a field that another record already holds is referred to as
+        ``<field>_from`` ({"stage", "iteration", "call"} of that output), not copied: the known
+        map (build_map's output) and the extraction; extract's photos come from the capture
+        (``photos_from``), which replay renders again."""
+        if name == "extract":
+            data = {k: v for k, v in stage_input.to_dict().items() if k != "photos"}
+            data["photos_from"] = {"iteration": self.iteration, "call": self.calls[(self.iteration, "capture")] - 1}
+            return data
+        data = stage_input.to_dict()
+        for f in getattr(stage_input, "__dataclass_fields__", {}):
+            ref = self.shared.get(id(getattr(stage_input, f)))
+            if ref is not None and ref[0] is getattr(stage_input, f):
+                data.pop(f)
+                data[f"{f}_from"] = dict(ref[1])
+        return data
 
     # -- what a person looks at in Foxglove --------------------------------------------------
     def _view(self, name, stage_input, out):
@@ -91,12 +110,14 @@ class Recorder:
             self._fix(stage_input.position)
         elif name == "build_map":
             self.blocked = out.blocked()
-            self._scene([])
+            self._scene("map", self._blocked_lines())
             self._geojson(out)
         elif name == "plan":
-            self._scene([_line(out.path, (0.0, 0.0, 0.0, 1.0), self.scenario.altitude, 1.5)])
+            self._scene(f"plan_{self.calls[(self.iteration, 'plan')] - 1}",
+                        [_line(out.path, (0.0, 0.0, 0.0, 1.0), self.scenario.altitude, 1.5)])
         elif name == "fly":
-            self._scene([_line(out.track, (1.0, 0.55, 0.0, 1.0), self.scenario.altitude, 1.0)])
+            self._scene(f"track_{self.calls[(self.iteration, 'fly')] - 1}",
+                        [_line(out.track, (1.0, 0.55, 0.0, 1.0), self.scenario.altitude, 1.0)])
             self._fix(out.end)
 
     def _fix(self, xy):
@@ -107,14 +128,19 @@ class Recorder:
                      "altitude": self.scenario.altitude, "position_covariance_type": 1,
                      "position_covariance": [sigma2, 0, 0, 0, sigma2, 0, 0, 0, sigma2]})
 
-    def _scene(self, extra_lines):
+    def _blocked_lines(self) -> list:
         lines = []
         for poly in getattr(self.blocked, "geoms", [self.blocked]) if self.blocked is not None else []:
             if isinstance(poly, shapely.Polygon) and not poly.is_empty:
                 lines.append(_line(np.asarray(poly.exterior.coords), (0.9, 0.1, 0.1, 0.8), 0.0))
-        entity = {"timestamp": _stamp(), "frame_id": "map", "id": f"iteration_{self.iteration}",
+        return lines
+
+    def _scene(self, kind: str, lines: list) -> None:
+        """One entity per kind and iteration (``iteration_3/map``, ``iteration_3/plan_0``,
+        ``iteration_3/track_0``): a later one never replaces an earlier one of another kind."""
+        entity = {"timestamp": _stamp(), "frame_id": "map", "id": f"iteration_{self.iteration}/{kind}",
                   "lifetime": {"sec": 0, "nsec": 0}, "frame_locked": False, "metadata": [], "arrows": [], "cubes": [],
-                  "spheres": [], "cylinders": [], "lines": lines + extra_lines, "triangles": [], "texts": [],
+                  "spheres": [], "cylinders": [], "lines": lines, "triangles": [], "texts": [],
                   "models": []}
         self._write("/map/scene", "foxglove.SceneUpdate", FOXGLOVE["foxglove.SceneUpdate"],
                     {"deletions": [], "entities": [entity]})

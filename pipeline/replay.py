@@ -52,19 +52,26 @@ class UnresolvedInput(ValueError):
 
 
 def _resolve(name: str, data: dict, inputs: dict, outputs: dict, rendered: dict | None = None):
-    """The stage input object; extract's photos come from re-running the capture it names
-    (``rendered`` caches captures already re-run in this replay)."""
+    """The stage input object from its record: extract's photos come from re-running the
+    capture it names (``rendered`` caches captures already re-run in this replay); a field
+    referred to (``<field>_from``) is the recorded output it names."""
     in_type = STAGES[StageName(name)].input_type
+    data = dict(data)
+    for key in [k for k in data if k.endswith("_from") and k != "photos_from"]:
+        r = data.pop(key)
+        ref = (r["iteration"], r["stage"], r["call"])
+        if ref not in outputs or "data" not in outputs[ref]:
+            raise UnresolvedInput(f"{name}'s {key[:-5]} is {ref[1]} {ref[0]}/{ref[2]}'s output, which the log lacks")
+        data[key[:-5]] = outputs[ref]["data"]
     if name != "extract" or "photos_from" not in data:
         return in_type.from_dict(data)
     ref = (data["photos_from"]["iteration"], "capture", data["photos_from"]["call"])
     if ref not in inputs or ref not in outputs or "data" not in outputs[ref]:
         raise UnresolvedInput(f"extract's photos come from capture {ref[0]}/{ref[2]}, which the log lacks")
     capture = STAGES[StageName.CAPTURE]
-    capture_fn, capture_in = capture.run, capture.input_type
     rendered = {} if rendered is None else rendered
     if ref not in rendered:
-        rendered[ref] = capture_fn(capture_in.from_dict(inputs[ref]["data"]))
+        rendered[ref] = capture.run(capture.input_type.from_dict(inputs[ref]["data"]))
     photos = rendered[ref]
     if photos.to_dict() != outputs[ref]["data"]:
         raise UnresolvedInput(f"capture {ref[0]}/{ref[2]} no longer renders the recorded photos")
