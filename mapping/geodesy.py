@@ -2,7 +2,7 @@
 
 The frame is a transverse Mercator projection centred on the origin (scale 1 there): conformal,
 so rectangles stay rectangles, and within a few km of the origin it agrees with the ENU tangent
-plane of REP-103 to well under a millimetre. The origin is the mission's start (DESIGN.md).
+plane of REP-103 to well under a millimetre. The origin is the mission's start (docs/ARCHITECTURE.md).
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""What the UAV knows so far: the union of everything it has certified free (DESIGN.md).
+"""What the UAV knows so far: the union of everything it has certified free (docs/ARCHITECTURE.md).
 
 Each capture certifies a star-shaped region around the UAV (``perception.extract``: per
 sector, free out to a range). Views are merged by the union of their free regions, never by

@@ -1,4 +1,4 @@
-"""The scenario file of DESIGN.md: one mission in a synthetic town.
+"""The scenario file (README, Scenario file): one mission in a synthetic town.
 
 ``{"origin": {"lat", "lon"}, "start": [x, y], "target": {"lat", "lon"}, "rho": 10, "speed": 7,
 "altitude": 15, "horizon": 150, "battery_j": 400000, "energy_per_m": 80, "buildings": [...]}``;

@@ -173,7 +173,7 @@ def obstructed_world(n: int, seed: int, *, side: float = 1000.0, rho: float = 10
 
 def town_scenario(seed: int = 0, *, blocks: int = 6, target_east_m: float = 700.0, name: str | None = None,
                   buildings_per_block: tuple[int, int] = (2, 5)) -> dict:
-    """A seeded synthetic town in the scenario file form (DESIGN.md): a grid of blocks with
+    """A seeded synthetic town in the scenario file form (docs/ARCHITECTURE.md): a grid of blocks with
     ``buildings_per_block`` [lo, hi) buildings each (2-4 by default), 8-45 m tall (some below
     the 15 m flight altitude), streets 30-40 m
     wide, the start at the origin on a street crossing and the target ``target_east_m`` east

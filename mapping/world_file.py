@@ -1,4 +1,4 @@
-"""The world file of DESIGN.md (one planning problem) and its validation.
+"""The world file (README, World file) (one planning problem) and its validation.
 
 ``{"rho": 10, "speed": 7, "start": [x, y], "goal": [x, y], "bounds": [xmin, ymin, xmax, ymax],
 "rectangles": [{"center": [x, y], "width": w, "length": l, "angle_deg": a}],

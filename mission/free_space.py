@@ -33,7 +33,7 @@ import cv2
 import numpy as np
 import shapely
 
-from planning.grid_search import _grid_search
+from planning.grid_search import cell_path, entry_cell, grid_search_cells
 
 OPTIMISTIC_CELL_M = 2.0
 MAX_CELLS = 4_000_000  # the raster's cell grows past this (very large scenes)
@@ -70,41 +70,20 @@ def _raster(evidence: np.ndarray, zones, position, target, rho: float, keep_m: f
     return blocked.astype(bool), float(lo[0]), float(lo[1]), cell
 
 
-def _free_cell(blocked: np.ndarray, x0: float, y0: float, cell: float, point, reach: int = 8) -> int | None:
-    """The point's cell if free, else the nearest free cell within ``reach`` cells."""
-    ny, nx = blocked.shape
-    i = min(max(int((point[0] - x0) // cell), 0), nx - 1)
-    j = min(max(int((point[1] - y0) // cell), 0), ny - 1)
-    if not blocked[j, i]:
-        return j * nx + i
-    jj, ii = np.mgrid[max(j - reach, 0):min(j + reach + 1, ny), max(i - reach, 0):min(i + reach + 1, nx)]
-    free = ~blocked[jj, ii]
-    if not free.any():
-        return None
-    d = np.hypot(ii[free] - i, jj[free] - j)
-    k = int(np.argmin(d))
-    return int(jj[free][k] * nx + ii[free][k])
-
-
 def optimistic_path(evidence: np.ndarray, zones, position, target, rho: float,
                     keep_m: float | None = None) -> np.ndarray | None:
     """The shortest way (K, 2) from ``position`` to ``target`` on the optimistic map keeping
     ``keep_m`` from the walls seen (None: only what the no-path proof forbids), or None."""
     blocked, x0, y0, cell = _raster(evidence, zones, position, target, rho, keep_m)
     ny, nx = blocked.shape
-    s = _free_cell(blocked, x0, y0, cell, position)
-    t = _free_cell(blocked, x0, y0, cell, target, reach=1)
+    s = entry_cell(blocked, x0, y0, cell, position, 8)
+    t = entry_cell(blocked, x0, y0, cell, target, 1)
     if s is None or t is None:
         return None
-    g, prev, _, _ = _grid_search(blocked, s, t, True)
+    g, prev, _, _ = grid_search_cells(blocked, s, t, True)
     if not np.isfinite(g[t]):
         return None
-    cells = [t]
-    while cells[-1] != s:
-        cells.append(int(prev[cells[-1]]))
-    cells = np.array(cells[::-1])
-    centres = np.column_stack([x0 + (cells % nx + 0.5) * cell, y0 + (cells // nx + 0.5) * cell])
-    return np.vstack([position, centres, target])
+    return np.vstack([position, cell_path(prev, s, t, nx, x0, y0, cell), target])
 
 
 def leave_point(path: np.ndarray, region: shapely.Geometry) -> tuple[np.ndarray, float, np.ndarray | None]:

@@ -1,6 +1,6 @@
 """Photos -> conservative obstacle rectangles within the horizon (paper section III, step 2).
 
-Free space is certified, not obstacles detected (DESIGN.md, the perception study): a ray from
+Free space is certified, not obstacles detected (docs/ARCHITECTURE.md, the safety rule): a ray from
 the camera (at the flight altitude) to a pixel that shows the ground stays below that altitude
 all the way, so no obstacle taller than the UAV's altitude can stand on its ground track. Each
 ground pixel below the horizon row therefore certifies the segment from the UAV to where its

@@ -2,7 +2,7 @@
 
 A pixel is ground when, after a Gaussian blur, its hue is grass green and it is saturated and
 bright enough (see the palette in ``perception.synthetic``); the ground mask is then eroded
-by ``erode_px`` pixels, because one false ground pixel would clear a whole ray (DESIGN.md).
+by ``erode_px`` pixels, because one false ground pixel would clear a whole ray (docs/ARCHITECTURE.md).
 Everything uncertain (grey, dark, washed out, any other hue) counts as obstacle: errors only
 ever shrink the certified free space.
 """

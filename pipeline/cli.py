@@ -53,7 +53,7 @@ def _load_problem(args: argparse.Namespace):
         if args.world:
             raise InputError("give either WORLD.json or --geojson FILE, not both", "command line", "plan")
         start, goal = _lonlat(args.start, "--start"), _lonlat(args.goal, "--goal")
-        frame = LocalFrame(*start)  # the local frame's origin is the mission's start (DESIGN.md)
+        frame = LocalFrame(*start)  # the local frame's origin is the mission's start (docs/ARCHITECTURE.md)
         footprints = footprints_from_geojson(read_json(args.geojson), frame, model=args.obstacles, pad=args.pad,
                                              source=args.geojson)
         # rho and speed go through the world validator so that bad values are named the same way

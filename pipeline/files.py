@@ -27,7 +27,7 @@ def read_json(path: str | Path) -> object:
 
 
 def load_world(path: str | Path, *, rho: float | None = None, speed: float | None = None) -> PlanningProblem:
-    """Read and validate a world file (DESIGN.md, File formats)."""
+    """Read and validate a world file (README, World file / Scenario file)."""
     return parse_world(read_json(path), str(path), rho=rho, speed=speed)
 
 
@@ -39,7 +39,7 @@ def write_json(path: str | Path, data: object) -> None:
 
 
 def load_scenario(path: str | Path):
-    """Read and validate a scenario file (DESIGN.md, File formats)."""
+    """Read and validate a scenario file (README, World file / Scenario file)."""
     from mapping.scenario import parse_scenario
 
     return parse_scenario(read_json(path), str(path))

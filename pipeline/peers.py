@@ -3,7 +3,7 @@
 extremitypathfinder computes exact Euclidean shortest paths on a visibility graph of polygons.
 We give it the free space of the same world: the boundary shrunk by rho, minus every
 obstacle grown by rho with square (mitre) corners. Every corner of those offsets is one of our
-eq. (13) interest points, so our path is never longer than its path (DESIGN.md, planner).
+eq. (13) interest points, so our path is never longer than its path (docs/ARCHITECTURE.md).
 """
 
 from __future__ import annotations

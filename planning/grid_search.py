@@ -69,7 +69,7 @@ def occupancy(problem: PlanningProblem, cell: float) -> tuple[np.ndarray, float,
 
 
 @njit(cache=True)
-def _grid_search(blocked, s, t, use_heuristic):
+def grid_search_cells(blocked, s, t, use_heuristic):
     ny, nx = blocked.shape
     n = nx * ny
     g = np.full(n, np.inf)
@@ -111,25 +111,51 @@ def _grid_search(blocked, s, t, use_heuristic):
     return g, prev, expansions, relaxations
 
 
-def _entry_cell(problem: PlanningProblem, point, blocked: np.ndarray, x0: float, y0: float, cell: float,
-                reach: int = 3) -> int | None:
-    """The point's own cell if free, else the nearest free cell within ``reach`` cells that the
-    point sees by an admissible segment (a start exactly rho from a wall has a blocked cell)."""
+def cell_index(blocked: np.ndarray, x0: float, y0: float, cell: float, point) -> tuple[int, int]:
+    """The (column, row) of the cell holding ``point`` (m), clamped to the grid."""
     ny, nx = blocked.shape
-    i = min(max(int((point[0] - x0) // cell), 0), nx - 1)
-    j = min(max(int((point[1] - y0) // cell), 0), ny - 1)
+    return (min(max(int((point[0] - x0) // cell), 0), nx - 1), min(max(int((point[1] - y0) // cell), 0), ny - 1))
+
+
+def entry_cell(blocked: np.ndarray, x0: float, y0: float, cell: float, point, reach: int,
+               usable=None) -> int | None:
+    """The flat index of the point's own cell if free, else of the nearest free cell within
+    ``reach`` cells (among those ``usable(point, centres) -> bool mask`` accepts, if given)."""
+    nx = blocked.shape[1]
+    i, j = cell_index(blocked, x0, y0, cell, point)
     if not blocked[j, i]:
         return j * nx + i
+    ny = blocked.shape[0]
     jj, ii = np.mgrid[max(j - reach, 0):min(j + reach + 1, ny), max(i - reach, 0):min(i + reach + 1, nx)]
     free = ~blocked[jj, ii]
     ii, jj = ii[free], jj[free]
     if len(ii) == 0:
         return None
     centres = np.column_stack([x0 + (ii + 0.5) * cell, y0 + (jj + 0.5) * cell])
-    order = np.argsort(np.hypot(*(centres - point).T))
-    edges = np.hstack([np.repeat(np.array([point], float), len(order), 0), centres[order]])
-    ok = np.flatnonzero(admissible_mask(edges, problem.obstacle_map.segments(), problem.rho))
+    order = np.argsort(np.hypot(*(centres - np.asarray(point, float)).T))
+    ok = np.arange(len(order)) if usable is None else np.flatnonzero(usable(point, centres[order]))
     return None if len(ok) == 0 else int(jj[order[ok[0]]] * nx + ii[order[ok[0]]])
+
+
+def cell_path(prev: np.ndarray, s: int, t: int, nx: int, x0: float, y0: float, cell: float) -> np.ndarray:
+    """The centres (K, 2) of the cells from ``s`` to ``t`` along the search's ``prev`` links."""
+    cells = [t]
+    while cells[-1] != s:
+        cells.append(int(prev[cells[-1]]))
+    cells = np.array(cells[::-1])
+    return np.column_stack([x0 + (cells % nx + 0.5) * cell, y0 + (cells // nx + 0.5) * cell])
+
+
+def _entry_cell(problem: PlanningProblem, point, blocked: np.ndarray, x0: float, y0: float, cell: float,
+                reach: int = 3) -> int | None:
+    """The point's own cell if free, else the nearest free cell within ``reach`` cells that the
+    point sees by an admissible segment (a start exactly rho from a wall has a blocked cell)."""
+
+    def admissible(p, centres):
+        edges = np.hstack([np.repeat(np.array([p], float), len(centres), 0), centres])
+        return admissible_mask(edges, problem.obstacle_map.segments(), problem.rho)
+
+    return entry_cell(blocked, x0, y0, cell, point, reach, admissible)
 
 
 def grid_plan(problem: PlanningProblem, cell: float = 10.0, algorithm: str = "astar") -> PlanResult:
@@ -152,15 +178,11 @@ def grid_plan(problem: PlanningProblem, cell: float = 10.0, algorithm: str = "as
     t = _entry_cell(problem, problem.goal, blocked, x0, y0, cell)
     reachable = 0
     if s is not None and t is not None:
-        g, prev, expansions, relaxations = _grid_search(blocked, s, t, algorithm == "astar")
+        g, prev, expansions, relaxations = grid_search_cells(blocked, s, t, algorithm == "astar")
         reachable = int(np.isfinite(g).sum())
     if reachable == 0 or not np.isfinite(g[t]):
         raise NoPathError(problem.start, problem.goal, problem.rho, reachable, int((~blocked).sum()))
-    cells = [t]
-    while cells[-1] != s:
-        cells.append(int(prev[cells[-1]]))
-    cells = np.array(cells[::-1])
-    centres = np.column_stack([x0 + (cells % nx + 0.5) * cell, y0 + (cells // nx + 0.5) * cell])
+    centres = cell_path(prev, s, t, nx, x0, y0, cell)
     path = np.vstack([problem.start, centres, problem.goal])
     legs = polyline_segments(path)
     length = float(np.hypot(legs[:, 2] - legs[:, 0], legs[:, 3] - legs[:, 1]).sum())

@@ -13,7 +13,7 @@ so the edge fails eq. (9) without an exact test.
 - Any other side (polygon sides, the boundary) counts as its own capsule cone.
 
 Sound, not tight; r is set slightly below the clearance floor, so every bound is a certain
-block, never a guess. The planner study in DESIGN.md found this removes over 99 % of
+block, never a guess. The planner study (docs/ARCHITECTURE.md, conventions) found this removes over 99 % of
 candidate edges.
 """
 
