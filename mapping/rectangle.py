@@ -8,6 +8,13 @@ from dataclasses import dataclass
 import numpy as np
 
 
+def radians_of_degrees(deg: float) -> float:
+    """``deg`` in radians, reduced exactly to (-360, 360) degrees first: ``math.radians`` of a
+    huge angle (1e16 degrees) rounds to a different direction than the one written, and the
+    rectangle drawn would not be the one in the file (``math.fmod`` is exact for floats)."""
+    return math.radians(math.fmod(float(deg), 360.0))
+
+
 @dataclass(frozen=True)
 class Rectangle:
     """A rectangle in the local ENU frame.
@@ -58,5 +65,5 @@ class Rectangle:
             center=(float(data["center"][0]), float(data["center"][1])),
             width=float(data["width"]),
             length=float(data["length"]),
-            angle=math.radians(float(data.get("angle_deg", 0.0))),
+            angle=radians_of_degrees(data.get("angle_deg", 0.0)),
         )

@@ -17,7 +17,7 @@ import shapely
 
 from mapping.errors import InputError
 from mapping.obstacle_map import ObstacleMap, PolygonObstacle, box_ring
-from mapping.rectangle import Rectangle
+from mapping.rectangle import Rectangle, radians_of_degrees
 from mapping.validate import Fields, check_number, check_point
 
 DEFAULT_SPEED = 7.0  # m/s, the paper's figure 10 speed
@@ -63,7 +63,7 @@ def parse_rectangle(data, source: str | None, path: str) -> Rectangle:
         center=f.point("center"),
         width=f.number("width", positive=True),
         length=f.number("length", positive=True),
-        angle=math.radians(f.number("angle_deg", 0.0)),
+        angle=radians_of_degrees(f.number("angle_deg", 0.0)),
     )
 
 

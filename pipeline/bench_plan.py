@@ -14,7 +14,7 @@ import time
 import warnings
 
 import numpy as np
-from tqdm import tqdm
+from pipeline.progress import progress
 
 from mapping.synthetic_worlds import PAPER_GOALS, paper_like_world, random_rectangle_world
 from pipeline.files import write_json
@@ -127,7 +127,7 @@ def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, bas
     jobs += [("random", n, None, s) for n in sizes for s in range(seeds)]
     jobs += [("paper-area", 19, None, area) for area in (1000.0, 2000.0, 5000.0, 10000.0, 20000.0)]
     measured: list[dict] = []
-    for world, n, goal, extra in tqdm(jobs, desc="bench plan", unit="world"):
+    for world, n, goal, extra in progress(jobs, desc="bench plan", unit="world"):
         if world == "paper":
             problem, label = paper_like_world(goal), f"paper to {int(goal[0])}"
         elif world == "random":

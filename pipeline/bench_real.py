@@ -14,7 +14,7 @@ import statistics
 import time
 from pathlib import Path
 
-from tqdm import tqdm
+from pipeline.progress import progress
 
 from mapping.geodesy import LocalFrame
 from mapping.geojson import footprints_from_geojson
@@ -60,7 +60,7 @@ def run_real_bench(json_out: str | None = None) -> int:
     warm_up()
     jobs = list(helsinki_problems()) + [("synthetic city 2000", synthetic_city(2000), 2000, 0.0)]
     rows = []
-    for name, problem, buildings, import_s in tqdm(jobs, desc="bench real", unit="map"):
+    for name, problem, buildings, import_s in progress(jobs, desc="bench real", unit="map"):
         a_s, a_len, a_stats = _time(problem, "astar")
         d_s, d_len, _ = _time(problem, "dijkstra")
         f_s, f_len, _ = _time(problem, "astar", prune=False)

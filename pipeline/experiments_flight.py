@@ -14,7 +14,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from tqdm import tqdm  # noqa: E402
+from pipeline.progress import progress  # noqa: E402
 
 from mapping.synthetic_worlds import turn_world  # noqa: E402
 from mission.flight import FlightInput, clearance, fly  # noqa: E402
@@ -86,7 +86,7 @@ def _table(rows: list[dict], keys: list[str]) -> None:
 
 def fig12(out: Path, quick: bool = False) -> bool:
     """Tracking error vs turning angle (0, 30, 45, 60, 75 degrees) at 7 m/s; figures 11 and 12."""
-    runs = [_turn_flight(a, 7.0) for a in tqdm((0, 30, 45, 60, 75), desc="fig12", unit="angle")]
+    runs = [_turn_flight(a, 7.0) for a in progress((0, 30, 45, 60, 75), desc="fig12", unit="angle")]
     rows = [r["row"] for r in runs]
     _error_plot(runs, "turn_deg", "deg", out / "fig12_error_vs_time.png",
                 "Tracking error for different turning angles at 7 m/s (paper figure 12)")
@@ -103,7 +103,7 @@ def fig12(out: Path, quick: bool = False) -> bool:
 
 def fig14(out: Path, quick: bool = False) -> bool:
     """Tracking error vs speed (5-9 m/s) on the 60-degree world (figures 13 and 14)."""
-    runs = [_turn_flight(60.0, v) for v in tqdm((5.0, 6.0, 7.0, 8.0, 9.0), desc="fig14", unit="speed")]
+    runs = [_turn_flight(60.0, v) for v in progress((5.0, 6.0, 7.0, 8.0, 9.0), desc="fig14", unit="speed")]
     rows = [r["row"] for r in runs]
     _error_plot(runs, "speed_mps", "m/s", out / "fig14_error_vs_time.png",
                 "Tracking error for different speeds, 60 degree turn (paper figure 14)")
@@ -125,7 +125,7 @@ def turns(out: Path, quick: bool = False, e_max: float = 0.8 * RHO) -> bool:
     profiled = np.zeros_like(plain)
     cost = np.zeros_like(plain)
     cells = [(i, j) for i in range(len(angles)) for j in range(len(speeds))]
-    for i, j in tqdm(cells, desc="turns", unit="cell"):
+    for i, j in progress(cells, desc="turns", unit="cell"):
         a, v = math.radians(angles[i]), float(speeds[j])
         path = ((-200.0, 0.0), (0.0, 0.0), (200.0 * math.cos(a), 200.0 * math.sin(a)))
         turn = plan_turn_speeds(path, v, e_max)

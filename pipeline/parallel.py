@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
-from tqdm import tqdm
+from pipeline.progress import progress
 
 
 def map_runs(fn, items: list, *, workers: int = 1, scheduler: str | None = None, desc: str = "runs") -> list:
@@ -25,14 +25,14 @@ def map_runs(fn, items: list, *, workers: int = 1, scheduler: str | None = None,
             futures = client.map(fn, items, pure=False)
             index = {f.key: i for i, f in enumerate(futures)}
             out = [None] * len(items)
-            for f in tqdm(dask_completed(futures), total=len(items), desc=desc, unit="run"):
+            for f in progress(dask_completed(futures), total=len(items), desc=desc, unit="run"):
                 out[index[f.key]] = f.result()
             return out
     if workers <= 1:
-        return [fn(item) for item in tqdm(items, desc=desc, unit="run")]
+        return [fn(item) for item in progress(items, desc=desc, unit="run")]
     out = [None] * len(items)
     with ProcessPoolExecutor(max_workers=workers) as pool:
         futures = {pool.submit(fn, item): i for i, item in enumerate(items)}
-        for f in tqdm(as_completed(futures), total=len(items), desc=desc, unit="run"):
+        for f in progress(as_completed(futures), total=len(items), desc=desc, unit="run"):
             out[futures[f]] = f.result()
     return out

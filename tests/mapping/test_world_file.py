@@ -102,3 +102,24 @@ def test_segments_name_their_owners():
     names = m.obstacle_names()
     assert [names[i] for i in m.side_owners()] == ["rectangles[0]"] * 4 + ["polygons[0]"] * 3 + ["boundary"] * 4
     assert ObstacleMap().segments().shape == (0, 4)
+
+
+@pytest.mark.parametrize("turns", [1, 10**9, 10**13, 10**290])
+def test_huge_angles_are_reduced_exactly(turns):
+    """30 degrees plus whole turns is the rectangle at 30 degrees (math.fmod is exact); the
+    naive math.radians(3.6e16) drew another rectangle and a path passed 9.85 m from it."""
+    import math
+
+    from mapping.world_file import parse_world
+
+    def corners(angle_deg):
+        w = parse_world({"rho": 10, "start": [0, 0], "goal": [100, 0],
+                         "rectangles": [{"center": [50, 0], "width": 20, "length": 5, "angle_deg": angle_deg}]})
+        return w.obstacle_map.rectangles[0].corners()
+
+    a = 30.0 + 360.0 * turns
+    if math.fmod(a, 360.0) != 30.0:  # the float itself is no longer 30 + whole turns: compare with what it is
+        expected = corners(math.fmod(a, 360.0))
+    else:
+        expected = corners(30.0)
+    assert abs(corners(a) - expected).max() < 1e-9
