@@ -18,9 +18,13 @@ round in turn. The
 state (mode, hit point, closest point so far, distance travelled along the contour) is an
 input and an output of the ``choose_target`` stage, so a replay is exact.
 
-One deliberate shortcut, which keeps Bug1 complete: whenever the target itself lies in the
-reachable region, the UAV goes there (Bug1 proper would finish the lap first and then leave
-from the closest point, which would be the target).
+Two deliberate departures from Bug1 proper. Whenever the target itself lies in the reachable
+region, the UAV goes there (Bug1 proper would finish the lap first and then leave from the
+closest point, which would be the target). And when Bug1 concludes "unreachable" but the
+walls seen do not prove it (``mission.no_path``; the obstacle as seen is not the obstacle as
+it is, e.g. a spiral whose mouth looks closed when its walls are grown by what a flyable way
+keeps), the mission goes on with the free-space strategy instead of stopping
+(``mission.navigation``), and the reason says so.
 """
 
 from __future__ import annotations

@@ -145,6 +145,18 @@ def free_space_step(i: TargetInput, region) -> TargetChoice:
                  f"gave up {MAX_GIVE_UPS} places in one iteration, none certifiable from here")
 
 
+def _bug1_unproven(i: TargetInput, region, why: str) -> TargetChoice:
+    """Bug1 says the target is unreachable. With the walls seen proving it, ``no_path``; if
+    they do not (the obstacle as seen is not the obstacle as it is: a spiral's mouth looks
+    closed from outside), the mission goes on with the free-space strategy, and says so."""
+    proof = prove_no_path(i.known.evidence, i.position, i.target, i.rho)
+    if proof.separated:
+        return TargetChoice(Verdict.NO_PATH, None, i.state, f"proven: {proof.reason}")
+    switched = replace(i, state=replace(i.state, strategy=Strategy.FREE_SPACE))
+    out = free_space_step(switched, region)
+    return replace(out, reason=f"{why}, but the walls seen do not close the way: on with free-space; {out.reason}")
+
+
 def _ahead(i: TargetInput) -> tuple[float, float]:
     """A point 2 rho from the UAV toward the target: where the obstacle in the way is."""
     d = math.dist(i.position, i.target)
@@ -166,7 +178,7 @@ def bug1_step(i: TargetInput, region) -> TargetChoice:
                 b = replace(b, mode=Bug1Mode.RETURN, closest=better[0], closest_distance_m=better[1])
                 return _go(i, _with_margin(i, better[0]), TargetKind.BUG1_CLOSEST, replace(i.state, bug1=b),
                            "the obstacle grew while going round: back to its new closest point")
-            return _stop(i, i.state, "Bug1 went round the obstacle and its closest point leads no closer")
+            return _bug1_unproven(i, region, "Bug1 went round the obstacle and its closest point leads no closer")
         b = hit_state(b, i.position, i.target)  # a new obstacle (or the first)
     if b.mode == Bug1Mode.RETURN:
         if math.dist(i.position, b.closest) > PROGRESS_RHO * i.rho:

@@ -201,3 +201,18 @@ def test_energy_needs_the_way_back():
     assert check_energy(0, 0, 0).go
     with pytest.raises(ValueError):
         check_energy(-1, 0, 0)
+
+
+def test_bug1_without_a_proof_goes_on_with_free_space():
+    """Bug1 back at its leave point with the way still blocked would say unreachable; the walls
+    seen do not prove it (the U is open), so the mission goes on with the free-space strategy."""
+    from dataclasses import replace
+
+    at = (135.0, 0.0)
+    known = known_around(at, U)
+    state = NavigationState(Strategy.BUG1)
+    state = replace(state, bug1=replace(state.bug1, mode=Bug1Mode.LEAVE, hit=at, closest=at,
+                                        closest_distance_m=95.0, travelled_m=900.0, laps=1))
+    c = choice(known, at, (230, 0), state=state)
+    assert c.verdict == Verdict.GO and c.target.kind == TargetKind.LEAVE_POINT
+    assert c.state.strategy == Strategy.FREE_SPACE and "on with free-space" in c.reason
