@@ -137,7 +137,38 @@ def parse_world(
         for name, p in (("start", start), ("goal", goal)):
             if not (xmin < p[0] < xmax and ymin < p[1] < ymax):
                 raise InputError(f"{list(p)} lies outside bounds {data['bounds']}", source, name)
-    return PlanningProblem(ObstacleMap(rectangles, polygons, boundary), start, goal, rho_v, speed_v)
+    problem = PlanningProblem(ObstacleMap(rectangles, polygons, boundary), start, goal, rho_v, speed_v)
+    check_scale(problem, source)
+    return problem
+
+
+MIN_RHO_M = 1e-3  # a millimetre: below it, the kernels' absolute epsilons (1e-12) matter
+COORDINATE_LIMIT_M = 1e7  # |x|, |y| at most 10 000 km: a local frame, not the solar system
+SCALE_LIMIT = 1e6  # the problem's extent over rho: beyond it, rounding of the coordinates
+#                    (1e-16 of the extent) reaches the rho tolerance (1e-9 of rho, planning/tolerance.py)
+
+
+def check_scale(problem: PlanningProblem, source: str | None) -> None:
+    """Refuse a problem whose numbers float arithmetic cannot plan faithfully.
+
+    Every ``>= rho`` test allows 1e-9 of rho; coordinates carry about 1e-16 of their size in
+    rounding. With coordinates beyond ``COORDINATE_LIMIT_M`` or an extent more than
+    ``SCALE_LIMIT`` times rho, the planner could report a solvable world enclosed, or worse;
+    it says so instead (a world scaled by 1e200, or rho = 1e-300 in an open world).
+    """
+    if not (MIN_RHO_M <= problem.rho <= COORDINATE_LIMIT_M):
+        raise InputError(f"must be in [{MIN_RHO_M:g}, {COORDINATE_LIMIT_M:.0e}] m, got {problem.rho:.3g} "
+                         "(the kernels' geometric tolerances are absolute below a millimetre)", source, "rho")
+    segs = problem.obstacle_map.segments()
+    pts = np.vstack([segs[:, :2], segs[:, 2:], [problem.start, problem.goal]])
+    worst = float(np.abs(pts).max())
+    if worst > COORDINATE_LIMIT_M:
+        raise InputError(f"a coordinate of {worst:.3g} m is beyond the supported {COORDINATE_LIMIT_M:.0e} m "
+                         "(use a local frame in metres)", source, "coordinates")
+    extent = float((pts.max(axis=0) - pts.min(axis=0)).max())
+    if extent > SCALE_LIMIT * problem.rho:
+        raise InputError(f"the world spans {extent:.3g} m, more than {SCALE_LIMIT:.0e} x rho = {problem.rho:.3g} m: "
+                         "float arithmetic cannot keep rho's tolerance at that scale", source, "rho")
 
 
 def world_to_dict(problem: PlanningProblem) -> dict:

@@ -123,3 +123,18 @@ def test_huge_angles_are_reduced_exactly(turns):
     else:
         expected = corners(30.0)
     assert abs(corners(a) - expected).max() < 1e-9
+
+
+@pytest.mark.parametrize("world, field", [
+    ({"rho": 10, "start": [0, 0], "goal": [1e201, 0]}, "coordinates"),
+    ({"rho": 1e-300, "start": [0, 0], "goal": [100, 0]}, "rho"),
+    ({"rho": 1e-150, "start": [0, 0], "goal": [1e-148, 0]}, "rho"),
+])
+def test_scales_float_arithmetic_cannot_plan_are_refused(world, field):
+    """Never a false 'enclosed': a world too large, or rho too small for its extent, is an
+    input error naming the field."""
+    from mapping.errors import InputError
+    from mapping.world_file import parse_world
+
+    with pytest.raises(InputError, match=field):
+        parse_world(world, "w.json")
