@@ -102,6 +102,10 @@ def _plan(args: argparse.Namespace) -> int:
     from planning.graph import build_interest_graph
     from planning.planner import plan, warm_up
 
+    from pipeline.files import check_output
+
+    for flag in ("plot", "export_plan", "export_waypoints", "export_geojson"):
+        check_output(getattr(args, flag), "--" + flag.replace("_", "-"))
     problem, frame, extra, summary = _load_problem(args)
     if not (args.altitude > 0 and args.altitude < 10_000):
         raise InputError(f"must be in (0, 10000) m, got {args.altitude!r}", "command line", "--altitude")
@@ -178,6 +182,10 @@ def _perceive(args: argparse.Namespace) -> int:
     from pipeline.files import load_scenario
     from pipeline.perceive import perceive, plot_perception
 
+    from pipeline.files import check_output
+
+    check_output(args.plot, "--plot")
+    check_output(args.save_images, "--save-images", folder=True)
     scenario = load_scenario(args.scenario)
     at = None
     if args.at:
@@ -224,7 +232,19 @@ def _mission(args: argparse.Namespace) -> int:
     from pipeline.mission_run import run_recorded
     from planning.planner import warm_up
 
+    from pathlib import Path
+
+    from pipeline.files import check_output, free_log_name
+
     raw, source = (read_json(args.scenario), args.scenario) if args.scenario else _default_scenario()
+    if args.log is None:  # the default name: never overwrite an earlier mission's log
+        args.log = str(free_log_name("mission.mcap"))
+    elif args.scenario and Path(args.log).resolve() == Path(args.scenario).resolve():
+        raise InputError("is the scenario file itself", args.log, "--log")
+    elif Path(args.log).exists() and not args.force:
+        raise InputError("exists; give another name, or --force to replace it", args.log, "--log")
+    check_output(args.log, "--log")
+    check_output(args.plot, "--plot")
     if args.seed is not None:
         if args.seed < 0:
             raise InputError(f"must be >= 0, got {args.seed}", "command line", "--seed")
@@ -268,6 +288,8 @@ def _replay(args: argparse.Namespace) -> int:
     if not __import__("os").path.exists(args.log):
         raise InputError("no such file", args.log)
     rows, ending = replay(args.log, args.stage, args.iteration)
+    if args.iteration is not None and not rows:
+        raise InputError(f"the log has no iteration {args.iteration}", args.log, "--iteration")
     print(f"{'stage':<14}{'iteration':>10}{'call':>6}{'match':>8}{'max difference':>16}  note")
     for r in rows:
         print(f"{r.stage:<14}{r.iteration:>10}{r.call:>6}{'yes' if r.match else 'NO':>8}{r.max_difference:>16.3g}  {r.note}")
@@ -375,7 +397,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     m = sub.add_parser("mission", help="fly the whole mission loop on a synthetic town, recorded to MCAP")
     m.add_argument("--scenario", metavar="FILE", help="scenario JSON (default: the embedded default town)")
-    m.add_argument("--log", default="mission.mcap", metavar="FILE.mcap", help="the MCAP log (default mission.mcap)")
+    m.add_argument("--log", metavar="FILE.mcap",
+                   help="the MCAP log (default mission.mcap, or mission-K.mcap if that exists: never overwritten)")
+    m.add_argument("--force", action="store_true", help="replace an existing --log")
     m.add_argument("--plot", metavar="FILE.png", help="ground truth, temporary targets, planned and flown paths")
     m.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     m.add_argument("--seed", type=int, help="override the scenario's seed")

@@ -43,3 +43,41 @@ def load_scenario(path: str | Path):
     from mapping.scenario import parse_scenario
 
     return parse_scenario(read_json(path), str(path))
+
+
+def check_output(path: str | Path | None, flag: str, *, folder: bool = False) -> None:
+    """Before any work: can ``path`` be written? Missing parent folders are created (always,
+    for every output); a parent that is a file, a file where a folder is wanted (or the
+    reverse), or an unwritable place is an :class:`InputError` naming the flag."""
+    if path is None:
+        return
+    import os
+
+    p = Path(path)
+    if folder:
+        if p.exists() and not p.is_dir():
+            raise InputError("is a file, expected a folder", str(p), flag)
+    elif p.is_dir():
+        raise InputError("is a folder, expected a file name", str(p), flag)
+    parent = p if folder else p.parent
+    for up in [parent, *parent.parents]:
+        if up.exists():
+            if not up.is_dir():
+                raise InputError(f"{up} is a file, so no folder can be made in it", str(p), flag)
+            if not os.access(up, os.W_OK):
+                raise InputError(f"{up} is not writable", str(p), flag)
+            break
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise InputError(f"cannot create its folder: {e.strerror}", str(p), flag) from None
+
+
+def free_log_name(path: str | Path) -> Path:
+    """``path`` if it does not exist, else the first ``stem-K.mcap`` that does not."""
+    p = Path(path)
+    k = 1
+    while p.exists():
+        p = Path(path).with_name(f"{Path(path).stem}-{k}{Path(path).suffix}")
+        k += 1
+    return p

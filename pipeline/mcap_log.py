@@ -81,8 +81,22 @@ class LogContents:
         return [m for m in self.messages if m[0].startswith(prefix)]
 
 
+MCAP_MAGIC = b"\x89MCAP0\r\n"
+
+
 def read_log(path: str | Path) -> LogContents:
-    """Read what the file holds; a missing footer or a cut record ends the read, not the program."""
+    """Read what the file holds; a missing footer or a cut record ends the read, not the program.
+
+    Raises
+    ------
+    InputError
+        The file is not an MCAP file at all (no MCAP magic at its start): not a truncated log.
+    """
+    from mapping.errors import InputError
+
+    with open(path, "rb") as f:
+        if f.read(len(MCAP_MAGIC)) != MCAP_MAGIC:
+            raise InputError("not an MCAP file (no MCAP magic at its start)", str(path))
     out = LogContents()
     schemas, channels = {}, {}
     with open(path, "rb") as f:

@@ -76,10 +76,31 @@ def test_plan_argument_mistakes_exit_2(args, message, capsys):
     assert message in capsys.readouterr().err
 
 
-def test_not_an_mcap_file(tmp_path, capsys):
-    junk = tmp_path / "junk.mcap"
-    junk.write_text("hello, not a log")
-    assert main(["log", str(junk)]) == 0
-    assert "not an MCAP file" in capsys.readouterr().out
-    assert main(["replay", str(junk)]) == 1
-    assert "0 stage calls replayed" in capsys.readouterr().out
+def test_mission_outputs_are_checked_before_the_work(tmp_path, capsys):
+    """Bad output paths are exit 2 at once, naming the flag; nothing is written half."""
+    from pipeline.cli import main
+
+    scenario = tmp_path / "s.json"
+    scenario.write_text("{}")
+    as_file = tmp_path / "file"
+    as_file.write_text("x")
+    cases = [
+        (["mission", "--plot", str(as_file / "m.png"), "--log", str(tmp_path / "a.mcap")], "--plot"),
+        (["mission", "--plot", str(tmp_path), "--log", str(tmp_path / "b.mcap")], "--plot"),
+        (["mission", "--scenario", str(scenario), "--log", str(scenario), "--force"], "scenario file itself"),
+        (["mission", "--log", str(as_file)], "--force"),
+    ]
+    for argv, message in cases:
+        assert main(argv) == 2
+        assert message in capsys.readouterr().err
+    assert as_file.read_text() == "x" and scenario.read_text() == "{}"
+    assert not (tmp_path / "a.mcap").exists() and not (tmp_path / "b.mcap").exists()
+
+
+def test_log_and_replay_refuse_what_is_not_mcap(tmp_path, capsys):
+    from pipeline.cli import main
+
+    f = tmp_path / "x.mcap"
+    f.write_text('{"not": "mcap"}')
+    assert main(["log", str(f)]) == 2 and "not an MCAP file" in capsys.readouterr().err
+    assert main(["replay", str(f)]) == 2 and "not an MCAP file" in capsys.readouterr().err
