@@ -22,6 +22,16 @@ import numpy as np
 import shapely
 
 
+class TextEnum(str, enum.Enum):
+    """An enum whose members are their text: ``str(x)``, f-strings and JSON all give the value
+    (``reached``, not ``Outcome.REACHED``), and ``x == "reached"`` holds."""
+
+    def __str__(self) -> str:
+        return str(self.value)
+
+    __format__ = str.__format__
+
+
 @lru_cache(maxsize=None)
 def _hints(cls) -> dict:
     return typing.get_type_hints(cls)

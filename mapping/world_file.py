@@ -9,7 +9,6 @@ optional. Parsing is pure: the caller reads the file (``pipeline``) and passes i
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np

@@ -29,7 +29,6 @@ keeps), the mission goes on with the free-space strategy instead of stopping
 
 from __future__ import annotations
 
-import enum
 import math
 from dataclasses import dataclass, replace
 
@@ -38,7 +37,7 @@ import shapely
 from shapely.geometry.polygon import orient
 from shapely.ops import nearest_points
 
-from mapping.codec import Codec
+from mapping.codec import Codec, TextEnum
 
 STEP_HORIZONS = 0.35  # the farthest a follow step walks along the contour, in horizons
 WALK_SAMPLE_M = 1.0
@@ -47,7 +46,7 @@ LAP_CLOSE_RHO = 1.5  # ... and when the walk comes back within this many rho of 
 WALK_SLACK_M = 3.0  # a contour point this close to the reachable region still counts as walkable
 
 
-class Bug1Mode(str, enum.Enum):
+class Bug1Mode(TextEnum):
     TOWARD = "toward"  # motion to the target
     FOLLOW = "follow"  # round the obstacle met
     RETURN = "return"  # back to the closest point, to leave from there

@@ -22,10 +22,10 @@ the reason says why); or ``iteration_limit``.
 
 from __future__ import annotations
 
-import enum
 import math
 from dataclasses import dataclass, field
 
+from mapping.codec import TextEnum
 from mapping.known_map import KnownMap, planning_map
 from mapping.scenario import Scenario
 from mapping.world_file import PlanningProblem
@@ -44,7 +44,7 @@ TURN_ERROR_RHO = 0.5  # with the turn profile, V slows so that the tracking erro
 HOME_SEED = 10_000  # the flight home draws its noise from seed + HOME_SEED
 
 
-class Outcome(str, enum.Enum):
+class Outcome(TextEnum):
     RUNNING = "running"
     REACHED = "reached"
     ENERGY = "energy"

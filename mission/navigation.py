@@ -17,7 +17,6 @@ replays exactly.
 
 from __future__ import annotations
 
-import enum
 import math
 from dataclasses import dataclass, field, replace
 
@@ -25,7 +24,7 @@ import numpy as np
 import shapely
 from shapely.ops import nearest_points
 
-from mapping.codec import Codec
+from mapping.codec import Codec, TextEnum
 from mapping.known_map import KnownMap
 from mission.bug1 import Bug1Mode, Bug1State, after_walk, closest_on_contour, hit_state, obstacle_of, same_obstacle, walk_contour
 from mission.free_space import flyable_keep_m, give_up_place, leave_point, optimistic_path
@@ -37,13 +36,13 @@ MAX_GIVE_UPS = 12  # places given up in one iteration before the free-space stra
 MARGIN_REACH = 3.0  # the target point moves inward by the tracking margin when that costs < 3 margins
 
 
-class Strategy(str, enum.Enum):
+class Strategy(TextEnum):
     FREE_SPACE = "free-space"
     BUG1 = "bug1"
     CLOSEST = "closest"
 
 
-class Verdict(str, enum.Enum):
+class Verdict(TextEnum):
     GO = "go"
     NO_PATH = "no_path"  # proven from the walls seen
     UNRESOLVED = "unresolved"  # no way found, none proven closed

@@ -12,13 +12,13 @@ from __future__ import annotations
 import base64
 import hashlib
 import math
-import enum
 from dataclasses import asdict, dataclass, replace
 from typing import Callable
 
 import cv2
 import numpy as np
 
+from mapping.codec import TextEnum
 from mapping.known_map import KnownMap, merge_view
 from mapping.obstacle_map import ObstacleMap
 from mapping.world import World
@@ -247,7 +247,7 @@ def fly_stage(i: FlyInput) -> FlightReport:
                         gap.min_distance_m, gap.collision, tr.flight_time_s)
 
 
-class StageName(str, enum.Enum):
+class StageName(TextEnum):
     """The stages, in the order an iteration calls them (``escape`` and ``reachable_target``
     only when needed; ``plan`` also plans the way home)."""
 

@@ -9,18 +9,17 @@ the piece that holds the UAV: every point of it can be planned to through certif
 
 from __future__ import annotations
 
-import enum
 from dataclasses import dataclass
 
 import shapely
 
-from mapping.codec import Codec
+from mapping.codec import Codec, TextEnum
 from mapping.known_map import KnownMap
 
 MARGIN = 1.01  # the offset is drawn with chords, which cut inside its arcs by < 0.2 %: keep 1 % spare
 
 
-class TargetKind(str, enum.Enum):
+class TargetKind(TextEnum):
     """Why a temporary target was chosen."""
 
     TARGET = "target"  # the real target: known free and reachable with rho to spare
