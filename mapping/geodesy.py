@@ -7,14 +7,12 @@ plane of REP-103 to well under a millimetre. The origin is the mission's start (
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 from pyproj import Transformer
 
-from mapping.errors import InputError
 
 
 @dataclass(frozen=True)
@@ -25,8 +23,9 @@ class LocalFrame:
     lat: float
 
     def __post_init__(self):
-        if not (math.isfinite(self.lon) and math.isfinite(self.lat) and -180 <= self.lon <= 180 and -90 < self.lat < 90):
-            raise InputError(f"origin must be a finite lon in [-180, 180] and lat in (-90, 90), got ({self.lon}, {self.lat})")
+        from mapping.validate import check_lonlat
+
+        check_lonlat(self.lon, self.lat, None, "origin")
 
     @cached_property
     def _forward(self) -> Transformer:

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from mapping.errors import InputError
 from mapping.geodesy import LocalFrame
 from mapping.obstacle_map import PolygonObstacle
-from mapping.validate import Fields, check_point
+from mapping.validate import Fields, check_lonlat, check_point
 from mapping.world import Building, World
 from mapping.world_file import RECTANGLE_KEYS, parse_rectangle, parse_ring
 
@@ -76,8 +76,7 @@ def _lonlat(f: Fields, key: str) -> tuple[float, float]:
     sub = Fields(f.data[key], f.source, f.where(key))
     sub.reject_unknown({"lat", "lon"})
     lat, lon = sub.number("lat"), sub.number("lon")
-    if not (-90 < lat < 90 and -180 <= lon <= 180):
-        raise f.fail(key, f"lat must be in (-90, 90) and lon in [-180, 180], got lat {lat}, lon {lon}")
+    check_lonlat(lon, lat, f.source, f.where(key))
     return lon, lat
 
 

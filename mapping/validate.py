@@ -75,6 +75,14 @@ def check_point(value: Any, source: str | None, field: str) -> tuple[float, floa
     )
 
 
+def check_lonlat(lon: float, lat: float, source: str | None, field: str | None) -> None:
+    """WGS84 degrees: longitude in [-180, 180], latitude in (-90, 90) (the poles have no local
+    east), else an InputError naming ``field``."""
+    if not (math.isfinite(lon) and math.isfinite(lat) and -180 <= lon <= 180 and -90 < lat < 90):
+        raise InputError(f"longitude must be in [-180, 180] and latitude in (-90, 90), got lon {lon}, lat {lat}",
+                         source, field)
+
+
 def _kind(value: Any) -> str:
     return {dict: "an object", list: "a list", str: "a string", bool: "a boolean"}.get(
         type(value), "null" if value is None else type(value).__name__

@@ -38,7 +38,7 @@ def changed(**kv):
 
 @pytest.mark.parametrize("data, message", [
     (changed(altitude=KeyError), r"town\.json: altitude: missing"),
-    (changed(origin={"lat": 95, "lon": 2}), r"origin: lat must be in \(-90, 90\)"),
+    (changed(origin={"lat": 95, "lon": 2}), r"origin: longitude must be in \[-180, 180\] and latitude in \(-90, 90\)"),
     (changed(target={"lat": 48.0}), r"target\.lon: missing"),
     (changed(start=[50.0, 0.0]), r"start: \(50\.00, 0\.00\) m lies inside buildings\[26\]"),
     (changed(buildings=[{"center": [0, 0], "width": 5, "length": 5}]), r"buildings\[0\]\.height: missing"),

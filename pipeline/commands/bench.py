@@ -1,0 +1,68 @@
+"""``uavplan bench WHAT``: the benchmarks (ratios against a baseline measured in the same run)."""
+
+from __future__ import annotations
+
+import argparse
+
+from mapping.errors import InputError
+
+NAME = "bench"
+HELP = "benchmarks (ratios against a baseline measured in the same run)"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from mission.navigation import Strategy
+
+    parser.add_argument("what", choices=("plan", "real", "perceive", "mission", "missions"),
+                        help="plan: random and paper worlds against the exhaustive graph build; "
+                             "real: Helsinki OSM footprints and a 2000-building synthetic city; "
+                             "perceive: rendering and extraction of one capture; "
+                             "mission: the default mission's wall time by stage; "
+                             "missions: every bundled scenario and seeded towns, strategies side by side")
+    parser.add_argument("--scenario", default="data/scenarios/default_town.json", help="perceive: the scenario file")
+    parser.add_argument("--sizes", default="10,30,100,300,1000,3000", help="numbers of rectangles (comma-separated)")
+    parser.add_argument("--seeds", type=int, default=3, help="random worlds per size (median reported)")
+    parser.add_argument("--baseline-max-n", type=int, default=100,
+                        help="largest N on which the exhaustive baseline runs (its cost grows as N^3)")
+    parser.add_argument("--dijkstra-max-n", type=int, default=1000,
+                        help="largest N on which Dijkstra runs (it settles every vertex)")
+    parser.add_argument("--peers", action="store_true",
+                        help="also run extremitypathfinder on shapely mitre buffers (pip install '.[bench]')")
+    parser.add_argument("--json", metavar="FILE", help="also write the table as JSON")
+    parser.add_argument("--strategy", action="append", choices=[st.value for st in Strategy],
+                        help="missions: a strategy to run (repeat; default free-space and bug1)")
+    parser.add_argument("--towns", type=int, default=20, metavar="N", help="missions: seeded random towns (default 20)")
+    parser.add_argument("--workers", type=int, default=1, metavar="K", help="missions: local processes (default 1)")
+    parser.add_argument("--scheduler", metavar="ADDRESS", help="missions: run on a Dask distributed cluster at ADDRESS")
+    parser.add_argument("--out", default="out/bench_missions", metavar="DIR",
+                        help="missions: folder for missions.json and missions.png (default out/bench_missions)")
+    parser.add_argument("--quick", action="store_true", help="missions: 320 x 240 photos (about 4x faster)")
+
+
+def run(args: argparse.Namespace) -> int:
+    from pipeline.bench_plan import run_plan_bench
+
+    if args.what == "plan":
+        sizes = [int(x) for x in args.sizes.split(",")]
+        return run_plan_bench(sizes, seeds=args.seeds, peers=args.peers, baseline_max_n=args.baseline_max_n,
+                              json_out=args.json, dijkstra_max_n=args.dijkstra_max_n)
+    if args.what == "mission":
+        from pipeline.bench_mission import run_mission_bench
+
+        return run_mission_bench(json_out=args.json)
+    if args.what == "perceive":
+        from pipeline.bench_perceive import run_perceive_bench
+
+        return run_perceive_bench(args.scenario, json_out=args.json)
+    if args.what == "missions":
+        from pipeline.bench_missions import run_missions_bench
+
+        if args.workers < 1:
+            raise InputError(f"must be >= 1, got {args.workers}", "command line", "--workers")
+        return run_missions_bench(strategies=args.strategy, towns=args.towns, workers=args.workers,
+                                  scheduler=args.scheduler, out=args.out, quick=args.quick)
+    if args.what == "real":
+        from pipeline.bench_real import run_real_bench
+
+        return run_real_bench(json_out=args.json)
+    raise InputError(f"unknown benchmark {args.what!r}", "command line", "bench")

@@ -1,0 +1,40 @@
+"""``uavplan log``: what a mission log holds, or where a mission that died stopped."""
+
+from __future__ import annotations
+
+import argparse
+
+from mapping.errors import InputError
+
+NAME = "log"
+HELP = "what a mission log holds: topics, counts, iterations, the summary"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("log", help="an MCAP log")
+
+
+def run(args: argparse.Namespace) -> int:
+    from collections import Counter
+
+    from pipeline.mcap_log import read_log
+
+    if not __import__("os").path.exists(args.log):
+        raise InputError("no such file", args.log)
+    contents = read_log(args.log)
+    counts = Counter((m[0], m[1]) for m in contents.messages)
+    print(f"{args.log}: {len(contents.messages)} messages, "
+          f"{'complete' if contents.complete else f'truncated ({contents.error})'}")
+    for (topic, schema), n in sorted(counts.items()):
+        print(f"  {topic:<28} {schema:<26} {n}")
+    stages = contents.on("/stage/")
+    print(f"iterations: {max((m[2]['iteration'] for m in stages), default=0)}")
+    summary = contents.on("/mission/summary")
+    if summary:
+        s = summary[-1][2]
+        print(f"summary: {s['outcome']} ({s['reason']}); {s['iterations']} iterations, {s['distance_m']:.1f} m, "
+              f"energy used {s['energy_used_j']:.0f} J, min clearance {s['min_clearance_m']}")
+    elif stages:
+        last = stages[-1][2]
+        print(f"no summary: the mission ended early; last record: {last['stage']} of iteration {last['iteration']}")
+    return 0

@@ -1,0 +1,95 @@
+"""``uavplan mission``: the whole mission loop on a synthetic town, recorded to MCAP."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+from mapping.errors import InputError
+from pipeline.commands.common import EXIT_PLANNING, wrote
+
+NAME = "mission"
+HELP = "fly the whole mission loop on a synthetic town, recorded to MCAP"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    from mission.navigation import Strategy
+
+    parser.add_argument("--scenario", metavar="FILE", help="scenario JSON (default: the embedded default town)")
+    parser.add_argument("--log", metavar="FILE.mcap",
+                        help="the MCAP log (default mission.mcap, or mission-K.mcap if that exists: never overwritten)")
+    parser.add_argument("--force", action="store_true", help="replace an existing --log")
+    parser.add_argument("--plot", metavar="FILE.png", help="ground truth, temporary targets, planned and flown paths")
+    parser.add_argument("--json", action="store_true", help="print the summary as one JSON object")
+    parser.add_argument("--seed", type=int, help="override the scenario's seed")
+    parser.add_argument("--strategy", choices=[st.value for st in Strategy], default=Strategy.FREE_SPACE.value,
+                        help="the temporary target: free-space (default: plan as if the unseen were free), bug1 "
+                             "(Lumelsky-Stepanov, go round what blocks), closest (the paper's step 3 literally)")
+    parser.add_argument("--turn-profile", action="store_true",
+                        help="fly the turn speed profile (slow before sharp turns) instead of constant speed")
+    parser.add_argument("--max-iterations", type=int, default=100, metavar="K", help="captures at most (default 100)")
+
+
+def embedded_default() -> tuple[dict, str]:
+    """The embedded default town (the same as data/scenarios/default_town.json, tested)."""
+    from pipeline.bundled_worlds import default_scenario
+
+    return default_scenario(), "default town (embedded)"
+
+
+def run(args: argparse.Namespace) -> int:
+    from mapping.scenario import parse_scenario
+    from mission.mission_loop import Outcome
+    from pipeline.files import read_json
+    from pipeline.mission_run import run_recorded
+    from planning.planner import warm_up
+
+    from pathlib import Path
+
+    from pipeline.files import check_output, free_log_name
+
+    raw, source = (read_json(args.scenario), args.scenario) if args.scenario else embedded_default()
+    if args.log is None:  # the default name: never overwrite an earlier mission's log
+        args.log = str(free_log_name("mission.mcap"))
+    elif args.scenario and Path(args.log).resolve() == Path(args.scenario).resolve():
+        raise InputError("is the scenario file itself", args.log, "--log")
+    elif Path(args.log).exists() and not args.force:
+        raise InputError("exists; give another name, or --force to replace it", args.log, "--log")
+    check_output(args.log, "--log")
+    check_output(args.plot, "--plot")
+    if args.seed is not None:
+        if args.seed < 0:
+            raise InputError(f"must be >= 0, got {args.seed}", "command line", "--seed")
+        raw = {**raw, "seed": args.seed}
+    scenario = parse_scenario(raw, source)
+    warm_up()
+    say = None if args.json else print
+    if say:
+        tx, ty = scenario.target
+        say(f"mission: {source}; target ({tx:.1f}, {ty:.1f}) m, {math.dist(scenario.start, scenario.target):.0f} m away; "
+            f"log {args.log}")
+    if args.max_iterations < 1:
+        raise InputError(f"must be >= 1, got {args.max_iterations}", "command line", "--max-iterations")
+    summary, timings = run_recorded(scenario, raw, args.log, strategy=args.strategy, max_iterations=args.max_iterations,
+                                    turn_profile=args.turn_profile, progress=say)
+    out = {**summary.to_dict(), "wall_s": timings["total"], "stage_seconds": timings, "log": args.log}
+    if args.plot:
+        from pipeline.plots import plot_mission
+
+        plot_mission(args.plot, scenario, summary, f"{source}: {summary.outcome.value} ({summary.strategy.value}), "
+                     f"{summary.iterations} iterations, {summary.distance_m:.0f} m")
+    if args.json:
+        for key in ("planned_paths", "flown_tracks"):
+            out.pop(key)
+        print(json.dumps(out))
+    else:
+        print(f"outcome: {summary.outcome.value} ({summary.reason})")
+        print(f"iterations {summary.iterations}, distance {summary.distance_m:.1f} m, energy used "
+              f"{summary.energy_used_j:.0f} J, left {summary.energy_left_j:.0f} J")
+        mc = summary.min_clearance_m
+        print(f"UAV's minimum distance to the real buildings {mc:.2f} m; maximum tracking error "
+              f"{summary.max_tracking_error_m:.2f} m; wall time {timings['total']:.1f} s "
+              f"({', '.join(f'{k} {v:.2f} s' for k, v in timings.items() if k != 'total')})")
+        wrote(args.log, args.plot)
+    return 0 if summary.outcome in (Outcome.REACHED, Outcome.ENERGY) else EXIT_PLANNING

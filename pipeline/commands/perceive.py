@@ -1,0 +1,48 @@
+"""``uavplan perceive``: photograph from a pose and extract what is certified free."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from pipeline.commands.common import pair, wrote
+
+NAME = "perceive"
+HELP = "photograph from a pose in a scenario and extract obstacle rectangles"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("scenario", help="scenario JSON file (see README, Scenario file)")
+    parser.add_argument("--at", metavar="X,Y", help="the UAV's position in metres (default: the scenario's start)")
+    parser.add_argument("--json", action="store_true",
+                        help="print {rectangles, horizon_m, ..., evaluation} as one JSON object")
+    parser.add_argument("--plot", metavar="FILE.png", help="the rectangles over the ground truth")
+    parser.add_argument("--save-images", metavar="DIR", help="write the photos as PNG files")
+
+
+def run(args: argparse.Namespace) -> int:
+    from pipeline.files import check_output, load_scenario
+    from pipeline.perceive import perceive, plot_perception
+
+    check_output(args.plot, "--plot")
+    check_output(args.save_images, "--save-images", folder=True)
+    scenario = load_scenario(args.scenario)
+    at = pair(args.at, "--at", "X,Y in metres") if args.at else None
+    extraction, report, _ = perceive(scenario, at, args.save_images)
+    if args.plot:
+        plot_perception(args.plot, scenario, extraction,
+                        f"{args.scenario} at ({extraction.center[0]:.0f}, {extraction.center[1]:.0f}): "
+                        f"{len(extraction.rectangles)} rectangles, free share {report['free_share']:.2f}, "
+                        f"missed {report['missed_obstacle_area_m2']:.2f} m2")
+    if args.json:
+        print(json.dumps({**extraction.to_dict(), "evaluation": report}))
+    else:
+        print(f"capture: {scenario.camera.photos} photos {scenario.camera.width} x {scenario.camera.height} "
+              f"in {report['render_s']:.2f} s; extraction {report['extract_s']:.3f} s")
+        print(f"rectangles: {len(extraction.rectangles)} within the {extraction.horizon_m:g} m horizon; "
+              f"free share {report['free_share']:.2f}")
+        print(f"against the ground truth: missed obstacle area {report['missed_obstacle_area_m2']:.3f} m2; "
+              f"covered / true area {report['covered_over_true'] or float('nan'):.2f}; "
+              f"tall buildings seen {report['tall_buildings_seen']} of {report['tall_buildings_in_horizon']}")
+        wrote(args.plot, args.save_images)
+    return 0

@@ -1,0 +1,144 @@
+"""``uavplan plan``: one planning problem, a world file or GeoJSON footprints; plots and autopilot exports."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from mapping.errors import InputError
+from pipeline.commands.common import lonlat, wrote
+from planning.errors import PlanningError, StartTooCloseError
+
+NAME = "plan"
+HELP = "plan a safe path on a world file or a GeoJSON map of buildings"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("world", nargs="?", help="world JSON file (see README, World file)")
+    parser.add_argument("--geojson", metavar="FILE", help="building footprints (GeoJSON, WGS84) instead of a world file")
+    parser.add_argument("--start", metavar="LON,LAT", help="with --geojson: start in degrees (the local frame's origin)")
+    parser.add_argument("--goal", metavar="LON,LAT", help="with --geojson: goal in degrees")
+    parser.add_argument("--as", dest="obstacles", choices=("polygons", "rectangles"), default="polygons",
+                        help="with --geojson: buildings as polygon sides (default) or minimum rotated rectangles")
+    parser.add_argument("--pad", type=float, default=0.0, metavar="M",
+                        help="with --geojson: widen the planning area (the footprints' bounding box) by M metres")
+    parser.add_argument("--origin", metavar="LON,LAT", help="with a world file: WGS84 of its (0, 0), for the exports")
+    parser.add_argument("--rho", type=float, help="safety distance in metres (overrides the file; 10 with --geojson)")
+    parser.add_argument("--speed", type=float, help="speed in m/s (overrides the file; 7 with --geojson)")
+    parser.add_argument("--algorithm", choices=("dijkstra", "astar"), default="dijkstra",
+                        help="graph search: dijkstra as in the paper (default) or astar (same length, faster)")
+    parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
+    parser.add_argument("--plot", metavar="FILE.png", help="write a plot of the map and the path")
+    parser.add_argument("--altitude", type=float, default=15.0, metavar="M",
+                        help="flight altitude above home for the exports (default 15 m)")
+    parser.add_argument("--export-plan", metavar="FILE.plan", help="write a QGroundControl plan")
+    parser.add_argument("--export-waypoints", metavar="FILE.waypoints", help="write a QGC WPL 110 waypoint file")
+    parser.add_argument("--export-geojson", metavar="FILE", help="write the path and its rho contour as GeoJSON")
+
+
+def load_problem(args: argparse.Namespace):
+    """(problem, local frame or None, extra JSON keys) from a world file or a GeoJSON map."""
+    from mapping.geodesy import LocalFrame
+    from mapping.world_file import PlanningProblem, parse_world
+    from pipeline.files import load_world, read_json
+
+    if args.geojson:
+        from mapping.geojson import footprints_from_geojson
+
+        if args.world:
+            raise InputError("give either WORLD.json or --geojson FILE, not both", "command line", "plan")
+        start, goal = lonlat(args.start, "--start"), lonlat(args.goal, "--goal")
+        frame = LocalFrame(*start)  # the local frame's origin is the mission's start (docs/ARCHITECTURE.md)
+        footprints = footprints_from_geojson(read_json(args.geojson), frame, model=args.obstacles, pad=args.pad,
+                                             source=args.geojson)
+        # rho and speed go through the world validator so that bad values are named the same way
+        checked = parse_world({"rho": 10.0, "start": [0, 0], "goal": [0, 0]}, "command line", rho=args.rho, speed=args.speed)
+        problem = PlanningProblem(footprints.obstacle_map, (0.0, 0.0), frame.xy(goal), checked.rho, checked.speed)
+        inside = footprints.obstacle_map.inside_boundary([problem.start, problem.goal])
+        for flag, ok in zip(("--start", "--goal"), inside):
+            if not ok:
+                raise InputError("lies outside the footprints' bounding box, where nothing is known "
+                                 "(widen the area with --pad M)", args.geojson, flag)
+        extra = {"buildings": footprints.buildings, "repaired": list(footprints.repaired),
+                 "skipped": [{"id": i, "reason": r} for i, r in footprints.skipped], "obstacles": args.obstacles}
+        return problem, frame, extra, footprints.summary()
+    if not args.world:
+        raise InputError("give a WORLD.json file or --geojson FILE --start LON,LAT --goal LON,LAT", "command line", "plan")
+    if args.start or args.goal:
+        raise InputError("--start and --goal go with --geojson; a world file has its own", "command line", "plan")
+    problem = load_world(args.world, rho=args.rho, speed=args.speed)
+    frame = LocalFrame(*lonlat(args.origin, "--origin")) if args.origin else None
+    return problem, frame, {}, None
+
+
+def export(args: argparse.Namespace, problem, result, frame) -> list[str]:
+    from pipeline import autopilot_export as ax
+    from pipeline.files import write_json
+
+    wanted = [f for f in (args.export_plan, args.export_waypoints, args.export_geojson) if f]
+    if not wanted:
+        return []
+    if frame is None:
+        raise InputError("exports need geographic coordinates: use --geojson, or give the world file's "
+                         "origin with --origin LON,LAT", "command line", "--export-*")
+    path_lonlat = [frame.lonlat(p) for p in result.path]
+    if args.export_plan:
+        write_json(args.export_plan, ax.qgc_plan(path_lonlat, args.altitude, problem.speed))
+    if args.export_waypoints:
+        from pathlib import Path
+
+        Path(args.export_waypoints).write_text(ax.qgc_wpl(path_lonlat, args.altitude), encoding="utf-8")
+    if args.export_geojson:
+        write_json(args.export_geojson, ax.path_geojson(result.path, problem.rho, frame))
+    return wanted
+
+
+def run(args: argparse.Namespace) -> int:
+    from planning.graph import build_interest_graph
+    from planning.planner import plan, warm_up
+
+    from pipeline.files import check_output
+
+    for flag in ("plot", "export_plan", "export_waypoints", "export_geojson"):
+        check_output(getattr(args, flag), "--" + flag.replace("_", "-"))
+    problem, frame, extra, summary = load_problem(args)
+    if not (args.altitude > 0 and args.altitude < 10_000):
+        raise InputError(f"must be in (0, 10000) m, got {args.altitude!r}", "command line", "--altitude")
+    warm_up()
+    try:
+        result = plan(problem, args.algorithm)
+    except StartTooCloseError as e:
+        if args.geojson and e.obstacle == "boundary":
+            raise PlanningError(f"{e}; the boundary is the footprints' bounding box: widen it with --pad M") from None
+        raise
+    exported = export(args, problem, result, frame)
+    name = args.geojson or args.world
+    if args.plot:
+        from pipeline.plots import plot_plan
+
+        graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
+        credit = "\nbuildings: (c) OpenStreetMap contributors, ODbL" if args.geojson else ""
+        plot_plan(
+            args.plot, problem.obstacle_map, problem.start, problem.goal, problem.rho,
+            path=result.path, interest_points=graph.points[2:],
+            title=f"{name}: {result.length_m:.1f} m, min clearance {result.min_clearance_m:.3f} m "
+            f"(rho = {problem.rho:g} m), {result.algorithm}{credit}",
+        )
+    if args.json:
+        out = result.to_dict()
+        if frame is not None:
+            out["path_lonlat"] = [list(frame.lonlat(p)) for p in result.path]
+        out.update(extra)
+        print(json.dumps(out))
+    else:
+        s = result.stats
+        if summary:
+            print(f"map: {summary}")
+        print(f"path: {len(result.path)} waypoints, {result.length_m:.2f} m, "
+              f"{result.flight_time_s:.1f} s at {result.speed:g} m/s")
+        print(f"min clearance: {result.min_clearance_m:.6f} m (rho = {result.rho:g} m)")
+        print(f"work: {s.vertices} vertices ({s.dropped_points} of {s.interest_points} interest points dropped), "
+              f"{s.expansions} expansions, {s.edges_tested} edges tested, {s.edges_pruned} pruned, "
+              f"{s.plan_seconds * 1e3:.2f} ms ({result.algorithm})")
+        wrote(args.plot, *exported)
+    return 0
