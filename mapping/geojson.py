@@ -17,7 +17,7 @@ import shapely
 
 from mapping.errors import InputError
 from mapping.geodesy import LocalFrame
-from mapping.obstacle_map import ObstacleMap, PolygonObstacle, box_ring
+from mapping.obstacle_map import ObstacleMap, PolygonObstacle, box_ring, polygon_parts
 from mapping.rectangle import Rectangle
 
 OBSTACLE_MODELS = ("polygons", "rectangles")
@@ -44,14 +44,6 @@ def _feature_id(feature: dict, index: int) -> str:
     props = feature.get("properties") or {}
     fid = feature.get("id", props.get("id"))
     return str(fid) if fid is not None else f"features[{index}]"
-
-
-def _polygon_parts(geom) -> list[shapely.Polygon]:
-    if isinstance(geom, shapely.Polygon):
-        return [geom] if not geom.is_empty else []
-    if isinstance(geom, (shapely.MultiPolygon, shapely.GeometryCollection)):
-        return [p for g in geom.geoms for p in _polygon_parts(g)]
-    return []  # lines and points left by make_valid carry no area
 
 
 def min_rotated_rectangle(poly: shapely.Polygon) -> Rectangle | None:
@@ -126,7 +118,7 @@ def footprints_from_geojson(
         if not geom.is_valid:
             geom = shapely.make_valid(geom)
             repaired.append(fid)
-        parts = [p for p in _polygon_parts(geom) if p.area > 0.0]
+        parts = [p for p in polygon_parts(geom) if p.area > 0.0]
         if not parts:
             skipped.append((fid, "degenerate (no area)"))
             continue

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import shapely
 
-from mapping.obstacle_map import ObstacleMap, PolygonObstacle
+from mapping.obstacle_map import ObstacleMap, PolygonObstacle, polygon_parts
 
 DISK_SEGMENTS = 64  # per quarter circle: the inscribed polygon is within 0.01 % of the radius
 
@@ -102,23 +102,17 @@ def merge_view(known: KnownMap | None, center, horizon_m: float, sector_ranges_m
                     thin_evidence(np.vstack([known.evidence, seen])))
 
 
-def _polygons(geom) -> list[shapely.Polygon]:
-    if isinstance(geom, shapely.Polygon):
-        return [] if geom.is_empty else [geom]
-    return [p for g in getattr(geom, "geoms", []) for p in _polygons(g)]
-
-
 def planning_map(known: KnownMap, position) -> ObstacleMap:
     """The obstacle map to plan in: the known area's outline as boundary, blocked parts as polygons.
 
     Where the known area is several pieces (it never is when views overlap), the piece holding
     ``position`` is used; everything else is outside the boundary anyway.
     """
-    pieces = _polygons(known.area)
+    pieces = polygon_parts(known.area)
     here = shapely.Point(position)
     piece = min(pieces, key=lambda p: p.distance(here))
     boundary = tuple(map(tuple, np.asarray(piece.exterior.coords)[:-1].tolist()))
-    blocked = _polygons(piece.difference(known.free))
+    blocked = polygon_parts(piece.difference(known.free))
     holes = [shapely.Polygon(h) for h in piece.interiors]  # never seen: blocked
     obstacles = tuple(
         PolygonObstacle(tuple(map(tuple, np.asarray(p.exterior.coords)[:-1].tolist())),

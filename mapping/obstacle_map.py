@@ -58,6 +58,15 @@ class PolygonObstacle:
         return cls(as_ring(ext), tuple(as_ring(h) for h in holes))
 
 
+def polygon_parts(geom) -> list[shapely.Polygon]:
+    """The non-empty polygons of any shapely geometry (lines and points carry no area)."""
+    if isinstance(geom, shapely.Polygon):
+        return [] if geom.is_empty else [geom]
+    if isinstance(geom, (shapely.MultiPolygon, shapely.GeometryCollection)):
+        return [p for g in geom.geoms for p in polygon_parts(g)]
+    return []
+
+
 def box_ring(xmin: float, ymin: float, xmax: float, ymax: float) -> Ring:
     """The counter-clockwise ring of an axis-aligned box."""
     return ((xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax))

@@ -59,6 +59,16 @@ class World:
                 return i
         return None
 
+    def to_dict(self) -> dict:
+        """The scenario file's form: ``{"buildings": [...]}``."""
+        return {"buildings": [b.to_dict() for b in self.buildings]}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "World":
+        from mapping.scenario import parse_building
+
+        return cls(tuple(parse_building(b, None, f"buildings[{i}]") for i, b in enumerate(data["buildings"])))
+
     def to_trimesh(self):
         """The town as a trimesh Scene (ground plate and extruded buildings), e.g. to export GLB."""
         import trimesh

@@ -206,3 +206,43 @@ def clearance(trajectory: Trajectory, obstacles: ObstacleMap) -> Clearance:
     inside = shapely.intersects_xy(union, trajectory.uav[:, 0], trajectory.uav[:, 1])
     first = float(trajectory.t[np.argmax(inside)]) if inside.any() else float(trajectory.t[0])
     return Clearance(0.0, True, first)
+
+
+REPORT_EVERY_S = 0.5  # the flight report keeps the UAV's track every half second
+
+
+@dataclass(frozen=True)
+class FlightReport:
+    """Where the flight ended and how it went (m): the UAV's track every ``REPORT_EVERY_S``."""
+
+    end: tuple[float, float]
+    track: tuple[tuple[float, float], ...]
+    length_m: float
+    max_error_m: float
+    min_clearance_m: float
+    collision: bool
+    flight_time_s: float
+
+    @classmethod
+    def of(cls, trajectory: Trajectory, obstacles: ObstacleMap) -> "FlightReport":
+        """The report of a flown ``trajectory``, its clearance measured against ``obstacles``."""
+        gap = clearance(trajectory, obstacles)
+        dt = float(trajectory.t[1] - trajectory.t[0]) if len(trajectory.t) > 1 else REPORT_EVERY_S
+        step = max(1, int(round(REPORT_EVERY_S / dt)))
+        track = trajectory.uav[::step].tolist() + [trajectory.uav[-1].tolist()]
+        length = float(np.hypot(*np.diff(trajectory.uav, axis=0).T).sum())
+        return cls(tuple(map(float, trajectory.uav[-1])), tuple(map(tuple, track)), length, trajectory.max_error,
+                   gap.min_distance_m, gap.collision, trajectory.flight_time_s)
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["track"] = [list(p) for p in self.track]
+        if not math.isfinite(d["min_clearance_m"]):  # no obstacle at all: JSON has no infinity
+            d["min_clearance_m"] = None
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "FlightReport":
+        gap = math.inf if d["min_clearance_m"] is None else d["min_clearance_m"]
+        return cls(tuple(d["end"]), tuple(tuple(p) for p in d["track"]), d["length_m"], d["max_error_m"],
+                   gap, d["collision"], d["flight_time_s"])

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import base64
 import hashlib
-import math
 from dataclasses import asdict, dataclass, replace
 from typing import Callable
 
@@ -24,7 +23,7 @@ from mapping.obstacle_map import ObstacleMap
 from mapping.world import World
 from mapping.world_file import PlanningProblem
 from mission.energy import EnergyInput, EnergyVerdict, check_energy
-from mission.flight import FlightInput, clearance, fly
+from mission.flight import FlightInput, FlightReport, fly
 from mission.navigation import TargetChoice, TargetInput, choose_target, closest_reachable_target
 from mission.targets import Escape, EscapeInput, Target, escape_point
 from mission.turn_speed import plan_turn_speeds
@@ -35,16 +34,6 @@ from planning.planner import plan
 from planning.result import PlanResult
 
 # ---- serialisation helpers --------------------------------------------------------------
-
-
-def world_to_dict(world: World) -> dict:
-    return {"buildings": [b.to_dict() for b in world.buildings]}
-
-
-def world_from_dict(data: dict) -> World:
-    from mapping.scenario import parse_building
-
-    return World(tuple(parse_building(b, None, f"buildings[{i}]") for i, b in enumerate(data["buildings"])))
 
 
 def photo_to_dict(photo: Photo) -> dict:
@@ -75,12 +64,12 @@ class CaptureInput:
 
     def to_dict(self) -> dict:
         d = asdict(self)
-        d["world"] = world_to_dict(self.world)
+        d["world"] = self.world.to_dict()
         return d
 
     @classmethod
     def from_dict(cls, d: dict) -> "CaptureInput":
-        return cls(world_from_dict(d["world"]), tuple(d["position"]), d["altitude"], Camera(**d["camera"]),
+        return cls(World.from_dict(d["world"]), tuple(d["position"]), d["altitude"], Camera(**d["camera"]),
                    d["photos"], d["pixel_sigma"], d["seed"], d["max_range"])
 
 
@@ -203,32 +192,6 @@ class FlyInput:
         return cls(FlightInput.from_dict(d["flight"]), ObstacleMap.from_dict(d["obstacles"]), d.get("turn_error_m"))
 
 
-@dataclass(frozen=True)
-class FlightReport:
-    """Where the flight ended and how it went (m): the UAV's track every 0.5 s."""
-
-    end: tuple[float, float]
-    track: tuple[tuple[float, float], ...]
-    length_m: float
-    max_error_m: float
-    min_clearance_m: float
-    collision: bool
-    flight_time_s: float
-
-    def to_dict(self) -> dict:
-        d = asdict(self)
-        d["track"] = [list(p) for p in self.track]
-        if not math.isfinite(d["min_clearance_m"]):  # no obstacle at all: JSON has no infinity
-            d["min_clearance_m"] = None
-        return d
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "FlightReport":
-        clearance = math.inf if d["min_clearance_m"] is None else d["min_clearance_m"]
-        return cls(tuple(d["end"]), tuple(tuple(p) for p in d["track"]), d["length_m"], d["max_error_m"],
-                   clearance, d["collision"], d["flight_time_s"])
-
-
 def fly_stage(i: FlyInput) -> FlightReport:
     """Paper step 6: fly the path; the UAV's real position at the end is the next pose. With
     ``turn_error_m``, V slows before each vertex to the corner speed that keeps the tracking
@@ -238,13 +201,7 @@ def fly_stage(i: FlyInput) -> FlightReport:
         profile = plan_turn_speeds(flight.path, flight.speed, i.turn_error_m, vehicle=flight.vehicle,
                                    controller=flight.controller, dt=flight.dt).profile
         flight = replace(flight, profile=profile)
-    tr = fly(flight)
-    gap = clearance(tr, i.obstacles)
-    step = max(1, int(round(0.5 / i.flight.dt)))
-    track = tr.uav[::step].tolist() + [tr.uav[-1].tolist()]
-    length = float(np.hypot(*np.diff(tr.uav, axis=0).T).sum())
-    return FlightReport(tuple(map(float, tr.uav[-1])), tuple(map(tuple, track)), length, tr.max_error,
-                        gap.min_distance_m, gap.collision, tr.flight_time_s)
+    return FlightReport.of(fly(flight), i.obstacles)
 
 
 class StageName(TextEnum):

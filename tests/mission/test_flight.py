@@ -130,7 +130,8 @@ def test_flight_report_without_obstacles_round_trips():
     import json
 
     from mapping import ObstacleMap
-    from mission.stages import FlightReport, FlyInput, fly_stage
+    from mission.flight import FlightReport
+    from mission.stages import FlyInput, fly_stage
 
     report = fly_stage(FlyInput(FlightInput(((0.0, 0.0), (50.0, 0.0)), 7.0), ObstacleMap()))
     assert report.min_clearance_m == math.inf and not report.collision
