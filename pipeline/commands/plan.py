@@ -25,8 +25,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--origin", metavar="LON,LAT", help="with a world file: WGS84 of its (0, 0), for the exports")
     parser.add_argument("--rho", type=float, help="safety distance in metres (overrides the file; 10 with --geojson)")
     parser.add_argument("--speed", type=float, help="speed in m/s (overrides the file; 7 with --geojson)")
-    parser.add_argument("--algorithm", choices=("dijkstra", "astar"), default="dijkstra",
-                        help="graph search: dijkstra as in the paper (default) or astar (same length, faster)")
+    parser.add_argument("--algorithm", choices=("astar", "dijkstra"), default="astar",
+                        help="graph search: astar (default: the same length as Dijkstra, tested, and far fewer "
+                             "expansions) or dijkstra as in the paper")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
     parser.add_argument("--plot", metavar="FILE.png", help="write a plot of the map and the path")
     parser.add_argument("--altitude", type=float, default=15.0, metavar="M",

@@ -104,3 +104,18 @@ def test_log_and_replay_refuse_what_is_not_mcap(tmp_path, capsys):
     f.write_text('{"not": "mcap"}')
     assert main(["log", str(f)]) == 2 and "not an MCAP file" in capsys.readouterr().err
     assert main(["replay", str(f)]) == 2 and "not an MCAP file" in capsys.readouterr().err
+
+
+def test_plan_defaults_to_astar_with_dijkstras_length(capsys):
+    """A* is the default of uavplan plan; the paper's Dijkstra stays one flag away, same length."""
+    import json
+
+    from pipeline.cli import main
+
+    world = str(ROOT / "data" / "worlds" / "paper19_to_19000_19000.json")
+    assert main(["plan", world, "--json"]) == 0
+    default = json.loads(capsys.readouterr().out)
+    assert main(["plan", world, "--json", "--algorithm", "dijkstra"]) == 0
+    paper = json.loads(capsys.readouterr().out)
+    assert default["algorithm"] == "astar" and paper["algorithm"] == "dijkstra"
+    assert abs(default["length_m"] - paper["length_m"]) <= 1e-6 * paper["length_m"]
