@@ -49,3 +49,11 @@ class LocalFrame:
         """One (x, y) point -> (lon, lat) degrees."""
         lon, lat = self.to_lonlat(xy[0], xy[1])
         return float(lon), float(lat)
+
+
+def rfc7946(geom):
+    """``geom`` with its rings oriented as RFC 7946 wants them: exteriors counter-clockwise,
+    holes clockwise (lon/lat keeps the local frame's handedness: x east, y north)."""
+    import shapely
+
+    return shapely.orient_polygons(geom, exterior_cw=False)

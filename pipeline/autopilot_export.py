@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import shapely
 
-from mapping.geodesy import LocalFrame
+from mapping.geodesy import LocalFrame, rfc7946
 
 MAV_CMD_NAV_WAYPOINT = 16
 MAV_CMD_NAV_TAKEOFF = 22
@@ -70,7 +70,7 @@ def path_geojson(path_xy, rho: float, frame: LocalFrame) -> dict:
         return shapely.get_coordinates(shapely.points(lon, lat))
 
     line = shapely.LineString(path_xy)
-    contour = shapely.transform(line.buffer(rho, quad_segs=16), to_lonlat)
+    contour = rfc7946(shapely.transform(line.buffer(rho, quad_segs=16), to_lonlat))
     return {
         "type": "FeatureCollection",
         "features": [

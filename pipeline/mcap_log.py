@@ -51,15 +51,19 @@ class MissionLog:
         self._channels: dict[str, int] = {}
         self._schemas: dict[str, int] = {}
         self._sequence = 0
+        self._last_ns = 0
         self._file.flush()
 
-    def write(self, topic: str, schema_name: str, schema: dict, message: dict) -> None:
+    def write(self, topic: str, schema_name: str, schema: dict, message: dict, log_time_ns: int | None = None) -> None:
+        """Append ``message``; its log time is ``log_time_ns`` (the mission's clock), never
+        earlier than the previous message's, or the wall clock when not given."""
         if topic not in self._channels:
             if schema_name not in self._schemas:
                 self._schemas[schema_name] = self._writer.register_schema(
                     schema_name, "jsonschema", json.dumps(schema).encode())
             self._channels[topic] = self._writer.register_channel(topic, "json", self._schemas[schema_name])
-        now = time.time_ns()
+        now = time.time_ns() if log_time_ns is None else max(int(log_time_ns), self._last_ns)
+        self._last_ns = now
         self._sequence += 1
         self._writer.add_message(self._channels[topic], now, json.dumps(message).encode(), now, self._sequence)
         self._file.flush()

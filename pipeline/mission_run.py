@@ -5,7 +5,13 @@
 ``/mission/summary`` closes it. Viewing topics (Foxglove schemas): ``/camera/photo``
 (foxglove.CompressedImage, JPEG), ``/map/scene`` (foxglove.SceneUpdate: the blocked map, the
 planned path and the flown track), ``/uav/fix`` (foxglove.LocationFix, WGS84 via pyproj),
-``/map/geojson`` (foxglove.GeoJSON: the known map and paths in lon/lat).
+``/map/geojson`` (foxglove.GeoJSON: the known map in lon/lat, rings per RFC 7946).
+
+Every message's log time (and every ``timestamp``) is the *mission's* clock: a fixed epoch
+(``MISSION_EPOCH_NS``, take-off) plus the simulated seconds so far (``PHOTO_S`` per photo while
+turning on the spot, each leg's flight until V stops plus hovering at its end), so
+Foxglove's timeline plays the mission, not the computer's run. Stage records carry the
+mission time at which the stage ran; wall-clock durations stay in the summary as data.
 """
 
 from __future__ import annotations
@@ -19,6 +25,7 @@ import cv2
 import numpy as np
 import shapely
 
+from mapping.geodesy import rfc7946
 from mapping.scenario import Scenario
 from mission.mission_loop import MissionSummary, run_mission
 from mission.navigation import Strategy
@@ -26,8 +33,11 @@ from mission.stages import STAGES, StageName
 from pipeline.mcap_log import FOXGLOVE, MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
 
 
-def _stamp() -> dict:
-    ns = time.time_ns()
+MISSION_EPOCH_NS = 1_767_225_600 * 1_000_000_000  # 2026-01-01T00:00:00Z: take-off, on the log's timeline
+PHOTO_S = 1.0  # the UAV turns on the spot: one photo a second (45 degrees a second for 8 photos)
+
+
+def _stamp(ns: int) -> dict:
     return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
 
 
@@ -51,10 +61,26 @@ class Recorder:
         self.timings = defaultdict(float)
         self.blocked = None
         self.shared = {}  # id -> (an output later inputs hold, where it is recorded)
+        self.mission_s = 0.0  # simulated seconds since take-off: the log's timeline
+        self.started_s = 0.0  # when the last stage started (s): its photos are stamped from there
 
-    def _write(self, topic, schema_name, schema, message):
+    @property
+    def now_ns(self) -> int:
+        """The mission's clock on the log's timeline (ns)."""
+        return MISSION_EPOCH_NS + int(round(self.mission_s * 1e9))
+
+    def _write(self, topic, schema_name, schema, message, at_s: float | None = None):
         if self.log is not None:
-            self.log.write(topic, schema_name, schema, message)
+            at = self.now_ns if at_s is None else MISSION_EPOCH_NS + int(round(at_s * 1e9))
+            self.log.write(topic, schema_name, schema, message, at)
+
+    def _advance(self, name: str, stage_input, out) -> None:
+        """Simulated time a stage takes: turning on the spot for the photos, flying the leg
+        (until V stops, plus hovering at its end); planning and the rest take none."""
+        if name == "capture":
+            self.mission_s += PHOTO_S * len(out.photos)
+        elif name == "fly":
+            self.mission_s += out.flight_time_s + stage_input.flight.settle_s
 
     def __call__(self, stage: StageName, stage_input):
         name = StageName(stage).value
@@ -74,10 +100,15 @@ class Recorder:
             raise
         finally:
             self.timings[name] += time.perf_counter() - t0
+        self.started_s = self.mission_s
+        if name == "capture":  # the photos over the turn on the spot, then the clock moves on
+            self._view(name, stage_input, out)
+        self._advance(name, stage_input, out)
         self._write(f"/stage/{name}/output", "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": out.to_dict()})
         if name in SHARED_OUTPUTS:
             self.shared[id(out)] = (out, {"stage": name, "iteration": self.iteration, "call": call})
-        self._view(name, stage_input, out)
+        if name != "capture":
+            self._view(name, stage_input, out)
         return out
 
     def _input_record(self, name: str, stage_input) -> dict:
@@ -104,9 +135,10 @@ class Recorder:
         if name == "capture":
             for k, p in enumerate(out.photos):
                 ok, jpg = cv2.imencode(".jpg", cv2.cvtColor(p.rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, 80])
+                at = self.started_s + PHOTO_S * k
                 self._write("/camera/photo", "foxglove.CompressedImage", FOXGLOVE["foxglove.CompressedImage"],
-                            {"timestamp": _stamp(), "frame_id": f"camera_{k}", "format": "jpeg",
-                             "data": base64.b64encode(jpg.tobytes()).decode("ascii")})
+                            {"timestamp": _stamp(MISSION_EPOCH_NS + int(round(at * 1e9))), "frame_id": f"camera_{k}",
+                             "format": "jpeg", "data": base64.b64encode(jpg.tobytes()).decode("ascii")}, at)
             self._fix(stage_input.position)
         elif name == "build_map":
             self.blocked = out.blocked()
@@ -124,7 +156,7 @@ class Recorder:
         lon, lat = self.scenario.frame.lonlat(xy)
         sigma2 = self.scenario.noise.gnss_sigma_m ** 2
         self._write("/uav/fix", "foxglove.LocationFix", FOXGLOVE["foxglove.LocationFix"],
-                    {"timestamp": _stamp(), "frame_id": "uav", "latitude": lat, "longitude": lon,
+                    {"timestamp": _stamp(self.now_ns), "frame_id": "uav", "latitude": lat, "longitude": lon,
                      "altitude": self.scenario.altitude, "position_covariance_type": 1,
                      "position_covariance": [sigma2, 0, 0, 0, sigma2, 0, 0, 0, sigma2]})
 
@@ -138,7 +170,7 @@ class Recorder:
     def _scene(self, kind: str, lines: list) -> None:
         """One entity per kind and iteration (``iteration_3/map``, ``iteration_3/plan_0``,
         ``iteration_3/track_0``): a later one never replaces an earlier one of another kind."""
-        entity = {"timestamp": _stamp(), "frame_id": "map", "id": f"iteration_{self.iteration}/{kind}",
+        entity = {"timestamp": _stamp(self.now_ns), "frame_id": "map", "id": f"iteration_{self.iteration}/{kind}",
                   "lifetime": {"sec": 0, "nsec": 0}, "frame_locked": False, "metadata": [], "arrows": [], "cubes": [],
                   "spheres": [], "cylinders": [], "lines": lines, "triangles": [], "texts": [],
                   "models": []}
@@ -154,7 +186,7 @@ class Recorder:
 
         fc = {"type": "FeatureCollection", "features": [
             {"type": "Feature", "properties": {"name": "certified free", "iteration": self.iteration},
-             "geometry": shapely.geometry.mapping(shapely.transform(known.free, to_lonlat))}]}
+             "geometry": shapely.geometry.mapping(rfc7946(shapely.transform(known.free, to_lonlat)))}]}
         self._write("/map/geojson", "foxglove.GeoJSON", FOXGLOVE["foxglove.GeoJSON"], {"geojson": json.dumps(fc)})
 
 
@@ -164,7 +196,7 @@ def run_recorded(scenario: Scenario, raw_scenario: dict, log_path=None, *, strat
     log = MissionLog(log_path) if log_path else None
     rec = Recorder(scenario, log)
     if log is not None:
-        log.write("/mission/scenario", "uavplan.MissionRecord", MISSION_SCHEMA, raw_scenario)
+        log.write("/mission/scenario", "uavplan.MissionRecord", MISSION_SCHEMA, raw_scenario, MISSION_EPOCH_NS)
     t0 = time.perf_counter()
 
     def run(name, stage_input):
@@ -182,6 +214,7 @@ def run_recorded(scenario: Scenario, raw_scenario: dict, log_path=None, *, strat
     timings["total"] = wall
     if log is not None:
         log.write("/mission/summary", "uavplan.MissionRecord", MISSION_SCHEMA,
-                  {**summary.to_dict(), "wall_s": wall, "stage_seconds": timings})
+                  {**summary.to_dict(), "mission_s": rec.mission_s, "wall_s": wall, "stage_seconds": timings},
+                  rec.now_ns)
         log.close()
     return summary, timings

@@ -126,3 +126,15 @@ def test_exports_need_an_origin(tmp_path, capsys):
     assert "--origin LON,LAT" in capsys.readouterr().err
     assert main(["plan", str(world), "--origin", "2.35,48.85", "--export-plan", str(tmp_path / "x.plan")]) == 0
     assert json.loads((tmp_path / "x.plan").read_text())["mission"]["items"][0]["params"][4] == pytest.approx(48.85 + 50 / 111_200, abs=1e-4)
+
+
+def test_geojson_export_rings_follow_rfc_7946():
+    """The rho contour's exterior ring is counter-clockwise (RFC 7946), whatever GEOS drew."""
+    import shapely
+
+    from mapping.geodesy import LocalFrame
+    from pipeline.autopilot_export import path_geojson
+
+    out = path_geojson([(0.0, 0.0), (100.0, 0.0), (100.0, 80.0)], 10.0, LocalFrame(24.94, 60.17))
+    contour = shapely.geometry.shape(out["features"][1]["geometry"])
+    assert contour.exterior.is_ccw and not any(h.is_ccw for h in contour.interiors)

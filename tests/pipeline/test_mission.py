@@ -93,6 +93,32 @@ def test_every_recorded_stage_replays(tmp_path):
     assert all(r.match for r in rows), [r for r in rows if not r.match]
     assert main(["replay", str(log), "--iteration", "2"]) == 0
     assert main(["log", str(log)]) == 0
+    check_mission_timeline(log)
+    check_geojson_orientation(log)
+
+
+def check_mission_timeline(log):
+    """Log times are the mission's clock: monotonic, spanning the simulated time (the photos'
+    turn, every leg until V stops and the hover at its end), recomputed from the records."""
+    from pipeline.mission_run import PHOTO_S
+
+    contents = read_log(log)
+    times = [m[3] for m in contents.messages]
+    assert all(b >= a for a, b in zip(times, times[1:]))
+    flights = sum(m[2]["data"]["flight_time_s"] for m in contents.on("/stage/fly/output"))
+    hovers = sum(m[2]["data"]["flight"]["settle_s"] for m in contents.on("/stage/fly/input"))
+    photos = len(contents.on("/camera/photo"))
+    assert (times[-1] - times[0]) / 1e9 == pytest.approx(flights + hovers + PHOTO_S * photos, abs=1e-6)
+    assert times[0] == 1_767_225_600 * 10**9  # take-off at the fixed epoch, not the wall clock
+
+
+def check_geojson_orientation(log):
+    """RFC 7946: exterior rings counter-clockwise, holes clockwise."""
+    for _, _, msg, _ in read_log(log).on("/map/geojson"):
+        for feature in json.loads(msg["geojson"])["features"]:
+            geom = shapely.geometry.shape(feature["geometry"])
+            for poly in getattr(geom, "geoms", [geom]):
+                assert poly.exterior.is_ccw and not any(h.is_ccw for h in poly.interiors)
 
 
 def test_replay_catches_a_changed_output(tmp_path):
