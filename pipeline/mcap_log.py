@@ -1,9 +1,10 @@
-"""The mission log: one MCAP file, JSON messages with JSON Schemas, written as they happen.
+"""The mission log: one MCAP file, written as things happen: our stage records as JSON with
+JSON Schemas, the viewing topics as the official Foxglove messages (``pipeline.foxglove_messages``).
 
 Records are written unchunked and the file is flushed after every message, so a mission that
 dies (even killed) leaves a log readable up to its last completed stage; the reader tolerates
-a file without footer. Stage topics are ``/stage/<name>/input`` and ``/stage/<name>/output``;
-viewing topics use Foxglove's schema names so the log opens in Foxglove.
+a file without footer. Stage topics are ``/stage/<name>/input`` and ``/stage/<name>/output``.
+The reader decodes JSON messages and keeps others (protobuf) as bytes.
 """
 
 from __future__ import annotations
@@ -19,24 +20,12 @@ from mcap.writer import CompressionType, Writer
 STAGE_SCHEMA = {
     "title": "uavplan.StageRecord", "type": "object",
     "properties": {"iteration": {"type": "integer"}, "call": {"type": "integer"}, "stage": {"type": "string"},
-                   "data": {"type": "object"}, "error": {"type": "object"}},
+                   "data": {"type": "object", "properties": {}, "additionalProperties": True},
+                   "error": {"type": "object", "properties": {"type": {"type": "string"},
+                                                              "message": {"type": "string"}}}},
     "required": ["iteration", "call", "stage"],
 }
-_TIME = {"type": "object", "properties": {"sec": {"type": "integer"}, "nsec": {"type": "integer"}}}
-FOXGLOVE = {
-    "foxglove.CompressedImage": {"title": "foxglove.CompressedImage", "type": "object", "properties": {
-        "timestamp": _TIME, "frame_id": {"type": "string"},
-        "data": {"type": "string", "contentEncoding": "base64"}, "format": {"type": "string"}}},
-    "foxglove.LocationFix": {"title": "foxglove.LocationFix", "type": "object", "properties": {
-        "timestamp": _TIME, "frame_id": {"type": "string"}, "latitude": {"type": "number"},
-        "longitude": {"type": "number"}, "altitude": {"type": "number"},
-        "position_covariance": {"type": "array", "items": {"type": "number"}},
-        "position_covariance_type": {"type": "integer"}}},
-    "foxglove.GeoJSON": {"title": "foxglove.GeoJSON", "type": "object", "properties": {"geojson": {"type": "string"}}},
-    "foxglove.SceneUpdate": {"title": "foxglove.SceneUpdate", "type": "object", "properties": {
-        "deletions": {"type": "array"}, "entities": {"type": "array"}}},
-}
-MISSION_SCHEMA = {"title": "uavplan.MissionRecord", "type": "object"}
+MISSION_SCHEMA = {"title": "uavplan.MissionRecord", "type": "object", "properties": {}, "additionalProperties": True}
 
 
 class MissionLog:
@@ -66,6 +55,20 @@ class MissionLog:
         self._last_ns = now
         self._sequence += 1
         self._writer.add_message(self._channels[topic], now, json.dumps(message).encode(), now, self._sequence)
+        self._file.flush()
+
+    def write_encoded(self, topic: str, schema, payload: bytes, log_time_ns: int) -> None:
+        """Append an already encoded message under the official schema ``schema`` (a
+        ``foxglove.Schema``: name, encoding, data, as the foxglove-sdk ships it)."""
+        if topic not in self._channels:
+            if schema.name not in self._schemas:
+                self._schemas[schema.name] = self._writer.register_schema(schema.name, schema.encoding,
+                                                                         bytes(schema.data))
+            self._channels[topic] = self._writer.register_channel(topic, schema.encoding, self._schemas[schema.name])
+        now = max(int(log_time_ns), self._last_ns)
+        self._last_ns = now
+        self._sequence += 1
+        self._writer.add_message(self._channels[topic], now, payload, now, self._sequence)
         self._file.flush()
 
     def close(self) -> None:
@@ -110,10 +113,11 @@ def read_log(path: str | Path) -> LogContents:
                 if kind == "Schema":
                     schemas[record.id] = record.name
                 elif kind == "Channel":
-                    channels[record.id] = (record.topic, schemas.get(record.schema_id, ""))
+                    channels[record.id] = (record.topic, schemas.get(record.schema_id, ""), record.message_encoding)
                 elif kind == "Message":
-                    topic, schema = channels[record.channel_id]
-                    out.messages.append((topic, schema, json.loads(record.data), record.log_time))
+                    topic, schema, encoding = channels[record.channel_id]
+                    data = json.loads(record.data) if encoding == "json" else bytes(record.data)
+                    out.messages.append((topic, schema, data, record.log_time))
                 elif kind == "Footer":
                     out.complete = True
         except Exception as e:  # a truncated log: keep what was read

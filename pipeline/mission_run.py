@@ -16,7 +16,6 @@ mission time at which the stage ran; wall-clock durations stay in the summary as
 
 from __future__ import annotations
 
-import base64
 import json
 import time
 from collections import defaultdict
@@ -27,25 +26,30 @@ import shapely
 
 from mapping.geodesy import rfc7946
 from mapping.scenario import Scenario
+from mission.flight import REPORT_EVERY_S
 from mission.mission_loop import MissionSummary, run_mission
 from mission.navigation import Strategy
 from mission.stages import STAGES, StageName
-from pipeline.mcap_log import FOXGLOVE, MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
+from pipeline import foxglove_messages as fx
+from pipeline.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
 
 
 MISSION_EPOCH_NS = 1_767_225_600 * 1_000_000_000  # 2026-01-01T00:00:00Z: take-off, on the log's timeline
 PHOTO_S = 1.0  # the UAV turns on the spot: one photo a second (45 degrees a second for 8 photos)
+TRANSFORM_HZ = 10.0  # map -> uav on /tf while flying
 
 
-def _stamp(ns: int) -> dict:
-    return {"sec": ns // 1_000_000_000, "nsec": ns % 1_000_000_000}
-
-
-def _line(points, rgba, z: float, thickness: float = 1.0) -> dict:
-    return {"type": 0, "pose": {"position": {"x": 0, "y": 0, "z": 0}, "orientation": {"x": 0, "y": 0, "z": 0, "w": 1}},
-            "thickness": thickness, "scale_invariant": False,
-            "points": [{"x": float(x), "y": float(y), "z": z} for x, y in points],
-            "color": dict(zip("rgba", rgba)), "colors": [], "indices": []}
+def track_at(track, start_s: float, duration_s: float, hz: float):
+    """(time s, (x, y)) at ``hz`` along a flown track (the flight report keeps a point every
+    ``REPORT_EVERY_S`` and the last one: positions between are interpolated)."""
+    pts = np.asarray(track, dtype=float)
+    if len(pts) < 2 or duration_s <= 0:
+        return [(start_s, tuple(pts[-1]))] if len(pts) else []
+    t_pts = np.minimum(np.arange(len(pts)) * REPORT_EVERY_S, duration_s)
+    t_pts[-1] = duration_s  # the report's last point is the flight's end
+    t = np.arange(0.0, duration_s + 1e-9, 1.0 / hz)
+    xy = np.column_stack([np.interp(t, t_pts, pts[:, 0]), np.interp(t, t_pts, pts[:, 1])])
+    return [(start_s + float(a), (float(b[0]), float(b[1]))) for a, b in zip(t, xy)]
 
 
 SHARED_OUTPUTS = ("extract", "build_map")  # outputs that later inputs refer to instead of copying
@@ -101,14 +105,12 @@ class Recorder:
         finally:
             self.timings[name] += time.perf_counter() - t0
         self.started_s = self.mission_s
-        if name == "capture":  # the photos over the turn on the spot, then the clock moves on
-            self._view(name, stage_input, out)
+        self._view_during(name, stage_input, out)  # what spans the stage's simulated time
         self._advance(name, stage_input, out)
         self._write(f"/stage/{name}/output", "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": out.to_dict()})
         if name in SHARED_OUTPUTS:
             self.shared[id(out)] = (out, {"stage": name, "iteration": self.iteration, "call": call})
-        if name != "capture":
-            self._view(name, stage_input, out)
+        self._view_after(name, stage_input, out)
         return out
 
     def _input_record(self, name: str, stage_input) -> dict:
@@ -128,54 +130,62 @@ class Recorder:
                 data[f"{f}_from"] = dict(ref[1])
         return data
 
-    # -- what a person looks at in Foxglove --------------------------------------------------
-    def _view(self, name, stage_input, out):
+    # -- what a person looks at in Foxglove (official foxglove-sdk messages) ----------------
+    def _encoded(self, topic: str, built, at_s: float | None = None) -> None:
+        if self.log is not None:
+            schema, payload = built
+            at = self.now_ns if at_s is None else MISSION_EPOCH_NS + int(round(at_s * 1e9))
+            self.log.write_encoded(topic, schema, payload, at)
+
+    def _ns(self, at_s: float) -> int:
+        return MISSION_EPOCH_NS + int(round(at_s * 1e9))
+
+    def _view_during(self, name, stage_input, out):
+        """The photos over the turn on the spot; the UAV's frame at 10 Hz along a leg."""
         if self.log is None:
             return
         if name == "capture":
+            self._fix(stage_input.position)
             for k, p in enumerate(out.photos):
                 ok, jpg = cv2.imencode(".jpg", cv2.cvtColor(p.rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, 80])
                 at = self.started_s + PHOTO_S * k
-                self._write("/camera/photo", "foxglove.CompressedImage", FOXGLOVE["foxglove.CompressedImage"],
-                            {"timestamp": _stamp(MISSION_EPOCH_NS + int(round(at * 1e9))), "frame_id": f"camera_{k}",
-                             "format": "jpeg", "data": base64.b64encode(jpg.tobytes()).decode("ascii")}, at)
-            self._fix(stage_input.position)
-        elif name == "build_map":
+                self._encoded("/camera/photo", fx.compressed_image(self._ns(at), f"camera_{k}", jpg.tobytes()), at)
+        elif name == "fly":
+            for at, (x, y) in track_at(out.track, self.started_s, out.flight_time_s + stage_input.flight.settle_s,
+                                       TRANSFORM_HZ):
+                self._encoded("/tf", fx.frame_transform(self._ns(at), x, y, self.scenario.altitude), at)
+
+    def _view_after(self, name, stage_input, out):
+        if self.log is None:
+            return
+        if name == "build_map":
             self.blocked = out.blocked()
             self._scene("map", self._blocked_lines())
             self._geojson(out)
         elif name == "plan":
             self._scene(f"plan_{self.calls[(self.iteration, 'plan')] - 1}",
-                        [_line(out.path, (0.0, 0.0, 0.0, 1.0), self.scenario.altitude, 1.5)])
+                        [fx.line(out.path, (0.0, 0.0, 0.0, 1.0), self.scenario.altitude, 1.5)])
         elif name == "fly":
             self._scene(f"track_{self.calls[(self.iteration, 'fly')] - 1}",
-                        [_line(out.track, (1.0, 0.55, 0.0, 1.0), self.scenario.altitude, 1.0)])
+                        [fx.line(out.track, (1.0, 0.55, 0.0, 1.0), self.scenario.altitude, 1.0)])
             self._fix(out.end)
 
     def _fix(self, xy):
         lon, lat = self.scenario.frame.lonlat(xy)
-        sigma2 = self.scenario.noise.gnss_sigma_m ** 2
-        self._write("/uav/fix", "foxglove.LocationFix", FOXGLOVE["foxglove.LocationFix"],
-                    {"timestamp": _stamp(self.now_ns), "frame_id": "uav", "latitude": lat, "longitude": lon,
-                     "altitude": self.scenario.altitude, "position_covariance_type": 1,
-                     "position_covariance": [sigma2, 0, 0, 0, sigma2, 0, 0, 0, sigma2]})
+        self._encoded("/uav/fix", fx.location_fix(self.now_ns, lat, lon, self.scenario.altitude,
+                                                  self.scenario.noise.gnss_sigma_m))
 
     def _blocked_lines(self) -> list:
         lines = []
         for poly in getattr(self.blocked, "geoms", [self.blocked]) if self.blocked is not None else []:
             if isinstance(poly, shapely.Polygon) and not poly.is_empty:
-                lines.append(_line(np.asarray(poly.exterior.coords), (0.9, 0.1, 0.1, 0.8), 0.0))
+                lines.append(fx.line(np.asarray(poly.exterior.coords), (0.9, 0.1, 0.1, 0.8), 0.0))
         return lines
 
     def _scene(self, kind: str, lines: list) -> None:
         """One entity per kind and iteration (``iteration_3/map``, ``iteration_3/plan_0``,
         ``iteration_3/track_0``): a later one never replaces an earlier one of another kind."""
-        entity = {"timestamp": _stamp(self.now_ns), "frame_id": "map", "id": f"iteration_{self.iteration}/{kind}",
-                  "lifetime": {"sec": 0, "nsec": 0}, "frame_locked": False, "metadata": [], "arrows": [], "cubes": [],
-                  "spheres": [], "cylinders": [], "lines": lines, "triangles": [], "texts": [],
-                  "models": []}
-        self._write("/map/scene", "foxglove.SceneUpdate", FOXGLOVE["foxglove.SceneUpdate"],
-                    {"deletions": [], "entities": [entity]})
+        self._encoded("/map/scene", fx.scene_update(self.now_ns, f"iteration_{self.iteration}/{kind}", lines))
 
     def _geojson(self, known):
         frame = self.scenario.frame
@@ -187,7 +197,7 @@ class Recorder:
         fc = {"type": "FeatureCollection", "features": [
             {"type": "Feature", "properties": {"name": "certified free", "iteration": self.iteration},
              "geometry": shapely.geometry.mapping(rfc7946(shapely.transform(known.free, to_lonlat)))}]}
-        self._write("/map/geojson", "foxglove.GeoJSON", FOXGLOVE["foxglove.GeoJSON"], {"geojson": json.dumps(fc)})
+        self._encoded("/map/geojson", fx.geojson(json.dumps(fc)))
 
 
 def run_recorded(scenario: Scenario, raw_scenario: dict, log_path=None, *, strategy: Strategy = Strategy.FREE_SPACE,

@@ -95,6 +95,7 @@ def test_every_recorded_stage_replays(tmp_path):
     assert main(["log", str(log)]) == 0
     check_mission_timeline(log)
     check_geojson_orientation(log)
+    check_official_views(log)
 
 
 def check_mission_timeline(log):
@@ -112,10 +113,69 @@ def check_mission_timeline(log):
     assert times[0] == 1_767_225_600 * 10**9  # take-off at the fixed epoch, not the wall clock
 
 
+def decoded_views(log):
+    """Every viewing message decoded with the schema the log carries (protobuf, as the
+    foxglove-sdk registered it): (topic, schema name, message)."""
+    from mcap.reader import make_reader
+    from mcap_protobuf.decoder import DecoderFactory
+
+    topics = ["/camera/photo", "/uav/fix", "/map/scene", "/map/geojson", "/tf"]
+    with open(log, "rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        out = [(c.topic, s.name, m) for s, c, _, m in reader.iter_decoded_messages(topics=topics)]
+    viewing = {m[0] for m in read_log(log).messages if not m[0].startswith(("/stage/", "/mission/"))}
+    assert viewing == set(topics)  # no other viewing topic escaped the check
+    return out
+
+
+def check_official_views(log):
+    """The viewing topics are the official Foxglove types, each message decodes under the
+    schema the SDK ships; our own JSON schemas declare properties on objects, items on arrays;
+    scene entity ids are unique per kind; the UAV's frame is published at 10 Hz while flying."""
+    from mcap.reader import make_reader
+    from foxglove import messages as fm
+
+    views = decoded_views(log)
+    names = {t: n for t, n, _ in views}
+    assert names == {"/camera/photo": "foxglove.CompressedImage", "/uav/fix": "foxglove.LocationFix",
+                     "/map/scene": "foxglove.SceneUpdate", "/map/geojson": "foxglove.GeoJSON",
+                     "/tf": "foxglove.FrameTransform"}
+    for cls in (fm.CompressedImage, fm.LocationFix, fm.SceneUpdate, fm.GeoJson, fm.FrameTransform):
+        assert cls.get_schema().name in names.values()
+    with open(log, "rb") as f:
+        summary = make_reader(f).get_summary()
+    for schema in (summary.schemas.values() if summary else []):
+        if schema.encoding == "jsonschema":
+            assert_schema_rule(json.loads(schema.data))
+    ids = [e.id for t, _, m in views if t == "/map/scene" for e in m.entities]
+    assert len(ids) == len(set(ids)) and {i.split("/")[1].split("_")[0] for i in ids} == {"map", "plan", "track"}
+    contents = read_log(log)
+    flying = sum(m[2]["data"]["flight_time_s"] + s[2]["data"]["flight"]["settle_s"]
+                 for m, s in zip(contents.on("/stage/fly/output"), contents.on("/stage/fly/input")))
+    transforms = [m for t, _, m in views if t == "/tf"]
+    assert abs(len(transforms) - 10 * flying) <= 2 * len(contents.on("/stage/fly/output"))
+
+
+def assert_schema_rule(schema):
+    """Foxglove's JSON-schema parser wants ``properties`` on every object, ``items`` on every array."""
+    if isinstance(schema, dict):
+        if schema.get("type") == "object":
+            assert "properties" in schema, schema
+        if schema.get("type") == "array":
+            assert "items" in schema, schema
+        for v in schema.values():
+            assert_schema_rule(v)
+    elif isinstance(schema, list):
+        for v in schema:
+            assert_schema_rule(v)
+
+
 def check_geojson_orientation(log):
     """RFC 7946: exterior rings counter-clockwise, holes clockwise."""
-    for _, _, msg, _ in read_log(log).on("/map/geojson"):
-        for feature in json.loads(msg["geojson"])["features"]:
+    for topic, _, msg in decoded_views(log):
+        if topic != "/map/geojson":
+            continue
+        for feature in json.loads(msg.geojson)["features"]:
             geom = shapely.geometry.shape(feature["geometry"])
             for poly in getattr(geom, "geoms", [geom]):
                 assert poly.exterior.is_ccw and not any(h.is_ccw for h in poly.interiors)
