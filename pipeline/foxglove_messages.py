@@ -35,19 +35,10 @@ def location_fix(ns: int, lat: float, lon: float, altitude: float, sigma_m: floa
 
 def line(points, rgba, z: float, thickness: float = 1.0) -> fm.LinePrimitive:
     """A line strip through ``points`` (m, in the map frame) at height ``z``."""
-    return fm.LinePrimitive(type=fm.LinePrimitiveLineType.LineStrip,
-                            pose=fm.Pose(position=fm.Vector3(x=0, y=0, z=0),
-                                         orientation=fm.Quaternion(x=0, y=0, z=0, w=1)),
-                            thickness=thickness, scale_invariant=False,
+    return fm.LinePrimitive(type=fm.LinePrimitiveLineType.LineStrip, pose=_pose(), thickness=thickness,
+                            scale_invariant=False,
                             points=[fm.Point3(x=float(x), y=float(y), z=float(z)) for x, y in points],
-                            color=fm.Color(r=rgba[0], g=rgba[1], b=rgba[2], a=rgba[3]))
-
-
-def scene_update(ns: int, entity_id: str, lines: list):
-    """One entity (``iteration_3/plan_0``...) in the map frame, kept until replaced."""
-    entity = fm.SceneEntity(timestamp=timestamp(ns), frame_id="map", id=entity_id,
-                            lifetime=fm.Duration(sec=0, nsec=0), frame_locked=False, lines=lines)
-    return encoded(fm.SceneUpdate(entities=[entity]))
+                            color=_color(rgba))
 
 
 def geojson(text: str):
@@ -59,3 +50,44 @@ def frame_transform(ns: int, x: float, y: float, z: float):
     return encoded(fm.FrameTransform(timestamp=timestamp(ns), parent_frame_id="map", child_frame_id="uav",
                                      translation=fm.Vector3(x=float(x), y=float(y), z=float(z)),
                                      rotation=fm.Quaternion(x=0, y=0, z=0, w=1)))
+
+
+def _pose(x: float = 0.0, y: float = 0.0, z: float = 0.0) -> fm.Pose:
+    return fm.Pose(position=fm.Vector3(x=float(x), y=float(y), z=float(z)), orientation=fm.Quaternion(x=0, y=0, z=0, w=1))
+
+
+def _color(rgba) -> fm.Color:
+    return fm.Color(r=rgba[0], g=rgba[1], b=rgba[2], a=rgba[3])
+
+
+def loop(points, rgba, z: float, thickness: float = 0.5) -> fm.LinePrimitive:
+    """A closed line through ``points`` (m) at height ``z``."""
+    return fm.LinePrimitive(type=fm.LinePrimitiveLineType.LineLoop, pose=_pose(), thickness=thickness,
+                            scale_invariant=False,
+                            points=[fm.Point3(x=float(x), y=float(y), z=float(z)) for x, y in points],
+                            color=_color(rgba))
+
+
+def segments(pairs, rgba, thickness: float = 0.3) -> fm.LinePrimitive:
+    """Separate segments ((x, y, z), (x, y, z)) as one line list."""
+    pts = [fm.Point3(x=float(p[0]), y=float(p[1]), z=float(p[2])) for a, b in pairs for p in (a, b)]
+    return fm.LinePrimitive(type=fm.LinePrimitiveLineType.LineList, pose=_pose(), thickness=thickness,
+                            scale_invariant=False, points=pts, color=_color(rgba))
+
+
+def triangles(vertices, rgba) -> fm.TriangleListPrimitive:
+    """A triangle list: ``vertices`` (K, 3), every three one triangle (m)."""
+    return fm.TriangleListPrimitive(pose=_pose(), points=[fm.Point3(x=float(x), y=float(y), z=float(z))
+                                                          for x, y, z in vertices], color=_color(rgba))
+
+
+def sphere(x: float, y: float, z: float, size: float, rgba) -> fm.SpherePrimitive:
+    return fm.SpherePrimitive(pose=_pose(x, y, z), size=fm.Vector3(x=size, y=size, z=size), color=_color(rgba))
+
+
+def scene_entity_update(ns: int, entity_id: str, *, lines=(), triangle_lists=(), spheres=()):
+    """One entity with any mix of lines, triangle lists and spheres, in the map frame."""
+    entity = fm.SceneEntity(timestamp=timestamp(ns), frame_id="map", id=entity_id,
+                            lifetime=fm.Duration(sec=0, nsec=0), frame_locked=False, lines=list(lines),
+                            triangles=list(triangle_lists), spheres=list(spheres))
+    return encoded(fm.SceneUpdate(entities=[entity]))

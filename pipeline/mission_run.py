@@ -36,7 +36,16 @@ from pipeline.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
 
 MISSION_EPOCH_NS = 1_767_225_600 * 1_000_000_000  # 2026-01-01T00:00:00Z: take-off, on the log's timeline
 PHOTO_S = 1.0  # the UAV turns on the spot: one photo a second (45 degrees a second for 8 photos)
-TRANSFORM_HZ = 10.0  # map -> uav on /tf while flying
+TRANSFORM_HZ = 10.0  # map -> uav on /tf, and /uav/state, while flying
+FRUSTUM_M = 30.0  # how far the camera frustums reach in the 3D scene
+_NUMBER = {"type": "number"}
+UAV_STATE_SCHEMA = {
+    "title": "uavplan.UavState", "type": "object",
+    "properties": {"timestamp": {"type": "object", "properties": {"sec": {"type": "integer"},
+                                                                 "nsec": {"type": "integer"}}},
+                   "x_m": _NUMBER, "y_m": _NUMBER, "speed_mps": _NUMBER, "leg_max_tracking_error_m": _NUMBER,
+                   "nearest_building_m": {"type": ["number", "null"]}, "energy_left_j": _NUMBER},
+}
 
 
 def track_at(track, start_s: float, duration_s: float, hz: float):
@@ -67,6 +76,9 @@ class Recorder:
         self.shared = {}  # id -> (an output later inputs hold, where it is recorded)
         self.mission_s = 0.0  # simulated seconds since take-off: the log's timeline
         self.started_s = 0.0  # when the last stage started (s): its photos are stamped from there
+        self.energy_left_j = scenario.battery_j  # for /uav/state
+        tall = [b.to_shapely() for b in scenario.world.buildings if b.height >= scenario.altitude]
+        self.tall = shapely.union_all(tall) if tall else None  # for /uav/state (the truth, for viewing only)
 
     @property
     def now_ns(self) -> int:
@@ -141,34 +153,85 @@ class Recorder:
         return MISSION_EPOCH_NS + int(round(at_s * 1e9))
 
     def _view_during(self, name, stage_input, out):
-        """The photos over the turn on the spot; the UAV's frame at 10 Hz along a leg."""
+        """The photos over the turn on the spot; the UAV's frame and state at 10 Hz along a leg."""
         if self.log is None:
             return
         if name == "capture":
+            if self.iteration == 1:
+                self._buildings()
             self._fix(stage_input.position)
             for k, p in enumerate(out.photos):
                 ok, jpg = cv2.imencode(".jpg", cv2.cvtColor(p.rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, 80])
                 at = self.started_s + PHOTO_S * k
                 self._encoded("/camera/photo", fx.compressed_image(self._ns(at), f"camera_{k}", jpg.tobytes()), at)
+            self._frustums(stage_input, out)
         elif name == "fly":
-            for at, (x, y) in track_at(out.track, self.started_s, out.flight_time_s + stage_input.flight.settle_s,
-                                       TRANSFORM_HZ):
+            samples = track_at(out.track, self.started_s, out.flight_time_s + stage_input.flight.settle_s, TRANSFORM_HZ)
+            xy = np.array([p for _, p in samples])
+            gaps = shapely.distance(self.tall, shapely.points(xy)) if self.tall is not None else np.full(len(xy), np.nan)
+            flown = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
+            speed = np.concatenate([[0.0], np.hypot(*np.diff(xy, axis=0).T) * TRANSFORM_HZ])
+            left = self.energy_left_j
+            for k, (at, (x, y)) in enumerate(samples):
                 self._encoded("/tf", fx.frame_transform(self._ns(at), x, y, self.scenario.altitude), at)
+                self._write("/uav/state", "uavplan.UavState", UAV_STATE_SCHEMA,
+                            {"timestamp": {"sec": self._ns(at) // 10**9, "nsec": self._ns(at) % 10**9},
+                             "x_m": round(x, 3), "y_m": round(y, 3), "speed_mps": round(float(speed[k]), 3),
+                             "leg_max_tracking_error_m": round(out.max_error_m, 3),
+                             "nearest_building_m": None if not np.isfinite(gaps[k]) else round(float(gaps[k]), 3),
+                             "energy_left_j": round(left - self.scenario.energy_per_m * float(flown[k]), 1)}, at)
+            self.energy_left_j -= self.scenario.energy_per_m * out.length_m
 
     def _view_after(self, name, stage_input, out):
         if self.log is None:
             return
+        k = self.iteration
         if name == "build_map":
             self.blocked = out.blocked()
-            self._scene("map", self._blocked_lines())
+            self._scene("map", lines=self._blocked_lines())
             self._geojson(out)
+        elif name == "extract":
+            self._scene("rectangles", lines=[fx.loop(r.corners(), (0.95, 0.6, 0.1, 0.9), 0.3) for r in out.rectangles])
+        elif name == "choose_target" and out.target is not None:
+            x, y = out.target.point
+            self._scene(f"target_{self.calls[(k, 'choose_target')] - 1}",
+                        spheres=[fx.sphere(x, y, self.scenario.altitude, 3.0, (0.8, 0.1, 0.8, 0.9))])
         elif name == "plan":
-            self._scene(f"plan_{self.calls[(self.iteration, 'plan')] - 1}",
-                        [fx.line(out.path, (0.0, 0.0, 0.0, 1.0), self.scenario.altitude, 1.5)])
+            c = self.calls[(k, "plan")] - 1
+            contour = shapely.LineString(out.path).buffer(out.rho, quad_segs=8) if len(out.path) > 1 else None
+            lines = [fx.line(out.path, (0.0, 0.0, 0.0, 1.0), self.scenario.altitude, 1.5)]
+            if contour is not None:
+                lines += [fx.loop(np.asarray(p.exterior.coords)[:-1], (1.0, 0.0, 0.0, 0.7), self.scenario.altitude, 0.4)
+                          for p in getattr(contour, "geoms", [contour])]
+            self._scene(f"plan_{c}", lines=lines)
         elif name == "fly":
-            self._scene(f"track_{self.calls[(self.iteration, 'fly')] - 1}",
-                        [fx.line(out.track, (1.0, 0.55, 0.0, 1.0), self.scenario.altitude, 1.0)])
+            self._scene(f"track_{self.calls[(k, 'fly')] - 1}",
+                        lines=[fx.line(out.track, (1.0, 0.55, 0.0, 1.0), self.scenario.altitude, 1.0)])
             self._fix(out.end)
+
+    def _buildings(self) -> None:
+        """The ground truth once: every building as an extruded prism (tall ones dark)."""
+        from mapping.world import prism_mesh
+
+        tall, low = [], []
+        for b in self.scenario.world.buildings:
+            mesh = prism_mesh(b.to_shapely(), b.height)
+            (tall if b.height >= self.scenario.altitude else low).append(mesh.vertices[mesh.faces].reshape(-1, 3))
+        lists = [fx.triangles(np.vstack(v), rgba) for v, rgba in ((tall, (0.24, 0.35, 0.5, 0.9)),
+                                                                   (low, (0.75, 0.8, 0.86, 0.9))) if v]
+        self._encoded("/map/scene", fx.scene_entity_update(self.now_ns, "world/buildings", triangle_lists=lists))
+
+    def _frustums(self, stage_input, out) -> None:
+        """One camera frustum per photo (its four corner rays, FRUSTUM_M long)."""
+        cam = stage_input.camera
+        pairs = []
+        for p in out.photos:
+            apex = np.asarray(p.position, dtype=float)
+            corners = cam.rays(p.yaw, np.array([0.0, cam.width, cam.width, 0.0]), np.array([0.0, 0.0, cam.height,
+                                                                                             cam.height]))
+            ends = apex + FRUSTUM_M * corners
+            pairs += [(apex, e) for e in ends] + [(ends[i], ends[(i + 1) % 4]) for i in range(4)]
+        self._scene("frustums", lines=[fx.segments(pairs, (0.2, 0.6, 1.0, 0.8))])
 
     def _fix(self, xy):
         lon, lat = self.scenario.frame.lonlat(xy)
@@ -182,10 +245,11 @@ class Recorder:
                 lines.append(fx.line(np.asarray(poly.exterior.coords), (0.9, 0.1, 0.1, 0.8), 0.0))
         return lines
 
-    def _scene(self, kind: str, lines: list) -> None:
+    def _scene(self, kind: str, **primitives) -> None:
         """One entity per kind and iteration (``iteration_3/map``, ``iteration_3/plan_0``,
-        ``iteration_3/track_0``): a later one never replaces an earlier one of another kind."""
-        self._encoded("/map/scene", fx.scene_update(self.now_ns, f"iteration_{self.iteration}/{kind}", lines))
+        ``iteration_3/track_0``, ...): a later one never replaces an earlier one of another kind."""
+        self._encoded("/map/scene", fx.scene_entity_update(self.now_ns, f"iteration_{self.iteration}/{kind}",
+                                                           **primitives))
 
     def _geojson(self, known):
         frame = self.scenario.frame

@@ -123,7 +123,7 @@ def decoded_views(log):
     with open(log, "rb") as f:
         reader = make_reader(f, decoder_factories=[DecoderFactory()])
         out = [(c.topic, s.name, m) for s, c, _, m in reader.iter_decoded_messages(topics=topics)]
-    viewing = {m[0] for m in read_log(log).messages if not m[0].startswith(("/stage/", "/mission/"))}
+    viewing = {m[0] for m in read_log(log).messages if not m[0].startswith(("/stage/", "/mission/", "/uav/state"))}
     assert viewing == set(topics)  # no other viewing topic escaped the check
     return out
 
@@ -148,12 +148,19 @@ def check_official_views(log):
         if schema.encoding == "jsonschema":
             assert_schema_rule(json.loads(schema.data))
     ids = [e.id for t, _, m in views if t == "/map/scene" for e in m.entities]
-    assert len(ids) == len(set(ids)) and {i.split("/")[1].split("_")[0] for i in ids} == {"map", "plan", "track"}
+    assert len(ids) == len(set(ids))
+    assert {i.split("/")[1].split("_")[0] for i in ids} == {"buildings", "map", "rectangles", "target", "plan",
+                                                            "track", "frustums"}
     contents = read_log(log)
     flying = sum(m[2]["data"]["flight_time_s"] + s[2]["data"]["flight"]["settle_s"]
                  for m, s in zip(contents.on("/stage/fly/output"), contents.on("/stage/fly/input")))
     transforms = [m for t, _, m in views if t == "/tf"]
     assert abs(len(transforms) - 10 * flying) <= 2 * len(contents.on("/stage/fly/output"))
+    states = [m[2] for m in contents.on("/uav/state")]
+    assert len(states) == len(transforms)
+    energy = [st["energy_left_j"] for st in states]
+    assert all(b <= a + 1e-6 for a, b in zip(energy, energy[1:]))
+    assert all(st["nearest_building_m"] is None or st["nearest_building_m"] > 0 for st in states)
 
 
 def assert_schema_rule(schema):
