@@ -213,7 +213,8 @@ REPORT_EVERY_S = 0.5  # the flight report keeps the UAV's track every half secon
 
 @dataclass(frozen=True)
 class FlightReport:
-    """Where the flight ended and how it went (m): the UAV's track every ``REPORT_EVERY_S``."""
+    """Where the flight ended and how it went (m): the UAV's track, V(t) and the tracking error
+    |V - D| every ``REPORT_EVERY_S`` (and at the end)."""
 
     end: tuple[float, float]
     track: tuple[tuple[float, float], ...]
@@ -222,6 +223,8 @@ class FlightReport:
     min_clearance_m: float
     collision: bool
     flight_time_s: float
+    virtual: tuple[tuple[float, float], ...] = ()
+    errors_m: tuple[float, ...] = ()
 
     @classmethod
     def of(cls, trajectory: Trajectory, obstacles: ObstacleMap) -> "FlightReport":
@@ -229,14 +232,21 @@ class FlightReport:
         gap = clearance(trajectory, obstacles)
         dt = float(trajectory.t[1] - trajectory.t[0]) if len(trajectory.t) > 1 else REPORT_EVERY_S
         step = max(1, int(round(REPORT_EVERY_S / dt)))
-        track = trajectory.uav[::step].tolist() + [trajectory.uav[-1].tolist()]
+
+        def every(a):
+            return np.concatenate([a[::step], a[-1:]])
+
         length = float(np.hypot(*np.diff(trajectory.uav, axis=0).T).sum())
-        return cls(tuple(map(float, trajectory.uav[-1])), tuple(map(tuple, track)), length, trajectory.max_error,
-                   gap.min_distance_m, gap.collision, trajectory.flight_time_s)
+        return cls(tuple(map(float, trajectory.uav[-1])), tuple(map(tuple, every(trajectory.uav).tolist())), length,
+                   trajectory.max_error, gap.min_distance_m, gap.collision, trajectory.flight_time_s,
+                   tuple(map(tuple, every(trajectory.virtual).tolist())),
+                   tuple(float(e) for e in every(trajectory.error)))
 
     def to_dict(self) -> dict:
         d = asdict(self)
         d["track"] = [list(p) for p in self.track]
+        d["virtual"] = [list(p) for p in self.virtual]
+        d["errors_m"] = list(self.errors_m)
         if not math.isfinite(d["min_clearance_m"]):  # no obstacle at all: JSON has no infinity
             d["min_clearance_m"] = None
         return d
@@ -245,4 +255,5 @@ class FlightReport:
     def from_dict(cls, d: dict) -> "FlightReport":
         gap = math.inf if d["min_clearance_m"] is None else d["min_clearance_m"]
         return cls(tuple(d["end"]), tuple(tuple(p) for p in d["track"]), d["length_m"], d["max_error_m"],
-                   gap, d["collision"], d["flight_time_s"])
+                   gap, d["collision"], d["flight_time_s"], tuple(tuple(p) for p in d.get("virtual", [])),
+                   tuple(d.get("errors_m", [])))

@@ -13,7 +13,7 @@ import sys
 from foxglove import layouts as fl
 
 PLOTTED = (("speed_mps", "speed (m/s)"), ("nearest_building_m", "distance to the nearest building (m)"),
-           ("leg_max_tracking_error_m", "tracking error, leg maximum (m)"), ("energy_left_j", "energy left (J)"))
+           ("tracking_error_m", "tracking error |V - D| (m)"), ("energy_left_j", "energy left (J)"))
 
 
 def mission_layout() -> fl.Layout:

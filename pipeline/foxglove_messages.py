@@ -45,9 +45,9 @@ def geojson(text: str):
     return encoded(fm.GeoJson(geojson=text))
 
 
-def frame_transform(ns: int, x: float, y: float, z: float):
-    """map -> uav: where the UAV is (m)."""
-    return encoded(fm.FrameTransform(timestamp=timestamp(ns), parent_frame_id="map", child_frame_id="uav",
+def frame_transform(ns: int, x: float, y: float, z: float, child: str = "uav"):
+    """map -> ``child`` (the UAV, or V(t) as ``virtual_point``): where it is (m)."""
+    return encoded(fm.FrameTransform(timestamp=timestamp(ns), parent_frame_id="map", child_frame_id=child,
                                      translation=fm.Vector3(x=float(x), y=float(y), z=float(z)),
                                      rotation=fm.Quaternion(x=0, y=0, z=0, w=1)))
 
@@ -85,9 +85,11 @@ def sphere(x: float, y: float, z: float, size: float, rgba) -> fm.SpherePrimitiv
     return fm.SpherePrimitive(pose=_pose(x, y, z), size=fm.Vector3(x=size, y=size, z=size), color=_color(rgba))
 
 
-def scene_entity_update(ns: int, entity_id: str, *, lines=(), triangle_lists=(), spheres=()):
-    """One entity with any mix of lines, triangle lists and spheres, in the map frame."""
-    entity = fm.SceneEntity(timestamp=timestamp(ns), frame_id="map", id=entity_id,
-                            lifetime=fm.Duration(sec=0, nsec=0), frame_locked=False, lines=list(lines),
+def scene_entity_update(ns: int, entity_id: str, *, lines=(), triangle_lists=(), spheres=(), frame_id: str = "map",
+                        frame_locked: bool = False):
+    """One entity with any mix of lines, triangle lists and spheres (in ``frame_id``; a
+    frame-locked one moves with its frame's transform)."""
+    entity = fm.SceneEntity(timestamp=timestamp(ns), frame_id=frame_id, id=entity_id,
+                            lifetime=fm.Duration(sec=0, nsec=0), frame_locked=frame_locked, lines=list(lines),
                             triangles=list(triangle_lists), spheres=list(spheres))
     return encoded(fm.SceneUpdate(entities=[entity]))

@@ -43,7 +43,7 @@ UAV_STATE_SCHEMA = {
     "title": "uavplan.UavState", "type": "object",
     "properties": {"timestamp": {"type": "object", "properties": {"sec": {"type": "integer"},
                                                                  "nsec": {"type": "integer"}}},
-                   "x_m": _NUMBER, "y_m": _NUMBER, "speed_mps": _NUMBER, "leg_max_tracking_error_m": _NUMBER,
+                   "x_m": _NUMBER, "y_m": _NUMBER, "speed_mps": _NUMBER, "tracking_error_m": _NUMBER,
                    "nearest_building_m": {"type": ["number", "null"]}, "energy_left_j": _NUMBER},
 }
 
@@ -159,6 +159,9 @@ class Recorder:
         if name == "capture":
             if self.iteration == 1:
                 self._buildings()
+                self._encoded("/map/scene", fx.scene_entity_update(
+                    self.now_ns, "world/virtual_point", frame_id="virtual_point", frame_locked=True,
+                    spheres=[fx.sphere(0.0, 0.0, 0.0, 2.5, (0.1, 0.8, 0.2, 0.9))]))
             self._fix(stage_input.position)
             for k, p in enumerate(out.photos):
                 ok, jpg = cv2.imencode(".jpg", cv2.cvtColor(p.rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, 80])
@@ -166,18 +169,25 @@ class Recorder:
                 self._encoded("/camera/photo", fx.compressed_image(self._ns(at), f"camera_{k}", jpg.tobytes()), at)
             self._frustums(stage_input, out)
         elif name == "fly":
-            samples = track_at(out.track, self.started_s, out.flight_time_s + stage_input.flight.settle_s, TRANSFORM_HZ)
+            duration = out.flight_time_s + stage_input.flight.settle_s
+            samples = track_at(out.track, self.started_s, duration, TRANSFORM_HZ)
+            virtual = track_at(out.virtual, self.started_s, duration, TRANSFORM_HZ) if out.virtual else samples
+            errors = np.interp([at - self.started_s for at, _ in samples],
+                               np.minimum(np.arange(len(out.errors_m)) * REPORT_EVERY_S, duration),
+                               out.errors_m) if out.errors_m else np.full(len(samples), out.max_error_m)
             xy = np.array([p for _, p in samples])
             gaps = shapely.distance(self.tall, shapely.points(xy)) if self.tall is not None else np.full(len(xy), np.nan)
             flown = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
             speed = np.concatenate([[0.0], np.hypot(*np.diff(xy, axis=0).T) * TRANSFORM_HZ])
             left = self.energy_left_j
-            for k, (at, (x, y)) in enumerate(samples):
-                self._encoded("/tf", fx.frame_transform(self._ns(at), x, y, self.scenario.altitude), at)
+            z = self.scenario.altitude
+            for k, ((at, (x, y)), (_, (vx, vy))) in enumerate(zip(samples, virtual)):
+                self._encoded("/tf", fx.frame_transform(self._ns(at), x, y, z), at)
+                self._encoded("/tf", fx.frame_transform(self._ns(at), vx, vy, z, child="virtual_point"), at)
                 self._write("/uav/state", "uavplan.UavState", UAV_STATE_SCHEMA,
                             {"timestamp": {"sec": self._ns(at) // 10**9, "nsec": self._ns(at) % 10**9},
                              "x_m": round(x, 3), "y_m": round(y, 3), "speed_mps": round(float(speed[k]), 3),
-                             "leg_max_tracking_error_m": round(out.max_error_m, 3),
+                             "tracking_error_m": round(float(errors[k]), 3),
                              "nearest_building_m": None if not np.isfinite(gaps[k]) else round(float(gaps[k]), 3),
                              "energy_left_j": round(left - self.scenario.energy_per_m * float(flown[k]), 1)}, at)
             self.energy_left_j -= self.scenario.energy_per_m * out.length_m

@@ -149,18 +149,21 @@ def check_official_views(log):
             assert_schema_rule(json.loads(schema.data))
     ids = [e.id for t, _, m in views if t == "/map/scene" for e in m.entities]
     assert len(ids) == len(set(ids))
-    assert {i.split("/")[1].split("_")[0] for i in ids} == {"buildings", "map", "rectangles", "target", "plan",
-                                                            "track", "frustums"}
+    assert {i.split("/")[1].split("_")[0] for i in ids} == {"buildings", "virtual", "map", "rectangles", "target",
+                                                            "plan", "track", "frustums"}
     contents = read_log(log)
     flying = sum(m[2]["data"]["flight_time_s"] + s[2]["data"]["flight"]["settle_s"]
                  for m, s in zip(contents.on("/stage/fly/output"), contents.on("/stage/fly/input")))
-    transforms = [m for t, _, m in views if t == "/tf"]
+    transforms = [m for t, _, m in views if t == "/tf" and m.child_frame_id == "uav"]
+    assert len([m for t, _, m in views if t == "/tf" and m.child_frame_id == "virtual_point"]) == len(transforms)
     assert abs(len(transforms) - 10 * flying) <= 2 * len(contents.on("/stage/fly/output"))
     states = [m[2] for m in contents.on("/uav/state")]
     assert len(states) == len(transforms)
     energy = [st["energy_left_j"] for st in states]
     assert all(b <= a + 1e-6 for a, b in zip(energy, energy[1:]))
     assert all(st["nearest_building_m"] is None or st["nearest_building_m"] > 0 for st in states)
+    worst = max(m[2]["data"]["max_error_m"] for m in contents.on("/stage/fly/output"))
+    assert max(st["tracking_error_m"] for st in states) <= worst + 1e-6  # sampled from the same flights
 
 
 def assert_schema_rule(schema):
