@@ -38,6 +38,7 @@ MISSION_EPOCH_NS = 1_767_225_600 * 1_000_000_000  # 2026-01-01T00:00:00Z: take-o
 PHOTO_S = 1.0  # the UAV turns on the spot: one photo a second (45 degrees a second for 8 photos)
 TRANSFORM_HZ = 10.0  # map -> uav on /tf, and /uav/state, while flying
 FRUSTUM_M = 30.0  # how far the camera frustums reach in the 3D scene
+PHOTO_JPEG_QUALITY = 65  # the photos are for viewing only (replay renders them again): keeps the log near 10 MB
 _NUMBER = {"type": "number"}
 UAV_STATE_SCHEMA = {
     "title": "uavplan.UavState", "type": "object",
@@ -164,7 +165,8 @@ class Recorder:
                     spheres=[fx.sphere(0.0, 0.0, 0.0, 2.5, (0.1, 0.8, 0.2, 0.9))]))
             self._fix(stage_input.position)
             for k, p in enumerate(out.photos):
-                ok, jpg = cv2.imencode(".jpg", cv2.cvtColor(p.rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, 80])
+                ok, jpg = cv2.imencode(".jpg", cv2.cvtColor(p.rgb, cv2.COLOR_RGB2BGR),
+                                       [cv2.IMWRITE_JPEG_QUALITY, PHOTO_JPEG_QUALITY])
                 at = self.started_s + PHOTO_S * k
                 self._encoded("/camera/photo", fx.compressed_image(self._ns(at), f"camera_{k}", jpg.tobytes()), at)
             self._frustums(stage_input, out)
