@@ -46,7 +46,6 @@ from mapping.known_map import thin_evidence
 from perception.camera import Camera, ground_point
 from perception.segment import facade_mask, ground_mask, roof_or_sky_mask
 
-MAX_UNCERTAINTY_SHARE = 0.6  # evidence more uncertain than 0.6 rho would forbid too little to matter
 
 
 def column_evidence(rgb: np.ndarray, position, yaw: float, camera: Camera, settings) -> np.ndarray:
@@ -144,16 +143,14 @@ def continuous(cols: np.ndarray, v_g: np.ndarray, v_f: np.ndarray, ok: np.ndarra
     return out
 
 
-def capture_evidence(photos, camera: Camera, settings, horizon: float, rho: float | None = None) -> np.ndarray:
+def capture_evidence(photos, camera: Camera, settings, horizon: float) -> np.ndarray:
     """Evidence (K, 3) of a whole capture within the horizon, thinned to one point per 0.5 m
-    square (the least uncertain); with ``rho``, points more uncertain than
-    ``MAX_UNCERTAINTY_SHARE * rho`` are dropped."""
+    square (the least uncertain). Points of any uncertainty are kept: the proof uses those
+    with u < rho (``mission.no_path``)."""
     parts = [column_evidence(p.rgb, p.position, p.yaw, camera, settings) for p in photos]
     ev = np.vstack(parts) if parts else np.zeros((0, 3))
     if len(ev) == 0:
         return ev
     c = np.asarray(photos[0].position[:2])
     ev = ev[np.hypot(ev[:, 0] - c[0], ev[:, 1] - c[1]) <= horizon]
-    if rho is not None:
-        ev = ev[ev[:, 2] <= MAX_UNCERTAINTY_SHARE * rho]
     return thin_evidence(ev)
