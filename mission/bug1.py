@@ -134,22 +134,26 @@ def hit_state(state: Bug1State, position, target) -> Bug1State:
                    travelled_m=0.0)
 
 
-def obstacle_of(evidence: np.ndarray, point, keep_m: float) -> shapely.Geometry | None:
-    """The obstacle nearest to ``point`` as the UAV knows it: the connected piece of the walls
-    seen, each point grown by ``keep_m`` (m), or None when no wall was seen."""
+def walls_seen(evidence: np.ndarray, keep_m: float) -> list[shapely.Polygon]:
+    """The obstacles as the UAV knows them: the connected pieces of the walls seen, each point
+    grown by ``keep_m`` (m); empty when no wall was seen."""
     ev = np.asarray(evidence, dtype=float).reshape(-1, 3)
     if len(ev) == 0:
-        return None
+        return []
     grown = shapely.union_all(shapely.buffer(shapely.points(ev[:, :2]), keep_m, quad_segs=4))
-    pieces = list(getattr(grown, "geoms", [grown]))
+    return list(getattr(grown, "geoms", [grown]))
+
+
+def obstacle_near(walls: list[shapely.Polygon], point) -> shapely.Polygon | None:
+    """The piece of ``walls`` nearest to ``point``, or None when there is none."""
     here = shapely.Point(point)
-    return min(pieces, key=lambda p: p.distance(here))
+    return min(walls, key=lambda p: p.distance(here)) if walls else None
 
 
-def same_obstacle(evidence: np.ndarray, hit, ahead, keep_m: float) -> bool:
+def same_obstacle(walls: list[shapely.Polygon], hit, ahead) -> bool:
     """Is the obstacle in the way at ``ahead`` the one met at ``hit`` (Bug1's unreachability
     test), or another one, to be gone round in turn?"""
-    a, b = obstacle_of(evidence, hit, keep_m), obstacle_of(evidence, ahead, keep_m)
+    a, b = obstacle_near(walls, hit), obstacle_near(walls, ahead)
     return a is None or b is None or a.equals(b)
 
 

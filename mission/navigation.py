@@ -26,7 +26,8 @@ from shapely.ops import nearest_points
 
 from mapping.codec import Codec, TextEnum
 from mapping.known_map import KnownMap
-from mission.bug1 import Bug1Mode, Bug1State, after_walk, closest_on_contour, hit_state, obstacle_of, same_obstacle, walk_contour
+from mission.bug1 import (Bug1Mode, Bug1State, after_walk, closest_on_contour, hit_state, obstacle_near,
+                          same_obstacle, walk_contour, walls_seen)
 from mission.free_space import flyable_keep_m, give_up_place, leave_point, optimistic_path
 from mission.no_path import prove_no_path
 from mission.targets import NoReachableRegion, Target, TargetKind, reachable_region, target_of
@@ -170,9 +171,9 @@ def bug1_step(i: TargetInput, region) -> TargetChoice:
         if _progress(i, p) > PROGRESS_RHO * i.rho:
             state = replace(i.state, bug1=replace(b, mode=Bug1Mode.TOWARD))
             return _go(i, p, TargetKind.CLOSEST, state, "toward the target")
-        keep = flyable_keep_m(i.rho, i.margin_m)
-        if b.mode == Bug1Mode.LEAVE and same_obstacle(i.known.evidence, b.hit, _ahead(i), keep):
-            better = closest_on_contour(obstacle_of(i.known.evidence, b.hit, keep), region, i.target)
+        walls = walls_seen(i.known.evidence, flyable_keep_m(i.rho, i.margin_m)) if b.mode == Bug1Mode.LEAVE else None
+        if walls is not None and same_obstacle(walls, b.hit, _ahead(i)):
+            better = closest_on_contour(obstacle_near(walls, b.hit), region, i.target)
             if better is not None and better[1] < b.closest_distance_m - PROGRESS_RHO * i.rho:
                 b = replace(b, mode=Bug1Mode.RETURN, closest=better[0], closest_distance_m=better[1])
                 return _go(i, _with_margin(i, better[0]), TargetKind.BUG1_CLOSEST, replace(i.state, bug1=b),
@@ -184,7 +185,7 @@ def bug1_step(i: TargetInput, region) -> TargetChoice:
             return _go(i, _with_margin(i, b.closest), TargetKind.BUG1_CLOSEST, replace(i.state, bug1=b),
                        "lap done: back to the contour's point closest to the target")
         return bug1_step(replace(i, state=replace(i.state, bug1=replace(b, mode=Bug1Mode.LEAVE))), region)
-    obstacle = obstacle_of(i.known.evidence, b.hit, flyable_keep_m(i.rho, i.margin_m))
+    obstacle = obstacle_near(walls_seen(i.known.evidence, flyable_keep_m(i.rho, i.margin_m)), b.hit)
     if obstacle is None:
         return _stop(i, replace(i.state, bug1=b), "Bug1 met an obstacle but no wall was seen to go round")
     walk = walk_contour(obstacle, region, i.position, i.target, i.rho, i.horizon_m, b)
