@@ -107,6 +107,7 @@ class Mission:
         self.route_m = 0.0
         self.known: KnownMap | None = None
         self.state = NavigationState(strategy)
+        self._map = None  # (known map, position, planning map): see planning_map()
 
     # -- endings -------------------------------------------------------------------------------
     def end(self, outcome: Outcome, reason: str) -> None:
@@ -155,8 +156,16 @@ class Mission:
             self.go_home(verdict.reason)
         return verdict.go
 
+    def planning_map(self):
+        """The certified map to plan in, built once per known map and position (the leg, the
+        escape check and the way home of one iteration share it)."""
+        key = (self.known, tuple(self.s.position))
+        if self._map is None or self._map[0] is not key[0] or self._map[1] != key[1]:
+            self._map = (*key, planning_map(self.known, self.s.position))
+        return self._map[2]
+
     def problem(self, start, goal) -> PlanningProblem:
-        return PlanningProblem(planning_map(self.known, self.s.position), tuple(start), tuple(goal), self.sc.rho,
+        return PlanningProblem(self.planning_map(), tuple(start), tuple(goal), self.sc.rho,
                                self.sc.speed)
 
     def start_point(self) -> tuple[tuple[float, float], list]:
