@@ -84,11 +84,16 @@ class Recorder:
     @property
     def now_ns(self) -> int:
         """The mission's clock on the log's timeline (ns)."""
-        return MISSION_EPOCH_NS + int(round(self.mission_s * 1e9))
+        return self._ns(self.mission_s)
+
+    @staticmethod
+    def _ns(at_s: float) -> int:
+        """Simulated seconds since take-off -> the log's timeline (ns)."""
+        return MISSION_EPOCH_NS + int(round(at_s * 1e9))
 
     def _write(self, topic, schema_name, schema, message, at_s: float | None = None):
         if self.log is not None:
-            at = self.now_ns if at_s is None else MISSION_EPOCH_NS + int(round(at_s * 1e9))
+            at = self._ns(self.mission_s if at_s is None else at_s)
             self.log.write(topic, schema_name, schema, message, at)
 
     def _advance(self, name: str, stage_input, out) -> None:
@@ -147,11 +152,8 @@ class Recorder:
     def _encoded(self, topic: str, built, at_s: float | None = None) -> None:
         if self.log is not None:
             schema, payload = built
-            at = self.now_ns if at_s is None else MISSION_EPOCH_NS + int(round(at_s * 1e9))
+            at = self._ns(self.mission_s if at_s is None else at_s)
             self.log.write_encoded(topic, schema, payload, at)
-
-    def _ns(self, at_s: float) -> int:
-        return MISSION_EPOCH_NS + int(round(at_s * 1e9))
 
     def _view_during(self, name, stage_input, out):
         """The photos over the turn on the spot; the UAV's frame and state at 10 Hz along a leg."""
