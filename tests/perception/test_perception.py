@@ -153,3 +153,36 @@ def test_prism_of_a_concave_footprint_is_closed_with_the_right_volume():
     l_shape = shapely.Polygon([(0, 0), (10, 0), (10, 10), (5, 4), (0, 10)])
     mesh = prism_mesh(l_shape, 7.0)
     assert mesh.is_watertight and mesh.volume == pytest.approx(l_shape.area * 7.0)
+
+
+@pytest.mark.parametrize("seed, density", [(41, "sparse"), (42, "medium"), (43, "dense")])
+def test_evidence_of_walls_lies_within_its_uncertainty_of_a_tall_building(seed, density):
+    """Every evidence point (x, y, u) has a true building at least as tall as the flight
+    altitude within u of it (GEOS on the ground truth), at random poses of unseen towns."""
+    import numpy as np
+    import shapely
+
+    from mapping.scenario import parse_scenario
+    from mapping.trap_scenarios import random_town
+    from perception.camera import Camera
+    from perception.extract import ExtractionSettings, extract
+    from perception.synthetic import capture
+
+    scenario = parse_scenario(random_town(seed, density))
+    camera, settings = Camera.of_settings(scenario.camera), ExtractionSettings.for_noise(scenario.noise)
+    tall = shapely.union_all([b.to_shapely() for b in scenario.world.buildings if b.height >= scenario.altitude])
+    every = shapely.union_all([b.to_shapely() for b in scenario.world.buildings])
+    rng = np.random.default_rng(seed)
+    seen = 0
+    for k in range(2):
+        while True:
+            pose = rng.uniform([-50, -150], [650, 150])
+            if every.distance(shapely.Point(pose)) > 12:
+                break
+        photos = capture(scenario.world, tuple(pose), scenario.altitude, camera, 8, seed=k, max_range=200)
+        ev = extract(photos, camera, scenario.horizon, settings).evidence
+        seen += len(ev)
+        if len(ev):
+            off = shapely.distance(tall, shapely.points(ev[:, :2])) - ev[:, 2]
+            assert off.max() <= 1e-9, ev[int(np.argmax(off))]
+    assert seen > 50  # the check had something to check

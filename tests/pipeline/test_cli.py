@@ -119,3 +119,13 @@ def test_plan_defaults_to_astar_with_dijkstras_length(capsys):
     paper = json.loads(capsys.readouterr().out)
     assert default["algorithm"] == "astar" and paper["algorithm"] == "dijkstra"
     assert abs(default["length_m"] - paper["length_m"]) <= 1e-6 * paper["length_m"]
+
+
+def test_mission_and_bench_counts_must_be_positive(tmp_path, capsys):
+    from pipeline.cli import main
+
+    assert main(["mission", "--max-iterations", "0", "--log", str(tmp_path / "m.mcap")]) == 2
+    assert "--max-iterations: must be >= 1, got 0" in capsys.readouterr().err
+    assert main(["bench", "missions", "--workers", "0"]) == 2
+    assert "--workers: must be >= 1, got 0" in capsys.readouterr().err
+    assert not (tmp_path / "m.mcap").exists()
