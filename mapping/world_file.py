@@ -3,7 +3,8 @@
 ``{"rho": 10, "speed": 7, "start": [x, y], "goal": [x, y], "bounds": [xmin, ymin, xmax, ymax],
 "rectangles": [{"center": [x, y], "width": w, "length": l, "angle_deg": a}],
 "polygons": [[[x, y], ...], ...]}`` with ``speed``, ``bounds``, ``rectangles``, ``polygons``
-optional. Parsing is pure: the caller reads the file (``pipeline``) and passes its name as
+optional. A tour gives ``"goals": [[x, y] or {"x", "y", "name"}, ...]`` beside (or instead
+of) ``"goal"``: the destinations are ``goal`` (if given) and then ``goals``, in that order. Parsing is pure: the caller reads the file (``pipeline``) and passes its name as
 ``source`` so every error names the file and the field.
 """
 
@@ -20,7 +21,7 @@ from mapping.rectangle import Rectangle, radians_of_degrees
 from mapping.validate import Fields, check_number, check_point
 
 DEFAULT_SPEED = 7.0  # m/s, the paper's figure 10 speed
-WORLD_KEYS = {"rho", "speed", "start", "goal", "bounds", "rectangles", "polygons", "name", "description"}
+WORLD_KEYS = {"rho", "speed", "start", "goal", "goals", "bounds", "rectangles", "polygons", "name", "description"}
 RECTANGLE_KEYS = {"center", "width", "length", "angle_deg", "height", "name"}
 
 
@@ -52,6 +53,58 @@ class PlanningProblem:
             rho=float(data["rho"]),
             speed=float(data["speed"]),
         )
+
+
+@dataclass(frozen=True)
+class Destination:
+    """One place a tour visits (m), and the name every message and output uses for it."""
+
+    name: str
+    point: tuple[float, float]
+
+
+def check_destinations(start, destinations, source: str | None, field: str = "goals") -> tuple[Destination, ...]:
+    """At least one destination, none at the start, none twice (errors name index and name)."""
+    if not destinations:
+        raise InputError("no destination: give \"goal\" or a non-empty \"goals\" list", source, field)
+    seen: dict[tuple[float, float], int] = {}
+    for i, d in enumerate(destinations):
+        if d.point == tuple(start):
+            raise InputError(f"destination {i} ({d.name!r}) {list(d.point)} is the start itself", source, field)
+        if d.point in seen:
+            j = seen[d.point]
+            raise InputError(f"destination {i} ({d.name!r}) {list(d.point)} repeats destination {j} "
+                             f"({destinations[j].name!r})", source, field)
+        seen[d.point] = i
+    names = [d.name for d in destinations]
+    for i, name in enumerate(names):
+        if names.index(name) != i:
+            raise InputError(f"destination {i} has the same name {name!r} as destination {names.index(name)}",
+                             source, field)
+    return tuple(destinations)
+
+
+def parse_destinations(data, source: str | None = None) -> tuple[Destination, ...]:
+    """The destinations of a world file: ``goal`` (named "goal") then each of ``goals``
+    (``[x, y]``, named "goal K" by its 0-based position in the tour's list, or
+    ``{"x", "y", "name"}``); validated by :func:`check_destinations`."""
+    f = Fields(data, source)
+    out = []
+    if "goal" in f.data:
+        out.append(Destination("goal", f.point("goal")))
+    for i, item in enumerate(f.list("goals")):
+        where = f"goals[{i}]"
+        if isinstance(item, dict):
+            g = Fields(item, source, where)
+            g.reject_unknown({"x", "y", "name"})
+            point = (g.number("x"), g.number("y"))
+            name = g.data.get("name", f"goal {len(out)}")
+            if not isinstance(name, str) or not name:
+                raise g.fail("name", f"expected a non-empty text, got {name!r}")
+        else:
+            point, name = check_point(item, source, where), f"goal {len(out)}"
+        out.append(Destination(name, point))
+    return check_destinations(f.point("start"), out, source, "goals" if "goals" in f.data else "goal")
 
 
 def parse_rectangle(data, source: str | None, path: str) -> Rectangle:
@@ -122,7 +175,8 @@ def parse_world(
         if speed is not None
         else f.number("speed", DEFAULT_SPEED, positive=True)
     )
-    start, goal = f.point("start"), f.point("goal")
+    start = f.point("start")
+    goal = f.point("goal") if "goal" in f.data or "goals" not in f.data else parse_destinations(data, source)[0].point
     rectangles = tuple(
         parse_rectangle(r, source, f"rectangles[{i}]") for i, r in enumerate(f.list("rectangles"))
     )
@@ -136,6 +190,10 @@ def parse_world(
         for name, p in (("start", start), ("goal", goal)):
             if not (xmin < p[0] < xmax and ymin < p[1] < ymax):
                 raise InputError(f"{list(p)} lies outside bounds {data['bounds']}", source, name)
+        for i, d in enumerate(parse_destinations(data, source) if "goals" in f.data else ()):
+            if not (xmin < d.point[0] < xmax and ymin < d.point[1] < ymax):
+                raise InputError(f"destination {i} ({d.name!r}) {list(d.point)} lies outside bounds "
+                                 f"{data['bounds']}", source, "goals")
     problem = PlanningProblem(ObstacleMap(rectangles, polygons, boundary), start, goal, rho_v, speed_v)
     check_scale(problem, source)
     return problem

@@ -63,8 +63,9 @@ def qgc_wpl(path_lonlat, altitude: float) -> str:
     return "\n".join(lines) + "\n"
 
 
-def path_geojson(path_xy, rho: float, frame: LocalFrame) -> dict:
-    """The path as a LineString and the rho contour around it as a Polygon, in WGS84."""
+def path_geojson(path_xy, rho: float, frame: LocalFrame, places=()) -> dict:
+    """The path as a LineString and the rho contour around it as a Polygon, in WGS84; each of
+    ``places`` ((properties, (x, y)): a tour's destinations) as a Point."""
     def to_lonlat(coords):
         lon, lat = frame.to_lonlat(coords[:, 0], coords[:, 1])
         return shapely.get_coordinates(shapely.points(lon, lat))
@@ -78,5 +79,7 @@ def path_geojson(path_xy, rho: float, frame: LocalFrame) -> dict:
              "geometry": shapely.geometry.mapping(shapely.transform(line, to_lonlat))},
             {"type": "Feature", "properties": {"name": "rho contour", "rho_m": rho},
              "geometry": shapely.geometry.mapping(contour)},
+            *({"type": "Feature", "properties": dict(props),
+               "geometry": {"type": "Point", "coordinates": list(frame.lonlat(xy))}} for props, xy in places),
         ],
     }

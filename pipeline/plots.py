@@ -62,6 +62,31 @@ def plot_plan(path_png: str | Path, obstacle_map: ObstacleMap, start, goal, rho:
     plt.close(fig)
 
 
+def plot_tour(path_png: str | Path, obstacle_map: ObstacleMap, start, tour, rho: float, title: str = "") -> None:
+    """Write a PNG of a tour: the map, the whole path with its rho contour, the start (red) and
+    each destination (green if visited, with its place in the order; grey if left out)."""
+    fig, ax = plt.subplots(figsize=(8, 8), dpi=120)
+    draw_map(ax, obstacle_map)
+    if len(tour.path) > 1:
+        draw_path(ax, tour.path, rho, label="tour")
+    ax.plot(*start, "o", color="red", markersize=7, zorder=5, label="start / home")
+    visit = {k: i for i, k in enumerate(tour.order.order)}
+    for k, d in enumerate(tour.destinations):
+        seen = k in visit
+        ax.plot(*d.point, "o", color="green" if seen else "0.55", markersize=7, zorder=5)
+        ax.annotate(f"{visit[k] + 1}. {d.name}" if seen else f"{d.name} (left out)", d.point, fontsize=7,
+                    xytext=(4, 4), textcoords="offset points", zorder=6)
+    ax.set_aspect("equal")
+    ax.set_xlabel("east (m)")
+    ax.set_ylabel("north (m)")
+    ax.set_title(title, fontsize=9)
+    ax.legend(loc="best", fontsize=7)
+    fig.tight_layout()
+    Path(path_png).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path_png)
+    plt.close(fig)
+
+
 def save_figure(fig, ax, png, *, xlabel: str, ylabel: str, title: str, legend_size: int = 8) -> None:
     """Label, title and legend ``ax``, then write ``fig`` to ``png`` and close it."""
     ax.set_xlabel(xlabel)

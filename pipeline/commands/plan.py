@@ -17,7 +17,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("world", nargs="?", help="world JSON file (see README, World file)")
     parser.add_argument("--geojson", metavar="FILE", help="building footprints (GeoJSON, WGS84) instead of a world file")
     parser.add_argument("--start", metavar="LON,LAT", help="with --geojson: start in degrees (the local frame's origin)")
-    parser.add_argument("--goal", metavar="LON,LAT", help="with --geojson: goal in degrees")
+    parser.add_argument("--goal", metavar="LON,LAT", action="append",
+                        help="with --geojson: goal in degrees; repeat for a tour of several destinations")
     parser.add_argument("--as", dest="obstacles", choices=("polygons", "rectangles"), default="polygons",
                         help="with --geojson: buildings as polygon sides (default) or minimum rotated rectangles")
     parser.add_argument("--pad", type=float, default=0.0, metavar="M",
@@ -28,6 +29,14 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--algorithm", choices=("astar", "dijkstra"), default="astar",
                         help="graph search: astar (default: the same length as Dijkstra, tested, and far fewer "
                              "expansions) or dijkstra as in the paper")
+    parser.add_argument("--order", choices=("best", "given"), default="best",
+                        help="a tour's order: best (default: the shortest over the planned legs, exact up to "
+                             "16 destinations) or given (as listed)")
+    parser.add_argument("--return-home", action="store_true", help="a tour ends back at the start")
+    parser.add_argument("--battery-j", type=float, metavar="J",
+                        help="a tour must fit this energy with the way home (else the most destinations that fit)")
+    parser.add_argument("--energy-per-m", type=float, default=80.0, metavar="J",
+                        help="energy per metre flown for --battery-j (default 80 J/m, the paper's)")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
     parser.add_argument("--plot", metavar="FILE.png", help="write a plot of the map and the path")
     parser.add_argument("--altitude", type=float, default=15.0, metavar="M",
@@ -38,41 +47,54 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def load_problem(args: argparse.Namespace):
-    """(problem, local frame or None, extra JSON keys) from a world file or a GeoJSON map."""
+    """(problem, local frame or None, extra JSON keys, map summary, destinations) from a world
+    file or a GeoJSON map; the problem's goal is the first destination."""
     from mapping.geodesy import LocalFrame
-    from mapping.world_file import PlanningProblem, parse_world
-    from pipeline.files import load_world, read_json
+    from mapping.world_file import Destination, PlanningProblem, check_destinations, parse_destinations, parse_world
+    from pipeline.files import read_json
 
     if args.geojson:
         from mapping.geojson import footprints_from_geojson
 
         if args.world:
             raise InputError("give either WORLD.json or --geojson FILE, not both", "command line", "plan")
-        start, goal = lonlat(args.start, "--start"), lonlat(args.goal, "--goal")
+        if not args.goal:
+            raise InputError("missing: give the goal (repeat --goal for a tour)", "command line", "--goal")
+        start = lonlat(args.start, "--start")
+        goals = [lonlat(g, "--goal") for g in args.goal]
         frame = LocalFrame(*start)  # the local frame's origin is the mission's start (docs/ARCHITECTURE.md)
         footprints = footprints_from_geojson(read_json(args.geojson), frame, model=args.obstacles, pad=args.pad,
                                              source=args.geojson)
         # rho and speed go through the world validator so that bad values are named the same way
         checked = parse_world({"rho": 10.0, "start": [0, 0], "goal": [0, 0]}, "command line", rho=args.rho, speed=args.speed)
-        problem = PlanningProblem(footprints.obstacle_map, (0.0, 0.0), frame.xy(goal), checked.rho, checked.speed)
-        inside = footprints.obstacle_map.inside_boundary([problem.start, problem.goal])
-        for flag, ok in zip(("--start", "--goal"), inside):
+        destinations = [Destination(f"goal {i}", frame.xy(g)) for i, g in enumerate(goals)]
+        if len(destinations) > 1:
+            destinations = check_destinations((0.0, 0.0), destinations, "command line", "--goal")
+        problem = PlanningProblem(footprints.obstacle_map, (0.0, 0.0), destinations[0].point, checked.rho,
+                                  checked.speed)
+        inside = footprints.obstacle_map.inside_boundary([problem.start, *(d.point for d in destinations)])
+        for i, ok in enumerate(inside):
             if not ok:
+                flag = "--start" if i == 0 else "--goal" if len(destinations) == 1 else f"--goal (destination {i - 1})"
                 raise InputError("lies outside the footprints' bounding box, where nothing is known "
                                  "(widen the area with --pad M)", args.geojson, flag)
         extra = {"buildings": footprints.buildings, "repaired": list(footprints.repaired),
                  "skipped": [{"id": i, "reason": r} for i, r in footprints.skipped], "obstacles": args.obstacles}
-        return problem, frame, extra, footprints.summary()
+        return problem, frame, extra, footprints.summary(), destinations
     if not args.world:
         raise InputError("give a WORLD.json file or --geojson FILE --start LON,LAT --goal LON,LAT", "command line", "plan")
     if args.start or args.goal:
         raise InputError("--start and --goal go with --geojson; a world file has its own", "command line", "plan")
-    problem = load_world(args.world, rho=args.rho, speed=args.speed)
+    raw = read_json(args.world)
+    problem = parse_world(raw, args.world, rho=args.rho, speed=args.speed)
     frame = LocalFrame(*lonlat(args.origin, "--origin")) if args.origin else None
-    return problem, frame, {}, None
+    tour = parse_destinations(raw, args.world) if isinstance(raw, dict) and "goals" in raw else \
+        (Destination("goal", problem.goal),)
+    return problem, frame, {}, None, tour
 
 
-def export(args: argparse.Namespace, problem, result, frame) -> list[str]:
+def write_exports(args: argparse.Namespace, rho: float, speed: float, path, frame, places=()) -> list[str]:
+    """The ``--export-*`` files of a path (a tour's whole path, its destinations as ``places``)."""
     from pipeline import autopilot_export as ax
     from pipeline.files import write_json
 
@@ -82,15 +104,15 @@ def export(args: argparse.Namespace, problem, result, frame) -> list[str]:
     if frame is None:
         raise InputError("exports need geographic coordinates: use --geojson, or give the world file's "
                          "origin with --origin LON,LAT", "command line", "--export-*")
-    path_lonlat = [frame.lonlat(p) for p in result.path]
+    path_lonlat = [frame.lonlat(p) for p in path]
     if args.export_plan:
-        write_json(args.export_plan, ax.qgc_plan(path_lonlat, args.altitude, problem.speed))
+        write_json(args.export_plan, ax.qgc_plan(path_lonlat, args.altitude, speed))
     if args.export_waypoints:
         from pathlib import Path
 
         Path(args.export_waypoints).write_text(ax.qgc_wpl(path_lonlat, args.altitude), encoding="utf-8")
     if args.export_geojson:
-        write_json(args.export_geojson, ax.path_geojson(result.path, problem.rho, frame))
+        write_json(args.export_geojson, ax.path_geojson(path, rho, frame, places))
     return wanted
 
 
@@ -102,17 +124,21 @@ def run(args: argparse.Namespace) -> int:
 
     for flag in ("plot", "export_plan", "export_waypoints", "export_geojson"):
         check_output(getattr(args, flag), "--" + flag.replace("_", "-"))
-    problem, frame, extra, summary = load_problem(args)
+    problem, frame, extra, summary, destinations = load_problem(args)
     if not (args.altitude > 0 and args.altitude < 10_000):
         raise InputError(f"must be in (0, 10000) m, got {args.altitude!r}", "command line", "--altitude")
     warm_up()
+    if len(destinations) > 1 or args.return_home or args.battery_j is not None:
+        from pipeline.tour_report import run_tour
+
+        return run_tour(args, problem, destinations, frame, extra, summary)
     try:
         result = plan(problem, args.algorithm)
     except StartTooCloseError as e:
         if args.geojson and e.obstacle == "boundary":
             raise PlanningError(f"{e}; the boundary is the footprints' bounding box: widen it with --pad M") from None
         raise
-    exported = export(args, problem, result, frame)
+    exported = write_exports(args, problem.rho, problem.speed, result.path, frame)
     name = args.geojson or args.world
     if args.plot:
         from pipeline.plots import plot_plan

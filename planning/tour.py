@@ -1,0 +1,165 @@
+"""A tour on a known map: the planner's rho-safe leg between every pair of places, then the order.
+
+``plan_legs`` plans (``planning.planner.plan``) from the start to every destination and
+between every two destinations; a leg's way back is the same path reversed (the graph's edges
+and their lengths are symmetric), so n destinations cost n (n + 1) / 2 plans. A destination
+the start cannot reach is unreachable from every other one as well (admissibility is
+symmetric, so reachability is an equivalence), and its legs are not planned. The home is the
+start. ``tour_order.best_order`` (or ``given_order``) picks the order from the lengths, and
+``assemble`` joins the chosen legs into the tour flown.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from mapping.world_file import Destination, PlanningProblem
+from planning.errors import GoalTooCloseError, NoPathError, OutsideBoundaryError
+from planning.planner import check_endpoints, plan
+from planning.result import PlanResult
+from planning.tour_order import TourOrder, best_order, given_order
+
+ORDERS = ("best", "given")
+
+
+@dataclass(frozen=True)
+class Legs:
+    """Planned legs between the start (node 0), the destinations (1..n) and home (n + 1, the
+    start): ``lengths_m`` (n + 2, n + 2), ``inf`` where no admissible path joins the two;
+    ``paths[(a, b)]`` the plan from node a to node b (a != b, both reachable)."""
+
+    lengths_m: np.ndarray
+    paths: dict
+    plans: int  # how many times the planner ran
+
+    @property
+    def unreachable(self) -> tuple[int, ...]:
+        """Destinations (0-based) no admissible path joins to the start."""
+        return tuple(int(k) - 1 for k in np.flatnonzero(~np.isfinite(self.lengths_m[0, 1:-1])) + 1)
+
+
+@dataclass(frozen=True)
+class TourPlan:
+    """The tour: the order, its legs (each the planner's result), the whole path and why some
+    destinations are left out (index -> reason)."""
+
+    destinations: tuple[Destination, ...]
+    order: TourOrder
+    legs: tuple[tuple[int, int, PlanResult], ...]  # (from node, to node, plan); node n + 1 is home
+    return_home: bool
+    left_out: dict
+
+    @property
+    def path(self) -> tuple[tuple[float, float], ...]:
+        """The whole tour as one polyline (a leg's first point is the previous leg's last)."""
+        out = [self.legs[0][2].path[0]] if self.legs else []
+        for _, _, leg in self.legs:
+            out.extend(leg.path[1:])
+        return tuple(out)
+
+    @property
+    def length_m(self) -> float:
+        return float(sum(leg.length_m for _, _, leg in self.legs))
+
+    @property
+    def min_clearance_m(self) -> float:
+        return min((leg.min_clearance_m for _, _, leg in self.legs), default=math.inf)
+
+
+def check_destinations_clear(problem: PlanningProblem, destinations) -> None:
+    """Each destination inside the boundary and rho from every obstacle: the planner's own
+    check on the goal, with the error naming the destination by index and name."""
+    for i, d in enumerate(destinations):
+        label = f"destination {i} ({d.name!r})"
+        try:
+            check_endpoints(replace(problem, goal=d.point))
+        except GoalTooCloseError as e:
+            raise GoalTooCloseError(label, e.point, e.obstacle, e.distance, e.rho, e.inside) from None
+        except OutsideBoundaryError:
+            raise OutsideBoundaryError(f"{label} ({d.point[0]:.3f}, {d.point[1]:.3f}) lies outside the map's "
+                                       "boundary") from None
+
+
+def _reversed(result: PlanResult) -> PlanResult:
+    return replace(result, path=tuple(reversed(result.path)))
+
+
+def plan_legs(problem: PlanningProblem, destinations, algorithm: str = "astar", progress=None) -> Legs:
+    """Every leg of the tour planned (``problem`` gives the map, the start, rho and speed).
+
+    ``progress(done, total)`` is told after each plan (None: silent)."""
+    points = [tuple(problem.start), *(tuple(d.point) for d in destinations)]
+    n = len(destinations)
+    lengths = np.full((n + 2, n + 2), np.inf)
+    np.fill_diagonal(lengths, 0.0)
+    paths: dict = {}
+    total, done, planned = n * (n + 1) // 2, 0, 0
+
+    def leg(a: int, b: int) -> None:
+        nonlocal done, planned
+        planned += 1
+        try:
+            r = plan(replace(problem, start=points[a], goal=points[b]), algorithm)
+            lengths[a, b] = lengths[b, a] = r.length_m
+            paths[(a, b)], paths[(b, a)] = r, _reversed(r)
+        except NoPathError:
+            pass
+        done += 1
+        if progress is not None:
+            progress(done, total)
+
+    for b in range(1, n + 1):
+        leg(0, b)
+    for a in range(1, n + 1):
+        for b in range(a + 1, n + 1):
+            if np.isfinite(lengths[0, a]) and np.isfinite(lengths[0, b]):
+                leg(a, b)
+            else:
+                done += 1
+    home = n + 1  # the start: the same legs
+    lengths[home, :home] = lengths[0, :home]
+    lengths[:home, home] = lengths[:home, 0]
+    lengths[home, home] = lengths[0, home] = lengths[home, 0] = 0.0
+    for b in range(1, n + 1):
+        if (b, 0) in paths:
+            paths[(b, home)] = paths[(b, 0)]
+    return Legs(lengths, paths, planned)
+
+
+def order_legs(legs: Legs, order: str = "best", *, return_home: bool = False,
+               budget_m: float | None = None) -> TourOrder:
+    """The order over the planned lengths: ``best`` (shortest) or ``given``."""
+    if order not in ORDERS:
+        raise ValueError(f"order must be one of {ORDERS}, got {order!r}")
+    choose = best_order if order == "best" else given_order
+    return choose(legs.lengths_m, return_home=return_home, budget_m=budget_m)
+
+
+def assemble(destinations, legs: Legs, order: TourOrder, return_home: bool) -> TourPlan:
+    """The chosen legs in order, and why each destination not visited is left out."""
+    n = len(destinations)
+    nodes = [0, *(k + 1 for k in order.order)] + ([n + 1] if return_home and order.order else [])
+    chosen = tuple((a, b, legs.paths[(a, b)]) for a, b in zip(nodes, nodes[1:]))
+    unreachable = set(legs.unreachable)
+    left = {k: ("no admissible path from the start (enclosed, or every way narrower than 2 rho)"
+                if k in unreachable else "does not fit the battery with the way home")
+            for k in order.left_out}
+    for k in unreachable:
+        left.setdefault(k, "no admissible path from the start (enclosed, or every way narrower than 2 rho)")
+    return TourPlan(tuple(destinations), order, chosen, return_home, dict(sorted(left.items())))
+
+
+def plan_tour(problem: PlanningProblem, destinations, *, order: str = "best", return_home: bool = False,
+              budget_m: float | None = None, algorithm: str = "astar") -> TourPlan:
+    """The tour over ``destinations`` from ``problem.start``: planned legs, then the order.
+
+    Raises GoalTooCloseError / OutsideBoundaryError naming the destination (index and name).
+    """
+    check_endpoints(problem)
+    check_destinations_clear(problem, destinations)
+    legs = plan_legs(problem, destinations, algorithm)
+    return assemble(destinations, legs, order_legs(legs, order, return_home=return_home, budget_m=budget_m),
+                    return_home)
