@@ -7,6 +7,8 @@ each building is a rectangle (``center``, ``width``, ``length``, ``angle_deg``) 
 ``camera`` (``width`` 640, ``height`` 480, ``hfov_deg`` 90, ``pitch_deg`` 30, ``photos`` 8),
 ``noise`` (``pixel_sigma`` 4 grey levels, ``gnss_sigma_m`` 0.5, ``heading_sigma_deg`` 1),
 ``wind`` ([wx, wy] m/s, default calm), ``seed`` (0), ``name``, ``description``.
+A tour gives ``"targets": [{"lat", "lon", "name"}, ...]`` beside (or instead of) ``"target"``:
+the destinations are ``target`` (named "target") and then ``targets``, in that order.
 """
 
 from __future__ import annotations
@@ -18,9 +20,9 @@ from mapping.geodesy import LocalFrame
 from mapping.obstacle_map import PolygonObstacle
 from mapping.validate import Fields, check_lonlat, check_point
 from mapping.world import Building, World
-from mapping.world_file import RECTANGLE_KEYS, parse_rectangle, parse_ring
+from mapping.world_file import RECTANGLE_KEYS, Destination, check_destinations, parse_rectangle, parse_ring
 
-SCENARIO_KEYS = {"origin", "start", "target", "rho", "speed", "altitude", "horizon", "battery_j", "energy_per_m",
+SCENARIO_KEYS = {"origin", "start", "target", "targets", "rho", "speed", "altitude", "horizon", "battery_j", "energy_per_m",
                  "buildings", "camera", "noise", "wind", "seed", "name", "description"}
 
 
@@ -59,6 +61,7 @@ class Scenario:
     wind: tuple[float, float] = (0.0, 0.0)
     seed: int = 0
     name: str = ""
+    targets: tuple[tuple[str, tuple[float, float]], ...] = ()  # (name, (lon, lat)) of every destination
 
     @property
     def frame(self) -> LocalFrame:
@@ -66,18 +69,39 @@ class Scenario:
 
     @property
     def target(self) -> tuple[float, float]:
-        """The target in the local frame (m)."""
+        """The (first) target in the local frame (m)."""
         return self.frame.xy(self.target_lonlat)
 
+    @property
+    def destinations(self) -> tuple[Destination, ...]:
+        """Every destination in the local frame (m): the one target, or the tour's targets."""
+        if not self.targets:
+            return (Destination("target", self.target),)
+        return tuple(Destination(name, self.frame.xy(lonlat)) for name, lonlat in self.targets)
 
-def _lonlat(f: Fields, key: str) -> tuple[float, float]:
-    if key not in f.data:
+
+def _lonlat(f: Fields, key: str | int, names: bool = False) -> tuple[float, float]:
+    if isinstance(key, str) and key not in f.data:
         raise f.fail(key, 'missing (expected {"lat": .., "lon": ..} in degrees)')
-    sub = Fields(f.data[key], f.source, f.where(key))
-    sub.reject_unknown({"lat", "lon"})
+    value = f.data[key] if isinstance(key, str) else f.data["targets"][key]
+    where = f.where(key) if isinstance(key, str) else f"targets[{key}]"
+    sub = Fields(value, f.source, where)
+    sub.reject_unknown({"lat", "lon", "name"} if names else {"lat", "lon"})
     lat, lon = sub.number("lat"), sub.number("lon")
-    check_lonlat(lon, lat, f.source, f.where(key))
+    check_lonlat(lon, lat, f.source, where)
     return lon, lat
+
+
+def _targets(f: Fields) -> tuple[tuple[str, tuple[float, float]], ...]:
+    """(name, (lon, lat)) of each destination: ``target`` first (if given), then ``targets``."""
+    out = [("target", _lonlat(f, "target"))] if "target" in f.data or "targets" not in f.data else []
+    for i, item in enumerate(f.list("targets")):
+        lonlat = _lonlat(f, i, names=True)
+        name = item.get("name", f"target {len(out)}")
+        if not isinstance(name, str) or not name:
+            raise InputError(f"expected a non-empty text, got {name!r}", f.source, f"targets[{i}].name")
+        out.append((name, lonlat))
+    return tuple(out)
 
 
 def parse_building(data, source, path) -> Building:
@@ -114,7 +138,9 @@ def parse_scenario(data, source: str | None = None) -> Scenario:
     """Validate a scenario object; every error names the file and the field."""
     f = Fields(data, source)
     f.reject_unknown(SCENARIO_KEYS)
-    origin, target = _lonlat(f, "origin"), _lonlat(f, "target")
+    origin, targets = _lonlat(f, "origin"), _targets(f)
+    if not targets:
+        raise InputError('no destination: give "target" or a non-empty "targets" list', source, "targets")
     buildings = tuple(parse_building(b, source, f"buildings[{i}]") for i, b in enumerate(f.list("buildings")))
     camera = _settings(CameraSettings, data.get("camera"), source, "camera", ints=("width", "height", "photos"))
     if not (10 <= camera.hfov_deg <= 170):
@@ -129,7 +155,7 @@ def parse_scenario(data, source: str | None = None) -> Scenario:
     scenario = Scenario(
         origin_lonlat=origin,
         start=f.point("start"),
-        target_lonlat=target,
+        target_lonlat=targets[0][1],
         rho=f.number("rho", positive=True),
         speed=f.number("speed", positive=True),
         altitude=f.number("altitude", positive=True),
@@ -142,10 +168,16 @@ def parse_scenario(data, source: str | None = None) -> Scenario:
         wind=check_point(f.data["wind"], source, "wind") if "wind" in f.data else (0.0, 0.0),
         seed=seed,
         name=str(f.data.get("name", "")),
+        targets=targets if "targets" in f.data else (),
     )
     if scenario.horizon <= 2 * scenario.rho:
         raise InputError(f"must exceed 2 rho = {2 * scenario.rho:g} m, got {scenario.horizon:g}", source, "horizon")
-    for which, point in (("start", scenario.start), ("target", scenario.target)):
+    field = "targets" if scenario.targets else "target"
+    destinations = check_destinations(scenario.start, scenario.destinations, source, field)
+    places = [("start", scenario.start)] + [
+        ("target" if not scenario.targets else f"{field} (destination {i}, {d.name!r})", d.point)
+        for i, d in enumerate(destinations)]
+    for which, point in places:
         inside = scenario.world.building_at(point)
         if inside is not None:
             x, y = point

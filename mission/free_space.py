@@ -49,13 +49,14 @@ def flyable_keep_m(rho: float, margin_m: float) -> float:
     return rho * MARGIN + margin_m + SHORTFALL_M
 
 
-def _raster(evidence: np.ndarray, zones, position, target, rho: float, keep_m: float | None = None):
-    """Blocked cells (ny, nx), origin (x0, y0) and cell (m) of the optimistic map: disks of
-    ``keep_m`` round every evidence point, or (None) of ``rho - u``, the proof's."""
+def _raster(evidence: np.ndarray, zones, places, rho: float, keep_m: float | None = None):
+    """Blocked cells (ny, nx), origin (x0, y0) and cell (m) of the optimistic map round
+    ``places`` (the points it must hold): disks of ``keep_m`` round every evidence point, or
+    (None) of ``rho - u``, the proof's."""
     ev = np.asarray(evidence, dtype=float).reshape(-1, 3)
     ev = ev[ev[:, 2] < rho]
     z = np.asarray(zones, dtype=float).reshape(-1, 2)
-    pts = np.vstack([ev[:, :2], z, [position, target]])
+    pts = np.vstack([ev[:, :2], z, np.asarray(places, dtype=float).reshape(-1, 2)])
     lo = pts.min(axis=0) - 4 * rho - 4 * OPTIMISTIC_CELL_M
     hi = pts.max(axis=0) + 4 * rho + 4 * OPTIMISTIC_CELL_M
     cell = max(OPTIMISTIC_CELL_M, math.sqrt(float(np.prod(hi - lo)) / MAX_CELLS))
@@ -74,7 +75,7 @@ def optimistic_path(evidence: np.ndarray, zones, position, target, rho: float,
                     keep_m: float | None = None) -> np.ndarray | None:
     """The shortest way (K, 2) from ``position`` to ``target`` on the optimistic map keeping
     ``keep_m`` from the walls seen (None: only what the no-path proof forbids), or None."""
-    blocked, x0, y0, cell = _raster(evidence, zones, position, target, rho, keep_m)
+    blocked, x0, y0, cell = _raster(evidence, zones, [position, target], rho, keep_m)
     ny, nx = blocked.shape
     s = entry_cell(blocked, x0, y0, cell, position, 8)
     t = entry_cell(blocked, x0, y0, cell, target, 1)
@@ -84,6 +85,68 @@ def optimistic_path(evidence: np.ndarray, zones, position, target, rho: float,
     if not np.isfinite(g[t]):
         return None
     return np.vstack([position, cell_path(prev, s, t, nx, x0, y0, cell), target])
+
+
+OCTILE_TO_EUCLID = math.cos(math.pi / 8)  # an 8-connected raster path is at most 1/cos(22.5 deg) longer
+
+
+def optimistic_lengths(evidence: np.ndarray, points, rho: float) -> np.ndarray:
+    """Estimated lengths (m) of the ways between every two of ``points`` (K, 2), symmetric:
+    the straight distance, or where that line crosses a wall seen (the no-path proof's disks
+    of rho - u), the way on the optimistic map: its raster length times ``OCTILE_TO_EUCLID``
+    (so, up to a cell at each end, no longer than the optimistic map's shortest way), never
+    below the straight distance. Where the optimistic map holds no way, the straight
+    distance (the navigation proves or finds out when the UAV gets there)."""
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    d = np.hypot(p[:, None, 0] - p[None, :, 0], p[:, None, 1] - p[None, :, 1])
+    ev = np.asarray(evidence, dtype=float).reshape(-1, 3)
+    ev = ev[ev[:, 2] < rho]
+    if len(ev) == 0 or len(p) < 2:
+        return d
+    i, j = np.triu_indices(len(p), 1)
+    lines = shapely.linestrings(np.stack([p[i], p[j]], axis=1))
+    points = shapely.points(ev[:, :2])
+    li, pi = shapely.STRtree(points).query(lines, predicate="dwithin", distance=rho)
+    near = shapely.distance(lines[li], points[pi]) < rho - ev[pi, 2]  # the line enters a proof's disk
+    crossed = np.zeros(len(lines), dtype=bool)
+    crossed[li[near]] = True
+    if not crossed.any():
+        return d
+    blocked, x0, y0, cell = _raster(ev, (), p, rho)
+    cells = [entry_cell(blocked, x0, y0, cell, q, 8) for q in p]
+    for a in sorted(set(i[crossed].tolist())):
+        if cells[a] is None:
+            continue
+        g, _, _, _ = grid_search_cells(blocked, cells[a], -1, False)
+        for b in j[crossed & (i == a)].tolist():
+            if cells[b] is not None and np.isfinite(g[cells[b]]):
+                d[a, b] = d[b, a] = max(d[a, b], OCTILE_TO_EUCLID * cell * float(g[cells[b]]))
+    return d
+
+
+def region_length(region: shapely.Polygon, position, target) -> float:
+    """The length (m) of the shortest raster way (``OPTIMISTIC_CELL_M`` cells, 8-connected) from
+    ``position`` to ``target`` inside ``region`` (the reachable region), or inf: what the way
+    through certified space alone costs, to weigh it against the optimistic way."""
+    lo = np.array(region.bounds[:2]) - 2 * OPTIMISTIC_CELL_M
+    hi = np.array(region.bounds[2:]) + 2 * OPTIMISTIC_CELL_M
+    cell = max(OPTIMISTIC_CELL_M, math.sqrt(float(np.prod(hi - lo)) / MAX_CELLS))
+    nx, ny = (np.ceil((hi - lo) / cell)).astype(int)
+    free = np.zeros((ny, nx), np.uint8)
+
+    def ring(coords):
+        return np.round((np.asarray(coords)[:, :2] - lo) / cell - 0.5).astype(np.int32)
+
+    cv2.fillPoly(free, [ring(region.exterior.coords)], 1)
+    if region.interiors:
+        cv2.fillPoly(free, [ring(r.coords) for r in region.interiors], 0)
+    blocked = free == 0
+    s = entry_cell(blocked, float(lo[0]), float(lo[1]), cell, position, 4)
+    t = entry_cell(blocked, float(lo[0]), float(lo[1]), cell, target, 4)
+    if s is None or t is None:
+        return math.inf
+    g, _, _, _ = grid_search_cells(blocked, s, t, True)
+    return float(g[t]) * cell
 
 
 def leave_point(path: np.ndarray, region: shapely.Geometry) -> tuple[np.ndarray, float, np.ndarray | None]:
@@ -98,6 +161,18 @@ def leave_point(path: np.ndarray, region: shapely.Geometry) -> tuple[np.ndarray,
     last = int(np.flatnonzero(inside)[-1])
     after = pts[last + 1] if last + 1 < len(pts) else None
     return pts[last], float(s[last]), after
+
+
+def exit_point(path: np.ndarray, region: shapely.Geometry) -> np.ndarray | None:
+    """The last point of ``path`` inside ``region`` before it first leaves it (None: it never
+    leaves, or leaves at once)."""
+    line = shapely.LineString(path)
+    s = np.append(np.arange(0.0, line.length, SAMPLE_M), line.length)
+    pts = shapely.get_coordinates(shapely.line_interpolate_point(line, s))
+    outside = np.flatnonzero(~shapely.contains_xy(region, pts[:, 0], pts[:, 1]))
+    if len(outside) == 0 or outside[0] == 0:
+        return None
+    return pts[outside[0] - 1]
 
 
 def give_up_place(path: np.ndarray, point, rho: float) -> tuple[float, float]:

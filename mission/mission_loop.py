@@ -18,6 +18,16 @@ It ends (``Outcome``) ``reached``; ``energy`` (the next leg and the way home no 
 the UAV flies home first, by the shorter of the planned way and the route flown);
 ``no_path`` (proven from the walls seen); ``unresolved`` (no way found, none proven closed:
 the reason says why); or ``iteration_limit``.
+
+A scenario with several destinations (``targets``) is a tour: before every leg the
+``order_tour`` stage (``mission.tour``) orders the destinations left from what the UAV
+knows and leaves out those the energy cannot take (*not attempted*); a destination proven
+unreachable (``no_path``) or that the strategy cannot resolve is *skipped* with its reason,
+and the tour goes on to the next; after the last, home is the target, found by the same
+strategy (every leg keeps a known way home in the energy, so that is never a risk; should the
+strategy find no way, the UAV flies the known way home). The tour ends
+``reached`` (every destination reached), ``partial`` (some skipped), ``energy`` or
+``iteration_limit``; ``MissionSummary.destinations`` says what became of each.
 """
 
 from __future__ import annotations
@@ -34,6 +44,7 @@ from mission.flight import Disturbances, FlightInput
 from mission.navigation import NavigationState, Strategy, TargetInput, Verdict
 from mission.stages import CaptureInput, ExtractInput, FlyInput, MapInput, ReachableInput, StageName
 from mission.targets import EscapeInput, Target, TargetKind
+from mission.tour import TourInput
 from perception.camera import Camera
 from perception.extract import ExtractionSettings
 from planning.errors import NoPathError, PlanningError, StartTooCloseError
@@ -51,6 +62,16 @@ class Outcome(TextEnum):
     NO_PATH = "no_path"
     UNRESOLVED = "unresolved"
     ITERATION_LIMIT = "iteration_limit"
+    PARTIAL = "partial"  # a tour flown to its end, with some destinations skipped (their reasons say why)
+
+
+class DestinationStatus(TextEnum):
+    """What became of one destination of the mission."""
+
+    PENDING = "pending"
+    REACHED = "reached"
+    SKIPPED = "skipped"  # proven unreachable, or no way found: the reason says which
+    NOT_ATTEMPTED = "not attempted"  # the energy (or the iteration limit) did not allow it
 
 
 def arrival_tolerance(scenario: Scenario) -> float:
@@ -82,6 +103,8 @@ class MissionSummary:
     target_kinds: list = field(default_factory=list)
     planned_paths: list = field(default_factory=list)
     flown_tracks: list = field(default_factory=list)
+    destinations: list = field(default_factory=list)  # per destination: index, name, point, status, reason
+    visit_order: list = field(default_factory=list)  # the destinations reached, by name, in order
     known: KnownMap | None = None  # the map at the end (for plots; not in to_dict)
 
     def to_dict(self) -> dict:
@@ -101,8 +124,15 @@ class Mission:
         self.camera = Camera.of_settings(scenario.camera)
         self.settings = ExtractionSettings.for_noise(scenario.noise)
         self.truth = scenario.world.obstacles(scenario.altitude)
-        self.target = scenario.target
+        self.destinations = scenario.destinations
+        self.is_tour = len(self.destinations) > 1
+        self.current: int | None = None if self.is_tour else 0
+        self.target = self.destinations[0].point
         self.s = MissionSummary(strategy=strategy, energy_left_j=scenario.battery_j, position=tuple(scenario.start))
+        self.s.destinations = [{"index": k, "name": d.name, "point": list(d.point), "status": DestinationStatus.PENDING,
+                                "reason": "", "iteration": None} for k, d in enumerate(self.destinations)]
+        self._looked_at = None  # where the last capture was taken
+        self.homing = False  # a tour after its last destination: home is the target
         self.route = [tuple(scenario.start)]  # the way flown (planned vertices): known safe
         self.route_m = 0.0
         self.known: KnownMap | None = None
@@ -110,7 +140,33 @@ class Mission:
         self._map = None  # (known map, position, planning map): see planning_map()
 
     # -- endings -------------------------------------------------------------------------------
+    def settle(self, k: int, status: DestinationStatus, reason: str) -> None:
+        """Destination ``k`` is done with: reached, skipped or not attempted, and why."""
+        entry = self.s.destinations[k]
+        entry["status"], entry["reason"], entry["iteration"] = status, reason, self.s.iterations
+        if status == DestinationStatus.REACHED:
+            self.s.visit_order.append(self.destinations[k].name)
+        if k == self.current and self.is_tour:
+            self.current = None
+
+    def pending(self) -> tuple[int, ...]:
+        return tuple(e["index"] for e in self.s.destinations if e["status"] == DestinationStatus.PENDING)
+
     def end(self, outcome: Outcome, reason: str) -> None:
+        """The mission ends; on a tour, ``no_path`` and ``unresolved`` end only the current
+        destination (skipped), and the tour goes on."""
+        if self.is_tour and outcome in (Outcome.NO_PATH, Outcome.UNRESOLVED) and not self.done:
+            if self.homing:  # no way home found by the strategy: the known way
+                self.fly_home()
+                self.end_tour(f"the strategy found no way home ({reason}): flew the known way")
+            elif self.current is not None:
+                self.settle(self.current, DestinationStatus.SKIPPED, f"{outcome.value}: {reason}")
+            return
+        if not self.is_tour and outcome in (Outcome.REACHED, Outcome.NO_PATH, Outcome.UNRESOLVED):
+            status = DestinationStatus.REACHED if outcome == Outcome.REACHED else DestinationStatus.SKIPPED
+            self.settle(0, status, reason)
+        for k in self.pending():
+            self.settle(k, DestinationStatus.NOT_ATTEMPTED, f"{outcome.value}: {reason}")
         self.s.outcome, self.s.reason = outcome, reason
         self.s.known = self.known
 
@@ -120,7 +176,12 @@ class Mission:
 
     # -- the steps -----------------------------------------------------------------------------
     def look(self) -> None:
-        """Paper step 2 and the map: photograph on the spot, extract, merge."""
+        """Paper step 2 and the map: photograph on the spot, extract, merge. (On a tour, not
+        again where the UAV already looked: after a destination skipped it has not moved.)"""
+        if self.is_tour and self._looked_at == tuple(self.s.position):
+            return
+        self.s.iterations += 1
+        self._looked_at = tuple(self.s.position)
         sc, k = self.sc, self.s.iterations
         photos = self.run(StageName.CAPTURE, CaptureInput(sc.world, self.s.position, sc.altitude, self.camera,
                                                           sc.camera.photos, sc.noise.pixel_sigma,
@@ -132,6 +193,50 @@ class Mission:
         """Kept beyond rho at a temporary target: the worst tracking error so far, at least
         ``TRACKING_MARGIN_M``, plus 3 sigma of GNSS."""
         return max(TRACKING_MARGIN_M, self.s.max_tracking_error_m) + 3 * self.sc.noise.gnss_sigma_m
+
+    def order(self) -> bool:
+        """A tour's next destination: the ``order_tour`` stage before every leg; the ones the
+        energy cannot take are not attempted; with none left, home (False)."""
+        sc = self.sc
+        choice = self.run(StageName.ORDER_TOUR, TourInput(self.known, tuple(self.s.position), tuple(sc.start),
+                                                          self.destinations, self.pending(), self.current, sc.rho,
+                                                          self.s.energy_left_j, sc.energy_per_m))
+        for k in choice.not_attempted:
+            self.settle(k, DestinationStatus.NOT_ATTEMPTED,
+                        f"energy: the estimated rest of the tour and the way home do not fit ({choice.reason})")
+        if not choice.order:
+            self.homing, self.target = True, tuple(sc.start)
+            self.state = NavigationState(self.s.strategy)
+            if math.dist(self.s.position, sc.start) <= arrival_tolerance(sc):
+                self.end_tour("home")
+                return False
+            return True
+        if choice.order[0] != self.current:
+            self.current = choice.order[0]
+            self.target = self.destinations[self.current].point
+            self.state = NavigationState(self.s.strategy)  # a new destination: the strategy starts afresh
+        return True
+
+    def end_tour(self, how: str) -> None:
+        """The tour is over and the UAV home: ``reached`` (all), ``energy`` (some not
+        attempted) or ``partial`` (some skipped)."""
+        statuses = [e["status"] for e in self.s.destinations]
+        reached = statuses.count(DestinationStatus.REACHED)
+        if DestinationStatus.NOT_ATTEMPTED in statuses:
+            outcome = Outcome.ENERGY
+        else:
+            outcome = Outcome.REACHED if reached == len(statuses) else Outcome.PARTIAL
+        self.end(outcome, f"tour done: {reached} of {len(statuses)} destinations reached; {how}")
+
+    def fly_home(self) -> None:
+        """Home by the shorter of the planned way and the route flown back."""
+        if len(self.route) <= 1 or math.dist(self.s.position, self.sc.start) < REACHED_M:
+            return
+        home_m, planned = self.way_home_m(self.s.position, 0.0)
+        path = planned if planned is not None else list(reversed(self.route))
+        if planned is None:
+            path[0] = tuple(self.s.position)
+        self.fly(path, self.sc.seed + HOME_SEED)
 
     def choose(self) -> Target | None:
         """Paper step 3, by the strategy; None when the mission must stop (and why)."""
@@ -241,19 +346,18 @@ class Mission:
 
     def go_home(self, reason: str) -> None:
         """Energy: home by the shorter of the planned way and the route flown, then stop."""
-        self.end(Outcome.ENERGY, reason)
-        if len(self.route) <= 1:
+        if self.homing:
+            self.fly_home()
+            self.end_tour(f"flew the known way home ({reason})")
             return
-        home_m, planned = self.way_home_m(self.s.position, 0.0)
-        path = planned if planned is not None else list(reversed(self.route))
-        if planned is None:
-            path[0] = tuple(self.s.position)
-        self.fly(path, self.sc.seed + HOME_SEED)
+        self.end(Outcome.ENERGY, reason)
+        self.fly_home()
 
     def iterate(self) -> None:
-        """One capture, one decision, one leg."""
-        self.s.iterations += 1
+        """One capture, (on a tour, the order,) one decision, one leg."""
         self.look()
+        if self.is_tour and not self.homing and not self.order():
+            return
         goal = self.choose()
         if goal is None:
             return
@@ -272,7 +376,12 @@ class Mission:
         self.route.extend(tuple(p) for p in path[1:])
         self.route_m += length
         if goal.kind == TargetKind.TARGET and math.dist(self.s.position, self.target) <= arrival_tolerance(self.sc):
-            self.end(Outcome.REACHED, f"at the target after {self.s.iterations} iterations")
+            if self.homing:
+                self.end_tour(f"home after {self.s.iterations} iterations")
+            elif self.is_tour:
+                self.settle(self.current, DestinationStatus.REACHED, f"after {self.s.iterations} iterations")
+            else:
+                self.end(Outcome.REACHED, f"at the target after {self.s.iterations} iterations")
 
 
 def run_mission(scenario: Scenario, run, *, strategy: Strategy = Strategy.FREE_SPACE, max_iterations: int = 100,

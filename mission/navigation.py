@@ -28,11 +28,13 @@ from mapping.codec import Codec, TextEnum
 from mapping.known_map import KnownMap
 from mission.bug1 import (Bug1Mode, Bug1State, after_walk, closest_on_contour, hit_state, obstacle_near,
                           same_obstacle, walk_contour, walls_seen)
-from mission.free_space import flyable_keep_m, give_up_place, leave_point, optimistic_path
+from mission.free_space import (exit_point, flyable_keep_m, give_up_place, leave_point, optimistic_path,
+                                region_length)
 from mission.no_path import prove_no_path
 from mission.targets import NoReachableRegion, Target, TargetKind, reachable_region, target_of
 
 PROGRESS_RHO = 0.5  # a step shorter than half of rho (m) toward the target is no progress
+DETOUR = 1.5  # free-space: explore for a way this much shorter than the certified one (and a half horizon)
 MAX_GIVE_UPS = 12  # places given up in one iteration before the free-space strategy says unresolved
 MARGIN_REACH = 3.0  # the target point moves inward by the tracking margin when that costs < 3 margins
 
@@ -217,8 +219,42 @@ def choose_target(i: TargetInput) -> TargetChoice:
         return _stop(i, i.state, str(e))
     if region.covers(shapely.Point(i.target)):
         t = (float(i.target[0]), float(i.target[1]))
-        return TargetChoice(Verdict.GO, Target(t, TargetKind.TARGET, 0.0), i.state, "the target is reachable")
+        direct = TargetChoice(Verdict.GO, Target(t, TargetKind.TARGET, 0.0), i.state, "the target is reachable")
+        if i.state.strategy != Strategy.FREE_SPACE:
+            return direct
+        return _shortcut(i, region, direct)
     return STEPS[i.state.strategy](i, region)
+
+
+def _shortcut(i: TargetInput, region, direct: TargetChoice) -> TargetChoice:
+    """Free-space, with the target reachable through certified space: if that way is a long
+    detour (``DETOUR`` times the optimistic way, and half a horizon more), go and look where
+    the optimistic way first leaves certified space instead (giving up places that cannot be
+    certified from here, as ``free_space_step`` does); else ``direct``. The known map only
+    grows, so the certified way only shortens and the optimistic one only lengthens: this
+    settles."""
+    zones = list(i.state.given_up)
+    certified = None
+    for _ in range(MAX_GIVE_UPS):
+        path = optimistic_path(i.known.evidence, zones, i.position, i.target, i.rho,
+                               flyable_keep_m(i.rho, i.margin_m))
+        if path is None:
+            break
+        optimistic = float(shapely.LineString(path).length)
+        if certified is None:
+            certified = region_length(region, i.position, i.target)
+        if certified <= DETOUR * optimistic or certified - optimistic <= i.horizon_m / 2:
+            break
+        out = exit_point(path, region)
+        if out is None:
+            break
+        point = _with_margin(i, out)
+        if math.dist(point, i.position) >= PROGRESS_RHO * i.rho:
+            return _go(i, point, TargetKind.LEAVE_POINT, replace(i.state, given_up=tuple(zones)),
+                       f"the certified way (~{certified:.0f} m) is a detour: looking where the optimistic way "
+                       f"({optimistic:.0f} m) leaves certified space")
+        zones.append(give_up_place(path, point, i.rho))
+    return replace(direct, state=replace(i.state, given_up=tuple(zones)))
 
 
 def closest_reachable_target(problem, target) -> Target:

@@ -26,6 +26,7 @@ from mission.energy import EnergyInput, EnergyVerdict, check_energy
 from mission.flight import FlightInput, FlightReport, fly
 from mission.navigation import TargetChoice, TargetInput, choose_target, closest_reachable_target
 from mission.targets import Escape, EscapeInput, Target, escape_point
+from mission.tour import TourChoice, TourInput, order_tour
 from mission.turn_speed import plan_turn_speeds
 from perception.camera import Camera
 from perception.extract import Extraction, ExtractionSettings, extract
@@ -172,6 +173,11 @@ def reachable_target_stage(i: ReachableInput) -> Target:
     return closest_reachable_target(i.problem, i.target)
 
 
+def order_tour_stage(i: TourInput) -> TourChoice:
+    """A tour's order before every leg, from what the UAV knows, within the energy left."""
+    return order_tour(i)
+
+
 def plan_stage(i: PlanningProblem) -> PlanResult:
     """Paper step 5: the interest-point planner, A* (same path as Dijkstra, fewer expansions)."""
     return plan(i, "astar")
@@ -205,12 +211,14 @@ def fly_stage(i: FlyInput) -> FlightReport:
 
 
 class StageName(TextEnum):
-    """The stages, in the order an iteration calls them (``escape`` and ``reachable_target``
-    only when needed; ``plan`` also plans the way home)."""
+    """The stages, in the order an iteration calls them (``order_tour`` only on a tour of
+    several destinations, ``escape`` and ``reachable_target`` only when needed; ``plan`` also
+    plans the way home)."""
 
     CAPTURE = "capture"
     EXTRACT = "extract"
     BUILD_MAP = "build_map"
+    ORDER_TOUR = "order_tour"
     CHOOSE_TARGET = "choose_target"
     CHECK_ENERGY = "check_energy"
     ESCAPE = "escape"
@@ -234,6 +242,7 @@ STAGES = {s.name: s for s in (
     Stage(StageName.CAPTURE, capture_stage, CaptureInput, Photos),
     Stage(StageName.EXTRACT, extract_stage, ExtractInput, Extraction),
     Stage(StageName.BUILD_MAP, build_map_stage, MapInput, KnownMap),
+    Stage(StageName.ORDER_TOUR, order_tour_stage, TourInput, TourChoice),
     Stage(StageName.CHOOSE_TARGET, choose_target_stage, TargetInput, TargetChoice),
     Stage(StageName.CHECK_ENERGY, check_energy_stage, EnergyInput, EnergyVerdict),
     Stage(StageName.ESCAPE, escape_stage, EscapeInput, Escape),

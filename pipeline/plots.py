@@ -148,7 +148,15 @@ def plot_mission(path_png, scenario, summary, title: str) -> None:
         ax.plot(*point, marker, color=colour, markersize=5, zorder=5, label=kind if kind not in seen else None)
         seen.add(kind)
     ax.plot(*scenario.start, "o", color="red", zorder=6, label="start")
-    ax.plot(*scenario.target, "o", color="green", zorder=6, label="target")
+    status_colour = {"reached": "green", "skipped": "purple", "not attempted": "0.5", "pending": "0.5"}
+    entries = getattr(summary, "destinations", None) or [{"name": "target", "point": scenario.target,
+                                                            "status": "pending"}]
+    for e in entries:
+        colour = status_colour.get(str(e["status"]), "green")
+        ax.plot(*e["point"], "o", color=colour, zorder=6, label=f"target {e['status']}" if len(entries) == 1 else None)
+        if len(entries) > 1:
+            ax.annotate(f"{e['name']}: {e['status']}", e["point"], fontsize=7, xytext=(4, 4),
+                        textcoords="offset points", zorder=7)
     ax.set_aspect("equal")
     ax.autoscale_view()
     save_figure(fig, ax, path_png, xlabel="east (m)", ylabel="north (m)", title=title, legend_size=7)

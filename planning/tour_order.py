@@ -7,7 +7,7 @@ planner (``planning.tour``) or, in an unknown town, from lower-bound estimates
 took off while node 0 moves with the UAV). ``inf`` marks a leg with no admissible path.
 
 A tour's *length* is its legs from node 0 through the destinations in order, plus the leg to
-home when ``return_home``. With a budget (m: battery over energy per metre) a tour *fits* when
+home when ``return_home`` (the empty tour: just that leg, or nothing). With a budget (m: battery over energy per metre) a tour *fits* when
 its length plus, if it does not end at home anyway, the way home from its last destination is
 within the budget: the UAV must always be able to come back (paper step 4).
 
@@ -131,7 +131,8 @@ def exact_order(dist: np.ndarray, *, return_home: bool, budget_m: float | None =
     ok = np.isfinite(needed) if budget_m is None else needed <= budget_m
     ok[0, :] = False
     if not ok.any():
-        return TourOrder((), 0.0, "exact (Held-Karp)", 0.0, tuple(range(n)))
+        empty = tour_length(d, (), return_home)
+        return TourOrder((), empty, "exact (Held-Karp)", empty, tuple(range(n)))
     counts = _popcounts(n)[:, None] * ok
     most = counts.max()
     cand = np.where(counts == most, length, np.inf)
@@ -156,15 +157,15 @@ def brute_force_order(dist: np.ndarray, *, return_home: bool, budget_m: float | 
         for subset in itertools.combinations(range(n), size):
             for order in itertools.permutations(subset):
                 need = needed_m(d, order, return_home)
-                if not math.isfinite(need) or (budget_m is not None and need > budget_m):
-                    continue
+                if order and (not math.isfinite(need) or (budget_m is not None and need > budget_m)):
+                    continue  # (the empty tour is what is left when nothing fits)
                 length = tour_length(d, order, return_home)
                 if length < best_len:
                     best, best_len = order, length
         if best is not None:
             left = tuple(k for k in range(n) if k not in best)
             return TourOrder(tuple(best), best_len, "brute force", best_len, left)
-    return TourOrder((), 0.0, "brute force", 0.0, tuple(range(n)))
+    raise AssertionError("unreachable: the empty tour always qualifies")
 
 
 def _mst(w: np.ndarray) -> tuple[float, np.ndarray]:
@@ -187,26 +188,30 @@ def _mst(w: np.ndarray) -> tuple[float, np.ndarray]:
 
 
 def _cycle_weights(dist: np.ndarray, nodes, return_home: bool) -> np.ndarray:
-    """The tour as a cycle problem: a dummy node joined by 0 to node 0 and to the tour's end
-    (home, or any destination when the tour ends anywhere): every tour is then a cycle of the
-    same length, so the shortest cycle (and any bound on it) is no longer than the shortest
-    tour."""
+    """The tour as a cycle problem over ``nodes`` (node 0 first; home last when
+    ``return_home``). A tour home to the place it started is already a cycle; otherwise a
+    dummy node joined by 0 to node 0 and to wherever the tour may end (home, or any
+    destination) makes every tour a cycle of the same length, so the shortest cycle (and any
+    bound on it) is no longer than the shortest tour."""
     d = np.asarray(dist, dtype=float)
     nodes = list(nodes)
     w = d[np.ix_(nodes, nodes)]
     w = np.minimum(w, w.T)
     finite = w[np.isfinite(w)]
     big = 10.0 * (float(finite.sum()) + 1.0)
+    w = np.where(np.isfinite(w), w, big)
     m = len(nodes)
+    if return_home and m > 2 and w[0, m - 1] == 0 and np.array_equal(w[0, 1:m - 1], w[m - 1, 1:m - 1]):
+        return w[:m - 1, :m - 1]  # home is the start: the cycle over start and destinations
     out = np.full((m + 1, m + 1), big)
-    out[:m, :m] = np.where(np.isfinite(w), w, big)
+    out[:m, :m] = w
     ends = [0, m - 1] if return_home else list(range(m))
     out[m, ends] = out[ends, m] = 0.0
     np.fill_diagonal(out, 0.0)
     return out
 
 
-def lower_bound_m(dist: np.ndarray, order, return_home: bool, upper_m: float, rounds: int = 200) -> float:
+def lower_bound_m(dist: np.ndarray, order, return_home: bool, upper_m: float, rounds: int = 300) -> float:
     """Held and Karp's 1-tree bound (subgradient ascent) on the shortest tour over the
     destinations of ``order``: no tour over them is shorter. At least the minimum spanning
     tree's length (the first round); close to the optimum in practice, so the heuristic's

@@ -13,15 +13,19 @@ HELP = "benchmarks (ratios against a baseline measured in the same run)"
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     from mission.navigation import Strategy
 
-    parser.add_argument("what", choices=("plan", "real", "perceive", "mission", "missions"),
+    parser.add_argument("what", choices=("plan", "real", "perceive", "mission", "missions", "tour"),
                         help="plan: random and paper worlds against the exhaustive graph build; "
                              "real: Helsinki OSM footprints and a 2000-building synthetic city; "
                              "perceive: rendering and extraction of one capture; "
                              "mission: the default mission's wall time by stage; "
-                             "missions: every bundled scenario and seeded towns, strategies side by side")
+                             "missions: every bundled scenario and seeded towns, strategies side by side; "
+                             "tour: several destinations, Held-Karp against brute force over every order")
     parser.add_argument("--scenario", default="data/scenarios/default_town.json", help="perceive: the scenario file")
     parser.add_argument("--sizes", default="10,30,100,300,1000,3000", help="numbers of rectangles (comma-separated)")
-    parser.add_argument("--seeds", type=int, default=3, help="random worlds per size (median reported)")
+    parser.add_argument("--seeds", type=int, default=3,
+                        help="random worlds per size (median reported); tour: destination draws per size")
+    parser.add_argument("--destinations", default="3,5,8,12,16,24", metavar="N,N,...",
+                        help="tour: numbers of destinations (brute force up to 8, Held-Karp up to 16)")
     parser.add_argument("--baseline-max-n", type=int, default=100,
                         help="largest N on which the exhaustive baseline runs (its cost grows as N^3)")
     parser.add_argument("--dijkstra-max-n", type=int, default=1000,
@@ -61,6 +65,13 @@ def run(args: argparse.Namespace) -> int:
             raise InputError(f"must be >= 1, got {args.workers}", "command line", "--workers")
         return run_missions_bench(strategies=args.strategy, towns=args.towns, workers=args.workers,
                                   scheduler=args.scheduler, out=args.out, quick=args.quick)
+    if args.what == "tour":
+        from pipeline.bench_tour import run_tour_bench
+
+        sizes = [int(x) for x in args.destinations.split(",")]
+        if min(sizes) < 1 or args.seeds < 1:
+            raise InputError("needs destinations >= 1 and --seeds >= 1", "command line", "--destinations")
+        return run_tour_bench(sizes, seeds=args.seeds, json_out=args.json)
     if args.what == "real":
         from pipeline.bench_real import run_real_bench
 

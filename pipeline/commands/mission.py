@@ -66,9 +66,9 @@ def run(args: argparse.Namespace) -> int:
     warm_up()
     say = None if args.json else print
     if say:
-        tx, ty = scenario.target
-        say(f"mission: {source}; target ({tx:.1f}, {ty:.1f}) m, {math.dist(scenario.start, scenario.target):.0f} m away; "
-            f"log {args.log}")
+        places = "; ".join(f"{d.name} ({d.point[0]:.1f}, {d.point[1]:.1f}) m, {math.dist(scenario.start, d.point):.0f} m "
+                           "away" for d in scenario.destinations)
+        say(f"mission: {source}; {'tour: ' if len(scenario.destinations) > 1 else ''}{places}; log {args.log}")
     if args.max_iterations < 1:
         raise InputError(f"must be >= 1, got {args.max_iterations}", "command line", "--max-iterations")
     summary, timings = run_recorded(scenario, raw, args.log, strategy=args.strategy, max_iterations=args.max_iterations,
@@ -85,6 +85,9 @@ def run(args: argparse.Namespace) -> int:
         print(json.dumps(out))
     else:
         print(f"outcome: {summary.outcome.value} ({summary.reason})")
+        if len(summary.destinations) > 1:
+            for e in summary.destinations:
+                print(f"  destination {e['index']} {e['name']!r}: {e['status']}" + (f" ({e['reason']})" if e["reason"] else ""))
         print(f"iterations {summary.iterations}, distance {summary.distance_m:.1f} m, energy used "
               f"{summary.energy_used_j:.0f} J, left {summary.energy_left_j:.0f} J")
         mc = summary.min_clearance_m

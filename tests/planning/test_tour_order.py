@@ -36,10 +36,9 @@ def by_hand(d, return_home, budget):
     n = len(d) - 2
     for size in range(n, -1, -1):
         fits = [o for s in itertools.combinations(range(n), size) for o in itertools.permutations(s)
-                if budget is None or needed_m(d, o, return_home) <= budget]
+                if budget is None or needed_m(d, o, return_home) <= budget or not o]
         if fits:
             return size, min(tour_length(d, o, return_home) for o in fits)
-    return 0, 0.0
 
 
 @settings(max_examples=150, deadline=None)
@@ -52,7 +51,7 @@ def test_held_karp_is_the_best_of_every_order(d, return_home, budget_share):
     assert len(exact.order) == size
     assert exact.length_m == pytest.approx(shortest, rel=1e-9, abs=1e-9)
     assert exact.length_m == pytest.approx(tour_length(d, exact.order, return_home), rel=1e-12, abs=1e-12)
-    if budget is not None:
+    if budget is not None and exact.order:
         assert needed_m(d, exact.order, return_home) <= budget + 1e-9
     assert sorted(exact.order + exact.left_out) == list(range(len(d) - 2))
     ref = brute_force_order(d, return_home=return_home, budget_m=budget)
