@@ -18,6 +18,7 @@ from pipeline.progress import progress
 
 from mapping.synthetic_worlds import PAPER_GOALS, paper_like_world, random_rectangle_world
 from pipeline.files import write_json
+from pipeline.tables import print_table as text_table
 from planning.exhaustive import exhaustive_plan
 from planning.planner import plan, warm_up
 
@@ -96,11 +97,7 @@ def print_table(rows: list[dict], peers: bool) -> None:
             tag = "" if r.get("peer_not_shorter", True) else " (ours longer!)"
             line += [_fmt_s(r.get("peer_s")) + tag, _ratio(r.get("peer_s"), r["astar_s"])]
         lines.append(line)
-    widths = [max(len(l[i]) for l in lines) for i in range(len(head))]
-    for i, l in enumerate(lines):
-        print("  ".join(c.rjust(w) if j else c.ljust(w) for j, (c, w) in enumerate(zip(l, widths))))
-        if i == 0:
-            print("  ".join("-" * w for w in widths))
+    text_table(lines)
 
 
 def growth_exponent(rows: list[dict], key: str = "astar_s", min_n: int = 100) -> float:

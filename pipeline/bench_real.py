@@ -20,6 +20,7 @@ from mapping.geodesy import LocalFrame
 from mapping.geojson import footprints_from_geojson
 from mapping.synthetic_worlds import synthetic_city
 from mapping.world_file import PlanningProblem
+from pipeline.tables import print_table
 from pipeline.files import write_json
 from planning.errors import NoPathError
 from planning.planner import plan, warm_up
@@ -75,12 +76,8 @@ def run_real_bench(json_out: str | None = None) -> int:
                        f"{r['full_edges_s'] / r['astar_s']:.1f}x",
                        "no path" if r["length_m"] is None else f"{r['length_m']:.1f} m",
                        "equal" if r["agree"] else "DIFFER"] for r in rows]
-    widths = [max(len(t[i]) for t in table) for i in range(len(head))]
     print()
-    for i, t in enumerate(table):
-        print("  ".join(c.ljust(w) if j == 0 else c.rjust(w) for j, (c, w) in enumerate(zip(t, widths))))
-        if i == 0:
-            print("  ".join("-" * w for w in widths))
+    print_table(table)
     print("\nmap data: (c) OpenStreetMap contributors, ODbL 1.0")
     if json_out:
         write_json(json_out, {"rows": rows})

@@ -24,6 +24,7 @@ from mapping.geodesy import LocalFrame
 from mapping.geojson import footprints_from_geojson
 from mapping.synthetic_worlds import random_rectangle_world
 from mapping.world_file import Destination, PlanningProblem
+from pipeline.tables import print_table
 from pipeline.files import load_world, write_json
 from pipeline.progress import progress
 from planning.planner import warm_up
@@ -124,12 +125,8 @@ def run_tour_bench(sizes=(3, 5, 8, 12, 16, 24), seeds: int = 2, json_out: str | 
                       _fmt(r["tour_m"] / r["brute_force_m"], "") if "brute_force_m" in r else "-",
                       _fmt(r["given_m"] / r["tour_m"], ""), _fmt(r["heuristic_m"] / r["tour_m"], ""),
                       f"{100 * r['heuristic_gap']:.2f} %"])
-    widths = [max(len(t[i]) for t in table) for i in range(len(head))]
     print()
-    for i, t in enumerate(table):
-        print("  ".join(c.ljust(w) if j == 0 else c.rjust(w) for j, (c, w) in enumerate(zip(t, widths))))
-        if i == 0:
-            print("  ".join("-" * w for w in widths))
+    print_table(table)
     split = [r["pairwise_planning_s"] / (r["pairwise_planning_s"] + r.get("held_karp_s", r["heuristic_s"]))
              for r in rows]
     print(f"\npairwise planning is {100 * statistics.median(split):.1f} % of a tour's time (median); "

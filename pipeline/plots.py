@@ -39,6 +39,19 @@ def draw_path(ax, path, rho: float, label: str = "path") -> None:
     ax.plot(p[:, 0], p[:, 1], "-", color="black", linewidth=1.2, zorder=4, label=label)
 
 
+def _save_map(fig, ax, path_png, title: str) -> None:
+    """Equal axes in metres, the title and legend; write the PNG (parents created) and close."""
+    ax.set_aspect("equal")
+    ax.set_xlabel("east (m)")
+    ax.set_ylabel("north (m)")
+    ax.set_title(title, fontsize=9)
+    ax.legend(loc="best", fontsize=7)
+    fig.tight_layout()
+    Path(path_png).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path_png)
+    plt.close(fig)
+
+
 def plot_plan(path_png: str | Path, obstacle_map: ObstacleMap, start, goal, rho: float,
               path=None, interest_points=None, title: str = "") -> None:
     """Write a PNG of the map, interest points, start (red), goal (green), path and contour."""
@@ -51,15 +64,7 @@ def plot_plan(path_png: str | Path, obstacle_map: ObstacleMap, start, goal, rho:
         draw_path(ax, path, rho)
     ax.plot(*start, "o", color="red", markersize=7, zorder=5, label="start")
     ax.plot(*goal, "o", color="green", markersize=7, zorder=5, label="goal")
-    ax.set_aspect("equal")
-    ax.set_xlabel("east (m)")
-    ax.set_ylabel("north (m)")
-    ax.set_title(title, fontsize=9)
-    ax.legend(loc="best", fontsize=7)
-    fig.tight_layout()
-    Path(path_png).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path_png)
-    plt.close(fig)
+    _save_map(fig, ax, path_png, title)
 
 
 def plot_tour(path_png: str | Path, obstacle_map: ObstacleMap, start, tour, rho: float, title: str = "") -> None:
@@ -76,15 +81,7 @@ def plot_tour(path_png: str | Path, obstacle_map: ObstacleMap, start, tour, rho:
         ax.plot(*d.point, "o", color="green" if seen else "0.55", markersize=7, zorder=5)
         ax.annotate(f"{visit[k] + 1}. {d.name}" if seen else f"{d.name} (left out)", d.point, fontsize=7,
                     xytext=(4, 4), textcoords="offset points", zorder=6)
-    ax.set_aspect("equal")
-    ax.set_xlabel("east (m)")
-    ax.set_ylabel("north (m)")
-    ax.set_title(title, fontsize=9)
-    ax.legend(loc="best", fontsize=7)
-    fig.tight_layout()
-    Path(path_png).parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path_png)
-    plt.close(fig)
+    _save_map(fig, ax, path_png, title)
 
 
 def save_figure(fig, ax, png, *, xlabel: str, ylabel: str, title: str, legend_size: int = 8) -> None:

@@ -308,3 +308,54 @@ def test_the_papers_rule_stops_in_the_u_without_claiming_no_path():
     raw = trap("u_open_away")
     summary, _ = run_recorded(parse_scenario(raw), raw, None, strategy="closest", progress=None)
     assert summary.outcome == "unresolved" and "local minimum" in summary.reason
+
+
+def courtyard_tour(**changes) -> dict:
+    """The closed courtyard (no safe way in) with a destination inside it and two outside."""
+    from mapping.trap_scenarios import _lat_lon
+
+    raw = trap("courtyard_closed")
+    raw.pop("target")
+    raw["targets"] = [{**_lat_lon(300, 0), "name": "inside"}, {**_lat_lon(300, 175), "name": "north"},
+                      {**_lat_lon(490, 0), "name": "east"}]
+    raw.update(changes)
+    return raw
+
+
+def test_a_tour_skips_the_unreachable_destination_visits_the_others_and_comes_home(tmp_path):
+    raw = courtyard_tour()
+    scenario = parse_scenario(raw)
+    log = tmp_path / "tour.mcap"
+    summary, _ = run_recorded(scenario, raw, log, progress=None)
+    status = {d["name"]: d for d in summary.destinations}
+    assert status["inside"]["status"] == "skipped" and "proven" in status["inside"]["reason"]
+    assert status["north"]["status"] == status["east"]["status"] == "reached"
+    assert summary.outcome == "partial", summary.reason
+    assert math.dist(summary.position, scenario.start) <= arrival_tolerance(scenario)  # home at the end
+    assert_safe_mission(scenario, summary)
+    ends = [t[-1] for t in summary.flown_tracks]  # each reached destination is where a leg ended
+    for name in ("north", "east"):
+        point = status[name]["point"]
+        assert min(math.dist(e, point) for e in ends) <= arrival_tolerance(scenario)
+    flown = sum(shapely.LineString(t).length for t in summary.flown_tracks)  # tracks kept every 0.5 s: chords
+    assert summary.energy_used_j == pytest.approx(scenario.energy_per_m * flown, rel=0.01)
+    rows, ending = replay(log)
+    assert rows and all(r.match for r in rows) and ending == "the log is complete"
+    assert {r.stage for r in rows} >= {"order_tour", "choose_target", "plan", "fly"}
+
+
+def test_a_tour_on_a_small_battery_leaves_out_what_cannot_fit_and_still_comes_home():
+    raw = courtyard_tour(battery_j=80_000)  # 1000 m: the whole tour (about 1100 m in straight lines) cannot fit
+    scenario = parse_scenario(raw)
+    summary, _ = run_recorded(scenario, raw, None, progress=None)
+    status = {d["name"]: d for d in summary.destinations}
+    assert summary.outcome == "energy"
+    assert [n for n, d in status.items() if d["status"] == "reached"] == summary.visit_order and summary.visit_order
+    for d in status.values():
+        assert d["status"] in ("reached", "not attempted")
+        if d["status"] == "not attempted":
+            assert d["reason"].startswith("energy")
+    assert math.dist(summary.position, scenario.start) <= arrival_tolerance(scenario)
+    flown = sum(shapely.LineString(t).length for t in summary.flown_tracks)
+    assert scenario.energy_per_m * flown <= scenario.battery_j * 1.01 and summary.energy_left_j >= 0
+    assert_safe_mission(scenario, summary)
