@@ -35,7 +35,8 @@ class MissionLog:
         self.path = Path(path)
         self.path.parent.mkdir(parents=True, exist_ok=True)
         self._file = open(self.path, "wb")
-        self._writer = Writer(self._file, use_chunking=False, compression=CompressionType.NONE)
+        # the data section's CRC (checked on reading): a changed byte in a finished log is found
+        self._writer = Writer(self._file, use_chunking=False, compression=CompressionType.NONE, enable_data_crcs=True)
         self._writer.start(profile="", library="uavplan")
         self._channels: dict[str, int] = {}
         self._schemas: dict[str, int] = {}
@@ -78,11 +79,21 @@ class MissionLog:
 
 @dataclass
 class LogContents:
-    """Every message read (topic, schema name, decoded JSON, log time ns) and how the file ended."""
+    """Every message read (topic, schema name, decoded JSON, log time ns) and how the file ended:
+    ``complete`` (footer read, CRC checked), truncated (``error`` says where the stream ended:
+    expected after a kill) or ``corrupt`` (a record that cannot be what the writer wrote: a
+    decode error, a CRC mismatch, or any error before the end of a finished file; says where)."""
 
     messages: list = field(default_factory=list)
     complete: bool = False
     error: str | None = None
+    corrupt: str | None = None
+
+    @property
+    def state(self) -> str:
+        if self.corrupt:
+            return f"corrupt ({self.corrupt})"
+        return "complete" if self.complete else f"truncated ({self.error})"
 
     def on(self, prefix: str) -> list:
         return [m for m in self.messages if m[0].startswith(prefix)]
@@ -104,24 +115,96 @@ def read_log(path: str | Path) -> LogContents:
     with open(path, "rb") as f:
         if f.read(len(MCAP_MAGIC)) != MCAP_MAGIC:
             raise InputError("not an MCAP file (no MCAP magic at its start)", str(path))
+    size = Path(path).stat().st_size
+    with open(path, "rb") as f:
+        f.seek(max(size - len(MCAP_MAGIC), 0))
+        finished = size > len(MCAP_MAGIC) and f.read() == MCAP_MAGIC  # a finished file ends with the magic again
     out = LogContents()
-    schemas, channels = {}, {}
+    schemas, channels, seen, data_end = {}, {}, set(), 0
     with open(path, "rb") as f:
         try:
-            for record in StreamReader(f).records:
+            for record in StreamReader(f, validate_crcs=True).records:
                 kind = type(record).__name__
+                seen.add(kind)
+                if kind == "DataEnd":
+                    data_end = f.tell()
+                    _check_data_end(f, data_end)
+                if kind == "Statistics" and record.message_count != len(out.messages):
+                    raise _Corrupt(f"the summary counts {record.message_count} messages, "
+                                   f"{len(out.messages)} were read")
                 if kind == "Schema":
                     schemas[record.id] = record.name
                 elif kind == "Channel":
                     channels[record.id] = (record.topic, schemas.get(record.schema_id, ""), record.message_encoding)
                 elif kind == "Message":
+                    if record.channel_id not in channels:
+                        raise _Corrupt(f"message {len(out.messages) + 1} names channel {record.channel_id}, "
+                                       f"never registered (near byte {f.tell()})")
                     topic, schema, encoding = channels[record.channel_id]
-                    data = json.loads(record.data) if encoding == "json" else bytes(record.data)
+                    try:
+                        data = json.loads(record.data) if encoding == "json" else bytes(record.data)
+                    except ValueError as e:
+                        raise _Corrupt(f"message {len(out.messages) + 1} on {topic} (near byte {f.tell()}) "
+                                       f"is not the JSON written: {e}") from None
                     out.messages.append((topic, schema, data, record.log_time))
                 elif kind == "Footer":
+                    if "DataEnd" not in seen:
+                        raise _Corrupt("a footer without the end of the data section before it")
+                    if record.summary_start and record.summary_start != data_end:
+                        raise _Corrupt(f"the footer puts the summary at byte {record.summary_start}, "
+                                       f"the data section ends at byte {data_end}")
                     out.complete = True
-        except Exception as e:  # a truncated log: keep what was read
-            out.error = f"{type(e).__name__}: {e}" if str(e) else type(e).__name__
-            if type(e).__name__ == "InvalidMagic":
-                out.error = "not an MCAP file (no MCAP magic at its start)"
+                    out.corrupt = _summary_crc_error(path, f.tell(), record)
+        except _Corrupt as e:
+            out.corrupt = str(e)
+        except Exception as e:
+            what = f"{type(e).__name__}: {e}" if str(e) else type(e).__name__
+            if type(e).__name__ == "CRCValidationError":
+                out.corrupt = f"the data section's CRC does not match ({what}): a byte changed after writing"
+            elif finished or f.tell() < size:
+                out.corrupt = f"{what} near byte {f.tell()} of {size}, after {len(out.messages)} messages"
+            else:  # the stream ran out mid-record: cut off, as a killed mission leaves it
+                out.error = f"{what}; readable up to message {len(out.messages)}"
+        if out.corrupt:
+            out.complete = False
     return out
+
+
+FOOTER_BYTES = 1 + 8 + 8 + 8 + 4  # opcode, record length, summary_start, summary_offset_start, summary_crc
+
+
+def _summary_crc_error(path, footer_end: int, footer) -> str | None:
+    """The summary section's CRC (MCAP spec: from the summary's start through the footer's
+    ``summary_offset_start``), checked here since the stream reader does not, and the closing
+    magic after the footer (all of it, or a piece of it cut off); None if both hold."""
+    import zlib
+
+    footer_at = footer_end - FOOTER_BYTES
+    with open(path, "rb") as f:
+        f.seek(footer_end)
+        closing = f.read()
+        if closing != MCAP_MAGIC[:len(closing)] or len(closing) > len(MCAP_MAGIC):
+            return f"the closing magic after the footer (byte {footer_end}) is damaged"
+        if not footer.summary_crc or not footer.summary_start:
+            return None
+        f.seek(footer.summary_start)
+        covered = f.read(footer_at + FOOTER_BYTES - 4 - footer.summary_start)
+    if footer.summary_start > footer_at or zlib.crc32(covered) != footer.summary_crc:
+        return "the summary section's CRC does not match: a byte changed after writing"
+    return None
+
+
+def _check_data_end(f, end: int) -> None:
+    """The DataEnd record's length field must say 4 (its CRC): the stream reader ignores it."""
+    import struct
+
+    here = f.tell()
+    f.seek(end - 12)
+    length = struct.unpack("<Q", f.read(8))[0]
+    f.seek(here)
+    if length != 4:
+        raise _Corrupt(f"the end of the data section (byte {end - 13}) declares {length} bytes, not 4")
+
+
+class _Corrupt(Exception):
+    """A record read whole that cannot be what the writer wrote."""

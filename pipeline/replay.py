@@ -81,8 +81,19 @@ def _resolve(name: str, data: dict, inputs: dict, outputs: dict, rendered: dict 
 
 
 def replay(path, stage: str | None = None, iteration: int | None = None) -> tuple[list[ReplayRow], str]:
-    """(rows, how the log ended)."""
+    """(rows, how the log ended).
+
+    Raises
+    ------
+    InputError
+        The file is not MCAP, or is corrupt (``mcap_log.read_log`` says where): a stage
+        replayed from a changed byte would prove nothing.
+    """
+    from mapping.errors import InputError
+
     contents = read_log(path)
+    if contents.corrupt:
+        raise InputError(f"corrupt log: {contents.corrupt}", str(path))
     inputs, outputs = {}, {}
     for topic, _, msg, _ in contents.on("/stage/"):
         key = (msg["iteration"], msg["stage"], msg["call"])

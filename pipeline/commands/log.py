@@ -23,8 +23,7 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("no such file", args.log)
     contents = read_log(args.log)
     counts = Counter((m[0], m[1]) for m in contents.messages)
-    print(f"{args.log}: {len(contents.messages)} messages, "
-          f"{'complete' if contents.complete else f'truncated ({contents.error})'}")
+    print(f"{args.log}: {len(contents.messages)} messages, {contents.state}")
     for (topic, schema), n in sorted(counts.items()):
         print(f"  {topic:<28} {schema:<26} {n}")
     stages = contents.on("/stage/")
@@ -37,4 +36,6 @@ def run(args: argparse.Namespace) -> int:
     elif stages:
         last = stages[-1][2]
         print(f"no summary: the mission ended early; last record: {last['stage']} of iteration {last['iteration']}")
+    if contents.corrupt:  # what could be read is shown above; the file itself is damaged
+        raise InputError(f"corrupt log: {contents.corrupt}", args.log)
     return 0
