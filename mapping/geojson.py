@@ -114,6 +114,13 @@ def footprints_from_geojson(
         if geom.is_empty or not np.all(np.isfinite(shapely.get_coordinates(geom))):
             skipped.append((fid, "empty or non-finite coordinates"))
             continue
+        lonlat = shapely.get_coordinates(geom)
+        bad = (np.abs(lonlat[:, 0]) > 180) | (np.abs(lonlat[:, 1]) >= 90)
+        if bad.any():
+            lon, lat = lonlat[np.flatnonzero(bad)[0]]
+            raise InputError(f"coordinate [{lon:g}, {lat:g}] is not WGS84 lon/lat (longitude in [-180, 180], "
+                             "latitude in (-90, 90); RFC 7946 order is [lon, lat])", source,
+                             f"features[{i}]" + ("" if fid == f"features[{i}]" else f" ({fid})") + ".geometry")
         geom = shapely.transform(geom, project)
         if not geom.is_valid:
             geom = shapely.make_valid(geom)

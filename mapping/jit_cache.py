@@ -4,7 +4,8 @@ numba's own cache checks only the file of the function it caches, so a kernel th
 kernel in another file keeps the old callee after that file changes (this bit us: a fixed
 division by zero survived in ``lazy_search``'s cached code). Keying the whole cache on the
 sources of every package that compiles makes a stale kernel impossible. ``configure()`` runs
-from the ``__init__`` of each such package, before any kernel is defined.
+from the ``__init__`` of each such package, before any kernel is defined (numba picks a
+kernel's cache folder when the kernel is decorated, so it cannot wait for the first compile).
 """
 
 from __future__ import annotations
@@ -28,7 +29,9 @@ def source_hash() -> str:
 
 
 def configure() -> None:
-    """Point numba's cache at ``$XDG_CACHE_HOME/uavplan/numba-<hash>`` unless the user chose one."""
+    """Point numba's cache at ``$XDG_CACHE_HOME/uavplan/numba-<hash>`` unless the user chose one
+    (``NUMBA_CACHE_DIR``). Sets ``numba.config.CACHE_DIR`` only: no environment variable is
+    changed, and no folder is made here (numba makes it when it first stores a kernel)."""
     global _done
     if _done:
         return
@@ -36,15 +39,6 @@ def configure() -> None:
     if os.environ.get("NUMBA_CACHE_DIR"):
         return
     base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "uavplan"
-    folder = base / f"numba-{source_hash()}"
-    try:
-        folder.mkdir(parents=True, exist_ok=True)
-    except OSError:
-        return  # no writable home: numba falls back to its own places
-    os.environ["NUMBA_CACHE_DIR"] = str(folder)
-    import sys
+    import numba
 
-    if "numba" in sys.modules:  # already imported: its config read the variable already
-        import numba
-
-        numba.config.CACHE_DIR = str(folder)
+    numba.config.CACHE_DIR = str(base / f"numba-{source_hash()}")

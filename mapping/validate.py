@@ -57,7 +57,11 @@ def check_number(value: Any, source: str | None, field: str, *, positive: bool =
     """A finite number (and > 0 when ``positive``), else an InputError naming ``field``."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise InputError(f"expected a number, got {_kind(value)} {value!r}", source, field)
-    v = float(value)
+    try:
+        v = float(value)
+    except OverflowError:
+        raise InputError(f"beyond the range of a float (about 10^{int(value.bit_length() * math.log10(2))})",
+                         source, field) from None
     if not math.isfinite(v):
         raise InputError(f"must be finite, got {value!r}", source, field)
     if positive and v <= 0:

@@ -179,8 +179,9 @@ def order_tour_stage(i: TourInput) -> TourChoice:
 
 
 def plan_stage(i: PlanningProblem) -> PlanResult:
-    """Paper step 5: the interest-point planner, A* (same path as Dijkstra, fewer expansions)."""
-    return plan(i, "astar")
+    """Paper step 5: the interest-point planner, A* (same path as Dijkstra, fewer expansions),
+    untimed: the recorder times every stage, no stage reads a clock."""
+    return plan(i, "astar", timed=False)
 
 
 @dataclass(frozen=True)

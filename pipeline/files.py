@@ -24,6 +24,11 @@ def read_json(path: str | Path) -> object:
         return json.loads(text)
     except json.JSONDecodeError as e:
         raise InputError(f"malformed JSON at line {e.lineno}, column {e.colno}: {e.msg}", str(path)) from None
+    except RecursionError:
+        raise InputError("nested deeper than any project file is (the JSON decoder's recursion limit)",
+                         str(path)) from None
+    except ValueError as e:  # e.g. an integer of more digits than Python converts (4300)
+        raise InputError(f"not readable as JSON: {e}", str(path)) from None
 
 
 def load_world(path: str | Path, *, rho: float | None = None, speed: float | None = None) -> PlanningProblem:

@@ -1,7 +1,7 @@
 """``uavplan replay``: run every recorded stage again from its recorded input and compare.
 
 Outputs must match exactly except floats, which may differ by 1e-9 relative (none do in
-practice: every stage is deterministic); keys naming seconds (measured times) are skipped.
+practice: every stage is deterministic). No key is skipped: no stage reads a clock.
 A truncated log is replayed as far as it is complete, and the report says where it ends.
 """
 
@@ -20,7 +20,7 @@ FLOAT_RTOL = 1e-9
 def difference(a, b) -> float:
     """Largest relative difference between two JSON values; inf when their shape differs."""
     if isinstance(a, dict) and isinstance(b, dict):
-        keys = {k for k in a.keys() | b.keys() if "seconds" not in k}
+        keys = a.keys() | b.keys()
         if any(k not in a or k not in b for k in keys):
             return math.inf
         return max((difference(a[k], b[k]) for k in keys), default=0.0)

@@ -54,7 +54,7 @@ def _search(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool):
     )
 
 
-def plan(problem: PlanningProblem, algorithm: str = "dijkstra", *, prune: bool = True) -> PlanResult:
+def plan(problem: PlanningProblem, algorithm: str = "dijkstra", *, prune: bool = True, timed: bool = True) -> PlanResult:
     """Plan the fastest admissible path from ``problem.start`` to ``problem.goal``.
 
     Parameters
@@ -67,6 +67,9 @@ def plan(problem: PlanningProblem, algorithm: str = "dijkstra", *, prune: bool =
     prune : bool
         Use the visibility bound to skip edges that are certainly blocked (sound; off only to
         check it).
+    timed : bool
+        Measure the call's wall time into ``stats.plan_seconds``; False reads no clock (the
+        mission's ``plan`` stage: a stage is a pure function, the orchestrator times it).
 
     Returns
     -------
@@ -95,7 +98,7 @@ def plan(problem: PlanningProblem, algorithm: str = "dijkstra", *, prune: bool =
         raise ValueError(f"rho must be finite and > 0, got {problem.rho!r}")
     if not (math.isfinite(problem.speed) and problem.speed > 0):
         raise ValueError(f"speed must be finite and > 0, got {problem.speed!r}")
-    t0 = time.perf_counter()
+    t0 = time.perf_counter() if timed else None
     check_endpoints(problem)
     graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
     times, prev, expansions, tested, pruned = _search(graph, problem, algorithm == "astar", prune)
@@ -106,7 +109,7 @@ def plan(problem: PlanningProblem, algorithm: str = "dijkstra", *, prune: bool =
     path[0], path[-1] = problem.start, problem.goal  # exact input coordinates at the ends
     legs = polyline_segments(path)
     length = float(np.hypot(legs[:, 2] - legs[:, 0], legs[:, 3] - legs[:, 1]).sum())
-    seconds = time.perf_counter() - t0
+    seconds = time.perf_counter() - t0 if timed else None
     return PlanResult(
         path=tuple((float(x), float(y)) for x, y in path),
         length_m=length,

@@ -15,7 +15,7 @@ class PlanStats:
     expansions: int
     edges_tested: int
     edges_pruned: int
-    plan_seconds: float
+    plan_seconds: float | None  # wall time of the call; None when planned untimed (a mission stage)
 
 
 @dataclass(frozen=True)

@@ -116,3 +116,82 @@ def rectangle_worlds(draw, max_rectangles: int = 5, size: float = 300.0):
     goal = (draw(coord), draw(coord))
     assume(endpoint_clear(m, start, rho) and endpoint_clear(m, goal, rho))
     return PlanningProblem(m, start, goal, rho, draw(st.sampled_from([5.0, 7.0])))
+
+
+def mitre_oracle_length(problem: PlanningProblem) -> float:
+    """Shortest path length (m) over an exact visibility graph that shares nothing with eq. (13):
+    vertices are the corners of each rectangle grown by rho with mitred joins (GEOS
+    ``buffer(rho, join_style="mitre")``), and of the boundary box shrunk the same way; an edge
+    is kept when its GEOS distance to every rectangle is at least rho (a hair more, so that it
+    is certainly admissible for eq. 9) and it stays inside the boundary. Each mitre corner is
+    one of the paper's interest points, so the planner's path is never longer; a deliberate
+    error in the offset of eq. (13) makes it longer, or lose paths (a planted 5 % error was
+    caught). Rectangle worlds only (a polygon's eq. 13 points are not its mitre corners)."""
+    m = problem.obstacle_map
+    assert not m.polygons, "rectangle worlds only"
+    rho = problem.rho
+    strict = rho * (1 + 1e-7)
+    shapes = [shapely.Polygon(r.corners()) for r in m.rectangles]
+    corners = [c for s in shapes for c in list(s.buffer(rho, join_style="mitre", mitre_limit=10.0).exterior.coords)[:-1]]
+    box = None if m.boundary is None else shapely.Polygon(m.boundary)
+    if box is not None:
+        corners += list(box.buffer(-rho, join_style="mitre", mitre_limit=10.0).exterior.coords)[:-1]
+
+    def clear(geom) -> bool:
+        if any(s.distance(geom) < strict for s in shapes):
+            return False
+        return box is None or (box.covers(geom) and box.exterior.distance(geom) >= strict)
+
+    pts = [tuple(problem.start), tuple(problem.goal)] + [tuple(c) for c in corners if clear(shapely.Point(c))]
+    graph = nx.Graph()
+    graph.add_nodes_from(range(len(pts)))
+    for i in range(len(pts)):
+        for j in range(i + 1, len(pts)):
+            seg = shapely.LineString([pts[i], pts[j]])
+            if clear(seg):
+                graph.add_edge(i, j, weight=seg.length)
+    try:
+        return nx.dijkstra_path_length(graph, 0, 1)
+    except nx.NetworkXNoPath:
+        return math.inf
+
+
+@st.composite
+def hard_rectangle_worlds(draw, size: float = 300.0):
+    """Worlds built to be hard, not drawn at random: the straight line blocked, pieces that
+    touch, a gap of exactly 2 rho, or the goal walled in (each drawn with random sizes)."""
+    rho = draw(st.sampled_from([2.0, 5.0, 10.0]))
+    kind = draw(st.sampled_from(["blocked", "touching", "gap_2rho", "enclosed"]))
+    start, goal = (20.0, size / 2), (size - 20.0, size / 2)
+    jitter = st.floats(-30.0, 30.0)
+    if kind == "blocked":
+        rects = [Rectangle((size / 2 + draw(jitter), size / 2 + draw(jitter)), draw(st.floats(10, 60)),
+                           draw(st.floats(80, 200)), draw(st.floats(0, math.pi)))]
+    elif kind == "touching":
+        w, l = draw(st.floats(20, 60)), draw(st.floats(60, 160))
+        cx, cy = size / 2 + draw(jitter), size / 2 + draw(jitter)
+        rects = [Rectangle((cx, cy), w, l), Rectangle((cx + w, cy + draw(st.floats(-l / 2, l / 2))), w, l)]
+    elif kind == "gap_2rho":
+        l = draw(st.floats(120, 260))
+        gap = 2 * rho * draw(st.sampled_from([1.0, 1.0 + 1e-9, 1.001, 1.05]))
+        rects = [Rectangle((size / 2, size / 2 + gap / 2 + l / 2), 20.0, l),
+                 Rectangle((size / 2, size / 2 - gap / 2 - l / 2), 20.0, l)]
+    else:
+        gx, gy = goal
+        r = draw(st.floats(3 * rho, 60.0))
+        t = draw(st.floats(4.0, 15.0))
+        rects = [Rectangle((gx - 0, gy + r), 2 * r + t, t), Rectangle((gx, gy - r), 2 * r + t, t),
+                 Rectangle((gx + r, gy), t, 2 * r + t), Rectangle((gx - r, gy), t, 2 * r + t)]
+        if draw(st.booleans()):  # an opening in the west wall, from narrower to wider than 2 rho
+            opening = 2 * rho * draw(st.sampled_from([0.9, 1.2, 2.0]))
+            span = 2 * r + t
+            piece = (span - opening) / 2  # each half of the west wall beside the opening
+            rects[3:] = [Rectangle((gx - r, gy + (opening + span) / 4), t, piece),
+                         Rectangle((gx - r, gy - (opening + span) / 4), t, piece)]
+    boundary = box_ring(-60.0, -60.0, size + 60.0, size + 60.0) if draw(st.booleans()) else None
+    m = ObstacleMap(tuple(rects), (), boundary)
+    assume(endpoint_clear(m, start, rho) and endpoint_clear(m, goal, rho))
+    if kind == "blocked":  # by construction nearly always; GEOS decides
+        line = shapely.LineString([start, goal])
+        assume(any(shapely.Polygon(r.corners()).distance(line) < rho for r in rects))
+    return kind, PlanningProblem(m, start, goal, rho, 7.0)

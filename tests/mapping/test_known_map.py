@@ -3,7 +3,7 @@
 import math
 
 import shapely
-from hypothesis import given, settings
+from hypothesis import assume, event, given, settings
 from hypothesis import strategies as st
 
 from mapping import PlanningProblem
@@ -35,7 +35,8 @@ def test_merged_views_never_free_an_obstacle_and_plans_stay_inside(case, dx, dy)
     m = planning_map(known, pose)
     try:
         r = plan(PlanningProblem(m, pose, second, 10.0), "astar")
-    except PlanningError:
-        return  # no safe plan in what is known: allowed, the planner says why
+    except PlanningError as e:  # no safe plan in what is known (an endpoint in the unknown, say): not a pass
+        event(f"no plan: {type(e).__name__}")
+        assume(False)
     assert_safe(PlanningProblem(m, pose, second, 10.0), r)
     assert known.free.buffer(1e-6).covers(shapely.LineString(r.path).buffer(9.9))

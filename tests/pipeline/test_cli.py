@@ -19,7 +19,15 @@ def test_plan_json_has_the_documented_keys(capsys):
     for key in ("path", "length_m", "min_clearance_m", "flight_time_s", "plan_seconds", "vertices", "edges_tested"):
         assert key in out
     assert out["path"][0] == [10.0, 50.0] and out["path"][-1] == [19000.0, 19000.0]
-    assert out["min_clearance_m"] >= 10.0 * (1 - 1e-9)
+    # the path judged by GEOS against the world as parsed, not by the planner's own number
+    import shapely
+
+    m = parse_world(json.loads(PAPER.read_text()), str(PAPER)).obstacle_map
+    line = shapely.LineString(out["path"])
+    geos = min(line.distance(g) for g in [shapely.LineString([s[:2], s[2:]]) for s in m.segments()]
+               + list(m.obstacle_geometries()))
+    assert geos >= 10.0 * (1 - 1e-9) and out["min_clearance_m"] == pytest.approx(geos, abs=1e-6)
+    assert out["length_m"] == pytest.approx(line.length, rel=1e-12)
     assert out["flight_time_s"] == pytest.approx(out["length_m"] / 7.0)
 
 

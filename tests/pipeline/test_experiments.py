@@ -20,7 +20,10 @@ def test_all_experiments_quick(tmp_path, capsys):
     assert fig8["ours_success_on_solvable"] == 1.0  # every solvable world, path verified by GEOS
     assert 0.0 <= fig8["apf_success_on_solvable"] <= 1.0
     fig9 = json.loads((tmp_path / "fig9.json").read_text())
-    assert fig9["ours_never_longer"]
+    never_longer = all(o <= a + 1e-6 for o, a in zip(fig9["ours_m"], fig9["apf_m"]))  # recomputed from the rows
+    assert never_longer and fig9["ours_never_longer"] == never_longer
+    assert len(fig9["ours_m"]) == len(fig9["apf_m"]) == len(fig9["sdd_m"]) > 0
+    assert fig9["mean_ours_m"] == pytest.approx(sum(fig9["ours_m"]) / len(fig9["ours_m"]))
     assert all(s <= o + 1e-6 for s, o in zip(fig9["sdd_m"], fig9["ours_m"]))
     assert fig9["energy_ours_j"] == pytest.approx(80 * fig9["mean_ours_m"])
     fig15 = json.loads((tmp_path / "fig15.json").read_text())
@@ -32,12 +35,20 @@ def test_all_experiments_quick(tmp_path, capsys):
     for r in fig12["rows"]:
         assert abs(r["measured_turn_deg"] - r["turn_deg"]) < 1e-6  # the world turns where it should
         assert r["path_min_clearance_m"] >= 10.0 * (1 - 1e-9) and not r["collision"]
-    assert fig12["error_grows_with_angle"] and fig12["all_within_rho"]
     fig14 = json.loads((tmp_path / "fig14.json").read_text())
-    assert fig14["error_grows_with_speed"] and fig14["all_within_rho"]
+    for fig, key, claim in ((fig12, "turn_deg", "error_grows_with_angle"), (fig14, "speed_mps", "error_grows_with_speed")):
+        rows = sorted(fig["rows"], key=lambda r: r[key])
+        near = [r["max_error_near_turn_m"] for r in rows]
+        grows = all(a <= b + 1e-9 for a, b in zip(near, near[1:]))  # the claims, recomputed from the rows
+        within = all(r["max_error_m"] < 10.0 and not r["collision"] and r["uav_min_clearance_m"] > 0 for r in rows)
+        assert grows and within and fig[claim] == grows and fig["all_within_rho"] == within
+        assert near[-1] > near[0]  # it does grow: a sharper turn, a faster flight, a larger error
     turns = json.loads((tmp_path / "turns.json").read_text())
-    assert turns["cells_breaking_rho"] > 0 and turns["profile_within_e_max"]
-    assert turns["worst_profile_error_m"] <= turns["e_max_m"]
+    constant = [e for row in turns["max_error_constant_m"] for e in row]
+    profiled = [e for row in turns["max_error_profile_m"] for e in row]
+    assert turns["cells_breaking_rho"] == sum(e >= turns["rho_m"] for e in constant) > 0
+    assert turns["worst_profile_error_m"] == pytest.approx(max(profiled)) and max(profiled) <= turns["e_max_m"]
+    assert turns["profile_within_e_max"] == (max(profiled) <= turns["e_max_m"])
     index = (tmp_path / "index.md").read_text()
     assert "| 8 |" in index and "| 16 |" in index
     assert "profile worst" in capsys.readouterr().out

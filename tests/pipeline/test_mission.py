@@ -49,12 +49,24 @@ def test_default_mission_reaches_the_target(tmp_path, capsys):
     for key in ("outcome", "iterations", "distance_m", "energy_used_j", "min_clearance_m", "max_tracking_error_m"):
         assert key in out
     assert out["outcome"] == "reached" and out["iterations"] >= 3  # several horizons away
-    assert out["min_clearance_m"] > 0 and out["max_tracking_error_m"] < 10.0
-    assert out["energy_used_j"] == pytest.approx(80 * out["distance_m"])
+    assert out["max_tracking_error_m"] < 10.0
     rows, ending = replay(log, stage="plan")
     assert rows and all(r.match for r in rows) and ending == "the log is complete"
     raw = json.loads((ROOT / "data" / "scenarios" / "default_town.json").read_text())
-    assert read_log(log).on("/mission/scenario")[0][2] == raw  # the embedded default is the bundled file
+    contents = read_log(log)
+    assert contents.on("/mission/scenario")[0][2] == raw  # the embedded default is the bundled file
+    # judged on the truth, not on the summary's own numbers: GEOS against the real tall buildings
+    scenario = parse_scenario(raw)
+    tall = shapely.union_all([b.to_shapely() for b in scenario.world.buildings if b.height >= scenario.altitude])
+    planned = [m[2]["data"]["path"] for m in contents.on("/stage/plan/output")]
+    flown = [m[2]["data"]["track"] for m in contents.on("/stage/fly/output")]
+    assert planned and flown
+    assert min(tall.distance(shapely.LineString(p)) for p in planned if len(p) > 1) >= scenario.rho * (1 - RHO_RTOL)
+    nearest = min(tall.distance(shapely.LineString(t)) for t in flown)
+    assert nearest > 0 and out["min_clearance_m"] == pytest.approx(nearest, abs=0.5)
+    track_m = sum(shapely.LineString(t).length for t in flown)  # tracks kept every 0.5 s: chords, a little short
+    assert out["energy_used_j"] == pytest.approx(80 * track_m, rel=0.01)
+    assert math.dist(flown[-1][-1], scenario.target) <= arrival_tolerance(scenario)
 
 
 @pytest.mark.parametrize("seed", range(10, 30))
@@ -91,6 +103,8 @@ def test_every_recorded_stage_replays(tmp_path):
     rows, ending = replay(log)
     assert {"capture", "extract", "build_map", "choose_target", "check_energy", "plan", "fly"} <= {r.stage for r in rows}
     assert all(r.match for r in rows), [r for r in rows if not r.match]
+    plans = read_log(log).on("/stage/plan/output")  # no stage reads a clock: replay skips no key
+    assert plans and all(m[2]["data"]["plan_seconds"] is None for m in plans)
     assert main(["replay", str(log), "--iteration", "2"]) == 0
     assert main(["log", str(log)]) == 0
     check_mission_timeline(log)
@@ -198,11 +212,27 @@ def test_replay_catches_a_changed_output(tmp_path):
     data = log.read_bytes()
     needle = b'"kind": "leave point"'
     assert needle in data
-    tampered = tmp_path / "t.mcap"
+    tampered = tmp_path / "t.mcap"  # a byte changed in the file: the log's CRC finds it first
     tampered.write_bytes(data.replace(needle, b'"kind": "xeave point"', 1))
-    rows, _ = replay(tampered, stage="choose_target")
-    assert any(not r.match for r in rows)
-    assert main(["replay", str(tampered), "--stage", "choose_target"]) == 1
+    assert main(["replay", str(tampered), "--stage", "choose_target"]) == 2
+    # a log written whole (CRCs right) whose recorded output differs from what the stage returns
+    from pipeline.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
+
+    rewritten = tmp_path / "r.mcap"
+    out = MissionLog(rewritten)
+    changed = False
+    for topic, schema, message, at in read_log(log).messages:
+        if not topic.startswith(("/stage/", "/mission/")):
+            continue
+        if topic == "/stage/choose_target/output" and not changed and message["data"]["target"]:
+            message["data"]["target"]["kind"] = "xeave point"
+            changed = True
+        out.write(topic, schema, STAGE_SCHEMA if topic.startswith("/stage/") else MISSION_SCHEMA, message, at)
+    out.close()
+    assert changed
+    rows, _ = replay(rewritten, stage="choose_target")
+    assert sum(not r.match for r in rows) == 1
+    assert main(["replay", str(rewritten), "--stage", "choose_target"]) == 1
 
 
 def test_killed_mission_leaves_a_readable_log(tmp_path):
@@ -337,8 +367,7 @@ def test_a_tour_skips_the_unreachable_destination_visits_the_others_and_comes_ho
     for name in ("north", "east"):
         point = status[name]["point"]
         assert min(math.dist(e, point) for e in ends) <= arrival_tolerance(scenario)
-    flown = sum(shapely.LineString(t).length for t in summary.flown_tracks)  # tracks kept every 0.5 s: chords
-    assert summary.energy_used_j == pytest.approx(scenario.energy_per_m * flown, rel=0.01)
+    assert summary.energy_used_j == pytest.approx(energy_from_tracks(scenario, summary), rel=0.01)
     rows, ending = replay(log)
     assert rows and all(r.match for r in rows) and ending == "the log is complete"
     assert {r.stage for r in rows} >= {"order_tour", "choose_target", "plan", "fly"}
@@ -356,6 +385,5 @@ def test_a_tour_on_a_small_battery_leaves_out_what_cannot_fit_and_still_comes_ho
         if d["status"] == "not attempted":
             assert d["reason"].startswith("energy")
     assert math.dist(summary.position, scenario.start) <= arrival_tolerance(scenario)
-    flown = sum(shapely.LineString(t).length for t in summary.flown_tracks)
-    assert scenario.energy_per_m * flown <= scenario.battery_j * 1.01 and summary.energy_left_j >= 0
+    assert energy_from_tracks(scenario, summary) <= scenario.battery_j * 1.01 and summary.energy_left_j >= 0
     assert_safe_mission(scenario, summary)

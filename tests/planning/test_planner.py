@@ -18,7 +18,7 @@ from planning import (
 )
 from planning.exhaustive import exhaustive_plan
 
-from tests.helpers import assert_safe, brute_force_length, rectangle_worlds
+from tests.helpers import assert_safe, brute_force_length, hard_rectangle_worlds, mitre_oracle_length, rectangle_worlds
 
 
 def close(a, b):
@@ -38,6 +38,37 @@ def test_random_worlds_safe_and_equal_to_brute_force(problem):
         assert_safe(problem, result)
         assert close(result.length_m, expected), (algorithm, result.length_m, expected)
         assert close(result.flight_time_s, result.length_m / problem.speed)
+
+
+def never_longer_than_the_mitre_oracle(problem):
+    """The oracle shares nothing with eq. (13) (module ``tests.helpers``): our path is never
+    longer, and wherever the oracle finds a way, so do we."""
+    oracle = mitre_oracle_length(problem)
+    try:
+        ours = plan(problem, "astar").length_m
+    except NoPathError:
+        ours = math.inf
+    assert ours <= oracle * (1 + 1e-9) + 1e-9, (ours, oracle)
+    return ours, oracle
+
+
+@settings(max_examples=60, deadline=None)
+@given(rectangle_worlds())
+def test_random_worlds_never_longer_than_an_independent_visibility_graph(problem):
+    never_longer_than_the_mitre_oracle(problem)
+
+
+@settings(max_examples=80, deadline=None)
+@given(hard_rectangle_worlds())
+def test_hard_worlds_blocked_touching_2rho_gaps_enclosed(world):
+    kind, problem = world
+    expected = brute_force_length(problem)
+    ours, oracle = never_longer_than_the_mitre_oracle(problem)
+    assert close(ours, expected) or ours == expected == math.inf, (kind, ours, expected)
+    if math.isfinite(ours):
+        assert_safe(problem, plan(problem, "astar"))
+    if kind == "blocked":  # the straight line is not admissible: the way bends
+        assert ours > math.dist(problem.start, problem.goal) * (1 + 1e-9)
 
 
 @pytest.mark.parametrize("n, seed", [(20, s) for s in range(4)] + [(60, s) for s in range(2)])

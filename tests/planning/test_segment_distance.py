@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from planning.segment_distance import (
@@ -25,9 +25,7 @@ def geos(a, b):
 
 @given(segment, segment)
 def test_scalar_matches_geos(a, b):
-    # zero-length segments are not valid GEOS lines; keep them for the cases below
-    if a[:2] == a[2:] or b[:2] == b[2:]:
-        return
+    assume(a[:2] != a[2:] and b[:2] != b[2:])  # zero-length segments: GEOS lines need two points (cases below)
     ref = geos(a, b)
     assert segment_distance(*a, *b) == pytest.approx(ref, abs=1e-9)
     assert segment_distance.py_func(*a, *b) == pytest.approx(ref, abs=1e-9)
