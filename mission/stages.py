@@ -17,7 +17,7 @@ from typing import Callable
 import cv2
 import numpy as np
 
-from mapping.codec import TextEnum
+from mapping.codec import Codec, TextEnum
 from mapping.known_map import KnownMap, merge_view
 from mapping.obstacle_map import ObstacleMap
 from mapping.world import World
@@ -53,7 +53,7 @@ def photo_from_dict(data: dict) -> Photo:
 
 
 @dataclass(frozen=True)
-class CaptureInput:
+class CaptureInput(Codec):
     world: World
     position: tuple[float, float]
     altitude: float
@@ -62,16 +62,6 @@ class CaptureInput:
     pixel_sigma: float
     seed: int
     max_range: float
-
-    def to_dict(self) -> dict:
-        d = asdict(self)
-        d["world"] = self.world.to_dict()
-        return d
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "CaptureInput":
-        return cls(World.from_dict(d["world"]), tuple(d["position"]), d["altitude"], Camera(**d["camera"]),
-                   d["photos"], d["pixel_sigma"], d["seed"], d["max_range"])
 
 
 @dataclass(frozen=True)
@@ -122,16 +112,9 @@ def extract_stage(i: ExtractInput) -> Extraction:
 
 
 @dataclass(frozen=True)
-class MapInput:
+class MapInput(Codec):
     known: KnownMap | None
     extraction: Extraction
-
-    def to_dict(self) -> dict:
-        return {"known": None if self.known is None else self.known.to_dict(), "extraction": self.extraction.to_dict()}
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "MapInput":
-        return cls(None if d["known"] is None else KnownMap.from_dict(d["known"]), Extraction.from_dict(d["extraction"]))
 
 
 def build_map_stage(i: MapInput) -> KnownMap:
@@ -156,16 +139,9 @@ def check_energy_stage(i: EnergyInput) -> EnergyVerdict:
 
 
 @dataclass(frozen=True)
-class ReachableInput:
+class ReachableInput(Codec):
     problem: PlanningProblem
     target: tuple[float, float]
-
-    def to_dict(self) -> dict:
-        return {"problem": self.problem.to_dict(), "target": list(self.target)}
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "ReachableInput":
-        return cls(PlanningProblem.from_dict(d["problem"]), tuple(d["target"]))
 
 
 def reachable_target_stage(i: ReachableInput) -> Target:
@@ -185,18 +161,10 @@ def plan_stage(i: PlanningProblem) -> PlanResult:
 
 
 @dataclass(frozen=True)
-class FlyInput:
+class FlyInput(Codec):
     flight: FlightInput
     obstacles: ObstacleMap  # the ground truth, to measure the UAV's own clearance
     turn_error_m: float | None = None  # fly the turn speed profile with this error budget (m)
-
-    def to_dict(self) -> dict:
-        return {"flight": self.flight.to_dict(), "obstacles": self.obstacles.to_dict(),
-                "turn_error_m": self.turn_error_m}
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "FlyInput":
-        return cls(FlightInput.from_dict(d["flight"]), ObstacleMap.from_dict(d["obstacles"]), d.get("turn_error_m"))
 
 
 def fly_stage(i: FlyInput) -> FlightReport:

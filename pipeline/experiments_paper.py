@@ -30,6 +30,7 @@ from pipeline.parallel import map_runs  # noqa: E402
 from pipeline.plots import save_figure  # noqa: E402
 from planning.apf import APFFailure, APFParams, apf_tuned  # noqa: E402
 from planning.errors import NoPathError  # noqa: E402
+from planning.exact import plan_exact  # noqa: E402
 from planning.grid_search import grid_plan  # noqa: E402
 from planning.planner import plan, warm_up  # noqa: E402
 from planning.tolerance import RHO_RTOL  # noqa: E402
@@ -75,6 +76,11 @@ def run_obstructed(args: tuple[int, int]) -> dict:
         row.update(ours_ok=verified(problem, ours.path), ours_length_m=ours.length_m, ours_s=ours.stats.plan_seconds)
     except NoPathError:
         row.update(ours_ok=False, ours_length_m=None, ours_s=None)
+    try:  # the exact method (planning.exact): complete, and the shortest path keeping rho
+        exact = plan_exact(problem)
+        row.update(exact_ok=verified(problem, exact.path), exact_length_m=exact.length_m, exact_s=exact.plan_seconds)
+    except NoPathError:
+        row.update(exact_ok=False, exact_length_m=None, exact_s=None)
     try:
         apf = apf_tuned(problem, apf_params(problem))
         row.update(apf_outcome="reached" if verified(problem, apf.path) else "collision",
@@ -147,11 +153,22 @@ def fig8(out: Path, rows: list[dict]) -> dict:
               # solvable (the rho-free space connects start and goal) yet no interest-point path:
               # every such world seen so far hinges on a passage barely wider than 2 rho, where
               # no eq. (13) point lies; listed so that anyone can look at them
-              "ours_missed": [[r["n"], r["seed"]] for r in rows if r["solvable"] and not r["ours_ok"]]}
+              "ours_missed": [[r["n"], r["seed"]] for r in rows if r["solvable"] and not r["ours_ok"]],
+              "exact_success_on_solvable": _share([r["exact_ok"] for r in rows if r["solvable"]]),
+              "exact_missed": [[r["n"], r["seed"]] for r in rows if r["solvable"] and not r["exact_ok"]],
+              "exact_found_unsolvable": [[r["n"], r["seed"]] for r in rows if not r["solvable"] and r["exact_ok"]],
+              "exact_shorter_by_m_median": _median([r["ours_length_m"] - r["exact_length_m"] for r in rows
+                                                    if r["ours_ok"] and r["exact_ok"]])}
     write_json(out / "fig8.json", result)
     print(f"fig8: {result['runs']} runs, {result['solvable_runs']} solvable; success on solvable worlds: "
-          f"ours {result['ours_success_on_solvable']:.3f}, APF {result['apf_success_on_solvable']:.3f}")
+          f"ours {result['ours_success_on_solvable']:.3f}, exact {result['exact_success_on_solvable']:.3f}, "
+          f"APF {result['apf_success_on_solvable']:.3f}")
     return result
+
+
+def _median(values) -> float:
+    values = sorted(values)
+    return float(values[len(values) // 2]) if values else float("nan")
 
 
 def _share(flags) -> float:
@@ -247,6 +264,10 @@ def index(out: Path, results: dict) -> None:
         lines.append(f"| 8 | APF's success falls as obstacles grow; ours always reached the target | ours "
                      f"{f8['ours_success_on_solvable']:.3f}, APF {f8['apf_success_on_solvable']:.3f} on "
                      f"{f8['solvable_runs']} solvable worlds | {verdict} |")
+        lines.append(f"| 8, exact method | (beyond the paper) | exact {f8['exact_success_on_solvable']:.3f} on the same "
+                     f"worlds, missed {len(f8['exact_missed'])}; shorter than the interest points by "
+                     f"{f8['exact_shorter_by_m_median']:.2f} m (median) | "
+                     f"{'complete' if not f8['exact_missed'] else 'NO: see exact_missed'} |")
     if f9:
         lines.append(f"| 9 | energy at 80 J/m: 701.2 J (ours) vs 3155.2 J (APF) | {f9['energy_ours_j']:.0f} J vs "
                      f"{f9['energy_apf_j']:.0f} J over {f9['runs']} runs | "

@@ -88,7 +88,8 @@ def run_tour(args: argparse.Namespace, problem, destinations, frame, extra: dict
     n = len(destinations)
     t0 = time.perf_counter()
     with progress(total=n * (n + 1) // 2, desc="legs", unit="plan") as bar:
-        legs = plan_legs(problem, destinations, args.algorithm, progress=lambda done, total: bar.update(1))
+        legs = plan_legs(problem, destinations, args.algorithm, progress=lambda done, total: bar.update(1),
+                         method=args.method)
     t1 = time.perf_counter()
     order = order_legs(legs, args.order, return_home=args.return_home, budget_m=budget_m)
     t2 = time.perf_counter()

@@ -87,10 +87,16 @@ def _reversed(result: PlanResult) -> PlanResult:
     return replace(result, path=tuple(reversed(result.path)))
 
 
-def plan_legs(problem: PlanningProblem, destinations, algorithm: str = "astar", progress=None) -> Legs:
-    """Every leg of the tour planned (``problem`` gives the map, the start, rho and speed).
+def plan_legs(problem: PlanningProblem, destinations, algorithm: str = "astar", progress=None,
+              method: str = "interest-points") -> Legs:
+    """Every leg of the tour planned (``problem`` gives the map, the start, rho and speed), by
+    the paper's interest points (``algorithm`` astar or dijkstra) or the exact method
+    (``planning.exact``). ``progress(done, total)`` is told after each plan (None: silent)."""
+    from planning.exact import plan_exact
 
-    ``progress(done, total)`` is told after each plan (None: silent)."""
+    def one(leg_problem):
+        return plan_exact(leg_problem) if method == "exact" else plan(leg_problem, algorithm)
+
     points = [tuple(problem.start), *(tuple(d.point) for d in destinations)]
     n = len(destinations)
     lengths = np.full((n + 2, n + 2), np.inf)
@@ -102,7 +108,7 @@ def plan_legs(problem: PlanningProblem, destinations, algorithm: str = "astar", 
         nonlocal done, planned
         planned += 1
         try:
-            r = plan(replace(problem, start=points[a], goal=points[b]), algorithm)
+            r = one(replace(problem, start=points[a], goal=points[b]))
             lengths[a, b] = lengths[b, a] = r.length_m
             paths[(a, b)], paths[(b, a)] = r, _reversed(r)
         except NoPathError:
@@ -153,13 +159,13 @@ def assemble(destinations, legs: Legs, order: TourOrder, return_home: bool) -> T
 
 
 def plan_tour(problem: PlanningProblem, destinations, *, order: str = "best", return_home: bool = False,
-              budget_m: float | None = None, algorithm: str = "astar") -> TourPlan:
+              budget_m: float | None = None, algorithm: str = "astar", method: str = "interest-points") -> TourPlan:
     """The tour over ``destinations`` from ``problem.start``: planned legs, then the order.
 
     Raises GoalTooCloseError / OutsideBoundaryError naming the destination (index and name).
     """
     check_endpoints(problem)
     check_destinations_clear(problem, destinations)
-    legs = plan_legs(problem, destinations, algorithm)
+    legs = plan_legs(problem, destinations, algorithm, method=method)
     return assemble(destinations, legs, order_legs(legs, order, return_home=return_home, budget_m=budget_m),
                     return_home)

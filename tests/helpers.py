@@ -195,3 +195,47 @@ def hard_rectangle_worlds(draw, size: float = 300.0):
         line = shapely.LineString([start, goal])
         assume(any(shapely.Polygon(r.corners()).distance(line) < rho for r in rects))
     return kind, PlanningProblem(m, start, goal, rho, 7.0)
+
+
+def polygon_visibility_length(problem: PlanningProblem, forbidden, inner_box) -> float:
+    """Shortest path length (m) from start to goal whose interior never enters ``forbidden``'s
+    interior and stays in ``inner_box`` (if any): GEOS relate on every vertex pair, networkx."""
+    pts = [tuple(problem.start), tuple(problem.goal)]
+    geoms = list(getattr(forbidden, "geoms", [forbidden])) if forbidden is not None and not forbidden.is_empty else []
+    for g in geoms:
+        for ring in [g.exterior, *g.interiors]:
+            pts += [tuple(c) for c in list(ring.coords)[:-1]]
+    if inner_box is not None:
+        pts += [tuple(c) for c in list(inner_box.exterior.coords)[:-1]]
+    i, j = np.triu_indices(len(pts), 1)
+    p = np.asarray(pts)
+    lines = shapely.linestrings(np.stack([p[i], p[j]], axis=1))
+    ok = np.ones(len(lines), dtype=bool)
+    if geoms:
+        ok &= ~shapely.relate_pattern(lines, forbidden, "T********")
+    if inner_box is not None:
+        ok &= shapely.covers(inner_box.buffer(1e-9), lines)
+    graph = nx.Graph()
+    graph.add_nodes_from(range(len(pts)))
+    for a, b, line in zip(i[ok], j[ok], lines[ok]):
+        graph.add_edge(int(a), int(b), weight=line.length)
+    try:
+        return nx.dijkstra_path_length(graph, 0, 1)
+    except nx.NetworkXNoPath:
+        return math.inf
+
+
+def exact_bracket(problem: PlanningProblem, quad_segs: int = 16) -> tuple[float, float]:
+    """Lower and upper bounds (m) of the true shortest rho-keeping path, by exact polygon
+    visibility graphs round each obstacle grown by rho as GEOS polygons: inscribed (vertices on
+    the arcs, chords inside: less is forbidden, a lower bound) and circumscribed (radius
+    rho / cos(pi / (4 quad_segs)), chords outside the discs: more is forbidden, an upper bound).
+    Independent of ``planning.exact``."""
+    m = problem.obstacle_map
+    shapes = list(m.obstacle_geometries())
+    box = None if m.boundary is None else shapely.Polygon(m.boundary)
+    inner_box = None if box is None else box.buffer(-problem.rho, join_style="mitre")
+    grow_out = problem.rho / math.cos(math.pi / (4 * quad_segs))
+    low = shapely.union_all([s.buffer(problem.rho * (1 - 1e-9), quad_segs=quad_segs) for s in shapes]) if shapes else None
+    high = shapely.union_all([s.buffer(grow_out * (1 + 1e-9), quad_segs=quad_segs) for s in shapes]) if shapes else None
+    return polygon_visibility_length(problem, low, inner_box), polygon_visibility_length(problem, high, inner_box)

@@ -37,6 +37,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a tour must fit this energy with the way home (else the most destinations that fit)")
     parser.add_argument("--energy-per-m", type=float, default=80.0, metavar="J",
                         help="energy per metre flown for --battery-j (default 80 J/m, the paper's)")
+    parser.add_argument("--method", choices=("interest-points", "exact"), default="interest-points",
+                        help="interest-points (default: the paper's vertex set, eq. 13) or exact (the shortest "
+                             "path keeping rho: tangents and arcs round the corners, through any passage >= 2 rho)")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
     parser.add_argument("--plot", metavar="FILE.png", help="write a plot of the map and the path")
     parser.add_argument("--altitude", type=float, default=15.0, metavar="M",
@@ -132,6 +135,8 @@ def run(args: argparse.Namespace) -> int:
         from pipeline.tour_report import run_tour
 
         return run_tour(args, problem, destinations, frame, extra, summary)
+    if args.method == "exact":
+        return run_exact(args, problem, frame, extra, summary)
     try:
         result = plan(problem, args.algorithm)
     except StartTooCloseError as e:
@@ -168,4 +173,40 @@ def run(args: argparse.Namespace) -> int:
               f"{s.expansions} expansions, {s.edges_tested} edges tested, {s.edges_pruned} pruned, "
               f"{s.plan_seconds * 1e3:.2f} ms ({result.algorithm})")
         wrote(args.plot, *exported)
+    return 0
+
+
+def run_exact(args: argparse.Namespace, problem, frame, extra: dict, summary) -> int:
+    """``--method exact``: the shortest rho-keeping path (arcs, and the circumscribed polyline flown)."""
+    from planning.exact import plan_exact
+
+    try:
+        result = plan_exact(problem)
+    except StartTooCloseError as e:
+        if args.geojson and e.obstacle == "boundary":
+            raise PlanningError(f"{e}; the boundary is the footprints' bounding box: widen it with --pad M") from None
+        raise
+    exported = write_exports(args, problem.rho, problem.speed, result.path, frame)
+    name = args.geojson or args.world
+    if args.plot:
+        from pipeline.plots import plot_plan
+
+        plot_plan(args.plot, problem.obstacle_map, problem.start, problem.goal, problem.rho, path=result.path,
+                  title=f"{name}: exact, {result.length_m:.2f} m ({len(result.arcs)} arcs), min clearance "
+                        f"{result.min_clearance_m:.3f} m (rho = {problem.rho:g} m)")
+    if args.json:
+        out = result.to_dict()
+        if frame is not None:
+            out["path_lonlat"] = [list(frame.lonlat(p)) for p in result.path]
+        out.update(extra)
+        print(json.dumps(out))
+        return 0
+    if summary:
+        print(f"map: {summary}")
+    print(f"exact path: {result.length_m:.2f} m of segments and {len(result.arcs)} arcs; flown as a polyline of "
+          f"{len(result.path)} waypoints, {result.polyline_length_m:.2f} m (outside each arc by <= "
+          f"{result.chord_error_m:g} m), {result.flight_time_s:.1f} s at {result.speed:g} m/s")
+    print(f"min clearance: {result.min_clearance_m:.6f} m (rho = {result.rho:g} m)")
+    print(f"work: {result.nodes} nodes, {result.edges} edges, {result.plan_seconds * 1e3:.2f} ms (exact)")
+    wrote(args.plot, *exported)
     return 0

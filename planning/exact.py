@@ -1,0 +1,376 @@
+"""The exact method: the shortest path that keeps rho, through any passage at least 2 rho wide.
+
+Beyond the paper's vertex set (eq. 13), which can miss a passage a little wider than 2 rho and
+turns at points rho*sqrt(2) from the corners: the shortest path with clearance >= rho among
+polygons is made of straight segments tangent to the rho-discs round the obstacles' convex
+corners, joined by arcs of those discs (the reduced visibility graph of discs, e.g. Liu and
+Arimoto 1992; de Berg et al., *Computational Geometry*, ch. 15, for polygons). Here:
+
+- a disc of radius rho at every convex corner (an obstacle's angle < 180 degrees there; a
+  reflex corner, a courtyard's inner corner included, is never wrapped by a shortest path);
+- nodes: the tangent points of every bitangent of two discs (outer and inner), of the lines
+  from start and goal to each disc, each with the sense (counter-clockwise or clockwise) in
+  which a path touching there goes round its disc;
+- edges: a tangent segment kept when it keeps rho from every side (``planning.tolerance``) and
+  stays rho inside the boundary; on each disc, arcs between neighbouring tangent points of the
+  same sense, kept when every point of the arc keeps rho from every side (checked every
+  ``ARC_CHECK_DEG`` and at the ends);
+- Dijkstra on length (time at constant speed is proportional).
+
+The result gives the arcs (centre, radius, angles, sense) and a polyline whose vertices lie on
+tangents *outside* each arc (the circumscribed polygon: chords would cut inside the disc);
+its bulge outside the arc is at most ``CHORD_ERROR_M``, and its clearance is measured exactly
+on the polyline (``min_clearance_m``). Cost: O(C^2) candidate segments for C convex corners,
+each tested against every side (chunked); meant for worlds of up to a few hundred corners.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from mapping.world_file import PlanningProblem
+from planning.errors import NoPathError
+from planning.planner import check_endpoints
+from planning.segment_distance import min_distance_to_segments, point_segment_distances, segment_distances
+from planning.tolerance import clearance_floor
+
+ARC_CHECK_DEG = 1.0  # arcs are checked at least this often (and at both ends)
+CHORD_ERROR_M = 0.01  # the circumscribed polyline leaves an arc by at most this much
+CHUNK = 2048  # candidate segments tested against all sides at a time
+
+
+@dataclass(frozen=True)
+class Arc:
+    """A piece of the path on the rho-disc round a corner: from ``start_deg`` to ``end_deg``
+    (degrees, counter-clockwise from east) in the sense ``ccw``."""
+
+    center: tuple[float, float]
+    radius: float
+    start_deg: float
+    end_deg: float
+    ccw: bool
+
+    @property
+    def sweep_rad(self) -> float:
+        d = math.radians(self.end_deg - self.start_deg)
+        return d % (2 * math.pi) if self.ccw else (-d) % (2 * math.pi)
+
+    @property
+    def length_m(self) -> float:
+        return self.radius * self.sweep_rad
+
+    def to_dict(self) -> dict:
+        return {"center": list(self.center), "radius": self.radius, "start_deg": self.start_deg,
+                "end_deg": self.end_deg, "ccw": self.ccw, "length_m": self.length_m}
+
+
+@dataclass(frozen=True)
+class ExactResult:
+    """The exact shortest path: its pieces, the flyable polyline and their lengths (m)."""
+
+    pieces: tuple  # ("segment", (x0, y0), (x1, y1)) or ("arc", Arc), in order
+    path: tuple[tuple[float, float], ...]  # the circumscribed polyline
+    length_m: float  # of segments and arcs: the true optimum's length
+    polyline_length_m: float
+    chord_error_m: float
+    min_clearance_m: float  # of the polyline, to every side
+    rho: float
+    speed: float
+    nodes: int
+    edges: int
+    plan_seconds: float | None
+
+    @property
+    def flight_time_s(self) -> float:
+        """At constant speed along the flown polyline (s)."""
+        return self.polyline_length_m / self.speed
+
+    @property
+    def arcs(self) -> list[Arc]:
+        return [p[1] for p in self.pieces if p[0] == "arc"]
+
+    def to_dict(self) -> dict:
+        return {"method": "exact", "path": [list(p) for p in self.path], "length_m": self.length_m,
+                "polyline_length_m": self.polyline_length_m, "flight_time_s": self.flight_time_s,
+                "chord_error_m": self.chord_error_m, "min_clearance_m": self.min_clearance_m, "rho": self.rho,
+                "speed": self.speed, "arcs": [a.to_dict() for a in self.arcs], "nodes": self.nodes,
+                "edges": self.edges, "plan_seconds": self.plan_seconds}
+
+
+def convex_corners(problem: PlanningProblem) -> np.ndarray:
+    """(C, 2) corners where an obstacle's angle is below 180 degrees and that lie outside
+    every other obstacle (a corner buried in another obstacle is never touched)."""
+    m = problem.obstacle_map
+    rings = [r.corners() for r in m.rectangles]
+    for poly in m.polygons:
+        rings.append(np.asarray(poly.exterior, dtype=float))
+        rings += [np.asarray(h, dtype=float) for h in poly.holes]
+    out = []
+    for ring in rings:
+        ring = np.asarray(ring, dtype=float)
+        prev, nxt = np.roll(ring, 1, axis=0), np.roll(ring, -1, axis=0)
+        a = ring - prev
+        b = nxt - ring
+        a /= np.linalg.norm(a, axis=1, keepdims=True)
+        b /= np.linalg.norm(b, axis=1, keepdims=True)
+        away = (-b + a)  # from the corner, away from both neighbours
+        ok = np.linalg.norm(away, axis=1) > 1e-12
+        probe = ring + 1e-6 * np.where(ok[:, None], away / np.maximum(np.linalg.norm(away, axis=1, keepdims=True),
+                                                                     1e-300), 0.0)
+        convex = ok & ~m.inside_any_obstacle(probe)
+        out.append(ring[convex])
+    if not out:
+        return np.zeros((0, 2))
+    corners = np.vstack(out)
+    if len(corners) == 0:
+        return corners
+    corners = np.unique(np.round(corners, 9), axis=0)
+    # a corner exactly on another obstacle's side is kept (the probe said outside); inside: dropped
+    return corners
+
+
+def _tangents_from_point(p: np.ndarray, centres: np.ndarray, r: float):
+    """Tangent points from p to each disc: (K*2, 2) points, disc index, sense (+1 ccw / -1 cw)."""
+    d = centres - p
+    dist = np.hypot(d[:, 0], d[:, 1])
+    ok = dist >= r * (1 - 1e-12)
+    base = np.arctan2(p[1] - centres[:, 1], p[0] - centres[:, 0])  # from each centre toward p
+    alpha = np.arccos(np.clip(r / np.maximum(dist, r), -1.0, 1.0))
+    pts, disc, sense = [], [], []
+    for sgn in (1.0, -1.0):
+        ang = base + sgn * alpha
+        t = centres + r * np.column_stack([np.cos(ang), np.sin(ang)])
+        u = t - p  # travel from p to t
+        n = t - centres
+        s = np.sign(n[:, 0] * u[:, 1] - n[:, 1] * u[:, 0])
+        s[s == 0] = sgn
+        pts.append(t[ok])
+        disc.append(np.flatnonzero(ok))
+        sense.append(s[ok])
+    return np.vstack(pts), np.concatenate(disc), np.concatenate(sense)
+
+
+def _bitangents(centres: np.ndarray, r: float):
+    """Every bitangent of every pair of discs: (M, 4) segments (travel from the first disc to
+    the second), the two discs and the senses at both ends."""
+    n = len(centres)
+    i, j = np.triu_indices(n, 1)
+    c1, c2 = centres[i], centres[j]
+    d = c2 - c1
+    dist = np.hypot(d[:, 0], d[:, 1])
+    keep = dist > 1e-9
+    i, j, c1, c2, d, dist = i[keep], j[keep], c1[keep], c2[keep], d[keep], dist[keep]
+    u = d / dist[:, None]
+    nrm = np.column_stack([-u[:, 1], u[:, 0]])
+    segs, a, b = [], [], []
+    for sgn in (1.0, -1.0):  # outer: both tangent points offset the same way
+        segs.append(np.hstack([c1 + sgn * r * nrm, c2 + sgn * r * nrm]))
+        a.append(i)
+        b.append(j)
+    inner = dist >= 2 * r
+    if inner.any():  # inner: through the midpoint, tangent points symmetric about it
+        ci, cj, di = c1[inner], c2[inner], dist[inner]
+        mid = (ci + cj) / 2
+        base = np.arctan2(mid[:, 1] - ci[:, 1], mid[:, 0] - ci[:, 0])
+        alpha = np.arccos(np.clip(r / (di / 2), -1.0, 1.0))
+        for sgn in (1.0, -1.0):
+            ang = base + sgn * alpha
+            t1 = ci + r * np.column_stack([np.cos(ang), np.sin(ang)])
+            segs.append(np.hstack([t1, 2 * mid - t1]))
+            a.append(i[inner])
+            b.append(j[inner])
+    segs = np.vstack(segs)
+    a, b = np.concatenate(a), np.concatenate(b)
+    travel = segs[:, 2:] - segs[:, :2]
+    n1, n2 = segs[:, :2] - centres[a], segs[:, 2:] - centres[b]
+    s1 = np.sign(n1[:, 0] * travel[:, 1] - n1[:, 1] * travel[:, 0])
+    s2 = np.sign(n2[:, 0] * travel[:, 1] - n2[:, 1] * travel[:, 0])
+    return segs, a, b, s1, s2
+
+
+def _clear_segments(segs: np.ndarray, sides: np.ndarray, floor_d: float) -> np.ndarray:
+    """Which candidate segments keep ``floor_d`` from every side (in chunks)."""
+    ok = np.ones(len(segs), dtype=bool)
+    if len(sides) == 0 or len(segs) == 0:
+        return ok
+    for k in range(0, len(segs), CHUNK):
+        ok[k:k + CHUNK] = segment_distances(segs[k:k + CHUNK], sides).min(axis=1) >= floor_d
+    return ok
+
+
+def _arc_clear(centre, r, a0: float, sweep: float, ccw: bool, sides, floor_d: float) -> bool:
+    steps = max(2, int(math.ceil(math.degrees(sweep) / ARC_CHECK_DEG)) + 1)
+    ang = a0 + (1 if ccw else -1) * np.linspace(0.0, sweep, steps)
+    pts = np.column_stack([centre[0] + r * np.cos(ang), centre[1] + r * np.sin(ang)])
+    return len(sides) == 0 or bool(point_segment_distances(pts, sides).min() >= floor_d)
+
+
+def circumscribed(arc: Arc, chord_error_m: float = CHORD_ERROR_M) -> list[tuple[float, float]]:
+    """The vertices, strictly between the arc's ends, of a polyline tangent to the arc at
+    evenly spaced points (so it never enters the disc), leaving the arc by <= ``chord_error_m``."""
+    sweep = arc.sweep_rad
+    if sweep <= 1e-12:
+        return []
+    step_max = 2 * math.acos(arc.radius / (arc.radius + chord_error_m))
+    k = max(1, int(math.ceil(sweep / step_max)))
+    step = sweep / k
+    sense = 1.0 if arc.ccw else -1.0
+    a0 = math.radians(arc.start_deg)
+    out_r = arc.radius / math.cos(step / 2)
+    cx, cy = arc.center
+    return [(cx + out_r * math.cos(a0 + sense * (i + 0.5) * step), cy + out_r * math.sin(a0 + sense * (i + 0.5) * step))
+            for i in range(k)]
+
+
+def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
+    """The shortest path from start to goal that keeps rho from every obstacle side.
+
+    Raises
+    ------
+    StartTooCloseError, GoalTooCloseError, OutsideBoundaryError
+        As for ``planning.plan``.
+    NoPathError
+        The rho-free space does not join start and goal (every way narrower than 2 rho).
+    """
+    t0 = time.perf_counter() if timed else None
+    check_endpoints(problem)
+    r = float(problem.rho)
+    floor_d = clearance_floor(r)
+    m = problem.obstacle_map
+    sides = np.ascontiguousarray(m.segments(), dtype=float)
+    centres = convex_corners(problem)
+    start, goal = np.asarray(problem.start, float), np.asarray(problem.goal, float)
+
+    # candidate pieces: start-goal, start/goal tangents, bitangents
+    segs, ends = [np.hstack([start, goal])[None, :]], [(("S", 0), ("G", 0))]
+    tp, td, ts = _tangents_from_point(start, centres, r) if len(centres) else (np.zeros((0, 2)),) * 3
+    segs.append(np.hstack([np.repeat(start[None], len(tp), 0), tp]))
+    ends += [(("S", 0), ("D", int(k), float(s), tuple(p))) for p, k, s in zip(tp, td, ts)]
+    tp, td, ts = _tangents_from_point(goal, centres, r) if len(centres) else (np.zeros((0, 2)),) * 3
+    segs.append(np.hstack([tp, np.repeat(goal[None], len(tp), 0)]))
+    # from a disc to the goal: the sense is the reverse of the goal's view of it
+    ends += [(("D", int(k), float(-s), tuple(p)), ("G", 0)) for p, k, s in zip(tp, td, ts)]
+    if len(centres) > 1:
+        bt, a, b, s1, s2 = _bitangents(centres, r)
+        segs.append(bt)
+        ends += [(("D", int(i), float(x), tuple(bt[k, :2])), ("D", int(j), float(y), tuple(bt[k, 2:])))
+                 for k, (i, j, x, y) in enumerate(zip(a, b, s1, s2))]
+    segs = np.vstack(segs)
+    ok = _clear_segments(segs, sides, floor_d)
+    if m.boundary is not None:
+        pts = np.vstack([segs[:, :2], segs[:, 2:]])
+        inside = m.inside_boundary(pts)
+        ok &= inside[: len(segs)] & inside[len(segs):]
+
+    # nodes: start, goal, and (disc, sense, point); edges both ways with the sense reversed
+    ids: dict = {("S", 0): 0, ("G", 0): 1}
+    where: list = [tuple(start), tuple(goal)]
+    adj: list[list] = [[], []]
+
+    def node(key):
+        if key[0] != "D":
+            return ids[key]
+        k = (key[0], key[1], key[2], (round(key[3][0], 9), round(key[3][1], 9)))
+        if k not in ids:
+            ids[k] = len(where)
+            where.append(key[3])
+            adj.append([])
+        return ids[k]
+
+    def flip(key):
+        return key if key[0] != "D" else (key[0], key[1], -key[2], key[3])
+
+    edges = 0
+    for keep, (u, v), seg in zip(ok, ends, segs):
+        if not keep:
+            continue
+        length = float(math.hypot(seg[2] - seg[0], seg[3] - seg[1]))
+        a_id, b_id = node(u), node(v)
+        adj[a_id].append((b_id, length, None))
+        ra, rb = node(flip(v)), node(flip(u))  # the way back: the senses reverse
+        adj[ra].append((rb, length, None))
+        edges += 2
+
+    # arcs: on each disc, neighbouring points of one sense, in that sense
+    by_disc: dict = {}
+    for key, i in ids.items():
+        if key[0] == "D":
+            by_disc.setdefault((key[1], key[2]), []).append(i)
+    for (disc, sense), members in by_disc.items():
+        c = centres[disc]
+        ang = np.array([math.atan2(where[i][1] - c[1], where[i][0] - c[0]) for i in members])
+        order = np.argsort(ang) if sense > 0 else np.argsort(-ang)
+        ring = [members[k] for k in order]
+        angs = [float(ang[k]) for k in order]
+        for k in range(len(ring) if len(ring) > 1 else 0):
+            i, j = ring[k], ring[(k + 1) % len(ring)]
+            sweep = (angs[(k + 1) % len(ring)] - angs[k]) * sense % (2 * math.pi)
+            if sweep <= 1e-12 or not _arc_clear(c, r, angs[k], sweep, sense > 0, sides, floor_d):
+                continue
+            adj[i].append((j, r * sweep, (disc, angs[k], sweep, sense > 0)))
+            edges += 1
+
+    # Dijkstra on length
+    dist = [math.inf] * len(where)
+    prev: list = [None] * len(where)
+    dist[0] = 0.0
+    heap = [(0.0, 0)]
+    while heap:
+        d, u = heapq.heappop(heap)
+        if d > dist[u]:
+            continue
+        if u == 1:
+            break
+        for v, w, arc in adj[u]:
+            if d + w < dist[v]:
+                dist[v], prev[v] = d + w, (u, arc)
+                heapq.heappush(heap, (d + w, v))
+    if not math.isfinite(dist[1]):
+        raise NoPathError(problem.start, problem.goal, r, sum(math.isfinite(x) for x in dist), len(where))
+
+    steps = []
+    v = 1
+    while v != 0:
+        u, arc = prev[v]
+        steps.append((u, v, arc))
+        v = u
+    steps.reverse()
+    pieces: list = []
+    for u, v, arc in steps:
+        if arc is None:
+            pieces.append(("segment", where[u], where[v]))
+            continue
+        disc, a0, sweep, ccw = arc
+        c = (float(centres[disc][0]), float(centres[disc][1]))
+        if pieces and pieces[-1][0] == "arc" and pieces[-1][1].center == c and pieces[-1][1].ccw == ccw:
+            last = pieces[-1][1]
+            end = last.end_deg + math.degrees(sweep if ccw else -sweep)
+            pieces[-1] = ("arc", Arc(c, r, last.start_deg, end, ccw))
+        else:
+            pieces.append(("arc", Arc(c, r, math.degrees(a0), math.degrees(a0 + (sweep if ccw else -sweep)), ccw)))
+    error = CHORD_ERROR_M
+    for _ in range(4):  # the polyline bulges outside the arcs: check it, finer if it must be
+        path = [tuple(start)]
+        for p in pieces:
+            if p[0] == "arc":
+                path.extend(circumscribed(p[1], error))
+            else:
+                path.append(tuple(p[2]))
+        path[-1] = tuple(goal)
+        legs = np.array([[*a, *b] for a, b in zip(path, path[1:])])
+        clearance = min_distance_to_segments(legs, sides) if len(legs) else math.inf
+        if clearance >= floor_d:
+            break
+        error /= 10
+    else:
+        raise NoPathError(problem.start, problem.goal, r, 0, len(where))
+    poly_len = float(np.hypot(legs[:, 2] - legs[:, 0], legs[:, 3] - legs[:, 1]).sum()) if len(legs) else 0.0
+    true_len = sum(math.dist(p[1], p[2]) if p[0] == "segment" else p[1].length_m for p in pieces)
+    return ExactResult(tuple(pieces), tuple(path), float(true_len), poly_len, error, float(clearance), r,
+                       float(problem.speed), len(where), edges,
+                       time.perf_counter() - t0 if timed else None)

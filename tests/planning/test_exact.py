@@ -1,0 +1,111 @@
+"""The exact method: complete through passages of 2 rho, the shortest rho-keeping path (arcs),
+bracketed by independent polygon visibility graphs, never longer than the paper's."""
+
+import math
+
+import pytest
+import shapely
+from hypothesis import given, settings
+
+from mapping import ObstacleMap, PlanningProblem, Rectangle
+from mapping.obstacle_map import box_ring
+from planning import NoPathError, plan
+from planning.exact import CHORD_ERROR_M, circumscribed, plan_exact
+from planning.tolerance import RHO_RTOL
+from tests.helpers import exact_bracket, hard_rectangle_worlds, rectangle_worlds, shapely_clearance
+
+
+def check_polyline(problem, result):
+    """The flown polyline: from start to goal, rho from everything by GEOS, close to the arcs."""
+    assert result.path[0] == tuple(problem.start) and result.path[-1] == tuple(problem.goal)
+    assert shapely_clearance(problem, result.path) >= problem.rho * (1 - RHO_RTOL) - 1e-9
+    line = shapely.LineString(result.path)
+    assert result.polyline_length_m == pytest.approx(line.length, rel=1e-12)
+    # tangent polygons round an arc are longer by about 2/3 of chord error / radius of the arc (less than 1 x)
+    spare = sum(a.length_m * result.chord_error_m / a.radius for a in result.arcs)
+    assert result.length_m - 1e-9 <= result.polyline_length_m <= result.length_m + spare + 1e-9
+
+
+def test_an_l_turn_wraps_the_corner_at_rho_and_equals_the_closed_form():
+    rho = 10.0
+    block = Rectangle((-150.0, 150.0), 300.0, 300.0)  # x in [-300, 0], y in [0, 300]: the corner at the origin
+    problem = PlanningProblem(ObstacleMap((block,)), (-100.0, -rho), (rho, 100.0), rho)
+    result = plan_exact(problem)
+    assert result.length_m == pytest.approx(100.0 + math.pi / 2 * rho + 100.0, rel=1e-12)
+    (arc,) = result.arcs
+    assert arc.center == (0.0, 0.0) and arc.radius == rho and arc.sweep_rad == pytest.approx(math.pi / 2)
+    paper = plan(problem, "astar").length_m  # turns at the mitre corner (rho, -rho)
+    assert paper - result.length_m == pytest.approx(rho * (2 * math.tan(math.pi / 4) - math.pi / 2), rel=1e-9)
+    check_polyline(problem, result)
+
+
+def test_one_box_in_the_way_equals_the_closed_form():
+    rho = 10.0
+    problem = PlanningProblem(ObstacleMap((Rectangle((50.0, 0.0), 20.0, 20.0),)), (0.0, 0.0), (100.0, 0.0), rho)
+    tangent = math.sqrt(40.0 ** 2 + 10.0 ** 2 - rho ** 2)  # from the start to the disc round (40, 10)
+    turn = math.pi / 2 + math.atan2(10.0, 40.0) - math.acos(rho / math.hypot(40.0, 10.0))  # tangent point to the top
+    assert plan_exact(problem).length_m == pytest.approx(2 * tangent + 20.0 + 2 * rho * turn, rel=1e-12)
+
+
+CLOSED = box_ring(-50.0, -400.0, 250.0, 400.0)  # the walls run past it: the gap is the only way
+
+
+@pytest.mark.parametrize("spare", [0.01, 1e-6])
+def test_a_bent_passage_2_rho_plus_a_hair_wide_is_passed(spare):
+    """A thin wall across the way with one gap of 2 rho + ``spare``: two corners facing each
+    other, start and goal off its axis, so the way bends through it."""
+    rho = 10.0
+    half = rho + spare / 2
+    wall = (Rectangle((100.0, half + 250.0), 1.0, 500.0), Rectangle((100.0, -half - 250.0), 1.0, 500.0))
+    problem = PlanningProblem(ObstacleMap(wall, (), CLOSED), (0.0, 80.0), (200.0, -80.0), rho)
+    result = plan_exact(problem)
+    check_polyline(problem, result)
+    crossing = shapely.LineString(result.path).intersection(shapely.LineString([(100, -50), (100, 50)]))
+    assert abs(crossing.y) <= spare / 2 + 1e-6  # through the middle of the gap, rho from both corners
+
+
+def test_a_passage_narrower_than_2_rho_is_refused():
+    rho = 10.0
+    wall = (Rectangle((100.0, 9.9 + 250.0), 1.0, 500.0), Rectangle((100.0, -9.9 - 250.0), 1.0, 500.0))
+    with pytest.raises(NoPathError):
+        plan_exact(PlanningProblem(ObstacleMap(wall, (), CLOSED), (0.0, 80.0), (200.0, -80.0), rho))
+
+
+def test_the_circumscribed_polyline_stays_outside_the_arc_within_the_chord_error():
+    from planning.exact import Arc
+
+    arc = Arc((3.0, 4.0), 10.0, 10.0, 130.0, True)
+    pts = circumscribed(arc)
+    d = [math.dist(p, arc.center) for p in pts]
+    assert min(d) >= 10.0 and max(d) <= 10.0 + CHORD_ERROR_M
+    poly = shapely.LineString([(3 + 10 * math.cos(math.radians(10)), 4 + 10 * math.sin(math.radians(10))), *pts,
+                               (3 + 10 * math.cos(math.radians(130)), 4 + 10 * math.sin(math.radians(130)))])
+    assert poly.distance(shapely.Point(arc.center)) >= 10.0 * (1 - 1e-12)  # every point of it, not only vertices
+
+
+def compare_with_the_paper_and_the_bracket(problem):
+    try:
+        paper = plan(problem, "astar").length_m
+    except NoPathError:
+        paper = math.inf
+    low, high = exact_bracket(problem)
+    try:
+        result = plan_exact(problem)
+    except NoPathError:
+        assert paper == math.inf and low == math.inf  # complete: only where no way exists at all
+        return
+    check_polyline(problem, result)
+    assert result.length_m <= paper * (1 + 1e-9) + 1e-9  # never longer than the paper's
+    assert low * (1 - 1e-9) - 1e-9 <= result.length_m <= high * (1 + 1e-9) + 1e-9  # the true optimum's bracket
+
+
+@settings(max_examples=25, deadline=None)
+@given(rectangle_worlds(max_rectangles=3))
+def test_random_worlds_within_the_bracket_and_never_longer(problem):
+    compare_with_the_paper_and_the_bracket(problem)
+
+
+@settings(max_examples=25, deadline=None)
+@given(hard_rectangle_worlds())
+def test_hard_worlds_within_the_bracket_and_never_longer(world):
+    compare_with_the_paper_and_the_bracket(world[1])
