@@ -15,7 +15,8 @@ Arimoto 1992; de Berg et al., *Computational Geometry*, ch. 15, for polygons). H
   stays rho inside the boundary; on each disc, arcs between neighbouring tangent points of the
   same sense, kept when every point of the arc keeps rho from every side (checked every
   ``ARC_CHECK_DEG`` and at the ends);
-- Dijkstra on length (time at constant speed is proportional).
+- A* on length (time at constant speed is proportional), the straight distance to the goal its
+  heuristic; an arc is checked only when the search first would use it.
 
 The result gives the arcs (centre, radius, angles, sense) and a polyline whose vertices lie on
 tangents *outside* each arc (the circumscribed polygon: chords would cut inside the disc);
@@ -32,16 +33,18 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from mapping.world_file import PlanningProblem
+from planning.admissible_edges import edge_blocked
+from planning.spatial_grid import CellIndex, GridGeometry
 from planning.errors import NoPathError
 from planning.planner import check_endpoints
-from planning.segment_distance import min_distance_to_segments, point_segment_distances, segment_distances
+from planning.segment_distance import min_distance_to_segments, point_segment_distances
 from planning.tolerance import clearance_floor
 
 ARC_CHECK_DEG = 1.0  # arcs are checked at least this often (and at both ends)
 CHORD_ERROR_M = 0.01  # the circumscribed polyline leaves an arc by at most this much
-CHUNK = 2048  # candidate segments tested against all sides at a time
 
 
 @dataclass(frozen=True)
@@ -193,14 +196,29 @@ def _bitangents(centres: np.ndarray, r: float):
     return segs, a, b, s1, s2
 
 
-def _clear_segments(segs: np.ndarray, sides: np.ndarray, floor_d: float) -> np.ndarray:
-    """Which candidate segments keep ``floor_d`` from every side (in chunks)."""
-    ok = np.ones(len(segs), dtype=bool)
+@njit(cache=True)
+def _blocked_each(cands, sides, x0, y0, cell, nx, ny, start, items, floor_d):
+    """eq. (9) for every candidate segment, over the sides the uniform grid puts near it."""
+    out = np.zeros(cands.shape[0], np.bool_)
+    stamp = np.zeros(sides.shape[0], np.int64)
+    for k in range(cands.shape[0]):
+        out[k] = edge_blocked(cands[k, 0], cands[k, 1], cands[k, 2], cands[k, 3], sides, x0, y0, cell, nx, ny,
+                              start, items, floor_d, stamp, k + 1)
+    return out
+
+
+def _clear_segments(segs: np.ndarray, sides: np.ndarray, floor_d: float, rho: float) -> np.ndarray:
+    """Which candidate segments keep ``floor_d`` from every side: the planner's own eq. (9)
+    kernel over a uniform grid of the sides (``planning.spatial_grid``), so a segment meets
+    only the sides near it."""
     if len(sides) == 0 or len(segs) == 0:
-        return ok
-    for k in range(0, len(segs), CHUNK):
-        ok[k:k + CHUNK] = segment_distances(segs[k:k + CHUNK], sides).min(axis=1) >= floor_d
-    return ok
+        return np.ones(len(segs), dtype=bool)
+    xs = np.concatenate([sides[:, [0, 2]].ravel(), segs[:, [0, 2]].ravel()])
+    ys = np.concatenate([sides[:, [1, 3]].ravel(), segs[:, [1, 3]].ravel()])
+    g = GridGeometry.covering(xs.min() - 2 * rho, ys.min() - 2 * rho, xs.max() + 2 * rho, ys.max() + 2 * rho, len(sides))
+    index = CellIndex.of_segments(g, sides, rho * (1 + 1e-6) + 1e-9 * g.cell)
+    return ~_blocked_each(np.ascontiguousarray(segs), sides, g.x0, g.y0, g.cell, g.nx, g.ny, index.start,
+                          index.items, floor_d)
 
 
 def _arc_clear(centre, r, a0: float, sweep: float, ccw: bool, sides, floor_d: float) -> bool:
@@ -261,7 +279,7 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
         ends += [(("D", int(i), float(x), tuple(bt[k, :2])), ("D", int(j), float(y), tuple(bt[k, 2:])))
                  for k, (i, j, x, y) in enumerate(zip(a, b, s1, s2))]
     segs = np.vstack(segs)
-    ok = _clear_segments(segs, sides, floor_d)
+    ok = _clear_segments(segs, sides, floor_d, r)
     if m.boundary is not None:
         pts = np.vstack([segs[:, :2], segs[:, 2:]])
         inside = m.inside_boundary(pts)
@@ -310,26 +328,39 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
         for k in range(len(ring) if len(ring) > 1 else 0):
             i, j = ring[k], ring[(k + 1) % len(ring)]
             sweep = (angs[(k + 1) % len(ring)] - angs[k]) * sense % (2 * math.pi)
-            if sweep <= 1e-12 or not _arc_clear(c, r, angs[k], sweep, sense > 0, sides, floor_d):
-                continue
-            adj[i].append((j, r * sweep, (disc, angs[k], sweep, sense > 0)))
-            edges += 1
+            if sweep > 1e-12:  # checked only if the search reaches it (below)
+                adj[i].append((j, r * sweep, (disc, angs[k], sweep, sense > 0)))
+                edges += 1
 
-    # Dijkstra on length
+    # A* on length (the straight distance to the goal is a consistent heuristic); an arc is
+    # checked the first time the search would use it
+    gx, gy = where[1]
+    h = [math.hypot(x - gx, y - gy) for x, y in where]
+    checked: dict = {}
+
+    def arc_ok(arc) -> bool:
+        if arc not in checked:
+            disc, a0, sweep, ccw = arc
+            checked[arc] = _arc_clear(centres[disc], r, a0, sweep, ccw, sides, floor_d)
+        return checked[arc]
+
     dist = [math.inf] * len(where)
     prev: list = [None] * len(where)
     dist[0] = 0.0
-    heap = [(0.0, 0)]
+    heap = [(h[0], 0)]
+    done = [False] * len(where)
     while heap:
-        d, u = heapq.heappop(heap)
-        if d > dist[u]:
+        _, u = heapq.heappop(heap)
+        if done[u]:
             continue
+        done[u] = True
         if u == 1:
             break
+        d = dist[u]
         for v, w, arc in adj[u]:
-            if d + w < dist[v]:
+            if d + w < dist[v] and (arc is None or arc_ok(arc)):
                 dist[v], prev[v] = d + w, (u, arc)
-                heapq.heappush(heap, (d + w, v))
+                heapq.heappush(heap, (d + w + h[v], v))
     if not math.isfinite(dist[1]):
         raise NoPathError(problem.start, problem.goal, r, sum(math.isfinite(x) for x in dist), len(where))
 
