@@ -9,7 +9,8 @@ the loop itself does no I/O. Each iteration (``Mission.iterate``):
 3. ``check the energy`` on the straight distance there plus the straight way home;
 4. ``plan``: from the UAV (out of rho first, by the shortest way, if a leg ended a little
    inside it: ``escape``) to the temporary target in the certified map; where the paper's
-   graph cannot reach it, its reachable vertex closest to the target;
+   graph cannot reach it (a passage barely wider than 2 rho), the exact method
+   (``plan_exact``, ``planning.exact``);
 5. the way home from there: planned in the certified map, or back along the route flown if
    that is shorter; ``check the energy`` for the leg and that way home;
 6. ``fly``; the UAV's real position after the leg is the next pose.
@@ -42,7 +43,7 @@ from mapping.world_file import PlanningProblem
 from mission.energy import EnergyInput
 from mission.flight import Disturbances, FlightInput
 from mission.navigation import NavigationState, Strategy, TargetInput, Verdict
-from mission.stages import CaptureInput, ExtractInput, FlyInput, MapInput, ReachableInput, StageName
+from mission.stages import CaptureInput, ExtractInput, FlyInput, MapInput, StageName
 from mission.targets import EscapeInput, Target, TargetKind
 from mission.tour import TourInput
 from perception.camera import Camera
@@ -296,24 +297,18 @@ class Mission:
         try:
             result = self.run(StageName.PLAN, problem)
         except NoPathError:
-            # the point lies where the interest-point graph cannot go (a passage barely wider than
-            # 2 rho): take the graph's reachable vertex closest to the target instead
-            goal = self.run(StageName.REACHABLE_TARGET, ReachableInput(problem, self.target))
-            self.s.temporary_targets[-1], self.s.target_kinds[-1] = list(goal.point), goal.kind.value
-            if math.dist(goal.point, start) < REACHED_M:
-                self.end(Outcome.UNRESOLVED, "the interest-point graph reaches no point closer to the target")
-                return None
+            # a passage barely wider than 2 rho holds no interest point: the exact method passes it
             try:
-                result = self.run(StageName.PLAN, PlanningProblem(problem.obstacle_map, start, goal.point,
-                                                                  self.sc.rho, self.sc.speed))
+                result = self.run(StageName.PLAN_EXACT, problem)
             except PlanningError as e:
-                self.end(Outcome.UNRESOLVED, f"cannot plan to the temporary target: {e}")
+                self.end(Outcome.UNRESOLVED, f"cannot plan to the temporary target, not even exactly: {e}")
                 return None
         except PlanningError as e:
             self.end(Outcome.UNRESOLVED, f"cannot plan to the temporary target: {e}")
             return None
         path = [*lead, *result.path]
-        length = result.length_m + (math.dist(lead[0], start) if lead else 0.0)
+        flown = getattr(result, "polyline_length_m", result.length_m)  # the exact method flies its polyline
+        length = flown + (math.dist(lead[0], start) if lead else 0.0)
         return path, length, goal
 
     def way_home_m(self, frm, leg_m: float) -> tuple[float, list | None]:

@@ -31,6 +31,7 @@ from mission.turn_speed import plan_turn_speeds
 from perception.camera import Camera
 from perception.extract import Extraction, ExtractionSettings, extract
 from perception.synthetic import Photo, capture
+from planning.exact import ExactResult, plan_exact
 from planning.planner import plan
 from planning.result import PlanResult
 
@@ -145,13 +146,21 @@ class ReachableInput(Codec):
 
 
 def reachable_target_stage(i: ReachableInput) -> Target:
-    """When the graph cannot reach the chosen point: the reachable vertex closest to the target."""
+    """When the graph cannot reach the chosen point: the reachable vertex closest to the target.
+    The mission no longer calls it (``plan_exact`` passes where the graph cannot); it stays
+    registered so that logs written before replay."""
     return closest_reachable_target(i.problem, i.target)
 
 
 def order_tour_stage(i: TourInput) -> TourChoice:
     """A tour's order before every leg, from what the UAV knows, within the energy left."""
     return order_tour(i)
+
+
+def plan_exact_stage(i: PlanningProblem) -> ExactResult:
+    """Where the paper's graph finds no path (a passage barely wider than 2 rho): the exact
+    method (``planning.exact``), complete, flown as its circumscribed polyline; untimed."""
+    return plan_exact(i, timed=False)
 
 
 def plan_stage(i: PlanningProblem) -> PlanResult:
@@ -181,8 +190,8 @@ def fly_stage(i: FlyInput) -> FlightReport:
 
 class StageName(TextEnum):
     """The stages, in the order an iteration calls them (``order_tour`` only on a tour of
-    several destinations, ``escape`` and ``reachable_target`` only when needed; ``plan`` also
-    plans the way home)."""
+    several destinations, ``escape`` and ``plan_exact`` only when needed, ``reachable_target``
+    only in logs written before ``plan_exact``; ``plan`` also plans the way home)."""
 
     CAPTURE = "capture"
     EXTRACT = "extract"
@@ -192,6 +201,7 @@ class StageName(TextEnum):
     CHECK_ENERGY = "check_energy"
     ESCAPE = "escape"
     PLAN = "plan"
+    PLAN_EXACT = "plan_exact"
     REACHABLE_TARGET = "reachable_target"
     FLY = "fly"
 
@@ -216,6 +226,7 @@ STAGES = {s.name: s for s in (
     Stage(StageName.CHECK_ENERGY, check_energy_stage, EnergyInput, EnergyVerdict),
     Stage(StageName.ESCAPE, escape_stage, EscapeInput, Escape),
     Stage(StageName.PLAN, plan_stage, PlanningProblem, PlanResult),
+    Stage(StageName.PLAN_EXACT, plan_exact_stage, PlanningProblem, ExactResult),
     Stage(StageName.REACHABLE_TARGET, reachable_target_stage, ReachableInput, Target),
     Stage(StageName.FLY, fly_stage, FlyInput, FlightReport),
 )}

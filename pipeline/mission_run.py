@@ -210,14 +210,14 @@ class Recorder:
             x, y = out.target.point
             self._scene(f"target_{self.calls[(k, 'choose_target')] - 1}",
                         spheres=[fx.sphere(x, y, self.scenario.altitude, 3.0, (0.8, 0.1, 0.8, 0.9))])
-        elif name == "plan":
-            c = self.calls[(k, "plan")] - 1
+        elif name in ("plan", "plan_exact"):
+            c = self.calls[(k, name)] - 1
             contour = shapely.LineString(out.path).buffer(out.rho, quad_segs=8) if len(out.path) > 1 else None
             lines = [fx.line(out.path, (0.0, 0.0, 0.0, 1.0), self.scenario.altitude, 1.5)]
             if contour is not None:
                 lines += [fx.loop(np.asarray(p.exterior.coords)[:-1], (1.0, 0.0, 0.0, 0.7), self.scenario.altitude, 0.4)
                           for p in getattr(contour, "geoms", [contour])]
-            self._scene(f"plan_{c}", lines=lines)
+            self._scene(f"{name}_{c}", lines=lines)
         elif name == "fly":
             self._scene(f"track_{self.calls[(k, 'fly')] - 1}",
                         lines=[fx.line(out.track, (1.0, 0.55, 0.0, 1.0), self.scenario.altitude, 1.0)])

@@ -12,7 +12,6 @@ planner's functions. JSON keys (README, Tours): the whole tour's ``path``, ``len
 from __future__ import annotations
 
 import argparse
-import json
 import time
 from dataclasses import replace
 
@@ -20,7 +19,7 @@ from mapping.errors import InputError
 from mapping.world_file import check_destinations, check_scale
 from pipeline.commands.common import wrote
 from pipeline.progress import progress
-from planning.errors import PlanningError, StartTooCloseError
+from planning.errors import PlanningError
 from planning.planner import check_endpoints
 from planning.tour import assemble, check_destinations_clear, order_legs, plan_legs
 from planning.tour_order import needed_m
@@ -78,12 +77,9 @@ def run_tour(args: argparse.Namespace, problem, destinations, frame, extra: dict
             check_scale(replace(problem, goal=d.point), source)
         except InputError as e:
             raise InputError(f"destination {i} ({d.name!r}): {e.reason}", e.source, e.field) from None
-    try:
-        check_endpoints(problem)
-    except StartTooCloseError as e:
-        if args.geojson and e.obstacle == "boundary":
-            raise PlanningError(f"{e}; the boundary is the footprints' bounding box: widen it with --pad M") from None
-        raise
+    from pipeline.commands.plan import print_json, with_boundary_hint, write_exports
+
+    with_boundary_hint(args, lambda: check_endpoints(problem))
     check_destinations_clear(problem, destinations)
     n = len(destinations)
     t0 = time.perf_counter()
@@ -97,8 +93,6 @@ def run_tour(args: argparse.Namespace, problem, destinations, frame, extra: dict
     if not tour.order.order:
         reasons = "; ".join(f"destination {k} ({destinations[k].name!r}): {why}" for k, why in tour.left_out.items())
         raise PlanningError(f"no destination can be visited: {reasons}")
-    from pipeline.commands.plan import write_exports
-
     places = [({"name": destinations[k].name, "index": k, "visit": i + 1}, destinations[k].point)
               for i, k in enumerate(tour.order.order)]
     exported = write_exports(args, problem.rho, problem.speed, tour.path, frame, places)
@@ -109,11 +103,8 @@ def run_tour(args: argparse.Namespace, problem, destinations, frame, extra: dict
                   title=f"{source}: tour of {len(tour.order.order)} of {n} destinations, {tour.length_m:.1f} m "
                         f"({tour.order.method}), min clearance {tour.min_clearance_m:.3f} m (rho = {problem.rho:g} m)")
     if args.json:
-        out = tour_dict(tour, legs, t1 - t0, t2 - t1, budget_m, args.energy_per_m, problem.speed, args.algorithm)
-        if frame is not None:
-            out["path_lonlat"] = [list(frame.lonlat(p)) for p in tour.path]
-        out.update(extra)
-        print(json.dumps(out))
+        print_json(tour_dict(tour, legs, t1 - t0, t2 - t1, budget_m, args.energy_per_m, problem.speed,
+                             args.algorithm), tour.path, frame, extra)
         return 0
     if summary:
         print(f"map: {summary}")

@@ -105,15 +105,18 @@ class ExactResult:
                 "edges": self.edges, "plan_seconds": self.plan_seconds}
 
 
-def convex_corners(problem: PlanningProblem) -> np.ndarray:
+def convex_corners(problem: PlanningProblem, with_sides: bool = False):
     """(C, 2) corners where an obstacle's angle is below 180 degrees and that lie outside
-    every other obstacle (a corner buried in another obstacle is never touched)."""
+    every other obstacle (a corner buried in another obstacle is never touched). With
+    ``with_sides``, also the unit directions (C, 2) of the side arriving at each corner and of
+    the side leaving it: a point of the corner's disc that keeps rho from both sides lies in
+    the cone ``d . arriving >= 0 and d . leaving <= 0`` (any ring orientation)."""
     m = problem.obstacle_map
     rings = [r.corners() for r in m.rectangles]
     for poly in m.polygons:
         rings.append(np.asarray(poly.exterior, dtype=float))
         rings += [np.asarray(h, dtype=float) for h in poly.holes]
-    out = []
+    corners, arriving, leaving = [np.zeros((0, 2))], [np.zeros((0, 2))], [np.zeros((0, 2))]
     for ring in rings:
         ring = np.asarray(ring, dtype=float)
         prev, nxt = np.roll(ring, 1, axis=0), np.roll(ring, -1, axis=0)
@@ -125,16 +128,24 @@ def convex_corners(problem: PlanningProblem) -> np.ndarray:
         ok = np.linalg.norm(away, axis=1) > 1e-12
         probe = ring + 1e-6 * np.where(ok[:, None], away / np.maximum(np.linalg.norm(away, axis=1, keepdims=True),
                                                                      1e-300), 0.0)
-        convex = ok & ~m.inside_any_obstacle(probe)
-        out.append(ring[convex])
-    if not out:
-        return np.zeros((0, 2))
-    corners = np.vstack(out)
-    if len(corners) == 0:
-        return corners
-    corners = np.unique(np.round(corners, 9), axis=0)
-    # a corner exactly on another obstacle's side is kept (the probe said outside); inside: dropped
-    return corners
+        convex = ok & ~m.inside_any_obstacle(probe)  # on another obstacle's side: kept; inside it: dropped
+        corners.append(ring[convex])
+        arriving.append(a[convex])
+        leaving.append(b[convex])
+    c = np.vstack(corners)
+    _, first = np.unique(np.round(c, 9), axis=0, return_index=True)
+    first = np.sort(first)
+    if with_sides:
+        return c[first], np.vstack(arriving)[first], np.vstack(leaving)[first]
+    return c[first]
+
+
+def _in_cone(points: np.ndarray, disc: np.ndarray, centres, arriving, leaving, r: float) -> np.ndarray:
+    """Which tangent points lie in their corner's cone (elsewhere on the disc they are closer
+    than rho to a side of that corner, so nothing through them is admissible)."""
+    d = points - centres[disc]
+    tol = 1e-9 * r
+    return (np.einsum("ij,ij->i", d, arriving[disc]) >= -tol) & (np.einsum("ij,ij->i", d, leaving[disc]) <= tol)
 
 
 def _tangents_from_point(p: np.ndarray, centres: np.ndarray, r: float):
@@ -261,29 +272,47 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     floor_d = clearance_floor(r)
     m = problem.obstacle_map
     sides = np.ascontiguousarray(m.segments(), dtype=float)
-    centres = convex_corners(problem)
+    centres, arriving, leaving = convex_corners(problem, with_sides=True)
     start, goal = np.asarray(problem.start, float), np.asarray(problem.goal, float)
 
-    # candidate pieces: start-goal, start/goal tangents, bitangents
-    segs, ends = [np.hstack([start, goal])[None, :]], [(("S", 0), ("G", 0))]
-    tp, td, ts = _tangents_from_point(start, centres, r) if len(centres) else (np.zeros((0, 2)),) * 3
-    segs.append(np.hstack([np.repeat(start[None], len(tp), 0), tp]))
-    ends += [(("S", 0), ("D", int(k), float(s), tuple(p))) for p, k, s in zip(tp, td, ts)]
-    tp, td, ts = _tangents_from_point(goal, centres, r) if len(centres) else (np.zeros((0, 2)),) * 3
-    segs.append(np.hstack([tp, np.repeat(goal[None], len(tp), 0)]))
-    # from a disc to the goal: the sense is the reverse of the goal's view of it
-    ends += [(("D", int(k), float(-s), tuple(p)), ("G", 0)) for p, k, s in zip(tp, td, ts)]
+    # candidate pieces, as arrays: a segment and, at each end, the disc (-1 start, -2 goal) and
+    # the sense there; tested whole (compiled), and only the ones kept become graph edges
+    empty = np.zeros(0, dtype=np.int64)
+    parts = [(np.hstack([start, goal])[None, :], np.array([-1]), np.array([-2]), np.zeros(1), np.zeros(1))]
+    if len(centres):
+        tp, td, ts = _tangents_from_point(start, centres, r)
+        parts.append((np.hstack([np.repeat(start[None], len(tp), 0), tp]), np.full(len(tp), -1), td, np.zeros(len(tp)), ts))
+        tp, td, ts = _tangents_from_point(goal, centres, r)
+        # from a disc to the goal: the sense is the reverse of the goal's view of it
+        parts.append((np.hstack([tp, np.repeat(goal[None], len(tp), 0)]), td, np.full(len(tp), -2), -ts, np.zeros(len(tp))))
     if len(centres) > 1:
-        bt, a, b, s1, s2 = _bitangents(centres, r)
-        segs.append(bt)
-        ends += [(("D", int(i), float(x), tuple(bt[k, :2])), ("D", int(j), float(y), tuple(bt[k, 2:])))
-                 for k, (i, j, x, y) in enumerate(zip(a, b, s1, s2))]
-    segs = np.vstack(segs)
+        parts.append(_bitangents(centres, r))
+    for k in range(1, len(parts)):  # both tangent points in their corners' cones, or nothing is admissible
+        seg, da, db, sa, sb = parts[k]
+        keep = np.ones(len(seg), dtype=bool)
+        if (da >= 0).any():
+            keep[da >= 0] &= _in_cone(seg[da >= 0, :2], da[da >= 0], centres, arriving, leaving, r)
+        if (db >= 0).any():
+            keep[db >= 0] &= _in_cone(seg[db >= 0, 2:], db[db >= 0], centres, arriving, leaving, r)
+        parts[k] = (seg[keep], da[keep], db[keep], sa[keep], sb[keep])
+    segs = np.vstack([q[0] for q in parts])
+    disc_a = np.concatenate([q[1] for q in parts]).astype(np.int64) if parts else empty
+    disc_b = np.concatenate([q[2] for q in parts]).astype(np.int64) if parts else empty
+    sense_a = np.concatenate([q[3] for q in parts])
+    sense_b = np.concatenate([q[4] for q in parts])
     ok = _clear_segments(segs, sides, floor_d, r)
     if m.boundary is not None:
         pts = np.vstack([segs[:, :2], segs[:, 2:]])
         inside = m.inside_boundary(pts)
         ok &= inside[: len(segs)] & inside[len(segs):]
+
+    def end_key(disc: int, sense: float, x: float, y: float):
+        return ("S", 0) if disc == -1 else ("G", 0) if disc == -2 else ("D", disc, sense, (x, y))
+
+    keep = np.flatnonzero(ok)
+    ends = [(end_key(int(disc_a[k]), float(sense_a[k]), float(segs[k, 0]), float(segs[k, 1])),
+             end_key(int(disc_b[k]), float(sense_b[k]), float(segs[k, 2]), float(segs[k, 3]))) for k in keep]
+    segs = segs[keep]
 
     # nodes: start, goal, and (disc, sense, point); edges both ways with the sense reversed
     ids: dict = {("S", 0): 0, ("G", 0): 1}
@@ -304,9 +333,7 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
         return key if key[0] != "D" else (key[0], key[1], -key[2], key[3])
 
     edges = 0
-    for keep, (u, v), seg in zip(ok, ends, segs):
-        if not keep:
-            continue
+    for (u, v), seg in zip(ends, segs):
         length = float(math.hypot(seg[2] - seg[0], seg[3] - seg[1]))
         a_id, b_id = node(u), node(v)
         adj[a_id].append((b_id, length, None))

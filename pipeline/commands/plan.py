@@ -137,12 +137,7 @@ def run(args: argparse.Namespace) -> int:
         return run_tour(args, problem, destinations, frame, extra, summary)
     if args.method == "exact":
         return run_exact(args, problem, frame, extra, summary)
-    try:
-        result = plan(problem, args.algorithm)
-    except StartTooCloseError as e:
-        if args.geojson and e.obstacle == "boundary":
-            raise PlanningError(f"{e}; the boundary is the footprints' bounding box: widen it with --pad M") from None
-        raise
+    result = with_boundary_hint(args, lambda: plan(problem, args.algorithm))
     exported = write_exports(args, problem.rho, problem.speed, result.path, frame)
     name = args.geojson or args.world
     if args.plot:
@@ -157,11 +152,7 @@ def run(args: argparse.Namespace) -> int:
             f"(rho = {problem.rho:g} m), {result.algorithm}{credit}",
         )
     if args.json:
-        out = result.to_dict()
-        if frame is not None:
-            out["path_lonlat"] = [list(frame.lonlat(p)) for p in result.path]
-        out.update(extra)
-        print(json.dumps(out))
+        print_json(result.to_dict(), result.path, frame, extra)
     else:
         s = result.stats
         if summary:
@@ -176,16 +167,29 @@ def run(args: argparse.Namespace) -> int:
     return 0
 
 
-def run_exact(args: argparse.Namespace, problem, frame, extra: dict, summary) -> int:
-    """``--method exact``: the shortest rho-keeping path (arcs, and the circumscribed polyline flown)."""
-    from planning.exact import plan_exact
-
+def with_boundary_hint(args: argparse.Namespace, planning):
+    """``planning()``, with a start too close to a GeoJSON map's bounding box told how to fix it."""
     try:
-        result = plan_exact(problem)
+        return planning()
     except StartTooCloseError as e:
         if args.geojson and e.obstacle == "boundary":
             raise PlanningError(f"{e}; the boundary is the footprints' bounding box: widen it with --pad M") from None
         raise
+
+
+def print_json(out: dict, path, frame, extra: dict) -> None:
+    """``--json``: the result, ``path_lonlat`` when there is a geographic frame, the map's extras."""
+    if frame is not None:
+        out["path_lonlat"] = [list(frame.lonlat(p)) for p in path]
+    out.update(extra)
+    print(json.dumps(out))
+
+
+def run_exact(args: argparse.Namespace, problem, frame, extra: dict, summary) -> int:
+    """``--method exact``: the shortest rho-keeping path (arcs, and the circumscribed polyline flown)."""
+    from planning.exact import plan_exact
+
+    result = with_boundary_hint(args, lambda: plan_exact(problem))
     exported = write_exports(args, problem.rho, problem.speed, result.path, frame)
     name = args.geojson or args.world
     if args.plot:
@@ -195,11 +199,7 @@ def run_exact(args: argparse.Namespace, problem, frame, extra: dict, summary) ->
                   title=f"{name}: exact, {result.length_m:.2f} m ({len(result.arcs)} arcs), min clearance "
                         f"{result.min_clearance_m:.3f} m (rho = {problem.rho:g} m)")
     if args.json:
-        out = result.to_dict()
-        if frame is not None:
-            out["path_lonlat"] = [list(frame.lonlat(p)) for p in result.path]
-        out.update(extra)
-        print(json.dumps(out))
+        print_json(result.to_dict(), result.path, frame, extra)
         return 0
     if summary:
         print(f"map: {summary}")

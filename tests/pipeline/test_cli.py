@@ -137,3 +137,23 @@ def test_mission_and_bench_counts_must_be_positive(tmp_path, capsys):
     assert main(["bench", "missions", "--workers", "0"]) == 2
     assert "--workers: must be >= 1, got 0" in capsys.readouterr().err
     assert not (tmp_path / "m.mcap").exists()
+
+
+def test_plan_method_exact_json_and_plot(tmp_path, capsys):
+    import shapely
+
+    png = tmp_path / "exact.png"
+    assert main(["plan", str(PAPER), "--method", "exact", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    for key in ("method", "path", "length_m", "polyline_length_m", "chord_error_m", "min_clearance_m", "arcs"):
+        assert key in out
+    assert out["method"] == "exact" and out["arcs"] and out["path"][0] == [10.0, 50.0]
+    m = parse_world(json.loads(PAPER.read_text()), str(PAPER)).obstacle_map
+    line = shapely.LineString(out["path"])
+    assert min(line.distance(g) for g in m.obstacle_geometries()) >= 10.0 * (1 - 1e-9)
+    assert out["polyline_length_m"] == pytest.approx(line.length, rel=1e-12) and out["length_m"] <= line.length
+    assert main(["plan", str(PAPER), "--json"]) == 0
+    paper = json.loads(capsys.readouterr().out)
+    assert out["length_m"] <= paper["length_m"]  # never longer than the paper's method
+    assert main(["plan", str(PAPER), "--method", "exact", "--plot", str(png)]) == 0
+    assert "exact path:" in capsys.readouterr().out and png.read_bytes()[:4] == b"\x89PNG"

@@ -387,3 +387,37 @@ def test_a_tour_on_a_small_battery_leaves_out_what_cannot_fit_and_still_comes_ho
     assert math.dist(summary.position, scenario.start) <= arrival_tolerance(scenario)
     assert energy_from_tracks(scenario, summary) <= scenario.battery_j * 1.01 and summary.energy_left_j >= 0
     assert_safe_mission(scenario, summary)
+
+
+def test_where_the_papers_graph_finds_no_path_the_mission_plans_exactly(tmp_path):
+    """The planner's graph refusing a leg (as in a passage barely wider than 2 rho) sends the
+    mission to the exact method, recorded as its own stage, and the log replays."""
+    from mission.stages import StageName
+    from pipeline import mission_run
+    from pipeline.mission_run import Recorder
+    from planning.errors import NoPathError
+
+    raw = small(6)
+    scenario = parse_scenario(raw)
+    log = tmp_path / "exact.mcap"
+
+    calls = []
+
+    class Refusing(Recorder):
+        def __call__(self, stage, stage_input):
+            calls.append(StageName(stage))
+            if StageName(stage) == StageName.PLAN and stage_input.goal != tuple(scenario.start) and len(calls) < 40:
+                raise NoPathError(stage_input.start, stage_input.goal, stage_input.rho, 0, 0)
+            return super().__call__(stage, stage_input)
+
+    original = mission_run.Recorder
+    mission_run.Recorder = Refusing
+    try:
+        summary, _ = run_recorded(scenario, raw, log, progress=None)
+    finally:
+        mission_run.Recorder = original
+    assert StageName.PLAN_EXACT in calls
+    assert summary.outcome == "reached", summary.reason
+    assert_safe_mission(scenario, summary)
+    rows, ending = replay(log, stage="plan_exact")
+    assert rows and all(r.match for r in rows) and ending == "the log is complete"
