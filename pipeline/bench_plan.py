@@ -42,7 +42,15 @@ def _peer(problem):
         return extremitypathfinder_plan(problem)
 
 
-def _measure(world: str, n: int, problem, *, dijkstra: bool, exhaustive: bool, peers: bool) -> dict:
+def _timed_exact(problem, repeats: int):
+    from planning.exact import plan_exact
+
+    results = [plan_exact(problem) for _ in range(repeats)]
+    return results[0], statistics.median(r.plan_seconds for r in results)
+
+
+def _measure(world: str, n: int, problem, *, dijkstra: bool, exhaustive: bool, peers: bool,
+             exact: bool = False) -> dict:
     astar, t_astar = _timed_plan(problem, "astar", REPEATS_SMALL if n <= 100 else 1)
     row = {"world": world, "n": n, "vertices": astar.stats.vertices, "length_m": astar.length_m,
            "astar_s": t_astar, "astar_expanded": astar.stats.expansions / astar.stats.vertices,
@@ -56,6 +64,9 @@ def _measure(world: str, n: int, problem, *, dijkstra: bool, exhaustive: bool, p
     if peers:
         length, seconds = _peer(problem)
         row.update(peer_s=seconds, peer_length_m=length, peer_not_shorter=astar.length_m <= length + 1e-6)
+    if exact:  # the exact method (planning.exact): never longer than the interest points
+        ex, t_ex = _timed_exact(problem, REPEATS_SMALL if n <= 100 else 1)
+        row.update(exact_s=t_ex, exact_length_m=ex.length_m, exact_not_longer=ex.length_m <= astar.length_m * (1 + 1e-9))
     return row
 
 
@@ -74,7 +85,7 @@ def _median_rows(rows: list[dict]) -> dict:
     out = dict(rows[0])
     for key in rows[0]:
         values = [r.get(key) for r in rows]
-        if key.endswith("_s") or key in ("vertices", "length_m", "astar_expanded", "peer_length_m"):
+        if key.endswith("_s") or key in ("vertices", "length_m", "astar_expanded", "peer_length_m", "exact_length_m"):
             out[key] = statistics.median(values)
         elif isinstance(values[0], bool):
             out[key] = all(values)
@@ -82,10 +93,12 @@ def _median_rows(rows: list[dict]) -> dict:
     return out
 
 
-def print_table(rows: list[dict], peers: bool) -> None:
+def print_table(rows: list[dict], peers: bool, exact: bool = False) -> None:
     head = ["world", "N", "vertices", "A*", "Dijkstra", "Dijkstra/A*", "exhaustive", "exhaustive/A*", "expanded", "lengths"]
     if peers:
         head += ["peer", "peer/A*"]
+    if exact:
+        head += ["exact", "exact/A*", "exact shorter by"]
     lines = [head]
     for r in rows:
         agree = [r.get("dijkstra_agrees"), r.get("exhaustive_agrees")]
@@ -96,6 +109,10 @@ def print_table(rows: list[dict], peers: bool) -> None:
         if peers:
             tag = "" if r.get("peer_not_shorter", True) else " (ours longer!)"
             line += [_fmt_s(r.get("peer_s")) + tag, _ratio(r.get("peer_s"), r["astar_s"])]
+        if exact:
+            shorter = r["length_m"] - r["exact_length_m"] if "exact_length_m" in r else None
+            line += [_fmt_s(r.get("exact_s")), _ratio(r.get("exact_s"), r["astar_s"]),
+                     "-" if shorter is None else f"{shorter:.2f} m"]
         lines.append(line)
     text_table(lines)
 
@@ -110,7 +127,8 @@ def growth_exponent(rows: list[dict], key: str = "astar_s", min_n: int = 100) ->
 
 
 def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, baseline_max_n: int = 100,
-                   dijkstra_max_n: int = 1000, json_out: str | None = None) -> int:
+                   dijkstra_max_n: int = 1000, json_out: str | None = None, exact: bool = False,
+                   exact_max_n: int = 300) -> int:
     if peers:
         try:
             import extremitypathfinder  # noqa: F401  (only: is it installed?)
@@ -132,7 +150,7 @@ def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, bas
         else:
             problem, label = paper_like_world(area=extra), f"paper {int(extra)} m"
         row = _measure(label, n, problem, dijkstra=n <= dijkstra_max_n, exhaustive=n <= baseline_max_n,
-                       peers=peers and n <= 300)
+                       peers=peers and n <= 300, exact=exact and n <= exact_max_n)
         row["kind"] = world
         measured.append(row)
     rows = [r for r in measured if r["kind"] != "random"]
@@ -140,7 +158,7 @@ def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, bas
         rows.append(_median_rows([r for r in measured if r["kind"] == "random" and r["n"] == n]))
     rows.sort(key=lambda r: ({"paper": 0, "random": 1, "paper-area": 2}[r["kind"]], r["n"]))
     print()
-    print_table(rows, peers)
+    print_table(rows, peers, exact)
     exp_astar = growth_exponent(rows)
     exp_dij = growth_exponent(rows, "dijkstra_s")
     print()
@@ -150,7 +168,7 @@ def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, bas
         ts = [r["astar_s"] for r in area_rows]
         print(f"area 1 km -> 20 km (same 19-obstacle layout scaled): A* time max/min = {max(ts) / min(ts):.2f}")
     bad = [r for r in rows if r.get("dijkstra_agrees") is False or r.get("exhaustive_agrees") is False
-           or r.get("peer_not_shorter") is False]
+           or r.get("peer_not_shorter") is False or r.get("exact_not_longer") is False]
     print(f"lengths: {'all agree' if not bad else f'{len(bad)} rows DIFFER'}; bench wall time {time.perf_counter() - t0:.0f} s")
     if json_out:
         write_json(json_out, {"rows": rows, "growth_exponent_astar": exp_astar, "growth_exponent_dijkstra": exp_dij})

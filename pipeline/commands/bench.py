@@ -32,6 +32,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="largest N on which Dijkstra runs (it settles every vertex)")
     parser.add_argument("--peers", action="store_true",
                         help="also run extremitypathfinder on shapely mitre buffers (pip install '.[bench]')")
+    parser.add_argument("--exact", action="store_true",
+                        help="plan: also time the exact method (planning.exact) where N <= 300, against A* in the same run")
     parser.add_argument("--json", metavar="FILE", help="also write the table as JSON")
     parser.add_argument("--strategy", action="append", choices=[st.value for st in Strategy],
                         help="missions: a strategy to run (repeat; default free-space and bug1)")
@@ -49,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
     if args.what == "plan":
         sizes = [int(x) for x in args.sizes.split(",")]
         return run_plan_bench(sizes, seeds=args.seeds, peers=args.peers, baseline_max_n=args.baseline_max_n,
-                              json_out=args.json, dijkstra_max_n=args.dijkstra_max_n)
+                              json_out=args.json, dijkstra_max_n=args.dijkstra_max_n, exact=args.exact)
     if args.what == "mission":
         from pipeline.bench_mission import run_mission_bench
 
