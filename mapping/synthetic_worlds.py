@@ -10,8 +10,9 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import shapely
 
-from mapping.obstacle_map import ObstacleMap, box_ring
+from mapping.obstacle_map import ObstacleMap, PolygonObstacle, box_ring
 from mapping.rectangle import Rectangle
 from mapping.world_file import PlanningProblem
 
@@ -201,3 +202,52 @@ def town_scenario(seed: int = 0, *, blocks: int = 6, target_east_m: float = 700.
         "seed": seed, "buildings": buildings,
     }
     return scenario
+
+
+POLYGON_SHAPES = ("circle", "comb", "star")
+
+
+def polygon_sides_world(shape: str, sides: int, *, rho: float = 10.0, speed: float = 7.0) -> PlanningProblem:
+    """One polygon of about ``sides`` sides across the way (the planner's many-sided case: real
+    footprints, the mission's blocked regions): a ``circle`` (regular polygon, 200 m radius), a
+    ``comb`` (teeth 4 m wide and 40 m long, 4 m apart, on a 600 m bar: the way goes round its
+    end) or a ``star`` (spikes of 200 m and 120 m radius alternating). Start and goal on either
+    side, in a bounded box."""
+    if shape not in POLYGON_SHAPES:
+        raise ValueError(f"shape must be one of {POLYGON_SHAPES}, got {shape!r}")
+    if shape in ("circle", "star"):
+        k = max(3, sides if shape == "circle" else 2 * max(2, sides // 2))
+        ang = np.linspace(0.0, 2 * math.pi, k, endpoint=False)
+        radius = np.full(k, 200.0) if shape == "circle" else np.where(np.arange(k) % 2 == 0, 200.0, 120.0)
+        ring = tuple(zip((radius * np.cos(ang)).tolist(), (radius * np.sin(ang)).tolist()))
+        start, goal, box = (-320.0, 5.0), (320.0, -5.0), (-400.0, -400.0, 400.0, 400.0)
+    else:
+        teeth = max(1, (sides - 2) // 4)
+        pitch = 8.0
+        width = teeth * pitch
+        pts = [(0.0, 0.0), (width, 0.0), (width, 10.0)]
+        for t in reversed(range(teeth)):  # leftwards along the bar, up and down each tooth
+            x = t * pitch
+            pts += [(x + 4.0, 10.0), (x + 4.0, 50.0), (x, 50.0)] + ([(x, 10.0)] if t else [])
+        ring = tuple(pts)
+        start, goal = (width / 2, -40.0), (width / 2 + 2.0, 90.0)
+        box = (-100.0, -100.0, width + 100.0, 200.0)
+    poly = shapely.Polygon(ring)
+    if not poly.is_valid:
+        raise ValueError(f"{shape} of {sides} sides is not a simple polygon")
+    return PlanningProblem(ObstacleMap((), (PolygonObstacle(ring),), box_ring(*box)), start, goal, rho, speed)
+
+
+def tiny_obstacles_world(n: int, seed: int = 0, *, side_m: float = 0.5, spacing_m: float = 5.0, rho: float = 1.0,
+                         speed: float = 7.0) -> PlanningProblem:
+    """n squares of ``side_m`` at seeded random places, one per ``spacing_m``^2 on average (about
+    1 % of the ground), rho 1 m: many small obstacles (poles, trees); start and goal at opposite
+    corners, kept 3 rho clear."""
+    rng = np.random.default_rng(seed)
+    extent = math.sqrt(n) * spacing_m
+    start, goal = np.array([2 * rho, 2 * rho]), np.array([extent - 2 * rho, extent - 2 * rho])
+    centres = rng.uniform(0.0, extent, (n, 2))
+    far = (np.hypot(*(centres - start).T) > 3 * rho + side_m) & (np.hypot(*(centres - goal).T) > 3 * rho + side_m)
+    rects = tuple(Rectangle((float(x), float(y)), side_m, side_m) for x, y in centres[far])
+    return PlanningProblem(ObstacleMap(rects, (), box_ring(-rho * 2, -rho * 2, extent + 2 * rho, extent + 2 * rho)),
+                           tuple(start), tuple(goal), rho, speed)

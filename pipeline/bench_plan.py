@@ -128,7 +128,7 @@ def growth_exponent(rows: list[dict], key: str = "astar_s", min_n: int = 100) ->
 
 def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, baseline_max_n: int = 100,
                    dijkstra_max_n: int = 1000, json_out: str | None = None, exact: bool = False,
-                   exact_max_n: int = 300) -> int:
+                   exact_max_n: int = 300, polygon_sides: list[int] = (), tiny: list[int] = ()) -> int:
     if peers:
         try:
             import extremitypathfinder  # noqa: F401  (only: is it installed?)
@@ -169,7 +169,12 @@ def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, bas
         print(f"area 1 km -> 20 km (same 19-obstacle layout scaled): A* time max/min = {max(ts) / min(ts):.2f}")
     bad = [r for r in rows if r.get("dijkstra_agrees") is False or r.get("exhaustive_agrees") is False
            or r.get("peer_not_shorter") is False or r.get("exact_not_longer") is False]
+    from pipeline.bench_families import run_families
+
+    families = run_families(list(polygon_sides), list(tiny))
+    bad += [r for r in families if r.get("agree") is False]
     print(f"lengths: {'all agree' if not bad else f'{len(bad)} rows DIFFER'}; bench wall time {time.perf_counter() - t0:.0f} s")
     if json_out:
-        write_json(json_out, {"rows": rows, "growth_exponent_astar": exp_astar, "growth_exponent_dijkstra": exp_dij})
+        write_json(json_out, {"rows": rows, "growth_exponent_astar": exp_astar, "growth_exponent_dijkstra": exp_dij,
+                              "families": families})
     return 1 if bad else 0

@@ -17,6 +17,7 @@ import numpy as np  # noqa: E402
 from pipeline.progress import progress  # noqa: E402
 
 from mapping.synthetic_worlds import turn_world  # noqa: E402
+from planning.exact import plan_exact  # noqa: E402
 from mission.flight import FlightInput, clearance, fly  # noqa: E402
 from mission.turn_speed import plan_turn_speeds, turning_angles  # noqa: E402
 from pipeline.files import write_json  # noqa: E402
@@ -41,13 +42,20 @@ def _turn_flight(turn_deg: float, speed: float) -> dict:
     t_turn = float(tr.t[np.argmin(np.hypot(*tr.virtual.T))])
     near = np.abs(tr.t - t_turn) <= TURN_WINDOW_S
     measured = turning_angles(result.path)
+    # the exact method's path round the same corner: an arc, flown as its circumscribed polyline
+    exact = plan_exact(world)
+    tr_exact = fly(FlightInput(exact.path, speed))
+    gap_exact = clearance(tr_exact, world.obstacle_map)
     return {
         "world": world, "result": result, "trajectory": tr,
         "row": {"turn_deg": turn_deg, "speed_mps": speed,
                 "measured_turn_deg": float(np.degrees(measured.max())) if len(measured) else 0.0,
                 "max_error_m": tr.max_error, "max_error_near_turn_m": float(tr.error[near].max()),
                 "uav_min_clearance_m": gap.min_distance_m, "collision": gap.collision,
-                "path_min_clearance_m": result.min_clearance_m, "flight_time_s": tr.flight_time_s},
+                "path_min_clearance_m": result.min_clearance_m, "flight_time_s": tr.flight_time_s,
+                "exact_max_error_m": tr_exact.max_error, "exact_uav_min_clearance_m": gap_exact.min_distance_m,
+                "exact_collision": gap_exact.collision, "exact_flight_time_s": tr_exact.flight_time_s,
+                "exact_path_min_clearance_m": exact.min_clearance_m},
     }
 
 
@@ -96,7 +104,8 @@ def fig12(out: Path, quick: bool = False) -> bool:
     write_json(out / "fig12.json", {"speed_mps": 7.0, "rho_m": RHO, "rows": rows,
                                     "error_grows_with_angle": grows, "all_within_rho": safe,
                                     "series": {str(r["row"]["turn_deg"]): dict(zip(("t", "error"), _downsample(r["trajectory"].t, r["trajectory"].error))) for r in runs}})
-    _table(rows, ["turn_deg", "measured_turn_deg", "max_error_near_turn_m", "max_error_m", "uav_min_clearance_m"])
+    _table(rows, ["turn_deg", "measured_turn_deg", "max_error_near_turn_m", "max_error_m", "uav_min_clearance_m",
+                  "exact_max_error_m", "exact_uav_min_clearance_m"])
     print(f"error grows with angle: {grows}; every flight within rho and collision-free: {safe}")
     return grows and safe
 

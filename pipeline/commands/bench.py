@@ -32,6 +32,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="largest N on which Dijkstra runs (it settles every vertex)")
     parser.add_argument("--peers", action="store_true",
                         help="also run extremitypathfinder on shapely mitre buffers (pip install '.[bench]')")
+    parser.add_argument("--polygon-sides", default="", metavar="K,K,...",
+                        help="plan: also one polygon of K sides (circle, comb, star), growth and peak memory")
+    parser.add_argument("--tiny", default="", metavar="N,N,...",
+                        help="plan: also N squares of 0.5 m (rho 1 m), growth and peak memory")
     parser.add_argument("--exact", action="store_true",
                         help="plan: also time the exact method (planning.exact) where N <= 300, against A* in the same run")
     parser.add_argument("--json", metavar="FILE", help="also write the table as JSON")
@@ -45,13 +49,29 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quick", action="store_true", help="missions: 320 x 240 photos (about 4x faster)")
 
 
+def _counts(text: str, flag: str, least: int = 1) -> list[int]:
+    """``"10,30,100"`` -> [10, 30, 100] (empty text: none), each a whole number >= ``least``."""
+    out = []
+    for part in filter(None, (p.strip() for p in text.split(","))):
+        try:
+            value = int(part)
+        except ValueError:
+            raise InputError(f"expected whole numbers separated by commas, got {text!r}", "command line", flag) from None
+        if value < least:
+            raise InputError(f"each must be >= {least}, got {value}", "command line", flag)
+        out.append(value)
+    return out
+
+
 def run(args: argparse.Namespace) -> int:
     from pipeline.bench_plan import run_plan_bench
 
     if args.what == "plan":
-        sizes = [int(x) for x in args.sizes.split(",")]
+        sizes = _counts(args.sizes, "--sizes")
         return run_plan_bench(sizes, seeds=args.seeds, peers=args.peers, baseline_max_n=args.baseline_max_n,
-                              json_out=args.json, dijkstra_max_n=args.dijkstra_max_n, exact=args.exact)
+                              json_out=args.json, dijkstra_max_n=args.dijkstra_max_n, exact=args.exact,
+                              polygon_sides=_counts(args.polygon_sides, "--polygon-sides", 3),
+                              tiny=_counts(args.tiny, "--tiny"))
     if args.what == "mission":
         from pipeline.bench_mission import run_mission_bench
 
@@ -70,8 +90,8 @@ def run(args: argparse.Namespace) -> int:
     if args.what == "tour":
         from pipeline.bench_tour import run_tour_bench
 
-        sizes = [int(x) for x in args.destinations.split(",")]
-        if min(sizes) < 1 or args.seeds < 1:
+        sizes = _counts(args.destinations, "--destinations")
+        if not sizes or args.seeds < 1:
             raise InputError("needs destinations >= 1 and --seeds >= 1", "command line", "--destinations")
         return run_tour_bench(sizes, seeds=args.seeds, json_out=args.json)
     if args.what == "real":

@@ -157,3 +157,10 @@ def test_plan_method_exact_json_and_plot(tmp_path, capsys):
     assert out["length_m"] <= paper["length_m"]  # never longer than the paper's method
     assert main(["plan", str(PAPER), "--method", "exact", "--plot", str(png)]) == 0
     assert "exact path:" in capsys.readouterr().out and png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_bench_counts_are_checked(capsys):
+    assert main(["bench", "plan", "--polygon-sides", "500,x"]) == 2
+    assert "--polygon-sides: expected whole numbers" in capsys.readouterr().err
+    assert main(["bench", "plan", "--tiny", "0"]) == 2
+    assert "--tiny: each must be >= 1, got 0" in capsys.readouterr().err

@@ -43,6 +43,9 @@ def test_all_experiments_quick(tmp_path, capsys):
         within = all(r["max_error_m"] < 10.0 and not r["collision"] and r["uav_min_clearance_m"] > 0 for r in rows)
         assert grows and within and fig[claim] == grows and fig["all_within_rho"] == within
         assert near[-1] > near[0]  # it does grow: a sharper turn, a faster flight, a larger error
+        for r in rows:  # the exact method's arc, flown as its polyline: safe, and no worse at the turn
+            assert not r["exact_collision"] and r["exact_path_min_clearance_m"] >= 10.0 * (1 - 1e-9)
+            assert r["exact_max_error_m"] <= r["max_error_m"] + 1e-6
     turns = json.loads((tmp_path / "turns.json").read_text())
     constant = [e for row in turns["max_error_constant_m"] for e in row]
     profiled = [e for row in turns["max_error_profile_m"] for e in row]
