@@ -259,6 +259,27 @@ def circumscribed(arc: Arc, chord_error_m: float = CHORD_ERROR_M) -> list[tuple[
 def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     """The shortest path from start to goal that keeps rho from every obstacle side.
 
+    Parameters
+    ----------
+    problem : PlanningProblem
+        Obstacles, start, goal, rho (m) and speed (m/s), as for ``planning.plan``.
+    timed : bool
+        Measure the call's wall time into ``plan_seconds`` (False: no clock, for a stage).
+
+    Returns
+    -------
+    ExactResult
+        The pieces (segments and arcs), the circumscribed polyline to fly, the true and the
+        polyline lengths (m), the polyline's clearance (m) and the graph's size.
+
+    Examples
+    --------
+    >>> from mapping import ObstacleMap, PlanningProblem, Rectangle
+    >>> box = Rectangle(center=(50.0, 0.0), width=20.0, length=20.0)
+    >>> r = plan_exact(PlanningProblem(ObstacleMap((box,)), (0.0, 0.0), (100.0, 0.0), rho=10.0))
+    >>> round(r.length_m, 3), len(r.arcs), r.min_clearance_m >= 10.0 - 1e-8
+    (109.799, 2, True)
+
     Raises
     ------
     StartTooCloseError, GoalTooCloseError, OutsideBoundaryError

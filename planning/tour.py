@@ -162,7 +162,36 @@ def plan_tour(problem: PlanningProblem, destinations, *, order: str = "best", re
               budget_m: float | None = None, algorithm: str = "astar", method: str = "interest-points") -> TourPlan:
     """The tour over ``destinations`` from ``problem.start``: planned legs, then the order.
 
-    Raises GoalTooCloseError / OutsideBoundaryError naming the destination (index and name).
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The map, the start (also home), rho (m) and speed (m/s); its goal is not used.
+    destinations : sequence of Destination
+        The places to visit (name, (x, y) m), checked by ``check_destinations`` first.
+    order : {"best", "given"}
+        The shortest order over the planned lengths, or the order given.
+    return_home : bool
+        The tour ends back at the start.
+    budget_m : float, optional
+        The distance the battery allows (m), the way home from the last destination included.
+    algorithm : {"astar", "dijkstra"}
+        The interest-point search for each leg.
+    method : {"interest-points", "exact"}
+        The paper's planner or ``planning.exact`` for each leg.
+
+    Returns
+    -------
+    TourPlan
+        The order, the legs (each the planner's result), the whole path, and why each
+        destination left out was.
+
+    Raises
+    ------
+    GoalTooCloseError, OutsideBoundaryError
+        A destination inside an obstacle, closer than rho to one, or outside the boundary,
+        named by index and name.
+    StartTooCloseError
+        The start itself breaks assumption 5.
     """
     check_endpoints(problem)
     check_destinations_clear(problem, destinations)

@@ -296,7 +296,39 @@ def heuristic_order(dist: np.ndarray, *, return_home: bool, budget_m: float | No
 
 
 def best_order(dist: np.ndarray, *, return_home: bool, budget_m: float | None = None) -> TourOrder:
-    """The shortest tour (exact up to ``EXACT_MAX`` destinations, then the heuristic)."""
+    """The shortest tour (exact up to ``EXACT_MAX`` destinations, then the heuristic).
+
+    Parameters
+    ----------
+    dist : numpy.ndarray
+        (n + 2, n + 2) leg lengths (m): node 0 the start, 1..n the destinations, n + 1 home;
+        ``inf`` where no admissible path joins two nodes.
+    return_home : bool
+        The tour ends at home (its last leg counts in its length).
+    budget_m : float, optional
+        What the battery allows (m): the tour plus the way home from its last destination
+        must fit; then the most destinations that fit, and the shortest tour of them.
+
+    Returns
+    -------
+    TourOrder
+        ``order`` (0-based destination indices in visiting order), ``length_m``, ``method``,
+        ``lower_bound_m`` (= ``length_m`` when exact) and ``left_out``.
+
+    Raises
+    ------
+    ValueError
+        ``dist`` is not square, is smaller than 2 x 2, or holds NaN or negative lengths.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> p = np.array([[0, 0], [30, 0], [0, 10], [10, 10], [0, 0]], dtype=float)  # start, 3 places, home
+    >>> d = np.hypot(p[:, None, 0] - p[None, :, 0], p[:, None, 1] - p[None, :, 1])
+    >>> tour = best_order(d, return_home=False)
+    >>> tour.order, round(tour.length_m, 2), tour.method
+    ((1, 2, 0), 42.36, 'exact (Held-Karp)')
+    """
     n = _check(dist)
     if n <= EXACT_MAX:
         return exact_order(dist, return_home=return_home, budget_m=budget_m)
