@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mapping.obstacle_map import ObstacleMap
+from mapping.obstacle_map import ObstacleMap, ring_sides
 from planning.admissible_edges import points_clear
 from planning.interest_points import interest_points
 from planning.spatial_grid import CellIndex, GridGeometry
@@ -33,6 +33,7 @@ class InterestGraph:
     sides: CellIndex
     vertices: CellIndex
     convex: "ConvexGroups"
+    rings: "RingGroups"
 
     @property
     def dropped(self) -> int:
@@ -70,6 +71,26 @@ class ConvexGroups:
         return cls(group, start.astype(np.int64), order.astype(np.int64))
 
 
+@dataclass(frozen=True)
+class RingGroups:
+    """Which sides form one ring (a rectangle, a polygon's exterior, one of its holes), in
+    order: ``ring[s]`` is the ring of side s (-1: the boundary), ring k's sides are
+    ``start[k] .. start[k + 1] - 1`` (segments come ring by ring, ``ObstacleMap.segments``)."""
+
+    ring: np.ndarray
+    start: np.ndarray
+
+    @classmethod
+    def of_map(cls, obstacle_map: ObstacleMap) -> "RingGroups":
+        counts = [4] * len(obstacle_map.rectangles)
+        for poly in obstacle_map.polygons:
+            counts += [len(ring_sides(np.asarray(r))) for r in poly.rings()]
+        start = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+        ring = np.full(len(obstacle_map.segments()), -1, dtype=np.int64)
+        ring[: start[-1]] = np.repeat(np.arange(len(counts)), counts)
+        return cls(ring, start)
+
+
 def usable_interest_points(obstacle_map: ObstacleMap, rho: float, sides: CellIndex) -> tuple[np.ndarray, int]:
     """The eq. (13) points worth a vertex, and how many candidates there were."""
     segs = obstacle_map.segments()
@@ -99,5 +120,6 @@ def build_interest_graph(obstacle_map: ObstacleMap, start, goal, rho: float) -> 
     pts, candidates = usable_interest_points(obstacle_map, rho, sides)
     points = np.ascontiguousarray(np.vstack([ends, pts]))
     return InterestGraph(
-        points, segs, rho, candidates, sides, CellIndex.of_points(geometry, points), ConvexGroups.of_map(obstacle_map)
+        points, segs, rho, candidates, sides, CellIndex.of_points(geometry, points), ConvexGroups.of_map(obstacle_map),
+        RingGroups.of_map(obstacle_map),
     )

@@ -31,7 +31,7 @@ START, GOAL = 0, 1  # vertex indices of the root A and the sink B
 
 @njit(cache=True)
 def lazy_search(
-    pts, segs, x0, y0, cell, nx, ny, s_start, s_items, v_start, v_items, group, g_start, g_sides,
+    pts, segs, x0, y0, cell, nx, ny, s_start, s_items, v_start, v_items, group, g_start, g_sides, ring, r_start,
     floor_d, r_bound, inv_speed, use_heuristic, prune, n_bins,
 ):
     """Shortest travel times from A (vertex 0); stops when B (vertex 1) is settled.
@@ -50,6 +50,7 @@ def lazy_search(
     stamp = np.zeros(segs.shape[0], np.int64)
     seen = np.zeros(segs.shape[0], np.int64)
     g_seen = np.zeros(max(g_start.shape[0] - 1, 1), np.int64)
+    r_seen = np.zeros(max(r_start.shape[0] - 1, 1), np.int64)
     bound = np.empty(n_bins)
     visible = np.empty(nx * ny, np.int64)
     width = 2.0 * math.pi / n_bins
@@ -68,8 +69,8 @@ def lazy_search(
         ux, uy = pts[u, 0], pts[u, 1]
         if prune:
             n_cells = visibility_bounds(
-                ux, uy, segs, x0, y0, cell, nx, ny, s_start, s_items, group, g_start, g_sides,
-                r_bound, bound, seen, g_seen, expansions, visible,
+                ux, uy, segs, x0, y0, cell, nx, ny, s_start, s_items, group, g_start, g_sides, ring, r_start,
+                r_bound, bound, seen, g_seen, r_seen, expansions, visible,
             )
         else:
             n_cells = 0

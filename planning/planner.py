@@ -49,7 +49,7 @@ def _search(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool):
     return lazy_search(
         graph.points, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
         graph.sides.start, graph.sides.items, graph.vertices.start, graph.vertices.items,
-        graph.convex.group, graph.convex.start, graph.convex.sides,
+        graph.convex.group, graph.convex.start, graph.convex.sides, graph.rings.ring, graph.rings.start,
         floor_d, floor_d * (1 - 1e-6), 1.0 / problem.speed, use_heuristic, prune, N_BINS,
     )
 

@@ -11,6 +11,8 @@ so the edge fails eq. (9) without an exact test.
   the convex hull of its corner disks, and a ray from outside that enters it passes within r
   of a side (distance to the obstacle falls continuously from >= r to below r while outside).
 - Any other side (polygon sides, the boundary) counts as its own capsule cone.
+- A ring of more than four sides also bounds, chain by chain, the rays that cross it
+  (``_apply_chains``): what makes a many-sided polygon cheap to see past.
 
 Sound, not tight; r is set slightly below the clearance floor, so every bound is a certain
 block, never a guess. The planner study (docs/ARCHITECTURE.md, conventions) found this removes over 99 % of
@@ -27,6 +29,7 @@ from numba import njit
 from planning.segment_distance import point_segment_distance
 
 N_BINS = 720  # half-degree bins
+CHAIN_BINS = 6  # a ring's sides are taken in chains spanning at least this many bins (_apply_chains)
 _ANGLE_MARGIN = 1e-9  # rad: a bin must be inside a cone by this much
 
 
@@ -136,6 +139,32 @@ def _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound):
 
 
 @njit(cache=True)
+def _apply_chains(ux, uy, first, last, segs, bound):
+    """Tighter bounds through an obstacle itself, for many-sided rings (a curved facade, a
+    circle, the mission's blocked regions): the ring's sides ``first .. last - 1`` (consecutive,
+    each starting where the one before ends) are taken in chains spanning ``CHAIN_BINS`` bins or
+    more. A chain is connected, so a ray from U at any angle between its corners' extreme
+    angles meets it, no farther than its farthest corner: a point beyond that puts a side
+    across the edge (distance 0). A chain whose angles wrap behind U spans half a turn or more
+    and is skipped by ``_apply_cone``. (Cones and capsules bound a bin by the farthest corner
+    plus r: loose for a large obstacle seen from close by.)"""
+    n_bins = bound.shape[0]
+    span = CHAIN_BINS * 2.0 * math.pi / n_bins
+    phi0 = math.atan2(segs[first, 1] - uy, segs[first, 0] - ux)
+    lo = hi = 0.0
+    far = math.hypot(segs[first, 0] - ux, segs[first, 1] - uy)
+    for s in range(first, last):
+        a = _wrap(math.atan2(segs[s, 3] - uy, segs[s, 2] - ux) - phi0)
+        d = math.hypot(segs[s, 2] - ux, segs[s, 3] - uy)
+        lo, hi, far = min(lo, a), max(hi, a), max(far, d)
+        if hi - lo >= span or s == last - 1:
+            _apply_cone(phi0, lo, hi, far * (1.0 + 1e-9) + 1e-9, bound)
+            phi0 = phi0 + a
+            lo = hi = 0.0
+            far = d
+
+
+@njit(cache=True)
 def cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
     """True when every point of cell (ix, iy) lies beyond the bound of its direction bin.
 
@@ -163,12 +192,17 @@ def cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
 
 
 @njit(cache=True)
-def _sweep_cell(ux, uy, k, segs, start, items, group, g_start, g_sides, r, bound, seen, g_seen, seen_id):
+def _sweep_cell(ux, uy, k, segs, start, items, group, g_start, g_sides, ring, r_start, r, bound, seen, g_seen,
+                r_seen, seen_id):
     for j in range(start[k], start[k + 1]):
         s = items[j]
         if seen[s] == seen_id:
             continue
         seen[s] = seen_id
+        rid = ring[s]
+        if rid >= 0 and r_seen[rid] != seen_id and r_start[rid + 1] - r_start[rid] > 4:
+            r_seen[rid] = seen_id
+            _apply_chains(ux, uy, r_start[rid], r_start[rid + 1], segs, bound)
         gid = group[s]
         if gid < 0:
             _add_side(ux, uy, s, segs, r, bound)
@@ -178,7 +212,8 @@ def _sweep_cell(ux, uy, k, segs, start, items, group, g_start, g_sides, r, bound
 
 
 @njit(cache=True)
-def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, group, g_start, g_sides, r, bound, seen, g_seen, seen_id, visible):
+def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, group, g_start, g_sides, ring, r_start, r, bound,
+                      seen, g_seen, r_seen, seen_id, visible):
     """Fill ``bound`` (one distance per direction bin, m) seen from U; return the number of
     cells written to ``visible``.
 
@@ -202,7 +237,8 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, group, g
                 lo, hi, step = ci - k, ci + k, max(2 * k, 1)
             for ix in range(lo, hi + 1, step):
                 if 0 <= ix < nx and not cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
-                    _sweep_cell(ux, uy, iy * nx + ix, segs, start, items, group, g_start, g_sides, r, bound, seen, g_seen, seen_id)
+                    _sweep_cell(ux, uy, iy * nx + ix, segs, start, items, group, g_start, g_sides, ring, r_start, r,
+                                bound, seen, g_seen, r_seen, seen_id)
                     visible[n_visible] = iy * nx + ix
                     n_visible += 1
         worst = 0.0

@@ -3,7 +3,7 @@
 import math
 
 import numpy as np
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mapping.synthetic_worlds import random_rectangle_world
@@ -16,13 +16,14 @@ from tests.helpers import rectangle_worlds
 
 
 def bounds_from(graph, u):
-    g, c = graph.sides.geometry, graph.convex
+    g, c, rings = graph.sides.geometry, graph.convex, graph.rings
     bound = np.empty(N_BINS)
     visible = np.empty(g.nx * g.ny, np.int64)
     n = visibility_bounds(*graph.points[u], graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
-                          graph.sides.start, graph.sides.items, c.group, c.start, c.sides,
+                          graph.sides.start, graph.sides.items, c.group, c.start, c.sides, rings.ring, rings.start,
                           clearance_floor(graph.rho) * (1 - 1e-6), bound,
-                          np.zeros(len(graph.segments), np.int64), np.zeros(max(len(c.start) - 1, 1), np.int64), 1, visible)
+                          np.zeros(len(graph.segments), np.int64), np.zeros(max(len(c.start) - 1, 1), np.int64),
+                          np.zeros(max(len(rings.start) - 1, 1), np.int64), 1, visible)
     return bound, set(visible[:n].tolist())
 
 
@@ -69,3 +70,66 @@ def test_sides_shorter_than_rounding_are_harmless():
     problem = PlanningProblem(ObstacleMap((), (PolygonObstacle(sliver),)), (-300.0, 15.0), (300.0, 15.0), 5.0)
     result = plan(problem, "astar")
     assert result.min_clearance_m >= 5.0 * (1 - 1e-9)
+
+
+@st.composite
+def many_sided_worlds(draw):
+    """One ring of 20-120 sides round the origin, radii drawn per corner (star-shaped, often
+    far from convex), optionally a hole of the same kind (a courtyard: vertices inside it see
+    the hole's ring all round them), rho 2-10 m."""
+    from mapping import ObstacleMap, PlanningProblem, PolygonObstacle
+    from mapping.obstacle_map import box_ring
+    import shapely
+
+    k = draw(st.integers(20, 120))
+    radii = np.array(draw(st.lists(st.floats(60.0, 200.0), min_size=k, max_size=k)))
+    ang = np.linspace(0, 2 * math.pi, k, endpoint=False)
+    outer = [(float(r * math.cos(a)), float(r * math.sin(a))) for r, a in zip(radii, ang)]
+    holes = ()
+    if draw(st.booleans()):
+        inner = 0.25 * radii.min()
+        hr = np.array(draw(st.lists(st.floats(0.5 * inner, inner), min_size=k, max_size=k)))
+        holes = ([(float(r * math.cos(a)), float(r * math.sin(a))) for r, a in zip(hr, ang[::-1])],)
+        holes = tuple(tuple(h) for h in holes)
+    poly = shapely.Polygon(outer, holes)
+    from hypothesis import assume
+
+    assume(poly.is_valid)
+    rho = draw(st.sampled_from([2.0, 5.0, 10.0]))
+    m = ObstacleMap((), (PolygonObstacle(tuple(outer), holes),), box_ring(-300, -300, 300, 300))
+    return PlanningProblem(m, (-260.0, -250.0), (260.0, 250.0), rho)
+
+
+@settings(max_examples=40, deadline=None)
+@given(many_sided_worlds(), st.lists(st.integers(0, 10_000), min_size=3, max_size=3))
+def test_ring_chains_never_prune_an_admissible_edge(problem, picks):
+    """The chains through many-sided rings (``_apply_chains``), from vertices outside, in
+    valleys and inside a courtyard ring."""
+    graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
+    for pick in picks:
+        check_vertex(graph, pick % len(graph.points))
+
+
+def test_ring_chains_prune_round_a_many_sided_circle():
+    from mapping.synthetic_worlds import polygon_sides_world
+
+    problem = polygon_sides_world("circle", 400)
+    graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
+    rng = np.random.default_rng(1)
+    pruned = sum(check_vertex(graph, int(u)) for u in rng.integers(0, len(graph.points), 8))
+    assert pruned > 0.6 * 8 * (len(graph.points) - 1)  # most of the ring is behind the circle
+
+
+@settings(max_examples=25, deadline=None)
+@given(many_sided_worlds())
+def test_pruned_search_equals_unpruned_round_many_sided_rings(problem):
+    from planning import NoPathError, plan
+
+    def length(prune):
+        try:
+            return plan(problem, "astar", prune=prune).length_m
+        except NoPathError:
+            return math.inf
+
+    a, b = length(True), length(False)
+    assert a == b or abs(a - b) <= 1e-9 * b
