@@ -135,7 +135,28 @@ def _settings(cls, data, source, path, ints=()):
 
 
 def parse_scenario(data, source: str | None = None) -> Scenario:
-    """Validate a scenario object; every error names the file and the field."""
+    """Validate a scenario object; every error names the file and the field.
+
+    Parameters
+    ----------
+    data : dict
+        The decoded JSON (README, Scenario file).
+    source : str, optional
+        The file name, used in every error message.
+
+    Returns
+    -------
+    Scenario
+        The town, the start, the destinations (``target`` and/or ``targets``), rho (m), speed
+        (m/s), altitude and horizon (m), the battery (J) and its cost (J/m), camera and noise.
+
+    Raises
+    ------
+    InputError
+        Naming the file, the field and the value: unknown keys, missing or non-finite
+        numbers, a start or destination inside a building (destinations by index and name),
+        repeated destinations, a horizon not beyond 2 rho.
+    """
     f = Fields(data, source)
     f.reject_unknown(SCENARIO_KEYS)
     origin, targets = _lonlat(f, "origin"), _targets(f)

@@ -47,7 +47,27 @@ class EnergyVerdict(Codec):
 
 
 def check_energy(available_j: float, leg_m: float, home_m: float, energy_per_m: float = 80.0) -> EnergyVerdict:
-    """Go iff ``available_j >= energy_per_m * (leg_m + home_m)``."""
+    """Paper step 4: go iff ``available_j >= energy_per_m * (leg_m + home_m)``.
+
+    Parameters
+    ----------
+    available_j : float
+        Energy left (J).
+    leg_m, home_m : float
+        The leg to fly and the way home from its end (m).
+    energy_per_m : float
+        The cost of flight (J/m; 80 after the paper's reference [71]).
+
+    Returns
+    -------
+    EnergyVerdict
+        Whether to go, what it needs (J), what is left, and a reason to print.
+
+    Raises
+    ------
+    ValueError
+        A negative energy, distance or cost.
+    """
     if min(available_j, leg_m, home_m, energy_per_m) < 0:
         raise ValueError("energy, distances and energy per metre must be >= 0")
     needed = energy_per_m * (leg_m + home_m)

@@ -383,8 +383,26 @@ def run_mission(scenario: Scenario, run, *, strategy: Strategy = Strategy.FREE_S
                 turn_profile: bool = False) -> MissionSummary:
     """Fly the scenario's mission; ``run(stage_name, input)`` executes (and records) a stage.
 
-    ``strategy`` picks the temporary target (``mission.navigation``); ``turn_profile`` flies
-    the turn speed profile (``mission.turn_speed``) instead of the paper's constant speed.
+    Parameters
+    ----------
+    scenario : Scenario
+        The town, the start, one target or a tour's targets, the UAV's budget.
+    run : callable
+        ``run(StageName, input) -> output``: runs the stage (``mission.stages.STAGES``); the
+        orchestrator records it (``pipeline.mission_run``). The loop itself does no I/O.
+    strategy : Strategy
+        How the temporary target is chosen (``mission.navigation``).
+    max_iterations : int
+        Captures at most; then ``iteration_limit``.
+    turn_profile : bool
+        Fly the turn speed profile (``mission.turn_speed``) instead of the paper's constant
+        speed.
+
+    Returns
+    -------
+    MissionSummary
+        The outcome and why, distances (m), energy (J), clearances (m), the temporary targets,
+        planned paths and flown tracks, and per destination what became of it.
     """
     mission = Mission(scenario, run, Strategy(strategy), turn_profile)
     while not mission.done:

@@ -50,7 +50,23 @@ def forbidden_region(evidence: np.ndarray, rho: float) -> shapely.Geometry:
 
 
 def prove_no_path(evidence: np.ndarray, position, target, rho: float) -> Proof:
-    """Do the walls seen separate ``position`` from ``target`` for a UAV keeping ``rho`` (m)?"""
+    """Do the walls seen separate ``position`` from ``target`` for a UAV keeping ``rho`` (m)?
+
+    Parameters
+    ----------
+    evidence : numpy.ndarray
+        (K, 3) rows ``x, y, u`` (m): a tall obstacle lies within ``u`` of (x, y).
+    position, target : (float, float)
+        Where the UAV is and where it goes (m).
+    rho : float
+        The safety distance (m).
+
+    Returns
+    -------
+    Proof
+        ``separated`` (True only when proven), how many evidence points it rests on, and
+        the reason.
+    """
     ev = np.asarray(evidence, dtype=float).reshape(-1, 3)
     forbidden = forbidden_region(ev, rho)
     n = int(np.sum(ev[:, 2] < rho))

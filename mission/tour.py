@@ -57,7 +57,21 @@ def _sub(d: np.ndarray, first: int, others: list[int]) -> np.ndarray:
 
 
 def order_tour(i: TourInput) -> TourChoice:
-    """The rest of the tour: the current destination first if it fits, then the best order."""
+    """The rest of the tour: the current destination first if it fits, then the best order.
+
+    Parameters
+    ----------
+    i : TourInput
+        The known map (its evidence of walls), the UAV's position and home (m), the
+        destinations, which are pending and which is being flown to, rho (m), the energy left
+        (J) and its cost (J/m).
+
+    Returns
+    -------
+    TourChoice
+        ``order`` (destination indices, the current one first), ``not_attempted`` (what the
+        estimated tour and way home cannot fit), ``estimated_m``, ``method`` and ``reason``.
+    """
     pending = list(i.pending)
     if not pending:
         return TourChoice((), (), 0.0, "none", "no destination left")

@@ -280,7 +280,27 @@ class Recorder:
 
 def run_recorded(scenario: Scenario, raw_scenario: dict, log_path=None, *, strategy: Strategy = Strategy.FREE_SPACE,
                  max_iterations: int = 100, turn_profile: bool = False, progress=print) -> tuple[MissionSummary, dict]:
-    """Fly the mission, recording to ``log_path`` (none if None); (summary, wall time per stage)."""
+    """Fly the mission, recording every stage to the MCAP log ``log_path`` (none if None).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The parsed scenario.
+    raw_scenario : dict
+        The scenario as read, written first to the log (``/mission/scenario``).
+    log_path : str or Path, optional
+        The MCAP file (its folder must exist or be creatable; ``pipeline.files.check_output``).
+    strategy, max_iterations, turn_profile
+        As for ``mission.mission_loop.run_mission``.
+    progress : callable or None
+        Told one line per leg flown (None: silent).
+
+    Returns
+    -------
+    (MissionSummary, dict)
+        The summary, and the wall time per stage (s) with ``total``. A mission that raises
+        leaves its log readable up to the last stage recorded.
+    """
     log = MissionLog(log_path) if log_path else None
     rec = Recorder(scenario, log)
     if log is not None:

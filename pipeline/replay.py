@@ -81,7 +81,22 @@ def _resolve(name: str, data: dict, inputs: dict, outputs: dict, rendered: dict 
 
 
 def replay(path, stage: str | None = None, iteration: int | None = None) -> tuple[list[ReplayRow], str]:
-    """(rows, how the log ended).
+    """Run every recorded stage again from its recorded input and compare with its output.
+
+    Parameters
+    ----------
+    path : str or Path
+        The MCAP log.
+    stage : str, optional
+        Only this stage (a ``StageName`` value).
+    iteration : int, optional
+        Only this iteration.
+
+    Returns
+    -------
+    (list of ReplayRow, str)
+        One row per stage call (stage, iteration, call, match, largest relative difference,
+        note), and how the log ended (complete, or truncated and where).
 
     Raises
     ------
