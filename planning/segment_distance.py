@@ -91,16 +91,22 @@ def segment_distances(first: np.ndarray, second: np.ndarray) -> np.ndarray:
     return np.where(crossing, 0.0, ends)
 
 
-def min_distance_to_segments(first: np.ndarray, second: np.ndarray, chunk: int = 256) -> float:
+PAIRS_PER_CHUNK = 1_000_000  # segment pairs compared at a time: a few tens of MB of temporaries
+
+
+def min_distance_to_segments(first: np.ndarray, second: np.ndarray, chunk: int | None = None) -> float:
     """Smallest distance (m) between any segment of ``first`` and any of ``second``.
 
-    Processed in chunks of ``first`` so memory stays at ``chunk * len(second)`` doubles.
+    Processed in chunks of ``first`` so memory stays at ``chunk * len(second)`` doubles (by
+    default ``PAIRS_PER_CHUNK`` pairs: with 4 x 10^5 sides a fixed 256 rows took gigabytes).
     Returns ``inf`` when either array is empty.
     """
     e = np.asarray(first, dtype=float).reshape(-1, 4)
     s = np.asarray(second, dtype=float).reshape(-1, 4)
     if len(e) == 0 or len(s) == 0:
         return math.inf
+    if chunk is None:
+        chunk = max(1, PAIRS_PER_CHUNK // len(s))
     return float(min(segment_distances(e[i : i + chunk], s).min() for i in range(0, len(e), chunk)))
 
 
