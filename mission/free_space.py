@@ -49,6 +49,14 @@ def flyable_keep_m(rho: float, margin_m: float) -> float:
     return rho * MARGIN + margin_m + SHORTFALL_M
 
 
+def _grid(lo: np.ndarray, hi: np.ndarray) -> tuple[float, int, int]:
+    """The raster over the box ``lo .. hi`` (m): its cell (``OPTIMISTIC_CELL_M``, larger when
+    the box would need more than ``MAX_CELLS``) and its size (nx, ny)."""
+    cell = max(OPTIMISTIC_CELL_M, math.sqrt(float(np.prod(hi - lo)) / MAX_CELLS))
+    nx, ny = (np.ceil((hi - lo) / cell)).astype(int)
+    return cell, int(nx), int(ny)
+
+
 def _raster(evidence: np.ndarray, zones, places, rho: float, keep_m: float | None = None):
     """Blocked cells (ny, nx), origin (x0, y0) and cell (m) of the optimistic map round
     ``places`` (the points it must hold): disks of ``keep_m`` round every evidence point, or
@@ -59,8 +67,7 @@ def _raster(evidence: np.ndarray, zones, places, rho: float, keep_m: float | Non
     pts = np.vstack([ev[:, :2], z, np.asarray(places, dtype=float).reshape(-1, 2)])
     lo = pts.min(axis=0) - 4 * rho - 4 * OPTIMISTIC_CELL_M
     hi = pts.max(axis=0) + 4 * rho + 4 * OPTIMISTIC_CELL_M
-    cell = max(OPTIMISTIC_CELL_M, math.sqrt(float(np.prod(hi - lo)) / MAX_CELLS))
-    nx, ny = (np.ceil((hi - lo) / cell)).astype(int)
+    cell, nx, ny = _grid(lo, hi)
     blocked = np.zeros((ny, nx), np.uint8)
     for x, y, u in ev:  # radius rounded down: the raster never forbids more than asked
         r = int(((rho - u) if keep_m is None else keep_m) / cell - 0.5)
@@ -130,8 +137,7 @@ def region_length(region: shapely.Polygon, position, target) -> float:
     through certified space alone costs, to weigh it against the optimistic way."""
     lo = np.array(region.bounds[:2]) - 2 * OPTIMISTIC_CELL_M
     hi = np.array(region.bounds[2:]) + 2 * OPTIMISTIC_CELL_M
-    cell = max(OPTIMISTIC_CELL_M, math.sqrt(float(np.prod(hi - lo)) / MAX_CELLS))
-    nx, ny = (np.ceil((hi - lo) / cell)).astype(int)
+    cell, nx, ny = _grid(lo, hi)
     free = np.zeros((ny, nx), np.uint8)
 
     def ring(coords):
@@ -149,13 +155,18 @@ def region_length(region: shapely.Polygon, position, target) -> float:
     return float(g[t]) * cell
 
 
-def leave_point(path: np.ndarray, region: shapely.Geometry) -> tuple[np.ndarray, float, np.ndarray | None]:
-    """(the last point of ``path`` inside ``region``, its distance along the path (m), the path's
-    first point after it, or None when the path ends inside)."""
+def _samples(path: np.ndarray, region: shapely.Geometry):
+    """The path read every ``SAMPLE_M``: distances along it (m), the points, which lie in ``region``."""
     line = shapely.LineString(path)
     s = np.append(np.arange(0.0, line.length, SAMPLE_M), line.length)
     pts = shapely.get_coordinates(shapely.line_interpolate_point(line, s))
-    inside = shapely.contains_xy(region, pts[:, 0], pts[:, 1])
+    return s, pts, shapely.contains_xy(region, pts[:, 0], pts[:, 1])
+
+
+def leave_point(path: np.ndarray, region: shapely.Geometry) -> tuple[np.ndarray, float, np.ndarray | None]:
+    """(the last point of ``path`` inside ``region``, its distance along the path (m), the path's
+    first point after it, or None when the path ends inside)."""
+    s, pts, inside = _samples(path, region)
     if not inside.any():
         return pts[0], 0.0, pts[min(1, len(pts) - 1)]
     last = int(np.flatnonzero(inside)[-1])
@@ -166,10 +177,8 @@ def leave_point(path: np.ndarray, region: shapely.Geometry) -> tuple[np.ndarray,
 def exit_point(path: np.ndarray, region: shapely.Geometry) -> np.ndarray | None:
     """The last point of ``path`` inside ``region`` before it first leaves it (None: it never
     leaves, or leaves at once)."""
-    line = shapely.LineString(path)
-    s = np.append(np.arange(0.0, line.length, SAMPLE_M), line.length)
-    pts = shapely.get_coordinates(shapely.line_interpolate_point(line, s))
-    outside = np.flatnonzero(~shapely.contains_xy(region, pts[:, 0], pts[:, 1]))
+    _, pts, inside = _samples(path, region)
+    outside = np.flatnonzero(~inside)
     if len(outside) == 0 or outside[0] == 0:
         return None
     return pts[outside[0] - 1]
