@@ -37,7 +37,7 @@ from numba import njit
 
 from mapping.world_file import PlanningProblem
 from planning.admissible_edges import edge_blocked
-from planning.spatial_grid import CellIndex, GridGeometry
+from planning.graph import side_index
 from planning.errors import NoPathError
 from planning.planner import check_endpoints
 from planning.segment_distance import min_distance_to_segments, point_segment_distances
@@ -105,12 +105,12 @@ class ExactResult:
                 "edges": self.edges, "plan_seconds": self.plan_seconds}
 
 
-def convex_corners(problem: PlanningProblem, with_sides: bool = False):
+def convex_corners(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(C, 2) corners where an obstacle's angle is below 180 degrees and that lie outside
-    every other obstacle (a corner buried in another obstacle is never touched). With
-    ``with_sides``, also the unit directions (C, 2) of the side arriving at each corner and of
-    the side leaving it: a point of the corner's disc that keeps rho from both sides lies in
-    the cone ``d . arriving >= 0 and d . leaving <= 0`` (any ring orientation)."""
+    every other obstacle (a corner buried in another obstacle is never touched), and the unit
+    directions (C, 2) of the side arriving at each corner and of the side leaving it: a point
+    of the corner's disc that keeps rho from both sides lies in the cone ``d . arriving >= 0
+    and d . leaving <= 0`` (any ring orientation)."""
     m = problem.obstacle_map
     rings = [r.corners() for r in m.rectangles]
     for poly in m.polygons:
@@ -135,9 +135,7 @@ def convex_corners(problem: PlanningProblem, with_sides: bool = False):
     c = np.vstack(corners)
     _, first = np.unique(np.round(c, 9), axis=0, return_index=True)
     first = np.sort(first)
-    if with_sides:
-        return c[first], np.vstack(arriving)[first], np.vstack(leaving)[first]
-    return c[first]
+    return c[first], np.vstack(arriving)[first], np.vstack(leaving)[first]
 
 
 def _in_cone(points: np.ndarray, disc: np.ndarray, centres, arriving, leaving, r: float) -> np.ndarray:
@@ -220,14 +218,12 @@ def _blocked_each(cands, sides, x0, y0, cell, nx, ny, start, items, floor_d):
 
 def _clear_segments(segs: np.ndarray, sides: np.ndarray, floor_d: float, rho: float) -> np.ndarray:
     """Which candidate segments keep ``floor_d`` from every side: the planner's own eq. (9)
-    kernel over a uniform grid of the sides (``planning.spatial_grid``), so a segment meets
-    only the sides near it."""
+    kernel over the planner's grid of the sides (``planning.graph.side_index``), so a segment
+    meets only the sides near it."""
     if len(sides) == 0 or len(segs) == 0:
         return np.ones(len(segs), dtype=bool)
-    xs = np.concatenate([sides[:, [0, 2]].ravel(), segs[:, [0, 2]].ravel()])
-    ys = np.concatenate([sides[:, [1, 3]].ravel(), segs[:, [1, 3]].ravel()])
-    g = GridGeometry.covering(xs.min() - 2 * rho, ys.min() - 2 * rho, xs.max() + 2 * rho, ys.max() + 2 * rho, len(sides))
-    index = CellIndex.of_segments(g, sides, rho * (1 + 1e-6) + 1e-9 * g.cell)
+    index = side_index(sides, np.vstack([segs[:, :2], segs[:, 2:]]), rho)
+    g = index.geometry
     return ~_blocked_each(np.ascontiguousarray(segs), sides, g.x0, g.y0, g.cell, g.nx, g.ny, index.start,
                           index.items, floor_d)
 
@@ -293,12 +289,11 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     floor_d = clearance_floor(r)
     m = problem.obstacle_map
     sides = np.ascontiguousarray(m.segments(), dtype=float)
-    centres, arriving, leaving = convex_corners(problem, with_sides=True)
+    centres, arriving, leaving = convex_corners(problem)
     start, goal = np.asarray(problem.start, float), np.asarray(problem.goal, float)
 
     # candidate pieces, as arrays: a segment and, at each end, the disc (-1 start, -2 goal) and
     # the sense there; tested whole (compiled), and only the ones kept become graph edges
-    empty = np.zeros(0, dtype=np.int64)
     parts = [(np.hstack([start, goal])[None, :], np.array([-1]), np.array([-2]), np.zeros(1), np.zeros(1))]
     if len(centres):
         tp, td, ts = _tangents_from_point(start, centres, r)
@@ -317,8 +312,8 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
             keep[db >= 0] &= _in_cone(seg[db >= 0, 2:], db[db >= 0], centres, arriving, leaving, r)
         parts[k] = (seg[keep], da[keep], db[keep], sa[keep], sb[keep])
     segs = np.vstack([q[0] for q in parts])
-    disc_a = np.concatenate([q[1] for q in parts]).astype(np.int64) if parts else empty
-    disc_b = np.concatenate([q[2] for q in parts]).astype(np.int64) if parts else empty
+    disc_a = np.concatenate([q[1] for q in parts]).astype(np.int64)
+    disc_b = np.concatenate([q[2] for q in parts]).astype(np.int64)
     sense_a = np.concatenate([q[3] for q in parts])
     sense_b = np.concatenate([q[4] for q in parts])
     ok = _clear_segments(segs, sides, floor_d, r)

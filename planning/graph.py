@@ -107,19 +107,26 @@ def usable_interest_points(obstacle_map: ObstacleMap, rho: float, sides: CellInd
     return pts[~obstacle_map.inside_any_obstacle(pts)], n
 
 
+def side_index(segs: np.ndarray, places: np.ndarray, rho: float) -> CellIndex:
+    """The uniform grid of the sides (S, 4) over them and ``places`` ((K, 2) points, m) with
+    2 rho to spare, each side listed in every cell its rho-capsule may reach: grown a little
+    past rho, so that border cases fall inside, never outside, a cell's list (eq. 9's kernel,
+    ``admissible_edges.edge_blocked``, relies on it)."""
+    xs = np.concatenate([segs[:, [0, 2]].ravel(), places[:, 0]])
+    ys = np.concatenate([segs[:, [1, 3]].ravel(), places[:, 1]])
+    pad = 2.0 * rho
+    geometry = GridGeometry.covering(xs.min() - pad, ys.min() - pad, xs.max() + pad, ys.max() + pad, len(segs))
+    return CellIndex.of_segments(geometry, segs, rho * (1 + 1e-6) + 1e-9 * geometry.cell)
+
+
 def build_interest_graph(obstacle_map: ObstacleMap, start, goal, rho: float) -> InterestGraph:
     """Vertices and spatial indexes for one planning problem (start and goal already checked)."""
     segs = np.ascontiguousarray(obstacle_map.segments(), dtype=np.float64)
     ends = np.array([start, goal], dtype=float)
-    xs = np.concatenate([segs[:, [0, 2]].ravel(), ends[:, 0]])
-    ys = np.concatenate([segs[:, [1, 3]].ravel(), ends[:, 1]])
-    pad = 2.0 * rho
-    geometry = GridGeometry.covering(xs.min() - pad, ys.min() - pad, xs.max() + pad, ys.max() + pad, len(segs))
-    # grown a little past rho so that border cases fall inside, never outside, a cell's list
-    sides = CellIndex.of_segments(geometry, segs, rho * (1 + 1e-6) + 1e-9 * geometry.cell)
+    sides = side_index(segs, ends, rho)
     pts, candidates = usable_interest_points(obstacle_map, rho, sides)
     points = np.ascontiguousarray(np.vstack([ends, pts]))
     return InterestGraph(
-        points, segs, rho, candidates, sides, CellIndex.of_points(geometry, points), ConvexGroups.of_map(obstacle_map),
+        points, segs, rho, candidates, sides, CellIndex.of_points(sides.geometry, points), ConvexGroups.of_map(obstacle_map),
         RingGroups.of_map(obstacle_map),
     )
