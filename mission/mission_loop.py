@@ -307,8 +307,7 @@ class Mission:
             self.end(Outcome.UNRESOLVED, f"cannot plan to the temporary target: {e}")
             return None
         path = [*lead, *result.path]
-        flown = getattr(result, "polyline_length_m", result.length_m)  # the exact method flies its polyline
-        length = flown + (math.dist(lead[0], start) if lead else 0.0)
+        length = result.polyline_length_m + (math.dist(lead[0], start) if lead else 0.0)
         return path, length, goal
 
     def way_home_m(self, frm, leg_m: float) -> tuple[float, list | None]:

@@ -46,7 +46,7 @@ def tour_dict(tour, legs_planned, pairwise_s: float, ordering_s: float, budget_m
     n = len(tour.destinations)
     legs = [{"from": a - 1 if 0 < a <= n else _node_name(tour, a), "to": b - 1 if 0 < b <= n else _node_name(tour, b),
              "from_name": _node_name(tour, a), "to_name": _node_name(tour, b),
-             "path": [list(p) for p in leg.path], "length_m": leg.length_m, "flight_time_s": leg.flight_time_s,
+             "path": [list(p) for p in leg.path], "length_m": leg.polyline_length_m, "flight_time_s": leg.flight_time_s,
              "min_clearance_m": leg.min_clearance_m} for a, b, leg in tour.legs]
     length = tour.length_m
     out = {
@@ -116,7 +116,7 @@ def run_tour(args: argparse.Namespace, problem, destinations, frame, extra: dict
                                           f", at most {100 * tour.order.gap:.2f} % above the lower bound "
                                           f"{tour.order.lower_bound_m:.1f} m"))
     for a, b, leg in tour.legs:
-        print(f"  {_node_name(tour, a)} -> {_node_name(tour, b)}: {leg.length_m:.2f} m, "
+        print(f"  {_node_name(tour, a)} -> {_node_name(tour, b)}: {leg.polyline_length_m:.2f} m, "
               f"min clearance {leg.min_clearance_m:.3f} m")
     for k, why in tour.left_out.items():
         print(f"left out: destination {k} ({destinations[k].name!r}): {why}")

@@ -35,6 +35,12 @@ class PlanResult:
     algorithm: str
     stats: PlanStats
 
+    @property
+    def polyline_length_m(self) -> float:
+        """The length of the polyline flown (m): the path itself, as for the exact method's
+        ``ExactResult.polyline_length_m`` (whose arcs are flown as tangent polygons)."""
+        return self.length_m
+
     def to_dict(self) -> dict:
         """The JSON form printed by ``uavplan plan --json``."""
         out = {

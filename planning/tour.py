@@ -23,12 +23,15 @@ from planning.result import PlanResult
 from planning.tour_order import TourOrder, best_order, given_order
 
 ORDERS = ("best", "given")
+NO_PATH = "no admissible path from the start (enclosed, or every way narrower than 2 rho)"
+NO_ENERGY = "does not fit the battery with the way home"
 
 
 @dataclass(frozen=True)
 class Legs:
     """Planned legs between the start (node 0), the destinations (1..n) and home (n + 1, the
-    start): ``lengths_m`` (n + 2, n + 2), ``inf`` where no admissible path joins the two;
+    start): ``lengths_m`` (n + 2, n + 2) of the polylines flown, ``inf`` where no admissible
+    path joins the two;
     ``paths[(a, b)]`` the plan from node a to node b (a != b, both reachable)."""
 
     lengths_m: np.ndarray
@@ -62,7 +65,8 @@ class TourPlan:
 
     @property
     def length_m(self) -> float:
-        return float(sum(leg.length_m for _, _, leg in self.legs))
+        """Of the whole path flown (m): the legs' polylines."""
+        return float(sum(leg.polyline_length_m for _, _, leg in self.legs))
 
     @property
     def min_clearance_m(self) -> float:
@@ -105,14 +109,16 @@ def plan_legs(problem: PlanningProblem, destinations, algorithm: str = "astar", 
     total, done, planned = n * (n + 1) // 2, 0, 0
 
     def leg(a: int, b: int) -> None:
+        """Plan the leg a -> b, unless an end is unreachable from the start (then from nowhere)."""
         nonlocal done, planned
-        planned += 1
-        try:
-            r = one(replace(problem, start=points[a], goal=points[b]))
-            lengths[a, b] = lengths[b, a] = r.length_m
-            paths[(a, b)], paths[(b, a)] = r, _reversed(r)
-        except NoPathError:
-            pass
+        if a == 0 or (np.isfinite(lengths[0, a]) and np.isfinite(lengths[0, b])):
+            planned += 1
+            try:
+                r = one(replace(problem, start=points[a], goal=points[b]))
+                lengths[a, b] = lengths[b, a] = r.polyline_length_m  # what is flown, and what the battery pays
+                paths[(a, b)], paths[(b, a)] = r, _reversed(r)
+            except NoPathError:
+                pass
         done += 1
         if progress is not None:
             progress(done, total)
@@ -121,10 +127,7 @@ def plan_legs(problem: PlanningProblem, destinations, algorithm: str = "astar", 
         leg(0, b)
     for a in range(1, n + 1):
         for b in range(a + 1, n + 1):
-            if np.isfinite(lengths[0, a]) and np.isfinite(lengths[0, b]):
-                leg(a, b)
-            else:
-                done += 1
+            leg(a, b)
     home = n + 1  # the start: the same legs
     lengths[home, :home] = lengths[0, :home]
     lengths[:home, home] = lengths[:home, 0]
@@ -150,12 +153,8 @@ def assemble(destinations, legs: Legs, order: TourOrder, return_home: bool) -> T
     nodes = [0, *(k + 1 for k in order.order)] + ([n + 1] if return_home and order.order else [])
     chosen = tuple((a, b, legs.paths[(a, b)]) for a, b in zip(nodes, nodes[1:]))
     unreachable = set(legs.unreachable)
-    left = {k: ("no admissible path from the start (enclosed, or every way narrower than 2 rho)"
-                if k in unreachable else "does not fit the battery with the way home")
-            for k in order.left_out}
-    for k in unreachable:
-        left.setdefault(k, "no admissible path from the start (enclosed, or every way narrower than 2 rho)")
-    return TourPlan(tuple(destinations), order, chosen, return_home, dict(sorted(left.items())))
+    left = {k: NO_PATH if k in unreachable else NO_ENERGY for k in sorted(unreachable | set(order.left_out))}
+    return TourPlan(tuple(destinations), order, chosen, return_home, left)
 
 
 def plan_tour(problem: PlanningProblem, destinations, *, order: str = "best", return_home: bool = False,

@@ -72,6 +72,17 @@ def test_a_tour_visits_every_destination_in_the_shortest_order(tmp_path, capsys)
     assert out["tour_length_m"] == pytest.approx(best, rel=1e-9)
 
 
+def test_an_exact_tour_reports_the_lengths_it_flies(tmp_path, capsys):
+    f = tour_file(tmp_path)
+    assert main(["plan", str(f), "--method", "exact", "--return-home", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["tour_length_m"] == pytest.approx(path_length(out["path"]), rel=1e-12)  # the polylines flown
+    assert out["tour_length_m"] == pytest.approx(sum(leg["length_m"] for leg in out["legs"]), rel=1e-12)
+    assert geos_clearance(f, out["path"]) >= 10.0 * (1 - RHO_RTOL) - 1e-9
+    assert main(["plan", str(f), "--return-home", "--json"]) == 0
+    assert out["tour_length_m"] <= json.loads(capsys.readouterr().out)["tour_length_m"]  # never longer
+
+
 def test_given_order_and_text_output(tmp_path, capsys):
     f = tour_file(tmp_path)
     assert main(["plan", str(f), "--order", "given", "--json"]) == 0

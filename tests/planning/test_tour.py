@@ -65,8 +65,11 @@ def test_an_enclosed_destination_is_left_out_and_the_others_visited():
                      return_home=True)
     assert tour.order.order == (1,)
     assert "no admissible path" in tour.left_out[0]
-    legs = plan_legs(problem, (Destination("inside", (0.0, 0.0)), Destination("outside", (200.0, 0.0))))
+    told = []
+    legs = plan_legs(problem, (Destination("inside", (0.0, 0.0)), Destination("outside", (200.0, 0.0))),
+                     progress=lambda done, total: told.append((done, total)))
     assert legs.unreachable == (0,)
+    assert told == [(1, 3), (2, 3), (3, 3)] and legs.plans == 2  # the leg from the enclosed one is not planned
 
 
 def test_a_destination_too_close_is_named_by_index_and_name():
