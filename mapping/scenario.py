@@ -20,7 +20,8 @@ from mapping.geodesy import LocalFrame
 from mapping.obstacle_map import PolygonObstacle
 from mapping.validate import Fields, check_lonlat, check_point
 from mapping.world import Building, World
-from mapping.world_file import RECTANGLE_KEYS, Destination, check_destinations, parse_rectangle, parse_ring
+from mapping.world_file import (RECTANGLE_KEYS, Destination, check_destinations, destination_name, parse_rectangle,
+                                parse_ring)
 
 SCENARIO_KEYS = {"origin", "start", "target", "targets", "rho", "speed", "altitude", "horizon", "battery_j", "energy_per_m",
                  "buildings", "camera", "noise", "wind", "seed", "name", "description"}
@@ -97,10 +98,7 @@ def _targets(f: Fields) -> tuple[tuple[str, tuple[float, float]], ...]:
     out = [("target", _lonlat(f, "target"))] if "target" in f.data or "targets" not in f.data else []
     for i, item in enumerate(f.list("targets")):
         lonlat = _lonlat(f, i, names=True)
-        name = item.get("name", f"target {len(out)}")
-        if not isinstance(name, str) or not name:
-            raise InputError(f"expected a non-empty text, got {name!r}", f.source, f"targets[{i}].name")
-        out.append((name, lonlat))
+        out.append((destination_name(item, f"target {len(out)}", f.source, f"targets[{i}]"), lonlat))
     return tuple(out)
 
 

@@ -84,6 +84,14 @@ def check_destinations(start, destinations, source: str | None, field: str = "go
     return tuple(destinations)
 
 
+def destination_name(item: dict, default: str, source: str | None, where: str) -> str:
+    """A destination's ``name`` (``default`` when absent): a non-empty text, or an InputError."""
+    name = item.get("name", default)
+    if not isinstance(name, str) or not name:
+        raise InputError(f"expected a non-empty text, got {name!r}", source, f"{where}.name")
+    return name
+
+
 def parse_destinations(data, source: str | None = None) -> tuple[Destination, ...]:
     """The destinations of a world file: ``goal`` (named "goal") then each of ``goals``
     (``[x, y]``, named "goal K" by its 0-based position in the tour's list, or
@@ -98,9 +106,7 @@ def parse_destinations(data, source: str | None = None) -> tuple[Destination, ..
             g = Fields(item, source, where)
             g.reject_unknown({"x", "y", "name"})
             point = (g.number("x"), g.number("y"))
-            name = g.data.get("name", f"goal {len(out)}")
-            if not isinstance(name, str) or not name:
-                raise g.fail("name", f"expected a non-empty text, got {name!r}")
+            name = destination_name(item, f"goal {len(out)}", source, where)
         else:
             point, name = check_point(item, source, where), f"goal {len(out)}"
         out.append(Destination(name, point))
@@ -176,7 +182,8 @@ def parse_world(
         else f.number("speed", DEFAULT_SPEED, positive=True)
     )
     start = f.point("start")
-    goal = f.point("goal") if "goal" in f.data or "goals" not in f.data else parse_destinations(data, source)[0].point
+    tour = parse_destinations(data, source) if "goals" in f.data else ()
+    goal = tour[0].point if tour else f.point("goal")
     rectangles = tuple(
         parse_rectangle(r, source, f"rectangles[{i}]") for i, r in enumerate(f.list("rectangles"))
     )
@@ -190,7 +197,7 @@ def parse_world(
         for name, p in (("start", start), ("goal", goal)):
             if not (xmin < p[0] < xmax and ymin < p[1] < ymax):
                 raise InputError(f"{list(p)} lies outside bounds {data['bounds']}", source, name)
-        for i, d in enumerate(parse_destinations(data, source) if "goals" in f.data else ()):
+        for i, d in enumerate(tour):
             if not (xmin < d.point[0] < xmax and ymin < d.point[1] < ymax):
                 raise InputError(f"destination {i} ({d.name!r}) {list(d.point)} lies outside bounds "
                                  f"{data['bounds']}", source, "goals")
