@@ -12,16 +12,14 @@ the same process after ``warm_up`` (numba loaded), measured in the same run.
 
 from __future__ import annotations
 
-import math
 import multiprocessing
 import resource
 import time
 
-import numpy as np
 
 from mapping.synthetic_worlds import POLYGON_SHAPES, polygon_sides_world, tiny_obstacles_world
 from pipeline.progress import progress
-from pipeline.tables import print_table
+from pipeline.tables import growth_exponent, print_table, seconds
 
 DIJKSTRA_MAX_SIDES = 2000  # Dijkstra settles every vertex: beyond, A* alone
 
@@ -60,15 +58,6 @@ def _row(job: tuple) -> dict:
     return out
 
 
-def growth(rows: list[dict], key: str = "astar_s") -> float:
-    """Least-squares exponent k of time ~ size^k over the rows (nan with fewer than two)."""
-    pts = [(math.log(r["size"]), math.log(r[key])) for r in rows if r.get(key)]
-    if len(pts) < 2:
-        return float("nan")
-    x, y = np.array(pts).T
-    return float(np.polyfit(x, y, 1)[0])
-
-
 def run_families(polygon_sides: list[int], tiny: list[int]) -> list[dict]:
     """Measure and print both families; the rows (for ``--json``)."""
     jobs = [("polygon", s, k) for s in POLYGON_SHAPES for k in polygon_sides] + [("tiny", "squares", n) for n in tiny]
@@ -82,18 +71,13 @@ def run_families(polygon_sides: list[int], tiny: list[int]) -> list[dict]:
     table = [["family", "size", "sides", "A*", "Dijkstra", "lengths", "length", "peak memory", "baseline"]]
     for r in rows:
         agree = {True: "equal", False: "DIFFER"}.get(r.get("agree"), "-")
-        table.append([f"{r['family']} {r['shape']}", str(r["size"]), str(r["sides"]), _fmt(r["astar_s"]),
-                      _fmt(r.get("dijkstra_s")), agree, "no path" if r["length_m"] is None else f"{r['length_m']:.1f} m",
+        table.append([f"{r['family']} {r['shape']}", str(r["size"]), str(r["sides"]), seconds(r["astar_s"]),
+                      seconds(r.get("dijkstra_s")), agree, "no path" if r["length_m"] is None else f"{r['length_m']:.1f} m",
                       f"{r['peak_mb']:.0f} MB", f"{r['baseline_mb']:.0f} MB"])
     print()
     print_table(table)
     for family, shape in sorted({(r["family"], r["shape"]) for r in rows}):
         mine = [r for r in rows if r["family"] == family and r["shape"] == shape]
-        print(f"growth, {family} {shape} (time ~ size^k): A* k = {growth(mine):.2f}")
+        k = growth_exponent([r["size"] for r in mine], [r["astar_s"] for r in mine])
+        print(f"growth, {family} {shape} (time ~ size^k): A* k = {k:.2f}")
     return rows
-
-
-def _fmt(x) -> str:
-    if x is None:
-        return "-"
-    return f"{x * 1e3:.2f} ms" if x < 1 else f"{x:.2f} s"

@@ -8,17 +8,17 @@ methods ran. With ``--peers``, extremitypathfinder plans the same worlds on mitr
 
 from __future__ import annotations
 
-import math
 import statistics
 import time
 import warnings
 
-import numpy as np
 from pipeline.progress import progress
 
 from mapping.synthetic_worlds import PAPER_GOALS, paper_like_world, random_rectangle_world
 from pipeline.files import write_json
+from pipeline.tables import growth_exponent as loglog_slope
 from pipeline.tables import print_table as text_table
+from pipeline.tables import seconds
 from planning.exhaustive import exhaustive_plan
 from planning.planner import plan, warm_up
 
@@ -70,12 +70,6 @@ def _measure(world: str, n: int, problem, *, dijkstra: bool, exhaustive: bool, p
     return row
 
 
-def _fmt_s(x) -> str:
-    if x is None or (isinstance(x, float) and math.isnan(x)):
-        return "-"
-    return f"{x * 1e3:.2f} ms" if x < 1 else f"{x:.2f} s"
-
-
 def _ratio(num, den) -> str:
     return "-" if num is None or den is None else f"{num / den:.1f}x"
 
@@ -103,15 +97,15 @@ def print_table(rows: list[dict], peers: bool, exact: bool = False) -> None:
     for r in rows:
         agree = [r.get("dijkstra_agrees"), r.get("exhaustive_agrees")]
         ok = "equal" if all(a in (None, True) for a in agree) else "DIFFER"
-        line = [r["world"], str(r["n"]), f"{r['vertices']:.0f}", _fmt_s(r["astar_s"]), _fmt_s(r.get("dijkstra_s")),
-                _ratio(r.get("dijkstra_s"), r["astar_s"]), _fmt_s(r.get("exhaustive_s")),
+        line = [r["world"], str(r["n"]), f"{r['vertices']:.0f}", seconds(r["astar_s"]), seconds(r.get("dijkstra_s")),
+                _ratio(r.get("dijkstra_s"), r["astar_s"]), seconds(r.get("exhaustive_s")),
                 _ratio(r.get("exhaustive_s"), r["astar_s"]), f"{100 * r['astar_expanded']:.1f} %", ok]
         if peers:
             tag = "" if r.get("peer_not_shorter", True) else " (ours longer!)"
-            line += [_fmt_s(r.get("peer_s")) + tag, _ratio(r.get("peer_s"), r["astar_s"])]
+            line += [seconds(r.get("peer_s")) + tag, _ratio(r.get("peer_s"), r["astar_s"])]
         if exact:
             shorter = r["length_m"] - r["exact_length_m"] if "exact_length_m" in r else None
-            line += [_fmt_s(r.get("exact_s")), _ratio(r.get("exact_s"), r["astar_s"]),
+            line += [seconds(r.get("exact_s")), _ratio(r.get("exact_s"), r["astar_s"]),
                      "-" if shorter is None else f"{shorter:.2f} m"]
         lines.append(line)
     text_table(lines)
@@ -119,11 +113,8 @@ def print_table(rows: list[dict], peers: bool, exact: bool = False) -> None:
 
 def growth_exponent(rows: list[dict], key: str = "astar_s", min_n: int = 100) -> float:
     """Least-squares slope of log(time) against log(N) over the random worlds with N >= min_n."""
-    pts = [(math.log(r["n"]), math.log(r[key])) for r in rows if r["world"] == "random" and r["n"] >= min_n and r.get(key)]
-    if len(pts) < 2:
-        return math.nan
-    x, y = np.array(pts).T
-    return float(np.polyfit(x, y, 1)[0])
+    mine = [r for r in rows if r["world"] == "random" and r["n"] >= min_n]
+    return loglog_slope([r["n"] for r in mine], [r.get(key) for r in mine])
 
 
 def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, baseline_max_n: int = 100,

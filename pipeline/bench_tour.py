@@ -24,7 +24,7 @@ from mapping.geodesy import LocalFrame
 from mapping.geojson import footprints_from_geojson
 from mapping.synthetic_worlds import random_rectangle_world
 from mapping.world_file import Destination, PlanningProblem
-from pipeline.tables import print_table
+from pipeline.tables import print_table, seconds
 from pipeline.files import load_world, write_json
 from pipeline.progress import progress
 from planning.planner import warm_up
@@ -101,14 +101,6 @@ def measure(world: str, problem: PlanningProblem, n: int, seed: int) -> dict:
     return row
 
 
-def _fmt(x, unit="s") -> str:
-    if x is None:
-        return "-"
-    if unit == "s":
-        return f"{x * 1e3:.2f} ms" if x < 1 else f"{x:.2f} s"
-    return f"{x:.3f}"
-
-
 def run_tour_bench(sizes=(3, 5, 8, 12, 16, 24), seeds: int = 2, json_out: str | None = None) -> int:
     """Print the table (ratios against brute force and the given order, same run); exit 1 if
     Held-Karp and brute force ever disagree."""
@@ -121,9 +113,9 @@ def run_tour_bench(sizes=(3, 5, 8, 12, 16, 24), seeds: int = 2, json_out: str | 
     table = [head]
     for r in rows:
         table.append([r["world"], f"{r['reachable']}/{r['destinations']}", str(r["plans"]),
-                      _fmt(r["pairwise_planning_s"]), _fmt(r.get("held_karp_s")), _fmt(r.get("brute_force_s")),
-                      _fmt(r["tour_m"] / r["brute_force_m"], "") if "brute_force_m" in r else "-",
-                      _fmt(r["given_m"] / r["tour_m"], ""), _fmt(r["heuristic_m"] / r["tour_m"], ""),
+                      seconds(r["pairwise_planning_s"]), seconds(r.get("held_karp_s")), seconds(r.get("brute_force_s")),
+                      f"{r['tour_m'] / r['brute_force_m']:.3f}" if "brute_force_m" in r else "-",
+                      f"{r['given_m'] / r['tour_m']:.3f}", f"{r['heuristic_m'] / r['tour_m']:.3f}",
                       f"{100 * r['heuristic_gap']:.2f} %"])
     print()
     print_table(table)
