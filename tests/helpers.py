@@ -72,13 +72,17 @@ def brute_force_length(problem: PlanningProblem) -> float:
         if all(_py_point_seg(p[0], p[1], *s) >= floor_d for s in segs):
             if boundary is None or boundary.contains(shapely.Point(p)):
                 pts.append(tuple(p))
+    edges = ((i, j, math.dist(pts[i], pts[j])) for i in range(len(pts)) for j in range(i + 1, len(pts))
+             if all(_py_seg_seg(*pts[i], *pts[j], *s) >= floor_d for s in segs))
+    return shortest_length(len(pts), edges)
+
+
+def shortest_length(n: int, edges) -> float:
+    """networkx Dijkstra from vertex 0 to vertex 1 over ``edges`` ((i, j, length) triples)
+    among ``n`` vertices: the length (m), or inf when they are not joined."""
     graph = nx.Graph()
-    graph.add_nodes_from(range(len(pts)))
-    for i in range(len(pts)):
-        for j in range(i + 1, len(pts)):
-            (ax, ay), (bx, by) = pts[i], pts[j]
-            if all(_py_seg_seg(ax, ay, bx, by, *s) >= floor_d for s in segs):
-                graph.add_edge(i, j, weight=math.hypot(bx - ax, by - ay))
+    graph.add_nodes_from(range(n))
+    graph.add_weighted_edges_from(edges)
     try:
         return nx.dijkstra_path_length(graph, 0, 1)
     except nx.NetworkXNoPath:
@@ -143,17 +147,8 @@ def mitre_oracle_length(problem: PlanningProblem) -> float:
         return box is None or (box.covers(geom) and box.exterior.distance(geom) >= strict)
 
     pts = [tuple(problem.start), tuple(problem.goal)] + [tuple(c) for c in corners if clear(shapely.Point(c))]
-    graph = nx.Graph()
-    graph.add_nodes_from(range(len(pts)))
-    for i in range(len(pts)):
-        for j in range(i + 1, len(pts)):
-            seg = shapely.LineString([pts[i], pts[j]])
-            if clear(seg):
-                graph.add_edge(i, j, weight=seg.length)
-    try:
-        return nx.dijkstra_path_length(graph, 0, 1)
-    except nx.NetworkXNoPath:
-        return math.inf
+    segments = ((i, j, shapely.LineString([pts[i], pts[j]])) for i in range(len(pts)) for j in range(i + 1, len(pts)))
+    return shortest_length(len(pts), ((i, j, seg.length) for i, j, seg in segments if clear(seg)))
 
 
 @st.composite
@@ -215,14 +210,7 @@ def polygon_visibility_length(problem: PlanningProblem, forbidden, inner_box) ->
         ok &= ~shapely.relate_pattern(lines, forbidden, "T********")
     if inner_box is not None:
         ok &= shapely.covers(inner_box.buffer(1e-9), lines)
-    graph = nx.Graph()
-    graph.add_nodes_from(range(len(pts)))
-    for a, b, line in zip(i[ok], j[ok], lines[ok]):
-        graph.add_edge(int(a), int(b), weight=line.length)
-    try:
-        return nx.dijkstra_path_length(graph, 0, 1)
-    except nx.NetworkXNoPath:
-        return math.inf
+    return shortest_length(len(pts), ((int(a), int(b), line.length) for a, b, line in zip(i[ok], j[ok], lines[ok])))
 
 
 def exact_bracket(problem: PlanningProblem, quad_segs: int = 16) -> tuple[float, float]:
