@@ -252,6 +252,84 @@ def circumscribed(arc: Arc, chord_error_m: float = CHORD_ERROR_M) -> list[tuple[
             for i in range(k)]
 
 
+def _candidates(start, goal, centres, arriving, leaving, r: float):
+    """Every candidate segment, as arrays: the segments (M, 4) and, at each end, the disc (-1
+    start, -2 goal) and the sense there. Start-goal, the tangents from start and goal, every
+    bitangent; a tangent point outside its corner's cone is dropped here (nothing through it
+    is admissible)."""
+    parts = [(np.hstack([start, goal])[None, :], np.array([-1]), np.array([-2]), np.zeros(1), np.zeros(1))]
+    if len(centres):
+        tp, td, ts = _tangents_from_point(start, centres, r)
+        parts.append((np.hstack([np.repeat(start[None], len(tp), 0), tp]), np.full(len(tp), -1), td, np.zeros(len(tp)), ts))
+        tp, td, ts = _tangents_from_point(goal, centres, r)
+        # from a disc to the goal: the sense is the reverse of the goal's view of it
+        parts.append((np.hstack([tp, np.repeat(goal[None], len(tp), 0)]), td, np.full(len(tp), -2), -ts, np.zeros(len(tp))))
+    if len(centres) > 1:
+        parts.append(_bitangents(centres, r))
+    for k in range(1, len(parts)):  # both tangent points in their corners' cones, or nothing is admissible
+        seg, da, db, sa, sb = parts[k]
+        keep = np.ones(len(seg), dtype=bool)
+        if (da >= 0).any():
+            keep[da >= 0] &= _in_cone(seg[da >= 0, :2], da[da >= 0], centres, arriving, leaving, r)
+        if (db >= 0).any():
+            keep[db >= 0] &= _in_cone(seg[db >= 0, 2:], db[db >= 0], centres, arriving, leaving, r)
+        parts[k] = (seg[keep], da[keep], db[keep], sa[keep], sb[keep])
+    segs = np.vstack([q[0] for q in parts])
+    disc_a = np.concatenate([q[1] for q in parts]).astype(np.int64)
+    disc_b = np.concatenate([q[2] for q in parts]).astype(np.int64)
+    sense_a = np.concatenate([q[3] for q in parts])
+    sense_b = np.concatenate([q[4] for q in parts])
+    return segs, disc_a, disc_b, sense_a, sense_b
+
+
+def _pieces(prev: list, where: list, centres: np.ndarray, r: float) -> list:
+    """The path found, from start (node 0) to goal (node 1): its segments, and its arcs with
+    neighbouring pieces on one disc and in one sense merged into one arc."""
+    steps = []
+    v = 1
+    while v != 0:
+        u, arc = prev[v]
+        steps.append((u, v, arc))
+        v = u
+    pieces: list = []
+    for u, v, arc in reversed(steps):
+        if arc is None:
+            pieces.append(("segment", where[u], where[v]))
+            continue
+        disc, a0, sweep, ccw = arc
+        c = (float(centres[disc][0]), float(centres[disc][1]))
+        signed = sweep if ccw else -sweep
+        if pieces and pieces[-1][0] == "arc" and pieces[-1][1].center == c and pieces[-1][1].ccw == ccw:
+            last = pieces[-1][1]
+            pieces[-1] = ("arc", Arc(c, r, last.start_deg, last.end_deg + math.degrees(signed), ccw))
+        else:
+            pieces.append(("arc", Arc(c, r, math.degrees(a0), math.degrees(a0 + signed), ccw)))
+    return pieces
+
+
+def _polyline(pieces, start, goal, sides: np.ndarray, floor_d: float):
+    """The polyline to fly: the segments, each arc as its circumscribed polygon; it bulges
+    outside the arcs, so its clearance is measured, and the polygon made finer (chord error
+    / 10, three times at most) where it must be. (path, length m, chord error m, clearance m),
+    or None if even the finest comes closer than ``floor_d``."""
+    error = CHORD_ERROR_M
+    for _ in range(4):
+        path = [tuple(start)]
+        for p in pieces:
+            if p[0] == "arc":
+                path.extend(circumscribed(p[1], error))
+            else:
+                path.append(tuple(p[2]))
+        path[-1] = tuple(goal)
+        legs = np.array([[*a, *b] for a, b in zip(path, path[1:])])
+        clearance = min_distance_to_segments(legs, sides) if len(legs) else math.inf
+        if clearance >= floor_d:
+            length = float(np.hypot(legs[:, 2] - legs[:, 0], legs[:, 3] - legs[:, 1]).sum()) if len(legs) else 0.0
+            return path, length, error, clearance
+        error /= 10
+    return None
+
+
 def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     """The shortest path from start to goal that keeps rho from every obstacle side.
 
@@ -292,30 +370,7 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     centres, arriving, leaving = convex_corners(problem)
     start, goal = np.asarray(problem.start, float), np.asarray(problem.goal, float)
 
-    # candidate pieces, as arrays: a segment and, at each end, the disc (-1 start, -2 goal) and
-    # the sense there; tested whole (compiled), and only the ones kept become graph edges
-    parts = [(np.hstack([start, goal])[None, :], np.array([-1]), np.array([-2]), np.zeros(1), np.zeros(1))]
-    if len(centres):
-        tp, td, ts = _tangents_from_point(start, centres, r)
-        parts.append((np.hstack([np.repeat(start[None], len(tp), 0), tp]), np.full(len(tp), -1), td, np.zeros(len(tp)), ts))
-        tp, td, ts = _tangents_from_point(goal, centres, r)
-        # from a disc to the goal: the sense is the reverse of the goal's view of it
-        parts.append((np.hstack([tp, np.repeat(goal[None], len(tp), 0)]), td, np.full(len(tp), -2), -ts, np.zeros(len(tp))))
-    if len(centres) > 1:
-        parts.append(_bitangents(centres, r))
-    for k in range(1, len(parts)):  # both tangent points in their corners' cones, or nothing is admissible
-        seg, da, db, sa, sb = parts[k]
-        keep = np.ones(len(seg), dtype=bool)
-        if (da >= 0).any():
-            keep[da >= 0] &= _in_cone(seg[da >= 0, :2], da[da >= 0], centres, arriving, leaving, r)
-        if (db >= 0).any():
-            keep[db >= 0] &= _in_cone(seg[db >= 0, 2:], db[db >= 0], centres, arriving, leaving, r)
-        parts[k] = (seg[keep], da[keep], db[keep], sa[keep], sb[keep])
-    segs = np.vstack([q[0] for q in parts])
-    disc_a = np.concatenate([q[1] for q in parts]).astype(np.int64)
-    disc_b = np.concatenate([q[2] for q in parts]).astype(np.int64)
-    sense_a = np.concatenate([q[3] for q in parts])
-    sense_b = np.concatenate([q[4] for q in parts])
+    segs, disc_a, disc_b, sense_a, sense_b = _candidates(start, goal, centres, arriving, leaving, r)
     ok = _clear_segments(segs, sides, floor_d, r)
     if m.boundary is not None:
         pts = np.vstack([segs[:, :2], segs[:, 2:]])
@@ -407,43 +462,11 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     if not math.isfinite(dist[1]):
         raise NoPathError(problem.start, problem.goal, r, sum(math.isfinite(x) for x in dist), len(where))
 
-    steps = []
-    v = 1
-    while v != 0:
-        u, arc = prev[v]
-        steps.append((u, v, arc))
-        v = u
-    steps.reverse()
-    pieces: list = []
-    for u, v, arc in steps:
-        if arc is None:
-            pieces.append(("segment", where[u], where[v]))
-            continue
-        disc, a0, sweep, ccw = arc
-        c = (float(centres[disc][0]), float(centres[disc][1]))
-        if pieces and pieces[-1][0] == "arc" and pieces[-1][1].center == c and pieces[-1][1].ccw == ccw:
-            last = pieces[-1][1]
-            end = last.end_deg + math.degrees(sweep if ccw else -sweep)
-            pieces[-1] = ("arc", Arc(c, r, last.start_deg, end, ccw))
-        else:
-            pieces.append(("arc", Arc(c, r, math.degrees(a0), math.degrees(a0 + (sweep if ccw else -sweep)), ccw)))
-    error = CHORD_ERROR_M
-    for _ in range(4):  # the polyline bulges outside the arcs: check it, finer if it must be
-        path = [tuple(start)]
-        for p in pieces:
-            if p[0] == "arc":
-                path.extend(circumscribed(p[1], error))
-            else:
-                path.append(tuple(p[2]))
-        path[-1] = tuple(goal)
-        legs = np.array([[*a, *b] for a, b in zip(path, path[1:])])
-        clearance = min_distance_to_segments(legs, sides) if len(legs) else math.inf
-        if clearance >= floor_d:
-            break
-        error /= 10
-    else:
+    pieces = _pieces(prev, where, centres, r)
+    flown = _polyline(pieces, start, goal, sides, floor_d)
+    if flown is None:
         raise NoPathError(problem.start, problem.goal, r, 0, len(where))
-    poly_len = float(np.hypot(legs[:, 2] - legs[:, 0], legs[:, 3] - legs[:, 1]).sum()) if len(legs) else 0.0
+    path, poly_len, error, clearance = flown
     true_len = sum(math.dist(p[1], p[2]) if p[0] == "segment" else p[1].length_m for p in pieces)
     return ExactResult(tuple(pieces), tuple(path), float(true_len), poly_len, error, float(clearance), r,
                        float(problem.speed), len(where), edges,
