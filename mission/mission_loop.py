@@ -233,7 +233,7 @@ class Mission:
         """Home by the shorter of the planned way and the route flown back."""
         if len(self.route) <= 1 or math.dist(self.s.position, self.sc.start) < REACHED_M:
             return
-        home_m, planned = self.way_home_m(self.s.position, 0.0)
+        _, planned = self.way_home_m(self.s.position, 0.0)
         path = planned if planned is not None else list(reversed(self.route))
         if planned is None:
             path[0] = tuple(self.s.position)
