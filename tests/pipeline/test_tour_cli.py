@@ -168,3 +168,31 @@ def test_geojson_duplicate_goals_exit_2(capsys):
     s, g = (",".join(map(str, facts["SW_to_NE"][k])) for k in ("start_lonlat", "goal_lonlat"))
     assert main(["plan", "--geojson", str(MAP), "--start", s, "--goal", g, "--goal", g]) == 2
     assert "repeats destination 0" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("flags, message", [
+    (["--battery-j", "-5"], "--battery-j: must be > 0, got -5"),
+    (["--battery-j", "1000", "--energy-per-m", "0"], "--energy-per-m: must be > 0, got 0"),
+])
+def test_bad_battery_flags_exit_2(tmp_path, capsys, flags, message):
+    assert main(["plan", str(tour_file(tmp_path)), *flags]) == 2
+    assert message in capsys.readouterr().err
+
+
+def test_a_destination_beyond_the_supported_range_exits_2_naming_it(tmp_path, capsys):
+    world = json.loads(PAPER.read_text())
+    world.pop("goal")
+    world.pop("bounds")
+    world["goals"] = [[1000, 3000], {"x": 3e7, "y": 0, "name": "moon"}]
+    f = tmp_path / "far.json"
+    f.write_text(json.dumps(world))
+    assert main(["plan", str(f)]) == 2
+    err = capsys.readouterr().err
+    assert "destination 1 ('moon')" in err and "beyond the supported" in err
+
+
+def test_a_geojson_tour_destination_outside_the_map_exits_2_naming_it(capsys):
+    facts = json.loads((ROOT / "data" / "maps" / "helsinki_centre_stats.json").read_text())["start_goal_pairs"]
+    s, g = (",".join(map(str, facts["SW_to_NE"][k])) for k in ("start_lonlat", "goal_lonlat"))
+    assert main(["plan", "--geojson", str(MAP), "--start", s, "--goal", g, "--goal", "24.99,60.20"]) == 2
+    assert "--goal (destination 1): lies outside the footprints' bounding box" in capsys.readouterr().err
