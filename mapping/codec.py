@@ -3,7 +3,7 @@
 ``to_json(obj)`` and ``from_json(cls, data)`` handle what the mission's records hold: numbers,
 strings, booleans, ``None``, enums (by value), tuples (fixed or ``tuple[X, ...]``), lists,
 dicts with string keys, ``X | None``, nested dataclasses, numpy arrays (nested lists) and
-shapely geometries (WKT, full precision). Floats that are not finite become ``None`` only
+shapely geometries (GeoJSON-style geometry objects; WKT read from older logs). Floats that are not finite become ``None`` only
 where the field is typed ``float | None``; elsewhere they are refused, since JSON has no
 infinity. A class with its own ``to_dict`` / ``from_dict`` is encoded by them, so the codec
 and the older hand-written pairs work together.
@@ -20,6 +20,7 @@ from functools import lru_cache
 
 import numpy as np
 import shapely
+import shapely.geometry
 
 
 class TextEnum(str, enum.Enum):
@@ -37,6 +38,20 @@ def _hints(cls) -> dict:
     return typing.get_type_hints(cls)
 
 
+def geometry_to_json(geometry: shapely.Geometry) -> dict:
+    """A GeoJSON-style geometry object (``type``, ``coordinates``) with every coordinate exact:
+    JSON writes a float's shortest round-trip form, where WKT keeps 16 digits and a replayed
+    union of reloaded polygons could then differ from the recorded one."""
+    return shapely.geometry.mapping(geometry)
+
+
+def geometry_from_json(data) -> shapely.Geometry:
+    """The geometry ``geometry_to_json`` wrote (or WKT text, as logs before it hold)."""
+    if isinstance(data, str):
+        return shapely.from_wkt(data)
+    return shapely.geometry.shape(data)
+
+
 def to_json(obj):
     """A JSON-ready value (dicts, lists, numbers, strings, booleans, None) for ``obj``."""
     if obj is None or isinstance(obj, (bool, int, str)):
@@ -52,7 +67,7 @@ def to_json(obj):
     if isinstance(obj, np.ndarray):
         return obj.tolist()
     if isinstance(obj, shapely.Geometry):
-        return shapely.to_wkt(obj, rounding_precision=-1)
+        return geometry_to_json(obj)
     if dataclasses.is_dataclass(obj):
         if hasattr(obj, "to_dict") and not getattr(type(obj), "_codec", False):
             return obj.to_dict()
@@ -92,7 +107,7 @@ def from_json(tp, data):
         if tp is np.ndarray:
             return np.asarray(data, dtype=float)
         if issubclass(tp, shapely.Geometry):
-            return shapely.from_wkt(data)
+            return geometry_from_json(data)
         if dataclasses.is_dataclass(tp):
             if hasattr(tp, "from_dict") and not getattr(tp, "_codec", False):
                 return tp.from_dict(data)

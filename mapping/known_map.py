@@ -24,21 +24,32 @@ from dataclasses import dataclass, field
 import numpy as np
 import shapely
 
+from mapping.codec import geometry_from_json, geometry_to_json
 from mapping.obstacle_map import ObstacleMap, PolygonObstacle, polygon_parts
 
 DISK_SEGMENTS = 64  # per quarter circle: the inscribed polygon is within 0.01 % of the radius
 
 
-def free_region(center, sector_ranges_m, sector_deg: float) -> shapely.Polygon:
-    """The star polygon certified free by one view: sector s free out to its range (m)."""
+def free_region(center, sector_ranges_m, sector_deg: float | None = None, *, starts_deg=None) -> shapely.Polygon:
+    """The star polygon certified free by one view: sector s free out to its range (m).
+
+    Sectors are ``sector_deg`` wide from east, or (``starts_deg``) start where given and end
+    where the next one starts, the last at the first plus 360 degrees. Each sector's arc is
+    drawn as its chord, which lies inside it: the polygon errs on the blocked side.
+    """
     cx, cy = center
+    ranges = np.asarray(sector_ranges_m, dtype=float)
+    if starts_deg is None:
+        starts_deg = np.arange(len(ranges)) * sector_deg
+    starts = np.radians(np.asarray(starts_deg, dtype=float))
+    ends = np.append(starts[1:], starts[0] + 2 * math.pi)
     pts = []
-    for s, r in enumerate(sector_ranges_m):
+    for r, a0, a1 in zip(ranges, starts, ends):
         if r <= 0:
             pts.append((cx, cy))
             continue
-        for a in (math.radians(s * sector_deg), math.radians((s + 1) * sector_deg)):
-            pts.append((cx + r * math.cos(a), cy + r * math.sin(a)))  # chords stay inside the arc
+        for a in (a0, a1):
+            pts.append((cx + r * math.cos(a), cy + r * math.sin(a)))
     poly = shapely.Polygon(pts)
     return poly if poly.is_valid else shapely.make_valid(poly).buffer(0)
 
@@ -75,13 +86,13 @@ class KnownMap:
     evidence: np.ndarray = field(default_factory=no_evidence)
 
     def to_dict(self) -> dict:
-        return {"free_wkt": shapely.to_wkt(self.free, rounding_precision=-1),
-                "area_wkt": shapely.to_wkt(self.area, rounding_precision=-1),
+        return {"free": geometry_to_json(self.free), "area": geometry_to_json(self.area),
                 "evidence": np.asarray(self.evidence).round(3).tolist()}
 
     @classmethod
     def from_dict(cls, data: dict) -> "KnownMap":
-        return cls(shapely.from_wkt(data["free_wkt"]), shapely.from_wkt(data["area_wkt"]),
+        return cls(geometry_from_json(data["free"] if "free" in data else data["free_wkt"]),
+                   geometry_from_json(data["area"] if "area" in data else data["area_wkt"]),
                    np.asarray(data.get("evidence", []), dtype=float).reshape(-1, 3))
 
     def blocked(self) -> shapely.Geometry:
@@ -89,10 +100,8 @@ class KnownMap:
         return self.area.difference(self.free)
 
 
-def merge_view(known: KnownMap | None, center, horizon_m: float, sector_ranges_m, sector_deg: float,
-               evidence=None) -> KnownMap:
-    """Add one view (its certified ranges around ``center`` and its evidence) to what is known."""
-    free = free_region(center, np.minimum(sector_ranges_m, horizon_m), sector_deg)
+def merge_view(known: KnownMap | None, center, horizon_m: float, free: shapely.Geometry, evidence=None) -> KnownMap:
+    """Add one view (the region it certifies free round ``center``, its evidence) to what is known."""
     disk = shapely.Point(center).buffer(horizon_m, quad_segs=DISK_SEGMENTS)
     free = free.intersection(disk)
     seen = no_evidence() if evidence is None else np.asarray(evidence, dtype=float).reshape(-1, 3)

@@ -121,7 +121,7 @@ class MapInput(Codec):
 def build_map_stage(i: MapInput) -> KnownMap:
     """Merge the new view into what is known (union of certified free space)."""
     e = i.extraction
-    return merge_view(i.known, e.center, e.horizon_m, e.sector_ranges_m, e.sector_deg, e.evidence)
+    return merge_view(i.known, e.center, e.horizon_m, e.free, e.evidence)
 
 
 def choose_target_stage(i: TargetInput) -> TargetChoice:

@@ -1,52 +1,71 @@
-"""Photos -> conservative obstacle rectangles within the horizon (paper section III, step 2).
+"""Photos -> the certified free region and conservative obstacle rectangles within the horizon
+(paper section III, step 2).
 
 Free space is certified, not obstacles detected (docs/ARCHITECTURE.md, the safety rule): a ray from
 the camera (at the flight altitude) to a pixel that shows the ground stays below that altitude
-all the way, so no obstacle taller than the UAV's altitude can stand on its ground track. Each
-ground pixel below the horizon row therefore certifies the segment from the UAV to where its
-ray meets the ground (using the pixel's near edge: quantisation only shortens it). Low
-buildings need no special case: rays pass over them.
+all the way, so no obstacle taller than the UAV's altitude can stand on its ground track, the
+*spoke* from the UAV to where the ray meets the ground. Low buildings need no special case:
+rays pass over them. The extraction is the union of the spokes, made a region in four steps,
+each only ever shrinking it:
 
-Directions are binned finely (``fine_deg``); a bin's certified range is its farthest ground
-ray. A sector of ``sector_deg`` is free out to the smallest fine-bin range in it (and in its
-neighbours within the heading uncertainty), less a margin for GNSS error and for a building
-corner poking between two rays. Everything else inside the horizon is blocked, and each
-sector's blocked part, out to the horizon, is covered by OpenCV's minimum-area rectangle of
-it: so the map's free space is free for certain, and the shadows behind what is seen are
-covered too. Nothing beyond the horizon is reported. Beside the free space, the extraction
-carries the evidence of walls seen (``perception.evidence``), the only proof that a way is
-closed.
+1. *Between rays.* Directions are binned finely (``fine_deg``, 1.5 pixels of azimuth); a bin's
+   range is its longest spoke. Between two neighbouring spokes a building corner can poke in
+   without touching either: by at most the gap between them over 2 tan(theta / 2) for a corner
+   of interior angle theta. The bin keeps the shortest of its and its two neighbours' ranges,
+   less that depth for corners of ``MIN_CORNER_DEG`` (60 degrees) or wider at a two-bin gap.
+2. *Heading.* The whole view may be turned by up to 3 sigma of the heading error: a direction
+   keeps the shortest range within that angle of it (a circular sliding minimum).
+3. *Bounded size.* Neighbouring bins are merged, each merge the one losing least area, until
+   at most ``max_sectors`` sectors remain, each free out to its bins' shortest range (the
+   chord under its arc): the region the planner sees stays a polygon of bounded size.
+4. *Position.* The view may be shifted by up to 3 sigma of GNSS error: the star polygon is
+   eroded by that radius (shapely's inward buffer with mitred joins: the offset edges of a
+   notch meet beyond the round arc an exact erosion would draw, so it errs inwards, and it
+   adds no arc vertices).
+
+Everything else inside the horizon is blocked. For the paper's rectangle map, each fixed sector
+of ``sector_deg`` is covered by OpenCV's minimum-area rectangle of the annular sector beyond
+its certified range, grown by the GNSS radius: so the rectangles cover everything the region
+does not certify, the shadows behind what is seen included. Nothing beyond the horizon is
+reported. Beside the free space, the extraction carries the evidence of walls seen
+(``perception.evidence``), the only proof that a way is closed.
 """
 
 from __future__ import annotations
 
+import heapq
 import math
 from dataclasses import dataclass, field
 
 import cv2
 import numpy as np
+import shapely
 
+from mapping.codec import geometry_from_json, geometry_to_json
 from mapping.errors import InputError
-from mapping.known_map import no_evidence
+from mapping.known_map import free_region, no_evidence
 from mapping.rectangle import Rectangle
 from perception.camera import Camera, ground_point
 from perception.evidence import capture_evidence
 from perception.segment import check_image, ground_mask
 from perception.synthetic import Photo
 
+MIN_CORNER_DEG = 60.0  # the sharpest obstacle corner assumed (rectangles have 90)
+
 
 @dataclass(frozen=True)
 class ExtractionSettings:
     """How the extractor bins directions and how uncertain the pose is (degrees, metres)."""
 
-    fine_deg: float | None = None  # None: 2.5 pixels of azimuth (finer bins alias between columns)
-    sector_deg: float = 6.0
+    fine_deg: float | None = None  # None: 1.5 pixels of azimuth at the image centre
+    sector_deg: float = 6.0  # the rectangles' sectors
     gnss_sigma_m: float = 0.5
     heading_sigma_deg: float = 1.0
-    erode_px: int = 3
-    blur_px: int = 5
-    corner_margin_m: float = 1.0
+    erode_px: int = 1  # columns each side (perception.segment)
+    blur_px: int = 0
+    corner_margin_m: float = 1.0  # perception.evidence: a corner poking between its two rays
     pixel_sigma: float = 4.0  # grey levels of sensor noise (perception.evidence: one surface per run)
+    max_sectors: int = 160  # the free region's sectors at most (step 3)
 
     @classmethod
     def for_noise(cls, noise) -> "ExtractionSettings":
@@ -57,8 +76,9 @@ class ExtractionSettings:
 
 @dataclass(frozen=True, eq=False)
 class Extraction:
-    """Rectangles covering every possible obstacle position inside the horizon, and the
-    certified free range per sector (m; the UAV at ``center``)."""
+    """What one capture certifies round ``center`` (m): the free region (a polygon inside the
+    horizon disk), per fixed sector of ``sector_deg`` its certified range and the rectangles
+    covering the rest (the paper's map), and the evidence of walls seen."""
 
     center: tuple[float, float]
     horizon_m: float
@@ -66,34 +86,46 @@ class Extraction:
     sector_ranges_m: tuple[float, ...]
     sector_deg: float
     evidence: np.ndarray = field(default_factory=no_evidence)  # (K, 3) x, y, u: walls seen
+    free: shapely.Geometry | None = None  # None: the star of the sector ranges (logs before it)
+
+    def __post_init__(self):
+        if self.free is None:
+            star = free_region(self.center, np.minimum(self.sector_ranges_m, self.horizon_m), self.sector_deg)
+            object.__setattr__(self, "free", star)
 
     def free_share(self) -> float:
-        """Share of the horizon disk certified free (sectors out to their ranges)."""
-        r = np.minimum(np.asarray(self.sector_ranges_m), self.horizon_m)
-        return float(np.mean((r / self.horizon_m) ** 2))
+        """Share of the horizon disk certified free."""
+        disk = shapely.Point(self.center).buffer(self.horizon_m, quad_segs=64)
+        return float(self.free.intersection(disk).area / disk.area)
 
     def to_dict(self) -> dict:
         return {"rectangles": [r.to_dict() for r in self.rectangles], "horizon_m": self.horizon_m,
                 "center": list(self.center), "sector_deg": self.sector_deg,
                 "sector_ranges_m": list(self.sector_ranges_m), "free_share": self.free_share(),
+                "free": geometry_to_json(self.free),
                 "evidence": np.asarray(self.evidence).round(3).tolist()}
 
     @classmethod
     def from_dict(cls, data: dict) -> "Extraction":
+        free = geometry_from_json(data["free"]) if "free" in data else None
         return cls(tuple(data["center"]), data["horizon_m"], tuple(Rectangle.from_dict(r) for r in data["rectangles"]),
                    tuple(data["sector_ranges_m"]), data["sector_deg"],
-                   np.asarray(data.get("evidence", []), dtype=float).reshape(-1, 3))
+                   np.asarray(data.get("evidence", []), dtype=float).reshape(-1, 3), free)
 
 
 def fine_bin_deg(camera: Camera, settings: ExtractionSettings) -> float:
-    """The fine direction bin (deg): as set, or 2.5 pixels of azimuth at the image centre,
-    rounded so that a whole number of bins makes a sector."""
-    fine = settings.fine_deg or 2.5 * math.degrees(camera.hfov) / camera.width
-    return settings.sector_deg / max(1, round(settings.sector_deg / fine))
+    """The fine direction bin (deg): as set, or 1.5 pixels of azimuth at the image centre (the
+    widest pixel: every bin holds a column), rounded to a whole number of bins in 360 degrees."""
+    fine = settings.fine_deg or 1.5 * math.degrees(math.atan(1.0 / camera.focal))
+    return 360.0 / math.ceil(360.0 / fine)
 
 
 def certified_ranges(photos: list[Photo], camera: Camera, horizon: float, settings: ExtractionSettings) -> np.ndarray:
-    """Per fine direction bin (from east, CCW), the farthest certified ground range (m)."""
+    """Per fine direction bin (from east, CCW), the longest certified spoke (m, at most the horizon).
+
+    A spoke follows its pixel's centre ray (the one the pixel's colour certifies) and ends
+    where the pixel's near (lower) edge meets the ground: quantisation only shortens it.
+    """
     fine_deg = fine_bin_deg(camera, settings)
     n_fine = int(round(360.0 / fine_deg))
     best = np.zeros(n_fine)
@@ -105,55 +137,136 @@ def certified_ranges(photos: list[Photo], camera: Camera, horizon: float, settin
         mask = ground_mask(rgb, blur_px=settings.blur_px, erode_px=settings.erode_px)
         rows = np.arange(camera.height)
         mask[rows <= horizon_row + 1] = False  # above (and at) the horizon nothing is ground
-        v, u = np.nonzero(mask)
-        if len(v) == 0:
+        # only the topmost ground pixel of a column matters: its spoke is the column's longest
+        has = mask.any(axis=0)
+        u = np.flatnonzero(has)
+        if len(u) == 0:
             continue
-        rays = camera.rays(photo.yaw, u + 0.5, v + 1.0)  # the pixel's near (lower) edge
-        ground = ground_point(photo.position, rays)
-        rel = ground - np.asarray(photo.position[:2])
-        dist = np.minimum(np.hypot(rel[:, 0], rel[:, 1]), horizon)
-        az = np.mod(np.degrees(np.arctan2(rel[:, 1], rel[:, 0])), 360.0)
+        v = np.argmax(mask[:, u], axis=0)
+        origin = np.asarray(photo.position[:2])
+        centre = ground_point(photo.position, camera.rays(photo.yaw, u + 0.5, v + 0.5)) - origin
+        edge = ground_point(photo.position, camera.rays(photo.yaw, u + 0.5, v + 1.0)) - origin
+        dist = np.minimum(np.hypot(edge[:, 0], edge[:, 1]), horizon)
+        az = np.mod(np.degrees(np.arctan2(centre[:, 1], centre[:, 0])), 360.0)
         b = np.minimum((az / fine_deg).astype(int), n_fine - 1)
         np.maximum.at(best, b, dist)
     return best
 
 
-def sector_rectangle(center, r_near: float, r_far: float, a0: float, a1: float) -> Rectangle:
-    """OpenCV's minimum-area rectangle around the annular sector [r_near, r_far] x [a0, a1] (rad)."""
+def between_rays(ranges: np.ndarray, fine_deg: float) -> np.ndarray:
+    """Step 1: per bin, the shortest of its and its neighbours' ranges, less the depth a corner
+    of ``MIN_CORNER_DEG`` can poke between two spokes up to two bins apart (m)."""
+    r = np.minimum(ranges, np.minimum(np.roll(ranges, 1), np.roll(ranges, -1)))
+    gap = r * 2 * math.radians(fine_deg)
+    return np.maximum(0.0, r - gap / (2 * math.tan(math.radians(MIN_CORNER_DEG) / 2)))
+
+
+def heading_window(ranges: np.ndarray, half_bins: int) -> np.ndarray:
+    """Step 2: the circular sliding minimum over ``half_bins`` bins each side."""
+    out = ranges.copy()
+    for k in range(1, half_bins + 1):
+        out = np.minimum(out, np.minimum(np.roll(ranges, k), np.roll(ranges, -k)))
+    return out
+
+
+MAX_SECTOR_DEG = 30.0  # a merged sector's widest: its chord stays within 3.5 % of its arc
+
+
+def merge_sectors(ranges: np.ndarray, max_sectors: int, bin_deg: float) -> tuple[np.ndarray, np.ndarray]:
+    """Step 3: merge neighbouring bins (circularly) into at most ``max_sectors`` sectors of at
+    most ``MAX_SECTOR_DEG``, each free out to its bins' shortest range, each merge the one that
+    loses least of the polygon's area (a sector is the triangle under its chord).
+
+    Returns the first bin of every sector (ascending) and the sectors' ranges (m).
+    """
+    n = len(ranges)
+    width = math.radians(bin_deg)
+    widest = max(1, int(MAX_SECTOR_DEG // bin_deg))
+    count = np.ones(n, np.int64)
+    low = ranges.astype(float).copy()
+    nxt, prv = (np.arange(n) + 1) % n, (np.arange(n) - 1) % n
+    alive = np.ones(n, bool)
+    stamp = np.zeros(n, np.int64)
+
+    def area(r: float, c: int) -> float:
+        return 0.5 * r * r * math.sin(c * width)
+
+    def loss(a: int) -> float:  # m^2 lost by merging sector a with its successor; inf if too wide
+        b = nxt[a]
+        if count[a] + count[b] > widest:
+            return math.inf
+        return area(low[a], count[a]) + area(low[b], count[b]) - area(min(low[a], low[b]), count[a] + count[b])
+
+    heap = [(loss(a), a, 0) for a in range(n)]
+    heapq.heapify(heap)
+    sectors = n
+    while sectors > max(1, max_sectors) and heap:
+        cost, a, st = heapq.heappop(heap)
+        if math.isinf(cost):
+            break
+        if not alive[a] or st != stamp[a] or not alive[nxt[a]]:
+            continue
+        b = nxt[a]
+        low[a], count[a] = min(low[a], low[b]), count[a] + count[b]
+        alive[b] = False
+        nxt[a] = nxt[b]
+        prv[nxt[a]] = a
+        sectors -= 1
+        for s in (a, prv[a]):
+            stamp[s] += 1
+            heapq.heappush(heap, (loss(s), s, int(stamp[s])))
+    firsts = np.flatnonzero(alive)
+    return firsts, low[firsts]
+
+
+def sector_rectangle(center, r_near: float, r_far: float, a0: float, a1: float, grow: float = 0.0) -> Rectangle:
+    """OpenCV's minimum-area rectangle around the annular sector [r_near, r_far] x [a0, a1] (rad),
+    grown by ``grow`` (m) on every side."""
     angles = np.linspace(a0, a1, 9)
     pts = np.vstack([np.column_stack([r * np.cos(angles), r * np.sin(angles)]) for r in (r_near, r_far)])
     pts = pts / np.cos((a1 - a0) / 16)  # the far arc bulges between samples: cover it
     (cx, cy), (w, h), deg = cv2.minAreaRect(pts.astype(np.float32))
-    pad = 1e-3 * r_far  # float32 rounding inside OpenCV: never let it shave the cover
+    pad = 1e-3 * r_far + grow  # float32 rounding inside OpenCV: never let it shave the cover
     return Rectangle((float(cx) + center[0], float(cy) + center[1]), float(w) + 2 * pad, float(h) + 2 * pad,
                      math.radians(float(deg)))
 
 
+def fixed_sector_ranges(starts_deg: np.ndarray, ranges: np.ndarray, sector_deg: float) -> np.ndarray:
+    """Per fixed sector of ``sector_deg``, the shortest range the merged sectors' chords reach in it."""
+    ends = np.append(starts_deg[1:], starts_deg[0] + 360.0)
+    chord = ranges * np.cos(np.radians(ends - starts_deg) / 2)
+    n = int(round(360.0 / sector_deg))
+    out = np.full(n, np.inf)
+    for a0, a1, r in zip(starts_deg, ends, chord):
+        first, last = int(math.floor(a0 / sector_deg)), int(math.ceil(a1 / sector_deg))
+        for s in range(first, max(first + 1, last)):
+            out[s % n] = min(out[s % n], r)
+    return out
+
+
 def extract(photos: list[Photo], camera: Camera, horizon: float,
             settings: ExtractionSettings = ExtractionSettings()) -> Extraction:
-    """Conservative rectangles inside the horizon from one capture (all photos from one place)."""
+    """The certified free region, rectangles and evidence inside the horizon from one capture
+    (all photos from one place)."""
     if not photos:
         raise InputError("no photos to extract from", None, "photos")
     if not (math.isfinite(horizon) and horizon > 0):
         raise InputError(f"must be finite and > 0, got {horizon!r}", None, "horizon")
-    center = np.asarray(photos[0].position[:2], dtype=float)
-    fine = certified_ranges(photos, camera, horizon, settings)
+    center = tuple(float(c) for c in photos[0].position[:2])
     fine_deg = fine_bin_deg(camera, settings)
-    n_fine = len(fine)
-    per_sector = int(round(settings.sector_deg / fine_deg))
-    spread = int(math.ceil((settings.heading_sigma_deg * 3) / fine_deg)) + 1
-    ranges, rects = [], []
-    for s in range(n_fine // per_sector):
-        idx = np.arange(s * per_sector - spread, (s + 1) * per_sector + spread) % n_fine
-        r = float(fine[idx].min())
-        # between two rays a corner can poke in; GNSS error moves everything by up to 3 sigma
-        r = max(0.0, r - settings.corner_margin_m - 3 * settings.gnss_sigma_m
-                - r * math.radians(4 * fine_deg + 3 * settings.heading_sigma_deg))
-        ranges.append(r)
+    ranges = between_rays(certified_ranges(photos, camera, horizon, settings), fine_deg)
+    ranges = heading_window(ranges, int(math.ceil(3 * settings.heading_sigma_deg / fine_deg)))
+    first, merged = merge_sectors(ranges, settings.max_sectors, fine_deg)
+    starts_deg = first * fine_deg
+    gnss = 3 * settings.gnss_sigma_m
+    star = free_region(center, merged, starts_deg=starts_deg)
+    free = star.buffer(-gnss, join_style="mitre", mitre_limit=5.0) if gnss > 0 else star
+    fixed = fixed_sector_ranges(starts_deg, merged, settings.sector_deg)
+    rects = []
+    for s, r in enumerate(fixed):
         if r < horizon:
-            a0 = math.radians(s * settings.sector_deg - 3 * settings.heading_sigma_deg)
-            a1 = math.radians((s + 1) * settings.sector_deg + 3 * settings.heading_sigma_deg)
-            rects.append(sector_rectangle(center, r, horizon + 3 * settings.gnss_sigma_m, a0, a1))
+            a0, a1 = math.radians(s * settings.sector_deg), math.radians((s + 1) * settings.sector_deg)
+            rects.append(sector_rectangle(center, max(0.0, r), horizon + gnss, a0, a1, grow=gnss))
     evidence = capture_evidence(photos, camera, settings, horizon)
-    return Extraction(tuple(map(float, center)), float(horizon), tuple(rects), tuple(ranges), settings.sector_deg,
-                      evidence)
+    return Extraction(center, float(horizon), tuple(rects), tuple(np.maximum(0.0, fixed - gnss).tolist()),
+                      settings.sector_deg, evidence, free)

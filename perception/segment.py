@@ -1,10 +1,17 @@
 """Ground or not, per pixel (OpenCV): the only class the extractor trusts is "ground".
 
-A pixel is ground when, after a Gaussian blur, its hue is grass green and it is saturated and
-bright enough (see the palette in ``perception.synthetic``); the ground mask is then eroded
-by ``erode_px`` pixels, because one false ground pixel would clear a whole ray (docs/ARCHITECTURE.md).
-Everything uncertain (grey, dark, washed out, any other hue) counts as obstacle: errors only
-ever shrink the certified free space.
+A pixel is ground when its hue is grass green and it is saturated and bright enough (see the
+palette in ``perception.synthetic``): the palette's nearest other colour is 74 degrees of hue
+away and sensor noise moves a pixel's hue by a few degrees, so each pixel is judged on its own
+(no blur by default: a blur would smear facade into ground and cost erosion). Everything
+uncertain (grey, dark, washed out, any other hue) counts as obstacle: errors only ever shrink
+the certified free space.
+
+A pixel can still straddle two surfaces. Across a wall's foot (ground below, facade above)
+the extractor ends the ray at the pixel's lower edge, so only the ground part counts; across a
+wall's vertical edge (ground beside facade) nothing would, so the mask is eroded sideways by
+``erode_px`` columns: a ground pixel needs ground beside it (docs/ARCHITECTURE.md). One false
+ground pixel would clear a whole ray.
 """
 
 from __future__ import annotations
@@ -35,16 +42,17 @@ def check_image(rgb, name: str = "image", shape: tuple[int, int] | None = None) 
     return a
 
 
-def ground_mask(rgb: np.ndarray, *, blur_px: int = 5, erode_px: int = 3) -> np.ndarray:
-    """Boolean (H, W): pixels certainly showing the ground."""
+def ground_mask(rgb: np.ndarray, *, blur_px: int = 0, erode_px: int = 1, erode_rows_px: int = 0) -> np.ndarray:
+    """Boolean (H, W): pixels certainly showing the ground, eroded by ``erode_px`` columns
+    and ``erode_rows_px`` rows each side (outside the frame counts as not ground)."""
     a = check_image(rgb)
     if blur_px > 1:
         a = cv2.GaussianBlur(a, (blur_px | 1, blur_px | 1), 0)
     hsv = cv2.cvtColor(a, cv2.COLOR_RGB2HSV)
     mask = cv2.inRange(hsv, (HUE_RANGE[0], MIN_SATURATION, MIN_VALUE), (HUE_RANGE[1], 255, 255))
-    if erode_px > 0:
+    if erode_px > 0 or erode_rows_px > 0:
         # outside the frame is unknown, so not ground: OpenCV's default border would keep the edges
-        mask = cv2.erode(mask, np.ones((2 * erode_px + 1, 2 * erode_px + 1), np.uint8),
+        mask = cv2.erode(mask, np.ones((2 * erode_rows_px + 1, 2 * erode_px + 1), np.uint8),
                          borderType=cv2.BORDER_CONSTANT, borderValue=0)
     return mask > 0
 

@@ -1,9 +1,12 @@
 """Synthetic photos of a `World` from the UAV: sky, textured ground, shaded facades, noise.
 
-Rendering is ray casting, one ray per pixel centre, compiled with numba (parallel over rows):
-every ray is tested against every wall (vertical quads of the footprints), roof and the
-ground plane. Buildings farther than ``max_range`` (horizon + 50 m by default) are left
-out: nothing the extractor certifies lies beyond the horizon, so they cannot matter.
+Rendering is ray casting, one ray per pixel centre: against the ground plane, every wall
+(vertical quads of the footprints) and every roof lower than the camera. ``render`` and
+``capture`` use ``perception.raster`` (each face tests only the pixels its image can cover,
+the photos of a capture in parallel); ``ray_cast`` is the plain reference (every pixel
+against every face), kept to test the fast one against and to time it by. Buildings farther
+than ``max_range`` (horizon + 50 m by default) are left out: nothing the extractor
+certifies lies beyond the horizon, so they cannot matter.
 
 The palette (RGB), chosen so that only the ground is green:
 
@@ -29,6 +32,7 @@ from numba import njit, prange
 from mapping.errors import InputError
 from mapping.world import World
 from perception.camera import Camera
+from perception.raster import _inside, render_views
 
 FACADES = np.array([[185, 60, 50], [205, 125, 40], [60, 85, 175], [125, 60, 145], [200, 200, 205], [95, 95, 100]], float)
 ROOF = np.array([110.0, 80.0, 60.0])
@@ -70,20 +74,8 @@ def pack_buildings(world: World, center, max_range: float):
             np.vstack(xy), np.array(index, np.int64))
 
 
-@njit(cache=True)
-def _inside(px, py, xy, a, b):
-    inside = False
-    j = b - 1
-    for i in range(a, b):
-        xi, yi, xj, yj = xy[i, 0], xy[i, 1], xy[j, 0], xy[j, 1]
-        if (yi > py) != (yj > py) and px < (xj - xi) * (py - yi) / (yj - yi) + xi:
-            inside = not inside
-        j = i
-    return inside
-
-
 @njit(cache=True, parallel=True)
-def _cast(dirs, pos, walls, owner, heights, starts, xy, facade_of, facades, roof, ground, sky_lo, sky_hi, sun_x, sun_y):
+def _ray_cast_kernel(dirs, pos, walls, owner, heights, starts, xy, facade_of, facades, roof, ground, sky_lo, sky_hi, sun_x, sun_y):
     h, w = dirs.shape[0], dirs.shape[1]
     rgb = np.empty((h, w, 3))
     depth = np.full((h, w), np.inf)
@@ -140,23 +132,44 @@ def _cast(dirs, pos, walls, owner, heights, starts, xy, facade_of, facades, roof
     return rgb, depth, label
 
 
-def render(world: World, position, yaw: float, camera: Camera, *, pixel_sigma: float = 4.0, seed: int = 0,
-           max_range: float = 200.0) -> Photo:
-    """The photo the camera takes at ``position`` (x, y, z m) looking along ``yaw`` (rad)."""
+def ray_cast(world: World, position, yaw: float, camera: Camera, max_range: float = 200.0) -> Photo:
+    """The reference renderer, without noise: every pixel's ray against every face."""
     pos = np.asarray(position, dtype=float)
     walls, owner, heights, starts, xy, index = pack_buildings(world, pos[:2], max_range)
     facade_of = (index % len(FACADES)).astype(np.int64)
-    rgb, depth, label = _cast(camera.rays(yaw), pos, walls, owner, heights, starts, xy, facade_of, FACADES, ROOF,
-                              GROUND, SKY_LOW, SKY_HIGH, *SUN)
-    if pixel_sigma > 0:
-        rgb = rgb + np.random.default_rng(seed).normal(0.0, pixel_sigma, rgb.shape)
+    rgb, depth, label = _ray_cast_kernel(camera.rays(yaw), pos, walls, owner, heights, starts, xy, facade_of, FACADES,
+                                         ROOF, GROUND, SKY_LOW, SKY_HIGH, *SUN)
     label = np.where(label >= 0, index[np.clip(label, 0, None)] if len(index) else label, label)
     return Photo(np.clip(np.rint(rgb), 0, 255).astype(np.uint8), tuple(map(float, pos)), float(yaw), depth, label)
 
 
+def render_all(world: World, position, yaws, camera: Camera, *, pixel_sigma: float = 4.0, seeds=None,
+               max_range: float = 200.0) -> list[Photo]:
+    """The photos the camera takes at ``position`` (x, y, z m) looking along each of ``yaws``
+    (rad); photo k's noise is seeded by ``seeds[k]`` (default k)."""
+    pos = np.asarray(position, dtype=float)
+    yaws = np.asarray(yaws, dtype=float).reshape(-1)
+    seeds = np.arange(len(yaws), dtype=np.int64) if seeds is None else np.asarray(seeds, dtype=np.int64)
+    walls, owner, heights, starts, xy, index = pack_buildings(world, pos[:2], max_range)
+    facade_of = (index % len(FACADES)).astype(np.int64)
+    rgb, depth, label = render_views(yaws, camera.pitch, camera.focal, camera.width, camera.height, pos, walls, owner,
+                                     heights, starts, xy, facade_of, FACADES, ROOF, GROUND, SKY_LOW, SKY_HIGH, *SUN,
+                                     float(pixel_sigma), seeds)
+    if len(index):
+        label = np.where(label >= 0, index[np.clip(label, 0, None)], label)
+    return [Photo(rgb[k], tuple(map(float, pos)), float(yaws[k]), depth[k], label[k]) for k in range(len(yaws))]
+
+
+def render(world: World, position, yaw: float, camera: Camera, *, pixel_sigma: float = 4.0, seed: int = 0,
+           max_range: float = 200.0) -> Photo:
+    """The photo the camera takes at ``position`` (x, y, z m) looking along ``yaw`` (rad)."""
+    return render_all(world, position, [yaw], camera, pixel_sigma=pixel_sigma, seeds=[seed], max_range=max_range)[0]
+
+
 def capture(world: World, xy, altitude: float, camera: Camera, photos: int = 8, *, pixel_sigma: float = 4.0,
-            seed: int = 0, max_range: float = 200.0) -> list[Photo]:
-    """Rotate in place (paper step 2): ``photos`` images at equal yaw steps covering 360 degrees.
+            seed: int = 0, max_range: float = 200.0, first_yaw: float = 0.0) -> list[Photo]:
+    """Rotate in place (paper step 2): ``photos`` images at equal yaw steps covering 360 degrees,
+    the first along ``first_yaw`` (rad, CCW from east).
 
     Raises
     ------
@@ -170,5 +183,6 @@ def capture(world: World, xy, altitude: float, camera: Camera, photos: int = 8, 
     if inside is not None and world.buildings[inside].height >= altitude:
         raise InputError(f"({pos[0]:.2f}, {pos[1]:.2f}) at {altitude:g} m is inside buildings[{inside}] "
                          f"({world.buildings[inside].height:g} m tall)", None, "pose")
-    return [render(world, pos, 2 * math.pi * k / photos, camera, pixel_sigma=pixel_sigma, seed=seed * 1000 + k,
-                   max_range=max_range) for k in range(photos)]
+    yaws = [first_yaw + 2 * math.pi * k / photos for k in range(photos)]
+    return render_all(world, pos, yaws, camera, pixel_sigma=pixel_sigma, seeds=[seed * 1000 + k for k in range(photos)],
+                      max_range=max_range)

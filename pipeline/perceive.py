@@ -13,11 +13,14 @@ import shapely
 from mapping.scenario import Scenario
 from perception.camera import Camera
 from perception.extract import Extraction, ExtractionSettings, extract
+from perception.judge import coverage, line_of_sight_bound
 from perception.synthetic import capture
 
 
 def evaluate(scenario: Scenario, extraction: Extraction, photos) -> dict:
-    """Missed obstacle area (must be 0), covered / true area, buildings seen, free share."""
+    """Against the ground truth: missed obstacle area by the rectangles and by the free region
+    (both must be 0), covered / true area, the line-of-sight bound's share of the horizon disk
+    and the certified free area over it (``perception.judge``), buildings seen."""
     disk = shapely.Point(extraction.center).buffer(extraction.horizon_m, quad_segs=64)
     tall = [b.to_shapely() for b in scenario.world.buildings if b.height >= scenario.altitude]
     truth = shapely.union_all(tall).intersection(disk) if tall else shapely.Polygon()
@@ -25,10 +28,15 @@ def evaluate(scenario: Scenario, extraction: Extraction, photos) -> dict:
     seen = set(np.unique(np.concatenate([p.label.ravel() for p in photos])).tolist()) - {-1, -2}
     in_disk = [i for i, b in enumerate(scenario.world.buildings)
                if b.height >= scenario.altitude and b.to_shapely().intersects(disk)]
-    return {"missed_obstacle_area_m2": float(truth.difference(cover).area), "true_obstacle_area_m2": float(truth.area),
+    visible = line_of_sight_bound([b.to_shapely() for b in scenario.world.buildings], extraction.center,
+                                  extraction.horizon_m)
+    return {"missed_obstacle_area_m2": float(truth.difference(cover).area),
+            "missed_in_free_m2": float(truth.intersection(extraction.free).area),
+            "true_obstacle_area_m2": float(truth.area),
             "covered_area_m2": float(cover.area), "covered_over_true": float(cover.area / truth.area) if truth.area else None,
-            "free_share": extraction.free_share(), "tall_buildings_in_horizon": len(in_disk),
-            "tall_buildings_seen": len([i for i in in_disk if i in seen])}
+            "free_share": extraction.free_share(), **coverage(extraction.free, visible, disk),
+            "free_region_vertices": int(len(shapely.get_coordinates(extraction.free))),
+            "tall_buildings_in_horizon": len(in_disk), "tall_buildings_seen": len([i for i in in_disk if i in seen])}
 
 
 def perceive(scenario: Scenario, at=None, save_images: str | None = None) -> tuple[Extraction, dict, list]:

@@ -30,7 +30,7 @@ def test_merged_views_never_free_an_obstacle_and_plans_stay_inside(case, dx, dy)
         if tall.distance(shapely.Point(at)) <= 2.0:
             continue
         ex = extract(capture(world, at, 15.0, SMALL, 8, seed=seed + k), SMALL, 100.0)
-        known = merge_view(known, ex.center, ex.horizon_m, ex.sector_ranges_m, ex.sector_deg)
+        known = merge_view(known, ex.center, ex.horizon_m, ex.free)
     assert tall.intersection(known.free).area <= 1e-6
     m = planning_map(known, pose)
     try:

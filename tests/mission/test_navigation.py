@@ -176,8 +176,8 @@ def test_escape_from_a_little_inside_rho():
 
 
 def test_merging_views_only_adds_free_space_and_keeps_evidence():
-    a = merge_view(None, (0, 0), 150, [100.0] * 60, 6.0, [[100.0, 0.0, 1.0]])
-    b = merge_view(a, (80, 0), 150, [20.0] * 60, 6.0, [[100.1, 0.1, 0.5], [0.0, 100.0, 2.0]])
+    a = merge_view(None, (0, 0), 150, free_region((0, 0), [100.0] * 60, 6.0), [[100.0, 0.0, 1.0]])
+    b = merge_view(a, (80, 0), 150, free_region((80, 0), [20.0] * 60, 6.0), [[100.1, 0.1, 0.5], [0.0, 100.0, 2.0]])
     assert b.free.covers(a.free.buffer(-1e-6))  # what a certified stays certified
     assert b.area.covers(a.area.buffer(-1e-6))
     assert len(b.evidence) == 2 and min(b.evidence[:, 2]) == 0.5  # one point per 0.5 m cell: the surest

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 import shapely
-from hypothesis import assume, given
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from mapping import InputError, Rectangle
@@ -14,7 +14,7 @@ from mapping.world import Building, World
 from perception.camera import Camera, ground_point
 from perception.extract import ExtractionSettings, extract
 from perception.segment import MIN_SATURATION, ground_mask
-from perception.synthetic import FACADES, GROUND, ROOF, SKY_HIGH, SKY_LOW, capture, render
+from perception.synthetic import FACADES, GROUND, ROOF, SKY_HIGH, SKY_LOW, capture, ray_cast, render
 
 SMALL = Camera(320, 240, math.radians(90), math.radians(30))
 
@@ -63,7 +63,9 @@ def test_ground_is_ground_and_doubt_is_obstacle():
     dark = GROUND * 0.25
     assert not ground_mask(patch(dark)).any()
     mask = ground_mask(patch(GROUND, noise=0.0), erode_px=3)
-    assert not mask[:3].any() and mask[10:30, 10:30].all()  # erosion eats the borders
+    assert not mask[:, :3].any() and not mask[:, -3:].any() and mask[:, 3:-3].all()  # sideways only
+    mask = ground_mask(patch(GROUND, noise=0.0), erode_px=0, erode_rows_px=2)
+    assert not mask[:2].any() and mask[2:-2].all()
     assert MIN_SATURATION > 0
 
 
@@ -92,6 +94,7 @@ def test_free_space_is_free_for_certain(case):
     cover = shapely.union_all([shapely.Polygon(r.corners()) for r in ex.rectangles])
     missed = truth.intersection(disk).difference(cover)
     assert missed.area <= 1e-6, missed.area
+    assert truth.intersection(ex.free).area <= 1e-6  # the free region the mission plans in, too
     for r in ex.rectangles:  # nothing reported beyond the horizon (plus the GNSS margin and hull)
         assert shapely.Polygon(r.corners()).distance(shapely.Point(pose)) < 100.0
 
@@ -186,3 +189,30 @@ def test_evidence_of_walls_lies_within_its_uncertainty_of_a_tall_building(seed, 
             off = shapely.distance(tall, shapely.points(ev[:, :2])) - ev[:, 2]
             assert off.max() <= 1e-9, ev[int(np.argmax(off))]
     assert seen > 50  # the check had something to check
+
+
+@settings(max_examples=12, deadline=None)
+@given(worlds_and_poses(), st.floats(0.0, 2 * math.pi), st.sampled_from([8.0, 15.0, 30.0]))
+def test_fast_renderer_sees_what_the_reference_ray_caster_sees(case, yaw, altitude):
+    world, pose, seed = case
+    assume(world.building_at(pose) is None)
+    fast = render(world, (*pose, altitude), yaw, SMALL, pixel_sigma=0.0)
+    ref = ray_cast(world, (*pose, altitude), yaw, SMALL)
+    same = fast.label == ref.label
+    assert same.mean() >= 0.999, same.mean()  # a pixel may flip only where two faces meet exactly
+    hit = same & np.isfinite(ref.depth)
+    assert np.allclose(fast.depth[hit], ref.depth[hit], rtol=1e-9, atol=0.0)
+    assert np.array_equal(fast.rgb[same], ref.rgb[same])
+
+
+def test_sensor_noise_is_seeded_and_unit_scaled():
+    world = World((Building(Rectangle((40.0, 0.0), 20.0, 20.0), 30.0),))
+    clean = render(world, (0.0, 0.0, 15.0), 0.0, SMALL, pixel_sigma=0.0)
+    a = render(world, (0.0, 0.0, 15.0), 0.0, SMALL, pixel_sigma=4.0, seed=7)
+    b = render(world, (0.0, 0.0, 15.0), 0.0, SMALL, pixel_sigma=4.0, seed=7)
+    c = render(world, (0.0, 0.0, 15.0), 0.0, SMALL, pixel_sigma=4.0, seed=8)
+    assert np.array_equal(a.rgb, b.rgb) and not np.array_equal(a.rgb, c.rgb)
+    inner = (clean.rgb > 20) & (clean.rgb < 235)  # away from the clipping at 0 and 255
+    noise = a.rgb.astype(float)[inner] - clean.rgb.astype(float)[inner]
+    assert abs(noise.mean()) < 0.05 and 3.8 < noise.std() < 4.2  # rounding adds 1/12 of a level
+    assert np.abs(noise).max() <= 4.0 * 3.47 + 1  # Irwin-Hall of four: tails stop at 3.46 sigma
