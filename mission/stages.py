@@ -98,9 +98,11 @@ class ExtractInput:
     horizon: float
     settings: ExtractionSettings
 
-    def to_dict(self) -> dict:
-        return {"photos": self.photos.to_full_dict()["photos"], "camera": asdict(self.camera), "horizon": self.horizon,
-                "settings": asdict(self.settings)}
+    def to_dict(self, photos: bool = True) -> dict:
+        """The input as JSON; without ``photos`` (their PNG encoding is most of the cost) when
+        the log refers to the capture that holds them instead."""
+        out = {"camera": asdict(self.camera), "horizon": self.horizon, "settings": asdict(self.settings)}
+        return {"photos": self.photos.to_full_dict()["photos"], **out} if photos else out
 
     @classmethod
     def from_dict(cls, d: dict) -> "ExtractInput":

@@ -60,14 +60,15 @@ def column_evidence(rgb: np.ndarray, position, yaw: float, camera: Camera, setti
     ground[rows <= horizon + 1] = False
     has_ground = ground.any(axis=0)
     v_g = np.argmax(ground, axis=0)  # topmost ground row per column
-    not_facade = ~facade_mask(rgb)
+    roof_or_sky = roof_or_sky_mask(rgb)
+    not_facade = ~facade_mask(rgb, roof_or_sky)
     not_facade[h - 1] = True  # a sentinel: every column has a first non-facade row
     v_f = top + np.argmax(not_facade[top:], axis=0) - 1  # rows top .. v_f certainly facade
     v_f = np.minimum(v_f, v_g - 1)
     cols = np.flatnonzero(has_ground & (v_f >= top))
     if len(cols) == 0:
         return np.zeros((0, 3))
-    bad_other = np.vstack([np.zeros((1, w), int), np.cumsum(roof_or_sky_mask(rgb), axis=0)])
+    bad_other = np.vstack([np.zeros((1, w), int), np.cumsum(roof_or_sky, axis=0)])
     c, g, f = cols, v_g[cols], v_f[cols]
     keep = (bad_other[g, c] - bad_other[top, c]) == 0  # no roof nor sky from the top row to v_g - 1
     keep &= one_colour(rgb, top, f, c, settings)
@@ -107,12 +108,13 @@ def one_colour(rgb: np.ndarray, top: int, v_f: np.ndarray, cols: np.ndarray, set
     """
     if len(cols) == 0:
         return np.zeros(0, bool)
-    sub = rgb[:, cols].astype(np.float32)  # (H, K, 3)
+    last = int(v_f.max()) + 1
+    sub = rgb[top:last, cols].astype(np.float32)  # (rows top .. max v_f, K, 3)
     total = np.maximum(sub.sum(axis=2, keepdims=True), 1.0)
     chroma = sub / total
     k = np.arange(len(cols))
-    ref = np.mean([chroma[np.maximum(v_f - d, top), k] for d in range(3)], axis=0)  # (K, 3)
-    rows = np.arange(rgb.shape[0])[:, None]
+    ref = np.mean([chroma[np.maximum(v_f - d, top) - top, k] for d in range(3)], axis=0)  # (K, 3)
+    rows = np.arange(top, last)[:, None]
     inside = (rows >= top) & (rows <= v_f[None, :])
     deviation = np.max(np.abs(chroma - ref[None]), axis=2)
     limit = CHROMA_TOLERANCE + 4 * getattr(settings, "pixel_sigma", 4.0) / total[..., 0]

@@ -40,6 +40,7 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 import shapely
+from numba import njit
 
 from mapping.codec import geometry_from_json, geometry_to_json
 from mapping.errors import InputError
@@ -179,44 +180,52 @@ def merge_sectors(ranges: np.ndarray, max_sectors: int, bin_deg: float) -> tuple
 
     Returns the first bin of every sector (ascending) and the sectors' ranges (m).
     """
+    alive, low = _merge(np.asarray(ranges, dtype=float), max(1, int(max_sectors)), math.radians(bin_deg),
+                        max(1, int(MAX_SECTOR_DEG // bin_deg)))
+    firsts = np.flatnonzero(alive)
+    return firsts, low[firsts]
+
+
+@njit(cache=True)
+def _merge_loss(a, nxt, count, low, width, widest):
+    b = nxt[a]
+    if count[a] + count[b] > widest:
+        return np.inf
+    m = min(low[a], low[b])
+    return 0.5 * (low[a] ** 2 * math.sin(count[a] * width) + low[b] ** 2 * math.sin(count[b] * width)
+                  - m * m * math.sin((count[a] + count[b]) * width))
+
+
+@njit(cache=True)
+def _merge(ranges, max_sectors, width, widest):
+    """Greedy merging with a heap of (loss, sector, stamp); stale entries are skipped."""
     n = len(ranges)
-    width = math.radians(bin_deg)
-    widest = max(1, int(MAX_SECTOR_DEG // bin_deg))
     count = np.ones(n, np.int64)
-    low = ranges.astype(float).copy()
-    nxt, prv = (np.arange(n) + 1) % n, (np.arange(n) - 1) % n
-    alive = np.ones(n, bool)
+    low = ranges.copy()
+    nxt = (np.arange(n) + 1) % n
+    prv = (np.arange(n) - 1) % n
+    alive = np.ones(n, np.bool_)
     stamp = np.zeros(n, np.int64)
-
-    def area(r: float, c: int) -> float:
-        return 0.5 * r * r * math.sin(c * width)
-
-    def loss(a: int) -> float:  # m^2 lost by merging sector a with its successor; inf if too wide
-        b = nxt[a]
-        if count[a] + count[b] > widest:
-            return math.inf
-        return area(low[a], count[a]) + area(low[b], count[b]) - area(min(low[a], low[b]), count[a] + count[b])
-
-    heap = [(loss(a), a, 0) for a in range(n)]
+    heap = [(_merge_loss(a, nxt, count, low, width, widest), a, 0) for a in range(n)]
     heapq.heapify(heap)
     sectors = n
-    while sectors > max(1, max_sectors) and heap:
+    while sectors > max_sectors and len(heap) > 0:
         cost, a, st = heapq.heappop(heap)
-        if math.isinf(cost):
+        if cost == np.inf:
             break
         if not alive[a] or st != stamp[a] or not alive[nxt[a]]:
             continue
         b = nxt[a]
-        low[a], count[a] = min(low[a], low[b]), count[a] + count[b]
+        low[a] = min(low[a], low[b])
+        count[a] += count[b]
         alive[b] = False
         nxt[a] = nxt[b]
         prv[nxt[a]] = a
         sectors -= 1
         for s in (a, prv[a]):
             stamp[s] += 1
-            heapq.heappush(heap, (loss(s), s, int(stamp[s])))
-    firsts = np.flatnonzero(alive)
-    return firsts, low[firsts]
+            heapq.heappush(heap, (_merge_loss(s, nxt, count, low, width, widest), s, stamp[s]))
+    return alive, low
 
 
 def sector_rectangle(center, r_near: float, r_far: float, a0: float, a1: float, grow: float = 0.0) -> Rectangle:

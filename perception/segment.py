@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import cv2
 import numpy as np
+from numba import njit
 
 from mapping.errors import InputError
 
@@ -68,15 +69,25 @@ def roof_or_sky_mask(rgb: np.ndarray) -> np.ndarray:
     Used by ``perception.evidence``: a roof seen means a low building (the UAV sees it from
     above), the sky means nothing stands there; either withholds evidence of a wall.
     """
-    a = check_image(rgb).astype(np.int32)
-    roof = np.sum((a - np.array(ROOF_RGB)) ** 2, axis=2) <= ROOF_DISTANCE ** 2
-    sky = (a[..., 2] >= 200) & (a[..., 2] - a[..., 0] >= 25)
-    return roof | sky
+    return _roof_or_sky(check_image(rgb), np.array(ROOF_RGB, np.int64), ROOF_DISTANCE ** 2)
 
 
-def facade_mask(rgb: np.ndarray) -> np.ndarray:
-    """Boolean (H, W): pixels that certainly show a facade: not ground-like, not roof or sky."""
+@njit(cache=True)
+def _roof_or_sky(rgb, roof, limit):
+    h, w = rgb.shape[0], rgb.shape[1]
+    out = np.empty((h, w), np.bool_)
+    for v in range(h):
+        for u in range(w):
+            r, g, b = np.int64(rgb[v, u, 0]), np.int64(rgb[v, u, 1]), np.int64(rgb[v, u, 2])
+            d = (r - roof[0]) ** 2 + (g - roof[1]) ** 2 + (b - roof[2]) ** 2
+            out[v, u] = d <= limit or (b >= 200 and b - r >= 25)
+    return out
+
+
+def facade_mask(rgb: np.ndarray, roof_or_sky: np.ndarray | None = None) -> np.ndarray:
+    """Boolean (H, W): pixels that certainly show a facade: not ground-like, not roof or sky
+    (``roof_or_sky``: that mask, if already at hand)."""
     a = check_image(rgb)
     hsv = cv2.cvtColor(a, cv2.COLOR_RGB2HSV)
     ground_like = cv2.inRange(hsv, (GROUND_LIKE_HUE[0], 60, 30), (GROUND_LIKE_HUE[1], 255, 255)) > 0
-    return ~ground_like & ~roof_or_sky_mask(a)
+    return ~ground_like & ~(roof_or_sky_mask(a) if roof_or_sky is None else roof_or_sky)

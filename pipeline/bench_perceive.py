@@ -33,21 +33,28 @@ from perception.synthetic import capture, ray_cast
 POSES = ((0.0, 0.0), (100.0, 0.0), (210.0, 60.0), (320.0, -60.0), (430.0, 55.0))
 SCENARIOS = Path(__file__).resolve().parent.parent / "data" / "scenarios"
 CAPTURE_TARGET_S = 0.15
+REPEATS = 3
 EXTRACT_TARGET_S = 0.5
 MEDIAN_TARGET, WORST_TARGET = 0.85, 0.75
 
 
 def speed_rows(scenario) -> list[dict]:
-    """Per pose: capture, reference ray casting of the same photos, extraction, segmentation (s)."""
+    """Per pose: capture (median of ``REPEATS``), reference ray casting of the same photos,
+    extraction, segmentation (s)."""
     cam = Camera.of_settings(scenario.camera)
     settings = ExtractionSettings.for_noise(scenario.noise)
-    capture(scenario.world, POSES[0], scenario.altitude, cam, 2)  # compile before timing
+    for _ in range(2):  # compile, and let the threads and allocations settle, before timing
+        capture(scenario.world, POSES[0], scenario.altitude, cam, scenario.camera.photos)
     ray_cast(scenario.world, (0.0, 0.0, scenario.altitude), 0.0, cam)
     rows = []
     for xy in POSES:
-        t0 = time.perf_counter()
-        photos = capture(scenario.world, xy, scenario.altitude, cam, scenario.camera.photos, seed=scenario.seed,
-                         max_range=scenario.horizon + 50)
+        times = []
+        for _ in range(REPEATS):
+            t0 = time.perf_counter()
+            photos = capture(scenario.world, xy, scenario.altitude, cam, scenario.camera.photos, seed=scenario.seed,
+                             max_range=scenario.horizon + 50)
+            times.append(time.perf_counter() - t0)
+        capture_s = statistics.median(times)
         t1 = time.perf_counter()
         extraction = extract(photos, cam, scenario.horizon, settings)
         t2 = time.perf_counter()
@@ -57,7 +64,7 @@ def speed_rows(scenario) -> list[dict]:
         reference = [ray_cast(scenario.world, p.position, p.yaw, cam, scenario.horizon + 50) for p in photos]
         t4 = time.perf_counter()
         same = np.mean([np.mean(p.label == r.label) for p, r in zip(photos, reference)])
-        rows.append({"at": list(xy), "capture_s": t1 - t0, "reference_ray_cast_s": t4 - t3, "extract_s": t2 - t1,
+        rows.append({"at": list(xy), "capture_s": capture_s, "reference_ray_cast_s": t4 - t3, "extract_s": t2 - t1,
                      "segment_only_s": t3 - t2, "labels_agree": float(same),
                      "rectangles": len(extraction.rectangles), "free_share": extraction.free_share()})
     return rows

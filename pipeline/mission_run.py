@@ -137,7 +137,7 @@ class Recorder:
         map (build_map's output) and the extraction; extract's photos come from the capture
         (``photos_from``), which replay renders again."""
         if name == "extract":
-            data = {k: v for k, v in stage_input.to_dict().items() if k != "photos"}
+            data = stage_input.to_dict(photos=False)
             data["photos_from"] = {"iteration": self.iteration, "call": self.calls[(self.iteration, "capture")] - 1}
             return data
         data = stage_input.to_dict()
