@@ -115,7 +115,7 @@ def one_colour(rgb: np.ndarray, top: int, v_f: np.ndarray, cols: np.ndarray, set
     k = np.arange(len(cols))
     ref = np.mean([chroma[np.maximum(v_f - d, top) - top, k] for d in range(3)], axis=0)  # (K, 3)
     rows = np.arange(top, last)[:, None]
-    inside = (rows >= top) & (rows <= v_f[None, :])
+    inside = rows <= v_f[None, :]  # rows start at top
     deviation = np.max(np.abs(chroma - ref[None]), axis=2)
     limit = CHROMA_TOLERANCE + 4 * getattr(settings, "pixel_sigma", 4.0) / total[..., 0]
     return ~np.any(inside & (deviation > limit), axis=0)

@@ -95,6 +95,55 @@ def _inside(px, py, xy, a, b):
     return inside
 
 
+@njit(cache=True, inline="always")
+def wall_distance(ox, oy, oz, px, py, pz, ax, ay, bx, by, top, best):
+    """Distance along the unit ray (ox, oy, oz) from (px, py, pz) to the wall from (ax, ay) to
+    (bx, by), 0 to ``top`` m high, if it is hit nearer than ``best``; else infinity. Shared by
+    both renderers, so they agree to the bit."""
+    ex, ey = bx - ax, by - ay
+    den = ox * ey - oy * ex
+    if abs(den) < 1e-12:
+        return np.inf
+    t = ((ax - px) * ey - (ay - py) * ex) / den
+    if t <= 1e-9 or t >= best:
+        return np.inf
+    s = ((ax - px) * oy - (ay - py) * ox) / den
+    if s < 0.0 or s > 1.0:
+        return np.inf
+    z = pz + t * oz
+    return t if 0.0 <= z <= top else np.inf
+
+
+@njit(cache=True, inline="always")
+def surface_colour(kind, hit, t, ox, oy, oz, px, py, walls, facade_of, facades, roof, ground, sky_lo, sky_hi,
+                   sun_x, sun_y):
+    """The noiseless RGB of what a ray sees: sky (``kind`` -2), textured ground (-1), a roof
+    (``hit`` -1) or wall ``hit``'s facade, shaded by the sun. Shared by both renderers."""
+    if kind == -2:
+        mix = min(1.0, max(0.0, oz * 3.0))
+        return (sky_lo[0] * (1 - mix) + sky_hi[0] * mix, sky_lo[1] * (1 - mix) + sky_hi[1] * mix,
+                sky_lo[2] * (1 - mix) + sky_hi[2] * mix)
+    if kind == -1:
+        gx, gy = px + t * ox, py + t * oy
+        tile = int(math.floor(gx / 2.0)) * 73856093 ^ int(math.floor(gy / 2.0)) * 19349663
+        shade = 0.85 + 0.3 * ((tile & 1023) / 1023.0)
+        return ground[0] * shade, ground[1] * shade, ground[2] * shade
+    if hit < 0:
+        return roof[0], roof[1], roof[2]
+    ex, ey = walls[hit, 2] - walls[hit, 0], walls[hit, 3] - walls[hit, 1]
+    shade = 0.55 + 0.45 * abs((ey * sun_x - ex * sun_y) / math.hypot(ex, ey))
+    f = facade_of[kind]
+    return facades[f, 0] * shade, facades[f, 1] * shade, facades[f, 2] * shade
+
+
+@njit(cache=True, inline="always")
+def _to_camera(qx, qy, qz, fx, fy, fz, rx, ry, dx_, dy_, dz_, out, i):
+    """Row ``i`` of ``out``: the offset (qx, qy, qz) from the camera in (right, down, forward)."""
+    out[i, 0] = qx * rx + qy * ry
+    out[i, 1] = qx * dx_ + qy * dy_ + qz * dz_
+    out[i, 2] = qx * fx + qy * fy + qz * fz
+
+
 @njit(cache=True)
 def _render_one(yaw, pitch, focal, width, height, pos, walls, owner, heights, starts, xy, facade_of, facades, roof,
                 ground, sky_lo, sky_hi, sun_x, sun_y, sigma, seed, rgb, depth, label):
@@ -123,26 +172,13 @@ def _render_one(yaw, pitch, focal, width, height, pos, walls, owner, heights, st
             wx = ax if i == 0 or i == 3 else bx
             wy = ay if i == 0 or i == 3 else by
             wz = 0.0 if i < 2 else top
-            qx, qy, qz = wx - px, wy - py, wz - pz
-            corners[i, 0] = qx * rx + qy * ry
-            corners[i, 1] = qx * dx_ + qy * dy_ + qz * dz_
-            corners[i, 2] = qx * fx + qy * fy + qz * fz
+            _to_camera(wx - px, wy - py, wz - pz, fx, fy, fz, rx, ry, dx_, dy_, dz_, corners, i)
         u0, u1, v0, v1 = _bbox(corners, 4, focal, width, height)
-        ex, ey = bx - ax, by - ay
         for v in range(v0, v1):
             for u in range(u0, u1):
-                ox, oy, oz = dirs[v, u, 0], dirs[v, u, 1], dirs[v, u, 2]
-                den = ox * ey - oy * ex
-                if abs(den) < 1e-12:
-                    continue
-                t = ((ax - px) * ey - (ay - py) * ex) / den
-                if t <= 1e-9 or t >= depth[v, u]:
-                    continue
-                s = ((ax - px) * oy - (ay - py) * ox) / den
-                if s < 0.0 or s > 1.0:
-                    continue
-                z = pz + t * oz
-                if 0.0 <= z <= top:
+                t = wall_distance(dirs[v, u, 0], dirs[v, u, 1], dirs[v, u, 2], px, py, pz, ax, ay, bx, by, top,
+                                  depth[v, u])
+                if t < np.inf:
                     depth[v, u], label[v, u], hit[v, u] = t, owner[k], k
     for b in range(heights.shape[0]):
         h = heights[b]
@@ -153,10 +189,7 @@ def _render_one(yaw, pitch, focal, width, height, pos, walls, owner, heights, st
         if n > corners.shape[0]:
             corners = np.empty((n, 3))
         for i in range(n):
-            qx, qy, qz = xy[a0 + i, 0] - px, xy[a0 + i, 1] - py, h - pz
-            corners[i, 0] = qx * rx + qy * ry
-            corners[i, 1] = qx * dx_ + qy * dy_ + qz * dz_
-            corners[i, 2] = qx * fx + qy * fy + qz * fz
+            _to_camera(xy[a0 + i, 0] - px, xy[a0 + i, 1] - py, h - pz, fx, fy, fz, rx, ry, dx_, dy_, dz_, corners, i)
         u0, u1, v0, v1 = _bbox(corners, n, focal, width, height)
         for v in range(v0, v1):
             for u in range(u0, u1):
@@ -170,26 +203,8 @@ def _render_one(yaw, pitch, focal, width, height, pos, walls, owner, heights, st
         for u in range(width):
             kind = label[v, u]
             ox, oy, oz = dirs[v, u, 0], dirs[v, u, 1], dirs[v, u, 2]
-            c0, c1, c2 = 0.0, 0.0, 0.0
-            if kind == -2:
-                mix = min(1.0, max(0.0, oz * 3.0))
-                c0 = sky_lo[0] * (1 - mix) + sky_hi[0] * mix
-                c1 = sky_lo[1] * (1 - mix) + sky_hi[1] * mix
-                c2 = sky_lo[2] * (1 - mix) + sky_hi[2] * mix
-            elif kind == -1:
-                t = depth[v, u]
-                gx, gy = px + t * ox, py + t * oy
-                tile = int(math.floor(gx / 2.0)) * 73856093 ^ int(math.floor(gy / 2.0)) * 19349663
-                shade = 0.85 + 0.3 * ((tile & 1023) / 1023.0)
-                c0, c1, c2 = ground[0] * shade, ground[1] * shade, ground[2] * shade
-            elif hit[v, u] < 0:
-                c0, c1, c2 = roof[0], roof[1], roof[2]
-            else:
-                k = hit[v, u]
-                ex, ey = walls[k, 2] - walls[k, 0], walls[k, 3] - walls[k, 1]
-                shade = 0.55 + 0.45 * abs((ey * sun_x - ex * sun_y) / math.hypot(ex, ey))
-                f = facade_of[kind]
-                c0, c1, c2 = facades[f, 0] * shade, facades[f, 1] * shade, facades[f, 2] * shade
+            c0, c1, c2 = surface_colour(kind, hit[v, u], depth[v, u], ox, oy, oz, px, py, walls, facade_of, facades,
+                                        roof, ground, sky_lo, sky_hi, sun_x, sun_y)
             base = (v * width + u) * 3
             if sigma > 0:
                 c0 += sigma * _unit_noise(seed, base)

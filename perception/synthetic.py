@@ -32,7 +32,7 @@ from numba import njit, prange
 from mapping.errors import InputError
 from mapping.world import World
 from perception.camera import Camera
-from perception.raster import _inside, render_views
+from perception.raster import _inside, render_views, surface_colour, wall_distance
 
 FACADES = np.array([[185, 60, 50], [205, 125, 40], [60, 85, 175], [125, 60, 145], [200, 200, 205], [95, 95, 100]], float)
 ROOF = np.array([110.0, 80.0, 60.0])
@@ -88,19 +88,9 @@ def _ray_cast_kernel(dirs, pos, walls, owner, heights, starts, xy, facade_of, fa
             if dz < 0:
                 best, kind = -pz / dz, -1
             for k in range(walls.shape[0]):
-                ax, ay, bx, by = walls[k, 0], walls[k, 1], walls[k, 2], walls[k, 3]
-                ex, ey = bx - ax, by - ay
-                den = dx * ey - dy * ex
-                if abs(den) < 1e-12:
-                    continue
-                t = ((ax - px) * ey - (ay - py) * ex) / den
-                if t <= 1e-9 or t >= best:
-                    continue
-                s = ((ax - px) * dy - (ay - py) * dx) / den
-                if s < 0.0 or s > 1.0:
-                    continue
-                z = pz + t * dz
-                if 0.0 <= z <= heights[owner[k]]:
+                t = wall_distance(dx, dy, dz, px, py, pz, walls[k, 0], walls[k, 1], walls[k, 2], walls[k, 3],
+                                  heights[owner[k]], best)
+                if t < np.inf:
                     best, kind, hit = t, owner[k], k
             if dz < 0:
                 for b in range(heights.shape[0]):
@@ -110,26 +100,15 @@ def _ray_cast_kernel(dirs, pos, walls, owner, heights, starts, xy, facade_of, fa
                             best, kind, hit = t, b, -1
             depth[r, c] = best
             label[r, c] = kind
-            if kind == -2:
-                mix = min(1.0, max(0.0, dz * 3.0))
-                for ch in range(3):
-                    rgb[r, c, ch] = sky_lo[ch] * (1 - mix) + sky_hi[ch] * mix
-            elif kind == -1:
-                gx, gy = px + best * dx, py + best * dy
-                tile = int(math.floor(gx / 2.0)) * 73856093 ^ int(math.floor(gy / 2.0)) * 19349663
-                shade = 0.85 + 0.3 * ((tile & 1023) / 1023.0)
-                for ch in range(3):
-                    rgb[r, c, ch] = ground[ch] * shade
-            elif hit < 0:
-                for ch in range(3):
-                    rgb[r, c, ch] = roof[ch]
-            else:
-                ex, ey = walls[hit, 2] - walls[hit, 0], walls[hit, 3] - walls[hit, 1]
-                n = math.hypot(ex, ey)
-                shade = 0.55 + 0.45 * abs((ey * sun_x - ex * sun_y) / n)
-                for ch in range(3):
-                    rgb[r, c, ch] = facades[facade_of[kind], ch] * shade
+            rgb[r, c, 0], rgb[r, c, 1], rgb[r, c, 2] = surface_colour(
+                kind, hit, best, dx, dy, dz, px, py, walls, facade_of, facades, roof, ground, sky_lo, sky_hi, sun_x, sun_y)
     return rgb, depth, label
+
+
+def world_labels(label: np.ndarray, index: np.ndarray) -> np.ndarray:
+    """Packed building numbers (``pack_buildings``) -> the world's building indices; sky and
+    ground (-2, -1) kept."""
+    return np.where(label >= 0, index[np.clip(label, 0, None)], label) if len(index) else label
 
 
 def ray_cast(world: World, position, yaw: float, camera: Camera, max_range: float = 200.0) -> Photo:
@@ -139,7 +118,7 @@ def ray_cast(world: World, position, yaw: float, camera: Camera, max_range: floa
     facade_of = (index % len(FACADES)).astype(np.int64)
     rgb, depth, label = _ray_cast_kernel(camera.rays(yaw), pos, walls, owner, heights, starts, xy, facade_of, FACADES,
                                          ROOF, GROUND, SKY_LOW, SKY_HIGH, *SUN)
-    label = np.where(label >= 0, index[np.clip(label, 0, None)] if len(index) else label, label)
+    label = world_labels(label, index)
     return Photo(np.clip(np.rint(rgb), 0, 255).astype(np.uint8), tuple(map(float, pos)), float(yaw), depth, label)
 
 
@@ -155,8 +134,7 @@ def render_all(world: World, position, yaws, camera: Camera, *, pixel_sigma: flo
     rgb, depth, label = render_views(yaws, camera.pitch, camera.focal, camera.width, camera.height, pos, walls, owner,
                                      heights, starts, xy, facade_of, FACADES, ROOF, GROUND, SKY_LOW, SKY_HIGH, *SUN,
                                      float(pixel_sigma), seeds)
-    if len(index):
-        label = np.where(label >= 0, index[np.clip(label, 0, None)], label)
+    label = world_labels(label, index)
     return [Photo(rgb[k], tuple(map(float, pos)), float(yaws[k]), depth[k], label[k]) for k in range(len(yaws))]
 
 
