@@ -3,10 +3,17 @@
 ``to_json(obj)`` and ``from_json(cls, data)`` handle what the mission's records hold: numbers,
 strings, booleans, ``None``, enums (by value), tuples (fixed or ``tuple[X, ...]``), lists,
 dicts with string keys, ``X | None``, nested dataclasses, numpy arrays (nested lists) and
-shapely geometries (GeoJSON-style geometry objects; WKT read from older logs). Floats that are not finite become ``None`` only
-where the field is typed ``float | None``; elsewhere they are refused, since JSON has no
-infinity. A class with its own ``to_dict`` / ``from_dict`` is encoded by them, so the codec
-and the older hand-written pairs work together.
+shapely geometries (GeoJSON-style geometry objects; WKT read from older logs). Floats that
+are not finite are refused (JSON has no infinity) unless the field says how to store them
+(``json_field(**INF_AS_NULL)``).
+
+A field's JSON form can be adjusted where a file format or an older log needs it, with
+``json_field``: another key (``angle`` written as ``angle_deg``), an encode/decode pair (degrees
+on file, radians in memory), a rule to leave a value out (empty holes), keys older logs used,
+or a nested dataclass whose keys sit beside the others (``flatten``). A class may add derived,
+read-only values to its JSON with a ``json_extras()`` method (ignored when read). A class with
+its own ``to_dict`` / ``from_dict`` (a file format with a validating parser: ``mapping.world``)
+is encoded by them.
 """
 
 from __future__ import annotations
@@ -16,6 +23,7 @@ import enum
 import math
 import types
 import typing
+from collections.abc import Callable
 from functools import lru_cache
 
 import numpy as np
@@ -38,6 +46,117 @@ def _hints(cls) -> dict:
     return typing.get_type_hints(cls)
 
 
+@dataclasses.dataclass(frozen=True)
+class JsonSpec:
+    """How one dataclass field is written (see ``json_field``)."""
+
+    key: str | None = None
+    encode: Callable | None = None
+    decode: Callable | None = None
+    omit: Callable | None = None
+    old_keys: tuple[str, ...] = ()
+    flatten: bool = False
+
+
+PLAIN = JsonSpec()
+
+
+def json_field(*, key: str | None = None, encode: Callable | None = None, decode: Callable | None = None,
+               omit: Callable | None = None, old_keys: tuple[str, ...] = (), flatten: bool = False, **field_args):
+    """A ``dataclasses.field`` with its JSON form adjusted.
+
+    Parameters
+    ----------
+    key : str, optional
+        The JSON key (default: the field's name).
+    encode : callable, optional
+        Field value -> the value to write (then encoded as usual).
+    decode : callable, optional
+        The JSON value -> the field value (instead of decoding by the type hint).
+    omit : callable, optional
+        Value -> True when it is not written (reading then gives the field's default).
+    old_keys : tuple of str
+        Keys older logs used for this field; read when ``key`` is absent.
+    flatten : bool
+        A nested dataclass written as keys beside the others, read back from them.
+    **field_args
+        Passed to ``dataclasses.field`` (``default``, ``default_factory``, ...).
+
+    Returns
+    -------
+    dataclasses.Field
+        The field, carrying a ``JsonSpec`` in its metadata.
+    """
+    spec = JsonSpec(key, encode, decode, omit, tuple(old_keys), flatten)
+    return dataclasses.field(metadata={"json": spec}, **field_args)
+
+
+def _finite_or_none(value: float) -> float | None:
+    return value if math.isfinite(value) else None
+
+
+def _none_as_inf(value) -> float:
+    return math.inf if value is None else float(value)
+
+
+INF_AS_NULL = {"encode": _finite_or_none, "decode": _none_as_inf}
+"""``json_field(**INF_AS_NULL)``: an infinite float (no obstacle at all) is written as null."""
+
+
+def always(_value) -> bool:
+    """For ``json_field(omit=always)``: a field kept in memory only, never written."""
+    return True
+
+
+def is_empty(value) -> bool:
+    """For ``json_field(omit=is_empty)``: an empty tuple or list (or None) is not written."""
+    return value is None or len(value) == 0
+
+
+def _spec(f: dataclasses.Field) -> JsonSpec:
+    return f.metadata.get("json", PLAIN)
+
+
+def encode_dataclass(obj, skip: frozenset = frozenset()) -> dict:
+    """The JSON object of a dataclass instance, field by field (``json_field`` adjustments and
+    ``json_extras`` applied), leaving out the fields named in ``skip``."""
+    out: dict = {}
+    for f in dataclasses.fields(obj):
+        if f.name in skip:
+            continue
+        spec, value = _spec(f), getattr(obj, f.name)
+        if spec.omit is not None and spec.omit(value):
+            continue
+        encoded = to_json(spec.encode(value) if spec.encode is not None else value)
+        if spec.flatten:
+            out.update(encoded)
+        else:
+            out[spec.key or f.name] = encoded
+    extras = getattr(obj, "json_extras", None)
+    if extras is not None:
+        out.update(to_json(extras()))
+    return out
+
+
+def decode_dataclass(tp, data: dict):
+    """The instance of dataclass ``tp`` that ``encode_dataclass`` wrote as ``data`` (a missing
+    key gives the field's default; derived extras are ignored)."""
+    hints, kwargs = _hints(tp), {}
+    for f in dataclasses.fields(tp):
+        if not f.init:
+            continue
+        spec = _spec(f)
+        if spec.flatten:
+            raw = data
+        else:
+            key = next((k for k in (spec.key or f.name, *spec.old_keys) if k in data), None)
+            if key is None:
+                continue
+            raw = data[key]
+        kwargs[f.name] = spec.decode(raw) if spec.decode is not None else from_json(hints[f.name], raw)
+    return tp(**kwargs)
+
+
 def geometry_to_json(geometry: shapely.Geometry) -> dict:
     """A GeoJSON-style geometry object (``type``, ``coordinates``) with every coordinate exact:
     JSON writes a float's shortest round-trip form, where WKT keeps 16 digits and a replayed
@@ -54,10 +173,10 @@ def geometry_from_json(data) -> shapely.Geometry:
 
 def to_json(obj):
     """A JSON-ready value (dicts, lists, numbers, strings, booleans, None) for ``obj``."""
+    if isinstance(obj, enum.Enum):  # first: a TextEnum is also a str
+        return obj.value
     if obj is None or isinstance(obj, (bool, int, str)):
         return obj
-    if isinstance(obj, enum.Enum):
-        return obj.value
     if isinstance(obj, float):
         if not math.isfinite(obj):
             raise ValueError(f"JSON has no {obj}: type the field float | None and store None")
@@ -71,7 +190,7 @@ def to_json(obj):
     if dataclasses.is_dataclass(obj):
         if hasattr(obj, "to_dict") and not getattr(type(obj), "_codec", False):
             return obj.to_dict()
-        return {f.name: to_json(getattr(obj, f.name)) for f in dataclasses.fields(obj)}
+        return encode_dataclass(obj)
     if isinstance(obj, dict):
         return {str(k): to_json(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
@@ -109,11 +228,11 @@ def from_json(tp, data):
         if issubclass(tp, shapely.Geometry):
             return geometry_from_json(data)
         if dataclasses.is_dataclass(tp):
+            if isinstance(data, tp):  # already decoded (replay hands over re-run outputs)
+                return data
             if hasattr(tp, "from_dict") and not getattr(tp, "_codec", False):
                 return tp.from_dict(data)
-            hints = _hints(tp)
-            return tp(**{f.name: from_json(hints[f.name], data[f.name]) for f in dataclasses.fields(tp)
-                         if f.name in data})
+            return decode_dataclass(tp, data)
     return data
 
 
@@ -123,8 +242,10 @@ class Codec:
     _codec = True
 
     def to_dict(self) -> dict:
-        return {f.name: to_json(getattr(self, f.name)) for f in dataclasses.fields(self)}
+        """The JSON object (``encode_dataclass``)."""
+        return encode_dataclass(self)
 
     @classmethod
     def from_dict(cls, data: dict):
-        return from_json(cls, data)
+        """The instance ``to_dict`` wrote (``decode_dataclass``)."""
+        return decode_dataclass(cls, data)

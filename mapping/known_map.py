@@ -19,12 +19,12 @@ are what the no-path proof (``mission.no_path``) and the free-space strategy
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 import shapely
 
-from mapping.codec import geometry_from_json, geometry_to_json
+from mapping.codec import Codec, json_field
 from mapping.obstacle_map import ObstacleMap, PolygonObstacle, polygon_parts
 
 DISK_SEGMENTS = 64  # per quarter circle: the inscribed polygon is within 0.01 % of the radius
@@ -62,10 +62,24 @@ def no_evidence() -> np.ndarray:
     return np.zeros((0, 3))
 
 
+def evidence_array(data) -> np.ndarray:
+    """Evidence rows (x, y, u, m) from any nested sequence (an empty list too), as (K, 3) floats."""
+    return np.asarray(data, dtype=float).reshape(-1, 3)
+
+
+def _to_millimetre(evidence) -> np.ndarray:
+    return np.asarray(evidence).round(3)
+
+
+def evidence_field():
+    """The dataclass field of an evidence array: written to the millimetre, read back (K, 3)."""
+    return json_field(encode=_to_millimetre, decode=evidence_array, default_factory=no_evidence)
+
+
 def thin_evidence(evidence, cell: float = EVIDENCE_CELL_M) -> np.ndarray:
     """Evidence (K, 3) thinned to one point per ``cell`` (m) square: the least uncertain one,
     rounded to the millimetre (so a recorded map reads back exactly)."""
-    ev = np.asarray(evidence, dtype=float).reshape(-1, 3)
+    ev = evidence_array(evidence)
     if len(ev) == 0:
         return no_evidence()
     key = np.floor(ev[:, :2] / cell).astype(np.int64)
@@ -77,23 +91,14 @@ def thin_evidence(evidence, cell: float = EVIDENCE_CELL_M) -> np.ndarray:
 
 
 @dataclass(frozen=True, eq=False)
-class KnownMap:
+class KnownMap(Codec):
     """The certified free region and the known area (shapely geometries, local metres), and
-    the evidence of walls seen: (K, 3) rows x, y, u (m)."""
+    the evidence of walls seen: (K, 3) rows x, y, u (m). Logs before GeoJSON geometry wrote
+    ``free_wkt`` / ``area_wkt``: still read."""
 
-    free: shapely.Geometry
-    area: shapely.Geometry
-    evidence: np.ndarray = field(default_factory=no_evidence)
-
-    def to_dict(self) -> dict:
-        return {"free": geometry_to_json(self.free), "area": geometry_to_json(self.area),
-                "evidence": np.asarray(self.evidence).round(3).tolist()}
-
-    @classmethod
-    def from_dict(cls, data: dict) -> "KnownMap":
-        return cls(geometry_from_json(data["free"] if "free" in data else data["free_wkt"]),
-                   geometry_from_json(data["area"] if "area" in data else data["area_wkt"]),
-                   np.asarray(data.get("evidence", []), dtype=float).reshape(-1, 3))
+    free: shapely.Geometry = json_field(old_keys=("free_wkt",))
+    area: shapely.Geometry = json_field(old_keys=("area_wkt",))
+    evidence: np.ndarray = evidence_field()
 
     def blocked(self) -> shapely.Geometry:
         """Everything inside the known area that no view certified free."""
@@ -104,7 +109,7 @@ def merge_view(known: KnownMap | None, center, horizon_m: float, free: shapely.G
     """Add one view (the region it certifies free round ``center``, its evidence) to what is known."""
     disk = shapely.Point(center).buffer(horizon_m, quad_segs=DISK_SEGMENTS)
     free = free.intersection(disk)
-    seen = no_evidence() if evidence is None else np.asarray(evidence, dtype=float).reshape(-1, 3)
+    seen = no_evidence() if evidence is None else evidence_array(evidence)
     if known is None:
         return KnownMap(free, disk, thin_evidence(seen))
     return KnownMap(shapely.union(known.free, free), shapely.union(known.area, disk),

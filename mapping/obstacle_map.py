@@ -13,6 +13,7 @@ from functools import cached_property
 import numpy as np
 import shapely
 
+from mapping.codec import Codec, is_empty, json_field
 from mapping.rectangle import Rectangle
 
 Ring = tuple[tuple[float, float], ...]
@@ -30,11 +31,12 @@ def ring_sides(ring: np.ndarray) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class PolygonObstacle:
-    """A polygonal obstacle: an exterior ring and optional holes (courtyards: free space)."""
+class PolygonObstacle(Codec):
+    """A polygonal obstacle: an exterior ring and optional holes (courtyards: free space).
+    JSON: ``{"exterior": [[x, y], ...], "holes": [...]}`` (no ``holes`` when there are none)."""
 
     exterior: Ring
-    holes: tuple[Ring, ...] = ()
+    holes: tuple[Ring, ...] = json_field(omit=is_empty, default=())
 
     def rings(self) -> tuple[Ring, ...]:
         return (self.exterior, *self.holes)
@@ -42,20 +44,6 @@ class PolygonObstacle:
     def to_shapely(self) -> shapely.Polygon:
         return shapely.Polygon(self.exterior, self.holes)
 
-    def to_dict(self) -> dict:
-        out = {"exterior": [list(p) for p in self.exterior]}
-        if self.holes:
-            out["holes"] = [[list(p) for p in h] for h in self.holes]
-        return out
-
-    @classmethod
-    def from_dict(cls, data) -> "PolygonObstacle":
-        if isinstance(data, dict):
-            ext, holes = data["exterior"], data.get("holes", [])
-        else:  # the world file's bare ring [[x, y], ...]
-            ext, holes = data, []
-        as_ring = lambda r: tuple((float(x), float(y)) for x, y in r)  # noqa: E731
-        return cls(as_ring(ext), tuple(as_ring(h) for h in holes))
 
 
 def polygon_parts(geom) -> list[shapely.Polygon]:
@@ -73,15 +61,16 @@ def box_ring(xmin: float, ymin: float, xmax: float, ymax: float) -> Ring:
 
 
 @dataclass(frozen=True)
-class ObstacleMap:
+class ObstacleMap(Codec):
     """Obstacles (rectangles and polygons) and an optional boundary ring, in metres (ENU).
 
-    Overlapping and touching obstacles are normal input.
+    Overlapping and touching obstacles are normal input. JSON: ``{"rectangles", "polygons",
+    "boundary"}`` (no ``boundary`` when there is none).
     """
 
     rectangles: tuple[Rectangle, ...] = ()
     polygons: tuple[PolygonObstacle, ...] = ()
-    boundary: Ring | None = None
+    boundary: Ring | None = json_field(omit=is_empty, default=None)
 
     # -- the planner's view -------------------------------------------------------------
     def segments(self) -> np.ndarray:
@@ -170,21 +159,3 @@ class ObstacleMap:
         xs, ys = s[:, [0, 2]], s[:, [1, 3]]
         return (float(xs.min()), float(ys.min()), float(xs.max()), float(ys.max()))
 
-    # -- files ---------------------------------------------------------------------------
-    def to_dict(self) -> dict:
-        out: dict = {
-            "rectangles": [r.to_dict() for r in self.rectangles],
-            "polygons": [p.to_dict() for p in self.polygons],
-        }
-        if self.boundary is not None:
-            out["boundary"] = [list(p) for p in self.boundary]
-        return out
-
-    @classmethod
-    def from_dict(cls, data: dict) -> "ObstacleMap":
-        boundary = data.get("boundary")
-        return cls(
-            rectangles=tuple(Rectangle.from_dict(r) for r in data.get("rectangles", [])),
-            polygons=tuple(PolygonObstacle.from_dict(p) for p in data.get("polygons", [])),
-            boundary=None if boundary is None else tuple((float(x), float(y)) for x, y in boundary),
-        )

@@ -7,6 +7,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from mapping.codec import Codec, json_field
+
 
 def radians_of_degrees(deg: float) -> float:
     """``deg`` in radians, reduced exactly to (-360, 360) degrees first: ``math.radians`` of a
@@ -16,7 +18,7 @@ def radians_of_degrees(deg: float) -> float:
 
 
 @dataclass(frozen=True)
-class Rectangle:
+class Rectangle(Codec):
     """A rectangle in the local ENU frame.
 
     Parameters
@@ -29,12 +31,15 @@ class Rectangle:
         Extent along the rectangle's own y axis, metres (> 0).
     angle : float
         Rotation of the own x axis, radians, counter-clockwise from east.
+
+    Its JSON form (``to_dict``, no validation: see ``mapping.world_file``) is the world
+    file's: ``{"center", "width", "length", "angle_deg"}``.
     """
 
     center: tuple[float, float]
     width: float
     length: float
-    angle: float = 0.0
+    angle: float = json_field(key="angle_deg", encode=math.degrees, decode=radians_of_degrees, default=0.0)
 
     def corners(self) -> np.ndarray:
         """The four corners, (4, 2), counter-clockwise."""
@@ -48,22 +53,3 @@ class Rectangle:
         """The four sides as (4, 4) rows ``x1, y1, x2, y2`` (paper: C_i D_i)."""
         p = self.corners()
         return np.hstack([p, np.roll(p, -1, axis=0)])
-
-    def to_dict(self) -> dict:
-        """The file form: ``{"center", "width", "length", "angle_deg"}``."""
-        return {
-            "center": [float(self.center[0]), float(self.center[1])],
-            "width": float(self.width),
-            "length": float(self.length),
-            "angle_deg": math.degrees(self.angle),
-        }
-
-    @classmethod
-    def from_dict(cls, data: dict) -> "Rectangle":
-        """Inverse of :meth:`to_dict` (no validation: see ``mapping.world_file``)."""
-        return cls(
-            center=(float(data["center"][0]), float(data["center"][1])),
-            width=float(data["width"]),
-            length=float(data["length"]),
-            angle=radians_of_degrees(data.get("angle_deg", 0.0)),
-        )

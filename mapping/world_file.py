@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
+from mapping.codec import Codec, json_field
 from mapping.errors import InputError
 from mapping.obstacle_map import ObstacleMap, PolygonObstacle, box_ring
 from mapping.rectangle import Rectangle, radians_of_degrees
@@ -26,33 +27,16 @@ RECTANGLE_KEYS = {"center", "width", "length", "angle_deg", "height", "name"}
 
 
 @dataclass(frozen=True)
-class PlanningProblem:
-    """One planning problem: obstacles, start A, goal B, safety distance rho (m), speed v (m/s)."""
+class PlanningProblem(Codec):
+    """One planning problem: obstacles, start A, goal B, safety distance rho (m), speed v (m/s).
+    JSON (a stage record, not the world file: see ``parse_world``): the fields, the obstacles
+    under ``map``."""
 
-    obstacle_map: ObstacleMap
+    obstacle_map: ObstacleMap = json_field(key="map")
     start: tuple[float, float]
     goal: tuple[float, float]
     rho: float
     speed: float = DEFAULT_SPEED
-
-    def to_dict(self) -> dict:
-        return {
-            "rho": self.rho,
-            "speed": self.speed,
-            "start": list(self.start),
-            "goal": list(self.goal),
-            "map": self.obstacle_map.to_dict(),
-        }
-
-    @classmethod
-    def from_dict(cls, data: dict) -> "PlanningProblem":
-        return cls(
-            obstacle_map=ObstacleMap.from_dict(data["map"]),
-            start=tuple(data["start"]),
-            goal=tuple(data["goal"]),
-            rho=float(data["rho"]),
-            speed=float(data["speed"]),
-        )
 
 
 @dataclass(frozen=True)

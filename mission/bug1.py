@@ -38,6 +38,7 @@ from shapely.geometry.polygon import orient
 from shapely.ops import nearest_points
 
 from mapping.codec import Codec, TextEnum
+from mapping.known_map import evidence_array
 
 STEP_HORIZONS = 0.35  # the farthest a follow step walks along the contour, in horizons
 WALK_SAMPLE_M = 1.0
@@ -137,7 +138,7 @@ def hit_state(state: Bug1State, position, target) -> Bug1State:
 def walls_seen(evidence: np.ndarray, keep_m: float) -> list[shapely.Polygon]:
     """The obstacles as the UAV knows them: the connected pieces of the walls seen, each point
     grown by ``keep_m`` (m); empty when no wall was seen."""
-    ev = np.asarray(evidence, dtype=float).reshape(-1, 3)
+    ev = evidence_array(evidence)
     if len(ev) == 0:
         return []
     grown = shapely.union_all(shapely.buffer(shapely.points(ev[:, :2]), keep_m, quad_segs=4))

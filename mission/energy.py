@@ -42,8 +42,9 @@ class EnergyVerdict(Codec):
         return (f"not enough energy to go {self.leg_m:.0f} m and come back {self.home_m:.0f} m: "
                 f"needs {self.needed_j:.0f} J, {self.available_j:.0f} J left")
 
-    def to_dict(self) -> dict:
-        return {**super().to_dict(), "reason": self.reason}
+    def json_extras(self) -> dict:
+        """Derived values its JSON carries for a reader: ``reason``."""
+        return {"reason": self.reason}
 
 
 def check_energy(available_j: float, leg_m: float, home_m: float, energy_per_m: float = 80.0) -> EnergyVerdict:

@@ -21,12 +21,13 @@ the same inputs give the same trajectory, bit for bit.
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
 from numba import njit
 
+from mapping.codec import INF_AS_NULL, Codec, json_field
 from mapping.obstacle_map import ObstacleMap
 from mission.virtual_point import SpeedProfile, constant_speed, sample
 
@@ -69,7 +70,7 @@ class Disturbances:
 
 
 @dataclass(frozen=True)
-class FlightInput:
+class FlightInput(Codec):
     """Everything one flight needs: the path (m), cruise speed (m/s), V's speed profile."""
 
     path: tuple[tuple[float, float], ...]
@@ -82,29 +83,10 @@ class FlightInput:
     ramp_accel: float = 2.0  # m/s^2, V's start and stop (constant-speed profile)
     settle_s: float = 3.0  # s of hovering at B after V stops
 
-    def to_dict(self) -> dict:
-        out = asdict(self)
-        out["path"] = [list(p) for p in self.path]
-        return out
-
-    @classmethod
-    def from_dict(cls, data: dict) -> "FlightInput":
-        d = dict(data)
-        profile = d.pop("profile")
-        dist = dict(d.pop("disturbances"))
-        dist["wind"] = tuple(dist["wind"])
-        return cls(
-            path=tuple(tuple(p) for p in d.pop("path")),
-            profile=None if profile is None else SpeedProfile(profile["speed"], profile["accel"], tuple(profile["vertex_speeds"])),
-            vehicle=Multirotor(**d.pop("vehicle")),
-            controller=Controller(**d.pop("controller")),
-            disturbances=Disturbances(**dist),
-            **d,
-        )
 
 
 @dataclass(frozen=True)
-class Trajectory:
+class Trajectory(Codec):
     """The flight: time (s), UAV position D(t) and V(t) (m, (K, 2)), error |V - D| (m)."""
 
     t: np.ndarray
@@ -117,9 +99,9 @@ class Trajectory:
     def max_error(self) -> float:
         return float(self.error.max())
 
-    def to_dict(self) -> dict:
-        return {"t": self.t.tolist(), "uav": self.uav.tolist(), "virtual": self.virtual.tolist(),
-                "error": self.error.tolist(), "flight_time_s": self.flight_time_s, "max_error_m": self.max_error}
+    def json_extras(self) -> dict:
+        """Derived values its JSON carries for a reader: ``max_error_m``."""
+        return {"max_error_m": self.max_error}
 
 
 def _ou(rng: np.random.Generator, n: int, sigma: float, tau: float, dt: float) -> np.ndarray:
@@ -212,15 +194,16 @@ REPORT_EVERY_S = 0.5  # the flight report keeps the UAV's track every half secon
 
 
 @dataclass(frozen=True)
-class FlightReport:
+class FlightReport(Codec):
     """Where the flight ended and how it went (m): the UAV's track, V(t) and the tracking error
-    |V - D| every ``REPORT_EVERY_S`` (and at the end)."""
+    |V - D| every ``REPORT_EVERY_S`` (and at the end). ``min_clearance_m`` is infinite (null in
+    JSON) when there is no obstacle at all."""
 
     end: tuple[float, float]
     track: tuple[tuple[float, float], ...]
     length_m: float
     max_error_m: float
-    min_clearance_m: float
+    min_clearance_m: float = json_field(**INF_AS_NULL)
     collision: bool
     flight_time_s: float
     virtual: tuple[tuple[float, float], ...] = ()
@@ -242,18 +225,3 @@ class FlightReport:
                    tuple(map(tuple, every(trajectory.virtual).tolist())),
                    tuple(float(e) for e in every(trajectory.error)))
 
-    def to_dict(self) -> dict:
-        d = asdict(self)
-        d["track"] = [list(p) for p in self.track]
-        d["virtual"] = [list(p) for p in self.virtual]
-        d["errors_m"] = list(self.errors_m)
-        if not math.isfinite(d["min_clearance_m"]):  # no obstacle at all: JSON has no infinity
-            d["min_clearance_m"] = None
-        return d
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "FlightReport":
-        gap = math.inf if d["min_clearance_m"] is None else d["min_clearance_m"]
-        return cls(tuple(d["end"]), tuple(tuple(p) for p in d["track"]), d["length_m"], d["max_error_m"],
-                   gap, d["collision"], d["flight_time_s"], tuple(tuple(p) for p in d.get("virtual", [])),
-                   tuple(d.get("errors_m", [])))

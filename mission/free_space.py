@@ -33,6 +33,7 @@ import cv2
 import numpy as np
 import shapely
 
+from mapping.known_map import evidence_array
 from planning.grid_search import cell_path, entry_cell, grid_search_cells
 
 OPTIMISTIC_CELL_M = 2.0
@@ -61,7 +62,7 @@ def _raster(evidence: np.ndarray, zones, places, rho: float, keep_m: float | Non
     """Blocked cells (ny, nx), origin (x0, y0) and cell (m) of the optimistic map round
     ``places`` (the points it must hold): disks of ``keep_m`` round every evidence point, or
     (None) of ``rho - u``, the proof's."""
-    ev = np.asarray(evidence, dtype=float).reshape(-1, 3)
+    ev = evidence_array(evidence)
     ev = ev[ev[:, 2] < rho]
     z = np.asarray(zones, dtype=float).reshape(-1, 2)
     pts = np.vstack([ev[:, :2], z, np.asarray(places, dtype=float).reshape(-1, 2)])
@@ -106,7 +107,7 @@ def optimistic_lengths(evidence: np.ndarray, points, rho: float) -> np.ndarray:
     distance (the navigation proves or finds out when the UAV gets there)."""
     p = np.asarray(points, dtype=float).reshape(-1, 2)
     d = np.hypot(p[:, None, 0] - p[None, :, 0], p[:, None, 1] - p[None, :, 1])
-    ev = np.asarray(evidence, dtype=float).reshape(-1, 3)
+    ev = evidence_array(evidence)
     ev = ev[ev[:, 2] < rho]
     if len(ev) == 0 or len(p) < 2:
         return d

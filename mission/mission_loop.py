@@ -36,7 +36,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from mapping.codec import TextEnum
+from mapping.codec import INF_AS_NULL, Codec, TextEnum, always, json_field
 from mapping.known_map import KnownMap, planning_map
 from mapping.scenario import Scenario
 from mapping.world_file import PlanningProblem
@@ -86,7 +86,7 @@ def capture_seed(scenario: Scenario, iteration: int) -> int:
 
 
 @dataclass
-class MissionSummary:
+class MissionSummary(Codec):
     """What happened (SI units); ``iterations`` counts the captures."""
 
     outcome: Outcome = Outcome.RUNNING
@@ -96,7 +96,7 @@ class MissionSummary:
     distance_m: float = 0.0
     energy_used_j: float = 0.0
     energy_left_j: float = 0.0
-    min_clearance_m: float = math.inf
+    min_clearance_m: float = json_field(**INF_AS_NULL, default=math.inf)
     max_tracking_error_m: float = 0.0
     position: tuple[float, float] = (0.0, 0.0)
     escapes: int = 0
@@ -106,15 +106,7 @@ class MissionSummary:
     flown_tracks: list = field(default_factory=list)
     destinations: list = field(default_factory=list)  # per destination: index, name, point, status, reason
     visit_order: list = field(default_factory=list)  # the destinations reached, by name, in order
-    known: KnownMap | None = None  # the map at the end (for plots; not in to_dict)
-
-    def to_dict(self) -> dict:
-        d = {k: v for k, v in self.__dict__.items() if k != "known"}
-        d["outcome"], d["strategy"] = self.outcome.value, self.strategy.value
-        d["position"] = list(self.position)
-        if not math.isfinite(d["min_clearance_m"]):
-            d["min_clearance_m"] = None
-        return d
+    known: KnownMap | None = json_field(omit=always, default=None)  # the map at the end (plots only)
 
 
 class Mission:

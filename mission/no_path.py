@@ -19,29 +19,25 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
+from mapping.codec import Codec
+from mapping.known_map import evidence_array
+
 PROOF_QUAD_SEGS = 4  # 16-gons inscribed in each disk: inside the disk, so the proof stays sound
 
 
 @dataclass(frozen=True)
-class Proof:
+class Proof(Codec):
     """Whether the evidence separates the UAV from the target, and what that rests on."""
 
     separated: bool
     evidence_points: int
     reason: str
 
-    def to_dict(self) -> dict:
-        return {"separated": self.separated, "evidence_points": self.evidence_points, "reason": self.reason}
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "Proof":
-        return cls(d["separated"], d["evidence_points"], d["reason"])
-
 
 def forbidden_region(evidence: np.ndarray, rho: float) -> shapely.Geometry:
     """The union of the disks of radius ``rho - u`` round the evidence (points with u >= rho
     forbid nothing), inscribed polygons."""
-    ev = np.asarray(evidence, dtype=float).reshape(-1, 3)
+    ev = evidence_array(evidence)
     ev = ev[ev[:, 2] < rho]
     if len(ev) == 0:
         return shapely.Polygon()
@@ -67,7 +63,7 @@ def prove_no_path(evidence: np.ndarray, position, target, rho: float) -> Proof:
         ``separated`` (True only when proven), how many evidence points it rests on, and
         the reason.
     """
-    ev = np.asarray(evidence, dtype=float).reshape(-1, 3)
+    ev = evidence_array(evidence)
     forbidden = forbidden_region(ev, rho)
     n = int(np.sum(ev[:, 2] < rho))
     goal = shapely.Point(target)

@@ -1,23 +1,26 @@
 """The mission's stages as pure functions of one serialisable input (docs/ARCHITECTURE.md).
 
-Each stage is ``fn(input) -> output`` where both sides have ``to_dict`` / ``from_dict``, so the
-orchestrator (``pipeline.mission_run``) can record them to MCAP and ``uavplan replay`` can run
-any stage again from its recorded input and compare. No stage does I/O or reads global
-random state: seeds are inputs. ``STAGES`` maps each ``StageName`` to its ``Stage`` record;
-the mission loop, the recorder, replay and the command line take names from there.
+Each stage is ``fn(input) -> output`` where both sides have ``to_dict`` / ``from_dict`` (the
+generic codec, ``mapping.codec``), so the orchestrator (``pipeline.mission_run``) can record
+them to MCAP and ``uavplan replay`` can run any stage again from its recorded input and
+compare. No stage does I/O, reads a clock or global random state: seeds are inputs.
+``STAGES`` maps each ``StageName`` to its ``Stage`` record (function, input and output types,
+and how it is recorded: whether later inputs refer to its output, whether that output must be
+re-run to be resolved, the simulated time it takes); the mission loop, the recorder, replay
+and the command line take everything from there, so adding a stage touches this file only.
 """
 
 from __future__ import annotations
 
 import base64
 import hashlib
-from dataclasses import asdict, dataclass, replace
+from dataclasses import dataclass, replace
 from typing import Callable
 
 import cv2
 import numpy as np
 
-from mapping.codec import Codec, TextEnum
+from mapping.codec import Codec, TextEnum, json_field
 from mapping.known_map import KnownMap, merge_view
 from mapping.obstacle_map import ObstacleMap
 from mapping.world import World
@@ -35,19 +38,31 @@ from planning.exact import ExactResult, plan_exact
 from planning.planner import plan
 from planning.result import PlanResult
 
-# ---- serialisation helpers --------------------------------------------------------------
+PHOTO_S = 1.0  # s per photo: the UAV turns on the spot, one photo a second (the log's timeline)
 
 
-def photo_to_dict(photo: Photo) -> dict:
-    ok, png = cv2.imencode(".png", cv2.cvtColor(photo.rgb, cv2.COLOR_RGB2BGR))
-    return {"png_base64": base64.b64encode(png.tobytes()).decode("ascii"), "position": list(photo.position),
-            "yaw": photo.yaw}
+# ---- photos: recorded by digest ---------------------------------------------------------
 
 
-def photo_from_dict(data: dict) -> Photo:
-    png = np.frombuffer(base64.b64decode(data["png_base64"]), np.uint8)
-    rgb = cv2.cvtColor(cv2.imdecode(png, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
-    return Photo(rgb, tuple(data["position"]), data["yaw"])
+def photo_digests(photos: tuple[Photo, ...]) -> list[dict]:
+    """Per photo its SHA-256 (of the pixels), shape, position and yaw: what the log keeps
+    (photos are noisy, so they hardly compress; capture is deterministic, so replay renders
+    them again and compares)."""
+    return [{"sha256": hashlib.sha256(p.rgb.tobytes()).hexdigest(), "shape": list(p.rgb.shape),
+             "position": list(p.position), "yaw": p.yaw} for p in photos]
+
+
+def photos_from_records(records: list[dict]) -> tuple[Photo, ...]:
+    """Photos from a log that carried their pixels (PNG, logs before digests). A digest cannot
+    be decoded: replay renders the capture again instead."""
+    if records and "png_base64" not in records[0]:
+        raise ValueError("the log keeps only the photos' digests: run their capture again (uavplan replay does)")
+    out = []
+    for data in records:
+        png = np.frombuffer(base64.b64decode(data["png_base64"]), np.uint8)
+        rgb = cv2.cvtColor(cv2.imdecode(png, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
+        out.append(Photo(rgb, tuple(data["position"]), data["yaw"]))
+    return tuple(out)
 
 
 # ---- the stages -------------------------------------------------------------------------
@@ -66,23 +81,10 @@ class CaptureInput(Codec):
 
 
 @dataclass(frozen=True)
-class Photos:
-    """The capture's photos. ``to_dict`` records a SHA-256 of each photo's pixels (photos are
-    noisy, so they hardly compress, and capture is deterministic: replay renders them again
-    and compares); ``to_full_dict`` carries the pixels (PNG)."""
+class Photos(Codec):
+    """The capture's photos, recorded by digest (``photo_digests``)."""
 
-    photos: tuple[Photo, ...]
-
-    def to_dict(self) -> dict:
-        return {"photos": [{"sha256": hashlib.sha256(p.rgb.tobytes()).hexdigest(), "shape": list(p.rgb.shape),
-                            "position": list(p.position), "yaw": p.yaw} for p in self.photos]}
-
-    def to_full_dict(self) -> dict:
-        return {"photos": [photo_to_dict(p) for p in self.photos]}
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "Photos":
-        return cls(tuple(photo_from_dict(p) for p in d["photos"]))
+    photos: tuple[Photo, ...] = json_field(encode=photo_digests, decode=photos_from_records)
 
 
 def capture_stage(i: CaptureInput) -> Photos:
@@ -92,21 +94,11 @@ def capture_stage(i: CaptureInput) -> Photos:
 
 
 @dataclass(frozen=True)
-class ExtractInput:
-    photos: Photos
+class ExtractInput(Codec):
+    photos: Photos  # recorded as ``photos_from``: the capture that took them
     camera: Camera
     horizon: float
     settings: ExtractionSettings
-
-    def to_dict(self, photos: bool = True) -> dict:
-        """The input as JSON; without ``photos`` (their PNG encoding is most of the cost) when
-        the log refers to the capture that holds them instead."""
-        out = {"camera": asdict(self.camera), "horizon": self.horizon, "settings": asdict(self.settings)}
-        return {"photos": self.photos.to_full_dict()["photos"], **out} if photos else out
-
-    @classmethod
-    def from_dict(cls, d: dict) -> "ExtractInput":
-        return cls(Photos.from_dict(d), Camera(**d["camera"]), d["horizon"], ExtractionSettings(**d["settings"]))
 
 
 def extract_stage(i: ExtractInput) -> Extraction:
@@ -208,21 +200,48 @@ class StageName(TextEnum):
     FLY = "fly"
 
 
+def photo_seconds(_i: CaptureInput, out: Photos) -> float:
+    """Simulated time of a capture (s): ``PHOTO_S`` per photo, turning on the spot."""
+    return PHOTO_S * len(out.photos)
+
+
+def flight_seconds(i: FlyInput, out: FlightReport) -> float:
+    """Simulated time of a leg (s): until V stops, then hovering at its end."""
+    return out.flight_time_s + i.flight.settle_s
+
+
+def no_time(_input, _output) -> float:
+    """Planning, mapping and choosing take no simulated time."""
+    return 0.0
+
+
 @dataclass(frozen=True)
 class Stage:
-    """One stage: its pure function and the types of its input and output (both with
-    ``to_dict`` / ``from_dict``)."""
+    """One stage: its pure function, the types of its input and output (both with ``to_dict``
+    / ``from_dict``) and how the log keeps it.
+
+    ``starts_iteration``: an iteration begins with this stage. ``shared``: inputs that hold this
+    stage's output object refer to its record (``<field>_from``: stage, iteration, call) instead
+    of copying it. ``rerun``: the output record is a digest (the photos), so a reference to it
+    is resolved by running the stage again on its recorded input and checking the digest.
+    ``simulated_s(input, output)``: the mission time the stage takes (s), the log's timeline.
+    """
 
     name: StageName
     run: Callable
     input_type: type
     output_type: type
+    starts_iteration: bool = False
+    shared: bool = False
+    rerun: bool = False
+    simulated_s: Callable = no_time
 
 
 STAGES = {s.name: s for s in (
-    Stage(StageName.CAPTURE, capture_stage, CaptureInput, Photos),
-    Stage(StageName.EXTRACT, extract_stage, ExtractInput, Extraction),
-    Stage(StageName.BUILD_MAP, build_map_stage, MapInput, KnownMap),
+    Stage(StageName.CAPTURE, capture_stage, CaptureInput, Photos, starts_iteration=True, shared=True, rerun=True,
+          simulated_s=photo_seconds),
+    Stage(StageName.EXTRACT, extract_stage, ExtractInput, Extraction, shared=True),
+    Stage(StageName.BUILD_MAP, build_map_stage, MapInput, KnownMap, shared=True),
     Stage(StageName.ORDER_TOUR, order_tour_stage, TourInput, TourChoice),
     Stage(StageName.CHOOSE_TARGET, choose_target_stage, TargetInput, TargetChoice),
     Stage(StageName.CHECK_ENERGY, check_energy_stage, EnergyInput, EnergyVerdict),
@@ -230,6 +249,6 @@ STAGES = {s.name: s for s in (
     Stage(StageName.PLAN, plan_stage, PlanningProblem, PlanResult),
     Stage(StageName.PLAN_EXACT, plan_exact_stage, PlanningProblem, ExactResult),
     Stage(StageName.REACHABLE_TARGET, reachable_target_stage, ReachableInput, Target),
-    Stage(StageName.FLY, fly_stage, FlyInput, FlightReport),
+    Stage(StageName.FLY, fly_stage, FlyInput, FlightReport, simulated_s=flight_seconds),
 )}
 """StageName -> Stage: the registry the mission loop, the recorder and replay use."""

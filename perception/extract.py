@@ -35,16 +35,16 @@ from __future__ import annotations
 
 import heapq
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import cv2
 import numpy as np
 import shapely
 from numba import njit
 
-from mapping.codec import geometry_from_json, geometry_to_json
+from mapping.codec import Codec
 from mapping.errors import InputError
-from mapping.known_map import free_region, no_evidence
+from mapping.known_map import evidence_field, free_region
 from mapping.rectangle import Rectangle
 from perception.camera import Camera, ground_point
 from perception.evidence import capture_evidence
@@ -76,7 +76,7 @@ class ExtractionSettings:
 
 
 @dataclass(frozen=True, eq=False)
-class Extraction:
+class Extraction(Codec):
     """What one capture certifies round ``center`` (m): the free region (a polygon inside the
     horizon disk), per fixed sector of ``sector_deg`` its certified range and the rectangles
     covering the rest (the paper's map), and the evidence of walls seen."""
@@ -86,7 +86,7 @@ class Extraction:
     rectangles: tuple[Rectangle, ...]
     sector_ranges_m: tuple[float, ...]
     sector_deg: float
-    evidence: np.ndarray = field(default_factory=no_evidence)  # (K, 3) x, y, u: walls seen
+    evidence: np.ndarray = evidence_field()  # (K, 3) x, y, u: walls seen
     free: shapely.Geometry | None = None  # None: the star of the sector ranges (logs before it)
 
     def __post_init__(self):
@@ -99,19 +99,9 @@ class Extraction:
         disk = shapely.Point(self.center).buffer(self.horizon_m, quad_segs=64)
         return float(self.free.intersection(disk).area / disk.area)
 
-    def to_dict(self) -> dict:
-        return {"rectangles": [r.to_dict() for r in self.rectangles], "horizon_m": self.horizon_m,
-                "center": list(self.center), "sector_deg": self.sector_deg,
-                "sector_ranges_m": list(self.sector_ranges_m), "free_share": self.free_share(),
-                "free": geometry_to_json(self.free),
-                "evidence": np.asarray(self.evidence).round(3).tolist()}
-
-    @classmethod
-    def from_dict(cls, data: dict) -> "Extraction":
-        free = geometry_from_json(data["free"]) if "free" in data else None
-        return cls(tuple(data["center"]), data["horizon_m"], tuple(Rectangle.from_dict(r) for r in data["rectangles"]),
-                   tuple(data["sector_ranges_m"]), data["sector_deg"],
-                   np.asarray(data.get("evidence", []), dtype=float).reshape(-1, 3), free)
+    def json_extras(self) -> dict:
+        """Derived values its JSON carries for a reader: ``free_share``."""
+        return {"free_share": self.free_share()}
 
 
 def fine_bin_deg(camera: Camera, settings: ExtractionSettings) -> float:

@@ -29,13 +29,13 @@ from mapping.scenario import Scenario
 from mission.flight import REPORT_EVERY_S
 from mission.mission_loop import MissionSummary, run_mission
 from mission.navigation import Strategy
-from mission.stages import STAGES, StageName
+from mapping.codec import encode_dataclass
+from mission.stages import PHOTO_S, STAGES, StageName
 from pipeline import foxglove_messages as fx
 from pipeline.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
 
 
 MISSION_EPOCH_NS = 1_767_225_600 * 1_000_000_000  # 2026-01-01T00:00:00Z: take-off, on the log's timeline
-PHOTO_S = 1.0  # the UAV turns on the spot: one photo a second (45 degrees a second for 8 photos)
 TRANSFORM_HZ = 10.0  # map -> uav on /tf, and /uav/state, while flying
 FRUSTUM_M = 30.0  # how far the camera frustums reach in the 3D scene
 PHOTO_JPEG_QUALITY = 65  # the photos are for viewing only (replay renders them again): keeps the log near 10 MB
@@ -60,9 +60,6 @@ def track_at(track, start_s: float, duration_s: float, hz: float):
     t = np.arange(0.0, duration_s + 1e-9, 1.0 / hz)
     xy = np.column_stack([np.interp(t, t_pts, pts[:, 0]), np.interp(t, t_pts, pts[:, 1])])
     return [(start_s + float(a), (float(b[0]), float(b[1]))) for a, b in zip(t, xy)]
-
-
-SHARED_OUTPUTS = ("extract", "build_map")  # outputs that later inputs refer to instead of copying
 
 
 class Recorder:
@@ -96,26 +93,19 @@ class Recorder:
             at = self._ns(self.mission_s if at_s is None else at_s)
             self.log.write(topic, schema_name, schema, message, at)
 
-    def _advance(self, name: str, stage_input, out) -> None:
-        """Simulated time a stage takes: turning on the spot for the photos, flying the leg
-        (until V stops, plus hovering at its end); planning and the rest take none."""
-        if name == "capture":
-            self.mission_s += PHOTO_S * len(out.photos)
-        elif name == "fly":
-            self.mission_s += out.flight_time_s + stage_input.flight.settle_s
-
     def __call__(self, stage: StageName, stage_input):
-        name = StageName(stage).value
-        if name == "capture":
+        spec = STAGES[StageName(stage)]
+        name = spec.name.value
+        if spec.starts_iteration:
             self.iteration += 1
         call = self.calls[(self.iteration, name)]
         self.calls[(self.iteration, name)] += 1
         head = {"iteration": self.iteration, "call": call, "stage": name}
-        data = self._input_record(name, stage_input)
+        data = self._input_record(stage_input)
         self._write(f"/stage/{name}/input", "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": data})
         t0 = time.perf_counter()
         try:
-            out = STAGES[StageName(name)].run(stage_input)
+            out = spec.run(stage_input)
         except Exception as e:
             self._write(f"/stage/{name}/output", "uavplan.StageRecord", STAGE_SCHEMA,
                         {**head, "error": {"type": type(e).__name__, "message": str(e)}})
@@ -123,29 +113,26 @@ class Recorder:
         finally:
             self.timings[name] += time.perf_counter() - t0
         self.started_s = self.mission_s
-        self._view_during(name, stage_input, out)  # what spans the stage's simulated time
-        self._advance(name, stage_input, out)
+        self._view_during(spec.name, stage_input, out)  # what spans the stage's simulated time
+        self.mission_s += spec.simulated_s(stage_input, out)
         self._write(f"/stage/{name}/output", "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": out.to_dict()})
-        if name in SHARED_OUTPUTS:
-            self.shared[id(out)] = (out, {"stage": name, "iteration": self.iteration, "call": call})
-        self._view_after(name, stage_input, out)
+        if spec.shared:
+            self.shared[id(out)] = (out, head)
+        self._view_after(spec.name, stage_input, out)
         return out
 
-    def _input_record(self, name: str, stage_input) -> dict:
-        """The input as recorded: a field that another record already holds is referred to as
-        ``<field>_from`` ({"stage", "iteration", "call"} of that output), not copied: the known
-        map (build_map's output) and the extraction; extract's photos come from the capture
-        (``photos_from``), which replay renders again."""
-        if name == "extract":
-            data = stage_input.to_dict(photos=False)
-            data["photos_from"] = {"iteration": self.iteration, "call": self.calls[(self.iteration, "capture")] - 1}
-            return data
-        data = stage_input.to_dict()
+    def _input_record(self, stage_input) -> dict:
+        """The input as recorded: a field holding an output of a ``shared`` stage (the photos,
+        the extraction, the known map) is referred to as ``<field>_from`` ({"iteration",
+        "call", "stage"} of that output) instead of being copied (or encoded at all)."""
+        refs = {}
         for f in getattr(stage_input, "__dataclass_fields__", {}):
-            ref = self.shared.get(id(getattr(stage_input, f)))
-            if ref is not None and ref[0] is getattr(stage_input, f):
-                data.pop(f)
-                data[f"{f}_from"] = dict(ref[1])
+            value = getattr(stage_input, f)
+            ref = self.shared.get(id(value))
+            if ref is not None and ref[0] is value:
+                refs[f] = ref[1]
+        data = encode_dataclass(stage_input, skip=frozenset(refs))
+        data.update({f"{f}_from": dict(ref) for f, ref in refs.items()})
         return data
 
     # -- what a person looks at in Foxglove (official foxglove-sdk messages) ----------------
@@ -159,7 +146,7 @@ class Recorder:
         """The photos over the turn on the spot; the UAV's frame and state at 10 Hz along a leg."""
         if self.log is None:
             return
-        if name == "capture":
+        if name == StageName.CAPTURE:
             if self.iteration == 1:
                 self._buildings()
                 self._encoded("/map/scene", fx.scene_entity_update(
@@ -172,7 +159,7 @@ class Recorder:
                 at = self.started_s + PHOTO_S * k
                 self._encoded("/camera/photo", fx.compressed_image(self._ns(at), f"camera_{k}", jpg.tobytes()), at)
             self._frustums(stage_input, out)
-        elif name == "fly":
+        elif name == StageName.FLY:
             duration = out.flight_time_s + stage_input.flight.settle_s
             samples = track_at(out.track, self.started_s, duration, TRANSFORM_HZ)
             virtual = track_at(out.virtual, self.started_s, duration, TRANSFORM_HZ) if out.virtual else samples
@@ -200,13 +187,13 @@ class Recorder:
         if self.log is None:
             return
         k = self.iteration
-        if name == "build_map":
+        if name == StageName.BUILD_MAP:
             self.blocked = out.blocked()
             self._scene("map", lines=self._blocked_lines())
             self._geojson(out)
-        elif name == "extract":
+        elif name == StageName.EXTRACT:
             self._scene("rectangles", lines=[fx.loop(r.corners(), (0.95, 0.6, 0.1, 0.9), 0.3) for r in out.rectangles])
-        elif name == "choose_target" and out.target is not None:
+        elif name == StageName.CHOOSE_TARGET and out.target is not None:
             x, y = out.target.point
             self._scene(f"target_{self.calls[(k, 'choose_target')] - 1}",
                         spheres=[fx.sphere(x, y, self.scenario.altitude, 3.0, (0.8, 0.1, 0.8, 0.9))])
@@ -218,7 +205,7 @@ class Recorder:
                 lines += [fx.loop(np.asarray(p.exterior.coords)[:-1], (1.0, 0.0, 0.0, 0.7), self.scenario.altitude, 0.4)
                           for p in getattr(contour, "geoms", [contour])]
             self._scene(f"{name}_{c}", lines=lines)
-        elif name == "fly":
+        elif name == StageName.FLY:
             self._scene(f"track_{self.calls[(k, 'fly')] - 1}",
                         lines=[fx.line(out.track, (1.0, 0.55, 0.0, 1.0), self.scenario.altitude, 1.0)])
             self._fix(out.end)

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import typing
 from dataclasses import dataclass
 
 from mission.stages import STAGES, StageName
@@ -51,33 +52,38 @@ class UnresolvedInput(ValueError):
     """A recorded input refers to a record the log does not hold, or that does not reproduce."""
 
 
+def _producer(in_type, field: str, ref: dict) -> StageName:
+    """The stage a ``<field>_from`` reference names; logs before the name was written
+    (``photos_from``) are told by the field's type: the stage whose output type it is."""
+    if "stage" in ref:
+        return StageName(ref["stage"])
+    hint = typing.get_type_hints(in_type)[field]
+    return next(s.name for s in STAGES.values() if s.output_type is hint)
+
+
 def _resolve(name: str, data: dict, inputs: dict, outputs: dict, rendered: dict | None = None):
-    """The stage input object from its record: extract's photos come from re-running the
-    capture it names (``rendered`` caches captures already re-run in this replay); a field
-    referred to (``<field>_from``) is the recorded output it names."""
+    """The stage input object from its record. A field referred to (``<field>_from``) is the
+    output it names: decoded from its record, or, for a stage recorded by digest (``rerun``:
+    the capture's photos), that stage run again on its own recorded input and checked against
+    the digest (``rendered`` caches what was re-run in this replay)."""
     in_type = STAGES[StageName(name)].input_type
-    data = dict(data)
-    for key in [k for k in data if k.endswith("_from") and k != "photos_from"]:
-        r = data.pop(key)
-        ref = (r["iteration"], r["stage"], r["call"])
-        if ref not in outputs or "data" not in outputs[ref]:
-            raise UnresolvedInput(f"{name}'s {key[:-5]} is {ref[1]} {ref[0]}/{ref[2]}'s output, which the log lacks")
-        data[key[:-5]] = outputs[ref]["data"]
-    if name != "extract" or "photos_from" not in data:
-        return in_type.from_dict(data)
-    ref = (data["photos_from"]["iteration"], "capture", data["photos_from"]["call"])
-    if ref not in inputs or ref not in outputs or "data" not in outputs[ref]:
-        raise UnresolvedInput(f"extract's photos come from capture {ref[0]}/{ref[2]}, which the log lacks")
-    capture = STAGES[StageName.CAPTURE]
     rendered = {} if rendered is None else rendered
-    if ref not in rendered:
-        rendered[ref] = capture.run(capture.input_type.from_dict(inputs[ref]["data"]))
-    photos = rendered[ref]
-    if photos.to_dict() != outputs[ref]["data"]:
-        raise UnresolvedInput(f"capture {ref[0]}/{ref[2]} no longer renders the recorded photos")
-    full = dict(data)
-    full["photos"] = photos.to_full_dict()["photos"]
-    return in_type.from_dict(full)
+    data = dict(data)
+    for key in [k for k in data if k.endswith("_from")]:
+        field, r = key[:-5], data.pop(key)
+        producer = STAGES[_producer(in_type, field, r)]
+        ref = (r["iteration"], producer.name.value, r["call"])
+        if ref not in outputs or "data" not in outputs[ref] or (producer.rerun and ref not in inputs):
+            raise UnresolvedInput(f"{name}'s {field} is {ref[1]} {ref[0]}/{ref[2]}'s output, which the log lacks")
+        if not producer.rerun:
+            data[field] = outputs[ref]["data"]
+            continue
+        if ref not in rendered:
+            rendered[ref] = producer.run(_resolve(ref[1], inputs[ref]["data"], inputs, outputs, rendered))
+        if json.loads(json.dumps(rendered[ref].to_dict())) != outputs[ref]["data"]:
+            raise UnresolvedInput(f"{ref[1]} {ref[0]}/{ref[2]} no longer reproduces its recorded output")
+        data[field] = rendered[ref]
+    return in_type.from_dict(data)
 
 
 def replay(path, stage: str | None = None, iteration: int | None = None) -> tuple[list[ReplayRow], str]:
@@ -118,15 +124,15 @@ def replay(path, stage: str | None = None, iteration: int | None = None) -> tupl
         it, name, call = key
         if (stage and name != stage) or (iteration is not None and it != iteration):
             continue
-        fn = STAGES[StageName(name)].run
+        spec = STAGES[StageName(name)]
         if key not in outputs:
             rows.append(ReplayRow(name, it, call, False, math.nan, "no recorded output: the log ends here"))
             continue
         recorded = outputs[key]
         try:
             stage_input = _resolve(name, inputs[key]["data"], inputs, outputs, rendered)
-            result = fn(stage_input)
-            if name == "capture":
+            result = spec.run(stage_input)
+            if spec.rerun:
                 rendered[key] = result
             got = json.loads(json.dumps(result.to_dict()))  # tuples become lists, as recorded
         except Exception as e:

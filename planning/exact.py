@@ -35,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from mapping.codec import Codec, from_json, json_field, to_json
 from mapping.world_file import PlanningProblem
 from planning.admissible_edges import edge_blocked
 from planning.graph import side_index
@@ -48,7 +49,7 @@ CHORD_ERROR_M = 0.01  # the circumscribed polyline leaves an arc by at most this
 
 
 @dataclass(frozen=True)
-class Arc:
+class Arc(Codec):
     """A piece of the path on the rho-disc round a corner: from ``start_deg`` to ``end_deg``
     (degrees, counter-clockwise from east) in the sense ``ccw``."""
 
@@ -65,18 +66,32 @@ class Arc:
 
     @property
     def length_m(self) -> float:
+        """The arc's length (m)."""
         return self.radius * self.sweep_rad
 
-    def to_dict(self) -> dict:
-        return {"center": list(self.center), "radius": self.radius, "start_deg": self.start_deg,
-                "end_deg": self.end_deg, "ccw": self.ccw, "length_m": self.length_m}
+    def json_extras(self) -> dict:
+        """Derived values its JSON carries for a reader: ``length_m``."""
+        return {"length_m": self.length_m}
+
+
+def _pieces_to_json(pieces) -> list:
+    return [{"segment": [list(p[1]), list(p[2])]} if p[0] == "segment" else {"arc": to_json(p[1])} for p in pieces]
+
+
+def _pieces_from_json(data) -> tuple:
+    return tuple(("segment", tuple(d["segment"][0]), tuple(d["segment"][1])) if "segment" in d
+                 else ("arc", from_json(Arc, d["arc"])) for d in data)
 
 
 @dataclass(frozen=True)
-class ExactResult:
-    """The exact shortest path: its pieces, the flyable polyline and their lengths (m)."""
+class ExactResult(Codec):
+    """The exact shortest path: its pieces, the flyable polyline and their lengths (m).
+    JSON (``uavplan plan --method exact --json``): the fields, ``pieces`` as ``{"segment":
+    [[x0, y0], [x1, y1]]}`` or ``{"arc": {...}}`` in order, and the derived ``method``,
+    ``flight_time_s`` and ``arcs``."""
 
-    pieces: tuple  # ("segment", (x0, y0), (x1, y1)) or ("arc", Arc), in order
+    # ("segment", (x0, y0), (x1, y1)) or ("arc", Arc), in order
+    pieces: tuple = json_field(encode=_pieces_to_json, decode=_pieces_from_json)
     path: tuple[tuple[float, float], ...]  # the circumscribed polyline
     length_m: float  # of segments and arcs: the true optimum's length
     polyline_length_m: float
@@ -95,14 +110,12 @@ class ExactResult:
 
     @property
     def arcs(self) -> list[Arc]:
+        """The arcs among the pieces, in order."""
         return [p[1] for p in self.pieces if p[0] == "arc"]
 
-    def to_dict(self) -> dict:
-        return {"method": "exact", "path": [list(p) for p in self.path], "length_m": self.length_m,
-                "polyline_length_m": self.polyline_length_m, "flight_time_s": self.flight_time_s,
-                "chord_error_m": self.chord_error_m, "min_clearance_m": self.min_clearance_m, "rho": self.rho,
-                "speed": self.speed, "arcs": [a.to_dict() for a in self.arcs], "nodes": self.nodes,
-                "edges": self.edges, "plan_seconds": self.plan_seconds}
+    def json_extras(self) -> dict:
+        """Derived values its JSON carries for a reader: ``method``, ``flight_time_s``, ``arcs``."""
+        return {"method": "exact", "flight_time_s": self.flight_time_s, "arcs": self.arcs}
 
 
 def convex_corners(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
+
+from mapping.codec import Codec, json_field
 
 
 @dataclass(frozen=True)
@@ -19,7 +21,7 @@ class PlanStats:
 
 
 @dataclass(frozen=True)
-class PlanResult:
+class PlanResult(Codec):
     """A planned path V: waypoints (m, ENU), its length, time at speed v, and its clearance.
 
     ``min_clearance_m`` is the smallest distance of the whole polyline to any obstacle side,
@@ -33,7 +35,7 @@ class PlanResult:
     rho: float
     speed: float
     algorithm: str
-    stats: PlanStats
+    stats: PlanStats = json_field(flatten=True)  # its keys beside the others in the JSON
 
     @property
     def polyline_length_m(self) -> float:
@@ -41,30 +43,3 @@ class PlanResult:
         ``ExactResult.polyline_length_m`` (whose arcs are flown as tangent polygons)."""
         return self.length_m
 
-    def to_dict(self) -> dict:
-        """The JSON form printed by ``uavplan plan --json``."""
-        out = {
-            "path": [list(p) for p in self.path],
-            "length_m": self.length_m,
-            "flight_time_s": self.flight_time_s,
-            "min_clearance_m": self.min_clearance_m,
-            "rho": self.rho,
-            "speed": self.speed,
-            "algorithm": self.algorithm,
-        }
-        out.update(asdict(self.stats))
-        return out
-
-    @classmethod
-    def from_dict(cls, data: dict) -> "PlanResult":
-        stats = PlanStats(**{k: data[k] for k in PlanStats.__dataclass_fields__})
-        return cls(
-            path=tuple(tuple(p) for p in data["path"]),
-            length_m=data["length_m"],
-            flight_time_s=data["flight_time_s"],
-            min_clearance_m=data["min_clearance_m"],
-            rho=data["rho"],
-            speed=data["speed"],
-            algorithm=data["algorithm"],
-            stats=stats,
-        )

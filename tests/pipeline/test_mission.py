@@ -115,7 +115,7 @@ def test_every_recorded_stage_replays(tmp_path):
 def check_mission_timeline(log):
     """Log times are the mission's clock: monotonic, spanning the simulated time (the photos'
     turn, every leg until V stops and the hover at its end), recomputed from the records."""
-    from pipeline.mission_run import PHOTO_S
+    from mission.stages import PHOTO_S
 
     contents = read_log(log)
     times = [m[3] for m in contents.messages]
@@ -421,3 +421,60 @@ def test_where_the_papers_graph_finds_no_path_the_mission_plans_exactly(tmp_path
     assert_safe_mission(scenario, summary)
     rows, ending = replay(log, stage="plan_exact")
     assert rows and all(r.match for r in rows) and ending == "the log is complete"
+
+
+def test_the_recorder_and_replay_follow_the_stage_registry(tmp_path, monkeypatch):
+    """How a stage is logged lives in its ``Stage`` record only: change the record and the log
+    changes (and still replays), with no change to the recorder or to replay."""
+    from dataclasses import replace as changed
+
+    from mission import stages
+    from mission.stages import STAGES, StageName
+
+    raw = small(4)
+    plain = tmp_path / "plain.mcap"
+    run_recorded(parse_scenario(raw), raw, plain, max_iterations=2, progress=None)
+    registry = dict(STAGES)
+    registry[StageName.BUILD_MAP] = changed(STAGES[StageName.BUILD_MAP], shared=False)  # copy the map
+    registry[StageName.PLAN] = changed(STAGES[StageName.PLAN], simulated_s=lambda i, out: 2.5)  # planning takes time
+    monkeypatch.setattr(stages, "STAGES", registry)
+    for module in ("pipeline.mission_run", "pipeline.replay"):
+        monkeypatch.setattr(f"{module}.STAGES", registry)
+    other = tmp_path / "other.mcap"
+    run_recorded(parse_scenario(raw), raw, other, max_iterations=2, progress=None)
+
+    def span_s(log):
+        times = [m[3] for m in read_log(log).messages]
+        return (times[-1] - times[0]) / 1e9
+
+    plans = len(read_log(other).on("/stage/plan/input"))
+    assert plans >= 2 and span_s(other) == pytest.approx(span_s(plain) + 2.5 * plans, abs=1e-6)
+    later = [m[2]["data"] for m in read_log(other).on("/stage/build_map/input")][1:]
+    assert later and all("known" in d and "known_from" not in d for d in later)
+    assert any("known_from" in m[2]["data"] for m in read_log(plain).on("/stage/build_map/input")[1:])
+    extract = read_log(other).on("/stage/extract/input")[0][2]["data"]
+    assert "photos" not in extract and extract["photos_from"]["stage"] == "capture"
+    rows, _ = replay(other)
+    assert rows and all(r.match for r in rows)
+
+
+def test_a_log_from_before_references_named_their_stage_still_replays(tmp_path):
+    """Logs written before ``photos_from`` carried ``"stage"``: the field's type names it."""
+    from pipeline.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
+
+    raw = small(4)
+    log = tmp_path / "m.mcap"
+    run_recorded(parse_scenario(raw), raw, log, max_iterations=1, progress=None)
+    older = tmp_path / "older.mcap"
+    out = MissionLog(older)
+    dropped = 0
+    for topic, schema, message, at in read_log(log).messages:
+        if not topic.startswith(("/stage/", "/mission/")):
+            continue
+        ref = message.get("data", {}).get("photos_from")
+        if ref is not None:
+            dropped += ref.pop("stage") == "capture"
+        out.write(topic, schema, STAGE_SCHEMA if topic.startswith("/stage/") else MISSION_SCHEMA, message, at)
+    out.close()
+    rows, _ = replay(older, stage="extract")
+    assert dropped == 1 and len(rows) == 1 and rows[0].match
