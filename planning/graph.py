@@ -17,7 +17,7 @@ from mapping.obstacle_map import ObstacleMap, ring_sides
 from planning.admissible_edges import points_clear
 from planning.interest_points import interest_points
 from planning.spatial_grid import CellIndex, GridGeometry
-from planning.tolerance import clearance_floor
+from planning.tolerance import CONVEX_AREA_RTOL, cell_reach, clearance_floor
 
 _DEDUP_DECIMALS = 9  # 1 nm: points that agree this far are the same corner
 
@@ -60,7 +60,7 @@ class ConvexGroups:
         convex[:n_rect] = True
         for j, poly in enumerate(obstacle_map.polygons):
             shape = poly.to_shapely()
-            convex[n_rect + j] = not poly.holes and shape.convex_hull.area <= shape.area * (1 + 1e-9)
+            convex[n_rect + j] = not poly.holes and shape.convex_hull.area <= shape.area * (1 + CONVEX_AREA_RTOL)
         side_convex = convex[owners] if len(owners) else np.zeros(0, dtype=bool)
         members = np.flatnonzero(side_convex)
         kinds, group_of_member = np.unique(owners[members], return_inverse=True)
@@ -116,7 +116,7 @@ def side_index(segs: np.ndarray, places: np.ndarray, rho: float) -> CellIndex:
     ys = np.concatenate([segs[:, [1, 3]].ravel(), places[:, 1]])
     pad = 2.0 * rho
     geometry = GridGeometry.covering(xs.min() - pad, ys.min() - pad, xs.max() + pad, ys.max() + pad, len(segs))
-    return CellIndex.of_segments(geometry, segs, rho * (1 + 1e-6) + 1e-9 * geometry.cell)
+    return CellIndex.of_segments(geometry, segs, cell_reach(rho, geometry.cell))
 
 
 def build_interest_graph(obstacle_map: ObstacleMap, start, goal, rho: float) -> InterestGraph:

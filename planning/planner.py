@@ -18,7 +18,7 @@ from planning.graph import build_interest_graph
 from planning.lazy_search import lazy_search, path_indices
 from planning.result import PlanResult, PlanStats
 from planning.segment_distance import min_distance_to_segments, point_segment_distances, polyline_segments
-from planning.tolerance import clearance_floor
+from planning.tolerance import bound_radius, clearance_floor
 from planning.visibility_bound import N_BINS
 
 ALGORITHMS = ("dijkstra", "astar")
@@ -50,7 +50,7 @@ def _search(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool):
         graph.points, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
         graph.sides.start, graph.sides.items, graph.vertices.start, graph.vertices.items,
         graph.convex.group, graph.convex.start, graph.convex.sides, graph.rings.ring, graph.rings.start,
-        floor_d, floor_d * (1 - 1e-6), 1.0 / problem.speed, use_heuristic, prune, N_BINS,
+        floor_d, bound_radius(floor_d), 1.0 / problem.speed, use_heuristic, prune, N_BINS,
     )
 
 

@@ -31,6 +31,7 @@ from planning.segment_distance import point_segment_distance
 N_BINS = 720  # half-degree bins
 CHAIN_BINS = 6  # a ring's sides are taken in chains spanning at least this many bins (_apply_chains)
 _ANGLE_MARGIN = 1e-9  # rad: a bin must be inside a cone by this much
+_GROW = 1e-9  # relative: a bound is pushed out (a capsule test widened) by this much against rounding
 
 
 @njit(cache=True)
@@ -75,7 +76,7 @@ def _add_side(ux, uy, s, segs, r, bound):
     """The cone of one side's capsule (the hull of its two end disks)."""
     cx, cy = segs[s, 0] - ux, segs[s, 1] - uy
     dx, dy = segs[s, 2] - ux, segs[s, 3] - uy
-    if point_segment_distance(0.0, 0.0, cx, cy, dx, dy) <= r * (1.0 + 1e-9):
+    if point_segment_distance(0.0, 0.0, cx, cy, dx, dy) <= r * (1.0 + _GROW):
         return  # U on or in the capsule: no cone; leave it to the exact test
     dc, dd = math.hypot(cx, cy), math.hypot(dx, dy)
     phi_c = math.atan2(cy, cx)
@@ -113,7 +114,7 @@ def _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound):
         c = min(math.cos(edge_lo - theta_n), math.cos(edge_lo + width - theta_n))
         if c <= 1e-12:
             continue
-        hit = p / c * (1.0 + 1e-9) + 1e-9
+        hit = p / c * (1.0 + _GROW) + _GROW
         if hit < bound[k]:
             bound[k] = hit
 
@@ -127,7 +128,7 @@ def _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound):
     for j in range(g_start[gid], g_start[gid + 1]):
         s = g_sides[j]
         cx, cy = segs[s, 0] - ux, segs[s, 1] - uy
-        if point_segment_distance(0.0, 0.0, cx, cy, segs[s, 2] - ux, segs[s, 3] - uy) <= r * (1.0 + 1e-9):
+        if point_segment_distance(0.0, 0.0, cx, cy, segs[s, 2] - ux, segs[s, 3] - uy) <= r * (1.0 + _GROW):
             return
         d = math.hypot(cx, cy)
         a = math.asin(r / d)
@@ -158,7 +159,7 @@ def _apply_chains(ux, uy, first, last, segs, bound):
         d = math.hypot(segs[s, 2] - ux, segs[s, 3] - uy)
         lo, hi, far = min(lo, a), max(hi, a), max(far, d)
         if hi - lo >= span or s == last - 1:
-            _apply_cone(phi0, lo, hi, far * (1.0 + 1e-9) + 1e-9, bound)
+            _apply_cone(phi0, lo, hi, far * (1.0 + _GROW) + _GROW, bound)
             phi0 = phi0 + a
             lo = hi = 0.0
             far = d
