@@ -104,12 +104,34 @@ INF_AS_NULL = {"encode": _finite_or_none, "decode": _none_as_inf}
 
 
 def always(_value) -> bool:
-    """For ``json_field(omit=always)``: a field kept in memory only, never written."""
+    """For ``json_field(omit=always)``: a field kept in memory only, never written.
+
+    Parameters
+    ----------
+    _value : object
+        The field's value (not looked at).
+
+    Returns
+    -------
+    bool
+        True.
+    """
     return True
 
 
 def is_empty(value) -> bool:
-    """For ``json_field(omit=is_empty)``: an empty tuple or list (or None) is not written."""
+    """For ``json_field(omit=is_empty)``: an empty tuple or list (or None) is not written.
+
+    Parameters
+    ----------
+    value : sequence or None
+        The field's value.
+
+    Returns
+    -------
+    bool
+        Whether it is None or empty.
+    """
     return value is None or len(value) == 0
 
 
@@ -119,7 +141,20 @@ def _spec(f: dataclasses.Field) -> JsonSpec:
 
 def encode_dataclass(obj, skip: frozenset = frozenset()) -> dict:
     """The JSON object of a dataclass instance, field by field (``json_field`` adjustments and
-    ``json_extras`` applied), leaving out the fields named in ``skip``."""
+    ``json_extras`` applied), leaving out the fields named in ``skip``.
+
+    Parameters
+    ----------
+    obj : dataclass instance
+        The object to encode.
+    skip : frozenset of str
+        Field names to leave out (the recorder refers to them instead).
+
+    Returns
+    -------
+    dict
+        The JSON object.
+    """
     out: dict = {}
     for f in dataclasses.fields(obj):
         if f.name in skip:
@@ -140,7 +175,20 @@ def encode_dataclass(obj, skip: frozenset = frozenset()) -> dict:
 
 def decode_dataclass(tp, data: dict):
     """The instance of dataclass ``tp`` that ``encode_dataclass`` wrote as ``data`` (a missing
-    key gives the field's default; derived extras are ignored)."""
+    key gives the field's default; derived extras are ignored).
+
+    Parameters
+    ----------
+    tp : type
+        The dataclass.
+    data : dict
+        The JSON object (``encode_dataclass``'s form).
+
+    Returns
+    -------
+    object
+        The instance of ``tp``.
+    """
     hints, kwargs = _hints(tp), {}
     for f in dataclasses.fields(tp):
         if not f.init:
@@ -160,19 +208,59 @@ def decode_dataclass(tp, data: dict):
 def geometry_to_json(geometry: shapely.Geometry) -> dict:
     """A GeoJSON-style geometry object (``type``, ``coordinates``) with every coordinate exact:
     JSON writes a float's shortest round-trip form, where WKT keeps 16 digits and a replayed
-    union of reloaded polygons could then differ from the recorded one."""
+    union of reloaded polygons could then differ from the recorded one.
+
+    Parameters
+    ----------
+    geometry : shapely.Geometry
+        Any geometry (m).
+
+    Returns
+    -------
+    dict
+        ``{"type": ..., "coordinates": ...}``.
+    """
     return shapely.geometry.mapping(geometry)
 
 
 def geometry_from_json(data) -> shapely.Geometry:
-    """The geometry ``geometry_to_json`` wrote (or WKT text, as logs before it hold)."""
+    """The geometry ``geometry_to_json`` wrote (or WKT text, as logs before it hold).
+
+    Parameters
+    ----------
+    data : dict or str
+        A GeoJSON-style geometry object, or WKT text.
+
+    Returns
+    -------
+    shapely.Geometry
+        The geometry.
+    """
     if isinstance(data, str):
         return shapely.from_wkt(data)
     return shapely.geometry.shape(data)
 
 
 def to_json(obj):
-    """A JSON-ready value (dicts, lists, numbers, strings, booleans, None) for ``obj``."""
+    """A JSON-ready value (dicts, lists, numbers, strings, booleans, None) for ``obj``.
+
+    Parameters
+    ----------
+    obj : object
+        A value of the types the module docstring lists.
+
+    Returns
+    -------
+    object
+        The JSON-ready value.
+
+    Raises
+    ------
+    TypeError
+        ``obj`` is of a type the codec does not know.
+    ValueError
+        A float that is not finite, in a field that does not say how to store it.
+    """
     if isinstance(obj, enum.Enum):  # first: a TextEnum is also a str
         return obj.value
     if obj is None or isinstance(obj, (bool, int, str)):
@@ -199,7 +287,20 @@ def to_json(obj):
 
 
 def from_json(tp, data):
-    """The value of type ``tp`` that ``to_json`` encoded as ``data``."""
+    """The value of type ``tp`` that ``to_json`` encoded as ``data``.
+
+    Parameters
+    ----------
+    tp : type
+        The type hint to decode to (``X | None``, ``tuple[X, ...]``, a dataclass, ...).
+    data : object
+        The JSON value (or an object of type ``tp`` already, handed through).
+
+    Returns
+    -------
+    object
+        The decoded value.
+    """
     origin, args = typing.get_origin(tp), typing.get_args(tp)
     if tp is typing.Any:
         return data
@@ -242,10 +343,27 @@ class Codec:
     _codec = True
 
     def to_dict(self) -> dict:
-        """The JSON object (``encode_dataclass``)."""
+        """The JSON object (``encode_dataclass``).
+
+        Returns
+        -------
+        dict
+            The JSON object.
+        """
         return encode_dataclass(self)
 
     @classmethod
     def from_dict(cls, data: dict):
-        """The instance ``to_dict`` wrote (``decode_dataclass``)."""
+        """The instance ``to_dict`` wrote (``decode_dataclass``).
+
+        Parameters
+        ----------
+        data : dict
+            The JSON object.
+
+        Returns
+        -------
+        object
+            The instance of this class.
+        """
         return decode_dataclass(cls, data)

@@ -33,27 +33,82 @@ class LocalFrame:
         return Transformer.from_crs("EPSG:4326", proj, always_xy=True)
 
     def to_local(self, lon, lat) -> tuple[np.ndarray, np.ndarray]:
-        """Degrees -> metres (arrays or scalars)."""
+        """Degrees -> metres (arrays or scalars).
+
+        Parameters
+        ----------
+        lon, lat : float or ndarray
+            WGS84 longitude and latitude (degrees).
+
+        Returns
+        -------
+        x, y : ndarray
+            East and north of the frame's origin (m).
+        """
         return self._forward.transform(lon, lat)
 
     def to_lonlat(self, x, y) -> tuple[np.ndarray, np.ndarray]:
-        """Metres -> degrees (arrays or scalars)."""
+        """Metres -> degrees (arrays or scalars).
+
+        Parameters
+        ----------
+        x, y : float or ndarray
+            East and north of the frame's origin (m).
+
+        Returns
+        -------
+        lon, lat : ndarray
+            WGS84 degrees.
+        """
         return self._forward.transform(x, y, direction="INVERSE")
 
     def xy(self, lonlat) -> tuple[float, float]:
-        """One (lon, lat) point -> (x, y) metres."""
+        """One (lon, lat) point -> (x, y) metres.
+
+        Parameters
+        ----------
+        lonlat : tuple of float
+            (lon, lat), degrees.
+
+        Returns
+        -------
+        tuple of float
+            (x, y), m.
+        """
         x, y = self.to_local(lonlat[0], lonlat[1])
         return float(x), float(y)
 
     def lonlat(self, xy) -> tuple[float, float]:
-        """One (x, y) point -> (lon, lat) degrees."""
+        """One (x, y) point -> (lon, lat) degrees.
+
+        Parameters
+        ----------
+        xy : tuple of float
+            (x, y), m.
+
+        Returns
+        -------
+        tuple of float
+            (lon, lat), degrees.
+        """
         lon, lat = self.to_lonlat(xy[0], xy[1])
         return float(lon), float(lat)
 
 
 def rfc7946(geom):
     """``geom`` with its rings oriented as RFC 7946 wants them: exteriors counter-clockwise,
-    holes clockwise (lon/lat keeps the local frame's handedness: x east, y north)."""
+    holes clockwise (lon/lat keeps the local frame's handedness: x east, y north).
+
+    Parameters
+    ----------
+    geom : shapely.Geometry
+        Polygons (or anything: other parts pass as they are).
+
+    Returns
+    -------
+    shapely.Geometry
+        The same geometry, rings oriented.
+    """
     import shapely
 
     return shapely.orient_polygons(geom, exterior_cw=False)

@@ -34,6 +34,13 @@ class FootprintMap:
     skipped: tuple[tuple[str, str], ...]  # (id, reason)
 
     def summary(self) -> str:
+        """One line for the user: buildings read, rectangles, polygons and sides made, repaired and skipped.
+
+        Returns
+        -------
+        str
+            The line.
+        """
         m = self.obstacle_map
         text = (f"{self.buildings} buildings -> {len(m.rectangles)} rectangles, {len(m.polygons)} polygons, "
                 f"{len(m.segments())} sides; {len(self.repaired)} repaired, {len(self.skipped)} skipped")
@@ -47,7 +54,18 @@ def _feature_id(feature: dict, index: int) -> str:
 
 
 def min_rotated_rectangle(poly: shapely.Polygon) -> Rectangle | None:
-    """The minimum-area rotated rectangle around ``poly`` (None if it has no area)."""
+    """The minimum-area rotated rectangle around ``poly`` (None if it has no area).
+
+    Parameters
+    ----------
+    poly : shapely.Polygon
+        A footprint (m).
+
+    Returns
+    -------
+    Rectangle or None
+        The rectangle; None for a footprint without area.
+    """
     env = shapely.oriented_envelope(poly)
     if not isinstance(env, shapely.Polygon) or env.area <= 0:
         return None
@@ -75,6 +93,11 @@ def footprints_from_geojson(
         Metres added on every side of the footprints' bounding box to make the planning area.
     source : str, optional
         File name for error messages.
+
+    Returns
+    -------
+    FootprintMap
+        The obstacle map, the frame, and which features were repaired or skipped (and why).
 
     Raises
     ------

@@ -58,7 +58,13 @@ def __getattr__(name: str):
 
 
 def source_hash() -> str:
-    """A hash (16 hex digits) of every source file of the packages that compile kernels."""
+    """A hash (16 hex digits) of every source file of the packages that compile kernels.
+
+    Returns
+    -------
+    str
+        The hash.
+    """
     root = Path(__file__).resolve().parents[1]
     h = hashlib.sha256()
     for package in _COMPILED_PACKAGES:

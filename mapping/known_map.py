@@ -36,6 +36,22 @@ def free_region(center, sector_ranges_m, sector_deg: float | None = None, *, sta
     Sectors are ``sector_deg`` wide from east, or (``starts_deg``) start where given and end
     where the next one starts, the last at the first plus 360 degrees. Each sector's arc is
     drawn as its chord, which lies inside it: the polygon errs on the blocked side.
+
+    Parameters
+    ----------
+    center : tuple of float
+        The view's centre (x, y), m.
+    sector_ranges_m : sequence of float
+        Each sector's certified range (m).
+    sector_deg : float, optional
+        The sectors' width (deg), when they are equal.
+    starts_deg : sequence of float, optional
+        Each sector's first direction (deg from east, counter-clockwise), when they are not.
+
+    Returns
+    -------
+    shapely.Polygon
+        The star (m).
     """
     cx, cy = center
     ranges = np.asarray(sector_ranges_m, dtype=float)
@@ -58,12 +74,29 @@ EVIDENCE_CELL_M = 0.5  # one evidence point per 0.5 m square: a wall seen again 
 
 
 def no_evidence() -> np.ndarray:
-    """An empty (0, 3) evidence array."""
+    """An empty (0, 3) evidence array.
+
+    Returns
+    -------
+    ndarray, shape (0, 3)
+        No rows.
+    """
     return np.zeros((0, 3))
 
 
 def evidence_array(data) -> np.ndarray:
-    """Evidence rows (x, y, u, m) from any nested sequence (an empty list too), as (K, 3) floats."""
+    """Evidence rows (x, y, u, m) from any nested sequence (an empty list too), as (K, 3) floats.
+
+    Parameters
+    ----------
+    data : array_like
+        Rows ``x, y, u`` (m), or an empty list.
+
+    Returns
+    -------
+    ndarray, shape (K, 3)
+        The rows as floats.
+    """
     return np.asarray(data, dtype=float).reshape(-1, 3)
 
 
@@ -72,13 +105,32 @@ def _to_millimetre(evidence) -> np.ndarray:
 
 
 def evidence_field():
-    """The dataclass field of an evidence array: written to the millimetre, read back (K, 3)."""
+    """The dataclass field of an evidence array: written to the millimetre, read back (K, 3).
+
+    Returns
+    -------
+    dataclasses.Field
+        The field (default: no evidence).
+    """
     return json_field(encode=_to_millimetre, decode=evidence_array, default_factory=no_evidence)
 
 
 def thin_evidence(evidence, cell: float = EVIDENCE_CELL_M) -> np.ndarray:
     """Evidence (K, 3) thinned to one point per ``cell`` (m) square: the least uncertain one,
-    rounded to the millimetre (so a recorded map reads back exactly)."""
+    rounded to the millimetre (so a recorded map reads back exactly).
+
+    Parameters
+    ----------
+    evidence : ndarray, shape (K, 3)
+        Walls seen: rows ``x, y, u`` (m): a point of a wall and its position uncertainty.
+    cell : float
+        The thinning square's side (m).
+
+    Returns
+    -------
+    ndarray, shape (K', 3)
+        One row per occupied square, to the millimetre.
+    """
     ev = evidence_array(evidence)
     if len(ev) == 0:
         return no_evidence()
@@ -101,12 +153,37 @@ class KnownMap(Codec):
     evidence: np.ndarray = evidence_field()
 
     def blocked(self) -> shapely.Geometry:
-        """Everything inside the known area that no view certified free."""
+        """Everything inside the known area that no view certified free.
+
+        Returns
+        -------
+        shapely.Geometry
+            The known area minus the free region (m).
+        """
         return self.area.difference(self.free)
 
 
 def merge_view(known: KnownMap | None, center, horizon_m: float, free: shapely.Geometry, evidence=None) -> KnownMap:
-    """Add one view (the region it certifies free round ``center``, its evidence) to what is known."""
+    """Add one view (the region it certifies free round ``center``, its evidence) to what is known.
+
+    Parameters
+    ----------
+    known : KnownMap or None
+        What was known before (None: nothing).
+    center : tuple of float
+        The view's centre (x, y), m.
+    horizon_m : float
+        The view's horizon (m): it certifies nothing beyond.
+    free : shapely.Geometry
+        The region the view certifies free (m).
+    evidence : array_like, optional
+        The view's walls seen, rows ``x, y, u`` (m).
+
+    Returns
+    -------
+    KnownMap
+        The union of the free regions and of the known areas, the evidence thinned.
+    """
     disk = shapely.Point(center).buffer(horizon_m, quad_segs=DISK_SEGMENTS)
     free = free.intersection(disk)
     seen = no_evidence() if evidence is None else evidence_array(evidence)
@@ -121,6 +198,18 @@ def planning_map(known: KnownMap, position) -> ObstacleMap:
 
     Where the known area is several pieces (it never is when views overlap), the piece holding
     ``position`` is used; everything else is outside the boundary anyway.
+
+    Parameters
+    ----------
+    known : KnownMap
+        What is known.
+    position : tuple of float
+        The UAV's position (x, y), m.
+
+    Returns
+    -------
+    ObstacleMap
+        Blocked regions as polygons inside the known area's outline as boundary.
     """
     pieces = polygon_parts(known.area)
     here = shapely.Point(position)

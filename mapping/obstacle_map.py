@@ -20,7 +20,18 @@ Ring = tuple[tuple[float, float], ...]
 
 
 def ring_sides(ring: np.ndarray) -> np.ndarray:
-    """Sides of a closed ring given as (K, 2) points (closing point optional) -> (K, 4)."""
+    """Sides of a closed ring given as (K, 2) points (closing point optional) -> (K, 4).
+
+    Parameters
+    ----------
+    ring : ndarray, shape (K, 2)
+        The ring's corners (m).
+
+    Returns
+    -------
+    ndarray, shape (K, 4)
+        Its sides, zero-length ones dropped.
+    """
     pts = np.asarray(ring, dtype=float)
     if len(pts) > 1 and np.array_equal(pts[0], pts[-1]):
         pts = pts[:-1]
@@ -39,15 +50,40 @@ class PolygonObstacle(Codec):
     holes: tuple[Ring, ...] = json_field(omit=is_empty, default=())
 
     def rings(self) -> tuple[Ring, ...]:
+        """The exterior ring, then the holes.
+
+        Returns
+        -------
+        tuple of Ring
+            The rings (m).
+        """
         return (self.exterior, *self.holes)
 
     def to_shapely(self) -> shapely.Polygon:
+        """The obstacle as a shapely polygon.
+
+        Returns
+        -------
+        shapely.Polygon
+            The polygon (m).
+        """
         return shapely.Polygon(self.exterior, self.holes)
 
 
 
 def polygon_parts(geom) -> list[shapely.Polygon]:
-    """The non-empty polygons of any shapely geometry (lines and points carry no area)."""
+    """The non-empty polygons of any shapely geometry (lines and points carry no area).
+
+    Parameters
+    ----------
+    geom : shapely.Geometry
+        Any geometry.
+
+    Returns
+    -------
+    list of shapely.Polygon
+        Its polygons with area.
+    """
     if isinstance(geom, shapely.Polygon):
         return [] if geom.is_empty else [geom]
     if isinstance(geom, (shapely.MultiPolygon, shapely.GeometryCollection)):
@@ -56,7 +92,18 @@ def polygon_parts(geom) -> list[shapely.Polygon]:
 
 
 def box_ring(xmin: float, ymin: float, xmax: float, ymax: float) -> Ring:
-    """The counter-clockwise ring of an axis-aligned box."""
+    """The counter-clockwise ring of an axis-aligned box.
+
+    Parameters
+    ----------
+    xmin, ymin, xmax, ymax : float
+        The box (m).
+
+    Returns
+    -------
+    Ring
+        Its four corners, counter-clockwise.
+    """
     return ((xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax))
 
 
@@ -77,15 +124,32 @@ class ObstacleMap(Codec):
         """Every side as an (S, 4) float array of rows ``x1, y1, x2, y2``.
 
         Order: rectangles (4 sides each), polygons (every ring), then the boundary.
+
+        Returns
+        -------
+        ndarray, shape (S, 4)
+            The sides (m), read-only.
         """
         return self._segments_and_owners[0]
 
     def side_owners(self) -> np.ndarray:
-        """For each row of :meth:`segments`, the index into :meth:`obstacle_names`."""
+        """For each row of :meth:`segments`, the index into :meth:`obstacle_names`.
+
+        Returns
+        -------
+        ndarray of int, shape (S,)
+            The owning obstacle of each side.
+        """
         return self._segments_and_owners[1]
 
     def obstacle_names(self) -> list[str]:
-        """Names a user can find in the input: ``rectangles[3]``, ``polygons[0]``, ``boundary``."""
+        """Names a user can find in the input: ``rectangles[3]``, ``polygons[0]``, ``boundary``.
+
+        Returns
+        -------
+        list of str
+            One name per obstacle, then ``boundary`` if there is one.
+        """
         names = [f"rectangles[{i}]" for i in range(len(self.rectangles))]
         names += [f"polygons[{i}]" for i in range(len(self.polygons))]
         if self.boundary is not None:
@@ -116,7 +180,13 @@ class ObstacleMap(Codec):
 
     # -- geometry a user asks about ------------------------------------------------------
     def obstacle_geometries(self) -> np.ndarray:
-        """The obstacles as an array of shapely polygons (index = obstacle, boundary excluded)."""
+        """The obstacles as an array of shapely polygons (index = obstacle, boundary excluded).
+
+        Returns
+        -------
+        ndarray of shapely.Polygon
+            One per obstacle.
+        """
         return self._geometries
 
     @cached_property
@@ -126,7 +196,18 @@ class ObstacleMap(Codec):
         return np.concatenate([np.atleast_1d(rects), np.array(polys, dtype=object)]).astype(object)
 
     def containing_obstacle(self, point) -> int | None:
-        """Index of an obstacle whose closed area holds ``point``, or None."""
+        """Index of an obstacle whose closed area holds ``point``, or None.
+
+        Parameters
+        ----------
+        point : tuple of float
+            (x, y), m.
+
+        Returns
+        -------
+        int or None
+            The obstacle's index (into ``obstacle_names``), or None.
+        """
         geoms = self.obstacle_geometries()
         if len(geoms) == 0:
             return None
@@ -134,7 +215,18 @@ class ObstacleMap(Codec):
         return int(hits[0]) if len(hits) else None
 
     def inside_any_obstacle(self, xy: np.ndarray) -> np.ndarray:
-        """Boolean mask: which of the (K, 2) points lie inside (or on) some obstacle."""
+        """Boolean mask: which of the (K, 2) points lie inside (or on) some obstacle.
+
+        Parameters
+        ----------
+        xy : array_like, shape (K, 2)
+            Points (m).
+
+        Returns
+        -------
+        ndarray of bool, shape (K,)
+            True where inside (or on) an obstacle.
+        """
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
         geoms = self.obstacle_geometries()
         if len(geoms) == 0 or len(xy) == 0:
@@ -145,14 +237,31 @@ class ObstacleMap(Codec):
         return mask
 
     def inside_boundary(self, xy: np.ndarray) -> np.ndarray:
-        """Boolean mask: which of the (K, 2) points lie inside the boundary (all, if none)."""
+        """Boolean mask: which of the (K, 2) points lie inside the boundary (all, if none).
+
+        Parameters
+        ----------
+        xy : array_like, shape (K, 2)
+            Points (m).
+
+        Returns
+        -------
+        ndarray of bool, shape (K,)
+            True where strictly inside the boundary.
+        """
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
         if self.boundary is None:
             return np.ones(len(xy), dtype=bool)
         return shapely.contains_xy(shapely.Polygon(self.boundary), xy[:, 0], xy[:, 1])
 
     def extent(self) -> tuple[float, float, float, float]:
-        """(xmin, ymin, xmax, ymax) of every side; (0, 0, 0, 0) for an empty map."""
+        """(xmin, ymin, xmax, ymax) of every side; (0, 0, 0, 0) for an empty map.
+
+        Returns
+        -------
+        tuple of float
+            (xmin, ymin, xmax, ymax), m.
+        """
         s = self.segments()
         if len(s) == 0:
             return (0.0, 0.0, 0.0, 0.0)

@@ -103,7 +103,27 @@ def _targets(f: Fields) -> tuple[tuple[str, tuple[float, float]], ...]:
 
 
 def parse_building(data, source, path) -> Building:
-    """A building from its file form: a rectangle or ``polygon``, with ``height`` (m)."""
+    """A building from its file form: a rectangle or ``polygon``, with ``height`` (m).
+
+    Parameters
+    ----------
+    data : dict
+        The building's JSON object.
+    source : str or None
+        The input's file name, for error messages (None: not from a file).
+    path : str
+        Where it is in the file (``buildings[3]``), for error messages.
+
+    Returns
+    -------
+    Building
+        The building.
+
+    Raises
+    ------
+    InputError
+        A missing or bad field (named).
+    """
     f = Fields(data, source, path)
     height = f.number("height", positive=True)
     if "polygon" in f.data:

@@ -31,6 +31,28 @@ def random_rectangle_world(
 
     Start and goal sit near opposite corners, with 3 rho of margin kept free around them
     (rectangles that would come closer are drawn again).
+
+    Parameters
+    ----------
+    n : int
+        How many rectangles.
+    seed : int
+        The random seed (nothing else random is read).
+    coverage : float
+        The share of the area the rectangles cover (sets the area).
+    rho : float
+        The safety distance rho (m).
+    speed : float
+        Cruise speed (m/s).
+    size_range : tuple of float
+        Smallest and largest side (m).
+    bounded : bool
+        Whether the area's box is the boundary.
+
+    Returns
+    -------
+    PlanningProblem
+        The world, start and goal.
     """
     rng = np.random.default_rng(seed)
     lo, hi = size_range
@@ -69,6 +91,22 @@ def paper_like_world(
     ``area`` (m, the square's side; ``height`` for a rectangle) scales the layout, the
     obstacles and the goal together (rho and the start stay), for the paper's figure 15
     question: does plan time depend on the size of the area?
+
+    Parameters
+    ----------
+    goal : tuple of float
+        B (m), on the diagonal.
+    seed : int
+        The random seed (nothing else random is read).
+    area : float
+        The square's side (m).
+    height : float, optional
+        The area's extent north (m) for a rectangular area (default: ``area``).
+
+    Returns
+    -------
+    PlanningProblem
+        The world, the start (10, 50) (not scaled) and ``goal`` (scaled with the area), rho 10 m.
     """
     rho = 10.0
     height = area if height is None else height
@@ -99,6 +137,22 @@ def synthetic_city(n_buildings: int = 2000, seed: int = 0, *, rho: float = 10.0,
     Buildings are 20-40 m a side with a little jitter in size and angle (up to 5 degrees), so the
     streets stay wider than 2 rho and the city is crossable. Start and goal are street
     crossings at opposite corners.
+
+    Parameters
+    ----------
+    n_buildings : int
+        How many buildings (rounded to whole blocks of 4).
+    seed : int
+        The random seed (nothing else random is read).
+    rho : float
+        The safety distance rho (m).
+    street : float
+        Street width (m).
+
+    Returns
+    -------
+    PlanningProblem
+        The city, start and goal at opposite corners.
     """
     rng = np.random.default_rng(seed)
     block = 90.0  # m, 2 x 2 buildings per block
@@ -128,6 +182,22 @@ def turn_world(turn_deg: float, *, rho: float = 10.0, speed: float = 7.0, leg: f
     turn's inner bisector, so P is the block's mitre interest point, the path only touches it
     there, and going round its far side is much longer; four more rectangles stand on the
     outside of the turn, clear of the path, as in the paper's figure.
+
+    Parameters
+    ----------
+    turn_deg : float
+        The turn at P (degrees, 0-180).
+    rho : float
+        The safety distance rho (m).
+    speed : float
+        Cruise speed (m/s).
+    leg : float
+        The length of the legs before and after P (m).
+
+    Returns
+    -------
+    PlanningProblem
+        The world, start and goal.
     """
     theta = math.radians(turn_deg)
     d1, d2 = np.array([1.0, 0.0]), np.array([math.cos(theta), math.sin(theta)])
@@ -153,6 +223,24 @@ def obstructed_world(n: int, seed: int, *, side: float = 1000.0, rho: float = 10
     For the APF comparison (figures 8 and 9): half the rectangles are drawn near the diagonal
     so that they stand in the direct path; start and goal keep 3 rho from every obstacle (the
     goal far enough for APF's field to have its minimum there, as the paper requires).
+
+    Parameters
+    ----------
+    n : int
+        How many rectangles.
+    seed : int
+        The random seed (nothing else random is read).
+    side : float
+        The square's side (m).
+    rho : float
+        The safety distance rho (m).
+    speed : float
+        Cruise speed (m/s).
+
+    Returns
+    -------
+    PlanningProblem
+        The world, start and goal at opposite corners.
     """
     rng = np.random.default_rng(seed)
     start, goal = np.array([0.05 * side, 0.05 * side]), np.array([0.95 * side, 0.95 * side])
@@ -178,7 +266,26 @@ def town_scenario(seed: int = 0, *, blocks: int = 6, target_east_m: float = 700.
     ``buildings_per_block`` [lo, hi) buildings each (2-4 by default), 8-45 m tall (some below
     the 15 m flight altitude), streets 30-40 m
     wide, the start at the origin on a street crossing and the target ``target_east_m`` east
-    and a little north, several 150 m horizons away."""
+    and a little north, several 150 m horizons away.
+
+    Parameters
+    ----------
+    seed : int
+        The random seed (nothing else random is read).
+    blocks : int
+        Blocks along the way.
+    target_east_m : float
+        The target's distance east of the start (m).
+    name : str, optional
+        The scenario's name (default: from the seed).
+    buildings_per_block : tuple of int
+        [lo, hi) buildings per block.
+
+    Returns
+    -------
+    dict
+        The scenario in its file form.
+    """
     rng = np.random.default_rng(seed)
     pitch = 110.0  # block + street
     buildings = []
@@ -212,7 +319,24 @@ def polygon_sides_world(shape: str, sides: int, *, rho: float = 10.0, speed: flo
     footprints, the mission's blocked regions): a ``circle`` (regular polygon, 200 m radius), a
     ``comb`` (teeth 4 m wide and 40 m long, 4 m apart, on a 600 m bar: the way goes round its
     end) or a ``star`` (spikes of 200 m and 120 m radius alternating). Start and goal on either
-    side, in a bounded box."""
+    side, in a bounded box.
+
+    Parameters
+    ----------
+    shape : {"circle", "comb", "star"}
+        The polygon's form.
+    sides : int
+        About how many sides.
+    rho : float
+        The safety distance rho (m).
+    speed : float
+        Cruise speed (m/s).
+
+    Returns
+    -------
+    PlanningProblem
+        The world, start and goal on either side.
+    """
     if shape not in POLYGON_SHAPES:
         raise ValueError(f"shape must be one of {POLYGON_SHAPES}, got {shape!r}")
     if shape in ("circle", "star"):
@@ -242,7 +366,28 @@ def tiny_obstacles_world(n: int, seed: int = 0, *, side_m: float = 0.5, spacing_
                          speed: float = 7.0) -> PlanningProblem:
     """n squares of ``side_m`` at seeded random places, one per ``spacing_m``^2 on average (about
     1 % of the ground), rho 1 m: many small obstacles (poles, trees); start and goal at opposite
-    corners, kept 3 rho clear."""
+    corners, kept 3 rho clear.
+
+    Parameters
+    ----------
+    n : int
+        How many squares.
+    seed : int
+        The random seed (nothing else random is read).
+    side_m : float
+        A square's side (m).
+    spacing_m : float
+        The mean spacing (m): the area is ``n * spacing_m ** 2``.
+    rho : float
+        The safety distance rho (m).
+    speed : float
+        Cruise speed (m/s).
+
+    Returns
+    -------
+    PlanningProblem
+        The world, start and goal at opposite corners.
+    """
     rng = np.random.default_rng(seed)
     extent = math.sqrt(n) * spacing_m
     start, goal = np.array([2 * rho, 2 * rho]), np.array([extent - 2 * rho, extent - 2 * rho])

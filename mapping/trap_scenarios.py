@@ -48,13 +48,25 @@ def _scenario(name: str, description: str, target_xy, buildings: list[dict], **e
 
 
 def u_open_away() -> dict:
-    """Back wall 200 m across the way at x = 150, arms 200 m long going away, target inside."""
+    """Back wall 200 m across the way at x = 150, arms 200 m long going away, target inside.
+
+    Returns
+    -------
+    dict
+        The scenario in its file form.
+    """
     walls = [_wall([(350, 95), (155, 95), (155, -95), (350, -95)], 10.0)]
     return _scenario("u_open_away", "a U open away from the UAV, the target inside it", (230.0, 0.0), walls)
 
 
 def long_wall() -> dict:
-    """A 420 m wall across the line to the target; the target 200 m behind it."""
+    """A 420 m wall across the line to the target; the target 200 m behind it.
+
+    Returns
+    -------
+    dict
+        The scenario in its file form.
+    """
     return _scenario("long_wall", "one wall of 420 m across the way, a way round both ends", (420.0, 10.0),
                      [_wall([(207, -210), (207, 210)], 14.0)])
 
@@ -62,7 +74,13 @@ def long_wall() -> dict:
 def spiral() -> dict:
     """A square spiral of walls 10 m thick, corridors 45 m wide: its mouth at the south-west
     corner opens south; the way goes north, east, south, then west under the inner wall's end
-    into the centre, where the target is."""
+    into the centre, where the target is.
+
+    Returns
+    -------
+    dict
+        The scenario in its file form.
+    """
     t, c = 10.0, 45.0
     x0, y0, x1, y1 = 125.0, -145.0, 415.0, 145.0  # the outer walls' centre lines
     d = t + c  # from one wall's centre line to the next
@@ -73,7 +91,13 @@ def spiral() -> dict:
 
 
 def dead_end() -> dict:
-    """A street 45 m wide toward the target, closed at its far end: one U-shaped block."""
+    """A street 45 m wide toward the target, closed at its far end: one U-shaped block.
+
+    Returns
+    -------
+    dict
+        The scenario in its file form.
+    """
     block = _wall([(60, 56), (375, 56), (375, -56), (60, -56)], 67.0)
     return _scenario("dead_end", "a dead-end street pointing at the target", (540.0, 0.0), [block])
 
@@ -88,11 +112,25 @@ def _courtyard(gap: float) -> list[dict]:
 
 
 def courtyard_gap() -> dict:
+    """A closed courtyard with one gate wider than 2 rho, the target inside: a way exists.
+
+    Returns
+    -------
+    dict
+        The scenario in its file form.
+    """
     return _scenario("courtyard_gap", "a walled courtyard with one 45 m gap on its far side, the target inside",
                      (300.0, 0.0), _courtyard(45.0))
 
 
 def courtyard_closed() -> dict:
+    """The same courtyard without a gate: no way exists, and the mission must prove it.
+
+    Returns
+    -------
+    dict
+        The scenario in its file form.
+    """
     return _scenario("courtyard_closed", "the same courtyard closed on every side: no safe way in",
                      (300.0, 0.0), _courtyard(0.0))
 
@@ -106,7 +144,20 @@ REACHABLE = {name: name != "courtyard_closed" for name in TRAPS}
 
 def random_town(seed: int, density: str) -> dict:
     """A seeded random town: ``sparse`` (1-2 buildings a block), ``medium`` (2-4, the default
-    town's) or ``dense`` (4-7, blocks mostly built up)."""
+    town's) or ``dense`` (4-7, blocks mostly built up).
+
+    Parameters
+    ----------
+    seed : int
+        The random seed (nothing else random is read).
+    density : {"sparse", "medium", "dense"}
+        Buildings per block.
+
+    Returns
+    -------
+    dict
+        The scenario in its file form.
+    """
     from mapping.synthetic_worlds import town_scenario
 
     per_block = DENSITIES[density]

@@ -23,16 +23,36 @@ class Building:
     height: float
 
     def outline(self) -> np.ndarray:
-        """The footprint's exterior corners (K, 2), counter-clockwise."""
+        """The footprint's exterior corners (K, 2), counter-clockwise.
+
+        Returns
+        -------
+        ndarray, shape (K, 2)
+            The corners (m).
+        """
         if isinstance(self.footprint, Rectangle):
             return self.footprint.corners()
         ring = np.asarray(self.footprint.exterior, dtype=float)
         return ring if shapely.LinearRing(ring).is_ccw else ring[::-1]
 
     def to_shapely(self) -> shapely.Polygon:
+        """The footprint as a shapely polygon.
+
+        Returns
+        -------
+        shapely.Polygon
+            The footprint (m).
+        """
         return shapely.Polygon(self.outline())
 
     def to_dict(self) -> dict:
+        """The scenario file's form: the rectangle's keys, or ``polygon``, with ``height``.
+
+        Returns
+        -------
+        dict
+            The building's JSON object (read back by ``mapping.scenario.parse_building``).
+        """
         if isinstance(self.footprint, Rectangle):
             return {**self.footprint.to_dict(), "height": self.height}
         return {"polygon": [list(p) for p in self.footprint.exterior], "height": self.height}
@@ -45,14 +65,36 @@ class World:
     buildings: tuple[Building, ...]
 
     def obstacles(self, altitude: float) -> ObstacleMap:
-        """The buildings at least as tall as ``altitude`` (m), as an obstacle map."""
+        """The buildings at least as tall as ``altitude`` (m), as an obstacle map.
+
+        Parameters
+        ----------
+        altitude : float
+            Flight altitude (m above the ground).
+
+        Returns
+        -------
+        ObstacleMap
+            The tall buildings' footprints.
+        """
         tall = [b for b in self.buildings if b.height >= altitude]
         rects = tuple(b.footprint for b in tall if isinstance(b.footprint, Rectangle))
         polys = tuple(b.footprint for b in tall if isinstance(b.footprint, PolygonObstacle))
         return ObstacleMap(rects, polys)
 
     def building_at(self, xy) -> int | None:
-        """Index of a building whose footprint holds the point (x, y), or None."""
+        """Index of a building whose footprint holds the point (x, y), or None.
+
+        Parameters
+        ----------
+        xy : tuple of float
+            (x, y), m.
+
+        Returns
+        -------
+        int or None
+            The building's index, or None.
+        """
         p = shapely.Point(xy)
         for i, b in enumerate(self.buildings):
             if b.to_shapely().covers(p):
@@ -60,17 +102,46 @@ class World:
         return None
 
     def to_dict(self) -> dict:
-        """The scenario file's form: ``{"buildings": [...]}``."""
+        """The scenario file's form: ``{"buildings": [...]}``.
+
+        Returns
+        -------
+        dict
+            The JSON object.
+        """
         return {"buildings": [b.to_dict() for b in self.buildings]}
 
     @classmethod
     def from_dict(cls, data: dict) -> "World":
+        """The world from the scenario file's form, validated (``mapping.scenario.parse_building``).
+
+        Parameters
+        ----------
+        data : dict
+            ``{"buildings": [...]}``.
+
+        Returns
+        -------
+        World
+            The world.
+
+        Raises
+        ------
+        InputError
+            A bad building (named by index).
+        """
         from mapping.scenario import parse_building
 
         return cls(tuple(parse_building(b, None, f"buildings[{i}]") for i, b in enumerate(data["buildings"])))
 
     def to_trimesh(self):
-        """The town as a trimesh Scene (ground plate and extruded buildings), e.g. to export GLB."""
+        """The town as a trimesh Scene (ground plate and extruded buildings), e.g. to export GLB.
+
+        Returns
+        -------
+        trimesh.Scene
+            One mesh per building, and the ground.
+        """
         import trimesh
 
         scene = trimesh.Scene()
@@ -94,6 +165,18 @@ def prism_mesh(footprint: shapely.Polygon, height: float):
 
     The caps are triangulated with GEOS (constrained Delaunay), so no triangulation engine is
     needed beside shapely.
+
+    Parameters
+    ----------
+    footprint : shapely.Polygon
+        The footprint (m).
+    height : float
+        The prism's height (m).
+
+    Returns
+    -------
+    trimesh.Trimesh
+        The closed prism.
     """
     import trimesh
 

@@ -48,7 +48,29 @@ class Destination:
 
 
 def check_destinations(start, destinations, source: str | None, field: str = "goals") -> tuple[Destination, ...]:
-    """At least one destination, none at the start, none twice (errors name index and name)."""
+    """At least one destination, none at the start, none twice (errors name index and name).
+
+    Parameters
+    ----------
+    start : tuple of float
+        A (m).
+    destinations : sequence of Destination
+        As parsed.
+    source : str or None
+        The input's file name, for error messages (None: not from a file).
+    field : str
+        The key they came from, for the message.
+
+    Returns
+    -------
+    tuple of Destination
+        The destinations, checked.
+
+    Raises
+    ------
+    InputError
+        None given, one at the start, or one given twice.
+    """
     if not destinations:
         raise InputError("no destination: give \"goal\" or a non-empty \"goals\" list", source, field)
     seen: dict[tuple[float, float], int] = {}
@@ -69,7 +91,29 @@ def check_destinations(start, destinations, source: str | None, field: str = "go
 
 
 def destination_name(item: dict, default: str, source: str | None, where: str) -> str:
-    """A destination's ``name`` (``default`` when absent): a non-empty text, or an InputError."""
+    """A destination's ``name`` (``default`` when absent): a non-empty text, or an InputError.
+
+    Parameters
+    ----------
+    item : dict
+        The destination's JSON object.
+    default : str
+        The name when none is given.
+    source : str or None
+        The input's file name, for error messages (None: not from a file).
+    where : str
+        Where it is in the file, for the message.
+
+    Returns
+    -------
+    str
+        The name.
+
+    Raises
+    ------
+    InputError
+        A name that is not a non-empty text.
+    """
     name = item.get("name", default)
     if not isinstance(name, str) or not name:
         raise InputError(f"expected a non-empty text, got {name!r}", source, f"{where}.name")
@@ -79,7 +123,25 @@ def destination_name(item: dict, default: str, source: str | None, where: str) -
 def parse_destinations(data, source: str | None = None) -> tuple[Destination, ...]:
     """The destinations of a world file: ``goal`` (named "goal") then each of ``goals``
     (``[x, y]``, named "goal K" by its 0-based position in the tour's list, or
-    ``{"x", "y", "name"}``); validated by :func:`check_destinations`."""
+    ``{"x", "y", "name"}``); validated by :func:`check_destinations`.
+
+    Parameters
+    ----------
+    data : dict
+        The world object.
+    source : str or None
+        The input's file name, for error messages (None: not from a file).
+
+    Returns
+    -------
+    tuple of Destination
+        The destinations, in order.
+
+    Raises
+    ------
+    InputError
+        A bad or missing destination (named).
+    """
     f = Fields(data, source)
     out = []
     if "goal" in f.data:
@@ -98,7 +160,27 @@ def parse_destinations(data, source: str | None = None) -> tuple[Destination, ..
 
 
 def parse_rectangle(data, source: str | None, path: str) -> Rectangle:
-    """A rectangle from its file form, validated (sizes finite and > 0)."""
+    """A rectangle from its file form, validated (sizes finite and > 0).
+
+    Parameters
+    ----------
+    data : dict
+        The rectangle's JSON object.
+    source : str or None
+        The input's file name, for error messages (None: not from a file).
+    path : str
+        Where it is in the file (``rectangles[2]``).
+
+    Returns
+    -------
+    Rectangle
+        The rectangle.
+
+    Raises
+    ------
+    InputError
+        A bad field (named).
+    """
     f = Fields(data, source, path)
     f.reject_unknown(RECTANGLE_KEYS)
     return Rectangle(
@@ -110,7 +192,27 @@ def parse_rectangle(data, source: str | None, path: str) -> Rectangle:
 
 
 def parse_ring(value, source: str | None, path: str) -> tuple[tuple[float, float], ...]:
-    """A simple polygon ring [[x, y], ...] (closing point optional), at least 3 corners."""
+    """A simple polygon ring [[x, y], ...] (closing point optional), at least 3 corners.
+
+    Parameters
+    ----------
+    value : object
+        The ring as read.
+    source : str or None
+        The input's file name, for error messages (None: not from a file).
+    path : str
+        Where it is in the file.
+
+    Returns
+    -------
+    tuple of tuple of float
+        The corners (m).
+
+    Raises
+    ------
+    InputError
+        Not a list of at least 3 [x, y] pairs, or not a simple ring.
+    """
     if not isinstance(value, list):
         raise InputError(f"expected a list of [x, y] points, got {value!r}", source, path)
     pts = [check_point(p, source, f"{path}[{i}]") for i, p in enumerate(value)]
@@ -128,7 +230,27 @@ def parse_ring(value, source: str | None, path: str) -> tuple[tuple[float, float
 
 
 def parse_bounds(value, source: str | None, path: str = "bounds"):
-    """``[xmin, ymin, xmax, ymax]`` with xmin < xmax and ymin < ymax."""
+    """``[xmin, ymin, xmax, ymax]`` with xmin < xmax and ymin < ymax.
+
+    Parameters
+    ----------
+    value : object
+        The bounds as read.
+    source : str or None
+        The input's file name, for error messages (None: not from a file).
+    path : str
+        Where they are in the file.
+
+    Returns
+    -------
+    tuple of float
+        (xmin, ymin, xmax, ymax), m.
+
+    Raises
+    ------
+    InputError
+        Not four finite numbers in order.
+    """
     if not isinstance(value, list) or len(value) != 4:
         raise InputError(f"expected [xmin, ymin, xmax, ymax], got {value!r}", source, path)
     xmin, ymin, xmax, ymax = (check_number(v, source, f"{path}[{i}]") for i, v in enumerate(value))
@@ -150,6 +272,11 @@ def parse_world(
         The file name, used in every error message.
     rho, speed : float, optional
         Overrides (the command line's ``--rho`` / ``--speed``); validated the same way.
+
+    Returns
+    -------
+    PlanningProblem
+        The obstacles, start, goal, rho and speed.
 
     Raises
     ------
@@ -203,6 +330,18 @@ def check_scale(problem: PlanningProblem, source: str | None) -> None:
     rounding. With coordinates beyond ``COORDINATE_LIMIT_M`` or an extent more than
     ``SCALE_LIMIT`` times rho, the planner could report a solvable world enclosed, or worse;
     it says so instead (a world scaled by 1e200, or rho = 1e-300 in an open world).
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+    source : str or None
+        The input's file name, for error messages (None: not from a file).
+
+    Raises
+    ------
+    InputError
+        Coordinates, rho or the extent outside the supported range (named).
     """
     if not (MIN_RHO_M <= problem.rho <= COORDINATE_LIMIT_M):
         raise InputError(f"must be in [{MIN_RHO_M:g}, {COORDINATE_LIMIT_M:.0e}] m, got {problem.rho:.3g} "
@@ -220,7 +359,18 @@ def check_scale(problem: PlanningProblem, source: str | None) -> None:
 
 
 def world_to_dict(problem: PlanningProblem) -> dict:
-    """The world file form of a problem whose boundary (if any) is an axis-aligned box."""
+    """The world file form of a problem whose boundary (if any) is an axis-aligned box.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+
+    Returns
+    -------
+    dict
+        The world file's JSON object (``bounds`` for the boundary).
+    """
     m = problem.obstacle_map
     out: dict = {"rho": problem.rho, "speed": problem.speed, "start": list(problem.start), "goal": list(problem.goal)}
     if m.boundary is not None:

@@ -42,6 +42,34 @@ def edge_blocked(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, floor
 
     ``stamp`` (one int per side) and a fresh ``stamp_id`` per call keep a side that is
     registered in several cells from being tested twice.
+
+    Parameters
+    ----------
+    ax, ay, bx, by : float
+        The segment's ends A and B (m).
+    segs : ndarray, shape (S, 4)
+        Obstacle sides, rows ``x1, y1, x2, y2`` (m).
+    x0, y0 : float
+        The grid's lower-left corner (m).
+    cell : float
+        The grid's cell size (m).
+    nx, ny : int
+        The grid's columns and rows.
+    start, items : ndarray of int
+        The side index in CSR form: cell ``c`` lists the sides ``items[start[c]:start[c +
+        1]]``.
+    floor_d : float
+        The clearance floor (m), ``planning.tolerance.clearance_floor(rho)``: eq. (9) holds
+        at distances >= it.
+    stamp : ndarray of int
+        One mark per side, reused across calls.
+    stamp_id : int
+        A value not yet in ``stamp`` (one per call).
+
+    Returns
+    -------
+    bool
+        True when some side is closer than ``floor_d`` to AB.
     """
     fx0, fy0 = (ax - x0) / cell, (ay - y0) / cell
     fx1, fy1 = (bx - x0) / cell, (by - y0) / cell
@@ -80,7 +108,32 @@ def edge_blocked(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, floor
 
 @njit(cache=True)
 def points_clear(points, segs, x0, y0, cell, nx, ny, start, items, floor_d):
-    """Mask of the points at ``>= floor_d`` from every side (their own cell lists the candidates)."""
+    """Mask of the points at ``>= floor_d`` from every side (their own cell lists the candidates).
+
+    Parameters
+    ----------
+    points : ndarray, shape (K, 2)
+        Points (m).
+    segs : ndarray, shape (S, 4)
+        Obstacle sides, rows ``x1, y1, x2, y2`` (m).
+    x0, y0 : float
+        The grid's lower-left corner (m).
+    cell : float
+        The grid's cell size (m).
+    nx, ny : int
+        The grid's columns and rows.
+    start, items : ndarray of int
+        The side index in CSR form: cell ``c`` lists the sides ``items[start[c]:start[c +
+        1]]``.
+    floor_d : float
+        The clearance floor (m), ``planning.tolerance.clearance_floor(rho)``: eq. (9) holds
+        at distances >= it.
+
+    Returns
+    -------
+    ndarray of bool, shape (K,)
+        True where the point keeps ``floor_d`` from every side.
+    """
     out = np.ones(points.shape[0], np.bool_)
     for i in range(points.shape[0]):
         px, py = points[i, 0], points[i, 1]
@@ -98,7 +151,24 @@ def points_clear(points, segs, x0, y0, cell, nx, ny, start, items, floor_d):
 
 
 def admissible_mask(edges: np.ndarray, segments: np.ndarray, rho: float, chunk: int = 512) -> np.ndarray:
-    """Eq. (9) for every edge (K, 4) against every side (S, 4), exhaustively -> bool (K,)."""
+    """Eq. (9) for every edge (K, 4) against every side (S, 4), exhaustively -> bool (K,).
+
+    Parameters
+    ----------
+    edges : ndarray, shape (K, 4)
+        Candidate edges, rows ``x1, y1, x2, y2`` (m).
+    segments : ndarray, shape (S, 4)
+        Obstacle sides, rows ``x1, y1, x2, y2`` (m).
+    rho : float
+        The safety distance rho (m).
+    chunk : int
+        Edges tested at a time (memory: ``chunk * S`` doubles).
+
+    Returns
+    -------
+    ndarray of bool, shape (K,)
+        True where the edge keeps rho from every side (eq. 9).
+    """
     e = np.asarray(edges, dtype=float).reshape(-1, 4)
     s = np.asarray(segments, dtype=float).reshape(-1, 4)
     if len(s) == 0:

@@ -103,7 +103,26 @@ def _descend(segs, start, goal, box, floor_d, lam, d0, d_star, step, max_iter, s
 
 
 def apf_plan(problem: PlanningProblem, params: APFParams = APFParams()) -> PlanResult:
-    """Descend the potential from start to goal; a PlanResult if reached, else :class:`APFFailure`."""
+    """Descend the potential from start to goal; a PlanResult if reached, else :class:`APFFailure`.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+    params : APFParams
+        The potential's gains (lam, d0, d_star), step (m) and stopping rules.
+
+    Returns
+    -------
+    PlanResult
+        The path descended, when it reaches the goal.
+
+    Raises
+    ------
+    APFFailure
+        The descent stalled, hit an obstacle or ran out of iterations (its outcome says
+        which).
+    """
     t0 = time.perf_counter()
     segs = np.ascontiguousarray(problem.obstacle_map.segments(), dtype=np.float64).reshape(-1, 4)
     start, goal = np.array(problem.start, float), np.array(problem.goal, float)
@@ -142,6 +161,25 @@ def apf_tuned(problem: PlanningProblem, params: APFParams = APFParams(), lambdas
 
     ``plan_seconds`` of the result covers all the tries. Raises the failure of the last lambda
     (whose outcome names why) when none reaches the goal.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+    params : APFParams
+        As for ``apf_plan``; ``lam`` is replaced by each of ``lambdas``.
+    lambdas : sequence of float
+        The repulsion gains tried.
+
+    Returns
+    -------
+    PlanResult
+        The shortest path that keeps rho over the gains tried.
+
+    Raises
+    ------
+    APFFailure
+        No gain reached the goal keeping rho (the last gain's failure).
     """
     t0 = time.perf_counter()
     best, failure = None, None

@@ -70,7 +70,13 @@ class Arc(Codec):
         return self.radius * self.sweep_rad
 
     def json_extras(self) -> dict:
-        """Derived values its JSON carries for a reader: ``length_m``."""
+        """Derived values its JSON carries for a reader: ``length_m``.
+
+        Returns
+        -------
+        dict
+            ``{"length_m": ...}``.
+        """
         return {"length_m": self.length_m}
 
 
@@ -114,7 +120,13 @@ class ExactResult(Codec):
         return [p[1] for p in self.pieces if p[0] == "arc"]
 
     def json_extras(self) -> dict:
-        """Derived values its JSON carries for a reader: ``method``, ``flight_time_s``, ``arcs``."""
+        """Derived values its JSON carries for a reader: ``method``, ``flight_time_s``, ``arcs``.
+
+        Returns
+        -------
+        dict
+            ``{"method": "exact", "flight_time_s": ..., "arcs": [...]}``.
+        """
         return {"method": "exact", "flight_time_s": self.flight_time_s, "arcs": self.arcs}
 
 
@@ -123,7 +135,20 @@ def convex_corners(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray, np
     every other obstacle (a corner buried in another obstacle is never touched), and the unit
     directions (C, 2) of the side arriving at each corner and of the side leaving it: a point
     of the corner's disc that keeps rho from both sides lies in the cone ``d . arriving >= 0
-    and d . leaving <= 0`` (any ring orientation)."""
+    and d . leaving <= 0`` (any ring orientation).
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+
+    Returns
+    -------
+    corners : ndarray, shape (C, 2)
+        The convex corners (m).
+    arriving, leaving : ndarray, shape (C, 2)
+        Unit directions of the side arriving at and leaving each corner.
+    """
     m = problem.obstacle_map
     rings = [r.corners() for r in m.rectangles]
     for poly in m.polygons:
@@ -250,7 +275,20 @@ def _arc_clear(centre, r, a0: float, sweep: float, ccw: bool, sides, floor_d: fl
 
 def circumscribed(arc: Arc, chord_error_m: float = CHORD_ERROR_M) -> list[tuple[float, float]]:
     """The vertices, strictly between the arc's ends, of a polyline tangent to the arc at
-    evenly spaced points (so it never enters the disc), leaving the arc by <= ``chord_error_m``."""
+    evenly spaced points (so it never enters the disc), leaving the arc by <= ``chord_error_m``.
+
+    Parameters
+    ----------
+    arc : Arc
+        The arc to cover.
+    chord_error_m : float
+        The most the polyline may leave the arc (m).
+
+    Returns
+    -------
+    list of tuple of float
+        The polyline's vertices (m) between the arc's ends, in the arc's sense.
+    """
     sweep = arc.sweep_rad
     if sweep <= 1e-12:
         return []
@@ -359,6 +397,13 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
         The pieces (segments and arcs), the circumscribed polyline to fly, the true and the
         polyline lengths (m), the polyline's clearance (m) and the graph's size.
 
+    Raises
+    ------
+    StartTooCloseError, GoalTooCloseError, OutsideBoundaryError
+        As for ``planning.plan``.
+    NoPathError
+        The rho-free space does not join start and goal (every way narrower than 2 rho).
+
     Examples
     --------
     >>> from mapping import ObstacleMap, PlanningProblem, Rectangle
@@ -366,13 +411,6 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     >>> r = plan_exact(PlanningProblem(ObstacleMap((box,)), (0.0, 0.0), (100.0, 0.0), rho=10.0))
     >>> round(r.length_m, 3), len(r.arcs), r.min_clearance_m >= 10.0 - 1e-8
     (109.799, 2, True)
-
-    Raises
-    ------
-    StartTooCloseError, GoalTooCloseError, OutsideBoundaryError
-        As for ``planning.plan``.
-    NoPathError
-        The rho-free space does not join start and goal (every way narrower than 2 rho).
     """
     t0 = time.perf_counter() if timed else None
     check_endpoints(problem)

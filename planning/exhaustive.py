@@ -32,7 +32,18 @@ class ExhaustiveResult:
 
 
 def exhaustive_vertices(problem: PlanningProblem) -> np.ndarray:
-    """A, B and every eq. (13) point at >= rho from every side and inside the boundary."""
+    """A, B and every eq. (13) point at >= rho from every side and inside the boundary.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+
+    Returns
+    -------
+    ndarray, shape (V, 2)
+        A, B, then the usable interest points (m).
+    """
     m = problem.obstacle_map
     segs = m.segments()
     pts = np.unique(np.round(interest_points(segs, problem.rho), 9), axis=0)
@@ -46,7 +57,21 @@ def exhaustive_vertices(problem: PlanningProblem) -> np.ndarray:
 
 
 def exhaustive_graph(problem: PlanningProblem, vertices: np.ndarray) -> nx.Graph:
-    """Every admissible edge between the vertices, weighted by length (m)."""
+    """Every admissible edge between the vertices, weighted by length (m).
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+    vertices : ndarray, shape (V, 2)
+        The graph's vertices (m).
+
+    Returns
+    -------
+    networkx.Graph
+        Vertex indices as nodes, every admissible pair as an edge weighted by its length
+        (m).
+    """
     segs = problem.obstacle_map.segments()
     i, j = np.triu_indices(len(vertices), k=1)
     edges = np.hstack([vertices[i], vertices[j]])
@@ -59,7 +84,23 @@ def exhaustive_graph(problem: PlanningProblem, vertices: np.ndarray) -> nx.Graph
 
 
 def exhaustive_plan(problem: PlanningProblem) -> ExhaustiveResult:
-    """Dijkstra (networkx) on the full graph; the baseline's time includes the graph build."""
+    """Dijkstra (networkx) on the full graph; the baseline's time includes the graph build.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+
+    Returns
+    -------
+    ExhaustiveResult
+        The path, its length and the time of building the graph and searching it.
+
+    Raises
+    ------
+    NoPathError
+        No admissible path joins A and B.
+    """
     t0 = time.perf_counter()
     vertices = exhaustive_vertices(problem)
     graph = exhaustive_graph(problem, vertices)

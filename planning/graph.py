@@ -54,6 +54,18 @@ class ConvexGroups:
 
     @classmethod
     def of_map(cls, obstacle_map: ObstacleMap) -> "ConvexGroups":
+        """The convex groups of a map's sides (rectangles and convex polygons without holes).
+
+        Parameters
+        ----------
+        obstacle_map : ObstacleMap
+            The obstacles and the optional boundary (m).
+
+        Returns
+        -------
+        ConvexGroups
+            Group of each side and each group's sides.
+        """
         owners = obstacle_map.side_owners()
         n_rect = len(obstacle_map.rectangles)
         convex = np.zeros(len(obstacle_map.obstacle_names()), dtype=bool)
@@ -82,6 +94,18 @@ class RingGroups:
 
     @classmethod
     def of_map(cls, obstacle_map: ObstacleMap) -> "RingGroups":
+        """The rings of a map's sides, in the order of ``ObstacleMap.segments``.
+
+        Parameters
+        ----------
+        obstacle_map : ObstacleMap
+            The obstacles and the optional boundary (m).
+
+        Returns
+        -------
+        RingGroups
+            Ring of each side and each ring's first side.
+        """
         counts = [4] * len(obstacle_map.rectangles)
         for poly in obstacle_map.polygons:
             counts += [len(ring_sides(np.asarray(r))) for r in poly.rings()]
@@ -92,7 +116,24 @@ class RingGroups:
 
 
 def usable_interest_points(obstacle_map: ObstacleMap, rho: float, sides: CellIndex) -> tuple[np.ndarray, int]:
-    """The eq. (13) points worth a vertex, and how many candidates there were."""
+    """The eq. (13) points worth a vertex, and how many candidates there were.
+
+    Parameters
+    ----------
+    obstacle_map : ObstacleMap
+        The obstacles and the optional boundary (m).
+    rho : float
+        The safety distance rho (m).
+    sides : CellIndex
+        The side index (``side_index``).
+
+    Returns
+    -------
+    points : ndarray, shape (K, 2)
+        The eq. (13) points at >= rho from every side and inside the boundary (m).
+    candidates : int
+        How many eq. (13) points there were before dropping.
+    """
     segs = obstacle_map.segments()
     pts = interest_points(segs, rho)
     n = len(pts)
@@ -111,7 +152,22 @@ def side_index(segs: np.ndarray, places: np.ndarray, rho: float) -> CellIndex:
     """The uniform grid of the sides (S, 4) over them and ``places`` ((K, 2) points, m) with
     2 rho to spare, each side listed in every cell its rho-capsule may reach: grown a little
     past rho, so that border cases fall inside, never outside, a cell's list (eq. 9's kernel,
-    ``admissible_edges.edge_blocked``, relies on it)."""
+    ``admissible_edges.edge_blocked``, relies on it).
+
+    Parameters
+    ----------
+    segs : ndarray, shape (S, 4)
+        Obstacle sides, rows ``x1, y1, x2, y2`` (m).
+    places : ndarray, shape (K, 2)
+        Points the grid must cover too (start, goal, vertices), m.
+    rho : float
+        The safety distance rho (m).
+
+    Returns
+    -------
+    CellIndex
+        The grid and its per-cell side lists.
+    """
     xs = np.concatenate([segs[:, [0, 2]].ravel(), places[:, 0]])
     ys = np.concatenate([segs[:, [1, 3]].ravel(), places[:, 1]])
     pad = 2.0 * rho
@@ -120,7 +176,22 @@ def side_index(segs: np.ndarray, places: np.ndarray, rho: float) -> CellIndex:
 
 
 def build_interest_graph(obstacle_map: ObstacleMap, start, goal, rho: float) -> InterestGraph:
-    """Vertices and spatial indexes for one planning problem (start and goal already checked)."""
+    """Vertices and spatial indexes for one planning problem (start and goal already checked).
+
+    Parameters
+    ----------
+    obstacle_map : ObstacleMap
+        The obstacles and the optional boundary (m).
+    start, goal : tuple of float
+        A and B (m).
+    rho : float
+        The safety distance rho (m).
+
+    Returns
+    -------
+    InterestGraph
+        Vertices (A, B, the interest points), their index, the side index and the groups.
+    """
     segs = np.ascontiguousarray(obstacle_map.segments(), dtype=np.float64)
     ends = np.array([start, goal], dtype=float)
     sides = side_index(segs, ends, rho)

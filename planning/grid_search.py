@@ -43,7 +43,22 @@ def _block_near_sides(blocked, segs, x0, y0, cell, reach):
 
 
 def occupancy(problem: PlanningProblem, cell: float) -> tuple[np.ndarray, float, float]:
-    """Blocked cells (ny, nx) over the area and the grid origin (m)."""
+    """Blocked cells (ny, nx) over the area and the grid origin (m).
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+    cell : float
+        Cell size (m).
+
+    Returns
+    -------
+    blocked : ndarray of bool, shape (ny, nx)
+        Cells whose centre is closer than rho to a side (or outside the boundary).
+    x0, y0 : float
+        The grid's lower-left corner (m).
+    """
     m = problem.obstacle_map
     if m.boundary is not None:
         b = np.asarray(m.boundary)
@@ -70,6 +85,24 @@ def occupancy(problem: PlanningProblem, cell: float) -> tuple[np.ndarray, float,
 
 @njit(cache=True)
 def grid_search_cells(blocked, s, t, use_heuristic):
+    """Shortest 8-connected cell path on a grid (A* with the octile heuristic, or Dijkstra).
+
+    Parameters
+    ----------
+    blocked : ndarray of bool, shape (ny, nx)
+        Cells that may not be entered.
+    s, t : int
+        Flat indices of the first and the last cell.
+    use_heuristic : bool
+        A* (True) or Dijkstra (False).
+
+    Returns
+    -------
+    g : ndarray, shape (ny * nx,)
+        Path length in cells to each settled cell (inf: unreached).
+    prev : ndarray of int
+        Each cell's predecessor (-1: none).
+    """
     ny, nx = blocked.shape
     n = nx * ny
     g = np.full(n, np.inf)
@@ -112,7 +145,24 @@ def grid_search_cells(blocked, s, t, use_heuristic):
 
 
 def cell_index(blocked: np.ndarray, x0: float, y0: float, cell: float, point) -> tuple[int, int]:
-    """The (column, row) of the cell holding ``point`` (m), clamped to the grid."""
+    """The (column, row) of the cell holding ``point`` (m), clamped to the grid.
+
+    Parameters
+    ----------
+    blocked : ndarray of bool, shape (ny, nx)
+        The grid (only its shape is used).
+    x0, y0 : float
+        The grid's lower-left corner (m).
+    cell : float
+        The grid's cell size (m).
+    point : tuple of float
+        (x, y), m.
+
+    Returns
+    -------
+    tuple of int
+        (column, row).
+    """
     ny, nx = blocked.shape
     return (min(max(int((point[0] - x0) // cell), 0), nx - 1), min(max(int((point[1] - y0) // cell), 0), ny - 1))
 
@@ -120,7 +170,29 @@ def cell_index(blocked: np.ndarray, x0: float, y0: float, cell: float, point) ->
 def entry_cell(blocked: np.ndarray, x0: float, y0: float, cell: float, point, reach: int,
                usable=None) -> int | None:
     """The flat index of the point's own cell if free, else of the nearest free cell within
-    ``reach`` cells (among those ``usable(point, centres) -> bool mask`` accepts, if given)."""
+    ``reach`` cells (among those ``usable(point, centres) -> bool mask`` accepts, if given).
+
+    Parameters
+    ----------
+    blocked : ndarray of bool, shape (ny, nx)
+        Cells that may not be entered.
+    x0, y0 : float
+        The grid's lower-left corner (m).
+    cell : float
+        The grid's cell size (m).
+    point : tuple of float
+        (x, y), m.
+    reach : int
+        How many cells away to look for a free one.
+    usable : callable, optional
+        ``usable(point, centres) -> bool mask``: which free cells may be entered from
+        ``point``.
+
+    Returns
+    -------
+    int or None
+        The flat index, or None when no usable free cell is within reach.
+    """
     nx = blocked.shape[1]
     i, j = cell_index(blocked, x0, y0, cell, point)
     if not blocked[j, i]:
@@ -138,7 +210,26 @@ def entry_cell(blocked: np.ndarray, x0: float, y0: float, cell: float, point, re
 
 
 def cell_path(prev: np.ndarray, s: int, t: int, nx: int, x0: float, y0: float, cell: float) -> np.ndarray:
-    """The centres (K, 2) of the cells from ``s`` to ``t`` along the search's ``prev`` links."""
+    """The centres (K, 2) of the cells from ``s`` to ``t`` along the search's ``prev`` links.
+
+    Parameters
+    ----------
+    prev : ndarray of int
+        Each cell's predecessor (``grid_search_cells``).
+    s, t : int
+        Flat indices of the first and the last cell.
+    nx : int
+        The grid's columns.
+    x0, y0 : float
+        The grid's lower-left corner (m).
+    cell : float
+        The grid's cell size (m).
+
+    Returns
+    -------
+    ndarray, shape (K, 2)
+        Cell centres from ``s`` to ``t`` (m).
+    """
     cells = [t]
     while cells[-1] != s:
         cells.append(int(prev[cells[-1]]))
@@ -160,6 +251,20 @@ def _entry_cell(problem: PlanningProblem, point, blocked: np.ndarray, x0: float,
 
 def grid_plan(problem: PlanningProblem, cell: float = 10.0, algorithm: str = "astar") -> PlanResult:
     """Shortest 8-connected path between the cells of start and goal; same result type as ``plan``.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+    cell : float
+        Cell size (m).
+    algorithm : {"astar", "dijkstra"}
+        The search.
+
+    Returns
+    -------
+    PlanResult
+        The path through the cell centres (A and B at its ends).
 
     Raises
     ------

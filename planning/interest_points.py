@@ -27,6 +27,11 @@ def interest_points(segments: np.ndarray, rho: float) -> np.ndarray:
     rho : float
         Safety distance, metres.
 
+    Returns
+    -------
+    ndarray, shape (4S, 2)
+        The points (m); sides of zero length contribute none.
+
     Examples
     --------
     >>> interest_points(np.array([[0.0, 0.0, 10.0, 0.0]]), 1.0).tolist()

@@ -38,6 +38,52 @@ def lazy_search(
 
     Returns ``(g, prev, expansions, edges_tested, edges_pruned)``: ``g`` the travel time (s)
     of each settled or labelled vertex (``inf`` if unreached), ``prev`` its predecessor.
+
+    Parameters
+    ----------
+    pts : ndarray, shape (V, 2)
+        The vertices (m): A first, B second.
+    segs : ndarray, shape (S, 4)
+        Obstacle sides, rows ``x1, y1, x2, y2`` (m).
+    x0, y0 : float
+        The grid's lower-left corner (m).
+    cell : float
+        The grid's cell size (m).
+    nx, ny : int
+        The grid's columns and rows.
+    s_start, s_items : ndarray of int
+        The side index in CSR form (cell ``c`` lists ``s_items[s_start[c]:s_start[c +
+        1]]``).
+    v_start, v_items : ndarray of int
+        The vertex index in the same form and grid.
+    group, g_start, g_sides : ndarray of int
+        The convex obstacles (``planning.graph.ConvexGroups``): side ``s`` belongs to group
+        ``group[s]`` (-1: none), whose sides are ``g_sides[g_start[k]:g_start[k + 1]]``.
+    ring, r_start : ndarray of int
+        The rings (``planning.graph.RingGroups``): side ``s`` lies on ring ``ring[s]`` (-1:
+        the boundary), whose sides are ``r_start[k]`` to ``r_start[k + 1] - 1``.
+    floor_d : float
+        The clearance floor (m), ``planning.tolerance.clearance_floor(rho)``: eq. (9) holds
+        at distances >= it.
+    r_bound : float
+        The visibility bound's radius (m), ``planning.tolerance.bound_radius(floor_d)``.
+    inv_speed : float
+        1 / speed (s/m): costs are travel times.
+    use_heuristic : bool
+        A* (straight-line time to B) or Dijkstra.
+    prune : bool
+        Skip candidates the visibility bound rules out (same result, less work).
+    n_bins : int
+        Direction bins of the visibility bound.
+
+    Returns
+    -------
+    g : ndarray, shape (V,)
+        Travel time from A (s; inf: unreached).
+    prev : ndarray of int
+        Each vertex's predecessor (-1: none).
+    expansions, edges_tested, edges_pruned : int
+        The work done.
     """
     n = pts.shape[0]
     g = np.full(n, np.inf)
@@ -106,7 +152,20 @@ def lazy_search(
 
 
 def path_indices(prev: np.ndarray, goal: int = GOAL) -> list[int]:
-    """Vertex indices from A to ``goal`` following ``prev`` (empty if unreached)."""
+    """Vertex indices from A to ``goal`` following ``prev`` (empty if unreached).
+
+    Parameters
+    ----------
+    prev : ndarray of int
+        Each vertex's predecessor (-1: none).
+    goal : int
+        The vertex to reach.
+
+    Returns
+    -------
+    list of int
+        From A (vertex 0) to ``goal``; empty when it was not reached.
+    """
     if goal != START and prev[goal] < 0:
         return []
     out = [goal]

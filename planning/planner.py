@@ -25,7 +25,19 @@ ALGORITHMS = ("dijkstra", "astar")
 
 
 def check_endpoints(problem: PlanningProblem) -> None:
-    """Raise if start or goal is outside the boundary, inside an obstacle or closer than rho to one."""
+    """Raise if start or goal is outside the boundary, inside an obstacle or closer than rho to one.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+
+    Raises
+    ------
+    StartTooCloseError, GoalTooCloseError, PlanningError
+        A or B is outside the boundary, inside an obstacle or closer than rho to a side (the
+        message names the obstacle).
+    """
     m = problem.obstacle_map
     segs = m.segments()
     names, owners = m.obstacle_names(), m.side_owners()
@@ -138,6 +150,16 @@ def reachable_points(problem: PlanningProblem) -> np.ndarray:
     it settles the goal, and the set would hold only what it had labelled by then.) The mission
     uses it for a temporary target the graph cannot reach: the reachable vertex closest to the
     target is the best the paper's graph offers.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+
+    Returns
+    -------
+    ndarray, shape (K, 2)
+        The reachable vertices (m), A first.
     """
     check_endpoints(problem)
     graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)

@@ -19,7 +19,15 @@ from numba import njit
 
 @njit(cache=True)
 def point_segment_distance(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
-    """Distance (m) from point P to segment AB (AB may be a single point)."""
+    """Distance (m) from point P to segment AB (AB may be a single point).
+
+    Parameters
+    ----------
+    px, py : float
+        The point P (m).
+    ax, ay, bx, by : float
+        The segment's ends A and B (m).
+    """
     vx, vy = bx - ax, by - ay
     wx, wy = px - ax, py - ay
     vv = vx * vx + vy * vy
@@ -33,6 +41,13 @@ def segment_distance(
     ax: float, ay: float, bx: float, by: float, cx: float, cy: float, dx: float, dy: float
 ) -> float:
     """Distance (m) between segments AB and CD: 0 if they cross, else the closest endpoint pair.
+
+    Parameters
+    ----------
+    ax, ay, bx, by : float
+        The first segment's ends (m).
+    cx, cy, dx, dy : float
+        The second segment's ends (m).
 
     Examples
     --------
@@ -58,7 +73,20 @@ def segment_distance(
 
 
 def point_segment_distances(points: np.ndarray, segments: np.ndarray) -> np.ndarray:
-    """Distances (m) of every point (K, 2) to every segment (S, 4) -> (K, S)."""
+    """Distances (m) of every point (K, 2) to every segment (S, 4) -> (K, S).
+
+    Parameters
+    ----------
+    points : ndarray, shape (K, 2)
+        Points (m).
+    segments : ndarray, shape (S, 4)
+        Obstacle sides, rows ``x1, y1, x2, y2`` (m).
+
+    Returns
+    -------
+    ndarray, shape (K, S)
+        Distances (m).
+    """
     p = np.asarray(points, dtype=float)[:, None, :]
     s = np.asarray(segments, dtype=float)[None, :, :]
     a, b = s[..., :2], s[..., 2:]
@@ -72,7 +100,20 @@ def point_segment_distances(points: np.ndarray, segments: np.ndarray) -> np.ndar
 
 
 def segment_distances(first: np.ndarray, second: np.ndarray) -> np.ndarray:
-    """Distances (m) between every segment of ``first`` (K, 4) and of ``second`` (S, 4) -> (K, S)."""
+    """Distances (m) between every segment of ``first`` (K, 4) and of ``second`` (S, 4) -> (K, S).
+
+    Parameters
+    ----------
+    first : ndarray, shape (K, 4)
+        Segments, rows ``x1, y1, x2, y2`` (m).
+    second : ndarray, shape (S, 4)
+        Segments, as ``first``.
+
+    Returns
+    -------
+    ndarray, shape (K, S)
+        Distances (m).
+    """
     e = np.asarray(first, dtype=float).reshape(-1, 4)
     s = np.asarray(second, dtype=float).reshape(-1, 4)
     ends = np.minimum(
@@ -100,6 +141,20 @@ def min_distance_to_segments(first: np.ndarray, second: np.ndarray, chunk: int |
     Processed in chunks of ``first`` so memory stays at ``chunk * len(second)`` doubles (by
     default ``PAIRS_PER_CHUNK`` pairs: with 4 x 10^5 sides a fixed 256 rows took gigabytes).
     Returns ``inf`` when either array is empty.
+
+    Parameters
+    ----------
+    first : ndarray, shape (K, 4)
+        Segments, rows ``x1, y1, x2, y2`` (m).
+    second : ndarray, shape (S, 4)
+        Segments, as ``first``.
+    chunk : int, optional
+        Rows of ``first`` at a time (default: ``PAIRS_PER_CHUNK / S``).
+
+    Returns
+    -------
+    float
+        The distance (m); inf when either is empty.
     """
     e = np.asarray(first, dtype=float).reshape(-1, 4)
     s = np.asarray(second, dtype=float).reshape(-1, 4)
@@ -111,7 +166,18 @@ def min_distance_to_segments(first: np.ndarray, second: np.ndarray, chunk: int |
 
 
 def polyline_segments(points) -> np.ndarray:
-    """The consecutive segments (K-1, 4) of a polyline given as (K, 2) points."""
+    """The consecutive segments (K-1, 4) of a polyline given as (K, 2) points.
+
+    Parameters
+    ----------
+    points : array_like, shape (K, 2)
+        The polyline's vertices (m).
+
+    Returns
+    -------
+    ndarray, shape (K - 1, 4)
+        Its segments.
+    """
     p = np.asarray(points, dtype=float).reshape(-1, 2)
     if len(p) == 1:
         return np.hstack([p, p])

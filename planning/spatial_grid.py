@@ -33,6 +33,18 @@ class GridGeometry:
 
         Measured on the planner benchmark: four times more cells doubles the plan time (the
         sweeps pay per cell), four times fewer changes little.
+
+        Parameters
+        ----------
+        xmin, ymin, xmax, ymax : float
+            The box to cover (m).
+        n_items : int
+            How many items the grid will index.
+
+        Returns
+        -------
+        GridGeometry
+            Origin, cell size (m) and shape.
         """
         w, h = max(xmax - xmin, 1e-6), max(ymax - ymin, 1e-6)
         cell = max(2.0 * math.sqrt(w * h / max(n_items, 1)), 1e-3 * max(w, h))
@@ -43,7 +55,24 @@ class GridGeometry:
 
 @njit(cache=True)
 def build_cells(boxes, x0, y0, cell, nx, ny):
-    """CSR lists of the items whose box ``(xmin, ymin, xmax, ymax)`` overlaps each cell."""
+    """CSR lists of the items whose box ``(xmin, ymin, xmax, ymax)`` overlaps each cell.
+
+    Parameters
+    ----------
+    boxes : ndarray, shape (K, 4)
+        Item boxes ``xmin, ymin, xmax, ymax`` (m).
+    x0, y0 : float
+        The grid's lower-left corner (m).
+    cell : float
+        The grid's cell size (m).
+    nx, ny : int
+        The grid's columns and rows.
+
+    Returns
+    -------
+    start, items : ndarray of int
+        CSR lists: cell ``c`` holds ``items[start[c]:start[c + 1]]``.
+    """
     m = boxes.shape[0]
     lo = np.empty((m, 2), np.int64)
     hi = np.empty((m, 2), np.int64)
@@ -79,13 +108,42 @@ class CellIndex:
 
     @classmethod
     def of_boxes(cls, geometry: GridGeometry, boxes: np.ndarray) -> "CellIndex":
+        """Index items by their boxes ``(xmin, ymin, xmax, ymax)``: each listed in every cell it overlaps.
+
+        Parameters
+        ----------
+        geometry : GridGeometry
+            The grid.
+        boxes : ndarray, shape (K, 4)
+            The boxes (m).
+
+        Returns
+        -------
+        CellIndex
+            The grid and its lists.
+        """
         g = geometry
         start, items = build_cells(np.ascontiguousarray(boxes, dtype=np.float64), g.x0, g.y0, g.cell, g.nx, g.ny)
         return cls(geometry, start, items)
 
     @classmethod
     def of_segments(cls, geometry: GridGeometry, segments: np.ndarray, grow: float) -> "CellIndex":
-        """Index sides by their bounding box grown by ``grow`` (m) on every side."""
+        """Index sides by their bounding box grown by ``grow`` (m) on every side.
+
+        Parameters
+        ----------
+        geometry : GridGeometry
+            The grid.
+        segments : ndarray, shape (S, 4)
+            Obstacle sides, rows ``x1, y1, x2, y2`` (m).
+        grow : float
+            How far past each side its box reaches (m).
+
+        Returns
+        -------
+        CellIndex
+            The grid and its lists.
+        """
         s = np.asarray(segments, dtype=float).reshape(-1, 4)
         boxes = np.column_stack(
             [
@@ -99,5 +157,19 @@ class CellIndex:
 
     @classmethod
     def of_points(cls, geometry: GridGeometry, points: np.ndarray) -> "CellIndex":
+        """Index points: each listed in the cell that holds it.
+
+        Parameters
+        ----------
+        geometry : GridGeometry
+            The grid.
+        points : ndarray, shape (K, 2)
+            Points (m).
+
+        Returns
+        -------
+        CellIndex
+            The grid and its lists.
+        """
         p = np.asarray(points, dtype=float).reshape(-1, 2)
         return cls.of_boxes(geometry, np.hstack([p, p]))

@@ -75,7 +75,21 @@ class TourPlan:
 
 def check_destinations_clear(problem: PlanningProblem, destinations) -> None:
     """Each destination inside the boundary and rho from every obstacle: the planner's own
-    check on the goal, with the error naming the destination by index and name."""
+    check on the goal, with the error naming the destination by index and name.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+    destinations : sequence of Destination
+        The places to visit, by name and point (m).
+
+    Raises
+    ------
+    InputError
+        A destination is outside the boundary, inside an obstacle or closer than rho to one
+        (named by index and name).
+    """
     for i, d in enumerate(destinations):
         label = f"destination {i} ({d.name!r})"
         try:
@@ -95,7 +109,26 @@ def plan_legs(problem: PlanningProblem, destinations, algorithm: str = "astar", 
               method: str = "interest-points") -> Legs:
     """Every leg of the tour planned (``problem`` gives the map, the start, rho and speed), by
     the paper's interest points (``algorithm`` astar or dijkstra) or the exact method
-    (``planning.exact``). ``progress(done, total)`` is told after each plan (None: silent)."""
+    (``planning.exact``). ``progress(done, total)`` is told after each plan (None: silent).
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+    destinations : sequence of Destination
+        The places to visit, by name and point (m).
+    algorithm : {"astar", "dijkstra"}
+        The interest-point search.
+    progress : callable, optional
+        ``progress(done, total)`` after each plan.
+    method : {"interest-points", "exact"}
+        The planner.
+
+    Returns
+    -------
+    Legs
+        The pairwise paths and their lengths (inf where no path).
+    """
     from planning.exact import plan_exact
 
     def one(leg_problem):
@@ -140,7 +173,24 @@ def plan_legs(problem: PlanningProblem, destinations, algorithm: str = "astar", 
 
 def order_legs(legs: Legs, order: str = "best", *, return_home: bool = False,
                budget_m: float | None = None) -> TourOrder:
-    """The order over the planned lengths: ``best`` (shortest) or ``given``."""
+    """The order over the planned lengths: ``best`` (shortest) or ``given``.
+
+    Parameters
+    ----------
+    legs : Legs
+        The planned legs (``plan_legs``).
+    order : {"best", "given"}
+        Shortest order, or the order given.
+    return_home : bool
+        Whether the tour ends back at the start.
+    budget_m : float, optional
+        The most the tour may fly (m), the way home included; None: no limit.
+
+    Returns
+    -------
+    TourOrder
+        The destinations visited in order, the length and how the order was found.
+    """
     if order not in ORDERS:
         raise ValueError(f"order must be one of {ORDERS}, got {order!r}")
     choose = best_order if order == "best" else given_order
@@ -148,7 +198,24 @@ def order_legs(legs: Legs, order: str = "best", *, return_home: bool = False,
 
 
 def assemble(destinations, legs: Legs, order: TourOrder, return_home: bool) -> TourPlan:
-    """The chosen legs in order, and why each destination not visited is left out."""
+    """The chosen legs in order, and why each destination not visited is left out.
+
+    Parameters
+    ----------
+    destinations : sequence of Destination
+        The places to visit, by name and point (m).
+    legs : Legs
+        The planned legs.
+    order : TourOrder
+        The chosen order (``order_legs``).
+    return_home : bool
+        Whether the tour ends back at the start.
+
+    Returns
+    -------
+    TourPlan
+        The legs in order, the whole path, and a reason per destination left out.
+    """
     n = len(destinations)
     nodes = [0, *(k + 1 for k in order.order)] + ([n + 1] if return_home and order.order else [])
     chosen = tuple((a, b, legs.paths[(a, b)]) for a, b in zip(nodes, nodes[1:]))

@@ -56,7 +56,22 @@ class TourOrder(Codec):
 
 
 def tour_length(dist: np.ndarray, order, return_home: bool) -> float:
-    """The length (m) of the tour visiting destinations ``order`` (0-based) from node 0."""
+    """The length (m) of the tour visiting destinations ``order`` (0-based) from node 0.
+
+    Parameters
+    ----------
+    dist : ndarray, shape (n + 1, n + 1)
+        Leg lengths (m): node 0 is the start, node ``i`` destination ``i - 1``.
+    order : sequence of int
+        Destinations (0-based) in the order visited.
+    return_home : bool
+        Whether the tour ends back at the start.
+
+    Returns
+    -------
+    float
+        The length (m).
+    """
     nodes = [0, *(k + 1 for k in order)]
     if return_home:
         nodes.append(len(dist) - 1)
@@ -64,7 +79,22 @@ def tour_length(dist: np.ndarray, order, return_home: bool) -> float:
 
 
 def needed_m(dist: np.ndarray, order, return_home: bool) -> float:
-    """What the budget must hold (m): the tour, and the way home after it if it ends elsewhere."""
+    """What the budget must hold (m): the tour, and the way home after it if it ends elsewhere.
+
+    Parameters
+    ----------
+    dist : ndarray, shape (n + 1, n + 1)
+        Leg lengths (m): node 0 is the start, node ``i`` destination ``i - 1``.
+    order : sequence of int
+        Destinations (0-based) in the order visited.
+    return_home : bool
+        Whether the tour ends back at the start.
+
+    Returns
+    -------
+    float
+        The distance to budget for (m).
+    """
     length = tour_length(dist, order, return_home)
     if not return_home and order:
         length += float(dist[order[-1] + 1, len(dist) - 1])
@@ -117,7 +147,22 @@ def _popcounts(n: int) -> np.ndarray:
 
 def exact_order(dist: np.ndarray, *, return_home: bool, budget_m: float | None = None) -> TourOrder:
     """Held-Karp: the shortest tour over every destination, or with ``budget_m`` the largest
-    set of destinations that fits, then its shortest tour (exact; ``EXACT_MAX`` at most)."""
+    set of destinations that fits, then its shortest tour (exact; ``EXACT_MAX`` at most).
+
+    Parameters
+    ----------
+    dist : ndarray, shape (n + 1, n + 1)
+        Leg lengths (m): node 0 is the start, node ``i`` destination ``i - 1``.
+    return_home : bool
+        Whether the tour ends back at the start.
+    budget_m : float, optional
+        The most the tour may fly (m), the way home included; None: no limit.
+
+    Returns
+    -------
+    TourOrder
+        The optimal order.
+    """
     d = np.ascontiguousarray(dist, dtype=float)
     n = _check(d)
     if n > EXACT_MAX:
@@ -149,7 +194,22 @@ def exact_order(dist: np.ndarray, *, return_home: bool, budget_m: float | None =
 
 
 def brute_force_order(dist: np.ndarray, *, return_home: bool, budget_m: float | None = None) -> TourOrder:
-    """Every order of every subset (the reference for tests and ``uavplan bench tour``; n <= 9)."""
+    """Every order of every subset (the reference for tests and ``uavplan bench tour``; n <= 9).
+
+    Parameters
+    ----------
+    dist : ndarray, shape (n + 1, n + 1)
+        Leg lengths (m): node 0 is the start, node ``i`` destination ``i - 1``.
+    return_home : bool
+        Whether the tour ends back at the start.
+    budget_m : float, optional
+        The most the tour may fly (m), the way home included; None: no limit.
+
+    Returns
+    -------
+    TourOrder
+        The optimal order.
+    """
     d = np.asarray(dist, dtype=float)
     n = _check(d)
     for size in range(n, -1, -1):
@@ -215,7 +275,26 @@ def lower_bound_m(dist: np.ndarray, order, return_home: bool, upper_m: float, ro
     """Held and Karp's 1-tree bound (subgradient ascent) on the shortest tour over the
     destinations of ``order``: no tour over them is shorter. At least the minimum spanning
     tree's length (the first round); close to the optimum in practice, so the heuristic's
-    stated gap means something."""
+    stated gap means something.
+
+    Parameters
+    ----------
+    dist : ndarray, shape (n + 1, n + 1)
+        Leg lengths (m): node 0 is the start, node ``i`` destination ``i - 1``.
+    order : sequence of int
+        Destinations (0-based) in the order visited.
+    return_home : bool
+        Whether the tour ends back at the start.
+    upper_m : float
+        A known tour length (m): the ascent's step size is scaled by it.
+    rounds : int
+        Subgradient rounds.
+
+    Returns
+    -------
+    float
+        The bound (m).
+    """
     n = len(dist) - 2
     nodes = [0, *(k + 1 for k in order)] + ([n + 1] if return_home else [])
     if len(nodes) < 2:
@@ -274,7 +353,22 @@ def _improve(d: np.ndarray, order: list[int], return_home: bool) -> list[int]:
 
 def heuristic_order(dist: np.ndarray, *, return_home: bool, budget_m: float | None = None) -> TourOrder:
     """Nearest neighbour, then 2-opt and or-opt; with a budget, drop the destination whose
-    removal saves most until the tour fits. Not exact: ``lower_bound_m`` states the gap."""
+    removal saves most until the tour fits. Not exact: ``lower_bound_m`` states the gap.
+
+    Parameters
+    ----------
+    dist : ndarray, shape (n + 1, n + 1)
+        Leg lengths (m): node 0 is the start, node ``i`` destination ``i - 1``.
+    return_home : bool
+        Whether the tour ends back at the start.
+    budget_m : float, optional
+        The most the tour may fly (m), the way home included; None: no limit.
+
+    Returns
+    -------
+    TourOrder
+        The order found, with its 1-tree bound.
+    """
     d = np.asarray(dist, dtype=float)
     n = _check(d)
     todo = [k for k in range(n) if math.isfinite(d[0, k + 1])]
@@ -336,7 +430,22 @@ def best_order(dist: np.ndarray, *, return_home: bool, budget_m: float | None = 
 
 
 def given_order(dist: np.ndarray, *, return_home: bool, budget_m: float | None = None) -> TourOrder:
-    """The destinations in the order given; with a budget, the longest prefix that fits."""
+    """The destinations in the order given; with a budget, the longest prefix that fits.
+
+    Parameters
+    ----------
+    dist : ndarray, shape (n + 1, n + 1)
+        Leg lengths (m): node 0 is the start, node ``i`` destination ``i - 1``.
+    return_home : bool
+        Whether the tour ends back at the start.
+    budget_m : float, optional
+        The most the tour may fly (m), the way home included; None: no limit.
+
+    Returns
+    -------
+    TourOrder
+        The destinations in the given order (a prefix with a budget).
+    """
     d = np.asarray(dist, dtype=float)
     n = _check(d)
     order = [k for k in range(n) if math.isfinite(d[0, k + 1])]

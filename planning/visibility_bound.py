@@ -45,7 +45,20 @@ def _wrap(a):
 
 @njit(cache=True)
 def bin_of(b, n_bins):
-    """Bin b wrapped into 0 .. n_bins - 1 (b may be any integer: angles wrap)."""
+    """Bin b wrapped into 0 .. n_bins - 1 (b may be any integer: angles wrap).
+
+    Parameters
+    ----------
+    b : int
+        A bin number.
+    n_bins : int
+        Bins in the full turn.
+
+    Returns
+    -------
+    int
+        ``b`` modulo ``n_bins``.
+    """
     k = b % n_bins
     return k + n_bins if k < 0 else k
 
@@ -173,6 +186,24 @@ def cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
     ``theta +- alpha``; if even the cell's nearest point is beyond the largest bound of those
     bins, nothing in the cell is visible from U. Only cells at least two cells away are tested,
     so the circle never contains U.
+
+    Parameters
+    ----------
+    ux, uy : float
+        The vertex U (m).
+    ix, iy : int
+        The cell's column and row.
+    x0, y0 : float
+        The grid's lower-left corner (m).
+    cell : float
+        The grid's cell size (m).
+    bound : ndarray, shape (n_bins,)
+        Distance bound per direction bin (m).
+
+    Returns
+    -------
+    bool
+        Whether the whole cell lies beyond the bounds.
     """
     cx0, cy0 = x0 + ix * cell, y0 + iy * cell
     ddx = max(cx0 - ux, 0.0, ux - (cx0 + cell))
@@ -222,6 +253,43 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, group, g
     can lower any bound and every point within the largest bound lies in a swept ring, or the
     grid is exhausted. Cells not hidden when swept are listed in ``visible`` (a cell hidden
     then stays hidden: bounds only shrink), so the caller need look for candidates nowhere else.
+
+    Parameters
+    ----------
+    ux, uy : float
+        The vertex U (m).
+    segs : ndarray, shape (S, 4)
+        Obstacle sides, rows ``x1, y1, x2, y2`` (m).
+    x0, y0 : float
+        The grid's lower-left corner (m).
+    cell : float
+        The grid's cell size (m).
+    nx, ny : int
+        The grid's columns and rows.
+    start, items : ndarray of int
+        The side index in CSR form: cell ``c`` lists the sides ``items[start[c]:start[c +
+        1]]``.
+    group, g_start, g_sides : ndarray of int
+        The convex obstacles (``planning.graph.ConvexGroups``): side ``s`` belongs to group
+        ``group[s]`` (-1: none), whose sides are ``g_sides[g_start[k]:g_start[k + 1]]``.
+    ring, r_start : ndarray of int
+        The rings (``planning.graph.RingGroups``): side ``s`` lies on ring ``ring[s]`` (-1:
+        the boundary), whose sides are ``r_start[k]`` to ``r_start[k + 1] - 1``.
+    r : float
+        The cones' radius (m), ``planning.tolerance.bound_radius``.
+    bound : ndarray, shape (n_bins,)
+        Filled: distance bound per direction bin (m).
+    seen, g_seen, r_seen : ndarray of int
+        Marks per side, group and ring (reused across calls).
+    seen_id : int
+        A value not yet in the marks (one per call).
+    visible : ndarray of int
+        Filled: the flat indices of the cells not hidden.
+
+    Returns
+    -------
+    int
+        How many cells were written to ``visible``.
     """
     n_bins = bound.shape[0]
     for b in range(n_bins):
