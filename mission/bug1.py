@@ -70,7 +70,20 @@ class Bug1State(Codec):
 def contour_of(obstacle: shapely.Geometry, position) -> shapely.LinearRing:
     """The obstacle's contour nearest to ``position``: its outline, or the edge of a hole in it
     (a courtyard, or a spiral whose mouth the walls seen close), oriented so that walking along
-    it keeps the obstacle on the right."""
+    it keeps the obstacle on the right.
+
+    Parameters
+    ----------
+    obstacle : shapely.Geometry
+        The obstacle as known (walls seen, grown).
+    position : tuple of float
+        The UAV's position (x, y), m.
+
+    Returns
+    -------
+    shapely.LinearRing
+        The contour, obstacle on the right.
+    """
     poly = orient(obstacle, -1.0)
     rings = [poly.exterior, *poly.interiors]
     here = shapely.Point(position)
@@ -92,7 +105,30 @@ class Walk:
 def walk_contour(obstacle, region, position, target, rho: float, horizon_m: float, state: Bug1State) -> Walk:
     """Walk the obstacle's contour (the walls seen, grown by what a flyable way keeps) from the
     UAV's projection on it, obstacle on the right, while it stays in (or within
-    ``WALK_SLACK_M`` of) the reachable region; each point walked is taken into the region."""
+    ``WALK_SLACK_M`` of) the reachable region; each point walked is taken into the region.
+
+    Parameters
+    ----------
+    obstacle : shapely.Geometry
+        The obstacle as known (walls seen, grown).
+    region : shapely.Geometry
+        The reachable region (certified free space the UAV can reach).
+    position : tuple of float
+        The UAV's position (x, y), m.
+    target : tuple of float
+        The target point (x, y), m.
+    rho : float
+        The safety distance rho (m).
+    horizon_m : float
+        The view's horizon (m): a walk goes at most a few horizons per step.
+    state : Bug1State
+        Where the obstacle was met and how far the UAV has gone round it.
+
+    Returns
+    -------
+    Walk
+        Where the walk stopped and why, and the walked point closest to the target.
+    """
     ring = contour_of(obstacle, position)
     length = ring.length
     s0 = ring.project(shapely.Point(position))
@@ -119,7 +155,20 @@ def walk_contour(obstacle, region, position, target, rho: float, horizon_m: floa
 
 
 def after_walk(state: Bug1State, walk: Walk) -> Bug1State:
-    """The state once the UAV goes to ``walk.stop``."""
+    """The state once the UAV goes to ``walk.stop``.
+
+    Parameters
+    ----------
+    state : Bug1State
+        The state before.
+    walk : Walk
+        The walk taken.
+
+    Returns
+    -------
+    Bug1State
+        The state after (distance gone round, closest point so far, lap done).
+    """
     closest, d = state.closest, state.closest_distance_m
     if d is None or walk.closest_distance_m < d:
         closest, d = walk.closest, walk.closest_distance_m
@@ -129,7 +178,22 @@ def after_walk(state: Bug1State, walk: Walk) -> Bug1State:
 
 
 def hit_state(state: Bug1State, position, target) -> Bug1State:
-    """Meeting an obstacle: remember where, start going round."""
+    """Meeting an obstacle: remember where, start going round.
+
+    Parameters
+    ----------
+    state : Bug1State
+        The state before.
+    position : tuple of float
+        The UAV's position (x, y), m.
+    target : tuple of float
+        The target point (x, y), m.
+
+    Returns
+    -------
+    Bug1State
+        Going round, from the hit point ``position``.
+    """
     p = (float(position[0]), float(position[1]))
     return replace(state, mode=Bug1Mode.FOLLOW, hit=p, closest=p, closest_distance_m=math.dist(p, target),
                    travelled_m=0.0)
@@ -137,7 +201,20 @@ def hit_state(state: Bug1State, position, target) -> Bug1State:
 
 def walls_seen(evidence: np.ndarray, keep_m: float) -> list[shapely.Polygon]:
     """The obstacles as the UAV knows them: the connected pieces of the walls seen, each point
-    grown by ``keep_m`` (m); empty when no wall was seen."""
+    grown by ``keep_m`` (m); empty when no wall was seen.
+
+    Parameters
+    ----------
+    evidence : ndarray, shape (K, 3)
+        Walls seen: rows ``x, y, u`` (m): a point of a wall and its position uncertainty.
+    keep_m : float
+        How far each point is grown (m).
+
+    Returns
+    -------
+    list of shapely.Polygon
+        The pieces.
+    """
     ev = evidence_array(evidence)
     if len(ev) == 0:
         return []
@@ -146,14 +223,42 @@ def walls_seen(evidence: np.ndarray, keep_m: float) -> list[shapely.Polygon]:
 
 
 def obstacle_near(walls: list[shapely.Polygon], point) -> shapely.Polygon | None:
-    """The piece of ``walls`` nearest to ``point``, or None when there is none."""
+    """The piece of ``walls`` nearest to ``point``, or None when there is none.
+
+    Parameters
+    ----------
+    walls : list of shapely.Polygon
+        The walls seen (``walls_seen``).
+    point : tuple of float
+        (x, y), m.
+
+    Returns
+    -------
+    shapely.Polygon or None
+        The nearest piece.
+    """
     here = shapely.Point(point)
     return min(walls, key=lambda p: p.distance(here)) if walls else None
 
 
 def same_obstacle(walls: list[shapely.Polygon], hit, ahead) -> bool:
     """Is the obstacle in the way at ``ahead`` the one met at ``hit`` (Bug1's unreachability
-    test), or another one, to be gone round in turn?"""
+    test), or another one, to be gone round in turn?
+
+    Parameters
+    ----------
+    walls : list of shapely.Polygon
+        The walls seen (``walls_seen``).
+    hit : tuple of float
+        Where the obstacle was met (m).
+    ahead : tuple of float
+        The point in the way now (m).
+
+    Returns
+    -------
+    bool
+        Whether both lie on one piece.
+    """
     a, b = obstacle_near(walls, hit), obstacle_near(walls, ahead)
     return a is None or b is None or a.equals(b)
 
@@ -164,7 +269,22 @@ def closest_on_contour(obstacle, region, target) -> tuple[tuple[float, float], f
 
     The obstacle grows while the UAV goes round it (a spiral's inner faces are seen only
     from its mouth): before Bug1 says the target is unreachable, the closest point is looked
-    for again on the whole contour as it is known now."""
+    for again on the whole contour as it is known now.
+
+    Parameters
+    ----------
+    obstacle : shapely.Geometry
+        The obstacle as known now.
+    region : shapely.Geometry
+        The reachable region.
+    target : tuple of float
+        The target point (x, y), m.
+
+    Returns
+    -------
+    tuple or None
+        ((x, y), distance to the target in m), or None.
+    """
     poly = orient(obstacle, -1.0)
     pts = np.vstack([shapely.get_coordinates(shapely.line_interpolate_point(r, np.arange(0.0, r.length,
                                                                                           2 * WALK_SAMPLE_M)))

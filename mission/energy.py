@@ -43,7 +43,13 @@ class EnergyVerdict(Codec):
                 f"needs {self.needed_j:.0f} J, {self.available_j:.0f} J left")
 
     def json_extras(self) -> dict:
-        """Derived values its JSON carries for a reader: ``reason``."""
+        """Derived values its JSON carries for a reader: ``reason``.
+
+        Returns
+        -------
+        dict
+            ``{"reason": ...}``.
+        """
         return {"reason": self.reason}
 
 

@@ -100,7 +100,13 @@ class Trajectory(Codec):
         return float(self.error.max())
 
     def json_extras(self) -> dict:
-        """Derived values its JSON carries for a reader: ``max_error_m``."""
+        """Derived values its JSON carries for a reader: ``max_error_m``.
+
+        Returns
+        -------
+        dict
+            ``{"max_error_m": ...}``.
+        """
         return {"max_error_m": self.max_error}
 
 
@@ -147,7 +153,18 @@ def _integrate(ref_pos, ref_vel, dt, p0, v0, a_max, tau, v_max, drag, kp, kv, wi
 
 
 def fly(flight: FlightInput) -> Trajectory:
-    """Simulate the UAV following V(t) along ``flight.path`` from rest at A to rest at B."""
+    """Simulate the UAV following V(t) along ``flight.path`` from rest at A to rest at B.
+
+    Parameters
+    ----------
+    flight : FlightInput
+        The path, cruise speed, V's profile, vehicle, controller, disturbances and step.
+
+    Returns
+    -------
+    Trajectory
+        Times, UAV and V positions, and the tracking error, every ``flight.dt``.
+    """
     path = np.asarray(flight.path, dtype=float)
     profile = flight.profile or constant_speed(path, flight.speed, flight.ramp_accel)
     t, ref_pos, ref_vel = sample(path, profile, flight.dt)
@@ -176,7 +193,20 @@ class Clearance:
 
 
 def clearance(trajectory: Trajectory, obstacles: ObstacleMap) -> Clearance:
-    """The UAV's own distance to the obstacles along its track (never hidden: 0 means inside)."""
+    """The UAV's own distance to the obstacles along its track (never hidden: 0 means inside).
+
+    Parameters
+    ----------
+    trajectory : Trajectory
+        The flight.
+    obstacles : ObstacleMap
+        The ground-truth obstacles.
+
+    Returns
+    -------
+    Clearance
+        The smallest distance (m), whether the UAV entered an obstacle, and when first.
+    """
     geoms = obstacles.obstacle_geometries()
     if len(geoms) == 0:
         return Clearance(math.inf, False, None)
@@ -211,7 +241,20 @@ class FlightReport(Codec):
 
     @classmethod
     def of(cls, trajectory: Trajectory, obstacles: ObstacleMap) -> "FlightReport":
-        """The report of a flown ``trajectory``, its clearance measured against ``obstacles``."""
+        """The report of a flown ``trajectory``, its clearance measured against ``obstacles``.
+
+        Parameters
+        ----------
+        trajectory : Trajectory
+            The flight.
+        obstacles : ObstacleMap
+            The ground-truth obstacles.
+
+        Returns
+        -------
+        FlightReport
+            The report, track sampled every ``REPORT_EVERY_S``.
+        """
         gap = clearance(trajectory, obstacles)
         dt = float(trajectory.t[1] - trajectory.t[0]) if len(trajectory.t) > 1 else REPORT_EVERY_S
         step = max(1, int(round(REPORT_EVERY_S / dt)))

@@ -44,7 +44,20 @@ SHORTFALL_M = 4.0  # how far short of a wall seen the certified free space ends,
 
 
 def flyable_keep_m(rho: float, margin_m: float) -> float:
-    """What a way the certified region can follow keeps from a wall seen (m)."""
+    """What a way the certified region can follow keeps from a wall seen (m).
+
+    Parameters
+    ----------
+    rho : float
+        The safety distance rho (m).
+    margin_m : float
+        What a temporary target keeps beyond rho (m): tracking error and GNSS.
+
+    Returns
+    -------
+    float
+        The distance (m).
+    """
     from mission.targets import MARGIN
 
     return rho * MARGIN + margin_m + SHORTFALL_M
@@ -82,7 +95,29 @@ def _raster(evidence: np.ndarray, zones, places, rho: float, keep_m: float | Non
 def optimistic_path(evidence: np.ndarray, zones, position, target, rho: float,
                     keep_m: float | None = None) -> np.ndarray | None:
     """The shortest way (K, 2) from ``position`` to ``target`` on the optimistic map keeping
-    ``keep_m`` from the walls seen (None: only what the no-path proof forbids), or None."""
+    ``keep_m`` from the walls seen (None: only what the no-path proof forbids), or None.
+
+    Parameters
+    ----------
+    evidence : ndarray, shape (K, 3)
+        Walls seen: rows ``x, y, u`` (m): a point of a wall and its position uncertainty.
+    zones : sequence of (x, y)
+        Places given up (m): disks of ``GIVE_UP_RADIUS_RHO * rho`` are blocked round them.
+    position : tuple of float
+        The UAV's position (x, y), m.
+    target : tuple of float
+        The target point (x, y), m.
+    rho : float
+        The safety distance rho (m).
+    keep_m : float, optional
+        What the way keeps from each wall point (m); None: ``rho - u``, the no-path proof's
+        disks.
+
+    Returns
+    -------
+    ndarray, shape (K, 2), or None
+        The way (m), or None when the optimistic map has none.
+    """
     blocked, x0, y0, cell = _raster(evidence, zones, [position, target], rho, keep_m)
     ny, nx = blocked.shape
     s = entry_cell(blocked, x0, y0, cell, position, 8)
@@ -104,7 +139,22 @@ def optimistic_lengths(evidence: np.ndarray, points, rho: float) -> np.ndarray:
     of rho - u), the way on the optimistic map: its raster length times ``OCTILE_TO_EUCLID``
     (so, up to a cell at each end, no longer than the optimistic map's shortest way), never
     below the straight distance. Where the optimistic map holds no way, the straight
-    distance (the navigation proves or finds out when the UAV gets there)."""
+    distance (the navigation proves or finds out when the UAV gets there).
+
+    Parameters
+    ----------
+    evidence : ndarray, shape (K, 3)
+        Walls seen: rows ``x, y, u`` (m): a point of a wall and its position uncertainty.
+    points : array_like, shape (K, 2)
+        The places (m).
+    rho : float
+        The safety distance rho (m).
+
+    Returns
+    -------
+    ndarray, shape (K, K)
+        The estimated lengths (m), inf where the optimistic map has no way.
+    """
     p = np.asarray(points, dtype=float).reshape(-1, 2)
     d = np.hypot(p[:, None, 0] - p[None, :, 0], p[:, None, 1] - p[None, :, 1])
     ev = evidence_array(evidence)
@@ -135,7 +185,22 @@ def optimistic_lengths(evidence: np.ndarray, points, rho: float) -> np.ndarray:
 def region_length(region: shapely.Polygon, position, target) -> float:
     """The length (m) of the shortest raster way (``OPTIMISTIC_CELL_M`` cells, 8-connected) from
     ``position`` to ``target`` inside ``region`` (the reachable region), or inf: what the way
-    through certified space alone costs, to weigh it against the optimistic way."""
+    through certified space alone costs, to weigh it against the optimistic way.
+
+    Parameters
+    ----------
+    region : shapely.Polygon
+        The reachable region.
+    position : tuple of float
+        The UAV's position (x, y), m.
+    target : tuple of float
+        The target point (x, y), m.
+
+    Returns
+    -------
+    float
+        The length (m), or inf.
+    """
     lo = np.array(region.bounds[:2]) - 2 * OPTIMISTIC_CELL_M
     hi = np.array(region.bounds[2:]) + 2 * OPTIMISTIC_CELL_M
     cell, nx, ny = _grid(lo, hi)
@@ -166,7 +231,24 @@ def _samples(path: np.ndarray, region: shapely.Geometry):
 
 def leave_point(path: np.ndarray, region: shapely.Geometry) -> tuple[np.ndarray, float, np.ndarray | None]:
     """(the last point of ``path`` inside ``region``, its distance along the path (m), the path's
-    first point after it, or None when the path ends inside)."""
+    first point after it, or None when the path ends inside).
+
+    Parameters
+    ----------
+    path : ndarray, shape (K, 2)
+        A way (m).
+    region : shapely.Geometry
+        The reachable region.
+
+    Returns
+    -------
+    point : ndarray, shape (2,)
+        The last point of the path inside the region (m).
+    along_m : float
+        Its distance along the path (m).
+    after : ndarray, shape (2,), or None
+        The path's first vertex after it, or None when the path ends inside.
+    """
     s, pts, inside = _samples(path, region)
     if not inside.any():
         return pts[0], 0.0, pts[min(1, len(pts) - 1)]
@@ -177,7 +259,20 @@ def leave_point(path: np.ndarray, region: shapely.Geometry) -> tuple[np.ndarray,
 
 def exit_point(path: np.ndarray, region: shapely.Geometry) -> np.ndarray | None:
     """The last point of ``path`` inside ``region`` before it first leaves it (None: it never
-    leaves, or leaves at once)."""
+    leaves, or leaves at once).
+
+    Parameters
+    ----------
+    path : ndarray, shape (K, 2)
+        A way (m).
+    region : shapely.Geometry
+        The reachable region.
+
+    Returns
+    -------
+    ndarray, shape (2,), or None
+        The point (m), or None.
+    """
     _, pts, inside = _samples(path, region)
     outside = np.flatnonzero(~inside)
     if len(outside) == 0 or outside[0] == 0:
@@ -187,7 +282,22 @@ def exit_point(path: np.ndarray, region: shapely.Geometry) -> np.ndarray | None:
 
 def give_up_place(path: np.ndarray, point, rho: float) -> tuple[float, float]:
     """The centre of the place given up past ``point`` along ``path``: far enough along that
-    its disk (``GIVE_UP_RADIUS_RHO * rho``) leaves ``point`` itself, and the UAV, outside."""
+    its disk (``GIVE_UP_RADIUS_RHO * rho``) leaves ``point`` itself, and the UAV, outside.
+
+    Parameters
+    ----------
+    path : ndarray, shape (K, 2)
+        The way that led to the place (m).
+    point : tuple of float
+        The point that was given up (m).
+    rho : float
+        The safety distance rho (m).
+
+    Returns
+    -------
+    tuple of float
+        The place's centre (m).
+    """
     line = shapely.LineString(path)
     s = line.project(shapely.Point(point)) + (GIVE_UP_RADIUS_RHO + 0.5) * rho
     q = line.interpolate(min(s, line.length))

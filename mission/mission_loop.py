@@ -76,12 +76,36 @@ class DestinationStatus(TextEnum):
 
 
 def arrival_tolerance(scenario: Scenario) -> float:
-    """How close (m) counts as arrived: the UAV steers on its GNSS fix, which wanders by sigma."""
+    """How close (m) counts as arrived: the UAV steers on its GNSS fix, which wanders by sigma.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The parsed scenario (world, start, targets, camera, noise, battery).
+
+    Returns
+    -------
+    float
+        The tolerance (m).
+    """
     return REACHED_M + 3 * scenario.noise.gnss_sigma_m
 
 
 def capture_seed(scenario: Scenario, iteration: int) -> int:
-    """The photos' noise seed of an iteration: distinct per iteration and per scenario seed."""
+    """The photos' noise seed of an iteration: distinct per iteration and per scenario seed.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The parsed scenario (world, start, targets, camera, noise, battery).
+    iteration : int
+        The iteration (1-based).
+
+    Returns
+    -------
+    int
+        The seed.
+    """
     return scenario.seed * 1000 + iteration
 
 
@@ -134,7 +158,17 @@ class Mission:
 
     # -- endings -------------------------------------------------------------------------------
     def settle(self, k: int, status: DestinationStatus, reason: str) -> None:
-        """Destination ``k`` is done with: reached, skipped or not attempted, and why."""
+        """Destination ``k`` is done with: reached, skipped or not attempted, and why.
+
+        Parameters
+        ----------
+        k : int
+            The destination's index.
+        status : DestinationStatus
+            How it ended.
+        reason : str
+            Why, for the summary.
+        """
         entry = self.s.destinations[k]
         entry["status"], entry["reason"], entry["iteration"] = status, reason, self.s.iterations
         if status == DestinationStatus.REACHED:
@@ -143,11 +177,26 @@ class Mission:
             self.current = None
 
     def pending(self) -> tuple[int, ...]:
+        """The destinations not yet reached, skipped or left out, by index.
+
+        Returns
+        -------
+        tuple of int
+            Their indices.
+        """
         return tuple(e["index"] for e in self.s.destinations if e["status"] == DestinationStatus.PENDING)
 
     def end(self, outcome: Outcome, reason: str) -> None:
         """The mission ends; on a tour, ``no_path`` and ``unresolved`` end only the current
-        destination (skipped), and the tour goes on."""
+        destination (skipped), and the tour goes on.
+
+        Parameters
+        ----------
+        outcome : Outcome
+            How it ends.
+        reason : str
+            Why, for the summary.
+        """
         if self.is_tour and outcome in (Outcome.NO_PATH, Outcome.UNRESOLVED) and not self.done:
             if self.homing:  # no way home found by the strategy: the known way
                 self.fly_home()
@@ -184,12 +233,24 @@ class Mission:
 
     def margin_m(self) -> float:
         """Kept beyond rho at a temporary target: the worst tracking error so far, at least
-        ``TRACKING_MARGIN_M``, plus 3 sigma of GNSS."""
+        ``TRACKING_MARGIN_M``, plus 3 sigma of GNSS.
+
+        Returns
+        -------
+        float
+            The margin (m).
+        """
         return max(TRACKING_MARGIN_M, self.s.max_tracking_error_m) + 3 * self.sc.noise.gnss_sigma_m
 
     def order(self) -> bool:
         """A tour's next destination: the ``order_tour`` stage before every leg; the ones the
-        energy cannot take are not attempted; with none left, home (False)."""
+        energy cannot take are not attempted; with none left, home (False).
+
+        Returns
+        -------
+        bool
+            True when there is a destination to go to; False when the UAV goes home.
+        """
         sc = self.sc
         choice = self.run(StageName.ORDER_TOUR, TourInput(self.known, tuple(self.s.position), tuple(sc.start),
                                                           self.destinations, self.pending(), self.current, sc.rho,
@@ -212,7 +273,13 @@ class Mission:
 
     def end_tour(self, how: str) -> None:
         """The tour is over and the UAV home: ``reached`` (all), ``energy`` (some not
-        attempted) or ``partial`` (some skipped)."""
+        attempted) or ``partial`` (some skipped).
+
+        Parameters
+        ----------
+        how : {"reached", "energy", "partial"}
+            How the tour ended.
+        """
         statuses = [e["status"] for e in self.s.destinations]
         reached = statuses.count(DestinationStatus.REACHED)
         if DestinationStatus.NOT_ATTEMPTED in statuses:
@@ -232,7 +299,13 @@ class Mission:
         self.fly(path, self.sc.seed + HOME_SEED)
 
     def choose(self) -> Target | None:
-        """Paper step 3, by the strategy; None when the mission must stop (and why)."""
+        """Paper step 3, by the strategy; None when the mission must stop (and why).
+
+        Returns
+        -------
+        Target or None
+            The temporary target, or None (the summary says why).
+        """
         choice = self.run(StageName.CHOOSE_TARGET, TargetInput(self.known, self.s.position, self.target, self.sc.rho,
                                                                self.margin_m(), self.sc.horizon, self.state))
         self.state = choice.state
@@ -247,7 +320,20 @@ class Mission:
         return choice.target
 
     def energy_allows(self, leg_m: float, home_m: float) -> bool:
-        """Paper step 4: go iff the leg and the way home from its end fit in what is left."""
+        """Paper step 4: go iff the leg and the way home from its end fit in what is left.
+
+        Parameters
+        ----------
+        leg_m : float
+            The leg's length (m).
+        home_m : float
+            The way home from its end (m).
+
+        Returns
+        -------
+        bool
+            Whether to go (else the UAV goes home).
+        """
         verdict = self.run(StageName.CHECK_ENERGY, EnergyInput(self.s.energy_left_j, leg_m, home_m,
                                                                self.sc.energy_per_m))
         if not verdict.go:
@@ -256,18 +342,44 @@ class Mission:
 
     def planning_map(self):
         """The certified map to plan in, built once per known map and position (the leg, the
-        escape check and the way home of one iteration share it)."""
+        escape check and the way home of one iteration share it).
+
+        Returns
+        -------
+        ObstacleMap
+            The known map as obstacles inside its known area.
+        """
         key = (self.known, tuple(self.s.position))
         if self._map is None or self._map[0] is not key[0] or self._map[1] != key[1]:
             self._map = (*key, planning_map(self.known, self.s.position))
         return self._map[2]
 
     def problem(self, start, goal) -> PlanningProblem:
+        """The planning problem from ``start`` to ``goal`` in the certified map.
+
+        Parameters
+        ----------
+        start, goal : tuple of float
+            A and B (m).
+
+        Returns
+        -------
+        PlanningProblem
+            The map, ends, rho and speed.
+        """
         return PlanningProblem(self.planning_map(), tuple(start), tuple(goal), self.sc.rho,
                                self.sc.speed)
 
     def start_point(self) -> tuple[tuple[float, float], list]:
-        """Where to plan from, and the straight way out first when the UAV stands inside rho."""
+        """Where to plan from, and the straight way out first when the UAV stands inside rho.
+
+        Returns
+        -------
+        start : tuple of float
+            The point to plan from (m).
+        lead : list
+            The way out to it, [] when the UAV may plan from where it is.
+        """
         here = tuple(self.s.position)
         problem = self.problem(here, here)
         from planning.planner import check_endpoints
@@ -283,7 +395,18 @@ class Mission:
             return here, []
 
     def plan(self, goal: Target):
-        """Paper step 5 (the leg, planned in the certified map); (path, goal) or None."""
+        """Paper step 5 (the leg, planned in the certified map); (path, goal) or None.
+
+        Parameters
+        ----------
+        goal : Target
+            The temporary target.
+
+        Returns
+        -------
+        tuple or None
+            (path, goal), or None when no path exists (the summary then says why).
+        """
         start, lead = self.start_point()
         problem = self.problem(start, goal.point)
         try:
@@ -304,7 +427,20 @@ class Mission:
 
     def way_home_m(self, frm, leg_m: float) -> tuple[float, list | None]:
         """The way home from ``frm`` (the leg's end): planned in the certified map, or the
-        leg back and the route flown, whichever is shorter; (length m, planned path or None)."""
+        leg back and the route flown, whichever is shorter; (length m, planned path or None).
+
+        Parameters
+        ----------
+        frm : tuple of float
+            Where the leg ends (m).
+        leg_m : float
+            The leg's length (m).
+
+        Returns
+        -------
+        tuple
+            (length in m, the planned path or None when the route flown is shorter).
+        """
         back = leg_m + self.route_m
         if math.dist(frm, self.sc.start) < REACHED_M:
             return 0.0, None
@@ -315,7 +451,15 @@ class Mission:
         return (home.length_m, list(home.path)) if home.length_m < back else (back, None)
 
     def fly(self, path, seed: int) -> None:
-        """Paper step 6: fly the path; the real end position is the next pose."""
+        """Paper step 6: fly the path; the real end position is the next pose.
+
+        Parameters
+        ----------
+        path : sequence of (x, y)
+            The path to fly (m).
+        seed : int
+            The disturbances' seed.
+        """
         sc = self.sc
         noise = Disturbances(wind=sc.wind, gnss_sigma=sc.noise.gnss_sigma_m, seed=seed)
         turn = TURN_ERROR_RHO * sc.rho if self.turn_profile else None
@@ -331,7 +475,13 @@ class Mission:
         s.position = report.end
 
     def go_home(self, reason: str) -> None:
-        """Energy: home by the shorter of the planned way and the route flown, then stop."""
+        """Energy: home by the shorter of the planned way and the route flown, then stop.
+
+        Parameters
+        ----------
+        reason : str
+            Why, for the summary.
+        """
         if self.homing:
             self.fly_home()
             self.end_tour(f"flew the known way home ({reason})")

@@ -121,6 +121,20 @@ def _progress(i: TargetInput, point) -> float:
 
 
 def free_space_step(i: TargetInput, region) -> TargetChoice:
+    """The free-space strategy: head for the target on the optimistic map; where its way leaves the reachable region, go to the leave point; give up places that prove unreachable.
+
+    Parameters
+    ----------
+    i : TargetInput
+        What the UAV knows, where it is, the target, rho and the strategy's state.
+    region : shapely.Geometry
+        The reachable region.
+
+    Returns
+    -------
+    TargetChoice
+        The temporary target (or a reasoned stop) and the next state.
+    """
     zones = list(i.state.given_up)
     for _ in range(MAX_GIVE_UPS):
         path = None
@@ -167,6 +181,20 @@ def _ahead(i: TargetInput) -> tuple[float, float]:
 
 
 def bug1_step(i: TargetInput, region) -> TargetChoice:
+    """Bug1: toward the target; at an obstacle, go round it (obstacle on the right) and leave it from the point closest to the target.
+
+    Parameters
+    ----------
+    i : TargetInput
+        What the UAV knows, where it is, the target, rho and the strategy's state.
+    region : shapely.Geometry
+        The reachable region.
+
+    Returns
+    -------
+    TargetChoice
+        The temporary target (or a reasoned stop) and the next state.
+    """
     b = i.state.bug1
     if b.mode in (Bug1Mode.TOWARD, Bug1Mode.LEAVE):
         p = _closest_point(i, region)
@@ -202,6 +230,20 @@ def bug1_step(i: TargetInput, region) -> TargetChoice:
 
 
 def closest_step(i: TargetInput, region) -> TargetChoice:
+    """The paper's rule: the reachable point closest to the target (stops at a local minimum).
+
+    Parameters
+    ----------
+    i : TargetInput
+        What the UAV knows, where it is, the target, rho and the strategy's state.
+    region : shapely.Geometry
+        The reachable region.
+
+    Returns
+    -------
+    TargetChoice
+        The temporary target (or a reasoned stop) and the next state.
+    """
     p = _closest_point(i, region)
     if _progress(i, p) <= PROGRESS_RHO * i.rho:
         return _stop(i, i.state, "the reachable point closest to the target leads no closer (a local minimum)")
@@ -212,7 +254,18 @@ STEPS = {Strategy.FREE_SPACE: free_space_step, Strategy.BUG1: bug1_step, Strateg
 
 
 def choose_target(i: TargetInput) -> TargetChoice:
-    """Paper step 3: the temporary target by ``i.state.strategy``, or a reasoned stop."""
+    """Paper step 3: the temporary target by ``i.state.strategy``, or a reasoned stop.
+
+    Parameters
+    ----------
+    i : TargetInput
+        What the UAV knows, where it is, the target, rho and the strategy's state.
+
+    Returns
+    -------
+    TargetChoice
+        The temporary target (or a reasoned stop) and the next state.
+    """
     try:
         region = reachable_region(i.known, i.position, i.rho)
     except NoReachableRegion as e:
@@ -259,7 +312,20 @@ def _shortcut(i: TargetInput, region, direct: TargetChoice) -> TargetChoice:
 
 def closest_reachable_target(problem, target) -> Target:
     """When the graph cannot reach the chosen point: its reachable vertex closest to the real
-    ``target`` (``problem`` holds the map, the UAV's position as start, the point as goal)."""
+    ``target`` (``problem`` holds the map, the UAV's position as start, the point as goal).
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+    target : tuple of float
+        The target point (x, y), m.
+
+    Returns
+    -------
+    Target
+        The vertex, kind ``temporary (reachable vertex)``.
+    """
     from planning.planner import reachable_points
 
     pts = reachable_points(problem)

@@ -36,7 +36,20 @@ class Proof(Codec):
 
 def forbidden_region(evidence: np.ndarray, rho: float) -> shapely.Geometry:
     """The union of the disks of radius ``rho - u`` round the evidence (points with u >= rho
-    forbid nothing), inscribed polygons."""
+    forbid nothing), inscribed polygons.
+
+    Parameters
+    ----------
+    evidence : ndarray, shape (K, 3)
+        Walls seen: rows ``x, y, u`` (m): a point of a wall and its position uncertainty.
+    rho : float
+        The safety distance rho (m).
+
+    Returns
+    -------
+    shapely.Geometry
+        The union (m).
+    """
     ev = evidence_array(evidence)
     ev = ev[ev[:, 2] < rho]
     if len(ev) == 0:

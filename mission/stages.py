@@ -47,14 +47,41 @@ PHOTO_S = 1.0  # s per photo: the UAV turns on the spot, one photo a second (the
 def photo_digests(photos: tuple[Photo, ...]) -> list[dict]:
     """Per photo its SHA-256 (of the pixels), shape, position and yaw: what the log keeps
     (photos are noisy, so they hardly compress; capture is deterministic, so replay renders
-    them again and compares)."""
+    them again and compares).
+
+    Parameters
+    ----------
+    photos : tuple of Photo
+        The photos.
+
+    Returns
+    -------
+    list of dict
+        One record per photo.
+    """
     return [{"sha256": hashlib.sha256(p.rgb.tobytes()).hexdigest(), "shape": list(p.rgb.shape),
              "position": list(p.position), "yaw": p.yaw} for p in photos]
 
 
 def photos_from_records(records: list[dict]) -> tuple[Photo, ...]:
     """Photos from a log that carried their pixels (PNG, logs before digests). A digest cannot
-    be decoded: replay renders the capture again instead."""
+    be decoded: replay renders the capture again instead.
+
+    Parameters
+    ----------
+    records : list of dict
+        The recorded photos.
+
+    Returns
+    -------
+    tuple of Photo
+        The photos.
+
+    Raises
+    ------
+    ValueError
+        The records are digests.
+    """
     if records and "png_base64" not in records[0]:
         raise ValueError("the log keeps only the photos' digests: run their capture again (uavplan replay does)")
     out = []
@@ -88,7 +115,18 @@ class Photos(Codec):
 
 
 def capture_stage(i: CaptureInput) -> Photos:
-    """Paper step 2, first half: rotate in place and photograph."""
+    """Paper step 2, first half: rotate in place and photograph.
+
+    Parameters
+    ----------
+    i : dataclass
+        The stage's input (its fields are the stage's arguments).
+
+    Returns
+    -------
+    Photos
+        The photos, one per heading.
+    """
     return Photos(tuple(capture(i.world, i.position, i.altitude, i.camera, i.photos, pixel_sigma=i.pixel_sigma,
                                 seed=i.seed, max_range=i.max_range)))
 
@@ -102,7 +140,18 @@ class ExtractInput(Codec):
 
 
 def extract_stage(i: ExtractInput) -> Extraction:
-    """Paper step 2, second half: conservative rectangles within the horizon."""
+    """Paper step 2, second half: conservative rectangles within the horizon.
+
+    Parameters
+    ----------
+    i : dataclass
+        The stage's input (its fields are the stage's arguments).
+
+    Returns
+    -------
+    Extraction
+        The free region, the rectangles and the walls seen.
+    """
     return extract(list(i.photos.photos), i.camera, i.horizon, i.settings)
 
 
@@ -113,23 +162,67 @@ class MapInput(Codec):
 
 
 def build_map_stage(i: MapInput) -> KnownMap:
-    """Merge the new view into what is known (union of certified free space)."""
+    """Merge the new view into what is known (union of certified free space).
+
+    Parameters
+    ----------
+    i : dataclass
+        The stage's input (its fields are the stage's arguments).
+
+    Returns
+    -------
+    KnownMap
+        What is known after this view.
+    """
     e = i.extraction
     return merge_view(i.known, e.center, e.horizon_m, e.free, e.evidence)
 
 
 def choose_target_stage(i: TargetInput) -> TargetChoice:
-    """Paper step 3: the temporary target by the mission's strategy (or a reasoned stop)."""
+    """Paper step 3: the temporary target by the mission's strategy (or a reasoned stop).
+
+    Parameters
+    ----------
+    i : dataclass
+        The stage's input (its fields are the stage's arguments).
+
+    Returns
+    -------
+    TargetChoice
+        The temporary target (or a reasoned stop) and the next state.
+    """
     return choose_target(i)
 
 
 def escape_stage(i: EscapeInput) -> Escape:
-    """The UAV ended a leg a little inside rho: the shortest way out to where it may plan from."""
+    """The UAV ended a leg a little inside rho: the shortest way out to where it may plan from.
+
+    Parameters
+    ----------
+    i : dataclass
+        The stage's input (its fields are the stage's arguments).
+
+    Returns
+    -------
+    Escape
+        The point to fly to first (m) and its distance.
+    """
     return escape_point(i.known, i.position, i.rho)
 
 
 def check_energy_stage(i: EnergyInput) -> EnergyVerdict:
-    """Paper step 4: enough to reach the temporary target and get back home?"""
+    """Paper step 4: enough to reach the temporary target and get back home?
+
+    Parameters
+    ----------
+    i : dataclass
+        The stage's input (its fields are the stage's arguments).
+
+    Returns
+    -------
+    EnergyVerdict
+        Go or not, and the energy figures (J).
+    """
     return check_energy(i.available_j, i.leg_m, i.home_m, i.energy_per_m)
 
 
@@ -142,24 +235,68 @@ class ReachableInput(Codec):
 def reachable_target_stage(i: ReachableInput) -> Target:
     """When the graph cannot reach the chosen point: the reachable vertex closest to the target.
     The mission no longer calls it (``plan_exact`` passes where the graph cannot); it stays
-    registered so that logs written before replay."""
+    registered so that logs written before replay.
+
+    Parameters
+    ----------
+    i : dataclass
+        The stage's input (its fields are the stage's arguments).
+
+    Returns
+    -------
+    Target
+        The vertex.
+    """
     return closest_reachable_target(i.problem, i.target)
 
 
 def order_tour_stage(i: TourInput) -> TourChoice:
-    """A tour's order before every leg, from what the UAV knows, within the energy left."""
+    """A tour's order before every leg, from what the UAV knows, within the energy left.
+
+    Parameters
+    ----------
+    i : dataclass
+        The stage's input (its fields are the stage's arguments).
+
+    Returns
+    -------
+    TourChoice
+        The next destination and those the energy cannot take.
+    """
     return order_tour(i)
 
 
 def plan_exact_stage(i: PlanningProblem) -> ExactResult:
     """Where the paper's graph finds no path (a passage barely wider than 2 rho): the exact
-    method (``planning.exact``), complete, flown as its circumscribed polyline; untimed."""
+    method (``planning.exact``), complete, flown as its circumscribed polyline; untimed.
+
+    Parameters
+    ----------
+    i : PlanningProblem
+        The leg's planning problem.
+
+    Returns
+    -------
+    ExactResult
+        The path, its arcs and its polyline.
+    """
     return plan_exact(i, timed=False)
 
 
 def plan_stage(i: PlanningProblem) -> PlanResult:
     """Paper step 5: the interest-point planner, A* (same path as Dijkstra, fewer expansions),
-    untimed: the recorder times every stage, no stage reads a clock."""
+    untimed: the recorder times every stage, no stage reads a clock.
+
+    Parameters
+    ----------
+    i : PlanningProblem
+        The leg's planning problem.
+
+    Returns
+    -------
+    PlanResult
+        The path.
+    """
     return plan(i, "astar", timed=False)
 
 
@@ -173,7 +310,18 @@ class FlyInput(Codec):
 def fly_stage(i: FlyInput) -> FlightReport:
     """Paper step 6: fly the path; the UAV's real position at the end is the next pose. With
     ``turn_error_m``, V slows before each vertex to the corner speed that keeps the tracking
-    error within it (``mission.turn_speed``: assumption 2 at sharp turns)."""
+    error within it (``mission.turn_speed``: assumption 2 at sharp turns).
+
+    Parameters
+    ----------
+    i : dataclass
+        The stage's input (its fields are the stage's arguments).
+
+    Returns
+    -------
+    FlightReport
+        The track, the end position and the tracking error.
+    """
     flight = i.flight
     if i.turn_error_m is not None and len(flight.path) > 2:
         profile = plan_turn_speeds(flight.path, flight.speed, i.turn_error_m, vehicle=flight.vehicle,
@@ -201,17 +349,56 @@ class StageName(TextEnum):
 
 
 def photo_seconds(_i: CaptureInput, out: Photos) -> float:
-    """Simulated time of a capture (s): ``PHOTO_S`` per photo, turning on the spot."""
+    """Simulated time of a capture (s): ``PHOTO_S`` per photo, turning on the spot.
+
+    Parameters
+    ----------
+    _i : CaptureInput
+        The capture's input (not used).
+    out : Photos
+        The photos taken.
+
+    Returns
+    -------
+    float
+        The time (s).
+    """
     return PHOTO_S * len(out.photos)
 
 
 def flight_seconds(i: FlyInput, out: FlightReport) -> float:
-    """Simulated time of a leg (s): until V stops, then hovering at its end."""
+    """Simulated time of a leg (s): until V stops, then hovering at its end.
+
+    Parameters
+    ----------
+    i : FlyInput
+        The leg's input (its hover time).
+    out : FlightReport
+        The flight.
+
+    Returns
+    -------
+    float
+        The time (s).
+    """
     return out.flight_time_s + i.flight.settle_s
 
 
 def no_time(_input, _output) -> float:
-    """Planning, mapping and choosing take no simulated time."""
+    """Planning, mapping and choosing take no simulated time.
+
+    Parameters
+    ----------
+    _input : object
+        The stage's input (not used).
+    _output : object
+        The stage's output (not used).
+
+    Returns
+    -------
+    float
+        0.
+    """
     return 0.0
 
 

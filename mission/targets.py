@@ -45,7 +45,24 @@ class NoReachableRegion(ValueError):
 
 def reachable_region(known: KnownMap, position, rho: float, margin_m: float = 0.0) -> shapely.Geometry:
     """The piece of the free space shrunk by ``rho * MARGIN + margin_m`` (m) that holds (or is
-    nearest to) the UAV."""
+    nearest to) the UAV.
+
+    Parameters
+    ----------
+    known : KnownMap
+        What is known.
+    position : tuple of float
+        The UAV's position (x, y), m.
+    rho : float
+        The safety distance rho (m).
+    margin_m : float
+        Kept beyond rho (m).
+
+    Returns
+    -------
+    shapely.Geometry
+        The piece (empty when nothing is free).
+    """
     shrunk = known.free.buffer(-(rho * MARGIN + margin_m), quad_segs=16)
     pieces = [p for p in getattr(shrunk, "geoms", [shrunk]) if not p.is_empty]
     if not pieces:
@@ -55,7 +72,22 @@ def reachable_region(known: KnownMap, position, rho: float, margin_m: float = 0.
 
 
 def target_of(point, kind: TargetKind, target) -> Target:
-    """A Target at ``point`` with its distance to the real ``target``."""
+    """A Target at ``point`` with its distance to the real ``target``.
+
+    Parameters
+    ----------
+    point : tuple of float
+        The temporary target (m).
+    kind : TargetKind
+        Why it was chosen.
+    target : tuple of float
+        The target point (x, y), m.
+
+    Returns
+    -------
+    Target
+        The temporary target.
+    """
     x, y = float(point[0]), float(point[1])
     return Target((x, y), kind, float(shapely.Point(x, y).distance(shapely.Point(target))))
 
@@ -77,7 +109,22 @@ class Escape(Codec):
 
 def escape_point(known: KnownMap, position, rho: float) -> Escape:
     """The reachable region's point nearest to a UAV that stands a little inside rho (a leg
-    ended off its target by tracking error and GNSS noise): the shortest safe way out."""
+    ended off its target by tracking error and GNSS noise): the shortest safe way out.
+
+    Parameters
+    ----------
+    known : KnownMap
+        What is known.
+    position : tuple of float
+        The UAV's position (x, y), m.
+    rho : float
+        The safety distance rho (m).
+
+    Returns
+    -------
+    Escape
+        The point (m) and its distance.
+    """
     region = reachable_region(known, position, rho)
     here = shapely.Point(position)
     if region.covers(here):

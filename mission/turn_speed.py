@@ -20,7 +20,18 @@ from mission.virtual_point import SpeedProfile, constant_speed, sample
 
 
 def turning_angles(path) -> np.ndarray:
-    """Deflection (rad, 0 = straight on, pi = reversal) at each interior vertex."""
+    """Deflection (rad, 0 = straight on, pi = reversal) at each interior vertex.
+
+    Parameters
+    ----------
+    path : sequence of (x, y)
+        The path (m).
+
+    Returns
+    -------
+    ndarray, shape (K - 2,)
+        The deflections (rad).
+    """
     p = np.asarray(path, dtype=float)
     if len(p) < 3:
         return np.zeros(0)
@@ -36,6 +47,28 @@ def corner_error(c: float, theta: float, speed: float, accel: float, vehicle: Mu
 
     The UAV arrives in steady flight at ``speed``; V slows to ``c`` at ``accel`` before the
     vertex and speeds up again after it, exactly as the profile will fly it.
+
+    Parameters
+    ----------
+    c : float
+        The corner speed (m/s).
+    theta : float
+        The turn (rad).
+    speed : float
+        Cruise speed (m/s).
+    accel : float
+        V's deceleration and acceleration (m/s^2).
+    vehicle : Multirotor
+        The vehicle's limits.
+    controller : Controller
+        The position controller's gains.
+    dt : float
+        The simulation step (s).
+
+    Returns
+    -------
+    float
+        The error (m).
     """
     ramp = (speed**2 - c**2) / (2.0 * accel)
     settle = 4.0 + 3.0 * speed / vehicle.max_accel + 4.0 / controller.kp
@@ -51,7 +84,28 @@ def corner_error(c: float, theta: float, speed: float, accel: float, vehicle: Mu
 
 def corner_speed(theta: float, speed: float, e_max: float, accel: float, vehicle: Multirotor,
                  controller: Controller) -> float:
-    """The largest c in [0, speed] with ``corner_error(c, ...) <= e_max`` (bisection to 1 cm/s)."""
+    """The largest c in [0, speed] with ``corner_error(c, ...) <= e_max`` (bisection to 1 cm/s).
+
+    Parameters
+    ----------
+    theta : float
+        The turn (rad).
+    speed : float
+        Cruise speed (m/s).
+    e_max : float
+        The error budget (m).
+    accel : float
+        V's deceleration and acceleration (m/s^2).
+    vehicle : Multirotor
+        The vehicle's limits.
+    controller : Controller
+        The position controller's gains.
+
+    Returns
+    -------
+    float
+        The corner speed (m/s).
+    """
     def ok(c):
         return corner_error(c, theta, speed, accel, vehicle, controller) <= e_max
 
@@ -96,6 +150,18 @@ def plan_turn_speeds(
         Error budget (m), below rho.
     accel : float
         V's deceleration into and acceleration out of a vertex (m/s^2).
+    vehicle : Multirotor, optional
+        The vehicle's limits (default ``Multirotor()``).
+    controller : Controller, optional
+        The position controller's gains (default ``Controller()``).
+    dt : float
+        The step of the corner simulations (s).
+
+    Returns
+    -------
+    TurnPlan
+        The profile, and per interior vertex the turn, corner speed and where slowing
+        starts.
 
     Raises
     ------

@@ -30,6 +30,20 @@ class SpeedProfile:
     vertex_speeds: tuple[float, ...]
 
     def speed_at(self, s: np.ndarray, vertex_s: np.ndarray) -> np.ndarray:
+        """V's speed (m/s) at arc lengths ``s``.
+
+        Parameters
+        ----------
+        s : ndarray
+            Arc lengths along the path (m).
+        vertex_s : ndarray
+            Each vertex's arc length (m).
+
+        Returns
+        -------
+        ndarray
+            The speeds (m/s), shaped as ``s``.
+        """
         c = np.asarray(self.vertex_speeds, dtype=float)
         s = np.asarray(s, dtype=float)[..., None]
         reach = np.sqrt(c**2 + 2.0 * self.accel * np.abs(s - vertex_s))
@@ -37,13 +51,39 @@ class SpeedProfile:
 
 
 def constant_speed(path, speed: float, accel: float) -> SpeedProfile:
-    """The paper's V(t): cruise at ``speed`` through every vertex, at rest only at A and B."""
+    """The paper's V(t): cruise at ``speed`` through every vertex, at rest only at A and B.
+
+    Parameters
+    ----------
+    path : sequence of (x, y)
+        The path (m).
+    speed : float
+        Cruise speed (m/s).
+    accel : float
+        V's acceleration from and deceleration to rest (m/s^2).
+
+    Returns
+    -------
+    SpeedProfile
+        The profile.
+    """
     n = len(path)
     return SpeedProfile(speed, accel, tuple([0.0] + [speed] * (n - 2) + [0.0]) if n > 1 else (0.0,))
 
 
 def arc_lengths(path) -> np.ndarray:
-    """Arc length (m) of each vertex from the start."""
+    """Arc length (m) of each vertex from the start.
+
+    Parameters
+    ----------
+    path : sequence of (x, y)
+        The path (m).
+
+    Returns
+    -------
+    ndarray, shape (K,)
+        0 at the start.
+    """
     p = np.asarray(path, dtype=float)
     return np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(p, axis=0).T))])
 
@@ -76,6 +116,24 @@ def sample(path, profile: SpeedProfile, dt: float) -> tuple[np.ndarray, np.ndarr
     """V(t) at t = 0, dt, 2 dt ... until it rests at B: (t (K,), position (K, 2), velocity (K, 2)).
 
     The arc length advances by the trapezoid rule on v(s); the last sample is exactly B.
+
+    Parameters
+    ----------
+    path : sequence of (x, y)
+        The path (m).
+    profile : SpeedProfile
+        V's speed along it.
+    dt : float
+        The time step (s).
+
+    Returns
+    -------
+    t : ndarray, shape (K,)
+        Times (s).
+    position : ndarray, shape (K, 2)
+        V (m).
+    velocity : ndarray, shape (K, 2)
+        V's velocity (m/s).
     """
     p = np.asarray(path, dtype=float)
     vertex_s = arc_lengths(p)
