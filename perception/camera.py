@@ -25,7 +25,18 @@ class Camera:
 
     @classmethod
     def of_settings(cls, settings) -> "Camera":
-        """From a scenario's ``CameraSettings`` (degrees in the file, radians here)."""
+        """From a scenario's ``CameraSettings`` (degrees in the file, radians here).
+
+        Parameters
+        ----------
+        settings : CameraSettings
+            The scenario's camera block.
+
+        Returns
+        -------
+        Camera
+            The camera.
+        """
         return cls(settings.width, settings.height, math.radians(settings.hfov_deg), math.radians(settings.pitch_deg))
 
     @property
@@ -45,6 +56,18 @@ class Camera:
         """Unit world directions through pixel centres: all (H, W, 3), or at given (u, v) arrays.
 
         ``u`` and ``v`` may be fractional: 0.0 is a pixel's left / top edge.
+
+        Parameters
+        ----------
+        yaw : float
+            The camera's heading (rad, counter-clockwise from east).
+        u, v : ndarray, optional
+            Pixel coordinates (fractional); None: every pixel centre.
+
+        Returns
+        -------
+        ndarray, shape (H, W, 3) or (K, 3)
+            Unit directions (world frame, z up).
         """
         if u is None:
             v, u = np.mgrid[0 : self.height, 0 : self.width] + 0.5
@@ -56,7 +79,22 @@ class Camera:
         return dirs / np.linalg.norm(dirs, axis=-1, keepdims=True)
 
     def project(self, points: np.ndarray, position, yaw: float) -> tuple[np.ndarray, np.ndarray]:
-        """World points (K, 3) -> pixel coordinates (u, v) (K,) each; NaN behind the camera."""
+        """World points (K, 3) -> pixel coordinates (u, v) (K,) each; NaN behind the camera.
+
+        Parameters
+        ----------
+        points : ndarray, shape (K, 3)
+            World points (m).
+        position : tuple of float
+            The camera (x, y, z), m.
+        yaw : float
+            The camera's heading (rad, counter-clockwise from east).
+
+        Returns
+        -------
+        u, v : ndarray, shape (K,)
+            Pixel coordinates (NaN behind the camera).
+        """
         f, r, d = self._basis(yaw)
         rel = np.asarray(points, dtype=float) - np.asarray(position, dtype=float)
         z = rel @ f
@@ -66,12 +104,31 @@ class Camera:
         return u, v
 
     def horizon_row(self) -> float:
-        """Image row (fractional) of the horizon: rays above it never meet the ground."""
+        """Image row (fractional) of the horizon: rays above it never meet the ground.
+
+        Returns
+        -------
+        float
+            The row.
+        """
         return self.height / 2.0 - self.focal * math.tan(self.pitch)
 
 
 def ground_point(position, directions: np.ndarray) -> np.ndarray:
-    """Where rays from ``position`` (x, y, z > 0) meet the ground z = 0: (..., 2), NaN if never."""
+    """Where rays from ``position`` (x, y, z > 0) meet the ground z = 0: (..., 2), NaN if never.
+
+    Parameters
+    ----------
+    position : tuple of float
+        The camera (x, y, z), m.
+    directions : ndarray, shape (..., 3)
+        Unit ray directions.
+
+    Returns
+    -------
+    ndarray, shape (..., 2)
+        Ground points (m), NaN for rays that never meet it.
+    """
     p = np.asarray(position, dtype=float)
     dz = directions[..., 2]
     with np.errstate(divide="ignore", invalid="ignore"):

@@ -49,7 +49,26 @@ from perception.segment import facade_mask, ground_mask, roof_or_sky_mask
 
 
 def column_evidence(rgb: np.ndarray, position, yaw: float, camera: Camera, settings) -> np.ndarray:
-    """Evidence points (K, 3) of one photo: x, y (m, world) and uncertainty radius u (m)."""
+    """Evidence points (K, 3) of one photo: x, y (m, world) and uncertainty radius u (m).
+
+    Parameters
+    ----------
+    rgb : ndarray, shape (H, W, 3)
+        An RGB photo, uint8.
+    position : tuple of float
+        The camera (x, y, z), m.
+    yaw : float
+        The camera's heading (rad, counter-clockwise from east).
+    camera : Camera
+        The camera's intrinsics and mounting.
+    settings : ExtractionSettings
+        The extractor's margins and limits.
+
+    Returns
+    -------
+    ndarray, shape (K, 3)
+        The evidence rows.
+    """
     h, w = rgb.shape[:2]
     ground = ground_mask(rgb, blur_px=settings.blur_px, erode_px=settings.erode_px)
     horizon = camera.horizon_row()
@@ -105,6 +124,24 @@ def one_colour(rgb: np.ndarray, top: int, v_f: np.ndarray, cols: np.ndarray, set
     (the sun scales all three channels), so the test is on chromaticity, rgb / (r + g + b):
     every pixel within ``CHROMA_TOLERANCE`` (plus 4 sigma of pixel noise) of the mean of the
     run's three lowest rows.
+
+    Parameters
+    ----------
+    rgb : ndarray, shape (H, W, 3)
+        An RGB photo, uint8.
+    top : int
+        The first row looked at.
+    v_f : ndarray of int
+        Per column, the last facade row.
+    cols : ndarray of int
+        The columns.
+    settings : ExtractionSettings
+        The extractor's margins and limits.
+
+    Returns
+    -------
+    ndarray of bool
+        Per column in ``cols``.
     """
     if len(cols) == 0:
         return np.zeros(0, bool)
@@ -132,6 +169,24 @@ def continuous(cols: np.ndarray, v_g: np.ndarray, v_f: np.ndarray, ok: np.ndarra
     the ground below the facade can lie beside the wall instead of in front of it (seen: the
     facade 20 m away, the ground under it 31 m). Away from edges the ground-to-facade rows of
     neighbouring columns differ by a pixel or two; at an edge they jump.
+
+    Parameters
+    ----------
+    cols : ndarray of int
+        The candidate columns.
+    v_g : ndarray
+        Per image column, the topmost ground row.
+    v_f : ndarray
+        Per image column, the lowest facade row above it.
+    ok : ndarray of bool
+        Per image column, whether it shows a wall foot at all.
+    width : int
+        The image's width (columns).
+
+    Returns
+    -------
+    ndarray of bool
+        Per candidate column.
     """
     gg = np.full(width, -10_000)
     ff = np.full(width, -10_000)
@@ -148,7 +203,24 @@ def continuous(cols: np.ndarray, v_g: np.ndarray, v_f: np.ndarray, ok: np.ndarra
 def capture_evidence(photos, camera: Camera, settings, horizon: float) -> np.ndarray:
     """Evidence (K, 3) of a whole capture within the horizon, thinned to one point per 0.5 m
     square (the least uncertain). Points of any uncertainty are kept: the proof uses those
-    with u < rho (``mission.no_path``)."""
+    with u < rho (``mission.no_path``).
+
+    Parameters
+    ----------
+    photos : list of Photo
+        The photos of one capture (pixels, position and yaw each).
+    camera : Camera
+        The camera's intrinsics and mounting.
+    settings : ExtractionSettings
+        The extractor's margins and limits.
+    horizon : float
+        The distance (m) within which perception certifies anything.
+
+    Returns
+    -------
+    ndarray, shape (K, 3)
+        The evidence rows, thinned.
+    """
     parts = [column_evidence(p.rgb, p.position, p.yaw, camera, settings) for p in photos]
     ev = np.vstack(parts) if parts else np.zeros((0, 3))
     if len(ev) == 0:

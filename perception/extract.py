@@ -70,7 +70,18 @@ class ExtractionSettings:
 
     @classmethod
     def for_noise(cls, noise) -> "ExtractionSettings":
-        """The pose and pixel uncertainty of a scenario's ``NoiseSettings``; the rest as default."""
+        """The pose and pixel uncertainty of a scenario's ``NoiseSettings``; the rest as default.
+
+        Parameters
+        ----------
+        noise : NoiseSettings
+            The scenario's noise block (GNSS, heading, pixel sigma).
+
+        Returns
+        -------
+        ExtractionSettings
+            The settings.
+        """
         return cls(gnss_sigma_m=noise.gnss_sigma_m, heading_sigma_deg=noise.heading_sigma_deg,
                    pixel_sigma=noise.pixel_sigma)
 
@@ -95,18 +106,43 @@ class Extraction(Codec):
             object.__setattr__(self, "free", star)
 
     def free_share(self) -> float:
-        """Share of the horizon disk certified free."""
+        """Share of the horizon disk certified free.
+
+        Returns
+        -------
+        float
+            The share, 0-1.
+        """
         disk = shapely.Point(self.center).buffer(self.horizon_m, quad_segs=64)
         return float(self.free.intersection(disk).area / disk.area)
 
     def json_extras(self) -> dict:
-        """Derived values its JSON carries for a reader: ``free_share``."""
+        """Derived values its JSON carries for a reader: ``free_share``.
+
+        Returns
+        -------
+        dict
+            ``{"free_share": ...}``.
+        """
         return {"free_share": self.free_share()}
 
 
 def fine_bin_deg(camera: Camera, settings: ExtractionSettings) -> float:
     """The fine direction bin (deg): as set, or 1.5 pixels of azimuth at the image centre (the
-    widest pixel: every bin holds a column), rounded to a whole number of bins in 360 degrees."""
+    widest pixel: every bin holds a column), rounded to a whole number of bins in 360 degrees.
+
+    Parameters
+    ----------
+    camera : Camera
+        The camera's intrinsics and mounting.
+    settings : ExtractionSettings
+        The extractor's margins and limits.
+
+    Returns
+    -------
+    float
+        The bin's width (deg).
+    """
     fine = settings.fine_deg or 1.5 * math.degrees(math.atan(1.0 / camera.focal))
     return 360.0 / math.ceil(360.0 / fine)
 
@@ -116,6 +152,22 @@ def certified_ranges(photos: list[Photo], camera: Camera, horizon: float, settin
 
     A spoke follows its pixel's centre ray (the one the pixel's colour certifies) and ends
     where the pixel's near (lower) edge meets the ground: quantisation only shortens it.
+
+    Parameters
+    ----------
+    photos : list of Photo
+        The photos of one capture (pixels, position and yaw each).
+    camera : Camera
+        The camera's intrinsics and mounting.
+    horizon : float
+        The distance (m) within which perception certifies anything.
+    settings : ExtractionSettings
+        The extractor's margins and limits.
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        The range per bin (m; 0 where no photo certifies anything).
     """
     fine_deg = fine_bin_deg(camera, settings)
     n_fine = int(round(360.0 / fine_deg))
@@ -146,14 +198,40 @@ def certified_ranges(photos: list[Photo], camera: Camera, horizon: float, settin
 
 def between_rays(ranges: np.ndarray, fine_deg: float) -> np.ndarray:
     """Step 1: per bin, the shortest of its and its neighbours' ranges, less the depth a corner
-    of ``MIN_CORNER_DEG`` can poke between two spokes up to two bins apart (m)."""
+    of ``MIN_CORNER_DEG`` can poke between two spokes up to two bins apart (m).
+
+    Parameters
+    ----------
+    ranges : ndarray, shape (N,)
+        Range per fine bin (m).
+    fine_deg : float
+        The bins' width (deg).
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        The ranges (m).
+    """
     r = np.minimum(ranges, np.minimum(np.roll(ranges, 1), np.roll(ranges, -1)))
     gap = r * 2 * math.radians(fine_deg)
     return np.maximum(0.0, r - gap / (2 * math.tan(math.radians(MIN_CORNER_DEG) / 2)))
 
 
 def heading_window(ranges: np.ndarray, half_bins: int) -> np.ndarray:
-    """Step 2: the circular sliding minimum over ``half_bins`` bins each side."""
+    """Step 2: the circular sliding minimum over ``half_bins`` bins each side.
+
+    Parameters
+    ----------
+    ranges : ndarray, shape (N,)
+        Range per fine bin (m).
+    half_bins : int
+        The heading uncertainty in bins.
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        The ranges (m).
+    """
     out = ranges.copy()
     for k in range(1, half_bins + 1):
         out = np.minimum(out, np.minimum(np.roll(ranges, k), np.roll(ranges, -k)))
@@ -169,6 +247,22 @@ def merge_sectors(ranges: np.ndarray, max_sectors: int, bin_deg: float) -> tuple
     loses least of the polygon's area (a sector is the triangle under its chord).
 
     Returns the first bin of every sector (ascending) and the sectors' ranges (m).
+
+    Parameters
+    ----------
+    ranges : ndarray, shape (N,)
+        Range per fine bin (m).
+    max_sectors : int
+        The most sectors kept.
+    bin_deg : float
+        The bins' width (deg).
+
+    Returns
+    -------
+    starts_deg : ndarray
+        Each sector's first direction (deg from east).
+    sector_ranges : ndarray
+        Each sector's range (m).
     """
     alive, low = _merge(np.asarray(ranges, dtype=float), max(1, int(max_sectors)), math.radians(bin_deg),
                         max(1, int(MAX_SECTOR_DEG // bin_deg)))
@@ -220,7 +314,24 @@ def _merge(ranges, max_sectors, width, widest):
 
 def sector_rectangle(center, r_near: float, r_far: float, a0: float, a1: float, grow: float = 0.0) -> Rectangle:
     """OpenCV's minimum-area rectangle around the annular sector [r_near, r_far] x [a0, a1] (rad),
-    grown by ``grow`` (m) on every side."""
+    grown by ``grow`` (m) on every side.
+
+    Parameters
+    ----------
+    center : tuple of float
+        The view's centre (x, y), m.
+    r_near, r_far : float
+        The sector's radial extent (m).
+    a0, a1 : float
+        Its directions (rad).
+    grow : float
+        Grown by this on every side (m).
+
+    Returns
+    -------
+    Rectangle
+        The rectangle.
+    """
     angles = np.linspace(a0, a1, 9)
     pts = np.vstack([np.column_stack([r * np.cos(angles), r * np.sin(angles)]) for r in (r_near, r_far)])
     pts = pts / np.cos((a1 - a0) / 16)  # the far arc bulges between samples: cover it
@@ -231,7 +342,22 @@ def sector_rectangle(center, r_near: float, r_far: float, a0: float, a1: float, 
 
 
 def fixed_sector_ranges(starts_deg: np.ndarray, ranges: np.ndarray, sector_deg: float) -> np.ndarray:
-    """Per fixed sector of ``sector_deg``, the shortest range the merged sectors' chords reach in it."""
+    """Per fixed sector of ``sector_deg``, the shortest range the merged sectors' chords reach in it.
+
+    Parameters
+    ----------
+    starts_deg : ndarray
+        The merged sectors' first directions (deg).
+    ranges : ndarray
+        Their ranges (m).
+    sector_deg : float
+        The fixed sectors' width (deg).
+
+    Returns
+    -------
+    ndarray
+        One range per fixed sector (m).
+    """
     ends = np.append(starts_deg[1:], starts_deg[0] + 360.0)
     chord = ranges * np.cos(np.radians(ends - starts_deg) / 2)
     n = int(round(360.0 / sector_deg))
@@ -246,7 +372,30 @@ def fixed_sector_ranges(starts_deg: np.ndarray, ranges: np.ndarray, sector_deg: 
 def extract(photos: list[Photo], camera: Camera, horizon: float,
             settings: ExtractionSettings = ExtractionSettings()) -> Extraction:
     """The certified free region, rectangles and evidence inside the horizon from one capture
-    (all photos from one place)."""
+    (all photos from one place).
+
+    Parameters
+    ----------
+    photos : list of Photo
+        The photos of one capture (pixels, position and yaw each).
+    camera : Camera
+        The camera's intrinsics and mounting.
+    horizon : float
+        The distance (m) within which perception certifies anything.
+    settings : ExtractionSettings
+        The extractor's margins and limits.
+
+    Returns
+    -------
+    Extraction
+        The free region, the rectangles and the evidence.
+
+    Raises
+    ------
+    InputError
+        No photos, a horizon that is not finite and > 0, or a photo that is not a camera
+        image (named).
+    """
     if not photos:
         raise InputError("no photos to extract from", None, "photos")
     if not (math.isfinite(horizon) and horizon > 0):

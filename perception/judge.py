@@ -28,7 +28,24 @@ LOS_RAYS = 3600
 
 def line_of_sight_bound(footprints, center, horizon_m: float, rays: int = LOS_RAYS) -> shapely.Polygon:
     """The region of the horizon disk (m) visible from ``center`` over 2-D ``footprints``
-    (shapely polygons), every footprint an occluder and never itself visible."""
+    (shapely polygons), every footprint an occluder and never itself visible.
+
+    Parameters
+    ----------
+    footprints : sequence of shapely.Polygon
+        Every building's footprint, tall or low (m).
+    center : tuple of float
+        The view's centre (x, y), m.
+    horizon_m : float
+        The disk's radius (m).
+    rays : int
+        Rays cast over the full turn.
+
+    Returns
+    -------
+    shapely.Polygon
+        The visible region (m).
+    """
     cx, cy = float(center[0]), float(center[1])
     angles = np.arange(rays) * (2 * math.pi / rays)
     ends = np.column_stack([cx + horizon_m * np.cos(angles), cy + horizon_m * np.sin(angles)])
@@ -47,7 +64,22 @@ def line_of_sight_bound(footprints, center, horizon_m: float, rays: int = LOS_RA
 
 
 def coverage(free: shapely.Geometry, visible: shapely.Geometry, disk: shapely.Geometry) -> dict:
-    """``visible_share`` (bound / disk) and ``certified_over_visible`` (certified / bound)."""
+    """``visible_share`` (bound / disk) and ``certified_over_visible`` (certified / bound).
+
+    Parameters
+    ----------
+    free : shapely.Geometry
+        The certified free region (m).
+    visible : shapely.Geometry
+        The line-of-sight bound (m).
+    disk : shapely.Geometry
+        The horizon disk (m).
+
+    Returns
+    -------
+    dict
+        ``visible_share``, ``certified_over_visible``, ``certified_share``.
+    """
     certified = free.intersection(disk).area
     return {"visible_share": visible.area / disk.area,
             "certified_over_visible": certified / visible.area if visible.area > 0 else None,
@@ -57,7 +89,24 @@ def coverage(free: shapely.Geometry, visible: shapely.Geometry, disk: shapely.Ge
 def judge_poses(footprints, start, target, count: int = 3, clearance_m: float = 3.0) -> list[tuple[float, float]]:
     """Up to ``count`` poses to judge a scenario's perception at: the start, then points spread
     along the straight line to the target (a mission's first views), each at least
-    ``clearance_m`` from every footprint (a pose over a building sees nothing to compare)."""
+    ``clearance_m`` from every footprint (a pose over a building sees nothing to compare).
+
+    Parameters
+    ----------
+    footprints : sequence of shapely.Polygon
+        Every building's footprint (m).
+    start, target : tuple of float
+        The scenario's start and target (m).
+    count : int
+        The most poses.
+    clearance_m : float
+        The least distance from a footprint (m).
+
+    Returns
+    -------
+    list of tuple of float
+        The poses (m).
+    """
     blocking = shapely.union_all(list(footprints)) if len(footprints) else shapely.Polygon()
     s, t = np.asarray(start, dtype=float), np.asarray(target, dtype=float)
     out = []
@@ -73,7 +122,26 @@ def pose_uncertainty_bound(visible: shapely.Geometry, center, heading_rad: float
     """What any sound extractor could certify of ``visible`` when the view may be turned by up
     to ``heading_rad`` about ``center`` and shifted by up to ``gnss_m``: the intersection of
     its turns (sampled at ``steps`` angles, so slightly more than the exact bound) eroded by the
-    shift. Certified area over this is the extractor's own tightness, the pose's cost aside."""
+    shift. Certified area over this is the extractor's own tightness, the pose's cost aside.
+
+    Parameters
+    ----------
+    visible : shapely.Geometry
+        The line-of-sight bound (m).
+    center : tuple of float
+        The view's centre (x, y), m.
+    heading_rad : float
+        The heading uncertainty (rad, 3 sigma).
+    gnss_m : float
+        The position uncertainty (m, 3 sigma).
+    steps : int
+        Turns sampled.
+
+    Returns
+    -------
+    shapely.Geometry
+        The region (m).
+    """
     out = visible
     if heading_rad > 0:
         for a in np.linspace(-heading_rad, heading_rad, steps):

@@ -99,7 +99,21 @@ def _inside(px, py, xy, a, b):
 def wall_distance(ox, oy, oz, px, py, pz, ax, ay, bx, by, top, best):
     """Distance along the unit ray (ox, oy, oz) from (px, py, pz) to the wall from (ax, ay) to
     (bx, by), 0 to ``top`` m high, if it is hit nearer than ``best``; else infinity. Shared by
-    both renderers, so they agree to the bit."""
+    both renderers, so they agree to the bit.
+
+    Parameters
+    ----------
+    ox, oy, oz : float
+        The ray's unit direction.
+    px, py, pz : float
+        The ray's origin (m).
+    ax, ay, bx, by : float
+        The wall's ends on the ground (m).
+    top : float
+        The wall's height (m).
+    best : float
+        The nearest hit so far (m).
+    """
     ex, ey = bx - ax, by - ay
     den = ox * ey - oy * ex
     if abs(den) < 1e-12:
@@ -118,7 +132,36 @@ def wall_distance(ox, oy, oz, px, py, pz, ax, ay, bx, by, top, best):
 def surface_colour(kind, hit, t, ox, oy, oz, px, py, walls, facade_of, facades, roof, ground, sky_lo, sky_hi,
                    sun_x, sun_y):
     """The noiseless RGB of what a ray sees: sky (``kind`` -2), textured ground (-1), a roof
-    (``hit`` -1) or wall ``hit``'s facade, shaded by the sun. Shared by both renderers."""
+    (``hit`` -1) or wall ``hit``'s facade, shaded by the sun. Shared by both renderers.
+
+    Parameters
+    ----------
+    kind : int
+        What the ray hit: -2 sky, -1 ground, else the building's packed index.
+    hit : int
+        The wall hit, or -1 for a roof.
+    t : float
+        The distance along the ray (m).
+    ox, oy, oz : float
+        The ray's unit direction.
+    px, py : float
+        The ray's origin (m).
+    walls : ndarray, shape (M, 4)
+        The nearby buildings' walls, rows ``x1, y1, x2, y2`` (m) (``pack_buildings``).
+    facade_of : ndarray of int, shape (B,)
+        Each building's facade colour (row of ``facades``).
+    facades : ndarray, shape (F, 3)
+        Facade colours (RGB, 0-255).
+    roof, ground, sky_lo, sky_hi : ndarray, shape (3,)
+        Roof, ground and sky (at the horizon and high up) colours.
+    sun_x, sun_y : float
+        The sun's horizontal direction (unit vector): walls facing it are lighter.
+
+    Returns
+    -------
+    tuple of float
+        Red, green, blue (0-255, before noise).
+    """
     if kind == -2:
         mix = min(1.0, max(0.0, oz * 3.0))
         return (sky_lo[0] * (1 - mix) + sky_hi[0] * mix, sky_lo[1] * (1 - mix) + sky_hi[1] * mix,
@@ -219,7 +262,51 @@ def _render_one(yaw, pitch, focal, width, height, pos, walls, owner, heights, st
 def render_views(yaws, pitch, focal, width, height, pos, walls, owner, heights, starts, xy, facade_of, facades, roof,
                  ground, sky_lo, sky_hi, sun_x, sun_y, sigma, seeds):
     """Photos from one position at several yaws: rgb (P, H, W, 3) uint8, depth (P, H, W) m
-    along the ray, label (P, H, W): -2 sky, -1 ground, else the packed building index."""
+    along the ray, label (P, H, W): -2 sky, -1 ground, else the packed building index.
+
+    Parameters
+    ----------
+    yaws : ndarray, shape (P,)
+        The headings (rad).
+    pitch : float
+        The camera's pitch (rad, down positive).
+    focal : float
+        Focal length (pixels).
+    width, height : int
+        The image size (pixels).
+    pos : ndarray, shape (3,)
+        The camera (x, y, z), m.
+    walls : ndarray, shape (M, 4)
+        The nearby buildings' walls, rows ``x1, y1, x2, y2`` (m) (``pack_buildings``).
+    owner : ndarray of int, shape (M,)
+        Each wall's building (packed index).
+    heights : ndarray, shape (B,)
+        Each building's height (m).
+    starts, xy : ndarray
+        The footprints in CSR form: building ``k``'s corners are ``xy[starts[k]:starts[k +
+        1]]`` (m).
+    facade_of : ndarray of int, shape (B,)
+        Each building's facade colour (row of ``facades``).
+    facades : ndarray, shape (F, 3)
+        Facade colours (RGB, 0-255).
+    roof, ground, sky_lo, sky_hi : ndarray, shape (3,)
+        Roof, ground and sky (at the horizon and high up) colours.
+    sun_x, sun_y : float
+        The sun's horizontal direction (unit vector): walls facing it are lighter.
+    sigma : float
+        Pixel noise (grey levels, RMS).
+    seeds : ndarray of int, shape (P,)
+        Each photo's noise seed.
+
+    Returns
+    -------
+    rgb : ndarray, shape (P, H, W, 3)
+        The photos (uint8).
+    depth : ndarray, shape (P, H, W)
+        Distance along each pixel's ray (m).
+    label : ndarray of int, shape (P, H, W)
+        What each pixel shows.
+    """
     p = yaws.shape[0]
     rgb = np.empty((p, height, width, 3), np.uint8)
     depth = np.empty((p, height, width))

@@ -29,7 +29,27 @@ MIN_VALUE = 50
 
 
 def check_image(rgb, name: str = "image", shape: tuple[int, int] | None = None) -> np.ndarray:
-    """An (H, W, 3) uint8 image, not empty, not blank; else an InputError naming it."""
+    """An (H, W, 3) uint8 image, not empty, not blank; else an InputError naming it.
+
+    Parameters
+    ----------
+    rgb : object
+        The image to check.
+    name : str
+        Its name in the message.
+    shape : tuple of int, optional
+        The (H, W) it must have.
+
+    Returns
+    -------
+    ndarray, shape (H, W, 3)
+        The image.
+
+    Raises
+    ------
+    InputError
+        Not an (H, W, 3) uint8 array, empty, blank, or of another shape.
+    """
     a = np.asarray(rgb)
     if a.ndim != 3 or a.shape[2] != 3 or a.size == 0:
         raise InputError(f"expected an (H, W, 3) RGB image, got shape {a.shape}", None, name)
@@ -45,7 +65,24 @@ def check_image(rgb, name: str = "image", shape: tuple[int, int] | None = None) 
 
 def ground_mask(rgb: np.ndarray, *, blur_px: int = 0, erode_px: int = 1, erode_rows_px: int = 0) -> np.ndarray:
     """Boolean (H, W): pixels certainly showing the ground, eroded by ``erode_px`` columns
-    and ``erode_rows_px`` rows each side (outside the frame counts as not ground)."""
+    and ``erode_rows_px`` rows each side (outside the frame counts as not ground).
+
+    Parameters
+    ----------
+    rgb : ndarray, shape (H, W, 3)
+        An RGB photo, uint8.
+    blur_px : int
+        Median blur before classifying (pixels; 0: none).
+    erode_px : int
+        Columns eroded each side.
+    erode_rows_px : int
+        Rows eroded each side.
+
+    Returns
+    -------
+    ndarray of bool, shape (H, W)
+        The mask.
+    """
     a = check_image(rgb)
     if blur_px > 1:
         a = cv2.GaussianBlur(a, (blur_px | 1, blur_px | 1), 0)
@@ -68,6 +105,16 @@ def roof_or_sky_mask(rgb: np.ndarray) -> np.ndarray:
 
     Used by ``perception.evidence``: a roof seen means a low building (the UAV sees it from
     above), the sky means nothing stands there; either withholds evidence of a wall.
+
+    Parameters
+    ----------
+    rgb : ndarray, shape (H, W, 3)
+        An RGB photo, uint8.
+
+    Returns
+    -------
+    ndarray of bool, shape (H, W)
+        The mask.
     """
     return _roof_or_sky(check_image(rgb), np.array(ROOF_RGB, np.int64), ROOF_DISTANCE ** 2)
 
@@ -86,7 +133,20 @@ def _roof_or_sky(rgb, roof, limit):
 
 def facade_mask(rgb: np.ndarray, roof_or_sky: np.ndarray | None = None) -> np.ndarray:
     """Boolean (H, W): pixels that certainly show a facade: not ground-like, not roof or sky
-    (``roof_or_sky``: that mask, if already at hand)."""
+    (``roof_or_sky``: that mask, if already at hand).
+
+    Parameters
+    ----------
+    rgb : ndarray, shape (H, W, 3)
+        An RGB photo, uint8.
+    roof_or_sky : ndarray of bool, optional
+        ``roof_or_sky_mask(rgb)``, when already computed.
+
+    Returns
+    -------
+    ndarray of bool, shape (H, W)
+        The mask.
+    """
     a = check_image(rgb)
     hsv = cv2.cvtColor(a, cv2.COLOR_RGB2HSV)
     ground_like = cv2.inRange(hsv, (GROUND_LIKE_HUE[0], 60, 30), (GROUND_LIKE_HUE[1], 255, 255)) > 0

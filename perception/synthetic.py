@@ -53,7 +53,24 @@ class Photo:
 
 
 def pack_buildings(world: World, center, max_range: float):
-    """Walls (M, 4), wall owner (M,), heights (B,), outline CSR (start, xy) of nearby buildings."""
+    """Walls (M, 4), wall owner (M,), heights (B,), outline CSR (start, xy) of nearby buildings.
+
+    Parameters
+    ----------
+    world : World
+        The town's ground truth: buildings (footprint, height), m.
+    center : tuple of float
+        The camera's ground position (m).
+    max_range : float
+        The camera's range (m): nothing farther is rendered.
+
+    Returns
+    -------
+    walls, owner, heights, starts, xy : ndarray
+        The packed buildings (see ``raster.render_views``).
+    index : ndarray of int
+        Each packed building's index in ``world.buildings``.
+    """
     walls, owner, heights, starts, xy, index = [], [], [], [0], [], []
     cx, cy = center
     for i, b in enumerate(world.buildings):
@@ -107,12 +124,44 @@ def _ray_cast_kernel(dirs, pos, walls, owner, heights, starts, xy, facade_of, fa
 
 def world_labels(label: np.ndarray, index: np.ndarray) -> np.ndarray:
     """Packed building numbers (``pack_buildings``) -> the world's building indices; sky and
-    ground (-2, -1) kept."""
+    ground (-2, -1) kept.
+
+    Parameters
+    ----------
+    label : ndarray of int
+        Labels with packed building numbers.
+    index : ndarray of int
+        ``pack_buildings``' index.
+
+    Returns
+    -------
+    ndarray of int
+        Labels with world building indices.
+    """
     return np.where(label >= 0, index[np.clip(label, 0, None)], label) if len(index) else label
 
 
 def ray_cast(world: World, position, yaw: float, camera: Camera, max_range: float = 200.0) -> Photo:
-    """The reference renderer, without noise: every pixel's ray against every face."""
+    """The reference renderer, without noise: every pixel's ray against every face.
+
+    Parameters
+    ----------
+    world : World
+        The town's ground truth: buildings (footprint, height), m.
+    position : tuple of float
+        The camera (x, y, z), m.
+    yaw : float
+        The camera's heading (rad, counter-clockwise from east).
+    camera : Camera
+        The camera's intrinsics and mounting.
+    max_range : float
+        The camera's range (m): nothing farther is rendered.
+
+    Returns
+    -------
+    Photo
+        The photo, with depth and labels.
+    """
     pos = np.asarray(position, dtype=float)
     walls, owner, heights, starts, xy, index = pack_buildings(world, pos[:2], max_range)
     facade_of = (index % len(FACADES)).astype(np.int64)
@@ -125,7 +174,30 @@ def ray_cast(world: World, position, yaw: float, camera: Camera, max_range: floa
 def render_all(world: World, position, yaws, camera: Camera, *, pixel_sigma: float = 4.0, seeds=None,
                max_range: float = 200.0) -> list[Photo]:
     """The photos the camera takes at ``position`` (x, y, z m) looking along each of ``yaws``
-    (rad); photo k's noise is seeded by ``seeds[k]`` (default k)."""
+    (rad); photo k's noise is seeded by ``seeds[k]`` (default k).
+
+    Parameters
+    ----------
+    world : World
+        The town's ground truth: buildings (footprint, height), m.
+    position : tuple of float
+        The camera (x, y, z), m.
+    yaws : sequence of float
+        The headings (rad).
+    camera : Camera
+        The camera's intrinsics and mounting.
+    pixel_sigma : float
+        Pixel noise (grey levels, RMS).
+    seeds : sequence of int, optional
+        Each photo's noise seed.
+    max_range : float
+        The camera's range (m): nothing farther is rendered.
+
+    Returns
+    -------
+    list of Photo
+        The photos, with depth and labels.
+    """
     pos = np.asarray(position, dtype=float)
     yaws = np.asarray(yaws, dtype=float).reshape(-1)
     seeds = np.arange(len(yaws), dtype=np.int64) if seeds is None else np.asarray(seeds, dtype=np.int64)
@@ -140,7 +212,30 @@ def render_all(world: World, position, yaws, camera: Camera, *, pixel_sigma: flo
 
 def render(world: World, position, yaw: float, camera: Camera, *, pixel_sigma: float = 4.0, seed: int = 0,
            max_range: float = 200.0) -> Photo:
-    """The photo the camera takes at ``position`` (x, y, z m) looking along ``yaw`` (rad)."""
+    """The photo the camera takes at ``position`` (x, y, z m) looking along ``yaw`` (rad).
+
+    Parameters
+    ----------
+    world : World
+        The town's ground truth: buildings (footprint, height), m.
+    position : tuple of float
+        The camera (x, y, z), m.
+    yaw : float
+        The camera's heading (rad, counter-clockwise from east).
+    camera : Camera
+        The camera's intrinsics and mounting.
+    pixel_sigma : float
+        Pixel noise (grey levels, RMS).
+    seed : int
+        The random seed (nothing else random is read).
+    max_range : float
+        The camera's range (m): nothing farther is rendered.
+
+    Returns
+    -------
+    Photo
+        The photo, with depth and labels.
+    """
     return render_all(world, position, [yaw], camera, pixel_sigma=pixel_sigma, seeds=[seed], max_range=max_range)[0]
 
 
@@ -148,6 +243,32 @@ def capture(world: World, xy, altitude: float, camera: Camera, photos: int = 8, 
             seed: int = 0, max_range: float = 200.0, first_yaw: float = 0.0) -> list[Photo]:
     """Rotate in place (paper step 2): ``photos`` images at equal yaw steps covering 360 degrees,
     the first along ``first_yaw`` (rad, CCW from east).
+
+    Parameters
+    ----------
+    world : World
+        The town's ground truth: buildings (footprint, height), m.
+    xy : tuple of float
+        The UAV's position (x, y), m.
+    altitude : float
+        Flight altitude (m above the ground).
+    camera : Camera
+        The camera's intrinsics and mounting.
+    photos : int
+        How many photos.
+    pixel_sigma : float
+        Pixel noise (grey levels, RMS).
+    seed : int
+        The random seed (nothing else random is read).
+    max_range : float
+        The camera's range (m): nothing farther is rendered.
+    first_yaw : float
+        The first photo's heading (rad).
+
+    Returns
+    -------
+    list of Photo
+        The photos.
 
     Raises
     ------
