@@ -42,8 +42,10 @@ class LocalFrame:
 
         Returns
         -------
-        x, y : ndarray
-            East and north of the frame's origin (m).
+        x : ndarray
+            East of the frame's origin (m).
+        y : ndarray
+            North of the frame's origin (m).
         """
         return self._forward.transform(lon, lat)
 
@@ -57,8 +59,10 @@ class LocalFrame:
 
         Returns
         -------
-        lon, lat : ndarray
-            WGS84 degrees.
+        lon : ndarray
+            WGS84 longitude (degrees).
+        lat : ndarray
+            WGS84 latitude (degrees).
         """
         return self._forward.transform(x, y, direction="INVERSE")
 

@@ -92,8 +92,10 @@ class Camera:
 
         Returns
         -------
-        u, v : ndarray, shape (K,)
-            Pixel coordinates (NaN behind the camera).
+        u : ndarray, shape (K,)
+            Pixel column coordinates (NaN behind the camera).
+        v : ndarray, shape (K,)
+            Pixel row coordinates (NaN behind the camera).
         """
         f, r, d = self._basis(yaw)
         rel = np.asarray(points, dtype=float) - np.asarray(position, dtype=float)

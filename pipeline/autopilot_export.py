@@ -29,7 +29,22 @@ def _items(path_lonlat, altitude: float):
 
 
 def qgc_plan(path_lonlat, altitude: float, speed: float) -> dict:
-    """A QGroundControl plan (``fileType`` "Plan", version 1) flying the path at ``altitude`` m."""
+    """A QGroundControl plan (``fileType`` "Plan", version 1) flying the path at ``altitude`` m.
+
+    Parameters
+    ----------
+    path_lonlat : sequence of (lon, lat)
+        The path (WGS84 degrees).
+    altitude : float
+        Flight altitude (m above home).
+    speed : float
+        Cruise speed (m/s).
+
+    Returns
+    -------
+    dict
+        The ``.plan`` JSON object.
+    """
     items = []
     for i, (command, lon, lat, alt) in enumerate(_items(path_lonlat, altitude), start=1):
         items.append({
@@ -51,7 +66,20 @@ def qgc_plan(path_lonlat, altitude: float, speed: float) -> dict:
 
 
 def qgc_wpl(path_lonlat, altitude: float) -> str:
-    """The "QGC WPL 110" text: home (index 0, current), takeoff, then one waypoint per vertex."""
+    """The "QGC WPL 110" text: home (index 0, current), takeoff, then one waypoint per vertex.
+
+    Parameters
+    ----------
+    path_lonlat : sequence of (lon, lat)
+        The path (WGS84 degrees).
+    altitude : float
+        Flight altitude (m above home).
+
+    Returns
+    -------
+    str
+        The file's text.
+    """
     lon0, lat0 = path_lonlat[0]
     rows = [(0, 1, MAV_FRAME_GLOBAL, MAV_CMD_NAV_WAYPOINT, lon0, lat0, 0.0)]
     rows += [(i, 0, MAV_FRAME_GLOBAL_RELATIVE_ALT, c, lon, lat, alt)
@@ -65,7 +93,24 @@ def qgc_wpl(path_lonlat, altitude: float) -> str:
 
 def path_geojson(path_xy, rho: float, frame: LocalFrame, places=()) -> dict:
     """The path as a LineString and the rho contour around it as a Polygon, in WGS84; each of
-    ``places`` ((properties, (x, y)): a tour's destinations) as a Point."""
+    ``places`` ((properties, (x, y)): a tour's destinations) as a Point.
+
+    Parameters
+    ----------
+    path_xy : sequence of (x, y)
+        The path (m, local frame).
+    rho : float
+        The safety distance rho (m).
+    frame : LocalFrame
+        The local frame (origin and projection).
+    places : sequence of (dict, (x, y))
+        Points to add, with their properties.
+
+    Returns
+    -------
+    dict
+        A GeoJSON FeatureCollection.
+    """
     def to_lonlat(coords):
         lon, lat = frame.to_lonlat(coords[:, 0], coords[:, 1])
         return shapely.get_coordinates(shapely.points(lon, lat))

@@ -59,7 +59,20 @@ def _row(job: tuple) -> dict:
 
 
 def run_families(polygon_sides: list[int], tiny: list[int]) -> list[dict]:
-    """Measure and print both families; the rows (for ``--json``)."""
+    """Measure and print both families; the rows (for ``--json``).
+
+    Parameters
+    ----------
+    polygon_sides : list of int
+        Side counts of the one-polygon family (circle, comb, star).
+    tiny : list of int
+        Obstacle counts of the many-small-squares family.
+
+    Returns
+    -------
+    list of dict
+        One row per world (times, lengths, peak memory).
+    """
     jobs = [("polygon", s, k) for s in POLYGON_SHAPES for k in polygon_sides] + [("tiny", "squares", n) for n in tiny]
     if not jobs:
         return []

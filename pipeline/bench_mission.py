@@ -23,6 +23,20 @@ SPEEDUP_TARGET = 50
 
 
 def run_mission_bench(json_out: str | None = None, runs: int = 3) -> int:
+    """``uavplan bench mission``: the default mission's simulated flight time over its wall time.
+
+    Parameters
+    ----------
+    json_out : str or Path, optional
+        Where to write the results as JSON (None: nowhere).
+    runs : int
+        Missions flown (the median is reported).
+
+    Returns
+    -------
+    int
+        Exit code: 0 when the speed-up meets ``SPEEDUP_TARGET``, else 1.
+    """
     raw = default_scenario()
     scenario = parse_scenario(raw)
     warm_up()

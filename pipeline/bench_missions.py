@@ -33,7 +33,18 @@ QUICK_CAMERA = {"width": 320, "height": 240}
 
 
 def way_exists(scenario) -> bool:
-    """Is there a rho-safe way from start to target among the true tall buildings? (GEOS)"""
+    """Is there a rho-safe way from start to target among the true tall buildings? (GEOS)
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The parsed scenario (world, start, targets, camera, noise, battery).
+
+    Returns
+    -------
+    bool
+        Whether start and target lie in one piece of the rho-free space.
+    """
     tall = [b.to_shapely() for b in scenario.world.buildings if b.height >= scenario.altitude]
     if not tall:
         return True
@@ -46,7 +57,18 @@ def way_exists(scenario) -> bool:
 
 
 def omniscient_length(scenario) -> float | None:
-    """The interest-point planner's length (m) on the true buildings, or None without a path."""
+    """The interest-point planner's length (m) on the true buildings, or None without a path.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The parsed scenario (world, start, targets, camera, noise, battery).
+
+    Returns
+    -------
+    float or None
+        The length (m).
+    """
     from planning.errors import PlanningError
     from planning.planner import plan
 
@@ -59,7 +81,18 @@ def omniscient_length(scenario) -> float | None:
 
 
 def one_mission(item: dict) -> dict:
-    """One (scenario, strategy) run: the row of the table (module level: picklable)."""
+    """One (scenario, strategy) run: the row of the table (module level: picklable).
+
+    Parameters
+    ----------
+    item : dict
+        ``name``, ``class``, ``scenario`` (raw) and ``strategy``.
+
+    Returns
+    -------
+    dict
+        Outcome, lengths, ratio to the optimum, contacts, time.
+    """
     from pipeline.mission_run import run_recorded
     from planning.planner import warm_up
 
@@ -80,7 +113,18 @@ def one_mission(item: dict) -> dict:
 
 
 def right(row: dict) -> bool:
-    """Reached where a way exists (and the battery allowed), no_path only where none exists."""
+    """Reached where a way exists (and the battery allowed), no_path only where none exists.
+
+    Parameters
+    ----------
+    row : dict
+        A row of ``one_mission``.
+
+    Returns
+    -------
+    bool
+        Whether the mission did what it should.
+    """
     if row["way_exists"]:
         return row["outcome"] == "reached" or (row["outcome"] == "energy" and row["optimum_m"] is not None
                                                and 2 * row["optimum_m"] * 80 > row["battery_j"])
@@ -88,7 +132,20 @@ def right(row: dict) -> bool:
 
 
 def scenarios(towns: int, quick: bool) -> list[tuple[str, str, dict]]:
-    """(name, class, raw scenario): the bundled files, then ``towns`` seeded random towns."""
+    """(name, class, raw scenario): the bundled files, then ``towns`` seeded random towns.
+
+    Parameters
+    ----------
+    towns : int
+        How many random towns after the bundled files.
+    quick : bool
+        Fewer scenarios.
+
+    Returns
+    -------
+    list of tuple
+        (name, class, raw scenario).
+    """
     from mapping.trap_scenarios import DENSITIES, random_town
 
     out = []
@@ -103,7 +160,15 @@ def scenarios(towns: int, quick: bool) -> list[tuple[str, str, dict]]:
 
 
 def plot(rows: list[dict], png: Path) -> None:
-    """The ratio flown / optimum by scenario class, one marker colour per strategy; misses on top."""
+    """The ratio flown / optimum by scenario class, one marker colour per strategy; misses on top.
+
+    Parameters
+    ----------
+    rows : list of dict
+        Rows of ``one_mission``.
+    png : Path
+        The PNG to write.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -134,6 +199,28 @@ def plot(rows: list[dict], png: Path) -> None:
 
 def run_missions_bench(strategies=None, towns: int = 10, workers: int = 1, scheduler: str | None = None,
                        out: str = "out/bench_missions", quick: bool = False) -> int:
+    """``uavplan bench missions``: every strategy on every scenario class, against the omniscient planner.
+
+    Parameters
+    ----------
+    strategies : list of str, optional
+        The strategies (default free-space and bug1).
+    towns : int
+        Random towns besides the bundled scenarios.
+    workers : int
+        Worker processes (1: in this process).
+    scheduler : str, optional
+        A Dask scheduler address (``tcp://host:8786``) to run on; None: local.
+    out : str
+        The folder for the JSON and the PNG.
+    quick : bool
+        Fewer and smaller runs (for CI and a first look).
+
+    Returns
+    -------
+    int
+        Exit code: 0 when every mission was right and none touched a building, else 1.
+    """
     strategies = strategies or [Strategy.FREE_SPACE.value, Strategy.BUG1.value]
     items = [{"name": n, "class": c, "scenario": raw, "strategy": st}
              for n, c, raw in scenarios(towns, quick) for st in strategies]

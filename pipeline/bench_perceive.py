@@ -40,7 +40,18 @@ MEDIAN_TARGET, WORST_TARGET = 0.85, 0.75
 
 def speed_rows(scenario) -> list[dict]:
     """Per pose: capture (median of ``REPEATS``), reference ray casting of the same photos,
-    extraction, segmentation (s)."""
+    extraction, segmentation (s).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The parsed scenario (world, start, targets, camera, noise, battery).
+
+    Returns
+    -------
+    list of dict
+        One row of timings (s) per pose.
+    """
     cam = Camera.of_settings(scenario.camera)
     settings = ExtractionSettings.for_noise(scenario.noise)
     for _ in range(2):  # compile, and let the threads and allocations settle, before timing
@@ -71,7 +82,18 @@ def speed_rows(scenario) -> list[dict]:
 
 
 def tightness_rows(files) -> list[dict]:
-    """Per bundled scenario and judging pose: the evaluation against the ground truth."""
+    """Per bundled scenario and judging pose: the evaluation against the ground truth.
+
+    Parameters
+    ----------
+    files : sequence of Path
+        The scenario files.
+
+    Returns
+    -------
+    list of dict
+        One row per scenario and pose.
+    """
     rows = []
     for path in progress(files, desc="tightness", unit="scenario"):
         scenario = load_scenario(str(path))
@@ -86,6 +108,20 @@ def tightness_rows(files) -> list[dict]:
 
 
 def run_perceive_bench(scenario_path: str, json_out: str | None = None) -> int:
+    """``uavplan bench perceive``: capture against the reference ray caster, extraction, tightness.
+
+    Parameters
+    ----------
+    scenario_path : str
+        The scenario to time.
+    json_out : str or Path, optional
+        Where to write the results as JSON (None: nowhere).
+
+    Returns
+    -------
+    int
+        Exit code: 0 when every target is met and nothing is missed, else 1.
+    """
     scenario = load_scenario(scenario_path)
     rows = speed_rows(scenario)
     cap = statistics.median(r["capture_s"] for r in rows)

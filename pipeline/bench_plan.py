@@ -88,6 +88,17 @@ def _median_rows(rows: list[dict]) -> dict:
 
 
 def print_table(rows: list[dict], peers: bool, exact: bool = False) -> None:
+    """Print the random-world rows: times, ratios against A* measured in the same run, lengths.
+
+    Parameters
+    ----------
+    rows : list of dict
+        The measured rows.
+    peers : bool
+        Include the exact peer's columns.
+    exact : bool
+        Include the exact method's columns.
+    """
     head = ["world", "N", "vertices", "A*", "Dijkstra", "Dijkstra/A*", "exhaustive", "exhaustive/A*", "expanded", "lengths"]
     if peers:
         head += ["peer", "peer/A*"]
@@ -112,7 +123,22 @@ def print_table(rows: list[dict], peers: bool, exact: bool = False) -> None:
 
 
 def growth_exponent(rows: list[dict], key: str = "astar_s", min_n: int = 100) -> float:
-    """Least-squares slope of log(time) against log(N) over the random worlds with N >= min_n."""
+    """Least-squares slope of log(time) against log(N) over the random worlds with N >= min_n.
+
+    Parameters
+    ----------
+    rows : list of dict
+        The measured rows.
+    key : str
+        The time column.
+    min_n : int
+        The smallest N fitted.
+
+    Returns
+    -------
+    float
+        The exponent k of time ~ N^k.
+    """
     mine = [r for r in rows if r["world"] == "random" and r["n"] >= min_n]
     return loglog_slope([r["n"] for r in mine], [r.get(key) for r in mine])
 
@@ -120,6 +146,36 @@ def growth_exponent(rows: list[dict], key: str = "astar_s", min_n: int = 100) ->
 def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, baseline_max_n: int = 100,
                    dijkstra_max_n: int = 1000, json_out: str | None = None, exact: bool = False,
                    exact_max_n: int = 300, polygon_sides: list[int] = (), tiny: list[int] = ()) -> int:
+    """``uavplan bench plan``: A* on the paper world and random worlds against Dijkstra, the exhaustive graph and the peers, in one run.
+
+    Parameters
+    ----------
+    sizes : list of int
+        Rectangle counts of the random worlds.
+    seeds : int
+        Worlds per size.
+    peers : bool
+        Time extremitypathfinder too.
+    baseline_max_n : int
+        The exhaustive baseline only up to this N.
+    dijkstra_max_n : int
+        Dijkstra only up to this N.
+    json_out : str or Path, optional
+        Where to write the results as JSON (None: nowhere).
+    exact : bool
+        Time the exact method too.
+    exact_max_n : int
+        The exact method only up to this N.
+    polygon_sides : list of int
+        The one-polygon family's side counts.
+    tiny : list of int
+        The small-squares family's counts.
+
+    Returns
+    -------
+    int
+        Exit code: 0 when every length agrees, 1 otherwise, 2 when a peer is missing.
+    """
     if peers:
         try:
             import extremitypathfinder  # noqa: F401  (only: is it installed?)

@@ -44,6 +44,13 @@ def _time(problem, algorithm: str, prune: bool = True):
 
 
 def helsinki_problems():
+    """The bundled Helsinki footprints as planning problems (polygons and rectangles, each start-goal pair).
+
+    Returns
+    -------
+    iterator of tuple
+        (name, problem, buildings, import seconds).
+    """
     data = json.loads((DATA / "helsinki_centre_buildings.geojson").read_text())
     pairs = json.loads((DATA / "helsinki_centre_stats.json").read_text())["start_goal_pairs"]
     for model in ("polygons", "rectangles"):
@@ -58,6 +65,18 @@ def helsinki_problems():
 
 
 def run_real_bench(json_out: str | None = None) -> int:
+    """``uavplan bench real``: A* and Dijkstra on real footprints and a synthetic city.
+
+    Parameters
+    ----------
+    json_out : str or Path, optional
+        Where to write the results as JSON (None: nowhere).
+
+    Returns
+    -------
+    int
+        Exit code: 0 when A* and Dijkstra agree everywhere, else 1.
+    """
     warm_up()
     jobs = list(helsinki_problems()) + [("synthetic city 2000", synthetic_city(2000), 2000, 0.0)]
     rows = []

@@ -49,7 +49,22 @@ def worlds():
 
 
 def random_destinations(problem: PlanningProblem, n: int, seed: int) -> tuple[Destination, ...]:
-    """n points keeping 2 rho from every obstacle and the boundary (GEOS), seeded."""
+    """n points keeping 2 rho from every obstacle and the boundary (GEOS), seeded.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+    n : int
+        How many.
+    seed : int
+        The random seed (nothing else random is read).
+
+    Returns
+    -------
+    tuple of Destination
+        The destinations.
+    """
     m = problem.obstacle_map
     blocked = shapely.union_all(list(m.obstacle_geometries()))
     pts = np.vstack([m.segments()[:, :2], [problem.start, problem.goal]])
@@ -75,7 +90,24 @@ def _median_s(fn, repeats: int = ORDER_REPEATS):
 
 
 def measure(world: str, problem: PlanningProblem, n: int, seed: int) -> dict:
-    """One row: planned legs, then every ordering on the same lengths."""
+    """One row: planned legs, then every ordering on the same lengths.
+
+    Parameters
+    ----------
+    world : str
+        The world's name.
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+    n : int
+        Destinations.
+    seed : int
+        The random seed (nothing else random is read).
+
+    Returns
+    -------
+    dict
+        The row.
+    """
     destinations = random_destinations(problem, n, seed)
     t0 = time.perf_counter()
     legs = plan_legs(problem, destinations)
@@ -103,7 +135,22 @@ def measure(world: str, problem: PlanningProblem, n: int, seed: int) -> dict:
 
 def run_tour_bench(sizes=(3, 5, 8, 12, 16, 24), seeds: int = 2, json_out: str | None = None) -> int:
     """Print the table (ratios against brute force and the given order, same run); exit 1 if
-    Held-Karp and brute force ever disagree."""
+    Held-Karp and brute force ever disagree.
+
+    Parameters
+    ----------
+    sizes : sequence of int
+        Destination counts.
+    seeds : int
+        Tours per count.
+    json_out : str or Path, optional
+        Where to write the results as JSON (None: nowhere).
+
+    Returns
+    -------
+    int
+        Exit code: 1 when Held-Karp and brute force disagree, else 0.
+    """
     warm_up()
     exact_order(np.zeros((4, 4)), return_home=True)  # compile Held-Karp before anything is timed
     jobs = [(w, p, n, s) for w, p in worlds() for n in sizes for s in range(seeds)]

@@ -18,11 +18,29 @@ from pipeline.files import write_json
 
 
 def paper_world_name(goal) -> str:
+    """The file name of the paper world to ``goal``.
+
+    Parameters
+    ----------
+    goal : tuple of float
+        B (m).
+
+    Returns
+    -------
+    str
+        ``paper19_to_X_Y.json``.
+    """
     return f"paper19_to_{int(goal[0])}_{int(goal[1])}.json"
 
 
 def paper_world_files() -> dict[str, dict]:
-    """File name -> world file content, for every Table III goal."""
+    """File name -> world file content, for every Table III goal.
+
+    Returns
+    -------
+    dict
+        File name -> content.
+    """
     out = {}
     for goal in PAPER_GOALS:
         world = world_to_dict(paper_like_world(goal))
@@ -36,7 +54,13 @@ SCENARIO_SEEDS = {"default_town.json": (0, "default town: 6 x 5 blocks, target 7
 
 
 def default_scenario() -> dict:
-    """The default town (``uavplan mission`` with no --scenario; data/scenarios/default_town.json)."""
+    """The default town (``uavplan mission`` with no --scenario; data/scenarios/default_town.json).
+
+    Returns
+    -------
+    dict
+        The scenario.
+    """
     seed, label = SCENARIO_SEEDS["default_town.json"]
     return town_scenario(seed, name=label)
 
@@ -45,14 +69,26 @@ RANDOM_TOWNS = 20  # data/scenarios/random_town_NN.json, densities in turn spars
 
 
 def random_town_files() -> dict[str, dict]:
-    """``random_town_NN.json`` -> a seeded random town (``mapping.trap_scenarios.random_town``)."""
+    """``random_town_NN.json`` -> a seeded random town (``mapping.trap_scenarios.random_town``).
+
+    Returns
+    -------
+    dict
+        File name -> content.
+    """
     densities = list(DENSITIES)
     return {f"random_town_{k:02d}.json": random_town(100 + k, densities[k % len(densities)]) for k in range(RANDOM_TOWNS)}
 
 
 def scenario_files() -> dict[str, dict]:
     """File name -> scenario content (``data/scenarios``): the towns of ``town_scenario``, the
-    navigation traps (``mapping.trap_scenarios``) and the seeded random towns."""
+    navigation traps (``mapping.trap_scenarios``) and the seeded random towns.
+
+    Returns
+    -------
+    dict
+        File name -> content.
+    """
     out = {name: town_scenario(seed, name=label) for name, (seed, label) in SCENARIO_SEEDS.items()}
     out.update({f"{name}.json": build() for name, build in TRAPS.items()})
     out.update(random_town_files())
@@ -60,7 +96,18 @@ def scenario_files() -> dict[str, dict]:
 
 
 def scenario_class(file_name: str) -> str:
-    """The class a bundled scenario belongs to, for ``uavplan bench missions``."""
+    """The class a bundled scenario belongs to, for ``uavplan bench missions``.
+
+    Parameters
+    ----------
+    file_name : str
+        A bundled scenario's file name.
+
+    Returns
+    -------
+    str
+        The trap's name, ``random town`` or ``town``.
+    """
     stem = file_name.removesuffix(".json")
     if stem in TRAPS:
         return stem
@@ -68,6 +115,18 @@ def scenario_class(file_name: str) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Write every bundled world and scenario under the folder given (default ``data``).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The folder (default: the command line's, else ``data``).
+
+    Returns
+    -------
+    int
+        0.
+    """
     root = Path((argv or sys.argv[1:] or ["data"])[0])
     for folder, files in (("worlds", paper_world_files()), ("scenarios", scenario_files())):
         for name, content in files.items():

@@ -17,6 +17,13 @@ from planning.errors import PlanningError
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """The ``uavplan`` parser: one subcommand per module of ``pipeline.commands``.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser.
+    """
     parser = argparse.ArgumentParser(prog="uavplan", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
     for command in COMMANDS:
@@ -27,6 +34,18 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run ``uavplan``: bad input exits 2 with a message naming the problem, never a traceback.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments (default: the command line's).
+
+    Returns
+    -------
+    int
+        The exit code (0 done, 1 a claim or target failed, 2 bad input, 3 no path).
+    """
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)

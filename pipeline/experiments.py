@@ -19,7 +19,30 @@ QUICK_RUNS = 32  # fig8/fig9 worlds in --quick (2 per obstacle count)
 
 def run_experiments(name: str, out: Path, *, runs: int | None = None, seed: int = 0, workers: int = 1,
                     scheduler: str | None = None, quick: bool = False) -> bool:
-    """Run ``name`` (or ``all``); True when every claim it checks held."""
+    """Run ``name`` (or ``all``); True when every claim it checks held.
+
+    Parameters
+    ----------
+    name : str
+        An experiment's name, or ``all``.
+    out : Path
+        The folder the figures and JSON go to.
+    runs : int, optional
+        Runs per configuration (default: the experiment's).
+    seed : int
+        The random seed (nothing else random is read).
+    workers : int
+        Worker processes (1: in this process).
+    scheduler : str, optional
+        A Dask scheduler address (``tcp://host:8786``) to run on; None: local.
+    quick : bool
+        Fewer and smaller runs (for CI and a first look).
+
+    Returns
+    -------
+    bool
+        Whether every claim held.
+    """
     out.mkdir(parents=True, exist_ok=True)
     warm_up()
     names = [n for n in NAMES if n != "all"] if name == "all" else [name]

@@ -93,7 +93,20 @@ def _table(rows: list[dict], keys: list[str]) -> None:
 
 
 def fig12(out: Path, quick: bool = False) -> bool:
-    """Tracking error vs turning angle (0, 30, 45, 60, 75 degrees) at 7 m/s; figures 11 and 12."""
+    """Tracking error vs turning angle (0, 30, 45, 60, 75 degrees) at 7 m/s; figures 11 and 12.
+
+    Parameters
+    ----------
+    out : Path
+        The folder the figures and JSON go to.
+    quick : bool
+        Fewer and smaller runs (for CI and a first look).
+
+    Returns
+    -------
+    bool
+        Whether the paper's claims held.
+    """
     runs = [_turn_flight(a, 7.0) for a in progress((0, 30, 45, 60, 75), desc="fig12", unit="angle")]
     rows = [r["row"] for r in runs]
     _error_plot(runs, "turn_deg", "deg", out / "fig12_error_vs_time.png",
@@ -111,7 +124,20 @@ def fig12(out: Path, quick: bool = False) -> bool:
 
 
 def fig14(out: Path, quick: bool = False) -> bool:
-    """Tracking error vs speed (5-9 m/s) on the 60-degree world (figures 13 and 14)."""
+    """Tracking error vs speed (5-9 m/s) on the 60-degree world (figures 13 and 14).
+
+    Parameters
+    ----------
+    out : Path
+        The folder the figures and JSON go to.
+    quick : bool
+        Fewer and smaller runs (for CI and a first look).
+
+    Returns
+    -------
+    bool
+        Whether the paper's claims held.
+    """
     runs = [_turn_flight(60.0, v) for v in progress((5.0, 6.0, 7.0, 8.0, 9.0), desc="fig14", unit="speed")]
     rows = [r["row"] for r in runs]
     _error_plot(runs, "speed_mps", "m/s", out / "fig14_error_vs_time.png",
@@ -127,7 +153,22 @@ def fig14(out: Path, quick: bool = False) -> bool:
 
 
 def turns(out: Path, quick: bool = False, e_max: float = 0.8 * RHO) -> bool:
-    """Turning angle 0-180 degrees x speed 5-15 m/s: max error with and without the profile."""
+    """Turning angle 0-180 degrees x speed 5-15 m/s: max error with and without the profile.
+
+    Parameters
+    ----------
+    out : Path
+        The folder the figures and JSON go to.
+    quick : bool
+        Fewer and smaller runs (for CI and a first look).
+    e_max : float
+        The profile's error budget (m).
+
+    Returns
+    -------
+    bool
+        Whether the profile kept every error within ``e_max``.
+    """
     angles = np.arange(0, 181, 45 if quick else 15, dtype=float)
     speeds = np.array([5.0, 10.0, 15.0]) if quick else np.arange(5.0, 15.01, 1.0)
     plain = np.zeros((len(angles), len(speeds)))

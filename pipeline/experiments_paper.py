@@ -42,12 +42,36 @@ GRID_CELL_M = 10.0
 
 
 def apf_params(problem: PlanningProblem) -> APFParams:
-    """One APF setting for every world: steps of rho / 4, influence 3 rho."""
+    """One APF setting for every world: steps of rho / 4, influence 3 rho.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+
+    Returns
+    -------
+    APFParams
+        The setting.
+    """
     return APFParams(step=problem.rho / 4, d0=3 * problem.rho, d_star=5 * problem.rho)
 
 
 def verified(problem: PlanningProblem, path) -> bool:
-    """GEOS: the path keeps rho from every obstacle side and area, and ends where it should."""
+    """GEOS: the path keeps rho from every obstacle side and area, and ends where it should.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+    path : sequence of (x, y)
+        The path (m).
+
+    Returns
+    -------
+    bool
+        Whether it is safe and joins start and goal.
+    """
     if tuple(path[0]) != tuple(problem.start) or tuple(path[-1]) != tuple(problem.goal):
         return False
     line = shapely.LineString(path)
@@ -57,7 +81,18 @@ def verified(problem: PlanningProblem, path) -> bool:
 
 
 def solvable(problem: PlanningProblem) -> bool:
-    """Independent of every planner: start and goal in one component of the rho-free space."""
+    """Independent of every planner: start and goal in one component of the rho-free space.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+
+    Returns
+    -------
+    bool
+        Whether a rho-safe way exists.
+    """
     m = problem.obstacle_map
     grown = shapely.union_all([g.buffer(problem.rho, quad_segs=32) for g in m.obstacle_geometries()])
     free = shapely.Polygon(m.boundary).buffer(-problem.rho, join_style="mitre").difference(grown)
@@ -66,7 +101,18 @@ def solvable(problem: PlanningProblem) -> bool:
 
 
 def run_obstructed(args: tuple[int, int]) -> dict:
-    """One figure 8/9 run: n obstacles, a seed; ours (Dijkstra, as the paper) and tuned APF."""
+    """One figure 8/9 run: n obstacles, a seed; ours (Dijkstra, as the paper) and tuned APF.
+
+    Parameters
+    ----------
+    args : tuple of int
+        (n obstacles, seed).
+
+    Returns
+    -------
+    dict
+        The row.
+    """
     n, seed = args
     warm_up()
     problem = obstructed_world(n, seed)
@@ -111,6 +157,18 @@ def _timed_methods(problem: PlanningProblem, repeats: int) -> dict:
 
 
 def run_area(args: tuple[float, float, int]) -> dict:
+    """One figure 15 run: plan times on the paper world scaled to an area.
+
+    Parameters
+    ----------
+    args : tuple
+        (width m, height m, repeats).
+
+    Returns
+    -------
+    dict
+        The row.
+    """
     width, height, repeats = args
     warm_up()
     problem = paper_like_world(area=float(width), height=float(height))
@@ -118,6 +176,18 @@ def run_area(args: tuple[float, float, int]) -> dict:
 
 
 def run_destination(args: tuple[float, float, int]) -> dict:
+    """One figure 16 run: plan times to one Table III destination.
+
+    Parameters
+    ----------
+    args : tuple
+        (goal x m, goal y m, repeats).
+
+    Returns
+    -------
+    dict
+        The row.
+    """
     gx, gy, repeats = args
     warm_up()
     problem = paper_like_world((gx, gy))
@@ -132,6 +202,20 @@ def _obstructed_runs(runs: int, seed: int, workers: int, scheduler: str | None) 
 
 
 def fig8(out: Path, rows: list[dict]) -> dict:
+    """Figure 8: success against the number of obstacles (ours, tuned APF, exact), on GEOS-solvable worlds.
+
+    Parameters
+    ----------
+    out : Path
+        The folder the figures and JSON go to.
+    rows : list of dict
+        The runs (``run_obstructed``).
+
+    Returns
+    -------
+    dict
+        The figure's numbers and claims.
+    """
     table = []
     for n in OBSTACLE_COUNTS:
         mine = [r for r in rows if r["n"] == n]
@@ -177,6 +261,20 @@ def _share(flags) -> float:
 
 
 def fig9(out: Path, rows: list[dict]) -> dict:
+    """Figure 9: path length against APF's where both reached the goal.
+
+    Parameters
+    ----------
+    out : Path
+        The folder the figures and JSON go to.
+    rows : list of dict
+        The runs (``run_obstructed``).
+
+    Returns
+    -------
+    dict
+        The figure's numbers and claims.
+    """
     both = sorted((r for r in rows if r["apf_outcome"] == "reached" and r["ours_ok"]), key=lambda r: r["ours_length_m"])
     sdd = [r["sdd_m"] for r in both]
     ours = [r["ours_length_m"] for r in both]
@@ -219,6 +317,26 @@ def _time_table(rows, label):
 
 
 def fig15(out: Path, repeats: int, workers: int, scheduler: str | None, quick: bool) -> dict:
+    """Figure 15: plan time against the area.
+
+    Parameters
+    ----------
+    out : Path
+        The folder the figures and JSON go to.
+    repeats : int
+        Timings per area (the median is kept).
+    workers : int
+        Worker processes (1: in this process).
+    scheduler : str, optional
+        A Dask scheduler address (``tcp://host:8786``) to run on; None: local.
+    quick : bool
+        Fewer and smaller runs (for CI and a first look).
+
+    Returns
+    -------
+    dict
+        The figure's numbers and claims.
+    """
     areas = FIG15_AREAS[::2] if quick else FIG15_AREAS
     rows = map_runs(run_area, [(w, h, repeats) for w, h in areas], workers=workers, scheduler=scheduler, desc="fig15 areas")
     x = [r["width_m"] * r["height_m"] for r in rows]
@@ -235,6 +353,26 @@ def fig15(out: Path, repeats: int, workers: int, scheduler: str | None, quick: b
 
 
 def fig16(out: Path, repeats: int, workers: int, scheduler: str | None, quick: bool) -> dict:
+    """Figure 16: plan time against the distance to the destination.
+
+    Parameters
+    ----------
+    out : Path
+        The folder the figures and JSON go to.
+    repeats : int
+        Timings per destination (the median is kept).
+    workers : int
+        Worker processes (1: in this process).
+    scheduler : str, optional
+        A Dask scheduler address (``tcp://host:8786``) to run on; None: local.
+    quick : bool
+        Fewer and smaller runs (for CI and a first look).
+
+    Returns
+    -------
+    dict
+        The figure's numbers and claims.
+    """
     goals = PAPER_GOALS[::3] if quick else PAPER_GOALS
     rows = map_runs(run_destination, [(g[0], g[1], repeats) for g in goals], workers=workers, scheduler=scheduler,
                     desc="fig16 destinations")
@@ -251,7 +389,15 @@ def fig16(out: Path, repeats: int, workers: int, scheduler: str | None, quick: b
 
 
 def index(out: Path, results: dict) -> None:
-    """index.md: our numbers next to the paper's, figure by figure."""
+    """index.md: our numbers next to the paper's, figure by figure.
+
+    Parameters
+    ----------
+    out : Path
+        The folder the figures and JSON go to.
+    results : dict
+        Every figure's numbers and claims.
+    """
     f8, f9, f15, f16 = (results.get(k) for k in ("fig8", "fig9", "fig15", "fig16"))
     lines = ["# The paper's comparisons, reproduced", "",
              "Numbers from `uavplan experiments all`; the paper's from Bashir et al., section VI.", "",

@@ -10,7 +10,24 @@ from mapping.world_file import PlanningProblem, parse_world
 
 
 def read_json(path: str | Path) -> object:
-    """Decode a JSON file, or raise :class:`InputError` naming the file, line and column."""
+    """Decode a JSON file, or raise :class:`InputError` naming the file, line and column.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+
+    Returns
+    -------
+    object
+        The decoded JSON.
+
+    Raises
+    ------
+    InputError
+        Missing, unreadable, not JSON, or nested or numbered beyond what it can hold
+        (named).
+    """
     path = Path(path)
     try:
         text = path.read_text(encoding="utf-8")
@@ -32,19 +49,63 @@ def read_json(path: str | Path) -> object:
 
 
 def load_world(path: str | Path, *, rho: float | None = None, speed: float | None = None) -> PlanningProblem:
-    """Read and validate a world file (README, World file / Scenario file)."""
+    """Read and validate a world file (README, World file / Scenario file).
+
+    Parameters
+    ----------
+    path : str or Path
+        The world file.
+    rho : float, optional
+        Overrides the file's rho (m).
+    speed : float, optional
+        Overrides the file's speed (m/s).
+
+    Returns
+    -------
+    PlanningProblem
+        The problem.
+
+    Raises
+    ------
+    InputError
+        A bad file or field (named).
+    """
     return parse_world(read_json(path), str(path), rho=rho, speed=speed)
 
 
 def write_json(path: str | Path, data: object) -> None:
-    """Write ``data`` as indented JSON (parent folders are created)."""
+    """Write ``data`` as indented JSON (parent folders are created).
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    data : object
+        JSON-ready data.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
 
 
 def load_scenario(path: str | Path):
-    """Read and validate a scenario file (README, World file / Scenario file)."""
+    """Read and validate a scenario file (README, World file / Scenario file).
+
+    Parameters
+    ----------
+    path : str or Path
+        The scenario file.
+
+    Returns
+    -------
+    Scenario
+        The scenario.
+
+    Raises
+    ------
+    InputError
+        A bad file or field (named).
+    """
     from mapping.scenario import parse_scenario
 
     return parse_scenario(read_json(path), str(path))
@@ -53,7 +114,22 @@ def load_scenario(path: str | Path):
 def check_output(path: str | Path | None, flag: str, *, folder: bool = False) -> None:
     """Before any work: can ``path`` be written? Missing parent folders are created (always,
     for every output); a parent that is a file, a file where a folder is wanted (or the
-    reverse), or an unwritable place is an :class:`InputError` naming the flag."""
+    reverse), or an unwritable place is an :class:`InputError` naming the flag.
+
+    Parameters
+    ----------
+    path : str or Path or None
+        The output (None: nothing to check).
+    flag : str
+        The flag it came from, for the message.
+    folder : bool
+        Whether it must be a folder.
+
+    Raises
+    ------
+    InputError
+        It cannot be written (named by the flag).
+    """
     if path is None:
         return
     import os
@@ -79,7 +155,18 @@ def check_output(path: str | Path | None, flag: str, *, folder: bool = False) ->
 
 
 def free_log_name(path: str | Path) -> Path:
-    """``path`` if it does not exist, else the first ``stem-K.mcap`` that does not."""
+    """``path`` if it does not exist, else the first ``stem-K.mcap`` that does not.
+
+    Parameters
+    ----------
+    path : str or Path
+        The wanted name.
+
+    Returns
+    -------
+    Path
+        A name not taken.
+    """
     p = Path(path)
     k = 1
     while p.exists():

@@ -18,7 +18,13 @@ PLOTTED = (("speed_mps", "speed (m/s)"), ("nearest_building_m", "distance to the
 
 def mission_layout() -> fl.Layout:
     """3D scene following the UAV (left), the photos and the map (middle), the plots and the
-    summary (right)."""
+    summary (right).
+
+    Returns
+    -------
+    foxglove.layouts.Layout
+        The layout.
+    """
     three_d = fl.ThreeDeePanel(title="3D: town, known map, plans, flight",
                                config=fl.ThreeDeeConfig(follow_tf="uav", fixed_frame="map", follow_mode="follow-position"))
     image = fl.ImagePanel(title="photos", config=fl.ImageConfig(image_mode=fl.ImageModeConfig(image_topic="/camera/photo")))
@@ -36,10 +42,29 @@ def mission_layout() -> fl.Layout:
 
 
 def layout_json() -> str:
+    """The layout as the JSON file Foxglove imports.
+
+    Returns
+    -------
+    str
+        The JSON text.
+    """
     return mission_layout().to_json()
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Write the layout (default ``data/foxglove/mission_layout.json``).
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The file (default: the command line's).
+
+    Returns
+    -------
+    int
+        0.
+    """
     from pathlib import Path
 
     out = Path((argv or sys.argv[1:] or ["data/foxglove/mission_layout.json"])[0])

@@ -46,7 +46,21 @@ class MissionLog:
 
     def write(self, topic: str, schema_name: str, schema: dict, message: dict, log_time_ns: int | None = None) -> None:
         """Append ``message``; its log time is ``log_time_ns`` (the mission's clock), never
-        earlier than the previous message's, or the wall clock when not given."""
+        earlier than the previous message's, or the wall clock when not given.
+
+        Parameters
+        ----------
+        topic : str
+            The topic.
+        schema_name : str
+            The JSON schema's name.
+        schema : dict
+            The JSON schema.
+        message : dict
+            The message.
+        log_time_ns : int, optional
+            Its log time (ns).
+        """
         if topic not in self._channels:
             if schema_name not in self._schemas:
                 self._schemas[schema_name] = self._writer.register_schema(
@@ -60,7 +74,19 @@ class MissionLog:
 
     def write_encoded(self, topic: str, schema, payload: bytes, log_time_ns: int) -> None:
         """Append an already encoded message under the official schema ``schema`` (a
-        ``foxglove.Schema``: name, encoding, data, as the foxglove-sdk ships it)."""
+        ``foxglove.Schema``: name, encoding, data, as the foxglove-sdk ships it).
+
+        Parameters
+        ----------
+        topic : str
+            The topic.
+        schema : foxglove.Schema
+            The SDK's schema.
+        payload : bytes
+            The encoded message.
+        log_time_ns : int
+            Its log time (ns).
+        """
         if topic not in self._channels:
             if schema.name not in self._schemas:
                 self._schemas[schema.name] = self._writer.register_schema(schema.name, schema.encoding,
@@ -73,6 +99,8 @@ class MissionLog:
         self._file.flush()
 
     def close(self) -> None:
+        """Write the summary and the footer (CRCs included): the file is complete.
+        """
         self._writer.finish()
         self._file.close()
 
@@ -96,6 +124,18 @@ class LogContents:
         return "complete" if self.complete else f"truncated ({self.error})"
 
     def on(self, prefix: str) -> list:
+        """The messages whose topic starts with ``prefix``.
+
+        Parameters
+        ----------
+        prefix : str
+            A topic prefix (``/stage/``).
+
+        Returns
+        -------
+        list of tuple
+            (topic, schema name, message, log time ns).
+        """
         return [m for m in self.messages if m[0].startswith(prefix)]
 
 
@@ -104,6 +144,16 @@ MCAP_MAGIC = b"\x89MCAP0\r\n"
 
 def read_log(path: str | Path) -> LogContents:
     """Read what the file holds; a missing footer or a cut record ends the read, not the program.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+
+    Returns
+    -------
+    LogContents
+        The messages, and whether the file is complete, truncated or corrupt (and where).
 
     Raises
     ------

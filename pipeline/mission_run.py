@@ -51,7 +51,24 @@ UAV_STATE_SCHEMA = {
 
 def track_at(track, start_s: float, duration_s: float, hz: float):
     """(time s, (x, y)) at ``hz`` along a flown track (the flight report keeps a point every
-    ``REPORT_EVERY_S`` and the last one: positions between are interpolated)."""
+    ``REPORT_EVERY_S`` and the last one: positions between are interpolated).
+
+    Parameters
+    ----------
+    track : sequence of (x, y)
+        The flight report's track (m).
+    start_s : float
+        When the leg started (s, mission time).
+    duration_s : float
+        How long it took (s).
+    hz : float
+        Samples per second.
+
+    Returns
+    -------
+    list of tuple
+        (time s, (x, y) m).
+    """
     pts = np.asarray(track, dtype=float)
     if len(pts) < 2 or duration_s <= 0:
         return [(start_s, tuple(pts[-1]))] if len(pts) else []

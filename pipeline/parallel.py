@@ -14,6 +14,31 @@ from pipeline.progress import progress
 
 
 def map_runs(fn, items: list, *, workers: int = 1, scheduler: str | None = None, desc: str = "runs") -> list:
+    """``[fn(item) for item in items]`` in order, with a progress bar: here, in local processes or on Dask.
+
+    Parameters
+    ----------
+    fn : callable
+        A module-level (picklable) function.
+    items : list
+        Its arguments.
+    workers : int
+        Worker processes (1: in this process).
+    scheduler : str, optional
+        A Dask scheduler address (``tcp://host:8786``) to run on; None: local.
+    desc : str
+        The progress bar's label.
+
+    Returns
+    -------
+    list
+        The results, in the order of ``items``.
+
+    Raises
+    ------
+    InputError
+        ``scheduler`` given without dask distributed installed.
+    """
     if scheduler:
         try:
             from distributed import Client, as_completed as dask_completed

@@ -20,6 +20,16 @@ def mitre_free_space(problem: PlanningProblem) -> shapely.Polygon:
 
     The boundary is shrunk by rho (1 - 1e-6) so that a start exactly rho from the edge (the
     paper worlds) lies inside, as the peer requires.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+
+    Returns
+    -------
+    shapely.Polygon
+        The region.
     """
     m = problem.obstacle_map
     grown = shapely.unary_union([g.buffer(problem.rho, join_style="mitre") for g in m.obstacle_geometries()])
@@ -36,7 +46,18 @@ def mitre_free_space(problem: PlanningProblem) -> shapely.Polygon:
 
 
 def extremitypathfinder_plan(problem: PlanningProblem) -> tuple[float, float]:
-    """(path length m, seconds including graph preparation) from extremitypathfinder."""
+    """(path length m, seconds including graph preparation) from extremitypathfinder.
+
+    Parameters
+    ----------
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+
+    Returns
+    -------
+    tuple of float
+        (length m, seconds).
+    """
     from extremitypathfinder import PolygonEnvironment
 
     t0 = time.perf_counter()

@@ -20,7 +20,22 @@ from perception.synthetic import capture
 def evaluate(scenario: Scenario, extraction: Extraction, photos) -> dict:
     """Against the ground truth: missed obstacle area by the rectangles and by the free region
     (both must be 0), covered / true area, the line-of-sight bound's share of the horizon disk
-    and the certified free area over it (``perception.judge``), buildings seen."""
+    and the certified free area over it (``perception.judge``), buildings seen.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The parsed scenario (world, start, targets, camera, noise, battery).
+    extraction : Extraction
+        What the capture certified.
+    photos : list of Photo
+        The photos of one capture (pixels, position and yaw each).
+
+    Returns
+    -------
+    dict
+        The evaluation (keys as ``uavplan perceive --json`` prints them).
+    """
     disk = shapely.Point(extraction.center).buffer(extraction.horizon_m, quad_segs=64)
     tall = [b.to_shapely() for b in scenario.world.buildings if b.height >= scenario.altitude]
     truth = shapely.union_all(tall).intersection(disk) if tall else shapely.Polygon()
@@ -40,6 +55,26 @@ def evaluate(scenario: Scenario, extraction: Extraction, photos) -> dict:
 
 
 def perceive(scenario: Scenario, at=None, save_images: str | None = None) -> tuple[Extraction, dict, list]:
+    """``uavplan perceive``: capture and extract at one pose, judged against the ground truth.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The parsed scenario (world, start, targets, camera, noise, battery).
+    at : tuple of float, optional
+        The pose (x, y), m (default: the scenario's start).
+    save_images : str, optional
+        A folder to write the photos to (PNG).
+
+    Returns
+    -------
+    extraction : Extraction
+        What was certified.
+    report : dict
+        The evaluation and the timings (s).
+    photos : list of Photo
+        The photos.
+    """
     xy = scenario.start if at is None else at
     cam = Camera.of_settings(scenario.camera)
     t0 = time.perf_counter()
@@ -61,6 +96,19 @@ def perceive(scenario: Scenario, at=None, save_images: str | None = None) -> tup
 
 
 def plot_perception(png, scenario: Scenario, extraction: Extraction, title: str) -> None:
+    """A PNG of the town, the certified free region and the rectangles.
+
+    Parameters
+    ----------
+    png : str or Path
+        The file.
+    scenario : Scenario
+        The parsed scenario (world, start, targets, camera, noise, battery).
+    extraction : Extraction
+        What was certified.
+    title : str
+        The plot's title.
+    """
     import matplotlib.pyplot as plt
 
     from pipeline.plots import save_figure

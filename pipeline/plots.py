@@ -15,7 +15,15 @@ from mapping.obstacle_map import ObstacleMap  # noqa: E402
 
 
 def draw_map(ax, obstacle_map: ObstacleMap) -> None:
-    """Obstacles filled, boundary dashed."""
+    """Obstacles filled, boundary dashed.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to draw on.
+    obstacle_map : ObstacleMap
+        The obstacles and the optional boundary (m).
+    """
     for geom in obstacle_map.obstacle_geometries():
         for poly in getattr(geom, "geoms", [geom]):
             x, y = poly.exterior.xy
@@ -29,7 +37,19 @@ def draw_map(ax, obstacle_map: ObstacleMap) -> None:
 
 
 def draw_path(ax, path, rho: float, label: str = "path") -> None:
-    """The path (black) and the set of points closer than rho to it (red contour)."""
+    """The path (black) and the set of points closer than rho to it (red contour).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        The axes to draw on.
+    path : sequence of (x, y)
+        The path (m).
+    rho : float
+        The safety distance rho (m).
+    label : str
+        The legend's label.
+    """
     p = np.asarray(path, dtype=float)
     if len(p) > 1:
         contour = shapely.LineString(p).buffer(rho)
@@ -54,7 +74,25 @@ def _save_map(fig, ax, path_png, title: str) -> None:
 
 def plot_plan(path_png: str | Path, obstacle_map: ObstacleMap, start, goal, rho: float,
               path=None, interest_points=None, title: str = "") -> None:
-    """Write a PNG of the map, interest points, start (red), goal (green), path and contour."""
+    """Write a PNG of the map, interest points, start (red), goal (green), path and contour.
+
+    Parameters
+    ----------
+    path_png : str or Path
+        The PNG to write.
+    obstacle_map : ObstacleMap
+        The obstacles and the optional boundary (m).
+    start, goal : tuple of float
+        A and B (m).
+    rho : float
+        The safety distance rho (m).
+    path : sequence of (x, y), optional
+        The path (m).
+    interest_points : ndarray, optional
+        Points to mark (m).
+    title : str
+        The plot's title.
+    """
     fig, ax = plt.subplots(figsize=(8, 8), dpi=120)
     draw_map(ax, obstacle_map)
     if interest_points is not None and len(interest_points):
@@ -69,7 +107,23 @@ def plot_plan(path_png: str | Path, obstacle_map: ObstacleMap, start, goal, rho:
 
 def plot_tour(path_png: str | Path, obstacle_map: ObstacleMap, start, tour, rho: float, title: str = "") -> None:
     """Write a PNG of a tour: the map, the whole path with its rho contour, the start (red) and
-    each destination (green if visited, with its place in the order; grey if left out)."""
+    each destination (green if visited, with its place in the order; grey if left out).
+
+    Parameters
+    ----------
+    path_png : str or Path
+        The PNG to write.
+    obstacle_map : ObstacleMap
+        The obstacles and the optional boundary (m).
+    start : tuple of float
+        The start (m).
+    tour : TourPlan
+        The tour.
+    rho : float
+        The safety distance rho (m).
+    title : str
+        The plot's title.
+    """
     fig, ax = plt.subplots(figsize=(8, 8), dpi=120)
     draw_map(ax, obstacle_map)
     if len(tour.path) > 1:
@@ -85,7 +139,23 @@ def plot_tour(path_png: str | Path, obstacle_map: ObstacleMap, start, tour, rho:
 
 
 def save_figure(fig, ax, png, *, xlabel: str, ylabel: str, title: str, legend_size: int = 8) -> None:
-    """Label, title and legend ``ax``, then write ``fig`` to ``png`` and close it."""
+    """Label, title and legend ``ax``, then write ``fig`` to ``png`` and close it.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    ax : matplotlib.axes.Axes
+        The axes to draw on.
+    png : str or Path
+        The PNG to write.
+    xlabel, ylabel : str
+        Axis labels.
+    title : str
+        The plot's title.
+    legend_size : int
+        The legend's font size.
+    """
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=9)
@@ -117,7 +187,19 @@ def plot_mission(path_png, scenario, summary, title: str) -> None:
     """What the UAV knew and did: the certified free region (green) and the blocked part of the
     known area (grey) as it knew them at the end, the walls seen (evidence, black dots), the
     real town (tall buildings dark, low ones light), temporary targets by kind (Bug1's hit and
-    closest points marked), planned and flown paths."""
+    closest points marked), planned and flown paths.
+
+    Parameters
+    ----------
+    path_png : str or Path
+        The PNG to write.
+    scenario : Scenario
+        The parsed scenario (world, start, targets, camera, noise, battery).
+    summary : MissionSummary
+        The mission's summary (with its known map).
+    title : str
+        The plot's title.
+    """
     fig, ax = plt.subplots(figsize=(11, 7), dpi=120)
     known = summary.known
     if known is not None:

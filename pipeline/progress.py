@@ -7,5 +7,18 @@ from tqdm import tqdm
 
 
 def progress(iterable=None, **kwargs):
-    """``tqdm`` that draws only when standard error is a terminal."""
+    """``tqdm`` that draws only when standard error is a terminal.
+
+    Parameters
+    ----------
+    iterable : iterable, optional
+        What to iterate over.
+    **kwargs
+        Passed to ``tqdm``.
+
+    Returns
+    -------
+    tqdm.tqdm
+        The bar (disabled when standard error is not a terminal).
+    """
     return tqdm(iterable, disable=None, **kwargs)

@@ -19,7 +19,18 @@ FLOAT_RTOL = 1e-9
 
 
 def difference(a, b) -> float:
-    """Largest relative difference between two JSON values; inf when their shape differs."""
+    """Largest relative difference between two JSON values; inf when their shape differs.
+
+    Parameters
+    ----------
+    a, b : object
+        JSON values.
+
+    Returns
+    -------
+    float
+        The difference (0 when equal).
+    """
     if isinstance(a, dict) and isinstance(b, dict):
         keys = a.keys() | b.keys()
         if any(k not in a or k not in b for k in keys):

@@ -42,7 +42,32 @@ def _node_name(tour, node: int) -> str:
 
 def tour_dict(tour, legs_planned, pairwise_s: float, ordering_s: float, budget_m, energy_per_m: float,
               speed: float, algorithm: str) -> dict:
-    """The ``--json`` form of a tour (keys in the module docstring)."""
+    """The ``--json`` form of a tour (keys in the module docstring).
+
+    Parameters
+    ----------
+    tour : TourPlan
+        The tour.
+    legs_planned : int
+        Legs planned.
+    pairwise_s : float
+        Time planning the legs (s).
+    ordering_s : float
+        Time ordering them (s).
+    budget_m : float or None
+        The distance budget (m).
+    energy_per_m : float
+        J/m.
+    speed : float
+        Cruise speed (m/s).
+    algorithm : str
+        The search.
+
+    Returns
+    -------
+    dict
+        The JSON.
+    """
     n = len(tour.destinations)
     legs = [{"from": a - 1 if 0 < a <= n else _node_name(tour, a), "to": b - 1 if 0 < b <= n else _node_name(tour, b),
              "from_name": _node_name(tour, a), "to_name": _node_name(tour, b),
@@ -68,7 +93,33 @@ def tour_dict(tour, legs_planned, pairwise_s: float, ordering_s: float, budget_m
 
 
 def run_tour(args: argparse.Namespace, problem, destinations, frame, extra: dict, summary) -> int:
-    """Plan, order, export and report a tour; exit 0 when it visits at least one destination."""
+    """Plan, order, export and report a tour; exit 0 when it visits at least one destination.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+    destinations : sequence of Destination
+        The places to visit, by name and point (m).
+    frame : LocalFrame or None
+        The geographic frame.
+    extra : dict
+        The map's extra keys.
+    summary : str or None
+        The map's one-line summary.
+
+    Returns
+    -------
+    int
+        0.
+
+    Raises
+    ------
+    PlanningError
+        No destination can be visited (the command line exits 3).
+    """
     source = args.geojson or args.world
     destinations = check_destinations(problem.start, list(destinations), source, "goals")
     budget_m = _budget_m(args)

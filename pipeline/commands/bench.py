@@ -11,6 +11,13 @@ HELP = "benchmarks (ratios against a baseline measured in the same run)"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add ``uavplan bench``'s options.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser to add the options to.
+    """
     from mission.navigation import Strategy
 
     parser.add_argument("what", choices=("plan", "real", "perceive", "mission", "missions", "tour"),
@@ -64,6 +71,18 @@ def _counts(text: str, flag: str, least: int = 1) -> list[int]:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``uavplan bench``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        The exit code.
+    """
     from pipeline.bench_plan import run_plan_bench
 
     if args.what == "plan":

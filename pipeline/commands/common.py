@@ -10,14 +10,40 @@ mission that ended without reaching the target)."""
 
 
 def wrote(*files) -> None:
-    """Tell the user which files were written (None entries skipped)."""
+    """Tell the user which files were written (None entries skipped).
+
+    Parameters
+    ----------
+    *files : str or Path or None
+        The files.
+    """
     for f in files:
         if f:
             print(f"wrote: {f}")
 
 
 def pair(text: str | None, flag: str, what: str) -> tuple[float, float]:
-    """``"A,B"`` -> two finite numbers, or an InputError naming the flag and what was expected."""
+    """``"A,B"`` -> two finite numbers, or an InputError naming the flag and what was expected.
+
+    Parameters
+    ----------
+    text : str or None
+        The flag's value.
+    flag : str
+        The flag, for the message.
+    what : str
+        What was expected, for the message.
+
+    Returns
+    -------
+    tuple of float
+        The two numbers.
+
+    Raises
+    ------
+    InputError
+        Missing, not two numbers, or not finite.
+    """
     from mapping.validate import check_number
 
     parts = (text or "").split(",")
@@ -31,7 +57,25 @@ def pair(text: str | None, flag: str, what: str) -> tuple[float, float]:
 
 
 def lonlat(text: str | None, flag: str) -> tuple[float, float]:
-    """``"LON,LAT"`` in degrees -> (lon, lat), or an InputError naming the flag."""
+    """``"LON,LAT"`` in degrees -> (lon, lat), or an InputError naming the flag.
+
+    Parameters
+    ----------
+    text : str or None
+        The flag's value.
+    flag : str
+        The flag, for the message.
+
+    Returns
+    -------
+    tuple of float
+        (lon, lat).
+
+    Raises
+    ------
+    InputError
+        Not two numbers, or out of range.
+    """
     from mapping.validate import check_lonlat
 
     lon, lat = pair(text, flag, "LON,LAT in degrees")

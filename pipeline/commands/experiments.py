@@ -11,6 +11,13 @@ HELP = "reproduce the paper's figures: PNG plots and DIR/NAME.json tables"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add ``uavplan experiments``' options.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser to add the options to.
+    """
     from pipeline.experiments import NAMES
 
     parser.add_argument("name", choices=NAMES,
@@ -26,6 +33,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``uavplan experiments``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        The exit code (1 when a claim did not hold).
+    """
     from pathlib import Path
 
     from pipeline.experiments import run_experiments

@@ -11,10 +11,34 @@ HELP = "what a mission log holds: topics, counts, iterations, the summary"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add ``uavplan log``'s options.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser to add the options to.
+    """
     parser.add_argument("log", help="an MCAP log")
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``uavplan log``: what a mission log holds, topic by topic, and how it ended.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        0.
+
+    Raises
+    ------
+    InputError
+        The file is missing, not MCAP, or corrupt (the command line exits 2).
+    """
     from collections import Counter
 
     from pipeline.mcap_log import read_log

@@ -14,6 +14,13 @@ HELP = "fly the whole mission loop on a synthetic town, recorded to MCAP"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add ``uavplan mission``'s options.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser to add the options to.
+    """
     from mission.navigation import Strategy
 
     parser.add_argument("--scenario", metavar="FILE", help="scenario JSON (default: the embedded default town)")
@@ -32,13 +39,32 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def embedded_default() -> tuple[dict, str]:
-    """The embedded default town (the same as data/scenarios/default_town.json, tested)."""
+    """The embedded default town (the same as data/scenarios/default_town.json, tested).
+
+    Returns
+    -------
+    tuple
+        (the scenario, its name for messages).
+    """
     from pipeline.bundled_worlds import default_scenario
 
     return default_scenario(), "default town (embedded)"
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``uavplan mission``: fly the mission, record it, plot it.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        The exit code: 0 when the mission reached its target (or came home for energy), else
+        3.
+    """
     from mapping.scenario import parse_scenario
     from mission.mission_loop import Outcome
     from pipeline.files import read_json

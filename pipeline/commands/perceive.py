@@ -12,6 +12,13 @@ HELP = "photograph from a pose in a scenario and extract obstacle rectangles"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add ``uavplan perceive``'s options.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser to add the options to.
+    """
     parser.add_argument("scenario", help="scenario JSON file (see README, Scenario file)")
     parser.add_argument("--at", metavar="X,Y", help="the UAV's position in metres (default: the scenario's start)")
     parser.add_argument("--json", action="store_true",
@@ -21,6 +28,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``uavplan perceive``: one capture and extraction, judged against the ground truth.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        0 (a missed obstacle area is reported in the output, not in the exit code).
+    """
     from pipeline.files import check_output, load_scenario
     from pipeline.perceive import perceive, plot_perception
 

@@ -14,6 +14,13 @@ HELP = "plan a safe path on a world file or a GeoJSON map of buildings"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add ``uavplan plan``'s options.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser to add the options to.
+    """
     parser.add_argument("world", nargs="?", help="world JSON file (see README, World file)")
     parser.add_argument("--geojson", metavar="FILE", help="building footprints (GeoJSON, WGS84) instead of a world file")
     parser.add_argument("--start", metavar="LON,LAT", help="with --geojson: start in degrees (the local frame's origin)")
@@ -51,7 +58,23 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def load_problem(args: argparse.Namespace):
     """(problem, local frame or None, extra JSON keys, map summary, destinations) from a world
-    file or a GeoJSON map; the problem's goal is the first destination."""
+    file or a GeoJSON map; the problem's goal is the first destination.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    tuple
+        (problem, local frame or None, extra JSON keys, map summary, destinations).
+
+    Raises
+    ------
+    InputError
+        A bad file, flag or value (named).
+    """
     from mapping.geodesy import LocalFrame
     from mapping.world_file import Destination, PlanningProblem, check_destinations, parse_destinations, parse_world
     from pipeline.files import read_json
@@ -97,7 +120,28 @@ def load_problem(args: argparse.Namespace):
 
 
 def write_exports(args: argparse.Namespace, rho: float, speed: float, path, frame, places=()) -> list[str]:
-    """The ``--export-*`` files of a path (a tour's whole path, its destinations as ``places``)."""
+    """The ``--export-*`` files of a path (a tour's whole path, its destinations as ``places``).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    rho : float
+        The safety distance rho (m).
+    speed : float
+        Cruise speed (m/s).
+    path : sequence of (x, y)
+        The path (m).
+    frame : LocalFrame or None
+        The geographic frame (None: a world file in metres).
+    places : sequence
+        Destinations to mark, ((properties, (x, y)), ...).
+
+    Returns
+    -------
+    list of str
+        The files written.
+    """
     from pipeline import autopilot_export as ax
     from pipeline.files import write_json
 
@@ -120,6 +164,18 @@ def write_exports(args: argparse.Namespace, rho: float, speed: float, path, fram
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``uavplan plan``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        The exit code (0 planned, 3 no path, 2 bad input).
+    """
     from planning.graph import build_interest_graph
     from planning.planner import plan, warm_up
 
@@ -168,7 +224,25 @@ def run(args: argparse.Namespace) -> int:
 
 
 def with_boundary_hint(args: argparse.Namespace, planning):
-    """``planning()``, with a start too close to a GeoJSON map's bounding box told how to fix it."""
+    """``planning()``, with a start too close to a GeoJSON map's bounding box told how to fix it.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    planning : callable
+        The planning call.
+
+    Returns
+    -------
+    object
+        What ``planning()`` returns.
+
+    Raises
+    ------
+    InputError
+        The start is too close to the GeoJSON map's box (says which flag to use).
+    """
     try:
         return planning()
     except StartTooCloseError as e:
@@ -178,7 +252,19 @@ def with_boundary_hint(args: argparse.Namespace, planning):
 
 
 def print_json(out: dict, path, frame, extra: dict) -> None:
-    """``--json``: the result, ``path_lonlat`` when there is a geographic frame, the map's extras."""
+    """``--json``: the result, ``path_lonlat`` when there is a geographic frame, the map's extras.
+
+    Parameters
+    ----------
+    out : dict
+        The result's JSON.
+    path : sequence of (x, y)
+        The path (m).
+    frame : LocalFrame or None
+        The geographic frame.
+    extra : dict
+        The map's extra keys.
+    """
     if frame is not None:
         out["path_lonlat"] = [list(frame.lonlat(p)) for p in path]
     out.update(extra)
@@ -186,7 +272,26 @@ def print_json(out: dict, path, frame, extra: dict) -> None:
 
 
 def run_exact(args: argparse.Namespace, problem, frame, extra: dict, summary) -> int:
-    """``--method exact``: the shortest rho-keeping path (arcs, and the circumscribed polyline flown)."""
+    """``--method exact``: the shortest rho-keeping path (arcs, and the circumscribed polyline flown).
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    problem : PlanningProblem
+        The obstacles, start A, goal B, rho (m) and speed (m/s).
+    frame : LocalFrame or None
+        The geographic frame.
+    extra : dict
+        The map's extra keys.
+    summary : str or None
+        The map's one-line summary.
+
+    Returns
+    -------
+    int
+        The exit code.
+    """
     from planning.exact import plan_exact
 
     result = with_boundary_hint(args, lambda: plan_exact(problem))

@@ -11,6 +11,13 @@ HELP = "re-run every recorded stage from its recorded input and compare"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add ``uavplan replay``'s options.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser to add the options to.
+    """
     from mission.stages import STAGES
 
     parser.add_argument("log", help="an MCAP log written by uavplan mission")
@@ -19,6 +26,18 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    """Run ``uavplan replay``: every recorded stage again, compared with its record.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+
+    Returns
+    -------
+    int
+        The exit code (1 on a mismatch, 2 for a bad log or iteration).
+    """
     from pipeline.replay import replay
 
     if not __import__("os").path.exists(args.log):
