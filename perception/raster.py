@@ -21,6 +21,9 @@ import numpy as np
 from numba import njit, prange
 
 NEAR = 1e-3  # m in front of the camera: faces are clipped there before projection
+SKY_LABEL = -2  # label of a pixel that sees the sky; 0, 1, ...: the building it sees
+GROUND_LABEL = -1  # label of a pixel that sees the ground
+ROOF_HIT = -1  # the wall index ("hit") of a pixel that sees a low building's roof
 
 
 @njit(cache=True, inline="always")
@@ -162,16 +165,16 @@ def surface_colour(kind, hit, t, ox, oy, oz, px, py, walls, facade_of, facades, 
     tuple of float
         Red, green, blue (0-255, before noise).
     """
-    if kind == -2:
+    if kind == SKY_LABEL:
         mix = min(1.0, max(0.0, oz * 3.0))
         return (sky_lo[0] * (1 - mix) + sky_hi[0] * mix, sky_lo[1] * (1 - mix) + sky_hi[1] * mix,
                 sky_lo[2] * (1 - mix) + sky_hi[2] * mix)
-    if kind == -1:
+    if kind == GROUND_LABEL:
         gx, gy = px + t * ox, py + t * oy
         tile = int(math.floor(gx / 2.0)) * 73856093 ^ int(math.floor(gy / 2.0)) * 19349663
         shade = 0.85 + 0.3 * ((tile & 1023) / 1023.0)
         return ground[0] * shade, ground[1] * shade, ground[2] * shade
-    if hit < 0:
+    if hit == ROOF_HIT:
         return roof[0], roof[1], roof[2]
     ex, ey = walls[hit, 2] - walls[hit, 0], walls[hit, 3] - walls[hit, 1]
     shade = 0.55 + 0.45 * abs((ey * sun_x - ex * sun_y) / math.hypot(ex, ey))
@@ -195,16 +198,16 @@ def _render_one(yaw, pitch, focal, width, height, pos, walls, owner, heights, st
     rx, ry = sy, -cy  # right = (sy, -cy, 0)
     dx_, dy_, dz_ = fy * 0.0 - fz * ry, fz * rx - fx * 0.0, fx * ry - fy * rx  # down = forward x right
     px, py, pz = pos[0], pos[1], pos[2]
-    hit = np.full((height, width), -1, np.int64)
+    hit = np.full((height, width), ROOF_HIT, np.int64)
     dirs = np.empty((height, width, 3))
     for v in range(height):  # ground or sky
         for u in range(width):
             ox, oy, oz = _ray(u, v, fx, fy, fz, rx, ry, dx_, dy_, dz_, focal, width, height)
             dirs[v, u, 0], dirs[v, u, 1], dirs[v, u, 2] = ox, oy, oz
             if oz < 0:
-                depth[v, u], label[v, u] = -pz / oz, -1
+                depth[v, u], label[v, u] = -pz / oz, GROUND_LABEL
             else:
-                depth[v, u], label[v, u] = np.inf, -2
+                depth[v, u], label[v, u] = np.inf, SKY_LABEL
     corners = np.empty((64, 3))
     for k in range(walls.shape[0]):
         ax, ay, bx, by = walls[k, 0], walls[k, 1], walls[k, 2], walls[k, 3]
@@ -241,7 +244,7 @@ def _render_one(yaw, pitch, focal, width, height, pos, walls, owner, heights, st
                     continue
                 t = (h - pz) / oz
                 if t < depth[v, u] and _inside(px + t * ox, py + t * oy, xy, a0, a1):
-                    depth[v, u], label[v, u], hit[v, u] = t, b, -1
+                    depth[v, u], label[v, u], hit[v, u] = t, b, ROOF_HIT
     for v in range(height):  # colour, then noise
         for u in range(width):
             kind = label[v, u]

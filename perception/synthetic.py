@@ -16,7 +16,7 @@ The palette (RGB), chosen so that only the ground is green:
   purple (125, 60, 145), light grey (200, 200, 205), dark grey (95, 95, 100), shaded by
   the wall's angle to the sun; roofs: dark brown (110, 80, 60).
 
-A depth image (distance along the ray, m) and a label image (-2 sky, -1 ground, else the
+A depth image (distance along the ray, m) and a label image (``SKY_LABEL`` -2, ``GROUND_LABEL`` -1, else the
 building index) come out too, for evaluation only: the extractor never reads them.
 """
 
@@ -32,7 +32,7 @@ from numba import njit, prange
 from mapping.errors import InputError
 from mapping.world import World
 from perception.camera import Camera
-from perception.raster import _inside, render_views, surface_colour, wall_distance
+from perception.raster import GROUND_LABEL, ROOF_HIT, SKY_LABEL, _inside, render_views, surface_colour, wall_distance
 
 FACADES = np.array([[185, 60, 50], [205, 125, 40], [60, 85, 175], [125, 60, 145], [200, 200, 205], [95, 95, 100]], float)
 ROOF = np.array([110.0, 80.0, 60.0])
@@ -96,14 +96,14 @@ def _ray_cast_kernel(dirs, pos, walls, owner, heights, starts, xy, facade_of, fa
     h, w = dirs.shape[0], dirs.shape[1]
     rgb = np.empty((h, w, 3))
     depth = np.full((h, w), np.inf)
-    label = np.full((h, w), -2, np.int64)
+    label = np.full((h, w), SKY_LABEL, np.int64)
     px, py, pz = pos[0], pos[1], pos[2]
     for r in prange(h):
         for c in range(w):
             dx, dy, dz = dirs[r, c, 0], dirs[r, c, 1], dirs[r, c, 2]
-            best, kind, hit = np.inf, -2, -1
+            best, kind, hit = np.inf, SKY_LABEL, ROOF_HIT
             if dz < 0:
-                best, kind = -pz / dz, -1
+                best, kind = -pz / dz, GROUND_LABEL
             for k in range(walls.shape[0]):
                 t = wall_distance(dx, dy, dz, px, py, pz, walls[k, 0], walls[k, 1], walls[k, 2], walls[k, 3],
                                   heights[owner[k]], best)
@@ -114,7 +114,7 @@ def _ray_cast_kernel(dirs, pos, walls, owner, heights, starts, xy, facade_of, fa
                     if heights[b] < pz:
                         t = (heights[b] - pz) / dz
                         if t < best and _inside(px + t * dx, py + t * dy, xy, starts[b], starts[b + 1]):
-                            best, kind, hit = t, b, -1
+                            best, kind, hit = t, b, ROOF_HIT
             depth[r, c] = best
             label[r, c] = kind
             rgb[r, c, 0], rgb[r, c, 1], rgb[r, c, 2] = surface_colour(

@@ -14,6 +14,7 @@ from mapping.scenario import Scenario
 from perception.camera import Camera
 from perception.extract import Extraction, ExtractionSettings, extract
 from perception.judge import coverage, line_of_sight_bound
+from perception.raster import GROUND_LABEL, SKY_LABEL
 from perception.synthetic import capture
 
 
@@ -40,7 +41,7 @@ def evaluate(scenario: Scenario, extraction: Extraction, photos) -> dict:
     tall = [b.to_shapely() for b in scenario.world.buildings if b.height >= scenario.altitude]
     truth = shapely.union_all(tall).intersection(disk) if tall else shapely.Polygon()
     cover = shapely.union_all([shapely.Polygon(r.corners()) for r in extraction.rectangles]).intersection(disk)
-    seen = set(np.unique(np.concatenate([p.label.ravel() for p in photos])).tolist()) - {-1, -2}
+    seen = set(np.unique(np.concatenate([p.label.ravel() for p in photos])).tolist()) - {GROUND_LABEL, SKY_LABEL}
     in_disk = [i for i, b in enumerate(scenario.world.buildings)
                if b.height >= scenario.altitude and b.to_shapely().intersects(disk)]
     visible = line_of_sight_bound([b.to_shapely() for b in scenario.world.buildings], extraction.center,

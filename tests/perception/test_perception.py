@@ -14,6 +14,7 @@ from mapping.world import Building, World
 from perception.camera import Camera, ground_point
 from perception.extract import ExtractionSettings, extract
 from perception.segment import MIN_SATURATION, ground_mask
+from perception.raster import GROUND_LABEL
 from perception.synthetic import FACADES, GROUND, ROOF, SKY_HIGH, SKY_LOW, capture, ray_cast, render
 
 SMALL = Camera(320, 240, math.radians(90), math.radians(30))
@@ -41,7 +42,7 @@ def test_render_depth_of_a_wall():
     ray = SMALL.rays(0.0, [c + 0.5], [r + 0.5])[0]
     assert photo.label[r, c] == 0  # 30 degrees down, the ray is still 4 m up at x = 19
     assert photo.depth[r, c] == pytest.approx(19.0 / ray[0], rel=1e-9)
-    assert photo.label[-1, c] == -1  # the bottom row sees the ground in front of the wall
+    assert photo.label[-1, c] == GROUND_LABEL  # the bottom row sees the ground in front of the wall
     assert photo.label[0, c] == 0  # the wall (40 m tall) fills the top row straight ahead
 
 
