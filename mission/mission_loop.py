@@ -43,7 +43,7 @@ from mapping.world_file import PlanningProblem
 from mission.energy import EnergyInput
 from mission.flight import Disturbances, FlightInput
 from mission.navigation import NavigationState, Strategy, TargetInput, Verdict
-from mission.stages import CaptureInput, ExtractInput, FlyInput, MapInput, StageName
+from mission.stages import CaptureInput, ExtractInput, FlyInput, MapInput, MapSource, StageName
 from mission.targets import EscapeInput, Target, TargetKind
 from mission.tour import TourInput
 from perception.camera import Camera
@@ -116,6 +116,7 @@ class MissionSummary(Codec):
     outcome: Outcome = Outcome.RUNNING
     reason: str = ""
     strategy: Strategy = Strategy.FREE_SPACE
+    map_source: MapSource = MapSource.FREE_REGION
     iterations: int = 0
     distance_m: float = 0.0
     energy_used_j: float = 0.0
@@ -136,8 +137,9 @@ class MissionSummary(Codec):
 class Mission:
     """One mission's state; each method is a named step of the loop (``run_mission``)."""
 
-    def __init__(self, scenario: Scenario, run, strategy: Strategy, turn_profile: bool):
-        self.sc, self.run, self.turn_profile = scenario, run, turn_profile
+    def __init__(self, scenario: Scenario, run, strategy: Strategy, turn_profile: bool,
+                 map_source: MapSource = MapSource.FREE_REGION):
+        self.sc, self.run, self.turn_profile, self.map_source = scenario, run, turn_profile, map_source
         self.camera = Camera.of_settings(scenario.camera)
         self.settings = ExtractionSettings.for_noise(scenario.noise)
         self.truth = scenario.world.obstacles(scenario.altitude)
@@ -145,7 +147,8 @@ class Mission:
         self.is_tour = len(self.destinations) > 1
         self.current: int | None = None if self.is_tour else 0
         self.target = self.destinations[0].point
-        self.s = MissionSummary(strategy=strategy, energy_left_j=scenario.battery_j, position=tuple(scenario.start))
+        self.s = MissionSummary(strategy=strategy, map_source=map_source, energy_left_j=scenario.battery_j,
+                                position=tuple(scenario.start))
         self.s.destinations = [{"index": k, "name": d.name, "point": list(d.point), "status": DestinationStatus.PENDING,
                                 "reason": "", "iteration": None} for k, d in enumerate(self.destinations)]
         self._looked_at = None  # where the last capture was taken
@@ -229,7 +232,7 @@ class Mission:
                                                           sc.camera.photos, sc.noise.pixel_sigma,
                                                           capture_seed(sc, k), sc.horizon + 50))
         extraction = self.run(StageName.EXTRACT, ExtractInput(photos, self.camera, sc.horizon, self.settings))
-        self.known = self.run(StageName.BUILD_MAP, MapInput(self.known, extraction))
+        self.known = self.run(StageName.BUILD_MAP, MapInput(self.known, extraction, self.map_source))
 
     def margin_m(self) -> float:
         """Kept beyond rho at a temporary target: the worst tracking error so far, at least
@@ -521,7 +524,7 @@ class Mission:
 
 
 def run_mission(scenario: Scenario, run, *, strategy: Strategy = Strategy.FREE_SPACE, max_iterations: int = 100,
-                turn_profile: bool = False) -> MissionSummary:
+                turn_profile: bool = False, map_source: MapSource = MapSource.FREE_REGION) -> MissionSummary:
     """Fly the scenario's mission; ``run(stage_name, input)`` executes (and records) a stage.
 
     Parameters
@@ -538,6 +541,9 @@ def run_mission(scenario: Scenario, run, *, strategy: Strategy = Strategy.FREE_S
     turn_profile : bool
         Fly the turn speed profile (``mission.turn_speed``) instead of the paper's constant
         speed.
+    map_source : MapSource
+        What each view adds to the known map: the certified free region, or the horizon disk
+        less the paper's rectangles.
 
     Returns
     -------
@@ -545,7 +551,7 @@ def run_mission(scenario: Scenario, run, *, strategy: Strategy = Strategy.FREE_S
         The outcome and why, distances (m), energy (J), clearances (m), the temporary targets,
         planned paths and flown tracks, and per destination what became of it.
     """
-    mission = Mission(scenario, run, Strategy(strategy), turn_profile)
+    mission = Mission(scenario, run, Strategy(strategy), turn_profile, MapSource(map_source))
     while not mission.done:
         if mission.s.iterations >= max_iterations:
             mission.end(Outcome.ITERATION_LIMIT, f"{max_iterations} iterations without reaching the target")

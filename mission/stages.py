@@ -155,10 +155,19 @@ def extract_stage(i: ExtractInput) -> Extraction:
     return extract(list(i.photos.photos), i.camera, i.horizon, i.settings)
 
 
+class MapSource(TextEnum):
+    """What a view adds to the known map: the certified free region (default), or the
+    horizon disk less the conservative rectangles, as the paper plans (``--map rectangles``)."""
+
+    FREE_REGION = "free-region"
+    RECTANGLES = "rectangles"
+
+
 @dataclass(frozen=True)
 class MapInput(Codec):
     known: KnownMap | None
     extraction: Extraction
+    source: MapSource = MapSource.FREE_REGION  # logs before --map rectangles: the free region
 
 
 def build_map_stage(i: MapInput) -> KnownMap:
@@ -175,7 +184,8 @@ def build_map_stage(i: MapInput) -> KnownMap:
         What is known after this view.
     """
     e = i.extraction
-    return merge_view(i.known, e.center, e.horizon_m, e.free, e.evidence)
+    free = e.free if i.source == MapSource.FREE_REGION else e.free_of_rectangles()
+    return merge_view(i.known, e.center, e.horizon_m, free, e.evidence)
 
 
 def choose_target_stage(i: TargetInput) -> TargetChoice:

@@ -116,6 +116,20 @@ class Extraction(Codec):
         disk = shapely.Point(self.center).buffer(self.horizon_m, quad_segs=64)
         return float(self.free.intersection(disk).area / disk.area)
 
+    def free_of_rectangles(self) -> shapely.Geometry:
+        """What the paper's map certifies free: the horizon disk (an inscribed polygon) less
+        the rectangles. Every rectangle covers what its sector does not certify, so this lies
+        inside ``free``; it gives away the corners of the rectangles' bounding boxes.
+
+        Returns
+        -------
+        shapely.Geometry
+            The region (m).
+        """
+        disk = shapely.Point(self.center).buffer(self.horizon_m, quad_segs=64)
+        boxes = [shapely.Polygon(r.corners()) for r in self.rectangles]
+        return disk.difference(shapely.union_all(boxes)) if boxes else disk
+
     def json_extras(self) -> dict:
         """Derived values its JSON carries for a reader: ``free_share``.
 

@@ -24,6 +24,7 @@ from mapping.scenario import parse_scenario
 from mapping.world_file import PlanningProblem
 from mission.mission_loop import Outcome
 from mission.navigation import Strategy
+from mission.stages import MapSource, StageName
 from pipeline.bundled_worlds import scenario_class
 from pipeline.files import write_json
 from pipeline.parallel import map_runs
@@ -86,7 +87,7 @@ def one_mission(item: dict) -> dict:
     Parameters
     ----------
     item : dict
-        ``name``, ``class``, ``scenario`` (raw) and ``strategy``.
+        ``name``, ``class``, ``scenario`` (raw), ``strategy`` and ``map`` (a ``MapSource`` value).
 
     Returns
     -------
@@ -100,16 +101,37 @@ def one_mission(item: dict) -> dict:
     raw = item["scenario"]
     scenario = parse_scenario(raw, item["name"])
     t0 = time.perf_counter()
-    summary, _ = run_recorded(scenario, raw, None, strategy=item["strategy"], progress=None)
+    summary, timings = run_recorded(scenario, raw, None, strategy=item["strategy"], map_source=MapSource(item["map"]),
+                                    progress=None)
     optimum = omniscient_length(scenario)
     reached = summary.outcome == Outcome.REACHED
-    return {"scenario": item["name"], "class": item["class"], "strategy": item["strategy"],
+    return {"scenario": item["name"], "class": item["class"], "strategy": item["strategy"], "map": item["map"],
+            "variant": variant(item["strategy"], item["map"]),
+            "plan_s": timings.get(StageName.PLAN.value, 0.0) + timings.get(StageName.PLAN_EXACT.value, 0.0),
             "outcome": summary.outcome.value, "reason": summary.reason, "iterations": summary.iterations,
             "distance_m": summary.distance_m, "energy_used_j": summary.energy_used_j,
             "battery_j": scenario.battery_j, "optimum_m": optimum,
             "ratio": summary.distance_m / optimum if reached and optimum else None,
             "min_clearance_m": None if not math.isfinite(summary.min_clearance_m) else summary.min_clearance_m,
             "way_exists": way_exists(scenario), "wall_s": time.perf_counter() - t0}
+
+
+def variant(strategy: str, map_source: str) -> str:
+    """The table's name for a strategy on a map source: the strategy alone on the default map.
+
+    Parameters
+    ----------
+    strategy : str
+        A ``Strategy`` value.
+    map_source : str
+        A ``MapSource`` value.
+
+    Returns
+    -------
+    str
+        ``bug1``, or ``bug1 (rectangles)``.
+    """
+    return strategy if map_source == MapSource.FREE_REGION.value else f"{strategy} ({map_source})"
 
 
 def right(row: dict) -> bool:
@@ -139,7 +161,7 @@ def scenarios(towns: int, quick: bool) -> list[tuple[str, str, dict]]:
     towns : int
         How many random towns after the bundled files.
     quick : bool
-        Fewer scenarios.
+        Photos of 320 x 240 pixels (about 4x faster).
 
     Returns
     -------
@@ -175,11 +197,11 @@ def plot(rows: list[dict], png: Path) -> None:
     import matplotlib.pyplot as plt
 
     classes = sorted({r["class"] for r in rows})
-    strategies = sorted({r["strategy"] for r in rows})
+    strategies = sorted({r["variant"] for r in rows})
     fig, ax = plt.subplots(figsize=(10, 5), dpi=120)
     for j, st in enumerate(strategies):
         for i, c in enumerate(classes):
-            sel = [r for r in rows if r["class"] == c and r["strategy"] == st]
+            sel = [r for r in rows if r["class"] == c and r["variant"] == st]
             x = i + (j - (len(strategies) - 1) / 2) * 0.25
             ratios = [r["ratio"] for r in sel if r["ratio"] is not None]
             ax.plot([x] * len(ratios), ratios, "o", color=f"C{j}", alpha=0.7, label=st if i == 0 else None)
@@ -198,7 +220,7 @@ def plot(rows: list[dict], png: Path) -> None:
 
 
 def run_missions_bench(strategies=None, towns: int = 10, workers: int = 1, scheduler: str | None = None,
-                       out: str = "out/bench_missions", quick: bool = False) -> int:
+                       out: str = "out/bench_missions", quick: bool = False, maps=None) -> int:
     """``uavplan bench missions``: every strategy on every scenario class, against the omniscient planner.
 
     Parameters
@@ -214,7 +236,10 @@ def run_missions_bench(strategies=None, towns: int = 10, workers: int = 1, sched
     out : str
         The folder for the JSON and the PNG.
     quick : bool
-        Fewer and smaller runs (for CI and a first look).
+        Photos of 320 x 240 pixels (about 4x faster).
+    maps : list of str, optional
+        The map sources (``MapSource`` values; default the free region only): with several,
+        every strategy runs on each, side by side.
 
     Returns
     -------
@@ -222,31 +247,36 @@ def run_missions_bench(strategies=None, towns: int = 10, workers: int = 1, sched
         Exit code: 0 when every mission was right and none touched a building, else 1.
     """
     strategies = strategies or [Strategy.FREE_SPACE.value, Strategy.BUG1.value]
-    items = [{"name": n, "class": c, "scenario": raw, "strategy": st}
-             for n, c, raw in scenarios(towns, quick) for st in strategies]
+    maps = maps or [MapSource.FREE_REGION.value]
+    items = [{"name": n, "class": c, "scenario": raw, "strategy": st, "map": m}
+             for n, c, raw in scenarios(towns, quick) for st in strategies for m in maps]
     rows = map_runs(one_mission, items, workers=workers, scheduler=scheduler, desc="missions")
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
-    print(f"{'scenario':<22}{'strategy':<12}{'outcome':<17}{'iter':>5}{'flown m':>9}{'optimum m':>10}{'ratio':>7}"
+    width = max(12, *(len(r["variant"]) + 2 for r in rows))
+    print(f"{'scenario':<22}{'strategy':<{width}}{'outcome':<17}{'iter':>5}{'flown m':>9}{'optimum m':>10}{'ratio':>7}"
           f"{'clear m':>8}{'way':>5}{'right':>6}")
     for r in rows:
         opt = f"{r['optimum_m']:.0f}" if r["optimum_m"] else "-"
         ratio = f"{r['ratio']:.2f}" if r["ratio"] else "-"
         clear = f"{r['min_clearance_m']:.1f}" if r["min_clearance_m"] is not None else "-"
-        print(f"{r['scenario']:<22}{r['strategy']:<12}{r['outcome']:<17}{r['iterations']:>5}{r['distance_m']:>9.0f}"
+        print(f"{r['scenario']:<22}{r['variant']:<{width}}{r['outcome']:<17}{r['iterations']:>5}{r['distance_m']:>9.0f}"
               f"{opt:>10}{ratio:>7}{clear:>8}{'yes' if r['way_exists'] else 'no':>5}{'yes' if right(r) else 'NO':>6}")
     summary = {}
-    for st in strategies:
-        sel = [r for r in rows if r["strategy"] == st]
+    for st in dict.fromkeys(variant(s, m) for s in strategies for m in maps):
+        sel = [r for r in rows if r["variant"] == st]
         ratios = sorted(r["ratio"] for r in sel if r["ratio"] is not None)
         summary[st] = {"missions": len(sel), "right": sum(right(r) for r in sel),
                        "contacts": sum(1 for r in sel if r["min_clearance_m"] is not None and r["min_clearance_m"] <= 0),
                        "median_ratio": float(np.median(ratios)) if ratios else None,
                        "worst_ratio": ratios[-1] if ratios else None,
-                       "iterations": int(sum(r["iterations"] for r in sel))}
+                       "iterations": int(sum(r["iterations"] for r in sel)),
+                       "distance_m": float(sum(r["distance_m"] for r in sel)),
+                       "plan_s": float(sum(r["plan_s"] for r in sel))}
         s = summary[st]
         print(f"{st}: right {s['right']} of {s['missions']}, contacts {s['contacts']}, ratio flown/optimum median "
-              f"{s['median_ratio'] or float('nan'):.2f}, worst {s['worst_ratio'] or float('nan'):.2f}")
+              f"{s['median_ratio'] or float('nan'):.2f}, worst {s['worst_ratio'] or float('nan'):.2f}; "
+              f"{s['distance_m']:.0f} m flown, planning {s['plan_s']:.1f} s")
     write_json(folder / "missions.json", {"rows": rows, "summary": summary, "quick": quick})
     plot(rows, folder / "missions.png")
     print(f"wrote: {folder / 'missions.json'}, {folder / 'missions.png'}")

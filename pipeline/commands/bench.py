@@ -19,6 +19,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         The subcommand's parser to add the options to.
     """
     from mission.navigation import Strategy
+    from mission.stages import MapSource
 
     parser.add_argument("what", choices=("plan", "real", "perceive", "mission", "missions", "tour"),
                         help="plan: random and paper worlds against the exhaustive graph build; "
@@ -48,6 +49,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--json", metavar="FILE", help="also write the table as JSON")
     parser.add_argument("--strategy", action="append", choices=[st.value for st in Strategy],
                         help="missions: a strategy to run (repeat; default free-space and bug1)")
+    parser.add_argument("--map", action="append", choices=[m.value for m in MapSource],
+                        help="missions: a map source (repeat to compare them side by side; default free-region)")
     parser.add_argument("--towns", type=int, default=20, metavar="N", help="missions: seeded random towns (default 20)")
     parser.add_argument("--workers", type=int, default=1, metavar="K", help="missions: local processes (default 1)")
     parser.add_argument("--scheduler", metavar="ADDRESS", help="missions: run on a Dask distributed cluster at ADDRESS")
@@ -105,7 +108,7 @@ def run(args: argparse.Namespace) -> int:
         if args.workers < 1:
             raise InputError(f"must be >= 1, got {args.workers}", "command line", "--workers")
         return run_missions_bench(strategies=args.strategy, towns=args.towns, workers=args.workers,
-                                  scheduler=args.scheduler, out=args.out, quick=args.quick)
+                                  scheduler=args.scheduler, out=args.out, quick=args.quick, maps=args.map)
     if args.what == "tour":
         from pipeline.bench_tour import run_tour_bench
 

@@ -7,6 +7,7 @@ import json
 import math
 
 from mapping.errors import InputError
+from mission.stages import MapSource
 from pipeline.commands.common import EXIT_PLANNING, wrote
 
 NAME = "mission"
@@ -36,6 +37,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--turn-profile", action="store_true",
                         help="fly the turn speed profile (slow before sharp turns) instead of constant speed")
     parser.add_argument("--max-iterations", type=int, default=100, metavar="K", help="captures at most (default 100)")
+    parser.add_argument("--map", choices=[m.value for m in MapSource], default=MapSource.FREE_REGION.value,
+                        help="what each view adds to the known map: free-region (default: the certified free "
+                             "region) or rectangles (the horizon disk less the paper's conservative rectangles)")
 
 
 def embedded_default() -> tuple[dict, str]:
@@ -98,12 +102,13 @@ def run(args: argparse.Namespace) -> int:
     if args.max_iterations < 1:
         raise InputError(f"must be >= 1, got {args.max_iterations}", "command line", "--max-iterations")
     summary, timings = run_recorded(scenario, raw, args.log, strategy=args.strategy, max_iterations=args.max_iterations,
-                                    turn_profile=args.turn_profile, progress=say)
+                                    turn_profile=args.turn_profile, map_source=MapSource(args.map), progress=say)
     out = {**summary.to_dict(), "wall_s": timings["total"], "stage_seconds": timings, "log": args.log}
     if args.plot:
         from pipeline.plots import plot_mission
 
-        plot_mission(args.plot, scenario, summary, f"{source}: {summary.outcome.value} ({summary.strategy.value}), "
+        plot_mission(args.plot, scenario, summary, f"{source}: {summary.outcome.value} ({summary.strategy.value}, "
+                     f"map {summary.map_source.value}), "
                      f"{summary.iterations} iterations, {summary.distance_m:.0f} m")
     if args.json:
         for key in ("planned_paths", "flown_tracks"):

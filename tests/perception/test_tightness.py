@@ -97,3 +97,19 @@ def test_line_of_sight_bound_matches_the_shadow_of_one_building():
     assert visible.area == pytest.approx(exact.area, rel=2e-3)
     assert visible.symmetric_difference(exact).area < 0.005 * exact.area
     assert line_of_sight_bound([square], (50.0, 0.0), 150.0).is_empty  # inside a building: sees nothing
+
+
+@pytest.mark.parametrize("scene", sorted(SCENES))
+def test_the_papers_map_frees_less_than_the_free_region_and_nothing_that_is_not_free(scene):
+    """``--map rectangles``: the horizon disk less the rectangles lies inside the certified free
+    region (so it frees no obstacle either), and gives some of it away: a rectangle round a 6
+    degree sector reaching 150 m is some 16 m across at its far end, so in a street it covers
+    most of the street."""
+    world, pose = SCENES[scene]
+    tall = shapely.union_all([b.to_shapely() for b in world.buildings if b.height >= ALTITUDE])
+    for first_yaw, seed in ((0.0, 0), (0.7, 1)):
+        ex = judged(world, pose, first_yaw, seed)[0]
+        paper = ex.free_of_rectangles()
+        assert paper.difference(ex.free).area <= 1e-6 * ex.free.area
+        assert tall.intersection(paper).area <= 1e-6
+        assert 0 < paper.area < ex.free.area  # measured: 16 % of it in the street, 12 % at the crossing

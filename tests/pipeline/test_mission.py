@@ -478,3 +478,35 @@ def test_a_log_from_before_references_named_their_stage_still_replays(tmp_path):
     out.close()
     rows, _ = replay(older, stage="extract")
     assert dropped == 1 and len(rows) == 1 and rows[0].match
+
+
+def test_the_mission_on_the_papers_rectangles_is_safe_and_replays(tmp_path):
+    """``--map rectangles``: each view adds the horizon disk less its rectangles; the mission is
+    judged on the true buildings (GEOS), and its log replays with the source recorded."""
+    from mission.mission_loop import Outcome
+    from mission.stages import MapSource
+
+    raw = small(4)
+    scenario = parse_scenario(raw)
+    log = tmp_path / "r.mcap"
+    summary, _ = run_recorded(scenario, raw, log, map_source=MapSource.RECTANGLES, progress=None)
+    assert summary.outcome == Outcome.REACHED and summary.map_source == MapSource.RECTANGLES
+    assert_safe_mission(scenario, summary)
+    inputs = [m[2]["data"] for m in read_log(log).on("/stage/build_map/input")]
+    assert inputs and all(d["source"] == "rectangles" for d in inputs)
+    rows, _ = replay(log)
+    assert rows and all(r.match for r in rows)
+    plain, _ = run_recorded(scenario, raw, None, progress=None)
+    assert plain.map_source == MapSource.FREE_REGION
+    assert summary.known.free.area < plain.known.free.area  # the rectangles free less of what was seen
+
+
+def test_mission_map_flag(tmp_path, capsys):
+    scenario_file = tmp_path / "town.json"
+    scenario_file.write_text(json.dumps(small(4)))
+    assert main(["mission", "--scenario", str(scenario_file), "--map", "rectangles", "--json",
+                 "--log", str(tmp_path / "m.mcap")]) == 0
+    assert json.loads(capsys.readouterr().out)["map_source"] == "rectangles"
+    with pytest.raises(SystemExit) as stop:
+        main(["mission", "--scenario", str(scenario_file), "--map", "squares"])
+    assert stop.value.code == 2
