@@ -112,4 +112,4 @@ def test_the_papers_map_frees_less_than_the_free_region_and_nothing_that_is_not_
         paper = ex.free_of_rectangles()
         assert paper.difference(ex.free).area <= 1e-6 * ex.free.area
         assert tall.intersection(paper).area <= 1e-6
-        assert 0 < paper.area < ex.free.area  # measured: 16 % of it in the street, 12 % at the crossing
+        assert 0 < paper.area < ex.free.area  # measured: 16-18 % in the street, 12 % at the crossing, 98 % low_in_front
