@@ -82,6 +82,7 @@ class FlightInput(Codec):
     dt: float = 0.01  # s
     ramp_accel: float = 2.0  # m/s^2, V's start and stop (constant-speed profile)
     settle_s: float = 3.0  # s of hovering at B after V stops
+    start: tuple[float, float] | None = None  # where the UAV really is at take-off (m); None: at A
 
 
 
@@ -177,7 +178,8 @@ def fly(flight: FlightInput) -> Trajectory:
     wind = np.asarray(d.wind, dtype=float) + _ou(rng, n, d.gust_sigma, d.gust_time, flight.dt)
     gnss = _ou(rng, n, d.gnss_sigma, d.gnss_time, flight.dt)
     v = flight.vehicle
-    uav = _integrate(ref_pos, ref_vel, flight.dt, ref_pos[0], ref_vel[0], v.max_accel, v.tilt_time_constant,
+    start = ref_pos[0] if flight.start is None else np.asarray(flight.start, dtype=float)
+    uav = _integrate(ref_pos, ref_vel, flight.dt, start, ref_vel[0], v.max_accel, v.tilt_time_constant,
                      v.max_speed, v.drag, flight.controller.kp, flight.controller.kv, wind, gnss)
     error = np.hypot(*(ref_pos - uav).T)
     return Trajectory(np.arange(n) * flight.dt, uav, ref_pos, error, float(t[-1]))

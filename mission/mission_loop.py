@@ -43,6 +43,7 @@ from mapping.world_file import PlanningProblem
 from mission.energy import EnergyInput
 from mission.flight import Disturbances, FlightInput
 from mission.navigation import NavigationState, Strategy, TargetInput, Verdict
+from mission.pose import pose_error
 from mission.stages import CaptureInput, ExtractInput, FlyInput, MapInput, MapSource, StageName
 from mission.targets import EscapeInput, Target, TargetKind
 from mission.tour import TourInput
@@ -158,6 +159,30 @@ class Mission:
         self.known: KnownMap | None = None
         self.state = NavigationState(strategy)
         self._map = None  # (known map, position, planning map): see planning_map()
+        # What the UAV knows of where it is (its GNSS fix): every decision and plan starts
+        # there; ``s.position`` is the truth, for rendering and judging only.
+        self.fix = self.fix_at(scenario.start, 1)
+
+    def fix_at(self, xy, iteration: int) -> tuple[float, float]:
+        """The GNSS fix the UAV has at true position ``xy`` when it takes iteration
+        ``iteration``'s photos: the capture stage's own draw (same seed), so the photos and the
+        decisions share one estimate.
+
+        Parameters
+        ----------
+        xy : tuple of float
+            The true position (m).
+        iteration : int
+            The iteration whose capture comes next (1-based).
+
+        Returns
+        -------
+        tuple of float
+            The fix (m).
+        """
+        noise = self.sc.noise
+        dx, dy, _ = pose_error(capture_seed(self.sc, iteration), noise.gnss_sigma_m, noise.heading_sigma_deg)
+        return (float(xy[0]) + dx, float(xy[1]) + dy)
 
     # -- endings -------------------------------------------------------------------------------
     def settle(self, k: int, status: DestinationStatus, reason: str) -> None:
@@ -230,7 +255,9 @@ class Mission:
         sc, k = self.sc, self.s.iterations
         photos = self.run(StageName.CAPTURE, CaptureInput(sc.world, self.s.position, sc.altitude, self.camera,
                                                           sc.camera.photos, sc.noise.pixel_sigma,
-                                                          capture_seed(sc, k), sc.horizon + 50))
+                                                          capture_seed(sc, k), sc.horizon + 50, sc.noise.gnss_sigma_m,
+                                                          sc.noise.heading_sigma_deg))
+        self.fix = tuple(map(float, photos.photos[0].position[:2]))
         extraction = self.run(StageName.EXTRACT, ExtractInput(photos, self.camera, sc.horizon, self.settings))
         self.known = self.run(StageName.BUILD_MAP, MapInput(self.known, extraction, self.map_source))
 
@@ -255,7 +282,7 @@ class Mission:
             True when there is a destination to go to; False when the UAV goes home.
         """
         sc = self.sc
-        choice = self.run(StageName.ORDER_TOUR, TourInput(self.known, tuple(self.s.position), tuple(sc.start),
+        choice = self.run(StageName.ORDER_TOUR, TourInput(self.known, tuple(self.fix), tuple(sc.start),
                                                           self.destinations, self.pending(), self.current, sc.rho,
                                                           self.s.energy_left_j, sc.energy_per_m))
         for k in choice.not_attempted:
@@ -264,7 +291,7 @@ class Mission:
         if not choice.order:
             self.homing, self.target = True, tuple(sc.start)
             self.state = NavigationState(self.s.strategy)
-            if math.dist(self.s.position, sc.start) <= arrival_tolerance(sc):
+            if math.dist(self.fix, sc.start) <= arrival_tolerance(sc):
                 self.end_tour("home")
                 return False
             return True
@@ -293,12 +320,12 @@ class Mission:
 
     def fly_home(self) -> None:
         """Home by the shorter of the planned way and the route flown back."""
-        if len(self.route) <= 1 or math.dist(self.s.position, self.sc.start) < REACHED_M:
+        if len(self.route) <= 1 or math.dist(self.fix, self.sc.start) < REACHED_M:
             return
-        _, planned = self.way_home_m(self.s.position, 0.0)
+        _, planned = self.way_home_m(self.fix, 0.0)
         path = planned if planned is not None else list(reversed(self.route))
         if planned is None:
-            path[0] = tuple(self.s.position)
+            path[0] = tuple(self.fix)
         self.fly(path, self.sc.seed + HOME_SEED)
 
     def choose(self) -> Target | None:
@@ -309,7 +336,7 @@ class Mission:
         Target or None
             The temporary target, or None (the summary says why).
         """
-        choice = self.run(StageName.CHOOSE_TARGET, TargetInput(self.known, self.s.position, self.target, self.sc.rho,
+        choice = self.run(StageName.CHOOSE_TARGET, TargetInput(self.known, self.fix, self.target, self.sc.rho,
                                                                self.margin_m(), self.sc.horizon, self.state))
         self.state = choice.state
         if choice.verdict == Verdict.NO_PATH:
@@ -352,9 +379,9 @@ class Mission:
         ObstacleMap
             The known map as obstacles inside its known area.
         """
-        key = (self.known, tuple(self.s.position))
+        key = (self.known, tuple(self.fix))
         if self._map is None or self._map[0] is not key[0] or self._map[1] != key[1]:
-            self._map = (*key, planning_map(self.known, self.s.position))
+            self._map = (*key, planning_map(self.known, self.fix))
         return self._map[2]
 
     def problem(self, start, goal) -> PlanningProblem:
@@ -383,7 +410,7 @@ class Mission:
         lead : list
             The way out to it, [] when the UAV may plan from where it is.
         """
-        here = tuple(self.s.position)
+        here = tuple(self.fix)
         problem = self.problem(here, here)
         from planning.planner import check_endpoints
 
@@ -466,8 +493,8 @@ class Mission:
         sc = self.sc
         noise = Disturbances(wind=sc.wind, gnss_sigma=sc.noise.gnss_sigma_m, seed=seed)
         turn = TURN_ERROR_RHO * sc.rho if self.turn_profile else None
-        report = self.run(StageName.FLY, FlyInput(FlightInput(tuple(map(tuple, path)), sc.speed, disturbances=noise),
-                                                  self.truth, turn))
+        flight = FlightInput(tuple(map(tuple, path)), sc.speed, disturbances=noise, start=tuple(self.s.position))
+        report = self.run(StageName.FLY, FlyInput(flight, self.truth, turn))
         s = self.s
         s.distance_m += report.length_m
         s.energy_used_j += sc.energy_per_m * report.length_m
@@ -476,6 +503,7 @@ class Mission:
         s.max_tracking_error_m = max(s.max_tracking_error_m, report.max_error_m)
         s.flown_tracks.append([list(p) for p in report.track])
         s.position = report.end
+        self.fix = self.fix_at(report.end, s.iterations + 1)
 
     def go_home(self, reason: str) -> None:
         """Energy: home by the shorter of the planned way and the route flown, then stop.
@@ -501,7 +529,7 @@ class Mission:
         if goal is None:
             return
         straight_home = math.dist(goal.point, self.sc.start)
-        if not self.energy_allows(math.dist(self.s.position, goal.point), straight_home):
+        if not self.energy_allows(math.dist(self.fix, goal.point), straight_home):
             return
         planned = self.plan(goal)
         if planned is None:
@@ -514,7 +542,7 @@ class Mission:
         self.fly(path, self.sc.seed + self.s.iterations)
         self.route.extend(tuple(p) for p in path[1:])
         self.route_m += length
-        if goal.kind == TargetKind.TARGET and math.dist(self.s.position, self.target) <= arrival_tolerance(self.sc):
+        if goal.kind == TargetKind.TARGET and math.dist(self.fix, self.target) <= arrival_tolerance(self.sc):
             if self.homing:
                 self.end_tour(f"home after {self.s.iterations} iterations")
             elif self.is_tour:

@@ -28,6 +28,7 @@ from mapping.world_file import PlanningProblem
 from mission.energy import EnergyInput, EnergyVerdict, check_energy
 from mission.flight import FlightInput, FlightReport, fly
 from mission.navigation import TargetChoice, TargetInput, choose_target, closest_reachable_target
+from mission.pose import pose_error
 from mission.targets import Escape, EscapeInput, Target, escape_point
 from mission.tour import TourChoice, TourInput, order_tour
 from mission.turn_speed import plan_turn_speeds
@@ -97,6 +98,10 @@ def photos_from_records(records: list[dict]) -> tuple[Photo, ...]:
 
 @dataclass(frozen=True)
 class CaptureInput(Codec):
+    """The true pose (``position``: the simulator renders from it) and the noise of what the
+    UAV knows of it: each photo carries the estimated pose (``mission.pose``, seeded by
+    ``seed``), which is all the extractor sees. Logs before the estimate: no pose error."""
+
     world: World
     position: tuple[float, float]
     altitude: float
@@ -105,6 +110,8 @@ class CaptureInput(Codec):
     pixel_sigma: float
     seed: int
     max_range: float
+    gnss_sigma_m: float = 0.0
+    heading_sigma_deg: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -115,7 +122,8 @@ class Photos(Codec):
 
 
 def capture_stage(i: CaptureInput) -> Photos:
-    """Paper step 2, first half: rotate in place and photograph.
+    """Paper step 2, first half: rotate in place and photograph. The photos are rendered at
+    the true pose and carry the estimated one (GNSS fix, heading estimate: ``mission.pose``).
 
     Parameters
     ----------
@@ -125,10 +133,13 @@ def capture_stage(i: CaptureInput) -> Photos:
     Returns
     -------
     Photos
-        The photos, one per heading.
+        The photos, one per heading, each with the estimated position and yaw.
     """
-    return Photos(tuple(capture(i.world, i.position, i.altitude, i.camera, i.photos, pixel_sigma=i.pixel_sigma,
-                                seed=i.seed, max_range=i.max_range)))
+    taken = capture(i.world, i.position, i.altitude, i.camera, i.photos, pixel_sigma=i.pixel_sigma, seed=i.seed,
+                    max_range=i.max_range)
+    dx, dy, dyaw = pose_error(i.seed, i.gnss_sigma_m, i.heading_sigma_deg)
+    believed = (i.position[0] + dx, i.position[1] + dy, i.altitude)
+    return Photos(tuple(replace(p, position=believed, yaw=p.yaw + dyaw) for p in taken))
 
 
 @dataclass(frozen=True)

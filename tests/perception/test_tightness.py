@@ -113,3 +113,30 @@ def test_the_papers_map_frees_less_than_the_free_region_and_nothing_that_is_not_
         assert paper.difference(ex.free).area <= 1e-6 * ex.free.area
         assert tall.intersection(paper).area <= 1e-6
         assert 0 < paper.area < ex.free.area  # measured: 16-18 % in the street, 12 % at the crossing, 98 % low_in_front
+
+
+def test_with_the_estimated_pose_nothing_that_is_not_free_is_certified_over_many_seeds():
+    """Photos rendered at the true pose, extracted at the estimated one (GNSS fix and heading
+    estimate drawn by ``mission.pose``, up to 3 sigma off): the margins keep every obstacle out
+    of the free region and under the rectangles, judged on the truth."""
+    from dataclasses import replace
+
+    from mission.pose import pose_error
+
+    settings = ExtractionSettings()
+    worst = 0.0
+    for scene in sorted(SCENES):
+        world, pose = SCENES[scene]
+        tall = shapely.union_all([b.to_shapely() for b in world.buildings if b.height >= ALTITUDE])
+        for seed in range(12):
+            dx, dy, dyaw = pose_error(seed, settings.gnss_sigma_m, settings.heading_sigma_deg)
+            worst = max(worst, math.hypot(dx, dy) / (3 * settings.gnss_sigma_m),
+                        abs(dyaw) / math.radians(3 * settings.heading_sigma_deg))
+            photos = [replace(p, position=(pose[0] + dx, pose[1] + dy, ALTITUDE), yaw=p.yaw + dyaw)
+                      for p in capture(world, pose, ALTITUDE, CAMERA, 8, seed=seed, first_yaw=0.2 * seed)]
+            ex = extract(photos, CAMERA, HORIZON, settings)
+            disk = shapely.Point(ex.center).buffer(HORIZON, quad_segs=64)
+            cover = shapely.union_all([shapely.Polygon(r.corners()) for r in ex.rectangles])
+            assert tall.intersection(ex.free).area <= 1e-6, (scene, seed)
+            assert tall.intersection(disk).difference(cover).area <= 1e-6, (scene, seed)
+    assert worst > 0.6  # the draws did come near the margins

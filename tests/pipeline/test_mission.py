@@ -379,7 +379,10 @@ def test_a_tour_on_a_small_battery_leaves_out_what_cannot_fit_and_still_comes_ho
     summary, _ = run_recorded(scenario, raw, None, progress=None)
     status = {d["name"]: d for d in summary.destinations}
     assert summary.outcome == "energy"
-    assert [n for n, d in status.items() if d["status"] == "reached"] == summary.visit_order and summary.visit_order
+    # which destinations are reached is not asserted: a round trip over two destinations is as
+    # long either way, so the order is a tie the noise breaks (north first reaches it; inside
+    # first spends the energy on the closed courtyard)
+    assert [n for n, d in status.items() if d["status"] == "reached"] == summary.visit_order
     for d in status.values():
         assert d["status"] in ("reached", "not attempted")
         if d["status"] == "not attempted":
@@ -510,3 +513,27 @@ def test_mission_map_flag(tmp_path, capsys):
     with pytest.raises(SystemExit) as stop:
         main(["mission", "--scenario", str(scenario_file), "--map", "squares"])
     assert stop.value.code == 2
+
+
+def test_the_extractor_and_the_planner_get_the_estimated_pose(tmp_path):
+    """The photos are rendered at the true pose and carry the fix; the first plan starts at the
+    fix; the flight starts where the UAV really is; replay is exact."""
+    raw = small(4)
+    scenario = parse_scenario(raw)
+    log = tmp_path / "m.mcap"
+    run_recorded(scenario, raw, log, max_iterations=2, progress=None)
+    contents = read_log(log)
+    capture_in = contents.on("/stage/capture/input")[0][2]["data"]
+    photos = contents.on("/stage/capture/output")[0][2]["data"]["photos"]
+    true_xy = capture_in["position"]
+    fix = photos[0]["position"][:2]
+    offset = math.dist(fix, true_xy)
+    assert 0 < offset <= 3 * scenario.noise.gnss_sigma_m
+    assert capture_in["gnss_sigma_m"] == scenario.noise.gnss_sigma_m
+    plan_in = contents.on("/stage/plan/input")[0][2]["data"]
+    escape = contents.on("/stage/escape/input")
+    assert plan_in["start"] == pytest.approx(fix) or escape  # planned from the fix (or its way out)
+    fly_in = contents.on("/stage/fly/input")[0][2]["data"]["flight"]
+    assert fly_in["start"] == pytest.approx(true_xy)  # the flight starts at the truth
+    rows, _ = replay(log)
+    assert rows and all(r.match for r in rows)
