@@ -117,19 +117,24 @@ def test_the_papers_map_frees_less_than_the_free_region_and_nothing_that_is_not_
 
 def test_with_the_estimated_pose_nothing_that_is_not_free_is_certified_over_many_seeds():
     """Photos rendered at the true pose, extracted at the estimated one (GNSS fix and heading
-    estimate drawn by ``mission.pose``, up to 3 sigma off): the margins keep every obstacle out
-    of the free region and under the rectangles, judged on the truth."""
+    estimate drawn by ``mission.pose``, up to 3 sigma off, and four poses at exactly 3 sigma of
+    both): the margins keep every obstacle out of the free region and under the rectangles,
+    judged on the truth."""
     from dataclasses import replace
 
     from mission.pose import pose_error
 
     settings = ExtractionSettings()
+    bound_m, bound_rad = 3 * settings.gnss_sigma_m, math.radians(3 * settings.heading_sigma_deg)
+    at_the_bound = [(bound_m * math.cos(a), bound_m * math.sin(a), sign * bound_rad)
+                    for a, sign in ((0.3, 1), (1.9, -1), (3.5, 1), (5.1, -1))]  # the worst the margins allow
     worst = 0.0
     for scene in sorted(SCENES):
         world, pose = SCENES[scene]
         tall = shapely.union_all([b.to_shapely() for b in world.buildings if b.height >= ALTITUDE])
-        for seed in range(12):
-            dx, dy, dyaw = pose_error(seed, settings.gnss_sigma_m, settings.heading_sigma_deg)
+        for seed in range(12 + len(at_the_bound)):
+            drawn = pose_error(seed, settings.gnss_sigma_m, settings.heading_sigma_deg)
+            dx, dy, dyaw = drawn if seed < 12 else at_the_bound[seed - 12]
             worst = max(worst, math.hypot(dx, dy) / (3 * settings.gnss_sigma_m),
                         abs(dyaw) / math.radians(3 * settings.heading_sigma_deg))
             photos = [replace(p, position=(pose[0] + dx, pose[1] + dy, ALTITUDE), yaw=p.yaw + dyaw)
@@ -139,4 +144,4 @@ def test_with_the_estimated_pose_nothing_that_is_not_free_is_certified_over_many
             cover = shapely.union_all([shapely.Polygon(r.corners()) for r in ex.rectangles])
             assert tall.intersection(ex.free).area <= 1e-6, (scene, seed)
             assert tall.intersection(disk).difference(cover).area <= 1e-6, (scene, seed)
-    assert worst > 0.6  # the draws did come near the margins
+    assert worst >= 1 - 1e-9  # the errors reached the margins
