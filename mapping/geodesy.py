@@ -8,11 +8,18 @@ plane of REP-103 to well under a millimetre. The origin is the mission's start (
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import cached_property
+from functools import lru_cache
 
 import numpy as np
 from pyproj import Transformer
 
+
+@lru_cache(maxsize=64)
+def _transformer(lon: float, lat: float) -> Transformer:
+    """The projection of the frame at (lon, lat), made once per origin: building a pyproj
+    Transformer takes about 10 ms, and a mission's log asks for its frame dozens of times."""
+    proj = f"+proj=tmerc +lat_0={lat!r} +lon_0={lon!r} +k=1 +x_0=0 +y_0=0 +ellps=WGS84 +units=m"
+    return Transformer.from_crs("EPSG:4326", proj, always_xy=True)
 
 
 @dataclass(frozen=True)
@@ -27,10 +34,9 @@ class LocalFrame:
 
         check_lonlat(self.lon, self.lat, None, "origin")
 
-    @cached_property
+    @property
     def _forward(self) -> Transformer:
-        proj = f"+proj=tmerc +lat_0={self.lat!r} +lon_0={self.lon!r} +k=1 +x_0=0 +y_0=0 +ellps=WGS84 +units=m"
-        return Transformer.from_crs("EPSG:4326", proj, always_xy=True)
+        return _transformer(float(self.lon), float(self.lat))
 
     def to_local(self, lon, lat) -> tuple[np.ndarray, np.ndarray]:
         """Degrees -> metres (arrays or scalars).

@@ -138,7 +138,10 @@ def world_labels(label: np.ndarray, index: np.ndarray) -> np.ndarray:
     ndarray of int
         Labels with world building indices.
     """
-    return np.where(label >= 0, index[np.clip(label, 0, None)], label) if len(index) else label
+    if not len(index):
+        return label
+    lookup = np.concatenate([[SKY_LABEL, GROUND_LABEL], index]).astype(label.dtype)  # label + 2 -> world's
+    return lookup[label + 2]
 
 
 def ray_cast(world: World, position, yaw: float, camera: Camera, max_range: float = 200.0) -> Photo:
