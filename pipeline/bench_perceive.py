@@ -146,6 +146,11 @@ def run_perceive_bench(scenario_path: str, json_out: str | None = None) -> int:
     print(f"  median {median:.3f} (target >= {MEDIAN_TARGET}), worst {worst['certified_over_visible']:.3f} at "
           f"{worst['scenario']} {tuple(worst['at'])} (target >= {WORST_TARGET}); "
           f"missed obstacle area at most {missed:.4f} m2 (must be 0)")
+    ceiling = [r["pose_bound_over_visible"] for r in tight if r["pose_bound_over_visible"] is not None]
+    kept = [r["certified_over_pose_bound"] for r in tight if r["certified_over_pose_bound"] is not None]
+    print(f"  what any sound extractor could certify with the scenarios' 3 sigma pose uncertainty (heading and "
+          f"GNSS), over the same bound: median {statistics.median(ceiling):.3f}, worst {min(ceiling):.3f}; "
+          f"the extractor keeps median {statistics.median(kept):.3f}, worst {min(kept):.3f} of that")
     print(f"  free region: median {statistics.median(r['free_region_vertices'] for r in tight):.0f} vertices, "
           f"at most {max(r['free_region_vertices'] for r in tight)}")
     if json_out:
@@ -153,6 +158,10 @@ def run_perceive_bench(scenario_path: str, json_out: str | None = None) -> int:
                               "extract_median_s": ext, "segment_only_median_s": seg, "labels_agree_min": agree,
                               "tightness": tight, "certified_over_visible_median": median,
                               "certified_over_visible_worst": worst["certified_over_visible"],
+                              "pose_bound_over_visible_median": statistics.median(ceiling),
+                              "pose_bound_over_visible_worst": min(ceiling),
+                              "certified_over_pose_bound_median": statistics.median(kept),
+                              "certified_over_pose_bound_worst": min(kept),
                               "missed_area_max_m2": missed})
     ok = cap <= CAPTURE_TARGET_S and ext < EXTRACT_TARGET_S and missed <= 1e-6
     ok &= median >= MEDIAN_TARGET and worst["certified_over_visible"] >= WORST_TARGET

@@ -13,7 +13,7 @@ import shapely
 from mapping.scenario import Scenario
 from perception.camera import Camera
 from perception.extract import Extraction, ExtractionSettings, extract
-from perception.judge import coverage, line_of_sight_bound
+from perception.judge import coverage, line_of_sight_bound, pose_uncertainty_bound
 from perception.raster import GROUND_LABEL, SKY_LABEL
 from perception.synthetic import capture
 
@@ -21,7 +21,10 @@ from perception.synthetic import capture
 def evaluate(scenario: Scenario, extraction: Extraction, photos) -> dict:
     """Against the ground truth: missed obstacle area by the rectangles and by the free region
     (both must be 0), covered / true area, the line-of-sight bound's share of the horizon disk
-    and the certified free area over it (``perception.judge``), buildings seen.
+    and the certified free area over it (``perception.judge``), the share of that bound any
+    sound extractor could keep with the scenario's 3 sigma pose uncertainty
+    (``pose_bound_over_visible``) and the certified area over that (``certified_over_pose_bound``),
+    buildings seen.
 
     Parameters
     ----------
@@ -46,11 +49,17 @@ def evaluate(scenario: Scenario, extraction: Extraction, photos) -> dict:
                if b.height >= scenario.altitude and b.to_shapely().intersects(disk)]
     visible = line_of_sight_bound([b.to_shapely() for b in scenario.world.buildings], extraction.center,
                                   extraction.horizon_m)
+    noise = scenario.noise  # what any sound extractor could keep with the scenario's pose uncertainty
+    ceiling = pose_uncertainty_bound(visible, extraction.center, math.radians(3 * noise.heading_sigma_deg),
+                                     3 * noise.gnss_sigma_m)
+    certified = extraction.free.intersection(disk).area
     return {"missed_obstacle_area_m2": float(truth.difference(cover).area),
             "missed_in_free_m2": float(truth.intersection(extraction.free).area),
             "true_obstacle_area_m2": float(truth.area),
             "covered_area_m2": float(cover.area), "covered_over_true": float(cover.area / truth.area) if truth.area else None,
             "free_share": extraction.free_share(), **coverage(extraction.free, visible, disk),
+            "pose_bound_over_visible": float(ceiling.area / visible.area) if visible.area else None,
+            "certified_over_pose_bound": float(certified / ceiling.area) if ceiling.area else None,
             "free_region_vertices": int(len(shapely.get_coordinates(extraction.free))),
             "tall_buildings_in_horizon": len(in_disk), "tall_buildings_seen": len([i for i in in_disk if i in seen])}
 

@@ -73,6 +73,10 @@ def test_perceive_json_and_pose_inside(capsys, tmp_path):
     out = json.loads(capsys.readouterr().out)
     assert set(out["rectangles"][0]) == {"center", "width", "length", "angle_deg"}
     assert out["horizon_m"] == 150 and out["evaluation"]["missed_obstacle_area_m2"] <= 1e-6
+    ev = out["evaluation"]  # the pose-uncertainty ceiling lies inside the line-of-sight bound
+    assert 0 < ev["pose_bound_over_visible"] < 1 and 0 < ev["certified_over_pose_bound"]
+    assert ev["certified_over_visible"] == pytest.approx(ev["pose_bound_over_visible"] * ev["certified_over_pose_bound"],
+                                                         rel=1e-6)
     assert len(list((tmp_path / "img").glob("*.png"))) == 8 and (tmp_path / "p.png").exists()
     assert main(["perceive", str(ROOT / "data" / "scenarios" / "default_town.json"), "--at", "50,0"]) == 2
     assert "inside buildings[26]" in capsys.readouterr().err
