@@ -27,9 +27,10 @@ import numpy as np
 import shapely
 from numba import njit
 
-from mapping.codec import INF_AS_NULL, Codec, json_field
+from mapping.codec import INF_AS_NULL, Codec, is_empty, json_field
 from mapping.obstacle_map import ObstacleMap
-from mission.virtual_point import SpeedProfile, constant_speed, sample
+from mission.virtual_point import SpeedProfile, constant_speed, piece_ends, sample, sample_pieces
+from planning.exact import pieces_from_json, pieces_to_json
 
 G = 9.81  # m/s^2
 
@@ -83,6 +84,8 @@ class FlightInput(Codec):
     ramp_accel: float = 2.0  # m/s^2, V's start and stop (constant-speed profile)
     settle_s: float = 3.0  # s of hovering at B after V stops
     start: tuple[float, float] | None = None  # where the UAV really is at take-off (m); None: at A
+    # the path as segments and arcs (the exact method's): V follows the arcs themselves; () : the polyline
+    pieces: tuple = json_field(encode=pieces_to_json, decode=pieces_from_json, omit=is_empty, default=())
 
 
 
@@ -166,9 +169,14 @@ def fly(flight: FlightInput) -> Trajectory:
     Trajectory
         Times, UAV and V positions, and the tracking error, every ``flight.dt``.
     """
-    path = np.asarray(flight.path, dtype=float)
-    profile = flight.profile or constant_speed(path, flight.speed, flight.ramp_accel)
-    t, ref_pos, ref_vel = sample(path, profile, flight.dt)
+    if flight.pieces:
+        ends = piece_ends(flight.pieces)
+        profile = flight.profile or constant_speed(ends, flight.speed, flight.ramp_accel)
+        t, ref_pos, ref_vel = sample_pieces(flight.pieces, profile, flight.dt)
+    else:
+        path = np.asarray(flight.path, dtype=float)
+        profile = flight.profile or constant_speed(path, flight.speed, flight.ramp_accel)
+        t, ref_pos, ref_vel = sample(path, profile, flight.dt)
     extra = int(round(flight.settle_s / flight.dt))
     ref_pos = np.vstack([ref_pos, np.repeat(ref_pos[-1:], extra, axis=0)])
     ref_vel = np.vstack([ref_vel, np.zeros((extra, 2))])

@@ -50,6 +50,7 @@ from mission.tour import TourInput
 from perception.camera import Camera
 from perception.extract import ExtractionSettings
 from planning.errors import NoPathError, PlanningError, StartTooCloseError
+from planning.exact import ExactResult
 
 REACHED_M = 1.0  # the UAV is at the target when it stops this close, plus 3 sigma of its GNSS error
 TRACKING_MARGIN_M = 1.0  # kept beyond rho at a temporary target, plus 3 sigma GNSS
@@ -425,7 +426,7 @@ class Mission:
             return here, []
 
     def plan(self, goal: Target):
-        """Paper step 5 (the leg, planned in the certified map); (path, goal) or None.
+        """Paper step 5 (the leg, planned in the certified map).
 
         Parameters
         ----------
@@ -435,7 +436,9 @@ class Mission:
         Returns
         -------
         tuple or None
-            (path, goal), or None when no path exists (the summary then says why).
+            (path, length in m, goal, pieces): ``pieces`` are the exact method's segments and
+            arcs when it planned the leg (V then flies the arcs), else (); None when no path
+            exists (the summary then says why).
         """
         start, lead = self.start_point()
         problem = self.problem(start, goal.point)
@@ -453,7 +456,10 @@ class Mission:
             return None
         path = [*lead, *result.path]
         length = result.polyline_length_m + (math.dist(lead[0], start) if lead else 0.0)
-        return path, length, goal
+        pieces = result.pieces if isinstance(result, ExactResult) else ()
+        if pieces and lead:
+            pieces = (("segment", tuple(lead[0]), tuple(start)), *pieces)
+        return path, length, goal, pieces
 
     def way_home_m(self, frm, leg_m: float) -> tuple[float, list | None]:
         """The way home from ``frm`` (the leg's end): planned in the certified map, or the
@@ -480,7 +486,7 @@ class Mission:
             return back, None
         return (home.length_m, list(home.path)) if home.length_m < back else (back, None)
 
-    def fly(self, path, seed: int) -> None:
+    def fly(self, path, seed: int, pieces: tuple = ()) -> None:
         """Paper step 6: fly the path; the real end position is the next pose.
 
         Parameters
@@ -489,11 +495,15 @@ class Mission:
             The path to fly (m).
         seed : int
             The disturbances' seed.
+        pieces : tuple
+            The path as segments and arcs (the exact method's): V follows the arcs; (): the
+            polyline.
         """
         sc = self.sc
         noise = Disturbances(wind=sc.wind, gnss_sigma=sc.noise.gnss_sigma_m, seed=seed)
         turn = TURN_ERROR_RHO * sc.rho if self.turn_profile else None
-        flight = FlightInput(tuple(map(tuple, path)), sc.speed, disturbances=noise, start=tuple(self.s.position))
+        flight = FlightInput(tuple(map(tuple, path)), sc.speed, disturbances=noise, start=tuple(self.s.position),
+                             pieces=tuple(pieces))
         report = self.run(StageName.FLY, FlyInput(flight, self.truth, turn))
         s = self.s
         s.distance_m += report.length_m
@@ -534,12 +544,12 @@ class Mission:
         planned = self.plan(goal)
         if planned is None:
             return
-        path, length, goal = planned
+        path, length, goal, pieces = planned
         home_m, _ = self.way_home_m(goal.point, length)
         if not self.energy_allows(length, home_m):
             return
         self.s.planned_paths.append([list(p) for p in path])
-        self.fly(path, self.sc.seed + self.s.iterations)
+        self.fly(path, self.sc.seed + self.s.iterations, pieces)
         self.route.extend(tuple(p) for p in path[1:])
         self.route_m += length
         if goal.kind == TargetKind.TARGET and math.dist(self.fix, self.target) <= arrival_tolerance(self.sc):

@@ -344,7 +344,7 @@ def fly_stage(i: FlyInput) -> FlightReport:
         The track, the end position and the tracking error.
     """
     flight = i.flight
-    if i.turn_error_m is not None and len(flight.path) > 2:
+    if i.turn_error_m is not None and len(flight.path) > 2 and not flight.pieces:  # arcs turn smoothly
         profile = plan_turn_speeds(flight.path, flight.speed, i.turn_error_m, vehicle=flight.vehicle,
                                    controller=flight.controller, dt=flight.dt).profile
         flight = replace(flight, profile=profile)

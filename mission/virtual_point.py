@@ -5,6 +5,10 @@ exceeds the cruise speed v (eq. 1: V moves at a speed no greater than v): it sta
 at A and stops at B with a bounded acceleration, and may slow to a given speed at each
 vertex. With every vertex speed equal to v this is the paper's constant-speed V(t), ramps at
 the two ends aside.
+
+The path may also be given as its pieces, straight segments and circular arcs (the exact
+method's shortest path, ``planning.exact``): V then moves along the arcs themselves, not along
+a polygon round them (``sample_pieces``).
 """
 
 from __future__ import annotations
@@ -110,6 +114,97 @@ def _arc_samples(vertex_s, c, speed, accel, dt):
         v = _speed(s, vertex_s, c, speed, accel)
         out.append(s)
     return np.array(out)
+
+
+def piece_ends(pieces) -> np.ndarray:
+    """The start of every piece and the end of the last (K + 1, 2), m.
+
+    Parameters
+    ----------
+    pieces : sequence
+        ``("segment", (x0, y0), (x1, y1))`` or ``("arc", arc)`` with ``arc`` an
+        ``planning.exact.Arc`` (center, radius, start_deg, end_deg, ccw), in order.
+
+    Returns
+    -------
+    ndarray, shape (K + 1, 2)
+        The pieces' ends (m).
+    """
+    ends = []
+    for p in pieces:
+        if p[0] == "segment":
+            ends.append(p[1])
+            last = p[2]
+        else:
+            a = p[1]
+            ends.append(_on_arc(a, 0.0))
+            last = _on_arc(a, a.sweep_rad)
+    return np.array([*ends, last], dtype=float)
+
+
+def _on_arc(arc, along_rad: float) -> tuple[float, float]:
+    """The point ``along_rad`` (rad) from the arc's start, in its sense."""
+    angle = math.radians(arc.start_deg) + (along_rad if arc.ccw else -along_rad)
+    return (arc.center[0] + arc.radius * math.cos(angle), arc.center[1] + arc.radius * math.sin(angle))
+
+
+def piece_lengths(pieces) -> np.ndarray:
+    """Each piece's length (m): a segment's, or an arc's radius times its sweep.
+
+    Parameters
+    ----------
+    pieces : sequence
+        Segments and arcs, as ``piece_ends`` takes them.
+
+    Returns
+    -------
+    ndarray, shape (K,)
+        The lengths (m).
+    """
+    return np.array([math.dist(p[1], p[2]) if p[0] == "segment" else p[1].radius * p[1].sweep_rad
+                     for p in pieces], dtype=float)
+
+
+def sample_pieces(pieces, profile: SpeedProfile, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """V(t) along segments and arcs, as ``sample`` along a polyline: the arc length advances by
+    ``profile`` (one speed per piece end), and each sample lies on its piece exactly.
+
+    Parameters
+    ----------
+    pieces : sequence
+        Segments and arcs, as ``piece_ends`` takes them.
+    profile : SpeedProfile
+        V's speed along the path, one vertex speed per piece end.
+    dt : float
+        The time step (s).
+
+    Returns
+    -------
+    t : ndarray, shape (K,)
+        Times (s).
+    position : ndarray, shape (K, 2)
+        V (m), on the segments and arcs.
+    velocity : ndarray, shape (K, 2)
+        V's velocity (m/s).
+    """
+    lengths = piece_lengths(pieces)
+    vertex_s = np.concatenate([[0.0], np.cumsum(lengths)])
+    if vertex_s[-1] == 0.0:
+        return np.zeros(1), piece_ends(pieces)[:1], np.zeros((1, 2))
+    s_arr = _arc_samples(vertex_s, np.asarray(profile.vertex_speeds, dtype=float), profile.speed, profile.accel, dt)
+    which = np.clip(np.searchsorted(vertex_s, s_arr, side="right") - 1, 0, len(pieces) - 1)
+    pos = np.empty((len(s_arr), 2))
+    for k, (s, i) in enumerate(zip(s_arr, which)):
+        piece, into = pieces[i], min(s - vertex_s[i], lengths[i])
+        if piece[0] == "segment":
+            f = into / lengths[i] if lengths[i] > 0 else 0.0
+            a, b = piece[1], piece[2]
+            pos[k] = (a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]))
+        else:
+            pos[k] = _on_arc(piece[1], into / piece[1].radius)
+    vel = np.gradient(pos, dt, axis=0) if len(pos) > 1 else np.zeros_like(pos)
+    vel[0], vel[-1] = 0.0, 0.0
+    return np.arange(len(s_arr)) * dt, pos, vel
 
 
 def sample(path, profile: SpeedProfile, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

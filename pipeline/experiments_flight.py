@@ -42,10 +42,12 @@ def _turn_flight(turn_deg: float, speed: float) -> dict:
     t_turn = float(tr.t[np.argmin(np.hypot(*tr.virtual.T))])
     near = np.abs(tr.t - t_turn) <= TURN_WINDOW_S
     measured = turning_angles(result.path)
-    # the exact method's path round the same corner: an arc, flown as its circumscribed polyline
+    # the exact method's path round the same corner: V along the arc itself, and (for
+    # comparison) along its circumscribed polyline
     exact = plan_exact(world)
-    tr_exact = fly(FlightInput(exact.path, speed))
+    tr_exact = fly(FlightInput(exact.path, speed, pieces=exact.pieces))
     gap_exact = clearance(tr_exact, world.obstacle_map)
+    tr_polyline = fly(FlightInput(exact.path, speed))
     return {
         "world": world, "result": result, "trajectory": tr,
         "row": {"turn_deg": turn_deg, "speed_mps": speed,
@@ -55,7 +57,9 @@ def _turn_flight(turn_deg: float, speed: float) -> dict:
                 "path_min_clearance_m": result.min_clearance_m, "flight_time_s": tr.flight_time_s,
                 "exact_max_error_m": tr_exact.max_error, "exact_uav_min_clearance_m": gap_exact.min_distance_m,
                 "exact_collision": gap_exact.collision, "exact_flight_time_s": tr_exact.flight_time_s,
-                "exact_path_min_clearance_m": exact.min_clearance_m},
+                "exact_path_min_clearance_m": exact.min_clearance_m,
+                "exact_polyline_max_error_m": tr_polyline.max_error,
+                "exact_polyline_uav_min_clearance_m": clearance(tr_polyline, world.obstacle_map).min_distance_m},
     }
 
 
@@ -118,7 +122,7 @@ def fig12(out: Path, quick: bool = False) -> bool:
                                     "error_grows_with_angle": grows, "all_within_rho": safe,
                                     "series": {str(r["row"]["turn_deg"]): dict(zip(("t", "error"), _downsample(r["trajectory"].t, r["trajectory"].error))) for r in runs}})
     _table(rows, ["turn_deg", "measured_turn_deg", "max_error_near_turn_m", "max_error_m", "uav_min_clearance_m",
-                  "exact_max_error_m", "exact_uav_min_clearance_m"])
+                  "exact_max_error_m", "exact_uav_min_clearance_m", "exact_polyline_max_error_m"])
     print(f"error grows with angle: {grows}; every flight within rho and collision-free: {safe}")
     return grows and safe
 

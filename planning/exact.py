@@ -80,11 +80,35 @@ class Arc(Codec):
         return {"length_m": self.length_m}
 
 
-def _pieces_to_json(pieces) -> list:
+def pieces_to_json(pieces) -> list:
+    """The JSON form of a path's pieces.
+
+    Parameters
+    ----------
+    pieces : sequence
+        ``("segment", (x0, y0), (x1, y1))`` or ``("arc", Arc)``, in order.
+
+    Returns
+    -------
+    list of dict
+        ``{"segment": [[x0, y0], [x1, y1]]}`` or ``{"arc": {...}}`` per piece.
+    """
     return [{"segment": [list(p[1]), list(p[2])]} if p[0] == "segment" else {"arc": to_json(p[1])} for p in pieces]
 
 
-def _pieces_from_json(data) -> tuple:
+def pieces_from_json(data) -> tuple:
+    """The pieces ``pieces_to_json`` wrote.
+
+    Parameters
+    ----------
+    data : list of dict
+        The JSON form.
+
+    Returns
+    -------
+    tuple
+        The pieces, arcs as ``Arc``.
+    """
     return tuple(("segment", tuple(d["segment"][0]), tuple(d["segment"][1])) if "segment" in d
                  else ("arc", from_json(Arc, d["arc"])) for d in data)
 
@@ -97,7 +121,7 @@ class ExactResult(Codec):
     ``flight_time_s`` and ``arcs``."""
 
     # ("segment", (x0, y0), (x1, y1)) or ("arc", Arc), in order
-    pieces: tuple = json_field(encode=_pieces_to_json, decode=_pieces_from_json)
+    pieces: tuple = json_field(encode=pieces_to_json, decode=pieces_from_json)
     path: tuple[tuple[float, float], ...]  # the circumscribed polyline
     length_m: float  # of segments and arcs: the true optimum's length
     polyline_length_m: float

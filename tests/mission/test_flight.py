@@ -137,3 +137,56 @@ def test_flight_report_without_obstacles_round_trips():
     assert report.min_clearance_m == math.inf and not report.collision
     data = json.loads(json.dumps(report.to_dict()))  # strict JSON: no Infinity
     assert data["min_clearance_m"] is None and FlightReport.from_dict(data) == report
+
+
+@pytest.mark.parametrize("turn_deg", [30.0, 60.0, 85.0])
+def test_v_follows_the_exact_paths_arcs_and_keeps_rho(turn_deg):
+    """V(t) along the exact method's pieces lies on its arcs (radius rho round the corner) and on
+    its segments, keeps rho from every side (GEOS), and takes as long as the arcs are long."""
+    import shapely
+
+    from mapping.synthetic_worlds import turn_world
+    from mission.virtual_point import piece_ends, piece_lengths, sample_pieces
+    from planning.exact import plan_exact
+
+    world = turn_world(turn_deg)
+    exact = plan_exact(world)
+    profile = constant_speed(piece_ends(exact.pieces), 7.0, 2.0)
+    t, pos, _ = sample_pieces(exact.pieces, profile, 0.01)
+    sides = shapely.MultiLineString([s.reshape(2, 2) for s in world.obstacle_map.segments()])
+    assert shapely.distance(sides, shapely.points(pos)).min() >= world.rho * (1 - 1e-9)
+    arc = next(p[1] for p in exact.pieces if p[0] == "arc")
+    on_arc = np.abs(np.hypot(*(pos - arc.center).T) - arc.radius) < 1e-9
+    assert on_arc.sum() >= 0.8 * arc.length_m / (7.0 * 0.01)  # V spends the arc's length on the arc itself
+    assert pos[0] == pytest.approx(exact.path[0]) and pos[-1] == pytest.approx(exact.path[-1])
+    ramps = 7.0 / 2.0  # a ramp at each end costs v / (2 a) seconds against constant speed
+    assert t[-1] == pytest.approx(piece_lengths(exact.pieces).sum() / 7.0 + ramps, abs=0.05)
+    flown = fly(FlightInput(exact.path, 7.0, pieces=exact.pieces))
+    assert flown.virtual[:len(pos)] == pytest.approx(pos)
+
+
+def test_pieces_of_straight_segments_sample_as_the_polyline():
+    from mission.virtual_point import sample_pieces
+
+    path = [(0.0, 0.0), (100.0, 0.0), (100.0, 60.0), (20.0, 90.0)]
+    pieces = tuple(("segment", a, b) for a, b in zip(path, path[1:]))
+    profile = constant_speed(path, 7.0, 2.0)
+    t1, p1, v1 = sample(path, profile, 0.01)
+    t2, p2, v2 = sample_pieces(pieces, profile, 0.01)
+    assert np.allclose(t1, t2) and np.allclose(p1, p2, atol=1e-9) and np.allclose(v1, v2, atol=1e-6)
+
+
+def test_a_flight_on_arcs_round_trips_through_the_log_and_a_plain_one_writes_no_pieces():
+    from mapping.synthetic_worlds import turn_world
+    from planning.exact import plan_exact
+
+    exact = plan_exact(turn_world(60.0))
+    flight = FlightInput(exact.path, 7.0, pieces=exact.pieces)
+    assert FlightInput.from_dict(json_round_trip(flight.to_dict())) == flight
+    assert "pieces" not in FlightInput(exact.path, 7.0).to_dict()
+
+
+def json_round_trip(d):
+    import json
+
+    return json.loads(json.dumps(d))

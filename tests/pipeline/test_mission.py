@@ -424,6 +424,13 @@ def test_where_the_papers_graph_finds_no_path_the_mission_plans_exactly(tmp_path
     assert_safe_mission(scenario, summary)
     rows, ending = replay(log, stage="plan_exact")
     assert rows and all(r.match for r in rows) and ending == "the log is complete"
+    # the legs the exact method planned are flown along their arcs, and replay exactly
+    contents = read_log(log)
+    arcs = [m[2]["data"]["flight"]["pieces"] for m in contents.on("/stage/fly/input")
+            if "pieces" in m[2]["data"]["flight"]]
+    assert arcs and any("arc" in piece for leg in arcs for piece in leg)
+    rows, _ = replay(log, stage="fly")
+    assert rows and all(r.match for r in rows)
 
 
 def test_the_recorder_and_replay_follow_the_stage_registry(tmp_path, monkeypatch):
