@@ -49,8 +49,11 @@ def _timed_exact(problem, repeats: int):
     return results[0], statistics.median(r.plan_seconds for r in results)
 
 
+BRACKET_TOLERANCE_PCT = 0.005  # issue 15: the exact length within this of the true optimum
+
+
 def _measure(world: str, n: int, problem, *, dijkstra: bool, exhaustive: bool, peers: bool,
-             exact: bool = False) -> dict:
+             exact: bool = False, bracket: bool = False) -> dict:
     astar, t_astar = _timed_plan(problem, "astar", REPEATS_SMALL if n <= 100 else 1)
     row = {"world": world, "n": n, "vertices": astar.stats.vertices, "length_m": astar.length_m,
            "astar_s": t_astar, "astar_expanded": astar.stats.expansions / astar.stats.vertices,
@@ -62,11 +65,20 @@ def _measure(world: str, n: int, problem, *, dijkstra: bool, exhaustive: bool, p
         ref = exhaustive_plan(problem)
         row.update(exhaustive_s=ref.seconds, exhaustive_agrees=_agree(ref.length_m, astar.length_m))
     if peers:
-        length, seconds = _peer(problem)
-        row.update(peer_s=seconds, peer_length_m=length, peer_not_shorter=astar.length_m <= length + 1e-6)
+        length, peer_seconds = _peer(problem)
+        row.update(peer_s=peer_seconds, peer_length_m=length, peer_not_shorter=astar.length_m <= length + 1e-6)
     if exact:  # the exact method (planning.exact): never longer than the interest points
         ex, t_ex = _timed_exact(problem, REPEATS_SMALL if n <= 100 else 1)
         row.update(exact_s=t_ex, exact_length_m=ex.length_m, exact_not_longer=ex.length_m <= astar.length_m * (1 + 1e-9))
+        if bracket:  # the true optimum lies in [lower, upper]: how far above the lower bound is ours?
+            from pipeline.peers import optimum_bracket
+
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                lower, upper, t_bracket = optimum_bracket(problem)
+            row.update(bracket_lower_m=lower, bracket_upper_m=upper, bracket_s=t_bracket,
+                       exact_in_bracket=lower * (1 - 1e-9) <= ex.length_m <= upper * (1 + 1e-9),
+                       exact_over_lower_pct=100.0 * (ex.length_m - lower) / lower)
     return row
 
 
@@ -79,7 +91,9 @@ def _median_rows(rows: list[dict]) -> dict:
     out = dict(rows[0])
     for key in rows[0]:
         values = [r.get(key) for r in rows]
-        if key.endswith("_s") or key in ("vertices", "length_m", "astar_expanded", "peer_length_m", "exact_length_m"):
+        if key == "exact_over_lower_pct":
+            out[key] = max(values)  # the worst seed
+        elif key.endswith("_s") or key in ("vertices", "length_m", "astar_expanded", "peer_length_m", "exact_length_m"):
             out[key] = statistics.median(values)
         elif isinstance(values[0], bool):
             out[key] = all(values)
@@ -145,7 +159,8 @@ def growth_exponent(rows: list[dict], key: str = "astar_s", min_n: int = 100) ->
 
 def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, baseline_max_n: int = 100,
                    dijkstra_max_n: int = 1000, json_out: str | None = None, exact: bool = False,
-                   exact_max_n: int = 300, polygon_sides: list[int] = (), tiny: list[int] = ()) -> int:
+                   exact_max_n: int = 300, polygon_sides: list[int] = (), tiny: list[int] = (),
+                   bracket: bool = False, bracket_max_n: int = 30) -> int:
     """``uavplan bench plan``: A* on the paper world and random worlds against Dijkstra, the exhaustive graph and the peers, in one run.
 
     Parameters
@@ -170,17 +185,24 @@ def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, bas
         The one-polygon family's side counts.
     tiny : list of int
         The small-squares family's counts.
+    bracket : bool
+        Bracket the true optimum with extremitypathfinder (``pipeline.peers.optimum_bracket``)
+        on the random worlds up to ``bracket_max_n`` and the paper world's farthest goal, and
+        check the exact method's length against it (implies ``exact``).
+    bracket_max_n : int
+        The bracket only up to this N.
 
     Returns
     -------
     int
         Exit code: 0 when every length agrees, 1 otherwise, 2 when a peer is missing.
     """
-    if peers:
+    exact = exact or bracket
+    if peers or bracket:
         try:
             import extremitypathfinder  # noqa: F401  (only: is it installed?)
         except ImportError:
-            print("--peers needs extremitypathfinder: pip install --no-deps extremitypathfinder "
+            print("--peers and --bracket need extremitypathfinder: pip install --no-deps extremitypathfinder "
                   "(its numpy<2 pin is stricter than it needs; pip install '.[bench]' resolves to numpy 1.x)")
             return 2
     t0 = time.perf_counter()
@@ -196,8 +218,9 @@ def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, bas
             problem, label = random_rectangle_world(n, seed=extra), "random"
         else:
             problem, label = paper_like_world(area=extra), f"paper {int(extra)} m"
+        in_bracket = bracket and (n <= bracket_max_n if world == "random" else goal == PAPER_GOALS[-1])
         row = _measure(label, n, problem, dijkstra=n <= dijkstra_max_n, exhaustive=n <= baseline_max_n,
-                       peers=peers and n <= 300, exact=exact and n <= exact_max_n)
+                       peers=peers and n <= 300, exact=exact and n <= exact_max_n, bracket=in_bracket)
         row["kind"] = world
         measured.append(row)
     rows = [r for r in measured if r["kind"] != "random"]
@@ -214,8 +237,25 @@ def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, bas
     if area_rows:
         ts = [r["astar_s"] for r in area_rows]
         print(f"area 1 km -> 20 km (same 19-obstacle layout scaled): A* time max/min = {max(ts) / min(ts):.2f}")
+    bracketed = [r for r in rows if "bracket_lower_m" in r]
+    if bracketed:
+        from pipeline.peers import BRACKET_QUAD_SEGS
+
+        print(f"optimality bracket (extremitypathfinder on rho-offsets with {BRACKET_QUAD_SEGS} segments a quarter "
+              f"circle, inscribed = lower, circumscribed = upper bound):")
+        for r in bracketed:
+            if r.get("seeds", 1) > 1:  # medians over seeds: the lengths are not one world's
+                print(f"  {r['world']} N = {r['n']}, {r['seeds']} seeds: exact above the lower bound by at most "
+                      f"{r['exact_over_lower_pct']:.2e} %; inside every bracket: {r['exact_in_bracket']}; "
+                      f"bracket {seconds(r['bracket_s'])} (median)")
+            else:
+                print(f"  {r['world']} N = {r['n']}: lower {r['bracket_lower_m']:.4f} m, exact {r['exact_length_m']:.4f} "
+                      f"m (+{r['exact_over_lower_pct']:.2e} %), upper {r['bracket_upper_m']:.4f} m; inside: "
+                      f"{r['exact_in_bracket']}; bracket {seconds(r['bracket_s'])}")
+        print(f"  target: within {BRACKET_TOLERANCE_PCT} % of the optimum")
     bad = [r for r in rows if r.get("dijkstra_agrees") is False or r.get("exhaustive_agrees") is False
-           or r.get("peer_not_shorter") is False or r.get("exact_not_longer") is False]
+           or r.get("peer_not_shorter") is False or r.get("exact_not_longer") is False
+           or r.get("exact_in_bracket") is False or r.get("exact_over_lower_pct", 0.0) > BRACKET_TOLERANCE_PCT]
     from pipeline.bench_families import run_families
 
     families = run_families(list(polygon_sides), list(tiny))

@@ -46,6 +46,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="plan: also N squares of 0.5 m (rho 1 m), growth and peak memory")
     parser.add_argument("--exact", action="store_true",
                         help="plan: also time the exact method (planning.exact) where N <= 300, against A* in the same run")
+    parser.add_argument("--bracket", action="store_true",
+                        help="plan: bracket the true optimum with extremitypathfinder (inscribed and circumscribed "
+                             "rho-offsets) where N <= 30 and on the paper world, and check the exact method inside it")
     parser.add_argument("--json", metavar="FILE", help="also write the table as JSON")
     parser.add_argument("--strategy", action="append", choices=[st.value for st in Strategy],
                         help="missions: a strategy to run (repeat; default free-space and bug1)")
@@ -92,6 +95,7 @@ def run(args: argparse.Namespace) -> int:
         sizes = _counts(args.sizes, "--sizes")
         return run_plan_bench(sizes, seeds=args.seeds, peers=args.peers, baseline_max_n=args.baseline_max_n,
                               json_out=args.json, dijkstra_max_n=args.dijkstra_max_n, exact=args.exact,
+                              bracket=args.bracket,
                               polygon_sides=_counts(args.polygon_sides, "--polygon-sides", 3),
                               tiny=_counts(args.tiny, "--tiny"))
     if args.what == "mission":
