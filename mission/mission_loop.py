@@ -40,7 +40,7 @@ from mapping.codec import INF_AS_NULL, Codec, TextEnum, always, json_field
 from mapping.known_map import KnownMap, planning_map
 from mapping.scenario import Scenario
 from mapping.world_file import PlanningProblem
-from mission.energy import EnergyInput
+from mission.energy import EnergyInput, check_energy
 from mission.flight import Disturbances, FlightInput
 from mission.navigation import NavigationState, Strategy, TargetInput, Verdict
 from mission.pose import pose_error
@@ -545,7 +545,9 @@ class Mission:
         if planned is None:
             return
         path, length, goal, pieces = planned
-        home_m, _ = self.way_home_m(goal.point, length)
+        home_m = length + self.route_m  # the leg back and the route flown: a way home always known
+        if not check_energy(self.s.energy_left_j, length, home_m, self.sc.energy_per_m).go:
+            home_m, _ = self.way_home_m(goal.point, length)  # only then is a shorter way worth planning
         if not self.energy_allows(length, home_m):
             return
         self.s.planned_paths.append([list(p) for p in path])

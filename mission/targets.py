@@ -63,12 +63,27 @@ def reachable_region(known: KnownMap, position, rho: float, margin_m: float = 0.
     shapely.Geometry
         The piece (empty when nothing is free).
     """
+    key = (id(known.free), float(position[0]), float(position[1]), float(rho), float(margin_m))
+    hit = _REGIONS.get(key)
+    if hit is not None and hit[0] is known.free:  # the same map object, not one reusing its id
+        return hit[1]
     shrunk = known.free.buffer(-(rho * MARGIN + margin_m), quad_segs=16)
     pieces = [p for p in getattr(shrunk, "geoms", [shrunk]) if not p.is_empty]
     if not pieces:
         raise NoReachableRegion(f"no point of the known free space keeps rho = {rho:g} m from every obstacle")
     here = shapely.Point(position)
-    return min(pieces, key=lambda p: p.distance(here))
+    region = min(pieces, key=lambda p: p.distance(here))
+    if len(_REGIONS) >= _REGIONS_KEPT:
+        _REGIONS.clear()
+    _REGIONS[key] = (known.free, region)
+    return region
+
+
+# A memo of the last regions (the same map, position and margins are asked for several times
+# per decision; shrinking a map of thousands of vertices takes milliseconds). A pure function's
+# cache: the value depends only on the key, whose map it holds so that its id stays unique.
+_REGIONS: dict = {}
+_REGIONS_KEPT = 8
 
 
 def target_of(point, kind: TargetKind, target) -> Target:

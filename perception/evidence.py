@@ -41,6 +41,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 from mapping.known_map import thin_evidence
 from perception.camera import Camera, ground_point
@@ -87,9 +88,8 @@ def column_evidence(rgb: np.ndarray, position, yaw: float, camera: Camera, setti
     cols = np.flatnonzero(has_ground & (v_f >= top))
     if len(cols) == 0:
         return np.zeros((0, 3))
-    bad_other = np.vstack([np.zeros((1, w), int), np.cumsum(roof_or_sky, axis=0)])
     c, g, f = cols, v_g[cols], v_f[cols]
-    keep = (bad_other[g, c] - bad_other[top, c]) == 0  # no roof nor sky from the top row to v_g - 1
+    keep = _none_between(roof_or_sky, top, g, c)  # no roof nor sky from the top row to v_g - 1
     keep &= one_colour(rgb, top, f, c, settings)
     keep &= continuous(c, g, f, keep, w)
     c, g, f = c[keep], g[keep], f[keep]
@@ -113,6 +113,21 @@ def column_evidence(rgb: np.ndarray, position, yaw: float, camera: Camera, setti
     x = position[0] + mid * np.cos(az)
     y = position[1] + mid * np.sin(az)
     return np.column_stack([x, y, radius])
+
+
+CHROMA_TOLERANCE = 0.04  # chromaticity a facade's pixels may differ by, beside pixel noise
+
+
+@njit(cache=True)
+def _none_between(mask, top, below, cols):
+    """Per column ``cols[k]``: no pixel of ``mask`` in rows ``top .. below[k] - 1``."""
+    out = np.ones(cols.shape[0], np.bool_)
+    for k in range(cols.shape[0]):
+        for v in range(top, below[k]):
+            if mask[v, cols[k]]:
+                out[k] = False
+                break
+    return out
 
 
 def one_colour(rgb: np.ndarray, top: int, v_f: np.ndarray, cols: np.ndarray, settings) -> np.ndarray:
@@ -145,20 +160,34 @@ def one_colour(rgb: np.ndarray, top: int, v_f: np.ndarray, cols: np.ndarray, set
     """
     if len(cols) == 0:
         return np.zeros(0, bool)
-    last = int(v_f.max()) + 1
-    sub = rgb[top:last, cols].astype(np.float32)  # (rows top .. max v_f, K, 3)
-    total = np.maximum(sub.sum(axis=2, keepdims=True), 1.0)
-    chroma = sub / total
-    k = np.arange(len(cols))
-    ref = np.mean([chroma[np.maximum(v_f - d, top) - top, k] for d in range(3)], axis=0)  # (K, 3)
-    rows = np.arange(top, last)[:, None]
-    inside = rows <= v_f[None, :]  # rows start at top
-    deviation = np.max(np.abs(chroma - ref[None]), axis=2)
-    limit = CHROMA_TOLERANCE + 4 * getattr(settings, "pixel_sigma", 4.0) / total[..., 0]
-    return ~np.any(inside & (deviation > limit), axis=0)
+    return _one_colour(rgb, int(top), np.asarray(v_f, np.int64), np.asarray(cols, np.int64),
+                       float(getattr(settings, "pixel_sigma", 4.0)))
 
 
-CHROMA_TOLERANCE = 0.04
+@njit(cache=True)
+def _one_colour(rgb, top, v_f, cols, pixel_sigma):
+    """``one_colour`` column by column, stopping at a column's first odd pixel."""
+    out = np.ones(cols.shape[0], np.bool_)
+    for k in range(cols.shape[0]):
+        c, f = cols[k], v_f[k]
+        ref = np.zeros(3)
+        for d in range(3):  # the mean of the run's three lowest rows (the top row repeated if short)
+            v = max(f - d, top)
+            total = max(float(rgb[v, c, 0]) + float(rgb[v, c, 1]) + float(rgb[v, c, 2]), 1.0)
+            for ch in range(3):
+                ref[ch] += float(rgb[v, c, ch]) / total / 3.0
+        for v in range(top, f + 1):
+            total = max(float(rgb[v, c, 0]) + float(rgb[v, c, 1]) + float(rgb[v, c, 2]), 1.0)
+            limit = CHROMA_TOLERANCE + 4.0 * pixel_sigma / total
+            for ch in range(3):
+                if abs(float(rgb[v, c, ch]) / total - ref[ch]) > limit:
+                    out[k] = False
+                    break
+            if not out[k]:
+                break
+    return out
+
+
 NEIGHBOURS = 3  # columns each side that must continue the same wall
 
 

@@ -192,7 +192,7 @@ def _to_camera(qx, qy, qz, fx, fy, fz, rx, ry, dx_, dy_, dz_, out, i):
 
 @njit(cache=True)
 def _render_one(yaw, pitch, focal, width, height, pos, walls, owner, heights, starts, xy, facade_of, facades, roof,
-                ground, sky_lo, sky_hi, sun_x, sun_y, sigma, seed, rgb, depth, label):
+                ground, sky_lo, sky_hi, sun_x, sun_y, sigma, seed, world_index, rgb, depth, label):
     cy, sy, cp, sp = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch)
     fx, fy, fz = cy * cp, sy * cp, -sp
     rx, ry = sy, -cy  # right = (sy, -cy, 0)
@@ -259,13 +259,15 @@ def _render_one(yaw, pitch, focal, width, height, pos, walls, owner, heights, st
             rgb[v, u, 0] = np.uint8(min(255.0, max(0.0, math.floor(c0 + 0.5))))
             rgb[v, u, 1] = np.uint8(min(255.0, max(0.0, math.floor(c1 + 0.5))))
             rgb[v, u, 2] = np.uint8(min(255.0, max(0.0, math.floor(c2 + 0.5))))
+            if kind >= 0:  # the packed building's index in the world
+                label[v, u] = world_index[kind]
 
 
 @njit(cache=True, parallel=True)
 def render_views(yaws, pitch, focal, width, height, pos, walls, owner, heights, starts, xy, facade_of, facades, roof,
-                 ground, sky_lo, sky_hi, sun_x, sun_y, sigma, seeds):
+                 ground, sky_lo, sky_hi, sun_x, sun_y, sigma, seeds, world_index):
     """Photos from one position at several yaws: rgb (P, H, W, 3) uint8, depth (P, H, W) m
-    along the ray, label (P, H, W): -2 sky, -1 ground, else the packed building index.
+    along the ray, label (P, H, W): -2 sky, -1 ground, else the building's index in the world.
 
     Parameters
     ----------
@@ -300,6 +302,8 @@ def render_views(yaws, pitch, focal, width, height, pos, walls, owner, heights, 
         Pixel noise (grey levels, RMS).
     seeds : ndarray of int, shape (P,)
         Each photo's noise seed.
+    world_index : ndarray of int, shape (B,)
+        Each packed building's index in the world (``pack_buildings``): the labels' numbers.
 
     Returns
     -------
@@ -316,5 +320,5 @@ def render_views(yaws, pitch, focal, width, height, pos, walls, owner, heights, 
     label = np.empty((p, height, width), np.int64)
     for i in prange(p):
         _render_one(yaws[i], pitch, focal, width, height, pos, walls, owner, heights, starts, xy, facade_of, facades,
-                    roof, ground, sky_lo, sky_hi, sun_x, sun_y, sigma, seeds[i], rgb[i], depth[i], label[i])
+                    roof, ground, sky_lo, sky_hi, sun_x, sun_y, sigma, seeds[i], world_index, rgb[i], depth[i], label[i])
     return rgb, depth, label

@@ -92,7 +92,8 @@ def pack_buildings(world: World, center, max_range: float):
 
 
 @njit(cache=True, parallel=True)
-def _ray_cast_kernel(dirs, pos, walls, owner, heights, starts, xy, facade_of, facades, roof, ground, sky_lo, sky_hi, sun_x, sun_y):
+def _ray_cast_kernel(dirs, pos, walls, owner, heights, starts, xy, facade_of, facades, roof, ground, sky_lo, sky_hi, sun_x, sun_y,
+                     world_index):
     h, w = dirs.shape[0], dirs.shape[1]
     rgb = np.empty((h, w, 3))
     depth = np.full((h, w), np.inf)
@@ -116,32 +117,10 @@ def _ray_cast_kernel(dirs, pos, walls, owner, heights, starts, xy, facade_of, fa
                         if t < best and _inside(px + t * dx, py + t * dy, xy, starts[b], starts[b + 1]):
                             best, kind, hit = t, b, ROOF_HIT
             depth[r, c] = best
-            label[r, c] = kind
+            label[r, c] = world_index[kind] if kind >= 0 else kind  # the building's index in the world
             rgb[r, c, 0], rgb[r, c, 1], rgb[r, c, 2] = surface_colour(
                 kind, hit, best, dx, dy, dz, px, py, walls, facade_of, facades, roof, ground, sky_lo, sky_hi, sun_x, sun_y)
     return rgb, depth, label
-
-
-def world_labels(label: np.ndarray, index: np.ndarray) -> np.ndarray:
-    """Packed building numbers (``pack_buildings``) -> the world's building indices; sky and
-    ground (-2, -1) kept.
-
-    Parameters
-    ----------
-    label : ndarray of int
-        Labels with packed building numbers.
-    index : ndarray of int
-        ``pack_buildings``' index.
-
-    Returns
-    -------
-    ndarray of int
-        Labels with world building indices.
-    """
-    if not len(index):
-        return label
-    lookup = np.concatenate([[SKY_LABEL, GROUND_LABEL], index]).astype(label.dtype)  # label + 2 -> world's
-    return lookup[label + 2]
 
 
 def ray_cast(world: World, position, yaw: float, camera: Camera, max_range: float = 200.0) -> Photo:
@@ -169,8 +148,7 @@ def ray_cast(world: World, position, yaw: float, camera: Camera, max_range: floa
     walls, owner, heights, starts, xy, index = pack_buildings(world, pos[:2], max_range)
     facade_of = (index % len(FACADES)).astype(np.int64)
     rgb, depth, label = _ray_cast_kernel(camera.rays(yaw), pos, walls, owner, heights, starts, xy, facade_of, FACADES,
-                                         ROOF, GROUND, SKY_LOW, SKY_HIGH, *SUN)
-    label = world_labels(label, index)
+                                         ROOF, GROUND, SKY_LOW, SKY_HIGH, *SUN, index)
     return Photo(np.clip(np.rint(rgb), 0, 255).astype(np.uint8), tuple(map(float, pos)), float(yaw), depth, label)
 
 
@@ -208,8 +186,7 @@ def render_all(world: World, position, yaws, camera: Camera, *, pixel_sigma: flo
     facade_of = (index % len(FACADES)).astype(np.int64)
     rgb, depth, label = render_views(yaws, camera.pitch, camera.focal, camera.width, camera.height, pos, walls, owner,
                                      heights, starts, xy, facade_of, FACADES, ROOF, GROUND, SKY_LOW, SKY_HIGH, *SUN,
-                                     float(pixel_sigma), seeds)
-    label = world_labels(label, index)
+                                     float(pixel_sigma), seeds, index)
     return [Photo(rgb[k], tuple(map(float, pos)), float(yaws[k]), depth[k], label[k]) for k in range(len(yaws))]
 
 
