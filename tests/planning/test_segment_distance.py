@@ -15,7 +15,9 @@ from planning.segment_distance import (
     segment_distances,
 )
 
-coord = st.floats(-100.0, 100.0, allow_nan=False)
+# no subnormal numbers: GEOS measures a line of 5e-324 m as infinitely far (found by hypothesis:
+# (0, 0)-(0, 1) against (0, 0)-(0, 5e-324) is inf in GEOS, 0 here, which is right)
+coord = st.floats(-100.0, 100.0, allow_nan=False, allow_subnormal=False)
 segment = st.tuples(coord, coord, coord, coord)
 
 
