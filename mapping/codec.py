@@ -282,8 +282,20 @@ def to_json(obj):
     if isinstance(obj, dict):
         return {str(k): to_json(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
-        return [to_json(v) for v in obj]
+        return [_item_to_json(v) for v in obj]
     raise TypeError(f"cannot encode {type(obj).__name__}")
+
+
+def _item_to_json(v):
+    """``to_json`` of a sequence's item, with plain numbers and points (a path's or a ring's
+    vertices: most of what the log holds) handled without a call per coordinate."""
+    t = type(v)
+    if t is float and math.isfinite(v) or t is int:
+        return v
+    if t is tuple and len(v) == 2 and type(v[0]) is float and type(v[1]) is float \
+            and math.isfinite(v[0]) and math.isfinite(v[1]):
+        return [v[0], v[1]]
+    return to_json(v)
 
 
 def from_json(tp, data):
