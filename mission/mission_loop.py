@@ -51,6 +51,7 @@ from perception.camera import Camera
 from perception.extract import ExtractionSettings
 from planning.errors import NoPathError, PlanningError, StartTooCloseError
 from planning.exact import ExactResult
+from planning.result import Method
 
 REACHED_M = 1.0  # the UAV is at the target when it stops this close, plus 3 sigma of its GNSS error
 TRACKING_MARGIN_M = 1.0  # kept beyond rho at a temporary target, plus 3 sigma GNSS
@@ -119,6 +120,7 @@ class MissionSummary(Codec):
     reason: str = ""
     strategy: Strategy = Strategy.FREE_SPACE
     map_source: MapSource = MapSource.FREE_REGION
+    method: Method = Method.INTEREST_POINTS
     iterations: int = 0
     distance_m: float = 0.0
     energy_used_j: float = 0.0
@@ -140,8 +142,9 @@ class Mission:
     """One mission's state; each method is a named step of the loop (``run_mission``)."""
 
     def __init__(self, scenario: Scenario, run, strategy: Strategy, turn_profile: bool,
-                 map_source: MapSource = MapSource.FREE_REGION):
+                 map_source: MapSource = MapSource.FREE_REGION, method: Method = Method.INTEREST_POINTS):
         self.sc, self.run, self.turn_profile, self.map_source = scenario, run, turn_profile, map_source
+        self.plan_stage = StageName.PLAN_EXACT if method == Method.EXACT else StageName.PLAN
         self.camera = Camera.of_settings(scenario.camera)
         self.settings = ExtractionSettings.for_noise(scenario.noise)
         self.truth = scenario.world.obstacles(scenario.altitude)
@@ -149,8 +152,8 @@ class Mission:
         self.is_tour = len(self.destinations) > 1
         self.current: int | None = None if self.is_tour else 0
         self.target = self.destinations[0].point
-        self.s = MissionSummary(strategy=strategy, map_source=map_source, energy_left_j=scenario.battery_j,
-                                position=tuple(scenario.start))
+        self.s = MissionSummary(strategy=strategy, map_source=map_source, method=method,
+                                energy_left_j=scenario.battery_j, position=tuple(scenario.start))
         self.s.destinations = [{"index": k, "name": d.name, "point": list(d.point), "status": DestinationStatus.PENDING,
                                 "reason": "", "iteration": None} for k, d in enumerate(self.destinations)]
         self._looked_at = None  # where the last capture was taken
@@ -443,8 +446,11 @@ class Mission:
         start, lead = self.start_point()
         problem = self.problem(start, goal.point)
         try:
-            result = self.run(StageName.PLAN, problem)
+            result = self.run(self.plan_stage, problem)
         except NoPathError:
+            if self.plan_stage == StageName.PLAN_EXACT:  # the exact method is complete: no way there
+                self.end(Outcome.UNRESOLVED, "cannot plan to the temporary target, not even exactly")
+                return None
             # a passage barely wider than 2 rho holds no interest point: the exact method passes it
             try:
                 result = self.run(StageName.PLAN_EXACT, problem)
@@ -481,10 +487,10 @@ class Mission:
         if math.dist(frm, self.sc.start) < REACHED_M:
             return 0.0, None
         try:
-            home = self.run(StageName.PLAN, self.problem(frm, self.sc.start))
+            home = self.run(self.plan_stage, self.problem(frm, self.sc.start))
         except PlanningError:
             return back, None
-        return (home.length_m, list(home.path)) if home.length_m < back else (back, None)
+        return (home.polyline_length_m, list(home.path)) if home.polyline_length_m < back else (back, None)
 
     def fly(self, path, seed: int, pieces: tuple = ()) -> None:
         """Paper step 6: fly the path; the real end position is the next pose.
@@ -564,7 +570,8 @@ class Mission:
 
 
 def run_mission(scenario: Scenario, run, *, strategy: Strategy = Strategy.FREE_SPACE, max_iterations: int = 100,
-                turn_profile: bool = False, map_source: MapSource = MapSource.FREE_REGION) -> MissionSummary:
+                turn_profile: bool = False, map_source: MapSource = MapSource.FREE_REGION,
+                method: Method = Method.INTEREST_POINTS) -> MissionSummary:
     """Fly the scenario's mission; ``run(stage_name, input)`` executes (and records) a stage.
 
     Parameters
@@ -584,6 +591,9 @@ def run_mission(scenario: Scenario, run, *, strategy: Strategy = Strategy.FREE_S
     map_source : MapSource
         What each view adds to the known map: the certified free region, or the horizon disk
         less the paper's rectangles.
+    method : Method
+        How legs are planned: the paper's interest points (the exact method where they find
+        no path), or the exact method throughout.
 
     Returns
     -------
@@ -591,7 +601,7 @@ def run_mission(scenario: Scenario, run, *, strategy: Strategy = Strategy.FREE_S
         The outcome and why, distances (m), energy (J), clearances (m), the temporary targets,
         planned paths and flown tracks, and per destination what became of it.
     """
-    mission = Mission(scenario, run, Strategy(strategy), turn_profile, MapSource(map_source))
+    mission = Mission(scenario, run, Strategy(strategy), turn_profile, MapSource(map_source), Method(method))
     while not mission.done:
         if mission.s.iterations >= max_iterations:
             mission.end(Outcome.ITERATION_LIMIT, f"{max_iterations} iterations without reaching the target")

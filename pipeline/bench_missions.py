@@ -25,6 +25,7 @@ from mapping.world_file import PlanningProblem
 from mission.mission_loop import Outcome
 from mission.navigation import Strategy
 from mission.stages import MapSource, StageName
+from planning.result import Method
 from pipeline.bundled_worlds import scenario_class
 from pipeline.files import write_json
 from pipeline.parallel import map_runs
@@ -87,7 +88,8 @@ def one_mission(item: dict) -> dict:
     Parameters
     ----------
     item : dict
-        ``name``, ``class``, ``scenario`` (raw), ``strategy`` and ``map`` (a ``MapSource`` value).
+        ``name``, ``class``, ``scenario`` (raw), ``strategy``, ``map`` (a ``MapSource`` value) and
+        ``method`` (a ``Method`` value).
 
     Returns
     -------
@@ -102,11 +104,11 @@ def one_mission(item: dict) -> dict:
     scenario = parse_scenario(raw, item["name"])
     t0 = time.perf_counter()
     summary, timings = run_recorded(scenario, raw, None, strategy=item["strategy"], map_source=MapSource(item["map"]),
-                                    progress=None)
+                                    method=Method(item["method"]), progress=None)
     optimum = omniscient_length(scenario)
     reached = summary.outcome == Outcome.REACHED
     return {"scenario": item["name"], "class": item["class"], "strategy": item["strategy"], "map": item["map"],
-            "variant": variant(item["strategy"], item["map"]),
+            "method": item["method"], "variant": variant(item["strategy"], item["map"], item["method"]),
             "plan_s": timings.get(StageName.PLAN.value, 0.0) + timings.get(StageName.PLAN_EXACT.value, 0.0),
             "outcome": summary.outcome.value, "reason": summary.reason, "iterations": summary.iterations,
             "distance_m": summary.distance_m, "energy_used_j": summary.energy_used_j,
@@ -116,8 +118,9 @@ def one_mission(item: dict) -> dict:
             "way_exists": way_exists(scenario), "wall_s": time.perf_counter() - t0}
 
 
-def variant(strategy: str, map_source: str) -> str:
-    """The table's name for a strategy on a map source: the strategy alone on the default map.
+def variant(strategy: str, map_source: str, method: str = Method.INTEREST_POINTS.value) -> str:
+    """The table's name for a strategy on a map source with a planning method: the strategy
+    alone for the defaults.
 
     Parameters
     ----------
@@ -125,13 +128,17 @@ def variant(strategy: str, map_source: str) -> str:
         A ``Strategy`` value.
     map_source : str
         A ``MapSource`` value.
+    method : str
+        A ``Method`` value.
 
     Returns
     -------
     str
-        ``bug1``, or ``bug1 (rectangles)``.
+        ``bug1``, ``bug1 (rectangles)``, ``bug1 (exact)`` or ``bug1 (rectangles, exact)``.
     """
-    return strategy if map_source == MapSource.FREE_REGION.value else f"{strategy} ({map_source})"
+    notes = [n for n, default in ((map_source, MapSource.FREE_REGION.value), (method, Method.INTEREST_POINTS.value))
+             if n != default]
+    return f"{strategy} ({', '.join(notes)})" if notes else strategy
 
 
 def right(row: dict) -> bool:
@@ -220,7 +227,7 @@ def plot(rows: list[dict], png: Path) -> None:
 
 
 def run_missions_bench(strategies=None, towns: int = 10, workers: int = 1, scheduler: str | None = None,
-                       out: str = "out/bench_missions", quick: bool = False, maps=None) -> int:
+                       out: str = "out/bench_missions", quick: bool = False, maps=None, methods=None) -> int:
     """``uavplan bench missions``: every strategy on every scenario class, against the omniscient planner.
 
     Parameters
@@ -240,6 +247,9 @@ def run_missions_bench(strategies=None, towns: int = 10, workers: int = 1, sched
     maps : list of str, optional
         The map sources (``MapSource`` values; default the free region only): with several,
         every strategy runs on each, side by side.
+    methods : list of str, optional
+        The planning methods (``Method`` values; default the interest points only), side by
+        side in the same way.
 
     Returns
     -------
@@ -248,8 +258,9 @@ def run_missions_bench(strategies=None, towns: int = 10, workers: int = 1, sched
     """
     strategies = strategies or [Strategy.FREE_SPACE.value, Strategy.BUG1.value]
     maps = maps or [MapSource.FREE_REGION.value]
-    items = [{"name": n, "class": c, "scenario": raw, "strategy": st, "map": m}
-             for n, c, raw in scenarios(towns, quick) for st in strategies for m in maps]
+    methods = methods or [Method.INTEREST_POINTS.value]
+    items = [{"name": n, "class": c, "scenario": raw, "strategy": st, "map": m, "method": k}
+             for n, c, raw in scenarios(towns, quick) for st in strategies for m in maps for k in methods]
     rows = map_runs(one_mission, items, workers=workers, scheduler=scheduler, desc="missions")
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
@@ -263,7 +274,7 @@ def run_missions_bench(strategies=None, towns: int = 10, workers: int = 1, sched
         print(f"{r['scenario']:<22}{r['variant']:<{width}}{r['outcome']:<17}{r['iterations']:>5}{r['distance_m']:>9.0f}"
               f"{opt:>10}{ratio:>7}{clear:>8}{'yes' if r['way_exists'] else 'no':>5}{'yes' if right(r) else 'NO':>6}")
     summary = {}
-    for st in dict.fromkeys(variant(s, m) for s in strategies for m in maps):
+    for st in dict.fromkeys(variant(s, m, k) for s in strategies for m in maps for k in methods):
         sel = [r for r in rows if r["variant"] == st]
         ratios = sorted(r["ratio"] for r in sel if r["ratio"] is not None)
         summary[st] = {"missions": len(sel), "right": sum(right(r) for r in sel),

@@ -31,6 +31,7 @@ from mission.mission_loop import MissionSummary, run_mission
 from mission.navigation import Strategy
 from mapping.codec import encode_dataclass
 from mission.stages import PHOTO_S, STAGES, MapSource, StageName
+from planning.result import Method
 from pipeline import foxglove_messages as fx
 from pipeline.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
 
@@ -284,7 +285,7 @@ class Recorder:
 
 def run_recorded(scenario: Scenario, raw_scenario: dict, log_path=None, *, strategy: Strategy = Strategy.FREE_SPACE,
                  max_iterations: int = 100, turn_profile: bool = False, map_source: MapSource = MapSource.FREE_REGION,
-                 progress=print) -> tuple[MissionSummary, dict]:
+                 method: Method = Method.INTEREST_POINTS, progress=print) -> tuple[MissionSummary, dict]:
     """Fly the mission, recording every stage to the MCAP log ``log_path`` (none if None).
 
     Parameters
@@ -295,7 +296,7 @@ def run_recorded(scenario: Scenario, raw_scenario: dict, log_path=None, *, strat
         The scenario as read, written first to the log (``/mission/scenario``).
     log_path : str or Path, optional
         The MCAP file (its folder must exist or be creatable; ``pipeline.files.check_output``).
-    strategy, max_iterations, turn_profile, map_source
+    strategy, max_iterations, turn_profile, map_source, method
         As for ``mission.mission_loop.run_mission``.
     progress : callable or None
         Told one line per leg flown (None: silent).
@@ -321,7 +322,7 @@ def run_recorded(scenario: Scenario, raw_scenario: dict, log_path=None, *, strat
         return out
 
     summary = run_mission(scenario, run, strategy=strategy, max_iterations=max_iterations, turn_profile=turn_profile,
-                          map_source=map_source)  # a crash leaves the log as it is
+                          map_source=map_source, method=method)  # a crash leaves the log as it is
     wall = time.perf_counter() - t0
     timings = dict(rec.timings)
     timings["total"] = wall

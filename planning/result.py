@@ -4,7 +4,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from mapping.codec import Codec, json_field
+from mapping.codec import Codec, TextEnum, json_field
+
+
+class Method(TextEnum):
+    """How a path is planned: the paper's interest points (eq. 13, Dijkstra/A*) or the exact
+    shortest path of tangents and arcs (``planning.exact``)."""
+
+    INTEREST_POINTS = "interest-points"
+    EXACT = "exact"
 
 
 @dataclass(frozen=True)

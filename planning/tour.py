@@ -19,7 +19,7 @@ import numpy as np
 from mapping.world_file import Destination, PlanningProblem
 from planning.errors import GoalTooCloseError, NoPathError, OutsideBoundaryError
 from planning.planner import check_endpoints, plan
-from planning.result import PlanResult
+from planning.result import Method, PlanResult
 from planning.tour_order import TourOrder, best_order, given_order
 
 ORDERS = ("best", "given")
@@ -106,7 +106,7 @@ def _reversed(result: PlanResult) -> PlanResult:
 
 
 def plan_legs(problem: PlanningProblem, destinations, algorithm: str = "astar", progress=None,
-              method: str = "interest-points") -> Legs:
+              method: Method = Method.INTEREST_POINTS) -> Legs:
     """Every leg of the tour planned (``problem`` gives the map, the start, rho and speed), by
     the paper's interest points (``algorithm`` astar or dijkstra) or the exact method
     (``planning.exact``). ``progress(done, total)`` is told after each plan (None: silent).
@@ -121,7 +121,7 @@ def plan_legs(problem: PlanningProblem, destinations, algorithm: str = "astar", 
         The interest-point search.
     progress : callable, optional
         ``progress(done, total)`` after each plan.
-    method : {"interest-points", "exact"}
+    method : Method
         The planner.
 
     Returns
@@ -132,7 +132,7 @@ def plan_legs(problem: PlanningProblem, destinations, algorithm: str = "astar", 
     from planning.exact import plan_exact
 
     def one(leg_problem):
-        return plan_exact(leg_problem) if method == "exact" else plan(leg_problem, algorithm)
+        return plan_exact(leg_problem) if Method(method) == Method.EXACT else plan(leg_problem, algorithm)
 
     points = [tuple(problem.start), *(tuple(d.point) for d in destinations)]
     n = len(destinations)
@@ -225,7 +225,8 @@ def assemble(destinations, legs: Legs, order: TourOrder, return_home: bool) -> T
 
 
 def plan_tour(problem: PlanningProblem, destinations, *, order: str = "best", return_home: bool = False,
-              budget_m: float | None = None, algorithm: str = "astar", method: str = "interest-points") -> TourPlan:
+              budget_m: float | None = None, algorithm: str = "astar",
+              method: Method = Method.INTEREST_POINTS) -> TourPlan:
     """The tour over ``destinations`` from ``problem.start``: planned legs, then the order.
 
     Parameters
@@ -242,7 +243,7 @@ def plan_tour(problem: PlanningProblem, destinations, *, order: str = "best", re
         The distance the battery allows (m), the way home from the last destination included.
     algorithm : {"astar", "dijkstra"}
         The interest-point search for each leg.
-    method : {"interest-points", "exact"}
+    method : Method
         The paper's planner or ``planning.exact`` for each leg.
 
     Returns

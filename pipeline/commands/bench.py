@@ -20,6 +20,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """
     from mission.navigation import Strategy
     from mission.stages import MapSource
+    from planning.result import Method
 
     parser.add_argument("what", choices=("plan", "real", "perceive", "mission", "missions", "tour"),
                         help="plan: random and paper worlds against the exhaustive graph build; "
@@ -54,6 +55,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="missions: a strategy to run (repeat; default free-space and bug1)")
     parser.add_argument("--map", action="append", choices=[m.value for m in MapSource],
                         help="missions: a map source (repeat to compare them side by side; default free-region)")
+    parser.add_argument("--method", action="append", choices=[m.value for m in Method],
+                        help="missions: a planning method (repeat to compare; default interest-points)")
     parser.add_argument("--towns", type=int, default=20, metavar="N", help="missions: seeded random towns (default 20)")
     parser.add_argument("--workers", type=int, default=1, metavar="K", help="missions: local processes (default 1)")
     parser.add_argument("--scheduler", metavar="ADDRESS", help="missions: run on a Dask distributed cluster at ADDRESS")
@@ -112,7 +115,8 @@ def run(args: argparse.Namespace) -> int:
         if args.workers < 1:
             raise InputError(f"must be >= 1, got {args.workers}", "command line", "--workers")
         return run_missions_bench(strategies=args.strategy, towns=args.towns, workers=args.workers,
-                                  scheduler=args.scheduler, out=args.out, quick=args.quick, maps=args.map)
+                                  scheduler=args.scheduler, out=args.out, quick=args.quick, maps=args.map,
+                                  methods=args.method)
     if args.what == "tour":
         from pipeline.bench_tour import run_tour_bench
 

@@ -8,6 +8,7 @@ import math
 
 from mapping.errors import InputError
 from mission.stages import MapSource
+from planning.result import Method
 from pipeline.commands.common import EXIT_PLANNING, wrote
 
 NAME = "mission"
@@ -40,6 +41,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--map", choices=[m.value for m in MapSource], default=MapSource.FREE_REGION.value,
                         help="what each view adds to the known map: free-region (default: the certified free "
                              "region) or rectangles (the horizon disk less the paper's conservative rectangles)")
+    parser.add_argument("--method", choices=[m.value for m in Method], default=Method.INTEREST_POINTS.value,
+                        help="how legs are planned: interest-points (default: the paper's, with the exact method where "
+                             "they find no path) or exact (tangents and arcs throughout, flown on the arcs)")
 
 
 def embedded_default() -> tuple[dict, str]:
@@ -102,7 +106,8 @@ def run(args: argparse.Namespace) -> int:
     if args.max_iterations < 1:
         raise InputError(f"must be >= 1, got {args.max_iterations}", "command line", "--max-iterations")
     summary, timings = run_recorded(scenario, raw, args.log, strategy=args.strategy, max_iterations=args.max_iterations,
-                                    turn_profile=args.turn_profile, map_source=MapSource(args.map), progress=say)
+                                    turn_profile=args.turn_profile, map_source=MapSource(args.map),
+                                    method=Method(args.method), progress=say)
     out = {**summary.to_dict(), "wall_s": timings["total"], "stage_seconds": timings, "log": args.log}
     if args.plot:
         from pipeline.plots import plot_mission

@@ -6,6 +6,7 @@ import argparse
 import json
 
 from mapping.errors import InputError
+from planning.result import Method
 from pipeline.commands.common import lonlat, wrote
 from planning.errors import PlanningError, StartTooCloseError
 
@@ -44,7 +45,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="a tour must fit this energy with the way home (else the most destinations that fit)")
     parser.add_argument("--energy-per-m", type=float, default=80.0, metavar="J",
                         help="energy per metre flown for --battery-j (default 80 J/m, the paper's)")
-    parser.add_argument("--method", choices=("interest-points", "exact"), default="interest-points",
+    parser.add_argument("--method", choices=[m.value for m in Method], default=Method.INTEREST_POINTS.value,
                         help="interest-points (default: the paper's vertex set, eq. 13) or exact (the shortest "
                              "path keeping rho: tangents and arcs round the corners, through any passage >= 2 rho)")
     parser.add_argument("--json", action="store_true", help="print the result as one JSON object")
@@ -191,7 +192,7 @@ def run(args: argparse.Namespace) -> int:
         from pipeline.tour_report import run_tour
 
         return run_tour(args, problem, destinations, frame, extra, summary)
-    if args.method == "exact":
+    if args.method == Method.EXACT:
         return run_exact(args, problem, frame, extra, summary)
     result = with_boundary_hint(args, lambda: plan(problem, args.algorithm))
     exported = write_exports(args, problem.rho, problem.speed, result.path, frame)
