@@ -544,3 +544,21 @@ def test_the_extractor_and_the_planner_get_the_estimated_pose(tmp_path):
     assert fly_in["start"] == pytest.approx(true_xy)  # the flight starts at the truth
     rows, _ = replay(log)
     assert rows and all(r.match for r in rows)
+
+
+def test_the_mission_by_the_exact_method_flies_arcs_safely_and_replays(tmp_path):
+    from mission.mission_loop import Outcome
+    from planning.result import Method
+
+    raw = small(4)
+    scenario = parse_scenario(raw)
+    log = tmp_path / "x.mcap"
+    summary, _ = run_recorded(scenario, raw, log, method=Method.EXACT, max_iterations=6, progress=None)
+    assert summary.method == Method.EXACT and summary.outcome in (Outcome.REACHED, Outcome.ITERATION_LIMIT)
+    assert_safe_mission(scenario, summary)
+    contents = read_log(log)
+    assert contents.on("/stage/plan_exact/input") and not contents.on("/stage/plan/input")
+    flights = [m[2]["data"]["flight"] for m in contents.on("/stage/fly/input")]
+    assert any(any("arc" in piece for piece in f.get("pieces", [])) for f in flights)
+    rows, _ = replay(log)
+    assert rows and all(r.match for r in rows)
