@@ -4,7 +4,6 @@ is not free (judged on the ground truth with shapely, independently of the extra
 import math
 import statistics
 
-import numpy as np
 import pytest
 import shapely
 
