@@ -1,18 +1,21 @@
 """Dijkstra (theorem 2) or A* over the interest-point graph, with lazy edge evaluation.
 
 The graph of section IV-B has up to ``V (V - 1) / 2`` edges; building it whole costs a
-distance test per edge and side. Here an edge is evaluated only when the search expands one
-of its ends (as networkx's weight callback may hide an edge on demand), and only if it could
-improve the other end:
+distance test per edge and side. Here no edge is tested before it could be the best way on:
 
-1. the other end is not closed, and ``g(U) + |UP| / v`` beats both its current label and the
-   best path to the goal found so far (minus the A* heuristic, which is consistent);
-2. the visibility bound (``planning.visibility_bound``) does not prove it blocked;
-3. then the exact test of eq. (9) (``planning.admissible_edges.edge_blocked``).
+1. expanding U, every vertex P not yet closed that the visibility bound
+   (``planning.visibility_bound``) does not prove hidden is queued as the path to U plus the
+   untested edge UP, at ``g(U) + |UP| / v`` (plus the A* heuristic, which is consistent);
+2. when such an entry comes first out of the queue, the exact test of eq. (9)
+   (``planning.admissible_edges.edge_blocked``) decides: blocked, it is dropped (P may still
+   be reached by another entry); clear, P is closed with that path and expanded.
 
-Each step drops only edges that cannot shorten the path, so the result equals Dijkstra on the
-full graph; the tests check that against a brute-force graph on hypothesis-generated worlds.
-Weights are travel times ``d / v`` (eq. 10).
+Entries come out in order of cost, so the first clear entry for P is P's shortest path, as in
+Dijkstra on the full graph; the tests check the length against a brute-force graph on
+hypothesis-generated worlds. Measured (``uavplan bench plan``, same session): 2759 exact tests
+instead of 47048 on 1000 random rectangles (264 -> 178 ms), the paper world 6.0 -> 5.1 ms;
+around one many-sided polygon, where the sweep and not the tests costs, 5-10 % slower (every
+candidate is queued). Weights are travel times ``d / v`` (eq. 10).
 """
 
 from __future__ import annotations
@@ -101,13 +104,23 @@ def lazy_search(
     visible = np.empty(nx * ny, np.int64)
     width = 2.0 * math.pi / n_bins
     g[START] = 0.0
-    heap = [(h[START], np.int64(START))]
+    # entries (f, v, u, g_v): the path to u (closed, exact) and the edge u -> v, tested only
+    # when the entry is popped (an edge is tested when it could be the best way to v)
+    heap = [(h[START], np.int64(START), np.int64(-1), 0.0)]
     expansions = tested = pruned = 0
     stamp_id = 0
     while len(heap) > 0:
-        _, u = heapq.heappop(heap)
+        _, u, w, gu = heapq.heappop(heap)
         if closed[u]:
             continue
+        if w >= 0:
+            stamp_id += 1
+            tested += 1
+            if edge_blocked(pts[w, 0], pts[w, 1], pts[u, 0], pts[u, 1], segs, x0, y0, cell, nx, ny, s_start, s_items,
+                            floor_d, stamp, stamp_id):
+                continue
+            g[u] = gu
+            prev[u] = w
         closed[u] = True
         expansions += 1
         if u == GOAL:
@@ -134,20 +147,12 @@ def lazy_search(
                 dx, dy = pts[v, 0] - ux, pts[v, 1] - uy
                 d = math.hypot(dx, dy)
                 gv = g[u] + d * inv_speed
-                if gv >= g[v] or gv + h[v] >= g[GOAL]:
-                    continue
                 if prune:
                     b = min(int((math.atan2(dy, dx) + math.pi) / width), n_bins - 1)
                     if d > bound[b]:
                         pruned += 1
                         continue
-                stamp_id += 1
-                tested += 1
-                if edge_blocked(ux, uy, pts[v, 0], pts[v, 1], segs, x0, y0, cell, nx, ny, s_start, s_items, floor_d, stamp, stamp_id):
-                    continue
-                g[v] = gv
-                prev[v] = u
-                heapq.heappush(heap, (gv + h[v], v))
+                heapq.heappush(heap, (gv + h[v], v, u, gv))
     return g, prev, expansions, tested, pruned
 
 

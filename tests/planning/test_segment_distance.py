@@ -15,9 +15,10 @@ from planning.segment_distance import (
     segment_distances,
 )
 
-# no subnormal numbers: GEOS measures a line of 5e-324 m as infinitely far (found by hypothesis:
-# (0, 0)-(0, 1) against (0, 0)-(0, 5e-324) is inf in GEOS, 0 here, which is right)
-coord = st.floats(-100.0, 100.0, allow_nan=False, allow_subnormal=False)
+# no coordinates within 1e-100 of zero: GEOS measures a line shorter than about 1e-160 m as
+# infinitely far (its squared length underflows; found by hypothesis: (0, 0)-(0, 1) against
+# (0, 0)-(0, 3.6e-281) is inf in GEOS, 0 here, which is right)
+coord = st.floats(-100.0, 100.0, allow_nan=False).filter(lambda x: x == 0.0 or abs(x) >= 1e-100)
 segment = st.tuples(coord, coord, coord, coord)
 
 
