@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 
 from pipeline.commands.common import pair, wrote
 
 NAME = "perceive"
 HELP = "photograph from a pose in a scenario and extract obstacle rectangles"
+MISSED_TOLERANCE_M2 = 1e-6  # missed obstacle area that still counts as none (rounding)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -38,7 +40,7 @@ def run(args: argparse.Namespace) -> int:
     Returns
     -------
     int
-        0 (a missed obstacle area is reported in the output, not in the exit code).
+        0, or 1 when obstacle area was certified free or left uncovered by the rectangles.
     """
     from pipeline.files import check_output, load_scenario
     from pipeline.perceive import perceive, plot_perception
@@ -64,4 +66,8 @@ def run(args: argparse.Namespace) -> int:
               f"covered / true area {report['covered_over_true'] or float('nan'):.2f}; "
               f"tall buildings seen {report['tall_buildings_seen']} of {report['tall_buildings_in_horizon']}")
         wrote(args.plot, args.save_images)
+    missed = max(report["missed_obstacle_area_m2"], report["missed_in_free_m2"])
+    if missed > MISSED_TOLERANCE_M2:  # a safety failure: say so in the exit code too
+        print(f"uavplan perceive: {missed:.3f} m2 of obstacle certified free or left uncovered", file=sys.stderr)
+        return 1
     return 0

@@ -81,3 +81,19 @@ def test_perceive_json_and_pose_inside(capsys, tmp_path):
     assert main(["perceive", str(ROOT / "data" / "scenarios" / "default_town.json"), "--at", "50,0"]) == 2
     assert "inside buildings[26]" in capsys.readouterr().err
     assert main(["perceive", str(path), "--at", "nan,0"]) == 2
+
+
+def test_perceive_exits_1_when_obstacle_area_is_missed(tmp_path, capsys, monkeypatch):
+    """A safety failure shows in the exit code, not only in the report (the judge is forced to
+    report a miss: the extractor itself never misses on these scenes)."""
+    import pipeline.perceive as perceive_module
+
+    real = perceive_module.evaluate
+
+    def missing(*args):
+        return {**real(*args), "missed_in_free_m2": 2.5}
+
+    monkeypatch.setattr(perceive_module, "evaluate", missing)
+    path = ROOT / "data" / "scenarios" / "town_1.json"
+    assert main(["perceive", str(path)]) == 1
+    assert "2.500 m2 of obstacle certified free" in capsys.readouterr().err
