@@ -51,7 +51,7 @@ from perception.camera import Camera
 from perception.extract import ExtractionSettings
 from planning.errors import NoPathError, PlanningError, StartTooCloseError
 from planning.exact import ExactResult
-from planning.result import Method
+from planning.result import Method, PlanResult
 
 REACHED_M = 1.0  # the UAV is at the target when it stops this close, plus 3 sigma of its GNSS error
 TRACKING_MARGIN_M = 1.0  # kept beyond rho at a temporary target, plus 3 sigma GNSS
@@ -327,10 +327,12 @@ class Mission:
         if len(self.route) <= 1 or math.dist(self.fix, self.sc.start) < REACHED_M:
             return
         _, planned = self.way_home_m(self.fix, 0.0)
-        path = planned if planned is not None else list(reversed(self.route))
         if planned is None:
+            path, pieces = list(reversed(self.route)), ()
             path[0] = tuple(self.fix)
-        self.fly(path, self.sc.seed + HOME_SEED)
+        else:  # an exact way home is flown on its arcs
+            path, pieces = list(planned.path), planned.pieces if isinstance(planned, ExactResult) else ()
+        self.fly(path, self.sc.seed + HOME_SEED, pieces)
 
     def choose(self) -> Target | None:
         """Paper step 3, by the strategy; None when the mission must stop (and why).
@@ -467,9 +469,9 @@ class Mission:
             pieces = (("segment", tuple(lead[0]), tuple(start)), *pieces)
         return path, length, goal, pieces
 
-    def way_home_m(self, frm, leg_m: float) -> tuple[float, list | None]:
+    def way_home_m(self, frm, leg_m: float) -> tuple[float, PlanResult | ExactResult | None]:
         """The way home from ``frm`` (the leg's end): planned in the certified map, or the
-        leg back and the route flown, whichever is shorter; (length m, planned path or None).
+        leg back and the route flown, whichever is shorter; (length m, the plan or None).
 
         Parameters
         ----------
@@ -481,7 +483,7 @@ class Mission:
         Returns
         -------
         tuple
-            (length in m, the planned path or None when the route flown is shorter).
+            (length in m, the plan home, or None when the route flown is shorter).
         """
         back = leg_m + self.route_m
         if math.dist(frm, self.sc.start) < REACHED_M:
@@ -490,7 +492,7 @@ class Mission:
             home = self.run(self.plan_stage, self.problem(frm, self.sc.start))
         except PlanningError:
             return back, None
-        return (home.polyline_length_m, list(home.path)) if home.polyline_length_m < back else (back, None)
+        return (home.polyline_length_m, home) if home.polyline_length_m < back else (back, None)
 
     def fly(self, path, seed: int, pieces: tuple = ()) -> None:
         """Paper step 6: fly the path; the real end position is the next pose.
