@@ -37,11 +37,11 @@ from numba import njit
 
 from mapping.codec import Codec, from_json, json_field, to_json
 from mapping.world_file import PlanningProblem
-from planning.admissible_edges import edge_blocked
+from planning.admissible_edges import edge_blocked, points_clear
 from planning.graph import side_index
 from planning.errors import NoPathError
 from planning.planner import check_endpoints
-from planning.segment_distance import min_distance_to_segments, point_segment_distances
+from planning.segment_distance import min_distance_to_segments
 from planning.tolerance import clearance_floor
 
 ARC_CHECK_DEG = 1.0  # arcs are checked at least this often (and at both ends)
@@ -290,11 +290,17 @@ def _clear_segments(segs: np.ndarray, sides: np.ndarray, floor_d: float, rho: fl
                           index.items, floor_d)
 
 
-def _arc_clear(centre, r, a0: float, sweep: float, ccw: bool, sides, floor_d: float) -> bool:
+def _arc_clear(centre, r, a0: float, sweep: float, ccw: bool, sides, floor_d: float, index) -> bool:
+    """Whether the arc's samples (every ``ARC_CHECK_DEG`` and both ends) keep ``floor_d`` from
+    every side, each sample tested against the sides its cell of ``index`` lists (the grid
+    lists every side whose rho-capsule reaches the cell: ``planning.graph.side_index``)."""
+    if len(sides) == 0:
+        return True
     steps = max(2, int(math.ceil(math.degrees(sweep) / ARC_CHECK_DEG)) + 1)
     ang = a0 + (1 if ccw else -1) * np.linspace(0.0, sweep, steps)
-    pts = np.column_stack([centre[0] + r * np.cos(ang), centre[1] + r * np.sin(ang)])
-    return len(sides) == 0 or bool(point_segment_distances(pts, sides).min() >= floor_d)
+    pts = np.ascontiguousarray(np.column_stack([centre[0] + r * np.cos(ang), centre[1] + r * np.sin(ang)]))
+    g = index.geometry
+    return bool(points_clear(pts, sides, g.x0, g.y0, g.cell, g.nx, g.ny, index.start, index.items, floor_d).all())
 
 
 def circumscribed(arc: Arc, chord_error_m: float = CHORD_ERROR_M) -> list[tuple[float, float]]:
@@ -510,11 +516,12 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     gx, gy = where[1]
     h = [math.hypot(x - gx, y - gy) for x, y in where]
     checked: dict = {}
+    arc_index = side_index(sides, centres, r) if len(sides) and len(centres) else None
 
     def arc_ok(arc) -> bool:
         if arc not in checked:
             disc, a0, sweep, ccw = arc
-            checked[arc] = _arc_clear(centres[disc], r, a0, sweep, ccw, sides, floor_d)
+            checked[arc] = _arc_clear(centres[disc], r, a0, sweep, ccw, sides, floor_d, arc_index)
         return checked[arc]
 
     dist = [math.inf] * len(where)
