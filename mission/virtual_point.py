@@ -20,6 +20,8 @@ import math
 import numpy as np
 from numba import njit
 
+from planning.exact import piece_length
+
 
 @dataclass(frozen=True)
 class SpeedProfile:
@@ -136,16 +138,9 @@ def piece_ends(pieces) -> np.ndarray:
             ends.append(p[1])
             last = p[2]
         else:
-            a = p[1]
-            ends.append(_on_arc(a, 0.0))
-            last = _on_arc(a, a.sweep_rad)
+            ends.append(p[1].point_at(0.0))
+            last = p[1].point_at(p[1].sweep_rad)
     return np.array([*ends, last], dtype=float)
-
-
-def _on_arc(arc, along_rad: float) -> tuple[float, float]:
-    """The point ``along_rad`` (rad) from the arc's start, in its sense."""
-    angle = math.radians(arc.start_deg) + (along_rad if arc.ccw else -along_rad)
-    return (arc.center[0] + arc.radius * math.cos(angle), arc.center[1] + arc.radius * math.sin(angle))
 
 
 def piece_lengths(pieces) -> np.ndarray:
@@ -161,8 +156,7 @@ def piece_lengths(pieces) -> np.ndarray:
     ndarray, shape (K,)
         The lengths (m).
     """
-    return np.array([math.dist(p[1], p[2]) if p[0] == "segment" else p[1].radius * p[1].sweep_rad
-                     for p in pieces], dtype=float)
+    return np.array([piece_length(p) for p in pieces], dtype=float)
 
 
 def sample_pieces(pieces, profile: SpeedProfile, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -201,7 +195,7 @@ def sample_pieces(pieces, profile: SpeedProfile, dt: float) -> tuple[np.ndarray,
             a, b = piece[1], piece[2]
             pos[k] = (a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]))
         else:
-            pos[k] = _on_arc(piece[1], into / piece[1].radius)
+            pos[k] = piece[1].point_at(into / piece[1].radius)
     vel = np.gradient(pos, dt, axis=0) if len(pos) > 1 else np.zeros_like(pos)
     vel[0], vel[-1] = 0.0, 0.0
     return np.arange(len(s_arr)) * dt, pos, vel

@@ -69,6 +69,22 @@ class Arc(Codec):
         """The arc's length (m)."""
         return self.radius * self.sweep_rad
 
+    def point_at(self, along_rad: float) -> tuple[float, float]:
+        """The point ``along_rad`` from the arc's start, in its sense.
+
+        Parameters
+        ----------
+        along_rad : float
+            The angle travelled from the start (rad, 0 .. ``sweep_rad``).
+
+        Returns
+        -------
+        tuple of float
+            The point (m).
+        """
+        angle = math.radians(self.start_deg) + (along_rad if self.ccw else -along_rad)
+        return (self.center[0] + self.radius * math.cos(angle), self.center[1] + self.radius * math.sin(angle))
+
     def json_extras(self) -> dict:
         """Derived values its JSON carries for a reader: ``length_m``.
 
@@ -78,6 +94,22 @@ class Arc(Codec):
             ``{"length_m": ...}``.
         """
         return {"length_m": self.length_m}
+
+
+def piece_length(piece) -> float:
+    """A piece's length (m): a segment's, or an arc's.
+
+    Parameters
+    ----------
+    piece : tuple
+        ``("segment", (x0, y0), (x1, y1))`` or ``("arc", Arc)``.
+
+    Returns
+    -------
+    float
+        The length (m).
+    """
+    return math.dist(piece[1], piece[2]) if piece[0] == "segment" else piece[1].length_m
 
 
 def pieces_to_json(pieces) -> list:
@@ -549,7 +581,7 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     if flown is None:
         raise NoPathError(problem.start, problem.goal, r, 0, len(where))
     path, poly_len, error, clearance = flown
-    true_len = sum(math.dist(p[1], p[2]) if p[0] == "segment" else p[1].length_m for p in pieces)
+    true_len = sum(piece_length(p) for p in pieces)
     return ExactResult(tuple(pieces), tuple(path), float(true_len), poly_len, error, float(clearance), r,
                        float(problem.speed), len(where), edges,
                        time.perf_counter() - t0 if timed else None)
