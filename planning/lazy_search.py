@@ -40,7 +40,7 @@ def lazy_search(
     """Shortest travel times from A (vertex 0); stops when B (vertex 1) is settled.
 
     Returns ``(g, prev, expansions, edges_tested, edges_pruned)``: ``g`` the travel time (s)
-    of each settled or labelled vertex (``inf`` if unreached), ``prev`` its predecessor.
+    of each settled vertex (``inf`` if not settled), ``prev`` its predecessor.
 
     Parameters
     ----------
@@ -104,23 +104,23 @@ def lazy_search(
     visible = np.empty(nx * ny, np.int64)
     width = 2.0 * math.pi / n_bins
     g[START] = 0.0
-    # entries (f, v, u, g_v): the path to u (closed, exact) and the edge u -> v, tested only
-    # when the entry is popped (an edge is tested when it could be the best way to v)
+    # entries (f, v, via, g_v): the path to ``via`` (closed, exact) and the edge via -> v, which
+    # is tested only when the entry comes first (when it could be the best way to v)
     heap = [(h[START], np.int64(START), np.int64(-1), 0.0)]
     expansions = tested = pruned = 0
     stamp_id = 0
     while len(heap) > 0:
-        _, u, w, gu = heapq.heappop(heap)
+        _, u, via, g_u = heapq.heappop(heap)
         if closed[u]:
             continue
-        if w >= 0:
+        if via >= 0:
             stamp_id += 1
             tested += 1
-            if edge_blocked(pts[w, 0], pts[w, 1], pts[u, 0], pts[u, 1], segs, x0, y0, cell, nx, ny, s_start, s_items,
-                            floor_d, stamp, stamp_id):
+            if edge_blocked(pts[via, 0], pts[via, 1], pts[u, 0], pts[u, 1], segs, x0, y0, cell, nx, ny, s_start,
+                            s_items, floor_d, stamp, stamp_id):
                 continue
-            g[u] = gu
-            prev[u] = w
+            g[u] = g_u
+            prev[u] = via
         closed[u] = True
         expansions += 1
         if u == GOAL:
