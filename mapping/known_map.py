@@ -30,6 +30,25 @@ from mapping.obstacle_map import ObstacleMap, PolygonObstacle, polygon_parts
 DISK_SEGMENTS = 64  # per quarter circle: the inscribed polygon is within 0.01 % of the radius
 
 
+def horizon_disk(center, horizon_m: float) -> shapely.Polygon:
+    """The horizon disk round ``center``: an inscribed polygon of ``DISK_SEGMENTS`` segments a
+    quarter circle (inside the true disk, so nothing beyond the horizon is ever counted).
+
+    Parameters
+    ----------
+    center : tuple of float
+        The view's centre (x, y), m.
+    horizon_m : float
+        Its radius (m).
+
+    Returns
+    -------
+    shapely.Polygon
+        The disk (m).
+    """
+    return shapely.Point(center).buffer(horizon_m, quad_segs=DISK_SEGMENTS)
+
+
 def free_region(center, sector_ranges_m, sector_deg: float | None = None, *, starts_deg=None) -> shapely.Polygon:
     """The star polygon certified free by one view: sector s free out to its range (m).
 
@@ -184,7 +203,7 @@ def merge_view(known: KnownMap | None, center, horizon_m: float, free: shapely.G
     KnownMap
         The union of the free regions and of the known areas, the evidence thinned.
     """
-    disk = shapely.Point(center).buffer(horizon_m, quad_segs=DISK_SEGMENTS)
+    disk = horizon_disk(center, horizon_m)
     free = free.intersection(disk)
     seen = no_evidence() if evidence is None else evidence_array(evidence)
     if known is None:

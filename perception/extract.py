@@ -44,7 +44,7 @@ from numba import njit
 
 from mapping.codec import Codec
 from mapping.errors import InputError
-from mapping.known_map import evidence_field, free_region
+from mapping.known_map import evidence_field, free_region, horizon_disk
 from mapping.rectangle import Rectangle
 from perception.camera import Camera, ground_point
 from perception.evidence import capture_evidence
@@ -113,7 +113,7 @@ class Extraction(Codec):
         float
             The share, 0-1.
         """
-        disk = shapely.Point(self.center).buffer(self.horizon_m, quad_segs=64)
+        disk = horizon_disk(self.center, self.horizon_m)
         return float(self.free.intersection(disk).area / disk.area)
 
     def free_of_rectangles(self) -> shapely.Geometry:
@@ -126,7 +126,7 @@ class Extraction(Codec):
         shapely.Geometry
             The region (m).
         """
-        disk = shapely.Point(self.center).buffer(self.horizon_m, quad_segs=64)
+        disk = horizon_disk(self.center, self.horizon_m)
         boxes = [shapely.Polygon(r.corners()) for r in self.rectangles]
         return disk.difference(shapely.union_all(boxes)) if boxes else disk
 

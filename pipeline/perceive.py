@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 import shapely
 
+from mapping.known_map import horizon_disk
 from mapping.scenario import Scenario
 from perception.camera import Camera
 from perception.extract import Extraction, ExtractionSettings, extract
@@ -40,7 +41,7 @@ def evaluate(scenario: Scenario, extraction: Extraction, photos) -> dict:
     dict
         The evaluation (keys as ``uavplan perceive --json`` prints them).
     """
-    disk = shapely.Point(extraction.center).buffer(extraction.horizon_m, quad_segs=64)
+    disk = horizon_disk(extraction.center, extraction.horizon_m)
     tall = [b.to_shapely() for b in scenario.world.buildings if b.height >= scenario.altitude]
     truth = shapely.union_all(tall).intersection(disk) if tall else shapely.Polygon()
     cover = shapely.union_all([shapely.Polygon(r.corners()) for r in extraction.rectangles]).intersection(disk)
@@ -52,12 +53,13 @@ def evaluate(scenario: Scenario, extraction: Extraction, photos) -> dict:
     noise = scenario.noise  # what any sound extractor could keep with the scenario's pose uncertainty
     ceiling = pose_uncertainty_bound(visible, extraction.center, math.radians(3 * noise.heading_sigma_deg),
                                      3 * noise.gnss_sigma_m)
-    certified = extraction.free.intersection(disk).area
+    cov = coverage(extraction.free, visible, disk)
+    certified = cov["certified_share"] * disk.area
     return {"missed_obstacle_area_m2": float(truth.difference(cover).area),
             "missed_in_free_m2": float(truth.intersection(extraction.free).area),
             "true_obstacle_area_m2": float(truth.area),
             "covered_area_m2": float(cover.area), "covered_over_true": float(cover.area / truth.area) if truth.area else None,
-            "free_share": extraction.free_share(), **coverage(extraction.free, visible, disk),
+            "free_share": cov["certified_share"], **cov,  # the same share: the free region within the disk
             "pose_bound_over_visible": float(ceiling.area / visible.area) if visible.area else None,
             "certified_over_pose_bound": float(certified / ceiling.area) if ceiling.area else None,
             "free_region_vertices": int(len(shapely.get_coordinates(extraction.free))),
