@@ -123,6 +123,13 @@ def _ray_cast_kernel(dirs, pos, walls, owner, heights, starts, xy, facade_of, fa
     return rgb, depth, label
 
 
+def _scene(world: World, pos, max_range: float):
+    """What both renderers take: the packed nearby buildings (``pack_buildings``) with each
+    building's facade colour, picked by its index in the world."""
+    walls, owner, heights, starts, xy, index = pack_buildings(world, pos[:2], max_range)
+    return walls, owner, heights, starts, xy, (index % len(FACADES)).astype(np.int64), index
+
+
 def ray_cast(world: World, position, yaw: float, camera: Camera, max_range: float = 200.0) -> Photo:
     """The reference renderer, without noise: every pixel's ray against every face.
 
@@ -145,8 +152,7 @@ def ray_cast(world: World, position, yaw: float, camera: Camera, max_range: floa
         The photo, with depth and labels.
     """
     pos = np.asarray(position, dtype=float)
-    walls, owner, heights, starts, xy, index = pack_buildings(world, pos[:2], max_range)
-    facade_of = (index % len(FACADES)).astype(np.int64)
+    walls, owner, heights, starts, xy, facade_of, index = _scene(world, pos, max_range)
     rgb, depth, label = _ray_cast_kernel(camera.rays(yaw), pos, walls, owner, heights, starts, xy, facade_of, FACADES,
                                          ROOF, GROUND, SKY_LOW, SKY_HIGH, *SUN, index)
     return Photo(np.clip(np.rint(rgb), 0, 255).astype(np.uint8), tuple(map(float, pos)), float(yaw), depth, label)
@@ -182,8 +188,7 @@ def render_all(world: World, position, yaws, camera: Camera, *, pixel_sigma: flo
     pos = np.asarray(position, dtype=float)
     yaws = np.asarray(yaws, dtype=float).reshape(-1)
     seeds = np.arange(len(yaws), dtype=np.int64) if seeds is None else np.asarray(seeds, dtype=np.int64)
-    walls, owner, heights, starts, xy, index = pack_buildings(world, pos[:2], max_range)
-    facade_of = (index % len(FACADES)).astype(np.int64)
+    walls, owner, heights, starts, xy, facade_of, index = _scene(world, pos, max_range)
     rgb, depth, label = render_views(yaws, camera.pitch, camera.focal, camera.width, camera.height, pos, walls, owner,
                                      heights, starts, xy, facade_of, FACADES, ROOF, GROUND, SKY_LOW, SKY_HIGH, *SUN,
                                      float(pixel_sigma), seeds, index)
