@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from pipeline.files import load_scenario, write_json
-from pipeline.perceive import evaluate
+from pipeline.perceive import perceive
 from pipeline.progress import progress
 from perception.camera import Camera
 from perception.extract import ExtractionSettings, extract
@@ -97,12 +97,8 @@ def tightness_rows(files) -> list[dict]:
     rows = []
     for path in progress(files, desc="tightness", unit="scenario"):
         scenario = load_scenario(str(path))
-        cam = Camera.of_settings(scenario.camera)
-        settings = ExtractionSettings.for_noise(scenario.noise)
         for xy in judge_poses([b.to_shapely() for b in scenario.world.buildings], scenario.start, scenario.target):
-            photos = capture(scenario.world, xy, scenario.altitude, cam, scenario.camera.photos,
-                             pixel_sigma=scenario.noise.pixel_sigma, seed=scenario.seed, max_range=scenario.horizon + 50)
-            report = evaluate(scenario, extract(photos, cam, scenario.horizon, settings), photos)
+            _, report, _ = perceive(scenario, xy)  # the capture, extraction and judging of uavplan perceive
             rows.append({"scenario": path.name, "at": [round(xy[0], 1), round(xy[1], 1)], **report})
     return rows
 
