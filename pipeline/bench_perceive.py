@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from pipeline.files import load_scenario, write_json
-from pipeline.perceive import perceive
+from pipeline.perceive import MISSED_TOLERANCE_M2, perceive
 from pipeline.progress import progress
 from perception.camera import Camera
 from perception.extract import ExtractionSettings, extract
@@ -159,6 +159,6 @@ def run_perceive_bench(scenario_path: str, json_out: str | None = None) -> int:
                               "certified_over_pose_bound_median": statistics.median(kept),
                               "certified_over_pose_bound_worst": min(kept),
                               "missed_area_max_m2": missed})
-    ok = cap <= CAPTURE_TARGET_S and ext < EXTRACT_TARGET_S and missed <= 1e-6
+    ok = cap <= CAPTURE_TARGET_S and ext < EXTRACT_TARGET_S and missed <= MISSED_TOLERANCE_M2
     ok &= median >= MEDIAN_TARGET and worst["certified_over_visible"] >= WORST_TARGET
     return 0 if ok else 1

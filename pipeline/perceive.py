@@ -19,6 +19,9 @@ from perception.raster import GROUND_LABEL, SKY_LABEL
 from perception.synthetic import capture
 
 
+MISSED_TOLERANCE_M2 = 1e-6  # missed obstacle area that still counts as none (rounding)
+
+
 def evaluate(scenario: Scenario, extraction: Extraction, photos) -> dict:
     """Against the ground truth: missed obstacle area by the rectangles and by the free region
     (both must be 0), covered / true area, the line-of-sight bound's share of the horizon disk

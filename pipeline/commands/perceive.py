@@ -10,7 +10,6 @@ from pipeline.commands.common import pair, wrote
 
 NAME = "perceive"
 HELP = "photograph from a pose in a scenario and extract obstacle rectangles"
-MISSED_TOLERANCE_M2 = 1e-6  # missed obstacle area that still counts as none (rounding)
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -43,7 +42,7 @@ def run(args: argparse.Namespace) -> int:
         0, or 1 when obstacle area was certified free or left uncovered by the rectangles.
     """
     from pipeline.files import check_output, load_scenario
-    from pipeline.perceive import perceive, plot_perception
+    from pipeline.perceive import MISSED_TOLERANCE_M2, perceive, plot_perception
 
     check_output(args.plot, "--plot")
     check_output(args.save_images, "--save-images", folder=True)
