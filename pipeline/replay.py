@@ -63,6 +63,11 @@ class UnresolvedInput(ValueError):
     """A recorded input refers to a record the log does not hold, or that does not reproduce."""
 
 
+def _as_recorded(out) -> object:
+    """A stage output as the log holds it (through JSON text: tuples become lists)."""
+    return json.loads(json.dumps(out.to_dict()))
+
+
 def _producer(in_type, field: str, ref: dict) -> StageName:
     """The stage a ``<field>_from`` reference names; logs before the name was written
     (``photos_from``) are told by the field's type: the stage whose output type it is."""
@@ -91,7 +96,7 @@ def _resolve(name: str, data: dict, inputs: dict, outputs: dict, rendered: dict 
             continue
         if ref not in rendered:
             rendered[ref] = producer.run(_resolve(ref[1], inputs[ref]["data"], inputs, outputs, rendered))
-        if json.loads(json.dumps(rendered[ref].to_dict())) != outputs[ref]["data"]:
+        if _as_recorded(rendered[ref]) != outputs[ref]["data"]:
             raise UnresolvedInput(f"{ref[1]} {ref[0]}/{ref[2]} no longer reproduces its recorded output")
         data[field] = rendered[ref]
     return in_type.from_dict(data)
@@ -145,7 +150,7 @@ def replay(path, stage: str | None = None, iteration: int | None = None) -> tupl
             result = spec.run(stage_input)
             if spec.rerun:
                 rendered[key] = result
-            got = json.loads(json.dumps(result.to_dict()))  # tuples become lists, as recorded
+            got = _as_recorded(result)
         except Exception as e:
             same = "error" in recorded and recorded["error"]["type"] == type(e).__name__
             rows.append(ReplayRow(name, it, call, same, 0.0 if same else math.inf, f"raised {type(e).__name__}"))
