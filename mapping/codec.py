@@ -267,7 +267,7 @@ def to_json(obj):
         return obj
     if isinstance(obj, float):
         if not math.isfinite(obj):
-            raise ValueError(f"JSON has no {obj}: type the field float | None and store None")
+            raise ValueError(f"JSON has no {obj}: give the field json_field(**INF_AS_NULL), or store None")
         return obj
     if isinstance(obj, np.generic):
         return to_json(obj.item())
