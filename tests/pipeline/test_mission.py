@@ -205,6 +205,19 @@ def check_geojson_orientation(log):
                 assert poly.exterior.is_ccw and not any(h.is_ccw for h in poly.interiors)
 
 
+def rewrite_records(log, out_path, change):
+    """Write the stage and mission records of ``log`` whole to ``out_path`` (CRCs right), each
+    message first passed to ``change(topic, message)``, which may edit it in place."""
+    from pipeline.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
+
+    out = MissionLog(out_path)
+    for topic, schema, message, at in read_log(log).messages:
+        if topic.startswith(("/stage/", "/mission/")):
+            change(topic, message)
+            out.write(topic, schema, STAGE_SCHEMA if topic.startswith("/stage/") else MISSION_SCHEMA, message, at)
+    out.close()
+
+
 def test_replay_catches_a_changed_output(tmp_path):
     raw = small(5)
     log = tmp_path / "m.mcap"
@@ -216,19 +229,16 @@ def test_replay_catches_a_changed_output(tmp_path):
     tampered.write_bytes(data.replace(needle, b'"kind": "xeave point"', 1))
     assert main(["replay", str(tampered), "--stage", "choose_target"]) == 2
     # a log written whole (CRCs right) whose recorded output differs from what the stage returns
-    from pipeline.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
-
     rewritten = tmp_path / "r.mcap"
-    out = MissionLog(rewritten)
     changed = False
-    for topic, schema, message, at in read_log(log).messages:
-        if not topic.startswith(("/stage/", "/mission/")):
-            continue
+
+    def change(topic, message):
+        nonlocal changed
         if topic == "/stage/choose_target/output" and not changed and message["data"]["target"]:
             message["data"]["target"]["kind"] = "xeave point"
             changed = True
-        out.write(topic, schema, STAGE_SCHEMA if topic.startswith("/stage/") else MISSION_SCHEMA, message, at)
-    out.close()
+
+    rewrite_records(log, rewritten, change)
     assert changed
     rows, _ = replay(rewritten, stage="choose_target")
     assert sum(not r.match for r in rows) == 1
@@ -470,22 +480,19 @@ def test_the_recorder_and_replay_follow_the_stage_registry(tmp_path, monkeypatch
 
 def test_a_log_from_before_references_named_their_stage_still_replays(tmp_path):
     """Logs written before ``photos_from`` carried ``"stage"``: the field's type names it."""
-    from pipeline.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
-
     raw = small(4)
     log = tmp_path / "m.mcap"
     run_recorded(parse_scenario(raw), raw, log, max_iterations=1, progress=None)
     older = tmp_path / "older.mcap"
-    out = MissionLog(older)
     dropped = 0
-    for topic, schema, message, at in read_log(log).messages:
-        if not topic.startswith(("/stage/", "/mission/")):
-            continue
+
+    def drop_stage(topic, message):
+        nonlocal dropped
         ref = message.get("data", {}).get("photos_from")
         if ref is not None:
             dropped += ref.pop("stage") == "capture"
-        out.write(topic, schema, STAGE_SCHEMA if topic.startswith("/stage/") else MISSION_SCHEMA, message, at)
-    out.close()
+
+    rewrite_records(log, older, drop_stage)
     rows, _ = replay(older, stage="extract")
     assert dropped == 1 and len(rows) == 1 and rows[0].match
 
