@@ -1,6 +1,7 @@
 """The ``uavplan`` command as a user runs it: outputs, plots, exit codes, messages."""
 
 import json
+import sys
 from pathlib import Path
 
 import pytest
@@ -157,6 +158,13 @@ def test_plan_method_exact_json_and_plot(tmp_path, capsys):
     assert out["length_m"] <= paper["length_m"]  # never longer than the paper's method
     assert main(["plan", str(PAPER), "--method", "exact", "--plot", str(png)]) == 0
     assert "exact path:" in capsys.readouterr().out and png.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_bench_bracket_without_its_peer_exits_2_and_says_how_to_install_it(capsys, monkeypatch):
+    monkeypatch.setitem(sys.modules, "extremitypathfinder", None)  # as on a machine without it
+    assert main(["bench", "plan", "--sizes", "10", "--bracket"]) == 2
+    assert "--peers and --bracket need extremitypathfinder: pip install --no-deps extremitypathfinder" in \
+        capsys.readouterr().out
 
 
 def test_bench_counts_are_checked(capsys):

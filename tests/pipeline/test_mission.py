@@ -527,6 +527,9 @@ def test_mission_map_flag(tmp_path, capsys):
     with pytest.raises(SystemExit) as stop:
         main(["mission", "--scenario", str(scenario_file), "--map", "squares"])
     assert stop.value.code == 2
+    with pytest.raises(SystemExit) as stop:
+        main(["mission", "--scenario", str(scenario_file), "--method", "shortest"])
+    assert stop.value.code == 2 and "invalid choice: 'shortest'" in capsys.readouterr().err
 
 
 def test_the_extractor_and_the_planner_get_the_estimated_pose(tmp_path):
