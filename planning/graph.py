@@ -18,6 +18,7 @@ from planning.admissible_edges import points_clear
 from planning.interest_points import interest_points
 from planning.spatial_grid import CellIndex, GridGeometry
 from planning.tolerance import CONVEX_AREA_RTOL, cell_reach, clearance_floor
+from planning.visibility_bound import BLOCK_SIDES, NO_BOUND
 
 _DEDUP_DECIMALS = 9  # 1 nm: points that agree this far are the same corner
 
@@ -34,10 +35,38 @@ class InterestGraph:
     vertices: CellIndex
     convex: "ConvexGroups"
     rings: "RingGroups"
+    sources: CellIndex  # what bounds visibility, by cell: side s < S (not in a block), leaf block s - S
 
     @property
     def dropped(self) -> int:
         return self.candidates - (len(self.points) - 2)
+
+
+def ring_is_convex(ring: np.ndarray) -> bool:
+    """Whether a closed ring turns one way at every corner (strictly: a spike, a turn back of
+    180 degrees that encloses no area, makes it non-convex).
+
+    Parameters
+    ----------
+    ring : ndarray, shape (K, 2)
+        The corners (m), closed or not.
+
+    Returns
+    -------
+    bool
+        True when every corner turns the same way or goes straight on.
+    """
+    pts = ring[:-1] if len(ring) > 1 and np.array_equal(ring[0], ring[-1]) else ring
+    a = pts - np.roll(pts, 1, axis=0)
+    b = np.roll(pts, -1, axis=0) - pts
+    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    dot = (a * b).sum(axis=1)
+    scale = np.hypot(*a.T) * np.hypot(*b.T)
+    straight = np.abs(cross) <= 1e-12 * scale
+    if np.any(straight & (dot <= 0)):
+        return False
+    turns = cross[~straight]
+    return bool(np.all(turns > 0) or np.all(turns < 0))
 
 
 @dataclass(frozen=True)
@@ -45,7 +74,10 @@ class ConvexGroups:
     """Which sides form one convex obstacle (rectangles, convex polygons without holes).
 
     ``group[s]`` is the obstacle of side s, or -1 (a side on its own: non-convex polygons,
-    holes, the boundary); the sides of group k are ``sides[start[k]:start[k + 1]]``.
+    holes, a non-convex boundary), or ``NO_BOUND`` (a side of a convex boundary: no edge between
+    two points at >= rho from its lines comes closer, the distance to a line being affine along
+    a segment, so it bounds nothing and the visibility bound skips it); the sides of group k are
+    ``sides[start[k]:start[k + 1]]``.
     """
 
     group: np.ndarray
@@ -79,22 +111,32 @@ class ConvexGroups:
         group = np.full(len(owners), -1, dtype=np.int64)
         group[members] = group_of_member
         order = members[np.argsort(group_of_member, kind="stable")]
+        if obstacle_map.boundary is not None and ring_is_convex(np.asarray(obstacle_map.boundary, dtype=float)):
+            group[owners == len(obstacle_map.obstacle_names()) - 1] = NO_BOUND  # the boundary is the last owner
         start = np.concatenate([[0], np.cumsum(np.bincount(group_of_member, minlength=len(kinds)))])
         return cls(group, start.astype(np.int64), order.astype(np.int64))
 
 
 @dataclass(frozen=True)
 class RingGroups:
-    """Which sides form one ring (a rectangle, a polygon's exterior, one of its holes), in
-    order: ``ring[s]`` is the ring of side s (-1: the boundary), ring k's sides are
-    ``start[k] .. start[k + 1] - 1`` (segments come ring by ring, ``ObstacleMap.segments``)."""
+    """The sides of many-sided rings (a polygon's exterior or hole of more than
+    ``BLOCK_SIDES`` sides: a curved facade, a circle, the mission's blocked regions) as a tree
+    of blocks. A leaf holds ``BLOCK_SIDES`` consecutive sides, a parent ``BLOCK_SIDES``
+    consecutive children, up to one root per ring; each block is a connected chain.
+    ``block[s]`` is side s's leaf (-1: a side of a small ring or the boundary), block k holds
+    the sides ``sides[k, 0] .. sides[k, 1] - 1``, lies in the disk ``disk[k] = (cx, cy,
+    radius)`` (m) and has the parent ``parent[k]`` (-1: a root); leaves come first. The
+    visibility bound takes the coarsest block that is far enough as one cone
+    (``planning.visibility_bound``), so a vertex pays per block seen, not per side."""
 
-    ring: np.ndarray
-    start: np.ndarray
+    block: np.ndarray
+    sides: np.ndarray
+    disk: np.ndarray
+    parent: np.ndarray
 
     @classmethod
     def of_map(cls, obstacle_map: ObstacleMap) -> "RingGroups":
-        """The rings of a map's sides, in the order of ``ObstacleMap.segments``.
+        """The block tree of a map's many-sided rings, in the order of ``ObstacleMap.segments``.
 
         Parameters
         ----------
@@ -104,15 +146,55 @@ class RingGroups:
         Returns
         -------
         RingGroups
-            Ring of each side and each ring's first side.
+            Leaf of each side; each block's sides, enclosing disk and parent.
         """
         counts = [4] * len(obstacle_map.rectangles)
         for poly in obstacle_map.polygons:
             counts += [len(ring_sides(np.asarray(r))) for r in poly.rings()]
-        start = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
-        ring = np.full(len(obstacle_map.segments()), -1, dtype=np.int64)
-        ring[: start[-1]] = np.repeat(np.arange(len(counts)), counts)
-        return cls(ring, start)
+        segs = obstacle_map.segments()
+        block = np.full(len(segs), -1, dtype=np.int64)
+        spans: list[tuple[int, int]] = []
+        levels = []  # per blocked ring, the ids of its blocks at the current level
+        first = 0
+        for n in counts:
+            if n > BLOCK_SIDES:
+                ids = []
+                for a in range(first, first + n, BLOCK_SIDES):
+                    b = min(a + BLOCK_SIDES, first + n)
+                    block[a:b] = len(spans)
+                    ids.append(len(spans))
+                    spans.append((a, b))
+                levels.append(ids)
+            first += n
+        parent = [-1] * len(spans)
+        while levels:
+            upper = []
+            for ids in levels:
+                if len(ids) == 1:
+                    continue  # the ring's root
+                up = []
+                for i in range(0, len(ids), BLOCK_SIDES):
+                    children = ids[i : i + BLOCK_SIDES]
+                    for c in children:
+                        parent[c] = len(spans)
+                    up.append(len(spans))
+                    spans.append((spans[children[0]][0], spans[children[-1]][1]))
+                    parent.append(-1)
+                upper.append(up)
+            levels = upper
+        sides = np.array(spans, dtype=np.int64).reshape(-1, 2)
+        return cls(block, sides, _block_disks(segs, sides), np.array(parent, dtype=np.int64))
+
+
+def _block_disks(segs: np.ndarray, sides: np.ndarray) -> np.ndarray:
+    """Each block's enclosing disk (cx, cy, radius), m: its corners' box centre and farthest corner."""
+    disk = np.empty((len(sides), 3))
+    for k, (a, b) in enumerate(sides):
+        corners = segs[a:b].reshape(-1, 2)
+        centre = 0.5 * (corners.min(axis=0) + corners.max(axis=0))
+        disk[k, :2] = centre
+        disk[k, 2] = np.hypot(*(corners - centre).T).max()
+    return disk
 
 
 def usable_interest_points(obstacle_map: ObstacleMap, rho: float, sides: CellIndex) -> tuple[np.ndarray, int]:
@@ -197,7 +279,41 @@ def build_interest_graph(obstacle_map: ObstacleMap, start, goal, rho: float) -> 
     sides = side_index(segs, ends, rho)
     pts, candidates = usable_interest_points(obstacle_map, rho, sides)
     points = np.ascontiguousarray(np.vstack([ends, pts]))
+    convex, rings = ConvexGroups.of_map(obstacle_map), RingGroups.of_map(obstacle_map)
     return InterestGraph(
-        points, segs, rho, candidates, sides, CellIndex.of_points(sides.geometry, points), ConvexGroups.of_map(obstacle_map),
-        RingGroups.of_map(obstacle_map),
+        points, segs, rho, candidates, sides, CellIndex.of_points(sides.geometry, points), convex, rings,
+        bound_sources(sides.geometry, segs, convex, rings),
     )
+
+
+def bound_sources(geometry: GridGeometry, segs: np.ndarray, convex: ConvexGroups, rings: RingGroups) -> CellIndex:
+    """What the visibility bound sweeps, by cell: each side outside a block (rectangles, small
+    polygons, a non-convex boundary) by its box as item ``s``, each leaf block by its disk's box
+    as item ``S + k``; a convex boundary's sides bound nothing and are left out.
+
+    Parameters
+    ----------
+    geometry : GridGeometry
+        The side index's grid.
+    segs : ndarray, shape (S, 4)
+        Obstacle sides, rows ``x1, y1, x2, y2`` (m).
+    convex : ConvexGroups
+        The convex groups (``NO_BOUND`` marks a convex boundary's sides).
+    rings : RingGroups
+        The block tree of many-sided rings.
+
+    Returns
+    -------
+    CellIndex
+        The grid and its per-cell source lists.
+    """
+    plain = np.flatnonzero((rings.block < 0) & (convex.group != NO_BOUND))
+    leaves = np.flatnonzero(np.isin(np.arange(len(rings.sides)), rings.block))
+    s = segs[plain]
+    side_boxes = np.column_stack([np.minimum(s[:, 0], s[:, 2]), np.minimum(s[:, 1], s[:, 3]),
+                                  np.maximum(s[:, 0], s[:, 2]), np.maximum(s[:, 1], s[:, 3])])
+    d = rings.disk[leaves]
+    leaf_boxes = np.column_stack([d[:, 0] - d[:, 2], d[:, 1] - d[:, 2], d[:, 0] + d[:, 2], d[:, 1] + d[:, 2]])
+    index = CellIndex.of_boxes(geometry, np.vstack([side_boxes, leaf_boxes]).reshape(-1, 4))
+    ids = np.concatenate([plain, len(segs) + leaves]).astype(np.int64)
+    return CellIndex(geometry, index.start, ids[index.items] if len(ids) else index.items)

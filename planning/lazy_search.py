@@ -34,7 +34,8 @@ START, GOAL = 0, 1  # vertex indices of the root A and the sink B
 
 @njit(cache=True)
 def lazy_search(
-    pts, segs, x0, y0, cell, nx, ny, s_start, s_items, v_start, v_items, group, g_start, g_sides, ring, r_start,
+    pts, segs, x0, y0, cell, nx, ny, s_start, s_items, src_start, src_items, v_start, v_items, group, g_start, g_sides,
+    b_sides, b_disk, b_parent,
     floor_d, r_bound, inv_speed, use_heuristic, prune, n_bins,
 ):
     """Shortest travel times from A (vertex 0); stops when B (vertex 1) is settled.
@@ -57,14 +58,18 @@ def lazy_search(
     s_start, s_items : ndarray of int
         The side index in CSR form (cell ``c`` lists ``s_items[s_start[c]:s_start[c +
         1]]``).
+    src_start, src_items : ndarray of int
+        The visibility bound's sources in the same form and grid (``planning.graph.
+        InterestGraph.sources``: a side ``s < S`` or the leaf block ``s - S``).
     v_start, v_items : ndarray of int
         The vertex index in the same form and grid.
     group, g_start, g_sides : ndarray of int
         The convex obstacles (``planning.graph.ConvexGroups``): side ``s`` belongs to group
         ``group[s]`` (-1: none), whose sides are ``g_sides[g_start[k]:g_start[k + 1]]``.
-    ring, r_start : ndarray of int
-        The rings (``planning.graph.RingGroups``): side ``s`` lies on ring ``ring[s]`` (-1:
-        the boundary), whose sides are ``r_start[k]`` to ``r_start[k + 1] - 1``.
+    b_sides, b_disk, b_parent : ndarray
+        The block tree of many-sided rings (``planning.graph.RingGroups``): block k holds sides
+        ``b_sides[k, 0] .. b_sides[k, 1] - 1`` within the disk ``b_disk[k] = (cx, cy, radius)``
+        (m); ``b_parent[k]`` is its parent (-1: a root).
     floor_d : float
         The clearance floor (m), ``planning.tolerance.clearance_floor(rho)``: eq. (9) holds
         at distances >= it.
@@ -99,7 +104,7 @@ def lazy_search(
     stamp = np.zeros(segs.shape[0], np.int64)
     seen = np.zeros(segs.shape[0], np.int64)
     g_seen = np.zeros(max(g_start.shape[0] - 1, 1), np.int64)
-    r_seen = np.zeros(max(r_start.shape[0] - 1, 1), np.int64)
+    b_seen = np.zeros(max(b_sides.shape[0], 1), np.int64)
     bound = np.empty(n_bins)
     visible = np.empty(nx * ny, np.int64)
     width = 2.0 * math.pi / n_bins
@@ -128,8 +133,8 @@ def lazy_search(
         ux, uy = pts[u, 0], pts[u, 1]
         if prune:
             n_cells = visibility_bounds(
-                ux, uy, segs, x0, y0, cell, nx, ny, s_start, s_items, group, g_start, g_sides, ring, r_start,
-                r_bound, bound, seen, g_seen, r_seen, expansions, visible,
+                ux, uy, segs, x0, y0, cell, nx, ny, src_start, src_items, v_start, group, g_start, g_sides, b_sides,
+                b_disk, b_parent, r_bound, bound, seen, g_seen, b_seen, expansions, visible,
             )
         else:
             n_cells = 0

@@ -60,8 +60,9 @@ def _search(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool):
     floor_d = clearance_floor(problem.rho)
     return lazy_search(
         graph.points, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
-        graph.sides.start, graph.sides.items, graph.vertices.start, graph.vertices.items,
-        graph.convex.group, graph.convex.start, graph.convex.sides, graph.rings.ring, graph.rings.start,
+        graph.sides.start, graph.sides.items, graph.sources.start, graph.sources.items, graph.vertices.start,
+        graph.vertices.items, graph.convex.group, graph.convex.start, graph.convex.sides, graph.rings.sides,
+        graph.rings.disk, graph.rings.parent,
         floor_d, bound_radius(floor_d), 1.0 / problem.speed, use_heuristic, prune, N_BINS,
     )
 

@@ -7,12 +7,17 @@ Directions are split into bins; a bin lying wholly inside a cone keeps the small
 distance. A candidate P farther than its bin's distance has ``d(UP, side) < r`` for some side,
 so the edge fails eq. (9) without an exact test.
 
-- A convex obstacle (a rectangle) counts as one cone: the set of points closer than r to it is
-  the convex hull of its corner disks, and a ray from outside that enters it passes within r
-  of a side (distance to the obstacle falls continuously from >= r to below r while outside).
-- Any other side (polygon sides, the boundary) counts as its own capsule cone.
-- A ring of more than four sides also bounds, chain by chain, the rays that cross it
-  (``_apply_chains``): what makes a many-sided polygon cheap to see past.
+- A convex obstacle of up to ``GROUP_CONE_MAX`` sides (a rectangle) counts as one cone: the set
+  of points closer than r to it is the convex hull of its corner disks, and a ray from outside
+  that enters it passes within r of a side (distance to the obstacle falls continuously from
+  >= r to below r while outside). Seen from too close for a cone (half a turn or more), its
+  sides count one by one.
+- A many-sided ring (``planning.graph.RingGroups``: a curved facade, a circle, the mission's
+  blocked regions) counts block by block (``_add_block``): a block seen from afar is one cone
+  (a connected chain crosses every ray between its end corners' directions, and the end disks
+  widen that), seen from nearby it counts side by side. A vertex pays per block, not per side:
+  what makes a many-sided polygon cheap to see past.
+- Any other side (small polygons' sides, the boundary) counts as its own capsule cone.
 
 Sound, not tight; r is set slightly below the clearance floor, so every bound is a certain
 block, never a guess. The planner study (docs/ARCHITECTURE.md, conventions) found this removes over 99 % of
@@ -29,7 +34,10 @@ from numba import njit
 from planning.segment_distance import point_segment_distance
 
 N_BINS = 720  # half-degree bins
-CHAIN_BINS = 6  # a ring's sides are taken in chains spanning at least this many bins (_apply_chains)
+BLOCK_SIDES = 8  # consecutive sides of a many-sided ring taken as one block (planning.graph.RingGroups)
+GROUP_CONE_MAX = 16  # a convex obstacle of more sides is bounded by its blocks, not one cone (its cost)
+NO_BOUND = -2  # the group of a side that bounds nothing (planning.graph.ConvexGroups: a convex boundary)
+FAR_BLOCK = 4.0  # a block of blocks counts as one cone from this many of its radii (plus r) away
 _ANGLE_MARGIN = 1e-9  # rad: a bin must be inside a cone by this much
 _GROW = 1e-9  # relative: a bound is pushed out (a capsule test widened) by this much against rounding
 
@@ -78,10 +86,15 @@ def _apply_cone(phi0, lo, hi, far, bound):
         return  # a half-plane or more: no cone
     n_bins = bound.shape[0]
     b0, b1 = _bins_inside(phi0 + lo, phi0 + hi, 2.0 * math.pi / n_bins)
-    for b in range(b0, b1 + 1):
-        k = bin_of(b, n_bins)
-        if far < bound[k]:
-            bound[k] = far
+    count = min(b1 - b0 + 1, n_bins)
+    if count <= 0:
+        return
+    first = bin_of(b0, n_bins)
+    end = min(first + count, n_bins)
+    for k in range(first, end):  # two plain runs (the second past the wrap): no modulo a bin
+        bound[k] = min(bound[k], far)
+    for k in range(count - (end - first)):
+        bound[k] = min(bound[k], far)
 
 
 @njit(cache=True)
@@ -96,7 +109,18 @@ def _add_side(ux, uy, s, segs, r, bound):
     delta = _wrap(math.atan2(dy, dx) - phi_c)
     a_c, a_d = math.asin(r / dc), math.asin(r / dd)
     _apply_cone(phi_c, min(-a_c, delta - a_d), max(a_c, delta + a_d), max(dc, dd) + r, bound)
+    _apply_corner(phi_c, a_c, dc, bound)
+    _apply_corner(phi_c + delta, a_d, dd, bound)
     _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound)
+
+
+@njit(cache=True)
+def _apply_corner(phi, a, d, bound):
+    """A corner at distance d > r in direction phi: a ray within ``a = asin(r / d)`` of it passes
+    within r of it, at ``d cos(angle) <= d`` along the ray; a point beyond d puts the corner
+    within r of the edge. (Tighter than the capsule's ``max |U corner| + r`` for a long side or
+    a block seen from nearby.)"""
+    _apply_cone(phi, -a, a, d * (1.0 + _GROW) + _GROW, bound)
 
 
 @njit(cache=True)
@@ -121,12 +145,21 @@ def _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound):
     n_bins = bound.shape[0]
     width = 2.0 * math.pi / n_bins
     b0, b1 = _bins_inside(phi_c + min(0.0, delta), phi_c + max(0.0, delta), width)
+    if b1 < b0:
+        return
+    # cos(edge - theta_n) at the bin edges by rotation (one multiply a bin, no trigonometry per
+    # bin); its rounding, ~1e-16 a step, is far inside _GROW
+    rot_c, rot_s = math.cos(width), math.sin(width)
+    e0 = b0 * width - math.pi - theta_n
+    c_lo, s_lo = math.cos(e0), math.sin(e0)
     for b in range(b0, b1 + 1):
-        k = bin_of(b, n_bins)
-        edge_lo = b * width - math.pi
-        c = min(math.cos(edge_lo - theta_n), math.cos(edge_lo + width - theta_n))
+        c_hi = c_lo * rot_c - s_lo * rot_s
+        s_hi = s_lo * rot_c + c_lo * rot_s
+        c = min(c_lo, c_hi)
+        c_lo, s_lo = c_hi, s_hi
         if c <= 1e-12:
             continue
+        k = b - n_bins * (b // n_bins)
         hit = p / c * (1.0 + _GROW) + _GROW
         if hit < bound[k]:
             bound[k] = hit
@@ -134,7 +167,10 @@ def _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound):
 
 @njit(cache=True)
 def _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound):
-    """The cone of a convex obstacle grown by r (the hull of its corner disks)."""
+    """The cone of a convex obstacle grown by r (the hull of its corner disks).
+
+    Returns False when there is none (U within r of it, or the cone half a turn or more: U
+    close to a large obstacle); its sides then bound one by one (``_sweep_cell``)."""
     first = g_sides[g_start[gid]]
     phi0 = math.atan2(segs[first, 1] - uy, segs[first, 0] - ux)
     lo, hi, far = np.inf, -np.inf, 0.0
@@ -142,40 +178,71 @@ def _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound):
         s = g_sides[j]
         cx, cy = segs[s, 0] - ux, segs[s, 1] - uy
         if point_segment_distance(0.0, 0.0, cx, cy, segs[s, 2] - ux, segs[s, 3] - uy) <= r * (1.0 + _GROW):
-            return
+            return False
         d = math.hypot(cx, cy)
         a = math.asin(r / d)
         delta = _wrap(math.atan2(cy, cx) - phi0)
         lo = min(lo, delta - a)
         hi = max(hi, delta + a)
         far = max(far, d)
+    if hi - lo >= math.pi - 1e-6:
+        return False
     _apply_cone(phi0, lo, hi, far + r, bound)
+    return True
 
 
 @njit(cache=True)
-def _apply_chains(ux, uy, first, last, segs, bound):
-    """Tighter bounds through an obstacle itself, for many-sided rings (a curved facade, a
-    circle, the mission's blocked regions): the ring's sides ``first .. last - 1`` (consecutive,
-    each starting where the one before ends) are taken in chains spanning ``CHAIN_BINS`` bins or
-    more. A chain is connected, so a ray from U at any angle between its corners' extreme
-    angles meets it, no farther than its farthest corner: a point beyond that puts a side
-    across the edge (distance 0). A chain whose angles wrap behind U spans half a turn or more
-    and is skipped by ``_apply_cone``. (Cones and capsules bound a bin by the farthest corner
-    plus r: loose for a large obstacle seen from close by.)"""
-    n_bins = bound.shape[0]
-    span = CHAIN_BINS * 2.0 * math.pi / n_bins
-    phi0 = math.atan2(segs[first, 1] - uy, segs[first, 0] - ux)
-    lo = hi = 0.0
-    far = math.hypot(segs[first, 0] - ux, segs[first, 1] - uy)
-    for s in range(first, last):
-        a = _wrap(math.atan2(segs[s, 3] - uy, segs[s, 2] - ux) - phi0)
-        d = math.hypot(segs[s, 2] - ux, segs[s, 3] - uy)
-        lo, hi, far = min(lo, a), max(hi, a), max(far, d)
-        if hi - lo >= span or s == last - 1:
-            _apply_cone(phi0, lo, hi, far * (1.0 + _GROW) + _GROW, bound)
-            phi0 = phi0 + a
-            lo = hi = 0.0
-            far = d
+def _add_block(ux, uy, k, b_sides, b_disk, segs, r, bound):
+    """One block (sides ``b_sides[k, 0] .. b_sides[k, 1] - 1``, a connected chain in the disk
+    ``b_disk[k]``). From within its radius plus r (a corner may be within r of U): each side's
+    capsule cone. Otherwise U is outside the disk, so the block spans less than half a turn: a
+    ray between the directions of the chain's first and last corners crosses it, a ray within
+    ``asin(r / d)`` of a corner at distance d passes within r of it, and both happen within
+    the disk, no farther than ``|U c| + radius``; a point beyond that puts a side within r of
+    the edge."""
+    cx, cy, rad = b_disk[k, 0] - ux, b_disk[k, 1] - uy, b_disk[k, 2]
+    dist = math.hypot(cx, cy)
+    first, end = b_sides[k, 0], b_sides[k, 1]
+    if dist <= rad + r:
+        for s in range(first, end):
+            _add_side(ux, uy, s, segs, r, bound)
+        return
+    px, py = segs[first, 0] - ux, segs[first, 1] - uy
+    qx, qy = segs[end - 1, 2] - ux, segs[end - 1, 3] - uy
+    phi_p = math.atan2(py, px)
+    delta = _wrap(math.atan2(qy, qx) - phi_p)
+    d_p, d_q = math.hypot(px, py), math.hypot(qx, qy)
+    a_p, a_q = math.asin(r / d_p), math.asin(r / d_q)
+    _apply_cone(phi_p, min(-a_p, delta - a_q), max(a_p, delta + a_q), (dist + rad + r) * (1.0 + _GROW) + _GROW, bound)
+    _apply_corner(phi_p, a_p, d_p, bound)
+    _apply_corner(phi_p + delta, a_q, d_q, bound)
+
+
+@njit(cache=True)
+def _add_leaf(ux, uy, leaf, b_sides, b_disk, b_parent, segs, r, bound, b_seen, seen_id, chain):
+    """A leaf block met in the sweep: counted through its coarsest ancestor that is far enough
+    (``FAR_BLOCK`` radii plus r away: its looseness, a radius, is small beside the distance),
+    unless an ancestor already was. ``b_seen[k]`` is ``seen_id`` once block k counted, ``-seen_id``
+    once it was found too near (its children decide)."""
+    n = 0
+    node = leaf
+    while node >= 0:
+        chain[n] = node
+        n += 1
+        node = b_parent[node]
+    for i in range(n - 1, -1, -1):
+        k = chain[i]
+        state = b_seen[k]
+        if state == seen_id:
+            return
+        if state == -seen_id:
+            continue
+        if i > 0 and math.hypot(b_disk[k, 0] - ux, b_disk[k, 1] - uy) <= FAR_BLOCK * b_disk[k, 2] + r:
+            b_seen[k] = -seen_id
+            continue
+        b_seen[k] = seen_id
+        _add_block(ux, uy, k, b_sides, b_disk, segs, r, bound)
+        return
 
 
 @njit(cache=True)
@@ -217,35 +284,44 @@ def cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
     theta = math.atan2(ccy, ccx) + math.pi
     n_bins = bound.shape[0]
     width = 2.0 * math.pi / n_bins
-    for b in range(int(math.floor((theta - alpha) / width)), int(math.floor((theta + alpha) / width)) + 1):
-        if bound[bin_of(b, n_bins)] >= near:
+    b0 = int(math.floor((theta - alpha) / width))
+    count = min(int(math.floor((theta + alpha) / width)) - b0 + 1, n_bins)
+    first = bin_of(b0, n_bins)
+    end = min(first + count, n_bins)
+    for k in range(first, end):  # two plain runs (the second past the wrap)
+        if bound[k] >= near:
+            return False
+    for k in range(count - (end - first)):
+        if bound[k] >= near:
             return False
     return True
 
 
 @njit(cache=True)
-def _sweep_cell(ux, uy, k, segs, start, items, group, g_start, g_sides, ring, r_start, r, bound, seen, g_seen,
-                r_seen, seen_id):
+def _sweep_cell(ux, uy, k, segs, start, items, group, g_start, g_sides, b_sides, b_disk, b_parent, r, bound, seen,
+                g_seen, b_seen, seen_id, chain):
+    n_segs = segs.shape[0]
     for j in range(start[k], start[k + 1]):
         s = items[j]
+        if s >= n_segs:
+            _add_leaf(ux, uy, s - n_segs, b_sides, b_disk, b_parent, segs, r, bound, b_seen, seen_id, chain)
+            continue
         if seen[s] == seen_id:
             continue
         seen[s] = seen_id
-        rid = ring[s]
-        if rid >= 0 and r_seen[rid] != seen_id and r_start[rid + 1] - r_start[rid] > 4:
-            r_seen[rid] = seen_id
-            _apply_chains(ux, uy, r_start[rid], r_start[rid + 1], segs, bound)
         gid = group[s]
-        if gid < 0:
+        if gid >= 0 and g_seen[gid] != seen_id and g_seen[gid] != -seen_id:
+            # the group's first side: its one cone, or (none) -seen_id: its sides count on their own
+            small = g_start[gid + 1] - g_start[gid] <= GROUP_CONE_MAX
+            cone = small and _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound)
+            g_seen[gid] = seen_id if cone else -seen_id
+        if gid < 0 or g_seen[gid] == -seen_id:
             _add_side(ux, uy, s, segs, r, bound)
-        elif g_seen[gid] != seen_id:
-            g_seen[gid] = seen_id
-            _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound)
 
 
 @njit(cache=True)
-def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, group, g_start, g_sides, ring, r_start, r, bound,
-                      seen, g_seen, r_seen, seen_id, visible):
+def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start, group, g_start, g_sides, b_sides,
+                      b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id, visible):
     """Fill ``bound`` (one distance per direction bin, m) seen from U; return the number of
     cells written to ``visible``.
 
@@ -267,20 +343,25 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, group, g
     nx, ny : int
         The grid's columns and rows.
     start, items : ndarray of int
-        The side index in CSR form: cell ``c`` lists the sides ``items[start[c]:start[c +
-        1]]``.
+        The bound's sources by cell in CSR form (``planning.graph.InterestGraph.sources``):
+        cell ``c`` lists ``items[start[c]:start[c + 1]]``, a side ``s < S`` or the leaf block
+        ``s - S``.
+    v_start : ndarray of int
+        The vertex index's CSR offsets (same grid): a cell with neither sources nor vertices
+        is passed over.
     group, g_start, g_sides : ndarray of int
         The convex obstacles (``planning.graph.ConvexGroups``): side ``s`` belongs to group
         ``group[s]`` (-1: none), whose sides are ``g_sides[g_start[k]:g_start[k + 1]]``.
-    ring, r_start : ndarray of int
-        The rings (``planning.graph.RingGroups``): side ``s`` lies on ring ``ring[s]`` (-1:
-        the boundary), whose sides are ``r_start[k]`` to ``r_start[k + 1] - 1``.
+    b_sides, b_disk, b_parent : ndarray
+        The block tree of many-sided rings (``planning.graph.RingGroups``): block k holds sides
+        ``b_sides[k, 0] .. b_sides[k, 1] - 1`` within the disk ``b_disk[k] = (cx, cy, radius)``
+        (m); ``b_parent[k]`` is its parent (-1: a root).
     r : float
         The cones' radius (m), ``planning.tolerance.bound_radius``.
     bound : ndarray, shape (n_bins,)
         Filled: distance bound per direction bin (m).
-    seen, g_seen, r_seen : ndarray of int
-        Marks per side, group and ring (reused across calls).
+    seen, g_seen, b_seen : ndarray of int
+        Marks per side, group and block (reused across calls).
     seen_id : int
         A value not yet in the marks (one per call).
     visible : ndarray of int
@@ -294,6 +375,7 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, group, g
     n_bins = bound.shape[0]
     for b in range(n_bins):
         bound[b] = np.inf
+    chain = np.empty(64, np.int64)  # a leaf's ancestors (a tree of BLOCK_SIDES ** 64 sides is deep enough)
     ci = min(max(int(math.floor((ux - x0) / cell)), 0), nx - 1)
     cj = min(max(int(math.floor((uy - y0) / cell)), 0), ny - 1)
     k = 0
@@ -305,17 +387,23 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, group, g
             else:  # rows in between: only the ring's two end cells
                 lo, hi, step = ci - k, ci + k, max(2 * k, 1)
             for ix in range(lo, hi + 1, step):
-                if 0 <= ix < nx and not cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
-                    _sweep_cell(ux, uy, iy * nx + ix, segs, start, items, group, g_start, g_sides, ring, r_start, r,
-                                bound, seen, g_seen, r_seen, seen_id)
-                    visible[n_visible] = iy * nx + ix
-                    n_visible += 1
-        worst = 0.0
+                c = iy * nx + ix
+                if not 0 <= ix < nx or (start[c + 1] == start[c] and v_start[c + 1] == v_start[c]):
+                    continue  # outside, or empty: nothing to bound with, nothing to see
+                if not cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
+                    _sweep_cell(ux, uy, c, segs, start, items, group, g_start, g_sides, b_sides, b_disk, b_parent, r,
+                                bound, seen, g_seen, b_seen, seen_id, chain)
+                    if v_start[c + 1] > v_start[c]:
+                        visible[n_visible] = c
+                        n_visible += 1
+        # done when every bound is within (k - 1) cells: a point within it lies in ring k at most
+        limit = (k - 1) * cell
+        done = True
         for b in range(n_bins):
-            if bound[b] > worst:
-                worst = bound[b]
-        # a point within ``worst`` of U lies in ring floor(worst / cell) + 1 at most
-        if worst <= (k - 1) * cell:
+            if bound[b] > limit:
+                done = False
+                break
+        if done:
             return n_visible
         if ci - k <= 0 and cj - k <= 0 and ci + k >= nx - 1 and cj + k >= ny - 1:
             return n_visible

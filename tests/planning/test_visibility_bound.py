@@ -20,10 +20,11 @@ def bounds_from(graph, u):
     bound = np.empty(N_BINS)
     visible = np.empty(g.nx * g.ny, np.int64)
     n = visibility_bounds(*graph.points[u], graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
-                          graph.sides.start, graph.sides.items, c.group, c.start, c.sides, rings.ring, rings.start,
+                          graph.sources.start, graph.sources.items, graph.vertices.start, c.group, c.start, c.sides, rings.sides, rings.disk,
+                          rings.parent,
                           clearance_floor(graph.rho) * (1 - 1e-6), bound,
                           np.zeros(len(graph.segments), np.int64), np.zeros(max(len(c.start) - 1, 1), np.int64),
-                          np.zeros(max(len(rings.start) - 1, 1), np.int64), 1, visible)
+                          np.zeros(max(len(rings.sides), 1), np.int64), 1, visible)
     return bound, set(visible[:n].tolist())
 
 
@@ -82,7 +83,10 @@ def many_sided_worlds(draw):
     import shapely
 
     k = draw(st.integers(20, 120))
-    radii = np.array(draw(st.lists(st.floats(60.0, 200.0), min_size=k, max_size=k)))
+    if draw(st.booleans()):
+        radii = np.array(draw(st.lists(st.floats(60.0, 200.0), min_size=k, max_size=k)))
+    else:  # a regular polygon: one convex obstacle of more sides than one cone is worth
+        radii = np.full(k, draw(st.floats(60.0, 200.0)))
     ang = np.linspace(0, 2 * math.pi, k, endpoint=False)
     outer = [(float(r * math.cos(a)), float(r * math.sin(a))) for r, a in zip(radii, ang)]
     holes = ()
@@ -96,21 +100,29 @@ def many_sided_worlds(draw):
 
     assume(poly.is_valid)
     rho = draw(st.sampled_from([2.0, 5.0, 10.0]))
-    m = ObstacleMap((), (PolygonObstacle(tuple(outer), holes),), box_ring(-300, -300, 300, 300))
+    boundary = draw(st.sampled_from(["box", "octagon", "spiked"]))
+    if boundary == "box":  # convex: its sides bound nothing and are skipped
+        ring = box_ring(-300, -300, 300, 300)
+    elif boundary == "octagon":
+        ring = tuple((420.0 * math.cos(a), 420.0 * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 8, endpoint=False))
+    else:  # a box with a spike inwards (no area, not convex): its sides must bound
+        ring = ((-300.0, -300.0), (300.0, -300.0), (300.0, 300.0), (-300.0, 300.0), (-300.0, 20.0), (-215.0, 10.0),
+                (-300.0, 0.0))
+    m = ObstacleMap((), (PolygonObstacle(tuple(outer), holes),), ring)
     return PlanningProblem(m, (-260.0, -250.0), (260.0, 250.0), rho)
 
 
 @settings(max_examples=40, deadline=None)
 @given(many_sided_worlds(), st.lists(st.integers(0, 10_000), min_size=3, max_size=3))
-def test_ring_chains_never_prune_an_admissible_edge(problem, picks):
-    """The chains through many-sided rings (``_apply_chains``), from vertices outside, in
-    valleys and inside a courtyard ring."""
+def test_ring_blocks_never_prune_an_admissible_edge(problem, picks):
+    """The blocks of many-sided rings (``_add_block``, from afar and nearby), from vertices
+    outside, in valleys and inside a courtyard ring; convex and spiked boundaries."""
     graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
     for pick in picks:
         check_vertex(graph, pick % len(graph.points))
 
 
-def test_ring_chains_prune_round_a_many_sided_circle():
+def test_ring_blocks_prune_round_a_many_sided_circle():
     from mapping.synthetic_worlds import polygon_sides_world
 
     problem = polygon_sides_world("circle", 400)
@@ -133,3 +145,47 @@ def test_pruned_search_equals_unpruned_round_many_sided_rings(problem):
 
     a, b = length(True), length(False)
     assert a == b or abs(a - b) <= 1e-9 * b
+
+
+def test_bound_is_tight_next_to_a_many_sided_convex_polygon():
+    """From a vertex on a 400-gon (sides shorter than rho), what the bound keeps is within a
+    small factor of what is admissible: the sides near the vertex count one by one, with their
+    corner disks, not as one cone of the whole polygon (which spans half a turn from there)."""
+    from mapping.synthetic_worlds import polygon_sides_world
+
+    problem = polygon_sides_world("circle", 400)
+    graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
+    p = graph.points
+    for u in (10, 200, 333):
+        bound, _ = bounds_from(graph, u)
+        others = np.delete(np.arange(len(p)), u)
+        rel = p[others] - p[u]
+        bins = np.minimum(((np.arctan2(rel[:, 1], rel[:, 0]) + math.pi) / (2 * math.pi / N_BINS)).astype(int), N_BINS - 1)
+        kept = np.hypot(*rel.T) <= bound[bins]
+        ok = admissible_mask(np.hstack([np.repeat(p[u][None], len(others), 0), p[others]]), graph.segments, graph.rho)
+        assert not np.any(ok & ~kept)
+        assert kept.sum() <= 2 * ok.sum()
+
+
+def test_ring_is_convex():
+    from planning.graph import ring_is_convex
+
+    box = np.array([(0, 0), (2, 0), (2, 1), (0, 1), (0, 0)], float)
+    assert ring_is_convex(box) and ring_is_convex(box[::-1])
+    assert ring_is_convex(np.array([(0, 0), (1, 0), (2, 0), (2, 1), (0, 1)], float))  # a straight corner
+    assert not ring_is_convex(np.array([(0, 0), (2, 0), (2, 1), (1, 0.2), (0, 1)], float))  # a dent
+    spike = np.array([(0, 0), (2, 0), (2, 1), (1, 1), (1, 0.5), (1, 1), (0, 1)], float)  # no area, inwards
+    assert not ring_is_convex(spike)
+
+
+def test_a_convex_boundary_bounds_nothing_a_spiked_one_does():
+    from mapping import ObstacleMap, Rectangle
+    from planning.graph import ConvexGroups
+    from planning.visibility_bound import NO_BOUND
+
+    rect = (Rectangle((0.0, 0.0), 10.0, 10.0),)
+    convex = ConvexGroups.of_map(ObstacleMap(rect, (), ((-50, -50), (50, -50), (50, 50), (-50, 50))))
+    assert list(convex.group[4:]) == [NO_BOUND] * 4
+    spiked = ConvexGroups.of_map(ObstacleMap(rect, (), ((-50, -50), (50, -50), (50, 50), (0, 50), (0, 20), (0, 50),
+                                                          (-50, 50))))
+    assert NO_BOUND not in spiked.group
