@@ -37,6 +37,8 @@ N_BINS = 720  # half-degree bins
 BLOCK_SIDES = 8  # consecutive sides of a many-sided ring taken as one block (planning.graph.RingGroups)
 GROUP_CONE_MAX = 16  # a convex obstacle of more sides is bounded by its blocks, not one cone (its cost)
 NO_BOUND = -2  # the group of a side that bounds nothing (planning.graph.ConvexGroups: a convex boundary)
+RUN_CHUNK = 32  # cells of a ring's side tested as one box (_sweep_run), then RUN_SUB at a time, then one by one
+RUN_SUB = 8
 FAR_BLOCK = 4.0  # a block of blocks counts as one cone from this many of its radii (plus r) away
 _ANGLE_MARGIN = 1e-9  # rad: a bin must be inside a cone by this much
 _GROW = 1e-9  # relative: a bound is pushed out (a capsule test widened) by this much against rounding
@@ -320,6 +322,77 @@ def _sweep_cell(ux, uy, k, segs, start, items, group, g_start, g_sides, b_sides,
 
 
 @njit(cache=True)
+def _box_hidden(ux, uy, bx0, by0, bx1, by1, bound):
+    """True when every point of the box (not containing U) lies beyond the bound of its
+    direction bin: the box's nearest point is farther than every bin its corners span (one
+    bin more on each side, against rounding at the bins' edges)."""
+    ddx = max(bx0 - ux, 0.0, ux - bx1)
+    ddy = max(by0 - uy, 0.0, uy - by1)
+    near = math.hypot(ddx, ddy)
+    if near <= 0.0:
+        return False
+    phi = math.atan2(0.5 * (by0 + by1) - uy, 0.5 * (bx0 + bx1) - ux)
+    lo = hi = 0.0
+    for x, y in ((bx0, by0), (bx1, by0), (bx0, by1), (bx1, by1)):
+        a = _wrap(math.atan2(y - uy, x - ux) - phi)
+        lo, hi = min(lo, a), max(hi, a)
+    if hi - lo >= math.pi - 1e-6:
+        return False
+    n_bins = bound.shape[0]
+    width = 2.0 * math.pi / n_bins
+    b0 = int(math.floor((phi + lo + math.pi) / width)) - 1
+    count = min(int(math.floor((phi + hi + math.pi) / width)) + 1 - b0 + 1, n_bins)
+    first = bin_of(b0, n_bins)
+    end = min(first + count, n_bins)
+    for k in range(first, end):
+        if bound[k] >= near:
+            return False
+    for k in range(count - (end - first)):
+        if bound[k] >= near:
+            return False
+    return True
+
+
+@njit(cache=True)
+def _run_hidden(ux, uy, ax, ay, dx, dy, n, x0, y0, cell, bound):
+    """``_box_hidden`` for the n cells from (ax, ay) in steps (dx, dy)."""
+    bx, by = ax + dx * (n - 1), ay + dy * (n - 1)
+    return _box_hidden(ux, uy, x0 + ax * cell, y0 + ay * cell, x0 + (bx + 1) * cell, y0 + (by + 1) * cell, bound)
+
+
+@njit(cache=True)
+def _sweep_run(ux, uy, ix, iy, dx, dy, count, ring_k, segs, x0, y0, cell, nx, start, items, v_start, group, g_start,
+               g_sides, b_sides, b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id, chain, visible, n_visible):
+    """Sweep ``count`` cells from (ix, iy) in steps (dx, dy), ``RUN_CHUNK`` at a time: a chunk
+    wholly hidden (``_box_hidden``; from ring 2 on, so it never holds U) is passed over without
+    a look at its cells, and so is a hidden part of ``RUN_SUB`` cells of a chunk that is not.
+    Returns the new number of cells in ``visible``."""
+    skip_to = 0
+    for c0 in range(0, count, RUN_CHUNK):
+        n = min(RUN_CHUNK, count - c0)
+        if ring_k >= 2 and n > 1 and _run_hidden(ux, uy, ix + dx * c0, iy + dy * c0, dx, dy, n, x0, y0, cell, bound):
+            continue
+        for t in range(n):
+            if t % RUN_SUB == 0 and ring_k >= 2 and n > RUN_SUB:
+                m = min(RUN_SUB, n - t)
+                if _run_hidden(ux, uy, ix + dx * (c0 + t), iy + dy * (c0 + t), dx, dy, m, x0, y0, cell, bound):
+                    skip_to = t + m
+            if t < skip_to:
+                continue
+            cx, cy = ix + dx * (c0 + t), iy + dy * (c0 + t)
+            c = cy * nx + cx
+            if start[c + 1] == start[c] and v_start[c + 1] == v_start[c]:
+                continue  # empty: nothing to bound with, nothing to see
+            if not cell_hidden(ux, uy, cx, cy, x0, y0, cell, bound):
+                _sweep_cell(ux, uy, c, segs, start, items, group, g_start, g_sides, b_sides, b_disk, b_parent, r,
+                            bound, seen, g_seen, b_seen, seen_id, chain)
+                if v_start[c + 1] > v_start[c]:
+                    visible[n_visible] = c
+                    n_visible += 1
+    return n_visible
+
+
+@njit(cache=True)
 def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start, group, g_start, g_sides, b_sides,
                       b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id, visible):
     """Fill ``bound`` (one distance per direction bin, m) seen from U; return the number of
@@ -380,28 +453,30 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start,
     cj = min(max(int(math.floor((uy - y0) / cell)), 0), ny - 1)
     k = 0
     n_visible = 0
+    open_at = 0
     while True:
-        for iy in range(max(cj - k, 0), min(cj + k, ny - 1) + 1):
-            if iy == cj - k or iy == cj + k:  # the ring's top and bottom rows: every cell
-                lo, hi, step = max(ci - k, 0), min(ci + k, nx - 1), 1
-            else:  # rows in between: only the ring's two end cells
-                lo, hi, step = ci - k, ci + k, max(2 * k, 1)
-            for ix in range(lo, hi + 1, step):
-                c = iy * nx + ix
-                if not 0 <= ix < nx or (start[c + 1] == start[c] and v_start[c + 1] == v_start[c]):
-                    continue  # outside, or empty: nothing to bound with, nothing to see
-                if not cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
-                    _sweep_cell(ux, uy, c, segs, start, items, group, g_start, g_sides, b_sides, b_disk, b_parent, r,
-                                bound, seen, g_seen, b_seen, seen_id, chain)
-                    if v_start[c + 1] > v_start[c]:
-                        visible[n_visible] = c
-                        n_visible += 1
+        if k == 0:
+            n_visible = _sweep_run(ux, uy, ci, cj, 1, 0, 1, 0, segs, x0, y0, cell, nx, start, items, v_start, group,
+                                   g_start, g_sides, b_sides, b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id,
+                                   chain, visible, n_visible)
+        else:  # the ring's four sides: bottom and top rows whole, left and right columns between
+            ix0, ix1 = max(ci - k, 0), min(ci + k, nx - 1)
+            iy0, iy1 = max(cj - k + 1, 0), min(cj + k - 1, ny - 1)
+            for iy, ix, dx, dy, count in ((cj - k, ix0, 1, 0, ix1 - ix0 + 1), (cj + k, ix0, 1, 0, ix1 - ix0 + 1),
+                                          (iy0, ci - k, 0, 1, iy1 - iy0 + 1), (iy0, ci + k, 0, 1, iy1 - iy0 + 1)):
+                if 0 <= iy < ny and 0 <= ix < nx and count > 0:
+                    n_visible = _sweep_run(ux, uy, ix, iy, dx, dy, count, k, segs, x0, y0, cell, nx, start, items,
+                                           v_start, group, g_start, g_sides, b_sides, b_disk, b_parent, r, bound,
+                                           seen, g_seen, b_seen, seen_id, chain, visible, n_visible)
         # done when every bound is within (k - 1) cells: a point within it lies in ring k at most
         limit = (k - 1) * cell
         done = True
-        for b in range(n_bins):
+        for t in range(n_bins):  # from the bin found open last time: most often still open
+            b = open_at + t
+            b = b - n_bins if b >= n_bins else b
             if bound[b] > limit:
                 done = False
+                open_at = b
                 break
         if done:
             return n_visible
