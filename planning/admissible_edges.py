@@ -25,23 +25,101 @@ _CELL_EPS = 1e-9  # in cells: include the neighbour when the segment runs along 
 
 
 @njit(cache=True)
-def _sides_block(ax, ay, bx, by, k, segs, start, items, floor_d, stamp, stamp_id):
+def _cell_min(ax, ay, bx, by, k, segs, start, items, best, stop_below, stamp, stamp_id):
+    """The smaller of ``best`` and AB's distance to the sides of cell k not yet stamped; stops
+    at the first below ``stop_below``."""
     for j in range(start[k], start[k + 1]):
         s = items[j]
         if stamp[s] == stamp_id:
             continue
         stamp[s] = stamp_id
-        if segment_distance(ax, ay, bx, by, segs[s, 0], segs[s, 1], segs[s, 2], segs[s, 3]) < floor_d:
-            return True
-    return False
+        d = segment_distance(ax, ay, bx, by, segs[s, 0], segs[s, 1], segs[s, 2], segs[s, 3])
+        if d < best:
+            best = d
+            if best < stop_below:
+                return best
+    return best
+
+
+@njit(cache=True)
+def edge_min_distance(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, stop_below, stamp, stamp_id):
+    """Segment AB's distance (m) to the nearest side the grid lists in the cells it crosses
+    (inf: none), walking from A towards B and stopping at the first closer than ``stop_below``.
+
+    The side index lists every side whose capsule of ``planning.tolerance.cell_reach``
+    reaches a cell, so a result below that reach is AB's distance to every side. ``stamp``
+    (one int per side) and a fresh ``stamp_id`` per call keep a side that is registered in
+    several cells from being tested twice.
+
+    Parameters
+    ----------
+    ax, ay, bx, by : float
+        The segment's ends A and B (m).
+    segs : ndarray, shape (S, 4)
+        Obstacle sides, rows ``x1, y1, x2, y2`` (m).
+    x0, y0 : float
+        The grid's lower-left corner (m).
+    cell : float
+        The grid's cell size (m).
+    nx, ny : int
+        The grid's columns and rows.
+    start, items : ndarray of int
+        The side index in CSR form: cell ``c`` lists the sides ``items[start[c]:start[c +
+        1]]``.
+    stop_below : float
+        Stop as soon as a side is closer than this (m); ``-inf``: never.
+    stamp : ndarray of int
+        One mark per side, reused across calls.
+    stamp_id : int
+        A value not yet in ``stamp`` (one per call).
+
+    Returns
+    -------
+    float
+        The smallest distance found (m); inf when no side is listed on the way.
+    """
+    best = np.inf
+    fx0, fy0 = (ax - x0) / cell, (ay - y0) / cell
+    fx1, fy1 = (bx - x0) / cell, (by - y0) / cell
+    ix_first = min(max(int(math.floor(min(fx0, fx1) - _CELL_EPS)), 0), nx - 1)
+    ix_last = min(max(int(math.floor(max(fx0, fx1) + _CELL_EPS)), 0), nx - 1)
+    step = 1
+    ix_begin, ix_end = ix_first, ix_last
+    if fx1 < fx0:  # walk from A towards B so that near blockers end the walk early
+        step = -1
+        ix_begin, ix_end = ix_last, ix_first
+    ydir = 1 if fy1 >= fy0 else -1
+    dxf = fx1 - fx0
+    ix = ix_begin
+    while True:
+        if dxf != 0.0:
+            xa = max(min(fx0, fx1), ix - _CELL_EPS)
+            xb = min(max(fx0, fx1), ix + 1 + _CELL_EPS)
+            ya = fy0 + (xa - fx0) * (fy1 - fy0) / dxf
+            yb = fy0 + (xb - fx0) * (fy1 - fy0) / dxf
+        else:
+            ya, yb = fy0, fy1
+        ylo = min(max(int(math.floor(min(ya, yb) - _CELL_EPS)), 0), ny - 1)
+        yhi = min(max(int(math.floor(max(ya, yb) + _CELL_EPS)), 0), ny - 1)
+        if ydir > 0:
+            for iy in range(ylo, yhi + 1):
+                best = _cell_min(ax, ay, bx, by, iy * nx + ix, segs, start, items, best, stop_below, stamp, stamp_id)
+                if best < stop_below:
+                    return best
+        else:
+            for iy in range(yhi, ylo - 1, -1):
+                best = _cell_min(ax, ay, bx, by, iy * nx + ix, segs, start, items, best, stop_below, stamp, stamp_id)
+                if best < stop_below:
+                    return best
+        if ix == ix_end:
+            return best
+        ix += step
 
 
 @njit(cache=True)
 def edge_blocked(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, floor_d, stamp, stamp_id):
-    """True when segment AB comes closer than ``floor_d`` to a side (eq. 9 fails).
-
-    ``stamp`` (one int per side) and a fresh ``stamp_id`` per call keep a side that is
-    registered in several cells from being tested twice.
+    """True when segment AB comes closer than ``floor_d`` to a side (eq. 9 fails): the walk of
+    ``edge_min_distance``, stopped at the first such side.
 
     Parameters
     ----------
@@ -71,39 +149,62 @@ def edge_blocked(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, floor
     bool
         True when some side is closer than ``floor_d`` to AB.
     """
-    fx0, fy0 = (ax - x0) / cell, (ay - y0) / cell
-    fx1, fy1 = (bx - x0) / cell, (by - y0) / cell
-    ix_first = min(max(int(math.floor(min(fx0, fx1) - _CELL_EPS)), 0), nx - 1)
-    ix_last = min(max(int(math.floor(max(fx0, fx1) + _CELL_EPS)), 0), nx - 1)
-    step = 1
-    ix_begin, ix_end = ix_first, ix_last
-    if fx1 < fx0:  # walk from A towards B so that near blockers end the walk early
-        step = -1
-        ix_begin, ix_end = ix_last, ix_first
-    ydir = 1 if fy1 >= fy0 else -1
-    dxf = fx1 - fx0
-    ix = ix_begin
-    while True:
-        if dxf != 0.0:
-            xa = max(min(fx0, fx1), ix - _CELL_EPS)
-            xb = min(max(fx0, fx1), ix + 1 + _CELL_EPS)
-            ya = fy0 + (xa - fx0) * (fy1 - fy0) / dxf
-            yb = fy0 + (xb - fx0) * (fy1 - fy0) / dxf
-        else:
-            ya, yb = fy0, fy1
-        ylo = min(max(int(math.floor(min(ya, yb) - _CELL_EPS)), 0), ny - 1)
-        yhi = min(max(int(math.floor(max(ya, yb) + _CELL_EPS)), 0), ny - 1)
-        if ydir > 0:
-            for iy in range(ylo, yhi + 1):
-                if _sides_block(ax, ay, bx, by, iy * nx + ix, segs, start, items, floor_d, stamp, stamp_id):
-                    return True
-        else:
-            for iy in range(yhi, ylo - 1, -1):
-                if _sides_block(ax, ay, bx, by, iy * nx + ix, segs, start, items, floor_d, stamp, stamp_id):
-                    return True
-        if ix == ix_end:
-            return False
-        ix += step
+    return edge_min_distance(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, floor_d, stamp, stamp_id) < floor_d
+
+
+@njit(cache=True)
+def polyline_clearance(legs, segs, x0, y0, cell, nx, ny, start, items, reach):
+    """The smallest distance (m) from any leg (K, 4) to any side the grid lists (inf: none).
+
+    First over the sides listed on each leg's way (``edge_min_distance``: exact when below
+    ``reach``); when every leg keeps more, over the cells within that distance of each leg's
+    box (a nearer side's box, and so its cells, lies within it). A side the grid does not list
+    at all (the grid covers every side) cannot be missed.
+
+    Parameters
+    ----------
+    legs : ndarray, shape (K, 4)
+        The path's segments (m).
+    segs : ndarray, shape (S, 4)
+        Obstacle sides, rows ``x1, y1, x2, y2`` (m).
+    x0, y0 : float
+        The grid's lower-left corner (m).
+    cell : float
+        The grid's cell size (m).
+    nx, ny : int
+        The grid's columns and rows.
+    start, items : ndarray of int
+        The side index in CSR form.
+    reach : float
+        How far past a side the index lists it (m), ``planning.tolerance.cell_reach``.
+
+    Returns
+    -------
+    float
+        The smallest distance (m); inf when no side is listed anywhere on the way.
+    """
+    stamp = np.zeros(segs.shape[0], np.int64)
+    best = np.inf
+    stamp_id = 0
+    for k in range(legs.shape[0]):
+        stamp_id += 1
+        d = edge_min_distance(legs[k, 0], legs[k, 1], legs[k, 2], legs[k, 3], segs, x0, y0, cell, nx, ny, start,
+                              items, -np.inf, stamp, stamp_id)
+        best = min(best, d)
+    if best < reach or not np.isfinite(best):
+        return best  # exact (below the reach), or nothing listed anywhere on the way (inf)
+    # every leg keeps more than the reach: a nearer side lies in the cells within ``best`` of a leg
+    for k in range(legs.shape[0]):
+        stamp_id += 1
+        ax, ay, bx, by = legs[k, 0], legs[k, 1], legs[k, 2], legs[k, 3]
+        ix0 = min(max(int(math.floor((min(ax, bx) - best - x0) / cell)), 0), nx - 1)
+        ix1 = min(max(int(math.floor((max(ax, bx) + best - x0) / cell)), 0), nx - 1)
+        iy0 = min(max(int(math.floor((min(ay, by) - best - y0) / cell)), 0), ny - 1)
+        iy1 = min(max(int(math.floor((max(ay, by) + best - y0) / cell)), 0), ny - 1)
+        for iy in range(iy0, iy1 + 1):
+            for ix in range(ix0, ix1 + 1):
+                best = _cell_min(ax, ay, bx, by, iy * nx + ix, segs, start, items, best, -np.inf, stamp, stamp_id)
+    return best
 
 
 @njit(cache=True)

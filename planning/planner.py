@@ -15,10 +15,11 @@ import numpy as np
 from mapping.world_file import PlanningProblem
 from planning.errors import GoalTooCloseError, NoPathError, OutsideBoundaryError, StartTooCloseError
 from planning.graph import build_interest_graph
+from planning.admissible_edges import polyline_clearance
 from planning.lazy_search import lazy_search, path_indices
 from planning.result import PlanResult, PlanStats
 from planning.segment_distance import min_distance_to_segments, point_segment_distances, polyline_segments
-from planning.tolerance import bound_radius, clearance_floor
+from planning.tolerance import bound_radius, cell_reach, clearance_floor
 from planning.visibility_bound import N_BINS
 
 ALGORITHMS = ("dijkstra", "astar")
@@ -65,6 +66,31 @@ def _search(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool):
         graph.rings.disk, graph.rings.parent,
         floor_d, bound_radius(floor_d), 1.0 / problem.speed, use_heuristic, prune, N_BINS,
     )
+
+
+def path_clearance(legs: np.ndarray, graph) -> float:
+    """The path's distance (m) to the nearest side, through the side index
+    (``planning.admissible_edges.polyline_clearance``), or over every side when the index lists
+    none near the path (a path in the open).
+
+    Parameters
+    ----------
+    legs : ndarray, shape (K, 4)
+        The path's segments (m).
+    graph : InterestGraph
+        The graph the path was found in (its sides and side index).
+
+    Returns
+    -------
+    float
+        The smallest distance (m); inf when there are no sides.
+    """
+    g = graph.sides.geometry
+    d = polyline_clearance(np.ascontiguousarray(legs), graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
+                           graph.sides.start, graph.sides.items, cell_reach(graph.rho, g.cell))
+    if not math.isfinite(d):  # no side near any leg's way: the exhaustive distance (a path in the open)
+        return min_distance_to_segments(legs, graph.segments)
+    return float(d)
 
 
 def plan(problem: PlanningProblem, algorithm: str = "dijkstra", *, prune: bool = True, timed: bool = True) -> PlanResult:
@@ -127,7 +153,7 @@ def plan(problem: PlanningProblem, algorithm: str = "dijkstra", *, prune: bool =
         path=tuple((float(x), float(y)) for x, y in path),
         length_m=length,
         flight_time_s=length / problem.speed,
-        min_clearance_m=min_distance_to_segments(legs, graph.segments),
+        min_clearance_m=path_clearance(legs, graph),
         rho=problem.rho,
         speed=problem.speed,
         algorithm=algorithm,

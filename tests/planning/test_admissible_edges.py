@@ -75,3 +75,25 @@ def test_points_clear_drops_points_closer_than_rho():
     pts = np.array([[0.0, 15.0], [0.0, 14.9], [15.0, 15.0], [math.nan, 0.0]])[:3]
     mask = points_clear(pts, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny, graph.sides.start, graph.sides.items, clearance_floor(5.0))
     assert mask.tolist() == [True, False, True]
+
+
+@given(rectangle_worlds(max_rectangles=6), st.lists(st.tuples(*[st.floats(-80, 380)] * 2), min_size=2, max_size=8),
+       st.sampled_from([1.0, 1e-3, 30.0]))
+def test_path_clearance_through_the_grid_equals_every_side_and_geos(problem, corners, scale):
+    """The planner's clearance report (the side index: on each leg's way, then within the best
+    distance found) equals the distance to every side, for polylines near and far from the
+    sides (scale shrinks or stretches them about the start)."""
+    from planning.planner import path_clearance
+    from planning.segment_distance import min_distance_to_segments, polyline_segments
+
+    m = problem.obstacle_map
+    graph = build_interest_graph(m, problem.start, problem.goal, problem.rho)
+    pts = np.asarray(problem.start) + scale * (np.array(corners) - np.asarray(problem.start))
+    legs = polyline_segments(pts)
+    got = path_clearance(legs, graph)
+    want = min_distance_to_segments(legs, m.segments())
+    assert got == want or abs(got - want) <= 1e-9 * max(want, 1.0)
+    if len(m.segments()):
+        line = shapely.LineString(pts) if len(pts) > 1 else shapely.Point(pts[0])
+        geos = min(shapely.distance(line, shapely.LineString(s.reshape(2, 2))) for s in m.segments())
+        assert abs(got - geos) <= 1e-6 * max(geos, 1.0)
