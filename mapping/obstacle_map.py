@@ -14,7 +14,7 @@ import numpy as np
 import shapely
 
 from mapping.codec import Codec, is_empty, json_field
-from mapping.rectangle import Rectangle
+from mapping.rectangle import Rectangle, sides_of
 
 Ring = tuple[tuple[float, float], ...]
 
@@ -158,10 +158,7 @@ class ObstacleMap(Codec):
 
     @cached_property
     def _segments_and_owners(self) -> tuple[np.ndarray, np.ndarray]:
-        parts, owners = [], []
-        for i, r in enumerate(self.rectangles):
-            parts.append(r.sides())
-            owners.append(np.full(4, i))
+        parts, owners = [sides_of(self.rectangles)], [np.repeat(np.arange(len(self.rectangles)), 4)]
         base = len(self.rectangles)
         for j, poly in enumerate(self.polygons):
             for ring in poly.rings():

@@ -60,11 +60,7 @@ class Rectangle(Codec):
         ndarray, shape (4, 2)
             The corners (m).
         """
-        c, s = math.cos(self.angle), math.sin(self.angle)
-        hw, hl = self.width / 2.0, self.length / 2.0
-        local = np.array([[-hw, -hl], [hw, -hl], [hw, hl], [-hw, hl]])
-        rot = np.array([[c, -s], [s, c]])
-        return local @ rot.T + np.asarray(self.center, dtype=float)
+        return corners_of((self,))[0]
 
     def sides(self) -> np.ndarray:
         """The four sides as (4, 4) rows ``x1, y1, x2, y2`` (paper: C_i D_i).
@@ -76,3 +72,47 @@ class Rectangle(Codec):
         """
         p = self.corners()
         return np.hstack([p, np.roll(p, -1, axis=0)])
+
+
+_SIGN_X = np.array([-1.0, 1.0, 1.0, -1.0])  # the corners' own x and y, in halves, counter-clockwise
+_SIGN_Y = np.array([-1.0, -1.0, 1.0, 1.0])
+
+
+def corners_of(rectangles) -> np.ndarray:
+    """The four corners of every rectangle at once, (N, 4, 2), counter-clockwise: one numpy
+    pass instead of a call per rectangle (10^5 rectangles of a map in tens of milliseconds).
+
+    Parameters
+    ----------
+    rectangles : sequence of Rectangle
+        The rectangles.
+
+    Returns
+    -------
+    ndarray, shape (N, 4, 2)
+        Their corners (m).
+    """
+    if len(rectangles) == 0:
+        return np.zeros((0, 4, 2))
+    table = np.array([(r.center[0], r.center[1], r.width, r.length, r.angle) for r in rectangles], dtype=float)
+    cx, cy, w, l, a = table.T
+    c, s = np.cos(a)[:, None], np.sin(a)[:, None]
+    lx, ly = _SIGN_X * (w / 2.0)[:, None], _SIGN_Y * (l / 2.0)[:, None]
+    return np.stack([lx * c - ly * s + cx[:, None], lx * s + ly * c + cy[:, None]], axis=2)
+
+
+def sides_of(rectangles) -> np.ndarray:
+    """The four sides of every rectangle, (4 N, 4) rows ``x1, y1, x2, y2``, rectangle by rectangle.
+
+    Parameters
+    ----------
+    rectangles : sequence of Rectangle
+        The rectangles.
+
+    Returns
+    -------
+    ndarray, shape (4 N, 4)
+        Their sides (m), in the order of ``Rectangle.sides``.
+    """
+    p = corners_of(rectangles)
+    return np.concatenate([p, np.roll(p, -1, axis=1)], axis=2).reshape(-1, 4)

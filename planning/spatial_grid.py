@@ -47,7 +47,7 @@ class GridGeometry:
             Origin, cell size (m) and shape.
         """
         w, h = max(xmax - xmin, 1e-6), max(ymax - ymin, 1e-6)
-        cell = max(2.0 * math.sqrt(w * h / max(n_items, 1)), 1e-3 * max(w, h))
+        cell = max(3.0 * math.sqrt(w * h / max(n_items, 1)), 1e-3 * max(w, h))
         cell = max(cell, math.sqrt(w * h / MAX_CELLS))
         nx, ny = int(w // cell) + 1, int(h // cell) + 1
         return cls(xmin, ymin, cell, nx, ny)
