@@ -29,10 +29,11 @@ class GridGeometry:
 
     @classmethod
     def covering(cls, xmin: float, ymin: float, xmax: float, ymax: float, n_items: int) -> "GridGeometry":
-        """A grid over the box with about one cell per four items (its cost does not grow with area).
+        """A grid over the box with about one cell per nine items (its cost does not grow with area).
 
         Measured on the planner benchmark: four times more cells doubles the plan time (the
-        sweeps pay per cell), four times fewer changes little.
+        sweeps pay per cell); with the sweep's hidden runs (``planning.visibility_bound``), one
+        cell per nine items is 3-10 % faster than one per four, one per sixteen no better.
 
         Parameters
         ----------
