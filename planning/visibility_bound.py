@@ -331,11 +331,21 @@ def _box_hidden(ux, uy, bx0, by0, bx1, by1, bound):
     near = math.hypot(ddx, ddy)
     if near <= 0.0:
         return False
-    phi = math.atan2(0.5 * (by0 + by1) - uy, 0.5 * (bx0 + bx1) - ux)
-    lo = hi = 0.0
-    for x, y in ((bx0, by0), (bx1, by0), (bx0, by1), (bx1, by1)):
-        a = _wrap(math.atan2(y - uy, x - ux) - phi)
-        lo, hi = min(lo, a), max(hi, a)
+    # the two corners on the box's outline as seen from U (the extreme directions): on the
+    # side of U's column (row), the corners of the near side; diagonally, the two off-corners
+    if ddx == 0.0:  # U above or below: the near side's ends
+        xa, xb = bx0, bx1
+        ya = yb = by0 if uy < by0 else by1
+    elif ddy == 0.0:  # U left or right
+        xa = xb = bx0 if ux < bx0 else bx1
+        ya, yb = by0, by1
+    elif (ux < bx0) == (uy < by0):  # below-left or above-right: the other diagonal
+        xa, ya, xb, yb = bx1, by0, bx0, by1
+    else:
+        xa, ya, xb, yb = bx0, by0, bx1, by1
+    phi = math.atan2(ya - uy, xa - ux)
+    delta = _wrap(math.atan2(yb - uy, xb - ux) - phi)
+    lo, hi = min(0.0, delta), max(0.0, delta)
     if hi - lo >= math.pi - 1e-6:
         return False
     n_bins = bound.shape[0]

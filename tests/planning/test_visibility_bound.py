@@ -189,3 +189,24 @@ def test_a_convex_boundary_bounds_nothing_a_spiked_one_does():
     spiked = ConvexGroups.of_map(ObstacleMap(rect, (), ((-50, -50), (50, -50), (50, 50), (0, 50), (0, 20), (0, 50),
                                                           (-50, 50))))
     assert NO_BOUND not in spiked.group
+
+
+@settings(max_examples=300, deadline=None)
+@given(st.floats(-50, 50), st.floats(-50, 50), st.floats(0.5, 20), st.floats(0.5, 20), st.integers(0, 2**32 - 1))
+def test_a_box_called_hidden_holds_no_point_within_its_bins_bound(ux, uy, w, h, seed):
+    """The sweep passes over a run of cells at once when ``_box_hidden`` says so: then every
+    point of the box is farther than its direction bin's bound (U on the box's lines included)."""
+    from hypothesis import assume
+
+    from planning.visibility_bound import _box_hidden
+
+    bx0, by0, bx1, by1 = 0.0, 0.0, w, h
+    assume(not (bx0 <= ux <= bx1 and by0 <= uy <= by1))
+    rng = np.random.default_rng(seed)
+    bound = rng.uniform(0.0, 80.0, N_BINS)
+    if _box_hidden(ux, uy, bx0, by0, bx1, by1, bound):
+        pts = np.column_stack([rng.uniform(bx0, bx1, 4000), rng.uniform(by0, by1, 4000)])
+        pts = np.vstack([pts, [(bx0, by0), (bx1, by0), (bx0, by1), (bx1, by1)]])
+        rel = pts - (ux, uy)
+        bins = np.minimum(((np.arctan2(rel[:, 1], rel[:, 0]) + math.pi) / (2 * math.pi / N_BINS)).astype(int), N_BINS - 1)
+        assert np.all(np.hypot(*rel.T) > bound[bins])
