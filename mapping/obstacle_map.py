@@ -14,7 +14,7 @@ import numpy as np
 import shapely
 
 from mapping.codec import Codec, is_empty, json_field
-from mapping.rectangle import Rectangle, sides_of
+from mapping.rectangle import Rectangle, corners_of, sides_of
 
 Ring = tuple[tuple[float, float], ...]
 
@@ -188,7 +188,7 @@ class ObstacleMap(Codec):
 
     @cached_property
     def _geometries(self) -> np.ndarray:
-        rects = shapely.polygons(np.array([r.corners() for r in self.rectangles]).reshape(-1, 4, 2))
+        rects = shapely.polygons(corners_of(self.rectangles))
         polys = [p.to_shapely() for p in self.polygons]
         return np.concatenate([np.atleast_1d(rects), np.array(polys, dtype=object)]).astype(object)
 

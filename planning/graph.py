@@ -221,7 +221,8 @@ def usable_interest_points(obstacle_map: ObstacleMap, rho: float, sides: CellInd
     n = len(pts)
     if n == 0:
         return pts, 0
-    _, first = np.unique(np.round(pts, _DEDUP_DECIMALS), axis=0, return_index=True)
+    rounded = np.ascontiguousarray(np.round(pts, _DEDUP_DECIMALS)) + 0.0  # + 0.0: -0.0 becomes 0.0
+    _, first = np.unique(rounded.view(np.complex128).ravel(), return_index=True)  # a row as one value: fast
     pts = pts[np.sort(first)]
     g = sides.geometry
     keep = points_clear(np.ascontiguousarray(pts), segs, g.x0, g.y0, g.cell, g.nx, g.ny, sides.start, sides.items, clearance_floor(rho))
