@@ -288,6 +288,14 @@ def cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
     width = 2.0 * math.pi / n_bins
     b0 = int(math.floor((theta - alpha) / width))
     count = min(int(math.floor((theta + alpha) / width)) - b0 + 1, n_bins)
+    return _all_below(bound, b0, count, near)
+
+
+@njit(cache=True)
+def _all_below(bound, b0, count, near):
+    """True when the ``count`` bins from bin ``b0`` (any integer: angles wrap) all bound below
+    ``near``."""
+    n_bins = bound.shape[0]
     first = bin_of(b0, n_bins)
     end = min(first + count, n_bins)
     for k in range(first, end):  # two plain runs (the second past the wrap)
@@ -352,15 +360,7 @@ def _box_hidden(ux, uy, bx0, by0, bx1, by1, bound):
     width = 2.0 * math.pi / n_bins
     b0 = int(math.floor((phi + lo + math.pi) / width)) - 1
     count = min(int(math.floor((phi + hi + math.pi) / width)) + 1 - b0 + 1, n_bins)
-    first = bin_of(b0, n_bins)
-    end = min(first + count, n_bins)
-    for k in range(first, end):
-        if bound[k] >= near:
-            return False
-    for k in range(count - (end - first)):
-        if bound[k] >= near:
-            return False
-    return True
+    return _all_below(bound, b0, count, near)
 
 
 @njit(cache=True)
