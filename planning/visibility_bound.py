@@ -13,11 +13,21 @@ so the edge fails eq. (9) without an exact test.
   >= r to below r while outside). Seen from too close for a cone (half a turn or more), its
   sides count one by one.
 - A many-sided ring (``planning.graph.RingGroups``: a curved facade, a circle, the mission's
-  blocked regions) counts block by block (``_add_block``): a block seen from afar is one cone
-  (a connected chain crosses every ray between its end corners' directions, and the end disks
-  widen that), seen from nearby it counts side by side. A vertex pays per block, not per side:
-  what makes a many-sided polygon cheap to see past.
-- Any other side (small polygons' sides, the boundary) counts as its own capsule cone.
+  blocked regions) is a tree of blocks of consecutive sides; the sweep takes the coarsest block
+  far enough (``_add_leaf``) as one cone (``_add_block``: a connected chain crosses every ray
+  between its end corners' directions, and the end disks widen that), and a leaf seen from
+  nearby side by side. A vertex pays per block, not per side: what makes a many-sided polygon
+  cheap to see past.
+- Any other side (small polygons' sides, a non-convex boundary) counts as its own capsule cone.
+  A convex boundary bounds nothing (an edge between points rho inside it stays inside) and is
+  left out.
+- Every corner at distance d also hides its own disk's cone, ``asin(r / d)`` either side, no
+  farther than d (``_apply_corner``): tighter than a cone's ``max |U corner| + r`` next to a
+  long side or a large obstacle.
+
+Each ring of cells is walked side by side in runs (``_sweep_run``); a run whose box lies wholly
+beyond the bounds of its directions is passed over without a look at its cells, and empty cells
+are skipped.
 
 Sound, not tight; r is set slightly below the clearance floor, so every bound is a certain
 block, never a guess. The planner study (docs/ARCHITECTURE.md, conventions) found this removes over 99 % of
