@@ -187,14 +187,27 @@ class RingGroups:
 
 
 def _block_disks(segs: np.ndarray, sides: np.ndarray) -> np.ndarray:
-    """Each block's enclosing disk (cx, cy, radius), m: its corners' box centre and farthest corner."""
-    disk = np.empty((len(sides), 3))
-    for k, (a, b) in enumerate(sides):
-        corners = segs[a:b].reshape(-1, 2)
-        centre = 0.5 * (corners.min(axis=0) + corners.max(axis=0))
-        disk[k, :2] = centre
-        disk[k, 2] = np.hypot(*(corners - centre).T).max()
-    return disk
+    """Each block's enclosing disk (cx, cy, radius), m: its corners' box centre and farthest
+    corner (in numpy over all blocks at once: a map of 10^4 sides has thousands of blocks)."""
+    if len(sides) == 0:
+        return np.zeros((0, 3))
+    a, b = sides[:, 0], sides[:, 1]
+    lo_x, hi_x = np.minimum(segs[:, 0], segs[:, 2]), np.maximum(segs[:, 0], segs[:, 2])
+    lo_y, hi_y = np.minimum(segs[:, 1], segs[:, 3]), np.maximum(segs[:, 1], segs[:, 3])
+    pairs = np.column_stack([a, b]).ravel()  # reduceat over [a, b) at the even places
+    pad = np.zeros(1)  # b may be the last side's end: one element past it
+    box = [np.minimum.reduceat(np.concatenate([lo_x, pad]), pairs)[::2],
+           np.minimum.reduceat(np.concatenate([lo_y, pad]), pairs)[::2],
+           np.maximum.reduceat(np.concatenate([hi_x, pad]), pairs)[::2],
+           np.maximum.reduceat(np.concatenate([hi_y, pad]), pairs)[::2]]
+    cx, cy = 0.5 * (box[0] + box[2]), 0.5 * (box[1] + box[3])
+    counts = b - a
+    owner = np.repeat(np.arange(len(sides)), counts)  # each block's sides, block by block
+    side = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts) + np.repeat(a, counts)
+    far = np.maximum(np.hypot(segs[side, 0] - cx[owner], segs[side, 1] - cy[owner]),
+                     np.hypot(segs[side, 2] - cx[owner], segs[side, 3] - cy[owner]))
+    radius = np.maximum.reduceat(far, np.cumsum(counts) - counts)
+    return np.column_stack([cx, cy, radius])
 
 
 def usable_interest_points(obstacle_map: ObstacleMap, rho: float, sides: CellIndex) -> tuple[np.ndarray, int]:
@@ -309,7 +322,7 @@ def bound_sources(geometry: GridGeometry, segs: np.ndarray, convex: ConvexGroups
         The grid and its per-cell source lists.
     """
     plain = np.flatnonzero((rings.block < 0) & (convex.group != NO_BOUND))
-    leaves = np.flatnonzero(np.isin(np.arange(len(rings.sides)), rings.block))
+    leaves = np.arange(rings.block.max() + 1 if len(rings.block) else 0)  # leaves come first
     s = segs[plain]
     side_boxes = np.column_stack([np.minimum(s[:, 0], s[:, 2]), np.minimum(s[:, 1], s[:, 3]),
                                   np.maximum(s[:, 0], s[:, 2]), np.maximum(s[:, 1], s[:, 3])])
