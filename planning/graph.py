@@ -15,6 +15,7 @@ import numpy as np
 
 from mapping.obstacle_map import ObstacleMap, ring_sides
 from planning.admissible_edges import points_clear
+from planning.containment import buried
 from planning.interest_points import interest_points
 from planning.spatial_grid import CellIndex, GridGeometry
 from planning.tolerance import CONVEX_AREA_RTOL, cell_reach, clearance_floor
@@ -241,7 +242,7 @@ def usable_interest_points(obstacle_map: ObstacleMap, rho: float, sides: CellInd
     keep = points_clear(np.ascontiguousarray(pts), segs, g.x0, g.y0, g.cell, g.nx, g.ny, sides.start, sides.items, clearance_floor(rho))
     pts = pts[keep]
     pts = pts[obstacle_map.inside_boundary(pts)]
-    return pts[~obstacle_map.inside_any_obstacle(pts)], n
+    return pts[~buried(obstacle_map, pts, g)], n
 
 
 def side_index(segs: np.ndarray, places: np.ndarray, rho: float) -> CellIndex:

@@ -1,0 +1,87 @@
+"""Which points lie inside an obstacle, compiled: the interest points buried in an obstacle.
+
+An interest point that keeps rho from every side (``admissible_edges.points_clear``) is either
+outside every obstacle or deep inside one, never on a side; deep inside, it is unreachable and
+is dropped. Shapely answers this too (``ObstacleMap.inside_any_obstacle``), but creating a
+point object per candidate took most of a second for the 10^5 squares of the planner
+benchmark. Here each point is tested only against the obstacles whose box holds it (a cell
+index of the boxes), by the crossing number over all the obstacle's sides (every ring: a
+courtyard's hole counts as outside).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from mapping.obstacle_map import ObstacleMap
+from planning.spatial_grid import CellIndex, GridGeometry
+
+
+@njit(cache=True)
+def _crossings_odd(px, py, segs, first, end):
+    """Whether a rightward ray from (px, py) crosses the sides ``first .. end - 1`` an odd number of times."""
+    inside = False
+    for s in range(first, end):
+        x1, y1, x2, y2 = segs[s, 0], segs[s, 1], segs[s, 2], segs[s, 3]
+        if (y1 > py) != (y2 > py) and px < x1 + (py - y1) * (x2 - x1) / (y2 - y1):
+            inside = not inside
+    return inside
+
+
+@njit(cache=True)
+def _inside_kernel(points, segs, first, end, boxes, x0, y0, cell, nx, ny, start, items):
+    out = np.zeros(points.shape[0], np.bool_)
+    for i in range(points.shape[0]):
+        px, py = points[i, 0], points[i, 1]
+        ix = int(math.floor((px - x0) / cell))
+        iy = int(math.floor((py - y0) / cell))
+        if ix < 0 or iy < 0 or ix >= nx or iy >= ny:
+            continue  # outside the grid, which covers every obstacle
+        k = iy * nx + ix
+        for j in range(start[k], start[k + 1]):
+            o = items[j]
+            if boxes[o, 0] <= px <= boxes[o, 2] and boxes[o, 1] <= py <= boxes[o, 3]:
+                if _crossings_odd(px, py, segs, first[o], end[o]):
+                    out[i] = True
+                    break
+    return out
+
+
+def buried(obstacle_map: ObstacleMap, points: np.ndarray, geometry: GridGeometry) -> np.ndarray:
+    """Mask of the points (K, 2) that lie inside some obstacle; meant for points at >= rho from
+    every side (on a side the crossing number may go either way).
+
+    Parameters
+    ----------
+    obstacle_map : ObstacleMap
+        The obstacles (the boundary is not one).
+    points : ndarray, shape (K, 2)
+        Points (m), each away from every side.
+    geometry : GridGeometry
+        A grid covering the obstacles (the side index's).
+
+    Returns
+    -------
+    ndarray of bool, shape (K,)
+        True where the point is inside an obstacle.
+    """
+    pts = np.ascontiguousarray(points, dtype=float).reshape(-1, 2)
+    segs = obstacle_map.segments()
+    owners = obstacle_map.side_owners()
+    n_obstacles = len(obstacle_map.rectangles) + len(obstacle_map.polygons)
+    if n_obstacles == 0 or len(pts) == 0:
+        return np.zeros(len(pts), dtype=bool)
+    ids = np.arange(n_obstacles)
+    first = np.searchsorted(owners, ids, side="left").astype(np.int64)  # sides come obstacle by obstacle
+    end = np.searchsorted(owners, ids, side="right").astype(np.int64)
+    own = segs[: end[-1]]
+    lo = np.minimum(own[:, :2], own[:, 2:])
+    hi = np.maximum(own[:, :2], own[:, 2:])
+    boxes = np.column_stack([np.minimum.reduceat(lo, first)[:, 0], np.minimum.reduceat(lo, first)[:, 1],
+                             np.maximum.reduceat(hi, first)[:, 0], np.maximum.reduceat(hi, first)[:, 1]])
+    index = CellIndex.of_boxes(geometry, boxes)
+    g = geometry
+    return _inside_kernel(pts, segs, first, end, boxes, g.x0, g.y0, g.cell, g.nx, g.ny, index.start, index.items)
