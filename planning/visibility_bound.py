@@ -25,9 +25,9 @@ so the edge fails eq. (9) without an exact test.
   farther than d (``_apply_corner``): tighter than a cone's ``max |U corner| + r`` next to a
   long side or a large obstacle.
 
-Each ring of cells is walked side by side in runs (``_sweep_run``); a run whose box lies wholly
-beyond the bounds of its directions is passed over without a look at its cells, and empty cells
-are skipped.
+Each ring of cells is walked side by side, a side by halves (``_sweep_run``): a part whose box
+lies wholly beyond the bounds of its directions is passed over without a look at its cells, and
+empty cells are skipped.
 
 Sound, not tight; r is set slightly below the clearance floor, so every bound is a certain
 block, never a guess. The planner study (docs/ARCHITECTURE.md, conventions) found this removes over 99 % of
@@ -47,8 +47,7 @@ N_BINS = 720  # half-degree bins
 BLOCK_SIDES = 8  # consecutive sides of a many-sided ring taken as one block (planning.graph.RingGroups)
 GROUP_CONE_MAX = 16  # a convex obstacle of more sides is bounded by its blocks, not one cone (its cost)
 NO_BOUND = -2  # the group of a side that bounds nothing (planning.graph.ConvexGroups: a convex boundary)
-RUN_CHUNK = 32  # cells of a ring's side tested as one box (_sweep_run), then RUN_SUB at a time, then one by one
-RUN_SUB = 8
+RUN_SUB = 4  # a ring's side is halved (_sweep_run) down to this many cells, then taken cell by cell
 FAR_BLOCK = 4.0  # a block of blocks counts as one cone from this many of its radii (plus r) away
 _ANGLE_MARGIN = 1e-9  # rad: a bin must be inside a cone by this much
 _GROW = 1e-9  # relative: a bound is pushed out (a capsule test widened) by this much against rounding
@@ -382,24 +381,30 @@ def _run_hidden(ux, uy, ax, ay, dx, dy, n, x0, y0, cell, bound):
 
 @njit(cache=True)
 def _sweep_run(ux, uy, ix, iy, dx, dy, count, ring_k, segs, x0, y0, cell, nx, start, items, v_start, group, g_start,
-               g_sides, b_sides, b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id, chain, visible, n_visible):
-    """Sweep ``count`` cells from (ix, iy) in steps (dx, dy), ``RUN_CHUNK`` at a time: a chunk
+               g_sides, b_sides, b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id, chain, stack, visible,
+               n_visible):
+    """Sweep ``count`` cells from (ix, iy) in steps (dx, dy) by halves: a part whose box is
     wholly hidden (``_box_hidden``; from ring 2 on, so it never holds U) is passed over without
-    a look at its cells, and so is a hidden part of ``RUN_SUB`` cells of a chunk that is not.
-    Returns the new number of cells in ``visible``."""
-    skip_to = 0
-    for c0 in range(0, count, RUN_CHUNK):
-        n = min(RUN_CHUNK, count - c0)
+    a look at its cells, a part that is not is halved, down to ``RUN_SUB`` cells taken one by
+    one. A ring's side far out costs a few box tests per open direction, not one per cell or
+    chunk (a vertex with one direction open to the grid's edge walks every ring to it).
+    ``stack`` is scratch for (first, count) pairs. Returns the new number of cells in
+    ``visible``."""
+    stack[0], stack[1] = 0, count
+    top = 1
+    while top > 0:
+        top -= 1
+        c0, n = stack[2 * top], stack[2 * top + 1]
         if ring_k >= 2 and n > 1 and _run_hidden(ux, uy, ix + dx * c0, iy + dy * c0, dx, dy, n, x0, y0, cell, bound):
             continue
-        for t in range(n):
-            if t % RUN_SUB == 0 and ring_k >= 2 and n > RUN_SUB:
-                m = min(RUN_SUB, n - t)
-                if _run_hidden(ux, uy, ix + dx * (c0 + t), iy + dy * (c0 + t), dx, dy, m, x0, y0, cell, bound):
-                    skip_to = t + m
-            if t < skip_to:
-                continue
-            cx, cy = ix + dx * (c0 + t), iy + dy * (c0 + t)
+        if n > RUN_SUB:  # the second half below the first on the stack: the first is swept first
+            half = n // 2
+            stack[2 * top], stack[2 * top + 1] = c0 + half, n - half
+            stack[2 * top + 2], stack[2 * top + 3] = c0, half
+            top += 2
+            continue
+        for t in range(c0, c0 + n):
+            cx, cy = ix + dx * t, iy + dy * t
             c = cy * nx + cx
             if start[c + 1] == start[c] and v_start[c + 1] == v_start[c]:
                 continue  # empty: nothing to bound with, nothing to see
@@ -468,6 +473,7 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start,
     n_bins = bound.shape[0]
     for b in range(n_bins):
         bound[b] = np.inf
+    stack = np.empty(256, np.int64)  # _sweep_run's halves: depth log2(cells of a side) + 1
     chain = np.empty(64, np.int64)  # a leaf's ancestors (a tree of BLOCK_SIDES ** 64 sides is deep enough)
     ci = min(max(int(math.floor((ux - x0) / cell)), 0), nx - 1)
     cj = min(max(int(math.floor((uy - y0) / cell)), 0), ny - 1)
@@ -478,7 +484,7 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start,
         if k == 0:
             n_visible = _sweep_run(ux, uy, ci, cj, 1, 0, 1, 0, segs, x0, y0, cell, nx, start, items, v_start, group,
                                    g_start, g_sides, b_sides, b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id,
-                                   chain, visible, n_visible)
+                                   chain, stack, visible, n_visible)
         else:  # the ring's four sides: bottom and top rows whole, left and right columns between
             ix0, ix1 = max(ci - k, 0), min(ci + k, nx - 1)
             iy0, iy1 = max(cj - k + 1, 0), min(cj + k - 1, ny - 1)
@@ -487,7 +493,7 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start,
                 if 0 <= iy < ny and 0 <= ix < nx and count > 0:
                     n_visible = _sweep_run(ux, uy, ix, iy, dx, dy, count, k, segs, x0, y0, cell, nx, start, items,
                                            v_start, group, g_start, g_sides, b_sides, b_disk, b_parent, r, bound,
-                                           seen, g_seen, b_seen, seen_id, chain, visible, n_visible)
+                                           seen, g_seen, b_seen, seen_id, chain, stack, visible, n_visible)
         # done when every bound is within (k - 1) cells: a point within it lies in ring k at most
         limit = (k - 1) * cell
         done = True
