@@ -19,6 +19,7 @@ import numpy as np
 from numba import njit
 
 from planning.segment_distance import point_segment_distance, segment_distance, segment_distances
+from planning.spatial_grid import cell_of_point
 from planning.tolerance import clearance_floor
 
 _CELL_EPS = 1e-9  # in cells: include the neighbour when the segment runs along a cell border
@@ -238,11 +239,9 @@ def points_clear(points, segs, x0, y0, cell, nx, ny, start, items, floor_d):
     out = np.ones(points.shape[0], np.bool_)
     for i in range(points.shape[0]):
         px, py = points[i, 0], points[i, 1]
-        ix = int(math.floor((px - x0) / cell))
-        iy = int(math.floor((py - y0) / cell))
-        if ix < 0 or iy < 0 or ix >= nx or iy >= ny:
+        k = cell_of_point(px, py, x0, y0, cell, nx, ny)
+        if k < 0:
             continue  # outside the grid: farther than rho from every side by construction
-        k = iy * nx + ix
         for j in range(start[k], start[k + 1]):
             s = items[j]
             if point_segment_distance(px, py, segs[s, 0], segs[s, 1], segs[s, 2], segs[s, 3]) < floor_d:

@@ -11,13 +11,11 @@ courtyard's hole counts as outside).
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from numba import njit
 
 from mapping.obstacle_map import ObstacleMap
-from planning.spatial_grid import CellIndex, GridGeometry
+from planning.spatial_grid import CellIndex, GridGeometry, cell_of_point
 
 
 @njit(cache=True)
@@ -36,11 +34,9 @@ def _inside_kernel(points, segs, first, end, boxes, x0, y0, cell, nx, ny, start,
     out = np.zeros(points.shape[0], np.bool_)
     for i in range(points.shape[0]):
         px, py = points[i, 0], points[i, 1]
-        ix = int(math.floor((px - x0) / cell))
-        iy = int(math.floor((py - y0) / cell))
-        if ix < 0 or iy < 0 or ix >= nx or iy >= ny:
+        k = cell_of_point(px, py, x0, y0, cell, nx, ny)
+        if k < 0:
             continue  # outside the grid, which covers every obstacle
-        k = iy * nx + ix
         for j in range(start[k], start[k + 1]):
             o = items[j]
             if boxes[o, 0] <= px <= boxes[o, 2] and boxes[o, 1] <= py <= boxes[o, 3]:

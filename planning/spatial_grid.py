@@ -55,6 +55,33 @@ class GridGeometry:
 
 
 @njit(cache=True)
+def cell_of_point(px, py, x0, y0, cell, nx, ny):
+    """The flat index of the cell holding (px, py), or -1 when the point is outside the grid.
+
+    Parameters
+    ----------
+    px, py : float
+        The point (m).
+    x0, y0 : float
+        The grid's lower-left corner (m).
+    cell : float
+        The grid's cell size (m).
+    nx, ny : int
+        The grid's columns and rows.
+
+    Returns
+    -------
+    int
+        ``iy * nx + ix``, or -1.
+    """
+    ix = int(math.floor((px - x0) / cell))
+    iy = int(math.floor((py - y0) / cell))
+    if ix < 0 or iy < 0 or ix >= nx or iy >= ny:
+        return -1
+    return iy * nx + ix
+
+
+@njit(cache=True)
 def build_cells(boxes, x0, y0, cell, nx, ny):
     """CSR lists of the items whose box ``(xmin, ymin, xmax, ymax)`` overlaps each cell.
 
