@@ -16,8 +16,10 @@ from mapping.world_file import PlanningProblem
 from planning.errors import GoalTooCloseError, NoPathError, OutsideBoundaryError, StartTooCloseError
 from planning.graph import build_interest_graph
 from planning.admissible_edges import polyline_clearance
+from planning.containment import buried
 from planning.lazy_search import lazy_search, path_indices
 from planning.result import PlanResult, PlanStats
+from planning.spatial_grid import GridGeometry
 from planning.segment_distance import min_distance_to_segments, point_segment_distances, polyline_segments
 from planning.tolerance import bound_radius, cell_reach, clearance_floor
 from planning.visibility_bound import N_BINS
@@ -42,17 +44,25 @@ def check_endpoints(problem: PlanningProblem) -> None:
     m = problem.obstacle_map
     segs = m.segments()
     names, owners = m.obstacle_names(), m.side_owners()
-    for which, point, error in (("start", problem.start, StartTooCloseError), ("goal", problem.goal, GoalTooCloseError)):
+    ends = np.array([problem.start, problem.goal], dtype=float)
+    deep = np.zeros(2, dtype=bool)
+    if len(segs):  # buried far from every side: the compiled test, no shapely polygon per obstacle
+        corners = np.concatenate([segs[:, :2], segs[:, 2:], ends])
+        lo, hi = corners.min(axis=0), corners.max(axis=0)
+        deep = buried(m, ends, GridGeometry.covering(lo[0], lo[1], hi[0], hi[1], len(segs)))
+    for k, (which, point, error) in enumerate((("start", problem.start, StartTooCloseError),
+                                               ("goal", problem.goal, GoalTooCloseError))):
         if not m.inside_boundary(np.array([point]))[0]:
             raise OutsideBoundaryError(f"{which} ({point[0]:.3f}, {point[1]:.3f}) lies outside the map's boundary")
-        inside = m.containing_obstacle(point)
-        if inside is not None:
-            raise error(which, point, names[inside], 0.0, problem.rho, inside=True)
-        if len(segs):
-            d = point_segment_distances(np.array([point]), segs)[0]
+        d = point_segment_distances(np.array([point]), segs)[0] if len(segs) else np.zeros(0)
+        near = len(d) > 0 and d.min() < clearance_floor(problem.rho)
+        if near or deep[k]:  # on or near a side, or inside: shapely names the obstacle that holds it
+            inside = m.containing_obstacle(point)
+            if inside is not None:
+                raise error(which, point, names[inside], 0.0, problem.rho, inside=True)
+        if near:
             i = int(np.argmin(d))
-            if d[i] < clearance_floor(problem.rho):
-                raise error(which, point, names[owners[i]], float(d[i]), problem.rho)
+            raise error(which, point, names[owners[i]], float(d[i]), problem.rho)
 
 
 def _search(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool):

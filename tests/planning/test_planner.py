@@ -153,6 +153,24 @@ def test_goal_inside_obstacle_is_named():
         plan(PlanningProblem(m, (-50.0, -50.0), (50.0, 30.0), 5.0))
 
 
+@pytest.mark.parametrize("start, where", [((30.0, 40.0), "deep inside"), ((0.0, 40.0), "on a side"),
+                                          ((2.0, 40.0), "just inside, nearer than rho"),
+                                          ((50.0, 40.0), "in the courtyard, far from its sides")])
+def test_endpoint_inside_is_named_wherever_it_lies(start, where):
+    """Inside is said before "too close" whether the point is deep inside (the compiled test),
+    on a side or near one (GEOS); a courtyard is not inside."""
+    outer = ((0.0, 0.0), (100.0, 0.0), (100.0, 80.0), (0.0, 80.0))
+    hole = ((40.0, 30.0), (40.0, 50.0), (60.0, 50.0), (60.0, 30.0))
+    m = ObstacleMap((), (PolygonObstacle(outer, (hole,)),))
+    problem = PlanningProblem(m, start, (300.0, 40.0), 5.0)
+    if where.startswith("in the courtyard"):
+        with pytest.raises(StartTooCloseError, match=r"m from polygons\[0\]"):  # 10 m from the hole's sides
+            plan(PlanningProblem(m, start, (300.0, 40.0), 12.0))
+        return
+    with pytest.raises(StartTooCloseError, match=r"start .* inside polygons\[0\]"):
+        plan(problem)
+
+
 def test_endpoint_outside_boundary():
     m = ObstacleMap((), (), box_ring(0.0, 0.0, 100.0, 100.0))
     with pytest.raises(OutsideBoundaryError, match="goal"):
