@@ -15,7 +15,7 @@ import numpy as np
 from numba import njit
 
 from mapping.obstacle_map import ObstacleMap
-from planning.spatial_grid import CellIndex, GridGeometry, cell_of_point
+from planning.spatial_grid import CellIndex, GridGeometry, cell_of_point, range_boxes
 
 
 @njit(cache=True)
@@ -46,7 +46,7 @@ def _inside_kernel(points, segs, first, end, boxes, x0, y0, cell, nx, ny, start,
     return out
 
 
-def buried(obstacle_map: ObstacleMap, points: np.ndarray, geometry: GridGeometry) -> np.ndarray:
+def buried(obstacle_map: ObstacleMap, points: np.ndarray, geometry: GridGeometry | None = None) -> np.ndarray:
     """Mask of the points (K, 2) that lie inside some obstacle; meant for points at >= rho from
     every side (on a side the crossing number may go either way).
 
@@ -56,8 +56,9 @@ def buried(obstacle_map: ObstacleMap, points: np.ndarray, geometry: GridGeometry
         The obstacles (the boundary is not one).
     points : ndarray, shape (K, 2)
         Points (m), each away from every side.
-    geometry : GridGeometry
-        A grid covering the obstacles (the side index's).
+    geometry : GridGeometry, optional
+        A grid covering the obstacles (the side index's); None: one cell over them all (for a
+        few points, where an index would cost more than it saves).
 
     Returns
     -------
@@ -73,11 +74,10 @@ def buried(obstacle_map: ObstacleMap, points: np.ndarray, geometry: GridGeometry
     ids = np.arange(n_obstacles)
     first = np.searchsorted(owners, ids, side="left").astype(np.int64)  # sides come obstacle by obstacle
     end = np.searchsorted(owners, ids, side="right").astype(np.int64)
-    own = segs[: end[-1]]
-    lo = np.minimum(own[:, :2], own[:, 2:])
-    hi = np.maximum(own[:, :2], own[:, 2:])
-    boxes = np.column_stack([np.minimum.reduceat(lo, first)[:, 0], np.minimum.reduceat(lo, first)[:, 1],
-                             np.maximum.reduceat(hi, first)[:, 0], np.maximum.reduceat(hi, first)[:, 1]])
+    boxes = range_boxes(segs, first, end)
+    if geometry is None:
+        lo, hi = boxes[:, :2].min(axis=0), boxes[:, 2:].max(axis=0)
+        geometry = GridGeometry(float(lo[0]), float(lo[1]), max(float((hi - lo).max()), 1.0) * 2.0, 1, 1)
     index = CellIndex.of_boxes(geometry, boxes)
     g = geometry
     return _inside_kernel(pts, segs, first, end, boxes, g.x0, g.y0, g.cell, g.nx, g.ny, index.start, index.items)

@@ -17,7 +17,7 @@ from mapping.obstacle_map import ObstacleMap, ring_sides
 from planning.admissible_edges import points_clear
 from planning.containment import buried
 from planning.interest_points import interest_points
-from planning.spatial_grid import CellIndex, GridGeometry
+from planning.spatial_grid import CellIndex, GridGeometry, range_boxes, segment_boxes
 from planning.tolerance import CONVEX_AREA_RTOL, cell_reach, clearance_floor
 from planning.visibility_bound import BLOCK_SIDES, NO_BOUND
 
@@ -193,15 +193,8 @@ def _block_disks(segs: np.ndarray, sides: np.ndarray) -> np.ndarray:
     if len(sides) == 0:
         return np.zeros((0, 3))
     a, b = sides[:, 0], sides[:, 1]
-    lo_x, hi_x = np.minimum(segs[:, 0], segs[:, 2]), np.maximum(segs[:, 0], segs[:, 2])
-    lo_y, hi_y = np.minimum(segs[:, 1], segs[:, 3]), np.maximum(segs[:, 1], segs[:, 3])
-    pairs = np.column_stack([a, b]).ravel()  # reduceat over [a, b) at the even places
-    pad = np.zeros(1)  # b may be the last side's end: one element past it
-    box = [np.minimum.reduceat(np.concatenate([lo_x, pad]), pairs)[::2],
-           np.minimum.reduceat(np.concatenate([lo_y, pad]), pairs)[::2],
-           np.maximum.reduceat(np.concatenate([hi_x, pad]), pairs)[::2],
-           np.maximum.reduceat(np.concatenate([hi_y, pad]), pairs)[::2]]
-    cx, cy = 0.5 * (box[0] + box[2]), 0.5 * (box[1] + box[3])
+    box = range_boxes(segs, a, b)
+    cx, cy = 0.5 * (box[:, 0] + box[:, 2]), 0.5 * (box[:, 1] + box[:, 3])
     counts = b - a
     owner = np.repeat(np.arange(len(sides)), counts)  # each block's sides, block by block
     side = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts) + np.repeat(a, counts)
@@ -324,11 +317,8 @@ def bound_sources(geometry: GridGeometry, segs: np.ndarray, convex: ConvexGroups
     """
     plain = np.flatnonzero((rings.block < 0) & (convex.group != NO_BOUND))
     leaves = np.arange(rings.block.max() + 1 if len(rings.block) else 0)  # leaves come first
-    s = segs[plain]
-    side_boxes = np.column_stack([np.minimum(s[:, 0], s[:, 2]), np.minimum(s[:, 1], s[:, 3]),
-                                  np.maximum(s[:, 0], s[:, 2]), np.maximum(s[:, 1], s[:, 3])])
     d = rings.disk[leaves]
     leaf_boxes = np.column_stack([d[:, 0] - d[:, 2], d[:, 1] - d[:, 2], d[:, 0] + d[:, 2], d[:, 1] + d[:, 2]])
-    index = CellIndex.of_boxes(geometry, np.vstack([side_boxes, leaf_boxes]).reshape(-1, 4))
+    index = CellIndex.of_boxes(geometry, np.vstack([segment_boxes(segs[plain]), leaf_boxes]).reshape(-1, 4))
     ids = np.concatenate([plain, len(segs) + leaves]).astype(np.int64)
     return CellIndex(geometry, index.start, ids[index.items] if len(ids) else index.items)

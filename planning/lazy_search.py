@@ -12,10 +12,9 @@ distance test per edge and side. Here no edge is tested before it could be the b
 
 Entries come out in order of cost, so the first clear entry for P is P's shortest path, as in
 Dijkstra on the full graph; the tests check the length against a brute-force graph on
-hypothesis-generated worlds. Measured (``uavplan bench plan``, same session): 2759 exact tests
-instead of 47048 on 1000 random rectangles (264 -> 178 ms), the paper world 6.0 -> 5.1 ms;
-around one many-sided polygon, where the sweep and not the tests costs, 5-10 % slower (every
-candidate is queued). Weights are travel times ``d / v`` (eq. 10).
+hypothesis-generated worlds. On 1000 random rectangles this tests 2759 edges where testing
+every improving edge at expansion tested 47048 (``uavplan bench plan --json`` records the counts).
+Weights are travel times ``d / v`` (eq. 10).
 """
 
 from __future__ import annotations

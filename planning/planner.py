@@ -19,7 +19,6 @@ from planning.admissible_edges import polyline_clearance
 from planning.containment import buried
 from planning.lazy_search import lazy_search, path_indices
 from planning.result import PlanResult, PlanStats
-from planning.spatial_grid import GridGeometry
 from planning.segment_distance import min_distance_to_segments, point_segment_distances, polyline_segments
 from planning.tolerance import bound_radius, cell_reach, clearance_floor
 from planning.visibility_bound import N_BINS
@@ -44,12 +43,8 @@ def check_endpoints(problem: PlanningProblem) -> None:
     m = problem.obstacle_map
     segs = m.segments()
     names, owners = m.obstacle_names(), m.side_owners()
-    ends = np.array([problem.start, problem.goal], dtype=float)
-    deep = np.zeros(2, dtype=bool)
-    if len(segs):  # buried far from every side: the compiled test, no shapely polygon per obstacle
-        corners = np.concatenate([segs[:, :2], segs[:, 2:], ends])
-        lo, hi = corners.min(axis=0), corners.max(axis=0)
-        deep = buried(m, ends, GridGeometry.covering(lo[0], lo[1], hi[0], hi[1], len(segs)))
+    # buried far from every side: the compiled test, no shapely polygon per obstacle
+    deep = buried(m, np.array([problem.start, problem.goal], dtype=float))
     for k, (which, point, error) in enumerate((("start", problem.start, StartTooCloseError),
                                                ("goal", problem.goal, GoalTooCloseError))):
         if not m.inside_boundary(np.array([point]))[0]:

@@ -54,6 +54,49 @@ class GridGeometry:
         return cls(xmin, ymin, cell, nx, ny)
 
 
+def segment_boxes(segments: np.ndarray, grow: float = 0.0) -> np.ndarray:
+    """Each side's bounding box grown by ``grow`` (m), rows ``xmin, ymin, xmax, ymax``.
+
+    Parameters
+    ----------
+    segments : ndarray, shape (S, 4)
+        Sides, rows ``x1, y1, x2, y2`` (m).
+    grow : float
+        How far past each side its box reaches (m).
+
+    Returns
+    -------
+    ndarray, shape (S, 4)
+        The boxes (m).
+    """
+    s = np.asarray(segments, dtype=float).reshape(-1, 4)
+    return np.column_stack([np.minimum(s[:, 0], s[:, 2]) - grow, np.minimum(s[:, 1], s[:, 3]) - grow,
+                            np.maximum(s[:, 0], s[:, 2]) + grow, np.maximum(s[:, 1], s[:, 3]) + grow])
+
+
+def range_boxes(segments: np.ndarray, first: np.ndarray, end: np.ndarray) -> np.ndarray:
+    """The bounding box of each run of sides ``first[k] .. end[k] - 1`` (every run non-empty;
+    runs may overlap or leave gaps), rows ``xmin, ymin, xmax, ymax``, in one numpy pass.
+
+    Parameters
+    ----------
+    segments : ndarray, shape (S, 4)
+        Sides, rows ``x1, y1, x2, y2`` (m).
+    first, end : ndarray of int, shape (K,)
+        Each run's first side and one past its last.
+
+    Returns
+    -------
+    ndarray, shape (K, 4)
+        The boxes (m).
+    """
+    boxes = np.vstack([segment_boxes(segments), np.zeros((1, 4))])  # a row past the last: end may be S
+    pairs = np.column_stack([first, end]).ravel()  # reduceat reduces [first, end) at the even places
+    lo = np.minimum.reduceat(boxes[:, :2], pairs)[::2]
+    hi = np.maximum.reduceat(boxes[:, 2:], pairs)[::2]
+    return np.hstack([lo, hi])
+
+
 @njit(cache=True)
 def cell_of_point(px, py, x0, y0, cell, nx, ny):
     """The flat index of the cell holding (px, py), or -1 when the point is outside the grid.
@@ -172,16 +215,7 @@ class CellIndex:
         CellIndex
             The grid and its lists.
         """
-        s = np.asarray(segments, dtype=float).reshape(-1, 4)
-        boxes = np.column_stack(
-            [
-                np.minimum(s[:, 0], s[:, 2]) - grow,
-                np.minimum(s[:, 1], s[:, 3]) - grow,
-                np.maximum(s[:, 0], s[:, 2]) + grow,
-                np.maximum(s[:, 1], s[:, 3]) + grow,
-            ]
-        )
-        return cls.of_boxes(geometry, boxes)
+        return cls.of_boxes(geometry, segment_boxes(segments, grow))
 
     @classmethod
     def of_points(cls, geometry: GridGeometry, points: np.ndarray) -> "CellIndex":

@@ -170,7 +170,7 @@ def _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound):
         c_lo, s_lo = c_hi, s_hi
         if c <= 1e-12:
             continue
-        k = b - n_bins * (b // n_bins)
+        k = bin_of(b, n_bins)
         hit = p / c * (1.0 + _GROW) + _GROW
         if hit < bound[k]:
             bound[k] = hit
