@@ -70,8 +70,7 @@ class Rectangle(Codec):
         ndarray, shape (4, 4)
             The sides (m).
         """
-        p = self.corners()
-        return np.hstack([p, np.roll(p, -1, axis=0)])
+        return sides_of((self,))
 
 
 _SIGN_X = np.array([-1.0, 1.0, 1.0, -1.0])  # the corners' own x and y, in halves, counter-clockwise

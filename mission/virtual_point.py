@@ -196,9 +196,15 @@ def sample_pieces(pieces, profile: SpeedProfile, dt: float) -> tuple[np.ndarray,
             pos[k] = (a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1]))
         else:
             pos[k] = piece[1].point_at(into / piece[1].radius)
+    return _timed(pos, dt)
+
+
+def _timed(pos: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(t, position, velocity) of V's samples ``pos`` taken every ``dt`` s: the velocity by
+    central differences, zero where V starts and stops."""
     vel = np.gradient(pos, dt, axis=0) if len(pos) > 1 else np.zeros_like(pos)
     vel[0], vel[-1] = 0.0, 0.0
-    return np.arange(len(s_arr)) * dt, pos, vel
+    return np.arange(len(pos)) * dt, pos, vel
 
 
 def sample(path, profile: SpeedProfile, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -229,7 +235,4 @@ def sample(path, profile: SpeedProfile, dt: float) -> tuple[np.ndarray, np.ndarr
     if vertex_s[-1] == 0.0:
         return np.zeros(1), p[:1].copy(), np.zeros((1, 2))
     s_arr = _arc_samples(vertex_s, np.asarray(profile.vertex_speeds, dtype=float), profile.speed, profile.accel, dt)
-    pos = np.column_stack([np.interp(s_arr, vertex_s, p[:, 0]), np.interp(s_arr, vertex_s, p[:, 1])])
-    vel = np.gradient(pos, dt, axis=0) if len(pos) > 1 else np.zeros_like(pos)
-    vel[0], vel[-1] = 0.0, 0.0
-    return np.arange(len(s_arr)) * dt, pos, vel
+    return _timed(np.column_stack([np.interp(s_arr, vertex_s, p[:, 0]), np.interp(s_arr, vertex_s, p[:, 1])]), dt)
