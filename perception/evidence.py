@@ -49,7 +49,8 @@ from perception.segment import facade_mask, ground_mask, roof_or_sky_mask
 
 
 
-def column_evidence(rgb: np.ndarray, position, yaw: float, camera: Camera, settings) -> np.ndarray:
+def column_evidence(rgb: np.ndarray, position, yaw: float, camera: Camera, settings,
+                    ground: np.ndarray | None = None) -> np.ndarray:
     """Evidence points (K, 3) of one photo: x, y (m, world) and uncertainty radius u (m).
 
     Parameters
@@ -64,6 +65,8 @@ def column_evidence(rgb: np.ndarray, position, yaw: float, camera: Camera, setti
         The camera's intrinsics and mounting.
     settings : ExtractionSettings
         The extractor's margins and limits.
+    ground : ndarray of bool, shape (H, W), optional
+        The photo's certain ground (``perception.extract.certain_ground``), when made already.
 
     Returns
     -------
@@ -71,7 +74,10 @@ def column_evidence(rgb: np.ndarray, position, yaw: float, camera: Camera, setti
         The evidence rows.
     """
     h, w = rgb.shape[:2]
-    ground = ground_mask(rgb, blur_px=settings.blur_px, erode_px=settings.erode_px)
+    if ground is None:
+        ground = ground_mask(rgb, blur_px=settings.blur_px, erode_px=settings.erode_px)
+    else:
+        ground = ground.copy()
     horizon = camera.horizon_row()
     top = int(math.floor(horizon)) - 1  # the last row strictly above the horizon line
     if top < 0:
@@ -229,7 +235,7 @@ def continuous(cols: np.ndarray, v_g: np.ndarray, v_f: np.ndarray, ok: np.ndarra
     return out
 
 
-def capture_evidence(photos, camera: Camera, settings, horizon: float) -> np.ndarray:
+def capture_evidence(photos, camera: Camera, settings, horizon: float, grounds=None) -> np.ndarray:
     """Evidence (K, 3) of a whole capture within the horizon, thinned to one point per 0.5 m
     square (the least uncertain). Points of any uncertainty are kept: the proof uses those
     with u < rho (``mission.no_path``).
@@ -244,13 +250,16 @@ def capture_evidence(photos, camera: Camera, settings, horizon: float) -> np.nda
         The extractor's margins and limits.
     horizon : float
         The distance (m) within which perception certifies anything.
+    grounds : list of ndarray, optional
+        Each photo's certain ground, when made already.
 
     Returns
     -------
     ndarray, shape (K, 3)
         The evidence rows, thinned.
     """
-    parts = [column_evidence(p.rgb, p.position, p.yaw, camera, settings) for p in photos]
+    grounds = [None] * len(photos) if grounds is None else grounds
+    parts = [column_evidence(p.rgb, p.position, p.yaw, camera, settings, g) for p, g in zip(photos, grounds)]
     ev = np.vstack(parts) if parts else np.zeros((0, 3))
     if len(ev) == 0:
         return ev

@@ -8,24 +8,28 @@ all the way, so no obstacle taller than the UAV's altitude can stand on its grou
 rays pass over them. The extraction is the union of the spokes, made a region in four steps,
 each only ever shrinking it:
 
-1. *Between rays.* Directions are binned finely (``fine_deg``, 1.5 pixels of azimuth); a bin's
-   range is its longest spoke. Between two neighbouring spokes a building corner can poke in
-   without touching either: by at most the gap between them over 2 tan(theta / 2) for a corner
-   of interior angle theta. The bin keeps the shortest of its and its two neighbours' ranges,
-   less that depth for corners of ``MIN_CORNER_DEG`` (60 degrees) or wider at a two-bin gap.
+1. *Between rays.* Every ground pixel gives a spoke; two neighbouring ground pixels of a row
+   are one pixel's azimuth apart, and between their spokes an obstacle (assumed to subtend
+   more than any such step) can only poke a corner, from beyond the shorter spoke: for a corner of
+   interior angle theta no deeper than m tan(alpha / 2) / tan(theta / 2) below the shorter
+   length m (``MIN_CORNER_DEG``, 60 degrees). Each row's runs of ground pixels so certify a
+   chain of wedges; directions are binned finely (``fine_deg``, half a pixel of azimuth, not
+   tied to columns) and a bin takes the least of one run's wedges it overlaps, the most over
+   runs and photos. The horizon cuts the result, not the spokes.
 2. *Heading.* The whole view may be turned by up to 3 sigma of the heading error: a direction
    keeps the shortest range within that angle of it (a circular sliding minimum).
-3. *Bounded size.* Neighbouring bins are merged, each merge the one losing least area, until
-   at most ``max_sectors`` sectors remain, each free out to its bins' shortest range (the
-   chord under its arc): the region the planner sees stays a polygon of bounded size.
-4. *Position.* The view may be shifted by up to 3 sigma of GNSS error: the star polygon is
-   eroded by that radius (shapely's inward buffer with mitred joins: the offset edges of a
-   notch meet beyond the round arc an exact erosion would draw, so it errs inwards, and it
-   adds no arc vertices).
+3. *Bounded size.* A star polygon through every bin edge at the lesser of its two bins'
+   ranges loses vertices, the one losing least area first, while the edge replacing it stays
+   under every bin it spans, down to ``max_vertices``: the region the planner sees stays a
+   polygon of bounded size, and a wall seen at a grazing angle stays a slope, not a staircase.
+4. *Position.* The view may be shifted by up to 3 sigma of GNSS error: the polygon is eroded
+   by that radius (shapely's inward buffer with mitred joins: the offset edges of a notch
+   meet beyond the round arc an exact erosion would draw, so it errs inwards, and it adds no
+   arc vertices).
 
 Everything else inside the horizon is blocked. For the paper's rectangle map, each fixed sector
 of ``sector_deg`` is covered by OpenCV's minimum-area rectangle of the annular sector beyond
-its certified range, grown by the GNSS radius: so the rectangles cover everything the region
+the polygon's nearest approach in it (before step 4), grown by the GNSS radius: so the rectangles cover everything the region
 does not certify, the shadows behind what is seen included. Nothing beyond the horizon is
 reported. Beside the free space, the extraction carries the evidence of walls seen
 (``perception.evidence``), the only proof that a way is closed.
@@ -33,6 +37,7 @@ reported. Beside the free space, the extraction carries the evidence of walls se
 
 from __future__ import annotations
 
+import functools
 import heapq
 import math
 from dataclasses import dataclass
@@ -58,7 +63,7 @@ MIN_CORNER_DEG = 60.0  # the sharpest obstacle corner assumed (rectangles have 9
 class ExtractionSettings:
     """How the extractor bins directions and how uncertain the pose is (degrees, metres)."""
 
-    fine_deg: float | None = None  # None: 1.5 pixels of azimuth at the image centre
+    fine_deg: float | None = None  # None: half a pixel of azimuth at the image centre
     sector_deg: float = 6.0  # the rectangles' sectors
     gnss_sigma_m: float = 0.5
     heading_sigma_deg: float = 1.0
@@ -66,7 +71,7 @@ class ExtractionSettings:
     blur_px: int = 0
     corner_margin_m: float = 1.0  # perception.evidence: a corner poking between its two rays
     pixel_sigma: float = 4.0  # grey levels of sensor noise (perception.evidence: one surface per run)
-    max_sectors: int = 160  # the free region's sectors at most (step 3)
+    max_vertices: int = 320  # the free region's vertices at most (step 3)
 
     @classmethod
     def for_noise(cls, noise) -> "ExtractionSettings":
@@ -142,8 +147,10 @@ class Extraction(Codec):
 
 
 def fine_bin_deg(camera: Camera, settings: ExtractionSettings) -> float:
-    """The fine direction bin (deg): as set, or 1.5 pixels of azimuth at the image centre (the
-    widest pixel: every bin holds a column), rounded to a whole number of bins in 360 degrees.
+    """The fine direction bin (deg): as set, or half a pixel of azimuth at the image centre,
+    rounded to a whole number of bins in 360 degrees. Bins are not tied to columns (step 1
+    fills each bin from the gaps between columns it overlaps): finer bins only lose less at
+    the edge of a view's occlusion.
 
     Parameters
     ----------
@@ -157,20 +164,164 @@ def fine_bin_deg(camera: Camera, settings: ExtractionSettings) -> float:
     float
         The bin's width (deg).
     """
-    fine = settings.fine_deg or 1.5 * math.degrees(math.atan(1.0 / camera.focal))
+    fine = settings.fine_deg or 0.5 * math.degrees(math.atan(1.0 / camera.focal))
     return 360.0 / math.ceil(360.0 / fine)
 
 
-def certified_ranges(photos: list[Photo], camera: Camera, horizon: float, settings: ExtractionSettings) -> np.ndarray:
-    """Per fine direction bin (from east, CCW), the longest certified spoke (m, at most the horizon).
+@functools.lru_cache(maxsize=8)
+def pixel_geometry(camera: Camera) -> tuple[np.ndarray, np.ndarray]:
+    """Per pixel of an image taken at yaw 0, its centre ray's direction over the ground (rad,
+    CCW from the view's axis, falling along a row); per pair of neighbours in a row, how far
+    per metre of altitude the wedge between their spokes is certified (``certified_ranges``:
+    the shorter lower-edge range less the corner's depth; 0 at or above the horizon). Both are
+    the same for every photo of a camera.
 
-    A spoke follows its pixel's centre ray (the one the pixel's colour certifies) and ends
-    where the pixel's near (lower) edge meets the ground: quantisation only shortens it.
+    Parameters
+    ----------
+    camera : Camera
+        The camera's intrinsics and mounting.
+
+    Returns
+    -------
+    azimuth : ndarray, shape (H, W)
+        The centre ray's direction (rad).
+    wedge_per_m : ndarray, shape (H, W - 1)
+        The wedge's certified range per metre of altitude.
+    """
+    v, u = np.mgrid[0 : camera.height, 0 : camera.width] + 0.5
+    centre = camera.rays(0.0, u.ravel(), v.ravel())
+    edge = camera.rays(0.0, u.ravel(), (v + 0.5).ravel())
+    down = -edge[:, 2]
+    shape = (camera.height, camera.width)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        reach = np.where(down > 0, np.hypot(edge[:, 0], edge[:, 1]) / down, 0.0).reshape(shape)
+    azimuth = np.arctan2(centre[:, 1], centre[:, 0]).reshape(shape)
+    alpha = np.abs(np.diff(azimuth, axis=1))
+    depth = np.tan(alpha / 2) / math.tan(math.radians(MIN_CORNER_DEG) / 2)
+    wedge = np.minimum(reach[:, :-1], reach[:, 1:]) * np.maximum(0.0, 1.0 - depth)
+    return azimuth, wedge
+
+
+@njit(cache=True)
+def _first_wedge_below(azimuth, v, lo, hi, bound):
+    """The first column k in [lo, hi] whose right neighbour's direction is below ``bound``
+    (directions fall along a row); hi + 1 if none."""
+    while lo <= hi:
+        mid = (lo + hi) // 2
+        if azimuth[v, mid + 1] < bound:
+            hi = mid - 1
+        else:
+            lo = mid + 1
+    return lo
+
+
+@njit(cache=True)
+def _fill_wedges(out, mask, azimuth, wedge_per_m, altitude, turn, width):
+    """Step 1 for one photo (see ``certified_ranges``): rows top down, each row's runs of
+    ground pixels; a bin a run covers wholly, and no run of a higher row did, takes the least
+    reach of the run's wedges overlapping it (a higher row sees farther in the same
+    direction); ``out`` keeps per bin the most over photos."""
+    n = len(out)
+    rows, cols = mask.shape
+    got = np.full(n, -1.0)
+    for v in range(rows):
+        u = 0
+        while u < cols:
+            if not mask[v, u]:
+                u += 1
+                continue
+            end = u
+            while end + 1 < cols and mask[v, end + 1]:
+                end += 1
+            # directions fall along a row (u grows to the right): the run spans [a(end), a(u)]
+            first = int(math.ceil((azimuth[v, end] + turn) / width))
+            last = int(math.floor((azimuth[v, u] + turn) / width)) - 1
+            q = first
+            while q <= last:  # each stretch of bins no higher row covered
+                if got[q % n] >= 0:
+                    q += 1
+                    continue
+                qa = q
+                while q < last and got[(q + 1) % n] < 0:
+                    q += 1
+                # the wedges overlapping bins qa..q: from the first whose far side is below q + 1
+                k = _first_wedge_below(azimuth, v, u, end - 1, (q + 1) * width - turn)
+                for b in range(qa, q + 1):
+                    got[b % n] = np.inf
+                while k < end and azimuth[v, k] + turn >= qa * width:
+                    lo = max(qa, int(math.floor((azimuth[v, k + 1] + turn) / width)))
+                    hi = min(q, int(math.floor((azimuth[v, k] + turn) / width)))
+                    r = altitude * wedge_per_m[v, k]
+                    for b in range(lo, hi + 1):
+                        got[b % n] = min(got[b % n], r)
+                    k += 1
+                q += 1
+            u = end + 1
+    for q in range(n):
+        if got[q] > out[q]:
+            out[q] = got[q]
+
+
+def certain_ground(photos: list[Photo], camera: Camera, settings: ExtractionSettings) -> list[np.ndarray]:
+    """Each photo's pixels certainly showing the ground (``perception.segment.ground_mask``),
+    nothing at or above the horizon; the photos checked.
 
     Parameters
     ----------
     photos : list of Photo
         The photos of one capture (pixels, position and yaw each).
+    camera : Camera
+        The camera's intrinsics and mounting.
+    settings : ExtractionSettings
+        The extractor's margins and limits.
+
+    Returns
+    -------
+    list of ndarray of bool, shape (H, W)
+        One mask per photo.
+
+    Raises
+    ------
+    InputError
+        A photo that is not a camera image, or a pose not finite or not above the ground (named).
+    """
+    masks = []
+    horizon_row = camera.horizon_row()
+    for k, photo in enumerate(photos):
+        rgb = check_image(photo.rgb, f"photos[{k}]", (camera.height, camera.width))
+        if not all(math.isfinite(x) for x in (*photo.position, photo.yaw)) or photo.position[2] <= 0:
+            raise InputError(f"pose must be finite and above the ground, got {photo.position}, yaw {photo.yaw}",
+                             None, f"photos[{k}]")
+        mask = ground_mask(rgb, blur_px=settings.blur_px, erode_px=settings.erode_px)
+        mask[np.arange(camera.height) <= horizon_row + 1] = False  # above (and at) the horizon nothing is ground
+        masks.append(mask)
+    return masks
+
+
+def certified_ranges(photos: list[Photo], grounds: list[np.ndarray], camera: Camera, horizon: float,
+                     settings: ExtractionSettings) -> np.ndarray:
+    """Steps 0 and 1: per fine direction bin (from east, CCW), how far the photos certify it
+    (m, at most the horizon; 0 where no photo certifies the whole bin).
+
+    Every ground pixel gives a spoke: its centre ray (the one its colour certifies) to where
+    its near (lower) edge meets the ground, so quantisation only shortens it. Two neighbouring
+    ground pixels of a row are one pixel's azimuth apart: their spokes leave room for an
+    obstacle only as a corner poking in from beyond the shorter one (obstacles are assumed to
+    subtend more than the widest such step, 0.36 degrees for the default camera, at the
+    bottom centre: 0.95 m at 150 m), and a corner of interior angle >= ``MIN_CORNER_DEG``
+    reaches no deeper than ``m tan(alpha / 2) / tan(theta / 2)`` below the shorter length m
+    (the symmetric corner whose sides pass the spokes' ends; a tilted one reaches less). A
+    row's run of ground pixels so certifies its wedges; a bin takes the least of the wedges of
+    one run that it overlaps, and the most over runs and photos (a union of certified regions
+    is certified). The horizon cuts the result, not the spokes: spokes reaching far beyond it
+    leave no room for a corner inside it.
+
+    Parameters
+    ----------
+    photos : list of Photo
+        The photos of one capture (pixels, position and yaw each).
+    grounds : list of ndarray of bool
+        Their certain ground (``certain_ground``).
     camera : Camera
         The camera's intrinsics and mounting.
     horizon : float
@@ -181,54 +332,15 @@ def certified_ranges(photos: list[Photo], camera: Camera, horizon: float, settin
     Returns
     -------
     ndarray, shape (N,)
-        The range per bin (m; 0 where no photo certifies anything).
+        The range per bin (m).
     """
-    fine_deg = fine_bin_deg(camera, settings)
-    n_fine = int(round(360.0 / fine_deg))
-    best = np.zeros(n_fine)
-    horizon_row = camera.horizon_row()
-    for k, photo in enumerate(photos):
-        rgb = check_image(photo.rgb, f"photos[{k}]", (camera.height, camera.width))
-        if not all(math.isfinite(x) for x in (*photo.position, photo.yaw)):
-            raise InputError(f"pose must be finite, got {photo.position}, yaw {photo.yaw}", None, f"photos[{k}]")
-        mask = ground_mask(rgb, blur_px=settings.blur_px, erode_px=settings.erode_px)
-        rows = np.arange(camera.height)
-        mask[rows <= horizon_row + 1] = False  # above (and at) the horizon nothing is ground
-        # only the topmost ground pixel of a column matters: its spoke is the column's longest
-        has = mask.any(axis=0)
-        u = np.flatnonzero(has)
-        if len(u) == 0:
-            continue
-        v = np.argmax(mask[:, u], axis=0)
-        origin = np.asarray(photo.position[:2])
-        centre = ground_point(photo.position, camera.rays(photo.yaw, u + 0.5, v + 0.5)) - origin
-        edge = ground_point(photo.position, camera.rays(photo.yaw, u + 0.5, v + 1.0)) - origin
-        dist = np.minimum(np.hypot(edge[:, 0], edge[:, 1]), horizon)
-        az = np.mod(np.degrees(np.arctan2(centre[:, 1], centre[:, 0])), 360.0)
-        b = np.minimum((az / fine_deg).astype(int), n_fine - 1)
-        np.maximum.at(best, b, dist)
-    return best
-
-
-def between_rays(ranges: np.ndarray, fine_deg: float) -> np.ndarray:
-    """Step 1: per bin, the shortest of its and its neighbours' ranges, less the depth a corner
-    of ``MIN_CORNER_DEG`` can poke between two spokes up to two bins apart (m).
-
-    Parameters
-    ----------
-    ranges : ndarray, shape (N,)
-        Range per fine bin (m).
-    fine_deg : float
-        The bins' width (deg).
-
-    Returns
-    -------
-    ndarray, shape (N,)
-        The ranges (m).
-    """
-    r = np.minimum(ranges, np.minimum(np.roll(ranges, 1), np.roll(ranges, -1)))
-    gap = r * 2 * math.radians(fine_deg)
-    return np.maximum(0.0, r - gap / (2 * math.tan(math.radians(MIN_CORNER_DEG) / 2)))
+    fine = math.radians(fine_bin_deg(camera, settings))
+    best = np.zeros(int(round(2 * math.pi / fine)))
+    azimuth, wedge_per_m = pixel_geometry(camera)
+    for photo, mask in zip(photos, grounds):
+        turn = math.remainder(photo.yaw, 2 * math.pi) % (2 * math.pi)
+        _fill_wedges(best, mask, azimuth, wedge_per_m, float(photo.position[2]), turn, fine)
+    return np.minimum(best, horizon)
 
 
 def heading_window(ranges: np.ndarray, half_bins: int) -> np.ndarray:
@@ -252,78 +364,116 @@ def heading_window(ranges: np.ndarray, half_bins: int) -> np.ndarray:
     return out
 
 
-MAX_SECTOR_DEG = 30.0  # a merged sector's widest: its chord stays within 3.5 % of its arc
+MAX_EDGE_DEG = 30.0  # the widest angle one edge of the free region spans
 
 
-def merge_sectors(ranges: np.ndarray, max_sectors: int, bin_deg: float) -> tuple[np.ndarray, np.ndarray]:
-    """Step 3: merge neighbouring bins (circularly) into at most ``max_sectors`` sectors of at
-    most ``MAX_SECTOR_DEG``, each free out to its bins' shortest range, each merge the one that
-    loses least of the polygon's area (a sector is the triangle under its chord).
+def inside_polygon(center, ranges: np.ndarray, bin_rad: float, max_vertices: int) -> tuple[shapely.Polygon, np.ndarray, np.ndarray]:
+    """Step 3: a star polygon of at most ``max_vertices`` (when it can) inside the region that
+    certifies bin k out to ``ranges[k]`` (m) on every ray in it.
 
-    Returns the first bin of every sector (ascending) and the sectors' ranges (m).
+    It starts from the polygon through every bin edge at the lesser of its two bins' ranges
+    (each edge then lies under its bin's arc: a segment's distance from the centre along
+    the directions it spans is largest at an end), and removes vertices, the one losing least
+    area first (Visvalingam's order), whenever the edge that replaces it stays under every bin
+    it spans. The edges follow a wall seen at a grazing angle as a slope, not a staircase of
+    sectors: the offset of step 4 then erodes it by the GNSS radius across the wall, not up to
+    1.4 times that (radially and sideways).
 
     Parameters
     ----------
+    center : tuple of float
+        The view's centre (x, y), m.
     ranges : ndarray, shape (N,)
-        Range per fine bin (m).
-    max_sectors : int
-        The most sectors kept.
-    bin_deg : float
-        The bins' width (deg).
+        Range per bin (m), bins of ``bin_rad`` from east, counter-clockwise.
+    bin_rad : float
+        The bins' width (rad).
+    max_vertices : int
+        The most vertices kept.
 
     Returns
     -------
-    starts_deg : ndarray
-        Each sector's first direction (deg from east).
-    sector_ranges : ndarray
-        Each sector's range (m).
+    polygon : shapely.Polygon
+        The region (m).
+    angles : ndarray
+        Its vertices' directions (rad, ascending from east).
+    radii : ndarray
+        Their distances from the centre (m).
     """
-    alive, low = _merge(np.asarray(ranges, dtype=float), max(1, int(max_sectors)), math.radians(bin_deg),
-                        max(1, int(MAX_SECTOR_DEG // bin_deg)))
-    firsts = np.flatnonzero(alive)
-    return firsts, low[firsts]
+    r = np.asarray(ranges, dtype=float)
+    keep = _simplify_inside(r, float(bin_rad), max(3, int(max_vertices)), max(1, int(math.radians(MAX_EDGE_DEG) / bin_rad)))
+    edge = np.flatnonzero(keep)
+    radius = np.minimum(r, np.roll(r, 1))[edge]
+    angle = edge * bin_rad
+    pts = np.column_stack([center[0] + radius * np.cos(angle), center[1] + radius * np.sin(angle)])
+    poly = shapely.Polygon(pts)
+    return (poly if poly.is_valid else shapely.make_valid(poly).buffer(0)), angle, radius
 
 
 @njit(cache=True)
-def _merge_loss(a, nxt, count, low, width, widest):
-    b = nxt[a]
-    if count[a] + count[b] > widest:
+def _reach_along(ax, ay, bx, by, angle):
+    """Distance from the origin along direction ``angle`` to the line through a and b."""
+    dx, dy = bx - ax, by - ay
+    if ax == bx and ay == by:
+        return math.hypot(ax, ay)  # a point: only the origin (two ranges of 0) ever repeats
+    c, s = math.cos(angle), math.sin(angle)
+    den = c * dy - s * dx
+    if den <= 0.0:
         return np.inf
-    m = min(low[a], low[b])
-    return 0.5 * (low[a] ** 2 * math.sin(count[a] * width) + low[b] ** 2 * math.sin(count[b] * width)
-                  - m * m * math.sin((count[a] + count[b]) * width))
+    return (ax * dy - ay * dx) / den
 
 
 @njit(cache=True)
-def _merge(ranges, max_sectors, width, widest):
-    """Greedy merging with a heap of (loss, sector, stamp); stale entries are skipped."""
+def _edge_fits(a, b, xs, ys, ranges, width, widest):
+    """Whether the edge from vertex a to vertex b (bin edges, CCW, circular) stays under
+    every bin between them: at each bin edge strictly between, no farther than either bin."""
     n = len(ranges)
-    count = np.ones(n, np.int64)
-    low = ranges.copy()
+    span = (b - a) % n
+    if span > widest:
+        return False
+    for step in range(1, span):
+        k = (a + step) % n
+        if _reach_along(xs[a], ys[a], xs[b], ys[b], k * width) > min(ranges[k], ranges[(k - 1) % n]) + 1e-9:
+            return False
+    return True
+
+
+@njit(cache=True)
+def _loss(p, a, b, xs, ys):
+    """Area between a-p-b and a-b (m^2; negative when p lies inside the edge a-b)."""
+    return 0.5 * ((xs[p] - xs[a]) * (ys[b] - ys[a]) - (ys[p] - ys[a]) * (xs[b] - xs[a]))
+
+
+@njit(cache=True)
+def _simplify_inside(ranges, width, max_vertices, widest):
+    n = len(ranges)
+    radius = np.minimum(ranges, np.roll(ranges, 1))
+    xs = radius * np.cos(np.arange(n) * width)
+    ys = radius * np.sin(np.arange(n) * width)
+    alive = np.ones(n, np.bool_)
     nxt = (np.arange(n) + 1) % n
     prv = (np.arange(n) - 1) % n
-    alive = np.ones(n, np.bool_)
     stamp = np.zeros(n, np.int64)
-    heap = [(_merge_loss(a, nxt, count, low, width, widest), a, 0) for a in range(n)]
+    heap = [(0.0, 0, 0) for _ in range(0)]
+    for p in range(n):
+        if _edge_fits(prv[p], nxt[p], xs, ys, ranges, width, widest):
+            heap.append((_loss(p, prv[p], nxt[p], xs, ys), p, 0))
     heapq.heapify(heap)
-    sectors = n
-    while sectors > max_sectors and len(heap) > 0:
-        cost, a, st = heapq.heappop(heap)
-        if cost == np.inf:
-            break
-        if not alive[a] or st != stamp[a] or not alive[nxt[a]]:
+    count = n
+    while len(heap) > 0:
+        cost, p, st = heapq.heappop(heap)
+        if count <= max_vertices and cost >= 0.0:
+            break  # within the budget, only removals that gain area go on
+        if not alive[p] or st != stamp[p]:
             continue
-        b = nxt[a]
-        low[a] = min(low[a], low[b])
-        count[a] += count[b]
-        alive[b] = False
-        nxt[a] = nxt[b]
-        prv[nxt[a]] = a
-        sectors -= 1
-        for s in (a, prv[a]):
-            stamp[s] += 1
-            heapq.heappush(heap, (_merge_loss(s, nxt, count, low, width, widest), s, stamp[s]))
-    return alive, low
+        a, b = prv[p], nxt[p]
+        alive[p] = False
+        nxt[a], prv[b] = b, a
+        count -= 1
+        for q in (a, b):
+            stamp[q] += 1
+            if _edge_fits(prv[q], nxt[q], xs, ys, ranges, width, widest):
+                heapq.heappush(heap, (_loss(q, prv[q], nxt[q], xs, ys), q, stamp[q]))
+    return alive
 
 
 def sector_rectangle(center, r_near: float, r_far: float, a0: float, a1: float, grow: float = 0.0) -> Rectangle:
@@ -355,15 +505,18 @@ def sector_rectangle(center, r_near: float, r_far: float, a0: float, a1: float, 
                      math.radians(float(deg)))
 
 
-def fixed_sector_ranges(starts_deg: np.ndarray, ranges: np.ndarray, sector_deg: float) -> np.ndarray:
-    """Per fixed sector of ``sector_deg``, the shortest range the merged sectors' chords reach in it.
+def fixed_sector_ranges(angles: np.ndarray, radii: np.ndarray, sector_deg: float) -> np.ndarray:
+    """Per fixed sector of ``sector_deg``, the nearest the star polygon with vertices at
+    ``angles`` (rad, ascending from east, counter-clockwise) and ``radii`` (m) comes to its
+    centre within the sector (m): along an edge, the distance is least at the foot of the
+    perpendicular from the centre when that falls inside, else at an end.
 
     Parameters
     ----------
-    starts_deg : ndarray
-        The merged sectors' first directions (deg).
-    ranges : ndarray
-        Their ranges (m).
+    angles : ndarray
+        The vertices' directions (rad).
+    radii : ndarray
+        Their distances from the centre (m).
     sector_deg : float
         The fixed sectors' width (deg).
 
@@ -372,14 +525,27 @@ def fixed_sector_ranges(starts_deg: np.ndarray, ranges: np.ndarray, sector_deg: 
     ndarray
         One range per fixed sector (m).
     """
-    ends = np.append(starts_deg[1:], starts_deg[0] + 360.0)
-    chord = ranges * np.cos(np.radians(ends - starts_deg) / 2)
     n = int(round(360.0 / sector_deg))
+    width = math.radians(sector_deg)
     out = np.full(n, np.inf)
-    for a0, a1, r in zip(starts_deg, ends, chord):
-        first, last = int(math.floor(a0 / sector_deg)), int(math.ceil(a1 / sector_deg))
-        for s in range(first, max(first + 1, last)):
-            out[s % n] = min(out[s % n], r)
+    xs, ys = radii * np.cos(angles), radii * np.sin(angles)
+    for i in range(len(angles)):
+        j = (i + 1) % len(angles)
+        a0, a1 = angles[i], angles[j] + (2 * math.pi if j == 0 else 0.0)
+        dx, dy = xs[j] - xs[i], ys[j] - ys[i]
+        length = math.hypot(dx, dy)
+        # the edge's line: distance p from the centre along the normal at angle theta_n
+        p = (xs[i] * dy - ys[i] * dx) / length if length > 0 else radii[i]
+        theta_n = math.atan2(dy, dx) - math.pi / 2 if length > 0 else angles[i]
+        for sector in range(int(math.floor(a0 / width)), int(math.ceil(a1 / width))):
+            lo, hi = max(a0, sector * width), min(a1, (sector + 1) * width)
+            if hi < lo:
+                continue
+            ends = [radii[i] if lo == a0 else p / math.cos(lo - theta_n),
+                    radii[j] if hi == a1 else p / math.cos(hi - theta_n)]
+            foot = lo <= theta_n + 2 * math.pi * round((lo - theta_n) / (2 * math.pi)) <= hi
+            reach = min(p, *ends) if foot else min(ends)
+            out[sector % n] = min(out[sector % n], max(0.0, reach))
     return out
 
 
@@ -416,19 +582,18 @@ def extract(photos: list[Photo], camera: Camera, horizon: float,
         raise InputError(f"must be finite and > 0, got {horizon!r}", None, "horizon")
     center = tuple(float(c) for c in photos[0].position[:2])
     fine_deg = fine_bin_deg(camera, settings)
-    ranges = between_rays(certified_ranges(photos, camera, horizon, settings), fine_deg)
+    grounds = certain_ground(photos, camera, settings)
+    ranges = certified_ranges(photos, grounds, camera, horizon, settings)
     ranges = heading_window(ranges, int(math.ceil(3 * settings.heading_sigma_deg / fine_deg)))
-    first, merged = merge_sectors(ranges, settings.max_sectors, fine_deg)
-    starts_deg = first * fine_deg
     gnss = 3 * settings.gnss_sigma_m
-    star = free_region(center, merged, starts_deg=starts_deg)
+    star, angles, radii = inside_polygon(center, ranges, math.radians(fine_deg), settings.max_vertices)
     free = star.buffer(-gnss, join_style="mitre", mitre_limit=5.0) if gnss > 0 else star
-    fixed = fixed_sector_ranges(starts_deg, merged, settings.sector_deg)
+    fixed = fixed_sector_ranges(angles, radii, settings.sector_deg)
     rects = []
     for s, r in enumerate(fixed):
         if r < horizon:
             a0, a1 = math.radians(s * settings.sector_deg), math.radians((s + 1) * settings.sector_deg)
             rects.append(sector_rectangle(center, max(0.0, r), horizon + gnss, a0, a1, grow=gnss))
-    evidence = capture_evidence(photos, camera, settings, horizon)
+    evidence = capture_evidence(photos, camera, settings, horizon, grounds)
     return Extraction(center, float(horizon), tuple(rects), tuple(np.maximum(0.0, fixed - gnss).tolist()),
                       settings.sector_deg, evidence, free)

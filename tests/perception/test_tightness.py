@@ -58,7 +58,7 @@ def test_most_of_the_visible_ground_is_certified_and_nothing_else(scene):
                                   (defaults, noisy)):
                 ex, cov, missed_free, missed_rects = judged(world, pose, first_yaw, seed, settings)
                 assert missed_free <= 1e-6 and missed_rects <= 1e-6, (first_yaw, seed, missed_free, missed_rects)
-                assert len(shapely.get_coordinates(ex.free)) <= 4 * settings.max_sectors
+                assert len(shapely.get_coordinates(ex.free)) <= 2 * settings.max_vertices
                 out.append((cov["certified_over_visible"], ex.free.intersection(bound).area / bound.area))
     # with the pose known, most of the line-of-sight bound (the extractor before, 6-degree
     # sectors and a 3-pixel erosion: 0.45 on the street, 0.72 at the corner; with its margins

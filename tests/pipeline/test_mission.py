@@ -560,7 +560,7 @@ def test_the_mission_by_the_exact_method_flies_arcs_safely_and_replays(tmp_path)
     from mission.mission_loop import Outcome
     from planning.result import Method
 
-    raw = small(4)
+    raw = small(3)  # a town whose first legs turn round corners (seed 4's now run straight)
     scenario = parse_scenario(raw)
     log = tmp_path / "x.mcap"
     summary, _ = run_recorded(scenario, raw, log, method=Method.EXACT, max_iterations=6, progress=None)
