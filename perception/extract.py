@@ -527,25 +527,33 @@ def fixed_sector_ranges(angles: np.ndarray, radii: np.ndarray, sector_deg: float
     """
     n = int(round(360.0 / sector_deg))
     width = math.radians(sector_deg)
+    a0 = np.asarray(angles, dtype=float)
+    a1 = np.append(a0[1:], a0[0] + 2 * math.pi)
+    r0, r1 = np.asarray(radii, dtype=float), np.roll(radii, -1).astype(float)
+    x0, y0, x1, y1 = r0 * np.cos(a0), r0 * np.sin(a0), r1 * np.cos(a1), r1 * np.sin(a1)
+    dx, dy = x1 - x0, y1 - y0
+    length = np.hypot(dx, dy)
+    point = length == 0
+    safe = np.where(point, 1.0, length)
+    p = np.where(point, r0, (x0 * dy - y0 * dx) / safe)  # the edge's line: p from the centre along theta_n
+    theta_n = np.where(point, a0, np.arctan2(dy, dx) - math.pi / 2)
+    first = np.floor(a0 / width).astype(int)
+    count = np.maximum(1, np.ceil(a1 / width).astype(int) - first)
+    edge = np.repeat(np.arange(len(a0)), count)  # one row per (edge, sector it overlaps)
+    sector = first[edge] + np.arange(len(edge)) - np.repeat(np.cumsum(count) - count, count)
+    lo = np.maximum(a0[edge], sector * width)
+    hi = np.minimum(a1[edge], (sector + 1) * width)
+    ok = hi >= lo
+    edge, sector, lo, hi = edge[ok], sector[ok], lo[ok], hi[ok]
+    pe, te = p[edge], theta_n[edge]
+    with np.errstate(divide="ignore"):
+        at_lo = np.where(lo == a0[edge], r0[edge], pe / np.cos(lo - te))
+        at_hi = np.where(hi == a1[edge], r1[edge], pe / np.cos(hi - te))
+    foot = te + 2 * math.pi * np.round((lo - te) / (2 * math.pi))  # theta_n nearest the span
+    reach = np.minimum(at_lo, at_hi)
+    reach = np.where((foot >= lo) & (foot <= hi), np.minimum(reach, pe), reach)
     out = np.full(n, np.inf)
-    xs, ys = radii * np.cos(angles), radii * np.sin(angles)
-    for i in range(len(angles)):
-        j = (i + 1) % len(angles)
-        a0, a1 = angles[i], angles[j] + (2 * math.pi if j == 0 else 0.0)
-        dx, dy = xs[j] - xs[i], ys[j] - ys[i]
-        length = math.hypot(dx, dy)
-        # the edge's line: distance p from the centre along the normal at angle theta_n
-        p = (xs[i] * dy - ys[i] * dx) / length if length > 0 else radii[i]
-        theta_n = math.atan2(dy, dx) - math.pi / 2 if length > 0 else angles[i]
-        for sector in range(int(math.floor(a0 / width)), int(math.ceil(a1 / width))):
-            lo, hi = max(a0, sector * width), min(a1, (sector + 1) * width)
-            if hi < lo:
-                continue
-            ends = [radii[i] if lo == a0 else p / math.cos(lo - theta_n),
-                    radii[j] if hi == a1 else p / math.cos(hi - theta_n)]
-            foot = lo <= theta_n + 2 * math.pi * round((lo - theta_n) / (2 * math.pi)) <= hi
-            reach = min(p, *ends) if foot else min(ends)
-            out[sector % n] = min(out[sector % n], max(0.0, reach))
+    np.minimum.at(out, sector % n, np.maximum(0.0, reach))
     return out
 
 
