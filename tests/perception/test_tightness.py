@@ -60,12 +60,14 @@ def test_most_of_the_visible_ground_is_certified_and_nothing_else(scene):
                 assert missed_free <= 1e-6 and missed_rects <= 1e-6, (first_yaw, seed, missed_free, missed_rects)
                 assert len(shapely.get_coordinates(ex.free)) <= 2 * settings.max_vertices
                 out.append((cov["certified_over_visible"], ex.free.intersection(bound).area / bound.area))
-    # with the pose known, most of the line-of-sight bound (the extractor before, 6-degree
-    # sectors and a 3-pixel erosion: 0.45 on the street, 0.72 at the corner; with its margins
-    # 0.21 and 0.18); over the low building more (the rays pass over it)
-    assert statistics.median(r for r, _ in perfect) >= (1.1 if scene == "low_in_front" else 0.9), perfect
-    # with 3 sigma of heading and GNSS to allow for, most of what any sound extractor could keep
-    assert min(b for _, b in noisy) >= 0.75, noisy
+    # with the pose known, nearly all of the line-of-sight bound (measured 0.957 on the street,
+    # 0.972 at the corner; the merged-sector extractor before 0.925 and 0.941, the first one,
+    # 6-degree sectors and a 3-pixel erosion, 0.45 and 0.72); over the low building more (1.27:
+    # the rays pass over it)
+    assert statistics.median(r for r, _ in perfect) >= (1.2 if scene == "low_in_front" else 0.94), perfect
+    # with 3 sigma of heading and GNSS to allow for, nearly all of what any sound extractor
+    # could keep (measured 0.911 on the street, 0.945 at the corner; before 0.796 and 0.853)
+    assert min(b for _, b in noisy) >= 0.9, noisy
     assert max(r for r, _ in noisy) - min(r for r, _ in noisy) < 0.05, noisy  # the photos' headings hardly matter
 
 
