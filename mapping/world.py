@@ -6,6 +6,7 @@ what perception made of it. Buildings lower than the flight altitude are not obs
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -23,26 +24,38 @@ class Building:
     height: float
 
     def outline(self) -> np.ndarray:
-        """The footprint's exterior corners (K, 2), counter-clockwise.
+        """The footprint's exterior corners (K, 2), counter-clockwise (read-only: made once,
+        a building never changes, and every capture and judge asks for it).
 
         Returns
         -------
         ndarray, shape (K, 2)
             The corners (m).
         """
+        return self._outline
+
+    @functools.cached_property
+    def _outline(self) -> np.ndarray:
         if isinstance(self.footprint, Rectangle):
-            return self.footprint.corners()
-        ring = np.asarray(self.footprint.exterior, dtype=float)
-        return ring if shapely.LinearRing(ring).is_ccw else ring[::-1]
+            ring = self.footprint.corners()
+        else:
+            ring = np.array(self.footprint.exterior, dtype=float)  # a copy: made read-only below
+            ring = ring if shapely.LinearRing(ring).is_ccw else ring[::-1].copy()
+        ring.setflags(write=False)
+        return ring
 
     def to_shapely(self) -> shapely.Polygon:
-        """The footprint as a shapely polygon.
+        """The footprint as a shapely polygon (made once).
 
         Returns
         -------
         shapely.Polygon
             The footprint (m).
         """
+        return self._polygon
+
+    @functools.cached_property
+    def _polygon(self) -> shapely.Polygon:
         return shapely.Polygon(self.outline())
 
     def to_dict(self) -> dict:
