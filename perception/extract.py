@@ -170,11 +170,13 @@ def fine_bin_deg(camera: Camera, settings: ExtractionSettings) -> float:
 
 @functools.lru_cache(maxsize=8)
 def pixel_geometry(camera: Camera) -> tuple[np.ndarray, np.ndarray]:
-    """Per pixel of an image taken at yaw 0, its centre ray's direction over the ground (rad,
-    CCW from the view's axis, falling along a row); per pair of neighbours in a row, how far
-    per metre of altitude the wedge between their spokes is certified (``certified_ranges``:
-    the shorter lower-edge range less the corner's depth; 0 at or above the horizon). Both are
-    the same for every photo of a camera.
+    """The spokes of an image taken at yaw 0, at every half pixel of a row (a pixel's left
+    edge, centre and right edge: spoke ``j`` of row v is the ray through ``(j / 2, v + 0.5)``):
+    each one's direction over the ground (rad, CCW from the view's axis, falling along a row),
+    and per pair of neighbouring spokes how far per metre of altitude the wedge between them
+    is certified (``certified_ranges``: the shorter of their lower-edge ranges, at
+    ``(j / 2, v + 1)``, less the corner's depth; 0 at or above the horizon). The same for every
+    photo of a camera.
 
     Parameters
     ----------
@@ -183,16 +185,17 @@ def pixel_geometry(camera: Camera) -> tuple[np.ndarray, np.ndarray]:
 
     Returns
     -------
-    azimuth : ndarray, shape (H, W)
-        The centre ray's direction (rad).
-    wedge_per_m : ndarray, shape (H, W - 1)
-        The wedge's certified range per metre of altitude.
+    azimuth : ndarray, shape (H, 2 W + 1)
+        The spokes' directions (rad).
+    wedge_per_m : ndarray, shape (H, 2 W)
+        The wedges' certified range per metre of altitude.
     """
-    v, u = np.mgrid[0 : camera.height, 0 : camera.width] + 0.5
-    centre = camera.rays(0.0, u.ravel(), v.ravel())
-    edge = camera.rays(0.0, u.ravel(), (v + 0.5).ravel())
+    v, j = np.mgrid[0 : camera.height, 0 : 2 * camera.width + 1]
+    u = j / 2.0
+    centre = camera.rays(0.0, u.ravel(), (v + 0.5).ravel())
+    edge = camera.rays(0.0, u.ravel(), (v + 1.0).ravel())
     down = -edge[:, 2]
-    shape = (camera.height, camera.width)
+    shape = u.shape
     with np.errstate(divide="ignore", invalid="ignore"):
         reach = np.where(down > 0, np.hypot(edge[:, 0], edge[:, 1]) / down, 0.0).reshape(shape)
     azimuth = np.arctan2(centre[:, 1], centre[:, 0]).reshape(shape)
@@ -204,7 +207,7 @@ def pixel_geometry(camera: Camera) -> tuple[np.ndarray, np.ndarray]:
 
 @njit(cache=True)
 def _first_wedge_below(azimuth, v, lo, hi, bound):
-    """The first column k in [lo, hi] whose right neighbour's direction is below ``bound``
+    """The first wedge k in [lo, hi] whose far spoke (k + 1) points below ``bound``
     (directions fall along a row); hi + 1 if none."""
     while lo <= hi:
         mid = (lo + hi) // 2
@@ -218,9 +221,10 @@ def _first_wedge_below(azimuth, v, lo, hi, bound):
 @njit(cache=True)
 def _fill_wedges(out, mask, azimuth, wedge_per_m, altitude, turn, width):
     """Step 1 for one photo (see ``certified_ranges``): rows top down, each row's runs of
-    ground pixels; a bin a run covers wholly, and no run of a higher row did, takes the least
-    reach of the run's wedges overlapping it (a higher row sees farther in the same
-    direction); ``out`` keeps per bin the most over photos."""
+    ground pixels, a run of pixels u..e spanning the spokes 2 u .. 2 e + 2 (left edge to right
+    edge); a bin a run covers wholly, and no run of a higher row did, takes the least reach of
+    the run's wedges overlapping it (a higher row sees farther in the same direction); ``out``
+    keeps per bin the most over photos."""
     n = len(out)
     rows, cols = mask.shape
     got = np.full(n, -1.0)
@@ -233,9 +237,10 @@ def _fill_wedges(out, mask, azimuth, wedge_per_m, altitude, turn, width):
             end = u
             while end + 1 < cols and mask[v, end + 1]:
                 end += 1
-            # directions fall along a row (u grows to the right): the run spans [a(end), a(u)]
-            first = int(math.ceil((azimuth[v, end] + turn) / width))
-            last = int(math.floor((azimuth[v, u] + turn) / width)) - 1
+            j0, j1 = 2 * u, 2 * end + 2
+            # directions fall along a row (u grows to the right): the run spans [a(j1), a(j0)]
+            first = int(math.ceil((azimuth[v, j1] + turn) / width))
+            last = int(math.floor((azimuth[v, j0] + turn) / width)) - 1
             q = first
             while q <= last:  # each stretch of bins no higher row covered
                 if got[q % n] >= 0:
@@ -245,10 +250,10 @@ def _fill_wedges(out, mask, azimuth, wedge_per_m, altitude, turn, width):
                 while q < last and got[(q + 1) % n] < 0:
                     q += 1
                 # the wedges overlapping bins qa..q: from the first whose far side is below q + 1
-                k = _first_wedge_below(azimuth, v, u, end - 1, (q + 1) * width - turn)
+                k = _first_wedge_below(azimuth, v, j0, j1 - 1, (q + 1) * width - turn)
                 for b in range(qa, q + 1):
                     got[b % n] = np.inf
-                while k < end and azimuth[v, k] + turn >= qa * width:
+                while k < j1 and azimuth[v, k] + turn >= qa * width:
                     lo = max(qa, int(math.floor((azimuth[v, k + 1] + turn) / width)))
                     hi = min(q, int(math.floor((azimuth[v, k] + turn) / width)))
                     r = altitude * wedge_per_m[v, k]

@@ -19,7 +19,7 @@ CAMERA = Camera(width=64, height=48)
 
 def reference_wedges(mask, azimuth, wedge_per_m, altitude, turn, width, n):
     """Per bin, the most over all runs of all rows of the least wedge reach overlapping it
-    (bins the run covers wholly), with no pruning: plain loops."""
+    (bins the run covers wholly), with no pruning: plain loops over the half-pixel spokes."""
     out = np.zeros(n)
     rows, cols = mask.shape
     for v in range(rows):
@@ -31,11 +31,12 @@ def reference_wedges(mask, azimuth, wedge_per_m, altitude, turn, width, n):
             end = u
             while end + 1 < cols and mask[v, end + 1]:
                 end += 1
-            first = math.ceil((azimuth[v, end] + turn) / width)
-            last = math.floor((azimuth[v, u] + turn) / width) - 1
+            j0, j1 = 2 * u, 2 * end + 2  # the run's spokes: half pixels from u's left edge to end's right
+            first = math.ceil((azimuth[v, j1] + turn) / width)
+            last = math.floor((azimuth[v, j0] + turn) / width) - 1
             for q in range(first, last + 1):
                 lo_q, hi_q = q * width, (q + 1) * width
-                reach = min(altitude * wedge_per_m[v, k] for k in range(u, end)
+                reach = min(altitude * wedge_per_m[v, k] for k in range(j0, j1)
                             if azimuth[v, k + 1] + turn < hi_q and azimuth[v, k] + turn >= lo_q)
                 out[q % n] = max(out[q % n], reach)
             u = end + 1
