@@ -8,9 +8,10 @@ all the way, so no obstacle taller than the UAV's altitude can stand on its grou
 rays pass over them. The extraction is the union of the spokes, made a region in four steps,
 each only ever shrinking it:
 
-1. *Between rays.* Every ground pixel gives a spoke; two neighbouring ground pixels of a row
-   are one pixel's azimuth apart, and between their spokes an obstacle (assumed to subtend
-   more than any such step) can only poke a corner, from beyond the shorter spoke: for a corner of
+1. *Between rays.* Every ground pixel gives spokes through its edges and centre (one that
+   survives the sideways erosion straddles no wall: all of it is ground); two neighbouring
+   spokes of a row are half a pixel's azimuth apart, and between them an obstacle (assumed to
+   subtend more than any such step) can only poke a corner, from beyond the shorter spoke: for a corner of
    interior angle theta no deeper than m tan(alpha / 2) / tan(theta / 2) below the shorter
    length m (``MIN_CORNER_DEG``, 60 degrees). Each row's runs of ground pixels so certify a
    chain of wedges; directions are binned finely (``fine_deg``, half a pixel of azimuth, not
@@ -147,10 +148,12 @@ class Extraction(Codec):
 
 
 def fine_bin_deg(camera: Camera, settings: ExtractionSettings) -> float:
-    """The fine direction bin (deg): as set, or half a pixel of azimuth at the image centre,
-    rounded to a whole number of bins in 360 degrees. Bins are not tied to columns (step 1
-    fills each bin from the gaps between columns it overlaps): finer bins only lose less at
-    the edge of a view's occlusion.
+    """The fine direction bin (deg): as set (rounded to a whole number of bins in 360
+    degrees), or at most half a pixel of azimuth at the image centre, chosen among the next
+    widths down so that 3 sigma of heading spans as nearly a whole number of bins as can be
+    (step 2 turns the view by whole bins: a part bin left over would be margin for nothing).
+    Bins are not tied to columns (step 1 fills each bin from the wedges it overlaps): finer
+    bins only lose less at the edge of a view's occlusion.
 
     Parameters
     ----------
@@ -164,8 +167,36 @@ def fine_bin_deg(camera: Camera, settings: ExtractionSettings) -> float:
     float
         The bin's width (deg).
     """
-    fine = settings.fine_deg or 0.5 * math.degrees(math.atan(1.0 / camera.focal))
-    return 360.0 / math.ceil(360.0 / fine)
+    if settings.fine_deg:
+        return 360.0 / math.ceil(360.0 / settings.fine_deg)
+    first = math.ceil(360.0 / (0.5 * math.degrees(math.atan(1.0 / camera.focal))))
+    window = 3 * settings.heading_sigma_deg
+    if window <= 0:
+        return 360.0 / first
+
+    def waste(n: int) -> float:  # degrees turned beyond 3 sigma
+        return (heading_bins(window, 360.0 / n) - window * n / 360.0) * 360.0 / n
+
+    return 360.0 / min(range(first, first + first // 2), key=lambda n: (waste(n), n))
+
+
+def heading_bins(window_deg: float, bin_deg: float) -> int:
+    """How many bins each side the view turns by (step 2): ``window_deg`` in bins, rounded up
+    (a whole number within rounding, 1e-9 of a bin, counts as whole).
+
+    Parameters
+    ----------
+    window_deg : float
+        3 sigma of heading (deg).
+    bin_deg : float
+        The bins' width (deg).
+
+    Returns
+    -------
+    int
+        The bins each side.
+    """
+    return int(math.ceil(window_deg / bin_deg - 1e-9))
 
 
 @functools.lru_cache(maxsize=8)
@@ -174,9 +205,9 @@ def pixel_geometry(camera: Camera) -> tuple[np.ndarray, np.ndarray]:
     edge, centre and right edge: spoke ``j`` of row v is the ray through ``(j / 2, v + 0.5)``):
     each one's direction over the ground (rad, CCW from the view's axis, falling along a row),
     and per pair of neighbouring spokes how far per metre of altitude the wedge between them
-    is certified (``certified_ranges``: the shorter of their lower-edge ranges, at
-    ``(j / 2, v + 1)``, less the corner's depth; 0 at or above the horizon). The same for every
-    photo of a camera.
+    is certified (``certified_ranges``: the least lower-edge range, at ``(j / 2, v + 1)``, of
+    the four spokes around it, less the depth of a corner between the two pixel centres around
+    it; 0 at or above the horizon). The same for every photo of a camera.
 
     Parameters
     ----------
@@ -199,9 +230,15 @@ def pixel_geometry(camera: Camera) -> tuple[np.ndarray, np.ndarray]:
     with np.errstate(divide="ignore", invalid="ignore"):
         reach = np.where(down > 0, np.hypot(edge[:, 0], edge[:, 1]) / down, 0.0).reshape(shape)
     azimuth = np.arctan2(centre[:, 1], centre[:, 0]).reshape(shape)
-    alpha = np.abs(np.diff(azimuth, axis=1))
+    # a half-pixel wedge lies inside the wedge between the two pixel centres around it, which
+    # is all a camera that samples each pixel at its centre certifies: take that one's angle
+    # (the larger of the two spans of two spokes' steps around it) and its least range
+    pad_a = np.pad(azimuth, ((0, 0), (1, 1)), mode="reflect", reflect_type="odd")
+    pad_r = np.pad(reach, ((0, 0), (1, 1)), mode="edge")
+    alpha = np.maximum(np.abs(pad_a[:, :-3] - pad_a[:, 2:-1]), np.abs(pad_a[:, 1:-2] - pad_a[:, 3:]))
+    nearest = np.minimum(np.minimum(pad_r[:, :-3], pad_r[:, 1:-2]), np.minimum(pad_r[:, 2:-1], pad_r[:, 3:]))
     depth = np.tan(alpha / 2) / math.tan(math.radians(MIN_CORNER_DEG) / 2)
-    wedge = np.minimum(reach[:, :-1], reach[:, 1:]) * np.maximum(0.0, 1.0 - depth)
+    wedge = nearest * np.maximum(0.0, 1.0 - depth)
     return azimuth, wedge
 
 
@@ -308,12 +345,16 @@ def certified_ranges(photos: list[Photo], grounds: list[np.ndarray], camera: Cam
     """Steps 0 and 1: per fine direction bin (from east, CCW), how far the photos certify it
     (m, at most the horizon; 0 where no photo certifies the whole bin).
 
-    Every ground pixel gives a spoke: its centre ray (the one its colour certifies) to where
-    its near (lower) edge meets the ground, so quantisation only shortens it. Two neighbouring
-    ground pixels of a row are one pixel's azimuth apart: their spokes leave room for an
-    obstacle only as a corner poking in from beyond the shorter one (obstacles are assumed to
-    subtend more than the widest such step, 0.36 degrees for the default camera, at the
-    bottom centre: 0.95 m at 150 m), and a corner of interior angle >= ``MIN_CORNER_DEG``
+    Every ground pixel gives spokes, rays through its left edge, centre and right edge, each
+    to where the pixel's near (lower) edge meets the ground, so quantisation only shortens
+    them. A pixel that survives the sideways erosion straddles no wall (its neighbours are
+    ground), so with a camera that averages over each pixel all of it is ground; with one
+    that samples each pixel's centre (the synthetic one), the two centres around a half-pixel
+    wedge are ground, one pixel's azimuth apart, and their spokes leave room for an obstacle
+    only as a corner poking in from beyond the shorter one (obstacles are assumed to subtend
+    more than the widest such step, 0.36 degrees for the default camera, at the bottom
+    centre: 0.95 m at 150 m). Each wedge is given the least reach of the spokes around it
+    and the depth of that corner, so both readings hold: a corner of interior angle >= ``MIN_CORNER_DEG``
     reaches no deeper than ``m tan(alpha / 2) / tan(theta / 2)`` below the shorter length m
     (the symmetric corner whose sides pass the spokes' ends; a tilted one reaches less). A
     row's run of ground pixels so certifies its wedges; a bin takes the least of the wedges of
@@ -597,7 +638,7 @@ def extract(photos: list[Photo], camera: Camera, horizon: float,
     fine_deg = fine_bin_deg(camera, settings)
     grounds = certain_ground(photos, camera, settings)
     ranges = certified_ranges(photos, grounds, camera, horizon, settings)
-    ranges = heading_window(ranges, int(math.ceil(3 * settings.heading_sigma_deg / fine_deg)))
+    ranges = heading_window(ranges, heading_bins(3 * settings.heading_sigma_deg, fine_deg))
     gnss = 3 * settings.gnss_sigma_m
     star, angles, radii = inside_polygon(center, ranges, math.radians(fine_deg), settings.max_vertices)
     free = star.buffer(-gnss, join_style="mitre", mitre_limit=5.0) if gnss > 0 else star
