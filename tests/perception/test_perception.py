@@ -10,6 +10,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from mapping import InputError, Rectangle
+from mapping.obstacle_map import PolygonObstacle
 from mapping.world import Building, World
 from perception.camera import Camera, ground_point
 from perception.extract import ExtractionSettings, extract
@@ -217,3 +218,47 @@ def test_sensor_noise_is_seeded_and_unit_scaled():
     noise = a.rgb.astype(float)[inner] - clean.rgb.astype(float)[inner]
     assert abs(noise.mean()) < 0.05 and 3.8 < noise.std() < 4.2  # rounding adds 1/12 of a level
     assert np.abs(noise).max() <= 4.0 * 3.47 + 1  # Irwin-Hall of four: tails stop at 3.46 sigma
+
+
+@st.composite
+def polygon_towns_and_pose_errors(draw):
+    """Regular polygons of 3 to 8 sides (corners of 60 degrees and wider, the extractor's
+    assumption) and rectangles, tall and low, a pose clear of them, and an estimated pose off
+    by up to 3 sigma of GNSS (1.5 m) and heading (3 degrees) of the default noise."""
+    parts = []
+    for _ in range(draw(st.integers(2, 8))):
+        cx, cy = draw(st.floats(-110.0, 110.0)), draw(st.floats(-110.0, 110.0))
+        height = draw(st.sampled_from([8.0, 20.0, 40.0]))
+        if draw(st.booleans()):
+            k, radius, turn = draw(st.integers(3, 8)), draw(st.floats(4.0, 30.0)), draw(st.floats(0.0, math.pi))
+            ring = [(cx + radius * math.cos(turn + 2 * math.pi * i / k), cy + radius * math.sin(turn + 2 * math.pi * i / k))
+                    for i in range(k)]
+            parts.append(Building(PolygonObstacle(tuple(ring)), height))
+        else:
+            parts.append(Building(Rectangle((cx, cy), draw(st.floats(4.0, 40.0)), draw(st.floats(4.0, 40.0)),
+                                            draw(st.floats(0.0, math.pi))), height))
+    world = World(tuple(parts))
+    pose = (draw(st.floats(-30.0, 30.0)), draw(st.floats(-30.0, 30.0)))
+    tall = [b.to_shapely() for b in parts if b.height >= 15.0]
+    assume(all(g.distance(shapely.Point(pose)) > 3.0 for g in tall))
+    shift, towards = draw(st.floats(0.0, 1.5)), draw(st.floats(0.0, 2 * math.pi))
+    error = (shift * math.cos(towards), shift * math.sin(towards), math.radians(draw(st.floats(-3.0, 3.0))))
+    return world, pose, error, draw(st.integers(0, 1000))
+
+
+@settings(max_examples=40, deadline=None)
+@given(polygon_towns_and_pose_errors())
+def test_free_space_is_free_for_certain_from_an_estimated_pose(case):
+    from dataclasses import replace
+
+    world, pose, (dx, dy, dyaw), seed = case
+    camera = Camera()
+    taken = capture(world, pose, 15.0, camera, 8, pixel_sigma=4.0, seed=seed)
+    believed = (pose[0] + dx, pose[1] + dy, 15.0)  # what the UAV thinks: the margins must cover the rest
+    photos = [replace(p, position=believed, yaw=p.yaw + dyaw) for p in taken]
+    ex = extract(photos, camera, 150.0, ExtractionSettings())
+    truth = shapely.union_all([b.to_shapely() for b in world.buildings if b.height >= 15.0])
+    assert truth.intersection(ex.free).area <= 1e-6
+    disk = shapely.Point(believed[:2]).buffer(150.0 - 2.0, quad_segs=64)  # within the horizon, less the shift
+    cover = shapely.union_all([shapely.Polygon(r.corners()) for r in ex.rectangles])
+    assert truth.intersection(disk).difference(cover).area <= 1e-6
