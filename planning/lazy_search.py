@@ -26,6 +26,7 @@ import numpy as np
 from numba import njit
 
 from planning.admissible_edges import edge_blocked
+from planning.segment_distance import norm
 from planning.visibility_bound import cell_hidden, visibility_bounds
 
 START, GOAL = 0, 1  # vertex indices of the root A and the sink B
@@ -99,7 +100,7 @@ def lazy_search(
     h = np.zeros(n)
     if use_heuristic:
         for i in range(n):
-            h[i] = math.hypot(pts[i, 0] - pts[GOAL, 0], pts[i, 1] - pts[GOAL, 1]) * inv_speed
+            h[i] = norm(pts[i, 0] - pts[GOAL, 0], pts[i, 1] - pts[GOAL, 1]) * inv_speed
     stamp = np.zeros(segs.shape[0], np.int64)
     seen = np.zeros(segs.shape[0], np.int64)
     g_seen = np.zeros(max(g_start.shape[0] - 1, 1), np.int64)
@@ -149,7 +150,7 @@ def lazy_search(
                 if closed[v]:
                     continue
                 dx, dy = pts[v, 0] - ux, pts[v, 1] - uy
-                d = math.hypot(dx, dy)
+                d = norm(dx, dy)
                 gv = g[u] + d * inv_speed
                 if prune:
                     b = min(int((math.atan2(dy, dx) + math.pi) / width), n_bins - 1)

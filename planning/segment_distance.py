@@ -17,6 +17,31 @@ import numpy as np
 from numba import njit
 
 
+_SQUARE_MIN, _SQUARE_MAX = 1e-290, 1e290  # x^2 + y^2 neither underflows nor overflows between these
+
+
+@njit(cache=True, inline="always")
+def norm(x: float, y: float) -> float:
+    """``sqrt(x^2 + y^2)``: libm's ``hypot`` (scaled, correctly rounded, some 20 ns) only where
+    the squares could underflow or overflow; the plain form elsewhere (within 2 ulp of it,
+    far inside every tolerance here, and a fifth of the search's time on many-sided worlds).
+
+    Parameters
+    ----------
+    x, y : float
+        The vector.
+
+    Returns
+    -------
+    float
+        Its length.
+    """
+    q = x * x + y * y
+    if _SQUARE_MIN < q < _SQUARE_MAX:
+        return math.sqrt(q)
+    return math.hypot(x, y)
+
+
 @njit(cache=True)
 def point_segment_distance(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
     """Distance (m) from point P to segment AB (AB may be a single point).
@@ -33,7 +58,7 @@ def point_segment_distance(px: float, py: float, ax: float, ay: float, bx: float
     vv = vx * vx + vy * vy
     t = 0.0 if vv == 0.0 else (wx * vx + wy * vy) / vv
     t = min(1.0, max(0.0, t))
-    return math.hypot(wx - t * vx, wy - t * vy)
+    return norm(wx - t * vx, wy - t * vy)
 
 
 @njit(cache=True)

@@ -41,7 +41,7 @@ import math
 import numpy as np
 from numba import njit
 
-from planning.segment_distance import point_segment_distance
+from planning.segment_distance import norm, point_segment_distance
 
 N_BINS = 720  # half-degree bins
 BLOCK_SIDES = 8  # consecutive sides of a many-sided ring taken as one block (planning.graph.RingGroups)
@@ -115,7 +115,7 @@ def _add_side(ux, uy, s, segs, r, bound):
     dx, dy = segs[s, 2] - ux, segs[s, 3] - uy
     if point_segment_distance(0.0, 0.0, cx, cy, dx, dy) <= r * (1.0 + _GROW):
         return  # U on or in the capsule: no cone; leave it to the exact test
-    dc, dd = math.hypot(cx, cy), math.hypot(dx, dy)
+    dc, dd = norm(cx, cy), norm(dx, dy)
     phi_c = math.atan2(cy, cx)
     delta = _wrap(math.atan2(dy, dx) - phi_c)
     a_c, a_d = math.asin(r / dc), math.asin(r / dd)
@@ -149,7 +149,7 @@ def _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound):
         return  # a side shorter than rounding (unions leave them): its end disks already count
     t = -(cx * ex + cy * ey) / ee
     fx, fy = cx + t * ex, cy + t * ey  # foot of the perpendicular from U on the line
-    p = math.hypot(fx, fy)
+    p = norm(fx, fy)
     if p <= 0.0:
         return
     theta_n = math.atan2(fy, fx)
@@ -190,7 +190,7 @@ def _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound):
         cx, cy = segs[s, 0] - ux, segs[s, 1] - uy
         if point_segment_distance(0.0, 0.0, cx, cy, segs[s, 2] - ux, segs[s, 3] - uy) <= r * (1.0 + _GROW):
             return False
-        d = math.hypot(cx, cy)
+        d = norm(cx, cy)
         a = math.asin(r / d)
         delta = _wrap(math.atan2(cy, cx) - phi0)
         lo = min(lo, delta - a)
@@ -212,7 +212,7 @@ def _add_block(ux, uy, k, b_sides, b_disk, segs, r, bound):
     the disk, no farther than ``|U c| + radius``; a point beyond that puts a side within r of
     the edge."""
     cx, cy, rad = b_disk[k, 0] - ux, b_disk[k, 1] - uy, b_disk[k, 2]
-    dist = math.hypot(cx, cy)
+    dist = norm(cx, cy)
     first, end = b_sides[k, 0], b_sides[k, 1]
     if dist <= rad + r:
         for s in range(first, end):
@@ -222,7 +222,7 @@ def _add_block(ux, uy, k, b_sides, b_disk, segs, r, bound):
     qx, qy = segs[end - 1, 2] - ux, segs[end - 1, 3] - uy
     phi_p = math.atan2(py, px)
     delta = _wrap(math.atan2(qy, qx) - phi_p)
-    d_p, d_q = math.hypot(px, py), math.hypot(qx, qy)
+    d_p, d_q = norm(px, py), norm(qx, qy)
     a_p, a_q = math.asin(r / d_p), math.asin(r / d_q)
     _apply_cone(phi_p, min(-a_p, delta - a_q), max(a_p, delta + a_q), (dist + rad + r) * (1.0 + _GROW) + _GROW, bound)
     _apply_corner(phi_p, a_p, d_p, bound)
@@ -248,7 +248,7 @@ def _add_leaf(ux, uy, leaf, b_sides, b_disk, b_parent, segs, r, bound, b_seen, s
             return
         if state == -seen_id:
             continue
-        if i > 0 and math.hypot(b_disk[k, 0] - ux, b_disk[k, 1] - uy) <= FAR_BLOCK * b_disk[k, 2] + r:
+        if i > 0 and norm(b_disk[k, 0] - ux, b_disk[k, 1] - uy) <= FAR_BLOCK * b_disk[k, 2] + r:
             b_seen[k] = -seen_id
             continue
         b_seen[k] = seen_id
@@ -286,12 +286,12 @@ def cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
     cx0, cy0 = x0 + ix * cell, y0 + iy * cell
     ddx = max(cx0 - ux, 0.0, ux - (cx0 + cell))
     ddy = max(cy0 - uy, 0.0, uy - (cy0 + cell))
-    near = math.hypot(ddx, ddy)
+    near = norm(ddx, ddy)
     if near <= 2.0 * cell:
         return False
     ccx, ccy = cx0 + 0.5 * cell - ux, cy0 + 0.5 * cell - uy
     # asin(x) <= 1.03 x for x <= 0.36 (here x <= 0.354): a slightly wider range, never narrower
-    alpha = 1.03 * 0.70711 * cell / math.hypot(ccx, ccy)
+    alpha = 1.03 * 0.70711 * cell / norm(ccx, ccy)
     theta = math.atan2(ccy, ccx) + math.pi
     n_bins = bound.shape[0]
     width = 2.0 * math.pi / n_bins
@@ -345,7 +345,7 @@ def _box_hidden(ux, uy, bx0, by0, bx1, by1, bound):
     bin more on each side, against rounding at the bins' edges)."""
     ddx = max(bx0 - ux, 0.0, ux - bx1)
     ddy = max(by0 - uy, 0.0, uy - by1)
-    near = math.hypot(ddx, ddy)
+    near = norm(ddx, ddy)
     if near <= 0.0:
         return False
     # the two corners on the box's outline as seen from U (the extreme directions): on the
