@@ -21,17 +21,10 @@ def reference_wedges(mask, azimuth, wedge_per_m, altitude, turn, width, n):
     """Per bin, the most over all runs of all rows of the least wedge reach overlapping it
     (bins the run covers wholly), with no pruning: plain loops over the half-pixel spokes."""
     out = np.zeros(n)
-    rows, cols = mask.shape
-    for v in range(rows):
-        u = 0
-        while u < cols:
-            if not mask[v, u]:
-                u += 1
-                continue
-            end = u
-            while end + 1 < cols and mask[v, end + 1]:
-                end += 1
-            j0, j1 = 2 * u, 2 * end + 2  # the run's spokes: half pixels from u's left edge to end's right
+    for v, row in enumerate(mask):
+        edges = np.diff(np.concatenate([[0], row.astype(int), [0]]))  # runs from where ground starts and stops
+        for u, stop in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)):
+            j0, j1 = 2 * u, 2 * stop  # the run's spokes: half pixels from u's left edge to its last pixel's right
             first = math.ceil((azimuth[v, j1] + turn) / width)
             last = math.floor((azimuth[v, j0] + turn) / width) - 1
             for q in range(first, last + 1):
@@ -39,7 +32,6 @@ def reference_wedges(mask, azimuth, wedge_per_m, altitude, turn, width, n):
                 reach = min(altitude * wedge_per_m[v, k] for k in range(j0, j1)
                             if azimuth[v, k + 1] + turn < hi_q and azimuth[v, k] + turn >= lo_q)
                 out[q % n] = max(out[q % n], reach)
-            u = end + 1
     return out
 
 
