@@ -18,6 +18,7 @@ import math
 import numpy as np
 from numba import njit
 
+from planning.compiled import LEAF
 from planning.segment_distance import point_segment_distance, segment_distance, segment_distances
 from planning.spatial_grid import cell_of_point
 from planning.tolerance import clearance_floor
@@ -25,7 +26,7 @@ from planning.tolerance import clearance_floor
 _CELL_EPS = 1e-9  # in cells: include the neighbour when the segment runs along a cell border
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def _cell_min(ax, ay, bx, by, k, segs, start, items, best, stop_below, stamp, stamp_id):
     """The smaller of ``best`` and AB's distance to the sides of cell k not yet stamped; stops
     at the first below ``stop_below``."""
@@ -42,7 +43,7 @@ def _cell_min(ax, ay, bx, by, k, segs, start, items, best, stop_below, stamp, st
     return best
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def edge_min_distance(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, stop_below, stamp, stamp_id):
     """Segment AB's distance (m) to the nearest side the grid lists in the cells it crosses
     (inf: none), walking from A towards B and stopping at the first closer than ``stop_below``.
@@ -117,7 +118,7 @@ def edge_min_distance(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, 
         ix += step
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def edge_blocked(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, floor_d, stamp, stamp_id):
     """True when segment AB comes closer than ``floor_d`` to a side (eq. 9 fails): the walk of
     ``edge_min_distance``, stopped at the first such side.

@@ -16,6 +16,7 @@ import math
 import numpy as np
 from numba import njit
 
+from planning.compiled import LEAF
 
 _SQUARE_MIN, _SQUARE_MAX = 1e-290, 1e290  # x^2 + y^2 neither underflows nor overflows between these
 
@@ -42,7 +43,7 @@ def norm(x: float, y: float) -> float:
     return math.hypot(x, y)
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def point_segment_distance(px: float, py: float, ax: float, ay: float, bx: float, by: float) -> float:
     """Distance (m) from point P to segment AB (AB may be a single point).
 
@@ -61,7 +62,7 @@ def point_segment_distance(px: float, py: float, ax: float, ay: float, bx: float
     return norm(wx - t * vx, wy - t * vy)
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def segment_distance(
     ax: float, ay: float, bx: float, by: float, cx: float, cy: float, dx: float, dy: float
 ) -> float:

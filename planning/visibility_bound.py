@@ -41,6 +41,7 @@ import math
 import numpy as np
 from numba import njit
 
+from planning.compiled import LEAF
 from planning.segment_distance import norm, point_segment_distance
 
 N_BINS = 720  # half-degree bins
@@ -53,7 +54,7 @@ _ANGLE_MARGIN = 1e-9  # rad: a bin must be inside a cone by this much
 _GROW = 1e-9  # relative: a bound is pushed out (a capsule test widened) by this much against rounding
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def _wrap(a):
     if a > math.pi:
         return a - 2.0 * math.pi
@@ -62,7 +63,7 @@ def _wrap(a):
     return a
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def bin_of(b, n_bins):
     """Bin b wrapped into 0 .. n_bins - 1 (b may be any integer: angles wrap).
 
@@ -82,7 +83,7 @@ def bin_of(b, n_bins):
     return k + n_bins if k < 0 else k
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def _bins_inside(lo, hi, width):
     """First and last (unwrapped) bins lying wholly inside the angle interval [lo, hi] (rad)."""
     b0 = int(math.ceil((lo + _ANGLE_MARGIN + math.pi) / width))
@@ -90,7 +91,7 @@ def _bins_inside(lo, hi, width):
     return b0, b1
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def _apply_cone(phi0, lo, hi, far, bound):
     """Lower the bound of every bin wholly inside ``phi0 + [lo, hi]`` to ``far``."""
     if hi - lo >= math.pi - 1e-6:
@@ -108,7 +109,7 @@ def _apply_cone(phi0, lo, hi, far, bound):
         bound[k] = min(bound[k], far)
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def _add_side(ux, uy, s, segs, r, bound):
     """The cone of one side's capsule (the hull of its two end disks)."""
     cx, cy = segs[s, 0] - ux, segs[s, 1] - uy
@@ -125,7 +126,7 @@ def _add_side(ux, uy, s, segs, r, bound):
     _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound)
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def _apply_corner(phi, a, d, bound):
     """A corner at distance d > r in direction phi: a ray within ``a = asin(r / d)`` of it passes
     within r of it, at ``d cos(angle) <= d`` along the ray; a point beyond d puts the corner
@@ -134,7 +135,7 @@ def _apply_corner(phi, a, d, bound):
     _apply_cone(phi, -a, a, d * (1.0 + _GROW) + _GROW, bound)
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound):
     """Tighter bounds where a ray meets the side itself: at ``p / cos(theta - theta_n)``.
 
@@ -176,7 +177,7 @@ def _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound):
             bound[k] = hit
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound):
     """The cone of a convex obstacle grown by r (the hull of its corner disks).
 
@@ -202,7 +203,7 @@ def _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound):
     return True
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def _add_block(ux, uy, k, b_sides, b_disk, segs, r, bound):
     """One block (sides ``b_sides[k, 0] .. b_sides[k, 1] - 1``, a connected chain in the disk
     ``b_disk[k]``). From within its radius plus r (a corner may be within r of U): each side's
@@ -229,7 +230,7 @@ def _add_block(ux, uy, k, b_sides, b_disk, segs, r, bound):
     _apply_corner(phi_p + delta, a_q, d_q, bound)
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def _add_leaf(ux, uy, leaf, b_sides, b_disk, b_parent, segs, r, bound, b_seen, seen_id, chain):
     """A leaf block met in the sweep: counted through its coarsest ancestor that is far enough
     (``FAR_BLOCK`` radii plus r away: its looseness, a radius, is small beside the distance),
@@ -256,7 +257,7 @@ def _add_leaf(ux, uy, leaf, b_sides, b_disk, b_parent, segs, r, bound, b_seen, s
         return
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
     """True when every point of cell (ix, iy) lies beyond the bound of its direction bin.
 
@@ -300,7 +301,7 @@ def cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
     return _all_below(bound, b0, count, near)
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def _all_below(bound, b0, count, near):
     """True when the ``count`` bins from bin ``b0`` (any integer: angles wrap) all bound below
     ``near``."""
@@ -316,7 +317,7 @@ def _all_below(bound, b0, count, near):
     return True
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def _sweep_cell(ux, uy, k, segs, start, items, group, g_start, g_sides, b_sides, b_disk, b_parent, r, bound, seen,
                 g_seen, b_seen, seen_id, chain):
     n_segs = segs.shape[0]
@@ -338,7 +339,7 @@ def _sweep_cell(ux, uy, k, segs, start, items, group, g_start, g_sides, b_sides,
             _add_side(ux, uy, s, segs, r, bound)
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def _box_hidden(ux, uy, bx0, by0, bx1, by1, bound):
     """True when every point of the box (not containing U) lies beyond the bound of its
     direction bin: the box's nearest point is farther than every bin its corners span (one
@@ -372,14 +373,14 @@ def _box_hidden(ux, uy, bx0, by0, bx1, by1, bound):
     return _all_below(bound, b0, count, near)
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def _run_hidden(ux, uy, ax, ay, dx, dy, n, x0, y0, cell, bound):
     """``_box_hidden`` for the n cells from (ax, ay) in steps (dx, dy)."""
     bx, by = ax + dx * (n - 1), ay + dy * (n - 1)
     return _box_hidden(ux, uy, x0 + ax * cell, y0 + ay * cell, x0 + (bx + 1) * cell, y0 + (by + 1) * cell, bound)
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def _sweep_run(ux, uy, ix, iy, dx, dy, count, ring_k, segs, x0, y0, cell, nx, start, items, v_start, group, g_start,
                g_sides, b_sides, b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id, chain, stack, visible,
                n_visible):
