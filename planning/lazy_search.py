@@ -27,7 +27,7 @@ from numba import njit
 
 from planning.admissible_edges import edge_blocked
 from planning.segment_distance import norm
-from planning.visibility_bound import cell_hidden, visibility_bounds
+from planning.visibility_bound import LEAF_CHAIN, SWEEP_STACK, cell_hidden, visibility_bounds
 
 START, GOAL = 0, 1  # vertex indices of the root A and the sink B
 
@@ -107,6 +107,7 @@ def lazy_search(
     b_seen = np.zeros(max(b_sides.shape[0], 1), np.int64)
     bound = np.empty(n_bins)
     visible = np.empty(nx * ny, np.int64)
+    stack, chain = np.empty(SWEEP_STACK, np.int64), np.empty(LEAF_CHAIN, np.int64)
     width = 2.0 * math.pi / n_bins
     g[START] = 0.0
     # entries (f, v, via, g_v): the path to ``via`` (closed, exact) and the edge via -> v, which
@@ -134,7 +135,7 @@ def lazy_search(
         if prune:
             n_cells = visibility_bounds(
                 ux, uy, segs, x0, y0, cell, nx, ny, src_start, src_items, v_start, group, g_start, g_sides, b_sides,
-                b_disk, b_parent, r_bound, bound, seen, g_seen, b_seen, expansions, visible,
+                b_disk, b_parent, r_bound, bound, seen, g_seen, b_seen, expansions, visible, stack, chain,
             )
         else:
             n_cells = 0

@@ -45,6 +45,8 @@ from planning.compiled import LEAF
 from planning.segment_distance import norm, point_segment_distance
 
 N_BINS = 720  # half-degree bins
+SWEEP_STACK = 256  # _sweep_run's halves: depth log2(cells of a side) + 1
+LEAF_CHAIN = 64  # a leaf's ancestors (a tree of BLOCK_SIDES ** 64 sides is deep enough)
 BLOCK_SIDES = 8  # consecutive sides of a many-sided ring taken as one block (planning.graph.RingGroups)
 GROUP_CONE_MAX = 16  # a convex obstacle of more sides is bounded by its blocks, not one cone (its cost)
 NO_BOUND = -2  # the group of a side that bounds nothing (planning.graph.ConvexGroups: a convex boundary)
@@ -418,9 +420,9 @@ def _sweep_run(ux, uy, ix, iy, dx, dy, count, ring_k, segs, x0, y0, cell, nx, st
     return n_visible
 
 
-@njit(cache=True)
+@njit(**LEAF)
 def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start, group, g_start, g_sides, b_sides,
-                      b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id, visible):
+                      b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id, visible, stack, chain):
     """Fill ``bound`` (one distance per direction bin, m) seen from U; return the number of
     cells written to ``visible``.
 
@@ -465,6 +467,9 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start,
         A value not yet in the marks (one per call).
     visible : ndarray of int
         Filled: the flat indices of the cells not hidden.
+    stack, chain : ndarray of int
+        Scratch, reused across calls (``SWEEP_STACK`` and ``LEAF_CHAIN`` long): a ring run's
+        halves (depth log2 of a side's cells, plus one) and a leaf's ancestors.
 
     Returns
     -------
@@ -474,8 +479,6 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start,
     n_bins = bound.shape[0]
     for b in range(n_bins):
         bound[b] = np.inf
-    stack = np.empty(256, np.int64)  # _sweep_run's halves: depth log2(cells of a side) + 1
-    chain = np.empty(64, np.int64)  # a leaf's ancestors (a tree of BLOCK_SIDES ** 64 sides is deep enough)
     ci = min(max(int(math.floor((ux - x0) / cell)), 0), nx - 1)
     cj = min(max(int(math.floor((uy - y0) / cell)), 0), ny - 1)
     k = 0

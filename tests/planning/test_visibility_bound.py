@@ -10,7 +10,7 @@ from mapping.synthetic_worlds import random_rectangle_world
 from planning.admissible_edges import admissible_mask
 from planning.graph import build_interest_graph
 from planning.tolerance import clearance_floor
-from planning.visibility_bound import N_BINS, cell_hidden, visibility_bounds
+from planning.visibility_bound import LEAF_CHAIN, N_BINS, SWEEP_STACK, cell_hidden, visibility_bounds
 
 from tests.helpers import rectangle_worlds
 
@@ -24,7 +24,8 @@ def bounds_from(graph, u):
                           rings.parent,
                           clearance_floor(graph.rho) * (1 - 1e-6), bound,
                           np.zeros(len(graph.segments), np.int64), np.zeros(max(len(c.start) - 1, 1), np.int64),
-                          np.zeros(max(len(rings.sides), 1), np.int64), 1, visible)
+                          np.zeros(max(len(rings.sides), 1), np.int64), 1, visible,
+                          np.empty(SWEEP_STACK, np.int64), np.empty(LEAF_CHAIN, np.int64))
     return bound, set(visible[:n].tolist())
 
 
