@@ -52,7 +52,7 @@ from mapping.codec import Codec
 from mapping.errors import InputError
 from mapping.known_map import evidence_field, free_region, horizon_disk
 from mapping.rectangle import Rectangle
-from perception.camera import Camera, ground_point
+from perception.camera import Camera
 from perception.evidence import capture_evidence
 from perception.segment import check_image, ground_mask
 from perception.synthetic import Photo
@@ -239,6 +239,8 @@ def pixel_geometry(camera: Camera) -> tuple[np.ndarray, np.ndarray]:
     nearest = np.minimum(np.minimum(pad_r[:, :-3], pad_r[:, 1:-2]), np.minimum(pad_r[:, 2:-1], pad_r[:, 3:]))
     depth = np.tan(alpha / 2) / math.tan(math.radians(MIN_CORNER_DEG) / 2)
     wedge = nearest * np.maximum(0.0, 1.0 - depth)
+    azimuth.setflags(write=False)  # shared by every photo of the camera (cached)
+    wedge.setflags(write=False)
     return azimuth, wedge
 
 
@@ -446,9 +448,11 @@ def inside_polygon(center, ranges: np.ndarray, bin_rad: float, max_vertices: int
         Their distances from the centre (m).
     """
     r = np.asarray(ranges, dtype=float)
-    keep = _simplify_inside(r, float(bin_rad), max(3, int(max_vertices)), max(1, int(math.radians(MAX_EDGE_DEG) / bin_rad)))
+    at_edge = np.minimum(r, np.roll(r, 1))  # bin edge k: the lesser of bins k - 1 and k
+    keep = _simplify_inside(r, at_edge, float(bin_rad), max(3, int(max_vertices)),
+                            max(1, int(math.radians(MAX_EDGE_DEG) / bin_rad)))
     edge = np.flatnonzero(keep)
-    radius = np.minimum(r, np.roll(r, 1))[edge]
+    radius = at_edge[edge]
     angle = edge * bin_rad
     pts = np.column_stack([center[0] + radius * np.cos(angle), center[1] + radius * np.sin(angle)])
     poly = shapely.Polygon(pts)
@@ -490,9 +494,8 @@ def _loss(p, a, b, xs, ys):
 
 
 @njit(cache=True)
-def _simplify_inside(ranges, width, max_vertices, widest):
+def _simplify_inside(ranges, radius, width, max_vertices, widest):
     n = len(ranges)
-    radius = np.minimum(ranges, np.roll(ranges, 1))
     xs = radius * np.cos(np.arange(n) * width)
     ys = radius * np.sin(np.arange(n) * width)
     alive = np.ones(n, np.bool_)

@@ -127,6 +127,9 @@ def test_bad_images_and_poses_are_named():
     nan_pose = type(photos[0])(photos[0].rgb, (math.nan, 0.0, 15.0), 0.0)
     with pytest.raises(InputError, match="pose must be finite"):
         extract([nan_pose], SMALL, 100.0)
+    grounded = type(photos[0])(photos[0].rgb, (0.0, 0.0, 0.0), 0.0)  # a camera on the ground sees no spoke
+    with pytest.raises(InputError, match=r"photos\[0\]: pose must be finite and above the ground"):
+        extract([grounded], SMALL, 100.0)
     with pytest.raises(InputError, match=r"inside buildings\[0\] \(30 m tall\)"):
         capture(world, (40.0, 0.0), 15.0, SMALL, 4)
     with pytest.raises(InputError, match="no photos"):
