@@ -41,6 +41,33 @@ def ring_sides(ring: np.ndarray) -> np.ndarray:
     return sides[keep]
 
 
+def ring_is_convex(ring: np.ndarray) -> bool:
+    """Whether a closed ring turns one way at every corner (strictly: a spike, a turn back of
+    180 degrees that encloses no area, makes it non-convex).
+
+    Parameters
+    ----------
+    ring : ndarray, shape (K, 2)
+        The corners (m), closed or not.
+
+    Returns
+    -------
+    bool
+        True when every corner turns the same way or goes straight on.
+    """
+    pts = ring[:-1] if len(ring) > 1 and np.array_equal(ring[0], ring[-1]) else ring
+    a = pts - np.roll(pts, 1, axis=0)
+    b = np.roll(pts, -1, axis=0) - pts
+    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    dot = (a * b).sum(axis=1)
+    scale = np.hypot(*a.T) * np.hypot(*b.T)
+    straight = np.abs(cross) <= 1e-12 * scale
+    if np.any(straight & (dot <= 0)):
+        return False
+    turns = cross[~straight]
+    return bool(np.all(turns > 0) or np.all(turns < 0))
+
+
 @dataclass(frozen=True)
 class PolygonObstacle(Codec):
     """A polygonal obstacle: an exterior ring and optional holes (courtyards: free space).

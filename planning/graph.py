@@ -13,11 +13,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mapping.obstacle_map import ObstacleMap, ring_sides
+from mapping.obstacle_map import ObstacleMap, ring_is_convex, ring_sides
 from planning.admissible_edges import points_clear
 from planning.containment import buried
 from planning.interest_points import interest_points
-from planning.spatial_grid import CellIndex, GridGeometry, range_boxes, segment_boxes
+from planning.shadows import Shadows
+from planning.spatial_grid import CellIndex, GridGeometry, SubCellIndex, range_boxes, segment_boxes
 from planning.tolerance import CONVEX_AREA_RTOL, cell_reach, clearance_floor
 from planning.visibility_bound import BLOCK_SIDES, NO_BOUND
 
@@ -37,37 +38,12 @@ class InterestGraph:
     convex: "ConvexGroups"
     rings: "RingGroups"
     sources: CellIndex  # what bounds visibility, by cell: side s < S (not in a block), leaf block s - S
+    vertex_parts: SubCellIndex  # the vertices again, by sub-cell: where the search looks for candidates
+    shadows: Shadows  # the large obstacles' convex shadows: A*'s heuristic goes round them
 
     @property
     def dropped(self) -> int:
         return self.candidates - (len(self.points) - 2)
-
-
-def ring_is_convex(ring: np.ndarray) -> bool:
-    """Whether a closed ring turns one way at every corner (strictly: a spike, a turn back of
-    180 degrees that encloses no area, makes it non-convex).
-
-    Parameters
-    ----------
-    ring : ndarray, shape (K, 2)
-        The corners (m), closed or not.
-
-    Returns
-    -------
-    bool
-        True when every corner turns the same way or goes straight on.
-    """
-    pts = ring[:-1] if len(ring) > 1 and np.array_equal(ring[0], ring[-1]) else ring
-    a = pts - np.roll(pts, 1, axis=0)
-    b = np.roll(pts, -1, axis=0) - pts
-    cross = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    dot = (a * b).sum(axis=1)
-    scale = np.hypot(*a.T) * np.hypot(*b.T)
-    straight = np.abs(cross) <= 1e-12 * scale
-    if np.any(straight & (dot <= 0)):
-        return False
-    turns = cross[~straight]
-    return bool(np.all(turns > 0) or np.all(turns < 0))
 
 
 @dataclass(frozen=True)
@@ -290,7 +266,8 @@ def build_interest_graph(obstacle_map: ObstacleMap, start, goal, rho: float) -> 
     convex, rings = ConvexGroups.of_map(obstacle_map), RingGroups.of_map(obstacle_map)
     return InterestGraph(
         points, segs, rho, candidates, sides, CellIndex.of_points(sides.geometry, points), convex, rings,
-        bound_sources(sides.geometry, segs, convex, rings),
+        bound_sources(sides.geometry, segs, convex, rings), SubCellIndex.of_points(sides.geometry, points),
+        Shadows.of_map(obstacle_map, clearance_floor(rho)),
     )
 
 

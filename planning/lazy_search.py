@@ -26,16 +26,27 @@ import numpy as np
 from numba import njit
 
 from planning.admissible_edges import edge_blocked
+from planning.compiled import LEAF
 from planning.segment_distance import norm
+from planning.shadows import shadow_distance
 from planning.visibility_bound import LEAF_CHAIN, SWEEP_STACK, cell_hidden, visibility_bounds
 
 START, GOAL = 0, 1  # vertex indices of the root A and the sink B
 
 
+@njit(**LEAF)
+def _heuristic(pts, v, gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk, inv_speed, h):
+    """A*'s heuristic of vertex v (s), stored in ``h[v]`` (kept when already there)."""
+    if h[v] < 0.0:
+        h[v] = shadow_distance(pts[v, 0], pts[v, 1], gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter,
+                               sh_disk) * inv_speed
+    return h[v]
+
+
 @njit(cache=True)
 def lazy_search(
-    pts, segs, x0, y0, cell, nx, ny, s_start, s_items, src_start, src_items, v_start, v_items, group, g_start, g_sides,
-    b_sides, b_disk, b_parent,
+    pts, segs, x0, y0, cell, nx, ny, s_start, s_items, src_start, src_items, v_start, f, sv_start, sv_items, group, g_start, g_sides,
+    b_sides, b_disk, b_parent, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk,
     floor_d, r_bound, inv_speed, use_heuristic, prune, n_bins,
 ):
     """Shortest travel times from A (vertex 0); stops when B (vertex 1) is settled.
@@ -61,8 +72,11 @@ def lazy_search(
     src_start, src_items : ndarray of int
         The visibility bound's sources in the same form and grid (``planning.graph.
         InterestGraph.sources``: a side ``s < S`` or the leaf block ``s - S``).
-    v_start, v_items : ndarray of int
-        The vertex index in the same form and grid.
+    v_start : ndarray of int
+        The vertex index's CSR offsets in the same grid (the sweep passes over empty cells).
+    f, sv_start, sv_items : int, ndarray of int
+        The vertices by sub-cell (``planning.spatial_grid.SubCellIndex``): cell ``k``'s
+        ``f x f`` sub-cells are ``k * f * f`` on, each tested against the bound on its own.
     group, g_start, g_sides : ndarray of int
         The convex obstacles (``planning.graph.ConvexGroups``): side ``s`` belongs to group
         ``group[s]`` (-1: none), whose sides are ``g_sides[g_start[k]:g_start[k + 1]]``.
@@ -70,6 +84,9 @@ def lazy_search(
         The block tree of many-sided rings (``planning.graph.RingGroups``): block k holds sides
         ``b_sides[k, 0] .. b_sides[k, 1] - 1`` within the disk ``b_disk[k] = (cx, cy, radius)``
         (m); ``b_parent[k]`` is its parent (-1: a root).
+    sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk : ndarray
+        The large obstacles' convex shadows (``planning.shadows.Shadows``): A*'s heuristic is
+        the way round them to B (``shadow_distance``), not only the straight line.
     floor_d : float
         The clearance floor (m), ``planning.tolerance.clearance_floor(rho)``: eq. (9) holds
         at distances >= it.
@@ -78,7 +95,7 @@ def lazy_search(
     inv_speed : float
         1 / speed (s/m): costs are travel times.
     use_heuristic : bool
-        A* (straight-line time to B) or Dijkstra.
+        A* (time to B round the shadows, at least the straight line's) or Dijkstra.
     prune : bool
         Skip candidates the visibility bound rules out (same result, less work).
     n_bins : int
@@ -97,10 +114,11 @@ def lazy_search(
     g = np.full(n, np.inf)
     prev = np.full(n, -1, np.int64)
     closed = np.zeros(n, np.bool_)
-    h = np.zeros(n)
-    if use_heuristic:
-        for i in range(n):
-            h[i] = norm(pts[i, 0] - pts[GOAL, 0], pts[i, 1] - pts[GOAL, 1]) * inv_speed
+    h = np.full(n, -1.0)  # A*'s heuristic, computed when a vertex is first queued (-1: not yet)
+    if not use_heuristic:
+        h[:] = 0.0
+    gx, gy = pts[GOAL, 0], pts[GOAL, 1]
+    h[START] = _heuristic(pts, START, gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk, inv_speed, h)
     stamp = np.zeros(segs.shape[0], np.int64)
     seen = np.zeros(segs.shape[0], np.int64)
     g_seen = np.zeros(max(g_start.shape[0] - 1, 1), np.int64)
@@ -109,6 +127,7 @@ def lazy_search(
     visible = np.empty(nx * ny, np.int64)
     stack, chain = np.empty(SWEEP_STACK, np.int64), np.empty(LEAF_CHAIN, np.int64)
     width = 2.0 * math.pi / n_bins
+    sub = cell / f
     g[START] = 0.0
     # entries (f, v, via, g_v): the path to ``via`` (closed, exact) and the edge via -> v, which
     # is tested only when the entry comes first (when it could be the best way to v)
@@ -144,21 +163,28 @@ def lazy_search(
                 n_cells += 1
         for c in range(n_cells):
             k = visible[c]
-            if prune and cell_hidden(ux, uy, k % nx, k // nx, x0, y0, cell, bound):
-                continue
-            for j in range(v_start[k], v_start[k + 1]):
-                v = v_items[j]
-                if closed[v]:
+            ix, iy = (k % nx) * f, (k // nx) * f  # the cell's first sub-cell, in sub-cells
+            for q in range(f * f):
+                first, last = sv_start[k * f * f + q], sv_start[k * f * f + q + 1]
+                if first == last:
                     continue
-                dx, dy = pts[v, 0] - ux, pts[v, 1] - uy
-                d = norm(dx, dy)
-                gv = g[u] + d * inv_speed
-                if prune:
-                    b = min(int((math.atan2(dy, dx) + math.pi) / width), n_bins - 1)
-                    if d > bound[b]:
-                        pruned += 1
+                if prune and cell_hidden(ux, uy, ix + q % f, iy + q // f, x0, y0, sub, bound):
+                    continue
+                for j in range(first, last):
+                    v = sv_items[j]
+                    if closed[v]:
                         continue
-                heapq.heappush(heap, (gv + h[v], v, u, gv))
+                    dx, dy = pts[v, 0] - ux, pts[v, 1] - uy
+                    d = norm(dx, dy)
+                    gv = g[u] + d * inv_speed
+                    if prune:
+                        b = min(int((math.atan2(dy, dx) + math.pi) / width), n_bins - 1)
+                        if d > bound[b]:
+                            pruned += 1
+                            continue
+                    hv = h[v] if h[v] >= 0.0 else _heuristic(pts, v, gx, gy, sh_verts, sh_start, sh_cum,
+                                                             sh_perimeter, sh_disk, inv_speed, h)
+                    heapq.heappush(heap, (gv + hv, v, u, gv))
     return g, prev, expansions, tested, pruned
 
 

@@ -19,6 +19,7 @@ from planning.admissible_edges import polyline_clearance
 from planning.containment import buried
 from planning.lazy_search import lazy_search, path_indices
 from planning.result import PlanResult, PlanStats
+from planning.shadows import Shadows
 from planning.segment_distance import min_distance_to_segments, point_segment_distances, polyline_segments
 from planning.tolerance import bound_radius, cell_reach, clearance_floor
 from planning.visibility_bound import N_BINS
@@ -64,11 +65,13 @@ def _search(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool):
     """The compiled lazy search over ``graph`` (A* with the heuristic, else Dijkstra)."""
     g = graph.sides.geometry
     floor_d = clearance_floor(problem.rho)
+    sh = graph.shadows if use_heuristic else Shadows.none()
     return lazy_search(
         graph.points, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
         graph.sides.start, graph.sides.items, graph.sources.start, graph.sources.items, graph.vertices.start,
-        graph.vertices.items, graph.convex.group, graph.convex.start, graph.convex.sides, graph.rings.sides,
-        graph.rings.disk, graph.rings.parent,
+        graph.vertex_parts.f, graph.vertex_parts.start, graph.vertex_parts.items, graph.convex.group,
+        graph.convex.start, graph.convex.sides, graph.rings.sides,
+        graph.rings.disk, graph.rings.parent, sh.verts, sh.start, sh.cum, sh.perimeter, sh.disk,
         floor_d, bound_radius(floor_d), 1.0 / problem.speed, use_heuristic, prune, N_BINS,
     )
 

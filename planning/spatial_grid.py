@@ -235,3 +235,116 @@ class CellIndex:
         """
         p = np.asarray(points, dtype=float).reshape(-1, 2)
         return cls.of_boxes(geometry, np.hstack([p, p]))
+
+
+SUB_TARGET = 8.0  # vertices a sub-cell should hold on average (SubCellIndex.subdivision)
+SUB_MAX = 8  # at most this many sub-cells along a cell's side
+
+
+@njit(cache=True)
+def build_sub_cells(points, x0, y0, cell, nx, ny, f):
+    """CSR lists of points by sub-cell: cell ``k`` is split into ``f x f`` sub-cells numbered
+    ``k * f * f + b * f + a`` (a along x, b along y), so that a cell's sub-cells are
+    consecutive. A point's cell is found as ``build_cells`` finds it (clamped into the grid),
+    and its sub-cell within that cell (clamped too): a point is never listed under a cell that
+    does not hold it.
+
+    Parameters
+    ----------
+    points : ndarray, shape (K, 2)
+        Points (m).
+    x0, y0 : float
+        The grid's lower-left corner (m).
+    cell : float
+        The grid's cell size (m).
+    nx, ny : int
+        The grid's columns and rows.
+    f : int
+        Sub-cells along a cell's side.
+
+    Returns
+    -------
+    start, items : ndarray of int
+        CSR lists: sub-cell ``c`` holds ``items[start[c]:start[c + 1]]``.
+    """
+    m = points.shape[0]
+    sub = cell / f
+    where = np.empty(m, np.int64)
+    counts = np.zeros(nx * ny * f * f + 1, np.int64)
+    for i in range(m):
+        ix = min(max(int(math.floor((points[i, 0] - x0) / cell)), 0), nx - 1)
+        iy = min(max(int(math.floor((points[i, 1] - y0) / cell)), 0), ny - 1)
+        a = min(max(int(math.floor((points[i, 0] - x0 - ix * cell) / sub)), 0), f - 1)
+        b = min(max(int(math.floor((points[i, 1] - y0 - iy * cell) / sub)), 0), f - 1)
+        where[i] = (iy * nx + ix) * f * f + b * f + a
+        counts[where[i] + 1] += 1
+    start = np.cumsum(counts)
+    fill = start[:-1].copy()
+    items = np.empty(m, np.int64)
+    for i in range(m):
+        items[fill[where[i]]] = i
+        fill[where[i]] += 1
+    return start, items
+
+
+@dataclass(frozen=True)
+class SubCellIndex:
+    """Points by sub-cell of a grid (``build_sub_cells``): ``f x f`` sub-cells per cell, so that
+    a search looking at a cell can pass over the parts of it that are hidden (a dense ring puts
+    hundreds of vertices in one cell of the side grid, a few dozen of them visible)."""
+
+    geometry: GridGeometry
+    f: int
+    start: np.ndarray
+    items: np.ndarray
+
+    @staticmethod
+    def subdivision(geometry: GridGeometry, points: np.ndarray) -> int:
+        """Sub-cells along a cell's side so that an occupied sub-cell holds about ``SUB_TARGET``
+        points on average (1 where cells hold few: the grid as it is), at most ``SUB_MAX`` and
+        never more than ``MAX_CELLS`` sub-cells in all.
+
+        Parameters
+        ----------
+        geometry : GridGeometry
+            The grid.
+        points : ndarray, shape (K, 2)
+            The points (m).
+
+        Returns
+        -------
+        int
+            Sub-cells along a cell's side.
+        """
+        g = geometry
+        if len(points) == 0:
+            return 1
+        ix = np.clip(np.floor((points[:, 0] - g.x0) / g.cell), 0, g.nx - 1).astype(np.int64)
+        iy = np.clip(np.floor((points[:, 1] - g.y0) / g.cell), 0, g.ny - 1).astype(np.int64)
+        per_cell = len(points) / len(np.unique(iy * g.nx + ix))
+        f = int(min(max(round(math.sqrt(per_cell / SUB_TARGET)), 1), SUB_MAX))
+        while f > 1 and g.nx * g.ny * f * f > MAX_CELLS:
+            f -= 1
+        return f
+
+    @classmethod
+    def of_points(cls, geometry: GridGeometry, points: np.ndarray) -> "SubCellIndex":
+        """Index points by sub-cell, the subdivision chosen by their density (``subdivision``).
+
+        Parameters
+        ----------
+        geometry : GridGeometry
+            The grid.
+        points : ndarray, shape (K, 2)
+            Points (m).
+
+        Returns
+        -------
+        SubCellIndex
+            The grid, the subdivision and the lists.
+        """
+        p = np.ascontiguousarray(np.asarray(points, dtype=float).reshape(-1, 2))
+        f = cls.subdivision(geometry, p)
+        g = geometry
+        start, items = build_sub_cells(p, g.x0, g.y0, g.cell, g.nx, g.ny, f)
+        return cls(geometry, f, start, items)

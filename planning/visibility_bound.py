@@ -112,8 +112,14 @@ def _apply_cone(phi0, lo, hi, far, bound):
 
 
 @njit(**LEAF)
-def _add_side(ux, uy, s, segs, r, bound):
-    """The cone of one side's capsule (the hull of its two end disks)."""
+def _add_side(ux, uy, s, segs, r, bound, first_corner):
+    """The cone of one side's capsule (the hull of its two end disks), its end disks' cones and
+    the span of the side itself. ``first_corner`` False leaves out the first end's disk (the
+    side before it in a chain already counted that corner).
+
+    Where the two disks' cones overlap by a bin or more, every bin inside the capsule's cone is
+    inside one of theirs, whose bounds (the corners' distances) are lower: the capsule's cone
+    adds nothing then and is not applied (a short side seen from nearby: a ring's, a leaf's)."""
     cx, cy = segs[s, 0] - ux, segs[s, 1] - uy
     dx, dy = segs[s, 2] - ux, segs[s, 3] - uy
     if point_segment_distance(0.0, 0.0, cx, cy, dx, dy) <= r * (1.0 + _GROW):
@@ -122,8 +128,13 @@ def _add_side(ux, uy, s, segs, r, bound):
     phi_c = math.atan2(cy, cx)
     delta = _wrap(math.atan2(dy, dx) - phi_c)
     a_c, a_d = math.asin(r / dc), math.asin(r / dd)
-    _apply_cone(phi_c, min(-a_c, delta - a_d), max(a_c, delta + a_d), max(dc, dd) + r, bound)
-    _apply_corner(phi_c, a_c, dc, bound)
+    lo, hi = min(-a_c, delta - a_d), max(a_c, delta + a_d)
+    overlap = min(a_c, delta + a_d) - max(-a_c, delta - a_d)
+    nested = (lo == -a_c and hi == a_c) or (lo == delta - a_d and hi == delta + a_d)
+    if not (nested or overlap >= 2.0 * math.pi / bound.shape[0] + 4.0 * _ANGLE_MARGIN):
+        _apply_cone(phi_c, lo, hi, max(dc, dd) + r, bound)
+    if first_corner:
+        _apply_corner(phi_c, a_c, dc, bound)
     _apply_corner(phi_c + delta, a_d, dd, bound)
     _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound)
 
@@ -218,8 +229,8 @@ def _add_block(ux, uy, k, b_sides, b_disk, segs, r, bound):
     dist = norm(cx, cy)
     first, end = b_sides[k, 0], b_sides[k, 1]
     if dist <= rad + r:
-        for s in range(first, end):
-            _add_side(ux, uy, s, segs, r, bound)
+        for s in range(first, end):  # a chain: a side's first corner is the one before's last
+            _add_side(ux, uy, s, segs, r, bound, s == first)
         return
     px, py = segs[first, 0] - ux, segs[first, 1] - uy
     qx, qy = segs[end - 1, 2] - ux, segs[end - 1, 3] - uy
@@ -338,7 +349,7 @@ def _sweep_cell(ux, uy, k, segs, start, items, group, g_start, g_sides, b_sides,
             cone = small and _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound)
             g_seen[gid] = seen_id if cone else -seen_id
         if gid < 0 or g_seen[gid] == -seen_id:
-            _add_side(ux, uy, s, segs, r, bound)
+            _add_side(ux, uy, s, segs, r, bound, True)
 
 
 @njit(**LEAF)

@@ -15,7 +15,7 @@ import shapely
 from hypothesis import assume
 from hypothesis import strategies as st
 
-from mapping import ObstacleMap, PlanningProblem, Rectangle
+from mapping import ObstacleMap, PlanningProblem, PolygonObstacle, Rectangle
 from mapping.obstacle_map import box_ring
 from planning.interest_points import interest_points
 from planning.segment_distance import point_segment_distance, segment_distance
@@ -227,3 +227,36 @@ def exact_bracket(problem: PlanningProblem, quad_segs: int = 16) -> tuple[float,
     low = shapely.union_all([s.buffer(problem.rho * (1 - 1e-9), quad_segs=quad_segs) for s in shapes]) if shapes else None
     high = shapely.union_all([s.buffer(grow_out * (1 + 1e-9), quad_segs=quad_segs) for s in shapes]) if shapes else None
     return polygon_visibility_length(problem, low, inner_box), polygon_visibility_length(problem, high, inner_box)
+
+
+@st.composite
+def many_sided_worlds(draw):
+    """One ring of 20-120 sides round the origin, radii drawn per corner (star-shaped, often
+    far from convex), optionally a hole of the same kind (a courtyard: vertices inside it see
+    the hole's ring all round them), rho 2-10 m."""
+    k = draw(st.integers(20, 120))
+    if draw(st.booleans()):
+        radii = np.array(draw(st.lists(st.floats(60.0, 200.0), min_size=k, max_size=k)))
+    else:  # a regular polygon: one convex obstacle of more sides than one cone is worth
+        radii = np.full(k, draw(st.floats(60.0, 200.0)))
+    ang = np.linspace(0, 2 * math.pi, k, endpoint=False)
+    outer = [(float(r * math.cos(a)), float(r * math.sin(a))) for r, a in zip(radii, ang)]
+    holes = ()
+    if draw(st.booleans()):
+        inner = 0.25 * radii.min()
+        hr = np.array(draw(st.lists(st.floats(0.5 * inner, inner), min_size=k, max_size=k)))
+        holes = ([(float(r * math.cos(a)), float(r * math.sin(a))) for r, a in zip(hr, ang[::-1])],)
+        holes = tuple(tuple(h) for h in holes)
+    poly = shapely.Polygon(outer, holes)
+    assume(poly.is_valid)
+    rho = draw(st.sampled_from([2.0, 5.0, 10.0]))
+    boundary = draw(st.sampled_from(["box", "octagon", "spiked"]))
+    if boundary == "box":  # convex: its sides bound nothing and are skipped
+        ring = box_ring(-300, -300, 300, 300)
+    elif boundary == "octagon":
+        ring = tuple((420.0 * math.cos(a), 420.0 * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 8, endpoint=False))
+    else:  # a box with a spike inwards (no area, not convex): its sides must bound
+        ring = ((-300.0, -300.0), (300.0, -300.0), (300.0, 300.0), (-300.0, 300.0), (-300.0, 20.0), (-215.0, 10.0),
+                (-300.0, 0.0))
+    m = ObstacleMap((), (PolygonObstacle(tuple(outer), holes),), ring)
+    return PlanningProblem(m, (-260.0, -250.0), (260.0, 250.0), rho)

@@ -12,7 +12,7 @@ from planning.graph import build_interest_graph
 from planning.tolerance import clearance_floor
 from planning.visibility_bound import LEAF_CHAIN, N_BINS, SWEEP_STACK, cell_hidden, visibility_bounds
 
-from tests.helpers import rectangle_worlds
+from tests.helpers import many_sided_worlds, rectangle_worlds
 
 
 def bounds_from(graph, u):
@@ -74,45 +74,6 @@ def test_sides_shorter_than_rounding_are_harmless():
     assert result.min_clearance_m >= 5.0 * (1 - 1e-9)
 
 
-@st.composite
-def many_sided_worlds(draw):
-    """One ring of 20-120 sides round the origin, radii drawn per corner (star-shaped, often
-    far from convex), optionally a hole of the same kind (a courtyard: vertices inside it see
-    the hole's ring all round them), rho 2-10 m."""
-    from mapping import ObstacleMap, PlanningProblem, PolygonObstacle
-    from mapping.obstacle_map import box_ring
-    import shapely
-
-    k = draw(st.integers(20, 120))
-    if draw(st.booleans()):
-        radii = np.array(draw(st.lists(st.floats(60.0, 200.0), min_size=k, max_size=k)))
-    else:  # a regular polygon: one convex obstacle of more sides than one cone is worth
-        radii = np.full(k, draw(st.floats(60.0, 200.0)))
-    ang = np.linspace(0, 2 * math.pi, k, endpoint=False)
-    outer = [(float(r * math.cos(a)), float(r * math.sin(a))) for r, a in zip(radii, ang)]
-    holes = ()
-    if draw(st.booleans()):
-        inner = 0.25 * radii.min()
-        hr = np.array(draw(st.lists(st.floats(0.5 * inner, inner), min_size=k, max_size=k)))
-        holes = ([(float(r * math.cos(a)), float(r * math.sin(a))) for r, a in zip(hr, ang[::-1])],)
-        holes = tuple(tuple(h) for h in holes)
-    poly = shapely.Polygon(outer, holes)
-    from hypothesis import assume
-
-    assume(poly.is_valid)
-    rho = draw(st.sampled_from([2.0, 5.0, 10.0]))
-    boundary = draw(st.sampled_from(["box", "octagon", "spiked"]))
-    if boundary == "box":  # convex: its sides bound nothing and are skipped
-        ring = box_ring(-300, -300, 300, 300)
-    elif boundary == "octagon":
-        ring = tuple((420.0 * math.cos(a), 420.0 * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 8, endpoint=False))
-    else:  # a box with a spike inwards (no area, not convex): its sides must bound
-        ring = ((-300.0, -300.0), (300.0, -300.0), (300.0, 300.0), (-300.0, 300.0), (-300.0, 20.0), (-215.0, 10.0),
-                (-300.0, 0.0))
-    m = ObstacleMap((), (PolygonObstacle(tuple(outer), holes),), ring)
-    return PlanningProblem(m, (-260.0, -250.0), (260.0, 250.0), rho)
-
-
 @settings(max_examples=40, deadline=None)
 @given(many_sided_worlds(), st.lists(st.integers(0, 10_000), min_size=3, max_size=3))
 def test_ring_blocks_never_prune_an_admissible_edge(problem, picks):
@@ -169,7 +130,7 @@ def test_bound_is_tight_next_to_a_many_sided_convex_polygon():
 
 
 def test_ring_is_convex():
-    from planning.graph import ring_is_convex
+    from mapping.obstacle_map import ring_is_convex
 
     box = np.array([(0, 0), (2, 0), (2, 1), (0, 1), (0, 0)], float)
     assert ring_is_convex(box) and ring_is_convex(box[::-1])

@@ -1,0 +1,274 @@
+"""A* heuristic that knows the large obstacles: the way round a convex shadow, not straight through.
+
+With the straight-line heuristic, A* round one large obstacle (a curved facade, a circle of
+5000 sides, a blocked region of the mission's map) expands both sides of it up to the optimum:
+every vertex on the ring has ``g + |v B|`` below the path's length. Here a few large obstacles
+each get a **shadow**: a convex polygon K that no admissible path enters, i.e. every point of
+its interior is closer than the clearance floor to a side, or inside an obstacle. For such a K,
+the shortest way from v to B that avoids K's interior (two tangents and the boundary between,
+``geodesic_around``) is a lower bound on every admissible path, and it is consistent (a
+shortest-path distance in the plane less K, and every admissible edge lies in that plane), as
+is the largest of several. Lengths do not change; only the vertices A* need expand.
+
+K is the convex hull of points on the obstacle's rho-offset (each corner moved by the floor
+along its sides' outward normals: within the floor of that corner), decimated to at most
+``SHADOW_VERTICES`` (a subset of a convex polygon's vertices spans a polygon inside it). For a
+convex obstacle that hull lies in the offset; for a non-convex one (``shadow_of``) it, or the
+hull of the corners, is kept only when shapely finds it inside the obstacle grown by a little
+less than the floor (chords of the buffer's arcs lie inside the true offset): a U or a
+courtyard, whose hull holds free space, gets none.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import shapely
+from numba import njit
+
+from mapping.obstacle_map import ObstacleMap, ring_is_convex
+from planning.compiled import LEAF
+from planning.segment_distance import norm
+
+SHADOW_VERTICES = 64  # a shadow's polygon is decimated to at most this many vertices
+SHADOW_MAX = 16  # at most this many obstacles get one (the largest by perimeter)
+SHADOW_CHECK_MAX = 1000  # a non-convex obstacle of more corners is not checked (shapely's cost): no shadow
+SHADOW_MIN_PERIMETER = 40.0  # in rho: an obstacle of a smaller perimeter gets none (no detour worth it)
+_INSIDE_RTOL = 1e-9  # relative area of K outside the grown obstacle taken as rounding
+_BUFFER_RTOL = 1e-6  # the containment test grows the obstacle by the floor less this (relative)
+
+
+@dataclass(frozen=True)
+class Shadows:
+    """Convex shadows in CSR form: shadow k has the counter-clockwise vertices
+    ``verts[start[k]:start[k + 1]]`` (m), ``cum`` the boundary length from its first vertex to
+    each (m), ``perimeter[k]`` its whole boundary and ``disk[k]`` an enclosing disk
+    ``(cx, cy, radius)`` (m)."""
+
+    verts: np.ndarray
+    start: np.ndarray
+    cum: np.ndarray
+    perimeter: np.ndarray
+    disk: np.ndarray
+
+    @classmethod
+    def none(cls) -> "Shadows":
+        """No shadow (Dijkstra, or no large obstacle).
+
+        Returns
+        -------
+        Shadows
+            Empty arrays of the right shapes.
+        """
+        return cls(np.zeros((0, 2)), np.zeros(1, np.int64), np.zeros(0), np.zeros(0), np.zeros((0, 3)))
+
+    @classmethod
+    def of_map(cls, obstacle_map: ObstacleMap, floor_d: float) -> "Shadows":
+        """The shadows of the map's largest obstacles (``SHADOW_MAX`` of perimeter at least
+        ``SHADOW_MIN_PERIMETER`` floors), each checked to hold no point of free space.
+
+        Parameters
+        ----------
+        obstacle_map : ObstacleMap
+            The obstacles (m).
+        floor_d : float
+            The clearance floor (m): admissible paths keep at least this from every side.
+
+        Returns
+        -------
+        Shadows
+            The shadows found (possibly none).
+        """
+        shapes = obstacle_map.obstacle_geometries()
+        if len(shapes) == 0 or floor_d <= 0.0:
+            return cls.none()
+        perimeters = shapely.length(shapes)
+        order = [int(i) for i in np.argsort(-perimeters, kind="stable")[:SHADOW_MAX]
+                 if perimeters[i] >= SHADOW_MIN_PERIMETER * floor_d]
+        polys = [k for k in (shadow_of(shapes[i], floor_d) for i in order) if k is not None]
+        if not polys:
+            return cls.none()
+        verts = np.vstack(polys)
+        start = np.concatenate([[0], np.cumsum([len(p) for p in polys])]).astype(np.int64)
+        cum, perimeter, disk = [], [], []
+        for p in polys:
+            step = np.linalg.norm(np.roll(p, -1, axis=0) - p, axis=1)
+            cum.append(np.concatenate([[0.0], np.cumsum(step)[:-1]]))
+            perimeter.append(step.sum())
+            centre = p.mean(axis=0)
+            disk.append((*centre, np.linalg.norm(p - centre, axis=1).max() * (1 + 1e-9)))
+        return cls(np.ascontiguousarray(verts), start, np.concatenate(cum), np.array(perimeter), np.array(disk))
+
+
+def _decimated(hull: shapely.Polygon) -> np.ndarray:
+    """The hull's vertices, counter-clockwise, at most ``SHADOW_VERTICES`` of them evenly taken."""
+    ring = np.asarray(shapely.geometry.polygon.orient(hull, 1.0).exterior.coords)[:-1]
+    if len(ring) > SHADOW_VERTICES:
+        ring = ring[np.linspace(0, len(ring), SHADOW_VERTICES, endpoint=False).astype(int)]
+    return ring
+
+
+def _offset_points(shape: shapely.Polygon, floor_d: float) -> np.ndarray:
+    """Each exterior corner moved by ``floor_d`` along the outward normals of its two sides."""
+    ring = np.asarray(shapely.geometry.polygon.orient(shape, 1.0).exterior.coords)[:-1]
+    edge = np.roll(ring, -1, axis=0) - ring
+    length = np.linalg.norm(edge, axis=1)
+    ok = length > 0
+    ring, edge, length = ring[ok], edge[ok], length[ok]
+    normal = np.column_stack([edge[:, 1], -edge[:, 0]]) / length[:, None]  # outward for a ccw ring
+    return np.vstack([ring + floor_d * normal, ring + floor_d * np.roll(normal, 1, axis=0)])
+
+
+def shadow_of(shape: shapely.Polygon, floor_d: float) -> np.ndarray | None:
+    """A convex polygon (ccw vertices, m) whose interior holds no point at least ``floor_d``
+    from the obstacle, or None.
+
+    A convex obstacle (no holes, one turning sense: ``mapping.obstacle_map.ring_is_convex``) gets the
+    hull of its offset corners, which lies in its offset by construction. A non-convex one of
+    at most ``SHADOW_CHECK_MAX`` corners gets the hull of its offset corners or of its corners
+    if shapely finds either inside the obstacle grown by a little less than the floor (a U, a
+    courtyard get none); a larger non-convex one gets none (GEOS's buffer of a star of 5000
+    sides alone takes seconds).
+
+    Parameters
+    ----------
+    shape : shapely.Polygon
+        The obstacle.
+    floor_d : float
+        The clearance floor (m).
+
+    Returns
+    -------
+    ndarray, shape (m, 2), or None
+        The shadow's vertices, counter-clockwise.
+    """
+    if shape.is_empty or shape.area <= 0.0:
+        return None
+    ring = np.asarray(shape.exterior.coords)
+    offset = _offset_points(shape, floor_d * (1.0 - 2.0 * _BUFFER_RTOL))
+    if not shape.interiors and ring_is_convex(ring):
+        return _decimated(shapely.MultiPoint(offset).convex_hull)
+    if len(ring) - 1 > SHADOW_CHECK_MAX:
+        return None
+    grown = shape.buffer(floor_d * (1.0 - _BUFFER_RTOL), quad_segs=8)
+    for points in (offset, ring):
+        hull = shapely.MultiPoint(points).convex_hull
+        if hull.geom_type != "Polygon":
+            continue
+        k = shapely.Polygon(_decimated(hull))
+        if k.is_valid and k.area > 0 and k.difference(grown).area <= _INSIDE_RTOL * k.area:
+            return _decimated(k)
+    return None
+
+
+@njit(**LEAF)
+def _cross(ax, ay, bx, by):
+    return ax * by - ay * bx
+
+
+@njit(**LEAF)
+def _crosses_interior(px, py, gx, gy, verts, first, end):
+    """Whether the segment P G passes through the convex polygon's interior (Cyrus-Beck)."""
+    dx, dy = gx - px, gy - py
+    t0, t1 = 0.0, 1.0
+    for i in range(first, end):
+        j = i + 1 if i + 1 < end else first
+        ex, ey = verts[j, 0] - verts[i, 0], verts[j, 1] - verts[i, 1]
+        # inside (left of the ccw edge): cross(e, x - v_i) > 0 along x = P + t d
+        num = _cross(ex, ey, px - verts[i, 0], py - verts[i, 1])
+        den = _cross(ex, ey, dx, dy)
+        if den == 0.0:
+            if num <= 0.0:
+                return False  # parallel and outside (or on) this edge's line
+            continue
+        t = -num / den
+        if den > 0.0:
+            t0 = max(t0, t)
+        else:
+            t1 = min(t1, t)
+        if t0 >= t1:
+            return False
+    return t1 - t0 > 1e-12
+
+
+@njit(**LEAF)
+def _tangent(px, py, verts, first, end, left):
+    """The vertex where the tangent from P touches the polygon with the polygon on the ray's
+    left (``left``) or right."""
+    best = first
+    for i in range(first + 1, end):
+        c = _cross(verts[best, 0] - px, verts[best, 1] - py, verts[i, 0] - px, verts[i, 1] - py)
+        if (c < 0.0) if left else (c > 0.0):
+            best = i
+    return best
+
+
+@njit(**LEAF)
+def geodesic_around(px, py, gx, gy, verts, first, end, cum, perimeter):
+    """The length (m) of the shortest way from P to G that does not enter the interior of the
+    convex polygon ``verts[first:end]`` (counter-clockwise; ``cum`` its boundary lengths from
+    ``first``, ``perimeter`` the whole). P and G outside it.
+
+    Parameters
+    ----------
+    px, py, gx, gy : float
+        P and G (m).
+    verts : ndarray, shape (M, 2)
+        Polygon vertices (m).
+    first, end : int
+        The polygon's vertices are ``verts[first:end]``.
+    cum : ndarray, shape (M,)
+        Boundary length from the polygon's first vertex to each (m).
+    perimeter : float
+        The polygon's boundary length (m).
+
+    Returns
+    -------
+    float
+        ``|P G|`` when the segment misses the interior, else the shorter of the two ways round:
+        P's tangent, the boundary, G's tangent.
+    """
+    straight = norm(gx - px, gy - py)
+    if end - first < 3 or not _crosses_interior(px, py, gx, gy, verts, first, end):
+        return straight
+    best = math.inf
+    for ccw in (True, False):
+        a = _tangent(px, py, verts, first, end, ccw)  # the polygon on the left: the way goes ccw
+        b = _tangent(gx, gy, verts, first, end, not ccw)
+        along = cum[b] - cum[a] if ccw else cum[a] - cum[b]
+        if along < 0.0:
+            along += perimeter
+        way = norm(verts[a, 0] - px, verts[a, 1] - py) + along + norm(gx - verts[b, 0], gy - verts[b, 1])
+        best = min(best, way)
+    return max(best, straight)
+
+
+@njit(**LEAF)
+def shadow_distance(px, py, gx, gy, verts, start, cum, perimeter, disk):
+    """The largest ``geodesic_around`` over the shadows whose disk the segment P G meets
+    (``|P G|`` when none does): a lower bound (m) on any admissible path from P to G.
+
+    Parameters
+    ----------
+    px, py, gx, gy : float
+        P and G (m).
+    verts, start, cum, perimeter, disk : ndarray
+        The shadows (``Shadows``).
+
+    Returns
+    -------
+    float
+        The bound (m).
+    """
+    dx, dy = gx - px, gy - py
+    dd = dx * dx + dy * dy
+    out = norm(dx, dy)
+    for k in range(disk.shape[0]):
+        cx, cy = disk[k, 0] - px, disk[k, 1] - py
+        t = min(max((cx * dx + cy * dy) / dd, 0.0), 1.0) if dd > 0.0 else 0.0
+        if norm(cx - t * dx, cy - t * dy) >= disk[k, 2]:
+            continue
+        out = max(out, geodesic_around(px, py, gx, gy, verts, start[k], start[k + 1], cum, perimeter[k]))
+    return out
