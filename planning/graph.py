@@ -264,9 +264,10 @@ def build_interest_graph(obstacle_map: ObstacleMap, start, goal, rho: float) -> 
     pts, candidates = usable_interest_points(obstacle_map, rho, sides)
     points = np.ascontiguousarray(np.vstack([ends, pts]))
     convex, rings = ConvexGroups.of_map(obstacle_map), RingGroups.of_map(obstacle_map)
+    vertices = CellIndex.of_points(sides.geometry, points)
     return InterestGraph(
-        points, segs, rho, candidates, sides, CellIndex.of_points(sides.geometry, points), convex, rings,
-        bound_sources(sides.geometry, segs, convex, rings), SubCellIndex.of_points(sides.geometry, points),
+        points, segs, rho, candidates, sides, vertices, convex, rings, bound_sources(sides.geometry, segs, convex, rings),
+        SubCellIndex.of_points(sides.geometry, points, vertices),
         Shadows.of_map(obstacle_map, clearance_floor(rho)),
     )
 

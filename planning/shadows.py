@@ -29,6 +29,7 @@ import shapely
 from numba import njit
 
 from mapping.obstacle_map import ObstacleMap, ring_is_convex
+from mapping.rectangle import corners_of
 from planning.compiled import LEAF
 from planning.segment_distance import norm
 
@@ -67,7 +68,7 @@ class Shadows:
     @classmethod
     def of_map(cls, obstacle_map: ObstacleMap, floor_d: float) -> "Shadows":
         """The shadows of the map's largest obstacles (``SHADOW_MAX`` of perimeter at least
-        ``SHADOW_MIN_PERIMETER`` floors), each checked to hold no point of free space.
+        ``SHADOW_MIN_PERIMETER`` floors), each holding no point of free space.
 
         Parameters
         ----------
@@ -81,56 +82,116 @@ class Shadows:
         Shadows
             The shadows found (possibly none).
         """
-        shapes = obstacle_map.obstacle_geometries()
-        if len(shapes) == 0 or floor_d <= 0.0:
+        n_rect = len(obstacle_map.rectangles)
+        n_obstacles = n_rect + len(obstacle_map.polygons)
+        segs = obstacle_map.segments()
+        if n_obstacles == 0 or floor_d <= 0.0 or len(segs) == 0:
             return cls.none()
-        perimeters = shapely.length(shapes)
-        order = [int(i) for i in np.argsort(-perimeters, kind="stable")[:SHADOW_MAX]
-                 if perimeters[i] >= SHADOW_MIN_PERIMETER * floor_d]
-        polys = [k for k in (shadow_of(shapes[i], floor_d) for i in order) if k is not None]
-        if not polys:
-            return cls.none()
-        verts = np.vstack(polys)
+        length = np.hypot(segs[:, 2] - segs[:, 0], segs[:, 3] - segs[:, 1])
+        perimeter = np.bincount(obstacle_map.side_owners(), weights=length, minlength=n_obstacles + 1)[:n_obstacles]
+        order = [int(i) for i in np.argsort(-perimeter, kind="stable")[:SHADOW_MAX]
+                 if perimeter[i] >= SHADOW_MIN_PERIMETER * floor_d]
+        rects = [i for i in order if i < n_rect]
+        grow = floor_d * (1.0 - 2.0 * _BUFFER_RTOL)
+        polys = list(_offset_rectangles(corners_of([obstacle_map.rectangles[i] for i in rects]), grow))
+        polys += [k for k in (shadow_of(obstacle_map.polygons[i - n_rect].to_shapely(), floor_d)
+                              for i in order if i >= n_rect) if k is not None]
+        return cls.of_polygons(polys) if polys else cls.none()
+
+    @classmethod
+    def of_polygons(cls, polys: list) -> "Shadows":
+        """Shadows from convex polygons (ccw vertices, m).
+
+        Parameters
+        ----------
+        polys : list of ndarray, shape (m, 2)
+            The polygons, counter-clockwise.
+
+        Returns
+        -------
+        Shadows
+            Their CSR arrays, boundary lengths and enclosing disks.
+        """
+        verts = np.ascontiguousarray(np.vstack(polys), dtype=float)
         start = np.concatenate([[0], np.cumsum([len(p) for p in polys])]).astype(np.int64)
-        cum, perimeter, disk = [], [], []
-        for p in polys:
-            step = np.linalg.norm(np.roll(p, -1, axis=0) - p, axis=1)
-            cum.append(np.concatenate([[0.0], np.cumsum(step)[:-1]]))
-            perimeter.append(step.sum())
-            centre = p.mean(axis=0)
-            disk.append((*centre, np.linalg.norm(p - centre, axis=1).max() * (1 + 1e-9)))
-        return cls(np.ascontiguousarray(verts), start, np.concatenate(cum), np.array(perimeter), np.array(disk))
+        cum, perimeter, disk = _boundary_lengths(verts, start)
+        return cls(verts, start, cum, perimeter, disk)
 
 
-def _decimated(hull: shapely.Polygon) -> np.ndarray:
-    """The hull's vertices, counter-clockwise, at most ``SHADOW_VERTICES`` of them evenly taken."""
-    ring = np.asarray(shapely.geometry.polygon.orient(hull, 1.0).exterior.coords)[:-1]
+@njit(cache=True)
+def _boundary_lengths(verts, start):
+    """Each polygon's boundary length from its first vertex to each vertex, its perimeter and an
+    enclosing disk about its vertices' mean (radius widened by 1e-9 against rounding), m."""
+    k = start.shape[0] - 1
+    cum = np.empty(verts.shape[0])
+    perimeter = np.empty(k)
+    disk = np.empty((k, 3))
+    for p in range(k):
+        a, b = start[p], start[p + 1]
+        total, cx, cy = 0.0, 0.0, 0.0
+        for i in range(a, b):
+            j = i + 1 if i + 1 < b else a
+            cum[i] = total
+            total += norm(verts[j, 0] - verts[i, 0], verts[j, 1] - verts[i, 1])
+            cx += verts[i, 0]
+            cy += verts[i, 1]
+        cx, cy = cx / (b - a), cy / (b - a)
+        radius = 0.0
+        for i in range(a, b):
+            radius = max(radius, norm(verts[i, 0] - cx, verts[i, 1] - cy))
+        perimeter[p] = total
+        disk[p, 0], disk[p, 1], disk[p, 2] = cx, cy, radius * (1.0 + 1e-9)
+    return cum, perimeter, disk
+
+
+def _decimated(ring: np.ndarray) -> np.ndarray:
+    """At most ``SHADOW_VERTICES`` of a convex ring's vertices, evenly taken (in order)."""
     if len(ring) > SHADOW_VERTICES:
         ring = ring[np.linspace(0, len(ring), SHADOW_VERTICES, endpoint=False).astype(int)]
-    return ring
+    return np.ascontiguousarray(ring)
 
 
-def _offset_points(shape: shapely.Polygon, floor_d: float) -> np.ndarray:
-    """Each exterior corner moved by ``floor_d`` along the outward normals of its two sides."""
-    ring = np.asarray(shapely.geometry.polygon.orient(shape, 1.0).exterior.coords)[:-1]
+def _ccw_exterior(shape: shapely.Polygon) -> np.ndarray:
+    """The exterior ring's corners, counter-clockwise, not closed."""
+    return np.asarray(shapely.geometry.polygon.orient(shape, 1.0).exterior.coords)[:-1]
+
+
+def _offset_ring(ring: np.ndarray, grow: float) -> np.ndarray:
+    """A ccw ring's corners each moved by ``grow`` along the outward normal of the side before
+    it, then of the side after it: points within ``grow`` of a corner, in ccw order (for a
+    convex ring, a convex polygon inside the ring grown by ``grow``), decimated."""
     edge = np.roll(ring, -1, axis=0) - ring
-    length = np.linalg.norm(edge, axis=1)
+    length = np.hypot(edge[:, 0], edge[:, 1])
     ok = length > 0
     ring, edge, length = ring[ok], edge[ok], length[ok]
     normal = np.column_stack([edge[:, 1], -edge[:, 0]]) / length[:, None]  # outward for a ccw ring
-    return np.vstack([ring + floor_d * normal, ring + floor_d * np.roll(normal, 1, axis=0)])
+    pts = np.empty((2 * len(ring), 2))
+    pts[0::2] = ring + grow * np.roll(normal, 1, axis=0)
+    pts[1::2] = ring + grow * normal
+    return _decimated(pts)
+
+
+def _offset_rectangles(corners: np.ndarray, grow: float) -> np.ndarray:
+    """``_offset_ring`` of every rectangle at once: (R, 4, 2) ccw corners to (R, 8, 2)."""
+    edge = np.roll(corners, -1, axis=1) - corners
+    length = np.hypot(edge[..., 0], edge[..., 1])[..., None]
+    normal = np.stack([edge[..., 1], -edge[..., 0]], axis=-1) / np.where(length > 0, length, 1.0)
+    pts = np.empty((len(corners), 8, 2))
+    pts[:, 0::2] = corners + grow * np.roll(normal, 1, axis=1)
+    pts[:, 1::2] = corners + grow * normal
+    return pts
 
 
 def shadow_of(shape: shapely.Polygon, floor_d: float) -> np.ndarray | None:
     """A convex polygon (ccw vertices, m) whose interior holds no point at least ``floor_d``
     from the obstacle, or None.
 
-    A convex obstacle (no holes, one turning sense: ``mapping.obstacle_map.ring_is_convex``) gets the
-    hull of its offset corners, which lies in its offset by construction. A non-convex one of
-    at most ``SHADOW_CHECK_MAX`` corners gets the hull of its offset corners or of its corners
-    if shapely finds either inside the obstacle grown by a little less than the floor (a U, a
-    courtyard get none); a larger non-convex one gets none (GEOS's buffer of a star of 5000
-    sides alone takes seconds).
+    A convex obstacle (no holes, one turning sense: ``mapping.obstacle_map.ring_is_convex``)
+    gets its offset corners (``_offset_ring``), which lie in its offset by construction. A
+    non-convex one of at most ``SHADOW_CHECK_MAX`` corners gets the hull of its offset corners
+    or of its corners if shapely finds either inside the obstacle grown by a little less than
+    the floor (a U, a courtyard get none); a larger non-convex one gets none (GEOS's buffer of
+    a star of 5000 sides alone takes seconds).
 
     Parameters
     ----------
@@ -146,20 +207,20 @@ def shadow_of(shape: shapely.Polygon, floor_d: float) -> np.ndarray | None:
     """
     if shape.is_empty or shape.area <= 0.0:
         return None
-    ring = np.asarray(shape.exterior.coords)
-    offset = _offset_points(shape, floor_d * (1.0 - 2.0 * _BUFFER_RTOL))
+    ring = _ccw_exterior(shape)
+    grow = floor_d * (1.0 - 2.0 * _BUFFER_RTOL)
     if not shape.interiors and ring_is_convex(ring):
-        return _decimated(shapely.MultiPoint(offset).convex_hull)
-    if len(ring) - 1 > SHADOW_CHECK_MAX:
+        return _offset_ring(ring, grow)
+    if len(ring) > SHADOW_CHECK_MAX:
         return None
     grown = shape.buffer(floor_d * (1.0 - _BUFFER_RTOL), quad_segs=8)
-    for points in (offset, ring):
+    for points in (_offset_ring(ring, grow), ring):
         hull = shapely.MultiPoint(points).convex_hull
         if hull.geom_type != "Polygon":
             continue
-        k = shapely.Polygon(_decimated(hull))
+        k = shapely.Polygon(_decimated(_ccw_exterior(hull)))
         if k.is_valid and k.area > 0 and k.difference(grown).area <= _INSIDE_RTOL * k.area:
-            return _decimated(k)
+            return _ccw_exterior(k)
     return None
 
 

@@ -237,7 +237,7 @@ class CellIndex:
         return cls.of_boxes(geometry, np.hstack([p, p]))
 
 
-SUB_TARGET = 8.0  # vertices a sub-cell should hold on average (SubCellIndex.subdivision)
+SUB_TARGET = 16.0  # vertices a sub-cell should hold on average (SubCellIndex.subdivision)
 SUB_MAX = 8  # at most this many sub-cells along a cell's side
 
 
@@ -321,14 +321,14 @@ class SubCellIndex:
             return 1
         ix = np.clip(np.floor((points[:, 0] - g.x0) / g.cell), 0, g.nx - 1).astype(np.int64)
         iy = np.clip(np.floor((points[:, 1] - g.y0) / g.cell), 0, g.ny - 1).astype(np.int64)
-        per_cell = len(points) / len(np.unique(iy * g.nx + ix))
-        f = int(min(max(round(math.sqrt(per_cell / SUB_TARGET)), 1), SUB_MAX))
+        per_cell = len(points) / np.count_nonzero(np.bincount(iy * g.nx + ix))
+        f = int(min(max(math.floor(math.sqrt(per_cell / SUB_TARGET)), 1), SUB_MAX))
         while f > 1 and g.nx * g.ny * f * f > MAX_CELLS:
             f -= 1
         return f
 
     @classmethod
-    def of_points(cls, geometry: GridGeometry, points: np.ndarray) -> "SubCellIndex":
+    def of_points(cls, geometry: GridGeometry, points: np.ndarray, cells: CellIndex) -> "SubCellIndex":
         """Index points by sub-cell, the subdivision chosen by their density (``subdivision``).
 
         Parameters
@@ -337,6 +337,9 @@ class SubCellIndex:
             The grid.
         points : ndarray, shape (K, 2)
             Points (m).
+        cells : CellIndex
+            The same points by cell (``CellIndex.of_points``): the lists as they are when no
+            cell is worth dividing.
 
         Returns
         -------
@@ -345,6 +348,8 @@ class SubCellIndex:
         """
         p = np.ascontiguousarray(np.asarray(points, dtype=float).reshape(-1, 2))
         f = cls.subdivision(geometry, p)
+        if f == 1:
+            return cls(geometry, 1, cells.start, cells.items)
         g = geometry
         start, items = build_sub_cells(p, g.x0, g.y0, g.cell, g.nx, g.ny, f)
         return cls(geometry, f, start, items)
