@@ -28,7 +28,7 @@ import numpy as np
 import shapely
 from numba import njit
 
-from mapping.obstacle_map import ObstacleMap, ring_is_convex
+from mapping.obstacle_map import ObstacleMap, PolygonObstacle, ring_is_convex
 from mapping.rectangle import corners_of
 from planning.compiled import LEAF
 from planning.segment_distance import norm
@@ -94,7 +94,7 @@ class Shadows:
         rects = [i for i in order if i < n_rect]
         grow = floor_d * (1.0 - 2.0 * _BUFFER_RTOL)
         polys = list(_offset_rectangles(corners_of([obstacle_map.rectangles[i] for i in rects]), grow))
-        polys += [k for k in (shadow_of(obstacle_map.polygons[i - n_rect].to_shapely(), floor_d)
+        polys += [k for k in (_polygon_shadow(obstacle_map.polygons[i - n_rect], floor_d)
                               for i in order if i >= n_rect) if k is not None]
         return cls.of_polygons(polys) if polys else cls.none()
 
@@ -182,6 +182,26 @@ def _offset_rectangles(corners: np.ndarray, grow: float) -> np.ndarray:
     return pts
 
 
+def _convex_shadow(ring: np.ndarray, grow: float) -> np.ndarray:
+    """``_offset_ring`` of a convex ring given in either sense (not closed)."""
+    x, y = ring[:, 0], ring[:, 1]
+    clockwise = np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y) < 0.0  # twice the signed area
+    return _offset_ring(ring[::-1] if clockwise else ring, grow)
+
+
+def _polygon_shadow(poly: PolygonObstacle, floor_d: float) -> np.ndarray | None:
+    """``shadow_of`` a polygon obstacle, without building its shapely polygon where the answer
+    needs none (a convex ring; a non-convex one too large to check)."""
+    ring = np.asarray(poly.exterior, dtype=float)
+    if len(ring) > 1 and np.array_equal(ring[0], ring[-1]):
+        ring = ring[:-1]
+    if not poly.holes and ring_is_convex(ring):
+        return _convex_shadow(ring, floor_d * (1.0 - 2.0 * _BUFFER_RTOL))
+    if len(ring) > SHADOW_CHECK_MAX:
+        return None
+    return shadow_of(poly.to_shapely(), floor_d)
+
+
 def shadow_of(shape: shapely.Polygon, floor_d: float) -> np.ndarray | None:
     """A convex polygon (ccw vertices, m) whose interior holds no point at least ``floor_d``
     from the obstacle, or None.
@@ -207,12 +227,13 @@ def shadow_of(shape: shapely.Polygon, floor_d: float) -> np.ndarray | None:
     """
     if shape.is_empty or shape.area <= 0.0:
         return None
-    ring = _ccw_exterior(shape)
+    ring = np.asarray(shape.exterior.coords)[:-1]
     grow = floor_d * (1.0 - 2.0 * _BUFFER_RTOL)
     if not shape.interiors and ring_is_convex(ring):
-        return _offset_ring(ring, grow)
+        return _convex_shadow(ring, grow)
     if len(ring) > SHADOW_CHECK_MAX:
         return None
+    ring = _ccw_exterior(shape)
     grown = shape.buffer(floor_d * (1.0 - _BUFFER_RTOL), quad_segs=8)
     for points in (_offset_ring(ring, grow), ring):
         hull = shapely.MultiPoint(points).convex_hull
