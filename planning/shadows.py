@@ -189,14 +189,93 @@ def _convex_shadow(ring: np.ndarray, grow: float) -> np.ndarray:
     return _offset_ring(ring[::-1] if clockwise else ring, grow)
 
 
+@njit(cache=True)
+def _hull_indices(pts, order):
+    """The convex hull's corners as indices into ``pts``, counter-clockwise, collinear points
+    left out (Andrew's monotone chain over ``order``, the points sorted by x then y)."""
+    n = order.shape[0]
+    out = np.empty(2 * n + 1, np.int64)
+    k = 0
+    for sweep in range(2):  # the lower chain left to right, then the upper one back
+        base = k
+        for t in range(n):
+            i = order[t] if sweep == 0 else order[n - 1 - t]
+            while k >= base + 2:
+                a, b = out[k - 2], out[k - 1]
+                cross = (pts[b, 0] - pts[a, 0]) * (pts[i, 1] - pts[a, 1]) - (pts[b, 1] - pts[a, 1]) * (pts[i, 0] - pts[a, 0])
+                if cross > 0.0:
+                    break
+                k -= 1
+            out[k] = i
+            k += 1
+        k -= 1  # each chain's last point starts the other
+    return out[:k].copy()
+
+
+def _pocket_depth(ring: np.ndarray) -> float | None:
+    """How far (m) a point of the ring's convex hull can be from the polygon, when every pocket
+    (the region between a hull edge, the lid, and the part of the ring it skips) is a triangle:
+    at most half the longest such lid (a point of the triangle lies on a segment from the
+    skipped corner to the lid, along which the distance to either side grows at most linearly
+    from 0; at the lid, one of the two sides is within half the lid). A pocket whose skipped
+    corners all lie on the lid (straight on) is none. None when a pocket skips more than one
+    corner off the lid (a notch, a U: no cheap bound).
+
+    Parameters
+    ----------
+    ring : ndarray, shape (n, 2)
+        The corners, counter-clockwise, not closed, distinct.
+
+    Returns
+    -------
+    float or None
+        The bound (m; 0 for a convex ring), or None.
+    """
+    idx = _hull_indices(ring, np.lexsort((ring[:, 1], ring[:, 0])))
+    if len(idx) < 3:
+        return None
+    n = len(ring)
+    idx = np.roll(idx, -int(np.argmin(idx)))  # the ring's order from its lowest hull corner
+    if np.any(np.diff(idx) <= 0):
+        return None  # not in the ring's order: not a simple ring
+    ends = np.append(idx[1:], idx[0] + n)
+    gap = ends - idx
+    a, b = ring[idx % n], ring[ends % n]
+    lid = b - a
+    depth = 0.0
+    two = np.flatnonzero(gap == 2)
+    if len(two):
+        mid = ring[(idx[two] + 1) % n]
+        off = np.abs(lid[two, 0] * (mid[:, 1] - a[two, 1]) - lid[two, 1] * (mid[:, 0] - a[two, 0]))
+        bent = off > 1e-12 * np.einsum("ij,ij->i", lid[two], lid[two])
+        depth = 0.5 * float(np.hypot(lid[two, 0], lid[two, 1])[bent].max(initial=0.0))
+    for k in np.flatnonzero(gap > 2).tolist():  # a pocket of more corners: none unless straight on
+        skipped = ring[np.arange(idx[k] + 1, ends[k]) % n]
+        off = np.abs(lid[k, 0] * (skipped[:, 1] - a[k, 1]) - lid[k, 1] * (skipped[:, 0] - a[k, 0]))
+        if np.any(off > 1e-12 * float(lid[k] @ lid[k])):
+            return None
+    return depth
+
+
 def _polygon_shadow(poly: PolygonObstacle, floor_d: float) -> np.ndarray | None:
     """``shadow_of`` a polygon obstacle, without building its shapely polygon where the answer
-    needs none (a convex ring; a non-convex one too large to check)."""
+    needs none. A convex ring gets its offset corners; a ring without holes whose pockets are
+    triangles no deeper than the floor (``_pocket_depth``: a star, spikes) gets its hull's
+    corners offset by the floor less that depth (every point of that grown hull lies within
+    the floor of the polygon); otherwise ``shadow_of`` checks with shapely (at most
+    ``SHADOW_CHECK_MAX`` corners) or there is none."""
     ring = np.asarray(poly.exterior, dtype=float)
     if len(ring) > 1 and np.array_equal(ring[0], ring[-1]):
         ring = ring[:-1]
+    grow = floor_d * (1.0 - 2.0 * _BUFFER_RTOL)
     if not poly.holes and ring_is_convex(ring):
-        return _convex_shadow(ring, floor_d * (1.0 - 2.0 * _BUFFER_RTOL))
+        return _convex_shadow(ring, grow)
+    if not poly.holes and len(ring) >= 3:
+        x, y = ring[:, 0], ring[:, 1]
+        ccw = ring if np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y) > 0.0 else ring[::-1]
+        depth = _pocket_depth(np.ascontiguousarray(ccw))
+        if depth is not None and depth < grow:
+            return _offset_ring(ccw[_hull_indices(ccw, np.lexsort((ccw[:, 1], ccw[:, 0])))], grow - depth)
     if len(ring) > SHADOW_CHECK_MAX:
         return None
     return shadow_of(poly.to_shapely(), floor_d)
@@ -236,7 +315,7 @@ def shadow_of(shape: shapely.Polygon, floor_d: float) -> np.ndarray | None:
     ring = _ccw_exterior(shape)
     grown = shape.buffer(floor_d * (1.0 - _BUFFER_RTOL), quad_segs=8)
     for points in (_offset_ring(ring, grow), ring):
-        hull = shapely.MultiPoint(points).convex_hull
+        hull = shapely.convex_hull(shapely.multipoints(points))
         if hull.geom_type != "Polygon":
             continue
         k = shapely.Polygon(_decimated(_ccw_exterior(hull)))

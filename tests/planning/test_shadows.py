@@ -9,11 +9,12 @@ import shapely
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
+from mapping import ObstacleMap, PolygonObstacle
 from mapping.synthetic_worlds import polygon_sides_world
 from planning import plan
 from planning.graph import build_interest_graph
 from planning.planner import _search
-from planning.shadows import Shadows, geodesic_around, shadow_of
+from planning.shadows import Shadows, _hull_indices, geodesic_around, shadow_of
 from planning.tolerance import clearance_floor
 
 from tests.helpers import many_sided_worlds, shortest_length
@@ -53,38 +54,73 @@ def sample_inside(poly: shapely.Polygon, n: int, rng) -> np.ndarray:
 
 @st.composite
 def obstacles(draw):
-    """A polygon of 3-60 corners round the origin: regular (convex), radii drawn per corner
-    (star-shaped, often not convex), or a U (its hull holds free space)."""
-    kind = draw(st.sampled_from(["regular", "star", "u"]))
+    """A polygon round the origin: regular (convex), radii drawn per corner (star-shaped, often
+    not convex), spikes (fine alternating radii: triangular pockets, whose depth
+    ``_pocket_depth`` bounds), spikes with a notch, or a U (its hull holds free space)."""
+    kind = draw(st.sampled_from(["regular", "star", "spikes", "notched", "u"]))
     if kind == "u":
         w, depth, wall = draw(st.floats(20.0, 200.0)), draw(st.floats(20.0, 200.0)), draw(st.floats(1.0, 20.0))
         ring = [(0, 0), (w + 2 * wall, 0), (w + 2 * wall, depth), (w + wall, depth), (w + wall, wall), (wall, wall),
                 (wall, depth), (0, depth)]
         return shapely.Polygon(ring)
-    k = draw(st.integers(3, 60))
+    k = draw(st.integers(3, 60)) if kind in ("regular", "star") else 2 * draw(st.integers(20, 600))
     ang = np.linspace(0, 2 * math.pi, k, endpoint=False)
     if kind == "regular":
         radii = np.full(k, draw(st.floats(10.0, 200.0)))
-    else:
+    elif kind == "star":
         radii = np.array(draw(st.lists(st.floats(10.0, 200.0), min_size=k, max_size=k)))
+    else:
+        outer, inner = draw(st.floats(50.0, 200.0)), draw(st.floats(0.2, 0.95))
+        radii = np.where(np.arange(k) % 2 == 0, outer, inner * outer)
+        if kind == "notched":  # three corners pulled in: a pocket that skips more than one corner
+            at = draw(st.integers(0, k - 4))
+            radii[at + 1:at + 4] = 0.5 * inner * outer
     poly = shapely.Polygon(np.column_stack([radii * np.cos(ang), radii * np.sin(ang)]))
     assume(poly.is_valid)
     return poly
 
 
-@settings(max_examples=80, deadline=None)
+@settings(max_examples=120, deadline=None)
 @given(obstacles(), st.sampled_from([1.0, 5.0, 10.0, 30.0]))
 def test_a_shadow_holds_no_point_of_free_space(shape, rho):
+    """Through the planner's door (``Shadows.of_map``: convex rings, triangular pockets, the
+    shapely check) and through ``shadow_of``: 300 points drawn inside each shadow are all closer
+    than the floor to the obstacle (GEOS distances)."""
     floor_d = clearance_floor(rho)
-    k = shadow_of(shape, floor_d)
-    if k is None:
-        return
-    poly = shapely.Polygon(k)
-    assert poly.is_valid and poly.exterior.is_ccw and len(k) <= 64
+    ring = tuple(map(tuple, np.asarray(shape.exterior.coords)[:-1].tolist()))
+    sh = Shadows.of_map(ObstacleMap((), (PolygonObstacle(ring),)), floor_d)
+    found = [sh.verts[sh.start[i]:sh.start[i + 1]] for i in range(len(sh.disk))]
+    direct = shadow_of(shape, floor_d)
     rng = np.random.default_rng(0)
-    pts = sample_inside(poly, 300, rng)
-    d = shapely.distance(shape, shapely.points(pts))
-    assert np.all(d < floor_d), d.max()
+    for k in found + ([direct] if direct is not None else []):
+        poly = shapely.Polygon(k)
+        assert poly.is_valid and poly.exterior.is_ccw and len(k) <= 64
+        pts = sample_inside(poly, 300, rng)
+        d = shapely.distance(shape, shapely.points(pts))
+        assert np.all(d < floor_d), d.max()
+
+
+@settings(max_examples=100, deadline=None)
+@given(st.lists(points, min_size=3, max_size=40), st.booleans())
+def test_hull_corners_equal_geos(pts, coarse):
+    pts = np.round(np.array(pts), 0 if coarse else 6)  # coarse: duplicates and collinear points
+    hull = shapely.convex_hull(shapely.multipoints(pts))
+    assume(hull.geom_type == "Polygon")
+    ours = shapely.Polygon(pts[_hull_indices(pts, np.lexsort((pts[:, 1], pts[:, 0])))])
+    assert ours.exterior.is_ccw and math.isclose(ours.area, hull.area, rel_tol=1e-12)
+    assert ours.symmetric_difference(hull).area <= 1e-9 * hull.area
+
+
+def test_spikes_get_a_shadow_a_notch_none():
+    """A star of 5000 sides (pockets 0.5 m wide) is shadowed nearly to its rho-offset; three
+    corners pulled in make a pocket no triangle bounds: none (too many corners to check)."""
+    star = polygon_sides_world("star", 5000).obstacle_map
+    sh = Shadows.of_map(star, clearance_floor(10.0))
+    assert len(sh.disk) == 1 and 209.0 < sh.disk[0, 2] < 210.0
+    ring = np.array(star.polygons[0].exterior)
+    ring[11:14] *= 0.5
+    notched = ObstacleMap((), (PolygonObstacle(tuple(map(tuple, ring.tolist()))),))
+    assert len(Shadows.of_map(notched, clearance_floor(10.0)).disk) == 0
 
 
 def test_a_u_open_wide_gets_no_shadow_a_circle_does():
