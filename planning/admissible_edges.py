@@ -26,27 +26,53 @@ from planning.tolerance import clearance_floor
 _CELL_EPS = 1e-9  # in cells: include the neighbour when the segment runs along a cell border
 
 
+NO_BLOCK_SIDES = np.zeros((0, 2), np.int64)  # a side index without ring blocks: every item is a side
+NO_BLOCK_DISKS = np.zeros((0, 3))
+
+
 @njit(**LEAF)
-def _cell_min(ax, ay, bx, by, k, segs, start, items, best, stop_below, stamp, stamp_id):
-    """The smaller of ``best`` and AB's distance to the sides of cell k not yet stamped; stops
-    at the first below ``stop_below``."""
+def _cell_min(ax, ay, bx, by, k, segs, start, items, b_sides, b_disk, best, stop_below, stamp, stamp_id):
+    """The smaller of ``best`` and AB's distance to the items of cell k not yet stamped; stops
+    at the first below ``stop_below``.
+
+    An item ``s < S`` is a side; ``s >= S`` is the block ``s - S`` of a many-sided ring (sides
+    ``b_sides[s - S, 0] .. b_sides[s - S, 1] - 1`` within the disk ``b_disk[s - S]``), whose
+    sides are tested only when the disk comes near enough to matter: nearer than ``best`` (no
+    ``stop_below``), or than ``stop_below`` (a side beyond it cannot decide whether one is nearer
+    than it)."""
+    n_segs = segs.shape[0]
     for j in range(start[k], start[k + 1]):
         s = items[j]
         if stamp[s] == stamp_id:
             continue
         stamp[s] = stamp_id
-        d = segment_distance(ax, ay, bx, by, segs[s, 0], segs[s, 1], segs[s, 2], segs[s, 3])
-        if d < best:
-            best = d
-            if best < stop_below:
-                return best
+        if s < n_segs:
+            d = segment_distance(ax, ay, bx, by, segs[s, 0], segs[s, 1], segs[s, 2], segs[s, 3])
+            if d < best:
+                best = d
+                if best < stop_below:
+                    return best
+            continue
+        b = s - n_segs
+        limit = best if stop_below == -np.inf else stop_below
+        if point_segment_distance(b_disk[b, 0], b_disk[b, 1], ax, ay, bx, by) - b_disk[b, 2] >= limit:
+            continue
+        for t in range(b_sides[b, 0], b_sides[b, 1]):
+            d = segment_distance(ax, ay, bx, by, segs[t, 0], segs[t, 1], segs[t, 2], segs[t, 3])
+            if d < best:
+                best = d
+                if best < stop_below:
+                    return best
     return best
 
 
 @njit(**LEAF)
-def edge_min_distance(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, stop_below, stamp, stamp_id):
+def edge_min_distance(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, b_sides, b_disk, stop_below, stamp,
+                      stamp_id):
     """Segment AB's distance (m) to the nearest side the grid lists in the cells it crosses
-    (inf: none), walking from A towards B and stopping at the first closer than ``stop_below``.
+    (inf: none), walking from A towards B and stopping at the first closer than ``stop_below``
+    (with a finite ``stop_below``, a result at or above it says only that no side is nearer
+    than it: a ring block beyond it is not looked into).
 
     The side index lists every side whose capsule of ``planning.tolerance.cell_reach``
     reaches a cell, so a result below that reach is AB's distance to every side. ``stamp``
@@ -66,12 +92,15 @@ def edge_min_distance(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, 
     nx, ny : int
         The grid's columns and rows.
     start, items : ndarray of int
-        The side index in CSR form: cell ``c`` lists the sides ``items[start[c]:start[c +
-        1]]``.
+        The side index in CSR form: cell ``c`` lists the items ``items[start[c]:start[c +
+        1]]``, a side ``s < S`` or a ring block ``s - S``.
+    b_sides, b_disk : ndarray
+        The ring blocks' sides and disks (``planning.graph.RingGroups``; ``NO_BLOCK_SIDES``,
+        ``NO_BLOCK_DISKS`` for an index of sides only).
     stop_below : float
         Stop as soon as a side is closer than this (m); ``-inf``: never.
     stamp : ndarray of int
-        One mark per side, reused across calls.
+        One mark per item, reused across calls.
     stamp_id : int
         A value not yet in ``stamp`` (one per call).
 
@@ -105,12 +134,14 @@ def edge_min_distance(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, 
         yhi = min(max(int(math.floor(max(ya, yb) + _CELL_EPS)), 0), ny - 1)
         if ydir > 0:
             for iy in range(ylo, yhi + 1):
-                best = _cell_min(ax, ay, bx, by, iy * nx + ix, segs, start, items, best, stop_below, stamp, stamp_id)
+                best = _cell_min(ax, ay, bx, by, iy * nx + ix, segs, start, items, b_sides, b_disk, best, stop_below,
+                                stamp, stamp_id)
                 if best < stop_below:
                     return best
         else:
             for iy in range(yhi, ylo - 1, -1):
-                best = _cell_min(ax, ay, bx, by, iy * nx + ix, segs, start, items, best, stop_below, stamp, stamp_id)
+                best = _cell_min(ax, ay, bx, by, iy * nx + ix, segs, start, items, b_sides, b_disk, best, stop_below,
+                                stamp, stamp_id)
                 if best < stop_below:
                     return best
         if ix == ix_end:
@@ -119,7 +150,7 @@ def edge_min_distance(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, 
 
 
 @njit(**LEAF)
-def edge_blocked(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, floor_d, stamp, stamp_id):
+def edge_blocked(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, b_sides, b_disk, floor_d, stamp, stamp_id):
     """True when segment AB comes closer than ``floor_d`` to a side (eq. 9 fails): the walk of
     ``edge_min_distance``, stopped at the first such side.
 
@@ -136,13 +167,15 @@ def edge_blocked(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, floor
     nx, ny : int
         The grid's columns and rows.
     start, items : ndarray of int
-        The side index in CSR form: cell ``c`` lists the sides ``items[start[c]:start[c +
-        1]]``.
+        The side index in CSR form: cell ``c`` lists the items ``items[start[c]:start[c +
+        1]]``, a side ``s < S`` or a ring block ``s - S`` (``planning.graph.InterestGraph.edge_sides``).
+    b_sides, b_disk : ndarray
+        The ring blocks' sides and disks (``NO_BLOCK_SIDES``, ``NO_BLOCK_DISKS``: none).
     floor_d : float
         The clearance floor (m), ``planning.tolerance.clearance_floor(rho)``: eq. (9) holds
         at distances >= it.
     stamp : ndarray of int
-        One mark per side, reused across calls.
+        One mark per item, reused across calls.
     stamp_id : int
         A value not yet in ``stamp`` (one per call).
 
@@ -151,7 +184,8 @@ def edge_blocked(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, floor
     bool
         True when some side is closer than ``floor_d`` to AB.
     """
-    return edge_min_distance(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, floor_d, stamp, stamp_id) < floor_d
+    return edge_min_distance(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, b_sides, b_disk, floor_d, stamp,
+                             stamp_id) < floor_d
 
 
 @njit(cache=True)
@@ -191,7 +225,7 @@ def polyline_clearance(legs, segs, x0, y0, cell, nx, ny, start, items, reach):
     for k in range(legs.shape[0]):
         stamp_id += 1
         d = edge_min_distance(legs[k, 0], legs[k, 1], legs[k, 2], legs[k, 3], segs, x0, y0, cell, nx, ny, start,
-                              items, -np.inf, stamp, stamp_id)
+                              items, NO_BLOCK_SIDES, NO_BLOCK_DISKS, -np.inf, stamp, stamp_id)
         best = min(best, d)
     if best < reach or not np.isfinite(best):
         return best  # exact (below the reach), or nothing listed anywhere on the way (inf)
@@ -205,7 +239,8 @@ def polyline_clearance(legs, segs, x0, y0, cell, nx, ny, start, items, reach):
         iy1 = min(max(int(math.floor((max(ay, by) + best - y0) / cell)), 0), ny - 1)
         for iy in range(iy0, iy1 + 1):
             for ix in range(ix0, ix1 + 1):
-                best = _cell_min(ax, ay, bx, by, iy * nx + ix, segs, start, items, best, -np.inf, stamp, stamp_id)
+                best = _cell_min(ax, ay, bx, by, iy * nx + ix, segs, start, items, NO_BLOCK_SIDES, NO_BLOCK_DISKS, best,
+                                 -np.inf, stamp, stamp_id)
     return best
 
 

@@ -37,7 +37,7 @@ from numba import njit
 
 from mapping.codec import Codec, from_json, json_field, to_json
 from mapping.world_file import PlanningProblem
-from planning.admissible_edges import edge_blocked, points_clear
+from planning.admissible_edges import NO_BLOCK_DISKS, NO_BLOCK_SIDES, edge_blocked, points_clear
 from planning.graph import side_index
 from planning.errors import NoPathError
 from planning.planner import check_endpoints
@@ -306,7 +306,7 @@ def _blocked_each(cands, sides, x0, y0, cell, nx, ny, start, items, floor_d):
     stamp = np.zeros(sides.shape[0], np.int64)
     for k in range(cands.shape[0]):
         out[k] = edge_blocked(cands[k, 0], cands[k, 1], cands[k, 2], cands[k, 3], sides, x0, y0, cell, nx, ny,
-                              start, items, floor_d, stamp, k + 1)
+                              start, items, NO_BLOCK_SIDES, NO_BLOCK_DISKS, floor_d, stamp, k + 1)
     return out
 
 

@@ -38,6 +38,7 @@ class InterestGraph:
     convex: "ConvexGroups"
     rings: "RingGroups"
     sources: CellIndex  # what bounds visibility, by cell: side s < S (not in a block), leaf block s - S
+    edge_sides: CellIndex  # what eq. (9) tests, by cell: side s < S (not in a block), leaf block s - S (grown by the reach)
     vertex_parts: SubCellIndex  # the vertices again, by sub-cell: where the search looks for candidates
     shadows: Shadows  # the large obstacles' convex shadows: A*'s heuristic goes round them
 
@@ -267,6 +268,7 @@ def build_interest_graph(obstacle_map: ObstacleMap, start, goal, rho: float) -> 
     vertices = CellIndex.of_points(sides.geometry, points)
     return InterestGraph(
         points, segs, rho, candidates, sides, vertices, convex, rings, bound_sources(sides.geometry, segs, convex, rings),
+        edge_sources(sides.geometry, segs, rings, cell_reach(rho, sides.geometry.cell)),
         SubCellIndex.of_points(sides.geometry, points, vertices),
         Shadows.of_map(obstacle_map, clearance_floor(rho)),
     )
@@ -298,5 +300,38 @@ def bound_sources(geometry: GridGeometry, segs: np.ndarray, convex: ConvexGroups
     d = rings.disk[leaves]
     leaf_boxes = np.column_stack([d[:, 0] - d[:, 2], d[:, 1] - d[:, 2], d[:, 0] + d[:, 2], d[:, 1] + d[:, 2]])
     index = CellIndex.of_boxes(geometry, np.vstack([segment_boxes(segs[plain]), leaf_boxes]).reshape(-1, 4))
+    ids = np.concatenate([plain, len(segs) + leaves]).astype(np.int64)
+    return CellIndex(geometry, index.start, ids[index.items] if len(ids) else index.items)
+
+
+def edge_sources(geometry: GridGeometry, segs: np.ndarray, rings: RingGroups, reach: float) -> CellIndex:
+    """What the eq. (9) test walks (``planning.admissible_edges.edge_blocked``), by cell: each
+    side outside a block by its box grown by ``reach`` as item ``s``, each leaf block of a
+    many-sided ring by its disk's box grown by ``reach`` as item ``S + k`` (its sides lie in the
+    disk, so the box covers theirs): an edge along a ring looks at a block's disk first and at
+    its sides only when the disk comes near.
+
+    Parameters
+    ----------
+    geometry : GridGeometry
+        The side index's grid.
+    segs : ndarray, shape (S, 4)
+        Obstacle sides, rows ``x1, y1, x2, y2`` (m).
+    rings : RingGroups
+        The block tree of many-sided rings.
+    reach : float
+        How far past a side (or a block's disk) it is listed (m), ``planning.tolerance.cell_reach``.
+
+    Returns
+    -------
+    CellIndex
+        The grid and its per-cell lists.
+    """
+    plain = np.flatnonzero(rings.block < 0)
+    leaves = np.arange(rings.block.max() + 1 if len(rings.block) else 0)  # leaves come first
+    d = rings.disk[leaves]
+    r = d[:, 2] + reach
+    leaf_boxes = np.column_stack([d[:, 0] - r, d[:, 1] - r, d[:, 0] + r, d[:, 1] + r])
+    index = CellIndex.of_boxes(geometry, np.vstack([segment_boxes(segs[plain], reach), leaf_boxes]).reshape(-1, 4))
     ids = np.concatenate([plain, len(segs) + leaves]).astype(np.int64)
     return CellIndex(geometry, index.start, ids[index.items] if len(ids) else index.items)

@@ -67,8 +67,9 @@ def lazy_search(
     nx, ny : int
         The grid's columns and rows.
     s_start, s_items : ndarray of int
-        The side index in CSR form (cell ``c`` lists ``s_items[s_start[c]:s_start[c +
-        1]]``).
+        What eq. (9) tests, in CSR form (cell ``c`` lists ``s_items[s_start[c]:s_start[c +
+        1]]``): a side ``s < S`` or a ring's leaf block ``s - S``
+        (``planning.graph.InterestGraph.edge_sides``).
     src_start, src_items : ndarray of int
         The visibility bound's sources in the same form and grid (``planning.graph.
         InterestGraph.sources``: a side ``s < S`` or the leaf block ``s - S``).
@@ -119,7 +120,7 @@ def lazy_search(
         h[:] = 0.0
     gx, gy = pts[GOAL, 0], pts[GOAL, 1]
     h[START] = _heuristic(pts, START, gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk, inv_speed, h)
-    stamp = np.zeros(segs.shape[0], np.int64)
+    stamp = np.zeros(segs.shape[0] + b_sides.shape[0], np.int64)  # one per side and block (eq. 9's walk)
     seen = np.zeros(segs.shape[0], np.int64)
     g_seen = np.zeros(max(g_start.shape[0] - 1, 1), np.int64)
     b_seen = np.zeros(max(b_sides.shape[0], 1), np.int64)
@@ -142,7 +143,7 @@ def lazy_search(
             stamp_id += 1
             tested += 1
             if edge_blocked(pts[via, 0], pts[via, 1], pts[u, 0], pts[u, 1], segs, x0, y0, cell, nx, ny, s_start,
-                            s_items, floor_d, stamp, stamp_id):
+                            s_items, b_sides, b_disk, floor_d, stamp, stamp_id):
                 continue
             g[u] = g_u
             prev[u] = via

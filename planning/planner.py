@@ -68,7 +68,7 @@ def _search(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool):
     sh = graph.shadows if use_heuristic else Shadows.none()
     return lazy_search(
         graph.points, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
-        graph.sides.start, graph.sides.items, graph.sources.start, graph.sources.items, graph.vertices.start,
+        graph.edge_sides.start, graph.edge_sides.items, graph.sources.start, graph.sources.items, graph.vertices.start,
         graph.vertex_parts.f, graph.vertex_parts.start, graph.vertex_parts.items, graph.convex.group,
         graph.convex.start, graph.convex.sides, graph.rings.sides,
         graph.rings.disk, graph.rings.parent, sh.verts, sh.start, sh.cum, sh.perimeter, sh.disk,

@@ -4,22 +4,22 @@ import math
 
 import numpy as np
 import shapely
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mapping import ObstacleMap, Rectangle
-from planning.admissible_edges import admissible_mask, edge_blocked, points_clear
+from planning.admissible_edges import NO_BLOCK_DISKS, NO_BLOCK_SIDES, admissible_mask, edge_blocked, points_clear
 from planning.graph import build_interest_graph
 from planning.tolerance import clearance_floor
 
-from tests.helpers import rectangle_worlds
+from tests.helpers import many_sided_worlds, rectangle_worlds
 
 
 def grid_blocked(graph, edge, rho):
     g = graph.sides.geometry
     stamp = np.zeros(len(graph.segments), np.int64)
     return edge_blocked(*edge, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
-                        graph.sides.start, graph.sides.items, clearance_floor(rho), stamp, 1)
+                        graph.sides.start, graph.sides.items, NO_BLOCK_SIDES, NO_BLOCK_DISKS, clearance_floor(rho), stamp, 1)
 
 
 @given(rectangle_worlds(max_rectangles=6), st.lists(st.tuples(*[st.floats(-80, 380)] * 4), min_size=1, max_size=20))
@@ -36,6 +36,31 @@ def test_grid_walk_matches_exhaustive_and_geos(problem, edges):
             # GEOS and our kernel may round differently within 1e-9 of the floor
             if abs(d - clearance_floor(problem.rho)) > 1e-7:
                 assert ok == (d >= clearance_floor(problem.rho))
+
+
+@settings(max_examples=40, deadline=None)
+@given(many_sided_worlds(), st.lists(st.integers(0, 10**6), min_size=30, max_size=30))
+def test_walk_through_ring_blocks_matches_exhaustive(problem, picks):
+    """The search's index (``edge_sides``: a ring's leaf blocks looked into only when their
+    disk comes near) against every side at once, on edges between the graph's own vertices
+    (many run along the ring at about rho: the close calls) and on edges to random points."""
+    m = problem.obstacle_map
+    graph = build_interest_graph(m, problem.start, problem.goal, problem.rho)
+    assert len(graph.rings.sides) > 0
+    pts = graph.points
+    rng = np.random.default_rng(picks[0])
+    ends = np.vstack([pts, rng.uniform(-300, 300, size=(10, 2))])
+    edges = np.array([[*ends[a % len(ends)], *ends[b % len(ends)]] for a, b in zip(picks, picks[1:] + picks[:1])])
+    near = np.array([[*pts[i], *pts[(i + d) % len(pts)]] for i in range(0, len(pts), 7) for d in (1, 3, 9, 27)])
+    edges = np.vstack([edges, near])
+    exhaustive = admissible_mask(edges, m.segments(), problem.rho)
+    g = graph.sides.geometry
+    stamp = np.zeros(len(graph.segments) + len(graph.rings.sides), np.int64)
+    for k, (e, ok) in enumerate(zip(edges, exhaustive)):
+        blocked = edge_blocked(*e, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny, graph.edge_sides.start,
+                               graph.edge_sides.items, graph.rings.sides, graph.rings.disk, clearance_floor(problem.rho),
+                               stamp, k + 1)
+        assert blocked == (not ok), e
 
 
 def test_edge_at_exactly_rho_along_a_side_is_admissible():
