@@ -19,7 +19,6 @@ Weights are travel times ``d / v`` (eq. 10).
 
 from __future__ import annotations
 
-import heapq
 import math
 
 import numpy as np
@@ -27,6 +26,7 @@ from numba import njit
 
 from planning.admissible_edges import edge_blocked
 from planning.compiled import LEAF
+from planning.search_queue import NONE, grown_ways, pop_vertex, queue_vertex, release_ways, take_best_way
 from planning.segment_distance import norm
 from planning.shadows import shadow_distance
 from planning.visibility_bound import LEAF_CHAIN, SWEEP_STACK, cell_hidden, visibility_bounds
@@ -130,28 +130,42 @@ def lazy_search(
     width = 2.0 * math.pi / n_bins
     sub = cell / f
     g[START] = 0.0
-    # entries (f, v, via, g_v): the path to ``via`` (closed, exact) and the edge via -> v, which
-    # is tested only when the entry comes first (when it could be the best way to v)
-    heap = [(h[START], np.int64(START), np.int64(-1), 0.0)]
+    # the queue (planning.search_queue): a vertex at most once in the heap, keyed by its best
+    # untested way; the ways (from which closed vertex, at what time) in a list per vertex
+    heap, key, slot = np.empty(n, np.int64), np.full(n, np.inf), np.full(n, NONE, np.int64)
+    head = np.full(n, NONE, np.int64)
+    cap = max(4 * n, 16)  # grown when an expansion could overflow it
+    way_via, way_g, way_f, way_next = np.empty(cap, np.int64), np.empty(cap), np.empty(cap), np.empty(cap, np.int64)
+    n_ways, free, size = 0, NONE, 0
     expansions = tested = pruned = 0
     stamp_id = 0
-    while len(heap) > 0:
-        _, u, via, g_u = heapq.heappop(heap)
-        if closed[u]:
-            continue
-        if via >= 0:
+    u = START  # expanded first, with no way to test
+    while True:
+        if expansions > 0:  # the next way to test: the best of the vertex that comes first
+            if size == 0:
+                break
+            u, size = pop_vertex(heap, key, slot, size)
+            w, next_f = take_best_way(head, way_via, way_g, way_f, way_next, u)
+            via = way_via[w]
+            way_next[w], free = free, w
             stamp_id += 1
             tested += 1
             if edge_blocked(pts[via, 0], pts[via, 1], pts[u, 0], pts[u, 1], segs, x0, y0, cell, nx, ny, s_start,
                             s_items, b_sides, b_disk, floor_d, stamp, stamp_id):
+                if next_f < np.inf:
+                    size = queue_vertex(heap, key, slot, size, u, next_f)
                 continue
-            g[u] = g_u
+            g[u] = way_g[w]
             prev[u] = via
+            free = release_ways(head, way_next, u, free)
         closed[u] = True
         expansions += 1
         if u == GOAL:
             break
         ux, uy = pts[u, 0], pts[u, 1]
+        if n_ways + n > way_via.shape[0]:  # room for a way to every vertex (outside the scan: the
+            # arrays are not reassigned in its loops, which would cost reference counts there)
+            way_via, way_g, way_f, way_next = grown_ways(way_via, way_g, way_f, way_next, n_ways + n)
         if prune:
             n_cells = visibility_bounds(
                 ux, uy, segs, x0, y0, cell, nx, ny, src_start, src_items, v_start, group, g_start, g_sides, b_sides,
@@ -185,7 +199,14 @@ def lazy_search(
                             continue
                     hv = h[v] if h[v] >= 0.0 else _heuristic(pts, v, gx, gy, sh_verts, sh_start, sh_cum,
                                                              sh_perimeter, sh_disk, inv_speed, h)
-                    heapq.heappush(heap, (gv + hv, v, u, gv))
+                    if free != NONE:
+                        w, free = free, way_next[free]
+                    else:  # room made before the scan
+                        w = n_ways
+                        n_ways += 1
+                    way_via[w], way_g[w], way_f[w], way_next[w] = u, gv, gv + hv, head[v]
+                    head[v] = w
+                    size = queue_vertex(heap, key, slot, size, v, gv + hv)
     return g, prev, expansions, tested, pruned
 
 
