@@ -29,7 +29,7 @@ from planning.compiled import LEAF
 from planning.search_queue import NONE, grown_ways, pop_vertex, queue_vertex, release_ways, take_best_way
 from planning.segment_distance import norm
 from planning.shadows import shadow_distance
-from planning.visibility_bound import LEAF_CHAIN, SWEEP_STACK, cell_hidden, visibility_bounds
+from planning.visibility_bound import LEAF_CHAIN, SWEEP_STACK, cell_hidden, occupancy, visibility_bounds
 
 START, GOAL = 0, 1  # vertex indices of the root A and the sink B
 
@@ -127,6 +127,7 @@ def lazy_search(
     bound = np.empty(n_bins)
     visible = np.empty(nx * ny, np.int64)
     stack, chain = np.empty(SWEEP_STACK, np.int64), np.empty(LEAF_CHAIN, np.int64)
+    rows, cols = occupancy(src_start, v_start, nx, ny)
     width = 2.0 * math.pi / n_bins
     sub = cell / f
     g[START] = 0.0
@@ -168,8 +169,8 @@ def lazy_search(
             way_via, way_g, way_f, way_next = grown_ways(way_via, way_g, way_f, way_next, n_ways + n)
         if prune:
             n_cells = visibility_bounds(
-                ux, uy, segs, x0, y0, cell, nx, ny, src_start, src_items, v_start, group, g_start, g_sides, b_sides,
-                b_disk, b_parent, r_bound, bound, seen, g_seen, b_seen, expansions, visible, stack, chain,
+                ux, uy, segs, x0, y0, cell, nx, ny, src_start, src_items, v_start, rows, cols, group, g_start, g_sides,
+                b_sides, b_disk, b_parent, r_bound, bound, seen, g_seen, b_seen, expansions, visible, stack, chain,
             )
         else:
             n_cells = 0

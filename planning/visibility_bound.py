@@ -393,10 +393,49 @@ def _run_hidden(ux, uy, ax, ay, dx, dy, n, x0, y0, cell, bound):
     return _box_hidden(ux, uy, x0 + ax * cell, y0 + ay * cell, x0 + (bx + 1) * cell, y0 + (by + 1) * cell, bound)
 
 
+@njit(cache=True)
+def occupancy(start, v_start, nx, ny):
+    """Prefix counts of the cells holding a source or a vertex, along each row and each column:
+    ``rows[iy, ix]`` occupied cells left of column ix in row iy, ``cols[ix, iy]`` below row iy in
+    column ix. A run of the sweep with none is passed over without a look (``_sweep_run``).
+
+    Parameters
+    ----------
+    start, v_start : ndarray of int
+        The sources' and the vertices' CSR offsets by cell.
+    nx, ny : int
+        The grid's columns and rows.
+
+    Returns
+    -------
+    rows : ndarray, shape (ny, nx + 1)
+        Row prefix counts.
+    cols : ndarray, shape (nx, ny + 1)
+        Column prefix counts.
+    """
+    rows = np.zeros((ny, nx + 1), np.int64)
+    cols = np.zeros((nx, ny + 1), np.int64)
+    for iy in range(ny):
+        for ix in range(nx):
+            c = iy * nx + ix
+            busy = 1 if start[c + 1] > start[c] or v_start[c + 1] > v_start[c] else 0
+            rows[iy, ix + 1] = rows[iy, ix] + busy
+            cols[ix, iy + 1] = cols[ix, iy] + busy
+    return rows, cols
+
+
 @njit(**LEAF)
-def _sweep_run(ux, uy, ix, iy, dx, dy, count, ring_k, segs, x0, y0, cell, nx, start, items, v_start, group, g_start,
-               g_sides, b_sides, b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id, chain, stack, visible,
-               n_visible):
+def _run_empty(ax, ay, dx, n, rows, cols):
+    """Whether the n cells from (ax, ay) along x (dx = 1) or along y hold nothing."""
+    if dx == 1:
+        return rows[ay, ax + n] == rows[ay, ax]
+    return cols[ax, ay + n] == cols[ax, ay]
+
+
+@njit(**LEAF)
+def _sweep_run(ux, uy, ix, iy, dx, dy, count, ring_k, segs, x0, y0, cell, nx, start, items, v_start, rows, cols, group,
+               g_start, g_sides, b_sides, b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id, chain, stack,
+               visible, n_visible):
     """Sweep ``count`` cells from (ix, iy) in steps (dx, dy) by halves: a part whose box is
     wholly hidden (``_box_hidden``; from ring 2 on, so it never holds U) is passed over without
     a look at its cells, a part that is not is halved, down to ``RUN_SUB`` cells taken one by
@@ -409,6 +448,8 @@ def _sweep_run(ux, uy, ix, iy, dx, dy, count, ring_k, segs, x0, y0, cell, nx, st
     while top > 0:
         top -= 1
         c0, n = stack[2 * top], stack[2 * top + 1]
+        if _run_empty(ix + dx * c0, iy + dy * c0, dx, n, rows, cols):
+            continue
         if ring_k >= 2 and n > 1 and _run_hidden(ux, uy, ix + dx * c0, iy + dy * c0, dx, dy, n, x0, y0, cell, bound):
             continue
         if n > RUN_SUB:  # the second half below the first on the stack: the first is swept first
@@ -432,8 +473,8 @@ def _sweep_run(ux, uy, ix, iy, dx, dy, count, ring_k, segs, x0, y0, cell, nx, st
 
 
 @njit(**LEAF)
-def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start, group, g_start, g_sides, b_sides,
-                      b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id, visible, stack, chain):
+def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start, rows, cols, group, g_start, g_sides,
+                      b_sides, b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id, visible, stack, chain):
     """Fill ``bound`` (one distance per direction bin, m) seen from U; return the number of
     cells written to ``visible``.
 
@@ -461,6 +502,9 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start,
     v_start : ndarray of int
         The vertex index's CSR offsets (same grid): a cell with neither sources nor vertices
         is passed over.
+    rows, cols : ndarray of int
+        The occupied cells' prefix counts (``occupancy``): a run of such cells is passed over
+        at once.
     group, g_start, g_sides : ndarray of int
         The convex obstacles (``planning.graph.ConvexGroups``): side ``s`` belongs to group
         ``group[s]`` (-1: none), whose sides are ``g_sides[g_start[k]:g_start[k + 1]]``.
@@ -497,9 +541,9 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start,
     open_at = 0
     while True:
         if k == 0:
-            n_visible = _sweep_run(ux, uy, ci, cj, 1, 0, 1, 0, segs, x0, y0, cell, nx, start, items, v_start, group,
-                                   g_start, g_sides, b_sides, b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id,
-                                   chain, stack, visible, n_visible)
+            n_visible = _sweep_run(ux, uy, ci, cj, 1, 0, 1, 0, segs, x0, y0, cell, nx, start, items, v_start, rows,
+                                   cols, group, g_start, g_sides, b_sides, b_disk, b_parent, r, bound, seen, g_seen,
+                                   b_seen, seen_id, chain, stack, visible, n_visible)
         else:  # the ring's four sides: bottom and top rows whole, left and right columns between
             ix0, ix1 = max(ci - k, 0), min(ci + k, nx - 1)
             iy0, iy1 = max(cj - k + 1, 0), min(cj + k - 1, ny - 1)
@@ -507,8 +551,8 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start,
                                           (iy0, ci - k, 0, 1, iy1 - iy0 + 1), (iy0, ci + k, 0, 1, iy1 - iy0 + 1)):
                 if 0 <= iy < ny and 0 <= ix < nx and count > 0:
                     n_visible = _sweep_run(ux, uy, ix, iy, dx, dy, count, k, segs, x0, y0, cell, nx, start, items,
-                                           v_start, group, g_start, g_sides, b_sides, b_disk, b_parent, r, bound,
-                                           seen, g_seen, b_seen, seen_id, chain, stack, visible, n_visible)
+                                           v_start, rows, cols, group, g_start, g_sides, b_sides, b_disk, b_parent, r,
+                                           bound, seen, g_seen, b_seen, seen_id, chain, stack, visible, n_visible)
         # done when every bound is within (k - 1) cells: a point within it lies in ring k at most
         limit = (k - 1) * cell
         done = True

@@ -10,7 +10,7 @@ from mapping.synthetic_worlds import random_rectangle_world
 from planning.admissible_edges import admissible_mask
 from planning.graph import build_interest_graph
 from planning.tolerance import clearance_floor
-from planning.visibility_bound import LEAF_CHAIN, N_BINS, SWEEP_STACK, cell_hidden, visibility_bounds
+from planning.visibility_bound import LEAF_CHAIN, N_BINS, SWEEP_STACK, cell_hidden, occupancy, visibility_bounds
 
 from tests.helpers import many_sided_worlds, rectangle_worlds
 
@@ -20,7 +20,9 @@ def bounds_from(graph, u):
     bound = np.empty(N_BINS)
     visible = np.empty(g.nx * g.ny, np.int64)
     n = visibility_bounds(*graph.points[u], graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
-                          graph.sources.start, graph.sources.items, graph.vertices.start, c.group, c.start, c.sides, rings.sides, rings.disk,
+                          graph.sources.start, graph.sources.items, graph.vertices.start,
+                          *occupancy(graph.sources.start, graph.vertices.start, g.nx, g.ny), c.group, c.start, c.sides,
+                          rings.sides, rings.disk,
                           rings.parent,
                           clearance_floor(graph.rho) * (1 - 1e-6), bound,
                           np.zeros(len(graph.segments), np.int64), np.zeros(max(len(c.start) - 1, 1), np.int64),
