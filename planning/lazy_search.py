@@ -25,6 +25,7 @@ import numpy as np
 from numba import njit
 
 from planning.admissible_edges import edge_blocked
+from planning.angles import FAST_ATAN2_ERROR, fast_atan2
 from planning.compiled import LEAF
 from planning.search_queue import NONE, grown_ways, pop_vertex, queue_vertex, release_ways, take_best_way
 from planning.segment_distance import norm
@@ -32,6 +33,21 @@ from planning.shadows import shadow_distance
 from planning.visibility_bound import LEAF_CHAIN, SWEEP_STACK, cell_hidden, occupancy, visibility_bounds
 
 START, GOAL = 0, 1  # vertex indices of the root A and the sink B
+
+
+@njit(**LEAF)
+def _bin_limit(bound, x, edge_bins):
+    """The bound (m) for a direction at ``x`` bins from the first bin's start (a ``fast_atan2``
+    direction): its bin's, or the larger of two where it lies within ``edge_bins`` of their
+    common edge (the direction's error could put it in either)."""
+    n_bins = bound.shape[0]
+    b = min(int(x), n_bins - 1)
+    limit = bound[b]
+    if x - b < edge_bins:
+        limit = max(limit, bound[b - 1 if b > 0 else n_bins - 1])
+    elif b + 1 - x < edge_bins:
+        limit = max(limit, bound[b + 1 if b + 1 < n_bins else 0])
+    return limit
 
 
 @njit(**LEAF)
@@ -129,6 +145,7 @@ def lazy_search(
     stack, chain = np.empty(SWEEP_STACK, np.int64), np.empty(LEAF_CHAIN, np.int64)
     rows, cols = occupancy(src_start, v_start, nx, ny)
     width = 2.0 * math.pi / n_bins
+    edge_bins = FAST_ATAN2_ERROR / width  # a direction this near a bin's edge may lie in the next bin
     sub = cell / f
     g[START] = 0.0
     # the queue (planning.search_queue): a vertex at most once in the heap, keyed by its best
@@ -193,11 +210,9 @@ def lazy_search(
                     dx, dy = pts[v, 0] - ux, pts[v, 1] - uy
                     d = norm(dx, dy)
                     gv = g[u] + d * inv_speed
-                    if prune:
-                        b = min(int((math.atan2(dy, dx) + math.pi) / width), n_bins - 1)
-                        if d > bound[b]:
-                            pruned += 1
-                            continue
+                    if prune and d > _bin_limit(bound, (fast_atan2(dy, dx) + math.pi) / width, edge_bins):
+                        pruned += 1
+                        continue
                     hv = h[v] if h[v] >= 0.0 else _heuristic(pts, v, gx, gy, sh_verts, sh_start, sh_cum,
                                                              sh_perimeter, sh_disk, inv_speed, h)
                     if free != NONE:

@@ -41,6 +41,7 @@ import math
 import numpy as np
 from numba import njit
 
+from planning.angles import FAST_ATAN2_ERROR, fast_atan2
 from planning.compiled import LEAF
 from planning.segment_distance import norm, point_segment_distance
 
@@ -52,7 +53,8 @@ GROUP_CONE_MAX = 16  # a convex obstacle of more sides is bounded by its blocks,
 NO_BOUND = -2  # the group of a side that bounds nothing (planning.graph.ConvexGroups: a convex boundary)
 RUN_SUB = 4  # a ring's side is halved (_sweep_run) down to this many cells, then taken cell by cell
 FAR_BLOCK = 4.0  # a block of blocks counts as one cone from this many of its radii (plus r) away
-_ANGLE_MARGIN = 1e-9  # rad: a bin must be inside a cone by this much
+_ANGLE_MARGIN = 4.0 * FAST_ATAN2_ERROR  # rad: a bin must be inside a cone by this much (cone edges are
+# differences of fast_atan2 directions; rounding is far below)
 _GROW = 1e-9  # relative: a bound is pushed out (a capsule test widened) by this much against rounding
 
 
@@ -125,8 +127,8 @@ def _add_side(ux, uy, s, segs, r, bound, first_corner):
     if point_segment_distance(0.0, 0.0, cx, cy, dx, dy) <= r * (1.0 + _GROW):
         return  # U on or in the capsule: no cone; leave it to the exact test
     dc, dd = norm(cx, cy), norm(dx, dy)
-    phi_c = math.atan2(cy, cx)
-    delta = _wrap(math.atan2(dy, dx) - phi_c)
+    phi_c = fast_atan2(cy, cx)
+    delta = _wrap(fast_atan2(dy, dx) - phi_c)
     a_c, a_d = math.asin(r / dc), math.asin(r / dd)
     lo, hi = min(-a_c, delta - a_d), max(a_c, delta + a_d)
     overlap = min(a_c, delta + a_d) - max(-a_c, delta - a_d)
@@ -197,7 +199,7 @@ def _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound):
     Returns False when there is none (U within r of it, or the cone half a turn or more: U
     close to a large obstacle); its sides then bound one by one (``_sweep_cell``)."""
     first = g_sides[g_start[gid]]
-    phi0 = math.atan2(segs[first, 1] - uy, segs[first, 0] - ux)
+    phi0 = fast_atan2(segs[first, 1] - uy, segs[first, 0] - ux)
     lo, hi, far = np.inf, -np.inf, 0.0
     for j in range(g_start[gid], g_start[gid + 1]):
         s = g_sides[j]
@@ -206,7 +208,7 @@ def _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound):
             return False
         d = norm(cx, cy)
         a = math.asin(r / d)
-        delta = _wrap(math.atan2(cy, cx) - phi0)
+        delta = _wrap(fast_atan2(cy, cx) - phi0)
         lo = min(lo, delta - a)
         hi = max(hi, delta + a)
         far = max(far, d)
@@ -234,8 +236,8 @@ def _add_block(ux, uy, k, b_sides, b_disk, segs, r, bound):
         return
     px, py = segs[first, 0] - ux, segs[first, 1] - uy
     qx, qy = segs[end - 1, 2] - ux, segs[end - 1, 3] - uy
-    phi_p = math.atan2(py, px)
-    delta = _wrap(math.atan2(qy, qx) - phi_p)
+    phi_p = fast_atan2(py, px)
+    delta = _wrap(fast_atan2(qy, qx) - phi_p)
     d_p, d_q = norm(px, py), norm(qx, qy)
     a_p, a_q = math.asin(r / d_p), math.asin(r / d_q)
     _apply_cone(phi_p, min(-a_p, delta - a_q), max(a_p, delta + a_q), (dist + rad + r) * (1.0 + _GROW) + _GROW, bound)
@@ -304,9 +306,10 @@ def cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
     if near <= 2.0 * cell:
         return False
     ccx, ccy = cx0 + 0.5 * cell - ux, cy0 + 0.5 * cell - uy
-    # asin(x) <= 1.03 x for x <= 0.36 (here x <= 0.354): a slightly wider range, never narrower
-    alpha = 1.03 * 0.70711 * cell / norm(ccx, ccy)
-    theta = math.atan2(ccy, ccx) + math.pi
+    # asin(x) <= 1.03 x for x <= 0.36 (here x <= 0.354): a slightly wider range, never narrower;
+    # wider again by fast_atan2's error
+    alpha = 1.03 * 0.70711 * cell / norm(ccx, ccy) + FAST_ATAN2_ERROR
+    theta = fast_atan2(ccy, ccx) + math.pi
     n_bins = bound.shape[0]
     width = 2.0 * math.pi / n_bins
     b0 = int(math.floor((theta - alpha) / width))
@@ -374,8 +377,8 @@ def _box_hidden(ux, uy, bx0, by0, bx1, by1, bound):
         xa, ya, xb, yb = bx1, by0, bx0, by1
     else:
         xa, ya, xb, yb = bx0, by0, bx1, by1
-    phi = math.atan2(ya - uy, xa - ux)
-    delta = _wrap(math.atan2(yb - uy, xb - ux) - phi)
+    phi = fast_atan2(ya - uy, xa - ux)
+    delta = _wrap(fast_atan2(yb - uy, xb - ux) - phi)
     lo, hi = min(0.0, delta), max(0.0, delta)
     if hi - lo >= math.pi - 1e-6:
         return False
