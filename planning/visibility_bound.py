@@ -15,9 +15,9 @@ so the edge fails eq. (9) without an exact test.
 - A many-sided ring (``planning.graph.RingGroups``: a curved facade, a circle, the mission's
   blocked regions) is a tree of blocks of consecutive sides; the sweep takes the coarsest block
   far enough (``_add_leaf``) as one cone (``_add_block``: a connected chain crosses every ray
-  between its end corners' directions, and the end disks widen that), and a leaf seen from
-  nearby side by side. A vertex pays per block, not per side: what makes a many-sided polygon
-  cheap to see past.
+  between its end corners' directions, and the end disks widen that), a leaf as one cone too
+  from anywhere outside its disk, side by side only from inside it. A vertex pays per block,
+  not per side: what makes a many-sided polygon cheap to see past.
 - Any other side (small polygons' sides, a non-convex boundary) counts as its own capsule cone.
   A convex boundary bounds nothing (an edge between points rho inside it stays inside) and is
   left out.
@@ -221,24 +221,26 @@ def _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound):
 @njit(**LEAF)
 def _add_block(ux, uy, k, b_sides, b_disk, segs, r, bound):
     """One block (sides ``b_sides[k, 0] .. b_sides[k, 1] - 1``, a connected chain in the disk
-    ``b_disk[k]``). From within its radius plus r (a corner may be within r of U): each side's
-    capsule cone. Otherwise U is outside the disk, so the block spans less than half a turn: a
-    ray between the directions of the chain's first and last corners crosses it, a ray within
-    ``asin(r / d)`` of a corner at distance d passes within r of it, and both happen within
-    the disk, no farther than ``|U c| + radius``; a point beyond that puts a side within r of
-    the edge."""
+    ``b_disk[k]``). With U outside the disk and both end corners farther than r: the block
+    spans less than half a turn as seen from U, so a ray strictly between the directions of
+    the chain's first and last corners crosses it (the line through U separates them and the
+    opposite half-line misses the disk), a ray within ``asin(r / d)`` of an end corner at
+    distance d passes within r of it, and both happen within the disk, no farther than
+    ``|U c| + radius``; a point beyond that puts a side within r of the edge. (Every vertex
+    keeps the floor from every side, so a vertex outside the disk always qualifies: a leaf
+    seen from a few metres costs one cone, not its sides'.) Otherwise: each side's cones."""
     cx, cy, rad = b_disk[k, 0] - ux, b_disk[k, 1] - uy, b_disk[k, 2]
     dist = norm(cx, cy)
     first, end = b_sides[k, 0], b_sides[k, 1]
-    if dist <= rad + r:
+    px, py = segs[first, 0] - ux, segs[first, 1] - uy
+    qx, qy = segs[end - 1, 2] - ux, segs[end - 1, 3] - uy
+    d_p, d_q = norm(px, py), norm(qx, qy)
+    if dist <= rad or d_p <= r * (1.0 + _GROW) or d_q <= r * (1.0 + _GROW):
         for s in range(first, end):  # a chain: a side's first corner is the one before's last
             _add_side(ux, uy, s, segs, r, bound, s == first)
         return
-    px, py = segs[first, 0] - ux, segs[first, 1] - uy
-    qx, qy = segs[end - 1, 2] - ux, segs[end - 1, 3] - uy
     phi_p = fast_atan2(py, px)
     delta = _wrap(fast_atan2(qy, qx) - phi_p)
-    d_p, d_q = norm(px, py), norm(qx, qy)
     a_p, a_q = math.asin(r / d_p), math.asin(r / d_q)
     _apply_cone(phi_p, min(-a_p, delta - a_q), max(a_p, delta + a_q), (dist + rad + r) * (1.0 + _GROW) + _GROW, bound)
     _apply_corner(phi_p, a_p, d_p, bound)
