@@ -27,7 +27,7 @@ from numba import njit
 from planning.admissible_edges import edge_blocked
 from planning.angles import FAST_ATAN2_ERROR, fast_atan2
 from planning.compiled import LEAF
-from planning.search_queue import NONE, grown_ways, pop_vertex, queue_vertex, release_ways, take_best_way
+from planning.search_queue import NONE, add_way, grown_ways, pop_vertex, queue_vertex, release_ways, take_best_way
 from planning.segment_distance import norm
 from planning.shadows import shadow_distance
 from planning.visibility_bound import LEAF_CHAIN, SWEEP_STACK, cell_hidden, occupancy, visibility_bounds
@@ -151,9 +151,10 @@ def lazy_search(
     # the queue (planning.search_queue): a vertex at most once in the heap, keyed by its best
     # untested way; the ways (from which closed vertex, at what time) in a list per vertex
     heap, key, slot = np.empty(n, np.int64), np.full(n, np.inf), np.full(n, NONE, np.int64)
-    head = np.full(n, NONE, np.int64)
+    root = np.full(n, NONE, np.int64)
     cap = max(4 * n, 16)  # grown when an expansion could overflow it
-    way_via, way_g, way_f, way_next = np.empty(cap, np.int64), np.empty(cap), np.empty(cap), np.empty(cap, np.int64)
+    way_via, way_g, way_f = np.empty(cap, np.int64), np.empty(cap), np.empty(cap)
+    child, sibling = np.empty(cap, np.int64), np.empty(cap, np.int64)
     n_ways, free, size = 0, NONE, 0
     expansions = tested = pruned = 0
     stamp_id = 0
@@ -163,9 +164,9 @@ def lazy_search(
             if size == 0:
                 break
             u, size = pop_vertex(heap, key, slot, size)
-            w, next_f = take_best_way(head, way_via, way_g, way_f, way_next, u)
+            w, next_f = take_best_way(root, way_f, way_via, child, sibling, u)
             via = way_via[w]
-            way_next[w], free = free, w
+            sibling[w], free = free, w
             stamp_id += 1
             tested += 1
             if edge_blocked(pts[via, 0], pts[via, 1], pts[u, 0], pts[u, 1], segs, x0, y0, cell, nx, ny, s_start,
@@ -175,7 +176,7 @@ def lazy_search(
                 continue
             g[u] = way_g[w]
             prev[u] = via
-            free = release_ways(head, way_next, u, free)
+            free = release_ways(root, child, sibling, u, free)
         closed[u] = True
         expansions += 1
         if u == GOAL:
@@ -183,7 +184,7 @@ def lazy_search(
         ux, uy = pts[u, 0], pts[u, 1]
         if n_ways + n > way_via.shape[0]:  # room for a way to every vertex (outside the scan: the
             # arrays are not reassigned in its loops, which would cost reference counts there)
-            way_via, way_g, way_f, way_next = grown_ways(way_via, way_g, way_f, way_next, n_ways + n)
+            way_via, way_g, way_f, child, sibling = grown_ways(way_via, way_g, way_f, child, sibling, n_ways + n)
         if prune:
             n_cells = visibility_bounds(
                 ux, uy, segs, x0, y0, cell, nx, ny, src_start, src_items, v_start, rows, cols, group, g_start, g_sides,
@@ -216,12 +217,12 @@ def lazy_search(
                     hv = h[v] if h[v] >= 0.0 else _heuristic(pts, v, gx, gy, sh_verts, sh_start, sh_cum,
                                                              sh_perimeter, sh_disk, inv_speed, h)
                     if free != NONE:
-                        w, free = free, way_next[free]
+                        w, free = free, sibling[free]
                     else:  # room made before the scan
                         w = n_ways
                         n_ways += 1
-                    way_via[w], way_g[w], way_f[w], way_next[w] = u, gv, gv + hv, head[v]
-                    head[v] = w
+                    way_via[w], way_g[w], way_f[w] = u, gv, gv + hv
+                    add_way(root, way_f, way_via, child, sibling, v, w)
                     size = queue_vertex(heap, key, slot, size, v, gv + hv)
     return g, prev, expansions, tested, pruned
 

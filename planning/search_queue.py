@@ -5,7 +5,7 @@ way to a vertex: on a ring of 5000 sides, 170 entries per expansion, nearly all 
 out stale (their vertex closed by a better one) after a sift of a heap 30 000 long: a fifth of
 the search's samples in ``perf``. Here a vertex sits in the heap at most once, keyed by its
 best untested way (priority f, s); every way to it (from which closed vertex, at what travel
-time) waits in its own list. When the vertex comes first, its best way is tested; blocked, the
+time) waits in its own heap. When the vertex comes first, its best way is tested; blocked, the
 vertex goes back into the heap keyed by its next best way, if any. The order in which ways are
 tested is the same as with one entry per way (f, then the vertex), so the search settles the
 same vertices at the same times; the heap holds at most V slots and sees one pop per test.
@@ -14,8 +14,11 @@ Arrays (all compiled helpers take them as they are; none allocates):
 
 - the heap: ``heap[0:size]`` vertex ids, ``key[v]`` v's priority, ``slot[v]`` its place in the
   heap (-1: not in it);
-- the ways: ``head[v]`` the first of v's list (-1: none), ``way_via``, ``way_g``, ``way_f``,
-  ``way_next`` per way (grown by the search when full).
+- the ways: ``root[v]`` the root of v's pairing heap of ways (-1: none), and per way
+  ``way_via``, ``way_g``, ``way_f`` and the heap's ``child`` and ``sibling`` links (grown by
+  the search when an expansion could overflow them). A pairing heap, not a list: without
+  pruning every closed vertex leaves a way to every open one, and scanning a list of
+  thousands per test was quadratic.
 """
 
 from __future__ import annotations
@@ -127,13 +130,52 @@ def pop_vertex(heap, key, slot, size):
 
 
 @njit(**LEAF)
-def take_best_way(head, way_via, way_g, way_f, way_next, v):
-    """Unlink v's best way (lowest f, then lowest via) from its list; returns it (-1: none)
-    and the f of the best way left (inf: none).
+def _way_before(way_f, way_via, a, b):
+    """Whether way a is tried before way b: by f, then by the vertex it comes from."""
+    return way_f[a] < way_f[b] or (way_f[a] == way_f[b] and way_via[a] < way_via[b])
+
+
+@njit(**LEAF)
+def _meld(way_f, way_via, child, sibling, a, b):
+    """One pairing heap of the two (roots a, b; -1: empty): the later root becomes the other's
+    first child."""
+    if a == NONE:
+        return b
+    if b == NONE:
+        return a
+    if _way_before(way_f, way_via, b, a):
+        a, b = b, a
+    sibling[b] = child[a]
+    child[a] = b
+    return a
+
+
+@njit(**LEAF)
+def add_way(root, way_f, way_via, child, sibling, v, w):
+    """Put way w (its fields already written) into v's pairing heap.
 
     Parameters
     ----------
-    head, way_via, way_g, way_f, way_next : ndarray
+    root, way_f, way_via, child, sibling : ndarray
+        The ways (``planning.search_queue``).
+    v : int
+        The vertex it reaches.
+    w : int
+        The way.
+    """
+    child[w] = NONE
+    sibling[w] = NONE
+    root[v] = _meld(way_f, way_via, child, sibling, root[v], w)
+
+
+@njit(**LEAF)
+def take_best_way(root, way_f, way_via, child, sibling, v):
+    """Take v's best way (lowest f, then lowest via) out of its pairing heap (two-pass merge of
+    the root's children); returns it (-1: none) and the f of the best way left (inf: none).
+
+    Parameters
+    ----------
+    root, way_f, way_via, child, sibling : ndarray
         The ways (``planning.search_queue``).
     v : int
         The vertex.
@@ -145,35 +187,44 @@ def take_best_way(head, way_via, way_g, way_f, way_next, v):
     next_f : float
         The f of v's best way left (s), inf when none is left.
     """
-    best, best_prev, prev = NONE, NONE, NONE
-    next_f = np.inf  # the lowest f among the ways other than the best so far
-    w = head[v]
-    while w != NONE:
-        if best == NONE or way_f[w] < way_f[best] or (way_f[w] == way_f[best] and way_via[w] < way_via[best]):
-            if best != NONE:
-                next_f = min(next_f, way_f[best])
-            best, best_prev = w, prev
-        else:
-            next_f = min(next_f, way_f[w])
-        prev = w
-        w = way_next[w]
+    best = root[v]
     if best == NONE:
         return NONE, np.inf
-    if best_prev == NONE:
-        head[v] = way_next[best]
-    else:
-        way_next[best_prev] = way_next[best]
-    return best, next_f
+    rev = NONE  # first pass: meld the children in pairs, left to right, into a reversed list
+    a = child[best]
+    while a != NONE:
+        b = sibling[a]
+        if b == NONE:
+            sibling[a] = rev
+            rev = a
+            break
+        after = sibling[b]
+        sibling[a] = NONE
+        sibling[b] = NONE
+        m = _meld(way_f, way_via, child, sibling, a, b)
+        sibling[m] = rev
+        rev = m
+        a = after
+    merged = NONE  # second pass: meld the pairs, right to left
+    while rev != NONE:
+        after = sibling[rev]
+        sibling[rev] = NONE
+        merged = _meld(way_f, way_via, child, sibling, merged, rev)
+        rev = after
+    root[v] = merged
+    return best, (way_f[merged] if merged != NONE else np.inf)
 
 
 @njit(**LEAF)
-def release_ways(head, way_next, v, free):
-    """Put v's remaining ways (v is closed: they are dead) on the free list; returns its head.
+def release_ways(root, child, sibling, v, free):
+    """Put v's remaining ways (v is closed: they are dead) on the free list (linked through
+    ``sibling``); returns its head. The heap, as a binary tree (child left, sibling right), is
+    taken apart by right rotations: no stack.
 
     Parameters
     ----------
-    head, way_next : ndarray of int
-        The ways' lists.
+    root, child, sibling : ndarray of int
+        The ways' heaps.
     v : int
         The vertex.
     free : int
@@ -184,34 +235,41 @@ def release_ways(head, way_next, v, free):
     int
         The free list's new head.
     """
-    w = head[v]
+    w = root[v]
     while w != NONE:
-        nxt = way_next[w]
-        way_next[w] = free
-        free = w
-        w = nxt
-    head[v] = NONE
+        c = child[w]
+        if c == NONE:
+            after = sibling[w]
+            sibling[w] = free
+            free = w
+            w = after
+        else:
+            child[w] = sibling[c]
+            sibling[c] = w
+            w = c
+    root[v] = NONE
     return free
 
 
 @njit(cache=True)
-def grown_ways(way_via, way_g, way_f, way_next, need):
+def grown_ways(way_via, way_g, way_f, child, sibling, need):
     """The way arrays copied into arrays of at least ``need`` slots (twice as long at least).
 
     Parameters
     ----------
-    way_via, way_g, way_f, way_next : ndarray
+    way_via, way_g, way_f, child, sibling : ndarray
         The ways.
     need : int
         Slots wanted.
 
     Returns
     -------
-    way_via, way_g, way_f, way_next : ndarray
+    way_via, way_g, way_f, child, sibling : ndarray
         The same ways, with free slots after them.
     """
     n = way_via.shape[0]
     m = max(2 * n, need)
-    via2, g2, f2, next2 = np.empty(m, np.int64), np.empty(m), np.empty(m), np.empty(m, np.int64)
-    via2[:n], g2[:n], f2[:n], next2[:n] = way_via, way_g, way_f, way_next
-    return via2, g2, f2, next2
+    via2, g2, f2 = np.empty(m, np.int64), np.empty(m), np.empty(m)
+    child2, sibling2 = np.empty(m, np.int64), np.empty(m, np.int64)
+    via2[:n], g2[:n], f2[:n], child2[:n], sibling2[:n] = way_via, way_g, way_f, child, sibling
+    return via2, g2, f2, child2, sibling2
