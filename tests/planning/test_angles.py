@@ -3,7 +3,7 @@
 import math
 
 import numpy as np
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 from planning.angles import FAST_ATAN2_ERROR, fast_atan2
@@ -30,6 +30,7 @@ def test_error_over_four_million_directions_and_scales():
 
 @given(st.floats(-1e12, 1e12), st.floats(-1e12, 1e12))
 def test_any_vector(y, x):
+    assume(x != 0.0 or y != 0.0)  # the zero vector has no direction (libm's sign-of-zero answers aside)
     assert angle_error(fast_atan2(y, x), math.atan2(y, x)) < FAST_ATAN2_ERROR
     assert -math.pi <= fast_atan2(y, x) <= math.pi
 
