@@ -268,7 +268,7 @@ def build_interest_graph(obstacle_map: ObstacleMap, start, goal, rho: float) -> 
     vertices = CellIndex.of_points(sides.geometry, points)
     return InterestGraph(
         points, segs, rho, candidates, sides, vertices, convex, rings, bound_sources(sides.geometry, segs, convex, rings),
-        edge_sources(sides.geometry, segs, rings, cell_reach(rho, sides.geometry.cell)),
+        edge_sources(sides.geometry, segs, rings, cell_reach(rho, sides.geometry.cell)) if len(rings.sides) else sides,
         SubCellIndex.of_points(sides.geometry, points, vertices),
         Shadows.of_map(obstacle_map, clearance_floor(rho)),
     )
