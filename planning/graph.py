@@ -295,13 +295,7 @@ def bound_sources(geometry: GridGeometry, segs: np.ndarray, convex: ConvexGroups
     CellIndex
         The grid and its per-cell source lists.
     """
-    plain = np.flatnonzero((rings.block < 0) & (convex.group != NO_BOUND))
-    leaves = np.arange(rings.block.max() + 1 if len(rings.block) else 0)  # leaves come first
-    d = rings.disk[leaves]
-    leaf_boxes = np.column_stack([d[:, 0] - d[:, 2], d[:, 1] - d[:, 2], d[:, 0] + d[:, 2], d[:, 1] + d[:, 2]])
-    index = CellIndex.of_boxes(geometry, np.vstack([segment_boxes(segs[plain]), leaf_boxes]).reshape(-1, 4))
-    ids = np.concatenate([plain, len(segs) + leaves]).astype(np.int64)
-    return CellIndex(geometry, index.start, ids[index.items] if len(ids) else index.items)
+    return _sides_and_leaves(geometry, segs, np.flatnonzero((rings.block < 0) & (convex.group != NO_BOUND)), rings, 0.0)
 
 
 def edge_sources(geometry: GridGeometry, segs: np.ndarray, rings: RingGroups, reach: float) -> CellIndex:
@@ -327,11 +321,17 @@ def edge_sources(geometry: GridGeometry, segs: np.ndarray, rings: RingGroups, re
     CellIndex
         The grid and its per-cell lists.
     """
-    plain = np.flatnonzero(rings.block < 0)
+    return _sides_and_leaves(geometry, segs, np.flatnonzero(rings.block < 0), rings, reach)
+
+
+def _sides_and_leaves(geometry: GridGeometry, segs: np.ndarray, plain: np.ndarray, rings: RingGroups,
+                      grow: float) -> CellIndex:
+    """The sides ``plain`` by their boxes as items ``s`` and every leaf block by its disk's box
+    as item ``S + k``, all grown by ``grow`` (m)."""
     leaves = np.arange(rings.block.max() + 1 if len(rings.block) else 0)  # leaves come first
     d = rings.disk[leaves]
-    r = d[:, 2] + reach
+    r = d[:, 2] + grow
     leaf_boxes = np.column_stack([d[:, 0] - r, d[:, 1] - r, d[:, 0] + r, d[:, 1] + r])
-    index = CellIndex.of_boxes(geometry, np.vstack([segment_boxes(segs[plain], reach), leaf_boxes]).reshape(-1, 4))
+    index = CellIndex.of_boxes(geometry, np.vstack([segment_boxes(segs[plain], grow), leaf_boxes]).reshape(-1, 4))
     ids = np.concatenate([plain, len(segs) + leaves]).astype(np.int64)
     return CellIndex(geometry, index.start, ids[index.items] if len(ids) else index.items)
