@@ -114,10 +114,21 @@ def _apply_cone(phi0, lo, hi, far, bound):
 
 
 @njit(**LEAF)
-def _add_side(ux, uy, s, segs, r, bound, first_corner):
+def _covered_by_ends(lo, hi, a_1, delta, a_2, n_bins):
+    """Whether every bin wholly inside ``[lo, hi]``, the hull of the end disks' cones
+    ``[-a_1, a_1]`` and ``delta + [-a_2, a_2]`` (rad, relative), is wholly inside one of them:
+    one holds the other, or they overlap by a bin and the margins."""
+    if (lo == -a_1 and hi == a_1) or (lo == delta - a_2 and hi == delta + a_2):
+        return True
+    overlap = min(a_1, delta + a_2) - max(-a_1, delta - a_2)
+    return overlap >= 2.0 * math.pi / n_bins + 4.0 * _ANGLE_MARGIN
+
+
+@njit(**LEAF)
+def _add_side(ux, uy, s, segs, r, bound, first_corner, last_corner):
     """The cone of one side's capsule (the hull of its two end disks), its end disks' cones and
-    the span of the side itself. ``first_corner`` False leaves out the first end's disk (the
-    side before it in a chain already counted that corner).
+    the span of the side itself. ``first_corner`` (``last_corner``) False leaves out the first
+    (last) end's disk: the side before (after) it in a chain counts that corner.
 
     Where the two disks' cones overlap by a bin or more, every bin inside the capsule's cone is
     inside one of theirs, whose bounds (the corners' distances) are lower: the capsule's cone
@@ -131,13 +142,12 @@ def _add_side(ux, uy, s, segs, r, bound, first_corner):
     delta = _wrap(fast_atan2(dy, dx) - phi_c)
     a_c, a_d = math.asin(r / dc), math.asin(r / dd)
     lo, hi = min(-a_c, delta - a_d), max(a_c, delta + a_d)
-    overlap = min(a_c, delta + a_d) - max(-a_c, delta - a_d)
-    nested = (lo == -a_c and hi == a_c) or (lo == delta - a_d and hi == delta + a_d)
-    if not (nested or overlap >= 2.0 * math.pi / bound.shape[0] + 4.0 * _ANGLE_MARGIN):
+    if not _covered_by_ends(lo, hi, a_c, delta, a_d, bound.shape[0]):
         _apply_cone(phi_c, lo, hi, max(dc, dd) + r, bound)
     if first_corner:
         _apply_corner(phi_c, a_c, dc, bound)
-    _apply_corner(phi_c + delta, a_d, dd, bound)
+    if last_corner:
+        _apply_corner(phi_c + delta, a_d, dd, bound)
     _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound)
 
 
@@ -219,7 +229,7 @@ def _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound):
 
 
 @njit(**LEAF)
-def _add_block(ux, uy, k, b_sides, b_disk, segs, r, bound):
+def _add_block(ux, uy, k, b_sides, b_disk, segs, r, bound, first_corner, last_corner):
     """One block (sides ``b_sides[k, 0] .. b_sides[k, 1] - 1``, a connected chain in the disk
     ``b_disk[k]``). With U outside the disk and both end corners farther than r: the block
     spans less than half a turn as seen from U, so a ray strictly between the directions of
@@ -228,7 +238,10 @@ def _add_block(ux, uy, k, b_sides, b_disk, segs, r, bound):
     distance d passes within r of it, and both happen within the disk, no farther than
     ``|U c| + radius``; a point beyond that puts a side within r of the edge. (Every vertex
     keeps the floor from every side, so a vertex outside the disk always qualifies: a leaf
-    seen from a few metres costs one cone, not its sides'.) Otherwise: each side's cones."""
+    seen from a few metres costs one cone, not its sides'.) Otherwise: each side's cones.
+    Where the end corners' cones overlap by a bin, every bin of the block's cone lies in one of
+    them, at a lower bound: the block's cone adds nothing and is left out (a leaf seen from
+    nearby). ``first_corner`` / ``last_corner`` False: the neighbouring leaf counts that corner."""
     cx, cy, rad = b_disk[k, 0] - ux, b_disk[k, 1] - uy, b_disk[k, 2]
     dist = norm(cx, cy)
     first, end = b_sides[k, 0], b_sides[k, 1]
@@ -237,14 +250,32 @@ def _add_block(ux, uy, k, b_sides, b_disk, segs, r, bound):
     d_p, d_q = norm(px, py), norm(qx, qy)
     if dist <= rad or d_p <= r * (1.0 + _GROW) or d_q <= r * (1.0 + _GROW):
         for s in range(first, end):  # a chain: a side's first corner is the one before's last
-            _add_side(ux, uy, s, segs, r, bound, s == first)
+            _add_side(ux, uy, s, segs, r, bound, first_corner if s == first else False,
+                      last_corner if s == end - 1 else True)
         return
     phi_p = fast_atan2(py, px)
     delta = _wrap(fast_atan2(qy, qx) - phi_p)
     a_p, a_q = math.asin(r / d_p), math.asin(r / d_q)
-    _apply_cone(phi_p, min(-a_p, delta - a_q), max(a_p, delta + a_q), (dist + rad + r) * (1.0 + _GROW) + _GROW, bound)
-    _apply_corner(phi_p, a_p, d_p, bound)
-    _apply_corner(phi_p + delta, a_q, d_q, bound)
+    lo, hi = min(-a_p, delta - a_q), max(a_p, delta + a_q)
+    if not _covered_by_ends(lo, hi, a_p, delta, a_q, bound.shape[0]):
+        _apply_cone(phi_p, lo, hi, (dist + rad + r) * (1.0 + _GROW) + _GROW, bound)
+    if first_corner:
+        _apply_corner(phi_p, a_p, d_p, bound)
+    if last_corner:
+        _apply_corner(phi_p + delta, a_q, d_q, bound)
+
+
+@njit(**LEAF)
+def _joined_counted(a, b, other, b_sides, segs, b_seen, seen_id):
+    """Whether blocks a and b follow each other on one ring (a's last side ends where b's first
+    begins) and ``other`` (a or b) already counted in this sweep: it applied the cone of the
+    corner they share."""
+    if a < 0 or b >= b_sides.shape[0] or b_sides[a, 1] != b_sides[b, 0]:
+        return False
+    last, first = b_sides[a, 1] - 1, b_sides[b, 0]
+    if segs[last, 2] != segs[first, 0] or segs[last, 3] != segs[first, 1]:
+        return False
+    return b_seen[other] == seen_id
 
 
 @njit(**LEAF)
@@ -270,7 +301,11 @@ def _add_leaf(ux, uy, leaf, b_sides, b_disk, b_parent, segs, r, bound, b_seen, s
             b_seen[k] = -seen_id
             continue
         b_seen[k] = seen_id
-        _add_block(ux, uy, k, b_sides, b_disk, segs, r, bound)
+        first_corner = last_corner = True
+        if i == 0:  # a leaf: its end corners are its neighbours' (same ring) if they counted already
+            first_corner = not _joined_counted(k - 1, k, k - 1, b_sides, segs, b_seen, seen_id)
+            last_corner = not _joined_counted(k, k + 1, k + 1, b_sides, segs, b_seen, seen_id)
+        _add_block(ux, uy, k, b_sides, b_disk, segs, r, bound, first_corner, last_corner)
         return
 
 
@@ -354,7 +389,7 @@ def _sweep_cell(ux, uy, k, segs, start, items, group, g_start, g_sides, b_sides,
             cone = small and _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound)
             g_seen[gid] = seen_id if cone else -seen_id
         if gid < 0 or g_seen[gid] == -seen_id:
-            _add_side(ux, uy, s, segs, r, bound, True)
+            _add_side(ux, uy, s, segs, r, bound, True, True)
 
 
 @njit(**LEAF)
