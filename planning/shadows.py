@@ -13,7 +13,7 @@ is the largest of several. Lengths do not change; only the vertices A* need expa
 K is the convex hull of points on the obstacle's rho-offset (each corner moved by the floor
 along its sides' outward normals: within the floor of that corner), decimated to at most
 ``SHADOW_VERTICES`` (a subset of a convex polygon's vertices spans a polygon inside it). For a
-convex obstacle that hull lies in the offset; for a non-convex one (``shadow_of``) it, or the
+convex obstacle that hull lies in the offset; for a non-convex one (``_ring_shadow``) it, or the
 hull of the corners, is kept only when shapely finds it inside the obstacle grown by a little
 less than the floor (chords of the buffer's arcs lie inside the true offset): a U or a
 courtyard, whose hull holds free space, gets none.
@@ -28,7 +28,7 @@ import numpy as np
 import shapely
 from numba import njit
 
-from mapping.obstacle_map import ObstacleMap, PolygonObstacle, ring_is_convex
+from mapping.obstacle_map import ObstacleMap, ring_is_convex
 from mapping.rectangle import corners_of
 from planning.compiled import LEAF
 from planning.segment_distance import norm
@@ -93,9 +93,10 @@ class Shadows:
                  if perimeter[i] >= SHADOW_MIN_PERIMETER * floor_d]
         rects = [i for i in order if i < n_rect]
         grow = floor_d * (1.0 - 2.0 * _BUFFER_RTOL)
-        polys = list(_offset_rectangles(corners_of([obstacle_map.rectangles[i] for i in rects]), grow))
-        polys += [k for k in (_polygon_shadow(obstacle_map.polygons[i - n_rect], floor_d)
-                              for i in order if i >= n_rect) if k is not None]
+        polys = list(_offset_rings(corners_of([obstacle_map.rectangles[i] for i in rects]), grow))  # all at once
+        polys += [k for k in (_ring_shadow(p.exterior, bool(p.holes), p.to_shapely, floor_d)
+                              for p in (obstacle_map.polygons[i - n_rect] for i in order if i >= n_rect))
+                  if k is not None]
         return cls.of_polygons(polys) if polys else cls.none()
 
     @classmethod
@@ -151,42 +152,35 @@ def _decimated(ring: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(ring)
 
 
+def _ccw(ring: np.ndarray) -> np.ndarray:
+    """The ring (not closed) counter-clockwise: reversed when its signed area is negative."""
+    x, y = ring[:, 0], ring[:, 1]
+    return ring[::-1] if np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y) < 0.0 else ring
+
+
 def _ccw_exterior(shape: shapely.Polygon) -> np.ndarray:
     """The exterior ring's corners, counter-clockwise, not closed."""
     return np.asarray(shapely.geometry.polygon.orient(shape, 1.0).exterior.coords)[:-1]
 
 
-def _offset_ring(ring: np.ndarray, grow: float) -> np.ndarray:
-    """A ccw ring's corners each moved by ``grow`` along the outward normal of the side before
-    it, then of the side after it: points within ``grow`` of a corner, in ccw order (for a
-    convex ring, a convex polygon inside the ring grown by ``grow``), decimated."""
-    edge = np.roll(ring, -1, axis=0) - ring
-    length = np.hypot(edge[:, 0], edge[:, 1])
-    ok = length > 0
-    ring, edge, length = ring[ok], edge[ok], length[ok]
-    normal = np.column_stack([edge[:, 1], -edge[:, 0]]) / length[:, None]  # outward for a ccw ring
-    pts = np.empty((2 * len(ring), 2))
-    pts[0::2] = ring + grow * np.roll(normal, 1, axis=0)
-    pts[1::2] = ring + grow * normal
-    return _decimated(pts)
-
-
-def _offset_rectangles(corners: np.ndarray, grow: float) -> np.ndarray:
-    """``_offset_ring`` of every rectangle at once: (R, 4, 2) ccw corners to (R, 8, 2)."""
-    edge = np.roll(corners, -1, axis=1) - corners
+def _offset_rings(rings: np.ndarray, grow: float) -> np.ndarray:
+    """Ccw rings' corners (..., m, 2) each moved by ``grow`` along the outward normal of the side
+    before it, then of the side after it (..., 2 m, 2): points within ``grow`` of a corner, in
+    ccw order (for a convex ring, a convex polygon inside the ring grown by ``grow``). A side
+    of no length has no normal: its corner stays."""
+    edge = np.roll(rings, -1, axis=-2) - rings
     length = np.hypot(edge[..., 0], edge[..., 1])[..., None]
     normal = np.stack([edge[..., 1], -edge[..., 0]], axis=-1) / np.where(length > 0, length, 1.0)
-    pts = np.empty((len(corners), 8, 2))
-    pts[:, 0::2] = corners + grow * np.roll(normal, 1, axis=1)
-    pts[:, 1::2] = corners + grow * normal
+    pts = np.empty(rings.shape[:-2] + (2 * rings.shape[-2], 2))
+    pts[..., 0::2, :] = rings + grow * np.roll(normal, 1, axis=-2)
+    pts[..., 1::2, :] = rings + grow * normal
     return pts
 
 
-def _convex_shadow(ring: np.ndarray, grow: float) -> np.ndarray:
-    """``_offset_ring`` of a convex ring given in either sense (not closed)."""
-    x, y = ring[:, 0], ring[:, 1]
-    clockwise = np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y) < 0.0  # twice the signed area
-    return _offset_ring(ring[::-1] if clockwise else ring, grow)
+def _offset_ring(ring: np.ndarray, grow: float) -> np.ndarray:
+    """``_offset_rings`` of one ccw ring, its repeated corners dropped first, decimated."""
+    ring = ring[np.any(np.roll(ring, -1, axis=0) != ring, axis=1)]
+    return _decimated(_offset_rings(ring[None], grow)[0])
 
 
 @njit(cache=True)
@@ -212,14 +206,14 @@ def _hull_indices(pts, order):
     return out[:k].copy()
 
 
-def _pocket_depth(ring: np.ndarray) -> float | None:
-    """How far (m) a point of the ring's convex hull can be from the polygon, when every pocket
-    (the region between a hull edge, the lid, and the part of the ring it skips) is a triangle:
-    at most half the longest such lid (a point of the triangle lies on a segment from the
-    skipped corner to the lid, along which the distance to either side grows at most linearly
-    from 0; at the lid, one of the two sides is within half the lid). A pocket whose skipped
-    corners all lie on the lid (straight on) is none. None when a pocket skips more than one
-    corner off the lid (a notch, a U: no cheap bound).
+def _pockets(ring: np.ndarray) -> tuple[float, np.ndarray] | None:
+    """The ring's convex hull (indices into ``ring``, ccw) and how far (m) a point of it can be
+    from the polygon, when every pocket (the region between a hull edge, the lid, and the part
+    of the ring it skips) is a triangle: at most half the longest such lid (a point of the
+    triangle lies on a segment from the skipped corner to the lid, along which the distance to
+    either side grows at most linearly from 0; at the lid, one of the two sides is within half
+    the lid). A pocket whose skipped corners all lie on the lid (straight on) is none. None when
+    a pocket skips more than one corner off the lid (a notch, a U: no cheap bound).
 
     Parameters
     ----------
@@ -228,8 +222,8 @@ def _pocket_depth(ring: np.ndarray) -> float | None:
 
     Returns
     -------
-    float or None
-        The bound (m; 0 for a convex ring), or None.
+    (depth, hull) or None
+        The bound (m; 0 for a convex ring) and the hull's corner indices, or None.
     """
     idx = _hull_indices(ring, np.lexsort((ring[:, 1], ring[:, 0])))
     if len(idx) < 3:
@@ -254,43 +248,48 @@ def _pocket_depth(ring: np.ndarray) -> float | None:
         off = np.abs(lid[k, 0] * (skipped[:, 1] - a[k, 1]) - lid[k, 1] * (skipped[:, 0] - a[k, 0]))
         if np.any(off > 1e-12 * float(lid[k] @ lid[k])):
             return None
-    return depth
+    return depth, idx
 
 
-def _polygon_shadow(poly: PolygonObstacle, floor_d: float) -> np.ndarray | None:
-    """``shadow_of`` a polygon obstacle, without building its shapely polygon where the answer
-    needs none. A convex ring gets its offset corners; a ring without holes whose pockets are
-    triangles no deeper than the floor (``_pocket_depth``: a star, spikes) gets its hull's
-    corners offset by the floor less that depth (every point of that grown hull lies within
-    the floor of the polygon); otherwise ``shadow_of`` checks with shapely (at most
-    ``SHADOW_CHECK_MAX`` corners) or there is none."""
-    ring = np.asarray(poly.exterior, dtype=float)
+def _ring_shadow(ring, holes: bool, shape_of, floor_d: float) -> np.ndarray | None:
+    """The shadow of an obstacle with the exterior ``ring`` (closed or not, either sense) and,
+    if ``holes``, courtyards; ``shape_of()`` gives its shapely polygon, built only for the last
+    resort. A convex ring gets its offset corners, which lie in its offset by construction. A
+    ring without holes whose pockets are triangles no deeper than the floor (``_pockets``: a
+    star, spikes) gets its hull's corners offset by the floor less that depth (every point of
+    that grown hull lies within the floor of the polygon). Otherwise, for at most
+    ``SHADOW_CHECK_MAX`` corners, the hull of its offset corners or of its corners if shapely
+    finds either inside the obstacle grown by a little less than the floor (a U, a courtyard
+    get none); a larger one gets none (GEOS's buffer of a star of 5000 sides alone takes
+    seconds)."""
+    ring = np.asarray(ring, dtype=float)
     if len(ring) > 1 and np.array_equal(ring[0], ring[-1]):
         ring = ring[:-1]
     grow = floor_d * (1.0 - 2.0 * _BUFFER_RTOL)
-    if not poly.holes and ring_is_convex(ring):
-        return _convex_shadow(ring, grow)
-    if not poly.holes and len(ring) >= 3:
-        x, y = ring[:, 0], ring[:, 1]
-        ccw = ring if np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y) > 0.0 else ring[::-1]
-        depth = _pocket_depth(np.ascontiguousarray(ccw))
-        if depth is not None and depth < grow:
-            return _offset_ring(ccw[_hull_indices(ccw, np.lexsort((ccw[:, 1], ccw[:, 0])))], grow - depth)
+    ccw = np.ascontiguousarray(_ccw(ring))
+    if not holes and ring_is_convex(ring):
+        return _offset_ring(ccw, grow)
+    if not holes and len(ring) >= 3:
+        pockets = _pockets(ccw)
+        if pockets is not None and pockets[0] < grow:
+            return _offset_ring(ccw[pockets[1]], grow - pockets[0])
     if len(ring) > SHADOW_CHECK_MAX:
         return None
-    return shadow_of(poly.to_shapely(), floor_d)
+    shape = shape_of()
+    grown = shape.buffer(floor_d * (1.0 - _BUFFER_RTOL), quad_segs=8)
+    for points in (_offset_ring(ccw, grow), ccw):
+        hull = shapely.convex_hull(shapely.multipoints(points))
+        if hull.geom_type != "Polygon":
+            continue
+        k = shapely.Polygon(_decimated(_ccw_exterior(hull)))
+        if k.is_valid and k.area > 0 and k.difference(grown).area <= _INSIDE_RTOL * k.area:
+            return _ccw_exterior(k)
+    return None
 
 
 def shadow_of(shape: shapely.Polygon, floor_d: float) -> np.ndarray | None:
     """A convex polygon (ccw vertices, m) whose interior holds no point at least ``floor_d``
-    from the obstacle, or None.
-
-    A convex obstacle (no holes, one turning sense: ``mapping.obstacle_map.ring_is_convex``)
-    gets its offset corners (``_offset_ring``), which lie in its offset by construction. A
-    non-convex one of at most ``SHADOW_CHECK_MAX`` corners gets the hull of its offset corners
-    or of its corners if shapely finds either inside the obstacle grown by a little less than
-    the floor (a U, a courtyard get none); a larger non-convex one gets none (GEOS's buffer of
-    a star of 5000 sides alone takes seconds).
+    from the obstacle, or None (``_ring_shadow`` says how it is found).
 
     Parameters
     ----------
@@ -306,22 +305,7 @@ def shadow_of(shape: shapely.Polygon, floor_d: float) -> np.ndarray | None:
     """
     if shape.is_empty or shape.area <= 0.0:
         return None
-    ring = np.asarray(shape.exterior.coords)[:-1]
-    grow = floor_d * (1.0 - 2.0 * _BUFFER_RTOL)
-    if not shape.interiors and ring_is_convex(ring):
-        return _convex_shadow(ring, grow)
-    if len(ring) > SHADOW_CHECK_MAX:
-        return None
-    ring = _ccw_exterior(shape)
-    grown = shape.buffer(floor_d * (1.0 - _BUFFER_RTOL), quad_segs=8)
-    for points in (_offset_ring(ring, grow), ring):
-        hull = shapely.convex_hull(shapely.multipoints(points))
-        if hull.geom_type != "Polygon":
-            continue
-        k = shapely.Polygon(_decimated(_ccw_exterior(hull)))
-        if k.is_valid and k.area > 0 and k.difference(grown).area <= _INSIDE_RTOL * k.area:
-            return _ccw_exterior(k)
-    return None
+    return _ring_shadow(shape.exterior.coords, bool(shape.interiors), lambda: shape, floor_d)
 
 
 @njit(**LEAF)
@@ -337,6 +321,8 @@ def _crosses_interior(px, py, gx, gy, verts, first, end):
     for i in range(first, end):
         j = i + 1 if i + 1 < end else first
         ex, ey = verts[j, 0] - verts[i, 0], verts[j, 1] - verts[i, 1]
+        if ex == 0.0 and ey == 0.0:
+            continue  # a repeated corner bounds nothing
         # inside (left of the ccw edge): cross(e, x - v_i) > 0 along x = P + t d
         num = _cross(ex, ey, px - verts[i, 0], py - verts[i, 1])
         den = _cross(ex, ey, dx, dy)

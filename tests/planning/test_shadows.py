@@ -45,6 +45,17 @@ def test_way_round_a_convex_polygon_equals_a_visibility_graph(corners, p, g):
     assert math.isclose(ours, reference_way_round(hull, p, g), rel_tol=1e-7, abs_tol=1e-6)
 
 
+def test_a_repeated_corner_does_not_hide_the_polygon():
+    """A shadow may repeat a corner (a straight corner's two offset points coincide): the way
+    round stays the visibility graph's, not the straight line through."""
+    square = np.array([(0.0, 0.0), (10.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)])
+    step = np.linalg.norm(np.roll(square, -1, axis=0) - square, axis=1)
+    cum = np.concatenate([[0.0], np.cumsum(step)[:-1]])
+    ours = geodesic_around(-5.0, 5.0, 15.0, 5.0, square, 0, len(square), cum, step.sum())
+    assert math.isclose(ours, reference_way_round(shapely.Polygon(square[[0, 1, 3, 4]]), (-5.0, 5.0), (15.0, 5.0)))
+    assert ours > 20.0
+
+
 def sample_inside(poly: shapely.Polygon, n: int, rng) -> np.ndarray:
     x0, y0, x1, y1 = poly.bounds
     cand = rng.uniform((x0, y0), (x1, y1), size=(20 * n, 2))
@@ -56,7 +67,7 @@ def sample_inside(poly: shapely.Polygon, n: int, rng) -> np.ndarray:
 def obstacles(draw):
     """A polygon round the origin: regular (convex), radii drawn per corner (star-shaped, often
     not convex), spikes (fine alternating radii: triangular pockets, whose depth
-    ``_pocket_depth`` bounds), spikes with a notch, or a U (its hull holds free space)."""
+    ``_pockets`` bounds), spikes with a notch, or a U (its hull holds free space)."""
     kind = draw(st.sampled_from(["regular", "star", "spikes", "notched", "u"]))
     if kind == "u":
         w, depth, wall = draw(st.floats(20.0, 200.0)), draw(st.floats(20.0, 200.0)), draw(st.floats(1.0, 20.0))
