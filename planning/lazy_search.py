@@ -61,8 +61,8 @@ def _heuristic(pts, v, gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk
 
 @njit(cache=True)
 def lazy_search(
-    pts, segs, x0, y0, cell, nx, ny, s_start, s_items, src_start, src_items, v_start, f, sv_start, sv_items, group, g_start, g_sides,
-    b_sides, b_disk, b_parent, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk,
+    pts, segs, x0, y0, cell, nx, ny, s_start, s_items, src_start, src_items, v_start, f, sv_start, sv_items, group,
+    g_start, g_sides, b_sides, b_disk, b_parent, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk,
     floor_d, r_bound, inv_speed, use_heuristic, prune, n_bins,
 ):
     """Shortest travel times from A (vertex 0); stops when B (vertex 1) is settled.
@@ -149,7 +149,7 @@ def lazy_search(
     sub = cell / f
     g[START] = 0.0
     # the queue (planning.search_queue): a vertex at most once in the heap, keyed by its best
-    # untested way; the ways (from which closed vertex, at what time) in a list per vertex
+    # untested way; the ways (from which closed vertex, at what time) in a pairing heap per vertex
     heap, key, slot = np.empty(n, np.int64), np.full(n, np.inf), np.full(n, NONE, np.int64)
     root = np.full(n, NONE, np.int64)
     cap = max(4 * n, 16)  # grown when an expansion could overflow it

@@ -1,4 +1,4 @@
-"""The lazy search's queue: one heap slot per vertex, the untested ways to it in a list.
+"""The lazy search's queue: one heap slot per vertex, the untested ways to it in a pairing heap.
 
 The lazy search (``planning.lazy_search``) queues every untested edge that could be the best
 way to a vertex: on a ring of 5000 sides, 170 entries per expansion, nearly all of which come
@@ -10,7 +10,7 @@ vertex goes back into the heap keyed by its next best way, if any. The order in 
 tested is the same as with one entry per way (f, then the vertex), so the search settles the
 same vertices at the same times; the heap holds at most V slots and sees one pop per test.
 
-Arrays (all compiled helpers take them as they are; none allocates):
+Arrays (the compiled helpers take them as they are; only ``grown_ways`` allocates):
 
 - the heap: ``heap[0:size]`` vertex ids, ``key[v]`` v's priority, ``slot[v]`` its place in the
   heap (-1: not in it);
