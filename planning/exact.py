@@ -27,22 +27,22 @@ each tested against every side (chunked); meant for worlds of up to a few hundre
 
 from __future__ import annotations
 
-import heapq
 import math
 import time
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from mapping.codec import Codec, from_json, json_field, to_json
+from mapping.rectangle import corners_of
 from mapping.world_file import PlanningProblem
-from planning.admissible_edges import NO_BLOCK_DISKS, NO_BLOCK_SIDES, edge_blocked, points_clear
+from planning.admissible_edges import polyline_clearance
 from planning.graph import side_index
 from planning.errors import NoPathError
 from planning.planner import check_endpoints
-from planning.segment_distance import min_distance_to_segments
-from planning.tolerance import clearance_floor
+from planning.shadows import Shadows
+from planning.tangent_search import F_ARR, F_AX, F_AY, F_DEP, F_DX, F_DY, I_FROM, I_FROM_SENSE, arc_sweep, tangent_search
+from planning.tolerance import cell_reach, clearance_floor
 
 ARC_CHECK_DEG = 1.0  # arcs are checked at least this often (and at both ends)
 CHORD_ERROR_M = 0.01  # the circumscribed polyline leaves an arc by at most this much
@@ -187,11 +187,12 @@ class ExactResult(Codec):
 
 
 def convex_corners(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(C, 2) corners where an obstacle's angle is below 180 degrees and that lie outside
-    every other obstacle (a corner buried in another obstacle is never touched), and the unit
-    directions (C, 2) of the side arriving at each corner and of the side leaving it: a point
-    of the corner's disc that keeps rho from both sides lies in the cone ``d . arriving >= 0
-    and d . leaving <= 0`` (any ring orientation).
+    """(C, 2) corners a shortest path may wrap: where an obstacle's angle is below 180 degrees,
+    or the boundary's above 180 degrees seen from inside (its corner pointing into the free
+    space), and that lie outside every other obstacle (a corner buried in another obstacle is
+    never touched); and the unit directions (C, 2) of the side arriving at each corner and of
+    the side leaving it: a point of the corner's disc that keeps rho from both sides lies in
+    the cone ``d . arriving >= 0 and d . leaving <= 0`` (any ring orientation).
 
     Parameters
     ----------
@@ -201,138 +202,43 @@ def convex_corners(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray, np
     Returns
     -------
     corners : ndarray, shape (C, 2)
-        The convex corners (m).
+        The corners (m).
     arriving, leaving : ndarray, shape (C, 2)
         Unit directions of the side arriving at and leaving each corner.
     """
     m = problem.obstacle_map
-    rings = [r.corners() for r in m.rectangles]
+    rings = [corners_of(m.rectangles).reshape(-1, 2)] if m.rectangles else []
+    sizes = [np.full(len(m.rectangles), 4)] if m.rectangles else []
     for poly in m.polygons:
-        rings.append(np.asarray(poly.exterior, dtype=float))
-        rings += [np.asarray(h, dtype=float) for h in poly.holes]
-    corners, arriving, leaving = [np.zeros((0, 2))], [np.zeros((0, 2))], [np.zeros((0, 2))]
-    for ring in rings:
-        ring = np.asarray(ring, dtype=float)
-        prev, nxt = np.roll(ring, 1, axis=0), np.roll(ring, -1, axis=0)
-        a = ring - prev
-        b = nxt - ring
-        a /= np.linalg.norm(a, axis=1, keepdims=True)
-        b /= np.linalg.norm(b, axis=1, keepdims=True)
-        away = (-b + a)  # from the corner, away from both neighbours
-        ok = np.linalg.norm(away, axis=1) > 1e-12
-        probe = ring + 1e-6 * np.where(ok[:, None], away / np.maximum(np.linalg.norm(away, axis=1, keepdims=True),
-                                                                     1e-300), 0.0)
-        convex = ok & ~m.inside_any_obstacle(probe)  # on another obstacle's side: kept; inside it: dropped
-        corners.append(ring[convex])
-        arriving.append(a[convex])
-        leaving.append(b[convex])
-    c = np.vstack(corners)
-    _, first = np.unique(np.round(c, 9), axis=0, return_index=True)
-    first = np.sort(first)
-    return c[first], np.vstack(arriving)[first], np.vstack(leaving)[first]
-
-
-def _in_cone(points: np.ndarray, disc: np.ndarray, centres, arriving, leaving, r: float) -> np.ndarray:
-    """Which tangent points lie in their corner's cone (elsewhere on the disc they are closer
-    than rho to a side of that corner, so nothing through them is admissible)."""
-    d = points - centres[disc]
-    tol = 1e-9 * r
-    return (np.einsum("ij,ij->i", d, arriving[disc]) >= -tol) & (np.einsum("ij,ij->i", d, leaving[disc]) <= tol)
-
-
-def _tangents_from_point(p: np.ndarray, centres: np.ndarray, r: float):
-    """Tangent points from p to each disc: (K*2, 2) points, disc index, sense (+1 ccw / -1 cw)."""
-    d = centres - p
-    dist = np.hypot(d[:, 0], d[:, 1])
-    ok = dist >= r * (1 - 1e-12)
-    base = np.arctan2(p[1] - centres[:, 1], p[0] - centres[:, 0])  # from each centre toward p
-    alpha = np.arccos(np.clip(r / np.maximum(dist, r), -1.0, 1.0))
-    pts, disc, sense = [], [], []
-    for sgn in (1.0, -1.0):
-        ang = base + sgn * alpha
-        t = centres + r * np.column_stack([np.cos(ang), np.sin(ang)])
-        u = t - p  # travel from p to t
-        n = t - centres
-        s = np.sign(n[:, 0] * u[:, 1] - n[:, 1] * u[:, 0])
-        s[s == 0] = sgn
-        pts.append(t[ok])
-        disc.append(np.flatnonzero(ok))
-        sense.append(s[ok])
-    return np.vstack(pts), np.concatenate(disc), np.concatenate(sense)
-
-
-def _bitangents(centres: np.ndarray, r: float):
-    """Every bitangent of every pair of discs: (M, 4) segments (travel from the first disc to
-    the second), the two discs and the senses at both ends."""
-    n = len(centres)
-    i, j = np.triu_indices(n, 1)
-    c1, c2 = centres[i], centres[j]
-    d = c2 - c1
-    dist = np.hypot(d[:, 0], d[:, 1])
-    keep = dist > 1e-9
-    i, j, c1, c2, d, dist = i[keep], j[keep], c1[keep], c2[keep], d[keep], dist[keep]
-    u = d / dist[:, None]
-    nrm = np.column_stack([-u[:, 1], u[:, 0]])
-    segs, a, b = [], [], []
-    for sgn in (1.0, -1.0):  # outer: both tangent points offset the same way
-        segs.append(np.hstack([c1 + sgn * r * nrm, c2 + sgn * r * nrm]))
-        a.append(i)
-        b.append(j)
-    inner = dist >= 2 * r
-    if inner.any():  # inner: through the midpoint, tangent points symmetric about it
-        ci, cj, di = c1[inner], c2[inner], dist[inner]
-        mid = (ci + cj) / 2
-        base = np.arctan2(mid[:, 1] - ci[:, 1], mid[:, 0] - ci[:, 0])
-        alpha = np.arccos(np.clip(r / (di / 2), -1.0, 1.0))
-        for sgn in (1.0, -1.0):
-            ang = base + sgn * alpha
-            t1 = ci + r * np.column_stack([np.cos(ang), np.sin(ang)])
-            segs.append(np.hstack([t1, 2 * mid - t1]))
-            a.append(i[inner])
-            b.append(j[inner])
-    segs = np.vstack(segs)
-    a, b = np.concatenate(a), np.concatenate(b)
-    travel = segs[:, 2:] - segs[:, :2]
-    n1, n2 = segs[:, :2] - centres[a], segs[:, 2:] - centres[b]
-    s1 = np.sign(n1[:, 0] * travel[:, 1] - n1[:, 1] * travel[:, 0])
-    s2 = np.sign(n2[:, 0] * travel[:, 1] - n2[:, 1] * travel[:, 0])
-    return segs, a, b, s1, s2
-
-
-@njit(cache=True)
-def _blocked_each(cands, sides, x0, y0, cell, nx, ny, start, items, floor_d):
-    """eq. (9) for every candidate segment, over the sides the uniform grid puts near it."""
-    out = np.zeros(cands.shape[0], np.bool_)
-    stamp = np.zeros(sides.shape[0], np.int64)
-    for k in range(cands.shape[0]):
-        out[k] = edge_blocked(cands[k, 0], cands[k, 1], cands[k, 2], cands[k, 3], sides, x0, y0, cell, nx, ny,
-                              start, items, NO_BLOCK_SIDES, NO_BLOCK_DISKS, floor_d, stamp, k + 1)
-    return out
-
-
-def _clear_segments(segs: np.ndarray, sides: np.ndarray, floor_d: float, rho: float) -> np.ndarray:
-    """Which candidate segments keep ``floor_d`` from every side: the planner's own eq. (9)
-    kernel over the planner's grid of the sides (``planning.graph.side_index``), so a segment
-    meets only the sides near it."""
-    if len(sides) == 0 or len(segs) == 0:
-        return np.ones(len(segs), dtype=bool)
-    index = side_index(sides, np.vstack([segs[:, :2], segs[:, 2:]]), rho)
-    g = index.geometry
-    return ~_blocked_each(np.ascontiguousarray(segs), sides, g.x0, g.y0, g.cell, g.nx, g.ny, index.start,
-                          index.items, floor_d)
-
-
-def _arc_clear(centre, r, a0: float, sweep: float, ccw: bool, sides, floor_d: float, index) -> bool:
-    """Whether the arc's samples (every ``ARC_CHECK_DEG`` and both ends) keep ``floor_d`` from
-    every side, each sample tested against the sides its cell of ``index`` lists (the grid
-    lists every side whose rho-capsule reaches the cell: ``planning.graph.side_index``)."""
-    if len(sides) == 0:
-        return True
-    steps = max(2, int(math.ceil(math.degrees(sweep) / ARC_CHECK_DEG)) + 1)
-    ang = a0 + (1 if ccw else -1) * np.linspace(0.0, sweep, steps)
-    pts = np.ascontiguousarray(np.column_stack([centre[0] + r * np.cos(ang), centre[1] + r * np.sin(ang)]))
-    g = index.geometry
-    return bool(points_clear(pts, sides, g.x0, g.y0, g.cell, g.nx, g.ny, index.start, index.items, floor_d).all())
+        for ring in poly.rings():
+            rings.append(np.asarray(ring, dtype=float))
+            sizes.append(np.array([len(ring)]))
+    n_obstacle = sum(len(r) for r in rings)
+    if m.boundary is not None:
+        rings.append(np.asarray(m.boundary, dtype=float))
+        sizes.append(np.array([len(m.boundary)]))
+    if not rings:
+        return np.zeros((0, 2)), np.zeros((0, 2)), np.zeros((0, 2))
+    pts = np.vstack(rings)
+    size = np.concatenate(sizes)
+    first = np.repeat(np.cumsum(size) - size, size)  # each corner's ring's first corner
+    count = np.repeat(size, size)
+    pos = np.arange(len(pts)) - first
+    a = pts - pts[first + (pos - 1) % count]
+    b = pts[first + (pos + 1) % count] - pts
+    a /= np.maximum(np.linalg.norm(a, axis=1, keepdims=True), 1e-300)
+    b /= np.maximum(np.linalg.norm(b, axis=1, keepdims=True), 1e-300)
+    away = a - b  # from the corner, away from both neighbours: out of its smaller angle
+    length = np.linalg.norm(away, axis=1)
+    ok = length > 1e-12
+    probe = pts + 1e-6 * away / np.maximum(length, 1e-300)[:, None]
+    free = ~m.inside_any_obstacle(probe)  # on another obstacle's side: kept; inside it: dropped
+    free[n_obstacle:] &= m.inside_boundary(probe[n_obstacle:])  # the boundary's corners into the free space
+    keep = ok & free
+    c, a, b = pts[keep], a[keep], b[keep]
+    _, unique = np.unique(np.round(c, 9), axis=0, return_index=True)
+    unique = np.sort(unique)
+    return c[unique], a[unique], b[unique]
 
 
 def circumscribed(arc: Arc, chord_error_m: float = CHORD_ERROR_M) -> list[tuple[float, float]]:
@@ -365,62 +271,23 @@ def circumscribed(arc: Arc, chord_error_m: float = CHORD_ERROR_M) -> list[tuple[
             for i in range(k)]
 
 
-def _candidates(start, goal, centres, arriving, leaving, r: float):
-    """Every candidate segment, as arrays: the segments (M, 4) and, at each end, the disc (-1
-    start, -2 goal) and the sense there. Start-goal, the tangents from start and goal, every
-    bitangent; a tangent point outside its corner's cone is dropped here (nothing through it
-    is admissible)."""
-    parts = [(np.hstack([start, goal])[None, :], np.array([-1]), np.array([-2]), np.zeros(1), np.zeros(1))]
-    if len(centres):
-        tp, td, ts = _tangents_from_point(start, centres, r)
-        parts.append((np.hstack([np.repeat(start[None], len(tp), 0), tp]), np.full(len(tp), -1), td, np.zeros(len(tp)), ts))
-        tp, td, ts = _tangents_from_point(goal, centres, r)
-        # from a disc to the goal: the sense is the reverse of the goal's view of it
-        parts.append((np.hstack([tp, np.repeat(goal[None], len(tp), 0)]), td, np.full(len(tp), -2), -ts, np.zeros(len(tp))))
-    if len(centres) > 1:
-        parts.append(_bitangents(centres, r))
-    for k in range(1, len(parts)):  # both tangent points in their corners' cones, or nothing is admissible
-        seg, da, db, sa, sb = parts[k]
-        keep = np.ones(len(seg), dtype=bool)
-        if (da >= 0).any():
-            keep[da >= 0] &= _in_cone(seg[da >= 0, :2], da[da >= 0], centres, arriving, leaving, r)
-        if (db >= 0).any():
-            keep[db >= 0] &= _in_cone(seg[db >= 0, 2:], db[db >= 0], centres, arriving, leaving, r)
-        parts[k] = (seg[keep], da[keep], db[keep], sa[keep], sb[keep])
-    segs = np.vstack([q[0] for q in parts])
-    disc_a = np.concatenate([q[1] for q in parts]).astype(np.int64)
-    disc_b = np.concatenate([q[2] for q in parts]).astype(np.int64)
-    sense_a = np.concatenate([q[3] for q in parts])
-    sense_b = np.concatenate([q[4] for q in parts])
-    return segs, disc_a, disc_b, sense_a, sense_b
-
-
-def _pieces(prev: list, where: list, centres: np.ndarray, r: float) -> list:
-    """The path found, from start (node 0) to goal (node 1): its segments, and its arcs with
-    neighbouring pieces on one disc and in one sense merged into one arc."""
-    steps = []
-    v = 1
-    while v != 0:
-        u, arc = prev[v]
-        steps.append((u, v, arc))
-        v = u
+def _pieces(path: np.ndarray, vf: np.ndarray, vi: np.ndarray, centres: np.ndarray, r: float) -> list:
+    """The path found (its tangent segments, ``planning.tangent_search``) as pieces: each
+    segment, and before it the arc on its first disc from where the last one arrived."""
     pieces: list = []
-    for u, v, arc in reversed(steps):
-        if arc is None:
-            pieces.append(("segment", where[u], where[v]))
-            continue
-        disc, a0, sweep, ccw = arc
-        c = (float(centres[disc][0]), float(centres[disc][1]))
-        signed = sweep if ccw else -sweep
-        if pieces and pieces[-1][0] == "arc" and pieces[-1][1].center == c and pieces[-1][1].ccw == ccw:
-            last = pieces[-1][1]
-            pieces[-1] = ("arc", Arc(c, r, last.start_deg, last.end_deg + math.degrees(signed), ccw))
-        else:
-            pieces.append(("arc", Arc(c, r, math.degrees(a0), math.degrees(a0 + signed), ccw)))
+    for k, x in enumerate(path):
+        if k > 0:
+            disc, sense = int(vi[x, I_FROM]), float(vi[x, I_FROM_SENSE])
+            a0 = float(vf[path[k - 1], F_ARR])
+            sweep = arc_sweep(a0, float(vf[x, F_DEP]), sense)
+            if sweep > 1e-12:
+                c = (float(centres[disc][0]), float(centres[disc][1]))
+                pieces.append(("arc", Arc(c, r, math.degrees(a0), math.degrees(a0 + sense * sweep), sense > 0)))
+        pieces.append(("segment", (float(vf[x, F_DX]), float(vf[x, F_DY])), (float(vf[x, F_AX]), float(vf[x, F_AY]))))
     return pieces
 
 
-def _polyline(pieces, start, goal, sides: np.ndarray, floor_d: float):
+def _polyline(pieces, start, goal, clearance_of, floor_d: float):
     """The polyline to fly: the segments, each arc as its circumscribed polygon; it bulges
     outside the arcs, so its clearance is measured, and the polygon made finer (chord error
     / 10, three times at most) where it must be. (path, length m, chord error m, clearance m),
@@ -435,7 +302,7 @@ def _polyline(pieces, start, goal, sides: np.ndarray, floor_d: float):
                 path.append(tuple(p[2]))
         path[-1] = tuple(goal)
         legs = np.array([[*a, *b] for a, b in zip(path, path[1:])])
-        clearance = min_distance_to_segments(legs, sides) if len(legs) else math.inf
+        clearance = clearance_of(legs) if len(legs) else math.inf
         if clearance >= floor_d:
             length = float(np.hypot(legs[:, 2] - legs[:, 0], legs[:, 3] - legs[:, 1]).sum()) if len(legs) else 0.0
             return path, length, error, clearance
@@ -483,105 +350,29 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     centres, arriving, leaving = convex_corners(problem)
     start, goal = np.asarray(problem.start, float), np.asarray(problem.goal, float)
 
-    segs, disc_a, disc_b, sense_a, sense_b = _candidates(start, goal, centres, arriving, leaving, r)
-    ok = _clear_segments(segs, sides, floor_d, r)
-    if m.boundary is not None:
-        pts = np.vstack([segs[:, :2], segs[:, 2:]])
-        inside = m.inside_boundary(pts)
-        ok &= inside[: len(segs)] & inside[len(segs):]
+    places = np.vstack([centres - r, centres + r, start[None], goal[None]])
+    index = side_index(sides, places, r)
+    geo = index.geometry
+    sh = Shadows.of_map(m, floor_d)
+    length, path, vf, vi, stats = tangent_search(
+        np.ascontiguousarray(centres), np.ascontiguousarray(arriving), np.ascontiguousarray(leaving), start[0],
+        start[1], goal[0], goal[1], r, sides, geo.x0, geo.y0, geo.cell, geo.nx, geo.ny, index.start, index.items,
+        floor_d, sh.verts, sh.start, sh.cum, sh.perimeter, sh.disk)
+    if not math.isfinite(length):
+        raise NoPathError(problem.start, problem.goal, r, int(stats[1]), int(stats[0]))
 
-    def end_key(disc: int, sense: float, x: float, y: float):
-        return ("S", 0) if disc == -1 else ("G", 0) if disc == -2 else ("D", disc, sense, (x, y))
+    pieces = _pieces(path, vf, vi, centres, r)
+    reach = cell_reach(r, geo.cell)
 
-    keep = np.flatnonzero(ok)
-    ends = [(end_key(int(disc_a[k]), float(sense_a[k]), float(segs[k, 0]), float(segs[k, 1])),
-             end_key(int(disc_b[k]), float(sense_b[k]), float(segs[k, 2]), float(segs[k, 3]))) for k in keep]
-    segs = segs[keep]
+    def clearance_of(legs: np.ndarray) -> float:  # exact, over the side grid
+        return float(polyline_clearance(np.ascontiguousarray(legs, dtype=float), sides, geo.x0, geo.y0, geo.cell,
+                                        geo.nx, geo.ny, index.start, index.items, reach))
 
-    # nodes: start, goal, and (disc, sense, point); edges both ways with the sense reversed
-    ids: dict = {("S", 0): 0, ("G", 0): 1}
-    where: list = [tuple(start), tuple(goal)]
-    adj: list[list] = [[], []]
-
-    def node(key):
-        if key[0] != "D":
-            return ids[key]
-        k = (key[0], key[1], key[2], (round(key[3][0], 9), round(key[3][1], 9)))
-        if k not in ids:
-            ids[k] = len(where)
-            where.append(key[3])
-            adj.append([])
-        return ids[k]
-
-    def flip(key):
-        return key if key[0] != "D" else (key[0], key[1], -key[2], key[3])
-
-    edges = 0
-    for (u, v), seg in zip(ends, segs):
-        length = float(math.hypot(seg[2] - seg[0], seg[3] - seg[1]))
-        a_id, b_id = node(u), node(v)
-        adj[a_id].append((b_id, length, None))
-        ra, rb = node(flip(v)), node(flip(u))  # the way back: the senses reverse
-        adj[ra].append((rb, length, None))
-        edges += 2
-
-    # arcs: on each disc, neighbouring points of one sense, in that sense
-    by_disc: dict = {}
-    for key, i in ids.items():
-        if key[0] == "D":
-            by_disc.setdefault((key[1], key[2]), []).append(i)
-    for (disc, sense), members in by_disc.items():
-        c = centres[disc]
-        ang = np.array([math.atan2(where[i][1] - c[1], where[i][0] - c[0]) for i in members])
-        order = np.argsort(ang) if sense > 0 else np.argsort(-ang)
-        ring = [members[k] for k in order]
-        angs = [float(ang[k]) for k in order]
-        for k in range(len(ring) if len(ring) > 1 else 0):
-            i, j = ring[k], ring[(k + 1) % len(ring)]
-            sweep = (angs[(k + 1) % len(ring)] - angs[k]) * sense % (2 * math.pi)
-            if sweep > 1e-12:  # checked only if the search reaches it (below)
-                adj[i].append((j, r * sweep, (disc, angs[k], sweep, sense > 0)))
-                edges += 1
-
-    # A* on length (the straight distance to the goal is a consistent heuristic); an arc is
-    # checked the first time the search would use it
-    gx, gy = where[1]
-    h = [math.hypot(x - gx, y - gy) for x, y in where]
-    checked: dict = {}
-    arc_index = side_index(sides, centres, r) if len(sides) and len(centres) else None
-
-    def arc_ok(arc) -> bool:
-        if arc not in checked:
-            disc, a0, sweep, ccw = arc
-            checked[arc] = _arc_clear(centres[disc], r, a0, sweep, ccw, sides, floor_d, arc_index)
-        return checked[arc]
-
-    dist = [math.inf] * len(where)
-    prev: list = [None] * len(where)
-    dist[0] = 0.0
-    heap = [(h[0], 0)]
-    done = [False] * len(where)
-    while heap:
-        _, u = heapq.heappop(heap)
-        if done[u]:
-            continue
-        done[u] = True
-        if u == 1:
-            break
-        d = dist[u]
-        for v, w, arc in adj[u]:
-            if d + w < dist[v] and (arc is None or arc_ok(arc)):
-                dist[v], prev[v] = d + w, (u, arc)
-                heapq.heappush(heap, (d + w + h[v], v))
-    if not math.isfinite(dist[1]):
-        raise NoPathError(problem.start, problem.goal, r, sum(math.isfinite(x) for x in dist), len(where))
-
-    pieces = _pieces(prev, where, centres, r)
-    flown = _polyline(pieces, start, goal, sides, floor_d)
+    flown = _polyline(pieces, start, goal, clearance_of, floor_d)
     if flown is None:
-        raise NoPathError(problem.start, problem.goal, r, 0, len(where))
+        raise NoPathError(problem.start, problem.goal, r, 0, int(stats[0]))
     path, poly_len, error, clearance = flown
     true_len = sum(piece_length(p) for p in pieces)
     return ExactResult(tuple(pieces), tuple(path), float(true_len), poly_len, error, float(clearance), r,
-                       float(problem.speed), len(where), edges,
+                       float(problem.speed), int(stats[0]), int(stats[4]),
                        time.perf_counter() - t0 if timed else None)

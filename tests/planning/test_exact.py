@@ -109,3 +109,47 @@ def test_random_worlds_within_the_bracket_and_never_longer(problem):
 @given(hard_rectangle_worlds())
 def test_hard_worlds_within_the_bracket_and_never_longer(world):
     compare_with_the_paper_and_the_bracket(world[1])
+
+
+def test_a_path_wraps_a_corner_of_the_boundary_that_points_into_the_free_space():
+    """An L-shaped boundary: its inner corner (100, 100) is a corner the path must wrap (the
+    straight line runs through it), rho from it; the length is the closed form."""
+    rho = 10.0
+    l_shape = ((0.0, 0.0), (200.0, 0.0), (200.0, 100.0), (100.0, 100.0), (100.0, 200.0), (0.0, 200.0))
+    problem = PlanningProblem(ObstacleMap((), (), l_shape), (150.0, 50.0), (50.0, 150.0), rho)
+    result = plan_exact(problem)
+    d = math.hypot(50.0, 50.0)
+    expected = 2 * math.sqrt(d * d - rho * rho) + rho * (math.pi - 2 * math.acos(rho / d))
+    assert result.length_m == pytest.approx(expected, rel=1e-12)
+    (arc,) = result.arcs
+    assert arc.center == (100.0, 100.0)
+    check_polyline(problem, result)
+    assert shapely.Polygon(l_shape).contains(shapely.LineString(result.path))
+
+
+def compare_with_the_whole_tangent_graph(problem):
+    """The lazy search (tangents made and tested as the search needs them) against every tangent
+    segment tested first and searched as one graph: the same shortest length, or neither."""
+    from planning.exact_reference import reference_exact_length
+
+    try:
+        length = plan_exact(problem).length_m
+    except NoPathError:
+        length = math.inf
+    reference = reference_exact_length(problem)
+    if math.isinf(reference):
+        assert math.isinf(length)
+    else:
+        assert length == pytest.approx(reference, rel=1e-9, abs=1e-9)
+
+
+@settings(max_examples=40, deadline=None)
+@given(rectangle_worlds(max_rectangles=8))
+def test_the_lazy_search_equals_the_whole_tangent_graph(problem):
+    compare_with_the_whole_tangent_graph(problem)
+
+
+@settings(max_examples=40, deadline=None)
+@given(hard_rectangle_worlds())
+def test_the_lazy_search_equals_the_whole_tangent_graph_in_hard_worlds(world):
+    compare_with_the_whole_tangent_graph(world[1])
