@@ -8,9 +8,10 @@ the loop itself does no I/O. Each iteration (``Mission.iterate``):
 2. ``choose``: the temporary target by the strategy (``mission.navigation``), or a stop;
 3. ``check the energy`` on the straight distance there plus the straight way home;
 4. ``plan``: from the UAV (out of rho first, by the shortest way, if a leg ended a little
-   inside it: ``escape``) to the temporary target in the certified map; where the paper's
-   graph cannot reach it (a passage barely wider than 2 rho), the exact method
-   (``plan_exact``, ``planning.exact``);
+   inside it: ``escape``) to the temporary target in the certified map, by the exact method
+   (``plan_exact``, ``planning.exact``: ``MISSION_METHOD``), or by the paper's interest
+   points (``plan``) and, where that graph cannot reach it (a passage barely wider than 2
+   rho), the exact method;
 5. the way home from there: planned in the certified map, or back along the route flown if
    that is shorter; ``check the energy`` for the leg and that way home;
 6. ``fly``; the UAV's real position after the leg is the next pose.
@@ -112,6 +113,13 @@ def capture_seed(scenario: Scenario, iteration: int) -> int:
     return scenario.seed * 1000 + iteration
 
 
+MISSION_METHOD = Method.EXACT
+"""How the mission plans its legs by default: the exact method (tangents and arcs), which the
+mission benchmark measured better than the paper's interest points (``uavplan bench missions
+--method interest-points --method exact``: the same missions right, no contact, less flown;
+README, ``uavplan mission``). ``uavplan plan`` keeps the paper's method as its default."""
+
+
 @dataclass
 class MissionSummary(Codec):
     """What happened (SI units); ``iterations`` counts the captures."""
@@ -120,7 +128,7 @@ class MissionSummary(Codec):
     reason: str = ""
     strategy: Strategy = Strategy.FREE_SPACE
     map_source: MapSource = MapSource.FREE_REGION
-    method: Method = Method.INTEREST_POINTS
+    method: Method = Method.INTEREST_POINTS  # a log from before the field: the only method then
     iterations: int = 0
     distance_m: float = 0.0
     energy_used_j: float = 0.0
@@ -142,7 +150,7 @@ class Mission:
     """One mission's state; each method is a named step of the loop (``run_mission``)."""
 
     def __init__(self, scenario: Scenario, run, strategy: Strategy, turn_profile: bool,
-                 map_source: MapSource = MapSource.FREE_REGION, method: Method = Method.INTEREST_POINTS):
+                 map_source: MapSource = MapSource.FREE_REGION, method: Method = MISSION_METHOD):
         self.sc, self.run, self.turn_profile, self.map_source = scenario, run, turn_profile, map_source
         self.plan_stage = StageName.PLAN_EXACT if method == Method.EXACT else StageName.PLAN
         self.camera = Camera.of_settings(scenario.camera)
@@ -573,7 +581,7 @@ class Mission:
 
 def run_mission(scenario: Scenario, run, *, strategy: Strategy = Strategy.FREE_SPACE, max_iterations: int = 100,
                 turn_profile: bool = False, map_source: MapSource = MapSource.FREE_REGION,
-                method: Method = Method.INTEREST_POINTS) -> MissionSummary:
+                method: Method = MISSION_METHOD) -> MissionSummary:
     """Fly the scenario's mission; ``run(stage_name, input)`` executes (and records) a stage.
 
     Parameters
@@ -594,8 +602,8 @@ def run_mission(scenario: Scenario, run, *, strategy: Strategy = Strategy.FREE_S
         What each view adds to the known map: the certified free region, or the horizon disk
         less the paper's rectangles.
     method : Method
-        How legs are planned: the paper's interest points (the exact method where they find
-        no path), or the exact method throughout.
+        How legs are planned: the exact method (``MISSION_METHOD``, the default), or the
+        paper's interest points (the exact method where they find no path).
 
     Returns
     -------

@@ -22,7 +22,7 @@ import shapely
 
 from mapping.scenario import parse_scenario
 from mapping.world_file import PlanningProblem
-from mission.mission_loop import Outcome
+from mission.mission_loop import MISSION_METHOD, Outcome
 from mission.navigation import Strategy
 from mission.stages import MapSource, StageName
 from planning.result import Method
@@ -118,7 +118,7 @@ def one_mission(item: dict) -> dict:
             "way_exists": way_exists(scenario), "wall_s": time.perf_counter() - t0}
 
 
-def variant(strategy: str, map_source: str, method: str = Method.INTEREST_POINTS.value) -> str:
+def variant(strategy: str, map_source: str, method: str = MISSION_METHOD.value) -> str:
     """The table's name for a strategy on a map source with a planning method: the strategy
     alone for the defaults.
 
@@ -134,9 +134,9 @@ def variant(strategy: str, map_source: str, method: str = Method.INTEREST_POINTS
     Returns
     -------
     str
-        ``bug1``, ``bug1 (rectangles)``, ``bug1 (exact)`` or ``bug1 (rectangles, exact)``.
+        ``bug1``, ``bug1 (rectangles)``, ``bug1 (interest-points)`` or ``bug1 (rectangles, interest-points)``.
     """
-    notes = [n for n, default in ((map_source, MapSource.FREE_REGION.value), (method, Method.INTEREST_POINTS.value))
+    notes = [n for n, default in ((map_source, MapSource.FREE_REGION.value), (method, MISSION_METHOD.value))
              if n != default]
     return f"{strategy} ({', '.join(notes)})" if notes else strategy
 
@@ -248,7 +248,7 @@ def run_missions_bench(strategies=None, towns: int = 10, workers: int = 1, sched
         The map sources (``MapSource`` values; default the free region only): with several,
         every strategy runs on each, side by side.
     methods : list of str, optional
-        The planning methods (``Method`` values; default the interest points only), side by
+        The planning methods (``Method`` values; default the mission's, ``MISSION_METHOD``, only), side by
         side in the same way.
 
     Returns
@@ -258,7 +258,7 @@ def run_missions_bench(strategies=None, towns: int = 10, workers: int = 1, sched
     """
     strategies = strategies or [Strategy.FREE_SPACE.value, Strategy.BUG1.value]
     maps = maps or [MapSource.FREE_REGION.value]
-    methods = methods or [Method.INTEREST_POINTS.value]
+    methods = methods or [MISSION_METHOD.value]
     items = [{"name": n, "class": c, "scenario": raw, "strategy": st, "map": m, "method": k}
              for n, c, raw in scenarios(towns, quick) for st in strategies for m in maps for k in methods]
     rows = map_runs(one_mission, items, workers=workers, scheduler=scheduler, desc="missions")

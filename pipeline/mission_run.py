@@ -27,7 +27,7 @@ import shapely
 from mapping.geodesy import rfc7946
 from mapping.scenario import Scenario
 from mission.flight import REPORT_EVERY_S
-from mission.mission_loop import MissionSummary, run_mission
+from mission.mission_loop import MISSION_METHOD, MissionSummary, run_mission
 from mission.navigation import Strategy
 from mapping.codec import encode_dataclass
 from mission.stages import PHOTO_S, STAGES, MapSource, StageName
@@ -285,7 +285,7 @@ class Recorder:
 
 def run_recorded(scenario: Scenario, raw_scenario: dict, log_path=None, *, strategy: Strategy = Strategy.FREE_SPACE,
                  max_iterations: int = 100, turn_profile: bool = False, map_source: MapSource = MapSource.FREE_REGION,
-                 method: Method = Method.INTEREST_POINTS, progress=print) -> tuple[MissionSummary, dict]:
+                 method: Method = MISSION_METHOD, progress=print) -> tuple[MissionSummary, dict]:
     """Fly the mission, recording every stage to the MCAP log ``log_path`` (none if None).
 
     Parameters

@@ -33,13 +33,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mapping.codec import Codec, from_json, json_field, to_json
+from mapping.codec import INF_AS_NULL, Codec, from_json, json_field, to_json
 from mapping.rectangle import corners_of
 from mapping.world_file import PlanningProblem
 from planning.admissible_edges import polyline_clearance
 from planning.graph import side_index
 from planning.errors import NoPathError
 from planning.planner import check_endpoints
+from planning.segment_distance import min_distance_to_segments
 from planning.shadows import Shadows
 from planning.tangent_search import F_ARR, F_AX, F_AY, F_DEP, F_DX, F_DY, I_FROM, I_FROM_SENSE, arc_sweep, tangent_search
 from planning.tolerance import cell_reach, clearance_floor
@@ -158,7 +159,7 @@ class ExactResult(Codec):
     length_m: float  # of segments and arcs: the true optimum's length
     polyline_length_m: float
     chord_error_m: float
-    min_clearance_m: float  # of the polyline, to every side
+    min_clearance_m: float = json_field(**INF_AS_NULL)  # of the polyline, to every side (inf: no side)
     rho: float
     speed: float
     nodes: int
@@ -364,9 +365,10 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     pieces = _pieces(path, vf, vi, centres, r)
     reach = cell_reach(r, geo.cell)
 
-    def clearance_of(legs: np.ndarray) -> float:  # exact, over the side grid
-        return float(polyline_clearance(np.ascontiguousarray(legs, dtype=float), sides, geo.x0, geo.y0, geo.cell,
-                                        geo.nx, geo.ny, index.start, index.items, reach))
+    def clearance_of(legs: np.ndarray) -> float:  # exact: over the side grid, or every side when it lists none
+        d = float(polyline_clearance(np.ascontiguousarray(legs, dtype=float), sides, geo.x0, geo.y0, geo.cell,
+                                     geo.nx, geo.ny, index.start, index.items, reach))
+        return d if math.isfinite(d) or len(sides) == 0 else min_distance_to_segments(legs, sides)
 
     flown = _polyline(pieces, start, goal, clearance_of, floor_d)
     if flown is None:

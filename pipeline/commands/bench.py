@@ -56,7 +56,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--map", action="append", choices=[m.value for m in MapSource],
                         help="missions: a map source (repeat to compare them side by side; default free-region)")
     parser.add_argument("--method", action="append", choices=[m.value for m in Method],
-                        help="missions: a planning method (repeat to compare; default interest-points)")
+                        help="missions: a planning method (repeat to compare; default the mission's, exact)")
     parser.add_argument("--towns", type=int, default=20, metavar="N", help="missions: seeded random towns (default 20)")
     parser.add_argument("--workers", type=int, default=1, metavar="K", help="missions: local processes (default 1)")
     parser.add_argument("--scheduler", metavar="ADDRESS", help="missions: run on a Dask distributed cluster at ADDRESS")

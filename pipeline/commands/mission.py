@@ -7,6 +7,7 @@ import json
 import math
 
 from mapping.errors import InputError
+from mission.mission_loop import MISSION_METHOD
 from mission.stages import MapSource
 from planning.result import Method
 from pipeline.commands.common import EXIT_PLANNING, wrote
@@ -41,9 +42,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--map", choices=[m.value for m in MapSource], default=MapSource.FREE_REGION.value,
                         help="what each view adds to the known map: free-region (default: the certified free "
                              "region) or rectangles (the horizon disk less the paper's conservative rectangles)")
-    parser.add_argument("--method", choices=[m.value for m in Method], default=Method.INTEREST_POINTS.value,
-                        help="how legs are planned: interest-points (default: the paper's, with the exact method where "
-                             "they find no path) or exact (tangents and arcs throughout, flown on the arcs)")
+    parser.add_argument("--method", choices=[m.value for m in Method], default=MISSION_METHOD.value,
+                        help="how legs are planned: exact (default: tangents and arcs, flown on the arcs; measured "
+                             "better by the mission benchmark) or interest-points (the paper's, with the exact method "
+                             "where they find no path)")
 
 
 def embedded_default() -> tuple[dict, str]:

@@ -15,12 +15,16 @@ import shapely
 
 from mapping.scenario import parse_scenario
 from mapping.synthetic_worlds import town_scenario
-from mission.mission_loop import arrival_tolerance
+from mission.mission_loop import MISSION_METHOD, arrival_tolerance
+from mission.stages import StageName
 from pipeline.cli import main
 from pipeline.mcap_log import read_log
 from pipeline.mission_run import run_recorded
 from pipeline.replay import replay
+from planning.result import Method
 from planning.tolerance import RHO_RTOL
+
+PLAN = StageName.PLAN_EXACT if MISSION_METHOD == Method.EXACT else StageName.PLAN  # the default mission's planning
 
 ROOT = Path(__file__).resolve().parents[2]
 SMALL_CAMERA = {"width": 320, "height": 240}
@@ -50,7 +54,7 @@ def test_default_mission_reaches_the_target(tmp_path, capsys):
         assert key in out
     assert out["outcome"] == "reached" and out["iterations"] >= 3  # several horizons away
     assert out["max_tracking_error_m"] < 10.0
-    rows, ending = replay(log, stage="plan")
+    rows, ending = replay(log, stage=PLAN)
     assert rows and all(r.match for r in rows) and ending == "the log is complete"
     raw = json.loads((ROOT / "data" / "scenarios" / "default_town.json").read_text())
     contents = read_log(log)
@@ -58,7 +62,7 @@ def test_default_mission_reaches_the_target(tmp_path, capsys):
     # judged on the truth, not on the summary's own numbers: GEOS against the real tall buildings
     scenario = parse_scenario(raw)
     tall = shapely.union_all([b.to_shapely() for b in scenario.world.buildings if b.height >= scenario.altitude])
-    planned = [m[2]["data"]["path"] for m in contents.on("/stage/plan/output")]
+    planned = [m[2]["data"]["path"] for m in contents.on(f"/stage/{PLAN}/output")]
     flown = [m[2]["data"]["track"] for m in contents.on("/stage/fly/output")]
     assert planned and flown
     assert min(tall.distance(shapely.LineString(p)) for p in planned if len(p) > 1) >= scenario.rho * (1 - RHO_RTOL)
@@ -101,9 +105,9 @@ def test_every_recorded_stage_replays(tmp_path):
     log = tmp_path / "m.mcap"
     run_recorded(parse_scenario(raw), raw, log, progress=None)
     rows, ending = replay(log)
-    assert {"capture", "extract", "build_map", "choose_target", "check_energy", "plan", "fly"} <= {r.stage for r in rows}
+    assert {"capture", "extract", "build_map", "choose_target", "check_energy", PLAN, "fly"} <= {r.stage for r in rows}
     assert all(r.match for r in rows), [r for r in rows if not r.match]
-    plans = read_log(log).on("/stage/plan/output")  # no stage reads a clock: replay skips no key
+    plans = read_log(log).on(f"/stage/{PLAN}/output")  # no stage reads a clock: replay skips no key
     assert plans and all(m[2]["data"]["plan_seconds"] is None for m in plans)
     assert main(["replay", str(log), "--iteration", "2"]) == 0
     assert main(["log", str(log)]) == 0
@@ -380,7 +384,7 @@ def test_a_tour_skips_the_unreachable_destination_visits_the_others_and_comes_ho
     assert summary.energy_used_j == pytest.approx(energy_from_tracks(scenario, summary), rel=0.01)
     rows, ending = replay(log)
     assert rows and all(r.match for r in rows) and ending == "the log is complete"
-    assert {r.stage for r in rows} >= {"order_tour", "choose_target", "plan", "fly"}
+    assert {r.stage for r in rows} >= {"order_tour", "choose_target", PLAN, "fly"}
 
 
 def test_a_tour_on_a_small_battery_leaves_out_what_cannot_fit_and_still_comes_home():
@@ -403,9 +407,9 @@ def test_a_tour_on_a_small_battery_leaves_out_what_cannot_fit_and_still_comes_ho
 
 
 def test_where_the_papers_graph_finds_no_path_the_mission_plans_exactly(tmp_path):
-    """The planner's graph refusing a leg (as in a passage barely wider than 2 rho) sends the
-    mission to the exact method, recorded as its own stage, and the log replays."""
-    from mission.stages import StageName
+    """Planning by the interest points, the planner's graph refusing a leg (as in a passage
+    barely wider than 2 rho) sends the mission to the exact method, recorded as its own stage,
+    and the log replays."""
     from pipeline import mission_run
     from pipeline.mission_run import Recorder
     from planning.errors import NoPathError
@@ -426,7 +430,7 @@ def test_where_the_papers_graph_finds_no_path_the_mission_plans_exactly(tmp_path
     original = mission_run.Recorder
     mission_run.Recorder = Refusing
     try:
-        summary, _ = run_recorded(scenario, raw, log, progress=None)
+        summary, _ = run_recorded(scenario, raw, log, method=Method.INTEREST_POINTS, progress=None)
     finally:
         mission_run.Recorder = original
     assert StageName.PLAN_EXACT in calls
@@ -456,7 +460,7 @@ def test_the_recorder_and_replay_follow_the_stage_registry(tmp_path, monkeypatch
     run_recorded(parse_scenario(raw), raw, plain, max_iterations=2, progress=None)
     registry = dict(STAGES)
     registry[StageName.BUILD_MAP] = changed(STAGES[StageName.BUILD_MAP], shared=False)  # copy the map
-    registry[StageName.PLAN] = changed(STAGES[StageName.PLAN], simulated_s=lambda i, out: 2.5)  # planning takes time
+    registry[PLAN] = changed(STAGES[PLAN], simulated_s=lambda i, out: 2.5)  # planning takes time
     monkeypatch.setattr(stages, "STAGES", registry)
     for module in ("pipeline.mission_run", "pipeline.replay"):
         monkeypatch.setattr(f"{module}.STAGES", registry)
@@ -467,7 +471,7 @@ def test_the_recorder_and_replay_follow_the_stage_registry(tmp_path, monkeypatch
         times = [m[3] for m in read_log(log).messages]
         return (times[-1] - times[0]) / 1e9
 
-    plans = len(read_log(other).on("/stage/plan/input"))
+    plans = len(read_log(other).on(f"/stage/{PLAN}/input"))
     assert plans >= 2 and span_s(other) == pytest.approx(span_s(plain) + 2.5 * plans, abs=1e-6)
     later = [m[2]["data"] for m in read_log(other).on("/stage/build_map/input")][1:]
     assert later and all("known" in d and "known_from" not in d for d in later)
@@ -547,7 +551,7 @@ def test_the_extractor_and_the_planner_get_the_estimated_pose(tmp_path):
     offset = math.dist(fix, true_xy)
     assert 0 < offset <= 3 * scenario.noise.gnss_sigma_m
     assert capture_in["gnss_sigma_m"] == scenario.noise.gnss_sigma_m
-    plan_in = contents.on("/stage/plan/input")[0][2]["data"]
+    plan_in = contents.on(f"/stage/{PLAN}/input")[0][2]["data"]
     escape = contents.on("/stage/escape/input")
     assert plan_in["start"] == pytest.approx(fix) or escape  # planned from the fix (or its way out)
     fly_in = contents.on("/stage/fly/input")[0][2]["data"]["flight"]

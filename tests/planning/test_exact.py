@@ -153,3 +153,17 @@ def test_the_lazy_search_equals_the_whole_tangent_graph(problem):
 @given(hard_rectangle_worlds())
 def test_the_lazy_search_equals_the_whole_tangent_graph_in_hard_worlds(world):
     compare_with_the_whole_tangent_graph(world[1])
+
+
+def test_the_clearance_is_the_nearest_side_even_far_from_every_side_and_none_without_sides():
+    """The polyline's clearance comes from the side grid; where the grid lists no side on the
+    way (everything far), it is still the distance to the nearest side, and with no side at all
+    it is infinite and written as null (the mission records every plan)."""
+    from planning.exact import ExactResult
+
+    far = plan_exact(PlanningProblem(ObstacleMap((), (), box_ring(-1000.0, -1000.0, 1000.0, 1000.0)), (0.0, 0.0),
+                                     (10.0, 0.0), 1.0))
+    assert far.min_clearance_m == pytest.approx(990.0)
+    free = plan_exact(PlanningProblem(ObstacleMap(), (0.0, 0.0), (10.0, 0.0), 1.0))
+    data = free.to_dict()
+    assert data["min_clearance_m"] is None and ExactResult.from_dict(data).min_clearance_m == math.inf
