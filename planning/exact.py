@@ -36,8 +36,8 @@ import numpy as np
 from mapping.codec import INF_AS_NULL, Codec, from_json, json_field, to_json
 from mapping.rectangle import corners_of
 from mapping.world_file import PlanningProblem
-from planning.admissible_edges import polyline_clearance
-from planning.graph import side_index
+from planning.admissible_edges import NO_BLOCK_DISKS, NO_BLOCK_SIDES, polyline_clearance
+from planning.graph import RingGroups, edge_sources, side_index
 from planning.errors import NoPathError
 from planning.planner import check_endpoints
 from planning.segment_distance import min_distance_to_segments
@@ -355,15 +355,18 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     index = side_index(sides, places, r)
     geo = index.geometry
     sh = Shadows.of_map(m, floor_d)
+    reach = cell_reach(r, geo.cell)
+    rings = RingGroups.of_map(m)  # eq. (9) looks at a many-sided ring's blocks first, as the planner's does
+    walked = edge_sources(geo, sides, rings, reach) if len(rings.sides) else index
+    blocks = (rings.sides, rings.disk) if len(rings.sides) else (NO_BLOCK_SIDES, NO_BLOCK_DISKS)
     length, path, vf, vi, stats = tangent_search(
         np.ascontiguousarray(centres), np.ascontiguousarray(arriving), np.ascontiguousarray(leaving), start[0],
         start[1], goal[0], goal[1], r, sides, geo.x0, geo.y0, geo.cell, geo.nx, geo.ny, index.start, index.items,
-        floor_d, sh.verts, sh.start, sh.cum, sh.perimeter, sh.disk)
+        walked.start, walked.items, *blocks, floor_d, sh.verts, sh.start, sh.cum, sh.perimeter, sh.disk)
     if not math.isfinite(length):
         raise NoPathError(problem.start, problem.goal, r, int(stats[1]), int(stats[0]))
 
     pieces = _pieces(path, vf, vi, centres, r)
-    reach = cell_reach(r, geo.cell)
 
     def clearance_of(legs: np.ndarray) -> float:  # exact: over the side grid, or every side when it lists none
         d = float(polyline_clearance(np.ascontiguousarray(legs, dtype=float), sides, geo.x0, geo.y0, geo.cell,

@@ -36,7 +36,7 @@ import math
 import numpy as np
 from numba import njit
 
-from planning.admissible_edges import NO_BLOCK_DISKS, NO_BLOCK_SIDES, edge_blocked
+from planning.admissible_edges import edge_blocked
 from planning.compiled import LEAF
 from planning.search_queue import NONE, add_way, grown_ways, pop_vertex, queue_vertex, release_ways, take_best_way
 from planning.segment_distance import norm, point_segment_distance
@@ -48,8 +48,9 @@ TWO_PI = 2.0 * math.pi
 CONE_TOL = 1e-9  # a tangent point counts as in its corner's cone this far (relative to rho) outside
 SWEEP_TOL = 1e-9  # rad: an arc this far backwards is a rounding of no arc
 # the float fields of a vertex (columns of ``vf``) and its integer fields (columns of ``vi``)
-F_DX, F_DY, F_AX, F_AY, F_DEP, F_ARR, F_LEN, F_H = range(8)  # first end, second end, their
-# angles on their discs (rad), the segment's length (m), the heuristic at the second end (m)
+F_DX, F_DY, F_AX, F_AY, F_DEP, F_ARR, F_LEN, F_H, F_H_FINAL = range(9)  # first end, second end,
+# their angles on their discs (rad), the segment's length (m), the heuristic at the second end
+# (m) and whether it is final (1.0) or still the straight line (0.0, ``tangent_search``)
 I_FROM, I_FROM_SENSE, I_TO, I_TO_SENSE = range(4)  # disc (START_END) and sense; disc (GOAL_END) and sense
 SEG_UNTESTED, SEG_CLEAR, SEG_BLOCKED = 0, 1, 2
 
@@ -212,16 +213,17 @@ def _put(vf, vi, n, fx, fs, tx, ts, dx, dy, ax, ay, dep, arr, h):
     """Write vertex n's fields; returns n + 1."""
     vf[n, F_DX], vf[n, F_DY], vf[n, F_AX], vf[n, F_AY] = dx, dy, ax, ay
     vf[n, F_DEP], vf[n, F_ARR], vf[n, F_LEN], vf[n, F_H] = dep, arr, norm(ax - dx, ay - dy), h
+    vf[n, F_H_FINAL] = 1.0 if tx == GOAL_END else 0.0
     vi[n, I_FROM], vi[n, I_FROM_SENSE], vi[n, I_TO], vi[n, I_TO_SENSE] = fx, fs, tx, ts
     return n + 1
 
 
 @njit(**LEAF)
-def _tangents_from(vf, vi, n, px, py, from_disc, from_sense, centres, arriving, leaving, r, gx, gy, sh_verts,
-                   sh_start, sh_cum, sh_perimeter, sh_disk):
+def _tangents_from(vf, vi, n, px, py, from_disc, from_sense, centres, arriving, leaving, r, gx, gy):
     """Write the vertices leaving the start (``from_disc == START_END``, P the start) or disc
     ``from_disc`` in sense ``from_sense`` (P its centre): to every disc in both senses and to
-    the goal, those whose ends lie in their corners' cones. Returns the new vertex count."""
+    the goal, those whose ends lie in their corners' cones, each with the straight distance
+    from its end to the goal as its heuristic for now. Returns the new vertex count."""
     n_c = centres.shape[0]
     on_disc = from_disc >= 0
     s = float(from_sense)
@@ -264,8 +266,7 @@ def _tangents_from(vf, vi, n, px, py, from_disc, from_sense, centres, arriving, 
                 continue
             dep = math.atan2(dy - py, dx - px) if on_disc else 0.0
             arr = 0.0 if to_goal else math.atan2(ay - qy, ax - qx)
-            h = 0.0 if to_goal else shadow_distance(ax, ay, gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter,
-                                                    sh_disk)
+            h = 0.0 if to_goal else norm(gx - ax, gy - ay)
             n = _put(vf, vi, n, from_disc, int(s), GOAL_END if to_goal else k, int(t_sense), dx, dy, ax, ay, dep,
                      arr, h)
     return n
@@ -287,7 +288,7 @@ def _grown_vertices(vf, vi, seg, g, prev, closed, heap, key, slot, root, need):
 
 @njit(cache=True)
 def tangent_search(centres, arriving, leaving, sx, sy, gx, gy, r, segs, x0, y0, cell, nx, ny, s_start, s_items,
-                   floor_d, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk):
+                   e_start, e_items, b_sides, b_disk, floor_d, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk):
     """The shortest path from S to G that keeps ``floor_d`` from every side, over the tangents
     and arcs of the rho-discs at ``centres``.
 
@@ -310,7 +311,14 @@ def tangent_search(centres, arriving, leaving, sx, sy, gx, gy, r, segs, x0, y0, 
     nx, ny : int
         Its columns and rows.
     s_start, s_items : ndarray of int
-        Its side lists in CSR form (``planning.graph.side_index``).
+        Its side lists in CSR form (``planning.graph.side_index``): what an arc is tested against.
+    e_start, e_items : ndarray of int
+        What eq. (9) walks for a segment, in the same grid: sides, and the leaf blocks of
+        many-sided rings as items ``S + k`` (``planning.graph.edge_sources``; the side lists
+        themselves when there are no such rings).
+    b_sides, b_disk : ndarray
+        The leaf blocks' sides and disks (``planning.graph.RingGroups``; ``NO_BLOCK_SIDES``,
+        ``NO_BLOCK_DISKS`` when none).
     floor_d : float
         The clearance floor (m), ``planning.tolerance.clearance_floor(rho)``.
     sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk : ndarray
@@ -329,37 +337,48 @@ def tangent_search(centres, arriving, leaving, sx, sy, gx, gy, r, segs, x0, y0, 
     """
     n_c = centres.shape[0]
     cap = max(4 * n_c + 64, 256)
-    vf, vi = np.empty((cap, 8)), np.empty((cap, 4), np.int64)
+    vf, vi = np.empty((cap, 9)), np.empty((cap, 4), np.int64)
     seg, g, prev = np.zeros(cap, np.int8), np.full(cap, np.inf), np.full(cap, NONE, np.int64)
     closed, heap, key = np.zeros(cap, np.bool_), np.empty(cap, np.int64), np.full(cap, np.inf)
     slot, root = np.full(cap, NONE, np.int64), np.full(cap, NONE, np.int64)
     table_first = np.full(2 * n_c, NONE, np.int64)  # the vertices leaving (disc, sense), made once
     table_end = np.full(2 * n_c, NONE, np.int64)
     w_cap = max(8 * n_c + 64, 256)
-    way_via, way_g, way_f = np.empty(w_cap, np.int64), np.empty(w_cap), np.empty(w_cap)
+    way_via, way_g = np.empty(w_cap, np.int64), np.empty(w_cap)  # a vertex's ways in order of g: they
+    # share its heuristic, which may still grow (below)
     child, sibling = np.empty(w_cap, np.int64), np.empty(w_cap, np.int64)
-    stamp = np.zeros(segs.shape[0], np.int64)
+    stamp = np.zeros(segs.shape[0] + b_sides.shape[0], np.int64)  # one mark per side and block
     stamp_id = 0
     n_ways, free, size = 0, NONE, 0
-    n_closed = tested = arcs = 0
-    n = _tangents_from(vf, vi, 0, sx, sy, START_END, 1, centres, arriving, leaving, r, gx, gy, sh_verts,
-                       sh_start, sh_cum, sh_perimeter, sh_disk)
+    n_closed = tested = arcs = queued = 0
+    exact_h = sh_disk.shape[0] == 0  # no shadow: the straight line is the heuristic
+    n = _tangents_from(vf, vi, 0, sx, sy, START_END, 1, centres, arriving, leaving, r, gx, gy)
     for x in range(n):  # the start's tangents, each a way from the start
-        way_via[n_ways], way_g[n_ways], way_f[n_ways] = START_END, vf[x, F_LEN], vf[x, F_LEN] + vf[x, F_H]
-        add_way(root, way_f, way_via, child, sibling, x, n_ways)
-        size = queue_vertex(heap, key, slot, size, x, way_f[n_ways])
+        way_via[n_ways], way_g[n_ways] = START_END, vf[x, F_LEN]
+        add_way(root, way_g, way_via, child, sibling, x, n_ways)
+        size = queue_vertex(heap, key, slot, size, x, way_g[n_ways] + vf[x, F_H])
         n_ways += 1
+    queued = n_ways
     found = NONE
     while size > 0:
         x, size = pop_vertex(heap, key, slot, size)
-        w, next_f = take_best_way(root, way_f, way_via, child, sibling, x)
+        if vf[x, F_H_FINAL] == 0.0:  # the heuristic, made final only now: the way round the shadows
+            vf[x, F_H_FINAL] = 1.0
+            h = vf[x, F_H] if exact_h else shadow_distance(vf[x, F_AX], vf[x, F_AY], gx, gy, sh_verts, sh_start,
+                                                           sh_cum, sh_perimeter, sh_disk)
+            if h > vf[x, F_H]:  # farther than the straight line said: back in the queue at its true key
+                vf[x, F_H] = h
+                size = queue_vertex(heap, key, slot, size, x, way_g[root[x]] + h)
+                continue
+        w, next_g = take_best_way(root, way_g, way_via, child, sibling, x)
+        next_f = next_g + vf[x, F_H]
         via = way_via[w]
         sibling[w], free = free, w
         if seg[x] == SEG_UNTESTED:
             stamp_id += 1
             tested += 1
             seg[x] = SEG_BLOCKED if edge_blocked(vf[x, F_DX], vf[x, F_DY], vf[x, F_AX], vf[x, F_AY], segs, x0, y0,
-                                                 cell, nx, ny, s_start, s_items, NO_BLOCK_SIDES, NO_BLOCK_DISKS, floor_d, stamp,
+                                                 cell, nx, ny, e_start, e_items, b_sides, b_disk, floor_d, stamp,
                                                  stamp_id) else SEG_CLEAR
         if seg[x] == SEG_BLOCKED:  # every way into x runs along this segment
             free = release_ways(root, child, sibling, x, free)
@@ -392,12 +411,12 @@ def tangent_search(centres, arriving, leaving, sx, sy, gx, gy, r, segs, x0, y0, 
                     vf, vi, seg, g, prev, closed, heap, key, slot, root, n + n_c + 1)
             table_first[t] = n
             n = _tangents_from(vf, vi, n, centres[disc, 0], centres[disc, 1], disc, t_sense, centres, arriving,
-                               leaving, r, gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk)
+                               leaving, r, gx, gy)
             table_end[t] = n
         first, last = table_first[t], table_end[t]
         if n_ways + (last - first) > way_via.shape[0]:
-            way_via, way_g, way_f, child, sibling = grown_ways(way_via, way_g, way_f, child, sibling,
-                                                               n_ways + (last - first))
+            way_via, way_g, _, child, sibling = grown_ways(way_via, way_g, way_g, child, sibling,
+                                                           n_ways + (last - first))
         a0 = vf[x, F_ARR]
         sense = float(t_sense)
         for y in range(first, last):
@@ -412,10 +431,11 @@ def tangent_search(centres, arriving, leaving, sx, sy, gx, gy, r, segs, x0, y0, 
             else:
                 wy = n_ways
                 n_ways += 1
-            way_via[wy], way_g[wy], way_f[wy] = x, gy_, gy_ + vf[y, F_H]
-            add_way(root, way_f, way_via, child, sibling, y, wy)
-            size = queue_vertex(heap, key, slot, size, y, way_f[wy])
-    stats = np.array([n, n_closed, tested, arcs, n_ways], np.int64)
+            way_via[wy], way_g[wy] = x, gy_
+            add_way(root, way_g, way_via, child, sibling, y, wy)
+            size = queue_vertex(heap, key, slot, size, y, gy_ + vf[y, F_H])
+            queued += 1
+    stats = np.array([n, n_closed, tested, arcs, queued], np.int64)
     if found == NONE:
         return np.inf, np.zeros(0, np.int64), vf[:n], vi[:n], stats
     count = 0

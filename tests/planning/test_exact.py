@@ -12,7 +12,7 @@ from mapping.obstacle_map import box_ring
 from planning import NoPathError, plan
 from planning.exact import CHORD_ERROR_M, circumscribed, plan_exact
 from planning.tolerance import RHO_RTOL
-from tests.helpers import exact_bracket, hard_rectangle_worlds, rectangle_worlds, shapely_clearance
+from tests.helpers import exact_bracket, hard_rectangle_worlds, many_sided_worlds, rectangle_worlds, shapely_clearance
 
 
 def check_polyline(problem, result):
@@ -167,3 +167,17 @@ def test_the_clearance_is_the_nearest_side_even_far_from_every_side_and_none_wit
     free = plan_exact(PlanningProblem(ObstacleMap(), (0.0, 0.0), (10.0, 0.0), 1.0))
     data = free.to_dict()
     assert data["min_clearance_m"] is None and ExactResult.from_dict(data).min_clearance_m == math.inf
+
+
+@settings(max_examples=25, deadline=None)
+@given(many_sided_worlds())
+def test_many_sided_rings_and_spiked_boundaries_match_the_whole_graph_and_keep_rho(problem):
+    """Rings of 20-120 sides (star-shaped or regular, with courtyards) inside a boundary that
+    may point a spike into the free space: eq. (9) over the rings' blocks, the boundary's corner
+    wrapped; the same length as the whole tangent graph, and the flown polyline keeps rho by GEOS."""
+    compare_with_the_whole_tangent_graph(problem)
+    try:
+        result = plan_exact(problem)
+    except NoPathError:
+        return
+    check_polyline(problem, result)
