@@ -242,6 +242,48 @@ def convex_corners(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray, np
     return c[unique], a[unique], b[unique]
 
 
+@dataclass(frozen=True)
+class DiscWorld:
+    """What the exact method works on, once the endpoints are checked: rho and its clearance
+    floor (m), the sides (S, 4), the discs' centres (the corners a path may wrap,
+    ``convex_corners``) with each corner's arriving and leaving directions, start and goal (m)."""
+
+    rho: float
+    floor_d: float
+    sides: np.ndarray
+    centres: np.ndarray
+    arriving: np.ndarray
+    leaving: np.ndarray
+    start: np.ndarray
+    goal: np.ndarray
+
+    @classmethod
+    def of(cls, problem: PlanningProblem) -> "DiscWorld":
+        """The problem's discs and sides, its endpoints checked first.
+
+        Parameters
+        ----------
+        problem : PlanningProblem
+            Obstacles, start, goal, rho (m) and speed (m/s).
+
+        Returns
+        -------
+        DiscWorld
+            Its parts.
+
+        Raises
+        ------
+        StartTooCloseError, GoalTooCloseError, OutsideBoundaryError
+            As for ``planning.plan``.
+        """
+        check_endpoints(problem)
+        r = float(problem.rho)
+        centres, arriving, leaving = convex_corners(problem)
+        return cls(r, clearance_floor(r), np.ascontiguousarray(problem.obstacle_map.segments(), dtype=float),
+                   np.ascontiguousarray(centres), np.ascontiguousarray(arriving), np.ascontiguousarray(leaving),
+                   np.asarray(problem.start, float), np.asarray(problem.goal, float))
+
+
 def circumscribed(arc: Arc, chord_error_m: float = CHORD_ERROR_M) -> list[tuple[float, float]]:
     """The vertices, strictly between the arc's ends, of a polyline tangent to the arc at
     evenly spaced points (so it never enters the disc), leaving the arc by <= ``chord_error_m``.
@@ -343,13 +385,9 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     (109.799, 2, True)
     """
     t0 = time.perf_counter() if timed else None
-    check_endpoints(problem)
-    r = float(problem.rho)
-    floor_d = clearance_floor(r)
-    m = problem.obstacle_map
-    sides = np.ascontiguousarray(m.segments(), dtype=float)
-    centres, arriving, leaving = convex_corners(problem)
-    start, goal = np.asarray(problem.start, float), np.asarray(problem.goal, float)
+    d = DiscWorld.of(problem)
+    r, floor_d, m, sides, centres, arriving, leaving, start, goal = (
+        d.rho, d.floor_d, problem.obstacle_map, d.sides, d.centres, d.arriving, d.leaving, d.start, d.goal)
 
     places = np.vstack([centres - r, centres + r, start[None], goal[None]])
     index = side_index(sides, places, r)
@@ -360,8 +398,7 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     walked = edge_sources(geo, sides, rings, reach) if len(rings.sides) else index
     blocks = (rings.sides, rings.disk) if len(rings.sides) else (NO_BLOCK_SIDES, NO_BLOCK_DISKS)
     length, path, vf, vi, stats = tangent_search(
-        np.ascontiguousarray(centres), np.ascontiguousarray(arriving), np.ascontiguousarray(leaving), start[0],
-        start[1], goal[0], goal[1], r, sides, geo.x0, geo.y0, geo.cell, geo.nx, geo.ny, index.start, index.items,
+        centres, arriving, leaving, start[0], start[1], goal[0], goal[1], r, sides, geo.x0, geo.y0, geo.cell, geo.nx, geo.ny, index.start, index.items,
         walked.start, walked.items, *blocks, floor_d, sh.verts, sh.start, sh.cum, sh.perimeter, sh.disk)
     if not math.isfinite(length):
         raise NoPathError(problem.start, problem.goal, r, int(stats[1]), int(stats[0]))

@@ -18,11 +18,9 @@ from numba import njit
 
 from mapping.world_file import PlanningProblem
 from planning.admissible_edges import NO_BLOCK_DISKS, NO_BLOCK_SIDES, edge_blocked
-from planning.exact import convex_corners
+from planning.exact import DiscWorld
 from planning.graph import side_index
-from planning.planner import check_endpoints
 from planning.tangent_search import arc_blocked
-from planning.tolerance import clearance_floor
 
 
 def _in_cone(points: np.ndarray, disc: np.ndarray, centres, arriving, leaving, r: float) -> np.ndarray:
@@ -161,13 +159,9 @@ def reference_exact_length(problem: PlanningProblem) -> float:
         The length of the shortest path of tangents and arcs that keeps rho (m), inf when the
         rho-free space does not join start and goal.
     """
-    check_endpoints(problem)
-    r = float(problem.rho)
-    floor_d = clearance_floor(r)
-    m = problem.obstacle_map
-    sides = np.ascontiguousarray(m.segments(), dtype=float)
-    centres, arriving, leaving = convex_corners(problem)
-    start, goal = np.asarray(problem.start, float), np.asarray(problem.goal, float)
+    d = DiscWorld.of(problem)
+    r, floor_d, m, sides, centres, arriving, leaving, start, goal = (
+        d.rho, d.floor_d, problem.obstacle_map, d.sides, d.centres, d.arriving, d.leaving, d.start, d.goal)
     segs, disc_a, disc_b, sense_a, sense_b = _candidates(start, goal, centres, arriving, leaving, r)
     ok = _clear_segments(segs, sides, floor_d, r)
     if m.boundary is not None:

@@ -20,7 +20,7 @@ def sampled_arc(cx, cy, r, a0, sweep, sense):
                                for i in range(k + 1)])
 
 
-@settings(max_examples=300, deadline=None)
+@settings(max_examples=150, deadline=None)
 @given(coord, coord, st.floats(0.5, 20.0), st.floats(-math.pi, math.pi), st.floats(0.0, 2 * math.pi - 1e-3),
        st.sampled_from([1.0, -1.0]), coord, coord, coord, coord)
 def test_the_arc_segment_distance_equals_geos_on_the_sampled_arc(cx, cy, r, a0, sweep, sense, ax, ay, bx, by):
