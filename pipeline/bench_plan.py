@@ -159,7 +159,7 @@ def growth_exponent(rows: list[dict], key: str = "astar_s", min_n: int = 100) ->
 
 def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, baseline_max_n: int = 100,
                    dijkstra_max_n: int = 1000, json_out: str | None = None, exact: bool = False,
-                   exact_max_n: int = 300, polygon_sides: list[int] = (), tiny: list[int] = (),
+                   exact_max_n: int = 3000, polygon_sides: list[int] = (), tiny: list[int] = (),
                    bracket: bool = False, bracket_max_n: int = 30) -> int:
     """``uavplan bench plan``: A* on the paper world and random worlds against Dijkstra, the exhaustive graph and the peers, in one run.
 

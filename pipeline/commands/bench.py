@@ -46,7 +46,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--tiny", default="", metavar="N,N,...",
                         help="plan: also N squares of 0.5 m (rho 1 m), growth and peak memory")
     parser.add_argument("--exact", action="store_true",
-                        help="plan: also time the exact method (planning.exact) where N <= 300, against A* in the same run")
+                        help="plan: also time the exact method (planning.exact) where N <= 3000, against A* in the same run")
     parser.add_argument("--bracket", action="store_true",
                         help="plan: bracket the true optimum with extremitypathfinder (inscribed and circumscribed "
                              "rho-offsets) where N <= 30 and on the paper world, and check the exact method inside it")
