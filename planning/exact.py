@@ -242,6 +242,49 @@ def convex_corners(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray, np
     return c[unique], a[unique], b[unique]
 
 
+CORNERS_PER_CELL = 16  # corner_cells' target: a table of tangents tests a cell, then its corners
+
+
+def corner_cells(centres: np.ndarray, per_cell: int = CORNERS_PER_CELL) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The corners by cells of a uniform grid (about ``per_cell`` a cell), each non-empty cell
+    with a disk that holds its corners: the tangent search passes over a cell whose directions
+    cannot leave a disc's cone (``planning.tangent_search._cell_may_hold``).
+
+    Parameters
+    ----------
+    centres : ndarray, shape (C, 2)
+        The corners (m).
+    per_cell : int
+        Corners wanted per cell.
+
+    Returns
+    -------
+    start, items : ndarray of int
+        CSR: cell q holds the corners ``items[start[q]:start[q + 1]]``.
+    disk : ndarray, shape (Q, 3)
+        Each cell's ``(cx, cy, radius)`` (m).
+    """
+    if len(centres) == 0:
+        return np.zeros(1, np.int64), np.zeros(0, np.int64), np.zeros((0, 3))
+    lo, hi = centres.min(axis=0), centres.max(axis=0)
+    span = np.maximum(hi - lo, 1e-9)
+    size = max(math.sqrt(span[0] * span[1] * per_cell / len(centres)), float(span.max()) / 256, 1e-9)
+    ij = np.minimum(((centres - lo) / size).astype(np.int64), 255)
+    key = ij[:, 1] * 256 + ij[:, 0]
+    items = np.argsort(key, kind="stable").astype(np.int64)
+    keys, first = np.unique(key[items], return_index=True)
+    start = np.append(first, len(items)).astype(np.int64)
+    pts = centres[items]
+    box_lo = np.minimum.reduceat(pts, first, axis=0)
+    box_hi = np.maximum.reduceat(pts, first, axis=0)
+    mid = (box_lo + box_hi) / 2
+    owner = np.repeat(np.arange(len(keys)), np.diff(start))
+    radius = np.zeros(len(keys))
+    np.maximum.at(radius, owner, np.hypot(*(pts - mid[owner]).T))
+    disk = np.column_stack([mid, radius * (1 + 1e-9) + 1e-9])
+    return start, items, np.ascontiguousarray(disk)
+
+
 @dataclass(frozen=True)
 class DiscWorld:
     """What the exact method works on, once the endpoints are checked: rho and its clearance
@@ -398,7 +441,7 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     walked = edge_sources(geo, sides, rings, reach) if len(rings.sides) else index
     blocks = (rings.sides, rings.disk) if len(rings.sides) else (NO_BLOCK_SIDES, NO_BLOCK_DISKS)
     length, path, vf, vi, stats = tangent_search(
-        centres, arriving, leaving, start[0], start[1], goal[0], goal[1], r, sides, geo.x0, geo.y0, geo.cell, geo.nx, geo.ny, index.start, index.items,
+        centres, arriving, leaving, *corner_cells(centres), start[0], start[1], goal[0], goal[1], r, sides, geo.x0, geo.y0, geo.cell, geo.nx, geo.ny, index.start, index.items,
         walked.start, walked.items, *blocks, floor_d, sh.verts, sh.start, sh.cum, sh.perimeter, sh.disk)
     if not math.isfinite(length):
         raise NoPathError(problem.start, problem.goal, r, int(stats[1]), int(stats[0]))

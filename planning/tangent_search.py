@@ -47,6 +47,7 @@ GOAL_END = -2  # a vertex's second end is the goal
 TWO_PI = 2.0 * math.pi
 CONE_TOL = 1e-9  # a tangent point counts as in its corner's cone this far (relative to rho) outside
 SWEEP_TOL = 1e-9  # rad: an arc this far backwards is a rounding of no arc
+CELL_ANGLE_MARGIN = 1e-7  # rad: a cell of corners is passed over only when missed by more than this
 # the float fields of a vertex (columns of ``vf``) and its integer fields (columns of ``vi``)
 F_DX, F_DY, F_AX, F_AY, F_DEP, F_ARR, F_LEN, F_H, F_H_FINAL = range(9)  # first end, second end,
 # their angles on their discs (rad), the segment's length (m), the heuristic at the second end
@@ -219,57 +220,112 @@ def _put(vf, vi, n, fx, fs, tx, ts, dx, dy, ax, ay, dep, arr, h):
 
 
 @njit(**LEAF)
-def _tangents_from(vf, vi, n, px, py, from_disc, from_sense, centres, arriving, leaving, r, gx, gy):
-    """Write the vertices leaving the start (``from_disc == START_END``, P the start) or disc
-    ``from_disc`` in sense ``from_sense`` (P its centre): to every disc in both senses and to
-    the goal, those whose ends lie in their corners' cones, each with the straight distance
-    from its end to the goal as its heuristic for now. Returns the new vertex count."""
+def _tangents_to(vf, vi, n, px, py, from_disc, s, k, centres, arriving, leaving, r, gx, gy):
+    """Write the vertices from P (the start, or disc ``from_disc``'s centre, in sense s) to disc
+    k in both senses (k == C: to the goal), those whose ends lie in their corners' cones, each
+    with the straight distance from its end to the goal as its heuristic for now. Returns the
+    new vertex count."""
     n_c = centres.shape[0]
     on_disc = from_disc >= 0
-    s = float(from_sense)
-    for k in range(n_c + 1):
-        if k == from_disc:
-            continue
-        to_goal = k == n_c
-        qx, qy = (gx, gy) if to_goal else (centres[k, 0], centres[k, 1])
-        ex, ey = qx - px, qy - py
-        dist = norm(ex, ey)
-        if dist <= 1e-9 * r and not to_goal:
-            continue  # two corners at one place (a goal is never on a corner: it keeps rho)
-        ex, ey = (ex / dist, ey / dist) if dist > 0.0 else (1.0, 0.0)
-        for t_sense in (1.0, -1.0):
-            if to_goal and t_sense < 0.0:
-                break
-            if not on_disc and to_goal:  # start to goal
-                ux, uy = ex, ey
-            elif not on_disc:  # from the point P, tangent to disc k: its centre at t_sense r on the left
-                sin_a = min(r / dist, 1.0)
-                ux, uy = _rotated(ex, ey, -t_sense * sin_a, math.sqrt(1.0 - sin_a * sin_a))
-            elif to_goal:  # from the disc, tangent, to the goal
-                sin_a = min(r / dist, 1.0)
-                ux, uy = _rotated(ex, ey, s * sin_a, math.sqrt(1.0 - sin_a * sin_a))
-            elif t_sense == s:  # outer bitangent: parallel to the centres' line
-                ux, uy = ex, ey
-            else:  # inner bitangent: through the midpoint, at asin(2 r / dist) to the centres' line
-                if dist < 2.0 * r:
-                    continue
-                sin_a = min(2.0 * r / dist, 1.0)
-                ux, uy = _rotated(ex, ey, s * sin_a, math.sqrt(1.0 - sin_a * sin_a))
-            dx, dy = (px + s * r * uy, py - s * r * ux) if on_disc else (px, py)
-            if to_goal:
-                ax, ay = gx, gy
-            else:
-                ax, ay = qx + t_sense * r * uy, qy - t_sense * r * ux
-                if not _in_cone(ax, ay, k, centres, arriving, leaving, r):
-                    continue
-            if on_disc and not _in_cone(dx, dy, from_disc, centres, arriving, leaving, r):
+    to_goal = k == n_c
+    qx, qy = (gx, gy) if to_goal else (centres[k, 0], centres[k, 1])
+    ex, ey = qx - px, qy - py
+    dist = norm(ex, ey)
+    if dist <= 1e-9 * r and not to_goal:
+        return n  # two corners at one place (a goal is never on a corner: it keeps rho)
+    ex, ey = (ex / dist, ey / dist) if dist > 0.0 else (1.0, 0.0)
+    for t_sense in (1.0, -1.0):
+        if to_goal and t_sense < 0.0:
+            break
+        if not on_disc and to_goal:  # start to goal
+            ux, uy = ex, ey
+        elif not on_disc:  # from the point P, tangent to disc k: its centre at t_sense r on the left
+            sin_a = min(r / dist, 1.0)
+            ux, uy = _rotated(ex, ey, -t_sense * sin_a, math.sqrt(1.0 - sin_a * sin_a))
+        elif to_goal:  # from the disc, tangent, to the goal
+            sin_a = min(r / dist, 1.0)
+            ux, uy = _rotated(ex, ey, s * sin_a, math.sqrt(1.0 - sin_a * sin_a))
+        elif t_sense == s:  # outer bitangent: parallel to the centres' line
+            ux, uy = ex, ey
+        else:  # inner bitangent: through the midpoint, at asin(2 r / dist) to the centres' line
+            if dist < 2.0 * r:
                 continue
-            dep = math.atan2(dy - py, dx - px) if on_disc else 0.0
-            arr = 0.0 if to_goal else math.atan2(ay - qy, ax - qx)
-            h = 0.0 if to_goal else norm(gx - ax, gy - ay)
-            n = _put(vf, vi, n, from_disc, int(s), GOAL_END if to_goal else k, int(t_sense), dx, dy, ax, ay, dep,
-                     arr, h)
+            sin_a = min(2.0 * r / dist, 1.0)
+            ux, uy = _rotated(ex, ey, s * sin_a, math.sqrt(1.0 - sin_a * sin_a))
+        dx, dy = (px + s * r * uy, py - s * r * ux) if on_disc else (px, py)
+        if to_goal:
+            ax, ay = gx, gy
+        else:
+            ax, ay = qx + t_sense * r * uy, qy - t_sense * r * ux
+            if not _in_cone(ax, ay, k, centres, arriving, leaving, r):
+                continue
+        if on_disc and not _in_cone(dx, dy, from_disc, centres, arriving, leaving, r):
+            continue
+        dep = math.atan2(dy - py, dx - px) if on_disc else 0.0
+        arr = 0.0 if to_goal else math.atan2(ay - qy, ax - qx)
+        h = 0.0 if to_goal else norm(gx - ax, gy - ay)
+        n = _put(vf, vi, n, from_disc, int(s), GOAL_END if to_goal else k, int(t_sense), dx, dy, ax, ay, dep, arr, h)
     return n
+
+
+@njit(**LEAF)
+def _within(theta, mid, half):
+    """Whether some direction of the arc ``mid`` +- ``half`` (rad) lies within 90 degrees of
+    ``theta`` (with a margin against rounding)."""
+    d = abs((theta - mid + math.pi) % TWO_PI - math.pi)
+    return d <= 0.5 * math.pi + half + CELL_ANGLE_MARGIN
+
+
+@njit(**LEAF)
+def _cell_may_hold(px, py, s, lx, ly, rx, ry, disk, r):
+    """Whether a corner in the cell of disk ``(cx, cy, radius)`` may take a tangent leaving the
+    disc at P (centre) in sense s with its first end in the corner's cone: the travel
+    direction u of such a tangent has ``u . (lx, ly) >= 0`` and ``u . (rx, ry) >= 0`` (the cone's
+    two half-planes, turned a quarter by the sense), and u is the direction to the corner (an
+    outer tangent) or that turned by s asin(2 r / dist) (an inner one). The cell's directions
+    from P span ``asin(radius / dist)`` either side of its centre's; the inner tangents widen
+    that by their largest turn on one side. A necessary test: a cell that passes may still
+    hold nothing."""
+    bx, by, rad = disk[0] - px, disk[1] - py, disk[2]
+    d = norm(bx, by)
+    if d <= rad:
+        return True
+    half = math.asin(rad / d)
+    near = d - rad
+    turn = 0.5 * math.pi if near <= 2.0 * r else math.asin(2.0 * r / near)
+    mid = math.atan2(by, bx) + 0.5 * s * turn  # the widened arc of u: [dir - half, dir + half + s turn]
+    half += 0.5 * turn
+    return _within(math.atan2(ly, lx), mid, half) and _within(math.atan2(ry, rx), mid, half)
+
+
+@njit(**LEAF)
+def _tangents_from(vf, vi, n, px, py, from_disc, from_sense, centres, arriving, leaving, r, gx, gy, c_start, c_items,
+                   c_disk):
+    """Write the vertices leaving the start (``from_disc == START_END``, P the start) or disc
+    ``from_disc`` in sense ``from_sense`` (P its centre): to every disc in both senses and to
+    the goal, those whose ends lie in their corners' cones (``_tangents_to``). From a disc,
+    the corners come by cells (``c_start``, ``c_items``: CSR; ``c_disk``: each cell's enclosing
+    disk), and a cell that cannot hold a tangent leaving the disc's cone is passed over
+    (``_cell_may_hold``). Returns the new vertex count."""
+    n_c = centres.shape[0]
+    s = float(from_sense)
+    if from_disc < 0:
+        for k in range(n_c + 1):
+            n = _tangents_to(vf, vi, n, px, py, from_disc, s, k, centres, arriving, leaving, r, gx, gy)
+        return n
+    ax, ay = arriving[from_disc, 0], arriving[from_disc, 1]
+    bx, by = leaving[from_disc, 0], leaving[from_disc, 1]
+    # u . rot(a, s 90 deg) >= 0 and u . (-rot(b, s 90 deg)) >= 0: the cone of the first end, for u
+    lx, ly = -s * ay, s * ax
+    rx, ry = s * by, -s * bx
+    for q in range(c_disk.shape[0]):
+        if not _cell_may_hold(px, py, s, lx, ly, rx, ry, c_disk[q], r):
+            continue
+        for j in range(c_start[q], c_start[q + 1]):
+            k = c_items[j]
+            if k != from_disc:
+                n = _tangents_to(vf, vi, n, px, py, from_disc, s, k, centres, arriving, leaving, r, gx, gy)
+    return _tangents_to(vf, vi, n, px, py, from_disc, s, n_c, centres, arriving, leaving, r, gx, gy)
 
 
 @njit(cache=True)
@@ -287,8 +343,9 @@ def _grown_vertices(vf, vi, seg, g, prev, closed, heap, key, slot, root, need):
 
 
 @njit(cache=True)
-def tangent_search(centres, arriving, leaving, sx, sy, gx, gy, r, segs, x0, y0, cell, nx, ny, s_start, s_items,
-                   e_start, e_items, b_sides, b_disk, floor_d, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk):
+def tangent_search(centres, arriving, leaving, c_start, c_items, c_disk, sx, sy, gx, gy, r, segs, x0, y0, cell, nx,
+                   ny, s_start, s_items, e_start, e_items, b_sides, b_disk, floor_d, sh_verts, sh_start, sh_cum,
+                   sh_perimeter, sh_disk):
     """The shortest path from S to G that keeps ``floor_d`` from every side, over the tangents
     and arcs of the rho-discs at ``centres``.
 
@@ -300,6 +357,9 @@ def tangent_search(centres, arriving, leaving, sx, sy, gx, gy, r, segs, x0, y0, 
         Per corner, the unit direction of the side arriving at it and of the side leaving it: a
         point p of the disc keeps rho from both sides when ``(p - c) . arriving >= 0`` and
         ``(p - c) . leaving <= 0`` (its cone).
+    c_start, c_items, c_disk : ndarray
+        The corners by cells (``planning.exact.corner_cells``): cell q holds the corners
+        ``c_items[c_start[q]:c_start[q + 1]]`` within the disk ``c_disk[q] = (cx, cy, radius)``.
     sx, sy, gx, gy : float
         Start and goal (m).
     r : float
@@ -352,7 +412,8 @@ def tangent_search(centres, arriving, leaving, sx, sy, gx, gy, r, segs, x0, y0, 
     n_ways, free, size = 0, NONE, 0
     n_closed = tested = arcs = queued = 0
     exact_h = sh_disk.shape[0] == 0  # no shadow: the straight line is the heuristic
-    n = _tangents_from(vf, vi, 0, sx, sy, START_END, 1, centres, arriving, leaving, r, gx, gy)
+    n = _tangents_from(vf, vi, 0, sx, sy, START_END, 1, centres, arriving, leaving, r, gx, gy, c_start, c_items,
+                       c_disk)
     for x in range(n):  # the start's tangents, each a way from the start
         way_via[n_ways], way_g[n_ways] = START_END, vf[x, F_LEN]
         add_way(root, way_g, way_via, child, sibling, x, n_ways)
@@ -411,7 +472,7 @@ def tangent_search(centres, arriving, leaving, sx, sy, gx, gy, r, segs, x0, y0, 
                     vf, vi, seg, g, prev, closed, heap, key, slot, root, n + n_c + 1)
             table_first[t] = n
             n = _tangents_from(vf, vi, n, centres[disc, 0], centres[disc, 1], disc, t_sense, centres, arriving,
-                               leaving, r, gx, gy)
+                               leaving, r, gx, gy, c_start, c_items, c_disk)
             table_end[t] = n
         first, last = table_first[t], table_end[t]
         if n_ways + (last - first) > way_via.shape[0]:
