@@ -41,6 +41,8 @@ from planning.compiled import LEAF
 from planning.search_queue import NONE, add_way, grown_ways, pop_vertex, queue_vertex, release_ways, take_best_way
 from planning.segment_distance import norm, point_segment_distance
 from planning.shadows import shadow_distance
+from planning.tangent_bound import TANGENT_BINS, bound_of, tangent_bound
+from planning.tolerance import BOUND_RTOL
 
 START_END = -1  # a vertex's first end is the start
 GOAL_END = -2  # a vertex's second end is the goal
@@ -48,6 +50,9 @@ TWO_PI = 2.0 * math.pi
 CONE_TOL = 1e-9  # a tangent point counts as in its corner's cone this far (relative to rho) outside
 SWEEP_TOL = 1e-9  # rad: an arc this far backwards is a rounding of no arc
 CELL_ANGLE_MARGIN = 1e-7  # rad: a cell of corners is passed over only when missed by more than this
+NARROW_CONE_DEG = 10.0  # a corner turning less (a facet of a curve) leaves few tangents in its cone: no
+# visibility bound for them (it would cost more than it saves: a circle of 5000 sides 0.42 -> 1.25 s)
+NARROW_CONE_COS = math.cos(math.radians(NARROW_CONE_DEG))
 # the float fields of a vertex (columns of ``vf``) and its integer fields (columns of ``vi``)
 F_DX, F_DY, F_AX, F_AY, F_DEP, F_ARR, F_LEN, F_H, F_H_FINAL = range(9)  # first end, second end,
 # their angles on their discs (rad), the segment's length (m), the heuristic at the second end
@@ -220,11 +225,12 @@ def _put(vf, vi, n, fx, fs, tx, ts, dx, dy, ax, ay, dep, arr, h):
 
 
 @njit(**LEAF)
-def _tangents_to(vf, vi, n, px, py, from_disc, s, k, centres, arriving, leaving, r, gx, gy):
+def _tangents_to(vf, vi, n, px, py, from_disc, s, k, centres, arriving, leaving, r, gx, gy, bound):
     """Write the vertices from P (the start, or disc ``from_disc``'s centre, in sense s) to disc
-    k in both senses (k == C: to the goal), those whose ends lie in their corners' cones, each
-    with the straight distance from its end to the goal as its heuristic for now. Returns the
-    new vertex count."""
+    k in both senses (k == C: to the goal), those whose ends lie in their corners' cones and
+    that are no longer than ``bound`` allows in their direction (``planning.tangent_bound``),
+    each with the straight distance from its end to the goal as its heuristic for now.
+    Returns the new vertex count."""
     n_c = centres.shape[0]
     on_disc = from_disc >= 0
     to_goal = k == n_c
@@ -261,6 +267,8 @@ def _tangents_to(vf, vi, n, px, py, from_disc, s, k, centres, arriving, leaving,
                 continue
         if on_disc and not _in_cone(dx, dy, from_disc, centres, arriving, leaving, r):
             continue
+        if on_disc and norm(ax - dx, ay - dy) > bound_of(bound, ux, uy):
+            continue  # certainly blocked near the disc
         dep = math.atan2(dy - py, dx - px) if on_disc else 0.0
         arr = 0.0 if to_goal else math.atan2(ay - qy, ax - qx)
         h = 0.0 if to_goal else norm(gx - ax, gy - ay)
@@ -300,18 +308,19 @@ def _cell_may_hold(px, py, s, lx, ly, rx, ry, disk, r):
 
 @njit(**LEAF)
 def _tangents_from(vf, vi, n, px, py, from_disc, from_sense, centres, arriving, leaving, r, gx, gy, c_start, c_items,
-                   c_disk):
+                   c_disk, bound):
     """Write the vertices leaving the start (``from_disc == START_END``, P the start) or disc
     ``from_disc`` in sense ``from_sense`` (P its centre): to every disc in both senses and to
     the goal, those whose ends lie in their corners' cones (``_tangents_to``). From a disc,
     the corners come by cells (``c_start``, ``c_items``: CSR; ``c_disk``: each cell's enclosing
     disk), and a cell that cannot hold a tangent leaving the disc's cone is passed over
-    (``_cell_may_hold``). Returns the new vertex count."""
+    (``_cell_may_hold``); ``bound`` (``planning.tangent_bound``, filled for this disc and
+    sense) drops tangents certainly blocked. Returns the new vertex count."""
     n_c = centres.shape[0]
     s = float(from_sense)
     if from_disc < 0:
         for k in range(n_c + 1):
-            n = _tangents_to(vf, vi, n, px, py, from_disc, s, k, centres, arriving, leaving, r, gx, gy)
+            n = _tangents_to(vf, vi, n, px, py, from_disc, s, k, centres, arriving, leaving, r, gx, gy, bound)
         return n
     ax, ay = arriving[from_disc, 0], arriving[from_disc, 1]
     bx, by = leaving[from_disc, 0], leaving[from_disc, 1]
@@ -324,8 +333,8 @@ def _tangents_from(vf, vi, n, px, py, from_disc, from_sense, centres, arriving, 
         for j in range(c_start[q], c_start[q + 1]):
             k = c_items[j]
             if k != from_disc:
-                n = _tangents_to(vf, vi, n, px, py, from_disc, s, k, centres, arriving, leaving, r, gx, gy)
-    return _tangents_to(vf, vi, n, px, py, from_disc, s, n_c, centres, arriving, leaving, r, gx, gy)
+                n = _tangents_to(vf, vi, n, px, py, from_disc, s, k, centres, arriving, leaving, r, gx, gy, bound)
+    return _tangents_to(vf, vi, n, px, py, from_disc, s, n_c, centres, arriving, leaving, r, gx, gy, bound)
 
 
 @njit(cache=True)
@@ -412,8 +421,10 @@ def tangent_search(centres, arriving, leaving, c_start, c_items, c_disk, sx, sy,
     n_ways, free, size = 0, NONE, 0
     n_closed = tested = arcs = queued = 0
     exact_h = sh_disk.shape[0] == 0  # no shadow: the straight line is the heuristic
+    bound = np.full(TANGENT_BINS, np.inf)  # the visibility bound of the disc whose tangents are made
+    f_bound = floor_d * (1.0 - BOUND_RTOL)
     n = _tangents_from(vf, vi, 0, sx, sy, START_END, 1, centres, arriving, leaving, r, gx, gy, c_start, c_items,
-                       c_disk)
+                       c_disk, bound)
     for x in range(n):  # the start's tangents, each a way from the start
         way_via[n_ways], way_g[n_ways] = START_END, vf[x, F_LEN]
         add_way(root, way_g, way_via, child, sibling, x, n_ways)
@@ -471,8 +482,14 @@ def tangent_search(centres, arriving, leaving, c_start, c_items, c_disk, sx, sy,
                 vf, vi, seg, g, prev, closed, heap, key, slot, root = _grown_vertices(
                     vf, vi, seg, g, prev, closed, heap, key, slot, root, n + n_c + 1)
             table_first[t] = n
+            if arriving[disc, 0] * leaving[disc, 0] + arriving[disc, 1] * leaving[disc, 1] < NARROW_CONE_COS:
+                stamp_id += 1
+                tangent_bound(centres[disc, 0], centres[disc, 1], float(t_sense), r, f_bound, segs, x0, y0, cell, nx,
+                              ny, s_start, s_items, stamp, stamp_id, bound)
+            else:  # a corner that turns by less than NARROW_CONE_DEG: a few tangents leave its cone
+                bound[:] = np.inf
             n = _tangents_from(vf, vi, n, centres[disc, 0], centres[disc, 1], disc, t_sense, centres, arriving,
-                               leaving, r, gx, gy, c_start, c_items, c_disk)
+                               leaving, r, gx, gy, c_start, c_items, c_disk, bound)
             table_end[t] = n
         first, last = table_first[t], table_end[t]
         if n_ways + (last - first) > way_via.shape[0]:

@@ -46,3 +46,56 @@ def test_sweeps_and_directions_on_an_arc():
     assert math.isclose(arc_sweep(0.0, math.pi / 2, -1.0), 1.5 * math.pi)
     assert arc_sweep(1.0, 1.0 - 1e-12, 1.0) == 0.0  # a rounding backwards is no turn, not a whole one
     assert on_arc(0.1, 0.0, 0.2, 1.0) and not on_arc(-0.1, 0.0, 0.2, 1.0) and on_arc(-0.1, 0.0, 0.2, -1.0)
+
+
+side_coord = st.floats(-60.0, 60.0, allow_nan=False)
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.lists(st.tuples(side_coord, side_coord, side_coord, side_coord), min_size=1, max_size=6),
+       st.floats(1.0, 10.0), st.sampled_from([1.0, -1.0]), st.lists(st.floats(-math.pi, math.pi), min_size=8,
+                                                                       max_size=8), st.floats(1.0, 150.0))
+def test_a_tangent_longer_than_its_bound_comes_closer_than_the_floor_to_a_side(sides, r, sense, directions, length):
+    """The exact method's visibility bound: where it says a tangent of this direction and
+    length is blocked, the segment (from its tangent point on the disc at the origin) really
+    comes within the floor of a side (GEOS)."""
+    import numpy as np
+
+    from planning.graph import side_index
+    from planning.tangent_bound import TANGENT_BINS, bound_of, tangent_bound
+    from planning.tolerance import BOUND_RTOL, clearance_floor
+
+    segs = np.array(sides, dtype=float)
+    floor_d = clearance_floor(r)
+    index = side_index(segs, np.array([[-r, -r], [r, r]]), r)
+    g = index.geometry
+    bound = np.empty(TANGENT_BINS)
+    tangent_bound(0.0, 0.0, sense, r, floor_d * (1 - BOUND_RTOL), segs, g.x0, g.y0, g.cell, g.nx, g.ny, index.start,
+                  index.items, np.zeros(len(segs), np.int64), 1, bound)
+    walls = shapely.MultiLineString([[(a, b), (c, d)] for a, b, c, d in sides])
+    for theta in [*directions, *(-math.pi + (k + 0.5) * 2 * math.pi / TANGENT_BINS for k in range(0, TANGENT_BINS, 7))]:
+        ux, uy = math.cos(theta), math.sin(theta)
+        limit = bound_of(bound, ux, uy)
+        tx, ty = sense * r * uy, -sense * r * ux  # the tangent point: the centre at sense r on the left
+        for span in (length, limit * (1 + 1e-9) + 1e-9):  # a drawn length, and just past the bound
+            if span <= limit or math.isinf(span):
+                continue
+            tangent = shapely.LineString([(tx, ty), (tx + span * ux, ty + span * uy)])
+            assert tangent.distance(walls) < floor_d, (theta, span, limit)
+
+
+def test_a_wall_ahead_bounds_the_tangents_that_run_into_it():
+    import numpy as np
+
+    from planning.graph import side_index
+    from planning.tangent_bound import TANGENT_BINS, bound_of, tangent_bound
+
+    segs = np.array([[40.0, -30.0, 40.0, 30.0]])  # a wall 40 m east, 60 m long
+    index = side_index(segs, np.array([[-10.0, -10.0], [10.0, 10.0]]), 10.0)
+    g = index.geometry
+    for sense in (1.0, -1.0):
+        bound = np.empty(TANGENT_BINS)
+        tangent_bound(0.0, 0.0, sense, 10.0, 9.9, segs, g.x0, g.y0, g.cell, g.nx, g.ny, index.start, index.items,
+                      np.zeros(1, np.int64), 1, bound)
+        assert bound_of(bound, 1.0, 0.0) <= math.hypot(40.0, 30.0)  # straight at it: blocked by the wall's far end
+        assert bound_of(bound, -1.0, 0.0) == math.inf  # away from it: nothing
