@@ -6,23 +6,22 @@ polygons is made of straight segments tangent to the rho-discs round the obstacl
 corners, joined by arcs of those discs (the reduced visibility graph of discs, e.g. Liu and
 Arimoto 1992; de Berg et al., *Computational Geometry*, ch. 15, for polygons). Here:
 
-- a disc of radius rho at every convex corner (an obstacle's angle < 180 degrees there; a
-  reflex corner, a courtyard's inner corner included, is never wrapped by a shortest path);
-- nodes: the tangent points of every bitangent of two discs (outer and inner), of the lines
-  from start and goal to each disc, each with the sense (counter-clockwise or clockwise) in
-  which a path touching there goes round its disc;
-- edges: a tangent segment kept when it keeps rho from every side (``planning.tolerance``) and
-  stays rho inside the boundary; on each disc, arcs between neighbouring tangent points of the
-  same sense, kept when every point of the arc keeps rho from every side (checked every
-  ``ARC_CHECK_DEG`` and at the ends);
-- A* on length (time at constant speed is proportional), the straight distance to the goal its
-  heuristic; an arc is checked only when the search first would use it.
+- a disc of radius rho at every corner a shortest path may wrap (``convex_corners``): an
+  obstacle's corner below 180 degrees, or the boundary's pointing into the free space (a
+  reflex corner, a courtyard's inner corner included, is never wrapped);
+- the path: tangent segments (outer and inner bitangents of two discs, tangents from the start
+  and to the goal), each kept when it keeps rho from every side (eq. 9, ``planning.tolerance``;
+  a segment from inside the boundary that keeps rho from its sides stays inside), joined on
+  each disc by an arc in the sense the path goes round it, kept when every point of the arc
+  keeps rho from every side (exactly: ``planning.tangent_search.arc_segment_distance``);
+- the search: A* on length (time at constant speed is proportional) over the tangent
+  segments, made and tested lazily (``planning.tangent_search``; the whole graph built first
+  is ``planning.exact_reference``, the tests' reference).
 
 The result gives the arcs (centre, radius, angles, sense) and a polyline whose vertices lie on
 tangents *outside* each arc (the circumscribed polygon: chords would cut inside the disc);
 its bulge outside the arc is at most ``CHORD_ERROR_M``, and its clearance is measured exactly
-on the polyline (``min_clearance_m``). Cost: O(C^2) candidate segments for C convex corners,
-each tested against every side (chunked); meant for worlds of up to a few hundred corners.
+on the polyline (``min_clearance_m``).
 """
 
 from __future__ import annotations
@@ -37,6 +36,7 @@ from mapping.codec import INF_AS_NULL, Codec, from_json, json_field, to_json
 from mapping.rectangle import corners_of
 from mapping.world_file import PlanningProblem
 from planning.admissible_edges import NO_BLOCK_DISKS, NO_BLOCK_SIDES, polyline_clearance
+from planning.containment import buried
 from planning.graph import RingGroups, edge_sources, side_index
 from planning.errors import NoPathError
 from planning.planner import check_endpoints
@@ -45,7 +45,6 @@ from planning.shadows import Shadows
 from planning.tangent_search import F_ARR, F_AX, F_AY, F_DEP, F_DX, F_DY, I_FROM, I_FROM_SENSE, arc_sweep, tangent_search
 from planning.tolerance import cell_reach, clearance_floor
 
-ARC_CHECK_DEG = 1.0  # arcs are checked at least this often (and at both ends)
 CHORD_ERROR_M = 0.01  # the circumscribed polyline leaves an arc by at most this much
 
 
@@ -233,7 +232,11 @@ def convex_corners(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray, np
     length = np.linalg.norm(away, axis=1)
     ok = length > 1e-12
     probe = pts + 1e-6 * away / np.maximum(length, 1e-300)[:, None]
-    free = ~m.inside_any_obstacle(probe)  # on another obstacle's side: kept; inside it: dropped
+    # inside another obstacle: dropped (the compiled crossing number: GEOS's STRtree took most
+    # of a mission plan; a probe exactly on another's side may go either way, and a corner kept
+    # there only costs tangents that eq. 9 refuses)
+    free = ~buried(m, probe, None if len(probe) < 64 else side_index(
+        np.ascontiguousarray(m.segments(), dtype=float), probe, problem.rho).geometry)
     free[n_obstacle:] &= m.inside_boundary(probe[n_obstacle:])  # the boundary's corners into the free space
     keep = ok & free
     c, a, b = pts[keep], a[keep], b[keep]

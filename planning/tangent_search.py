@@ -16,14 +16,19 @@ best way on:
   than half a turn), so an arc of more than half a turn is never a way;
 - the vertices leaving (disc, sense) are made the first time a path closes on that disc in
   that sense, and only those whose two ends lie in their corners' cones (about one pair in
-  eight for rectangles): a path never wraps a corner it does not touch;
+  eight for rectangles: a path never wraps a corner it does not touch) and that the
+  visibility bound of tangents leaving that disc (``planning.tangent_bound``) does not prove
+  blocked; the corners come by cells, and a cell whose directions miss the disc's cone is
+  passed over;
 - when a vertex's best way comes first, its segment is tested once (eq. 9, the planner's own
   kernel: ``planning.admissible_edges.edge_blocked``; blocked, every way into it is dropped),
   and the way's arc exactly, against the sides near the disc (``arc_blocked``); clear, the
   vertex is closed with that way. Entries come out in order of length plus a consistent
   heuristic (the way round the large obstacles' shadows to the goal,
   ``planning.shadows.shadow_distance``, at least the straight line), so the first clear way of
-  a vertex is its shortest, and the first vertex into the goal closes the shortest path.
+  a vertex is its shortest, and the first vertex into the goal closes the shortest path. The
+  shadows' way is computed only when a vertex first comes out (until then the straight line,
+  a lower bound, keys it; it goes back in at its true key): most vertices never come out.
 
 The queue is the lazy search's (``planning.search_queue``). Costs are lengths (m): at constant
 speed the time is proportional.

@@ -181,3 +181,54 @@ def test_many_sided_rings_and_spiked_boundaries_match_the_whole_graph_and_keep_r
     except NoPathError:
         return
     check_polyline(problem, result)
+
+
+def corners_by_geos(problem):
+    """The corners a path may wrap, found with GEOS: a probe 1e-6 m out along the corner's
+    outward bisector lies outside every obstacle (and inside the boundary, for its corners).
+    Corners whose probe is within 1e-7 m of another obstacle are left out (either answer is
+    allowed there). Returns (wanted, doubtful) as sets of rounded corners."""
+    import numpy as np
+
+    m = problem.obstacle_map
+    rings = [(np.asarray(r.corners()), False) for r in m.rectangles]
+    rings += [(np.asarray(ring, float), False) for p in m.polygons for ring in p.rings()]
+    if m.boundary is not None:
+        rings.append((np.asarray(m.boundary, float), True))
+    shapes = shapely.union_all(list(m.obstacle_geometries())) if len(m.obstacle_geometries()) else None
+    inside = shapely.Polygon(m.boundary) if m.boundary is not None else None
+    wanted, doubtful = set(), set()
+    for ring, is_boundary in rings:
+        for k, c in enumerate(ring):
+            a = c - ring[k - 1]
+            b = ring[(k + 1) % len(ring)] - c
+            away = a / np.linalg.norm(a) - b / np.linalg.norm(b)
+            if np.linalg.norm(away) < 1e-9:
+                continue
+            probe = shapely.Point(c + 1e-6 * away / np.linalg.norm(away))
+            key = (round(float(c[0]), 6), round(float(c[1]), 6))
+            if shapes is not None and shapes.boundary.distance(probe) < 1e-7 and not shapes.contains(probe):
+                doubtful.add(key)
+                continue
+            free = shapes is None or not shapes.contains(probe)
+            if is_boundary:
+                free = free and inside.contains(probe)
+            if free:
+                wanted.add(key)
+    return wanted, doubtful
+
+
+@settings(max_examples=40, deadline=None)
+@given(rectangle_worlds(max_rectangles=8))
+def test_the_corners_to_wrap_are_those_geos_finds(problem):
+    from planning.exact import convex_corners
+
+    wanted, doubtful = corners_by_geos(problem)
+    found = {(round(float(x), 6), round(float(y), 6)) for x, y in convex_corners(problem)[0]}
+    assert found - doubtful == wanted - doubtful
+
+
+@settings(max_examples=20, deadline=None)
+@given(many_sided_worlds())
+def test_the_corners_to_wrap_of_many_sided_rings_are_those_geos_finds(problem):
+    test_the_corners_to_wrap_are_those_geos_finds.hypothesis.inner_test(problem)
