@@ -240,7 +240,7 @@ def reference_exact_length(problem: PlanningProblem) -> float:
                 stamp[:] = 0
                 checked[arc] = not arc_blocked(centres[disc][0], centres[disc][1], r, a0, sweep, 1.0 if ccw else -1.0,
                                                sides, g.x0, g.y0, g.cell, g.nx, g.ny, arc_index.start,
-                                               arc_index.items, floor_d, stamp, 1)
+                                               arc_index.items, floor_d, stamp, 1, np.empty(len(sides), np.int64))
         return checked[arc]
 
     dist = [math.inf] * len(where)

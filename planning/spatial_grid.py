@@ -14,6 +14,8 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from planning.compiled import LEAF
+
 MAX_CELLS = 4_000_000
 
 
@@ -122,6 +124,51 @@ def cell_of_point(px, py, x0, y0, cell, nx, ny):
     if ix < 0 or iy < 0 or ix >= nx or iy >= ny:
         return -1
     return iy * nx + ix
+
+
+@njit(**LEAF)
+def items_in_box(xlo, ylo, xhi, yhi, x0, y0, cell, nx, ny, start, items, stamp, stamp_id, out):
+    """Write into ``out`` each item listed in a cell the box meets, once; returns how many.
+
+    Parameters
+    ----------
+    xlo, ylo, xhi, yhi : float
+        The box (m).
+    x0, y0 : float
+        The grid's lower-left corner (m).
+    cell : float
+        The grid's cell size (m).
+    nx, ny : int
+        The grid's columns and rows.
+    start, items : ndarray of int
+        The index in CSR form.
+    stamp : ndarray of int
+        One mark per item, reused across calls.
+    stamp_id : int
+        A value not yet in ``stamp``.
+    out : ndarray of int
+        Room for every item.
+
+    Returns
+    -------
+    int
+        The items written to ``out[:count]``.
+    """
+    i0 = max(int(math.floor((xlo - x0) / cell)), 0)
+    i1 = min(int(math.floor((xhi - x0) / cell)), nx - 1)
+    j0 = max(int(math.floor((ylo - y0) / cell)), 0)
+    j1 = min(int(math.floor((yhi - y0) / cell)), ny - 1)
+    count = 0
+    for j in range(j0, j1 + 1):
+        for i in range(i0, i1 + 1):
+            k = j * nx + i
+            for q in range(start[k], start[k + 1]):
+                e = items[q]
+                if stamp[e] != stamp_id:
+                    stamp[e] = stamp_id
+                    out[count] = e
+                    count += 1
+    return count
 
 
 @njit(cache=True)

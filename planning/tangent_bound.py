@@ -32,6 +32,7 @@ import numpy as np
 from numba import njit
 
 from planning.compiled import LEAF
+from planning.spatial_grid import items_in_box
 
 TANGENT_BINS = 720  # half-degree bins of the travel direction
 NEAR_CELLS = 2  # the sides of the cells this many cells round the disc's own are swept
@@ -90,7 +91,7 @@ def _crossing_cone(bound, px, py, s, r, x1, y1, x2, y2):
 
 
 @njit(**LEAF)
-def tangent_bound(px, py, s, r, f, segs, x0, y0, cell, nx, ny, start, items, stamp, stamp_id, bound):
+def tangent_bound(px, py, s, r, f, segs, x0, y0, cell, nx, ny, start, items, stamp, stamp_id, scratch, bound):
     """Fill ``bound`` (one distance per bin of travel direction, m; inf: no bound) for the
     tangents leaving the disc (centre P, radius r) in the sense s, from the sides near it.
 
@@ -112,24 +113,20 @@ def tangent_bound(px, py, s, r, f, segs, x0, y0, cell, nx, ny, start, items, sta
         One mark per side, reused across calls.
     stamp_id : int
         A value not yet in ``stamp``.
+    scratch : ndarray of int
+        Room for every side.
     bound : ndarray, shape (B,)
         Written: bin k covers directions ``-pi + k 2 pi / B`` onwards (rad).
     """
     bound[:] = np.inf
-    ci = int(math.floor((px - x0) / cell))
-    cj = int(math.floor((py - y0) / cell))
-    for j in range(max(cj - NEAR_CELLS, 0), min(cj + NEAR_CELLS, ny - 1) + 1):
-        for i in range(max(ci - NEAR_CELLS, 0), min(ci + NEAR_CELLS, nx - 1) + 1):
-            k = j * nx + i
-            for q in range(start[k], start[k + 1]):
-                e = items[q]
-                if stamp[e] == stamp_id:
-                    continue
-                stamp[e] = stamp_id
-                x1, y1, x2, y2 = segs[e, 0], segs[e, 1], segs[e, 2], segs[e, 3]
-                _end_cone(bound, px, py, s, r, f, x1, y1)
-                _end_cone(bound, px, py, s, r, f, x2, y2)
-                _crossing_cone(bound, px, py, s, r, x1, y1, x2, y2)
+    reach = NEAR_CELLS * cell  # the cells NEAR_CELLS round the disc's own
+    for q in range(items_in_box(px - reach, py - reach, px + reach, py + reach, x0, y0, cell, nx, ny, start, items,
+                                stamp, stamp_id, scratch)):
+        e = scratch[q]
+        x1, y1, x2, y2 = segs[e, 0], segs[e, 1], segs[e, 2], segs[e, 3]
+        _end_cone(bound, px, py, s, r, f, x1, y1)
+        _end_cone(bound, px, py, s, r, f, x2, y2)
+        _crossing_cone(bound, px, py, s, r, x1, y1, x2, y2)
 
 
 @njit(**LEAF)

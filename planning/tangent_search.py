@@ -46,6 +46,7 @@ from planning.compiled import LEAF
 from planning.search_queue import NONE, add_way, grown_ways, pop_vertex, queue_vertex, release_ways, take_best_way
 from planning.segment_distance import norm, point_segment_distance
 from planning.shadows import shadow_distance
+from planning.spatial_grid import items_in_box
 from planning.tangent_bound import TANGENT_BINS, bound_of, tangent_bound
 from planning.tolerance import BOUND_RTOL
 
@@ -136,7 +137,8 @@ def arc_segment_distance(cx, cy, r, a0, sweep, sense, ax, ay, bx, by):
 
 
 @njit(**LEAF)
-def arc_blocked(cx, cy, r, a0, sweep, sense, segs, x0, y0, cell, nx, ny, start, items, floor_d, stamp, stamp_id):
+def arc_blocked(cx, cy, r, a0, sweep, sense, segs, x0, y0, cell, nx, ny, start, items, floor_d, stamp, stamp_id,
+                scratch):
     """True when some side comes closer than ``floor_d`` to the arc (exactly: ``arc_segment_distance``).
 
     The arc lies within r of its centre; a side nearer than ``floor_d`` to one of its points is
@@ -161,27 +163,19 @@ def arc_blocked(cx, cy, r, a0, sweep, sense, segs, x0, y0, cell, nx, ny, start, 
         One mark per side, reused across calls.
     stamp_id : int
         A value not yet in ``stamp``.
+    scratch : ndarray of int
+        Room for every side.
 
     Returns
     -------
     bool
         Whether the arc comes closer than ``floor_d`` to a side.
     """
-    i0 = max(int(math.floor((cx - r - x0) / cell)), 0)
-    i1 = min(int(math.floor((cx + r - x0) / cell)), nx - 1)
-    j0 = max(int(math.floor((cy - r - y0) / cell)), 0)
-    j1 = min(int(math.floor((cy + r - y0) / cell)), ny - 1)
-    for j in range(j0, j1 + 1):
-        for i in range(i0, i1 + 1):
-            k = j * nx + i
-            for q in range(start[k], start[k + 1]):
-                s = items[q]
-                if stamp[s] == stamp_id:
-                    continue
-                stamp[s] = stamp_id
-                if arc_segment_distance(cx, cy, r, a0, sweep, sense, segs[s, 0], segs[s, 1], segs[s, 2],
-                                        segs[s, 3]) < floor_d:
-                    return True
+    for q in range(items_in_box(cx - r, cy - r, cx + r, cy + r, x0, y0, cell, nx, ny, start, items, stamp, stamp_id,
+                                scratch)):
+        e = scratch[q]
+        if arc_segment_distance(cx, cy, r, a0, sweep, sense, segs[e, 0], segs[e, 1], segs[e, 2], segs[e, 3]) < floor_d:
+            return True
     return False
 
 
@@ -422,6 +416,7 @@ def tangent_search(centres, arriving, leaving, c_start, c_items, c_disk, sx, sy,
     # share its heuristic, which may still grow (below)
     child, sibling = np.empty(w_cap, np.int64), np.empty(w_cap, np.int64)
     stamp = np.zeros(segs.shape[0] + b_sides.shape[0], np.int64)  # one mark per side and block
+    scratch = np.empty(segs.shape[0], np.int64)  # the sides near an arc or a disc
     stamp_id = 0
     n_ways, free, size = 0, NONE, 0
     n_closed = tested = arcs = queued = 0
@@ -468,7 +463,7 @@ def tangent_search(centres, arriving, leaving, c_start, c_items, c_disk, sx, sy,
             stamp_id += 1
             arcs += 1
             if sweep > 0.0 and arc_blocked(centres[c, 0], centres[c, 1], r, a0, sweep, sense, segs, x0, y0, cell,
-                                           nx, ny, s_start, s_items, floor_d, stamp, stamp_id):
+                                           nx, ny, s_start, s_items, floor_d, stamp, stamp_id, scratch):
                 if next_f < np.inf:
                     size = queue_vertex(heap, key, slot, size, x, next_f)
                 continue
@@ -490,7 +485,7 @@ def tangent_search(centres, arriving, leaving, c_start, c_items, c_disk, sx, sy,
             if arriving[disc, 0] * leaving[disc, 0] + arriving[disc, 1] * leaving[disc, 1] < NARROW_CONE_COS:
                 stamp_id += 1
                 tangent_bound(centres[disc, 0], centres[disc, 1], float(t_sense), r, f_bound, segs, x0, y0, cell, nx,
-                              ny, s_start, s_items, stamp, stamp_id, bound)
+                              ny, s_start, s_items, stamp, stamp_id, scratch, bound)
             else:  # a corner that turns by less than NARROW_CONE_DEG: a few tangents leave its cone
                 bound[:] = np.inf
             n = _tangents_from(vf, vi, n, centres[disc, 0], centres[disc, 1], disc, t_sense, centres, arriving,

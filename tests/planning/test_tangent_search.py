@@ -71,7 +71,7 @@ def test_a_tangent_longer_than_its_bound_comes_closer_than_the_floor_to_a_side(s
     g = index.geometry
     bound = np.empty(TANGENT_BINS)
     tangent_bound(0.0, 0.0, sense, r, floor_d * (1 - BOUND_RTOL), segs, g.x0, g.y0, g.cell, g.nx, g.ny, index.start,
-                  index.items, np.zeros(len(segs), np.int64), 1, bound)
+                  index.items, np.zeros(len(segs), np.int64), 1, np.empty(len(segs), np.int64), bound)
     walls = shapely.MultiLineString([[(a, b), (c, d)] for a, b, c, d in sides])
     for theta in [*directions, *(-math.pi + (k + 0.5) * 2 * math.pi / TANGENT_BINS for k in range(0, TANGENT_BINS, 7))]:
         ux, uy = math.cos(theta), math.sin(theta)
@@ -96,6 +96,6 @@ def test_a_wall_ahead_bounds_the_tangents_that_run_into_it():
     for sense in (1.0, -1.0):
         bound = np.empty(TANGENT_BINS)
         tangent_bound(0.0, 0.0, sense, 10.0, 9.9, segs, g.x0, g.y0, g.cell, g.nx, g.ny, index.start, index.items,
-                      np.zeros(1, np.int64), 1, bound)
+                      np.zeros(1, np.int64), 1, np.empty(1, np.int64), bound)
         assert bound_of(bound, 1.0, 0.0) <= math.hypot(40.0, 30.0)  # straight at it: blocked by the wall's far end
         assert bound_of(bound, -1.0, 0.0) == math.inf  # away from it: nothing
