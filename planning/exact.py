@@ -235,8 +235,8 @@ def convex_corners(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray, np
     # inside another obstacle: dropped (the compiled crossing number: GEOS's STRtree took most
     # of a mission plan; a probe exactly on another's side may go either way, and a corner kept
     # there only costs tangents that eq. 9 refuses)
-    free = ~buried(m, probe, None if len(probe) < 64 else side_index(
-        np.ascontiguousarray(m.segments(), dtype=float), probe, problem.rho).geometry)
+    free = ~buried(m, probe, sides=None if len(probe) < 64 else side_index(
+        np.ascontiguousarray(m.segments(), dtype=float), probe, problem.rho))
     free[n_obstacle:] &= m.inside_boundary(probe[n_obstacle:])  # the boundary's corners into the free space
     keep = ok & free
     c, a, b = pts[keep], a[keep], b[keep]

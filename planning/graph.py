@@ -212,7 +212,7 @@ def usable_interest_points(obstacle_map: ObstacleMap, rho: float, sides: CellInd
     keep = points_clear(np.ascontiguousarray(pts), segs, g.x0, g.y0, g.cell, g.nx, g.ny, sides.start, sides.items, clearance_floor(rho))
     pts = pts[keep]
     pts = pts[obstacle_map.inside_boundary(pts)]
-    return pts[~buried(obstacle_map, pts, g)], n
+    return pts[~buried(obstacle_map, pts, sides=sides)], n
 
 
 def side_index(segs: np.ndarray, places: np.ndarray, rho: float) -> CellIndex:

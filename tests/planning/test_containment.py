@@ -15,8 +15,8 @@ from planning.graph import build_interest_graph
 from tests.helpers import rectangle_worlds
 
 
-def check_against_geos(obstacle_map, geometry, points):
-    got = buried(obstacle_map, points, geometry)
+def check_against_geos(obstacle_map, geometry, points, sides=None):
+    got = buried(obstacle_map, points, geometry, sides)
     segs = obstacle_map.segments()
     geoms = obstacle_map.obstacle_geometries()
     for p, inside in zip(points, got):
@@ -35,12 +35,13 @@ def test_buried_matches_geos_among_rectangles(problem, seed):
     check_against_geos(problem.obstacle_map, g, points)
 
 
-@settings(max_examples=30, deadline=None)
-@given(st.integers(5, 40), st.lists(st.floats(40.0, 100.0), min_size=40, max_size=40), st.booleans(),
-       st.integers(0, 2**32 - 1))
-def test_buried_matches_geos_with_courtyards(k, radii, hole, seed):
+@settings(max_examples=40, deadline=None)
+@given(st.integers(5, 150), st.lists(st.floats(40.0, 100.0), min_size=150, max_size=150), st.booleans(),
+       st.integers(0, 2**32 - 1), st.booleans())
+def test_buried_matches_geos_with_courtyards(k, radii, hole, seed, by_row):
     """A star-shaped polygon, optionally with a courtyard (inside the hole is outside the
-    obstacle), and a rectangle beside it, inside a boundary (not an obstacle)."""
+    obstacle), and a rectangle beside it, inside a boundary (not an obstacle); a polygon of
+    more than ``ROW_WALK_SIDES`` sides tested through the side grid's rows when it is given."""
     from mapping import Rectangle
 
     ang = np.linspace(0, 2 * math.pi, k, endpoint=False)
@@ -53,5 +54,5 @@ def test_buried_matches_geos_with_courtyards(k, radii, hole, seed):
     points = rng.uniform(-190, 190, (150, 2))
     if hole:
         points[:20] = rng.uniform(-10, 10, (20, 2))  # in the courtyard
-    check_against_geos(m, graph.sides.geometry, points)
+    check_against_geos(m, graph.sides.geometry, points, graph.sides if by_row else None)
     assert not buried(m, np.array([[-199.0, 0.0]]), graph.sides.geometry)[0]  # inside the boundary only
