@@ -30,9 +30,11 @@ def test_frame_round_trip_and_scale(lon, lat, x, y):
     lon2, lat2 = frame.lonlat((x, y))
     x2, y2 = frame.xy((lon2, lat2))
     assert math.hypot(x2 - x, y2 - y) < 1e-6  # far below the 1 cm the exports promise
-    # distances agree with the WGS84 geodesic to 1e-4 (the projection's scale error at 5 km)
+    # distances agree with the WGS84 geodesic to 1e-4 (the projection's scale error at 5 km);
+    # abs 2 mm: PROJ's tmerc takes an origin latitude under about 1e-8 degrees (1.1 mm) as the
+    # equator (hypothesis found lat = 7.3e-9 degrees: the origin 0.8 mm from the one asked)
     _, _, geodesic = Geod(ellps="WGS84").inv(lon, lat, lon2, lat2)
-    assert math.hypot(x, y) == pytest.approx(geodesic, rel=1e-4, abs=1e-6)
+    assert math.hypot(x, y) == pytest.approx(geodesic, rel=1e-4, abs=2e-3)
 
 
 def test_origin_maps_to_zero():
