@@ -37,11 +37,12 @@ from mapping.rectangle import corners_of
 from mapping.world_file import PlanningProblem
 from planning.admissible_edges import NO_BLOCK_DISKS, NO_BLOCK_SIDES, polyline_clearance
 from planning.containment import buried
-from planning.graph import RingGroups, edge_sources, side_index
 from planning.errors import NoPathError
+from planning.graph import RingGroups, edge_sources, side_index
 from planning.planner import check_endpoints
 from planning.segment_distance import min_distance_to_segments
 from planning.shadows import Shadows
+from planning.spatial_grid import CellIndex
 from planning.tangent_search import F_ARR, F_AX, F_AY, F_DEP, F_DX, F_DY, I_FROM, I_FROM_SENSE, arc_sweep, tangent_search
 from planning.tolerance import cell_reach, clearance_floor
 
@@ -186,7 +187,7 @@ class ExactResult(Codec):
         return {"method": "exact", "flight_time_s": self.flight_time_s, "arcs": self.arcs}
 
 
-def convex_corners(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def convex_corners(problem: PlanningProblem, index: CellIndex | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(C, 2) corners a shortest path may wrap: where an obstacle's angle is below 180 degrees,
     or the boundary's above 180 degrees seen from inside (its corner pointing into the free
     space), and that lie outside every other obstacle (a corner buried in another obstacle is
@@ -198,6 +199,10 @@ def convex_corners(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray, np
     ----------
     problem : PlanningProblem
         The obstacles, start A, goal B, rho (m) and speed (m/s).
+    index : CellIndex, optional
+        The side grid (``planning.graph.side_index``): the test for corners buried in another
+        obstacle goes through it (None: every obstacle whose box holds the corner, by all
+        its sides).
 
     Returns
     -------
@@ -235,8 +240,7 @@ def convex_corners(problem: PlanningProblem) -> tuple[np.ndarray, np.ndarray, np
     # inside another obstacle: dropped (the compiled crossing number: GEOS's STRtree took most
     # of a mission plan; a probe exactly on another's side may go either way, and a corner kept
     # there only costs tangents that eq. 9 refuses)
-    free = ~buried(m, probe, sides=None if len(probe) < 64 else side_index(
-        np.ascontiguousarray(m.segments(), dtype=float), probe, problem.rho))
+    free = ~buried(m, probe, sides=index)
     free[n_obstacle:] &= m.inside_boundary(probe[n_obstacle:])  # the boundary's corners into the free space
     keep = ok & free
     c, a, b = pts[keep], a[keep], b[keep]
@@ -290,13 +294,14 @@ def corner_cells(centres: np.ndarray, per_cell: int = CORNERS_PER_CELL) -> tuple
 
 @dataclass(frozen=True)
 class DiscWorld:
-    """What the exact method works on, once the endpoints are checked: rho and its clearance
-    floor (m), the sides (S, 4), the discs' centres (the corners a path may wrap,
+    """What the exact method works on, once the endpoints are checked: rho (m), the sides
+    (S, 4) and their grid (``planning.graph.side_index``: 2 rho round the sides and the
+    endpoints, so it covers every disc), the discs' centres (the corners a path may wrap,
     ``convex_corners``) with each corner's arriving and leaving directions, start and goal (m)."""
 
     rho: float
-    floor_d: float
     sides: np.ndarray
+    index: CellIndex
     centres: np.ndarray
     arriving: np.ndarray
     leaving: np.ndarray
@@ -324,10 +329,17 @@ class DiscWorld:
         """
         check_endpoints(problem)
         r = float(problem.rho)
-        centres, arriving, leaving = convex_corners(problem)
-        return cls(r, clearance_floor(r), np.ascontiguousarray(problem.obstacle_map.segments(), dtype=float),
-                   np.ascontiguousarray(centres), np.ascontiguousarray(arriving), np.ascontiguousarray(leaving),
-                   np.asarray(problem.start, float), np.asarray(problem.goal, float))
+        sides = np.ascontiguousarray(problem.obstacle_map.segments(), dtype=float)
+        start, goal = np.asarray(problem.start, float), np.asarray(problem.goal, float)
+        index = side_index(sides, np.array([start, goal]), r)
+        centres, arriving, leaving = convex_corners(problem, index)
+        return cls(r, sides, index, np.ascontiguousarray(centres), np.ascontiguousarray(arriving),
+                   np.ascontiguousarray(leaving), start, goal)
+
+    @property
+    def floor_d(self) -> float:
+        """The clearance floor (m), ``planning.tolerance.clearance_floor(rho)``."""
+        return clearance_floor(self.rho)
 
 
 def circumscribed(arc: Arc, chord_error_m: float = CHORD_ERROR_M) -> list[tuple[float, float]]:
@@ -432,11 +444,8 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     """
     t0 = time.perf_counter() if timed else None
     d = DiscWorld.of(problem)
-    r, floor_d, m, sides, centres, arriving, leaving, start, goal = (
-        d.rho, d.floor_d, problem.obstacle_map, d.sides, d.centres, d.arriving, d.leaving, d.start, d.goal)
-
-    places = np.vstack([centres - r, centres + r, start[None], goal[None]])
-    index = side_index(sides, places, r)
+    r, floor_d, m, sides, index, centres, start, goal = (
+        d.rho, d.floor_d, problem.obstacle_map, d.sides, d.index, d.centres, d.start, d.goal)
     geo = index.geometry
     sh = Shadows.of_map(m, floor_d)
     reach = cell_reach(r, geo.cell)
@@ -444,8 +453,9 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     walked = edge_sources(geo, sides, rings, reach) if len(rings.sides) else index
     blocks = (rings.sides, rings.disk) if len(rings.sides) else (NO_BLOCK_SIDES, NO_BLOCK_DISKS)
     length, path, vf, vi, stats = tangent_search(
-        centres, arriving, leaving, *corner_cells(centres), start[0], start[1], goal[0], goal[1], r, sides, geo.x0, geo.y0, geo.cell, geo.nx, geo.ny, index.start, index.items,
-        walked.start, walked.items, *blocks, floor_d, sh.verts, sh.start, sh.cum, sh.perimeter, sh.disk)
+        centres, d.arriving, d.leaving, *corner_cells(centres), start[0], start[1], goal[0], goal[1], r, sides,
+        geo.x0, geo.y0, geo.cell, geo.nx, geo.ny, index.start, index.items, walked.start, walked.items, *blocks,
+        floor_d, sh.verts, sh.start, sh.cum, sh.perimeter, sh.disk)
     if not math.isfinite(length):
         raise NoPathError(problem.start, problem.goal, r, int(stats[1]), int(stats[0]))
 

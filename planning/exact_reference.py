@@ -19,7 +19,6 @@ from numba import njit
 from mapping.world_file import PlanningProblem
 from planning.admissible_edges import NO_BLOCK_DISKS, NO_BLOCK_SIDES, edge_blocked
 from planning.exact import DiscWorld
-from planning.graph import side_index
 from planning.tangent_search import arc_blocked
 
 
@@ -101,13 +100,12 @@ def _blocked_each(cands, sides, x0, y0, cell, nx, ny, start, items, floor_d):
     return out
 
 
-def _clear_segments(segs: np.ndarray, sides: np.ndarray, floor_d: float, rho: float) -> np.ndarray:
+def _clear_segments(segs: np.ndarray, sides: np.ndarray, floor_d: float, index) -> np.ndarray:
     """Which candidate segments keep ``floor_d`` from every side: the planner's own eq. (9)
-    kernel over the planner's grid of the sides (``planning.graph.side_index``), so a segment
-    meets only the sides near it."""
+    kernel over the grid of the sides (``planning.exact.DiscWorld.index``: it covers every
+    disc), so a segment meets only the sides near it."""
     if len(sides) == 0 or len(segs) == 0:
         return np.ones(len(segs), dtype=bool)
-    index = side_index(sides, np.vstack([segs[:, :2], segs[:, 2:]]), rho)
     g = index.geometry
     return ~_blocked_each(np.ascontiguousarray(segs), sides, g.x0, g.y0, g.cell, g.nx, g.ny, index.start,
                           index.items, floor_d)
@@ -160,10 +158,10 @@ def reference_exact_length(problem: PlanningProblem) -> float:
         rho-free space does not join start and goal.
     """
     d = DiscWorld.of(problem)
-    r, floor_d, m, sides, centres, arriving, leaving, start, goal = (
-        d.rho, d.floor_d, problem.obstacle_map, d.sides, d.centres, d.arriving, d.leaving, d.start, d.goal)
-    segs, disc_a, disc_b, sense_a, sense_b = _candidates(start, goal, centres, arriving, leaving, r)
-    ok = _clear_segments(segs, sides, floor_d, r)
+    r, floor_d, m, sides, centres, start, goal = (
+        d.rho, d.floor_d, problem.obstacle_map, d.sides, d.centres, d.start, d.goal)
+    segs, disc_a, disc_b, sense_a, sense_b = _candidates(start, goal, centres, d.arriving, d.leaving, r)
+    ok = _clear_segments(segs, sides, floor_d, d.index)
     if m.boundary is not None:
         pts = np.vstack([segs[:, :2], segs[:, 2:]])
         inside = m.inside_boundary(pts)
@@ -227,7 +225,7 @@ def reference_exact_length(problem: PlanningProblem) -> float:
     gx, gy = where[1]
     h = [math.hypot(x - gx, y - gy) for x, y in where]
     checked: dict = {}
-    arc_index = side_index(sides, np.vstack([centres - r, centres + r]), r) if len(sides) and len(centres) else None
+    arc_index = d.index if len(sides) else None
     stamp = np.zeros(len(sides), np.int64)
 
     def arc_ok(arc) -> bool:

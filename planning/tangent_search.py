@@ -337,17 +337,17 @@ def _tangents_from(vf, vi, n, px, py, from_disc, from_sense, centres, arriving, 
 
 
 @njit(cache=True)
-def _grown_vertices(vf, vi, seg, g, prev, closed, heap, key, slot, root, need):
+def _grown_vertices(vf, vi, seg, g, prev, heap, key, slot, root, need):
     """The vertex arrays copied into arrays of at least ``need`` rows (twice as long at least)."""
     n = vf.shape[0]
     m = max(2 * n, need)
     vf2, vi2 = np.empty((m, vf.shape[1])), np.empty((m, vi.shape[1]), np.int64)
     seg2, g2, prev2 = np.zeros(m, np.int8), np.full(m, np.inf), np.full(m, NONE, np.int64)
-    closed2, heap2, key2 = np.zeros(m, np.bool_), np.empty(m, np.int64), np.full(m, np.inf)
+    heap2, key2 = np.empty(m, np.int64), np.full(m, np.inf)
     slot2, root2 = np.full(m, NONE, np.int64), np.full(m, NONE, np.int64)
     vf2[:n], vi2[:n], seg2[:n], g2[:n], prev2[:n] = vf, vi, seg, g, prev
-    closed2[:n], heap2[:n], key2[:n], slot2[:n], root2[:n] = closed, heap, key, slot, root
-    return vf2, vi2, seg2, g2, prev2, closed2, heap2, key2, slot2, root2
+    heap2[:n], key2[:n], slot2[:n], root2[:n] = heap, key, slot, root
+    return vf2, vi2, seg2, g2, prev2, heap2, key2, slot2, root2
 
 
 @njit(cache=True)
@@ -406,8 +406,8 @@ def tangent_search(centres, arriving, leaving, c_start, c_items, c_disk, sx, sy,
     n_c = centres.shape[0]
     cap = max(4 * n_c + 64, 256)
     vf, vi = np.empty((cap, 9)), np.empty((cap, 4), np.int64)
-    seg, g, prev = np.zeros(cap, np.int8), np.full(cap, np.inf), np.full(cap, NONE, np.int64)
-    closed, heap, key = np.zeros(cap, np.bool_), np.empty(cap, np.int64), np.full(cap, np.inf)
+    seg, g, prev = np.zeros(cap, np.int8), np.full(cap, np.inf), np.full(cap, NONE, np.int64)  # g finite: closed
+    heap, key = np.empty(cap, np.int64), np.full(cap, np.inf)
     slot, root = np.full(cap, NONE, np.int64), np.full(cap, NONE, np.int64)
     table_first = np.full(2 * n_c, NONE, np.int64)  # the vertices leaving (disc, sense), made once
     table_end = np.full(2 * n_c, NONE, np.int64)
@@ -420,7 +420,6 @@ def tangent_search(centres, arriving, leaving, c_start, c_items, c_disk, sx, sy,
     stamp_id = 0
     n_ways, free, size = 0, NONE, 0
     n_closed = tested = arcs = queued = 0
-    exact_h = sh_disk.shape[0] == 0  # no shadow: the straight line is the heuristic
     bound = np.full(TANGENT_BINS, np.inf)  # the visibility bound of the disc whose tangents are made
     f_bound = floor_d * (1.0 - BOUND_RTOL)
     n = _tangents_from(vf, vi, 0, sx, sy, START_END, 1, centres, arriving, leaving, r, gx, gy, c_start, c_items,
@@ -436,8 +435,7 @@ def tangent_search(centres, arriving, leaving, c_start, c_items, c_disk, sx, sy,
         x, size = pop_vertex(heap, key, slot, size)
         if vf[x, F_H_FINAL] == 0.0:  # the heuristic, made final only now: the way round the shadows
             vf[x, F_H_FINAL] = 1.0
-            h = vf[x, F_H] if exact_h else shadow_distance(vf[x, F_AX], vf[x, F_AY], gx, gy, sh_verts, sh_start,
-                                                           sh_cum, sh_perimeter, sh_disk)
+            h = shadow_distance(vf[x, F_AX], vf[x, F_AY], gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk)
             if h > vf[x, F_H]:  # farther than the straight line said: back in the queue at its true key
                 vf[x, F_H] = h
                 size = queue_vertex(heap, key, slot, size, x, way_g[root[x]] + h)
@@ -469,7 +467,6 @@ def tangent_search(centres, arriving, leaving, c_start, c_items, c_disk, sx, sy,
                 continue
         g[x] = way_g[w]
         prev[x] = via
-        closed[x] = True
         n_closed += 1
         free = release_ways(root, child, sibling, x, free)
         if vi[x, I_TO] == GOAL_END:
@@ -479,8 +476,8 @@ def tangent_search(centres, arriving, leaving, c_start, c_items, c_disk, sx, sy,
         t = 2 * disc + (0 if t_sense > 0 else 1)
         if table_first[t] == NONE:  # the tangents leaving this disc in this sense, made once
             if n + n_c + 1 > vf.shape[0]:
-                vf, vi, seg, g, prev, closed, heap, key, slot, root = _grown_vertices(
-                    vf, vi, seg, g, prev, closed, heap, key, slot, root, n + n_c + 1)
+                vf, vi, seg, g, prev, heap, key, slot, root = _grown_vertices(
+                    vf, vi, seg, g, prev, heap, key, slot, root, n + n_c + 1)
             table_first[t] = n
             if arriving[disc, 0] * leaving[disc, 0] + arriving[disc, 1] * leaving[disc, 1] < NARROW_CONE_COS:
                 stamp_id += 1
@@ -498,7 +495,7 @@ def tangent_search(centres, arriving, leaving, c_start, c_items, c_disk, sx, sy,
         a0 = vf[x, F_ARR]
         sense = float(t_sense)
         for y in range(first, last):
-            if closed[y] or seg[y] == SEG_BLOCKED:
+            if g[y] < np.inf or seg[y] == SEG_BLOCKED:  # closed, or its segment blocked
                 continue
             sweep = arc_sweep(a0, vf[y, F_DEP], sense)
             if sweep > math.pi:  # behind: a way round would leave the corner's cone
