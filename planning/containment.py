@@ -35,6 +35,7 @@ def _crossings_odd(px, py, segs, first, end):
 
 
 ROW_WALK_SIDES = 64  # an obstacle of more sides is tested through the side grid's row (when given)
+_NO_LISTS = np.zeros(0, np.int64)  # no side grid: every obstacle by all its sides
 
 
 @njit(cache=True)
@@ -126,6 +127,3 @@ def buried(obstacle_map: ObstacleMap, points: np.ndarray, geometry: GridGeometry
     s_start, s_items = (sides.start, sides.items) if sides is not None else (_NO_LISTS, _NO_LISTS)
     return _inside_kernel(pts, segs, first, end, boxes, g.x0, g.y0, g.cell, g.nx, g.ny, index.start, index.items,
                           owners, s_start, s_items)
-
-
-_NO_LISTS = np.zeros(0, np.int64)  # no side grid: every obstacle by all its sides
