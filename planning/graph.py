@@ -15,11 +15,12 @@ import numpy as np
 
 from mapping.obstacle_map import ObstacleMap, ring_is_convex, ring_sides
 from planning.admissible_edges import points_clear
+from planning.bridged_rings import LID_MAX, bridged_sides
 from planning.containment import buried
 from planning.interest_points import interest_points
 from planning.shadows import Shadows
 from planning.spatial_grid import CellIndex, GridGeometry, SubCellIndex, range_boxes, segment_boxes
-from planning.tolerance import CONVEX_AREA_RTOL, cell_reach, clearance_floor
+from planning.tolerance import CONVEX_AREA_RTOL, bound_radius, cell_reach, clearance_floor
 from planning.visibility_bound import BLOCK_SIDES, NO_BOUND
 
 _DEDUP_DECIMALS = 9  # 1 nm: points that agree this far are the same corner
@@ -37,7 +38,8 @@ class InterestGraph:
     vertices: CellIndex
     convex: "ConvexGroups"
     rings: "RingGroups"
-    sources: CellIndex  # what bounds visibility, by cell: side s < S (not in a block), leaf block s - S
+    bound: "BoundWorld"  # what the visibility bound sweeps: the sides, the rings with narrow pockets bridged
+    sources: CellIndex  # the bound's sources by cell: side s of ``bound.segs`` (not in a block), leaf block s - S
     edge_sides: CellIndex  # what eq. (9) tests, by cell: side s < S (not in a block), leaf block s - S (grown by the reach)
     vertex_parts: SubCellIndex  # the vertices again, by sub-cell: where the search looks for candidates
     shadows: Shadows  # the large obstacles' convex shadows: A*'s heuristic goes round them
@@ -96,6 +98,52 @@ class ConvexGroups:
 
 
 @dataclass(frozen=True)
+class BoundWorld:
+    """The sides the visibility bound sweeps (``planning.bridged_rings``): the map's, then its
+    many-sided rings again with their narrow pockets bridged, which stand in for the original
+    ring sides there. ``shrink[s]`` (m) is how much thinner side s's capsule is (half a lid),
+    ``group`` the convex groups of ``ConvexGroups.group`` (-1 for the bridged copies), ``rings``
+    the block tree over the bridged rings."""
+
+    segs: np.ndarray
+    shrink: np.ndarray
+    group: np.ndarray
+    rings: "RingGroups"
+    plain: np.ndarray  # the sides listed on their own: outside a block, not replaced, not NO_BOUND
+
+    @classmethod
+    def of_map(cls, obstacle_map: ObstacleMap, segs: np.ndarray, convex: "ConvexGroups", rings: "RingGroups",
+               r: float) -> "BoundWorld":
+        """The bound's sides for a map, lids at most ``LID_MAX * r`` long.
+
+        Parameters
+        ----------
+        obstacle_map : ObstacleMap
+            The obstacles (m).
+        segs : ndarray, shape (S, 4)
+            Its sides (m), ``ObstacleMap.segments``.
+        convex : ConvexGroups
+            Its convex groups.
+        rings : RingGroups
+            Its block tree (``RingGroups.of_map``): the bound's too when no ring has a lid.
+        r : float
+            The bound's radius (m), ``planning.tolerance.bound_radius``.
+
+        Returns
+        -------
+        BoundWorld
+            The sides, their shrink, groups and block tree.
+        """
+        many = [span for span in polygon_ring_spans(obstacle_map) if span[1] > BLOCK_SIDES]
+        sides, shrink, replaced, spans = bridged_sides(segs, many, LID_MAX * r)
+        group = np.concatenate([convex.group, np.full(len(sides) - len(segs), -1, dtype=np.int64)])
+        if len(sides) > len(segs):
+            rings = RingGroups.of_chains(sides, spans)
+        plain = np.flatnonzero((rings.block < 0) & ~replaced & (group != NO_BOUND))
+        return cls(sides, shrink, group, rings, plain)
+
+
+@dataclass(frozen=True)
 class RingGroups:
     """The sides of many-sided rings (a polygon's exterior or hole of more than
     ``BLOCK_SIDES`` sides: a curved facade, a circle, the mission's blocked regions) as a tree
@@ -126,15 +174,29 @@ class RingGroups:
         RingGroups
             Leaf of each side; each block's sides, enclosing disk and parent.
         """
-        counts = [4] * len(obstacle_map.rectangles)
-        for poly in obstacle_map.polygons:
-            counts += [len(ring_sides(np.asarray(r))) for r in poly.rings()]
-        segs = obstacle_map.segments()
+        return cls.of_chains(obstacle_map.segments(), [(a, n) for a, n, _ in polygon_ring_spans(obstacle_map)])
+
+    @classmethod
+    def of_chains(cls, segs: np.ndarray, rings: list) -> "RingGroups":
+        """The block tree of the rings given as spans of ``segs`` (each side joining the next):
+        those of more than ``BLOCK_SIDES`` sides get blocks; every other side is in none.
+
+        Parameters
+        ----------
+        segs : ndarray, shape (S, 4)
+            The sides (m).
+        rings : list of (int, int)
+            Each ring's first side and side count, in ascending order.
+
+        Returns
+        -------
+        RingGroups
+            Leaf of each side; each block's sides, enclosing disk and parent.
+        """
         block = np.full(len(segs), -1, dtype=np.int64)
         spans: list[tuple[int, int]] = []
         levels = []  # per blocked ring, the ids of its blocks at the current level
-        first = 0
-        for n in counts:
+        for first, n in rings:
             if n > BLOCK_SIDES:
                 ids = []
                 for a in range(first, first + n, BLOCK_SIDES):
@@ -143,7 +205,6 @@ class RingGroups:
                     ids.append(len(spans))
                     spans.append((a, b))
                 levels.append(ids)
-            first += n
         parent = [-1] * len(spans)
         while levels:
             upper = []
@@ -162,6 +223,32 @@ class RingGroups:
             levels = upper
         sides = np.array(spans, dtype=np.int64).reshape(-1, 2)
         return cls(block, sides, _block_disks(segs, sides), np.array(parent, dtype=np.int64))
+
+
+def polygon_ring_spans(obstacle_map: ObstacleMap) -> list[tuple[int, int, bool]]:
+    """Each polygon ring's sides in ``ObstacleMap.segments`` (after the rectangles' four each):
+    first side, side count and whether the obstacle lies left of them (an exterior ring
+    counter-clockwise, a hole clockwise).
+
+    Parameters
+    ----------
+    obstacle_map : ObstacleMap
+        The obstacles (m).
+
+    Returns
+    -------
+    list of (int, int, bool)
+        One entry per exterior and hole, in the order of the sides.
+    """
+    out = []
+    first = 4 * len(obstacle_map.rectangles)
+    for poly in obstacle_map.polygons:
+        for k, ring in enumerate(poly.rings()):
+            s = ring_sides(np.asarray(ring))
+            area2 = float(np.dot(s[:, 0], s[:, 3]) - np.dot(s[:, 2], s[:, 1]))  # twice the signed area
+            out.append((first, len(s), (area2 > 0.0) == (k == 0)))
+            first += len(s)
+    return out
 
 
 def _block_disks(segs: np.ndarray, sides: np.ndarray) -> np.ndarray:
@@ -265,37 +352,35 @@ def build_interest_graph(obstacle_map: ObstacleMap, start, goal, rho: float) -> 
     pts, candidates = usable_interest_points(obstacle_map, rho, sides)
     points = np.ascontiguousarray(np.vstack([ends, pts]))
     convex, rings = ConvexGroups.of_map(obstacle_map), RingGroups.of_map(obstacle_map)
+    bound = BoundWorld.of_map(obstacle_map, segs, convex, rings, bound_radius(clearance_floor(rho)))
     vertices = CellIndex.of_points(sides.geometry, points)
     return InterestGraph(
-        points, segs, rho, candidates, sides, vertices, convex, rings, bound_sources(sides.geometry, segs, convex, rings),
+        points, segs, rho, candidates, sides, vertices, convex, rings, bound, bound_sources(sides.geometry, bound),
         edge_sources(sides.geometry, segs, rings, cell_reach(rho, sides.geometry.cell)) if len(rings.sides) else sides,
         SubCellIndex.of_points(sides.geometry, points, vertices),
         Shadows.of_map(obstacle_map, clearance_floor(rho)),
     )
 
 
-def bound_sources(geometry: GridGeometry, segs: np.ndarray, convex: ConvexGroups, rings: RingGroups) -> CellIndex:
-    """What the visibility bound sweeps, by cell: each side outside a block (rectangles, small
-    polygons, a non-convex boundary) by its box as item ``s``, each leaf block by its disk's box
-    as item ``S + k``; a convex boundary's sides bound nothing and are left out.
+def bound_sources(geometry: GridGeometry, bound: BoundWorld) -> CellIndex:
+    """What the visibility bound sweeps, by cell: each of ``bound.plain`` (rectangles, small
+    polygons, a non-convex boundary, small bridged rings) by its box as item ``s``, each leaf
+    block of the bridged rings by its disk's box as item ``S + k`` (S: ``len(bound.segs)``); a
+    convex boundary's sides bound nothing and are left out.
 
     Parameters
     ----------
     geometry : GridGeometry
         The side index's grid.
-    segs : ndarray, shape (S, 4)
-        Obstacle sides, rows ``x1, y1, x2, y2`` (m).
-    convex : ConvexGroups
-        The convex groups (``NO_BOUND`` marks a convex boundary's sides).
-    rings : RingGroups
-        The block tree of many-sided rings.
+    bound : BoundWorld
+        The bound's sides and block tree.
 
     Returns
     -------
     CellIndex
         The grid and its per-cell source lists.
     """
-    return _sides_and_leaves(geometry, segs, np.flatnonzero((rings.block < 0) & (convex.group != NO_BOUND)), rings, 0.0)
+    return _sides_and_leaves(geometry, bound.segs, bound.plain, bound.rings, 0.0)
 
 
 def edge_sources(geometry: GridGeometry, segs: np.ndarray, rings: RingGroups, reach: float) -> CellIndex:

@@ -60,10 +60,40 @@ def _heuristic(pts, v, gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk
 
 
 @njit(cache=True)
+def _live_lists(pts, sv_start, sv_items):
+    """The open vertices by sub-cell, to be scanned without the closed ones: sub-cell c's open
+    vertices are ``live[sv_start[c]:live_end[c]]`` (their coordinates ``live_x``, ``live_y``
+    alongside, so a scan reads memory in order); ``pos[v]`` is v's place, ``part[v]`` its sub-cell."""
+    n = pts.shape[0]
+    live = sv_items.copy()
+    live_end = sv_start[1:].copy()
+    pos, part = np.empty(n, np.int64), np.empty(n, np.int64)
+    live_x, live_y = np.empty(live.shape[0]), np.empty(live.shape[0])
+    for c in range(sv_start.shape[0] - 1):
+        for j in range(sv_start[c], sv_start[c + 1]):
+            v = live[j]
+            part[v], pos[v] = c, j
+            live_x[j], live_y[j] = pts[v, 0], pts[v, 1]
+    return live, live_end, pos, part, live_x, live_y
+
+
+@njit(**LEAF)
+def _close_live(u, live, live_end, pos, part, live_x, live_y):
+    """Take the closed vertex u out of its sub-cell's open list: swapped with the list's last."""
+    c = part[u]
+    last = live_end[c] - 1
+    here = pos[u]
+    w = live[last]
+    live[here], pos[w], live_x[here], live_y[here] = w, here, live_x[last], live_y[last]
+    live[last], pos[u] = u, last
+    live_end[c] = last
+
+
+@njit(cache=True)
 def lazy_search(
-    pts, segs, x0, y0, cell, nx, ny, s_start, s_items, src_start, src_items, v_start, f, sv_start, sv_items, group,
-    g_start, g_sides, b_sides, b_disk, b_parent, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk,
-    floor_d, r_bound, inv_speed, use_heuristic, prune, n_bins,
+    pts, segs, x0, y0, cell, nx, ny, s_start, s_items, b_sides, b_disk, src_start, src_items, v_start, f, sv_start,
+    sv_items, bound_segs, shrink, group, g_start, g_sides, bb_sides, bb_disk, bb_parent, sh_verts, sh_start, sh_cum,
+    sh_perimeter, sh_disk, floor_d, r_bound, inv_speed, use_heuristic, prune, n_bins,
 ):
     """Shortest travel times from A (vertex 0); stops when B (vertex 1) is settled.
 
@@ -86,21 +116,30 @@ def lazy_search(
         What eq. (9) tests, in CSR form (cell ``c`` lists ``s_items[s_start[c]:s_start[c +
         1]]``): a side ``s < S`` or a ring's leaf block ``s - S``
         (``planning.graph.InterestGraph.edge_sides``).
+    b_sides, b_disk : ndarray
+        The many-sided rings' blocks (``planning.graph.RingGroups``): block k holds sides
+        ``b_sides[k, 0] .. b_sides[k, 1] - 1`` within the disk ``b_disk[k] = (cx, cy, radius)``
+        (m), tested by eq. (9) only when the disk comes near.
     src_start, src_items : ndarray of int
         The visibility bound's sources in the same form and grid (``planning.graph.
-        InterestGraph.sources``: a side ``s < S`` or the leaf block ``s - S``).
+        InterestGraph.sources``: a side ``s`` of ``bound_segs`` or the leaf block ``s -
+        len(bound_segs)``).
     v_start : ndarray of int
         The vertex index's CSR offsets in the same grid (the sweep passes over empty cells).
     f, sv_start, sv_items : int, ndarray of int
         The vertices by sub-cell (``planning.spatial_grid.SubCellIndex``): cell ``k``'s
         ``f x f`` sub-cells are ``k * f * f`` on, each tested against the bound on its own.
+    bound_segs, shrink : ndarray
+        The sides the bound sweeps (``planning.graph.BoundWorld``: the map's, then its
+        many-sided rings with narrow pockets bridged, m) and how much thinner each one's
+        capsule is (m).
     group, g_start, g_sides : ndarray of int
-        The convex obstacles (``planning.graph.ConvexGroups``): side ``s`` belongs to group
-        ``group[s]`` (-1: none), whose sides are ``g_sides[g_start[k]:g_start[k + 1]]``.
-    b_sides, b_disk, b_parent : ndarray
-        The block tree of many-sided rings (``planning.graph.RingGroups``): block k holds sides
-        ``b_sides[k, 0] .. b_sides[k, 1] - 1`` within the disk ``b_disk[k] = (cx, cy, radius)``
-        (m); ``b_parent[k]`` is its parent (-1: a root).
+        The convex obstacles (``planning.graph.ConvexGroups``, ``BoundWorld.group``): side ``s``
+        belongs to group ``group[s]`` (-1: none), whose sides are ``g_sides[g_start[k]:g_start[k + 1]]``.
+    bb_sides, bb_disk, bb_parent : ndarray
+        The block tree of the bridged rings (``BoundWorld.rings``): block k holds sides
+        ``bb_sides[k, 0] .. bb_sides[k, 1] - 1`` of ``bound_segs`` within the disk ``bb_disk[k]``
+        (m); ``bb_parent[k]`` is its parent (-1: a root).
     sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk : ndarray
         The large obstacles' convex shadows (``planning.shadows.Shadows``): A*'s heuristic is
         the way round them to B (``shadow_distance``), not only the straight line.
@@ -130,16 +169,15 @@ def lazy_search(
     n = pts.shape[0]
     g = np.full(n, np.inf)
     prev = np.full(n, -1, np.int64)
-    closed = np.zeros(n, np.bool_)
     h = np.full(n, -1.0)  # A*'s heuristic, computed when a vertex is first queued (-1: not yet)
     if not use_heuristic:
         h[:] = 0.0
     gx, gy = pts[GOAL, 0], pts[GOAL, 1]
     h[START] = _heuristic(pts, START, gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk, inv_speed, h)
     stamp = np.zeros(segs.shape[0] + b_sides.shape[0], np.int64)  # one per side and block (eq. 9's walk)
-    seen = np.zeros(segs.shape[0], np.int64)
+    seen = np.zeros(bound_segs.shape[0], np.int64)
     g_seen = np.zeros(max(g_start.shape[0] - 1, 1), np.int64)
-    b_seen = np.zeros(max(b_sides.shape[0], 1), np.int64)
+    b_seen = np.zeros(max(bb_sides.shape[0], 1), np.int64)
     bound = np.empty(n_bins)
     visible = np.empty(nx * ny, np.int64)
     stack, chain = np.empty(SWEEP_STACK, np.int64), np.empty(LEAF_CHAIN, np.int64)
@@ -158,6 +196,7 @@ def lazy_search(
     n_ways, free, size = 0, NONE, 0
     expansions = tested = pruned = 0
     stamp_id = 0
+    live, live_end, pos, part, live_x, live_y = _live_lists(pts, sv_start, sv_items)
     u = START  # expanded first, with no way to test
     while True:
         if expansions > 0:  # the next way to test: the best of the vertex that comes first
@@ -177,7 +216,7 @@ def lazy_search(
             g[u] = way_g[w]
             prev[u] = via
             free = release_ways(root, child, sibling, u, free)
-        closed[u] = True
+        _close_live(u, live, live_end, pos, part, live_x, live_y)
         expansions += 1
         if u == GOAL:
             break
@@ -187,8 +226,9 @@ def lazy_search(
             way_via, way_g, way_f, child, sibling = grown_ways(way_via, way_g, way_f, child, sibling, n_ways + n)
         if prune:
             n_cells = visibility_bounds(
-                ux, uy, segs, x0, y0, cell, nx, ny, src_start, src_items, v_start, rows, cols, group, g_start, g_sides,
-                b_sides, b_disk, b_parent, r_bound, bound, seen, g_seen, b_seen, expansions, visible, stack, chain,
+                ux, uy, bound_segs, shrink, x0, y0, cell, nx, ny, src_start, src_items, v_start, rows, cols, group,
+                g_start, g_sides, bb_sides, bb_disk, bb_parent, r_bound, bound, seen, g_seen, b_seen, expansions,
+                visible, stack, chain,
             )
         else:
             n_cells = 0
@@ -199,21 +239,19 @@ def lazy_search(
             k = visible[c]
             ix, iy = (k % nx) * f, (k // nx) * f  # the cell's first sub-cell, in sub-cells
             for q in range(f * f):
-                first, last = sv_start[k * f * f + q], sv_start[k * f * f + q + 1]
+                first, last = sv_start[k * f * f + q], live_end[k * f * f + q]
                 if first == last:
                     continue
                 if prune and cell_hidden(ux, uy, ix + q % f, iy + q // f, x0, y0, sub, bound):
                     continue
                 for j in range(first, last):
-                    v = sv_items[j]
-                    if closed[v]:
-                        continue
-                    dx, dy = pts[v, 0] - ux, pts[v, 1] - uy
+                    dx, dy = live_x[j] - ux, live_y[j] - uy
                     d = norm(dx, dy)
                     gv = g[u] + d * inv_speed
                     if prune and d > _bin_limit(bound, (fast_atan2(dy, dx) + math.pi) / width, edge_bins):
                         pruned += 1
                         continue
+                    v = live[j]
                     hv = h[v] if h[v] >= 0.0 else _heuristic(pts, v, gx, gy, sh_verts, sh_start, sh_cum,
                                                              sh_perimeter, sh_disk, inv_speed, h)
                     if free != NONE:

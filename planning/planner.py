@@ -66,12 +66,13 @@ def _search(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool):
     g = graph.sides.geometry
     floor_d = clearance_floor(problem.rho)
     sh = graph.shadows if use_heuristic else Shadows.none()
+    bw = graph.bound
     return lazy_search(
-        graph.points, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
-        graph.edge_sides.start, graph.edge_sides.items, graph.sources.start, graph.sources.items, graph.vertices.start,
-        graph.vertex_parts.f, graph.vertex_parts.start, graph.vertex_parts.items, graph.convex.group,
-        graph.convex.start, graph.convex.sides, graph.rings.sides,
-        graph.rings.disk, graph.rings.parent, sh.verts, sh.start, sh.cum, sh.perimeter, sh.disk,
+        graph.points, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny, graph.edge_sides.start, graph.edge_sides.items,
+        graph.rings.sides, graph.rings.disk, graph.sources.start, graph.sources.items, graph.vertices.start,
+        graph.vertex_parts.f, graph.vertex_parts.start, graph.vertex_parts.items, bw.segs, bw.shrink, bw.group,
+        graph.convex.start, graph.convex.sides, bw.rings.sides, bw.rings.disk, bw.rings.parent,
+        sh.verts, sh.start, sh.cum, sh.perimeter, sh.disk,
         floor_d, bound_radius(floor_d), 1.0 / problem.speed, use_heuristic, prune, N_BINS,
     )
 

@@ -229,7 +229,7 @@ def _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound):
 
 
 @njit(**LEAF)
-def _add_block(ux, uy, k, b_sides, b_disk, segs, r, bound, first_corner, last_corner):
+def _add_block(ux, uy, k, b_sides, b_disk, segs, shrink, r, bound, first_corner, last_corner):
     """One block (sides ``b_sides[k, 0] .. b_sides[k, 1] - 1``, a connected chain in the disk
     ``b_disk[k]``). With U outside the disk and both end corners farther than r: the block
     spans less than half a turn as seen from U, so a ray strictly between the directions of
@@ -250,7 +250,7 @@ def _add_block(ux, uy, k, b_sides, b_disk, segs, r, bound, first_corner, last_co
     d_p, d_q = norm(px, py), norm(qx, qy)
     if dist <= rad or d_p <= r * (1.0 + _GROW) or d_q <= r * (1.0 + _GROW):
         for s in range(first, end):  # a chain: a side's first corner is the one before's last
-            _add_side(ux, uy, s, segs, r, bound, first_corner if s == first else False,
+            _add_side(ux, uy, s, segs, r - shrink[s], bound, first_corner if s == first else False,
                       last_corner if s == end - 1 else True)
         return
     phi_p = fast_atan2(py, px)
@@ -279,7 +279,7 @@ def _joined_counted(a, b, other, b_sides, segs, b_seen, seen_id):
 
 
 @njit(**LEAF)
-def _add_leaf(ux, uy, leaf, b_sides, b_disk, b_parent, segs, r, bound, b_seen, seen_id, chain):
+def _add_leaf(ux, uy, leaf, b_sides, b_disk, b_parent, segs, shrink, r, bound, b_seen, seen_id, chain):
     """A leaf block met in the sweep: counted through its coarsest ancestor that is far enough
     (``FAR_BLOCK`` radii plus r away: its looseness, a radius, is small beside the distance),
     unless an ancestor already was. ``b_seen[k]`` is ``seen_id`` once block k counted, ``-seen_id``
@@ -305,7 +305,7 @@ def _add_leaf(ux, uy, leaf, b_sides, b_disk, b_parent, segs, r, bound, b_seen, s
         if i == 0:  # a leaf: its end corners are its neighbours' (same ring) if they counted already
             first_corner = not _joined_counted(k - 1, k, k - 1, b_sides, segs, b_seen, seen_id)
             last_corner = not _joined_counted(k, k + 1, k + 1, b_sides, segs, b_seen, seen_id)
-        _add_block(ux, uy, k, b_sides, b_disk, segs, r, bound, first_corner, last_corner)
+        _add_block(ux, uy, k, b_sides, b_disk, segs, shrink, r, bound, first_corner, last_corner)
         return
 
 
@@ -371,13 +371,13 @@ def _all_below(bound, b0, count, near):
 
 
 @njit(**LEAF)
-def _sweep_cell(ux, uy, k, segs, start, items, group, g_start, g_sides, b_sides, b_disk, b_parent, r, bound, seen,
-                g_seen, b_seen, seen_id, chain):
+def _sweep_cell(ux, uy, k, segs, shrink, start, items, group, g_start, g_sides, b_sides, b_disk, b_parent, r, bound,
+                seen, g_seen, b_seen, seen_id, chain):
     n_segs = segs.shape[0]
     for j in range(start[k], start[k + 1]):
         s = items[j]
         if s >= n_segs:
-            _add_leaf(ux, uy, s - n_segs, b_sides, b_disk, b_parent, segs, r, bound, b_seen, seen_id, chain)
+            _add_leaf(ux, uy, s - n_segs, b_sides, b_disk, b_parent, segs, shrink, r, bound, b_seen, seen_id, chain)
             continue
         if seen[s] == seen_id:
             continue
@@ -389,7 +389,7 @@ def _sweep_cell(ux, uy, k, segs, start, items, group, g_start, g_sides, b_sides,
             cone = small and _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound)
             g_seen[gid] = seen_id if cone else -seen_id
         if gid < 0 or g_seen[gid] == -seen_id:
-            _add_side(ux, uy, s, segs, r, bound, True, True)
+            _add_side(ux, uy, s, segs, r - shrink[s], bound, True, True)
 
 
 @njit(**LEAF)
@@ -473,7 +473,7 @@ def _run_empty(ax, ay, dx, n, rows, cols):
 
 
 @njit(**LEAF)
-def _sweep_run(ux, uy, ix, iy, dx, dy, count, ring_k, segs, x0, y0, cell, nx, start, items, v_start, rows, cols, group,
+def _sweep_run(ux, uy, ix, iy, dx, dy, count, ring_k, segs, shrink, x0, y0, cell, nx, start, items, v_start, rows, cols, group,
                g_start, g_sides, b_sides, b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id, chain, stack,
                visible, n_visible):
     """Sweep ``count`` cells from (ix, iy) in steps (dx, dy) by halves: a part whose box is
@@ -504,7 +504,7 @@ def _sweep_run(ux, uy, ix, iy, dx, dy, count, ring_k, segs, x0, y0, cell, nx, st
             if start[c + 1] == start[c] and v_start[c + 1] == v_start[c]:
                 continue  # empty: nothing to bound with, nothing to see
             if not cell_hidden(ux, uy, cx, cy, x0, y0, cell, bound):
-                _sweep_cell(ux, uy, c, segs, start, items, group, g_start, g_sides, b_sides, b_disk, b_parent, r,
+                _sweep_cell(ux, uy, c, segs, shrink, start, items, group, g_start, g_sides, b_sides, b_disk, b_parent, r,
                             bound, seen, g_seen, b_seen, seen_id, chain)
                 if v_start[c + 1] > v_start[c]:
                     visible[n_visible] = c
@@ -513,7 +513,7 @@ def _sweep_run(ux, uy, ix, iy, dx, dy, count, ring_k, segs, x0, y0, cell, nx, st
 
 
 @njit(**LEAF)
-def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start, rows, cols, group, g_start, g_sides,
+def visibility_bounds(ux, uy, segs, shrink, x0, y0, cell, nx, ny, start, items, v_start, rows, cols, group, g_start, g_sides,
                       b_sides, b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id, visible, stack, chain):
     """Fill ``bound`` (one distance per direction bin, m) seen from U; return the number of
     cells written to ``visible``.
@@ -528,7 +528,10 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start,
     ux, uy : float
         The vertex U (m).
     segs : ndarray, shape (S, 4)
-        Obstacle sides, rows ``x1, y1, x2, y2`` (m).
+        The sides the bound sweeps, rows ``x1, y1, x2, y2`` (m): ``planning.graph.BoundWorld.segs``,
+        the map's sides, then its many-sided rings with their narrow pockets bridged.
+    shrink : ndarray, shape (S,)
+        How much thinner each side's capsule is (m): half a lid's length, 0 for a real side.
     x0, y0 : float
         The grid's lower-left corner (m).
     cell : float
@@ -546,12 +549,12 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start,
         The occupied cells' prefix counts (``occupancy``): a run of such cells is passed over
         at once.
     group, g_start, g_sides : ndarray of int
-        The convex obstacles (``planning.graph.ConvexGroups``): side ``s`` belongs to group
-        ``group[s]`` (-1: none), whose sides are ``g_sides[g_start[k]:g_start[k + 1]]``.
+        The convex obstacles (``planning.graph.ConvexGroups``; ``BoundWorld.group``): side ``s``
+        belongs to group ``group[s]`` (-1: none), whose sides are ``g_sides[g_start[k]:g_start[k + 1]]``.
     b_sides, b_disk, b_parent : ndarray
-        The block tree of many-sided rings (``planning.graph.RingGroups``): block k holds sides
-        ``b_sides[k, 0] .. b_sides[k, 1] - 1`` within the disk ``b_disk[k] = (cx, cy, radius)``
-        (m); ``b_parent[k]`` is its parent (-1: a root).
+        The block tree of the bridged rings (``planning.graph.BoundWorld.rings``): block k holds
+        sides ``b_sides[k, 0] .. b_sides[k, 1] - 1`` within the disk ``b_disk[k] = (cx, cy,
+        radius)`` (m); ``b_parent[k]`` is its parent (-1: a root).
     r : float
         The cones' radius (m), ``planning.tolerance.bound_radius``.
     bound : ndarray, shape (n_bins,)
@@ -581,7 +584,7 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start,
     open_at = 0
     while True:
         if k == 0:
-            n_visible = _sweep_run(ux, uy, ci, cj, 1, 0, 1, 0, segs, x0, y0, cell, nx, start, items, v_start, rows,
+            n_visible = _sweep_run(ux, uy, ci, cj, 1, 0, 1, 0, segs, shrink, x0, y0, cell, nx, start, items, v_start, rows,
                                    cols, group, g_start, g_sides, b_sides, b_disk, b_parent, r, bound, seen, g_seen,
                                    b_seen, seen_id, chain, stack, visible, n_visible)
         else:  # the ring's four sides: bottom and top rows whole, left and right columns between
@@ -590,7 +593,7 @@ def visibility_bounds(ux, uy, segs, x0, y0, cell, nx, ny, start, items, v_start,
             for iy, ix, dx, dy, count in ((cj - k, ix0, 1, 0, ix1 - ix0 + 1), (cj + k, ix0, 1, 0, ix1 - ix0 + 1),
                                           (iy0, ci - k, 0, 1, iy1 - iy0 + 1), (iy0, ci + k, 0, 1, iy1 - iy0 + 1)):
                 if 0 <= iy < ny and 0 <= ix < nx and count > 0:
-                    n_visible = _sweep_run(ux, uy, ix, iy, dx, dy, count, k, segs, x0, y0, cell, nx, start, items,
+                    n_visible = _sweep_run(ux, uy, ix, iy, dx, dy, count, k, segs, shrink, x0, y0, cell, nx, start, items,
                                            v_start, rows, cols, group, g_start, g_sides, b_sides, b_disk, b_parent, r,
                                            bound, seen, g_seen, b_seen, seen_id, chain, stack, visible, n_visible)
         # done when every bound is within (k - 1) cells: a point within it lies in ring k at most

@@ -260,3 +260,48 @@ def many_sided_worlds(draw):
                 (-300.0, 0.0))
     m = ObstacleMap((), (PolygonObstacle(tuple(outer), holes),), ring)
     return PlanningProblem(m, (-260.0, -250.0), (260.0, 250.0), rho)
+
+
+@st.composite
+def pocketed_worlds(draw):
+    """A many-sided polygon with narrow pockets cut into it: radial slots (some narrower than
+    the bound's lids, some wider), optionally a bottle (a narrow slot opening into a chamber
+    wide enough to hold vertices) and a courtyard with narrow notches into the material (a
+    hole's pockets); rho 2-10 m. The bound bridges the narrow pockets (``planning.
+    bridged_rings``): vertices outside, at mouths and inside chambers must stay sound."""
+    rho = draw(st.sampled_from([2.0, 5.0, 10.0]))
+    k = draw(st.integers(24, 64))
+    radius = draw(st.floats(12.0, 30.0)) * rho
+    ang = np.linspace(0, 2 * math.pi, k, endpoint=False)
+    base = shapely.Polygon(np.column_stack([radius * np.cos(ang), radius * np.sin(ang)]))
+    cuts = []
+    for _ in range(draw(st.integers(3, 40))):
+        a = draw(st.floats(0.0, 2 * math.pi))
+        width = draw(st.floats(0.05, 1.2)) * rho
+        depth = draw(st.floats(0.1, 0.5)) * radius
+        u, n = np.array([math.cos(a), math.sin(a)]), np.array([-math.sin(a), math.cos(a)])
+        p0, p1 = (radius + 1.0) * u, (radius - depth) * u
+        cuts.append(shapely.Polygon([p0 + 0.5 * width * n, p1 + 0.5 * width * n, p1 - 0.5 * width * n,
+                                     p0 - 0.5 * width * n]))
+        if draw(st.booleans()) and depth > 0.25 * radius:  # a bottle: a chamber at the slot's end
+            c = p1 - 1.5 * rho * u
+            cuts.append(shapely.Point(*c).buffer(2.6 * rho, quad_segs=3))
+    if draw(st.booleans()):  # a courtyard whose notches reach into the material
+        yard = [shapely.Point(0.0, 0.0).buffer(0.12 * radius, quad_segs=4)]
+        for _ in range(draw(st.integers(2, 12))):
+            a = draw(st.floats(0.0, 2 * math.pi))
+            width = draw(st.floats(0.05, 0.8)) * rho
+            u, n = np.array([math.cos(a), math.sin(a)]), np.array([-math.sin(a), math.cos(a)])
+            p0, p1 = 0.1 * radius * u, 0.22 * radius * u
+            yard.append(shapely.Polygon([p0 + 0.5 * width * n, p1 + 0.5 * width * n, p1 - 0.5 * width * n,
+                                         p0 - 0.5 * width * n]))
+        cuts.append(shapely.union_all(yard))
+    shape = base.difference(shapely.union_all(cuts))
+    assume(shape.geom_type == "Polygon" and shape.is_valid and not shape.is_empty)
+    shape = shapely.set_precision(shape, 1e-6)
+    assume(shape.geom_type == "Polygon" and shape.is_valid)
+    poly = PolygonObstacle(tuple(map(tuple, np.asarray(shape.exterior.coords)[:-1])),
+                           tuple(tuple(map(tuple, np.asarray(h.coords)[:-1])) for h in shape.interiors))
+    far = radius + 4.0 * rho
+    m = ObstacleMap((), (poly,), box_ring(-far - 3 * rho, -far - 3 * rho, far + 3 * rho, far + 3 * rho))
+    return PlanningProblem(m, (-far, -0.3 * far), (far, 0.3 * far), rho)

@@ -3,6 +3,7 @@
 import math
 
 import numpy as np
+import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -12,20 +13,20 @@ from planning.graph import build_interest_graph
 from planning.tolerance import clearance_floor
 from planning.visibility_bound import LEAF_CHAIN, N_BINS, SWEEP_STACK, cell_hidden, occupancy, visibility_bounds
 
-from tests.helpers import many_sided_worlds, rectangle_worlds
+from tests.helpers import many_sided_worlds, pocketed_worlds, rectangle_worlds
 
 
 def bounds_from(graph, u):
-    g, c, rings = graph.sides.geometry, graph.convex, graph.rings
+    g, c, bw = graph.sides.geometry, graph.convex, graph.bound
+    rings = bw.rings
     bound = np.empty(N_BINS)
     visible = np.empty(g.nx * g.ny, np.int64)
-    n = visibility_bounds(*graph.points[u], graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
+    n = visibility_bounds(*graph.points[u], bw.segs, bw.shrink, g.x0, g.y0, g.cell, g.nx, g.ny,
                           graph.sources.start, graph.sources.items, graph.vertices.start,
-                          *occupancy(graph.sources.start, graph.vertices.start, g.nx, g.ny), c.group, c.start, c.sides,
-                          rings.sides, rings.disk,
-                          rings.parent,
+                          *occupancy(graph.sources.start, graph.vertices.start, g.nx, g.ny), bw.group, c.start, c.sides,
+                          rings.sides, rings.disk, rings.parent,
                           clearance_floor(graph.rho) * (1 - 1e-6), bound,
-                          np.zeros(len(graph.segments), np.int64), np.zeros(max(len(c.start) - 1, 1), np.int64),
+                          np.zeros(len(bw.segs), np.int64), np.zeros(max(len(c.start) - 1, 1), np.int64),
                           np.zeros(max(len(rings.sides), 1), np.int64), 1, visible,
                           np.empty(SWEEP_STACK, np.int64), np.empty(LEAF_CHAIN, np.int64))
     return bound, set(visible[:n].tolist())
@@ -174,3 +175,50 @@ def test_a_box_called_hidden_holds_no_point_within_its_bins_bound(ux, uy, w, h, 
         rel = pts - (ux, uy)
         bins = np.minimum(((np.arctan2(rel[:, 1], rel[:, 0]) + math.pi) / (2 * math.pi / N_BINS)).astype(int), N_BINS - 1)
         assert np.all(np.hypot(*rel.T) > bound[bins])
+
+
+@settings(max_examples=40, deadline=None)
+@given(pocketed_worlds(), st.lists(st.integers(0, 10_000), min_size=3, max_size=3))
+def test_bridged_pockets_never_prune_an_admissible_edge(problem, picks):
+    """The bound sweeps the ring with its narrow pockets bridged by lids (``planning.
+    bridged_rings``): from vertices outside, at the mouths and inside chambers behind a lid,
+    nothing it prunes is admissible. Vertices in a chamber are picked on purpose."""
+    graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
+    p = graph.points
+    inside = np.flatnonzero(shapely.contains_xy(problem.obstacle_map.polygons[0].to_shapely().convex_hull, p[:, 0],
+                                                p[:, 1]))
+    chosen = [pick % len(p) for pick in picks] + [int(inside[pick % len(inside)]) for pick in picks[:2] if len(inside)]
+    for u in chosen:
+        check_vertex(graph, u)
+
+
+@settings(max_examples=25, deadline=None)
+@given(pocketed_worlds())
+def test_pruned_search_equals_unpruned_round_bridged_pockets(problem):
+    from planning import NoPathError, plan
+
+    def length(prune):
+        try:
+            return plan(problem, "astar", prune=prune).length_m
+        except NoPathError:
+            return math.inf
+
+    a, b = length(True), length(False)
+    assert a == b or abs(a - b) <= 1e-9 * b
+
+
+def test_a_star_of_narrow_spikes_is_bridged_tip_to_tip():
+    """A star of 500 spikes (2.5 m between tips, rho 10): the bound sees its 500 tips joined by
+    lids, each no longer than LID_MAX bound radii; a circle keeps all its sides."""
+    from mapping.synthetic_worlds import polygon_sides_world
+    from planning.bridged_rings import LID_MAX
+    from planning.tolerance import bound_radius
+
+    for shape, lids in (("star", 500), ("circle", 0)):
+        problem = polygon_sides_world(shape, 1000)
+        graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
+        bw, n = graph.bound, len(graph.segments)
+        assert np.count_nonzero(bw.shrink > 0) == lids
+        assert len(bw.segs) - n == lids  # a star's copy is its tips' ring; a circle is not copied
+        r = bound_radius(clearance_floor(problem.rho))
+        assert np.all(2 * bw.shrink <= LID_MAX * r * (1 + 1e-6))
