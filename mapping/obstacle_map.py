@@ -183,24 +183,39 @@ class ObstacleMap(Codec):
             names.append("boundary")
         return names
 
+    def polygon_rings(self) -> np.ndarray:
+        """Where each polygon ring's sides are in :meth:`segments`: rows ``first side, side
+        count, 1 for an exterior (0: a hole)``, in order (rectangles and the boundary are not
+        listed).
+
+        Returns
+        -------
+        ndarray of int, shape (R, 3)
+            One row per exterior and hole.
+        """
+        return self._segments_and_owners[2]
+
     @cached_property
-    def _segments_and_owners(self) -> tuple[np.ndarray, np.ndarray]:
+    def _segments_and_owners(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         parts, owners = [sides_of(self.rectangles)], [np.repeat(np.arange(len(self.rectangles)), 4)]
         base = len(self.rectangles)
+        rings, first = [], 4 * len(self.rectangles)
         for j, poly in enumerate(self.polygons):
-            for ring in poly.rings():
+            for k, ring in enumerate(poly.rings()):
                 s = ring_sides(np.asarray(ring))
                 parts.append(s)
                 owners.append(np.full(len(s), base + j))
+                rings.append((first, len(s), int(k == 0)))
+                first += len(s)
         if self.boundary is not None:
             s = ring_sides(np.asarray(self.boundary))
             parts.append(s)
             owners.append(np.full(len(s), base + len(self.polygons)))
-        if not parts:
-            return np.zeros((0, 4)), np.zeros(0, dtype=np.int64)
+        spans = np.array(rings, dtype=np.int64).reshape(-1, 3)
+        spans.setflags(write=False)
         segs = np.ascontiguousarray(np.vstack(parts), dtype=float)
         segs.setflags(write=False)
-        return segs, np.concatenate(owners).astype(np.int64)
+        return segs, np.concatenate(owners).astype(np.int64), spans
 
     # -- geometry a user asks about ------------------------------------------------------
     def obstacle_geometries(self) -> np.ndarray:

@@ -28,6 +28,7 @@ _CELL_EPS = 1e-9  # in cells: include the neighbour when the segment runs along 
 
 NO_BLOCK_SIDES = np.zeros((0, 2), np.int64)  # a side index without ring blocks: every item is a side
 NO_BLOCK_DISKS = np.zeros((0, 3))
+NO_BLOCK_BOXES = np.zeros((0, 4))
 
 
 @njit(**LEAF)
@@ -245,8 +246,9 @@ def polyline_clearance(legs, segs, x0, y0, cell, nx, ny, start, items, reach):
 
 
 @njit(cache=True)
-def points_clear(points, segs, x0, y0, cell, nx, ny, start, items, floor_d):
-    """Mask of the points at ``>= floor_d`` from every side (their own cell lists the candidates).
+def points_clear(points, segs, x0, y0, cell, nx, ny, start, items, b_sides, b_box, floor_d):
+    """Mask of the points at ``>= floor_d`` from every side (their own cell lists the candidates;
+    a ring block's sides only when its box comes that near).
 
     Parameters
     ----------
@@ -261,8 +263,11 @@ def points_clear(points, segs, x0, y0, cell, nx, ny, start, items, floor_d):
     nx, ny : int
         The grid's columns and rows.
     start, items : ndarray of int
-        The side index in CSR form: cell ``c`` lists the sides ``items[start[c]:start[c +
-        1]]``.
+        The side index in CSR form: cell ``c`` lists the items ``items[start[c]:start[c +
+        1]]``, a side ``s < S`` or a ring block ``s - S`` (``planning.graph.InterestGraph.edge_sides``).
+    b_sides, b_box : ndarray
+        The ring blocks' sides and boxes ``(xmin, ymin, xmax, ymax)`` (``planning.graph.
+        RingGroups``; ``NO_BLOCK_SIDES`` and an empty (0, 4) array: none).
     floor_d : float
         The clearance floor (m), ``planning.tolerance.clearance_floor(rho)``: eq. (9) holds
         at distances >= it.
@@ -273,6 +278,8 @@ def points_clear(points, segs, x0, y0, cell, nx, ny, start, items, floor_d):
         True where the point keeps ``floor_d`` from every side.
     """
     out = np.ones(points.shape[0], np.bool_)
+    n_segs = segs.shape[0]
+    floor2 = floor_d * floor_d
     for i in range(points.shape[0]):
         px, py = points[i, 0], points[i, 1]
         k = cell_of_point(px, py, x0, y0, cell, nx, ny)
@@ -280,8 +287,21 @@ def points_clear(points, segs, x0, y0, cell, nx, ny, start, items, floor_d):
             continue  # outside the grid: farther than rho from every side by construction
         for j in range(start[k], start[k + 1]):
             s = items[j]
-            if point_segment_distance(px, py, segs[s, 0], segs[s, 1], segs[s, 2], segs[s, 3]) < floor_d:
-                out[i] = False
+            if s < n_segs:
+                if point_segment_distance(px, py, segs[s, 0], segs[s, 1], segs[s, 2], segs[s, 3]) < floor_d:
+                    out[i] = False
+                    break
+                continue
+            b = s - n_segs
+            gx = max(b_box[b, 0] - px, 0.0, px - b_box[b, 2])
+            gy = max(b_box[b, 1] - py, 0.0, py - b_box[b, 3])
+            if gx * gx + gy * gy >= floor2:
+                continue  # the block's box keeps the floor: so do its sides
+            for t in range(b_sides[b, 0], b_sides[b, 1]):
+                if point_segment_distance(px, py, segs[t, 0], segs[t, 1], segs[t, 2], segs[t, 3]) < floor_d:
+                    out[i] = False
+                    break
+            if not out[i]:
                 break
     return out
 

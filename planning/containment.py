@@ -9,7 +9,8 @@ index of the boxes), by the crossing number over the obstacle's sides (every rin
 courtyard's hole counts as outside): all of them for a small obstacle, and for one of more
 than ``ROW_WALK_SIDES`` sides only those the side grid lists in the cells to the point's right
 on its row, each crossing counted in the one cell that holds it (a circle of 5000 sides: the
-10 000 interest points inside its box 38 -> a few ms).
+10 000 interest points inside its box 38 -> a few ms), and not at all for a point outside its
+convex hull (``planning.convex_hull.outside_convex``; a star of 2500 spikes: 45 -> 1 ms).
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ import numpy as np
 from numba import njit
 
 from mapping.obstacle_map import ObstacleMap
+from planning.convex_hull import hull_indices, outside_convex
 from planning.spatial_grid import CellIndex, GridGeometry, cell_of_point, range_boxes
 
 
@@ -63,7 +65,8 @@ def _crossings_odd_by_row(px, py, segs, owners, o, x0, y0, cell, nx, ny, s_start
 
 
 @njit(cache=True)
-def _inside_kernel(points, segs, first, end, boxes, x0, y0, cell, nx, ny, start, items, owners, s_start, s_items):
+def _inside_kernel(points, segs, first, end, boxes, x0, y0, cell, nx, ny, start, items, owners, s_start, s_items,
+                   hulls, h_start):
     out = np.zeros(points.shape[0], np.bool_)
     by_row = s_start.shape[0] == nx * ny + 1  # the side grid is given
     for i in range(points.shape[0]):
@@ -74,6 +77,8 @@ def _inside_kernel(points, segs, first, end, boxes, x0, y0, cell, nx, ny, start,
         for j in range(start[k], start[k + 1]):
             o = items[j]
             if boxes[o, 0] <= px <= boxes[o, 2] and boxes[o, 1] <= py <= boxes[o, 3]:
+                if h_start[o + 1] > h_start[o] and outside_convex(px, py, hulls, h_start[o], h_start[o + 1]):
+                    continue  # outside its hull
                 if by_row and end[o] - first[o] > ROW_WALK_SIDES:
                     odd = _crossings_odd_by_row(px, py, segs, owners, o, x0, y0, cell, nx, ny, s_start, s_items)
                 else:
@@ -125,5 +130,22 @@ def buried(obstacle_map: ObstacleMap, points: np.ndarray, geometry: GridGeometry
     index = CellIndex.of_boxes(geometry, boxes)
     g = geometry
     s_start, s_items = (sides.start, sides.items) if sides is not None else (_NO_LISTS, _NO_LISTS)
+    hulls, h_start = _hulls(segs, first, end)
     return _inside_kernel(pts, segs, first, end, boxes, g.x0, g.y0, g.cell, g.nx, g.ny, index.start, index.items,
-                          owners, s_start, s_items)
+                          owners, s_start, s_items, hulls, h_start)
+
+
+def _hulls(segs: np.ndarray, first: np.ndarray, end: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The convex hulls (ccw, CSR: obstacle o's are ``hulls[h_start[o]:h_start[o + 1]]``) of
+    the obstacles of more than ``ROW_WALK_SIDES`` sides (none for the others, whose sides cost
+    less than a hull)."""
+    parts, counts = [], np.zeros(len(first), dtype=np.int64)
+    for o in np.flatnonzero(end - first > ROW_WALK_SIDES).tolist():
+        corners = np.ascontiguousarray(segs[first[o]:end[o], :2])
+        idx = hull_indices(corners, np.lexsort((corners[:, 1], corners[:, 0])))
+        if len(idx) >= 3:
+            parts.append(corners[idx])
+            counts[o] = len(idx)
+    h_start = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+    hulls = np.ascontiguousarray(np.vstack(parts)) if parts else np.zeros((0, 2))
+    return hulls, h_start

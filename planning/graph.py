@@ -17,6 +17,7 @@ from mapping.obstacle_map import ObstacleMap, ring_is_convex, ring_sides
 from planning.admissible_edges import points_clear
 from planning.bridged_rings import LID_MAX, bridged_sides
 from planning.containment import buried
+from planning.convex_hull import hull_indices
 from planning.interest_points import interest_points
 from planning.shadows import Shadows
 from planning.spatial_grid import CellIndex, GridGeometry, SubCellIndex, range_boxes, segment_boxes
@@ -82,9 +83,16 @@ class ConvexGroups:
         n_rect = len(obstacle_map.rectangles)
         convex = np.zeros(len(obstacle_map.obstacle_names()), dtype=bool)
         convex[:n_rect] = True
+        segs = obstacle_map.segments()
+        rings = obstacle_map.polygon_rings()
+        exteriors = np.flatnonzero(rings[:, 2] == 1)
         for j, poly in enumerate(obstacle_map.polygons):
-            shape = poly.to_shapely()
-            convex[n_rect + j] = not poly.holes and shape.convex_hull.area <= shape.area * (1 + CONVEX_AREA_RTOL)
+            if poly.holes:
+                continue
+            first, n, _ = rings[exteriors[j]]
+            corners = np.ascontiguousarray(segs[first:first + n, :2])
+            hull = corners[hull_indices(corners, np.lexsort((corners[:, 1], corners[:, 0])))]
+            convex[n_rect + j] = _area(hull) <= _area(corners) * (1 + CONVEX_AREA_RTOL)
         side_convex = convex[owners] if len(owners) else np.zeros(0, dtype=bool)
         members = np.flatnonzero(side_convex)
         kinds, group_of_member = np.unique(owners[members], return_inverse=True)
@@ -159,6 +167,7 @@ class RingGroups:
     sides: np.ndarray
     disk: np.ndarray
     parent: np.ndarray
+    box: np.ndarray  # (K, 4): each block's sides' box (xmin, ymin, xmax, ymax), m
 
     @classmethod
     def of_map(cls, obstacle_map: ObstacleMap) -> "RingGroups":
@@ -222,11 +231,20 @@ class RingGroups:
                 upper.append(up)
             levels = upper
         sides = np.array(spans, dtype=np.int64).reshape(-1, 2)
-        return cls(block, sides, _block_disks(segs, sides), np.array(parent, dtype=np.int64))
+        box = range_boxes(segs, sides[:, 0], sides[:, 1]) if len(sides) else np.zeros((0, 4))
+        return cls(block, sides, _block_disks(segs, sides, box), np.array(parent, dtype=np.int64), box)
+
+
+def _area(corners: np.ndarray) -> float:
+    """The area (m^2) a ring of corners (n, 2) encloses, by the shoelace formula (0 for fewer than 3)."""
+    if len(corners) < 3:
+        return 0.0
+    x, y = corners[:, 0], corners[:, 1]
+    return 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)))
 
 
 def polygon_ring_spans(obstacle_map: ObstacleMap) -> list[tuple[int, int, bool]]:
-    """Each polygon ring's sides in ``ObstacleMap.segments`` (after the rectangles' four each):
+    """Each polygon ring's sides in ``ObstacleMap.segments`` (``ObstacleMap.polygon_rings``):
     first side, side count and whether the obstacle lies left of them (an exterior ring
     counter-clockwise, a hole clockwise).
 
@@ -240,24 +258,21 @@ def polygon_ring_spans(obstacle_map: ObstacleMap) -> list[tuple[int, int, bool]]
     list of (int, int, bool)
         One entry per exterior and hole, in the order of the sides.
     """
-    out = []
-    first = 4 * len(obstacle_map.rectangles)
-    for poly in obstacle_map.polygons:
-        for k, ring in enumerate(poly.rings()):
-            s = ring_sides(np.asarray(ring))
-            area2 = float(np.dot(s[:, 0], s[:, 3]) - np.dot(s[:, 2], s[:, 1]))  # twice the signed area
-            out.append((first, len(s), (area2 > 0.0) == (k == 0)))
-            first += len(s)
-    return out
+    rings = obstacle_map.polygon_rings()
+    if len(rings) == 0:
+        return []
+    segs = obstacle_map.segments()
+    total = np.concatenate([[0.0], np.cumsum(segs[:, 0] * segs[:, 3] - segs[:, 2] * segs[:, 1])])
+    area2 = total[rings[:, 0] + rings[:, 1]] - total[rings[:, 0]]  # twice each ring's signed area
+    return [(int(a), int(n), bool((s > 0.0) == bool(ext))) for (a, n, ext), s in zip(rings.tolist(), area2)]
 
 
-def _block_disks(segs: np.ndarray, sides: np.ndarray) -> np.ndarray:
-    """Each block's enclosing disk (cx, cy, radius), m: its corners' box centre and farthest
-    corner (in numpy over all blocks at once: a map of 10^4 sides has thousands of blocks)."""
+def _block_disks(segs: np.ndarray, sides: np.ndarray, box: np.ndarray) -> np.ndarray:
+    """Each block's enclosing disk (cx, cy, radius), m: its corners' box (``box``) centre and
+    farthest corner (in numpy over all blocks at once: a map of 10^4 sides has thousands of blocks)."""
     if len(sides) == 0:
         return np.zeros((0, 3))
     a, b = sides[:, 0], sides[:, 1]
-    box = range_boxes(segs, a, b)
     cx, cy = 0.5 * (box[:, 0] + box[:, 2]), 0.5 * (box[:, 1] + box[:, 3])
     counts = b - a
     owner = np.repeat(np.arange(len(sides)), counts)  # each block's sides, block by block
@@ -268,7 +283,8 @@ def _block_disks(segs: np.ndarray, sides: np.ndarray) -> np.ndarray:
     return np.column_stack([cx, cy, radius])
 
 
-def usable_interest_points(obstacle_map: ObstacleMap, rho: float, sides: CellIndex) -> tuple[np.ndarray, int]:
+def usable_interest_points(obstacle_map: ObstacleMap, rho: float, sides: CellIndex, edges: CellIndex,
+                           rings: "RingGroups") -> tuple[np.ndarray, int]:
     """The eq. (13) points worth a vertex, and how many candidates there were.
 
     Parameters
@@ -279,6 +295,11 @@ def usable_interest_points(obstacle_map: ObstacleMap, rho: float, sides: CellInd
         The safety distance rho (m).
     sides : CellIndex
         The side index (``side_index``).
+    edges : CellIndex
+        The same sides with many-sided rings by block (``edge_sources``, or ``sides`` when
+        there is no ring): a point far from a block's box tests none of its sides.
+    rings : RingGroups
+        The blocks.
 
     Returns
     -------
@@ -296,7 +317,8 @@ def usable_interest_points(obstacle_map: ObstacleMap, rho: float, sides: CellInd
     _, first = np.unique(rounded.view(np.complex128).ravel(), return_index=True)  # a row as one value: fast
     pts = pts[np.sort(first)]
     g = sides.geometry
-    keep = points_clear(np.ascontiguousarray(pts), segs, g.x0, g.y0, g.cell, g.nx, g.ny, sides.start, sides.items, clearance_floor(rho))
+    keep = points_clear(np.ascontiguousarray(pts), segs, g.x0, g.y0, g.cell, g.nx, g.ny, edges.start, edges.items,
+                        rings.sides, rings.box, clearance_floor(rho))
     pts = pts[keep]
     pts = pts[obstacle_map.inside_boundary(pts)]
     return pts[~buried(obstacle_map, pts, sides=sides)], n
@@ -349,15 +371,15 @@ def build_interest_graph(obstacle_map: ObstacleMap, start, goal, rho: float) -> 
     segs = np.ascontiguousarray(obstacle_map.segments(), dtype=np.float64)
     ends = np.array([start, goal], dtype=float)
     sides = side_index(segs, ends, rho)
-    pts, candidates = usable_interest_points(obstacle_map, rho, sides)
-    points = np.ascontiguousarray(np.vstack([ends, pts]))
     convex, rings = ConvexGroups.of_map(obstacle_map), RingGroups.of_map(obstacle_map)
+    edges = edge_sources(sides.geometry, segs, rings, cell_reach(rho, sides.geometry.cell)) if len(rings.sides) else sides
+    pts, candidates = usable_interest_points(obstacle_map, rho, sides, edges, rings)
+    points = np.ascontiguousarray(np.vstack([ends, pts]))
     bound = BoundWorld.of_map(obstacle_map, segs, convex, rings, bound_radius(clearance_floor(rho)))
     vertices = CellIndex.of_points(sides.geometry, points)
     return InterestGraph(
         points, segs, rho, candidates, sides, vertices, convex, rings, bound, bound_sources(sides.geometry, bound),
-        edge_sources(sides.geometry, segs, rings, cell_reach(rho, sides.geometry.cell)) if len(rings.sides) else sides,
-        SubCellIndex.of_points(sides.geometry, points, vertices),
+        edges, SubCellIndex.of_points(sides.geometry, points, vertices),
         Shadows.of_map(obstacle_map, clearance_floor(rho)),
     )
 

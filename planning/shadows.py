@@ -31,6 +31,7 @@ from numba import njit
 from mapping.obstacle_map import ObstacleMap, ring_is_convex
 from mapping.rectangle import corners_of
 from planning.compiled import LEAF
+from planning.convex_hull import hull_indices
 from planning.segment_distance import norm
 
 SHADOW_VERTICES = 64  # a shadow's polygon is decimated to at most this many vertices
@@ -183,29 +184,6 @@ def _offset_ring(ring: np.ndarray, grow: float) -> np.ndarray:
     return _decimated(_offset_rings(ring[None], grow)[0])
 
 
-@njit(cache=True)
-def _hull_indices(pts, order):
-    """The convex hull's corners as indices into ``pts``, counter-clockwise, collinear points
-    left out (Andrew's monotone chain over ``order``, the points sorted by x then y)."""
-    n = order.shape[0]
-    out = np.empty(2 * n + 1, np.int64)
-    k = 0
-    for sweep in range(2):  # the lower chain left to right, then the upper one back
-        base = k
-        for t in range(n):
-            i = order[t] if sweep == 0 else order[n - 1 - t]
-            while k >= base + 2:
-                a, b = out[k - 2], out[k - 1]
-                cross = (pts[b, 0] - pts[a, 0]) * (pts[i, 1] - pts[a, 1]) - (pts[b, 1] - pts[a, 1]) * (pts[i, 0] - pts[a, 0])
-                if cross > 0.0:
-                    break
-                k -= 1
-            out[k] = i
-            k += 1
-        k -= 1  # each chain's last point starts the other
-    return out[:k].copy()
-
-
 def _pockets(ring: np.ndarray) -> tuple[float, np.ndarray] | None:
     """The ring's convex hull (indices into ``ring``, ccw) and how far (m) a point of it can be
     from the polygon, when every pocket (the region between a hull edge, the lid, and the part
@@ -225,7 +203,7 @@ def _pockets(ring: np.ndarray) -> tuple[float, np.ndarray] | None:
     (depth, hull) or None
         The bound (m; 0 for a convex ring) and the hull's corner indices, or None.
     """
-    idx = _hull_indices(ring, np.lexsort((ring[:, 1], ring[:, 0])))
+    idx = hull_indices(ring, np.lexsort((ring[:, 1], ring[:, 0])))
     if len(idx) < 3:
         return None
     n = len(ring)

@@ -8,11 +8,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from mapping import ObstacleMap, Rectangle
-from planning.admissible_edges import NO_BLOCK_DISKS, NO_BLOCK_SIDES, admissible_mask, edge_blocked, points_clear
+from planning.admissible_edges import (NO_BLOCK_BOXES, NO_BLOCK_DISKS, NO_BLOCK_SIDES, admissible_mask, edge_blocked,
+                                       points_clear)
 from planning.graph import build_interest_graph
 from planning.tolerance import clearance_floor
 
-from tests.helpers import many_sided_worlds, rectangle_worlds
+from tests.helpers import many_sided_worlds, pocketed_worlds, rectangle_worlds
 
 
 def grid_blocked(graph, edge, rho):
@@ -98,7 +99,8 @@ def test_points_clear_drops_points_closer_than_rho():
     graph = build_interest_graph(m, (-100.0, 0.0), (100.0, 0.0), 5.0)
     g = graph.sides.geometry
     pts = np.array([[0.0, 15.0], [0.0, 14.9], [15.0, 15.0], [math.nan, 0.0]])[:3]
-    mask = points_clear(pts, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny, graph.sides.start, graph.sides.items, clearance_floor(5.0))
+    mask = points_clear(pts, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny, graph.sides.start, graph.sides.items,
+                        NO_BLOCK_SIDES, NO_BLOCK_BOXES, clearance_floor(5.0))
     assert mask.tolist() == [True, False, True]
 
 
@@ -122,3 +124,21 @@ def test_path_clearance_through_the_grid_equals_every_side_and_geos(problem, cor
         line = shapely.LineString(pts) if len(pts) > 1 else shapely.Point(pts[0])
         geos = min(shapely.distance(line, shapely.LineString(s.reshape(2, 2))) for s in m.segments())
         assert abs(got - geos) <= 1e-6 * max(geos, 1.0)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.one_of(many_sided_worlds(), pocketed_worlds()))
+def test_points_clear_by_ring_blocks_equals_every_side(problem):
+    """Dropping interest points through the ring blocks' boxes (a block's sides tested only when
+    its box comes within the floor) keeps exactly the points every side keeps the floor from."""
+    from planning.interest_points import interest_points
+
+    graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
+    g, e = graph.sides.geometry, graph.edge_sides
+    pts = np.ascontiguousarray(interest_points(graph.segments, problem.rho))
+    floor_d = clearance_floor(problem.rho)
+    mask = points_clear(pts, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny, e.start, e.items, graph.rings.sides,
+                        graph.rings.box, floor_d)
+    sides = shapely.multilinestrings(graph.segments.reshape(-1, 2, 2))
+    every = shapely.distance(shapely.points(pts), sides) >= floor_d  # GEOS, every side
+    assert np.array_equal(mask, every)

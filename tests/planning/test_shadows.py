@@ -14,7 +14,8 @@ from mapping.synthetic_worlds import polygon_sides_world
 from planning import plan
 from planning.graph import build_interest_graph
 from planning.planner import _search
-from planning.shadows import Shadows, _hull_indices, geodesic_around, shadow_of
+from planning.convex_hull import hull_indices
+from planning.shadows import Shadows, geodesic_around, shadow_of
 from planning.tolerance import clearance_floor
 
 from tests.helpers import many_sided_worlds, shortest_length
@@ -117,7 +118,7 @@ def test_hull_corners_equal_geos(pts, coarse):
     pts = np.round(np.array(pts), 0 if coarse else 6)  # coarse: duplicates and collinear points
     hull = shapely.convex_hull(shapely.multipoints(pts))
     assume(hull.geom_type == "Polygon")
-    ours = shapely.Polygon(pts[_hull_indices(pts, np.lexsort((pts[:, 1], pts[:, 0])))])
+    ours = shapely.Polygon(pts[hull_indices(pts, np.lexsort((pts[:, 1], pts[:, 0])))])
     assert ours.exterior.is_ccw and math.isclose(ours.area, hull.area, rel_tol=1e-12)
     assert ours.symmetric_difference(hull).area <= 1e-9 * hull.area
 
