@@ -30,24 +30,10 @@ from planning.compiled import LEAF
 from planning.search_queue import NONE, add_way, grown_ways, pop_vertex, queue_vertex, release_ways, take_best_way
 from planning.segment_distance import norm
 from planning.shadows import shadow_distance
-from planning.visibility_bound import LEAF_CHAIN, SWEEP_STACK, cell_hidden, occupancy, visibility_bounds
+from planning.visibility_bound import (FINE, LEAF_CHAIN, SWEEP_STACK, cell_hidden, effective_bound, occupancy,
+                                       visibility_bounds)
 
 START, GOAL = 0, 1  # vertex indices of the root A and the sink B
-
-
-@njit(**LEAF)
-def _bin_limit(bound, x, edge_bins):
-    """The bound (m) for a direction at ``x`` bins from the first bin's start (a ``fast_atan2``
-    direction): its bin's, or the larger of two where it lies within ``edge_bins`` of their
-    common edge (the direction's error could put it in either)."""
-    n_bins = bound.shape[0]
-    b = min(int(x), n_bins - 1)
-    limit = bound[b]
-    if x - b < edge_bins:
-        limit = max(limit, bound[b - 1 if b > 0 else n_bins - 1])
-    elif b + 1 - x < edge_bins:
-        limit = max(limit, bound[b + 1 if b + 1 < n_bins else 0])
-    return limit
 
 
 @njit(**LEAF)
@@ -178,12 +164,12 @@ def lazy_search(
     seen = np.zeros(bound_segs.shape[0], np.int64)
     g_seen = np.zeros(max(g_start.shape[0] - 1, 1), np.int64)
     b_seen = np.zeros(max(bb_sides.shape[0], 1), np.int64)
-    bound = np.empty(n_bins)
+    bound = np.empty((n_bins, 1 + FINE))
     visible = np.empty(nx * ny, np.int64)
     stack, chain = np.empty(SWEEP_STACK, np.int64), np.empty(LEAF_CHAIN, np.int64)
     rows, cols = occupancy(src_start, v_start, nx, ny)
-    width = 2.0 * math.pi / n_bins
-    edge_bins = FAST_ATAN2_ERROR / width  # a direction this near a bin's edge may lie in the next bin
+    sub_width = 2.0 * math.pi / (n_bins * FINE)
+    edge_subs = FAST_ATAN2_ERROR / sub_width  # a direction this near a sub-bin's edge may lie in the next one
     sub = cell / f
     g[START] = 0.0
     # the queue (planning.search_queue): a vertex at most once in the heap, keyed by its best
@@ -248,7 +234,7 @@ def lazy_search(
                     dx, dy = live_x[j] - ux, live_y[j] - uy
                     d = norm(dx, dy)
                     gv = g[u] + d * inv_speed
-                    if prune and d > _bin_limit(bound, (fast_atan2(dy, dx) + math.pi) / width, edge_bins):
+                    if prune and d > effective_bound(bound, (fast_atan2(dy, dx) + math.pi) / sub_width, edge_subs):
                         pruned += 1
                         continue
                     v = live[j]

@@ -46,6 +46,7 @@ from planning.compiled import LEAF
 from planning.segment_distance import norm, point_segment_distance
 
 N_BINS = 720  # half-degree bins
+FINE = 4  # sub-bins per bin, kept only where a cone covers a bin in part (its edge: a ring's tangent)
 SWEEP_STACK = 256  # _sweep_run's halves: depth log2(cells of a side) + 1
 LEAF_CHAIN = 64  # a leaf's ancestors (a tree of BLOCK_SIDES ** 64 sides is deep enough)
 BLOCK_SIDES = 8  # consecutive sides of a many-sided ring taken as one block (planning.graph.RingGroups)
@@ -97,20 +98,77 @@ def _bins_inside(lo, hi, width):
 
 @njit(**LEAF)
 def _apply_cone(phi0, lo, hi, far, bound):
-    """Lower the bound of every bin wholly inside ``phi0 + [lo, hi]`` to ``far``."""
+    """Lower the bound of every bin wholly inside ``phi0 + [lo, hi]`` to ``far``, and, in the
+    bins it covers only in part, of every sub-bin wholly inside it (``FINE``)."""
     if hi - lo >= math.pi - 1e-6:
         return  # a half-plane or more: no cone
     n_bins = bound.shape[0]
-    b0, b1 = _bins_inside(phi0 + lo, phi0 + hi, 2.0 * math.pi / n_bins)
-    count = min(b1 - b0 + 1, n_bins)
-    if count <= 0:
+    width = 2.0 * math.pi / n_bins
+    b0, b1 = _bins_inside(phi0 + lo, phi0 + hi, width)
+    q0, q1 = _bins_inside(phi0 + lo, phi0 + hi, width / FINE)  # in sub-bins
+    if q1 < q0:
         return
+    count = min(b1 - b0 + 1, n_bins)
+    if count <= 0:  # no bin wholly inside: the sub-bins only
+        _apply_fine(q0, q1, far, bound)
+        return
+    _apply_fine(q0, b0 * FINE - 1, far, bound)  # the part-covered bins at either end
+    _apply_fine((b1 + 1) * FINE, q1, far, bound)
     first = bin_of(b0, n_bins)
     end = min(first + count, n_bins)
     for k in range(first, end):  # two plain runs (the second past the wrap): no modulo a bin
-        bound[k] = min(bound[k], far)
+        bound[k, 0] = min(bound[k, 0], far)
     for k in range(count - (end - first)):
-        bound[k] = min(bound[k], far)
+        bound[k, 0] = min(bound[k, 0], far)
+
+
+@njit(**LEAF)
+def _apply_fine(q0, q1, far, bound):
+    """Lower sub-bins ``q0 .. q1`` (unwrapped, at most a few) to ``far``."""
+    n_bins = bound.shape[0]
+    for q in range(q0, min(q1, q0 + 2 * FINE) + 1):
+        b = q // FINE
+        k = bin_of(b, n_bins)
+        j = 1 + q - b * FINE
+        bound[k, j] = min(bound[k, j], far)
+
+
+@njit(**LEAF)
+def effective_bound(bound, x, edge):
+    """The bound (m) of a direction at ``x`` sub-bins from the first bin's start (a
+    ``fast_atan2`` direction): its sub-bin's (the smaller of its bin's and its own), or the
+    larger of two where it lies within ``edge`` sub-bins of their common edge (the direction's
+    error could put it in either).
+
+    Parameters
+    ----------
+    bound : ndarray, shape (n_bins, 1 + FINE)
+        The bounds (``visibility_bounds``).
+    x : float
+        The direction, in sub-bins from -pi.
+    edge : float
+        The direction's error, in sub-bins.
+
+    Returns
+    -------
+    float
+        The distance beyond which the direction is blocked (m).
+    """
+    n_sub = bound.shape[0] * FINE
+    q = min(int(x), n_sub - 1)
+    limit = _sub_bound(bound, q)
+    if x - q < edge:
+        limit = max(limit, _sub_bound(bound, q - 1 if q > 0 else n_sub - 1))
+    elif q + 1 - x < edge:
+        limit = max(limit, _sub_bound(bound, q + 1 if q + 1 < n_sub else 0))
+    return limit
+
+
+@njit(**LEAF)
+def _sub_bound(bound, q):
+    """Sub-bin q's bound (0 <= q < n_bins * FINE): the smaller of its bin's and its own."""
+    b = q // FINE
+    return min(bound[b, 0], bound[b, 1 + q - b * FINE])
 
 
 @njit(**LEAF)
@@ -198,8 +256,8 @@ def _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound):
             continue
         k = bin_of(b, n_bins)
         hit = p / c * (1.0 + _GROW) + _GROW
-        if hit < bound[k]:
-            bound[k] = hit
+        if hit < bound[k, 0]:
+            bound[k, 0] = hit
 
 
 @njit(**LEAF)
@@ -328,8 +386,8 @@ def cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
         The grid's lower-left corner (m).
     cell : float
         The grid's cell size (m).
-    bound : ndarray, shape (n_bins,)
-        Distance bound per direction bin (m).
+    bound : ndarray, shape (n_bins, 1 + FINE)
+        Distance bound per direction bin (m), column 0 (the sub-bins' columns are not read).
 
     Returns
     -------
@@ -362,10 +420,10 @@ def _all_below(bound, b0, count, near):
     first = bin_of(b0, n_bins)
     end = min(first + count, n_bins)
     for k in range(first, end):  # two plain runs (the second past the wrap)
-        if bound[k] >= near:
+        if bound[k, 0] >= near:
             return False
     for k in range(count - (end - first)):
-        if bound[k] >= near:
+        if bound[k, 0] >= near:
             return False
     return True
 
@@ -557,8 +615,9 @@ def visibility_bounds(ux, uy, segs, shrink, x0, y0, cell, nx, ny, start, items, 
         radius)`` (m); ``b_parent[k]`` is its parent (-1: a root).
     r : float
         The cones' radius (m), ``planning.tolerance.bound_radius``.
-    bound : ndarray, shape (n_bins,)
-        Filled: distance bound per direction bin (m).
+    bound : ndarray, shape (n_bins, 1 + FINE)
+        Filled: distance bound per direction bin (m) in column 0, and in columns 1 .. FINE
+        per sub-bin where a cone covers the bin in part (``effective_bound`` reads both).
     seen, g_seen, b_seen : ndarray of int
         Marks per side, group and block (reused across calls).
     seen_id : int
@@ -575,8 +634,7 @@ def visibility_bounds(ux, uy, segs, shrink, x0, y0, cell, nx, ny, start, items, 
         How many cells were written to ``visible``.
     """
     n_bins = bound.shape[0]
-    for b in range(n_bins):
-        bound[b] = np.inf
+    bound[:, :] = np.inf
     ci = min(max(int(math.floor((ux - x0) / cell)), 0), nx - 1)
     cj = min(max(int(math.floor((uy - y0) / cell)), 0), ny - 1)
     k = 0
@@ -602,7 +660,7 @@ def visibility_bounds(ux, uy, segs, shrink, x0, y0, cell, nx, ny, start, items, 
         for t in range(n_bins):  # from the bin found open last time: most often still open
             b = open_at + t
             b = b - n_bins if b >= n_bins else b
-            if bound[b] > limit:
+            if bound[b, 0] > limit:
                 done = False
                 open_at = b
                 break

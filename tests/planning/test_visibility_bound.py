@@ -11,7 +11,7 @@ from mapping.synthetic_worlds import random_rectangle_world
 from planning.admissible_edges import admissible_mask
 from planning.graph import build_interest_graph
 from planning.tolerance import clearance_floor
-from planning.visibility_bound import LEAF_CHAIN, N_BINS, SWEEP_STACK, cell_hidden, occupancy, visibility_bounds
+from planning.visibility_bound import FINE, LEAF_CHAIN, N_BINS, SWEEP_STACK, cell_hidden, occupancy, visibility_bounds
 
 from tests.helpers import many_sided_worlds, pocketed_worlds, rectangle_worlds
 
@@ -19,7 +19,7 @@ from tests.helpers import many_sided_worlds, pocketed_worlds, rectangle_worlds
 def bounds_from(graph, u):
     g, c, bw = graph.sides.geometry, graph.convex, graph.bound
     rings = bw.rings
-    bound = np.empty(N_BINS)
+    bound = np.empty((N_BINS, 1 + FINE))
     visible = np.empty(g.nx * g.ny, np.int64)
     n = visibility_bounds(*graph.points[u], bw.segs, bw.shrink, g.x0, g.y0, g.cell, g.nx, g.ny,
                           graph.sources.start, graph.sources.items, graph.vertices.start,
@@ -32,16 +32,23 @@ def bounds_from(graph, u):
     return bound, set(visible[:n].tolist())
 
 
+def direction_bounds(bound, rel):
+    """Each direction's bound (m) by the exact angle of ``rel`` (K, 2): the smaller of its bin's
+    and its sub-bin's (``visibility_bound.effective_bound`` without the rounding allowance)."""
+    sub = np.minimum(((np.arctan2(rel[:, 1], rel[:, 0]) + math.pi) / (2 * math.pi / (N_BINS * FINE))).astype(int),
+                     N_BINS * FINE - 1)
+    return np.minimum(bound[sub // FINE, 0], bound[sub // FINE, 1 + sub % FINE])
+
+
 def check_vertex(graph, u):
     bound, visible = bounds_from(graph, u)
     g = graph.sides.geometry
     p = graph.points
     others = np.delete(np.arange(len(p)), u)
     d = np.hypot(*(p[others] - p[u]).T)
-    bins = np.minimum(((np.arctan2(*(p[others] - p[u])[:, ::-1].T) + math.pi) / (2 * math.pi / N_BINS)).astype(int), N_BINS - 1)
     edges = np.hstack([np.repeat(p[u][None], len(others), 0), p[others]])
     ok = admissible_mask(edges, graph.segments, graph.rho)
-    pruned = d > bound[bins]
+    pruned = d > direction_bounds(bound, p[others] - p[u])
     assert not np.any(ok & pruned), "the bound pruned an admissible edge"
     cells = (np.floor((p[others, 1] - g.y0) / g.cell).astype(int).clip(0, g.ny - 1) * g.nx
              + np.floor((p[others, 0] - g.x0) / g.cell).astype(int).clip(0, g.nx - 1))
@@ -125,8 +132,7 @@ def test_bound_is_tight_next_to_a_many_sided_convex_polygon():
         bound, _ = bounds_from(graph, u)
         others = np.delete(np.arange(len(p)), u)
         rel = p[others] - p[u]
-        bins = np.minimum(((np.arctan2(rel[:, 1], rel[:, 0]) + math.pi) / (2 * math.pi / N_BINS)).astype(int), N_BINS - 1)
-        kept = np.hypot(*rel.T) <= bound[bins]
+        kept = np.hypot(*rel.T) <= direction_bounds(bound, rel)
         ok = admissible_mask(np.hstack([np.repeat(p[u][None], len(others), 0), p[others]]), graph.segments, graph.rho)
         assert not np.any(ok & ~kept)
         assert kept.sum() <= 2 * ok.sum()
@@ -168,13 +174,13 @@ def test_a_box_called_hidden_holds_no_point_within_its_bins_bound(ux, uy, w, h, 
     bx0, by0, bx1, by1 = 0.0, 0.0, w, h
     assume(not (bx0 <= ux <= bx1 and by0 <= uy <= by1))
     rng = np.random.default_rng(seed)
-    bound = rng.uniform(0.0, 80.0, N_BINS)
+    bound = rng.uniform(0.0, 80.0, (N_BINS, 1 + FINE))
     if _box_hidden(ux, uy, bx0, by0, bx1, by1, bound):
         pts = np.column_stack([rng.uniform(bx0, bx1, 4000), rng.uniform(by0, by1, 4000)])
         pts = np.vstack([pts, [(bx0, by0), (bx1, by0), (bx0, by1), (bx1, by1)]])
         rel = pts - (ux, uy)
         bins = np.minimum(((np.arctan2(rel[:, 1], rel[:, 0]) + math.pi) / (2 * math.pi / N_BINS)).astype(int), N_BINS - 1)
-        assert np.all(np.hypot(*rel.T) > bound[bins])
+        assert np.all(np.hypot(*rel.T) > bound[bins, 0])
 
 
 @settings(max_examples=40, deadline=None)
@@ -222,3 +228,25 @@ def test_a_star_of_narrow_spikes_is_bridged_tip_to_tip():
         assert len(bw.segs) - n == lids  # a star's copy is its tips' ring; a circle is not copied
         r = bound_radius(clearance_floor(problem.rho))
         assert np.all(2 * bw.shrink <= LID_MAX * r * (1 + 1e-6))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_a_fast_direction_is_never_bounded_below_its_true_sub_bin(seed):
+    """The search reads a candidate's bound at its ``fast_atan2`` direction (``effective_bound``,
+    which widens to the neighbouring sub-bin near an edge): never below the bound of the exact
+    direction's sub-bin, even for directions on the edges of bins and sub-bins."""
+    from planning.angles import FAST_ATAN2_ERROR, fast_atan2
+    from planning.visibility_bound import effective_bound
+
+    rng = np.random.default_rng(seed)
+    bound = rng.uniform(0.0, 80.0, (N_BINS, 1 + FINE))
+    bound[rng.random((N_BINS, 1 + FINE)) < 0.3] = np.inf
+    sub = 2 * math.pi / (N_BINS * FINE)
+    edges = rng.integers(0, N_BINS * FINE, 500) * sub - math.pi + rng.normal(0.0, 3 * FAST_ATAN2_ERROR, 500)
+    theta = np.concatenate([edges, rng.uniform(-math.pi, math.pi, 500)])
+    rel = np.column_stack([np.cos(theta), np.sin(theta)]) * rng.uniform(0.1, 100.0, len(theta))[:, None]
+    truth = direction_bounds(bound, rel)
+    for (dx, dy), want in zip(rel, truth):
+        got = effective_bound(bound, (fast_atan2(dy, dx) + math.pi) / sub, FAST_ATAN2_ERROR / sub)
+        assert got >= want
