@@ -164,7 +164,7 @@ def lazy_search(
     seen = np.zeros(bound_segs.shape[0], np.int64)
     g_seen = np.zeros(max(g_start.shape[0] - 1, 1), np.int64)
     b_seen = np.zeros(max(bb_sides.shape[0], 1), np.int64)
-    bound = np.empty((n_bins, 1 + FINE))
+    bound = np.empty(n_bins * (1 + FINE))
     visible = np.empty(nx * ny, np.int64)
     stack, chain = np.empty(SWEEP_STACK, np.int64), np.empty(LEAF_CHAIN, np.int64)
     rows, cols = occupancy(src_start, v_start, nx, ny)

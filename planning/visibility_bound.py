@@ -102,7 +102,7 @@ def _apply_cone(phi0, lo, hi, far, bound):
     bins it covers only in part, of every sub-bin wholly inside it (``FINE``)."""
     if hi - lo >= math.pi - 1e-6:
         return  # a half-plane or more: no cone
-    n_bins = bound.shape[0]
+    n_bins = bound.shape[0] // (1 + FINE)
     width = 2.0 * math.pi / n_bins
     b0, b1 = _bins_inside(phi0 + lo, phi0 + hi, width)
     q0, q1 = _bins_inside(phi0 + lo, phi0 + hi, width / FINE)  # in sub-bins
@@ -117,20 +117,19 @@ def _apply_cone(phi0, lo, hi, far, bound):
     first = bin_of(b0, n_bins)
     end = min(first + count, n_bins)
     for k in range(first, end):  # two plain runs (the second past the wrap): no modulo a bin
-        bound[k, 0] = min(bound[k, 0], far)
+        bound[k] = min(bound[k], far)
     for k in range(count - (end - first)):
-        bound[k, 0] = min(bound[k, 0], far)
+        bound[k] = min(bound[k], far)
 
 
 @njit(**LEAF)
 def _apply_fine(q0, q1, far, bound):
     """Lower sub-bins ``q0 .. q1`` (unwrapped, at most a few) to ``far``."""
-    n_bins = bound.shape[0]
+    n_bins = bound.shape[0] // (1 + FINE)
     for q in range(q0, min(q1, q0 + 2 * FINE) + 1):
         b = q // FINE
-        k = bin_of(b, n_bins)
-        j = 1 + q - b * FINE
-        bound[k, j] = min(bound[k, j], far)
+        i = n_bins + bin_of(b, n_bins) * FINE + q - b * FINE
+        bound[i] = min(bound[i], far)
 
 
 @njit(**LEAF)
@@ -142,7 +141,7 @@ def effective_bound(bound, x, edge):
 
     Parameters
     ----------
-    bound : ndarray, shape (n_bins, 1 + FINE)
+    bound : ndarray, shape (n_bins * (1 + FINE),)
         The bounds (``visibility_bounds``).
     x : float
         The direction, in sub-bins from -pi.
@@ -154,7 +153,7 @@ def effective_bound(bound, x, edge):
     float
         The distance beyond which the direction is blocked (m).
     """
-    n_sub = bound.shape[0] * FINE
+    n_sub = (bound.shape[0] // (1 + FINE)) * FINE
     q = min(int(x), n_sub - 1)
     limit = _sub_bound(bound, q)
     if x - q < edge:
@@ -167,8 +166,7 @@ def effective_bound(bound, x, edge):
 @njit(**LEAF)
 def _sub_bound(bound, q):
     """Sub-bin q's bound (0 <= q < n_bins * FINE): the smaller of its bin's and its own."""
-    b = q // FINE
-    return min(bound[b, 0], bound[b, 1 + q - b * FINE])
+    return min(bound[q // FINE], bound[bound.shape[0] // (1 + FINE) + q])
 
 
 @njit(**LEAF)
@@ -200,7 +198,7 @@ def _add_side(ux, uy, s, segs, r, bound, first_corner, last_corner):
     delta = _wrap(fast_atan2(dy, dx) - phi_c)
     a_c, a_d = math.asin(r / dc), math.asin(r / dd)
     lo, hi = min(-a_c, delta - a_d), max(a_c, delta + a_d)
-    if not _covered_by_ends(lo, hi, a_c, delta, a_d, bound.shape[0]):
+    if not _covered_by_ends(lo, hi, a_c, delta, a_d, bound.shape[0] // (1 + FINE)):
         _apply_cone(phi_c, lo, hi, max(dc, dd) + r, bound)
     if first_corner:
         _apply_corner(phi_c, a_c, dc, bound)
@@ -237,7 +235,7 @@ def _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound):
     if p <= 0.0:
         return
     theta_n = math.atan2(fy, fx)
-    n_bins = bound.shape[0]
+    n_bins = bound.shape[0] // (1 + FINE)
     width = 2.0 * math.pi / n_bins
     b0, b1 = _bins_inside(phi_c + min(0.0, delta), phi_c + max(0.0, delta), width)
     if b1 < b0:
@@ -256,8 +254,8 @@ def _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound):
             continue
         k = bin_of(b, n_bins)
         hit = p / c * (1.0 + _GROW) + _GROW
-        if hit < bound[k, 0]:
-            bound[k, 0] = hit
+        if hit < bound[k]:
+            bound[k] = hit
 
 
 @njit(**LEAF)
@@ -315,7 +313,7 @@ def _add_block(ux, uy, k, b_sides, b_disk, segs, shrink, r, bound, first_corner,
     delta = _wrap(fast_atan2(qy, qx) - phi_p)
     a_p, a_q = math.asin(r / d_p), math.asin(r / d_q)
     lo, hi = min(-a_p, delta - a_q), max(a_p, delta + a_q)
-    if not _covered_by_ends(lo, hi, a_p, delta, a_q, bound.shape[0]):
+    if not _covered_by_ends(lo, hi, a_p, delta, a_q, bound.shape[0] // (1 + FINE)):
         _apply_cone(phi_p, lo, hi, (dist + rad + r) * (1.0 + _GROW) + _GROW, bound)
     if first_corner:
         _apply_corner(phi_p, a_p, d_p, bound)
@@ -386,8 +384,9 @@ def cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
         The grid's lower-left corner (m).
     cell : float
         The grid's cell size (m).
-    bound : ndarray, shape (n_bins, 1 + FINE)
-        Distance bound per direction bin (m), column 0 (the sub-bins' columns are not read).
+    bound : ndarray, shape (n_bins * (1 + FINE),)
+        Distance bound per direction bin (m), the first n_bins (the sub-bins after them are
+        not read).
 
     Returns
     -------
@@ -405,7 +404,7 @@ def cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
     # wider again by fast_atan2's error
     alpha = 1.03 * 0.70711 * cell / norm(ccx, ccy) + FAST_ATAN2_ERROR
     theta = fast_atan2(ccy, ccx) + math.pi
-    n_bins = bound.shape[0]
+    n_bins = bound.shape[0] // (1 + FINE)
     width = 2.0 * math.pi / n_bins
     b0 = int(math.floor((theta - alpha) / width))
     count = min(int(math.floor((theta + alpha) / width)) - b0 + 1, n_bins)
@@ -416,14 +415,14 @@ def cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
 def _all_below(bound, b0, count, near):
     """True when the ``count`` bins from bin ``b0`` (any integer: angles wrap) all bound below
     ``near``."""
-    n_bins = bound.shape[0]
+    n_bins = bound.shape[0] // (1 + FINE)
     first = bin_of(b0, n_bins)
     end = min(first + count, n_bins)
     for k in range(first, end):  # two plain runs (the second past the wrap)
-        if bound[k, 0] >= near:
+        if bound[k] >= near:
             return False
     for k in range(count - (end - first)):
-        if bound[k, 0] >= near:
+        if bound[k] >= near:
             return False
     return True
 
@@ -477,7 +476,7 @@ def _box_hidden(ux, uy, bx0, by0, bx1, by1, bound):
     lo, hi = min(0.0, delta), max(0.0, delta)
     if hi - lo >= math.pi - 1e-6:
         return False
-    n_bins = bound.shape[0]
+    n_bins = bound.shape[0] // (1 + FINE)
     width = 2.0 * math.pi / n_bins
     b0 = int(math.floor((phi + lo + math.pi) / width)) - 1
     count = min(int(math.floor((phi + hi + math.pi) / width)) + 1 - b0 + 1, n_bins)
@@ -615,9 +614,10 @@ def visibility_bounds(ux, uy, segs, shrink, x0, y0, cell, nx, ny, start, items, 
         radius)`` (m); ``b_parent[k]`` is its parent (-1: a root).
     r : float
         The cones' radius (m), ``planning.tolerance.bound_radius``.
-    bound : ndarray, shape (n_bins, 1 + FINE)
-        Filled: distance bound per direction bin (m) in column 0, and in columns 1 .. FINE
-        per sub-bin where a cone covers the bin in part (``effective_bound`` reads both).
+    bound : ndarray, shape (n_bins * (1 + FINE),)
+        Filled: distance bound per direction bin (m) in the first n_bins, then per sub-bin
+        (bin k's are ``n_bins + k * FINE ..``) where a cone covers the bin in part
+        (``effective_bound`` reads both).
     seen, g_seen, b_seen : ndarray of int
         Marks per side, group and block (reused across calls).
     seen_id : int
@@ -633,8 +633,8 @@ def visibility_bounds(ux, uy, segs, shrink, x0, y0, cell, nx, ny, start, items, 
     int
         How many cells were written to ``visible``.
     """
-    n_bins = bound.shape[0]
-    bound[:, :] = np.inf
+    n_bins = bound.shape[0] // (1 + FINE)
+    bound[:] = np.inf
     ci = min(max(int(math.floor((ux - x0) / cell)), 0), nx - 1)
     cj = min(max(int(math.floor((uy - y0) / cell)), 0), ny - 1)
     k = 0
@@ -660,7 +660,7 @@ def visibility_bounds(ux, uy, segs, shrink, x0, y0, cell, nx, ny, start, items, 
         for t in range(n_bins):  # from the bin found open last time: most often still open
             b = open_at + t
             b = b - n_bins if b >= n_bins else b
-            if bound[b, 0] > limit:
+            if bound[b] > limit:
                 done = False
                 open_at = b
                 break

@@ -19,7 +19,7 @@ from tests.helpers import many_sided_worlds, pocketed_worlds, rectangle_worlds
 def bounds_from(graph, u):
     g, c, bw = graph.sides.geometry, graph.convex, graph.bound
     rings = bw.rings
-    bound = np.empty((N_BINS, 1 + FINE))
+    bound = np.empty(N_BINS * (1 + FINE))
     visible = np.empty(g.nx * g.ny, np.int64)
     n = visibility_bounds(*graph.points[u], bw.segs, bw.shrink, g.x0, g.y0, g.cell, g.nx, g.ny,
                           graph.sources.start, graph.sources.items, graph.vertices.start,
@@ -37,7 +37,7 @@ def direction_bounds(bound, rel):
     and its sub-bin's (``visibility_bound.effective_bound`` without the rounding allowance)."""
     sub = np.minimum(((np.arctan2(rel[:, 1], rel[:, 0]) + math.pi) / (2 * math.pi / (N_BINS * FINE))).astype(int),
                      N_BINS * FINE - 1)
-    return np.minimum(bound[sub // FINE, 0], bound[sub // FINE, 1 + sub % FINE])
+    return np.minimum(bound[sub // FINE], bound[N_BINS + sub])
 
 
 def check_vertex(graph, u):
@@ -174,13 +174,13 @@ def test_a_box_called_hidden_holds_no_point_within_its_bins_bound(ux, uy, w, h, 
     bx0, by0, bx1, by1 = 0.0, 0.0, w, h
     assume(not (bx0 <= ux <= bx1 and by0 <= uy <= by1))
     rng = np.random.default_rng(seed)
-    bound = rng.uniform(0.0, 80.0, (N_BINS, 1 + FINE))
+    bound = rng.uniform(0.0, 80.0, N_BINS * (1 + FINE))
     if _box_hidden(ux, uy, bx0, by0, bx1, by1, bound):
         pts = np.column_stack([rng.uniform(bx0, bx1, 4000), rng.uniform(by0, by1, 4000)])
         pts = np.vstack([pts, [(bx0, by0), (bx1, by0), (bx0, by1), (bx1, by1)]])
         rel = pts - (ux, uy)
         bins = np.minimum(((np.arctan2(rel[:, 1], rel[:, 0]) + math.pi) / (2 * math.pi / N_BINS)).astype(int), N_BINS - 1)
-        assert np.all(np.hypot(*rel.T) > bound[bins, 0])
+        assert np.all(np.hypot(*rel.T) > bound[bins])
 
 
 @settings(max_examples=40, deadline=None)
@@ -240,8 +240,8 @@ def test_a_fast_direction_is_never_bounded_below_its_true_sub_bin(seed):
     from planning.visibility_bound import effective_bound
 
     rng = np.random.default_rng(seed)
-    bound = rng.uniform(0.0, 80.0, (N_BINS, 1 + FINE))
-    bound[rng.random((N_BINS, 1 + FINE)) < 0.3] = np.inf
+    bound = rng.uniform(0.0, 80.0, N_BINS * (1 + FINE))
+    bound[rng.random(N_BINS * (1 + FINE)) < 0.3] = np.inf
     sub = 2 * math.pi / (N_BINS * FINE)
     edges = rng.integers(0, N_BINS * FINE, 500) * sub - math.pi + rng.normal(0.0, 3 * FAST_ATAN2_ERROR, 500)
     theta = np.concatenate([edges, rng.uniform(-math.pi, math.pi, 500)])
