@@ -68,11 +68,12 @@ def bridge_ring(corners, material_left, lid_max, window):
         m += 1
         ax, ay = corners[(first + i) % n, 0], corners[(first + i) % n, 1]
         best = i + 1
-        for j in range(min(i + window + 1, n), i + 1, -1):  # the longest lid first
+        last = min(i + window + 1, n if i > 0 else n - 1)  # from the first corner, never round to itself
+        for j in range(last, i + 1, -1):  # the longest lid first
             bx, by = corners[(first + j) % n, 0], corners[(first + j) % n, 1]
             ex, ey = bx - ax, by - ay
-            if ex * ex + ey * ey > lid_max * lid_max:
-                continue
+            if ex * ex + ey * ey > lid_max * lid_max or (ex == 0.0 and ey == 0.0):
+                continue  # too long, or no lid at all (a ring touching itself)
             ok = True
             for t in range(i + 1, j):
                 px, py = corners[(first + t) % n, 0] - ax, corners[(first + t) % n, 1] - ay

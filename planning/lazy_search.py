@@ -168,8 +168,8 @@ def lazy_search(
     visible = np.empty(nx * ny, np.int64)
     stack, chain = np.empty(SWEEP_STACK, np.int64), np.empty(LEAF_CHAIN, np.int64)
     rows, cols = occupancy(src_start, v_start, nx, ny)
-    sub_width = 2.0 * math.pi / (n_bins * FINE)
-    edge_subs = FAST_ATAN2_ERROR / sub_width  # a direction this near a sub-bin's edge may lie in the next one
+    per_rad = n_bins * FINE / (2.0 * math.pi)  # sub-bins per radian (a multiply per candidate, not a division)
+    edge_subs = FAST_ATAN2_ERROR * per_rad  # a direction this near a sub-bin's edge may lie in the next one
     sub = cell / f
     g[START] = 0.0
     # the queue (planning.search_queue): a vertex at most once in the heap, keyed by its best
@@ -234,7 +234,7 @@ def lazy_search(
                     dx, dy = live_x[j] - ux, live_y[j] - uy
                     d = norm(dx, dy)
                     gv = g[u] + d * inv_speed
-                    if prune and d > effective_bound(bound, (fast_atan2(dy, dx) + math.pi) / sub_width, edge_subs):
+                    if prune and d > effective_bound(bound, (fast_atan2(dy, dx) + math.pi) * per_rad, edge_subs):
                         pruned += 1
                         continue
                     v = live[j]

@@ -103,11 +103,10 @@ def _apply_cone(phi0, lo, hi, far, bound):
     if hi - lo >= math.pi - 1e-6:
         return  # a half-plane or more: no cone
     n_bins = bound.shape[0] // (1 + FINE)
-    width = 2.0 * math.pi / n_bins
-    b0, b1 = _bins_inside(phi0 + lo, phi0 + hi, width)
-    q0, q1 = _bins_inside(phi0 + lo, phi0 + hi, width / FINE)  # in sub-bins
+    q0, q1 = _bins_inside(phi0 + lo, phi0 + hi, 2.0 * math.pi / (n_bins * FINE))  # in sub-bins
     if q1 < q0:
         return
+    b0, b1 = -((-q0) // FINE), (q1 + 1) // FINE - 1  # the bins whose every sub-bin is inside
     count = min(b1 - b0 + 1, n_bins)
     if count <= 0:  # no bin wholly inside: the sub-bins only
         _apply_fine(q0, q1, far, bound)
@@ -122,14 +121,17 @@ def _apply_cone(phi0, lo, hi, far, bound):
         bound[k] = min(bound[k], far)
 
 
-@njit(**LEAF)
+@njit(**LEAF, inline="always")
 def _apply_fine(q0, q1, far, bound):
-    """Lower sub-bins ``q0 .. q1`` (unwrapped, at most a few) to ``far``."""
+    """Lower sub-bins ``q0 .. q1`` (unwrapped, at most a few) to ``far``, where that is below
+    their bin's bound (the one ``effective_bound`` reads otherwise)."""
     n_bins = bound.shape[0] // (1 + FINE)
     for q in range(q0, min(q1, q0 + 2 * FINE) + 1):
         b = q // FINE
-        i = n_bins + bin_of(b, n_bins) * FINE + q - b * FINE
-        bound[i] = min(bound[i], far)
+        k = bin_of(b, n_bins)
+        if far < bound[k]:
+            i = n_bins + k * FINE + q - b * FINE
+            bound[i] = min(bound[i], far)
 
 
 @njit(**LEAF)
