@@ -5,15 +5,18 @@ growth exponent and the peak memory of each row.
   (``mapping.synthetic_worlds.polygon_sides_world``: circle, comb, star);
 - ``--tiny N,...``: N squares of 0.5 m (``tiny_obstacles_world``, rho 1 m).
 
-Each row plans with A* (and Dijkstra where it is affordable, lengths compared) in a fresh
-process, so that its peak resident memory (``ru_maxrss``) is the row's own: the baseline is
-the same process after ``warm_up`` (numba loaded), measured in the same run.
+Each row plans with A* (the median of up to ``ASTAR_REPEATS`` plans, the first included, while
+they take under ``REPEAT_BUDGET_S`` together) and
+Dijkstra where it is affordable (lengths compared), in a fresh process, so that its peak
+resident memory (``ru_maxrss``) is the row's own: the baseline is the same process after
+``warm_up`` (numba loaded), measured in the same run.
 """
 
 from __future__ import annotations
 
 import multiprocessing
 import resource
+import statistics
 import time
 
 
@@ -22,6 +25,8 @@ from pipeline.progress import progress
 from pipeline.tables import growth_exponent, print_table, seconds
 
 DIJKSTRA_MAX_SIDES = 2000  # Dijkstra settles every vertex: beyond, A* alone
+ASTAR_REPEATS = 3  # A*'s time is the median of up to this many plans of the row's world (the first included)
+REPEAT_BUDGET_S = 5.0  # s: no further plan once the row's plans took this long (10^5 squares: one)
 
 
 def _peak_mb() -> float:
@@ -39,12 +44,16 @@ def _row(job: tuple) -> dict:
     problem = polygon_sides_world(shape, size) if family == "polygon" else tiny_obstacles_world(size)
     sides = len(problem.obstacle_map.segments())
     out = {"family": family, "shape": shape, "size": size, "sides": sides}
-    t0 = time.perf_counter()
-    try:
-        astar = plan(problem, "astar")
-        out.update(astar_s=time.perf_counter() - t0, length_m=astar.length_m, vertices=astar.stats.vertices)
-    except NoPathError:
-        out.update(astar_s=time.perf_counter() - t0, length_m=None, vertices=None)
+    times = []
+    while len(times) < ASTAR_REPEATS and sum(times) < REPEAT_BUDGET_S:
+        t0 = time.perf_counter()
+        try:
+            astar = plan(problem, "astar")
+            out.update(length_m=astar.length_m, vertices=astar.stats.vertices)
+        except NoPathError:
+            out.update(length_m=None, vertices=None)
+        times.append(time.perf_counter() - t0)
+    out["astar_s"] = statistics.median(times)
     if family == "polygon" and sides <= DIJKSTRA_MAX_SIDES:
         t0 = time.perf_counter()
         try:

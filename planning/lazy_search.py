@@ -12,7 +12,17 @@ distance test per edge and side. Here no edge is tested before it could be the b
 
 Entries come out in order of cost, so the first clear entry for P is P's shortest path, as in
 Dijkstra on the full graph; the tests check the length against a brute-force graph on
-hypothesis-generated worlds. On 1000 random rectangles this tests 2759 edges where testing
+hypothesis-generated worlds.
+
+A vertex on a dense ring is seen by some 150 closed vertices and closed by its fourth way or
+so: the rest were made, queued and released for nothing (a circle of 5000 sides: 876 000 ways
+for 20 000 tests). So a vertex that holds ``WAY_CAP`` ways drops any new one no better than all
+of them, remembering only the best such that the bound does not rule out (its direction is
+computed only then). When that dropped way would come first (its time at most that of the best
+way held), the vertex is given every way again (``_regenerate``): one from each closed vertex
+its own bound does not rule out, less those found blocked. The set of admissible ways it sees
+is then the same as with none dropped, so the first clear one is the same shortest time (the
+tests force it with a cap of 1). On 1000 random rectangles this tests 2759 edges where testing
 every improving edge at expansion tested 47048 (``uavplan bench plan --json`` records the counts).
 Weights are travel times ``d / v`` (eq. 10).
 """
@@ -34,6 +44,7 @@ from planning.visibility_bound import (FINE, LEAF_CHAIN, SWEEP_STACK, cell_hidde
                                        visibility_bounds)
 
 START, GOAL = 0, 1  # vertex indices of the root A and the sink B
+WAY_CAP = 16  # ways a vertex holds before it drops those no better than all of them (see lazy_search)
 
 
 @njit(**LEAF)
@@ -75,11 +86,71 @@ def _close_live(u, live, live_end, pos, part, live_x, live_y):
     live_end[c] = last
 
 
+@njit(**LEAF)
+def _cells_seen(ux, uy, prune, segs, shrink, x0, y0, cell, nx, ny, src_start, src_items, v_start, rows, cols, group,
+                g_start, g_sides, bb_sides, bb_disk, bb_parent, r_bound, bound, seen, g_seen, b_seen, seen_id, visible,
+                stack, chain):
+    """The cells a vertex at (ux, uy) may see, in ``visible`` (their number returned), and its
+    bound in ``bound`` (``visibility_bounds``); every cell, unbounded, without pruning."""
+    if prune:
+        return visibility_bounds(ux, uy, segs, shrink, x0, y0, cell, nx, ny, src_start, src_items, v_start, rows, cols,
+                                 group, g_start, g_sides, bb_sides, bb_disk, bb_parent, r_bound, bound, seen, g_seen,
+                                 b_seen, seen_id, visible, stack, chain)
+    for k in range(nx * ny):
+        visible[k] = k
+    return nx * ny
+
+
+@njit(cache=True)
+def _grown_list(via, nxt):
+    """The blocked-via list's arrays copied into twice their length."""
+    m = 2 * via.shape[0]
+    via2, next2 = np.empty(m, np.int64), np.empty(m, np.int64)
+    via2[:via.shape[0]], next2[:nxt.shape[0]] = via, nxt
+    return via2, next2
+
+
+@njit(**LEAF)
+def _regenerate(u, pts, g, h, live, live_end, sv_start, visible, n_cells, f, nx, x0, y0, sub, bound, per_rad,
+                edge_subs, inv_speed, prune, mark, mark_id, root, way_via, way_g, way_f, child, sibling, n_ways, free):
+    """Give u a way from every closed vertex the bound (seen from u, in ``bound`` and ``visible``)
+    does not rule out, except those marked ``mark_id`` (tested and blocked): what u would hold had
+    no way been dropped (``WAY_CAP``). Returns ``(n_ways, free)``; the room is made by the caller."""
+    ux, uy = pts[u, 0], pts[u, 1]
+    for c in range(n_cells):
+        k = visible[c]
+        ix, iy = (k % nx) * f, (k // nx) * f
+        for q in range(f * f):
+            sc = k * f * f + q
+            first, last = live_end[sc], sv_start[sc + 1]  # the sub-cell's closed vertices
+            if first == last:
+                continue
+            if prune and cell_hidden(ux, uy, ix + q % f, iy + q // f, x0, y0, sub, bound):
+                continue
+            for j in range(first, last):
+                x = live[j]
+                if mark[x] == mark_id:
+                    continue
+                dx, dy = pts[x, 0] - ux, pts[x, 1] - uy
+                d = norm(dx, dy)
+                if prune and d > effective_bound(bound, (fast_atan2(dy, dx) + math.pi) * per_rad, edge_subs):
+                    continue
+                if free != NONE:
+                    w, free = free, sibling[free]
+                else:
+                    w = n_ways
+                    n_ways += 1
+                gw = g[x] + d * inv_speed
+                way_via[w], way_g[w], way_f[w] = x, gw, gw + h[u]
+                add_way(root, way_f, way_via, child, sibling, u, w)
+    return n_ways, free
+
+
 @njit(cache=True)
 def lazy_search(
     pts, segs, x0, y0, cell, nx, ny, s_start, s_items, b_sides, b_disk, src_start, src_items, v_start, f, sv_start,
     sv_items, bound_segs, shrink, group, g_start, g_sides, bb_sides, bb_disk, bb_parent, sh_verts, sh_start, sh_cum,
-    sh_perimeter, sh_disk, floor_d, r_bound, inv_speed, use_heuristic, prune, n_bins,
+    sh_perimeter, sh_disk, floor_d, r_bound, inv_speed, use_heuristic, prune, n_bins, way_cap,
 ):
     """Shortest travel times from A (vertex 0); stops when B (vertex 1) is settled.
 
@@ -142,6 +213,8 @@ def lazy_search(
         Skip candidates the visibility bound rules out (same result, less work).
     n_bins : int
         Direction bins of the visibility bound.
+    way_cap : int
+        Ways a vertex keeps before it drops those no better than all it holds (``WAY_CAP``).
 
     Returns
     -------
@@ -182,20 +255,58 @@ def lazy_search(
     n_ways, free, size = 0, NONE, 0
     expansions = tested = pruned = 0
     stamp_id = 0
+    sweeps = 0  # visibility_bounds calls: each marks with its own id
     live, live_end, pos, part, live_x, live_y = _live_lists(pts, sv_start, sv_items)
+    # ways a vertex drops once it holds way_cap (no better than all it holds): how many it was
+    # given, the worst of them, the best dropped (inf: none), and whether it was regenerated
+    n_held, worst_held, best_dropped = np.zeros(n, np.int64), np.full(n, -np.inf), np.full(n, np.inf)
+    regenerated = np.zeros(n, np.bool_)
+    blocked_head = np.full(n, NONE, np.int64)  # per vertex, a list of the vias found blocked
+    blocked_via, blocked_next = np.empty(max(n, 16), np.int64), np.empty(max(n, 16), np.int64)
+    mark = np.zeros(n, np.int64)
     u = START  # expanded first, with no way to test
     while True:
         if expansions > 0:  # the next way to test: the best of the vertex that comes first
             if size == 0:
                 break
             u, size = pop_vertex(heap, key, slot, size)
+            if best_dropped[u] < np.inf and (root[u] == NONE or way_g[root[u]] >= best_dropped[u]):
+                # a dropped way comes first: give u every way again, less those found blocked
+                free = release_ways(root, child, sibling, u, free)
+                if n_ways + n > way_via.shape[0]:
+                    way_via, way_g, way_f, child, sibling = grown_ways(way_via, way_g, way_f, child, sibling,
+                                                                       n_ways + n)
+                sweeps += 1
+                b = blocked_head[u]
+                while b != NONE:
+                    mark[blocked_via[b]] = sweeps
+                    b = blocked_next[b]
+                n_cells = _cells_seen(pts[u, 0], pts[u, 1], prune, bound_segs, shrink, x0, y0, cell, nx, ny,
+                                      src_start, src_items, v_start, rows, cols, group, g_start, g_sides, bb_sides,
+                                      bb_disk, bb_parent, r_bound, bound, seen, g_seen, b_seen, sweeps, visible, stack,
+                                      chain)
+                n_ways, free = _regenerate(u, pts, g, h, live, live_end, sv_start, visible, n_cells, f, nx, x0, y0,
+                                           sub, bound, per_rad, edge_subs, inv_speed, prune, mark, sweeps, root,
+                                           way_via, way_g, way_f, child, sibling, n_ways, free)
+                best_dropped[u] = np.inf
+                regenerated[u] = True
+                if root[u] != NONE:
+                    size = queue_vertex(heap, key, slot, size, u, way_f[root[u]])
+                continue
             w, next_f = take_best_way(root, way_f, way_via, child, sibling, u)
+            if w == NONE:  # cannot happen: a vertex in the heap holds a way, or a dropped one (above)
+                continue
             via = way_via[w]
             sibling[w], free = free, w
             stamp_id += 1
             tested += 1
             if edge_blocked(pts[via, 0], pts[via, 1], pts[u, 0], pts[u, 1], segs, x0, y0, cell, nx, ny, s_start,
                             s_items, b_sides, b_disk, floor_d, stamp, stamp_id):
+                if tested > blocked_via.shape[0]:
+                    blocked_via, blocked_next = _grown_list(blocked_via, blocked_next)
+                blocked_via[tested - 1], blocked_next[tested - 1] = via, blocked_head[u]
+                blocked_head[u] = tested - 1
+                next_f = min(next_f, best_dropped[u] + h[u])
                 if next_f < np.inf:
                     size = queue_vertex(heap, key, slot, size, u, next_f)
                 continue
@@ -210,17 +321,10 @@ def lazy_search(
         if n_ways + n > way_via.shape[0]:  # room for a way to every vertex (outside the scan: the
             # arrays are not reassigned in its loops, which would cost reference counts there)
             way_via, way_g, way_f, child, sibling = grown_ways(way_via, way_g, way_f, child, sibling, n_ways + n)
-        if prune:
-            n_cells = visibility_bounds(
-                ux, uy, bound_segs, shrink, x0, y0, cell, nx, ny, src_start, src_items, v_start, rows, cols, group,
-                g_start, g_sides, bb_sides, bb_disk, bb_parent, r_bound, bound, seen, g_seen, b_seen, expansions,
-                visible, stack, chain,
-            )
-        else:
-            n_cells = 0
-            for k in range(nx * ny):
-                visible[n_cells] = k
-                n_cells += 1
+        sweeps += 1
+        n_cells = _cells_seen(ux, uy, prune, bound_segs, shrink, x0, y0, cell, nx, ny, src_start, src_items, v_start,
+                              rows, cols, group, g_start, g_sides, bb_sides, bb_disk, bb_parent, r_bound, bound, seen,
+                              g_seen, b_seen, sweeps, visible, stack, chain)
         for c in range(n_cells):
             k = visible[c]
             ix, iy = (k % nx) * f, (k // nx) * f  # the cell's first sub-cell, in sub-cells
@@ -234,12 +338,22 @@ def lazy_search(
                     dx, dy = live_x[j] - ux, live_y[j] - uy
                     d = norm(dx, dy)
                     gv = g[u] + d * inv_speed
+                    v = live[j]
+                    if n_held[v] >= way_cap and gv >= worst_held[v] and not regenerated[v]:
+                        # no better than every way v holds: dropped, only the best such remembered
+                        # (the bound is asked only then), so that v comes out no later than it
+                        if gv < best_dropped[v] and not (prune and d > effective_bound(
+                                bound, (fast_atan2(dy, dx) + math.pi) * per_rad, edge_subs)):
+                            best_dropped[v] = gv
+                            size = queue_vertex(heap, key, slot, size, v, gv + h[v])
+                        continue
                     if prune and d > effective_bound(bound, (fast_atan2(dy, dx) + math.pi) * per_rad, edge_subs):
                         pruned += 1
                         continue
-                    v = live[j]
                     hv = h[v] if h[v] >= 0.0 else _heuristic(pts, v, gx, gy, sh_verts, sh_start, sh_cum,
                                                              sh_perimeter, sh_disk, inv_speed, h)
+                    n_held[v] += 1
+                    worst_held[v] = max(worst_held[v], gv)
                     if free != NONE:
                         w, free = free, sibling[free]
                     else:  # room made before the scan

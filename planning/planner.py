@@ -17,7 +17,7 @@ from planning.errors import GoalTooCloseError, NoPathError, OutsideBoundaryError
 from planning.graph import build_interest_graph
 from planning.admissible_edges import polyline_clearance
 from planning.containment import buried
-from planning.lazy_search import lazy_search, path_indices
+from planning.lazy_search import WAY_CAP, lazy_search, path_indices
 from planning.result import PlanResult, PlanStats
 from planning.shadows import Shadows
 from planning.segment_distance import min_distance_to_segments, point_segment_distances, polyline_segments
@@ -61,8 +61,9 @@ def check_endpoints(problem: PlanningProblem) -> None:
             raise error(which, point, names[owners[i]], float(d[i]), problem.rho)
 
 
-def _search(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool):
-    """The compiled lazy search over ``graph`` (A* with the heuristic, else Dijkstra)."""
+def _search(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool, way_cap: int = WAY_CAP):
+    """The compiled lazy search over ``graph`` (A* with the heuristic, else Dijkstra); a vertex
+    holds ``way_cap`` ways before it drops worse ones (tests lower it to reach the regeneration)."""
     g = graph.sides.geometry
     floor_d = clearance_floor(problem.rho)
     sh = graph.shadows if use_heuristic else Shadows.none()
@@ -73,7 +74,7 @@ def _search(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool):
         graph.vertex_parts.f, graph.vertex_parts.start, graph.vertex_parts.items, bw.segs, bw.shrink, bw.group,
         graph.convex.start, graph.convex.sides, bw.rings.sides, bw.rings.disk, bw.rings.parent,
         sh.verts, sh.start, sh.cum, sh.perimeter, sh.disk,
-        floor_d, bound_radius(floor_d), 1.0 / problem.speed, use_heuristic, prune, N_BINS,
+        floor_d, bound_radius(floor_d), 1.0 / problem.speed, use_heuristic, prune, N_BINS, max(int(way_cap), 1),
     )
 
 

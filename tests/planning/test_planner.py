@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from mapping import ObstacleMap, PlanningProblem, PolygonObstacle, Rectangle
 from mapping.obstacle_map import box_ring
@@ -13,12 +14,14 @@ from planning import (
     GoalTooCloseError,
     NoPathError,
     OutsideBoundaryError,
+    PlanningError,
     StartTooCloseError,
     plan,
 )
 from planning.exhaustive import exhaustive_plan
 
-from tests.helpers import assert_safe, brute_force_length, hard_rectangle_worlds, mitre_oracle_length, rectangle_worlds
+from tests.helpers import (assert_safe, brute_force_length, hard_rectangle_worlds, many_sided_worlds, mitre_oracle_length,
+                           pocketed_worlds, rectangle_worlds)
 
 
 def close(a, b):
@@ -242,3 +245,28 @@ def test_known_limit_a_passage_barely_wider_than_2_rho():
     assert solvable(problem)  # the rho-free space (GEOS) does connect start and goal
     with pytest.raises(NoPathError, match="narrower than 2 rho"):
         plan(problem)
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.one_of(rectangle_worlds(max_rectangles=8), hard_rectangle_worlds().map(lambda w: w[1]), many_sided_worlds(),
+                 pocketed_worlds()),
+       st.sampled_from([1, 2]))
+def test_dropped_ways_change_no_travel_time(problem, cap):
+    """A vertex holding ``cap`` ways drops those no better than all of them and, when a dropped
+    one would come first, is given every way again less those found blocked (``lazy_search``'s
+    regeneration). With a cap of 1 or 2 that happens all over: every vertex both searches settle
+    has the same travel time as in the search that drops nothing, for A* and for Dijkstra."""
+    from planning.graph import build_interest_graph
+    from planning.planner import _search, check_endpoints
+
+    try:
+        check_endpoints(problem)
+    except PlanningError:
+        return
+    graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
+    for heuristic in (True, False):
+        every = _search(graph, problem, heuristic, True, way_cap=10**9)[0]
+        capped = _search(graph, problem, heuristic, True, way_cap=cap)[0]
+        assert every[1] == capped[1] or close(capped[1], every[1])  # the goal's time (inf: unreachable)
+        both = np.isfinite(every) & np.isfinite(capped)
+        assert np.allclose(capped[both], every[both], rtol=1e-12, atol=0.0)
