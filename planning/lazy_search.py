@@ -44,7 +44,7 @@ from planning.visibility_bound import (FINE, LEAF_CHAIN, SWEEP_STACK, cell_hidde
                                        visibility_bounds)
 
 START, GOAL = 0, 1  # vertex indices of the root A and the sink B
-WAY_CAP = 16  # ways a vertex holds before it drops those no better than all of them (see lazy_search)
+WAY_CAP = 8  # ways a vertex holds before it drops those no better than all of them (see lazy_search)
 
 
 @njit(**LEAF)
