@@ -267,12 +267,19 @@ def _add_convex(ux, uy, gid, g_start, g_sides, segs, r, bound):
     Returns False when there is none (U within r of it, or the cone half a turn or more: U
     close to a large obstacle); its sides then bound one by one (``_sweep_cell``)."""
     first = g_sides[g_start[gid]]
+    bx0, by0, bx1, by1 = np.inf, np.inf, -np.inf, -np.inf  # the corners' box: a side lies in it
+    for j in range(g_start[gid], g_start[gid + 1]):
+        s = g_sides[j]
+        bx0, bx1 = min(bx0, segs[s, 0]), max(bx1, segs[s, 0])
+        by0, by1 = min(by0, segs[s, 1]), max(by1, segs[s, 1])
+    gx, gy = max(bx0 - ux, 0.0, ux - bx1), max(by0 - uy, 0.0, uy - by1)
+    near = gx * gx + gy * gy <= (r * (1.0 + _GROW)) ** 2 * (1.0 + 1e-9)  # else no side is within r
     phi0 = fast_atan2(segs[first, 1] - uy, segs[first, 0] - ux)
     lo, hi, far = np.inf, -np.inf, 0.0
     for j in range(g_start[gid], g_start[gid + 1]):
         s = g_sides[j]
         cx, cy = segs[s, 0] - ux, segs[s, 1] - uy
-        if point_segment_distance(0.0, 0.0, cx, cy, segs[s, 2] - ux, segs[s, 3] - uy) <= r * (1.0 + _GROW):
+        if near and point_segment_distance(0.0, 0.0, cx, cy, segs[s, 2] - ux, segs[s, 3] - uy) <= r * (1.0 + _GROW):
             return False
         d = norm(cx, cy)
         a = math.asin(r / d)
