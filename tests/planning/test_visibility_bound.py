@@ -104,9 +104,10 @@ def test_ring_blocks_prune_round_a_many_sided_circle():
     assert pruned > 0.6 * 8 * (len(graph.points) - 1)  # most of the ring is behind the circle
 
 
-@settings(max_examples=25, deadline=None)
-@given(many_sided_worlds())
+@settings(max_examples=50, deadline=None)
+@given(st.one_of(many_sided_worlds(), pocketed_worlds()))
 def test_pruned_search_equals_unpruned_round_many_sided_rings(problem):
+    """Rings of many sides (blocks), and rings with narrow pockets (bridged by lids)."""
     from planning import NoPathError, plan
 
     def length(prune):
@@ -196,21 +197,6 @@ def test_bridged_pockets_never_prune_an_admissible_edge(problem, picks):
     chosen = [pick % len(p) for pick in picks] + [int(inside[pick % len(inside)]) for pick in picks[:2] if len(inside)]
     for u in chosen:
         check_vertex(graph, u)
-
-
-@settings(max_examples=25, deadline=None)
-@given(pocketed_worlds())
-def test_pruned_search_equals_unpruned_round_bridged_pockets(problem):
-    from planning import NoPathError, plan
-
-    def length(prune):
-        try:
-            return plan(problem, "astar", prune=prune).length_m
-        except NoPathError:
-            return math.inf
-
-    a, b = length(True), length(False)
-    assert a == b or abs(a - b) <= 1e-9 * b
 
 
 def test_a_star_of_narrow_spikes_is_bridged_tip_to_tip():
