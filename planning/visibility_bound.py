@@ -18,12 +18,20 @@ so the edge fails eq. (9) without an exact test.
   between its end corners' directions, and the end disks widen that), a leaf as one cone too
   from anywhere outside its disk, side by side only from inside it. A vertex pays per block,
   not per side: what makes a many-sided polygon cheap to see past.
+- A many-sided ring is swept with its narrow pockets bridged by lids (``planning.bridged_rings``:
+  a lid is within half its length of two real corners, so it bounds like a side with a
+  capsule that much thinner, ``shrink``): a star of spikes costs its tips, not its spikes.
 - Any other side (small polygons' sides, a non-convex boundary) counts as its own capsule cone.
   A convex boundary bounds nothing (an edge between points rho inside it stays inside) and is
   left out.
 - Every corner at distance d also hides its own disk's cone, ``asin(r / d)`` either side, no
   farther than d (``_apply_corner``): tighter than a cone's ``max |U corner| + r`` next to a
   long side or a large obstacle.
+
+A bin that a cone covers only in part keeps ``FINE`` sub-bins of its own (``_apply_fine``),
+which the search reads per candidate (``effective_bound``): a ring's tangent cuts through a bin
+that holds visible candidates and blocked ones just past them, and a bin alone cannot tell
+them apart (the sweep's cell and box tests read the bins only).
 
 Each ring of cells is walked side by side, a side by halves (``_sweep_run``): a part whose box
 lies wholly beyond the bounds of its directions is passed over without a look at its cells, and
