@@ -1,4 +1,5 @@
-"""Convex hulls, compiled: a polygon's hull, and whether a point lies in one (O(log n)).
+"""Convex hulls, compiled: a polygon's hull, and whether a point lies in one (O(log n)); and a
+ring's signed area.
 
 ``planning.shadows`` bounds A*'s heuristic by hulls; ``planning.containment`` passes over the
 points outside a many-sided obstacle's hull without walking its sides (a point outside the
@@ -11,6 +12,24 @@ import numpy as np
 from numba import njit
 
 from planning.compiled import LEAF
+
+
+def signed_area(corners: np.ndarray) -> float:
+    """The signed area (m^2) a ring of corners (n, 2, not closed) encloses, by the shoelace
+    formula: positive counter-clockwise.
+
+    Parameters
+    ----------
+    corners : ndarray, shape (n, 2)
+        The ring's corners (m).
+
+    Returns
+    -------
+    float
+        The area, negative for a clockwise ring (0 for fewer than 3 corners).
+    """
+    x, y = corners[:, 0], corners[:, 1]
+    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
 @njit(cache=True)

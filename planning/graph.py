@@ -17,7 +17,7 @@ from mapping.obstacle_map import ObstacleMap, ring_is_convex, ring_sides
 from planning.admissible_edges import points_clear
 from planning.bridged_rings import LID_MAX, bridged_sides
 from planning.containment import buried
-from planning.convex_hull import hull_indices
+from planning.convex_hull import hull_indices, signed_area
 from planning.interest_points import interest_points
 from planning.shadows import Shadows
 from planning.spatial_grid import CellIndex, GridGeometry, SubCellIndex, range_boxes, segment_boxes
@@ -92,7 +92,7 @@ class ConvexGroups:
             first, n, _ = rings[exteriors[j]]
             corners = np.ascontiguousarray(segs[first:first + n, :2])
             hull = corners[hull_indices(corners, np.lexsort((corners[:, 1], corners[:, 0])))]
-            convex[n_rect + j] = _area(hull) <= _area(corners) * (1 + CONVEX_AREA_RTOL)
+            convex[n_rect + j] = abs(signed_area(hull)) <= abs(signed_area(corners)) * (1 + CONVEX_AREA_RTOL)
         side_convex = convex[owners] if len(owners) else np.zeros(0, dtype=bool)
         members = np.flatnonzero(side_convex)
         kinds, group_of_member = np.unique(owners[members], return_inverse=True)
@@ -233,14 +233,6 @@ class RingGroups:
         sides = np.array(spans, dtype=np.int64).reshape(-1, 2)
         box = range_boxes(segs, sides[:, 0], sides[:, 1]) if len(sides) else np.zeros((0, 4))
         return cls(block, sides, _block_disks(segs, sides, box), np.array(parent, dtype=np.int64), box)
-
-
-def _area(corners: np.ndarray) -> float:
-    """The area (m^2) a ring of corners (n, 2) encloses, by the shoelace formula (0 for fewer than 3)."""
-    if len(corners) < 3:
-        return 0.0
-    x, y = corners[:, 0], corners[:, 1]
-    return 0.5 * abs(float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)))
 
 
 def polygon_ring_spans(obstacle_map: ObstacleMap) -> list[tuple[int, int, bool]]:

@@ -31,7 +31,7 @@ from numba import njit
 from mapping.obstacle_map import ObstacleMap, ring_is_convex
 from mapping.rectangle import corners_of
 from planning.compiled import LEAF
-from planning.convex_hull import hull_indices
+from planning.convex_hull import hull_indices, signed_area
 from planning.segment_distance import norm
 
 SHADOW_VERTICES = 64  # a shadow's polygon is decimated to at most this many vertices
@@ -155,8 +155,7 @@ def _decimated(ring: np.ndarray) -> np.ndarray:
 
 def _ccw(ring: np.ndarray) -> np.ndarray:
     """The ring (not closed) counter-clockwise: reversed when its signed area is negative."""
-    x, y = ring[:, 0], ring[:, 1]
-    return ring[::-1] if np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y) < 0.0 else ring
+    return ring[::-1] if signed_area(ring) < 0.0 else ring
 
 
 def _ccw_exterior(shape: shapely.Polygon) -> np.ndarray:
