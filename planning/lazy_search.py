@@ -59,8 +59,9 @@ def _heuristic(pts, v, gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk
 @njit(cache=True)
 def _live_lists(pts, sv_start, sv_items):
     """The open vertices by sub-cell, to be scanned without the closed ones: sub-cell c's open
-    vertices are ``live[sv_start[c]:live_end[c]]`` (their coordinates ``live_x``, ``live_y``
-    alongside, so a scan reads memory in order); ``pos[v]`` is v's place, ``part[v]`` its sub-cell."""
+    vertices are ``live[sv_start[c]:live_end[c]]``, its closed ones the rest up to
+    ``sv_start[c + 1]`` (their coordinates ``live_x``, ``live_y`` alongside, so a scan reads
+    memory in order); ``pos[v]`` is v's place, ``part[v]`` its sub-cell."""
     n = pts.shape[0]
     live = sv_items.copy()
     live_end = sv_start[1:].copy()
@@ -74,15 +75,25 @@ def _live_lists(pts, sv_start, sv_items):
     return live, live_end, pos, part, live_x, live_y
 
 
+@njit(**LEAF, inline="always")
+def _ruled_out(bound, dx, dy, d, per_rad, edge_subs):
+    """Whether the visibility bound rules out a vertex at (dx, dy), d away (m): d beyond the
+    bound of its direction (``effective_bound``, ``per_rad`` sub-bins a radian, ``edge_subs``
+    the direction's error in sub-bins)."""
+    return d > effective_bound(bound, (fast_atan2(dy, dx) + math.pi) * per_rad, edge_subs)
+
+
 @njit(**LEAF)
 def _close_live(u, live, live_end, pos, part, live_x, live_y):
-    """Take the closed vertex u out of its sub-cell's open list: swapped with the list's last."""
+    """Take the closed vertex u out of its sub-cell's open list: swapped with the list's last,
+    which then ends before it."""
     c = part[u]
     last = live_end[c] - 1
     here = pos[u]
     w = live[last]
+    ux, uy = live_x[here], live_y[here]
     live[here], pos[w], live_x[here], live_y[here] = w, here, live_x[last], live_y[last]
-    live[last], pos[u] = u, last
+    live[last], pos[u], live_x[last], live_y[last] = u, last, ux, uy
     live_end[c] = last
 
 
@@ -111,8 +122,9 @@ def _grown_list(via, nxt):
 
 
 @njit(**LEAF)
-def _regenerate(u, pts, g, h, live, live_end, sv_start, visible, n_cells, f, nx, x0, y0, sub, bound, per_rad,
-                edge_subs, inv_speed, prune, mark, mark_id, root, way_via, way_g, way_f, child, sibling, n_ways, free):
+def _regenerate(u, pts, g, h, live, live_x, live_y, live_end, sv_start, visible, n_cells, f, nx, x0, y0, sub, bound,
+                per_rad, edge_subs, inv_speed, prune, mark, mark_id, root, way_via, way_g, way_f, child, sibling, n_ways,
+                free):
     """Give u a way from every closed vertex the bound (seen from u, in ``bound`` and ``visible``)
     does not rule out, except those marked ``mark_id`` (tested and blocked): what u would hold had
     no way been dropped (``WAY_CAP``). Returns ``(n_ways, free)``; the room is made by the caller."""
@@ -131,9 +143,9 @@ def _regenerate(u, pts, g, h, live, live_end, sv_start, visible, n_cells, f, nx,
                 x = live[j]
                 if mark[x] == mark_id:
                     continue
-                dx, dy = pts[x, 0] - ux, pts[x, 1] - uy
+                dx, dy = live_x[j] - ux, live_y[j] - uy
                 d = norm(dx, dy)
-                if prune and d > effective_bound(bound, (fast_atan2(dy, dx) + math.pi) * per_rad, edge_subs):
+                if prune and _ruled_out(bound, dx, dy, d, per_rad, edge_subs):
                     continue
                 if free != NONE:
                     w, free = free, sibling[free]
@@ -285,9 +297,9 @@ def lazy_search(
                                       src_start, src_items, v_start, rows, cols, group, g_start, g_sides, bb_sides,
                                       bb_disk, bb_parent, r_bound, bound, seen, g_seen, b_seen, sweeps, visible, stack,
                                       chain)
-                n_ways, free = _regenerate(u, pts, g, h, live, live_end, sv_start, visible, n_cells, f, nx, x0, y0,
-                                           sub, bound, per_rad, edge_subs, inv_speed, prune, mark, sweeps, root,
-                                           way_via, way_g, way_f, child, sibling, n_ways, free)
+                n_ways, free = _regenerate(u, pts, g, h, live, live_x, live_y, live_end, sv_start, visible, n_cells, f,
+                                           nx, x0, y0, sub, bound, per_rad, edge_subs, inv_speed, prune, mark, sweeps,
+                                           root, way_via, way_g, way_f, child, sibling, n_ways, free)
                 best_dropped[u] = np.inf
                 regenerated[u] = True
                 if root[u] != NONE:
@@ -342,12 +354,12 @@ def lazy_search(
                     if n_held[v] >= way_cap and gv >= worst_held[v] and not regenerated[v]:
                         # no better than every way v holds: dropped, only the best such remembered
                         # (the bound is asked only then), so that v comes out no later than it
-                        if gv < best_dropped[v] and not (prune and d > effective_bound(
-                                bound, (fast_atan2(dy, dx) + math.pi) * per_rad, edge_subs)):
+                        if gv < best_dropped[v] and not (prune and _ruled_out(bound, dx, dy, d, per_rad,
+                                                                              edge_subs)):
                             best_dropped[v] = gv
                             size = queue_vertex(heap, key, slot, size, v, gv + h[v])
                         continue
-                    if prune and d > effective_bound(bound, (fast_atan2(dy, dx) + math.pi) * per_rad, edge_subs):
+                    if prune and _ruled_out(bound, dx, dy, d, per_rad, edge_subs):
                         pruned += 1
                         continue
                     hv = h[v] if h[v] >= 0.0 else _heuristic(pts, v, gx, gy, sh_verts, sh_start, sh_cum,
