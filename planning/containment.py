@@ -38,6 +38,7 @@ def _crossings_odd(px, py, segs, first, end):
 
 ROW_WALK_SIDES = 64  # an obstacle of more sides is tested through the side grid's row (when given)
 _NO_LISTS = np.zeros(0, np.int64)  # no side grid: every obstacle by all its sides
+_NO_HULLS = np.zeros((0, 2))  # no side grid: no hull either
 
 
 @njit(cache=True)
@@ -105,7 +106,8 @@ def buried(obstacle_map: ObstacleMap, points: np.ndarray, geometry: GridGeometry
         few points, where an index would cost more than it saves).
     sides : CellIndex, optional
         The side index (``planning.graph.side_index``, plain sides): given, an obstacle of
-        more than ``ROW_WALK_SIDES`` sides is tested through it, and its grid is the one used.
+        more than ``ROW_WALK_SIDES`` sides is tested through it (and first against its convex
+        hull), and its grid is the one used.
 
     Returns
     -------
@@ -130,7 +132,8 @@ def buried(obstacle_map: ObstacleMap, points: np.ndarray, geometry: GridGeometry
     index = CellIndex.of_boxes(geometry, boxes)
     g = geometry
     s_start, s_items = (sides.start, sides.items) if sides is not None else (_NO_LISTS, _NO_LISTS)
-    hulls, h_start = _hulls(segs, first, end)
+    # the hulls pay for themselves over a batch (the graph's interest points), not for a few points
+    hulls, h_start = _hulls(segs, first, end) if sides is not None else (_NO_HULLS, np.zeros(len(first) + 1, np.int64))
     return _inside_kernel(pts, segs, first, end, boxes, g.x0, g.y0, g.cell, g.nx, g.ny, index.start, index.items,
                           owners, s_start, s_items, hulls, h_start)
 
