@@ -96,6 +96,12 @@ def bin_of(b, n_bins):
     return k + n_bins if k < 0 else k
 
 
+@njit(**LEAF, inline="always")
+def _n_bins(bound):
+    """How many direction bins the bound array holds (their sub-bins come after them all)."""
+    return bound.shape[0] // (1 + FINE)
+
+
 @njit(**LEAF)
 def _bins_inside(lo, hi, width):
     """First and last (unwrapped) bins lying wholly inside the angle interval [lo, hi] (rad)."""
@@ -110,7 +116,7 @@ def _apply_cone(phi0, lo, hi, far, bound):
     bins it covers only in part, of every sub-bin wholly inside it (``FINE``)."""
     if hi - lo >= math.pi - 1e-6:
         return  # a half-plane or more: no cone
-    n_bins = bound.shape[0] // (1 + FINE)
+    n_bins = _n_bins(bound)
     q0, q1 = _bins_inside(phi0 + lo, phi0 + hi, 2.0 * math.pi / (n_bins * FINE))  # in sub-bins
     if q1 < q0:
         return
@@ -133,7 +139,7 @@ def _apply_cone(phi0, lo, hi, far, bound):
 def _apply_fine(q0, q1, far, bound):
     """Lower sub-bins ``q0 .. q1`` (unwrapped, at most a few) to ``far``, where that is below
     their bin's bound (the one ``effective_bound`` reads otherwise)."""
-    n_bins = bound.shape[0] // (1 + FINE)
+    n_bins = _n_bins(bound)
     for q in range(q0, min(q1, q0 + 2 * FINE) + 1):
         b = q // FINE
         k = bin_of(b, n_bins)
@@ -163,7 +169,7 @@ def effective_bound(bound, x, edge):
     float
         The distance beyond which the direction is blocked (m).
     """
-    n_sub = (bound.shape[0] // (1 + FINE)) * FINE
+    n_sub = _n_bins(bound) * FINE
     q = min(int(x), n_sub - 1)
     limit = _sub_bound(bound, q)
     if x - q < edge:
@@ -176,7 +182,7 @@ def effective_bound(bound, x, edge):
 @njit(**LEAF)
 def _sub_bound(bound, q):
     """Sub-bin q's bound (0 <= q < n_bins * FINE): the smaller of its bin's and its own."""
-    return min(bound[q // FINE], bound[bound.shape[0] // (1 + FINE) + q])
+    return min(bound[q // FINE], bound[_n_bins(bound) + q])
 
 
 @njit(**LEAF)
@@ -208,7 +214,7 @@ def _add_side(ux, uy, s, segs, r, bound, first_corner, last_corner):
     delta = _wrap(fast_atan2(dy, dx) - phi_c)
     a_c, a_d = math.asin(r / dc), math.asin(r / dd)
     lo, hi = min(-a_c, delta - a_d), max(a_c, delta + a_d)
-    if not _covered_by_ends(lo, hi, a_c, delta, a_d, bound.shape[0] // (1 + FINE)):
+    if not _covered_by_ends(lo, hi, a_c, delta, a_d, _n_bins(bound)):
         _apply_cone(phi_c, lo, hi, max(dc, dd) + r, bound)
     if first_corner:
         _apply_corner(phi_c, a_c, dc, bound)
@@ -245,7 +251,7 @@ def _apply_side_span(cx, cy, dx, dy, phi_c, delta, bound):
     if p <= 0.0:
         return
     theta_n = math.atan2(fy, fx)
-    n_bins = bound.shape[0] // (1 + FINE)
+    n_bins = _n_bins(bound)
     width = 2.0 * math.pi / n_bins
     b0, b1 = _bins_inside(phi_c + min(0.0, delta), phi_c + max(0.0, delta), width)
     if b1 < b0:
@@ -330,7 +336,7 @@ def _add_block(ux, uy, k, b_sides, b_disk, segs, shrink, r, bound, first_corner,
     delta = _wrap(fast_atan2(qy, qx) - phi_p)
     a_p, a_q = math.asin(r / d_p), math.asin(r / d_q)
     lo, hi = min(-a_p, delta - a_q), max(a_p, delta + a_q)
-    if not _covered_by_ends(lo, hi, a_p, delta, a_q, bound.shape[0] // (1 + FINE)):
+    if not _covered_by_ends(lo, hi, a_p, delta, a_q, _n_bins(bound)):
         _apply_cone(phi_p, lo, hi, (dist + rad + r) * (1.0 + _GROW) + _GROW, bound)
     if first_corner:
         _apply_corner(phi_p, a_p, d_p, bound)
@@ -421,7 +427,7 @@ def cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
     # wider again by fast_atan2's error
     alpha = 1.03 * 0.70711 * cell / norm(ccx, ccy) + FAST_ATAN2_ERROR
     theta = fast_atan2(ccy, ccx) + math.pi
-    n_bins = bound.shape[0] // (1 + FINE)
+    n_bins = _n_bins(bound)
     width = 2.0 * math.pi / n_bins
     b0 = int(math.floor((theta - alpha) / width))
     count = min(int(math.floor((theta + alpha) / width)) - b0 + 1, n_bins)
@@ -432,7 +438,7 @@ def cell_hidden(ux, uy, ix, iy, x0, y0, cell, bound):
 def _all_below(bound, b0, count, near):
     """True when the ``count`` bins from bin ``b0`` (any integer: angles wrap) all bound below
     ``near``."""
-    n_bins = bound.shape[0] // (1 + FINE)
+    n_bins = _n_bins(bound)
     first = bin_of(b0, n_bins)
     end = min(first + count, n_bins)
     for k in range(first, end):  # two plain runs (the second past the wrap)
@@ -493,7 +499,7 @@ def _box_hidden(ux, uy, bx0, by0, bx1, by1, bound):
     lo, hi = min(0.0, delta), max(0.0, delta)
     if hi - lo >= math.pi - 1e-6:
         return False
-    n_bins = bound.shape[0] // (1 + FINE)
+    n_bins = _n_bins(bound)
     width = 2.0 * math.pi / n_bins
     b0 = int(math.floor((phi + lo + math.pi) / width)) - 1
     count = min(int(math.floor((phi + hi + math.pi) / width)) + 1 - b0 + 1, n_bins)
@@ -650,7 +656,7 @@ def visibility_bounds(ux, uy, segs, shrink, x0, y0, cell, nx, ny, start, items, 
     int
         How many cells were written to ``visible``.
     """
-    n_bins = bound.shape[0] // (1 + FINE)
+    n_bins = _n_bins(bound)
     bound[:] = np.inf
     ci = min(max(int(math.floor((ux - x0) / cell)), 0), nx - 1)
     cj = min(max(int(math.floor((uy - y0) / cell)), 0), ny - 1)
