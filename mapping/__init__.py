@@ -5,10 +5,10 @@ a planner only ever sees an :class:`ObstacleMap`, never an image.
 Units are metres and radians; files use degrees (``angle_deg``).
 """
 
-from mapping.errors import InputError
-from mapping.rectangle import Rectangle
-from mapping.obstacle_map import ObstacleMap, PolygonObstacle
-from mapping.world_file import PlanningProblem, parse_world
+from uavplan.mapping.errors import InputError
+from uavplan.mapping.rectangle import Rectangle
+from uavplan.mapping.obstacle_map import ObstacleMap, PolygonObstacle
+from uavplan.mapping.world_file import PlanningProblem, parse_world
 
 __all__ = [
     "InputError",

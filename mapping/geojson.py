@@ -15,10 +15,10 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-from mapping.errors import InputError
-from mapping.geodesy import LocalFrame
-from mapping.obstacle_map import ObstacleMap, PolygonObstacle, box_ring, polygon_parts
-from mapping.rectangle import Rectangle
+from uavplan.mapping.errors import InputError
+from uavplan.mapping.geodesy import LocalFrame
+from uavplan.mapping.obstacle_map import ObstacleMap, PolygonObstacle, box_ring, polygon_parts
+from uavplan.mapping.rectangle import Rectangle
 
 OBSTACLE_MODELS = ("polygons", "rectangles")
 

@@ -68,8 +68,8 @@ def source_hash() -> str:
     root = Path(__file__).resolve().parents[1]
     h = hashlib.sha256()
     for package in _COMPILED_PACKAGES:
-        for f in sorted((root / package).glob("*.py")):
-            h.update(f.name.encode())
+        for f in sorted((root / package).rglob("*.py")):
+            h.update(str(f.relative_to(root)).encode())
             h.update(f.read_bytes())
     return h.hexdigest()[:16]
 

@@ -13,7 +13,7 @@ every blocked part a polygon obstacle (holes in the known area, never seen, are 
 Beside them, the map keeps the *evidence* of walls seen (``perception.evidence``): points
 (x, y) with an uncertainty radius u (m) such that a tall obstacle lies within u of each. They
 are what the no-path proof (``mission.no_path``) and the free-space strategy
-(``mission.free_space``) use; blocked space is not evidence (it may be a shadow).
+(``mission.strategies.free_space``) use; blocked space is not evidence (it may be a shadow).
 """
 
 from __future__ import annotations
@@ -24,8 +24,8 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-from mapping.codec import Codec, json_field
-from mapping.obstacle_map import ObstacleMap, PolygonObstacle, polygon_parts
+from uavplan.mapping.codec import Codec, json_field
+from uavplan.mapping.obstacle_map import ObstacleMap, PolygonObstacle, polygon_parts
 
 DISK_SEGMENTS = 64  # per quarter circle: the inscribed polygon is within 0.01 % of the radius
 

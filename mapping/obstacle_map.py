@@ -13,8 +13,8 @@ from functools import cached_property
 import numpy as np
 import shapely
 
-from mapping.codec import Codec, is_empty, json_field
-from mapping.rectangle import Rectangle, corners_of, sides_of
+from uavplan.mapping.codec import Codec, is_empty, json_field
+from uavplan.mapping.rectangle import Rectangle, corners_of, sides_of
 
 Ring = tuple[tuple[float, float], ...]
 

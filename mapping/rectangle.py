@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mapping.codec import Codec, json_field
+from uavplan.mapping.codec import Codec, json_field
 
 
 def radians_of_degrees(deg: float) -> float:

@@ -15,12 +15,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from mapping.errors import InputError
-from mapping.geodesy import LocalFrame
-from mapping.obstacle_map import PolygonObstacle
-from mapping.validate import Fields, check_lonlat, check_point
-from mapping.world import Building, World
-from mapping.world_file import (RECTANGLE_KEYS, Destination, check_destinations, destination_name, parse_rectangle,
+from uavplan.mapping.errors import InputError
+from uavplan.mapping.geodesy import LocalFrame
+from uavplan.mapping.obstacle_map import PolygonObstacle
+from uavplan.mapping.validate import Fields, check_lonlat, check_point
+from uavplan.mapping.world import Building, World
+from uavplan.mapping.world_file import (RECTANGLE_KEYS, Destination, check_destinations, destination_name, parse_rectangle,
                                 parse_ring)
 
 SCENARIO_KEYS = {"origin", "start", "target", "targets", "rho", "speed", "altitude", "horizon", "battery_j", "energy_per_m",

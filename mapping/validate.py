@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from mapping.errors import InputError
+from uavplan.mapping.errors import InputError
 
 
 class Fields:

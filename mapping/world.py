@@ -12,8 +12,8 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-from mapping.obstacle_map import ObstacleMap, PolygonObstacle
-from mapping.rectangle import Rectangle
+from uavplan.mapping.obstacle_map import ObstacleMap, PolygonObstacle
+from uavplan.mapping.rectangle import Rectangle
 
 
 @dataclass(frozen=True)
@@ -143,7 +143,7 @@ class World:
         InputError
             A bad building (named by index).
         """
-        from mapping.scenario import parse_building
+        from uavplan.mapping.scenario import parse_building
 
         return cls(tuple(parse_building(b, None, f"buildings[{i}]") for i, b in enumerate(data["buildings"])))
 

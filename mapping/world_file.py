@@ -15,11 +15,11 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-from mapping.codec import Codec, json_field
-from mapping.errors import InputError
-from mapping.obstacle_map import ObstacleMap, PolygonObstacle, box_ring
-from mapping.rectangle import Rectangle, radians_of_degrees
-from mapping.validate import Fields, check_number, check_point
+from uavplan.mapping.codec import Codec, json_field
+from uavplan.mapping.errors import InputError
+from uavplan.mapping.obstacle_map import ObstacleMap, PolygonObstacle, box_ring
+from uavplan.mapping.rectangle import Rectangle, radians_of_degrees
+from uavplan.mapping.validate import Fields, check_number, check_point
 
 DEFAULT_SPEED = 7.0  # m/s, the paper's figure 10 speed
 WORLD_KEYS = {"rho", "speed", "start", "goal", "goals", "bounds", "rectangles", "polygons", "name", "description"}

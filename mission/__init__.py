@@ -13,7 +13,7 @@
 May import `mapping`, `planning` and `perception`; the recording is in `pipeline`.
 """
 
-from mapping.jit_cache import configure as _configure_jit_cache
+from uavplan.mapping.jit_cache import configure as _configure_jit_cache
 
 _configure_jit_cache()
 

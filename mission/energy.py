@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from mapping.codec import Codec
+from uavplan.mapping.codec import Codec
 
 
 @dataclass(frozen=True)

@@ -27,10 +27,10 @@ import numpy as np
 import shapely
 from numba import njit
 
-from mapping.codec import INF_AS_NULL, Codec, is_empty, json_field
-from mapping.obstacle_map import ObstacleMap
-from mission.virtual_point import SpeedProfile, constant_speed, piece_ends, sample, sample_pieces
-from planning.exact import pieces_from_json, pieces_to_json
+from uavplan.mapping.codec import INF_AS_NULL, Codec, is_empty, json_field
+from uavplan.mapping.obstacle_map import ObstacleMap
+from uavplan.mission.virtual_point import SpeedProfile, constant_speed, piece_ends, sample, sample_pieces
+from uavplan.planning.exact.method import pieces_from_json, pieces_to_json
 
 G = 9.81  # m/s^2
 

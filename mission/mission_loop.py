@@ -9,7 +9,7 @@ the loop itself does no I/O. Each iteration (``Mission.iterate``):
 3. ``check the energy`` on the straight distance there plus the straight way home;
 4. ``plan``: from the UAV (out of rho first, by the shortest way, if a leg ended a little
    inside it: ``escape``) to the temporary target in the certified map, by the exact method
-   (``plan_exact``, ``planning.exact``: ``MISSION_METHOD``), or by the paper's interest
+   (``plan_exact``, ``planning.exact.method``: ``MISSION_METHOD``), or by the paper's interest
    points (``plan``) and, where that graph cannot reach it (a passage barely wider than 2
    rho), the exact method;
 5. the way home from there: planned in the certified map, or back along the route flown if
@@ -37,22 +37,22 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-from mapping.codec import INF_AS_NULL, Codec, TextEnum, always, json_field
-from mapping.known_map import KnownMap, planning_map
-from mapping.scenario import Scenario
-from mapping.world_file import PlanningProblem
-from mission.energy import EnergyInput, check_energy
-from mission.flight import Disturbances, FlightInput
-from mission.navigation import NavigationState, Strategy, TargetInput, Verdict
-from mission.pose import pose_error
-from mission.stages import CaptureInput, ExtractInput, FlyInput, MapInput, MapSource, StageName
-from mission.targets import EscapeInput, Target, TargetKind
-from mission.tour import TourInput
-from perception.camera import Camera
-from perception.extract import ExtractionSettings
-from planning.errors import NoPathError, PlanningError, StartTooCloseError
-from planning.exact import ExactResult
-from planning.result import Method, PlanResult
+from uavplan.mapping.codec import INF_AS_NULL, Codec, TextEnum, always, json_field
+from uavplan.mapping.known_map import KnownMap, planning_map
+from uavplan.mapping.scenario import Scenario
+from uavplan.mapping.world_file import PlanningProblem
+from uavplan.mission.energy import EnergyInput, check_energy
+from uavplan.mission.flight import Disturbances, FlightInput
+from uavplan.mission.navigation import NavigationState, Strategy, TargetInput, Verdict
+from uavplan.mission.pose import pose_error
+from uavplan.mission.stages import CaptureInput, ExtractInput, FlyInput, MapInput, MapSource, StageName
+from uavplan.mission.targets import EscapeInput, Target, TargetKind
+from uavplan.mission.tour import TourInput
+from uavplan.perception.camera import Camera
+from uavplan.perception.extract import ExtractionSettings
+from uavplan.planning.errors import NoPathError, PlanningError, StartTooCloseError
+from uavplan.planning.exact.method import ExactResult
+from uavplan.planning.result import Method, PlanResult
 
 REACHED_M = 1.0  # the UAV is at the target when it stops this close, plus 3 sigma of its GNSS error
 TRACKING_MARGIN_M = 1.0  # kept beyond rho at a temporary target, plus 3 sigma GNSS
@@ -426,7 +426,7 @@ class Mission:
         """
         here = tuple(self.fix)
         problem = self.problem(here, here)
-        from planning.planner import check_endpoints
+        from uavplan.planning.interest_points.planner import check_endpoints
 
         try:
             check_endpoints(problem)

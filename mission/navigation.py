@@ -1,8 +1,8 @@
 """Paper step 3, the temporary target, by one of three strategies, with a proven ``no_path``.
 
-- ``free-space`` (the default; ``mission.free_space``): plan on the optimistic map (unknown
+- ``free-space`` (the default; ``mission.strategies.free_space``): plan on the optimistic map (unknown
   = free, walls seen kept) and go to where that way leaves the certified-safe region;
-- ``bug1`` (``mission.bug1``): Lumelsky and Stepanov's Bug1 on the rho-contour of what is not
+- ``bug1`` (``mission.strategies.bug1``): Lumelsky and Stepanov's Bug1 on the rho-contour of what is not
   certified free, its memory kept in the mission's state;
 - ``closest``: the paper's step 3 taken literally, the reachable point closest to the target
   each iteration. It has no memory, so a U or a long wall is a local minimum: kept to show
@@ -24,14 +24,14 @@ import numpy as np
 import shapely
 from shapely.ops import nearest_points
 
-from mapping.codec import Codec, TextEnum
-from mapping.known_map import KnownMap
-from mission.bug1 import (Bug1Mode, Bug1State, after_walk, closest_on_contour, hit_state, obstacle_near,
+from uavplan.mapping.codec import Codec, TextEnum
+from uavplan.mapping.known_map import KnownMap
+from uavplan.mission.strategies.bug1 import (Bug1Mode, Bug1State, after_walk, closest_on_contour, hit_state, obstacle_near,
                           same_obstacle, walk_contour, walls_seen)
-from mission.free_space import (exit_point, flyable_keep_m, give_up_place, leave_point, optimistic_path,
+from uavplan.mission.strategies.free_space import (exit_point, flyable_keep_m, give_up_place, leave_point, optimistic_path,
                                 region_length)
-from mission.no_path import prove_no_path
-from mission.targets import NoReachableRegion, Target, TargetKind, reachable_region, target_of
+from uavplan.mission.no_path import prove_no_path
+from uavplan.mission.targets import NoReachableRegion, Target, TargetKind, reachable_region, target_of
 
 PROGRESS_RHO = 0.5  # a step shorter than half of rho (m) toward the target is no progress
 DETOUR = 1.5  # free-space: explore for a way this much shorter than the certified one (and a half horizon)
@@ -326,7 +326,7 @@ def closest_reachable_target(problem, target) -> Target:
     Target
         The vertex, kind ``temporary (reachable vertex)``.
     """
-    from planning.planner import reachable_points
+    from uavplan.planning.interest_points.planner import reachable_points
 
     pts = reachable_points(problem)
     d = np.hypot(pts[:, 0] - target[0], pts[:, 1] - target[1])

@@ -19,8 +19,8 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-from mapping.codec import Codec
-from mapping.known_map import evidence_array
+from uavplan.mapping.codec import Codec
+from uavplan.mapping.known_map import evidence_array
 
 PROOF_QUAD_SEGS = 4  # 16-gons inscribed in each disk: inside the disk, so the proof stays sound
 

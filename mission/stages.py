@@ -20,24 +20,24 @@ from typing import Callable
 import cv2
 import numpy as np
 
-from mapping.codec import Codec, TextEnum, json_field
-from mapping.known_map import KnownMap, merge_view
-from mapping.obstacle_map import ObstacleMap
-from mapping.world import World
-from mapping.world_file import PlanningProblem
-from mission.energy import EnergyInput, EnergyVerdict, check_energy
-from mission.flight import FlightInput, FlightReport, fly
-from mission.navigation import TargetChoice, TargetInput, choose_target, closest_reachable_target
-from mission.pose import pose_error
-from mission.targets import Escape, EscapeInput, Target, escape_point
-from mission.tour import TourChoice, TourInput, order_tour
-from mission.turn_speed import plan_turn_speeds
-from perception.camera import Camera
-from perception.extract import Extraction, ExtractionSettings, extract
-from perception.synthetic import Photo, capture
-from planning.exact import ExactResult, plan_exact
-from planning.planner import plan
-from planning.result import PlanResult
+from uavplan.mapping.codec import Codec, TextEnum, json_field
+from uavplan.mapping.known_map import KnownMap, merge_view
+from uavplan.mapping.obstacle_map import ObstacleMap
+from uavplan.mapping.world import World
+from uavplan.mapping.world_file import PlanningProblem
+from uavplan.mission.energy import EnergyInput, EnergyVerdict, check_energy
+from uavplan.mission.flight import FlightInput, FlightReport, fly
+from uavplan.mission.navigation import TargetChoice, TargetInput, choose_target, closest_reachable_target
+from uavplan.mission.pose import pose_error
+from uavplan.mission.targets import Escape, EscapeInput, Target, escape_point
+from uavplan.mission.tour import TourChoice, TourInput, order_tour
+from uavplan.mission.turn_speed import plan_turn_speeds
+from uavplan.perception.camera import Camera
+from uavplan.perception.extract import Extraction, ExtractionSettings, extract
+from uavplan.perception.synthetic import Photo, capture
+from uavplan.planning.exact.method import ExactResult, plan_exact
+from uavplan.planning.interest_points.planner import plan
+from uavplan.planning.result import PlanResult
 
 PHOTO_S = 1.0  # s per photo: the UAV turns on the spot, one photo a second (the log's timeline)
 
@@ -289,7 +289,7 @@ def order_tour_stage(i: TourInput) -> TourChoice:
 
 def plan_exact_stage(i: PlanningProblem) -> ExactResult:
     """Where the paper's graph finds no path (a passage barely wider than 2 rho): the exact
-    method (``planning.exact``), complete, flown as its circumscribed polyline; untimed.
+    method (``planning.exact.method``), complete, flown as its circumscribed polyline; untimed.
 
     Parameters
     ----------

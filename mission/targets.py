@@ -13,8 +13,8 @@ from dataclasses import dataclass
 
 import shapely
 
-from mapping.codec import Codec, TextEnum
-from mapping.known_map import KnownMap
+from uavplan.mapping.codec import Codec, TextEnum
+from uavplan.mapping.known_map import KnownMap
 
 MARGIN = 1.01  # the offset is drawn with chords, which cut inside its arcs by < 0.2 %: keep 1 % spare
 

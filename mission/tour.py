@@ -1,11 +1,11 @@
 """Several destinations in an unknown town: the order from what the UAV knows, within the battery.
 
 The ``order_tour`` stage runs before every leg of a tour (``mission.mission_loop``). Its leg
-lengths are estimates from the known map (``mission.free_space.optimistic_lengths``: the
+lengths are estimates from the known map (``mission.strategies.free_space.optimistic_lengths``: the
 straight distance, or the way round the walls seen), so the order starts from straight lines
 and changes as the map fills in. The destination being flown to stays first (no switching
 back and forth between two destinations as the estimates move); the others are ordered by
-``planning.tour_order.best_order``, the UAV home at the end. The estimate of the rest of the
+``planning.tours.tour_order.best_order``, the UAV home at the end. The estimate of the rest of the
 tour and the way home must fit in the energy left (paper step 4): the most destinations that
 fit, then the shortest such tour; the others are *not attempted* (energy), and say so.
 """
@@ -16,11 +16,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mapping.codec import Codec
-from mapping.known_map import KnownMap
-from mapping.world_file import Destination
-from mission.free_space import optimistic_lengths
-from planning.tour_order import best_order
+from uavplan.mapping.codec import Codec
+from uavplan.mapping.known_map import KnownMap
+from uavplan.mapping.world_file import Destination
+from uavplan.mission.strategies.free_space import optimistic_lengths
+from uavplan.planning.tours.tour_order import best_order
 
 
 @dataclass(frozen=True)

@@ -15,8 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from mission.flight import Controller, Multirotor, _integrate
-from mission.virtual_point import SpeedProfile, constant_speed, sample
+from uavplan.mission.flight import Controller, Multirotor, _integrate
+from uavplan.mission.virtual_point import SpeedProfile, constant_speed, sample
 
 
 def turning_angles(path) -> np.ndarray:

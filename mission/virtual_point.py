@@ -7,7 +7,7 @@ vertex. With every vertex speed equal to v this is the paper's constant-speed V(
 the two ends aside.
 
 The path may also be given as its pieces, straight segments and circular arcs (the exact
-method's shortest path, ``planning.exact``): V then moves along the arcs themselves, not along
+method's shortest path, ``planning.exact.method``): V then moves along the arcs themselves, not along
 a polygon round them (``sample_pieces``).
 """
 
@@ -20,7 +20,7 @@ import math
 import numpy as np
 from numba import njit
 
-from planning.exact import piece_length
+from uavplan.planning.exact.method import piece_length
 
 
 @dataclass(frozen=True)
@@ -125,7 +125,7 @@ def piece_ends(pieces) -> np.ndarray:
     ----------
     pieces : sequence
         ``("segment", (x0, y0), (x1, y1))`` or ``("arc", arc)`` with ``arc`` an
-        ``planning.exact.Arc`` (center, radius, start_deg, end_deg, ccw), in order.
+        ``planning.exact.method.Arc`` (center, radius, start_deg, end_deg, ccw), in order.
 
     Returns
     -------

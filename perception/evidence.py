@@ -43,9 +43,9 @@ import math
 import numpy as np
 from numba import njit
 
-from mapping.known_map import thin_evidence
-from perception.camera import Camera, ground_point
-from perception.segment import facade_mask, ground_mask, roof_or_sky_mask
+from uavplan.mapping.known_map import thin_evidence
+from uavplan.perception.camera import Camera, ground_point
+from uavplan.perception.segment import facade_mask, ground_mask, roof_or_sky_mask
 
 
 

@@ -48,14 +48,14 @@ import numpy as np
 import shapely
 from numba import njit
 
-from mapping.codec import Codec
-from mapping.errors import InputError
-from mapping.known_map import evidence_field, free_region, horizon_disk
-from mapping.rectangle import Rectangle
-from perception.camera import Camera
-from perception.evidence import capture_evidence
-from perception.segment import check_image, ground_mask
-from perception.synthetic import Photo
+from uavplan.mapping.codec import Codec
+from uavplan.mapping.errors import InputError
+from uavplan.mapping.known_map import evidence_field, free_region, horizon_disk
+from uavplan.mapping.rectangle import Rectangle
+from uavplan.perception.camera import Camera
+from uavplan.perception.evidence import capture_evidence
+from uavplan.perception.segment import check_image, ground_mask
+from uavplan.perception.synthetic import Photo
 
 MIN_CORNER_DEG = 60.0  # the sharpest obstacle corner assumed (rectangles have 90)
 

@@ -20,7 +20,7 @@ import cv2
 import numpy as np
 from numba import njit
 
-from mapping.errors import InputError
+from uavplan.mapping.errors import InputError
 
 HUE_RANGE = (40, 65)  # OpenCV hue (0-180): 80-130 degrees; grass is 105, the nearest other colour
 #                        (orange facades) 31 and the sky 208

@@ -29,10 +29,10 @@ import numpy as np
 import shapely
 from numba import njit, prange
 
-from mapping.errors import InputError
-from mapping.world import World
-from perception.camera import Camera
-from perception.raster import GROUND_LABEL, ROOF_HIT, SKY_LABEL, _inside, render_views, surface_colour, wall_distance
+from uavplan.mapping.errors import InputError
+from uavplan.mapping.world import World
+from uavplan.perception.camera import Camera
+from uavplan.perception.raster import GROUND_LABEL, ROOF_HIT, SKY_LABEL, _inside, render_views, surface_colour, wall_distance
 
 FACADES = np.array([[185, 60, 50], [205, 125, 40], [60, 85, 175], [125, 60, 145], [200, 200, 205], [95, 95, 100]], float)
 ROOF = np.array([110.0, 80.0, 60.0])

@@ -1,9 +1,9 @@
-"""Writes the bundled files under ``data/`` (run: ``python -m pipeline.bundled_worlds``).
+"""Writes the bundled files under ``data/`` (run: ``python -m uavplan.pipeline.bundled_worlds``).
 
 ``data/worlds``: one file per Table III destination, all sharing the same 19 obstacles
-(``mapping.synthetic_worlds.paper_like_world``). ``data/scenarios``: seeded synthetic towns
+(``mapping.scenes.synthetic_worlds.paper_like_world``). ``data/scenarios``: seeded synthetic towns
 (``town_scenario``), the navigation traps and 20 seeded random towns
-(``mapping.trap_scenarios``). A test checks the files still match their generators.
+(``mapping.scenes.trap_scenarios``). A test checks the files still match their generators.
 """
 
 from __future__ import annotations
@@ -11,10 +11,10 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from mapping.synthetic_worlds import PAPER_GOALS, paper_like_world, town_scenario
-from mapping.trap_scenarios import DENSITIES, TRAPS, random_town
-from mapping.world_file import world_to_dict
-from pipeline.files import write_json
+from uavplan.mapping.scenes.synthetic_worlds import PAPER_GOALS, paper_like_world, town_scenario
+from uavplan.mapping.scenes.trap_scenarios import DENSITIES, TRAPS, random_town
+from uavplan.mapping.world_file import world_to_dict
+from uavplan.pipeline.files import write_json
 
 
 def paper_world_name(goal) -> str:
@@ -69,7 +69,7 @@ RANDOM_TOWNS = 20  # data/scenarios/random_town_NN.json, densities in turn spars
 
 
 def random_town_files() -> dict[str, dict]:
-    """``random_town_NN.json`` -> a seeded random town (``mapping.trap_scenarios.random_town``).
+    """``random_town_NN.json`` -> a seeded random town (``mapping.scenes.trap_scenarios.random_town``).
 
     Returns
     -------
@@ -82,7 +82,7 @@ def random_town_files() -> dict[str, dict]:
 
 def scenario_files() -> dict[str, dict]:
     """File name -> scenario content (``data/scenarios``): the towns of ``town_scenario``, the
-    navigation traps (``mapping.trap_scenarios``) and the seeded random towns.
+    navigation traps (``mapping.scenes.trap_scenarios``) and the seeded random towns.
 
     Returns
     -------

@@ -10,10 +10,10 @@ from __future__ import annotations
 import argparse
 import sys
 
-from mapping.errors import InputError
-from pipeline.commands import COMMANDS
-from pipeline.commands.common import EXIT_INPUT, EXIT_PLANNING
-from planning.errors import PlanningError
+from uavplan.mapping.errors import InputError
+from uavplan.pipeline.commands import COMMANDS
+from uavplan.pipeline.commands.common import EXIT_INPUT, EXIT_PLANNING
+from uavplan.planning.errors import PlanningError
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -3,10 +3,68 @@
 from __future__ import annotations
 
 import json
+import os
+from importlib import resources
 from pathlib import Path
 
-from mapping.errors import InputError
-from mapping.world_file import PlanningProblem, parse_world
+from uavplan.mapping.errors import InputError
+
+try:
+    import fcntl
+except ImportError:  # Windows: names are still taken atomically (O_EXCL), without the writer's lock
+    fcntl = None
+from uavplan.mapping.world_file import PlanningProblem, parse_world
+
+
+BUNDLED_PREFIX = "bundled:"
+"""An input named ``bundled:worlds/NAME.json`` (or ``bundled:NAME``) is a file shipped in ``uavplan.data``."""
+
+
+def bundled(relative: str) -> Path:
+    """The path of a file shipped with the package (``uavplan.data``, the repository's ``data/``).
+
+    Parameters
+    ----------
+    relative : str
+        The path inside ``data/``, e.g. ``"worlds/paper19_to_19000_19000.json"``.
+
+    Returns
+    -------
+    Path
+        Where it lies (in the installed package, or in the work tree of an editable install).
+    """
+    return Path(str(resources.files("uavplan.data").joinpath(relative)))
+
+
+def input_path(name: str | Path) -> Path:
+    """An input file's path: as given, or a bundled file for ``bundled:REL`` (``REL`` a path
+    inside ``data/``, or the bare stem of a bundled world or scenario).
+
+    Parameters
+    ----------
+    name : str or Path
+        The command line's value.
+
+    Returns
+    -------
+    Path
+        The file to read.
+
+    Raises
+    ------
+    InputError
+        ``bundled:`` naming no shipped file (the message lists what is shipped).
+    """
+    text = str(name)
+    if not text.startswith(BUNDLED_PREFIX):
+        return Path(name)
+    rel = text[len(BUNDLED_PREFIX):]
+    candidates = [rel] if "/" in rel else [f"worlds/{rel}.json", f"scenarios/{rel}.json", rel]
+    for c in candidates:
+        if c and bundled(c).is_file():
+            return bundled(c)
+    shipped = sorted(f"{d}/{p.stem}" for d in ("worlds", "scenarios") for p in bundled(d).glob("*.json"))
+    raise InputError(f"no bundled file {rel!r}; shipped: {', '.join(p.split('/')[1] for p in shipped)}", text)
 
 
 def read_json(path: str | Path) -> object:
@@ -28,7 +86,7 @@ def read_json(path: str | Path) -> object:
         Missing, unreadable, not JSON, or nested or numbered beyond what it can hold
         (named).
     """
-    path = Path(path)
+    path = input_path(path)
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
@@ -106,7 +164,7 @@ def load_scenario(path: str | Path):
     InputError
         A bad file or field (named).
     """
-    from mapping.scenario import parse_scenario
+    from uavplan.mapping.scenario import parse_scenario
 
     return parse_scenario(read_json(path), str(path))
 
@@ -173,3 +231,125 @@ def free_log_name(path: str | Path) -> Path:
         p = Path(path).with_name(f"{Path(path).stem}-{k}{Path(path).suffix}")
         k += 1
     return p
+
+
+class _DirectoryLock:
+    """An exclusive ``flock`` on a folder while outputs in it are created (Linux, macOS): two
+    uavplan processes naming one file take turns, so a check and the creation it guards are one
+    step for them."""
+
+    def __init__(self, folder: Path):
+        self._fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+
+    def __enter__(self):
+        _lock(self._fd)
+        return self
+
+    def __exit__(self, *exc):
+        os.close(self._fd)  # closing the descriptor releases the lock
+
+
+def _lock(fd: int) -> None:
+    """An exclusive ``flock`` on ``fd``, held until it is closed (none where there is no fcntl)."""
+    if fcntl is not None:
+        fcntl.flock(fd, fcntl.LOCK_EX)
+
+
+def _busy(path: Path) -> bool:
+    """Whether a running uavplan process holds ``path`` (its writer's lock)."""
+    if fcntl is None:
+        return False
+    try:
+        fd = os.open(path, os.O_RDONLY | os.O_NOFOLLOW | os.O_NONBLOCK)
+    except OSError:  # missing, a symbolic link (never followed), a FIFO, unreadable: not a log being written
+        return False
+    try:
+        fcntl.flock(fd, fcntl.LOCK_SH | fcntl.LOCK_NB)
+        return False
+    except BlockingIOError:
+        return True
+    finally:
+        os.close(fd)
+
+
+def create_output(path: str | Path, flag: str, *, numbered: bool = False, replace: bool = False):
+    """Create an output file for writing, atomically and exclusively, and hold its lock.
+
+    - ``numbered`` (a default name): the first of ``path``, ``stem-1.ext``, ``stem-2.ext`` ...
+      that does not exist is created (``O_EXCL``): two processes never take the same name.
+    - otherwise ``path`` itself: an existing file (or symbolic link, dangling or not) is refused,
+      unless ``replace``: then a new file made beside it is renamed over it (a link at the path
+      is replaced, never followed; a hard link's other names keep the old content), but not
+      while another uavplan process is writing it.
+
+    The returned file holds an exclusive ``flock`` until it is closed, which is how a later
+    ``replace`` sees that it is still being written.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file wanted.
+    flag : str
+        The flag it came from, for messages.
+    numbered : bool
+        Take the first free numbered name.
+    replace : bool
+        Replace an existing file (``--force``).
+
+    Returns
+    -------
+    (BinaryIO, Path)
+        The open file (binary, write) and the path it was created at.
+
+    Raises
+    ------
+    InputError
+        The file exists (without ``replace``), is being written by another process, or cannot
+        be created (named, with the reason).
+    """
+    wanted = Path(path)
+    folder = wanted.parent
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        with _DirectoryLock(folder):
+            fd, made = _create_locked(wanted, flag, numbered, replace)
+    except InputError:
+        raise
+    except OSError as e:
+        raise InputError(f"cannot be created: {e.strerror or e}", str(wanted), flag) from None
+    return os.fdopen(fd, "wb"), made
+
+
+_EXCLUSIVE = os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | getattr(os, "O_CLOEXEC", 0)
+
+
+def _create_locked(wanted: Path, flag: str, numbered: bool, replace: bool) -> tuple[int, Path]:
+    """``create_output``'s work, inside the folder's lock: (file descriptor, path)."""
+    if numbered:
+        k = 0
+        while True:
+            candidate = wanted if k == 0 else wanted.with_name(f"{wanted.stem}-{k}{wanted.suffix}")
+            try:
+                fd = os.open(candidate, _EXCLUSIVE, 0o644)
+            except FileExistsError:
+                k += 1
+                continue
+            _lock(fd)
+            return fd, candidate
+    if not replace:
+        try:
+            fd = os.open(wanted, _EXCLUSIVE, 0o644)
+        except FileExistsError:
+            raise InputError("exists; give another name, or --force to replace it", str(wanted), flag) from None
+        _lock(fd)
+        return fd, wanted
+    if wanted.is_dir() and not wanted.is_symlink():
+        raise InputError("is a folder, expected a file name", str(wanted), flag)
+    if _busy(wanted):
+        raise InputError("is being written by another running uavplan process; give another name",
+                         str(wanted), flag)
+    partial = wanted.with_name(f".{wanted.name}.{os.getpid()}.partial")
+    fd = os.open(partial, _EXCLUSIVE, 0o644)
+    _lock(fd)
+    os.replace(partial, wanted)
+    return fd, wanted

@@ -24,16 +24,16 @@ import cv2
 import numpy as np
 import shapely
 
-from mapping.geodesy import rfc7946
-from mapping.scenario import Scenario
-from mission.flight import REPORT_EVERY_S
-from mission.mission_loop import MISSION_METHOD, MissionSummary, run_mission
-from mission.navigation import Strategy
-from mapping.codec import encode_dataclass
-from mission.stages import PHOTO_S, STAGES, MapSource, StageName
-from planning.result import Method
-from pipeline import foxglove_messages as fx
-from pipeline.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
+from uavplan.mapping.geodesy import rfc7946
+from uavplan.mapping.scenario import Scenario
+from uavplan.mission.flight import REPORT_EVERY_S
+from uavplan.mission.mission_loop import MISSION_METHOD, MissionSummary, run_mission
+from uavplan.mission.navigation import Strategy
+from uavplan.mapping.codec import encode_dataclass
+from uavplan.mission.stages import PHOTO_S, STAGES, MapSource, StageName
+from uavplan.planning.result import Method
+from uavplan.pipeline.log import foxglove_messages as fx
+from uavplan.pipeline.log.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
 
 
 MISSION_EPOCH_NS = 1_767_225_600 * 1_000_000_000  # 2026-01-01T00:00:00Z: take-off, on the log's timeline
@@ -230,7 +230,7 @@ class Recorder:
 
     def _buildings(self) -> None:
         """The ground truth once: every building as an extruded prism (tall ones dark)."""
-        from mapping.world import prism_mesh
+        from uavplan.mapping.world import prism_mesh
 
         tall, low = [], []
         for b in self.scenario.world.buildings:
@@ -294,8 +294,9 @@ def run_recorded(scenario: Scenario, raw_scenario: dict, log_path=None, *, strat
         The parsed scenario.
     raw_scenario : dict
         The scenario as read, written first to the log (``/mission/scenario``).
-    log_path : str or Path, optional
-        The MCAP file (its folder must exist or be creatable; ``pipeline.files.check_output``).
+    log_path : str or Path or MissionLog, optional
+        The MCAP file, created exclusively (``pipeline.log.mcap_log.MissionLog``: it must not
+        exist), or a log already opened.
     strategy, max_iterations, turn_profile, map_source, method
         As for ``mission.mission_loop.run_mission``.
     progress : callable or None
@@ -307,7 +308,7 @@ def run_recorded(scenario: Scenario, raw_scenario: dict, log_path=None, *, strat
         The summary, and the wall time per stage (s) with ``total``. A mission that raises
         leaves its log readable up to the last stage recorded.
     """
-    log = MissionLog(log_path) if log_path else None
+    log = log_path if isinstance(log_path, MissionLog) or log_path is None else MissionLog(log_path)
     rec = Recorder(scenario, log)
     if log is not None:
         log.write("/mission/scenario", "uavplan.MissionRecord", MISSION_SCHEMA, raw_scenario, MISSION_EPOCH_NS)
@@ -332,3 +333,22 @@ def run_recorded(scenario: Scenario, raw_scenario: dict, log_path=None, *, strat
                   rec.now_ns)
         log.close()
     return summary, timings
+
+
+def run_unrecorded(scenario: Scenario, **options) -> MissionSummary:
+    """Fly the mission with no log (``uavplan.run_mission``, the library's entry point).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The parsed scenario (``uavplan.load_scenario``).
+    **options
+        ``strategy``, ``max_iterations``, ``turn_profile``, ``map_source``, ``method``: as for
+        ``mission.mission_loop.run_mission``.
+
+    Returns
+    -------
+    MissionSummary
+        The outcome and why, distances (m), energy (J), clearances (m), paths and tracks.
+    """
+    return run_recorded(scenario, {}, None, progress=None, **options)[0]

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from concurrent.futures import ProcessPoolExecutor, as_completed
 
-from pipeline.progress import progress
+from uavplan.pipeline.progress import progress
 
 
 def map_runs(fn, items: list, *, workers: int = 1, scheduler: str | None = None, desc: str = "runs") -> list:
@@ -43,7 +43,7 @@ def map_runs(fn, items: list, *, workers: int = 1, scheduler: str | None = None,
         try:
             from distributed import Client, as_completed as dask_completed
         except ImportError:
-            from mapping.errors import InputError
+            from uavplan.mapping.errors import InputError
 
             raise InputError("needs dask distributed: pip install 'uavplan[cluster]'", "command line", "--scheduler") from None
         with Client(scheduler) as client:

@@ -10,13 +10,13 @@ from pathlib import Path
 import numpy as np
 import shapely
 
-from mapping.known_map import horizon_disk
-from mapping.scenario import Scenario
-from perception.camera import Camera
-from perception.extract import Extraction, ExtractionSettings, extract
-from perception.judge import coverage, line_of_sight_bound, pose_uncertainty_bound
-from perception.raster import GROUND_LABEL, SKY_LABEL
-from perception.synthetic import capture
+from uavplan.mapping.known_map import horizon_disk
+from uavplan.mapping.scenario import Scenario
+from uavplan.perception.camera import Camera
+from uavplan.perception.extract import Extraction, ExtractionSettings, extract
+from uavplan.perception.judge import coverage, line_of_sight_bound, pose_uncertainty_bound
+from uavplan.perception.raster import GROUND_LABEL, SKY_LABEL
+from uavplan.perception.synthetic import capture
 
 
 MISSED_TOLERANCE_M2 = 1e-6  # missed obstacle area that still counts as none (rounding)
@@ -126,7 +126,7 @@ def plot_perception(png, scenario: Scenario, extraction: Extraction, title: str)
     """
     import matplotlib.pyplot as plt
 
-    from pipeline.plots import save_figure
+    from uavplan.pipeline.exports.plots import save_figure
 
     fig, ax = plt.subplots(figsize=(8, 8), dpi=120)
     cx, cy = extraction.center

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from mapping.codec import Codec, TextEnum, json_field
+from uavplan.mapping.codec import Codec, TextEnum, json_field
 
 
 class Method(TextEnum):
     """How a path is planned: the paper's interest points (eq. 13, Dijkstra/A*) or the exact
-    shortest path of tangents and arcs (``planning.exact``)."""
+    shortest path of tangents and arcs (``planning.exact.method``)."""
 
     INTEREST_POINTS = "interest-points"
     EXACT = "exact"

@@ -11,6 +11,6 @@ settings.load_profile("default")
 
 @pytest.fixture(scope="session", autouse=True)
 def _compiled_kernels():
-    from planning.planner import warm_up
+    from uavplan.planning.interest_points.planner import warm_up
 
     warm_up()

@@ -15,11 +15,11 @@ import shapely
 from hypothesis import assume
 from hypothesis import strategies as st
 
-from mapping import ObstacleMap, PlanningProblem, PolygonObstacle, Rectangle
-from mapping.obstacle_map import box_ring
-from planning.interest_points import interest_points
-from planning.segment_distance import point_segment_distance, segment_distance
-from planning.tolerance import RHO_RTOL
+from uavplan.mapping import ObstacleMap, PlanningProblem, PolygonObstacle, Rectangle
+from uavplan.mapping.obstacle_map import box_ring
+from uavplan.planning.interest_points.points import interest_points
+from uavplan.planning.geometry.segment_distance import point_segment_distance, segment_distance
+from uavplan.planning.tolerance import RHO_RTOL
 
 _py_point_seg = point_segment_distance.py_func
 _py_seg_seg = segment_distance.py_func
@@ -218,7 +218,7 @@ def exact_bracket(problem: PlanningProblem, quad_segs: int = 16) -> tuple[float,
     visibility graphs round each obstacle grown by rho as GEOS polygons: inscribed (vertices on
     the arcs, chords inside: less is forbidden, a lower bound) and circumscribed (radius
     rho / cos(pi / (4 quad_segs)), chords outside the discs: more is forbidden, an upper bound).
-    Independent of ``planning.exact``."""
+    Independent of ``planning.exact.method``."""
     m = problem.obstacle_map
     shapes = list(m.obstacle_geometries())
     box = None if m.boundary is None else shapely.Polygon(m.boundary)

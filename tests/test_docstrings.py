@@ -11,7 +11,7 @@ import pytest
 from numpydoc.validate import validate
 
 ROOT = Path(__file__).resolve().parents[1]
-PACKAGES = ("pipeline", "perception", "mapping", "planning", "mission")
+PACKAGES = ("pipeline", "perception", "mapping", "planning", "mission", "uavplan")
 # GL08 no docstring, PR01 a parameter not documented, PR02 one documented that does not exist,
 # PR10 a parameter's colon not spaced, RT01 no Returns for a function that returns, RT02 a
 # single return value named, GL07 sections out of numpydoc's order
@@ -22,7 +22,8 @@ def _modules():
     for package in PACKAGES:
         for path in sorted((ROOT / package).rglob("*.py")):
             parts = path.relative_to(ROOT).with_suffix("").parts
-            yield ".".join(parts[:-1] if parts[-1] == "__init__" else parts), path
+            name = ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+            yield (name if package == "uavplan" else f"uavplan.{name}"), path
 
 
 def _public_functions():

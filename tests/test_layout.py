@@ -16,17 +16,68 @@ MAY_IMPORT = {  # docs/ARCHITECTURE.md, "Packages and who may import whom"
     "mission": {"mapping", "planning", "perception"},
     "pipeline": {"mapping", "planning", "perception", "mission"},
 }
+SHARED_LEAVES = {  # modules at a package's top that its rooms may use (docs/ARCHITECTURE.md)
+    "planning": {"errors", "result", "tolerance", "compiled"},
+    "pipeline": {"files", "progress", "parallel", "cli", "mission_run", "perceive", "bundled_worlds"},
+    "mission": {"stages", "navigation", "targets", "no_path", "pose", "energy", "tour"},
+    "mapping": {"codec", "errors", "rectangle", "obstacle_map", "world", "world_file", "scenario", "validate",
+                "geodesy", "known_map", "jit_cache", "geojson"},
+}
 DOCS = ("README.md", "docs/ARCHITECTURE.md")
 
 
-def _imported_packages(path: Path) -> set[str]:
+def _part(module: str) -> str | None:
+    """The package of ``uavplan.<package>.…`` (None for anything else)."""
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 and parts[0] == "uavplan" else None
+
+
+def _imported_modules(path: Path) -> set[str]:
     names = set()
     for node in ast.walk(ast.parse(path.read_text())):
         if isinstance(node, ast.Import):
-            names |= {a.name.split(".")[0] for a in node.names}
-        elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            names.add(node.module.split(".")[0])
-    return names & set(MAY_IMPORT)
+            names |= {a.name for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.module:
+            assert node.level == 0, f"{path}: a relative import (the house writes uavplan.… in full)"
+            names.add(node.module)
+    return names
+
+
+def _imported_packages(path: Path) -> set[str]:
+    return {_part(m) for m in _imported_modules(path)} & set(MAY_IMPORT)
+
+
+def test_no_generic_top_level_import_name():
+    """Every import of the project's code goes through ``uavplan.`` (an installed wheel has no
+    top-level ``planning`` or ``mapping``: an import without the prefix would only work in the
+    work tree)."""
+    bare = {str(p.relative_to(ROOT)): sorted(m for m in _imported_modules(p) if m.split(".")[0] in MAY_IMPORT)
+            for top in (*MAY_IMPORT, "tests", "uavplan") for p in sorted((ROOT / top).rglob("*.py"))}
+    assert not {k: v for k, v in bare.items() if v}
+
+
+def _sub_package(path: Path) -> str:
+    """``planning/exact/method.py`` -> ``exact``; a module at a package's top -> ``""``."""
+    rel = path.relative_to(ROOT).parts
+    return rel[1] if len(rel) > 2 else ""
+
+
+@pytest.mark.parametrize("package", sorted(MAY_IMPORT))
+def test_no_sub_package_imports_its_own_package_top(package):
+    """A room never imports upward: a module in ``planning/exact/`` imports no module that sits
+    at ``planning/``'s top, except the shared leaves the table in docs/ARCHITECTURE.md names
+    (errors, results, tolerance, compiled helpers, codecs)."""
+    leaves = SHARED_LEAVES.get(package, set())
+    wrong = []
+    for p in sorted((ROOT / package).rglob("*.py")):
+        if not _sub_package(p):
+            continue
+        for m in _imported_modules(p):
+            parts = m.split(".")
+            if parts[:2] == ["uavplan", package] and len(parts) == 3 and parts[2] not in leaves \
+                    and not (ROOT / package / parts[2]).is_dir():
+                wrong.append(f"{p.relative_to(ROOT)} imports {m}")
+    assert not wrong
 
 
 @pytest.mark.parametrize("package", sorted(MAY_IMPORT))
@@ -58,7 +109,7 @@ def test_every_module_the_docs_name_exists(doc):
         parts = ref.split(".")
         for k in range(len(parts), 0, -1):  # the longest importable prefix, then attributes
             try:
-                obj = importlib.import_module(".".join(parts[:k]))
+                obj = importlib.import_module("uavplan." + ".".join(parts[:k]))
             except ImportError:
                 continue
             try:
@@ -75,5 +126,5 @@ def test_every_module_the_docs_name_exists(doc):
 def test_the_architecture_table_names_every_package():
     text = (ROOT / "docs/ARCHITECTURE.md").read_text()
     assert all(f"| `{p}/` |" in text for p in MAY_IMPORT)
-    on_disk = {p.name for p in ROOT.iterdir() if (p / "__init__.py").exists() and p.name != "tests"}
-    assert on_disk == set(MAY_IMPORT)
+    on_disk = {p.name for p in ROOT.iterdir() if (p / "__init__.py").exists()}
+    assert on_disk == set(MAY_IMPORT) | {"tests", "uavplan", "data"}

@@ -2,6 +2,6 @@
 and ``run(args) -> exit code``; ``pipeline.cli`` builds the parser from ``COMMANDS`` and maps
 errors to exit codes (``pipeline.commands.common``)."""
 
-from pipeline.commands import bench, experiments, log, mission, perceive, plan, replay
+from uavplan.pipeline.commands import bench, experiments, log, mission, perceive, plan, replay
 
 COMMANDS = (plan, bench, mission, replay, log, perceive, experiments)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from mapping.errors import InputError
+from uavplan.mapping.errors import InputError
 
 NAME = "bench"
 HELP = "benchmarks (ratios against a baseline measured in the same run)"
@@ -18,9 +18,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser : argparse.ArgumentParser
         The subcommand's parser to add the options to.
     """
-    from mission.navigation import Strategy
-    from mission.stages import MapSource
-    from planning.result import Method
+    from uavplan.mission.navigation import Strategy
+    from uavplan.mission.stages import MapSource
+    from uavplan.planning.result import Method
 
     parser.add_argument("what", choices=("plan", "real", "perceive", "mission", "missions", "tour"),
                         help="plan: random and paper worlds against the exhaustive graph build; "
@@ -29,7 +29,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                              "mission: the default mission's wall time by stage; "
                              "missions: every bundled scenario and seeded towns, strategies side by side; "
                              "tour: several destinations, Held-Karp against brute force over every order")
-    parser.add_argument("--scenario", default="data/scenarios/default_town.json", help="perceive: the scenario file")
+    parser.add_argument("--scenario", default="bundled:default_town", help="perceive: the scenario file")
     parser.add_argument("--sizes", default="10,30,100,300,1000,3000", help="numbers of rectangles (comma-separated)")
     parser.add_argument("--seeds", type=int, default=3,
                         help="random worlds per size (median reported); tour: destination draws per size")
@@ -46,7 +46,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--tiny", default="", metavar="N,N,...",
                         help="plan: also N squares of 0.5 m (rho 1 m), growth and peak memory")
     parser.add_argument("--exact", action="store_true",
-                        help="plan: also time the exact method (planning.exact) where N <= 3000, against A* in the same run")
+                        help="plan: also time the exact method (planning.exact.method) where N <= 3000, against A* in the same run")
     parser.add_argument("--bracket", action="store_true",
                         help="plan: bracket the true optimum with extremitypathfinder (inscribed and circumscribed "
                              "rho-offsets) where N <= 30 and on the paper world, and check the exact method inside it")
@@ -92,7 +92,7 @@ def run(args: argparse.Namespace) -> int:
     int
         The exit code.
     """
-    from pipeline.bench_plan import run_plan_bench
+    from uavplan.pipeline.bench.plan import run_plan_bench
 
     if args.what == "plan":
         sizes = _counts(args.sizes, "--sizes")
@@ -102,15 +102,15 @@ def run(args: argparse.Namespace) -> int:
                               polygon_sides=_counts(args.polygon_sides, "--polygon-sides", 3),
                               tiny=_counts(args.tiny, "--tiny"))
     if args.what == "mission":
-        from pipeline.bench_mission import run_mission_bench
+        from uavplan.pipeline.bench.mission_stages import run_mission_bench
 
         return run_mission_bench(json_out=args.json)
     if args.what == "perceive":
-        from pipeline.bench_perceive import run_perceive_bench
+        from uavplan.pipeline.bench.perceive import run_perceive_bench
 
         return run_perceive_bench(args.scenario, json_out=args.json)
     if args.what == "missions":
-        from pipeline.bench_missions import run_missions_bench
+        from uavplan.pipeline.bench.missions import run_missions_bench
 
         if args.workers < 1:
             raise InputError(f"must be >= 1, got {args.workers}", "command line", "--workers")
@@ -118,14 +118,14 @@ def run(args: argparse.Namespace) -> int:
                                   scheduler=args.scheduler, out=args.out, quick=args.quick, maps=args.map,
                                   methods=args.method)
     if args.what == "tour":
-        from pipeline.bench_tour import run_tour_bench
+        from uavplan.pipeline.bench.tour import run_tour_bench
 
         sizes = _counts(args.destinations, "--destinations")
         if not sizes or args.seeds < 1:
             raise InputError("needs destinations >= 1 and --seeds >= 1", "command line", "--destinations")
         return run_tour_bench(sizes, seeds=args.seeds, json_out=args.json)
     if args.what == "real":
-        from pipeline.bench_real import run_real_bench
+        from uavplan.pipeline.bench.real import run_real_bench
 
         return run_real_bench(json_out=args.json)
     raise InputError(f"unknown benchmark {args.what!r}", "command line", "bench")

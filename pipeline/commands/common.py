@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from mapping.errors import InputError
+from uavplan.mapping.errors import InputError
 
 EXIT_OK, EXIT_INPUT, EXIT_PLANNING = 0, 2, 3
 """0 success; 2 bad input (the message names file, field and value); 3 no safe plan (or a
@@ -44,7 +44,7 @@ def pair(text: str | None, flag: str, what: str) -> tuple[float, float]:
     InputError
         Missing, not two numbers, or not finite.
     """
-    from mapping.validate import check_number
+    from uavplan.mapping.validate import check_number
 
     parts = (text or "").split(",")
     if len(parts) != 2:
@@ -76,7 +76,7 @@ def lonlat(text: str | None, flag: str) -> tuple[float, float]:
     InputError
         Not two numbers, or out of range.
     """
-    from mapping.validate import check_lonlat
+    from uavplan.mapping.validate import check_lonlat
 
     lon, lat = pair(text, flag, "LON,LAT in degrees")
     check_lonlat(lon, lat, "command line", flag)

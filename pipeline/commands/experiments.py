@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from mapping.errors import InputError
+from uavplan.mapping.errors import InputError
 
 NAME = "experiments"
 HELP = "reproduce the paper's figures: PNG plots and DIR/NAME.json tables"
@@ -18,7 +18,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser : argparse.ArgumentParser
         The subcommand's parser to add the options to.
     """
-    from pipeline.experiments import NAMES
+    from uavplan.pipeline.experiments.catalog import NAMES
 
     parser.add_argument("name", choices=NAMES,
                         help="fig8: APF success vs obstacles; fig9: path lengths and energy; fig15: time vs area; "
@@ -47,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
     """
     from pathlib import Path
 
-    from pipeline.experiments import run_experiments
+    from uavplan.pipeline.experiments.catalog import run_experiments
 
     if args.runs is not None and args.runs < 1:
         raise InputError(f"must be >= 1, got {args.runs}", "command line", "--runs")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from mapping.errors import InputError
+from uavplan.mapping.errors import InputError
 
 NAME = "log"
 HELP = "what a mission log holds: topics, counts, iterations, the summary"
@@ -41,7 +41,7 @@ def run(args: argparse.Namespace) -> int:
     """
     from collections import Counter
 
-    from pipeline.mcap_log import read_log
+    from uavplan.pipeline.log.mcap_log import read_log
 
     if not __import__("os").path.exists(args.log):
         raise InputError("no such file", args.log)

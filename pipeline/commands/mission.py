@@ -3,14 +3,16 @@
 from __future__ import annotations
 
 import argparse
+from pathlib import Path
+import os
 import json
 import math
 
-from mapping.errors import InputError
-from mission.mission_loop import MISSION_METHOD
-from mission.stages import MapSource
-from planning.result import Method
-from pipeline.commands.common import EXIT_PLANNING, wrote
+from uavplan.mapping.errors import InputError
+from uavplan.mission.mission_loop import MISSION_METHOD
+from uavplan.mission.stages import MapSource
+from uavplan.planning.result import Method
+from uavplan.pipeline.commands.common import EXIT_PLANNING, wrote
 
 NAME = "mission"
 HELP = "fly the whole mission loop on a synthetic town, recorded to MCAP"
@@ -24,7 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser : argparse.ArgumentParser
         The subcommand's parser to add the options to.
     """
-    from mission.navigation import Strategy
+    from uavplan.mission.navigation import Strategy
 
     parser.add_argument("--scenario", metavar="FILE", help="scenario JSON (default: the embedded default town)")
     parser.add_argument("--log", metavar="FILE.mcap",
@@ -56,9 +58,17 @@ def embedded_default() -> tuple[dict, str]:
     tuple
         (the scenario, its name for messages).
     """
-    from pipeline.bundled_worlds import default_scenario
+    from uavplan.pipeline.bundled_worlds import default_scenario
 
     return default_scenario(), "default town (embedded)"
+
+
+def _same_file(a: str, b: str) -> bool:
+    """Whether two names are one file: the same path after links, or hard links of one file."""
+    try:
+        return Path(a).resolve() == Path(b).resolve() or os.path.samefile(a, b)
+    except OSError:
+        return False
 
 
 def run(args: argparse.Namespace) -> int:
@@ -75,44 +85,43 @@ def run(args: argparse.Namespace) -> int:
         The exit code: 0 when the mission reached its target (or came home for energy), else
         3.
     """
-    from mapping.scenario import parse_scenario
-    from mission.mission_loop import Outcome
-    from pipeline.files import read_json
-    from pipeline.mission_run import run_recorded
-    from planning.planner import warm_up
+    from uavplan.mapping.scenario import parse_scenario
+    from uavplan.mission.mission_loop import Outcome
+    from uavplan.pipeline.files import read_json
+    from uavplan.pipeline.mission_run import run_recorded
+    from uavplan.planning.interest_points.planner import warm_up
 
-    from pathlib import Path
-
-    from pipeline.files import check_output, free_log_name
+    from uavplan.pipeline.files import check_output
+    from uavplan.pipeline.log.mcap_log import MissionLog
 
     raw, source = (read_json(args.scenario), args.scenario) if args.scenario else embedded_default()
-    if args.log is None:  # the default name: never overwrite an earlier mission's log
-        args.log = str(free_log_name("mission.mcap"))
-    elif args.scenario and Path(args.log).resolve() == Path(args.scenario).resolve():
+    if args.log is not None and args.scenario and _same_file(args.log, args.scenario):
         raise InputError("is the scenario file itself", args.log, "--log")
-    elif Path(args.log).exists() and not args.force:
-        raise InputError("exists; give another name, or --force to replace it", args.log, "--log")
-    check_output(args.log, "--log")
+    check_output(args.log or "mission.mcap", "--log")
     check_output(args.plot, "--plot")
     if args.seed is not None:
         if args.seed < 0:
             raise InputError(f"must be >= 0, got {args.seed}", "command line", "--seed")
         raw = {**raw, "seed": args.seed}
     scenario = parse_scenario(raw, source)
+    if args.max_iterations < 1:
+        raise InputError(f"must be >= 1, got {args.max_iterations}", "command line", "--max-iterations")
+    # the log is created last of all checks, exclusively: the default name takes the first free
+    # mission-K.mcap, a given one exists only with --force and never while another mission writes it
+    log = MissionLog(args.log or "mission.mcap", numbered=args.log is None, replace=args.force)
+    args.log = str(log.path)
     warm_up()
     say = None if args.json else print
     if say:
         places = "; ".join(f"{d.name} ({d.point[0]:.1f}, {d.point[1]:.1f}) m, {math.dist(scenario.start, d.point):.0f} m "
                            "away" for d in scenario.destinations)
         say(f"mission: {source}; {'tour: ' if len(scenario.destinations) > 1 else ''}{places}; log {args.log}")
-    if args.max_iterations < 1:
-        raise InputError(f"must be >= 1, got {args.max_iterations}", "command line", "--max-iterations")
-    summary, timings = run_recorded(scenario, raw, args.log, strategy=args.strategy, max_iterations=args.max_iterations,
+    summary, timings = run_recorded(scenario, raw, log, strategy=args.strategy, max_iterations=args.max_iterations,
                                     turn_profile=args.turn_profile, map_source=MapSource(args.map),
                                     method=Method(args.method), progress=say)
     out = {**summary.to_dict(), "wall_s": timings["total"], "stage_seconds": timings, "log": args.log}
     if args.plot:
-        from pipeline.plots import plot_mission
+        from uavplan.pipeline.exports.plots import plot_mission
 
         plot_mission(args.plot, scenario, summary, f"{source}: {summary.outcome.value} ({summary.strategy.value}, "
                      f"map {summary.map_source.value}), "

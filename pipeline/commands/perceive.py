@@ -6,7 +6,7 @@ import argparse
 import json
 import sys
 
-from pipeline.commands.common import pair, wrote
+from uavplan.pipeline.commands.common import pair, wrote
 
 NAME = "perceive"
 HELP = "photograph from a pose in a scenario and extract obstacle rectangles"
@@ -41,8 +41,8 @@ def run(args: argparse.Namespace) -> int:
     int
         0, or 1 when obstacle area was certified free or left uncovered by the rectangles.
     """
-    from pipeline.files import check_output, load_scenario
-    from pipeline.perceive import MISSED_TOLERANCE_M2, perceive, plot_perception
+    from uavplan.pipeline.files import check_output, load_scenario
+    from uavplan.pipeline.perceive import MISSED_TOLERANCE_M2, perceive, plot_perception
 
     check_output(args.plot, "--plot")
     check_output(args.save_images, "--save-images", folder=True)

@@ -5,10 +5,10 @@ from __future__ import annotations
 import argparse
 import json
 
-from mapping.errors import InputError
-from planning.result import Method
-from pipeline.commands.common import lonlat, wrote
-from planning.errors import PlanningError, StartTooCloseError
+from uavplan.mapping.errors import InputError
+from uavplan.planning.result import Method
+from uavplan.pipeline.commands.common import lonlat, wrote
+from uavplan.pipeline.commands.plan_output import ground_clearance, print_json, with_boundary_hint, write_exports
 
 NAME = "plan"
 HELP = "plan a safe path on a world file or a GeoJSON map of buildings"
@@ -76,12 +76,12 @@ def load_problem(args: argparse.Namespace):
     InputError
         A bad file, flag or value (named).
     """
-    from mapping.geodesy import LocalFrame
-    from mapping.world_file import Destination, PlanningProblem, check_destinations, parse_destinations, parse_world
-    from pipeline.files import read_json
+    from uavplan.mapping.geodesy import LocalFrame, clearance_scale
+    from uavplan.mapping.world_file import Destination, PlanningProblem, check_destinations, parse_destinations, parse_world
+    from uavplan.pipeline.files import read_json
 
     if args.geojson:
-        from mapping.geojson import footprints_from_geojson
+        from uavplan.mapping.geojson import footprints_from_geojson
 
         if args.world:
             raise InputError("give either WORLD.json or --geojson FILE, not both", "command line", "plan")
@@ -97,7 +97,11 @@ def load_problem(args: argparse.Namespace):
         destinations = [Destination(f"goal {i}", frame.xy(g)) for i, g in enumerate(goals)]
         if len(destinations) > 1:
             destinations = check_destinations((0.0, 0.0), destinations, "command line", "--goal")
-        problem = PlanningProblem(footprints.obstacle_map, (0.0, 0.0), destinations[0].point, checked.rho,
+        # rho widened by the frame's scale over the area, so that every clearance is true on the
+        # ground and in the place's UTM zone (mapping.geodesy.clearance_scale); reported back
+        # in ground metres (ground_report)
+        scale = clearance_scale([*footprints.obstacle_map.boundary, *(d.point for d in destinations)])
+        problem = PlanningProblem(footprints.obstacle_map, (0.0, 0.0), destinations[0].point, checked.rho * scale,
                                   checked.speed)
         inside = footprints.obstacle_map.inside_boundary([problem.start, *(d.point for d in destinations)])
         for i, ok in enumerate(inside):
@@ -106,7 +110,8 @@ def load_problem(args: argparse.Namespace):
                 raise InputError("lies outside the footprints' bounding box, where nothing is known "
                                  "(widen the area with --pad M)", args.geojson, flag)
         extra = {"buildings": footprints.buildings, "repaired": list(footprints.repaired),
-                 "skipped": [{"id": i, "reason": r} for i, r in footprints.skipped], "obstacles": args.obstacles}
+                 "skipped": [{"id": i, "reason": r} for i, r in footprints.skipped], "obstacles": args.obstacles,
+                 "frame": {"clearance_scale": scale, "rho_m": checked.rho, "rho_planned_m": problem.rho}}
         return problem, frame, extra, footprints.summary(), destinations
     if not args.world:
         raise InputError("give a WORLD.json file or --geojson FILE --start LON,LAT --goal LON,LAT", "command line", "plan")
@@ -118,50 +123,6 @@ def load_problem(args: argparse.Namespace):
     tour = parse_destinations(raw, args.world) if isinstance(raw, dict) and "goals" in raw else \
         (Destination("goal", problem.goal),)
     return problem, frame, {}, None, tour
-
-
-def write_exports(args: argparse.Namespace, rho: float, speed: float, path, frame, places=()) -> list[str]:
-    """The ``--export-*`` files of a path (a tour's whole path, its destinations as ``places``).
-
-    Parameters
-    ----------
-    args : argparse.Namespace
-        The parsed command line.
-    rho : float
-        The safety distance rho (m).
-    speed : float
-        Cruise speed (m/s).
-    path : sequence of (x, y)
-        The path (m).
-    frame : LocalFrame or None
-        The geographic frame (None: a world file in metres).
-    places : sequence
-        Destinations to mark, ((properties, (x, y)), ...).
-
-    Returns
-    -------
-    list of str
-        The files written.
-    """
-    from pipeline import autopilot_export as ax
-    from pipeline.files import write_json
-
-    wanted = [f for f in (args.export_plan, args.export_waypoints, args.export_geojson) if f]
-    if not wanted:
-        return []
-    if frame is None:
-        raise InputError("exports need geographic coordinates: use --geojson, or give the world file's "
-                         "origin with --origin LON,LAT", "command line", "--export-*")
-    path_lonlat = [frame.lonlat(p) for p in path]
-    if args.export_plan:
-        write_json(args.export_plan, ax.qgc_plan(path_lonlat, args.altitude, speed))
-    if args.export_waypoints:
-        from pathlib import Path
-
-        Path(args.export_waypoints).write_text(ax.qgc_wpl(path_lonlat, args.altitude), encoding="utf-8")
-    if args.export_geojson:
-        write_json(args.export_geojson, ax.path_geojson(path, rho, frame, places))
-    return wanted
 
 
 def run(args: argparse.Namespace) -> int:
@@ -177,10 +138,10 @@ def run(args: argparse.Namespace) -> int:
     int
         The exit code (0 planned, 3 no path, 2 bad input).
     """
-    from planning.graph import build_interest_graph
-    from planning.planner import plan, warm_up
+    from uavplan.planning.interest_points.graph import build_interest_graph
+    from uavplan.planning.interest_points.planner import plan, warm_up
 
-    from pipeline.files import check_output
+    from uavplan.pipeline.files import check_output
 
     for flag in ("plot", "export_plan", "export_waypoints", "export_geojson"):
         check_output(getattr(args, flag), "--" + flag.replace("_", "-"))
@@ -189,24 +150,24 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"must be in (0, 10000) m, got {args.altitude!r}", "command line", "--altitude")
     warm_up()
     if len(destinations) > 1 or args.return_home or args.battery_j is not None:
-        from pipeline.tour_report import run_tour
+        from uavplan.pipeline.commands.plan_tour import run_tour
 
         return run_tour(args, problem, destinations, frame, extra, summary)
     if args.method == Method.EXACT:
         return run_exact(args, problem, frame, extra, summary)
-    result = with_boundary_hint(args, lambda: plan(problem, args.algorithm))
+    result = with_boundary_hint(args, lambda: plan(problem, args.algorithm), extra.get("frame"))
     exported = write_exports(args, problem.rho, problem.speed, result.path, frame)
     name = args.geojson or args.world
     if args.plot:
-        from pipeline.plots import plot_plan
+        from uavplan.pipeline.exports.plots import plot_plan
 
         graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
         credit = "\nbuildings: (c) OpenStreetMap contributors, ODbL" if args.geojson else ""
         plot_plan(
             args.plot, problem.obstacle_map, problem.start, problem.goal, problem.rho,
             path=result.path, interest_points=graph.points[2:],
-            title=f"{name}: {result.length_m:.1f} m, min clearance {result.min_clearance_m:.3f} m "
-            f"(rho = {problem.rho:g} m), {result.algorithm}{credit}",
+            title=f"{name}: {result.length_m:.1f} m, min clearance {ground_clearance(result.min_clearance_m, extra):.3f} m "
+            f"(rho = {extra.get('frame', {}).get('rho_m', problem.rho):g} m), {result.algorithm}{credit}",
         )
     if args.json:
         print_json(result.to_dict(), result.path, frame, extra)
@@ -216,60 +177,13 @@ def run(args: argparse.Namespace) -> int:
             print(f"map: {summary}")
         print(f"path: {len(result.path)} waypoints, {result.length_m:.2f} m, "
               f"{result.flight_time_s:.1f} s at {result.speed:g} m/s")
-        print(f"min clearance: {result.min_clearance_m:.6f} m (rho = {result.rho:g} m)")
+        print(f"min clearance: {ground_clearance(result.min_clearance_m, extra):.6f} m "
+              f"(rho = {extra.get('frame', {}).get('rho_m', result.rho):g} m)")
         print(f"work: {s.vertices} vertices ({s.dropped_points} of {s.interest_points} interest points dropped), "
               f"{s.expansions} expansions, {s.edges_tested} edges tested, {s.edges_pruned} pruned, "
               f"{s.plan_seconds * 1e3:.2f} ms ({result.algorithm})")
         wrote(args.plot, *exported)
     return 0
-
-
-def with_boundary_hint(args: argparse.Namespace, planning):
-    """``planning()``, with a start too close to a GeoJSON map's bounding box told how to fix it.
-
-    Parameters
-    ----------
-    args : argparse.Namespace
-        The parsed command line.
-    planning : callable
-        The planning call.
-
-    Returns
-    -------
-    object
-        What ``planning()`` returns.
-
-    Raises
-    ------
-    InputError
-        The start is too close to the GeoJSON map's box (says which flag to use).
-    """
-    try:
-        return planning()
-    except StartTooCloseError as e:
-        if args.geojson and e.obstacle == "boundary":
-            raise PlanningError(f"{e}; the boundary is the footprints' bounding box: widen it with --pad M") from None
-        raise
-
-
-def print_json(out: dict, path, frame, extra: dict) -> None:
-    """``--json``: the result, ``path_lonlat`` when there is a geographic frame, the map's extras.
-
-    Parameters
-    ----------
-    out : dict
-        The result's JSON.
-    path : sequence of (x, y)
-        The path (m).
-    frame : LocalFrame or None
-        The geographic frame.
-    extra : dict
-        The map's extra keys.
-    """
-    if frame is not None:
-        out["path_lonlat"] = [list(frame.lonlat(p)) for p in path]
-    out.update(extra)
-    print(json.dumps(out))
 
 
 def run_exact(args: argparse.Namespace, problem, frame, extra: dict, summary) -> int:
@@ -293,17 +207,18 @@ def run_exact(args: argparse.Namespace, problem, frame, extra: dict, summary) ->
     int
         The exit code.
     """
-    from planning.exact import plan_exact
+    from uavplan.planning.exact.method import plan_exact
 
-    result = with_boundary_hint(args, lambda: plan_exact(problem))
+    result = with_boundary_hint(args, lambda: plan_exact(problem), extra.get("frame"))
     exported = write_exports(args, problem.rho, problem.speed, result.path, frame)
     name = args.geojson or args.world
     if args.plot:
-        from pipeline.plots import plot_plan
+        from uavplan.pipeline.exports.plots import plot_plan
 
         plot_plan(args.plot, problem.obstacle_map, problem.start, problem.goal, problem.rho, path=result.path,
                   title=f"{name}: exact, {result.length_m:.2f} m ({len(result.arcs)} arcs), min clearance "
-                        f"{result.min_clearance_m:.3f} m (rho = {problem.rho:g} m)")
+                        f"{ground_clearance(result.min_clearance_m, extra):.3f} m "
+                        f"(rho = {extra.get('frame', {}).get('rho_m', problem.rho):g} m)")
     if args.json:
         print_json(result.to_dict(), result.path, frame, extra)
         return 0
@@ -312,7 +227,8 @@ def run_exact(args: argparse.Namespace, problem, frame, extra: dict, summary) ->
     print(f"exact path: {result.length_m:.2f} m of segments and {len(result.arcs)} arcs; flown as a polyline of "
           f"{len(result.path)} waypoints, {result.polyline_length_m:.2f} m (outside each arc by <= "
           f"{result.chord_error_m:g} m), {result.flight_time_s:.1f} s at {result.speed:g} m/s")
-    print(f"min clearance: {result.min_clearance_m:.6f} m (rho = {result.rho:g} m)")
+    print(f"min clearance: {ground_clearance(result.min_clearance_m, extra):.6f} m "
+          f"(rho = {extra.get('frame', {}).get('rho_m', result.rho):g} m)")
     print(f"work: {result.nodes} nodes, {result.edges} edges, {result.plan_seconds * 1e3:.2f} ms (exact)")
     wrote(args.plot, *exported)
     return 0

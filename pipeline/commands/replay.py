@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from mapping.errors import InputError
+from uavplan.mapping.errors import InputError
 
 NAME = "replay"
 HELP = "re-run every recorded stage from its recorded input and compare"
@@ -18,7 +18,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser : argparse.ArgumentParser
         The subcommand's parser to add the options to.
     """
-    from mission.stages import STAGES
+    from uavplan.mission.stages import STAGES
 
     parser.add_argument("log", help="an MCAP log written by uavplan mission")
     parser.add_argument("--stage", choices=[name.value for name in STAGES])
@@ -38,7 +38,7 @@ def run(args: argparse.Namespace) -> int:
     int
         The exit code (1 on a mismatch, 2 for a bad log or iteration).
     """
-    from pipeline.replay import replay
+    from uavplan.pipeline.log.replay import replay
 
     if not __import__("os").path.exists(args.log):
         raise InputError("no such file", args.log)

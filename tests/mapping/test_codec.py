@@ -11,13 +11,13 @@ import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from mapping.codec import INF_AS_NULL, Codec, always, from_json, is_empty, json_field, to_json
-from mapping.known_map import KnownMap
-from mapping.obstacle_map import ObstacleMap, PolygonObstacle
-from mapping.rectangle import Rectangle
-from mission.flight import FlightReport
-from planning.exact import Arc, ExactResult
-from planning.result import PlanResult, PlanStats
+from uavplan.mapping.codec import INF_AS_NULL, Codec, always, from_json, is_empty, json_field, to_json
+from uavplan.mapping.known_map import KnownMap
+from uavplan.mapping.obstacle_map import ObstacleMap, PolygonObstacle
+from uavplan.mapping.rectangle import Rectangle
+from uavplan.mission.flight import FlightReport
+from uavplan.planning.exact.method import Arc, ExactResult
+from uavplan.planning.result import PlanResult, PlanStats
 
 
 def round_trip(obj):

@@ -11,10 +11,10 @@ from hypothesis import given
 from hypothesis import strategies as st
 from pyproj import Geod
 
-from mapping import InputError, PlanningProblem
-from mapping.geodesy import LocalFrame
-from mapping.geojson import footprints_from_geojson
-from planning import NoPathError, StartTooCloseError, plan
+from uavplan.mapping import InputError, PlanningProblem
+from uavplan.mapping.geodesy import LocalFrame
+from uavplan.mapping.geojson import footprints_from_geojson
+from uavplan.planning import NoPathError, StartTooCloseError, plan
 
 from tests.helpers import assert_safe
 

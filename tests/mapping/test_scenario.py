@@ -6,10 +6,10 @@ from pathlib import Path
 
 import pytest
 
-from mapping import InputError
-from mapping.scenario import parse_scenario
-from pipeline.bundled_worlds import scenario_files
-from pipeline.cli import main
+from uavplan.mapping import InputError
+from uavplan.mapping.scenario import parse_scenario
+from uavplan.pipeline.bundled_worlds import scenario_files
+from uavplan.pipeline.cli import main
 
 from tests.helpers import with_changes
 
@@ -59,7 +59,7 @@ def test_target_inside_a_building(tmp_path):
     d = copy.deepcopy(DEFAULT)
     b = d["buildings"][26]
     d["origin"] = {"lat": 48.8566, "lon": 2.3522}
-    from mapping.geodesy import LocalFrame
+    from uavplan.mapping.geodesy import LocalFrame
 
     lon, lat = LocalFrame(2.3522, 48.8566).lonlat(b["center"])
     d["target"] = {"lat": lat, "lon": lon}
@@ -86,7 +86,7 @@ def test_perceive_json_and_pose_inside(capsys, tmp_path):
 def test_perceive_exits_1_when_obstacle_area_is_missed(tmp_path, capsys, monkeypatch):
     """A safety failure shows in the exit code, not only in the report (the judge is forced to
     report a miss: the extractor itself never misses on these scenes)."""
-    import pipeline.perceive as perceive_module
+    import uavplan.pipeline.perceive as perceive_module
 
     real = perceive_module.evaluate
 

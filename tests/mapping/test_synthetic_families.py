@@ -3,8 +3,8 @@
 import pytest
 import shapely
 
-from mapping.synthetic_worlds import POLYGON_SHAPES, polygon_sides_world, tiny_obstacles_world
-from planning import plan
+from uavplan.mapping.scenes.synthetic_worlds import POLYGON_SHAPES, polygon_sides_world, tiny_obstacles_world
+from uavplan.planning import plan
 from tests.helpers import assert_safe, endpoint_clear
 
 

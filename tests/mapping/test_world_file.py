@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from mapping import InputError, ObstacleMap, PlanningProblem, Rectangle, parse_world
-from pipeline.files import load_world
+from uavplan.mapping import InputError, ObstacleMap, PlanningProblem, Rectangle, parse_world
+from uavplan.pipeline.files import load_world
 
 from tests.helpers import with_changes
 
@@ -110,7 +110,7 @@ def test_huge_angles_are_reduced_exactly(turns):
     naive math.radians(3.6e16) drew another rectangle and a path passed 9.85 m from it."""
     import math
 
-    from mapping.world_file import parse_world
+    from uavplan.mapping.world_file import parse_world
 
     def corners(angle_deg):
         w = parse_world({"rho": 10, "start": [0, 0], "goal": [100, 0],
@@ -133,8 +133,8 @@ def test_huge_angles_are_reduced_exactly(turns):
 def test_scales_float_arithmetic_cannot_plan_are_refused(world, field):
     """Never a false 'enclosed': a world too large, or rho too small for its extent, is an
     input error naming the field."""
-    from mapping.errors import InputError
-    from mapping.world_file import parse_world
+    from uavplan.mapping.errors import InputError
+    from uavplan.mapping.world_file import parse_world
 
     with pytest.raises(InputError, match=field):
         parse_world(world, "w.json")

@@ -5,10 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from mapping import ObstacleMap, Rectangle
-from mission.flight import G, Disturbances, FlightInput, Multirotor, clearance, fly
-from mission.turn_speed import plan_turn_speeds, turning_angles
-from mission.virtual_point import arc_lengths, constant_speed, sample
+from uavplan.mapping import ObstacleMap, Rectangle
+from uavplan.mission.flight import G, Disturbances, FlightInput, Multirotor, clearance, fly
+from uavplan.mission.turn_speed import plan_turn_speeds, turning_angles
+from uavplan.mission.virtual_point import arc_lengths, constant_speed, sample
 
 
 def corner(theta_deg, leg=200.0):
@@ -117,7 +117,7 @@ def test_turning_angles():
 def test_flight_input_round_trips_through_dict():
     import json
 
-    from mission.flight import FlightInput
+    from uavplan.mission.flight import FlightInput
 
     turn = plan_turn_speeds(corner(120), 9.0, e_max=8.0)
     flight = FlightInput(corner(120), 9.0, profile=turn.profile, disturbances=Disturbances(wind=(1.0, 2.0), seed=3))
@@ -129,9 +129,9 @@ def test_flight_input_round_trips_through_dict():
 def test_flight_report_without_obstacles_round_trips():
     import json
 
-    from mapping import ObstacleMap
-    from mission.flight import FlightReport
-    from mission.stages import FlyInput, fly_stage
+    from uavplan.mapping import ObstacleMap
+    from uavplan.mission.flight import FlightReport
+    from uavplan.mission.stages import FlyInput, fly_stage
 
     report = fly_stage(FlyInput(FlightInput(((0.0, 0.0), (50.0, 0.0)), 7.0), ObstacleMap()))
     assert report.min_clearance_m == math.inf and not report.collision
@@ -145,9 +145,9 @@ def test_v_follows_the_exact_paths_arcs_and_keeps_rho(turn_deg):
     its segments, keeps rho from every side (GEOS), and takes as long as the arcs are long."""
     import shapely
 
-    from mapping.synthetic_worlds import turn_world
-    from mission.virtual_point import piece_ends, piece_lengths, sample_pieces
-    from planning.exact import plan_exact
+    from uavplan.mapping.scenes.synthetic_worlds import turn_world
+    from uavplan.mission.virtual_point import piece_ends, piece_lengths, sample_pieces
+    from uavplan.planning.exact.method import plan_exact
 
     world = turn_world(turn_deg)
     exact = plan_exact(world)
@@ -166,7 +166,7 @@ def test_v_follows_the_exact_paths_arcs_and_keeps_rho(turn_deg):
 
 
 def test_pieces_of_straight_segments_sample_as_the_polyline():
-    from mission.virtual_point import sample_pieces
+    from uavplan.mission.virtual_point import sample_pieces
 
     path = [(0.0, 0.0), (100.0, 0.0), (100.0, 60.0), (20.0, 90.0)]
     pieces = tuple(("segment", a, b) for a, b in zip(path, path[1:]))
@@ -177,8 +177,8 @@ def test_pieces_of_straight_segments_sample_as_the_polyline():
 
 
 def test_a_flight_on_arcs_round_trips_through_the_log_and_a_plain_one_writes_no_pieces():
-    from mapping.synthetic_worlds import turn_world
-    from planning.exact import plan_exact
+    from uavplan.mapping.scenes.synthetic_worlds import turn_world
+    from uavplan.planning.exact.method import plan_exact
 
     exact = plan_exact(turn_world(60.0))
     flight = FlightInput(exact.path, 7.0, pieces=exact.pieces)

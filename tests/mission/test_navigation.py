@@ -9,12 +9,12 @@ import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from mapping.known_map import KnownMap, free_region, merge_view, planning_map
-from mission.energy import check_energy
-from mission.navigation import NavigationState, Strategy, TargetChoice, TargetInput, Verdict, choose_target
-from mission.no_path import prove_no_path
-from mission.bug1 import Bug1Mode
-from mission.targets import TargetKind, escape_point, reachable_region
+from uavplan.mapping.known_map import KnownMap, free_region, merge_view, planning_map
+from uavplan.mission.energy import check_energy
+from uavplan.mission.navigation import NavigationState, Strategy, TargetChoice, TargetInput, Verdict, choose_target
+from uavplan.mission.no_path import prove_no_path
+from uavplan.mission.strategies.bug1 import Bug1Mode
+from uavplan.mission.targets import TargetKind, escape_point, reachable_region
 
 RHO, HORIZON = 10.0, 150.0
 SHORTFALL = 3.0  # the hand-made maps certify free space up to 3 m short of every wall

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from mission.pose import BOUND_SIGMAS, pose_error
+from uavplan.mission.pose import BOUND_SIGMAS, pose_error
 
 
 def test_errors_are_seeded_bounded_and_of_the_stated_spread():

@@ -8,12 +8,12 @@ import math
 import numpy as np
 import pytest
 
-from mapping.errors import InputError
-from mapping.scenario import parse_scenario
-from mapping.trap_scenarios import _lat_lon, courtyard_closed
-from mapping.world_file import Destination
-from mission.free_space import optimistic_lengths
-from mission.tour import TourInput, TourChoice, order_tour
+from uavplan.mapping.errors import InputError
+from uavplan.mapping.scenario import parse_scenario
+from uavplan.mapping.scenes.trap_scenarios import _lat_lon, courtyard_closed
+from uavplan.mapping.world_file import Destination
+from uavplan.mission.strategies.free_space import optimistic_lengths
+from uavplan.mission.tour import TourInput, TourChoice, order_tour
 
 PLACES = (Destination("a", (100.0, 0.0)), Destination("b", (100.0, 100.0)), Destination("c", (0.0, 100.0)),
           Destination("far", (2000.0, 0.0)))

@@ -11,8 +11,8 @@ import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from perception.camera import Camera
-from perception.extract import _fill_wedges, fixed_sector_ranges, inside_polygon, pixel_geometry
+from uavplan.perception.camera import Camera
+from uavplan.perception.extract import _fill_wedges, fixed_sector_ranges, inside_polygon, pixel_geometry
 
 CAMERA = Camera(width=64, height=48)
 

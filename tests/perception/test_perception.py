@@ -9,14 +9,14 @@ import shapely
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from mapping import InputError, Rectangle
-from mapping.obstacle_map import PolygonObstacle
-from mapping.world import Building, World
-from perception.camera import Camera, ground_point
-from perception.extract import ExtractionSettings, extract
-from perception.segment import MIN_SATURATION, ground_mask
-from perception.raster import GROUND_LABEL
-from perception.synthetic import FACADES, GROUND, ROOF, SKY_HIGH, SKY_LOW, capture, ray_cast, render
+from uavplan.mapping import InputError, Rectangle
+from uavplan.mapping.obstacle_map import PolygonObstacle
+from uavplan.mapping.world import Building, World
+from uavplan.perception.camera import Camera, ground_point
+from uavplan.perception.extract import ExtractionSettings, extract
+from uavplan.perception.segment import MIN_SATURATION, ground_mask
+from uavplan.perception.raster import GROUND_LABEL
+from uavplan.perception.synthetic import FACADES, GROUND, ROOF, SKY_HIGH, SKY_LOW, capture, ray_cast, render
 
 SMALL = Camera(320, 240, math.radians(90), math.radians(30))
 
@@ -156,7 +156,7 @@ def test_world_exports_a_glb():
 
 
 def test_prism_of_a_concave_footprint_is_closed_with_the_right_volume():
-    from mapping.world import prism_mesh
+    from uavplan.mapping.world import prism_mesh
 
     l_shape = shapely.Polygon([(0, 0), (10, 0), (10, 10), (5, 4), (0, 10)])
     mesh = prism_mesh(l_shape, 7.0)
@@ -170,11 +170,11 @@ def test_evidence_of_walls_lies_within_its_uncertainty_of_a_tall_building(seed, 
     import numpy as np
     import shapely
 
-    from mapping.scenario import parse_scenario
-    from mapping.trap_scenarios import random_town
-    from perception.camera import Camera
-    from perception.extract import ExtractionSettings, extract
-    from perception.synthetic import capture
+    from uavplan.mapping.scenario import parse_scenario
+    from uavplan.mapping.scenes.trap_scenarios import random_town
+    from uavplan.perception.camera import Camera
+    from uavplan.perception.extract import ExtractionSettings, extract
+    from uavplan.perception.synthetic import capture
 
     scenario = parse_scenario(random_town(seed, density))
     camera, settings = Camera.of_settings(scenario.camera), ExtractionSettings.for_noise(scenario.noise)

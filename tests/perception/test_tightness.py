@@ -7,12 +7,12 @@ import statistics
 import pytest
 import shapely
 
-from mapping import Rectangle
-from mapping.world import Building, World
-from perception.camera import Camera
-from perception.extract import ExtractionSettings, extract
-from perception.judge import coverage, line_of_sight_bound, pose_uncertainty_bound
-from perception.synthetic import capture
+from uavplan.mapping import Rectangle
+from uavplan.mapping.world import Building, World
+from uavplan.perception.camera import Camera
+from uavplan.perception.extract import ExtractionSettings, extract
+from uavplan.perception.judge import coverage, line_of_sight_bound, pose_uncertainty_bound
+from uavplan.perception.synthetic import capture
 
 CAMERA = Camera()  # the scenarios' 640 x 480
 ALTITUDE, HORIZON = 15.0, 150.0
@@ -123,7 +123,7 @@ def test_with_the_estimated_pose_nothing_that_is_not_free_is_certified_over_many
     judged on the truth."""
     from dataclasses import replace
 
-    from mission.pose import pose_error
+    from uavplan.mission.pose import pose_error
 
     settings = ExtractionSettings()
     bound_m, bound_rad = 3 * settings.gnss_sigma_m, math.radians(3 * settings.heading_sigma_deg)

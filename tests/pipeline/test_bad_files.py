@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from pipeline.cli import main
+from uavplan.pipeline.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = json.loads((ROOT / "data" / "worlds" / "paper19_to_5000_5000.json").read_text())

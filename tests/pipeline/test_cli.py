@@ -6,9 +6,9 @@ from pathlib import Path
 
 import pytest
 
-from mapping.world_file import parse_world
-from pipeline.bundled_worlds import paper_world_files
-from pipeline.cli import main
+from uavplan.mapping.world_file import parse_world
+from uavplan.pipeline.bundled_worlds import paper_world_files
+from uavplan.pipeline.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "data" / "worlds" / "paper19_to_19000_19000.json"
@@ -87,7 +87,7 @@ def test_plan_argument_mistakes_exit_2(args, message, capsys):
 
 def test_mission_outputs_are_checked_before_the_work(tmp_path, capsys):
     """Bad output paths are exit 2 at once, naming the flag; nothing is written half."""
-    from pipeline.cli import main
+    from uavplan.pipeline.cli import main
 
     scenario = tmp_path / "s.json"
     scenario.write_text("{}")
@@ -107,7 +107,7 @@ def test_mission_outputs_are_checked_before_the_work(tmp_path, capsys):
 
 
 def test_log_and_replay_refuse_what_is_not_mcap(tmp_path, capsys):
-    from pipeline.cli import main
+    from uavplan.pipeline.cli import main
 
     f = tmp_path / "x.mcap"
     f.write_text('{"not": "mcap"}')
@@ -119,7 +119,7 @@ def test_plan_defaults_to_astar_with_dijkstras_length(capsys):
     """A* is the default of uavplan plan; the paper's Dijkstra stays one flag away, same length."""
     import json
 
-    from pipeline.cli import main
+    from uavplan.pipeline.cli import main
 
     world = str(ROOT / "data" / "worlds" / "paper19_to_19000_19000.json")
     assert main(["plan", world, "--json"]) == 0
@@ -131,7 +131,7 @@ def test_plan_defaults_to_astar_with_dijkstras_length(capsys):
 
 
 def test_mission_and_bench_counts_must_be_positive(tmp_path, capsys):
-    from pipeline.cli import main
+    from uavplan.pipeline.cli import main
 
     assert main(["mission", "--max-iterations", "0", "--log", str(tmp_path / "m.mcap")]) == 2
     assert "--max-iterations: must be >= 1, got 0" in capsys.readouterr().err

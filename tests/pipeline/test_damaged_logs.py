@@ -5,8 +5,8 @@ import json
 
 import pytest
 
-from pipeline.cli import main
-from pipeline.mcap_log import STAGE_SCHEMA, MissionLog, read_log
+from uavplan.pipeline.cli import main
+from uavplan.pipeline.log.mcap_log import STAGE_SCHEMA, MissionLog, read_log
 
 
 @pytest.fixture(scope="module")

@@ -5,8 +5,8 @@ import json
 
 import pytest
 
-from pipeline.cli import main
-from pipeline.experiments_paper import _obstructed_runs
+from uavplan.pipeline.cli import main
+from uavplan.pipeline.experiments.paper import _obstructed_runs
 
 
 def test_all_experiments_quick(tmp_path, capsys):

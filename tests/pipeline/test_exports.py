@@ -8,10 +8,10 @@ import numpy as np
 import pytest
 import shapely
 
-from mapping.geodesy import LocalFrame
-from mapping.geojson import footprints_from_geojson
-from pipeline.cli import main
-from planning.tolerance import RHO_RTOL
+from uavplan.mapping.geodesy import LocalFrame
+from uavplan.mapping.geojson import footprints_from_geojson
+from uavplan.pipeline.cli import main
+from uavplan.planning.tolerance import RHO_RTOL
 
 ROOT = Path(__file__).resolve().parents[2]
 MAP = ROOT / "data" / "maps" / "helsinki_centre_buildings.geojson"
@@ -100,7 +100,9 @@ def test_geojson_export(exported):
 
 def test_rectangles_say_why_there_is_no_path(capsys):
     assert main(["plan", "--geojson", str(MAP), "--start", START, "--goal", GOAL, "--as", "rectangles"]) == 3
-    assert "every passage toward it is narrower than 2 rho = 20 m" in capsys.readouterr().err
+    err = capsys.readouterr().err
+    assert "every passage toward it is narrower than 2 rho = 20.008 m" in err
+    assert "rho 10 m on the ground is 10.0040 m in the local frame" in err
 
 
 def test_start_near_the_edge_suggests_pad(capsys):
@@ -132,8 +134,8 @@ def test_geojson_export_rings_follow_rfc_7946():
     """The rho contour's exterior ring is counter-clockwise (RFC 7946), whatever GEOS drew."""
     import shapely
 
-    from mapping.geodesy import LocalFrame
-    from pipeline.autopilot_export import path_geojson
+    from uavplan.mapping.geodesy import LocalFrame
+    from uavplan.pipeline.exports.autopilot_export import path_geojson
 
     out = path_geojson([(0.0, 0.0), (100.0, 0.0), (100.0, 80.0)], 10.0, LocalFrame(24.94, 60.17))
     contour = shapely.geometry.shape(out["features"][1]["geometry"])

@@ -5,8 +5,8 @@ from pathlib import Path
 
 from foxglove import messages as fm
 
-from pipeline import foxglove_messages as fx
-from pipeline.foxglove_layout import layout_json
+from uavplan.pipeline.log import foxglove_messages as fx
+from uavplan.pipeline.log.foxglove_layout import layout_json
 
 ROOT = Path(__file__).resolve().parents[2]
 

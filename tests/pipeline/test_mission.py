@@ -13,16 +13,16 @@ import numpy as np
 import pytest
 import shapely
 
-from mapping.scenario import parse_scenario
-from mapping.synthetic_worlds import town_scenario
-from mission.mission_loop import MISSION_METHOD, arrival_tolerance
-from mission.stages import StageName
-from pipeline.cli import main
-from pipeline.mcap_log import read_log
-from pipeline.mission_run import run_recorded
-from pipeline.replay import replay
-from planning.result import Method
-from planning.tolerance import RHO_RTOL
+from uavplan.mapping.scenario import parse_scenario
+from uavplan.mapping.scenes.synthetic_worlds import town_scenario
+from uavplan.mission.mission_loop import MISSION_METHOD, arrival_tolerance
+from uavplan.mission.stages import StageName
+from uavplan.pipeline.cli import main
+from uavplan.pipeline.log.mcap_log import read_log
+from uavplan.pipeline.mission_run import run_recorded
+from uavplan.pipeline.log.replay import replay
+from uavplan.planning.result import Method
+from uavplan.planning.tolerance import RHO_RTOL
 
 PLAN = StageName.PLAN_EXACT if MISSION_METHOD == Method.EXACT else StageName.PLAN  # the default mission's planning
 
@@ -119,7 +119,7 @@ def test_every_recorded_stage_replays(tmp_path):
 def check_mission_timeline(log):
     """Log times are the mission's clock: monotonic, spanning the simulated time (the photos'
     turn, every leg until V stops and the hover at its end), recomputed from the records."""
-    from mission.stages import PHOTO_S
+    from uavplan.mission.stages import PHOTO_S
 
     contents = read_log(log)
     times = [m[3] for m in contents.messages]
@@ -212,7 +212,7 @@ def check_geojson_orientation(log):
 def rewrite_records(log, out_path, change):
     """Write the stage and mission records of ``log`` whole to ``out_path`` (CRCs right), each
     message first passed to ``change(topic, message)``, which may edit it in place."""
-    from pipeline.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
+    from uavplan.pipeline.log.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
 
     out = MissionLog(out_path)
     for topic, schema, message, at in read_log(log).messages:
@@ -253,7 +253,7 @@ def test_killed_mission_leaves_a_readable_log(tmp_path):
     scenario_file = tmp_path / "town.json"
     scenario_file.write_text(json.dumps(small(6)))
     log = tmp_path / "killed.mcap"
-    proc = subprocess.Popen([sys.executable, "-m", "pipeline.cli", "mission", "--scenario", str(scenario_file),
+    proc = subprocess.Popen([sys.executable, "-m", "uavplan.pipeline.cli", "mission", "--scenario", str(scenario_file),
                              "--log", str(log)], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     deadline = time.time() + 120
     while time.time() < deadline:  # wait for the first flight, then kill it in the middle of the mission
@@ -299,7 +299,7 @@ TRAP_SECONDS_CAMERA = SMALL_CAMERA
 
 
 def trap(name, **changes):
-    from mapping.trap_scenarios import TRAPS
+    from uavplan.mapping.scenes.trap_scenarios import TRAPS
 
     raw = TRAPS[name]()
     raw["camera"] = TRAP_SECONDS_CAMERA
@@ -308,7 +308,7 @@ def trap(name, **changes):
 
 
 def true_way_exists(scenario) -> bool:
-    from pipeline.bench_missions import way_exists
+    from uavplan.pipeline.bench.missions import way_exists
 
     return way_exists(scenario)
 
@@ -356,7 +356,7 @@ def test_the_papers_rule_stops_in_the_u_without_claiming_no_path():
 
 def courtyard_tour(**changes) -> dict:
     """The closed courtyard (no safe way in) with a destination inside it and two outside."""
-    from mapping.trap_scenarios import _lat_lon
+    from uavplan.mapping.scenes.trap_scenarios import _lat_lon
 
     raw = trap("courtyard_closed")
     raw.pop("target")
@@ -410,9 +410,9 @@ def test_where_the_papers_graph_finds_no_path_the_mission_plans_exactly(tmp_path
     """Planning by the interest points, the planner's graph refusing a leg (as in a passage
     barely wider than 2 rho) sends the mission to the exact method, recorded as its own stage,
     and the log replays."""
-    from pipeline import mission_run
-    from pipeline.mission_run import Recorder
-    from planning.errors import NoPathError
+    from uavplan.pipeline import mission_run
+    from uavplan.pipeline.mission_run import Recorder
+    from uavplan.planning.errors import NoPathError
 
     raw = small(6)
     scenario = parse_scenario(raw)
@@ -452,8 +452,8 @@ def test_the_recorder_and_replay_follow_the_stage_registry(tmp_path, monkeypatch
     changes (and still replays), with no change to the recorder or to replay."""
     from dataclasses import replace as changed
 
-    from mission import stages
-    from mission.stages import STAGES, StageName
+    from uavplan.mission import stages
+    from uavplan.mission.stages import STAGES, StageName
 
     raw = small(4)
     plain = tmp_path / "plain.mcap"
@@ -462,7 +462,7 @@ def test_the_recorder_and_replay_follow_the_stage_registry(tmp_path, monkeypatch
     registry[StageName.BUILD_MAP] = changed(STAGES[StageName.BUILD_MAP], shared=False)  # copy the map
     registry[PLAN] = changed(STAGES[PLAN], simulated_s=lambda i, out: 2.5)  # planning takes time
     monkeypatch.setattr(stages, "STAGES", registry)
-    for module in ("pipeline.mission_run", "pipeline.replay"):
+    for module in ("uavplan.pipeline.mission_run", "uavplan.pipeline.log.replay"):
         monkeypatch.setattr(f"{module}.STAGES", registry)
     other = tmp_path / "other.mcap"
     run_recorded(parse_scenario(raw), raw, other, max_iterations=2, progress=None)
@@ -504,8 +504,8 @@ def test_a_log_from_before_references_named_their_stage_still_replays(tmp_path):
 def test_the_mission_on_the_papers_rectangles_is_safe_and_replays(tmp_path):
     """``--map rectangles``: each view adds the horizon disk less its rectangles; the mission is
     judged on the true buildings (GEOS), and its log replays with the source recorded."""
-    from mission.mission_loop import Outcome
-    from mission.stages import MapSource
+    from uavplan.mission.mission_loop import Outcome
+    from uavplan.mission.stages import MapSource
 
     raw = small(4)
     scenario = parse_scenario(raw)
@@ -561,8 +561,8 @@ def test_the_extractor_and_the_planner_get_the_estimated_pose(tmp_path):
 
 
 def test_the_mission_by_the_exact_method_flies_arcs_safely_and_replays(tmp_path):
-    from mission.mission_loop import Outcome
-    from planning.result import Method
+    from uavplan.mission.mission_loop import Outcome
+    from uavplan.planning.result import Method
 
     raw = small(3)  # a town whose first legs turn round corners (seed 4's now run straight)
     scenario = parse_scenario(raw)

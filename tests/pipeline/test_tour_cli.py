@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 import shapely
 
-from mapping.geodesy import LocalFrame
-from mapping.geojson import footprints_from_geojson
-from mapping.world_file import parse_world
-from pipeline.cli import main
-from planning.tolerance import RHO_RTOL
+from uavplan.mapping.geodesy import LocalFrame
+from uavplan.mapping.geojson import footprints_from_geojson
+from uavplan.mapping.world_file import parse_world
+from uavplan.pipeline.cli import main
+from uavplan.planning.tolerance import RHO_RTOL
 
 ROOT = Path(__file__).resolve().parents[2]
 PAPER = ROOT / "data" / "worlds" / "paper19_to_5000_5000.json"

@@ -7,11 +7,11 @@ import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from mapping import ObstacleMap, Rectangle
-from planning.admissible_edges import (NO_BLOCK_BOXES, NO_BLOCK_DISKS, NO_BLOCK_SIDES, admissible_mask, edge_blocked,
+from uavplan.mapping import ObstacleMap, Rectangle
+from uavplan.planning.interest_points.admissible_edges import (NO_BLOCK_BOXES, NO_BLOCK_DISKS, NO_BLOCK_SIDES, admissible_mask, edge_blocked,
                                        points_clear)
-from planning.graph import build_interest_graph
-from planning.tolerance import clearance_floor
+from uavplan.planning.interest_points.graph import build_interest_graph
+from uavplan.planning.tolerance import clearance_floor
 
 from tests.helpers import many_sided_worlds, pocketed_worlds, rectangle_worlds
 
@@ -110,8 +110,8 @@ def test_path_clearance_through_the_grid_equals_every_side_and_geos(problem, cor
     """The planner's clearance report (the side index: on each leg's way, then within the best
     distance found) equals the distance to every side, for polylines near and far from the
     sides (scale shrinks or stretches them about the start)."""
-    from planning.planner import path_clearance
-    from planning.segment_distance import min_distance_to_segments, polyline_segments
+    from uavplan.planning.interest_points.planner import path_clearance
+    from uavplan.planning.geometry.segment_distance import min_distance_to_segments, polyline_segments
 
     m = problem.obstacle_map
     graph = build_interest_graph(m, problem.start, problem.goal, problem.rho)
@@ -131,7 +131,7 @@ def test_path_clearance_through_the_grid_equals_every_side_and_geos(problem, cor
 def test_points_clear_by_ring_blocks_equals_every_side(problem):
     """Dropping interest points through the ring blocks' boxes (a block's sides tested only when
     its box comes within the floor) keeps exactly the points every side keeps the floor from."""
-    from planning.interest_points import interest_points
+    from uavplan.planning.interest_points.points import interest_points
 
     graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
     g, e = graph.sides.geometry, graph.edge_sides

@@ -6,7 +6,7 @@ import numpy as np
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from planning.angles import FAST_ATAN2_ERROR, fast_atan2
+from uavplan.planning.geometry.angles import FAST_ATAN2_ERROR, fast_atan2
 
 
 def angle_error(a: float, b: float) -> float:

@@ -5,12 +5,12 @@ import math
 import numpy as np
 import pytest
 
-from mapping import ObstacleMap, PlanningProblem, Rectangle
-from mapping.obstacle_map import box_ring
-from mapping.synthetic_worlds import paper_like_world, random_rectangle_world
-from planning import NoPathError, plan
-from planning.apf import OUTCOMES, APFFailure, APFParams, apf_plan, apf_tuned
-from planning.grid_search import grid_plan, occupancy
+from uavplan.mapping import ObstacleMap, PlanningProblem, Rectangle
+from uavplan.mapping.obstacle_map import box_ring
+from uavplan.mapping.scenes.synthetic_worlds import paper_like_world, random_rectangle_world
+from uavplan.planning import NoPathError, plan
+from uavplan.planning.baselines.apf import OUTCOMES, APFFailure, APFParams, apf_plan, apf_tuned
+from uavplan.planning.baselines.grid_search import grid_plan, occupancy
 
 from tests.helpers import assert_safe
 

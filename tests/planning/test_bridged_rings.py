@@ -1,4 +1,4 @@
-"""Bridging a ring's narrow pockets for the visibility bound (``planning.bridged_rings``)."""
+"""Bridging a ring's narrow pockets for the visibility bound (``planning.geometry.bridged_rings``)."""
 
 import math
 
@@ -7,7 +7,7 @@ import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from planning.bridged_rings import BRIDGE_WINDOW, bridge_ring
+from uavplan.planning.geometry.bridged_rings import BRIDGE_WINDOW, bridge_ring
 
 
 def lids(corners, keep):

@@ -7,10 +7,10 @@ import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from mapping import ObstacleMap, PolygonObstacle
-from mapping.obstacle_map import box_ring
-from planning.containment import buried
-from planning.graph import build_interest_graph
+from uavplan.mapping import ObstacleMap, PolygonObstacle
+from uavplan.mapping.obstacle_map import box_ring
+from uavplan.planning.geometry.containment import buried
+from uavplan.planning.interest_points.graph import build_interest_graph
 
 from tests.helpers import rectangle_worlds
 
@@ -42,7 +42,7 @@ def test_buried_matches_geos_with_courtyards(k, radii, hole, seed, by_row):
     """A star-shaped polygon, optionally with a courtyard (inside the hole is outside the
     obstacle), and a rectangle beside it, inside a boundary (not an obstacle); a polygon of
     more than ``ROW_WALK_SIDES`` sides tested through the side grid's rows when it is given."""
-    from mapping import Rectangle
+    from uavplan.mapping import Rectangle
 
     ang = np.linspace(0, 2 * math.pi, k, endpoint=False)
     outer = tuple((float(r * math.cos(a)), float(r * math.sin(a))) for r, a in zip(radii[:k], ang))

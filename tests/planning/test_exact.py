@@ -7,11 +7,11 @@ import pytest
 import shapely
 from hypothesis import given, settings
 
-from mapping import ObstacleMap, PlanningProblem, Rectangle
-from mapping.obstacle_map import box_ring
-from planning import NoPathError, plan
-from planning.exact import CHORD_ERROR_M, circumscribed, plan_exact
-from planning.tolerance import RHO_RTOL
+from uavplan.mapping import ObstacleMap, PlanningProblem, Rectangle
+from uavplan.mapping.obstacle_map import box_ring
+from uavplan.planning import NoPathError, plan
+from uavplan.planning.exact.method import CHORD_ERROR_M, circumscribed, plan_exact
+from uavplan.planning.tolerance import RHO_RTOL
 from tests.helpers import exact_bracket, hard_rectangle_worlds, many_sided_worlds, rectangle_worlds, shapely_clearance
 
 
@@ -72,7 +72,7 @@ def test_a_passage_narrower_than_2_rho_is_refused():
 
 
 def test_the_circumscribed_polyline_stays_outside_the_arc_within_the_chord_error():
-    from planning.exact import Arc
+    from uavplan.planning.exact.method import Arc
 
     arc = Arc((3.0, 4.0), 10.0, 10.0, 130.0, True)
     pts = circumscribed(arc)
@@ -130,7 +130,7 @@ def test_a_path_wraps_a_corner_of_the_boundary_that_points_into_the_free_space()
 def compare_with_the_whole_tangent_graph(problem):
     """The lazy search (tangents made and tested as the search needs them) against every tangent
     segment tested first and searched as one graph: the same shortest length, or neither."""
-    from planning.exact_reference import reference_exact_length
+    from uavplan.planning.exact.reference import reference_exact_length
 
     try:
         length = plan_exact(problem).length_m
@@ -159,7 +159,7 @@ def test_the_clearance_is_the_nearest_side_even_far_from_every_side_and_none_wit
     """The polyline's clearance comes from the side grid; where the grid lists no side on the
     way (everything far), it is still the distance to the nearest side, and with no side at all
     it is infinite and written as null (the mission records every plan)."""
-    from planning.exact import ExactResult
+    from uavplan.planning.exact.method import ExactResult
 
     far = plan_exact(PlanningProblem(ObstacleMap((), (), box_ring(-1000.0, -1000.0, 1000.0, 1000.0)), (0.0, 0.0),
                                      (10.0, 0.0), 1.0))
@@ -221,7 +221,7 @@ def corners_by_geos(problem):
 @settings(max_examples=40, deadline=None)
 @given(rectangle_worlds(max_rectangles=8))
 def test_the_corners_to_wrap_are_those_geos_finds(problem):
-    from planning.exact import convex_corners
+    from uavplan.planning.exact.method import convex_corners
 
     wanted, doubtful = corners_by_geos(problem)
     found = {(round(float(x), 6), round(float(y), 6)) for x, y in convex_corners(problem)[0]}

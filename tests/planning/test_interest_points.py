@@ -7,9 +7,9 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from mapping import Rectangle
-from planning.interest_points import interest_points
-from planning.segment_distance import segment_distance
+from uavplan.mapping import Rectangle
+from uavplan.planning.interest_points.points import interest_points
+from uavplan.planning.geometry.segment_distance import segment_distance
 
 
 def test_horizontal_side_by_hand():

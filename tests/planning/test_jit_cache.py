@@ -12,11 +12,11 @@ SCRIPT = """
 import os, sys
 import cv2, numba, numpy, shapely  # their own import-time settings (cv2 sets LD_LIBRARY_PATH) are not ours
 before = dict(os.environ)
-import mapping, planning, perception, mission, pipeline.cli
-import planning.planner, perception.extract, mission.flight, mission.stages
+import uavplan.mapping, uavplan.planning, uavplan.perception, uavplan.mission, uavplan.pipeline.cli
+import uavplan.planning.interest_points.planner, uavplan.perception.extract, uavplan.mission.flight, uavplan.mission.stages
 cache = os.path.join(os.environ["XDG_CACHE_HOME"], "uavplan")
 print("imported", os.path.exists(cache), dict(os.environ) == before)
-from planning.visibility_bound import _bins_inside
+from uavplan.planning.search.visibility_bound import _bins_inside
 _bins_inside(0.0, 1.0, 0.01)
 print("compiled", os.path.isdir(cache) and len(os.listdir(cache)) == 1)
 """
@@ -37,7 +37,7 @@ def test_an_unwritable_cache_place_still_runs(tmp_path):
     blocked.write_text("not a folder")
     env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_")}
     env["XDG_CACHE_HOME"] = str(blocked)
-    code = "from planning.visibility_bound import _bins_inside; print(_bins_inside(0.0, 1.0, 0.01))"
+    code = "from uavplan.planning.search.visibility_bound import _bins_inside; print(_bins_inside(0.0, 1.0, 0.01))"
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr
     assert out.stdout.strip() == "(315, 413)"  # the kernel ran (compiled, cached or not)

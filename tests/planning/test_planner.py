@@ -7,10 +7,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from mapping import ObstacleMap, PlanningProblem, PolygonObstacle, Rectangle
-from mapping.obstacle_map import box_ring
-from mapping.synthetic_worlds import PAPER_GOALS, paper_like_world, random_rectangle_world
-from planning import (
+from uavplan.mapping import ObstacleMap, PlanningProblem, PolygonObstacle, Rectangle
+from uavplan.mapping.obstacle_map import box_ring
+from uavplan.mapping.scenes.synthetic_worlds import PAPER_GOALS, paper_like_world, random_rectangle_world
+from uavplan.planning import (
     GoalTooCloseError,
     NoPathError,
     OutsideBoundaryError,
@@ -18,7 +18,7 @@ from planning import (
     StartTooCloseError,
     plan,
 )
-from planning.exhaustive import exhaustive_plan
+from uavplan.planning.baselines.exhaustive import exhaustive_plan
 
 from tests.helpers import (assert_safe, brute_force_length, hard_rectangle_worlds, many_sided_worlds, mitre_oracle_length,
                            pocketed_worlds, rectangle_worlds)
@@ -227,7 +227,7 @@ def test_unknown_algorithm():
 
 
 def test_result_round_trips_through_dict():
-    from planning import PlanResult
+    from uavplan.planning import PlanResult
 
     result = plan(paper_like_world(PAPER_GOALS[2]))
     assert PlanResult.from_dict(result.to_dict()) == result
@@ -238,8 +238,8 @@ def test_known_limit_a_passage_barely_wider_than_2_rho():
     """The paper's vertex set is incomplete: here the only way out is a gap 20.18 m wide
     between a rectangle's corner and the area's edge (rho = 10 m), and no eq. (13) point lies
     in the 0.18 m window a path would need. The planner must say so, not hang or collide."""
-    from mapping.synthetic_worlds import obstructed_world
-    from pipeline.experiments_paper import solvable
+    from uavplan.mapping.scenes.synthetic_worlds import obstructed_world
+    from uavplan.pipeline.experiments.paper import solvable
 
     problem = obstructed_world(10, 142)
     assert solvable(problem)  # the rho-free space (GEOS) does connect start and goal
@@ -256,8 +256,8 @@ def test_dropped_ways_change_no_travel_time(problem, cap):
     one would come first, is given every way again less those found blocked (``lazy_search``'s
     regeneration). With a cap of 1 or 2 that happens all over: every vertex both searches settle
     has the same travel time as in the search that drops nothing, for A* and for Dijkstra."""
-    from planning.graph import build_interest_graph
-    from planning.planner import _search, check_endpoints
+    from uavplan.planning.interest_points.graph import build_interest_graph
+    from uavplan.planning.interest_points.planner import _search, check_endpoints
 
     try:
         check_endpoints(problem)

@@ -5,7 +5,7 @@ import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from planning.search_queue import NONE, add_way, pop_vertex, queue_vertex, release_ways, take_best_way
+from uavplan.planning.search.search_queue import NONE, add_way, pop_vertex, queue_vertex, release_ways, take_best_way
 
 
 @given(st.lists(st.tuples(st.integers(0, 5), st.floats(0, 100, allow_nan=False), st.integers(0, 50)), min_size=1,

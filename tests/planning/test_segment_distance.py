@@ -8,7 +8,7 @@ import shapely
 from hypothesis import assume, given
 from hypothesis import strategies as st
 
-from planning.segment_distance import (
+from uavplan.planning.geometry.segment_distance import (
     min_distance_to_segments,
     point_segment_distances,
     segment_distance,

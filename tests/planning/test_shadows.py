@@ -9,14 +9,14 @@ import shapely
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from mapping import ObstacleMap, PolygonObstacle
-from mapping.synthetic_worlds import polygon_sides_world
-from planning import plan
-from planning.graph import build_interest_graph
-from planning.planner import _search
-from planning.convex_hull import hull_indices
-from planning.shadows import Shadows, geodesic_around, shadow_of
-from planning.tolerance import clearance_floor
+from uavplan.mapping import ObstacleMap, PolygonObstacle
+from uavplan.mapping.scenes.synthetic_worlds import polygon_sides_world
+from uavplan.planning import plan
+from uavplan.planning.interest_points.graph import build_interest_graph
+from uavplan.planning.interest_points.planner import _search
+from uavplan.planning.geometry.convex_hull import hull_indices
+from uavplan.planning.search.shadows import Shadows, geodesic_around, shadow_of
+from uavplan.planning.tolerance import clearance_floor
 
 from tests.helpers import many_sided_worlds, shortest_length
 

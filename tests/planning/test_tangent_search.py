@@ -7,7 +7,7 @@ import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from planning.tangent_search import arc_segment_distance, arc_sweep, on_arc
+from uavplan.planning.exact.tangent_search import arc_segment_distance, arc_sweep, on_arc
 
 coord = st.floats(-30.0, 30.0, allow_nan=False)
 SAMPLES = 20000
@@ -61,9 +61,9 @@ def test_a_tangent_longer_than_its_bound_comes_closer_than_the_floor_to_a_side(s
     comes within the floor of a side (GEOS)."""
     import numpy as np
 
-    from planning.graph import side_index
-    from planning.tangent_bound import TANGENT_BINS, bound_of, tangent_bound
-    from planning.tolerance import BOUND_RTOL, clearance_floor
+    from uavplan.planning.interest_points.graph import side_index
+    from uavplan.planning.exact.tangent_bound import TANGENT_BINS, bound_of, tangent_bound
+    from uavplan.planning.tolerance import BOUND_RTOL, clearance_floor
 
     segs = np.array(sides, dtype=float)
     floor_d = clearance_floor(r)
@@ -87,8 +87,8 @@ def test_a_tangent_longer_than_its_bound_comes_closer_than_the_floor_to_a_side(s
 def test_a_wall_ahead_bounds_the_tangents_that_run_into_it():
     import numpy as np
 
-    from planning.graph import side_index
-    from planning.tangent_bound import TANGENT_BINS, bound_of, tangent_bound
+    from uavplan.planning.interest_points.graph import side_index
+    from uavplan.planning.exact.tangent_bound import TANGENT_BINS, bound_of, tangent_bound
 
     segs = np.array([[40.0, -30.0, 40.0, 30.0]])  # a wall 40 m east, 60 m long
     index = side_index(segs, np.array([[-10.0, -10.0], [10.0, 10.0]]), 10.0)

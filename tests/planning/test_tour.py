@@ -8,11 +8,11 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from mapping import ObstacleMap, PlanningProblem, Rectangle
-from mapping.world_file import Destination
-from planning.errors import GoalTooCloseError
-from planning.tour import plan_legs, plan_tour
-from planning.tour_order import tour_length
+from uavplan.mapping import ObstacleMap, PlanningProblem, Rectangle
+from uavplan.mapping.world_file import Destination
+from uavplan.planning.errors import GoalTooCloseError
+from uavplan.planning.tours.tour import plan_legs, plan_tour
+from uavplan.planning.tours.tour_order import tour_length
 from tests.helpers import assert_safe, brute_force_length, endpoint_clear, rectangle_worlds
 
 

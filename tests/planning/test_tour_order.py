@@ -8,7 +8,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from planning.tour_order import (EXACT_MAX, best_order, brute_force_order, exact_order, given_order,
+from uavplan.planning.tours.tour_order import (EXACT_MAX, best_order, brute_force_order, exact_order, given_order,
                                  heuristic_order, lower_bound_m, needed_m, tour_length)
 
 

@@ -7,11 +7,11 @@ import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from mapping.synthetic_worlds import random_rectangle_world
-from planning.admissible_edges import admissible_mask
-from planning.graph import build_interest_graph
-from planning.tolerance import clearance_floor
-from planning.visibility_bound import FINE, LEAF_CHAIN, N_BINS, SWEEP_STACK, cell_hidden, occupancy, visibility_bounds
+from uavplan.mapping.scenes.synthetic_worlds import random_rectangle_world
+from uavplan.planning.interest_points.admissible_edges import admissible_mask
+from uavplan.planning.interest_points.graph import build_interest_graph
+from uavplan.planning.tolerance import clearance_floor
+from uavplan.planning.search.visibility_bound import FINE, LEAF_CHAIN, N_BINS, SWEEP_STACK, cell_hidden, occupancy, visibility_bounds
 
 from tests.helpers import many_sided_worlds, pocketed_worlds, rectangle_worlds
 
@@ -75,8 +75,8 @@ def test_bound_prunes_most_candidates_in_dense_worlds():
 
 def test_sides_shorter_than_rounding_are_harmless():
     """Shapely unions leave sides of 1e-14 m; relative to a far vertex they vanish entirely."""
-    from mapping import ObstacleMap, PlanningProblem, PolygonObstacle
-    from planning import plan
+    from uavplan.mapping import ObstacleMap, PlanningProblem, PolygonObstacle
+    from uavplan.planning import plan
 
     sliver = ((24.9981081, -6.1e-15), (24.9981081, 0.0), (60.0, 0.0), (60.0, 30.0), (25.0, 30.0))
     problem = PlanningProblem(ObstacleMap((), (PolygonObstacle(sliver),)), (-300.0, 15.0), (300.0, 15.0), 5.0)
@@ -95,7 +95,7 @@ def test_ring_blocks_never_prune_an_admissible_edge(problem, picks):
 
 
 def test_ring_blocks_prune_round_a_many_sided_circle():
-    from mapping.synthetic_worlds import polygon_sides_world
+    from uavplan.mapping.scenes.synthetic_worlds import polygon_sides_world
 
     problem = polygon_sides_world("circle", 400)
     graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
@@ -108,7 +108,7 @@ def test_ring_blocks_prune_round_a_many_sided_circle():
 @given(st.one_of(many_sided_worlds(), pocketed_worlds()))
 def test_pruned_search_equals_unpruned_round_many_sided_rings(problem):
     """Rings of many sides (blocks), and rings with narrow pockets (bridged by lids)."""
-    from planning import NoPathError, plan
+    from uavplan.planning import NoPathError, plan
 
     def length(prune):
         try:
@@ -124,7 +124,7 @@ def test_bound_is_tight_next_to_a_many_sided_convex_polygon():
     """From a vertex on a 400-gon (sides shorter than rho), what the bound keeps is within a
     small factor of what is admissible: the sides near the vertex count one by one, with their
     corner disks, not as one cone of the whole polygon (which spans half a turn from there)."""
-    from mapping.synthetic_worlds import polygon_sides_world
+    from uavplan.mapping.scenes.synthetic_worlds import polygon_sides_world
 
     problem = polygon_sides_world("circle", 400)
     graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
@@ -140,7 +140,7 @@ def test_bound_is_tight_next_to_a_many_sided_convex_polygon():
 
 
 def test_ring_is_convex():
-    from mapping.obstacle_map import ring_is_convex
+    from uavplan.mapping.obstacle_map import ring_is_convex
 
     box = np.array([(0, 0), (2, 0), (2, 1), (0, 1), (0, 0)], float)
     assert ring_is_convex(box) and ring_is_convex(box[::-1])
@@ -151,9 +151,9 @@ def test_ring_is_convex():
 
 
 def test_a_convex_boundary_bounds_nothing_a_spiked_one_does():
-    from mapping import ObstacleMap, Rectangle
-    from planning.graph import ConvexGroups
-    from planning.visibility_bound import NO_BOUND
+    from uavplan.mapping import ObstacleMap, Rectangle
+    from uavplan.planning.interest_points.graph import ConvexGroups
+    from uavplan.planning.search.visibility_bound import NO_BOUND
 
     rect = (Rectangle((0.0, 0.0), 10.0, 10.0),)
     convex = ConvexGroups.of_map(ObstacleMap(rect, (), ((-50, -50), (50, -50), (50, 50), (-50, 50))))
@@ -170,7 +170,7 @@ def test_a_box_called_hidden_holds_no_point_within_its_bins_bound(ux, uy, w, h, 
     point of the box is farther than its direction bin's bound (U on the box's lines included)."""
     from hypothesis import assume
 
-    from planning.visibility_bound import _box_hidden
+    from uavplan.planning.search.visibility_bound import _box_hidden
 
     bx0, by0, bx1, by1 = 0.0, 0.0, w, h
     assume(not (bx0 <= ux <= bx1 and by0 <= uy <= by1))
@@ -202,9 +202,9 @@ def test_bridged_pockets_never_prune_an_admissible_edge(problem, picks):
 def test_a_star_of_narrow_spikes_is_bridged_tip_to_tip():
     """A star of 500 spikes (2.5 m between tips, rho 10): the bound sees its 500 tips joined by
     lids, each no longer than LID_MAX bound radii; a circle keeps all its sides."""
-    from mapping.synthetic_worlds import polygon_sides_world
-    from planning.bridged_rings import LID_MAX
-    from planning.tolerance import bound_radius
+    from uavplan.mapping.scenes.synthetic_worlds import polygon_sides_world
+    from uavplan.planning.geometry.bridged_rings import LID_MAX
+    from uavplan.planning.tolerance import bound_radius
 
     for shape, lids in (("star", 500), ("circle", 0)):
         problem = polygon_sides_world(shape, 1000)
@@ -222,8 +222,8 @@ def test_a_fast_direction_is_never_bounded_below_its_true_sub_bin(seed):
     """The search reads a candidate's bound at its ``fast_atan2`` direction (``effective_bound``,
     which widens to the neighbouring sub-bin near an edge): never below the bound of the exact
     direction's sub-bin, even for directions on the edges of bins and sub-bins."""
-    from planning.angles import FAST_ATAN2_ERROR, fast_atan2
-    from planning.visibility_bound import effective_bound
+    from uavplan.planning.geometry.angles import FAST_ATAN2_ERROR, fast_atan2
+    from uavplan.planning.search.visibility_bound import effective_bound
 
     rng = np.random.default_rng(seed)
     bound = rng.uniform(0.0, 80.0, N_BINS * (1 + FINE))

@@ -1,0 +1,1 @@
+"""Seeded worlds and scenes: random rectangles, the paper's world, the navigation traps."""

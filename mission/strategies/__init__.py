@@ -1,0 +1,1 @@
+"""The navigation strategies' own state machines: Bug1 and free-space."""

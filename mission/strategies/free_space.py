@@ -1,0 +1,304 @@
+"""The free-space strategy: plan as if the unseen were free, fly only where it is certified.
+
+Koenig, Tovey and Smirnov ("Performance bounds for planning in unknown terrain", Artificial
+Intelligence 2003): plan the shortest way to the target on an *optimistic* map, where only
+what is known to be blocked is blocked, follow it as far as it is known to be safe, look
+again, plan again. Here the optimistic map forbids exactly what the no-path proof forbids
+(``mission.no_path``: disks of radius rho - u round the evidence of walls seen) plus the
+places given up (below); the flight itself is planned by the interest-point planner in the
+certified map (``mission.mission_loop``), so safety never rests on optimism.
+
+The optimistic way is planned twice over if need be: first keeping from each wall seen what
+a certified way would keep (rho, the tracking margin and ``SHORTFALL_M``, what the camera's
+margins cost next to a wall: ``flyable_keep_m``), so that the way runs where the certified
+region can follow it; only where no such way exists, keeping just what the proof forbids
+(``rho - u``), so that a narrower gap is still tried before anything is declared.
+
+The temporary target is where the optimistic path leaves the reachable region for the last
+time (``leave_point``): the farthest point along the optimistic way that the UAV can reach
+through certified space. When that point is closer than rho / 2 to the UAV (``PROGRESS_RHO``), the
+way beyond cannot be certified from here (over a roof just below the flight altitude, or a
+gap the camera's margins cannot open): the place just past it is *given up* (a disk of
+``GIVE_UP_RADIUS_RHO * rho``, kept in the mission's state) and the optimistic path is planned
+again. The optimistic path uses a raster (``OPTIMISTIC_CELL_M`` cells) and the compiled grid
+search of ``planning.baselines.grid_search``: the evidence is a cloud of points, and the path is only a
+guide, never flown.
+"""
+
+from __future__ import annotations
+
+import math
+
+import cv2
+import numpy as np
+import shapely
+
+from uavplan.mapping.known_map import evidence_array
+from uavplan.planning.baselines.grid_search import cell_path, entry_cell, grid_search_cells
+
+OPTIMISTIC_CELL_M = 2.0
+MAX_CELLS = 4_000_000  # the raster's cell grows past this (very large scenes)
+GIVE_UP_RADIUS_RHO = 1.5
+SAMPLE_M = 1.0  # the optimistic path is read every metre
+SHORTFALL_M = 4.0  # how far short of a wall seen the certified free space ends, typically (m)
+
+
+def flyable_keep_m(rho: float, margin_m: float) -> float:
+    """What a way the certified region can follow keeps from a wall seen (m).
+
+    Parameters
+    ----------
+    rho : float
+        The safety distance rho (m).
+    margin_m : float
+        What a temporary target keeps beyond rho (m): tracking error and GNSS.
+
+    Returns
+    -------
+    float
+        The distance (m).
+    """
+    from uavplan.mission.targets import MARGIN
+
+    return rho * MARGIN + margin_m + SHORTFALL_M
+
+
+def _grid(lo: np.ndarray, hi: np.ndarray) -> tuple[float, int, int]:
+    """The raster over the box ``lo .. hi`` (m): its cell (``OPTIMISTIC_CELL_M``, larger when
+    the box would need more than ``MAX_CELLS``) and its size (nx, ny)."""
+    cell = max(OPTIMISTIC_CELL_M, math.sqrt(float(np.prod(hi - lo)) / MAX_CELLS))
+    nx, ny = (np.ceil((hi - lo) / cell)).astype(int)
+    return cell, int(nx), int(ny)
+
+
+def _raster(evidence: np.ndarray, zones, places, rho: float, keep_m: float | None = None):
+    """Blocked cells (ny, nx), origin (x0, y0) and cell (m) of the optimistic map round
+    ``places`` (the points it must hold): disks of ``keep_m`` round every evidence point, or
+    (None) of ``rho - u``, the proof's."""
+    ev = evidence_array(evidence)
+    ev = ev[ev[:, 2] < rho]
+    z = np.asarray(zones, dtype=float).reshape(-1, 2)
+    pts = np.vstack([ev[:, :2], z, np.asarray(places, dtype=float).reshape(-1, 2)])
+    lo = pts.min(axis=0) - 4 * rho - 4 * OPTIMISTIC_CELL_M
+    hi = pts.max(axis=0) + 4 * rho + 4 * OPTIMISTIC_CELL_M
+    cell, nx, ny = _grid(lo, hi)
+    blocked = np.zeros((ny, nx), np.uint8)
+    for x, y, u in ev:  # radius rounded down: the raster never forbids more than asked
+        r = int(((rho - u) if keep_m is None else keep_m) / cell - 0.5)
+        cv2.circle(blocked, (int((x - lo[0]) / cell), int((y - lo[1]) / cell)), max(r, 0), 1, -1)
+    for x, y in z:
+        cv2.circle(blocked, (int((x - lo[0]) / cell), int((y - lo[1]) / cell)),
+                   int(math.ceil(GIVE_UP_RADIUS_RHO * rho / cell)), 1, -1)
+    return blocked.astype(bool), float(lo[0]), float(lo[1]), cell
+
+
+def optimistic_path(evidence: np.ndarray, zones, position, target, rho: float,
+                    keep_m: float | None = None) -> np.ndarray | None:
+    """The shortest way (K, 2) from ``position`` to ``target`` on the optimistic map keeping
+    ``keep_m`` from the walls seen (None: only what the no-path proof forbids), or None.
+
+    Parameters
+    ----------
+    evidence : ndarray, shape (K, 3)
+        Walls seen: rows ``x, y, u`` (m): a point of a wall and its position uncertainty.
+    zones : sequence of (x, y)
+        Places given up (m): disks of ``GIVE_UP_RADIUS_RHO * rho`` are blocked round them.
+    position : tuple of float
+        The UAV's position (x, y), m.
+    target : tuple of float
+        The target point (x, y), m.
+    rho : float
+        The safety distance rho (m).
+    keep_m : float, optional
+        What the way keeps from each wall point (m); None: ``rho - u``, the no-path proof's
+        disks.
+
+    Returns
+    -------
+    ndarray, shape (K, 2), or None
+        The way (m), or None when the optimistic map has none.
+    """
+    blocked, x0, y0, cell = _raster(evidence, zones, [position, target], rho, keep_m)
+    ny, nx = blocked.shape
+    s = entry_cell(blocked, x0, y0, cell, position, 8)
+    t = entry_cell(blocked, x0, y0, cell, target, 1)
+    if s is None or t is None:
+        return None
+    g, prev, _, _ = grid_search_cells(blocked, s, t, True)
+    if not np.isfinite(g[t]):
+        return None
+    return np.vstack([position, cell_path(prev, s, t, nx, x0, y0, cell), target])
+
+
+OCTILE_TO_EUCLID = math.cos(math.pi / 8)  # an 8-connected raster path is at most 1/cos(22.5 deg) longer
+
+
+def optimistic_lengths(evidence: np.ndarray, points, rho: float) -> np.ndarray:
+    """Estimated lengths (m) of the ways between every two of ``points`` (K, 2), symmetric:
+    the straight distance, or where that line crosses a wall seen (the no-path proof's disks
+    of rho - u), the way on the optimistic map: its raster length times ``OCTILE_TO_EUCLID``
+    (so, up to a cell at each end, no longer than the optimistic map's shortest way), never
+    below the straight distance. Where the optimistic map holds no way, the straight
+    distance (the navigation proves or finds out when the UAV gets there).
+
+    Parameters
+    ----------
+    evidence : ndarray, shape (K, 3)
+        Walls seen: rows ``x, y, u`` (m): a point of a wall and its position uncertainty.
+    points : array_like, shape (K, 2)
+        The places (m).
+    rho : float
+        The safety distance rho (m).
+
+    Returns
+    -------
+    ndarray, shape (K, K)
+        The estimated lengths (m), inf where the optimistic map has no way.
+    """
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    d = np.hypot(p[:, None, 0] - p[None, :, 0], p[:, None, 1] - p[None, :, 1])
+    ev = evidence_array(evidence)
+    ev = ev[ev[:, 2] < rho]
+    if len(ev) == 0 or len(p) < 2:
+        return d
+    i, j = np.triu_indices(len(p), 1)
+    lines = shapely.linestrings(np.stack([p[i], p[j]], axis=1))
+    points = shapely.points(ev[:, :2])
+    li, pi = shapely.STRtree(points).query(lines, predicate="dwithin", distance=rho)
+    near = shapely.distance(lines[li], points[pi]) < rho - ev[pi, 2]  # the line enters a proof's disk
+    crossed = np.zeros(len(lines), dtype=bool)
+    crossed[li[near]] = True
+    if not crossed.any():
+        return d
+    blocked, x0, y0, cell = _raster(ev, (), p, rho)
+    cells = [entry_cell(blocked, x0, y0, cell, q, 8) for q in p]
+    for a in sorted(set(i[crossed].tolist())):
+        if cells[a] is None:
+            continue
+        g, _, _, _ = grid_search_cells(blocked, cells[a], -1, False)
+        for b in j[crossed & (i == a)].tolist():
+            if cells[b] is not None and np.isfinite(g[cells[b]]):
+                d[a, b] = d[b, a] = max(d[a, b], OCTILE_TO_EUCLID * cell * float(g[cells[b]]))
+    return d
+
+
+def region_length(region: shapely.Polygon, position, target) -> float:
+    """The length (m) of the shortest raster way (``OPTIMISTIC_CELL_M`` cells, 8-connected) from
+    ``position`` to ``target`` inside ``region`` (the reachable region), or inf: what the way
+    through certified space alone costs, to weigh it against the optimistic way.
+
+    Parameters
+    ----------
+    region : shapely.Polygon
+        The reachable region.
+    position : tuple of float
+        The UAV's position (x, y), m.
+    target : tuple of float
+        The target point (x, y), m.
+
+    Returns
+    -------
+    float
+        The length (m), or inf.
+    """
+    lo = np.array(region.bounds[:2]) - 2 * OPTIMISTIC_CELL_M
+    hi = np.array(region.bounds[2:]) + 2 * OPTIMISTIC_CELL_M
+    cell, nx, ny = _grid(lo, hi)
+    free = np.zeros((ny, nx), np.uint8)
+
+    def ring(coords):
+        return np.round((np.asarray(coords)[:, :2] - lo) / cell - 0.5).astype(np.int32)
+
+    cv2.fillPoly(free, [ring(region.exterior.coords)], 1)
+    if region.interiors:
+        cv2.fillPoly(free, [ring(r.coords) for r in region.interiors], 0)
+    blocked = free == 0
+    s = entry_cell(blocked, float(lo[0]), float(lo[1]), cell, position, 4)
+    t = entry_cell(blocked, float(lo[0]), float(lo[1]), cell, target, 4)
+    if s is None or t is None:
+        return math.inf
+    g, _, _, _ = grid_search_cells(blocked, s, t, True)
+    return float(g[t]) * cell
+
+
+def _samples(path: np.ndarray, region: shapely.Geometry):
+    """The path read every ``SAMPLE_M``: distances along it (m), the points, which lie in ``region``."""
+    line = shapely.LineString(path)
+    s = np.append(np.arange(0.0, line.length, SAMPLE_M), line.length)
+    pts = shapely.get_coordinates(shapely.line_interpolate_point(line, s))
+    return s, pts, shapely.contains_xy(region, pts[:, 0], pts[:, 1])
+
+
+def leave_point(path: np.ndarray, region: shapely.Geometry) -> tuple[np.ndarray, float, np.ndarray | None]:
+    """(the last point of ``path`` inside ``region``, its distance along the path (m), the path's
+    first point after it, or None when the path ends inside).
+
+    Parameters
+    ----------
+    path : ndarray, shape (K, 2)
+        A way (m).
+    region : shapely.Geometry
+        The reachable region.
+
+    Returns
+    -------
+    point : ndarray, shape (2,)
+        The last point of the path inside the region (m).
+    along_m : float
+        Its distance along the path (m).
+    after : ndarray, shape (2,), or None
+        The path's first vertex after it, or None when the path ends inside.
+    """
+    s, pts, inside = _samples(path, region)
+    if not inside.any():
+        return pts[0], 0.0, pts[min(1, len(pts) - 1)]
+    last = int(np.flatnonzero(inside)[-1])
+    after = pts[last + 1] if last + 1 < len(pts) else None
+    return pts[last], float(s[last]), after
+
+
+def exit_point(path: np.ndarray, region: shapely.Geometry) -> np.ndarray | None:
+    """The last point of ``path`` inside ``region`` before it first leaves it (None: it never
+    leaves, or leaves at once).
+
+    Parameters
+    ----------
+    path : ndarray, shape (K, 2)
+        A way (m).
+    region : shapely.Geometry
+        The reachable region.
+
+    Returns
+    -------
+    ndarray, shape (2,), or None
+        The point (m), or None.
+    """
+    _, pts, inside = _samples(path, region)
+    outside = np.flatnonzero(~inside)
+    if len(outside) == 0 or outside[0] == 0:
+        return None
+    return pts[outside[0] - 1]
+
+
+def give_up_place(path: np.ndarray, point, rho: float) -> tuple[float, float]:
+    """The centre of the place given up past ``point`` along ``path``: far enough along that
+    its disk (``GIVE_UP_RADIUS_RHO * rho``) leaves ``point`` itself, and the UAV, outside.
+
+    Parameters
+    ----------
+    path : ndarray, shape (K, 2)
+        The way that led to the place (m).
+    point : tuple of float
+        The point that was given up (m).
+    rho : float
+        The safety distance rho (m).
+
+    Returns
+    -------
+    tuple of float
+        The place's centre (m).
+    """
+    line = shapely.LineString(path)
+    s = line.project(shapely.Point(point)) + (GIVE_UP_RADIUS_RHO + 0.5) * rho
+    q = line.interpolate(min(s, line.length))
+    return (float(q.x), float(q.y))

@@ -1,0 +1,1 @@
+"""``uavplan bench``: the benchmarks, their peers and their tables."""

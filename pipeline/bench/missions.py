@@ -1,0 +1,293 @@
+"""``uavplan bench missions``: every bundled scenario and N seeded towns, strategies side by side.
+
+Per scenario and strategy: the outcome, iterations, distance flown, energy, the omniscient
+optimum (the same planner on the true buildings, with nothing unknown), the ratio flown /
+optimum, the UAV's smallest distance to a real building (a contact is <= 0), and whether a
+rho-safe way exists in the true world, judged independently with GEOS (the true tall
+buildings grown by rho; start and target in one piece of what is left). Writes
+``DIR/missions.json`` and ``DIR/missions.png`` (the ratio by scenario class) and prints a
+table with, per strategy, how often it was right (reached where a way exists and the battery
+allows, ``no_path`` only where none exists) and the median and worst ratio.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import time
+from pathlib import Path
+
+import numpy as np
+import shapely
+
+from uavplan.mapping.scenario import parse_scenario
+from uavplan.mapping.world_file import PlanningProblem
+from uavplan.mission.mission_loop import MISSION_METHOD, Outcome
+from uavplan.mission.navigation import Strategy
+from uavplan.mission.stages import MapSource, StageName
+from uavplan.planning.result import Method
+from uavplan.pipeline.bundled_worlds import scenario_class
+from uavplan.pipeline.files import bundled, write_json
+from uavplan.pipeline.parallel import map_runs
+
+QUICK_CAMERA = {"width": 320, "height": 240}
+
+
+def way_exists(scenario) -> bool:
+    """Is there a rho-safe way from start to target among the true tall buildings? (GEOS)
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The parsed scenario (world, start, targets, camera, noise, battery).
+
+    Returns
+    -------
+    bool
+        Whether start and target lie in one piece of the rho-free space.
+    """
+    tall = [b.to_shapely() for b in scenario.world.buildings if b.height >= scenario.altitude]
+    if not tall:
+        return True
+    forbidden = shapely.union_all(tall).buffer(scenario.rho, quad_segs=32)
+    pts = np.vstack([np.asarray(shapely.get_coordinates(forbidden)), [scenario.start, scenario.target]])
+    box = shapely.box(*(pts.min(axis=0) - 2 * scenario.rho), *(pts.max(axis=0) + 2 * scenario.rho))
+    free = box.difference(forbidden)
+    start, goal = shapely.Point(scenario.start), shapely.Point(scenario.target)
+    return any(p.covers(start) and p.covers(goal) for p in getattr(free, "geoms", [free]))
+
+
+def omniscient_length(scenario) -> float | None:
+    """The interest-point planner's length (m) on the true buildings, or None without a path.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The parsed scenario (world, start, targets, camera, noise, battery).
+
+    Returns
+    -------
+    float or None
+        The length (m).
+    """
+    from uavplan.planning.errors import PlanningError
+    from uavplan.planning.interest_points.planner import plan
+
+    problem = PlanningProblem(scenario.world.obstacles(scenario.altitude), tuple(scenario.start),
+                              tuple(scenario.target), scenario.rho, scenario.speed)
+    try:
+        return plan(problem, "astar").length_m
+    except PlanningError:
+        return None
+
+
+def one_mission(item: dict) -> dict:
+    """One (scenario, strategy) run: the row of the table (module level: picklable).
+
+    Parameters
+    ----------
+    item : dict
+        ``name``, ``class``, ``scenario`` (raw), ``strategy``, ``map`` (a ``MapSource`` value) and
+        ``method`` (a ``Method`` value).
+
+    Returns
+    -------
+    dict
+        Outcome, lengths, ratio to the optimum, contacts, time.
+    """
+    from uavplan.pipeline.mission_run import run_recorded
+    from uavplan.planning.interest_points.planner import warm_up
+
+    warm_up()
+    raw = item["scenario"]
+    scenario = parse_scenario(raw, item["name"])
+    t0 = time.perf_counter()
+    summary, timings = run_recorded(scenario, raw, None, strategy=item["strategy"], map_source=MapSource(item["map"]),
+                                    method=Method(item["method"]), progress=None)
+    optimum = omniscient_length(scenario)
+    reached = summary.outcome == Outcome.REACHED
+    return {"scenario": item["name"], "class": item["class"], "strategy": item["strategy"], "map": item["map"],
+            "method": item["method"], "variant": variant(item["strategy"], item["map"], item["method"]),
+            "plan_s": timings.get(StageName.PLAN.value, 0.0) + timings.get(StageName.PLAN_EXACT.value, 0.0),
+            "outcome": summary.outcome.value, "reason": summary.reason, "iterations": summary.iterations,
+            "distance_m": summary.distance_m, "energy_used_j": summary.energy_used_j,
+            "battery_j": scenario.battery_j, "optimum_m": optimum,
+            "ratio": summary.distance_m / optimum if reached and optimum else None,
+            "min_clearance_m": None if not math.isfinite(summary.min_clearance_m) else summary.min_clearance_m,
+            "way_exists": way_exists(scenario), "wall_s": time.perf_counter() - t0}
+
+
+def variant(strategy: str, map_source: str, method: str = MISSION_METHOD.value) -> str:
+    """The table's name for a strategy on a map source with a planning method: the strategy
+    alone for the defaults.
+
+    Parameters
+    ----------
+    strategy : str
+        A ``Strategy`` value.
+    map_source : str
+        A ``MapSource`` value.
+    method : str
+        A ``Method`` value.
+
+    Returns
+    -------
+    str
+        ``bug1``, ``bug1 (rectangles)``, ``bug1 (interest-points)`` or ``bug1 (rectangles, interest-points)``.
+    """
+    notes = [n for n, default in ((map_source, MapSource.FREE_REGION.value), (method, MISSION_METHOD.value))
+             if n != default]
+    return f"{strategy} ({', '.join(notes)})" if notes else strategy
+
+
+def right(row: dict) -> bool:
+    """Reached where a way exists (and the battery allowed), no_path only where none exists.
+
+    Parameters
+    ----------
+    row : dict
+        A row of ``one_mission``.
+
+    Returns
+    -------
+    bool
+        Whether the mission did what it should.
+    """
+    if row["way_exists"]:
+        return row["outcome"] == "reached" or (row["outcome"] == "energy" and row["optimum_m"] is not None
+                                               and 2 * row["optimum_m"] * 80 > row["battery_j"])
+    return row["outcome"] == "no_path"
+
+
+def scenarios(towns: int, quick: bool) -> list[tuple[str, str, dict]]:
+    """(name, class, raw scenario): the bundled files, then ``towns`` seeded random towns.
+
+    Parameters
+    ----------
+    towns : int
+        How many random towns after the bundled files.
+    quick : bool
+        Photos of 320 x 240 pixels (about 4x faster).
+
+    Returns
+    -------
+    list of tuple
+        (name, class, raw scenario).
+    """
+    from uavplan.mapping.scenes.trap_scenarios import DENSITIES, random_town
+
+    out = []
+    for f in sorted(bundled("scenarios").glob("*.json")):
+        out.append((f.stem, scenario_class(f.name), json.loads(f.read_text(encoding="utf-8"))))
+    densities = list(DENSITIES)
+    for k in range(towns):
+        out.append((f"seeded_town_{k}", "random town", random_town(1000 + k, densities[k % len(densities)])))
+    if quick:
+        out = [(n, c, {**raw, "camera": {**raw.get("camera", {}), **QUICK_CAMERA}}) for n, c, raw in out]
+    return out
+
+
+def plot(rows: list[dict], png: Path) -> None:
+    """The ratio flown / optimum by scenario class, one marker colour per strategy; misses on top.
+
+    Parameters
+    ----------
+    rows : list of dict
+        Rows of ``one_mission``.
+    png : Path
+        The PNG to write.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    classes = sorted({r["class"] for r in rows})
+    strategies = sorted({r["variant"] for r in rows})
+    fig, ax = plt.subplots(figsize=(10, 5), dpi=120)
+    for j, st in enumerate(strategies):
+        for i, c in enumerate(classes):
+            sel = [r for r in rows if r["class"] == c and r["variant"] == st]
+            x = i + (j - (len(strategies) - 1) / 2) * 0.25
+            ratios = [r["ratio"] for r in sel if r["ratio"] is not None]
+            ax.plot([x] * len(ratios), ratios, "o", color=f"C{j}", alpha=0.7, label=st if i == 0 else None)
+            wrong = sum(not right(r) for r in sel)
+            if wrong:
+                ax.annotate(f"{wrong} wrong", (x, 1.0), textcoords="offset points", xytext=(0, -14), ha="center",
+                            fontsize=7, color=f"C{j}")
+    ax.set_xticks(range(len(classes)), classes, rotation=20, fontsize=8)
+    ax.axhline(1.0, color="0.5", linewidth=0.8)
+    ax.set_ylabel("distance flown / omniscient optimum")
+    ax.set_title("uavplan bench missions: the ratio by scenario class (reached missions)", fontsize=9)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(png)
+    plt.close(fig)
+
+
+def run_missions_bench(strategies=None, towns: int = 10, workers: int = 1, scheduler: str | None = None,
+                       out: str = "out/bench_missions", quick: bool = False, maps=None, methods=None) -> int:
+    """``uavplan bench missions``: every strategy on every scenario class, against the omniscient planner.
+
+    Parameters
+    ----------
+    strategies : list of str, optional
+        The strategies (default free-space and bug1).
+    towns : int
+        Random towns besides the bundled scenarios.
+    workers : int
+        Worker processes (1: in this process).
+    scheduler : str, optional
+        A Dask scheduler address (``tcp://host:8786``) to run on; None: local.
+    out : str
+        The folder for the JSON and the PNG.
+    quick : bool
+        Photos of 320 x 240 pixels (about 4x faster).
+    maps : list of str, optional
+        The map sources (``MapSource`` values; default the free region only): with several,
+        every strategy runs on each, side by side.
+    methods : list of str, optional
+        The planning methods (``Method`` values; default the mission's, ``MISSION_METHOD``, only), side by
+        side in the same way.
+
+    Returns
+    -------
+    int
+        Exit code: 0 when every mission was right and none touched a building, else 1.
+    """
+    strategies = strategies or [Strategy.FREE_SPACE.value, Strategy.BUG1.value]
+    maps = maps or [MapSource.FREE_REGION.value]
+    methods = methods or [MISSION_METHOD.value]
+    items = [{"name": n, "class": c, "scenario": raw, "strategy": st, "map": m, "method": k}
+             for n, c, raw in scenarios(towns, quick) for st in strategies for m in maps for k in methods]
+    rows = map_runs(one_mission, items, workers=workers, scheduler=scheduler, desc="missions")
+    folder = Path(out)
+    folder.mkdir(parents=True, exist_ok=True)
+    width = max(12, *(len(r["variant"]) + 2 for r in rows))
+    print(f"{'scenario':<22}{'strategy':<{width}}{'outcome':<17}{'iter':>5}{'flown m':>9}{'optimum m':>10}{'ratio':>7}"
+          f"{'clear m':>8}{'way':>5}{'right':>6}")
+    for r in rows:
+        opt = f"{r['optimum_m']:.0f}" if r["optimum_m"] else "-"
+        ratio = f"{r['ratio']:.2f}" if r["ratio"] else "-"
+        clear = f"{r['min_clearance_m']:.1f}" if r["min_clearance_m"] is not None else "-"
+        print(f"{r['scenario']:<22}{r['variant']:<{width}}{r['outcome']:<17}{r['iterations']:>5}{r['distance_m']:>9.0f}"
+              f"{opt:>10}{ratio:>7}{clear:>8}{'yes' if r['way_exists'] else 'no':>5}{'yes' if right(r) else 'NO':>6}")
+    summary = {}
+    for st in dict.fromkeys(variant(s, m, k) for s in strategies for m in maps for k in methods):
+        sel = [r for r in rows if r["variant"] == st]
+        ratios = sorted(r["ratio"] for r in sel if r["ratio"] is not None)
+        summary[st] = {"missions": len(sel), "right": sum(right(r) for r in sel),
+                       "contacts": sum(1 for r in sel if r["min_clearance_m"] is not None and r["min_clearance_m"] <= 0),
+                       "median_ratio": float(np.median(ratios)) if ratios else None,
+                       "worst_ratio": ratios[-1] if ratios else None,
+                       "iterations": int(sum(r["iterations"] for r in sel)),
+                       "distance_m": float(sum(r["distance_m"] for r in sel)),
+                       "plan_s": float(sum(r["plan_s"] for r in sel))}
+        s = summary[st]
+        print(f"{st}: right {s['right']} of {s['missions']}, contacts {s['contacts']}, ratio flown/optimum median "
+              f"{s['median_ratio'] or float('nan'):.2f}, worst {s['worst_ratio'] or float('nan'):.2f}; "
+              f"{s['distance_m']:.0f} m flown, planning {s['plan_s']:.1f} s")
+    write_json(folder / "missions.json", {"rows": rows, "summary": summary, "quick": quick})
+    plot(rows, folder / "missions.png")
+    print(f"wrote: {folder / 'missions.json'}, {folder / 'missions.png'}")
+    return 0 if all(right(r) for r in rows) and not any(s["contacts"] for s in summary.values()) else 1

@@ -1,0 +1,1 @@
+"""``uavplan experiments``: the paper's figures and the flight grid."""

@@ -1,0 +1,1 @@
+"""What a plan is written as: autopilot files, GeoJSON and PNG plots."""

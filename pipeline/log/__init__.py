@@ -1,0 +1,1 @@
+"""The mission log: MCAP writing and reading, replay, the Foxglove messages and layout."""

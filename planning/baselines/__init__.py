@@ -1,0 +1,1 @@
+"""Baselines the paper compares with (APF, grid search) and the exhaustive reference graph."""

@@ -1,0 +1,1 @@
+"""Plane geometry the planners share: distances, hulls, containment, a spatial grid, fast angles."""

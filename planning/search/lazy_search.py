@@ -1,0 +1,400 @@
+"""Dijkstra (theorem 2) or A* over the interest-point graph, with lazy edge evaluation.
+
+The graph of section IV-B has up to ``V (V - 1) / 2`` edges; building it whole costs a
+distance test per edge and side. Here no edge is tested before it could be the best way on:
+
+1. expanding U, every vertex P not yet closed that the visibility bound
+   (``planning.search.visibility_bound``) does not prove hidden is queued as the path to U plus the
+   untested edge UP, at ``g(U) + |UP| / v`` (plus the A* heuristic, which is consistent);
+2. when such an entry comes first out of the queue, the exact test of eq. (9)
+   (``planning.interest_points.admissible_edges.edge_blocked``) decides: blocked, it is dropped (P may still
+   be reached by another entry); clear, P is closed with that path and expanded.
+
+Entries come out in order of cost, so the first clear entry for P is P's shortest path, as in
+Dijkstra on the full graph; the tests check the length against a brute-force graph on
+hypothesis-generated worlds.
+
+A vertex on a dense ring is seen by some 150 closed vertices and closed by its fourth way or
+so: the rest were made, queued and released for nothing (a circle of 5000 sides: 876 000 ways
+for 20 000 tests). So a vertex that holds ``WAY_CAP`` ways drops any new one no better than all
+of them, remembering only the best such that the bound does not rule out (its direction is
+computed only then). When that dropped way would come first (its time at most that of the best
+way held), the vertex is given every way again (``_regenerate``): one from each closed vertex
+its own bound does not rule out, less those found blocked. The set of admissible ways it sees
+is then the same as with none dropped, so the first clear one is the same shortest time (the
+tests force it with a cap of 1). On 1000 random rectangles this tests 2759 edges where testing
+every improving edge at expansion tested 47048 (``uavplan bench plan --json`` records the counts).
+Weights are travel times ``d / v`` (eq. 10).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from uavplan.planning.interest_points.admissible_edges import edge_blocked
+from uavplan.planning.geometry.angles import FAST_ATAN2_ERROR, fast_atan2
+from uavplan.planning.compiled import LEAF
+from uavplan.planning.search.search_queue import NONE, add_way, grown_ways, pop_vertex, queue_vertex, release_ways, take_best_way
+from uavplan.planning.geometry.segment_distance import norm
+from uavplan.planning.search.shadows import shadow_distance
+from uavplan.planning.search.visibility_bound import (FINE, LEAF_CHAIN, SWEEP_STACK, cell_hidden, effective_bound, occupancy,
+                                       visibility_bounds)
+
+START, GOAL = 0, 1  # vertex indices of the root A and the sink B
+WAY_CAP = 8  # ways a vertex holds before it drops those no better than all of them (see lazy_search)
+
+
+@njit(**LEAF)
+def _heuristic(pts, v, gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk, inv_speed, h):
+    """A*'s heuristic of vertex v (s), stored in ``h[v]`` (kept when already there)."""
+    if h[v] < 0.0:
+        h[v] = shadow_distance(pts[v, 0], pts[v, 1], gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter,
+                               sh_disk) * inv_speed
+    return h[v]
+
+
+@njit(cache=True)
+def _live_lists(pts, sv_start, sv_items):
+    """The open vertices by sub-cell, to be scanned without the closed ones: sub-cell c's open
+    vertices are ``live[sv_start[c]:live_end[c]]``, its closed ones the rest up to
+    ``sv_start[c + 1]`` (their coordinates ``live_x``, ``live_y`` alongside, so a scan reads
+    memory in order); ``pos[v]`` is v's place, ``part[v]`` its sub-cell."""
+    n = pts.shape[0]
+    live = sv_items.copy()
+    live_end = sv_start[1:].copy()
+    pos, part = np.empty(n, np.int64), np.empty(n, np.int64)
+    live_x, live_y = np.empty(live.shape[0]), np.empty(live.shape[0])
+    for c in range(sv_start.shape[0] - 1):
+        for j in range(sv_start[c], sv_start[c + 1]):
+            v = live[j]
+            part[v], pos[v] = c, j
+            live_x[j], live_y[j] = pts[v, 0], pts[v, 1]
+    return live, live_end, pos, part, live_x, live_y
+
+
+@njit(**LEAF, inline="always")
+def _ruled_out(bound, dx, dy, d, per_rad, edge_subs):
+    """Whether the visibility bound rules out a vertex at (dx, dy), d away (m): d beyond the
+    bound of its direction (``effective_bound``, ``per_rad`` sub-bins a radian, ``edge_subs``
+    the direction's error in sub-bins)."""
+    return d > effective_bound(bound, (fast_atan2(dy, dx) + math.pi) * per_rad, edge_subs)
+
+
+@njit(**LEAF)
+def _close_live(u, live, live_end, pos, part, live_x, live_y):
+    """Take the closed vertex u out of its sub-cell's open list: swapped with the list's last,
+    which then ends before it."""
+    c = part[u]
+    last = live_end[c] - 1
+    here = pos[u]
+    w = live[last]
+    ux, uy = live_x[here], live_y[here]
+    live[here], pos[w], live_x[here], live_y[here] = w, here, live_x[last], live_y[last]
+    live[last], pos[u], live_x[last], live_y[last] = u, last, ux, uy
+    live_end[c] = last
+
+
+@njit(**LEAF)
+def _cells_seen(ux, uy, prune, segs, shrink, x0, y0, cell, nx, ny, src_start, src_items, v_start, rows, cols, group,
+                g_start, g_sides, bb_sides, bb_disk, bb_parent, r_bound, bound, seen, g_seen, b_seen, seen_id, visible,
+                stack, chain):
+    """The cells a vertex at (ux, uy) may see, in ``visible`` (their number returned), and its
+    bound in ``bound`` (``visibility_bounds``); every cell, unbounded, without pruning."""
+    if prune:
+        return visibility_bounds(ux, uy, segs, shrink, x0, y0, cell, nx, ny, src_start, src_items, v_start, rows, cols,
+                                 group, g_start, g_sides, bb_sides, bb_disk, bb_parent, r_bound, bound, seen, g_seen,
+                                 b_seen, seen_id, visible, stack, chain)
+    for k in range(nx * ny):
+        visible[k] = k
+    return nx * ny
+
+
+@njit(cache=True)
+def _grown_list(via, nxt):
+    """The blocked-via list's arrays copied into twice their length."""
+    m = 2 * via.shape[0]
+    via2, next2 = np.empty(m, np.int64), np.empty(m, np.int64)
+    via2[:via.shape[0]], next2[:nxt.shape[0]] = via, nxt
+    return via2, next2
+
+
+@njit(**LEAF)
+def _regenerate(u, pts, g, h, live, live_x, live_y, live_end, sv_start, visible, n_cells, f, nx, x0, y0, sub, bound,
+                per_rad, edge_subs, inv_speed, prune, mark, mark_id, root, way_via, way_g, way_f, child, sibling, n_ways,
+                free):
+    """Give u a way from every closed vertex the bound (seen from u, in ``bound`` and ``visible``)
+    does not rule out, except those marked ``mark_id`` (tested and blocked): what u would hold had
+    no way been dropped (``WAY_CAP``). Returns ``(n_ways, free)``; the room is made by the caller."""
+    ux, uy = pts[u, 0], pts[u, 1]
+    for c in range(n_cells):
+        k = visible[c]
+        ix, iy = (k % nx) * f, (k // nx) * f
+        for q in range(f * f):
+            sc = k * f * f + q
+            first, last = live_end[sc], sv_start[sc + 1]  # the sub-cell's closed vertices
+            if first == last:
+                continue
+            if prune and cell_hidden(ux, uy, ix + q % f, iy + q // f, x0, y0, sub, bound):
+                continue
+            for j in range(first, last):
+                x = live[j]
+                if mark[x] == mark_id:
+                    continue
+                dx, dy = live_x[j] - ux, live_y[j] - uy
+                d = norm(dx, dy)
+                if prune and _ruled_out(bound, dx, dy, d, per_rad, edge_subs):
+                    continue
+                if free != NONE:
+                    w, free = free, sibling[free]
+                else:
+                    w = n_ways
+                    n_ways += 1
+                gw = g[x] + d * inv_speed
+                way_via[w], way_g[w], way_f[w] = x, gw, gw + h[u]
+                add_way(root, way_f, way_via, child, sibling, u, w)
+    return n_ways, free
+
+
+@njit(cache=True)
+def lazy_search(
+    pts, segs, x0, y0, cell, nx, ny, s_start, s_items, b_sides, b_disk, src_start, src_items, v_start, f, sv_start,
+    sv_items, bound_segs, shrink, group, g_start, g_sides, bb_sides, bb_disk, bb_parent, sh_verts, sh_start, sh_cum,
+    sh_perimeter, sh_disk, floor_d, r_bound, inv_speed, use_heuristic, prune, n_bins, way_cap,
+):
+    """Shortest travel times from A (vertex 0); stops when B (vertex 1) is settled.
+
+    Returns ``(g, prev, expansions, edges_tested, edges_pruned)``: ``g`` the travel time (s)
+    of each settled vertex (``inf`` if not settled), ``prev`` its predecessor.
+
+    Parameters
+    ----------
+    pts : ndarray, shape (V, 2)
+        The vertices (m): A first, B second.
+    segs : ndarray, shape (S, 4)
+        Obstacle sides, rows ``x1, y1, x2, y2`` (m).
+    x0, y0 : float
+        The grid's lower-left corner (m).
+    cell : float
+        The grid's cell size (m).
+    nx, ny : int
+        The grid's columns and rows.
+    s_start, s_items : ndarray of int
+        What eq. (9) tests, in CSR form (cell ``c`` lists ``s_items[s_start[c]:s_start[c +
+        1]]``): a side ``s < S`` or a ring's leaf block ``s - S``
+        (``planning.interest_points.graph.InterestGraph.edge_sides``).
+    b_sides, b_disk : ndarray
+        The many-sided rings' blocks (``planning.interest_points.graph.RingGroups``): block k holds sides
+        ``b_sides[k, 0] .. b_sides[k, 1] - 1`` within the disk ``b_disk[k] = (cx, cy, radius)``
+        (m), tested by eq. (9) only when the disk comes near.
+    src_start, src_items : ndarray of int
+        The visibility bound's sources in the same form and grid (``planning.interest_points.graph.
+        InterestGraph.sources``: a side ``s`` of ``bound_segs`` or the leaf block ``s -
+        len(bound_segs)``).
+    v_start : ndarray of int
+        The vertex index's CSR offsets in the same grid (the sweep passes over empty cells).
+    f, sv_start, sv_items : int, ndarray of int
+        The vertices by sub-cell (``planning.geometry.spatial_grid.SubCellIndex``): cell ``k``'s
+        ``f x f`` sub-cells are ``k * f * f`` on, each tested against the bound on its own.
+    bound_segs, shrink : ndarray
+        The sides the bound sweeps (``planning.interest_points.graph.BoundWorld``: the map's, then its
+        many-sided rings with narrow pockets bridged, m) and how much thinner each one's
+        capsule is (m).
+    group, g_start, g_sides : ndarray of int
+        The convex obstacles (``planning.interest_points.graph.ConvexGroups``, ``BoundWorld.group``): side ``s``
+        belongs to group ``group[s]`` (-1: none), whose sides are ``g_sides[g_start[k]:g_start[k + 1]]``.
+    bb_sides, bb_disk, bb_parent : ndarray
+        The block tree of the bridged rings (``BoundWorld.rings``): block k holds sides
+        ``bb_sides[k, 0] .. bb_sides[k, 1] - 1`` of ``bound_segs`` within the disk ``bb_disk[k]``
+        (m); ``bb_parent[k]`` is its parent (-1: a root).
+    sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk : ndarray
+        The large obstacles' convex shadows (``planning.search.shadows.Shadows``): A*'s heuristic is
+        the way round them to B (``shadow_distance``), not only the straight line.
+    floor_d : float
+        The clearance floor (m), ``planning.tolerance.clearance_floor(rho)``: eq. (9) holds
+        at distances >= it.
+    r_bound : float
+        The visibility bound's radius (m), ``planning.tolerance.bound_radius(floor_d)``.
+    inv_speed : float
+        1 / speed (s/m): costs are travel times.
+    use_heuristic : bool
+        A* (time to B round the shadows, at least the straight line's) or Dijkstra.
+    prune : bool
+        Skip candidates the visibility bound rules out (same result, less work).
+    n_bins : int
+        Direction bins of the visibility bound.
+    way_cap : int
+        Ways a vertex keeps before it drops those no better than all it holds (``WAY_CAP``).
+
+    Returns
+    -------
+    g : ndarray, shape (V,)
+        Travel time from A (s; inf: unreached).
+    prev : ndarray of int
+        Each vertex's predecessor (-1: none).
+    expansions, edges_tested, edges_pruned : int
+        The work done.
+    """
+    n = pts.shape[0]
+    g = np.full(n, np.inf)
+    prev = np.full(n, -1, np.int64)
+    h = np.full(n, -1.0)  # A*'s heuristic, computed when a vertex is first queued (-1: not yet)
+    if not use_heuristic:
+        h[:] = 0.0
+    gx, gy = pts[GOAL, 0], pts[GOAL, 1]
+    h[START] = _heuristic(pts, START, gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk, inv_speed, h)
+    stamp = np.zeros(segs.shape[0] + b_sides.shape[0], np.int64)  # one per side and block (eq. 9's walk)
+    seen = np.zeros(bound_segs.shape[0], np.int64)
+    g_seen = np.zeros(max(g_start.shape[0] - 1, 1), np.int64)
+    b_seen = np.zeros(max(bb_sides.shape[0], 1), np.int64)
+    bound = np.empty(n_bins * (1 + FINE))
+    visible = np.empty(nx * ny, np.int64)
+    stack, chain = np.empty(SWEEP_STACK, np.int64), np.empty(LEAF_CHAIN, np.int64)
+    rows, cols = occupancy(src_start, v_start, nx, ny)
+    per_rad = n_bins * FINE / (2.0 * math.pi)  # sub-bins per radian (a multiply per candidate, not a division)
+    edge_subs = FAST_ATAN2_ERROR * per_rad  # a direction this near a sub-bin's edge may lie in the next one
+    sub = cell / f
+    g[START] = 0.0
+    # the queue (planning.search.search_queue): a vertex at most once in the heap, keyed by its best
+    # untested way; the ways (from which closed vertex, at what time) in a pairing heap per vertex
+    heap, key, slot = np.empty(n, np.int64), np.full(n, np.inf), np.full(n, NONE, np.int64)
+    root = np.full(n, NONE, np.int64)
+    cap = max(4 * n, 16)  # grown when an expansion could overflow it
+    way_via, way_g, way_f = np.empty(cap, np.int64), np.empty(cap), np.empty(cap)
+    child, sibling = np.empty(cap, np.int64), np.empty(cap, np.int64)
+    n_ways, free, size = 0, NONE, 0
+    expansions = tested = pruned = 0
+    stamp_id = 0
+    sweeps = 0  # visibility_bounds calls: each marks with its own id
+    live, live_end, pos, part, live_x, live_y = _live_lists(pts, sv_start, sv_items)
+    # ways a vertex drops once it holds way_cap (no better than all it holds): how many it was
+    # given, the worst of them, the best dropped (inf: none), and whether it was regenerated
+    n_held, worst_held, best_dropped = np.zeros(n, np.int64), np.full(n, -np.inf), np.full(n, np.inf)
+    regenerated = np.zeros(n, np.bool_)
+    blocked_head = np.full(n, NONE, np.int64)  # per vertex, a list of the vias found blocked
+    blocked_via, blocked_next = np.empty(max(n, 16), np.int64), np.empty(max(n, 16), np.int64)
+    mark = np.zeros(n, np.int64)
+    u = START  # expanded first, with no way to test
+    while True:
+        if expansions > 0:  # the next way to test: the best of the vertex that comes first
+            if size == 0:
+                break
+            u, size = pop_vertex(heap, key, slot, size)
+            if best_dropped[u] < np.inf and (root[u] == NONE or way_g[root[u]] >= best_dropped[u]):
+                # a dropped way comes first: give u every way again, less those found blocked
+                free = release_ways(root, child, sibling, u, free)
+                if n_ways + n > way_via.shape[0]:
+                    way_via, way_g, way_f, child, sibling = grown_ways(way_via, way_g, way_f, child, sibling,
+                                                                       n_ways + n)
+                sweeps += 1
+                b = blocked_head[u]
+                while b != NONE:
+                    mark[blocked_via[b]] = sweeps
+                    b = blocked_next[b]
+                n_cells = _cells_seen(pts[u, 0], pts[u, 1], prune, bound_segs, shrink, x0, y0, cell, nx, ny,
+                                      src_start, src_items, v_start, rows, cols, group, g_start, g_sides, bb_sides,
+                                      bb_disk, bb_parent, r_bound, bound, seen, g_seen, b_seen, sweeps, visible, stack,
+                                      chain)
+                n_ways, free = _regenerate(u, pts, g, h, live, live_x, live_y, live_end, sv_start, visible, n_cells, f,
+                                           nx, x0, y0, sub, bound, per_rad, edge_subs, inv_speed, prune, mark, sweeps,
+                                           root, way_via, way_g, way_f, child, sibling, n_ways, free)
+                best_dropped[u] = np.inf
+                regenerated[u] = True
+                if root[u] != NONE:
+                    size = queue_vertex(heap, key, slot, size, u, way_f[root[u]])
+                continue
+            w, next_f = take_best_way(root, way_f, way_via, child, sibling, u)
+            if w == NONE:  # cannot happen: a vertex in the heap holds a way, or a dropped one (above)
+                continue
+            via = way_via[w]
+            sibling[w], free = free, w
+            stamp_id += 1
+            tested += 1
+            if edge_blocked(pts[via, 0], pts[via, 1], pts[u, 0], pts[u, 1], segs, x0, y0, cell, nx, ny, s_start,
+                            s_items, b_sides, b_disk, floor_d, stamp, stamp_id):
+                if tested > blocked_via.shape[0]:
+                    blocked_via, blocked_next = _grown_list(blocked_via, blocked_next)
+                blocked_via[tested - 1], blocked_next[tested - 1] = via, blocked_head[u]
+                blocked_head[u] = tested - 1
+                next_f = min(next_f, best_dropped[u] + h[u])
+                if next_f < np.inf:
+                    size = queue_vertex(heap, key, slot, size, u, next_f)
+                continue
+            g[u] = way_g[w]
+            prev[u] = via
+            free = release_ways(root, child, sibling, u, free)
+        _close_live(u, live, live_end, pos, part, live_x, live_y)
+        expansions += 1
+        if u == GOAL:
+            break
+        ux, uy = pts[u, 0], pts[u, 1]
+        if n_ways + n > way_via.shape[0]:  # room for a way to every vertex (outside the scan: the
+            # arrays are not reassigned in its loops, which would cost reference counts there)
+            way_via, way_g, way_f, child, sibling = grown_ways(way_via, way_g, way_f, child, sibling, n_ways + n)
+        sweeps += 1
+        n_cells = _cells_seen(ux, uy, prune, bound_segs, shrink, x0, y0, cell, nx, ny, src_start, src_items, v_start,
+                              rows, cols, group, g_start, g_sides, bb_sides, bb_disk, bb_parent, r_bound, bound, seen,
+                              g_seen, b_seen, sweeps, visible, stack, chain)
+        for c in range(n_cells):
+            k = visible[c]
+            ix, iy = (k % nx) * f, (k // nx) * f  # the cell's first sub-cell, in sub-cells
+            for q in range(f * f):
+                first, last = sv_start[k * f * f + q], live_end[k * f * f + q]
+                if first == last:
+                    continue
+                if prune and cell_hidden(ux, uy, ix + q % f, iy + q // f, x0, y0, sub, bound):
+                    continue
+                for j in range(first, last):
+                    dx, dy = live_x[j] - ux, live_y[j] - uy
+                    d = norm(dx, dy)
+                    gv = g[u] + d * inv_speed
+                    v = live[j]
+                    if n_held[v] >= way_cap and gv >= worst_held[v] and not regenerated[v]:
+                        # no better than every way v holds: dropped, only the best such remembered
+                        # (the bound is asked only then), so that v comes out no later than it
+                        if gv < best_dropped[v] and not (prune and _ruled_out(bound, dx, dy, d, per_rad,
+                                                                              edge_subs)):
+                            best_dropped[v] = gv
+                            size = queue_vertex(heap, key, slot, size, v, gv + h[v])
+                        continue
+                    if prune and _ruled_out(bound, dx, dy, d, per_rad, edge_subs):
+                        pruned += 1
+                        continue
+                    hv = h[v] if h[v] >= 0.0 else _heuristic(pts, v, gx, gy, sh_verts, sh_start, sh_cum,
+                                                             sh_perimeter, sh_disk, inv_speed, h)
+                    n_held[v] += 1
+                    worst_held[v] = max(worst_held[v], gv)
+                    if free != NONE:
+                        w, free = free, sibling[free]
+                    else:  # room made before the scan
+                        w = n_ways
+                        n_ways += 1
+                    way_via[w], way_g[w], way_f[w] = u, gv, gv + hv
+                    add_way(root, way_f, way_via, child, sibling, v, w)
+                    size = queue_vertex(heap, key, slot, size, v, gv + hv)
+    return g, prev, expansions, tested, pruned
+
+
+def path_indices(prev: np.ndarray, goal: int = GOAL) -> list[int]:
+    """Vertex indices from A to ``goal`` following ``prev`` (empty if unreached).
+
+    Parameters
+    ----------
+    prev : ndarray of int
+        Each vertex's predecessor (-1: none).
+    goal : int
+        The vertex to reach.
+
+    Returns
+    -------
+    list of int
+        From A (vertex 0) to ``goal``; empty when it was not reached.
+    """
+    if goal != START and prev[goal] < 0:
+        return []
+    out = [goal]
+    while out[-1] != START:
+        out.append(int(prev[out[-1]]))
+    return out[::-1]
