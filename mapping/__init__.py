@@ -6,8 +6,8 @@ Units are metres and radians; files use degrees (``angle_deg``).
 """
 
 from uavplan.mapping.errors import InputError
-from uavplan.mapping.rectangle import Rectangle
 from uavplan.mapping.obstacle_map import ObstacleMap, PolygonObstacle
+from uavplan.mapping.rectangle import Rectangle
 from uavplan.mapping.world_file import PlanningProblem, parse_world
 
 __all__ = [

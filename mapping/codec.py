@@ -24,14 +24,14 @@ import math
 import types
 import typing
 from collections.abc import Callable
-from functools import lru_cache
+from functools import cache
 
 import numpy as np
 import shapely
 import shapely.geometry
 
 
-class TextEnum(str, enum.Enum):
+class TextEnum(enum.StrEnum):
     """An enum whose members are their text: ``str(x)``, f-strings and JSON all give the value
     (``reached``, not ``Outcome.REACHED``), and ``x == "reached"`` holds."""
 
@@ -41,7 +41,7 @@ class TextEnum(str, enum.Enum):
     __format__ = str.__format__
 
 
-@lru_cache(maxsize=None)
+@cache
 def _hints(cls) -> dict:
     return typing.get_type_hints(cls)
 
@@ -61,8 +61,16 @@ class JsonSpec:
 PLAIN = JsonSpec()
 
 
-def json_field(*, key: str | None = None, encode: Callable | None = None, decode: Callable | None = None,
-               omit: Callable | None = None, old_keys: tuple[str, ...] = (), flatten: bool = False, **field_args):
+def json_field(
+    *,
+    key: str | None = None,
+    encode: Callable | None = None,
+    decode: Callable | None = None,
+    omit: Callable | None = None,
+    old_keys: tuple[str, ...] = (),
+    flatten: bool = False,
+    **field_args,
+):
     """A ``dataclasses.field`` with its JSON form adjusted.
 
     Parameters
@@ -292,8 +300,14 @@ def _item_to_json(v):
     t = type(v)
     if t is float and math.isfinite(v) or t is int:
         return v
-    if t is tuple and len(v) == 2 and type(v[0]) is float and type(v[1]) is float \
-            and math.isfinite(v[0]) and math.isfinite(v[1]):
+    if (
+        t is tuple
+        and len(v) == 2
+        and type(v[0]) is float
+        and type(v[1]) is float
+        and math.isfinite(v[0])
+        and math.isfinite(v[1])
+    ):
         return [v[0], v[1]]
     return to_json(v)
 

@@ -14,7 +14,6 @@ from functools import lru_cache
 import numpy as np
 from pyproj import Transformer
 
-
 WGS84_A_M = 6378137.0
 WGS84_B_M = 6356752.314245
 RADIUS_MIN_M = WGS84_B_M**2 / WGS84_A_M
@@ -81,8 +80,12 @@ def clearance_scale(corners) -> float:
     xy = [(float(x), float(y)) for x, y in corners]
     reach = max(math.hypot(x, y) for x, y in xy)
     if not reach <= FRAME_REACH_M:
-        raise InputError(f"the planning area reaches {reach / 1000:.0f} km from the start, beyond the "
-                         f"{FRAME_REACH_M / 1000:.0f} km the local frame is accurate over", None, "area")
+        raise InputError(
+            f"the planning area reaches {reach / 1000:.0f} km from the start, beyond the "
+            f"{FRAME_REACH_M / 1000:.0f} km the local frame is accurate over",
+            None,
+            "area",
+        )
     return scale_bound(max(abs(x) for x, _ in xy)) / K_UTM_MIN
 
 

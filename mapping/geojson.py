@@ -42,8 +42,10 @@ class FootprintMap:
             The line.
         """
         m = self.obstacle_map
-        text = (f"{self.buildings} buildings -> {len(m.rectangles)} rectangles, {len(m.polygons)} polygons, "
-                f"{len(m.segments())} sides; {len(self.repaired)} repaired, {len(self.skipped)} skipped")
+        text = (
+            f"{self.buildings} buildings -> {len(m.rectangles)} rectangles, {len(m.polygons)} polygons, "
+            f"{len(m.segments())} sides; {len(self.repaired)} repaired, {len(self.skipped)} skipped"
+        )
         return text
 
 
@@ -72,8 +74,9 @@ def min_rotated_rectangle(poly: shapely.Polygon) -> Rectangle | None:
     p = np.asarray(env.exterior.coords)[:4]
     u, v = p[1] - p[0], p[2] - p[1]
     center = p.mean(axis=0)
-    return Rectangle((float(center[0]), float(center[1])), float(np.hypot(*u)), float(np.hypot(*v)),
-                     float(math.atan2(u[1], u[0])))
+    return Rectangle(
+        (float(center[0]), float(center[1])), float(np.hypot(*u)), float(np.hypot(*v)), float(math.atan2(u[1], u[0]))
+    )
 
 
 def footprints_from_geojson(
@@ -133,7 +136,9 @@ def footprints_from_geojson(
         try:
             geom = shapely.geometry.shape(geometry)
         except Exception as e:  # shapely raises several types for bad coordinate arrays
-            raise InputError(f"malformed {geometry['type']} coordinates: {e}", source, f"features[{i}] ({fid})") from None
+            raise InputError(
+                f"malformed {geometry['type']} coordinates: {e}", source, f"features[{i}] ({fid})"
+            ) from None
         if geom.is_empty or not np.all(np.isfinite(shapely.get_coordinates(geom))):
             skipped.append((fid, "empty or non-finite coordinates"))
             continue
@@ -141,9 +146,12 @@ def footprints_from_geojson(
         bad = (np.abs(lonlat[:, 0]) > 180) | (np.abs(lonlat[:, 1]) >= 90)
         if bad.any():
             lon, lat = lonlat[np.flatnonzero(bad)[0]]
-            raise InputError(f"coordinate [{lon:g}, {lat:g}] is not WGS84 lon/lat (longitude in [-180, 180], "
-                             "latitude in (-90, 90); RFC 7946 order is [lon, lat])", source,
-                             f"features[{i}]" + ("" if fid == f"features[{i}]" else f" ({fid})") + ".geometry")
+            raise InputError(
+                f"coordinate [{lon:g}, {lat:g}] is not WGS84 lon/lat (longitude in [-180, 180], "
+                "latitude in (-90, 90); RFC 7946 order is [lon, lat])",
+                source,
+                f"features[{i}]" + ("" if fid == f"features[{i}]" else f" ({fid})") + ".geometry",
+            )
         geom = shapely.transform(geom, project)
         if not geom.is_valid:
             geom = shapely.make_valid(geom)
@@ -159,10 +167,12 @@ def footprints_from_geojson(
                 if rect is not None:
                     rects.append(rect)
             else:
-                polys.append(PolygonObstacle(
-                    tuple(map(tuple, np.asarray(part.exterior.coords)[:-1].tolist())),
-                    tuple(tuple(map(tuple, np.asarray(h.coords)[:-1].tolist())) for h in part.interiors),
-                ))
+                polys.append(
+                    PolygonObstacle(
+                        tuple(map(tuple, np.asarray(part.exterior.coords)[:-1].tolist())),
+                        tuple(tuple(map(tuple, np.asarray(h.coords)[:-1].tolist())) for h in part.interiors),
+                    )
+                )
     if used == 0:
         raise InputError(f"no usable building footprint among {len(features)} features", source, "features")
     obstacles = ObstacleMap(tuple(rects), tuple(polys))

@@ -208,8 +208,11 @@ def merge_view(known: KnownMap | None, center, horizon_m: float, free: shapely.G
     seen = no_evidence() if evidence is None else evidence_array(evidence)
     if known is None:
         return KnownMap(free, disk, thin_evidence(seen))
-    return KnownMap(shapely.union(known.free, free), shapely.union(known.area, disk),
-                    thin_evidence(np.vstack([known.evidence, seen])))
+    return KnownMap(
+        shapely.union(known.free, free),
+        shapely.union(known.area, disk),
+        thin_evidence(np.vstack([known.evidence, seen])),
+    )
 
 
 def planning_map(known: KnownMap, position) -> ObstacleMap:
@@ -237,8 +240,11 @@ def planning_map(known: KnownMap, position) -> ObstacleMap:
     blocked = polygon_parts(piece.difference(known.free))
     holes = [shapely.Polygon(h) for h in piece.interiors]  # never seen: blocked
     obstacles = tuple(
-        PolygonObstacle(tuple(map(tuple, np.asarray(p.exterior.coords)[:-1].tolist())),
-                        tuple(tuple(map(tuple, np.asarray(h.coords)[:-1].tolist())) for h in p.interiors))
-        for p in blocked + holes if p.area > 0
+        PolygonObstacle(
+            tuple(map(tuple, np.asarray(p.exterior.coords)[:-1].tolist())),
+            tuple(tuple(map(tuple, np.asarray(h.coords)[:-1].tolist())) for h in p.interiors),
+        )
+        for p in blocked + holes
+        if p.area > 0
     )
     return ObstacleMap((), obstacles, boundary)

@@ -97,7 +97,6 @@ class PolygonObstacle(Codec):
         return shapely.Polygon(self.exterior, self.holes)
 
 
-
 def polygon_parts(geom) -> list[shapely.Polygon]:
     """The non-empty polygons of any shapely geometry (lines and points carry no area).
 
@@ -306,4 +305,3 @@ class ObstacleMap(Codec):
             return (0.0, 0.0, 0.0, 0.0)
         xs, ys = s[:, [0, 2]], s[:, [1, 3]]
         return (float(xs.min()), float(ys.min()), float(xs.max()), float(ys.max()))
-

@@ -94,9 +94,9 @@ def corners_of(rectangles) -> np.ndarray:
     if len(rectangles) == 0:
         return np.zeros((0, 4, 2))
     table = np.array([(r.center[0], r.center[1], r.width, r.length, r.angle) for r in rectangles], dtype=float)
-    cx, cy, w, l, a = table.T
+    cx, cy, w, length, a = table.T
     c, s = np.cos(a)[:, None], np.sin(a)[:, None]
-    lx, ly = _SIGN_X * (w / 2.0)[:, None], _SIGN_Y * (l / 2.0)[:, None]
+    lx, ly = _SIGN_X * (w / 2.0)[:, None], _SIGN_Y * (length / 2.0)[:, None]
     return np.stack([lx * c - ly * s + cx[:, None], lx * s + ly * c + cy[:, None]], axis=2)
 
 

@@ -20,11 +20,34 @@ from uavplan.mapping.geodesy import LocalFrame
 from uavplan.mapping.obstacle_map import PolygonObstacle
 from uavplan.mapping.validate import Fields, check_lonlat, check_point
 from uavplan.mapping.world import Building, World
-from uavplan.mapping.world_file import (RECTANGLE_KEYS, Destination, check_destinations, destination_name, parse_rectangle,
-                                parse_ring)
+from uavplan.mapping.world_file import (
+    RECTANGLE_KEYS,
+    Destination,
+    check_destinations,
+    destination_name,
+    parse_rectangle,
+    parse_ring,
+)
 
-SCENARIO_KEYS = {"origin", "start", "target", "targets", "rho", "speed", "altitude", "horizon", "battery_j", "energy_per_m",
-                 "buildings", "camera", "noise", "wind", "seed", "name", "description"}
+SCENARIO_KEYS = {
+    "origin",
+    "start",
+    "target",
+    "targets",
+    "rho",
+    "speed",
+    "altitude",
+    "horizon",
+    "battery_j",
+    "energy_per_m",
+    "buildings",
+    "camera",
+    "noise",
+    "wind",
+    "seed",
+    "name",
+    "description",
+}
 
 
 @dataclass(frozen=True)
@@ -139,7 +162,7 @@ def _settings(cls, data, source, path, ints=()):
     f = Fields(data, source, path)
     f.reject_unknown(set(cls.__dataclass_fields__))
     values = {}
-    for key, spec in cls.__dataclass_fields__.items():
+    for key in cls.__dataclass_fields__:
         if key in f.data:
             v = f.number(key, positive=key not in ("pitch_deg", "pixel_sigma", "gnss_sigma_m", "heading_sigma_deg"))
             if key in ints:
@@ -215,12 +238,11 @@ def parse_scenario(data, source: str | None = None) -> Scenario:
     destinations = check_destinations(scenario.start, scenario.destinations, source, field)
     places = [("start", scenario.start)] + [
         ("target" if not scenario.targets else f"{field} (destination {i}, {d.name!r})", d.point)
-        for i, d in enumerate(destinations)]
+        for i, d in enumerate(destinations)
+    ]
     for which, point in places:
         inside = scenario.world.building_at(point)
         if inside is not None:
             x, y = point
             raise InputError(f"({x:.2f}, {y:.2f}) m lies inside buildings[{inside}]", source, which)
     return scenario
-
-

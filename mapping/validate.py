@@ -187,8 +187,9 @@ def check_number(value: Any, source: str | None, field: str, *, positive: bool =
     try:
         v = float(value)
     except OverflowError:
-        raise InputError(f"beyond the range of a float (about 10^{int(value.bit_length() * math.log10(2))})",
-                         source, field) from None
+        raise InputError(
+            f"beyond the range of a float (about 10^{int(value.bit_length() * math.log10(2))})", source, field
+        ) from None
     if not math.isfinite(v):
         raise InputError(f"must be finite, got {value!r}", source, field)
     if positive and v <= 0:
@@ -245,8 +246,9 @@ def check_lonlat(lon: float, lat: float, source: str | None, field: str | None) 
         Out of range.
     """
     if not (math.isfinite(lon) and math.isfinite(lat) and -180 <= lon <= 180 and -90 < lat < 90):
-        raise InputError(f"longitude must be in [-180, 180] and latitude in (-90, 90), got lon {lon}, lat {lat}",
-                         source, field)
+        raise InputError(
+            f"longitude must be in [-180, 180] and latitude in (-90, 90), got lon {lon}, lat {lat}", source, field
+        )
 
 
 def _kind(value: Any) -> str:

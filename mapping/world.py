@@ -125,7 +125,7 @@ class World:
         return {"buildings": [b.to_dict() for b in self.buildings]}
 
     @classmethod
-    def from_dict(cls, data: dict) -> "World":
+    def from_dict(cls, data: dict) -> World:
         """The world from the scenario file's form, validated (``mapping.scenario.parse_building``).
 
         Parameters

@@ -4,7 +4,8 @@
 "rectangles": [{"center": [x, y], "width": w, "length": l, "angle_deg": a}],
 "polygons": [[[x, y], ...], ...]}`` with ``speed``, ``bounds``, ``rectangles``, ``polygons``
 optional. A tour gives ``"goals": [[x, y] or {"x", "y", "name"}, ...]`` beside (or instead
-of) ``"goal"``: the destinations are ``goal`` (if given) and then ``goals``, in that order. Parsing is pure: the caller reads the file (``pipeline``) and passes its name as
+of) ``"goal"``: the destinations are ``goal`` (if given) and then ``goals``, in that order.
+Parsing is pure: the caller reads the file (``pipeline``) and passes its name as
 ``source`` so every error names the file and the field.
 """
 
@@ -72,21 +73,25 @@ def check_destinations(start, destinations, source: str | None, field: str = "go
         None given, one at the start, or one given twice.
     """
     if not destinations:
-        raise InputError("no destination: give \"goal\" or a non-empty \"goals\" list", source, field)
+        raise InputError('no destination: give "goal" or a non-empty "goals" list', source, field)
     seen: dict[tuple[float, float], int] = {}
     for i, d in enumerate(destinations):
         if d.point == tuple(start):
             raise InputError(f"destination {i} ({d.name!r}) {list(d.point)} is the start itself", source, field)
         if d.point in seen:
             j = seen[d.point]
-            raise InputError(f"destination {i} ({d.name!r}) {list(d.point)} repeats destination {j} "
-                             f"({destinations[j].name!r})", source, field)
+            raise InputError(
+                f"destination {i} ({d.name!r}) {list(d.point)} repeats destination {j} ({destinations[j].name!r})",
+                source,
+                field,
+            )
         seen[d.point] = i
     names = [d.name for d in destinations]
     for i, name in enumerate(names):
         if names.index(name) != i:
-            raise InputError(f"destination {i} has the same name {name!r} as destination {names.index(name)}",
-                             source, field)
+            raise InputError(
+                f"destination {i} has the same name {name!r} as destination {names.index(name)}", source, field
+            )
     return tuple(destinations)
 
 
@@ -295,12 +300,8 @@ def parse_world(
     start = f.point("start")
     tour = parse_destinations(data, source) if "goals" in f.data else ()
     goal = tour[0].point if tour else f.point("goal")
-    rectangles = tuple(
-        parse_rectangle(r, source, f"rectangles[{i}]") for i, r in enumerate(f.list("rectangles"))
-    )
-    polygons = tuple(
-        PolygonObstacle(parse_ring(p, source, f"polygons[{i}]")) for i, p in enumerate(f.list("polygons"))
-    )
+    rectangles = tuple(parse_rectangle(r, source, f"rectangles[{i}]") for i, r in enumerate(f.list("rectangles")))
+    polygons = tuple(PolygonObstacle(parse_ring(p, source, f"polygons[{i}]")) for i, p in enumerate(f.list("polygons")))
     boundary = None
     if f.has("bounds"):
         xmin, ymin, xmax, ymax = parse_bounds(data["bounds"], source)
@@ -310,8 +311,11 @@ def parse_world(
                 raise InputError(f"{list(p)} lies outside bounds {data['bounds']}", source, name)
         for i, d in enumerate(tour):
             if not (xmin < d.point[0] < xmax and ymin < d.point[1] < ymax):
-                raise InputError(f"destination {i} ({d.name!r}) {list(d.point)} lies outside bounds "
-                                 f"{data['bounds']}", source, "goals")
+                raise InputError(
+                    f"destination {i} ({d.name!r}) {list(d.point)} lies outside bounds {data['bounds']}",
+                    source,
+                    "goals",
+                )
     problem = PlanningProblem(ObstacleMap(rectangles, polygons, boundary), start, goal, rho_v, speed_v)
     check_scale(problem, source)
     return problem
@@ -344,18 +348,30 @@ def check_scale(problem: PlanningProblem, source: str | None) -> None:
         Coordinates, rho or the extent outside the supported range (named).
     """
     if not (MIN_RHO_M <= problem.rho <= COORDINATE_LIMIT_M):
-        raise InputError(f"must be in [{MIN_RHO_M:g}, {COORDINATE_LIMIT_M:.0e}] m, got {problem.rho:.3g} "
-                         "(the kernels' geometric tolerances are absolute below a millimetre)", source, "rho")
+        raise InputError(
+            f"must be in [{MIN_RHO_M:g}, {COORDINATE_LIMIT_M:.0e}] m, got {problem.rho:.3g} "
+            "(the kernels' geometric tolerances are absolute below a millimetre)",
+            source,
+            "rho",
+        )
     segs = problem.obstacle_map.segments()
     pts = np.vstack([segs[:, :2], segs[:, 2:], [problem.start, problem.goal]])
     worst = float(np.abs(pts).max())
     if worst > COORDINATE_LIMIT_M:
-        raise InputError(f"a coordinate of {worst:.3g} m is beyond the supported {COORDINATE_LIMIT_M:.0e} m "
-                         "(use a local frame in metres)", source, "coordinates")
+        raise InputError(
+            f"a coordinate of {worst:.3g} m is beyond the supported {COORDINATE_LIMIT_M:.0e} m "
+            "(use a local frame in metres)",
+            source,
+            "coordinates",
+        )
     extent = float((pts.max(axis=0) - pts.min(axis=0)).max())
     if extent > SCALE_LIMIT * problem.rho:
-        raise InputError(f"the world spans {extent:.3g} m, more than {SCALE_LIMIT:.0e} x rho = {problem.rho:.3g} m: "
-                         "float arithmetic cannot keep rho's tolerance at that scale", source, "rho")
+        raise InputError(
+            f"the world spans {extent:.3g} m, more than {SCALE_LIMIT:.0e} x rho = {problem.rho:.3g} m: "
+            "float arithmetic cannot keep rho's tolerance at that scale",
+            source,
+            "rho",
+        )
 
 
 def world_to_dict(problem: PlanningProblem) -> dict:

@@ -39,8 +39,10 @@ class EnergyVerdict(Codec):
     def reason(self) -> str:
         if self.go:
             return f"enough energy: {self.available_j:.0f} J left for {self.needed_j:.0f} J"
-        return (f"not enough energy to go {self.leg_m:.0f} m and come back {self.home_m:.0f} m: "
-                f"needs {self.needed_j:.0f} J, {self.available_j:.0f} J left")
+        return (
+            f"not enough energy to go {self.leg_m:.0f} m and come back {self.home_m:.0f} m: "
+            f"needs {self.needed_j:.0f} J, {self.available_j:.0f} J left"
+        )
 
     def json_extras(self) -> dict:
         """Derived values its JSON carries for a reader: ``reason``.

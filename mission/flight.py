@@ -88,7 +88,6 @@ class FlightInput(Codec):
     pieces: tuple = json_field(encode=pieces_to_json, decode=pieces_from_json, omit=is_empty, default=())
 
 
-
 @dataclass(frozen=True)
 class Trajectory(Codec):
     """The flight: time (s), UAV position D(t) and V(t) (m, (K, 2)), error |V - D| (m)."""
@@ -187,8 +186,21 @@ def fly(flight: FlightInput) -> Trajectory:
     gnss = _ou(rng, n, d.gnss_sigma, d.gnss_time, flight.dt)
     v = flight.vehicle
     start = ref_pos[0] if flight.start is None else np.asarray(flight.start, dtype=float)
-    uav = _integrate(ref_pos, ref_vel, flight.dt, start, ref_vel[0], v.max_accel, v.tilt_time_constant,
-                     v.max_speed, v.drag, flight.controller.kp, flight.controller.kv, wind, gnss)
+    uav = _integrate(
+        ref_pos,
+        ref_vel,
+        flight.dt,
+        start,
+        ref_vel[0],
+        v.max_accel,
+        v.tilt_time_constant,
+        v.max_speed,
+        v.drag,
+        flight.controller.kp,
+        flight.controller.kv,
+        wind,
+        gnss,
+    )
     error = np.hypot(*(ref_pos - uav).T)
     return Trajectory(np.arange(n) * flight.dt, uav, ref_pos, error, float(t[-1]))
 
@@ -250,7 +262,7 @@ class FlightReport(Codec):
     errors_m: tuple[float, ...] = ()
 
     @classmethod
-    def of(cls, trajectory: Trajectory, obstacles: ObstacleMap) -> "FlightReport":
+    def of(cls, trajectory: Trajectory, obstacles: ObstacleMap) -> FlightReport:
         """The report of a flown ``trajectory``, its clearance measured against ``obstacles``.
 
         Parameters
@@ -273,8 +285,14 @@ class FlightReport(Codec):
             return np.concatenate([a[::step], a[-1:]])
 
         length = float(np.hypot(*np.diff(trajectory.uav, axis=0).T).sum())
-        return cls(tuple(map(float, trajectory.uav[-1])), tuple(map(tuple, every(trajectory.uav).tolist())), length,
-                   trajectory.max_error, gap.min_distance_m, gap.collision, trajectory.flight_time_s,
-                   tuple(map(tuple, every(trajectory.virtual).tolist())),
-                   tuple(float(e) for e in every(trajectory.error)))
-
+        return cls(
+            tuple(map(float, trajectory.uav[-1])),
+            tuple(map(tuple, every(trajectory.uav).tolist())),
+            length,
+            trajectory.max_error,
+            gap.min_distance_m,
+            gap.collision,
+            trajectory.flight_time_s,
+            tuple(map(tuple, every(trajectory.virtual).tolist())),
+            tuple(float(e) for e in every(trajectory.error)),
+        )

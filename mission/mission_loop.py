@@ -149,8 +149,15 @@ class MissionSummary(Codec):
 class Mission:
     """One mission's state; each method is a named step of the loop (``run_mission``)."""
 
-    def __init__(self, scenario: Scenario, run, strategy: Strategy, turn_profile: bool,
-                 map_source: MapSource = MapSource.FREE_REGION, method: Method = MISSION_METHOD):
+    def __init__(
+        self,
+        scenario: Scenario,
+        run,
+        strategy: Strategy,
+        turn_profile: bool,
+        map_source: MapSource = MapSource.FREE_REGION,
+        method: Method = MISSION_METHOD,
+    ):
         self.sc, self.run, self.turn_profile, self.map_source = scenario, run, turn_profile, map_source
         self.plan_stage = StageName.PLAN_EXACT if method == Method.EXACT else StageName.PLAN
         self.camera = Camera.of_settings(scenario.camera)
@@ -160,10 +167,24 @@ class Mission:
         self.is_tour = len(self.destinations) > 1
         self.current: int | None = None if self.is_tour else 0
         self.target = self.destinations[0].point
-        self.s = MissionSummary(strategy=strategy, map_source=map_source, method=method,
-                                energy_left_j=scenario.battery_j, position=tuple(scenario.start))
-        self.s.destinations = [{"index": k, "name": d.name, "point": list(d.point), "status": DestinationStatus.PENDING,
-                                "reason": "", "iteration": None} for k, d in enumerate(self.destinations)]
+        self.s = MissionSummary(
+            strategy=strategy,
+            map_source=map_source,
+            method=method,
+            energy_left_j=scenario.battery_j,
+            position=tuple(scenario.start),
+        )
+        self.s.destinations = [
+            {
+                "index": k,
+                "name": d.name,
+                "point": list(d.point),
+                "status": DestinationStatus.PENDING,
+                "reason": "",
+                "iteration": None,
+            }
+            for k, d in enumerate(self.destinations)
+        ]
         self._looked_at = None  # where the last capture was taken
         self.homing = False  # a tour after its last destination: home is the target
         self.route = [tuple(scenario.start)]  # the way flown (planned vertices): known safe
@@ -265,10 +286,21 @@ class Mission:
         self.s.iterations += 1
         self._looked_at = tuple(self.s.position)
         sc, k = self.sc, self.s.iterations
-        photos = self.run(StageName.CAPTURE, CaptureInput(sc.world, self.s.position, sc.altitude, self.camera,
-                                                          sc.camera.photos, sc.noise.pixel_sigma,
-                                                          capture_seed(sc, k), sc.horizon + 50, sc.noise.gnss_sigma_m,
-                                                          sc.noise.heading_sigma_deg))
+        photos = self.run(
+            StageName.CAPTURE,
+            CaptureInput(
+                sc.world,
+                self.s.position,
+                sc.altitude,
+                self.camera,
+                sc.camera.photos,
+                sc.noise.pixel_sigma,
+                capture_seed(sc, k),
+                sc.horizon + 50,
+                sc.noise.gnss_sigma_m,
+                sc.noise.heading_sigma_deg,
+            ),
+        )
         self.fix = tuple(map(float, photos.photos[0].position[:2]))
         extraction = self.run(StageName.EXTRACT, ExtractInput(photos, self.camera, sc.horizon, self.settings))
         self.known = self.run(StageName.BUILD_MAP, MapInput(self.known, extraction, self.map_source))
@@ -294,12 +326,26 @@ class Mission:
             True when there is a destination to go to; False when the UAV goes home.
         """
         sc = self.sc
-        choice = self.run(StageName.ORDER_TOUR, TourInput(self.known, tuple(self.fix), tuple(sc.start),
-                                                          self.destinations, self.pending(), self.current, sc.rho,
-                                                          self.s.energy_left_j, sc.energy_per_m))
+        choice = self.run(
+            StageName.ORDER_TOUR,
+            TourInput(
+                self.known,
+                tuple(self.fix),
+                tuple(sc.start),
+                self.destinations,
+                self.pending(),
+                self.current,
+                sc.rho,
+                self.s.energy_left_j,
+                sc.energy_per_m,
+            ),
+        )
         for k in choice.not_attempted:
-            self.settle(k, DestinationStatus.NOT_ATTEMPTED,
-                        f"energy: the estimated rest of the tour and the way home do not fit ({choice.reason})")
+            self.settle(
+                k,
+                DestinationStatus.NOT_ATTEMPTED,
+                f"energy: the estimated rest of the tour and the way home do not fit ({choice.reason})",
+            )
         if not choice.order:
             self.homing, self.target = True, tuple(sc.start)
             self.state = NavigationState(self.s.strategy)
@@ -350,8 +396,10 @@ class Mission:
         Target or None
             The temporary target, or None (the summary says why).
         """
-        choice = self.run(StageName.CHOOSE_TARGET, TargetInput(self.known, self.fix, self.target, self.sc.rho,
-                                                               self.margin_m(), self.sc.horizon, self.state))
+        choice = self.run(
+            StageName.CHOOSE_TARGET,
+            TargetInput(self.known, self.fix, self.target, self.sc.rho, self.margin_m(), self.sc.horizon, self.state),
+        )
         self.state = choice.state
         if choice.verdict == Verdict.NO_PATH:
             self.end(Outcome.NO_PATH, choice.reason)
@@ -378,8 +426,9 @@ class Mission:
         bool
             Whether to go (else the UAV goes home).
         """
-        verdict = self.run(StageName.CHECK_ENERGY, EnergyInput(self.s.energy_left_j, leg_m, home_m,
-                                                               self.sc.energy_per_m))
+        verdict = self.run(
+            StageName.CHECK_ENERGY, EnergyInput(self.s.energy_left_j, leg_m, home_m, self.sc.energy_per_m)
+        )
         if not verdict.go:
             self.go_home(verdict.reason)
         return verdict.go
@@ -411,8 +460,7 @@ class Mission:
         PlanningProblem
             The map, ends, rho and speed.
         """
-        return PlanningProblem(self.planning_map(), tuple(start), tuple(goal), self.sc.rho,
-                               self.sc.speed)
+        return PlanningProblem(self.planning_map(), tuple(start), tuple(goal), self.sc.rho, self.sc.speed)
 
     def start_point(self) -> tuple[tuple[float, float], list]:
         """Where to plan from, and the straight way out first when the UAV stands inside rho.
@@ -518,8 +566,9 @@ class Mission:
         sc = self.sc
         noise = Disturbances(wind=sc.wind, gnss_sigma=sc.noise.gnss_sigma_m, seed=seed)
         turn = TURN_ERROR_RHO * sc.rho if self.turn_profile else None
-        flight = FlightInput(tuple(map(tuple, path)), sc.speed, disturbances=noise, start=tuple(self.s.position),
-                             pieces=tuple(pieces))
+        flight = FlightInput(
+            tuple(map(tuple, path)), sc.speed, disturbances=noise, start=tuple(self.s.position), pieces=tuple(pieces)
+        )
         report = self.run(StageName.FLY, FlyInput(flight, self.truth, turn))
         s = self.s
         s.distance_m += report.length_m
@@ -579,9 +628,16 @@ class Mission:
                 self.end(Outcome.REACHED, f"at the target after {self.s.iterations} iterations")
 
 
-def run_mission(scenario: Scenario, run, *, strategy: Strategy = Strategy.FREE_SPACE, max_iterations: int = 100,
-                turn_profile: bool = False, map_source: MapSource = MapSource.FREE_REGION,
-                method: Method = MISSION_METHOD) -> MissionSummary:
+def run_mission(
+    scenario: Scenario,
+    run,
+    *,
+    strategy: Strategy = Strategy.FREE_SPACE,
+    max_iterations: int = 100,
+    turn_profile: bool = False,
+    map_source: MapSource = MapSource.FREE_REGION,
+    method: Method = MISSION_METHOD,
+) -> MissionSummary:
     """Fly the scenario's mission; ``run(stage_name, input)`` executes (and records) a stage.
 
     Parameters

@@ -26,11 +26,26 @@ from shapely.ops import nearest_points
 
 from uavplan.mapping.codec import Codec, TextEnum
 from uavplan.mapping.known_map import KnownMap
-from uavplan.mission.strategies.bug1 import (Bug1Mode, Bug1State, after_walk, closest_on_contour, hit_state, obstacle_near,
-                          same_obstacle, walk_contour, walls_seen)
-from uavplan.mission.strategies.free_space import (exit_point, flyable_keep_m, give_up_place, leave_point, optimistic_path,
-                                region_length)
 from uavplan.mission.no_path import prove_no_path
+from uavplan.mission.strategies.bug1 import (
+    Bug1Mode,
+    Bug1State,
+    after_walk,
+    closest_on_contour,
+    hit_state,
+    obstacle_near,
+    same_obstacle,
+    walk_contour,
+    walls_seen,
+)
+from uavplan.mission.strategies.free_space import (
+    exit_point,
+    flyable_keep_m,
+    give_up_place,
+    leave_point,
+    optimistic_path,
+    region_length,
+)
 from uavplan.mission.targets import NoReachableRegion, Target, TargetKind, reachable_region, target_of
 
 PROGRESS_RHO = 0.5  # a step shorter than half of rho (m) toward the target is no progress
@@ -121,7 +136,8 @@ def _progress(i: TargetInput, point) -> float:
 
 
 def free_space_step(i: TargetInput, region) -> TargetChoice:
-    """The free-space strategy: head for the target on the optimistic map; where its way leaves the reachable region, go to the leave point; give up places that prove unreachable.
+    """The free-space strategy: head for the target on the optimistic map; where its way leaves
+    the reachable region, go to the leave point; give up places that prove unreachable.
 
     Parameters
     ----------
@@ -145,20 +161,32 @@ def free_space_step(i: TargetInput, region) -> TargetChoice:
         if path is None:
             state = replace(i.state, given_up=tuple(zones))
             if zones and optimistic_path(i.known.evidence, (), i.position, i.target, i.rho) is not None:
-                return TargetChoice(Verdict.UNRESOLVED, None, state,
-                                    f"every way left passes one of {len(zones)} places the camera could not "
-                                    f"certify from where the UAV went (not proven closed)")
+                return TargetChoice(
+                    Verdict.UNRESOLVED,
+                    None,
+                    state,
+                    f"every way left passes one of {len(zones)} places the camera could not "
+                    f"certify from where the UAV went (not proven closed)",
+                )
             return _stop(i, state, "no way on the optimistic map")
         point, along, after = leave_point(path, region)
         point = _with_margin(i, point)
         if math.dist(point, i.position) >= PROGRESS_RHO * i.rho or after is None:
             state = replace(i.state, given_up=tuple(zones))
-            return _go(i, point, TargetKind.LEAVE_POINT, state,
-                       f"the optimistic way ({shapely.LineString(path).length:.0f} m) leaves certified space "
-                       f"after {along:.0f} m")
+            return _go(
+                i,
+                point,
+                TargetKind.LEAVE_POINT,
+                state,
+                f"the optimistic way ({shapely.LineString(path).length:.0f} m) leaves certified space "
+                f"after {along:.0f} m",
+            )
         zones.append(give_up_place(path, point, i.rho))
-    return _stop(i, replace(i.state, given_up=tuple(zones)),
-                 f"gave up {MAX_GIVE_UPS} places in one iteration, none certifiable from here")
+    return _stop(
+        i,
+        replace(i.state, given_up=tuple(zones)),
+        f"gave up {MAX_GIVE_UPS} places in one iteration, none certifiable from here",
+    )
 
 
 def _bug1_unproven(i: TargetInput, region, why: str) -> TargetChoice:
@@ -181,7 +209,8 @@ def _ahead(i: TargetInput) -> tuple[float, float]:
 
 
 def bug1_step(i: TargetInput, region) -> TargetChoice:
-    """Bug1: toward the target; at an obstacle, go round it (obstacle on the right) and leave it from the point closest to the target.
+    """Bug1: toward the target; at an obstacle, go round it (obstacle on the right) and leave it
+    from the point closest to the target.
 
     Parameters
     ----------
@@ -206,14 +235,24 @@ def bug1_step(i: TargetInput, region) -> TargetChoice:
             better = closest_on_contour(obstacle_near(walls, b.hit), region, i.target)
             if better is not None and better[1] < b.closest_distance_m - PROGRESS_RHO * i.rho:
                 b = replace(b, mode=Bug1Mode.RETURN, closest=better[0], closest_distance_m=better[1])
-                return _go(i, _with_margin(i, better[0]), TargetKind.BUG1_CLOSEST, replace(i.state, bug1=b),
-                           "the obstacle grew while going round: back to its new closest point")
+                return _go(
+                    i,
+                    _with_margin(i, better[0]),
+                    TargetKind.BUG1_CLOSEST,
+                    replace(i.state, bug1=b),
+                    "the obstacle grew while going round: back to its new closest point",
+                )
             return _bug1_unproven(i, region, "Bug1 went round the obstacle and its closest point leads no closer")
         b = hit_state(b, i.position, i.target)  # a new obstacle (or the first)
     if b.mode == Bug1Mode.RETURN:
         if math.dist(i.position, b.closest) > PROGRESS_RHO * i.rho:
-            return _go(i, _with_margin(i, b.closest), TargetKind.BUG1_CLOSEST, replace(i.state, bug1=b),
-                       "lap done: back to the contour's point closest to the target")
+            return _go(
+                i,
+                _with_margin(i, b.closest),
+                TargetKind.BUG1_CLOSEST,
+                replace(i.state, bug1=b),
+                "lap done: back to the contour's point closest to the target",
+            )
         return bug1_step(replace(i, state=replace(i.state, bug1=replace(b, mode=Bug1Mode.LEAVE))), region)
     obstacle = obstacle_near(walls_seen(i.known.evidence, flyable_keep_m(i.rho, i.margin_m)), b.hit)
     if obstacle is None:
@@ -221,12 +260,22 @@ def bug1_step(i: TargetInput, region) -> TargetChoice:
     walk = walk_contour(obstacle, region, i.position, i.target, i.rho, i.horizon_m, b)
     after = after_walk(b, walk)
     if walk.lap_done:
-        return _go(i, _with_margin(i, after.closest), TargetKind.BUG1_CLOSEST, replace(i.state, bug1=after),
-                   f"lap done after {after.travelled_m:.0f} m: back to the closest point")
+        return _go(
+            i,
+            _with_margin(i, after.closest),
+            TargetKind.BUG1_CLOSEST,
+            replace(i.state, bug1=after),
+            f"lap done after {after.travelled_m:.0f} m: back to the closest point",
+        )
     if walk.walked_m < PROGRESS_RHO * i.rho:
         return _stop(i, replace(i.state, bug1=after), "the contour ends where the UAV stands")
-    return _go(i, _with_margin(i, walk.stop), TargetKind.BOUNDARY, replace(i.state, bug1=after),
-               f"following the obstacle: {walk.why}, {after.travelled_m:.0f} m round so far")
+    return _go(
+        i,
+        _with_margin(i, walk.stop),
+        TargetKind.BOUNDARY,
+        replace(i.state, bug1=after),
+        f"following the obstacle: {walk.why}, {after.travelled_m:.0f} m round so far",
+    )
 
 
 def closest_step(i: TargetInput, region) -> TargetChoice:
@@ -289,8 +338,7 @@ def _shortcut(i: TargetInput, region, direct: TargetChoice) -> TargetChoice:
     zones = list(i.state.given_up)
     certified = None
     for _ in range(MAX_GIVE_UPS):
-        path = optimistic_path(i.known.evidence, zones, i.position, i.target, i.rho,
-                               flyable_keep_m(i.rho, i.margin_m))
+        path = optimistic_path(i.known.evidence, zones, i.position, i.target, i.rho, flyable_keep_m(i.rho, i.margin_m))
         if path is None:
             break
         optimistic = float(shapely.LineString(path).length)
@@ -303,9 +351,14 @@ def _shortcut(i: TargetInput, region, direct: TargetChoice) -> TargetChoice:
             break
         point = _with_margin(i, out)
         if math.dist(point, i.position) >= PROGRESS_RHO * i.rho:
-            return _go(i, point, TargetKind.LEAVE_POINT, replace(i.state, given_up=tuple(zones)),
-                       f"the certified way (~{certified:.0f} m) is a detour: looking where the optimistic way "
-                       f"({optimistic:.0f} m) leaves certified space")
+            return _go(
+                i,
+                point,
+                TargetKind.LEAVE_POINT,
+                replace(i.state, given_up=tuple(zones)),
+                f"the certified way (~{certified:.0f} m) is a detour: looking where the optimistic way "
+                f"({optimistic:.0f} m) leaves certified space",
+            )
         zones.append(give_up_place(path, point, i.rho))
     return replace(direct, state=replace(i.state, given_up=tuple(zones)))
 

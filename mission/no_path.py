@@ -90,5 +90,9 @@ def prove_no_path(evidence: np.ndarray, position, target, rho: float) -> Proof:
     mine = min(pieces, key=lambda p: p.distance(here))  # the UAV may stand a little inside rho
     if mine.covers(goal):
         return Proof(False, n, "the walls seen leave a way open (assuming the unseen free)")
-    return Proof(True, n, f"every way from the UAV to the target passes closer than rho = {rho:g} m to the "
-                          f"walls seen ({n} points of evidence), even assuming every unseen place free")
+    return Proof(
+        True,
+        n,
+        f"every way from the UAV to the target passes closer than rho = {rho:g} m to the "
+        f"walls seen ({n} points of evidence), even assuming every unseen place free",
+    )

@@ -14,8 +14,8 @@ from __future__ import annotations
 
 import base64
 import hashlib
+from collections.abc import Callable
 from dataclasses import dataclass, replace
-from typing import Callable
 
 import cv2
 import numpy as np
@@ -60,8 +60,15 @@ def photo_digests(photos: tuple[Photo, ...]) -> list[dict]:
     list of dict
         One record per photo.
     """
-    return [{"sha256": hashlib.sha256(p.rgb.tobytes()).hexdigest(), "shape": list(p.rgb.shape),
-             "position": list(p.position), "yaw": p.yaw} for p in photos]
+    return [
+        {
+            "sha256": hashlib.sha256(p.rgb.tobytes()).hexdigest(),
+            "shape": list(p.rgb.shape),
+            "position": list(p.position),
+            "yaw": p.yaw,
+        }
+        for p in photos
+    ]
 
 
 def photos_from_records(records: list[dict]) -> tuple[Photo, ...]:
@@ -135,8 +142,16 @@ def capture_stage(i: CaptureInput) -> Photos:
     Photos
         The photos, one per heading, each with the estimated position and yaw.
     """
-    taken = capture(i.world, i.position, i.altitude, i.camera, i.photos, pixel_sigma=i.pixel_sigma, seed=i.seed,
-                    max_range=i.max_range)
+    taken = capture(
+        i.world,
+        i.position,
+        i.altitude,
+        i.camera,
+        i.photos,
+        pixel_sigma=i.pixel_sigma,
+        seed=i.seed,
+        max_range=i.max_range,
+    )
     dx, dy, dyaw = pose_error(i.seed, i.gnss_sigma_m, i.heading_sigma_deg)
     believed = (i.position[0] + dx, i.position[1] + dy, i.altitude)
     return Photos(tuple(replace(p, position=believed, yaw=p.yaw + dyaw) for p in taken))
@@ -345,8 +360,14 @@ def fly_stage(i: FlyInput) -> FlightReport:
     """
     flight = i.flight
     if i.turn_error_m is not None and len(flight.path) > 2 and not flight.pieces:  # arcs turn smoothly
-        profile = plan_turn_speeds(flight.path, flight.speed, i.turn_error_m, vehicle=flight.vehicle,
-                                   controller=flight.controller, dt=flight.dt).profile
+        profile = plan_turn_speeds(
+            flight.path,
+            flight.speed,
+            i.turn_error_m,
+            vehicle=flight.vehicle,
+            controller=flight.controller,
+            dt=flight.dt,
+        ).profile
         flight = replace(flight, profile=profile)
     return FlightReport.of(fly(flight), i.obstacles)
 
@@ -445,18 +466,29 @@ class Stage:
     simulated_s: Callable = no_time
 
 
-STAGES = {s.name: s for s in (
-    Stage(StageName.CAPTURE, capture_stage, CaptureInput, Photos, starts_iteration=True, shared=True, rerun=True,
-          simulated_s=photo_seconds),
-    Stage(StageName.EXTRACT, extract_stage, ExtractInput, Extraction, shared=True),
-    Stage(StageName.BUILD_MAP, build_map_stage, MapInput, KnownMap, shared=True),
-    Stage(StageName.ORDER_TOUR, order_tour_stage, TourInput, TourChoice),
-    Stage(StageName.CHOOSE_TARGET, choose_target_stage, TargetInput, TargetChoice),
-    Stage(StageName.CHECK_ENERGY, check_energy_stage, EnergyInput, EnergyVerdict),
-    Stage(StageName.ESCAPE, escape_stage, EscapeInput, Escape),
-    Stage(StageName.PLAN, plan_stage, PlanningProblem, PlanResult),
-    Stage(StageName.PLAN_EXACT, plan_exact_stage, PlanningProblem, ExactResult),
-    Stage(StageName.REACHABLE_TARGET, reachable_target_stage, ReachableInput, Target),
-    Stage(StageName.FLY, fly_stage, FlyInput, FlightReport, simulated_s=flight_seconds),
-)}
+STAGES = {
+    s.name: s
+    for s in (
+        Stage(
+            StageName.CAPTURE,
+            capture_stage,
+            CaptureInput,
+            Photos,
+            starts_iteration=True,
+            shared=True,
+            rerun=True,
+            simulated_s=photo_seconds,
+        ),
+        Stage(StageName.EXTRACT, extract_stage, ExtractInput, Extraction, shared=True),
+        Stage(StageName.BUILD_MAP, build_map_stage, MapInput, KnownMap, shared=True),
+        Stage(StageName.ORDER_TOUR, order_tour_stage, TourInput, TourChoice),
+        Stage(StageName.CHOOSE_TARGET, choose_target_stage, TargetInput, TargetChoice),
+        Stage(StageName.CHECK_ENERGY, check_energy_stage, EnergyInput, EnergyVerdict),
+        Stage(StageName.ESCAPE, escape_stage, EscapeInput, Escape),
+        Stage(StageName.PLAN, plan_stage, PlanningProblem, PlanResult),
+        Stage(StageName.PLAN_EXACT, plan_exact_stage, PlanningProblem, ExactResult),
+        Stage(StageName.REACHABLE_TARGET, reachable_target_stage, ReachableInput, Target),
+        Stage(StageName.FLY, fly_stage, FlyInput, FlightReport, simulated_s=flight_seconds),
+    )
+}
 """StageName -> Stage: the registry the mission loop, the recorder and replay use."""

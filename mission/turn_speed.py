@@ -41,8 +41,9 @@ def turning_angles(path) -> np.ndarray:
     return np.abs(np.arctan2(cross, dot))
 
 
-def corner_error(c: float, theta: float, speed: float, accel: float, vehicle: Multirotor,
-                 controller: Controller, dt: float = 0.01) -> float:
+def corner_error(
+    c: float, theta: float, speed: float, accel: float, vehicle: Multirotor, controller: Controller, dt: float = 0.01
+) -> float:
     """Peak tracking error (m) through one turn of ``theta`` rad taken at corner speed ``c``.
 
     The UAV arrives in steady flight at ``speed``; V slows to ``c`` at ``accel`` before the
@@ -77,13 +78,27 @@ def corner_error(c: float, theta: float, speed: float, accel: float, vehicle: Mu
     _, ref_pos, ref_vel = sample(path, SpeedProfile(speed, accel, (speed, c, speed)), dt)
     ref_vel[0] = (speed, 0.0)
     zeros = np.zeros((len(ref_pos), 2))
-    uav = _integrate(ref_pos, ref_vel, dt, ref_pos[0], ref_vel[0], vehicle.max_accel, vehicle.tilt_time_constant,
-                     vehicle.max_speed, vehicle.drag, controller.kp, controller.kv, zeros, zeros)
+    uav = _integrate(
+        ref_pos,
+        ref_vel,
+        dt,
+        ref_pos[0],
+        ref_vel[0],
+        vehicle.max_accel,
+        vehicle.tilt_time_constant,
+        vehicle.max_speed,
+        vehicle.drag,
+        controller.kp,
+        controller.kv,
+        zeros,
+        zeros,
+    )
     return float(np.hypot(*(ref_pos - uav).T).max())
 
 
-def corner_speed(theta: float, speed: float, e_max: float, accel: float, vehicle: Multirotor,
-                 controller: Controller) -> float:
+def corner_speed(
+    theta: float, speed: float, e_max: float, accel: float, vehicle: Multirotor, controller: Controller
+) -> float:
     """The largest c in [0, speed] with ``corner_error(c, ...) <= e_max`` (bisection to 1 cm/s).
 
     Parameters
@@ -106,6 +121,7 @@ def corner_speed(theta: float, speed: float, e_max: float, accel: float, vehicle
     float
         The corner speed (m/s).
     """
+
     def ok(c):
         return corner_error(c, theta, speed, accel, vehicle, controller) <= e_max
 
@@ -135,8 +151,14 @@ class TurnPlan:
 
 
 def plan_turn_speeds(
-    path, speed: float, e_max: float, *, accel: float = 2.0,
-    vehicle: Multirotor | None = None, controller: Controller | None = None, dt: float = 0.01,
+    path,
+    speed: float,
+    e_max: float,
+    *,
+    accel: float = 2.0,
+    vehicle: Multirotor | None = None,
+    controller: Controller | None = None,
+    dt: float = 0.01,
 ) -> TurnPlan:
     """A speed profile that keeps the tracking error under ``e_max`` (m) at every vertex.
 
@@ -172,8 +194,10 @@ def plan_turn_speeds(
     controller = controller or Controller()
     lag = accel / (controller.kp * controller.kv)
     if e_max <= 1.5 * lag:
-        raise ValueError(f"e_max = {e_max:g} m cannot cover the lag of slowing at {accel:g} m/s^2 "
-                         f"({lag:.2f} m): raise e_max or lower accel")
+        raise ValueError(
+            f"e_max = {e_max:g} m cannot cover the lag of slowing at {accel:g} m/s^2 "
+            f"({lag:.2f} m): raise e_max or lower accel"
+        )
     angles = turning_angles(path)
     # a small margin: the real flight starts and stops at rest and its turns may follow closely
     corners = [corner_speed(float(a), speed, 0.97 * e_max, accel, vehicle, controller) for a in angles]

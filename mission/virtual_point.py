@@ -13,9 +13,8 @@ a polygon round them (``sample_pieces``).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit

@@ -7,4 +7,3 @@ May import `mapping`, numpy and OpenCV; never `planning` (the map is the contrac
 from uavplan.mapping.jit_cache import configure as _configure_jit_cache
 
 _configure_jit_cache()
-

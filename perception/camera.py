@@ -24,7 +24,7 @@ class Camera:
     pitch: float = math.radians(30.0)
 
     @classmethod
-    def of_settings(cls, settings) -> "Camera":
+    def of_settings(cls, settings) -> Camera:
         """From a scenario's ``CameraSettings`` (degrees in the file, radians here).
 
         Parameters

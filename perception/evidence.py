@@ -48,9 +48,9 @@ from uavplan.perception.camera import Camera, ground_point
 from uavplan.perception.segment import facade_mask, ground_mask, roof_or_sky_mask
 
 
-
-def column_evidence(rgb: np.ndarray, position, yaw: float, camera: Camera, settings,
-                    ground: np.ndarray | None = None) -> np.ndarray:
+def column_evidence(
+    rgb: np.ndarray, position, yaw: float, camera: Camera, settings, ground: np.ndarray | None = None
+) -> np.ndarray:
     """Evidence points (K, 3) of one photo: x, y (m, world) and uncertainty radius u (m).
 
     Parameters
@@ -166,8 +166,13 @@ def one_colour(rgb: np.ndarray, top: int, v_f: np.ndarray, cols: np.ndarray, set
     """
     if len(cols) == 0:
         return np.zeros(0, bool)
-    return _one_colour(rgb, int(top), np.asarray(v_f, np.int64), np.asarray(cols, np.int64),
-                       float(getattr(settings, "pixel_sigma", 4.0)))
+    return _one_colour(
+        rgb,
+        int(top),
+        np.asarray(v_f, np.int64),
+        np.asarray(cols, np.int64),
+        float(getattr(settings, "pixel_sigma", 4.0)),
+    )
 
 
 @njit(cache=True)

@@ -30,10 +30,10 @@ each only ever shrinking it:
 
 Everything else inside the horizon is blocked. For the paper's rectangle map, each fixed sector
 of ``sector_deg`` is covered by OpenCV's minimum-area rectangle of the annular sector beyond
-the polygon's nearest approach in it (before step 4), grown by the GNSS radius: so the rectangles cover everything the region
-does not certify, the shadows behind what is seen included. Nothing beyond the horizon is
-reported. Beside the free space, the extraction carries the evidence of walls seen
-(``perception.evidence``), the only proof that a way is closed.
+the polygon's nearest approach in it (before step 4), grown by the GNSS radius: so the
+rectangles cover everything the region does not certify, the shadows behind what is seen
+included. Nothing beyond the horizon is reported. Beside the free space, the extraction carries
+the evidence of walls seen (``perception.evidence``), the only proof that a way is closed.
 """
 
 from __future__ import annotations
@@ -75,7 +75,7 @@ class ExtractionSettings:
     max_vertices: int = 320  # the free region's vertices at most (step 3)
 
     @classmethod
-    def for_noise(cls, noise) -> "ExtractionSettings":
+    def for_noise(cls, noise) -> ExtractionSettings:
         """The pose and pixel uncertainty of a scenario's ``NoiseSettings``; the rest as default.
 
         Parameters
@@ -88,8 +88,9 @@ class ExtractionSettings:
         ExtractionSettings
             The settings.
         """
-        return cls(gnss_sigma_m=noise.gnss_sigma_m, heading_sigma_deg=noise.heading_sigma_deg,
-                   pixel_sigma=noise.pixel_sigma)
+        return cls(
+            gnss_sigma_m=noise.gnss_sigma_m, heading_sigma_deg=noise.heading_sigma_deg, pixel_sigma=noise.pixel_sigma
+        )
 
 
 @dataclass(frozen=True, eq=False)
@@ -334,16 +335,18 @@ def certain_ground(photos: list[Photo], camera: Camera, settings: ExtractionSett
     for k, photo in enumerate(photos):
         rgb = check_image(photo.rgb, f"photos[{k}]", (camera.height, camera.width))
         if not all(math.isfinite(x) for x in (*photo.position, photo.yaw)) or photo.position[2] <= 0:
-            raise InputError(f"pose must be finite and above the ground, got {photo.position}, yaw {photo.yaw}",
-                             None, f"photos[{k}]")
+            raise InputError(
+                f"pose must be finite and above the ground, got {photo.position}, yaw {photo.yaw}", None, f"photos[{k}]"
+            )
         mask = ground_mask(rgb, blur_px=settings.blur_px, erode_px=settings.erode_px)
         mask[np.arange(camera.height) <= horizon_row + 1] = False  # above (and at) the horizon nothing is ground
         masks.append(mask)
     return masks
 
 
-def certified_ranges(photos: list[Photo], grounds: list[np.ndarray], camera: Camera, horizon: float,
-                     settings: ExtractionSettings) -> np.ndarray:
+def certified_ranges(
+    photos: list[Photo], grounds: list[np.ndarray], camera: Camera, horizon: float, settings: ExtractionSettings
+) -> np.ndarray:
     """Steps 0 and 1: per fine direction bin (from east, CCW), how far the photos certify it
     (m, at most the horizon; 0 where no photo certifies the whole bin).
 
@@ -415,7 +418,9 @@ def heading_window(ranges: np.ndarray, half_bins: int) -> np.ndarray:
 MAX_EDGE_DEG = 30.0  # the widest angle one edge of the free region spans
 
 
-def inside_polygon(center, ranges: np.ndarray, bin_rad: float, max_vertices: int) -> tuple[shapely.Polygon, np.ndarray, np.ndarray]:
+def inside_polygon(
+    center, ranges: np.ndarray, bin_rad: float, max_vertices: int
+) -> tuple[shapely.Polygon, np.ndarray, np.ndarray]:
     """Step 3: a star polygon of at most ``max_vertices`` (when it can) inside the region that
     certifies bin k out to ``ranges[k]`` (m) on every ray in it.
 
@@ -449,8 +454,9 @@ def inside_polygon(center, ranges: np.ndarray, bin_rad: float, max_vertices: int
     """
     r = np.asarray(ranges, dtype=float)
     at_edge = np.minimum(r, np.roll(r, 1))  # bin edge k: the lesser of bins k - 1 and k
-    keep = _simplify_inside(r, at_edge, float(bin_rad), max(3, int(max_vertices)),
-                            max(1, int(math.radians(MAX_EDGE_DEG) / bin_rad)))
+    keep = _simplify_inside(
+        r, at_edge, float(bin_rad), max(3, int(max_vertices)), max(1, int(math.radians(MAX_EDGE_DEG) / bin_rad))
+    )
     edge = np.flatnonzero(keep)
     radius = at_edge[edge]
     angle = edge * bin_rad
@@ -550,8 +556,9 @@ def sector_rectangle(center, r_near: float, r_far: float, a0: float, a1: float, 
     pts = pts / np.cos((a1 - a0) / 16)  # the far arc bulges between samples: cover it
     (cx, cy), (w, h), deg = cv2.minAreaRect(pts.astype(np.float32))
     pad = 1e-3 * r_far + grow  # float32 rounding inside OpenCV: never let it shave the cover
-    return Rectangle((float(cx) + center[0], float(cy) + center[1]), float(w) + 2 * pad, float(h) + 2 * pad,
-                     math.radians(float(deg)))
+    return Rectangle(
+        (float(cx) + center[0], float(cy) + center[1]), float(w) + 2 * pad, float(h) + 2 * pad, math.radians(float(deg))
+    )
 
 
 def fixed_sector_ranges(angles: np.ndarray, radii: np.ndarray, sector_deg: float) -> np.ndarray:
@@ -606,8 +613,9 @@ def fixed_sector_ranges(angles: np.ndarray, radii: np.ndarray, sector_deg: float
     return out
 
 
-def extract(photos: list[Photo], camera: Camera, horizon: float,
-            settings: ExtractionSettings = ExtractionSettings()) -> Extraction:
+def extract(
+    photos: list[Photo], camera: Camera, horizon: float, settings: ExtractionSettings = ExtractionSettings()
+) -> Extraction:
     """The certified free region, rectangles and evidence inside the horizon from one capture
     (all photos from one place).
 
@@ -652,5 +660,12 @@ def extract(photos: list[Photo], camera: Camera, horizon: float,
             a0, a1 = math.radians(s * settings.sector_deg), math.radians((s + 1) * settings.sector_deg)
             rects.append(sector_rectangle(center, max(0.0, r), horizon + gnss, a0, a1, grow=gnss))
     evidence = capture_evidence(photos, camera, settings, horizon, grounds)
-    return Extraction(center, float(horizon), tuple(rects), tuple(np.maximum(0.0, fixed - gnss).tolist()),
-                      settings.sector_deg, evidence, free)
+    return Extraction(
+        center,
+        float(horizon),
+        tuple(rects),
+        tuple(np.maximum(0.0, fixed - gnss).tolist()),
+        settings.sector_deg,
+        evidence,
+        free,
+    )

@@ -81,9 +81,11 @@ def coverage(free: shapely.Geometry, visible: shapely.Geometry, disk: shapely.Ge
         ``visible_share``, ``certified_over_visible``, ``certified_share``.
     """
     certified = free.intersection(disk).area
-    return {"visible_share": visible.area / disk.area,
-            "certified_over_visible": certified / visible.area if visible.area > 0 else None,
-            "certified_share": certified / disk.area}
+    return {
+        "visible_share": visible.area / disk.area,
+        "certified_over_visible": certified / visible.area if visible.area > 0 else None,
+        "certified_share": certified / disk.area,
+    }
 
 
 def judge_poses(footprints, start, target, count: int = 3, clearance_m: float = 3.0) -> list[tuple[float, float]]:
@@ -117,8 +119,9 @@ def judge_poses(footprints, start, target, count: int = 3, clearance_m: float = 
     return out[:count]
 
 
-def pose_uncertainty_bound(visible: shapely.Geometry, center, heading_rad: float, gnss_m: float,
-                           steps: int = 25) -> shapely.Geometry:
+def pose_uncertainty_bound(
+    visible: shapely.Geometry, center, heading_rad: float, gnss_m: float, steps: int = 25
+) -> shapely.Geometry:
     """What any sound extractor could certify of ``visible`` when the view may be turned by up
     to ``heading_rad`` about ``center`` and shifted by up to ``gnss_m``: the intersection of
     its turns (sampled at ``steps`` angles, so slightly more than the exact bound) eroded by the

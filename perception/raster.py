@@ -132,8 +132,9 @@ def wall_distance(ox, oy, oz, px, py, pz, ax, ay, bx, by, top, best):
 
 
 @njit(cache=True, inline="always")
-def surface_colour(kind, hit, t, ox, oy, oz, px, py, walls, facade_of, facades, roof, ground, sky_lo, sky_hi,
-                   sun_x, sun_y):
+def surface_colour(
+    kind, hit, t, ox, oy, oz, px, py, walls, facade_of, facades, roof, ground, sky_lo, sky_hi, sun_x, sun_y
+):
     """The noiseless RGB of what a ray sees: sky (``kind`` -2), textured ground (-1), a roof
     (``hit`` -1) or wall ``hit``'s facade, shaded by the sun. Shared by both renderers.
 
@@ -167,8 +168,11 @@ def surface_colour(kind, hit, t, ox, oy, oz, px, py, walls, facade_of, facades, 
     """
     if kind == SKY_LABEL:
         mix = min(1.0, max(0.0, oz * 3.0))
-        return (sky_lo[0] * (1 - mix) + sky_hi[0] * mix, sky_lo[1] * (1 - mix) + sky_hi[1] * mix,
-                sky_lo[2] * (1 - mix) + sky_hi[2] * mix)
+        return (
+            sky_lo[0] * (1 - mix) + sky_hi[0] * mix,
+            sky_lo[1] * (1 - mix) + sky_hi[1] * mix,
+            sky_lo[2] * (1 - mix) + sky_hi[2] * mix,
+        )
     if kind == GROUND_LABEL:
         gx, gy = px + t * ox, py + t * oy
         tile = int(math.floor(gx / 2.0)) * 73856093 ^ int(math.floor(gy / 2.0)) * 19349663
@@ -191,8 +195,33 @@ def _to_camera(qx, qy, qz, fx, fy, fz, rx, ry, dx_, dy_, dz_, out, i):
 
 
 @njit(cache=True)
-def _render_one(yaw, pitch, focal, width, height, pos, walls, owner, heights, starts, xy, facade_of, facades, roof,
-                ground, sky_lo, sky_hi, sun_x, sun_y, sigma, seed, world_index, rgb, depth, label):
+def _render_one(
+    yaw,
+    pitch,
+    focal,
+    width,
+    height,
+    pos,
+    walls,
+    owner,
+    heights,
+    starts,
+    xy,
+    facade_of,
+    facades,
+    roof,
+    ground,
+    sky_lo,
+    sky_hi,
+    sun_x,
+    sun_y,
+    sigma,
+    seed,
+    world_index,
+    rgb,
+    depth,
+    label,
+):
     cy, sy, cp, sp = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch)
     fx, fy, fz = cy * cp, sy * cp, -sp
     rx, ry = sy, -cy  # right = (sy, -cy, 0)
@@ -222,8 +251,9 @@ def _render_one(yaw, pitch, focal, width, height, pos, walls, owner, heights, st
         u0, u1, v0, v1 = _bbox(corners, 4, focal, width, height)
         for v in range(v0, v1):
             for u in range(u0, u1):
-                t = wall_distance(dirs[v, u, 0], dirs[v, u, 1], dirs[v, u, 2], px, py, pz, ax, ay, bx, by, top,
-                                  depth[v, u])
+                t = wall_distance(
+                    dirs[v, u, 0], dirs[v, u, 1], dirs[v, u, 2], px, py, pz, ax, ay, bx, by, top, depth[v, u]
+                )
                 if t < np.inf:
                     depth[v, u], label[v, u], hit[v, u] = t, owner[k], k
     for b in range(heights.shape[0]):
@@ -249,8 +279,25 @@ def _render_one(yaw, pitch, focal, width, height, pos, walls, owner, heights, st
         for u in range(width):
             kind = label[v, u]
             ox, oy, oz = dirs[v, u, 0], dirs[v, u, 1], dirs[v, u, 2]
-            c0, c1, c2 = surface_colour(kind, hit[v, u], depth[v, u], ox, oy, oz, px, py, walls, facade_of, facades,
-                                        roof, ground, sky_lo, sky_hi, sun_x, sun_y)
+            c0, c1, c2 = surface_colour(
+                kind,
+                hit[v, u],
+                depth[v, u],
+                ox,
+                oy,
+                oz,
+                px,
+                py,
+                walls,
+                facade_of,
+                facades,
+                roof,
+                ground,
+                sky_lo,
+                sky_hi,
+                sun_x,
+                sun_y,
+            )
             base = (v * width + u) * 3
             if sigma > 0:
                 c0 += sigma * _unit_noise(seed, base)
@@ -264,8 +311,30 @@ def _render_one(yaw, pitch, focal, width, height, pos, walls, owner, heights, st
 
 
 @njit(cache=True, parallel=True)
-def render_views(yaws, pitch, focal, width, height, pos, walls, owner, heights, starts, xy, facade_of, facades, roof,
-                 ground, sky_lo, sky_hi, sun_x, sun_y, sigma, seeds, world_index):
+def render_views(
+    yaws,
+    pitch,
+    focal,
+    width,
+    height,
+    pos,
+    walls,
+    owner,
+    heights,
+    starts,
+    xy,
+    facade_of,
+    facades,
+    roof,
+    ground,
+    sky_lo,
+    sky_hi,
+    sun_x,
+    sun_y,
+    sigma,
+    seeds,
+    world_index,
+):
     """Photos from one position at several yaws: rgb (P, H, W, 3) uint8, depth (P, H, W) m
     along the ray, label (P, H, W): -2 sky, -1 ground, else the building's index in the world.
 
@@ -319,6 +388,31 @@ def render_views(yaws, pitch, focal, width, height, pos, walls, owner, heights, 
     depth = np.empty((p, height, width))
     label = np.empty((p, height, width), np.int64)
     for i in prange(p):
-        _render_one(yaws[i], pitch, focal, width, height, pos, walls, owner, heights, starts, xy, facade_of, facades,
-                    roof, ground, sky_lo, sky_hi, sun_x, sun_y, sigma, seeds[i], world_index, rgb[i], depth[i], label[i])
+        _render_one(
+            yaws[i],
+            pitch,
+            focal,
+            width,
+            height,
+            pos,
+            walls,
+            owner,
+            heights,
+            starts,
+            xy,
+            facade_of,
+            facades,
+            roof,
+            ground,
+            sky_lo,
+            sky_hi,
+            sun_x,
+            sun_y,
+            sigma,
+            seeds[i],
+            world_index,
+            rgb[i],
+            depth[i],
+            label[i],
+        )
     return rgb, depth, label

@@ -54,8 +54,9 @@ def check_image(rgb, name: str = "image", shape: tuple[int, int] | None = None) 
     if a.ndim != 3 or a.shape[2] != 3 or a.size == 0:
         raise InputError(f"expected an (H, W, 3) RGB image, got shape {a.shape}", None, name)
     if shape is not None and a.shape[:2] != shape:
-        raise InputError(f"expected {shape[0]} x {shape[1]} pixels (the camera's), got {a.shape[0]} x {a.shape[1]}",
-                         None, name)
+        raise InputError(
+            f"expected {shape[0]} x {shape[1]} pixels (the camera's), got {a.shape[0]} x {a.shape[1]}", None, name
+        )
     if a.dtype != np.uint8:
         raise InputError(f"expected 8-bit pixels, got {a.dtype}", None, name)
     if int(a.max()) == int(a.min()):
@@ -90,8 +91,12 @@ def ground_mask(rgb: np.ndarray, *, blur_px: int = 0, erode_px: int = 1, erode_r
     mask = cv2.inRange(hsv, (HUE_RANGE[0], MIN_SATURATION, MIN_VALUE), (HUE_RANGE[1], 255, 255))
     if erode_px > 0 or erode_rows_px > 0:
         # outside the frame is unknown, so not ground: OpenCV's default border would keep the edges
-        mask = cv2.erode(mask, np.ones((2 * erode_rows_px + 1, 2 * erode_px + 1), np.uint8),
-                         borderType=cv2.BORDER_CONSTANT, borderValue=0)
+        mask = cv2.erode(
+            mask,
+            np.ones((2 * erode_rows_px + 1, 2 * erode_px + 1), np.uint8),
+            borderType=cv2.BORDER_CONSTANT,
+            borderValue=0,
+        )
     return mask > 0
 
 
@@ -116,7 +121,7 @@ def roof_or_sky_mask(rgb: np.ndarray) -> np.ndarray:
     ndarray of bool, shape (H, W)
         The mask.
     """
-    return _roof_or_sky(check_image(rgb), np.array(ROOF_RGB, np.int64), ROOF_DISTANCE ** 2)
+    return _roof_or_sky(check_image(rgb), np.array(ROOF_RGB, np.int64), ROOF_DISTANCE**2)
 
 
 @njit(cache=True)

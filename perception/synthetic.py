@@ -32,9 +32,19 @@ from numba import njit, prange
 from uavplan.mapping.errors import InputError
 from uavplan.mapping.world import World
 from uavplan.perception.camera import Camera
-from uavplan.perception.raster import GROUND_LABEL, ROOF_HIT, SKY_LABEL, _inside, render_views, surface_colour, wall_distance
+from uavplan.perception.raster import (
+    GROUND_LABEL,
+    ROOF_HIT,
+    SKY_LABEL,
+    _inside,
+    render_views,
+    surface_colour,
+    wall_distance,
+)
 
-FACADES = np.array([[185, 60, 50], [205, 125, 40], [60, 85, 175], [125, 60, 145], [200, 200, 205], [95, 95, 100]], float)
+FACADES = np.array(
+    [[185, 60, 50], [205, 125, 40], [60, 85, 175], [125, 60, 145], [200, 200, 205], [95, 95, 100]], float
+)
 ROOF = np.array([110.0, 80.0, 60.0])
 GROUND = np.array([80.0, 140.0, 60.0])
 SKY_LOW, SKY_HIGH = np.array([150.0, 195.0, 235.0]), np.array([205.0, 225.0, 245.0])
@@ -86,14 +96,43 @@ def pack_buildings(world: World, center, max_range: float):
         starts.append(starts[-1] + len(ring))
         index.append(i)
     if not heights:
-        return np.zeros((0, 4)), np.zeros(0, np.int64), np.zeros(0), np.zeros(1, np.int64), np.zeros((0, 2)), np.zeros(0, np.int64)
-    return (np.vstack(walls), np.concatenate(owner).astype(np.int64), np.array(heights), np.array(starts, np.int64),
-            np.vstack(xy), np.array(index, np.int64))
+        return (
+            np.zeros((0, 4)),
+            np.zeros(0, np.int64),
+            np.zeros(0),
+            np.zeros(1, np.int64),
+            np.zeros((0, 2)),
+            np.zeros(0, np.int64),
+        )
+    return (
+        np.vstack(walls),
+        np.concatenate(owner).astype(np.int64),
+        np.array(heights),
+        np.array(starts, np.int64),
+        np.vstack(xy),
+        np.array(index, np.int64),
+    )
 
 
 @njit(cache=True, parallel=True)
-def _ray_cast_kernel(dirs, pos, walls, owner, heights, starts, xy, facade_of, facades, roof, ground, sky_lo, sky_hi, sun_x, sun_y,
-                     world_index):
+def _ray_cast_kernel(
+    dirs,
+    pos,
+    walls,
+    owner,
+    heights,
+    starts,
+    xy,
+    facade_of,
+    facades,
+    roof,
+    ground,
+    sky_lo,
+    sky_hi,
+    sun_x,
+    sun_y,
+    world_index,
+):
     h, w = dirs.shape[0], dirs.shape[1]
     rgb = np.empty((h, w, 3))
     depth = np.full((h, w), np.inf)
@@ -106,8 +145,9 @@ def _ray_cast_kernel(dirs, pos, walls, owner, heights, starts, xy, facade_of, fa
             if dz < 0:
                 best, kind = -pz / dz, GROUND_LABEL
             for k in range(walls.shape[0]):
-                t = wall_distance(dx, dy, dz, px, py, pz, walls[k, 0], walls[k, 1], walls[k, 2], walls[k, 3],
-                                  heights[owner[k]], best)
+                t = wall_distance(
+                    dx, dy, dz, px, py, pz, walls[k, 0], walls[k, 1], walls[k, 2], walls[k, 3], heights[owner[k]], best
+                )
                 if t < np.inf:
                     best, kind, hit = t, owner[k], k
             if dz < 0:
@@ -119,7 +159,24 @@ def _ray_cast_kernel(dirs, pos, walls, owner, heights, starts, xy, facade_of, fa
             depth[r, c] = best
             label[r, c] = world_index[kind] if kind >= 0 else kind  # the building's index in the world
             rgb[r, c, 0], rgb[r, c, 1], rgb[r, c, 2] = surface_colour(
-                kind, hit, best, dx, dy, dz, px, py, walls, facade_of, facades, roof, ground, sky_lo, sky_hi, sun_x, sun_y)
+                kind,
+                hit,
+                best,
+                dx,
+                dy,
+                dz,
+                px,
+                py,
+                walls,
+                facade_of,
+                facades,
+                roof,
+                ground,
+                sky_lo,
+                sky_hi,
+                sun_x,
+                sun_y,
+            )
     return rgb, depth, label
 
 
@@ -153,13 +210,29 @@ def ray_cast(world: World, position, yaw: float, camera: Camera, max_range: floa
     """
     pos = np.asarray(position, dtype=float)
     walls, owner, heights, starts, xy, facade_of, index = _scene(world, pos, max_range)
-    rgb, depth, label = _ray_cast_kernel(camera.rays(yaw), pos, walls, owner, heights, starts, xy, facade_of, FACADES,
-                                         ROOF, GROUND, SKY_LOW, SKY_HIGH, *SUN, index)
+    rgb, depth, label = _ray_cast_kernel(
+        camera.rays(yaw),
+        pos,
+        walls,
+        owner,
+        heights,
+        starts,
+        xy,
+        facade_of,
+        FACADES,
+        ROOF,
+        GROUND,
+        SKY_LOW,
+        SKY_HIGH,
+        *SUN,
+        index,
+    )
     return Photo(np.clip(np.rint(rgb), 0, 255).astype(np.uint8), tuple(map(float, pos)), float(yaw), depth, label)
 
 
-def render_all(world: World, position, yaws, camera: Camera, *, pixel_sigma: float = 4.0, seeds=None,
-               max_range: float = 200.0) -> list[Photo]:
+def render_all(
+    world: World, position, yaws, camera: Camera, *, pixel_sigma: float = 4.0, seeds=None, max_range: float = 200.0
+) -> list[Photo]:
     """The photos the camera takes at ``position`` (x, y, z m) looking along each of ``yaws``
     (rad); photo k's noise is seeded by ``seeds[k]`` (default k).
 
@@ -189,14 +262,42 @@ def render_all(world: World, position, yaws, camera: Camera, *, pixel_sigma: flo
     yaws = np.asarray(yaws, dtype=float).reshape(-1)
     seeds = np.arange(len(yaws), dtype=np.int64) if seeds is None else np.asarray(seeds, dtype=np.int64)
     walls, owner, heights, starts, xy, facade_of, index = _scene(world, pos, max_range)
-    rgb, depth, label = render_views(yaws, camera.pitch, camera.focal, camera.width, camera.height, pos, walls, owner,
-                                     heights, starts, xy, facade_of, FACADES, ROOF, GROUND, SKY_LOW, SKY_HIGH, *SUN,
-                                     float(pixel_sigma), seeds, index)
+    rgb, depth, label = render_views(
+        yaws,
+        camera.pitch,
+        camera.focal,
+        camera.width,
+        camera.height,
+        pos,
+        walls,
+        owner,
+        heights,
+        starts,
+        xy,
+        facade_of,
+        FACADES,
+        ROOF,
+        GROUND,
+        SKY_LOW,
+        SKY_HIGH,
+        *SUN,
+        float(pixel_sigma),
+        seeds,
+        index,
+    )
     return [Photo(rgb[k], tuple(map(float, pos)), float(yaws[k]), depth[k], label[k]) for k in range(len(yaws))]
 
 
-def render(world: World, position, yaw: float, camera: Camera, *, pixel_sigma: float = 4.0, seed: int = 0,
-           max_range: float = 200.0) -> Photo:
+def render(
+    world: World,
+    position,
+    yaw: float,
+    camera: Camera,
+    *,
+    pixel_sigma: float = 4.0,
+    seed: int = 0,
+    max_range: float = 200.0,
+) -> Photo:
     """The photo the camera takes at ``position`` (x, y, z m) looking along ``yaw`` (rad).
 
     Parameters
@@ -224,8 +325,18 @@ def render(world: World, position, yaw: float, camera: Camera, *, pixel_sigma: f
     return render_all(world, position, [yaw], camera, pixel_sigma=pixel_sigma, seeds=[seed], max_range=max_range)[0]
 
 
-def capture(world: World, xy, altitude: float, camera: Camera, photos: int = 8, *, pixel_sigma: float = 4.0,
-            seed: int = 0, max_range: float = 200.0, first_yaw: float = 0.0) -> list[Photo]:
+def capture(
+    world: World,
+    xy,
+    altitude: float,
+    camera: Camera,
+    photos: int = 8,
+    *,
+    pixel_sigma: float = 4.0,
+    seed: int = 0,
+    max_range: float = 200.0,
+    first_yaw: float = 0.0,
+) -> list[Photo]:
     """Rotate in place (paper step 2): ``photos`` images at equal yaw steps covering 360 degrees,
     the first along ``first_yaw`` (rad, CCW from east).
 
@@ -265,8 +376,19 @@ def capture(world: World, xy, altitude: float, camera: Camera, photos: int = 8, 
         raise InputError(f"must be finite with altitude > 0, got {pos}", None, "pose")
     inside = world.building_at(pos[:2])
     if inside is not None and world.buildings[inside].height >= altitude:
-        raise InputError(f"({pos[0]:.2f}, {pos[1]:.2f}) at {altitude:g} m is inside buildings[{inside}] "
-                         f"({world.buildings[inside].height:g} m tall)", None, "pose")
+        raise InputError(
+            f"({pos[0]:.2f}, {pos[1]:.2f}) at {altitude:g} m is inside buildings[{inside}] "
+            f"({world.buildings[inside].height:g} m tall)",
+            None,
+            "pose",
+        )
     yaws = [first_yaw + 2 * math.pi * k / photos for k in range(photos)]
-    return render_all(world, pos, yaws, camera, pixel_sigma=pixel_sigma, seeds=[seed * 1000 + k for k in range(photos)],
-                      max_range=max_range)
+    return render_all(
+        world,
+        pos,
+        yaws,
+        camera,
+        pixel_sigma=pixel_sigma,
+        seeds=[seed * 1000 + k for k in range(photos)],
+        max_range=max_range,
+    )

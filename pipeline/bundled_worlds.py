@@ -49,8 +49,12 @@ def paper_world_files() -> dict[str, dict]:
     return out
 
 
-SCENARIO_SEEDS = {"default_town.json": (0, "default town: 6 x 5 blocks, target 700 m east"),
-                  "town_1.json": (1, "town 1"), "town_2.json": (2, "town 2"), "town_3.json": (3, "town 3")}
+SCENARIO_SEEDS = {
+    "default_town.json": (0, "default town: 6 x 5 blocks, target 700 m east"),
+    "town_1.json": (1, "town 1"),
+    "town_2.json": (2, "town 2"),
+    "town_3.json": (3, "town 3"),
+}
 
 
 def default_scenario() -> dict:
@@ -77,7 +81,9 @@ def random_town_files() -> dict[str, dict]:
         File name -> content.
     """
     densities = list(DENSITIES)
-    return {f"random_town_{k:02d}.json": random_town(100 + k, densities[k % len(densities)]) for k in range(RANDOM_TOWNS)}
+    return {
+        f"random_town_{k:02d}.json": random_town(100 + k, densities[k % len(densities)]) for k in range(RANDOM_TOWNS)
+    }
 
 
 def scenario_files() -> dict[str, dict]:

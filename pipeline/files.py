@@ -15,7 +15,6 @@ except ImportError:  # Windows: names are still taken atomically (O_EXCL), witho
     fcntl = None
 from uavplan.mapping.world_file import PlanningProblem, parse_world
 
-
 BUNDLED_PREFIX = "bundled:"
 """An input named ``bundled:worlds/NAME.json`` (or ``bundled:NAME``) is a file shipped in ``uavplan.data``."""
 
@@ -58,7 +57,7 @@ def input_path(name: str | Path) -> Path:
     text = str(name)
     if not text.startswith(BUNDLED_PREFIX):
         return Path(name)
-    rel = text[len(BUNDLED_PREFIX):]
+    rel = text[len(BUNDLED_PREFIX) :]
     candidates = [rel] if "/" in rel else [f"worlds/{rel}.json", f"scenarios/{rel}.json", rel]
     for c in candidates:
         if c and bundled(c).is_file():
@@ -100,8 +99,9 @@ def read_json(path: str | Path) -> object:
     except json.JSONDecodeError as e:
         raise InputError(f"malformed JSON at line {e.lineno}, column {e.colno}: {e.msg}", str(path)) from None
     except RecursionError:
-        raise InputError("nested deeper than any project file is (the JSON decoder's recursion limit)",
-                         str(path)) from None
+        raise InputError(
+            "nested deeper than any project file is (the JSON decoder's recursion limit)", str(path)
+        ) from None
     except ValueError as e:  # e.g. an integer of more digits than Python converts (4300)
         raise InputError(f"not readable as JSON: {e}", str(path)) from None
 
@@ -346,8 +346,7 @@ def _create_locked(wanted: Path, flag: str, numbered: bool, replace: bool) -> tu
     if wanted.is_dir() and not wanted.is_symlink():
         raise InputError("is a folder, expected a file name", str(wanted), flag)
     if _busy(wanted):
-        raise InputError("is being written by another running uavplan process; give another name",
-                         str(wanted), flag)
+        raise InputError("is being written by another running uavplan process; give another name", str(wanted), flag)
     partial = wanted.with_name(f".{wanted.name}.{os.getpid()}.partial")
     fd = os.open(partial, _EXCLUSIVE, 0o644)
     _lock(fd)

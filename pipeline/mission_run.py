@@ -24,17 +24,16 @@ import cv2
 import numpy as np
 import shapely
 
+from uavplan.mapping.codec import encode_dataclass
 from uavplan.mapping.geodesy import rfc7946
 from uavplan.mapping.scenario import Scenario
 from uavplan.mission.flight import REPORT_EVERY_S
 from uavplan.mission.mission_loop import MISSION_METHOD, MissionSummary, run_mission
 from uavplan.mission.navigation import Strategy
-from uavplan.mapping.codec import encode_dataclass
 from uavplan.mission.stages import PHOTO_S, STAGES, MapSource, StageName
-from uavplan.planning.result import Method
 from uavplan.pipeline.log import foxglove_messages as fx
 from uavplan.pipeline.log.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
-
+from uavplan.planning.result import Method
 
 MISSION_EPOCH_NS = 1_767_225_600 * 1_000_000_000  # 2026-01-01T00:00:00Z: take-off, on the log's timeline
 TRANSFORM_HZ = 10.0  # map -> uav on /tf, and /uav/state, while flying
@@ -42,11 +41,17 @@ FRUSTUM_M = 30.0  # how far the camera frustums reach in the 3D scene
 PHOTO_JPEG_QUALITY = 65  # the photos are for viewing only (replay renders them again): keeps the log near 10 MB
 _NUMBER = {"type": "number"}
 UAV_STATE_SCHEMA = {
-    "title": "uavplan.UavState", "type": "object",
-    "properties": {"timestamp": {"type": "object", "properties": {"sec": {"type": "integer"},
-                                                                 "nsec": {"type": "integer"}}},
-                   "x_m": _NUMBER, "y_m": _NUMBER, "speed_mps": _NUMBER, "tracking_error_m": _NUMBER,
-                   "nearest_building_m": {"type": ["number", "null"]}, "energy_left_j": _NUMBER},
+    "title": "uavplan.UavState",
+    "type": "object",
+    "properties": {
+        "timestamp": {"type": "object", "properties": {"sec": {"type": "integer"}, "nsec": {"type": "integer"}}},
+        "x_m": _NUMBER,
+        "y_m": _NUMBER,
+        "speed_mps": _NUMBER,
+        "tracking_error_m": _NUMBER,
+        "nearest_building_m": {"type": ["number", "null"]},
+        "energy_left_j": _NUMBER,
+    },
 }
 
 
@@ -125,8 +130,12 @@ class Recorder:
         try:
             out = spec.run(stage_input)
         except Exception as e:
-            self._write(f"/stage/{name}/output", "uavplan.StageRecord", STAGE_SCHEMA,
-                        {**head, "error": {"type": type(e).__name__, "message": str(e)}})
+            self._write(
+                f"/stage/{name}/output",
+                "uavplan.StageRecord",
+                STAGE_SCHEMA,
+                {**head, "error": {"type": type(e).__name__, "message": str(e)}},
+            )
             raise
         finally:
             self.timings[name] += time.perf_counter() - t0
@@ -167,13 +176,21 @@ class Recorder:
         if name == StageName.CAPTURE:
             if self.iteration == 1:
                 self._buildings()
-                self._encoded("/map/scene", fx.scene_entity_update(
-                    self.now_ns, "world/virtual_point", frame_id="virtual_point", frame_locked=True,
-                    spheres=[fx.sphere(0.0, 0.0, 0.0, 2.5, (0.1, 0.8, 0.2, 0.9))]))
+                self._encoded(
+                    "/map/scene",
+                    fx.scene_entity_update(
+                        self.now_ns,
+                        "world/virtual_point",
+                        frame_id="virtual_point",
+                        frame_locked=True,
+                        spheres=[fx.sphere(0.0, 0.0, 0.0, 2.5, (0.1, 0.8, 0.2, 0.9))],
+                    ),
+                )
             self._fix(stage_input.position)
             for k, p in enumerate(out.photos):
-                ok, jpg = cv2.imencode(".jpg", cv2.cvtColor(p.rgb, cv2.COLOR_RGB2BGR),
-                                       [cv2.IMWRITE_JPEG_QUALITY, PHOTO_JPEG_QUALITY])
+                ok, jpg = cv2.imencode(
+                    ".jpg", cv2.cvtColor(p.rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, PHOTO_JPEG_QUALITY]
+                )
                 at = self.started_s + PHOTO_S * k
                 self._encoded("/camera/photo", fx.compressed_image(self._ns(at), f"camera_{k}", jpg.tobytes()), at)
             self._frustums(stage_input, out)
@@ -181,11 +198,19 @@ class Recorder:
             duration = out.flight_time_s + stage_input.flight.settle_s
             samples = track_at(out.track, self.started_s, duration, TRANSFORM_HZ)
             virtual = track_at(out.virtual, self.started_s, duration, TRANSFORM_HZ) if out.virtual else samples
-            errors = np.interp([at - self.started_s for at, _ in samples],
-                               np.minimum(np.arange(len(out.errors_m)) * REPORT_EVERY_S, duration),
-                               out.errors_m) if out.errors_m else np.full(len(samples), out.max_error_m)
+            errors = (
+                np.interp(
+                    [at - self.started_s for at, _ in samples],
+                    np.minimum(np.arange(len(out.errors_m)) * REPORT_EVERY_S, duration),
+                    out.errors_m,
+                )
+                if out.errors_m
+                else np.full(len(samples), out.max_error_m)
+            )
             xy = np.array([p for _, p in samples])
-            gaps = shapely.distance(self.tall, shapely.points(xy)) if self.tall is not None else np.full(len(xy), np.nan)
+            gaps = (
+                shapely.distance(self.tall, shapely.points(xy)) if self.tall is not None else np.full(len(xy), np.nan)
+            )
             flown = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
             speed = np.concatenate([[0.0], np.hypot(*np.diff(xy, axis=0).T) * TRANSFORM_HZ])
             left = self.energy_left_j
@@ -193,12 +218,21 @@ class Recorder:
             for k, ((at, (x, y)), (_, (vx, vy))) in enumerate(zip(samples, virtual)):
                 self._encoded("/tf", fx.frame_transform(self._ns(at), x, y, z), at)
                 self._encoded("/tf", fx.frame_transform(self._ns(at), vx, vy, z, child="virtual_point"), at)
-                self._write("/uav/state", "uavplan.UavState", UAV_STATE_SCHEMA,
-                            {"timestamp": {"sec": self._ns(at) // 10**9, "nsec": self._ns(at) % 10**9},
-                             "x_m": round(x, 3), "y_m": round(y, 3), "speed_mps": round(float(speed[k]), 3),
-                             "tracking_error_m": round(float(errors[k]), 3),
-                             "nearest_building_m": None if not np.isfinite(gaps[k]) else round(float(gaps[k]), 3),
-                             "energy_left_j": round(left - self.scenario.energy_per_m * float(flown[k]), 1)}, at)
+                self._write(
+                    "/uav/state",
+                    "uavplan.UavState",
+                    UAV_STATE_SCHEMA,
+                    {
+                        "timestamp": {"sec": self._ns(at) // 10**9, "nsec": self._ns(at) % 10**9},
+                        "x_m": round(x, 3),
+                        "y_m": round(y, 3),
+                        "speed_mps": round(float(speed[k]), 3),
+                        "tracking_error_m": round(float(errors[k]), 3),
+                        "nearest_building_m": None if not np.isfinite(gaps[k]) else round(float(gaps[k]), 3),
+                        "energy_left_j": round(left - self.scenario.energy_per_m * float(flown[k]), 1),
+                    },
+                    at,
+                )
             self.energy_left_j -= self.scenario.energy_per_m * out.length_m
 
     def _view_after(self, name, stage_input, out):
@@ -213,19 +247,25 @@ class Recorder:
             self._scene("rectangles", lines=[fx.loop(r.corners(), (0.95, 0.6, 0.1, 0.9), 0.3) for r in out.rectangles])
         elif name == StageName.CHOOSE_TARGET and out.target is not None:
             x, y = out.target.point
-            self._scene(f"target_{self.calls[(k, 'choose_target')] - 1}",
-                        spheres=[fx.sphere(x, y, self.scenario.altitude, 3.0, (0.8, 0.1, 0.8, 0.9))])
+            self._scene(
+                f"target_{self.calls[(k, 'choose_target')] - 1}",
+                spheres=[fx.sphere(x, y, self.scenario.altitude, 3.0, (0.8, 0.1, 0.8, 0.9))],
+            )
         elif name in ("plan", "plan_exact"):
             c = self.calls[(k, name)] - 1
             contour = shapely.LineString(out.path).buffer(out.rho, quad_segs=8) if len(out.path) > 1 else None
             lines = [fx.line(out.path, (0.0, 0.0, 0.0, 1.0), self.scenario.altitude, 1.5)]
             if contour is not None:
-                lines += [fx.loop(np.asarray(p.exterior.coords)[:-1], (1.0, 0.0, 0.0, 0.7), self.scenario.altitude, 0.4)
-                          for p in getattr(contour, "geoms", [contour])]
+                lines += [
+                    fx.loop(np.asarray(p.exterior.coords)[:-1], (1.0, 0.0, 0.0, 0.7), self.scenario.altitude, 0.4)
+                    for p in getattr(contour, "geoms", [contour])
+                ]
             self._scene(f"{name}_{c}", lines=lines)
         elif name == StageName.FLY:
-            self._scene(f"track_{self.calls[(k, 'fly')] - 1}",
-                        lines=[fx.line(out.track, (1.0, 0.55, 0.0, 1.0), self.scenario.altitude, 1.0)])
+            self._scene(
+                f"track_{self.calls[(k, 'fly')] - 1}",
+                lines=[fx.line(out.track, (1.0, 0.55, 0.0, 1.0), self.scenario.altitude, 1.0)],
+            )
             self._fix(out.end)
 
     def _buildings(self) -> None:
@@ -236,8 +276,11 @@ class Recorder:
         for b in self.scenario.world.buildings:
             mesh = prism_mesh(b.to_shapely(), b.height)
             (tall if b.height >= self.scenario.altitude else low).append(mesh.vertices[mesh.faces].reshape(-1, 3))
-        lists = [fx.triangles(np.vstack(v), rgba) for v, rgba in ((tall, (0.24, 0.35, 0.5, 0.9)),
-                                                                   (low, (0.75, 0.8, 0.86, 0.9))) if v]
+        lists = [
+            fx.triangles(np.vstack(v), rgba)
+            for v, rgba in ((tall, (0.24, 0.35, 0.5, 0.9)), (low, (0.75, 0.8, 0.86, 0.9)))
+            if v
+        ]
         self._encoded("/map/scene", fx.scene_entity_update(self.now_ns, "world/buildings", triangle_lists=lists))
 
     def _frustums(self, stage_input, out) -> None:
@@ -246,16 +289,18 @@ class Recorder:
         pairs = []
         for p in out.photos:
             apex = np.asarray(p.position, dtype=float)
-            corners = cam.rays(p.yaw, np.array([0.0, cam.width, cam.width, 0.0]), np.array([0.0, 0.0, cam.height,
-                                                                                             cam.height]))
+            corners = cam.rays(
+                p.yaw, np.array([0.0, cam.width, cam.width, 0.0]), np.array([0.0, 0.0, cam.height, cam.height])
+            )
             ends = apex + FRUSTUM_M * corners
             pairs += [(apex, e) for e in ends] + [(ends[i], ends[(i + 1) % 4]) for i in range(4)]
         self._scene("frustums", lines=[fx.segments(pairs, (0.2, 0.6, 1.0, 0.8))])
 
     def _fix(self, xy):
         lon, lat = self.scenario.frame.lonlat(xy)
-        self._encoded("/uav/fix", fx.location_fix(self.now_ns, lat, lon, self.scenario.altitude,
-                                                  self.scenario.noise.gnss_sigma_m))
+        self._encoded(
+            "/uav/fix", fx.location_fix(self.now_ns, lat, lon, self.scenario.altitude, self.scenario.noise.gnss_sigma_m)
+        )
 
     def _blocked_lines(self) -> list:
         lines = []
@@ -267,8 +312,9 @@ class Recorder:
     def _scene(self, kind: str, **primitives) -> None:
         """One entity per kind and iteration (``iteration_3/map``, ``iteration_3/plan_0``,
         ``iteration_3/track_0``, ...): a later one never replaces an earlier one of another kind."""
-        self._encoded("/map/scene", fx.scene_entity_update(self.now_ns, f"iteration_{self.iteration}/{kind}",
-                                                           **primitives))
+        self._encoded(
+            "/map/scene", fx.scene_entity_update(self.now_ns, f"iteration_{self.iteration}/{kind}", **primitives)
+        )
 
     def _geojson(self, known):
         frame = self.scenario.frame
@@ -277,15 +323,31 @@ class Recorder:
             lon, lat = frame.to_lonlat(c[:, 0], c[:, 1])
             return np.column_stack([lon, lat])
 
-        fc = {"type": "FeatureCollection", "features": [
-            {"type": "Feature", "properties": {"name": "certified free", "iteration": self.iteration},
-             "geometry": shapely.geometry.mapping(rfc7946(shapely.transform(known.free, to_lonlat)))}]}
+        fc = {
+            "type": "FeatureCollection",
+            "features": [
+                {
+                    "type": "Feature",
+                    "properties": {"name": "certified free", "iteration": self.iteration},
+                    "geometry": shapely.geometry.mapping(rfc7946(shapely.transform(known.free, to_lonlat))),
+                }
+            ],
+        }
         self._encoded("/map/geojson", fx.geojson(json.dumps(fc)))
 
 
-def run_recorded(scenario: Scenario, raw_scenario: dict, log_path=None, *, strategy: Strategy = Strategy.FREE_SPACE,
-                 max_iterations: int = 100, turn_profile: bool = False, map_source: MapSource = MapSource.FREE_REGION,
-                 method: Method = MISSION_METHOD, progress=print) -> tuple[MissionSummary, dict]:
+def run_recorded(
+    scenario: Scenario,
+    raw_scenario: dict,
+    log_path=None,
+    *,
+    strategy: Strategy = Strategy.FREE_SPACE,
+    max_iterations: int = 100,
+    turn_profile: bool = False,
+    map_source: MapSource = MapSource.FREE_REGION,
+    method: Method = MISSION_METHOD,
+    progress=print,
+) -> tuple[MissionSummary, dict]:
     """Fly the mission, recording every stage to the MCAP log ``log_path`` (none if None).
 
     Parameters
@@ -318,19 +380,32 @@ def run_recorded(scenario: Scenario, raw_scenario: dict, log_path=None, *, strat
         out = rec(name, stage_input)
         if name == StageName.FLY and progress:
             s = rec.iteration
-            progress(f"iteration {s}: flew {out.length_m:.0f} m to ({out.end[0]:.1f}, {out.end[1]:.1f}), "
-                     f"tracking error <= {out.max_error_m:.2f} m, clearance to buildings {out.min_clearance_m:.1f} m")
+            progress(
+                f"iteration {s}: flew {out.length_m:.0f} m to ({out.end[0]:.1f}, {out.end[1]:.1f}), "
+                f"tracking error <= {out.max_error_m:.2f} m, clearance to buildings {out.min_clearance_m:.1f} m"
+            )
         return out
 
-    summary = run_mission(scenario, run, strategy=strategy, max_iterations=max_iterations, turn_profile=turn_profile,
-                          map_source=map_source, method=method)  # a crash leaves the log as it is
+    summary = run_mission(
+        scenario,
+        run,
+        strategy=strategy,
+        max_iterations=max_iterations,
+        turn_profile=turn_profile,
+        map_source=map_source,
+        method=method,
+    )  # a crash leaves the log as it is
     wall = time.perf_counter() - t0
     timings = dict(rec.timings)
     timings["total"] = wall
     if log is not None:
-        log.write("/mission/summary", "uavplan.MissionRecord", MISSION_SCHEMA,
-                  {**summary.to_dict(), "mission_s": rec.mission_s, "wall_s": wall, "stage_seconds": timings},
-                  rec.now_ns)
+        log.write(
+            "/mission/summary",
+            "uavplan.MissionRecord",
+            MISSION_SCHEMA,
+            {**summary.to_dict(), "mission_s": rec.mission_s, "wall_s": wall, "stage_seconds": timings},
+            rec.now_ns,
+        )
         log.close()
     return summary, timings
 

@@ -41,11 +41,14 @@ def map_runs(fn, items: list, *, workers: int = 1, scheduler: str | None = None,
     """
     if scheduler:
         try:
-            from distributed import Client, as_completed as dask_completed
+            from distributed import Client
+            from distributed import as_completed as dask_completed
         except ImportError:
             from uavplan.mapping.errors import InputError
 
-            raise InputError("needs dask distributed: pip install 'uavplan[cluster]'", "command line", "--scheduler") from None
+            raise InputError(
+                "needs dask distributed: pip install 'uavplan[cluster]'", "command line", "--scheduler"
+            ) from None
         with Client(scheduler) as client:
             futures = client.map(fn, items, pure=False)
             index = {f.key: i for i, f in enumerate(futures)}

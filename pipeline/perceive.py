@@ -18,7 +18,6 @@ from uavplan.perception.judge import coverage, line_of_sight_bound, pose_uncerta
 from uavplan.perception.raster import GROUND_LABEL, SKY_LABEL
 from uavplan.perception.synthetic import capture
 
-
 MISSED_TOLERANCE_M2 = 1e-6  # missed obstacle area that still counts as none (rounding)
 
 
@@ -49,24 +48,34 @@ def evaluate(scenario: Scenario, extraction: Extraction, photos) -> dict:
     truth = shapely.union_all(tall).intersection(disk) if tall else shapely.Polygon()
     cover = shapely.union_all([shapely.Polygon(r.corners()) for r in extraction.rectangles]).intersection(disk)
     seen = set(np.unique(np.concatenate([p.label.ravel() for p in photos])).tolist()) - {GROUND_LABEL, SKY_LABEL}
-    in_disk = [i for i, b in enumerate(scenario.world.buildings)
-               if b.height >= scenario.altitude and b.to_shapely().intersects(disk)]
-    visible = line_of_sight_bound([b.to_shapely() for b in scenario.world.buildings], extraction.center,
-                                  extraction.horizon_m)
+    in_disk = [
+        i
+        for i, b in enumerate(scenario.world.buildings)
+        if b.height >= scenario.altitude and b.to_shapely().intersects(disk)
+    ]
+    visible = line_of_sight_bound(
+        [b.to_shapely() for b in scenario.world.buildings], extraction.center, extraction.horizon_m
+    )
     noise = scenario.noise  # what any sound extractor could keep with the scenario's pose uncertainty
-    ceiling = pose_uncertainty_bound(visible, extraction.center, math.radians(3 * noise.heading_sigma_deg),
-                                     3 * noise.gnss_sigma_m)
+    ceiling = pose_uncertainty_bound(
+        visible, extraction.center, math.radians(3 * noise.heading_sigma_deg), 3 * noise.gnss_sigma_m
+    )
     cov = coverage(extraction.free, visible, disk)
     certified = cov["certified_share"] * disk.area
-    return {"missed_obstacle_area_m2": float(truth.difference(cover).area),
-            "missed_in_free_m2": float(truth.intersection(extraction.free).area),
-            "true_obstacle_area_m2": float(truth.area),
-            "covered_area_m2": float(cover.area), "covered_over_true": float(cover.area / truth.area) if truth.area else None,
-            "free_share": cov["certified_share"], **cov,  # the same share: the free region within the disk
-            "pose_bound_over_visible": float(ceiling.area / visible.area) if visible.area else None,
-            "certified_over_pose_bound": float(certified / ceiling.area) if ceiling.area else None,
-            "free_region_vertices": int(len(shapely.get_coordinates(extraction.free))),
-            "tall_buildings_in_horizon": len(in_disk), "tall_buildings_seen": len([i for i in in_disk if i in seen])}
+    return {
+        "missed_obstacle_area_m2": float(truth.difference(cover).area),
+        "missed_in_free_m2": float(truth.intersection(extraction.free).area),
+        "true_obstacle_area_m2": float(truth.area),
+        "covered_area_m2": float(cover.area),
+        "covered_over_true": float(cover.area / truth.area) if truth.area else None,
+        "free_share": cov["certified_share"],
+        **cov,  # the same share: the free region within the disk
+        "pose_bound_over_visible": float(ceiling.area / visible.area) if visible.area else None,
+        "certified_over_pose_bound": float(certified / ceiling.area) if ceiling.area else None,
+        "free_region_vertices": int(len(shapely.get_coordinates(extraction.free))),
+        "tall_buildings_in_horizon": len(in_disk),
+        "tall_buildings_seen": len([i for i in in_disk if i in seen]),
+    }
 
 
 def perceive(scenario: Scenario, at=None, save_images: str | None = None) -> tuple[Extraction, dict, list]:
@@ -93,8 +102,16 @@ def perceive(scenario: Scenario, at=None, save_images: str | None = None) -> tup
     xy = scenario.start if at is None else at
     cam = Camera.of_settings(scenario.camera)
     t0 = time.perf_counter()
-    photos = capture(scenario.world, xy, scenario.altitude, cam, scenario.camera.photos,
-                     pixel_sigma=scenario.noise.pixel_sigma, seed=scenario.seed, max_range=scenario.horizon + 50)
+    photos = capture(
+        scenario.world,
+        xy,
+        scenario.altitude,
+        cam,
+        scenario.camera.photos,
+        pixel_sigma=scenario.noise.pixel_sigma,
+        seed=scenario.seed,
+        max_range=scenario.horizon + 50,
+    )
     t1 = time.perf_counter()
     extraction = extract(photos, cam, scenario.horizon, ExtractionSettings.for_noise(scenario.noise))
     t2 = time.perf_counter()
@@ -106,7 +123,9 @@ def perceive(scenario: Scenario, at=None, save_images: str | None = None) -> tup
         folder = Path(save_images)
         folder.mkdir(parents=True, exist_ok=True)
         for k, p in enumerate(photos):
-            cv2.imwrite(str(folder / f"photo_{k}_yaw{math.degrees(p.yaw):03.0f}.png"), cv2.cvtColor(p.rgb, cv2.COLOR_RGB2BGR))
+            cv2.imwrite(
+                str(folder / f"photo_{k}_yaw{math.degrees(p.yaw):03.0f}.png"), cv2.cvtColor(p.rgb, cv2.COLOR_RGB2BGR)
+            )
     return extraction, report, photos
 
 
@@ -139,8 +158,13 @@ def plot_perception(png, scenario: Scenario, extraction: Extraction, title: str)
         tall = b.height >= scenario.altitude
         ax.fill(o[:, 0], o[:, 1], color="#3d5a80" if tall else "#c9d6e3", zorder=3)
     t = np.linspace(0, 2 * np.pi, 361)
-    ax.plot(cx + extraction.horizon_m * np.cos(t), cy + extraction.horizon_m * np.sin(t), "k--", linewidth=0.8,
-            label="horizon")
+    ax.plot(
+        cx + extraction.horizon_m * np.cos(t),
+        cy + extraction.horizon_m * np.sin(t),
+        "k--",
+        linewidth=0.8,
+        label="horizon",
+    )
     ax.plot([], [], color="red", label="extracted rectangles")
     ax.fill([], [], color="#3d5a80", label=f"buildings >= {scenario.altitude:g} m (obstacles)")
     ax.fill([], [], color="#c9d6e3", label="lower buildings")

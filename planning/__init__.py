@@ -10,12 +10,28 @@ from uavplan.mapping.jit_cache import configure as _configure_jit_cache
 _configure_jit_cache()
 
 
-from uavplan.planning.errors import GoalTooCloseError, NoPathError, OutsideBoundaryError, PlanningError, StartTooCloseError
-from uavplan.planning.interest_points.planner import ALGORITHMS, plan
-from uavplan.planning.result import PlanResult, PlanStats
-from uavplan.planning.tolerance import RHO_RTOL, clearance_floor, is_clear
+from uavplan.planning.errors import (  # noqa: E402 (after the cache is configured)
+    GoalTooCloseError,
+    NoPathError,
+    OutsideBoundaryError,
+    PlanningError,
+    StartTooCloseError,
+)
+from uavplan.planning.interest_points.planner import ALGORITHMS, plan  # noqa: E402
+from uavplan.planning.result import PlanResult, PlanStats  # noqa: E402
+from uavplan.planning.tolerance import RHO_RTOL, clearance_floor, is_clear  # noqa: E402
 
 __all__ = [
-    "ALGORITHMS", "plan", "PlanResult", "PlanStats", "PlanningError", "StartTooCloseError",
-    "GoalTooCloseError", "OutsideBoundaryError", "NoPathError", "RHO_RTOL", "clearance_floor", "is_clear",
+    "ALGORITHMS",
+    "plan",
+    "PlanResult",
+    "PlanStats",
+    "PlanningError",
+    "StartTooCloseError",
+    "GoalTooCloseError",
+    "OutsideBoundaryError",
+    "NoPathError",
+    "RHO_RTOL",
+    "clearance_floor",
+    "is_clear",
 ]

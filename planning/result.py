@@ -50,4 +50,3 @@ class PlanResult(Codec):
         """The length of the polyline flown (m): the path itself, as for the exact method's
         ``ExactResult.polyline_length_m`` (whose arcs are flown as tangent polygons)."""
         return self.length_m
-

@@ -17,8 +17,8 @@ from hypothesis import strategies as st
 
 from uavplan.mapping import ObstacleMap, PlanningProblem, PolygonObstacle, Rectangle
 from uavplan.mapping.obstacle_map import box_ring
-from uavplan.planning.interest_points.points import interest_points
 from uavplan.planning.geometry.segment_distance import point_segment_distance, segment_distance
+from uavplan.planning.interest_points.points import interest_points
 from uavplan.planning.tolerance import RHO_RTOL
 
 _py_point_seg = point_segment_distance.py_func
@@ -72,8 +72,12 @@ def brute_force_length(problem: PlanningProblem) -> float:
         if all(_py_point_seg(p[0], p[1], *s) >= floor_d for s in segs):
             if boundary is None or boundary.contains(shapely.Point(p)):
                 pts.append(tuple(p))
-    edges = ((i, j, math.dist(pts[i], pts[j])) for i in range(len(pts)) for j in range(i + 1, len(pts))
-             if all(_py_seg_seg(*pts[i], *pts[j], *s) >= floor_d for s in segs))
+    edges = (
+        (i, j, math.dist(pts[i], pts[j]))
+        for i in range(len(pts))
+        for j in range(i + 1, len(pts))
+        if all(_py_seg_seg(*pts[i], *pts[j], *s) >= floor_d for s in segs)
+    )
     return shortest_length(len(pts), edges)
 
 
@@ -136,7 +140,9 @@ def mitre_oracle_length(problem: PlanningProblem) -> float:
     rho = problem.rho
     strict = rho * (1 + 1e-7)
     shapes = [shapely.Polygon(r.corners()) for r in m.rectangles]
-    corners = [c for s in shapes for c in list(s.buffer(rho, join_style="mitre", mitre_limit=10.0).exterior.coords)[:-1]]
+    corners = [
+        c for s in shapes for c in list(s.buffer(rho, join_style="mitre", mitre_limit=10.0).exterior.coords)[:-1]
+    ]
     box = None if m.boundary is None else shapely.Polygon(m.boundary)
     if box is not None:
         corners += list(box.buffer(-rho, join_style="mitre", mitre_limit=10.0).exterior.coords)[:-1]
@@ -160,29 +166,46 @@ def hard_rectangle_worlds(draw, size: float = 300.0):
     start, goal = (20.0, size / 2), (size - 20.0, size / 2)
     jitter = st.floats(-30.0, 30.0)
     if kind == "blocked":
-        rects = [Rectangle((size / 2 + draw(jitter), size / 2 + draw(jitter)), draw(st.floats(10, 60)),
-                           draw(st.floats(80, 200)), draw(st.floats(0, math.pi)))]
+        rects = [
+            Rectangle(
+                (size / 2 + draw(jitter), size / 2 + draw(jitter)),
+                draw(st.floats(10, 60)),
+                draw(st.floats(80, 200)),
+                draw(st.floats(0, math.pi)),
+            )
+        ]
     elif kind == "touching":
-        w, l = draw(st.floats(20, 60)), draw(st.floats(60, 160))
+        w, length = draw(st.floats(20, 60)), draw(st.floats(60, 160))
         cx, cy = size / 2 + draw(jitter), size / 2 + draw(jitter)
-        rects = [Rectangle((cx, cy), w, l), Rectangle((cx + w, cy + draw(st.floats(-l / 2, l / 2))), w, l)]
+        rects = [
+            Rectangle((cx, cy), w, length),
+            Rectangle((cx + w, cy + draw(st.floats(-length / 2, length / 2))), w, length),
+        ]
     elif kind == "gap_2rho":
-        l = draw(st.floats(120, 260))
+        length = draw(st.floats(120, 260))
         gap = 2 * rho * draw(st.sampled_from([1.0, 1.0 + 1e-9, 1.001, 1.05]))
-        rects = [Rectangle((size / 2, size / 2 + gap / 2 + l / 2), 20.0, l),
-                 Rectangle((size / 2, size / 2 - gap / 2 - l / 2), 20.0, l)]
+        rects = [
+            Rectangle((size / 2, size / 2 + gap / 2 + length / 2), 20.0, length),
+            Rectangle((size / 2, size / 2 - gap / 2 - length / 2), 20.0, length),
+        ]
     else:
         gx, gy = goal
         r = draw(st.floats(3 * rho, 60.0))
         t = draw(st.floats(4.0, 15.0))
-        rects = [Rectangle((gx - 0, gy + r), 2 * r + t, t), Rectangle((gx, gy - r), 2 * r + t, t),
-                 Rectangle((gx + r, gy), t, 2 * r + t), Rectangle((gx - r, gy), t, 2 * r + t)]
+        rects = [
+            Rectangle((gx - 0, gy + r), 2 * r + t, t),
+            Rectangle((gx, gy - r), 2 * r + t, t),
+            Rectangle((gx + r, gy), t, 2 * r + t),
+            Rectangle((gx - r, gy), t, 2 * r + t),
+        ]
         if draw(st.booleans()):  # an opening in the west wall, from narrower to wider than 2 rho
             opening = 2 * rho * draw(st.sampled_from([0.9, 1.2, 2.0]))
             span = 2 * r + t
             piece = (span - opening) / 2  # each half of the west wall beside the opening
-            rects[3:] = [Rectangle((gx - r, gy + (opening + span) / 4), t, piece),
-                         Rectangle((gx - r, gy - (opening + span) / 4), t, piece)]
+            rects[3:] = [
+                Rectangle((gx - r, gy + (opening + span) / 4), t, piece),
+                Rectangle((gx - r, gy - (opening + span) / 4), t, piece),
+            ]
     boundary = box_ring(-60.0, -60.0, size + 60.0, size + 60.0) if draw(st.booleans()) else None
     m = ObstacleMap(tuple(rects), (), boundary)
     assume(endpoint_clear(m, start, rho) and endpoint_clear(m, goal, rho))
@@ -224,7 +247,9 @@ def exact_bracket(problem: PlanningProblem, quad_segs: int = 16) -> tuple[float,
     box = None if m.boundary is None else shapely.Polygon(m.boundary)
     inner_box = None if box is None else box.buffer(-problem.rho, join_style="mitre")
     grow_out = problem.rho / math.cos(math.pi / (4 * quad_segs))
-    low = shapely.union_all([s.buffer(problem.rho * (1 - 1e-9), quad_segs=quad_segs) for s in shapes]) if shapes else None
+    low = (
+        shapely.union_all([s.buffer(problem.rho * (1 - 1e-9), quad_segs=quad_segs) for s in shapes]) if shapes else None
+    )
     high = shapely.union_all([s.buffer(grow_out * (1 + 1e-9), quad_segs=quad_segs) for s in shapes]) if shapes else None
     return polygon_visibility_length(problem, low, inner_box), polygon_visibility_length(problem, high, inner_box)
 
@@ -256,8 +281,15 @@ def many_sided_worlds(draw):
     elif boundary == "octagon":
         ring = tuple((420.0 * math.cos(a), 420.0 * math.sin(a)) for a in np.linspace(0, 2 * math.pi, 8, endpoint=False))
     else:  # a box with a spike inwards (no area, not convex): its sides must bound
-        ring = ((-300.0, -300.0), (300.0, -300.0), (300.0, 300.0), (-300.0, 300.0), (-300.0, 20.0), (-215.0, 10.0),
-                (-300.0, 0.0))
+        ring = (
+            (-300.0, -300.0),
+            (300.0, -300.0),
+            (300.0, 300.0),
+            (-300.0, 300.0),
+            (-300.0, 20.0),
+            (-215.0, 10.0),
+            (-300.0, 0.0),
+        )
     m = ObstacleMap((), (PolygonObstacle(tuple(outer), holes),), ring)
     return PlanningProblem(m, (-260.0, -250.0), (260.0, 250.0), rho)
 
@@ -281,8 +313,9 @@ def pocketed_worlds(draw):
         depth = draw(st.floats(0.1, 0.5)) * radius
         u, n = np.array([math.cos(a), math.sin(a)]), np.array([-math.sin(a), math.cos(a)])
         p0, p1 = (radius + 1.0) * u, (radius - depth) * u
-        cuts.append(shapely.Polygon([p0 + 0.5 * width * n, p1 + 0.5 * width * n, p1 - 0.5 * width * n,
-                                     p0 - 0.5 * width * n]))
+        cuts.append(
+            shapely.Polygon([p0 + 0.5 * width * n, p1 + 0.5 * width * n, p1 - 0.5 * width * n, p0 - 0.5 * width * n])
+        )
         if draw(st.booleans()) and depth > 0.25 * radius:  # a bottle: a chamber at the slot's end
             c = p1 - 1.5 * rho * u
             cuts.append(shapely.Point(*c).buffer(2.6 * rho, quad_segs=3))
@@ -293,15 +326,20 @@ def pocketed_worlds(draw):
             width = draw(st.floats(0.05, 0.8)) * rho
             u, n = np.array([math.cos(a), math.sin(a)]), np.array([-math.sin(a), math.cos(a)])
             p0, p1 = 0.1 * radius * u, 0.22 * radius * u
-            yard.append(shapely.Polygon([p0 + 0.5 * width * n, p1 + 0.5 * width * n, p1 - 0.5 * width * n,
-                                         p0 - 0.5 * width * n]))
+            yard.append(
+                shapely.Polygon(
+                    [p0 + 0.5 * width * n, p1 + 0.5 * width * n, p1 - 0.5 * width * n, p0 - 0.5 * width * n]
+                )
+            )
         cuts.append(shapely.union_all(yard))
     shape = base.difference(shapely.union_all(cuts))
     assume(shape.geom_type == "Polygon" and shape.is_valid and not shape.is_empty)
     shape = shapely.set_precision(shape, 1e-6)
     assume(shape.geom_type == "Polygon" and shape.is_valid)
-    poly = PolygonObstacle(tuple(map(tuple, np.asarray(shape.exterior.coords)[:-1])),
-                           tuple(tuple(map(tuple, np.asarray(h.coords)[:-1])) for h in shape.interiors))
+    poly = PolygonObstacle(
+        tuple(map(tuple, np.asarray(shape.exterior.coords)[:-1])),
+        tuple(tuple(map(tuple, np.asarray(h.coords)[:-1])) for h in shape.interiors),
+    )
     far = radius + 4.0 * rho
     m = ObstacleMap((), (poly,), box_ring(-far - 3 * rho, -far - 3 * rho, far + 3 * rho, far + 3 * rho))
     return PlanningProblem(m, (-far, -0.3 * far), (far, 0.3 * far), rho)

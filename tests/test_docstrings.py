@@ -36,8 +36,9 @@ def _public_functions():
                 for item in node.body:
                     if not isinstance(item, ast.FunctionDef) or item.name.startswith("_"):
                         continue
-                    if any(isinstance(d, ast.Name) and d.id in ("property", "cached_property")
-                           for d in item.decorator_list):
+                    if any(
+                        isinstance(d, ast.Name) and d.id in ("property", "cached_property") for d in item.decorator_list
+                    ):
                         continue
                     yield module, f"{node.name}.{item.name}"
 

@@ -20,8 +20,20 @@ SHARED_LEAVES = {  # modules at a package's top that its rooms may use (docs/ARC
     "planning": {"errors", "result", "tolerance", "compiled"},
     "pipeline": {"files", "progress", "parallel", "cli", "mission_run", "perceive", "bundled_worlds"},
     "mission": {"stages", "navigation", "targets", "no_path", "pose", "energy", "tour"},
-    "mapping": {"codec", "errors", "rectangle", "obstacle_map", "world", "world_file", "scenario", "validate",
-                "geodesy", "known_map", "jit_cache", "geojson"},
+    "mapping": {
+        "codec",
+        "errors",
+        "rectangle",
+        "obstacle_map",
+        "world",
+        "world_file",
+        "scenario",
+        "validate",
+        "geodesy",
+        "known_map",
+        "jit_cache",
+        "geojson",
+    },
 }
 DOCS = ("README.md", "docs/ARCHITECTURE.md")
 
@@ -51,8 +63,11 @@ def test_no_generic_top_level_import_name():
     """Every import of the project's code goes through ``uavplan.`` (an installed wheel has no
     top-level ``planning`` or ``mapping``: an import without the prefix would only work in the
     work tree)."""
-    bare = {str(p.relative_to(ROOT)): sorted(m for m in _imported_modules(p) if m.split(".")[0] in MAY_IMPORT)
-            for top in (*MAY_IMPORT, "tests", "uavplan") for p in sorted((ROOT / top).rglob("*.py"))}
+    bare = {
+        str(p.relative_to(ROOT)): sorted(m for m in _imported_modules(p) if m.split(".")[0] in MAY_IMPORT)
+        for top in (*MAY_IMPORT, "tests", "uavplan")
+        for p in sorted((ROOT / top).rglob("*.py"))
+    }
     assert not {k: v for k, v in bare.items() if v}
 
 
@@ -74,16 +89,22 @@ def test_no_sub_package_imports_its_own_package_top(package):
             continue
         for m in _imported_modules(p):
             parts = m.split(".")
-            if parts[:2] == ["uavplan", package] and len(parts) == 3 and parts[2] not in leaves \
-                    and not (ROOT / package / parts[2]).is_dir():
+            if (
+                parts[:2] == ["uavplan", package]
+                and len(parts) == 3
+                and parts[2] not in leaves
+                and not (ROOT / package / parts[2]).is_dir()
+            ):
                 wrong.append(f"{p.relative_to(ROOT)} imports {m}")
     assert not wrong
 
 
 @pytest.mark.parametrize("package", sorted(MAY_IMPORT))
 def test_no_import_points_up_the_table(package):
-    wrong = {str(p.relative_to(ROOT)): sorted(_imported_packages(p) - MAY_IMPORT[package] - {package})
-             for p in sorted((ROOT / package).rglob("*.py"))}
+    wrong = {
+        str(p.relative_to(ROOT)): sorted(_imported_packages(p) - MAY_IMPORT[package] - {package})
+        for p in sorted((ROOT / package).rglob("*.py"))
+    }
     assert not {k: v for k, v in wrong.items() if v}
 
 
@@ -101,8 +122,11 @@ def test_every_module_the_docs_name_exists(doc):
     """``package.module`` and ``package.module.name`` references resolve (a renamed module or
     function leaves no stale pointer in the docs)."""
     text = (ROOT / doc).read_text()
-    refs = {r for r in re.findall(r"`((?:pipeline|perception|mapping|planning|mission)(?:\.\w+)+)", text)
-            if not r.endswith((".mcap", ".json", ".png", ".py", ".md"))}  # file names, not modules
+    refs = {
+        r
+        for r in re.findall(r"`((?:pipeline|perception|mapping|planning|mission)(?:\.\w+)+)", text)
+        if not r.endswith((".mcap", ".json", ".png", ".py", ".md"))
+    }  # file names, not modules
     assert len(refs) >= 5
     unresolved = []
     for ref in sorted(refs):

@@ -24,17 +24,22 @@ def test_every_folder_with_an_init_is_a_listed_package():
     listed = set(config["packages"])
     on_disk = {"uavplan", "uavplan.data"} | {
         "uavplan." + ".".join(p.parent.relative_to(ROOT).parts)
-        for part in PARTS for p in (ROOT / part).rglob("__init__.py")}
+        for part in PARTS
+        for p in (ROOT / part).rglob("__init__.py")
+    }
     assert listed == on_disk
-    assert config["package-dir"] == {"uavplan": "uavplan", "uavplan.data": "data",
-                                     **{f"uavplan.{p}": p for p in PARTS}}
+    assert config["package-dir"] == {"uavplan": "uavplan", "uavplan.data": "data", **{f"uavplan.{p}": p for p in PARTS}}
 
 
 @pytest.fixture(scope="module")
 def wheel(tmp_path_factory) -> zipfile.ZipFile:
     out = tmp_path_factory.mktemp("wheel")
-    build = subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q",
-                            "-w", str(out), str(ROOT)], capture_output=True, text=True, timeout=300)
+    build = subprocess.run(
+        [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation", "-q", "-w", str(out), str(ROOT)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert build.returncode == 0, build.stderr
     (path,) = out.glob("uavplan-*.whl")
     return zipfile.ZipFile(path)

@@ -62,10 +62,10 @@ def random_rectangle_world(
     goal = np.array([side - 4 * rho, side - 4 * rho])
     rects: list[Rectangle] = []
     while len(rects) < n:
-        w, l = rng.uniform(lo, hi, 2)
+        w, length = rng.uniform(lo, hi, 2)
         c = rng.uniform(0, side, 2)
-        r = Rectangle((float(c[0]), float(c[1])), float(w), float(l), float(rng.uniform(0, math.pi)))
-        reach = math.hypot(w, l) / 2 + 3 * rho
+        r = Rectangle((float(c[0]), float(c[1])), float(w), float(length), float(rng.uniform(0, math.pi)))
+        reach = math.hypot(w, length) / 2 + 3 * rho
         if np.hypot(*(c - start)) < reach or np.hypot(*(c - goal)) < reach:
             continue
         rects.append(r)
@@ -120,9 +120,9 @@ def paper_like_world(
         along = rng.uniform(1200.0, 18500.0)
         across = rng.uniform(-1500.0, 1500.0)
         c = np.array([(along - across) * kx, (along + across) * ky])
-        w, l = rng.uniform(300.0, 2500.0, 2) * k
-        r = Rectangle((float(c[0]), float(c[1])), float(w), float(l), float(rng.uniform(0, math.pi)))
-        if np.min(np.hypot(*(ends - c).T)) < math.hypot(w, l) / 2 + 3 * rho:
+        w, length = rng.uniform(300.0, 2500.0, 2) * k
+        r = Rectangle((float(c[0]), float(c[1])), float(w), float(length), float(rng.uniform(0, math.pi)))
+        if np.min(np.hypot(*(ends - c).T)) < math.hypot(w, length) / 2 + 3 * rho:
             continue
         if not (np.all(r.corners() > 0) and np.all(r.corners() < [area, height])):
             continue
@@ -131,7 +131,9 @@ def paper_like_world(
     return PlanningProblem(ObstacleMap(tuple(rects), (), boundary), PAPER_START, tuple(goal), rho, 7.0)
 
 
-def synthetic_city(n_buildings: int = 2000, seed: int = 0, *, rho: float = 10.0, street: float = 30.0) -> PlanningProblem:
+def synthetic_city(
+    n_buildings: int = 2000, seed: int = 0, *, rho: float = 10.0, street: float = 30.0
+) -> PlanningProblem:
     """A Manhattan-like city: square blocks of 4 buildings each, streets ``street`` m wide.
 
     Buildings are 20-40 m a side with a little jitter in size and angle (up to 5 degrees), so the
@@ -166,9 +168,16 @@ def synthetic_city(n_buildings: int = 2000, seed: int = 0, *, rho: float = 10.0,
                 for qy in (0, 1):
                     if len(rects) >= n_buildings:
                         break
-                    w, l = rng.uniform(20.0, 40.0, 2)
-                    c = (x0 + block / 4 + qx * block / 2 + rng.uniform(-1, 1), y0 + block / 4 + qy * block / 2 + rng.uniform(-1, 1))
-                    rects.append(Rectangle((float(c[0]), float(c[1])), float(w), float(l), float(rng.uniform(-0.087, 0.087))))
+                    w, length = rng.uniform(20.0, 40.0, 2)
+                    c = (
+                        x0 + block / 4 + qx * block / 2 + rng.uniform(-1, 1),
+                        y0 + block / 4 + qy * block / 2 + rng.uniform(-1, 1),
+                    )
+                    rects.append(
+                        Rectangle(
+                            (float(c[0]), float(c[1])), float(w), float(length), float(rng.uniform(-0.087, 0.087))
+                        )
+                    )
     side = street + per_side * pitch
     start, goal = (street / 2, street / 2), (side - street / 2, side - street / 2)
     return PlanningProblem(ObstacleMap(tuple(rects), (), box_ring(0.0, 0.0, side, side)), start, goal, rho, 7.0)
@@ -214,10 +223,14 @@ def turn_world(turn_deg: float, *, rho: float = 10.0, speed: float = 7.0, leg: f
         Rectangle(tuple(map(float, 0.35 * leg * d2 + 70 * out2)), 45.0, 25.0, 0.6),
         Rectangle(tuple(map(float, 0.7 * leg * d2 + 60 * out2)), 30.0, 40.0, 1.1),
     ]
-    return PlanningProblem(ObstacleMap((square, *others)), tuple(map(float, start)), tuple(map(float, goal)), rho, speed)
+    return PlanningProblem(
+        ObstacleMap((square, *others)), tuple(map(float, start)), tuple(map(float, goal)), rho, speed
+    )
 
 
-def obstructed_world(n: int, seed: int, *, side: float = 1000.0, rho: float = 10.0, speed: float = 7.0) -> PlanningProblem:
+def obstructed_world(
+    n: int, seed: int, *, side: float = 1000.0, rho: float = 10.0, speed: float = 7.0
+) -> PlanningProblem:
     """n rectangles (40-200 m, any angle) in a ``side`` square, the start-goal diagonal obstructed.
 
     For the APF comparison (figures 8 and 9): half the rectangles are drawn near the diagonal
@@ -251,17 +264,25 @@ def obstructed_world(n: int, seed: int, *, side: float = 1000.0, rho: float = 10
             c = start + t * (goal - start) + rng.uniform(-0.08, 0.08, 2) * side
         else:
             c = rng.uniform(0.0, side, 2)
-        w, l = rng.uniform(40.0, 200.0, 2)
-        r = Rectangle((float(c[0]), float(c[1])), float(w), float(l), float(rng.uniform(0, math.pi)))
-        reach = math.hypot(w, l) / 2 + 3 * rho
+        w, length = rng.uniform(40.0, 200.0, 2)
+        r = Rectangle((float(c[0]), float(c[1])), float(w), float(length), float(rng.uniform(0, math.pi)))
+        reach = math.hypot(w, length) / 2 + 3 * rho
         if np.hypot(*(c - start)) < reach or np.hypot(*(c - goal)) < reach:
             continue
         rects.append(r)
-    return PlanningProblem(ObstacleMap(tuple(rects), (), box_ring(0.0, 0.0, side, side)), tuple(start), tuple(goal), rho, speed)
+    return PlanningProblem(
+        ObstacleMap(tuple(rects), (), box_ring(0.0, 0.0, side, side)), tuple(start), tuple(goal), rho, speed
+    )
 
 
-def town_scenario(seed: int = 0, *, blocks: int = 6, target_east_m: float = 700.0, name: str | None = None,
-                  buildings_per_block: tuple[int, int] = (2, 5)) -> dict:
+def town_scenario(
+    seed: int = 0,
+    *,
+    blocks: int = 6,
+    target_east_m: float = 700.0,
+    name: str | None = None,
+    buildings_per_block: tuple[int, int] = (2, 5),
+) -> dict:
     """A seeded synthetic town in the scenario file form (docs/ARCHITECTURE.md): a grid of blocks with
     ``buildings_per_block`` [lo, hi) buildings each (2-4 by default), 8-45 m tall (some below
     the 15 m flight altitude), streets 30-40 m
@@ -293,20 +314,34 @@ def town_scenario(seed: int = 0, *, blocks: int = 6, target_east_m: float = 700.
         for by in range(-2, 3):
             x0, y0 = 20.0 + bx * pitch, -55.0 + by * pitch
             for _ in range(int(rng.integers(*buildings_per_block))):
-                w, l = rng.uniform(12.0, 35.0, 2)
-                cx, cy = x0 + rng.uniform(w / 2, 75 - w / 2), y0 + rng.uniform(l / 2, 75 - l / 2)
-                buildings.append({"center": [round(float(cx), 2), round(float(cy), 2)], "width": round(float(w), 2),
-                                  "length": round(float(l), 2), "angle_deg": round(float(rng.uniform(-8, 8)), 2),
-                                  "height": round(float(rng.uniform(8.0, 45.0)), 1)})
+                w, length = rng.uniform(12.0, 35.0, 2)
+                cx, cy = x0 + rng.uniform(w / 2, 75 - w / 2), y0 + rng.uniform(length / 2, 75 - length / 2)
+                buildings.append(
+                    {
+                        "center": [round(float(cx), 2), round(float(cy), 2)],
+                        "width": round(float(w), 2),
+                        "length": round(float(length), 2),
+                        "angle_deg": round(float(rng.uniform(-8, 8)), 2),
+                        "height": round(float(rng.uniform(8.0, 45.0)), 1),
+                    }
+                )
     origin = {"lat": 48.8566, "lon": 2.3522}
     ty = float(rng.uniform(-20.0, 20.0))
     target_lat = origin["lat"] + ty / 111_200.0
     target_lon = origin["lon"] + target_east_m / (111_320.0 * math.cos(math.radians(origin["lat"])))
     scenario = {
         "name": name or f"synthetic town {seed}",
-        "origin": origin, "start": [0.0, 0.0], "target": {"lat": target_lat, "lon": target_lon},
-        "rho": 10, "speed": 7, "altitude": 15, "horizon": 150, "battery_j": 400000, "energy_per_m": 80,
-        "seed": seed, "buildings": buildings,
+        "origin": origin,
+        "start": [0.0, 0.0],
+        "target": {"lat": target_lat, "lon": target_lon},
+        "rho": 10,
+        "speed": 7,
+        "altitude": 15,
+        "horizon": 150,
+        "battery_j": 400000,
+        "energy_per_m": 80,
+        "seed": seed,
+        "buildings": buildings,
     }
     return scenario
 
@@ -362,8 +397,9 @@ def polygon_sides_world(shape: str, sides: int, *, rho: float = 10.0, speed: flo
     return PlanningProblem(ObstacleMap((), (PolygonObstacle(ring),), box_ring(*box)), start, goal, rho, speed)
 
 
-def tiny_obstacles_world(n: int, seed: int = 0, *, side_m: float = 0.5, spacing_m: float = 5.0, rho: float = 1.0,
-                         speed: float = 7.0) -> PlanningProblem:
+def tiny_obstacles_world(
+    n: int, seed: int = 0, *, side_m: float = 0.5, spacing_m: float = 5.0, rho: float = 1.0, speed: float = 7.0
+) -> PlanningProblem:
     """n squares of ``side_m`` at seeded random places, one per ``spacing_m``^2 on average (about
     1 % of the ground), rho 1 m: many small obstacles (poles, trees); start and goal at opposite
     corners, kept 3 rho clear.
@@ -394,5 +430,10 @@ def tiny_obstacles_world(n: int, seed: int = 0, *, side_m: float = 0.5, spacing_
     centres = rng.uniform(0.0, extent, (n, 2))
     far = (np.hypot(*(centres - start).T) > 3 * rho + side_m) & (np.hypot(*(centres - goal).T) > 3 * rho + side_m)
     rects = tuple(Rectangle((float(x), float(y)), side_m, side_m) for x, y in centres[far])
-    return PlanningProblem(ObstacleMap(rects, (), box_ring(-rho * 2, -rho * 2, extent + 2 * rho, extent + 2 * rho)),
-                           tuple(start), tuple(goal), rho, speed)
+    return PlanningProblem(
+        ObstacleMap(rects, (), box_ring(-rho * 2, -rho * 2, extent + 2 * rho, extent + 2 * rho)),
+        tuple(start),
+        tuple(goal),
+        rho,
+        speed,
+    )

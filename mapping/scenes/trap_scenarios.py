@@ -42,9 +42,22 @@ def _wall(points, thickness: float, height: float = WALL_HEIGHT) -> dict:
 
 
 def _scenario(name: str, description: str, target_xy, buildings: list[dict], **extra) -> dict:
-    return {"name": name, "description": description, "origin": dict(ORIGIN), "start": [0.0, 0.0],
-            "target": _lat_lon(*target_xy), "rho": 10, "speed": 7, "altitude": 15, "horizon": 150,
-            "battery_j": 600000, "energy_per_m": 80, "seed": 0, "buildings": buildings, **extra}
+    return {
+        "name": name,
+        "description": description,
+        "origin": dict(ORIGIN),
+        "start": [0.0, 0.0],
+        "target": _lat_lon(*target_xy),
+        "rho": 10,
+        "speed": 7,
+        "altitude": 15,
+        "horizon": 150,
+        "battery_j": 600000,
+        "energy_per_m": 80,
+        "seed": 0,
+        "buildings": buildings,
+        **extra,
+    }
 
 
 def u_open_away() -> dict:
@@ -67,8 +80,12 @@ def long_wall() -> dict:
     dict
         The scenario in its file form.
     """
-    return _scenario("long_wall", "one wall of 420 m across the way, a way round both ends", (420.0, 10.0),
-                     [_wall([(207, -210), (207, 210)], 14.0)])
+    return _scenario(
+        "long_wall",
+        "one wall of 420 m across the way, a way round both ends",
+        (420.0, 10.0),
+        [_wall([(207, -210), (207, 210)], 14.0)],
+    )
 
 
 def spiral() -> dict:
@@ -86,8 +103,12 @@ def spiral() -> dict:
     d = t + c  # from one wall's centre line to the next
     outer = [(x0, y0 - t / 2), (x0, y1), (x1, y1), (x1, y0), (x0 + d, y0)]
     inner = [(x0 + d, y0), (x0 + d, y1 - d), (x1 - d, y1 - d), (x1 - d, y0 + d)]
-    return _scenario("spiral", "a square spiral of walls, the target at its centre", (x0 + d + 60.0, 0.0),
-                     [_wall(outer, t), _wall(inner, t)])
+    return _scenario(
+        "spiral",
+        "a square spiral of walls, the target at its centre",
+        (x0 + d + 60.0, 0.0),
+        [_wall(outer, t), _wall(inner, t)],
+    )
 
 
 def dead_end() -> dict:
@@ -119,8 +140,12 @@ def courtyard_gap() -> dict:
     dict
         The scenario in its file form.
     """
-    return _scenario("courtyard_gap", "a walled courtyard with one 45 m gap on its far side, the target inside",
-                     (300.0, 0.0), _courtyard(45.0))
+    return _scenario(
+        "courtyard_gap",
+        "a walled courtyard with one 45 m gap on its far side, the target inside",
+        (300.0, 0.0),
+        _courtyard(45.0),
+    )
 
 
 def courtyard_closed() -> dict:
@@ -131,8 +156,9 @@ def courtyard_closed() -> dict:
     dict
         The scenario in its file form.
     """
-    return _scenario("courtyard_closed", "the same courtyard closed on every side: no safe way in",
-                     (300.0, 0.0), _courtyard(0.0))
+    return _scenario(
+        "courtyard_closed", "the same courtyard closed on every side: no safe way in", (300.0, 0.0), _courtyard(0.0)
+    )
 
 
 TRAPS = {f.__name__: f for f in (u_open_away, long_wall, spiral, dead_end, courtyard_gap, courtyard_closed)}

@@ -139,19 +139,29 @@ def walk_contour(obstacle, region, position, target, rho: float, horizon_m: floa
     hit = np.asarray(state.hit if state.hit is not None else position)
     back = (state.travelled_m + s >= LAP_MIN_RHO * rho) & (np.hypot(*(pts - hit).T) <= LAP_CLOSE_RHO * rho)
     stop, why = len(s) - 1, f"walked {limit:.0f} m"
-    events = [(int(np.argmax(back)), "back at the hit point: lap done") if back.any() else None,
-              (int(np.argmax(~walkable[1:])), "the contour leaves what is known to be free") if (~walkable[1:]).any()
-              else None]
+    events = [
+        (int(np.argmax(back)), "back at the hit point: lap done") if back.any() else None,
+        (int(np.argmax(~walkable[1:])), "the contour leaves what is known to be free")
+        if (~walkable[1:]).any()
+        else None,
+    ]
     for e in sorted([e for e in events if e is not None]):
         stop, why = e
         break
-    taken = [nearest_points(region, shapely.Point(p))[0] for p in pts[: stop + 1: 5]] + \
-        [nearest_points(region, shapely.Point(pts[stop]))[0]]
+    taken = [nearest_points(region, shapely.Point(p))[0] for p in pts[: stop + 1 : 5]] + [
+        nearest_points(region, shapely.Point(pts[stop]))[0]
+    ]
     xy = np.array([(q.x, q.y) for q in taken])
     dist = np.hypot(xy[:, 0] - target[0], xy[:, 1] - target[1])
     best = int(np.argmin(dist))
-    return Walk(tuple(map(float, xy[-1])), float(s[stop]), tuple(map(float, xy[best])), float(dist[best]),
-                why.startswith("back"), why)
+    return Walk(
+        tuple(map(float, xy[-1])),
+        float(s[stop]),
+        tuple(map(float, xy[best])),
+        float(dist[best]),
+        why.startswith("back"),
+        why,
+    )
 
 
 def after_walk(state: Bug1State, walk: Walk) -> Bug1State:
@@ -173,8 +183,14 @@ def after_walk(state: Bug1State, walk: Walk) -> Bug1State:
     if d is None or walk.closest_distance_m < d:
         closest, d = walk.closest, walk.closest_distance_m
     mode = Bug1Mode.RETURN if walk.lap_done else Bug1Mode.FOLLOW
-    return replace(state, mode=mode, closest=closest, closest_distance_m=d,
-                   travelled_m=state.travelled_m + walk.walked_m, laps=state.laps + int(walk.lap_done))
+    return replace(
+        state,
+        mode=mode,
+        closest=closest,
+        closest_distance_m=d,
+        travelled_m=state.travelled_m + walk.walked_m,
+        laps=state.laps + int(walk.lap_done),
+    )
 
 
 def hit_state(state: Bug1State, position, target) -> Bug1State:
@@ -195,8 +211,9 @@ def hit_state(state: Bug1State, position, target) -> Bug1State:
         Going round, from the hit point ``position``.
     """
     p = (float(position[0]), float(position[1]))
-    return replace(state, mode=Bug1Mode.FOLLOW, hit=p, closest=p, closest_distance_m=math.dist(p, target),
-                   travelled_m=0.0)
+    return replace(
+        state, mode=Bug1Mode.FOLLOW, hit=p, closest=p, closest_distance_m=math.dist(p, target), travelled_m=0.0
+    )
 
 
 def walls_seen(evidence: np.ndarray, keep_m: float) -> list[shapely.Polygon]:
@@ -286,9 +303,12 @@ def closest_on_contour(obstacle, region, target) -> tuple[tuple[float, float], f
         ((x, y), distance to the target in m), or None.
     """
     poly = orient(obstacle, -1.0)
-    pts = np.vstack([shapely.get_coordinates(shapely.line_interpolate_point(r, np.arange(0.0, r.length,
-                                                                                          2 * WALK_SAMPLE_M)))
-                     for r in [poly.exterior, *poly.interiors]])
+    pts = np.vstack(
+        [
+            shapely.get_coordinates(shapely.line_interpolate_point(r, np.arange(0.0, r.length, 2 * WALK_SAMPLE_M)))
+            for r in [poly.exterior, *poly.interiors]
+        ]
+    )
     ok = shapely.distance(region, shapely.points(pts)) <= WALK_SLACK_M
     if not ok.any():
         return None

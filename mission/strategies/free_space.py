@@ -87,13 +87,19 @@ def _raster(evidence: np.ndarray, zones, places, rho: float, keep_m: float | Non
         r = int(((rho - u) if keep_m is None else keep_m) / cell - 0.5)
         cv2.circle(blocked, (int((x - lo[0]) / cell), int((y - lo[1]) / cell)), max(r, 0), 1, -1)
     for x, y in z:
-        cv2.circle(blocked, (int((x - lo[0]) / cell), int((y - lo[1]) / cell)),
-                   int(math.ceil(GIVE_UP_RADIUS_RHO * rho / cell)), 1, -1)
+        cv2.circle(
+            blocked,
+            (int((x - lo[0]) / cell), int((y - lo[1]) / cell)),
+            int(math.ceil(GIVE_UP_RADIUS_RHO * rho / cell)),
+            1,
+            -1,
+        )
     return blocked.astype(bool), float(lo[0]), float(lo[1]), cell
 
 
-def optimistic_path(evidence: np.ndarray, zones, position, target, rho: float,
-                    keep_m: float | None = None) -> np.ndarray | None:
+def optimistic_path(
+    evidence: np.ndarray, zones, position, target, rho: float, keep_m: float | None = None
+) -> np.ndarray | None:
     """The shortest way (K, 2) from ``position`` to ``target`` on the optimistic map keeping
     ``keep_m`` from the walls seen (None: only what the no-path proof forbids), or None.
 

@@ -19,10 +19,9 @@ import resource
 import statistics
 import time
 
-
 from uavplan.mapping.scenes.synthetic_worlds import POLYGON_SHAPES, polygon_sides_world, tiny_obstacles_world
-from uavplan.pipeline.progress import progress
 from uavplan.pipeline.bench.tables import growth_exponent, print_table, seconds
+from uavplan.pipeline.progress import progress
 
 DIJKSTRA_MAX_SIDES = 2000  # Dijkstra settles every vertex: beyond, A* alone
 ASTAR_REPEATS = 3  # A*'s time is the median of up to this many plans of the row's world (the first included)
@@ -61,8 +60,9 @@ def _row(job: tuple) -> dict:
         except NoPathError:
             d = None
         out["dijkstra_s"] = time.perf_counter() - t0
-        out["agree"] = d == out["length_m"] or (None not in (d, out["length_m"])
-                                                and abs(d - out["length_m"]) <= 1e-9 * d)
+        out["agree"] = d == out["length_m"] or (
+            None not in (d, out["length_m"]) and abs(d - out["length_m"]) <= 1e-9 * d
+        )
     out.update(peak_mb=_peak_mb(), baseline_mb=base_mb)
     return out
 
@@ -93,9 +93,19 @@ def run_families(polygon_sides: list[int], tiny: list[int]) -> list[dict]:
     table = [["family", "size", "sides", "A*", "Dijkstra", "lengths", "length", "peak memory", "baseline"]]
     for r in rows:
         agree = {True: "equal", False: "DIFFER"}.get(r.get("agree"), "-")
-        table.append([f"{r['family']} {r['shape']}", str(r["size"]), str(r["sides"]), seconds(r["astar_s"]),
-                      seconds(r.get("dijkstra_s")), agree, "no path" if r["length_m"] is None else f"{r['length_m']:.1f} m",
-                      f"{r['peak_mb']:.0f} MB", f"{r['baseline_mb']:.0f} MB"])
+        table.append(
+            [
+                f"{r['family']} {r['shape']}",
+                str(r["size"]),
+                str(r["sides"]),
+                seconds(r["astar_s"]),
+                seconds(r.get("dijkstra_s")),
+                agree,
+                "no path" if r["length_m"] is None else f"{r['length_m']:.1f} m",
+                f"{r['peak_mb']:.0f} MB",
+                f"{r['baseline_mb']:.0f} MB",
+            ]
+        )
     print()
     print_table(table)
     for family, shape in sorted({(r["family"], r["shape"]) for r in rows}):

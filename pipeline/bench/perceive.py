@@ -17,18 +17,17 @@ from __future__ import annotations
 import math
 import statistics
 import time
-from pathlib import Path
 
 import numpy as np
 
-from uavplan.pipeline.files import bundled, load_scenario, write_json
-from uavplan.pipeline.perceive import MISSED_TOLERANCE_M2, perceive
-from uavplan.pipeline.progress import progress
 from uavplan.perception.camera import Camera
 from uavplan.perception.extract import ExtractionSettings, extract
 from uavplan.perception.judge import judge_poses
 from uavplan.perception.segment import ground_mask
 from uavplan.perception.synthetic import capture, ray_cast
+from uavplan.pipeline.files import bundled, load_scenario, write_json
+from uavplan.pipeline.perceive import MISSED_TOLERANCE_M2, perceive
+from uavplan.pipeline.progress import progress
 
 POSES = ((0.0, 0.0), (100.0, 0.0), (210.0, 60.0), (320.0, -60.0), (430.0, 55.0))
 SCENARIOS = bundled("scenarios")
@@ -62,8 +61,15 @@ def speed_rows(scenario) -> list[dict]:
         times = []
         for _ in range(REPEATS):
             t0 = time.perf_counter()
-            photos = capture(scenario.world, xy, scenario.altitude, cam, scenario.camera.photos, seed=scenario.seed,
-                             max_range=scenario.horizon + 50)
+            photos = capture(
+                scenario.world,
+                xy,
+                scenario.altitude,
+                cam,
+                scenario.camera.photos,
+                seed=scenario.seed,
+                max_range=scenario.horizon + 50,
+            )
             times.append(time.perf_counter() - t0)
         capture_s = statistics.median(times)
         t1 = time.perf_counter()
@@ -75,9 +81,18 @@ def speed_rows(scenario) -> list[dict]:
         reference = [ray_cast(scenario.world, p.position, p.yaw, cam, scenario.horizon + 50) for p in photos]
         t4 = time.perf_counter()
         same = np.mean([np.mean(p.label == r.label) for p, r in zip(photos, reference)])
-        rows.append({"at": list(xy), "capture_s": capture_s, "reference_ray_cast_s": t4 - t3, "extract_s": t2 - t1,
-                     "segment_only_s": t3 - t2, "labels_agree": float(same),
-                     "rectangles": len(extraction.rectangles), "free_share": extraction.free_share()})
+        rows.append(
+            {
+                "at": list(xy),
+                "capture_s": capture_s,
+                "reference_ray_cast_s": t4 - t3,
+                "extract_s": t2 - t1,
+                "segment_only_s": t3 - t2,
+                "labels_agree": float(same),
+                "rectangles": len(extraction.rectangles),
+                "free_share": extraction.free_share(),
+            }
+        )
     return rows
 
 
@@ -127,38 +142,60 @@ def run_perceive_bench(scenario_path: str, json_out: str | None = None) -> int:
     agree = min(r["labels_agree"] for r in rows)
     photos, cam = scenario.camera.photos, scenario.camera
     print(f"capture of {photos} photos {cam.width} x {cam.height}, median of {len(rows)} poses on {scenario_path}:")
-    print(f"  capture:    {cap:.3f} s  (reference ray casting of the same photos {ref:.3f} s, {ref / cap:.1f}x slower; "
-          f"labels agree on {agree:.4%} of pixels); target <= {CAPTURE_TARGET_S} s: "
-          f"{'met' if cap <= CAPTURE_TARGET_S else 'missed'}")
-    print(f"  extraction: {ext:.3f} s  ({ext / seg:.1f}x the OpenCV segmentation alone, {seg:.3f} s); "
-          f"target < {EXTRACT_TARGET_S} s: {'met' if ext < EXTRACT_TARGET_S else 'missed'}")
+    print(
+        f"  capture:    {cap:.3f} s  (reference ray casting of the same photos {ref:.3f} s, {ref / cap:.1f}x slower; "
+        f"labels agree on {agree:.4%} of pixels); target <= {CAPTURE_TARGET_S} s: "
+        f"{'met' if cap <= CAPTURE_TARGET_S else 'missed'}"
+    )
+    print(
+        f"  extraction: {ext:.3f} s  ({ext / seg:.1f}x the OpenCV segmentation alone, {seg:.3f} s); "
+        f"target < {EXTRACT_TARGET_S} s: {'met' if ext < EXTRACT_TARGET_S else 'missed'}"
+    )
     tight = tightness_rows(sorted(SCENARIOS.glob("*.json")))
     ratios = [r["certified_over_visible"] for r in tight if r["certified_over_visible"] is not None]
     missed = max(max(r["missed_obstacle_area_m2"], r["missed_in_free_m2"]) for r in tight)
     worst = min(tight, key=lambda r: r["certified_over_visible"] or math.inf)
     median = statistics.median(ratios)
-    print(f"tightness over {len(tight)} poses of {len({r['scenario'] for r in tight})} bundled scenarios "
-          f"(certified free area / line-of-sight bound):")
-    print(f"  median {median:.3f} (target >= {MEDIAN_TARGET}), worst {worst['certified_over_visible']:.3f} at "
-          f"{worst['scenario']} {tuple(worst['at'])} (target >= {WORST_TARGET}); "
-          f"missed obstacle area at most {missed:.4f} m2 (must be 0)")
+    print(
+        f"tightness over {len(tight)} poses of {len({r['scenario'] for r in tight})} bundled scenarios "
+        f"(certified free area / line-of-sight bound):"
+    )
+    print(
+        f"  median {median:.3f} (target >= {MEDIAN_TARGET}), worst {worst['certified_over_visible']:.3f} at "
+        f"{worst['scenario']} {tuple(worst['at'])} (target >= {WORST_TARGET}); "
+        f"missed obstacle area at most {missed:.4f} m2 (must be 0)"
+    )
     ceiling = [r["pose_bound_over_visible"] for r in tight if r["pose_bound_over_visible"] is not None]
     kept = [r["certified_over_pose_bound"] for r in tight if r["certified_over_pose_bound"] is not None]
-    print(f"  what any sound extractor could certify with the scenarios' 3 sigma pose uncertainty (heading and "
-          f"GNSS), over the same bound: median {statistics.median(ceiling):.3f}, worst {min(ceiling):.3f}; "
-          f"the extractor keeps median {statistics.median(kept):.3f}, worst {min(kept):.3f} of that")
-    print(f"  free region: median {statistics.median(r['free_region_vertices'] for r in tight):.0f} vertices, "
-          f"at most {max(r['free_region_vertices'] for r in tight)}")
+    print(
+        f"  what any sound extractor could certify with the scenarios' 3 sigma pose uncertainty (heading and "
+        f"GNSS), over the same bound: median {statistics.median(ceiling):.3f}, worst {min(ceiling):.3f}; "
+        f"the extractor keeps median {statistics.median(kept):.3f}, worst {min(kept):.3f} of that"
+    )
+    print(
+        f"  free region: median {statistics.median(r['free_region_vertices'] for r in tight):.0f} vertices, "
+        f"at most {max(r['free_region_vertices'] for r in tight)}"
+    )
     if json_out:
-        write_json(json_out, {"speed": rows, "capture_median_s": cap, "reference_ray_cast_median_s": ref,
-                              "extract_median_s": ext, "segment_only_median_s": seg, "labels_agree_min": agree,
-                              "tightness": tight, "certified_over_visible_median": median,
-                              "certified_over_visible_worst": worst["certified_over_visible"],
-                              "pose_bound_over_visible_median": statistics.median(ceiling),
-                              "pose_bound_over_visible_worst": min(ceiling),
-                              "certified_over_pose_bound_median": statistics.median(kept),
-                              "certified_over_pose_bound_worst": min(kept),
-                              "missed_area_max_m2": missed})
+        write_json(
+            json_out,
+            {
+                "speed": rows,
+                "capture_median_s": cap,
+                "reference_ray_cast_median_s": ref,
+                "extract_median_s": ext,
+                "segment_only_median_s": seg,
+                "labels_agree_min": agree,
+                "tightness": tight,
+                "certified_over_visible_median": median,
+                "certified_over_visible_worst": worst["certified_over_visible"],
+                "pose_bound_over_visible_median": statistics.median(ceiling),
+                "pose_bound_over_visible_worst": min(ceiling),
+                "certified_over_pose_bound_median": statistics.median(kept),
+                "certified_over_pose_bound_worst": min(kept),
+                "missed_area_max_m2": missed,
+            },
+        )
     ok = cap <= CAPTURE_TARGET_S and ext < EXTRACT_TARGET_S and missed <= MISSED_TOLERANCE_M2
     ok &= median >= MEDIAN_TARGET and worst["certified_over_visible"] >= WORST_TARGET
     return 0 if ok else 1

@@ -12,13 +12,12 @@ import statistics
 import time
 import warnings
 
-from uavplan.pipeline.progress import progress
-
 from uavplan.mapping.scenes.synthetic_worlds import PAPER_GOALS, paper_like_world, random_rectangle_world
-from uavplan.pipeline.files import write_json
 from uavplan.pipeline.bench.tables import growth_exponent as loglog_slope
 from uavplan.pipeline.bench.tables import print_table as text_table
 from uavplan.pipeline.bench.tables import seconds
+from uavplan.pipeline.files import write_json
+from uavplan.pipeline.progress import progress
 from uavplan.planning.baselines.exhaustive import exhaustive_plan
 from uavplan.planning.interest_points.planner import plan, warm_up
 
@@ -52,12 +51,28 @@ def _timed_exact(problem, repeats: int):
 BRACKET_TOLERANCE_PCT = 0.005  # issue 15: the exact length within this of the true optimum
 
 
-def _measure(world: str, n: int, problem, *, dijkstra: bool, exhaustive: bool, peers: bool,
-             exact: bool = False, bracket: bool = False) -> dict:
+def _measure(
+    world: str,
+    n: int,
+    problem,
+    *,
+    dijkstra: bool,
+    exhaustive: bool,
+    peers: bool,
+    exact: bool = False,
+    bracket: bool = False,
+) -> dict:
     astar, t_astar = _timed_plan(problem, "astar", REPEATS_SMALL if n <= 100 else 1)
-    row = {"world": world, "n": n, "vertices": astar.stats.vertices, "length_m": astar.length_m,
-           "astar_s": t_astar, "astar_expanded": astar.stats.expansions / astar.stats.vertices,
-           "astar_edges_tested": astar.stats.edges_tested, "astar_edges_pruned": astar.stats.edges_pruned}
+    row = {
+        "world": world,
+        "n": n,
+        "vertices": astar.stats.vertices,
+        "length_m": astar.length_m,
+        "astar_s": t_astar,
+        "astar_expanded": astar.stats.expansions / astar.stats.vertices,
+        "astar_edges_tested": astar.stats.edges_tested,
+        "astar_edges_pruned": astar.stats.edges_pruned,
+    }
     if dijkstra:
         dij, t_dij = _timed_plan(problem, "dijkstra", REPEATS_SMALL if n <= 100 else 1)
         row.update(dijkstra_s=t_dij, dijkstra_agrees=_agree(dij.length_m, astar.length_m))
@@ -69,16 +84,22 @@ def _measure(world: str, n: int, problem, *, dijkstra: bool, exhaustive: bool, p
         row.update(peer_s=peer_seconds, peer_length_m=length, peer_not_shorter=astar.length_m <= length + 1e-6)
     if exact:  # the exact method (planning.exact.method): never longer than the interest points
         ex, t_ex = _timed_exact(problem, REPEATS_SMALL if n <= 100 else 1)
-        row.update(exact_s=t_ex, exact_length_m=ex.length_m, exact_not_longer=ex.length_m <= astar.length_m * (1 + 1e-9))
+        row.update(
+            exact_s=t_ex, exact_length_m=ex.length_m, exact_not_longer=ex.length_m <= astar.length_m * (1 + 1e-9)
+        )
         if bracket:  # the true optimum lies in [lower, upper]: how far above the lower bound is ours?
             from uavplan.pipeline.bench.peers import optimum_bracket
 
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 lower, upper, t_bracket = optimum_bracket(problem)
-            row.update(bracket_lower_m=lower, bracket_upper_m=upper, bracket_s=t_bracket,
-                       exact_in_bracket=lower * (1 - 1e-9) <= ex.length_m <= upper * (1 + 1e-9),
-                       exact_over_lower_pct=100.0 * (ex.length_m - lower) / lower)
+            row.update(
+                bracket_lower_m=lower,
+                bracket_upper_m=upper,
+                bracket_s=t_bracket,
+                exact_in_bracket=lower * (1 - 1e-9) <= ex.length_m <= upper * (1 + 1e-9),
+                exact_over_lower_pct=100.0 * (ex.length_m - lower) / lower,
+            )
     return row
 
 
@@ -113,7 +134,18 @@ def print_table(rows: list[dict], peers: bool, exact: bool = False) -> None:
     exact : bool
         Include the exact method's columns.
     """
-    head = ["world", "N", "vertices", "A*", "Dijkstra", "Dijkstra/A*", "exhaustive", "exhaustive/A*", "expanded", "lengths"]
+    head = [
+        "world",
+        "N",
+        "vertices",
+        "A*",
+        "Dijkstra",
+        "Dijkstra/A*",
+        "exhaustive",
+        "exhaustive/A*",
+        "expanded",
+        "lengths",
+    ]
     if peers:
         head += ["peer", "peer/A*"]
     if exact:
@@ -122,16 +154,28 @@ def print_table(rows: list[dict], peers: bool, exact: bool = False) -> None:
     for r in rows:
         agree = [r.get("dijkstra_agrees"), r.get("exhaustive_agrees")]
         ok = "equal" if all(a in (None, True) for a in agree) else "DIFFER"
-        line = [r["world"], str(r["n"]), f"{r['vertices']:.0f}", seconds(r["astar_s"]), seconds(r.get("dijkstra_s")),
-                _ratio(r.get("dijkstra_s"), r["astar_s"]), seconds(r.get("exhaustive_s")),
-                _ratio(r.get("exhaustive_s"), r["astar_s"]), f"{100 * r['astar_expanded']:.1f} %", ok]
+        line = [
+            r["world"],
+            str(r["n"]),
+            f"{r['vertices']:.0f}",
+            seconds(r["astar_s"]),
+            seconds(r.get("dijkstra_s")),
+            _ratio(r.get("dijkstra_s"), r["astar_s"]),
+            seconds(r.get("exhaustive_s")),
+            _ratio(r.get("exhaustive_s"), r["astar_s"]),
+            f"{100 * r['astar_expanded']:.1f} %",
+            ok,
+        ]
         if peers:
             tag = "" if r.get("peer_not_shorter", True) else " (ours longer!)"
             line += [seconds(r.get("peer_s")) + tag, _ratio(r.get("peer_s"), r["astar_s"])]
         if exact:
             shorter = r["length_m"] - r["exact_length_m"] if "exact_length_m" in r else None
-            line += [seconds(r.get("exact_s")), _ratio(r.get("exact_s"), r["astar_s"]),
-                     "-" if shorter is None else f"{shorter:.2f} m"]
+            line += [
+                seconds(r.get("exact_s")),
+                _ratio(r.get("exact_s"), r["astar_s"]),
+                "-" if shorter is None else f"{shorter:.2f} m",
+            ]
         lines.append(line)
     text_table(lines)
 
@@ -157,11 +201,23 @@ def growth_exponent(rows: list[dict], key: str = "astar_s", min_n: int = 100) ->
     return loglog_slope([r["n"] for r in mine], [r.get(key) for r in mine])
 
 
-def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, baseline_max_n: int = 100,
-                   dijkstra_max_n: int = 1000, json_out: str | None = None, exact: bool = False,
-                   exact_max_n: int = 3000, polygon_sides: list[int] = (), tiny: list[int] = (),
-                   bracket: bool = False, bracket_max_n: int = 30) -> int:
-    """``uavplan bench plan``: A* on the paper world and random worlds against Dijkstra, the exhaustive graph and the peers, in one run.
+def run_plan_bench(
+    sizes: list[int],
+    *,
+    seeds: int = 3,
+    peers: bool = False,
+    baseline_max_n: int = 100,
+    dijkstra_max_n: int = 1000,
+    json_out: str | None = None,
+    exact: bool = False,
+    exact_max_n: int = 3000,
+    polygon_sides: list[int] = (),
+    tiny: list[int] = (),
+    bracket: bool = False,
+    bracket_max_n: int = 30,
+) -> int:
+    """``uavplan bench plan``: A* on the paper world and random worlds against Dijkstra, the
+    exhaustive graph and the peers, in one run.
 
     Parameters
     ----------
@@ -202,8 +258,10 @@ def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, bas
         try:
             import extremitypathfinder  # noqa: F401  (only: is it installed?)
         except ImportError:
-            print("--peers and --bracket need extremitypathfinder: pip install --no-deps extremitypathfinder "
-                  "(its numpy<2 pin is stricter than it needs; pip install '.[bench]' resolves to numpy 1.x)")
+            print(
+                "--peers and --bracket need extremitypathfinder: pip install --no-deps extremitypathfinder "
+                "(its numpy<2 pin is stricter than it needs; pip install '.[bench]' resolves to numpy 1.x)"
+            )
             return 2
     t0 = time.perf_counter()
     warm_up()
@@ -219,8 +277,16 @@ def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, bas
         else:
             problem, label = paper_like_world(area=extra), f"paper {int(extra)} m"
         in_bracket = bracket and (n <= bracket_max_n if world == "random" else goal == PAPER_GOALS[-1])
-        row = _measure(label, n, problem, dijkstra=n <= dijkstra_max_n, exhaustive=n <= baseline_max_n,
-                       peers=peers and n <= 300, exact=exact and n <= exact_max_n, bracket=in_bracket)
+        row = _measure(
+            label,
+            n,
+            problem,
+            dijkstra=n <= dijkstra_max_n,
+            exhaustive=n <= baseline_max_n,
+            peers=peers and n <= 300,
+            exact=exact and n <= exact_max_n,
+            bracket=in_bracket,
+        )
         row["kind"] = world
         measured.append(row)
     rows = [r for r in measured if r["kind"] != "random"]
@@ -241,27 +307,50 @@ def run_plan_bench(sizes: list[int], *, seeds: int = 3, peers: bool = False, bas
     if bracketed:
         from uavplan.pipeline.bench.peers import BRACKET_QUAD_SEGS
 
-        print(f"optimality bracket (extremitypathfinder on rho-offsets with {BRACKET_QUAD_SEGS} segments a quarter "
-              f"circle, inscribed = lower, circumscribed = upper bound):")
+        print(
+            f"optimality bracket (extremitypathfinder on rho-offsets with {BRACKET_QUAD_SEGS} segments a quarter "
+            f"circle, inscribed = lower, circumscribed = upper bound):"
+        )
         for r in bracketed:
             if r.get("seeds", 1) > 1:  # medians over seeds: the lengths are not one world's
-                print(f"  {r['world']} N = {r['n']}, {r['seeds']} seeds: exact above the lower bound by at most "
-                      f"{r['exact_over_lower_pct']:.2e} %; inside every bracket: {r['exact_in_bracket']}; "
-                      f"bracket {seconds(r['bracket_s'])} (median)")
+                print(
+                    f"  {r['world']} N = {r['n']}, {r['seeds']} seeds: exact above the lower bound by at most "
+                    f"{r['exact_over_lower_pct']:.2e} %; inside every bracket: {r['exact_in_bracket']}; "
+                    f"bracket {seconds(r['bracket_s'])} (median)"
+                )
             else:
-                print(f"  {r['world']} N = {r['n']}: lower {r['bracket_lower_m']:.4f} m, exact {r['exact_length_m']:.4f} "
-                      f"m (+{r['exact_over_lower_pct']:.2e} %), upper {r['bracket_upper_m']:.4f} m; inside: "
-                      f"{r['exact_in_bracket']}; bracket {seconds(r['bracket_s'])}")
+                print(
+                    f"  {r['world']} N = {r['n']}: lower {r['bracket_lower_m']:.4f} m, exact {r['exact_length_m']:.4f} "
+                    f"m (+{r['exact_over_lower_pct']:.2e} %), upper {r['bracket_upper_m']:.4f} m; inside: "
+                    f"{r['exact_in_bracket']}; bracket {seconds(r['bracket_s'])}"
+                )
         print(f"  target: within {BRACKET_TOLERANCE_PCT} % of the optimum")
-    bad = [r for r in rows if r.get("dijkstra_agrees") is False or r.get("exhaustive_agrees") is False
-           or r.get("peer_not_shorter") is False or r.get("exact_not_longer") is False
-           or r.get("exact_in_bracket") is False or r.get("exact_over_lower_pct", 0.0) > BRACKET_TOLERANCE_PCT]
+    bad = [
+        r
+        for r in rows
+        if r.get("dijkstra_agrees") is False
+        or r.get("exhaustive_agrees") is False
+        or r.get("peer_not_shorter") is False
+        or r.get("exact_not_longer") is False
+        or r.get("exact_in_bracket") is False
+        or r.get("exact_over_lower_pct", 0.0) > BRACKET_TOLERANCE_PCT
+    ]
     from uavplan.pipeline.bench.families import run_families
 
     families = run_families(list(polygon_sides), list(tiny))
     bad += [r for r in families if r.get("agree") is False]
-    print(f"lengths: {'all agree' if not bad else f'{len(bad)} rows DIFFER'}; bench wall time {time.perf_counter() - t0:.0f} s")
+    print(
+        f"lengths: {'all agree' if not bad else f'{len(bad)} rows DIFFER'}; "
+        f"bench wall time {time.perf_counter() - t0:.0f} s"
+    )
     if json_out:
-        write_json(json_out, {"rows": rows, "growth_exponent_astar": exp_astar, "growth_exponent_dijkstra": exp_dij,
-                              "families": families})
+        write_json(
+            json_out,
+            {
+                "rows": rows,
+                "growth_exponent_astar": exp_astar,
+                "growth_exponent_dijkstra": exp_dij,
+                "families": families,
+            },
+        )
     return 1 if bad else 0

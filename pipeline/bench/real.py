@@ -12,9 +12,6 @@ from __future__ import annotations
 import json
 import statistics
 import time
-from pathlib import Path
-
-from uavplan.pipeline.progress import progress
 
 from uavplan.mapping.geodesy import LocalFrame
 from uavplan.mapping.geojson import footprints_from_geojson
@@ -22,6 +19,7 @@ from uavplan.mapping.scenes.synthetic_worlds import synthetic_city
 from uavplan.mapping.world_file import PlanningProblem
 from uavplan.pipeline.bench.tables import print_table
 from uavplan.pipeline.files import bundled, write_json
+from uavplan.pipeline.progress import progress
 from uavplan.planning.errors import NoPathError
 from uavplan.planning.interest_points.planner import plan, warm_up
 
@@ -60,8 +58,12 @@ def helsinki_problems():
             t0 = time.perf_counter()
             fm = footprints_from_geojson(data, frame, model=model, pad=pad)
             import_s = time.perf_counter() - t0
-            yield (f"helsinki {model} {name}", PlanningProblem(fm.obstacle_map, (0.0, 0.0), frame.xy(facts["goal_lonlat"]), 10.0),
-                   fm.buildings, import_s)
+            yield (
+                f"helsinki {model} {name}",
+                PlanningProblem(fm.obstacle_map, (0.0, 0.0), frame.xy(facts["goal_lonlat"]), 10.0),
+                fm.buildings,
+                import_s,
+            )
 
 
 def run_real_bench(json_out: str | None = None) -> int:
@@ -84,17 +86,37 @@ def run_real_bench(json_out: str | None = None) -> int:
         a_s, a_len, a_stats = _time(problem, "astar")
         d_s, d_len, _ = _time(problem, "dijkstra")
         f_s, f_len, _ = _time(problem, "astar", prune=False)
-        rows.append({"map": name, "buildings": buildings, "sides": len(problem.obstacle_map.segments()),
-                     "vertices": a_stats.vertices if a_stats else None, "import_s": import_s,
-                     "astar_s": a_s, "dijkstra_s": d_s, "full_edges_s": f_s, "length_m": a_len,
-                     "agree": a_len == d_len == f_len or (None not in (a_len, d_len, f_len)
-                                                          and max(abs(a_len - d_len), abs(a_len - f_len)) <= 1e-9 * a_len)})
+        rows.append(
+            {
+                "map": name,
+                "buildings": buildings,
+                "sides": len(problem.obstacle_map.segments()),
+                "vertices": a_stats.vertices if a_stats else None,
+                "import_s": import_s,
+                "astar_s": a_s,
+                "dijkstra_s": d_s,
+                "full_edges_s": f_s,
+                "length_m": a_len,
+                "agree": a_len == d_len == f_len
+                or (None not in (a_len, d_len, f_len) and max(abs(a_len - d_len), abs(a_len - f_len)) <= 1e-9 * a_len),
+            }
+        )
     head = ["map", "buildings", "sides", "import", "A*", "Dijkstra", "A* unpruned", "unpruned/A*", "length", "lengths"]
-    table = [head] + [[r["map"], str(r["buildings"]), str(r["sides"]), f"{r['import_s'] * 1e3:.0f} ms",
-                       f"{r['astar_s']:.3f} s", f"{r['dijkstra_s']:.3f} s", f"{r['full_edges_s']:.3f} s",
-                       f"{r['full_edges_s'] / r['astar_s']:.1f}x",
-                       "no path" if r["length_m"] is None else f"{r['length_m']:.1f} m",
-                       "equal" if r["agree"] else "DIFFER"] for r in rows]
+    table = [head] + [
+        [
+            r["map"],
+            str(r["buildings"]),
+            str(r["sides"]),
+            f"{r['import_s'] * 1e3:.0f} ms",
+            f"{r['astar_s']:.3f} s",
+            f"{r['dijkstra_s']:.3f} s",
+            f"{r['full_edges_s']:.3f} s",
+            f"{r['full_edges_s'] / r['astar_s']:.1f}x",
+            "no path" if r["length_m"] is None else f"{r['length_m']:.1f} m",
+            "equal" if r["agree"] else "DIFFER",
+        ]
+        for r in rows
+    ]
     print()
     print_table(table)
     print("\nmap data: (c) OpenStreetMap contributors, ODbL 1.0")

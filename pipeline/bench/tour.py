@@ -15,7 +15,6 @@ from __future__ import annotations
 import json
 import statistics
 import time
-from pathlib import Path
 
 import numpy as np
 import shapely
@@ -43,8 +42,10 @@ def worlds():
     frame = LocalFrame(*facts["SW_to_NE"]["start_lonlat"])
     data = json.loads(bundled("maps/helsinki_centre_buildings.geojson").read_text())
     fm = footprints_from_geojson(data, frame)
-    yield "Helsinki footprints", PlanningProblem(fm.obstacle_map, (0.0, 0.0), frame.xy(facts["SW_to_NE"]["goal_lonlat"]),
-                                                 10.0)
+    yield (
+        "Helsinki footprints",
+        PlanningProblem(fm.obstacle_map, (0.0, 0.0), frame.xy(facts["SW_to_NE"]["goal_lonlat"]), 10.0),
+    )
 
 
 def random_destinations(problem: PlanningProblem, n: int, seed: int) -> tuple[Destination, ...]:
@@ -113,16 +114,23 @@ def measure(world: str, problem: PlanningProblem, n: int, seed: int) -> dict:
     planning_s = time.perf_counter() - t0
     reach = [k for k in range(n) if k not in legs.unreachable]
     d = legs.lengths_m[np.ix_([0, *(k + 1 for k in reach), n + 1], [0, *(k + 1 for k in reach), n + 1])]
-    row = {"world": world, "destinations": n, "reachable": len(reach), "seed": seed, "plans": legs.plans,
-           "pairwise_planning_s": planning_s}
+    row = {
+        "world": world,
+        "destinations": n,
+        "reachable": len(reach),
+        "seed": seed,
+        "plans": legs.plans,
+        "pairwise_planning_s": planning_s,
+    }
     if len(reach) <= EXACT_MAX:
         exact, row["held_karp_s"] = _median_s(lambda: exact_order(d, return_home=True))
         row["tour_m"] = exact.length_m
     else:
         exact = None
     heuristic, row["heuristic_s"] = _median_s(lambda: heuristic_order(d, return_home=True))
-    row.update(heuristic_m=heuristic.length_m, heuristic_gap=heuristic.gap,
-               given_m=given_order(d, return_home=True).length_m)
+    row.update(
+        heuristic_m=heuristic.length_m, heuristic_gap=heuristic.gap, given_m=given_order(d, return_home=True).length_m
+    )
     if exact is None:
         row["tour_m"] = heuristic.length_m
     if len(reach) <= BRUTE_MAX:
@@ -154,22 +162,44 @@ def run_tour_bench(sizes=(3, 5, 8, 12, 16, 24), seeds: int = 2, json_out: str | 
     exact_order(np.zeros((4, 4)), return_home=True)  # compile Held-Karp before anything is timed
     jobs = [(w, p, n, s) for w, p in worlds() for n in sizes for s in range(seeds)]
     rows = [measure(*job) for job in progress(jobs, desc="bench tour", unit="tour")]
-    head = ["world", "n", "plans", "pairwise planning", "Held-Karp", "brute force", "HK / brute length",
-            "given / best", "heuristic / best", "heuristic gap"]
+    head = [
+        "world",
+        "n",
+        "plans",
+        "pairwise planning",
+        "Held-Karp",
+        "brute force",
+        "HK / brute length",
+        "given / best",
+        "heuristic / best",
+        "heuristic gap",
+    ]
     table = [head]
     for r in rows:
-        table.append([r["world"], f"{r['reachable']}/{r['destinations']}", str(r["plans"]),
-                      seconds(r["pairwise_planning_s"]), seconds(r.get("held_karp_s")), seconds(r.get("brute_force_s")),
-                      f"{r['tour_m'] / r['brute_force_m']:.3f}" if "brute_force_m" in r else "-",
-                      f"{r['given_m'] / r['tour_m']:.3f}", f"{r['heuristic_m'] / r['tour_m']:.3f}",
-                      f"{100 * r['heuristic_gap']:.2f} %"])
+        table.append(
+            [
+                r["world"],
+                f"{r['reachable']}/{r['destinations']}",
+                str(r["plans"]),
+                seconds(r["pairwise_planning_s"]),
+                seconds(r.get("held_karp_s")),
+                seconds(r.get("brute_force_s")),
+                f"{r['tour_m'] / r['brute_force_m']:.3f}" if "brute_force_m" in r else "-",
+                f"{r['given_m'] / r['tour_m']:.3f}",
+                f"{r['heuristic_m'] / r['tour_m']:.3f}",
+                f"{100 * r['heuristic_gap']:.2f} %",
+            ]
+        )
     print()
     print_table(table)
-    split = [r["pairwise_planning_s"] / (r["pairwise_planning_s"] + r.get("held_karp_s", r["heuristic_s"]))
-             for r in rows]
-    print(f"\npairwise planning is {100 * statistics.median(split):.1f} % of a tour's time (median); "
-          f"Held-Karp equals brute force on {sum(r.get('equal', False) for r in rows)} of "
-          f"{sum('equal' in r for r in rows)} tours")
+    split = [
+        r["pairwise_planning_s"] / (r["pairwise_planning_s"] + r.get("held_karp_s", r["heuristic_s"])) for r in rows
+    ]
+    print(
+        f"\npairwise planning is {100 * statistics.median(split):.1f} % of a tour's time (median); "
+        f"Held-Karp equals brute force on {sum(r.get('equal', False) for r in rows)} of "
+        f"{sum('equal' in r for r in rows)} tours"
+    )
     print("map data: (c) OpenStreetMap contributors, ODbL 1.0")
     if json_out:
         write_json(json_out, {"rows": rows})

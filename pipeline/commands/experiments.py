@@ -20,11 +20,16 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     """
     from uavplan.pipeline.experiments.catalog import NAMES
 
-    parser.add_argument("name", choices=NAMES,
-                        help="fig8: APF success vs obstacles; fig9: path lengths and energy; fig15: time vs area; "
-                             "fig16: time vs distance; fig12: error vs turning angle; fig14: error vs speed; "
-                             "turns: angle x speed grid with and without the turn speed profile; all: every one + index.md")
-    parser.add_argument("--out", default="out/experiments", metavar="DIR", help="output folder (default out/experiments)")
+    parser.add_argument(
+        "name",
+        choices=NAMES,
+        help="fig8: APF success vs obstacles; fig9: path lengths and energy; fig15: time vs area; "
+        "fig16: time vs distance; fig12: error vs turning angle; fig14: error vs speed; "
+        "turns: angle x speed grid with and without the turn speed profile; all: every one + index.md",
+    )
+    parser.add_argument(
+        "--out", default="out/experiments", metavar="DIR", help="output folder (default out/experiments)"
+    )
     parser.add_argument("--runs", type=int, metavar="N", help="fig8/fig9 worlds (default 2600, the paper's count)")
     parser.add_argument("--seed", type=int, default=0, help="first seed of the random worlds (default 0)")
     parser.add_argument("--workers", type=int, default=1, metavar="K", help="local processes (default 1)")
@@ -53,6 +58,13 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"must be >= 1, got {args.runs}", "command line", "--runs")
     if args.workers < 1:
         raise InputError(f"must be >= 1, got {args.workers}", "command line", "--workers")
-    held = run_experiments(args.name, Path(args.out), runs=args.runs, seed=args.seed, workers=args.workers,
-                           scheduler=args.scheduler, quick=args.quick)
+    held = run_experiments(
+        args.name,
+        Path(args.out),
+        runs=args.runs,
+        seed=args.seed,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        quick=args.quick,
+    )
     return 0 if held else 1

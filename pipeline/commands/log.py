@@ -55,8 +55,10 @@ def run(args: argparse.Namespace) -> int:
     summary = contents.on("/mission/summary")
     if summary:
         s = summary[-1][2]
-        print(f"summary: {s['outcome']} ({s['reason']}); {s['iterations']} iterations, {s['distance_m']:.1f} m, "
-              f"energy used {s['energy_used_j']:.0f} J, min clearance {s['min_clearance_m']}")
+        print(
+            f"summary: {s['outcome']} ({s['reason']}); {s['iterations']} iterations, {s['distance_m']:.1f} m, "
+            f"energy used {s['energy_used_j']:.0f} J, min clearance {s['min_clearance_m']}"
+        )
     elif stages:
         last = stages[-1][2]
         print(f"no summary: the mission ended early; last record: {last['stage']} of iteration {last['iteration']}")

@@ -3,16 +3,16 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
-import os
 import json
 import math
+import os
+from pathlib import Path
 
 from uavplan.mapping.errors import InputError
 from uavplan.mission.mission_loop import MISSION_METHOD
 from uavplan.mission.stages import MapSource
-from uavplan.planning.result import Method
 from uavplan.pipeline.commands.common import EXIT_PLANNING, wrote
+from uavplan.planning.result import Method
 
 NAME = "mission"
 HELP = "fly the whole mission loop on a synthetic town, recorded to MCAP"
@@ -29,25 +29,43 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     from uavplan.mission.navigation import Strategy
 
     parser.add_argument("--scenario", metavar="FILE", help="scenario JSON (default: the embedded default town)")
-    parser.add_argument("--log", metavar="FILE.mcap",
-                        help="the MCAP log (default mission.mcap, or mission-K.mcap if that exists: never overwritten)")
+    parser.add_argument(
+        "--log",
+        metavar="FILE.mcap",
+        help="the MCAP log (default mission.mcap, or mission-K.mcap if that exists: never overwritten)",
+    )
     parser.add_argument("--force", action="store_true", help="replace an existing --log")
     parser.add_argument("--plot", metavar="FILE.png", help="ground truth, temporary targets, planned and flown paths")
     parser.add_argument("--json", action="store_true", help="print the summary as one JSON object")
     parser.add_argument("--seed", type=int, help="override the scenario's seed")
-    parser.add_argument("--strategy", choices=[st.value for st in Strategy], default=Strategy.FREE_SPACE.value,
-                        help="the temporary target: free-space (default: plan as if the unseen were free), bug1 "
-                             "(Lumelsky-Stepanov, go round what blocks), closest (the paper's step 3 literally)")
-    parser.add_argument("--turn-profile", action="store_true",
-                        help="fly the turn speed profile (slow before sharp turns) instead of constant speed")
+    parser.add_argument(
+        "--strategy",
+        choices=[st.value for st in Strategy],
+        default=Strategy.FREE_SPACE.value,
+        help="the temporary target: free-space (default: plan as if the unseen were free), bug1 "
+        "(Lumelsky-Stepanov, go round what blocks), closest (the paper's step 3 literally)",
+    )
+    parser.add_argument(
+        "--turn-profile",
+        action="store_true",
+        help="fly the turn speed profile (slow before sharp turns) instead of constant speed",
+    )
     parser.add_argument("--max-iterations", type=int, default=100, metavar="K", help="captures at most (default 100)")
-    parser.add_argument("--map", choices=[m.value for m in MapSource], default=MapSource.FREE_REGION.value,
-                        help="what each view adds to the known map: free-region (default: the certified free "
-                             "region) or rectangles (the horizon disk less the paper's conservative rectangles)")
-    parser.add_argument("--method", choices=[m.value for m in Method], default=MISSION_METHOD.value,
-                        help="how legs are planned: exact (default: tangents and arcs, flown on the arcs; measured "
-                             "better by the mission benchmark) or interest-points (the paper's, with the exact method "
-                             "where they find no path)")
+    parser.add_argument(
+        "--map",
+        choices=[m.value for m in MapSource],
+        default=MapSource.FREE_REGION.value,
+        help="what each view adds to the known map: free-region (default: the certified free "
+        "region) or rectangles (the horizon disk less the paper's conservative rectangles)",
+    )
+    parser.add_argument(
+        "--method",
+        choices=[m.value for m in Method],
+        default=MISSION_METHOD.value,
+        help="how legs are planned: exact (default: tangents and arcs, flown on the arcs; measured "
+        "better by the mission benchmark) or interest-points (the paper's, with the exact method "
+        "where they find no path)",
+    )
 
 
 def embedded_default() -> tuple[dict, str]:
@@ -87,12 +105,10 @@ def run(args: argparse.Namespace) -> int:
     """
     from uavplan.mapping.scenario import parse_scenario
     from uavplan.mission.mission_loop import Outcome
-    from uavplan.pipeline.files import read_json
+    from uavplan.pipeline.files import check_output, read_json
+    from uavplan.pipeline.log.mcap_log import MissionLog
     from uavplan.pipeline.mission_run import run_recorded
     from uavplan.planning.interest_points.planner import warm_up
-
-    from uavplan.pipeline.files import check_output
-    from uavplan.pipeline.log.mcap_log import MissionLog
 
     raw, source = (read_json(args.scenario), args.scenario) if args.scenario else embedded_default()
     if args.log is not None and args.scenario and _same_file(args.log, args.scenario):
@@ -113,19 +129,34 @@ def run(args: argparse.Namespace) -> int:
     warm_up()
     say = None if args.json else print
     if say:
-        places = "; ".join(f"{d.name} ({d.point[0]:.1f}, {d.point[1]:.1f}) m, {math.dist(scenario.start, d.point):.0f} m "
-                           "away" for d in scenario.destinations)
+        places = "; ".join(
+            f"{d.name} ({d.point[0]:.1f}, {d.point[1]:.1f}) m, {math.dist(scenario.start, d.point):.0f} m away"
+            for d in scenario.destinations
+        )
         say(f"mission: {source}; {'tour: ' if len(scenario.destinations) > 1 else ''}{places}; log {args.log}")
-    summary, timings = run_recorded(scenario, raw, log, strategy=args.strategy, max_iterations=args.max_iterations,
-                                    turn_profile=args.turn_profile, map_source=MapSource(args.map),
-                                    method=Method(args.method), progress=say)
+    summary, timings = run_recorded(
+        scenario,
+        raw,
+        log,
+        strategy=args.strategy,
+        max_iterations=args.max_iterations,
+        turn_profile=args.turn_profile,
+        map_source=MapSource(args.map),
+        method=Method(args.method),
+        progress=say,
+    )
     out = {**summary.to_dict(), "wall_s": timings["total"], "stage_seconds": timings, "log": args.log}
     if args.plot:
         from uavplan.pipeline.exports.plots import plot_mission
 
-        plot_mission(args.plot, scenario, summary, f"{source}: {summary.outcome.value} ({summary.strategy.value}, "
-                     f"map {summary.map_source.value}), "
-                     f"{summary.iterations} iterations, {summary.distance_m:.0f} m")
+        plot_mission(
+            args.plot,
+            scenario,
+            summary,
+            f"{source}: {summary.outcome.value} ({summary.strategy.value}, "
+            f"map {summary.map_source.value}), "
+            f"{summary.iterations} iterations, {summary.distance_m:.0f} m",
+        )
     if args.json:
         for key in ("planned_paths", "flown_tracks"):
             out.pop(key)
@@ -134,12 +165,19 @@ def run(args: argparse.Namespace) -> int:
         print(f"outcome: {summary.outcome.value} ({summary.reason})")
         if len(summary.destinations) > 1:
             for e in summary.destinations:
-                print(f"  destination {e['index']} {e['name']!r}: {e['status']}" + (f" ({e['reason']})" if e["reason"] else ""))
-        print(f"iterations {summary.iterations}, distance {summary.distance_m:.1f} m, energy used "
-              f"{summary.energy_used_j:.0f} J, left {summary.energy_left_j:.0f} J")
+                print(
+                    f"  destination {e['index']} {e['name']!r}: {e['status']}"
+                    + (f" ({e['reason']})" if e["reason"] else "")
+                )
+        print(
+            f"iterations {summary.iterations}, distance {summary.distance_m:.1f} m, energy used "
+            f"{summary.energy_used_j:.0f} J, left {summary.energy_left_j:.0f} J"
+        )
         mc = summary.min_clearance_m
-        print(f"UAV's minimum distance to the real buildings {mc:.2f} m; maximum tracking error "
-              f"{summary.max_tracking_error_m:.2f} m; wall time {timings['total']:.1f} s "
-              f"({', '.join(f'{k} {v:.2f} s' for k, v in timings.items() if k != 'total')})")
+        print(
+            f"UAV's minimum distance to the real buildings {mc:.2f} m; maximum tracking error "
+            f"{summary.max_tracking_error_m:.2f} m; wall time {timings['total']:.1f} s "
+            f"({', '.join(f'{k} {v:.2f} s' for k, v in timings.items() if k != 'total')})"
+        )
         wrote(args.log, args.plot)
     return 0 if summary.outcome in (Outcome.REACHED, Outcome.ENERGY) else EXIT_PLANNING

@@ -41,8 +41,11 @@ def write_exports(args: argparse.Namespace, rho: float, speed: float, path, fram
     if not wanted:
         return []
     if frame is None:
-        raise InputError("exports need geographic coordinates: use --geojson, or give the world file's "
-                         "origin with --origin LON,LAT", "command line", "--export-*")
+        raise InputError(
+            "exports need geographic coordinates: use --geojson, or give the world file's origin with --origin LON,LAT",
+            "command line",
+            "--export-*",
+        )
     path_lonlat = [frame.lonlat(p) for p in path]
     if args.export_plan:
         write_json(args.export_plan, ax.qgc_plan(path_lonlat, args.altitude, speed))
@@ -94,7 +97,8 @@ def _with_frame_note(error: PlanningError, frame: dict | None) -> PlanningError:
         return error
     return PlanningError(
         f"{error} (rho {frame['rho_m']:g} m on the ground is {frame['rho_planned_m']:.4f} m in the local frame "
-        f"over this area: its scale error is added, docs/formats.md)")
+        f"over this area: its scale error is added, docs/formats.md)"
+    )
 
 
 def print_json(out: dict, path, frame, extra: dict) -> None:

@@ -47,7 +47,10 @@ def run(args: argparse.Namespace) -> int:
         raise InputError(f"the log has no iteration {args.iteration}", args.log, "--iteration")
     print(f"{'stage':<14}{'iteration':>10}{'call':>6}{'match':>8}{'max difference':>16}  note")
     for r in rows:
-        print(f"{r.stage:<14}{r.iteration:>10}{r.call:>6}{'yes' if r.match else 'NO':>8}{r.max_difference:>16.3g}  {r.note}")
+        print(
+            f"{r.stage:<14}{r.iteration:>10}{r.call:>6}{'yes' if r.match else 'NO':>8}"
+            f"{r.max_difference:>16.3g}  {r.note}"
+        )
     bad = [r for r in rows if not r.match and "log ends here" not in r.note]
     print(f"{len(rows)} stage calls replayed, {len(bad)} mismatches; {ending}")
     return 1 if bad or not rows else 0

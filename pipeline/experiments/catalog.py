@@ -9,16 +9,23 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from uavplan.pipeline.experiments import flight
-from uavplan.pipeline.experiments import paper
+from uavplan.pipeline.experiments import flight, paper
 from uavplan.planning.interest_points.planner import warm_up
 
 NAMES = ("fig8", "fig9", "fig15", "fig16", "fig12", "fig14", "turns", "all")
 QUICK_RUNS = 32  # fig8/fig9 worlds in --quick (2 per obstacle count)
 
 
-def run_experiments(name: str, out: Path, *, runs: int | None = None, seed: int = 0, workers: int = 1,
-                    scheduler: str | None = None, quick: bool = False) -> bool:
+def run_experiments(
+    name: str,
+    out: Path,
+    *,
+    runs: int | None = None,
+    seed: int = 0,
+    workers: int = 1,
+    scheduler: str | None = None,
+    quick: bool = False,
+) -> bool:
     """Run ``name`` (or ``all``); True when every claim it checks held.
 
     Parameters

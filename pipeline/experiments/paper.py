@@ -25,13 +25,13 @@ import shapely  # noqa: E402
 
 from uavplan.mapping.scenes.synthetic_worlds import PAPER_GOALS, obstructed_world, paper_like_world  # noqa: E402
 from uavplan.mapping.world_file import PlanningProblem  # noqa: E402
+from uavplan.pipeline.exports.plots import save_figure  # noqa: E402
 from uavplan.pipeline.files import write_json  # noqa: E402
 from uavplan.pipeline.parallel import map_runs  # noqa: E402
-from uavplan.pipeline.exports.plots import save_figure  # noqa: E402
 from uavplan.planning.baselines.apf import APFFailure, APFParams, apf_tuned  # noqa: E402
+from uavplan.planning.baselines.grid_search import grid_plan  # noqa: E402
 from uavplan.planning.errors import NoPathError  # noqa: E402
 from uavplan.planning.exact.method import plan_exact  # noqa: E402
-from uavplan.planning.baselines.grid_search import grid_plan  # noqa: E402
 from uavplan.planning.interest_points.planner import plan, warm_up  # noqa: E402
 from uavplan.planning.tolerance import RHO_RTOL  # noqa: E402
 
@@ -129,8 +129,11 @@ def run_obstructed(args: tuple[int, int]) -> dict:
         row.update(exact_ok=False, exact_length_m=None, exact_s=None)
     try:
         apf = apf_tuned(problem, apf_params(problem))
-        row.update(apf_outcome="reached" if verified(problem, apf.path) else "collision",
-                   apf_length_m=apf.length_m, apf_s=apf.stats.plan_seconds)
+        row.update(
+            apf_outcome="reached" if verified(problem, apf.path) else "collision",
+            apf_length_m=apf.length_m,
+            apf_s=apf.stats.plan_seconds,
+        )
     except APFFailure as e:
         row.update(apf_outcome=e.outcome, apf_length_m=None, apf_s=None)
     return row
@@ -138,9 +141,12 @@ def run_obstructed(args: tuple[int, int]) -> dict:
 
 def _timed_methods(problem: PlanningProblem, repeats: int) -> dict:
     out = {}
-    for name, fn in (("ours_dijkstra", lambda: plan(problem, "dijkstra")), ("ours_astar", lambda: plan(problem, "astar")),
-                     ("apf", lambda: apf_tuned(problem, apf_params(problem))),
-                     ("grid_astar", lambda: grid_plan(problem, GRID_CELL_M, "astar"))):
+    for name, fn in (
+        ("ours_dijkstra", lambda: plan(problem, "dijkstra")),
+        ("ours_astar", lambda: plan(problem, "astar")),
+        ("apf", lambda: apf_tuned(problem, apf_params(problem))),
+        ("grid_astar", lambda: grid_plan(problem, GRID_CELL_M, "astar")),
+    ):
         times, length, ok = [], None, False
         for _ in range(repeats):
             try:
@@ -151,8 +157,12 @@ def _timed_methods(problem: PlanningProblem, repeats: int) -> dict:
                 times.append(float("nan"))
                 length, ok = None, getattr(e, "outcome", "no path")
         finite = [t for t in times if not math.isnan(t)]
-        out[name] = {"median_s": statistics.median(finite) if finite else None,
-                     "std_s": statistics.pstdev(finite) if len(finite) > 1 else 0.0, "length_m": length, "ok": ok}
+        out[name] = {
+            "median_s": statistics.median(finite) if finite else None,
+            "std_s": statistics.pstdev(finite) if len(finite) > 1 else 0.0,
+            "length_m": length,
+            "ok": ok,
+        }
     return out
 
 
@@ -220,33 +230,55 @@ def fig8(out: Path, rows: list[dict]) -> dict:
     for n in OBSTACLE_COUNTS:
         mine = [r for r in rows if r["n"] == n]
         solv = [r for r in mine if r["solvable"]]
-        table.append({"n": n, "runs": len(mine), "solvable": len(solv),
-                      "apf_success": sum(r["apf_outcome"] == "reached" for r in solv) / max(len(solv), 1),
-                      "ours_success": sum(r["ours_ok"] for r in solv) / max(len(solv), 1),
-                      "apf_outcomes": {o: sum(r["apf_outcome"] == o for r in solv) for o in sorted({r["apf_outcome"] for r in solv})}})
+        table.append(
+            {
+                "n": n,
+                "runs": len(mine),
+                "solvable": len(solv),
+                "apf_success": sum(r["apf_outcome"] == "reached" for r in solv) / max(len(solv), 1),
+                "ours_success": sum(r["ours_ok"] for r in solv) / max(len(solv), 1),
+                "apf_outcomes": {
+                    o: sum(r["apf_outcome"] == o for r in solv) for o in sorted({r["apf_outcome"] for r in solv})
+                },
+            }
+        )
     fig, ax = plt.subplots(figsize=(7, 4), dpi=120)
     ax.plot([t["n"] for t in table], [t["apf_success"] for t in table], "o-", color="red", label="APF (tuned lambda)")
-    ax.plot([t["n"] for t in table], [t["ours_success"] for t in table], "s-", color="green", label="interest points (ours)")
+    ax.plot(
+        [t["n"] for t in table], [t["ours_success"] for t in table], "s-", color="green", label="interest points (ours)"
+    )
     ax.set_ylim(-0.05, 1.05)
-    save_figure(fig, ax, out / "fig8_success.png", xlabel="number of obstacles",
-                ylabel="probability of reaching the target",
-                title="Measured probability to reach the target (paper figure 8)")
-    result = {"rows": table, "runs": len(rows), "solvable_runs": sum(r["solvable"] for r in rows),
-              "ours_success_on_solvable": _share([r["ours_ok"] for r in rows if r["solvable"]]),
-              "apf_success_on_solvable": _share([r["apf_outcome"] == "reached" for r in rows if r["solvable"]]),
-              # solvable (the rho-free space connects start and goal) yet no interest-point path:
-              # every such world seen so far hinges on a passage barely wider than 2 rho, where
-              # no eq. (13) point lies; listed so that anyone can look at them
-              "ours_missed": [[r["n"], r["seed"]] for r in rows if r["solvable"] and not r["ours_ok"]],
-              "exact_success_on_solvable": _share([r["exact_ok"] for r in rows if r["solvable"]]),
-              "exact_missed": [[r["n"], r["seed"]] for r in rows if r["solvable"] and not r["exact_ok"]],
-              "exact_found_unsolvable": [[r["n"], r["seed"]] for r in rows if not r["solvable"] and r["exact_ok"]],
-              "exact_shorter_by_m_median": _median([r["ours_length_m"] - r["exact_length_m"] for r in rows
-                                                    if r["ours_ok"] and r["exact_ok"]])}
+    save_figure(
+        fig,
+        ax,
+        out / "fig8_success.png",
+        xlabel="number of obstacles",
+        ylabel="probability of reaching the target",
+        title="Measured probability to reach the target (paper figure 8)",
+    )
+    result = {
+        "rows": table,
+        "runs": len(rows),
+        "solvable_runs": sum(r["solvable"] for r in rows),
+        "ours_success_on_solvable": _share([r["ours_ok"] for r in rows if r["solvable"]]),
+        "apf_success_on_solvable": _share([r["apf_outcome"] == "reached" for r in rows if r["solvable"]]),
+        # solvable (the rho-free space connects start and goal) yet no interest-point path:
+        # every such world seen so far hinges on a passage barely wider than 2 rho, where
+        # no eq. (13) point lies; listed so that anyone can look at them
+        "ours_missed": [[r["n"], r["seed"]] for r in rows if r["solvable"] and not r["ours_ok"]],
+        "exact_success_on_solvable": _share([r["exact_ok"] for r in rows if r["solvable"]]),
+        "exact_missed": [[r["n"], r["seed"]] for r in rows if r["solvable"] and not r["exact_ok"]],
+        "exact_found_unsolvable": [[r["n"], r["seed"]] for r in rows if not r["solvable"] and r["exact_ok"]],
+        "exact_shorter_by_m_median": _median(
+            [r["ours_length_m"] - r["exact_length_m"] for r in rows if r["ours_ok"] and r["exact_ok"]]
+        ),
+    }
     write_json(out / "fig8.json", result)
-    print(f"fig8: {result['runs']} runs, {result['solvable_runs']} solvable; success on solvable worlds: "
-          f"ours {result['ours_success_on_solvable']:.3f}, exact {result['exact_success_on_solvable']:.3f}, "
-          f"APF {result['apf_success_on_solvable']:.3f}")
+    print(
+        f"fig8: {result['runs']} runs, {result['solvable_runs']} solvable; success on solvable worlds: "
+        f"ours {result['ours_success_on_solvable']:.3f}, exact {result['exact_success_on_solvable']:.3f}, "
+        f"APF {result['apf_success_on_solvable']:.3f}"
+    )
     return result
 
 
@@ -283,17 +315,33 @@ def fig9(out: Path, rows: list[dict]) -> dict:
     ax.plot(sdd, color="blue", label="shortest direct distance")
     ax.plot(ours, color="green", label="interest points (ours)")
     ax.plot(apf, color="red", linewidth=0.8, label="APF")
-    save_figure(fig, ax, out / "fig9_lengths.png", xlabel="experiment (ordered by our path length)",
-                ylabel="path length (m)", title="Path lengths where APF succeeds (paper figure 9)")
+    save_figure(
+        fig,
+        ax,
+        out / "fig9_lengths.png",
+        xlabel="experiment (ordered by our path length)",
+        ylabel="path length (m)",
+        title="Path lengths where APF succeeds (paper figure 9)",
+    )
     mean = lambda xs: float(np.mean(xs)) if xs else float("nan")  # noqa: E731
-    result = {"runs": len(both), "sdd_m": sdd, "ours_m": ours, "apf_m": apf,
-              "mean_sdd_m": mean(sdd), "mean_ours_m": mean(ours), "mean_apf_m": mean(apf),
-              "energy_ours_j": ENERGY_J_PER_M * mean(ours), "energy_apf_j": ENERGY_J_PER_M * mean(apf),
-              "ours_never_longer": all(o <= a + 1e-6 for o, a in zip(ours, apf))}
+    result = {
+        "runs": len(both),
+        "sdd_m": sdd,
+        "ours_m": ours,
+        "apf_m": apf,
+        "mean_sdd_m": mean(sdd),
+        "mean_ours_m": mean(ours),
+        "mean_apf_m": mean(apf),
+        "energy_ours_j": ENERGY_J_PER_M * mean(ours),
+        "energy_apf_j": ENERGY_J_PER_M * mean(apf),
+        "ours_never_longer": all(o <= a + 1e-6 for o, a in zip(ours, apf)),
+    }
     write_json(out / "fig9.json", result)
-    print(f"fig9: {len(both)} runs where both succeed; mean length ours {result['mean_ours_m']:.1f} m, "
-          f"APF {result['mean_apf_m']:.1f} m; energy at 80 J/m ours {result['energy_ours_j']:.0f} J, "
-          f"APF {result['energy_apf_j']:.0f} J")
+    print(
+        f"fig9: {len(both)} runs where both succeed; mean length ours {result['mean_ours_m']:.1f} m, "
+        f"APF {result['mean_apf_m']:.1f} m; energy at 80 J/m ours {result['energy_ours_j']:.0f} J, "
+        f"APF {result['energy_apf_j']:.0f} J"
+    )
     return result
 
 
@@ -312,7 +360,10 @@ def _time_table(rows, label):
     keys = ("ours_dijkstra", "ours_astar", "apf", "grid_astar")
     print(f"{label:>16}  " + "  ".join(f"{k:>14}" for k in keys))
     for r, name in rows:
-        cells = [f"{r[k]['median_s'] * 1e3:11.2f} ms" if r[k]["median_s"] is not None else f"{str(r[k]['ok']):>14}" for k in keys]
+        cells = [
+            f"{r[k]['median_s'] * 1e3:11.2f} ms" if r[k]["median_s"] is not None else f"{str(r[k]['ok']):>14}"
+            for k in keys
+        ]
         print(f"{name:>16}  " + "  ".join(cells))
 
 
@@ -338,14 +389,25 @@ def fig15(out: Path, repeats: int, workers: int, scheduler: str | None, quick: b
         The figure's numbers and claims.
     """
     areas = FIG15_AREAS[::2] if quick else FIG15_AREAS
-    rows = map_runs(run_area, [(w, h, repeats) for w, h in areas], workers=workers, scheduler=scheduler, desc="fig15 areas")
+    rows = map_runs(
+        run_area, [(w, h, repeats) for w, h in areas], workers=workers, scheduler=scheduler, desc="fig15 areas"
+    )
     x = [r["width_m"] * r["height_m"] for r in rows]
-    _time_plot(rows, x, "area (m^2)", out / "fig15_time_vs_area.png",
-               "Execution time vs area size, 19 obstacles (paper figure 15)", log_x=True)
+    _time_plot(
+        rows,
+        x,
+        "area (m^2)",
+        out / "fig15_time_vs_area.png",
+        "Execution time vs area size, 19 obstacles (paper figure 15)",
+        log_x=True,
+    )
     ours = [r["ours_dijkstra"]["median_s"] for r in rows]
     grid = [r["grid_astar"]["median_s"] for r in rows if r["grid_astar"]["median_s"]]
-    result = {"rows": rows, "ours_max_over_min": max(ours) / min(ours),
-              "grid_max_over_min": max(grid) / min(grid) if grid else None}
+    result = {
+        "rows": rows,
+        "ours_max_over_min": max(ours) / min(ours),
+        "grid_max_over_min": max(grid) / min(grid) if grid else None,
+    }
     write_json(out / "fig15.json", result)
     _time_table([(r, f"{r['width_m']}x{r['height_m']}") for r in rows], "area (m)")
     print(f"fig15: ours max/min over areas {result['ours_max_over_min']:.2f}; grid {result['grid_max_over_min']:.0f}")
@@ -374,15 +436,30 @@ def fig16(out: Path, repeats: int, workers: int, scheduler: str | None, quick: b
         The figure's numbers and claims.
     """
     goals = PAPER_GOALS[::3] if quick else PAPER_GOALS
-    rows = map_runs(run_destination, [(g[0], g[1], repeats) for g in goals], workers=workers, scheduler=scheduler,
-                    desc="fig16 destinations")
-    _time_plot(rows, [r["distance_m"] for r in rows], "start-destination distance (m)", out / "fig16_time_vs_distance.png",
-               "Execution time vs distance, 20000 x 20000 m, 19 obstacles (paper figure 16)")
+    rows = map_runs(
+        run_destination,
+        [(g[0], g[1], repeats) for g in goals],
+        workers=workers,
+        scheduler=scheduler,
+        desc="fig16 destinations",
+    )
+    _time_plot(
+        rows,
+        [r["distance_m"] for r in rows],
+        "start-destination distance (m)",
+        out / "fig16_time_vs_distance.png",
+        "Execution time vs distance, 20000 x 20000 m, 19 obstacles (paper figure 16)",
+    )
     ours = [r["ours_dijkstra"]["median_s"] for r in rows]
     apf = [r["apf"]["median_s"] for r in rows if r["apf"]["median_s"]]
-    result = {"rows": rows, "ours_mean_s": float(np.mean(ours)), "ours_std_s": float(np.std(ours)),
-              "apf_mean_s": float(np.mean(apf)) if apf else None, "apf_std_s": float(np.std(apf)) if apf else None,
-              "apf_reached": sum(bool(r["apf"]["median_s"]) for r in rows)}
+    result = {
+        "rows": rows,
+        "ours_mean_s": float(np.mean(ours)),
+        "ours_std_s": float(np.std(ours)),
+        "apf_mean_s": float(np.mean(apf)) if apf else None,
+        "apf_std_s": float(np.std(apf)) if apf else None,
+        "apf_reached": sum(bool(r["apf"]["median_s"]) for r in rows),
+    }
     write_json(out / "fig16.json", result)
     _time_table([(r, f"{r['distance_m']:.0f} m") for r in rows], "distance")
     return result
@@ -399,33 +476,53 @@ def index(out: Path, results: dict) -> None:
         Every figure's numbers and claims.
     """
     f8, f9, f15, f16 = (results.get(k) for k in ("fig8", "fig9", "fig15", "fig16"))
-    lines = ["# The paper's comparisons, reproduced", "",
-             "Numbers from `uavplan experiments all`; the paper's from Bashir et al., section VI.", "",
-             "| figure | the paper | ours | agrees |", "| --- | --- | --- | --- |"]
+    lines = [
+        "# The paper's comparisons, reproduced",
+        "",
+        "Numbers from `uavplan experiments all`; the paper's from Bashir et al., section VI.",
+        "",
+        "| figure | the paper | ours | agrees |",
+        "| --- | --- | --- | --- |",
+    ]
     if f8:
         missed = len(f8["ours_missed"])
-        verdict = ("yes" if missed == 0 else
-                   f"partly: APF falls as the paper says, but ours missed {missed} solvable worlds "
-                   "(`ours_missed` in fig8.json: passages barely wider than 2 rho hold no interest point)")
-        lines.append(f"| 8 | APF's success falls as obstacles grow; ours always reached the target | ours "
-                     f"{f8['ours_success_on_solvable']:.3f}, APF {f8['apf_success_on_solvable']:.3f} on "
-                     f"{f8['solvable_runs']} solvable worlds | {verdict} |")
-        lines.append(f"| 8, exact method | (beyond the paper) | exact {f8['exact_success_on_solvable']:.3f} on the same "
-                     f"worlds, missed {len(f8['exact_missed'])}; shorter than the interest points by "
-                     f"{f8['exact_shorter_by_m_median']:.2f} m (median) | "
-                     f"{'complete' if not f8['exact_missed'] else 'NO: see exact_missed'} |")
+        verdict = (
+            "yes"
+            if missed == 0
+            else f"partly: APF falls as the paper says, but ours missed {missed} solvable worlds "
+            "(`ours_missed` in fig8.json: passages barely wider than 2 rho hold no interest point)"
+        )
+        lines.append(
+            f"| 8 | APF's success falls as obstacles grow; ours always reached the target | ours "
+            f"{f8['ours_success_on_solvable']:.3f}, APF {f8['apf_success_on_solvable']:.3f} on "
+            f"{f8['solvable_runs']} solvable worlds | {verdict} |"
+        )
+        lines.append(
+            f"| 8, exact method | (beyond the paper) | exact {f8['exact_success_on_solvable']:.3f} on the same "
+            f"worlds, missed {len(f8['exact_missed'])}; shorter than the interest points by "
+            f"{f8['exact_shorter_by_m_median']:.2f} m (median) | "
+            f"{'complete' if not f8['exact_missed'] else 'NO: see exact_missed'} |"
+        )
     if f9:
-        lines.append(f"| 9 | energy at 80 J/m: 701.2 J (ours) vs 3155.2 J (APF) | {f9['energy_ours_j']:.0f} J vs "
-                     f"{f9['energy_apf_j']:.0f} J over {f9['runs']} runs | "
-                     f"{'direction yes, size no (our APF is tuned per world)' if f9['energy_ours_j'] <= f9['energy_apf_j'] else 'no'} |")
+        cheaper = f9["energy_ours_j"] <= f9["energy_apf_j"]
+        lines.append(
+            f"| 9 | energy at 80 J/m: 701.2 J (ours) vs 3155.2 J (APF) | {f9['energy_ours_j']:.0f} J vs "
+            f"{f9['energy_apf_j']:.0f} J over {f9['runs']} runs | "
+            f"{'direction yes, size no (our APF is tuned per world)' if cheaper else 'no'} |"
+        )
     if f15:
-        lines.append(f"| 15 | our time unaffected by area; APF slower beyond 6000 x 6000 | ours max/min "
-                     f"{f15['ours_max_over_min']:.2f} across areas, grid {f15['grid_max_over_min'] or float('nan'):.0f} | "
-                     f"{'yes' if f15['ours_max_over_min'] < 3 else 'no'} |")
+        lines.append(
+            f"| 15 | our time unaffected by area; APF slower beyond 6000 x 6000 | ours max/min "
+            f"{f15['ours_max_over_min']:.2f} across areas, grid {f15['grid_max_over_min'] or float('nan'):.0f} | "
+            f"{'yes' if f15['ours_max_over_min'] < 3 else 'no'} |"
+        )
     if f16:
         apf = f"{f16['apf_mean_s']:.3f} s" if f16["apf_mean_s"] else "never reached"
-        lines.append(f"| 16 | ours 2.22 (std 0.07), APF 163.96 (std 4.67), paper's units | ours {f16['ours_mean_s'] * 1e3:.2f} ms "
-                     f"(std {f16['ours_std_s'] * 1e3:.2f}), APF {apf} | ours is the faster: "
-                     f"{'yes' if not f16['apf_mean_s'] or f16['ours_mean_s'] < f16['apf_mean_s'] else 'no'} |")
+        lines.append(
+            f"| 16 | ours 2.22 (std 0.07), APF 163.96 (std 4.67), paper's units | "
+            f"ours {f16['ours_mean_s'] * 1e3:.2f} ms "
+            f"(std {f16['ours_std_s'] * 1e3:.2f}), APF {apf} | ours is the faster: "
+            f"{'yes' if not f16['apf_mean_s'] or f16['ours_mean_s'] < f16['apf_mean_s'] else 'no'} |"
+        )
     lines += ["", "Plots: " + ", ".join(sorted(p.name for p in out.glob("fig*.png"))), ""]
     (out / "index.md").write_text("\n".join(lines))

@@ -47,20 +47,34 @@ def qgc_plan(path_lonlat, altitude: float, speed: float) -> dict:
     """
     items = []
     for i, (command, lon, lat, alt) in enumerate(_items(path_lonlat, altitude), start=1):
-        items.append({
-            "type": "SimpleItem", "autoContinue": True, "command": command, "doJumpId": i,
-            "frame": MAV_FRAME_GLOBAL_RELATIVE_ALT, "Altitude": alt, "AltitudeMode": 1, "AMSLAltAboveTerrain": None,
-            "params": [0, 0, 0, None, lat, lon, alt],
-        })
+        items.append(
+            {
+                "type": "SimpleItem",
+                "autoContinue": True,
+                "command": command,
+                "doJumpId": i,
+                "frame": MAV_FRAME_GLOBAL_RELATIVE_ALT,
+                "Altitude": alt,
+                "AltitudeMode": 1,
+                "AMSLAltAboveTerrain": None,
+                "params": [0, 0, 0, None, lat, lon, alt],
+            }
+        )
     lon0, lat0 = path_lonlat[0]
     return {
-        "fileType": "Plan", "version": 1, "groundStation": "uavplan",
+        "fileType": "Plan",
+        "version": 1,
+        "groundStation": "uavplan",
         "geoFence": {"circles": [], "polygons": [], "version": 2},
         "rallyPoints": {"points": [], "version": 2},
         "mission": {
-            "version": 2, "firmwareType": MAV_AUTOPILOT_ARDUPILOTMEGA, "vehicleType": MAV_TYPE_QUADROTOR,
-            "cruiseSpeed": speed, "hoverSpeed": speed,
-            "plannedHomePosition": [lat0, lon0, 0], "items": items,
+            "version": 2,
+            "firmwareType": MAV_AUTOPILOT_ARDUPILOTMEGA,
+            "vehicleType": MAV_TYPE_QUADROTOR,
+            "cruiseSpeed": speed,
+            "hoverSpeed": speed,
+            "plannedHomePosition": [lat0, lon0, 0],
+            "items": items,
         },
     }
 
@@ -82,12 +96,30 @@ def qgc_wpl(path_lonlat, altitude: float) -> str:
     """
     lon0, lat0 = path_lonlat[0]
     rows = [(0, 1, MAV_FRAME_GLOBAL, MAV_CMD_NAV_WAYPOINT, lon0, lat0, 0.0)]
-    rows += [(i, 0, MAV_FRAME_GLOBAL_RELATIVE_ALT, c, lon, lat, alt)
-             for i, (c, lon, lat, alt) in enumerate(_items(path_lonlat, altitude), start=1)]
+    rows += [
+        (i, 0, MAV_FRAME_GLOBAL_RELATIVE_ALT, c, lon, lat, alt)
+        for i, (c, lon, lat, alt) in enumerate(_items(path_lonlat, altitude), start=1)
+    ]
     lines = ["QGC WPL 110"]
     for index, current, frame, command, lon, lat, alt in rows:
-        lines.append("\t".join([str(index), str(current), str(frame), str(command), "0", "0", "0", "0",
-                                f"{lat:.15f}", f"{lon:.15f}", f"{alt:.6f}", "1"]))
+        lines.append(
+            "\t".join(
+                [
+                    str(index),
+                    str(current),
+                    str(frame),
+                    str(command),
+                    "0",
+                    "0",
+                    "0",
+                    "0",
+                    f"{lat:.15f}",
+                    f"{lon:.15f}",
+                    f"{alt:.6f}",
+                    "1",
+                ]
+            )
+        )
     return "\n".join(lines) + "\n"
 
 
@@ -111,6 +143,7 @@ def path_geojson(path_xy, rho: float, frame: LocalFrame, places=()) -> dict:
     dict
         A GeoJSON FeatureCollection.
     """
+
     def to_lonlat(coords):
         lon, lat = frame.to_lonlat(coords[:, 0], coords[:, 1])
         return shapely.get_coordinates(shapely.points(lon, lat))
@@ -120,11 +153,23 @@ def path_geojson(path_xy, rho: float, frame: LocalFrame, places=()) -> dict:
     return {
         "type": "FeatureCollection",
         "features": [
-            {"type": "Feature", "properties": {"name": "path"},
-             "geometry": shapely.geometry.mapping(shapely.transform(line, to_lonlat))},
-            {"type": "Feature", "properties": {"name": "rho contour", "rho_m": rho},
-             "geometry": shapely.geometry.mapping(contour)},
-            *({"type": "Feature", "properties": dict(props),
-               "geometry": {"type": "Point", "coordinates": list(frame.lonlat(xy))}} for props, xy in places),
+            {
+                "type": "Feature",
+                "properties": {"name": "path"},
+                "geometry": shapely.geometry.mapping(shapely.transform(line, to_lonlat)),
+            },
+            {
+                "type": "Feature",
+                "properties": {"name": "rho contour", "rho_m": rho},
+                "geometry": shapely.geometry.mapping(contour),
+            },
+            *(
+                {
+                    "type": "Feature",
+                    "properties": dict(props),
+                    "geometry": {"type": "Point", "coordinates": list(frame.lonlat(xy))},
+                }
+                for props, xy in places
+            ),
         ],
     }

@@ -72,8 +72,16 @@ def _save_map(fig, ax, path_png, title: str) -> None:
     plt.close(fig)
 
 
-def plot_plan(path_png: str | Path, obstacle_map: ObstacleMap, start, goal, rho: float,
-              path=None, interest_points=None, title: str = "") -> None:
+def plot_plan(
+    path_png: str | Path,
+    obstacle_map: ObstacleMap,
+    start,
+    goal,
+    rho: float,
+    path=None,
+    interest_points=None,
+    title: str = "",
+) -> None:
     """Write a PNG of the map, interest points, start (red), goal (green), path and contour.
 
     Parameters
@@ -133,8 +141,14 @@ def plot_tour(path_png: str | Path, obstacle_map: ObstacleMap, start, tour, rho:
     for k, d in enumerate(tour.destinations):
         seen = k in visit
         ax.plot(*d.point, "o", color="green" if seen else "0.55", markersize=7, zorder=5)
-        ax.annotate(f"{visit[k] + 1}. {d.name}" if seen else f"{d.name} (left out)", d.point, fontsize=7,
-                    xytext=(4, 4), textcoords="offset points", zorder=6)
+        ax.annotate(
+            f"{visit[k] + 1}. {d.name}" if seen else f"{d.name} (left out)",
+            d.point,
+            fontsize=7,
+            xytext=(4, 4),
+            textcoords="offset points",
+            zorder=6,
+        )
     _save_map(fig, ax, path_png, title)
 
 
@@ -174,13 +188,19 @@ def _fill(ax, geom, **style) -> None:
         if not isinstance(poly, shapely.Polygon) or poly.is_empty:
             continue
         rings = [np.asarray(poly.exterior.coords)] + [np.asarray(h.coords) for h in poly.interiors]
-        codes = np.concatenate([[MplPath.MOVETO] + [MplPath.LINETO] * (len(r) - 2) + [MplPath.CLOSEPOLY] for r in rings])
+        codes = np.concatenate(
+            [[MplPath.MOVETO] + [MplPath.LINETO] * (len(r) - 2) + [MplPath.CLOSEPOLY] for r in rings]
+        )
         ax.add_patch(PathPatch(MplPath(np.vstack(rings), codes), **style))
         style.pop("label", None)
 
 
-KIND_MARKERS = {"leave point": ("D", "#7b2cbf"), "boundary": ("^", "#c1121f"), "bug1 closest point": ("*", "#e85d04"),
-                "reachable vertex": ("s", "#555555")}
+KIND_MARKERS = {
+    "leave point": ("D", "#7b2cbf"),
+    "boundary": ("^", "#c1121f"),
+    "bug1 closest point": ("*", "#e85d04"),
+    "reachable vertex": ("s", "#555555"),
+}
 
 
 def plot_mission(path_png, scenario, summary, title: str) -> None:
@@ -203,17 +223,28 @@ def plot_mission(path_png, scenario, summary, title: str) -> None:
     fig, ax = plt.subplots(figsize=(11, 7), dpi=120)
     known = summary.known
     if known is not None:
-        _fill(ax, known.area.difference(known.free), facecolor="#d9d9d9", edgecolor="none", zorder=0,
-              label="known, not certified free")
-        _fill(ax, known.free, facecolor="#d8f3dc", edgecolor="#95d5b2", linewidth=0.4, zorder=0,
-              label="certified free")
+        _fill(
+            ax,
+            known.area.difference(known.free),
+            facecolor="#d9d9d9",
+            edgecolor="none",
+            zorder=0,
+            label="known, not certified free",
+        )
+        _fill(ax, known.free, facecolor="#d8f3dc", edgecolor="#95d5b2", linewidth=0.4, zorder=0, label="certified free")
     for b in scenario.world.buildings:
         o = b.outline()
-        ax.fill(o[:, 0], o[:, 1], color="#3d5a80" if b.height >= scenario.altitude else "#c9d6e3", zorder=1,
-                alpha=0.85)
+        ax.fill(o[:, 0], o[:, 1], color="#3d5a80" if b.height >= scenario.altitude else "#c9d6e3", zorder=1, alpha=0.85)
     if known is not None and len(known.evidence):
-        ax.plot(known.evidence[:, 0], known.evidence[:, 1], ".", color="black", markersize=1.0, zorder=2,
-                label="walls seen (evidence)")
+        ax.plot(
+            known.evidence[:, 0],
+            known.evidence[:, 1],
+            ".",
+            color="black",
+            markersize=1.0,
+            zorder=2,
+            label="walls seen (evidence)",
+        )
     for i, path in enumerate(summary.planned_paths):
         p = np.asarray(path)
         ax.plot(p[:, 0], p[:, 1], "-", color="black", linewidth=1.0, zorder=3, label="planned" if i == 0 else None)
@@ -228,14 +259,21 @@ def plot_mission(path_png, scenario, summary, title: str) -> None:
         seen.add(kind)
     ax.plot(*scenario.start, "o", color="red", zorder=6, label="start")
     status_colour = {"reached": "green", "skipped": "purple", "not attempted": "0.5", "pending": "0.5"}
-    entries = getattr(summary, "destinations", None) or [{"name": "target", "point": scenario.target,
-                                                            "status": "pending"}]
+    entries = getattr(summary, "destinations", None) or [
+        {"name": "target", "point": scenario.target, "status": "pending"}
+    ]
     for e in entries:
         colour = status_colour.get(str(e["status"]), "green")
         ax.plot(*e["point"], "o", color=colour, zorder=6, label=f"target {e['status']}" if len(entries) == 1 else None)
         if len(entries) > 1:
-            ax.annotate(f"{e['name']}: {e['status']}", e["point"], fontsize=7, xytext=(4, 4),
-                        textcoords="offset points", zorder=7)
+            ax.annotate(
+                f"{e['name']}: {e['status']}",
+                e["point"],
+                fontsize=7,
+                xytext=(4, 4),
+                textcoords="offset points",
+                zorder=7,
+            )
     ax.set_aspect("equal")
     ax.autoscale_view()
     save_figure(fig, ax, path_png, xlabel="east (m)", ylabel="north (m)", title=title, legend_size=7)

@@ -12,8 +12,12 @@ import sys
 
 from foxglove import layouts as fl
 
-PLOTTED = (("speed_mps", "speed (m/s)"), ("nearest_building_m", "distance to the nearest building (m)"),
-           ("tracking_error_m", "tracking error |V - D| (m)"), ("energy_left_j", "energy left (J)"))
+PLOTTED = (
+    ("speed_mps", "speed (m/s)"),
+    ("nearest_building_m", "distance to the nearest building (m)"),
+    ("tracking_error_m", "tracking error |V - D| (m)"),
+    ("energy_left_j", "energy left (J)"),
+)
 
 
 def mission_layout() -> fl.Layout:
@@ -25,20 +29,33 @@ def mission_layout() -> fl.Layout:
     foxglove.layouts.Layout
         The layout.
     """
-    three_d = fl.ThreeDeePanel(title="3D: town, known map, plans, flight",
-                               config=fl.ThreeDeeConfig(follow_tf="uav", fixed_frame="map", follow_mode="follow-position"))
-    image = fl.ImagePanel(title="photos", config=fl.ImageConfig(image_mode=fl.ImageModeConfig(image_topic="/camera/photo")))
+    three_d = fl.ThreeDeePanel(
+        title="3D: town, known map, plans, flight",
+        config=fl.ThreeDeeConfig(follow_tf="uav", fixed_frame="map", follow_mode="follow-position"),
+    )
+    image = fl.ImagePanel(
+        title="photos", config=fl.ImageConfig(image_mode=fl.ImageModeConfig(image_topic="/camera/photo"))
+    )
     geo = fl.MapPanel(title="map: GNSS fix and certified free space", config=fl.MapConfig(follow_topic="/uav/fix"))
-    plots = fl.PlotPanel(title="UAV state over mission time", config=fl.PlotConfig(
-        paths=[fl.PlotSeries(value=f"/uav/state.{field}", label=label) for field, label in PLOTTED],
-        show_legend=True))
+    plots = fl.PlotPanel(
+        title="UAV state over mission time",
+        config=fl.PlotConfig(
+            paths=[fl.PlotSeries(value=f"/uav/state.{field}", label=label) for field, label in PLOTTED],
+            show_legend=True,
+        ),
+    )
     raw = fl.RawMessagesPanel(title="summary", config=fl.RawMessagesConfig(topic_path="/mission/summary"))
     column = lambda *items: fl.SplitContainer(direction="column", items=[fl.SplitItem(content=i) for i in items])  # noqa: E731
-    return fl.Layout(content=fl.SplitContainer(direction="row", items=[
-        fl.SplitItem(proportion=2, content=three_d),
-        fl.SplitItem(proportion=1, content=column(image, geo)),
-        fl.SplitItem(proportion=1, content=column(plots, raw)),
-    ]))
+    return fl.Layout(
+        content=fl.SplitContainer(
+            direction="row",
+            items=[
+                fl.SplitItem(proportion=2, content=three_d),
+                fl.SplitItem(proportion=1, content=column(image, geo)),
+                fl.SplitItem(proportion=1, content=column(plots, raw)),
+            ],
+        )
+    )
 
 
 def layout_json() -> str:

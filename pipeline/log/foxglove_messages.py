@@ -86,10 +86,18 @@ def location_fix(ns: int, lat: float, lon: float, altitude: float, sigma_m: floa
     tuple
         (schema, payload), as ``encoded``.
     """
-    var = sigma_m ** 2
-    return encoded(fm.LocationFix(timestamp=timestamp(ns), frame_id="uav", latitude=lat, longitude=lon,
-                                  altitude=altitude, position_covariance=[var, 0, 0, 0, var, 0, 0, 0, var],
-                                  position_covariance_type=fm.LocationFixPositionCovarianceType.DiagonalKnown))
+    var = sigma_m**2
+    return encoded(
+        fm.LocationFix(
+            timestamp=timestamp(ns),
+            frame_id="uav",
+            latitude=lat,
+            longitude=lon,
+            altitude=altitude,
+            position_covariance=[var, 0, 0, 0, var, 0, 0, 0, var],
+            position_covariance_type=fm.LocationFixPositionCovarianceType.DiagonalKnown,
+        )
+    )
 
 
 def line(points, rgba, z: float, thickness: float = 1.0) -> fm.LinePrimitive:
@@ -111,10 +119,14 @@ def line(points, rgba, z: float, thickness: float = 1.0) -> fm.LinePrimitive:
     foxglove.messages.LinePrimitive
         The primitive.
     """
-    return fm.LinePrimitive(type=fm.LinePrimitiveLineType.LineStrip, pose=_pose(), thickness=thickness,
-                            scale_invariant=False,
-                            points=[fm.Point3(x=float(x), y=float(y), z=float(z)) for x, y in points],
-                            color=_color(rgba))
+    return fm.LinePrimitive(
+        type=fm.LinePrimitiveLineType.LineStrip,
+        pose=_pose(),
+        thickness=thickness,
+        scale_invariant=False,
+        points=[fm.Point3(x=float(x), y=float(y), z=float(z)) for x, y in points],
+        color=_color(rgba),
+    )
 
 
 def geojson(text: str):
@@ -150,13 +162,21 @@ def frame_transform(ns: int, x: float, y: float, z: float, child: str = "uav"):
     tuple
         (schema, payload), as ``encoded``.
     """
-    return encoded(fm.FrameTransform(timestamp=timestamp(ns), parent_frame_id="map", child_frame_id=child,
-                                     translation=fm.Vector3(x=float(x), y=float(y), z=float(z)),
-                                     rotation=fm.Quaternion(x=0, y=0, z=0, w=1)))
+    return encoded(
+        fm.FrameTransform(
+            timestamp=timestamp(ns),
+            parent_frame_id="map",
+            child_frame_id=child,
+            translation=fm.Vector3(x=float(x), y=float(y), z=float(z)),
+            rotation=fm.Quaternion(x=0, y=0, z=0, w=1),
+        )
+    )
 
 
 def _pose(x: float = 0.0, y: float = 0.0, z: float = 0.0) -> fm.Pose:
-    return fm.Pose(position=fm.Vector3(x=float(x), y=float(y), z=float(z)), orientation=fm.Quaternion(x=0, y=0, z=0, w=1))
+    return fm.Pose(
+        position=fm.Vector3(x=float(x), y=float(y), z=float(z)), orientation=fm.Quaternion(x=0, y=0, z=0, w=1)
+    )
 
 
 def _color(rgba) -> fm.Color:
@@ -182,10 +202,14 @@ def loop(points, rgba, z: float, thickness: float = 0.5) -> fm.LinePrimitive:
     foxglove.messages.LinePrimitive
         The primitive.
     """
-    return fm.LinePrimitive(type=fm.LinePrimitiveLineType.LineLoop, pose=_pose(), thickness=thickness,
-                            scale_invariant=False,
-                            points=[fm.Point3(x=float(x), y=float(y), z=float(z)) for x, y in points],
-                            color=_color(rgba))
+    return fm.LinePrimitive(
+        type=fm.LinePrimitiveLineType.LineLoop,
+        pose=_pose(),
+        thickness=thickness,
+        scale_invariant=False,
+        points=[fm.Point3(x=float(x), y=float(y), z=float(z)) for x, y in points],
+        color=_color(rgba),
+    )
 
 
 def segments(pairs, rgba, thickness: float = 0.3) -> fm.LinePrimitive:
@@ -206,8 +230,14 @@ def segments(pairs, rgba, thickness: float = 0.3) -> fm.LinePrimitive:
         The primitive.
     """
     pts = [fm.Point3(x=float(p[0]), y=float(p[1]), z=float(p[2])) for a, b in pairs for p in (a, b)]
-    return fm.LinePrimitive(type=fm.LinePrimitiveLineType.LineList, pose=_pose(), thickness=thickness,
-                            scale_invariant=False, points=pts, color=_color(rgba))
+    return fm.LinePrimitive(
+        type=fm.LinePrimitiveLineType.LineList,
+        pose=_pose(),
+        thickness=thickness,
+        scale_invariant=False,
+        points=pts,
+        color=_color(rgba),
+    )
 
 
 def triangles(vertices, rgba) -> fm.TriangleListPrimitive:
@@ -225,8 +255,9 @@ def triangles(vertices, rgba) -> fm.TriangleListPrimitive:
     foxglove.messages.TriangleListPrimitive
         The primitive.
     """
-    return fm.TriangleListPrimitive(pose=_pose(), points=[fm.Point3(x=float(x), y=float(y), z=float(z))
-                                                          for x, y, z in vertices], color=_color(rgba))
+    return fm.TriangleListPrimitive(
+        pose=_pose(), points=[fm.Point3(x=float(x), y=float(y), z=float(z)) for x, y, z in vertices], color=_color(rgba)
+    )
 
 
 def sphere(x: float, y: float, z: float, size: float, rgba) -> fm.SpherePrimitive:
@@ -249,8 +280,16 @@ def sphere(x: float, y: float, z: float, size: float, rgba) -> fm.SpherePrimitiv
     return fm.SpherePrimitive(pose=_pose(x, y, z), size=fm.Vector3(x=size, y=size, z=size), color=_color(rgba))
 
 
-def scene_entity_update(ns: int, entity_id: str, *, lines=(), triangle_lists=(), spheres=(), frame_id: str = "map",
-                        frame_locked: bool = False):
+def scene_entity_update(
+    ns: int,
+    entity_id: str,
+    *,
+    lines=(),
+    triangle_lists=(),
+    spheres=(),
+    frame_id: str = "map",
+    frame_locked: bool = False,
+):
     """One entity with any mix of lines, triangle lists and spheres (in ``frame_id``; a
     frame-locked one moves with its frame's transform).
 
@@ -276,7 +315,14 @@ def scene_entity_update(ns: int, entity_id: str, *, lines=(), triangle_lists=(),
     tuple
         (schema, payload) of a foxglove.SceneUpdate.
     """
-    entity = fm.SceneEntity(timestamp=timestamp(ns), frame_id=frame_id, id=entity_id,
-                            lifetime=fm.Duration(sec=0, nsec=0), frame_locked=frame_locked, lines=list(lines),
-                            triangles=list(triangle_lists), spheres=list(spheres))
+    entity = fm.SceneEntity(
+        timestamp=timestamp(ns),
+        frame_id=frame_id,
+        id=entity_id,
+        lifetime=fm.Duration(sec=0, nsec=0),
+        frame_locked=frame_locked,
+        lines=list(lines),
+        triangles=list(triangle_lists),
+        spheres=list(spheres),
+    )
     return encoded(fm.SceneUpdate(entities=[entity]))

@@ -18,11 +18,15 @@ from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, Writer
 
 STAGE_SCHEMA = {
-    "title": "uavplan.StageRecord", "type": "object",
-    "properties": {"iteration": {"type": "integer"}, "call": {"type": "integer"}, "stage": {"type": "string"},
-                   "data": {"type": "object", "properties": {}, "additionalProperties": True},
-                   "error": {"type": "object", "properties": {"type": {"type": "string"},
-                                                              "message": {"type": "string"}}}},
+    "title": "uavplan.StageRecord",
+    "type": "object",
+    "properties": {
+        "iteration": {"type": "integer"},
+        "call": {"type": "integer"},
+        "stage": {"type": "string"},
+        "data": {"type": "object", "properties": {}, "additionalProperties": True},
+        "error": {"type": "object", "properties": {"type": {"type": "string"}, "message": {"type": "string"}}},
+    },
     "required": ["iteration", "call", "stage"],
 }
 MISSION_SCHEMA = {"title": "uavplan.MissionRecord", "type": "object", "properties": {}, "additionalProperties": True}
@@ -78,7 +82,8 @@ class MissionLog:
         if topic not in self._channels:
             if schema_name not in self._schemas:
                 self._schemas[schema_name] = self._writer.register_schema(
-                    schema_name, "jsonschema", json.dumps(schema).encode())
+                    schema_name, "jsonschema", json.dumps(schema).encode()
+                )
             self._channels[topic] = self._writer.register_channel(topic, "json", self._schemas[schema_name])
         now = time.time_ns() if log_time_ns is None else max(int(log_time_ns), self._last_ns)
         self._last_ns = now
@@ -103,8 +108,9 @@ class MissionLog:
         """
         if topic not in self._channels:
             if schema.name not in self._schemas:
-                self._schemas[schema.name] = self._writer.register_schema(schema.name, schema.encoding,
-                                                                         bytes(schema.data))
+                self._schemas[schema.name] = self._writer.register_schema(
+                    schema.name, schema.encoding, bytes(schema.data)
+                )
             self._channels[topic] = self._writer.register_channel(topic, schema.encoding, self._schemas[schema.name])
         now = max(int(log_time_ns), self._last_ns)
         self._last_ns = now
@@ -113,8 +119,7 @@ class MissionLog:
         self._file.flush()
 
     def close(self) -> None:
-        """Write the summary and the footer (CRCs included): the file is complete.
-        """
+        """Write the summary and the footer (CRCs included): the file is complete."""
         self._writer.finish()
         self._file.close()
 
@@ -194,29 +199,34 @@ def read_log(path: str | Path) -> LogContents:
                     data_end = f.tell()
                     _check_data_end(f, data_end)
                 if kind == "Statistics" and record.message_count != len(out.messages):
-                    raise _Corrupt(f"the summary counts {record.message_count} messages, "
-                                   f"{len(out.messages)} were read")
+                    raise _Corrupt(f"the summary counts {record.message_count} messages, {len(out.messages)} were read")
                 if kind == "Schema":
                     schemas[record.id] = record.name
                 elif kind == "Channel":
                     channels[record.id] = (record.topic, schemas.get(record.schema_id, ""), record.message_encoding)
                 elif kind == "Message":
                     if record.channel_id not in channels:
-                        raise _Corrupt(f"message {len(out.messages) + 1} names channel {record.channel_id}, "
-                                       f"never registered (near byte {f.tell()})")
+                        raise _Corrupt(
+                            f"message {len(out.messages) + 1} names channel {record.channel_id}, "
+                            f"never registered (near byte {f.tell()})"
+                        )
                     topic, schema, encoding = channels[record.channel_id]
                     try:
                         data = json.loads(record.data) if encoding == "json" else bytes(record.data)
                     except ValueError as e:
-                        raise _Corrupt(f"message {len(out.messages) + 1} on {topic} (near byte {f.tell()}) "
-                                       f"is not the JSON written: {e}") from None
+                        raise _Corrupt(
+                            f"message {len(out.messages) + 1} on {topic} (near byte {f.tell()}) "
+                            f"is not the JSON written: {e}"
+                        ) from None
                     out.messages.append((topic, schema, data, record.log_time))
                 elif kind == "Footer":
                     if "DataEnd" not in seen:
                         raise _Corrupt("a footer without the end of the data section before it")
                     if record.summary_start and record.summary_start != data_end:
-                        raise _Corrupt(f"the footer puts the summary at byte {record.summary_start}, "
-                                       f"the data section ends at byte {data_end}")
+                        raise _Corrupt(
+                            f"the footer puts the summary at byte {record.summary_start}, "
+                            f"the data section ends at byte {data_end}"
+                        )
                     out.complete = True
                     out.corrupt = _summary_crc_error(path, f.tell(), record)
         except _Corrupt as e:
@@ -247,7 +257,7 @@ def _summary_crc_error(path, footer_end: int, footer) -> str | None:
     with open(path, "rb") as f:
         f.seek(footer_end)
         closing = f.read()
-        if closing != MCAP_MAGIC[:len(closing)] or len(closing) > len(MCAP_MAGIC):
+        if closing != MCAP_MAGIC[: len(closing)] or len(closing) > len(MCAP_MAGIC):
             return f"the closing magic after the footer (byte {footer_end}) is damaged"
         if not footer.summary_crc or not footer.summary_start:
             return None

@@ -156,7 +156,9 @@ def replay(path, stage: str | None = None, iteration: int | None = None) -> tupl
             rows.append(ReplayRow(name, it, call, same, 0.0 if same else math.inf, f"raised {type(e).__name__}"))
             continue
         if "error" in recorded:
-            rows.append(ReplayRow(name, it, call, False, math.inf, f"recorded {recorded['error']['type']}, replay returned"))
+            rows.append(
+                ReplayRow(name, it, call, False, math.inf, f"recorded {recorded['error']['type']}, replay returned")
+            )
             continue
         d = difference(got, recorded["data"])
         rows.append(ReplayRow(name, it, call, d <= FLOAT_RTOL, d))

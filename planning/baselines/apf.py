@@ -24,8 +24,8 @@ from numba import njit
 
 from uavplan.mapping.world_file import PlanningProblem
 from uavplan.planning.errors import PlanningError
-from uavplan.planning.result import PlanResult, PlanStats
 from uavplan.planning.geometry.segment_distance import min_distance_to_segments, polyline_segments
+from uavplan.planning.result import PlanResult, PlanStats
 from uavplan.planning.tolerance import clearance_floor
 
 OUTCOMES = ("reached", "local_minimum", "oscillation", "left_area", "collision", "iteration_limit")
@@ -132,11 +132,28 @@ def apf_plan(problem: PlanningProblem, params: APFParams = APFParams()) -> PlanR
     else:  # no stated area: the obstacles' extent with room to go round
         xmin, ymin, xmax, ymax = problem.obstacle_map.extent()
         pad = 0.5 * max(xmax - xmin, ymax - ymin, math.dist(start, goal))
-        box = np.array([min(xmin, *start[:1], goal[0]) - pad, min(ymin, start[1], goal[1]) - pad,
-                        max(xmax, start[0], goal[0]) + pad, max(ymax, start[1], goal[1]) + pad])
+        box = np.array(
+            [
+                min(xmin, *start[:1], goal[0]) - pad,
+                min(ymin, start[1], goal[1]) - pad,
+                max(xmax, start[0], goal[0]) + pad,
+                max(ymax, start[1], goal[1]) + pad,
+            ]
+        )
     max_iter = params.max_iterations or int(20 * math.dist(start, goal) / params.step) + 1000
-    code, n, path = _descend(segs, start, goal, box, clearance_floor(problem.rho), params.lam, params.d0,
-                             params.d_star, params.step, max_iter, params.stall_window)
+    code, n, path = _descend(
+        segs,
+        start,
+        goal,
+        box,
+        clearance_floor(problem.rho),
+        params.lam,
+        params.d0,
+        params.d_star,
+        params.step,
+        max_iter,
+        params.stall_window,
+    )
     path = path[:n].copy()
     if code != 0:
         raise APFFailure(_CODES[code], path, n - 1, params.lam)
@@ -146,10 +163,22 @@ def apf_plan(problem: PlanningProblem, params: APFParams = APFParams()) -> PlanR
         raise APFFailure("collision", path, n - 1, params.lam)
     length = float(np.hypot(legs[:, 2] - legs[:, 0], legs[:, 3] - legs[:, 1]).sum())
     return PlanResult(
-        path=tuple(map(tuple, path.tolist())), length_m=length, flight_time_s=length / problem.speed,
-        min_clearance_m=clearance, rho=problem.rho, speed=problem.speed, algorithm=f"apf(lambda={params.lam:g})",
-        stats=PlanStats(vertices=0, interest_points=0, dropped_points=0, expansions=n - 1, edges_tested=0,
-                        edges_pruned=0, plan_seconds=time.perf_counter() - t0),
+        path=tuple(map(tuple, path.tolist())),
+        length_m=length,
+        flight_time_s=length / problem.speed,
+        min_clearance_m=clearance,
+        rho=problem.rho,
+        speed=problem.speed,
+        algorithm=f"apf(lambda={params.lam:g})",
+        stats=PlanStats(
+            vertices=0,
+            interest_points=0,
+            dropped_points=0,
+            expansions=n - 1,
+            edges_tested=0,
+            edges_pruned=0,
+            plan_seconds=time.perf_counter() - t0,
+        ),
     )
 
 

@@ -14,9 +14,9 @@ import networkx as nx
 import numpy as np
 
 from uavplan.mapping.world_file import PlanningProblem
+from uavplan.planning.geometry.segment_distance import point_segment_distances
 from uavplan.planning.interest_points.admissible_edges import admissible_mask
 from uavplan.planning.interest_points.points import interest_points
-from uavplan.planning.geometry.segment_distance import point_segment_distances
 from uavplan.planning.tolerance import clearance_floor
 
 

@@ -19,10 +19,14 @@ import shapely
 from numba import njit
 
 from uavplan.mapping.world_file import PlanningProblem
-from uavplan.planning.interest_points.admissible_edges import admissible_mask
 from uavplan.planning.errors import NoPathError
+from uavplan.planning.geometry.segment_distance import (
+    min_distance_to_segments,
+    point_segment_distance,
+    polyline_segments,
+)
+from uavplan.planning.interest_points.admissible_edges import admissible_mask
 from uavplan.planning.result import PlanResult, PlanStats
-from uavplan.planning.geometry.segment_distance import min_distance_to_segments, point_segment_distance, polyline_segments
 
 
 @njit(cache=True)
@@ -69,8 +73,14 @@ def occupancy(problem: PlanningProblem, cell: float) -> tuple[np.ndarray, float,
         xmax, ymax = pts.max(axis=0) + 4 * problem.rho
     nx, ny = int(math.ceil((xmax - xmin) / cell)), int(math.ceil((ymax - ymin) / cell))
     blocked = np.zeros((ny, nx), dtype=np.bool_)
-    _block_near_sides(blocked, np.ascontiguousarray(m.segments(), dtype=np.float64), xmin, ymin, cell,
-                      problem.rho + cell * math.sqrt(2) / 2)
+    _block_near_sides(
+        blocked,
+        np.ascontiguousarray(m.segments(), dtype=np.float64),
+        xmin,
+        ymin,
+        cell,
+        problem.rho + cell * math.sqrt(2) / 2,
+    )
     for geom in m.obstacle_geometries():  # interiors, through each obstacle's bounding box only
         gx0, gy0, gx1, gy1 = geom.bounds
         i0, i1 = max(int((gx0 - xmin) // cell), 0), min(int((gx1 - xmin) // cell) + 1, nx)
@@ -167,8 +177,7 @@ def cell_index(blocked: np.ndarray, x0: float, y0: float, cell: float, point) ->
     return (min(max(int((point[0] - x0) // cell), 0), nx - 1), min(max(int((point[1] - y0) // cell), 0), ny - 1))
 
 
-def entry_cell(blocked: np.ndarray, x0: float, y0: float, cell: float, point, reach: int,
-               usable=None) -> int | None:
+def entry_cell(blocked: np.ndarray, x0: float, y0: float, cell: float, point, reach: int, usable=None) -> int | None:
     """The flat index of the point's own cell if free, else of the nearest free cell within
     ``reach`` cells (among those ``usable(point, centres) -> bool mask`` accepts, if given).
 
@@ -198,7 +207,7 @@ def entry_cell(blocked: np.ndarray, x0: float, y0: float, cell: float, point, re
     if not blocked[j, i]:
         return j * nx + i
     ny = blocked.shape[0]
-    jj, ii = np.mgrid[max(j - reach, 0):min(j + reach + 1, ny), max(i - reach, 0):min(i + reach + 1, nx)]
+    jj, ii = np.mgrid[max(j - reach, 0) : min(j + reach + 1, ny), max(i - reach, 0) : min(i + reach + 1, nx)]
     free = ~blocked[jj, ii]
     ii, jj = ii[free], jj[free]
     if len(ii) == 0:
@@ -237,8 +246,9 @@ def cell_path(prev: np.ndarray, s: int, t: int, nx: int, x0: float, y0: float, c
     return np.column_stack([x0 + (cells % nx + 0.5) * cell, y0 + (cells // nx + 0.5) * cell])
 
 
-def _entry_cell(problem: PlanningProblem, point, blocked: np.ndarray, x0: float, y0: float, cell: float,
-                reach: int = 3) -> int | None:
+def _entry_cell(
+    problem: PlanningProblem, point, blocked: np.ndarray, x0: float, y0: float, cell: float, reach: int = 3
+) -> int | None:
     """The point's own cell if free, else the nearest free cell within ``reach`` cells that the
     point sees by an admissible segment (a start exactly rho from a wall has a blocked cell)."""
 
@@ -292,9 +302,20 @@ def grid_plan(problem: PlanningProblem, cell: float = 10.0, algorithm: str = "as
     legs = polyline_segments(path)
     length = float(np.hypot(legs[:, 2] - legs[:, 0], legs[:, 3] - legs[:, 1]).sum())
     return PlanResult(
-        path=tuple(map(tuple, path.tolist())), length_m=length, flight_time_s=length / problem.speed,
+        path=tuple(map(tuple, path.tolist())),
+        length_m=length,
+        flight_time_s=length / problem.speed,
         min_clearance_m=min_distance_to_segments(legs, problem.obstacle_map.segments()),
-        rho=problem.rho, speed=problem.speed, algorithm=f"grid-{algorithm}({cell:g} m)",
-        stats=PlanStats(vertices=nx * ny, interest_points=0, dropped_points=int(blocked.sum()), expansions=int(expansions),
-                        edges_tested=int(relaxations), edges_pruned=0, plan_seconds=time.perf_counter() - t0),
+        rho=problem.rho,
+        speed=problem.speed,
+        algorithm=f"grid-{algorithm}({cell:g} m)",
+        stats=PlanStats(
+            vertices=nx * ny,
+            interest_points=0,
+            dropped_points=int(blocked.sum()),
+            expansions=int(expansions),
+            edges_tested=int(relaxations),
+            edges_pruned=0,
+            plan_seconds=time.perf_counter() - t0,
+        ),
     )

@@ -35,15 +35,26 @@ import numpy as np
 from uavplan.mapping.codec import INF_AS_NULL, Codec, from_json, json_field, to_json
 from uavplan.mapping.rectangle import corners_of
 from uavplan.mapping.world_file import PlanningProblem
-from uavplan.planning.interest_points.admissible_edges import NO_BLOCK_DISKS, NO_BLOCK_SIDES, polyline_clearance
-from uavplan.planning.geometry.containment import buried
 from uavplan.planning.errors import NoPathError
+from uavplan.planning.exact.tangent_search import (
+    F_ARR,
+    F_AX,
+    F_AY,
+    F_DEP,
+    F_DX,
+    F_DY,
+    I_FROM,
+    I_FROM_SENSE,
+    arc_sweep,
+    tangent_search,
+)
+from uavplan.planning.geometry.containment import buried
+from uavplan.planning.geometry.segment_distance import min_distance_to_segments
+from uavplan.planning.geometry.spatial_grid import CellIndex
+from uavplan.planning.interest_points.admissible_edges import NO_BLOCK_DISKS, NO_BLOCK_SIDES, polyline_clearance
 from uavplan.planning.interest_points.graph import RingGroups, edge_sources, side_index
 from uavplan.planning.interest_points.planner import check_endpoints
-from uavplan.planning.geometry.segment_distance import min_distance_to_segments
 from uavplan.planning.search.shadows import Shadows
-from uavplan.planning.geometry.spatial_grid import CellIndex
-from uavplan.planning.exact.tangent_search import F_ARR, F_AX, F_AY, F_DEP, F_DX, F_DY, I_FROM, I_FROM_SENSE, arc_sweep, tangent_search
 from uavplan.planning.tolerance import cell_reach, clearance_floor
 
 CHORD_ERROR_M = 0.01  # the circumscribed polyline leaves an arc by at most this much
@@ -142,8 +153,12 @@ def pieces_from_json(data) -> tuple:
     tuple
         The pieces, arcs as ``Arc``.
     """
-    return tuple(("segment", tuple(d["segment"][0]), tuple(d["segment"][1])) if "segment" in d
-                 else ("arc", from_json(Arc, d["arc"])) for d in data)
+    return tuple(
+        ("segment", tuple(d["segment"][0]), tuple(d["segment"][1]))
+        if "segment" in d
+        else ("arc", from_json(Arc, d["arc"]))
+        for d in data
+    )
 
 
 @dataclass(frozen=True)
@@ -187,7 +202,9 @@ class ExactResult(Codec):
         return {"method": "exact", "flight_time_s": self.flight_time_s, "arcs": self.arcs}
 
 
-def convex_corners(problem: PlanningProblem, index: CellIndex | None = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def convex_corners(
+    problem: PlanningProblem, index: CellIndex | None = None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(C, 2) corners a shortest path may wrap: where an obstacle's angle is below 180 degrees,
     or the boundary's above 180 degrees seen from inside (its corner pointing into the free
     space), and that lie outside every other obstacle (a corner buried in another obstacle is
@@ -309,7 +326,7 @@ class DiscWorld:
     goal: np.ndarray
 
     @classmethod
-    def of(cls, problem: PlanningProblem) -> "DiscWorld":
+    def of(cls, problem: PlanningProblem) -> DiscWorld:
         """The problem's discs and sides, its endpoints checked first.
 
         Parameters
@@ -333,8 +350,16 @@ class DiscWorld:
         start, goal = np.asarray(problem.start, float), np.asarray(problem.goal, float)
         index = side_index(sides, np.array([start, goal]), r)
         centres, arriving, leaving = convex_corners(problem, index)
-        return cls(r, sides, index, np.ascontiguousarray(centres), np.ascontiguousarray(arriving),
-                   np.ascontiguousarray(leaving), start, goal)
+        return cls(
+            r,
+            sides,
+            index,
+            np.ascontiguousarray(centres),
+            np.ascontiguousarray(arriving),
+            np.ascontiguousarray(leaving),
+            start,
+            goal,
+        )
 
     @property
     def floor_d(self) -> float:
@@ -368,8 +393,10 @@ def circumscribed(arc: Arc, chord_error_m: float = CHORD_ERROR_M) -> list[tuple[
     a0 = math.radians(arc.start_deg)
     out_r = arc.radius / math.cos(step / 2)
     cx, cy = arc.center
-    return [(cx + out_r * math.cos(a0 + sense * (i + 0.5) * step), cy + out_r * math.sin(a0 + sense * (i + 0.5) * step))
-            for i in range(k)]
+    return [
+        (cx + out_r * math.cos(a0 + sense * (i + 0.5) * step), cy + out_r * math.sin(a0 + sense * (i + 0.5) * step))
+        for i in range(k)
+    ]
 
 
 def _pieces(path: np.ndarray, vf: np.ndarray, vi: np.ndarray, centres: np.ndarray, r: float) -> list:
@@ -445,7 +472,15 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     t0 = time.perf_counter() if timed else None
     d = DiscWorld.of(problem)
     r, floor_d, m, sides, index, centres, start, goal = (
-        d.rho, d.floor_d, problem.obstacle_map, d.sides, d.index, d.centres, d.start, d.goal)
+        d.rho,
+        d.floor_d,
+        problem.obstacle_map,
+        d.sides,
+        d.index,
+        d.centres,
+        d.start,
+        d.goal,
+    )
     geo = index.geometry
     sh = Shadows.of_map(m, floor_d)
     reach = cell_reach(r, geo.cell)
@@ -453,17 +488,53 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     walked = edge_sources(geo, sides, rings, reach) if len(rings.sides) else index
     blocks = (rings.sides, rings.disk) if len(rings.sides) else (NO_BLOCK_SIDES, NO_BLOCK_DISKS)
     length, path, vf, vi, stats = tangent_search(
-        centres, d.arriving, d.leaving, *corner_cells(centres), start[0], start[1], goal[0], goal[1], r, sides,
-        geo.x0, geo.y0, geo.cell, geo.nx, geo.ny, index.start, index.items, walked.start, walked.items, *blocks,
-        floor_d, sh.verts, sh.start, sh.cum, sh.perimeter, sh.disk)
+        centres,
+        d.arriving,
+        d.leaving,
+        *corner_cells(centres),
+        start[0],
+        start[1],
+        goal[0],
+        goal[1],
+        r,
+        sides,
+        geo.x0,
+        geo.y0,
+        geo.cell,
+        geo.nx,
+        geo.ny,
+        index.start,
+        index.items,
+        walked.start,
+        walked.items,
+        *blocks,
+        floor_d,
+        sh.verts,
+        sh.start,
+        sh.cum,
+        sh.perimeter,
+        sh.disk,
+    )
     if not math.isfinite(length):
         raise NoPathError(problem.start, problem.goal, r, int(stats[1]), int(stats[0]))
 
     pieces = _pieces(path, vf, vi, centres, r)
 
     def clearance_of(legs: np.ndarray) -> float:  # exact: over the side grid, or every side when it lists none
-        d = float(polyline_clearance(np.ascontiguousarray(legs, dtype=float), sides, geo.x0, geo.y0, geo.cell,
-                                     geo.nx, geo.ny, index.start, index.items, reach))
+        d = float(
+            polyline_clearance(
+                np.ascontiguousarray(legs, dtype=float),
+                sides,
+                geo.x0,
+                geo.y0,
+                geo.cell,
+                geo.nx,
+                geo.ny,
+                index.start,
+                index.items,
+                reach,
+            )
+        )
         return d if math.isfinite(d) or len(sides) == 0 else min_distance_to_segments(legs, sides)
 
     flown = _polyline(pieces, start, goal, clearance_of, floor_d)
@@ -471,6 +542,16 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
         raise NoPathError(problem.start, problem.goal, r, 0, int(stats[0]))
     path, poly_len, error, clearance = flown
     true_len = sum(piece_length(p) for p in pieces)
-    return ExactResult(tuple(pieces), tuple(path), float(true_len), poly_len, error, float(clearance), r,
-                       float(problem.speed), int(stats[0]), int(stats[4]),
-                       time.perf_counter() - t0 if timed else None)
+    return ExactResult(
+        tuple(pieces),
+        tuple(path),
+        float(true_len),
+        poly_len,
+        error,
+        float(clearance),
+        r,
+        float(problem.speed),
+        int(stats[0]),
+        int(stats[4]),
+        time.perf_counter() - t0 if timed else None,
+    )

@@ -17,9 +17,9 @@ import numpy as np
 from numba import njit
 
 from uavplan.mapping.world_file import PlanningProblem
-from uavplan.planning.interest_points.admissible_edges import NO_BLOCK_DISKS, NO_BLOCK_SIDES, edge_blocked
 from uavplan.planning.exact.method import DiscWorld
 from uavplan.planning.exact.tangent_search import arc_blocked
+from uavplan.planning.interest_points.admissible_edges import NO_BLOCK_DISKS, NO_BLOCK_SIDES, edge_blocked
 
 
 def _in_cone(points: np.ndarray, disc: np.ndarray, centres, arriving, leaving, r: float) -> np.ndarray:
@@ -95,8 +95,25 @@ def _blocked_each(cands, sides, x0, y0, cell, nx, ny, start, items, floor_d):
     out = np.zeros(cands.shape[0], np.bool_)
     stamp = np.zeros(sides.shape[0], np.int64)
     for k in range(cands.shape[0]):
-        out[k] = edge_blocked(cands[k, 0], cands[k, 1], cands[k, 2], cands[k, 3], sides, x0, y0, cell, nx, ny,
-                              start, items, NO_BLOCK_SIDES, NO_BLOCK_DISKS, floor_d, stamp, k + 1)
+        out[k] = edge_blocked(
+            cands[k, 0],
+            cands[k, 1],
+            cands[k, 2],
+            cands[k, 3],
+            sides,
+            x0,
+            y0,
+            cell,
+            nx,
+            ny,
+            start,
+            items,
+            NO_BLOCK_SIDES,
+            NO_BLOCK_DISKS,
+            floor_d,
+            stamp,
+            k + 1,
+        )
     return out
 
 
@@ -107,8 +124,9 @@ def _clear_segments(segs: np.ndarray, sides: np.ndarray, floor_d: float, index) 
     if len(sides) == 0 or len(segs) == 0:
         return np.ones(len(segs), dtype=bool)
     g = index.geometry
-    return ~_blocked_each(np.ascontiguousarray(segs), sides, g.x0, g.y0, g.cell, g.nx, g.ny, index.start,
-                          index.items, floor_d)
+    return ~_blocked_each(
+        np.ascontiguousarray(segs), sides, g.x0, g.y0, g.cell, g.nx, g.ny, index.start, index.items, floor_d
+    )
 
 
 def _candidates(start, goal, centres, arriving, leaving, r: float):
@@ -119,10 +137,14 @@ def _candidates(start, goal, centres, arriving, leaving, r: float):
     parts = [(np.hstack([start, goal])[None, :], np.array([-1]), np.array([-2]), np.zeros(1), np.zeros(1))]
     if len(centres):
         tp, td, ts = _tangents_from_point(start, centres, r)
-        parts.append((np.hstack([np.repeat(start[None], len(tp), 0), tp]), np.full(len(tp), -1), td, np.zeros(len(tp)), ts))
+        parts.append(
+            (np.hstack([np.repeat(start[None], len(tp), 0), tp]), np.full(len(tp), -1), td, np.zeros(len(tp)), ts)
+        )
         tp, td, ts = _tangents_from_point(goal, centres, r)
         # from a disc to the goal: the sense is the reverse of the goal's view of it
-        parts.append((np.hstack([tp, np.repeat(goal[None], len(tp), 0)]), td, np.full(len(tp), -2), -ts, np.zeros(len(tp))))
+        parts.append(
+            (np.hstack([tp, np.repeat(goal[None], len(tp), 0)]), td, np.full(len(tp), -2), -ts, np.zeros(len(tp)))
+        )
     if len(centres) > 1:
         parts.append(_bitangents(centres, r))
     for k in range(1, len(parts)):  # both tangent points in their corners' cones, or nothing is admissible
@@ -141,8 +163,6 @@ def _candidates(start, goal, centres, arriving, leaving, r: float):
     return segs, disc_a, disc_b, sense_a, sense_b
 
 
-
-
 def reference_exact_length(problem: PlanningProblem) -> float:
     """The exact method's shortest length (m) over the whole tangent graph (inf: no path).
 
@@ -159,20 +179,32 @@ def reference_exact_length(problem: PlanningProblem) -> float:
     """
     d = DiscWorld.of(problem)
     r, floor_d, m, sides, centres, start, goal = (
-        d.rho, d.floor_d, problem.obstacle_map, d.sides, d.centres, d.start, d.goal)
+        d.rho,
+        d.floor_d,
+        problem.obstacle_map,
+        d.sides,
+        d.centres,
+        d.start,
+        d.goal,
+    )
     segs, disc_a, disc_b, sense_a, sense_b = _candidates(start, goal, centres, d.arriving, d.leaving, r)
     ok = _clear_segments(segs, sides, floor_d, d.index)
     if m.boundary is not None:
         pts = np.vstack([segs[:, :2], segs[:, 2:]])
         inside = m.inside_boundary(pts)
-        ok &= inside[: len(segs)] & inside[len(segs):]
+        ok &= inside[: len(segs)] & inside[len(segs) :]
 
     def end_key(disc: int, sense: float, x: float, y: float):
         return ("S", 0) if disc == -1 else ("G", 0) if disc == -2 else ("D", disc, sense, (x, y))
 
     keep = np.flatnonzero(ok)
-    ends = [(end_key(int(disc_a[k]), float(sense_a[k]), float(segs[k, 0]), float(segs[k, 1])),
-             end_key(int(disc_b[k]), float(sense_b[k]), float(segs[k, 2]), float(segs[k, 3]))) for k in keep]
+    ends = [
+        (
+            end_key(int(disc_a[k]), float(sense_a[k]), float(segs[k, 0]), float(segs[k, 1])),
+            end_key(int(disc_b[k]), float(sense_b[k]), float(segs[k, 2]), float(segs[k, 3])),
+        )
+        for k in keep
+    ]
     segs = segs[keep]
 
     # nodes: start, goal, and (disc, sense, point); edges both ways with the sense reversed
@@ -236,9 +268,26 @@ def reference_exact_length(problem: PlanningProblem) -> float:
             else:
                 g = arc_index.geometry
                 stamp[:] = 0
-                checked[arc] = not arc_blocked(centres[disc][0], centres[disc][1], r, a0, sweep, 1.0 if ccw else -1.0,
-                                               sides, g.x0, g.y0, g.cell, g.nx, g.ny, arc_index.start,
-                                               arc_index.items, floor_d, stamp, 1, np.empty(len(sides), np.int64))
+                checked[arc] = not arc_blocked(
+                    centres[disc][0],
+                    centres[disc][1],
+                    r,
+                    a0,
+                    sweep,
+                    1.0 if ccw else -1.0,
+                    sides,
+                    g.x0,
+                    g.y0,
+                    g.cell,
+                    g.nx,
+                    g.ny,
+                    arc_index.start,
+                    arc_index.items,
+                    floor_d,
+                    stamp,
+                    1,
+                    np.empty(len(sides), np.int64),
+                )
         return checked[arc]
 
     dist = [math.inf] * len(where)
@@ -259,4 +308,3 @@ def reference_exact_length(problem: PlanningProblem) -> float:
                 dist[v], prev[v] = d + w, (u, arc)
                 heapq.heappush(heap, (d + w + h[v], v))
     return dist[1]
-

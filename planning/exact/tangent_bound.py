@@ -120,8 +120,11 @@ def tangent_bound(px, py, s, r, f, segs, x0, y0, cell, nx, ny, start, items, sta
     """
     bound[:] = np.inf
     reach = NEAR_CELLS * cell  # the cells NEAR_CELLS round the disc's own
-    for q in range(items_in_box(px - reach, py - reach, px + reach, py + reach, x0, y0, cell, nx, ny, start, items,
-                                stamp, stamp_id, scratch)):
+    for q in range(
+        items_in_box(
+            px - reach, py - reach, px + reach, py + reach, x0, y0, cell, nx, ny, start, items, stamp, stamp_id, scratch
+        )
+    ):
         e = scratch[q]
         x1, y1, x2, y2 = segs[e, 0], segs[e, 1], segs[e, 2], segs[e, 3]
         _end_cone(bound, px, py, s, r, f, x1, y1)

@@ -41,13 +41,21 @@ import math
 import numpy as np
 from numba import njit
 
-from uavplan.planning.interest_points.admissible_edges import edge_blocked
 from uavplan.planning.compiled import LEAF
-from uavplan.planning.search.search_queue import NONE, add_way, grown_ways, pop_vertex, queue_vertex, release_ways, take_best_way
-from uavplan.planning.geometry.segment_distance import norm, point_segment_distance
-from uavplan.planning.search.shadows import shadow_distance
-from uavplan.planning.geometry.spatial_grid import items_in_box
 from uavplan.planning.exact.tangent_bound import TANGENT_BINS, bound_of, tangent_bound
+from uavplan.planning.geometry.segment_distance import norm, point_segment_distance
+from uavplan.planning.geometry.spatial_grid import items_in_box
+from uavplan.planning.interest_points.admissible_edges import edge_blocked
+from uavplan.planning.search.search_queue import (
+    NONE,
+    add_way,
+    grown_ways,
+    pop_vertex,
+    queue_vertex,
+    release_ways,
+    take_best_way,
+)
+from uavplan.planning.search.shadows import shadow_distance
 from uavplan.planning.tolerance import BOUND_RTOL
 
 START_END = -1  # a vertex's first end is the start
@@ -111,8 +119,10 @@ def arc_segment_distance(cx, cy, r, a0, sweep, sense, ax, ay, bx, by):
         The distance (m), 0 when they meet.
     """
     a1 = a0 + sense * sweep
-    best = min(point_segment_distance(cx + r * math.cos(a0), cy + r * math.sin(a0), ax, ay, bx, by),
-               point_segment_distance(cx + r * math.cos(a1), cy + r * math.sin(a1), ax, ay, bx, by))
+    best = min(
+        point_segment_distance(cx + r * math.cos(a0), cy + r * math.sin(a0), ax, ay, bx, by),
+        point_segment_distance(cx + r * math.cos(a1), cy + r * math.sin(a1), ax, ay, bx, by),
+    )
     for qx, qy in ((ax, ay), (bx, by)):  # the segment's ends against the arc's inside
         d = norm(qx - cx, qy - cy)
         if d > 0.0 and on_arc(math.atan2(qy - cy, qx - cx), a0, sweep, sense):
@@ -137,8 +147,9 @@ def arc_segment_distance(cx, cy, r, a0, sweep, sense, ax, ay, bx, by):
 
 
 @njit(**LEAF)
-def arc_blocked(cx, cy, r, a0, sweep, sense, segs, x0, y0, cell, nx, ny, start, items, floor_d, stamp, stamp_id,
-                scratch):
+def arc_blocked(
+    cx, cy, r, a0, sweep, sense, segs, x0, y0, cell, nx, ny, start, items, floor_d, stamp, stamp_id, scratch
+):
     """True when some side comes closer than ``floor_d`` to the arc (exactly: ``arc_segment_distance``).
 
     The arc lies within r of its centre; a side nearer than ``floor_d`` to one of its points is
@@ -171,8 +182,9 @@ def arc_blocked(cx, cy, r, a0, sweep, sense, segs, x0, y0, cell, nx, ny, start, 
     bool
         Whether the arc comes closer than ``floor_d`` to a side.
     """
-    for q in range(items_in_box(cx - r, cy - r, cx + r, cy + r, x0, y0, cell, nx, ny, start, items, stamp, stamp_id,
-                                scratch)):
+    for q in range(
+        items_in_box(cx - r, cy - r, cx + r, cy + r, x0, y0, cell, nx, ny, start, items, stamp, stamp_id, scratch)
+    ):
         e = scratch[q]
         if arc_segment_distance(cx, cy, r, a0, sweep, sense, segs[e, 0], segs[e, 1], segs[e, 2], segs[e, 3]) < floor_d:
             return True
@@ -306,8 +318,9 @@ def _cell_may_hold(px, py, s, lx, ly, rx, ry, disk, r):
 
 
 @njit(**LEAF)
-def _tangents_from(vf, vi, n, px, py, from_disc, from_sense, centres, arriving, leaving, r, gx, gy, c_start, c_items,
-                   c_disk, bound):
+def _tangents_from(
+    vf, vi, n, px, py, from_disc, from_sense, centres, arriving, leaving, r, gx, gy, c_start, c_items, c_disk, bound
+):
     """Write the vertices leaving the start (``from_disc == START_END``, P the start) or disc
     ``from_disc`` in sense ``from_sense`` (P its centre): to every disc in both senses and to
     the goal, those whose ends lie in their corners' cones (``_tangents_to``). From a disc,
@@ -351,9 +364,37 @@ def _grown_vertices(vf, vi, seg, g, prev, heap, key, slot, root, need):
 
 
 @njit(cache=True)
-def tangent_search(centres, arriving, leaving, c_start, c_items, c_disk, sx, sy, gx, gy, r, segs, x0, y0, cell, nx,
-                   ny, s_start, s_items, e_start, e_items, b_sides, b_disk, floor_d, sh_verts, sh_start, sh_cum,
-                   sh_perimeter, sh_disk):
+def tangent_search(
+    centres,
+    arriving,
+    leaving,
+    c_start,
+    c_items,
+    c_disk,
+    sx,
+    sy,
+    gx,
+    gy,
+    r,
+    segs,
+    x0,
+    y0,
+    cell,
+    nx,
+    ny,
+    s_start,
+    s_items,
+    e_start,
+    e_items,
+    b_sides,
+    b_disk,
+    floor_d,
+    sh_verts,
+    sh_start,
+    sh_cum,
+    sh_perimeter,
+    sh_disk,
+):
     """The shortest path from S to G that keeps ``floor_d`` from every side, over the tangents
     and arcs of the rho-discs at ``centres``.
 
@@ -422,8 +463,9 @@ def tangent_search(centres, arriving, leaving, c_start, c_items, c_disk, sx, sy,
     n_closed = tested = arcs = queued = 0
     bound = np.full(TANGENT_BINS, np.inf)  # the visibility bound of the disc whose tangents are made
     f_bound = floor_d * (1.0 - BOUND_RTOL)
-    n = _tangents_from(vf, vi, 0, sx, sy, START_END, 1, centres, arriving, leaving, r, gx, gy, c_start, c_items,
-                       c_disk, bound)
+    n = _tangents_from(
+        vf, vi, 0, sx, sy, START_END, 1, centres, arriving, leaving, r, gx, gy, c_start, c_items, c_disk, bound
+    )
     for x in range(n):  # the start's tangents, each a way from the start
         way_via[n_ways], way_g[n_ways] = START_END, vf[x, F_LEN]
         add_way(root, way_g, way_via, child, sibling, x, n_ways)
@@ -447,9 +489,29 @@ def tangent_search(centres, arriving, leaving, c_start, c_items, c_disk, sx, sy,
         if seg[x] == SEG_UNTESTED:
             stamp_id += 1
             tested += 1
-            seg[x] = SEG_BLOCKED if edge_blocked(vf[x, F_DX], vf[x, F_DY], vf[x, F_AX], vf[x, F_AY], segs, x0, y0,
-                                                 cell, nx, ny, e_start, e_items, b_sides, b_disk, floor_d, stamp,
-                                                 stamp_id) else SEG_CLEAR
+            seg[x] = (
+                SEG_BLOCKED
+                if edge_blocked(
+                    vf[x, F_DX],
+                    vf[x, F_DY],
+                    vf[x, F_AX],
+                    vf[x, F_AY],
+                    segs,
+                    x0,
+                    y0,
+                    cell,
+                    nx,
+                    ny,
+                    e_start,
+                    e_items,
+                    b_sides,
+                    b_disk,
+                    floor_d,
+                    stamp,
+                    stamp_id,
+                )
+                else SEG_CLEAR
+            )
         if seg[x] == SEG_BLOCKED:  # every way into x runs along this segment
             free = release_ways(root, child, sibling, x, free)
             continue
@@ -460,8 +522,26 @@ def tangent_search(centres, arriving, leaving, c_start, c_items, c_disk, sx, sy,
             sweep = arc_sweep(a0, vf[x, F_DEP], sense)
             stamp_id += 1
             arcs += 1
-            if sweep > 0.0 and arc_blocked(centres[c, 0], centres[c, 1], r, a0, sweep, sense, segs, x0, y0, cell,
-                                           nx, ny, s_start, s_items, floor_d, stamp, stamp_id, scratch):
+            if sweep > 0.0 and arc_blocked(
+                centres[c, 0],
+                centres[c, 1],
+                r,
+                a0,
+                sweep,
+                sense,
+                segs,
+                x0,
+                y0,
+                cell,
+                nx,
+                ny,
+                s_start,
+                s_items,
+                floor_d,
+                stamp,
+                stamp_id,
+                scratch,
+            ):
                 if next_f < np.inf:
                     size = queue_vertex(heap, key, slot, size, x, next_f)
                 continue
@@ -477,21 +557,57 @@ def tangent_search(centres, arriving, leaving, c_start, c_items, c_disk, sx, sy,
         if table_first[t] == NONE:  # the tangents leaving this disc in this sense, made once
             if n + n_c + 1 > vf.shape[0]:
                 vf, vi, seg, g, prev, heap, key, slot, root = _grown_vertices(
-                    vf, vi, seg, g, prev, heap, key, slot, root, n + n_c + 1)
+                    vf, vi, seg, g, prev, heap, key, slot, root, n + n_c + 1
+                )
             table_first[t] = n
             if arriving[disc, 0] * leaving[disc, 0] + arriving[disc, 1] * leaving[disc, 1] < NARROW_CONE_COS:
                 stamp_id += 1
-                tangent_bound(centres[disc, 0], centres[disc, 1], float(t_sense), r, f_bound, segs, x0, y0, cell, nx,
-                              ny, s_start, s_items, stamp, stamp_id, scratch, bound)
+                tangent_bound(
+                    centres[disc, 0],
+                    centres[disc, 1],
+                    float(t_sense),
+                    r,
+                    f_bound,
+                    segs,
+                    x0,
+                    y0,
+                    cell,
+                    nx,
+                    ny,
+                    s_start,
+                    s_items,
+                    stamp,
+                    stamp_id,
+                    scratch,
+                    bound,
+                )
             else:  # a corner that turns by less than NARROW_CONE_DEG: a few tangents leave its cone
                 bound[:] = np.inf
-            n = _tangents_from(vf, vi, n, centres[disc, 0], centres[disc, 1], disc, t_sense, centres, arriving,
-                               leaving, r, gx, gy, c_start, c_items, c_disk, bound)
+            n = _tangents_from(
+                vf,
+                vi,
+                n,
+                centres[disc, 0],
+                centres[disc, 1],
+                disc,
+                t_sense,
+                centres,
+                arriving,
+                leaving,
+                r,
+                gx,
+                gy,
+                c_start,
+                c_items,
+                c_disk,
+                bound,
+            )
             table_end[t] = n
         first, last = table_first[t], table_end[t]
         if n_ways + (last - first) > way_via.shape[0]:
-            way_via, way_g, _, child, sibling = grown_ways(way_via, way_g, way_g, child, sibling,
-                                                           n_ways + (last - first))
+            way_via, way_g, _, child, sibling = grown_ways(
+                way_via, way_g, way_g, child, sibling, n_ways + (last - first)
+            )
         a0 = vf[x, F_ARR]
         sense = float(t_sense)
         for y in range(first, last):
@@ -524,4 +640,3 @@ def tangent_search(centres, arriving, leaving, c_start, c_items, c_disk, sx, sy,
         path[k] = x
         x = prev[x]
     return g[found], path, vf[:n], vi[:n], stats
-

@@ -57,7 +57,9 @@ def bridge_ring(corners, material_left, lid_max, window):
     n = corners.shape[0]
     first = 0
     for k in range(1, n):
-        if corners[k, 0] < corners[first, 0] or (corners[k, 0] == corners[first, 0] and corners[k, 1] < corners[first, 1]):
+        if corners[k, 0] < corners[first, 0] or (
+            corners[k, 0] == corners[first, 0] and corners[k, 1] < corners[first, 1]
+        ):
             first = k
     sense = 1.0 if material_left else -1.0
     keep = np.empty(n, np.int64)
@@ -116,19 +118,22 @@ def bridged_sides(segs: np.ndarray, rings: list, lid_max: float):
     replaced = np.zeros(len(segs), dtype=bool)
     total = len(segs)
     for first, count, material_left in rings:
-        corners = np.ascontiguousarray(segs[first:first + count, :2])
+        corners = np.ascontiguousarray(segs[first : first + count, :2])
         keep = bridge_ring(corners, material_left, lid_max, BRIDGE_WINDOW)
         if len(keep) == count:  # no lid: the ring as it is
             own.append((first, count))
             continue
         after = np.roll(keep, -1)
         a, b = corners[keep], corners[after]
-        lid = np.where((after - keep) % count == 1, 0.0,
-                       0.5 * np.hypot(b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]) * (1.0 + _SHRINK_GROW))
+        lid = np.where(
+            (after - keep) % count == 1,
+            0.0,
+            0.5 * np.hypot(b[:, 0] - a[:, 0], b[:, 1] - a[:, 1]) * (1.0 + _SHRINK_GROW),
+        )
         parts.append(np.hstack([a, b]))
         shrink.append(lid)
         copies.append((total, len(keep)))
-        replaced[first:first + count] = True
+        replaced[first : first + count] = True
         total += len(keep)
     replaced = np.concatenate([replaced, np.zeros(total - len(segs), dtype=bool)])
     return np.ascontiguousarray(np.vstack(parts)), np.concatenate(shrink), replaced, own + copies

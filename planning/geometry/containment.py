@@ -66,8 +66,9 @@ def _crossings_odd_by_row(px, py, segs, owners, o, x0, y0, cell, nx, ny, s_start
 
 
 @njit(cache=True)
-def _inside_kernel(points, segs, first, end, boxes, x0, y0, cell, nx, ny, start, items, owners, s_start, s_items,
-                   hulls, h_start):
+def _inside_kernel(
+    points, segs, first, end, boxes, x0, y0, cell, nx, ny, start, items, owners, s_start, s_items, hulls, h_start
+):
     out = np.zeros(points.shape[0], np.bool_)
     by_row = s_start.shape[0] == nx * ny + 1  # the side grid is given
     for i in range(points.shape[0]):
@@ -90,8 +91,9 @@ def _inside_kernel(points, segs, first, end, boxes, x0, y0, cell, nx, ny, start,
     return out
 
 
-def buried(obstacle_map: ObstacleMap, points: np.ndarray, geometry: GridGeometry | None = None,
-           sides: CellIndex | None = None) -> np.ndarray:
+def buried(
+    obstacle_map: ObstacleMap, points: np.ndarray, geometry: GridGeometry | None = None, sides: CellIndex | None = None
+) -> np.ndarray:
     """Mask of the points (K, 2) that lie inside some obstacle; meant for points at >= rho from
     every side (on a side the crossing number may go either way).
 
@@ -134,8 +136,25 @@ def buried(obstacle_map: ObstacleMap, points: np.ndarray, geometry: GridGeometry
     s_start, s_items = (sides.start, sides.items) if sides is not None else (_NO_LISTS, _NO_LISTS)
     # the hulls pay for themselves over a batch (the graph's interest points), not for a few points
     hulls, h_start = _hulls(segs, first, end) if sides is not None else (_NO_HULLS, np.zeros(len(first) + 1, np.int64))
-    return _inside_kernel(pts, segs, first, end, boxes, g.x0, g.y0, g.cell, g.nx, g.ny, index.start, index.items,
-                          owners, s_start, s_items, hulls, h_start)
+    return _inside_kernel(
+        pts,
+        segs,
+        first,
+        end,
+        boxes,
+        g.x0,
+        g.y0,
+        g.cell,
+        g.nx,
+        g.ny,
+        index.start,
+        index.items,
+        owners,
+        s_start,
+        s_items,
+        hulls,
+        h_start,
+    )
 
 
 def _hulls(segs: np.ndarray, first: np.ndarray, end: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -144,7 +163,7 @@ def _hulls(segs: np.ndarray, first: np.ndarray, end: np.ndarray) -> tuple[np.nda
     less than a hull)."""
     parts, counts = [], np.zeros(len(first), dtype=np.int64)
     for o in np.flatnonzero(end - first > ROW_WALK_SIDES).tolist():
-        corners = np.ascontiguousarray(segs[first[o]:end[o], :2])
+        corners = np.ascontiguousarray(segs[first[o] : end[o], :2])
         idx = hull_indices(corners, np.lexsort((corners[:, 1], corners[:, 0])))
         if len(idx) >= 3:
             parts.append(corners[idx])

@@ -58,7 +58,9 @@ def hull_indices(pts, order):
             i = order[t] if sweep == 0 else order[n - 1 - t]
             while k >= base + 2:
                 a, b = out[k - 2], out[k - 1]
-                cross = (pts[b, 0] - pts[a, 0]) * (pts[i, 1] - pts[a, 1]) - (pts[b, 1] - pts[a, 1]) * (pts[i, 0] - pts[a, 0])
+                cross = (pts[b, 0] - pts[a, 0]) * (pts[i, 1] - pts[a, 1]) - (pts[b, 1] - pts[a, 1]) * (
+                    pts[i, 0] - pts[a, 0]
+                )
                 if cross > 0.0:
                     break
                 k -= 1

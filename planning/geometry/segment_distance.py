@@ -63,9 +63,7 @@ def point_segment_distance(px: float, py: float, ax: float, ay: float, bx: float
 
 
 @njit(**LEAF)
-def segment_distance(
-    ax: float, ay: float, bx: float, by: float, cx: float, cy: float, dx: float, dy: float
-) -> float:
+def segment_distance(ax: float, ay: float, bx: float, by: float, cx: float, cy: float, dx: float, dy: float) -> float:
     """Distance (m) between segments AB and CD: 0 if they cross, else the closest endpoint pair.
 
     Parameters
@@ -86,9 +84,7 @@ def segment_distance(
     d2 = (bx - ax) * (dy - ay) - (by - ay) * (dx - ax)
     d3 = (dx - cx) * (ay - cy) - (dy - cy) * (ax - cx)
     d4 = (dx - cx) * (by - cy) - (dy - cy) * (bx - cx)
-    if ((d1 > 0.0 and d2 < 0.0) or (d1 < 0.0 and d2 > 0.0)) and (
-        (d3 > 0.0 and d4 < 0.0) or (d3 < 0.0 and d4 > 0.0)
-    ):
+    if ((d1 > 0.0 and d2 < 0.0) or (d1 < 0.0 and d2 > 0.0)) and ((d3 > 0.0 and d4 < 0.0) or (d3 < 0.0 and d4 > 0.0)):
         return 0.0  # proper crossing; touching cases give 0 through the endpoint distances
     return min(
         point_segment_distance(ax, ay, cx, cy, dx, dy),

@@ -30,7 +30,7 @@ class GridGeometry:
     ny: int
 
     @classmethod
-    def covering(cls, xmin: float, ymin: float, xmax: float, ymax: float, n_items: int) -> "GridGeometry":
+    def covering(cls, xmin: float, ymin: float, xmax: float, ymax: float, n_items: int) -> GridGeometry:
         """A grid over the box with about one cell per nine items (its cost does not grow with area).
 
         Measured on the planner benchmark: four times more cells doubles the plan time (the
@@ -72,8 +72,14 @@ def segment_boxes(segments: np.ndarray, grow: float = 0.0) -> np.ndarray:
         The boxes (m).
     """
     s = np.asarray(segments, dtype=float).reshape(-1, 4)
-    return np.column_stack([np.minimum(s[:, 0], s[:, 2]) - grow, np.minimum(s[:, 1], s[:, 3]) - grow,
-                            np.maximum(s[:, 0], s[:, 2]) + grow, np.maximum(s[:, 1], s[:, 3]) + grow])
+    return np.column_stack(
+        [
+            np.minimum(s[:, 0], s[:, 2]) - grow,
+            np.minimum(s[:, 1], s[:, 3]) - grow,
+            np.maximum(s[:, 0], s[:, 2]) + grow,
+            np.maximum(s[:, 1], s[:, 3]) + grow,
+        ]
+    )
 
 
 def range_boxes(segments: np.ndarray, first: np.ndarray, end: np.ndarray) -> np.ndarray:
@@ -225,7 +231,7 @@ class CellIndex:
     items: np.ndarray
 
     @classmethod
-    def of_boxes(cls, geometry: GridGeometry, boxes: np.ndarray) -> "CellIndex":
+    def of_boxes(cls, geometry: GridGeometry, boxes: np.ndarray) -> CellIndex:
         """Index items by their boxes ``(xmin, ymin, xmax, ymax)``: each listed in every cell it overlaps.
 
         Parameters
@@ -245,7 +251,7 @@ class CellIndex:
         return cls(geometry, start, items)
 
     @classmethod
-    def of_segments(cls, geometry: GridGeometry, segments: np.ndarray, grow: float) -> "CellIndex":
+    def of_segments(cls, geometry: GridGeometry, segments: np.ndarray, grow: float) -> CellIndex:
         """Index sides by their bounding box grown by ``grow`` (m) on every side.
 
         Parameters
@@ -265,7 +271,7 @@ class CellIndex:
         return cls.of_boxes(geometry, segment_boxes(segments, grow))
 
     @classmethod
-    def of_points(cls, geometry: GridGeometry, points: np.ndarray) -> "CellIndex":
+    def of_points(cls, geometry: GridGeometry, points: np.ndarray) -> CellIndex:
         """Index points: each listed in the cell that holds it.
 
         Parameters
@@ -375,7 +381,7 @@ class SubCellIndex:
         return f
 
     @classmethod
-    def of_points(cls, geometry: GridGeometry, points: np.ndarray, cells: CellIndex) -> "SubCellIndex":
+    def of_points(cls, geometry: GridGeometry, points: np.ndarray, cells: CellIndex) -> SubCellIndex:
         """Index points by sub-cell, the subdivision chosen by their density (``subdivision``).
 
         Parameters

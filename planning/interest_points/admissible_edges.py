@@ -68,8 +68,9 @@ def _cell_min(ax, ay, bx, by, k, segs, start, items, b_sides, b_disk, best, stop
 
 
 @njit(**LEAF)
-def edge_min_distance(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, b_sides, b_disk, stop_below, stamp,
-                      stamp_id):
+def edge_min_distance(
+    ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, b_sides, b_disk, stop_below, stamp, stamp_id
+):
     """Segment AB's distance (m) to the nearest side the grid lists in the cells it crosses
     (inf: none), walking from A towards B and stopping at the first closer than ``stop_below``
     (with a finite ``stop_below``, a result at or above it says only that no side is nearer
@@ -135,14 +136,16 @@ def edge_min_distance(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, 
         yhi = min(max(int(math.floor(max(ya, yb) + _CELL_EPS)), 0), ny - 1)
         if ydir > 0:
             for iy in range(ylo, yhi + 1):
-                best = _cell_min(ax, ay, bx, by, iy * nx + ix, segs, start, items, b_sides, b_disk, best, stop_below,
-                                stamp, stamp_id)
+                best = _cell_min(
+                    ax, ay, bx, by, iy * nx + ix, segs, start, items, b_sides, b_disk, best, stop_below, stamp, stamp_id
+                )
                 if best < stop_below:
                     return best
         else:
             for iy in range(yhi, ylo - 1, -1):
-                best = _cell_min(ax, ay, bx, by, iy * nx + ix, segs, start, items, b_sides, b_disk, best, stop_below,
-                                stamp, stamp_id)
+                best = _cell_min(
+                    ax, ay, bx, by, iy * nx + ix, segs, start, items, b_sides, b_disk, best, stop_below, stamp, stamp_id
+                )
                 if best < stop_below:
                     return best
         if ix == ix_end:
@@ -185,8 +188,12 @@ def edge_blocked(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, b_sid
     bool
         True when some side is closer than ``floor_d`` to AB.
     """
-    return edge_min_distance(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, b_sides, b_disk, floor_d, stamp,
-                             stamp_id) < floor_d
+    return (
+        edge_min_distance(
+            ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, b_sides, b_disk, floor_d, stamp, stamp_id
+        )
+        < floor_d
+    )
 
 
 @njit(cache=True)
@@ -225,8 +232,25 @@ def polyline_clearance(legs, segs, x0, y0, cell, nx, ny, start, items, reach):
     stamp_id = 0
     for k in range(legs.shape[0]):
         stamp_id += 1
-        d = edge_min_distance(legs[k, 0], legs[k, 1], legs[k, 2], legs[k, 3], segs, x0, y0, cell, nx, ny, start,
-                              items, NO_BLOCK_SIDES, NO_BLOCK_DISKS, -np.inf, stamp, stamp_id)
+        d = edge_min_distance(
+            legs[k, 0],
+            legs[k, 1],
+            legs[k, 2],
+            legs[k, 3],
+            segs,
+            x0,
+            y0,
+            cell,
+            nx,
+            ny,
+            start,
+            items,
+            NO_BLOCK_SIDES,
+            NO_BLOCK_DISKS,
+            -np.inf,
+            stamp,
+            stamp_id,
+        )
         best = min(best, d)
     if best < reach or not np.isfinite(best):
         return best  # exact (below the reach), or nothing listed anywhere on the way (inf)
@@ -240,8 +264,22 @@ def polyline_clearance(legs, segs, x0, y0, cell, nx, ny, start, items, reach):
         iy1 = min(max(int(math.floor((max(ay, by) + best - y0) / cell)), 0), ny - 1)
         for iy in range(iy0, iy1 + 1):
             for ix in range(ix0, ix1 + 1):
-                best = _cell_min(ax, ay, bx, by, iy * nx + ix, segs, start, items, NO_BLOCK_SIDES, NO_BLOCK_DISKS, best,
-                                 -np.inf, stamp, stamp_id)
+                best = _cell_min(
+                    ax,
+                    ay,
+                    bx,
+                    by,
+                    iy * nx + ix,
+                    segs,
+                    start,
+                    items,
+                    NO_BLOCK_SIDES,
+                    NO_BLOCK_DISKS,
+                    best,
+                    -np.inf,
+                    stamp,
+                    stamp_id,
+                )
     return best
 
 

@@ -13,16 +13,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from uavplan.mapping.obstacle_map import ObstacleMap, ring_is_convex, ring_sides
-from uavplan.planning.interest_points.admissible_edges import points_clear
+from uavplan.mapping.obstacle_map import ObstacleMap, ring_is_convex
 from uavplan.planning.geometry.bridged_rings import LID_MAX, bridged_sides
 from uavplan.planning.geometry.containment import buried
 from uavplan.planning.geometry.convex_hull import hull_indices, signed_area
+from uavplan.planning.geometry.spatial_grid import CellIndex, GridGeometry, SubCellIndex, range_boxes, segment_boxes
+from uavplan.planning.interest_points.admissible_edges import points_clear
 from uavplan.planning.interest_points.points import interest_points
 from uavplan.planning.search.shadows import Shadows
-from uavplan.planning.geometry.spatial_grid import CellIndex, GridGeometry, SubCellIndex, range_boxes, segment_boxes
-from uavplan.planning.tolerance import CONVEX_AREA_RTOL, bound_radius, cell_reach, clearance_floor
 from uavplan.planning.search.visibility_bound import BLOCK_SIDES, NO_BOUND
+from uavplan.planning.tolerance import CONVEX_AREA_RTOL, bound_radius, cell_reach, clearance_floor
 
 _DEDUP_DECIMALS = 9  # 1 nm: points that agree this far are the same corner
 
@@ -37,11 +37,13 @@ class InterestGraph:
     candidates: int  # eq. (13) points before dropping
     sides: CellIndex
     vertices: CellIndex
-    convex: "ConvexGroups"
-    rings: "RingGroups"
-    bound: "BoundWorld"  # what the visibility bound sweeps: the sides, the rings with narrow pockets bridged
+    convex: ConvexGroups
+    rings: RingGroups
+    bound: BoundWorld  # what the visibility bound sweeps: the sides, the rings with narrow pockets bridged
     sources: CellIndex  # the bound's sources by cell: side s of ``bound.segs`` (not in a block), leaf block s - S
-    edge_sides: CellIndex  # what eq. (9) tests, by cell: side s < S (not in a block), leaf block s - S (grown by the reach)
+    edge_sides: (
+        CellIndex  # what eq. (9) tests, by cell: side s < S (not in a block), leaf block s - S (grown by the reach)
+    )
     vertex_parts: SubCellIndex  # the vertices again, by sub-cell: where the search looks for candidates
     shadows: Shadows  # the large obstacles' convex shadows: A*'s heuristic goes round them
 
@@ -66,7 +68,7 @@ class ConvexGroups:
     sides: np.ndarray
 
     @classmethod
-    def of_map(cls, obstacle_map: ObstacleMap) -> "ConvexGroups":
+    def of_map(cls, obstacle_map: ObstacleMap) -> ConvexGroups:
         """The convex groups of a map's sides (rectangles and convex polygons without holes).
 
         Parameters
@@ -90,7 +92,7 @@ class ConvexGroups:
             if poly.holes:
                 continue
             first, n, _ = rings[exteriors[j]]
-            corners = np.ascontiguousarray(segs[first:first + n, :2])
+            corners = np.ascontiguousarray(segs[first : first + n, :2])
             hull = corners[hull_indices(corners, np.lexsort((corners[:, 1], corners[:, 0])))]
             convex[n_rect + j] = abs(signed_area(hull)) <= abs(signed_area(corners)) * (1 + CONVEX_AREA_RTOL)
         side_convex = convex[owners] if len(owners) else np.zeros(0, dtype=bool)
@@ -116,12 +118,13 @@ class BoundWorld:
     segs: np.ndarray
     shrink: np.ndarray
     group: np.ndarray
-    rings: "RingGroups"
+    rings: RingGroups
     plain: np.ndarray  # the sides listed on their own: outside a block, not replaced, not NO_BOUND
 
     @classmethod
-    def of_map(cls, obstacle_map: ObstacleMap, segs: np.ndarray, convex: "ConvexGroups", rings: "RingGroups",
-               r: float) -> "BoundWorld":
+    def of_map(
+        cls, obstacle_map: ObstacleMap, segs: np.ndarray, convex: ConvexGroups, rings: RingGroups, r: float
+    ) -> BoundWorld:
         """The bound's sides for a map, lids at most ``LID_MAX * r`` long.
 
         Parameters
@@ -170,7 +173,7 @@ class RingGroups:
     box: np.ndarray  # (K, 4): each block's sides' box (xmin, ymin, xmax, ymax), m
 
     @classmethod
-    def of_map(cls, obstacle_map: ObstacleMap) -> "RingGroups":
+    def of_map(cls, obstacle_map: ObstacleMap) -> RingGroups:
         """The block tree of a map's many-sided rings, in the order of ``ObstacleMap.segments``.
 
         Parameters
@@ -186,7 +189,7 @@ class RingGroups:
         return cls.of_chains(obstacle_map.segments(), [(a, n) for a, n, _ in polygon_ring_spans(obstacle_map)])
 
     @classmethod
-    def of_chains(cls, segs: np.ndarray, rings: list) -> "RingGroups":
+    def of_chains(cls, segs: np.ndarray, rings: list) -> RingGroups:
         """The block tree of the rings given as spans of ``segs`` (each side joining the next):
         those of more than ``BLOCK_SIDES`` sides get blocks; every other side is in none.
 
@@ -269,14 +272,17 @@ def _block_disks(segs: np.ndarray, sides: np.ndarray, box: np.ndarray) -> np.nda
     counts = b - a
     owner = np.repeat(np.arange(len(sides)), counts)  # each block's sides, block by block
     side = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts) + np.repeat(a, counts)
-    far = np.maximum(np.hypot(segs[side, 0] - cx[owner], segs[side, 1] - cy[owner]),
-                     np.hypot(segs[side, 2] - cx[owner], segs[side, 3] - cy[owner]))
+    far = np.maximum(
+        np.hypot(segs[side, 0] - cx[owner], segs[side, 1] - cy[owner]),
+        np.hypot(segs[side, 2] - cx[owner], segs[side, 3] - cy[owner]),
+    )
     radius = np.maximum.reduceat(far, np.cumsum(counts) - counts)
     return np.column_stack([cx, cy, radius])
 
 
-def usable_interest_points(obstacle_map: ObstacleMap, rho: float, sides: CellIndex, edges: CellIndex,
-                           rings: "RingGroups") -> tuple[np.ndarray, int]:
+def usable_interest_points(
+    obstacle_map: ObstacleMap, rho: float, sides: CellIndex, edges: CellIndex, rings: RingGroups
+) -> tuple[np.ndarray, int]:
     """The eq. (13) points worth a vertex, and how many candidates there were.
 
     Parameters
@@ -309,8 +315,20 @@ def usable_interest_points(obstacle_map: ObstacleMap, rho: float, sides: CellInd
     _, first = np.unique(rounded.view(np.complex128).ravel(), return_index=True)  # a row as one value: fast
     pts = pts[np.sort(first)]
     g = sides.geometry
-    keep = points_clear(np.ascontiguousarray(pts), segs, g.x0, g.y0, g.cell, g.nx, g.ny, edges.start, edges.items,
-                        rings.sides, rings.box, clearance_floor(rho))
+    keep = points_clear(
+        np.ascontiguousarray(pts),
+        segs,
+        g.x0,
+        g.y0,
+        g.cell,
+        g.nx,
+        g.ny,
+        edges.start,
+        edges.items,
+        rings.sides,
+        rings.box,
+        clearance_floor(rho),
+    )
     pts = pts[keep]
     pts = pts[obstacle_map.inside_boundary(pts)]
     return pts[~buried(obstacle_map, pts, sides=sides)], n
@@ -364,14 +382,26 @@ def build_interest_graph(obstacle_map: ObstacleMap, start, goal, rho: float) -> 
     ends = np.array([start, goal], dtype=float)
     sides = side_index(segs, ends, rho)
     convex, rings = ConvexGroups.of_map(obstacle_map), RingGroups.of_map(obstacle_map)
-    edges = edge_sources(sides.geometry, segs, rings, cell_reach(rho, sides.geometry.cell)) if len(rings.sides) else sides
+    edges = (
+        edge_sources(sides.geometry, segs, rings, cell_reach(rho, sides.geometry.cell)) if len(rings.sides) else sides
+    )
     pts, candidates = usable_interest_points(obstacle_map, rho, sides, edges, rings)
     points = np.ascontiguousarray(np.vstack([ends, pts]))
     bound = BoundWorld.of_map(obstacle_map, segs, convex, rings, bound_radius(clearance_floor(rho)))
     vertices = CellIndex.of_points(sides.geometry, points)
     return InterestGraph(
-        points, segs, rho, candidates, sides, vertices, convex, rings, bound, bound_sources(sides.geometry, bound),
-        edges, SubCellIndex.of_points(sides.geometry, points, vertices),
+        points,
+        segs,
+        rho,
+        candidates,
+        sides,
+        vertices,
+        convex,
+        rings,
+        bound,
+        bound_sources(sides.geometry, bound),
+        edges,
+        SubCellIndex.of_points(sides.geometry, points, vertices),
         Shadows.of_map(obstacle_map, clearance_floor(rho)),
     )
 
@@ -423,8 +453,9 @@ def edge_sources(geometry: GridGeometry, segs: np.ndarray, rings: RingGroups, re
     return _sides_and_leaves(geometry, segs, np.flatnonzero(rings.block < 0), rings, reach)
 
 
-def _sides_and_leaves(geometry: GridGeometry, segs: np.ndarray, plain: np.ndarray, rings: RingGroups,
-                      grow: float) -> CellIndex:
+def _sides_and_leaves(
+    geometry: GridGeometry, segs: np.ndarray, plain: np.ndarray, rings: RingGroups, grow: float
+) -> CellIndex:
     """The sides ``plain`` by their boxes as items ``s`` and every leaf block by its disk's box
     as item ``S + k``, all grown by ``grow`` (m)."""
     leaves = np.arange(rings.block.max() + 1 if len(rings.block) else 0)  # leaves come first

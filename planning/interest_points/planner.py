@@ -14,15 +14,19 @@ import numpy as np
 
 from uavplan.mapping.world_file import PlanningProblem
 from uavplan.planning.errors import GoalTooCloseError, NoPathError, OutsideBoundaryError, StartTooCloseError
-from uavplan.planning.interest_points.graph import build_interest_graph
-from uavplan.planning.interest_points.admissible_edges import polyline_clearance
 from uavplan.planning.geometry.containment import buried
-from uavplan.planning.search.lazy_search import WAY_CAP, lazy_search, path_indices
+from uavplan.planning.geometry.segment_distance import (
+    min_distance_to_segments,
+    point_segment_distances,
+    polyline_segments,
+)
+from uavplan.planning.interest_points.admissible_edges import polyline_clearance
+from uavplan.planning.interest_points.graph import build_interest_graph
 from uavplan.planning.result import PlanResult, PlanStats
+from uavplan.planning.search.lazy_search import WAY_CAP, lazy_search, path_indices
 from uavplan.planning.search.shadows import Shadows
-from uavplan.planning.geometry.segment_distance import min_distance_to_segments, point_segment_distances, polyline_segments
-from uavplan.planning.tolerance import bound_radius, cell_reach, clearance_floor
 from uavplan.planning.search.visibility_bound import N_BINS
+from uavplan.planning.tolerance import bound_radius, cell_reach, clearance_floor
 
 ALGORITHMS = ("dijkstra", "astar")
 
@@ -46,8 +50,9 @@ def check_endpoints(problem: PlanningProblem) -> None:
     names, owners = m.obstacle_names(), m.side_owners()
     # buried far from every side: the compiled test, no shapely polygon per obstacle
     deep = buried(m, np.array([problem.start, problem.goal], dtype=float))
-    for k, (which, point, error) in enumerate((("start", problem.start, StartTooCloseError),
-                                               ("goal", problem.goal, GoalTooCloseError))):
+    for k, (which, point, error) in enumerate(
+        (("start", problem.start, StartTooCloseError), ("goal", problem.goal, GoalTooCloseError))
+    ):
         if not m.inside_boundary(np.array([point]))[0]:
             raise OutsideBoundaryError(f"{which} ({point[0]:.3f}, {point[1]:.3f}) lies outside the map's boundary")
         d = point_segment_distances(np.array([point]), segs)[0] if len(segs) else np.zeros(0)
@@ -69,12 +74,43 @@ def _search(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool, w
     sh = graph.shadows if use_heuristic else Shadows.none()
     bw = graph.bound
     return lazy_search(
-        graph.points, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny, graph.edge_sides.start, graph.edge_sides.items,
-        graph.rings.sides, graph.rings.disk, graph.sources.start, graph.sources.items, graph.vertices.start,
-        graph.vertex_parts.f, graph.vertex_parts.start, graph.vertex_parts.items, bw.segs, bw.shrink, bw.group,
-        graph.convex.start, graph.convex.sides, bw.rings.sides, bw.rings.disk, bw.rings.parent,
-        sh.verts, sh.start, sh.cum, sh.perimeter, sh.disk,
-        floor_d, bound_radius(floor_d), 1.0 / problem.speed, use_heuristic, prune, N_BINS, max(int(way_cap), 1),
+        graph.points,
+        graph.segments,
+        g.x0,
+        g.y0,
+        g.cell,
+        g.nx,
+        g.ny,
+        graph.edge_sides.start,
+        graph.edge_sides.items,
+        graph.rings.sides,
+        graph.rings.disk,
+        graph.sources.start,
+        graph.sources.items,
+        graph.vertices.start,
+        graph.vertex_parts.f,
+        graph.vertex_parts.start,
+        graph.vertex_parts.items,
+        bw.segs,
+        bw.shrink,
+        bw.group,
+        graph.convex.start,
+        graph.convex.sides,
+        bw.rings.sides,
+        bw.rings.disk,
+        bw.rings.parent,
+        sh.verts,
+        sh.start,
+        sh.cum,
+        sh.perimeter,
+        sh.disk,
+        floor_d,
+        bound_radius(floor_d),
+        1.0 / problem.speed,
+        use_heuristic,
+        prune,
+        N_BINS,
+        max(int(way_cap), 1),
     )
 
 
@@ -96,14 +132,26 @@ def path_clearance(legs: np.ndarray, graph) -> float:
         The smallest distance (m); inf when there are no sides.
     """
     g = graph.sides.geometry
-    d = polyline_clearance(np.ascontiguousarray(legs), graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
-                           graph.sides.start, graph.sides.items, cell_reach(graph.rho, g.cell))
+    d = polyline_clearance(
+        np.ascontiguousarray(legs),
+        graph.segments,
+        g.x0,
+        g.y0,
+        g.cell,
+        g.nx,
+        g.ny,
+        graph.sides.start,
+        graph.sides.items,
+        cell_reach(graph.rho, g.cell),
+    )
     if not math.isfinite(d):  # no side near any leg's way: the exhaustive distance (a path in the open)
         return min_distance_to_segments(legs, graph.segments)
     return float(d)
 
 
-def plan(problem: PlanningProblem, algorithm: str = "dijkstra", *, prune: bool = True, timed: bool = True) -> PlanResult:
+def plan(
+    problem: PlanningProblem, algorithm: str = "dijkstra", *, prune: bool = True, timed: bool = True
+) -> PlanResult:
     """Plan the fastest admissible path from ``problem.start`` to ``problem.goal``.
 
     Parameters

@@ -34,14 +34,29 @@ import math
 import numpy as np
 from numba import njit
 
-from uavplan.planning.interest_points.admissible_edges import edge_blocked
-from uavplan.planning.geometry.angles import FAST_ATAN2_ERROR, fast_atan2
 from uavplan.planning.compiled import LEAF
-from uavplan.planning.search.search_queue import NONE, add_way, grown_ways, pop_vertex, queue_vertex, release_ways, take_best_way
+from uavplan.planning.geometry.angles import FAST_ATAN2_ERROR, fast_atan2
 from uavplan.planning.geometry.segment_distance import norm
+from uavplan.planning.interest_points.admissible_edges import edge_blocked
+from uavplan.planning.search.search_queue import (
+    NONE,
+    add_way,
+    grown_ways,
+    pop_vertex,
+    queue_vertex,
+    release_ways,
+    take_best_way,
+)
 from uavplan.planning.search.shadows import shadow_distance
-from uavplan.planning.search.visibility_bound import (FINE, LEAF_CHAIN, SWEEP_STACK, cell_hidden, effective_bound, occupancy,
-                                       visibility_bounds)
+from uavplan.planning.search.visibility_bound import (
+    FINE,
+    LEAF_CHAIN,
+    SWEEP_STACK,
+    cell_hidden,
+    effective_bound,
+    occupancy,
+    visibility_bounds,
+)
 
 START, GOAL = 0, 1  # vertex indices of the root A and the sink B
 WAY_CAP = 8  # ways a vertex holds before it drops those no better than all of them (see lazy_search)
@@ -51,8 +66,9 @@ WAY_CAP = 8  # ways a vertex holds before it drops those no better than all of t
 def _heuristic(pts, v, gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk, inv_speed, h):
     """A*'s heuristic of vertex v (s), stored in ``h[v]`` (kept when already there)."""
     if h[v] < 0.0:
-        h[v] = shadow_distance(pts[v, 0], pts[v, 1], gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter,
-                               sh_disk) * inv_speed
+        h[v] = (
+            shadow_distance(pts[v, 0], pts[v, 1], gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk) * inv_speed
+        )
     return h[v]
 
 
@@ -98,15 +114,72 @@ def _close_live(u, live, live_end, pos, part, live_x, live_y):
 
 
 @njit(**LEAF)
-def _cells_seen(ux, uy, prune, segs, shrink, x0, y0, cell, nx, ny, src_start, src_items, v_start, rows, cols, group,
-                g_start, g_sides, bb_sides, bb_disk, bb_parent, r_bound, bound, seen, g_seen, b_seen, seen_id, visible,
-                stack, chain):
+def _cells_seen(
+    ux,
+    uy,
+    prune,
+    segs,
+    shrink,
+    x0,
+    y0,
+    cell,
+    nx,
+    ny,
+    src_start,
+    src_items,
+    v_start,
+    rows,
+    cols,
+    group,
+    g_start,
+    g_sides,
+    bb_sides,
+    bb_disk,
+    bb_parent,
+    r_bound,
+    bound,
+    seen,
+    g_seen,
+    b_seen,
+    seen_id,
+    visible,
+    stack,
+    chain,
+):
     """The cells a vertex at (ux, uy) may see, in ``visible`` (their number returned), and its
     bound in ``bound`` (``visibility_bounds``); every cell, unbounded, without pruning."""
     if prune:
-        return visibility_bounds(ux, uy, segs, shrink, x0, y0, cell, nx, ny, src_start, src_items, v_start, rows, cols,
-                                 group, g_start, g_sides, bb_sides, bb_disk, bb_parent, r_bound, bound, seen, g_seen,
-                                 b_seen, seen_id, visible, stack, chain)
+        return visibility_bounds(
+            ux,
+            uy,
+            segs,
+            shrink,
+            x0,
+            y0,
+            cell,
+            nx,
+            ny,
+            src_start,
+            src_items,
+            v_start,
+            rows,
+            cols,
+            group,
+            g_start,
+            g_sides,
+            bb_sides,
+            bb_disk,
+            bb_parent,
+            r_bound,
+            bound,
+            seen,
+            g_seen,
+            b_seen,
+            seen_id,
+            visible,
+            stack,
+            chain,
+        )
     for k in range(nx * ny):
         visible[k] = k
     return nx * ny
@@ -117,14 +190,44 @@ def _grown_list(via, nxt):
     """The blocked-via list's arrays copied into twice their length."""
     m = 2 * via.shape[0]
     via2, next2 = np.empty(m, np.int64), np.empty(m, np.int64)
-    via2[:via.shape[0]], next2[:nxt.shape[0]] = via, nxt
+    via2[: via.shape[0]], next2[: nxt.shape[0]] = via, nxt
     return via2, next2
 
 
 @njit(**LEAF)
-def _regenerate(u, pts, g, h, live, live_x, live_y, live_end, sv_start, visible, n_cells, f, nx, x0, y0, sub, bound,
-                per_rad, edge_subs, inv_speed, prune, mark, mark_id, root, way_via, way_g, way_f, child, sibling, n_ways,
-                free):
+def _regenerate(
+    u,
+    pts,
+    g,
+    h,
+    live,
+    live_x,
+    live_y,
+    live_end,
+    sv_start,
+    visible,
+    n_cells,
+    f,
+    nx,
+    x0,
+    y0,
+    sub,
+    bound,
+    per_rad,
+    edge_subs,
+    inv_speed,
+    prune,
+    mark,
+    mark_id,
+    root,
+    way_via,
+    way_g,
+    way_f,
+    child,
+    sibling,
+    n_ways,
+    free,
+):
     """Give u a way from every closed vertex the bound (seen from u, in ``bound`` and ``visible``)
     does not rule out, except those marked ``mark_id`` (tested and blocked): what u would hold had
     no way been dropped (``WAY_CAP``). Returns ``(n_ways, free)``; the room is made by the caller."""
@@ -160,9 +263,43 @@ def _regenerate(u, pts, g, h, live, live_x, live_y, live_end, sv_start, visible,
 
 @njit(cache=True)
 def lazy_search(
-    pts, segs, x0, y0, cell, nx, ny, s_start, s_items, b_sides, b_disk, src_start, src_items, v_start, f, sv_start,
-    sv_items, bound_segs, shrink, group, g_start, g_sides, bb_sides, bb_disk, bb_parent, sh_verts, sh_start, sh_cum,
-    sh_perimeter, sh_disk, floor_d, r_bound, inv_speed, use_heuristic, prune, n_bins, way_cap,
+    pts,
+    segs,
+    x0,
+    y0,
+    cell,
+    nx,
+    ny,
+    s_start,
+    s_items,
+    b_sides,
+    b_disk,
+    src_start,
+    src_items,
+    v_start,
+    f,
+    sv_start,
+    sv_items,
+    bound_segs,
+    shrink,
+    group,
+    g_start,
+    g_sides,
+    bb_sides,
+    bb_disk,
+    bb_parent,
+    sh_verts,
+    sh_start,
+    sh_cum,
+    sh_perimeter,
+    sh_disk,
+    floor_d,
+    r_bound,
+    inv_speed,
+    use_heuristic,
+    prune,
+    n_bins,
+    way_cap,
 ):
     """Shortest travel times from A (vertex 0); stops when B (vertex 1) is settled.
 
@@ -286,20 +423,79 @@ def lazy_search(
                 # a dropped way comes first: give u every way again, less those found blocked
                 free = release_ways(root, child, sibling, u, free)
                 if n_ways + n > way_via.shape[0]:
-                    way_via, way_g, way_f, child, sibling = grown_ways(way_via, way_g, way_f, child, sibling,
-                                                                       n_ways + n)
+                    way_via, way_g, way_f, child, sibling = grown_ways(
+                        way_via, way_g, way_f, child, sibling, n_ways + n
+                    )
                 sweeps += 1
                 b = blocked_head[u]
                 while b != NONE:
                     mark[blocked_via[b]] = sweeps
                     b = blocked_next[b]
-                n_cells = _cells_seen(pts[u, 0], pts[u, 1], prune, bound_segs, shrink, x0, y0, cell, nx, ny,
-                                      src_start, src_items, v_start, rows, cols, group, g_start, g_sides, bb_sides,
-                                      bb_disk, bb_parent, r_bound, bound, seen, g_seen, b_seen, sweeps, visible, stack,
-                                      chain)
-                n_ways, free = _regenerate(u, pts, g, h, live, live_x, live_y, live_end, sv_start, visible, n_cells, f,
-                                           nx, x0, y0, sub, bound, per_rad, edge_subs, inv_speed, prune, mark, sweeps,
-                                           root, way_via, way_g, way_f, child, sibling, n_ways, free)
+                n_cells = _cells_seen(
+                    pts[u, 0],
+                    pts[u, 1],
+                    prune,
+                    bound_segs,
+                    shrink,
+                    x0,
+                    y0,
+                    cell,
+                    nx,
+                    ny,
+                    src_start,
+                    src_items,
+                    v_start,
+                    rows,
+                    cols,
+                    group,
+                    g_start,
+                    g_sides,
+                    bb_sides,
+                    bb_disk,
+                    bb_parent,
+                    r_bound,
+                    bound,
+                    seen,
+                    g_seen,
+                    b_seen,
+                    sweeps,
+                    visible,
+                    stack,
+                    chain,
+                )
+                n_ways, free = _regenerate(
+                    u,
+                    pts,
+                    g,
+                    h,
+                    live,
+                    live_x,
+                    live_y,
+                    live_end,
+                    sv_start,
+                    visible,
+                    n_cells,
+                    f,
+                    nx,
+                    x0,
+                    y0,
+                    sub,
+                    bound,
+                    per_rad,
+                    edge_subs,
+                    inv_speed,
+                    prune,
+                    mark,
+                    sweeps,
+                    root,
+                    way_via,
+                    way_g,
+                    way_f,
+                    child,
+                    sibling,
+                    n_ways,
+                    free,
+                )
                 best_dropped[u] = np.inf
                 regenerated[u] = True
                 if root[u] != NONE:
@@ -312,8 +508,25 @@ def lazy_search(
             sibling[w], free = free, w
             stamp_id += 1
             tested += 1
-            if edge_blocked(pts[via, 0], pts[via, 1], pts[u, 0], pts[u, 1], segs, x0, y0, cell, nx, ny, s_start,
-                            s_items, b_sides, b_disk, floor_d, stamp, stamp_id):
+            if edge_blocked(
+                pts[via, 0],
+                pts[via, 1],
+                pts[u, 0],
+                pts[u, 1],
+                segs,
+                x0,
+                y0,
+                cell,
+                nx,
+                ny,
+                s_start,
+                s_items,
+                b_sides,
+                b_disk,
+                floor_d,
+                stamp,
+                stamp_id,
+            ):
                 if tested > blocked_via.shape[0]:
                     blocked_via, blocked_next = _grown_list(blocked_via, blocked_next)
                 blocked_via[tested - 1], blocked_next[tested - 1] = via, blocked_head[u]
@@ -334,9 +547,38 @@ def lazy_search(
             # arrays are not reassigned in its loops, which would cost reference counts there)
             way_via, way_g, way_f, child, sibling = grown_ways(way_via, way_g, way_f, child, sibling, n_ways + n)
         sweeps += 1
-        n_cells = _cells_seen(ux, uy, prune, bound_segs, shrink, x0, y0, cell, nx, ny, src_start, src_items, v_start,
-                              rows, cols, group, g_start, g_sides, bb_sides, bb_disk, bb_parent, r_bound, bound, seen,
-                              g_seen, b_seen, sweeps, visible, stack, chain)
+        n_cells = _cells_seen(
+            ux,
+            uy,
+            prune,
+            bound_segs,
+            shrink,
+            x0,
+            y0,
+            cell,
+            nx,
+            ny,
+            src_start,
+            src_items,
+            v_start,
+            rows,
+            cols,
+            group,
+            g_start,
+            g_sides,
+            bb_sides,
+            bb_disk,
+            bb_parent,
+            r_bound,
+            bound,
+            seen,
+            g_seen,
+            b_seen,
+            sweeps,
+            visible,
+            stack,
+            chain,
+        )
         for c in range(n_cells):
             k = visible[c]
             ix, iy = (k % nx) * f, (k // nx) * f  # the cell's first sub-cell, in sub-cells
@@ -354,16 +596,18 @@ def lazy_search(
                     if n_held[v] >= way_cap and gv >= worst_held[v] and not regenerated[v]:
                         # no better than every way v holds: dropped, only the best such remembered
                         # (the bound is asked only then), so that v comes out no later than it
-                        if gv < best_dropped[v] and not (prune and _ruled_out(bound, dx, dy, d, per_rad,
-                                                                              edge_subs)):
+                        if gv < best_dropped[v] and not (prune and _ruled_out(bound, dx, dy, d, per_rad, edge_subs)):
                             best_dropped[v] = gv
                             size = queue_vertex(heap, key, slot, size, v, gv + h[v])
                         continue
                     if prune and _ruled_out(bound, dx, dy, d, per_rad, edge_subs):
                         pruned += 1
                         continue
-                    hv = h[v] if h[v] >= 0.0 else _heuristic(pts, v, gx, gy, sh_verts, sh_start, sh_cum,
-                                                             sh_perimeter, sh_disk, inv_speed, h)
+                    hv = (
+                        h[v]
+                        if h[v] >= 0.0
+                        else _heuristic(pts, v, gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk, inv_speed, h)
+                    )
                     n_held[v] += 1
                     worst_held[v] = max(worst_held[v], gv)
                     if free != NONE:

@@ -56,7 +56,7 @@ class Shadows:
     disk: np.ndarray
 
     @classmethod
-    def none(cls) -> "Shadows":
+    def none(cls) -> Shadows:
         """No shadow (Dijkstra, or no large obstacle).
 
         Returns
@@ -67,7 +67,7 @@ class Shadows:
         return cls(np.zeros((0, 2)), np.zeros(1, np.int64), np.zeros(0), np.zeros(0), np.zeros((0, 3)))
 
     @classmethod
-    def of_map(cls, obstacle_map: ObstacleMap, floor_d: float) -> "Shadows":
+    def of_map(cls, obstacle_map: ObstacleMap, floor_d: float) -> Shadows:
         """The shadows of the map's largest obstacles (``SHADOW_MAX`` of perimeter at least
         ``SHADOW_MIN_PERIMETER`` floors), each holding no point of free space.
 
@@ -90,18 +90,26 @@ class Shadows:
             return cls.none()
         length = np.hypot(segs[:, 2] - segs[:, 0], segs[:, 3] - segs[:, 1])
         perimeter = np.bincount(obstacle_map.side_owners(), weights=length, minlength=n_obstacles + 1)[:n_obstacles]
-        order = [int(i) for i in np.argsort(-perimeter, kind="stable")[:SHADOW_MAX]
-                 if perimeter[i] >= SHADOW_MIN_PERIMETER * floor_d]
+        order = [
+            int(i)
+            for i in np.argsort(-perimeter, kind="stable")[:SHADOW_MAX]
+            if perimeter[i] >= SHADOW_MIN_PERIMETER * floor_d
+        ]
         rects = [i for i in order if i < n_rect]
         grow = floor_d * (1.0 - 2.0 * _BUFFER_RTOL)
         polys = list(_offset_rings(corners_of([obstacle_map.rectangles[i] for i in rects]), grow))  # all at once
-        polys += [k for k in (_ring_shadow(p.exterior, bool(p.holes), p.to_shapely, floor_d)
-                              for p in (obstacle_map.polygons[i - n_rect] for i in order if i >= n_rect))
-                  if k is not None]
+        polys += [
+            k
+            for k in (
+                _ring_shadow(p.exterior, bool(p.holes), p.to_shapely, floor_d)
+                for p in (obstacle_map.polygons[i - n_rect] for i in order if i >= n_rect)
+            )
+            if k is not None
+        ]
         return cls.of_polygons(polys) if polys else cls.none()
 
     @classmethod
-    def of_polygons(cls, polys: list) -> "Shadows":
+    def of_polygons(cls, polys: list) -> Shadows:
         """Shadows from convex polygons (ccw vertices, m).
 
         Parameters

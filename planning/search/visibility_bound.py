@@ -49,8 +49,8 @@ import math
 import numpy as np
 from numba import njit
 
-from uavplan.planning.geometry.angles import FAST_ATAN2_ERROR, fast_atan2
 from uavplan.planning.compiled import LEAF
+from uavplan.planning.geometry.angles import FAST_ATAN2_ERROR, fast_atan2
 from uavplan.planning.geometry.segment_distance import norm, point_segment_distance
 
 N_BINS = 720  # half-degree bins
@@ -59,7 +59,9 @@ SWEEP_STACK = 256  # _sweep_run's halves: depth log2(cells of a side) + 1
 LEAF_CHAIN = 64  # a leaf's ancestors (a tree of BLOCK_SIDES ** 64 sides is deep enough)
 BLOCK_SIDES = 8  # consecutive sides of a many-sided ring taken as one block (planning.interest_points.graph.RingGroups)
 GROUP_CONE_MAX = 16  # a convex obstacle of more sides is bounded by its blocks, not one cone (its cost)
-NO_BOUND = -2  # the group of a side that bounds nothing (planning.interest_points.graph.ConvexGroups: a convex boundary)
+NO_BOUND = (
+    -2
+)  # the group of a side that bounds nothing (planning.interest_points.graph.ConvexGroups: a convex boundary)
 RUN_SUB = 4  # a ring's side is halved (_sweep_run) down to this many cells, then taken cell by cell
 FAR_BLOCK = 4.0  # a block of blocks counts as one cone from this many of its radii (plus r) away
 _ANGLE_MARGIN = 4.0 * FAST_ATAN2_ERROR  # rad: a bin must be inside a cone by this much (cone edges are
@@ -329,8 +331,16 @@ def _add_block(ux, uy, k, b_sides, b_disk, segs, shrink, r, bound, first_corner,
     d_p, d_q = norm(px, py), norm(qx, qy)
     if dist <= rad or d_p <= r * (1.0 + _GROW) or d_q <= r * (1.0 + _GROW):
         for s in range(first, end):  # a chain: a side's first corner is the one before's last
-            _add_side(ux, uy, s, segs, r - shrink[s], bound, first_corner if s == first else False,
-                      last_corner if s == end - 1 else True)
+            _add_side(
+                ux,
+                uy,
+                s,
+                segs,
+                r - shrink[s],
+                bound,
+                first_corner if s == first else False,
+                last_corner if s == end - 1 else True,
+            )
         return
     phi_p = fast_atan2(py, px)
     delta = _wrap(fast_atan2(qy, qx) - phi_p)
@@ -451,8 +461,28 @@ def _all_below(bound, b0, count, near):
 
 
 @njit(**LEAF)
-def _sweep_cell(ux, uy, k, segs, shrink, start, items, group, g_start, g_sides, b_sides, b_disk, b_parent, r, bound,
-                seen, g_seen, b_seen, seen_id, chain):
+def _sweep_cell(
+    ux,
+    uy,
+    k,
+    segs,
+    shrink,
+    start,
+    items,
+    group,
+    g_start,
+    g_sides,
+    b_sides,
+    b_disk,
+    b_parent,
+    r,
+    bound,
+    seen,
+    g_seen,
+    b_seen,
+    seen_id,
+    chain,
+):
     n_segs = segs.shape[0]
     for j in range(start[k], start[k + 1]):
         s = items[j]
@@ -553,9 +583,43 @@ def _run_empty(ax, ay, dx, n, rows, cols):
 
 
 @njit(**LEAF)
-def _sweep_run(ux, uy, ix, iy, dx, dy, count, ring_k, segs, shrink, x0, y0, cell, nx, start, items, v_start, rows, cols, group,
-               g_start, g_sides, b_sides, b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id, chain, stack,
-               visible, n_visible):
+def _sweep_run(
+    ux,
+    uy,
+    ix,
+    iy,
+    dx,
+    dy,
+    count,
+    ring_k,
+    segs,
+    shrink,
+    x0,
+    y0,
+    cell,
+    nx,
+    start,
+    items,
+    v_start,
+    rows,
+    cols,
+    group,
+    g_start,
+    g_sides,
+    b_sides,
+    b_disk,
+    b_parent,
+    r,
+    bound,
+    seen,
+    g_seen,
+    b_seen,
+    seen_id,
+    chain,
+    stack,
+    visible,
+    n_visible,
+):
     """Sweep ``count`` cells from (ix, iy) in steps (dx, dy) by halves: a part whose box is
     wholly hidden (``_box_hidden``; from ring 2 on, so it never holds U) is passed over without
     a look at its cells, a part that is not is halved, down to ``RUN_SUB`` cells taken one by
@@ -584,8 +648,28 @@ def _sweep_run(ux, uy, ix, iy, dx, dy, count, ring_k, segs, shrink, x0, y0, cell
             if start[c + 1] == start[c] and v_start[c + 1] == v_start[c]:
                 continue  # empty: nothing to bound with, nothing to see
             if not cell_hidden(ux, uy, cx, cy, x0, y0, cell, bound):
-                _sweep_cell(ux, uy, c, segs, shrink, start, items, group, g_start, g_sides, b_sides, b_disk, b_parent, r,
-                            bound, seen, g_seen, b_seen, seen_id, chain)
+                _sweep_cell(
+                    ux,
+                    uy,
+                    c,
+                    segs,
+                    shrink,
+                    start,
+                    items,
+                    group,
+                    g_start,
+                    g_sides,
+                    b_sides,
+                    b_disk,
+                    b_parent,
+                    r,
+                    bound,
+                    seen,
+                    g_seen,
+                    b_seen,
+                    seen_id,
+                    chain,
+                )
                 if v_start[c + 1] > v_start[c]:
                     visible[n_visible] = c
                     n_visible += 1
@@ -593,8 +677,37 @@ def _sweep_run(ux, uy, ix, iy, dx, dy, count, ring_k, segs, shrink, x0, y0, cell
 
 
 @njit(**LEAF)
-def visibility_bounds(ux, uy, segs, shrink, x0, y0, cell, nx, ny, start, items, v_start, rows, cols, group, g_start, g_sides,
-                      b_sides, b_disk, b_parent, r, bound, seen, g_seen, b_seen, seen_id, visible, stack, chain):
+def visibility_bounds(
+    ux,
+    uy,
+    segs,
+    shrink,
+    x0,
+    y0,
+    cell,
+    nx,
+    ny,
+    start,
+    items,
+    v_start,
+    rows,
+    cols,
+    group,
+    g_start,
+    g_sides,
+    b_sides,
+    b_disk,
+    b_parent,
+    r,
+    bound,
+    seen,
+    g_seen,
+    b_seen,
+    seen_id,
+    visible,
+    stack,
+    chain,
+):
     """Fill ``bound`` (one distance per direction bin, m) seen from U; return the number of
     cells written to ``visible``.
 
@@ -665,18 +778,90 @@ def visibility_bounds(ux, uy, segs, shrink, x0, y0, cell, nx, ny, start, items, 
     open_at = 0
     while True:
         if k == 0:
-            n_visible = _sweep_run(ux, uy, ci, cj, 1, 0, 1, 0, segs, shrink, x0, y0, cell, nx, start, items, v_start, rows,
-                                   cols, group, g_start, g_sides, b_sides, b_disk, b_parent, r, bound, seen, g_seen,
-                                   b_seen, seen_id, chain, stack, visible, n_visible)
+            n_visible = _sweep_run(
+                ux,
+                uy,
+                ci,
+                cj,
+                1,
+                0,
+                1,
+                0,
+                segs,
+                shrink,
+                x0,
+                y0,
+                cell,
+                nx,
+                start,
+                items,
+                v_start,
+                rows,
+                cols,
+                group,
+                g_start,
+                g_sides,
+                b_sides,
+                b_disk,
+                b_parent,
+                r,
+                bound,
+                seen,
+                g_seen,
+                b_seen,
+                seen_id,
+                chain,
+                stack,
+                visible,
+                n_visible,
+            )
         else:  # the ring's four sides: bottom and top rows whole, left and right columns between
             ix0, ix1 = max(ci - k, 0), min(ci + k, nx - 1)
             iy0, iy1 = max(cj - k + 1, 0), min(cj + k - 1, ny - 1)
-            for iy, ix, dx, dy, count in ((cj - k, ix0, 1, 0, ix1 - ix0 + 1), (cj + k, ix0, 1, 0, ix1 - ix0 + 1),
-                                          (iy0, ci - k, 0, 1, iy1 - iy0 + 1), (iy0, ci + k, 0, 1, iy1 - iy0 + 1)):
+            for iy, ix, dx, dy, count in (
+                (cj - k, ix0, 1, 0, ix1 - ix0 + 1),
+                (cj + k, ix0, 1, 0, ix1 - ix0 + 1),
+                (iy0, ci - k, 0, 1, iy1 - iy0 + 1),
+                (iy0, ci + k, 0, 1, iy1 - iy0 + 1),
+            ):
                 if 0 <= iy < ny and 0 <= ix < nx and count > 0:
-                    n_visible = _sweep_run(ux, uy, ix, iy, dx, dy, count, k, segs, shrink, x0, y0, cell, nx, start, items,
-                                           v_start, rows, cols, group, g_start, g_sides, b_sides, b_disk, b_parent, r,
-                                           bound, seen, g_seen, b_seen, seen_id, chain, stack, visible, n_visible)
+                    n_visible = _sweep_run(
+                        ux,
+                        uy,
+                        ix,
+                        iy,
+                        dx,
+                        dy,
+                        count,
+                        k,
+                        segs,
+                        shrink,
+                        x0,
+                        y0,
+                        cell,
+                        nx,
+                        start,
+                        items,
+                        v_start,
+                        rows,
+                        cols,
+                        group,
+                        g_start,
+                        g_sides,
+                        b_sides,
+                        b_disk,
+                        b_parent,
+                        r,
+                        bound,
+                        seen,
+                        g_seen,
+                        b_seen,
+                        seen_id,
+                        chain,
+                        stack,
+                        visible,
+                        n_visible,
+                    )
         # done when every bound is within (k - 1) cells: a point within it lies in ring k at most
         limit = (k - 1) * cell
         done = True

@@ -97,16 +97,22 @@ def check_destinations_clear(problem: PlanningProblem, destinations) -> None:
         except GoalTooCloseError as e:
             raise GoalTooCloseError(label, e.point, e.obstacle, e.distance, e.rho, e.inside) from None
         except OutsideBoundaryError:
-            raise OutsideBoundaryError(f"{label} ({d.point[0]:.3f}, {d.point[1]:.3f}) lies outside the map's "
-                                       "boundary") from None
+            raise OutsideBoundaryError(
+                f"{label} ({d.point[0]:.3f}, {d.point[1]:.3f}) lies outside the map's boundary"
+            ) from None
 
 
 def _reversed(result: PlanResult) -> PlanResult:
     return replace(result, path=tuple(reversed(result.path)))
 
 
-def plan_legs(problem: PlanningProblem, destinations, algorithm: str = "astar", progress=None,
-              method: Method = Method.INTEREST_POINTS) -> Legs:
+def plan_legs(
+    problem: PlanningProblem,
+    destinations,
+    algorithm: str = "astar",
+    progress=None,
+    method: Method = Method.INTEREST_POINTS,
+) -> Legs:
     """Every leg of the tour planned (``problem`` gives the map, the start, rho and speed), by
     the paper's interest points (``algorithm`` astar or dijkstra) or the exact method
     (``planning.exact.method``). ``progress(done, total)`` is told after each plan (None: silent).
@@ -171,8 +177,9 @@ def plan_legs(problem: PlanningProblem, destinations, algorithm: str = "astar", 
     return Legs(lengths, paths, planned)
 
 
-def order_legs(legs: Legs, order: str = "best", *, return_home: bool = False,
-               budget_m: float | None = None) -> TourOrder:
+def order_legs(
+    legs: Legs, order: str = "best", *, return_home: bool = False, budget_m: float | None = None
+) -> TourOrder:
     """The order over the planned lengths: ``best`` (shortest) or ``given``.
 
     Parameters
@@ -224,9 +231,16 @@ def assemble(destinations, legs: Legs, order: TourOrder, return_home: bool) -> T
     return TourPlan(tuple(destinations), order, chosen, return_home, left)
 
 
-def plan_tour(problem: PlanningProblem, destinations, *, order: str = "best", return_home: bool = False,
-              budget_m: float | None = None, algorithm: str = "astar",
-              method: Method = Method.INTEREST_POINTS) -> TourPlan:
+def plan_tour(
+    problem: PlanningProblem,
+    destinations,
+    *,
+    order: str = "best",
+    return_home: bool = False,
+    budget_m: float | None = None,
+    algorithm: str = "astar",
+    method: Method = Method.INTEREST_POINTS,
+) -> TourPlan:
     """The tour over ``destinations`` from ``problem.start``: planned legs, then the order.
 
     Parameters
@@ -263,5 +277,6 @@ def plan_tour(problem: PlanningProblem, destinations, *, order: str = "best", re
     check_endpoints(problem)
     check_destinations_clear(problem, destinations)
     legs = plan_legs(problem, destinations, algorithm, method=method)
-    return assemble(destinations, legs, order_legs(legs, order, return_home=return_home, budget_m=budget_m),
-                    return_home)
+    return assemble(
+        destinations, legs, order_legs(legs, order, return_home=return_home, budget_m=budget_m), return_home
+    )

@@ -7,15 +7,17 @@ planner (``planning.tours.tour``) or, in an unknown town, from lower-bound estim
 took off while node 0 moves with the UAV). ``inf`` marks a leg with no admissible path.
 
 A tour's *length* is its legs from node 0 through the destinations in order, plus the leg to
-home when ``return_home`` (the empty tour: just that leg, or nothing). With a budget (m: battery over energy per metre) a tour *fits* when
-its length plus, if it does not end at home anyway, the way home from its last destination is
-within the budget: the UAV must always be able to come back (paper step 4).
+home when ``return_home`` (the empty tour: just that leg, or nothing). With a budget (m:
+battery over energy per metre) a tour *fits* when its length plus, if it does not end at home
+anyway, the way home from its last destination is within the budget: the UAV must always be
+able to come back (paper step 4).
 
-``best_order``: Held-Karp's dynamic programme over subsets (exact; ``EXACT_MAX``
-destinations at most, 2^n n^2 steps compiled); beyond, nearest neighbour improved by 2-opt
-and or-opt moves, its gap stated against Held and Karp's 1-tree lower bound. With a budget the exact programme picks, among every subset that fits, the largest,
-then the shortest tour of it; the heuristic drops the destination whose removal saves most
-until the tour fits.
+
+``best_order``: Held-Karp's dynamic programme over subsets (exact; ``EXACT_MAX`` destinations
+at most, 2^n n^2 steps compiled); beyond, nearest neighbour improved by 2-opt and or-opt moves,
+its gap stated against Held and Karp's 1-tree lower bound. With a budget the exact programme
+picks, among every subset that fits, the largest, then the shortest tour of it; the heuristic
+drops the destination whose removal saves most until the tour fits.
 """
 
 from __future__ import annotations
@@ -170,7 +172,7 @@ def exact_order(dist: np.ndarray, *, return_home: bool, budget_m: float | None =
     if n == 0:
         return TourOrder((), tour_length(d, (), return_home), "exact (Held-Karp)", 0.0)
     best, parent = _held_karp(d, n)
-    home = d[1:n + 1, n + 1]
+    home = d[1 : n + 1, n + 1]
     length = best + home[None, :] if return_home else best
     needed = best + home[None, :]
     ok = np.isfinite(needed) if budget_m is None else needed <= budget_m
@@ -261,8 +263,8 @@ def _cycle_weights(dist: np.ndarray, nodes, return_home: bool) -> np.ndarray:
     big = 10.0 * (float(finite.sum()) + 1.0)
     w = np.where(np.isfinite(w), w, big)
     m = len(nodes)
-    if return_home and m > 2 and w[0, m - 1] == 0 and np.array_equal(w[0, 1:m - 1], w[m - 1, 1:m - 1]):
-        return w[:m - 1, :m - 1]  # home is the start: the cycle over start and destinations
+    if return_home and m > 2 and w[0, m - 1] == 0 and np.array_equal(w[0, 1 : m - 1], w[m - 1, 1 : m - 1]):
+        return w[: m - 1, : m - 1]  # home is the start: the cycle over start and destinations
     out = np.full((m + 1, m + 1), big)
     out[:m, :m] = w
     ends = [0, m - 1] if return_home else list(range(m))
@@ -327,6 +329,7 @@ def lower_bound_m(dist: np.ndarray, order, return_home: bool, upper_m: float, ro
 
 def _improve(d: np.ndarray, order: list[int], return_home: bool) -> list[int]:
     """2-opt (reverse a stretch) and or-opt (move one destination) until neither shortens."""
+
     def length(o):
         return tour_length(d, o, return_home)
 
@@ -336,12 +339,12 @@ def _improve(d: np.ndarray, order: list[int], return_home: bool) -> list[int]:
         improved = False
         for i in range(len(order) - 1):
             for j in range(i + 1, len(order)):
-                candidate = order[:i] + order[i:j + 1][::-1] + order[j + 1:]
+                candidate = order[:i] + order[i : j + 1][::-1] + order[j + 1 :]
                 c = length(candidate)
                 if c < current - 1e-9:
                     order, current, improved = candidate, c, True
         for i in range(len(order)):
-            rest = order[:i] + order[i + 1:]
+            rest = order[:i] + order[i + 1 :]
             for j in range(len(rest) + 1):
                 candidate = rest[:j] + [order[i]] + rest[j:]
                 c = length(candidate)
@@ -381,12 +384,17 @@ def heuristic_order(dist: np.ndarray, *, return_home: bool, budget_m: float | No
     order = _improve(d, order, return_home)
     if budget_m is not None:
         while order and needed_m(d, order, return_home) > budget_m:
-            drop = min(range(len(order)), key=lambda i: needed_m(d, order[:i] + order[i + 1:], return_home))
-            order = _improve(d, order[:drop] + order[drop + 1:], return_home)
+            drop = min(range(len(order)), key=lambda i: needed_m(d, order[:i] + order[i + 1 :], return_home))
+            order = _improve(d, order[:drop] + order[drop + 1 :], return_home)
     length = tour_length(d, order, return_home)
     left = tuple(k for k in range(n) if k not in order)
-    return TourOrder(tuple(order), length, "heuristic (nearest neighbour, 2-opt, or-opt)",
-                     lower_bound_m(d, order, return_home, length), left)
+    return TourOrder(
+        tuple(order),
+        length,
+        "heuristic (nearest neighbour, 2-opt, or-opt)",
+        lower_bound_m(d, order, return_home, length),
+        left,
+    )
 
 
 def best_order(dist: np.ndarray, *, return_home: bool, budget_m: float | None = None) -> TourOrder:

@@ -85,8 +85,19 @@ def test_infinity_is_null_where_the_field_says_so_and_refused_elsewhere():
 def test_derived_extras_are_written_and_ignored_when_read():
     arc = Arc((0.0, 0.0), 10.0, 0.0, 90.0, True)
     seg = ("segment", (10.0, -5.0), (10.0, 0.0))
-    res = ExactResult((seg, ("arc", arc)), ((10.0, -5.0), (10.0, 0.0), (0.0, 10.0)), 5 + 5 * math.pi, 19.2, 0.01,
-                      10.0, 10.0, 7.0, 4, 3, None)
+    res = ExactResult(
+        (seg, ("arc", arc)),
+        ((10.0, -5.0), (10.0, 0.0), (0.0, 10.0)),
+        5 + 5 * math.pi,
+        19.2,
+        0.01,
+        10.0,
+        10.0,
+        7.0,
+        4,
+        3,
+        None,
+    )
     d = json.loads(json.dumps(res.to_dict()))
     assert d["method"] == "exact" and d["arcs"][0]["length_m"] == pytest.approx(5 * math.pi)
     assert d["flight_time_s"] == pytest.approx(19.2 / 7.0)

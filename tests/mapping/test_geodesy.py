@@ -39,14 +39,24 @@ def test_the_scale_bound_is_above_proj_s_scale(lon0, lat0, dx, dy):
 
 def _square(lon, lat, half_m):
     d_lon, d_lat = half_m / (111_320.0 * math.cos(math.radians(lat))), half_m / 110_574.0
-    return [[lon - d_lon, lat - d_lat], [lon + d_lon, lat - d_lat], [lon + d_lon, lat + d_lat],
-            [lon - d_lon, lat + d_lat], [lon - d_lon, lat - d_lat]]
+    return [
+        [lon - d_lon, lat - d_lat],
+        [lon + d_lon, lat - d_lat],
+        [lon + d_lon, lat + d_lat],
+        [lon - d_lon, lat + d_lat],
+        [lon - d_lon, lat - d_lat],
+    ]
 
 
 def _wall(lon, lat, half_ns_m, half_ew_m):
     d_lon, d_lat = half_ew_m / (111_320.0 * math.cos(math.radians(lat))), half_ns_m / 110_574.0
-    return [[lon - d_lon, lat - d_lat], [lon + d_lon, lat - d_lat], [lon + d_lon, lat + d_lat],
-            [lon - d_lon, lat + d_lat], [lon - d_lon, lat - d_lat]]
+    return [
+        [lon - d_lon, lat - d_lat],
+        [lon + d_lon, lat - d_lat],
+        [lon + d_lon, lat + d_lat],
+        [lon - d_lon, lat + d_lat],
+        [lon - d_lon, lat - d_lat],
+    ]
 
 
 def _map(distance_km):
@@ -56,12 +66,24 @@ def _map(distance_km):
     goal_lon = LON0 + distance_km * 1000.0 / METRES_PER_DEG_LON
     wall_lon = goal_lon - 300.0 / METRES_PER_DEG_LON
     features = [
-        {"type": "Feature", "id": "way/wall", "properties": {},
-         "geometry": {"type": "Polygon", "coordinates": [_wall(wall_lon, LAT0, 150.0, 10.0)]}},
-        {"type": "Feature", "id": "way/west", "properties": {},
-         "geometry": {"type": "Polygon", "coordinates": [_square(LON0 - 0.01, LAT0 - 0.01, 10.0)]}},
-        {"type": "Feature", "id": "way/east", "properties": {},
-         "geometry": {"type": "Polygon", "coordinates": [_square(goal_lon + 0.01, LAT0 + 0.01, 10.0)]}},
+        {
+            "type": "Feature",
+            "id": "way/wall",
+            "properties": {},
+            "geometry": {"type": "Polygon", "coordinates": [_wall(wall_lon, LAT0, 150.0, 10.0)]},
+        },
+        {
+            "type": "Feature",
+            "id": "way/west",
+            "properties": {},
+            "geometry": {"type": "Polygon", "coordinates": [_square(LON0 - 0.01, LAT0 - 0.01, 10.0)]},
+        },
+        {
+            "type": "Feature",
+            "id": "way/east",
+            "properties": {},
+            "geometry": {"type": "Polygon", "coordinates": [_square(goal_lon + 0.01, LAT0 + 0.01, 10.0)]},
+        },
     ]
     return {"type": "FeatureCollection", "features": features}, (goal_lon, LAT0)
 
@@ -79,8 +101,24 @@ def test_every_reported_clearance_is_true_in_utm(tmp_path, distance_km, method):
     path.write_text(json.dumps(data))
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
-        code = main(["plan", "--geojson", str(path), "--start", f"{LON0},{LAT0}", "--goal", f"{goal[0]},{goal[1]}",
-                     "--pad", "100", "--rho", str(RHO), "--method", method, "--json"])
+        code = main(
+            [
+                "plan",
+                "--geojson",
+                str(path),
+                "--start",
+                f"{LON0},{LAT0}",
+                "--goal",
+                f"{goal[0]},{goal[1]}",
+                "--pad",
+                "100",
+                "--rho",
+                str(RHO),
+                "--method",
+                method,
+                "--json",
+            ]
+        )
     assert code == 0
     result = json.loads(out.getvalue())
     assert result["rho"] == RHO

@@ -11,12 +11,11 @@ from hypothesis import given
 from hypothesis import strategies as st
 from pyproj import Geod
 
+from tests.helpers import assert_safe
 from uavplan.mapping import InputError, PlanningProblem
 from uavplan.mapping.geodesy import LocalFrame
 from uavplan.mapping.geojson import footprints_from_geojson
 from uavplan.planning import NoPathError, StartTooCloseError, plan
-
-from tests.helpers import assert_safe
 
 ROOT = Path(__file__).resolve().parents[2]
 HELSINKI = json.loads((ROOT / "data" / "maps" / "helsinki_centre_buildings.geojson").read_text())
@@ -112,7 +111,10 @@ def test_helsinki_rectangles_close_the_streets(pair):
 
 def test_invalid_geometry_is_repaired_and_reported():
     bowtie = [[24.0, 60.0], [24.001, 60.001], [24.001, 60.0], [24.0, 60.001], [24.0, 60.0]]
-    data = {"type": "FeatureCollection", "features": [feature([bowtie], "way/7"), feature([square(24.01, 60.0)], "way/8")]}
+    data = {
+        "type": "FeatureCollection",
+        "features": [feature([bowtie], "way/7"), feature([square(24.01, 60.0)], "way/8")],
+    }
     fm = footprints_from_geojson(data, LocalFrame(24.0, 60.0))
     assert fm.repaired == ("way/7",) and fm.buildings == 2
     assert len(fm.obstacle_map.polygons) == 3  # the bow-tie became two triangles
@@ -121,24 +123,33 @@ def test_invalid_geometry_is_repaired_and_reported():
 def test_degenerate_and_other_features_are_skipped_with_a_count():
     # all corners on one point: no area at all (a thin sliver would stay: it is still a wall)
     line = [[24.001, 60.0], [24.001, 60.0], [24.001, 60.0], [24.001, 60.0]]
-    data = {"type": "FeatureCollection", "features": [
-        feature([square(24.0, 60.0)]),
-        feature([line], "way/2"),
-        {"type": "Feature", "properties": {}, "geometry": {"type": "Point", "coordinates": [24.0, 60.0]}},
-        {"type": "Feature", "properties": {"id": "way/4"}, "geometry": None},
-    ]}
+    data = {
+        "type": "FeatureCollection",
+        "features": [
+            feature([square(24.0, 60.0)]),
+            feature([line], "way/2"),
+            {"type": "Feature", "properties": {}, "geometry": {"type": "Point", "coordinates": [24.0, 60.0]}},
+            {"type": "Feature", "properties": {"id": "way/4"}, "geometry": None},
+        ],
+    }
     fm = footprints_from_geojson(data, LocalFrame(24.0, 60.0))
     assert fm.buildings == 1
     assert [i for i, _ in fm.skipped] == ["way/2", "features[2]", "way/4"]
     assert "skipped" in fm.summary() and "3 skipped" in fm.summary()
 
 
-@pytest.mark.parametrize("data, message", [
-    ({"type": "Feature"}, "expected a GeoJSON FeatureCollection, got 'Feature'"),
-    ({"type": "FeatureCollection", "features": {}}, "features: expected a list"),
-    ({"type": "FeatureCollection", "features": []}, "no usable building footprint among 0 features"),
-    ({"type": "FeatureCollection", "features": [feature([[1, 2, 3]], "way/9")]}, r"features\[0\] \(way/9\): malformed Polygon"),
-])
+@pytest.mark.parametrize(
+    "data, message",
+    [
+        ({"type": "Feature"}, "expected a GeoJSON FeatureCollection, got 'Feature'"),
+        ({"type": "FeatureCollection", "features": {}}, "features: expected a list"),
+        ({"type": "FeatureCollection", "features": []}, "no usable building footprint among 0 features"),
+        (
+            {"type": "FeatureCollection", "features": [feature([[1, 2, 3]], "way/9")]},
+            r"features\[0\] \(way/9\): malformed Polygon",
+        ),
+    ],
+)
 def test_bad_geojson_is_named(data, message):
     with pytest.raises(InputError, match=message):
         footprints_from_geojson(data, LocalFrame(24.0, 60.0), source="map.geojson")

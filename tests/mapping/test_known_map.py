@@ -6,15 +6,14 @@ import shapely
 from hypothesis import assume, event, given, settings
 from hypothesis import strategies as st
 
+from tests.helpers import assert_safe
+from tests.perception.test_perception import worlds_and_poses
 from uavplan.mapping import PlanningProblem
 from uavplan.mapping.known_map import merge_view, planning_map
 from uavplan.perception.camera import Camera
 from uavplan.perception.extract import extract
 from uavplan.perception.synthetic import capture
 from uavplan.planning import PlanningError, plan
-
-from tests.helpers import assert_safe
-from tests.perception.test_perception import worlds_and_poses
 
 SMALL = Camera(320, 240, math.radians(90), math.radians(30))
 

@@ -6,12 +6,11 @@ from pathlib import Path
 
 import pytest
 
+from tests.helpers import with_changes
 from uavplan.mapping import InputError
 from uavplan.mapping.scenario import parse_scenario
 from uavplan.pipeline.bundled_worlds import scenario_files
 from uavplan.pipeline.cli import main
-
-from tests.helpers import with_changes
 
 ROOT = Path(__file__).resolve().parents[2]
 DEFAULT = json.loads((ROOT / "data" / "scenarios" / "default_town.json").read_text())
@@ -36,20 +35,29 @@ def changed(**kv):
     return with_changes(DEFAULT, **kv)
 
 
-@pytest.mark.parametrize("data, message", [
-    (changed(altitude=KeyError), r"town\.json: altitude: missing"),
-    (changed(origin={"lat": 95, "lon": 2}), r"origin: longitude must be in \[-180, 180\] and latitude in \(-90, 90\)"),
-    (changed(target={"lat": 48.0}), r"target\.lon: missing"),
-    (changed(start=[50.0, 0.0]), r"start: \(50\.00, 0\.00\) m lies inside buildings\[26\]"),
-    (changed(buildings=[{"center": [0, 0], "width": 5, "length": 5}]), r"buildings\[0\]\.height: missing"),
-    (changed(buildings=[{"center": [0, 0], "width": 5, "length": 5, "height": -1}]), r"buildings\[0\]\.height: must be > 0"),
-    (changed(camera={"photos": 2}), r"camera: needs width and height >= 16 pixels and at least 3 photos"),
-    (changed(camera={"width": 64.5}), r"camera\.width: must be a whole number"),
-    (changed(camera={"lens": 3}), r"camera\.lens: unknown key"),
-    (changed(horizon=15), r"horizon: must exceed 2 rho"),
-    (changed(seed=-1), r"seed: must be a whole number >= 0"),
-    (changed(battery=1), r"battery: unknown key"),
-])
+@pytest.mark.parametrize(
+    "data, message",
+    [
+        (changed(altitude=KeyError), r"town\.json: altitude: missing"),
+        (
+            changed(origin={"lat": 95, "lon": 2}),
+            r"origin: longitude must be in \[-180, 180\] and latitude in \(-90, 90\)",
+        ),
+        (changed(target={"lat": 48.0}), r"target\.lon: missing"),
+        (changed(start=[50.0, 0.0]), r"start: \(50\.00, 0\.00\) m lies inside buildings\[26\]"),
+        (changed(buildings=[{"center": [0, 0], "width": 5, "length": 5}]), r"buildings\[0\]\.height: missing"),
+        (
+            changed(buildings=[{"center": [0, 0], "width": 5, "length": 5, "height": -1}]),
+            r"buildings\[0\]\.height: must be > 0",
+        ),
+        (changed(camera={"photos": 2}), r"camera: needs width and height >= 16 pixels and at least 3 photos"),
+        (changed(camera={"width": 64.5}), r"camera\.width: must be a whole number"),
+        (changed(camera={"lens": 3}), r"camera\.lens: unknown key"),
+        (changed(horizon=15), r"horizon: must exceed 2 rho"),
+        (changed(seed=-1), r"seed: must be a whole number >= 0"),
+        (changed(battery=1), r"battery: unknown key"),
+    ],
+)
 def test_bad_scenarios_are_named(data, message):
     with pytest.raises(InputError, match=message):
         parse_scenario(data, "town.json")
@@ -69,14 +77,20 @@ def test_target_inside_a_building(tmp_path):
 
 def test_perceive_json_and_pose_inside(capsys, tmp_path):
     path = ROOT / "data" / "scenarios" / "town_1.json"
-    assert main(["perceive", str(path), "--json", "--plot", str(tmp_path / "p.png"), "--save-images", str(tmp_path / "img")]) == 0
+    assert (
+        main(
+            ["perceive", str(path), "--json", "--plot", str(tmp_path / "p.png"), "--save-images", str(tmp_path / "img")]
+        )
+        == 0
+    )
     out = json.loads(capsys.readouterr().out)
     assert set(out["rectangles"][0]) == {"center", "width", "length", "angle_deg"}
     assert out["horizon_m"] == 150 and out["evaluation"]["missed_obstacle_area_m2"] <= 1e-6
     ev = out["evaluation"]  # the pose-uncertainty ceiling lies inside the line-of-sight bound
     assert 0 < ev["pose_bound_over_visible"] < 1 and 0 < ev["certified_over_pose_bound"]
-    assert ev["certified_over_visible"] == pytest.approx(ev["pose_bound_over_visible"] * ev["certified_over_pose_bound"],
-                                                         rel=1e-6)
+    assert ev["certified_over_visible"] == pytest.approx(
+        ev["pose_bound_over_visible"] * ev["certified_over_pose_bound"], rel=1e-6
+    )
     assert len(list((tmp_path / "img").glob("*.png"))) == 8 and (tmp_path / "p.png").exists()
     assert main(["perceive", str(ROOT / "data" / "scenarios" / "default_town.json"), "--at", "50,0"]) == 2
     assert "inside buildings[26]" in capsys.readouterr().err

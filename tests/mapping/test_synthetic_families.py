@@ -3,9 +3,9 @@
 import pytest
 import shapely
 
+from tests.helpers import assert_safe, endpoint_clear
 from uavplan.mapping.scenes.synthetic_worlds import POLYGON_SHAPES, polygon_sides_world, tiny_obstacles_world
 from uavplan.planning import plan
-from tests.helpers import assert_safe, endpoint_clear
 
 
 @pytest.mark.parametrize("shape", POLYGON_SHAPES)

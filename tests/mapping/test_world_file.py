@@ -6,10 +6,9 @@ import math
 import numpy as np
 import pytest
 
+from tests.helpers import with_changes
 from uavplan.mapping import InputError, ObstacleMap, PlanningProblem, Rectangle, parse_world
 from uavplan.pipeline.files import load_world
-
-from tests.helpers import with_changes
 
 GOOD = {
     "rho": 10,
@@ -56,13 +55,22 @@ def test_speed_defaults_and_overrides():
         (bad(goal=[0, float("inf")]), r"goal\[1\]: must be finite"),
         (bad(bounds=[10, 0, 0, 10]), r"bounds: needs xmin < xmax"),
         (bad(goal=[500, 0]), r"goal: \[500.0, 0.0\] lies outside bounds"),
-        (bad(rectangles=[{"center": [0, 0], "width": -2, "length": 1}]), r"rectangles\[0\]\.width: must be > 0, got -2"),
-        (bad(rectangles=[{"center": [0, 0], "width": 2, "length": float("nan")}]), r"rectangles\[0\]\.length: must be finite"),
+        (
+            bad(rectangles=[{"center": [0, 0], "width": -2, "length": 1}]),
+            r"rectangles\[0\]\.width: must be > 0, got -2",
+        ),
+        (
+            bad(rectangles=[{"center": [0, 0], "width": 2, "length": float("nan")}]),
+            r"rectangles\[0\]\.length: must be finite",
+        ),
         (bad(rectangles=[{"center": [0, 0], "widht": 2, "length": 1}]), r"rectangles\[0\]\.widht: unknown key"),
         (bad(rectangles=[{"width": 2, "length": 1}]), r"rectangles\[0\]\.center: missing"),
         (bad(rectangles={"center": [0, 0]}), r"rectangles: expected a list, got an object"),
         (bad(polygons=[[[0, 0], [1, 1]]]), r"polygons\[0\]: a polygon needs at least 3 distinct corners"),
-        (bad(polygons=[[[0, 0], [10, 10], [10, 0], [0, 10]]]), r"polygons\[0\]: not a simple polygon: Self-intersection"),
+        (
+            bad(polygons=[[[0, 0], [10, 10], [10, 0], [0, 10]]]),
+            r"polygons\[0\]: not a simple polygon: Self-intersection",
+        ),
         (bad(obstacles=[]), r"obstacles: unknown key"),
         ([1, 2], r"w\.json: expected a JSON object, got a list"),
     ],
@@ -113,8 +121,14 @@ def test_huge_angles_are_reduced_exactly(turns):
     from uavplan.mapping.world_file import parse_world
 
     def corners(angle_deg):
-        w = parse_world({"rho": 10, "start": [0, 0], "goal": [100, 0],
-                         "rectangles": [{"center": [50, 0], "width": 20, "length": 5, "angle_deg": angle_deg}]})
+        w = parse_world(
+            {
+                "rho": 10,
+                "start": [0, 0],
+                "goal": [100, 0],
+                "rectangles": [{"center": [50, 0], "width": 20, "length": 5, "angle_deg": angle_deg}],
+            }
+        )
         return w.obstacle_map.rectangles[0].corners()
 
     a = 30.0 + 360.0 * turns
@@ -125,11 +139,14 @@ def test_huge_angles_are_reduced_exactly(turns):
     assert abs(corners(a) - expected).max() < 1e-9
 
 
-@pytest.mark.parametrize("world, field", [
-    ({"rho": 10, "start": [0, 0], "goal": [1e201, 0]}, "coordinates"),
-    ({"rho": 1e-300, "start": [0, 0], "goal": [100, 0]}, "rho"),
-    ({"rho": 1e-150, "start": [0, 0], "goal": [1e-148, 0]}, "rho"),
-])
+@pytest.mark.parametrize(
+    "world, field",
+    [
+        ({"rho": 10, "start": [0, 0], "goal": [1e201, 0]}, "coordinates"),
+        ({"rho": 1e-300, "start": [0, 0], "goal": [100, 0]}, "rho"),
+        ({"rho": 1e-150, "start": [0, 0], "goal": [1e-148, 0]}, "rho"),
+    ],
+)
 def test_scales_float_arithmetic_cannot_plan_are_refused(world, field):
     """Never a false 'enclosed': a world too large, or rho too small for its extent, is an
     input error naming the field."""

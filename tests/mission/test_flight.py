@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from uavplan.mapping import ObstacleMap, Rectangle
-from uavplan.mission.flight import G, Disturbances, FlightInput, Multirotor, clearance, fly
+from uavplan.mission.flight import Disturbances, FlightInput, G, Multirotor, clearance, fly
 from uavplan.mission.turn_speed import plan_turn_speeds, turning_angles
 from uavplan.mission.virtual_point import arc_lengths, constant_speed, sample
 
@@ -81,7 +81,11 @@ def test_same_seed_same_flight_and_noise_matters():
     noisy = Disturbances(wind=(2.0, -1.0), gust_sigma=1.5, gnss_sigma=0.8, seed=7)
     a = fly(FlightInput(corner(60), 7.0, disturbances=noisy))
     b = fly(FlightInput(corner(60), 7.0, disturbances=noisy))
-    c = fly(FlightInput(corner(60), 7.0, disturbances=Disturbances(wind=(2.0, -1.0), gust_sigma=1.5, gnss_sigma=0.8, seed=8)))
+    c = fly(
+        FlightInput(
+            corner(60), 7.0, disturbances=Disturbances(wind=(2.0, -1.0), gust_sigma=1.5, gnss_sigma=0.8, seed=8)
+        )
+    )
     assert np.array_equal(a.uav, b.uav)
     assert not np.array_equal(a.uav, c.uav)
     calm = fly(FlightInput(corner(60), 7.0))
@@ -162,7 +166,7 @@ def test_v_follows_the_exact_paths_arcs_and_keeps_rho(turn_deg):
     ramps = 7.0 / 2.0  # a ramp at each end costs v / (2 a) seconds against constant speed
     assert t[-1] == pytest.approx(piece_lengths(exact.pieces).sum() / 7.0 + ramps, abs=0.05)
     flown = fly(FlightInput(exact.path, 7.0, pieces=exact.pieces))
-    assert flown.virtual[:len(pos)] == pytest.approx(pos)
+    assert flown.virtual[: len(pos)] == pytest.approx(pos)
 
 
 def test_pieces_of_straight_segments_sample_as_the_polyline():

@@ -42,10 +42,15 @@ def known_around(position, walls, horizon=HORIZON, evidence=None) -> KnownMap:
     blocked = []
     for w in walls:
         grown = w.buffer(SHORTFALL)
-        far = [(position[0] + 5 * (x - position[0]), position[1] + 5 * (y - position[1]))
-               for x, y in shapely.get_coordinates(grown)]
-        blocked.append(shapely.MultiPoint(shapely.get_coordinates(grown).tolist() + far).convex_hull
-                       if not grown.contains(shapely.Point(position)) else grown)
+        far = [
+            (position[0] + 5 * (x - position[0]), position[1] + 5 * (y - position[1]))
+            for x, y in shapely.get_coordinates(grown)
+        ]
+        blocked.append(
+            shapely.MultiPoint(shapely.get_coordinates(grown).tolist() + far).convex_hull
+            if not grown.contains(shapely.Point(position))
+            else grown
+        )
     free = area.difference(shapely.union_all(blocked)) if blocked else area
     ev = wall_evidence(walls) if evidence is None else evidence
     return KnownMap(free, area, ev)
@@ -109,9 +114,15 @@ def test_bug1_remembers_the_hit_and_follows_the_wall():
 
 
 def test_a_spiral_is_not_declared_closed():
-    walls = [shapely.box(120, -150, 130, 150), shapely.box(120, 140, 420, 150), shapely.box(410, -150, 420, 150),
-             shapely.box(175, -150, 420, -140), shapely.box(175, -140, 185, 95), shapely.box(175, 85, 365, 95),
-             shapely.box(355, -95, 365, 95)]
+    walls = [
+        shapely.box(120, -150, 130, 150),
+        shapely.box(120, 140, 420, 150),
+        shapely.box(410, -150, 420, 150),
+        shapely.box(175, -150, 420, -140),
+        shapely.box(175, -140, 185, 95),
+        shapely.box(175, 85, 365, 95),
+        shapely.box(355, -95, 365, 95),
+    ]
     at = (100.0, 0.0)
     known = known_around(at, walls)
     for strategy in (Strategy.FREE_SPACE, Strategy.BUG1):
@@ -138,22 +149,37 @@ def test_a_courtyard_with_a_gap_is_not():
 def test_proof_of_a_gap(gap, separated):
     """A gap wider than 2 rho (plus the evidence's uncertainty) is open; narrower than
     2 (rho - u) is closed: the proof only ever says closed where it is."""
-    walls = [shapely.box(-5, gap / 2, 5, 200), shapely.box(-5, -200, 5, -gap / 2),
-             shapely.box(-5, 195, 300, 205), shapely.box(-5, -205, 300, -195), shapely.box(295, -205, 305, 205)]
+    walls = [
+        shapely.box(-5, gap / 2, 5, 200),
+        shapely.box(-5, -200, 5, -gap / 2),
+        shapely.box(-5, 195, 300, 205),
+        shapely.box(-5, -205, 300, -195),
+        shapely.box(295, -205, 305, 205),
+    ]
     proof = prove_no_path(wall_evidence(walls, u=1.0), (-50, 0), (150, 0), RHO)
     assert proof.separated is separated
 
 
 @settings(max_examples=60, deadline=None)
-@given(st.lists(st.tuples(st.floats(-150, 150), st.floats(-150, 150), st.floats(5, 60), st.floats(5, 60),
-                          st.floats(0, math.pi)), min_size=1, max_size=8),
-       st.floats(0.0, 4.0), st.integers(0, 2**16))
+@given(
+    st.lists(
+        st.tuples(
+            st.floats(-150, 150), st.floats(-150, 150), st.floats(5, 60), st.floats(5, 60), st.floats(0, math.pi)
+        ),
+        min_size=1,
+        max_size=8,
+    ),
+    st.floats(0.0, 4.0),
+    st.integers(0, 2**16),
+)
 def test_the_proof_is_sound(rects, u, seed):
     """Evidence drawn within u of true walls: if the proof says closed, GEOS on the true walls
     (grown by rho) says closed too."""
     rng = np.random.default_rng(seed)
-    truth = [shapely.affinity.rotate(shapely.box(x - w / 2, y - h / 2, x + w / 2, y + h / 2), a, use_radians=True)
-             for x, y, w, h, a in rects]
+    truth = [
+        shapely.affinity.rotate(shapely.box(x - w / 2, y - h / 2, x + w / 2, y + h / 2), a, use_radians=True)
+        for x, y, w, h, a in rects
+    ]
     ev = wall_evidence(truth, step=1.0, u=0.0)
     angle = rng.uniform(0, 2 * np.pi, len(ev))
     r = u * np.sqrt(rng.uniform(0, 1, len(ev)))
@@ -162,8 +188,9 @@ def test_the_proof_is_sound(rects, u, seed):
     proof = prove_no_path(ev, start, goal, RHO)
     forbidden = shapely.union_all(truth).buffer(RHO * (1 - 1e-9))
     free = shapely.box(-400, -400, 400, 400).difference(forbidden)
-    connected = any(p.covers(shapely.Point(start)) and p.covers(shapely.Point(goal))
-                    for p in getattr(free, "geoms", [free]))
+    connected = any(
+        p.covers(shapely.Point(start)) and p.covers(shapely.Point(goal)) for p in getattr(free, "geoms", [free])
+    )
     if proof.separated:
         assert not connected
 
@@ -211,8 +238,12 @@ def test_bug1_without_a_proof_goes_on_with_free_space():
     at = (135.0, 0.0)
     known = known_around(at, U)
     state = NavigationState(Strategy.BUG1)
-    state = replace(state, bug1=replace(state.bug1, mode=Bug1Mode.LEAVE, hit=at, closest=at,
-                                        closest_distance_m=95.0, travelled_m=900.0, laps=1))
+    state = replace(
+        state,
+        bug1=replace(
+            state.bug1, mode=Bug1Mode.LEAVE, hit=at, closest=at, closest_distance_m=95.0, travelled_m=900.0, laps=1
+        ),
+    )
     c = choice(known, at, (230, 0), state=state)
     assert c.verdict == Verdict.GO and c.target.kind == TargetKind.LEAVE_POINT
     assert c.state.strategy == Strategy.FREE_SPACE and "on with free-space" in c.reason

@@ -13,24 +13,39 @@ from uavplan.mapping.scenario import parse_scenario
 from uavplan.mapping.scenes.trap_scenarios import _lat_lon, courtyard_closed
 from uavplan.mapping.world_file import Destination
 from uavplan.mission.strategies.free_space import optimistic_lengths
-from uavplan.mission.tour import TourInput, TourChoice, order_tour
+from uavplan.mission.tour import TourChoice, TourInput, order_tour
 
-PLACES = (Destination("a", (100.0, 0.0)), Destination("b", (100.0, 100.0)), Destination("c", (0.0, 100.0)),
-          Destination("far", (2000.0, 0.0)))
+PLACES = (
+    Destination("a", (100.0, 0.0)),
+    Destination("b", (100.0, 100.0)),
+    Destination("c", (0.0, 100.0)),
+    Destination("far", (2000.0, 0.0)),
+)
 
 
 def tour_input(**changes) -> TourInput:
-    base = dict(known=None, position=(0.0, 0.0), home=(0.0, 0.0), destinations=PLACES, pending=(0, 1, 2),
-                current=None, rho=10.0, energy_left_j=80 * 10_000.0, energy_per_m=80.0)
+    base = dict(
+        known=None,
+        position=(0.0, 0.0),
+        home=(0.0, 0.0),
+        destinations=PLACES,
+        pending=(0, 1, 2),
+        current=None,
+        rho=10.0,
+        energy_left_j=80 * 10_000.0,
+        energy_per_m=80.0,
+    )
     base.update(changes)
     return TourInput(**base)
 
 
 def straight_best(points, home, order_of):
     """Every order by hand: the shortest closed tour over straight lines."""
+
     def length(o):
         pts = [points[0], *(order_of[k] for k in o), home]
         return sum(math.dist(p, q) for p, q in zip(pts, pts[1:]))
+
     return min(itertools.permutations(order_of), key=length), length
 
 
@@ -74,8 +89,7 @@ class Known:
 def test_walls_seen_reorder_the_tour_and_the_order_is_the_best_over_the_estimates():
     rng = np.random.default_rng(4)
     places = tuple(Destination(f"p{k}", tuple(map(float, rng.uniform(-300, 300, 2)))) for k in range(5))
-    plain = order_tour(tour_input(destinations=places, pending=tuple(range(5)), position=(0.0, 0.0),
-                                  home=(0.0, -50.0)))
+    plain = order_tour(tour_input(destinations=places, pending=tuple(range(5)), position=(0.0, 0.0), home=(0.0, -50.0)))
     changed = 0
     for seed in range(12):
         r = np.random.default_rng(seed)
@@ -85,9 +99,10 @@ def test_walls_seen_reorder_the_tour_and_the_order_is_the_best_over_the_estimate
         out = order_tour(i)
         d = optimistic_lengths(wall, [(0.0, 0.0), *(p.point for p in places), (0.0, -50.0)], 10.0)
 
-        def length(o):
+        def length(o, d=d):
             nodes = [0, *(k + 1 for k in o), 6]
             return sum(d[u, v] for u, v in zip(nodes, nodes[1:]))
+
         assert length(out.order) == pytest.approx(min(length(o) for o in itertools.permutations(range(5))))
         assert out.estimated_m == pytest.approx(length(out.order))
         changed += out.order not in (plain.order,)
@@ -115,14 +130,17 @@ def test_scenario_targets_are_named_in_order():
     assert sc.destinations[1].point == pytest.approx((480.0, 0.0), abs=1e-3)
 
 
-@pytest.mark.parametrize("targets, message", [
-    ([], "tour.json: targets: no destination"),
-    ([_lat_lon(300, 170), _lat_lon(300, 170)], "destination 1 ('target 1')"),
-    ([{**_lat_lon(300, 170), "name": "n"}, {**_lat_lon(206, 0), "name": "wall"}], "destination 1, 'wall'"),
-    ([{**_lat_lon(300, 170), "name": 3}], "targets[0].name: expected a non-empty text"),
-    ([{"lat": 200, "lon": 2.35}], "targets[0]"),
-    ([_lat_lon(0, 0)], "is the start itself"),
-])
+@pytest.mark.parametrize(
+    "targets, message",
+    [
+        ([], "tour.json: targets: no destination"),
+        ([_lat_lon(300, 170), _lat_lon(300, 170)], "destination 1 ('target 1')"),
+        ([{**_lat_lon(300, 170), "name": "n"}, {**_lat_lon(206, 0), "name": "wall"}], "destination 1, 'wall'"),
+        ([{**_lat_lon(300, 170), "name": 3}], "targets[0].name: expected a non-empty text"),
+        ([{"lat": 200, "lon": 2.35}], "targets[0]"),
+        ([_lat_lon(0, 0)], "is the start itself"),
+    ],
+)
 def test_bad_targets_are_named(targets, message):
     with pytest.raises(InputError) as e:
         parse_scenario(scenario_with_targets(targets), "tour.json")

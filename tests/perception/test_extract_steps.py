@@ -29,8 +29,11 @@ def reference_wedges(mask, azimuth, wedge_per_m, altitude, turn, width, n):
             last = math.floor((azimuth[v, j0] + turn) / width) - 1
             for q in range(first, last + 1):
                 lo_q, hi_q = q * width, (q + 1) * width
-                reach = min(altitude * wedge_per_m[v, k] for k in range(j0, j1)
-                            if azimuth[v, k + 1] + turn < hi_q and azimuth[v, k] + turn >= lo_q)
+                reach = min(
+                    altitude * wedge_per_m[v, k]
+                    for k in range(j0, j1)
+                    if azimuth[v, k + 1] + turn < hi_q and azimuth[v, k] + turn >= lo_q
+                )
                 out[q % n] = max(out[q % n], reach)
     return out
 
@@ -102,7 +105,9 @@ def test_fixed_sector_ranges_are_the_polygons_nearest_approach(seed):
     ring = shapely.LinearRing(pts)
     for s in range(60):
         theta = np.radians(np.linspace(s * sector_deg, (s + 1) * sector_deg, 61))
-        rays = shapely.linestrings(np.stack([np.zeros((61, 2)), 1e3 * np.column_stack([np.cos(theta), np.sin(theta)])], 1))
+        rays = shapely.linestrings(
+            np.stack([np.zeros((61, 2)), 1e3 * np.column_stack([np.cos(theta), np.sin(theta)])], 1)
+        )
         hits = shapely.intersection(rays, ring)
         sampled = min(float(np.min(np.hypot(*shapely.get_coordinates(h).T))) for h in hits if not h.is_empty)
         inside = (np.degrees(angles) % 360 >= s * sector_deg) & (np.degrees(angles) % 360 <= (s + 1) * sector_deg)

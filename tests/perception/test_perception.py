@@ -14,8 +14,8 @@ from uavplan.mapping.obstacle_map import PolygonObstacle
 from uavplan.mapping.world import Building, World
 from uavplan.perception.camera import Camera, ground_point
 from uavplan.perception.extract import ExtractionSettings, extract
-from uavplan.perception.segment import MIN_SATURATION, ground_mask
 from uavplan.perception.raster import GROUND_LABEL
+from uavplan.perception.segment import MIN_SATURATION, ground_mask
 from uavplan.perception.synthetic import FACADES, GROUND, ROOF, SKY_HIGH, SKY_LOW, capture, ray_cast, render
 
 SMALL = Camera(320, 240, math.radians(90), math.radians(30))
@@ -76,9 +76,17 @@ def worlds_and_poses(draw):
     n = draw(st.integers(1, 7))
     coord = st.floats(-120.0, 120.0)
     buildings = tuple(
-        Building(Rectangle((draw(coord), draw(coord)), draw(st.floats(5.0, 40.0)), draw(st.floats(5.0, 40.0)),
-                           draw(st.floats(0.0, math.pi))), draw(st.floats(5.0, 40.0)))
-        for _ in range(n))
+        Building(
+            Rectangle(
+                (draw(coord), draw(coord)),
+                draw(st.floats(5.0, 40.0)),
+                draw(st.floats(5.0, 40.0)),
+                draw(st.floats(0.0, math.pi)),
+            ),
+            draw(st.floats(5.0, 40.0)),
+        )
+        for _ in range(n)
+    )
     world = World(buildings)
     pose = (draw(st.floats(-30.0, 30.0)), draw(st.floats(-30.0, 30.0)))
     tall = [b.to_shapely() for b in buildings if b.height >= 15.0]
@@ -149,7 +157,9 @@ def test_settings_widen_for_pose_uncertainty():
 def test_world_exports_a_glb():
     import trimesh
 
-    world = World((Building(Rectangle((0.0, 0.0), 10.0, 20.0, 0.3), 25.0), Building(Rectangle((40.0, 0.0), 8.0, 8.0), 9.0)))
+    world = World(
+        (Building(Rectangle((0.0, 0.0), 10.0, 20.0, 0.3), 25.0), Building(Rectangle((40.0, 0.0), 8.0, 8.0), 9.0))
+    )
     data = world.to_trimesh().export(file_type="glb")
     back = trimesh.load(trimesh.util.wrap_as_stream(data), file_type="glb")
     assert len(back.geometry) == 3 and back.bounds[1][2] == pytest.approx(25.0)
@@ -234,12 +244,20 @@ def polygon_towns_and_pose_errors(draw):
         height = draw(st.sampled_from([8.0, 20.0, 40.0]))
         if draw(st.booleans()):
             k, radius, turn = draw(st.integers(3, 8)), draw(st.floats(4.0, 30.0)), draw(st.floats(0.0, math.pi))
-            ring = [(cx + radius * math.cos(turn + 2 * math.pi * i / k), cy + radius * math.sin(turn + 2 * math.pi * i / k))
-                    for i in range(k)]
+            ring = [
+                (cx + radius * math.cos(turn + 2 * math.pi * i / k), cy + radius * math.sin(turn + 2 * math.pi * i / k))
+                for i in range(k)
+            ]
             parts.append(Building(PolygonObstacle(tuple(ring)), height))
         else:
-            parts.append(Building(Rectangle((cx, cy), draw(st.floats(4.0, 40.0)), draw(st.floats(4.0, 40.0)),
-                                            draw(st.floats(0.0, math.pi))), height))
+            parts.append(
+                Building(
+                    Rectangle(
+                        (cx, cy), draw(st.floats(4.0, 40.0)), draw(st.floats(4.0, 40.0)), draw(st.floats(0.0, math.pi))
+                    ),
+                    height,
+                )
+            )
     world = World(tuple(parts))
     pose = (draw(st.floats(-30.0, 30.0)), draw(st.floats(-30.0, 30.0)))
     tall = [b.to_shapely() for b in parts if b.height >= 15.0]

@@ -28,20 +28,29 @@ SCENES = {
     # a low building (8 m, flown over) in front of a tall one
     "low_in_front": (World((block(20, -20, 40, 20, 8.0), block(110, -30, 140, 30))), (0.0, 0.0)),
     # a crossing of two streets: four blocks, one in each quadrant
-    "corner": (World((block(12, 12, 90, 90), block(-90, 12, -12, 90), block(-90, -90, -12, -12),
-                      block(12, -90, 90, -12, 25.0))), (0.0, 0.0)),
+    "corner": (
+        World(
+            (block(12, 12, 90, 90), block(-90, 12, -12, 90), block(-90, -90, -12, -12), block(12, -90, 90, -12, 25.0))
+        ),
+        (0.0, 0.0),
+    ),
 }
 
 
-def judged(world, pose, first_yaw, seed, settings=ExtractionSettings()):
+def judged(world, pose, first_yaw, seed, settings=None):
+    settings = settings or ExtractionSettings()
     photos = capture(world, pose, ALTITUDE, CAMERA, 8, seed=seed, first_yaw=first_yaw)
     ex = extract(photos, CAMERA, HORIZON, settings)
     disk = shapely.Point(pose).buffer(HORIZON, quad_segs=64)
     tall = shapely.union_all([b.to_shapely() for b in world.buildings if b.height >= ALTITUDE])
     visible = line_of_sight_bound([b.to_shapely() for b in world.buildings], pose, HORIZON)
     cover = shapely.union_all([shapely.Polygon(r.corners()) for r in ex.rectangles])
-    return ex, coverage(ex.free, visible, disk), tall.intersection(ex.free).area, \
-        tall.intersection(disk).difference(cover).area
+    return (
+        ex,
+        coverage(ex.free, visible, disk),
+        tall.intersection(ex.free).area,
+        tall.intersection(disk).difference(cover).area,
+    )
 
 
 @pytest.mark.parametrize("scene", sorted(SCENES))
@@ -50,12 +59,15 @@ def test_most_of_the_visible_ground_is_certified_and_nothing_else(scene):
     perfect, noisy = [], []
     visible = line_of_sight_bound([b.to_shapely() for b in world.buildings], pose, HORIZON)
     defaults = ExtractionSettings()
-    bound = pose_uncertainty_bound(visible, pose, math.radians(3 * defaults.heading_sigma_deg),
-                                   3 * defaults.gnss_sigma_m)
+    bound = pose_uncertainty_bound(
+        visible, pose, math.radians(3 * defaults.heading_sigma_deg), 3 * defaults.gnss_sigma_m
+    )
     for first_yaw in (0.0, 0.3, 1.1):
         for seed in (0, 1):
-            for settings, out in ((ExtractionSettings(gnss_sigma_m=0.0, heading_sigma_deg=0.0), perfect),
-                                  (defaults, noisy)):
+            for settings, out in (
+                (ExtractionSettings(gnss_sigma_m=0.0, heading_sigma_deg=0.0), perfect),
+                (defaults, noisy),
+            ):
                 ex, cov, missed_free, missed_rects = judged(world, pose, first_yaw, seed, settings)
                 assert missed_free <= 1e-6 and missed_rects <= 1e-6, (first_yaw, seed, missed_free, missed_rects)
                 assert len(shapely.get_coordinates(ex.free)) <= 2 * settings.max_vertices
@@ -127,8 +139,10 @@ def test_with_the_estimated_pose_nothing_that_is_not_free_is_certified_over_many
 
     settings = ExtractionSettings()
     bound_m, bound_rad = 3 * settings.gnss_sigma_m, math.radians(3 * settings.heading_sigma_deg)
-    at_the_bound = [(bound_m * math.cos(a), bound_m * math.sin(a), sign * bound_rad)
-                    for a, sign in ((0.3, 1), (1.9, -1), (3.5, 1), (5.1, -1))]  # the worst the margins allow
+    at_the_bound = [
+        (bound_m * math.cos(a), bound_m * math.sin(a), sign * bound_rad)
+        for a, sign in ((0.3, 1), (1.9, -1), (3.5, 1), (5.1, -1))
+    ]  # the worst the margins allow
     worst = 0.0
     for scene in sorted(SCENES):
         world, pose = SCENES[scene]
@@ -136,10 +150,15 @@ def test_with_the_estimated_pose_nothing_that_is_not_free_is_certified_over_many
         for seed in range(12 + len(at_the_bound)):
             drawn = pose_error(seed, settings.gnss_sigma_m, settings.heading_sigma_deg)
             dx, dy, dyaw = drawn if seed < 12 else at_the_bound[seed - 12]
-            worst = max(worst, math.hypot(dx, dy) / (3 * settings.gnss_sigma_m),
-                        abs(dyaw) / math.radians(3 * settings.heading_sigma_deg))
-            photos = [replace(p, position=(pose[0] + dx, pose[1] + dy, ALTITUDE), yaw=p.yaw + dyaw)
-                      for p in capture(world, pose, ALTITUDE, CAMERA, 8, seed=seed, first_yaw=0.2 * seed)]
+            worst = max(
+                worst,
+                math.hypot(dx, dy) / (3 * settings.gnss_sigma_m),
+                abs(dyaw) / math.radians(3 * settings.heading_sigma_deg),
+            )
+            photos = [
+                replace(p, position=(pose[0] + dx, pose[1] + dy, ALTITUDE), yaw=p.yaw + dyaw)
+                for p in capture(world, pose, ALTITUDE, CAMERA, 8, seed=seed, first_yaw=0.2 * seed)
+            ]
             ex = extract(photos, CAMERA, HORIZON, settings)
             disk = shapely.Point(ex.center).buffer(HORIZON, quad_segs=64)
             cover = shapely.union_all([shapely.Polygon(r.corners()) for r in ex.rectangles])

@@ -25,8 +25,10 @@ def test_plan_json_has_the_documented_keys(capsys):
 
     m = parse_world(json.loads(PAPER.read_text()), str(PAPER)).obstacle_map
     line = shapely.LineString(out["path"])
-    geos = min(line.distance(g) for g in [shapely.LineString([s[:2], s[2:]]) for s in m.segments()]
-               + list(m.obstacle_geometries()))
+    geos = min(
+        line.distance(g)
+        for g in [shapely.LineString([s[:2], s[2:]]) for s in m.segments()] + list(m.obstacle_geometries())
+    )
     assert geos >= 10.0 * (1 - 1e-9) and out["min_clearance_m"] == pytest.approx(geos, abs=1e-6)
     assert out["length_m"] == pytest.approx(line.length, rel=1e-12)
     assert out["flight_time_s"] == pytest.approx(out["length_m"] / 7.0)
@@ -60,9 +62,13 @@ def test_start_too_close_exits_3(tmp_path, capsys):
 
 
 def test_no_path_exits_3(tmp_path, capsys):
-    world = {"rho": 5, "start": [-200, 0], "goal": [0, 0],
-             "rectangles": [{"center": [0, y], "width": 100, "length": 10} for y in (-45, 45)]
-             + [{"center": [x, 0], "width": 10, "length": 100} for x in (-45, 45)]}
+    world = {
+        "rho": 5,
+        "start": [-200, 0],
+        "goal": [0, 0],
+        "rectangles": [{"center": [0, y], "width": 100, "length": 10} for y in (-45, 45)]
+        + [{"center": [x, 0], "width": 10, "length": 100} for x in (-45, 45)],
+    }
     f = tmp_path / "enclosed.json"
     f.write_text(json.dumps(world))
     assert main(["plan", str(f)]) == 3
@@ -75,11 +81,14 @@ def test_bundled_worlds_match_their_generator():
         assert parse_world(on_disk) == parse_world(json.loads(json.dumps(world))), name
 
 
-@pytest.mark.parametrize("args, message", [
-    (["plan", str(PAPER), "--geojson", "x.geojson", "--start", "1,1", "--goal", "2,2"], "not both"),
-    (["plan", str(PAPER), "--start", "1,1"], "--start and --goal go with --geojson"),
-    (["plan"], "give a WORLD.json file or --geojson FILE"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["plan", str(PAPER), "--geojson", "x.geojson", "--start", "1,1", "--goal", "2,2"], "not both"),
+        (["plan", str(PAPER), "--start", "1,1"], "--start and --goal go with --geojson"),
+        (["plan"], "give a WORLD.json file or --geojson FILE"),
+    ],
+)
 def test_plan_argument_mistakes_exit_2(args, message, capsys):
     assert main(args) == 2
     assert message in capsys.readouterr().err
@@ -163,8 +172,10 @@ def test_plan_method_exact_json_and_plot(tmp_path, capsys):
 def test_bench_bracket_without_its_peer_exits_2_and_says_how_to_install_it(capsys, monkeypatch):
     monkeypatch.setitem(sys.modules, "extremitypathfinder", None)  # as on a machine without it
     assert main(["bench", "plan", "--sizes", "10", "--bracket"]) == 2
-    assert "--peers and --bracket need extremitypathfinder: pip install --no-deps extremitypathfinder" in \
-        capsys.readouterr().out
+    assert (
+        "--peers and --bracket need extremitypathfinder: pip install --no-deps extremitypathfinder"
+        in capsys.readouterr().out
+    )
 
 
 def test_bench_counts_are_checked(capsys):

@@ -14,10 +14,19 @@ def small_log(tmp_path_factory) -> bytes:
     path = tmp_path_factory.mktemp("log") / "small.mcap"
     log = MissionLog(path)
     for i in range(4):
-        log.write("/stage/plan/input", "uavplan.StageRecord", STAGE_SCHEMA,
-                  {"iteration": i, "call": 0, "stage": "plan", "data": {"rho": 10.0 + i}}, 10**9 * i)
-    log.write_encoded("/camera/photo", type("S", (), {"name": "foxglove.CompressedImage", "encoding": "protobuf",
-                                                      "data": b"\x0a\x00"})(), b"\x12\x03abc", 5 * 10**9)
+        log.write(
+            "/stage/plan/input",
+            "uavplan.StageRecord",
+            STAGE_SCHEMA,
+            {"iteration": i, "call": 0, "stage": "plan", "data": {"rho": 10.0 + i}},
+            10**9 * i,
+        )
+    log.write_encoded(
+        "/camera/photo",
+        type("S", (), {"name": "foxglove.CompressedImage", "encoding": "protobuf", "data": b"\x0a\x00"})(),
+        b"\x12\x03abc",
+        5 * 10**9,
+    )
     log.close()
     return path.read_bytes()
 

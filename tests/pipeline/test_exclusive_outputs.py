@@ -116,9 +116,25 @@ def test_two_missions_started_together_keep_both_logs(tmp_path):
     env = {**os.environ, "PYTHONPATH": str(ROOT)}
 
     def start(*extra):
-        return subprocess.Popen([sys.executable, "-m", "uavplan.pipeline.cli", "mission", "--scenario", str(scenario),
-                                 "--max-iterations", "1", "--json", *extra], cwd=tmp_path, env=env,
-                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+        return subprocess.Popen(
+            [
+                sys.executable,
+                "-m",
+                "uavplan.pipeline.cli",
+                "mission",
+                "--scenario",
+                str(scenario),
+                "--max-iterations",
+                "1",
+                "--json",
+                *extra,
+            ],
+            cwd=tmp_path,
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
 
     pair = [start(), start()]
     outs = [p.communicate(timeout=300) for p in pair]

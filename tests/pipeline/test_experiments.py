@@ -11,8 +11,16 @@ from uavplan.pipeline.experiments.paper import _obstructed_runs
 
 def test_all_experiments_quick(tmp_path, capsys):
     assert main(["experiments", "all", "--quick", "--out", str(tmp_path)]) == 0
-    pngs = ("fig8_success.png", "fig9_lengths.png", "fig15_time_vs_area.png", "fig16_time_vs_distance.png",
-            "fig12_error_vs_time.png", "fig11_turn_zoom.png", "fig14_error_vs_time.png", "turns_grid.png")
+    pngs = (
+        "fig8_success.png",
+        "fig9_lengths.png",
+        "fig15_time_vs_area.png",
+        "fig16_time_vs_distance.png",
+        "fig12_error_vs_time.png",
+        "fig11_turn_zoom.png",
+        "fig14_error_vs_time.png",
+        "turns_grid.png",
+    )
     for name in pngs:
         assert (tmp_path / name).read_bytes()[:4] == b"\x89PNG", name
     fig8 = json.loads((tmp_path / "fig8.json").read_text())
@@ -36,7 +44,10 @@ def test_all_experiments_quick(tmp_path, capsys):
         assert abs(r["measured_turn_deg"] - r["turn_deg"]) < 1e-6  # the world turns where it should
         assert r["path_min_clearance_m"] >= 10.0 * (1 - 1e-9) and not r["collision"]
     fig14 = json.loads((tmp_path / "fig14.json").read_text())
-    for fig, key, claim in ((fig12, "turn_deg", "error_grows_with_angle"), (fig14, "speed_mps", "error_grows_with_speed")):
+    for fig, key, claim in (
+        (fig12, "turn_deg", "error_grows_with_angle"),
+        (fig14, "speed_mps", "error_grows_with_speed"),
+    ):
         rows = sorted(fig["rows"], key=lambda r: r[key])
         near = [r["max_error_near_turn_m"] for r in rows]
         grows = all(a <= b + 1e-9 for a, b in zip(near, near[1:]))  # the claims, recomputed from the rows
@@ -69,7 +80,10 @@ def test_parallel_runs_match_serial_runs():
 
 def test_dask_local_cluster_runs_match():
     import distributed  # in the [test] extra
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None) as cluster:
+
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None
+    ) as cluster:
         on_dask = _obstructed_runs(16, 5, 1, cluster.scheduler_address)
     assert _strip_times(on_dask) == _strip_times(_obstructed_runs(16, 5, 1, None))
 
@@ -83,5 +97,7 @@ def test_scheduler_without_dask_says_what_to_install(monkeypatch, capsys, tmp_pa
     import sys
 
     monkeypatch.setitem(sys.modules, "distributed", None)  # as if it were not installed
-    assert main(["experiments", "fig8", "--runs", "16", "--scheduler", "tcp://127.0.0.1:1", "--out", str(tmp_path)]) == 2
+    assert (
+        main(["experiments", "fig8", "--runs", "16", "--scheduler", "tcp://127.0.0.1:1", "--out", str(tmp_path)]) == 2
+    )
     assert "--scheduler: needs dask distributed: pip install 'uavplan[cluster]'" in capsys.readouterr().err

@@ -27,10 +27,30 @@ def exported(tmp_path_factory):
 
     buf = io.StringIO()
     with contextlib.redirect_stdout(buf):
-        code = main(["plan", "--geojson", str(MAP), "--start", START, "--goal", GOAL, "--algorithm", "astar",
-                     "--json", "--altitude", "30", "--speed", "6",
-                     "--export-plan", str(files["plan"]), "--export-waypoints", str(files["waypoints"]),
-                     "--export-geojson", str(files["geojson"])])
+        code = main(
+            [
+                "plan",
+                "--geojson",
+                str(MAP),
+                "--start",
+                START,
+                "--goal",
+                GOAL,
+                "--algorithm",
+                "astar",
+                "--json",
+                "--altitude",
+                "30",
+                "--speed",
+                "6",
+                "--export-plan",
+                str(files["plan"]),
+                "--export-waypoints",
+                str(files["waypoints"]),
+                "--export-geojson",
+                str(files["geojson"]),
+            ]
+        )
     assert code == 0
     return json.loads(buf.getvalue()), files
 
@@ -53,7 +73,9 @@ def assert_round_trip(lonlat_read, result, rho=10.0):
         d = min((sides[i].distance(shapely.Point(p)) for i in near), default=math.inf)
         assert d >= rho * (1 - RHO_RTOL), d
     line = shapely.LineString(xy)
-    assert min(sides[i].distance(line) for i in tree.query(line, predicate="dwithin", distance=2 * rho)) >= rho * (1 - RHO_RTOL)
+    assert min(sides[i].distance(line) for i in tree.query(line, predicate="dwithin", distance=2 * rho)) >= rho * (
+        1 - RHO_RTOL
+    )
 
 
 def test_json_has_lonlat_and_map_counts(exported):
@@ -110,13 +132,16 @@ def test_start_near_the_edge_suggests_pad(capsys):
     assert "widen it with --pad M" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("args, message", [
-    (["--start", "24.9,north", "--goal", GOAL], "--start: expected LON,LAT"),
-    (["--start", "200,60", "--goal", GOAL], "--start: longitude must be in"),
-    (["--start", "24.90,60.1657325", "--goal", GOAL], "--start: lies outside the footprints' bounding box"),
-    (["--start", START, "--goal", GOAL, "--pad", "-3"], "--pad: must be a finite number >= 0"),
-    (["--start", START, "--goal", GOAL, "--altitude", "0"], "--altitude: must be in"),
-])
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--start", "24.9,north", "--goal", GOAL], "--start: expected LON,LAT"),
+        (["--start", "200,60", "--goal", GOAL], "--start: longitude must be in"),
+        (["--start", "24.90,60.1657325", "--goal", GOAL], "--start: lies outside the footprints' bounding box"),
+        (["--start", START, "--goal", GOAL, "--pad", "-3"], "--pad: must be a finite number >= 0"),
+        (["--start", START, "--goal", GOAL, "--altitude", "0"], "--altitude: must be in"),
+    ],
+)
 def test_bad_geo_arguments_exit_2(args, message, capsys):
     assert main(["plan", "--geojson", str(MAP), *args]) == 2
     assert message in capsys.readouterr().err
@@ -127,7 +152,9 @@ def test_exports_need_an_origin(tmp_path, capsys):
     assert main(["plan", str(world), "--export-plan", str(tmp_path / "x.plan")]) == 2
     assert "--origin LON,LAT" in capsys.readouterr().err
     assert main(["plan", str(world), "--origin", "2.35,48.85", "--export-plan", str(tmp_path / "x.plan")]) == 0
-    assert json.loads((tmp_path / "x.plan").read_text())["mission"]["items"][0]["params"][4] == pytest.approx(48.85 + 50 / 111_200, abs=1e-4)
+    assert json.loads((tmp_path / "x.plan").read_text())["mission"]["items"][0]["params"][4] == pytest.approx(
+        48.85 + 50 / 111_200, abs=1e-4
+    )
 
 
 def test_geojson_export_rings_follow_rfc_7946():

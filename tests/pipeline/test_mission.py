@@ -19,8 +19,8 @@ from uavplan.mission.mission_loop import MISSION_METHOD, arrival_tolerance
 from uavplan.mission.stages import StageName
 from uavplan.pipeline.cli import main
 from uavplan.pipeline.log.mcap_log import read_log
-from uavplan.pipeline.mission_run import run_recorded
 from uavplan.pipeline.log.replay import replay
+from uavplan.pipeline.mission_run import run_recorded
 from uavplan.planning.result import Method
 from uavplan.planning.tolerance import RHO_RTOL
 
@@ -85,8 +85,9 @@ def test_twenty_seeded_towns(seed):
 
 def energy_from_tracks(scenario, summary) -> float:
     """The energy the flown tracks cost (J), recomputed from the tracks, not from the summary."""
-    return scenario.energy_per_m * sum(float(np.hypot(*np.diff(np.asarray(t), axis=0).T).sum())
-                                       for t in summary.flown_tracks)
+    return scenario.energy_per_m * sum(
+        float(np.hypot(*np.diff(np.asarray(t), axis=0).T).sum()) for t in summary.flown_tracks
+    )
 
 
 def test_small_battery_returns_home_and_says_why():
@@ -150,28 +151,42 @@ def check_official_views(log):
     """The viewing topics are the official Foxglove types, each message decodes under the
     schema the SDK ships; our own JSON schemas declare properties on objects, items on arrays;
     scene entity ids are unique per kind; the UAV's frame is published at 10 Hz while flying."""
-    from mcap.reader import make_reader
     from foxglove import messages as fm
+    from mcap.reader import make_reader
 
     views = decoded_views(log)
     names = {t: n for t, n, _ in views}
-    assert names == {"/camera/photo": "foxglove.CompressedImage", "/uav/fix": "foxglove.LocationFix",
-                     "/map/scene": "foxglove.SceneUpdate", "/map/geojson": "foxglove.GeoJSON",
-                     "/tf": "foxglove.FrameTransform"}
+    assert names == {
+        "/camera/photo": "foxglove.CompressedImage",
+        "/uav/fix": "foxglove.LocationFix",
+        "/map/scene": "foxglove.SceneUpdate",
+        "/map/geojson": "foxglove.GeoJSON",
+        "/tf": "foxglove.FrameTransform",
+    }
     for cls in (fm.CompressedImage, fm.LocationFix, fm.SceneUpdate, fm.GeoJson, fm.FrameTransform):
         assert cls.get_schema().name in names.values()
     with open(log, "rb") as f:
         summary = make_reader(f).get_summary()
-    for schema in (summary.schemas.values() if summary else []):
+    for schema in summary.schemas.values() if summary else []:
         if schema.encoding == "jsonschema":
             assert_schema_rule(json.loads(schema.data))
     ids = [e.id for t, _, m in views if t == "/map/scene" for e in m.entities]
     assert len(ids) == len(set(ids))
-    assert {i.split("/")[1].split("_")[0] for i in ids} == {"buildings", "virtual", "map", "rectangles", "target",
-                                                            "plan", "track", "frustums"}
+    assert {i.split("/")[1].split("_")[0] for i in ids} == {
+        "buildings",
+        "virtual",
+        "map",
+        "rectangles",
+        "target",
+        "plan",
+        "track",
+        "frustums",
+    }
     contents = read_log(log)
-    flying = sum(m[2]["data"]["flight_time_s"] + s[2]["data"]["flight"]["settle_s"]
-                 for m, s in zip(contents.on("/stage/fly/output"), contents.on("/stage/fly/input")))
+    flying = sum(
+        m[2]["data"]["flight_time_s"] + s[2]["data"]["flight"]["settle_s"]
+        for m, s in zip(contents.on("/stage/fly/output"), contents.on("/stage/fly/input"))
+    )
     transforms = [m for t, _, m in views if t == "/tf" and m.child_frame_id == "uav"]
     assert len([m for t, _, m in views if t == "/tf" and m.child_frame_id == "virtual_point"]) == len(transforms)
     assert abs(len(transforms) - 10 * flying) <= 2 * len(contents.on("/stage/fly/output"))
@@ -253,8 +268,12 @@ def test_killed_mission_leaves_a_readable_log(tmp_path):
     scenario_file = tmp_path / "town.json"
     scenario_file.write_text(json.dumps(small(6)))
     log = tmp_path / "killed.mcap"
-    proc = subprocess.Popen([sys.executable, "-m", "uavplan.pipeline.cli", "mission", "--scenario", str(scenario_file),
-                             "--log", str(log)], cwd=ROOT, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "uavplan.pipeline.cli", "mission", "--scenario", str(scenario_file), "--log", str(log)],
+        cwd=ROOT,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     deadline = time.time() + 120
     while time.time() < deadline:  # wait for the first flight, then kill it in the middle of the mission
         if log.exists() and b"/stage/fly/output" in log.read_bytes():
@@ -271,10 +290,13 @@ def test_killed_mission_leaves_a_readable_log(tmp_path):
     assert main(["replay", str(log)]) == 0
 
 
-@pytest.mark.parametrize("change, message", [
-    ({"rho": KeyError}, "rho: missing"),
-    ({"start": [50.0, 0.0]}, r"start: \(50.00, 0.00\) m lies inside buildings\[26\]"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        ({"rho": KeyError}, "rho: missing"),
+        ({"start": [50.0, 0.0]}, r"start: \(50.00, 0.00\) m lies inside buildings\[26\]"),
+    ],
+)
 def test_bad_scenario_files_exit_2(tmp_path, capsys, change, message):
     raw = town_scenario(0)
     for k, v in change.items():
@@ -360,8 +382,11 @@ def courtyard_tour(**changes) -> dict:
 
     raw = trap("courtyard_closed")
     raw.pop("target")
-    raw["targets"] = [{**_lat_lon(300, 0), "name": "inside"}, {**_lat_lon(300, 175), "name": "north"},
-                      {**_lat_lon(490, 0), "name": "east"}]
+    raw["targets"] = [
+        {**_lat_lon(300, 0), "name": "inside"},
+        {**_lat_lon(300, 175), "name": "north"},
+        {**_lat_lon(490, 0), "name": "east"},
+    ]
     raw.update(changes)
     return raw
 
@@ -440,8 +465,9 @@ def test_where_the_papers_graph_finds_no_path_the_mission_plans_exactly(tmp_path
     assert rows and all(r.match for r in rows) and ending == "the log is complete"
     # the legs the exact method planned are flown along their arcs, and replay exactly
     contents = read_log(log)
-    arcs = [m[2]["data"]["flight"]["pieces"] for m in contents.on("/stage/fly/input")
-            if "pieces" in m[2]["data"]["flight"]]
+    arcs = [
+        m[2]["data"]["flight"]["pieces"] for m in contents.on("/stage/fly/input") if "pieces" in m[2]["data"]["flight"]
+    ]
     assert arcs and any("arc" in piece for leg in arcs for piece in leg)
     rows, _ = replay(log, stage="fly")
     assert rows and all(r.match for r in rows)
@@ -525,8 +551,21 @@ def test_the_mission_on_the_papers_rectangles_is_safe_and_replays(tmp_path):
 def test_mission_map_flag(tmp_path, capsys):
     scenario_file = tmp_path / "town.json"
     scenario_file.write_text(json.dumps(small(4)))
-    assert main(["mission", "--scenario", str(scenario_file), "--map", "rectangles", "--json",
-                 "--log", str(tmp_path / "m.mcap")]) == 0
+    assert (
+        main(
+            [
+                "mission",
+                "--scenario",
+                str(scenario_file),
+                "--map",
+                "rectangles",
+                "--json",
+                "--log",
+                str(tmp_path / "m.mcap"),
+            ]
+        )
+        == 0
+    )
     assert json.loads(capsys.readouterr().out)["map_source"] == "rectangles"
     with pytest.raises(SystemExit) as stop:
         main(["mission", "--scenario", str(scenario_file), "--map", "squares"])

@@ -109,14 +109,17 @@ def test_the_battery_leaves_out_what_cannot_fit_and_says_why(tmp_path, capsys):
     assert "no destination can be visited" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("goals, message", [
-    ([], "no destination"),
-    ([[1000, 3000], [2500, 2500], [1000, 3000]], "destination 2 ('goal 2') [1000.0, 3000.0] repeats destination 0"),
-    ([[10, 50]], "is the start itself"),
-    ([[1000, 3000], {"x": 1, "name": "b"}], "goals[1].y: missing"),
-    ([[1000, 3000], {"x": 1, "y": 2, "nme": "b"}], "goals[1].nme: unknown key"),
-    ([[1000, 3000], "here"], "goals[1]: expected [x, y]"),
-])
+@pytest.mark.parametrize(
+    "goals, message",
+    [
+        ([], "no destination"),
+        ([[1000, 3000], [2500, 2500], [1000, 3000]], "destination 2 ('goal 2') [1000.0, 3000.0] repeats destination 0"),
+        ([[10, 50]], "is the start itself"),
+        ([[1000, 3000], {"x": 1, "name": "b"}], "goals[1].y: missing"),
+        ([[1000, 3000], {"x": 1, "y": 2, "nme": "b"}], "goals[1].nme: unknown key"),
+        ([[1000, 3000], "here"], "goals[1]: expected [x, y]"),
+    ],
+)
 def test_bad_destinations_exit_2_naming_them(tmp_path, capsys, goals, message):
     assert main(["plan", str(tour_file(tmp_path, goals))]) == 2
     assert message in capsys.readouterr().err
@@ -136,9 +139,21 @@ def test_a_geojson_tour_exports_the_whole_tour(tmp_path, capsys):
     start = facts["SW_to_NE"]["start_lonlat"]
     goals = [facts["SW_to_NE"]["goal_lonlat"], [24.9471, 60.1746], [24.9424, 60.1736]]  # 35 m, 71 m from buildings
     files = {k: tmp_path / f"t.{k}" for k in ("plan", "waypoints", "geojson")}
-    argv = ["plan", "--geojson", str(MAP), "--start", ",".join(map(str, start)), "--return-home", "--json",
-            "--export-plan", str(files["plan"]), "--export-waypoints", str(files["waypoints"]),
-            "--export-geojson", str(files["geojson"])]
+    argv = [
+        "plan",
+        "--geojson",
+        str(MAP),
+        "--start",
+        ",".join(map(str, start)),
+        "--return-home",
+        "--json",
+        "--export-plan",
+        str(files["plan"]),
+        "--export-waypoints",
+        str(files["waypoints"]),
+        "--export-geojson",
+        str(files["geojson"]),
+    ]
     for g in goals:
         argv += ["--goal", ",".join(map(str, g))]
     code = main(argv)
@@ -170,10 +185,13 @@ def test_geojson_duplicate_goals_exit_2(capsys):
     assert "repeats destination 0" in capsys.readouterr().err
 
 
-@pytest.mark.parametrize("flags, message", [
-    (["--battery-j", "-5"], "--battery-j: must be > 0, got -5"),
-    (["--battery-j", "1000", "--energy-per-m", "0"], "--energy-per-m: must be > 0, got 0"),
-])
+@pytest.mark.parametrize(
+    "flags, message",
+    [
+        (["--battery-j", "-5"], "--battery-j: must be > 0, got -5"),
+        (["--battery-j", "1000", "--energy-per-m", "0"], "--energy-per-m: must be > 0, got 0"),
+    ],
+)
 def test_bad_battery_flags_exit_2(tmp_path, capsys, flags, message):
     assert main(["plan", str(tour_file(tmp_path)), *flags]) == 2
     assert message in capsys.readouterr().err

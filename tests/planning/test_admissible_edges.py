@@ -7,20 +7,39 @@ import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from tests.helpers import many_sided_worlds, pocketed_worlds, rectangle_worlds
 from uavplan.mapping import ObstacleMap, Rectangle
-from uavplan.planning.interest_points.admissible_edges import (NO_BLOCK_BOXES, NO_BLOCK_DISKS, NO_BLOCK_SIDES, admissible_mask, edge_blocked,
-                                       points_clear)
+from uavplan.planning.interest_points.admissible_edges import (
+    NO_BLOCK_BOXES,
+    NO_BLOCK_DISKS,
+    NO_BLOCK_SIDES,
+    admissible_mask,
+    edge_blocked,
+    points_clear,
+)
 from uavplan.planning.interest_points.graph import build_interest_graph
 from uavplan.planning.tolerance import clearance_floor
-
-from tests.helpers import many_sided_worlds, pocketed_worlds, rectangle_worlds
 
 
 def grid_blocked(graph, edge, rho):
     g = graph.sides.geometry
     stamp = np.zeros(len(graph.segments), np.int64)
-    return edge_blocked(*edge, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny,
-                        graph.sides.start, graph.sides.items, NO_BLOCK_SIDES, NO_BLOCK_DISKS, clearance_floor(rho), stamp, 1)
+    return edge_blocked(
+        *edge,
+        graph.segments,
+        g.x0,
+        g.y0,
+        g.cell,
+        g.nx,
+        g.ny,
+        graph.sides.start,
+        graph.sides.items,
+        NO_BLOCK_SIDES,
+        NO_BLOCK_DISKS,
+        clearance_floor(rho),
+        stamp,
+        1,
+    )
 
 
 @given(rectangle_worlds(max_rectangles=6), st.lists(st.tuples(*[st.floats(-80, 380)] * 4), min_size=1, max_size=20))
@@ -58,9 +77,22 @@ def test_walk_through_ring_blocks_matches_exhaustive(problem, picks):
     g = graph.sides.geometry
     stamp = np.zeros(len(graph.segments) + len(graph.rings.sides), np.int64)
     for k, (e, ok) in enumerate(zip(edges, exhaustive)):
-        blocked = edge_blocked(*e, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny, graph.edge_sides.start,
-                               graph.edge_sides.items, graph.rings.sides, graph.rings.disk, clearance_floor(problem.rho),
-                               stamp, k + 1)
+        blocked = edge_blocked(
+            *e,
+            graph.segments,
+            g.x0,
+            g.y0,
+            g.cell,
+            g.nx,
+            g.ny,
+            graph.edge_sides.start,
+            graph.edge_sides.items,
+            graph.rings.sides,
+            graph.rings.disk,
+            clearance_floor(problem.rho),
+            stamp,
+            k + 1,
+        )
         assert blocked == (not ok), e
 
 
@@ -99,19 +131,34 @@ def test_points_clear_drops_points_closer_than_rho():
     graph = build_interest_graph(m, (-100.0, 0.0), (100.0, 0.0), 5.0)
     g = graph.sides.geometry
     pts = np.array([[0.0, 15.0], [0.0, 14.9], [15.0, 15.0], [math.nan, 0.0]])[:3]
-    mask = points_clear(pts, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny, graph.sides.start, graph.sides.items,
-                        NO_BLOCK_SIDES, NO_BLOCK_BOXES, clearance_floor(5.0))
+    mask = points_clear(
+        pts,
+        graph.segments,
+        g.x0,
+        g.y0,
+        g.cell,
+        g.nx,
+        g.ny,
+        graph.sides.start,
+        graph.sides.items,
+        NO_BLOCK_SIDES,
+        NO_BLOCK_BOXES,
+        clearance_floor(5.0),
+    )
     assert mask.tolist() == [True, False, True]
 
 
-@given(rectangle_worlds(max_rectangles=6), st.lists(st.tuples(*[st.floats(-80, 380)] * 2), min_size=2, max_size=8),
-       st.sampled_from([1.0, 1e-3, 30.0]))
+@given(
+    rectangle_worlds(max_rectangles=6),
+    st.lists(st.tuples(*[st.floats(-80, 380)] * 2), min_size=2, max_size=8),
+    st.sampled_from([1.0, 1e-3, 30.0]),
+)
 def test_path_clearance_through_the_grid_equals_every_side_and_geos(problem, corners, scale):
     """The planner's clearance report (the side index: on each leg's way, then within the best
     distance found) equals the distance to every side, for polylines near and far from the
     sides (scale shrinks or stretches them about the start)."""
-    from uavplan.planning.interest_points.planner import path_clearance
     from uavplan.planning.geometry.segment_distance import min_distance_to_segments, polyline_segments
+    from uavplan.planning.interest_points.planner import path_clearance
 
     m = problem.obstacle_map
     graph = build_interest_graph(m, problem.start, problem.goal, problem.rho)
@@ -137,8 +184,20 @@ def test_points_clear_by_ring_blocks_equals_every_side(problem):
     g, e = graph.sides.geometry, graph.edge_sides
     pts = np.ascontiguousarray(interest_points(graph.segments, problem.rho))
     floor_d = clearance_floor(problem.rho)
-    mask = points_clear(pts, graph.segments, g.x0, g.y0, g.cell, g.nx, g.ny, e.start, e.items, graph.rings.sides,
-                        graph.rings.box, floor_d)
+    mask = points_clear(
+        pts,
+        graph.segments,
+        g.x0,
+        g.y0,
+        g.cell,
+        g.nx,
+        g.ny,
+        e.start,
+        e.items,
+        graph.rings.sides,
+        graph.rings.box,
+        floor_d,
+    )
     sides = shapely.multilinestrings(graph.segments.reshape(-1, 2, 2))
     every = shapely.distance(shapely.points(pts), sides) >= floor_d  # GEOS, every side
     assert np.array_equal(mask, every)

@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from tests.helpers import assert_safe
 from uavplan.mapping import ObstacleMap, PlanningProblem, Rectangle
 from uavplan.mapping.obstacle_map import box_ring
 from uavplan.mapping.scenes.synthetic_worlds import paper_like_world, random_rectangle_world
@@ -12,12 +13,14 @@ from uavplan.planning import NoPathError, plan
 from uavplan.planning.baselines.apf import OUTCOMES, APFFailure, APFParams, apf_plan, apf_tuned
 from uavplan.planning.baselines.grid_search import grid_plan, occupancy
 
-from tests.helpers import assert_safe
-
 
 def u_trap():
     """A U open toward the start; the goal straight behind its bottom."""
-    walls = (Rectangle((0.0, 0.0), 10.0, 120.0), Rectangle((-50.0, 60.0), 110.0, 10.0), Rectangle((-50.0, -60.0), 110.0, 10.0))
+    walls = (
+        Rectangle((0.0, 0.0), 10.0, 120.0),
+        Rectangle((-50.0, 60.0), 110.0, 10.0),
+        Rectangle((-50.0, -60.0), 110.0, 10.0),
+    )
     return PlanningProblem(ObstacleMap(walls), (-60.0, 0.0), (150.0, 0.0), 5.0)
 
 
@@ -97,7 +100,9 @@ def test_grid_cost_grows_with_area_over_cell_size():
 
 
 def test_grid_enclosed_goal():
-    ring = [Rectangle((0.0, y), 100.0, 10.0) for y in (-45.0, 45.0)] + [Rectangle((x, 0.0), 10.0, 100.0) for x in (-45.0, 45.0)]
+    ring = [Rectangle((0.0, y), 100.0, 10.0) for y in (-45.0, 45.0)] + [
+        Rectangle((x, 0.0), 10.0, 100.0) for x in (-45.0, 45.0)
+    ]
     with pytest.raises(NoPathError):
         grid_plan(PlanningProblem(ObstacleMap(tuple(ring)), (-200.0, 0.0), (0.0, 0.0), 5.0), cell=2.0)
 

@@ -7,12 +7,12 @@ import pytest
 import shapely
 from hypothesis import given, settings
 
+from tests.helpers import exact_bracket, hard_rectangle_worlds, many_sided_worlds, rectangle_worlds, shapely_clearance
 from uavplan.mapping import ObstacleMap, PlanningProblem, Rectangle
 from uavplan.mapping.obstacle_map import box_ring
 from uavplan.planning import NoPathError, plan
 from uavplan.planning.exact.method import CHORD_ERROR_M, circumscribed, plan_exact
 from uavplan.planning.tolerance import RHO_RTOL
-from tests.helpers import exact_bracket, hard_rectangle_worlds, many_sided_worlds, rectangle_worlds, shapely_clearance
 
 
 def check_polyline(problem, result):
@@ -42,7 +42,7 @@ def test_an_l_turn_wraps_the_corner_at_rho_and_equals_the_closed_form():
 def test_one_box_in_the_way_equals_the_closed_form():
     rho = 10.0
     problem = PlanningProblem(ObstacleMap((Rectangle((50.0, 0.0), 20.0, 20.0),)), (0.0, 0.0), (100.0, 0.0), rho)
-    tangent = math.sqrt(40.0 ** 2 + 10.0 ** 2 - rho ** 2)  # from the start to the disc round (40, 10)
+    tangent = math.sqrt(40.0**2 + 10.0**2 - rho**2)  # from the start to the disc round (40, 10)
     turn = math.pi / 2 + math.atan2(10.0, 40.0) - math.acos(rho / math.hypot(40.0, 10.0))  # tangent point to the top
     assert plan_exact(problem).length_m == pytest.approx(2 * tangent + 20.0 + 2 * rho * turn, rel=1e-12)
 
@@ -78,8 +78,13 @@ def test_the_circumscribed_polyline_stays_outside_the_arc_within_the_chord_error
     pts = circumscribed(arc)
     d = [math.dist(p, arc.center) for p in pts]
     assert min(d) >= 10.0 and max(d) <= 10.0 + CHORD_ERROR_M
-    poly = shapely.LineString([(3 + 10 * math.cos(math.radians(10)), 4 + 10 * math.sin(math.radians(10))), *pts,
-                               (3 + 10 * math.cos(math.radians(130)), 4 + 10 * math.sin(math.radians(130)))])
+    poly = shapely.LineString(
+        [
+            (3 + 10 * math.cos(math.radians(10)), 4 + 10 * math.sin(math.radians(10))),
+            *pts,
+            (3 + 10 * math.cos(math.radians(130)), 4 + 10 * math.sin(math.radians(130))),
+        ]
+    )
     assert poly.distance(shapely.Point(arc.center)) >= 10.0 * (1 - 1e-12)  # every point of it, not only vertices
 
 
@@ -161,8 +166,9 @@ def test_the_clearance_is_the_nearest_side_even_far_from_every_side_and_none_wit
     it is infinite and written as null (the mission records every plan)."""
     from uavplan.planning.exact.method import ExactResult
 
-    far = plan_exact(PlanningProblem(ObstacleMap((), (), box_ring(-1000.0, -1000.0, 1000.0, 1000.0)), (0.0, 0.0),
-                                     (10.0, 0.0), 1.0))
+    far = plan_exact(
+        PlanningProblem(ObstacleMap((), (), box_ring(-1000.0, -1000.0, 1000.0, 1000.0)), (0.0, 0.0), (10.0, 0.0), 1.0)
+    )
     assert far.min_clearance_m == pytest.approx(990.0)
     free = plan_exact(PlanningProblem(ObstacleMap(), (0.0, 0.0), (10.0, 0.0), 1.0))
     data = free.to_dict()

@@ -8,8 +8,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from uavplan.mapping import Rectangle
-from uavplan.planning.interest_points.points import interest_points
 from uavplan.planning.geometry.segment_distance import segment_distance
+from uavplan.planning.interest_points.points import interest_points
 
 
 def test_horizontal_side_by_hand():
@@ -60,7 +60,9 @@ def test_theorem_3(length, rho, theta, reach, which):
     c, d = np.array([0.0, 0.0]), np.array([length, 0.0])
     point = interest_points(np.array([[*c, *d]]), rho)[which]
     # admissible angle ranges of eq. (14), measured from CD; C-, C+, D-, D+
-    lo, hi = [(math.pi / 2, 2 * math.pi), (0.0, 3 * math.pi / 2), (-math.pi, math.pi / 2), (-math.pi / 2, math.pi)][which]
+    lo, hi = [(math.pi / 2, 2 * math.pi), (0.0, 3 * math.pi / 2), (-math.pi, math.pi / 2), (-math.pi / 2, math.pi)][
+        which
+    ]
     angle = lo + (hi - lo) * theta / (2 * math.pi)
     m = point + reach * np.array([math.cos(angle), math.sin(angle)])
     dist = segment_distance(*c, *d, *point, *m)

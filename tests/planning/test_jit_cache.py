@@ -13,7 +13,8 @@ import os, sys
 import cv2, numba, numpy, shapely  # their own import-time settings (cv2 sets LD_LIBRARY_PATH) are not ours
 before = dict(os.environ)
 import uavplan.mapping, uavplan.planning, uavplan.perception, uavplan.mission, uavplan.pipeline.cli
-import uavplan.planning.interest_points.planner, uavplan.perception.extract, uavplan.mission.flight, uavplan.mission.stages
+import uavplan.planning.interest_points.planner, uavplan.perception.extract
+import uavplan.mission.flight, uavplan.mission.stages
 cache = os.path.join(os.environ["XDG_CACHE_HOME"], "uavplan")
 print("imported", os.path.exists(cache), dict(os.environ) == before)
 from uavplan.planning.search.visibility_bound import _bins_inside
@@ -25,8 +26,7 @@ print("compiled", os.path.isdir(cache) and len(os.listdir(cache)) == 1)
 def test_the_cache_folder_is_made_on_first_compile_not_at_import(tmp_path):
     env = {k: v for k, v in os.environ.items() if not k.startswith("NUMBA_")}
     env["XDG_CACHE_HOME"] = str(tmp_path / "cache")
-    out = subprocess.run([sys.executable, "-c", SCRIPT], cwd=ROOT, env=env, capture_output=True, text=True,
-                         timeout=300)
+    out = subprocess.run([sys.executable, "-c", SCRIPT], cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr
     assert out.stdout.split() == ["imported", "False", "True", "compiled", "True"]
 

@@ -7,6 +7,15 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from tests.helpers import (
+    assert_safe,
+    brute_force_length,
+    hard_rectangle_worlds,
+    many_sided_worlds,
+    mitre_oracle_length,
+    pocketed_worlds,
+    rectangle_worlds,
+)
 from uavplan.mapping import ObstacleMap, PlanningProblem, PolygonObstacle, Rectangle
 from uavplan.mapping.obstacle_map import box_ring
 from uavplan.mapping.scenes.synthetic_worlds import PAPER_GOALS, paper_like_world, random_rectangle_world
@@ -19,9 +28,6 @@ from uavplan.planning import (
     plan,
 )
 from uavplan.planning.baselines.exhaustive import exhaustive_plan
-
-from tests.helpers import (assert_safe, brute_force_length, hard_rectangle_worlds, many_sided_worlds, mitre_oracle_length,
-                           pocketed_worlds, rectangle_worlds)
 
 
 def close(a, b):
@@ -156,9 +162,15 @@ def test_goal_inside_obstacle_is_named():
         plan(PlanningProblem(m, (-50.0, -50.0), (50.0, 30.0), 5.0))
 
 
-@pytest.mark.parametrize("start, where", [((30.0, 40.0), "deep inside"), ((0.0, 40.0), "on a side"),
-                                          ((2.0, 40.0), "just inside, nearer than rho"),
-                                          ((50.0, 40.0), "in the courtyard, far from its sides")])
+@pytest.mark.parametrize(
+    "start, where",
+    [
+        ((30.0, 40.0), "deep inside"),
+        ((0.0, 40.0), "on a side"),
+        ((2.0, 40.0), "just inside, nearer than rho"),
+        ((50.0, 40.0), "in the courtyard, far from its sides"),
+    ],
+)
 def test_endpoint_inside_is_named_wherever_it_lies(start, where):
     """Inside is said before "too close" whether the point is deep inside (the compiled test),
     on a side or near one (GEOS); a courtyard is not inside."""
@@ -248,9 +260,15 @@ def test_known_limit_a_passage_barely_wider_than_2_rho():
 
 
 @settings(max_examples=40, deadline=None)
-@given(st.one_of(rectangle_worlds(max_rectangles=8), hard_rectangle_worlds().map(lambda w: w[1]), many_sided_worlds(),
-                 pocketed_worlds()),
-       st.sampled_from([1, 2]))
+@given(
+    st.one_of(
+        rectangle_worlds(max_rectangles=8),
+        hard_rectangle_worlds().map(lambda w: w[1]),
+        many_sided_worlds(),
+        pocketed_worlds(),
+    ),
+    st.sampled_from([1, 2]),
+)
 def test_dropped_ways_change_no_travel_time(problem, cap):
     """A vertex holding ``cap`` ways drops those no better than all of them and, when a dropped
     one would come first, is given every way again less those found blocked (``lazy_search``'s

@@ -8,8 +8,12 @@ from hypothesis import strategies as st
 from uavplan.planning.search.search_queue import NONE, add_way, pop_vertex, queue_vertex, release_ways, take_best_way
 
 
-@given(st.lists(st.tuples(st.integers(0, 5), st.floats(0, 100, allow_nan=False), st.integers(0, 50)), min_size=1,
-                max_size=200), st.integers(0, 4))
+@given(
+    st.lists(
+        st.tuples(st.integers(0, 5), st.floats(0, 100, allow_nan=False), st.integers(0, 50)), min_size=1, max_size=200
+    ),
+    st.integers(0, 4),
+)
 def test_ways_come_out_in_order_and_are_all_freed(ways, releases):
     n_vertices, m = 6, len(ways)
     root = np.full(n_vertices, NONE, np.int64)

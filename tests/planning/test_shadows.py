@@ -9,16 +9,15 @@ import shapely
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
+from tests.helpers import many_sided_worlds, shortest_length
 from uavplan.mapping import ObstacleMap, PolygonObstacle
 from uavplan.mapping.scenes.synthetic_worlds import polygon_sides_world
 from uavplan.planning import plan
+from uavplan.planning.geometry.convex_hull import hull_indices
 from uavplan.planning.interest_points.graph import build_interest_graph
 from uavplan.planning.interest_points.planner import _search
-from uavplan.planning.geometry.convex_hull import hull_indices
 from uavplan.planning.search.shadows import Shadows, geodesic_around, shadow_of
 from uavplan.planning.tolerance import clearance_floor
-
-from tests.helpers import many_sided_worlds, shortest_length
 
 points = st.tuples(st.floats(-300.0, 300.0), st.floats(-300.0, 300.0))
 
@@ -28,8 +27,12 @@ def reference_way_round(poly: shapely.Polygon, p, g) -> float:
     enter the polygon's interior (GEOS): the shortest way round, by a separate route."""
     nodes = [tuple(p), tuple(g)] + [tuple(c) for c in np.asarray(poly.exterior.coords)[:-1]]
     inner = poly.buffer(-1e-7)
-    edges = [(i, j, math.dist(nodes[i], nodes[j])) for i in range(len(nodes)) for j in range(i + 1, len(nodes))
-             if not shapely.LineString([nodes[i], nodes[j]]).intersects(inner)]
+    edges = [
+        (i, j, math.dist(nodes[i], nodes[j]))
+        for i in range(len(nodes))
+        for j in range(i + 1, len(nodes))
+        if not shapely.LineString([nodes[i], nodes[j]]).intersects(inner)
+    ]
     return shortest_length(len(nodes), edges)
 
 
@@ -72,8 +75,16 @@ def obstacles(draw):
     kind = draw(st.sampled_from(["regular", "star", "spikes", "notched", "u"]))
     if kind == "u":
         w, depth, wall = draw(st.floats(20.0, 200.0)), draw(st.floats(20.0, 200.0)), draw(st.floats(1.0, 20.0))
-        ring = [(0, 0), (w + 2 * wall, 0), (w + 2 * wall, depth), (w + wall, depth), (w + wall, wall), (wall, wall),
-                (wall, depth), (0, depth)]
+        ring = [
+            (0, 0),
+            (w + 2 * wall, 0),
+            (w + 2 * wall, depth),
+            (w + wall, depth),
+            (w + wall, wall),
+            (wall, wall),
+            (wall, depth),
+            (0, depth),
+        ]
         return shapely.Polygon(ring)
     k = draw(st.integers(3, 60)) if kind in ("regular", "star") else 2 * draw(st.integers(20, 600))
     ang = np.linspace(0, 2 * math.pi, k, endpoint=False)
@@ -86,7 +97,7 @@ def obstacles(draw):
         radii = np.where(np.arange(k) % 2 == 0, outer, inner * outer)
         if kind == "notched":  # three corners pulled in: a pocket that skips more than one corner
             at = draw(st.integers(0, k - 4))
-            radii[at + 1:at + 4] = 0.5 * inner * outer
+            radii[at + 1 : at + 4] = 0.5 * inner * outer
     poly = shapely.Polygon(np.column_stack([radii * np.cos(ang), radii * np.sin(ang)]))
     assume(poly.is_valid)
     return poly
@@ -101,7 +112,7 @@ def test_a_shadow_holds_no_point_of_free_space(shape, rho):
     floor_d = clearance_floor(rho)
     ring = tuple(map(tuple, np.asarray(shape.exterior.coords)[:-1].tolist()))
     sh = Shadows.of_map(ObstacleMap((), (PolygonObstacle(ring),)), floor_d)
-    found = [sh.verts[sh.start[i]:sh.start[i + 1]] for i in range(len(sh.disk))]
+    found = [sh.verts[sh.start[i] : sh.start[i + 1]] for i in range(len(sh.disk))]
     direct = shadow_of(shape, floor_d)
     rng = np.random.default_rng(0)
     for k in found + ([direct] if direct is not None else []):

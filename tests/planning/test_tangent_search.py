@@ -16,13 +16,27 @@ SAMPLES = 20000
 def sampled_arc(cx, cy, r, a0, sweep, sense):
     """The arc as a polyline of points on it (chords: within r (1 - cos(step / 2)) of it)."""
     k = SAMPLES
-    return shapely.LineString([(cx + r * math.cos(a0 + sense * sweep * i / k), cy + r * math.sin(a0 + sense * sweep * i / k))
-                               for i in range(k + 1)])
+    return shapely.LineString(
+        [
+            (cx + r * math.cos(a0 + sense * sweep * i / k), cy + r * math.sin(a0 + sense * sweep * i / k))
+            for i in range(k + 1)
+        ]
+    )
 
 
 @settings(max_examples=150, deadline=None)
-@given(coord, coord, st.floats(0.5, 20.0), st.floats(-math.pi, math.pi), st.floats(0.0, 2 * math.pi - 1e-3),
-       st.sampled_from([1.0, -1.0]), coord, coord, coord, coord)
+@given(
+    coord,
+    coord,
+    st.floats(0.5, 20.0),
+    st.floats(-math.pi, math.pi),
+    st.floats(0.0, 2 * math.pi - 1e-3),
+    st.sampled_from([1.0, -1.0]),
+    coord,
+    coord,
+    coord,
+    coord,
+)
 def test_the_arc_segment_distance_equals_geos_on_the_sampled_arc(cx, cy, r, a0, sweep, sense, ax, ay, bx, by):
     exact = arc_segment_distance(cx, cy, r, a0, sweep, sense, ax, ay, bx, by)
     segment = shapely.LineString([(ax, ay), (bx, by)]) if (ax, ay) != (bx, by) else shapely.Point(ax, ay)
@@ -52,17 +66,21 @@ side_coord = st.floats(-60.0, 60.0, allow_nan=False)
 
 
 @settings(max_examples=150, deadline=None)
-@given(st.lists(st.tuples(side_coord, side_coord, side_coord, side_coord), min_size=1, max_size=6),
-       st.floats(1.0, 10.0), st.sampled_from([1.0, -1.0]), st.lists(st.floats(-math.pi, math.pi), min_size=8,
-                                                                       max_size=8), st.floats(1.0, 150.0))
+@given(
+    st.lists(st.tuples(side_coord, side_coord, side_coord, side_coord), min_size=1, max_size=6),
+    st.floats(1.0, 10.0),
+    st.sampled_from([1.0, -1.0]),
+    st.lists(st.floats(-math.pi, math.pi), min_size=8, max_size=8),
+    st.floats(1.0, 150.0),
+)
 def test_a_tangent_longer_than_its_bound_comes_closer_than_the_floor_to_a_side(sides, r, sense, directions, length):
     """The exact method's visibility bound: where it says a tangent of this direction and
     length is blocked, the segment (from its tangent point on the disc at the origin) really
     comes within the floor of a side (GEOS)."""
     import numpy as np
 
-    from uavplan.planning.interest_points.graph import side_index
     from uavplan.planning.exact.tangent_bound import TANGENT_BINS, bound_of, tangent_bound
+    from uavplan.planning.interest_points.graph import side_index
     from uavplan.planning.tolerance import BOUND_RTOL, clearance_floor
 
     segs = np.array(sides, dtype=float)
@@ -70,8 +88,25 @@ def test_a_tangent_longer_than_its_bound_comes_closer_than_the_floor_to_a_side(s
     index = side_index(segs, np.array([[-r, -r], [r, r]]), r)
     g = index.geometry
     bound = np.empty(TANGENT_BINS)
-    tangent_bound(0.0, 0.0, sense, r, floor_d * (1 - BOUND_RTOL), segs, g.x0, g.y0, g.cell, g.nx, g.ny, index.start,
-                  index.items, np.zeros(len(segs), np.int64), 1, np.empty(len(segs), np.int64), bound)
+    tangent_bound(
+        0.0,
+        0.0,
+        sense,
+        r,
+        floor_d * (1 - BOUND_RTOL),
+        segs,
+        g.x0,
+        g.y0,
+        g.cell,
+        g.nx,
+        g.ny,
+        index.start,
+        index.items,
+        np.zeros(len(segs), np.int64),
+        1,
+        np.empty(len(segs), np.int64),
+        bound,
+    )
     walls = shapely.MultiLineString([[(a, b), (c, d)] for a, b, c, d in sides])
     for theta in [*directions, *(-math.pi + (k + 0.5) * 2 * math.pi / TANGENT_BINS for k in range(0, TANGENT_BINS, 7))]:
         ux, uy = math.cos(theta), math.sin(theta)
@@ -87,15 +122,32 @@ def test_a_tangent_longer_than_its_bound_comes_closer_than_the_floor_to_a_side(s
 def test_a_wall_ahead_bounds_the_tangents_that_run_into_it():
     import numpy as np
 
-    from uavplan.planning.interest_points.graph import side_index
     from uavplan.planning.exact.tangent_bound import TANGENT_BINS, bound_of, tangent_bound
+    from uavplan.planning.interest_points.graph import side_index
 
     segs = np.array([[40.0, -30.0, 40.0, 30.0]])  # a wall 40 m east, 60 m long
     index = side_index(segs, np.array([[-10.0, -10.0], [10.0, 10.0]]), 10.0)
     g = index.geometry
     for sense in (1.0, -1.0):
         bound = np.empty(TANGENT_BINS)
-        tangent_bound(0.0, 0.0, sense, 10.0, 9.9, segs, g.x0, g.y0, g.cell, g.nx, g.ny, index.start, index.items,
-                      np.zeros(1, np.int64), 1, np.empty(1, np.int64), bound)
+        tangent_bound(
+            0.0,
+            0.0,
+            sense,
+            10.0,
+            9.9,
+            segs,
+            g.x0,
+            g.y0,
+            g.cell,
+            g.nx,
+            g.ny,
+            index.start,
+            index.items,
+            np.zeros(1, np.int64),
+            1,
+            np.empty(1, np.int64),
+            bound,
+        )
         assert bound_of(bound, 1.0, 0.0) <= math.hypot(40.0, 30.0)  # straight at it: blocked by the wall's far end
         assert bound_of(bound, -1.0, 0.0) == math.inf  # away from it: nothing

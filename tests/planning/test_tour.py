@@ -8,12 +8,12 @@ import pytest
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
+from tests.helpers import assert_safe, brute_force_length, endpoint_clear, rectangle_worlds
 from uavplan.mapping import ObstacleMap, PlanningProblem, Rectangle
 from uavplan.mapping.world_file import Destination
 from uavplan.planning.errors import GoalTooCloseError
 from uavplan.planning.tours.tour import plan_legs, plan_tour
 from uavplan.planning.tours.tour_order import tour_length
-from tests.helpers import assert_safe, brute_force_length, endpoint_clear, rectangle_worlds
 
 
 @st.composite
@@ -58,16 +58,22 @@ def tour_length_of(d, order, return_home):
 
 
 def test_an_enclosed_destination_is_left_out_and_the_others_visited():
-    walls = tuple(Rectangle(c, w, l) for c, w, l in (((0, 45), 100, 10), ((0, -45), 100, 10),
-                                                      ((45, 0), 10, 100), ((-45, 0), 10, 100)))
+    walls = tuple(
+        Rectangle(c, w, length)
+        for c, w, length in (((0, 45), 100, 10), ((0, -45), 100, 10), ((45, 0), 10, 100), ((-45, 0), 10, 100))
+    )
     problem = PlanningProblem(ObstacleMap(walls), (-200.0, 0.0), (0.0, 0.0), 5.0)
-    tour = plan_tour(problem, (Destination("inside", (0.0, 0.0)), Destination("outside", (200.0, 0.0))),
-                     return_home=True)
+    tour = plan_tour(
+        problem, (Destination("inside", (0.0, 0.0)), Destination("outside", (200.0, 0.0))), return_home=True
+    )
     assert tour.order.order == (1,)
     assert "no admissible path" in tour.left_out[0]
     told = []
-    legs = plan_legs(problem, (Destination("inside", (0.0, 0.0)), Destination("outside", (200.0, 0.0))),
-                     progress=lambda done, total: told.append((done, total)))
+    legs = plan_legs(
+        problem,
+        (Destination("inside", (0.0, 0.0)), Destination("outside", (200.0, 0.0))),
+        progress=lambda done, total: told.append((done, total)),
+    )
     assert legs.unreachable == (0,)
     assert told == [(1, 3), (2, 3), (3, 3)] and legs.plans == 2  # the leg from the enclosed one is not planned
 

@@ -8,8 +8,17 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from uavplan.planning.tours.tour_order import (EXACT_MAX, best_order, brute_force_order, exact_order, given_order,
-                                 heuristic_order, lower_bound_m, needed_m, tour_length)
+from uavplan.planning.tours.tour_order import (
+    EXACT_MAX,
+    best_order,
+    brute_force_order,
+    exact_order,
+    given_order,
+    heuristic_order,
+    lower_bound_m,
+    needed_m,
+    tour_length,
+)
 
 
 def euclidean(points, home=None) -> np.ndarray:
@@ -35,8 +44,12 @@ def by_hand(d, return_home, budget):
     """Every subset, largest first, every order: the shortest tour of the largest subset that fits."""
     n = len(d) - 2
     for size in range(n, -1, -1):
-        fits = [o for s in itertools.combinations(range(n), size) for o in itertools.permutations(s)
-                if budget is None or needed_m(d, o, return_home) <= budget or not o]
+        fits = [
+            o
+            for s in itertools.combinations(range(n), size)
+            for o in itertools.permutations(s)
+            if budget is None or needed_m(d, o, return_home) <= budget or not o
+        ]
         if fits:
             return size, min(tour_length(d, o, return_home) for o in fits)
 

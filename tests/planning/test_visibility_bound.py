@@ -7,13 +7,20 @@ import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from tests.helpers import many_sided_worlds, pocketed_worlds, rectangle_worlds
 from uavplan.mapping.scenes.synthetic_worlds import random_rectangle_world
 from uavplan.planning.interest_points.admissible_edges import admissible_mask
 from uavplan.planning.interest_points.graph import build_interest_graph
+from uavplan.planning.search.visibility_bound import (
+    FINE,
+    LEAF_CHAIN,
+    N_BINS,
+    SWEEP_STACK,
+    cell_hidden,
+    occupancy,
+    visibility_bounds,
+)
 from uavplan.planning.tolerance import clearance_floor
-from uavplan.planning.search.visibility_bound import FINE, LEAF_CHAIN, N_BINS, SWEEP_STACK, cell_hidden, occupancy, visibility_bounds
-
-from tests.helpers import many_sided_worlds, pocketed_worlds, rectangle_worlds
 
 
 def bounds_from(graph, u):
@@ -21,22 +28,44 @@ def bounds_from(graph, u):
     rings = bw.rings
     bound = np.empty(N_BINS * (1 + FINE))
     visible = np.empty(g.nx * g.ny, np.int64)
-    n = visibility_bounds(*graph.points[u], bw.segs, bw.shrink, g.x0, g.y0, g.cell, g.nx, g.ny,
-                          graph.sources.start, graph.sources.items, graph.vertices.start,
-                          *occupancy(graph.sources.start, graph.vertices.start, g.nx, g.ny), bw.group, c.start, c.sides,
-                          rings.sides, rings.disk, rings.parent,
-                          clearance_floor(graph.rho) * (1 - 1e-6), bound,
-                          np.zeros(len(bw.segs), np.int64), np.zeros(max(len(c.start) - 1, 1), np.int64),
-                          np.zeros(max(len(rings.sides), 1), np.int64), 1, visible,
-                          np.empty(SWEEP_STACK, np.int64), np.empty(LEAF_CHAIN, np.int64))
+    n = visibility_bounds(
+        *graph.points[u],
+        bw.segs,
+        bw.shrink,
+        g.x0,
+        g.y0,
+        g.cell,
+        g.nx,
+        g.ny,
+        graph.sources.start,
+        graph.sources.items,
+        graph.vertices.start,
+        *occupancy(graph.sources.start, graph.vertices.start, g.nx, g.ny),
+        bw.group,
+        c.start,
+        c.sides,
+        rings.sides,
+        rings.disk,
+        rings.parent,
+        clearance_floor(graph.rho) * (1 - 1e-6),
+        bound,
+        np.zeros(len(bw.segs), np.int64),
+        np.zeros(max(len(c.start) - 1, 1), np.int64),
+        np.zeros(max(len(rings.sides), 1), np.int64),
+        1,
+        visible,
+        np.empty(SWEEP_STACK, np.int64),
+        np.empty(LEAF_CHAIN, np.int64),
+    )
     return bound, set(visible[:n].tolist())
 
 
 def direction_bounds(bound, rel):
     """Each direction's bound (m) by the exact angle of ``rel`` (K, 2): the smaller of its bin's
     and its sub-bin's (``visibility_bound.effective_bound`` without the rounding allowance)."""
-    sub = np.minimum(((np.arctan2(rel[:, 1], rel[:, 0]) + math.pi) / (2 * math.pi / (N_BINS * FINE))).astype(int),
-                     N_BINS * FINE - 1)
+    sub = np.minimum(
+        ((np.arctan2(rel[:, 1], rel[:, 0]) + math.pi) / (2 * math.pi / (N_BINS * FINE))).astype(int), N_BINS * FINE - 1
+    )
     return np.minimum(bound[sub // FINE], bound[N_BINS + sub])
 
 
@@ -50,9 +79,10 @@ def check_vertex(graph, u):
     ok = admissible_mask(edges, graph.segments, graph.rho)
     pruned = d > direction_bounds(bound, p[others] - p[u])
     assert not np.any(ok & pruned), "the bound pruned an admissible edge"
-    cells = (np.floor((p[others, 1] - g.y0) / g.cell).astype(int).clip(0, g.ny - 1) * g.nx
-             + np.floor((p[others, 0] - g.x0) / g.cell).astype(int).clip(0, g.nx - 1))
-    for v, cell, good in zip(others, cells, ok):
+    cells = np.floor((p[others, 1] - g.y0) / g.cell).astype(int).clip(0, g.ny - 1) * g.nx + np.floor(
+        (p[others, 0] - g.x0) / g.cell
+    ).astype(int).clip(0, g.nx - 1)
+    for cell, good in zip(cells, ok):
         if good:  # every visible vertex lies in a listed cell that is not hidden
             assert cell in visible
             assert not cell_hidden(*p[u], cell % g.nx, cell // g.nx, g.x0, g.y0, g.cell, bound)
@@ -158,8 +188,9 @@ def test_a_convex_boundary_bounds_nothing_a_spiked_one_does():
     rect = (Rectangle((0.0, 0.0), 10.0, 10.0),)
     convex = ConvexGroups.of_map(ObstacleMap(rect, (), ((-50, -50), (50, -50), (50, 50), (-50, 50))))
     assert list(convex.group[4:]) == [NO_BOUND] * 4
-    spiked = ConvexGroups.of_map(ObstacleMap(rect, (), ((-50, -50), (50, -50), (50, 50), (0, 50), (0, 20), (0, 50),
-                                                          (-50, 50))))
+    spiked = ConvexGroups.of_map(
+        ObstacleMap(rect, (), ((-50, -50), (50, -50), (50, 50), (0, 50), (0, 20), (0, 50), (-50, 50)))
+    )
     assert NO_BOUND not in spiked.group
 
 
@@ -180,7 +211,9 @@ def test_a_box_called_hidden_holds_no_point_within_its_bins_bound(ux, uy, w, h, 
         pts = np.column_stack([rng.uniform(bx0, bx1, 4000), rng.uniform(by0, by1, 4000)])
         pts = np.vstack([pts, [(bx0, by0), (bx1, by0), (bx0, by1), (bx1, by1)]])
         rel = pts - (ux, uy)
-        bins = np.minimum(((np.arctan2(rel[:, 1], rel[:, 0]) + math.pi) / (2 * math.pi / N_BINS)).astype(int), N_BINS - 1)
+        bins = np.minimum(
+            ((np.arctan2(rel[:, 1], rel[:, 0]) + math.pi) / (2 * math.pi / N_BINS)).astype(int), N_BINS - 1
+        )
         assert np.all(np.hypot(*rel.T) > bound[bins])
 
 
@@ -192,8 +225,9 @@ def test_bridged_pockets_never_prune_an_admissible_edge(problem, picks):
     nothing it prunes is admissible. Vertices in a chamber are picked on purpose."""
     graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
     p = graph.points
-    inside = np.flatnonzero(shapely.contains_xy(problem.obstacle_map.polygons[0].to_shapely().convex_hull, p[:, 0],
-                                                p[:, 1]))
+    inside = np.flatnonzero(
+        shapely.contains_xy(problem.obstacle_map.polygons[0].to_shapely().convex_hull, p[:, 0], p[:, 1])
+    )
     chosen = [pick % len(p) for pick in picks] + [int(inside[pick % len(inside)]) for pick in picks[:2] if len(inside)]
     for u in chosen:
         check_vertex(graph, u)
