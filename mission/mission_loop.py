@@ -143,6 +143,8 @@ class MissionSummary(Codec):
     flown_tracks: list = field(default_factory=list)
     destinations: list = field(default_factory=list)  # per destination: index, name, point, status, reason
     visit_order: list = field(default_factory=list)  # the destinations reached, by name, in order
+    # an ``unresolved`` ending's places (centre, width seen, width needed, why: UncertainPlace)
+    uncertain_places: list = field(default_factory=list)
     known: KnownMap | None = json_field(omit=always, default=None)  # the map at the end (plots only)
 
 
@@ -405,6 +407,7 @@ class Mission:
             self.end(Outcome.NO_PATH, choice.reason)
             return None
         if choice.verdict == Verdict.UNRESOLVED:
+            self.s.uncertain_places.extend(p.to_dict() for p in choice.places)
             self.end(Outcome.UNRESOLVED, choice.reason)
             return None
         self.s.temporary_targets.append(list(choice.target.point))

@@ -24,7 +24,7 @@ import numpy as np
 import shapely
 from shapely.ops import nearest_points
 
-from uavplan.mapping.codec import Codec, TextEnum
+from uavplan.mapping.codec import Codec, TextEnum, is_empty, json_field
 from uavplan.mapping.known_map import KnownMap
 from uavplan.mission.no_path import prove_no_path
 from uavplan.mission.strategies.bug1 import (
@@ -39,6 +39,8 @@ from uavplan.mission.strategies.bug1 import (
     walls_seen,
 )
 from uavplan.mission.strategies.free_space import (
+    UncertainPlace,
+    describe_place,
     exit_point,
     flyable_keep_m,
     give_up_place,
@@ -96,6 +98,7 @@ class TargetChoice(Codec):
     target: Target | None
     state: NavigationState
     reason: str
+    places: tuple[UncertainPlace, ...] = json_field(omit=is_empty, default=())  # an ``unresolved``'s places
 
 
 def _stop(i: TargetInput, state: NavigationState, why: str) -> TargetChoice:
@@ -161,12 +164,15 @@ def free_space_step(i: TargetInput, region) -> TargetChoice:
         if path is None:
             state = replace(i.state, given_up=tuple(zones))
             if zones and optimistic_path(i.known.evidence, (), i.position, i.target, i.rho) is not None:
+                keep = flyable_keep_m(i.rho, i.margin_m)
+                places = tuple(describe_place(i.known.evidence, z, i.rho, keep) for z in zones)
                 return TargetChoice(
                     Verdict.UNRESOLVED,
                     None,
                     state,
                     f"every way left passes one of {len(zones)} places the camera could not "
-                    f"certify from where the UAV went (not proven closed)",
+                    f"certify from where the UAV went (not proven closed): " + "; ".join(p.describe() for p in places),
+                    places,
                 )
             return _stop(i, state, "no way on the optimistic map")
         point, along, after = leave_point(path, region)
@@ -190,9 +196,11 @@ def free_space_step(i: TargetInput, region) -> TargetChoice:
 
 
 def _bug1_unproven(i: TargetInput, region, why: str) -> TargetChoice:
-    """Bug1 says the target is unreachable. With the walls seen proving it, ``no_path``; if
-    they do not (the obstacle as seen is not the obstacle as it is: a spiral's mouth looks
-    closed from outside), the mission goes on with the free-space strategy, and says so."""
+    """Bug1 can go no further: it says the target is unreachable, or its contour cannot be
+    followed (no wall seen to go round, the contour ends where the UAV stands). With the walls
+    seen proving it, ``no_path``; if they do not (the obstacle as seen is not the obstacle as it
+    is: a spiral's mouth looks closed from outside), the mission goes on with the free-space
+    strategy, and says so: every stop that is neither a proof nor a limit goes on."""
     proof = prove_no_path(i.known.evidence, i.position, i.target, i.rho)
     if proof.separated:
         return TargetChoice(Verdict.NO_PATH, None, i.state, f"proven: {proof.reason}")
@@ -256,7 +264,9 @@ def bug1_step(i: TargetInput, region) -> TargetChoice:
         return bug1_step(replace(i, state=replace(i.state, bug1=replace(b, mode=Bug1Mode.LEAVE))), region)
     obstacle = obstacle_near(walls_seen(i.known.evidence, flyable_keep_m(i.rho, i.margin_m)), b.hit)
     if obstacle is None:
-        return _stop(i, replace(i.state, bug1=b), "Bug1 met an obstacle but no wall was seen to go round")
+        return _bug1_unproven(
+            replace(i, state=replace(i.state, bug1=b)), region, "Bug1 met an obstacle but no wall was seen to go round"
+        )
     walk = walk_contour(obstacle, region, i.position, i.target, i.rho, i.horizon_m, b)
     after = after_walk(b, walk)
     if walk.lap_done:
@@ -268,7 +278,9 @@ def bug1_step(i: TargetInput, region) -> TargetChoice:
             f"lap done after {after.travelled_m:.0f} m: back to the closest point",
         )
     if walk.walked_m < PROGRESS_RHO * i.rho:
-        return _stop(i, replace(i.state, bug1=after), "the contour ends where the UAV stands")
+        return _bug1_unproven(
+            replace(i, state=replace(i.state, bug1=after)), region, "the contour ends where the UAV stands"
+        )
     return _go(
         i,
         _with_margin(i, walk.stop),

@@ -102,6 +102,11 @@ def ground_mask(rgb: np.ndarray, *, blur_px: int = 0, erode_px: int = 1, erode_r
 
 ROOF_RGB = (110, 80, 60)  # the synthetic town's roofs (perception.synthetic)
 ROOF_DISTANCE = 38.0  # RGB distance counted as "could be a roof": generous, it only withholds evidence
+# ... and the chromaticity (rgb / (r + g + b)) within this of the roof's: the roof is brown, so a
+# grey or orange facade in the shade, as dark as a roof, is not taken for one (it was: the dark
+# grey facade lit at 0.85 fell within 38 of the roof for 41 % of its pixels, and a wall of it gave
+# no evidence at all). Roof pixels under 4 grey levels of noise: 1e-6 beyond 0.085 (measured)
+ROOF_CHROMA = 0.09
 GROUND_LIKE_HUE = (30, 85)  # wider than HUE_RANGE: anything that could be grass is not a certain facade
 
 
@@ -121,18 +126,28 @@ def roof_or_sky_mask(rgb: np.ndarray) -> np.ndarray:
     ndarray of bool, shape (H, W)
         The mask.
     """
-    return _roof_or_sky(check_image(rgb), np.array(ROOF_RGB, np.int64), ROOF_DISTANCE**2)
+    return _roof_or_sky(check_image(rgb), np.array(ROOF_RGB, np.int64), ROOF_DISTANCE**2, ROOF_CHROMA**2)
 
 
 @njit(cache=True)
-def _roof_or_sky(rgb, roof, limit):
+def _roof_or_sky(rgb, roof, limit, chroma_limit):
     h, w = rgb.shape[0], rgb.shape[1]
     out = np.empty((h, w), np.bool_)
+    roof_total = float(roof[0] + roof[1] + roof[2])
     for v in range(h):
         for u in range(w):
             r, g, b = np.int64(rgb[v, u, 0]), np.int64(rgb[v, u, 1]), np.int64(rgb[v, u, 2])
             d = (r - roof[0]) ** 2 + (g - roof[1]) ** 2 + (b - roof[2]) ** 2
-            out[v, u] = d <= limit or (b >= 200 and b - r >= 25)
+            roof_like = False
+            if d <= limit:
+                total = float(max(r + g + b, 1))
+                dc = (
+                    (r / total - roof[0] / roof_total) ** 2
+                    + (g / total - roof[1] / roof_total) ** 2
+                    + (b / total - roof[2] / roof_total) ** 2
+                )
+                roof_like = dc <= chroma_limit
+            out[v, u] = roof_like or (b >= 200 and b - r >= 25)
     return out
 
 

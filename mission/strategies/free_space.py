@@ -28,11 +28,13 @@ guide, never flown.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import cv2
 import numpy as np
 import shapely
 
+from uavplan.mapping.codec import Codec
 from uavplan.mapping.known_map import evidence_array
 from uavplan.planning.baselines.grid_search import cell_path, entry_cell, grid_search_cells
 
@@ -308,3 +310,74 @@ def give_up_place(path: np.ndarray, point, rho: float) -> tuple[float, float]:
     s = line.project(shapely.Point(point)) + (GIVE_UP_RADIUS_RHO + 0.5) * rho
     q = line.interpolate(min(s, line.length))
     return (float(q.x), float(q.y))
+
+
+@dataclass(frozen=True)
+class UncertainPlace(Codec):
+    """A place given up: the camera could not certify a way through it from where the UAV went.
+
+    ``width_m`` is the gap between the walls seen on either side of its centre (m, between the
+    evidence points' centres; None when no wall was seen on one side), ``needed_m`` what a way
+    the certified region can follow needs (``2 * flyable_keep_m``), ``why`` the one-line cause.
+    """
+
+    centre: tuple[float, float]
+    width_m: float | None
+    needed_m: float
+    why: str
+
+    def describe(self) -> str:
+        """One line: where, how wide it looked, what it would need, why.
+
+        Returns
+        -------
+        str
+            The line.
+        """
+        x, y = self.centre
+        width = "no wall seen on one side" if self.width_m is None else f"walls seen {self.width_m:.1f} m apart"
+        return f"({x:.0f}, {y:.0f}) m: {width}, a certified way needs {self.needed_m:.1f} m; {self.why}"
+
+
+def describe_place(evidence: np.ndarray, centre, rho: float, keep_m: float) -> UncertainPlace:
+    """What is known of a place given up: the width of the gap at ``centre`` between the walls
+    seen (the nearest wall point within 3 rho, and the nearest one on the opposite side of the
+    centre), and why the camera could not certify a way through it.
+
+    Parameters
+    ----------
+    evidence : ndarray, shape (K, 3)
+        Walls seen: rows ``x, y, u`` (m).
+    centre : tuple of float
+        The place's centre (m).
+    rho : float
+        The safety distance rho (m).
+    keep_m : float
+        What a followable way keeps from a wall seen (m, ``flyable_keep_m``).
+
+    Returns
+    -------
+    UncertainPlace
+        The place, described.
+    """
+    ev = evidence_array(evidence)
+    c = np.asarray(centre, dtype=float)
+    near = ev[np.hypot(*(ev[:, :2] - c).T) <= 3 * rho] if len(ev) else ev
+    width = None
+    if len(near):
+        d = near[:, :2] - c
+        r = np.hypot(*d.T)
+        first = int(np.argmin(r))
+        opposite = (d @ d[first]) < 0
+        if opposite.any():
+            width = float(r[first] + r[opposite].min())
+    needed = 2 * keep_m
+    if width is None:
+        why = "no wall was seen on one side: what lies there was never in view, or is lower than the altitude"
+    elif width < 2 * rho:
+        why = "narrower than 2 rho as seen, but the walls' uncertainty does not prove it closed"
+    elif width < needed:
+        why = "wider than 2 rho as seen, too narrow for what the camera's margins leave certified"
+    else:
+        why = "wide enough as seen, but its ground was never certified (out of view, or over a roof)"
+    return UncertainPlace((float(c[0]), float(c[1])), width, needed, why)

@@ -21,14 +21,15 @@ import numpy as np
 import shapely
 
 from uavplan.mapping.scenario import parse_scenario
+from uavplan.mapping.scenes.labels import BAND_WAY, WAY, label_scene
 from uavplan.mapping.world_file import PlanningProblem
 from uavplan.mission.mission_loop import MISSION_METHOD, Outcome
 from uavplan.mission.navigation import Strategy
 from uavplan.mission.stages import MapSource, StageName
-from uavplan.planning.result import Method
 from uavplan.pipeline.bundled_worlds import scenario_class
 from uavplan.pipeline.files import bundled, write_json
 from uavplan.pipeline.parallel import map_runs
+from uavplan.planning.result import Method
 
 QUICK_CAMERA = {"width": 320, "height": 240}
 
@@ -58,7 +59,8 @@ def way_exists(scenario) -> bool:
 
 
 def omniscient_length(scenario) -> float | None:
-    """The interest-point planner's length (m) on the true buildings, or None without a path.
+    """The exact method's length (m) on the true tall buildings: the shortest rho-safe way with
+    nothing unknown, or None without one.
 
     Parameters
     ----------
@@ -71,12 +73,17 @@ def omniscient_length(scenario) -> float | None:
         The length (m).
     """
     from uavplan.planning.errors import PlanningError
-    from uavplan.planning.interest_points.planner import plan
+    from uavplan.planning.exact.method import plan_exact
 
-    problem = PlanningProblem(scenario.world.obstacles(scenario.altitude), tuple(scenario.start),
-                              tuple(scenario.target), scenario.rho, scenario.speed)
+    problem = PlanningProblem(
+        scenario.world.obstacles(scenario.altitude),
+        tuple(scenario.start),
+        tuple(scenario.target),
+        scenario.rho,
+        scenario.speed,
+    )
     try:
-        return plan(problem, "astar").length_m
+        return plan_exact(problem, timed=False).length_m
     except PlanningError:
         return None
 
@@ -102,19 +109,44 @@ def one_mission(item: dict) -> dict:
     raw = item["scenario"]
     scenario = parse_scenario(raw, item["name"])
     t0 = time.perf_counter()
-    summary, timings = run_recorded(scenario, raw, None, strategy=item["strategy"], map_source=MapSource(item["map"]),
-                                    method=Method(item["method"]), progress=None)
-    optimum = omniscient_length(scenario)
+    summary, timings = run_recorded(
+        scenario,
+        raw,
+        None,
+        strategy=item["strategy"],
+        map_source=MapSource(item["map"]),
+        method=Method(item["method"]),
+        progress=None,
+    )
+    optimum = omniscient_length(scenario) if len(scenario.destinations) == 1 else None
     reached = summary.outcome == Outcome.REACHED
-    return {"scenario": item["name"], "class": item["class"], "strategy": item["strategy"], "map": item["map"],
-            "method": item["method"], "variant": variant(item["strategy"], item["map"], item["method"]),
-            "plan_s": timings.get(StageName.PLAN.value, 0.0) + timings.get(StageName.PLAN_EXACT.value, 0.0),
-            "outcome": summary.outcome.value, "reason": summary.reason, "iterations": summary.iterations,
-            "distance_m": summary.distance_m, "energy_used_j": summary.energy_used_j,
-            "battery_j": scenario.battery_j, "optimum_m": optimum,
-            "ratio": summary.distance_m / optimum if reached and optimum else None,
-            "min_clearance_m": None if not math.isfinite(summary.min_clearance_m) else summary.min_clearance_m,
-            "way_exists": way_exists(scenario), "wall_s": time.perf_counter() - t0}
+    label = label_scene(raw)
+    return {
+        "scenario": item["name"],
+        "class": item["class"],
+        "family": item.get("family"),
+        "seed": item.get("seed"),
+        "label": label["label"],
+        "expected": label["expected"],
+        "margin_m": label["margin_m"],
+        "uncertain_places": len(summary.uncertain_places),
+        "strategy": item["strategy"],
+        "map": item["map"],
+        "method": item["method"],
+        "variant": variant(item["strategy"], item["map"], item["method"]),
+        "plan_s": timings.get(StageName.PLAN.value, 0.0) + timings.get(StageName.PLAN_EXACT.value, 0.0),
+        "outcome": summary.outcome.value,
+        "reason": summary.reason,
+        "iterations": summary.iterations,
+        "distance_m": summary.distance_m,
+        "energy_used_j": summary.energy_used_j,
+        "battery_j": scenario.battery_j,
+        "optimum_m": optimum,
+        "ratio": summary.distance_m / optimum if reached and optimum else None,
+        "min_clearance_m": None if not math.isfinite(summary.min_clearance_m) else summary.min_clearance_m,
+        "way_exists": label["label"] in (WAY, BAND_WAY),
+        "wall_s": time.perf_counter() - t0,
+    }
 
 
 def variant(strategy: str, map_source: str, method: str = MISSION_METHOD.value) -> str:
@@ -135,13 +167,17 @@ def variant(strategy: str, map_source: str, method: str = MISSION_METHOD.value) 
     str
         ``bug1``, ``bug1 (rectangles)``, ``bug1 (interest-points)`` or ``bug1 (rectangles, interest-points)``.
     """
-    notes = [n for n, default in ((map_source, MapSource.FREE_REGION.value), (method, MISSION_METHOD.value))
-             if n != default]
+    notes = [
+        n for n, default in ((map_source, MapSource.FREE_REGION.value), (method, MISSION_METHOD.value)) if n != default
+    ]
     return f"{strategy} ({', '.join(notes)})" if notes else strategy
 
 
 def right(row: dict) -> bool:
-    """Reached where a way exists (and the battery allowed), no_path only where none exists.
+    """Whether the mission ended as its GEOS label says a right mission does
+    (``mapping.scenes.labels``): ``reached`` wherever a certifiable way exists and the battery
+    allows, ``no_path`` wherever it is provable, ``energy`` where the battery is short; in the
+    band, no wrong claim (and an ``unresolved`` names its places).
 
     Parameters
     ----------
@@ -153,10 +189,37 @@ def right(row: dict) -> bool:
     bool
         Whether the mission did what it should.
     """
-    if row["way_exists"]:
-        return row["outcome"] == "reached" or (row["outcome"] == "energy" and row["optimum_m"] is not None
-                                               and 2 * row["optimum_m"] * 80 > row["battery_j"])
-    return row["outcome"] == "no_path"
+    if row["outcome"] not in row["expected"]:
+        return False
+    return not (row["outcome"] == "unresolved" and row["uncertain_places"] == 0)
+
+
+def family_scenes(families: list[str], count: int, seed_base: int) -> list[tuple[str, str, dict, str, int]]:
+    """(name, class, raw scenario, family, seed): ``count`` scenes dealt round ``families``,
+    scene k of a family drawn with seed ``seed_base + k``.
+
+    Parameters
+    ----------
+    families : list of str
+        Names in ``mapping.scenes.families.FAMILIES``.
+    count : int
+        Scenes in all.
+    seed_base : int
+        The first seed.
+
+    Returns
+    -------
+    list of tuple
+        The scenes.
+    """
+    from uavplan.mapping.scenes.families import FAMILIES
+
+    out = []
+    for k in range(count):
+        family, seed = families[k % len(families)], seed_base + k // len(families)
+        raw = FAMILIES[family](seed)
+        out.append((f"{family}_{seed}", family, raw, family, seed))
+    return out
 
 
 def scenarios(towns: int, quick: bool) -> list[tuple[str, str, dict]]:
@@ -213,8 +276,15 @@ def plot(rows: list[dict], png: Path) -> None:
             ax.plot([x] * len(ratios), ratios, "o", color=f"C{j}", alpha=0.7, label=st if i == 0 else None)
             wrong = sum(not right(r) for r in sel)
             if wrong:
-                ax.annotate(f"{wrong} wrong", (x, 1.0), textcoords="offset points", xytext=(0, -14), ha="center",
-                            fontsize=7, color=f"C{j}")
+                ax.annotate(
+                    f"{wrong} wrong",
+                    (x, 1.0),
+                    textcoords="offset points",
+                    xytext=(0, -14),
+                    ha="center",
+                    fontsize=7,
+                    color=f"C{j}",
+                )
     ax.set_xticks(range(len(classes)), classes, rotation=20, fontsize=8)
     ax.axhline(1.0, color="0.5", linewidth=0.8)
     ax.set_ylabel("distance flown / omniscient optimum")
@@ -225,9 +295,67 @@ def plot(rows: list[dict], png: Path) -> None:
     plt.close(fig)
 
 
-def run_missions_bench(strategies=None, towns: int = 10, workers: int = 1, scheduler: str | None = None,
-                       out: str = "out/bench_missions", quick: bool = False, maps=None, methods=None) -> int:
-    """``uavplan bench missions``: every strategy on every scenario class, against the omniscient planner.
+def _percentile(values: list[float], q: float) -> float | None:
+    return float(np.percentile(values, q)) if values else None
+
+
+def summarise(rows: list[dict], key: str) -> dict:
+    """Per value of ``key`` (the variant, or variant and family): missions, right, contacts,
+    and the ratio flown / omniscient exact optimum (median, 95th percentile, worst) of the
+    missions that reached.
+
+    Parameters
+    ----------
+    rows : list of dict
+        Rows of ``one_mission``.
+    key : str
+        The row key to group by.
+
+    Returns
+    -------
+    dict
+        Group -> figures.
+    """
+    out = {}
+    for group in dict.fromkeys(r[key] for r in rows):
+        sel = [r for r in rows if r[key] == group]
+        ratios = sorted(r["ratio"] for r in sel if r["ratio"] is not None)
+        out[group] = {
+            "missions": len(sel),
+            "right": sum(right(r) for r in sel),
+            "right_outside_band": sum(right(r) for r in sel if r["label"] in (WAY, "closed")),
+            "outside_band": sum(1 for r in sel if r["label"] in (WAY, "closed")),
+            "band": sum(1 for r in sel if r["label"] not in (WAY, "closed")),
+            "band_reached": sum(1 for r in sel if r["label"] == BAND_WAY and r["outcome"] == "reached"),
+            "band_way": sum(1 for r in sel if r["label"] == BAND_WAY),
+            "contacts": sum(1 for r in sel if r["min_clearance_m"] is not None and r["min_clearance_m"] <= 0),
+            "median_ratio": _percentile(ratios, 50),
+            "p95_ratio": _percentile(ratios, 95),
+            "worst_ratio": ratios[-1] if ratios else None,
+            "iterations": int(sum(r["iterations"] for r in sel)),
+            "distance_m": float(sum(r["distance_m"] for r in sel)),
+            "plan_s": float(sum(r["plan_s"] for r in sel)),
+            "wall_s": float(sum(r["wall_s"] for r in sel)),
+        }
+    return out
+
+
+def run_missions_bench(
+    strategies=None,
+    towns: int = 10,
+    workers: int = 1,
+    scheduler: str | None = None,
+    out: str = "out/bench_missions",
+    quick: bool = False,
+    maps=None,
+    methods=None,
+    families: list[str] | None = None,
+    count: int = 32,
+    seed_base: int = 0,
+    bundled: bool = True,
+) -> int:
+    """``uavplan bench missions``: every strategy on every scene, against GEOS labels and the
+    omniscient exact optimum.
 
     Parameters
     ----------
@@ -249,6 +377,14 @@ def run_missions_bench(strategies=None, towns: int = 10, workers: int = 1, sched
     methods : list of str, optional
         The planning methods (``Method`` values; default the mission's, ``MISSION_METHOD``, only), side by
         side in the same way.
+    families : list of str, optional
+        Scene families (``mapping.scenes.families``) to draw ``count`` scenes from.
+    count : int
+        Family scenes in all.
+    seed_base : int
+        The families' first seed.
+    bundled : bool
+        Whether the bundled scenarios (and ``towns`` random towns) run too.
 
     Returns
     -------
@@ -258,36 +394,73 @@ def run_missions_bench(strategies=None, towns: int = 10, workers: int = 1, sched
     strategies = strategies or [Strategy.FREE_SPACE.value, Strategy.BUG1.value]
     maps = maps or [MapSource.FREE_REGION.value]
     methods = methods or [MISSION_METHOD.value]
-    items = [{"name": n, "class": c, "scenario": raw, "strategy": st, "map": m, "method": k}
-             for n, c, raw in scenarios(towns, quick) for st in strategies for m in maps for k in methods]
+    scenes = [(n, c, raw, None, None) for n, c, raw in scenarios(towns, quick)] if bundled else []
+    if families:
+        drawn = family_scenes(families, count, seed_base)
+        if quick:
+            drawn = [
+                (n, c, {**raw, "camera": {**raw.get("camera", {}), **QUICK_CAMERA}}, f, sd)
+                for n, c, raw, f, sd in drawn
+            ]
+        scenes += drawn
+    items = [
+        {"name": n, "class": c, "scenario": raw, "family": fam, "seed": sd, "strategy": st, "map": m, "method": k}
+        for n, c, raw, fam, sd in scenes
+        for st in strategies
+        for m in maps
+        for k in methods
+    ]
+    t0 = time.perf_counter()
     rows = map_runs(one_mission, items, workers=workers, scheduler=scheduler, desc="missions")
+    wall = time.perf_counter() - t0
     folder = Path(out)
     folder.mkdir(parents=True, exist_ok=True)
     width = max(12, *(len(r["variant"]) + 2 for r in rows))
-    print(f"{'scenario':<22}{'strategy':<{width}}{'outcome':<17}{'iter':>5}{'flown m':>9}{'optimum m':>10}{'ratio':>7}"
-          f"{'clear m':>8}{'way':>5}{'right':>6}")
+    print(
+        f"{'scene':<22}{'strategy':<{width}}{'label':<12}{'outcome':<17}{'iter':>5}{'flown m':>9}{'optimum m':>10}"
+        f"{'ratio':>7}{'clear m':>8}{'right':>6}"
+    )
     for r in rows:
         opt = f"{r['optimum_m']:.0f}" if r["optimum_m"] else "-"
         ratio = f"{r['ratio']:.2f}" if r["ratio"] else "-"
         clear = f"{r['min_clearance_m']:.1f}" if r["min_clearance_m"] is not None else "-"
-        print(f"{r['scenario']:<22}{r['variant']:<{width}}{r['outcome']:<17}{r['iterations']:>5}{r['distance_m']:>9.0f}"
-              f"{opt:>10}{ratio:>7}{clear:>8}{'yes' if r['way_exists'] else 'no':>5}{'yes' if right(r) else 'NO':>6}")
-    summary = {}
-    for st in dict.fromkeys(variant(s, m, k) for s in strategies for m in maps for k in methods):
-        sel = [r for r in rows if r["variant"] == st]
-        ratios = sorted(r["ratio"] for r in sel if r["ratio"] is not None)
-        summary[st] = {"missions": len(sel), "right": sum(right(r) for r in sel),
-                       "contacts": sum(1 for r in sel if r["min_clearance_m"] is not None and r["min_clearance_m"] <= 0),
-                       "median_ratio": float(np.median(ratios)) if ratios else None,
-                       "worst_ratio": ratios[-1] if ratios else None,
-                       "iterations": int(sum(r["iterations"] for r in sel)),
-                       "distance_m": float(sum(r["distance_m"] for r in sel)),
-                       "plan_s": float(sum(r["plan_s"] for r in sel))}
-        s = summary[st]
-        print(f"{st}: right {s['right']} of {s['missions']}, contacts {s['contacts']}, ratio flown/optimum median "
-              f"{s['median_ratio'] or float('nan'):.2f}, worst {s['worst_ratio'] or float('nan'):.2f}; "
-              f"{s['distance_m']:.0f} m flown, planning {s['plan_s']:.1f} s")
-    write_json(folder / "missions.json", {"rows": rows, "summary": summary, "quick": quick})
+        print(
+            f"{r['scenario']:<22}{r['variant']:<{width}}{r['label']:<12}{r['outcome']:<17}{r['iterations']:>5}"
+            f"{r['distance_m']:>9.0f}{opt:>10}{ratio:>7}{clear:>8}{'yes' if right(r) else 'NO':>6}"
+        )
+    summary = summarise(rows, "variant")
+    for r in rows:
+        r["variant_family"] = f"{r['variant']} / {r['class']}"
+    by_family = summarise(rows, "variant_family")
+    print()
+    print(
+        f"{'variant / family':<40}{'right':>8}{'outside band':>14}{'band reached':>14}{'contacts':>9}"
+        f"{'median':>8}{'p95':>7}{'worst':>7}"
+    )
+    for group, s in {**by_family, **summary}.items():
+
+        def f(v):
+            return "-" if v is None else f"{v:.2f}"
+
+        print(
+            f"{group:<40}{s['right']:>4}/{s['missions']:<3}{s['right_outside_band']:>9}/{s['outside_band']:<4}"
+            f"{s['band_reached']:>9}/{s['band_way']:<4}{s['contacts']:>9}{f(s['median_ratio']):>8}"
+            f"{f(s['p95_ratio']):>7}{f(s['worst_ratio']):>7}"
+        )
+    print(f"wall time {wall:.0f} s for {len(rows)} missions ({workers} workers)")
+    write_json(
+        folder / "missions.json",
+        {
+            "rows": rows,
+            "summary": summary,
+            "by_family": by_family,
+            "quick": quick,
+            "families": families,
+            "count": count,
+            "seed_base": seed_base,
+            "wall_s": wall,
+        },
+    )
     plot(rows, folder / "missions.png")
     print(f"wrote: {folder / 'missions.json'}, {folder / 'missions.png'}")
     return 0 if all(right(r) for r in rows) and not any(s["contacts"] for s in summary.values()) else 1

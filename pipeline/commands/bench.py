@@ -1,4 +1,5 @@
-"""``uavplan bench WHAT``: the benchmarks (ratios against a baseline measured in the same run)."""
+"""``uavplan bench NAME``: the benchmarks, one sub-command each with its own options (ratios
+against a baseline measured in the same run)."""
 
 from __future__ import annotations
 
@@ -10,61 +11,6 @@ NAME = "bench"
 HELP = "benchmarks (ratios against a baseline measured in the same run)"
 
 
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Add ``uavplan bench``'s options.
-
-    Parameters
-    ----------
-    parser : argparse.ArgumentParser
-        The subcommand's parser to add the options to.
-    """
-    from uavplan.mission.navigation import Strategy
-    from uavplan.mission.stages import MapSource
-    from uavplan.planning.result import Method
-
-    parser.add_argument("what", choices=("plan", "real", "perceive", "mission", "missions", "tour"),
-                        help="plan: random and paper worlds against the exhaustive graph build; "
-                             "real: Helsinki OSM footprints and a 2000-building synthetic city; "
-                             "perceive: rendering and extraction of one capture; "
-                             "mission: the default mission's wall time by stage; "
-                             "missions: every bundled scenario and seeded towns, strategies side by side; "
-                             "tour: several destinations, Held-Karp against brute force over every order")
-    parser.add_argument("--scenario", default="bundled:default_town", help="perceive: the scenario file")
-    parser.add_argument("--sizes", default="10,30,100,300,1000,3000", help="numbers of rectangles (comma-separated)")
-    parser.add_argument("--seeds", type=int, default=3,
-                        help="random worlds per size (median reported); tour: destination draws per size")
-    parser.add_argument("--destinations", default="3,5,8,12,16,24", metavar="N,N,...",
-                        help="tour: numbers of destinations (brute force up to 8, Held-Karp up to 16)")
-    parser.add_argument("--baseline-max-n", type=int, default=100,
-                        help="largest N on which the exhaustive baseline runs (its cost grows as N^3)")
-    parser.add_argument("--dijkstra-max-n", type=int, default=1000,
-                        help="largest N on which Dijkstra runs (it settles every vertex)")
-    parser.add_argument("--peers", action="store_true",
-                        help="also run extremitypathfinder on shapely mitre buffers (pip install '.[bench]')")
-    parser.add_argument("--polygon-sides", default="", metavar="K,K,...",
-                        help="plan: also one polygon of K sides (circle, comb, star), growth and peak memory")
-    parser.add_argument("--tiny", default="", metavar="N,N,...",
-                        help="plan: also N squares of 0.5 m (rho 1 m), growth and peak memory")
-    parser.add_argument("--exact", action="store_true",
-                        help="plan: also time the exact method (planning.exact.method) where N <= 3000, against A* in the same run")
-    parser.add_argument("--bracket", action="store_true",
-                        help="plan: bracket the true optimum with extremitypathfinder (inscribed and circumscribed "
-                             "rho-offsets) where N <= 30 and on the paper world, and check the exact method inside it")
-    parser.add_argument("--json", metavar="FILE", help="also write the table as JSON")
-    parser.add_argument("--strategy", action="append", choices=[st.value for st in Strategy],
-                        help="missions: a strategy to run (repeat; default free-space and bug1)")
-    parser.add_argument("--map", action="append", choices=[m.value for m in MapSource],
-                        help="missions: a map source (repeat to compare them side by side; default free-region)")
-    parser.add_argument("--method", action="append", choices=[m.value for m in Method],
-                        help="missions: a planning method (repeat to compare; default the mission's, exact)")
-    parser.add_argument("--towns", type=int, default=20, metavar="N", help="missions: seeded random towns (default 20)")
-    parser.add_argument("--workers", type=int, default=1, metavar="K", help="missions: local processes (default 1)")
-    parser.add_argument("--scheduler", metavar="ADDRESS", help="missions: run on a Dask distributed cluster at ADDRESS")
-    parser.add_argument("--out", default="out/bench_missions", metavar="DIR",
-                        help="missions: folder for missions.json and missions.png (default out/bench_missions)")
-    parser.add_argument("--quick", action="store_true", help="missions: 320 x 240 photos (about 4x faster)")
-
-
 def _counts(text: str, flag: str, least: int = 1) -> list[int]:
     """``"10,30,100"`` -> [10, 30, 100] (empty text: none), each a whole number >= ``least``."""
     out = []
@@ -72,15 +18,249 @@ def _counts(text: str, flag: str, least: int = 1) -> list[int]:
         try:
             value = int(part)
         except ValueError:
-            raise InputError(f"expected whole numbers separated by commas, got {text!r}", "command line", flag) from None
+            raise InputError(
+                f"expected whole numbers separated by commas, got {text!r}", "command line", flag
+            ) from None
         if value < least:
             raise InputError(f"each must be >= {least}, got {value}", "command line", flag)
         out.append(value)
     return out
 
 
+def _json(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--json", metavar="FILE", help="also write the table as JSON")
+
+
+def _plan_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--sizes", default="10,30,100,300,1000,3000", help="numbers of rectangles (comma-separated)")
+    p.add_argument("--seeds", type=int, default=3, help="random worlds per size (median reported)")
+    p.add_argument(
+        "--baseline-max-n",
+        type=int,
+        default=100,
+        help="largest N on which the exhaustive baseline runs (its cost grows as N^3)",
+    )
+    p.add_argument(
+        "--dijkstra-max-n", type=int, default=1000, help="largest N on which Dijkstra runs (it settles every vertex)"
+    )
+    p.add_argument(
+        "--peers",
+        action="store_true",
+        help="also run extremitypathfinder on shapely mitre buffers (pip install '.[bench]')",
+    )
+    p.add_argument(
+        "--polygon-sides",
+        default="",
+        metavar="K,K,...",
+        help="also one polygon of K sides (circle, comb, star), growth and peak memory",
+    )
+    p.add_argument(
+        "--tiny", default="", metavar="N,N,...", help="also N squares of 0.5 m (rho 1 m), growth and peak memory"
+    )
+    p.add_argument(
+        "--exact",
+        action="store_true",
+        help="also time the exact method (planning.exact.method) where N <= 3000, against A* in the same run",
+    )
+    p.add_argument(
+        "--bracket",
+        action="store_true",
+        help="bracket the true optimum with extremitypathfinder (inscribed and circumscribed rho-offsets) "
+        "where N <= 30 and on the paper world, and check the exact method inside it",
+    )
+    _json(p)
+
+
+def _plan(args: argparse.Namespace) -> int:
+    from uavplan.pipeline.bench.plan import run_plan_bench
+
+    return run_plan_bench(
+        _counts(args.sizes, "--sizes"),
+        seeds=args.seeds,
+        peers=args.peers,
+        baseline_max_n=args.baseline_max_n,
+        json_out=args.json,
+        dijkstra_max_n=args.dijkstra_max_n,
+        exact=args.exact,
+        bracket=args.bracket,
+        polygon_sides=_counts(args.polygon_sides, "--polygon-sides", 3),
+        tiny=_counts(args.tiny, "--tiny"),
+    )
+
+
+def _real(args: argparse.Namespace) -> int:
+    from uavplan.pipeline.bench.real import run_real_bench
+
+    return run_real_bench(json_out=args.json)
+
+
+def _perceive_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--scenario", default="bundled:default_town", help="the scenario file (default the default town)")
+    _json(p)
+
+
+def _perceive(args: argparse.Namespace) -> int:
+    from uavplan.pipeline.bench.perceive import run_perceive_bench
+
+    return run_perceive_bench(args.scenario, json_out=args.json)
+
+
+def _mission(args: argparse.Namespace) -> int:
+    from uavplan.pipeline.bench.mission_stages import run_mission_bench
+
+    return run_mission_bench(json_out=args.json)
+
+
+def _missions_arguments(p: argparse.ArgumentParser) -> None:
+    from uavplan.mission.navigation import Strategy
+    from uavplan.mission.stages import MapSource
+    from uavplan.planning.result import Method
+
+    p.add_argument(
+        "--strategy",
+        action="append",
+        choices=[st.value for st in Strategy],
+        help="a strategy to run (repeat; default free-space and bug1)",
+    )
+    p.add_argument(
+        "--map",
+        action="append",
+        choices=[m.value for m in MapSource],
+        help="a map source (repeat to compare them side by side; default free-region)",
+    )
+    p.add_argument(
+        "--method",
+        action="append",
+        choices=[m.value for m in Method],
+        help="a planning method (repeat to compare; default the mission's, exact)",
+    )
+    p.add_argument(
+        "--towns",
+        type=int,
+        default=None,
+        metavar="N",
+        help="seeded random towns beside the bundled scenarios (default 20; 0 with --families)",
+    )
+    p.add_argument(
+        "--families",
+        metavar="NAME,...",
+        help="scene families (mapping.scenes.families; 'all' for every one) instead of the bundled "
+        "scenarios, each scene labelled by GEOS on its true buildings",
+    )
+    p.add_argument(
+        "--count",
+        type=int,
+        default=32,
+        metavar="N",
+        help="with --families: scenes in all, dealt round the families (default 32)",
+    )
+    p.add_argument(
+        "--seed-base",
+        type=int,
+        default=0,
+        metavar="S",
+        help="with --families: the first seed (scene k of a family is seed S + k); "
+        "docs/benchmarks.md says which seeds were used while developing",
+    )
+    p.add_argument("--bundled", action="store_true", help="with --families: the bundled scenarios too, side by side")
+    p.add_argument("--workers", type=int, default=1, metavar="K", help="local processes (default 1)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask distributed cluster at ADDRESS")
+    p.add_argument(
+        "--out",
+        default="out/bench_missions",
+        metavar="DIR",
+        help="folder for missions.json and missions.png (default out/bench_missions)",
+    )
+    p.add_argument("--quick", action="store_true", help="320 x 240 photos (about 4x faster)")
+
+
+def _missions(args: argparse.Namespace) -> int:
+    from uavplan.pipeline.bench.missions import run_missions_bench
+
+    if args.workers < 1:
+        raise InputError(f"must be >= 1, got {args.workers}", "command line", "--workers")
+    if args.count < 1:
+        raise InputError(f"must be >= 1, got {args.count}", "command line", "--count")
+    if not 0 <= args.seed_base < 2**31:
+        raise InputError(f"must be in [0, 2^31), got {args.seed_base}", "command line", "--seed-base")
+    families = None
+    if args.families:
+        from uavplan.mapping.scenes.families import FAMILIES
+
+        families = list(FAMILIES) if args.families == "all" else [f.strip() for f in args.families.split(",")]
+        unknown = [f for f in families if f not in FAMILIES]
+        if unknown:
+            raise InputError(f"unknown families {unknown}; known: {', '.join(FAMILIES)}", "command line", "--families")
+    towns = args.towns if args.towns is not None else (0 if families else 20)
+    return run_missions_bench(
+        strategies=args.strategy,
+        towns=towns,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        out=args.out,
+        quick=args.quick,
+        maps=args.map,
+        methods=args.method,
+        families=families,
+        count=args.count,
+        seed_base=args.seed_base,
+        bundled=args.bundled or not families,
+    )
+
+
+def _tour_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--destinations",
+        default="3,5,8,12,16,24",
+        metavar="N,N,...",
+        help="numbers of destinations (brute force up to 8, Held-Karp up to 16)",
+    )
+    p.add_argument("--seeds", type=int, default=3, help="destination draws per size")
+    _json(p)
+
+
+def _tour(args: argparse.Namespace) -> int:
+    from uavplan.pipeline.bench.tour import run_tour_bench
+
+    sizes = _counts(args.destinations, "--destinations")
+    if not sizes or args.seeds < 1:
+        raise InputError("needs destinations >= 1 and --seeds >= 1", "command line", "--destinations")
+    return run_tour_bench(sizes, seeds=args.seeds, json_out=args.json)
+
+
+BENCHES = {  # name -> (help, add its options, run it)
+    "plan": ("random and paper worlds against the exhaustive graph build", _plan_arguments, _plan),
+    "real": ("Helsinki OSM footprints and a 2000-building synthetic city", _json, _real),
+    "perceive": (
+        "rendering and extraction of one capture, tightness over the bundled scenarios",
+        _perceive_arguments,
+        _perceive,
+    ),
+    "mission": ("the default mission's wall time by stage", _json, _mission),
+    "missions": (
+        "bundled scenarios, seeded towns or scene families: strategies side by side against GEOS labels",
+        _missions_arguments,
+        _missions,
+    ),
+    "tour": ("several destinations, Held-Karp against brute force over every order", _tour_arguments, _tour),
+}
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add ``uavplan bench``'s sub-commands, one per benchmark, each with its own options.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The subcommand's parser to add the options to.
+    """
+    sub = parser.add_subparsers(dest="what", required=True, metavar="NAME")
+    for name, (text, arguments, _) in BENCHES.items():
+        arguments(sub.add_parser(name, help=text, description=text))
+
+
 def run(args: argparse.Namespace) -> int:
-    """Run ``uavplan bench``.
+    """Run ``uavplan bench NAME``.
 
     Parameters
     ----------
@@ -92,40 +272,4 @@ def run(args: argparse.Namespace) -> int:
     int
         The exit code.
     """
-    from uavplan.pipeline.bench.plan import run_plan_bench
-
-    if args.what == "plan":
-        sizes = _counts(args.sizes, "--sizes")
-        return run_plan_bench(sizes, seeds=args.seeds, peers=args.peers, baseline_max_n=args.baseline_max_n,
-                              json_out=args.json, dijkstra_max_n=args.dijkstra_max_n, exact=args.exact,
-                              bracket=args.bracket,
-                              polygon_sides=_counts(args.polygon_sides, "--polygon-sides", 3),
-                              tiny=_counts(args.tiny, "--tiny"))
-    if args.what == "mission":
-        from uavplan.pipeline.bench.mission_stages import run_mission_bench
-
-        return run_mission_bench(json_out=args.json)
-    if args.what == "perceive":
-        from uavplan.pipeline.bench.perceive import run_perceive_bench
-
-        return run_perceive_bench(args.scenario, json_out=args.json)
-    if args.what == "missions":
-        from uavplan.pipeline.bench.missions import run_missions_bench
-
-        if args.workers < 1:
-            raise InputError(f"must be >= 1, got {args.workers}", "command line", "--workers")
-        return run_missions_bench(strategies=args.strategy, towns=args.towns, workers=args.workers,
-                                  scheduler=args.scheduler, out=args.out, quick=args.quick, maps=args.map,
-                                  methods=args.method)
-    if args.what == "tour":
-        from uavplan.pipeline.bench.tour import run_tour_bench
-
-        sizes = _counts(args.destinations, "--destinations")
-        if not sizes or args.seeds < 1:
-            raise InputError("needs destinations >= 1 and --seeds >= 1", "command line", "--destinations")
-        return run_tour_bench(sizes, seeds=args.seeds, json_out=args.json)
-    if args.what == "real":
-        from uavplan.pipeline.bench.real import run_real_bench
-
-        return run_real_bench(json_out=args.json)
-    raise InputError(f"unknown benchmark {args.what!r}", "command line", "bench")
+    return BENCHES[args.what][2](args)

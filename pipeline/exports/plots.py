@@ -207,7 +207,8 @@ def plot_mission(path_png, scenario, summary, title: str) -> None:
     """What the UAV knew and did: the certified free region (green) and the blocked part of the
     known area (grey) as it knew them at the end, the walls seen (evidence, black dots), the
     real town (tall buildings dark, low ones light), temporary targets by kind (Bug1's hit and
-    closest points marked), planned and flown paths.
+    closest points marked), planned and flown paths, and the places an ``unresolved`` ending
+    could not certify (dashed red circles, with the width seen and the width needed).
 
     Parameters
     ----------
@@ -257,6 +258,29 @@ def plot_mission(path_png, scenario, summary, title: str) -> None:
         marker, colour = KIND_MARKERS.get(kind, ("x", "red"))
         ax.plot(*point, marker, color=colour, markersize=5, zorder=5, label=kind if kind not in seen else None)
         seen.add(kind)
+    for k, place in enumerate(summary.uncertain_places):  # an unresolved ending's places, named
+        ax.add_patch(
+            plt.Circle(
+                place["centre"],
+                1.5 * scenario.rho,
+                fill=False,
+                color="#d00000",
+                linewidth=1.2,
+                zorder=6,
+                linestyle="--",
+                label="could not certify" if k == 0 else None,
+            )
+        )
+        width = "one side unseen" if place["width_m"] is None else f"{place['width_m']:.1f} m seen"
+        ax.annotate(
+            f"{width}, needs {place['needed_m']:.1f} m",
+            place["centre"],
+            fontsize=6,
+            color="#d00000",
+            xytext=(6, -10),
+            textcoords="offset points",
+            zorder=7,
+        )
     ax.plot(*scenario.start, "o", color="red", zorder=6, label="start")
     status_colour = {"reached": "green", "skipped": "purple", "not attempted": "0.5", "pending": "0.5"}
     entries = getattr(summary, "destinations", None) or [

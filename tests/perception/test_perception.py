@@ -283,3 +283,25 @@ def test_free_space_is_free_for_certain_from_an_estimated_pose(case):
     disk = shapely.Point(believed[:2]).buffer(150.0 - 2.0, quad_segs=64)  # within the horizon, less the shift
     cover = shapely.union_all([shapely.Polygon(r.corners()) for r in ex.rectangles])
     assert truth.intersection(disk).difference(cover).area <= 1e-6
+
+
+@pytest.mark.parametrize("turn_deg", [0.0, 25.0, 50.0, 75.0, 100.0, 125.0, 150.0])
+def test_a_wall_of_every_facade_colour_gives_evidence_at_every_shade(turn_deg):
+    """One straight wall of six touching buildings, one of each facade colour (colours go by
+    index), turned so that the sun lights it at another shade: every piece in good view gives
+    evidence of itself (a dark grey or orange facade in the shade was taken for a roof once,
+    and a wall of it gave none)."""
+    from uavplan.mapping.world import Building
+    from uavplan.perception.camera import Camera
+    from uavplan.perception.extract import ExtractionSettings, extract
+    from uavplan.perception.synthetic import capture
+
+    a = math.radians(turn_deg)
+    u, n = np.array([math.cos(a), math.sin(a)]), np.array([-math.sin(a), math.cos(a)])
+    pieces = [Rectangle(tuple(u * (k - 2.5) * 12.0 + n * 25.0), 12.0, 8.0, a) for k in range(len(FACADES))]
+    world = World(tuple(Building(r, 30.0) for r in pieces))
+    camera, settings = Camera(width=320, height=240), ExtractionSettings()
+    ev = extract(capture(world, (0.0, 0.0), 15.0, camera, 8, seed=3), camera, 150.0, settings).evidence
+    for k, r in enumerate(pieces):
+        d = shapely.distance(shapely.Polygon(r.corners()), shapely.points(ev[:, :2]))
+        assert np.sum(d <= ev[:, 2]) >= 10, f"no evidence of facade colour {k} ({FACADES[k]}) turned {turn_deg}"

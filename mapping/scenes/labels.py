@@ -1,0 +1,216 @@
+"""What a mission on a scene should end with, judged from the true buildings alone (GEOS).
+
+The oracle shares nothing with the mission: it reads the scenario's true tall buildings
+(height at or above the flight altitude), grows them by a clearance with shapely and asks
+whether the start and each destination lie in one piece of what is left.
+
+The **band** (docs/navigation.md, "The band") is where no sensor with the scenario's stated
+3-sigma pose errors can decide. A capture's pose is off by up to ``g`` = 3 sigma of GNSS (m)
+and its heading by ``h`` = 3 sigma (rad), so a wall seen from the closest place the UAV may
+stand, rho away, is placed within ``m = g + rho tan h`` of where it is (1.5 + 0.52 m for the
+default noise and rho = 10 m). Then:
+
+- ``way``: a way keeping rho + m exists: certifiable from close up;
+- ``band_way``: a rho-safe way exists, but none keeping rho + m (not certifiable);
+- ``band_closed``: no rho-safe way, but one keeping rho - m exists: walls shrunk by the least
+  evidence uncertainty would leave a way (not provable);
+- ``closed``: not even a way keeping rho - m: provable.
+
+A destination closer to a wall than rho + m is not certifiable either (``band_way`` when it is
+at least rho away). The expected ending also weighs the battery: with less energy than the
+shortest way there and back (the omniscient exact planner's length, twice, at ``energy_per_m``),
+a mission must end ``energy``. The shortest way is found here too, by a visibility graph
+over the buffer's corners (``optimum_length_m``), so no planner of the project is trusted.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import shapely
+
+WAY, BAND_WAY, BAND_CLOSED, CLOSED = "way", "band_way", "band_closed", "closed"
+LABELS = (WAY, BAND_WAY, BAND_CLOSED, CLOSED)
+
+
+def _parsed(raw: dict):
+    from uavplan.mapping.scenario import parse_scenario
+
+    return parse_scenario(raw, raw.get("name"))
+
+
+def _tall(scenario) -> shapely.Geometry:
+    """The union of the true buildings the UAV cannot fly over."""
+    tall = [b.to_shapely() for b in scenario.world.buildings if b.height >= scenario.altitude]
+    return shapely.union_all(tall) if tall else shapely.Polygon()
+
+
+def pose_margin_m(scenario) -> float:
+    """``m`` (m): 3 sigma of GNSS plus the 3-sigma heading error at rho.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The parsed scenario.
+
+    Returns
+    -------
+    float
+        The margin (m).
+    """
+    g = 3 * scenario.noise.gnss_sigma_m
+    h = math.radians(3 * scenario.noise.heading_sigma_deg)
+    return g + scenario.rho * math.tan(h)
+
+
+def joined(tall: shapely.Geometry, a, b, clearance: float) -> bool:
+    """Whether ``a`` and ``b`` lie in one piece of the plane less ``tall`` grown by ``clearance``.
+
+    Parameters
+    ----------
+    tall : shapely.Geometry
+        The obstacles.
+    a, b : (float, float)
+        The two places (m).
+    clearance : float
+        How far a way must stay from ``tall`` (m).
+
+    Returns
+    -------
+    bool
+        Whether a way keeping ``clearance`` joins them.
+    """
+    if tall.is_empty:
+        return True
+    grown = tall.buffer(clearance, quad_segs=32)
+    pa, pb = shapely.Point(a), shapely.Point(b)
+    if grown.intersects(pa) or grown.intersects(pb):
+        return False
+    lo = np.minimum(np.min(shapely.get_coordinates(grown), axis=0), np.minimum(a, b)) - 3 * clearance - 1
+    hi = np.maximum(np.max(shapely.get_coordinates(grown), axis=0), np.maximum(a, b)) + 3 * clearance + 1
+    free = shapely.box(*lo, *hi).difference(grown)
+    return any(p.covers(pa) and p.covers(pb) for p in getattr(free, "geoms", [free]))
+
+
+def place_label(tall: shapely.Geometry, a, b, rho: float, margin: float) -> str:
+    """The label of the way from ``a`` to ``b`` (``LABELS``).
+
+    Parameters
+    ----------
+    tall : shapely.Geometry
+        The true tall buildings.
+    a, b : (float, float)
+        Start and destination (m).
+    rho : float
+        The safety distance (m).
+    margin : float
+        ``m`` (m).
+
+    Returns
+    -------
+    str
+        ``way``, ``band_way``, ``band_closed`` or ``closed``.
+    """
+    if joined(tall, a, b, rho + margin):
+        return WAY
+    if joined(tall, a, b, rho):
+        return BAND_WAY
+    return BAND_CLOSED if joined(tall, a, b, max(rho - margin, 1e-3)) else CLOSED
+
+
+def optimum_length_m(raw: dict, quad_segs: int = 16) -> float | None:
+    """The shortest rho-safe way (m) from the start to the (first) target on the true tall
+    buildings, by a visibility graph over the corners of their rho-buffer (GEOS, networkx):
+    independent of the planners, and at most a fraction of a percent below the true optimum (the
+    buffer's arcs are inscribed polygons of ``quad_segs`` sides a quarter).
+
+    Parameters
+    ----------
+    raw : dict
+        The scenario in its file form.
+    quad_segs : int
+        Sides per quarter circle of the buffer.
+
+    Returns
+    -------
+    float or None
+        The length (m), None without a way.
+    """
+    import networkx as nx
+
+    s = _parsed(raw)
+    tall = _tall(s)
+    a, b = tuple(map(float, s.start)), tuple(map(float, s.target))
+    if tall.is_empty:
+        return math.dist(a, b)
+    grown = tall.buffer(s.rho, quad_segs=quad_segs)
+    core = grown.buffer(-1e-6 * s.rho)
+    shapely.prepare(core)
+    if core.intersects(shapely.Point(a)) or core.intersects(shapely.Point(b)):
+        return None
+    corners = np.unique(np.round(shapely.get_coordinates(grown.boundary), 9), axis=0)
+    pts = np.vstack([[a, b], corners])
+    i, j = np.triu_indices(len(pts), 1)
+    lines = shapely.linestrings(np.stack([pts[i], pts[j]], axis=1))
+    ok = ~shapely.intersects(core, lines)
+    graph = nx.Graph()
+    graph.add_weighted_edges_from(
+        (int(u), int(v), float(d)) for u, v, d in zip(i[ok], j[ok], np.hypot(*(pts[i[ok]] - pts[j[ok]]).T))
+    )
+    try:
+        return float(nx.dijkstra_path_length(graph, 0, 1))
+    except (nx.NetworkXNoPath, nx.NodeNotFound):
+        return None
+
+
+def label_scene(raw: dict) -> dict:
+    """The scene's label and the ending a right mission has.
+
+    Parameters
+    ----------
+    raw : dict
+        The scenario in its file form.
+
+    Returns
+    -------
+    dict
+        ``label`` (of the hardest destination), ``labels`` (per destination), ``margin_m``,
+        ``target_clearance_m`` (of the first destination), ``optimum_m`` (None without a way),
+        ``battery_short`` (the battery cannot take the shortest way there and back; the optimum is
+        only sought where a detour of 4x the straight line could make it so) and
+        ``expected``: the endings that are right (``reached``, ``no_path``, ``energy``,
+        ``unresolved``, ``partial``).
+    """
+    s = _parsed(raw)
+    tall = _tall(s)
+    m = pose_margin_m(s)
+    labels = [place_label(tall, s.start, d.point, s.rho, m) for d in s.destinations]
+    worst = max(labels, key=LABELS.index)
+    straight = math.dist(s.start, s.destinations[0].point)
+    could_be_short = s.battery_j < 2 * 4 * straight * s.energy_per_m  # else no detour makes it short
+    optimum = (
+        optimum_length_m(raw) if len(s.destinations) == 1 and labels[0] in (WAY, BAND_WAY) and could_be_short else None
+    )
+    short = optimum is not None and 2 * optimum * s.energy_per_m > s.battery_j
+    if len(s.destinations) > 1:
+        expected = ["reached"] if all(lab == WAY for lab in labels) else ["partial", "reached"]
+    elif worst == WAY:
+        expected = ["energy"] if short else ["reached"]
+    elif worst == BAND_WAY:
+        expected = ["energy"] if short else ["reached", "unresolved"]
+    elif worst == BAND_CLOSED:
+        expected = ["no_path", "unresolved"]
+    else:
+        expected = ["no_path"]
+    return {
+        "label": worst,
+        "labels": labels,
+        "margin_m": m,
+        "target_clearance_m": float(tall.distance(shapely.Point(s.destinations[0].point)))
+        if not tall.is_empty
+        else math.inf,
+        "optimum_m": optimum,
+        "battery_short": short,
+        "expected": expected,
+    }
