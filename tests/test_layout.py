@@ -35,7 +35,7 @@ SHARED_LEAVES = {  # modules at a package's top that its rooms may use (docs/ARC
         "geojson",
     },
 }
-DOCS = ("README.md", "docs/ARCHITECTURE.md")
+DOCS = ("README.md", *sorted(str(p.relative_to(ROOT)) for p in (ROOT / "docs").glob("*.md")))
 
 
 def _part(module: str) -> str | None:
@@ -108,11 +108,28 @@ def test_no_import_points_up_the_table(package):
     assert not {k: v for k, v in wrong.items() if v}
 
 
+def _paths(text: str) -> set[str]:
+    return set(re.findall(r"`((?:\.ci|data|docs|tests|pipeline|perception|mapping|planning|mission)/[\w./-]*)`", text))
+
+
+def _refs(text: str) -> set[str]:
+    return {
+        r
+        for r in re.findall(r"`((?:pipeline|perception|mapping|planning|mission)(?:\.\w+)+)", text)
+        if not r.endswith((".mcap", ".json", ".png", ".py", ".md"))
+    }  # file names, not modules
+
+
+def test_the_docs_name_code_at_all():
+    """The two checks below had something to check (the patterns still match the docs' style)."""
+    texts = [(ROOT / d).read_text() for d in DOCS]
+    assert sum(len(_paths(t)) for t in texts) >= 40 and sum(len(_refs(t)) for t in texts) >= 20
+
+
 @pytest.mark.parametrize("doc", DOCS)
 def test_every_path_the_docs_name_exists(doc):
     text = (ROOT / doc).read_text()
-    paths = set(re.findall(r"`((?:\.ci|data|docs|tests|pipeline|perception|mapping|planning|mission)/[\w./-]*)`", text))
-    assert len(paths) >= 5
+    paths = _paths(text)
     missing = [p for p in sorted(paths) if "<" not in p and "*" not in p and not (ROOT / p).exists()]
     assert not missing
 
@@ -122,12 +139,7 @@ def test_every_module_the_docs_name_exists(doc):
     """``package.module`` and ``package.module.name`` references resolve (a renamed module or
     function leaves no stale pointer in the docs)."""
     text = (ROOT / doc).read_text()
-    refs = {
-        r
-        for r in re.findall(r"`((?:pipeline|perception|mapping|planning|mission)(?:\.\w+)+)", text)
-        if not r.endswith((".mcap", ".json", ".png", ".py", ".md"))
-    }  # file names, not modules
-    assert len(refs) >= 5
+    refs = _refs(text)
     unresolved = []
     for ref in sorted(refs):
         parts = ref.split(".")

@@ -629,6 +629,21 @@ def long_trip(seed: int) -> dict:
         name=f"long_trip {seed}",
     )
     raw["battery_j"] = 3_000_000
+    return _target_in_the_clear(raw, rng)
+
+
+def _target_in_the_clear(raw: dict, rng: np.random.Generator) -> dict:
+    """The scene with its target moved north or south along its street until it is at least
+    3 rho from every building (a long trip tests the distance, not a target walled in)."""
+    from uavplan.mapping.geodesy import LocalFrame
+
+    every = shapely.union_all([_building_shape(b) for b in raw["buildings"]])
+    frame = LocalFrame(raw["origin"]["lon"], raw["origin"]["lat"])
+    x, y = frame.xy((raw["target"]["lon"], raw["target"]["lat"]))
+    for dy in sorted(np.arange(-300.0, 300.0, 2.0), key=abs):
+        if every.distance(shapely.Point(x, y + dy)) >= 3 * RHO:
+            raw["target"] = _lat_lon(x, y + dy)
+            break
     return raw
 
 
@@ -687,9 +702,9 @@ def tour(seed: int) -> dict:
 
 
 def battery(seed: int) -> dict:
-    """A trap whose battery is drawn from 0.85-1.0 (too little for the shortest way there and
-    back) or 1.4-2.0 times (enough) the energy of twice the omniscient optimum; the label says
-    which (``mapping.scenes.labels``).
+    """A trap whose battery is drawn from 0.85-0.99 (too little for the shortest way there and
+    back) or 3-4 times (enough for a strategy that does not know the way: ``AMPLE``) the energy of
+    twice the omniscient optimum; the label says which (``mapping.scenes.labels``).
 
     Parameters
     ----------
@@ -708,7 +723,7 @@ def battery(seed: int) -> dict:
     optimum = optimum_length_m(base)
     if optimum is None:  # a closed courtyard: any battery (the proof comes first)
         optimum = 500.0
-    factor = float(rng.uniform(0.85, 0.99)) if rng.uniform() < 0.5 else float(rng.uniform(1.4, 2.0))
+    factor = float(rng.uniform(0.85, 0.99)) if rng.uniform() < 0.5 else float(rng.uniform(3.0, 4.0))
     base["battery_j"] = round(2 * optimum * base["energy_per_m"] * factor, 1)
     base["name"] = f"battery {seed} ({base['name']})"
     base["description"] = f"{base['description']}; battery {factor:.2f} x the shortest way there and back"

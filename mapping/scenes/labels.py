@@ -18,9 +18,11 @@ default noise and rho = 10 m). Then:
 
 A destination closer to a wall than rho + m is not certifiable either (``band_way`` when it is
 at least rho away). The expected ending also weighs the battery: with less energy than the
-shortest way there and back (the omniscient exact planner's length, twice, at ``energy_per_m``),
-a mission must end ``energy``. The shortest way is found here too, by a visibility graph
-over the buffer's corners (``optimum_length_m``), so no planner of the project is trusted.
+shortest way there and back (twice its length, at ``energy_per_m``), a mission must end
+``energy``; with less than ``AMPLE`` times that, ``energy`` is right too (a mission that must
+find its way cannot be held to the omniscient optimum). The shortest way is found here by a
+visibility graph over the buffer's corners (``optimum_length_m``): no planner of the project
+is trusted.
 """
 
 from __future__ import annotations
@@ -31,6 +33,10 @@ import numpy as np
 import shapely
 
 WAY, BAND_WAY, BAND_CLOSED, CLOSED = "way", "band_way", "band_closed", "closed"
+AMPLE = 3.0
+"""A battery of at least this many times the shortest way there and back is enough for a mission
+that must find the way (a Bug1 lap alone can cost three times the optimum); between 1 and this,
+``energy`` and ``reached`` are both right."""
 LABELS = (WAY, BAND_WAY, BAND_CLOSED, CLOSED)
 
 
@@ -193,12 +199,13 @@ def label_scene(raw: dict) -> dict:
         optimum_length_m(raw) if len(s.destinations) == 1 and labels[0] in (WAY, BAND_WAY) and could_be_short else None
     )
     short = optimum is not None and 2 * optimum * s.energy_per_m > s.battery_j
+    tight = optimum is not None and not short and 2 * optimum * s.energy_per_m * AMPLE > s.battery_j
     if len(s.destinations) > 1:
         expected = ["reached"] if all(lab == WAY for lab in labels) else ["partial", "reached"]
     elif worst == WAY:
-        expected = ["energy"] if short else ["reached"]
+        expected = ["energy"] if short else ["reached", "energy"] if tight else ["reached"]
     elif worst == BAND_WAY:
-        expected = ["energy"] if short else ["reached", "unresolved"]
+        expected = ["energy"] if short else ["reached", "unresolved", "energy"] if tight else ["reached", "unresolved"]
     elif worst == BAND_CLOSED:
         expected = ["no_path", "unresolved"]
     else:

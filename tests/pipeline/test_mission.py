@@ -15,7 +15,7 @@ import shapely
 
 from uavplan.mapping.scenario import parse_scenario
 from uavplan.mapping.scenes.synthetic_worlds import town_scenario
-from uavplan.mission.mission_loop import MISSION_METHOD, arrival_tolerance
+from uavplan.mission.mission_loop import MISSION_METHOD
 from uavplan.mission.stages import StageName
 from uavplan.pipeline.cli import main
 from uavplan.pipeline.log.mcap_log import read_log
@@ -25,6 +25,13 @@ from uavplan.planning.result import Method
 from uavplan.planning.tolerance import RHO_RTOL
 
 PLAN = StageName.PLAN_EXACT if MISSION_METHOD == Method.EXACT else StageName.PLAN  # the default mission's planning
+
+
+def promised_arrival_m(scenario) -> float:
+    """What ``reached`` promises (docs/navigation.md, Endings): the UAV stops within 1 m plus
+    3 sigma of its GNSS error of the point, a literal here, not the code's own function."""
+    return 1.0 + 3 * scenario.noise.gnss_sigma_m
+
 
 ROOT = Path(__file__).resolve().parents[2]
 SMALL_CAMERA = {"width": 320, "height": 240}
@@ -70,7 +77,7 @@ def test_default_mission_reaches_the_target(tmp_path, capsys):
     assert nearest > 0 and out["min_clearance_m"] == pytest.approx(nearest, abs=0.5)
     track_m = sum(shapely.LineString(t).length for t in flown)  # tracks kept every 0.5 s: chords, a little short
     assert out["energy_used_j"] == pytest.approx(80 * track_m, rel=0.01)
-    assert math.dist(flown[-1][-1], scenario.target) <= arrival_tolerance(scenario)
+    assert math.dist(flown[-1][-1], scenario.target) <= promised_arrival_m(scenario)
 
 
 @pytest.mark.parametrize("seed", range(10, 30))
@@ -79,7 +86,7 @@ def test_twenty_seeded_towns(seed):
     scenario = parse_scenario(raw)
     summary, _ = run_recorded(scenario, raw, None, progress=None)
     assert summary.outcome == "reached", summary.reason
-    assert math.dist(summary.position, scenario.target) <= arrival_tolerance(scenario)
+    assert math.dist(summary.position, scenario.target) <= promised_arrival_m(scenario)
     assert_safe_mission(scenario, summary)
 
 
@@ -97,7 +104,7 @@ def test_small_battery_returns_home_and_says_why():
     assert summary.outcome == "energy" and "not enough energy" in summary.reason
     assert summary.energy_used_j <= scenario.battery_j  # never started a leg it could not finish and come back from
     assert energy_from_tracks(scenario, summary) == pytest.approx(summary.energy_used_j, rel=0.02)
-    assert math.dist(summary.position, scenario.start) < arrival_tolerance(scenario)  # home, to GNSS accuracy
+    assert math.dist(summary.position, scenario.start) < promised_arrival_m(scenario)  # home, to GNSS accuracy
     assert_safe_mission(scenario, summary)
 
 
@@ -343,7 +350,7 @@ def test_every_trap_with_a_way_is_reached(name):
     assert true_way_exists(scenario)  # judged independently (GEOS on the true buildings)
     summary, _ = run_recorded(scenario, raw, None, progress=None)
     assert summary.outcome == "reached", summary.reason
-    assert math.dist(summary.position, scenario.target) <= arrival_tolerance(scenario)
+    assert math.dist(summary.position, scenario.target) <= promised_arrival_m(scenario)
     assert_safe_mission(scenario, summary)
 
 
@@ -400,12 +407,12 @@ def test_a_tour_skips_the_unreachable_destination_visits_the_others_and_comes_ho
     assert status["inside"]["status"] == "skipped" and "proven" in status["inside"]["reason"]
     assert status["north"]["status"] == status["east"]["status"] == "reached"
     assert summary.outcome == "partial", summary.reason
-    assert math.dist(summary.position, scenario.start) <= arrival_tolerance(scenario)  # home at the end
+    assert math.dist(summary.position, scenario.start) <= promised_arrival_m(scenario)  # home at the end
     assert_safe_mission(scenario, summary)
     ends = [t[-1] for t in summary.flown_tracks]  # each reached destination is where a leg ended
     for name in ("north", "east"):
         point = status[name]["point"]
-        assert min(math.dist(e, point) for e in ends) <= arrival_tolerance(scenario)
+        assert min(math.dist(e, point) for e in ends) <= promised_arrival_m(scenario)
     assert summary.energy_used_j == pytest.approx(energy_from_tracks(scenario, summary), rel=0.01)
     rows, ending = replay(log)
     assert rows and all(r.match for r in rows) and ending == "the log is complete"
@@ -426,7 +433,7 @@ def test_a_tour_on_a_small_battery_leaves_out_what_cannot_fit_and_still_comes_ho
         assert d["status"] in ("reached", "not attempted")
         if d["status"] == "not attempted":
             assert d["reason"].startswith("energy")
-    assert math.dist(summary.position, scenario.start) <= arrival_tolerance(scenario)
+    assert math.dist(summary.position, scenario.start) <= promised_arrival_m(scenario)
     assert energy_from_tracks(scenario, summary) <= scenario.battery_j * 1.01 and summary.energy_left_j >= 0
     assert_safe_mission(scenario, summary)
 
