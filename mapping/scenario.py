@@ -29,6 +29,10 @@ from uavplan.mapping.world_file import (
     parse_ring,
 )
 
+MAX_SEED = 2**63 - 1
+"""The largest seed (numpy's generators take any size, but the capture seeds derived from it are
+64-bit; a seed is a whole number in 0 .. MAX_SEED)."""
+
 SCENARIO_KEYS = {
     "origin",
     "start",
@@ -212,8 +216,8 @@ def parse_scenario(data, source: str | None = None) -> Scenario:
     if camera.width < 16 or camera.height < 16 or camera.photos < 3:
         raise InputError("needs width and height >= 16 pixels and at least 3 photos", source, "camera")
     seed = f.data.get("seed", 0)
-    if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
-        raise f.fail("seed", f"must be a whole number >= 0, got {seed!r}")
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
+        raise f.fail("seed", f"must be a whole number in 0 .. 2^63 - 1, got {seed!r}")
     scenario = Scenario(
         origin_lonlat=origin,
         start=f.point("start"),

@@ -108,9 +108,10 @@ def capture_seed(scenario: Scenario, iteration: int) -> int:
     Returns
     -------
     int
-        The seed.
+        The seed: ``seed * 1000 + iteration``, reduced modulo 2^63 (the same number for every
+        scenario seed below 9.2e15; beyond, the stated rule keeps it a 64-bit seed).
     """
-    return scenario.seed * 1000 + iteration
+    return (scenario.seed * 1000 + iteration) % 2**63
 
 
 MISSION_METHOD = Method.EXACT

@@ -389,6 +389,6 @@ def capture(
         yaws,
         camera,
         pixel_sigma=pixel_sigma,
-        seeds=[seed * 1000 + k for k in range(photos)],
+        seeds=[(seed * 1000 + k) % 2**63 for k in range(photos)],  # photo k's seed, kept 64-bit
         max_range=max_range,
     )

@@ -1,18 +1,24 @@
 """The uavplan command line: the parser from the command modules, errors to exit codes.
 
-Exit codes: 0 success; 2 bad input (file, field or value; the message names it);
-3 no safe plan (start or goal too close to an obstacle, no admissible path), or a mission
-that ended without reaching its target (``no_path``, ``unresolved``, ``iteration_limit``).
+Exit codes: 0 success; 1 a claim that did not hold, or a fault outside the input (a full disk,
+an output that cannot be written, a closed standard output, memory); 2 bad input (file, field or
+value; the message names it); 3 no safe plan (start or goal too close to an obstacle, no
+admissible path), or a mission that ended without reaching its target (``no_path``,
+``unresolved``, ``iteration_limit``); 130 interrupted (Ctrl-C), 143 terminated (SIGTERM). Every
+ending is one line on standard error, never a traceback; what was written stays (a mission's log
+is flushed after every message, so it reads up to its last stage).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import signal
 import sys
 
 from uavplan.mapping.errors import InputError
 from uavplan.pipeline.commands import COMMANDS
-from uavplan.pipeline.commands.common import EXIT_INPUT, EXIT_PLANNING
+from uavplan.pipeline.commands.common import EXIT_FAULT, EXIT_INPUT, EXIT_PLANNING
 from uavplan.planning.errors import PlanningError
 
 
@@ -33,6 +39,14 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+class Terminated(BaseException):  # like KeyboardInterrupt: no "except Exception" swallows it
+    """SIGTERM arrived: the command stops as after Ctrl-C, with its own exit code."""
+
+
+def _terminate(signum, frame):
+    raise Terminated()
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run ``uavplan``: bad input exits 2 with a message naming the problem, never a traceback.
 
@@ -44,17 +58,64 @@ def main(argv: list[str] | None = None) -> int:
     Returns
     -------
     int
-        The exit code (0 done, 1 a claim or target failed, 2 bad input, 3 no path).
+        The exit code (0 done, 1 a claim failed or a fault, 2 bad input, 3 no path, 130
+        interrupted, 143 terminated).
     """
     args = build_parser().parse_args(argv)
+    previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         return args.func(args)
     except InputError as e:
-        print(f"uavplan: error: {e}", file=sys.stderr)
-        return EXIT_INPUT
+        return _say(f"error: {e}", EXIT_INPUT)
     except PlanningError as e:
-        print(f"uavplan: no plan: {e}", file=sys.stderr)
-        return EXIT_PLANNING
+        return _say(f"no plan: {e}", EXIT_PLANNING)
+    except KeyboardInterrupt:
+        return _say("interrupted (Ctrl-C); what was written so far is kept", 130)
+    except Terminated:
+        return _say("terminated (SIGTERM); what was written so far is kept", 143)
+    except BrokenPipeError:  # standard output closed early (| head): say nothing more there
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return _say("standard output closed before the end", EXIT_FAULT)
+    except MemoryError:
+        return _say("out of memory: the input is larger than this machine can hold (see README, Limits)", EXIT_FAULT)
+    except OSError as e:  # a full disk, an output found unwritable only when written
+        where = f"{e.filename}: " if e.filename else ""
+        return _say(f"error: {where}{e.strerror or e}", EXIT_FAULT)
+    except SystemError as e:  # a signal that arrived inside a compiled kernel comes back wrapped
+        cause = _signal_in(e)
+        if cause is None:
+            raise
+        return _say(
+            f"{cause} (SIGTERM); what was written so far is kept"
+            if cause == "terminated"
+            else f"{cause} (Ctrl-C); what was written so far is kept",
+            143 if cause == "terminated" else 130,
+        )
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def _signal_in(error: BaseException) -> str | None:
+    """``interrupted`` or ``terminated`` when ``error`` was caused by Ctrl-C or SIGTERM (numba's
+    dispatcher turns a signal raised during a kernel into a SystemError set on top of it)."""
+    seen = error.__cause__ or error.__context__
+    while seen is not None:
+        if isinstance(seen, KeyboardInterrupt):
+            return "interrupted"
+        if isinstance(seen, Terminated):
+            return "terminated"
+        seen = seen.__cause__ or seen.__context__
+    return None
+
+
+def _say(message: str, code: int) -> int:
+    """One line on standard error (never raising: stderr may be closed too); the exit code."""
+    try:
+        print(f"uavplan: {message}", file=sys.stderr)
+    except OSError:
+        pass
+    return code
 
 
 if __name__ == "__main__":

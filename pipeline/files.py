@@ -190,9 +190,16 @@ def check_output(path: str | Path | None, flag: str, *, folder: bool = False) ->
     """
     if path is None:
         return
-    import os
+    try:
+        _check_output(Path(path), flag, folder)
+    except InputError:
+        raise
+    except OSError as e:  # a name too long, a loop of links ...
+        raise InputError(f"cannot be written: {e.strerror or e}", str(path), flag) from None
 
-    p = Path(path)
+
+def _check_output(p: Path, flag: str, folder: bool) -> None:
+    """``check_output``'s work (may raise OSError from the file system's own checks)."""
     if folder:
         if p.exists() and not p.is_dir():
             raise InputError("is a file, expected a folder", str(p), flag)
@@ -210,27 +217,36 @@ def check_output(path: str | Path | None, flag: str, *, folder: bool = False) ->
         parent.mkdir(parents=True, exist_ok=True)
     except OSError as e:
         raise InputError(f"cannot create its folder: {e.strerror}", str(p), flag) from None
+    if folder:
+        return
+    wanted = SUFFIXES.get(flag)
+    if wanted and p.suffix.lower() not in wanted:
+        raise InputError(
+            f"unknown format {p.suffix or '(none)'!r}: give a name ending in {', '.join(wanted)}", str(p), flag
+        )
+    _probe(p, flag)
 
 
-def free_log_name(path: str | Path) -> Path:
-    """``path`` if it does not exist, else the first ``stem-K.mcap`` that does not.
+SUFFIXES = {"--plot": (".png", ".svg", ".pdf")}
+"""The file endings an output flag accepts (the plots are written by matplotlib in these)."""
 
-    Parameters
-    ----------
-    path : str or Path
-        The wanted name.
 
-    Returns
-    -------
-    Path
-        A name not taken.
-    """
-    p = Path(path)
-    k = 1
-    while p.exists():
-        p = Path(path).with_name(f"{Path(path).stem}-{k}{Path(path).suffix}")
-        k += 1
-    return p
+def _probe(p: Path, flag: str) -> None:
+    """Whether a file can really be made at ``p`` (a place like /proc passes every permission
+    test and still refuses; a name can be too long): made and removed again when it did not
+    exist; an existing one must be a writable regular file."""
+    try:
+        fd = os.open(p, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, 0o644)
+    except FileExistsError:
+        if flag == "--log":  # a log is created exclusively, or replaced with --force (create_output)
+            return
+        if p.is_symlink() or not p.is_file() or not os.access(p, os.W_OK):
+            raise InputError("exists and is not a writable file", str(p), flag) from None
+        return
+    except OSError as e:
+        raise InputError(f"cannot be written: {e.strerror or e}", str(p), flag) from None
+    os.close(fd)
+    p.unlink()
 
 
 class _DirectoryLock:

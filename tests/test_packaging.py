@@ -22,11 +22,15 @@ def _tracked(folder: str) -> list[Path]:
 def test_every_folder_with_an_init_is_a_listed_package():
     config = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]
     listed = set(config["packages"])
-    on_disk = {"uavplan", "uavplan.data"} | {
-        "uavplan." + ".".join(p.parent.relative_to(ROOT).parts)
-        for part in PARTS
-        for p in (ROOT / part).rglob("__init__.py")
-    }
+    on_disk = (
+        {"uavplan", "uavplan.data"}
+        | {f"uavplan.data.{d.name}" for d in (ROOT / "data").iterdir() if d.is_dir() and d.name != "__pycache__"}
+        | {
+            "uavplan." + ".".join(p.parent.relative_to(ROOT).parts)
+            for part in PARTS
+            for p in (ROOT / part).rglob("__init__.py")
+        }
+    )
     assert listed == on_disk
     assert config["package-dir"] == {"uavplan": "uavplan", "uavplan.data": "data", **{f"uavplan.{p}": p for p in PARTS}}
 

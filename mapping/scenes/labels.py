@@ -46,8 +46,19 @@ def _parsed(raw: dict):
     return parse_scenario(raw, raw.get("name"))
 
 
-def _tall(scenario) -> shapely.Geometry:
-    """The union of the true buildings the UAV cannot fly over."""
+def tall_buildings(scenario) -> shapely.Geometry:
+    """The union of the true buildings the UAV cannot fly over (height at or above the altitude).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The parsed scenario.
+
+    Returns
+    -------
+    shapely.Geometry
+        The union (m).
+    """
     tall = [b.to_shapely() for b in scenario.world.buildings if b.height >= scenario.altitude]
     return shapely.union_all(tall) if tall else shapely.Polygon()
 
@@ -146,7 +157,7 @@ def optimum_length_m(raw: dict, quad_segs: int = 16) -> float | None:
     import networkx as nx
 
     s = _parsed(raw)
-    tall = _tall(s)
+    tall = tall_buildings(s)
     a, b = tuple(map(float, s.start)), tuple(map(float, s.target))
     if tall.is_empty:
         return math.dist(a, b)
@@ -189,7 +200,7 @@ def label_scene(raw: dict) -> dict:
         ``unresolved``, ``partial``).
     """
     s = _parsed(raw)
-    tall = _tall(s)
+    tall = tall_buildings(s)
     m = pose_margin_m(s)
     labels = [place_label(tall, s.start, d.point, s.rho, m) for d in s.destinations]
     worst = max(labels, key=LABELS.index)

@@ -18,10 +18,9 @@ import time
 from pathlib import Path
 
 import numpy as np
-import shapely
 
 from uavplan.mapping.scenario import parse_scenario
-from uavplan.mapping.scenes.labels import BAND_WAY, WAY, label_scene
+from uavplan.mapping.scenes.labels import BAND_WAY, WAY, joined, label_scene, tall_buildings
 from uavplan.mapping.world_file import PlanningProblem
 from uavplan.mission.mission_loop import MISSION_METHOD, Outcome
 from uavplan.mission.navigation import Strategy
@@ -47,15 +46,7 @@ def way_exists(scenario) -> bool:
     bool
         Whether start and target lie in one piece of the rho-free space.
     """
-    tall = [b.to_shapely() for b in scenario.world.buildings if b.height >= scenario.altitude]
-    if not tall:
-        return True
-    forbidden = shapely.union_all(tall).buffer(scenario.rho, quad_segs=32)
-    pts = np.vstack([np.asarray(shapely.get_coordinates(forbidden)), [scenario.start, scenario.target]])
-    box = shapely.box(*(pts.min(axis=0) - 2 * scenario.rho), *(pts.max(axis=0) + 2 * scenario.rho))
-    free = box.difference(forbidden)
-    start, goal = shapely.Point(scenario.start), shapely.Point(scenario.target)
-    return any(p.covers(start) and p.covers(goal) for p in getattr(free, "geoms", [free]))
+    return joined(tall_buildings(scenario), scenario.start, scenario.target, scenario.rho)
 
 
 def omniscient_length(scenario) -> float | None:

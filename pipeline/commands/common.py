@@ -4,8 +4,9 @@ from __future__ import annotations
 
 from uavplan.mapping.errors import InputError
 
-EXIT_OK, EXIT_INPUT, EXIT_PLANNING = 0, 2, 3
-"""0 success; 2 bad input (the message names file, field and value); 3 no safe plan (or a
+EXIT_OK, EXIT_FAULT, EXIT_INPUT, EXIT_PLANNING = 0, 1, 2, 3
+"""0 success; 1 a claim that did not hold, or a fault outside the input (disk, memory, a closed
+standard output); 2 bad input (the message names file, field and value); 3 no safe plan (or a
 mission that ended without reaching the target)."""
 
 

@@ -116,8 +116,8 @@ def run(args: argparse.Namespace) -> int:
     check_output(args.log or "mission.mcap", "--log")
     check_output(args.plot, "--plot")
     if args.seed is not None:
-        if args.seed < 0:
-            raise InputError(f"must be >= 0, got {args.seed}", "command line", "--seed")
+        if not 0 <= args.seed <= 2**63 - 1:
+            raise InputError(f"must be a whole number in 0 .. 2^63 - 1, got {args.seed}", "command line", "--seed")
         raw = {**raw, "seed": args.seed}
     scenario = parse_scenario(raw, source)
     if args.max_iterations < 1:

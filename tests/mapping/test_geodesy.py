@@ -37,17 +37,6 @@ def test_the_scale_bound_is_above_proj_s_scale(lon0, lat0, dx, dy):
     assert scale_bound(abs(x)) - k < 0.03 * (k - 1) + 2e-9  # tight: (a/b)^6 - 1 = 2 % of the excess at worst
 
 
-def _square(lon, lat, half_m):
-    d_lon, d_lat = half_m / (111_320.0 * math.cos(math.radians(lat))), half_m / 110_574.0
-    return [
-        [lon - d_lon, lat - d_lat],
-        [lon + d_lon, lat - d_lat],
-        [lon + d_lon, lat + d_lat],
-        [lon - d_lon, lat + d_lat],
-        [lon - d_lon, lat - d_lat],
-    ]
-
-
 def _wall(lon, lat, half_ns_m, half_ew_m):
     d_lon, d_lat = half_ew_m / (111_320.0 * math.cos(math.radians(lat))), half_ns_m / 110_574.0
     return [
@@ -57,6 +46,10 @@ def _wall(lon, lat, half_ns_m, half_ew_m):
         [lon - d_lon, lat + d_lat],
         [lon - d_lon, lat - d_lat],
     ]
+
+
+def _square(lon, lat, half_m):
+    return _wall(lon, lat, half_m, half_m)
 
 
 def _map(distance_km):

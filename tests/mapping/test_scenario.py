@@ -54,7 +54,8 @@ def changed(**kv):
         (changed(camera={"width": 64.5}), r"camera\.width: must be a whole number"),
         (changed(camera={"lens": 3}), r"camera\.lens: unknown key"),
         (changed(horizon=15), r"horizon: must exceed 2 rho"),
-        (changed(seed=-1), r"seed: must be a whole number >= 0"),
+        (changed(seed=-1), r"seed: must be a whole number in 0 \.\. 2\^63 - 1, got -1"),
+        (changed(seed=2**64), r"seed: must be a whole number in 0 \.\. 2\^63 - 1, got 18446744073709551616"),
         (changed(battery=1), r"battery: unknown key"),
     ],
 )

@@ -17,6 +17,7 @@ MARGIN = 1.5 + 10.0 * math.tan(math.radians(3.0))  # 3 sigma GNSS + rho tan(3 si
 
 
 def _tall(raw):
+    """The scenario and its tall buildings, by GEOS here (not the labeller's own helper)."""
     s = parse_scenario(raw, raw["name"])
     return s, shapely.union_all([b.to_shapely() for b in s.world.buildings if b.height >= s.altitude])
 

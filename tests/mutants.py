@@ -1,0 +1,212 @@
+"""Planted bugs in the safety-critical code, each run against the tests that should catch it.
+
+    python tests/mutants.py            # every mutant (long: each one recompiles the kernels)
+    python tests/mutants.py --list     # the list
+    python tests/mutants.py --only proof_disk_rho,search_floor_loose
+
+Each mutant replaces one exact piece of text in one file of the work tree, runs its test files
+(``pytest -x -q``), and puts the file back whatever happens. A mutant is *caught* when the tests
+fail, *survived* when they pass, *stale* when its text is no longer in the file (the code moved:
+update the mutant). The run prints one line per mutant and exits 1 on any survivor or stale
+mutant. It is not part of the suite (time); run it after changing a safety-critical function
+(README, For contributors).
+"""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@dataclass(frozen=True)
+class Mutant:
+    name: str
+    kind: str  # which safety claim it attacks
+    path: str
+    old: str
+    new: str
+    tests: tuple[str, ...]
+
+
+MUTANTS = (
+    Mutant(
+        "proof_disk_rho",
+        "no-path proof",
+        "mission/no_path.py",
+        "rho - ev[:, 2], quad_segs",
+        "rho + 0 * ev[:, 2], quad_segs",
+        ("tests/mission/test_proof_edges.py",),
+    ),
+    Mutant(
+        "proof_disk_half_u",
+        "no-path proof",
+        "mission/no_path.py",
+        "rho - ev[:, 2], quad_segs",
+        "rho - 0.5 * ev[:, 2], quad_segs",
+        ("tests/mission/test_proof_edges.py",),
+    ),
+    Mutant(
+        "proof_target_in_disk_ignored",
+        "no-path proof",
+        "mission/no_path.py",
+        "    if forbidden.covers(goal):",
+        "    if False:",
+        ("tests/mission/test_proof_edges.py", "tests/pipeline/test_mission.py"),
+    ),
+    Mutant(
+        "search_floor_loose",
+        "eq. (9) in the search",
+        "planning/interest_points/planner.py",
+        "floor_d = clearance_floor(problem.rho)\n",
+        "floor_d = clearance_floor(problem.rho) * (1 - 1e-3)\n",
+        ("tests/planning/test_rho_edges.py",),
+    ),
+    Mutant(
+        "exact_floor_loose",
+        "eq. (9) in the exact method",
+        "planning/exact/method.py",
+        "        return clearance_floor(self.rho)\n",
+        "        return clearance_floor(self.rho) * (1 - 1e-3)\n",
+        ("tests/planning/test_rho_edges.py",),
+    ),
+    Mutant(
+        "tolerance_loose",
+        "the one tolerance",
+        "planning/tolerance.py",
+        "return rho * (1.0 - RHO_RTOL)",
+        "return rho * (1.0 - 1e-3)",
+        ("tests/planning/test_rho_edges.py", "tests/planning/test_planner.py"),
+    ),
+    Mutant(
+        "bug1_closest_never_updated",
+        "Bug1",
+        "mission/strategies/bug1.py",
+        "if d is None or walk.closest_distance_m < d:",
+        "if False:",
+        ("tests/mission/test_proof_edges.py",),
+    ),
+    Mutant(
+        "energy_no_way_home",
+        "energy (paper step 4)",
+        "mission/energy.py",
+        "needed = energy_per_m * (leg_m + home_m)",
+        "needed = energy_per_m * leg_m",
+        ("tests/mission/test_flight.py", "tests/pipeline/test_mission.py"),
+    ),
+    Mutant(
+        "interest_points_nearer",
+        "eq. (13)",
+        "planning/interest_points/points.py",
+        "ru, rn = rho * u, rho * n",
+        "ru, rn = 0.9 * rho * u, 0.9 * rho * n",
+        ("tests/planning/test_interest_points.py", "tests/planning/test_planner.py"),
+    ),
+    Mutant(
+        "frame_scale_ignored",
+        "clearance on a real map",
+        "mapping/geodesy.py",
+        "    return scale_bound(max(abs(x) for x, _ in xy)) / K_UTM_MIN",
+        "    return 1.0",
+        ("tests/mapping/test_geodesy.py",),
+    ),
+    Mutant(
+        "frame_scale_no_utm",
+        "clearance on a real map",
+        "mapping/geodesy.py",
+        "    return scale_bound(max(abs(x) for x, _ in xy)) / K_UTM_MIN",
+        "    return scale_bound(max(abs(x) for x, _ in xy))",
+        ("tests/mapping/test_geodesy.py",),
+    ),
+    Mutant(
+        "log_not_exclusive",
+        "no log lost",
+        "pipeline/files.py",
+        "_EXCLUSIVE = os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW",
+        "_EXCLUSIVE = os.O_WRONLY | os.O_CREAT | os.O_TRUNC",
+        ("tests/pipeline/test_exclusive_outputs.py",),
+    ),
+    Mutant(
+        "force_over_a_busy_log",
+        "no log lost",
+        "pipeline/files.py",
+        "    if _busy(wanted):",
+        "    if False:",
+        ("tests/pipeline/test_exclusive_outputs.py",),
+    ),
+    Mutant(
+        "roof_by_rgb_alone",
+        "evidence of walls",
+        "perception/segment.py",
+        "ROOF_CHROMA = 0.09",
+        "ROOF_CHROMA = 9.0",
+        ("tests/perception/test_perception.py",),
+    ),
+    Mutant(
+        "label_margin_zero",
+        "the scene oracle",
+        "mapping/scenes/labels.py",
+        "    return g + scenario.rho * math.tan(h)",
+        "    return 0.0 * (g + scenario.rho * math.tan(h))",
+        ("tests/mapping/test_scene_families.py",),
+    ),
+)
+
+
+def run(mutant: Mutant, timeout_s: float) -> tuple[str, float, str]:
+    """Plant ``mutant``, run its tests, restore the file: ``caught``, ``survived`` or ``stale``,
+    the seconds it took, and pytest's last line (which test failed, and how)."""
+    path = ROOT / mutant.path
+    original = path.read_text()
+    if original.count(mutant.old) != 1:
+        return "stale", 0.0, ""
+    t0 = time.perf_counter()
+    try:
+        path.write_text(original.replace(mutant.old, mutant.new))
+        try:
+            out = subprocess.run(
+                [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", *mutant.tests],
+                cwd=ROOT,
+                capture_output=True,
+                text=True,
+                timeout=timeout_s,
+            )
+            verdict = "survived" if out.returncode == 0 else "caught"
+            lines = [ln for ln in out.stdout.splitlines() if ln.startswith(("FAILED", "ERROR"))]
+            last = (lines or out.stdout.strip().splitlines()[-1:] or [""])[0]
+        except subprocess.TimeoutExpired:
+            verdict, last = "caught", "timed out"  # a hang is a failure the suite would see
+    finally:
+        path.write_text(original)
+    return verdict, time.perf_counter() - t0, last
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--only", help="comma-separated mutant names")
+    parser.add_argument("--list", action="store_true", help="list the mutants and exit")
+    parser.add_argument("--timeout", type=float, default=900.0, help="seconds per mutant's tests")
+    args = parser.parse_args(argv)
+    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))  # a kill still puts the file back (finally)
+    chosen = [m for m in MUTANTS if not args.only or m.name in args.only.split(",")]
+    if args.list:
+        for m in chosen:
+            print(f"{m.name:<30} {m.kind:<28} {m.path}")
+        return 0
+    counts = {"caught": 0, "survived": 0, "stale": 0}
+    for m in chosen:
+        verdict, seconds, last = run(m, args.timeout)
+        counts[verdict] += 1
+        print(f"{verdict:<9} {m.name:<30} {m.kind:<28} {seconds:6.0f} s  {last[:110]}", flush=True)
+    print(f"{counts['caught']} caught, {counts['survived']} survived, {counts['stale']} stale of {len(chosen)}")
+    return 0 if counts["survived"] == counts["stale"] == 0 else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,113 @@
+"""Faults from outside the input end in one line on standard error and a stated exit code, never
+a traceback: outputs that cannot be written, seeds out of range, Ctrl-C, SIGTERM, a full disk,
+a closed standard output. Each case is run as a user would, in a process of its own."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+WORLD = "bundled:paper19_to_19000_19000"
+
+
+def uavplan(*args, **kw) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "uavplan.pipeline.cli", *args],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        cwd=kw.pop("cwd", ROOT),
+        **kw,
+    )
+
+
+def _one_line(err: str) -> None:
+    assert "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1, err
+    assert err.startswith("uavplan: ")
+
+
+@pytest.mark.parametrize(
+    "args, words",
+    [
+        (["plan", WORLD, "--plot", "/proc/uavplan-test.png"], "cannot be written"),
+        (["plan", WORLD, "--plot", "x.xyz"], "unknown format '.xyz'"),
+        (["plan", WORLD, "--plot", "plan.mcap"], "unknown format '.mcap'"),
+        (["plan", WORLD, "--plot", "a" * 300 + ".png"], "cannot be written"),
+        (["plan", WORLD, "--export-plan", "/proc/uavplan-test.plan"], "cannot be written"),
+        (["plan", WORLD, "--plot", "/dev/full"], "unknown format"),
+        (["mission", "--plot", "/proc/uavplan-test.png", "--max-iterations", "1"], "cannot be written"),
+        (["mission", "--seed", str(2**64), "--max-iterations", "1"], "0 .. 2^63 - 1"),
+        (["mission", "--seed", str(10**100), "--max-iterations", "1"], "0 .. 2^63 - 1"),
+    ],
+)
+def test_outputs_and_numbers_that_cannot_be_are_named_exit_2(tmp_path, args, words):
+    out = uavplan(*args, cwd=tmp_path)
+    assert out.returncode == 2, out.stderr
+    _one_line(out.stderr)
+    assert words in out.stderr
+    assert not list(tmp_path.glob("*.mcap"))  # refused before any work: no log begun
+
+
+def test_the_largest_seed_is_flown(tmp_path):
+    out = uavplan("mission", "--seed", str(2**63 - 1), "--max-iterations", "1", "--json", cwd=tmp_path)
+    assert out.returncode in (0, 3) and "Traceback" not in out.stderr
+
+
+def test_a_full_disk_under_standard_output_is_one_line_exit_1():
+    with open("/dev/full", "w") as full:
+        out = subprocess.run(
+            [sys.executable, "-m", "uavplan.pipeline.cli", "plan", WORLD, "--json"],
+            stdout=full,
+            stderr=subprocess.PIPE,
+            text=True,
+            timeout=300,
+            cwd=ROOT,
+        )
+    assert out.returncode == 1
+    _one_line(out.stderr)
+    assert "No space left on device" in out.stderr
+
+
+def test_a_closed_standard_output_is_one_line_exit_1():
+    read, write = os.pipe()
+    os.close(read)  # nobody will read: the first write fails with EPIPE
+    proc = subprocess.run(
+        [sys.executable, "-m", "uavplan.pipeline.cli", "plan", WORLD, "--json"],
+        stdout=write,
+        stderr=subprocess.PIPE,
+        text=True,
+        timeout=300,
+        cwd=ROOT,
+    )
+    os.close(write)
+    assert proc.returncode == 1
+    _one_line(proc.stderr)
+    assert "standard output closed" in proc.stderr
+
+
+@pytest.mark.parametrize("sig, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_ctrl_c_and_sigterm_end_a_mission_in_one_line_and_keep_its_log(tmp_path, sig, code):
+    log = tmp_path / "m.mcap"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "uavplan.pipeline.cli", "mission", "--log", str(log)],
+        cwd=tmp_path,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    deadline = time.time() + 240
+    while time.time() < deadline and not (log.exists() and b"/stage/extract/output" in log.read_bytes()):
+        time.sleep(0.2)
+    proc.send_signal(sig)
+    err = proc.communicate(timeout=120)[1]
+    assert proc.returncode == code, err
+    _one_line(err)
+    from uavplan.pipeline.log.mcap_log import read_log
+
+    assert read_log(log).on("/stage/extract/output")  # readable up to what was recorded
