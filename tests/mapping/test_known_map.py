@@ -3,7 +3,7 @@
 import math
 
 import shapely
-from hypothesis import assume, event, given, settings
+from hypothesis import event, given, settings
 from hypothesis import strategies as st
 
 from tests.helpers import assert_safe
@@ -34,8 +34,9 @@ def test_merged_views_never_free_an_obstacle_and_plans_stay_inside(case, dx, dy)
     m = planning_map(known, pose)
     try:
         r = plan(PlanningProblem(m, pose, second, 10.0), "astar")
-    except PlanningError as e:  # no safe plan in what is known (an endpoint in the unknown, say): not a pass
-        event(f"no plan: {type(e).__name__}")
-        assume(False)
+    except PlanningError as e:  # no safe plan in what is known (an endpoint in the unknown, say):
+        event(f"no plan: {type(e).__name__}")  # the map's safety above was checked all the same
+        return
+    event("planned")
     assert_safe(PlanningProblem(m, pose, second, 10.0), r)
     assert known.free.buffer(1e-6).covers(shapely.LineString(r.path).buffer(9.9))

@@ -50,7 +50,12 @@ def test_apf_gives_up_at_the_iteration_limit():
     with pytest.raises(APFFailure) as e:
         apf_plan(p, APFParams(max_iterations=50))
     assert e.value.outcome == "iteration_limit" and e.value.iterations == 50
-    assert set(OUTCOMES) >= {"reached", "left_area"}
+    assert e.value.outcome in OUTCOMES
+
+
+def test_apf_reaches_the_goal_on_an_empty_map():
+    result = apf_plan(PlanningProblem(ObstacleMap(), (0.0, 0.0), (100.0, 0.0), 10.0))
+    assert math.dist(result.path[-1], (100.0, 0.0)) <= 1e-6 and result.length_m >= 100.0 - 1e-6
 
 
 def test_apf_tuning_keeps_the_shortest_safe_path():

@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import assume, event, given, settings
 from hypothesis import strategies as st
 
 from tests.helpers import (
@@ -279,8 +279,9 @@ def test_dropped_ways_change_no_travel_time(problem, cap):
 
     try:
         check_endpoints(problem)
-    except PlanningError:
-        return
+    except PlanningError as e:  # an input whose endpoints are refused: discarded, and counted
+        event(f"endpoints refused: {type(e).__name__}")
+        assume(False)
     graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
     for heuristic in (True, False):
         every = _search(graph, problem, heuristic, True, way_cap=10**9)[0]
