@@ -173,6 +173,22 @@ MUTANTS = (
         ("tests/pipeline/test_replay_tamper.py",),
     ),
     Mutant(
+        "replay_last_stage_alphabetical",
+        "replay",
+        "pipeline/log/replay.py",
+        "last = next(reversed(inputs)) if inputs else None",
+        "last = max(inputs) if inputs else None",
+        ("tests/pipeline/test_replay_tamper.py",),
+    ),
+    Mutant(
+        "log_cut_magic_is_complete",
+        "damaged logs",
+        "pipeline/log/mcap_log.py",
+        "out.complete = short <= 0",
+        "out.complete = True",
+        ("tests/pipeline/test_damaged_logs.py",),
+    ),
+    Mutant(
         "label_margin_zero",
         "the scene oracle",
         "mapping/scenes/labels.py",

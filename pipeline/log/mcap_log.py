@@ -227,8 +227,11 @@ def read_log(path: str | Path) -> LogContents:
                             f"the footer puts the summary at byte {record.summary_start}, "
                             f"the data section ends at byte {data_end}"
                         )
-                    out.complete = True
                     out.corrupt = _summary_crc_error(path, f.tell(), record)
+                    short = f.tell() + len(MCAP_MAGIC) - size  # the closing magic's bytes missing
+                    out.complete = short <= 0
+                    if short > 0:  # cut in the last 8 bytes: as after a kill, not a finished file
+                        out.error = f"the file ends {short} bytes short of its closing magic"
         except _Corrupt as e:
             out.corrupt = str(e)
         except Exception as e:

@@ -165,7 +165,7 @@ def replay(path, stage: str | None = None, iteration: int | None = None) -> tupl
     if contents.complete:
         ending = "the log is complete"
     else:
-        last = max(inputs) if inputs else None
+        last = next(reversed(inputs)) if inputs else None  # the last recorded, in the log's order
         where = f"iteration {last[0]}, stage {last[1]}" if last else "before any stage"
         ending = f"the log is truncated ({contents.error}): it ends at {where}"
     return rows, ending

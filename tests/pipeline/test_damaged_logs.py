@@ -41,9 +41,11 @@ def test_every_cut_is_truncated_never_corrupt_and_keeps_what_came_before(small_l
     for k in range(9, len(small_log)):
         f.write_bytes(small_log[:k])
         c = read_log(f)
-        assert state(c) in ("truncated", "complete"), (k, c.corrupt)
+        assert state(c) == "truncated", (k, c.corrupt)  # a cut anywhere, the closing magic's last byte too
         counts.append(len(c.messages))
     assert counts == sorted(counts) and counts[-1] == 5  # a longer piece never reads less
+    f.write_bytes(small_log)
+    assert state(read_log(f)) == "complete"
 
 
 def test_every_flipped_bit_is_found(small_log, tmp_path):

@@ -81,3 +81,20 @@ def test_a_log_is_readable_while_its_writer_is_open(tmp_path):
     assert [m[0] for m in contents.messages] == ["/stage/x/input"] and not contents.complete
     log.close()
     assert read_log(path).complete
+
+
+def test_a_cut_log_names_the_last_stage_it_recorded(tmp_path):
+    """The last stage in the log's order, not the alphabetically last of its iteration."""
+    path = tmp_path / "cut.mcap"
+    log = MissionLog(path)
+    for at, stage in enumerate(("extract", "fly", "capture"), start=1):  # fly sorts after capture
+        log.write(
+            f"/stage/{stage}/input",
+            "uavplan.StageRecord",
+            STAGE_SCHEMA,
+            {"iteration": 2, "call": 1, "stage": stage, "data": {}},
+            at,
+        )
+    _, ending = replay(path)  # never closed: as a killed mission leaves it
+    assert "truncated" in ending and ending.endswith("it ends at iteration 2, stage capture")
+    log.close()
