@@ -39,6 +39,7 @@ from uavplan.mission.strategies.bug1 import (
     walls_seen,
 )
 from uavplan.mission.strategies.free_space import (
+    GIVE_UP_RADIUS_RHO,
     UncertainPlace,
     describe_place,
     exit_point,
@@ -75,6 +76,7 @@ class NavigationState(Codec):
     strategy: Strategy = Strategy.FREE_SPACE
     given_up: tuple[tuple[float, float], ...] = ()
     bug1: Bug1State = field(default_factory=Bug1State)
+    looked: tuple[tuple[float, float], ...] = ()  # places looked at from close up before a give-up
 
 
 @dataclass(frozen=True)
@@ -187,12 +189,38 @@ def free_space_step(i: TargetInput, region) -> TargetChoice:
                 f"the optimistic way ({shapely.LineString(path).length:.0f} m) leaves certified space "
                 f"after {along:.0f} m",
             )
-        zones.append(give_up_place(path, point, i.rho))
+        place = give_up_place(path, point, i.rho)
+        look = _look_pose(i, region, place)
+        if look is not None:
+            state = replace(i.state, given_up=tuple(zones), looked=(*i.state.looked, place))
+            return _go(
+                i,
+                look,
+                TargetKind.LOOK,
+                state,
+                f"the place at ({place[0]:.0f}, {place[1]:.0f}) m could not be certified from here: "
+                "looking at it from the nearest safe pose before giving it up",
+            )
+        zones.append(place)
     return _stop(
         i,
         replace(i.state, given_up=tuple(zones)),
         f"gave up {MAX_GIVE_UPS} places in one iteration, none certifiable from here",
     )
+
+
+def _look_pose(i: TargetInput, region, place) -> tuple[float, float] | None:
+    """Where to look at a place about to be given up: the reachable point nearest to it (moved
+    in by the tracking margin), when the place was not looked at already (within a give-up disk)
+    and that point is at least rho / 2 from where the UAV stands (from here it saw it already).
+    A capture from there sees the place's walls at the shortest range the UAV may have, where
+    the heading's share of the margins is smallest."""
+    radius = GIVE_UP_RADIUS_RHO * i.rho
+    if any(math.dist(place, q) <= radius for q in i.state.looked):
+        return None
+    q = nearest_points(region, shapely.Point(place))[0]
+    look = _with_margin(i, (float(q.x), float(q.y)))
+    return look if math.dist(look, i.position) >= PROGRESS_RHO * i.rho else None
 
 
 def _bug1_unproven(i: TargetInput, region, why: str) -> TargetChoice:

@@ -28,6 +28,7 @@ class TargetKind(TextEnum):
     BOUNDARY = "boundary"  # Bug1: along the rho-contour of the obstacle met
     BUG1_CLOSEST = "bug1 closest point"  # Bug1: back to the contour's point closest to the target
     REACHABLE_VERTEX = "reachable vertex"  # the graph cannot reach the point: its best vertex instead
+    LOOK = "look point"  # free-space: the nearest safe pose to a place about to be given up
 
 
 @dataclass(frozen=True)

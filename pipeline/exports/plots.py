@@ -200,6 +200,7 @@ KIND_MARKERS = {
     "boundary": ("^", "#c1121f"),
     "bug1 closest point": ("*", "#e85d04"),
     "reachable vertex": ("s", "#555555"),
+    "look point": ("o", "#0077b6"),
 }
 
 

@@ -247,3 +247,25 @@ def test_bug1_without_a_proof_goes_on_with_free_space():
     c = choice(known, at, (230, 0), state=state)
     assert c.verdict == Verdict.GO and c.target.kind == TargetKind.LEAVE_POINT
     assert c.state.strategy == Strategy.FREE_SPACE and "on with free-space" in c.reason
+
+
+COURTYARD_24 = [  # a courtyard round (160, 0) whose west gate is 24 m wide: too narrow to certify here
+    shapely.box(95, -75, 105, -12),
+    shapely.box(95, 12, 105, 75),
+    shapely.box(95, 65, 225, 75),
+    shapely.box(95, -75, 225, -65),
+    shapely.box(215, -75, 225, 75),
+]
+
+
+def test_a_place_is_looked_at_from_the_nearest_safe_pose_before_it_is_given_up():
+    at = (80.0, 14.0)  # at the edge of certified space, off the gate's axis
+    c = choice(known_around(at, COURTYARD_24), at, (160.0, 0.0))
+    assert c.verdict == Verdict.GO and c.target.kind == TargetKind.LOOK
+    assert abs(c.target.point[1]) < 2.0  # on the gate's axis, in front of it
+    assert shapely.union_all(COURTYARD_24).distance(shapely.Point(c.target.point)) >= RHO  # and safe
+    assert c.state.looked and not c.state.given_up
+    there = c.target.point
+    again = choice(known_around(there, COURTYARD_24), there, (160.0, 0.0), state=c.state)
+    assert again.verdict == Verdict.UNRESOLVED  # looked at once: now given up, and named
+    assert again.places and again.places[0].width_m is not None and abs(again.places[0].width_m - 24.0) < 3.0
