@@ -157,17 +157,17 @@ def free_space_step(i: TargetInput, region) -> TargetChoice:
         The temporary target (or a reasoned stop) and the next state.
     """
     zones = list(i.state.given_up)
+    flyable = flyable_keep_m(i.rho, i.margin_m)
     for _ in range(MAX_GIVE_UPS):
         path = None
-        for keep in (flyable_keep_m(i.rho, i.margin_m), None):  # a followable way first, then any
+        for keep in (flyable, None):  # a followable way first, then any
             path = optimistic_path(i.known.evidence, zones, i.position, i.target, i.rho, keep)
             if path is not None:
                 break
         if path is None:
             state = replace(i.state, given_up=tuple(zones))
             if zones and optimistic_path(i.known.evidence, (), i.position, i.target, i.rho) is not None:
-                keep = flyable_keep_m(i.rho, i.margin_m)
-                places = tuple(describe_place(i.known.evidence, z, i.rho, keep) for z in zones)
+                places = tuple(describe_place(i.known.evidence, z, i.rho, flyable) for z in zones)
                 return TargetChoice(
                     Verdict.UNRESOLVED,
                     None,

@@ -69,10 +69,8 @@ def main(argv: list[str] | None = None) -> int:
         return _say(f"error: {e}", EXIT_INPUT)
     except PlanningError as e:
         return _say(f"no plan: {e}", EXIT_PLANNING)
-    except KeyboardInterrupt:
-        return _say("interrupted (Ctrl-C); what was written so far is kept", 130)
-    except Terminated:
-        return _say("terminated (SIGTERM); what was written so far is kept", 143)
+    except (KeyboardInterrupt, Terminated) as e:
+        return _say(*SIGNAL_ENDINGS[type(e)])
     except BrokenPipeError:  # standard output closed early (| head): say nothing more there
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
@@ -86,25 +84,26 @@ def main(argv: list[str] | None = None) -> int:
         cause = _signal_in(e)
         if cause is None:
             raise
-        return _say(
-            f"{cause} (SIGTERM); what was written so far is kept"
-            if cause == "terminated"
-            else f"{cause} (Ctrl-C); what was written so far is kept",
-            143 if cause == "terminated" else 130,
-        )
+        return _say(*SIGNAL_ENDINGS[cause])
     finally:
         signal.signal(signal.SIGTERM, previous)
 
 
-def _signal_in(error: BaseException) -> str | None:
-    """``interrupted`` or ``terminated`` when ``error`` was caused by Ctrl-C or SIGTERM (numba's
-    dispatcher turns a signal raised during a kernel into a SystemError set on top of it)."""
+SIGNAL_ENDINGS = {
+    KeyboardInterrupt: ("interrupted (Ctrl-C); what was written so far is kept", 130),
+    Terminated: ("terminated (SIGTERM); what was written so far is kept", 143),
+}
+"""The signal -> its one line and exit code."""
+
+
+def _signal_in(error: BaseException) -> type | None:
+    """``KeyboardInterrupt`` or ``Terminated`` when ``error`` was caused by Ctrl-C or SIGTERM
+    (numba's dispatcher turns a signal raised during a kernel into a SystemError set on top of
+    it)."""
     seen = error.__cause__ or error.__context__
     while seen is not None:
-        if isinstance(seen, KeyboardInterrupt):
-            return "interrupted"
-        if isinstance(seen, Terminated):
-            return "terminated"
+        if isinstance(seen, tuple(SIGNAL_ENDINGS)):
+            return type(seen)
         seen = seen.__cause__ or seen.__context__
     return None
 

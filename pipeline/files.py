@@ -8,12 +8,12 @@ from importlib import resources
 from pathlib import Path
 
 from uavplan.mapping.errors import InputError
+from uavplan.mapping.world_file import PlanningProblem, parse_world
 
 try:
     import fcntl
 except ImportError:  # Windows: names are still taken atomically (O_EXCL), without the writer's lock
     fcntl = None
-from uavplan.mapping.world_file import PlanningProblem, parse_world
 
 BUNDLED_PREFIX = "bundled:"
 """An input named ``bundled:worlds/NAME.json`` (or ``bundled:NAME``) is a file shipped in ``uavplan.data``."""
@@ -62,8 +62,8 @@ def input_path(name: str | Path) -> Path:
     for c in candidates:
         if c and bundled(c).is_file():
             return bundled(c)
-    shipped = sorted(f"{d}/{p.stem}" for d in ("worlds", "scenarios") for p in bundled(d).glob("*.json"))
-    raise InputError(f"no bundled file {rel!r}; shipped: {', '.join(p.split('/')[1] for p in shipped)}", text)
+    shipped = sorted(p.stem for d in ("worlds", "scenarios") for p in bundled(d).glob("*.json"))
+    raise InputError(f"no bundled file {rel!r}; shipped: {', '.join(shipped)}", text)
 
 
 def read_json(path: str | Path) -> object:
@@ -192,8 +192,6 @@ def check_output(path: str | Path | None, flag: str, *, folder: bool = False) ->
         return
     try:
         _check_output(Path(path), flag, folder)
-    except InputError:
-        raise
     except OSError as e:  # a name too long, a loop of links ...
         raise InputError(f"cannot be written: {e.strerror or e}", str(path), flag) from None
 
@@ -227,6 +225,9 @@ def _check_output(p: Path, flag: str, folder: bool) -> None:
     _probe(p, flag)
 
 
+_EXCLUSIVE = os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | getattr(os, "O_CLOEXEC", 0)
+"""How every output is made: a new file only, a link at the name never followed."""
+
 SUFFIXES = {"--plot": (".png", ".svg", ".pdf")}
 """The file endings an output flag accepts (the plots are written by matplotlib in these)."""
 
@@ -236,7 +237,7 @@ def _probe(p: Path, flag: str) -> None:
     test and still refuses; a name can be too long): made and removed again when it did not
     exist; an existing one must be a writable regular file."""
     try:
-        fd = os.open(p, os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW, 0o644)
+        fd = os.open(p, _EXCLUSIVE, 0o644)
     except FileExistsError:
         if flag == "--log":  # a log is created exclusively, or replaced with --force (create_output)
             return
@@ -329,14 +330,9 @@ def create_output(path: str | Path, flag: str, *, numbered: bool = False, replac
         folder.mkdir(parents=True, exist_ok=True)
         with _DirectoryLock(folder):
             fd, made = _create_locked(wanted, flag, numbered, replace)
-    except InputError:
-        raise
     except OSError as e:
         raise InputError(f"cannot be created: {e.strerror or e}", str(wanted), flag) from None
     return os.fdopen(fd, "wb"), made
-
-
-_EXCLUSIVE = os.O_WRONLY | os.O_CREAT | os.O_EXCL | os.O_NOFOLLOW | getattr(os, "O_CLOEXEC", 0)
 
 
 def _create_locked(wanted: Path, flag: str, numbered: bool, replace: bool) -> tuple[int, Path]:
@@ -344,27 +340,37 @@ def _create_locked(wanted: Path, flag: str, numbered: bool, replace: bool) -> tu
     if numbered:
         k = 0
         while True:
-            candidate = wanted if k == 0 else wanted.with_name(f"{wanted.stem}-{k}{wanted.suffix}")
-            try:
-                fd = os.open(candidate, _EXCLUSIVE, 0o644)
-            except FileExistsError:
-                k += 1
-                continue
-            _lock(fd)
-            return fd, candidate
+            candidate = _numbered(wanted, k)
+            fd = _new_locked(candidate)
+            if fd is not None:
+                return fd, candidate
+            k += 1
     if not replace:
-        try:
-            fd = os.open(wanted, _EXCLUSIVE, 0o644)
-        except FileExistsError:
-            raise InputError("exists; give another name, or --force to replace it", str(wanted), flag) from None
-        _lock(fd)
+        fd = _new_locked(wanted)
+        if fd is None:
+            raise InputError("exists; give another name, or --force to replace it", str(wanted), flag)
         return fd, wanted
     if wanted.is_dir() and not wanted.is_symlink():
         raise InputError("is a folder, expected a file name", str(wanted), flag)
     if _busy(wanted):
         raise InputError("is being written by another running uavplan process; give another name", str(wanted), flag)
     partial = wanted.with_name(f".{wanted.name}.{os.getpid()}.partial")
-    fd = os.open(partial, _EXCLUSIVE, 0o644)
+    fd = os.open(partial, _EXCLUSIVE, 0o644)  # taken (a crash of this pid's before): an OSError, named
     _lock(fd)
     os.replace(partial, wanted)
     return fd, wanted
+
+
+def _numbered(path: Path, k: int) -> Path:
+    """``path`` itself for k = 0, else ``stem-k.ext`` beside it."""
+    return path if k == 0 else path.with_name(f"{path.stem}-{k}{path.suffix}")
+
+
+def _new_locked(path: Path) -> int | None:
+    """A new file at ``path`` (``_EXCLUSIVE``), locked for this process; None when the name is taken."""
+    try:
+        fd = os.open(path, _EXCLUSIVE, 0o644)
+    except FileExistsError:
+        return None
+    _lock(fd)
+    return fd

@@ -125,6 +125,14 @@ MUTANTS = (
         ("tests/mapping/test_geodesy.py",),
     ),
     Mutant(
+        "ground_text_not_divided",
+        "clearance on a real map",
+        "pipeline/commands/plan_output.py",
+        'return f"{ground_clearance(clearance_m, extra):.{digits}f} m',
+        'return f"{clearance_m:.{digits}f} m',
+        ("tests/mapping/test_geodesy.py",),
+    ),
+    Mutant(
         "log_not_exclusive",
         "no log lost",
         "pipeline/files.py",

@@ -29,19 +29,13 @@ from collections.abc import Callable
 import numpy as np
 import shapely
 
-ORIGIN = {"lat": 48.8566, "lon": 2.3522}
+from uavplan.mapping.scenario import parse_building
+from uavplan.mapping.scenes.trap_scenarios import ORIGIN, lat_lon
+
 RHO = 10.0
 ALTITUDE = 15.0
 TALL = 30.0  # m: a wall the UAV cannot fly over
 BUILDS = ("polygon", "overlapping", "touching")
-
-
-def _lat_lon(x: float, y: float) -> dict:
-    """Local metres -> the file's lat/lon on ``ORIGIN`` (pyproj, as the parser reads it back)."""
-    from uavplan.mapping.geodesy import LocalFrame
-
-    lon, lat = LocalFrame(ORIGIN["lon"], ORIGIN["lat"]).lonlat((x, y))
-    return {"lat": lat, "lon": lon}
 
 
 def _rotate(points, angle: float) -> np.ndarray:
@@ -129,7 +123,7 @@ def walls_to_buildings(
         The buildings in the scenario file form.
     """
     if build == "polygon":
-        lines = [shapely.LineString(w) for w in walls if shapely.LineString(w).length > 0]
+        lines = [line for line in map(shapely.LineString, walls) if line.length > 0]
         area = shapely.union_all([ln.buffer(thickness / 2, cap_style="square", join_style="mitre") for ln in lines])
         return _polygon_buildings(area, height, angle)
     out = []
@@ -181,7 +175,7 @@ def scenario(
         "description": description,
         "origin": dict(ORIGIN),
         "start": [0.0, 0.0],
-        "target": _lat_lon(float(tx), float(ty)),
+        "target": lat_lon(float(tx), float(ty)),
         "rho": RHO,
         "speed": 7,
         "altitude": ALTITUDE,
@@ -642,7 +636,7 @@ def _target_in_the_clear(raw: dict, rng: np.random.Generator) -> dict:
     x, y = frame.xy((raw["target"]["lon"], raw["target"]["lat"]))
     for dy in sorted(np.arange(-300.0, 300.0, 2.0), key=abs):
         if every.distance(shapely.Point(x, y + dy)) >= 3 * RHO:
-            raw["target"] = _lat_lon(x, y + dy)
+            raw["target"] = lat_lon(x, y + dy)
             break
     return raw
 
@@ -696,7 +690,7 @@ def tour(seed: int) -> dict:
         ):
             places.append(p)
     raw.pop("target", None)
-    raw["targets"] = [{**_lat_lon(float(p[0]), float(p[1])), "name": f"place {k}"} for k, p in enumerate(places)]
+    raw["targets"] = [{**lat_lon(float(p[0]), float(p[1])), "name": f"place {k}"} for k, p in enumerate(places)]
     raw["battery_j"] = 3_000_000
     return raw
 
@@ -731,14 +725,8 @@ def battery(seed: int) -> dict:
 
 
 def _building_shape(b: dict) -> shapely.Geometry:
-    """A file-form building's footprint (GEOS), for placing destinations away from it."""
-    if "polygon" in b:
-        return shapely.Polygon(b["polygon"])
-    w, length, a = b["width"], b["length"], math.radians(b.get("angle_deg", 0.0))
-    box = shapely.box(-w / 2, -length / 2, w / 2, length / 2)
-    from shapely import affinity
-
-    return affinity.translate(affinity.rotate(box, a, use_radians=True, origin=(0, 0)), *b["center"])
+    """A file-form building's footprint (GEOS), read by the scenario's own parser."""
+    return parse_building(b, None, "building").to_shapely()
 
 
 FAMILIES: dict[str, Callable[[int], dict]] = {

@@ -154,10 +154,14 @@ def optimum_length_m(raw: dict, quad_segs: int = 16) -> float | None:
     float or None
         The length (m), None without a way.
     """
+    s = _parsed(raw)
+    return _optimum(s, tall_buildings(s), quad_segs)
+
+
+def _optimum(s, tall: shapely.Geometry, quad_segs: int = 16) -> float | None:
+    """``optimum_length_m`` of a parsed scenario and its tall buildings (m, None: no way)."""
     import networkx as nx
 
-    s = _parsed(raw)
-    tall = tall_buildings(s)
     a, b = tuple(map(float, s.start)), tuple(map(float, s.target))
     if tall.is_empty:
         return math.dist(a, b)
@@ -207,7 +211,7 @@ def label_scene(raw: dict) -> dict:
     straight = math.dist(s.start, s.destinations[0].point)
     could_be_short = s.battery_j < 2 * 4 * straight * s.energy_per_m  # else no detour makes it short
     optimum = (
-        optimum_length_m(raw) if len(s.destinations) == 1 and labels[0] in (WAY, BAND_WAY) and could_be_short else None
+        _optimum(s, tall) if len(s.destinations) == 1 and labels[0] in (WAY, BAND_WAY) and could_be_short else None
     )
     short = optimum is not None and 2 * optimum * s.energy_per_m > s.battery_j
     tight = optimum is not None and not short and 2 * optimum * s.energy_per_m * AMPLE > s.battery_j

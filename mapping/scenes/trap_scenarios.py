@@ -22,9 +22,20 @@ ORIGIN = {"lat": 48.8566, "lon": 2.3522}
 WALL_HEIGHT = 30.0
 
 
-def _lat_lon(x: float, y: float) -> dict:
-    """Local metres -> lat/lon on the scenario's origin (the frame is scale 1 at the origin:
-    the scenario parser projects it back with pyproj to within millimetres at these ranges)."""
+def lat_lon(x: float, y: float) -> dict:
+    """Local metres -> the file's lat/lon on ``ORIGIN`` (the frame is scale 1 at the origin: the
+    scenario parser projects it back with pyproj to within millimetres at these ranges).
+
+    Parameters
+    ----------
+    x, y : float
+        East and north of ``ORIGIN`` (m).
+
+    Returns
+    -------
+    dict
+        ``{"lat", "lon"}`` in degrees.
+    """
     from uavplan.mapping.geodesy import LocalFrame
 
     lon, lat = LocalFrame(ORIGIN["lon"], ORIGIN["lat"]).lonlat((x, y))
@@ -47,7 +58,7 @@ def _scenario(name: str, description: str, target_xy, buildings: list[dict], **e
         "description": description,
         "origin": dict(ORIGIN),
         "start": [0.0, 0.0],
-        "target": _lat_lon(*target_xy),
+        "target": lat_lon(*target_xy),
         "rho": 10,
         "speed": 7,
         "altitude": 15,

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from uavplan.mapping.scenario import parse_scenario
-from uavplan.mapping.scenes.labels import BAND_WAY, WAY, joined, label_scene, tall_buildings
+from uavplan.mapping.scenes.labels import BAND_WAY, CLOSED, WAY, joined, label_scene, tall_buildings
 from uavplan.mapping.world_file import PlanningProblem
 from uavplan.mission.mission_loop import MISSION_METHOD, Outcome
 from uavplan.mission.navigation import Strategy
@@ -31,6 +31,7 @@ from uavplan.pipeline.parallel import map_runs
 from uavplan.planning.result import Method
 
 QUICK_CAMERA = {"width": 320, "height": 240}
+OUTSIDE_BAND = (WAY, CLOSED)  # labels a sensor with the stated margins can decide (mapping.scenes.labels)
 
 
 def way_exists(scenario) -> bool:
@@ -314,9 +315,9 @@ def summarise(rows: list[dict], key: str) -> dict:
         out[group] = {
             "missions": len(sel),
             "right": sum(right(r) for r in sel),
-            "right_outside_band": sum(right(r) for r in sel if r["label"] in (WAY, "closed")),
-            "outside_band": sum(1 for r in sel if r["label"] in (WAY, "closed")),
-            "band": sum(1 for r in sel if r["label"] not in (WAY, "closed")),
+            "right_outside_band": sum(right(r) for r in sel if r["label"] in OUTSIDE_BAND),
+            "outside_band": sum(1 for r in sel if r["label"] in OUTSIDE_BAND),
+            "band": sum(1 for r in sel if r["label"] not in OUTSIDE_BAND),
             "band_reached": sum(1 for r in sel if r["label"] == BAND_WAY and r["outcome"] == "reached"),
             "band_way": sum(1 for r in sel if r["label"] == BAND_WAY),
             "contacts": sum(1 for r in sel if r["min_clearance_m"] is not None and r["min_clearance_m"] <= 0),

@@ -6,7 +6,6 @@ import argparse
 import json
 import math
 import os
-from pathlib import Path
 
 from uavplan.mapping.errors import InputError
 from uavplan.mission.mission_loop import MISSION_METHOD
@@ -82,9 +81,10 @@ def embedded_default() -> tuple[dict, str]:
 
 
 def _same_file(a: str, b: str) -> bool:
-    """Whether two names are one file: the same path after links, or hard links of one file."""
+    """Whether two names are one file, through any link, symbolic or hard (False when either is
+    missing: a log that does not exist yet is no scenario)."""
     try:
-        return Path(a).resolve() == Path(b).resolve() or os.path.samefile(a, b)
+        return os.path.samefile(a, b)
     except OSError:
         return False
 

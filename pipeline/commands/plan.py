@@ -6,7 +6,12 @@ import argparse
 
 from uavplan.mapping.errors import InputError
 from uavplan.pipeline.commands.common import lonlat, wrote
-from uavplan.pipeline.commands.plan_output import ground_clearance, print_json, with_boundary_hint, write_exports
+from uavplan.pipeline.commands.plan_output import (
+    clearance_text,
+    print_json,
+    with_boundary_hint,
+    write_exports,
+)
 from uavplan.planning.result import Method
 
 NAME = "plan"
@@ -235,9 +240,8 @@ def run(args: argparse.Namespace) -> int:
             problem.rho,
             path=result.path,
             interest_points=graph.points[2:],
-            title=f"{name}: {result.length_m:.1f} m, "
-            f"min clearance {ground_clearance(result.min_clearance_m, extra):.3f} m "
-            f"(rho = {extra.get('frame', {}).get('rho_m', problem.rho):g} m), {result.algorithm}{credit}",
+            title=f"{name}: {result.length_m:.1f} m, min clearance "
+            f"{clearance_text(result.min_clearance_m, problem.rho, extra, 3)}, {result.algorithm}{credit}",
         )
     if args.json:
         print_json(result.to_dict(), result.path, frame, extra)
@@ -249,10 +253,7 @@ def run(args: argparse.Namespace) -> int:
             f"path: {len(result.path)} waypoints, {result.length_m:.2f} m, "
             f"{result.flight_time_s:.1f} s at {result.speed:g} m/s"
         )
-        print(
-            f"min clearance: {ground_clearance(result.min_clearance_m, extra):.6f} m "
-            f"(rho = {extra.get('frame', {}).get('rho_m', result.rho):g} m)"
-        )
+        print(f"min clearance: {clearance_text(result.min_clearance_m, result.rho, extra, 6)}")
         print(
             f"work: {s.vertices} vertices ({s.dropped_points} of {s.interest_points} interest points dropped), "
             f"{s.expansions} expansions, {s.edges_tested} edges tested, {s.edges_pruned} pruned, "
@@ -299,8 +300,7 @@ def run_exact(args: argparse.Namespace, problem, frame, extra: dict, summary) ->
             problem.rho,
             path=result.path,
             title=f"{name}: exact, {result.length_m:.2f} m ({len(result.arcs)} arcs), min clearance "
-            f"{ground_clearance(result.min_clearance_m, extra):.3f} m "
-            f"(rho = {extra.get('frame', {}).get('rho_m', problem.rho):g} m)",
+            f"{clearance_text(result.min_clearance_m, problem.rho, extra, 3)}",
         )
     if args.json:
         print_json(result.to_dict(), result.path, frame, extra)
@@ -312,10 +312,7 @@ def run_exact(args: argparse.Namespace, problem, frame, extra: dict, summary) ->
         f"{len(result.path)} waypoints, {result.polyline_length_m:.2f} m (outside each arc by <= "
         f"{result.chord_error_m:g} m), {result.flight_time_s:.1f} s at {result.speed:g} m/s"
     )
-    print(
-        f"min clearance: {ground_clearance(result.min_clearance_m, extra):.6f} m "
-        f"(rho = {extra.get('frame', {}).get('rho_m', result.rho):g} m)"
-    )
+    print(f"min clearance: {clearance_text(result.min_clearance_m, result.rho, extra, 6)}")
     print(f"work: {result.nodes} nodes, {result.edges} edges, {result.plan_seconds * 1e3:.2f} ms (exact)")
     wrote(args.plot, *exported)
     return 0

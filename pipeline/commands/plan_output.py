@@ -83,11 +83,9 @@ def with_boundary_hint(args: argparse.Namespace, planning, frame: dict | None = 
     """
     try:
         return planning()
-    except StartTooCloseError as e:
-        if args.geojson and e.obstacle == "boundary":
-            raise PlanningError(f"{e}; the boundary is the footprints' bounding box: widen it with --pad M") from None
-        raise _with_frame_note(e, frame) from None
     except PlanningError as e:
+        if args.geojson and isinstance(e, StartTooCloseError) and e.obstacle == "boundary":
+            raise PlanningError(f"{e}; the boundary is the footprints' bounding box: widen it with --pad M") from None
         raise _with_frame_note(e, frame) from None
 
 
@@ -176,3 +174,27 @@ def ground_clearance(clearance_m: float, extra: dict) -> float:
     """
     frame = extra.get("frame")
     return clearance_m / frame["clearance_scale"] if frame else clearance_m
+
+
+def clearance_text(clearance_m: float, rho: float, extra: dict, digits: int = 3) -> str:
+    """``"X m (rho = R m)"`` in ground metres: the clearance through ``ground_clearance``, and on a
+    GeoJSON map the rho asked (the frame's widened one otherwise shows).
+
+    Parameters
+    ----------
+    clearance_m : float
+        The planner's clearance in the frame (m).
+    rho : float
+        The planning problem's rho (m).
+    extra : dict
+        The map's extra keys.
+    digits : int
+        Decimals of the clearance.
+
+    Returns
+    -------
+    str
+        The text.
+    """
+    ground_rho = extra.get("frame", {}).get("rho_m", rho)
+    return f"{ground_clearance(clearance_m, extra):.{digits}f} m (rho = {ground_rho:g} m)"

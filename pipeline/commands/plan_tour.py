@@ -18,7 +18,13 @@ from dataclasses import replace
 from uavplan.mapping.errors import InputError
 from uavplan.mapping.world_file import check_destinations, check_scale
 from uavplan.pipeline.commands.common import wrote
-from uavplan.pipeline.commands.plan_output import ground_clearance, print_json, with_boundary_hint, write_exports
+from uavplan.pipeline.commands.plan_output import (
+    clearance_text,
+    ground_clearance,
+    print_json,
+    with_boundary_hint,
+    write_exports,
+)
 from uavplan.pipeline.progress import progress
 from uavplan.planning.errors import PlanningError
 from uavplan.planning.interest_points.planner import check_endpoints
@@ -193,8 +199,8 @@ def run_tour(args: argparse.Namespace, problem, destinations, frame, extra: dict
             tour,
             problem.rho,
             title=f"{source}: tour of {len(tour.order.order)} of {n} destinations, {tour.length_m:.1f} m "
-            f"({tour.order.method}), min clearance {ground_clearance(tour.min_clearance_m, extra):.3f} m "
-            f"(rho = {extra.get('frame', {}).get('rho_m', problem.rho):g} m)",
+            f"({tour.order.method}), min clearance {clearance_text(tour.min_clearance_m, problem.rho, extra, 3)}"
+            f"",
         )
     if args.json:
         print_json(

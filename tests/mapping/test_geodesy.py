@@ -140,3 +140,37 @@ def test_utm_scale_is_never_below_its_central_value():
     p = Proj("EPSG:32635")
     assert p.get_factors(27.0, 45.0).meridional_scale == pytest.approx(K_UTM_MIN, abs=1e-7)
     assert min(p.get_factors(lon, 45.0).meridional_scale for lon in (24.0, 25.5, 27.0, 28.5, 30.0)) >= K_UTM_MIN - 1e-9
+
+
+def test_the_text_output_reports_the_same_ground_clearance(tmp_path):
+    """Without --json the printed clearance and rho are the ground's too, 400 km east."""
+    import re
+
+    data, goal = _map(400)
+    path = tmp_path / "map.geojson"
+    path.write_text(json.dumps(data))
+    args = [
+        "plan",
+        "--geojson",
+        str(path),
+        "--start",
+        f"{LON0},{LAT0}",
+        "--goal",
+        f"{goal[0]},{goal[1]}",
+        "--pad",
+        "100",
+    ]
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        assert main([*args, "--json"]) == 0
+    result = json.loads(out.getvalue())
+    text = io.StringIO()
+    with contextlib.redirect_stdout(text):
+        assert main(args) == 0
+    printed = re.search(r"min clearance: ([\d.]+) m \(rho = ([\d.]+) m\)", text.getvalue())
+    assert printed and float(printed.group(2)) == RHO
+    assert float(printed.group(1)) == pytest.approx(result["min_clearance_m"], abs=1e-6)
+    utm = _utm(*goal)
+    wall = shapely.Polygon([utm.transform(*p) for p in data["features"][0]["geometry"]["coordinates"][0]])
+    flown = shapely.LineString([utm.transform(*p) for p in result["path_lonlat"]])
+    assert RHO * (1 - 1e-9) <= float(printed.group(1)) <= wall.exterior.distance(flown) + 1e-6

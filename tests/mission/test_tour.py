@@ -10,7 +10,7 @@ import pytest
 
 from uavplan.mapping.errors import InputError
 from uavplan.mapping.scenario import parse_scenario
-from uavplan.mapping.scenes.trap_scenarios import _lat_lon, courtyard_closed
+from uavplan.mapping.scenes.trap_scenarios import courtyard_closed, lat_lon
 from uavplan.mapping.world_file import Destination
 from uavplan.mission.strategies.free_space import optimistic_lengths
 from uavplan.mission.tour import TourChoice, TourInput, order_tour
@@ -124,7 +124,7 @@ def scenario_with_targets(targets):
 
 
 def test_scenario_targets_are_named_in_order():
-    raw = scenario_with_targets([{**_lat_lon(300, 170), "name": "north"}, _lat_lon(480, 0)])
+    raw = scenario_with_targets([{**lat_lon(300, 170), "name": "north"}, lat_lon(480, 0)])
     sc = parse_scenario(raw, "tour.json")
     assert [d.name for d in sc.destinations] == ["north", "target 1"]
     assert sc.destinations[1].point == pytest.approx((480.0, 0.0), abs=1e-3)
@@ -134,11 +134,11 @@ def test_scenario_targets_are_named_in_order():
     "targets, message",
     [
         ([], "tour.json: targets: no destination"),
-        ([_lat_lon(300, 170), _lat_lon(300, 170)], "destination 1 ('target 1')"),
-        ([{**_lat_lon(300, 170), "name": "n"}, {**_lat_lon(206, 0), "name": "wall"}], "destination 1, 'wall'"),
-        ([{**_lat_lon(300, 170), "name": 3}], "targets[0].name: expected a non-empty text"),
+        ([lat_lon(300, 170), lat_lon(300, 170)], "destination 1 ('target 1')"),
+        ([{**lat_lon(300, 170), "name": "n"}, {**lat_lon(206, 0), "name": "wall"}], "destination 1, 'wall'"),
+        ([{**lat_lon(300, 170), "name": 3}], "targets[0].name: expected a non-empty text"),
         ([{"lat": 200, "lon": 2.35}], "targets[0]"),
-        ([_lat_lon(0, 0)], "is the start itself"),
+        ([lat_lon(0, 0)], "is the start itself"),
     ],
 )
 def test_bad_targets_are_named(targets, message):

@@ -385,14 +385,14 @@ def test_the_papers_rule_stops_in_the_u_without_claiming_no_path():
 
 def courtyard_tour(**changes) -> dict:
     """The closed courtyard (no safe way in) with a destination inside it and two outside."""
-    from uavplan.mapping.scenes.trap_scenarios import _lat_lon
+    from uavplan.mapping.scenes.trap_scenarios import lat_lon
 
     raw = trap("courtyard_closed")
     raw.pop("target")
     raw["targets"] = [
-        {**_lat_lon(300, 0), "name": "inside"},
-        {**_lat_lon(300, 175), "name": "north"},
-        {**_lat_lon(490, 0), "name": "east"},
+        {**lat_lon(300, 0), "name": "inside"},
+        {**lat_lon(300, 175), "name": "north"},
+        {**lat_lon(490, 0), "name": "east"},
     ]
     raw.update(changes)
     return raw
