@@ -44,6 +44,11 @@ def _one_line(err: str) -> None:
         (["mission", "--plot", "/proc/uavplan-test.png", "--max-iterations", "1"], "cannot be written"),
         (["mission", "--seed", str(2**64), "--max-iterations", "1"], "0 .. 2^63 - 1"),
         (["mission", "--seed", str(10**100), "--max-iterations", "1"], "0 .. 2^63 - 1"),
+        (["plan", "bundled:no_such_world"], "no bundled file 'no_such_world'; shipped: "),
+        (["mission", "--scenario", "bundled:no_such_town"], "no bundled file 'no_such_town'"),
+        (["bench", "missions", "--families", "maze,no_such_family"], "unknown families ['no_such_family']"),
+        (["bench", "missions", "--families", "maze", "--count", "0"], "--count: must be >= 1, got 0"),
+        (["bench", "missions", "--families", "maze", "--seed-base", "-1"], "--seed-base: must be in [0, 2^31)"),
     ],
 )
 def test_outputs_and_numbers_that_cannot_be_are_named_exit_2(tmp_path, args, words):
