@@ -24,10 +24,12 @@ the reason says why); or ``iteration_limit``.
 A scenario with several destinations (``targets``) is a tour: before every leg the
 ``order_tour`` stage (``mission.tour``) orders the destinations left from what the UAV
 knows and leaves out those the energy cannot take (*not attempted*); a destination proven
-unreachable (``no_path``) or that the strategy cannot resolve is *skipped* with its reason,
-and the tour goes on to the next; after the last, home is the target, found by the same
-strategy (every leg keeps a known way home in the energy, so that is never a risk; should the
-strategy find no way, the UAV flies the known way home). The tour ends
+unreachable (``no_path``) is *skipped* with its reason, and the tour goes on to the next; one
+the strategy cannot resolve (``unresolved``) is *deferred* once: tried again, afresh, after the
+others, when the map knows more, and skipped only if it is unresolved again; after the last,
+home is the target, found by the same strategy (every leg keeps a known way home in the
+energy, so that is never a risk; should the strategy find no way, the UAV flies the known way
+home). The tour ends
 ``reached`` (every destination reached), ``partial`` (some skipped), ``energy`` or
 ``iteration_limit``; ``MissionSummary.destinations`` says what became of each.
 """
@@ -189,6 +191,7 @@ class Mission:
             for k, d in enumerate(self.destinations)
         ]
         self._looked_at = None  # where the last capture was taken
+        self.deferred: set[int] = set()  # tour destinations once unresolved: tried again after the others
         self.homing = False  # a tour after its last destination: home is the target
         self.route = [tuple(scenario.start)]  # the way flown (planned vertices): known safe
         self.route_m = 0.0
@@ -241,14 +244,17 @@ class Mission:
             self.current = None
 
     def pending(self) -> tuple[int, ...]:
-        """The destinations not yet reached, skipped or left out, by index.
+        """The destinations not yet reached, skipped or left out, by index; the deferred ones
+        only when no other is left.
 
         Returns
         -------
         tuple of int
             Their indices.
         """
-        return tuple(e["index"] for e in self.s.destinations if e["status"] == DestinationStatus.PENDING)
+        waiting = tuple(e["index"] for e in self.s.destinations if e["status"] == DestinationStatus.PENDING)
+        fresh = tuple(k for k in waiting if k not in self.deferred)
+        return fresh or waiting
 
     def end(self, outcome: Outcome, reason: str) -> None:
         """The mission ends; on a tour, ``no_path`` and ``unresolved`` end only the current
@@ -265,6 +271,10 @@ class Mission:
             if self.homing:  # no way home found by the strategy: the known way
                 self.fly_home()
                 self.end_tour(f"the strategy found no way home ({reason}): flew the known way")
+            elif self.current is not None and outcome == Outcome.UNRESOLVED and self.current not in self.deferred:
+                self.deferred.add(self.current)  # tried again after the others: the map will know more
+                self.s.destinations[self.current]["reason"] = f"deferred after iteration {self.s.iterations}: {reason}"
+                self.current = None
             elif self.current is not None:
                 self.settle(self.current, DestinationStatus.SKIPPED, f"{outcome.value}: {reason}")
             return
@@ -408,7 +418,8 @@ class Mission:
             self.end(Outcome.NO_PATH, choice.reason)
             return None
         if choice.verdict == Verdict.UNRESOLVED:
-            self.s.uncertain_places.extend(p.to_dict() for p in choice.places)
+            if not (self.is_tour and not self.homing and self.current not in self.deferred):
+                self.s.uncertain_places.extend(p.to_dict() for p in choice.places)  # not when only deferred
             self.end(Outcome.UNRESOLVED, choice.reason)
             return None
         self.s.temporary_targets.append(list(choice.target.point))
@@ -623,7 +634,8 @@ class Mission:
         self.fly(path, self.sc.seed + self.s.iterations, pieces)
         self.route.extend(tuple(p) for p in path[1:])
         self.route_m += length
-        if goal.kind == TargetKind.TARGET and math.dist(self.fix, self.target) <= arrival_tolerance(self.sc):
+        near = goal.kind in (TargetKind.TARGET, TargetKind.NEAREST)  # the nearest certifiable point may be close enough
+        if near and math.dist(self.fix, self.target) <= arrival_tolerance(self.sc):
             if self.homing:
                 self.end_tour(f"home after {self.s.iterations} iterations")
             elif self.is_tour:

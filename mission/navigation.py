@@ -49,7 +49,7 @@ from uavplan.mission.strategies.free_space import (
     optimistic_path,
     region_length,
 )
-from uavplan.mission.targets import NoReachableRegion, Target, TargetKind, reachable_region, target_of
+from uavplan.mission.targets import MARGIN, NoReachableRegion, Target, TargetKind, reachable_region, target_of
 
 PROGRESS_RHO = 0.5  # a step shorter than half of rho (m) toward the target is no progress
 DETOUR = 1.5  # free-space: explore for a way this much shorter than the certified one (and a half horizon)
@@ -166,6 +166,9 @@ def free_space_step(i: TargetInput, region) -> TargetChoice:
                 break
         if path is None:
             state = replace(i.state, given_up=tuple(zones))
+            proof = prove_no_path(i.known.evidence, i.position, i.target, i.rho)
+            if proof.separated:  # the raster (disks rounded down) may leave open what GEOS proves closed
+                return TargetChoice(Verdict.NO_PATH, None, state, f"proven: {proof.reason}")
             if zones and optimistic_path(i.known.evidence, (), i.position, i.target, i.rho) is not None:
                 places = tuple(describe_place(i.known.evidence, z, i.rho, flyable) for z in zones)
                 return TargetChoice(
@@ -176,7 +179,9 @@ def free_space_step(i: TargetInput, region) -> TargetChoice:
                     f"certify from where the UAV went (not proven closed): " + "; ".join(p.describe() for p in places),
                     places,
                 )
-            return _stop(i, state, "no way on the optimistic map")
+            return TargetChoice(
+                Verdict.UNRESOLVED, None, state, f"no way on the optimistic map; not proven closed: {proof.reason}"
+            )
         point, along, after = leave_point(path, region)
         point = _with_margin(i, point)
         if math.dist(point, i.position) >= PROGRESS_RHO * i.rho or after is None:
@@ -295,7 +300,7 @@ def bug1_step(i: TargetInput, region) -> TargetChoice:
         return _bug1_unproven(
             replace(i, state=replace(i.state, bug1=b)), region, "Bug1 met an obstacle but no wall was seen to go round"
         )
-    walk = walk_contour(obstacle, region, i.position, i.target, i.rho, i.horizon_m, b)
+    walk = walk_contour(obstacle, region, i.position, i.target, i.rho, i.horizon_m, b, i.known.evidence)
     after = after_walk(b, walk)
     if walk.lap_done:
         return _go(
@@ -359,6 +364,9 @@ def choose_target(i: TargetInput) -> TargetChoice:
         region = reachable_region(i.known, i.position, i.rho)
     except NoReachableRegion as e:
         return _stop(i, i.state, str(e))
+    near = None if region.covers(shapely.Point(i.target)) else _near_target(i, region)
+    if near is not None:
+        return near
     if region.covers(shapely.Point(i.target)):
         t = (float(i.target[0]), float(i.target[1]))
         direct = TargetChoice(Verdict.GO, Target(t, TargetKind.TARGET, 0.0), i.state, "the target is reachable")
@@ -366,6 +374,60 @@ def choose_target(i: TargetInput) -> TargetChoice:
             return direct
         return _shortcut(i, region, direct)
     return STEPS[i.state.strategy](i, region)
+
+
+def _near_target(i: TargetInput, region) -> TargetChoice | None:
+    """A destination in certified free space but too close to what is not (a wall, a shadow):
+    ``no_path`` if the walls seen prove it closer than rho to one; else go to the nearest
+    certifiable point (the reachable point nearest to it, moved in by the tracking margin, when
+    that is within rho of it: every reachable point is rho from what is not certified free, so
+    the straight line between them is certified too); once the UAV stands there,
+    ``unresolved``, saying how close it could safely get (the mission has ended ``reached``
+    before if that is within the arrival tolerance). None when the destination is not such a
+    place: the strategy goes on.
+
+    Parameters
+    ----------
+    i : TargetInput
+        What the UAV knows, where it is, the target, rho and the strategy's state.
+    region : shapely.Geometry
+        The reachable region (not covering the target).
+
+    Returns
+    -------
+    TargetChoice or None
+        Go to the nearest certifiable point, or stop there; None otherwise.
+    """
+    target = shapely.Point(i.target)
+    q = nearest_points(region, target)[0]
+    if q.distance(target) > i.rho:
+        return None
+    proof = prove_no_path(i.known.evidence, i.position, i.target, i.rho)
+    if proof.separated:  # closer than rho to a wall seen: no rho-safe way to it at all
+        return TargetChoice(Verdict.NO_PATH, None, i.state, f"proven: {proof.reason}")
+    point = _with_margin(i, (float(q.x), float(q.y)))
+    clearance = float(i.known.free.boundary.distance(target))
+    needed = i.rho * MARGIN + i.margin_m
+    if math.dist(point, i.position) >= PROGRESS_RHO * i.rho:
+        return _go(
+            i,
+            point,
+            TargetKind.NEAREST,
+            i.state,
+            f"the target is {clearance:.1f} m from what the camera could not certify free (a temporary "
+            f"target keeps {needed:.1f} m): going to the nearest certifiable point, "
+            f"{math.dist(point, i.target):.1f} m from it",
+        )
+    short = math.dist(i.position, i.target)
+    why = f"the nearest certifiable point, where the UAV stands, is {short:.1f} m short of it"
+    place = UncertainPlace((float(i.target[0]), float(i.target[1])), None, needed, why, clearance)
+    return TargetChoice(
+        Verdict.UNRESOLVED,
+        None,
+        i.state,
+        f"as close as is safe: {place.describe()}",
+        (place,),
+    )
 
 
 def _shortcut(i: TargetInput, region, direct: TargetChoice) -> TargetChoice:

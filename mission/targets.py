@@ -29,6 +29,7 @@ class TargetKind(TextEnum):
     BUG1_CLOSEST = "bug1 closest point"  # Bug1: back to the contour's point closest to the target
     REACHABLE_VERTEX = "reachable vertex"  # the graph cannot reach the point: its best vertex instead
     LOOK = "look point"  # free-space: the nearest safe pose to a place about to be given up
+    NEAREST = "nearest certifiable point"  # a destination too close to the uncertain: as near as is safe
 
 
 @dataclass(frozen=True)

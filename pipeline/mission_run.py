@@ -124,8 +124,9 @@ class Recorder:
         call = self.calls[(self.iteration, name)]
         self.calls[(self.iteration, name)] += 1
         head = {"iteration": self.iteration, "call": call, "stage": name}
-        data = self._input_record(stage_input)
-        self._write(f"/stage/{name}/input", "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": data})
+        if self.log is not None:  # without a log nothing is encoded (a sweep's missions)
+            data = self._input_record(stage_input)
+            self._write(f"/stage/{name}/input", "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": data})
         t0 = time.perf_counter()
         try:
             out = spec.run(stage_input)
@@ -142,7 +143,8 @@ class Recorder:
         self.started_s = self.mission_s
         self._view_during(spec.name, stage_input, out)  # what spans the stage's simulated time
         self.mission_s += spec.simulated_s(stage_input, out)
-        self._write(f"/stage/{name}/output", "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": out.to_dict()})
+        if self.log is not None:
+            self._write(f"/stage/{name}/output", "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": out.to_dict()})
         if spec.shared:
             self.shared[id(out)] = (out, head)
         self._view_after(spec.name, stage_input, out)

@@ -1,8 +1,9 @@
 """Independent checks used across the tests: nothing here calls the planner's own kernels.
 
 - :func:`shapely_clearance`: the path's distance to every obstacle side and area, by GEOS.
-- :func:`brute_force_length`: the paper's graph built the slow, obvious way (pure-Python
-  distances over every vertex pair and side), searched with networkx's Dijkstra.
+- :func:`brute_force_length`: the paper's graph built the slow, obvious way (eq. 13's points
+  from angles as the paper states them, GEOS distances over every vertex pair and side),
+  searched with networkx's Dijkstra.
 """
 
 from __future__ import annotations
@@ -17,12 +18,7 @@ from hypothesis import strategies as st
 
 from uavplan.mapping import ObstacleMap, PlanningProblem, PolygonObstacle, Rectangle
 from uavplan.mapping.obstacle_map import box_ring
-from uavplan.planning.geometry.segment_distance import point_segment_distance, segment_distance
-from uavplan.planning.interest_points.points import interest_points
 from uavplan.planning.tolerance import RHO_RTOL
-
-_py_point_seg = point_segment_distance.py_func
-_py_seg_seg = segment_distance.py_func
 
 
 def with_changes(base: dict, **changes) -> dict:
@@ -62,21 +58,42 @@ def assert_safe(problem: PlanningProblem, result) -> None:
         assert inner.covers(shapely.LineString(result.path)) or len(result.path) == 1
 
 
+def paper_interest_points(segments, rho: float) -> list[tuple[float, float]]:
+    """Eq. (13) as the paper words it: from each end of a side, rho * sqrt(2) along the side's
+    direction pointing away from the side, turned by -45 and +45 degrees (angles, no vectors)."""
+    out = []
+    reach = rho * math.sqrt(2.0)
+    for x1, y1, x2, y2 in segments:
+        if (x1, y1) == (x2, y2):
+            continue
+        heading = math.atan2(y2 - y1, x2 - x1)
+        for (x, y), away in (((x1, y1), heading + math.pi), ((x2, y2), heading)):
+            for turn in (-math.pi / 4, math.pi / 4):
+                out.append((x + reach * math.cos(away + turn), y + reach * math.sin(away + turn)))
+    return out
+
+
 def brute_force_length(problem: PlanningProblem) -> float:
-    """Dijkstra length (m) on the full graph of eq. (13) points and eq. (9) edges; inf if none."""
+    """Dijkstra length (m) on the full graph of eq. (13) points and eq. (9) edges; inf if none.
+
+    Every distance is GEOS's (shapely), none the planner's kernels."""
     segs = problem.obstacle_map.segments().tolist()
+    sides = [shapely.LineString([s[:2], s[2:]]) for s in segs]
     floor_d = problem.rho * (1 - RHO_RTOL)
     boundary = None if problem.obstacle_map.boundary is None else shapely.Polygon(problem.obstacle_map.boundary)
+
+    def clear(geom) -> bool:
+        return not sides or float(shapely.distance(geom, sides).min()) >= floor_d
+
     pts = [tuple(problem.start), tuple(problem.goal)]
-    for p in interest_points(np.array(segs).reshape(-1, 4), problem.rho).tolist():
-        if all(_py_point_seg(p[0], p[1], *s) >= floor_d for s in segs):
-            if boundary is None or boundary.contains(shapely.Point(p)):
-                pts.append(tuple(p))
+    for p in paper_interest_points(segs, problem.rho):
+        if clear(shapely.Point(p)) and (boundary is None or boundary.contains(shapely.Point(p))):
+            pts.append(p)
     edges = (
         (i, j, math.dist(pts[i], pts[j]))
         for i in range(len(pts))
         for j in range(i + 1, len(pts))
-        if all(_py_seg_seg(*pts[i], *pts[j], *s) >= floor_d for s in segs)
+        if clear(shapely.LineString([pts[i], pts[j]]))
     )
     return shortest_length(len(pts), edges)
 

@@ -189,8 +189,19 @@ def scenario(
     return out
 
 
-def _draw(rng: np.random.Generator) -> tuple[float, str, float]:
-    """The common draws: turn (rad), wall build, wall thickness (m)."""
+def draw_walls(rng: np.random.Generator) -> tuple[float, str, float]:
+    """The draws every walled family makes first.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        The scene's generator.
+
+    Returns
+    -------
+    tuple of (float, str, float)
+        The turn (rad), how the walls are built (``BUILDS``) and their thickness (m).
+    """
     return float(rng.uniform(0, 2 * math.pi)), str(rng.choice(BUILDS)), float(rng.uniform(6.0, 14.0))
 
 
@@ -208,7 +219,7 @@ def maze(seed: int) -> dict:
         The scenario.
     """
     rng = np.random.default_rng([seed, 1])
-    angle, build, t = _draw(rng)
+    angle, build, t = draw_walls(rng)
     n = int(rng.integers(3, 5))
     corridor = float(rng.uniform(2 * RHO + 8, 2 * RHO + 30))
     pitch = corridor + t
@@ -270,8 +281,33 @@ def gap(seed: int) -> dict:
         The scenario.
     """
     rng = np.random.default_rng([seed, 2])
-    angle, build, t = _draw(rng)
-    width = float(rng.uniform(2 * RHO - 6, 2 * RHO + 8))
+    angle, build, t = draw_walls(rng)
+    return gate_scene(rng, float(rng.uniform(2 * RHO - 6, 2 * RHO + 8)), angle, build, t, f"gap {seed}")
+
+
+def gate_scene(rng: np.random.Generator, width: float, angle: float, build: str, t: float, name: str) -> dict:
+    """A courtyard round the target with one gate ``width`` m wide on its far wall.
+
+    Parameters
+    ----------
+    rng : numpy.random.Generator
+        Where the courtyard's size, place and the gate's place are drawn from.
+    width : float
+        The gate's width between the wall ends (m).
+    angle : float
+        The scene's turn (rad).
+    build : str
+        How the walls are built (``BUILDS``).
+    t : float
+        The walls' thickness (m).
+    name : str
+        The scene's name.
+
+    Returns
+    -------
+    dict
+        The scenario.
+    """
     side = float(rng.uniform(120, 220))
     x0, y0 = float(rng.uniform(60, 120)), -side / 2
     x1, y1 = x0 + side, y0 + side
@@ -280,7 +316,7 @@ def gap(seed: int) -> dict:
     walls = [[(x1, gate_hi), (x1, y1), (x0, y1), (x0, y0), (x1, y0), (x1, gate_lo)]]
     buildings = walls_to_buildings(walls, t, build, rng, angle)
     return scenario(
-        f"gap {seed}",
+        name,
         f"a courtyard with a gate {width:.2f} m wide (2 rho = {2 * RHO:g} m), {build}",
         buildings,
         ((x0 + x1) / 2, (y0 + y1) / 2),
@@ -303,7 +339,7 @@ def u_trap(seed: int) -> dict:
         The scenario.
     """
     rng = np.random.default_rng([seed, 3])
-    angle, build, t = _draw(rng)
+    angle, build, t = draw_walls(rng)
     depth, half = float(rng.uniform(120, 300)), float(rng.uniform(60, 140))
     x0 = float(rng.uniform(80, 180))
     walls = [[(x0 + depth, half), (x0, half), (x0, -half), (x0 + depth, -half)]]
@@ -332,7 +368,7 @@ def double_u(seed: int) -> dict:
         The scenario.
     """
     rng = np.random.default_rng([seed, 4])
-    angle, build, t = _draw(rng)
+    angle, build, t = draw_walls(rng)
     x0, half, depth = float(rng.uniform(80, 140)), float(rng.uniform(110, 160)), float(rng.uniform(200, 320))
     gap_ = float(rng.uniform(2 * RHO + 15, 2 * RHO + 40))
     outer = [(x0 + depth, half), (x0, half), (x0, -half), (x0 + depth, -half)]
@@ -363,7 +399,7 @@ def comb(seed: int) -> dict:
         The scenario.
     """
     rng = np.random.default_rng([seed, 5])
-    angle, build, t = _draw(rng)
+    angle, build, t = draw_walls(rng)
     teeth, pitch = int(rng.integers(3, 7)), float(rng.uniform(2 * RHO + 15, 2 * RHO + 45))
     tooth, x0 = float(rng.uniform(40, 100)), float(rng.uniform(120, 200))
     half = teeth * pitch / 2
@@ -395,7 +431,7 @@ def spiral(seed: int) -> dict:
         The scenario.
     """
     rng = np.random.default_rng([seed, 6])
-    angle, build, t = _draw(rng)
+    angle, build, t = draw_walls(rng)
     c = float(rng.uniform(2 * RHO + 15, 2 * RHO + 35))
     x0 = float(rng.uniform(100, 160))
     d = t + c
@@ -427,7 +463,7 @@ def dead_end(seed: int) -> dict:
         The scenario.
     """
     rng = np.random.default_rng([seed, 7])
-    angle, build, t = _draw(rng)
+    angle, build, t = draw_walls(rng)
     street, length, x0 = float(rng.uniform(2 * RHO + 15, 2 * RHO + 40)), float(rng.uniform(150, 320)), 60.0
     h = street / 2 + t / 2
     walls = [[(x0, h), (x0 + length, h), (x0 + length, -h), (x0, -h)]]
@@ -455,7 +491,7 @@ def long_wall(seed: int) -> dict:
         The scenario.
     """
     rng = np.random.default_rng([seed, 8])
-    angle, build, t = _draw(rng)
+    angle, build, t = draw_walls(rng)
     length, x0 = float(rng.uniform(250, 500)), float(rng.uniform(100, 220))
     off = float(rng.uniform(-0.3, 0.3)) * length
     walls = [[(x0, off - length / 2), (x0, off + length / 2)]]
@@ -484,7 +520,7 @@ def ring(seed: int) -> dict:
         The scenario.
     """
     rng = np.random.default_rng([seed, 9])
-    angle, _, t = _draw(rng)
+    angle, _, t = draw_walls(rng)
     side, x0 = float(rng.uniform(120, 200)), float(rng.uniform(70, 130))
     y0 = -side / 2
     corners = [(x0, y0), (x0 + side, y0), (x0 + side, y0 + side), (x0, y0 + side)]
@@ -518,7 +554,7 @@ def courtyard(seed: int) -> dict:
         The scenario.
     """
     rng = np.random.default_rng([seed, 10])
-    angle, build, t = _draw(rng)
+    angle, build, t = draw_walls(rng)
     side, x0 = float(rng.uniform(140, 240)), float(rng.uniform(80, 160))
     y0, x1, y1 = -side / 2, x0 + side, side / 2
     if rng.uniform() < 0.5:
@@ -553,7 +589,7 @@ def heights(seed: int) -> dict:
         The scenario.
     """
     rng = np.random.default_rng([seed, 11])
-    angle, build, t = _draw(rng)
+    angle, build, t = draw_walls(rng)
     x0, length = float(rng.uniform(100, 180)), float(rng.uniform(200, 400))
     buildings = []
     for wall in (
@@ -581,7 +617,7 @@ def near_wall(seed: int) -> dict:
         The scenario.
     """
     rng = np.random.default_rng([seed, 12])
-    angle, build, t = _draw(rng)
+    angle, build, t = draw_walls(rng)
     d_start, d_target = (float(v) for v in rng.uniform(0.2, 5.0, 2))
     x_wall = RHO + d_start + t / 2  # the first wall's centre line: its face rho + d_start from the start
     far = float(rng.uniform(160, 260))

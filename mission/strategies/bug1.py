@@ -12,7 +12,9 @@ nearest to where it was met, each wall point grown by what a flyable way keeps f
 iteration the temporary target walks along the contour (obstacle on the right) from the
 UAV's projection on it, as far as the known map allows: it stops where the contour leaves
 the reachable region (``mission.targets.reachable_region``: the next capture will show more
-of the obstacle), after ``STEP_HORIZONS`` horizons, or when the lap is done. The obstacle
+of the obstacle), after ``STEP_HORIZONS`` horizons, or when the lap is done: back near the hit
+point, or (the hit point may lie off the contour as it is now known: the obstacle grows while
+the UAV goes round) once the walk has gone the whole contour's length round. The obstacle
 grows as more of it is seen; a different obstacle met on the way toward the target is gone
 round in turn. The
 state (mode, hit point, closest point so far, distance travelled along the contour) is an
@@ -45,6 +47,7 @@ WALK_SAMPLE_M = 1.0
 LAP_MIN_RHO = 6.0  # a lap counts only after this many rho travelled along the contour
 LAP_CLOSE_RHO = 1.5  # ... and when the walk comes back within this many rho of the hit point
 WALK_SLACK_M = 3.0  # a contour point this close to the reachable region still counts as walkable
+LAP_LENGTH_FACTOR = 1.1  # ... or once the walk has gone this many times the contour's length round
 
 
 class Bug1Mode(TextEnum):
@@ -67,10 +70,17 @@ class Bug1State(Codec):
     laps: int = 0
 
 
-def contour_of(obstacle: shapely.Geometry, position) -> shapely.LinearRing:
-    """The obstacle's contour nearest to ``position``: its outline, or the edge of a hole in it
-    (a courtyard, or a spiral whose mouth the walls seen close), oriented so that walking along
-    it keeps the obstacle on the right.
+def contour_of(obstacle: shapely.Geometry, position, evidence: np.ndarray | None = None) -> shapely.LinearRing:
+    """The contour of the obstacle that bounds the free space the UAV is in, oriented so that
+    walking along it keeps the obstacle on the right: the edge of a hole the UAV is in (a
+    courtyard, or a spiral whose mouth the walls seen close), else the outline.
+
+    The obstacle is the walls grown by what a flyable way keeps, more than the UAV keeps, so the
+    UAV often stands inside it. Which side of the walls it is on is then read from the walls
+    grown by less than its distance to them (``evidence``): in a hole of that, the obstacle's
+    holes inside it are its contours (the nearest); outside all of them, the outline. (Without
+    ``evidence``, the nearest contour.) A pocket the growth leaves between walls is so never
+    mistaken for the UAV's side: going round it would never come back to the hit point.
 
     Parameters
     ----------
@@ -78,6 +88,8 @@ def contour_of(obstacle: shapely.Geometry, position) -> shapely.LinearRing:
         The obstacle as known (walls seen, grown).
     position : tuple of float
         The UAV's position (x, y), m.
+    evidence : ndarray, shape (K, 3), optional
+        The walls seen: rows ``x, y, u`` (m).
 
     Returns
     -------
@@ -85,9 +97,34 @@ def contour_of(obstacle: shapely.Geometry, position) -> shapely.LinearRing:
         The contour, obstacle on the right.
     """
     poly = orient(obstacle, -1.0)
-    rings = [poly.exterior, *poly.interiors]
     here = shapely.Point(position)
-    return min(rings, key=lambda r: r.distance(here))
+    holes = list(poly.interiors)
+    pocket = next((r for r in holes if shapely.Polygon(r).contains(here)), None)
+    if pocket is not None:
+        return pocket
+    if not holes or not poly.contains(here):
+        return poly.exterior
+    if evidence is None:
+        return min([poly.exterior, *holes], key=lambda r: r.distance(here))
+    ev = evidence_array(evidence)
+    ev = ev[shapely.contains_xy(poly, ev[:, 0], ev[:, 1])]
+    if len(ev) == 0:
+        return poly.exterior
+    reach = 0.9 * float(np.hypot(*(ev[:, :2] - np.asarray(position, dtype=float)).T).min())
+    thin = shapely.union_all(shapely.buffer(shapely.points(ev[:, :2]), reach, quad_segs=4))
+    side = next(
+        (
+            shapely.Polygon(r)
+            for piece in getattr(thin, "geoms", [thin])
+            for r in piece.interiors
+            if shapely.Polygon(r).contains(here)
+        ),
+        None,
+    )
+    if side is None:
+        return poly.exterior
+    inside = [r for r in holes if side.contains(shapely.Polygon(r).representative_point())]
+    return min(inside or [poly.exterior, *holes], key=lambda r: r.distance(here))
 
 
 @dataclass(frozen=True)
@@ -102,7 +139,9 @@ class Walk:
     why: str
 
 
-def walk_contour(obstacle, region, position, target, rho: float, horizon_m: float, state: Bug1State) -> Walk:
+def walk_contour(
+    obstacle, region, position, target, rho: float, horizon_m: float, state: Bug1State, evidence=None
+) -> Walk:
     """Walk the obstacle's contour (the walls seen, grown by what a flyable way keeps) from the
     UAV's projection on it, obstacle on the right, while it stays in (or within
     ``WALK_SLACK_M`` of) the reachable region; each point walked is taken into the region.
@@ -123,13 +162,15 @@ def walk_contour(obstacle, region, position, target, rho: float, horizon_m: floa
         The view's horizon (m): a walk goes at most a few horizons per step.
     state : Bug1State
         Where the obstacle was met and how far the UAV has gone round it.
+    evidence : ndarray, shape (K, 3), optional
+        The walls seen (``contour_of``: which side of them the UAV is on).
 
     Returns
     -------
     Walk
         Where the walk stopped and why, and the walked point closest to the target.
     """
-    ring = contour_of(obstacle, position)
+    ring = contour_of(obstacle, position, evidence)
     length = ring.length
     s0 = ring.project(shapely.Point(position))
     limit = min(STEP_HORIZONS * horizon_m, length)
@@ -137,10 +178,13 @@ def walk_contour(obstacle, region, position, target, rho: float, horizon_m: floa
     pts = shapely.get_coordinates(shapely.line_interpolate_point(ring, (s0 + s) % length))
     walkable = shapely.distance(region, shapely.points(pts)) <= WALK_SLACK_M
     hit = np.asarray(state.hit if state.hit is not None else position)
-    back = (state.travelled_m + s >= LAP_MIN_RHO * rho) & (np.hypot(*(pts - hit).T) <= LAP_CLOSE_RHO * rho)
+    gone = state.travelled_m + s
+    back = (gone >= LAP_MIN_RHO * rho) & (np.hypot(*(pts - hit).T) <= LAP_CLOSE_RHO * rho)
+    round_once = gone >= LAP_LENGTH_FACTOR * length  # the hit point may lie off the contour as now known
     stop, why = len(s) - 1, f"walked {limit:.0f} m"
     events = [
         (int(np.argmax(back)), "back at the hit point: lap done") if back.any() else None,
+        (int(np.argmax(round_once)), "gone once round the whole contour: lap done") if round_once.any() else None,
         (int(np.argmax(~walkable[1:])), "the contour leaves what is known to be free")
         if (~walkable[1:]).any()
         else None,
@@ -159,7 +203,7 @@ def walk_contour(obstacle, region, position, target, rho: float, horizon_m: floa
         float(s[stop]),
         tuple(map(float, xy[best])),
         float(dist[best]),
-        why.startswith("back"),
+        why.endswith("lap done"),
         why,
     )
 

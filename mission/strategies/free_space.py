@@ -34,7 +34,7 @@ import cv2
 import numpy as np
 import shapely
 
-from uavplan.mapping.codec import Codec
+from uavplan.mapping.codec import Codec, json_field
 from uavplan.mapping.known_map import evidence_array
 from uavplan.planning.baselines.grid_search import cell_path, entry_cell, grid_search_cells
 
@@ -319,12 +319,16 @@ class UncertainPlace(Codec):
     ``width_m`` is the gap between the walls seen on either side of its centre (m, between the
     evidence points' centres; None when no wall was seen on one side), ``needed_m`` what a way
     the certified region can follow needs (``2 * flyable_keep_m``), ``why`` the one-line cause.
+    A destination that could not be certified itself (too close to what the camera could not
+    certify free) has ``clearance_m``, its distance to that (m), and ``needed_m`` is then the
+    clearance a temporary target keeps (rho and the margins).
     """
 
     centre: tuple[float, float]
     width_m: float | None
     needed_m: float
     why: str
+    clearance_m: float | None = json_field(omit=lambda v: v is None, default=None)
 
     def describe(self) -> str:
         """One line: where, how wide it looked, what it would need, why.
@@ -335,6 +339,11 @@ class UncertainPlace(Codec):
             The line.
         """
         x, y = self.centre
+        if self.clearance_m is not None:
+            return (
+                f"({x:.0f}, {y:.0f}) m: the destination, {self.clearance_m:.1f} m from what the camera "
+                f"could not certify free, needs {self.needed_m:.1f} m; {self.why}"
+            )
         width = "no wall seen on one side" if self.width_m is None else f"walls seen {self.width_m:.1f} m apart"
         return f"({x:.0f}, {y:.0f}) m: {width}, a certified way needs {self.needed_m:.1f} m; {self.why}"
 

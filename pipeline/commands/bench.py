@@ -208,6 +208,66 @@ def _missions(args: argparse.Namespace) -> int:
     )
 
 
+def _widths(text: str) -> list[float]:
+    """``"14:30:2"`` (first, last, step) or ``"16,20,24"`` -> the gate widths (m), each > 0."""
+    try:
+        if ":" in text:
+            first, last, step = (float(v) for v in text.split(":"))
+            if step <= 0 or last < first:
+                raise ValueError
+            out = [round(first + k * step, 6) for k in range(int((last - first) / step + 1e-9) + 1)]
+        else:
+            out = [float(v) for v in text.split(",") if v.strip()]
+    except ValueError:
+        raise InputError(
+            f"expected FIRST:LAST:STEP (STEP > 0, LAST >= FIRST) or widths separated by commas, got {text!r}",
+            "command line",
+            "--widths",
+        ) from None
+    if not out or min(out) <= 0:
+        raise InputError(f"needs widths > 0, got {text!r}", "command line", "--widths")
+    return out
+
+
+def _gates_arguments(p: argparse.ArgumentParser) -> None:
+    from uavplan.mission.navigation import Strategy
+
+    p.add_argument("--widths", default="12:30:1", metavar="W,W,... | FIRST:LAST:STEP", help="gate widths, m")
+    p.add_argument("--seeds", type=int, default=3, help="scenes per width (default 3)")
+    p.add_argument("--seed-base", type=int, default=0, metavar="S", help="the first seed (default 0)")
+    p.add_argument(
+        "--strategy",
+        action="append",
+        choices=[st.value for st in Strategy],
+        help="a strategy to run (repeat; default free-space and bug1)",
+    )
+    p.add_argument("--workers", type=int, default=1, metavar="K", help="local processes (default 1)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask distributed cluster at ADDRESS")
+    p.add_argument("--out", default="out/bench_gates", metavar="DIR", help="folder for gates.json and gates.png")
+    p.add_argument("--quick", action="store_true", help="320 x 240 photos (about 4x faster)")
+
+
+def _gates(args: argparse.Namespace) -> int:
+    from uavplan.pipeline.bench.gates import run_gates_bench
+
+    widths = _widths(args.widths)
+    for flag, value in (("--seeds", args.seeds), ("--workers", args.workers)):
+        if value < 1:
+            raise InputError(f"must be >= 1, got {value}", "command line", flag)
+    if not 0 <= args.seed_base < 2**31:
+        raise InputError(f"must be in [0, 2^31), got {args.seed_base}", "command line", "--seed-base")
+    return run_gates_bench(
+        widths,
+        seeds=args.seeds,
+        strategies=args.strategy,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        out=args.out,
+        quick=args.quick,
+        seed_base=args.seed_base,
+    )
+
+
 def _tour_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--destinations",
@@ -243,6 +303,11 @@ BENCHES = {  # name -> (help, add its options, run it)
         _missions,
     ),
     "tour": ("several destinations, Held-Karp against brute force over every order", _tour_arguments, _tour),
+    "gates": (
+        "gates of each width: where this camera and noise certify and prove, beside the labels' band",
+        _gates_arguments,
+        _gates,
+    ),
 }
 
 

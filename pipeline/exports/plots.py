@@ -272,9 +272,13 @@ def plot_mission(path_png, scenario, summary, title: str) -> None:
                 label="could not certify" if k == 0 else None,
             )
         )
-        width = "one side unseen" if place["width_m"] is None else f"{place['width_m']:.1f} m seen"
+        if place.get("clearance_m") is not None:  # a destination as close as was safe
+            text = f"destination {place['clearance_m']:.1f} m clear, needs {place['needed_m']:.1f} m"
+        else:
+            width = "one side unseen" if place["width_m"] is None else f"{place['width_m']:.1f} m seen"
+            text = f"{width}, needs {place['needed_m']:.1f} m"
         ax.annotate(
-            f"{width}, needs {place['needed_m']:.1f} m",
+            text,
             place["centre"],
             fontsize=6,
             color="#d00000",

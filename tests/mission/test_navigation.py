@@ -269,3 +269,100 @@ def test_a_place_is_looked_at_from_the_nearest_safe_pose_before_it_is_given_up()
     again = choice(known_around(there, COURTYARD_24), there, (160.0, 0.0), state=c.state)
     assert again.verdict == Verdict.UNRESOLVED  # looked at once: now given up, and named
     assert again.places and again.places[0].width_m is not None and abs(again.places[0].width_m - 24.0) < 3.0
+
+
+def _ring_contour_case(mouth: float):
+    """Evidence of a square bay 80 m across opening west by ``mouth`` m, the walls grown by 17 m
+    (what a flyable way keeps): the growth closes the mouth and leaves the bay a hole."""
+    walls = [
+        shapely.box(0, -40, 80, -38),
+        shapely.box(0, 38, 80, 40),
+        shapely.box(78, -40, 80, 40),
+        shapely.box(0, mouth / 2, 2, 40),
+        shapely.box(0, -40, 2, -mouth / 2),
+    ]
+    ev = wall_evidence(walls, step=1.0)
+    grown = shapely.union_all(shapely.buffer(shapely.points(ev[:, :2]), 17.0, quad_segs=4))
+    assert len(grown.interiors) == 1  # the bay is a hole of the grown walls
+    return ev, grown
+
+
+def test_bug1_follows_the_outline_from_an_open_bays_mouth():
+    """The UAV stands 4 m inside the mouth of a bay 30 m wide: inside the grown walls, nearer
+    the bay's hole than the outline, yet on the open side of the walls. Going round the hole
+    would never come back to the hit point; Bug1 follows the outline."""
+    from uavplan.mission.strategies.bug1 import contour_of
+
+    ev, grown = _ring_contour_case(30.0)
+    at = (6.0, 0.0)
+    assert grown.contains(shapely.Point(at))
+    hole = shapely.LinearRing(grown.interiors[0])
+    assert hole.distance(shapely.Point(at)) < grown.exterior.distance(shapely.Point(at))
+    ring = contour_of(grown, at, ev)
+    assert shapely.Polygon(ring).contains(grown.interiors[0].centroid)  # the outline, round the bay
+    assert ring.length > hole.length
+
+
+def test_bug1_follows_the_courtyards_edge_from_inside_it():
+    """In a closed courtyard, 13 m from its wall (inside the grown walls), the contour is the
+    courtyard's edge; deep inside, too."""
+    from uavplan.mission.strategies.bug1 import contour_of
+
+    ev, grown = _ring_contour_case(0.0)
+    for at in [(15.0, 0.0), (40.0, 0.0)]:
+        ring = contour_of(grown, at, ev)
+        assert shapely.Polygon(ring).equals_exact(shapely.Polygon(grown.interiors[0]), 1e-6)
+
+
+def test_a_destination_near_a_wall_is_approached_as_close_as_is_safe():
+    """A destination 12 m from a wall (beyond rho, within rho and the margins): the UAV goes to
+    the nearest certifiable point; standing there, the mission ends ``unresolved`` saying how
+    close it could get. One 6 m from the wall (inside rho) is proven unreachable."""
+    wall = [shapely.box(100, -60, 110, 60)]
+    target = (88.0, 0.0)
+    at = (40.0, 0.0)
+    known = known_around(at, wall)
+    c = choice(known, at, target)
+    assert c.verdict == Verdict.GO and c.target.kind == TargetKind.NEAREST
+    point = c.target.point
+    assert shapely.union_all(wall).distance(shapely.Point(point)) >= RHO  # safe
+    assert math.dist(point, target) <= RHO  # and near
+    there = choice(known, point, target, state=c.state)
+    assert there.verdict == Verdict.UNRESOLVED and len(there.places) == 1
+    place = there.places[0]
+    assert place.centre == target and place.clearance_m == pytest.approx(12.0 - SHORTFALL, abs=0.1)
+    assert f"{math.dist(point, target):.1f} m short" in there.reason
+    inside = choice(known, at, (94.0, 0.0))
+    assert inside.verdict == Verdict.NO_PATH
+
+
+def test_a_destination_in_a_walls_shadow_is_not_approached():
+    """A destination the camera could not see (in the shadow behind a wall, farther than rho
+    from anything reachable): the strategy goes on, no nearest-point stop."""
+    wall = [shapely.box(100, -60, 104, 60)]
+    target = (125.0, 0.0)
+    at = (40.0, 0.0)
+    c = choice(known_around(at, wall), at, target)
+    assert c.verdict == Verdict.GO and c.target.kind != TargetKind.NEAREST
+
+
+def test_a_lap_is_done_once_round_the_whole_contour_even_off_the_hit_point():
+    """The obstacle grows while the UAV goes round: the hit point may lie off the contour as it
+    is known later. Once the walk has gone the contour's whole length round, the lap is done;
+    short of that, it is not."""
+    from uavplan.mission.strategies.bug1 import Bug1Mode, Bug1State, contour_of, walk_contour, walls_seen
+
+    ev = wall_evidence([shapely.box(0, 0, 60, 10)], step=1.0)
+    obstacle = walls_seen(ev, 17.0)[0]
+    region = disk((30.0, 5.0), 1000.0)
+    at, target = (30.0, -20.0), (30.0, 200.0)
+    length = contour_of(obstacle, at, ev).length
+    far_hit = Bug1State(Bug1Mode.FOLLOW, (500.0, 500.0), (500.0, 500.0), 700.0, 0.0)
+    from dataclasses import replace
+
+    short = walk_contour(obstacle, region, at, target, RHO, HORIZON, replace(far_hit, travelled_m=0.0), ev)
+    assert not short.lap_done
+    almost = replace(far_hit, travelled_m=1.1 * length - 20.0)
+    done = walk_contour(obstacle, region, at, target, RHO, HORIZON, almost, ev)
+    assert done.lap_done and "whole contour" in done.why
+    assert done.walked_m == pytest.approx(20.0, abs=1.5)

@@ -289,3 +289,12 @@ def test_dropped_ways_change_no_travel_time(problem, cap):
         assert every[1] == capped[1] or close(capped[1], every[1])  # the goal's time (inf: unreachable)
         both = np.isfinite(every) & np.isfinite(capped)
         assert np.allclose(capped[both], every[both], rtol=1e-12, atol=0.0)
+
+
+def test_the_oracles_eq13_points_are_the_papers_by_hand():
+    """``tests.helpers.paper_interest_points`` (the brute force's points, from angles) on one
+    side from (0, 0) to (10, 0), rho 1: C -+ (1, 1) behind C, D +- (1, 1) beyond D."""
+    from tests.helpers import paper_interest_points
+
+    got = sorted((round(x, 9), round(y, 9)) for x, y in paper_interest_points([(0.0, 0.0, 10.0, 0.0)], 1.0))
+    assert got == [(-1.0, -1.0), (-1.0, 1.0), (11.0, -1.0), (11.0, 1.0)]

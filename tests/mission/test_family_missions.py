@@ -1,0 +1,86 @@
+"""Whole missions on the scene families (``mapping.scenes.families``), a fast seed of each,
+judged by the families' GEOS labels (``mapping.scenes.labels``: the true tall buildings grown
+with shapely, sharing no code with the mission) and by an independent clearance check of every
+planned leg and the flown track against the true tall buildings (shapely distances).
+
+The slow sweep over many seeds is a benchmark (``uavplan bench missions --families all``); this
+keeps one seed of every family (and of the families Bug1 goes round) in the suite: about two
+minutes with 320 x 240 photos.
+"""
+
+import pytest
+import shapely
+
+from uavplan.mapping.scenario import parse_scenario
+from uavplan.mapping.scenes.families import FAMILIES, draw_walls, gate_scene
+from uavplan.mapping.scenes.labels import label_scene, tall_buildings
+from uavplan.pipeline.mission_run import run_unrecorded
+
+QUICK = {"width": 320, "height": 240}
+SEED = 1  # the families' seed in the suite (the sweep's seeds are in docs/benchmarks.md)
+BUG1_FAMILIES = ("u", "double_u", "comb", "spiral", "dead_end", "long_wall", "ring", "courtyard", "maze", "heights")
+
+
+def fly_and_judge(raw: dict, strategy: str):
+    """Fly ``raw`` with ``strategy``; the ending must be one its label allows, an ``unresolved``
+    must name its places, and nothing planned or flown may come closer to a true tall building
+    than rho (planned) or touch one (flown)."""
+    raw = {**raw, "camera": dict(QUICK)}
+    label = label_scene(raw)
+    scenario = parse_scenario(raw, raw["name"])
+    summary = run_unrecorded(scenario, strategy=strategy)
+    outcome = summary.outcome.value
+    assert outcome in label["expected"], (raw["name"], label["label"], outcome, summary.reason)
+    if outcome == "unresolved":
+        assert summary.uncertain_places, summary.reason
+    tall = tall_buildings(scenario)
+    for path in summary.planned_paths:
+        if len(path) >= 2:
+            assert shapely.LineString(path).distance(tall) >= scenario.rho * (1 - 1e-6), (raw["name"], path)
+    for track in summary.flown_tracks:
+        if len(track) >= 2:
+            assert shapely.LineString(track).distance(tall) > 0.0, raw["name"]
+    return label, summary
+
+
+@pytest.mark.parametrize("family", sorted(FAMILIES))
+def test_free_space_is_right_on_every_family(family):
+    fly_and_judge(FAMILIES[family](SEED), "free-space")
+
+
+@pytest.mark.parametrize("family", BUG1_FAMILIES)
+def test_bug1_is_right_on_the_families_it_goes_round(family):
+    fly_and_judge(FAMILIES[family](SEED), "bug1")
+
+
+def _gate(width: float, seed: int = 0) -> dict:
+    import numpy as np
+
+    rng = np.random.default_rng([seed, 77])
+    angle, build, thickness = draw_walls(rng)
+    return gate_scene(rng, width, angle, build, thickness, f"gate {width:g} m")
+
+
+def test_a_wide_gate_is_flown_and_a_narrow_one_proven_closed():
+    """Far from the band's edges both ways: a gate of 2 rho + 10 m is reached, one of 2 rho - 8 m
+    is proven closed (``bench gates`` measures where between the two this camera decides)."""
+    label, summary = fly_and_judge(_gate(30.0), "free-space")
+    assert label["label"] == "way" and summary.outcome.value == "reached"
+    label, summary = fly_and_judge(_gate(12.0), "free-space")
+    assert label["label"] == "closed" and summary.outcome.value == "no_path"
+
+
+def test_a_tour_tries_an_unresolved_destination_again_after_the_others():
+    """Tour seed 0's second destination lies beside a low building whose roof hides a patch of
+    ground the camera cannot certify: ``unresolved``. The tour defers it, visits the others,
+    and tries it again (afresh, with the map they added) before giving it up: so it is settled
+    after every destination reached, and its reason says how close the UAV could safely get."""
+    raw = {**FAMILIES["tour"](0), "camera": dict(QUICK)}
+    summary = run_unrecorded(parse_scenario(raw, raw["name"]), strategy="free-space")
+    reached = [d for d in summary.destinations if d["status"].value == "reached"]
+    skipped = [d for d in summary.destinations if d["status"].value == "skipped"]
+    assert reached and skipped
+    for d in skipped:
+        assert d["reason"].startswith("unresolved")
+        assert d["iteration"] > max(r["iteration"] for r in reached)
+    assert "as close as is safe" in skipped[0]["reason"] and "m short of it" in skipped[0]["reason"]
