@@ -12,7 +12,3 @@
 
 May import `mapping`, `planning` and `perception`; the recording is in `pipeline`.
 """
-
-from uavplan.mapping.jit_cache import configure as _configure_jit_cache
-
-_configure_jit_cache()

@@ -25,9 +25,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 import shapely
-from numba import njit
 
 from uavplan.mapping.codec import INF_AS_NULL, Codec, is_empty, json_field
+from uavplan.mapping.jit import njit
 from uavplan.mapping.obstacle_map import ObstacleMap
 from uavplan.mission.virtual_point import SpeedProfile, constant_speed, piece_ends, sample, sample_pieces
 from uavplan.planning.exact.method import pieces_from_json, pieces_to_json

@@ -17,8 +17,8 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
+from uavplan.mapping.jit import njit
 from uavplan.planning.exact.method import piece_length
 
 

@@ -3,7 +3,3 @@ photos into conservative obstacle rectangles (paper section III, step 2).
 
 May import `mapping`, numpy and OpenCV; never `planning` (the map is the contract).
 """
-
-from uavplan.mapping.jit_cache import configure as _configure_jit_cache
-
-_configure_jit_cache()

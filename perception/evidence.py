@@ -41,8 +41,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from uavplan.mapping.jit import njit
 from uavplan.mapping.known_map import thin_evidence
 from uavplan.perception.camera import Camera, ground_point
 from uavplan.perception.segment import facade_mask, ground_mask, roof_or_sky_mask

@@ -46,10 +46,10 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 import shapely
-from numba import njit
 
 from uavplan.mapping.codec import Codec
 from uavplan.mapping.errors import InputError
+from uavplan.mapping.jit import njit
 from uavplan.mapping.known_map import evidence_field, free_region, horizon_disk
 from uavplan.mapping.rectangle import Rectangle
 from uavplan.perception.camera import Camera

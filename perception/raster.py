@@ -18,7 +18,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit, prange
+
+from uavplan.mapping.jit import njit, prange
 
 NEAR = 1e-3  # m in front of the camera: faces are clipped there before projection
 SKY_LABEL = -2  # label of a pixel that sees the sky; 0, 1, ...: the building it sees

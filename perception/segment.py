@@ -18,9 +18,9 @@ from __future__ import annotations
 
 import cv2
 import numpy as np
-from numba import njit
 
 from uavplan.mapping.errors import InputError
+from uavplan.mapping.jit import njit
 
 HUE_RANGE = (40, 65)  # OpenCV hue (0-180): 80-130 degrees; grass is 105, the nearest other colour
 #                        (orange facades) 31 and the sky 208

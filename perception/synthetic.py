@@ -27,9 +27,9 @@ from dataclasses import dataclass
 
 import numpy as np
 import shapely
-from numba import njit, prange
 
 from uavplan.mapping.errors import InputError
+from uavplan.mapping.jit import njit, prange
 from uavplan.mapping.world import World
 from uavplan.perception.camera import Camera
 from uavplan.perception.raster import (

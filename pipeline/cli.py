@@ -19,11 +19,17 @@ import sys
 from uavplan.mapping.errors import InputError
 from uavplan.pipeline.commands import COMMANDS
 from uavplan.pipeline.commands.common import EXIT_FAULT, EXIT_INPUT, EXIT_PLANNING
-from uavplan.planning.errors import PlanningError
+from uavplan.planning.errors import PlanningError  # light: the planning package loads its kernels on use
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     """The ``uavplan`` parser: one subcommand per module of ``pipeline.commands``.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The arguments to be parsed: only the command they name gets its options (a command's
+        options import what it runs, so ``uavplan --help`` imports none). None: every command's.
 
     Returns
     -------
@@ -32,9 +38,12 @@ def build_parser() -> argparse.ArgumentParser:
     """
     parser = argparse.ArgumentParser(prog="uavplan", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
+    names = {command.NAME for command in COMMANDS}
+    wanted = None if argv is None else next((a for a in argv if a in names), "")
     for command in COMMANDS:
-        p = sub.add_parser(command.NAME, help=command.HELP)
-        command.add_arguments(p)
+        p = sub.add_parser(command.NAME, help=command.HELP, description=command.HELP)
+        if wanted is None or command.NAME == wanted:
+            command.add_arguments(p)
         p.set_defaults(func=command.run)
     return parser
 
@@ -61,7 +70,8 @@ def main(argv: list[str] | None = None) -> int:
         The exit code (0 done, 1 a claim failed or a fault, 2 bad input, 3 no path, 130
         interrupted, 143 terminated).
     """
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    args = build_parser(argv).parse_args(argv)
     previous = signal.signal(signal.SIGTERM, _terminate)
     try:
         return args.func(args)

@@ -5,33 +5,34 @@ the module named for it (``interest_points`` for eq. 13, ``admissible_edges`` fo
 ``lazy_search`` for theorem 2 and eq. 10).
 """
 
-from uavplan.mapping.jit_cache import configure as _configure_jit_cache
+from __future__ import annotations
 
-_configure_jit_cache()
+import importlib
+from typing import Any
+
+_PUBLIC = {  # name -> module it lives in; each imported on first use (PEP 562)
+    "ALGORITHMS": "uavplan.planning.interest_points.planner",
+    "plan": "uavplan.planning.interest_points.planner",
+    "PlanResult": "uavplan.planning.result",
+    "PlanStats": "uavplan.planning.result",
+    "PlanningError": "uavplan.planning.errors",
+    "StartTooCloseError": "uavplan.planning.errors",
+    "GoalTooCloseError": "uavplan.planning.errors",
+    "OutsideBoundaryError": "uavplan.planning.errors",
+    "NoPathError": "uavplan.planning.errors",
+    "RHO_RTOL": "uavplan.planning.tolerance",
+    "clearance_floor": "uavplan.planning.tolerance",
+    "is_clear": "uavplan.planning.tolerance",
+}
+
+__all__ = sorted(_PUBLIC)
 
 
-from uavplan.planning.errors import (  # noqa: E402 (after the cache is configured)
-    GoalTooCloseError,
-    NoPathError,
-    OutsideBoundaryError,
-    PlanningError,
-    StartTooCloseError,
-)
-from uavplan.planning.interest_points.planner import ALGORITHMS, plan  # noqa: E402
-from uavplan.planning.result import PlanResult, PlanStats  # noqa: E402
-from uavplan.planning.tolerance import RHO_RTOL, clearance_floor, is_clear  # noqa: E402
-
-__all__ = [
-    "ALGORITHMS",
-    "plan",
-    "PlanResult",
-    "PlanStats",
-    "PlanningError",
-    "StartTooCloseError",
-    "GoalTooCloseError",
-    "OutsideBoundaryError",
-    "NoPathError",
-    "RHO_RTOL",
-    "clearance_floor",
-    "is_clear",
-]
+def __getattr__(name: str) -> Any:
+    """Import a public name on first use: importing a light module of the package (its errors,
+    its result types) loads no kernel."""
+    if name not in _PUBLIC:
+        raise AttributeError(f"module 'uavplan.planning' has no attribute {name!r}")
+    value = getattr(importlib.import_module(_PUBLIC[name]), name)
+    globals()[name] = value
+    return value

@@ -32,6 +32,7 @@ SHARED_LEAVES = {  # modules at a package's top that its rooms may use (docs/ARC
         "geodesy",
         "known_map",
         "jit_cache",
+        "jit",
         "geojson",
     },
 }
@@ -164,3 +165,25 @@ def test_the_architecture_table_names_every_package():
     assert all(f"| `{p}/` |" in text for p in MAY_IMPORT)
     on_disk = {p.name for p in ROOT.iterdir() if (p / "__init__.py").exists()}
     assert on_disk == set(MAY_IMPORT) | {"tests", "uavplan", "data"}
+
+
+def test_every_kernel_takes_njit_from_the_configured_shim():
+    """numba picks a kernel's cache folder when it is decorated: every module that compiles takes
+    ``njit`` from ``uavplan.mapping.jit`` (the cache keyed by the sources configured first), never
+    from numba itself; and the packages' ``__init__`` import no numba (the command line starts
+    without it)."""
+    direct = []
+    for f in sorted(ROOT.glob("*/**/*.py")):
+        rel = f.relative_to(ROOT)
+        if rel.parts[0] in ("tests", "build", ".git") or rel in (Path("mapping/jit.py"), Path("mapping/jit_cache.py")):
+            continue
+        text = f.read_text(encoding="utf-8")
+        if re.search(r"^\s*(from numba import .*\bnjit\b|import numba\b)", text, re.M) or "numba.njit" in text:
+            direct.append(str(rel))
+    assert not direct, direct
+    import subprocess
+    import sys
+
+    code = "import sys, uavplan.pipeline.cli, uavplan.planning.errors; print('numba' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "False", out.stdout

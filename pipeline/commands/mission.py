@@ -8,10 +8,7 @@ import math
 import os
 
 from uavplan.mapping.errors import InputError
-from uavplan.mission.mission_loop import MISSION_METHOD
-from uavplan.mission.stages import MapSource
 from uavplan.pipeline.commands.common import EXIT_PLANNING, wrote
-from uavplan.planning.result import Method
 
 NAME = "mission"
 HELP = "fly the whole mission loop on a synthetic town, recorded to MCAP"
@@ -25,7 +22,10 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser : argparse.ArgumentParser
         The subcommand's parser to add the options to.
     """
+    from uavplan.mission.mission_loop import MISSION_METHOD
     from uavplan.mission.navigation import Strategy
+    from uavplan.mission.stages import MapSource
+    from uavplan.planning.result import Method
 
     parser.add_argument("--scenario", metavar="FILE", help="scenario JSON (default: the embedded default town)")
     parser.add_argument(
@@ -105,10 +105,12 @@ def run(args: argparse.Namespace) -> int:
     """
     from uavplan.mapping.scenario import parse_scenario
     from uavplan.mission.mission_loop import Outcome
+    from uavplan.mission.stages import MapSource
     from uavplan.pipeline.files import check_output, read_json
     from uavplan.pipeline.log.mcap_log import MissionLog
     from uavplan.pipeline.mission_run import run_recorded
     from uavplan.planning.interest_points.planner import warm_up
+    from uavplan.planning.result import Method
 
     raw, source = (read_json(args.scenario), args.scenario) if args.scenario else embedded_default()
     if args.log is not None and args.scenario and _same_file(args.log, args.scenario):

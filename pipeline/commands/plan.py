@@ -12,7 +12,6 @@ from uavplan.pipeline.commands.plan_output import (
     with_boundary_hint,
     write_exports,
 )
-from uavplan.planning.result import Method
 
 NAME = "plan"
 HELP = "plan a safe path on a world file or a GeoJSON map of buildings"
@@ -26,6 +25,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser : argparse.ArgumentParser
         The subcommand's parser to add the options to.
     """
+    from uavplan.planning.result import Method
+
     parser.add_argument("world", nargs="?", help="world JSON file (see README, World file)")
     parser.add_argument(
         "--geojson", metavar="FILE", help="building footprints (GeoJSON, WGS84) instead of a world file"
@@ -211,6 +212,7 @@ def run(args: argparse.Namespace) -> int:
     from uavplan.pipeline.files import check_output
     from uavplan.planning.interest_points.graph import build_interest_graph
     from uavplan.planning.interest_points.planner import plan, warm_up
+    from uavplan.planning.result import Method
 
     for flag in ("plot", "export_plan", "export_waypoints", "export_geojson"):
         check_output(getattr(args, flag), "--" + flag.replace("_", "-"))

@@ -20,8 +20,8 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
+from uavplan.mapping.jit import njit
 from uavplan.mapping.world_file import PlanningProblem
 from uavplan.planning.errors import PlanningError
 from uavplan.planning.geometry.segment_distance import min_distance_to_segments, polyline_segments

@@ -16,8 +16,8 @@ import time
 
 import numpy as np
 import shapely
-from numba import njit
 
+from uavplan.mapping.jit import njit
 from uavplan.mapping.world_file import PlanningProblem
 from uavplan.planning.errors import NoPathError
 from uavplan.planning.geometry.segment_distance import (

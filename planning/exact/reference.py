@@ -14,8 +14,8 @@ import heapq
 import math
 
 import numpy as np
-from numba import njit
 
+from uavplan.mapping.jit import njit
 from uavplan.mapping.world_file import PlanningProblem
 from uavplan.planning.exact.method import DiscWorld
 from uavplan.planning.exact.tangent_search import arc_blocked

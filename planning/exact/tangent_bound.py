@@ -29,8 +29,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from uavplan.mapping.jit import njit
 from uavplan.planning.compiled import LEAF
 from uavplan.planning.geometry.spatial_grid import items_in_box
 

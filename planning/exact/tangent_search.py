@@ -39,8 +39,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from uavplan.mapping.jit import njit
 from uavplan.planning.compiled import LEAF
 from uavplan.planning.exact.tangent_bound import TANGENT_BINS, bound_of, tangent_bound
 from uavplan.planning.geometry.segment_distance import norm, point_segment_distance

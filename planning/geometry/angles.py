@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from uavplan.mapping.jit import njit
 
 FAST_ATAN2_ERROR = 1e-7  # rad: |fast_atan2 - atan2| stays below this (1.4e-8 measured, plus rounding)
 

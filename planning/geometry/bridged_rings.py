@@ -24,7 +24,8 @@ mouth keeps its sides. The lids are found greedily along the ring, the longest f
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from uavplan.mapping.jit import njit
 
 LID_MAX = 0.5  # in bound radii: a lid at most this long keeps its capsule >= 3/4 of the radius
 BRIDGE_WINDOW = 32  # a lid skips at most this many corners

@@ -18,8 +18,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from uavplan.mapping.jit import njit
 from uavplan.mapping.obstacle_map import ObstacleMap
 from uavplan.planning.geometry.convex_hull import hull_indices, outside_convex
 from uavplan.planning.geometry.spatial_grid import CellIndex, GridGeometry, cell_of_point, range_boxes

@@ -9,8 +9,8 @@ hull is outside the obstacle).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from uavplan.mapping.jit import njit
 from uavplan.planning.compiled import LEAF
 
 

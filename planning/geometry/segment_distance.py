@@ -14,8 +14,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from uavplan.mapping.jit import njit
 from uavplan.planning.compiled import LEAF
 
 _SQUARE_MIN, _SQUARE_MAX = 1e-290, 1e290  # x^2 + y^2 neither underflows nor overflows between these

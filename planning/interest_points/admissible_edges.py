@@ -16,8 +16,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from uavplan.mapping.jit import njit
 from uavplan.planning.compiled import LEAF
 from uavplan.planning.geometry.segment_distance import point_segment_distance, segment_distance, segment_distances
 from uavplan.planning.geometry.spatial_grid import cell_of_point

@@ -32,8 +32,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
+from uavplan.mapping.jit import njit
 from uavplan.planning.compiled import LEAF
 from uavplan.planning.geometry.angles import FAST_ATAN2_ERROR, fast_atan2
 from uavplan.planning.geometry.segment_distance import norm

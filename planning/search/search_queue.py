@@ -24,8 +24,8 @@ Arrays (the compiled helpers take them as they are; only ``grown_ways`` allocate
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from uavplan.mapping.jit import njit
 from uavplan.planning.compiled import LEAF
 
 NONE = -1

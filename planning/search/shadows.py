@@ -26,8 +26,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import shapely
-from numba import njit
 
+from uavplan.mapping.jit import njit
 from uavplan.mapping.obstacle_map import ObstacleMap, ring_is_convex
 from uavplan.mapping.rectangle import corners_of
 from uavplan.planning.compiled import LEAF

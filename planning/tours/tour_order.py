@@ -27,9 +27,9 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from numba import njit
 
 from uavplan.mapping.codec import Codec
+from uavplan.mapping.jit import njit
 
 EXACT_MAX = 16  # Held-Karp up to here: 2^16 x 16 labels (8 MB), about 17 million steps
 
