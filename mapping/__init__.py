@@ -7,8 +7,7 @@ Units are metres and radians; files use degrees (``angle_deg``).
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from uavplan.mapping.lazy import lazy_getattr
 
 _PUBLIC = {  # name -> module it lives in; each imported on first use (PEP 562)
     "InputError": "uavplan.mapping.errors",
@@ -22,11 +21,4 @@ _PUBLIC = {  # name -> module it lives in; each imported on first use (PEP 562)
 __all__ = sorted(_PUBLIC)
 
 
-def __getattr__(name: str) -> Any:
-    """Import a public name on first use: importing a light module of the package (its errors)
-    loads no numba."""
-    if name not in _PUBLIC:
-        raise AttributeError(f"module 'uavplan.mapping' has no attribute {name!r}")
-    value = getattr(importlib.import_module(_PUBLIC[name]), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_getattr(__name__, _PUBLIC)

@@ -7,8 +7,7 @@ the module named for it (``interest_points`` for eq. 13, ``admissible_edges`` fo
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from uavplan.mapping.lazy import lazy_getattr
 
 _PUBLIC = {  # name -> module it lives in; each imported on first use (PEP 562)
     "ALGORITHMS": "uavplan.planning.interest_points.planner",
@@ -28,11 +27,4 @@ _PUBLIC = {  # name -> module it lives in; each imported on first use (PEP 562)
 __all__ = sorted(_PUBLIC)
 
 
-def __getattr__(name: str) -> Any:
-    """Import a public name on first use: importing a light module of the package (its errors,
-    its result types) loads no kernel."""
-    if name not in _PUBLIC:
-        raise AttributeError(f"module 'uavplan.planning' has no attribute {name!r}")
-    value = getattr(importlib.import_module(_PUBLIC[name]), name)
-    globals()[name] = value
-    return value
+__getattr__ = lazy_getattr(__name__, _PUBLIC)

@@ -19,8 +19,7 @@ True
 
 from __future__ import annotations
 
-import importlib
-from typing import Any
+from uavplan.mapping.lazy import lazy_getattr
 
 __version__ = "0.1.0"
 
@@ -52,13 +51,7 @@ _RENAMED = {"run_mission": "run_unrecorded"}  # public name -> the function's ow
 __all__ = sorted(_PUBLIC)
 
 
-def __getattr__(name: str) -> Any:
-    """Import a public name on first use (PEP 562)."""
-    if name not in _PUBLIC:
-        raise AttributeError(f"module 'uavplan' has no attribute {name!r}")
-    value = getattr(importlib.import_module(_PUBLIC[name]), _RENAMED.get(name, name))
-    globals()[name] = value
-    return value
+__getattr__ = lazy_getattr(__name__, _PUBLIC, _RENAMED)
 
 
 def __dir__() -> list[str]:

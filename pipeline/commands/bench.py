@@ -111,10 +111,10 @@ def _mission(args: argparse.Namespace) -> int:
     return run_mission_bench(json_out=args.json)
 
 
-def _missions_arguments(p: argparse.ArgumentParser) -> None:
+def _sweep_arguments(p: argparse.ArgumentParser, out_default: str, files: str) -> None:
+    """The options every mission sweep has: strategies, where the runs go, the output folder,
+    the photos' size."""
     from uavplan.mission.navigation import Strategy
-    from uavplan.mission.stages import MapSource
-    from uavplan.planning.result import Method
 
     p.add_argument(
         "--strategy",
@@ -122,6 +122,26 @@ def _missions_arguments(p: argparse.ArgumentParser) -> None:
         choices=[st.value for st in Strategy],
         help="a strategy to run (repeat; default free-space and bug1)",
     )
+    p.add_argument("--workers", type=int, default=1, metavar="K", help="local processes (default 1)")
+    p.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask distributed cluster at ADDRESS")
+    p.add_argument("--out", default=out_default, metavar="DIR", help=f"folder for {files} (default {out_default})")
+    p.add_argument("--quick", action="store_true", help="320 x 240 photos (about 4x faster)")
+
+
+def _check_sweep(args: argparse.Namespace, **counts: int) -> None:
+    """``--workers`` and each of ``counts`` (flag name -> value) at least 1; ``--seed-base`` in [0, 2^31)."""
+    for flag, value in {"workers": args.workers, **counts}.items():
+        if value < 1:
+            raise InputError(f"must be >= 1, got {value}", "command line", f"--{flag.replace('_', '-')}")
+    if not 0 <= args.seed_base < 2**31:
+        raise InputError(f"must be in [0, 2^31), got {args.seed_base}", "command line", "--seed-base")
+
+
+def _missions_arguments(p: argparse.ArgumentParser) -> None:
+    from uavplan.mission.stages import MapSource
+    from uavplan.planning.result import Method
+
+    _sweep_arguments(p, "out/bench_missions", "missions.json and missions.png")
     p.add_argument(
         "--map",
         action="append",
@@ -163,26 +183,12 @@ def _missions_arguments(p: argparse.ArgumentParser) -> None:
         "docs/benchmarks.md says which seeds were used while developing",
     )
     p.add_argument("--bundled", action="store_true", help="with --families: the bundled scenarios too, side by side")
-    p.add_argument("--workers", type=int, default=1, metavar="K", help="local processes (default 1)")
-    p.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask distributed cluster at ADDRESS")
-    p.add_argument(
-        "--out",
-        default="out/bench_missions",
-        metavar="DIR",
-        help="folder for missions.json and missions.png (default out/bench_missions)",
-    )
-    p.add_argument("--quick", action="store_true", help="320 x 240 photos (about 4x faster)")
 
 
 def _missions(args: argparse.Namespace) -> int:
     from uavplan.pipeline.bench.missions import run_missions_bench
 
-    if args.workers < 1:
-        raise InputError(f"must be >= 1, got {args.workers}", "command line", "--workers")
-    if args.count < 1:
-        raise InputError(f"must be >= 1, got {args.count}", "command line", "--count")
-    if not 0 <= args.seed_base < 2**31:
-        raise InputError(f"must be in [0, 2^31), got {args.seed_base}", "command line", "--seed-base")
+    _check_sweep(args, count=args.count)
     families = None
     if args.families:
         from uavplan.mapping.scenes.families import FAMILIES
@@ -230,32 +236,17 @@ def _widths(text: str) -> list[float]:
 
 
 def _gates_arguments(p: argparse.ArgumentParser) -> None:
-    from uavplan.mission.navigation import Strategy
-
     p.add_argument("--widths", default="12:30:1", metavar="W,W,... | FIRST:LAST:STEP", help="gate widths, m")
     p.add_argument("--seeds", type=int, default=3, help="scenes per width (default 3)")
     p.add_argument("--seed-base", type=int, default=0, metavar="S", help="the first seed (default 0)")
-    p.add_argument(
-        "--strategy",
-        action="append",
-        choices=[st.value for st in Strategy],
-        help="a strategy to run (repeat; default free-space and bug1)",
-    )
-    p.add_argument("--workers", type=int, default=1, metavar="K", help="local processes (default 1)")
-    p.add_argument("--scheduler", metavar="ADDRESS", help="run on a Dask distributed cluster at ADDRESS")
-    p.add_argument("--out", default="out/bench_gates", metavar="DIR", help="folder for gates.json and gates.png")
-    p.add_argument("--quick", action="store_true", help="320 x 240 photos (about 4x faster)")
+    _sweep_arguments(p, "out/bench_gates", "gates.json and gates.png")
 
 
 def _gates(args: argparse.Namespace) -> int:
     from uavplan.pipeline.bench.gates import run_gates_bench
 
     widths = _widths(args.widths)
-    for flag, value in (("--seeds", args.seeds), ("--workers", args.workers)):
-        if value < 1:
-            raise InputError(f"must be >= 1, got {value}", "command line", flag)
-    if not 0 <= args.seed_base < 2**31:
-        raise InputError(f"must be in [0, 2^31), got {args.seed_base}", "command line", "--seed-base")
+    _check_sweep(args, seeds=args.seeds)
     return run_gates_bench(
         widths,
         seeds=args.seeds,

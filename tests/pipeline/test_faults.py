@@ -49,6 +49,10 @@ def _one_line(err: str) -> None:
         (["bench", "missions", "--families", "maze,no_such_family"], "unknown families ['no_such_family']"),
         (["bench", "missions", "--families", "maze", "--count", "0"], "--count: must be >= 1, got 0"),
         (["bench", "missions", "--families", "maze", "--seed-base", "-1"], "--seed-base: must be in [0, 2^31)"),
+        (["bench", "gates", "--widths", "30:12:1"], "--widths: expected FIRST:LAST:STEP"),
+        (["bench", "gates", "--widths", "12,-3"], "--widths: needs widths > 0"),
+        (["bench", "gates", "--seeds", "0"], "--seeds: must be >= 1, got 0"),
+        (["bench", "missions", "--workers", "0"], "--workers: must be >= 1, got 0"),
     ],
 )
 def test_outputs_and_numbers_that_cannot_be_are_named_exit_2(tmp_path, args, words):
