@@ -30,6 +30,9 @@ from uavplan.mapping.world_file import (
 )
 
 MAX_SEED = 2**63 - 1
+MAX_PIXELS = 4096 * 4096  # a photo (16.8 MP: a capture of 8 is 400 MB of pixels as rendered)
+MAX_PHOTOS = 64  # a capture's photos round the turn on the spot
+MAX_BUILDINGS = 100_000  # a scenario's town
 """The largest seed (numpy's generators take any size, but the capture seeds derived from it are
 64-bit; a seed is a whole number in 0 .. MAX_SEED)."""
 
@@ -215,6 +218,15 @@ def parse_scenario(data, source: str | None = None) -> Scenario:
         raise InputError(f"must be in [0, 80), got {camera.pitch_deg}", source, "camera.pitch_deg")
     if camera.width < 16 or camera.height < 16 or camera.photos < 3:
         raise InputError("needs width and height >= 16 pixels and at least 3 photos", source, "camera")
+    if camera.width * camera.height > MAX_PIXELS or camera.photos > MAX_PHOTOS:
+        raise InputError(
+            f"at most {MAX_PIXELS:,} pixels a photo and {MAX_PHOTOS} photos a capture (README, Limits), got "
+            f"{camera.width} x {camera.height} and {camera.photos}",
+            source,
+            "camera",
+        )
+    if len(buildings) > MAX_BUILDINGS:
+        raise InputError(f"at most {MAX_BUILDINGS:,} (README, Limits), got {len(buildings):,}", source, "buildings")
     seed = f.data.get("seed", 0)
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
         raise f.fail("seed", f"must be a whole number in 0 .. 2^63 - 1, got {seed!r}")

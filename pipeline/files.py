@@ -15,6 +15,10 @@ try:
 except ImportError:  # Windows: names are still taken atomically (O_EXCL), without the writer's lock
     fcntl = None
 
+MAX_INPUT_BYTES = 1 << 30
+"""The largest input file read (1 GiB): a GeoJSON of 10^5 footprints is about 100 MB; a larger
+file is refused by name before it is read (README, Limits)."""
+
 BUNDLED_PREFIX = "bundled:"
 """An input named ``bundled:worlds/NAME.json`` (or ``bundled:NAME``) is a file shipped in ``uavplan.data``."""
 
@@ -66,6 +70,43 @@ def input_path(name: str | Path) -> Path:
     raise InputError(f"no bundled file {rel!r}; shipped: {', '.join(shipped)}", text)
 
 
+def check_input_file(path: str | Path, what: str) -> None:
+    """Refuse, by name, an input that is not a regular file of at most ``MAX_INPUT_BYTES``: a
+    FIFO, a device or a socket would block the command or never end (``/dev/zero``).
+
+    Parameters
+    ----------
+    path : str or Path
+        The file.
+    what : str
+        What it should be ("a JSON file", "an MCAP log"), for the message.
+
+    Raises
+    ------
+    InputError
+        Missing, a directory, not a regular file, or too large (named).
+    """
+    import stat
+
+    try:
+        st = os.stat(path)
+    except FileNotFoundError:
+        raise InputError("no such file", str(path)) from None
+    except OSError as e:
+        raise InputError(f"cannot be read: {e.strerror or e}", str(path)) from None
+    if stat.S_ISDIR(st.st_mode):
+        raise InputError(f"is a directory, expected {what}", str(path))
+    if not stat.S_ISREG(st.st_mode):
+        kind = "a FIFO" if stat.S_ISFIFO(st.st_mode) else "a device or socket"
+        raise InputError(f"is {kind}, not a regular file: expected {what}", str(path))
+    if st.st_size > MAX_INPUT_BYTES:
+        raise InputError(
+            f"is {st.st_size / 2**20:.0f} MiB, more than the {MAX_INPUT_BYTES >> 20} MiB an input may be "
+            "(README, Limits)",
+            str(path),
+        )
+
+
 def read_json(path: str | Path) -> object:
     """Decode a JSON file, or raise :class:`InputError` naming the file, line and column.
 
@@ -82,10 +123,11 @@ def read_json(path: str | Path) -> object:
     Raises
     ------
     InputError
-        Missing, unreadable, not JSON, or nested or numbered beyond what it can hold
-        (named).
+        Missing, unreadable, not a regular file, too large, not JSON, or nested or numbered
+        beyond what it can hold (named).
     """
     path = input_path(path)
+    check_input_file(path, "a JSON file")
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:

@@ -180,7 +180,9 @@ def read_log(path: str | Path) -> LogContents:
         The file is not an MCAP file at all (no MCAP magic at its start): not a truncated log.
     """
     from uavplan.mapping.errors import InputError
+    from uavplan.pipeline.files import check_input_file
 
+    check_input_file(path, "an MCAP log")
     with open(path, "rb") as f:
         if f.read(len(MCAP_MAGIC)) != MCAP_MAGIC:
             raise InputError("not an MCAP file (no MCAP magic at its start)", str(path))

@@ -120,3 +120,45 @@ def test_ctrl_c_and_sigterm_end_a_mission_in_one_line_and_keep_its_log(tmp_path,
     from uavplan.pipeline.log.mcap_log import read_log
 
     assert read_log(log).on("/stage/extract/output")  # readable up to what was recorded
+
+
+def test_inputs_that_are_not_regular_files_are_refused_by_name(tmp_path):
+    """A FIFO would block the command, a device never end: each is named, exit 2, at once."""
+    fifo = tmp_path / "world.json"
+    os.mkfifo(fifo)
+    for args, words in [
+        (["plan", str(fifo)], "is a FIFO, not a regular file: expected a JSON file"),
+        (["mission", "--scenario", "/dev/zero"], "is a device or socket, not a regular file"),
+        (["log", str(fifo)], "expected an MCAP log"),
+        (["replay", "/dev/null"], "expected an MCAP log"),
+    ]:
+        out = uavplan(*args, cwd=tmp_path)
+        assert out.returncode == 2, (args, out.stderr)
+        _one_line(out.stderr)
+        assert words in out.stderr
+
+
+def test_an_input_over_the_size_limit_is_refused_before_it_is_read(tmp_path):
+    from uavplan.pipeline.files import MAX_INPUT_BYTES
+
+    big = tmp_path / "big.json"
+    with open(big, "wb") as f:  # sparse: nothing is written
+        f.truncate(MAX_INPUT_BYTES + 1)
+    out = uavplan("plan", str(big), cwd=tmp_path)
+    assert out.returncode == 2 and "1024 MiB an input may be" in out.stderr
+    _one_line(out.stderr)
+
+
+def test_camera_and_town_beyond_the_limits_are_named(monkeypatch):
+    from uavplan.mapping import scenario as sc
+    from uavplan.mapping.errors import InputError
+    from uavplan.pipeline.files import bundled, read_json
+
+    raw = read_json(bundled("scenarios/default_town.json"))
+    with pytest.raises(InputError, match=r"camera: at most 16,777,216 pixels"):
+        sc.parse_scenario({**raw, "camera": {"width": 8192, "height": 4096}}, "town.json")
+    with pytest.raises(InputError, match=r"64 photos"):
+        sc.parse_scenario({**raw, "camera": {"photos": 65}}, "town.json")
+    monkeypatch.setattr(sc, "MAX_BUILDINGS", 3)
+    with pytest.raises(InputError, match=r"buildings: at most 3"):
+        sc.parse_scenario(raw, "town.json")
