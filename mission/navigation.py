@@ -26,7 +26,7 @@ from shapely.ops import nearest_points
 
 from uavplan.mapping.codec import Codec, TextEnum, is_empty, json_field
 from uavplan.mapping.known_map import KnownMap
-from uavplan.mission.no_path import prove_no_path
+from uavplan.mission.no_path import narrowest_gap, prove_no_path
 from uavplan.mission.strategies.bug1 import (
     Bug1Mode,
     Bug1State,
@@ -179,8 +179,23 @@ def free_space_step(i: TargetInput, region) -> TargetChoice:
                     f"certify from where the UAV went (not proven closed): " + "; ".join(p.describe() for p in places),
                     places,
                 )
+            gap = narrowest_gap(i.known.evidence, i.position, i.target, i.rho)
+            places = ()
+            if gap is not None:  # name the way the proof leaves open
+                centre, width = gap
+                seen = describe_place(i.known.evidence, centre, i.rho, flyable)
+                why = (
+                    f"the walls seen leave a way {width:.1f} m wide here for a point keeping rho - u from them: "
+                    "too narrow for the optimistic map to plan through, not closed by the evidence"
+                )
+                places = (replace(seen, why=why),)
             return TargetChoice(
-                Verdict.UNRESOLVED, None, state, f"no way on the optimistic map; not proven closed: {proof.reason}"
+                Verdict.UNRESOLVED,
+                None,
+                state,
+                f"no way on the optimistic map; not proven closed: {proof.reason}"
+                + "".join(f"; {p.describe()}" for p in places),
+                places,
             )
         point, along, after = leave_point(path, region)
         point = _with_margin(i, point)

@@ -18,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 import shapely
+import shapely.ops
 
 from uavplan.mapping.codec import Codec
 from uavplan.mapping.known_map import evidence_array
@@ -82,12 +83,7 @@ def prove_no_path(evidence: np.ndarray, position, target, rho: float) -> Proof:
     goal = shapely.Point(target)
     if forbidden.covers(goal):
         return Proof(True, n, f"the target is closer than rho = {rho:g} m to a wall seen")
-    pts = np.vstack([ev[:, :2], [position, target]])
-    lo, hi = pts.min(axis=0) - 4 * rho, pts.max(axis=0) + 4 * rho
-    free = shapely.box(*lo, *hi).difference(forbidden)
-    pieces = [p for p in getattr(free, "geoms", [free]) if not p.is_empty]
-    here = shapely.Point(position)
-    mine = min(pieces, key=lambda p: p.distance(here))  # the UAV may stand a little inside rho
+    mine = _uavs_piece(ev, forbidden, position, target, rho)
     if mine.covers(goal):
         return Proof(False, n, "the walls seen leave a way open (assuming the unseen free)")
     return Proof(
@@ -96,3 +92,65 @@ def prove_no_path(evidence: np.ndarray, position, target, rho: float) -> Proof:
         f"every way from the UAV to the target passes closer than rho = {rho:g} m to the "
         f"walls seen ({n} points of evidence), even assuming every unseen place free",
     )
+
+
+def _uavs_piece(ev: np.ndarray, forbidden, position, target, rho: float) -> shapely.Geometry:
+    """The piece of the plane outside ``forbidden`` (in a box round everything, with room to go
+    round) that the UAV is in, or nearest to it (the UAV may stand a little inside rho)."""
+    pts = np.vstack([ev[:, :2], [position, target]])
+    lo, hi = pts.min(axis=0) - 4 * rho, pts.max(axis=0) + 4 * rho
+    free = shapely.box(*lo, *hi).difference(forbidden)
+    pieces = [p for p in getattr(free, "geoms", [free]) if not p.is_empty]
+    here = shapely.Point(position)
+    return min(pieces, key=lambda p: p.distance(here))
+
+
+GAP_STEPS = 10  # halvings of the search for the narrowest gap (rho / 2^10: centimetres)
+
+
+def narrowest_gap(evidence: np.ndarray, position, target, rho: float) -> tuple[tuple[float, float], float] | None:
+    """Where the way the proof leaves open is narrowest, and how wide it is there (m): the
+    piece of the plane the UAV is in, shrunk by the least d (to ``GAP_STEPS`` halvings of rho)
+    that parts the UAV from the target, parts there; the gap is 2 d wide, between the two
+    pieces' nearest points. None when the walls seen close the way, or when no shrinking by
+    less than rho parts them (a wide way).
+
+    Parameters
+    ----------
+    evidence : numpy.ndarray
+        (K, 3) rows ``x, y, u`` (m).
+    position, target : (float, float)
+        Where the UAV is and where it goes (m).
+    rho : float
+        The safety distance (m).
+
+    Returns
+    -------
+    ((float, float), float) or None
+        The gap's centre (m) and its width for a point keeping rho - u from the evidence (m).
+    """
+    ev = evidence_array(evidence)
+    forbidden = forbidden_region(ev, rho)
+    mine = _uavs_piece(ev, forbidden, position, target, rho)
+    here, goal = shapely.Point(position), shapely.Point(target)
+    if not mine.covers(goal):
+        return None
+    clear = min(float(forbidden.distance(here)), float(forbidden.distance(goal))) if not forbidden.is_empty else rho
+
+    def parted(d: float):
+        pieces = [p for p in getattr(mine.buffer(-d), "geoms", [mine.buffer(-d)]) if not p.is_empty]
+        if not pieces:
+            return None
+        a = min(pieces, key=lambda p: p.distance(here))
+        b = min(pieces, key=lambda p: p.distance(goal))
+        return (a, b) if a is not b else None
+
+    lo, hi = 0.0, min(rho, 0.9 * clear)
+    if hi <= 0 or parted(hi) is None:
+        return None
+    for _ in range(GAP_STEPS):
+        mid = (lo + hi) / 2
+        lo, hi = (lo, mid) if parted(mid) is not None else (mid, hi)
+    a, b = parted(hi)
+    p, q = shapely.ops.nearest_points(a, b)
+    return ((p.x + q.x) / 2, (p.y + q.y) / 2), 2 * hi

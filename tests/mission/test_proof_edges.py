@@ -106,3 +106,21 @@ def test_bug1_leaves_from_the_closest_point_of_its_lap_not_the_hit_point():
     done = after_walk(after, farther)
     assert done.closest == (40.0, 30.0)  # a farther point met later does not replace it
     assert done.travelled_m == 270.0 and done.laps == 1
+
+
+def test_the_way_the_proof_leaves_open_is_found_where_it_is_narrowest():
+    """The gate 2 (rho - u) + 1 m wide as the evidence sees it (evidence on the true faces, u =
+    1 m): the proof leaves a way about 1 m wide for a point keeping rho - u, at the gate
+    (west wall, y = 0). A gate wide open is no narrow way at all; a closed one has none."""
+    from uavplan.mission.no_path import narrowest_gap
+
+    u = 1.0
+    walls, faces = _courtyard(2 * (RHO - u) + 1.0)
+    gap = narrowest_gap(_evidence(faces, u, 0.0), START, TARGET, RHO)
+    assert gap is not None
+    (x, y), width = gap
+    assert -8.5 <= x <= 0.5 and abs(y) < 1.0, (x, y)  # in the gate (the wall is 8 m thick)
+    assert 0.8 <= width <= 1.8, width  # 1 m, the inscribed 16-gons of the disks a little wider
+    closed = narrowest_gap(_evidence(*_courtyard(2 * (RHO - u) - 1.0)[1:], u, 0.0), START, TARGET, RHO)
+    assert closed is None
+    assert narrowest_gap(_evidence(_courtyard(60.0)[1], u, 0.0), START, TARGET, RHO) is None
