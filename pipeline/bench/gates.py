@@ -163,7 +163,8 @@ def plot(result: dict, label_edges: tuple[float, float], png: Path) -> None:
             bottom += share
         for w in widths:
             if res["by_width"][w]["wrong"]:
-                ax.annotate(f"{res['by_width'][w]['wrong']} wrong", (w, 1.0), ha="center", fontsize=7, color="red")
+                wrong = res["by_width"][w]["wrong"]
+                ax.annotate(f"{wrong} wrong", (w, 0.98), ha="center", va="top", rotation=90, fontsize=6, color="red")
         for x, text in zip(label_edges, ("labels: provable below", "labels: certifiable from")):
             ax.axvline(x, color="k", linestyle="--", linewidth=0.9)
             ax.annotate(text, (x, 0.5), rotation=90, fontsize=7, ha="right", va="center")
