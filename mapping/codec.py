@@ -33,12 +33,8 @@ import shapely.geometry
 
 class TextEnum(enum.StrEnum):
     """An enum whose members are their text: ``str(x)``, f-strings and JSON all give the value
-    (``reached``, not ``Outcome.REACHED``), and ``x == "reached"`` holds."""
-
-    def __str__(self) -> str:
-        return str(self.value)
-
-    __format__ = str.__format__
+    (``reached``, not ``Outcome.REACHED``), and ``x == "reached"`` holds (``enum.StrEnum``'s
+    ``__str__`` and ``__format__`` are ``str``'s)."""
 
 
 @cache
