@@ -306,7 +306,7 @@ MUTANTS = (
         "pipeline/files.py",
         "if st.st_size > MAX_INPUT_BYTES:",
         "if False:",
-        ("tests/pipeline/test_faults.py",),
+        ("tests/pipeline/test_faults.py::test_an_input_over_the_size_limit_is_refused_before_it_is_read",),
     ),
     Mutant(
         "fifo_input_read",
@@ -314,7 +314,7 @@ MUTANTS = (
         "pipeline/files.py",
         "if not stat.S_ISREG(st.st_mode):",
         "if False:",
-        ("tests/pipeline/test_faults.py",),
+        ("tests/pipeline/test_faults.py::test_inputs_that_are_not_regular_files_are_refused_by_name",),
     ),
 )
 

@@ -699,7 +699,7 @@ def wind(seed: int) -> dict:
 
 
 def tour(seed: int) -> dict:
-    """3 to 6 destinations in a town, each drawn away from the buildings.
+    """3 to 6 destinations in a town, each 3 rho from the tall buildings and rho from the low ones.
 
     Parameters
     ----------
@@ -716,11 +716,13 @@ def tour(seed: int) -> dict:
     rng = np.random.default_rng([seed, 15])
     raw = town_scenario(int(rng.integers(0, 2**31)), name=f"tour {seed}")
     tall = shapely.union_all([_building_shape(b) for b in raw["buildings"] if b["height"] >= raw["altitude"]])
+    every = shapely.union_all([_building_shape(b) for b in raw["buildings"]])
     places = []
     while len(places) < int(rng.integers(3, 7)) or len(places) < 3:
         p = rng.uniform([-50, -250], [700, 250])
         if (
             tall.distance(shapely.Point(p)) > 3 * RHO
+            and every.distance(shapely.Point(p)) > RHO  # a destination is never inside a (low) building
             and all(np.hypot(*(p - q)) > 80 for q in places)
             and np.hypot(*p) > 80
         ):

@@ -224,7 +224,7 @@ def run_gates_bench(
     t0 = time.perf_counter()
     rows = map_runs(one_gate, items, workers=workers, scheduler=scheduler, desc="gates")
     wall = time.perf_counter() - t0
-    margin = rows[0]["margin_m"]
+    margin = next(r["margin_m"] for r in rows if r["margin_m"] is not None)
     label_edges = (2 * (RHO - margin), 2 * (RHO + margin))
     result = edges(rows)
     table = [["strategy", "width m", "label", "reached", "no_path", "unresolved", "other", "wrong"]]

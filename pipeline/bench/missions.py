@@ -94,12 +94,16 @@ def one_mission(item: dict) -> dict:
     dict
         Outcome, lengths, ratio to the optimum, contacts, time.
     """
+    from uavplan.mapping.errors import InputError
     from uavplan.pipeline.mission_run import run_recorded
     from uavplan.planning.interest_points.planner import warm_up
 
     warm_up()
     raw = item["scenario"]
-    scenario = parse_scenario(raw, item["name"])
+    try:
+        scenario = parse_scenario(raw, item["name"])
+    except InputError as e:  # a scene a generator got wrong: its row says so, the sweep goes on
+        return error_row(item, str(e))
     t0 = time.perf_counter()
     summary, timings = run_recorded(
         scenario,
@@ -138,6 +142,50 @@ def one_mission(item: dict) -> dict:
         "min_clearance_m": None if not math.isfinite(summary.min_clearance_m) else summary.min_clearance_m,
         "way_exists": label["label"] in (WAY, BAND_WAY),
         "wall_s": time.perf_counter() - t0,
+    }
+
+
+def error_row(item: dict, reason: str) -> dict:
+    """The row of a scene that could not be flown (its scenario refused): outcome ``error``,
+    never right, nothing flown.
+
+    Parameters
+    ----------
+    item : dict
+        As for ``one_mission``.
+    reason : str
+        Why it was refused.
+
+    Returns
+    -------
+    dict
+        The row, with every key ``one_mission``'s rows have.
+    """
+    return {
+        "scenario": item["name"],
+        "class": item["class"],
+        "family": item.get("family"),
+        "seed": item.get("seed"),
+        "label": "error",
+        "expected": [],
+        "margin_m": None,
+        "uncertain_places": 0,
+        "strategy": item["strategy"],
+        "map": item["map"],
+        "method": item["method"],
+        "variant": variant(item["strategy"], item["map"], item["method"]),
+        "plan_s": 0.0,
+        "outcome": "error",
+        "reason": reason,
+        "iterations": 0,
+        "distance_m": 0.0,
+        "energy_used_j": 0.0,
+        "battery_j": None,
+        "optimum_m": None,
+        "ratio": None,
+        "min_clearance_m": None,
+        "way_exists": False,
+        "wall_s": 0.0,
     }
 
 
@@ -317,7 +365,8 @@ def summarise(rows: list[dict], key: str) -> dict:
             "right": sum(right(r) for r in sel),
             "right_outside_band": sum(right(r) for r in sel if r["label"] in OUTSIDE_BAND),
             "outside_band": sum(1 for r in sel if r["label"] in OUTSIDE_BAND),
-            "band": sum(1 for r in sel if r["label"] not in OUTSIDE_BAND),
+            "band": sum(1 for r in sel if r["label"] not in (*OUTSIDE_BAND, "error")),
+            "errors": sum(1 for r in sel if r["outcome"] == "error"),
             "band_reached": sum(1 for r in sel if r["label"] == BAND_WAY and r["outcome"] == "reached"),
             "band_way": sum(1 for r in sel if r["label"] == BAND_WAY),
             "contacts": sum(1 for r in sel if r["min_clearance_m"] is not None and r["min_clearance_m"] <= 0),

@@ -170,3 +170,25 @@ def test_the_visibility_graph_optimum_matches_the_exact_planner():
         graph = optimum_length_m(raw, quad_segs=32)
         assert graph <= exact * (1 + 1e-6)  # inscribed arcs: never longer
         assert graph == pytest.approx(exact, rel=2e-3)
+
+
+def test_a_scene_the_parser_refuses_is_a_row_not_the_end_of_the_sweep():
+    """A generator's bad scene (here a destination at the start) becomes an ``error`` row,
+    never right; the sweep's other rows are kept."""
+    from uavplan.pipeline.bench.missions import one_mission, right, summarise
+
+    raw = fam.FAMILIES["tour"](0)
+    bad = {**raw, "targets": [{**raw["targets"][0]}, {"lat": raw["origin"]["lat"], "lon": raw["origin"]["lon"]}]}
+    item = {"name": "bad", "class": "tour", "scenario": bad, "family": "tour", "seed": 0}
+    row = one_mission({**item, "strategy": "free-space", "map": "free-region", "method": "exact"})
+    assert row["outcome"] == "error" and "is the start itself" in row["reason"]
+    assert not right(row)
+    assert summarise([row], "variant")["free-space"]["errors"] == 1
+
+
+@pytest.mark.parametrize("seed", [5009, 5022, 5027])
+def test_tour_destinations_are_never_inside_a_building(seed):
+    """Seeds whose destinations once fell inside low buildings (3 rho from the tall ones only)."""
+    from uavplan.mapping.scenario import parse_scenario
+
+    parse_scenario(fam.FAMILIES["tour"](seed), f"tour_{seed}")
