@@ -271,7 +271,7 @@ class Mission:
             if self.homing:  # no way home found by the strategy: the known way
                 self.fly_home()
                 self.end_tour(f"the strategy found no way home ({reason}): flew the known way")
-            elif self.current is not None and outcome == Outcome.UNRESOLVED and self.current not in self.deferred:
+            elif self._defers(outcome):
                 self.deferred.add(self.current)  # tried again after the others: the map will know more
                 self.s.destinations[self.current]["reason"] = f"deferred after iteration {self.s.iterations}: {reason}"
                 self.current = None
@@ -285,6 +285,18 @@ class Mission:
             self.settle(k, DestinationStatus.NOT_ATTEMPTED, f"{outcome.value}: {reason}")
         self.s.outcome, self.s.reason = outcome, reason
         self.s.known = self.known
+
+    def _defers(self, outcome: Outcome) -> bool:
+        """Whether ending ``outcome`` now only defers the tour's current destination: its first
+        ``unresolved``, before home is the target."""
+        return (
+            self.is_tour
+            and not self.done
+            and not self.homing
+            and self.current is not None
+            and outcome == Outcome.UNRESOLVED
+            and self.current not in self.deferred
+        )
 
     @property
     def done(self) -> bool:
@@ -418,7 +430,7 @@ class Mission:
             self.end(Outcome.NO_PATH, choice.reason)
             return None
         if choice.verdict == Verdict.UNRESOLVED:
-            if not (self.is_tour and not self.homing and self.current not in self.deferred):
+            if not self._defers(Outcome.UNRESOLVED):
                 self.s.uncertain_places.extend(p.to_dict() for p in choice.places)  # not when only deferred
             self.end(Outcome.UNRESOLVED, choice.reason)
             return None

@@ -138,7 +138,8 @@ def narrowest_gap(evidence: np.ndarray, position, target, rho: float) -> tuple[t
     clear = min(float(forbidden.distance(here)), float(forbidden.distance(goal))) if not forbidden.is_empty else rho
 
     def parted(d: float):
-        pieces = [p for p in getattr(mine.buffer(-d), "geoms", [mine.buffer(-d)]) if not p.is_empty]
+        shrunk = mine.buffer(-d)
+        pieces = [p for p in getattr(shrunk, "geoms", [shrunk]) if not p.is_empty]
         if not pieces:
             return None
         a = min(pieces, key=lambda p: p.distance(here))

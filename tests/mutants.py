@@ -240,8 +240,8 @@ MUTANTS = (
         "tour_never_defers",
         "tours",
         "mission/mission_loop.py",
-        "and outcome == Outcome.UNRESOLVED and self.current not in self.deferred:",
-        "and outcome == Outcome.UNRESOLVED and False:",
+        "            and self.current not in self.deferred\n        )",
+        "            and False\n        )",
         ("tests/mission/test_family_missions.py",),
     ),
     Mutant(

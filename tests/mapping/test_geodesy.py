@@ -86,6 +86,12 @@ def _utm(lon, lat):
     return Transformer.from_crs("EPSG:4326", f"EPSG:{32600 + zone if lat >= 0 else 32700 + zone}", always_xy=True)
 
 
+def _plan_args(path, goal) -> list[str]:
+    """``uavplan plan`` on the GeoJSON map ``path`` from the origin to ``goal`` (lon, lat)."""
+    start, end = f"{LON0},{LAT0}", f"{goal[0]},{goal[1]}"
+    return ["plan", "--geojson", str(path), "--start", start, "--goal", end, "--pad", "100"]
+
+
 @pytest.mark.parametrize("method", ["interest-points", "exact"])
 @pytest.mark.parametrize("distance_km", [0.5, 10, 100, 400])
 def test_every_reported_clearance_is_true_in_utm(tmp_path, distance_km, method):
@@ -94,24 +100,7 @@ def test_every_reported_clearance_is_true_in_utm(tmp_path, distance_km, method):
     path.write_text(json.dumps(data))
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
-        code = main(
-            [
-                "plan",
-                "--geojson",
-                str(path),
-                "--start",
-                f"{LON0},{LAT0}",
-                "--goal",
-                f"{goal[0]},{goal[1]}",
-                "--pad",
-                "100",
-                "--rho",
-                str(RHO),
-                "--method",
-                method,
-                "--json",
-            ]
-        )
+        code = main([*_plan_args(path, goal), "--rho", str(RHO), "--method", method, "--json"])
     assert code == 0
     result = json.loads(out.getvalue())
     assert result["rho"] == RHO
@@ -149,17 +138,7 @@ def test_the_text_output_reports_the_same_ground_clearance(tmp_path):
     data, goal = _map(400)
     path = tmp_path / "map.geojson"
     path.write_text(json.dumps(data))
-    args = [
-        "plan",
-        "--geojson",
-        str(path),
-        "--start",
-        f"{LON0},{LAT0}",
-        "--goal",
-        f"{goal[0]},{goal[1]}",
-        "--pad",
-        "100",
-    ]
+    args = _plan_args(path, goal)
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         assert main([*args, "--json"]) == 0
