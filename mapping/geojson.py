@@ -79,6 +79,113 @@ def min_rotated_rectangle(poly: shapely.Polygon) -> Rectangle | None:
     )
 
 
+@dataclass(frozen=True)
+class Footprint:
+    """One feature's usable footprint, in the local frame (m)."""
+
+    fid: str  # the feature's id, or features[i]
+    index: int  # its place in the file's features
+    properties: dict  # its GeoJSON properties (tags), {} when it has none
+    parts: tuple[shapely.Polygon, ...]  # the polygons with area (a MultiPolygon's parts), valid
+    repaired: bool  # the geometry was invalid and GEOS make_valid repaired it
+
+
+def read_footprints(data, frame: LocalFrame, source: str | None = None):
+    """Every Polygon / MultiPolygon feature of a GeoJSON FeatureCollection, projected to the
+    local frame and repaired; the features that carry no footprint, with why.
+
+    Parameters
+    ----------
+    data : dict
+        The decoded GeoJSON.
+    frame : LocalFrame
+        The metric frame to project to.
+    source : str, optional
+        File name for error messages.
+
+    Returns
+    -------
+    footprints : list of Footprint
+        The usable features, in file order.
+    skipped : list of (str, str)
+        (id, reason) of each feature left out: not a polygon, empty, non-finite or no area.
+
+    Raises
+    ------
+    InputError
+        Not a FeatureCollection, malformed coordinates, or a coordinate outside WGS84 (named
+        by feature).
+    """
+    if not isinstance(data, dict) or data.get("type") != "FeatureCollection":
+        kind = data.get("type") if isinstance(data, dict) else type(data).__name__
+        raise InputError(f"expected a GeoJSON FeatureCollection, got {kind!r}", source, "type")
+    features = data.get("features")
+    if not isinstance(features, list):
+        raise InputError("expected a list of features", source, "features")
+
+    def project(coords: np.ndarray) -> np.ndarray:
+        return np.column_stack(frame.to_local(coords[:, 0], coords[:, 1]))
+
+    footprints: list[Footprint] = []
+    skipped: list[tuple[str, str]] = []
+    for i, feature in enumerate(features):
+        fid = _feature_id(feature, i) if isinstance(feature, dict) else f"features[{i}]"
+        geometry = feature.get("geometry") if isinstance(feature, dict) else None
+        if not isinstance(geometry, dict) or geometry.get("type") not in ("Polygon", "MultiPolygon"):
+            kind = geometry.get("type") if isinstance(geometry, dict) else geometry
+            skipped.append((fid, f"not a Polygon or MultiPolygon ({kind})"))
+            continue
+        try:
+            geom = shapely.geometry.shape(geometry)
+        except Exception as e:  # shapely raises several types for bad coordinate arrays
+            raise InputError(
+                f"malformed {geometry['type']} coordinates: {e}", source, f"features[{i}] ({fid})"
+            ) from None
+        if geom.is_empty or not np.all(np.isfinite(shapely.get_coordinates(geom))):
+            skipped.append((fid, "empty or non-finite coordinates"))
+            continue
+        lonlat = shapely.get_coordinates(geom)
+        bad = (np.abs(lonlat[:, 0]) > 180) | (np.abs(lonlat[:, 1]) >= 90)
+        if bad.any():
+            lon, lat = lonlat[np.flatnonzero(bad)[0]]
+            raise InputError(
+                f"coordinate [{lon:g}, {lat:g}] is not WGS84 lon/lat (longitude in [-180, 180], "
+                "latitude in (-90, 90); RFC 7946 order is [lon, lat])",
+                source,
+                f"features[{i}]" + ("" if fid == f"features[{i}]" else f" ({fid})") + ".geometry",
+            )
+        geom = shapely.transform(geom, project)
+        repaired = not geom.is_valid
+        if repaired:
+            geom = shapely.make_valid(geom)
+        parts = tuple(p for p in polygon_parts(geom) if p.area > 0.0)
+        if not parts:
+            skipped.append((fid, "degenerate (no area)"))
+            continue
+        props = feature.get("properties") if isinstance(feature.get("properties"), dict) else {}
+        footprints.append(Footprint(fid, i, props, parts, repaired))
+    return footprints, skipped
+
+
+def polygon_obstacle(part: shapely.Polygon) -> PolygonObstacle:
+    """A footprint polygon's sides as an obstacle: its exterior and holes, unclosed.
+
+    Parameters
+    ----------
+    part : shapely.Polygon
+        A valid polygon (m).
+
+    Returns
+    -------
+    PolygonObstacle
+        The same rings.
+    """
+    return PolygonObstacle(
+        tuple(map(tuple, np.asarray(part.exterior.coords)[:-1].tolist())),
+        tuple(tuple(map(tuple, np.asarray(h.coords)[:-1].tolist())) for h in part.interiors),
+    )
+
+
 def footprints_from_geojson(
     data, frame: LocalFrame, *, model: str = "polygons", pad: float = 0.0, source: str | None = None
 ) -> FootprintMap:
@@ -111,71 +218,23 @@ def footprints_from_geojson(
         raise InputError(f"must be one of {', '.join(OBSTACLE_MODELS)}, got {model!r}", source, "--as")
     if not (math.isfinite(pad) and pad >= 0):
         raise InputError(f"must be a finite number >= 0, got {pad!r}", source, "--pad")
-    if not isinstance(data, dict) or data.get("type") != "FeatureCollection":
-        kind = data.get("type") if isinstance(data, dict) else type(data).__name__
-        raise InputError(f"expected a GeoJSON FeatureCollection, got {kind!r}", source, "type")
-    features = data.get("features")
-    if not isinstance(features, list):
-        raise InputError("expected a list of features", source, "features")
-
-    def project(coords: np.ndarray) -> np.ndarray:
-        return np.column_stack(frame.to_local(coords[:, 0], coords[:, 1]))
-
+    footprints, skipped = read_footprints(data, frame, source)
+    if not footprints:
+        raise InputError(f"no usable building footprint among {len(data['features'])} features", source, "features")
     rects: list[Rectangle] = []
     polys: list[PolygonObstacle] = []
-    repaired: list[str] = []
-    skipped: list[tuple[str, str]] = []
-    used = 0
-    for i, feature in enumerate(features):
-        fid = _feature_id(feature, i) if isinstance(feature, dict) else f"features[{i}]"
-        geometry = feature.get("geometry") if isinstance(feature, dict) else None
-        if not isinstance(geometry, dict) or geometry.get("type") not in ("Polygon", "MultiPolygon"):
-            kind = geometry.get("type") if isinstance(geometry, dict) else geometry
-            skipped.append((fid, f"not a Polygon or MultiPolygon ({kind})"))
-            continue
-        try:
-            geom = shapely.geometry.shape(geometry)
-        except Exception as e:  # shapely raises several types for bad coordinate arrays
-            raise InputError(
-                f"malformed {geometry['type']} coordinates: {e}", source, f"features[{i}] ({fid})"
-            ) from None
-        if geom.is_empty or not np.all(np.isfinite(shapely.get_coordinates(geom))):
-            skipped.append((fid, "empty or non-finite coordinates"))
-            continue
-        lonlat = shapely.get_coordinates(geom)
-        bad = (np.abs(lonlat[:, 0]) > 180) | (np.abs(lonlat[:, 1]) >= 90)
-        if bad.any():
-            lon, lat = lonlat[np.flatnonzero(bad)[0]]
-            raise InputError(
-                f"coordinate [{lon:g}, {lat:g}] is not WGS84 lon/lat (longitude in [-180, 180], "
-                "latitude in (-90, 90); RFC 7946 order is [lon, lat])",
-                source,
-                f"features[{i}]" + ("" if fid == f"features[{i}]" else f" ({fid})") + ".geometry",
-            )
-        geom = shapely.transform(geom, project)
-        if not geom.is_valid:
-            geom = shapely.make_valid(geom)
-            repaired.append(fid)
-        parts = [p for p in polygon_parts(geom) if p.area > 0.0]
-        if not parts:
-            skipped.append((fid, "degenerate (no area)"))
-            continue
-        used += 1
-        for part in parts:
+    for fp in footprints:
+        for part in fp.parts:
             if model == "rectangles":
                 rect = min_rotated_rectangle(part)
                 if rect is not None:
                     rects.append(rect)
             else:
-                polys.append(
-                    PolygonObstacle(
-                        tuple(map(tuple, np.asarray(part.exterior.coords)[:-1].tolist())),
-                        tuple(tuple(map(tuple, np.asarray(h.coords)[:-1].tolist())) for h in part.interiors),
-                    )
-                )
-    if used == 0:
-        raise InputError(f"no usable building footprint among {len(features)} features", source, "features")
+                polys.append(polygon_obstacle(part))
     obstacles = ObstacleMap(tuple(rects), tuple(polys))
     xmin, ymin, xmax, ymax = obstacles.extent()
     boundary = box_ring(xmin - pad, ymin - pad, xmax + pad, ymax + pad)
-    return FootprintMap(ObstacleMap(tuple(rects), tuple(polys), boundary), frame, used, tuple(repaired), tuple(skipped))
+    repaired = tuple(fp.fid for fp in footprints if fp.repaired)
+    return FootprintMap(
+        ObstacleMap(tuple(rects), tuple(polys), boundary), frame, len(footprints), repaired, tuple(skipped)
+    )

@@ -3,7 +3,8 @@
 ``{"origin": {"lat", "lon"}, "start": [x, y], "target": {"lat", "lon"}, "rho": 10, "speed": 7,
 "altitude": 15, "horizon": 150, "battery_j": 400000, "energy_per_m": 80, "buildings": [...]}``;
 each building is a rectangle (``center``, ``width``, ``length``, ``angle_deg``) or a
-``polygon`` ([[x, y], ...]) with a ``height`` (m). Optional keys and their defaults:
+``polygon`` ([[x, y], ...], optional ``holes``: [[[x, y], ...], ...] courtyards) with a
+``height`` (m). Optional keys and their defaults:
 ``camera`` (``width`` 640, ``height`` 480, ``hfov_deg`` 90, ``pitch_deg`` 30, ``photos`` 8),
 ``noise`` (``pixel_sigma`` 4 grey levels, ``gnss_sigma_m`` 0.5, ``heading_sigma_deg`` 1),
 ``wind`` ([wx, wy] m/s, default calm), ``seed`` (0), ``name``, ``description``.
@@ -14,6 +15,8 @@ the destinations are ``target`` (named "target") and then ``targets``, in that o
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+
+import shapely
 
 from uavplan.mapping.errors import InputError
 from uavplan.mapping.geodesy import LocalFrame
@@ -157,8 +160,14 @@ def parse_building(data, source, path) -> Building:
     f = Fields(data, source, path)
     height = f.number("height", positive=True)
     if "polygon" in f.data:
-        f.reject_unknown({"polygon", "height", "name"})
-        return Building(PolygonObstacle(parse_ring(f.data["polygon"], source, f.where("polygon"))), height)
+        f.reject_unknown({"polygon", "holes", "height", "name"})
+        exterior = parse_ring(f.data["polygon"], source, f.where("polygon"))
+        holes = tuple(parse_ring(h, source, f"{f.where('holes')}[{k}]") for k, h in enumerate(f.list("holes")))
+        footprint = PolygonObstacle(exterior, holes)
+        if holes and not footprint.to_shapely().is_valid:
+            reason = shapely.is_valid_reason(footprint.to_shapely())
+            raise f.fail("holes", f"not holes of the polygon (each inside it, apart from the others): {reason}")
+        return Building(footprint, height)
     f.reject_unknown(RECTANGLE_KEYS)
     return Building(parse_rectangle({k: v for k, v in f.data.items() if k != "height"}, source, path), height)
 

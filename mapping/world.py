@@ -1,7 +1,10 @@
-"""The ground truth of a synthetic town: buildings (footprint + height) on flat ground.
+"""The ground truth of a town: buildings (footprint + height) on flat ground.
 
 Only ``perception.synthetic`` (the camera's view) and the evaluation see it; the planner sees
-what perception made of it. Buildings lower than the flight altitude are not obstacles.
+what perception made of it. Buildings lower than the flight altitude are not obstacles. A
+footprint may have holes (courtyards: open to the sky, walled in). A town of thousands of
+buildings is indexed once (a GEOS STRtree), so a capture pays only for what is in its range
+(``World.around``), not for the whole town.
 """
 
 from __future__ import annotations
@@ -44,8 +47,31 @@ class Building:
         ring.setflags(write=False)
         return ring
 
+    def holes(self) -> tuple[np.ndarray, ...]:
+        """The footprint's holes (courtyards), each (K, 2) clockwise: the building lies left of
+        every wall, as it does of the exterior's (read-only).
+
+        Returns
+        -------
+        tuple of ndarray
+            The holes' corners (m); empty for a rectangle or a polygon without holes.
+        """
+        return self._holes
+
+    @functools.cached_property
+    def _holes(self) -> tuple[np.ndarray, ...]:
+        if isinstance(self.footprint, Rectangle):
+            return ()
+        out = []
+        for hole in self.footprint.holes:
+            ring = np.array(hole, dtype=float)
+            ring = ring[::-1].copy() if shapely.LinearRing(ring).is_ccw else ring
+            ring.setflags(write=False)
+            out.append(ring)
+        return tuple(out)
+
     def to_shapely(self) -> shapely.Polygon:
-        """The footprint as a shapely polygon (made once).
+        """The footprint as a shapely polygon, holes included (made once).
 
         Returns
         -------
@@ -56,7 +82,7 @@ class Building:
 
     @functools.cached_property
     def _polygon(self) -> shapely.Polygon:
-        return shapely.Polygon(self.outline())
+        return shapely.Polygon(self.outline(), self.holes())
 
     def to_dict(self) -> dict:
         """The scenario file's form: the rectangle's keys, or ``polygon``, with ``height``.
@@ -68,14 +94,81 @@ class Building:
         """
         if isinstance(self.footprint, Rectangle):
             return {**self.footprint.to_dict(), "height": self.height}
-        return {"polygon": [list(p) for p in self.footprint.exterior], "height": self.height}
+        out: dict = {"polygon": [list(p) for p in self.footprint.exterior], "height": self.height}
+        if self.footprint.holes:
+            out["holes"] = [[list(p) for p in hole] for hole in self.footprint.holes]
+        return out
 
 
 @dataclass(frozen=True)
 class World:
-    """Buildings on a flat ground plane (z = 0), local ENU metres."""
+    """Buildings on a flat ground plane (z = 0), local ENU metres.
+
+    ``ids`` names each building by its index in the whole town when this world is a part of one
+    (``around``): the renderer colours and labels a building by it, so a part renders exactly
+    as the whole does in its range. Empty: the buildings are the whole town, in order.
+    """
 
     buildings: tuple[Building, ...]
+    ids: tuple[int, ...] = ()
+
+    def __post_init__(self):
+        if self.ids and len(self.ids) != len(self.buildings):
+            raise ValueError(f"{len(self.ids)} ids for {len(self.buildings)} buildings")
+
+    def town_ids(self) -> np.ndarray:
+        """Each building's index in the whole town (``ids``, or 0 .. n - 1).
+
+        Returns
+        -------
+        ndarray of int
+            The indices.
+        """
+        return np.asarray(self.ids, dtype=np.int64) if self.ids else np.arange(len(self.buildings), dtype=np.int64)
+
+    @functools.cached_property
+    def _index(self) -> shapely.STRtree:
+        return shapely.STRtree([b.to_shapely() for b in self.buildings])
+
+    def near(self, xy, distance: float) -> np.ndarray:
+        """Indices of the buildings within ``distance`` (m) of the point (x, y), ascending.
+
+        Parameters
+        ----------
+        xy : tuple of float
+            (x, y), m.
+        distance : float
+            The range (m); a footprint at exactly this distance is in it.
+
+        Returns
+        -------
+        ndarray of int
+            The buildings' indices in ``buildings``.
+        """
+        if not self.buildings:
+            return np.zeros(0, dtype=np.int64)
+        hits = self._index.query(shapely.Point(xy), predicate="dwithin", distance=float(distance))
+        return np.sort(hits).astype(np.int64)
+
+    def around(self, xy, distance: float) -> World:
+        """The part of the town within ``distance`` (m) of (x, y), each building keeping its
+        index in the whole town (``ids``): what a camera there with that range can see.
+
+        Parameters
+        ----------
+        xy : tuple of float
+            (x, y), m.
+        distance : float
+            The range (m).
+
+        Returns
+        -------
+        World
+            The nearby buildings.
+        """
+        keep = self.near(xy, distance)
+        ids = self.town_ids()[keep]
+        return World(tuple(self.buildings[k] for k in keep), tuple(int(i) for i in ids))
 
     def obstacles(self, altitude: float) -> ObstacleMap:
         """The buildings at least as tall as ``altitude`` (m), as an obstacle map.
@@ -95,6 +188,75 @@ class World:
         polys = tuple(b.footprint for b in tall if isinstance(b.footprint, PolygonObstacle))
         return ObstacleMap(rects, polys)
 
+    @functools.cached_property
+    def _tall_indices(self) -> dict:
+        return {}  # altitude (m) -> (the tall buildings' indices, their STRtree or None)
+
+    def _tall_index(self, altitude: float) -> tuple[np.ndarray, shapely.STRtree | None]:
+        if altitude not in self._tall_indices:
+            tall = np.array([k for k, b in enumerate(self.buildings) if b.height >= altitude], dtype=np.int64)
+            tree = shapely.STRtree([self.buildings[k].to_shapely() for k in tall]) if len(tall) else None
+            self._tall_indices[altitude] = (tall, tree)
+        return self._tall_indices[altitude]
+
+    def obstacles_near(self, altitude: float, points, margin: float) -> ObstacleMap:
+        """The obstacles at ``altitude`` (m) that can be nearest to a flight along ``points``
+        (a polyline, m) that strays at most ``margin / 2`` (m) from it: those within the
+        nearest one's distance plus ``margin``. Any farther one is more than ``margin / 2``
+        farther from the flight than the nearest, so the flight's clearance against this part
+        is its clearance against the whole town.
+
+        Parameters
+        ----------
+        altitude : float
+            Flight altitude (m): lower buildings are not obstacles.
+        points : sequence of (x, y)
+            The planned flight (m).
+        margin : float
+            Twice the most the flight strays from ``points`` (m).
+
+        Returns
+        -------
+        ObstacleMap
+            The obstacles that matter, in the order ``obstacles`` gives them.
+        """
+        tall, tree = self._tall_index(float(altitude))
+        if tree is None:
+            return ObstacleMap((), ())
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        line = shapely.LineString(pts) if len(pts) > 1 else shapely.Point(pts[0])
+        _, nearest = tree.query_nearest(line, return_distance=True)
+        hits = np.sort(tree.query(line, predicate="dwithin", distance=float(nearest[0]) + float(margin)))
+        near = [self.buildings[k] for k in tall[hits]]
+        rects = tuple(b.footprint for b in near if isinstance(b.footprint, Rectangle))
+        polys = tuple(b.footprint for b in near if isinstance(b.footprint, PolygonObstacle))
+        return ObstacleMap(rects, polys)
+
+    def distances(self, altitude: float, xy) -> np.ndarray:
+        """Each point's distance (m) to the nearest building at least ``altitude`` (m) tall
+        (0 inside one; infinite when there is none), through the STRtree: a town's size costs
+        a logarithm, not a factor.
+
+        Parameters
+        ----------
+        altitude : float
+            Flight altitude (m).
+        xy : array_like, shape (N, 2)
+            The points (m).
+
+        Returns
+        -------
+        ndarray, shape (N,)
+            The distances (m).
+        """
+        pts = shapely.points(np.asarray(xy, dtype=float).reshape(-1, 2))
+        _, tree = self._tall_index(float(altitude))
+        out = np.full(len(pts), np.inf)
+        if tree is not None and len(pts):
+            (which, _), gap = tree.query_nearest(pts, return_distance=True, all_matches=False)
+            out[which] = gap
+        return out
+
     def building_at(self, xy) -> int | None:
         """Index of a building whose footprint holds the point (x, y), or None.
 
@@ -108,11 +270,10 @@ class World:
         int or None
             The building's index, or None.
         """
-        p = shapely.Point(xy)
-        for i, b in enumerate(self.buildings):
-            if b.to_shapely().covers(p):
-                return i
-        return None
+        if not self.buildings:
+            return None
+        hits = self._index.query(shapely.Point(xy), predicate="intersects")  # covers, for a point
+        return int(min(hits)) if len(hits) else None
 
     def to_dict(self) -> dict:
         """The scenario file's form: ``{"buildings": [...]}``.
@@ -122,7 +283,10 @@ class World:
         dict
             The JSON object.
         """
-        return {"buildings": [b.to_dict() for b in self.buildings]}
+        out: dict = {"buildings": [b.to_dict() for b in self.buildings]}
+        if self.ids:
+            out["ids"] = list(self.ids)
+        return out
 
     @classmethod
     def from_dict(cls, data: dict) -> World:
@@ -131,7 +295,7 @@ class World:
         Parameters
         ----------
         data : dict
-            ``{"buildings": [...]}``.
+            ``{"buildings": [...]}``, and ``ids`` for a part of a town.
 
         Returns
         -------
@@ -145,7 +309,8 @@ class World:
         """
         from uavplan.mapping.scenario import parse_building
 
-        return cls(tuple(parse_building(b, None, f"buildings[{i}]") for i, b in enumerate(data["buildings"])))
+        buildings = tuple(parse_building(b, None, f"buildings[{i}]") for i, b in enumerate(data["buildings"]))
+        return cls(buildings, tuple(int(i) for i in data.get("ids", ())))
 
     def to_trimesh(self):
         """The town as a trimesh Scene (ground plate and extruded buildings), e.g. to export GLB.
@@ -174,7 +339,8 @@ class World:
 
 
 def prism_mesh(footprint: shapely.Polygon, height: float):
-    """A closed trimesh prism: the footprint extruded from z = 0 to ``height`` (m).
+    """A closed trimesh prism: the footprint extruded from z = 0 to ``height`` (m), its
+    courtyards walled.
 
     The caps are triangulated with GEOS (constrained Delaunay), so no triangulation engine is
     needed beside shapely.
@@ -193,15 +359,21 @@ def prism_mesh(footprint: shapely.Polygon, height: float):
     """
     import trimesh
 
-    ring = np.asarray(footprint.exterior.coords)[:-1]
+    footprint = shapely.orient_polygons(footprint)  # exterior CCW, holes CW: the material left of every wall
+    rings = [np.asarray(r.coords)[:-1] for r in (footprint.exterior, *footprint.interiors)]
+    ring = np.vstack(rings)
     n = len(ring)
     tris = [np.asarray(t.exterior.coords)[:3] for t in shapely.constrained_delaunay_triangles(footprint).geoms]
     index = {tuple(p): k for k, p in enumerate(ring.tolist())}
     cap = np.array([[index[tuple(p)] for p in t.tolist()] for t in tris])
     cap = np.array([t if shapely.LinearRing(ring[t]).is_ccw else t[::-1] for t in cap])
     vertices = np.vstack([np.column_stack([ring, np.zeros(n)]), np.column_stack([ring, np.full(n, height)])])
-    k = np.arange(n)
-    j = (k + 1) % n
-    sides = np.vstack([np.column_stack([k, j, j + n]), np.column_stack([k, j + n, k + n])])
-    faces = np.vstack([cap[:, ::-1], cap + n, sides])
+    sides = []
+    first = 0
+    for r in rings:  # each ring's walls, facing away from the material
+        k = first + np.arange(len(r))
+        j = first + (np.arange(len(r)) + 1) % len(r)
+        sides += [np.column_stack([k, j, j + n]), np.column_stack([k, j + n, k + n])]
+        first += len(r)
+    faces = np.vstack([cap[:, ::-1], cap + n, *sides])
     return trimesh.Trimesh(vertices, faces, process=False)

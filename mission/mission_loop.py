@@ -167,7 +167,6 @@ class Mission:
         self.plan_stage = StageName.PLAN_EXACT if method == Method.EXACT else StageName.PLAN
         self.camera = Camera.of_settings(scenario.camera)
         self.settings = ExtractionSettings.for_noise(scenario.noise)
-        self.truth = scenario.world.obstacles(scenario.altitude)
         self.destinations = scenario.destinations
         self.is_tour = len(self.destinations) > 1
         self.current: int | None = None if self.is_tour else 0
@@ -311,17 +310,18 @@ class Mission:
         self.s.iterations += 1
         self._looked_at = tuple(self.s.position)
         sc, k = self.sc, self.s.iterations
+        seen_within = sc.horizon + 50  # m: the camera's range (perception.synthetic's default margin)
         photos = self.run(
             StageName.CAPTURE,
             CaptureInput(
-                sc.world,
+                sc.world.around(self.s.position, seen_within),  # the buildings in the camera's range
                 self.s.position,
                 sc.altitude,
                 self.camera,
                 sc.camera.photos,
                 sc.noise.pixel_sigma,
                 capture_seed(sc, k),
-                sc.horizon + 50,
+                seen_within,
                 sc.noise.gnss_sigma_m,
                 sc.noise.heading_sigma_deg,
             ),
@@ -596,7 +596,11 @@ class Mission:
         flight = FlightInput(
             tuple(map(tuple, path)), sc.speed, disturbances=noise, start=tuple(self.s.position), pieces=tuple(pieces)
         )
-        report = self.run(StageName.FLY, FlyInput(flight, self.truth, turn))
+        # the truth that can be nearest to this leg (the whole town's clearance, at a town's size
+        # not recorded with every leg): the flight strays a few metres from the path, the
+        # margin is the horizon
+        truth = sc.world.obstacles_near(sc.altitude, [self.s.position, *flight.path], sc.horizon)
+        report = self.run(StageName.FLY, FlyInput(flight, truth, turn))
         s = self.s
         s.distance_m += report.length_m
         s.energy_used_j += sc.energy_per_m * report.length_m

@@ -26,7 +26,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import shapely
 
 from uavplan.mapping.errors import InputError
 from uavplan.mapping.jit import njit, prange
@@ -63,7 +62,12 @@ class Photo:
 
 
 def pack_buildings(world: World, center, max_range: float):
-    """Walls (M, 4), wall owner (M,), heights (B,), outline CSR (start, xy) of nearby buildings.
+    """Walls (M, 4), wall owner (M,), heights (B,), roof rings CSR (start, xy) of nearby buildings.
+
+    Every wall has its building on its left: the exterior runs counter-clockwise, a courtyard
+    clockwise. A roof's ring is the exterior, then each courtyard joined to the exterior's first
+    corner by a bridge walked there and back, so the even-odd test inside it (``raster._inside``)
+    counts a bridge twice, which is not at all: a point in a courtyard is off the roof.
 
     Parameters
     ----------
@@ -79,22 +83,23 @@ def pack_buildings(world: World, center, max_range: float):
     walls, owner, heights, starts, xy : ndarray
         The packed buildings (see ``raster.render_views``).
     index : ndarray of int
-        Each packed building's index in ``world.buildings``.
+        Each packed building's index in the whole town (``World.town_ids``).
     """
-    walls, owner, heights, starts, xy, index = [], [], [], [0], [], []
-    cx, cy = center
-    for i, b in enumerate(world.buildings):
+    walls, owner, heights, starts, xy = [], [], [], [0], []
+    near = world.near(center, max_range)
+    for k, i in enumerate(near):
+        b = world.buildings[i]
         ring = b.outline()
-        if b.to_shapely().distance(shapely.Point(center)) > max_range:
-            continue
-        k = len(heights)
-        nxt = np.roll(ring, -1, axis=0)
-        walls.append(np.hstack([ring, nxt]))
-        owner.append(np.full(len(ring), k))
+        for wall_ring in (ring, *b.holes()):
+            walls.append(np.hstack([wall_ring, np.roll(wall_ring, -1, axis=0)]))
+            owner.append(np.full(len(wall_ring), k))
+        roof = [ring, ring[:1]] if b.holes() else [ring]
+        for hole in b.holes():
+            roof += [hole, hole[:1], ring[:1]]
+        roof_ring = np.vstack(roof)
         heights.append(b.height)
-        xy.append(ring)
-        starts.append(starts[-1] + len(ring))
-        index.append(i)
+        xy.append(roof_ring)
+        starts.append(starts[-1] + len(roof_ring))
     if not heights:
         return (
             np.zeros((0, 4)),
@@ -110,7 +115,7 @@ def pack_buildings(world: World, center, max_range: float):
         np.array(heights),
         np.array(starts, np.int64),
         np.vstack(xy),
-        np.array(index, np.int64),
+        world.town_ids()[near],
     )
 
 
@@ -182,7 +187,7 @@ def _ray_cast_kernel(
 
 def _scene(world: World, pos, max_range: float):
     """What both renderers take: the packed nearby buildings (``pack_buildings``) with each
-    building's facade colour, picked by its index in the world."""
+    building's facade colour, picked by its index in the whole town."""
     walls, owner, heights, starts, xy, index = pack_buildings(world, pos[:2], max_range)
     return walls, owner, heights, starts, xy, (index % len(FACADES)).astype(np.int64), index
 
@@ -377,7 +382,7 @@ def capture(
     inside = world.building_at(pos[:2])
     if inside is not None and world.buildings[inside].height >= altitude:
         raise InputError(
-            f"({pos[0]:.2f}, {pos[1]:.2f}) at {altitude:g} m is inside buildings[{inside}] "
+            f"({pos[0]:.2f}, {pos[1]:.2f}) at {altitude:g} m is inside buildings[{world.town_ids()[inside]}] "
             f"({world.buildings[inside].height:g} m tall)",
             None,
             "pose",

@@ -25,12 +25,12 @@ import numpy as np
 import shapely
 
 from uavplan.mapping.codec import encode_dataclass
-from uavplan.mapping.geodesy import rfc7946
 from uavplan.mapping.scenario import Scenario
 from uavplan.mission.flight import REPORT_EVERY_S
 from uavplan.mission.mission_loop import MISSION_METHOD, MissionSummary, run_mission
 from uavplan.mission.navigation import Strategy
 from uavplan.mission.stages import PHOTO_S, STAGES, MapSource, StageName
+from uavplan.pipeline.exports.mission_geojson import lonlat_geometry
 from uavplan.pipeline.log import foxglove_messages as fx
 from uavplan.pipeline.log.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
 from uavplan.planning.result import Method
@@ -98,8 +98,6 @@ class Recorder:
         self.mission_s = 0.0  # simulated seconds since take-off: the log's timeline
         self.started_s = 0.0  # when the last stage started (s): its photos are stamped from there
         self.energy_left_j = scenario.battery_j  # for /uav/state
-        tall = [b.to_shapely() for b in scenario.world.buildings if b.height >= scenario.altitude]
-        self.tall = shapely.union_all(tall) if tall else None  # for /uav/state (the truth, for viewing only)
 
     @property
     def now_ns(self) -> int:
@@ -210,9 +208,7 @@ class Recorder:
                 else np.full(len(samples), out.max_error_m)
             )
             xy = np.array([p for _, p in samples])
-            gaps = (
-                shapely.distance(self.tall, shapely.points(xy)) if self.tall is not None else np.full(len(xy), np.nan)
-            )
+            gaps = self.scenario.world.distances(self.scenario.altitude, xy)  # the truth, for viewing only
             flown = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
             speed = np.concatenate([[0.0], np.hypot(*np.diff(xy, axis=0).T) * TRANSFORM_HZ])
             left = self.energy_left_j
@@ -319,23 +315,12 @@ class Recorder:
         )
 
     def _geojson(self, known):
-        frame = self.scenario.frame
-
-        def to_lonlat(c):
-            lon, lat = frame.to_lonlat(c[:, 0], c[:, 1])
-            return np.column_stack([lon, lat])
-
-        fc = {
-            "type": "FeatureCollection",
-            "features": [
-                {
-                    "type": "Feature",
-                    "properties": {"name": "certified free", "iteration": self.iteration},
-                    "geometry": shapely.geometry.mapping(rfc7946(shapely.transform(known.free, to_lonlat))),
-                }
-            ],
+        feature = {
+            "type": "Feature",
+            "properties": {"name": "certified free", "iteration": self.iteration},
+            "geometry": lonlat_geometry(known.free, self.scenario.frame),
         }
-        self._encoded("/map/geojson", fx.geojson(json.dumps(fc)))
+        self._encoded("/map/geojson", fx.geojson(json.dumps({"type": "FeatureCollection", "features": [feature]})))
 
 
 def run_recorded(

@@ -145,7 +145,7 @@ def plot_perception(png, scenario: Scenario, extraction: Extraction, title: str)
     """
     import matplotlib.pyplot as plt
 
-    from uavplan.pipeline.exports.plots import save_figure
+    from uavplan.pipeline.exports.plots import fill_shape, save_figure
 
     fig, ax = plt.subplots(figsize=(8, 8), dpi=120)
     cx, cy = extraction.center
@@ -154,9 +154,8 @@ def plot_perception(png, scenario: Scenario, extraction: Extraction, title: str)
         ax.fill(c[:, 0], c[:, 1], color="red", alpha=0.08, zorder=1)
         ax.plot(c[:, 0], c[:, 1], color="red", linewidth=0.5, zorder=2)
     for b in scenario.world.buildings:
-        o = b.outline()
         tall = b.height >= scenario.altitude
-        ax.fill(o[:, 0], o[:, 1], color="#3d5a80" if tall else "#c9d6e3", zorder=3)
+        fill_shape(ax, b.to_shapely(), facecolor="#3d5a80" if tall else "#c9d6e3", edgecolor="none", zorder=3)
     t = np.linspace(0, 2 * np.pi, 361)
     ax.plot(
         cx + extraction.horizon_m * np.cos(t),

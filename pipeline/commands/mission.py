@@ -28,6 +28,33 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     from uavplan.planning.result import Method
 
     parser.add_argument("--scenario", metavar="FILE", help="scenario JSON (default: the embedded default town)")
+    town = parser.add_argument_group(
+        "a real town",
+        "fly over GeoJSON building footprints (WGS84): the scenario (--scenario, or the default "
+        "town's) gives the settings, these the town and the places; heights from each feature's "
+        "height / building:height / building:levels tags",
+    )
+    town.add_argument("--geojson", metavar="FILE", help="building footprints (Polygon / MultiPolygon features)")
+    town.add_argument("--start", metavar="LON,LAT", help="where the UAV takes off (the local frame's origin)")
+    town.add_argument(
+        "--target", metavar="LON,LAT", action="append", default=[], help="a destination (repeat for a tour, in order)"
+    )
+    town.add_argument(
+        "--default-height",
+        type=float,
+        metavar="M",
+        help="height of a building without a height tag (default 30 m: taller than the usual "
+        "altitude, so an untagged building is an obstacle, never flown over)",
+    )
+    town.add_argument("--storey-height", type=float, metavar="M", help="metres per building:levels (default 3)")
+    town.add_argument(
+        "--export-geojson",
+        metavar="FILE",
+        help="at the end: the known map, the flown track and the temporary targets as GeoJSON (RFC 7946)",
+    )
+    parser.add_argument("--altitude", type=float, metavar="M", help="override the scenario's flight altitude (m)")
+    parser.add_argument("--rho", type=float, metavar="M", help="override the scenario's safety distance rho (m)")
+    parser.add_argument("--battery", type=float, metavar="J", help="override the scenario's battery (J, its battery_j)")
     parser.add_argument(
         "--log",
         metavar="FILE.mcap",
@@ -89,6 +116,33 @@ def _same_file(a: str, b: str) -> bool:
         return False
 
 
+def _town(args: argparse.Namespace, raw, source: str):
+    """The scenario with a real town's buildings (``--geojson`` or a scenario's ``"geojson"``
+    key), its name for messages, and the town (None for a listed town)."""
+    from uavplan.pipeline.town_scenario import geojson_scenario, parse_lonlat, resolve_town
+
+    flags = [f for f in ("start", "default_height", "storey_height") if getattr(args, f) is not None]
+    if args.geojson is None:
+        if flags or args.target:
+            flag = "--" + (flags[0] if flags else "target").replace("_", "-")
+            raise InputError("only with --geojson (a scenario file gives its own places)", "command line", flag)
+        raw, town = resolve_town(raw, source)
+        return raw, source, town
+    if args.start is None:
+        raise InputError("--geojson needs --start LON,LAT", "command line", "--start")
+    start = parse_lonlat(args.start, "--start")
+    targets = [parse_lonlat(t, "--target") for t in args.target]
+    raw, town = geojson_scenario(
+        args.geojson,
+        start,
+        targets,
+        raw,
+        default_height=args.default_height,
+        storey_height=args.storey_height,
+    )
+    return raw, args.geojson, town
+
+
 def run(args: argparse.Namespace) -> int:
     """Run ``uavplan mission``: fly the mission, record it, plot it.
 
@@ -117,6 +171,14 @@ def run(args: argparse.Namespace) -> int:
         raise InputError("is the scenario file itself", args.log, "--log")
     check_output(args.log or "mission.mcap", "--log")
     check_output(args.plot, "--plot")
+    check_output(args.export_geojson, "--export-geojson")
+    raw, source, town = _town(args, raw, source)
+    for flag, key in (("altitude", "altitude"), ("rho", "rho"), ("battery", "battery_j")):
+        value = getattr(args, flag)
+        if value is not None:
+            if not (math.isfinite(value) and value > 0):
+                raise InputError(f"must be a number > 0, got {value}", "command line", f"--{flag}")
+            raw = {**raw, key: value}
     if args.seed is not None:
         if not 0 <= args.seed <= 2**63 - 1:
             raise InputError(f"must be a whole number in 0 .. 2^63 - 1, got {args.seed}", "command line", "--seed")
@@ -136,6 +198,8 @@ def run(args: argparse.Namespace) -> int:
             for d in scenario.destinations
         )
         say(f"mission: {source}; {'tour: ' if len(scenario.destinations) > 1 else ''}{places}; log {args.log}")
+        if town is not None:
+            say(f"town: {town.summary()}")
     summary, timings = run_recorded(
         scenario,
         raw,
@@ -159,6 +223,11 @@ def run(args: argparse.Namespace) -> int:
             f"map {summary.map_source.value}), "
             f"{summary.iterations} iterations, {summary.distance_m:.0f} m",
         )
+    if args.export_geojson:
+        from uavplan.pipeline.exports.mission_geojson import mission_geojson
+        from uavplan.pipeline.files import write_json
+
+        write_json(args.export_geojson, mission_geojson(scenario, summary))
     if args.json:
         for key in ("planned_paths", "flown_tracks"):
             out.pop(key)
@@ -181,5 +250,5 @@ def run(args: argparse.Namespace) -> int:
             f"{summary.max_tracking_error_m:.2f} m; wall time {timings['total']:.1f} s "
             f"({', '.join(f'{k} {v:.2f} s' for k, v in timings.items() if k != 'total')})"
         )
-        wrote(args.log, args.plot)
+        wrote(args.log, args.plot, args.export_geojson)
     return 0 if summary.outcome in (Outcome.REACHED, Outcome.ENERGY) else EXIT_PLANNING

@@ -179,8 +179,18 @@ def save_figure(fig, ax, png, *, xlabel: str, ylabel: str, title: str, legend_si
     plt.close(fig)
 
 
-def _fill(ax, geom, **style) -> None:
-    """Fill a shapely (multi)polygon, holes left open."""
+def fill_shape(ax, geom, **style) -> None:
+    """Fill a shapely (multi)polygon, holes left open (matplotlib style keywords).
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Where to draw.
+    geom : shapely.Geometry
+        Its polygons are filled; anything else is left out.
+    **style
+        The patches' style (``facecolor``, ``zorder``, a ``label`` on the first only).
+    """
     from matplotlib.patches import PathPatch
     from matplotlib.path import Path as MplPath
 
@@ -225,7 +235,7 @@ def plot_mission(path_png, scenario, summary, title: str) -> None:
     fig, ax = plt.subplots(figsize=(11, 7), dpi=120)
     known = summary.known
     if known is not None:
-        _fill(
+        fill_shape(
             ax,
             known.area.difference(known.free),
             facecolor="#d9d9d9",
@@ -233,10 +243,12 @@ def plot_mission(path_png, scenario, summary, title: str) -> None:
             zorder=0,
             label="known, not certified free",
         )
-        _fill(ax, known.free, facecolor="#d8f3dc", edgecolor="#95d5b2", linewidth=0.4, zorder=0, label="certified free")
+        fill_shape(
+            ax, known.free, facecolor="#d8f3dc", edgecolor="#95d5b2", linewidth=0.4, zorder=0, label="certified free"
+        )
     for b in scenario.world.buildings:
-        o = b.outline()
-        ax.fill(o[:, 0], o[:, 1], color="#3d5a80" if b.height >= scenario.altitude else "#c9d6e3", zorder=1, alpha=0.85)
+        colour = "#3d5a80" if b.height >= scenario.altitude else "#c9d6e3"
+        fill_shape(ax, b.to_shapely(), facecolor=colour, edgecolor="none", zorder=1, alpha=0.85)
     if known is not None and len(known.evidence):
         ax.plot(
             known.evidence[:, 0],
