@@ -224,6 +224,7 @@ class World:
         if tree is None:
             return ObstacleMap((), ())
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        pts = pts[np.concatenate([[True], np.any(np.diff(pts, axis=0) != 0.0, axis=1)])]  # GEOS: no zero-length line
         line = shapely.LineString(pts) if len(pts) > 1 else shapely.Point(pts[0])
         _, nearest = tree.query_nearest(line, return_distance=True)
         hits = np.sort(tree.query(line, predicate="dwithin", distance=float(nearest[0]) + float(margin)))

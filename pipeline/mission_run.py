@@ -323,6 +323,25 @@ class Recorder:
         self._encoded("/map/geojson", fx.geojson(json.dumps({"type": "FeatureCollection", "features": [feature]})))
 
 
+SIMULATED = "simulated_s"  # run_recorded's timings: how long the mission itself takes (s), not a stage
+
+
+def stage_seconds(timings: dict) -> dict:
+    """The wall time per stage (s) and ``total`` of ``run_recorded``'s timings.
+
+    Parameters
+    ----------
+    timings : dict
+        ``run_recorded``'s timings.
+
+    Returns
+    -------
+    dict
+        Without ``SIMULATED``.
+    """
+    return {k: v for k, v in timings.items() if k != SIMULATED}
+
+
 def run_recorded(
     scenario: Scenario,
     raw_scenario: dict,
@@ -354,8 +373,9 @@ def run_recorded(
     Returns
     -------
     (MissionSummary, dict)
-        The summary, and the wall time per stage (s) with ``total``. A mission that raises
-        leaves its log readable up to the last stage recorded.
+        The summary, and the wall time per stage (s) with ``total``, and ``SIMULATED``: the
+        mission's own duration (s: flying and photographing, the log's timeline). A mission that
+        raises leaves its log readable up to the last stage recorded.
     """
     log = log_path if isinstance(log_path, MissionLog) or log_path is None else MissionLog(log_path)
     rec = Recorder(scenario, log)
@@ -385,12 +405,13 @@ def run_recorded(
     wall = time.perf_counter() - t0
     timings = dict(rec.timings)
     timings["total"] = wall
+    timings[SIMULATED] = rec.mission_s
     if log is not None:
         log.write(
             "/mission/summary",
             "uavplan.MissionRecord",
             MISSION_SCHEMA,
-            {**summary.to_dict(), "mission_s": rec.mission_s, "wall_s": wall, "stage_seconds": timings},
+            {**summary.to_dict(), "mission_s": rec.mission_s, "wall_s": wall, "stage_seconds": stage_seconds(timings)},
             rec.now_ns,
         )
         log.close()

@@ -119,10 +119,50 @@ def geojson_scenario(
     InputError
         A bad file, feature, height, or a start or target inside a building (named).
     """
+    from uavplan.pipeline.files import read_json
+
     if not targets:
         raise InputError("--geojson needs at least one --target LON,LAT", "command line", "--target")
+    return town_scenario(
+        read_json(path), str(path), start, targets, settings, default_height=default_height, storey_height=storey_height
+    )
+
+
+def town_scenario(
+    data: dict,
+    source: str,
+    start: tuple[float, float],
+    targets: list[tuple[float, float]],
+    settings: dict,
+    *,
+    default_height: float | None = None,
+    storey_height: float | None = None,
+) -> tuple[dict, Town]:
+    """``geojson_scenario`` on GeoJSON already read (``source`` names it in errors).
+
+    Parameters
+    ----------
+    data : dict
+        The decoded GeoJSON.
+    source : str
+        Its name, for messages.
+    start, targets, settings, default_height, storey_height
+        As for ``geojson_scenario``.
+
+    Returns
+    -------
+    (dict, Town)
+        The scenario in the file's form, and the town read.
+    """
+    path = source
     frame = LocalFrame(*start)
-    town = _read_town(path, frame, default_height, storey_height, str(path), ("--default-height", "--storey-height"))
+    town = town_from_geojson(
+        data,
+        frame,
+        default_height_m=DEFAULT_HEIGHT_M if default_height is None else default_height,
+        storey_height_m=STOREY_HEIGHT_M if storey_height is None else storey_height,
+        source=source,
+    )
     named = [("target" if len(targets) == 1 else f"target {k}", t) for k, t in enumerate(targets)]
     _check_places(town, [("--start", (0.0, 0.0))] + [("--target", frame.xy(t)) for _, t in named], str(path))
     raw = {k: v for k, v in settings.items() if k not in PLACE_KEYS + TOWN_KEYS}

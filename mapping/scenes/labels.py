@@ -38,6 +38,15 @@ AMPLE = 3.0
 that must find the way (a Bug1 lap alone can cost three times the optimum); between 1 and this,
 ``energy`` and ``reached`` are both right."""
 LABELS = (WAY, BAND_WAY, BAND_CLOSED, CLOSED)
+MAX_CORNERS = 15_000
+"""The most buffer corners the visibility graph takes (its pairs grow as the square: 15000 corners
+are 10^8 segments, several GB with GEOS; the long_trip family's towns reach 14,100); a bigger
+town has no optimum here (``label_scene`` then leaves ``energy`` right beside ``reached`` unless
+the battery is ample by the straight line alone)."""
+
+
+class TooLarge(ValueError):
+    """The town has more buffer corners than ``MAX_CORNERS``: no optimum is computed."""
 
 
 def _parsed(raw: dict):
@@ -171,6 +180,8 @@ def _optimum(s, tall: shapely.Geometry, quad_segs: int = 16) -> float | None:
     if core.intersects(shapely.Point(a)) or core.intersects(shapely.Point(b)):
         return None
     corners = np.unique(np.round(shapely.get_coordinates(grown.boundary), 9), axis=0)
+    if len(corners) > MAX_CORNERS:
+        raise TooLarge(f"{len(corners)} buffer corners, more than {MAX_CORNERS}")
     pts = np.vstack([[a, b], corners])
     i, j = np.triu_indices(len(pts), 1)
     lines = shapely.linestrings(np.stack([pts[i], pts[j]], axis=1))
@@ -210,11 +221,14 @@ def label_scene(raw: dict) -> dict:
     worst = max(labels, key=LABELS.index)
     straight = math.dist(s.start, s.destinations[0].point)
     could_be_short = s.battery_j < 2 * 4 * straight * s.energy_per_m  # else no detour makes it short
-    optimum = (
-        _optimum(s, tall) if len(s.destinations) == 1 and labels[0] in (WAY, BAND_WAY) and could_be_short else None
-    )
+    wanted = len(s.destinations) == 1 and labels[0] in (WAY, BAND_WAY) and could_be_short
+    unknown = False  # a town too big for the oracle's optimum: it cannot say the battery suffices
+    try:
+        optimum = _optimum(s, tall) if wanted else None
+    except TooLarge:
+        optimum, unknown = None, True
     short = optimum is not None and 2 * optimum * s.energy_per_m > s.battery_j
-    tight = optimum is not None and not short and 2 * optimum * s.energy_per_m * AMPLE > s.battery_j
+    tight = unknown or (optimum is not None and not short and 2 * optimum * s.energy_per_m * AMPLE > s.battery_j)
     if len(s.destinations) > 1:
         expected = ["reached"] if all(lab == WAY for lab in labels) else ["partial", "reached"]
     elif worst == WAY:

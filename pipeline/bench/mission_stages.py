@@ -15,7 +15,7 @@ from uavplan.mapping.scenario import parse_scenario
 from uavplan.pipeline.bundled_worlds import default_scenario
 from uavplan.pipeline.files import write_json
 from uavplan.pipeline.log.mcap_log import read_log
-from uavplan.pipeline.mission_run import run_recorded
+from uavplan.pipeline.mission_run import run_recorded, stage_seconds
 from uavplan.planning.interest_points.planner import warm_up
 
 SPEEDUP_TARGET = 50
@@ -43,7 +43,7 @@ def run_mission_bench(json_out: str | None = None, runs: int = 3) -> int:
     with tempfile.TemporaryDirectory() as tmp:
         for k in range(runs):
             summary, timings = run_recorded(scenario, raw, Path(tmp) / f"m{k}.mcap", progress=None)
-            results.append(timings)
+            results.append(stage_seconds(timings))
             log_mb = (Path(tmp) / f"m{k}.mcap").stat().st_size / 1e6
             flight_s = sum(
                 m[2]["data"]["flight_time_s"]

@@ -95,7 +95,7 @@ def one_mission(item: dict) -> dict:
         Outcome, lengths, ratio to the optimum, contacts, time.
     """
     from uavplan.mapping.errors import InputError
-    from uavplan.pipeline.mission_run import run_recorded
+    from uavplan.pipeline.mission_run import SIMULATED, run_recorded
     from uavplan.planning.interest_points.planner import warm_up
 
     warm_up()
@@ -142,6 +142,8 @@ def one_mission(item: dict) -> dict:
         "min_clearance_m": None if not math.isfinite(summary.min_clearance_m) else summary.min_clearance_m,
         "way_exists": label["label"] in (WAY, BAND_WAY),
         "wall_s": time.perf_counter() - t0,
+        "mission_s": timings[SIMULATED],
+        "mission_wall_s": timings["total"],
     }
 
 
@@ -186,6 +188,8 @@ def error_row(item: dict, reason: str) -> dict:
         "min_clearance_m": None,
         "way_exists": False,
         "wall_s": 0.0,
+        "mission_s": 0.0,
+        "mission_wall_s": 0.0,
     }
 
 

@@ -4,6 +4,7 @@ against a baseline measured in the same run)."""
 from __future__ import annotations
 
 import argparse
+import math
 
 from uavplan.mapping.errors import InputError
 
@@ -279,6 +280,32 @@ def _tour(args: argparse.Namespace) -> int:
     return run_tour_bench(sizes, seeds=args.seeds, json_out=args.json)
 
 
+def _towns_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--seeds", type=int, default=4, help="towns (default 4)")
+    p.add_argument("--seed-base", type=int, default=0, metavar="S", help="the first seed (default 0)")
+    p.add_argument("--buildings", type=int, default=2000, metavar="N", help="footprints per town (default 2000)")
+    p.add_argument("--distance", type=float, default=1200.0, metavar="M", help="the far mission's distance (m)")
+    _sweep_arguments(p, "out/bench_towns", "towns.json")
+
+
+def _towns(args: argparse.Namespace) -> int:
+    from uavplan.pipeline.bench.towns import run_towns_bench
+
+    _check_sweep(args, seeds=args.seeds, buildings=args.buildings)
+    if not (math.isfinite(args.distance) and args.distance > 0):
+        raise InputError(f"must be a number > 0, got {args.distance}", "command line", "--distance")
+    return run_towns_bench(
+        list(range(args.seed_base, args.seed_base + args.seeds)),
+        buildings=args.buildings,
+        strategies=args.strategy,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        out=args.out,
+        quick=args.quick,
+        distance_m=args.distance,
+    )
+
+
 BENCHES = {  # name -> (help, add its options, run it)
     "plan": ("random and paper worlds against the exhaustive graph build", _plan_arguments, _plan),
     "real": ("Helsinki OSM footprints and a 2000-building synthetic city", _json, _real),
@@ -298,6 +325,11 @@ BENCHES = {  # name -> (help, add its options, run it)
         "gates of each width: where this camera and noise certify and prove, beside the labels' band",
         _gates_arguments,
         _gates,
+    ),
+    "towns": (
+        "seeded real-like towns of thousands of footprints: a kilometre across, a walled courtyard, against GEOS",
+        _towns_arguments,
+        _towns,
     ),
 }
 

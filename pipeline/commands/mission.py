@@ -162,7 +162,7 @@ def run(args: argparse.Namespace) -> int:
     from uavplan.mission.stages import MapSource
     from uavplan.pipeline.files import check_output, read_json
     from uavplan.pipeline.log.mcap_log import MissionLog
-    from uavplan.pipeline.mission_run import run_recorded
+    from uavplan.pipeline.mission_run import SIMULATED, run_recorded, stage_seconds
     from uavplan.planning.interest_points.planner import warm_up
     from uavplan.planning.result import Method
 
@@ -211,7 +211,15 @@ def run(args: argparse.Namespace) -> int:
         method=Method(args.method),
         progress=say,
     )
-    out = {**summary.to_dict(), "wall_s": timings["total"], "stage_seconds": timings, "log": args.log}
+    stages = stage_seconds(timings)
+    speedup = timings[SIMULATED] / timings["total"] if timings["total"] > 0 else math.inf
+    out = {
+        **summary.to_dict(),
+        "wall_s": timings["total"],
+        "stage_seconds": stages,
+        "mission_s": timings[SIMULATED],
+        "log": args.log,
+    }
     if args.plot:
         from uavplan.pipeline.exports.plots import plot_mission
 
@@ -247,8 +255,9 @@ def run(args: argparse.Namespace) -> int:
         mc = summary.min_clearance_m
         print(
             f"UAV's minimum distance to the real buildings {mc:.2f} m; maximum tracking error "
-            f"{summary.max_tracking_error_m:.2f} m; wall time {timings['total']:.1f} s "
-            f"({', '.join(f'{k} {v:.2f} s' for k, v in timings.items() if k != 'total')})"
+            f"{summary.max_tracking_error_m:.2f} m; wall time {timings['total']:.1f} s for "
+            f"{timings[SIMULATED]:.0f} s of mission ({speedup:.0f}x faster than it flies; "
+            f"{', '.join(f'{k} {v:.2f} s' for k, v in stages.items() if k != 'total')})"
         )
         wrote(args.log, args.plot, args.export_geojson)
     return 0 if summary.outcome in (Outcome.REACHED, Outcome.ENERGY) else EXIT_PLANNING

@@ -305,3 +305,47 @@ def test_a_wall_of_every_facade_colour_gives_evidence_at_every_shade(turn_deg):
     for k, r in enumerate(pieces):
         d = shapely.distance(shapely.Polygon(r.corners()), shapely.points(ev[:, :2]))
         assert np.sum(d <= ev[:, 2]) >= 10, f"no evidence of facade colour {k} ({FACADES[k]}) turned {turn_deg}"
+
+
+COURTYARD = Building(
+    PolygonObstacle(
+        ((0.0, 0.0), (90.0, 0.0), (90.0, 70.0), (0.0, 70.0)),
+        (((20.0, 15.0), (70.0, 15.0), (70.0, 55.0), (20.0, 55.0)),),
+    ),
+    12.0,
+)
+
+
+@pytest.mark.parametrize("pose", [(-30.0, 35.0, 30.0), (45.0, 35.0, 30.0), (45.0, 35.0, 8.0), (120.0, 90.0, 40.0)])
+def test_a_courtyard_is_open_ground_walled_in(pose):
+    """Every pixel's first hit, checked with GEOS on the footprint with its hole: a roof pixel
+    lies on the roof (not over the courtyard), a ground pixel off the building, a wall pixel
+    on a wall; and from above or inside, the courtyard's ground is seen."""
+    world = World((COURTYARD, Building(Rectangle((150.0, 35.0), 20.0, 20.0), 30.0)))
+    footprint = COURTYARD.to_shapely()
+    walls = footprint.boundary
+    camera = Camera(160, 120, math.radians(90), math.radians(60))
+    seen_in_courtyard = 0
+    for yaw in np.linspace(0, 2 * math.pi, 6, endpoint=False):
+        for photo in (render(world, pose, yaw, camera, pixel_sigma=0.0), ray_cast(world, pose, yaw, camera)):
+            rays = camera.rays(yaw)
+            hit = np.asarray(pose) + photo.depth[..., None] * rays
+            ok = np.isfinite(photo.depth)
+            on_it = photo.label == 0
+            pts = shapely.points(hit[..., 0], hit[..., 1])
+            roof = on_it & ok & np.isclose(hit[..., 2], COURTYARD.height, atol=1e-6)
+            wall = on_it & ok & ~roof
+            ground = (photo.label == GROUND_LABEL) & ok
+            assert np.all(shapely.covers(footprint, pts[roof]))  # no roof over the courtyard
+            assert np.all(shapely.distance(walls, pts[wall]) < 1e-6) and np.all(hit[..., 2][wall] <= 12.0 + 1e-6)
+            assert not np.any(shapely.intersects(footprint.buffer(-1e-6), pts[ground]))
+            seen_in_courtyard += int(np.sum(shapely.contains(shapely.Polygon(footprint.interiors[0]), pts[ground])))
+    if pose[2] > COURTYARD.height and math.dist(pose[:2], (45.0, 35.0)) < 1 or pose[2] < COURTYARD.height:
+        assert seen_in_courtyard > 100
+
+
+def test_a_uav_may_stand_in_a_courtyard_but_not_in_the_building():
+    world = World((COURTYARD,))
+    capture(world, (45.0, 35.0), 8.0, SMALL, 3)  # in the courtyard, under the roofs: allowed
+    with pytest.raises(InputError, match=r"buildings\[0\]"):
+        capture(world, (10.0, 35.0), 8.0, SMALL, 3)
