@@ -30,7 +30,7 @@ from uavplan.mission.flight import REPORT_EVERY_S
 from uavplan.mission.mission_loop import MISSION_METHOD, MissionSummary, run_mission
 from uavplan.mission.navigation import Strategy
 from uavplan.mission.stages import PHOTO_S, STAGES, MapSource, StageName
-from uavplan.pipeline.exports.mission_geojson import lonlat_geometry
+from uavplan.pipeline.exports.mission_geojson import flight_features
 from uavplan.pipeline.log import foxglove_messages as fx
 from uavplan.pipeline.log.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
 from uavplan.planning.result import Method
@@ -98,6 +98,8 @@ class Recorder:
         self.mission_s = 0.0  # simulated seconds since take-off: the log's timeline
         self.started_s = 0.0  # when the last stage started (s): its photos are stamped from there
         self.energy_left_j = scenario.battery_j  # for /uav/state
+        self.tracks: list = []  # the legs flown so far (m), for /map/geojson
+        self.targets: list = []  # (point m, kind) of each temporary target so far, for /map/geojson
 
     @property
     def now_ns(self) -> int:
@@ -244,6 +246,7 @@ class Recorder:
         elif name == StageName.EXTRACT:
             self._scene("rectangles", lines=[fx.loop(r.corners(), (0.95, 0.6, 0.1, 0.9), 0.3) for r in out.rectangles])
         elif name == StageName.CHOOSE_TARGET and out.target is not None:
+            self.targets.append((tuple(out.target.point), out.target.kind.value))
             x, y = out.target.point
             self._scene(
                 f"target_{self.calls[(k, 'choose_target')] - 1}",
@@ -260,6 +263,7 @@ class Recorder:
                 ]
             self._scene(f"{name}_{c}", lines=lines)
         elif name == StageName.FLY:
+            self.tracks.append(out.track)
             self._scene(
                 f"track_{self.calls[(k, 'fly')] - 1}",
                 lines=[fx.line(out.track, (1.0, 0.55, 0.0, 1.0), self.scenario.altitude, 1.0)],
@@ -315,12 +319,12 @@ class Recorder:
         )
 
     def _geojson(self, known):
-        feature = {
-            "type": "Feature",
-            "properties": {"name": "certified free", "iteration": self.iteration},
-            "geometry": lonlat_geometry(known.free, self.scenario.frame),
-        }
-        self._encoded("/map/geojson", fx.geojson(json.dumps({"type": "FeatureCollection", "features": [feature]})))
+        """The certified free region, the legs flown and the temporary targets so far, in lon/lat."""
+        points, kinds = [p for p, _ in self.targets], [k for _, k in self.targets]
+        features = flight_features(self.scenario.frame, known, self.tracks, points, kinds)
+        for f in features:
+            f["properties"]["iteration"] = self.iteration
+        self._encoded("/map/geojson", fx.geojson(json.dumps({"type": "FeatureCollection", "features": features})))
 
 
 SIMULATED = "simulated_s"  # run_recorded's timings: how long the mission itself takes (s), not a stage

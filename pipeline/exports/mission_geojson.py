@@ -2,8 +2,8 @@
 
 ``uavplan mission --export-geojson`` writes it at the end: the known map's certified free
 region, the flown track (one LineString per leg), the temporary targets (their kind), the start
-and each destination with its status. The log's ``/map/geojson`` topic draws the certified free
-region with the same projection (``lonlat_geometry``), iteration by iteration.
+and each destination with its status. The log's ``/map/geojson`` topic draws the same features
+so far (``flight_features``), iteration by iteration, for Foxglove's Map panel.
 """
 
 from __future__ import annotations
@@ -41,6 +41,38 @@ def _feature(geom, frame: LocalFrame, **properties) -> dict:
     return {"type": "Feature", "properties": properties, "geometry": lonlat_geometry(geom, frame)}
 
 
+def flight_features(frame: LocalFrame, known, tracks, targets, kinds) -> list[dict]:
+    """The certified free region, the flown legs and the temporary targets as GeoJSON features.
+
+    Parameters
+    ----------
+    frame : LocalFrame
+        The mission's frame.
+    known : KnownMap or None
+        The known map (its certified free region), if any yet.
+    tracks : sequence of sequence of (x, y)
+        The legs flown (m).
+    targets : sequence of (x, y)
+        The temporary targets (m), in order.
+    kinds : sequence of str
+        Each temporary target's kind.
+
+    Returns
+    -------
+    list of dict
+        The features, named by their ``name`` property.
+    """
+    features = []
+    if known is not None:
+        features.append(_feature(known.free, frame, name="certified free"))
+    for k, track in enumerate(tracks):
+        if len(track) > 1:
+            features.append(_feature(shapely.LineString(track), frame, name="flown", leg=k))
+    for k, (point, kind) in enumerate(zip(targets, kinds)):
+        features.append(_feature(shapely.Point(point), frame, name="temporary target", kind=kind, index=k))
+    return features
+
+
 def mission_geojson(scenario, summary) -> dict:
     """The mission's map, track and places as a GeoJSON FeatureCollection.
 
@@ -57,15 +89,8 @@ def mission_geojson(scenario, summary) -> dict:
         The FeatureCollection: features named by their ``name`` property.
     """
     frame = scenario.frame
-    features = []
-    if summary.known is not None:
-        features.append(_feature(summary.known.free, frame, name="certified free"))
-    for k, track in enumerate(summary.flown_tracks):
-        if len(track) > 1:
-            features.append(_feature(shapely.LineString(track), frame, name="flown", leg=k))
     kinds = list(summary.target_kinds) or ["temporary"] * len(summary.temporary_targets)
-    for k, (point, kind) in enumerate(zip(summary.temporary_targets, kinds)):
-        features.append(_feature(shapely.Point(point), frame, name="temporary target", kind=kind, iteration=k + 1))
+    features = flight_features(frame, summary.known, summary.flown_tracks, summary.temporary_targets, kinds)
     features.append(_feature(shapely.Point(scenario.start), frame, name="start"))
     for e in summary.destinations:
         features.append(_feature(shapely.Point(e["point"]), frame, name=e["name"], status=str(e["status"])))

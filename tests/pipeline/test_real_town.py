@@ -20,6 +20,7 @@ from uavplan.pipeline.log.replay import replay
 ROOT = Path(__file__).resolve().parents[2]
 HELSINKI = json.loads((ROOT / "data" / "maps" / "helsinki_centre_buildings.geojson").read_text())
 HEIGHTS = json.loads((Path(__file__).parent / "helsinki_heights.json").read_text())
+KOTKA = json.loads((ROOT / "data" / "maps" / "kotka_karhula_buildings.geojson").read_text())
 NW, SE = "24.9352371,60.1785004", "24.9534176,60.1646128"  # data/maps/helsinki_centre_stats.json
 UTM = Transformer.from_crs("EPSG:4326", "EPSG:32635", always_xy=True)
 ALTITUDE, RHO = 15.0, 10.0
@@ -56,6 +57,34 @@ def tall_footprints_utm(geojson: dict, altitude: float):
     return shapely.union_all([utm(shapely.make_valid(g)) for g in shapes])
 
 
+def check_flown(flown, tracks, start_text: str, target_text: str, geojson: dict, summary: dict) -> None:
+    """The flight, checked in UTM 35N: a kilometre and more, ended at the target, rho from every
+    tall footprint, and the clearance the mission reported is that one."""
+    start, target = (utm(shapely.Point(*map(float, p.split(",")))) for p in (start_text, target_text))
+    assert start.distance(target) > 1000  # a kilometre and more, in UTM
+    ends = [shapely.Point(f["geometry"]["coordinates"][-1]) for f in tracks]
+    assert utm(ends[-1]).distance(target) < RHO  # it ended at the target
+    gap = tall_footprints_utm(geojson, ALTITUDE).distance(flown)
+    assert gap >= RHO * (1 - 1e-3), gap  # UTM's scale differs from the local frame's by < 1e-3
+    assert gap == pytest.approx(summary["min_clearance_m"], rel=2e-3)
+
+
+def test_a_mission_across_kotka_is_reached_and_keeps_rho(tmp_path, capsys):
+    """Karhula, Kotka: 2171 real footprints (OpenStreetMap), ten with storeys, the rest the 30 m
+    default; a street to a point 1.15 km away."""
+    start, target = "26.9349550,60.5221887", "26.9474269,60.5304801"
+    exported = tmp_path / "k.geojson"
+    argv = ["mission", "--geojson", "bundled:maps/kotka_karhula_buildings.geojson", "--start", start]
+    argv += ["--target", target, "--log", str(tmp_path / "k.mcap"), "--export-geojson", str(exported), "--json"]
+    assert main(argv) == 0
+    summary = json.loads(capsys.readouterr().out)
+    assert summary["outcome"] == "reached"
+    assert summary["mission_s"] / summary["wall_s"] > 1  # the benchmark measures how much (bench towns)
+    tracks = [f for f in json.loads(exported.read_text())["features"] if f["properties"]["name"] == "flown"]
+    flown = utm(shapely.MultiLineString([f["geometry"]["coordinates"] for f in tracks]))
+    check_flown(flown, tracks, start, target, KOTKA, summary)
+
+
 @pytest.fixture(scope="module")
 def helsinki_flight(tmp_path_factory):
     folder = tmp_path_factory.mktemp("helsinki")
@@ -75,13 +104,7 @@ def test_a_mission_across_helsinki_is_reached_and_keeps_rho_from_every_tall_buil
     out = json.loads(exported.read_text())
     tracks = [f for f in out["features"] if f["properties"]["name"] == "flown"]
     flown = utm(shapely.MultiLineString([f["geometry"]["coordinates"] for f in tracks]))
-    start, target = (utm(shapely.Point(*map(float, p.split(",")))) for p in (NW, SE))
-    assert start.distance(target) > 1000  # a kilometre and more, in UTM
-    ends = [shapely.Point(f["geometry"]["coordinates"][-1]) for f in tracks]
-    assert utm(ends[-1]).distance(target) < RHO  # it ended at the target
-    gap = tall_footprints_utm(json.loads(town.read_text()), ALTITUDE).distance(flown)
-    assert gap >= RHO * (1 - 1e-3), gap  # UTM's scale differs from the local frame's by < 1e-3
-    assert gap == pytest.approx(summary["min_clearance_m"], rel=2e-3)
+    check_flown(flown, tracks, NW, SE, json.loads(town.read_text()), summary)
     # the low ones (8 m) are flown over, never avoided: they are not in the mission's clearance
     low = shapely.union_all(
         [
@@ -272,3 +295,37 @@ def test_the_real_like_town_a_kilometre_reached_and_a_walled_courtyard_never_cla
     else:
         near = [p for p in closed["uncertain_places"] if math.dist(p["centre"], (inside.x, inside.y)) < 150.0]
         assert near, closed["uncertain_places"]
+
+
+def test_a_tour_over_a_real_like_town_visits_each_target_and_comes_home(tmp_path, capsys):
+    town = real_like_town(300, seed=23)
+    path = tmp_path / "town.geojson"
+    path.write_text(json.dumps(town.geojson))
+    fmt = "{:.8f},{:.8f}".format
+    targets = [fmt(*town.crossings[k]) for k in (2, 7)]
+    argv = ["mission", "--geojson", str(path), "--start", fmt(*town.crossings[0])]
+    for t in targets:
+        argv += ["--target", t]
+    assert main([*argv, "--log", str(tmp_path / "t.mcap"), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["outcome"] == "reached" and [d["status"] for d in out["destinations"]] == ["reached", "reached"]
+    assert sorted(out["visit_order"]) == ["target 0", "target 1"]
+    assert math.hypot(*out["position"]) < RHO  # home again
+
+
+def test_a_walled_helsinki_courtyard_is_proven_closed(tmp_path, capsys):
+    """A courtyard of the Kluuvi blocks: GEOS (UTM) says no disk of rho gets in from the street;
+    the mission proves it from the walls it sees. (Of the five Helsinki courtyards a disk of
+    12 m fits in, this is the one whose surrounding streets are wide enough to be certified;
+    docs/benchmarks.md, Real towns.)"""
+    start, target = "24.9522183,60.1769337", "24.9511397,60.1774457"
+    tall = tall_footprints_utm(HELSINKI, ALTITUDE)  # untagged: every building 30 m
+    a, b = (utm(shapely.Point(*map(float, p.split(",")))) for p in (start, target))
+    grown = tall.buffer(RHO)
+    free = a.buffer(3000).difference(grown)
+    assert not any(p.covers(a) and p.covers(b) for p in getattr(free, "geoms", [free]))
+    assert not grown.covers(a) and not grown.covers(b)  # both places are open ground
+    argv = ["mission", "--geojson", "bundled:maps/helsinki_centre_buildings.geojson", "--start", start]
+    assert main([*argv, "--target", target, "--log", str(tmp_path / "c.mcap"), "--json"]) == 3
+    out = json.loads(capsys.readouterr().out)
+    assert out["outcome"] == "no_path" and out["reason"].startswith("proven")
