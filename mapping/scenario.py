@@ -9,7 +9,8 @@ each building is a rectangle (``center``, ``width``, ``length``, ``angle_deg``) 
 ``noise`` (``pixel_sigma`` 4 grey levels, ``gnss_sigma_m`` 0.5, ``heading_sigma_deg`` 1),
 ``wind`` ([wx, wy] m/s, default calm), ``seed`` (0), ``name``, ``description``.
 A tour gives ``"targets": [{"lat", "lon", "name"}, ...]`` beside (or instead of) ``"target"``:
-the destinations are ``target`` (named "target") and then ``targets``, in that order.
+the destinations are ``target`` (named "target") and then ``targets``, in that order; a tour
+comes home at the end, and so does a single target with ``"return_home": true``.
 """
 
 from __future__ import annotations
@@ -57,6 +58,7 @@ SCENARIO_KEYS = {
     "seed",
     "name",
     "description",
+    "return_home",
 }
 
 
@@ -96,6 +98,7 @@ class Scenario:
     seed: int = 0
     name: str = ""
     targets: tuple[tuple[str, tuple[float, float]], ...] = ()  # (name, (lon, lat)) of every destination
+    return_home: bool = False  # after the destinations, home (a tour of several always comes home)
 
     @property
     def frame(self) -> LocalFrame:
@@ -236,6 +239,9 @@ def parse_scenario(data, source: str | None = None) -> Scenario:
         )
     if len(buildings) > MAX_BUILDINGS:
         raise InputError(f"at most {MAX_BUILDINGS:,} (README, Limits), got {len(buildings):,}", source, "buildings")
+    home = f.data.get("return_home", False)
+    if not isinstance(home, bool):
+        raise f.fail("return_home", f"must be true or false, got {home!r}")
     seed = f.data.get("seed", 0)
     if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
         raise f.fail("seed", f"must be a whole number in 0 .. 2^63 - 1, got {seed!r}")
@@ -256,6 +262,7 @@ def parse_scenario(data, source: str | None = None) -> Scenario:
         seed=seed,
         name=str(f.data.get("name", "")),
         targets=targets if "targets" in f.data else (),
+        return_home=home,
     )
     if scenario.horizon <= 2 * scenario.rho:
         raise InputError(f"must exceed 2 rho = {2 * scenario.rho:g} m, got {scenario.horizon:g}", source, "horizon")

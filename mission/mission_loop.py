@@ -168,7 +168,7 @@ class Mission:
         self.camera = Camera.of_settings(scenario.camera)
         self.settings = ExtractionSettings.for_noise(scenario.noise)
         self.destinations = scenario.destinations
-        self.is_tour = len(self.destinations) > 1
+        self.is_tour = len(self.destinations) > 1 or scenario.return_home  # a tour comes home
         self.current: int | None = None if self.is_tour else 0
         self.target = self.destinations[0].point
         self.s = MissionSummary(

@@ -125,6 +125,16 @@ def _with_margin(i: TargetInput, point) -> tuple[float, float]:
     return point
 
 
+def _still_reachable(region, point) -> tuple[float, float]:
+    """A point remembered from an earlier map (Bug1's closest point), moved onto the reachable
+    region as now known when walls seen since put it within rho of them (unchanged otherwise)."""
+    p = shapely.Point(point)
+    if region.is_empty or region.covers(p):
+        return point
+    q = nearest_points(region, p)[0]
+    return (float(q.x), float(q.y))
+
+
 def _go(i: TargetInput, point, kind: TargetKind, state: NavigationState, reason: str) -> TargetChoice:
     """Go to ``point`` (already moved in by the tracking margin)."""
     return TargetChoice(Verdict.GO, target_of(point, kind, i.target), state, reason)
@@ -304,7 +314,7 @@ def bug1_step(i: TargetInput, region) -> TargetChoice:
         if math.dist(i.position, b.closest) > PROGRESS_RHO * i.rho:
             return _go(
                 i,
-                _with_margin(i, b.closest),
+                _with_margin(i, _still_reachable(region, b.closest)),
                 TargetKind.BUG1_CLOSEST,
                 replace(i.state, bug1=b),
                 "lap done: back to the contour's point closest to the target",
@@ -320,7 +330,7 @@ def bug1_step(i: TargetInput, region) -> TargetChoice:
     if walk.lap_done:
         return _go(
             i,
-            _with_margin(i, after.closest),
+            _with_margin(i, _still_reachable(region, after.closest)),
             TargetKind.BUG1_CLOSEST,
             replace(i.state, bug1=after),
             f"lap done after {after.travelled_m:.0f} m: back to the closest point",

@@ -51,11 +51,10 @@ def parse_lonlat(text: str, option: str) -> tuple[float, float]:
     return lon, lat
 
 
-def _read_town(path, frame: LocalFrame, default_height, storey_height, source: str, names) -> Town:
-    from uavplan.pipeline.files import read_json
-
+def _town(data, frame: LocalFrame, default_height, storey_height, source: str, names) -> Town:
+    """``mapping.town.town_from_geojson`` with its defaults where a height is not given."""
     return town_from_geojson(
-        read_json(path),
+        data,
         frame,
         default_height_m=DEFAULT_HEIGHT_M if default_height is None else default_height,
         storey_height_m=STOREY_HEIGHT_M if storey_height is None else storey_height,
@@ -154,24 +153,17 @@ def town_scenario(
     (dict, Town)
         The scenario in the file's form, and the town read.
     """
-    path = source
     frame = LocalFrame(*start)
-    town = town_from_geojson(
-        data,
-        frame,
-        default_height_m=DEFAULT_HEIGHT_M if default_height is None else default_height,
-        storey_height_m=STOREY_HEIGHT_M if storey_height is None else storey_height,
-        source=source,
-    )
+    town = _town(data, frame, default_height, storey_height, source, ("--default-height", "--storey-height"))
     named = [("target" if len(targets) == 1 else f"target {k}", t) for k, t in enumerate(targets)]
-    _check_places(town, [("--start", (0.0, 0.0))] + [("--target", frame.xy(t)) for _, t in named], str(path))
+    _check_places(town, [("--start", (0.0, 0.0))] + [("--target", frame.xy(t)) for _, t in named], source)
     raw = {k: v for k, v in settings.items() if k not in PLACE_KEYS + TOWN_KEYS}
     raw.update(origin={"lon": start[0], "lat": start[1]}, start=[0.0, 0.0])
     if len(targets) == 1:
         raw["target"] = {"lon": targets[0][0], "lat": targets[0][1]}
     else:
         raw["targets"] = [{"lon": t[0], "lat": t[1], "name": name} for name, t in named]
-    raw.setdefault("name", f"{Path(str(path)).name}: {town.summary()}")
+    raw.setdefault("name", f"{Path(source).name}: {town.summary()}")
     return _with_buildings(raw, town), town
 
 
@@ -217,5 +209,7 @@ def resolve_town(raw: dict, source: str | None) -> tuple[dict, Town | None]:
         raise InputError(f"expected numbers, got lon {lon!r}, lat {lat!r}", source, "origin")
     check_lonlat(float(lon), float(lat), source, "origin")
     frame = LocalFrame(float(lon), float(lat))
-    town = _read_town(path, frame, raw.get("default_height"), raw.get("storey_height"), path, TOWN_KEYS[1:])
+    from uavplan.pipeline.files import read_json
+
+    town = _town(read_json(path), frame, raw.get("default_height"), raw.get("storey_height"), path, TOWN_KEYS[1:])
     return _with_buildings(raw, town), town

@@ -383,6 +383,16 @@ MUTANTS = (
         "        if False:",
         ("tests/pipeline/test_real_town.py::test_bad_places_and_settings_exit_2_naming_them",),
     ),
+    Mutant(
+        "bug1_stale_closest_point",
+        "navigation",
+        "mission/navigation.py",
+        "    if region.is_empty or region.covers(p):\n        return point",
+        "    if True:\n        return point",
+        (
+            "tests/mission/test_navigation.py::test_bug1_goes_back_only_to_a_point_the_map_as_now_known_leaves_rho_from_walls",
+        ),
+    ),
 )
 
 

@@ -52,6 +52,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="FILE",
         help="at the end: the known map, the flown track and the temporary targets as GeoJSON (RFC 7946)",
     )
+    parser.add_argument(
+        "--return-home",
+        action="store_true",
+        help="come home after the destination (a tour of several always does); the scenario's return_home",
+    )
     parser.add_argument("--altitude", type=float, metavar="M", help="override the scenario's flight altitude (m)")
     parser.add_argument("--rho", type=float, metavar="M", help="override the scenario's safety distance rho (m)")
     parser.add_argument("--battery", type=float, metavar="J", help="override the scenario's battery (J, its battery_j)")
@@ -179,6 +184,8 @@ def run(args: argparse.Namespace) -> int:
             if not (math.isfinite(value) and value > 0):
                 raise InputError(f"must be a number > 0, got {value}", "command line", f"--{flag}")
             raw = {**raw, key: value}
+    if args.return_home:
+        raw = {**raw, "return_home": True}
     if args.seed is not None:
         if not 0 <= args.seed <= 2**63 - 1:
             raise InputError(f"must be a whole number in 0 .. 2^63 - 1, got {args.seed}", "command line", "--seed")

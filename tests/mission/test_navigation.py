@@ -366,3 +366,25 @@ def test_a_lap_is_done_once_round_the_whole_contour_even_off_the_hit_point():
     done = walk_contour(obstacle, region, at, target, RHO, HORIZON, almost, ev)
     assert done.lap_done and "whole contour" in done.why
     assert done.walked_m == pytest.approx(20.0, abs=1.5)
+
+
+@pytest.mark.parametrize("mode", ["return", "follow_lap"])
+def test_bug1_goes_back_only_to_a_point_the_map_as_now_known_leaves_rho_from_walls(mode):
+    """Bug1 remembers its closest point from an earlier map; walls seen since may lie within rho
+    of it (gap_5017: a goal 9.29 m from a wall, refused by the planner). Going back, the point is
+    moved onto what the map as now known certifies: rho from every wall, checked with GEOS."""
+    from uavplan.mission.strategies.bug1 import Bug1State
+
+    wall = shapely.box(0, 0, 60, 10)
+    at, target = (30.0, -60.0), (30.0, 200.0)
+    known = known_around(at, [wall])
+    stale = (30.0, -4.0)  # 4 m from the wall: once thought clear
+    if mode == "return":
+        b = Bug1State(Bug1Mode.RETURN, stale, stale, math.dist(stale, target), 400.0, 1)
+    else:  # a lap done just now, the closest point walked being the stale one
+        b = Bug1State(Bug1Mode.FOLLOW, stale, stale, math.dist(stale, target), 10_000.0, 0)
+    c = choice(known, at, target, Strategy.BUG1, NavigationState(Strategy.BUG1, bug1=b))
+    assert c.verdict == Verdict.GO, c.reason
+    p = shapely.Point(c.target.point)
+    assert wall.distance(p) >= RHO - 1e-6 and known.free.covers(p)
+    assert math.dist(c.target.point, stale) < 2 * RHO  # still the place it remembered, moved out

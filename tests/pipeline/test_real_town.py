@@ -329,3 +329,16 @@ def test_a_walled_helsinki_courtyard_is_proven_closed(tmp_path, capsys):
     assert main([*argv, "--target", target, "--log", str(tmp_path / "c.mcap"), "--json"]) == 3
     out = json.loads(capsys.readouterr().out)
     assert out["outcome"] == "no_path" and out["reason"].startswith("proven")
+
+
+def test_return_home_brings_a_single_target_mission_back(tmp_path, capsys):
+    town = real_like_town(300, seed=23)
+    path = tmp_path / "town.geojson"
+    path.write_text(json.dumps(town.geojson))
+    fmt = "{:.8f},{:.8f}".format
+    argv = ["mission", "--geojson", str(path), "--start", fmt(*town.crossings[0]), "--target", fmt(*town.crossings[5])]
+    assert main([*argv, "--return-home", "--log", str(tmp_path / "h.mcap"), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    straight = math.dist(town.crossings_xy[0], town.crossings_xy[5])
+    assert out["outcome"] == "reached" and out["destinations"][0]["status"] == "reached"
+    assert math.hypot(*out["position"]) < RHO and out["distance_m"] >= 2 * straight - 2 * RHO
