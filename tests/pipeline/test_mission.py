@@ -228,7 +228,8 @@ def check_geojson_orientation(log):
         for feature in json.loads(msg.geojson)["features"]:
             geom = shapely.geometry.shape(feature["geometry"])
             for poly in getattr(geom, "geoms", [geom]):
-                assert poly.exterior.is_ccw and not any(h.is_ccw for h in poly.interiors)
+                if isinstance(poly, shapely.Polygon):  # beside them: the legs flown, the targets
+                    assert poly.exterior.is_ccw and not any(h.is_ccw for h in poly.interiors)
 
 
 def rewrite_records(log, out_path, change):
