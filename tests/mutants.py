@@ -393,6 +393,38 @@ MUTANTS = (
             "tests/mission/test_navigation.py::test_bug1_goes_back_only_to_a_point_the_map_as_now_known_leaves_rho_from_walls",
         ),
     ),
+    Mutant(
+        "pruning_bound_1pct_eager",
+        "pruning",
+        "planning/search/lazy_search.py",
+        "return d > effective_bound(bound, (fast_atan2(dy, dx) + math.pi) * per_rad, edge_subs)",
+        "return d > 0.99 * effective_bound(bound, (fast_atan2(dy, dx) + math.pi) * per_rad, edge_subs)",
+        ("tests/planning/test_planner.py", "tests/planning/test_visibility_bound.py"),
+    ),
+    Mutant(
+        "exact_discs_thinner",
+        "the exact arcs and tangents",
+        "planning/exact/method.py",
+        "        r = float(problem.rho)\n",
+        "        r = float(problem.rho) * 0.999\n",
+        ("tests/planning/test_exact.py", "tests/planning/test_tangent_search.py"),
+    ),
+    Mutant(
+        "energy_per_m_discounted",
+        "energy (paper step 4)",
+        "mission/energy.py",
+        "    needed = energy_per_m * (leg_m + home_m)",
+        "    needed = 0.9 * energy_per_m * (leg_m + home_m)",
+        ("tests/mission/test_navigation.py", "tests/mission/test_tour.py"),
+    ),
+    Mutant(
+        "extractor_corner_allowance_dropped",
+        "perception margins",
+        "perception/extract.py",
+        "    wedge = nearest * np.maximum(0.0, 1.0 - depth)",
+        "    wedge = nearest",
+        ("tests/perception",),
+    ),
 )
 
 
