@@ -270,3 +270,26 @@ def test_a_fast_direction_is_never_bounded_below_its_true_sub_bin(seed):
     for (dx, dy), want in zip(rel, truth):
         got = effective_bound(bound, (fast_atan2(dy, dx) + math.pi) / sub, FAST_ATAN2_ERROR / sub)
         assert got >= want
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(0, 2**32 - 1))
+def test_the_search_prunes_exactly_beyond_its_directions_bound(seed):
+    """The search's own pruning rule (``lazy_search._ruled_out``), against the bound's literal
+    meaning: a vertex d away is ruled out iff d exceeds the bound of its direction, the smaller
+    of its bin's and its sub-bin's (directions taken at sub-bin centres, clear of the rounding
+    allowance at their edges). A rule pruning even 1 % short of the bound fails here: in the
+    planner's worlds the bound stays over 3 % above the longest admissible edge, so no search
+    can tell."""
+    from uavplan.planning.geometry.angles import FAST_ATAN2_ERROR
+    from uavplan.planning.search.lazy_search import _ruled_out
+
+    rng = np.random.default_rng(seed)
+    bound = rng.uniform(5.0, 500.0, N_BINS * (1 + FINE))
+    per_rad = N_BINS * FINE / (2.0 * math.pi)
+    edge_subs = FAST_ATAN2_ERROR * per_rad
+    for q in rng.integers(0, N_BINS * FINE, 50):
+        theta = (q + 0.5) / per_rad - math.pi
+        b = min(bound[q // FINE], bound[N_BINS + q])
+        for d, blocked in ((b * (1 - 1e-7), False), (b * (1 + 1e-7), True)):
+            assert _ruled_out(bound, d * math.cos(theta), d * math.sin(theta), d, per_rad, edge_subs) == blocked
