@@ -124,3 +124,17 @@ def test_the_way_the_proof_leaves_open_is_found_where_it_is_narrowest():
     closed = narrowest_gap(_evidence(*_courtyard(2 * (RHO - u) - 1.0)[1:], u, 0.0), START, TARGET, RHO)
     assert closed is None
     assert narrowest_gap(_evidence(_courtyard(60.0)[1], u, 0.0), START, TARGET, RHO) is None
+
+
+def test_a_target_within_rho_of_a_wall_seen_is_proven_unreachable_for_that_reason():
+    """The UAV and the target on the same open side of a wall, the target 5 m from it (rho 10):
+    no way can end there, and the proof says why (not "every way passes closer": there is a way
+    to within a few metres of it)."""
+    xs = np.arange(-100.0, 100.0, 0.5)
+    wall = np.column_stack([xs, np.zeros_like(xs), np.full_like(xs, 1.0)])  # evidence within 1 m
+    near = (0.0, 5.0)
+    assert min(math.dist(near, p) for p in wall[:, :2]) + 1.0 < 10.0  # within rho - u of a point seen
+    proof = prove_no_path(wall, (0.0, 60.0), near, 10.0)
+    assert proof.separated and "the target is closer than rho = 10 m to a wall seen" in proof.reason
+    open_way = prove_no_path(wall, (0.0, 60.0), (0.0, 30.0), 10.0)
+    assert not open_way.separated
