@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from uavplan.mapping.scenes.families import RHO, draw_walls, gate_scene
-from uavplan.pipeline.bench.missions import QUICK_CAMERA, one_mission, right
+from uavplan.pipeline.bench.missions import QUICK_CAMERA, mission_item, one_mission, right
 from uavplan.pipeline.bench.tables import print_table
 from uavplan.pipeline.files import write_json
 from uavplan.pipeline.parallel import map_runs
@@ -49,9 +49,6 @@ def gate_items(widths: list[float], seeds: int, strategies: list[str], quick: bo
     list of dict
         Items for ``one_mission``, each with its ``width``.
     """
-    from uavplan.mission.mission_loop import MISSION_METHOD
-    from uavplan.mission.stages import MapSource
-
     items = []
     for w in widths:
         for seed in range(seed_base, seed_base + seeds):
@@ -61,19 +58,7 @@ def gate_items(widths: list[float], seeds: int, strategies: list[str], quick: bo
             if quick:
                 raw = {**raw, "camera": dict(QUICK_CAMERA)}
             for st in strategies:
-                items.append(
-                    {
-                        "name": f"gate_{w:g}_{seed}",
-                        "class": "gate",
-                        "scenario": raw,
-                        "family": "gate",
-                        "seed": seed,
-                        "strategy": st,
-                        "map": MapSource.FREE_REGION.value,
-                        "method": MISSION_METHOD.value,
-                        "width": w,
-                    }
-                )
+                items.append(mission_item(f"gate_{w:g}_{seed}", "gate", raw, "gate", seed, st, width=w))
     return items
 
 

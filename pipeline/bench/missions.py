@@ -80,6 +80,45 @@ def omniscient_length(scenario) -> float | None:
         return None
 
 
+def mission_item(name: str, table_class: str, raw: dict, family: str, seed: int, strategy: str, **extra) -> dict:
+    """One run of ``one_mission`` with the mission's defaults (the free-region map, the mission's
+    planning method), and ``extra`` keys a sweep keeps beside it (a gate's width).
+
+    Parameters
+    ----------
+    name : str
+        The scene's name.
+    table_class : str
+        Its class in the table.
+    raw : dict
+        The scenario in its file form.
+    family : str
+        The family it was drawn from.
+    seed : int
+        Its seed.
+    strategy : str
+        A ``Strategy`` value.
+    **extra
+        More keys for the item.
+
+    Returns
+    -------
+    dict
+        The item.
+    """
+    return {
+        "name": name,
+        "class": table_class,
+        "scenario": raw,
+        "family": family,
+        "seed": seed,
+        "strategy": strategy,
+        "map": MapSource.FREE_REGION.value,
+        "method": MISSION_METHOD.value,
+        **extra,
+    }
+
+
 def one_mission(item: dict) -> dict:
     """One (scenario, strategy) run: the row of the table (module level: picklable).
 

@@ -26,7 +26,7 @@ import shapely
 
 from uavplan.mapping.geodesy import LocalFrame
 from uavplan.mapping.scenes.real_like_town import real_like_town
-from uavplan.pipeline.bench.missions import QUICK_CAMERA, one_mission, right
+from uavplan.pipeline.bench.missions import QUICK_CAMERA, mission_item, one_mission, right
 from uavplan.pipeline.bench.tables import print_table
 from uavplan.pipeline.files import write_json
 from uavplan.pipeline.parallel import map_runs
@@ -116,9 +116,6 @@ def town_items(
     list of dict
         Items for ``one_mission`` with the ``kind`` of mission.
     """
-    from uavplan.mission.mission_loop import MISSION_METHOD
-    from uavplan.mission.stages import MapSource
-
     items = []
     for seed in seeds:
         town = real_like_town(buildings, seed=seed)
@@ -137,17 +134,7 @@ def town_items(
                 raw = {**raw, "camera": dict(QUICK_CAMERA)}
             for st in strategies:
                 items.append(
-                    {
-                        "name": f"town_{seed}_{kind}",
-                        "class": "real-like town",
-                        "scenario": raw,
-                        "family": "real_like_town",
-                        "seed": seed,
-                        "strategy": st,
-                        "map": MapSource.FREE_REGION.value,
-                        "method": MISSION_METHOD.value,
-                        "kind": kind,
-                    }
+                    mission_item(f"town_{seed}_{kind}", "real-like town", raw, "real_like_town", seed, st, kind=kind)
                 )
     return items
 

@@ -52,6 +52,8 @@ def _one_line(err: str) -> None:
         (["bench", "gates", "--widths", "30:12:1"], "--widths: expected FIRST:LAST:STEP"),
         (["bench", "gates", "--widths", "12,-3"], "--widths: needs widths > 0"),
         (["bench", "gates", "--seeds", "0"], "--seeds: must be >= 1, got 0"),
+        (["bench", "towns", "--buildings", "0"], "--buildings: must be >= 1, got 0"),
+        (["bench", "towns", "--distance", "-5"], "--distance: must be a number > 0"),
         (["bench", "missions", "--workers", "0"], "--workers: must be >= 1, got 0"),
     ],
 )

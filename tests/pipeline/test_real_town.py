@@ -342,3 +342,21 @@ def test_return_home_brings_a_single_target_mission_back(tmp_path, capsys):
     straight = math.dist(town.crossings_xy[0], town.crossings_xy[5])
     assert out["outcome"] == "reached" and out["destinations"][0]["status"] == "reached"
     assert math.hypot(*out["position"]) < RHO and out["distance_m"] >= 2 * straight - 2 * RHO
+
+
+def test_bench_towns_flies_both_missions_against_geos_labels(tmp_path, capsys):
+    assert (
+        main(
+            ["bench", "towns", "--seeds", "1", "--seed-base", "7", "--buildings", "300", "--quick"]
+            + ["--out", str(tmp_path)]
+        )
+        == 0
+    )
+    out = json.loads((tmp_path / "towns.json").read_text())
+    rows = {r["kind"]: r for r in out["rows"]}
+    assert set(rows) == {"far", "courtyard"}
+    assert rows["far"]["label"] == "way" and rows["courtyard"]["label"] == "closed"  # GEOS, on the truth
+    assert rows["far"]["outcome"] == "reached" and rows["courtyard"]["outcome"] in ("no_path", "unresolved")
+    assert out["wrong_claims"] == 0 and out["contacts"] == 0
+    assert all(r["mission_s"] > r["mission_wall_s"] > 0 for r in out["rows"])
+    assert "x faster" in capsys.readouterr().out
