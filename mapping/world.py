@@ -100,6 +100,13 @@ class Building:
         return out
 
 
+def _obstacle_map(buildings) -> ObstacleMap:
+    """The footprints of ``buildings`` as an obstacle map: rectangles, then polygons."""
+    rects = tuple(b.footprint for b in buildings if isinstance(b.footprint, Rectangle))
+    polys = tuple(b.footprint for b in buildings if isinstance(b.footprint, PolygonObstacle))
+    return ObstacleMap(rects, polys)
+
+
 @dataclass(frozen=True)
 class World:
     """Buildings on a flat ground plane (z = 0), local ENU metres.
@@ -183,10 +190,7 @@ class World:
         ObstacleMap
             The tall buildings' footprints.
         """
-        tall = [b for b in self.buildings if b.height >= altitude]
-        rects = tuple(b.footprint for b in tall if isinstance(b.footprint, Rectangle))
-        polys = tuple(b.footprint for b in tall if isinstance(b.footprint, PolygonObstacle))
-        return ObstacleMap(rects, polys)
+        return _obstacle_map([b for b in self.buildings if b.height >= altitude])
 
     @functools.cached_property
     def _tall_indices(self) -> dict:
@@ -228,10 +232,7 @@ class World:
         line = shapely.LineString(pts) if len(pts) > 1 else shapely.Point(pts[0])
         _, nearest = tree.query_nearest(line, return_distance=True)
         hits = np.sort(tree.query(line, predicate="dwithin", distance=float(nearest[0]) + float(margin)))
-        near = [self.buildings[k] for k in tall[hits]]
-        rects = tuple(b.footprint for b in near if isinstance(b.footprint, Rectangle))
-        polys = tuple(b.footprint for b in near if isinstance(b.footprint, PolygonObstacle))
-        return ObstacleMap(rects, polys)
+        return _obstacle_map([self.buildings[k] for k in tall[hits]])
 
     def distances(self, altitude: float, xy) -> np.ndarray:
         """Each point's distance (m) to the nearest building at least ``altitude`` (m) tall

@@ -235,7 +235,7 @@ def run_towns_bench(
     write_json(
         folder / "towns.json",
         {
-            "rows": [{k: v for k, v in r.items()} for r in rows],
+            "rows": rows,
             "by_kind": by_kind,
             "seeds": seeds,
             "buildings": buildings,

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 import shapely
 
-from uavplan.mapping.geodesy import LocalFrame, rfc7946
+from uavplan.mapping.geodesy import LocalFrame
+from uavplan.pipeline.exports.mission_geojson import lonlat_geometry
 
 MAV_CMD_NAV_WAYPOINT = 16
 MAV_CMD_NAV_TAKEOFF = 22
@@ -144,24 +145,19 @@ def path_geojson(path_xy, rho: float, frame: LocalFrame, places=()) -> dict:
         A GeoJSON FeatureCollection.
     """
 
-    def to_lonlat(coords):
-        lon, lat = frame.to_lonlat(coords[:, 0], coords[:, 1])
-        return shapely.get_coordinates(shapely.points(lon, lat))
-
     line = shapely.LineString(path_xy)
-    contour = rfc7946(shapely.transform(line.buffer(rho, quad_segs=16), to_lonlat))
     return {
         "type": "FeatureCollection",
         "features": [
             {
                 "type": "Feature",
                 "properties": {"name": "path"},
-                "geometry": shapely.geometry.mapping(shapely.transform(line, to_lonlat)),
+                "geometry": lonlat_geometry(line, frame),
             },
             {
                 "type": "Feature",
                 "properties": {"name": "rho contour", "rho_m": rho},
-                "geometry": shapely.geometry.mapping(contour),
+                "geometry": lonlat_geometry(line.buffer(rho, quad_segs=16), frame),
             },
             *(
                 {
