@@ -212,3 +212,13 @@ def test_the_real_like_town_has_what_real_files_have():
     # the crossings are street, not building
     for xy in town.crossings_xy:
         assert read.world.building_at(xy) is None
+
+
+@pytest.mark.parametrize("value", ["yes", 1, None])
+def test_return_home_must_be_a_boolean(value):
+    from uavplan.mapping.scenario import parse_scenario
+    from uavplan.pipeline.bundled_worlds import default_scenario
+
+    with pytest.raises(InputError, match=r"return_home.*must be true or false"):
+        parse_scenario({**default_scenario(), "return_home": value}, "s.json")
+    assert parse_scenario({**default_scenario(), "return_home": True}, "s.json").return_home

@@ -167,6 +167,8 @@ def inside_helsinki_building() -> str:
         (["--start", "24.9"], "--start: expected LON,LAT"),
         (["--target", "24.9,91"], "--target: longitude must be in [-180, 180] and latitude in (-90, 90)"),
         (["--default-height", "-5"], "--default-height: must be a number in (0, 1000] m"),
+        (["--rho", "-1"], "--rho: must be a number > 0, got -1.0"),
+        (["--battery", "nan"], "--battery: must be a number > 0, got nan"),
         (["--no-start"], "--geojson needs --start"),
         (["--no-target"], "--geojson needs at least one --target"),
         (["--no-geojson"], "--start: only with --geojson"),
