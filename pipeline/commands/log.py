@@ -37,11 +37,12 @@ def run(args: argparse.Namespace) -> int:
     Raises
     ------
     InputError
-        The file is missing, not MCAP, or corrupt (the command line exits 2).
+        The file is missing, not MCAP, corrupt, or of another producer's shape (the command
+        line exits 2).
     """
     from collections import Counter
 
-    from uavplan.pipeline.log.mcap_log import read_log
+    from uavplan.pipeline.log.mcap_log import read_log, stage_messages, summary_problem
 
     if not __import__("os").path.exists(args.log):
         raise InputError("no such file", args.log)
@@ -50,17 +51,20 @@ def run(args: argparse.Namespace) -> int:
     print(f"{args.log}: {len(contents.messages)} messages, {contents.state}")
     for (topic, schema), n in sorted(counts.items()):
         print(f"  {topic:<28} {schema:<26} {n}")
-    stages = contents.on("/stage/")
-    print(f"iterations: {max((m[2]['iteration'] for m in stages), default=0)}")
+    stages = [m for _, m in stage_messages(contents, args.log)]
+    print(f"iterations: {max((m['iteration'] for m in stages), default=0)}")
     summary = contents.on("/mission/summary")
     if summary:
         s = summary[-1][2]
+        problem = summary_problem(s)
+        if problem:
+            raise InputError(f"not a uavplan mission summary: the message on /mission/summary {problem}", args.log)
         print(
             f"summary: {s['outcome']} ({s['reason']}); {s['iterations']} iterations, {s['distance_m']:.1f} m, "
             f"energy used {s['energy_used_j']:.0f} J, min clearance {s['min_clearance_m']}"
         )
     elif stages:
-        last = stages[-1][2]
+        last = stages[-1]
         print(f"no summary: the mission ended early; last record: {last['stage']} of iteration {last['iteration']}")
     if contents.corrupt:  # what could be read is shown above; the file itself is damaged
         raise InputError(f"corrupt log: {contents.corrupt}", args.log)

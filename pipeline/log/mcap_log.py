@@ -29,6 +29,10 @@ STAGE_SCHEMA = {
     },
     "required": ["iteration", "call", "stage"],
 }
+LIBRARY = "uavplan"
+"""The MCAP header's library of our logs: the reader checks what this writer guarantees (message
+sequence numbers 1, 2, 3 ... with none missing, every schema registered before its channel)
+only in files that say they are ours."""
 MISSION_SCHEMA = {"title": "uavplan.MissionRecord", "type": "object", "properties": {}, "additionalProperties": True}
 
 
@@ -55,7 +59,7 @@ class MissionLog:
         self._file, self.path = create_output(path, flag, numbered=numbered, replace=replace)
         # the data section's CRC (checked on reading): a changed byte in a finished log is found
         self._writer = Writer(self._file, use_chunking=False, compression=CompressionType.NONE, enable_data_crcs=True)
-        self._writer.start(profile="", library="uavplan")
+        self._writer.start(profile="", library=LIBRARY)
         self._channels: dict[str, int] = {}
         self._schemas: dict[str, int] = {}
         self._sequence = 0
@@ -191,7 +195,7 @@ def read_log(path: str | Path) -> LogContents:
         f.seek(max(size - len(MCAP_MAGIC), 0))
         finished = size > len(MCAP_MAGIC) and f.read() == MCAP_MAGIC  # a finished file ends with the magic again
     out = LogContents()
-    schemas, channels, seen, data_end = {}, {}, set(), 0
+    schemas, channels, seen, data_end, ours = {}, {}, set(), 0, False
     with open(path, "rb") as f:
         try:
             for record in StreamReader(f, validate_crcs=True).records:
@@ -202,9 +206,16 @@ def read_log(path: str | Path) -> LogContents:
                     _check_data_end(f, data_end)
                 if kind == "Statistics" and record.message_count != len(out.messages):
                     raise _Corrupt(f"the summary counts {record.message_count} messages, {len(out.messages)} were read")
-                if kind == "Schema":
+                if kind == "Header":
+                    ours = record.library == LIBRARY
+                elif kind == "Schema":
                     schemas[record.id] = record.name
                 elif kind == "Channel":
+                    if ours and record.schema_id not in schemas:
+                        raise _Corrupt(
+                            f"channel {record.topic} names schema {record.schema_id}, never registered "
+                            f"(near byte {f.tell()}): a record is missing before it"
+                        )
                     channels[record.id] = (record.topic, schemas.get(record.schema_id, ""), record.message_encoding)
                 elif kind == "Message":
                     if record.channel_id not in channels:
@@ -213,6 +224,15 @@ def read_log(path: str | Path) -> LogContents:
                             f"never registered (near byte {f.tell()})"
                         )
                     topic, schema, encoding = channels[record.channel_id]
+                    if ours and record.sequence != len(out.messages) + 1:  # the writer numbers them 1, 2, ...
+                        raise _Corrupt(
+                            f"message {len(out.messages) + 1} on {topic} (near byte {f.tell()}) carries sequence "
+                            f"number {record.sequence}: {record.sequence - len(out.messages) - 1} message(s) "
+                            "missing before it"
+                            if record.sequence > len(out.messages) + 1
+                            else f"message {len(out.messages) + 1} on {topic} (near byte {f.tell()}) carries "
+                            f"sequence number {record.sequence} again: a record repeated"
+                        )
                     try:
                         data = json.loads(record.data) if encoding == "json" else bytes(record.data)
                     except ValueError as e:
@@ -287,3 +307,92 @@ def _check_data_end(f, end: int) -> None:
 
 class _Corrupt(Exception):
     """A record read whole that cannot be what the writer wrote."""
+
+
+SUMMARY_KEYS = {
+    "outcome": str,
+    "reason": str,
+    "iterations": int,
+    "distance_m": (int, float),
+    "energy_used_j": (int, float),
+}
+"""The ``/mission/summary`` keys ``uavplan log`` prints, and their JSON types."""
+
+
+def stage_messages(contents: LogContents, source: str) -> list[tuple[str, dict]]:
+    """The ``/stage/`` messages, each checked to have the shape the recorder writes: an object
+    with whole numbers ``iteration`` and ``call`` >= 0, ``stage`` a stage's name matching the
+    topic ``/stage/<stage>/input`` or ``/output``, and ``data`` (an output may hold ``error``
+    instead). A log of another producer with topics of that name is refused, not misread.
+
+    Parameters
+    ----------
+    contents : LogContents
+        What ``read_log`` read.
+    source : str
+        The file, for messages.
+
+    Returns
+    -------
+    list of (str, dict)
+        (topic, message) in the log's order.
+
+    Raises
+    ------
+    InputError
+        A message of another shape (its number, topic and what is wrong).
+    """
+    from uavplan.mapping.errors import InputError
+    from uavplan.mission.stages import StageName
+
+    names = {s.value for s in StageName}
+    out = []
+    for k, (topic, _, msg, _) in enumerate(contents.messages, start=1):
+        if not topic.startswith("/stage/"):
+            continue
+        problem = _stage_shape_problem(topic, msg, names)
+        if problem:
+            raise InputError(f"not a uavplan stage record: message {k} on {topic} {problem}", source)
+        out.append((topic, msg))
+    return out
+
+
+def _stage_shape_problem(topic: str, msg, names: set[str]) -> str | None:
+    """What is wrong with one ``/stage/`` message's shape (None: it is as the recorder writes it)."""
+    if not isinstance(msg, dict):
+        return f"is {type(msg).__name__}, not a JSON object"
+    for key in ("iteration", "call"):
+        v = msg.get(key)
+        if not isinstance(v, int) or isinstance(v, bool) or v < 0:
+            return f"has {key} {v!r}, not a whole number >= 0"
+    if msg.get("stage") not in names:
+        return f"names stage {msg.get('stage')!r}; the stages are {', '.join(sorted(names))}"
+    side = topic.rsplit("/", 1)[-1]
+    if topic != f"/stage/{msg['stage']}/{side}" or side not in ("input", "output"):
+        return f"names stage {msg['stage']!r}, but its topic is not /stage/{msg['stage']}/input or /output"
+    if not isinstance(msg.get("data"), dict) and not (side == "output" and isinstance(msg.get("error"), dict)):
+        return "has no data object" + (" (nor an error)" if side == "output" else "")
+    return None
+
+
+def summary_problem(summary) -> str | None:
+    """What is wrong with a ``/mission/summary`` message for ``uavplan log`` (None: it has every
+    key of ``SUMMARY_KEYS`` with its type).
+
+    Parameters
+    ----------
+    summary : object
+        The decoded message.
+
+    Returns
+    -------
+    str or None
+        The problem, named.
+    """
+    if not isinstance(summary, dict):
+        return f"is {type(summary).__name__}, not a JSON object"
+    for key, kind in SUMMARY_KEYS.items():
+        v = summary.get(key)
+        if not isinstance(v, kind) or isinstance(v, bool):
+            return f"has {key} {v!r}"
+    return None

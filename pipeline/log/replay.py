@@ -13,7 +13,7 @@ import typing
 from dataclasses import dataclass
 
 from uavplan.mission.stages import STAGES, StageName
-from uavplan.pipeline.log.mcap_log import read_log
+from uavplan.pipeline.log.mcap_log import read_log, stage_messages
 
 FLOAT_RTOL = 1e-9
 
@@ -124,7 +124,8 @@ def replay(path, stage: str | None = None, iteration: int | None = None) -> tupl
     ------
     InputError
         The file is not MCAP, or is corrupt (``mcap_log.read_log`` says where): a stage
-        replayed from a changed byte would prove nothing.
+        replayed from a changed byte would prove nothing; or its ``/stage/`` topics are not
+        the recorder's (``mcap_log.stage_messages``).
     """
     from uavplan.mapping.errors import InputError
 
@@ -132,7 +133,7 @@ def replay(path, stage: str | None = None, iteration: int | None = None) -> tupl
     if contents.corrupt:
         raise InputError(f"corrupt log: {contents.corrupt}", str(path))
     inputs, outputs = {}, {}
-    for topic, _, msg, _ in contents.on("/stage/"):
+    for topic, msg in stage_messages(contents, str(path)):
         key = (msg["iteration"], msg["stage"], msg["call"])
         (inputs if topic.endswith("/input") else outputs)[key] = msg
     rows, rendered = [], {}

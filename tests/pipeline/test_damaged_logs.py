@@ -76,3 +76,86 @@ def test_the_commands_tell_the_three_apart(small_log, tmp_path, capsys):
     text = tmp_path / "x.mcap"
     text.write_text(json.dumps({"not": "mcap"}))
     assert main(["log", str(text)]) == 2 and "not an MCAP file" in capsys.readouterr().err
+
+
+def records(data: bytes) -> list[tuple[int, int, int]]:
+    """(opcode, start, end) of every whole record after the leading magic: the MCAP layout read
+    here by hand (opcode byte, little-endian uint64 length, content), sharing nothing with the reader."""
+    out, at = [], 8
+    while at + 9 <= len(data):
+        length = int.from_bytes(data[at + 1 : at + 9], "little")
+        if at + 9 + length > len(data):
+            break
+        out.append((data[at], at, at + 9 + length))
+        at += 9 + length
+    return out
+
+
+HEADER, SCHEMA, CHANNEL, MESSAGE, DATA_END = 0x01, 0x03, 0x04, 0x05, 0x0F
+
+
+def test_a_record_missing_from_the_middle_is_found_in_a_cut_log_as_in_a_finished_one(small_log, tmp_path):
+    f = tmp_path / "gap.mcap"
+    data_end = next(start for op, start, _ in records(small_log) if op == DATA_END)
+    cut = small_log[:data_end]  # as a killed mission leaves it: every record, no end
+    f.write_bytes(cut)
+    assert state(read_log(f)) == "truncated" and len(read_log(f).messages) == 5
+    middle = [(op, a, b) for op, a, b in records(cut) if op in (SCHEMA, CHANNEL, MESSAGE)][:-1]
+    assert {op for op, _, _ in middle} == {SCHEMA, CHANNEL, MESSAGE}
+    for op, a, b in middle:  # the last message alone could be the cut's own loss
+        for whole in (cut, small_log):
+            f.write_bytes(whole[:a] + whole[b:])
+            c = read_log(f)
+            assert state(c) == "corrupt", (op, a, whole is cut)
+            if op == MESSAGE and whole is cut:
+                assert "missing before it" in c.corrupt
+
+
+def foreign_log(path, messages, library="someone else", sequence=lambda i: 0) -> None:
+    from mcap.writer import Writer
+
+    with open(path, "wb") as f:
+        w = Writer(f)
+        w.start(profile="", library=library)
+        schema = w.register_schema("x", "jsonschema", b"{}")
+        channels: dict = {}
+        for i, (topic, message) in enumerate(messages):
+            channels.setdefault(topic, w.register_channel(topic, "json", schema))
+            w.add_message(channels[topic], i, json.dumps(message).encode(), i, sequence(i))
+        w.finish()
+
+
+def test_a_foreign_log_is_read_without_our_numbering_but_its_stage_topics_of_another_shape_refused(tmp_path, capsys):
+    f = tmp_path / "foreign.mcap"
+    foreign_log(f, [("/odom", {"x": 1}), ("/odom", {"x": 2})])  # sequence 0 throughout, as many writers leave it
+    assert state(read_log(f)) == "complete"
+    assert main(["log", str(f)]) == 0
+    capsys.readouterr()
+    good = {"iteration": 1, "call": 0, "stage": "plan", "data": {}}
+    shapes = {
+        "is list": [1, 2],
+        "is str": "hello",
+        "has iteration 'x'": {**good, "iteration": "x"},
+        "has call -1": {**good, "call": -1},
+        "has iteration True": {**good, "iteration": True},
+        "names stage 'nope'": {**good, "stage": "nope"},
+        "its topic is not /stage/extract": {**good, "stage": "extract"},
+        "has no data object": {**good, "data": 3},
+    }
+    for said, message in shapes.items():
+        foreign_log(f, [("/odom", {}), ("/stage/plan/input", message)])
+        for command in ("log", "replay"):
+            assert main([command, str(f)]) == 2, (said, command)
+            err = capsys.readouterr().err
+            assert "message 2 on /stage/plan/input" in err and said in err, (command, err)
+    foreign_log(f, [("/mission/summary", {"outcome": "reached"})])
+    assert main(["log", str(f)]) == 2 and "has reason None" in capsys.readouterr().err
+
+
+def test_our_log_with_its_numbering_broken_is_corrupt(tmp_path):
+    f = tmp_path / "renumbered.mcap"
+    ok = [("/stage/plan/input", {"iteration": 1, "call": k, "stage": "plan", "data": {}}) for k in range(3)]
+    foreign_log(f, ok, library="uavplan", sequence=lambda i: i + 1)
+    assert state(read_log(f)) == "complete"
+    foreign_log(f, ok, library="uavplan", sequence=lambda i: [1, 2, 2][i])
+    assert "sequence number 2 again" in read_log(f).corrupt
