@@ -283,7 +283,14 @@ def _probe(p: Path, flag: str) -> None:
     except FileExistsError:
         if flag == "--log":  # a log is created exclusively, or replaced with --force (create_output)
             return
-        if p.is_symlink() or not p.is_file() or not os.access(p, os.W_OK):
+        if p.is_symlink():
+            raise InputError(
+                f"is a symbolic link (to {os.readlink(p)}); an output is never written through a link: "
+                "give the file's own name",
+                str(p),
+                flag,
+            ) from None
+        if not p.is_file() or not os.access(p, os.W_OK):
             raise InputError("exists and is not a writable file", str(p), flag) from None
         return
     except OSError as e:
@@ -416,3 +423,130 @@ def _new_locked(path: Path) -> int | None:
         return None
     _lock(fd)
     return fd
+
+
+class Outputs:
+    """A command's output files, checked together before any work and each written atomically
+    after it: content goes to a hidden ``.STEM.PID.partial.EXT`` beside the file, then moves
+    into place in one step, so a reader never sees half a file and a failed write leaves the
+    old file whole.
+
+    Refused by name before any work (an :class:`InputError`): what ``check_output`` refuses,
+    two outputs naming one file (through any link, symbolic or hard), and an output that is one
+    of the command's inputs. When written, a symbolic link at an output's name is replaced, never
+    followed, and a file that appeared at a name free when checked (another process) is kept:
+    this output is left at its partial name and the error says where.
+
+    Parameters
+    ----------
+    named : mapping of str to path or None
+        Flag -> path (None: that output is not wanted).
+    inputs : mapping of str to path or None
+        What each input file is (``"the scenario file"``) -> its path (None: not given).
+    folders : iterable of str
+        The flags whose output is a folder.
+
+    Raises
+    ------
+    InputError
+        An output that cannot be written, names another's file or an input.
+    """
+
+    def __init__(self, named, inputs=None, *, folders=()):
+        folders = set(folders)
+        self.paths: dict[str, Path] = {}
+        self._existed: dict[str, bool] = {}
+        for flag, path in named.items():
+            if path is None:
+                continue
+            p = Path(path)
+            check_output(p, flag, folder=flag in folders)
+            for other, q in self.paths.items():
+                if _one_file(p, q):
+                    raise InputError(f"is also {other}'s file; give each output its own name", str(p), flag)
+            for role, source in (inputs or {}).items():
+                if source is not None and _one_file(p, Path(source)):
+                    raise InputError(
+                        f"is {role} ({source}), an input of this command; give the output another name", str(p), flag
+                    )
+            self.paths[flag] = p
+            self._existed[flag] = os.path.lexists(p)
+
+    def write(self, flag: str, write) -> Path:
+        """Write one output: ``write(partial)`` makes the content at a temporary path ending in
+        the output's own suffix (so a plot's format is still told by it), then it moves into place.
+
+        Parameters
+        ----------
+        flag : str
+            The output's flag (a key of ``named``).
+        write : callable
+            Called with the temporary path; writes the whole content there.
+
+        Returns
+        -------
+        Path
+            The output's path.
+
+        Raises
+        ------
+        InputError
+            The file cannot be written (named, with the reason), or appeared meanwhile.
+        """
+        target = self.paths[flag]
+        partial = target.with_name(f".{target.stem}.{os.getpid()}.partial{target.suffix}")
+        try:
+            os.close(os.open(partial, _EXCLUSIVE, 0o644))
+        except OSError as e:
+            raise InputError(f"cannot be written: {e.strerror or e}", str(partial), flag) from None
+        try:
+            write(partial)
+            _move_into_place(partial, target, replace=self._existed[flag])
+        except FileExistsError:
+            raise InputError(
+                f"appeared while this command ran and is kept; this output is at {partial}", str(target), flag
+            ) from None
+        except OSError as e:
+            partial.unlink(missing_ok=True)
+            raise InputError(f"cannot be written: {e.strerror or e}", str(target), flag) from None
+        except BaseException:
+            partial.unlink(missing_ok=True)
+            raise
+        return target
+
+    def write_json(self, flag: str, data: object) -> Path:
+        """Write ``data`` as indented JSON (``write``)."""
+        text = json.dumps(data, indent=2) + "\n"
+        return self.write(flag, lambda p: p.write_text(text, encoding="utf-8"))
+
+    def write_text(self, flag: str, text: str) -> Path:
+        """Write ``text`` as UTF-8 (``write``)."""
+        return self.write(flag, lambda p: p.write_text(text, encoding="utf-8"))
+
+
+def _one_file(a: Path, b: Path) -> bool:
+    """Whether two names are one file: the same file through any link once either exists, else
+    the same absolute path (symbolic links in the folders resolved)."""
+    try:
+        if os.path.exists(a) and os.path.exists(b):
+            return os.path.samefile(a, b)
+    except OSError:
+        pass
+    return a.resolve(strict=False) == b.resolve(strict=False)
+
+
+def _move_into_place(partial: Path, target: Path, *, replace: bool) -> None:
+    """Rename ``partial`` to ``target``: over it when it existed at the check (a symbolic link is
+    replaced, not followed), else only if the name is still free (``FileExistsError`` if not)."""
+    if replace:
+        os.replace(partial, target)
+        return
+    try:
+        os.link(partial, target, follow_symlinks=False)  # atomic and exclusive: fails if taken
+    except FileExistsError:
+        raise
+    except OSError:  # a file system without hard links: take the name exclusively, then rename over it
+        os.close(os.open(target, _EXCLUSIVE, 0o644))
+        os.replace(partial, target)
+        return
+    partial.unlink()

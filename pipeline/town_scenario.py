@@ -167,6 +167,28 @@ def town_scenario(
     return _with_buildings(raw, town), town
 
 
+def town_file(raw, source: str | None) -> str | None:
+    """The GeoJSON file a scenario names in ``"geojson"`` (relative to the scenario's folder, or
+    ``bundled:``), or None when it names none (or not as a string: ``resolve_town`` says so).
+
+    Parameters
+    ----------
+    raw : object
+        The decoded scenario.
+    source : str or None
+        The scenario's file name.
+
+    Returns
+    -------
+    str or None
+        The file's name.
+    """
+    name = raw.get("geojson") if isinstance(raw, dict) else None
+    if not isinstance(name, str) or not name:
+        return None
+    return name if name.startswith("bundled:") or source is None else str(Path(source).parent / name)
+
+
 def resolve_town(raw: dict, source: str | None) -> tuple[dict, Town | None]:
     """A scenario file naming a ``"geojson"`` file (relative to the scenario's folder) instead
     of listing its buildings: the same scenario with the footprints as its buildings.
@@ -200,7 +222,7 @@ def resolve_town(raw: dict, source: str | None) -> tuple[dict, Town | None]:
     name = raw["geojson"]
     if not isinstance(name, str) or not name:
         raise InputError(f"expected a GeoJSON file name, got {name!r}", source, "geojson")
-    path = name if name.startswith("bundled:") or source is None else str(Path(source).parent / name)
+    path = town_file(raw, source)
     origin = raw.get("origin")
     if not isinstance(origin, dict) or not {"lat", "lon"} <= set(origin):
         raise InputError('missing (expected {"lat": .., "lon": ..} in degrees)', source, "origin")

@@ -5,7 +5,6 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 
 from uavplan.mapping.errors import InputError
 from uavplan.pipeline.commands.common import EXIT_PLANNING, wrote
@@ -112,15 +111,6 @@ def embedded_default() -> tuple[dict, str]:
     return default_scenario(), "default town (embedded)"
 
 
-def _same_file(a: str, b: str) -> bool:
-    """Whether two names are one file, through any link, symbolic or hard (False when either is
-    missing: a log that does not exist yet is no scenario)."""
-    try:
-        return os.path.samefile(a, b)
-    except OSError:
-        return False
-
-
 def _town(args: argparse.Namespace, raw, source: str):
     """The scenario with a real town's buildings (``--geojson`` or a scenario's ``"geojson"``
     key), its name for messages, and the town (None for a listed town)."""
@@ -165,18 +155,23 @@ def run(args: argparse.Namespace) -> int:
     from uavplan.mapping.scenario import parse_scenario
     from uavplan.mission.mission_loop import Outcome
     from uavplan.mission.stages import MapSource
-    from uavplan.pipeline.files import check_output, read_json
+    from uavplan.pipeline.files import Outputs, input_path, read_json
     from uavplan.pipeline.log.mcap_log import MissionLog
     from uavplan.pipeline.mission_run import SIMULATED, run_recorded, stage_seconds
+    from uavplan.pipeline.town_scenario import town_file
     from uavplan.planning.interest_points.planner import warm_up
     from uavplan.planning.result import Method
 
     raw, source = (read_json(args.scenario), args.scenario) if args.scenario else embedded_default()
-    if args.log is not None and args.scenario and _same_file(args.log, args.scenario):
-        raise InputError("is the scenario file itself", args.log, "--log")
-    check_output(args.log or "mission.mcap", "--log")
-    check_output(args.plot, "--plot")
-    check_output(args.export_geojson, "--export-geojson")
+    inputs = {
+        "the scenario file": args.scenario,
+        "the --geojson map": args.geojson,
+        "the scenario's geojson map": town_file(raw, args.scenario),
+    }
+    outputs = Outputs(
+        {"--log": args.log or "mission.mcap", "--plot": args.plot, "--export-geojson": args.export_geojson},
+        {role: input_path(f) for role, f in inputs.items() if f},
+    )
     raw, source, town = _town(args, raw, source)
     for flag, key in (("altitude", "altitude"), ("rho", "rho"), ("battery", "battery_j")):
         value = getattr(args, flag)
@@ -230,19 +225,15 @@ def run(args: argparse.Namespace) -> int:
     if args.plot:
         from uavplan.pipeline.exports.plots import plot_mission
 
-        plot_mission(
-            args.plot,
-            scenario,
-            summary,
-            f"{source}: {summary.outcome.value} ({summary.strategy.value}, "
-            f"map {summary.map_source.value}), "
-            f"{summary.iterations} iterations, {summary.distance_m:.0f} m",
+        title = (
+            f"{source}: {summary.outcome.value} ({summary.strategy.value}, map {summary.map_source.value}), "
+            f"{summary.iterations} iterations, {summary.distance_m:.0f} m"
         )
+        outputs.write("--plot", lambda png: plot_mission(png, scenario, summary, title))
     if args.export_geojson:
         from uavplan.pipeline.exports.mission_geojson import mission_geojson
-        from uavplan.pipeline.files import write_json
 
-        write_json(args.export_geojson, mission_geojson(scenario, summary))
+        outputs.write_json("--export-geojson", mission_geojson(scenario, summary))
     if args.json:
         for key in ("planned_paths", "flown_tracks"):
             out.pop(key)

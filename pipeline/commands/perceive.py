@@ -42,23 +42,24 @@ def run(args: argparse.Namespace) -> int:
     int
         0, or 1 when obstacle area was certified free or left uncovered by the rectangles.
     """
-    from uavplan.pipeline.files import check_output, load_scenario
+    from uavplan.pipeline.files import Outputs, input_path, load_scenario
     from uavplan.pipeline.perceive import MISSED_TOLERANCE_M2, perceive, plot_perception
 
-    check_output(args.plot, "--plot")
-    check_output(args.save_images, "--save-images", folder=True)
+    outputs = Outputs(
+        {"--plot": args.plot, "--save-images": args.save_images},
+        {"the scenario file": input_path(args.scenario)},
+        folders=["--save-images"],
+    )
     scenario = load_scenario(args.scenario)
     at = pair(args.at, "--at", "X,Y in metres") if args.at else None
     extraction, report, _ = perceive(scenario, at, args.save_images)
     if args.plot:
-        plot_perception(
-            args.plot,
-            scenario,
-            extraction,
+        title = (
             f"{args.scenario} at ({extraction.center[0]:.0f}, {extraction.center[1]:.0f}): "
             f"{len(extraction.rectangles)} rectangles, free share {report['free_share']:.2f}, "
-            f"missed {report['missed_obstacle_area_m2']:.2f} m2",
+            f"missed {report['missed_obstacle_area_m2']:.2f} m2"
         )
+        outputs.write("--plot", lambda png: plot_perception(png, scenario, extraction, title))
     if args.json:
         print(json.dumps({**extraction.to_dict(), "evaluation": report}))
     else:

@@ -14,6 +14,8 @@ from uavplan.pipeline.commands.plan_output import (
 )
 
 NAME = "plan"
+OUTPUT_FLAGS = ("plot", "export_plan", "export_waypoints", "export_geojson")
+"""The options naming files ``uavplan plan`` writes (``args.outputs``: ``pipeline.files.Outputs``)."""
 HELP = "plan a safe path on a world file or a GeoJSON map of buildings"
 
 
@@ -209,13 +211,15 @@ def run(args: argparse.Namespace) -> int:
     int
         The exit code (0 planned, 3 no path, 2 bad input).
     """
-    from uavplan.pipeline.files import check_output
+    from uavplan.pipeline.files import Outputs, input_path
     from uavplan.planning.interest_points.graph import build_interest_graph
     from uavplan.planning.interest_points.planner import plan, warm_up
     from uavplan.planning.result import Method
 
-    for flag in ("plot", "export_plan", "export_waypoints", "export_geojson"):
-        check_output(getattr(args, flag), "--" + flag.replace("_", "-"))
+    args.outputs = Outputs(
+        {"--" + flag.replace("_", "-"): getattr(args, flag) for flag in OUTPUT_FLAGS},
+        {"the world file": input_path(args.world) if args.world else None, "the --geojson map": args.geojson},
+    )
     problem, frame, extra, summary, destinations = load_problem(args)
     if not (args.altitude > 0 and args.altitude < 10_000):
         raise InputError(f"must be in (0, 10000) m, got {args.altitude!r}", "command line", "--altitude")
@@ -234,16 +238,19 @@ def run(args: argparse.Namespace) -> int:
 
         graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
         credit = "\nbuildings: (c) OpenStreetMap contributors, ODbL" if args.geojson else ""
-        plot_plan(
-            args.plot,
-            problem.obstacle_map,
-            problem.start,
-            problem.goal,
-            problem.rho,
-            path=result.path,
-            interest_points=graph.points[2:],
-            title=f"{name}: {result.length_m:.1f} m, min clearance "
-            f"{clearance_text(result.min_clearance_m, problem.rho, extra, 3)}, {result.algorithm}{credit}",
+        args.outputs.write(
+            "--plot",
+            lambda png: plot_plan(
+                png,
+                problem.obstacle_map,
+                problem.start,
+                problem.goal,
+                problem.rho,
+                path=result.path,
+                interest_points=graph.points[2:],
+                title=f"{name}: {result.length_m:.1f} m, min clearance "
+                f"{clearance_text(result.min_clearance_m, problem.rho, extra, 3)}, {result.algorithm}{credit}",
+            ),
         )
     if args.json:
         print_json(result.to_dict(), result.path, frame, extra)
@@ -294,15 +301,18 @@ def run_exact(args: argparse.Namespace, problem, frame, extra: dict, summary) ->
     if args.plot:
         from uavplan.pipeline.exports.plots import plot_plan
 
-        plot_plan(
-            args.plot,
-            problem.obstacle_map,
-            problem.start,
-            problem.goal,
-            problem.rho,
-            path=result.path,
-            title=f"{name}: exact, {result.length_m:.2f} m ({len(result.arcs)} arcs), min clearance "
-            f"{clearance_text(result.min_clearance_m, problem.rho, extra, 3)}",
+        args.outputs.write(
+            "--plot",
+            lambda png: plot_plan(
+                png,
+                problem.obstacle_map,
+                problem.start,
+                problem.goal,
+                problem.rho,
+                path=result.path,
+                title=f"{name}: exact, {result.length_m:.2f} m ({len(result.arcs)} arcs), min clearance "
+                f"{clearance_text(result.min_clearance_m, problem.rho, extra, 3)}",
+            ),
         )
     if args.json:
         print_json(result.to_dict(), result.path, frame, extra)

@@ -12,7 +12,8 @@ from uavplan.planning.errors import PlanningError, StartTooCloseError
 
 
 def write_exports(args: argparse.Namespace, rho: float, speed: float, path, frame, places=()) -> list[str]:
-    """The ``--export-*`` files of a path (a tour's whole path, its destinations as ``places``).
+    """The ``--export-*`` files of a path (a tour's whole path, its destinations as ``places``),
+    written atomically by ``args.outputs`` (checked before the planning).
 
     Parameters
     ----------
@@ -35,7 +36,6 @@ def write_exports(args: argparse.Namespace, rho: float, speed: float, path, fram
         The files written.
     """
     from uavplan.pipeline.exports import autopilot_export as ax
-    from uavplan.pipeline.files import write_json
 
     wanted = [f for f in (args.export_plan, args.export_waypoints, args.export_geojson) if f]
     if not wanted:
@@ -48,13 +48,11 @@ def write_exports(args: argparse.Namespace, rho: float, speed: float, path, fram
         )
     path_lonlat = [frame.lonlat(p) for p in path]
     if args.export_plan:
-        write_json(args.export_plan, ax.qgc_plan(path_lonlat, args.altitude, speed))
+        args.outputs.write_json("--export-plan", ax.qgc_plan(path_lonlat, args.altitude, speed))
     if args.export_waypoints:
-        from pathlib import Path
-
-        Path(args.export_waypoints).write_text(ax.qgc_wpl(path_lonlat, args.altitude), encoding="utf-8")
+        args.outputs.write_text("--export-waypoints", ax.qgc_wpl(path_lonlat, args.altitude))
     if args.export_geojson:
-        write_json(args.export_geojson, ax.path_geojson(path, rho, frame, places))
+        args.outputs.write_json("--export-geojson", ax.path_geojson(path, rho, frame, places))
     return wanted
 
 

@@ -192,15 +192,12 @@ def run_tour(args: argparse.Namespace, problem, destinations, frame, extra: dict
     if args.plot:
         from uavplan.pipeline.exports.plots import plot_tour
 
-        plot_tour(
-            args.plot,
-            problem.obstacle_map,
-            problem.start,
-            tour,
-            problem.rho,
-            title=f"{source}: tour of {len(tour.order.order)} of {n} destinations, {tour.length_m:.1f} m "
+        title = (
+            f"{source}: tour of {len(tour.order.order)} of {n} destinations, {tour.length_m:.1f} m "
             f"({tour.order.method}), min clearance {clearance_text(tour.min_clearance_m, problem.rho, extra, 3)}"
-            f"",
+        )
+        args.outputs.write(
+            "--plot", lambda png: plot_tour(png, problem.obstacle_map, problem.start, tour, problem.rho, title=title)
         )
     if args.json:
         print_json(

@@ -105,7 +105,7 @@ def test_mission_outputs_are_checked_before_the_work(tmp_path, capsys):
     cases = [
         (["mission", "--plot", str(as_file / "m.png"), "--log", str(tmp_path / "a.mcap")], "--plot"),
         (["mission", "--plot", str(tmp_path), "--log", str(tmp_path / "b.mcap")], "--plot"),
-        (["mission", "--scenario", str(scenario), "--log", str(scenario), "--force"], "scenario file itself"),
+        (["mission", "--scenario", str(scenario), "--log", str(scenario), "--force"], "is the scenario file"),
         (["mission", "--log", str(as_file)], "--force"),
     ]
     for argv, message in cases:
