@@ -37,6 +37,10 @@ MAX_SEED = 2**63 - 1
 MAX_PIXELS = 4096 * 4096  # a photo (16.8 MP: a capture of 8 is 400 MB of pixels as rendered)
 MAX_PHOTOS = 64  # a capture's photos round the turn on the spot
 MAX_BUILDINGS = 100_000  # a scenario's town
+NOISE_LIMITS = {"pixel_sigma": 64.0, "gnss_sigma_m": 10.0, "heading_sigma_deg": 10.0}
+"""The largest noise a scenario may state (grey levels, m, degrees): at 3 sigma of these a
+capture's margins (30 m, 30 degrees) already certify nearly nothing; beyond, a mission only
+wanders until its iteration limit."""
 """The largest seed (numpy's generators take any size, but the capture seeds derived from it are
 64-bit; a seed is a whole number in 0 .. MAX_SEED)."""
 
@@ -237,6 +241,10 @@ def parse_scenario(data, source: str | None = None) -> Scenario:
             source,
             "camera",
         )
+    noise = _settings(NoiseSettings, data.get("noise"), source, "noise")
+    for key, most in NOISE_LIMITS.items():
+        if getattr(noise, key) > most:
+            raise InputError(f"at most {most:g} (README, Limits), got {getattr(noise, key):g}", source, f"noise.{key}")
     if len(buildings) > MAX_BUILDINGS:
         raise InputError(f"at most {MAX_BUILDINGS:,} (README, Limits), got {len(buildings):,}", source, "buildings")
     home = f.data.get("return_home", False)
@@ -257,7 +265,7 @@ def parse_scenario(data, source: str | None = None) -> Scenario:
         energy_per_m=f.number("energy_per_m", positive=True),
         world=World(buildings),
         camera=camera,
-        noise=_settings(NoiseSettings, data.get("noise"), source, "noise"),
+        noise=noise,
         wind=check_point(f.data["wind"], source, "wind") if "wind" in f.data else (0.0, 0.0),
         seed=seed,
         name=str(f.data.get("name", "")),

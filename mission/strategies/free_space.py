@@ -230,11 +230,52 @@ def region_length(region: shapely.Polygon, position, target) -> float:
 
 
 def _samples(path: np.ndarray, region: shapely.Geometry):
-    """The path read every ``SAMPLE_M``: distances along it (m), the points, which lie in ``region``."""
+    """The path read every ``SAMPLE_M``: distances along it (m), the points, which lie in
+    ``region``. Read only as far as two samples past its last point in the region's bounding box
+    (every later one lies outside): a way to a destination 1000 km off costs what a short one does."""
     line = shapely.LineString(path)
-    s = np.append(np.arange(0.0, line.length, SAMPLE_M), line.length)
+    stop = max(last_along_in_box(np.asarray(path, float), region.bounds), 0.0) + 2 * SAMPLE_M
+    if stop < line.length:
+        s = np.arange(0.0, stop, SAMPLE_M)
+    else:
+        s = np.append(np.arange(0.0, line.length, SAMPLE_M), line.length)
     pts = shapely.get_coordinates(shapely.line_interpolate_point(line, s))
     return s, pts, shapely.contains_xy(region, pts[:, 0], pts[:, 1])
+
+
+def last_along_in_box(path: np.ndarray, bounds) -> float:
+    """The largest distance along a polyline (m) at which it lies in an axis-aligned box
+    (each segment clipped to it, Liang-Barsky); -inf when it never does or the box is empty.
+
+    Parameters
+    ----------
+    path : ndarray, shape (K, 2)
+        The polyline (m).
+    bounds : tuple of float
+        (min x, min y, max x, max y) of the box (m); NaN for an empty one.
+
+    Returns
+    -------
+    float
+        The distance along the polyline (m), or -inf.
+    """
+    if len(path) < 2 or not np.all(np.isfinite(bounds)):
+        return -math.inf
+    a, d = path[:-1], np.diff(path, axis=0)
+    lengths = np.hypot(d[:, 0], d[:, 1])
+    starts = np.concatenate([[0.0], np.cumsum(lengths)[:-1]])
+    t0, t1 = np.zeros(len(d)), np.ones(len(d))
+    hits = np.ones(len(d), bool)
+    for axis, lo, hi in ((0, bounds[0], bounds[2]), (1, bounds[1], bounds[3])):
+        v, x = d[:, axis], a[:, axis]
+        still = v == 0
+        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+            ta, tb = (lo - x) / v, (hi - x) / v
+        hits &= ~still | ((x >= lo) & (x <= hi))
+        t0 = np.where(still, t0, np.maximum(t0, np.minimum(ta, tb)))
+        t1 = np.where(still, t1, np.minimum(t1, np.maximum(ta, tb)))
+    hits &= t0 <= t1
+    return float(np.max((starts + t1 * lengths)[hits])) if hits.any() else -math.inf
 
 
 def leave_point(path: np.ndarray, region: shapely.Geometry) -> tuple[np.ndarray, float, np.ndarray | None]:

@@ -251,11 +251,14 @@ def run(args: argparse.Namespace) -> int:
             f"{summary.energy_used_j:.0f} J, left {summary.energy_left_j:.0f} J"
         )
         mc = summary.min_clearance_m
-        print(
-            f"UAV's minimum distance to the real buildings {mc:.2f} m; maximum tracking error "
-            f"{summary.max_tracking_error_m:.2f} m; wall time {timings['total']:.1f} s for "
-            f"{timings[SIMULATED]:.0f} s of mission ({speedup:.0f}x faster than it flies; "
-            f"{', '.join(f'{k} {v:.2f} s' for k, v in stages.items() if k != 'total')})"
-        )
+        if not summary.flown_tracks:
+            print(f"nothing flown; wall time {timings['total']:.1f} s")
+        else:
+            print(
+                f"UAV's minimum distance to the real buildings {mc:.2f} m; maximum tracking error "
+                f"{summary.max_tracking_error_m:.2f} m; wall time {timings['total']:.1f} s for "
+                f"{timings[SIMULATED]:.0f} s of mission ({speedup:.0f}x faster than it flies; "
+                f"{', '.join(f'{k} {v:.2f} s' for k, v in stages.items() if k != 'total')})"
+            )
         wrote(args.log, args.plot, args.export_geojson)
     return 0 if summary.outcome in (Outcome.REACHED, Outcome.ENERGY) else EXIT_PLANNING

@@ -20,7 +20,7 @@ def uavplan(*args, **kw) -> subprocess.CompletedProcess:
         [sys.executable, "-m", "uavplan.pipeline.cli", *args],
         capture_output=True,
         text=True,
-        timeout=300,
+        timeout=kw.pop("timeout", 300),
         cwd=kw.pop("cwd", ROOT),
         **kw,
     )
@@ -164,3 +164,32 @@ def test_camera_and_town_beyond_the_limits_are_named(monkeypatch):
     monkeypatch.setattr(sc, "MAX_BUILDINGS", 3)
     with pytest.raises(InputError, match=r"buildings: at most 3"):
         sc.parse_scenario(raw, "town.json")
+
+
+@pytest.mark.parametrize("key, value", [("heading_sigma_deg", 3000.0), ("gnss_sigma_m", 10.5), ("pixel_sigma", 65.0)])
+def test_noise_beyond_its_limit_is_named(key, value):
+    from uavplan.mapping.errors import InputError
+    from uavplan.mapping.scenario import parse_scenario
+    from uavplan.pipeline.files import bundled, read_json
+
+    raw = read_json(bundled("scenarios/default_town.json"))
+    with pytest.raises(InputError, match=rf"noise.{key}: at most .* got {value:g}"):
+        parse_scenario({**raw, "noise": {key: value}}, "town.json")
+    parse_scenario({**raw, "noise": {key: 3.0}}, "town.json")  # within the limits: accepted
+
+
+def test_a_target_beyond_the_batterys_reach_is_refused_at_once_and_the_log_replays(tmp_path):
+    import json
+
+    from uavplan.pipeline.files import bundled, read_json
+
+    raw = read_json(bundled("scenarios/default_town.json"))
+    far = {**raw, "target": {"lat": raw["origin"]["lat"], "lon": raw["origin"]["lon"] + 13.6}}  # ~1000 km east
+    (tmp_path / "far.json").write_text(json.dumps(far))
+    out = uavplan("mission", "--scenario", "far.json", "--log", "far.mcap", "--json", cwd=tmp_path, timeout=120)
+    summary = json.loads(out.stdout)
+    assert out.returncode == 0 and summary["outcome"] == "energy" and summary["iterations"] == 0
+    km = float(summary["reason"].split("to go ")[1].split(" m")[0]) / 1e3
+    assert 990 < km < 1010 and "even in a straight line" in summary["reason"]
+    replayed = uavplan("replay", "far.mcap", cwd=tmp_path)
+    assert replayed.returncode == 0 and "check_energy" in replayed.stdout and "0 mismatches" in replayed.stdout
