@@ -19,6 +19,7 @@ from uavplan.mapping.errors import InputError
 from uavplan.mapping.geodesy import LocalFrame
 from uavplan.mapping.obstacle_map import ObstacleMap, PolygonObstacle, box_ring, polygon_parts
 from uavplan.mapping.rectangle import Rectangle
+from uavplan.mapping.world_file import MAX_OBSTACLES
 
 OBSTACLE_MODELS = ("polygons", "rectangles")
 
@@ -122,6 +123,8 @@ def read_footprints(data, frame: LocalFrame, source: str | None = None):
     features = data.get("features")
     if not isinstance(features, list):
         raise InputError("expected a list of features", source, "features")
+    if len(features) > MAX_OBSTACLES:
+        raise InputError(f"at most {MAX_OBSTACLES:,} (README, Limits), got {len(features):,}", source, "features")
 
     def project(coords: np.ndarray) -> np.ndarray:
         return np.column_stack(frame.to_local(coords[:, 0], coords[:, 1]))

@@ -300,6 +300,18 @@ def parse_world(
     start = f.point("start")
     tour = parse_destinations(data, source) if "goals" in f.data else ()
     goal = tour[0].point if tour else f.point("goal")
+    count = len(f.list("rectangles")) + len(f.list("polygons"))
+    if count > MAX_OBSTACLES:
+        raise InputError(
+            f"at most {MAX_OBSTACLES:,} obstacles (README, Limits), got {count:,}", source, "rectangles + polygons"
+        )
+    corners = sum(len(p) if isinstance(p, list) else 0 for p in f.list("polygons"))
+    if corners > MAX_POLYGON_CORNERS:
+        raise InputError(
+            f"at most {MAX_POLYGON_CORNERS:,} polygon corners in all (README, Limits), got {corners:,}",
+            source,
+            "polygons",
+        )
     rectangles = tuple(parse_rectangle(r, source, f"rectangles[{i}]") for i, r in enumerate(f.list("rectangles")))
     polygons = tuple(PolygonObstacle(parse_ring(p, source, f"polygons[{i}]")) for i, p in enumerate(f.list("polygons")))
     boundary = None
@@ -321,6 +333,11 @@ def parse_world(
     return problem
 
 
+MAX_OBSTACLES = 250_000
+"""The most obstacles a world file may hold: planning 10^5 small squares peaks near 2 GB, so this
+is about 5 GB (docs/benchmarks.md); beyond it, refused before parsing instead of running out."""
+MAX_POLYGON_CORNERS = 2_000_000
+"""The most polygon corners in all (a polygon of 10^5 corners plans in under a minute, 0.8 GB)."""
 MIN_RHO_M = 1e-3  # a millimetre: below it, the kernels' absolute epsilons (1e-12) matter
 COORDINATE_LIMIT_M = 1e7  # |x|, |y| at most 10 000 km: a local frame, not the solar system
 SCALE_LIMIT = 1e6  # the problem's extent over rho: beyond it, rounding of the coordinates

@@ -193,3 +193,33 @@ def test_a_target_beyond_the_batterys_reach_is_refused_at_once_and_the_log_repla
     assert 990 < km < 1010 and "even in a straight line" in summary["reason"]
     replayed = uavplan("replay", "far.mcap", cwd=tmp_path)
     assert replayed.returncode == 0 and "check_energy" in replayed.stdout and "0 mismatches" in replayed.stdout
+
+
+def test_worlds_and_maps_over_the_obstacle_limits_are_named(monkeypatch, tmp_path):
+
+    from uavplan.mapping import world_file
+    from uavplan.mapping.errors import InputError
+    from uavplan.mapping.geodesy import LocalFrame
+    from uavplan.mapping.geojson import read_footprints
+
+    square = {"center": [50, 50], "width": 1, "length": 1, "angle_deg": 0}
+    world = {
+        "rho": 1,
+        "start": [0, 0],
+        "goal": [100, 100],
+        "rectangles": [square] * 3,
+        "polygons": [[[9, 9], [9, 8], [8, 8]]],
+    }
+    world_file.parse_world(world, "w.json")  # 4 obstacles, 3 corners: within the limits below
+    monkeypatch.setattr(world_file, "MAX_OBSTACLES", 3)
+    with pytest.raises(InputError, match=r"at most 3 obstacles .* got 4"):
+        world_file.parse_world(world, "w.json")
+    monkeypatch.setattr(world_file, "MAX_POLYGON_CORNERS", 2)
+    with pytest.raises(InputError, match=r"polygons: at most 2 polygon corners in all .* got 3"):
+        world_file.parse_world({**world, "rectangles": []}, "w.json")
+    from uavplan.mapping import geojson
+
+    monkeypatch.setattr(geojson, "MAX_OBSTACLES", 1)
+    features = [{"type": "Feature", "geometry": None, "properties": {}}] * 2
+    with pytest.raises(InputError, match=r"features: at most 1 .* got 2"):
+        read_footprints({"type": "FeatureCollection", "features": features}, LocalFrame(24.9, 60.1), source="m.geojson")
