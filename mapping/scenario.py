@@ -15,6 +15,7 @@ comes home at the end, and so does a single target with ``"return_home": true``.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import shapely
@@ -37,6 +38,9 @@ MAX_SEED = 2**63 - 1
 MAX_PIXELS = 4096 * 4096  # a photo (16.8 MP: a capture of 8 is 400 MB of pixels as rendered)
 MAX_PHOTOS = 64  # a capture's photos round the turn on the spot
 MAX_BUILDINGS = 100_000  # a scenario's town
+MAX_WIND_SHARE = 0.9
+"""The strongest wind a scenario may state, as a share of the cruise speed: the flight holds
+its course by crabbing into the wind, which needs airspeed to spare."""
 NOISE_LIMITS = {"pixel_sigma": 64.0, "gnss_sigma_m": 10.0, "heading_sigma_deg": 10.0}
 """The largest noise a scenario may state (grey levels, m, degrees): at 3 sigma of these a
 capture's margins (30 m, 30 degrees) already certify nearly nothing; beyond, a mission only
@@ -272,6 +276,13 @@ def parse_scenario(data, source: str | None = None) -> Scenario:
         targets=targets if "targets" in f.data else (),
         return_home=home,
     )
+    if math.hypot(*scenario.wind) >= MAX_WIND_SHARE * scenario.speed:
+        raise InputError(
+            f"must be under {MAX_WIND_SHARE:g} x the speed ({MAX_WIND_SHARE * scenario.speed:g} m/s): against a "
+            f"stronger wind the UAV cannot hold its course, got {math.hypot(*scenario.wind):g} m/s",
+            source,
+            "wind",
+        )
     if scenario.horizon <= 2 * scenario.rho:
         raise InputError(f"must exceed 2 rho = {2 * scenario.rho:g} m, got {scenario.horizon:g}", source, "horizon")
     field = "targets" if scenario.targets else "target"

@@ -223,3 +223,15 @@ def test_worlds_and_maps_over_the_obstacle_limits_are_named(monkeypatch, tmp_pat
     features = [{"type": "Feature", "geometry": None, "properties": {}}] * 2
     with pytest.raises(InputError, match=r"features: at most 1 .* got 2"):
         read_footprints({"type": "FeatureCollection", "features": features}, LocalFrame(24.9, 60.1), source="m.geojson")
+
+
+@pytest.mark.parametrize("wind", [[7.0, 0.0], [1e6, 0.0], [1e300, -1e300]])
+def test_a_wind_the_uav_cannot_fly_against_is_named(wind):
+    from uavplan.mapping.errors import InputError
+    from uavplan.mapping.scenario import parse_scenario
+    from uavplan.pipeline.files import bundled, read_json
+
+    raw = read_json(bundled("scenarios/default_town.json"))
+    with pytest.raises(InputError, match=r"wind: must be under 0.9 x the speed \(6.3 m/s\)"):
+        parse_scenario({**raw, "speed": 7, "wind": wind}, "town.json")
+    assert parse_scenario({**raw, "speed": 7, "wind": [4.4, 4.4]}, "town.json").wind == (4.4, 4.4)  # 6.22 m/s
