@@ -18,7 +18,10 @@ from hypothesis import strategies as st
 
 from uavplan.mapping import ObstacleMap, PlanningProblem, PolygonObstacle, Rectangle
 from uavplan.mapping.obstacle_map import box_ring
-from uavplan.planning.tolerance import RHO_RTOL
+
+RHO_RTOL = 1e-9
+"""The README's promise, as a literal (not the planner's constant): every path keeps
+``d >= rho (1 - 1e-9)`` from every obstacle side."""
 
 
 def with_changes(base: dict, **changes) -> dict:
@@ -76,26 +79,35 @@ def paper_interest_points(segments, rho: float) -> list[tuple[float, float]]:
 def brute_force_length(problem: PlanningProblem) -> float:
     """Dijkstra length (m) on the full graph of eq. (13) points and eq. (9) edges; inf if none.
 
-    Every distance is GEOS's (shapely), none the planner's kernels."""
+    Every distance is GEOS's (shapely: an STRtree asked which sides lie within rho of each
+    point and each vertex pair's segment, all pairs at once), none the planner's kernels."""
     segs = problem.obstacle_map.segments().tolist()
-    sides = [shapely.LineString([s[:2], s[2:]]) for s in segs]
+    sides = shapely.linestrings([[s[:2], s[2:]] for s in segs]) if segs else np.array([])
     floor_d = problem.rho * (1 - RHO_RTOL)
     boundary = None if problem.obstacle_map.boundary is None else shapely.Polygon(problem.obstacle_map.boundary)
+    tree = shapely.STRtree(sides)
 
-    def clear(geom) -> bool:
-        return not sides or float(shapely.distance(geom, sides).min()) >= floor_d
+    def clear(geoms: np.ndarray) -> np.ndarray:
+        """Which of ``geoms`` keep at least ``floor_d`` from every side."""
+        ok = np.ones(len(geoms), bool)
+        if len(sides) and len(geoms):
+            # dwithin is <=, eq. (9) is >=: a geometry at the floor itself (to 1e-12) stays admissible
+            near, _ = tree.query(geoms, predicate="dwithin", distance=floor_d * (1 - 1e-12))
+            ok[near] = False
+        return ok
 
-    pts = [tuple(problem.start), tuple(problem.goal)]
-    for p in paper_interest_points(segs, problem.rho):
-        if clear(shapely.Point(p)) and (boundary is None or boundary.contains(shapely.Point(p))):
-            pts.append(p)
-    edges = (
-        (i, j, math.dist(pts[i], pts[j]))
-        for i in range(len(pts))
-        for j in range(i + 1, len(pts))
-        if clear(shapely.LineString([pts[i], pts[j]]))
-    )
-    return shortest_length(len(pts), edges)
+    candidates = paper_interest_points(segs, problem.rho)
+    if candidates:
+        keep = clear(shapely.points(candidates))
+        if boundary is not None:
+            keep &= shapely.contains_xy(boundary, *np.array(candidates).T)
+        candidates = [p for p, k in zip(candidates, keep) if k]
+    pts = [tuple(problem.start), tuple(problem.goal), *candidates]
+    i, j = np.triu_indices(len(pts), k=1)
+    xy = np.array(pts, float)
+    ok = clear(shapely.linestrings(np.stack([xy[i], xy[j]], axis=1)))
+    lengths = np.hypot(*(xy[i] - xy[j]).T)
+    return shortest_length(len(pts), zip(i[ok].tolist(), j[ok].tolist(), lengths[ok].tolist()))
 
 
 def shortest_length(n: int, edges) -> float:

@@ -7,7 +7,7 @@ import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from tests.helpers import many_sided_worlds, pocketed_worlds, rectangle_worlds
+from tests.helpers import RHO_RTOL, many_sided_worlds, pocketed_worlds, rectangle_worlds
 from uavplan.mapping import ObstacleMap, Rectangle
 from uavplan.planning.interest_points.admissible_edges import (
     NO_BLOCK_BOXES,
@@ -54,8 +54,9 @@ def test_grid_walk_matches_exhaustive_and_geos(problem, edges):
         if sides and e[0:2].tolist() != e[2:].tolist():
             d = min(shapely.LineString([e[:2], e[2:]]).distance(s) for s in sides)
             # GEOS and our kernel may round differently within 1e-9 of the floor
-            if abs(d - clearance_floor(problem.rho)) > 1e-7:
-                assert ok == (d >= clearance_floor(problem.rho))
+            promised = problem.rho * (1 - RHO_RTOL)  # the README's rule, not the code's constant
+            if abs(d - promised) > 1e-7:
+                assert ok == (d >= promised)
 
 
 @settings(max_examples=40, deadline=None)
@@ -74,6 +75,7 @@ def test_walk_through_ring_blocks_matches_exhaustive(problem, picks):
     near = np.array([[*pts[i], *pts[(i + d) % len(pts)]] for i in range(0, len(pts), 7) for d in (1, 3, 9, 27)])
     edges = np.vstack([edges, near])
     exhaustive = admissible_mask(edges, m.segments(), problem.rho)
+    sides = shapely.linestrings([[s[:2], s[2:]] for s in m.segments()])
     g = graph.sides.geometry
     stamp = np.zeros(len(graph.segments) + len(graph.rings.sides), np.int64)
     for k, (e, ok) in enumerate(zip(edges, exhaustive)):
@@ -94,6 +96,10 @@ def test_walk_through_ring_blocks_matches_exhaustive(problem, picks):
             k + 1,
         )
         assert blocked == (not ok), e
+        if e[0:2].tolist() != e[2:].tolist():  # and both against GEOS, away from the floor's rounding
+            d = float(shapely.distance(shapely.LineString([e[:2], e[2:]]), sides).min())
+            if abs(d - problem.rho * (1 - RHO_RTOL)) > 1e-7:
+                assert ok == (d >= problem.rho * (1 - RHO_RTOL)), (e, d)
 
 
 def test_edge_at_exactly_rho_along_a_side_is_admissible():

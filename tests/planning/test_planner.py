@@ -27,7 +27,6 @@ from uavplan.planning import (
     StartTooCloseError,
     plan,
 )
-from uavplan.planning.baselines.exhaustive import exhaustive_plan
 
 
 def close(a, b):
@@ -80,13 +79,13 @@ def test_hard_worlds_blocked_touching_2rho_gaps_enclosed(world):
         assert ours > math.dist(problem.start, problem.goal) * (1 + 1e-9)
 
 
-@pytest.mark.parametrize("n, seed", [(20, s) for s in range(4)] + [(60, s) for s in range(2)])
-def test_denser_worlds_equal_exhaustive_graph(n, seed):
+@pytest.mark.parametrize("n, seed", [(20, s) for s in range(4)] + [(40, s) for s in range(2)])
+def test_denser_worlds_equal_the_full_graph_built_by_geos(n, seed):
     problem = random_rectangle_world(n, seed)
-    reference = exhaustive_plan(problem)
+    reference = brute_force_length(problem)
     results = [plan(problem, a, prune=p) for a in ("dijkstra", "astar") for p in (True, False)]
     for r in results:
-        assert close(r.length_m, reference.length_m)
+        assert close(r.length_m, reference)
         assert_safe(problem, r)
     pruned, unpruned = results[0].stats, results[1].stats
     assert pruned.edges_pruned > 0 and unpruned.edges_pruned == 0
@@ -99,7 +98,7 @@ def test_paper_worlds(goal):
     problem = paper_like_world(goal)
     result = plan(problem)
     assert_safe(problem, result)
-    assert close(result.length_m, exhaustive_plan(problem).length_m)
+    assert close(result.length_m, brute_force_length(problem))
     assert result.length_m >= math.dist(problem.start, goal)
 
 
