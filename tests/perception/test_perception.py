@@ -349,3 +349,28 @@ def test_a_uav_may_stand_in_a_courtyard_but_not_in_the_building():
     capture(world, (45.0, 35.0), 8.0, SMALL, 3)  # in the courtyard, under the roofs: allowed
     with pytest.raises(InputError, match=r"buildings\[0\]"):
         capture(world, (10.0, 35.0), 8.0, SMALL, 3)
+
+
+@pytest.mark.parametrize("dist", [7.5, 7.75, 8.0, 8.5])
+def test_a_sharp_corner_poking_between_two_pixel_centres_is_never_certified_free(dist):
+    """The sharpest corner the extractor assumes (60 degrees, README / perception docs) pointing
+    at the camera along a photo's centre column, close in (7.5-8.5 m, where a row's step in range
+    is smaller than a pixel's step sideways), with no noise at all: the rays through the pixel
+    centres either side of its tip reach the ground just before its sides, so only the corner
+    allowance keeps the tip out of the certified wedges. Judged by GEOS: no area of the building
+    inside the free region."""
+    from uavplan.mapping.scenario import CameraSettings
+
+    camera = Camera.of_settings(CameraSettings())
+    half, side = math.radians(30.0), 12.0
+    tip = (dist, 0.0)
+    ring = (
+        tip,
+        (dist + side * math.cos(half), -side * math.sin(half)),
+        (dist + side * math.cos(half), side * math.sin(half)),
+    )
+    building = Building(PolygonObstacle(ring), 40.0)
+    photos = capture(World((building,)), (0.0, 0.0), 15.0, camera, 8, pixel_sigma=0.0, seed=0)
+    free = extract(photos, camera, 150.0, ExtractionSettings(gnss_sigma_m=0.0, heading_sigma_deg=0.0)).free
+    assert free.intersection(building.to_shapely()).area <= 1e-9
+    assert free.distance(shapely.Point(tip)) < 1.0  # and the ground round the tip is certified: not vacuous
