@@ -75,7 +75,9 @@ def _log_bytes() -> bytes:
     return _log_bytes.data
 
 
-def _records(data: bytes) -> list[tuple[int, int, int]]:
+def mcap_records(data: bytes) -> list[tuple[int, int, int]]:
+    """(opcode, start, end) of every whole record after the leading magic: the MCAP layout read
+    here by hand (opcode byte, little-endian uint64 length, content), sharing nothing with the reader."""
     out, at = [], 8
     while at + 9 <= len(data):
         n = int.from_bytes(data[at + 1 : at + 9], "little")
@@ -89,7 +91,7 @@ def _records(data: bytes) -> list[tuple[int, int, int]]:
 def _without_a_middle_message(cut: bool):
     def make(folder: Path) -> None:
         data = _log_bytes()
-        recs = _records(data)
+        recs = mcap_records(data)
         if cut:
             data = data[: next(a for op, a, _ in recs if op == 0x0F)]  # no end: as after a kill
         messages = [(a, b) for op, a, b in recs if op == 0x05]

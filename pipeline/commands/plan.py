@@ -234,24 +234,13 @@ def run(args: argparse.Namespace) -> int:
     exported = write_exports(args, problem.rho, problem.speed, result.path, frame)
     name = args.geojson or args.world
     if args.plot:
-        from uavplan.pipeline.exports.plots import plot_plan
-
         graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
         credit = "\nbuildings: (c) OpenStreetMap contributors, ODbL" if args.geojson else ""
-        args.outputs.write(
-            "--plot",
-            lambda png: plot_plan(
-                png,
-                problem.obstacle_map,
-                problem.start,
-                problem.goal,
-                problem.rho,
-                path=result.path,
-                interest_points=graph.points[2:],
-                title=f"{name}: {result.length_m:.1f} m, min clearance "
-                f"{clearance_text(result.min_clearance_m, problem.rho, extra, 3)}, {result.algorithm}{credit}",
-            ),
+        title = (
+            f"{name}: {result.length_m:.1f} m, min clearance "
+            f"{clearance_text(result.min_clearance_m, problem.rho, extra, 3)}, {result.algorithm}{credit}"
         )
+        write_plot(args, problem, result.path, title, graph.points[2:])
     if args.json:
         print_json(result.to_dict(), result.path, frame, extra)
     else:
@@ -270,6 +259,39 @@ def run(args: argparse.Namespace) -> int:
         )
         wrote(args.plot, *exported)
     return 0
+
+
+def write_plot(args: argparse.Namespace, problem, path, title: str, interest_points=None) -> None:
+    """``--plot``: the map and the path (and the interest points), written through ``args.outputs``.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+        The parsed command line.
+    problem : PlanningProblem
+        The obstacles, start, goal and rho.
+    path : sequence of (x, y)
+        The path (m).
+    title : str
+        The plot's title.
+    interest_points : ndarray, optional
+        The graph's interest points to draw.
+    """
+    from uavplan.pipeline.exports.plots import plot_plan
+
+    args.outputs.write(
+        "--plot",
+        lambda png: plot_plan(
+            png,
+            problem.obstacle_map,
+            problem.start,
+            problem.goal,
+            problem.rho,
+            path=path,
+            interest_points=interest_points,
+            title=title,
+        ),
+    )
 
 
 def run_exact(args: argparse.Namespace, problem, frame, extra: dict, summary) -> int:
@@ -299,21 +321,11 @@ def run_exact(args: argparse.Namespace, problem, frame, extra: dict, summary) ->
     exported = write_exports(args, problem.rho, problem.speed, result.path, frame)
     name = args.geojson or args.world
     if args.plot:
-        from uavplan.pipeline.exports.plots import plot_plan
-
-        args.outputs.write(
-            "--plot",
-            lambda png: plot_plan(
-                png,
-                problem.obstacle_map,
-                problem.start,
-                problem.goal,
-                problem.rho,
-                path=result.path,
-                title=f"{name}: exact, {result.length_m:.2f} m ({len(result.arcs)} arcs), min clearance "
-                f"{clearance_text(result.min_clearance_m, problem.rho, extra, 3)}",
-            ),
+        title = (
+            f"{name}: exact, {result.length_m:.2f} m ({len(result.arcs)} arcs), min clearance "
+            f"{clearance_text(result.min_clearance_m, problem.rho, extra, 3)}"
         )
+        write_plot(args, problem, result.path, title)
     if args.json:
         print_json(result.to_dict(), result.path, frame, extra)
         return 0

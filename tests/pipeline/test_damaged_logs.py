@@ -5,6 +5,7 @@ import json
 
 import pytest
 
+from tests.probe_faults import mcap_records as records
 from uavplan.pipeline.cli import main
 from uavplan.pipeline.log.mcap_log import STAGE_SCHEMA, MissionLog, read_log
 
@@ -76,19 +77,6 @@ def test_the_commands_tell_the_three_apart(small_log, tmp_path, capsys):
     text = tmp_path / "x.mcap"
     text.write_text(json.dumps({"not": "mcap"}))
     assert main(["log", str(text)]) == 2 and "not an MCAP file" in capsys.readouterr().err
-
-
-def records(data: bytes) -> list[tuple[int, int, int]]:
-    """(opcode, start, end) of every whole record after the leading magic: the MCAP layout read
-    here by hand (opcode byte, little-endian uint64 length, content), sharing nothing with the reader."""
-    out, at = [], 8
-    while at + 9 <= len(data):
-        length = int.from_bytes(data[at + 1 : at + 9], "little")
-        if at + 9 + length > len(data):
-            break
-        out.append((data[at], at, at + 9 + length))
-        at += 9 + length
-    return out
 
 
 HEADER, SCHEMA, CHANNEL, MESSAGE, DATA_END = 0x01, 0x03, 0x04, 0x05, 0x0F
