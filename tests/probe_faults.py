@@ -189,6 +189,7 @@ SLOW = {
     "Ctrl-C in a big plan",
     "two missions on one log",
     "target 1000 km off",
+    "--force over a dangling link",
 }
 
 
@@ -317,6 +318,24 @@ def _cases() -> list[Case]:
             "is the scenario file",
             setup=_hard_link_scenario,
             protect=("s.json",),
+        ),
+        Case("--log a FIFO", [*m, "--log", "f.mcap"], 2, "exists", setup=_fifo("f.mcap"), timeout=30),
+        Case(
+            "--plot a FIFO",
+            ["plan", str(WORLD), "--plot", "f.png"],
+            2,
+            "not a writable file",
+            setup=_fifo("f.png"),
+            timeout=30,
+        ),
+        Case(
+            "--force over a dangling link",
+            [*m, "--log", "l.mcap", "--force"],
+            (0, 3),
+            "l.mcap",
+            setup=_dangling("l.mcap", "elsewhere.mcap"),
+            after=_no_file("elsewhere.mcap"),
+            timeout=240,
         ),
         # damaged logs
         Case(
