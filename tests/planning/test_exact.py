@@ -5,7 +5,7 @@ import math
 
 import pytest
 import shapely
-from hypothesis import given, settings
+from hypothesis import event, given, settings
 
 from tests.helpers import exact_bracket, hard_rectangle_worlds, many_sided_worlds, rectangle_worlds, shapely_clearance
 from uavplan.mapping import ObstacleMap, PlanningProblem, Rectangle
@@ -98,6 +98,7 @@ def compare_with_the_paper_and_the_bracket(problem):
         result = plan_exact(problem)
     except NoPathError:
         assert paper == math.inf and low == math.inf  # complete: only where no way exists at all
+        event("no path (checked complete against the paper's planner and the bracket)")
         return
     check_polyline(problem, result)
     assert result.length_m <= paper * (1 + 1e-9) + 1e-9  # never longer than the paper's
@@ -185,6 +186,7 @@ def test_many_sided_rings_and_spiked_boundaries_match_the_whole_graph_and_keep_r
     try:
         result = plan_exact(problem)
     except NoPathError:
+        event("no path (the whole tangent graph agreed above)")
         return
     check_polyline(problem, result)
 
