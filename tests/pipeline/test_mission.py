@@ -98,10 +98,13 @@ def energy_from_tracks(scenario, summary) -> float:
 
 
 def test_small_battery_returns_home_and_says_why():
-    raw = small(3, battery_j=30_000)
+    first = parse_scenario(small(3))
+    straight_j = first.energy_per_m * math.dist(first.start, first.target)
+    raw = small(3, battery_j=1.5 * straight_j)  # enough to get there, not to get there and back
     scenario = parse_scenario(raw)
     summary, _ = run_recorded(scenario, raw, None, progress=None)
     assert summary.outcome == "energy" and "not enough energy" in summary.reason
+    assert summary.distance_m > 0 and summary.iterations >= 1  # it flew out and came back
     assert summary.energy_used_j <= scenario.battery_j  # never started a leg it could not finish and come back from
     assert energy_from_tracks(scenario, summary) == pytest.approx(summary.energy_used_j, rel=0.02)
     assert math.dist(summary.position, scenario.start) < promised_arrival_m(scenario)  # home, to GNSS accuracy
