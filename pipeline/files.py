@@ -515,12 +515,38 @@ class Outputs:
         return target
 
     def write_json(self, flag: str, data: object) -> Path:
-        """Write ``data`` as indented JSON (``write``)."""
+        """Write ``data`` as indented JSON (``write``).
+
+        Parameters
+        ----------
+        flag : str
+            The output's flag.
+        data : object
+            JSON-ready data.
+
+        Returns
+        -------
+        Path
+            The output's path.
+        """
         text = json.dumps(data, indent=2) + "\n"
         return self.write(flag, lambda p: p.write_text(text, encoding="utf-8"))
 
     def write_text(self, flag: str, text: str) -> Path:
-        """Write ``text`` as UTF-8 (``write``)."""
+        """Write ``text`` as UTF-8 (``write``).
+
+        Parameters
+        ----------
+        flag : str
+            The output's flag.
+        text : str
+            The content.
+
+        Returns
+        -------
+        Path
+            The output's path.
+        """
         return self.write(flag, lambda p: p.write_text(text, encoding="utf-8"))
 
 
