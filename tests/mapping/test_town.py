@@ -222,3 +222,16 @@ def test_return_home_must_be_a_boolean(value):
     with pytest.raises(InputError, match=r"return_home.*must be true or false"):
         parse_scenario({**default_scenario(), "return_home": value}, "s.json")
     assert parse_scenario({**default_scenario(), "return_home": True}, "s.json").return_home
+
+
+def test_the_truth_near_a_leg_keeps_a_building_farther_than_the_nearest_but_nearer_to_the_flight():
+    """By hand: the nearest building 5 m south of the leg, another 30 m north. A flight straying
+    19.9 m north passes 10.1 m from the northern one and 24.9 m from the southern one, so the
+    part must hold both (the nearest distance plus the margin, 5 + 40 m, reaches 30 m)."""
+    from uavplan.mapping.world import Building, World
+
+    south = Building(Rectangle((50.0, -15.0), 20.0, 20.0), 30.0)  # top side at y = -5
+    north = Building(Rectangle((50.0, 40.0), 20.0, 20.0), 30.0)  # bottom side at y = 30
+    part = World((south, north)).obstacles_near(15.0, [(0.0, 0.0), (100.0, 0.0)], 40.0).obstacle_geometries()
+    flight = shapely.LineString([(0.0, 19.9), (100.0, 19.9)])
+    assert min(g.distance(flight) for g in part) == pytest.approx(10.1)
