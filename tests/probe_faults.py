@@ -101,16 +101,24 @@ def _without_a_middle_message(cut: bool):
     return make
 
 
-def _foreign(folder: Path) -> None:
+def foreign_log(path, messages, library="someone else", sequence=lambda i: 0) -> None:
+    """An MCAP file as another producer writes it: JSON ``messages`` ((topic, object), ...)
+    under header ``library``, message i numbered ``sequence(i)`` (0 throughout by default)."""
     from mcap.writer import Writer
 
-    with open(folder / "foreign.mcap", "wb") as f:
+    with open(path, "wb") as f:
         w = Writer(f)
-        w.start(profile="", library="another")
-        s = w.register_schema("x", "jsonschema", b"{}")
-        c = w.register_channel("/stage/plan/input", "json", s)
-        w.add_message(c, 1, json.dumps({"iteration": [1], "stage": 5}).encode(), 1, 0)
+        w.start(profile="", library=library)
+        schema = w.register_schema("x", "jsonschema", b"{}")
+        channels: dict = {}
+        for i, (topic, message) in enumerate(messages):
+            channels.setdefault(topic, w.register_channel(topic, "json", schema))
+            w.add_message(channels[topic], i, json.dumps(message).encode(), i, sequence(i))
         w.finish()
+
+
+def _foreign(folder: Path) -> None:
+    foreign_log(folder / "foreign.mcap", [("/stage/plan/input", {"iteration": [1], "stage": 5})])
 
 
 def _fifo(name):

@@ -5,6 +5,7 @@ import json
 
 import pytest
 
+from tests.probe_faults import foreign_log
 from tests.probe_faults import mcap_records as records
 from uavplan.pipeline.cli import main
 from uavplan.pipeline.log.mcap_log import STAGE_SCHEMA, MissionLog, read_log
@@ -97,20 +98,6 @@ def test_a_record_missing_from_the_middle_is_found_in_a_cut_log_as_in_a_finished
             assert state(c) == "corrupt", (op, a, whole is cut)
             if op == MESSAGE and whole is cut:
                 assert "missing before it" in c.corrupt
-
-
-def foreign_log(path, messages, library="someone else", sequence=lambda i: 0) -> None:
-    from mcap.writer import Writer
-
-    with open(path, "wb") as f:
-        w = Writer(f)
-        w.start(profile="", library=library)
-        schema = w.register_schema("x", "jsonschema", b"{}")
-        channels: dict = {}
-        for i, (topic, message) in enumerate(messages):
-            channels.setdefault(topic, w.register_channel(topic, "json", schema))
-            w.add_message(channels[topic], i, json.dumps(message).encode(), i, sequence(i))
-        w.finish()
 
 
 def test_a_foreign_log_is_read_without_our_numbering_but_its_stage_topics_of_another_shape_refused(tmp_path, capsys):
