@@ -185,7 +185,23 @@ def write_json(path: str | Path, data: object) -> None:
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(data, indent=2) + "\n", encoding="utf-8")
+    path.write_text(json_text(data), encoding="utf-8")
+
+
+def json_text(data: object) -> str:
+    """The project's JSON file text: indented by 2, one newline at the end.
+
+    Parameters
+    ----------
+    data : object
+        JSON-ready data.
+
+    Returns
+    -------
+    str
+        The text.
+    """
+    return json.dumps(data, indent=2) + "\n"
 
 
 def load_scenario(path: str | Path):
@@ -433,9 +449,10 @@ class Outputs:
 
     Refused by name before any work (an :class:`InputError`): what ``check_output`` refuses,
     two outputs naming one file (through any link, symbolic or hard), and an output that is one
-    of the command's inputs. When written, a symbolic link at an output's name is replaced, never
-    followed, and a file that appeared at a name free when checked (another process) is kept:
-    this output is left at its partial name and the error says where.
+    of the command's inputs; a symbolic link at an output's name is refused then (``check_output``),
+    and one that appears later is replaced when written, never followed. A file that appeared at
+    a name free when checked (another process) is kept: this output is left at its partial name
+    and the error says where.
 
     Parameters
     ----------
@@ -529,8 +546,7 @@ class Outputs:
         Path
             The output's path.
         """
-        text = json.dumps(data, indent=2) + "\n"
-        return self.write(flag, lambda p: p.write_text(text, encoding="utf-8"))
+        return self.write_text(flag, json_text(data))
 
     def write_text(self, flag: str, text: str) -> Path:
         """Write ``text`` as UTF-8 (``write``).
