@@ -626,27 +626,18 @@ class Mission:
         self.end(Outcome.ENERGY, reason)
         self.fly_home()
 
-    def beyond_reach(self) -> bool:
+    def refuse_beyond_reach(self) -> None:
         """Before any capture: a single destination farther in a straight line than the whole
         battery flies (a lower bound on every way there) ends the mission at once with
         ``energy``, recorded as the energy check it is (a tour's order does the same for each
-        of its destinations).
-
-        Returns
-        -------
-        bool
-            True when the mission ended so.
-        """
-        if self.is_tour:
-            return False
+        of its destinations)."""
         straight = math.dist(self.sc.start, self.target)
-        if check_energy(self.s.energy_left_j, straight, 0.0, self.sc.energy_per_m).go:
-            return False
+        if self.is_tour or check_energy(self.s.energy_left_j, straight, 0.0, self.sc.energy_per_m).go:
+            return
         verdict = self.run(
             StageName.CHECK_ENERGY, EnergyInput(self.s.energy_left_j, straight, 0.0, self.sc.energy_per_m)
         )
         self.end(Outcome.ENERGY, f"the target is beyond the battery's reach even in a straight line: {verdict.reason}")
-        return True
 
     def iterate(self) -> None:
         """One capture, (on a tour, the order,) one decision, one leg."""
@@ -722,7 +713,7 @@ def run_mission(
         planned paths and flown tracks, and per destination what became of it.
     """
     mission = Mission(scenario, run, Strategy(strategy), turn_profile, MapSource(map_source), Method(method))
-    mission.beyond_reach()
+    mission.refuse_beyond_reach()
     while not mission.done:
         if mission.s.iterations >= max_iterations:
             mission.end(Outcome.ITERATION_LIMIT, f"{max_iterations} iterations without reaching the target")
