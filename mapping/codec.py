@@ -5,7 +5,7 @@ strings, booleans, ``None``, enums (by value), tuples (fixed or ``tuple[X, ...]`
 dicts with string keys, ``X | None``, nested dataclasses, numpy arrays (nested lists) and
 shapely geometries (GeoJSON-style geometry objects; WKT read from older logs). Floats that
 are not finite are refused (JSON has no infinity) unless the field says how to store them
-(``json_field(**INF_AS_NULL)``).
+(``json_field(infinite_as_null=True)``).
 
 A field's JSON form can be adjusted where a file format or an older log needs it, with
 ``json_field``: another key (``angle`` written as ``angle_deg``), an encode/decode pair (degrees
@@ -25,10 +25,12 @@ import types
 import typing
 from collections.abc import Callable
 from functools import cache
+from typing import Any
 
 import numpy as np
 import shapely
 import shapely.geometry
+from shapely.geometry.base import BaseGeometry
 
 
 class TextEnum(enum.StrEnum):
@@ -57,6 +59,14 @@ class JsonSpec:
 PLAIN = JsonSpec()
 
 
+def _finite_or_none(value: float) -> float | None:
+    return value if math.isfinite(value) else None
+
+
+def _none_as_inf(value) -> float:
+    return math.inf if value is None else float(value)
+
+
 def json_field(
     *,
     key: str | None = None,
@@ -65,9 +75,12 @@ def json_field(
     omit: Callable | None = None,
     old_keys: tuple[str, ...] = (),
     flatten: bool = False,
-    **field_args,
-):
-    """A ``dataclasses.field`` with its JSON form adjusted.
+    infinite_as_null: bool = False,
+    default: Any = dataclasses.MISSING,
+    default_factory: Any = dataclasses.MISSING,
+    **field_args: Any,
+) -> Any:
+    """A ``dataclasses.field`` with its JSON form adjusted (in a class made by ``json_dataclass``).
 
     Parameters
     ----------
@@ -83,28 +96,37 @@ def json_field(
         Keys older logs used for this field; read when ``key`` is absent.
     flatten : bool
         A nested dataclass written as keys beside the others, read back from them.
+    infinite_as_null : bool
+        A float written as null when it is not finite (no obstacle at all: an infinite
+        clearance), read back as infinity; sets ``encode`` and ``decode``.
+    default, default_factory
+        As ``dataclasses.field``'s (named here so that type checkers see which fields have one).
     **field_args
-        Passed to ``dataclasses.field`` (``default``, ``default_factory``, ...).
+        Passed to ``dataclasses.field`` (``repr``, ``compare``, ...).
 
     Returns
     -------
     dataclasses.Field
         The field, carrying a ``JsonSpec`` in its metadata.
     """
+    if infinite_as_null:
+        encode, decode = _finite_or_none, _none_as_inf
     spec = JsonSpec(key, encode, decode, omit, tuple(old_keys), flatten)
-    return dataclasses.field(metadata={"json": spec}, **field_args)
+    return dataclasses.field(metadata={"json": spec}, default=default, default_factory=default_factory, **field_args)
 
 
-def _finite_or_none(value: float) -> float | None:
-    return value if math.isfinite(value) else None
+@typing.dataclass_transform(field_specifiers=(dataclasses.field, json_field))
+def json_dataclass(cls: Any = None, /, **options: Any) -> Any:
+    """``dataclasses.dataclass`` for a class with ``json_field`` fields: the same class at run
+    time; it also tells type checkers (``typing.dataclass_transform``) that a ``json_field``
+    without ``default`` is a required field, as a plain ``dataclasses.field`` is.
 
-
-def _none_as_inf(value) -> float:
-    return math.inf if value is None else float(value)
-
-
-INF_AS_NULL = {"encode": _finite_or_none, "decode": _none_as_inf}
-"""``json_field(**INF_AS_NULL)``: an infinite float (no obstacle at all) is written as null."""
+    Used as ``@json_dataclass`` or ``@json_dataclass(frozen=True, ...)`` with ``dataclass``'s
+    options.
+    """
+    if cls is None:
+        return lambda c: dataclasses.dataclass(c, **options)
+    return dataclasses.dataclass(cls, **options)
 
 
 def always(_value) -> bool:
@@ -209,7 +231,7 @@ def decode_dataclass(tp, data: dict):
     return tp(**kwargs)
 
 
-def geometry_to_json(geometry: shapely.Geometry) -> dict:
+def geometry_to_json(geometry: BaseGeometry) -> dict:
     """A GeoJSON-style geometry object (``type``, ``coordinates``) with every coordinate exact:
     JSON writes a float's shortest round-trip form, where WKT keeps 16 digits and a replayed
     union of reloaded polygons could then differ from the recorded one.
@@ -227,7 +249,7 @@ def geometry_to_json(geometry: shapely.Geometry) -> dict:
     return shapely.geometry.mapping(geometry)
 
 
-def geometry_from_json(data) -> shapely.Geometry:
+def geometry_from_json(data) -> BaseGeometry:
     """The geometry ``geometry_to_json`` wrote (or WKT text, as logs before it hold).
 
     Parameters
@@ -271,13 +293,13 @@ def to_json(obj):
         return obj
     if isinstance(obj, float):
         if not math.isfinite(obj):
-            raise ValueError(f"JSON has no {obj}: give the field json_field(**INF_AS_NULL), or store None")
+            raise ValueError(f"JSON has no {obj}: give the field json_field(infinite_as_null=True), or store None")
         return obj
     if isinstance(obj, np.generic):
         return to_json(obj.item())
     if isinstance(obj, np.ndarray):
         return obj.tolist()
-    if isinstance(obj, shapely.Geometry):
+    if isinstance(obj, BaseGeometry):
         return geometry_to_json(obj)
     if dataclasses.is_dataclass(obj):
         if hasattr(obj, "to_dict") and not getattr(type(obj), "_codec", False):

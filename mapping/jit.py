@@ -9,10 +9,18 @@ command line starts without numba).
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any
+
 from uavplan.mapping.jit_cache import configure
 
 configure()
 
-from numba import njit, prange  # noqa: E402 (after the cache is configured)
+import numba  # noqa: E402 (after the cache is configured)
+
+# Typed loosely on purpose: numba's own overloads do not accept options unpacked from a shared
+# dict (``@njit(**LEAF)``), and a compiled function is called like the Python one it wraps.
+njit: Callable[..., Any] = numba.njit
+prange: Callable[..., range] = numba.prange
 
 __all__ = ["njit", "prange"]

@@ -16,6 +16,7 @@ from __future__ import annotations
 import hashlib
 import os
 from pathlib import Path
+from typing import Any
 
 _COMPILED_PACKAGES = ("planning", "perception", "mission")
 # numba's locators after ours, as it orders them, for a cache folder we cannot make
@@ -88,8 +89,9 @@ def configure() -> None:
     _done = True
     import numba
 
+    config: Any = numba.config  # its settings are module attributes numba reads when it compiles
     if not os.environ.get("NUMBA_CACHE_DIR"):
         base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "uavplan"
-        numba.config.CACHE_DIR = str(base / f"numba-{source_hash()}")
+        config.CACHE_DIR = str(base / f"numba-{source_hash()}")
     if not os.environ.get("NUMBA_CACHE_LOCATOR_CLASSES"):
-        numba.config.CACHE_LOCATOR_CLASSES = ",".join((f"{__name__}.DeferredCacheLocator", *_FALLBACK_LOCATORS))
+        config.CACHE_LOCATOR_CLASSES = ",".join((f"{__name__}.DeferredCacheLocator", *_FALLBACK_LOCATORS))

@@ -19,12 +19,12 @@ are what the no-path proof (``mission.no_path``) and the free-space strategy
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 import shapely
+from shapely.geometry.base import BaseGeometry
 
-from uavplan.mapping.codec import Codec, json_field
+from uavplan.mapping.codec import Codec, json_dataclass, json_field
 from uavplan.mapping.obstacle_map import ObstacleMap, PolygonObstacle, polygon_parts
 
 DISK_SEGMENTS = 64  # per quarter circle: the inscribed polygon is within 0.01 % of the radius
@@ -75,6 +75,8 @@ def free_region(center, sector_ranges_m, sector_deg: float | None = None, *, sta
     cx, cy = center
     ranges = np.asarray(sector_ranges_m, dtype=float)
     if starts_deg is None:
+        if sector_deg is None:
+            raise ValueError("give sector_deg or starts_deg")
         starts_deg = np.arange(len(ranges)) * sector_deg
     starts = np.radians(np.asarray(starts_deg, dtype=float))
     ends = np.append(starts[1:], starts[0] + 2 * math.pi)
@@ -161,17 +163,17 @@ def thin_evidence(evidence, cell: float = EVIDENCE_CELL_M) -> np.ndarray:
     return np.round(ev[order][first], 3)
 
 
-@dataclass(frozen=True, eq=False)
+@json_dataclass(frozen=True, eq=False)
 class KnownMap(Codec):
     """The certified free region and the known area (shapely geometries, local metres), and
     the evidence of walls seen: (K, 3) rows x, y, u (m). Logs before GeoJSON geometry wrote
     ``free_wkt`` / ``area_wkt``: still read."""
 
-    free: shapely.Geometry = json_field(old_keys=("free_wkt",))
-    area: shapely.Geometry = json_field(old_keys=("area_wkt",))
+    free: BaseGeometry = json_field(old_keys=("free_wkt",))
+    area: BaseGeometry = json_field(old_keys=("area_wkt",))
     evidence: np.ndarray = evidence_field()
 
-    def blocked(self) -> shapely.Geometry:
+    def blocked(self) -> BaseGeometry:
         """Everything inside the known area that no view certified free.
 
         Returns
@@ -182,7 +184,7 @@ class KnownMap(Codec):
         return self.area.difference(self.free)
 
 
-def merge_view(known: KnownMap | None, center, horizon_m: float, free: shapely.Geometry, evidence=None) -> KnownMap:
+def merge_view(known: KnownMap | None, center, horizon_m: float, free: BaseGeometry, evidence=None) -> KnownMap:
     """Add one view (the region it certifies free round ``center``, its evidence) to what is known.
 
     Parameters

@@ -7,13 +7,12 @@ obstacles like any other, so the path keeps rho from it too.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
 from functools import cached_property
 
 import numpy as np
 import shapely
 
-from uavplan.mapping.codec import Codec, is_empty, json_field
+from uavplan.mapping.codec import Codec, is_empty, json_dataclass, json_field
 from uavplan.mapping.rectangle import Rectangle, corners_of, sides_of
 
 Ring = tuple[tuple[float, float], ...]
@@ -68,7 +67,7 @@ def ring_is_convex(ring: np.ndarray) -> bool:
     return bool(np.all(turns > 0) or np.all(turns < 0))
 
 
-@dataclass(frozen=True)
+@json_dataclass(frozen=True)
 class PolygonObstacle(Codec):
     """A polygonal obstacle: an exterior ring and optional holes (courtyards: free space).
     JSON: ``{"exterior": [[x, y], ...], "holes": [...]}`` (no ``holes`` when there are none)."""
@@ -133,7 +132,7 @@ def box_ring(xmin: float, ymin: float, xmax: float, ymax: float) -> Ring:
     return ((xmin, ymin), (xmax, ymin), (xmax, ymax), (xmin, ymax))
 
 
-@dataclass(frozen=True)
+@json_dataclass(frozen=True)
 class ObstacleMap(Codec):
     """Obstacles (rectangles and polygons) and an optional boundary ring, in metres (ENU).
 
@@ -229,7 +228,7 @@ class ObstacleMap(Codec):
 
     @cached_property
     def _geometries(self) -> np.ndarray:
-        rects = shapely.polygons(corners_of(self.rectangles))
+        rects = np.asarray(shapely.polygons(corners_of(self.rectangles)))
         polys = [p.to_shapely() for p in self.polygons]
         return np.concatenate([np.atleast_1d(rects), np.array(polys, dtype=object)]).astype(object)
 

@@ -3,11 +3,10 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import numpy as np
 
-from uavplan.mapping.codec import Codec, json_field
+from uavplan.mapping.codec import Codec, json_dataclass, json_field
 
 
 def radians_of_degrees(deg: float) -> float:
@@ -28,7 +27,7 @@ def radians_of_degrees(deg: float) -> float:
     return math.radians(math.fmod(float(deg), 360.0))
 
 
-@dataclass(frozen=True)
+@json_dataclass(frozen=True)
 class Rectangle(Codec):
     """A rectangle in the local ENU frame.
 

@@ -188,7 +188,7 @@ def check_number(value: Any, source: str | None, field: str, *, positive: bool =
         v = float(value)
     except OverflowError:
         raise InputError(
-            f"beyond the range of a float (about 10^{int(value.bit_length() * math.log10(2))})", source, field
+            f"beyond the range of a float (about 10^{int(int(value).bit_length() * math.log10(2))})", source, field
         ) from None
     if not math.isfinite(v):
         raise InputError(f"must be finite, got {value!r}", source, field)

@@ -251,7 +251,7 @@ class World:
         ndarray, shape (N,)
             The distances (m).
         """
-        pts = shapely.points(np.asarray(xy, dtype=float).reshape(-1, 2))
+        pts = np.asarray(shapely.points(np.asarray(xy, dtype=float).reshape(-1, 2)))
         _, tree = self._tall_index(float(altitude))
         out = np.full(len(pts), np.inf)
         if tree is not None and len(pts):
@@ -365,7 +365,8 @@ def prism_mesh(footprint: shapely.Polygon, height: float):
     rings = [np.asarray(r.coords)[:-1] for r in (footprint.exterior, *footprint.interiors)]
     ring = np.vstack(rings)
     n = len(ring)
-    tris = [np.asarray(t.exterior.coords)[:3] for t in shapely.constrained_delaunay_triangles(footprint).geoms]
+    triangles = shapely.get_parts(shapely.constrained_delaunay_triangles(footprint))
+    tris = [shapely.get_coordinates(t)[:3] for t in triangles]
     index = {tuple(p): k for k, p in enumerate(ring.tolist())}
     cap = np.array([[index[tuple(p)] for p in t.tolist()] for t in tris])
     cap = np.array([t if shapely.LinearRing(ring[t]).is_ccw else t[::-1] for t in cap])

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-from uavplan.mapping.codec import Codec, json_field
+from uavplan.mapping.codec import Codec, json_dataclass, json_field
 from uavplan.mapping.errors import InputError
 from uavplan.mapping.obstacle_map import ObstacleMap, PolygonObstacle, box_ring
 from uavplan.mapping.rectangle import Rectangle, radians_of_degrees
@@ -27,7 +27,7 @@ WORLD_KEYS = {"rho", "speed", "start", "goal", "goals", "bounds", "rectangles", 
 RECTANGLE_KEYS = {"center", "width", "length", "angle_deg", "height", "name"}
 
 
-@dataclass(frozen=True)
+@json_dataclass(frozen=True)
 class PlanningProblem(Codec):
     """One planning problem: obstacles, start A, goal B, safety distance rho (m), speed v (m/s).
     JSON (a stage record, not the world file: see ``parse_world``): the fields, the obstacles

@@ -26,9 +26,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import shapely
 
-from uavplan.mapping.codec import INF_AS_NULL, Codec, is_empty, json_field
+from uavplan.mapping.codec import Codec, is_empty, json_dataclass, json_field
 from uavplan.mapping.jit import njit
 from uavplan.mapping.obstacle_map import ObstacleMap
+from uavplan.mapping.points import xy as point_xy
 from uavplan.mission.virtual_point import SpeedProfile, constant_speed, piece_ends, sample, sample_pieces
 from uavplan.planning.exact.method import pieces_from_json, pieces_to_json
 
@@ -70,7 +71,7 @@ class Disturbances:
     seed: int = 0
 
 
-@dataclass(frozen=True)
+@json_dataclass(frozen=True)
 class FlightInput(Codec):
     """Everything one flight needs: the path (m), cruise speed (m/s), V's speed profile."""
 
@@ -245,7 +246,7 @@ def clearance(trajectory: Trajectory, obstacles: ObstacleMap) -> Clearance:
 REPORT_EVERY_S = 0.5  # the flight report keeps the UAV's track every half second
 
 
-@dataclass(frozen=True)
+@json_dataclass(frozen=True)
 class FlightReport(Codec):
     """Where the flight ended and how it went (m): the UAV's track, V(t) and the tracking error
     |V - D| every ``REPORT_EVERY_S`` (and at the end). ``min_clearance_m`` is infinite (null in
@@ -255,7 +256,7 @@ class FlightReport(Codec):
     track: tuple[tuple[float, float], ...]
     length_m: float
     max_error_m: float
-    min_clearance_m: float = json_field(**INF_AS_NULL)
+    min_clearance_m: float = json_field(infinite_as_null=True)
     collision: bool
     flight_time_s: float
     virtual: tuple[tuple[float, float], ...] = ()
@@ -286,7 +287,7 @@ class FlightReport(Codec):
 
         length = float(np.hypot(*np.diff(trajectory.uav, axis=0).T).sum())
         return cls(
-            tuple(map(float, trajectory.uav[-1])),
+            point_xy(trajectory.uav[-1]),
             tuple(map(tuple, every(trajectory.uav).tolist())),
             length,
             trajectory.max_error,

@@ -37,10 +37,12 @@ home). The tour ends
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import field
 
-from uavplan.mapping.codec import INF_AS_NULL, Codec, TextEnum, always, json_field
+from uavplan.mapping.codec import Codec, TextEnum, always, json_dataclass, json_field
 from uavplan.mapping.known_map import KnownMap, planning_map
+from uavplan.mapping.obstacle_map import ObstacleMap
+from uavplan.mapping.points import xy as point_xy
 from uavplan.mapping.scenario import Scenario
 from uavplan.mapping.world_file import PlanningProblem
 from uavplan.mission.energy import EnergyInput, check_energy
@@ -123,7 +125,7 @@ mission benchmark measured better than the paper's interest points (``uavplan be
 README, ``uavplan mission``). ``uavplan plan`` keeps the paper's method as its default."""
 
 
-@dataclass
+@json_dataclass
 class MissionSummary(Codec):
     """What happened (SI units); ``iterations`` counts the captures."""
 
@@ -136,7 +138,7 @@ class MissionSummary(Codec):
     distance_m: float = 0.0
     energy_used_j: float = 0.0
     energy_left_j: float = 0.0
-    min_clearance_m: float = json_field(**INF_AS_NULL, default=math.inf)
+    min_clearance_m: float = json_field(infinite_as_null=True, default=math.inf)
     max_tracking_error_m: float = 0.0
     position: tuple[float, float] = (0.0, 0.0)
     escapes: int = 0
@@ -163,7 +165,7 @@ class Mission:
         map_source: MapSource = MapSource.FREE_REGION,
         method: Method = MISSION_METHOD,
     ):
-        self.sc, self.run, self.turn_profile, self.map_source = scenario, run, turn_profile, map_source
+        self.scenario, self.run, self.turn_profile, self.map_source = scenario, run, turn_profile, map_source
         self.plan_stage = StageName.PLAN_EXACT if method == Method.EXACT else StageName.PLAN
         self.camera = Camera.of_settings(scenario.camera)
         self.settings = ExtractionSettings.for_noise(scenario.noise)
@@ -171,14 +173,14 @@ class Mission:
         self.is_tour = len(self.destinations) > 1 or scenario.return_home  # a tour comes home
         self.current: int | None = None if self.is_tour else 0
         self.target = self.destinations[0].point
-        self.s = MissionSummary(
+        self.summary = MissionSummary(
             strategy=strategy,
             map_source=map_source,
             method=method,
             energy_left_j=scenario.battery_j,
-            position=tuple(scenario.start),
+            position=point_xy(scenario.start),
         )
-        self.s.destinations = [
+        self.summary.destinations = [
             {
                 "index": k,
                 "name": d.name,
@@ -189,16 +191,16 @@ class Mission:
             }
             for k, d in enumerate(self.destinations)
         ]
-        self._looked_at = None  # where the last capture was taken
+        self._looked_at: tuple[float, float] | None = None  # where the last capture was taken
         self.deferred: set[int] = set()  # tour destinations once unresolved: tried again after the others
         self.homing = False  # a tour after its last destination: home is the target
         self.route = [tuple(scenario.start)]  # the way flown (planned vertices): known safe
         self.route_m = 0.0
         self.known: KnownMap | None = None
         self.state = NavigationState(strategy)
-        self._map = None  # (known map, position, planning map): see planning_map()
+        self._map: tuple[KnownMap, tuple[float, float], ObstacleMap] | None = None  # see planning_map()
         # What the UAV knows of where it is (its GNSS fix): every decision and plan starts
-        # there; ``s.position`` is the truth, for rendering and judging only.
+        # there; ``summary.position`` is the truth, for rendering and judging only.
         self.fix = self.fix_at(scenario.start, 1)
 
     def fix_at(self, xy, iteration: int) -> tuple[float, float]:
@@ -218,8 +220,8 @@ class Mission:
         tuple of float
             The fix (m).
         """
-        noise = self.sc.noise
-        dx, dy, _ = pose_error(capture_seed(self.sc, iteration), noise.gnss_sigma_m, noise.heading_sigma_deg)
+        noise = self.scenario.noise
+        dx, dy, _ = pose_error(capture_seed(self.scenario, iteration), noise.gnss_sigma_m, noise.heading_sigma_deg)
         return (float(xy[0]) + dx, float(xy[1]) + dy)
 
     # -- endings -------------------------------------------------------------------------------
@@ -235,10 +237,10 @@ class Mission:
         reason : str
             Why, for the summary.
         """
-        entry = self.s.destinations[k]
-        entry["status"], entry["reason"], entry["iteration"] = status, reason, self.s.iterations
+        entry = self.summary.destinations[k]
+        entry["status"], entry["reason"], entry["iteration"] = status, reason, self.summary.iterations
         if status == DestinationStatus.REACHED:
-            self.s.visit_order.append(self.destinations[k].name)
+            self.summary.visit_order.append(self.destinations[k].name)
         if k == self.current and self.is_tour:
             self.current = None
 
@@ -251,7 +253,7 @@ class Mission:
         tuple of int
             Their indices.
         """
-        waiting = tuple(e["index"] for e in self.s.destinations if e["status"] == DestinationStatus.PENDING)
+        waiting = tuple(e["index"] for e in self.summary.destinations if e["status"] == DestinationStatus.PENDING)
         fresh = tuple(k for k in waiting if k not in self.deferred)
         return fresh or waiting
 
@@ -270,9 +272,11 @@ class Mission:
             if self.homing:  # no way home found by the strategy: the known way
                 self.fly_home()
                 self.end_tour(f"the strategy found no way home ({reason}): flew the known way")
-            elif self._defers(outcome):
+            elif self.current is not None and self._defers(outcome):
                 self.deferred.add(self.current)  # tried again after the others: the map will know more
-                self.s.destinations[self.current]["reason"] = f"deferred after iteration {self.s.iterations}: {reason}"
+                self.summary.destinations[self.current]["reason"] = (
+                    f"deferred after iteration {self.summary.iterations}: {reason}"
+                )
                 self.current = None
             elif self.current is not None:
                 self.settle(self.current, DestinationStatus.SKIPPED, f"{outcome.value}: {reason}")
@@ -282,8 +286,8 @@ class Mission:
             self.settle(0, status, reason)
         for k in self.pending():
             self.settle(k, DestinationStatus.NOT_ATTEMPTED, f"{outcome.value}: {reason}")
-        self.s.outcome, self.s.reason = outcome, reason
-        self.s.known = self.known
+        self.summary.outcome, self.summary.reason = outcome, reason
+        self.summary.known = self.known
 
     def _defers(self, outcome: Outcome) -> bool:
         """Whether ending ``outcome`` now only defers the tour's current destination: its first
@@ -298,24 +302,31 @@ class Mission:
         )
 
     @property
+    def seen(self) -> KnownMap:
+        """The known map, which every step after the first capture reads."""
+        if self.known is None:
+            raise RuntimeError("the known map was read before the first capture")
+        return self.known
+
+    @property
     def done(self) -> bool:
-        return self.s.outcome != Outcome.RUNNING
+        return self.summary.outcome != Outcome.RUNNING
 
     # -- the steps -----------------------------------------------------------------------------
     def look(self) -> None:
         """Paper step 2 and the map: photograph on the spot, extract, merge. (On a tour, not
         again where the UAV already looked: after a destination skipped it has not moved.)"""
-        if self.is_tour and self._looked_at == tuple(self.s.position):
+        if self.is_tour and self._looked_at == point_xy(self.summary.position):
             return
-        self.s.iterations += 1
-        self._looked_at = tuple(self.s.position)
-        sc, k = self.sc, self.s.iterations
+        self.summary.iterations += 1
+        self._looked_at = point_xy(self.summary.position)
+        sc, k = self.scenario, self.summary.iterations
         seen_within = sc.horizon + 50  # m: the camera's range (perception.synthetic's default margin)
         photos = self.run(
             StageName.CAPTURE,
             CaptureInput(
-                sc.world.around(self.s.position, seen_within),  # the buildings in the camera's range
-                self.s.position,
+                sc.world.around(self.summary.position, seen_within),  # the buildings in the camera's range
+                self.summary.position,
                 sc.altitude,
                 self.camera,
                 sc.camera.photos,
@@ -326,7 +337,7 @@ class Mission:
                 sc.noise.heading_sigma_deg,
             ),
         )
-        self.fix = tuple(map(float, photos.photos[0].position[:2]))
+        self.fix = point_xy(photos.photos[0].position)
         extraction = self.run(StageName.EXTRACT, ExtractInput(photos, self.camera, sc.horizon, self.settings))
         self.known = self.run(StageName.BUILD_MAP, MapInput(self.known, extraction, self.map_source))
 
@@ -339,7 +350,7 @@ class Mission:
         float
             The margin (m).
         """
-        return max(TRACKING_MARGIN_M, self.s.max_tracking_error_m) + 3 * self.sc.noise.gnss_sigma_m
+        return max(TRACKING_MARGIN_M, self.summary.max_tracking_error_m) + 3 * self.scenario.noise.gnss_sigma_m
 
     def order(self) -> bool:
         """A tour's next destination: the ``order_tour`` stage before every leg; the ones the
@@ -350,18 +361,18 @@ class Mission:
         bool
             True when there is a destination to go to; False when the UAV goes home.
         """
-        sc = self.sc
+        sc = self.scenario
         choice = self.run(
             StageName.ORDER_TOUR,
             TourInput(
                 self.known,
-                tuple(self.fix),
-                tuple(sc.start),
+                self.fix,
+                point_xy(sc.start),
                 self.destinations,
                 self.pending(),
                 self.current,
                 sc.rho,
-                self.s.energy_left_j,
+                self.summary.energy_left_j,
                 sc.energy_per_m,
             ),
         )
@@ -372,8 +383,8 @@ class Mission:
                 f"energy: the estimated rest of the tour and the way home do not fit ({choice.reason})",
             )
         if not choice.order:
-            self.homing, self.target = True, tuple(sc.start)
-            self.state = NavigationState(self.s.strategy)
+            self.homing, self.target = True, point_xy(sc.start)
+            self.state = NavigationState(self.summary.strategy)
             if math.dist(self.fix, sc.start) <= arrival_tolerance(sc):
                 self.end_tour("home")
                 return False
@@ -381,7 +392,7 @@ class Mission:
         if choice.order[0] != self.current:
             self.current = choice.order[0]
             self.target = self.destinations[self.current].point
-            self.state = NavigationState(self.s.strategy)  # a new destination: the strategy starts afresh
+            self.state = NavigationState(self.summary.strategy)  # a new destination: the strategy starts afresh
         return True
 
     def end_tour(self, how: str) -> None:
@@ -393,7 +404,7 @@ class Mission:
         how : {"reached", "energy", "partial"}
             How the tour ended.
         """
-        statuses = [e["status"] for e in self.s.destinations]
+        statuses = [e["status"] for e in self.summary.destinations]
         reached = statuses.count(DestinationStatus.REACHED)
         if DestinationStatus.NOT_ATTEMPTED in statuses:
             outcome = Outcome.ENERGY
@@ -403,7 +414,7 @@ class Mission:
 
     def fly_home(self) -> None:
         """Home by the shorter of the planned way and the route flown back."""
-        if len(self.route) <= 1 or math.dist(self.fix, self.sc.start) < REACHED_M:
+        if len(self.route) <= 1 or math.dist(self.fix, self.scenario.start) < REACHED_M:
             return
         _, planned = self.way_home_m(self.fix, 0.0)
         if planned is None:
@@ -411,7 +422,7 @@ class Mission:
             path[0] = tuple(self.fix)
         else:  # an exact way home is flown on its arcs
             path, pieces = list(planned.path), planned.pieces if isinstance(planned, ExactResult) else ()
-        self.fly(path, self.sc.seed + HOME_SEED, pieces)
+        self.fly(path, self.scenario.seed + HOME_SEED, pieces)
 
     def choose(self) -> Target | None:
         """Paper step 3, by the strategy; None when the mission must stop (and why).
@@ -423,7 +434,9 @@ class Mission:
         """
         choice = self.run(
             StageName.CHOOSE_TARGET,
-            TargetInput(self.known, self.fix, self.target, self.sc.rho, self.margin_m(), self.sc.horizon, self.state),
+            TargetInput(
+                self.seen, self.fix, self.target, self.scenario.rho, self.margin_m(), self.scenario.horizon, self.state
+            ),
         )
         self.state = choice.state
         if choice.verdict == Verdict.NO_PATH:
@@ -431,11 +444,11 @@ class Mission:
             return None
         if choice.verdict == Verdict.UNRESOLVED:
             if not self._defers(Outcome.UNRESOLVED):
-                self.s.uncertain_places.extend(p.to_dict() for p in choice.places)  # not when only deferred
+                self.summary.uncertain_places.extend(p.to_dict() for p in choice.places)  # not when only deferred
             self.end(Outcome.UNRESOLVED, choice.reason)
             return None
-        self.s.temporary_targets.append(list(choice.target.point))
-        self.s.target_kinds.append(choice.target.kind.value)
+        self.summary.temporary_targets.append(list(choice.target.point))
+        self.summary.target_kinds.append(choice.target.kind.value)
         return choice.target
 
     def energy_allows(self, leg_m: float, home_m: float) -> bool:
@@ -454,13 +467,13 @@ class Mission:
             Whether to go (else the UAV goes home).
         """
         verdict = self.run(
-            StageName.CHECK_ENERGY, EnergyInput(self.s.energy_left_j, leg_m, home_m, self.sc.energy_per_m)
+            StageName.CHECK_ENERGY, EnergyInput(self.summary.energy_left_j, leg_m, home_m, self.scenario.energy_per_m)
         )
         if not verdict.go:
             self.go_home(verdict.reason)
         return verdict.go
 
-    def planning_map(self):
+    def planning_map(self) -> ObstacleMap:
         """The certified map to plan in, built once per known map and position (the leg, the
         escape check and the way home of one iteration share it).
 
@@ -469,9 +482,9 @@ class Mission:
         ObstacleMap
             The known map as obstacles inside its known area.
         """
-        key = (self.known, tuple(self.fix))
-        if self._map is None or self._map[0] is not key[0] or self._map[1] != key[1]:
-            self._map = (*key, planning_map(self.known, self.fix))
+        known, fix = self.seen, self.fix
+        if self._map is None or self._map[0] is not known or self._map[1] != fix:
+            self._map = (known, fix, planning_map(known, fix))
         return self._map[2]
 
     def problem(self, start, goal) -> PlanningProblem:
@@ -487,7 +500,7 @@ class Mission:
         PlanningProblem
             The map, ends, rho and speed.
         """
-        return PlanningProblem(self.planning_map(), tuple(start), tuple(goal), self.sc.rho, self.sc.speed)
+        return PlanningProblem(self.planning_map(), tuple(start), tuple(goal), self.scenario.rho, self.scenario.speed)
 
     def start_point(self) -> tuple[tuple[float, float], list]:
         """Where to plan from, and the straight way out first when the UAV stands inside rho.
@@ -499,7 +512,7 @@ class Mission:
         lead : list
             The way out to it, [] when the UAV may plan from where it is.
         """
-        here = tuple(self.fix)
+        here = self.fix
         problem = self.problem(here, here)
         from uavplan.planning.interest_points.planner import check_endpoints
 
@@ -507,8 +520,8 @@ class Mission:
             check_endpoints(problem)
             return here, []
         except StartTooCloseError:
-            out = self.run(StageName.ESCAPE, EscapeInput(self.known, here, self.sc.rho))
-            self.s.escapes += 1
+            out = self.run(StageName.ESCAPE, EscapeInput(self.seen, here, self.scenario.rho))
+            self.summary.escapes += 1
             return out.point, [here]
         except PlanningError:
             return here, []
@@ -569,10 +582,10 @@ class Mission:
             (length in m, the plan home, or None when the route flown is shorter).
         """
         back = leg_m + self.route_m
-        if math.dist(frm, self.sc.start) < REACHED_M:
+        if math.dist(frm, self.scenario.start) < REACHED_M:
             return 0.0, None
         try:
-            home = self.run(self.plan_stage, self.problem(frm, self.sc.start))
+            home = self.run(self.plan_stage, self.problem(frm, self.scenario.start))
         except PlanningError:
             return back, None
         return (home.polyline_length_m, home) if home.polyline_length_m < back else (back, None)
@@ -590,18 +603,22 @@ class Mission:
             The path as segments and arcs (the exact method's): V follows the arcs; (): the
             polyline.
         """
-        sc = self.sc
+        sc = self.scenario
         noise = Disturbances(wind=sc.wind, gnss_sigma=sc.noise.gnss_sigma_m, seed=seed)
         turn = TURN_ERROR_RHO * sc.rho if self.turn_profile else None
         flight = FlightInput(
-            tuple(map(tuple, path)), sc.speed, disturbances=noise, start=tuple(self.s.position), pieces=tuple(pieces)
+            tuple(map(tuple, path)),
+            sc.speed,
+            disturbances=noise,
+            start=point_xy(self.summary.position),
+            pieces=tuple(pieces),
         )
         # the truth that can be nearest to this leg (the whole town's clearance, at a town's size
         # not recorded with every leg): the flight strays a few metres from the path, the
         # margin is the horizon
-        truth = sc.world.obstacles_near(sc.altitude, [self.s.position, *flight.path], sc.horizon)
+        truth = sc.world.obstacles_near(sc.altitude, [self.summary.position, *flight.path], sc.horizon)
         report = self.run(StageName.FLY, FlyInput(flight, truth, turn))
-        s = self.s
+        s = self.summary
         s.distance_m += report.length_m
         s.energy_used_j += sc.energy_per_m * report.length_m
         s.energy_left_j = sc.battery_j - s.energy_used_j
@@ -631,11 +648,11 @@ class Mission:
         battery flies (a lower bound on every way there) ends the mission at once with
         ``energy``, recorded as the energy check it is (a tour's order does the same for each
         of its destinations)."""
-        straight = math.dist(self.sc.start, self.target)
-        if self.is_tour or check_energy(self.s.energy_left_j, straight, 0.0, self.sc.energy_per_m).go:
+        straight = math.dist(self.scenario.start, self.target)
+        if self.is_tour or check_energy(self.summary.energy_left_j, straight, 0.0, self.scenario.energy_per_m).go:
             return
         verdict = self.run(
-            StageName.CHECK_ENERGY, EnergyInput(self.s.energy_left_j, straight, 0.0, self.sc.energy_per_m)
+            StageName.CHECK_ENERGY, EnergyInput(self.summary.energy_left_j, straight, 0.0, self.scenario.energy_per_m)
         )
         self.end(Outcome.ENERGY, f"the target is beyond the battery's reach even in a straight line: {verdict.reason}")
 
@@ -647,7 +664,7 @@ class Mission:
         goal = self.choose()
         if goal is None:
             return
-        straight_home = math.dist(goal.point, self.sc.start)
+        straight_home = math.dist(goal.point, self.scenario.start)
         if not self.energy_allows(math.dist(self.fix, goal.point), straight_home):
             return
         planned = self.plan(goal)
@@ -655,22 +672,22 @@ class Mission:
             return
         path, length, goal, pieces = planned
         home_m = length + self.route_m  # the leg back and the route flown: a way home always known
-        if not check_energy(self.s.energy_left_j, length, home_m, self.sc.energy_per_m).go:
+        if not check_energy(self.summary.energy_left_j, length, home_m, self.scenario.energy_per_m).go:
             home_m, _ = self.way_home_m(goal.point, length)  # only then is a shorter way worth planning
         if not self.energy_allows(length, home_m):
             return
-        self.s.planned_paths.append([list(p) for p in path])
-        self.fly(path, self.sc.seed + self.s.iterations, pieces)
+        self.summary.planned_paths.append([list(p) for p in path])
+        self.fly(path, self.scenario.seed + self.summary.iterations, pieces)
         self.route.extend(tuple(p) for p in path[1:])
         self.route_m += length
         near = goal.kind in (TargetKind.TARGET, TargetKind.NEAREST)  # the nearest certifiable point may be close enough
-        if near and math.dist(self.fix, self.target) <= arrival_tolerance(self.sc):
+        if near and math.dist(self.fix, self.target) <= arrival_tolerance(self.scenario):
             if self.homing:
-                self.end_tour(f"home after {self.s.iterations} iterations")
-            elif self.is_tour:
-                self.settle(self.current, DestinationStatus.REACHED, f"after {self.s.iterations} iterations")
+                self.end_tour(f"home after {self.summary.iterations} iterations")
+            elif self.is_tour and self.current is not None:
+                self.settle(self.current, DestinationStatus.REACHED, f"after {self.summary.iterations} iterations")
             else:
-                self.end(Outcome.REACHED, f"at the target after {self.s.iterations} iterations")
+                self.end(Outcome.REACHED, f"at the target after {self.summary.iterations} iterations")
 
 
 def run_mission(
@@ -715,9 +732,9 @@ def run_mission(
     mission = Mission(scenario, run, Strategy(strategy), turn_profile, MapSource(map_source), Method(method))
     mission.refuse_beyond_reach()
     while not mission.done:
-        if mission.s.iterations >= max_iterations:
+        if mission.summary.iterations >= max_iterations:
             mission.end(Outcome.ITERATION_LIMIT, f"{max_iterations} iterations without reaching the target")
             break
         mission.iterate()
-    mission.s.known = mission.known
-    return mission.s
+    mission.summary.known = mission.known
+    return mission.summary

@@ -24,7 +24,7 @@ import numpy as np
 import shapely
 from shapely.ops import nearest_points
 
-from uavplan.mapping.codec import Codec, TextEnum, is_empty, json_field
+from uavplan.mapping.codec import Codec, TextEnum, is_empty, json_dataclass, json_field
 from uavplan.mapping.known_map import KnownMap
 from uavplan.mission.no_path import narrowest_gap, prove_no_path
 from uavplan.mission.strategies.bug1 import (
@@ -92,7 +92,7 @@ class TargetInput(Codec):
     state: NavigationState
 
 
-@dataclass(frozen=True)
+@json_dataclass(frozen=True)
 class TargetChoice(Codec):
     """Go to ``target``, or stop (``no_path`` proven, or ``unresolved``) and why; the new state."""
 
@@ -207,8 +207,8 @@ def free_space_step(i: TargetInput, region) -> TargetChoice:
                 + "".join(f"; {p.describe()}" for p in places),
                 places,
             )
-        point, along, after = leave_point(path, region)
-        point = _with_margin(i, point)
+        leave, along, after = leave_point(path, region)
+        point = _with_margin(i, leave)
         if math.dist(point, i.position) >= PROGRESS_RHO * i.rho or after is None:
             state = replace(i.state, given_up=tuple(zones))
             return _go(
@@ -298,6 +298,7 @@ def bug1_step(i: TargetInput, region) -> TargetChoice:
             return _go(i, p, TargetKind.CLOSEST, state, "toward the target")
         walls = walls_seen(i.known.evidence, flyable_keep_m(i.rho, i.margin_m)) if b.mode == Bug1Mode.LEAVE else None
         if walls is not None and same_obstacle(walls, b.hit, _ahead(i)):
+            assert b.closest_distance_m is not None  # a lap (LEAVE) starts at a hit point, closest known
             better = closest_on_contour(obstacle_near(walls, b.hit), region, i.target)
             if better is not None and better[1] < b.closest_distance_m - PROGRESS_RHO * i.rho:
                 b = replace(b, mode=Bug1Mode.RETURN, closest=better[0], closest_distance_m=better[1])
@@ -311,6 +312,7 @@ def bug1_step(i: TargetInput, region) -> TargetChoice:
             return _bug1_unproven(i, region, "Bug1 went round the obstacle and its closest point leads no closer")
         b = hit_state(b, i.position, i.target)  # a new obstacle (or the first)
     if b.mode == Bug1Mode.RETURN:
+        assert b.closest is not None  # every way into RETURN sets it
         if math.dist(i.position, b.closest) > PROGRESS_RHO * i.rho:
             return _go(
                 i,

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 import shapely.ops
+from shapely.geometry.base import BaseGeometry
 
 from uavplan.mapping.codec import Codec
 from uavplan.mapping.known_map import evidence_array
@@ -35,7 +36,7 @@ class Proof(Codec):
     reason: str
 
 
-def forbidden_region(evidence: np.ndarray, rho: float) -> shapely.Geometry:
+def forbidden_region(evidence: np.ndarray, rho: float) -> BaseGeometry:
     """The union of the disks of radius ``rho - u`` round the evidence (points with u >= rho
     forbid nothing), inscribed polygons.
 
@@ -94,7 +95,7 @@ def prove_no_path(evidence: np.ndarray, position, target, rho: float) -> Proof:
     )
 
 
-def _uavs_piece(ev: np.ndarray, forbidden, position, target, rho: float) -> shapely.Geometry:
+def _uavs_piece(ev: np.ndarray, forbidden, position, target, rho: float) -> BaseGeometry:
     """The piece of the plane outside ``forbidden`` (in a box round everything, with room to go
     round) that the UAV is in, or nearest to it (the UAV may stand a little inside rho)."""
     pts = np.vstack([ev[:, :2], [position, target]])

@@ -20,7 +20,7 @@ from dataclasses import dataclass, replace
 import cv2
 import numpy as np
 
-from uavplan.mapping.codec import Codec, TextEnum, json_field
+from uavplan.mapping.codec import Codec, TextEnum, json_dataclass, json_field
 from uavplan.mapping.known_map import KnownMap, merge_view
 from uavplan.mapping.obstacle_map import ObstacleMap
 from uavplan.mapping.world import World
@@ -92,10 +92,13 @@ def photos_from_records(records: list[dict]) -> tuple[Photo, ...]:
     """
     if records and "png_base64" not in records[0]:
         raise ValueError("the log keeps only the photos' digests: run their capture again (uavplan replay does)")
-    out = []
+    out: list[Photo] = []
     for data in records:
         png = np.frombuffer(base64.b64decode(data["png_base64"]), np.uint8)
-        rgb = cv2.cvtColor(cv2.imdecode(png, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
+        bgr = cv2.imdecode(png, cv2.IMREAD_COLOR)
+        if bgr is None:
+            raise ValueError(f"photo {len(out) + 1} of the record is not an image OpenCV can read")
+        rgb = cv2.cvtColor(bgr, cv2.COLOR_BGR2RGB)
         out.append(Photo(rgb, tuple(data["position"]), data["yaw"]))
     return tuple(out)
 
@@ -121,7 +124,7 @@ class CaptureInput(Codec):
     heading_sigma_deg: float = 0.0
 
 
-@dataclass(frozen=True)
+@json_dataclass(frozen=True)
 class Photos(Codec):
     """The capture's photos, recorded by digest (``photo_digests``)."""
 
@@ -210,7 +213,7 @@ def build_map_stage(i: MapInput) -> KnownMap:
         What is known after this view.
     """
     e = i.extraction
-    free = e.free if i.source == MapSource.FREE_REGION else e.free_of_rectangles()
+    free = e.certified_region if i.source == MapSource.FREE_REGION else e.free_of_rectangles()
     return merge_view(i.known, e.center, e.horizon_m, free, e.evidence)
 
 
@@ -458,8 +461,8 @@ class Stage:
 
     name: StageName
     run: Callable
-    input_type: type
-    output_type: type
+    input_type: type[Codec]
+    output_type: type[Codec]
     starts_iteration: bool = False
     shared: bool = False
     rerun: bool = False

@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import shapely
+from shapely.geometry.base import BaseGeometry
 
 from uavplan.mapping.codec import Codec, TextEnum
 from uavplan.mapping.known_map import KnownMap
@@ -45,7 +46,7 @@ class NoReachableRegion(ValueError):
     """The UAV's position keeps less than rho from what it knows: it cannot move safely."""
 
 
-def reachable_region(known: KnownMap, position, rho: float, margin_m: float = 0.0) -> shapely.Geometry:
+def reachable_region(known: KnownMap, position, rho: float, margin_m: float = 0.0) -> BaseGeometry:
     """The piece of the free space shrunk by ``rho * MARGIN + margin_m`` (m) that holds (or is
     nearest to) the UAV.
 

@@ -46,11 +46,13 @@ from dataclasses import dataclass
 import cv2
 import numpy as np
 import shapely
+from shapely.geometry.base import BaseGeometry
 
 from uavplan.mapping.codec import Codec
 from uavplan.mapping.errors import InputError
 from uavplan.mapping.jit import njit
 from uavplan.mapping.known_map import evidence_field, free_region, horizon_disk
+from uavplan.mapping.points import xy as point_xy
 from uavplan.mapping.rectangle import Rectangle
 from uavplan.perception.camera import Camera
 from uavplan.perception.evidence import capture_evidence
@@ -105,12 +107,19 @@ class Extraction(Codec):
     sector_ranges_m: tuple[float, ...]
     sector_deg: float
     evidence: np.ndarray = evidence_field()  # (K, 3) x, y, u: walls seen
-    free: shapely.Geometry | None = None  # None: the star of the sector ranges (logs before it)
+    free: BaseGeometry | None = None  # None: the star of the sector ranges (logs before it)
 
     def __post_init__(self):
         if self.free is None:
             star = free_region(self.center, np.minimum(self.sector_ranges_m, self.horizon_m), self.sector_deg)
             object.__setattr__(self, "free", star)
+
+    @property
+    def certified_region(self) -> BaseGeometry:
+        """``free``, typed as what it always is once the extraction exists (a log from before
+        the field gets the star of its sector ranges, ``__post_init__``)."""
+        assert self.free is not None
+        return self.free
 
     def free_share(self) -> float:
         """Share of the horizon disk certified free.
@@ -121,9 +130,9 @@ class Extraction(Codec):
             The share, 0-1.
         """
         disk = horizon_disk(self.center, self.horizon_m)
-        return float(self.free.intersection(disk).area / disk.area)
+        return float(self.certified_region.intersection(disk).area / disk.area)
 
-    def free_of_rectangles(self) -> shapely.Geometry:
+    def free_of_rectangles(self) -> BaseGeometry:
         """What the paper's map certifies free: the horizon disk (an inscribed polygon) less
         the rectangles. Every rectangle covers what its sector does not certify, so this lies
         inside ``free``; it gives away the corners of the rectangles' bounding boxes.
@@ -645,7 +654,7 @@ def extract(
         raise InputError("no photos to extract from", None, "photos")
     if not (math.isfinite(horizon) and horizon > 0):
         raise InputError(f"must be finite and > 0, got {horizon!r}", None, "horizon")
-    center = tuple(float(c) for c in photos[0].position[:2])
+    center = point_xy(photos[0].position)
     fine_deg = fine_bin_deg(camera, settings)
     grounds = certain_ground(photos, camera, settings)
     ranges = certified_ranges(photos, grounds, camera, horizon, settings)

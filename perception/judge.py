@@ -22,11 +22,12 @@ import math
 import numpy as np
 import shapely
 import shapely.affinity
+from shapely.geometry.base import BaseGeometry
 
 LOS_RAYS = 3600
 
 
-def line_of_sight_bound(footprints, center, horizon_m: float, rays: int = LOS_RAYS) -> shapely.Polygon:
+def line_of_sight_bound(footprints, center, horizon_m: float, rays: int = LOS_RAYS) -> BaseGeometry:
     """The region of the horizon disk (m) visible from ``center`` over 2-D ``footprints``
     (shapely polygons), every footprint an occluder and never itself visible.
 
@@ -55,7 +56,7 @@ def line_of_sight_bound(footprints, center, horizon_m: float, rays: int = LOS_RA
         if blocking.contains(shapely.Point(cx, cy)):
             return shapely.Polygon()
         segments = shapely.linestrings(np.stack([np.broadcast_to([cx, cy], ends.shape), ends], axis=1))
-        hits = shapely.intersection(segments, blocking)
+        hits = np.asarray(shapely.intersection(segments, blocking))
         hit = ~shapely.is_empty(hits)
         reach[hit] = shapely.distance(shapely.Point(cx, cy), hits[hit])
     pts = np.column_stack([cx + reach * np.cos(angles), cy + reach * np.sin(angles)])
@@ -63,7 +64,7 @@ def line_of_sight_bound(footprints, center, horizon_m: float, rays: int = LOS_RA
     return poly if poly.is_valid else shapely.make_valid(poly)
 
 
-def coverage(free: shapely.Geometry, visible: shapely.Geometry, disk: shapely.Geometry) -> dict:
+def coverage(free: BaseGeometry, visible: BaseGeometry, disk: BaseGeometry) -> dict:
     """``visible_share`` (bound / disk) and ``certified_over_visible`` (certified / bound).
 
     Parameters
@@ -120,8 +121,8 @@ def judge_poses(footprints, start, target, count: int = 3, clearance_m: float = 
 
 
 def pose_uncertainty_bound(
-    visible: shapely.Geometry, center, heading_rad: float, gnss_m: float, steps: int = 25
-) -> shapely.Geometry:
+    visible: BaseGeometry, center, heading_rad: float, gnss_m: float, steps: int = 25
+) -> BaseGeometry:
     """What any sound extractor could certify of ``visible`` when the view may be turned by up
     to ``heading_rad`` about ``center`` and shifted by up to ``gnss_m``: the intersection of
     its turns (sampled at ``steps`` angles, so slightly more than the exact bound) eroded by the

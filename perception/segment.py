@@ -140,7 +140,7 @@ def _roof_or_sky(rgb, roof, limit, chroma_limit):
             d = (r - roof[0]) ** 2 + (g - roof[1]) ** 2 + (b - roof[2]) ** 2
             roof_like = False
             if d <= limit:
-                total = float(max(r + g + b, 1))
+                total = max(float(r + g + b), 1.0)
                 dc = (
                     (r / total - roof[0] / roof_total) ** 2
                     + (g / total - roof[1] / roof_total) ** 2

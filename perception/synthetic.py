@@ -232,7 +232,13 @@ def ray_cast(world: World, position, yaw: float, camera: Camera, max_range: floa
         *SUN,
         index,
     )
-    return Photo(np.clip(np.rint(rgb), 0, 255).astype(np.uint8), tuple(map(float, pos)), float(yaw), depth, label)
+    return Photo(
+        np.clip(np.rint(rgb), 0, 255).astype(np.uint8),
+        (float(pos[0]), float(pos[1]), float(pos[2])),
+        float(yaw),
+        depth,
+        label,
+    )
 
 
 def render_all(
@@ -290,7 +296,10 @@ def render_all(
         seeds,
         index,
     )
-    return [Photo(rgb[k], tuple(map(float, pos)), float(yaws[k]), depth[k], label[k]) for k in range(len(yaws))]
+    return [
+        Photo(rgb[k], (float(pos[0]), float(pos[1]), float(pos[2])), float(yaws[k]), depth[k], label[k])
+        for k in range(len(yaws))
+    ]
 
 
 def render(

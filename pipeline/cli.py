@@ -106,7 +106,7 @@ SIGNAL_ENDINGS = {
 """The signal -> its one line and exit code."""
 
 
-def _signal_in(error: BaseException) -> type | None:
+def _signal_in(error: BaseException) -> type[BaseException] | None:
     """``KeyboardInterrupt`` or ``Terminated`` when ``error`` was caused by Ctrl-C or SIGTERM
     (numba's dispatcher turns a signal raised during a kernel into a SystemError set on top of
     it)."""

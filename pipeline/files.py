@@ -6,6 +6,7 @@ import json
 import os
 from importlib import resources
 from pathlib import Path
+from typing import Any
 
 from uavplan.mapping.errors import InputError
 from uavplan.mapping.world_file import PlanningProblem, parse_world
@@ -13,7 +14,7 @@ from uavplan.mapping.world_file import PlanningProblem, parse_world
 try:
     import fcntl
 except ImportError:  # Windows: names are still taken atomically (O_EXCL), without the writer's lock
-    fcntl = None
+    fcntl = None  # type: ignore[assignment]  # every use checks for None first
 
 MAX_INPUT_BYTES = 1 << 30
 """The largest input file read (1 GiB): a GeoJSON of 10^5 footprints is about 100 MB; a larger
@@ -107,7 +108,7 @@ def check_input_file(path: str | Path, what: str) -> None:
         )
 
 
-def read_json(path: str | Path) -> object:
+def read_json(path: str | Path) -> Any:
     """Decode a JSON file, or raise :class:`InputError` naming the file, line and column.
 
     Parameters

@@ -91,10 +91,10 @@ class Recorder:
     def __init__(self, scenario: Scenario, log: MissionLog | None, progress=None):
         self.scenario, self.log, self.progress = scenario, log, progress
         self.iteration = 0
-        self.calls = defaultdict(int)
-        self.timings = defaultdict(float)
+        self.calls: defaultdict[tuple[int, str], int] = defaultdict(int)  # (iteration, stage) -> calls
+        self.timings: defaultdict[str, float] = defaultdict(float)
         self.blocked = None
-        self.shared = {}  # id -> (an output later inputs hold, where it is recorded)
+        self.shared: dict[int, tuple] = {}  # id -> (an output later inputs hold, where it is recorded)
         self.mission_s = 0.0  # simulated seconds since take-off: the log's timeline
         self.started_s = 0.0  # when the last stage started (s): its photos are stamped from there
         self.energy_left_j = scenario.battery_j  # for /uav/state
@@ -274,7 +274,8 @@ class Recorder:
         """The ground truth once: every building as an extruded prism (tall ones dark)."""
         from uavplan.mapping.world import prism_mesh
 
-        tall, low = [], []
+        tall: list[np.ndarray] = []
+        low: list[np.ndarray] = []
         for b in self.scenario.world.buildings:
             mesh = prism_mesh(b.to_shapely(), b.height)
             (tall if b.height >= self.scenario.altitude else low).append(mesh.vertices[mesh.faces].reshape(-1, 3))
@@ -306,7 +307,8 @@ class Recorder:
 
     def _blocked_lines(self) -> list:
         lines = []
-        for poly in getattr(self.blocked, "geoms", [self.blocked]) if self.blocked is not None else []:
+        pieces: list = list(getattr(self.blocked, "geoms", [self.blocked])) if self.blocked is not None else []
+        for poly in pieces:
             if isinstance(poly, shapely.Polygon) and not poly.is_empty:
                 lines.append(fx.line(np.asarray(poly.exterior.coords), (0.9, 0.1, 0.1, 0.8), 0.0))
         return lines

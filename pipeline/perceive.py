@@ -60,11 +60,11 @@ def evaluate(scenario: Scenario, extraction: Extraction, photos) -> dict:
     ceiling = pose_uncertainty_bound(
         visible, extraction.center, math.radians(3 * noise.heading_sigma_deg), 3 * noise.gnss_sigma_m
     )
-    cov = coverage(extraction.free, visible, disk)
+    cov = coverage(extraction.certified_region, visible, disk)
     certified = cov["certified_share"] * disk.area
     return {
         "missed_obstacle_area_m2": float(truth.difference(cover).area),
-        "missed_in_free_m2": float(truth.intersection(extraction.free).area),
+        "missed_in_free_m2": float(truth.intersection(extraction.certified_region).area),
         "true_obstacle_area_m2": float(truth.area),
         "covered_area_m2": float(cover.area),
         "covered_over_true": float(cover.area / truth.area) if truth.area else None,

@@ -233,5 +233,6 @@ def resolve_town(raw: dict, source: str | None) -> tuple[dict, Town | None]:
     frame = LocalFrame(float(lon), float(lat))
     from uavplan.pipeline.files import read_json
 
+    assert path is not None  # the scenario names a map ("geojson" is in it)
     town = _town(read_json(path), frame, raw.get("default_height"), raw.get("storey_height"), path, TOWN_KEYS[1:])
     return _with_buildings(raw, town), town

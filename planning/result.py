@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from uavplan.mapping.codec import Codec, TextEnum, json_field
+from uavplan.mapping.codec import Codec, TextEnum, json_dataclass, json_field
 
 
 class Method(TextEnum):
@@ -28,7 +28,7 @@ class PlanStats:
     plan_seconds: float | None  # wall time of the call; None when planned untimed (a mission stage)
 
 
-@dataclass(frozen=True)
+@json_dataclass(frozen=True)
 class PlanResult(Codec):
     """A planned path V: waypoints (m, ENU), its length, time at speed v, and its clearance.
 

@@ -34,6 +34,7 @@ SHARED_LEAVES = {  # modules at a package's top that its rooms may use (docs/ARC
         "jit_cache",
         "jit",
         "geojson",
+        "points",
     },
 }
 DOCS = ("README.md", *sorted(str(p.relative_to(ROOT)) for p in (ROOT / "docs").glob("*.md")))

@@ -28,6 +28,7 @@ from collections.abc import Callable
 
 import numpy as np
 import shapely
+from shapely.geometry.base import BaseGeometry
 
 from uavplan.mapping.scenario import parse_building
 from uavplan.mapping.scenes.trap_scenarios import ORIGIN, lat_lon
@@ -76,7 +77,7 @@ def _pieces(points, rng: np.random.Generator) -> list[tuple[np.ndarray, np.ndarr
     return out
 
 
-def _polygon_buildings(geom: shapely.Geometry, height: float, angle: float) -> list[dict]:
+def _polygon_buildings(geom: BaseGeometry, height: float, angle: float) -> list[dict]:
     """Polygon buildings of a wall's area: each piece without holes (a ring is cut in two)."""
     out = []
     for poly in getattr(geom, "geoms", [geom]):
@@ -717,7 +718,7 @@ def tour(seed: int) -> dict:
     raw = town_scenario(int(rng.integers(0, 2**31)), name=f"tour {seed}")
     tall = shapely.union_all([_building_shape(b) for b in raw["buildings"] if b["height"] >= raw["altitude"]])
     every = shapely.union_all([_building_shape(b) for b in raw["buildings"]])
-    places = []
+    places: list[np.ndarray] = []
     while len(places) < int(rng.integers(3, 7)) or len(places) < 3:
         p = rng.uniform([-50, -250], [700, 250])
         if (
@@ -762,7 +763,7 @@ def battery(seed: int) -> dict:
     return base
 
 
-def _building_shape(b: dict) -> shapely.Geometry:
+def _building_shape(b: dict) -> BaseGeometry:
     """A file-form building's footprint (GEOS), read by the scenario's own parser."""
     return parse_building(b, None, "building").to_shapely()
 

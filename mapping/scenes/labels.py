@@ -31,6 +31,7 @@ import math
 
 import numpy as np
 import shapely
+from shapely.geometry.base import BaseGeometry
 
 WAY, BAND_WAY, BAND_CLOSED, CLOSED = "way", "band_way", "band_closed", "closed"
 AMPLE = 3.0
@@ -55,7 +56,7 @@ def _parsed(raw: dict):
     return parse_scenario(raw, raw.get("name"))
 
 
-def tall_buildings(scenario) -> shapely.Geometry:
+def tall_buildings(scenario) -> BaseGeometry:
     """The union of the true buildings the UAV cannot fly over (height at or above the altitude).
 
     Parameters
@@ -90,7 +91,7 @@ def pose_margin_m(scenario) -> float:
     return g + scenario.rho * math.tan(h)
 
 
-def joined(tall: shapely.Geometry, a, b, clearance: float) -> bool:
+def joined(tall: BaseGeometry, a, b, clearance: float) -> bool:
     """Whether ``a`` and ``b`` lie in one piece of the plane less ``tall`` grown by ``clearance``.
 
     Parameters
@@ -119,7 +120,7 @@ def joined(tall: shapely.Geometry, a, b, clearance: float) -> bool:
     return any(p.covers(pa) and p.covers(pb) for p in getattr(free, "geoms", [free]))
 
 
-def place_label(tall: shapely.Geometry, a, b, rho: float, margin: float) -> str:
+def place_label(tall: BaseGeometry, a, b, rho: float, margin: float) -> str:
     """The label of the way from ``a`` to ``b`` (``LABELS``).
 
     Parameters
@@ -167,11 +168,11 @@ def optimum_length_m(raw: dict, quad_segs: int = 16) -> float | None:
     return _optimum(s, tall_buildings(s), quad_segs)
 
 
-def _optimum(s, tall: shapely.Geometry, quad_segs: int = 16) -> float | None:
+def _optimum(s, tall: BaseGeometry, quad_segs: int = 16) -> float | None:
     """``optimum_length_m`` of a parsed scenario and its tall buildings (m, None: no way)."""
     import networkx as nx
 
-    a, b = tuple(map(float, s.start)), tuple(map(float, s.target))
+    a, b = (float(s.start[0]), float(s.start[1])), (float(s.target[0]), float(s.target[1]))
     if tall.is_empty:
         return math.dist(a, b)
     grown = tall.buffer(s.rho, quad_segs=quad_segs)
@@ -186,7 +187,7 @@ def _optimum(s, tall: shapely.Geometry, quad_segs: int = 16) -> float | None:
     i, j = np.triu_indices(len(pts), 1)
     lines = shapely.linestrings(np.stack([pts[i], pts[j]], axis=1))
     ok = ~shapely.intersects(core, lines)
-    graph = nx.Graph()
+    graph: nx.Graph = nx.Graph()
     graph.add_weighted_edges_from(
         (int(u), int(v), float(d)) for u, v, d in zip(i[ok], j[ok], np.hypot(*(pts[i[ok]] - pts[j[ok]]).T))
     )

@@ -58,7 +58,7 @@ def _perimeter(x0, y0, x1, y1, d, rng) -> list:
     for a0, b0, a1, b1, along in sides:
         lo, hi = (a0, a1) if along == "x" else (b0, b1)
         cuts = int(rng.integers(1, 4))
-        edges = np.sort(rng.uniform(lo + 0.2 * (hi - lo), lo + 0.8 * (hi - lo), cuts - 1)) if cuts > 1 else []
+        edges = np.sort(rng.uniform(lo + 0.2 * (hi - lo), lo + 0.8 * (hi - lo), cuts - 1))  # none if 1 cut
         stops = [lo, *[float(e) for e in edges], hi]
         for s0, s1 in zip(stops[:-1], stops[1:]):
             pieces.append(_box(s0, b0, s1, b1) if along == "x" else _box(a0, s0, a1, s1))

@@ -13,6 +13,7 @@ import numpy as np
 import shapely
 
 from uavplan.mapping.obstacle_map import ObstacleMap, PolygonObstacle, box_ring
+from uavplan.mapping.points import xy as point_xy
 from uavplan.mapping.rectangle import Rectangle
 from uavplan.mapping.world_file import PlanningProblem
 
@@ -128,7 +129,7 @@ def paper_like_world(
             continue
         rects.append(r)
     boundary = box_ring(0.0, 0.0, area, height)
-    return PlanningProblem(ObstacleMap(tuple(rects), (), boundary), PAPER_START, tuple(goal), rho, 7.0)
+    return PlanningProblem(ObstacleMap(tuple(rects), (), boundary), PAPER_START, point_xy(goal), rho, 7.0)
 
 
 def synthetic_city(
@@ -218,14 +219,12 @@ def turn_world(turn_deg: float, *, rho: float = 10.0, speed: float = 7.0, leg: f
     start, goal = -leg * d1, leg * d2
     out1, out2 = np.array([d1[1], -d1[0]]), np.array([d2[1], -d2[0]])  # the outside of the turn
     others = [
-        Rectangle(tuple(map(float, -0.7 * leg * d1 + 60 * out1)), 50.0, 30.0, 0.3),
-        Rectangle(tuple(map(float, -0.3 * leg * d1 + 75 * out1)), 35.0, 60.0, -0.2),
-        Rectangle(tuple(map(float, 0.35 * leg * d2 + 70 * out2)), 45.0, 25.0, 0.6),
-        Rectangle(tuple(map(float, 0.7 * leg * d2 + 60 * out2)), 30.0, 40.0, 1.1),
+        Rectangle(point_xy(-0.7 * leg * d1 + 60 * out1), 50.0, 30.0, 0.3),
+        Rectangle(point_xy(-0.3 * leg * d1 + 75 * out1), 35.0, 60.0, -0.2),
+        Rectangle(point_xy(0.35 * leg * d2 + 70 * out2), 45.0, 25.0, 0.6),
+        Rectangle(point_xy(0.7 * leg * d2 + 60 * out2), 30.0, 40.0, 1.1),
     ]
-    return PlanningProblem(
-        ObstacleMap((square, *others)), tuple(map(float, start)), tuple(map(float, goal)), rho, speed
-    )
+    return PlanningProblem(ObstacleMap((square, *others)), point_xy(start), point_xy(goal), rho, speed)
 
 
 def obstructed_world(

@@ -41,6 +41,7 @@ from shapely.ops import nearest_points
 
 from uavplan.mapping.codec import Codec, TextEnum
 from uavplan.mapping.known_map import evidence_array
+from uavplan.mapping.points import xy as point_xy
 
 STEP_HORIZONS = 0.35  # the farthest a follow step walks along the contour, in horizons
 WALK_SAMPLE_M = 1.0
@@ -70,7 +71,7 @@ class Bug1State(Codec):
     laps: int = 0
 
 
-def contour_of(obstacle: shapely.Geometry, position, evidence: np.ndarray | None = None) -> shapely.LinearRing:
+def contour_of(obstacle: shapely.Polygon, position, evidence: np.ndarray | None = None) -> shapely.LinearRing:
     """The contour of the obstacle that bounds the free space the UAV is in, oriented so that
     walking along it keeps the obstacle on the right: the edge of a hole the UAV is in (a
     courtyard, or a spiral whose mouth the walls seen close), else the outline.
@@ -199,9 +200,9 @@ def walk_contour(
     dist = np.hypot(xy[:, 0] - target[0], xy[:, 1] - target[1])
     best = int(np.argmin(dist))
     return Walk(
-        tuple(map(float, xy[-1])),
+        point_xy(xy[-1]),
         float(s[stop]),
-        tuple(map(float, xy[best])),
+        point_xy(xy[best]),
         float(dist[best]),
         why.endswith("lap done"),
         why,

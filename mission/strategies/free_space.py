@@ -28,13 +28,13 @@ guide, never flown.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import cv2
 import numpy as np
 import shapely
+from shapely.geometry.base import BaseGeometry
 
-from uavplan.mapping.codec import Codec, json_field
+from uavplan.mapping.codec import Codec, json_dataclass, json_field
 from uavplan.mapping.known_map import evidence_array
 from uavplan.planning.baselines.grid_search import cell_path, entry_cell, grid_search_cells
 
@@ -170,7 +170,7 @@ def optimistic_lengths(evidence: np.ndarray, points, rho: float) -> np.ndarray:
     if len(ev) == 0 or len(p) < 2:
         return d
     i, j = np.triu_indices(len(p), 1)
-    lines = shapely.linestrings(np.stack([p[i], p[j]], axis=1))
+    lines = np.asarray(shapely.linestrings(np.stack([p[i], p[j]], axis=1)))
     points = shapely.points(ev[:, :2])
     li, pi = shapely.STRtree(points).query(lines, predicate="dwithin", distance=rho)
     near = shapely.distance(lines[li], points[pi]) < rho - ev[pi, 2]  # the line enters a proof's disk
@@ -229,7 +229,7 @@ def region_length(region: shapely.Polygon, position, target) -> float:
     return float(g[t]) * cell
 
 
-def _samples(path: np.ndarray, region: shapely.Geometry):
+def _samples(path: np.ndarray, region: BaseGeometry):
     """The path read every ``SAMPLE_M``: distances along it (m), the points, which lie in
     ``region``. Read only as far as two samples past its last point in the region's bounding box
     (every later one lies outside): a way to a destination 1000 km off costs what a short one does."""
@@ -278,7 +278,7 @@ def last_along_in_box(path: np.ndarray, bounds) -> float:
     return float(np.max((starts + t1 * lengths)[hits])) if hits.any() else -math.inf
 
 
-def leave_point(path: np.ndarray, region: shapely.Geometry) -> tuple[np.ndarray, float, np.ndarray | None]:
+def leave_point(path: np.ndarray, region: BaseGeometry) -> tuple[np.ndarray, float, np.ndarray | None]:
     """(the last point of ``path`` inside ``region``, its distance along the path (m), the path's
     first point after it, or None when the path ends inside).
 
@@ -306,7 +306,7 @@ def leave_point(path: np.ndarray, region: shapely.Geometry) -> tuple[np.ndarray,
     return pts[last], float(s[last]), after
 
 
-def exit_point(path: np.ndarray, region: shapely.Geometry) -> np.ndarray | None:
+def exit_point(path: np.ndarray, region: BaseGeometry) -> np.ndarray | None:
     """The last point of ``path`` inside ``region`` before it first leaves it (None: it never
     leaves, or leaves at once).
 
@@ -353,7 +353,7 @@ def give_up_place(path: np.ndarray, point, rho: float) -> tuple[float, float]:
     return (float(q.x), float(q.y))
 
 
-@dataclass(frozen=True)
+@json_dataclass(frozen=True)
 class UncertainPlace(Codec):
     """A place given up: the camera could not certify a way through it from where the UAV went.
 

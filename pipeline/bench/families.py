@@ -18,6 +18,7 @@ import multiprocessing
 import resource
 import statistics
 import time
+from typing import Any
 
 from uavplan.mapping.scenes.synthetic_worlds import POLYGON_SHAPES, polygon_sides_world, tiny_obstacles_world
 from uavplan.pipeline.bench.tables import growth_exponent, print_table, seconds
@@ -42,8 +43,8 @@ def _row(job: tuple) -> dict:
     base_mb = _peak_mb()
     problem = polygon_sides_world(shape, size) if family == "polygon" else tiny_obstacles_world(size)
     sides = len(problem.obstacle_map.segments())
-    out = {"family": family, "shape": shape, "size": size, "sides": sides}
-    times = []
+    out: dict[str, Any] = {"family": family, "shape": shape, "size": size, "sides": sides}
+    times: list[float] = []
     while len(times) < ASTAR_REPEATS and sum(times) < REPEAT_BUDGET_S:
         t0 = time.perf_counter()
         try:
@@ -61,7 +62,7 @@ def _row(job: tuple) -> dict:
             d = None
         out["dijkstra_s"] = time.perf_counter() - t0
         out["agree"] = d == out["length_m"] or (
-            None not in (d, out["length_m"]) and abs(d - out["length_m"]) <= 1e-9 * d
+            d is not None and out["length_m"] is not None and abs(d - out["length_m"]) <= 1e-9 * d
         )
     out.update(peak_mb=_peak_mb(), baseline_mb=base_mb)
     return out
@@ -92,7 +93,7 @@ def run_families(polygon_sides: list[int], tiny: list[int]) -> list[dict]:
             rows.append(pool.apply(_row, (job,)))
     table = [["family", "size", "sides", "A*", "Dijkstra", "lengths", "length", "peak memory", "baseline"]]
     for r in rows:
-        agree = {True: "equal", False: "DIFFER"}.get(r.get("agree"), "-")
+        agree = {True: "equal", False: "DIFFER"}.get(r["agree"], "-") if "agree" in r else "-"
         table.append(
             [
                 f"{r['family']} {r['shape']}",

@@ -478,6 +478,7 @@ def run_missions_bench(
     strategies = strategies or [Strategy.FREE_SPACE.value, Strategy.BUG1.value]
     maps = maps or [MapSource.FREE_REGION.value]
     methods = methods or [MISSION_METHOD.value]
+    scenes: list[tuple[str, str, dict, str | None, int | None]]  # name, class, scenario, family, seed
     scenes = [(n, c, raw, None, None) for n, c, raw in scenarios(towns, quick)] if bundled else []
     if families:
         drawn = family_scenes(families, count, seed_base)

@@ -11,6 +11,8 @@ from __future__ import annotations
 import statistics
 import time
 import warnings
+from collections.abc import Sequence
+from typing import Any
 
 from uavplan.mapping.scenes.synthetic_worlds import PAPER_GOALS, paper_like_world, random_rectangle_world
 from uavplan.pipeline.bench.tables import growth_exponent as loglog_slope
@@ -24,9 +26,15 @@ from uavplan.planning.interest_points.planner import plan, warm_up
 REPEATS_SMALL = 7  # worlds that plan in milliseconds are timed several times (median)
 
 
+def _seconds(plan_seconds: float | None) -> float:
+    if plan_seconds is None:
+        raise ValueError("a plan timed with timed=False in a timing benchmark")
+    return plan_seconds
+
+
 def _timed_plan(problem, algorithm: str, repeats: int):
     results = [plan(problem, algorithm) for _ in range(repeats)]
-    return results[0], statistics.median(r.stats.plan_seconds for r in results)
+    return results[0], statistics.median(_seconds(r.stats.plan_seconds) for r in results)
 
 
 def _agree(a: float, b: float) -> bool:
@@ -45,7 +53,7 @@ def _timed_exact(problem, repeats: int):
     from uavplan.planning.exact.method import plan_exact
 
     results = [plan_exact(problem) for _ in range(repeats)]
-    return results[0], statistics.median(r.plan_seconds for r in results)
+    return results[0], statistics.median(_seconds(r.plan_seconds) for r in results)
 
 
 BRACKET_TOLERANCE_PCT = 0.005  # issue 15: the exact length within this of the true optimum
@@ -111,7 +119,7 @@ def _median_rows(rows: list[dict]) -> dict:
     """One row per size: medians of the times, all() of the agreement flags."""
     out = dict(rows[0])
     for key in rows[0]:
-        values = [r.get(key) for r in rows]
+        values: list[Any] = [r.get(key) for r in rows]
         if key == "exact_over_lower_pct":
             out[key] = max(values)  # the worst seed
         elif key.endswith("_s") or key in ("vertices", "length_m", "astar_expanded", "peer_length_m", "exact_length_m"):
@@ -211,8 +219,8 @@ def run_plan_bench(
     json_out: str | None = None,
     exact: bool = False,
     exact_max_n: int = 3000,
-    polygon_sides: list[int] = (),
-    tiny: list[int] = (),
+    polygon_sides: Sequence[int] = (),
+    tiny: Sequence[int] = (),
     bracket: bool = False,
     bracket_max_n: int = 30,
 ) -> int:
@@ -265,6 +273,7 @@ def run_plan_bench(
             return 2
     t0 = time.perf_counter()
     warm_up()
+    jobs: list[tuple[str, int, tuple[float, float] | None, float | None]]
     jobs = [("paper", 19, g, None) for g in PAPER_GOALS]
     jobs += [("random", n, None, s) for n in sizes for s in range(seeds)]
     jobs += [("paper-area", 19, None, area) for area in (1000.0, 2000.0, 5000.0, 10000.0, 20000.0)]

@@ -72,7 +72,7 @@ def random_destinations(problem: PlanningProblem, n: int, seed: int) -> tuple[De
     area = shapely.Polygon(m.boundary) if m.boundary is not None else shapely.box(*lo, *hi)
     room = area.buffer(-2 * problem.rho).difference(blocked.buffer(2 * problem.rho))
     rng = np.random.default_rng(seed)
-    out = []
+    out: list[Destination] = []
     while len(out) < n:
         x, y = rng.uniform(lo, hi)
         if room.contains(shapely.Point(x, y)):

@@ -127,6 +127,8 @@ def load_problem(args: argparse.Namespace):
     InputError
         A bad file, flag or value (named).
     """
+    import numpy as np
+
     from uavplan.mapping.geodesy import LocalFrame, clearance_scale
     from uavplan.mapping.world_file import (
         Destination,
@@ -146,25 +148,27 @@ def load_problem(args: argparse.Namespace):
             raise InputError("missing: give the goal (repeat --goal for a tour)", "command line", "--goal")
         start = lonlat(args.start, "--start")
         goals = [lonlat(g, "--goal") for g in args.goal]
-        frame = LocalFrame(*start)  # the local frame's origin is the mission's start (docs/ARCHITECTURE.md)
+        local = LocalFrame(*start)  # the local frame's origin is the mission's start (docs/ARCHITECTURE.md)
         footprints = footprints_from_geojson(
-            read_json(args.geojson), frame, model=args.obstacles, pad=args.pad, source=args.geojson
+            read_json(args.geojson), local, model=args.obstacles, pad=args.pad, source=args.geojson
         )
         # rho and speed go through the world validator so that bad values are named the same way
         checked = parse_world(
             {"rho": 10.0, "start": [0, 0], "goal": [0, 0]}, "command line", rho=args.rho, speed=args.speed
         )
-        destinations = [Destination(f"goal {i}", frame.xy(g)) for i, g in enumerate(goals)]
+        destinations = tuple(Destination(f"goal {i}", local.xy(g)) for i, g in enumerate(goals))
         if len(destinations) > 1:
             destinations = check_destinations((0.0, 0.0), destinations, "command line", "--goal")
         # rho widened by the frame's scale over the area, so that every clearance is true on the
         # ground and in the place's UTM zone (mapping.geodesy.clearance_scale); reported back
         # in ground metres (ground_report)
-        scale = clearance_scale([*footprints.obstacle_map.boundary, *(d.point for d in destinations)])
+        area = footprints.obstacle_map.boundary  # a GeoJSON map always has one: the footprints' box
+        assert area is not None
+        scale = clearance_scale([*area, *(d.point for d in destinations)])
         problem = PlanningProblem(
             footprints.obstacle_map, (0.0, 0.0), destinations[0].point, checked.rho * scale, checked.speed
         )
-        inside = footprints.obstacle_map.inside_boundary([problem.start, *(d.point for d in destinations)])
+        inside = footprints.obstacle_map.inside_boundary(np.array([problem.start, *(d.point for d in destinations)]))
         for i, ok in enumerate(inside):
             if not ok:
                 flag = "--start" if i == 0 else "--goal" if len(destinations) == 1 else f"--goal (destination {i - 1})"
@@ -180,7 +184,7 @@ def load_problem(args: argparse.Namespace):
             "obstacles": args.obstacles,
             "frame": {"clearance_scale": scale, "rho_m": checked.rho, "rho_planned_m": problem.rho},
         }
-        return problem, frame, extra, footprints.summary(), destinations
+        return problem, local, extra, footprints.summary(), destinations
     if not args.world:
         raise InputError(
             "give a WORLD.json file or --geojson FILE --start LON,LAT --goal LON,LAT", "command line", "plan"

@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 import statistics
 from pathlib import Path
+from typing import Any
 
 import matplotlib
 
@@ -116,7 +117,12 @@ def run_obstructed(args: tuple[int, int]) -> dict:
     n, seed = args
     warm_up()
     problem = obstructed_world(n, seed)
-    row = {"n": n, "seed": seed, "sdd_m": math.dist(problem.start, problem.goal), "solvable": solvable(problem)}
+    row: dict[str, Any] = {
+        "n": n,
+        "seed": seed,
+        "sdd_m": math.dist(problem.start, problem.goal),
+        "solvable": solvable(problem),
+    }
     try:
         ours = plan(problem, "dijkstra")
         row.update(ours_ok=verified(problem, ours.path), ours_length_m=ours.length_m, ours_s=ours.stats.plan_seconds)
@@ -147,11 +153,13 @@ def _timed_methods(problem: PlanningProblem, repeats: int) -> dict:
         ("apf", lambda: apf_tuned(problem, apf_params(problem))),
         ("grid_astar", lambda: grid_plan(problem, GRID_CELL_M, "astar")),
     ):
-        times, length, ok = [], None, False
+        times: list[float] = []
+        length: float | None = None
+        ok: bool | str = False
         for _ in range(repeats):
             try:
                 r = fn()
-                times.append(r.stats.plan_seconds)
+                times.append(math.nan if r.stats.plan_seconds is None else r.stats.plan_seconds)
                 length, ok = r.length_m, verified(problem, r.path)
             except (APFFailure, NoPathError) as e:
                 times.append(float("nan"))
@@ -226,7 +234,7 @@ def fig8(out: Path, rows: list[dict]) -> dict:
     dict
         The figure's numbers and claims.
     """
-    table = []
+    table: list[dict[str, Any]] = []
     for n in OBSTACLE_COUNTS:
         mine = [r for r in rows if r["n"] == n]
         solv = [r for r in mine if r["solvable"]]

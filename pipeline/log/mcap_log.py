@@ -14,6 +14,7 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from mcap.records import Channel, DataEnd, Footer, Header, Message, Schema, Statistics
 from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, Writer
 
@@ -195,29 +196,32 @@ def read_log(path: str | Path) -> LogContents:
         f.seek(max(size - len(MCAP_MAGIC), 0))
         finished = size > len(MCAP_MAGIC) and f.read() == MCAP_MAGIC  # a finished file ends with the magic again
     out = LogContents()
-    schemas, channels, seen, data_end, ours = {}, {}, set(), 0, False
+    schemas: dict[int, str] = {}
+    channels: dict[int, tuple[str, str, str]] = {}  # id -> topic, schema name, encoding
+    seen: set[str] = set()
+    data_end, ours = 0, False
     with open(path, "rb") as f:
         try:
             for record in StreamReader(f, validate_crcs=True).records:
                 kind = type(record).__name__
                 seen.add(kind)
-                if kind == "DataEnd":
+                if isinstance(record, DataEnd):
                     data_end = f.tell()
                     _check_data_end(f, data_end)
-                if kind == "Statistics" and record.message_count != len(out.messages):
+                if isinstance(record, Statistics) and record.message_count != len(out.messages):
                     raise _Corrupt(f"the summary counts {record.message_count} messages, {len(out.messages)} were read")
-                if kind == "Header":
+                if isinstance(record, Header):
                     ours = record.library == LIBRARY
-                elif kind == "Schema":
+                elif isinstance(record, Schema):
                     schemas[record.id] = record.name
-                elif kind == "Channel":
+                elif isinstance(record, Channel):
                     if ours and record.schema_id not in schemas:
                         raise _Corrupt(
                             f"channel {record.topic} names schema {record.schema_id}, never registered "
                             f"(near byte {f.tell()}): a record is missing before it"
                         )
                     channels[record.id] = (record.topic, schemas.get(record.schema_id, ""), record.message_encoding)
-                elif kind == "Message":
+                elif isinstance(record, Message):
                     if record.channel_id not in channels:
                         raise _Corrupt(
                             f"message {len(out.messages) + 1} names channel {record.channel_id}, "
@@ -241,7 +245,7 @@ def read_log(path: str | Path) -> LogContents:
                             f"is not the JSON written: {e}"
                         ) from None
                     out.messages.append((topic, schema, data, record.log_time))
-                elif kind == "Footer":
+                elif isinstance(record, Footer):
                     if "DataEnd" not in seen:
                         raise _Corrupt("a footer without the end of the data section before it")
                     if record.summary_start and record.summary_start != data_end:
@@ -309,7 +313,7 @@ class _Corrupt(Exception):
     """A record read whole that cannot be what the writer wrote."""
 
 
-SUMMARY_KEYS = {
+SUMMARY_KEYS: dict[str, type | tuple[type, ...]] = {
     "outcome": str,
     "reason": str,
     "iterations": int,

@@ -132,11 +132,13 @@ def replay(path, stage: str | None = None, iteration: int | None = None) -> tupl
     contents = read_log(path)
     if contents.corrupt:
         raise InputError(f"corrupt log: {contents.corrupt}", str(path))
-    inputs, outputs = {}, {}
+    inputs: dict[tuple, dict] = {}  # (iteration, stage, call) -> the record
+    outputs: dict[tuple, dict] = {}
     for topic, msg in stage_messages(contents, str(path)):
         key = (msg["iteration"], msg["stage"], msg["call"])
         (inputs if topic.endswith("/input") else outputs)[key] = msg
-    rows, rendered = [], {}
+    rows: list = []
+    rendered: dict[tuple, object] = {}
     for key in sorted(inputs):
         it, name, call = key
         if (stage and name != stage) or (iteration is not None and it != iteration):

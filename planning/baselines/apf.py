@@ -211,7 +211,8 @@ def apf_tuned(problem: PlanningProblem, params: APFParams = APFParams(), lambdas
         No gain reached the goal keeping rho (the last gain's failure).
     """
     t0 = time.perf_counter()
-    best, failure = None, None
+    best: PlanResult | None = None
+    failure: APFFailure | None = None
     for lam in lambdas:
         try:
             r = apf_plan(problem, APFParams(**{**params.__dict__, "lam": lam}))
@@ -221,6 +222,8 @@ def apf_tuned(problem: PlanningProblem, params: APFParams = APFParams(), lambdas
         if best is None or r.length_m < best.length_m:
             best = r
     if best is None:
+        if failure is None:
+            raise ValueError("no gain given: lambdas is empty")
         raise failure
     stats = PlanStats(**{**best.stats.__dict__, "plan_seconds": time.perf_counter() - t0})
     return PlanResult(**{**best.__dict__, "stats": stats})

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import cast
 
 import networkx as nx
 import numpy as np
@@ -76,7 +77,7 @@ def exhaustive_graph(problem: PlanningProblem, vertices: np.ndarray) -> nx.Graph
     i, j = np.triu_indices(len(vertices), k=1)
     edges = np.hstack([vertices[i], vertices[j]])
     ok = admissible_mask(edges, segs, problem.rho)
-    graph = nx.Graph()
+    graph: nx.Graph = nx.Graph()
     graph.add_nodes_from(range(len(vertices)))
     lengths = np.hypot(edges[:, 2] - edges[:, 0], edges[:, 3] - edges[:, 1])
     graph.add_weighted_edges_from(zip(i[ok].tolist(), j[ok].tolist(), lengths[ok].tolist()))
@@ -105,7 +106,8 @@ def exhaustive_plan(problem: PlanningProblem) -> ExhaustiveResult:
     vertices = exhaustive_vertices(problem)
     graph = exhaustive_graph(problem, vertices)
     try:
-        length, order = nx.single_source_dijkstra(graph, 0, 1)
+        # with a target, networkx gives (length, the path's nodes)
+        length, order = cast(tuple[float, list[int]], nx.single_source_dijkstra(graph, 0, 1))
         path = tuple((float(x), float(y)) for x, y in vertices[order])
     except nx.NetworkXNoPath:
         length, path = float("inf"), ()

@@ -242,8 +242,8 @@ def cell_path(prev: np.ndarray, s: int, t: int, nx: int, x0: float, y0: float, c
     cells = [t]
     while cells[-1] != s:
         cells.append(int(prev[cells[-1]]))
-    cells = np.array(cells[::-1])
-    return np.column_stack([x0 + (cells % nx + 0.5) * cell, y0 + (cells // nx + 0.5) * cell])
+    way = np.array(cells[::-1])
+    return np.column_stack([x0 + (way % nx + 0.5) * cell, y0 + (way // nx + 0.5) * cell])
 
 
 def _entry_cell(
@@ -295,7 +295,7 @@ def grid_plan(problem: PlanningProblem, cell: float = 10.0, algorithm: str = "as
     if s is not None and t is not None:
         g, prev, expansions, relaxations = grid_search_cells(blocked, s, t, algorithm == "astar")
         reachable = int(np.isfinite(g).sum())
-    if reachable == 0 or not np.isfinite(g[t]):
+    if s is None or t is None or reachable == 0 or not np.isfinite(g[t]):
         raise NoPathError(problem.start, problem.goal, problem.rho, reachable, int((~blocked).sum()))
     centres = cell_path(prev, s, t, nx, x0, y0, cell)
     path = np.vstack([problem.start, centres, problem.goal])

@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from uavplan.mapping.codec import INF_AS_NULL, Codec, from_json, json_field, to_json
+from uavplan.mapping.codec import Codec, from_json, json_dataclass, json_field, to_json
 from uavplan.mapping.rectangle import corners_of
 from uavplan.mapping.world_file import PlanningProblem
 from uavplan.planning.errors import NoPathError
@@ -161,7 +161,7 @@ def pieces_from_json(data) -> tuple:
     )
 
 
-@dataclass(frozen=True)
+@json_dataclass(frozen=True)
 class ExactResult(Codec):
     """The exact shortest path: its pieces, the flyable polyline and their lengths (m).
     JSON (``uavplan plan --method exact --json``): the fields, ``pieces`` as ``{"segment":
@@ -174,7 +174,7 @@ class ExactResult(Codec):
     length_m: float  # of segments and arcs: the true optimum's length
     polyline_length_m: float
     chord_error_m: float
-    min_clearance_m: float = json_field(**INF_AS_NULL)  # of the polyline, to every side (inf: no side)
+    min_clearance_m: float = json_field(infinite_as_null=True)  # of the polyline, to every side (inf: no side)
     rho: float
     speed: float
     nodes: int
@@ -469,7 +469,7 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     >>> round(r.length_m, 3), len(r.arcs), r.min_clearance_m >= 10.0 - 1e-8
     (109.799, 2, True)
     """
-    t0 = time.perf_counter() if timed else None
+    t0 = time.perf_counter()
     d = DiscWorld.of(problem)
     r, floor_d, m, sides, index, centres, start, goal = (
         d.rho,
@@ -553,5 +553,5 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
         float(problem.speed),
         int(stats[0]),
         int(stats[4]),
-        time.perf_counter() - t0 if timed else None,
+        (time.perf_counter() - t0) if timed else None,
     )

@@ -63,11 +63,13 @@ def _bitangents(centres: np.ndarray, r: float):
     i, j, c1, c2, d, dist = i[keep], j[keep], c1[keep], c2[keep], d[keep], dist[keep]
     u = d / dist[:, None]
     nrm = np.column_stack([-u[:, 1], u[:, 0]])
-    segs, a, b = [], [], []
+    seg_parts: list[np.ndarray] = []
+    a_parts: list[np.ndarray] = []
+    b_parts: list[np.ndarray] = []
     for sgn in (1.0, -1.0):  # outer: both tangent points offset the same way
-        segs.append(np.hstack([c1 + sgn * r * nrm, c2 + sgn * r * nrm]))
-        a.append(i)
-        b.append(j)
+        seg_parts.append(np.hstack([c1 + sgn * r * nrm, c2 + sgn * r * nrm]))
+        a_parts.append(i)
+        b_parts.append(j)
     inner = dist >= 2 * r
     if inner.any():  # inner: through the midpoint, tangent points symmetric about it
         ci, cj, di = c1[inner], c2[inner], dist[inner]
@@ -77,11 +79,11 @@ def _bitangents(centres: np.ndarray, r: float):
         for sgn in (1.0, -1.0):
             ang = base + sgn * alpha
             t1 = ci + r * np.column_stack([np.cos(ang), np.sin(ang)])
-            segs.append(np.hstack([t1, 2 * mid - t1]))
-            a.append(i[inner])
-            b.append(j[inner])
-    segs = np.vstack(segs)
-    a, b = np.concatenate(a), np.concatenate(b)
+            seg_parts.append(np.hstack([t1, 2 * mid - t1]))
+            a_parts.append(i[inner])
+            b_parts.append(j[inner])
+    segs = np.vstack(seg_parts)
+    a, b = np.concatenate(a_parts), np.concatenate(b_parts)
     travel = segs[:, 2:] - segs[:, :2]
     n1, n2 = segs[:, :2] - centres[a], segs[:, 2:] - centres[b]
     s1 = np.sign(n1[:, 0] * travel[:, 1] - n1[:, 1] * travel[:, 0])
@@ -302,9 +304,9 @@ def reference_exact_length(problem: PlanningProblem) -> float:
         done[u] = True
         if u == 1:
             break
-        d = dist[u]
+        du = dist[u]
         for v, w, arc in adj[u]:
-            if d + w < dist[v] and (arc is None or arc_ok(arc)):
-                dist[v], prev[v] = d + w, (u, arc)
-                heapq.heappush(heap, (d + w + h[v], v))
+            if du + w < dist[v] and (arc is None or arc_ok(arc)):
+                dist[v], prev[v] = du + w, (u, arc)
+                heapq.heappush(heap, (du + w + h[v], v))
     return dist[1]

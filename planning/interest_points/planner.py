@@ -195,7 +195,7 @@ def plan(
         raise ValueError(f"rho must be finite and > 0, got {problem.rho!r}")
     if not (math.isfinite(problem.speed) and problem.speed > 0):
         raise ValueError(f"speed must be finite and > 0, got {problem.speed!r}")
-    t0 = time.perf_counter() if timed else None
+    t0 = time.perf_counter()
     check_endpoints(problem)
     graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
     times, prev, expansions, tested, pruned = _search(graph, problem, algorithm == "astar", prune)
@@ -206,7 +206,7 @@ def plan(
     path[0], path[-1] = problem.start, problem.goal  # exact input coordinates at the ends
     legs = polyline_segments(path)
     length = float(np.hypot(legs[:, 2] - legs[:, 0], legs[:, 3] - legs[:, 1]).sum())
-    seconds = time.perf_counter() - t0 if timed else None
+    seconds = (time.perf_counter() - t0) if timed else None
     return PlanResult(
         path=tuple((float(x), float(y)) for x, y in path),
         length_m=length,

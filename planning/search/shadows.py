@@ -264,7 +264,7 @@ def _ring_shadow(ring, holes: bool, shape_of, floor_d: float) -> np.ndarray | No
     grown = shape.buffer(floor_d * (1.0 - _BUFFER_RTOL), quad_segs=8)
     for points in (_offset_ring(ccw, grow), ccw):
         hull = shapely.convex_hull(shapely.multipoints(points))
-        if hull.geom_type != "Polygon":
+        if not isinstance(hull, shapely.Polygon):
             continue
         k = shapely.Polygon(_decimated(_ccw_exterior(hull)))
         if k.is_valid and k.area > 0 and k.difference(grown).area <= _INSIDE_RTOL * k.area:

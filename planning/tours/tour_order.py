@@ -183,13 +183,13 @@ def exact_order(dist: np.ndarray, *, return_home: bool, budget_m: float | None =
     counts = _popcounts(n)[:, None] * ok
     most = counts.max()
     cand = np.where(counts == most, length, np.inf)
-    mask, j = np.unravel_index(int(np.argmin(cand)), cand.shape)
-    mask, j = int(mask), int(j)
-    order, m = [], mask
+    best_mask, best_last = np.unravel_index(int(np.argmin(cand)), cand.shape)
+    j, m = int(best_last), int(best_mask)
+    backwards: list[int] = []
     while j >= 0:
-        order.append(j)
+        backwards.append(j)
         j, m = int(parent[m, j]), m & ~(1 << j)
-    order = tuple(reversed(order))
+    order = tuple(reversed(backwards))
     total = float(cand.min())
     left = tuple(k for k in range(n) if k not in order)
     return TourOrder(order, total, "exact (Held-Karp)", total, left)

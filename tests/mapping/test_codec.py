@@ -11,7 +11,7 @@ import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from uavplan.mapping.codec import INF_AS_NULL, Codec, always, from_json, is_empty, json_field, to_json
+from uavplan.mapping.codec import Codec, always, from_json, is_empty, json_field, to_json
 from uavplan.mapping.known_map import KnownMap
 from uavplan.mapping.obstacle_map import ObstacleMap, PolygonObstacle
 from uavplan.mapping.rectangle import Rectangle
@@ -109,7 +109,7 @@ def test_derived_extras_are_written_and_ignored_when_read():
 class _Example(Codec):
     a: float = json_field(key="alpha", old_keys=("a_old",))
     b: tuple[int, ...] = json_field(omit=is_empty, default=())
-    c: float = json_field(**INF_AS_NULL, default=math.inf)
+    c: float = json_field(infinite_as_null=True, default=math.inf)
     scratch: object = json_field(omit=always, default=None)
 
 
