@@ -128,8 +128,39 @@ def _ou(rng: np.random.Generator, n: int, sigma: float, tau: float, dt: float) -
     return out
 
 
+def response_of(vehicle: Multirotor, controller: Controller) -> tuple[float, ...]:
+    """``_integrate``'s ``response``: the vehicle's limits and the controller's gains as floats.
+
+    Parameters
+    ----------
+    vehicle : Multirotor
+        The vehicle's limits.
+    controller : Controller
+        The position controller's gains.
+
+    Returns
+    -------
+    tuple of float
+        ``(a_max, tau, v_max, drag, kp, kv)`` (m/s^2, s, m/s, 1/s, 1/s, 1/s).
+    """
+    v, c = vehicle, controller
+    return (
+        float(v.max_accel),
+        float(v.tilt_time_constant),
+        float(v.max_speed),
+        float(v.drag),
+        float(c.kp),
+        float(c.kv),
+    )
+
+
 @njit(cache=True)
-def _integrate(ref_pos, ref_vel, dt, p0, v0, a_max, tau, v_max, drag, kp, kv, wind, gnss):
+def _integrate(ref_pos, ref_vel, dt, p0, v0, response, wind, gnss):
+    """The UAV's positions (N, 2) following the reference every ``dt`` s from ``p0``, ``v0``:
+    ``response = (a_max, tau, v_max, drag, kp, kv)``, the vehicle's largest acceleration
+    (m/s^2), tilt time constant (s), top speed (m/s), drag (1/s) and the controller's gains
+    (1/s); ``wind`` (m/s) and ``gnss`` (the fix's error, m) per step."""
+    a_max, tau, v_max, drag, kp, kv = response
     n = ref_pos.shape[0]
     pos = np.empty((n, 2))
     px, py, vx, vy = p0[0], p0[1], v0[0], v0[1]
@@ -185,23 +216,9 @@ def fly(flight: FlightInput) -> Trajectory:
     rng = np.random.default_rng(d.seed)
     wind = np.asarray(d.wind, dtype=float) + _ou(rng, n, d.gust_sigma, d.gust_time, flight.dt)
     gnss = _ou(rng, n, d.gnss_sigma, d.gnss_time, flight.dt)
-    v = flight.vehicle
     start = ref_pos[0] if flight.start is None else np.asarray(flight.start, dtype=float)
-    uav = _integrate(
-        ref_pos,
-        ref_vel,
-        flight.dt,
-        start,
-        ref_vel[0],
-        v.max_accel,
-        v.tilt_time_constant,
-        v.max_speed,
-        v.drag,
-        flight.controller.kp,
-        flight.controller.kv,
-        wind,
-        gnss,
-    )
+    response = response_of(flight.vehicle, flight.controller)
+    uav = _integrate(ref_pos, ref_vel, flight.dt, start, ref_vel[0], response, wind, gnss)
     error = np.hypot(*(ref_pos - uav).T)
     return Trajectory(np.arange(n) * flight.dt, uav, ref_pos, error, float(t[-1]))
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from uavplan.mission.flight import Controller, Multirotor, _integrate
+from uavplan.mission.flight import Controller, Multirotor, _integrate, response_of
 from uavplan.mission.virtual_point import SpeedProfile, constant_speed, sample
 
 
@@ -78,21 +78,7 @@ def corner_error(
     _, ref_pos, ref_vel = sample(path, SpeedProfile(speed, accel, (speed, c, speed)), dt)
     ref_vel[0] = (speed, 0.0)
     zeros = np.zeros((len(ref_pos), 2))
-    uav = _integrate(
-        ref_pos,
-        ref_vel,
-        dt,
-        ref_pos[0],
-        ref_vel[0],
-        vehicle.max_accel,
-        vehicle.tilt_time_constant,
-        vehicle.max_speed,
-        vehicle.drag,
-        controller.kp,
-        controller.kv,
-        zeros,
-        zeros,
-    )
+    uav = _integrate(ref_pos, ref_vel, dt, ref_pos[0], ref_vel[0], response_of(vehicle, controller), zeros, zeros)
     return float(np.hypot(*(ref_pos - uav).T).max())
 
 

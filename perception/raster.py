@@ -16,6 +16,7 @@ on any machine and thread count.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -25,6 +26,37 @@ NEAR = 1e-3  # m in front of the camera: faces are clipped there before projecti
 SKY_LABEL = -2  # label of a pixel that sees the sky; 0, 1, ...: the building it sees
 GROUND_LABEL = -1  # label of a pixel that sees the ground
 ROOF_HIT = -1  # the wall index ("hit") of a pixel that sees a low building's roof
+
+
+class Scene(NamedTuple):
+    """The nearby buildings as both renderers take them (``perception.synthetic.pack_buildings``),
+    one kernel argument: ``walls`` (M, 4), rows ``x1, y1, x2, y2`` (m); ``owner`` (M,), each
+    wall's building (packed index); ``heights`` (B,) (m); the footprints in CSR form, building
+    ``k``'s corners ``xy[starts[k]:starts[k + 1]]`` (m); ``facade_of`` (B,), each building's
+    facade colour (a row of ``Palette.facades``); ``world_index`` (B,), each packed building's
+    index in the world (the labels' numbers)."""
+
+    walls: np.ndarray
+    owner: np.ndarray
+    heights: np.ndarray
+    starts: np.ndarray
+    xy: np.ndarray
+    facade_of: np.ndarray
+    world_index: np.ndarray
+
+
+class Palette(NamedTuple):
+    """The synthetic world's colours, one kernel argument: ``facades`` (F, 3), ``roof``,
+    ``ground``, ``sky_lo``, ``sky_hi`` (at the horizon and high up), RGB 0-255, and the sun's
+    horizontal direction (``sun_x``, ``sun_y``, a unit vector: walls facing it are lighter)."""
+
+    facades: np.ndarray
+    roof: np.ndarray
+    ground: np.ndarray
+    sky_lo: np.ndarray
+    sky_hi: np.ndarray
+    sun_x: float
+    sun_y: float
 
 
 @njit(cache=True, inline="always")
@@ -79,7 +111,10 @@ def _bbox(cam_pts, n, focal, width, height):
 
 
 @njit(cache=True, inline="always")
-def _ray(u, v, fx, fy, fz, rx, ry, dx_, dy_, dz_, focal, width, height):
+def _ray(u, v, axes, focal, width, height):
+    """The unit ray through pixel (u, v); ``axes = (fx, fy, fz, rx, ry, dx_, dy_, dz_)``: the
+    camera's forward, right (level) and down directions."""
+    fx, fy, fz, rx, ry, dx_, dy_, dz_ = axes
     x = (u + 0.5 - width / 2.0) / focal
     y = (v + 0.5 - height / 2.0) / focal
     ox, oy, oz = fx + x * rx + y * dx_, fy + x * ry + y * dy_, fz + y * dz_
@@ -133,9 +168,7 @@ def wall_distance(ox, oy, oz, px, py, pz, ax, ay, bx, by, top, best):
 
 
 @njit(cache=True, inline="always")
-def surface_colour(
-    kind, hit, t, ox, oy, oz, px, py, walls, facade_of, facades, roof, ground, sky_lo, sky_hi, sun_x, sun_y
-):
+def surface_colour(kind, hit, t, ox, oy, oz, px, py, walls, facade_of, palette):
     """The noiseless RGB of what a ray sees: sky (``kind`` -2), textured ground (-1), a roof
     (``hit`` -1) or wall ``hit``'s facade, shaded by the sun. Shared by both renderers.
 
@@ -154,19 +187,16 @@ def surface_colour(
     walls : ndarray, shape (M, 4)
         The nearby buildings' walls, rows ``x1, y1, x2, y2`` (m) (``pack_buildings``).
     facade_of : ndarray of int, shape (B,)
-        Each building's facade colour (row of ``facades``).
-    facades : ndarray, shape (F, 3)
-        Facade colours (RGB, 0-255).
-    roof, ground, sky_lo, sky_hi : ndarray, shape (3,)
-        Roof, ground and sky (at the horizon and high up) colours.
-    sun_x, sun_y : float
-        The sun's horizontal direction (unit vector): walls facing it are lighter.
+        Each building's facade colour (row of ``palette.facades``).
+    palette : Palette
+        The colours and the sun.
 
     Returns
     -------
     tuple of float
         Red, green, blue (0-255, before noise).
     """
+    facades, roof, ground, sky_lo, sky_hi, sun_x, sun_y = palette
     if kind == SKY_LABEL:
         mix = min(1.0, max(0.0, oz * 3.0))
         return (
@@ -188,51 +218,33 @@ def surface_colour(
 
 
 @njit(cache=True, inline="always")
-def _to_camera(qx, qy, qz, fx, fy, fz, rx, ry, dx_, dy_, dz_, out, i):
-    """Row ``i`` of ``out``: the offset (qx, qy, qz) from the camera in (right, down, forward)."""
+def _to_camera(qx, qy, qz, axes, out, i):
+    """Row ``i`` of ``out``: the offset (qx, qy, qz) from the camera in (right, down, forward)
+    (``axes`` as ``_ray``'s)."""
+    fx, fy, fz, rx, ry, dx_, dy_, dz_ = axes
     out[i, 0] = qx * rx + qy * ry
     out[i, 1] = qx * dx_ + qy * dy_ + qz * dz_
     out[i, 2] = qx * fx + qy * fy + qz * fz
 
 
 @njit(cache=True)
-def _render_one(
-    yaw,
-    pitch,
-    focal,
-    width,
-    height,
-    pos,
-    walls,
-    owner,
-    heights,
-    starts,
-    xy,
-    facade_of,
-    facades,
-    roof,
-    ground,
-    sky_lo,
-    sky_hi,
-    sun_x,
-    sun_y,
-    sigma,
-    seed,
-    world_index,
-    rgb,
-    depth,
-    label,
-):
+def _render_one(yaw, lens, pos, scene, palette, sigma, seed, out):
+    """One photo at heading ``yaw`` into ``out = (rgb, depth, label)``; ``lens = (pitch,
+    focal, width, height)`` (``render_views``)."""
+    pitch, focal, width, height = lens
+    walls, owner, heights, starts, xy, facade_of, world_index = scene
+    rgb, depth, label = out
     cy, sy, cp, sp = math.cos(yaw), math.sin(yaw), math.cos(pitch), math.sin(pitch)
     fx, fy, fz = cy * cp, sy * cp, -sp
     rx, ry = sy, -cy  # right = (sy, -cy, 0)
     dx_, dy_, dz_ = fy * 0.0 - fz * ry, fz * rx - fx * 0.0, fx * ry - fy * rx  # down = forward x right
+    axes = (fx, fy, fz, rx, ry, dx_, dy_, dz_)
     px, py, pz = pos[0], pos[1], pos[2]
     hit = np.full((height, width), ROOF_HIT, np.int64)
     dirs = np.empty((height, width, 3))
     for v in range(height):  # ground or sky
         for u in range(width):
-            ox, oy, oz = _ray(u, v, fx, fy, fz, rx, ry, dx_, dy_, dz_, focal, width, height)
+            ox, oy, oz = _ray(u, v, axes, focal, width, height)
             dirs[v, u, 0], dirs[v, u, 1], dirs[v, u, 2] = ox, oy, oz
             if oz < 0:
                 depth[v, u], label[v, u] = -pz / oz, GROUND_LABEL
@@ -248,7 +260,7 @@ def _render_one(
             wx = ax if i == 0 or i == 3 else bx
             wy = ay if i == 0 or i == 3 else by
             wz = 0.0 if i < 2 else top
-            _to_camera(wx - px, wy - py, wz - pz, fx, fy, fz, rx, ry, dx_, dy_, dz_, corners, i)
+            _to_camera(wx - px, wy - py, wz - pz, axes, corners, i)
         u0, u1, v0, v1 = _bbox(corners, 4, focal, width, height)
         for v in range(v0, v1):
             for u in range(u0, u1):
@@ -266,7 +278,7 @@ def _render_one(
         if n > corners.shape[0]:
             corners = np.empty((n, 3))
         for i in range(n):
-            _to_camera(xy[a0 + i, 0] - px, xy[a0 + i, 1] - py, h - pz, fx, fy, fz, rx, ry, dx_, dy_, dz_, corners, i)
+            _to_camera(xy[a0 + i, 0] - px, xy[a0 + i, 1] - py, h - pz, axes, corners, i)
         u0, u1, v0, v1 = _bbox(corners, n, focal, width, height)
         for v in range(v0, v1):
             for u in range(u0, u1):
@@ -280,25 +292,7 @@ def _render_one(
         for u in range(width):
             kind = label[v, u]
             ox, oy, oz = dirs[v, u, 0], dirs[v, u, 1], dirs[v, u, 2]
-            c0, c1, c2 = surface_colour(
-                kind,
-                hit[v, u],
-                depth[v, u],
-                ox,
-                oy,
-                oz,
-                px,
-                py,
-                walls,
-                facade_of,
-                facades,
-                roof,
-                ground,
-                sky_lo,
-                sky_hi,
-                sun_x,
-                sun_y,
-            )
+            c0, c1, c2 = surface_colour(kind, hit[v, u], depth[v, u], ox, oy, oz, px, py, walls, facade_of, palette)
             base = (v * width + u) * 3
             if sigma > 0:
                 c0 += sigma * _unit_noise(seed, base)
@@ -312,30 +306,7 @@ def _render_one(
 
 
 @njit(cache=True, parallel=True)
-def render_views(
-    yaws,
-    pitch,
-    focal,
-    width,
-    height,
-    pos,
-    walls,
-    owner,
-    heights,
-    starts,
-    xy,
-    facade_of,
-    facades,
-    roof,
-    ground,
-    sky_lo,
-    sky_hi,
-    sun_x,
-    sun_y,
-    sigma,
-    seeds,
-    world_index,
-):
+def render_views(yaws, lens, pos, scene, palette, sigma, seeds):
     """Photos from one position at several yaws: rgb (P, H, W, 3) uint8, depth (P, H, W) m
     along the ray, label (P, H, W): -2 sky, -1 ground, else the building's index in the world.
 
@@ -343,37 +314,19 @@ def render_views(
     ----------
     yaws : ndarray, shape (P,)
         The headings (rad).
-    pitch : float
-        The camera's pitch (rad, down positive).
-    focal : float
-        Focal length (pixels).
-    width, height : int
-        The image size (pixels).
+    lens : tuple
+        ``(pitch, focal, width, height)``: the camera's pitch (rad, down positive), focal
+        length (pixels) and image size (pixels).
     pos : ndarray, shape (3,)
         The camera (x, y, z), m.
-    walls : ndarray, shape (M, 4)
-        The nearby buildings' walls, rows ``x1, y1, x2, y2`` (m) (``pack_buildings``).
-    owner : ndarray of int, shape (M,)
-        Each wall's building (packed index).
-    heights : ndarray, shape (B,)
-        Each building's height (m).
-    starts, xy : ndarray
-        The footprints in CSR form: building ``k``'s corners are ``xy[starts[k]:starts[k +
-        1]]`` (m).
-    facade_of : ndarray of int, shape (B,)
-        Each building's facade colour (row of ``facades``).
-    facades : ndarray, shape (F, 3)
-        Facade colours (RGB, 0-255).
-    roof, ground, sky_lo, sky_hi : ndarray, shape (3,)
-        Roof, ground and sky (at the horizon and high up) colours.
-    sun_x, sun_y : float
-        The sun's horizontal direction (unit vector): walls facing it are lighter.
+    scene : Scene
+        The nearby buildings (``perception.synthetic.pack_buildings``).
+    palette : Palette
+        The colours and the sun.
     sigma : float
         Pixel noise (grey levels, RMS).
     seeds : ndarray of int, shape (P,)
         Each photo's noise seed.
-    world_index : ndarray of int, shape (B,)
-        Each packed building's index in the world (``pack_buildings``): the labels' numbers.
 
     Returns
     -------
@@ -384,36 +337,11 @@ def render_views(
     label : ndarray of int, shape (P, H, W)
         What each pixel shows.
     """
+    width, height = lens[2], lens[3]
     p = yaws.shape[0]
     rgb = np.empty((p, height, width, 3), np.uint8)
     depth = np.empty((p, height, width))
     label = np.empty((p, height, width), np.int64)
     for i in prange(p):
-        _render_one(
-            yaws[i],
-            pitch,
-            focal,
-            width,
-            height,
-            pos,
-            walls,
-            owner,
-            heights,
-            starts,
-            xy,
-            facade_of,
-            facades,
-            roof,
-            ground,
-            sky_lo,
-            sky_hi,
-            sun_x,
-            sun_y,
-            sigma,
-            seeds[i],
-            world_index,
-            rgb[i],
-            depth[i],
-            label[i],
-        )
+        _render_one(yaws[i], lens, pos, scene, palette, sigma, seeds[i], (rgb[i], depth[i], label[i]))
     return rgb, depth, label

@@ -35,6 +35,8 @@ from uavplan.perception.raster import (
     GROUND_LABEL,
     ROOF_HIT,
     SKY_LABEL,
+    Palette,
+    Scene,
     _inside,
     render_views,
     surface_colour,
@@ -48,6 +50,7 @@ ROOF = np.array([110.0, 80.0, 60.0])
 GROUND = np.array([80.0, 140.0, 60.0])
 SKY_LOW, SKY_HIGH = np.array([150.0, 195.0, 235.0]), np.array([205.0, 225.0, 245.0])
 SUN = (math.cos(0.6), math.sin(0.6))
+PALETTE = Palette(FACADES, ROOF, GROUND, SKY_LOW, SKY_HIGH, *SUN)
 
 
 @dataclass(frozen=True)
@@ -120,24 +123,10 @@ def pack_buildings(world: World, center, max_range: float):
 
 
 @njit(cache=True, parallel=True)
-def _ray_cast_kernel(
-    dirs,
-    pos,
-    walls,
-    owner,
-    heights,
-    starts,
-    xy,
-    facade_of,
-    facades,
-    roof,
-    ground,
-    sky_lo,
-    sky_hi,
-    sun_x,
-    sun_y,
-    world_index,
-):
+def _ray_cast_kernel(dirs, pos, scene, palette):
+    """Every pixel's ray (``dirs``, (H, W, 3)) from ``pos`` against every wall and roof of
+    ``scene`` (``Scene``), coloured by ``palette``: rgb (before noise), depth (m), label."""
+    walls, owner, heights, starts, xy, facade_of, world_index = scene
     h, w = dirs.shape[0], dirs.shape[1]
     rgb = np.empty((h, w, 3))
     depth = np.full((h, w), np.inf)
@@ -164,32 +153,16 @@ def _ray_cast_kernel(
             depth[r, c] = best
             label[r, c] = world_index[kind] if kind >= 0 else kind  # the building's index in the world
             rgb[r, c, 0], rgb[r, c, 1], rgb[r, c, 2] = surface_colour(
-                kind,
-                hit,
-                best,
-                dx,
-                dy,
-                dz,
-                px,
-                py,
-                walls,
-                facade_of,
-                facades,
-                roof,
-                ground,
-                sky_lo,
-                sky_hi,
-                sun_x,
-                sun_y,
+                kind, hit, best, dx, dy, dz, px, py, walls, facade_of, palette
             )
     return rgb, depth, label
 
 
-def _scene(world: World, pos, max_range: float):
+def _scene(world: World, pos, max_range: float) -> Scene:
     """What both renderers take: the packed nearby buildings (``pack_buildings``) with each
     building's facade colour, picked by its index in the whole town."""
     walls, owner, heights, starts, xy, index = pack_buildings(world, pos[:2], max_range)
-    return walls, owner, heights, starts, xy, (index % len(FACADES)).astype(np.int64), index
+    return Scene(walls, owner, heights, starts, xy, (index % len(FACADES)).astype(np.int64), index)
 
 
 def ray_cast(world: World, position, yaw: float, camera: Camera, max_range: float = 200.0) -> Photo:
@@ -214,24 +187,7 @@ def ray_cast(world: World, position, yaw: float, camera: Camera, max_range: floa
         The photo, with depth and labels.
     """
     pos = np.asarray(position, dtype=float)
-    walls, owner, heights, starts, xy, facade_of, index = _scene(world, pos, max_range)
-    rgb, depth, label = _ray_cast_kernel(
-        camera.rays(yaw),
-        pos,
-        walls,
-        owner,
-        heights,
-        starts,
-        xy,
-        facade_of,
-        FACADES,
-        ROOF,
-        GROUND,
-        SKY_LOW,
-        SKY_HIGH,
-        *SUN,
-        index,
-    )
+    rgb, depth, label = _ray_cast_kernel(camera.rays(yaw), pos, _scene(world, pos, max_range), PALETTE)
     return Photo(
         np.clip(np.rint(rgb), 0, 255).astype(np.uint8),
         (float(pos[0]), float(pos[1]), float(pos[2])),
@@ -272,30 +228,9 @@ def render_all(
     pos = np.asarray(position, dtype=float)
     yaws = np.asarray(yaws, dtype=float).reshape(-1)
     seeds = np.arange(len(yaws), dtype=np.int64) if seeds is None else np.asarray(seeds, dtype=np.int64)
-    walls, owner, heights, starts, xy, facade_of, index = _scene(world, pos, max_range)
-    rgb, depth, label = render_views(
-        yaws,
-        camera.pitch,
-        camera.focal,
-        camera.width,
-        camera.height,
-        pos,
-        walls,
-        owner,
-        heights,
-        starts,
-        xy,
-        facade_of,
-        FACADES,
-        ROOF,
-        GROUND,
-        SKY_LOW,
-        SKY_HIGH,
-        *SUN,
-        float(pixel_sigma),
-        seeds,
-        index,
-    )
+    lens = (float(camera.pitch), float(camera.focal), int(camera.width), int(camera.height))
+    scene = _scene(world, pos, max_range)
+    rgb, depth, label = render_views(yaws, lens, pos, scene, PALETTE, float(pixel_sigma), seeds)
     return [
         Photo(rgb[k], (float(pos[0]), float(pos[1]), float(pos[2])), float(yaws[k]), depth[k], label[k])
         for k in range(len(yaws))

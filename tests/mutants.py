@@ -280,8 +280,8 @@ MUTANTS = (
         "astar_heuristic_inflated",
         "the heuristic",
         "planning/search/lazy_search.py",
-        "* inv_speed\n        )",
-        "* inv_speed * 1.5\n        )",
+        "h[v] = shadow_distance(pts[v, 0], pts[v, 1], gx, gy, shadows) * inv_speed",
+        "h[v] = shadow_distance(pts[v, 0], pts[v, 1], gx, gy, shadows) * inv_speed * 1.5",
         ("tests/planning/test_planner.py",),
     ),
     Mutant(

@@ -45,13 +45,14 @@ from uavplan.planning.exact.tangent_search import (
     F_DY,
     I_FROM,
     I_FROM_SENSE,
+    Discs,
     arc_sweep,
     tangent_search,
 )
 from uavplan.planning.geometry.containment import buried
 from uavplan.planning.geometry.segment_distance import min_distance_to_segments
 from uavplan.planning.geometry.spatial_grid import CellIndex
-from uavplan.planning.interest_points.admissible_edges import NO_BLOCK_DISKS, NO_BLOCK_SIDES, polyline_clearance
+from uavplan.planning.interest_points.admissible_edges import NO_BLOCKS, polyline_clearance
 from uavplan.planning.interest_points.graph import RingGroups, edge_sources, side_index
 from uavplan.planning.interest_points.planner import check_endpoints
 from uavplan.planning.search.shadows import Shadows
@@ -486,34 +487,20 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     reach = cell_reach(r, geo.cell)
     rings = RingGroups.of_map(m)  # eq. (9) looks at a many-sided ring's blocks first, as the planner's does
     walked = edge_sources(geo, sides, rings, reach) if len(rings.sides) else index
-    blocks = (rings.sides, rings.disk) if len(rings.sides) else (NO_BLOCK_SIDES, NO_BLOCK_DISKS)
+    blocks = (rings.sides, rings.disk) if len(rings.sides) else NO_BLOCKS
     length, path, vf, vi, stats = tangent_search(
-        centres,
-        d.arriving,
-        d.leaving,
-        *corner_cells(centres),
+        Discs(centres, d.arriving, d.leaving, r),
+        corner_cells(centres),
         start[0],
         start[1],
         goal[0],
         goal[1],
-        r,
         sides,
-        geo.x0,
-        geo.y0,
-        geo.cell,
-        geo.nx,
-        geo.ny,
-        index.start,
-        index.items,
-        walked.start,
-        walked.items,
-        *blocks,
+        index,
+        walked,
+        blocks,
         floor_d,
-        sh.verts,
-        sh.start,
-        sh.cum,
-        sh.perimeter,
-        sh.disk,
+        sh,
     )
     if not math.isfinite(length):
         raise NoPathError(problem.start, problem.goal, r, int(stats[1]), int(stats[0]))
@@ -521,20 +508,7 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     pieces = _pieces(path, vf, vi, centres, r)
 
     def clearance_of(legs: np.ndarray) -> float:  # exact: over the side grid, or every side when it lists none
-        d = float(
-            polyline_clearance(
-                np.ascontiguousarray(legs, dtype=float),
-                sides,
-                geo.x0,
-                geo.y0,
-                geo.cell,
-                geo.nx,
-                geo.ny,
-                index.start,
-                index.items,
-                reach,
-            )
-        )
+        d = float(polyline_clearance(np.ascontiguousarray(legs, dtype=float), sides, index, reach))
         return d if math.isfinite(d) or len(sides) == 0 else min_distance_to_segments(legs, sides)
 
     flown = _polyline(pieces, start, goal, clearance_of, floor_d)

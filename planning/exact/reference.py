@@ -92,29 +92,14 @@ def _bitangents(centres: np.ndarray, r: float):
 
 
 @njit(cache=True)
-def _blocked_each(cands, sides, x0, y0, cell, nx, ny, start, items, floor_d):
+def _blocked_each(cands, sides, index, floor_d):
     """eq. (9) for every candidate segment, over the sides the uniform grid puts near it."""
     out = np.zeros(cands.shape[0], np.bool_)
     stamp = np.zeros(sides.shape[0], np.int64)
     for k in range(cands.shape[0]):
+        no_blocks = (NO_BLOCK_SIDES, NO_BLOCK_DISKS)
         out[k] = edge_blocked(
-            cands[k, 0],
-            cands[k, 1],
-            cands[k, 2],
-            cands[k, 3],
-            sides,
-            x0,
-            y0,
-            cell,
-            nx,
-            ny,
-            start,
-            items,
-            NO_BLOCK_SIDES,
-            NO_BLOCK_DISKS,
-            floor_d,
-            stamp,
-            k + 1,
+            cands[k, 0], cands[k, 1], cands[k, 2], cands[k, 3], sides, index, no_blocks, floor_d, stamp, k + 1
         )
     return out
 
@@ -125,10 +110,7 @@ def _clear_segments(segs: np.ndarray, sides: np.ndarray, floor_d: float, index) 
     disc), so a segment meets only the sides near it."""
     if len(sides) == 0 or len(segs) == 0:
         return np.ones(len(segs), dtype=bool)
-    g = index.geometry
-    return ~_blocked_each(
-        np.ascontiguousarray(segs), sides, g.x0, g.y0, g.cell, g.nx, g.ny, index.start, index.items, floor_d
-    )
+    return ~_blocked_each(np.ascontiguousarray(segs), sides, index, floor_d)
 
 
 def _candidates(start, goal, centres, arriving, leaving, r: float):
@@ -268,28 +250,10 @@ def reference_exact_length(problem: PlanningProblem) -> float:
             if arc_index is None:
                 checked[arc] = True
             else:
-                g = arc_index.geometry
                 stamp[:] = 0
-                checked[arc] = not arc_blocked(
-                    centres[disc][0],
-                    centres[disc][1],
-                    r,
-                    a0,
-                    sweep,
-                    1.0 if ccw else -1.0,
-                    sides,
-                    g.x0,
-                    g.y0,
-                    g.cell,
-                    g.nx,
-                    g.ny,
-                    arc_index.start,
-                    arc_index.items,
-                    floor_d,
-                    stamp,
-                    1,
-                    np.empty(len(sides), np.int64),
-                )
+                piece = (centres[disc][0], centres[disc][1], r, a0, sweep, 1.0 if ccw else -1.0)
+                scratch = np.empty(len(sides), np.int64)
+                checked[arc] = not arc_blocked(piece, sides, arc_index, floor_d, stamp, 1, scratch)
         return checked[arc]
 
     dist = [math.inf] * len(where)

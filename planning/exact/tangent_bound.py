@@ -91,7 +91,7 @@ def _crossing_cone(bound, px, py, s, r, x1, y1, x2, y2):
 
 
 @njit(**LEAF)
-def tangent_bound(px, py, s, r, f, segs, x0, y0, cell, nx, ny, start, items, stamp, stamp_id, scratch, bound):
+def tangent_bound(px, py, s, r, f, segs, sides, stamp, stamp_id, scratch, bound):
     """Fill ``bound`` (one distance per bin of travel direction, m; inf: no bound) for the
     tangents leaving the disc (centre P, radius r) in the sense s, from the sides near it.
 
@@ -103,12 +103,8 @@ def tangent_bound(px, py, s, r, f, segs, x0, y0, cell, nx, ny, start, items, sta
         The radius within which a side certainly blocks (m): a little below the clearance floor.
     segs : ndarray, shape (S, 4)
         Obstacle sides, rows ``x1, y1, x2, y2`` (m).
-    x0, y0, cell : float
-        The side grid's lower-left corner and cell size (m).
-    nx, ny : int
-        Its columns and rows.
-    start, items : ndarray of int
-        Its side lists in CSR form.
+    sides : CellIndex
+        The side grid and its side lists (``planning.geometry.spatial_grid``).
     stamp : ndarray of int
         One mark per side, reused across calls.
     stamp_id : int
@@ -119,12 +115,8 @@ def tangent_bound(px, py, s, r, f, segs, x0, y0, cell, nx, ny, start, items, sta
         Written: bin k covers directions ``-pi + k 2 pi / B`` onwards (rad).
     """
     bound[:] = np.inf
-    reach = NEAR_CELLS * cell  # the cells NEAR_CELLS round the disc's own
-    for q in range(
-        items_in_box(
-            px - reach, py - reach, px + reach, py + reach, x0, y0, cell, nx, ny, start, items, stamp, stamp_id, scratch
-        )
-    ):
+    reach = NEAR_CELLS * sides.geometry.cell  # the cells NEAR_CELLS round the disc's own
+    for q in range(items_in_box(px - reach, py - reach, px + reach, py + reach, sides, stamp, stamp_id, scratch)):
         e = scratch[q]
         x1, y1, x2, y2 = segs[e, 0], segs[e, 1], segs[e, 2], segs[e, 3]
         _end_cone(bound, px, py, s, r, f, x1, y1)

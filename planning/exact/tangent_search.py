@@ -37,6 +37,7 @@ speed the time is proportional.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -73,6 +74,19 @@ F_DX, F_DY, F_AX, F_AY, F_DEP, F_ARR, F_LEN, F_H, F_H_FINAL = range(9)  # first 
 # (m) and whether it is final (1.0) or still the straight line (0.0, ``tangent_search``)
 I_FROM, I_FROM_SENSE, I_TO, I_TO_SENSE = range(4)  # disc (START_END) and sense; disc (GOAL_END) and sense
 SEG_UNTESTED, SEG_CLEAR, SEG_BLOCKED = 0, 1, 2
+
+
+class Discs(NamedTuple):
+    """The rho-discs at the convex corners, one kernel argument: ``centres`` (C, 2) (m);
+    ``arriving``, ``leaving`` (C, 2), per corner the unit direction of the side arriving at it
+    and of the side leaving it (a point p of the disc keeps rho from both sides when
+    ``(p - c) . arriving >= 0`` and ``(p - c) . leaving <= 0``: its cone); ``r`` the radius,
+    rho (m)."""
+
+    centres: np.ndarray
+    arriving: np.ndarray
+    leaving: np.ndarray
+    r: float
 
 
 @njit(**LEAF)
@@ -147,9 +161,7 @@ def arc_segment_distance(cx, cy, r, a0, sweep, sense, ax, ay, bx, by):
 
 
 @njit(**LEAF)
-def arc_blocked(
-    cx, cy, r, a0, sweep, sense, segs, x0, y0, cell, nx, ny, start, items, floor_d, stamp, stamp_id, scratch
-):
+def arc_blocked(arc, segs, sides, floor_d, stamp, stamp_id, scratch):
     """True when some side comes closer than ``floor_d`` to the arc (exactly: ``arc_segment_distance``).
 
     The arc lies within r of its centre; a side nearer than ``floor_d`` to one of its points is
@@ -158,16 +170,12 @@ def arc_blocked(
 
     Parameters
     ----------
-    cx, cy, r, a0, sweep, sense : float
-        The arc (``arc_segment_distance``).
+    arc : tuple of float
+        ``(cx, cy, r, a0, sweep, sense)``: the arc (``arc_segment_distance``).
     segs : ndarray, shape (S, 4)
         Obstacle sides, rows ``x1, y1, x2, y2`` (m).
-    x0, y0, cell : float
-        The grid's lower-left corner and cell size (m).
-    nx, ny : int
-        The grid's columns and rows.
-    start, items : ndarray of int
-        The side index in CSR form (cell ``c`` lists ``items[start[c]:start[c + 1]]``).
+    sides : CellIndex
+        The side index (cell ``c`` lists ``items[start[c]:start[c + 1]]``).
     floor_d : float
         The clearance floor (m), ``planning.tolerance.clearance_floor(rho)``.
     stamp : ndarray of int
@@ -182,9 +190,8 @@ def arc_blocked(
     bool
         Whether the arc comes closer than ``floor_d`` to a side.
     """
-    for q in range(
-        items_in_box(cx - r, cy - r, cx + r, cy + r, x0, y0, cell, nx, ny, start, items, stamp, stamp_id, scratch)
-    ):
+    cx, cy, r, a0, sweep, sense = arc
+    for q in range(items_in_box(cx - r, cy - r, cx + r, cy + r, sides, stamp, stamp_id, scratch)):
         e = scratch[q]
         if arc_segment_distance(cx, cy, r, a0, sweep, sense, segs[e, 0], segs[e, 1], segs[e, 2], segs[e, 3]) < floor_d:
             return True
@@ -226,8 +233,12 @@ def _rotated(ux, uy, sin_a, cos_a):
 
 
 @njit(**LEAF)
-def _put(vf, vi, n, fx, fs, tx, ts, dx, dy, ax, ay, dep, arr, h):
-    """Write vertex n's fields; returns n + 1."""
+def _put(vf, vi, n, link, ends, dep, arr, h):
+    """Write vertex n's fields: ``link = (from, from sense, to, to sense)``, the segment's
+    ``ends = (dx, dy, ax, ay)`` (m), its angles at either disc (rad) and heuristic (m); returns
+    n + 1."""
+    fx, fs, tx, ts = link
+    dx, dy, ax, ay = ends
     vf[n, F_DX], vf[n, F_DY], vf[n, F_AX], vf[n, F_AY] = dx, dy, ax, ay
     vf[n, F_DEP], vf[n, F_ARR], vf[n, F_LEN], vf[n, F_H] = dep, arr, norm(ax - dx, ay - dy), h
     vf[n, F_H_FINAL] = 1.0 if tx == GOAL_END else 0.0
@@ -236,12 +247,13 @@ def _put(vf, vi, n, fx, fs, tx, ts, dx, dy, ax, ay, dep, arr, h):
 
 
 @njit(**LEAF)
-def _tangents_to(vf, vi, n, px, py, from_disc, s, k, centres, arriving, leaving, r, gx, gy, bound):
+def _tangents_to(vf, vi, n, px, py, from_disc, s, k, discs, gx, gy, bound):
     """Write the vertices from P (the start, or disc ``from_disc``'s centre, in sense s) to disc
-    k in both senses (k == C: to the goal), those whose ends lie in their corners' cones and
+    k of ``discs`` (``Discs``) in both senses (k == C: to the goal), those whose ends lie in their corners' cones and
     that are no longer than ``bound`` allows in their direction (``planning.exact.tangent_bound``),
     each with the straight distance from its end to the goal as its heuristic for now.
     Returns the new vertex count."""
+    centres, arriving, leaving, r = discs
     n_c = centres.shape[0]
     on_disc = from_disc >= 0
     to_goal = k == n_c
@@ -283,7 +295,8 @@ def _tangents_to(vf, vi, n, px, py, from_disc, s, k, centres, arriving, leaving,
         dep = math.atan2(dy - py, dx - px) if on_disc else 0.0
         arr = 0.0 if to_goal else math.atan2(ay - qy, ax - qx)
         h = 0.0 if to_goal else norm(gx - ax, gy - ay)
-        n = _put(vf, vi, n, from_disc, int(s), GOAL_END if to_goal else k, int(t_sense), dx, dy, ax, ay, dep, arr, h)
+        link = (from_disc, int(s), GOAL_END if to_goal else k, int(t_sense))
+        n = _put(vf, vi, n, link, (dx, dy, ax, ay), dep, arr, h)
     return n
 
 
@@ -318,21 +331,21 @@ def _cell_may_hold(px, py, s, lx, ly, rx, ry, disk, r):
 
 
 @njit(**LEAF)
-def _tangents_from(
-    vf, vi, n, px, py, from_disc, from_sense, centres, arriving, leaving, r, gx, gy, c_start, c_items, c_disk, bound
-):
+def _tangents_from(vf, vi, n, px, py, from_disc, from_sense, discs, gx, gy, corner_cells, bound):
     """Write the vertices leaving the start (``from_disc == START_END``, P the start) or disc
     ``from_disc`` in sense ``from_sense`` (P its centre): to every disc in both senses and to
     the goal, those whose ends lie in their corners' cones (``_tangents_to``). From a disc,
-    the corners come by cells (``c_start``, ``c_items``: CSR; ``c_disk``: each cell's enclosing
-    disk), and a cell that cannot hold a tangent leaving the disc's cone is passed over
+    the corners come by cells (``corner_cells = (c_start, c_items, c_disk)``: CSR, and each
+    cell's enclosing disk), and a cell that cannot hold a tangent leaving the disc's cone is passed over
     (``_cell_may_hold``); ``bound`` (``planning.exact.tangent_bound``, filled for this disc and
     sense) drops tangents certainly blocked. Returns the new vertex count."""
+    centres, arriving, leaving, r = discs
+    c_start, c_items, c_disk = corner_cells
     n_c = centres.shape[0]
     s = float(from_sense)
     if from_disc < 0:
         for k in range(n_c + 1):
-            n = _tangents_to(vf, vi, n, px, py, from_disc, s, k, centres, arriving, leaving, r, gx, gy, bound)
+            n = _tangents_to(vf, vi, n, px, py, from_disc, s, k, discs, gx, gy, bound)
         return n
     ax, ay = arriving[from_disc, 0], arriving[from_disc, 1]
     bx, by = leaving[from_disc, 0], leaving[from_disc, 1]
@@ -345,8 +358,8 @@ def _tangents_from(
         for j in range(c_start[q], c_start[q + 1]):
             k = c_items[j]
             if k != from_disc:
-                n = _tangents_to(vf, vi, n, px, py, from_disc, s, k, centres, arriving, leaving, r, gx, gy, bound)
-    return _tangents_to(vf, vi, n, px, py, from_disc, s, n_c, centres, arriving, leaving, r, gx, gy, bound)
+                n = _tangents_to(vf, vi, n, px, py, from_disc, s, k, discs, gx, gy, bound)
+    return _tangents_to(vf, vi, n, px, py, from_disc, s, n_c, discs, gx, gy, bound)
 
 
 @njit(cache=True)
@@ -364,74 +377,36 @@ def _grown_vertices(vf, vi, seg, g, prev, heap, key, slot, root, need):
 
 
 @njit(cache=True)
-def tangent_search(
-    centres,
-    arriving,
-    leaving,
-    c_start,
-    c_items,
-    c_disk,
-    sx,
-    sy,
-    gx,
-    gy,
-    r,
-    segs,
-    x0,
-    y0,
-    cell,
-    nx,
-    ny,
-    s_start,
-    s_items,
-    e_start,
-    e_items,
-    b_sides,
-    b_disk,
-    floor_d,
-    sh_verts,
-    sh_start,
-    sh_cum,
-    sh_perimeter,
-    sh_disk,
-):
+def tangent_search(discs, corner_cells, sx, sy, gx, gy, segs, sides, edge_items, blocks, floor_d, shadows):
     """The shortest path from S to G that keeps ``floor_d`` from every side, over the tangents
     and arcs of the rho-discs at ``centres``.
 
     Parameters
     ----------
-    centres : ndarray, shape (C, 2)
-        The convex corners (m), each a disc of radius r.
-    arriving, leaving : ndarray, shape (C, 2)
-        Per corner, the unit direction of the side arriving at it and of the side leaving it: a
-        point p of the disc keeps rho from both sides when ``(p - c) . arriving >= 0`` and
-        ``(p - c) . leaving <= 0`` (its cone).
-    c_start, c_items, c_disk : ndarray
-        The corners by cells (``planning.exact.method.corner_cells``): cell q holds the corners
-        ``c_items[c_start[q]:c_start[q + 1]]`` within the disk ``c_disk[q] = (cx, cy, radius)``.
+    discs : Discs
+        The convex corners (m), each a disc of radius rho, with their cones.
+    corner_cells : tuple of ndarray
+        ``(c_start, c_items, c_disk)``: the corners by cells (``planning.exact.method.corner_cells``):
+        cell q holds the corners ``c_items[c_start[q]:c_start[q + 1]]`` within the disk
+        ``c_disk[q] = (cx, cy, radius)``.
     sx, sy, gx, gy : float
         Start and goal (m).
-    r : float
-        The discs' radius, rho (m).
     segs : ndarray, shape (S, 4)
         Obstacle and boundary sides, rows ``x1, y1, x2, y2`` (m).
-    x0, y0, cell : float
-        The side grid's lower-left corner and cell size (m), covering every disc.
-    nx, ny : int
-        Its columns and rows.
-    s_start, s_items : ndarray of int
-        Its side lists in CSR form (``planning.interest_points.graph.side_index``): what an arc is tested against.
-    e_start, e_items : ndarray of int
+    sides : CellIndex
+        The side grid, covering every disc, and its side lists
+        (``planning.interest_points.graph.side_index``): what an arc is tested against.
+    edge_items : CellIndex
         What eq. (9) walks for a segment, in the same grid: sides, and the leaf blocks of
         many-sided rings as items ``S + k`` (``planning.interest_points.graph.edge_sources``; the side lists
         themselves when there are no such rings).
-    b_sides, b_disk : ndarray
-        The leaf blocks' sides and disks (``planning.interest_points.graph.RingGroups``; ``NO_BLOCK_SIDES``,
-        ``NO_BLOCK_DISKS`` when none).
+    blocks : tuple of ndarray
+        ``(b_sides, b_disk)``: the leaf blocks' sides and disks
+        (``planning.interest_points.graph.RingGroups``; ``NO_BLOCKS`` when none).
     floor_d : float
         The clearance floor (m), ``planning.tolerance.clearance_floor(rho)``.
-    sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk : ndarray
-        The large obstacles' convex shadows (``planning.search.shadows.Shadows``) for the heuristic.
+    shadows : Shadows
+        The large obstacles' convex shadows (``planning.search.shadows``) for the heuristic.
 
     Returns
     -------
@@ -444,6 +419,7 @@ def tangent_search(
     stats : ndarray of int
         Vertices made, vertices closed, segments tested, arcs tested, ways queued.
     """
+    centres, arriving, leaving, r = discs
     n_c = centres.shape[0]
     cap = max(4 * n_c + 64, 256)
     vf, vi = np.empty((cap, 9)), np.empty((cap, 4), np.int64)
@@ -456,16 +432,14 @@ def tangent_search(
     way_via, way_g = np.empty(w_cap, np.int64), np.empty(w_cap)  # a vertex's ways in order of g: they
     # share its heuristic, which may still grow (below)
     child, sibling = np.empty(w_cap, np.int64), np.empty(w_cap, np.int64)
-    stamp = np.zeros(segs.shape[0] + b_sides.shape[0], np.int64)  # one mark per side and block
+    stamp = np.zeros(segs.shape[0] + blocks[0].shape[0], np.int64)  # one mark per side and block
     scratch = np.empty(segs.shape[0], np.int64)  # the sides near an arc or a disc
     stamp_id = 0
     n_ways, free, size = 0, NONE, 0
     n_closed = tested = arcs = queued = 0
     bound = np.full(TANGENT_BINS, np.inf)  # the visibility bound of the disc whose tangents are made
     f_bound = floor_d * (1.0 - BOUND_RTOL)
-    n = _tangents_from(
-        vf, vi, 0, sx, sy, START_END, 1, centres, arriving, leaving, r, gx, gy, c_start, c_items, c_disk, bound
-    )
+    n = _tangents_from(vf, vi, 0, sx, sy, START_END, 1, discs, gx, gy, corner_cells, bound)
     for x in range(n):  # the start's tangents, each a way from the start
         way_via[n_ways], way_g[n_ways] = START_END, vf[x, F_LEN]
         add_way(root, way_g, way_via, child, sibling, x, n_ways)
@@ -477,7 +451,7 @@ def tangent_search(
         x, size = pop_vertex(heap, key, slot, size)
         if vf[x, F_H_FINAL] == 0.0:  # the heuristic, made final only now: the way round the shadows
             vf[x, F_H_FINAL] = 1.0
-            h = shadow_distance(vf[x, F_AX], vf[x, F_AY], gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk)
+            h = shadow_distance(vf[x, F_AX], vf[x, F_AY], gx, gy, shadows)
             if h > vf[x, F_H]:  # farther than the straight line said: back in the queue at its true key
                 vf[x, F_H] = h
                 size = queue_vertex(heap, key, slot, size, x, way_g[root[x]] + h)
@@ -497,15 +471,8 @@ def tangent_search(
                     vf[x, F_AX],
                     vf[x, F_AY],
                     segs,
-                    x0,
-                    y0,
-                    cell,
-                    nx,
-                    ny,
-                    e_start,
-                    e_items,
-                    b_sides,
-                    b_disk,
+                    edge_items,
+                    blocks,
                     floor_d,
                     stamp,
                     stamp_id,
@@ -522,26 +489,8 @@ def tangent_search(
             sweep = arc_sweep(a0, vf[x, F_DEP], sense)
             stamp_id += 1
             arcs += 1
-            if sweep > 0.0 and arc_blocked(
-                centres[c, 0],
-                centres[c, 1],
-                r,
-                a0,
-                sweep,
-                sense,
-                segs,
-                x0,
-                y0,
-                cell,
-                nx,
-                ny,
-                s_start,
-                s_items,
-                floor_d,
-                stamp,
-                stamp_id,
-                scratch,
-            ):
+            arc = (centres[c, 0], centres[c, 1], r, a0, sweep, sense)
+            if sweep > 0.0 and arc_blocked(arc, segs, sides, floor_d, stamp, stamp_id, scratch):
                 if next_f < np.inf:
                     size = queue_vertex(heap, key, slot, size, x, next_f)
                 continue
@@ -569,13 +518,7 @@ def tangent_search(
                     r,
                     f_bound,
                     segs,
-                    x0,
-                    y0,
-                    cell,
-                    nx,
-                    ny,
-                    s_start,
-                    s_items,
+                    sides,
                     stamp,
                     stamp_id,
                     scratch,
@@ -584,23 +527,7 @@ def tangent_search(
             else:  # a corner that turns by less than NARROW_CONE_DEG: a few tangents leave its cone
                 bound[:] = np.inf
             n = _tangents_from(
-                vf,
-                vi,
-                n,
-                centres[disc, 0],
-                centres[disc, 1],
-                disc,
-                t_sense,
-                centres,
-                arriving,
-                leaving,
-                r,
-                gx,
-                gy,
-                c_start,
-                c_items,
-                c_disk,
-                bound,
+                vf, vi, n, centres[disc, 0], centres[disc, 1], disc, t_sense, discs, gx, gy, corner_cells, bound
             )
             table_end[t] = n
         first, last = table_first[t], table_end[t]

@@ -66,9 +66,15 @@ def _crossings_odd_by_row(px, py, segs, owners, o, x0, y0, cell, nx, ny, s_start
 
 
 @njit(cache=True)
-def _inside_kernel(
-    points, segs, first, end, boxes, x0, y0, cell, nx, ny, start, items, owners, s_start, s_items, hulls, h_start
-):
+def _inside_kernel(points, segs, obstacles, index, owners, side_lists, hulls):
+    """Which points lie inside an obstacle: ``obstacles = (first, end, boxes)`` (each one's
+    sides and box), ``index`` the obstacles by cell, ``owners`` each side's obstacle,
+    ``side_lists = (s_start, s_items)`` the side grid on the same cells (empty: none, every
+    obstacle by all its sides), ``hulls = (hulls, h_start)`` the large ones' convex hulls."""
+    first, end, boxes = obstacles
+    (x0, y0, cell, nx, ny), start, items = index
+    s_start, s_items = side_lists
+    hulls, h_start = hulls
     out = np.zeros(points.shape[0], np.bool_)
     by_row = s_start.shape[0] == nx * ny + 1  # the side grid is given
     for i in range(points.shape[0]):
@@ -132,29 +138,10 @@ def buried(
         lo, hi = boxes[:, :2].min(axis=0), boxes[:, 2:].max(axis=0)
         geometry = GridGeometry(float(lo[0]), float(lo[1]), max(float((hi - lo).max()), 1.0) * 2.0, 1, 1)
     index = CellIndex.of_boxes(geometry, boxes)
-    g = geometry
-    s_start, s_items = (sides.start, sides.items) if sides is not None else (_NO_LISTS, _NO_LISTS)
+    side_lists = (sides.start, sides.items) if sides is not None else (_NO_LISTS, _NO_LISTS)
     # the hulls pay for themselves over a batch (the graph's interest points), not for a few points
-    hulls, h_start = _hulls(segs, first, end) if sides is not None else (_NO_HULLS, np.zeros(len(first) + 1, np.int64))
-    return _inside_kernel(
-        pts,
-        segs,
-        first,
-        end,
-        boxes,
-        g.x0,
-        g.y0,
-        g.cell,
-        g.nx,
-        g.ny,
-        index.start,
-        index.items,
-        owners,
-        s_start,
-        s_items,
-        hulls,
-        h_start,
-    )
+    hulls = _hulls(segs, first, end) if sides is not None else (_NO_HULLS, np.zeros(len(first) + 1, np.int64))
+    return _inside_kernel(pts, segs, (first, end, boxes), index, owners, side_lists, hulls)
 
 
 def _hulls(segs: np.ndarray, first: np.ndarray, end: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

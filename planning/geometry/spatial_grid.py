@@ -9,7 +9,7 @@ the cells a candidate edge crosses finds every side that could make it inadmissi
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -19,9 +19,9 @@ from uavplan.planning.compiled import LEAF
 MAX_CELLS = 4_000_000
 
 
-@dataclass(frozen=True)
-class GridGeometry:
-    """Origin (m), cell size (m) and the number of cells along x and y."""
+class GridGeometry(NamedTuple):
+    """Origin (m), cell size (m) and the number of cells along x and y. A named tuple, so that
+    compiled kernels take it as one argument (``grid.x0``) and Python code alike."""
 
     x0: float
     y0: float
@@ -133,21 +133,15 @@ def cell_of_point(px, py, x0, y0, cell, nx, ny):
 
 
 @njit(**LEAF)
-def items_in_box(xlo, ylo, xhi, yhi, x0, y0, cell, nx, ny, start, items, stamp, stamp_id, out):
+def items_in_box(xlo, ylo, xhi, yhi, index, stamp, stamp_id, out):
     """Write into ``out`` each item listed in a cell the box meets, once; returns how many.
 
     Parameters
     ----------
     xlo, ylo, xhi, yhi : float
         The box (m).
-    x0, y0 : float
-        The grid's lower-left corner (m).
-    cell : float
-        The grid's cell size (m).
-    nx, ny : int
-        The grid's columns and rows.
-    start, items : ndarray of int
-        The index in CSR form.
+    index : CellIndex
+        The grid and its item lists.
     stamp : ndarray of int
         One mark per item, reused across calls.
     stamp_id : int
@@ -160,6 +154,7 @@ def items_in_box(xlo, ylo, xhi, yhi, x0, y0, cell, nx, ny, start, items, stamp, 
     int
         The items written to ``out[:count]``.
     """
+    (x0, y0, cell, nx, ny), start, items = index
     i0 = max(int(math.floor((xlo - x0) / cell)), 0)
     i1 = min(int(math.floor((xhi - x0) / cell)), nx - 1)
     j0 = max(int(math.floor((ylo - y0) / cell)), 0)
@@ -222,9 +217,8 @@ def build_cells(boxes, x0, y0, cell, nx, ny):
     return start, items
 
 
-@dataclass(frozen=True)
-class CellIndex:
-    """A grid and the CSR item lists of its cells."""
+class CellIndex(NamedTuple):
+    """A grid and the CSR item lists of its cells (a named tuple: one kernel argument)."""
 
     geometry: GridGeometry
     start: np.ndarray
@@ -340,11 +334,11 @@ def build_sub_cells(points, x0, y0, cell, nx, ny, f):
     return start, items
 
 
-@dataclass(frozen=True)
-class SubCellIndex:
+class SubCellIndex(NamedTuple):
     """Points by sub-cell of a grid (``build_sub_cells``): ``f x f`` sub-cells per cell, so that
     a search looking at a cell can pass over the parts of it that are hidden (a dense ring puts
-    hundreds of vertices in one cell of the side grid, a few dozen of them visible)."""
+    hundreds of vertices in one cell of the side grid, a few dozen of them visible). A named
+    tuple: one kernel argument."""
 
     geometry: GridGeometry
     f: int

@@ -29,18 +29,22 @@ _CELL_EPS = 1e-9  # in cells: include the neighbour when the segment runs along 
 NO_BLOCK_SIDES = np.zeros((0, 2), np.int64)  # a side index without ring blocks: every item is a side
 NO_BLOCK_DISKS = np.zeros((0, 3))
 NO_BLOCK_BOXES = np.zeros((0, 4))
+NO_BLOCKS = (NO_BLOCK_SIDES, NO_BLOCK_DISKS)  # the (sides, disks) of no ring block, for callers
 
 
 @njit(**LEAF)
-def _cell_min(ax, ay, bx, by, k, segs, start, items, b_sides, b_disk, best, stop_below, stamp, stamp_id):
-    """The smaller of ``best`` and AB's distance to the items of cell k not yet stamped; stops
-    at the first below ``stop_below``.
+def _cell_min(ax, ay, bx, by, k, segs, index, blocks, best, stop_below, stamp, stamp_id):
+    """The smaller of ``best`` and AB's distance to the items of cell k of ``index`` not yet
+    stamped; stops at the first below ``stop_below``.
 
-    An item ``s < S`` is a side; ``s >= S`` is the block ``s - S`` of a many-sided ring (sides
-    ``b_sides[s - S, 0] .. b_sides[s - S, 1] - 1`` within the disk ``b_disk[s - S]``), whose
+    An item ``s < S`` is a side; ``s >= S`` is the block ``s - S`` of a many-sided ring
+    (``blocks = (b_sides, b_disk)``: sides ``b_sides[s - S, 0] .. b_sides[s - S, 1] - 1``
+    within the disk ``b_disk[s - S]``), whose
     sides are tested only when the disk comes near enough to matter: nearer than ``best`` (no
     ``stop_below``), or than ``stop_below`` (a side beyond it cannot decide whether one is nearer
     than it)."""
+    _, start, items = index
+    b_sides, b_disk = blocks
     n_segs = segs.shape[0]
     for j in range(start[k], start[k + 1]):
         s = items[j]
@@ -68,9 +72,7 @@ def _cell_min(ax, ay, bx, by, k, segs, start, items, b_sides, b_disk, best, stop
 
 
 @njit(**LEAF)
-def edge_min_distance(
-    ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, b_sides, b_disk, stop_below, stamp, stamp_id
-):
+def edge_min_distance(ax, ay, bx, by, segs, index, blocks, stop_below, stamp, stamp_id):
     """Segment AB's distance (m) to the nearest side the grid lists in the cells it crosses
     (inf: none), walking from A towards B and stopping at the first closer than ``stop_below``
     (with a finite ``stop_below``, a result at or above it says only that no side is nearer
@@ -87,18 +89,12 @@ def edge_min_distance(
         The segment's ends A and B (m).
     segs : ndarray, shape (S, 4)
         Obstacle sides, rows ``x1, y1, x2, y2`` (m).
-    x0, y0 : float
-        The grid's lower-left corner (m).
-    cell : float
-        The grid's cell size (m).
-    nx, ny : int
-        The grid's columns and rows.
-    start, items : ndarray of int
-        The side index in CSR form: cell ``c`` lists the items ``items[start[c]:start[c +
-        1]]``, a side ``s < S`` or a ring block ``s - S``.
-    b_sides, b_disk : ndarray
-        The ring blocks' sides and disks (``planning.interest_points.graph.RingGroups``; ``NO_BLOCK_SIDES``,
-        ``NO_BLOCK_DISKS`` for an index of sides only).
+    index : CellIndex
+        The side index (``planning.geometry.spatial_grid``): cell ``c`` lists the items
+        ``items[start[c]:start[c + 1]]``, a side ``s < S`` or a ring block ``s - S``.
+    blocks : tuple of ndarray
+        ``(b_sides, b_disk)``: the ring blocks' sides and disks
+        (``planning.interest_points.graph.RingGroups``; ``NO_BLOCKS`` for an index of sides only).
     stop_below : float
         Stop as soon as a side is closer than this (m); ``-inf``: never.
     stamp : ndarray of int
@@ -111,6 +107,7 @@ def edge_min_distance(
     float
         The smallest distance found (m); inf when no side is listed on the way.
     """
+    x0, y0, cell, nx, ny = index.geometry
     best = np.inf
     fx0, fy0 = (ax - x0) / cell, (ay - y0) / cell
     fx1, fy1 = (bx - x0) / cell, (by - y0) / cell
@@ -136,16 +133,12 @@ def edge_min_distance(
         yhi = min(max(int(math.floor(max(ya, yb) + _CELL_EPS)), 0), ny - 1)
         if ydir > 0:
             for iy in range(ylo, yhi + 1):
-                best = _cell_min(
-                    ax, ay, bx, by, iy * nx + ix, segs, start, items, b_sides, b_disk, best, stop_below, stamp, stamp_id
-                )
+                best = _cell_min(ax, ay, bx, by, iy * nx + ix, segs, index, blocks, best, stop_below, stamp, stamp_id)
                 if best < stop_below:
                     return best
         else:
             for iy in range(yhi, ylo - 1, -1):
-                best = _cell_min(
-                    ax, ay, bx, by, iy * nx + ix, segs, start, items, b_sides, b_disk, best, stop_below, stamp, stamp_id
-                )
+                best = _cell_min(ax, ay, bx, by, iy * nx + ix, segs, index, blocks, best, stop_below, stamp, stamp_id)
                 if best < stop_below:
                     return best
         if ix == ix_end:
@@ -154,7 +147,7 @@ def edge_min_distance(
 
 
 @njit(**LEAF)
-def edge_blocked(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, b_sides, b_disk, floor_d, stamp, stamp_id):
+def edge_blocked(ax, ay, bx, by, segs, index, blocks, floor_d, stamp, stamp_id):
     """True when segment AB comes closer than ``floor_d`` to a side (eq. 9 fails): the walk of
     ``edge_min_distance``, stopped at the first such side.
 
@@ -164,17 +157,11 @@ def edge_blocked(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, b_sid
         The segment's ends A and B (m).
     segs : ndarray, shape (S, 4)
         Obstacle sides, rows ``x1, y1, x2, y2`` (m).
-    x0, y0 : float
-        The grid's lower-left corner (m).
-    cell : float
-        The grid's cell size (m).
-    nx, ny : int
-        The grid's columns and rows.
-    start, items : ndarray of int
-        The side index in CSR form: cell ``c`` lists the items ``items[start[c]:start[c +
-        1]]``, a side ``s < S`` or a ring block ``s - S`` (``planning.interest_points.graph.InterestGraph.edge_sides``).
-    b_sides, b_disk : ndarray
-        The ring blocks' sides and disks (``NO_BLOCK_SIDES``, ``NO_BLOCK_DISKS``: none).
+    index : CellIndex
+        The side index: cell ``c`` lists the items ``items[start[c]:start[c + 1]]``, a side
+        ``s < S`` or a ring block ``s - S`` (``planning.interest_points.graph.InterestGraph.edge_sides``).
+    blocks : tuple of ndarray
+        ``(b_sides, b_disk)``: the ring blocks' sides and disks (``NO_BLOCKS``: none).
     floor_d : float
         The clearance floor (m), ``planning.tolerance.clearance_floor(rho)``: eq. (9) holds
         at distances >= it.
@@ -188,16 +175,11 @@ def edge_blocked(ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, b_sid
     bool
         True when some side is closer than ``floor_d`` to AB.
     """
-    return (
-        edge_min_distance(
-            ax, ay, bx, by, segs, x0, y0, cell, nx, ny, start, items, b_sides, b_disk, floor_d, stamp, stamp_id
-        )
-        < floor_d
-    )
+    return edge_min_distance(ax, ay, bx, by, segs, index, blocks, floor_d, stamp, stamp_id) < floor_d
 
 
 @njit(cache=True)
-def polyline_clearance(legs, segs, x0, y0, cell, nx, ny, start, items, reach):
+def polyline_clearance(legs, segs, index, reach):
     """The smallest distance (m) from any leg (K, 4) to any side the grid lists (inf: none).
 
     First over the sides listed on each leg's way (``edge_min_distance``: exact when below
@@ -211,14 +193,8 @@ def polyline_clearance(legs, segs, x0, y0, cell, nx, ny, start, items, reach):
         The path's segments (m).
     segs : ndarray, shape (S, 4)
         Obstacle sides, rows ``x1, y1, x2, y2`` (m).
-    x0, y0 : float
-        The grid's lower-left corner (m).
-    cell : float
-        The grid's cell size (m).
-    nx, ny : int
-        The grid's columns and rows.
-    start, items : ndarray of int
-        The side index in CSR form.
+    index : CellIndex
+        The side index.
     reach : float
         How far past a side the index lists it (m), ``planning.tolerance.cell_reach``.
 
@@ -227,6 +203,7 @@ def polyline_clearance(legs, segs, x0, y0, cell, nx, ny, start, items, reach):
     float
         The smallest distance (m); inf when no side is listed anywhere on the way.
     """
+    x0, y0, cell, nx, ny = index.geometry
     stamp = np.zeros(segs.shape[0], np.int64)
     best = np.inf
     stamp_id = 0
@@ -238,15 +215,8 @@ def polyline_clearance(legs, segs, x0, y0, cell, nx, ny, start, items, reach):
             legs[k, 2],
             legs[k, 3],
             segs,
-            x0,
-            y0,
-            cell,
-            nx,
-            ny,
-            start,
-            items,
-            NO_BLOCK_SIDES,
-            NO_BLOCK_DISKS,
+            index,
+            (NO_BLOCK_SIDES, NO_BLOCK_DISKS),
             -np.inf,
             stamp,
             stamp_id,
@@ -271,10 +241,8 @@ def polyline_clearance(legs, segs, x0, y0, cell, nx, ny, start, items, reach):
                     by,
                     iy * nx + ix,
                     segs,
-                    start,
-                    items,
-                    NO_BLOCK_SIDES,
-                    NO_BLOCK_DISKS,
+                    index,
+                    (NO_BLOCK_SIDES, NO_BLOCK_DISKS),
                     best,
                     -np.inf,
                     stamp,
@@ -284,7 +252,7 @@ def polyline_clearance(legs, segs, x0, y0, cell, nx, ny, start, items, reach):
 
 
 @njit(cache=True)
-def points_clear(points, segs, x0, y0, cell, nx, ny, start, items, b_sides, b_box, floor_d):
+def points_clear(points, segs, index, b_sides, b_box, floor_d):
     """Mask of the points at ``>= floor_d`` from every side (their own cell lists the candidates;
     a ring block's sides only when its box comes that near).
 
@@ -294,15 +262,9 @@ def points_clear(points, segs, x0, y0, cell, nx, ny, start, items, b_sides, b_bo
         Points (m).
     segs : ndarray, shape (S, 4)
         Obstacle sides, rows ``x1, y1, x2, y2`` (m).
-    x0, y0 : float
-        The grid's lower-left corner (m).
-    cell : float
-        The grid's cell size (m).
-    nx, ny : int
-        The grid's columns and rows.
-    start, items : ndarray of int
-        The side index in CSR form: cell ``c`` lists the items ``items[start[c]:start[c +
-        1]]``, a side ``s < S`` or a ring block ``s - S`` (``planning.interest_points.graph.InterestGraph.edge_sides``).
+    index : CellIndex
+        The side index: cell ``c`` lists the items ``items[start[c]:start[c + 1]]``, a side
+        ``s < S`` or a ring block ``s - S`` (``planning.interest_points.graph.InterestGraph.edge_sides``).
     b_sides, b_box : ndarray
         The ring blocks' sides and boxes ``(xmin, ymin, xmax, ymax)`` (``planning.interest_points.graph.
         RingGroups``; ``NO_BLOCK_SIDES`` and an empty (0, 4) array: none).
@@ -315,6 +277,7 @@ def points_clear(points, segs, x0, y0, cell, nx, ny, start, items, b_sides, b_bo
     ndarray of bool, shape (K,)
         True where the point keeps ``floor_d`` from every side.
     """
+    (x0, y0, cell, nx, ny), start, items = index
     out = np.ones(points.shape[0], np.bool_)
     n_segs = segs.shape[0]
     floor2 = floor_d * floor_d

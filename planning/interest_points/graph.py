@@ -21,7 +21,7 @@ from uavplan.planning.geometry.spatial_grid import CellIndex, GridGeometry, SubC
 from uavplan.planning.interest_points.admissible_edges import points_clear
 from uavplan.planning.interest_points.points import interest_points
 from uavplan.planning.search.shadows import Shadows
-from uavplan.planning.search.visibility_bound import BLOCK_SIDES, NO_BOUND
+from uavplan.planning.search.visibility_bound import BLOCK_SIDES, NO_BOUND, SweptSides
 from uavplan.planning.tolerance import CONVEX_AREA_RTOL, bound_radius, cell_reach, clearance_floor
 
 _DEDUP_DECIMALS = 9  # 1 nm: points that agree this far are the same corner
@@ -50,6 +50,15 @@ class InterestGraph:
     @property
     def dropped(self) -> int:
         return self.candidates - (len(self.points) - 2)
+
+    @property
+    def swept(self) -> SweptSides:
+        """What the visibility bound sweeps, as its kernels take it: the bound's sides, their
+        convex groups and the bridged rings' block tree."""
+        bw, rings = self.bound, self.bound.rings
+        return SweptSides(
+            bw.segs, bw.shrink, bw.group, self.convex.start, self.convex.sides, rings.sides, rings.disk, rings.parent
+        )
 
 
 @dataclass(frozen=True)
@@ -314,21 +323,7 @@ def usable_interest_points(
     rounded = np.ascontiguousarray(np.round(pts, _DEDUP_DECIMALS)) + 0.0  # + 0.0: -0.0 becomes 0.0
     _, first = np.unique(rounded.view(np.complex128).ravel(), return_index=True)  # a row as one value: fast
     pts = pts[np.sort(first)]
-    g = sides.geometry
-    keep = points_clear(
-        np.ascontiguousarray(pts),
-        segs,
-        g.x0,
-        g.y0,
-        g.cell,
-        g.nx,
-        g.ny,
-        edges.start,
-        edges.items,
-        rings.sides,
-        rings.box,
-        clearance_floor(rho),
-    )
+    keep = points_clear(np.ascontiguousarray(pts), segs, edges, rings.sides, rings.box, clearance_floor(rho))
     pts = pts[keep]
     pts = pts[obstacle_map.inside_boundary(pts)]
     return pts[~buried(obstacle_map, pts, sides=sides)], n

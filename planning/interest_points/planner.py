@@ -23,7 +23,7 @@ from uavplan.planning.geometry.segment_distance import (
 from uavplan.planning.interest_points.admissible_edges import polyline_clearance
 from uavplan.planning.interest_points.graph import build_interest_graph
 from uavplan.planning.result import PlanResult, PlanStats
-from uavplan.planning.search.lazy_search import WAY_CAP, lazy_search, path_indices
+from uavplan.planning.search.lazy_search import WAY_CAP, SearchSettings, lazy_search, path_indices
 from uavplan.planning.search.shadows import Shadows
 from uavplan.planning.search.visibility_bound import N_BINS
 from uavplan.planning.tolerance import bound_radius, cell_reach, clearance_floor
@@ -69,48 +69,28 @@ def check_endpoints(problem: PlanningProblem) -> None:
 def _search(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool, way_cap: int = WAY_CAP):
     """The compiled lazy search over ``graph`` (A* with the heuristic, else Dijkstra); a vertex
     holds ``way_cap`` ways before it drops worse ones (tests lower it to reach the regeneration)."""
-    g = graph.sides.geometry
     floor_d = clearance_floor(problem.rho)
     sh = graph.shadows if use_heuristic else Shadows.none()
-    bw = graph.bound
+    settings = SearchSettings(
+        float(floor_d),
+        float(bound_radius(floor_d)),
+        1.0 / problem.speed,
+        bool(use_heuristic),
+        bool(prune),
+        N_BINS,
+        max(int(way_cap), 1),
+    )
     return lazy_search(
         graph.points,
         graph.segments,
-        g.x0,
-        g.y0,
-        g.cell,
-        g.nx,
-        g.ny,
-        graph.edge_sides.start,
-        graph.edge_sides.items,
-        graph.rings.sides,
-        graph.rings.disk,
-        graph.sources.start,
-        graph.sources.items,
+        graph.edge_sides,
+        (graph.rings.sides, graph.rings.disk),
+        graph.sources,
         graph.vertices.start,
-        graph.vertex_parts.f,
-        graph.vertex_parts.start,
-        graph.vertex_parts.items,
-        bw.segs,
-        bw.shrink,
-        bw.group,
-        graph.convex.start,
-        graph.convex.sides,
-        bw.rings.sides,
-        bw.rings.disk,
-        bw.rings.parent,
-        sh.verts,
-        sh.start,
-        sh.cum,
-        sh.perimeter,
-        sh.disk,
-        floor_d,
-        bound_radius(floor_d),
-        1.0 / problem.speed,
-        use_heuristic,
-        prune,
-        N_BINS,
-        max(int(way_cap), 1),
+        graph.vertex_parts,
+        graph.swept,
+        sh,
+        settings,
     )
 
 
@@ -131,18 +111,8 @@ def path_clearance(legs: np.ndarray, graph) -> float:
     float
         The smallest distance (m); inf when there are no sides.
     """
-    g = graph.sides.geometry
     d = polyline_clearance(
-        np.ascontiguousarray(legs),
-        graph.segments,
-        g.x0,
-        g.y0,
-        g.cell,
-        g.nx,
-        g.ny,
-        graph.sides.start,
-        graph.sides.items,
-        cell_reach(graph.rho, g.cell),
+        np.ascontiguousarray(legs), graph.segments, graph.sides, cell_reach(graph.rho, graph.sides.geometry.cell)
     )
     if not math.isfinite(d):  # no side near any leg's way: the exhaustive distance (a path in the open)
         return min_distance_to_segments(legs, graph.segments)

@@ -30,6 +30,7 @@ Weights are travel times ``d / v`` (eq. 10).
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -52,23 +53,43 @@ from uavplan.planning.search.visibility_bound import (
     FINE,
     LEAF_CHAIN,
     SWEEP_STACK,
+    Occupancy,
+    SweepScratch,
     cell_hidden,
     effective_bound,
     occupancy,
     visibility_bounds,
 )
 
+
+class SearchSettings(NamedTuple):
+    """The search's scalars, one kernel argument: ``floor_d``, the clearance floor (m,
+    ``planning.tolerance.clearance_floor(rho)``: eq. (9) holds at distances >= it);
+    ``r_bound``, the visibility bound's radius (m, ``planning.tolerance.bound_radius``);
+    ``inv_speed``, 1 / speed (s/m: costs are travel times); ``use_heuristic``, A* (time to B
+    round the shadows) or Dijkstra; ``prune``, skip candidates the visibility bound rules out
+    (same result, less work); ``n_bins``, the bound's direction bins; ``way_cap``, the ways a
+    vertex keeps before it drops those no better than all it holds (``WAY_CAP``)."""
+
+    floor_d: float
+    r_bound: float
+    inv_speed: float
+    use_heuristic: bool
+    prune: bool
+    n_bins: int
+    way_cap: int
+
+
 START, GOAL = 0, 1  # vertex indices of the root A and the sink B
 WAY_CAP = 8  # ways a vertex holds before it drops those no better than all of them (see lazy_search)
 
 
 @njit(**LEAF)
-def _heuristic(pts, v, gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk, inv_speed, h):
-    """A*'s heuristic of vertex v (s), stored in ``h[v]`` (kept when already there)."""
+def _heuristic(pts, v, gx, gy, shadows, inv_speed, h):
+    """A*'s heuristic of vertex v (s), the way round ``shadows`` to (gx, gy), stored in ``h[v]``
+    (kept when already there)."""
     if h[v] < 0.0:
-        h[v] = (
-            shadow_distance(pts[v, 0], pts[v, 1], gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk) * inv_speed
-        )
+        h[v] = shadow_distance(pts[v, 0], pts[v, 1], gx, gy, shadows) * inv_speed
     return h[v]
 
 
@@ -114,72 +135,13 @@ def _close_live(u, live, live_end, pos, part, live_x, live_y):
 
 
 @njit(**LEAF)
-def _cells_seen(
-    ux,
-    uy,
-    prune,
-    segs,
-    shrink,
-    x0,
-    y0,
-    cell,
-    nx,
-    ny,
-    src_start,
-    src_items,
-    v_start,
-    rows,
-    cols,
-    group,
-    g_start,
-    g_sides,
-    bb_sides,
-    bb_disk,
-    bb_parent,
-    r_bound,
-    bound,
-    seen,
-    g_seen,
-    b_seen,
-    seen_id,
-    visible,
-    stack,
-    chain,
-):
-    """The cells a vertex at (ux, uy) may see, in ``visible`` (their number returned), and its
-    bound in ``bound`` (``visibility_bounds``); every cell, unbounded, without pruning."""
+def _cells_seen(ux, uy, prune, world, sources, occupied, r_bound, bound, scratch, seen_id):
+    """The cells a vertex at (ux, uy) may see, in ``scratch.visible`` (their number returned),
+    and its bound in ``bound`` (``visibility_bounds``); every cell, unbounded, without pruning."""
     if prune:
-        return visibility_bounds(
-            ux,
-            uy,
-            segs,
-            shrink,
-            x0,
-            y0,
-            cell,
-            nx,
-            ny,
-            src_start,
-            src_items,
-            v_start,
-            rows,
-            cols,
-            group,
-            g_start,
-            g_sides,
-            bb_sides,
-            bb_disk,
-            bb_parent,
-            r_bound,
-            bound,
-            seen,
-            g_seen,
-            b_seen,
-            seen_id,
-            visible,
-            stack,
-            chain,
-        )
+        return visibility_bounds(ux, uy, world, sources, occupied, r_bound, bound, scratch, seen_id)
+    _, _, _, nx, ny = sources.geometry
+    visible = scratch.visible
     for k in range(nx * ny):
         visible[k] = k
     return nx * ny
@@ -195,45 +157,23 @@ def _grown_list(via, nxt):
 
 
 @njit(**LEAF)
-def _regenerate(
-    u,
-    pts,
-    g,
-    h,
-    live,
-    live_x,
-    live_y,
-    live_end,
-    sv_start,
-    visible,
-    n_cells,
-    f,
-    nx,
-    x0,
-    y0,
-    sub,
-    bound,
-    per_rad,
-    edge_subs,
-    inv_speed,
-    prune,
-    mark,
-    mark_id,
-    root,
-    way_via,
-    way_g,
-    way_f,
-    child,
-    sibling,
-    n_ways,
-    free,
-):
-    """Give u a way from every closed vertex the bound (seen from u, in ``bound`` and ``visible``)
-    does not rule out, except those marked ``mark_id`` (tested and blocked): what u would hold had
-    no way been dropped (``WAY_CAP``). Returns ``(n_ways, free)``; the room is made by the caller."""
+def _regenerate(u, pts, costs, lists, cells, grid, sight, mark, mark_id, ways, n_ways, free):
+    """Give u a way from every closed vertex the bound (seen from u: ``sight = (bound, per_rad,
+    edge_subs, prune)``, the cells it may see ``cells``) does not rule out, except those marked
+    ``mark_id`` (tested and blocked): what u would hold had no way been dropped (``WAY_CAP``).
+    ``costs = (g, h, inv_speed)``, ``lists = (live, live_x, live_y, live_end, sv_start)`` (the
+    sub-cells' open and closed vertices, ``_live_lists``), ``grid = (x0, y0, sub, nx, f)`` (the
+    sub-cell grid), ``ways = (root, way_via, way_g, way_f, child, sibling)`` (the ways' pairing
+    heaps, ``planning.search.search_queue``). Returns ``(n_ways, free)``; the room is made by the
+    caller."""
+    g, h, inv_speed = costs
+    live, live_x, live_y, live_end, sv_start = lists
+    x0, y0, sub, nx, f = grid
+    bound, per_rad, edge_subs, prune = sight
+    root, way_via, way_g, way_f, child, sibling = ways
     ux, uy = pts[u, 0], pts[u, 1]
-    for c in range(n_cells):
-        k = visible[c]
+    for c in range(cells.shape[0]):
+        k = cells[c]
         ix, iy = (k % nx) * f, (k // nx) * f
         for q in range(f * f):
             sc = k * f * f + q
@@ -262,45 +202,7 @@ def _regenerate(
 
 
 @njit(cache=True)
-def lazy_search(
-    pts,
-    segs,
-    x0,
-    y0,
-    cell,
-    nx,
-    ny,
-    s_start,
-    s_items,
-    b_sides,
-    b_disk,
-    src_start,
-    src_items,
-    v_start,
-    f,
-    sv_start,
-    sv_items,
-    bound_segs,
-    shrink,
-    group,
-    g_start,
-    g_sides,
-    bb_sides,
-    bb_disk,
-    bb_parent,
-    sh_verts,
-    sh_start,
-    sh_cum,
-    sh_perimeter,
-    sh_disk,
-    floor_d,
-    r_bound,
-    inv_speed,
-    use_heuristic,
-    prune,
-    n_bins,
-    way_cap,
-):
+def lazy_search(pts, segs, edge_sides, blocks, sources, v_start, vertex_parts, world, shadows, settings):
     """Shortest travel times from A (vertex 0); stops when B (vertex 1) is settled.
 
     Returns ``(g, prev, expansions, edges_tested, edges_pruned)``: ``g`` the travel time (s)
@@ -312,58 +214,33 @@ def lazy_search(
         The vertices (m): A first, B second.
     segs : ndarray, shape (S, 4)
         Obstacle sides, rows ``x1, y1, x2, y2`` (m).
-    x0, y0 : float
-        The grid's lower-left corner (m).
-    cell : float
-        The grid's cell size (m).
-    nx, ny : int
-        The grid's columns and rows.
-    s_start, s_items : ndarray of int
-        What eq. (9) tests, in CSR form (cell ``c`` lists ``s_items[s_start[c]:s_start[c +
-        1]]``): a side ``s < S`` or a ring's leaf block ``s - S``
+    edge_sides : CellIndex
+        The grid and what eq. (9) tests, by cell (``planning.geometry.spatial_grid``): a side
+        ``s < S`` or a ring's leaf block ``s - S``
         (``planning.interest_points.graph.InterestGraph.edge_sides``).
-    b_sides, b_disk : ndarray
-        The many-sided rings' blocks (``planning.interest_points.graph.RingGroups``): block k holds sides
-        ``b_sides[k, 0] .. b_sides[k, 1] - 1`` within the disk ``b_disk[k] = (cx, cy, radius)``
-        (m), tested by eq. (9) only when the disk comes near.
-    src_start, src_items : ndarray of int
-        The visibility bound's sources in the same form and grid (``planning.interest_points.graph.
-        InterestGraph.sources``: a side ``s`` of ``bound_segs`` or the leaf block ``s -
-        len(bound_segs)``).
+    blocks : tuple of ndarray
+        ``(b_sides, b_disk)``: the many-sided rings' blocks (``planning.interest_points.graph.RingGroups``):
+        block k holds sides ``b_sides[k, 0] .. b_sides[k, 1] - 1`` within the disk
+        ``b_disk[k] = (cx, cy, radius)`` (m), tested by eq. (9) only when the disk comes near.
+    sources : CellIndex
+        The visibility bound's sources in the same grid (``planning.interest_points.graph.
+        InterestGraph.sources``: a side ``s`` of ``world.segs`` or the leaf block
+        ``s - len(world.segs)``).
     v_start : ndarray of int
         The vertex index's CSR offsets in the same grid (the sweep passes over empty cells).
-    f, sv_start, sv_items : int, ndarray of int
+    vertex_parts : SubCellIndex
         The vertices by sub-cell (``planning.geometry.spatial_grid.SubCellIndex``): cell ``k``'s
         ``f x f`` sub-cells are ``k * f * f`` on, each tested against the bound on its own.
-    bound_segs, shrink : ndarray
-        The sides the bound sweeps (``planning.interest_points.graph.BoundWorld``: the map's, then its
-        many-sided rings with narrow pockets bridged, m) and how much thinner each one's
-        capsule is (m).
-    group, g_start, g_sides : ndarray of int
-        The convex obstacles (``planning.interest_points.graph.ConvexGroups``, ``BoundWorld.group``): side ``s``
-        belongs to group ``group[s]`` (-1: none), whose sides are ``g_sides[g_start[k]:g_start[k + 1]]``.
-    bb_sides, bb_disk, bb_parent : ndarray
-        The block tree of the bridged rings (``BoundWorld.rings``): block k holds sides
-        ``bb_sides[k, 0] .. bb_sides[k, 1] - 1`` of ``bound_segs`` within the disk ``bb_disk[k]``
-        (m); ``bb_parent[k]`` is its parent (-1: a root).
-    sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk : ndarray
-        The large obstacles' convex shadows (``planning.search.shadows.Shadows``): A*'s heuristic is
+    world : SweptSides
+        What the bound sweeps (``planning.search.visibility_bound``): the map's sides then its
+        many-sided rings with narrow pockets bridged (``planning.interest_points.graph.BoundWorld``),
+        how much thinner each capsule is, the convex groups and the bridged rings' block tree.
+    shadows : Shadows
+        The large obstacles' convex shadows (``planning.search.shadows``): A*'s heuristic is
         the way round them to B (``shadow_distance``), not only the straight line.
-    floor_d : float
-        The clearance floor (m), ``planning.tolerance.clearance_floor(rho)``: eq. (9) holds
-        at distances >= it.
-    r_bound : float
-        The visibility bound's radius (m), ``planning.tolerance.bound_radius(floor_d)``.
-    inv_speed : float
-        1 / speed (s/m): costs are travel times.
-    use_heuristic : bool
-        A* (time to B round the shadows, at least the straight line's) or Dijkstra.
-    prune : bool
-        Skip candidates the visibility bound rules out (same result, less work).
-    n_bins : int
-        Direction bins of the visibility bound.
-    way_cap : int
-        Ways a vertex keeps before it drops those no better than all it holds (``WAY_CAP``).
+    settings : SearchSettings
+        The clearance floor and bound radius (m), 1 / speed (s/m), A* or Dijkstra, pruning,
+        the bound's bins and the ways a vertex keeps.
 
     Returns
     -------
@@ -374,6 +251,9 @@ def lazy_search(
     expansions, edges_tested, edges_pruned : int
         The work done.
     """
+    floor_d, r_bound, inv_speed, use_heuristic, prune, n_bins, way_cap = settings
+    x0, y0, cell, nx, ny = edge_sides.geometry
+    f, sv_start, sv_items = vertex_parts.f, vertex_parts.start, vertex_parts.items
     n = pts.shape[0]
     g = np.full(n, np.inf)
     prev = np.full(n, -1, np.int64)
@@ -381,15 +261,17 @@ def lazy_search(
     if not use_heuristic:
         h[:] = 0.0
     gx, gy = pts[GOAL, 0], pts[GOAL, 1]
-    h[START] = _heuristic(pts, START, gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk, inv_speed, h)
-    stamp = np.zeros(segs.shape[0] + b_sides.shape[0], np.int64)  # one per side and block (eq. 9's walk)
-    seen = np.zeros(bound_segs.shape[0], np.int64)
-    g_seen = np.zeros(max(g_start.shape[0] - 1, 1), np.int64)
-    b_seen = np.zeros(max(bb_sides.shape[0], 1), np.int64)
+    h[START] = _heuristic(pts, START, gx, gy, shadows, inv_speed, h)
+    stamp = np.zeros(segs.shape[0] + blocks[0].shape[0], np.int64)  # one per side and block (eq. 9's walk)
+    seen = np.zeros(world.segs.shape[0], np.int64)
+    g_seen = np.zeros(max(world.g_start.shape[0] - 1, 1), np.int64)
+    b_seen = np.zeros(max(world.b_sides.shape[0], 1), np.int64)
     bound = np.empty(n_bins * (1 + FINE))
     visible = np.empty(nx * ny, np.int64)
     stack, chain = np.empty(SWEEP_STACK, np.int64), np.empty(LEAF_CHAIN, np.int64)
-    rows, cols = occupancy(src_start, v_start, nx, ny)
+    scratch = SweepScratch(seen, g_seen, b_seen, visible, stack, chain)
+    rows, cols = occupancy(sources.start, v_start, nx, ny)
+    occupied = Occupancy(v_start, rows, cols)
     per_rad = n_bins * FINE / (2.0 * math.pi)  # sub-bins per radian (a multiply per candidate, not a division)
     edge_subs = FAST_ATAN2_ERROR * per_rad  # a direction this near a sub-bin's edge may lie in the next one
     sub = cell / f
@@ -432,67 +314,19 @@ def lazy_search(
                     mark[blocked_via[b]] = sweeps
                     b = blocked_next[b]
                 n_cells = _cells_seen(
-                    pts[u, 0],
-                    pts[u, 1],
-                    prune,
-                    bound_segs,
-                    shrink,
-                    x0,
-                    y0,
-                    cell,
-                    nx,
-                    ny,
-                    src_start,
-                    src_items,
-                    v_start,
-                    rows,
-                    cols,
-                    group,
-                    g_start,
-                    g_sides,
-                    bb_sides,
-                    bb_disk,
-                    bb_parent,
-                    r_bound,
-                    bound,
-                    seen,
-                    g_seen,
-                    b_seen,
-                    sweeps,
-                    visible,
-                    stack,
-                    chain,
+                    pts[u, 0], pts[u, 1], prune, world, sources, occupied, r_bound, bound, scratch, sweeps
                 )
                 n_ways, free = _regenerate(
                     u,
                     pts,
-                    g,
-                    h,
-                    live,
-                    live_x,
-                    live_y,
-                    live_end,
-                    sv_start,
-                    visible,
-                    n_cells,
-                    f,
-                    nx,
-                    x0,
-                    y0,
-                    sub,
-                    bound,
-                    per_rad,
-                    edge_subs,
-                    inv_speed,
-                    prune,
+                    (g, h, inv_speed),
+                    (live, live_x, live_y, live_end, sv_start),
+                    visible[:n_cells],
+                    (x0, y0, sub, nx, f),
+                    (bound, per_rad, edge_subs, prune),
                     mark,
                     sweeps,
-                    root,
-                    way_via,
-                    way_g,
-                    way_f,
-                    child,
-                    sibling,
+                    (root, way_via, way_g, way_f, child, sibling),
                     n_ways,
                     free,
                 )
@@ -509,23 +343,7 @@ def lazy_search(
             stamp_id += 1
             tested += 1
             if edge_blocked(
-                pts[via, 0],
-                pts[via, 1],
-                pts[u, 0],
-                pts[u, 1],
-                segs,
-                x0,
-                y0,
-                cell,
-                nx,
-                ny,
-                s_start,
-                s_items,
-                b_sides,
-                b_disk,
-                floor_d,
-                stamp,
-                stamp_id,
+                pts[via, 0], pts[via, 1], pts[u, 0], pts[u, 1], segs, edge_sides, blocks, floor_d, stamp, stamp_id
             ):
                 if tested > blocked_via.shape[0]:
                     blocked_via, blocked_next = _grown_list(blocked_via, blocked_next)
@@ -547,38 +365,7 @@ def lazy_search(
             # arrays are not reassigned in its loops, which would cost reference counts there)
             way_via, way_g, way_f, child, sibling = grown_ways(way_via, way_g, way_f, child, sibling, n_ways + n)
         sweeps += 1
-        n_cells = _cells_seen(
-            ux,
-            uy,
-            prune,
-            bound_segs,
-            shrink,
-            x0,
-            y0,
-            cell,
-            nx,
-            ny,
-            src_start,
-            src_items,
-            v_start,
-            rows,
-            cols,
-            group,
-            g_start,
-            g_sides,
-            bb_sides,
-            bb_disk,
-            bb_parent,
-            r_bound,
-            bound,
-            seen,
-            g_seen,
-            b_seen,
-            sweeps,
-            visible,
-            stack,
-            chain,
-        )
+        n_cells = _cells_seen(ux, uy, prune, world, sources, occupied, r_bound, bound, scratch, sweeps)
         for c in range(n_cells):
             k = visible[c]
             ix, iy = (k % nx) * f, (k // nx) * f  # the cell's first sub-cell, in sub-cells
@@ -603,11 +390,7 @@ def lazy_search(
                     if prune and _ruled_out(bound, dx, dy, d, per_rad, edge_subs):
                         pruned += 1
                         continue
-                    hv = (
-                        h[v]
-                        if h[v] >= 0.0
-                        else _heuristic(pts, v, gx, gy, sh_verts, sh_start, sh_cum, sh_perimeter, sh_disk, inv_speed, h)
-                    )
+                    hv = h[v] if h[v] >= 0.0 else _heuristic(pts, v, gx, gy, shadows, inv_speed, h)
                     n_held[v] += 1
                     worst_held[v] = max(worst_held[v], gv)
                     if free != NONE:

@@ -22,7 +22,7 @@ courtyard, whose hull holds free space, gets none.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import shapely
@@ -42,12 +42,11 @@ _INSIDE_RTOL = 1e-9  # relative area of K outside the grown obstacle taken as ro
 _BUFFER_RTOL = 1e-6  # the containment test grows the obstacle by the floor less this (relative)
 
 
-@dataclass(frozen=True)
-class Shadows:
+class Shadows(NamedTuple):
     """Convex shadows in CSR form: shadow k has the counter-clockwise vertices
     ``verts[start[k]:start[k + 1]]`` (m), ``cum`` the boundary length from its first vertex to
     each (m), ``perimeter[k]`` its whole boundary and ``disk[k]`` an enclosing disk
-    ``(cx, cy, radius)`` (m)."""
+    ``(cx, cy, radius)`` (m). A named tuple: one kernel argument."""
 
     verts: np.ndarray
     start: np.ndarray
@@ -378,7 +377,7 @@ def geodesic_around(px, py, gx, gy, verts, first, end, cum, perimeter):
 
 
 @njit(**LEAF)
-def shadow_distance(px, py, gx, gy, verts, start, cum, perimeter, disk):
+def shadow_distance(px, py, gx, gy, shadows):
     """The largest ``geodesic_around`` over the shadows whose disk the segment P G meets
     (``|P G|`` when none does): a lower bound (m) on any admissible path from P to G.
 
@@ -386,14 +385,15 @@ def shadow_distance(px, py, gx, gy, verts, start, cum, perimeter, disk):
     ----------
     px, py, gx, gy : float
         P and G (m).
-    verts, start, cum, perimeter, disk : ndarray
-        The shadows (``Shadows``).
+    shadows : Shadows
+        The shadows.
 
     Returns
     -------
     float
         The bound (m).
     """
+    verts, start, cum, perimeter, disk = shadows
     dx, dy = gx - px, gy - py
     dd = dx * dx + dy * dy
     out = norm(dx, dy)

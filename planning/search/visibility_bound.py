@@ -45,6 +45,7 @@ candidate edges.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
@@ -65,7 +66,55 @@ NO_BOUND = (
 RUN_SUB = 4  # a ring's side is halved (_sweep_run) down to this many cells, then taken cell by cell
 FAR_BLOCK = 4.0  # a block of blocks counts as one cone from this many of its radii (plus r) away
 _ANGLE_MARGIN = 4.0 * FAST_ATAN2_ERROR  # rad: a bin must be inside a cone by this much (cone edges are
+
+
 # differences of fast_atan2 directions; rounding is far below)
+class SweptSides(NamedTuple):
+    """What the bound sweeps, one kernel argument (``planning.interest_points.graph.BoundWorld``):
+    ``segs`` (S, 4), the map's sides then its many-sided rings with their narrow pockets
+    bridged, rows ``x1, y1, x2, y2`` (m); ``shrink`` (S,), how much thinner each side's capsule
+    is (m: half a lid's length, 0 for a real side); the convex obstacles (``ConvexGroups``):
+    side ``s`` belongs to group ``group[s]`` (-1: none), whose sides are
+    ``g_sides[g_start[k]:g_start[k + 1]]``; the block tree of the bridged rings
+    (``BoundWorld.rings``): block k holds sides ``b_sides[k, 0] .. b_sides[k, 1] - 1`` within
+    the disk ``b_disk[k] = (cx, cy, radius)`` (m), ``b_parent[k]`` its parent (-1: a root)."""
+
+    segs: np.ndarray
+    shrink: np.ndarray
+    group: np.ndarray
+    g_start: np.ndarray
+    g_sides: np.ndarray
+    b_sides: np.ndarray
+    b_disk: np.ndarray
+    b_parent: np.ndarray
+
+
+class Occupancy(NamedTuple):
+    """Which cells a sweep may pass over, one kernel argument: ``v_start``, the vertex index's
+    CSR offsets (a cell with neither sources nor vertices holds nothing to see), and ``rows``,
+    ``cols``, the occupied cells' prefix counts along x and y (``occupancy``: a run of empty
+    cells is passed over at once)."""
+
+    v_start: np.ndarray
+    rows: np.ndarray
+    cols: np.ndarray
+
+
+class SweepScratch(NamedTuple):
+    """What a sweep marks and fills, reused across calls, one kernel argument: ``seen``,
+    ``g_seen``, ``b_seen``, one mark per side, group and block (a call's ``seen_id`` once
+    counted); ``visible``, filled with the flat indices of the cells not hidden; ``stack`` and
+    ``chain`` (``SWEEP_STACK`` and ``LEAF_CHAIN`` long), a ring run's halves and a leaf's
+    ancestors."""
+
+    seen: np.ndarray
+    g_seen: np.ndarray
+    b_seen: np.ndarray
+    visible: np.ndarray
+    stack: np.ndarray
+    chain: np.ndarray
+
+
 _GROW = 1e-9  # relative: a bound is pushed out (a capsule test widened) by this much against rounding
 
 
@@ -368,11 +417,13 @@ def _joined_counted(a, b, other, b_sides, segs, b_seen, seen_id):
 
 
 @njit(**LEAF)
-def _add_leaf(ux, uy, leaf, b_sides, b_disk, b_parent, segs, shrink, r, bound, b_seen, seen_id, chain):
-    """A leaf block met in the sweep: counted through its coarsest ancestor that is far enough
-    (``FAR_BLOCK`` radii plus r away: its looseness, a radius, is small beside the distance),
-    unless an ancestor already was. ``b_seen[k]`` is ``seen_id`` once block k counted, ``-seen_id``
-    once it was found too near (its children decide)."""
+def _add_leaf(ux, uy, leaf, world, r, bound, b_seen, seen_id, chain):
+    """A leaf block of ``world`` (``SweptSides``) met in the sweep: counted through its
+    coarsest ancestor that is far enough (``FAR_BLOCK`` radii plus r away: its looseness, a
+    radius, is small beside the distance), unless an ancestor already was. ``b_seen[k]`` is
+    ``seen_id`` once block k counted, ``-seen_id`` once it was found too near (its children
+    decide); ``chain`` is scratch for the leaf's ancestors."""
+    segs, shrink, b_sides, b_disk, b_parent = world.segs, world.shrink, world.b_sides, world.b_disk, world.b_parent
     n = 0
     node = leaf
     while node >= 0:
@@ -461,33 +512,16 @@ def _all_below(bound, b0, count, near):
 
 
 @njit(**LEAF)
-def _sweep_cell(
-    ux,
-    uy,
-    k,
-    segs,
-    shrink,
-    start,
-    items,
-    group,
-    g_start,
-    g_sides,
-    b_sides,
-    b_disk,
-    b_parent,
-    r,
-    bound,
-    seen,
-    g_seen,
-    b_seen,
-    seen_id,
-    chain,
-):
+def _sweep_cell(ux, uy, k, start, items, world, r, bound, scratch, seen_id):
+    """Count cell k's sources (``start``, ``items``: CSR) into ``bound``: sides of ``world``
+    (``SweptSides``), one cone per convex group met first, leaf blocks through ``_add_leaf``."""
+    segs, shrink, group, g_start, g_sides = world.segs, world.shrink, world.group, world.g_start, world.g_sides
+    seen, g_seen = scratch.seen, scratch.g_seen
     n_segs = segs.shape[0]
     for j in range(start[k], start[k + 1]):
         s = items[j]
         if s >= n_segs:
-            _add_leaf(ux, uy, s - n_segs, b_sides, b_disk, b_parent, segs, shrink, r, bound, b_seen, seen_id, chain)
+            _add_leaf(ux, uy, s - n_segs, world, r, bound, scratch.b_seen, seen_id, scratch.chain)
             continue
         if seen[s] == seen_id:
             continue
@@ -583,50 +617,19 @@ def _run_empty(ax, ay, dx, n, rows, cols):
 
 
 @njit(**LEAF)
-def _sweep_run(
-    ux,
-    uy,
-    ix,
-    iy,
-    dx,
-    dy,
-    count,
-    ring_k,
-    segs,
-    shrink,
-    x0,
-    y0,
-    cell,
-    nx,
-    start,
-    items,
-    v_start,
-    rows,
-    cols,
-    group,
-    g_start,
-    g_sides,
-    b_sides,
-    b_disk,
-    b_parent,
-    r,
-    bound,
-    seen,
-    g_seen,
-    b_seen,
-    seen_id,
-    chain,
-    stack,
-    visible,
-    n_visible,
-):
-    """Sweep ``count`` cells from (ix, iy) in steps (dx, dy) by halves: a part whose box is
+def _sweep_run(ux, uy, run, ring_k, world, sources, occupied, r, bound, scratch, seen_id, n_visible):
+    """Sweep the run ``(ix, iy, dx, dy, count)``: ``count`` cells of ring ``ring_k`` from
+    (ix, iy) in steps (dx, dy), by halves: a part whose box is
     wholly hidden (``_box_hidden``; from ring 2 on, so it never holds U) is passed over without
     a look at its cells, a part that is not is halved, down to ``RUN_SUB`` cells taken one by
     one. A ring's side far out costs a few box tests per open direction, not one per cell or
     chunk (a vertex with one direction open to the grid's edge walks every ring to it).
-    ``stack`` is scratch for (first, count) pairs. Returns the new number of cells in
-    ``visible``."""
+    ``scratch.stack`` holds (first, count) pairs. Returns the new number of cells in
+    ``scratch.visible``."""
+    ix, iy, dx, dy, count = run
+    (x0, y0, cell, nx, _), start, items = sources
+    v_start, rows, cols = occupied
+    stack, visible = scratch.stack, scratch.visible
     stack[0], stack[1] = 0, count
     top = 1
     while top > 0:
@@ -648,28 +651,7 @@ def _sweep_run(
             if start[c + 1] == start[c] and v_start[c + 1] == v_start[c]:
                 continue  # empty: nothing to bound with, nothing to see
             if not cell_hidden(ux, uy, cx, cy, x0, y0, cell, bound):
-                _sweep_cell(
-                    ux,
-                    uy,
-                    c,
-                    segs,
-                    shrink,
-                    start,
-                    items,
-                    group,
-                    g_start,
-                    g_sides,
-                    b_sides,
-                    b_disk,
-                    b_parent,
-                    r,
-                    bound,
-                    seen,
-                    g_seen,
-                    b_seen,
-                    seen_id,
-                    chain,
-                )
+                _sweep_cell(ux, uy, c, start, items, world, r, bound, scratch, seen_id)
                 if v_start[c + 1] > v_start[c]:
                     visible[n_visible] = c
                     n_visible += 1
@@ -677,37 +659,7 @@ def _sweep_run(
 
 
 @njit(**LEAF)
-def visibility_bounds(
-    ux,
-    uy,
-    segs,
-    shrink,
-    x0,
-    y0,
-    cell,
-    nx,
-    ny,
-    start,
-    items,
-    v_start,
-    rows,
-    cols,
-    group,
-    g_start,
-    g_sides,
-    b_sides,
-    b_disk,
-    b_parent,
-    r,
-    bound,
-    seen,
-    g_seen,
-    b_seen,
-    seen_id,
-    visible,
-    stack,
-    chain,
-):
+def visibility_bounds(ux, uy, world, sources, occupied, r, bound, scratch, seen_id):
     """Fill ``bound`` (one distance per direction bin, m) seen from U; return the number of
     cells written to ``visible``.
 
@@ -720,55 +672,32 @@ def visibility_bounds(
     ----------
     ux, uy : float
         The vertex U (m).
-    segs : ndarray, shape (S, 4)
-        The sides the bound sweeps, rows ``x1, y1, x2, y2`` (m): ``planning.interest_points.graph.BoundWorld.segs``,
-        the map's sides, then its many-sided rings with their narrow pockets bridged.
-    shrink : ndarray, shape (S,)
-        How much thinner each side's capsule is (m): half a lid's length, 0 for a real side.
-    x0, y0 : float
-        The grid's lower-left corner (m).
-    cell : float
-        The grid's cell size (m).
-    nx, ny : int
-        The grid's columns and rows.
-    start, items : ndarray of int
-        The bound's sources by cell in CSR form (``planning.interest_points.graph.InterestGraph.sources``):
+    world : SweptSides
+        The sides the bound sweeps, their convex groups and block tree.
+    sources : CellIndex
+        The grid and the bound's sources by cell (``planning.interest_points.graph.InterestGraph.sources``):
         cell ``c`` lists ``items[start[c]:start[c + 1]]``, a side ``s < S`` or the leaf block
         ``s - S``.
-    v_start : ndarray of int
-        The vertex index's CSR offsets (same grid): a cell with neither sources nor vertices
-        is passed over.
-    rows, cols : ndarray of int
-        The occupied cells' prefix counts (``occupancy``): a run of such cells is passed over
-        at once.
-    group, g_start, g_sides : ndarray of int
-        The convex obstacles (``planning.interest_points.graph.ConvexGroups``; ``BoundWorld.group``): side ``s``
-        belongs to group ``group[s]`` (-1: none), whose sides are ``g_sides[g_start[k]:g_start[k + 1]]``.
-    b_sides, b_disk, b_parent : ndarray
-        The block tree of the bridged rings (``planning.interest_points.graph.BoundWorld.rings``): block k holds
-        sides ``b_sides[k, 0] .. b_sides[k, 1] - 1`` within the disk ``b_disk[k] = (cx, cy,
-        radius)`` (m); ``b_parent[k]`` is its parent (-1: a root).
+    occupied : Occupancy
+        The cells that hold vertices and the prefix counts of occupied cells (same grid).
     r : float
         The cones' radius (m), ``planning.tolerance.bound_radius``.
     bound : ndarray, shape (n_bins * (1 + FINE),)
         Filled: distance bound per direction bin (m) in the first n_bins, then per sub-bin
         (bin k's are ``n_bins + k * FINE ..``) where a cone covers the bin in part
         (``effective_bound`` reads both).
-    seen, g_seen, b_seen : ndarray of int
-        Marks per side, group and block (reused across calls).
+    scratch : SweepScratch
+        The marks per side, group and block, and ``visible`` (filled: the flat indices of the
+        cells not hidden), reused across calls.
     seen_id : int
         A value not yet in the marks (one per call).
-    visible : ndarray of int
-        Filled: the flat indices of the cells not hidden.
-    stack, chain : ndarray of int
-        Scratch, reused across calls (``SWEEP_STACK`` and ``LEAF_CHAIN`` long): a ring run's
-        halves (depth log2 of a side's cells, plus one) and a leaf's ancestors.
 
     Returns
     -------
     int
-        How many cells were written to ``visible``.
+        How many cells were written to ``scratch.visible``.
     """
+    x0, y0, cell, nx, ny = sources.geometry
     n_bins = _n_bins(bound)
     bound[:] = np.inf
     ci = min(max(int(math.floor((ux - x0) / cell)), 0), nx - 1)
@@ -778,43 +707,8 @@ def visibility_bounds(
     open_at = 0
     while True:
         if k == 0:
-            n_visible = _sweep_run(
-                ux,
-                uy,
-                ci,
-                cj,
-                1,
-                0,
-                1,
-                0,
-                segs,
-                shrink,
-                x0,
-                y0,
-                cell,
-                nx,
-                start,
-                items,
-                v_start,
-                rows,
-                cols,
-                group,
-                g_start,
-                g_sides,
-                b_sides,
-                b_disk,
-                b_parent,
-                r,
-                bound,
-                seen,
-                g_seen,
-                b_seen,
-                seen_id,
-                chain,
-                stack,
-                visible,
-                n_visible,
-            )
+            run = (ci, cj, 1, 0, 1)
+            n_visible = _sweep_run(ux, uy, run, 0, world, sources, occupied, r, bound, scratch, seen_id, n_visible)
         else:  # the ring's four sides: bottom and top rows whole, left and right columns between
             ix0, ix1 = max(ci - k, 0), min(ci + k, nx - 1)
             iy0, iy1 = max(cj - k + 1, 0), min(cj + k - 1, ny - 1)
@@ -825,42 +719,9 @@ def visibility_bounds(
                 (iy0, ci + k, 0, 1, iy1 - iy0 + 1),
             ):
                 if 0 <= iy < ny and 0 <= ix < nx and count > 0:
+                    run = (ix, iy, dx, dy, count)
                     n_visible = _sweep_run(
-                        ux,
-                        uy,
-                        ix,
-                        iy,
-                        dx,
-                        dy,
-                        count,
-                        k,
-                        segs,
-                        shrink,
-                        x0,
-                        y0,
-                        cell,
-                        nx,
-                        start,
-                        items,
-                        v_start,
-                        rows,
-                        cols,
-                        group,
-                        g_start,
-                        g_sides,
-                        b_sides,
-                        b_disk,
-                        b_parent,
-                        r,
-                        bound,
-                        seen,
-                        g_seen,
-                        b_seen,
-                        seen_id,
-                        chain,
-                        stack,
-                        visible,
-                        n_visible,
+                        ux, uy, run, k, world, sources, occupied, r, bound, scratch, seen_id, n_visible
                     )
         # done when every bound is within (k - 1) cells: a point within it lies in ring k at most
         limit = (k - 1) * cell

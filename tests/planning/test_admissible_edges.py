@@ -11,8 +11,8 @@ from tests.helpers import RHO_RTOL, many_sided_worlds, pocketed_worlds, rectangl
 from uavplan.mapping import ObstacleMap, Rectangle
 from uavplan.planning.interest_points.admissible_edges import (
     NO_BLOCK_BOXES,
-    NO_BLOCK_DISKS,
     NO_BLOCK_SIDES,
+    NO_BLOCKS,
     admissible_mask,
     edge_blocked,
     points_clear,
@@ -22,24 +22,8 @@ from uavplan.planning.tolerance import clearance_floor
 
 
 def grid_blocked(graph, edge, rho):
-    g = graph.sides.geometry
     stamp = np.zeros(len(graph.segments), np.int64)
-    return edge_blocked(
-        *edge,
-        graph.segments,
-        g.x0,
-        g.y0,
-        g.cell,
-        g.nx,
-        g.ny,
-        graph.sides.start,
-        graph.sides.items,
-        NO_BLOCK_SIDES,
-        NO_BLOCK_DISKS,
-        clearance_floor(rho),
-        stamp,
-        1,
-    )
+    return edge_blocked(*edge, graph.segments, graph.sides, NO_BLOCKS, clearance_floor(rho), stamp, 1)
 
 
 @given(rectangle_worlds(max_rectangles=6), st.lists(st.tuples(*[st.floats(-80, 380)] * 4), min_size=1, max_size=20))
@@ -76,25 +60,10 @@ def test_walk_through_ring_blocks_matches_exhaustive(problem, picks):
     edges = np.vstack([edges, near])
     exhaustive = admissible_mask(edges, m.segments(), problem.rho)
     sides = shapely.linestrings([[s[:2], s[2:]] for s in m.segments()])
-    g = graph.sides.geometry
     stamp = np.zeros(len(graph.segments) + len(graph.rings.sides), np.int64)
+    blocks = (graph.rings.sides, graph.rings.disk)
     for k, (e, ok) in enumerate(zip(edges, exhaustive)):
-        blocked = edge_blocked(
-            *e,
-            graph.segments,
-            g.x0,
-            g.y0,
-            g.cell,
-            g.nx,
-            g.ny,
-            graph.edge_sides.start,
-            graph.edge_sides.items,
-            graph.rings.sides,
-            graph.rings.disk,
-            clearance_floor(problem.rho),
-            stamp,
-            k + 1,
-        )
+        blocked = edge_blocked(*e, graph.segments, graph.edge_sides, blocks, clearance_floor(problem.rho), stamp, k + 1)
         assert blocked == (not ok), e
         if e[0:2].tolist() != e[2:].tolist():  # and both against GEOS, away from the floor's rounding
             d = float(shapely.distance(shapely.LineString([e[:2], e[2:]]), sides).min())
@@ -135,18 +104,11 @@ def test_long_edge_across_many_cells():
 def test_points_clear_drops_points_closer_than_rho():
     m = ObstacleMap((Rectangle((0.0, 0.0), 20.0, 20.0),))
     graph = build_interest_graph(m, (-100.0, 0.0), (100.0, 0.0), 5.0)
-    g = graph.sides.geometry
     pts = np.array([[0.0, 15.0], [0.0, 14.9], [15.0, 15.0], [math.nan, 0.0]])[:3]
     mask = points_clear(
         pts,
         graph.segments,
-        g.x0,
-        g.y0,
-        g.cell,
-        g.nx,
-        g.ny,
-        graph.sides.start,
-        graph.sides.items,
+        graph.sides,
         NO_BLOCK_SIDES,
         NO_BLOCK_BOXES,
         clearance_floor(5.0),
@@ -187,23 +149,9 @@ def test_points_clear_by_ring_blocks_equals_every_side(problem):
     from uavplan.planning.interest_points.points import interest_points
 
     graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
-    g, e = graph.sides.geometry, graph.edge_sides
     pts = np.ascontiguousarray(interest_points(graph.segments, problem.rho))
     floor_d = clearance_floor(problem.rho)
-    mask = points_clear(
-        pts,
-        graph.segments,
-        g.x0,
-        g.y0,
-        g.cell,
-        g.nx,
-        g.ny,
-        e.start,
-        e.items,
-        graph.rings.sides,
-        graph.rings.box,
-        floor_d,
-    )
+    mask = points_clear(pts, graph.segments, graph.edge_sides, graph.rings.sides, graph.rings.box, floor_d)
     sides = shapely.multilinestrings(graph.segments.reshape(-1, 2, 2))
     every = shapely.distance(shapely.points(pts), sides) >= floor_d  # GEOS, every side
     assert np.array_equal(mask, every)

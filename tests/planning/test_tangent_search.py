@@ -86,7 +86,6 @@ def test_a_tangent_longer_than_its_bound_comes_closer_than_the_floor_to_a_side(s
     segs = np.array(sides, dtype=float)
     floor_d = clearance_floor(r)
     index = side_index(segs, np.array([[-r, -r], [r, r]]), r)
-    g = index.geometry
     bound = np.empty(TANGENT_BINS)
     tangent_bound(
         0.0,
@@ -95,13 +94,7 @@ def test_a_tangent_longer_than_its_bound_comes_closer_than_the_floor_to_a_side(s
         r,
         floor_d * (1 - BOUND_RTOL),
         segs,
-        g.x0,
-        g.y0,
-        g.cell,
-        g.nx,
-        g.ny,
-        index.start,
-        index.items,
+        index,
         np.zeros(len(segs), np.int64),
         1,
         np.empty(len(segs), np.int64),
@@ -127,7 +120,6 @@ def test_a_wall_ahead_bounds_the_tangents_that_run_into_it():
 
     segs = np.array([[40.0, -30.0, 40.0, 30.0]])  # a wall 40 m east, 60 m long
     index = side_index(segs, np.array([[-10.0, -10.0], [10.0, 10.0]]), 10.0)
-    g = index.geometry
     for sense in (1.0, -1.0):
         bound = np.empty(TANGENT_BINS)
         tangent_bound(
@@ -137,13 +129,7 @@ def test_a_wall_ahead_bounds_the_tangents_that_run_into_it():
             10.0,
             9.9,
             segs,
-            g.x0,
-            g.y0,
-            g.cell,
-            g.nx,
-            g.ny,
-            index.start,
-            index.items,
+            index,
             np.zeros(1, np.int64),
             1,
             np.empty(1, np.int64),
