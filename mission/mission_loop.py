@@ -49,7 +49,7 @@ from uavplan.mission.energy import EnergyInput, check_energy
 from uavplan.mission.flight import Disturbances, FlightInput
 from uavplan.mission.navigation import NavigationState, Strategy, TargetInput, Verdict
 from uavplan.mission.pose import pose_error
-from uavplan.mission.stages import CaptureInput, ExtractInput, FlyInput, MapInput, MapSource, StageName
+from uavplan.mission.stages import PLAN_STAGE, CaptureInput, ExtractInput, FlyInput, MapInput, MapSource, StageName
 from uavplan.mission.targets import EscapeInput, Target, TargetKind
 from uavplan.mission.tour import TourInput
 from uavplan.perception.camera import Camera
@@ -166,7 +166,7 @@ class Mission:
         method: Method = MISSION_METHOD,
     ):
         self.scenario, self.run, self.turn_profile, self.map_source = scenario, run, turn_profile, map_source
-        self.plan_stage = StageName.PLAN_EXACT if method == Method.EXACT else StageName.PLAN
+        self.plan_stage = PLAN_STAGE[method]
         self.camera = Camera.of_settings(scenario.camera)
         self.settings = ExtractionSettings.for_noise(scenario.noise)
         self.destinations = scenario.destinations
@@ -421,7 +421,7 @@ class Mission:
             path, pieces = list(reversed(self.route)), ()
             path[0] = tuple(self.fix)
         else:  # an exact way home is flown on its arcs
-            path, pieces = list(planned.path), planned.pieces if isinstance(planned, ExactResult) else ()
+            path, pieces = list(planned.path), planned.pieces
         self.fly(path, self.scenario.seed + HOME_SEED, pieces)
 
     def choose(self) -> Target | None:
@@ -560,7 +560,7 @@ class Mission:
             return None
         path = [*lead, *result.path]
         length = result.polyline_length_m + (math.dist(lead[0], start) if lead else 0.0)
-        pieces = result.pieces if isinstance(result, ExactResult) else ()
+        pieces = result.pieces
         if pieces and lead:
             pieces = (("segment", tuple(lead[0]), tuple(start)), *pieces)
         return path, length, goal, pieces

@@ -37,7 +37,7 @@ from uavplan.perception.extract import Extraction, ExtractionSettings, extract
 from uavplan.perception.synthetic import Photo, capture
 from uavplan.planning.exact.method import ExactResult, plan_exact
 from uavplan.planning.interest_points.planner import plan
-from uavplan.planning.result import PlanResult
+from uavplan.planning.result import Method, PlanResult
 
 PHOTO_S = 1.0  # s per photo: the UAV turns on the spot, one photo a second (the log's timeline)
 
@@ -495,3 +495,8 @@ STAGES = {
     )
 }
 """StageName -> Stage: the registry the mission loop, the recorder and replay use."""
+
+PLAN_STAGE = {Method.INTEREST_POINTS: StageName.PLAN, Method.EXACT: StageName.PLAN_EXACT}
+"""The stage that plans a leg by each ``planning.methods`` planner."""
+PLAN_STAGES = frozenset(PLAN_STAGE.values())
+"""The stages whose output is a planned path (``PlanResult`` or ``ExactResult``)."""

@@ -29,10 +29,12 @@ from uavplan.mapping.scenario import Scenario
 from uavplan.mission.flight import REPORT_EVERY_S
 from uavplan.mission.mission_loop import MISSION_METHOD, MissionSummary, run_mission
 from uavplan.mission.navigation import Strategy
-from uavplan.mission.stages import PHOTO_S, STAGES, MapSource, StageName
+from uavplan.mission.stages import PHOTO_S, PLAN_STAGES, STAGES, MapSource, StageName
 from uavplan.pipeline.exports.mission_geojson import flight_features
 from uavplan.pipeline.log import foxglove_messages as fx
+from uavplan.pipeline.log import topics
 from uavplan.pipeline.log.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
+from uavplan.pipeline.log.topics import stage_topic
 from uavplan.planning.result import Method
 
 MISSION_EPOCH_NS = 1_767_225_600 * 1_000_000_000  # 2026-01-01T00:00:00Z: take-off, on the log's timeline
@@ -126,13 +128,13 @@ class Recorder:
         head = {"iteration": self.iteration, "call": call, "stage": name}
         if self.log is not None:  # without a log nothing is encoded (a sweep's missions)
             data = self._input_record(stage_input)
-            self._write(f"/stage/{name}/input", "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": data})
+            self._write(stage_topic(name, "input"), "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": data})
         t0 = time.perf_counter()
         try:
             out = spec.run(stage_input)
         except Exception as e:
             self._write(
-                f"/stage/{name}/output",
+                stage_topic(name, "output"),
                 "uavplan.StageRecord",
                 STAGE_SCHEMA,
                 {**head, "error": {"type": type(e).__name__, "message": str(e)}},
@@ -144,7 +146,9 @@ class Recorder:
         self._view_during(spec.name, stage_input, out)  # what spans the stage's simulated time
         self.mission_s += spec.simulated_s(stage_input, out)
         if self.log is not None:
-            self._write(f"/stage/{name}/output", "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": out.to_dict()})
+            self._write(
+                stage_topic(name, "output"), "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": out.to_dict()}
+            )
         if spec.shared:
             self.shared[id(out)] = (out, head)
         self._view_after(spec.name, stage_input, out)
@@ -171,104 +175,136 @@ class Recorder:
             at = self._ns(self.mission_s if at_s is None else at_s)
             self.log.write_encoded(topic, schema, payload, at)
 
-    def _view_during(self, name, stage_input, out):
-        """The photos over the turn on the spot; the UAV's frame and state at 10 Hz along a leg."""
-        if self.log is None:
-            return
-        if name == StageName.CAPTURE:
-            if self.iteration == 1:
-                self._buildings()
-                self._encoded(
-                    "/map/scene",
-                    fx.scene_entity_update(
-                        self.now_ns,
-                        "world/virtual_point",
-                        frame_id="virtual_point",
-                        frame_locked=True,
-                        spheres=[fx.sphere(0.0, 0.0, 0.0, 2.5, (0.1, 0.8, 0.2, 0.9))],
-                    ),
-                )
-            self._fix(stage_input.position)
-            for k, p in enumerate(out.photos):
-                ok, jpg = cv2.imencode(
-                    ".jpg", cv2.cvtColor(p.rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, PHOTO_JPEG_QUALITY]
-                )
-                at = self.started_s + PHOTO_S * k
-                self._encoded("/camera/photo", fx.compressed_image(self._ns(at), f"camera_{k}", jpg.tobytes()), at)
-            self._frustums(stage_input, out)
-        elif name == StageName.FLY:
-            duration = out.flight_time_s + stage_input.flight.settle_s
-            samples = track_at(out.track, self.started_s, duration, TRANSFORM_HZ)
-            virtual = track_at(out.virtual, self.started_s, duration, TRANSFORM_HZ) if out.virtual else samples
-            errors = (
-                np.interp(
-                    [at - self.started_s for at, _ in samples],
-                    np.minimum(np.arange(len(out.errors_m)) * REPORT_EVERY_S, duration),
-                    out.errors_m,
-                )
-                if out.errors_m
-                else np.full(len(samples), out.max_error_m)
-            )
-            xy = np.array([p for _, p in samples])
-            gaps = self.scenario.world.distances(self.scenario.altitude, xy)  # the truth, for viewing only
-            flown = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
-            speed = np.concatenate([[0.0], np.hypot(*np.diff(xy, axis=0).T) * TRANSFORM_HZ])
-            left = self.energy_left_j
-            z = self.scenario.altitude
-            for k, ((at, (x, y)), (_, (vx, vy))) in enumerate(zip(samples, virtual)):
-                self._encoded("/tf", fx.frame_transform(self._ns(at), x, y, z), at)
-                self._encoded("/tf", fx.frame_transform(self._ns(at), vx, vy, z, child="virtual_point"), at)
-                self._write(
-                    "/uav/state",
-                    "uavplan.UavState",
-                    UAV_STATE_SCHEMA,
-                    {
-                        "timestamp": {"sec": self._ns(at) // 10**9, "nsec": self._ns(at) % 10**9},
-                        "x_m": round(x, 3),
-                        "y_m": round(y, 3),
-                        "speed_mps": round(float(speed[k]), 3),
-                        "tracking_error_m": round(float(errors[k]), 3),
-                        "nearest_building_m": None if not np.isfinite(gaps[k]) else round(float(gaps[k]), 3),
-                        "energy_left_j": round(left - self.scenario.energy_per_m * float(flown[k]), 1),
-                    },
-                    at,
-                )
-            self.energy_left_j -= self.scenario.energy_per_m * out.length_m
+    def _view_during(self, name, stage_input, out) -> None:
+        """What spans the stage's simulated time (``_DURING``: the photos over the turn on the
+        spot, the UAV's frame and state at 10 Hz along a leg)."""
+        viewer = self._DURING.get(name)
+        if self.log is not None and viewer is not None:
+            viewer(self, name, stage_input, out)
 
-    def _view_after(self, name, stage_input, out):
-        if self.log is None:
+    def _capture_viewed(self, name, stage_input, out) -> None:
+        """The photos over the turn on the spot (and, at the first capture, the town)."""
+        if self.iteration == 1:
+            self._buildings()
+            self._encoded(
+                topics.SCENE,
+                fx.scene_entity_update(
+                    self.now_ns,
+                    "world/virtual_point",
+                    frame_id="virtual_point",
+                    frame_locked=True,
+                    spheres=[fx.sphere(0.0, 0.0, 0.0, 2.5, (0.1, 0.8, 0.2, 0.9))],
+                ),
+            )
+        self._fix(stage_input.position)
+        for k, p in enumerate(out.photos):
+            ok, jpg = cv2.imencode(
+                ".jpg", cv2.cvtColor(p.rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, PHOTO_JPEG_QUALITY]
+            )
+            at = self.started_s + PHOTO_S * k
+            self._encoded(topics.PHOTO, fx.compressed_image(self._ns(at), f"camera_{k}", jpg.tobytes()), at)
+        self._frustums(stage_input, out)
+
+    def _flight_viewed(self, name, stage_input, out) -> None:
+        """The UAV's and the virtual point's frames and the UAV's state at 10 Hz along the leg."""
+        duration = out.flight_time_s + stage_input.flight.settle_s
+        samples = track_at(out.track, self.started_s, duration, TRANSFORM_HZ)
+        virtual = track_at(out.virtual, self.started_s, duration, TRANSFORM_HZ) if out.virtual else samples
+        errors = (
+            np.interp(
+                [at - self.started_s for at, _ in samples],
+                np.minimum(np.arange(len(out.errors_m)) * REPORT_EVERY_S, duration),
+                out.errors_m,
+            )
+            if out.errors_m
+            else np.full(len(samples), out.max_error_m)
+        )
+        xy = np.array([p for _, p in samples])
+        gaps = self.scenario.world.distances(self.scenario.altitude, xy)  # the truth, for viewing only
+        flown = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
+        speed = np.concatenate([[0.0], np.hypot(*np.diff(xy, axis=0).T) * TRANSFORM_HZ])
+        left = self.energy_left_j
+        z = self.scenario.altitude
+        for k, ((at, (x, y)), (_, (vx, vy))) in enumerate(zip(samples, virtual)):
+            self._encoded(topics.TRANSFORMS, fx.frame_transform(self._ns(at), x, y, z), at)
+            self._encoded(topics.TRANSFORMS, fx.frame_transform(self._ns(at), vx, vy, z, child="virtual_point"), at)
+            self._write(
+                topics.STATE,
+                "uavplan.UavState",
+                UAV_STATE_SCHEMA,
+                {
+                    "timestamp": {"sec": self._ns(at) // 10**9, "nsec": self._ns(at) % 10**9},
+                    "x_m": round(x, 3),
+                    "y_m": round(y, 3),
+                    "speed_mps": round(float(speed[k]), 3),
+                    "tracking_error_m": round(float(errors[k]), 3),
+                    "nearest_building_m": None if not np.isfinite(gaps[k]) else round(float(gaps[k]), 3),
+                    "energy_left_j": round(left - self.scenario.energy_per_m * float(flown[k]), 1),
+                },
+                at,
+            )
+        self.energy_left_j -= self.scenario.energy_per_m * out.length_m
+
+    def _view_after(self, name, stage_input, out) -> None:
+        """What the stage's output adds to the 3D scene (``_AFTER``)."""
+        viewer = self._AFTER.get(name)
+        if self.log is not None and viewer is not None:
+            viewer(self, name, stage_input, out)
+
+    def _map_viewed(self, name, stage_input, out) -> None:
+        """The blocked part of the known map, and the certified map for the Map panel."""
+        self.blocked = out.blocked()
+        self._scene("map", lines=self._blocked_lines())
+        self._geojson(out)
+
+    def _rectangles_viewed(self, name, stage_input, out) -> None:
+        """The paper's rectangles of this capture."""
+        self._scene("rectangles", lines=[fx.loop(r.corners(), (0.95, 0.6, 0.1, 0.9), 0.3) for r in out.rectangles])
+
+    def _target_viewed(self, name, stage_input, out) -> None:
+        """The temporary target, when there is one."""
+        if out.target is None:
             return
         k = self.iteration
-        if name == StageName.BUILD_MAP:
-            self.blocked = out.blocked()
-            self._scene("map", lines=self._blocked_lines())
-            self._geojson(out)
-        elif name == StageName.EXTRACT:
-            self._scene("rectangles", lines=[fx.loop(r.corners(), (0.95, 0.6, 0.1, 0.9), 0.3) for r in out.rectangles])
-        elif name == StageName.CHOOSE_TARGET and out.target is not None:
-            self.targets.append((tuple(out.target.point), out.target.kind.value))
-            x, y = out.target.point
-            self._scene(
-                f"target_{self.calls[(k, 'choose_target')] - 1}",
-                spheres=[fx.sphere(x, y, self.scenario.altitude, 3.0, (0.8, 0.1, 0.8, 0.9))],
-            )
-        elif name in ("plan", "plan_exact"):
-            c = self.calls[(k, name)] - 1
-            contour = shapely.LineString(out.path).buffer(out.rho, quad_segs=8) if len(out.path) > 1 else None
-            lines = [fx.line(out.path, (0.0, 0.0, 0.0, 1.0), self.scenario.altitude, 1.5)]
-            if contour is not None:
-                lines += [
-                    fx.loop(np.asarray(p.exterior.coords)[:-1], (1.0, 0.0, 0.0, 0.7), self.scenario.altitude, 0.4)
-                    for p in getattr(contour, "geoms", [contour])
-                ]
-            self._scene(f"{name}_{c}", lines=lines)
-        elif name == StageName.FLY:
-            self.tracks.append(out.track)
-            self._scene(
-                f"track_{self.calls[(k, 'fly')] - 1}",
-                lines=[fx.line(out.track, (1.0, 0.55, 0.0, 1.0), self.scenario.altitude, 1.0)],
-            )
-            self._fix(out.end)
+        self.targets.append((tuple(out.target.point), out.target.kind.value))
+        x, y = out.target.point
+        self._scene(
+            f"target_{self.calls[(k, 'choose_target')] - 1}",
+            spheres=[fx.sphere(x, y, self.scenario.altitude, 3.0, (0.8, 0.1, 0.8, 0.9))],
+        )
+
+    def _plan_viewed(self, name, stage_input, out) -> None:
+        """The planned path and its rho-contour (either planner's: ``PLAN_STAGES``)."""
+        k = self.iteration
+        c = self.calls[(k, name)] - 1
+        contour = shapely.LineString(out.path).buffer(out.rho, quad_segs=8) if len(out.path) > 1 else None
+        lines = [fx.line(out.path, (0.0, 0.0, 0.0, 1.0), self.scenario.altitude, 1.5)]
+        if contour is not None:
+            lines += [
+                fx.loop(np.asarray(p.exterior.coords)[:-1], (1.0, 0.0, 0.0, 0.7), self.scenario.altitude, 0.4)
+                for p in getattr(contour, "geoms", [contour])
+            ]
+        self._scene(f"{name}_{c}", lines=lines)
+
+    def _track_viewed(self, name, stage_input, out) -> None:
+        """The flown track, and the fix where the leg ended."""
+        k = self.iteration
+        self.tracks.append(out.track)
+        self._scene(
+            f"track_{self.calls[(k, 'fly')] - 1}",
+            lines=[fx.line(out.track, (1.0, 0.55, 0.0, 1.0), self.scenario.altitude, 1.0)],
+        )
+        self._fix(out.end)
+
+    # stage -> viewer: what the 3D scene shows while a stage runs, and once it has run
+    _DURING = {StageName.CAPTURE: _capture_viewed, StageName.FLY: _flight_viewed}
+    _AFTER = {
+        StageName.BUILD_MAP: _map_viewed,
+        StageName.EXTRACT: _rectangles_viewed,
+        StageName.CHOOSE_TARGET: _target_viewed,
+        **dict.fromkeys(PLAN_STAGES, _plan_viewed),
+        StageName.FLY: _track_viewed,
+    }
 
     def _buildings(self) -> None:
         """The ground truth once: every building as an extruded prism (tall ones dark)."""
@@ -284,7 +320,7 @@ class Recorder:
             for v, rgba in ((tall, (0.24, 0.35, 0.5, 0.9)), (low, (0.75, 0.8, 0.86, 0.9)))
             if v
         ]
-        self._encoded("/map/scene", fx.scene_entity_update(self.now_ns, "world/buildings", triangle_lists=lists))
+        self._encoded(topics.SCENE, fx.scene_entity_update(self.now_ns, "world/buildings", triangle_lists=lists))
 
     def _frustums(self, stage_input, out) -> None:
         """One camera frustum per photo (its four corner rays, FRUSTUM_M long)."""
@@ -302,7 +338,7 @@ class Recorder:
     def _fix(self, xy):
         lon, lat = self.scenario.frame.lonlat(xy)
         self._encoded(
-            "/uav/fix", fx.location_fix(self.now_ns, lat, lon, self.scenario.altitude, self.scenario.noise.gnss_sigma_m)
+            topics.FIX, fx.location_fix(self.now_ns, lat, lon, self.scenario.altitude, self.scenario.noise.gnss_sigma_m)
         )
 
     def _blocked_lines(self) -> list:
@@ -317,7 +353,7 @@ class Recorder:
         """One entity per kind and iteration (``iteration_3/map``, ``iteration_3/plan_0``,
         ``iteration_3/track_0``, ...): a later one never replaces an earlier one of another kind."""
         self._encoded(
-            "/map/scene", fx.scene_entity_update(self.now_ns, f"iteration_{self.iteration}/{kind}", **primitives)
+            topics.SCENE, fx.scene_entity_update(self.now_ns, f"iteration_{self.iteration}/{kind}", **primitives)
         )
 
     def _geojson(self, known):
@@ -326,7 +362,7 @@ class Recorder:
         features = flight_features(self.scenario.frame, known, self.tracks, points, kinds)
         for f in features:
             f["properties"]["iteration"] = self.iteration
-        self._encoded("/map/geojson", fx.geojson(json.dumps({"type": "FeatureCollection", "features": features})))
+        self._encoded(topics.GEOJSON, fx.geojson(json.dumps({"type": "FeatureCollection", "features": features})))
 
 
 SIMULATED = "simulated_s"  # run_recorded's timings: how long the mission itself takes (s), not a stage
@@ -386,7 +422,7 @@ def run_recorded(
     log = log_path if isinstance(log_path, MissionLog) or log_path is None else MissionLog(log_path)
     rec = Recorder(scenario, log)
     if log is not None:
-        log.write("/mission/scenario", "uavplan.MissionRecord", MISSION_SCHEMA, raw_scenario, MISSION_EPOCH_NS)
+        log.write(topics.SCENARIO, "uavplan.MissionRecord", MISSION_SCHEMA, raw_scenario, MISSION_EPOCH_NS)
     t0 = time.perf_counter()
 
     def run(name, stage_input):
@@ -414,7 +450,7 @@ def run_recorded(
     timings[SIMULATED] = rec.mission_s
     if log is not None:
         log.write(
-            "/mission/summary",
+            topics.SUMMARY,
             "uavplan.MissionRecord",
             MISSION_SCHEMA,
             {**summary.to_dict(), "mission_s": rec.mission_s, "wall_s": wall, "stage_seconds": stage_seconds(timings)},

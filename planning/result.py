@@ -50,3 +50,9 @@ class PlanResult(Codec):
         """The length of the polyline flown (m): the path itself, as for the exact method's
         ``ExactResult.polyline_length_m`` (whose arcs are flown as tangent polygons)."""
         return self.length_m
+
+    @property
+    def pieces(self) -> tuple:
+        """No segments and arcs beyond the polyline (the exact method's ``ExactResult.pieces``
+        has them): a flight follows ``path``."""
+        return ()

@@ -17,7 +17,7 @@ MAY_IMPORT = {  # docs/ARCHITECTURE.md, "Packages and who may import whom"
     "pipeline": {"mapping", "planning", "perception", "mission"},
 }
 SHARED_LEAVES = {  # modules at a package's top that its rooms may use (docs/ARCHITECTURE.md)
-    "planning": {"errors", "result", "tolerance", "compiled"},
+    "planning": {"errors", "result", "tolerance", "compiled", "methods"},
     "pipeline": {"files", "progress", "parallel", "cli", "mission_run", "perceive", "bundled_worlds", "town_scenario"},
     "mission": {"stages", "navigation", "targets", "no_path", "pose", "energy", "tour"},
     "mapping": {

@@ -15,6 +15,7 @@ from uavplan.mapping.scenario import parse_scenario
 from uavplan.pipeline.bundled_worlds import default_scenario
 from uavplan.pipeline.files import write_json
 from uavplan.pipeline.log.mcap_log import read_log
+from uavplan.pipeline.log.topics import stage_topic
 from uavplan.pipeline.mission_run import run_recorded, stage_seconds
 from uavplan.planning.interest_points.planner import warm_up
 
@@ -47,7 +48,7 @@ def run_mission_bench(json_out: str | None = None, runs: int = 3) -> int:
             log_mb = (Path(tmp) / f"m{k}.mcap").stat().st_size / 1e6
             flight_s = sum(
                 m[2]["data"]["flight_time_s"]
-                for m in read_log(Path(tmp) / f"m{k}.mcap").on("/stage/fly/output")
+                for m in read_log(Path(tmp) / f"m{k}.mcap").on(stage_topic("fly", "output"))
                 if m[2].get("data")
             )
     total = sorted(r["total"] for r in results)[len(results) // 2]

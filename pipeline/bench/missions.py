@@ -24,7 +24,7 @@ from uavplan.mapping.scenes.labels import BAND_WAY, CLOSED, WAY, joined, label_s
 from uavplan.mapping.world_file import PlanningProblem
 from uavplan.mission.mission_loop import MISSION_METHOD, Outcome
 from uavplan.mission.navigation import Strategy
-from uavplan.mission.stages import MapSource, StageName
+from uavplan.mission.stages import PLAN_STAGES, MapSource
 from uavplan.pipeline.bundled_worlds import scenario_class
 from uavplan.pipeline.files import bundled, write_json
 from uavplan.pipeline.parallel import map_runs
@@ -169,7 +169,7 @@ def one_mission(item: dict) -> dict:
         "map": item["map"],
         "method": item["method"],
         "variant": variant(item["strategy"], item["map"], item["method"]),
-        "plan_s": timings.get(StageName.PLAN.value, 0.0) + timings.get(StageName.PLAN_EXACT.value, 0.0),
+        "plan_s": sum(timings.get(stage.value, 0.0) for stage in PLAN_STAGES),
         "outcome": summary.outcome.value,
         "reason": summary.reason,
         "iterations": summary.iterations,

@@ -42,6 +42,7 @@ def run(args: argparse.Namespace) -> int:
     """
     from collections import Counter
 
+    from uavplan.pipeline.log import topics
     from uavplan.pipeline.log.mcap_log import read_log, stage_messages, summary_problem
 
     if not __import__("os").path.exists(args.log):
@@ -53,7 +54,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"  {topic:<28} {schema:<26} {n}")
     stages = [m for _, m in stage_messages(contents, args.log)]
     print(f"iterations: {max((m['iteration'] for m in stages), default=0)}")
-    summary = contents.on("/mission/summary")
+    summary = contents.on(topics.SUMMARY)
     if summary:
         s = summary[-1][2]
         problem = summary_problem(s)

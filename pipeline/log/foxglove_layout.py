@@ -12,6 +12,8 @@ import sys
 
 from foxglove import layouts as fl
 
+from uavplan.pipeline.log import topics
+
 PLOTTED = (
     ("speed_mps", "speed (m/s)"),
     ("nearest_building_m", "distance to the nearest building (m)"),
@@ -34,17 +36,17 @@ def mission_layout() -> fl.Layout:
         config=fl.ThreeDeeConfig(follow_tf="uav", fixed_frame="map", follow_mode="follow-position"),
     )
     image = fl.ImagePanel(
-        title="photos", config=fl.ImageConfig(image_mode=fl.ImageModeConfig(image_topic="/camera/photo"))
+        title="photos", config=fl.ImageConfig(image_mode=fl.ImageModeConfig(image_topic=topics.PHOTO))
     )
-    geo = fl.MapPanel(title="map: GNSS fix and certified free space", config=fl.MapConfig(follow_topic="/uav/fix"))
+    geo = fl.MapPanel(title="map: GNSS fix and certified free space", config=fl.MapConfig(follow_topic=topics.FIX))
     plots = fl.PlotPanel(
         title="UAV state over mission time",
         config=fl.PlotConfig(
-            paths=[fl.PlotSeries(value=f"/uav/state.{field}", label=label) for field, label in PLOTTED],
+            paths=[fl.PlotSeries(value=f"{topics.STATE}.{field}", label=label) for field, label in PLOTTED],
             show_legend=True,
         ),
     )
-    raw = fl.RawMessagesPanel(title="summary", config=fl.RawMessagesConfig(topic_path="/mission/summary"))
+    raw = fl.RawMessagesPanel(title="summary", config=fl.RawMessagesConfig(topic_path=topics.SUMMARY))
     column = lambda *items: fl.SplitContainer(direction="column", items=[fl.SplitItem(content=i) for i in items])  # noqa: E731
     return fl.Layout(
         content=fl.SplitContainer(

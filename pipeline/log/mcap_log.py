@@ -18,6 +18,8 @@ from mcap.records import Channel, DataEnd, Footer, Header, Message, Schema, Stat
 from mcap.stream_reader import StreamReader
 from mcap.writer import CompressionType, Writer
 
+from uavplan.pipeline.log.topics import stage_topic
+
 STAGE_SCHEMA = {
     "title": "uavplan.StageRecord",
     "type": "object",
@@ -372,7 +374,7 @@ def _stage_shape_problem(topic: str, msg, names: set[str]) -> str | None:
     if msg.get("stage") not in names:
         return f"names stage {msg.get('stage')!r}; the stages are {', '.join(sorted(names))}"
     side = topic.rsplit("/", 1)[-1]
-    if topic != f"/stage/{msg['stage']}/{side}" or side not in ("input", "output"):
+    if side not in ("input", "output") or topic != stage_topic(msg["stage"], side):
         return f"names stage {msg['stage']!r}, but its topic is not /stage/{msg['stage']}/input or /output"
     if not isinstance(msg.get("data"), dict) and not (side == "output" and isinstance(msg.get("error"), dict)):
         return "has no data object" + (" (nor an error)" if side == "output" else "")

@@ -18,7 +18,8 @@ import numpy as np
 
 from uavplan.mapping.world_file import Destination, PlanningProblem
 from uavplan.planning.errors import GoalTooCloseError, NoPathError, OutsideBoundaryError
-from uavplan.planning.interest_points.planner import check_endpoints, plan
+from uavplan.planning.interest_points.planner import check_endpoints
+from uavplan.planning.methods import plan_with
 from uavplan.planning.result import Method, PlanResult
 from uavplan.planning.tours.tour_order import TourOrder, best_order, given_order
 
@@ -135,10 +136,9 @@ def plan_legs(
     Legs
         The pairwise paths and their lengths (inf where no path).
     """
-    from uavplan.planning.exact.method import plan_exact
 
     def one(leg_problem):
-        return plan_exact(leg_problem) if Method(method) == Method.EXACT else plan(leg_problem, algorithm)
+        return plan_with(method, leg_problem, algorithm)
 
     points = [tuple(problem.start), *(tuple(d.point) for d in destinations)]
     n = len(destinations)
