@@ -103,24 +103,24 @@ class TargetChoice(Codec):
     places: tuple[UncertainPlace, ...] = json_field(omit=is_empty, default=())  # an ``unresolved``'s places
 
 
-def _stop(i: TargetInput, state: NavigationState, why: str) -> TargetChoice:
+def _stop(situation: TargetInput, state: NavigationState, why: str) -> TargetChoice:
     """No way on: ``no_path`` if the walls seen prove it, else ``unresolved``."""
-    proof = prove_no_path(i.known.evidence, i.position, i.target, i.rho)
+    proof = prove_no_path(situation.known.evidence, situation.position, situation.target, situation.rho)
     if proof.separated:
         return TargetChoice(Verdict.NO_PATH, None, state, f"proven: {proof.reason}")
     return TargetChoice(Verdict.UNRESOLVED, None, state, f"{why}; not proven closed: {proof.reason}")
 
 
-def _with_margin(i: TargetInput, point) -> tuple[float, float]:
+def _with_margin(situation: TargetInput, point) -> tuple[float, float]:
     """``point`` moved into the region that keeps the tracking margin too, if that is near."""
-    if i.margin_m <= 0:
+    if situation.margin_m <= 0:
         return point
     try:
-        inner = reachable_region(i.known, i.position, i.rho, i.margin_m)
+        inner = reachable_region(situation.known, situation.position, situation.rho, situation.margin_m)
     except NoReachableRegion:
         return point
     q = nearest_points(inner, shapely.Point(point))[0]
-    if math.dist((q.x, q.y), point) <= MARGIN_REACH * i.margin_m:
+    if math.dist((q.x, q.y), point) <= MARGIN_REACH * situation.margin_m:
         return (float(q.x), float(q.y))
     return point
 
@@ -135,28 +135,28 @@ def _still_reachable(region, point) -> tuple[float, float]:
     return (float(q.x), float(q.y))
 
 
-def _go(i: TargetInput, point, kind: TargetKind, state: NavigationState, reason: str) -> TargetChoice:
+def _go(situation: TargetInput, point, kind: TargetKind, state: NavigationState, reason: str) -> TargetChoice:
     """Go to ``point`` (already moved in by the tracking margin)."""
-    return TargetChoice(Verdict.GO, target_of(point, kind, i.target), state, reason)
+    return TargetChoice(Verdict.GO, target_of(point, kind, situation.target), state, reason)
 
 
-def _closest_point(i: TargetInput, region) -> tuple[float, float]:
+def _closest_point(situation: TargetInput, region) -> tuple[float, float]:
     """The region's point closest to the target, moved in by the tracking margin."""
-    p = nearest_points(region, shapely.Point(i.target))[0]
-    return _with_margin(i, (float(p.x), float(p.y)))
+    p = nearest_points(region, shapely.Point(situation.target))[0]
+    return _with_margin(situation, (float(p.x), float(p.y)))
 
 
-def _progress(i: TargetInput, point) -> float:
-    return math.dist(i.position, i.target) - math.dist(point, i.target)
+def _progress(situation: TargetInput, point) -> float:
+    return math.dist(situation.position, situation.target) - math.dist(point, situation.target)
 
 
-def free_space_step(i: TargetInput, region) -> TargetChoice:
+def free_space_step(situation: TargetInput, region) -> TargetChoice:
     """The free-space strategy: head for the target on the optimistic map; where its way leaves
     the reachable region, go to the leave point; give up places that prove unreachable.
 
     Parameters
     ----------
-    i : TargetInput
+    situation : TargetInput
         What the UAV knows, where it is, the target, rho and the strategy's state.
     region : shapely.Geometry
         The reachable region.
@@ -166,21 +166,27 @@ def free_space_step(i: TargetInput, region) -> TargetChoice:
     TargetChoice
         The temporary target (or a reasoned stop) and the next state.
     """
-    zones = list(i.state.given_up)
-    flyable = flyable_keep_m(i.rho, i.margin_m)
+    zones = list(situation.state.given_up)
+    flyable = flyable_keep_m(situation.rho, situation.margin_m)
     for _ in range(MAX_GIVE_UPS):
         path = None
         for keep in (flyable, None):  # a followable way first, then any
-            path = optimistic_path(i.known.evidence, zones, i.position, i.target, i.rho, keep)
+            path = optimistic_path(
+                situation.known.evidence, zones, situation.position, situation.target, situation.rho, keep
+            )
             if path is not None:
                 break
         if path is None:
-            state = replace(i.state, given_up=tuple(zones))
-            proof = prove_no_path(i.known.evidence, i.position, i.target, i.rho)
+            state = replace(situation.state, given_up=tuple(zones))
+            proof = prove_no_path(situation.known.evidence, situation.position, situation.target, situation.rho)
             if proof.separated:  # the raster (disks rounded down) may leave open what GEOS proves closed
                 return TargetChoice(Verdict.NO_PATH, None, state, f"proven: {proof.reason}")
-            if zones and optimistic_path(i.known.evidence, (), i.position, i.target, i.rho) is not None:
-                places = tuple(describe_place(i.known.evidence, z, i.rho, flyable) for z in zones)
+            if (
+                zones
+                and optimistic_path(situation.known.evidence, (), situation.position, situation.target, situation.rho)
+                is not None
+            ):
+                places = tuple(describe_place(situation.known.evidence, z, situation.rho, flyable) for z in zones)
                 return TargetChoice(
                     Verdict.UNRESOLVED,
                     None,
@@ -189,11 +195,11 @@ def free_space_step(i: TargetInput, region) -> TargetChoice:
                     f"certify from where the UAV went (not proven closed): " + "; ".join(p.describe() for p in places),
                     places,
                 )
-            gap = narrowest_gap(i.known.evidence, i.position, i.target, i.rho)
+            gap = narrowest_gap(situation.known.evidence, situation.position, situation.target, situation.rho)
             places = ()
             if gap is not None:  # name the way the proof leaves open
                 centre, width = gap
-                seen = describe_place(i.known.evidence, centre, i.rho, flyable)
+                seen = describe_place(situation.known.evidence, centre, situation.rho, flyable)
                 why = (
                     f"the walls seen leave a way {width:.1f} m wide here for a point keeping rho - u from them: "
                     "too narrow for the optimistic map to plan through, not closed by the evidence"
@@ -208,23 +214,23 @@ def free_space_step(i: TargetInput, region) -> TargetChoice:
                 places,
             )
         leave, along, after = leave_point(path, region)
-        point = _with_margin(i, leave)
-        if math.dist(point, i.position) >= PROGRESS_RHO * i.rho or after is None:
-            state = replace(i.state, given_up=tuple(zones))
+        point = _with_margin(situation, leave)
+        if math.dist(point, situation.position) >= PROGRESS_RHO * situation.rho or after is None:
+            state = replace(situation.state, given_up=tuple(zones))
             return _go(
-                i,
+                situation,
                 point,
                 TargetKind.LEAVE_POINT,
                 state,
                 f"the optimistic way ({shapely.LineString(path).length:.0f} m) leaves certified space "
                 f"after {along:.0f} m",
             )
-        place = give_up_place(path, point, i.rho)
-        look = _look_pose(i, region, place)
+        place = give_up_place(path, point, situation.rho)
+        look = _look_pose(situation, region, place)
         if look is not None:
-            state = replace(i.state, given_up=tuple(zones), looked=(*i.state.looked, place))
+            state = replace(situation.state, given_up=tuple(zones), looked=(*situation.state.looked, place))
             return _go(
-                i,
+                situation,
                 look,
                 TargetKind.LOOK,
                 state,
@@ -233,54 +239,57 @@ def free_space_step(i: TargetInput, region) -> TargetChoice:
             )
         zones.append(place)
     return _stop(
-        i,
-        replace(i.state, given_up=tuple(zones)),
+        situation,
+        replace(situation.state, given_up=tuple(zones)),
         f"gave up {MAX_GIVE_UPS} places in one iteration, none certifiable from here",
     )
 
 
-def _look_pose(i: TargetInput, region, place) -> tuple[float, float] | None:
+def _look_pose(situation: TargetInput, region, place) -> tuple[float, float] | None:
     """Where to look at a place about to be given up: the reachable point nearest to it (moved
     in by the tracking margin), when the place was not looked at already (within a give-up disk)
     and that point is at least rho / 2 from where the UAV stands (from here it saw it already).
     A capture from there sees the place's walls at the shortest range the UAV may have, where
     the heading's share of the margins is smallest."""
-    radius = GIVE_UP_RADIUS_RHO * i.rho
-    if any(math.dist(place, q) <= radius for q in i.state.looked):
+    radius = GIVE_UP_RADIUS_RHO * situation.rho
+    if any(math.dist(place, q) <= radius for q in situation.state.looked):
         return None
     q = nearest_points(region, shapely.Point(place))[0]
-    look = _with_margin(i, (float(q.x), float(q.y)))
-    return look if math.dist(look, i.position) >= PROGRESS_RHO * i.rho else None
+    look = _with_margin(situation, (float(q.x), float(q.y)))
+    return look if math.dist(look, situation.position) >= PROGRESS_RHO * situation.rho else None
 
 
-def _bug1_unproven(i: TargetInput, region, why: str) -> TargetChoice:
+def _bug1_unproven(situation: TargetInput, region, why: str) -> TargetChoice:
     """Bug1 can go no further: it says the target is unreachable, or its contour cannot be
     followed (no wall seen to go round, the contour ends where the UAV stands). With the walls
     seen proving it, ``no_path``; if they do not (the obstacle as seen is not the obstacle as it
     is: a spiral's mouth looks closed from outside), the mission goes on with the free-space
     strategy, and says so: every stop that is neither a proof nor a limit goes on."""
-    proof = prove_no_path(i.known.evidence, i.position, i.target, i.rho)
+    proof = prove_no_path(situation.known.evidence, situation.position, situation.target, situation.rho)
     if proof.separated:
-        return TargetChoice(Verdict.NO_PATH, None, i.state, f"proven: {proof.reason}")
-    switched = replace(i, state=replace(i.state, strategy=Strategy.FREE_SPACE))
+        return TargetChoice(Verdict.NO_PATH, None, situation.state, f"proven: {proof.reason}")
+    switched = replace(situation, state=replace(situation.state, strategy=Strategy.FREE_SPACE))
     out = free_space_step(switched, region)
     return replace(out, reason=f"{why}, but the walls seen do not close the way: on with free-space; {out.reason}")
 
 
-def _ahead(i: TargetInput) -> tuple[float, float]:
+def _ahead(situation: TargetInput) -> tuple[float, float]:
     """A point 2 rho from the UAV toward the target: where the obstacle in the way is."""
-    d = math.dist(i.position, i.target)
-    k = min(1.0, 2 * i.rho / d) if d > 0 else 0.0
-    return (i.position[0] + k * (i.target[0] - i.position[0]), i.position[1] + k * (i.target[1] - i.position[1]))
+    d = math.dist(situation.position, situation.target)
+    k = min(1.0, 2 * situation.rho / d) if d > 0 else 0.0
+    return (
+        situation.position[0] + k * (situation.target[0] - situation.position[0]),
+        situation.position[1] + k * (situation.target[1] - situation.position[1]),
+    )
 
 
-def bug1_step(i: TargetInput, region) -> TargetChoice:
+def bug1_step(situation: TargetInput, region) -> TargetChoice:
     """Bug1: toward the target; at an obstacle, go round it (obstacle on the right) and leave it
     from the point closest to the target.
 
     Parameters
     ----------
-    i : TargetInput
+    situation : TargetInput
         What the UAV knows, where it is, the target, rho and the strategy's state.
     region : shapely.Geometry
         The reachable region.
@@ -290,72 +299,95 @@ def bug1_step(i: TargetInput, region) -> TargetChoice:
     TargetChoice
         The temporary target (or a reasoned stop) and the next state.
     """
-    b = i.state.bug1
+    b = situation.state.bug1
     if b.mode in (Bug1Mode.TOWARD, Bug1Mode.LEAVE):
-        p = _closest_point(i, region)
-        if _progress(i, p) > PROGRESS_RHO * i.rho:
-            state = replace(i.state, bug1=replace(b, mode=Bug1Mode.TOWARD))
-            return _go(i, p, TargetKind.CLOSEST, state, "toward the target")
-        walls = walls_seen(i.known.evidence, flyable_keep_m(i.rho, i.margin_m)) if b.mode == Bug1Mode.LEAVE else None
-        if walls is not None and same_obstacle(walls, b.hit, _ahead(i)):
+        p = _closest_point(situation, region)
+        if _progress(situation, p) > PROGRESS_RHO * situation.rho:
+            state = replace(situation.state, bug1=replace(b, mode=Bug1Mode.TOWARD))
+            return _go(situation, p, TargetKind.CLOSEST, state, "toward the target")
+        walls = (
+            walls_seen(situation.known.evidence, flyable_keep_m(situation.rho, situation.margin_m))
+            if b.mode == Bug1Mode.LEAVE
+            else None
+        )
+        if walls is not None and same_obstacle(walls, b.hit, _ahead(situation)):
             assert b.closest_distance_m is not None  # a lap (LEAVE) starts at a hit point, closest known
-            better = closest_on_contour(obstacle_near(walls, b.hit), region, i.target)
-            if better is not None and better[1] < b.closest_distance_m - PROGRESS_RHO * i.rho:
+            better = closest_on_contour(obstacle_near(walls, b.hit), region, situation.target)
+            if better is not None and better[1] < b.closest_distance_m - PROGRESS_RHO * situation.rho:
                 b = replace(b, mode=Bug1Mode.RETURN, closest=better[0], closest_distance_m=better[1])
                 return _go(
-                    i,
-                    _with_margin(i, better[0]),
+                    situation,
+                    _with_margin(situation, better[0]),
                     TargetKind.BUG1_CLOSEST,
-                    replace(i.state, bug1=b),
+                    replace(situation.state, bug1=b),
                     "the obstacle grew while going round: back to its new closest point",
                 )
-            return _bug1_unproven(i, region, "Bug1 went round the obstacle and its closest point leads no closer")
-        b = hit_state(b, i.position, i.target)  # a new obstacle (or the first)
+            return _bug1_unproven(
+                situation, region, "Bug1 went round the obstacle and its closest point leads no closer"
+            )
+        b = hit_state(b, situation.position, situation.target)  # a new obstacle (or the first)
     if b.mode == Bug1Mode.RETURN:
         assert b.closest is not None  # every way into RETURN sets it
-        if math.dist(i.position, b.closest) > PROGRESS_RHO * i.rho:
+        if math.dist(situation.position, b.closest) > PROGRESS_RHO * situation.rho:
             return _go(
-                i,
-                _with_margin(i, _still_reachable(region, b.closest)),
+                situation,
+                _with_margin(situation, _still_reachable(region, b.closest)),
                 TargetKind.BUG1_CLOSEST,
-                replace(i.state, bug1=b),
+                replace(situation.state, bug1=b),
                 "lap done: back to the contour's point closest to the target",
             )
-        return bug1_step(replace(i, state=replace(i.state, bug1=replace(b, mode=Bug1Mode.LEAVE))), region)
-    obstacle = obstacle_near(walls_seen(i.known.evidence, flyable_keep_m(i.rho, i.margin_m)), b.hit)
+        return bug1_step(
+            replace(situation, state=replace(situation.state, bug1=replace(b, mode=Bug1Mode.LEAVE))), region
+        )
+    obstacle = obstacle_near(
+        walls_seen(situation.known.evidence, flyable_keep_m(situation.rho, situation.margin_m)), b.hit
+    )
     if obstacle is None:
         return _bug1_unproven(
-            replace(i, state=replace(i.state, bug1=b)), region, "Bug1 met an obstacle but no wall was seen to go round"
+            replace(situation, state=replace(situation.state, bug1=b)),
+            region,
+            "Bug1 met an obstacle but no wall was seen to go round",
         )
-    walk = walk_contour(obstacle, region, i.position, i.target, i.rho, i.horizon_m, b, i.known.evidence)
+    walk = walk_contour(
+        obstacle,
+        region,
+        situation.position,
+        situation.target,
+        situation.rho,
+        situation.horizon_m,
+        b,
+        situation.known.evidence,
+    )
     after = after_walk(b, walk)
     if walk.lap_done:
         return _go(
-            i,
-            _with_margin(i, _still_reachable(region, after.closest)),
+            situation,
+            _with_margin(situation, _still_reachable(region, after.closest)),
             TargetKind.BUG1_CLOSEST,
-            replace(i.state, bug1=after),
+            replace(situation.state, bug1=after),
             f"lap done after {after.travelled_m:.0f} m: back to the closest point",
         )
-    if walk.walked_m < PROGRESS_RHO * i.rho:
+    if walk.walked_m < PROGRESS_RHO * situation.rho:
         return _bug1_unproven(
-            replace(i, state=replace(i.state, bug1=after)), region, "the contour ends where the UAV stands"
+            replace(situation, state=replace(situation.state, bug1=after)),
+            region,
+            "the contour ends where the UAV stands",
         )
     return _go(
-        i,
-        _with_margin(i, walk.stop),
+        situation,
+        _with_margin(situation, walk.stop),
         TargetKind.BOUNDARY,
-        replace(i.state, bug1=after),
+        replace(situation.state, bug1=after),
         f"following the obstacle: {walk.why}, {after.travelled_m:.0f} m round so far",
     )
 
 
-def closest_step(i: TargetInput, region) -> TargetChoice:
+def closest_step(situation: TargetInput, region) -> TargetChoice:
     """The paper's rule: the reachable point closest to the target (stops at a local minimum).
 
     Parameters
     ----------
-    i : TargetInput
+    situation : TargetInput
         What the UAV knows, where it is, the target, rho and the strategy's state.
     region : shapely.Geometry
         The reachable region.
@@ -365,21 +397,23 @@ def closest_step(i: TargetInput, region) -> TargetChoice:
     TargetChoice
         The temporary target (or a reasoned stop) and the next state.
     """
-    p = _closest_point(i, region)
-    if _progress(i, p) <= PROGRESS_RHO * i.rho:
-        return _stop(i, i.state, "the reachable point closest to the target leads no closer (a local minimum)")
-    return _go(i, p, TargetKind.CLOSEST, i.state, "the reachable point closest to the target")
+    p = _closest_point(situation, region)
+    if _progress(situation, p) <= PROGRESS_RHO * situation.rho:
+        return _stop(
+            situation, situation.state, "the reachable point closest to the target leads no closer (a local minimum)"
+        )
+    return _go(situation, p, TargetKind.CLOSEST, situation.state, "the reachable point closest to the target")
 
 
 STEPS = {Strategy.FREE_SPACE: free_space_step, Strategy.BUG1: bug1_step, Strategy.CLOSEST: closest_step}
 
 
-def choose_target(i: TargetInput) -> TargetChoice:
-    """Paper step 3: the temporary target by ``i.state.strategy``, or a reasoned stop.
+def choose_target(situation: TargetInput) -> TargetChoice:
+    """Paper step 3: the temporary target by ``situation.state.strategy``, or a reasoned stop.
 
     Parameters
     ----------
-    i : TargetInput
+    situation : TargetInput
         What the UAV knows, where it is, the target, rho and the strategy's state.
 
     Returns
@@ -388,22 +422,22 @@ def choose_target(i: TargetInput) -> TargetChoice:
         The temporary target (or a reasoned stop) and the next state.
     """
     try:
-        region = reachable_region(i.known, i.position, i.rho)
+        region = reachable_region(situation.known, situation.position, situation.rho)
     except NoReachableRegion as e:
-        return _stop(i, i.state, str(e))
-    near = None if region.covers(shapely.Point(i.target)) else _near_target(i, region)
+        return _stop(situation, situation.state, str(e))
+    near = None if region.covers(shapely.Point(situation.target)) else _near_target(situation, region)
     if near is not None:
         return near
-    if region.covers(shapely.Point(i.target)):
-        t = (float(i.target[0]), float(i.target[1]))
-        direct = TargetChoice(Verdict.GO, Target(t, TargetKind.TARGET, 0.0), i.state, "the target is reachable")
-        if i.state.strategy != Strategy.FREE_SPACE:
+    if region.covers(shapely.Point(situation.target)):
+        t = (float(situation.target[0]), float(situation.target[1]))
+        direct = TargetChoice(Verdict.GO, Target(t, TargetKind.TARGET, 0.0), situation.state, "the target is reachable")
+        if situation.state.strategy != Strategy.FREE_SPACE:
             return direct
-        return _shortcut(i, region, direct)
-    return STEPS[i.state.strategy](i, region)
+        return _shortcut(situation, region, direct)
+    return STEPS[situation.state.strategy](situation, region)
 
 
-def _near_target(i: TargetInput, region) -> TargetChoice | None:
+def _near_target(situation: TargetInput, region) -> TargetChoice | None:
     """A destination in certified free space but too close to what is not (a wall, a shadow):
     ``no_path`` if the walls seen prove it closer than rho to one; else go to the nearest
     certifiable point (the reachable point nearest to it, moved in by the tracking margin, when
@@ -415,7 +449,7 @@ def _near_target(i: TargetInput, region) -> TargetChoice | None:
 
     Parameters
     ----------
-    i : TargetInput
+    situation : TargetInput
         What the UAV knows, where it is, the target, rho and the strategy's state.
     region : shapely.Geometry
         The reachable region (not covering the target).
@@ -425,71 +459,78 @@ def _near_target(i: TargetInput, region) -> TargetChoice | None:
     TargetChoice or None
         Go to the nearest certifiable point, or stop there; None otherwise.
     """
-    target = shapely.Point(i.target)
+    target = shapely.Point(situation.target)
     q = nearest_points(region, target)[0]
-    if q.distance(target) > i.rho:
+    if q.distance(target) > situation.rho:
         return None
-    proof = prove_no_path(i.known.evidence, i.position, i.target, i.rho)
+    proof = prove_no_path(situation.known.evidence, situation.position, situation.target, situation.rho)
     if proof.separated:  # closer than rho to a wall seen: no rho-safe way to it at all
-        return TargetChoice(Verdict.NO_PATH, None, i.state, f"proven: {proof.reason}")
-    point = _with_margin(i, (float(q.x), float(q.y)))
-    clearance = float(i.known.free.boundary.distance(target))
-    needed = i.rho * MARGIN + i.margin_m
-    if math.dist(point, i.position) >= PROGRESS_RHO * i.rho:
+        return TargetChoice(Verdict.NO_PATH, None, situation.state, f"proven: {proof.reason}")
+    point = _with_margin(situation, (float(q.x), float(q.y)))
+    clearance = float(situation.known.free.boundary.distance(target))
+    needed = situation.rho * MARGIN + situation.margin_m
+    if math.dist(point, situation.position) >= PROGRESS_RHO * situation.rho:
         return _go(
-            i,
+            situation,
             point,
             TargetKind.NEAREST,
-            i.state,
+            situation.state,
             f"the target is {clearance:.1f} m from what the camera could not certify free (a temporary "
             f"target keeps {needed:.1f} m): going to the nearest certifiable point, "
-            f"{math.dist(point, i.target):.1f} m from it",
+            f"{math.dist(point, situation.target):.1f} m from it",
         )
-    short = math.dist(i.position, i.target)
+    short = math.dist(situation.position, situation.target)
     why = f"the nearest certifiable point, where the UAV stands, is {short:.1f} m short of it"
-    place = UncertainPlace((float(i.target[0]), float(i.target[1])), None, needed, why, clearance)
+    place = UncertainPlace((float(situation.target[0]), float(situation.target[1])), None, needed, why, clearance)
     return TargetChoice(
         Verdict.UNRESOLVED,
         None,
-        i.state,
+        situation.state,
         f"as close as is safe: {place.describe()}",
         (place,),
     )
 
 
-def _shortcut(i: TargetInput, region, direct: TargetChoice) -> TargetChoice:
+def _shortcut(situation: TargetInput, region, direct: TargetChoice) -> TargetChoice:
     """Free-space, with the target reachable through certified space: if that way is a long
     detour (``DETOUR`` times the optimistic way, and half a horizon more), go and look where
     the optimistic way first leaves certified space instead (giving up places that cannot be
     certified from here, as ``free_space_step`` does); else ``direct``. The known map only
     grows, so the certified way only shortens and the optimistic one only lengthens: this
     settles."""
-    zones = list(i.state.given_up)
+    zones = list(situation.state.given_up)
     certified = None
     for _ in range(MAX_GIVE_UPS):
-        path = optimistic_path(i.known.evidence, zones, i.position, i.target, i.rho, flyable_keep_m(i.rho, i.margin_m))
+        path = optimistic_path(
+            situation.known.evidence,
+            zones,
+            situation.position,
+            situation.target,
+            situation.rho,
+            flyable_keep_m(situation.rho, situation.margin_m),
+        )
         if path is None:
             break
         optimistic = float(shapely.LineString(path).length)
         if certified is None:
-            certified = region_length(region, i.position, i.target)
-        if certified <= DETOUR * optimistic or certified - optimistic <= i.horizon_m / 2:
+            certified = region_length(region, situation.position, situation.target)
+        if certified <= DETOUR * optimistic or certified - optimistic <= situation.horizon_m / 2:
             break
         out = exit_point(path, region)
         if out is None:
             break
-        point = _with_margin(i, out)
-        if math.dist(point, i.position) >= PROGRESS_RHO * i.rho:
+        point = _with_margin(situation, out)
+        if math.dist(point, situation.position) >= PROGRESS_RHO * situation.rho:
             return _go(
-                i,
+                situation,
                 point,
                 TargetKind.LEAVE_POINT,
-                replace(i.state, given_up=tuple(zones)),
+                replace(situation.state, given_up=tuple(zones)),
                 f"the certified way (~{certified:.0f} m) is a detour: looking where the optimistic way "
                 f"({optimistic:.0f} m) leaves certified space",
             )
-        zones.append(give_up_place(path, point, i.rho))
-    return replace(direct, state=replace(i.state, given_up=tuple(zones)))
+        zones.append(give_up_place(path, point, situation.rho))
+    return replace(direct, state=replace(situation.state, given_up=tuple(zones)))
 
 
 def closest_reachable_target(problem, target) -> Target:

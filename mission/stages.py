@@ -131,13 +131,13 @@ class Photos(Codec):
     photos: tuple[Photo, ...] = json_field(encode=photo_digests, decode=photos_from_records)
 
 
-def capture_stage(i: CaptureInput) -> Photos:
+def capture_stage(inputs: CaptureInput) -> Photos:
     """Paper step 2, first half: rotate in place and photograph. The photos are rendered at
     the true pose and carry the estimated one (GNSS fix, heading estimate: ``mission.pose``).
 
     Parameters
     ----------
-    i : dataclass
+    inputs : dataclass
         The stage's input (its fields are the stage's arguments).
 
     Returns
@@ -146,17 +146,17 @@ def capture_stage(i: CaptureInput) -> Photos:
         The photos, one per heading, each with the estimated position and yaw.
     """
     taken = capture(
-        i.world,
-        i.position,
-        i.altitude,
-        i.camera,
-        i.photos,
-        pixel_sigma=i.pixel_sigma,
-        seed=i.seed,
-        max_range=i.max_range,
+        inputs.world,
+        inputs.position,
+        inputs.altitude,
+        inputs.camera,
+        inputs.photos,
+        pixel_sigma=inputs.pixel_sigma,
+        seed=inputs.seed,
+        max_range=inputs.max_range,
     )
-    dx, dy, dyaw = pose_error(i.seed, i.gnss_sigma_m, i.heading_sigma_deg)
-    believed = (i.position[0] + dx, i.position[1] + dy, i.altitude)
+    dx, dy, dyaw = pose_error(inputs.seed, inputs.gnss_sigma_m, inputs.heading_sigma_deg)
+    believed = (inputs.position[0] + dx, inputs.position[1] + dy, inputs.altitude)
     return Photos(tuple(replace(p, position=believed, yaw=p.yaw + dyaw) for p in taken))
 
 
@@ -168,12 +168,12 @@ class ExtractInput(Codec):
     settings: ExtractionSettings
 
 
-def extract_stage(i: ExtractInput) -> Extraction:
+def extract_stage(inputs: ExtractInput) -> Extraction:
     """Paper step 2, second half: conservative rectangles within the horizon.
 
     Parameters
     ----------
-    i : dataclass
+    inputs : dataclass
         The stage's input (its fields are the stage's arguments).
 
     Returns
@@ -181,7 +181,7 @@ def extract_stage(i: ExtractInput) -> Extraction:
     Extraction
         The free region, the rectangles and the walls seen.
     """
-    return extract(list(i.photos.photos), i.camera, i.horizon, i.settings)
+    return extract(list(inputs.photos.photos), inputs.camera, inputs.horizon, inputs.settings)
 
 
 class MapSource(TextEnum):
@@ -199,12 +199,12 @@ class MapInput(Codec):
     source: MapSource = MapSource.FREE_REGION  # logs before --map rectangles: the free region
 
 
-def build_map_stage(i: MapInput) -> KnownMap:
+def build_map_stage(inputs: MapInput) -> KnownMap:
     """Merge the new view into what is known (union of certified free space).
 
     Parameters
     ----------
-    i : dataclass
+    inputs : dataclass
         The stage's input (its fields are the stage's arguments).
 
     Returns
@@ -212,17 +212,17 @@ def build_map_stage(i: MapInput) -> KnownMap:
     KnownMap
         What is known after this view.
     """
-    e = i.extraction
-    free = e.certified_region if i.source == MapSource.FREE_REGION else e.free_of_rectangles()
-    return merge_view(i.known, e.center, e.horizon_m, free, e.evidence)
+    e = inputs.extraction
+    free = e.certified_region if inputs.source == MapSource.FREE_REGION else e.free_of_rectangles()
+    return merge_view(inputs.known, e.center, e.horizon_m, free, e.evidence)
 
 
-def choose_target_stage(i: TargetInput) -> TargetChoice:
+def choose_target_stage(inputs: TargetInput) -> TargetChoice:
     """Paper step 3: the temporary target by the mission's strategy (or a reasoned stop).
 
     Parameters
     ----------
-    i : dataclass
+    inputs : dataclass
         The stage's input (its fields are the stage's arguments).
 
     Returns
@@ -230,15 +230,15 @@ def choose_target_stage(i: TargetInput) -> TargetChoice:
     TargetChoice
         The temporary target (or a reasoned stop) and the next state.
     """
-    return choose_target(i)
+    return choose_target(inputs)
 
 
-def escape_stage(i: EscapeInput) -> Escape:
+def escape_stage(inputs: EscapeInput) -> Escape:
     """The UAV ended a leg a little inside rho: the shortest way out to where it may plan from.
 
     Parameters
     ----------
-    i : dataclass
+    inputs : dataclass
         The stage's input (its fields are the stage's arguments).
 
     Returns
@@ -246,15 +246,15 @@ def escape_stage(i: EscapeInput) -> Escape:
     Escape
         The point to fly to first (m) and its distance.
     """
-    return escape_point(i.known, i.position, i.rho)
+    return escape_point(inputs.known, inputs.position, inputs.rho)
 
 
-def check_energy_stage(i: EnergyInput) -> EnergyVerdict:
+def check_energy_stage(inputs: EnergyInput) -> EnergyVerdict:
     """Paper step 4: enough to reach the temporary target and get back home?
 
     Parameters
     ----------
-    i : dataclass
+    inputs : dataclass
         The stage's input (its fields are the stage's arguments).
 
     Returns
@@ -262,7 +262,7 @@ def check_energy_stage(i: EnergyInput) -> EnergyVerdict:
     EnergyVerdict
         Go or not, and the energy figures (J).
     """
-    return check_energy(i.available_j, i.leg_m, i.home_m, i.energy_per_m)
+    return check_energy(inputs.available_j, inputs.leg_m, inputs.home_m, inputs.energy_per_m)
 
 
 @dataclass(frozen=True)
@@ -271,14 +271,14 @@ class ReachableInput(Codec):
     target: tuple[float, float]
 
 
-def reachable_target_stage(i: ReachableInput) -> Target:
+def reachable_target_stage(inputs: ReachableInput) -> Target:
     """When the graph cannot reach the chosen point: the reachable vertex closest to the target.
     The mission no longer calls it (``plan_exact`` passes where the graph cannot); it stays
     registered so that logs written before replay.
 
     Parameters
     ----------
-    i : dataclass
+    inputs : dataclass
         The stage's input (its fields are the stage's arguments).
 
     Returns
@@ -286,15 +286,15 @@ def reachable_target_stage(i: ReachableInput) -> Target:
     Target
         The vertex.
     """
-    return closest_reachable_target(i.problem, i.target)
+    return closest_reachable_target(inputs.problem, inputs.target)
 
 
-def order_tour_stage(i: TourInput) -> TourChoice:
+def order_tour_stage(inputs: TourInput) -> TourChoice:
     """A tour's order before every leg, from what the UAV knows, within the energy left.
 
     Parameters
     ----------
-    i : dataclass
+    inputs : dataclass
         The stage's input (its fields are the stage's arguments).
 
     Returns
@@ -302,16 +302,16 @@ def order_tour_stage(i: TourInput) -> TourChoice:
     TourChoice
         The next destination and those the energy cannot take.
     """
-    return order_tour(i)
+    return order_tour(inputs)
 
 
-def plan_exact_stage(i: PlanningProblem) -> ExactResult:
+def plan_exact_stage(inputs: PlanningProblem) -> ExactResult:
     """Where the paper's graph finds no path (a passage barely wider than 2 rho): the exact
     method (``planning.exact.method``), complete, flown as its circumscribed polyline; untimed.
 
     Parameters
     ----------
-    i : PlanningProblem
+    inputs : PlanningProblem
         The leg's planning problem.
 
     Returns
@@ -319,16 +319,16 @@ def plan_exact_stage(i: PlanningProblem) -> ExactResult:
     ExactResult
         The path, its arcs and its polyline.
     """
-    return plan_exact(i, timed=False)
+    return plan_exact(inputs, timed=False)
 
 
-def plan_stage(i: PlanningProblem) -> PlanResult:
+def plan_stage(inputs: PlanningProblem) -> PlanResult:
     """Paper step 5: the interest-point planner, A* (same path as Dijkstra, fewer expansions),
     untimed: the recorder times every stage, no stage reads a clock.
 
     Parameters
     ----------
-    i : PlanningProblem
+    inputs : PlanningProblem
         The leg's planning problem.
 
     Returns
@@ -336,7 +336,7 @@ def plan_stage(i: PlanningProblem) -> PlanResult:
     PlanResult
         The path.
     """
-    return plan(i, "astar", timed=False)
+    return plan(inputs, "astar", timed=False)
 
 
 @dataclass(frozen=True)
@@ -346,14 +346,14 @@ class FlyInput(Codec):
     turn_error_m: float | None = None  # fly the turn speed profile with this error budget (m)
 
 
-def fly_stage(i: FlyInput) -> FlightReport:
+def fly_stage(inputs: FlyInput) -> FlightReport:
     """Paper step 6: fly the path; the UAV's real position at the end is the next pose. With
     ``turn_error_m``, V slows before each vertex to the corner speed that keeps the tracking
     error within it (``mission.turn_speed``: assumption 2 at sharp turns).
 
     Parameters
     ----------
-    i : dataclass
+    inputs : dataclass
         The stage's input (its fields are the stage's arguments).
 
     Returns
@@ -361,18 +361,18 @@ def fly_stage(i: FlyInput) -> FlightReport:
     FlightReport
         The track, the end position and the tracking error.
     """
-    flight = i.flight
-    if i.turn_error_m is not None and len(flight.path) > 2 and not flight.pieces:  # arcs turn smoothly
+    flight = inputs.flight
+    if inputs.turn_error_m is not None and len(flight.path) > 2 and not flight.pieces:  # arcs turn smoothly
         profile = plan_turn_speeds(
             flight.path,
             flight.speed,
-            i.turn_error_m,
+            inputs.turn_error_m,
             vehicle=flight.vehicle,
             controller=flight.controller,
             dt=flight.dt,
         ).profile
         flight = replace(flight, profile=profile)
-    return FlightReport.of(fly(flight), i.obstacles)
+    return FlightReport.of(fly(flight), inputs.obstacles)
 
 
 class StageName(TextEnum):
@@ -393,12 +393,12 @@ class StageName(TextEnum):
     FLY = "fly"
 
 
-def photo_seconds(_i: CaptureInput, out: Photos) -> float:
+def photo_seconds(_inputs: CaptureInput, out: Photos) -> float:
     """Simulated time of a capture (s): ``PHOTO_S`` per photo, turning on the spot.
 
     Parameters
     ----------
-    _i : CaptureInput
+    _inputs : CaptureInput
         The capture's input (not used).
     out : Photos
         The photos taken.
@@ -411,12 +411,12 @@ def photo_seconds(_i: CaptureInput, out: Photos) -> float:
     return PHOTO_S * len(out.photos)
 
 
-def flight_seconds(i: FlyInput, out: FlightReport) -> float:
+def flight_seconds(inputs: FlyInput, out: FlightReport) -> float:
     """Simulated time of a leg (s): until V stops, then hovering at its end.
 
     Parameters
     ----------
-    i : FlyInput
+    inputs : FlyInput
         The leg's input (its hover time).
     out : FlightReport
         The flight.
@@ -426,7 +426,7 @@ def flight_seconds(i: FlyInput, out: FlightReport) -> float:
     float
         The time (s).
     """
-    return out.flight_time_s + i.flight.settle_s
+    return out.flight_time_s + inputs.flight.settle_s
 
 
 def no_time(_input, _output) -> float:

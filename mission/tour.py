@@ -56,12 +56,12 @@ def _sub(d: np.ndarray, first: int, others: list[int]) -> np.ndarray:
     return d[np.ix_(nodes, nodes)]
 
 
-def order_tour(i: TourInput) -> TourChoice:
+def order_tour(inputs: TourInput) -> TourChoice:
     """The rest of the tour: the current destination first if it fits, then the best order.
 
     Parameters
     ----------
-    i : TourInput
+    inputs : TourInput
         The known map (its evidence of walls), the UAV's position and home (m), the
         destinations, which are pending and which is being flown to, rho (m), the energy left
         (J) and its cost (J/m).
@@ -72,29 +72,29 @@ def order_tour(i: TourInput) -> TourChoice:
         ``order`` (destination indices, the current one first), ``not_attempted`` (what the
         estimated tour and way home cannot fit), ``estimated_m``, ``method`` and ``reason``.
     """
-    pending = list(i.pending)
+    pending = list(inputs.pending)
     if not pending:
         return TourChoice((), (), 0.0, "none", "no destination left")
-    evidence = i.known.evidence if i.known is not None else np.zeros((0, 3))
-    points = [i.position, *(i.destinations[k].point for k in pending), i.home]
-    d = optimistic_lengths(evidence, points, i.rho)
-    budget = i.energy_left_j / i.energy_per_m
+    evidence = inputs.known.evidence if inputs.known is not None else np.zeros((0, 3))
+    points = [inputs.position, *(inputs.destinations[k].point for k in pending), inputs.home]
+    d = optimistic_lengths(evidence, points, inputs.rho)
+    budget = inputs.energy_left_j / inputs.energy_per_m
     kept: list[int] = []
-    if i.current in pending:
-        c = pending.index(i.current) + 1
+    if inputs.current in pending:
+        c = pending.index(inputs.current) + 1
         first = float(d[0, c])
         if first + float(d[c, -1]) <= budget:
             others = [k for k in range(1, len(pending) + 1) if k != c]
             rest = best_order(_sub(d, c, others), return_home=True, budget_m=budget - first)
-            kept = [i.current, *(pending[others[k] - 1] for k in rest.order)]
+            kept = [inputs.current, *(pending[others[k] - 1] for k in rest.order)]
             estimate, method = first + rest.length_m, rest.method
     if not kept:  # no current destination, or it no longer fits: the best order from here
         tour = best_order(d, return_home=True, budget_m=budget)
         kept = [pending[k] for k in tour.order]
         estimate, method = tour.length_m, tour.method
     left = tuple(k for k in pending if k not in kept)
-    names = ", ".join(i.destinations[k].name for k in kept) or "none"
+    names = ", ".join(inputs.destinations[k].name for k in kept) or "none"
     why = f"order {names} then home, about {estimate:.0f} m for {budget:.0f} m of energy"
     if left:
-        why += f"; not attempted (energy): {', '.join(i.destinations[k].name for k in left)}"
+        why += f"; not attempted (energy): {', '.join(inputs.destinations[k].name for k in left)}"
     return TourChoice(tuple(kept), left, float(estimate), method, why)

@@ -272,7 +272,7 @@ MUTANTS = (
         "near_target_never_approached",
         "destinations near walls",
         "mission/navigation.py",
-        "    if q.distance(target) > i.rho:\n        return None",
+        "    if q.distance(target) > situation.rho:\n        return None",
         "    if True:\n        return None",
         ("tests/mission/test_navigation.py",),
     ),

@@ -2,15 +2,15 @@
 
 An interest point that keeps rho from every side (``admissible_edges.points_clear``) is either
 outside every obstacle or deep inside one, never on a side; deep inside, it is unreachable and
-is dropped. Shapely answers this too (``ObstacleMap.inside_any_obstacle``), but creating a
-point object per candidate took most of a second for the 10^5 squares of the planner
-benchmark. Here each point is tested only against the obstacles whose box holds it (a cell
-index of the boxes), by the crossing number over the obstacle's sides (every ring: a
-courtyard's hole counts as outside): all of them for a small obstacle, and for one of more
-than ``ROW_WALK_SIDES`` sides only those the side grid lists in the cells to the point's right
-on its row, each crossing counted in the one cell that holds it (a circle of 5000 sides: the
-10 000 interest points inside its box 38 -> a few ms), and not at all for a point outside its
-convex hull (``planning.geometry.convex_hull.outside_convex``; a star of 2500 spikes: 45 -> 1 ms).
+is dropped. Shapely answers this too (``ObstacleMap.inside_any_obstacle``), but at the cost of
+a point object per candidate. Here each point is tested only against the obstacles whose box
+holds it (a cell index of the boxes), by the crossing number over the obstacle's sides (every
+ring: a courtyard's hole counts as outside): all of them for a small obstacle, and for one of
+more than ``ROW_WALK_SIDES`` sides only those the side grid lists in the cells to the point's
+right on its row, each crossing counted in the one cell that holds it (a point pays for the
+sides on its row, not for the whole ring), and not at all for a point outside its convex hull
+(``planning.geometry.convex_hull.outside_convex``: a spiky star's points between its spikes).
+The timings behind these choices are in docs/benchmarks.md ("Speed").
 """
 
 from __future__ import annotations

@@ -33,9 +33,9 @@ class GridGeometry(NamedTuple):
     def covering(cls, xmin: float, ymin: float, xmax: float, ymax: float, n_items: int) -> GridGeometry:
         """A grid over the box with about one cell per nine items (its cost does not grow with area).
 
-        Measured on the planner benchmark: four times more cells doubles the plan time (the
-        sweeps pay per cell); with the sweep's hidden runs (``planning.search.visibility_bound``), one
-        cell per nine items is 3-10 % faster than one per four, one per sixteen no better.
+        The sweeps pay per cell, so fewer cells are cheaper until a cell holds too many items
+        to pass over; one per nine was the best of the densities tried (docs/benchmarks.md,
+        "Speed").
 
         Parameters
         ----------
@@ -240,8 +240,7 @@ class CellIndex(NamedTuple):
         CellIndex
             The grid and its lists.
         """
-        g = geometry
-        start, items = build_cells(np.ascontiguousarray(boxes, dtype=np.float64), g.x0, g.y0, g.cell, g.nx, g.ny)
+        start, items = build_cells(np.ascontiguousarray(boxes, dtype=np.float64), *geometry)
         return cls(geometry, start, items)
 
     @classmethod
@@ -363,14 +362,14 @@ class SubCellIndex(NamedTuple):
         int
             Sub-cells along a cell's side.
         """
-        g = geometry
+        grid = geometry
         if len(points) == 0:
             return 1
-        ix = np.clip(np.floor((points[:, 0] - g.x0) / g.cell), 0, g.nx - 1).astype(np.int64)
-        iy = np.clip(np.floor((points[:, 1] - g.y0) / g.cell), 0, g.ny - 1).astype(np.int64)
-        per_cell = len(points) / np.count_nonzero(np.bincount(iy * g.nx + ix))
+        ix = np.clip(np.floor((points[:, 0] - grid.x0) / grid.cell), 0, grid.nx - 1).astype(np.int64)
+        iy = np.clip(np.floor((points[:, 1] - grid.y0) / grid.cell), 0, grid.ny - 1).astype(np.int64)
+        per_cell = len(points) / np.count_nonzero(np.bincount(iy * grid.nx + ix))
         f = int(min(max(math.floor(math.sqrt(per_cell / SUB_TARGET)), 1), SUB_MAX))
-        while f > 1 and g.nx * g.ny * f * f > MAX_CELLS:
+        while f > 1 and grid.nx * grid.ny * f * f > MAX_CELLS:
             f -= 1
         return f
 
@@ -397,6 +396,5 @@ class SubCellIndex(NamedTuple):
         f = cls.subdivision(geometry, p)
         if f == 1:
             return cls(geometry, 1, cells.start, cells.items)
-        g = geometry
-        start, items = build_sub_cells(p, g.x0, g.y0, g.cell, g.nx, g.ny, f)
+        start, items = build_sub_cells(p, *geometry, f)
         return cls(geometry, f, start, items)
