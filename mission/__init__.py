@@ -1,4 +1,4 @@
-"""The mission of paper section III, steps 1-7 (docs/ARCHITECTURE.md, the data flow).
+"""The mission of paper section III, steps 1-7 (docs/ARCHITECTURE.md, "The data flow of one mission iteration").
 
 - ``mission_loop``: the loop as named steps over the stages; its ``Outcome``.
 - ``stages``: the stages as pure functions and their registry ``STAGES``.

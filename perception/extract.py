@@ -1,7 +1,8 @@
 """Photos -> the certified free region and conservative obstacle rectangles within the horizon
 (paper section III, step 2).
 
-Free space is certified, not obstacles detected (docs/ARCHITECTURE.md, the safety rule): a ray from
+Free space is certified, not obstacles detected (the safety rule of docs/ARCHITECTURE.md, "The data
+flow of one mission iteration"): a ray from
 the camera (at the flight altitude) to a pixel that shows the ground stays below that altitude
 all the way, so no obstacle taller than the UAV's altitude can stand on its ground track, the
 *spoke* from the UAV to where the ray meets the ground. Low buildings need no special case:

@@ -1,7 +1,7 @@
 """Judging a capture against the ground truth (evaluation only: the extractor never calls it).
 
 Two numbers say how much of what the camera sees the map certifies (docs/ARCHITECTURE.md,
-perception):
+"Perception"):
 
 - the *line-of-sight bound*: the part of the horizon disk a 2-D observer at the UAV could
   see if every building, tall or low, blocked the view and was never free itself. No

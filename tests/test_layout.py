@@ -188,3 +188,29 @@ def test_every_kernel_takes_njit_from_the_configured_shim():
     code = "import sys, uavplan.pipeline.cli, uavplan.planning.errors; print('numba' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False", out.stdout
+
+
+CITATION = re.compile(r'(docs/[A-Za-z_]+\.md)(?:,\s*|\s*\()"([^"]+)"')  # docs/X.md, "Section" or docs/X.md ("Section"
+
+
+def _citations():
+    for f in sorted(ROOT.glob("*/**/*.py")):
+        rel = f.relative_to(ROOT)
+        if rel.parts[0] in ("build", ".git") or rel == Path("tests/test_layout.py"):
+            continue
+        for doc, section in CITATION.findall(f.read_text(encoding="utf-8")):
+            yield str(rel), doc, " ".join(section.split())
+
+
+def test_every_section_the_code_cites_is_a_heading_of_that_doc():
+    """A comment or docstring that sends the reader to ``docs/X.md, "Section"`` names a heading
+    that exists there (the start of it), so a renamed section leaves no stale pointer."""
+    cited = list(_citations())
+    assert len(cited) >= 5  # the pattern still matches the code's style
+    wrong = []
+    for where, doc, section in cited:
+        text = (ROOT / doc).read_text(encoding="utf-8") if (ROOT / doc).exists() else ""
+        headings = re.findall(r"^#+ (.+)$", text, re.M)
+        if not any(h.strip().lower().startswith(section.lower()) for h in headings):
+            wrong.append(f'{where}: {doc}, "{section}"')
+    assert not wrong

@@ -38,8 +38,8 @@ lies wholly beyond the bounds of its directions is passed over without a look at
 empty cells are skipped.
 
 Sound, not tight; r is set slightly below the clearance floor, so every bound is a certain
-block, never a guess. The planner study (docs/ARCHITECTURE.md, conventions) found this removes over 99 % of
-candidate edges.
+block, never a guess: most candidate edges of a large world are ruled out unseen (the counts,
+``edges_pruned`` against ``edges_tested``, in docs/benchmarks.md, "Speed").
 """
 
 from __future__ import annotations
