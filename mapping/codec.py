@@ -116,17 +116,28 @@ def json_field(
 
 
 @typing.dataclass_transform(field_specifiers=(dataclasses.field, json_field))
-def json_dataclass(cls: Any = None, /, **options: Any) -> Any:
+def json_dataclass(klass: Any = None, /, **options: Any) -> Any:
     """``dataclasses.dataclass`` for a class with ``json_field`` fields: the same class at run
     time; it also tells type checkers (``typing.dataclass_transform``) that a ``json_field``
     without ``default`` is a required field, as a plain ``dataclasses.field`` is.
 
-    Used as ``@json_dataclass`` or ``@json_dataclass(frozen=True, ...)`` with ``dataclass``'s
-    options.
+    Used as ``@json_dataclass`` or ``@json_dataclass(frozen=True, ...)``.
+
+    Parameters
+    ----------
+    klass : type, optional
+        The class (given when used without parentheses).
+    **options
+        ``dataclasses.dataclass``'s options (``frozen``, ``eq``, ...).
+
+    Returns
+    -------
+    type or callable
+        The dataclass, or (with options only) the decorator that makes it.
     """
-    if cls is None:
+    if klass is None:
         return lambda c: dataclasses.dataclass(c, **options)
-    return dataclasses.dataclass(cls, **options)
+    return dataclasses.dataclass(klass, **options)
 
 
 def always(_value) -> bool:
