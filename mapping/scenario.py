@@ -18,20 +18,14 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
-import shapely
-
 from uavplan.mapping.errors import InputError
 from uavplan.mapping.geodesy import LocalFrame
-from uavplan.mapping.obstacle_map import PolygonObstacle
 from uavplan.mapping.validate import Fields, check_lonlat, check_point
-from uavplan.mapping.world import Building, World
+from uavplan.mapping.world import World, parse_building
 from uavplan.mapping.world_file import (
-    RECTANGLE_KEYS,
     Destination,
     check_destinations,
     destination_name,
-    parse_rectangle,
-    parse_ring,
 )
 
 MAX_SEED = 2**63 - 1
@@ -144,43 +138,6 @@ def _targets(f: Fields) -> tuple[tuple[str, tuple[float, float]], ...]:
         lonlat = _lonlat(f, i, names=True)
         out.append((destination_name(item, f"target {len(out)}", f.source, f"targets[{i}]"), lonlat))
     return tuple(out)
-
-
-def parse_building(data, source, path) -> Building:
-    """A building from its file form: a rectangle or ``polygon``, with ``height`` (m).
-
-    Parameters
-    ----------
-    data : dict
-        The building's JSON object.
-    source : str or None
-        The input's file name, for error messages (None: not from a file).
-    path : str
-        Where it is in the file (``buildings[3]``), for error messages.
-
-    Returns
-    -------
-    Building
-        The building.
-
-    Raises
-    ------
-    InputError
-        A missing or bad field (named).
-    """
-    f = Fields(data, source, path)
-    height = f.number("height", positive=True)
-    if "polygon" in f.data:
-        f.reject_unknown({"polygon", "holes", "height", "name"})
-        exterior = parse_ring(f.data["polygon"], source, f.where("polygon"))
-        holes = tuple(parse_ring(h, source, f"{f.where('holes')}[{k}]") for k, h in enumerate(f.list("holes")))
-        footprint = PolygonObstacle(exterior, holes)
-        if holes and not footprint.to_shapely().is_valid:
-            reason = shapely.is_valid_reason(footprint.to_shapely())
-            raise f.fail("holes", f"not holes of the polygon (each inside it, apart from the others): {reason}")
-        return Building(footprint, height)
-    f.reject_unknown(RECTANGLE_KEYS)
-    return Building(parse_rectangle({k: v for k, v in f.data.items() if k != "height"}, source, path), height)
 
 
 def _settings(cls, data, source, path, ints=()):

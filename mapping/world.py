@@ -17,6 +17,8 @@ import shapely
 
 from uavplan.mapping.obstacle_map import ObstacleMap, PolygonObstacle
 from uavplan.mapping.rectangle import Rectangle
+from uavplan.mapping.validate import Fields
+from uavplan.mapping.world_file import RECTANGLE_KEYS, parse_rectangle, parse_ring
 
 
 @dataclass(frozen=True)
@@ -90,7 +92,7 @@ class Building:
         Returns
         -------
         dict
-            The building's JSON object (read back by ``mapping.scenario.parse_building``).
+            The building's JSON object (read back by ``parse_building``).
         """
         if isinstance(self.footprint, Rectangle):
             return {**self.footprint.to_dict(), "height": self.height}
@@ -292,7 +294,7 @@ class World:
 
     @classmethod
     def from_dict(cls, data: dict) -> World:
-        """The world from the scenario file's form, validated (``mapping.scenario.parse_building``).
+        """The world from the scenario file's form, validated (``parse_building``).
 
         Parameters
         ----------
@@ -309,8 +311,6 @@ class World:
         InputError
             A bad building (named by index).
         """
-        from uavplan.mapping.scenario import parse_building
-
         buildings = tuple(parse_building(b, None, f"buildings[{i}]") for i, b in enumerate(data["buildings"]))
         return cls(buildings, tuple(int(i) for i in data.get("ids", ())))
 
@@ -380,3 +380,40 @@ def prism_mesh(footprint: shapely.Polygon, height: float):
         first += len(r)
     faces = np.vstack([cap[:, ::-1], cap + n, *sides])
     return trimesh.Trimesh(vertices, faces, process=False)
+
+
+def parse_building(data, source, path) -> Building:
+    """A building from its file form: a rectangle or ``polygon``, with ``height`` (m).
+
+    Parameters
+    ----------
+    data : dict
+        The building's JSON object.
+    source : str or None
+        The input's file name, for error messages (None: not from a file).
+    path : str
+        Where it is in the file (``buildings[3]``), for error messages.
+
+    Returns
+    -------
+    Building
+        The building.
+
+    Raises
+    ------
+    InputError
+        A missing or bad field (named).
+    """
+    f = Fields(data, source, path)
+    height = f.number("height", positive=True)
+    if "polygon" in f.data:
+        f.reject_unknown({"polygon", "holes", "height", "name"})
+        exterior = parse_ring(f.data["polygon"], source, f.where("polygon"))
+        holes = tuple(parse_ring(h, source, f"{f.where('holes')}[{k}]") for k, h in enumerate(f.list("holes")))
+        footprint = PolygonObstacle(exterior, holes)
+        if holes and not footprint.to_shapely().is_valid:
+            reason = shapely.is_valid_reason(footprint.to_shapely())
+            raise f.fail("holes", f"not holes of the polygon (each inside it, apart from the others): {reason}")
+        return Building(footprint, height)
+    f.reject_unknown(RECTANGLE_KEYS)
+    return Building(parse_rectangle({k: v for k, v in f.data.items() if k != "height"}, source, path), height)

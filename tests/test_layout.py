@@ -214,3 +214,38 @@ def test_every_section_the_code_cites_is_a_heading_of_that_doc():
         if not any(h.strip().lower().startswith(section.lower()) for h in headings):
             wrong.append(f'{where}: {doc}, "{section}"')
     assert not wrong
+
+
+def test_no_module_imports_itself_back_through_others():
+    """No import circle between modules, counting the imports made inside functions (a lazy
+    import that closes a circle only hides it: ``mapping.world`` and ``mapping.scenario`` had one)."""
+    modules = {}
+    for f in sorted(ROOT.glob("*/**/*.py")):
+        rel = f.relative_to(ROOT)
+        if rel.parts[0] in MAY_IMPORT:
+            parts = list(rel.with_suffix("").parts)
+            modules[".".join(["uavplan", *(parts[:-1] if parts[-1] == "__init__" else parts)])] = f
+    edges: dict[str, set[str]] = {m: set() for m in modules}
+    for m, f in modules.items():
+        for node in ast.walk(ast.parse(f.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ImportFrom) and node.module in modules:
+                subs = {f"{node.module}.{a.name}" for a in node.names} & set(modules)
+                edges[m] |= subs or {node.module}
+            elif isinstance(node, ast.Import):
+                edges[m] |= {a.name for a in node.names} & set(modules)
+    circles = []
+    state: dict[str, int] = {}  # 1: on the current path, 2: done
+
+    def visit(m: str, path: list[str]) -> None:
+        state[m] = 1
+        for n in sorted(edges[m] - {m}):
+            if state.get(n) == 1:
+                circles.append(path[path.index(n) :] + [n])
+            elif n not in state:
+                visit(n, [*path, n])
+        state[m] = 2
+
+    for m in sorted(modules):
+        if m not in state:
+            visit(m, [m])
+    assert not circles

@@ -30,8 +30,8 @@ import numpy as np
 import shapely
 from shapely.geometry.base import BaseGeometry
 
-from uavplan.mapping.scenario import parse_building
 from uavplan.mapping.scenes.trap_scenarios import ORIGIN, lat_lon
+from uavplan.mapping.world import parse_building
 
 RHO = 10.0
 ALTITUDE = 15.0

@@ -140,7 +140,7 @@ def test_a_courtyard_is_written_and_read_back():
 
 
 def test_bad_holes_are_refused():
-    from uavplan.mapping.scenario import parse_building
+    from uavplan.mapping.world import parse_building
 
     with pytest.raises(InputError, match="holes"):
         parse_building(
