@@ -39,7 +39,10 @@ def sampled_arc(cx, cy, r, a0, sweep, sense):
 )
 def test_the_arc_segment_distance_equals_geos_on_the_sampled_arc(cx, cy, r, a0, sweep, sense, ax, ay, bx, by):
     exact = arc_segment_distance(cx, cy, r, a0, sweep, sense, ax, ay, bx, by)
-    segment = shapely.LineString([(ax, ay), (bx, by)]) if (ax, ay) != (bx, by) else shapely.Point(ax, ay)
+    # GEOS measures nothing to a segment of denormal length (inf): shorter than 1e-12 m, the
+    # segment is its end (within the 1e-9 allowed below)
+    long_enough = math.dist((ax, ay), (bx, by)) > 1e-12
+    segment = shapely.LineString([(ax, ay), (bx, by)]) if long_enough else shapely.Point(ax, ay)
     sampled = sampled_arc(cx, cy, r, a0, sweep, sense).distance(segment)
     step = sweep / SAMPLES
     # a chord lies at most its sagitta inside the arc; every point of the arc is within half a
