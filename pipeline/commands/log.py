@@ -60,9 +60,11 @@ def run(args: argparse.Namespace) -> int:
         problem = summary_problem(s)
         if problem:
             raise InputError(f"not a uavplan mission summary: the message on /mission/summary {problem}", args.log)
+        clearance = s.get("min_clearance_m")  # null: nothing flown near a building (infinite)
+        near = f"{clearance:.2f} m" if isinstance(clearance, int | float) else "none (no building near a flight)"
         print(
             f"summary: {s['outcome']} ({s['reason']}); {s['iterations']} iterations, {s['distance_m']:.1f} m, "
-            f"energy used {s['energy_used_j']:.0f} J, min clearance {s['min_clearance_m']}"
+            f"energy used {s['energy_used_j']:.0f} J, min clearance {near}"
         )
     elif stages:
         last = stages[-1]

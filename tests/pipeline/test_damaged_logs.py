@@ -134,3 +134,12 @@ def test_our_log_with_its_numbering_broken_is_corrupt(tmp_path):
     assert state(read_log(f)) == "complete"
     foreign_log(f, ok, library="uavplan", sequence=lambda i: [1, 2, 2][i])
     assert "sequence number 2 again" in read_log(f).corrupt
+
+
+def test_the_summary_line_rounds_the_clearance_and_says_when_there_is_none(tmp_path, capsys):
+    f = tmp_path / "summary.mcap"
+    summary = {"outcome": "reached", "reason": "at the target", "iterations": 3, "distance_m": 700.0}
+    for clearance, said in ((12.249684609149526, "min clearance 12.25 m"), (None, "min clearance none")):
+        foreign_log(f, [("/mission/summary", {**summary, "energy_used_j": 56000.0, "min_clearance_m": clearance})])
+        assert main(["log", str(f)]) == 0
+        assert said in capsys.readouterr().out
