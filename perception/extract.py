@@ -158,6 +158,7 @@ class Extraction(Codec):
         return {"free_share": self.free_share()}
 
 
+@functools.cache  # a search over some 2000 bin counts, asked twice per capture with the same camera
 def fine_bin_deg(camera: Camera, settings: ExtractionSettings) -> float:
     """The fine direction bin (deg): as set (rounded to a whole number of bins in 360
     degrees), or at most half a pixel of azimuth at the image centre, chosen among the next

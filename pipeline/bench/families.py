@@ -3,7 +3,9 @@ growth exponent and the peak memory of each row.
 
 - ``--polygon-sides K,...``: one polygon of K sides across the way, three shapes
   (``mapping.scenes.synthetic_worlds.polygon_sides_world``: circle, comb, star);
-- ``--tiny N,...``: N squares of 0.5 m (``tiny_obstacles_world``, rho 1 m).
+- ``--tiny N,...``: N squares of 0.5 m (``tiny_obstacles_world``, rho 1 m);
+- ``--growth N,...``: N random rectangles covering 10 % of the area (``random_rectangle_world``,
+  seed 0), for the plan time and memory against N (``--plot``: ``growth_png``).
 
 Each row plans with A* (the median of up to ``ASTAR_REPEATS`` plans, the first included, while
 they take under ``REPEAT_BUDGET_S`` together) and
@@ -18,9 +20,15 @@ import multiprocessing
 import resource
 import statistics
 import time
+from collections.abc import Sequence
 from typing import Any
 
-from uavplan.mapping.scenes.synthetic_worlds import POLYGON_SHAPES, polygon_sides_world, tiny_obstacles_world
+from uavplan.mapping.scenes.synthetic_worlds import (
+    POLYGON_SHAPES,
+    polygon_sides_world,
+    random_rectangle_world,
+    tiny_obstacles_world,
+)
 from uavplan.pipeline.bench.tables import growth_exponent, print_table, seconds
 from uavplan.pipeline.progress import progress
 
@@ -41,7 +49,12 @@ def _row(job: tuple) -> dict:
     family, shape, size = job
     warm_up()
     base_mb = _peak_mb()
-    problem = polygon_sides_world(shape, size) if family == "polygon" else tiny_obstacles_world(size)
+    if family == "polygon":
+        problem = polygon_sides_world(shape, size)
+    elif family == "random":
+        problem = random_rectangle_world(size, seed=0)
+    else:
+        problem = tiny_obstacles_world(size)
     sides = len(problem.obstacle_map.segments())
     out: dict[str, Any] = {"family": family, "shape": shape, "size": size, "sides": sides}
     times: list[float] = []
@@ -68,8 +81,8 @@ def _row(job: tuple) -> dict:
     return out
 
 
-def run_families(polygon_sides: list[int], tiny: list[int]) -> list[dict]:
-    """Measure and print both families; the rows (for ``--json``).
+def run_families(polygon_sides: Sequence[int], tiny: Sequence[int], growth: Sequence[int] = ()) -> list[dict]:
+    """Measure and print the families; the rows (for ``--json``).
 
     Parameters
     ----------
@@ -77,13 +90,16 @@ def run_families(polygon_sides: list[int], tiny: list[int]) -> list[dict]:
         Side counts of the one-polygon family (circle, comb, star).
     tiny : list of int
         Obstacle counts of the many-small-squares family.
+    growth : list of int
+        Rectangle counts of the random family.
 
     Returns
     -------
     list of dict
         One row per world (times, lengths, peak memory).
     """
-    jobs = [("polygon", s, k) for s in POLYGON_SHAPES for k in polygon_sides] + [("tiny", "squares", n) for n in tiny]
+    jobs = [("polygon", s, k) for s in POLYGON_SHAPES for k in polygon_sides]
+    jobs += [("tiny", "squares", n) for n in tiny] + [("random", "rectangles", n) for n in growth]
     if not jobs:
         return []
     ctx = multiprocessing.get_context("spawn")
@@ -114,3 +130,39 @@ def run_families(polygon_sides: list[int], tiny: list[int]) -> list[dict]:
         k = growth_exponent([r["size"] for r in mine], [r["astar_s"] for r in mine])
         print(f"growth, {family} {shape} (time ~ size^k): A* k = {k:.2f}")
     return rows
+
+
+def growth_png(rows: list[dict], png) -> None:
+    """Plan time and peak memory against size, log-log, one line per family (``--plot``).
+
+    Parameters
+    ----------
+    rows : list of dict
+        The families' rows (``run_families``).
+    png : str or Path
+        The PNG to write.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4.5), dpi=110)
+    for family, shape in sorted({(r["family"], r["shape"]) for r in rows}):
+        mine = sorted((r for r in rows if r["family"] == family and r["shape"] == shape), key=lambda r: r["size"])
+        sizes = [r["size"] for r in mine]
+        k = growth_exponent(sizes, [r["astar_s"] for r in mine])
+        label = f"{family} {shape} (k = {k:.2f})" if len(mine) > 1 else f"{family} {shape}"
+        left.loglog(sizes, [r["astar_s"] for r in mine], "o-", label=label)
+        right.loglog(sizes, [r["peak_mb"] for r in mine], "o-", label=f"{family} {shape}")
+    baseline = statistics.median(r["baseline_mb"] for r in rows)
+    right.axhline(baseline, color="grey", linestyle="--", label=f"baseline {baseline:.0f} MB (imports, kernels)")
+    left.set(xlabel="obstacles (polygon: sides)", ylabel="A* plan time (s)", title="time ~ size^k")
+    right.set(xlabel="obstacles (polygon: sides)", ylabel="peak resident memory (MB)", title="memory")
+    for ax in (left, right):
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle("uavplan bench plan: growth (each row in a fresh process)")
+    fig.tight_layout()
+    fig.savefig(png)
+    plt.close(fig)

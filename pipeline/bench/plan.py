@@ -223,6 +223,8 @@ def run_plan_bench(
     tiny: Sequence[int] = (),
     bracket: bool = False,
     bracket_max_n: int = 30,
+    growth: Sequence[int] = (),
+    plot: str | None = None,
 ) -> int:
     """``uavplan bench plan``: A* on the paper world and random worlds against Dijkstra, the
     exhaustive graph and the peers, in one run.
@@ -255,6 +257,10 @@ def run_plan_bench(
         check the exact method's length against it (implies ``exact``).
     bracket_max_n : int
         The bracket only up to this N.
+    growth : list of int
+        Random rectangle counts measured each in a fresh process (time and peak memory).
+    plot : str or Path, optional
+        Where to write the families' growth plot (``growth_png``; None: nowhere).
 
     Returns
     -------
@@ -344,9 +350,11 @@ def run_plan_bench(
         or r.get("exact_in_bracket") is False
         or r.get("exact_over_lower_pct", 0.0) > BRACKET_TOLERANCE_PCT
     ]
-    from uavplan.pipeline.bench.families import run_families
+    from uavplan.pipeline.bench.families import growth_png, run_families
 
-    families = run_families(list(polygon_sides), list(tiny))
+    families = run_families(list(polygon_sides), list(tiny), list(growth))
+    if plot and families:
+        growth_png(families, plot)
     bad += [r for r in families if r.get("agree") is False]
     print(
         f"lengths: {'all agree' if not bad else f'{len(bad)} rows DIFFER'}; "

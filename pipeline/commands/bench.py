@@ -59,6 +59,13 @@ def _plan_arguments(p: argparse.ArgumentParser) -> None:
         "--tiny", default="", metavar="N,N,...", help="also N squares of 0.5 m (rho 1 m), growth and peak memory"
     )
     p.add_argument(
+        "--growth",
+        default="",
+        metavar="N,N,...",
+        help="also N random rectangles (10 %% covered), each in a fresh process: time and peak memory against N",
+    )
+    p.add_argument("--plot", metavar="FILE.png", help="the families' time and memory against size, log-log")
+    p.add_argument(
         "--exact",
         action="store_true",
         help="also time the exact method (planning.exact.method) where N <= 3000, against A* in the same run",
@@ -74,6 +81,10 @@ def _plan_arguments(p: argparse.ArgumentParser) -> None:
 
 def _plan(args: argparse.Namespace) -> int:
     from uavplan.pipeline.bench.plan import run_plan_bench
+    from uavplan.pipeline.files import check_output
+
+    check_output(args.plot, "--plot")
+    check_output(args.json, "--json")
 
     return run_plan_bench(
         _counts(args.sizes, "--sizes"),
@@ -86,6 +97,8 @@ def _plan(args: argparse.Namespace) -> int:
         bracket=args.bracket,
         polygon_sides=_counts(args.polygon_sides, "--polygon-sides", 3),
         tiny=_counts(args.tiny, "--tiny"),
+        growth=_counts(args.growth, "--growth"),
+        plot=args.plot,
     )
 
 
