@@ -183,3 +183,26 @@ def test_bench_counts_are_checked(capsys):
     assert "--polygon-sides: expected whole numbers" in capsys.readouterr().err
     assert main(["bench", "plan", "--tiny", "0"]) == 2
     assert "--tiny: each must be >= 1, got 0" in capsys.readouterr().err
+    assert main(["bench", "plan", "--growth", "-3"]) == 2
+    assert "--growth: each must be >= 1, got -3" in capsys.readouterr().err
+    assert main(["bench", "plan", "--sizes", "10", "--plot", "/proc/growth.png"]) == 2  # before any work
+    assert "--plot" in capsys.readouterr().err
+
+
+def test_the_growth_plot_draws_each_family_with_its_exponent(tmp_path, monkeypatch):
+    import matplotlib.axes
+
+    from uavplan.pipeline.bench.families import growth_png
+
+    rows = [
+        {"family": f, "shape": s, "size": n, "astar_s": 1e-3 * n**k, "peak_mb": 400 + n / 100, "baseline_mb": 400.0}
+        for f, s, k in (("random", "rectangles", 1.0), ("tiny", "squares", 1.5))
+        for n in (100, 1000, 10000)
+    ]
+    drawn = []
+    real = matplotlib.axes.Axes.loglog
+    monkeypatch.setattr(matplotlib.axes.Axes, "loglog", lambda ax, *a, **kw: drawn.append(kw) or real(ax, *a, **kw))
+    growth_png(rows, tmp_path / "g.png")
+    assert (tmp_path / "g.png").read_bytes()[:4] == b"\x89PNG"
+    labels = [d["label"] for d in drawn]
+    assert "random rectangles (k = 1.00)" in labels and "tiny squares (k = 1.50)" in labels
