@@ -249,3 +249,19 @@ def test_no_module_imports_itself_back_through_others():
         if m not in state:
             visit(m, [m])
     assert not circles
+
+
+def test_no_compiled_function_takes_more_than_twelve_parameters():
+    """Kernels take their data as bundles (named tuples: the grid and its lists, the swept sides,
+    the scratch, the settings), not as long runs of arrays unpacked by position."""
+    long = []
+    for f in sorted(ROOT.glob("*/**/*.py")):
+        rel = f.relative_to(ROOT)
+        if rel.parts[0] not in MAY_IMPORT:
+            continue
+        for node in ast.walk(ast.parse(f.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.FunctionDef) and any("njit" in ast.unparse(d) for d in node.decorator_list):
+                n = len(node.args.posonlyargs) + len(node.args.args) + len(node.args.kwonlyargs)
+                if n > 12:
+                    long.append(f"{rel}:{node.lineno} {node.name} ({n})")
+    assert not long
