@@ -129,45 +129,58 @@ def read_footprints(data, frame: LocalFrame, source: str | None = None):
     def project(coords: np.ndarray) -> np.ndarray:
         return np.column_stack(frame.to_local(coords[:, 0], coords[:, 1]))
 
-    footprints: list[Footprint] = []
-    skipped: list[tuple[str, str]] = []
+    # 1. each feature's geometry parsed (errors name the feature); 2. the checks, the projection
+    # and validity over all of them at once (one projection call for the whole file)
+    skipped: list[tuple[int, str, str]] = []  # (feature index, id, why)
+    parsed: list[tuple[int, str, shapely.Geometry]] = []
     for i, feature in enumerate(features):
         fid = _feature_id(feature, i) if isinstance(feature, dict) else f"features[{i}]"
         geometry = feature.get("geometry") if isinstance(feature, dict) else None
         if not isinstance(geometry, dict) or geometry.get("type") not in ("Polygon", "MultiPolygon"):
             kind = geometry.get("type") if isinstance(geometry, dict) else geometry
-            skipped.append((fid, f"not a Polygon or MultiPolygon ({kind})"))
+            skipped.append((i, fid, f"not a Polygon or MultiPolygon ({kind})"))
             continue
         try:
-            geom = shapely.geometry.shape(geometry)
+            parsed.append((i, fid, shapely.geometry.shape(geometry)))
         except Exception as e:  # shapely raises several types for bad coordinate arrays
             raise InputError(
                 f"malformed {geometry['type']} coordinates: {e}", source, f"features[{i}] ({fid})"
             ) from None
-        if geom.is_empty or not np.all(np.isfinite(shapely.get_coordinates(geom))):
-            skipped.append((fid, "empty or non-finite coordinates"))
+    geoms = np.empty(len(parsed), dtype=object)
+    geoms[:] = [g for _, _, g in parsed]
+    lonlat, owner = shapely.get_coordinates(geoms, return_index=True)
+    usable = ~shapely.is_empty(geoms)
+    usable[owner[~np.all(np.isfinite(lonlat), axis=1)]] = False  # a non-finite coordinate: skipped
+    bad = ((np.abs(lonlat[:, 0]) > 180) | (np.abs(lonlat[:, 1]) >= 90)) & usable[owner]
+    if bad.any():
+        first = int(np.flatnonzero(bad)[0])
+        i, fid, _ = parsed[int(owner[first])]
+        lon, lat = lonlat[first]
+        raise InputError(
+            f"coordinate [{lon:g}, {lat:g}] is not WGS84 lon/lat (longitude in [-180, 180], "
+            "latitude in (-90, 90); RFC 7946 order is [lon, lat])",
+            source,
+            f"features[{i}]" + ("" if fid == f"features[{i}]" else f" ({fid})") + ".geometry",
+        )
+    local = shapely.transform(geoms[usable], project)
+    valid = shapely.is_valid(local)
+    found: dict[int, tuple[shapely.Geometry, bool]] = {}
+    for k, geom, ok in zip(np.flatnonzero(usable).tolist(), local, valid):
+        found[k] = (geom if ok else shapely.make_valid(geom), not ok)
+    footprints: list[Footprint] = []
+    for k, (i, fid, _) in enumerate(parsed):
+        if k not in found:
+            skipped.append((i, fid, "empty or non-finite coordinates"))
             continue
-        lonlat = shapely.get_coordinates(geom)
-        bad = (np.abs(lonlat[:, 0]) > 180) | (np.abs(lonlat[:, 1]) >= 90)
-        if bad.any():
-            lon, lat = lonlat[np.flatnonzero(bad)[0]]
-            raise InputError(
-                f"coordinate [{lon:g}, {lat:g}] is not WGS84 lon/lat (longitude in [-180, 180], "
-                "latitude in (-90, 90); RFC 7946 order is [lon, lat])",
-                source,
-                f"features[{i}]" + ("" if fid == f"features[{i}]" else f" ({fid})") + ".geometry",
-            )
-        geom = shapely.transform(geom, project)
-        repaired = not geom.is_valid
-        if repaired:
-            geom = shapely.make_valid(geom)
+        geom, repaired = found[k]
         parts = tuple(p for p in polygon_parts(geom) if p.area > 0.0)
         if not parts:
-            skipped.append((fid, "degenerate (no area)"))
+            skipped.append((i, fid, "degenerate (no area)"))
             continue
+        feature = features[i]
         props = feature.get("properties") if isinstance(feature.get("properties"), dict) else {}
         footprints.append(Footprint(fid, i, props, parts, repaired))
-    return footprints, skipped
+    return footprints, [(fid, why) for _, fid, why in sorted(skipped)]  # in file order
 
 
 def polygon_obstacle(part: shapely.Polygon) -> PolygonObstacle:

@@ -18,6 +18,40 @@ from uavplan.mapping.rectangle import Rectangle, corners_of, sides_of
 Ring = tuple[tuple[float, float], ...]
 
 
+def rings_sides(rings) -> tuple[np.ndarray, np.ndarray]:
+    """The sides of many closed rings at once (each as ``ring_sides`` gives them), in ring order.
+
+    Parameters
+    ----------
+    rings : sequence of sequence of (float, float)
+        The rings' corners (m), closing points optional.
+
+    Returns
+    -------
+    sides : ndarray, shape (S, 4)
+        Every ring's sides, zero-length ones dropped.
+    counts : ndarray of int, shape (R,)
+        How many of them each ring has.
+    """
+    lengths = np.fromiter((len(r) for r in rings), dtype=np.int64, count=len(rings))
+    if len(rings) == 0 or lengths.sum() == 0:
+        return np.zeros((0, 4)), np.zeros(len(rings), dtype=np.int64)
+    pts = np.array([xy for r in rings for xy in r], dtype=float).reshape(-1, 2)
+    start = np.concatenate([[0], np.cumsum(lengths)[:-1]])
+    last = start + lengths - 1
+    closed = (lengths > 1) & np.all(pts[start] == pts[np.maximum(last, 0)], axis=1)
+    n = lengths - closed  # corners without the closing point
+    ring_of = np.repeat(np.arange(len(rings)), lengths)
+    position = np.arange(len(pts)) - start[ring_of]
+    corner = position < n[ring_of]  # the closing points drop out
+    idx = np.flatnonzero(corner)
+    ring_of, position = ring_of[corner], position[corner]
+    following = np.where(position + 1 < n[ring_of], idx + 1, start[ring_of])  # the last corner joins the first
+    sides = np.hstack([pts[idx], pts[following]])
+    keep = np.any(sides[:, :2] != sides[:, 2:], axis=1)  # zero-length sides carry nothing
+    return sides[keep], np.bincount(ring_of[keep], minlength=len(rings)).astype(np.int64)
+
+
 def ring_sides(ring: np.ndarray) -> np.ndarray:
     """Sides of a closed ring given as (K, 2) points (closing point optional) -> (K, 4).
 
@@ -197,19 +231,19 @@ class ObstacleMap(Codec):
     def _segments_and_owners(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         parts, owners = [sides_of(self.rectangles)], [np.repeat(np.arange(len(self.rectangles)), 4)]
         base = len(self.rectangles)
-        rings, first = [], 4 * len(self.rectangles)
-        for j, poly in enumerate(self.polygons):
-            for k, ring in enumerate(poly.rings()):
-                s = ring_sides(np.asarray(ring))
-                parts.append(s)
-                owners.append(np.full(len(s), base + j))
-                rings.append((first, len(s), int(k == 0)))
-                first += len(s)
+        all_rings = [ring for poly in self.polygons for ring in poly.rings()]
+        owner = np.array([j for j, poly in enumerate(self.polygons) for _ in poly.rings()], dtype=np.int64)
+        exterior = np.array([int(k == 0) for poly in self.polygons for k in range(len(poly.rings()))], dtype=np.int64)
+        sides, counts = rings_sides(all_rings)  # every polygon's rings in one pass
+        parts.append(sides)
+        owners.append(np.repeat(base + owner, counts))
+        first = 4 * len(self.rectangles) + np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
+        spans = np.column_stack([first, counts, exterior]) if len(all_rings) else np.zeros((0, 3), np.int64)
         if self.boundary is not None:
             s = ring_sides(np.asarray(self.boundary))
             parts.append(s)
             owners.append(np.full(len(s), base + len(self.polygons)))
-        spans = np.array(rings, dtype=np.int64).reshape(-1, 3)
+        spans = np.asarray(spans, dtype=np.int64).reshape(-1, 3)
         spans.setflags(write=False)
         segs = np.ascontiguousarray(np.vstack(parts), dtype=float)
         segs.setflags(write=False)
