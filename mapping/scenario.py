@@ -6,7 +6,8 @@ each building is a rectangle (``center``, ``width``, ``length``, ``angle_deg``) 
 ``polygon`` ([[x, y], ...], optional ``holes``: [[[x, y], ...], ...] courtyards) with a
 ``height`` (m). Optional keys and their defaults:
 ``camera`` (``width`` 640, ``height`` 480, ``hfov_deg`` 90, ``pitch_deg`` 30, ``photos`` 8),
-``noise`` (``pixel_sigma`` 4 grey levels, ``gnss_sigma_m`` 0.5, ``heading_sigma_deg`` 1),
+``noise`` (``pixel_sigma`` 4 grey levels, ``gnss_sigma_m`` 0.5, ``heading_sigma_deg`` 1,
+``model`` ``independent`` or ``gauss-markov`` with ``gnss_tau_s`` 60 and ``heading_tau_s`` 60 s),
 ``wind`` ([wx, wy] m/s, default calm), ``seed`` (0), ``name``, ``description``.
 A tour gives ``"targets": [{"lat", "lon", "name"}, ...]`` beside (or instead of) ``"target"``:
 the destinations are ``target`` (named "target") and then ``targets``, in that order; a tour
@@ -35,6 +36,7 @@ MAX_BUILDINGS = 100_000  # a scenario's town
 MAX_WIND_SHARE = 0.9
 """The strongest wind a scenario may state, as a share of the cruise speed: the flight holds
 its course by crabbing into the wind, which needs airspeed to spare."""
+CHOICES = {"model": ("independent", "gauss-markov")}  # settings that are words, not numbers
 NOISE_LIMITS = {"pixel_sigma": 64.0, "gnss_sigma_m": 10.0, "heading_sigma_deg": 10.0}
 """The largest noise a scenario may state (grey levels, m, degrees): at 3 sigma of these a
 capture's margins (30 m, 30 degrees) already certify nearly nothing; beyond, a mission only
@@ -78,6 +80,14 @@ class NoiseSettings:
     pixel_sigma: float = 4.0  # grey levels of sensor noise
     gnss_sigma_m: float = 0.5
     heading_sigma_deg: float = 1.0
+    model: str = "independent"  # or "gauss-markov": the pose error wanders (mission.pose)
+    # correlation times of the gauss-markov model (s): a consumer receiver's horizontal error
+    # decorrelates over about a minute (D. L. Wilson, "GPS errors: correlation", autocorrelation
+    # of a Garmin 12XL's error bends near 1 minute; an Ornstein-Uhlenbeck process fits L1
+    # receivers better than white noise: Soundy et al., Sensors 20(21) 6050, 2020); the heading's
+    # is taken equal for want of a measured one
+    gnss_tau_s: float = 60.0
+    heading_tau_s: float = 60.0
 
 
 @dataclass(frozen=True)
@@ -145,9 +155,13 @@ def _settings(cls, data, source, path, ints=()):
         return cls()
     f = Fields(data, source, path)
     f.reject_unknown(set(cls.__dataclass_fields__))
-    values = {}
+    values: dict = {}
     for key in cls.__dataclass_fields__:
-        if key in f.data:
+        if key in CHOICES and key in f.data:
+            if f.data[key] not in CHOICES[key]:
+                raise f.fail(key, f"expected one of {', '.join(CHOICES[key])}, got {f.data[key]!r}")
+            values[key] = f.data[key]
+        elif key in f.data:
             v = f.number(key, positive=key not in ("pitch_deg", "pixel_sigma", "gnss_sigma_m", "heading_sigma_deg"))
             if key in ints:
                 if v != int(v):

@@ -48,8 +48,17 @@ from uavplan.mapping.world_file import PlanningProblem
 from uavplan.mission.energy import EnergyInput, check_energy
 from uavplan.mission.flight import Disturbances, FlightInput
 from uavplan.mission.navigation import NavigationState, Strategy, TargetInput, Verdict
-from uavplan.mission.pose import pose_error
-from uavplan.mission.stages import PLAN_STAGE, CaptureInput, ExtractInput, FlyInput, MapInput, MapSource, StageName
+from uavplan.mission.pose import gauss_markov_error, pose_error
+from uavplan.mission.stages import (
+    PLAN_STAGE,
+    STAGES,
+    CaptureInput,
+    ExtractInput,
+    FlyInput,
+    MapInput,
+    MapSource,
+    StageName,
+)
 from uavplan.mission.targets import EscapeInput, Target, TargetKind
 from uavplan.mission.tour import TourInput
 from uavplan.perception.camera import Camera
@@ -165,7 +174,10 @@ class Mission:
         map_source: MapSource = MapSource.FREE_REGION,
         method: Method = MISSION_METHOD,
     ):
-        self.scenario, self.run, self.turn_profile, self.map_source = scenario, run, turn_profile, map_source
+        self.scenario, self._record, self.turn_profile, self.map_source = scenario, run, turn_profile, map_source
+        self.clock_s = 0.0  # mission time (s): each stage's simulated time (mission.stages), as the log's
+        # the last capture's pose error and the mission time it was taken at (gauss-markov)
+        self._captured: tuple[tuple[float, float, float], float] | None = None
         self.plan_stage = PLAN_STAGE[method]
         self.camera = Camera.of_settings(scenario.camera)
         self.settings = ExtractionSettings.for_noise(scenario.noise)
@@ -203,6 +215,47 @@ class Mission:
         # there; ``summary.position`` is the truth, for rendering and judging only.
         self.fix = self.fix_at(scenario.start, 1)
 
+    def run(self, stage: StageName, inputs):
+        """Run one stage through the recorder, and advance the mission's clock by its time.
+
+        Parameters
+        ----------
+        stage : StageName
+            The stage.
+        inputs : object
+            Its input record.
+
+        Returns
+        -------
+        object
+            Its output.
+        """
+        out = self._record(stage, inputs)
+        self.clock_s += STAGES[StageName(stage)].simulated_s(inputs, out)
+        return out
+
+    def pose_error_at(self, iteration: int) -> tuple[float, float, float]:
+        """The pose estimate's error at iteration ``iteration``'s capture, taken now: a fresh
+        draw (``independent``) or the Gauss-Markov step from the last capture's error over the
+        mission time since (``gauss-markov``, ``mission.pose.gauss_markov_error``).
+
+        Parameters
+        ----------
+        iteration : int
+            The iteration whose capture comes next (1-based).
+
+        Returns
+        -------
+        tuple of float
+            (dx m, dy m, dyaw rad).
+        """
+        noise, seed = self.scenario.noise, capture_seed(self.scenario, iteration)
+        if noise.model != "gauss-markov":
+            return pose_error(seed, noise.gnss_sigma_m, noise.heading_sigma_deg)
+        previous, at_s = self._captured if self._captured is not None else (None, 0.0)
+        sigmas, taus = (noise.gnss_sigma_m, noise.heading_sigma_deg), (noise.gnss_tau_s, noise.heading_tau_s)
+        return gauss_markov_error(previous, self.clock_s - at_s, seed, sigmas, taus)
+
     def fix_at(self, xy, iteration: int) -> tuple[float, float]:
         """The GNSS fix the UAV has at true position ``xy`` when it takes iteration
         ``iteration``'s photos: the capture stage's own draw (same seed), so the photos and the
@@ -220,8 +273,7 @@ class Mission:
         tuple of float
             The fix (m).
         """
-        noise = self.scenario.noise
-        dx, dy, _ = pose_error(capture_seed(self.scenario, iteration), noise.gnss_sigma_m, noise.heading_sigma_deg)
+        dx, dy, _ = self.pose_error_at(iteration)
         return (float(xy[0]) + dx, float(xy[1]) + dy)
 
     # -- endings -------------------------------------------------------------------------------
@@ -322,6 +374,7 @@ class Mission:
         self._looked_at = point_xy(self.summary.position)
         sc, k = self.scenario, self.summary.iterations
         seen_within = sc.horizon + 50  # m: the camera's range (perception.synthetic's default margin)
+        error, taken_at = self.pose_error_at(k), self.clock_s
         photos = self.run(
             StageName.CAPTURE,
             CaptureInput(
@@ -335,8 +388,10 @@ class Mission:
                 seen_within,
                 sc.noise.gnss_sigma_m,
                 sc.noise.heading_sigma_deg,
+                error if sc.noise.model == "gauss-markov" else None,  # independent: drawn by the stage
             ),
         )
+        self._captured = (error, taken_at)
         self.fix = point_xy(photos.photos[0].position)
         extraction = self.run(StageName.EXTRACT, ExtractInput(photos, self.camera, sc.horizon, self.settings))
         self.known = self.run(StageName.BUILD_MAP, MapInput(self.known, extraction, self.map_source))

@@ -7,6 +7,13 @@ integrity bound a GNSS receiver's protection level stands for), because the extr
 margins are 3 sigma: a fix outside them is one the UAV would have been told not to trust.
 Within the bound every margin earns its keep, and the tests check that no obstacle area is
 ever certified free with such errors, over many seeds.
+
+Two models (the scenario's ``noise.model``): ``independent`` (the default), a fresh draw at
+every capture; and ``gauss-markov``, the error a real receiver makes, which wanders slowly: a
+first-order Gauss-Markov (Ornstein-Uhlenbeck) process per axis and for the heading, with
+correlation times ``gnss_tau_s`` and ``heading_tau_s`` (``gauss_markov_error``). Its marginal is
+the same sigma and the same 3-sigma bound, so every margin stays sound; what changes is that
+two captures close in time share most of their error (the ground for relative margins, issue 32).
 """
 
 from __future__ import annotations
@@ -59,3 +66,69 @@ def pose_error(seed: int, gnss_sigma_m: float, heading_sigma_deg: float) -> tupl
             if abs(dyaw) <= BOUND_SIGMAS * math.radians(heading_sigma_deg):
                 break
     return float(dx), float(dy), dyaw
+
+
+def gauss_markov_error(
+    previous: tuple[float, float, float] | None,
+    elapsed_s: float,
+    seed: int,
+    sigmas: tuple[float, float],
+    taus_s: tuple[float, float],
+) -> tuple[float, float, float]:
+    """The pose error ``elapsed_s`` after ``previous`` under a first-order Gauss-Markov model.
+
+    Each of dx, dy and dyaw follows ``e' = a e + sqrt(1 - a^2) sigma w`` with ``a = exp(-elapsed /
+    tau)`` and w standard normal (seeded): the exact discretisation of an Ornstein-Uhlenbeck
+    process, whose stationary sigma is ``sigma``. As ``pose_error``, the result stays within
+    ``BOUND_SIGMAS``: a step that would leave the bound is drawn again. Without a previous error
+    (the first capture) it is ``pose_error``'s stationary draw.
+
+    Parameters
+    ----------
+    previous : tuple of float or None
+        The error at the previous capture, (dx m, dy m, dyaw rad); None: none yet.
+    elapsed_s : float
+        Mission time since then (s), >= 0.
+    seed : int
+        The random seed of this capture (nothing else random is read).
+    sigmas : tuple of float
+        ``(gnss_sigma_m, heading_sigma_deg)``: the stationary standard deviations.
+    taus_s : tuple of float
+        ``(gnss_tau_s, heading_tau_s)``: the correlation times (s), > 0.
+
+    Returns
+    -------
+    dx, dy : float
+        The fix minus the true position (m), at most ``BOUND_SIGMAS * gnss_sigma_m`` long.
+    dyaw : float
+        The heading estimate minus the true heading (rad), at most ``BOUND_SIGMAS`` sigma.
+
+    Examples
+    --------
+    >>> gauss_markov_error((0.4, -0.2, 0.01), 0.0, 3, (0.5, 1.0), (60.0, 60.0))
+    (0.4, -0.2, 0.01)
+    """
+    gnss_sigma_m, heading_sigma_deg = sigmas
+    if previous is None:
+        return pose_error(seed, gnss_sigma_m, heading_sigma_deg)
+    rng = np.random.default_rng([seed, 0x6A55])
+    a_g = math.exp(-max(elapsed_s, 0.0) / taus_s[0])
+    a_h = math.exp(-max(elapsed_s, 0.0) / taus_s[1])
+    dx, dy, dyaw = previous
+    if gnss_sigma_m > 0 and a_g < 1.0:
+        step = math.sqrt(1.0 - a_g * a_g) * gnss_sigma_m
+        while True:
+            wx, wy = rng.normal(0.0, 1.0, 2)
+            nx, ny = a_g * previous[0] + step * wx, a_g * previous[1] + step * wy
+            if math.hypot(nx, ny) <= BOUND_SIGMAS * gnss_sigma_m:
+                dx, dy = nx, ny
+                break
+    sigma_h = math.radians(heading_sigma_deg)
+    if sigma_h > 0 and a_h < 1.0:
+        step = math.sqrt(1.0 - a_h * a_h) * sigma_h
+        while True:
+            n = a_h * previous[2] + step * float(rng.normal(0.0, 1.0))
+            if abs(n) <= BOUND_SIGMAS * sigma_h:
+                dyaw = n
+                break
+    return float(dx), float(dy), float(dyaw)

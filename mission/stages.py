@@ -122,6 +122,9 @@ class CaptureInput(Codec):
     max_range: float
     gnss_sigma_m: float = 0.0
     heading_sigma_deg: float = 0.0
+    # the estimate's error (dx m, dy m, dyaw rad) when the mission drew it (a correlated model,
+    # mission.pose.gauss_markov_error); None: drawn here from ``seed`` (independent)
+    pose_error: tuple[float, float, float] | None = None
 
 
 @json_dataclass(frozen=True)
@@ -155,7 +158,10 @@ def capture_stage(inputs: CaptureInput) -> Photos:
         seed=inputs.seed,
         max_range=inputs.max_range,
     )
-    dx, dy, dyaw = pose_error(inputs.seed, inputs.gnss_sigma_m, inputs.heading_sigma_deg)
+    if inputs.pose_error is not None:
+        dx, dy, dyaw = inputs.pose_error
+    else:
+        dx, dy, dyaw = pose_error(inputs.seed, inputs.gnss_sigma_m, inputs.heading_sigma_deg)
     believed = (inputs.position[0] + dx, inputs.position[1] + dy, inputs.altitude)
     return Photos(tuple(replace(p, position=believed, yaw=p.yaw + dyaw) for p in taken))
 

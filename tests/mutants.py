@@ -442,6 +442,14 @@ MUTANTS = (
         ("tests/mission/test_navigation.py", "tests/mission/test_tour.py"),
     ),
     Mutant(
+        "gauss_markov_tau_doubled",
+        "pose model",
+        "mission/pose.py",
+        "    a_g = math.exp(-max(elapsed_s, 0.0) / taus_s[0])",
+        "    a_g = math.exp(-max(elapsed_s, 0.0) / (2.0 * taus_s[0]))",
+        ("tests/mission/test_pose.py",),
+    ),
+    Mutant(
         "extractor_corner_allowance_dropped",
         "perception margins",
         "perception/extract.py",

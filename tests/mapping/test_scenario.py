@@ -57,6 +57,11 @@ def changed(**kv):
         (changed(seed=-1), r"seed: must be a whole number in 0 \.\. 2\^63 - 1, got -1"),
         (changed(seed=2**64), r"seed: must be a whole number in 0 \.\. 2\^63 - 1, got 18446744073709551616"),
         (changed(battery=1), r"battery: unknown key"),
+        (
+            changed(noise={"model": "brownian"}),
+            r"noise\.model: expected one of independent, gauss-markov, got 'brownian'",
+        ),
+        (changed(noise={"model": "gauss-markov", "gnss_tau_s": 0}), r"noise\.gnss_tau_s: must be > 0"),
     ],
 )
 def test_bad_scenarios_are_named(data, message):

@@ -626,3 +626,24 @@ def test_the_mission_by_the_exact_method_flies_arcs_safely_and_replays(tmp_path)
     assert any(any("arc" in piece for piece in f.get("pieces", [])) for f in flights)
     rows, _ = replay(log)
     assert rows and all(r.match for r in rows)
+
+
+def test_a_mission_under_the_gauss_markov_pose_model_reaches_replays_and_its_errors_wander(tmp_path):
+    """``noise.model: gauss-markov``: each capture's pose error is recorded (a step of the
+    process from the last one, over the mission time between), stays within 3 sigma, is what
+    the photos carry, and the log replays; consecutive captures share much of their error."""
+    from uavplan.mission.pose import BOUND_SIGMAS
+
+    raw = small(4, noise={"model": "gauss-markov", "gnss_sigma_m": 1.0, "gnss_tau_s": 600.0})
+    log = tmp_path / "gm.mcap"
+    summary, _ = run_recorded(parse_scenario(raw), raw, log, progress=None)
+    assert summary.outcome == "reached"
+    rows, ending = replay(log)
+    assert rows and all(r.match for r in rows) and ending == "the log is complete"
+    captures = [m[2]["data"] for m in read_log(log).on("/stage/capture/input")]
+    errors = np.array([c["pose_error"] for c in captures])
+    assert len(errors) >= 3 and np.hypot(errors[:, 0], errors[:, 1]).max() <= BOUND_SIGMAS * 1.0
+    # with tau = 600 s and legs of tens of seconds the error moves little between captures; an
+    # independent draw would move it by about sigma sqrt(2) = 1.4 m on average
+    steps = np.hypot(*np.diff(errors[:, :2], axis=0).T)
+    assert np.median(steps) < 0.7, steps
