@@ -8,6 +8,7 @@ methods ran. With ``--peers``, extremitypathfinder plans the same worlds on mitr
 
 from __future__ import annotations
 
+import math
 import statistics
 import time
 import warnings
@@ -313,7 +314,10 @@ def run_plan_bench(
     exp_astar = growth_exponent(rows)
     exp_dij = growth_exponent(rows, "dijkstra_s")
     print()
-    print(f"growth, random worlds N >= 100 (time ~ N^k): A* k = {exp_astar:.2f}, Dijkstra k = {exp_dij:.2f}")
+    if math.isfinite(exp_astar):
+        print(f"growth, random worlds N >= 100 (time ~ N^k): A* k = {exp_astar:.2f}, Dijkstra k = {exp_dij:.2f}")
+    else:
+        print("growth, random worlds: needs two --sizes of 100 or more (or --growth N,...)")
     area_rows = [r for r in rows if r["kind"] == "paper-area"]
     if area_rows:
         ts = [r["astar_s"] for r in area_rows]
