@@ -19,7 +19,8 @@ Ring = tuple[tuple[float, float], ...]
 
 
 def rings_sides(rings) -> tuple[np.ndarray, np.ndarray]:
-    """The sides of many closed rings at once (each as ``ring_sides`` gives them), in ring order.
+    """The sides of closed rings given as (K, 2) corners each (closing points optional), every
+    ring at once, in ring order: corner k joined to corner k + 1, the last to the first.
 
     Parameters
     ----------
@@ -50,28 +51,6 @@ def rings_sides(rings) -> tuple[np.ndarray, np.ndarray]:
     sides = np.hstack([pts[idx], pts[following]])
     keep = np.any(sides[:, :2] != sides[:, 2:], axis=1)  # zero-length sides carry nothing
     return sides[keep], np.bincount(ring_of[keep], minlength=len(rings)).astype(np.int64)
-
-
-def ring_sides(ring: np.ndarray) -> np.ndarray:
-    """Sides of a closed ring given as (K, 2) points (closing point optional) -> (K, 4).
-
-    Parameters
-    ----------
-    ring : ndarray, shape (K, 2)
-        The ring's corners (m).
-
-    Returns
-    -------
-    ndarray, shape (K, 4)
-        Its sides, zero-length ones dropped.
-    """
-    pts = np.asarray(ring, dtype=float)
-    if len(pts) > 1 and np.array_equal(pts[0], pts[-1]):
-        pts = pts[:-1]
-    nxt = np.roll(pts, -1, axis=0)
-    sides = np.hstack([pts, nxt])
-    keep = np.any(sides[:, :2] != sides[:, 2:], axis=1)  # zero-length sides carry nothing
-    return sides[keep]
 
 
 def ring_is_convex(ring: np.ndarray) -> bool:
@@ -237,13 +216,12 @@ class ObstacleMap(Codec):
         sides, counts = rings_sides(all_rings)  # every polygon's rings in one pass
         parts.append(sides)
         owners.append(np.repeat(base + owner, counts))
-        first = 4 * len(self.rectangles) + np.concatenate([[0], np.cumsum(counts)[:-1]]).astype(np.int64)
-        spans = np.column_stack([first, counts, exterior]) if len(all_rings) else np.zeros((0, 3), np.int64)
+        first = 4 * len(self.rectangles) + np.cumsum(counts) - counts  # each ring's first side
+        spans = np.column_stack([first, counts, exterior]).astype(np.int64)
         if self.boundary is not None:
-            s = ring_sides(np.asarray(self.boundary))
+            s, _ = rings_sides([self.boundary])
             parts.append(s)
             owners.append(np.full(len(s), base + len(self.polygons)))
-        spans = np.asarray(spans, dtype=np.int64).reshape(-1, 3)
         spans.setflags(write=False)
         segs = np.ascontiguousarray(np.vstack(parts), dtype=float)
         segs.setflags(write=False)

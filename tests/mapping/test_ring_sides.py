@@ -1,11 +1,22 @@
-"""Every polygon ring's sides made in one pass (``rings_sides``) are each ring's own
-(``ring_sides``, one ring at a time): closing points optional, zero-length sides dropped."""
+"""Every polygon ring's sides made in one pass (``rings_sides``) are each ring's own, worked out
+one ring at a time by a loop of the test's own: closing points optional, zero-length sides
+dropped."""
 
 import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
-from uavplan.mapping.obstacle_map import ObstacleMap, PolygonObstacle, ring_sides, rings_sides
+from uavplan.mapping.obstacle_map import ObstacleMap, PolygonObstacle, rings_sides
+
+
+def ring_sides(ring: np.ndarray) -> np.ndarray:
+    """One ring's sides by hand: corner k to corner k + 1, the last to the first."""
+    corners = [tuple(c) for c in ring]
+    if len(corners) > 1 and corners[0] == corners[-1]:
+        corners = corners[:-1]
+    sides = [(*a, *b) for a, b in zip(corners, corners[1:] + corners[:1]) if a != b]
+    return np.array(sides, dtype=float).reshape(-1, 4)
+
 
 corner = st.tuples(st.integers(-4, 4).map(float), st.integers(-4, 4).map(float))  # repeats are likely
 ring = st.lists(corner, min_size=1, max_size=9).flatmap(lambda r: st.sampled_from([r, [*r, r[0]]]))
