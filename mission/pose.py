@@ -55,17 +55,20 @@ def pose_error(seed: int, gnss_sigma_m: float, heading_sigma_deg: float) -> tupl
     rng = np.random.default_rng([seed, 0x9E57])  # a stream of its own, apart from the photos' noise
     dx = dy = 0.0
     if gnss_sigma_m > 0:
-        while True:
-            dx, dy = rng.normal(0.0, gnss_sigma_m, 2)
-            if math.hypot(dx, dy) <= BOUND_SIGMAS * gnss_sigma_m:
-                break
+        dx, dy = _bounded(rng, np.zeros(2), gnss_sigma_m, gnss_sigma_m)
     dyaw = 0.0
     if heading_sigma_deg > 0:
-        while True:
-            dyaw = float(rng.normal(0.0, math.radians(heading_sigma_deg)))
-            if abs(dyaw) <= BOUND_SIGMAS * math.radians(heading_sigma_deg):
-                break
-    return float(dx), float(dy), dyaw
+        (dyaw,) = _bounded(rng, np.zeros(1), math.radians(heading_sigma_deg), math.radians(heading_sigma_deg))
+    return float(dx), float(dy), float(dyaw)
+
+
+def _bounded(rng: np.random.Generator, centre: np.ndarray, spread: float, sigma: float) -> np.ndarray:
+    """``centre + spread * w`` (w standard normal, one per coordinate), drawn again until it lies
+    within ``BOUND_SIGMAS * sigma`` of zero: the truncation both models share."""
+    while True:
+        value = centre + spread * rng.standard_normal(len(centre))
+        if math.hypot(*value) <= BOUND_SIGMAS * sigma:
+            return value
 
 
 def gauss_markov_error(
@@ -116,19 +119,9 @@ def gauss_markov_error(
     a_h = math.exp(-max(elapsed_s, 0.0) / taus_s[1])
     dx, dy, dyaw = previous
     if gnss_sigma_m > 0 and a_g < 1.0:
-        step = math.sqrt(1.0 - a_g * a_g) * gnss_sigma_m
-        while True:
-            wx, wy = rng.normal(0.0, 1.0, 2)
-            nx, ny = a_g * previous[0] + step * wx, a_g * previous[1] + step * wy
-            if math.hypot(nx, ny) <= BOUND_SIGMAS * gnss_sigma_m:
-                dx, dy = nx, ny
-                break
+        centre = a_g * np.array(previous[:2])
+        dx, dy = _bounded(rng, centre, math.sqrt(1.0 - a_g * a_g) * gnss_sigma_m, gnss_sigma_m)
     sigma_h = math.radians(heading_sigma_deg)
     if sigma_h > 0 and a_h < 1.0:
-        step = math.sqrt(1.0 - a_h * a_h) * sigma_h
-        while True:
-            n = a_h * previous[2] + step * float(rng.normal(0.0, 1.0))
-            if abs(n) <= BOUND_SIGMAS * sigma_h:
-                dyaw = n
-                break
+        (dyaw,) = _bounded(rng, np.array([a_h * previous[2]]), math.sqrt(1.0 - a_h * a_h) * sigma_h, sigma_h)
     return float(dx), float(dy), float(dyaw)
