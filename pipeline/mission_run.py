@@ -34,7 +34,7 @@ from uavplan.pipeline.exports.mission_geojson import flight_features
 from uavplan.pipeline.log import foxglove_messages as fx
 from uavplan.pipeline.log import topics
 from uavplan.pipeline.log.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
-from uavplan.pipeline.log.topics import stage_topic
+from uavplan.pipeline.log.topics import message_name, stage_topic
 from uavplan.planning.result import Method
 
 MISSION_EPOCH_NS = 1_767_225_600 * 1_000_000_000  # 2026-01-01T00:00:00Z: take-off, on the log's timeline
@@ -113,10 +113,11 @@ class Recorder:
         """Simulated seconds since take-off -> the log's timeline (ns)."""
         return MISSION_EPOCH_NS + int(round(at_s * 1e9))
 
-    def _write(self, topic, schema_name, schema, message, at_s: float | None = None):
+    def _write(self, topic, schema, message, at_s: float | None = None):
+        """One JSON record on ``topic``, under the message name ``pipeline.log.topics`` gives it."""
         if self.log is not None:
             at = self._ns(self.mission_s if at_s is None else at_s)
-            self.log.write(topic, schema_name, schema, message, at)
+            self.log.write(topic, message_name(topic), schema, message, at)
 
     def __call__(self, stage: StageName, stage_input):
         spec = STAGES[StageName(stage)]
@@ -128,14 +129,13 @@ class Recorder:
         head = {"iteration": self.iteration, "call": call, "stage": name}
         if self.log is not None:  # without a log nothing is encoded (a sweep's missions)
             data = self._input_record(stage_input)
-            self._write(stage_topic(name, "input"), "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": data})
+            self._write(stage_topic(name, "input"), STAGE_SCHEMA, {**head, "data": data})
         t0 = time.perf_counter()
         try:
             out = spec.run(stage_input)
         except Exception as e:
             self._write(
                 stage_topic(name, "output"),
-                "uavplan.StageRecord",
                 STAGE_SCHEMA,
                 {**head, "error": {"type": type(e).__name__, "message": str(e)}},
             )
@@ -143,15 +143,13 @@ class Recorder:
         finally:
             self.timings[name] += time.perf_counter() - t0
         self.started_s = self.mission_s
-        self._view_during(spec.name, stage_input, out)  # what spans the stage's simulated time
+        self._view(self._DURING, spec.name, stage_input, out)  # what spans the stage's simulated time
         self.mission_s += spec.simulated_s(stage_input, out)
         if self.log is not None:
-            self._write(
-                stage_topic(name, "output"), "uavplan.StageRecord", STAGE_SCHEMA, {**head, "data": out.to_dict()}
-            )
+            self._write(stage_topic(name, "output"), STAGE_SCHEMA, {**head, "data": out.to_dict()})
         if spec.shared:
             self.shared[id(out)] = (out, head)
-        self._view_after(spec.name, stage_input, out)
+        self._view(self._AFTER, spec.name, stage_input, out)  # what its output adds to the scene
         return out
 
     def _input_record(self, stage_input) -> dict:
@@ -175,10 +173,11 @@ class Recorder:
             at = self._ns(self.mission_s if at_s is None else at_s)
             self.log.write_encoded(topic, schema, payload, at)
 
-    def _view_during(self, name, stage_input, out) -> None:
-        """What spans the stage's simulated time (``_DURING``: the photos over the turn on the
-        spot, the UAV's frame and state at 10 Hz along a leg)."""
-        viewer = self._DURING.get(name)
+    def _view(self, viewers, name, stage_input, out) -> None:
+        """The stage's viewer from ``viewers`` (``_DURING``: what spans the stage's simulated
+        time, the photos over the turn, the UAV's frame and state along a leg; ``_AFTER``: what
+        its output adds to the 3D scene), when there is a log."""
+        viewer = viewers.get(name)
         if self.log is not None and viewer is not None:
             viewer(self, name, stage_input, out)
 
@@ -230,7 +229,6 @@ class Recorder:
             self._encoded(topics.TRANSFORMS, fx.frame_transform(self._ns(at), vx, vy, z, child="virtual_point"), at)
             self._write(
                 topics.STATE,
-                "uavplan.UavState",
                 UAV_STATE_SCHEMA,
                 {
                     "timestamp": {"sec": self._ns(at) // 10**9, "nsec": self._ns(at) % 10**9},
@@ -244,12 +242,6 @@ class Recorder:
                 at,
             )
         self.energy_left_j -= self.scenario.energy_per_m * out.length_m
-
-    def _view_after(self, name, stage_input, out) -> None:
-        """What the stage's output adds to the 3D scene (``_AFTER``)."""
-        viewer = self._AFTER.get(name)
-        if self.log is not None and viewer is not None:
-            viewer(self, name, stage_input, out)
 
     def _map_viewed(self, name, stage_input, out) -> None:
         """The blocked part of the known map, and the certified map for the Map panel."""
@@ -422,7 +414,7 @@ def run_recorded(
     log = log_path if isinstance(log_path, MissionLog) or log_path is None else MissionLog(log_path)
     rec = Recorder(scenario, log)
     if log is not None:
-        log.write(topics.SCENARIO, "uavplan.MissionRecord", MISSION_SCHEMA, raw_scenario, MISSION_EPOCH_NS)
+        log.write(topics.SCENARIO, message_name(topics.SCENARIO), MISSION_SCHEMA, raw_scenario, MISSION_EPOCH_NS)
     t0 = time.perf_counter()
 
     def run(name, stage_input):
@@ -451,7 +443,7 @@ def run_recorded(
     if log is not None:
         log.write(
             topics.SUMMARY,
-            "uavplan.MissionRecord",
+            message_name(topics.SUMMARY),
             MISSION_SCHEMA,
             {**summary.to_dict(), "mission_s": rec.mission_s, "wall_s": wall, "stage_seconds": stage_seconds(timings)},
             rec.now_ns,

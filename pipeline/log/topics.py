@@ -62,6 +62,22 @@ def stage_topic(stage: str, side: str) -> str:
     return (STAGE_INPUT if side == "input" else STAGE_OUTPUT).format(stage=stage)
 
 
+def message_name(topic: str) -> str:
+    """The schema name a written topic's messages carry (``TOPICS``).
+
+    Parameters
+    ----------
+    topic : str
+        A topic as written (a stage's records included).
+
+    Returns
+    -------
+    str
+        Its message's schema name.
+    """
+    return TOPICS[topic_pattern(topic)].message
+
+
 def topic_pattern(topic: str) -> str:
     """The ``TOPICS`` key a written topic belongs to (a stage's records to their pattern).
 
