@@ -59,3 +59,13 @@ def test_no_time_no_change_and_no_previous_is_the_stationary_draw():
 
     assert gauss_markov_error((0.3, -0.1, 0.002), 0.0, 5, (0.5, 1.0), (60.0, 60.0)) == (0.3, -0.1, 0.002)
     assert gauss_markov_error(None, 40.0, 5, (0.5, 1.0), (60.0, 60.0)) == pose_error(5, 0.5, 1.0)
+
+
+def test_a_recorded_photo_opencv_cannot_read_is_named():
+    import base64
+
+    from uavplan.mission.stages import photos_from_records
+
+    good = {"png_base64": base64.b64encode(b"not a png").decode(), "position": [0.0, 0.0, 15.0], "yaw": 0.0}
+    with pytest.raises(ValueError, match="photo 1 of the record is not an image OpenCV can read"):
+        photos_from_records([good])
