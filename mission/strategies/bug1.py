@@ -261,9 +261,24 @@ def hit_state(state: Bug1State, position, target) -> Bug1State:
     )
 
 
+WALL_QUAD_SEGS = 4  # segments a quarter circle of a disk whose sagitta bounds the hulls' excess
+HULL_QUAD_SEGS = 8  # shapely's quad_segs growing a hull (at 4, GEOS cut up to 4 % of k off its rounds)
+
+
 def walls_seen(evidence: np.ndarray, keep_m: float) -> list[shapely.Polygon]:
     """The obstacles as the UAV knows them: the connected pieces of the walls seen, each point
     grown by ``keep_m`` (m); empty when no wall was seen.
+
+    The union of one disk a point is what is meant, but a mission's evidence grows to tens of
+    thousands of points in bands a few metres wide (each capture places a wall a little
+    differently), and GEOS's union of that many overlapping disks was a third of a family
+    sweep's time. So the points are grouped in square cells and each cell's convex hull is
+    grown instead: a hull of diameter d grown by k holds every disk of its points and exceeds
+    their union by at most ``k - sqrt(k^2 - d^2 / 4)``. The cell (``hull_cell_m``) keeps that
+    excess within a disk polygon's sagitta at ``WALL_QUAD_SEGS`` (1.9 % of k), and the hulls are
+    grown at ``HULL_QUAD_SEGS``: the pieces hold every disk shrunk by that sagitta (what the
+    disks' own 16-gons held) and reach at most that far beyond the disks
+    (tests/mission/test_bug1_walls.py).
 
     Parameters
     ----------
@@ -280,8 +295,34 @@ def walls_seen(evidence: np.ndarray, keep_m: float) -> list[shapely.Polygon]:
     ev = evidence_array(evidence)
     if len(ev) == 0:
         return []
-    grown = shapely.union_all(shapely.buffer(shapely.points(ev[:, :2]), keep_m, quad_segs=4))
+    points = ev[:, :2]
+    _, cell_of = np.unique(np.floor(points / hull_cell_m(keep_m)).astype(np.int64), axis=0, return_inverse=True)
+    cell_of = cell_of.reshape(-1)
+    order = np.argsort(cell_of, kind="stable")
+    hulls = shapely.convex_hull(shapely.multipoints(points[order], indices=cell_of[order]))
+    grown = shapely.union_all(shapely.buffer(hulls, keep_m, quad_segs=HULL_QUAD_SEGS))
     return list(getattr(grown, "geoms", [grown]))
+
+
+def hull_cell_m(keep_m: float) -> float:
+    """The side (m) of the cells ``walls_seen`` takes hulls over: a cell's diagonal d is the
+    widest hull, whose excess ``k - sqrt(k^2 - d^2 / 4)`` over its points' disks of radius
+    ``k = keep_m`` must stay within a disk polygon's own sagitta ``k (1 - cos(pi / (4 q)))``
+    (q = ``WALL_QUAD_SEGS``).
+
+    Parameters
+    ----------
+    keep_m : float
+        The disks' radius (m), > 0.
+
+    Returns
+    -------
+    float
+        The cell's side (m).
+    """
+    sagitta = keep_m * (1.0 - math.cos(math.pi / (4 * WALL_QUAD_SEGS)))
+    half_diagonal = math.sqrt(max(2.0 * keep_m * sagitta - sagitta * sagitta, 0.0))
+    return max(2.0 * half_diagonal / math.sqrt(2.0), 1e-3)
 
 
 def obstacle_near(walls: list[shapely.Polygon], point) -> shapely.Polygon | None:
