@@ -299,9 +299,15 @@ class ObstacleMap(Codec):
             True where strictly inside the boundary.
         """
         xy = np.asarray(xy, dtype=float).reshape(-1, 2)
-        if self.boundary is None:
+        if self._boundary_polygon is None:
             return np.ones(len(xy), dtype=bool)
-        return shapely.contains_xy(shapely.Polygon(self.boundary), xy[:, 0], xy[:, 1])
+        return shapely.contains_xy(self._boundary_polygon, xy[:, 0], xy[:, 1])
+
+    @cached_property
+    def _boundary_polygon(self) -> shapely.Polygon | None:
+        """The boundary ring as one shapely polygon, built once (a known map's outline has
+        thousands of corners, and the mission asks about points many times a decision)."""
+        return None if self.boundary is None else shapely.Polygon(self.boundary)
 
     def extent(self) -> tuple[float, float, float, float]:
         """(xmin, ymin, xmax, ymax) of every side; (0, 0, 0, 0) for an empty map.

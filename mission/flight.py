@@ -116,15 +116,20 @@ class Trajectory(Codec):
 
 def _ou(rng: np.random.Generator, n: int, sigma: float, tau: float, dt: float) -> np.ndarray:
     """n samples of a 2D Ornstein-Uhlenbeck process (stationary RMS ``sigma``, correlation ``tau``)."""
-    out = np.zeros((n, 2))
     if sigma <= 0 or n == 0:
-        return out
+        return np.zeros((n, 2))
     decay = math.exp(-dt / tau)
-    kick = sigma * math.sqrt(1 - decay * decay)
-    noise = rng.standard_normal((n, 2))
-    out[0] = sigma * noise[0]
-    for k in range(1, n):
-        out[k] = decay * out[k - 1] + kick * noise[k]
+    return _ou_steps(rng.standard_normal((n, 2)), sigma, decay, sigma * math.sqrt(1 - decay * decay))
+
+
+@njit(cache=True)
+def _ou_steps(noise, sigma, decay, kick):
+    """``_ou``'s recursion over the standard normal draws ``noise`` (n, 2)."""
+    out = np.empty_like(noise)
+    out[0, 0], out[0, 1] = sigma * noise[0, 0], sigma * noise[0, 1]
+    for k in range(1, noise.shape[0]):
+        for j in range(2):
+            out[k, j] = decay * out[k - 1, j] + kick * noise[k, j]
     return out
 
 
