@@ -88,9 +88,8 @@ def _raster(evidence: np.ndarray, zones, places, rho: float, keep_m: float | Non
     # radius rounded down: the raster never forbids more than asked; many points fall in one
     # cell (evidence is kept every 0.5 m), and each distinct disk is drawn once
     radius = ((rho - ev[:, 2]) if keep_m is None else np.full(len(ev), keep_m)) / cell - 0.5
-    disks = np.column_stack(
-        [((ev[:, 0] - lo[0]) / cell).astype(np.int64), ((ev[:, 1] - lo[1]) / cell).astype(np.int64), radius.astype(np.int64)]
-    )
+    centres = ((ev[:, :2] - lo) / cell).astype(np.int64)
+    disks = np.column_stack([centres, radius.astype(np.int64)])
     for cx, cy, r in np.unique(disks, axis=0).tolist():
         cv2.circle(blocked, (cx, cy), max(r, 0), 1, -1)
     for x, y in z:

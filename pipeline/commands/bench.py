@@ -119,10 +119,30 @@ def _perceive(args: argparse.Namespace) -> int:
     return run_perceive_bench(args.scenario, json_out=args.json)
 
 
-def _mission(args: argparse.Namespace) -> int:
-    from uavplan.pipeline.bench.mission_stages import run_mission_bench
+def _mission_arguments(p: argparse.ArgumentParser) -> None:
+    _json(p)
+    p.add_argument(
+        "--growth",
+        default="",
+        metavar="N,N,...",
+        help="instead: towns of N buildings a block, wall time per iteration against the buildings in view",
+    )
+    p.add_argument("--seeds", type=int, default=2, help="with --growth: towns per density (default 2)")
+    p.add_argument("--plot", metavar="FILE.png", help="with --growth: time against buildings in view, log-log")
 
-    return run_mission_bench(json_out=args.json)
+
+def _mission(args: argparse.Namespace) -> int:
+    from uavplan.pipeline.bench.mission_stages import run_mission_bench, run_mission_growth
+    from uavplan.pipeline.files import check_output
+
+    check_output(args.json, "--json")
+    per_block = _counts(args.growth, "--growth")
+    if not per_block:
+        return run_mission_bench(json_out=args.json)
+    check_output(args.plot, "--plot")
+    if args.seeds < 1:
+        raise InputError(f"must be >= 1, got {args.seeds}", "command line", "--seeds")
+    return run_mission_growth(per_block, args.seeds, json_out=args.json, plot=args.plot)
 
 
 def _sweep_arguments(p: argparse.ArgumentParser, out_default: str, files: str) -> None:
@@ -327,7 +347,7 @@ BENCHES = {  # name -> (help, add its options, run it)
         _perceive_arguments,
         _perceive,
     ),
-    "mission": ("the default mission's wall time by stage", _json, _mission),
+    "mission": ("the default mission's wall time by stage", _mission_arguments, _mission),
     "missions": (
         "bundled scenarios, seeded towns or scene families: strategies side by side against GEOS labels",
         _missions_arguments,
