@@ -442,6 +442,22 @@ MUTANTS = (
         ("tests/mission/test_navigation.py", "tests/mission/test_tour.py"),
     ),
     Mutant(
+        "bug1_hull_cells_too_large",
+        "Bug1's walls",
+        "mission/strategies/bug1.py",
+        "np.floor(points / hull_cell_m(keep_m))",
+        "np.floor(points / (2.0 * hull_cell_m(keep_m)))",
+        ("tests/mission/test_bug1_walls.py",),
+    ),
+    Mutant(
+        "optimistic_raster_one_disk_per_cell",
+        "free-space raster",
+        "mission/strategies/free_space.py",
+        "    for cx, cy, r in np.unique(disks, axis=0).tolist():",
+        "    for cx, cy, r in disks[np.unique(disks[:, :2], axis=0, return_index=True)[1]].tolist():",
+        ("tests/mission/test_fast_paths.py",),
+    ),
+    Mutant(
         "gauss_markov_tau_doubled",
         "pose model",
         "mission/pose.py",
