@@ -49,7 +49,13 @@ from uavplan.perception.segment import facade_mask, ground_mask, roof_or_sky_mas
 
 
 def column_evidence(
-    rgb: np.ndarray, position, yaw: float, camera: Camera, settings, ground: np.ndarray | None = None
+    rgb: np.ndarray,
+    position,
+    yaw: float,
+    camera: Camera,
+    settings,
+    ground: np.ndarray | None = None,
+    hsv: np.ndarray | None = None,
 ) -> np.ndarray:
     """Evidence points (K, 3) of one photo: x, y (m, world) and uncertainty radius u (m).
 
@@ -67,6 +73,8 @@ def column_evidence(
         The extractor's margins and limits.
     ground : ndarray of bool, shape (H, W), optional
         The photo's certain ground (``perception.extract.certain_ground``), when made already.
+    hsv : ndarray, optional
+        The photo in HSV (``perception.segment.hsv_image``), when made already.
 
     Returns
     -------
@@ -87,7 +95,7 @@ def column_evidence(
     has_ground = ground.any(axis=0)
     v_g = np.argmax(ground, axis=0)  # topmost ground row per column
     roof_or_sky = roof_or_sky_mask(rgb)
-    not_facade = ~facade_mask(rgb, roof_or_sky)
+    not_facade = ~facade_mask(rgb, roof_or_sky, hsv)
     not_facade[h - 1] = True  # a sentinel: every column has a first non-facade row
     v_f = top + np.argmax(not_facade[top:], axis=0) - 1  # rows top .. v_f certainly facade
     v_f = np.minimum(v_f, v_g - 1)
@@ -240,7 +248,7 @@ def continuous(cols: np.ndarray, v_g: np.ndarray, v_f: np.ndarray, ok: np.ndarra
     return out
 
 
-def capture_evidence(photos, camera: Camera, settings, horizon: float, grounds=None) -> np.ndarray:
+def capture_evidence(photos, camera: Camera, settings, horizon: float, grounds=None, hsvs=None) -> np.ndarray:
     """Evidence (K, 3) of a whole capture within the horizon, thinned to one point per 0.5 m
     square (the least uncertain). Points of any uncertainty are kept: the proof uses those
     with u < rho (``mission.no_path``).
@@ -257,6 +265,8 @@ def capture_evidence(photos, camera: Camera, settings, horizon: float, grounds=N
         The distance (m) within which perception certifies anything.
     grounds : list of ndarray, optional
         Each photo's certain ground, when made already.
+    hsvs : list of ndarray, optional
+        Each photo in HSV (``perception.segment.hsv_image``), when made already.
 
     Returns
     -------
@@ -264,7 +274,10 @@ def capture_evidence(photos, camera: Camera, settings, horizon: float, grounds=N
         The evidence rows, thinned.
     """
     grounds = [None] * len(photos) if grounds is None else grounds
-    parts = [column_evidence(p.rgb, p.position, p.yaw, camera, settings, g) for p, g in zip(photos, grounds)]
+    hsvs = [None] * len(photos) if hsvs is None else hsvs
+    parts = [
+        column_evidence(p.rgb, p.position, p.yaw, camera, settings, g, hsv) for p, g, hsv in zip(photos, grounds, hsvs)
+    ]
     ev = np.vstack(parts) if parts else np.zeros((0, 3))
     if len(ev) == 0:
         return ev

@@ -57,7 +57,7 @@ from uavplan.mapping.points import xy as point_xy
 from uavplan.mapping.rectangle import Rectangle
 from uavplan.perception.camera import Camera
 from uavplan.perception.evidence import capture_evidence
-from uavplan.perception.segment import check_image, ground_mask
+from uavplan.perception.segment import check_image, ground_mask, hsv_image
 from uavplan.perception.synthetic import Photo
 
 MIN_CORNER_DEG = 60.0  # the sharpest obstacle corner assumed (rectangles have 90)
@@ -318,7 +318,9 @@ def _fill_wedges(out, mask, azimuth, wedge_per_m, altitude, turn, width):
             out[q] = got[q]
 
 
-def certain_ground(photos: list[Photo], camera: Camera, settings: ExtractionSettings) -> list[np.ndarray]:
+def certain_ground(
+    photos: list[Photo], camera: Camera, settings: ExtractionSettings, hsvs: list | None = None
+) -> list[np.ndarray]:
     """Each photo's pixels certainly showing the ground (``perception.segment.ground_mask``),
     nothing at or above the horizon; the photos checked.
 
@@ -330,6 +332,9 @@ def certain_ground(photos: list[Photo], camera: Camera, settings: ExtractionSett
         The camera's intrinsics and mounting.
     settings : ExtractionSettings
         The extractor's margins and limits.
+    hsvs : list, optional
+        Filled with each photo in HSV (``perception.segment.hsv_image``), for the evidence's
+        facade masks to read again.
 
     Returns
     -------
@@ -349,7 +354,10 @@ def certain_ground(photos: list[Photo], camera: Camera, settings: ExtractionSett
             raise InputError(
                 f"pose must be finite and above the ground, got {photo.position}, yaw {photo.yaw}", None, f"photos[{k}]"
             )
-        mask = ground_mask(rgb, blur_px=settings.blur_px, erode_px=settings.erode_px)
+        hsv = hsv_image(rgb)
+        if hsvs is not None:
+            hsvs.append(hsv)
+        mask = ground_mask(rgb, blur_px=settings.blur_px, erode_px=settings.erode_px, hsv=hsv)
         mask[np.arange(camera.height) <= horizon_row + 1] = False  # above (and at) the horizon nothing is ground
         masks.append(mask)
     return masks
@@ -658,7 +666,8 @@ def extract(
         raise InputError(f"must be finite and > 0, got {horizon!r}", None, "horizon")
     center = point_xy(photos[0].position)
     fine_deg = fine_bin_deg(camera, settings)
-    grounds = certain_ground(photos, camera, settings)
+    hsvs: list = []
+    grounds = certain_ground(photos, camera, settings, hsvs)
     ranges = certified_ranges(photos, grounds, camera, horizon, settings)
     ranges = heading_window(ranges, heading_bins(3 * settings.heading_sigma_deg, fine_deg))
     gnss = 3 * settings.gnss_sigma_m
@@ -670,7 +679,7 @@ def extract(
         if r < horizon:
             a0, a1 = math.radians(s * settings.sector_deg), math.radians((s + 1) * settings.sector_deg)
             rects.append(sector_rectangle(center, max(0.0, r), horizon + gnss, a0, a1, grow=gnss))
-    evidence = capture_evidence(photos, camera, settings, horizon, grounds)
+    evidence = capture_evidence(photos, camera, settings, horizon, grounds, hsvs)
     return Extraction(
         center,
         float(horizon),

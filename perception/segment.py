@@ -64,7 +64,26 @@ def check_image(rgb, name: str = "image", shape: tuple[int, int] | None = None) 
     return a
 
 
-def ground_mask(rgb: np.ndarray, *, blur_px: int = 0, erode_px: int = 1, erode_rows_px: int = 0) -> np.ndarray:
+def hsv_image(rgb: np.ndarray) -> np.ndarray:
+    """The photo in OpenCV's HSV (H 0-180, S and V 0-255, uint8), which both the ground and the
+    facade masks read: converted once per photo, handed to both.
+
+    Parameters
+    ----------
+    rgb : ndarray, shape (H, W, 3)
+        An RGB photo, uint8.
+
+    Returns
+    -------
+    ndarray, shape (H, W, 3)
+        Its HSV.
+    """
+    return cv2.cvtColor(check_image(rgb), cv2.COLOR_RGB2HSV)
+
+
+def ground_mask(
+    rgb: np.ndarray, *, blur_px: int = 0, erode_px: int = 1, erode_rows_px: int = 0, hsv: np.ndarray | None = None
+) -> np.ndarray:
     """Boolean (H, W): pixels certainly showing the ground, eroded by ``erode_px`` columns
     and ``erode_rows_px`` rows each side (outside the frame counts as not ground).
 
@@ -78,16 +97,18 @@ def ground_mask(rgb: np.ndarray, *, blur_px: int = 0, erode_px: int = 1, erode_r
         Columns eroded each side.
     erode_rows_px : int
         Rows eroded each side.
+    hsv : ndarray, optional
+        ``hsv_image(rgb)``, when already made (used only without blur).
 
     Returns
     -------
     ndarray of bool, shape (H, W)
         The mask.
     """
-    a = check_image(rgb)
     if blur_px > 1:
-        a = cv2.GaussianBlur(a, (blur_px | 1, blur_px | 1), 0)
-    hsv = cv2.cvtColor(a, cv2.COLOR_RGB2HSV)
+        hsv = cv2.cvtColor(cv2.GaussianBlur(check_image(rgb), (blur_px | 1, blur_px | 1), 0), cv2.COLOR_RGB2HSV)
+    elif hsv is None:
+        hsv = hsv_image(rgb)
     mask = cv2.inRange(hsv, (HUE_RANGE[0], MIN_SATURATION, MIN_VALUE), (HUE_RANGE[1], 255, 255))
     if erode_px > 0 or erode_rows_px > 0:
         # outside the frame is unknown, so not ground: OpenCV's default border would keep the edges
@@ -151,7 +172,7 @@ def _roof_or_sky(rgb, roof, limit, chroma_limit):
     return out
 
 
-def facade_mask(rgb: np.ndarray, roof_or_sky: np.ndarray | None = None) -> np.ndarray:
+def facade_mask(rgb: np.ndarray, roof_or_sky: np.ndarray | None = None, hsv: np.ndarray | None = None) -> np.ndarray:
     """Boolean (H, W): pixels that certainly show a facade: not ground-like, not roof or sky
     (``roof_or_sky``: that mask, if already at hand).
 
@@ -161,6 +182,8 @@ def facade_mask(rgb: np.ndarray, roof_or_sky: np.ndarray | None = None) -> np.nd
         An RGB photo, uint8.
     roof_or_sky : ndarray of bool, optional
         ``roof_or_sky_mask(rgb)``, when already computed.
+    hsv : ndarray, optional
+        ``hsv_image(rgb)``, when already made.
 
     Returns
     -------
@@ -168,6 +191,6 @@ def facade_mask(rgb: np.ndarray, roof_or_sky: np.ndarray | None = None) -> np.nd
         The mask.
     """
     a = check_image(rgb)
-    hsv = cv2.cvtColor(a, cv2.COLOR_RGB2HSV)
+    hsv = hsv_image(a) if hsv is None else hsv
     ground_like = cv2.inRange(hsv, (GROUND_LIKE_HUE[0], 60, 30), (GROUND_LIKE_HUE[1], 255, 255)) > 0
     return ~ground_like & ~(roof_or_sky_mask(a) if roof_or_sky is None else roof_or_sky)
