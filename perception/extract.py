@@ -270,15 +270,21 @@ def _first_wedge_below(azimuth, v, lo, hi, bound):
 
 
 @njit(cache=True)
-def _fill_wedges(out, mask, azimuth, wedge_per_m, altitude, turn, width):
+def _fill_wedges(out, mask, azimuth, wedge_per_m, altitude, turn, width, az_range):
     """Step 1 for one photo (see ``certified_ranges``): rows top down, each row's runs of
     ground pixels, a run of pixels u..e spanning the spokes 2 u .. 2 e + 2 (left edge to right
     edge); a bin a run covers wholly, and no run of a higher row did, takes the least reach of
     the run's wedges overlapping it (a higher row sees farther in the same direction); ``out``
-    keeps per bin the most over photos."""
+    keeps per bin the most over photos. ``az_range`` is (least, most) of ``azimuth``: over the
+    bins between, a "next bin not yet taken" list lets a run pass the bins higher rows took at
+    once instead of one by one (every row's run spans hundreds of them)."""
     n = len(out)
     rows, cols = mask.shape
     got = np.full(n, -1.0)
+    base = int(math.floor((az_range[0] + turn) / width)) - 1
+    span = int(math.ceil((az_range[1] + turn) / width)) + 2 - base
+    skip = span < n  # the bins a photo can cover, numbered from base, are distinct bins
+    nxt = np.arange(span + 1) if skip else np.zeros(1, np.int64)
     for v in range(rows):
         u = 0
         while u < cols:
@@ -295,7 +301,14 @@ def _fill_wedges(out, mask, azimuth, wedge_per_m, altitude, turn, width):
             q = first
             while q <= last:  # each stretch of bins no higher row covered
                 if got[q % n] >= 0:
-                    q += 1
+                    if not skip:
+                        q += 1
+                        continue
+                    i = q - base  # the next bin not yet taken, halving the list's paths
+                    while nxt[i] != i:
+                        nxt[i] = nxt[nxt[i]]
+                        i = nxt[i]
+                    q = base + i
                     continue
                 qa = q
                 while q < last and got[(q + 1) % n] < 0:
@@ -304,6 +317,8 @@ def _fill_wedges(out, mask, azimuth, wedge_per_m, altitude, turn, width):
                 k = _first_wedge_below(azimuth, v, j0, j1 - 1, (q + 1) * width - turn)
                 for b in range(qa, q + 1):
                     got[b % n] = np.inf
+                    if skip:
+                        nxt[b - base] = b - base + 1
                 while k < j1 and azimuth[v, k] + turn >= qa * width:
                     lo = max(qa, int(math.floor((azimuth[v, k + 1] + turn) / width)))
                     hi = min(q, int(math.floor((azimuth[v, k] + turn) / width)))
@@ -407,9 +422,10 @@ def certified_ranges(
     fine = math.radians(fine_bin_deg(camera, settings))
     best = np.zeros(int(round(2 * math.pi / fine)))
     azimuth, wedge_per_m = pixel_geometry(camera)
+    az_range = (float(azimuth.min()), float(azimuth.max()))
     for photo, mask in zip(photos, grounds):
         turn = math.remainder(photo.yaw, 2 * math.pi) % (2 * math.pi)
-        _fill_wedges(best, mask, azimuth, wedge_per_m, float(photo.position[2]), turn, fine)
+        _fill_wedges(best, mask, azimuth, wedge_per_m, float(photo.position[2]), turn, fine, az_range)
     return np.minimum(best, horizon)
 
 

@@ -458,6 +458,14 @@ MUTANTS = (
         ("tests/mission/test_fast_paths.py",),
     ),
     Mutant(
+        "ground_wedges_skip_one_bin_too_many",
+        "perception fast path",
+        "perception/extract.py",
+        "                        nxt[b - base] = b - base + 1",
+        "                        nxt[b - base] = min(b - base + 2, span)",
+        ("tests/perception",),
+    ),
+    Mutant(
         "gauss_markov_tau_doubled",
         "pose model",
         "mission/pose.py",
