@@ -463,7 +463,7 @@ MUTANTS = (
         "perception/extract.py",
         "                        nxt[b - base] = b - base + 1",
         "                        nxt[b - base] = min(b - base + 2, span)",
-        ("tests/perception",),
+        ("tests/perception/test_extract_steps.py",),
     ),
     Mutant(
         "gauss_markov_tau_doubled",
