@@ -279,7 +279,8 @@ def last_along_in_box(path: np.ndarray, bounds) -> float:
         t0 = np.where(still, t0, np.maximum(t0, np.minimum(ta, tb)))
         t1 = np.where(still, t1, np.minimum(t1, np.maximum(ta, tb)))
     hits &= t0 <= t1
-    return float(np.max((starts + t1 * lengths)[hits])) if hits.any() else -math.inf
+    # only the segments that meet the box: their t1 lies in [0, 1] (the others' can overflow)
+    return float(np.max(starts[hits] + t1[hits] * lengths[hits])) if hits.any() else -math.inf
 
 
 def leave_point(path: np.ndarray, region: BaseGeometry) -> tuple[np.ndarray, float, np.ndarray | None]:
