@@ -256,6 +256,26 @@ def pixel_geometry(camera: Camera) -> tuple[np.ndarray, np.ndarray]:
     return azimuth, wedge
 
 
+@functools.lru_cache(maxsize=8)
+def azimuth_range(camera: Camera) -> tuple[float, float]:
+    """The least and the most spoke direction of ``pixel_geometry(camera)``'s azimuths (rad):
+    the span of bins one photo can cover (``_fill_wedges``). The same for every photo of a
+    camera, so computed once.
+
+    Parameters
+    ----------
+    camera : Camera
+        The camera's intrinsics and mounting.
+
+    Returns
+    -------
+    tuple of float
+        (least, most) direction (rad).
+    """
+    azimuth, _ = pixel_geometry(camera)
+    return float(azimuth.min()), float(azimuth.max())
+
+
 @njit(cache=True)
 def _first_wedge_below(azimuth, v, lo, hi, bound):
     """The first wedge k in [lo, hi] whose far spoke (k + 1) points below ``bound``
@@ -422,7 +442,7 @@ def certified_ranges(
     fine = math.radians(fine_bin_deg(camera, settings))
     best = np.zeros(int(round(2 * math.pi / fine)))
     azimuth, wedge_per_m = pixel_geometry(camera)
-    az_range = (float(azimuth.min()), float(azimuth.max()))
+    az_range = azimuth_range(camera)
     for photo, mask in zip(photos, grounds):
         turn = math.remainder(photo.yaw, 2 * math.pi) % (2 * math.pi)
         _fill_wedges(best, mask, azimuth, wedge_per_m, float(photo.position[2]), turn, fine, az_range)

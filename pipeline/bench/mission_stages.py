@@ -175,6 +175,7 @@ def _growth_png(rows: list[dict], k: float, png) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    from matplotlib.ticker import ScalarFormatter
 
     fig, ax = plt.subplots(figsize=(6, 4.5), dpi=110)
     ax.loglog([r["in_view"] for r in rows], [r["per_iteration_s"] for r in rows], "o", label=f"k = {k:.2f}")
@@ -183,8 +184,6 @@ def _growth_png(rows: list[dict], k: float, png) -> None:
         ylabel="mission wall time per iteration (s)",
         title="uavplan bench mission --growth",
     )
-    from matplotlib.ticker import ScalarFormatter
-
     for axis in (ax.xaxis, ax.yaxis):
         axis.set_major_formatter(ScalarFormatter())
         axis.set_minor_formatter(ScalarFormatter())

@@ -12,7 +12,13 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from uavplan.perception.camera import Camera
-from uavplan.perception.extract import _fill_wedges, fixed_sector_ranges, inside_polygon, pixel_geometry
+from uavplan.perception.extract import (
+    _fill_wedges,
+    azimuth_range,
+    fixed_sector_ranges,
+    inside_polygon,
+    pixel_geometry,
+)
 
 CAMERA = Camera(width=64, height=48)
 
@@ -49,7 +55,7 @@ def test_wedges_never_exceed_the_unpruned_reference_and_lose_little(seed, turn, 
     width = math.radians(0.5 * math.degrees(math.atan(1 / CAMERA.focal)))
     n = int(round(2 * math.pi / width))
     fast = np.zeros(n)
-    _fill_wedges(fast, mask, azimuth, wedge, 15.0, turn, width, (float(azimuth.min()), float(azimuth.max())))
+    _fill_wedges(fast, mask, azimuth, wedge, 15.0, turn, width, azimuth_range(CAMERA))
     slow = reference_wedges(mask, azimuth, wedge, 15.0, turn, width, n)
     assert np.all(fast <= slow + 1e-9)  # the first run over a bin: never more than the best one
     assert np.all((fast > 0) == (slow > 0))  # every bin some run covers is filled
