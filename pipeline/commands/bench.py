@@ -138,6 +138,8 @@ def _mission(args: argparse.Namespace) -> int:
     check_output(args.json, "--json")
     per_block = _counts(args.growth, "--growth")
     if not per_block:
+        if args.plot:
+            raise InputError("draws the --growth runs: give --growth N,N,...", "command line", "--plot")
         return run_mission_bench(json_out=args.json)
     check_output(args.plot, "--plot")
     if args.seeds < 1:

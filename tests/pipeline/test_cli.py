@@ -187,6 +187,14 @@ def test_bench_counts_are_checked(capsys):
     assert "--growth: each must be >= 1, got -3" in capsys.readouterr().err
     assert main(["bench", "plan", "--sizes", "10", "--plot", "/proc/growth.png"]) == 2  # before any work
     assert "--plot" in capsys.readouterr().err
+    assert main(["bench", "mission", "--growth", "2,x"]) == 2
+    assert "--growth: expected whole numbers" in capsys.readouterr().err
+    assert main(["bench", "mission", "--growth", "2", "--seeds", "0"]) == 2
+    assert "--seeds: must be >= 1, got 0" in capsys.readouterr().err
+    assert main(["bench", "mission", "--plot", "m.png"]) == 2  # no --growth to draw
+    assert "--plot: draws the --growth runs" in capsys.readouterr().err
+    assert main(["bench", "mission", "--growth", "2", "--plot", "/proc/m.png"]) == 2  # before any work
+    assert "--plot" in capsys.readouterr().err
 
 
 def test_the_growth_plot_draws_each_family_with_its_exponent(tmp_path, monkeypatch):
