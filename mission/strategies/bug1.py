@@ -112,11 +112,10 @@ def contour_of(obstacle: shapely.Polygon, position, evidence: np.ndarray | None 
     if len(ev) == 0:
         return poly.exterior
     reach = 0.9 * float(np.hypot(*(ev[:, :2] - np.asarray(position, dtype=float)).T).min())
-    thin = shapely.union_all(shapely.buffer(shapely.points(ev[:, :2]), reach, quad_segs=4))
     side = next(
         (
             shapely.Polygon(r)
-            for piece in getattr(thin, "geoms", [thin])
+            for piece in walls_seen(ev, reach)  # the walls grown by less: the UAV stays outside them
             for r in piece.interiors
             if shapely.Polygon(r).contains(here)
         ),
