@@ -6,15 +6,19 @@ whether the start and each destination lie in one piece of what is left.
 
 The **band** (docs/navigation.md, "The band") is where no sensor with the scenario's stated
 3-sigma pose errors can decide. A capture's pose is off by up to ``g`` = 3 sigma of GNSS (m)
-and its heading by ``h`` = 3 sigma (rad), so a wall seen from the closest place the UAV may
-stand, rho away, is placed within ``m = g + rho tan h`` of where it is (1.5 + 0.52 m for the
-default noise and rho = 10 m). Then:
+and its heading by ``h`` = 3 sigma (rad). A UAV that keeps rho from everything it has not
+certified stands at least ``rho + m`` from a wall, so it sees a wall from no nearer, and the
+wall is placed within ``m = g + (rho + m) tan h`` of where it is: ``m = (g + rho tan h) /
+(1 - tan h)``, 2.14 m for the default noise and rho = 10 m (``pose_margin_m``). A wall seen
+is evidence within ``e = m + RANGE_FLOOR_M`` of it at best (``evidence_margin_m``: a wall
+foot's range is bracketed by at least the extractor's 1 m corner margin, half of it either
+way). Then:
 
 - ``way``: a way keeping rho + m exists: certifiable from close up;
 - ``band_way``: a rho-safe way exists, but none keeping rho + m (not certifiable);
-- ``band_closed``: no rho-safe way, but one keeping rho - m exists: walls shrunk by the least
+- ``band_closed``: no rho-safe way, but one keeping rho - e exists: walls shrunk by the least
   evidence uncertainty would leave a way (not provable);
-- ``closed``: not even a way keeping rho - m: provable.
+- ``closed``: not even a way keeping rho - e: provable.
 
 A destination closer to a wall than rho + m is not certifiable either (``band_way`` when it is
 at least rho away). The expected ending also weighs the battery: with less energy than the
@@ -39,6 +43,10 @@ AMPLE = 3.0
 that must find the way (a Bug1 lap alone can cost three times the optimum); between 1 and this,
 ``energy`` and ``reached`` are both right."""
 LABELS = (WAY, BAND_WAY, BAND_CLOSED, CLOSED)
+RANGE_FLOOR_M = 0.5
+"""Half the narrowest range bracket of a wall foot (m): the extractor places a foot between the
+last ground pixel's ray less its 1 m corner margin and the first facade pixel's
+(docs/perception.md), so a wall seen is never placed more tightly than this either way."""
 MAX_CORNERS = 15_000
 """The most buffer corners the visibility graph takes (its pairs grow as the square: 15000 corners
 are 10^8 segments, several GB with GEOS; the long_trip family's towns reach 14,100); a bigger
@@ -74,7 +82,8 @@ def tall_buildings(scenario) -> BaseGeometry:
 
 
 def pose_margin_m(scenario) -> float:
-    """``m`` (m): 3 sigma of GNSS plus the 3-sigma heading error at rho.
+    """``m`` (m): 3 sigma of GNSS plus the 3-sigma heading error at the range ``rho + m`` a UAV
+    keeping rho from the uncertain sees a wall from (the fixed point of ``m = g + (rho + m) tan h``).
 
     Parameters
     ----------
@@ -87,8 +96,24 @@ def pose_margin_m(scenario) -> float:
         The margin (m).
     """
     g = 3 * scenario.noise.gnss_sigma_m
-    h = math.radians(3 * scenario.noise.heading_sigma_deg)
-    return g + scenario.rho * math.tan(h)
+    t = math.tan(math.radians(3 * scenario.noise.heading_sigma_deg))
+    return (g + scenario.rho * t) / (1 - t)
+
+
+def evidence_margin_m(scenario) -> float:
+    """``e`` (m): the least uncertainty of a wall seen, ``m`` plus ``RANGE_FLOOR_M``.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The parsed scenario.
+
+    Returns
+    -------
+    float
+        The margin (m).
+    """
+    return pose_margin_m(scenario) + RANGE_FLOOR_M
 
 
 def joined(tall: BaseGeometry, a, b, clearance: float) -> bool:
@@ -120,7 +145,7 @@ def joined(tall: BaseGeometry, a, b, clearance: float) -> bool:
     return any(p.covers(pa) and p.covers(pb) for p in getattr(free, "geoms", [free]))
 
 
-def place_label(tall: BaseGeometry, a, b, rho: float, margin: float) -> str:
+def place_label(tall: BaseGeometry, a, b, rho: float, margin: float, proof_margin: float | None = None) -> str:
     """The label of the way from ``a`` to ``b`` (``LABELS``).
 
     Parameters
@@ -132,18 +157,21 @@ def place_label(tall: BaseGeometry, a, b, rho: float, margin: float) -> str:
     rho : float
         The safety distance (m).
     margin : float
-        ``m`` (m).
+        ``m`` (m): what certifying a way costs beside a wall.
+    proof_margin : float or None
+        ``e`` (m): the least uncertainty of a wall seen; None: ``margin``.
 
     Returns
     -------
     str
         ``way``, ``band_way``, ``band_closed`` or ``closed``.
     """
+    e = margin if proof_margin is None else proof_margin
     if joined(tall, a, b, rho + margin):
         return WAY
     if joined(tall, a, b, rho):
         return BAND_WAY
-    return BAND_CLOSED if joined(tall, a, b, max(rho - margin, 1e-3)) else CLOSED
+    return BAND_CLOSED if joined(tall, a, b, max(rho - e, 1e-3)) else CLOSED
 
 
 def optimum_length_m(raw: dict, quad_segs: int = 16) -> float | None:
@@ -208,7 +236,8 @@ def label_scene(raw: dict) -> dict:
     Returns
     -------
     dict
-        ``label`` (of the hardest destination), ``labels`` (per destination), ``margin_m``,
+        ``label`` (of the hardest destination), ``labels`` (per destination), ``margin_m`` (m),
+        ``proof_margin_m`` (e),
         ``target_clearance_m`` (of the first destination), ``optimum_m`` (None without a way),
         ``battery_short`` (the battery cannot take the shortest way there and back; the optimum is
         only sought where a detour of 4x the straight line could make it so) and
@@ -217,8 +246,8 @@ def label_scene(raw: dict) -> dict:
     """
     s = _parsed(raw)
     tall = tall_buildings(s)
-    m = pose_margin_m(s)
-    labels = [place_label(tall, s.start, d.point, s.rho, m) for d in s.destinations]
+    m, e = pose_margin_m(s), evidence_margin_m(s)
+    labels = [place_label(tall, s.start, d.point, s.rho, m, e) for d in s.destinations]
     worst = max(labels, key=LABELS.index)
     straight = math.dist(s.start, s.destinations[0].point)
     could_be_short = s.battery_j < 2 * 4 * straight * s.energy_per_m  # else no detour makes it short
@@ -244,6 +273,7 @@ def label_scene(raw: dict) -> dict:
         "label": worst,
         "labels": labels,
         "margin_m": m,
+        "proof_margin_m": e,
         "target_clearance_m": float(tall.distance(shapely.Point(s.destinations[0].point)))
         if not tall.is_empty
         else math.inf,

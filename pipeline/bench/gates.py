@@ -210,7 +210,8 @@ def run_gates_bench(
     rows = map_runs(one_gate, items, workers=workers, scheduler=scheduler, desc="gates")
     wall = time.perf_counter() - t0
     margin = next(r["margin_m"] for r in rows if r["margin_m"] is not None)
-    label_edges = (2 * (RHO - margin), 2 * (RHO + margin))
+    proof_margin = next(r["proof_margin_m"] for r in rows if r.get("proof_margin_m") is not None)
+    label_edges = (2 * (RHO - proof_margin), 2 * (RHO + margin))
     result = edges(rows)
     table = [["strategy", "width m", "label", "reached", "no_path", "unresolved", "other", "wrong"]]
     for st, res in result.items():
@@ -222,7 +223,10 @@ def run_gates_bench(
     print_table(table)
     print()
     low, high = label_edges
-    print(f"labels (m = {margin:.2f} m): provable below {low:.2f} m, certifiable from {high:.2f} m")
+    print(
+        f"labels (m = {margin:.2f} m, e = {proof_margin:.2f} m): provable below {low:.2f} m, "
+        f"certifiable from {high:.2f} m"
+    )
     for st, res in result.items():
 
         def f(v):
@@ -242,6 +246,7 @@ def run_gates_bench(
             "by_width": {st: {f"{w:g}": c for w, c in res["by_width"].items()} for st, res in result.items()},
             "label_edges_m": list(label_edges),
             "margin_m": margin,
+            "proof_margin_m": proof_margin,
             "wrong_claims": claims,
             "contacts": contacts,
             "quick": quick,

@@ -13,7 +13,12 @@ from uavplan.mapping.scenes import families as fam
 from uavplan.mapping.scenes.labels import BAND_CLOSED, BAND_WAY, CLOSED, LABELS, WAY, label_scene, optimum_length_m
 
 SEEDS = range(4)
-MARGIN = 1.5 + 10.0 * math.tan(math.radians(3.0))  # 3 sigma GNSS + rho tan(3 sigma heading), default noise
+# default noise: 3 sigma GNSS + (rho + m) tan(3 sigma heading), solved for m (the UAV sees a wall
+# from no nearer than rho + m); a wall seen is placed no tighter than half of the extractor's 1 m
+# corner margin beyond that
+TAN_H = math.tan(math.radians(3.0))
+MARGIN = (1.5 + 10.0 * TAN_H) / (1 - TAN_H)
+PROOF_MARGIN = MARGIN + 0.5
 
 
 def _tall(raw):
@@ -39,24 +44,26 @@ def _width_label(width, rho=10.0):
         return WAY
     if width > 2 * rho + 0.05:
         return BAND_WAY
-    if width > 2 * (rho - MARGIN) + 0.05:
+    if width > 2 * (rho - PROOF_MARGIN) + 0.05:
         return BAND_CLOSED
     return CLOSED
 
 
 def _near_an_edge(width):
-    return min(abs(width - 2 * (10 + MARGIN)), abs(width - 20), abs(width - 2 * (10 - MARGIN))) < 0.1
+    return min(abs(width - 2 * (10 + MARGIN)), abs(width - 20), abs(width - 2 * (10 - PROOF_MARGIN))) < 0.1
 
 
 def test_a_gate_is_labelled_by_its_width():
     checked = set()
-    for seed in range(40):
+    for seed in range(200):  # until every label is met (closed gates, under 14.7 m, are 1 in 20)
         raw = fam.gap(seed)
         width = float(raw["description"].split("gate ")[1].split(" m")[0])
         if _near_an_edge(width):  # a drawn width within 5 cm of a label's edge: either label is right
             continue
         assert label_scene(raw)["label"] == _width_label(width), (seed, width)
         checked.add(_width_label(width))
+        if checked == set(LABELS) and seed >= 40:
+            break
     assert checked == set(LABELS)  # the draws span the band and both sides of it
 
 
