@@ -17,7 +17,7 @@ from shapely.geometry.base import BaseGeometry
 from uavplan.mapping.codec import Codec, TextEnum
 from uavplan.mapping.known_map import KnownMap
 
-MARGIN = 1.01  # the offset is drawn with chords, which cut inside its arcs by < 0.2 %: keep 1 % spare
+MARGIN = 1.005  # GEOS draws the offset with chords and joins, which cut inside it by up to 0.22 %: 0.5 % spare
 
 
 class TargetKind(TextEnum):

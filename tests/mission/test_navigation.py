@@ -2,6 +2,7 @@
 spiral, the closed courtyard; the no-path proof's soundness; the escape; the energy rule."""
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -76,7 +77,7 @@ def test_the_papers_rule_gives_the_closest_reachable_point():
     known = KnownMap(disk((0, 0), 150), disk((0, 0), 150))
     c = choice(known, (0, 0), (700, 0), Strategy.CLOSEST)
     assert c.target.kind == TargetKind.CLOSEST
-    assert c.target.point[0] == pytest.approx(150 - 10.0 * 1.01 - 2.5, abs=0.1) and abs(c.target.point[1]) < 0.1
+    assert c.target.point[0] == pytest.approx(150 - 10.0 * 1.005 - 2.5, abs=0.05) and abs(c.target.point[1]) < 0.1
 
 
 def test_the_u_is_a_local_minimum_for_the_papers_rule_but_not_for_free_space():
@@ -198,7 +199,7 @@ def test_the_proof_is_sound(rects, u, seed):
 def test_escape_from_a_little_inside_rho():
     known = KnownMap(disk((0, 0), 150).difference(shapely.box(10, -50, 40, 50)), disk((0, 0), 150))
     out = escape_point(known, (1.0, 0.0), RHO)  # 9 m from the blocked box
-    assert out.distance_m == pytest.approx(10 * 1.01 - 9.0, abs=0.05) and out.point[0] < 1.0
+    assert out.distance_m == pytest.approx(10 * 1.005 - 9.0, abs=0.02) and out.point[0] < 1.0
     assert escape_point(known, (-30.0, 0.0), RHO).distance_m == 0.0
 
 
@@ -269,6 +270,23 @@ def test_a_place_is_looked_at_from_the_nearest_safe_pose_before_it_is_given_up()
     again = choice(known_around(there, COURTYARD_24), there, (160.0, 0.0), state=c.state)
     assert again.verdict == Verdict.UNRESOLVED  # looked at once: now given up, and named
     assert again.places and again.places[0].width_m is not None and abs(again.places[0].width_m - 24.0) < 3.0
+
+
+def test_a_place_is_looked_at_again_only_from_a_nearer_pose():
+    """A second look at the same place needs a pose at least rho / 5 nearer to it than every
+    earlier look's: asked again with the same map, the same pose is no nearer (given up); had
+    the earlier look stood 5 m farther, this one is nearer and goes."""
+    at = (80.0, 14.0)
+    known = known_around(at, COURTYARD_24)
+    first = choice(known, at, (160.0, 0.0))
+    assert first.target.kind == TargetKind.LOOK and len(first.state.looked[0]) == 3
+    x, y, d = first.state.looked[0]
+    assert d == pytest.approx(math.dist(first.target.point, (x, y)))
+    same = choice(known, at, (160.0, 0.0), state=first.state)  # asked again from where it stood
+    assert same.verdict == Verdict.UNRESOLVED and same.state.given_up
+    farther = replace(first.state, looked=((x, y, d + 5.0),))
+    again = choice(known, at, (160.0, 0.0), state=farther)
+    assert again.target.kind == TargetKind.LOOK and again.target.point == pytest.approx(first.target.point, abs=0.5)
 
 
 def _ring_contour_case(mouth: float):
