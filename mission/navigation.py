@@ -48,11 +48,16 @@ from uavplan.mission.strategies.free_space import (
     leave_point,
     optimistic_path,
     region_length,
+    throat,
 )
 from uavplan.mission.targets import MARGIN, NoReachableRegion, Target, TargetKind, reachable_region, target_of
 
 PROGRESS_RHO = 0.5  # a step shorter than half of rho (m) toward the target is no progress
 DETOUR = 1.5  # free-space: explore for a way this much shorter than the certified one (and a half horizon)
+LOOK_WINDOW_RHO = 3.0  # a look aims at the way's throat within 3 rho past where it leaves reach
+LOOK_STEP_RHO = 0.2  # a place is looked at again from a pose at least rho / 5 nearer to it
+LOOK_INSET_RHO = 0.05  # a look pose lies rho / 20 inside the reachable region's edge
+BESIDE_RHO = 0.5  # the optimistic way is followed while within rho / 2 of the reachable region
 MAX_GIVE_UPS = 12  # places given up in one iteration before the free-space strategy says unresolved
 MARGIN_REACH = 3.0  # the target point moves inward by the tracking margin when that costs < 3 margins
 
@@ -76,7 +81,8 @@ class NavigationState(Codec):
     strategy: Strategy = Strategy.FREE_SPACE
     given_up: tuple[tuple[float, float], ...] = ()
     bug1: Bug1State = field(default_factory=Bug1State)
-    looked: tuple[tuple[float, float], ...] = ()  # places looked at from close up before a give-up
+    # places looked at from close up before a give-up: (x, y, the look pose's distance from it), m
+    looked: tuple[tuple[float, ...], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -225,17 +231,30 @@ def free_space_step(situation: TargetInput, region) -> TargetChoice:
                 f"the optimistic way ({shapely.LineString(path).length:.0f} m) leaves certified space "
                 f"after {along:.0f} m",
             )
+        beside = _beside_leave_point(situation, path, region)
+        if beside is not None:
+            state = replace(situation.state, given_up=tuple(zones))
+            return _go(
+                situation,
+                beside,
+                TargetKind.LEAVE_POINT,
+                state,
+                f"the optimistic way ({shapely.LineString(path).length:.0f} m) runs beside certified space: "
+                "following it there",
+            )
         place = give_up_place(path, point, situation.rho)
-        look = _look_pose(situation, region, place)
+        aim = throat(path, situation.known.evidence, point, LOOK_WINDOW_RHO * situation.rho) or place
+        look = _look_pose(situation, region, aim)
         if look is not None:
-            state = replace(situation.state, given_up=tuple(zones), looked=(*situation.state.looked, place))
+            seen_from = (*aim, math.dist(look, aim))
+            state = replace(situation.state, given_up=tuple(zones), looked=(*situation.state.looked, seen_from))
             return _go(
                 situation,
                 look,
                 TargetKind.LOOK,
                 state,
-                f"the place at ({place[0]:.0f}, {place[1]:.0f}) m could not be certified from here: "
-                "looking at it from the nearest safe pose before giving it up",
+                f"the place at ({aim[0]:.0f}, {aim[1]:.0f}) m could not be certified from here: "
+                f"looking at it from the nearest safe pose, {seen_from[2]:.0f} m from it, before giving it up",
             )
         zones.append(place)
     return _stop(
@@ -245,18 +264,54 @@ def free_space_step(situation: TargetInput, region) -> TargetChoice:
     )
 
 
-def _look_pose(situation: TargetInput, region, place) -> tuple[float, float] | None:
-    """Where to look at a place about to be given up: the reachable point nearest to it (moved
-    in by the tracking margin), when the place was not looked at already (within a give-up disk)
-    and that point is at least rho / 2 from where the UAV stands (from here it saw it already).
-    A capture from there sees the place's walls at the shortest range the UAV may have, where
-    the heading's share of the margins is smallest."""
+def _beside_leave_point(situation: TargetInput, path, region) -> tuple[float, float] | None:
+    """Where the optimistic way, followed within ``BESIDE_RHO * rho`` of the reachable region,
+    leaves that band, moved onto the region (``_nearest_inset``), when that is progress (rho / 2
+    from the UAV); None otherwise. The optimistic way keeps only rho - u from the walls seen, so
+    down a corridor or out of a bay it can run a few metres outside the reachable region all
+    along while the region itself goes the same way: its leave point would then be where the
+    UAV stands, and the place ahead given up, although the region leads on."""
+    band = region.buffer(BESIDE_RHO * situation.rho, quad_segs=4)
+    leave, _, _ = leave_point(path, band)
+    point = _nearest_inset(situation, region, (float(leave[0]), float(leave[1])))
+    return point if math.dist(point, situation.position) >= PROGRESS_RHO * situation.rho else None
+
+
+def _nearest_inset(situation: TargetInput, region, aim) -> tuple[float, float]:
+    """The reachable point nearest to ``aim``, ``LOOK_INSET_RHO * rho`` inside the region's edge
+    (a point drawn on the edge may fall a hair inside rho), m."""
+    try:
+        inset = reachable_region(situation.known, situation.position, situation.rho, LOOK_INSET_RHO * situation.rho)
+    except NoReachableRegion:
+        inset = region
+    q = nearest_points(inset if not inset.is_empty else region, shapely.Point(aim))[0]
+    return (float(q.x), float(q.y))
+
+
+def _look_pose(situation: TargetInput, region, aim) -> tuple[float, float] | None:
+    """Where to look at a place about to be given up: the reachable point nearest to ``aim``
+    (the way's throat there, ``throat``). A capture from there sees the place's walls at the
+    shortest range the UAV may have, where the heading's share of the margins is smallest, and
+    a gate from in front, down its axis. It is not moved in by the tracking margin (only by
+    ``LOOK_INSET_RHO``): in front of a gate the reachable region is a spike and that would
+    cost metres of range; a UAV that ends the look inside rho of what is uncertified plans its
+    way out (``escape``).
+
+    A place is looked at again while each look comes closer: when every earlier look at it
+    (within a give-up disk) stood at least ``LOOK_STEP_RHO * rho`` farther from it than this
+    pose does (a look certifies more, the reachable region grows toward the place, the next
+    pose is nearer: a gate is approached look by look; the distances fall by a fixed step, so
+    this ends). None when no such pose exists, or it is that close to where the UAV stands
+    (from here it saw it already): the place is then given up."""
     radius = GIVE_UP_RADIUS_RHO * situation.rho
-    if any(math.dist(place, q) <= radius for q in situation.state.looked):
+    step = LOOK_STEP_RHO * situation.rho
+    look = _nearest_inset(situation, region, aim)
+    d = math.dist(look, aim)
+    looked = situation.state.looked
+    earlier = [seen[2] if len(seen) > 2 else 0.0 for seen in looked if math.dist(aim, seen[:2]) <= radius]
+    if earlier and d > min(earlier) - step:
         return None
-    q = nearest_points(region, shapely.Point(place))[0]
-    look = _with_margin(situation, (float(q.x), float(q.y)))
-    return look if math.dist(look, situation.position) >= PROGRESS_RHO * situation.rho else None
+    return look if math.dist(look, situation.position) >= step else None
 
 
 def _bug1_unproven(situation: TargetInput, region, why: str) -> TargetChoice:
@@ -440,9 +495,10 @@ def choose_target(situation: TargetInput) -> TargetChoice:
 def _near_target(situation: TargetInput, region) -> TargetChoice | None:
     """A destination in certified free space but too close to what is not (a wall, a shadow):
     ``no_path`` if the walls seen prove it closer than rho to one; else go to the nearest
-    certifiable point (the reachable point nearest to it, moved in by the tracking margin, when
-    that is within rho of it: every reachable point is rho from what is not certified free, so
-    the straight line between them is certified too); once the UAV stands there,
+    certifiable point (the reachable point nearest to it, just inside the region's edge,
+    ``_nearest_inset``, when that is within rho of it), while that brings the UAV at least
+    ``LOOK_STEP_RHO * rho`` nearer: each capture from nearer the wall certifies the ground
+    closer to it, so the approach goes on look by look; once no such step is left,
     ``unresolved``, saying how close it could safely get (the mission has ended ``reached``
     before if that is within the arrival tolerance). None when the destination is not such a
     place: the strategy goes on.
@@ -466,10 +522,10 @@ def _near_target(situation: TargetInput, region) -> TargetChoice | None:
     proof = prove_no_path(situation.known.evidence, situation.position, situation.target, situation.rho)
     if proof.separated:  # closer than rho to a wall seen: no rho-safe way to it at all
         return TargetChoice(Verdict.NO_PATH, None, situation.state, f"proven: {proof.reason}")
-    point = _with_margin(situation, (float(q.x), float(q.y)))
+    point = _nearest_inset(situation, region, situation.target)
     clearance = float(situation.known.free.boundary.distance(target))
     needed = situation.rho * MARGIN + situation.margin_m
-    if math.dist(point, situation.position) >= PROGRESS_RHO * situation.rho:
+    if _progress(situation, point) >= LOOK_STEP_RHO * situation.rho:
         return _go(
             situation,
             point,

@@ -466,6 +466,22 @@ MUTANTS = (
         ("tests/perception/test_extract_steps.py",),
     ),
     Mutant(
+        "look_aims_at_the_way_not_the_gate_centre",
+        "look before giving up",
+        "mission/strategies/free_space.py",
+        "            best, middle = r[a] + r[b], (walls[a] + walls[b]) / 2",
+        "            best, middle = r[a] + r[b], p",
+        ("tests/mission/test_look_throat.py",),
+    ),
+    Mutant(
+        "look_again_from_no_nearer_pose",
+        "look before giving up",
+        "mission/navigation.py",
+        "    if earlier and d > min(earlier) - step:",
+        "    if earlier and d > min(earlier) + step:",
+        ("tests/mission/test_navigation.py",),
+    ),
+    Mutant(
         "gauss_markov_tau_doubled",
         "pose model",
         "mission/pose.py",

@@ -358,6 +358,57 @@ def give_up_place(path: np.ndarray, point, rho: float) -> tuple[float, float]:
     return (float(q.x), float(q.y))
 
 
+def throat(path: np.ndarray, evidence: np.ndarray, point, window_m: float) -> tuple[float, float] | None:
+    """Where the way past ``point`` squeezes most between the walls seen: along ``path``, up to
+    ``window_m`` (m) past ``point``, the cross-section with the least width between the nearest
+    wall point on its left and the nearest on its right (both within ``window_m``); its middle,
+    halfway between those two points (a gate's centre, a corridor's narrowest place). That is
+    what a look must see from close up: the ground beside both walls there. None when no
+    cross-section there has walls on both sides.
+
+    Parameters
+    ----------
+    path : ndarray, shape (K, 2)
+        The optimistic way (m).
+    evidence : ndarray, shape (K, 3)
+        Walls seen: rows ``x, y, u`` (m).
+    point : tuple of float
+        Where the way leaves the reachable region (m).
+    window_m : float
+        How far past ``point`` to look along the way, and for walls beside it (m).
+
+    Returns
+    -------
+    tuple of float or None
+        The throat's middle (m).
+    """
+    ev = evidence_array(evidence)
+    line = shapely.LineString(path)
+    s0 = line.project(shapely.Point(point))
+    s = np.arange(s0, min(s0 + window_m, line.length), SAMPLE_M)
+    if not len(ev) or len(s) < 2:
+        return None
+    pts = shapely.get_coordinates(shapely.line_interpolate_point(line, s))
+    lo, hi = pts.min(axis=0) - window_m, pts.max(axis=0) + window_m
+    walls = ev[np.all((ev[:, :2] >= lo) & (ev[:, :2] <= hi), axis=1), :2]
+    best, middle = math.inf, None
+    for k in range(len(pts)):
+        p = pts[k]
+        t = pts[min(k + 1, len(pts) - 1)] - pts[max(k - 1, 0)]
+        d = walls - p
+        r = np.hypot(*d.T)
+        side = d[:, 0] * t[1] - d[:, 1] * t[0]  # > 0: right of the way, < 0: left
+        near = r <= window_m
+        left, right = near & (side < 0), near & (side > 0)
+        if not left.any() or not right.any():
+            continue
+        a = np.flatnonzero(left)[np.argmin(r[left])]
+        b = np.flatnonzero(right)[np.argmin(r[right])]
+        if r[a] + r[b] < best:
+            best, middle = r[a] + r[b], (walls[a] + walls[b]) / 2
+    return None if middle is None else (float(middle[0]), float(middle[1]))
+
+
 @json_dataclass(frozen=True)
 class UncertainPlace(Codec):
     """A place given up: the camera could not certify a way through it from where the UAV went.

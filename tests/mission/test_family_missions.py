@@ -8,11 +8,12 @@ keeps one seed of every family (and of the families Bug1 goes round) in the suit
 minutes with 320 x 240 photos.
 """
 
+import numpy as np
 import pytest
 import shapely
 
 from uavplan.mapping.scenario import parse_scenario
-from uavplan.mapping.scenes.families import FAMILIES, draw_walls, gate_scene
+from uavplan.mapping.scenes.families import FAMILIES, draw_walls, gate_scene, scenario, walls_to_buildings
 from uavplan.mapping.scenes.labels import label_scene, tall_buildings
 from uavplan.pipeline.mission_run import run_unrecorded
 
@@ -70,12 +71,31 @@ def test_a_wide_gate_is_flown_and_a_narrow_one_proven_closed():
     assert label["label"] == "closed" and summary.outcome.value == "no_path"
 
 
+def _tour_with_a_band_gate() -> dict:
+    """A tour of three destinations; the nearest to the start lies in a courtyard whose only
+    gate is 21 m wide: wider than 2 rho (a rho-safe way exists, so nothing can prove it closed)
+    and narrower than what the stated margins let any capture certify (2 (rho + m), 24.3 m)."""
+    # the wall ends' centre lines 25 m apart, 4 m thick: 21 m between the ends
+    walls = [[(-90.0, 12.5), (-90.0, 40.0), (-160.0, 40.0), (-160.0, -40.0), (-90.0, -40.0), (-90.0, -12.5)]]
+    buildings = walls_to_buildings(walls, 4.0, "polygon", np.random.default_rng(0), 0.0)
+    raw = scenario("tour with a band gate", "", buildings, (250.0, 0.0), 0.0, np.random.default_rng(0))
+    s = parse_scenario(raw, raw["name"])
+    places = [(-125.0, 0.0), (250.0, 0.0), (0.0, 300.0)]
+    lonlats = [s.frame.lonlat(p) for p in places]
+    raw["targets"] = [{"lon": lon, "lat": lat, "name": f"place {i}"} for i, (lon, lat) in enumerate(lonlats)]
+    del raw["target"]
+    raw["battery_j"] = 3_000_000
+    return raw
+
+
 def test_a_tour_tries_an_unresolved_destination_again_after_the_others():
-    """Tour seed 0's second destination lies beside a low building whose roof hides a patch of
-    ground the camera cannot certify: ``unresolved``. The tour defers it, visits the others,
-    and tries it again (afresh, with the map they added) before giving it up: so it is settled
-    after every destination reached, and its reason says how close the UAV could safely get."""
-    raw = {**FAMILIES["tour"](0), "camera": dict(QUICK)}
+    """The nearest destination lies behind a gate in the band (``_tour_with_a_band_gate``):
+    ``unresolved``. The tour defers it, visits the others, and tries it again (afresh, with the
+    map they added) before giving it up: so it is settled after every destination reached, and
+    its reason names the gate."""
+    raw = {**_tour_with_a_band_gate(), "camera": dict(QUICK)}
+    label = label_scene(raw)
+    assert label["labels"] == ["band_way", "way", "way"]  # the oracle agrees the gate is in the band
     summary = run_unrecorded(parse_scenario(raw, raw["name"]), strategy="free-space")
     reached = [d for d in summary.destinations if d["status"].value == "reached"]
     skipped = [d for d in summary.destinations if d["status"].value == "skipped"]
@@ -83,4 +103,4 @@ def test_a_tour_tries_an_unresolved_destination_again_after_the_others():
     for d in skipped:
         assert d["reason"].startswith("unresolved")
         assert d["iteration"] > max(r["iteration"] for r in reached)
-    assert "as close as is safe" in skipped[0]["reason"] and "m short of it" in skipped[0]["reason"]
+    assert [d["name"] for d in skipped] == ["place 0"] and "walls seen" in skipped[0]["reason"]
