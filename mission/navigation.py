@@ -203,8 +203,20 @@ def free_space_step(situation: TargetInput, region) -> TargetChoice:
                 )
             gap = narrowest_gap(situation.known.evidence, situation.position, situation.target, situation.rho)
             places = ()
-            if gap is not None:  # name the way the proof leaves open
+            if gap is not None:  # look at the way the proof leaves open from nearer, else name it
                 centre, width = gap
+                look = _look_pose(situation, region, centre)
+                if look is not None:
+                    seen_from = (*centre, math.dist(look, centre))
+                    return _go(
+                        situation,
+                        look,
+                        TargetKind.LOOK,
+                        replace(state, looked=(*situation.state.looked, seen_from)),
+                        f"the walls seen leave a way {width:.1f} m wide at ({centre[0]:.0f}, {centre[1]:.0f}) m "
+                        f"for a point keeping rho - u from them: looking at it from {seen_from[2]:.0f} m "
+                        "to prove it closed",
+                    )
                 seen = describe_place(situation.known.evidence, centre, situation.rho, flyable)
                 why = (
                     f"the walls seen leave a way {width:.1f} m wide here for a point keeping rho - u from them: "

@@ -482,6 +482,14 @@ MUTANTS = (
         ("tests/mission/test_navigation.py",),
     ),
     Mutant(
+        "no_look_at_a_way_the_proof_leaves_open",
+        "look before giving up",
+        "mission/navigation.py",
+        "                look = _look_pose(situation, region, centre)",
+        "                look = None",
+        ("tests/mission/test_family_missions.py",),
+    ),
+    Mutant(
         "gauss_markov_tau_doubled",
         "pose model",
         "mission/pose.py",

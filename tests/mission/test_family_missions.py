@@ -15,6 +15,7 @@ import shapely
 from uavplan.mapping.scenario import parse_scenario
 from uavplan.mapping.scenes.families import FAMILIES, draw_walls, gate_scene, scenario, walls_to_buildings
 from uavplan.mapping.scenes.labels import label_scene, tall_buildings
+from uavplan.mission.targets import TargetKind
 from uavplan.pipeline.mission_run import run_unrecorded
 
 QUICK = {"width": 320, "height": 240}
@@ -104,3 +105,13 @@ def test_a_tour_tries_an_unresolved_destination_again_after_the_others():
         assert d["reason"].startswith("unresolved")
         assert d["iteration"] > max(r["iteration"] for r in reached)
     assert [d["name"] for d in skipped] == ["place 0"] and "walls seen" in skipped[0]["reason"]
+
+
+@pytest.mark.parametrize("seed", [9016, 9704])
+def test_a_way_the_proof_leaves_open_by_a_hair_is_looked_at_and_proven_closed(seed):
+    """Rings found by the sweeps (docs/benchmarks.md) whose walls seen left a way 0.1-0.2 m wide
+    for a point keeping rho - u: the strategy looks at that place from nearer (smaller u) instead
+    of ending ``unresolved``, and proves the ring closed."""
+    label, summary = fly_and_judge(FAMILIES["ring"](seed), "free-space")
+    assert label["label"] == "closed" and summary.outcome.value == "no_path", summary.reason
+    assert TargetKind.LOOK in summary.target_kinds
