@@ -262,10 +262,11 @@ COURTYARD_24 = [  # a courtyard round (160, 0) whose west gate is 24 m wide: too
 def test_a_place_is_looked_at_from_the_nearest_safe_pose_before_it_is_given_up():
     at = (80.0, 14.0)  # at the edge of certified space, off the gate's axis
     c = choice(known_around(at, COURTYARD_24), at, (160.0, 0.0))
-    assert c.verdict == Verdict.GO and c.target.kind == TargetKind.LOOK
+    # a look, or the way followed beside the reachable region: either ends in front of the gate
+    assert c.verdict == Verdict.GO and c.target.kind in (TargetKind.LOOK, TargetKind.LEAVE_POINT)
     assert abs(c.target.point[1]) < 2.0  # on the gate's axis, in front of it
     assert shapely.union_all(COURTYARD_24).distance(shapely.Point(c.target.point)) >= RHO  # and safe
-    assert c.state.looked and not c.state.given_up
+    assert not c.state.given_up
     there = c.target.point
     again = choice(known_around(there, COURTYARD_24), there, (160.0, 0.0), state=c.state)
     assert again.verdict == Verdict.UNRESOLVED  # looked at once: now given up, and named
@@ -273,20 +274,28 @@ def test_a_place_is_looked_at_from_the_nearest_safe_pose_before_it_is_given_up()
 
 
 def test_a_place_is_looked_at_again_only_from_a_nearer_pose():
-    """A second look at the same place needs a pose at least rho / 5 nearer to it than every
-    earlier look's: asked again with the same map, the same pose is no nearer (given up); had
-    the earlier look stood 5 m farther, this one is nearer and goes."""
+    """``_look_pose``: the reachable point nearest the place; refused when an earlier look at it
+    stood no rho / 5 farther, or when the UAV stands there already."""
+    from uavplan.mission.navigation import _look_pose
+
     at = (80.0, 14.0)
     known = known_around(at, COURTYARD_24)
-    first = choice(known, at, (160.0, 0.0))
-    assert first.target.kind == TargetKind.LOOK and len(first.state.looked[0]) == 3
-    x, y, d = first.state.looked[0]
-    assert d == pytest.approx(math.dist(first.target.point, (x, y)))
-    same = choice(known, at, (160.0, 0.0), state=first.state)  # asked again from where it stood
-    assert same.verdict == Verdict.UNRESOLVED and same.state.given_up
-    farther = replace(first.state, looked=((x, y, d + 5.0),))
-    again = choice(known, at, (160.0, 0.0), state=farther)
-    assert again.target.kind == TargetKind.LOOK and again.target.point == pytest.approx(first.target.point, abs=0.5)
+    aim = (100.0, 0.0)  # the gate's centre
+    situation = TargetInput(known, at, (160.0, 0.0), RHO, 2.5, HORIZON, NavigationState())
+    region = reachable_region(known, at, RHO)
+    look = _look_pose(situation, region, aim)
+    assert look is not None and region.covers(shapely.Point(look)) and abs(look[1]) < 1.0
+    d = math.dist(look, aim)
+    nearest = region.distance(shapely.Point(aim))
+    assert nearest <= d <= nearest + 0.2 * RHO  # the region's nearest point, a little inside
+    once = replace(situation, state=NavigationState(looked=((*aim, d),)))
+    assert _look_pose(once, region, aim) is None  # no nearer than the last look
+    farther = replace(situation, state=NavigationState(looked=((*aim, d + 5.0),)))
+    assert _look_pose(farther, region, aim) == pytest.approx(look)  # 5 m nearer: looked at again
+    elsewhere = replace(situation, state=NavigationState(looked=((0.0, 100.0, 1.0),)))
+    assert _look_pose(elsewhere, region, aim) == pytest.approx(look)  # a look at another place
+    standing = replace(situation, position=look)
+    assert _look_pose(standing, region, aim) is None  # it stands there: it saw it already
 
 
 def _ring_contour_case(mouth: float):

@@ -130,7 +130,10 @@ def test_hull_corners_equal_geos(pts, coarse):
     hull = shapely.convex_hull(shapely.multipoints(pts))
     assume(hull.geom_type == "Polygon")
     ours = shapely.Polygon(pts[hull_indices(pts, np.lexsort((pts[:, 1], pts[:, 0])))])
-    assert ours.exterior.is_ccw and math.isclose(ours.area, hull.area, rel_tol=1e-12)
+    # the shoelace formula's rounding: a few eps of the coordinates' square a corner (a thin
+    # triangle far from the origin has two areas 1e-12 apart by the corner it starts from)
+    rounding = 4 * np.finfo(float).eps * len(pts) * float(np.abs(pts).max()) ** 2
+    assert ours.exterior.is_ccw and math.isclose(ours.area, hull.area, rel_tol=1e-12, abs_tol=rounding)
     assert ours.symmetric_difference(hull).area <= 1e-9 * hull.area
 
 
