@@ -233,27 +233,14 @@ def free_space_step(situation: TargetInput, region) -> TargetChoice:
             )
         leave, along, after = leave_point(path, region)
         point = _with_margin(situation, leave)
+        way = f"the optimistic way ({shapely.LineString(path).length:.0f} m)"
+        goal, why = None, ""
         if math.dist(point, situation.position) >= PROGRESS_RHO * situation.rho or after is None:
-            state = replace(situation.state, given_up=tuple(zones))
-            return _go(
-                situation,
-                point,
-                TargetKind.LEAVE_POINT,
-                state,
-                f"the optimistic way ({shapely.LineString(path).length:.0f} m) leaves certified space "
-                f"after {along:.0f} m",
-            )
-        beside = _beside_leave_point(situation, path, region)
-        if beside is not None:
-            state = replace(situation.state, given_up=tuple(zones))
-            return _go(
-                situation,
-                beside,
-                TargetKind.LEAVE_POINT,
-                state,
-                f"the optimistic way ({shapely.LineString(path).length:.0f} m) runs beside certified space: "
-                "following it there",
-            )
+            goal, why = point, f"{way} leaves certified space after {along:.0f} m"
+        elif (beside := _beside_leave_point(situation, path, region)) is not None:
+            goal, why = beside, f"{way} runs beside certified space: following it there"
+        if goal is not None:
+            return _go(situation, goal, TargetKind.LEAVE_POINT, replace(situation.state, given_up=tuple(zones)), why)
         place = give_up_place(path, point, situation.rho)
         aim = throat(path, situation.known.evidence, point, LOOK_WINDOW_RHO * situation.rho) or place
         look = _look_pose(situation, region, aim)

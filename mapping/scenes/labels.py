@@ -9,8 +9,8 @@ The **band** (docs/navigation.md, "The band") is where no sensor with the scenar
 and its heading by ``h`` = 3 sigma (rad). A UAV that keeps rho from everything it has not
 certified stands at least ``rho + m`` from a wall, so it sees a wall from no nearer, and the
 wall is placed within ``m = g + (rho + m) tan h`` of where it is: ``m = (g + rho tan h) /
-(1 - tan h)``, 2.14 m for the default noise and rho = 10 m (``pose_margin_m``). A wall seen
-is evidence within ``e = m + RANGE_FLOOR_M`` of it at best (``evidence_margin_m``: a wall
+(1 - tan h)``, 2.14 m for the default noise and rho = 10 m (``band_margins_m``). A wall seen
+is evidence within ``e = m + RANGE_FLOOR_M`` of it at best (a wall
 foot's range is bracketed by at least the extractor's 1 m corner margin, half of it either
 way). Then:
 
@@ -81,9 +81,11 @@ def tall_buildings(scenario) -> BaseGeometry:
     return shapely.union_all(tall) if tall else shapely.Polygon()
 
 
-def pose_margin_m(scenario) -> float:
-    """``m`` (m): 3 sigma of GNSS plus the 3-sigma heading error at the range ``rho + m`` a UAV
-    keeping rho from the uncertain sees a wall from (the fixed point of ``m = g + (rho + m) tan h``).
+def band_margins_m(scenario) -> tuple[float, float]:
+    """``m`` and ``e`` (m). ``m``: 3 sigma of GNSS plus the 3-sigma heading error at the range
+    ``rho + m`` a UAV keeping rho from the uncertain sees a wall from (the fixed point of
+    ``m = g + (rho + m) tan h``). ``e``: the least uncertainty of a wall seen, ``m`` plus
+    ``RANGE_FLOOR_M``.
 
     Parameters
     ----------
@@ -92,28 +94,13 @@ def pose_margin_m(scenario) -> float:
 
     Returns
     -------
-    float
-        The margin (m).
+    tuple of float
+        (m, e), m.
     """
     g = 3 * scenario.noise.gnss_sigma_m
     t = math.tan(math.radians(3 * scenario.noise.heading_sigma_deg))
-    return (g + scenario.rho * t) / (1 - t)
-
-
-def evidence_margin_m(scenario) -> float:
-    """``e`` (m): the least uncertainty of a wall seen, ``m`` plus ``RANGE_FLOOR_M``.
-
-    Parameters
-    ----------
-    scenario : Scenario
-        The parsed scenario.
-
-    Returns
-    -------
-    float
-        The margin (m).
-    """
-    return pose_margin_m(scenario) + RANGE_FLOOR_M
+    m = (g + scenario.rho * t) / (1 - t)
+    return m, m + RANGE_FLOOR_M
 
 
 def joined(tall: BaseGeometry, a, b, clearance: float) -> bool:
@@ -246,7 +233,7 @@ def label_scene(raw: dict) -> dict:
     """
     s = _parsed(raw)
     tall = tall_buildings(s)
-    m, e = pose_margin_m(s), evidence_margin_m(s)
+    m, e = band_margins_m(s)
     labels = [place_label(tall, s.start, d.point, s.rho, m, e) for d in s.destinations]
     worst = max(labels, key=LABELS.index)
     straight = math.dist(s.start, s.destinations[0].point)
