@@ -174,6 +174,7 @@ def free_space_step(situation: TargetInput, region) -> TargetChoice:
     """
     zones = list(situation.state.given_up)
     flyable = flyable_keep_m(situation.rho, situation.margin_m)
+    band = None  # _beside_band, made once when first needed (the region is the same each give-up)
     for _ in range(MAX_GIVE_UPS):
         path = None
         for keep in (flyable, None):  # a followable way first, then any
@@ -207,14 +208,13 @@ def free_space_step(situation: TargetInput, region) -> TargetChoice:
                 centre, width = gap
                 look = _look_pose(situation, region, centre)
                 if look is not None:
-                    seen_from = (*centre, math.dist(look, centre))
-                    return _go(
+                    return _go_look(
                         situation,
+                        state,
                         look,
-                        TargetKind.LOOK,
-                        replace(state, looked=(*situation.state.looked, seen_from)),
+                        centre,
                         f"the walls seen leave a way {width:.1f} m wide at ({centre[0]:.0f}, {centre[1]:.0f}) m "
-                        f"for a point keeping rho - u from them: looking at it from {seen_from[2]:.0f} m "
+                        f"for a point keeping rho - u from them: looking at it from {math.dist(look, centre):.0f} m "
                         "to prove it closed",
                     )
                 seen = describe_place(situation.known.evidence, centre, situation.rho, flyable)
@@ -237,23 +237,24 @@ def free_space_step(situation: TargetInput, region) -> TargetChoice:
         goal, why = None, ""
         if math.dist(point, situation.position) >= PROGRESS_RHO * situation.rho or after is None:
             goal, why = point, f"{way} leaves certified space after {along:.0f} m"
-        elif (beside := _beside_leave_point(situation, path, region)) is not None:
-            goal, why = beside, f"{way} runs beside certified space: following it there"
+        else:
+            band = _beside_band(situation, region) if band is None else band
+            beside = _beside_leave_point(situation, path, region, band)
+            if beside is not None:
+                goal, why = beside, f"{way} runs beside certified space: following it there"
         if goal is not None:
             return _go(situation, goal, TargetKind.LEAVE_POINT, replace(situation.state, given_up=tuple(zones)), why)
         place = give_up_place(path, point, situation.rho)
         aim = throat(path, situation.known.evidence, point, LOOK_WINDOW_RHO * situation.rho) or place
         look = _look_pose(situation, region, aim)
         if look is not None:
-            seen_from = (*aim, math.dist(look, aim))
-            state = replace(situation.state, given_up=tuple(zones), looked=(*situation.state.looked, seen_from))
-            return _go(
+            return _go_look(
                 situation,
+                replace(situation.state, given_up=tuple(zones)),
                 look,
-                TargetKind.LOOK,
-                state,
+                aim,
                 f"the place at ({aim[0]:.0f}, {aim[1]:.0f}) m could not be certified from here: "
-                f"looking at it from the nearest safe pose, {seen_from[2]:.0f} m from it, before giving it up",
+                f"looking at it from the nearest safe pose, {math.dist(look, aim):.0f} m from it, before giving it up",
             )
         zones.append(place)
     return _stop(
@@ -263,17 +264,28 @@ def free_space_step(situation: TargetInput, region) -> TargetChoice:
     )
 
 
-def _beside_leave_point(situation: TargetInput, path, region) -> tuple[float, float] | None:
-    """Where the optimistic way, followed within ``BESIDE_RHO * rho`` of the reachable region,
-    leaves that band, moved onto the region (``_nearest_inset``), when that is progress (rho / 2
-    from the UAV); None otherwise. The optimistic way keeps only rho - u from the walls seen, so
-    down a corridor or out of a bay it can run a few metres outside the reachable region all
-    along while the region itself goes the same way: its leave point would then be where the
-    UAV stands, and the place ahead given up, although the region leads on."""
-    band = region.buffer(BESIDE_RHO * situation.rho, quad_segs=4)
+def _beside_band(situation: TargetInput, region):
+    """The reachable region grown by ``BESIDE_RHO * rho`` (``_beside_leave_point``'s band)."""
+    return region.buffer(BESIDE_RHO * situation.rho, quad_segs=4)
+
+
+def _beside_leave_point(situation: TargetInput, path, region, band) -> tuple[float, float] | None:
+    """Where the optimistic way, followed within ``band`` (``_beside_band``: the reachable region
+    grown by ``BESIDE_RHO * rho``), leaves it, moved onto the region (``_nearest_inset``), when
+    that is progress (rho / 2 from the UAV); None otherwise. The optimistic way keeps only rho - u
+    from the walls seen, so down a corridor or out of a bay it can run a few metres outside the
+    reachable region all along while the region itself goes the same way: its leave point would
+    then be where the UAV stands, and the place ahead given up, although the region leads on."""
     leave, _, _ = leave_point(path, band)
     point = _nearest_inset(situation, region, (float(leave[0]), float(leave[1])))
     return point if math.dist(point, situation.position) >= PROGRESS_RHO * situation.rho else None
+
+
+def _go_look(situation: TargetInput, state: NavigationState, look, aim, reason: str) -> TargetChoice:
+    """Go and look at ``aim`` from ``look``; the look is remembered as (aim, its distance from
+    ``look``) for ``_look_pose``'s nearer-each-time rule."""
+    seen_from = (*aim, math.dist(look, aim))
+    return _go(situation, look, TargetKind.LOOK, replace(state, looked=(*state.looked, seen_from)), reason)
 
 
 def _nearest_inset(situation: TargetInput, region, aim) -> tuple[float, float]:
@@ -307,6 +319,7 @@ def _look_pose(situation: TargetInput, region, aim) -> tuple[float, float] | Non
     look = _nearest_inset(situation, region, aim)
     d = math.dist(look, aim)
     looked = situation.state.looked
+    # a log from before distances were kept has (x, y): looked at from the place itself
     earlier = [seen[2] if len(seen) > 2 else 0.0 for seen in looked if math.dist(aim, seen[:2]) <= radius]
     if earlier and d > min(earlier) - step:
         return None

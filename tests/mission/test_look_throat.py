@@ -61,7 +61,7 @@ def test_a_way_beside_the_reachable_region_is_followed_where_the_region_goes():
     import shapely
 
     from uavplan.mapping.known_map import KnownMap
-    from uavplan.mission.navigation import NavigationState, TargetInput, _beside_leave_point
+    from uavplan.mission.navigation import NavigationState, TargetInput, _beside_band, _beside_leave_point
     from uavplan.mission.strategies.free_space import leave_point
     from uavplan.mission.targets import MARGIN, reachable_region
 
@@ -76,8 +76,8 @@ def test_a_way_beside_the_reachable_region_is_followed_where_the_region_goes():
     path = np.array([[0.0, 5.0], [300.0, 5.0]])
     own, along, _ = leave_point(path, region)
     assert along == 0.0  # the way itself is outside the region from its start
-    got = _beside_leave_point(situation, path, region)
+    got = _beside_leave_point(situation, path, region, _beside_band(situation, region))
     assert got is not None and region.covers(shapely.Point(got))
     assert 95.0 <= got[0] <= 100.0  # where the region ends, under the way's band's end
     far = np.array([[0.0, 12.0], [300.0, 12.0]])  # 10 m outside: not beside it
-    assert _beside_leave_point(situation, far, region) is None
+    assert _beside_leave_point(situation, far, region, _beside_band(situation, region)) is None
