@@ -754,7 +754,8 @@ def battery(seed: int) -> dict:
     rng = np.random.default_rng([seed, 16])
     base = (long_wall, u_trap, courtyard)[int(rng.integers(3))](int(rng.integers(0, 2**31)))
     optimum = optimum_length_m(base)
-    if optimum is None:  # a closed courtyard: any battery (the proof comes first)
+    if optimum is None:  # a closed courtyard: a nominal 500 m (the label weighs the battery against
+        # the lap a proof needs: labels.proof_lap_m)
         optimum = 500.0
     factor = float(rng.uniform(0.85, 0.99)) if rng.uniform() < 0.5 else float(rng.uniform(3.0, 4.0))
     base["battery_j"] = round(2 * optimum * base["energy_per_m"] * factor, 1)

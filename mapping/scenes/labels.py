@@ -24,9 +24,11 @@ A destination closer to a wall than rho + m is not certifiable either (``band_wa
 at least rho away). The expected ending also weighs the battery: with less energy than the
 shortest way there and back (twice its length, at ``energy_per_m``), a mission must end
 ``energy``; with less than ``AMPLE`` times that, ``energy`` is right too (a mission that must
-find its way cannot be held to the omniscient optimum). The shortest way is found here by a
-visibility graph over the buffer's corners (``optimum_length_m``): no planner of the project
-is trusted.
+find its way cannot be held to the omniscient optimum). Without a way, a proof must see the
+whole enclosure: with less than ``AMPLE`` times the lap round it (``proof_lap_m``: there, once
+round the enclosure's convex hull at rho, and back), ``energy`` is right beside ``no_path``.
+The shortest way is found here by a visibility graph over the buffer's corners
+(``optimum_length_m``): no planner of the project is trusted.
 """
 
 from __future__ import annotations
@@ -161,6 +163,53 @@ def place_label(tall: BaseGeometry, a, b, rho: float, margin: float, proof_margi
     return BAND_CLOSED if joined(tall, a, b, max(rho - e, 1e-3)) else CLOSED
 
 
+def proof_lap_m(tall: BaseGeometry, a, b, rho: float, clearance: float) -> float | None:
+    """What seeing the whole enclosure between ``a`` and ``b`` costs at least as flown (m): from
+    ``a`` to the convex hull of the enclosed piece of free space and the walls round it, grown by
+    rho, once round that, and back (0 for the way there when ``a`` is inside).
+
+    Parameters
+    ----------
+    tall : shapely.Geometry
+        The true tall buildings.
+    a, b : (float, float)
+        Start and destination (m).
+    rho : float
+        The safety distance (m): the lap keeps it from the hull.
+    clearance : float
+        How far a way must stay from ``tall`` (m): the closed label's ``rho - e``.
+
+    Returns
+    -------
+    float or None
+        The length (m); None when ``a`` and ``b`` are joined at ``clearance`` or neither is
+        enclosed.
+    """
+    if tall.is_empty or joined(tall, a, b, clearance):
+        return None
+    grown = tall.buffer(clearance, quad_segs=32)
+    lo = np.minimum(np.min(shapely.get_coordinates(grown), axis=0), np.minimum(a, b)) - 3 * clearance - 1
+    hi = np.maximum(np.max(shapely.get_coordinates(grown), axis=0), np.maximum(a, b)) + 3 * clearance + 1
+    frame = shapely.box(*lo, *hi)
+    free = frame.difference(grown)
+    edge = frame.exterior
+    enclosed = [
+        p
+        for p in getattr(free, "geoms", [free])
+        if not p.intersects(edge) and (p.covers(shapely.Point(a)) or p.covers(shapely.Point(b)))
+    ]
+    if not enclosed:  # a or b inside the grown walls themselves: the walls' own hull
+        near = [shapely.Point(a), shapely.Point(b)]
+        enclosed = [q for q in getattr(tall, "geoms", [tall]) if any(q.distance(x) <= clearance for x in near)]
+    if not enclosed:
+        return None
+    piece = shapely.union_all(enclosed)
+    walls = [q for q in getattr(tall, "geoms", [tall]) if q.distance(piece) <= clearance + 1e-6]
+    ring = shapely.union_all([piece, *walls]).convex_hull.buffer(rho, quad_segs=32)
+    there = ring.exterior.distance(shapely.Point(a)) if not ring.covers(shapely.Point(a)) else 0.0
+    return float(2 * there + ring.exterior.length)
+
+
 def optimum_length_m(raw: dict, quad_segs: int = 16) -> float | None:
     """The shortest rho-safe way (m) from the start to the (first) target on the true tall
     buildings, by a visibility graph over the corners of their rho-buffer (GEOS, networkx):
@@ -227,7 +276,8 @@ def label_scene(raw: dict) -> dict:
         ``proof_margin_m`` (e),
         ``target_clearance_m`` (of the first destination), ``optimum_m`` (None without a way),
         ``battery_short`` (the battery cannot take the shortest way there and back; the optimum is
-        only sought where a detour of 4x the straight line could make it so) and
+        only sought where a detour of 4x the straight line could make it so), ``proof_lap_m``
+        (m; without a way, the lap a proof needs at least, else None) and
         ``expected``: the endings that are right (``reached``, ``no_path``, ``energy``,
         ``unresolved``, ``partial``).
     """
@@ -245,6 +295,12 @@ def label_scene(raw: dict) -> dict:
     except TooLarge:
         optimum, unknown = None, True
     short = optimum is not None and 2 * optimum * s.energy_per_m > s.battery_j
+    lap = (
+        proof_lap_m(tall, s.start, s.destinations[0].point, s.rho, max(s.rho - e, 1e-3))
+        if len(s.destinations) == 1 and worst in (BAND_CLOSED, CLOSED)
+        else None
+    )
+    lap_short = lap is not None and lap * s.energy_per_m * AMPLE > s.battery_j
     tight = unknown or (optimum is not None and not short and 2 * optimum * s.energy_per_m * AMPLE > s.battery_j)
     if len(s.destinations) > 1:
         expected = ["reached"] if all(lab == WAY for lab in labels) else ["partial", "reached"]
@@ -253,9 +309,9 @@ def label_scene(raw: dict) -> dict:
     elif worst == BAND_WAY:
         expected = ["energy"] if short else ["reached", "unresolved", "energy"] if tight else ["reached", "unresolved"]
     elif worst == BAND_CLOSED:
-        expected = ["no_path", "unresolved"]
+        expected = ["no_path", "unresolved", "energy"] if lap_short else ["no_path", "unresolved"]
     else:
-        expected = ["no_path"]
+        expected = ["no_path", "energy"] if lap_short else ["no_path"]
     return {
         "label": worst,
         "labels": labels,
@@ -266,5 +322,6 @@ def label_scene(raw: dict) -> dict:
         else math.inf,
         "optimum_m": optimum,
         "battery_short": short,
+        "proof_lap_m": lap,
         "expected": expected,
     }

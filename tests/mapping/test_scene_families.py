@@ -199,3 +199,21 @@ def test_tour_destinations_are_never_inside_a_building(seed):
     from uavplan.mapping.scenario import parse_scenario
 
     parse_scenario(fam.FAMILIES["tour"](seed), f"tour_{seed}")
+
+
+def test_a_closed_courtyard_admits_energy_only_below_three_laps_round_it():
+    """Without a way the proof must see the whole enclosure: a battery under AMPLE (3) laps round
+    it admits ``energy`` beside ``no_path``. The lap here by Minkowski's perimeter formula (a
+    convex hull grown by rho is 2 pi rho longer), not the labeller's GEOS buffer."""
+    closed = [raw for raw in (fam.courtyard(seed) for seed in range(40)) if label_scene(raw)["label"] == CLOSED]
+    assert len(closed) >= 2
+    for raw in closed[:2]:
+        s, tall = _tall(raw)
+        hull = tall.convex_hull
+        there = max(hull.distance(shapely.Point(s.start)) - s.rho, 0.0)
+        lap = 2 * there + hull.length + 2 * math.pi * s.rho
+        for factor, energy_right in ((0.97, True), (1.03, False)):
+            raw = dict(raw, battery_j=round(3.0 * lap * raw["energy_per_m"] * factor, 1))
+            label = label_scene(raw)
+            assert label["proof_lap_m"] == pytest.approx(lap, rel=0.005)
+            assert ("energy" in label["expected"]) == energy_right and "no_path" in label["expected"]
