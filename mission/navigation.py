@@ -49,6 +49,7 @@ from uavplan.mission.strategies.free_space import (
     optimistic_path,
     region_length,
     throat,
+    throat_section,
 )
 from uavplan.mission.targets import MARGIN, NoReachableRegion, Target, TargetKind, reachable_region, target_of
 
@@ -188,12 +189,13 @@ def free_space_step(situation: TargetInput, region) -> TargetChoice:
             proof = prove_no_path(situation.known.evidence, situation.position, situation.target, situation.rho)
             if proof.separated:  # the raster (disks rounded down) may leave open what GEOS proves closed
                 return TargetChoice(Verdict.NO_PATH, None, state, f"proven: {proof.reason}")
-            if (
-                zones
-                and optimistic_path(situation.known.evidence, (), situation.position, situation.target, situation.rho)
-                is not None
-            ):
-                places = tuple(describe_place(situation.known.evidence, z, situation.rho, flyable) for z in zones)
+            open_way = (
+                optimistic_path(situation.known.evidence, (), situation.position, situation.target, situation.rho)
+                if zones
+                else None
+            )
+            if open_way is not None:
+                places = tuple(_place_on_way(situation, open_way, z, flyable) for z in zones)
                 return TargetChoice(
                     Verdict.UNRESOLVED,
                     None,
@@ -297,6 +299,26 @@ def _nearest_inset(situation: TargetInput, region, aim) -> tuple[float, float]:
         inset = region
     q = nearest_points(inset if not inset.is_empty else region, shapely.Point(aim))[0]
     return (float(q.x), float(q.y))
+
+
+def _place_on_way(situation: TargetInput, way: np.ndarray, zone, keep_m: float) -> UncertainPlace:
+    """A given-up place described where the way through it squeezes most: the narrowest
+    cross-section (``throat_section``) within ``LOOK_WINDOW_RHO`` rho around the way's point
+    nearest the zone's centre; at the centre itself when the way passes the zone by or no
+    cross-section there has walls on both sides. The centre is where the give-up was made,
+    some way past the gate; its own nearest walls would say how wide the place behind it is."""
+    rho = situation.rho
+    line = shapely.LineString(way)
+    centre = shapely.Point(zone)
+    section = None
+    if line.distance(centre) <= GIVE_UP_RADIUS_RHO * rho:
+        s = line.project(centre)
+        start = line.interpolate(max(s - LOOK_WINDOW_RHO * rho / 2, 0.0))
+        section = throat_section(way, situation.known.evidence, (start.x, start.y), LOOK_WINDOW_RHO * rho)
+    if section is None:
+        return describe_place(situation.known.evidence, zone, rho, keep_m)
+    middle, width = section
+    return describe_place(situation.known.evidence, middle, rho, keep_m, width)
 
 
 def _look_pose(situation: TargetInput, region, aim) -> tuple[float, float] | None:

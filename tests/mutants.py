@@ -490,6 +490,14 @@ MUTANTS = (
         ("tests/mission/test_family_missions.py",),
     ),
     Mutant(
+        "place_named_at_the_give_up_centre",
+        "unresolved names its places",
+        "mission/navigation.py",
+        "    if section is None:\n        return describe_place(situation.known.evidence, zone, rho, keep_m)",
+        "    if True:\n        return describe_place(situation.known.evidence, zone, rho, keep_m)",
+        ("tests/mission/test_family_missions.py",),
+    ),
+    Mutant(
         "gauss_markov_tau_doubled",
         "pose model",
         "mission/pose.py",

@@ -359,12 +359,10 @@ def give_up_place(path: np.ndarray, point, rho: float) -> tuple[float, float]:
 
 
 def throat(path: np.ndarray, evidence: np.ndarray, point, window_m: float) -> tuple[float, float] | None:
-    """Where the way past ``point`` squeezes most between the walls seen: along ``path``, up to
-    ``window_m`` (m) past ``point``, the cross-section with the least width between the nearest
-    wall point on its left and the nearest on its right (both within ``window_m``); its middle,
-    halfway between those two points (a gate's centre, a corridor's narrowest place). That is
-    what a look must see from close up: the ground beside both walls there. None when no
-    cross-section there has walls on both sides.
+    """Where the way past ``point`` squeezes most between the walls seen (``throat_section``'s
+    middle): a gate's centre, a corridor's narrowest place. That is what a look must see from
+    close up: the ground beside both walls there. None when no cross-section there has walls on
+    both sides.
 
     Parameters
     ----------
@@ -381,6 +379,35 @@ def throat(path: np.ndarray, evidence: np.ndarray, point, window_m: float) -> tu
     -------
     tuple of float or None
         The throat's middle (m).
+    """
+    section = throat_section(path, evidence, point, window_m)
+    return None if section is None else section[0]
+
+
+def throat_section(
+    path: np.ndarray, evidence: np.ndarray, point, window_m: float
+) -> tuple[tuple[float, float], float] | None:
+    """The way's narrowest cross-section past ``point``: along ``path``, up to ``window_m`` (m)
+    past ``point``, the place with the least sum of distances to the nearest wall point on its
+    left and the nearest on its right (both within ``window_m``); its middle (halfway between
+    those two points) and that sum, the width the walls seen leave there (m, between the
+    evidence points' centres). None when no place there has walls on both sides.
+
+    Parameters
+    ----------
+    path : ndarray, shape (K, 2)
+        The optimistic way (m).
+    evidence : ndarray, shape (K, 3)
+        Walls seen: rows ``x, y, u`` (m).
+    point : tuple of float
+        Where the way leaves the reachable region (m).
+    window_m : float
+        How far past ``point`` to look along the way, and for walls beside it (m).
+
+    Returns
+    -------
+    tuple or None
+        ``((x, y), width)`` (m).
     """
     ev = evidence_array(evidence)
     line = shapely.LineString(path)
@@ -406,7 +433,7 @@ def throat(path: np.ndarray, evidence: np.ndarray, point, window_m: float) -> tu
         b = np.flatnonzero(right)[np.argmin(r[right])]
         if r[a] + r[b] < best:
             best, middle = r[a] + r[b], (walls[a] + walls[b]) / 2
-    return None if middle is None else (float(middle[0]), float(middle[1]))
+    return None if middle is None else ((float(middle[0]), float(middle[1])), float(best))
 
 
 @json_dataclass(frozen=True)
@@ -445,10 +472,13 @@ class UncertainPlace(Codec):
         return f"({x:.0f}, {y:.0f}) m: {width}, a certified way needs {self.needed_m:.1f} m; {self.why}"
 
 
-def describe_place(evidence: np.ndarray, centre, rho: float, keep_m: float) -> UncertainPlace:
+def describe_place(
+    evidence: np.ndarray, centre, rho: float, keep_m: float, width_m: float | None = None
+) -> UncertainPlace:
     """What is known of a place given up: the width of the gap at ``centre`` between the walls
-    seen (the nearest wall point within 3 rho, and the nearest one on the opposite side of the
-    centre), and why the camera could not certify a way through it.
+    seen (``width_m`` when the caller measured it across the way, ``throat_section``; else the
+    nearest wall point within 3 rho and the nearest one on the opposite side of the centre), and
+    why the camera could not certify a way through it.
 
     Parameters
     ----------
@@ -460,6 +490,8 @@ def describe_place(evidence: np.ndarray, centre, rho: float, keep_m: float) -> U
         The safety distance rho (m).
     keep_m : float
         What a followable way keeps from a wall seen (m, ``flyable_keep_m``).
+    width_m : float or None
+        The width across the way at ``centre`` (m), when known.
 
     Returns
     -------
@@ -469,8 +501,8 @@ def describe_place(evidence: np.ndarray, centre, rho: float, keep_m: float) -> U
     ev = evidence_array(evidence)
     c = np.asarray(centre, dtype=float)
     near = ev[np.hypot(*(ev[:, :2] - c).T) <= 3 * rho] if len(ev) else ev
-    width = None
-    if len(near):
+    width = width_m
+    if width is None and len(near):
         d = near[:, :2] - c
         r = np.hypot(*d.T)
         first = int(np.argmin(r))

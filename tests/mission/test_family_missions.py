@@ -8,6 +8,8 @@ keeps one seed of every family (and of the families Bug1 goes round) in the suit
 minutes with 320 x 240 photos.
 """
 
+import math
+
 import numpy as np
 import pytest
 import shapely
@@ -105,6 +107,11 @@ def test_a_tour_tries_an_unresolved_destination_again_after_the_others():
         assert d["reason"].startswith("unresolved")
         assert d["iteration"] > max(r["iteration"] for r in reached)
     assert [d["name"] for d in skipped] == ["place 0"] and "walls seen" in skipped[0]["reason"]
+    # the place is named at the gate (the wall ends' middle, (-90, 0)), measured across it: 21 m
+    # between the true ends, within the evidence's uncertainty either side (2 e, e = m + 0.5 m)
+    (place,) = summary.uncertain_places
+    assert math.dist(place["centre"], (-90.0, 0.0)) < 5.0
+    assert abs(place["width_m"] - 21.0) < 2 * (label["margin_m"] + 0.5)
 
 
 @pytest.mark.parametrize("seed", [9016, 9704])
