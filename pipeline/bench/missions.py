@@ -156,6 +156,7 @@ def one_mission(item: dict) -> dict:
     optimum = omniscient_length(scenario) if len(scenario.destinations) == 1 else None
     reached = summary.outcome == Outcome.REACHED
     label = label_scene(raw)
+    path_clearance = planned_clearance_m(scenario, summary.planned_paths)
     return {
         "scenario": item["name"],
         "class": item["class"],
@@ -180,11 +181,40 @@ def one_mission(item: dict) -> dict:
         "optimum_m": optimum,
         "ratio": summary.distance_m / optimum if reached and optimum else None,
         "min_clearance_m": None if not math.isfinite(summary.min_clearance_m) else summary.min_clearance_m,
+        "path_min_clearance_m": path_clearance,
+        "rho": scenario.rho,
         "way_exists": label["label"] in (WAY, BAND_WAY),
         "wall_s": time.perf_counter() - t0,
         "mission_s": timings[SIMULATED],
         "mission_wall_s": timings["total"],
     }
+
+
+def planned_clearance_m(scenario, paths: list) -> float | None:
+    """The planned paths' least distance to the true tall buildings (m; None: nothing planned
+    or no building), by GEOS: the paper's contract is that the requested position keeps rho
+    from every obstacle (the UAV stays within rho of it), so this is at least rho where the
+    flown ``min_clearance_m`` is at least 0.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        The parsed scenario (its true buildings and altitude).
+    paths : list
+        The mission's planned paths (``MissionSummary.planned_paths``), points (m).
+
+    Returns
+    -------
+    float or None
+        The distance (m).
+    """
+    import shapely
+
+    tall = tall_buildings(scenario)
+    lines = [shapely.LineString(np.asarray(p, dtype=float)[:, :2]) for p in paths if len(p) >= 2]
+    if tall.is_empty or not lines:
+        return None
+    return float(min(shapely.distance(tall, lines)))
 
 
 def error_row(item: dict, reason: str) -> dict:
@@ -227,6 +257,8 @@ def error_row(item: dict, reason: str) -> dict:
         "optimum_m": None,
         "ratio": None,
         "min_clearance_m": None,
+        "path_min_clearance_m": None,
+        "rho": None,
         "way_exists": False,
         "wall_s": 0.0,
         "mission_s": 0.0,
@@ -415,6 +447,16 @@ def summarise(rows: list[dict], key: str) -> dict:
             "band_reached": sum(1 for r in sel if r["label"] == BAND_WAY and r["outcome"] == "reached"),
             "band_way": sum(1 for r in sel if r["label"] == BAND_WAY),
             "contacts": sum(1 for r in sel if r["min_clearance_m"] is not None and r["min_clearance_m"] <= 0),
+            # planned closer than rho to a true wall (the guarantee broken; rounding aside)
+            "paths_within_rho": sum(
+                1 for r in sel if r["path_min_clearance_m"] is not None and r["path_min_clearance_m"] < r["rho"] - 1e-6
+            ),
+            "least_clearance_m": min(
+                (r["min_clearance_m"] for r in sel if r["min_clearance_m"] is not None), default=None
+            ),
+            "least_path_clearance_m": min(
+                (r["path_min_clearance_m"] for r in sel if r["path_min_clearance_m"] is not None), default=None
+            ),
             "median_ratio": _percentile(ratios, 50),
             "p95_ratio": _percentile(ratios, 95),
             "worst_ratio": ratios[-1] if ratios else None,
@@ -505,15 +547,16 @@ def run_missions_bench(
     width = max(12, *(len(r["variant"]) + 2 for r in rows))
     print(
         f"{'scene':<22}{'strategy':<{width}}{'label':<12}{'outcome':<17}{'iter':>5}{'flown m':>9}{'optimum m':>10}"
-        f"{'ratio':>7}{'clear m':>8}{'right':>6}"
+        f"{'ratio':>7}{'clear m':>8}{'path m':>7}{'right':>6}"
     )
     for r in rows:
         opt = f"{r['optimum_m']:.0f}" if r["optimum_m"] else "-"
         ratio = f"{r['ratio']:.2f}" if r["ratio"] else "-"
         clear = f"{r['min_clearance_m']:.1f}" if r["min_clearance_m"] is not None else "-"
+        path = f"{r['path_min_clearance_m']:.1f}" if r["path_min_clearance_m"] is not None else "-"
         print(
             f"{r['scenario']:<22}{r['variant']:<{width}}{r['label']:<12}{r['outcome']:<17}{r['iterations']:>5}"
-            f"{r['distance_m']:>9.0f}{opt:>10}{ratio:>7}{clear:>8}{'yes' if right(r) else 'NO':>6}"
+            f"{r['distance_m']:>9.0f}{opt:>10}{ratio:>7}{clear:>8}{path:>7}{'yes' if right(r) else 'NO':>6}"
         )
     summary = summarise(rows, "variant")
     for r in rows:
@@ -522,7 +565,7 @@ def run_missions_bench(
     print()
     print(
         f"{'variant / family':<40}{'right':>8}{'outside band':>14}{'band reached':>14}{'contacts':>9}"
-        f"{'median':>8}{'p95':>7}{'worst':>7}"
+        f"{'path<rho':>9}{'median':>8}{'p95':>7}{'worst':>7}"
     )
     for group, s in {**by_family, **summary}.items():
 
@@ -531,7 +574,8 @@ def run_missions_bench(
 
         print(
             f"{group:<40}{s['right']:>4}/{s['missions']:<3}{s['right_outside_band']:>9}/{s['outside_band']:<4}"
-            f"{s['band_reached']:>9}/{s['band_way']:<4}{s['contacts']:>9}{f(s['median_ratio']):>8}"
+            f"{s['band_reached']:>9}/{s['band_way']:<4}{s['contacts']:>9}{s['paths_within_rho']:>9}"
+            f"{f(s['median_ratio']):>8}"
             f"{f(s['p95_ratio']):>7}{f(s['worst_ratio']):>7}"
         )
     print(f"wall time {wall:.0f} s for {len(rows)} missions ({workers} workers)")
@@ -550,4 +594,5 @@ def run_missions_bench(
     )
     plot(rows, folder / "missions.png")
     print(f"wrote: {folder / 'missions.json'}, {folder / 'missions.png'}")
-    return 0 if all(right(r) for r in rows) and not any(s["contacts"] for s in summary.values()) else 1
+    broken = any(s["contacts"] or s["paths_within_rho"] for s in summary.values())
+    return 0 if all(right(r) for r in rows) and not broken else 1
