@@ -49,7 +49,6 @@ from uavplan.mission.strategies.free_space import (
     optimistic_path,
     region_length,
     throat,
-    throat_section,
 )
 from uavplan.mission.targets import MARGIN, NoReachableRegion, Target, TargetKind, reachable_region, target_of
 
@@ -247,7 +246,8 @@ def free_space_step(situation: TargetInput, region) -> TargetChoice:
         if goal is not None:
             return _go(situation, goal, TargetKind.LEAVE_POINT, replace(situation.state, given_up=tuple(zones)), why)
         place = give_up_place(path, point, situation.rho)
-        aim = throat(path, situation.known.evidence, point, LOOK_WINDOW_RHO * situation.rho) or place
+        section = throat(path, situation.known.evidence, point, LOOK_WINDOW_RHO * situation.rho)
+        aim = place if section is None else section[0]
         look = _look_pose(situation, region, aim)
         if look is not None:
             return _go_look(
@@ -303,7 +303,7 @@ def _nearest_inset(situation: TargetInput, region, aim) -> tuple[float, float]:
 
 def _place_on_way(situation: TargetInput, way: np.ndarray, zone, keep_m: float) -> UncertainPlace:
     """A given-up place described where the way through it squeezes most: the narrowest
-    cross-section (``throat_section``) within ``LOOK_WINDOW_RHO`` rho around the way's point
+    cross-section (``throat``) within ``LOOK_WINDOW_RHO`` rho around the way's point
     nearest the zone's centre; at the centre itself when the way passes the zone by or no
     cross-section there has walls on both sides. The centre is where the give-up was made,
     some way past the gate; its own nearest walls would say how wide the place behind it is."""
@@ -314,7 +314,7 @@ def _place_on_way(situation: TargetInput, way: np.ndarray, zone, keep_m: float) 
     if line.distance(centre) <= GIVE_UP_RADIUS_RHO * rho:
         s = line.project(centre)
         start = line.interpolate(max(s - LOOK_WINDOW_RHO * rho / 2, 0.0))
-        section = throat_section(way, situation.known.evidence, (start.x, start.y), LOOK_WINDOW_RHO * rho)
+        section = throat(way, situation.known.evidence, (start.x, start.y), LOOK_WINDOW_RHO * rho)
     if section is None:
         return describe_place(situation.known.evidence, zone, rho, keep_m)
     middle, width = section

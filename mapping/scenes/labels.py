@@ -124,14 +124,22 @@ def joined(tall: BaseGeometry, a, b, clearance: float) -> bool:
     """
     if tall.is_empty:
         return True
-    grown = tall.buffer(clearance, quad_segs=32)
     pa, pb = shapely.Point(a), shapely.Point(b)
+    grown, frame, pieces = _free_pieces(tall, a, b, clearance)
     if grown.intersects(pa) or grown.intersects(pb):
         return False
+    return any(p.covers(pa) and p.covers(pb) for p in pieces)
+
+
+def _free_pieces(tall: BaseGeometry, a, b, clearance: float):
+    """``tall`` grown by ``clearance``, a frame round it and both places with room to go round,
+    and the pieces of the frame's free space (the frame less the grown walls)."""
+    grown = tall.buffer(clearance, quad_segs=32)
     lo = np.minimum(np.min(shapely.get_coordinates(grown), axis=0), np.minimum(a, b)) - 3 * clearance - 1
     hi = np.maximum(np.max(shapely.get_coordinates(grown), axis=0), np.maximum(a, b)) + 3 * clearance + 1
-    free = shapely.box(*lo, *hi).difference(grown)
-    return any(p.covers(pa) and p.covers(pb) for p in getattr(free, "geoms", [free]))
+    frame = shapely.box(*lo, *hi)
+    free = frame.difference(grown)
+    return grown, frame, list(getattr(free, "geoms", [free]))
 
 
 def place_label(tall: BaseGeometry, a, b, rho: float, margin: float, proof_margin: float | None = None) -> str:
@@ -187,16 +195,10 @@ def proof_lap_m(tall: BaseGeometry, a, b, rho: float, clearance: float) -> float
     """
     if tall.is_empty or joined(tall, a, b, clearance):
         return None
-    grown = tall.buffer(clearance, quad_segs=32)
-    lo = np.minimum(np.min(shapely.get_coordinates(grown), axis=0), np.minimum(a, b)) - 3 * clearance - 1
-    hi = np.maximum(np.max(shapely.get_coordinates(grown), axis=0), np.maximum(a, b)) + 3 * clearance + 1
-    frame = shapely.box(*lo, *hi)
-    free = frame.difference(grown)
+    _, frame, pieces = _free_pieces(tall, a, b, clearance)
     edge = frame.exterior
     enclosed = [
-        p
-        for p in getattr(free, "geoms", [free])
-        if not p.intersects(edge) and (p.covers(shapely.Point(a)) or p.covers(shapely.Point(b)))
+        p for p in pieces if not p.intersects(edge) and (p.covers(shapely.Point(a)) or p.covers(shapely.Point(b)))
     ]
     if not enclosed:  # a or b inside the grown walls themselves: the walls' own hull
         near = [shapely.Point(a), shapely.Point(b)]

@@ -358,40 +358,14 @@ def give_up_place(path: np.ndarray, point, rho: float) -> tuple[float, float]:
     return (float(q.x), float(q.y))
 
 
-def throat(path: np.ndarray, evidence: np.ndarray, point, window_m: float) -> tuple[float, float] | None:
-    """Where the way past ``point`` squeezes most between the walls seen (``throat_section``'s
-    middle): a gate's centre, a corridor's narrowest place. That is what a look must see from
-    close up: the ground beside both walls there. None when no cross-section there has walls on
-    both sides.
-
-    Parameters
-    ----------
-    path : ndarray, shape (K, 2)
-        The optimistic way (m).
-    evidence : ndarray, shape (K, 3)
-        Walls seen: rows ``x, y, u`` (m).
-    point : tuple of float
-        Where the way leaves the reachable region (m).
-    window_m : float
-        How far past ``point`` to look along the way, and for walls beside it (m).
-
-    Returns
-    -------
-    tuple of float or None
-        The throat's middle (m).
-    """
-    section = throat_section(path, evidence, point, window_m)
-    return None if section is None else section[0]
-
-
-def throat_section(
-    path: np.ndarray, evidence: np.ndarray, point, window_m: float
-) -> tuple[tuple[float, float], float] | None:
-    """The way's narrowest cross-section past ``point``: along ``path``, up to ``window_m`` (m)
-    past ``point``, the place with the least sum of distances to the nearest wall point on its
-    left and the nearest on its right (both within ``window_m``); its middle (halfway between
-    those two points) and that sum, the width the walls seen leave there (m, between the
-    evidence points' centres). None when no place there has walls on both sides.
+def throat(path: np.ndarray, evidence: np.ndarray, point, window_m: float) -> tuple[tuple[float, float], float] | None:
+    """Where the way past ``point`` squeezes most between the walls seen: along ``path``, up to
+    ``window_m`` (m) past ``point``, the place with the least sum of distances to the nearest
+    wall point on its left and the nearest on its right (both within ``window_m``). Its middle,
+    halfway between those two points, is a gate's centre or a corridor's narrowest place: what
+    a look must see from close up (the ground beside both walls there). The sum is the width
+    the walls seen leave there (m, between the evidence points' centres). None when no place
+    there has walls on both sides.
 
     Parameters
     ----------
@@ -476,7 +450,7 @@ def describe_place(
     evidence: np.ndarray, centre, rho: float, keep_m: float, width_m: float | None = None
 ) -> UncertainPlace:
     """What is known of a place given up: the width of the gap at ``centre`` between the walls
-    seen (``width_m`` when the caller measured it across the way, ``throat_section``; else the
+    seen (``width_m`` when the caller measured it across the way, ``throat``; else the
     nearest wall point within 3 rho and the nearest one on the opposite side of the centre), and
     why the camera could not certify a way through it.
 

@@ -41,10 +41,13 @@ def test_the_throat_of_a_way_through_a_gate_is_the_gates_centre(angle, width, of
     heading = normal * math.cos(cross) + along * math.sin(cross)
     path = np.array([through - 25.0 * heading, through + 25.0 * heading])
     leave = path[0] + 3.0 * heading  # the way leaves reach 22 m before the gate
-    got = throat(path, ev, leave, 30.0)
-    assert got is not None
-    # the oracle: the gate's centre is the wall ends' midpoint, by construction
+    section = throat(path, ev, leave, 30.0)
+    assert section is not None
+    got, across = section
+    # the oracle: the gate's centre is the wall ends' midpoint, by construction, and the width
+    # the walls seen leave there is the distance between the ends (points every 0.5 m)
     assert math.dist(got, ends.mean(axis=0)) <= 1.0
+    assert abs(across - width) <= 1.0
 
 
 def test_no_throat_without_walls_on_both_sides():
