@@ -13,12 +13,12 @@ from __future__ import annotations
 
 import argparse
 import os
-import signal
 import sys
 
 from uavplan.mapping.errors import InputError
 from uavplan.pipeline.commands import COMMANDS
 from uavplan.pipeline.commands.common import EXIT_FAULT, EXIT_INPUT, EXIT_PLANNING
+from uavplan.pipeline.signals import Terminated, install, restore
 from uavplan.planning.errors import PlanningError  # light: the planning package loads its kernels on use
 
 
@@ -48,14 +48,6 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     return parser
 
 
-class Terminated(BaseException):  # like KeyboardInterrupt: no "except Exception" swallows it
-    """SIGTERM arrived: the command stops as after Ctrl-C, with its own exit code."""
-
-
-def _terminate(signum, frame):
-    raise Terminated()
-
-
 def main(argv: list[str] | None = None) -> int:
     """Run ``uavplan``: bad input exits 2 with a message naming the problem, never a traceback.
 
@@ -72,7 +64,7 @@ def main(argv: list[str] | None = None) -> int:
     """
     argv = sys.argv[1:] if argv is None else list(argv)
     args = build_parser(argv).parse_args(argv)
-    previous = signal.signal(signal.SIGTERM, _terminate)
+    previous = install()
     try:
         return args.func(args)
     except InputError as e:
@@ -96,7 +88,7 @@ def main(argv: list[str] | None = None) -> int:
             raise
         return _say(*SIGNAL_ENDINGS[cause])
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        restore(previous)
 
 
 SIGNAL_ENDINGS = {

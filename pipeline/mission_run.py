@@ -35,6 +35,7 @@ from uavplan.pipeline.log import foxglove_messages as fx
 from uavplan.pipeline.log import topics
 from uavplan.pipeline.log.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
 from uavplan.pipeline.log.topics import message_name, stage_topic
+from uavplan.pipeline.signals import raise_pending
 from uavplan.planning.result import Method
 
 MISSION_EPOCH_NS = 1_767_225_600 * 1_000_000_000  # 2026-01-01T00:00:00Z: take-off, on the log's timeline
@@ -120,6 +121,7 @@ class Recorder:
             self.log.write(topic, message_name(topic), schema, message, at)
 
     def __call__(self, stage: StageName, stage_input):
+        raise_pending()  # a Ctrl-C dropped where it arrived (pipeline.signals) stops the mission here
         spec = STAGES[StageName(stage)]
         name = spec.name.value
         if spec.starts_iteration:

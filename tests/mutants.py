@@ -490,6 +490,14 @@ MUTANTS = (
         ("tests/mission/test_family_missions.py",),
     ),
     Mutant(
+        "ctrl_c_not_remembered",
+        "signals",
+        "pipeline/signals.py",
+        "    _pending.append(KeyboardInterrupt)\n",
+        "",
+        ("tests/pipeline/test_faults.py",),
+    ),
+    Mutant(
         "place_named_at_the_give_up_centre",
         "unresolved names its places",
         "mission/navigation.py",

@@ -235,3 +235,29 @@ def test_a_wind_the_uav_cannot_fly_against_is_named(wind):
     with pytest.raises(InputError, match=r"wind: must be under 0.9 x the speed \(6.3 m/s\)"):
         parse_scenario({**raw, "speed": 7, "wind": wind}, "town.json")
     assert parse_scenario({**raw, "speed": 7, "wind": [4.4, 4.4]}, "town.json").wind == (4.4, 4.4)  # 6.22 m/s
+
+
+def test_a_ctrl_c_dropped_where_it_arrived_still_stops_the_next_stage(capsys):
+    """A KeyboardInterrupt raised inside a finalizer is printed and dropped by Python (as when a
+    first run's kernels compile: llvmlite disposes from ``__del__``); the handler remembered it,
+    so the recorder raises it again before the next stage."""
+    import gc
+
+    from uavplan.pipeline.signals import install, raise_pending, restore
+
+    class Interrupts:
+        def __del__(self):
+            signal.raise_signal(signal.SIGINT)
+
+    pytests_hook, sys.unraisablehook = sys.unraisablehook, sys.__unraisablehook__  # Python's own: prints
+    previous = install()
+    try:
+        Interrupts()  # dropped at once: its __del__ raises, Python prints "Exception ignored"
+        gc.collect()
+        with pytest.raises(KeyboardInterrupt):
+            raise_pending()
+        raise_pending()  # raised once: forgotten after
+        assert "Exception ignored" not in capsys.readouterr().err  # no traceback for it either
+    finally:
+        restore(previous)
+        sys.unraisablehook = pytests_hook
