@@ -102,6 +102,13 @@ def test_a_closed_standard_output_is_one_line_exit_1():
     assert "standard output closed" in proc.stderr
 
 
+def _as_from_a_terminal() -> None:
+    """A command started from a terminal has Ctrl-C at its default; one started in the
+    background of a shell without job control (a CI runner may be) inherits it ignored, and a
+    command rightly keeps it so (``pipeline.signals.install``)."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 @pytest.mark.parametrize("sig, code", [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
 def test_ctrl_c_and_sigterm_end_a_mission_in_one_line_and_keep_its_log(tmp_path, sig, code):
     log = tmp_path / "m.mcap"
@@ -111,6 +118,7 @@ def test_ctrl_c_and_sigterm_end_a_mission_in_one_line_and_keep_its_log(tmp_path,
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=_as_from_a_terminal,
     )
     deadline = time.time() + 240
     while time.time() < deadline and not (log.exists() and b"/stage/extract/output" in log.read_bytes()):
@@ -250,6 +258,7 @@ def test_a_ctrl_c_dropped_where_it_arrived_still_stops_the_next_stage(capsys):
             signal.raise_signal(signal.SIGINT)
 
     pytests_hook, sys.unraisablehook = sys.unraisablehook, sys.__unraisablehook__  # Python's own: prints
+    inherited = signal.signal(signal.SIGINT, signal.default_int_handler)  # as from a terminal
     previous = install()
     try:
         Interrupts()  # dropped at once: its __del__ raises, Python prints "Exception ignored"
@@ -261,3 +270,16 @@ def test_a_ctrl_c_dropped_where_it_arrived_still_stops_the_next_stage(capsys):
     finally:
         restore(previous)
         sys.unraisablehook = pytests_hook
+        signal.signal(signal.SIGINT, inherited)
+
+
+def test_a_command_started_with_ctrl_c_ignored_keeps_it_ignored():
+    from uavplan.pipeline.signals import install, restore
+
+    inherited = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    try:
+        previous = install()
+        assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+        restore(previous)
+    finally:
+        signal.signal(signal.SIGINT, inherited)
