@@ -253,9 +253,9 @@ def test_a_ctrl_c_dropped_where_it_arrived_still_stops_the_next_stage(capsys):
 
     from uavplan.pipeline.signals import install, raise_pending, restore
 
-    class Interrupts:
+    class Interrupts:  # the handler runs inside a finalizer, as Python would run it there
         def __del__(self):
-            signal.raise_signal(signal.SIGINT)
+            signal.getsignal(signal.SIGINT)(signal.SIGINT, None)
 
     pytests_hook, sys.unraisablehook = sys.unraisablehook, sys.__unraisablehook__  # Python's own: prints
     inherited = signal.signal(signal.SIGINT, signal.default_int_handler)  # as from a terminal
