@@ -124,22 +124,22 @@ def joined(tall: BaseGeometry, a, b, clearance: float) -> bool:
     """
     if tall.is_empty:
         return True
+    grown = tall.buffer(clearance, quad_segs=32)
     pa, pb = shapely.Point(a), shapely.Point(b)
-    grown, frame, pieces = _free_pieces(tall, a, b, clearance)
     if grown.intersects(pa) or grown.intersects(pb):
         return False
+    _, pieces = _free_pieces(grown, a, b, clearance)
     return any(p.covers(pa) and p.covers(pb) for p in pieces)
 
 
-def _free_pieces(tall: BaseGeometry, a, b, clearance: float):
-    """``tall`` grown by ``clearance``, a frame round it and both places with room to go round,
-    and the pieces of the frame's free space (the frame less the grown walls)."""
-    grown = tall.buffer(clearance, quad_segs=32)
+def _free_pieces(grown: BaseGeometry, a, b, clearance: float):
+    """A frame round the walls ``grown`` by ``clearance`` and both places, with room to go round,
+    and the pieces of its free space (the frame less the grown walls)."""
     lo = np.minimum(np.min(shapely.get_coordinates(grown), axis=0), np.minimum(a, b)) - 3 * clearance - 1
     hi = np.maximum(np.max(shapely.get_coordinates(grown), axis=0), np.maximum(a, b)) + 3 * clearance + 1
     frame = shapely.box(*lo, *hi)
     free = frame.difference(grown)
-    return grown, frame, list(getattr(free, "geoms", [free]))
+    return frame, list(getattr(free, "geoms", [free]))
 
 
 def place_label(tall: BaseGeometry, a, b, rho: float, margin: float, proof_margin: float | None = None) -> str:
@@ -193,22 +193,22 @@ def proof_lap_m(tall: BaseGeometry, a, b, rho: float, clearance: float) -> float
         The length (m); None when ``a`` and ``b`` are joined at ``clearance`` or neither is
         enclosed.
     """
-    if tall.is_empty or joined(tall, a, b, clearance):
+    if tall.is_empty:
         return None
-    _, frame, pieces = _free_pieces(tall, a, b, clearance)
+    pa, pb = shapely.Point(a), shapely.Point(b)
+    frame, pieces = _free_pieces(tall.buffer(clearance, quad_segs=32), a, b, clearance)
+    if any(p.covers(pa) and p.covers(pb) for p in pieces):  # joined (``joined``): nothing encloses
+        return None
     edge = frame.exterior
-    enclosed = [
-        p for p in pieces if not p.intersects(edge) and (p.covers(shapely.Point(a)) or p.covers(shapely.Point(b)))
-    ]
+    enclosed = [p for p in pieces if not p.intersects(edge) and (p.covers(pa) or p.covers(pb))]
     if not enclosed:  # a or b inside the grown walls themselves: the walls' own hull
-        near = [shapely.Point(a), shapely.Point(b)]
-        enclosed = [q for q in getattr(tall, "geoms", [tall]) if any(q.distance(x) <= clearance for x in near)]
+        enclosed = [q for q in getattr(tall, "geoms", [tall]) if any(q.distance(x) <= clearance for x in (pa, pb))]
     if not enclosed:
         return None
     piece = shapely.union_all(enclosed)
     walls = [q for q in getattr(tall, "geoms", [tall]) if q.distance(piece) <= clearance + 1e-6]
     ring = shapely.union_all([piece, *walls]).convex_hull.buffer(rho, quad_segs=32)
-    there = ring.exterior.distance(shapely.Point(a)) if not ring.covers(shapely.Point(a)) else 0.0
+    there = ring.exterior.distance(pa) if not ring.covers(pa) else 0.0
     return float(2 * there + ring.exterior.length)
 
 
@@ -297,9 +297,9 @@ def label_scene(raw: dict) -> dict:
     except TooLarge:
         optimum, unknown = None, True
     short = optimum is not None and 2 * optimum * s.energy_per_m > s.battery_j
-    lap = (
+    lap = (  # closed only: a band_closed scene is joined at rho - e, where no lap is defined
         proof_lap_m(tall, s.start, s.destinations[0].point, s.rho, max(s.rho - e, 1e-3))
-        if len(s.destinations) == 1 and worst in (BAND_CLOSED, CLOSED)
+        if len(s.destinations) == 1 and worst == CLOSED
         else None
     )
     lap_short = lap is not None and lap * s.energy_per_m * AMPLE > s.battery_j
@@ -311,7 +311,7 @@ def label_scene(raw: dict) -> dict:
     elif worst == BAND_WAY:
         expected = ["energy"] if short else ["reached", "unresolved", "energy"] if tight else ["reached", "unresolved"]
     elif worst == BAND_CLOSED:
-        expected = ["no_path", "unresolved", "energy"] if lap_short else ["no_path", "unresolved"]
+        expected = ["no_path", "unresolved"]
     else:
         expected = ["no_path", "energy"] if lap_short else ["no_path"]
     return {
