@@ -446,6 +446,20 @@ class UncertainPlace(Codec):
         return f"({x:.0f}, {y:.0f}) m: {width}, a certified way needs {self.needed_m:.1f} m; {self.why}"
 
 
+def _width_round(evidence: np.ndarray, c: np.ndarray, rho: float) -> float | None:
+    """The gap at ``c`` between the walls seen (m): the nearest wall point within 3 rho and the
+    nearest one on the opposite side of ``c``; None without a wall on one side."""
+    ev = evidence_array(evidence)
+    near = ev[np.hypot(*(ev[:, :2] - c).T) <= 3 * rho] if len(ev) else ev
+    if not len(near):
+        return None
+    d = near[:, :2] - c
+    r = np.hypot(*d.T)
+    first = int(np.argmin(r))
+    opposite = (d @ d[first]) < 0
+    return float(r[first] + r[opposite].min()) if opposite.any() else None
+
+
 def describe_place(
     evidence: np.ndarray, centre, rho: float, keep_m: float, width_m: float | None = None
 ) -> UncertainPlace:
@@ -472,17 +486,8 @@ def describe_place(
     UncertainPlace
         The place, described.
     """
-    ev = evidence_array(evidence)
     c = np.asarray(centre, dtype=float)
-    near = ev[np.hypot(*(ev[:, :2] - c).T) <= 3 * rho] if len(ev) else ev
-    width = width_m
-    if width is None and len(near):
-        d = near[:, :2] - c
-        r = np.hypot(*d.T)
-        first = int(np.argmin(r))
-        opposite = (d @ d[first]) < 0
-        if opposite.any():
-            width = float(r[first] + r[opposite].min())
+    width = width_m if width_m is not None else _width_round(evidence, c, rho)
     needed = 2 * keep_m
     if width is None:
         why = "no wall was seen on one side: what lies there was never in view, or is lower than the altitude"
