@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import signal
 import sys
+from collections.abc import Callable
+from typing import Any
 
 
 class Terminated(BaseException):  # like KeyboardInterrupt: no "except Exception" swallows it
@@ -18,15 +20,15 @@ class Terminated(BaseException):  # like KeyboardInterrupt: no "except Exception
 
 
 _pending: list[type[BaseException]] = []
-_HOOK = "unraisablehook"  # the key of the previous hook in ``install``'s return value
+_replaced_hook = sys.unraisablehook  # the unraisable-exception hook ``install`` replaced
 
 
 def _quiet_unraisable(unraisable) -> None:
     """Python's hook for an exception it cannot raise, silent for the signals remembered here
-    (they are raised again, as one line, by ``raise_pending``); the rest as before."""
+    (they are raised again, as one line, by ``raise_pending``); the rest to the hook replaced."""
     if isinstance(unraisable.exc_value, (KeyboardInterrupt, Terminated)):
         return
-    sys.__unraisablehook__(unraisable)
+    _replaced_hook(unraisable)
 
 
 def _interrupt(signum, frame):
@@ -39,37 +41,37 @@ def _terminate(signum, frame):
     raise Terminated()
 
 
-def install() -> dict:
+def install() -> tuple[dict, Callable[[Any], Any]]:
     """Install the remembering handlers for SIGINT (unless it is ignored: a command started in
-    the background keeps ignoring Ctrl-C) and SIGTERM.
+    the background keeps ignoring Ctrl-C) and SIGTERM, and make Python's unraisable-exception
+    hook silent for them.
 
     Returns
     -------
-    dict
-        The handlers they replace, by signal, and Python's unraisable-exception hook (made
-        silent for these signals), for ``restore``.
+    tuple
+        The handlers replaced, by signal, and the hook replaced, for ``restore``.
     """
+    global _replaced_hook
     _pending.clear()
-    previous: dict = {signal.SIGTERM: signal.signal(signal.SIGTERM, _terminate), _HOOK: sys.unraisablehook}
-    sys.unraisablehook = _quiet_unraisable
+    handlers = {signal.SIGTERM: signal.signal(signal.SIGTERM, _terminate)}
     if signal.getsignal(signal.SIGINT) is not signal.SIG_IGN:
-        previous[signal.SIGINT] = signal.signal(signal.SIGINT, _interrupt)
-    return previous
+        handlers[signal.SIGINT] = signal.signal(signal.SIGINT, _interrupt)
+    _replaced_hook, sys.unraisablehook = sys.unraisablehook, _quiet_unraisable
+    return handlers, _replaced_hook
 
 
-def restore(previous: dict) -> None:
-    """Put back the handlers ``install`` replaced, and forget what arrived.
+def restore(previous: tuple[dict, Callable[[Any], Any]]) -> None:
+    """Put back what ``install`` replaced, and forget what arrived.
 
     Parameters
     ----------
-    previous : dict
+    previous : tuple
         ``install``'s return value.
     """
-    for sig, handler in previous.items():
-        if sig == _HOOK:
-            sys.unraisablehook = handler
-        else:
-            signal.signal(sig, handler)
+    handlers, hook = previous
+    for sig, handler in handlers.items():
+        signal.signal(sig, handler)
+    sys.unraisablehook = hook
     _pending.clear()
 
 

@@ -18,6 +18,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+import shapely
 
 from uavplan.mapping.scenario import parse_scenario
 from uavplan.mapping.scenes.labels import BAND_WAY, CLOSED, WAY, joined, label_scene, tall_buildings
@@ -208,8 +209,6 @@ def planned_clearance_m(scenario, paths: list) -> float | None:
     float or None
         The distance (m).
     """
-    import shapely
-
     tall = tall_buildings(scenario)
     lines = [shapely.LineString(np.asarray(p, dtype=float)[:, :2]) for p in paths if len(p) >= 2]
     if tall.is_empty or not lines:
