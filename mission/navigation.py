@@ -218,7 +218,7 @@ def free_space_step(situation: TargetInput, region) -> TargetChoice:
                         f"for a point keeping rho - u from them: looking at it from {math.dist(look, centre):.0f} m "
                         "to prove it closed",
                     )
-                seen = describe_place(situation.known.evidence, centre, situation.rho, flyable)
+                seen = describe_place(situation.known.evidence, situation.known.free, centre, situation.rho, flyable)
                 why = (
                     f"the walls seen leave a way {width:.1f} m wide here for a point keeping rho - u from them: "
                     "too narrow for the optimistic map to plan through, not closed by the evidence"
@@ -247,7 +247,7 @@ def free_space_step(situation: TargetInput, region) -> TargetChoice:
             return _go(situation, goal, TargetKind.LEAVE_POINT, replace(situation.state, given_up=tuple(zones)), why)
         place = give_up_place(path, point, situation.rho)
         section = throat(path, situation.known.evidence, point, LOOK_WINDOW_RHO * situation.rho)
-        aim = place if section is None else section[0]
+        aim = place if section is None else section.middle
         look = _look_pose(situation, region, aim)
         if look is not None:
             return _go_look(
@@ -315,10 +315,10 @@ def _place_on_way(situation: TargetInput, way: np.ndarray, zone, keep_m: float) 
         s = line.project(centre)
         start = line.interpolate(max(s - LOOK_WINDOW_RHO * rho / 2, 0.0))
         section = throat(way, situation.known.evidence, (start.x, start.y), LOOK_WINDOW_RHO * rho)
+    known = situation.known
     if section is None:
-        return describe_place(situation.known.evidence, zone, rho, keep_m)
-    middle, width = section
-    return describe_place(situation.known.evidence, middle, rho, keep_m, width)
+        return describe_place(known.evidence, known.free, zone, rho, keep_m)
+    return describe_place(known.evidence, known.free, section.middle, rho, keep_m, section)
 
 
 def _look_pose(situation: TargetInput, region, aim) -> tuple[float, float] | None:

@@ -28,6 +28,7 @@ guide, never flown.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import cv2
 import numpy as np
@@ -358,7 +359,17 @@ def give_up_place(path: np.ndarray, point, rho: float) -> tuple[float, float]:
     return (float(q.x), float(q.y))
 
 
-def throat(path: np.ndarray, evidence: np.ndarray, point, window_m: float) -> tuple[tuple[float, float], float] | None:
+class Section(NamedTuple):
+    """A cross-section of a way between the walls seen on either side of it (m)."""
+
+    middle: tuple[float, float]  # a gate's centre, or the place the section was taken at
+    width: float  # between the two wall points (the evidence points' centres)
+    left: tuple[float, float]  # the wall point on one side
+    right: tuple[float, float]  # and on the other
+    spread: float = 0.0  # the two wall points' uncertainties summed: the true gap is at most width + spread
+
+
+def throat(path: np.ndarray, evidence: np.ndarray, point, window_m: float) -> Section | None:
     """Where the way past ``point`` squeezes most between the walls seen: along ``path``, up to
     ``window_m`` (m) past ``point``, the place with the least sum of distances to the nearest
     wall point on its left and the nearest on its right (both within ``window_m``). Its middle,
@@ -380,8 +391,8 @@ def throat(path: np.ndarray, evidence: np.ndarray, point, window_m: float) -> tu
 
     Returns
     -------
-    tuple or None
-        ``((x, y), width)`` (m).
+    Section or None
+        Its middle, width and the two wall points (m).
     """
     ev = evidence_array(evidence)
     line = shapely.LineString(path)
@@ -391,8 +402,9 @@ def throat(path: np.ndarray, evidence: np.ndarray, point, window_m: float) -> tu
         return None
     pts = shapely.get_coordinates(shapely.line_interpolate_point(line, s))
     lo, hi = pts.min(axis=0) - window_m, pts.max(axis=0) + window_m
-    walls = ev[np.all((ev[:, :2] >= lo) & (ev[:, :2] <= hi), axis=1), :2]
-    best, middle = math.inf, None
+    box = ev[np.all((ev[:, :2] >= lo) & (ev[:, :2] <= hi), axis=1)]
+    walls = box[:, :2]
+    best, sides = math.inf, None
     for k in range(len(pts)):
         p = pts[k]
         t = pts[min(k + 1, len(pts) - 1)] - pts[max(k - 1, 0)]
@@ -406,8 +418,17 @@ def throat(path: np.ndarray, evidence: np.ndarray, point, window_m: float) -> tu
         a = np.flatnonzero(left)[np.argmin(r[left])]
         b = np.flatnonzero(right)[np.argmin(r[right])]
         if r[a] + r[b] < best:
-            best, middle = r[a] + r[b], (walls[a] + walls[b]) / 2
-    return None if middle is None else ((float(middle[0]), float(middle[1])), float(best))
+            best, sides = r[a] + r[b], (a, b, k)
+    if sides is None:
+        return None
+    left, right = walls[sides[0]], walls[sides[1]]
+    middle = (left + right) / 2
+    spread = float(box[sides[0], 2] + box[sides[1], 2])
+    return Section(_xy(middle), float(best), _xy(left), _xy(right), spread)
+
+
+def _xy(p: np.ndarray) -> tuple[float, float]:
+    return (float(p[0]), float(p[1]))
 
 
 @json_dataclass(frozen=True)
@@ -415,9 +436,12 @@ class UncertainPlace(Codec):
     """A place given up: the camera could not certify a way through it from where the UAV went.
 
     ``width_m`` is the gap between the walls seen on either side of its centre (m, between the
-    evidence points' centres; None when no wall was seen on one side), ``needed_m`` what a way
-    the certified region can follow needs (``2 * flyable_keep_m``), ``why`` the one-line cause.
-    A destination that could not be certified itself (too close to what the camera could not
+    evidence points' centres; None when no wall was seen on one side), ``width_max_m`` the most
+    it can be given the two wall points' uncertainties, ``certified_m`` how much
+    of that section the camera certified free (m, its longest certified stretch), ``needed_m``
+    how far apart the walls seen would have to be for a certified way to pass there
+    (``needed_between``; ``2 * flyable_keep_m`` when no wall was seen on one side), ``why`` the
+    one-line cause. A destination that could not be certified itself (too close to what the camera could not
     certify free) has ``clearance_m``, its distance to that (m), and ``needed_m`` is then the
     clearance a temporary target keeps (rho and the margins).
     """
@@ -427,6 +451,8 @@ class UncertainPlace(Codec):
     needed_m: float
     why: str
     clearance_m: float | None = json_field(omit=lambda v: v is None, default=None)
+    certified_m: float | None = json_field(omit=lambda v: v is None, default=None)
+    width_max_m: float | None = json_field(omit=lambda v: v is None, default=None)
 
     def describe(self) -> str:
         """One line: where, how wide it looked, what it would need, why.
@@ -442,13 +468,20 @@ class UncertainPlace(Codec):
                 f"({x:.0f}, {y:.0f}) m: the destination, {self.clearance_m:.1f} m from what the camera "
                 f"could not certify free, needs {self.needed_m:.1f} m; {self.why}"
             )
-        width = "no wall seen on one side" if self.width_m is None else f"walls seen {self.width_m:.1f} m apart"
-        return f"({x:.0f}, {y:.0f}) m: {width}, a certified way needs {self.needed_m:.1f} m; {self.why}"
+        if self.width_m is None:
+            needs = f"a certified way needs {self.needed_m:.1f} m"
+            return f"({x:.0f}, {y:.0f}) m: no wall seen on one side, {needs}; {self.why}"
+        up_to = "" if self.width_max_m is None else f" (up to {self.width_max_m:.1f} m within their uncertainty)"
+        certified = "" if self.certified_m is None else f", {self.certified_m:.1f} m of it certified free"
+        return (
+            f"({x:.0f}, {y:.0f}) m: walls seen {self.width_m:.1f} m apart{up_to}{certified}, "
+            f"a certified way needs them {self.needed_m:.1f} m apart; {self.why}"
+        )
 
 
-def _width_round(evidence: np.ndarray, c: np.ndarray, rho: float) -> float | None:
-    """The gap at ``c`` between the walls seen (m): the nearest wall point within 3 rho and the
-    nearest one on the opposite side of ``c``; None without a wall on one side."""
+def _section_round(evidence: np.ndarray, c: np.ndarray, rho: float) -> Section | None:
+    """The section at ``c`` between the walls seen: from the nearest wall point within 3 rho to
+    the nearest one on the opposite side of ``c`` (m); None without a wall on one side."""
     ev = evidence_array(evidence)
     near = ev[np.hypot(*(ev[:, :2] - c).T) <= 3 * rho] if len(ev) else ev
     if not len(near):
@@ -456,30 +489,61 @@ def _width_round(evidence: np.ndarray, c: np.ndarray, rho: float) -> float | Non
     d = near[:, :2] - c
     r = np.hypot(*d.T)
     first = int(np.argmin(r))
-    opposite = (d @ d[first]) < 0
-    return float(r[first] + r[opposite].min()) if opposite.any() else None
+    opposite = np.flatnonzero((d @ d[first]) < 0)
+    if not len(opposite):
+        return None
+    second = int(opposite[np.argmin(r[opposite])])
+    spread = float(near[first, 2] + near[second, 2])
+    return Section(_xy(c), float(r[first] + r[second]), _xy(near[first]), _xy(near[second]), spread)
+
+
+def certified_across(free: BaseGeometry, section: Section) -> float:
+    """The longest stretch of ``section`` (between its two wall points) that the camera
+    certified free (m; 0 when none of it was)."""
+    line = shapely.LineString([section.left, section.right])
+    parts = shapely.get_parts(shapely.intersection(line, free))
+    return max((float(shapely.length(p)) for p in parts), default=0.0)
+
+
+def needed_between(section: Section, certified_m: float, rho: float) -> float:
+    """How far apart the walls seen at ``section`` would have to be for a certified way to pass
+    there (m): a way keeps ``rho * MARGIN`` from what is not certified free, so the certified
+    stretch across must hold 2 of that, and the stretch the camera leaves uncertified beside the
+    walls (``section.width - certified_m``, what its margins cost here) comes on top."""
+    from uavplan.mission.targets import MARGIN
+
+    return section.width - certified_m + 2 * rho * MARGIN
 
 
 def describe_place(
-    evidence: np.ndarray, centre, rho: float, keep_m: float, width_m: float | None = None
+    evidence: np.ndarray,
+    free: BaseGeometry,
+    centre,
+    rho: float,
+    keep_m: float,
+    section: Section | None = None,
 ) -> UncertainPlace:
-    """What is known of a place given up: the width of the gap at ``centre`` between the walls
-    seen (``width_m`` when the caller measured it across the way, ``throat``; else the
-    nearest wall point within 3 rho and the nearest one on the opposite side of the centre), and
-    why the camera could not certify a way through it.
+    """What is known of a place given up: the section across it between the walls seen
+    (``section`` when the caller measured it across the way, ``throat``; else from the nearest
+    wall point to ``centre`` within 3 rho to the nearest one on its opposite side), how much of
+    it the camera certified free, how wide it would need to be, and why the camera could not
+    certify a way through it.
 
     Parameters
     ----------
     evidence : ndarray, shape (K, 3)
         Walls seen: rows ``x, y, u`` (m).
+    free : shapely.Geometry
+        The certified free space (m).
     centre : tuple of float
         The place's centre (m).
     rho : float
         The safety distance rho (m).
     keep_m : float
-        What a followable way keeps from a wall seen (m, ``flyable_keep_m``).
-    width_m : float or None
-        The width across the way at ``centre`` (m), when known.
+        What a followable way keeps from a wall seen (m, ``flyable_keep_m``): the width needed
+        is twice that where no wall was seen on one side.
+    section : Section or None
+        The section across the way there, when measured.
 
     Returns
     -------
@@ -487,14 +551,19 @@ def describe_place(
         The place, described.
     """
     c = np.asarray(centre, dtype=float)
-    width = width_m if width_m is not None else _width_round(evidence, c, rho)
-    needed = 2 * keep_m
-    if width is None:
+    section = section if section is not None else _section_round(evidence, c, rho)
+    if section is None:
         why = "no wall was seen on one side: what lies there was never in view, or is lower than the altitude"
-    elif width < 2 * rho:
+        return UncertainPlace((float(c[0]), float(c[1])), None, 2 * keep_m, why)
+    certified = certified_across(free, section)
+    needed = needed_between(section, certified, rho)
+    if section.width < 2 * rho:
         why = "narrower than 2 rho as seen, but the walls' uncertainty does not prove it closed"
-    elif width < needed:
-        why = "wider than 2 rho as seen, too narrow for what the camera's margins leave certified"
+    elif certified <= 0.0:
+        why = "its ground between the walls seen was never certified (out of view, or over a roof)"
+    elif section.width < needed:
+        why = "wider than 2 rho as seen, but the camera's margins beside the walls leave too little of it certified"
     else:
-        why = "wide enough as seen, but its ground was never certified (out of view, or over a roof)"
-    return UncertainPlace((float(c[0]), float(c[1])), width, needed, why)
+        why = "certified wide enough across here, but not the way on past it (out of view, or over a roof)"
+    widest = section.width + section.spread
+    return UncertainPlace(_xy(c), section.width, needed, why, certified_m=certified, width_max_m=widest)

@@ -288,7 +288,7 @@ def plot_mission(path_png, scenario, summary, title: str) -> None:
             text = f"destination {place['clearance_m']:.1f} m clear, needs {place['needed_m']:.1f} m"
         else:
             width = "one side unseen" if place["width_m"] is None else f"{place['width_m']:.1f} m seen"
-            text = f"{width}, needs {place['needed_m']:.1f} m"
+            text = f"{width}, needs {place['needed_m']:.1f} m seen"
         ax.annotate(
             text,
             place["centre"],

@@ -112,6 +112,10 @@ def test_a_tour_tries_an_unresolved_destination_again_after_the_others():
     (place,) = summary.uncertain_places
     assert math.dist(place["centre"], (-90.0, 0.0)) < 5.0
     assert abs(place["width_m"] - 21.0) < 2 * (label["margin_m"] + 0.5)
+    # the walls' uncertainty brackets the true 21 m; the camera certified no more across than is
+    # free, and less than a way needs there, so the walls seen would have to be farther apart
+    assert place["width_m"] <= 21.0 <= place["width_max_m"]
+    assert 0.0 < place["certified_m"] <= 21.0 and place["needed_m"] > place["width_m"]
 
 
 @pytest.mark.parametrize("seed", [9016, 9704])

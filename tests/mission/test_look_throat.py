@@ -15,13 +15,16 @@ from uavplan.mission.strategies.free_space import throat
 
 def gate_evidence(centre, angle: float, width_m: float, step_m: float = 0.5) -> tuple[np.ndarray, np.ndarray]:
     """Wall points every ``step_m`` along a straight wall 60 m long each side of a gate
-    ``width_m`` wide centred at ``centre``, the wall turned by ``angle``; and the two wall ends."""
+    ``width_m`` wide centred at ``centre``, the wall turned by ``angle``, each point's u 2 m (one
+    side) or 2.5 m (the other) at the wall's end, growing by 0.1 m a metre along it; and the two
+    wall ends."""
     along = np.array([math.cos(angle), math.sin(angle)])
     c = np.asarray(centre, float)
     s = np.arange(width_m / 2, width_m / 2 + 60.0, step_m)
     pts = np.vstack([c + s[:, None] * along, c - s[:, None] * along])
     ends = np.array([c + width_m / 2 * along, c - width_m / 2 * along])
-    return np.column_stack([pts, np.full(len(pts), 2.0)]), ends
+    u = np.concatenate([2.0 + 0.1 * (s - width_m / 2), 2.5 + 0.1 * (s - width_m / 2)])
+    return np.column_stack([pts, u]), ends
 
 
 @settings(max_examples=60, deadline=None)
@@ -43,11 +46,13 @@ def test_the_throat_of_a_way_through_a_gate_is_the_gates_centre(angle, width, of
     leave = path[0] + 3.0 * heading  # the way leaves reach 22 m before the gate
     section = throat(path, ev, leave, 30.0)
     assert section is not None
-    got, across = section
     # the oracle: the gate's centre is the wall ends' midpoint, by construction, and the width
     # the walls seen leave there is the distance between the ends (points every 0.5 m)
-    assert math.dist(got, ends.mean(axis=0)) <= 1.0
-    assert abs(across - width) <= 1.0
+    assert math.dist(section.middle, ends.mean(axis=0)) <= 1.0
+    assert abs(section.width - width) <= 1.0
+    sides = sorted(min(math.dist(side, end) for end in ends) for side in (section.left, section.right))
+    assert sides[1] <= 1.0 and math.dist(section.left, section.right) == pytest.approx(section.width)
+    assert 4.5 <= section.spread <= 4.5 + 2 * 0.1 * sides[1] + 1e-9  # the two ends' u, 2 and 2.5 m
 
 
 def test_no_throat_without_walls_on_both_sides():
