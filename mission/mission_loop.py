@@ -58,17 +58,18 @@ from uavplan.mission.stages import (
     MapInput,
     MapSource,
     StageName,
+    check_energy_stage,
 )
 from uavplan.mission.targets import EscapeInput, Target, TargetKind
 from uavplan.mission.tour import TourInput
 from uavplan.perception.camera import Camera
 from uavplan.perception.extract import ExtractionSettings
-from uavplan.planning.errors import NoPathError, PlanningError, StartTooCloseError
-from uavplan.planning.exact.method import ExactResult
-from uavplan.planning.result import Method, PlanResult
+from uavplan.planning.errors import GoalTooCloseError, NoPathError, PlanningError, StartTooCloseError
+from uavplan.planning.result import Method
 
 REACHED_M = 1.0  # the UAV is at the target when it stops this close, plus 3 sigma of its GNSS error
 TRACKING_MARGIN_M = 1.0  # kept beyond rho at a temporary target, plus 3 sigma GNSS
+FLIGHT_OVERHEAD = 0.02  # a flight's track beyond its plan, besides its ends' offsets (docs/navigation.md)
 TURN_ERROR_RHO = 0.5  # with the turn profile, V slows so that the tracking error stays under rho / 2
 HOME_SEED = 10_000  # the flight home draws its noise from seed + HOME_SEED
 
@@ -476,7 +477,7 @@ class Mission:
             path, pieces = list(reversed(self.route)), ()
             path[0] = tuple(self.fix)
         else:  # an exact way home is flown on its arcs
-            path, pieces = list(planned.path), planned.pieces
+            path, pieces = planned
         self.fly(path, self.scenario.seed + HOME_SEED, pieces)
 
     def choose(self) -> Target | None:
@@ -506,6 +507,26 @@ class Mission:
         self.summary.target_kinds.append(choice.target.kind.value)
         return choice.target
 
+    def energy_input(self, leg_m: float, home_m: float) -> EnergyInput:
+        """The energy check of a leg and the way home from its end, with what the flights may
+        add to their planned lengths: ``FLIGHT_OVERHEAD`` of them, and at each flight's two ends
+        the margin the UAV may stop off a plan by (``margin_m``).
+
+        Parameters
+        ----------
+        leg_m, home_m : float
+            The leg's length and the way home from its end (m).
+
+        Returns
+        -------
+        EnergyInput
+            The stage's input.
+        """
+        sc = self.scenario
+        return EnergyInput(
+            self.summary.energy_left_j, leg_m, home_m, sc.energy_per_m, FLIGHT_OVERHEAD, 2 * self.margin_m()
+        )
+
     def energy_allows(self, leg_m: float, home_m: float) -> bool:
         """Paper step 4: go iff the leg and the way home from its end fit in what is left.
 
@@ -521,9 +542,7 @@ class Mission:
         bool
             Whether to go (else the UAV goes home).
         """
-        verdict = self.run(
-            StageName.CHECK_ENERGY, EnergyInput(self.summary.energy_left_j, leg_m, home_m, self.scenario.energy_per_m)
-        )
+        verdict = self.run(StageName.CHECK_ENERGY, self.energy_input(leg_m, home_m))
         if not verdict.go:
             self.go_home(verdict.reason)
         return verdict.go
@@ -620,9 +639,9 @@ class Mission:
             pieces = (("segment", tuple(lead[0]), tuple(start)), *pieces)
         return path, length, goal, pieces
 
-    def way_home_m(self, frm, leg_m: float) -> tuple[float, PlanResult | ExactResult | None]:
-        """The way home from ``frm`` (the leg's end): planned in the certified map, or the
-        leg back and the route flown, whichever is shorter; (length m, the plan or None).
+    def way_home_m(self, frm, leg_m: float) -> tuple[float, tuple[list, tuple] | None]:
+        """The way home from ``frm`` (the leg's end): planned in the certified map
+        (``plan_home``), or the leg back and the route flown, whichever is shorter.
 
         Parameters
         ----------
@@ -634,16 +653,65 @@ class Mission:
         Returns
         -------
         tuple
-            (length in m, the plan home, or None when the route flown is shorter).
+            (length in m, the way home planned as (path, pieces), or None when the route flown
+            is shorter).
         """
         back = leg_m + self.route_m
         if math.dist(frm, self.scenario.start) < REACHED_M:
             return 0.0, None
         try:
-            home = self.run(self.plan_stage, self.problem(frm, self.scenario.start))
+            length, path, pieces = self.plan_home(frm)
         except PlanningError:
             return back, None
-        return (home.polyline_length_m, home) if home.polyline_length_m < back else (back, None)
+        return (length, (path, pieces)) if length < back else (back, None)
+
+    def plan_home(self, frm) -> tuple[float, list, tuple]:
+        """The way home from ``frm`` planned in the certified map: (length m, path, pieces).
+
+        A start beside a wall (within rho of what is not certified free: the first leg began
+        with an escape) is no goal a plan may have, and the route flown back from anywhere
+        can be kilometres. So the plan then goes to the first vertex of the route flown that
+        keeps rho, and on along the route back from it, the way the UAV came out. From where
+        the UAV stands (``frm`` is the fix), a little inside rho as a flight often ends, the
+        way starts with the escape (``start_point``), as a leg does.
+
+        Parameters
+        ----------
+        frm : tuple of float
+            Where the way home starts (m).
+
+        Returns
+        -------
+        tuple
+            Its length (m), its vertices, and its pieces (the exact method's segments and arcs,
+            () for a polyline).
+
+        Raises
+        ------
+        PlanningError
+            No way planned to home nor to any vertex of the route (``NoPathError`` and the like from the plan).
+        """
+        lead: list = []
+        if tuple(frm) == tuple(self.fix):  # a flight ends off its plan, often a little inside rho
+            frm, lead = self.start_point()
+        anchors = [(0, tuple(self.scenario.start))]
+        anchors += [(k, self.route[k]) for k in range(1, len(self.route))]
+        for k, anchor in anchors:
+            try:
+                home = self.run(self.plan_stage, self.problem(frm, anchor))
+            except GoalTooCloseError:
+                continue
+            tail = list(reversed(self.route[:k]))  # from the anchor's predecessor back to the start
+            ends = [*lead, frm] if lead else []
+            out = [anchor, *tail]
+            extra_m = sum(math.dist(a, b) for a, b in (*zip(ends, ends[1:]), *zip(out, out[1:])))
+            pieces = home.pieces
+            if pieces:
+                lead_pieces = tuple(("segment", tuple(a), tuple(b)) for a, b in zip(ends, ends[1:]))
+                tail_pieces = tuple(("segment", tuple(a), tuple(b)) for a, b in zip(out, out[1:]))
+                pieces = (*lead_pieces, *pieces, *tail_pieces)
+            return home.polyline_length_m + extra_m, [*lead, *home.path, *tail], pieces
+        raise PlanningError("home lies within rho of what is not certified free, and so does every vertex of the route")
 
     def fly(self, path, seed: int, pieces: tuple = ()) -> None:
         """Paper step 6: fly the path; the real end position is the next pose.
@@ -727,7 +795,7 @@ class Mission:
             return
         path, length, goal, pieces = planned
         home_m = length + self.route_m  # the leg back and the route flown: a way home always known
-        if not check_energy(self.summary.energy_left_j, length, home_m, self.scenario.energy_per_m).go:
+        if not check_energy_stage(self.energy_input(length, home_m)).go:
             home_m, _ = self.way_home_m(goal.point, length)  # only then is a shorter way worth planning
         if not self.energy_allows(length, home_m):
             return

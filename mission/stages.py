@@ -268,7 +268,9 @@ def check_energy_stage(inputs: EnergyInput) -> EnergyVerdict:
     EnergyVerdict
         Go or not, and the energy figures (J).
     """
-    return check_energy(inputs.available_j, inputs.leg_m, inputs.home_m, inputs.energy_per_m)
+    return check_energy(
+        inputs.available_j, inputs.leg_m, inputs.home_m, inputs.energy_per_m, inputs.overhead, inputs.per_flight_m
+    )
 
 
 @dataclass(frozen=True)

@@ -530,6 +530,32 @@ MUTANTS = (
         ("tests/mission/test_look_throat.py",),
     ),
     Mutant(
+        "energy_check_allows_nothing_for_the_flights",
+        "energy",
+        "mission/mission_loop.py",
+        "            self.summary.energy_left_j, leg_m, home_m, sc.energy_per_m, FLIGHT_OVERHEAD, 2 * self.margin_m()",
+        "            self.summary.energy_left_j, leg_m, home_m, sc.energy_per_m, 0.0, 0.0",
+        (
+            "tests/pipeline/test_mission.py::test_a_battery_that_passes_a_check_by_one_joule_on_the_plan_still_brings_the_uav_home",
+        ),
+    ),
+    Mutant(
+        "home_planned_only_to_the_start",
+        "energy",
+        "mission/mission_loop.py",
+        "        anchors += [(k, self.route[k]) for k in range(1, len(self.route))]\n",
+        "",
+        ("tests/mission/test_way_home.py",),
+    ),
+    Mutant(
+        "home_from_the_fix_without_an_escape",
+        "energy",
+        "mission/mission_loop.py",
+        "        if tuple(frm) == tuple(self.fix):  # a flight ends off its plan, often a little inside rho\n",
+        "        if False:\n",
+        ("tests/mission/test_way_home.py",),
+    ),
+    Mutant(
         "gauss_markov_tau_doubled",
         "pose model",
         "mission/pose.py",

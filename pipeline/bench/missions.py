@@ -450,6 +450,8 @@ def summarise(rows: list[dict], key: str) -> dict:
             "paths_within_rho": sum(
                 1 for r in sel if r["path_min_clearance_m"] is not None and r["path_min_clearance_m"] < r["rho"] - 1e-6
             ),
+            # flew more energy than the battery held: a UAV short of home
+            "overdrawn": sum(1 for r in sel if r["battery_j"] is not None and r["energy_used_j"] > r["battery_j"]),
             "least_clearance_m": min(
                 (r["min_clearance_m"] for r in sel if r["min_clearance_m"] is not None), default=None
             ),
@@ -564,7 +566,7 @@ def run_missions_bench(
     print()
     print(
         f"{'variant / family':<40}{'right':>8}{'outside band':>14}{'band reached':>14}{'contacts':>9}"
-        f"{'path<rho':>9}{'median':>8}{'p95':>7}{'worst':>7}"
+        f"{'path<rho':>9}{'overdrawn':>10}{'median':>8}{'p95':>7}{'worst':>7}"
     )
     for group, s in {**by_family, **summary}.items():
 
@@ -574,7 +576,7 @@ def run_missions_bench(
         print(
             f"{group:<40}{s['right']:>4}/{s['missions']:<3}{s['right_outside_band']:>9}/{s['outside_band']:<4}"
             f"{s['band_reached']:>9}/{s['band_way']:<4}{s['contacts']:>9}{s['paths_within_rho']:>9}"
-            f"{f(s['median_ratio']):>8}"
+            f"{s['overdrawn']:>10}{f(s['median_ratio']):>8}"
             f"{f(s['p95_ratio']):>7}{f(s['worst_ratio']):>7}"
         )
     print(f"wall time {wall:.0f} s for {len(rows)} missions ({workers} workers)")
@@ -593,5 +595,5 @@ def run_missions_bench(
     )
     plot(rows, folder / "missions.png")
     print(f"wrote: {folder / 'missions.json'}, {folder / 'missions.png'}")
-    broken = any(s["contacts"] or s["paths_within_rho"] for s in summary.values())
+    broken = any(s["contacts"] or s["paths_within_rho"] or s["overdrawn"] for s in summary.values())
     return 0 if all(right(r) for r in rows) and not broken else 1

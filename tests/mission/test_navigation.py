@@ -231,6 +231,18 @@ def test_energy_needs_the_way_back():
         check_energy(-1, 0, 0)
 
 
+def test_energy_allows_for_what_the_flights_add_to_their_plans():
+    """2 % more than the planned lengths, and 5 m for each of the two flights (the leg and the
+    way home); one flight when the way home is empty."""
+    both = check_energy(82_400, leg_m=300, home_m=700, energy_per_m=80, overhead=0.02, per_flight_m=5.0)
+    assert both.go and both.needed_j == pytest.approx(80 * (1000 * 1.02 + 2 * 5.0))
+    assert not check_energy(82_399, 300, 700, 80, overhead=0.02, per_flight_m=5.0).go
+    one = check_energy(0, leg_m=100, home_m=0, energy_per_m=80, overhead=0.0, per_flight_m=5.0)
+    assert one.needed_j == pytest.approx(80 * 105)
+    with pytest.raises(ValueError):
+        check_energy(1, 1, 1, 80, overhead=-0.1)
+
+
 def test_bug1_without_a_proof_goes_on_with_free_space():
     """Bug1 back at its leave point with the way still blocked would say unreachable; the walls
     seen do not prove it (the U is open), so the mission goes on with the free-space strategy."""

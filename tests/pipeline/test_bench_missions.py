@@ -55,8 +55,32 @@ def test_a_path_planned_within_rho_is_counted_and_fails_the_sweep_figures():
         "distance_m": 1.0,
         "plan_s": 0.0,
         "wall_s": 0.0,
+        "energy_used_j": 80.0,
+        "battery_j": 400000.0,
     }
     ok = {**row, "path_min_clearance_m": 10.0}
     s = summarise([row, ok], "variant")["free-space"]
-    assert s["paths_within_rho"] == 1 and s["contacts"] == 0
+    assert s["paths_within_rho"] == 1 and s["contacts"] == 0 and s["overdrawn"] == 0
     assert s["least_path_clearance_m"] == 9.9 and s["least_clearance_m"] == 9.6
+
+
+def test_a_mission_that_flew_more_energy_than_its_battery_is_counted():
+    row = {
+        "variant": "bug1",
+        "ratio": None,
+        "label": "way",
+        "expected": ["reached", "energy"],
+        "outcome": "energy",
+        "min_clearance_m": 10.5,
+        "path_min_clearance_m": 10.5,
+        "rho": 10.0,
+        "iterations": 3,
+        "distance_m": 5001.0,
+        "plan_s": 0.0,
+        "wall_s": 0.0,
+        "energy_used_j": 400080.0,
+        "battery_j": 400000.0,
+    }
+    full = {**row, "energy_used_j": 400000.0}
+    error = {**row, "outcome": "error", "battery_j": None, "energy_used_j": 0.0}
+    assert summarise([row, full, error], "variant")["bug1"]["overdrawn"] == 1

@@ -111,6 +111,44 @@ def test_small_battery_returns_home_and_says_why():
     assert_safe_mission(scenario, summary)
 
 
+def test_a_battery_that_passes_a_check_by_one_joule_on_the_plan_still_brings_the_uav_home():
+    """The energy is spent on the metres flown, and a flight is longer than its plan (the UAV
+    starts and stops it off the plan, and its track wiggles with the GNSS error it follows). The
+    battery here is drawn so that one check on the planned lengths alone passes by 1 J and the
+    next fails: a UAV that believed the plan would fly that leg and be short of home (174 J short
+    when the check allowed nothing for the flights). It must land home with energy left, as the
+    tracks themselves count it."""
+    from uavplan.mission.mission_loop import run_mission
+    from uavplan.mission.stages import STAGES
+
+    def fly(battery_j):  # over open ground: the way home is as long as the check took it
+        scenario = parse_scenario({**small(3, battery_j=battery_j), "buildings": []})
+        checks = []
+
+        def run(name, inputs):
+            if StageName(name) == StageName.CHECK_ENERGY:
+                checks.append(inputs)
+            return STAGES[StageName(name)].run(inputs)
+
+        return scenario, run_mission(scenario, run), checks
+
+    big, _, checks = fly(1e9)
+    # what the plan alone asks of the battery at each check: the energy used before it, and the
+    # leg and the way home at 80 J/m; checks come in pairs (straight, then planned): take a
+    # planned one that is the most asked so far and is followed by one asking more
+    # (and enough for the straight line to the target, else the mission refuses at once)
+    asks = [big.battery_j - c.available_j + c.energy_per_m * (c.leg_m + c.home_m) for c in checks]
+    reach = big.energy_per_m * math.dist(big.start, big.target)
+    k = next(
+        j for j in range(1, len(asks) - 1, 2) if asks[j] >= max(reach, *asks[: j + 1]) and asks[j + 1] > asks[j] + 1
+    )
+    scenario, summary, _ = fly(asks[k] + 1.0)
+    assert summary.outcome == "energy", summary.reason
+    assert energy_from_tracks(scenario, summary) <= scenario.battery_j
+    assert summary.energy_left_j >= 0
+    assert math.dist(summary.position, scenario.start) < promised_arrival_m(scenario)
+
+
 def test_every_recorded_stage_replays(tmp_path):
     raw = small(4)
     log = tmp_path / "m.mcap"
