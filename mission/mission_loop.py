@@ -155,6 +155,7 @@ class MissionSummary(Codec):
     temporary_targets: list = field(default_factory=list)
     target_kinds: list = field(default_factory=list)
     planned_paths: list = field(default_factory=list)
+    escaped_legs: list = field(default_factory=list)  # planned paths that begin by leaving rho (``start_point``)
     flown_tracks: list = field(default_factory=list)
     destinations: list = field(default_factory=list)  # per destination: index, name, point, status, reason
     visit_order: list = field(default_factory=list)  # the destinations reached, by name, in order
@@ -611,9 +612,10 @@ class Mission:
         Returns
         -------
         tuple or None
-            (path, length in m, goal, pieces): ``pieces`` are the exact method's segments and
-            arcs when it planned the leg (V then flies the arcs), else (); None when no path
-            exists (the summary then says why).
+            (path, length in m, goal, pieces, escaped): ``pieces`` are the exact method's
+            segments and arcs when it planned the leg (V then flies the arcs), else ();
+            ``escaped`` whether the path begins with the way out of rho from where the UAV
+            stands; None when no path exists (the summary then says why).
         """
         start, lead = self.start_point()
         problem = self.problem(start, goal.point)
@@ -637,7 +639,7 @@ class Mission:
         pieces = result.pieces
         if pieces and lead:
             pieces = (("segment", tuple(lead[0]), tuple(start)), *pieces)
-        return path, length, goal, pieces
+        return path, length, goal, pieces, bool(lead)
 
     def way_home_m(self, frm, leg_m: float) -> tuple[float, tuple[list, tuple] | None]:
         """The way home from ``frm`` (the leg's end): planned in the certified map
@@ -793,12 +795,14 @@ class Mission:
         planned = self.plan(goal)
         if planned is None:
             return
-        path, length, goal, pieces = planned
+        path, length, goal, pieces, escaped = planned
         home_m = length + self.route_m  # the leg back and the route flown: a way home always known
         if not check_energy_stage(self.energy_input(length, home_m)).go:
             home_m, _ = self.way_home_m(goal.point, length)  # only then is a shorter way worth planning
         if not self.energy_allows(length, home_m):
             return
+        if escaped:
+            self.summary.escaped_legs.append(len(self.summary.planned_paths))
         self.summary.planned_paths.append([list(p) for p in path])
         self.fly(path, self.scenario.seed + self.summary.iterations, pieces)
         self.route.extend(tuple(p) for p in path[1:])

@@ -236,7 +236,7 @@ def free_space_step(situation: TargetInput, region) -> TargetChoice:
         point = _with_margin(situation, leave)
         way = f"the optimistic way ({shapely.LineString(path).length:.0f} m)"
         goal, why = None, ""
-        if math.dist(point, situation.position) >= PROGRESS_RHO * situation.rho or after is None:
+        if _leave_is_progress(situation, region, point, along) or after is None:
             goal, why = point, f"{way} leaves certified space after {along:.0f} m"
         else:
             band = _beside_band(situation, region) if band is None else band
@@ -264,6 +264,18 @@ def free_space_step(situation: TargetInput, region) -> TargetChoice:
         replace(situation.state, given_up=tuple(zones)),
         f"gave up {MAX_GIVE_UPS} places in one iteration, none certifiable from here",
     )
+
+
+def _leave_is_progress(situation: TargetInput, region, point, along: float) -> bool:
+    """Whether going to the leave point (``point``, moved in by the tracking margin) is progress:
+    at least rho / 2 from the UAV, and, for a UAV inside the reachable region, at least rho / 2
+    along the way too. A way that leaves reach a metre ahead is no progress however far the
+    margin moves its point (sideways or back): going there and coming back beside the way, the
+    UAV would swap between the two for ever (gap_11009 with Bug1, 100 iterations)."""
+    step = PROGRESS_RHO * situation.rho
+    if math.dist(point, situation.position) < step:
+        return False
+    return along >= step or not region.covers(shapely.Point(situation.position))
 
 
 def _beside_band(situation: TargetInput, region):

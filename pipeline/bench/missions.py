@@ -157,7 +157,7 @@ def one_mission(item: dict) -> dict:
     optimum = omniscient_length(scenario) if len(scenario.destinations) == 1 else None
     reached = summary.outcome == Outcome.REACHED
     label = label_scene(raw)
-    path_clearance = planned_clearance_m(scenario, summary.planned_paths)
+    path_clearance = planned_clearance_m(scenario, summary.planned_paths, summary.escaped_legs)
     return {
         "scenario": item["name"],
         "class": item["class"],
@@ -191,11 +191,13 @@ def one_mission(item: dict) -> dict:
     }
 
 
-def planned_clearance_m(scenario, paths: list) -> float | None:
+def planned_clearance_m(scenario, paths: list, escaped=()) -> float | None:
     """The planned paths' least distance to the true tall buildings (m; None: nothing planned
     or no building), by GEOS: the paper's contract is that the requested position keeps rho
     from every obstacle (the UAV stays within rho of it), so this is at least rho where the
-    flown ``min_clearance_m`` is at least 0.
+    flown ``min_clearance_m`` is at least 0. A leg that begins with an escape (``escaped``)
+    is measured from the escape's end: its first stretch is the UAV leaving where the last
+    flight left it, a little inside rho, not a way planned there.
 
     Parameters
     ----------
@@ -203,6 +205,8 @@ def planned_clearance_m(scenario, paths: list) -> float | None:
         The parsed scenario (its true buildings and altitude).
     paths : list
         The mission's planned paths (``MissionSummary.planned_paths``), points (m).
+    escaped : sequence of int
+        The indices of those that begin with an escape (``MissionSummary.escaped_legs``).
 
     Returns
     -------
@@ -210,7 +214,8 @@ def planned_clearance_m(scenario, paths: list) -> float | None:
         The distance (m).
     """
     tall = tall_buildings(scenario)
-    lines = [shapely.LineString(np.asarray(p, dtype=float)[:, :2]) for p in paths if len(p) >= 2]
+    starts = [1 if k in set(escaped) else 0 for k in range(len(paths))]
+    lines = [shapely.LineString(np.asarray(p, dtype=float)[a:, :2]) for p, a in zip(paths, starts) if len(p) - a >= 2]
     if tall.is_empty or not lines:
         return None
     return float(min(shapely.distance(tall, lines)))

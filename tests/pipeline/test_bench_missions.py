@@ -39,6 +39,12 @@ def test_the_planned_clearance_is_the_least_distance_of_any_planned_path_to_a_ta
     want = min(_least_distance(p, outlines) for p in paths)
     assert abs(got - want) < 0.02, (got, want)
     assert planned_clearance_m(s, []) is None
+    # a leg that begins with an escape is measured from the escape's end: with the nearest
+    # path's first stretch taken as the way out, the clearance is that of the rest
+    k = min(range(len(paths)), key=lambda j: _least_distance(paths[j], outlines))
+    rest = [p[1:] if j == k else p for j, p in enumerate(paths)]
+    got = planned_clearance_m(s, [p.tolist() for p in paths + far], escaped=[k])
+    assert abs(got - min(_least_distance(p, outlines) for p in rest)) < 0.02
 
 
 def test_a_path_planned_within_rho_is_counted_and_fails_the_sweep_figures():

@@ -111,6 +111,32 @@ def test_small_battery_returns_home_and_says_why():
     assert_safe_mission(scenario, summary)
 
 
+@pytest.mark.parametrize("wind", [(0.0, 0.0), (4.0, -3.0)])
+def test_every_flight_stays_within_the_energy_checks_allowance_over_its_plan(wind):
+    """What the energy check allows a flight beyond its plan (``mission_loop.FLIGHT_OVERHEAD``
+    and twice the mission's margin, at least 1 m plus 3 sigma of GNSS): every flight of a
+    mission, in still air and in a 5 m/s wind, its length counted from its own track."""
+    from uavplan.mission.mission_loop import FLIGHT_OVERHEAD, run_mission
+    from uavplan.mission.stages import STAGES
+
+    scenario = parse_scenario({**small(5), "wind": list(wind)})
+    flights = []
+
+    def run(name, inputs):
+        out = STAGES[StageName(name)].run(inputs)
+        if StageName(name) == StageName.FLY:
+            flights.append((inputs.flight.path, out.track))
+        return out
+
+    run_mission(scenario, run)
+    least_margin = 1.0 + 3 * scenario.noise.gnss_sigma_m
+    assert len(flights) >= 3
+    for path, track in flights:
+        planned = float(np.hypot(*np.diff(np.asarray(path), axis=0).T).sum())
+        flown = float(np.hypot(*np.diff(np.asarray(track), axis=0).T).sum())
+        assert flown <= planned * (1 + FLIGHT_OVERHEAD) + 2 * least_margin, (planned, flown)
+
+
 def test_a_battery_that_passes_a_check_by_one_joule_on_the_plan_still_brings_the_uav_home():
     """The energy is spent on the metres flown, and a flight is longer than its plan (the UAV
     starts and stops it off the plan, and its track wiggles with the GNSS error it follows). The
