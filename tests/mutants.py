@@ -556,6 +556,14 @@ MUTANTS = (
         ("tests/mission/test_way_home.py",),
     ),
     Mutant(
+        "leave_point_progress_by_distance_only",
+        "free-space progress",
+        "mission/navigation.py",
+        "    return along >= step or not region.covers(shapely.Point(situation.position))\n",
+        "    return True\n",
+        ("tests/mission/test_navigation.py",),
+    ),
+    Mutant(
         "gauss_markov_tau_doubled",
         "pose model",
         "mission/pose.py",

@@ -427,3 +427,26 @@ def test_bug1_goes_back_only_to_a_point_the_map_as_now_known_leaves_rho_from_wal
     p = shapely.Point(c.target.point)
     assert wall.distance(p) >= RHO - 1e-6 and known.free.covers(p)
     assert math.dist(c.target.point, stale) < 2 * RHO  # still the place it remembered, moved out
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    along=st.floats(0.0, 30.0),
+    off=st.floats(0.0, 20.0),
+    angle=st.floats(0.0, 2 * math.pi),
+    outside=st.booleans(),
+)
+def test_a_leave_point_is_progress_only_if_it_is_rho_half_away_and_half_a_rho_along_the_way(along, off, angle, outside):
+    """The rule, restated from its words: going to the leave point (moved in by the margin, ``off``
+    m from the UAV) is progress when that point is at least rho / 2 from the UAV and, for a UAV
+    inside the reachable region, the leave point itself lies at least rho / 2 along the way."""
+    from types import SimpleNamespace
+
+    from uavplan.mission.navigation import _leave_is_progress
+
+    region = shapely.box(-50, -50, 50, 50)
+    position = (80.0, 0.0) if outside else (0.0, 0.0)
+    situation = SimpleNamespace(rho=10.0, position=position)
+    point = (position[0] + off * math.cos(angle), position[1] + off * math.sin(angle))
+    want = off >= 5.0 and (along >= 5.0 or outside)
+    assert _leave_is_progress(situation, region, point, along) == want
