@@ -492,7 +492,14 @@ class Mission:
         choice = self.run(
             StageName.CHOOSE_TARGET,
             TargetInput(
-                self.seen, self.fix, self.target, self.scenario.rho, self.margin_m(), self.scenario.horizon, self.state
+                self.seen,
+                self.fix,
+                self.target,
+                self.scenario.rho,
+                self.margin_m(),
+                self.scenario.horizon,
+                self.state,
+                arrival_tolerance(self.scenario),
             ),
         )
         self.state = choice.state

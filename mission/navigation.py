@@ -58,6 +58,7 @@ LOOK_WINDOW_RHO = 3.0  # a look aims at the way's throat within 3 rho past where
 LOOK_STEP_RHO = 0.2  # a place is looked at again from a pose at least rho / 5 nearer to it
 LOOK_INSET_RHO = 0.05  # a look pose lies rho / 20 inside the reachable region's edge
 BESIDE_RHO = 0.5  # the optimistic way is followed while within rho / 2 of the reachable region
+MAX_HOPS = 2  # flights again to a nearest certifiable point within the arrival tolerance
 MAX_GIVE_UPS = 12  # places given up in one iteration before the free-space strategy says unresolved
 MARGIN_REACH = 3.0  # the target point moves inward by the tracking margin when that costs < 3 margins
 
@@ -83,6 +84,7 @@ class NavigationState(Codec):
     bug1: Bug1State = field(default_factory=Bug1State)
     # places looked at from close up before a give-up: (x, y, the look pose's distance from it), m
     looked: tuple[tuple[float, ...], ...] = ()
+    hops: int = 0  # flights to a nearest certifiable point again, the last one having stopped short
 
 
 @dataclass(frozen=True)
@@ -96,6 +98,7 @@ class TargetInput(Codec):
     margin_m: float  # kept beyond rho at the temporary target: tracking error and GNSS
     horizon_m: float
     state: NavigationState
+    arrival_m: float = 0.0  # how close to the target counts as arrived (m; 0 in older logs: no hops)
 
 
 @json_dataclass(frozen=True)
@@ -571,17 +574,19 @@ def _near_target(situation: TargetInput, region) -> TargetChoice | None:
     point = _nearest_inset(situation, region, situation.target)
     clearance = float(situation.known.free.boundary.distance(target))
     needed = situation.rho * MARGIN + situation.margin_m
-    if _progress(situation, point) >= LOOK_STEP_RHO * situation.rho:
+    short = math.dist(situation.position, situation.target)
+    hop = _hop_again(situation, point, short)
+    if hop or _progress(situation, point) >= LOOK_STEP_RHO * situation.rho:
+        again = f" again: the last flight stopped {short:.1f} m short" if hop else ""
         return _go(
             situation,
             point,
             TargetKind.NEAREST,
-            situation.state,
+            replace(situation.state, hops=situation.state.hops + 1) if hop else situation.state,
             f"the target is {clearance:.1f} m from what the camera could not certify free (a temporary "
-            f"target keeps {needed:.1f} m): going to the nearest certifiable point, "
+            f"target keeps {needed:.1f} m): going to the nearest certifiable point{again}, "
             f"{math.dist(point, situation.target):.1f} m from it",
         )
-    short = math.dist(situation.position, situation.target)
     why = f"the nearest certifiable point, where the UAV stands, is {short:.1f} m short of it"
     place = UncertainPlace((float(situation.target[0]), float(situation.target[1])), None, needed, why, clearance)
     return TargetChoice(
@@ -591,6 +596,16 @@ def _near_target(situation: TargetInput, region) -> TargetChoice | None:
         f"as close as is safe: {place.describe()}",
         (place,),
     )
+
+
+def _hop_again(situation: TargetInput, point, short: float) -> bool:
+    """Whether to fly to the nearest certifiable point ``point`` once more although it is no
+    step nearer: it lies within the arrival tolerance of the target while the UAV, ``short`` m
+    from it, does not (the last flight stopped off its end by the GNSS error it steers on:
+    tour_12016, 2.7 m short of a destination whose nearest certifiable point was 1.6 m from it,
+    with 2.5 m to arrive). At most ``MAX_HOPS`` times a destination."""
+    arrive = situation.arrival_m
+    return situation.state.hops < MAX_HOPS and math.dist(point, situation.target) <= arrive < short
 
 
 def _shortcut(situation: TargetInput, region, direct: TargetChoice) -> TargetChoice:

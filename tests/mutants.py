@@ -564,6 +564,14 @@ MUTANTS = (
         ("tests/mission/test_navigation.py",),
     ),
     Mutant(
+        "nearest_point_hops_without_limit",
+        "destinations near walls",
+        "mission/navigation.py",
+        "    return situation.state.hops < MAX_HOPS and math.dist(point, situation.target) <= arrive < short\n",
+        "    return math.dist(point, situation.target) <= arrive < short\n",
+        ("tests/mission/test_navigation.py",),
+    ),
+    Mutant(
         "gauss_markov_tau_doubled",
         "pose model",
         "mission/pose.py",

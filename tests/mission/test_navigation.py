@@ -375,6 +375,31 @@ def test_a_destination_near_a_wall_is_approached_as_close_as_is_safe():
     assert inside.verdict == Verdict.NO_PATH
 
 
+def test_a_flight_that_stopped_outside_the_arrival_tolerance_flies_to_the_nearest_point_again():
+    """The nearest certifiable point lies within the arrival tolerance of the destination, but
+    the flight there stopped 1 m off its end, outside it: the UAV flies there again, at most
+    twice a destination (then ``unresolved``, as close as is safe); a log from before the
+    tolerance was an input (0) never does."""
+    wall = [shapely.box(100, -60, 110, 60)]
+    target = (88.0, 0.0)
+    known = known_around((40.0, 0.0), wall)
+    point = choice(known, (40.0, 0.0), target).target.point
+    d = math.dist(point, target)
+    away = (point[0] - 1.0, point[1])  # 1 m farther from the destination than the point
+    arrive = d + 0.5
+
+    def at(position, state, arrival_m):
+        return choose_target(TargetInput(known, position, target, RHO, 2.5, HORIZON, state, arrival_m))
+
+    again = at(away, NavigationState(), arrive)
+    assert again.verdict == Verdict.GO and again.target.kind == TargetKind.NEAREST
+    assert math.dist(again.target.point, point) < 0.1 and again.state.hops == 1 and "again" in again.reason
+    assert at(away, again.state, arrive).state.hops == 2
+    assert at(away, replace(again.state, hops=2), arrive).verdict == Verdict.UNRESOLVED
+    assert at(away, NavigationState(), 0.0).verdict == Verdict.UNRESOLVED  # an older log's input
+    assert at(away, NavigationState(), d - 0.1).verdict == Verdict.UNRESOLVED  # the point itself too far
+
+
 def test_a_destination_in_a_walls_shadow_is_not_approached():
     """A destination the camera could not see (in the shadow behind a wall, farther than rho
     from anything reachable): the strategy goes on, no nearest-point stop."""
