@@ -16,7 +16,8 @@ region can follow it; only where no such way exists, keeping just what the proof
 
 The temporary target is where the optimistic path leaves the reachable region for the last
 time (``leave_point``): the farthest point along the optimistic way that the UAV can reach
-through certified space. When that point is closer than rho / 2 to the UAV (``PROGRESS_RHO``), the
+through certified space. When that point is closer than rho / 2 to the UAV (``PROGRESS_RHO``), or
+lies less than rho / 2 along the way from a UAV inside the reachable region, the
 way beyond cannot be certified from here (over a roof just below the flight altitude, or a
 gap the camera's margins cannot open): the place just past it is *given up* (a disk of
 ``GIVE_UP_RADIUS_RHO * rho``, kept in the mission's state) and the optimistic path is planned
