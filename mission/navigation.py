@@ -575,8 +575,9 @@ def _near_target(situation: TargetInput, region) -> TargetChoice | None:
     clearance = float(situation.known.free.boundary.distance(target))
     needed = situation.rho * MARGIN + situation.margin_m
     short = math.dist(situation.position, situation.target)
-    hop = _hop_again(situation, point, short)
-    if hop or _progress(situation, point) >= LOOK_STEP_RHO * situation.rho:
+    step = _progress(situation, point) >= LOOK_STEP_RHO * situation.rho
+    hop = not step and _hop_again(situation, point, short)
+    if step or hop:
         again = f" again: the last flight stopped {short:.1f} m short" if hop else ""
         return _go(
             situation,

@@ -383,8 +383,11 @@ def test_a_flight_that_stopped_outside_the_arrival_tolerance_flies_to_the_neares
     wall = [shapely.box(100, -60, 110, 60)]
     target = (88.0, 0.0)
     known = known_around((40.0, 0.0), wall)
-    point = choice(known, (40.0, 0.0), target).target.point
+    first = choice(known, (40.0, 0.0), target)
+    point = first.target.point
     d = math.dist(point, target)
+    far = choose_target(TargetInput(known, (40.0, 0.0), target, RHO, 2.5, HORIZON, NavigationState(), d + 0.5))
+    assert far.state.hops == 0 and "again" not in far.reason  # the first approach is no hop
     away = (point[0] - 1.0, point[1])  # 1 m farther from the destination than the point
     arrive = d + 0.5
 
