@@ -500,7 +500,20 @@ def _section_round(evidence: np.ndarray, c: np.ndarray, rho: float) -> Section |
 
 def certified_across(free: BaseGeometry, section: Section) -> float:
     """The longest stretch of ``section`` (between its two wall points) that the camera
-    certified free (m; 0 when none of it was)."""
+    certified free.
+
+    Parameters
+    ----------
+    free : shapely.Geometry
+        The certified free space (m).
+    section : Section
+        The section between the walls seen (``throat``, ``_section_round``).
+
+    Returns
+    -------
+    float
+        The stretch's length (m; 0 when none of the section was certified).
+    """
     line = shapely.LineString([section.left, section.right])
     parts = shapely.get_parts(shapely.intersection(line, free))
     return max((float(shapely.length(p)) for p in parts), default=0.0)
@@ -508,9 +521,24 @@ def certified_across(free: BaseGeometry, section: Section) -> float:
 
 def needed_between(section: Section, certified_m: float, rho: float) -> float:
     """How far apart the walls seen at ``section`` would have to be for a certified way to pass
-    there (m): a way keeps ``rho * MARGIN`` from what is not certified free, so the certified
+    there: a way keeps ``rho * MARGIN`` from what is not certified free, so the certified
     stretch across must hold 2 of that, and the stretch the camera leaves uncertified beside the
-    walls (``section.width - certified_m``, what its margins cost here) comes on top."""
+    walls (``section.width - certified_m``, what its margins cost here) comes on top.
+
+    Parameters
+    ----------
+    section : Section
+        The section between the walls seen (m).
+    certified_m : float
+        Its longest certified stretch (m, ``certified_across``).
+    rho : float
+        The safety distance rho (m).
+
+    Returns
+    -------
+    float
+        The width between the walls seen that a certified way needs there (m).
+    """
     from uavplan.mission.targets import MARGIN
 
     return section.width - certified_m + 2 * rho * MARGIN

@@ -14,8 +14,12 @@ SAMPLES = 20000
 
 
 def sampled_arc(cx, cy, r, a0, sweep, sense):
-    """The arc as a polyline of points on it (chords: within r (1 - cos(step / 2)) of it)."""
+    """The arc as a polyline of points on it (chords: within r (1 - cos(step / 2)) of it); an
+    arc shorter than 1e-12 m as its start (GEOS measures nothing to a line of points that all
+    coincide: inf, as for a segment of denormal length)."""
     k = SAMPLES
+    if r * sweep <= 1e-12:
+        return shapely.Point(cx + r * math.cos(a0), cy + r * math.sin(a0))
     return shapely.LineString(
         [
             (cx + r * math.cos(a0 + sense * sweep * i / k), cy + r * math.sin(a0 + sense * sweep * i / k))
