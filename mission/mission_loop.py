@@ -93,6 +93,14 @@ class DestinationStatus(TextEnum):
     NOT_ATTEMPTED = "not attempted"  # the energy (or the iteration limit) did not allow it
 
 
+def _straight(points) -> tuple[float, tuple]:
+    """The straight stretches through ``points``: their length (m), and the same as the exact
+    method's pieces (``("segment", a, b)``), for a way flown on its pieces; (0, ()) for fewer
+    than two points."""
+    pairs = list(zip(points, points[1:]))
+    return sum(math.dist(a, b) for a, b in pairs), tuple(("segment", tuple(a), tuple(b)) for a, b in pairs)
+
+
 def arrival_tolerance(scenario: Scenario) -> float:
     """How close (m) counts as arrived: the UAV steers on its GNSS fix, which wanders by sigma.
 
@@ -473,7 +481,7 @@ class Mission:
         """Home by the shorter of the planned way and the route flown back."""
         if len(self.route) <= 1 or math.dist(self.fix, self.scenario.start) < REACHED_M:
             return
-        _, planned = self.way_home_m(self.fix, 0.0)
+        _, planned = self.way_home_from_here()
         if planned is None:
             path, pieces = list(reversed(self.route)), ()
             path[0] = tuple(self.fix)
@@ -642,13 +650,23 @@ class Mission:
             self.end(Outcome.UNRESOLVED, f"cannot plan to the temporary target: {e}")
             return None
         path = [*lead, *result.path]
-        length = result.polyline_length_m + (math.dist(lead[0], start) if lead else 0.0)
-        pieces = result.pieces
-        if pieces and lead:
-            pieces = (("segment", tuple(lead[0]), tuple(start)), *pieces)
-        return path, length, goal, pieces, bool(lead)
+        lead_m, lead_pieces = _straight([*lead, start])
+        pieces = (*lead_pieces, *result.pieces) if result.pieces else ()
+        return path, result.polyline_length_m + lead_m, goal, pieces, bool(lead)
 
-    def way_home_m(self, frm, leg_m: float) -> tuple[float, tuple[list, tuple] | None]:
+    def way_home_from_here(self) -> tuple[float, tuple[list, tuple] | None]:
+        """``way_home_m`` from where the UAV stands: a flight ends off its plan, often a little
+        inside rho, so the way starts with the escape a leg would start with (``start_point``).
+
+        Returns
+        -------
+        tuple
+            As ``way_home_m``.
+        """
+        frm, lead = self.start_point()
+        return self.way_home_m(frm, 0.0, lead)
+
+    def way_home_m(self, frm, leg_m: float, lead=()) -> tuple[float, tuple[list, tuple] | None]:
         """The way home from ``frm`` (the leg's end): planned in the certified map
         (``plan_home``), or the leg back and the route flown, whichever is shorter.
 
@@ -658,6 +676,8 @@ class Mission:
             Where the leg ends (m).
         leg_m : float
             The leg's length (m).
+        lead : sequence of (x, y)
+            The way out of rho to ``frm`` flown first (``start_point``), () for none.
 
         Returns
         -------
@@ -666,28 +686,28 @@ class Mission:
             is shorter).
         """
         back = leg_m + self.route_m
-        if math.dist(frm, self.scenario.start) < REACHED_M:
+        if math.dist(lead[0] if lead else frm, self.scenario.start) < REACHED_M:  # where the way starts
             return 0.0, None
         try:
-            length, path, pieces = self.plan_home(frm)
+            length, path, pieces = self.plan_home(frm, lead)
         except PlanningError:
             return back, None
         return (length, (path, pieces)) if length < back else (back, None)
 
-    def plan_home(self, frm) -> tuple[float, list, tuple]:
+    def plan_home(self, frm, lead=()) -> tuple[float, list, tuple]:
         """The way home from ``frm`` planned in the certified map: (length m, path, pieces).
 
         A start beside a wall (within rho of what is not certified free: the first leg began
         with an escape) is no goal a plan may have, and the route flown back from anywhere
         can be kilometres. So the plan then goes to the first vertex of the route flown that
-        keeps rho, and on along the route back from it, the way the UAV came out. From where
-        the UAV stands (``frm`` is the fix), a little inside rho as a flight often ends, the
-        way starts with the escape (``start_point``), as a leg does.
+        keeps rho, and on along the route back from it, the way the UAV came out.
 
         Parameters
         ----------
         frm : tuple of float
-            Where the way home starts (m).
+            Where the way home is planned from (m).
+        lead : sequence of (x, y)
+            The way out of rho to ``frm`` flown first (``way_home_from_here``), () for none.
 
         Returns
         -------
@@ -700,9 +720,6 @@ class Mission:
         PlanningError
             No way planned to home nor to any vertex of the route (``NoPathError`` and the like from the plan).
         """
-        lead: list = []
-        if tuple(frm) == tuple(self.fix):  # a flight ends off its plan, often a little inside rho
-            frm, lead = self.start_point()
         anchors = [(0, tuple(self.scenario.start))]
         anchors += [(k, self.route[k]) for k in range(1, len(self.route))]
         for k, anchor in anchors:
@@ -711,15 +728,10 @@ class Mission:
             except GoalTooCloseError:
                 continue
             tail = list(reversed(self.route[:k]))  # from the anchor's predecessor back to the start
-            ends = [*lead, frm] if lead else []
-            out = [anchor, *tail]
-            extra_m = sum(math.dist(a, b) for a, b in (*zip(ends, ends[1:]), *zip(out, out[1:])))
-            pieces = home.pieces
-            if pieces:
-                lead_pieces = tuple(("segment", tuple(a), tuple(b)) for a, b in zip(ends, ends[1:]))
-                tail_pieces = tuple(("segment", tuple(a), tuple(b)) for a, b in zip(out, out[1:]))
-                pieces = (*lead_pieces, *pieces, *tail_pieces)
-            return home.polyline_length_m + extra_m, [*lead, *home.path, *tail], pieces
+            lead_m, lead_pieces = _straight([*lead, frm])
+            tail_m, tail_pieces = _straight([anchor, *tail])
+            pieces = (*lead_pieces, *home.pieces, *tail_pieces) if home.pieces else ()
+            return home.polyline_length_m + lead_m + tail_m, [*lead, *home.path, *tail], pieces
         raise PlanningError("home lies within rho of what is not certified free, and so does every vertex of the route")
 
     def fly(self, path, seed: int, pieces: tuple = ()) -> None:

@@ -466,11 +466,11 @@ MUTANTS = (
         ("tests/perception/test_extract_steps.py",),
     ),
     Mutant(
-        "look_aims_at_the_way_not_the_gate_centre",
+        "look_aims_at_a_wall_point_not_the_gate_centre",
         "look before giving up",
         "mission/strategies/free_space.py",
         "    middle = (left + right) / 2\n",
-        "    middle = pts[sides[2]]\n",
+        "    middle = left\n",
         ("tests/mission/test_look_throat.py",),
     ),
     Mutant(
@@ -551,8 +551,8 @@ MUTANTS = (
         "home_from_the_fix_without_an_escape",
         "energy",
         "mission/mission_loop.py",
-        "        if tuple(frm) == tuple(self.fix):  # a flight ends off its plan, often a little inside rho\n",
-        "        if False:\n",
+        "        frm, lead = self.start_point()\n        return self.way_home_m(frm, 0.0, lead)\n",
+        "        return self.way_home_m(self.fix, 0.0)\n",
         ("tests/mission/test_way_home.py",),
     ),
     Mutant(

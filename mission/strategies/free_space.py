@@ -419,7 +419,7 @@ def throat(path: np.ndarray, evidence: np.ndarray, point, window_m: float) -> Se
         a = np.flatnonzero(left)[np.argmin(r[left])]
         b = np.flatnonzero(right)[np.argmin(r[right])]
         if r[a] + r[b] < best:
-            best, sides = r[a] + r[b], (a, b, k)
+            best, sides = r[a] + r[b], (a, b)
     if sides is None:
         return None
     left, right = walls[sides[0]], walls[sides[1]]
@@ -583,7 +583,7 @@ def describe_place(
     section = section if section is not None else _section_round(evidence, c, rho)
     if section is None:
         why = "no wall was seen on one side: what lies there was never in view, or is lower than the altitude"
-        return UncertainPlace((float(c[0]), float(c[1])), None, 2 * keep_m, why)
+        return UncertainPlace(_xy(c), None, 2 * keep_m, why)
     certified = certified_across(free, section)
     needed = needed_between(section, certified, rho)
     if section.width < 2 * rho:

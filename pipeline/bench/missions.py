@@ -214,7 +214,8 @@ def planned_clearance_m(scenario, paths: list, escaped=()) -> float | None:
         The distance (m).
     """
     tall = tall_buildings(scenario)
-    starts = [1 if k in set(escaped) else 0 for k in range(len(paths))]
+    skip = set(escaped)
+    starts = [1 if k in skip else 0 for k in range(len(paths))]
     lines = [shapely.LineString(np.asarray(p, dtype=float)[a:, :2]) for p, a in zip(paths, starts) if len(p) - a >= 2]
     if tall.is_empty or not lines:
         return None

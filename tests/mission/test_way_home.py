@@ -33,7 +33,7 @@ def test_home_beside_a_wall_is_reached_by_a_planned_way_not_by_the_route_flown_b
     while not mission.done and mission.route_m < 3 * math.dist(mission.fix, scenario.start) + 100:
         mission.iterate()
     assert not mission.done and mission.summary.escapes == 1
-    length, way = mission.way_home_m(mission.fix, 0.0)
+    length, way = mission.way_home_from_here()  # as the flight home asks for it
     assert way is not None, "the route flown back was taken"
     path, _ = way
     # the oracle, GEOS on the true world: the way ends at the start through the escape's end,
