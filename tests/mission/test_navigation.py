@@ -7,7 +7,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 import shapely
-from hypothesis import given, settings
+from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from uavplan.mapping.known_map import KnownMap, free_region, merge_view, planning_map
@@ -475,6 +475,8 @@ def test_a_leave_point_is_progress_only_if_it_is_rho_half_away_and_half_a_rho_al
     region = shapely.box(-50, -50, 50, 50)
     position = (80.0, 0.0) if outside else (0.0, 0.0)
     situation = SimpleNamespace(rho=10.0, position=position)
+    # a point drawn exactly rho / 2 away lands a rounding either side of it: no case of the rule
+    assume(abs(off - 5.0) > 1e-9)
     point = (position[0] + off * math.cos(angle), position[1] + off * math.sin(angle))
     want = off >= 5.0 and (along >= 5.0 or outside)
     assert _leave_is_progress(situation, region, point, along) == want
