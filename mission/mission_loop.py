@@ -195,6 +195,7 @@ class Mission:
         self.is_tour = len(self.destinations) > 1 or scenario.return_home  # a tour comes home
         self.current: int | None = None if self.is_tour else 0
         self.target = self.destinations[0].point
+        self.last_decision = ""  # the last choose_target's reason (an iteration limit repeats it)
         self.summary = MissionSummary(
             strategy=strategy,
             map_source=map_source,
@@ -511,6 +512,7 @@ class Mission:
             ),
         )
         self.state = choice.state
+        self.last_decision = choice.reason
         if choice.verdict == Verdict.NO_PATH:
             self.end(Outcome.NO_PATH, choice.reason)
             return None
@@ -787,6 +789,21 @@ class Mission:
         self.end(Outcome.ENERGY, reason)
         self.fly_home()
 
+    def limit_reason(self, max_iterations: int) -> str:
+        """Why an ``iteration_limit`` ends the mission, with what a user needs to judge it: the
+        distance flown (m), where the UAV is and how far the target lies in a straight line (m),
+        and the last decision's reason (whether it was still finding ways on). A dense real town
+        can need more iterations than the default: ``--max-iterations`` goes on."""
+        x, y = self.summary.position
+        away = math.dist(self.summary.position, self.target)
+        why = (
+            f"{max_iterations} iterations without reaching the target: {self.summary.distance_m:.0f} m flown, "
+            f"the UAV at ({x:.0f}, {y:.0f}) m, {away:.0f} m from the target in a straight line"
+        )
+        if self.last_decision:
+            why += f"; the last decision: {self.last_decision}"
+        return why + "; more iterations (--max-iterations) may go on"
+
     def refuse_beyond_reach(self) -> None:
         """Before any capture: a single destination farther in a straight line than the whole
         battery flies (a lower bound on every way there) ends the mission at once with
@@ -879,7 +896,7 @@ def run_mission(
     mission.refuse_beyond_reach()
     while not mission.done:
         if mission.summary.iterations >= max_iterations:
-            mission.end(Outcome.ITERATION_LIMIT, f"{max_iterations} iterations without reaching the target")
+            mission.end(Outcome.ITERATION_LIMIT, mission.limit_reason(max_iterations))
             break
         mission.iterate()
     mission.summary.known = mission.known

@@ -711,3 +711,21 @@ def test_a_mission_under_the_gauss_markov_pose_model_reaches_replays_and_its_err
     # independent draw would move it by about sigma sqrt(2) = 1.4 m on average
     steps = np.hypot(*np.diff(errors[:, :2], axis=0).T)
     assert np.median(steps) < 0.7, steps
+
+
+def test_an_iteration_limit_says_how_far_the_uav_got_and_what_it_last_decided(tmp_path):
+    """Ending at ``--max-iterations`` is no verdict on the scene; the reason gives what a user
+    needs to judge whether to go on: the distance flown, where the UAV stands, the target's
+    straight distance, the last decision recorded in the log."""
+    raw = small(4)
+    scenario = parse_scenario(raw)
+    log = tmp_path / "m.mcap"
+    summary, _ = run_recorded(scenario, raw, log, max_iterations=2, progress=None)
+    assert summary.outcome == "iteration_limit", summary.reason
+    x, y = summary.position
+    tx, ty = scenario.destinations[0].point
+    last = read_log(log).on("/stage/choose_target/output")[-1][2]["data"]["reason"]
+    assert f"{summary.distance_m:.0f} m flown" in summary.reason
+    assert f"({x:.0f}, {y:.0f}) m" in summary.reason
+    assert f"{math.hypot(tx - x, ty - y):.0f} m from the target" in summary.reason
+    assert last and summary.reason.endswith(f"the last decision: {last}; more iterations (--max-iterations) may go on")
