@@ -793,7 +793,18 @@ class Mission:
         """Why an ``iteration_limit`` ends the mission, with what a user needs to judge it: the
         distance flown (m), where the UAV is and how far the target lies in a straight line (m),
         and the last decision's reason (whether it was still finding ways on). A dense real town
-        can need more iterations than the default: ``--max-iterations`` goes on."""
+        can need more iterations than the default: ``--max-iterations`` goes on.
+
+        Parameters
+        ----------
+        max_iterations : int
+            The limit reached.
+
+        Returns
+        -------
+        str
+            The reason, for the summary.
+        """
         x, y = self.summary.position
         away = math.dist(self.summary.position, self.target)
         why = (

@@ -37,6 +37,30 @@ class Mutant:
 
 MUTANTS = (
     Mutant(
+        "budget_reach_in_seconds",
+        "search budget",
+        "planning/search/lazy_search.py",
+        "reach = (budget_s - g[u]) / inv_speed if",
+        "reach = (budget_s - g[u]) if",
+        ("tests/planning/test_planner.py",),
+    ),
+    Mutant(
+        "budget_failure_kept",
+        "search budget",
+        "planning/interest_points/planner.py",
+        "        if path_indices(prev):\n            return g, prev, expansions, tested, pruned",
+        "        if True:\n            return g, prev, expansions, tested, pruned",
+        ("tests/planning/test_planner.py",),
+    ),
+    Mutant(
+        "budget_bin_at_its_far_angle",
+        "search budget",
+        "planning/search/visibility_bound.py",
+        "np.arange(N_BINS // 2 + 1) - 2, 0)",
+        "np.arange(N_BINS // 2 + 1), 0)",
+        ("tests/planning/test_planner.py", "tests/planning/test_visibility_bound.py"),
+    ),
+    Mutant(
         "proof_disk_rho",
         "no-path proof",
         "mission/no_path.py",

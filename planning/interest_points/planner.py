@@ -29,6 +29,13 @@ from uavplan.planning.search.visibility_bound import N_BINS
 from uavplan.planning.tolerance import bound_radius, cell_reach, clearance_floor
 
 ALGORITHMS = ("dijkstra", "astar")
+BUDGET_RATIO = 1.25
+"""The first search's upper bound on the path, as a multiple of its lower bound at the start
+(the heuristic, or the straight line): a vertex then looks only within the ellipse of points a
+path that short could pass (``SearchSettings.budget_ratio``). A street open for kilometres no
+longer keeps a sweep walking to the grid's edge behind the UAV. No path within it: the search
+runs again without one, so the answer is the same, and a path longer than this costs the first
+search on top."""
 
 
 def check_endpoints(problem: PlanningProblem) -> None:
@@ -66,9 +73,34 @@ def check_endpoints(problem: PlanningProblem) -> None:
             raise error(which, point, names[owners[i]], float(d[i]), problem.rho)
 
 
-def _search(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool, way_cap: int = WAY_CAP):
+def _search(
+    graph,
+    problem: PlanningProblem,
+    use_heuristic: bool,
+    prune: bool,
+    way_cap: int = WAY_CAP,
+    budget_ratio: float | None = None,
+):
     """The compiled lazy search over ``graph`` (A* with the heuristic, else Dijkstra); a vertex
-    holds ``way_cap`` ways before it drops worse ones (tests lower it to reach the regeneration)."""
+    holds ``way_cap`` ways before it drops worse ones (tests lower it to reach the regeneration).
+    With pruning, first within the budget (``BUDGET_RATIO``), then, if that found no path,
+    without; the work counts are both searches'. ``budget_ratio`` None: ``BUDGET_RATIO``."""
+    budget_ratio = BUDGET_RATIO if budget_ratio is None else budget_ratio
+    if prune and math.isfinite(budget_ratio):
+        g, prev, expansions, tested, pruned = _search_once(graph, problem, use_heuristic, prune, way_cap, budget_ratio)
+        if path_indices(prev):
+            return g, prev, expansions, tested, pruned
+        g, prev, more, more_tested, more_pruned = _search_once(graph, problem, use_heuristic, prune, way_cap, math.inf)
+        return g, prev, expansions + more, tested + more_tested, pruned + more_pruned
+    return _search_once(graph, problem, use_heuristic, prune, way_cap, math.inf)
+
+
+def _search_once(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool, way_cap: int, budget_ratio: float):
+    """One compiled lazy search (``_search``), within ``budget_ratio`` (inf: none)."""
+    if not budget_ratio >= 1.0:
+        raise ValueError(
+            f"budget_ratio must be >= 1 (a budget under the lower bound finds nothing), got {budget_ratio!r}"
+        )
     floor_d = clearance_floor(problem.rho)
     sh = graph.shadows if use_heuristic else Shadows.none()
     settings = SearchSettings(
@@ -79,6 +111,7 @@ def _search(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool, w
         bool(prune),
         N_BINS,
         max(int(way_cap), 1),
+        float(budget_ratio),
     )
     return lazy_search(
         graph.points,
@@ -218,7 +251,7 @@ def reachable_points(problem: PlanningProblem) -> np.ndarray:
     """
     check_endpoints(problem)
     graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
-    times, *_ = _search(graph, problem, False, True)
+    times, *_ = _search(graph, problem, False, True, budget_ratio=math.inf)  # to exhaustion: no budget
     return graph.points[np.isfinite(times)]
 
 

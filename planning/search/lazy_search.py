@@ -25,6 +25,14 @@ is then the same as with none dropped, so the first clear one is the same shorte
 tests force it with a cap of 1). On 1000 random rectangles this tests 2759 edges where testing
 every improving edge at expansion tested 47048 (``uavplan bench plan --json`` records the counts).
 Weights are travel times ``d / v`` (eq. 10).
+
+With an upper bound on the path's time (``SearchSettings.budget_ratio``), a vertex U being
+expanded wants only the points P with ``g(U) + (|UP| + |PB|) / v`` within it: an ellipse
+round U and B, which starts the visibility bound (``visibility_bound.budget_bins``), so the
+sweep stops at it and what lies beyond is never queued. Every vertex of a path within the
+budget lies inside the ellipse of each vertex before it, so such a path is found as before,
+and the first found is the shortest; none found says only that none is that short (the
+planner then searches again without, ``planning.interest_points.planner.BUDGET_RATIO``).
 """
 
 from __future__ import annotations
@@ -69,7 +77,12 @@ class SearchSettings(NamedTuple):
     ``inv_speed``, 1 / speed (s/m: costs are travel times); ``use_heuristic``, A* (time to B
     round the shadows) or Dijkstra; ``prune``, skip candidates the visibility bound rules out
     (same result, less work); ``n_bins``, the bound's direction bins; ``way_cap``, the ways a
-    vertex keeps before it drops those no better than all it holds (``WAY_CAP``)."""
+    vertex keeps before it drops those no better than all it holds (``WAY_CAP``);
+    ``budget_ratio``, an upper bound on the path's time as a multiple of the start's lower bound
+    (its heuristic, or the straight line under Dijkstra): with pruning, a vertex looks only
+    within the ellipse of points that could still be on such a path (``visibility_bound.
+    budget_bins``), so a path found is the shortest, and none found says only that none is that
+    short (inf: no budget)."""
 
     floor_d: float
     r_bound: float
@@ -78,6 +91,7 @@ class SearchSettings(NamedTuple):
     prune: bool
     n_bins: int
     way_cap: int
+    budget_ratio: float = math.inf
 
 
 START, GOAL = 0, 1  # vertex indices of the root A and the sink B
@@ -135,11 +149,12 @@ def _close_live(u, live, live_end, pos, part, live_x, live_y):
 
 
 @njit(**LEAF)
-def _cells_seen(ux, uy, prune, world, sources, occupied, r_bound, bound, scratch, seen_id):
+def _cells_seen(ux, uy, prune, world, sources, occupied, r_bound, bound, scratch, seen_id, budget):
     """The cells a vertex at (ux, uy) may see, in ``scratch.visible`` (their number returned),
-    and its bound in ``bound`` (``visibility_bounds``); every cell, unbounded, without pruning."""
+    and its bound in ``bound`` (``visibility_bounds``, within the ``budget`` ellipse); every
+    cell, unbounded, without pruning."""
     if prune:
-        return visibility_bounds(ux, uy, world, sources, occupied, r_bound, bound, scratch, seen_id)
+        return visibility_bounds(ux, uy, world, sources, occupied, r_bound, bound, scratch, seen_id, budget)
     _, _, _, nx, ny = sources.geometry
     visible = scratch.visible
     for k in range(nx * ny):
@@ -251,7 +266,7 @@ def lazy_search(pts, segs, edge_sides, blocks, sources, v_start, vertex_parts, w
     expansions, edges_tested, edges_pruned : int
         The work done.
     """
-    floor_d, r_bound, inv_speed, use_heuristic, prune, n_bins, way_cap = settings
+    floor_d, r_bound, inv_speed, use_heuristic, prune, n_bins, way_cap, budget_ratio = settings
     x0, y0, cell, nx, ny = edge_sides.geometry
     f, sv_start, sv_items = vertex_parts.f, vertex_parts.start, vertex_parts.items
     n = pts.shape[0]
@@ -262,6 +277,9 @@ def lazy_search(pts, segs, edge_sides, blocks, sources, v_start, vertex_parts, w
         h[:] = 0.0
     gx, gy = pts[GOAL, 0], pts[GOAL, 1]
     h[START] = _heuristic(pts, START, gx, gy, shadows, inv_speed, h)
+    # the budget (s): no path found may take longer; a vertex's own reach is what it leaves (m)
+    floor_s = h[START] if use_heuristic else norm(gx - pts[START, 0], gy - pts[START, 1]) * inv_speed
+    budget_s = budget_ratio * floor_s if math.isfinite(budget_ratio) else math.inf
     stamp = np.zeros(segs.shape[0] + blocks[0].shape[0], np.int64)  # one per side and block (eq. 9's walk)
     seen = np.zeros(world.segs.shape[0], np.int64)
     g_seen = np.zeros(max(world.g_start.shape[0] - 1, 1), np.int64)
@@ -313,8 +331,18 @@ def lazy_search(pts, segs, edge_sides, blocks, sources, v_start, vertex_parts, w
                 while b != NONE:
                     mark[blocked_via[b]] = sweeps
                     b = blocked_next[b]
-                n_cells = _cells_seen(
-                    pts[u, 0], pts[u, 1], prune, world, sources, occupied, r_bound, bound, scratch, sweeps
+                n_cells = _cells_seen(  # no budget: a way into u is worth what its far end's time makes it
+                    pts[u, 0],
+                    pts[u, 1],
+                    prune,
+                    world,
+                    sources,
+                    occupied,
+                    r_bound,
+                    bound,
+                    scratch,
+                    sweeps,
+                    (gx, gy, math.inf),
                 )
                 n_ways, free = _regenerate(
                     u,
@@ -365,7 +393,8 @@ def lazy_search(pts, segs, edge_sides, blocks, sources, v_start, vertex_parts, w
             # arrays are not reassigned in its loops, which would cost reference counts there)
             way_via, way_g, way_f, child, sibling = grown_ways(way_via, way_g, way_f, child, sibling, n_ways + n)
         sweeps += 1
-        n_cells = _cells_seen(ux, uy, prune, world, sources, occupied, r_bound, bound, scratch, sweeps)
+        reach = (budget_s - g[u]) / inv_speed if math.isfinite(budget_s) else math.inf
+        n_cells = _cells_seen(ux, uy, prune, world, sources, occupied, r_bound, bound, scratch, sweeps, (gx, gy, reach))
         for c in range(n_cells):
             k = visible[c]
             ix, iy = (k % nx) * f, (k // nx) * f  # the cell's first sub-cell, in sub-cells

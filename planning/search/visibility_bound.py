@@ -116,6 +116,8 @@ class SweepScratch(NamedTuple):
 
 
 _GROW = 1e-9  # relative: a bound is pushed out (a capsule test widened) by this much against rounding
+_BUDGET_COS = np.cos(np.maximum(np.arange(N_BINS // 2 + 1) - 2, 0) * (2.0 * math.pi / N_BINS))
+"""cos of (j - 2) bins, 0 for j < 2: ``budget_bins``'s angle for a bin j bins from the goal's."""
 
 
 @njit(**LEAF)
@@ -659,7 +661,59 @@ def _sweep_run(ux, uy, run, ring_k, world, sources, occupied, r, bound, scratch,
 
 
 @njit(**LEAF)
-def visibility_bounds(ux, uy, world, sources, occupied, r, bound, scratch, seen_id):
+def budget_bins(ux, uy, budget, bound, box):
+    """Start every bin's bound at the budget ellipse's reach in its directions (m).
+
+    ``budget = (fx, fy, reach)``: only a point P with ``|UP| + |PF| <= reach`` is wanted (a
+    search with an upper bound on the path's length: the way on from P to the goal F is no
+    shorter than the straight line). In polar form about the focus U that ellipse ends at
+    ``(reach^2 - D^2) / (2 (reach - D cos t))``, D = |UF|, t the angle off the direction to F;
+    a bin j bins from the one holding F's direction keeps the value at ``(j - 2)`` bins off it
+    (``_BUDGET_COS``; never more than its nearest angle is off, whatever rounding puts F's
+    direction in a neighbouring bin), pushed out against rounding. ``reach = inf``: no budget,
+    every bin inf; a reach below D wants nothing: 0. An ellipse holding the whole grid (``box =
+    (x0, y0, x1, y1)``, m: its four corners inside, the ellipse being convex) would bound
+    nothing: the bins stay inf, at no cost.
+
+    Parameters
+    ----------
+    ux, uy : float
+        The vertex U, a focus (m).
+    budget : tuple of float
+        ``(fx, fy, reach)``: the other focus F (the goal) and the most ``|UP| + |PF|`` (m).
+    bound : ndarray, shape (n_bins * (1 + FINE),)
+        Its first n_bins set where the ellipse bounds them (left as they are otherwise).
+    box : tuple of float
+        The grid's extent ``(x0, y0, x1, y1)`` (m).
+    """
+    fx, fy, reach = budget
+    if not math.isfinite(reach):
+        return
+    n_bins = _n_bins(bound)
+    d = norm(fx - ux, fy - uy)
+    reach = reach * (1.0 + _GROW) + 1e-9
+    x0, y0, x1, y1 = box
+    inside = True
+    for cx, cy in ((x0, y0), (x1, y0), (x0, y1), (x1, y1)):
+        inside = inside and norm(cx - ux, cy - uy) + norm(fx - cx, fy - cy) <= reach
+    if inside:
+        return
+    if reach < d:
+        bound[:n_bins] = 0.0
+        return
+    if n_bins != N_BINS:  # the angles' table is for N_BINS: no budget (inf is always sound)
+        return
+    k0 = bin_of(int(math.floor((math.atan2(fy - uy, fx - ux) + math.pi) / (2.0 * math.pi / n_bins))), n_bins)
+    top = 0.5 * (reach * reach - d * d) * (1.0 + _GROW)
+    for j in range(n_bins // 2 + 1):  # j bins either side of F's: at least (j - 2) bins off it
+        den = reach - d * _BUDGET_COS[j]
+        far = top / den if den > 1e-12 * reach else np.inf
+        bound[bin_of(k0 + j, n_bins)] = far
+        bound[bin_of(k0 - j, n_bins)] = far
+
+
+@njit(**LEAF)
+def visibility_bounds(ux, uy, world, sources, occupied, r, bound, scratch, seen_id, budget):
     """Fill ``bound`` (one distance per direction bin, m) seen from U; return the number of
     cells written to ``visible``.
 
@@ -667,6 +721,7 @@ def visibility_bounds(ux, uy, world, sources, occupied, r, bound, scratch, seen_
     can lower any bound and every point within the largest bound lies in a swept ring, or the
     grid is exhausted. Cells not hidden when swept are listed in ``visible`` (a cell hidden
     then stays hidden: bounds only shrink), so the caller need look for candidates nowhere else.
+    The bounds start at the budget ellipse's reach (``budget_bins``; inf without a budget).
 
     Parameters
     ----------
@@ -691,6 +746,9 @@ def visibility_bounds(ux, uy, world, sources, occupied, r, bound, scratch, seen_
         cells not hidden), reused across calls.
     seen_id : int
         A value not yet in the marks (one per call).
+    budget : tuple of float
+        ``(fx, fy, reach)`` (m): only points with ``|UP| + |PF| <= reach`` are wanted
+        (``budget_bins``); ``reach = inf``: all.
 
     Returns
     -------
@@ -700,6 +758,7 @@ def visibility_bounds(ux, uy, world, sources, occupied, r, bound, scratch, seen_
     x0, y0, cell, nx, ny = sources.geometry
     n_bins = _n_bins(bound)
     bound[:] = np.inf
+    budget_bins(ux, uy, budget, bound, (x0, y0, x0 + nx * cell, y0 + ny * cell))
     ci = min(max(int(math.floor((ux - x0) / cell)), 0), nx - 1)
     cj = min(max(int(math.floor((uy - y0) / cell)), 0), ny - 1)
     k = 0

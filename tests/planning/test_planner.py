@@ -297,3 +297,33 @@ def test_the_oracles_eq13_points_are_the_papers_by_hand():
 
     got = sorted((round(x, 9), round(y, 9)) for x, y in paper_interest_points([(0.0, 0.0, 10.0, 0.0)], 1.0))
     assert got == [(-1.0, -1.0), (-1.0, 1.0), (11.0, -1.0), (11.0, 1.0)]
+
+
+@settings(max_examples=50, deadline=None)
+@given(rectangle_worlds(), st.sampled_from([1.0, 1.02, 1.1, 1.5]))
+def test_a_search_within_a_budget_finds_the_shortest_path_or_none(problem, ratio):
+    """Within a budget (``SearchSettings.budget_ratio`` times the start's lower bound) a vertex
+    looks only inside the ellipse of points a path that short could pass. The path found is
+    then the brute force's shortest; none found is allowed only when the shortest is longer than
+    the budget (checked against the straight line, which every lower bound is at least); and the
+    planner's search, which runs again without the budget, always finds the shortest."""
+    from uavplan.planning.interest_points.graph import build_interest_graph
+    from uavplan.planning.interest_points.planner import WAY_CAP, _search, _search_once, check_endpoints
+
+    try:
+        check_endpoints(problem)
+    except PlanningError as e:
+        event(f"endpoints refused: {type(e).__name__}")
+        assume(False)
+    expected = brute_force_length(problem) / problem.speed
+    straight = math.dist(problem.start, problem.goal) / problem.speed
+    graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
+    for heuristic in (True, False):
+        within = _search_once(graph, problem, heuristic, True, WAY_CAP, ratio)[0][1]
+        if math.isfinite(within):
+            assert close(within, expected), (heuristic, within, expected)
+        else:
+            event("nothing within the budget")
+            assert expected > ratio * straight * (1 - 1e-9), (heuristic, expected, ratio * straight)
+        again = _search(graph, problem, heuristic, True, budget_ratio=ratio)[0][1]
+        assert again == expected or close(again, expected), (heuristic, again, expected)

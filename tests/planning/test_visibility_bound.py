@@ -46,6 +46,7 @@ def bounds_from(graph, u):
             np.empty(LEAF_CHAIN, np.int64),
         ),
         1,
+        (0.0, 0.0, math.inf),  # no budget
     )
     return bound, set(visible[:n].tolist())
 
@@ -283,3 +284,41 @@ def test_the_search_prunes_exactly_beyond_its_directions_bound(seed):
         b = min(bound[q // FINE], bound[N_BINS + q])
         for d, blocked in ((b * (1 - 1e-7), False), (b * (1 + 1e-7), True)):
             assert _ruled_out(bound, d * math.cos(theta), d * math.sin(theta), d, per_rad, edge_subs) == blocked
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    fx=st.floats(-500.0, 500.0),
+    fy=st.floats(-500.0, 500.0),
+    slack=st.floats(0.0, 2.0),
+    ux=st.floats(-50.0, 50.0),
+)
+def test_the_budget_ellipse_bounds_every_point_of_it_in_its_bin(fx, fy, slack, ux):
+    """``budget_bins`` starts each bin at the farthest the ellipse ``|UP| + |PF| <= reach``
+    goes in its directions. The oracle draws the ellipse from its own parametric form (centre,
+    axes, turned), not the polar one the code uses: every point of it lies within its exact
+    direction's bin bound, and the bins reach out to the ellipse (at most a rounding past it
+    where it is farthest, the bin holding F's direction). A grid box wholly inside the ellipse
+    leaves every bin unbounded; one mostly outside, bounded."""
+    from uavplan.planning.search.visibility_bound import budget_bins
+
+    uy = 0.0
+    d = math.hypot(fx - ux, fy - uy)
+    reach = d * (1.0 + slack) + 1.0
+    bound = np.full(N_BINS * (1 + FINE), np.inf)
+    tiny = (ux, uy, ux + 1e-3, uy + 1e-3)  # a box at U: inside the ellipse (reach exceeds D by 1 m)
+    budget_bins(ux, uy, (fx, fy, reach), bound, tiny if slack < 1.0 else (-1e5, -1e5, 1e5, 1e5))
+    a, c = reach / 2, d / 2
+    b = math.sqrt(max(a * a - c * c, 0.0))
+    turn = math.atan2(fy - uy, fx - ux)
+    t = np.linspace(0.0, 2 * math.pi, 20_000, endpoint=False)
+    ex, ey = a * np.cos(t), b * np.sin(t)  # about the centre, major axis along U -> F
+    px = (ux + fx) / 2 + ex * math.cos(turn) - ey * math.sin(turn)
+    py = (uy + fy) / 2 + ex * math.sin(turn) + ey * math.cos(turn)
+    rel = np.column_stack([px - ux, py - uy])
+    far = np.hypot(rel[:, 0], rel[:, 1])
+    assert np.all(far <= direction_bounds(bound, rel) * (1 + 1e-9) + 1e-9)
+    if slack < 1.0:
+        assert np.all(np.isinf(bound))
+    else:  # a box far larger than the ellipse
+        assert bound[:N_BINS].max() <= (a + c) * (1 + 1e-6) + 1e-6  # nowhere beyond the ellipse's far end
