@@ -37,6 +37,22 @@ class Mutant:
 
 MUTANTS = (
     Mutant(
+        "exact_budget_discs_without_their_radius",
+        "search budget",
+        "planning/exact/method.py",
+        "return far <= (budget_m + 2.0 * r) * (1.0 + 1e-9) + 1e-9",
+        "return far <= budget_m * (1.0 + 1e-9) + 1e-9",
+        ("tests/planning/test_exact.py",),
+    ),
+    Mutant(
+        "exact_budget_result_kept",
+        "search budget",
+        "planning/exact/method.py",
+        "if not keep.all() and not length <= budget_m * (1.0 + 1e-9):",
+        "if False:",
+        ("tests/planning/test_exact.py",),
+    ),
+    Mutant(
         "budget_reach_in_seconds",
         "search budget",
         "planning/search/lazy_search.py",

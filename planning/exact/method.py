@@ -54,7 +54,7 @@ from uavplan.planning.geometry.segment_distance import min_distance_to_segments
 from uavplan.planning.geometry.spatial_grid import CellIndex
 from uavplan.planning.interest_points.admissible_edges import NO_BLOCKS, polyline_clearance
 from uavplan.planning.interest_points.graph import RingGroups, edge_sources, side_index
-from uavplan.planning.interest_points.planner import check_endpoints
+from uavplan.planning.interest_points.planner import BUDGET_RATIO, check_endpoints
 from uavplan.planning.search.shadows import Shadows
 from uavplan.planning.tolerance import cell_reach, clearance_floor
 
@@ -439,7 +439,16 @@ def _polyline(pieces, start, goal, clearance_of, floor_d: float):
     return None
 
 
-def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
+def _within_budget(centres: np.ndarray, start, goal, r: float, budget_m: float) -> np.ndarray:
+    """Which discs a path no longer than ``budget_m`` (m) can touch: every point P of such a path
+    has ``|SP| + |PG| <= budget_m``, and a disc it follows or touches has its centre within r
+    of such a point, so ``|Sc| + |cG| <= budget_m + 2 r`` (pushed out against rounding)."""
+    far = np.hypot(centres[:, 0] - start[0], centres[:, 1] - start[1])
+    far += np.hypot(centres[:, 0] - goal[0], centres[:, 1] - goal[1])
+    return far <= (budget_m + 2.0 * r) * (1.0 + 1e-9) + 1e-9
+
+
+def plan_exact(problem: PlanningProblem, *, timed: bool = True, budget_ratio: float | None = None) -> ExactResult:
     """The shortest path from start to goal that keeps rho from every obstacle side.
 
     Parameters
@@ -448,6 +457,11 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
         Obstacles, start, goal, rho (m) and speed (m/s), as for ``planning.plan``.
     timed : bool
         Measure the call's wall time into ``plan_seconds`` (False: no clock, for a stage).
+    budget_ratio : float or None
+        The first search's budget as a multiple of the straight line from start to goal (None:
+        ``planning.interest_points.planner.BUDGET_RATIO``; inf: none). It takes only the discs
+        a path within the budget can touch (``_within_budget``); a path it finds within the
+        budget is the shortest, and otherwise the search runs again over every disc.
 
     Returns
     -------
@@ -488,20 +502,35 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True) -> ExactResult:
     rings = RingGroups.of_map(m)  # eq. (9) looks at a many-sided ring's blocks first, as the planner's does
     walked = edge_sources(geo, sides, rings, reach) if len(rings.sides) else index
     blocks = (rings.sides, rings.disk) if len(rings.sides) else NO_BLOCKS
-    length, path, vf, vi, stats = tangent_search(
-        Discs(centres, d.arriving, d.leaving, r),
-        corner_cells(centres),
-        start[0],
-        start[1],
-        goal[0],
-        goal[1],
-        sides,
-        index,
-        walked,
-        blocks,
-        floor_d,
-        sh,
+
+    def search(keep: np.ndarray):
+        kept = d.centres[keep]
+        found = tangent_search(
+            Discs(kept, d.arriving[keep], d.leaving[keep], r),
+            corner_cells(kept),
+            start[0],
+            start[1],
+            goal[0],
+            goal[1],
+            sides,
+            index,
+            walked,
+            blocks,
+            floor_d,
+            sh,
+        )
+        return (*found, kept)
+
+    ratio = BUDGET_RATIO if budget_ratio is None else budget_ratio
+    budget_m = ratio * math.dist(start, goal)
+    keep = (
+        _within_budget(d.centres, start, goal, r, budget_m) if math.isfinite(budget_m) else np.ones(len(centres), bool)
     )
+    length, path, vf, vi, stats, centres = search(keep)
+    if not keep.all() and not length <= budget_m * (1.0 + 1e-9):  # none within the budget: every disc
+        more = stats
+        length, path, vf, vi, stats, centres = search(np.ones(len(d.centres), bool))
+        stats = stats + more
     if not math.isfinite(length):
         raise NoPathError(problem.start, problem.goal, r, int(stats[1]), int(stats[0]))
 

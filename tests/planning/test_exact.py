@@ -3,9 +3,11 @@ bracketed by independent polygon visibility graphs, never longer than the paper'
 
 import math
 
+import numpy as np
 import pytest
 import shapely
 from hypothesis import event, given, settings
+from hypothesis import strategies as st
 
 from tests.helpers import exact_bracket, hard_rectangle_worlds, many_sided_worlds, rectangle_worlds, shapely_clearance
 from uavplan.mapping import ObstacleMap, PlanningProblem, Rectangle
@@ -240,3 +242,55 @@ def test_the_corners_to_wrap_are_those_geos_finds(problem):
 @given(many_sided_worlds())
 def test_the_corners_to_wrap_of_many_sided_rings_are_those_geos_finds(problem):
     test_the_corners_to_wrap_are_those_geos_finds.hypothesis.inner_test(problem)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.one_of(
+        rectangle_worlds(max_rectangles=8), hard_rectangle_worlds().map(lambda kind_and_problem: kind_and_problem[1])
+    ),
+    st.sampled_from([1.0, 1.03, 1.2, 2.0]),
+)
+def test_a_budget_changes_no_length(problem, ratio):
+    """The exact method first searches only the discs a path within the budget (``ratio`` times
+    the straight line) can touch, and again over all when that finds none within it: the
+    length is the whole tangent graph's at every budget, a tight one included (which makes
+    the second search run), in random and in hard worlds (blocked, touching, 2 rho gaps,
+    enclosed)."""
+    from uavplan.planning.exact.reference import reference_exact_length
+
+    try:
+        length = plan_exact(problem, budget_ratio=ratio).length_m
+    except NoPathError:
+        length = math.inf
+    reference = reference_exact_length(problem)
+    if math.isinf(reference):
+        assert math.isinf(length)
+    else:
+        assert length == pytest.approx(reference, rel=1e-9, abs=1e-9)
+        if reference > ratio * math.dist(problem.start, problem.goal) * (1 + 1e-6):
+            event("the budget's search found nothing within it")
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.lists(st.tuples(st.floats(-150.0, 250.0), st.floats(-150.0, 150.0)), min_size=1, max_size=40),
+    st.floats(1.0, 2.0),
+    st.floats(0.5, 15.0),
+)
+def test_the_budget_keeps_every_disc_a_path_within_it_can_touch(centres, ratio, r):
+    """``_within_budget``: a disc is kept whenever some point of its circle lies within the
+    ellipse ``|SP| + |PG| <= budget`` (a path within the budget could touch or follow it there).
+    The oracle walks each circle (720 points, the budget eased by the chord's sagitta)."""
+    from uavplan.planning.exact.method import _within_budget
+
+    start, goal = (0.0, 0.0), (100.0, 0.0)
+    budget = ratio * 100.0
+    c = np.array(centres, dtype=float)
+    keep = _within_budget(c, start, goal, r, budget)
+    t = np.linspace(0.0, 2 * math.pi, 720, endpoint=False)
+    for k, (cx, cy) in enumerate(c):
+        px, py = cx + r * np.cos(t), cy + r * np.sin(t)
+        reach = np.hypot(px, py) + np.hypot(px - goal[0], py - goal[1])
+        if reach.min() <= budget - 2 * r * (1 - math.cos(math.pi / 720)):
+            assert keep[k], (cx, cy, reach.min(), budget)
