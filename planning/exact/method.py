@@ -55,7 +55,7 @@ from uavplan.planning.geometry.spatial_grid import CellIndex
 from uavplan.planning.interest_points.admissible_edges import NO_BLOCKS, polyline_clearance
 from uavplan.planning.interest_points.graph import RingGroups, edge_sources, side_index
 from uavplan.planning.interest_points.planner import BUDGET_RATIO, check_endpoints
-from uavplan.planning.search.shadows import Shadows
+from uavplan.planning.search.shadows import Shadows, shadow_distance
 from uavplan.planning.tolerance import cell_reach, clearance_floor
 
 CHORD_ERROR_M = 0.01  # the circumscribed polyline leaves an arc by at most this much
@@ -458,7 +458,8 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True, budget_ratio: fl
     timed : bool
         Measure the call's wall time into ``plan_seconds`` (False: no clock, for a stage).
     budget_ratio : float or None
-        The first search's budget as a multiple of the straight line from start to goal (None:
+        The first search's budget as a multiple of the start's lower bound, the way round the
+        large obstacles' shadows (at least the straight line; None:
         ``planning.interest_points.planner.BUDGET_RATIO``; inf: none). It takes only the discs
         a path within the budget can touch (``_within_budget``); a path it finds within the
         budget is the shortest, and otherwise the search runs again over every disc.
@@ -522,7 +523,7 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True, budget_ratio: fl
         return (*found, kept)
 
     ratio = BUDGET_RATIO if budget_ratio is None else budget_ratio
-    budget_m = ratio * math.dist(start, goal)
+    budget_m = ratio * shadow_distance(start[0], start[1], goal[0], goal[1], sh)  # a lower bound, as A*'s heuristic
     keep = (
         _within_budget(d.centres, start, goal, r, budget_m) if math.isfinite(budget_m) else np.ones(len(centres), bool)
     )

@@ -269,7 +269,7 @@ def test_a_budget_changes_no_length(problem, ratio):
     else:
         assert length == pytest.approx(reference, rel=1e-9, abs=1e-9)
         if reference > ratio * math.dist(problem.start, problem.goal) * (1 + 1e-6):
-            event("the budget's search found nothing within it")
+            event("the shortest is longer than the ratio times the straight line")
 
 
 @settings(max_examples=60, deadline=None)
