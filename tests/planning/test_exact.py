@@ -135,13 +135,14 @@ def test_a_path_wraps_a_corner_of_the_boundary_that_points_into_the_free_space()
     assert shapely.Polygon(l_shape).contains(shapely.LineString(result.path))
 
 
-def compare_with_the_whole_tangent_graph(problem):
-    """The lazy search (tangents made and tested as the search needs them) against every tangent
-    segment tested first and searched as one graph: the same shortest length, or neither."""
+def compare_with_the_whole_tangent_graph(problem, budget_ratio=None) -> float:
+    """The lazy search (tangents made and tested as the search needs them, within
+    ``budget_ratio`` first: ``plan_exact``'s) against every tangent segment tested first and
+    searched as one graph: the same shortest length, or neither. Returns the reference's."""
     from uavplan.planning.exact.reference import reference_exact_length
 
     try:
-        length = plan_exact(problem).length_m
+        length = plan_exact(problem, budget_ratio=budget_ratio).length_m
     except NoPathError:
         length = math.inf
     reference = reference_exact_length(problem)
@@ -149,6 +150,7 @@ def compare_with_the_whole_tangent_graph(problem):
         assert math.isinf(length)
     else:
         assert length == pytest.approx(reference, rel=1e-9, abs=1e-9)
+    return reference
 
 
 @settings(max_examples=40, deadline=None)
@@ -253,23 +255,13 @@ def test_the_corners_to_wrap_of_many_sided_rings_are_those_geos_finds(problem):
 )
 def test_a_budget_changes_no_length(problem, ratio):
     """The exact method first searches only the discs a path within the budget (``ratio`` times
-    the straight line) can touch, and again over all when that finds none within it: the
+    its lower bound) can touch, and again over all when that finds none within it: the
     length is the whole tangent graph's at every budget, a tight one included (which makes
     the second search run), in random and in hard worlds (blocked, touching, 2 rho gaps,
     enclosed)."""
-    from uavplan.planning.exact.reference import reference_exact_length
-
-    try:
-        length = plan_exact(problem, budget_ratio=ratio).length_m
-    except NoPathError:
-        length = math.inf
-    reference = reference_exact_length(problem)
-    if math.isinf(reference):
-        assert math.isinf(length)
-    else:
-        assert length == pytest.approx(reference, rel=1e-9, abs=1e-9)
-        if reference > ratio * math.dist(problem.start, problem.goal) * (1 + 1e-6):
-            event("the shortest is longer than the ratio times the straight line")
+    reference = compare_with_the_whole_tangent_graph(problem, ratio)
+    if math.isfinite(reference) and reference > ratio * math.dist(problem.start, problem.goal) * (1 + 1e-6):
+        event("the shortest is longer than the ratio times the straight line")
 
 
 @settings(max_examples=60, deadline=None)
