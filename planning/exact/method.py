@@ -54,7 +54,7 @@ from uavplan.planning.geometry.segment_distance import min_distance_to_segments
 from uavplan.planning.geometry.spatial_grid import CellIndex
 from uavplan.planning.interest_points.admissible_edges import NO_BLOCKS, polyline_clearance
 from uavplan.planning.interest_points.graph import RingGroups, edge_sources, side_index
-from uavplan.planning.interest_points.planner import BUDGET_RATIO, check_endpoints
+from uavplan.planning.interest_points.planner import budget_ratio_of, check_endpoints
 from uavplan.planning.search.shadows import Shadows, shadow_distance
 from uavplan.planning.tolerance import cell_reach, clearance_floor
 
@@ -460,7 +460,7 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True, budget_ratio: fl
     budget_ratio : float or None
         The first search's budget as a multiple of the start's lower bound, the way round the
         large obstacles' shadows (at least the straight line; None:
-        ``planning.interest_points.planner.BUDGET_RATIO``; inf: none). It takes only the discs
+        ``planning.interest_points.planner.BUDGET_RATIO``; inf: none; ``budget_ratio_of``). It takes only the discs
         a path within the budget can touch (``_within_budget``); a path it finds within the
         budget is the shortest, and otherwise the search runs again over every disc.
 
@@ -476,6 +476,8 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True, budget_ratio: fl
         As for ``planning.plan``.
     NoPathError
         The rho-free space does not join start and goal (every way narrower than 2 rho).
+    ValueError
+        ``budget_ratio`` below 1 (``budget_ratio_of``).
 
     Examples
     --------
@@ -486,6 +488,7 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True, budget_ratio: fl
     (109.799, 2, True)
     """
     t0 = time.perf_counter()
+    ratio = budget_ratio_of(budget_ratio)
     d = DiscWorld.of(problem)
     r, floor_d, m, sides, index, centres, start, goal = (
         d.rho,
@@ -522,7 +525,6 @@ def plan_exact(problem: PlanningProblem, *, timed: bool = True, budget_ratio: fl
         )
         return (*found, kept)
 
-    ratio = BUDGET_RATIO if budget_ratio is None else budget_ratio
     budget_m = ratio * shadow_distance(start[0], start[1], goal[0], goal[1], sh)  # a lower bound, as A*'s heuristic
     keep = (
         _within_budget(d.centres, start, goal, r, budget_m) if math.isfinite(budget_m) else np.ones(len(centres), bool)

@@ -38,6 +38,33 @@ runs again without one, so the answer is the same, and a path longer than this c
 search on top."""
 
 
+def budget_ratio_of(budget_ratio: float | None) -> float:
+    """The first search's budget ratio: ``BUDGET_RATIO`` for None, else the value given, which
+    must be at least 1 (inf: no budget).
+
+    Parameters
+    ----------
+    budget_ratio : float or None
+        A multiple of the start's lower bound on the path, or None.
+
+    Returns
+    -------
+    float
+        The ratio to search within.
+
+    Raises
+    ------
+    ValueError
+        Below 1 or NaN: a budget under the lower bound would find nothing.
+    """
+    ratio = BUDGET_RATIO if budget_ratio is None else float(budget_ratio)
+    if not ratio >= 1.0:
+        raise ValueError(
+            f"budget_ratio must be >= 1 (a budget under the lower bound finds nothing), got {budget_ratio!r}"
+        )
+    return ratio
+
+
 def check_endpoints(problem: PlanningProblem) -> None:
     """Raise if start or goal is outside the boundary, inside an obstacle or closer than rho to one.
 
@@ -84,8 +111,8 @@ def _search(
     """The compiled lazy search over ``graph`` (A* with the heuristic, else Dijkstra); a vertex
     holds ``way_cap`` ways before it drops worse ones (tests lower it to reach the regeneration).
     With pruning, first within the budget (``BUDGET_RATIO``), then, if that found no path,
-    without; the work counts are both searches'. ``budget_ratio`` None: ``BUDGET_RATIO``."""
-    budget_ratio = BUDGET_RATIO if budget_ratio is None else budget_ratio
+    without; the work counts are both searches'. ``budget_ratio``: ``budget_ratio_of``'s."""
+    budget_ratio = budget_ratio_of(budget_ratio)
     if prune and math.isfinite(budget_ratio):
         g, prev, expansions, tested, pruned = _search_once(graph, problem, use_heuristic, prune, way_cap, budget_ratio)
         if path_indices(prev):
@@ -97,10 +124,6 @@ def _search(
 
 def _search_once(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool, way_cap: int, budget_ratio: float):
     """One compiled lazy search (``_search``), within ``budget_ratio`` (inf: none)."""
-    if not budget_ratio >= 1.0:
-        raise ValueError(
-            f"budget_ratio must be >= 1 (a budget under the lower bound finds nothing), got {budget_ratio!r}"
-        )
     floor_d = clearance_floor(problem.rho)
     sh = graph.shadows if use_heuristic else Shadows.none()
     settings = SearchSettings(

@@ -117,7 +117,8 @@ class SweepScratch(NamedTuple):
 
 _GROW = 1e-9  # relative: a bound is pushed out (a capsule test widened) by this much against rounding
 _BUDGET_COS = np.cos(np.maximum(np.arange(N_BINS // 2 + 1) - 2, 0) * (2.0 * math.pi / N_BINS))
-"""cos of (j - 2) bins, 0 for j < 2: ``budget_bins``'s angle for a bin j bins from the goal's."""
+"""The cosine of (j - 2) bins' angle (of no angle for j < 2): ``budget_bins``'s angle for a bin j
+bins from the goal's."""
 
 
 @njit(**LEAF)

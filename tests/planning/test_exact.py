@@ -286,3 +286,20 @@ def test_the_budget_keeps_every_disc_a_path_within_it_can_touch(centres, ratio, 
         reach = np.hypot(px, py) + np.hypot(px - goal[0], py - goal[1])
         if reach.min() <= budget - 2 * r * (1 - math.cos(math.pi / 720)):
             assert keep[k], (cx, cy, reach.min(), budget)
+
+
+@pytest.mark.parametrize("bad", [0.5, 0.0, -1.0, float("nan")])
+def test_a_budget_under_the_lower_bound_is_refused_by_name(bad):
+    """A budget ratio below 1 would find nothing by construction: both planners refuse it,
+    naming the parameter and the value, before any work."""
+    from uavplan.planning.interest_points.graph import build_interest_graph
+    from uavplan.planning.interest_points.planner import _search
+
+    problem = PlanningProblem(
+        ObstacleMap((Rectangle(center=(50.0, 0.0), width=20.0, length=20.0),)), (0.0, 0.0), (100.0, 0.0), 10.0
+    )
+    with pytest.raises(ValueError, match=r"budget_ratio must be >= 1 .*got " + ("nan" if bad != bad else str(bad))):
+        plan_exact(problem, budget_ratio=bad)
+    graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
+    with pytest.raises(ValueError, match=r"budget_ratio must be >= 1"):
+        _search(graph, problem, True, True, budget_ratio=bad)
