@@ -21,10 +21,11 @@ from uavplan.planning.geometry.segment_distance import (
     polyline_segments,
 )
 from uavplan.planning.interest_points.admissible_edges import polyline_clearance
+from uavplan.planning.interest_points.budget_region import budget_region
 from uavplan.planning.interest_points.graph import build_interest_graph
 from uavplan.planning.result import PlanResult, PlanStats
 from uavplan.planning.search.lazy_search import WAY_CAP, SearchSettings, lazy_search, path_indices
-from uavplan.planning.search.shadows import Shadows
+from uavplan.planning.search.shadows import Shadows, shadow_distance
 from uavplan.planning.search.visibility_bound import N_BINS
 from uavplan.planning.tolerance import bound_radius, cell_reach, clearance_floor
 
@@ -120,6 +121,33 @@ def _search(
         g, prev, more, more_tested, more_pruned = _search_once(graph, problem, use_heuristic, prune, way_cap, math.inf)
         return g, prev, expansions + more, tested + more_tested, pruned + more_pruned
     return _search_once(graph, problem, use_heuristic, prune, way_cap, math.inf)
+
+
+def _search_region_first(problem: PlanningProblem, use_heuristic: bool, prune: bool):
+    """(region or None, graph, search result): first over the budget's region alone
+    (``budget_region``: the obstacles a path within ``BUDGET_RATIO`` times the straight line can
+    come near) when that leaves most of the map out, within that budget; a path found there is
+    the shortest of the whole map (every shorter one lies in the same ellipse). Otherwise, or
+    when none is found there, ``_search`` over the whole map; the work counts are all searches'.
+    """
+    ratio = budget_ratio_of(None)
+    straight = math.dist(problem.start, problem.goal)
+    region = None
+    if prune:
+        region = budget_region(problem.obstacle_map, problem.start, problem.goal, problem.rho, ratio * straight)
+    spent = (0, 0, 0)
+    if region is not None:
+        graph = build_interest_graph(region.obstacle_map, problem.start, problem.goal, problem.rho)
+        (sx, sy), (gx, gy) = problem.start, problem.goal
+        floor_m = shadow_distance(sx, sy, gx, gy, graph.shadows) if use_heuristic else straight
+        if floor_m < region.budget_m:  # the search's budget is its ratio times this floor
+            found = _search_once(graph, problem, use_heuristic, prune, WAY_CAP, region.budget_m / floor_m)
+            if path_indices(found[1]):
+                return region, graph, found
+            spent = found[2:]
+    graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
+    g, prev, expansions, tested, pruned = _search(graph, problem, use_heuristic, prune)
+    return None, graph, (g, prev, expansions + spent[0], tested + spent[1], pruned + spent[2])
 
 
 def _search_once(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool, way_cap: int, budget_ratio: float):
@@ -223,8 +251,8 @@ def plan(
         raise ValueError(f"speed must be finite and > 0, got {problem.speed!r}")
     t0 = time.perf_counter()
     check_endpoints(problem)
-    graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
-    times, prev, expansions, tested, pruned = _search(graph, problem, algorithm == "astar", prune)
+    use_heuristic = algorithm == "astar"
+    region, graph, (times, prev, expansions, tested, pruned) = _search_region_first(problem, use_heuristic, prune)
     order = path_indices(prev)
     if not order:
         raise NoPathError(problem.start, problem.goal, problem.rho, int(np.isfinite(times).sum()), len(graph.points))
@@ -232,12 +260,15 @@ def plan(
     path[0], path[-1] = problem.start, problem.goal  # exact input coordinates at the ends
     legs = polyline_segments(path)
     length = float(np.hypot(legs[:, 2] - legs[:, 0], legs[:, 3] - legs[:, 1]).sum())
+    clearance = path_clearance(legs, graph)
+    if region is not None and clearance >= region.reach_m:  # the cut boundary, or one left out, may be nearest
+        clearance = min_distance_to_segments(legs, problem.obstacle_map.segments())
     seconds = (time.perf_counter() - t0) if timed else None
     return PlanResult(
         path=tuple((float(x), float(y)) for x, y in path),
         length_m=length,
         flight_time_s=length / problem.speed,
-        min_clearance_m=path_clearance(legs, graph),
+        min_clearance_m=clearance,
         rho=problem.rho,
         speed=problem.speed,
         algorithm=algorithm,
