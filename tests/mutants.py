@@ -37,6 +37,30 @@ class Mutant:
 
 MUTANTS = (
     Mutant(
+        "region_clearance_not_measured_again",
+        "reported clearance",
+        "planning/interest_points/planner.py",
+        "    if region is not None and clearance >= region.reach_m:",
+        "    if False:",
+        ("tests/planning/test_budget_region.py",),
+    ),
+    Mutant(
+        "region_search_past_its_budget",
+        "search budget",
+        "planning/interest_points/planner.py",
+        "WAY_CAP, region.budget_m / floor_m)",
+        "WAY_CAP, 2.0 * region.budget_m / floor_m)",
+        ("tests/planning/test_budget_region.py",),
+    ),
+    Mutant(
+        "region_sides_judged_by_their_nearest_end",
+        "search budget",
+        "planning/interest_points/budget_region.py",
+        "near = (f_a + f_b) / 2.0 - length <= budget_m + 2.0 * reach",
+        "near = np.minimum(f_a, f_b) <= budget_m + 2.0 * reach",
+        ("tests/planning/test_budget_region.py",),
+    ),
+    Mutant(
         "exact_budget_discs_without_their_radius",
         "search budget",
         "planning/exact/method.py",
