@@ -100,6 +100,12 @@ def test_the_region_first_gives_the_whole_maps_path_and_its_true_clearance(seed,
 def test_every_obstacle_left_out_lies_beyond_its_reach_of_the_ellipse(seed, length, ratio):
     problem = _world(seed, length, near=20, far=100, wall=False)
     budget = ratio * length
+    # a long wall beside the ellipse, 5 m off it at its middle, both ends far beyond its reach
+    minor = math.sqrt((budget / 2) ** 2 - (length / 2) ** 2)
+    beside = Rectangle(center=(length / 2, minor + 6.0), width=3 * length, length=2.0, angle=0.0)
+    rectangles = (*problem.obstacle_map.rectangles, beside)
+    world = ObstacleMap(rectangles, (), problem.obstacle_map.boundary)
+    problem = PlanningProblem(world, problem.start, problem.goal, RHO)
     region = budget_region(problem.obstacle_map, problem.start, problem.goal, RHO, budget)
     kept = {tuple(r.center) for r in region.obstacle_map.rectangles} if region else None
     if region is None:
