@@ -572,6 +572,10 @@ def _near_target(situation: TargetInput, region) -> TargetChoice | None:
     if proof.separated:  # closer than rho to a wall seen: no rho-safe way to it at all
         return TargetChoice(Verdict.NO_PATH, None, situation.state, f"proven: {proof.reason}")
     point = _nearest_inset(situation, region, situation.target)
+    if math.dist(point, situation.target) > situation.rho:
+        # the region reaches the target's side only through a gate the inset closes (ring_17008:
+        # the nearest inset point was the UAV's own, 120 m off): not a place beside a wall
+        return None
     clearance = float(situation.known.free.boundary.distance(target))
     needed = situation.rho * MARGIN + situation.margin_m
     short = math.dist(situation.position, situation.target)

@@ -57,6 +57,15 @@ def test_bug1_is_right_on_the_families_it_goes_round(family):
     fly_and_judge(FAMILIES[family](SEED), "bug1")
 
 
+def test_bug1_goes_on_where_the_inset_region_parts_from_the_destination():
+    """ring_17008 (a ring with a 26.9 m diagonal gap, its destination in the wedge seen through
+    it): the reachable region came within rho of the destination through the gap, the one kept
+    rho / 20 inside its edge did not, and Bug1 stopped "as close as is safe" 120 m short of a
+    destination free-space reaches. That is no place beside a wall: Bug1 goes on and arrives."""
+    label, summary = fly_and_judge(FAMILIES["ring"](17008), "bug1")
+    assert label["label"] == "way" and summary.outcome.value == "reached", summary.reason
+
+
 def _gate(width: float, seed: int = 0) -> dict:
     import numpy as np
 
