@@ -550,7 +550,8 @@ def _near_target(situation: TargetInput, region) -> TargetChoice | None:
     closer to it, so the approach goes on look by look; once no such step is left,
     ``unresolved``, saying how close it could safely get (the mission has ended ``reached``
     before if that is within the arrival tolerance). None when the destination is not such a
-    place: the strategy goes on.
+    place, or when the inset point is farther than rho from it (the inset region parts from it
+    at a gate): the strategy goes on.
 
     Parameters
     ----------
