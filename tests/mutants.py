@@ -64,8 +64,8 @@ MUTANTS = (
         "exact_budget_discs_without_their_radius",
         "search budget",
         "planning/exact/method.py",
-        "return far <= (budget_m + 2.0 * r) * (1.0 + 1e-9) + 1e-9",
-        "return far <= budget_m * (1.0 + 1e-9) + 1e-9",
+        "return focal_sums(centres, start, goal) <= (budget_m + 2.0 * r) * (1.0 + 1e-9) + 1e-9",
+        "return focal_sums(centres, start, goal) <= budget_m * (1.0 + 1e-9) + 1e-9",
         ("tests/planning/test_exact.py",),
     ),
     Mutant(

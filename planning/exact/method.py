@@ -53,6 +53,7 @@ from uavplan.planning.geometry.containment import buried
 from uavplan.planning.geometry.segment_distance import min_distance_to_segments
 from uavplan.planning.geometry.spatial_grid import CellIndex
 from uavplan.planning.interest_points.admissible_edges import NO_BLOCKS, polyline_clearance
+from uavplan.planning.interest_points.budget_region import focal_sums
 from uavplan.planning.interest_points.graph import RingGroups, edge_sources, side_index
 from uavplan.planning.interest_points.planner import budget_ratio_of, check_endpoints
 from uavplan.planning.search.shadows import Shadows, shadow_distance
@@ -443,9 +444,7 @@ def _within_budget(centres: np.ndarray, start, goal, r: float, budget_m: float) 
     """Which discs a path no longer than ``budget_m`` (m) can touch: every point P of such a path
     has ``|SP| + |PG| <= budget_m``, and a disc it follows or touches has its centre within r
     of such a point, so ``|Sc| + |cG| <= budget_m + 2 r`` (pushed out against rounding)."""
-    far = np.hypot(centres[:, 0] - start[0], centres[:, 1] - start[1])
-    far += np.hypot(centres[:, 0] - goal[0], centres[:, 1] - goal[1])
-    return far <= (budget_m + 2.0 * r) * (1.0 + 1e-9) + 1e-9
+    return focal_sums(centres, start, goal) <= (budget_m + 2.0 * r) * (1.0 + 1e-9) + 1e-9
 
 
 def plan_exact(problem: PlanningProblem, *, timed: bool = True, budget_ratio: float | None = None) -> ExactResult:

@@ -58,6 +58,26 @@ def reach_of(rho: float) -> float:
     return 2.0 * rho + 1.0
 
 
+def focal_sums(points: np.ndarray, start, goal) -> np.ndarray:
+    """``|SP| + |PG|`` for each point P (m): at most a budget for every point of a path within it.
+
+    Parameters
+    ----------
+    points : ndarray, shape (N, 2)
+        The points (m).
+    start, goal : (float, float)
+        S and G (m).
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        The sums (m).
+    """
+    far = np.hypot(points[:, 0] - start[0], points[:, 1] - start[1])
+    far += np.hypot(points[:, 0] - goal[0], points[:, 1] - goal[1])
+    return far
+
+
 def budget_region(obstacle_map: ObstacleMap, start, goal, rho: float, budget_m: float) -> BudgetRegion | None:
     """The map a search within ``budget_m`` needs, or None when it would keep most of the sides
     (more than ``KEEP_SHARE``) or the budget is not finite.
@@ -82,10 +102,7 @@ def budget_region(obstacle_map: ObstacleMap, start, goal, rho: float, budget_m: 
     if not math.isfinite(budget_m) or len(segments) == 0:
         return None
     reach = reach_of(rho)
-    sx, sy = start
-    gx, gy = goal
-    f_a = np.hypot(segments[:, 0] - sx, segments[:, 1] - sy) + np.hypot(segments[:, 0] - gx, segments[:, 1] - gy)
-    f_b = np.hypot(segments[:, 2] - sx, segments[:, 3] - sy) + np.hypot(segments[:, 2] - gx, segments[:, 3] - gy)
+    f_a, f_b = focal_sums(segments[:, :2], start, goal), focal_sums(segments[:, 2:], start, goal)
     length = np.hypot(segments[:, 2] - segments[:, 0], segments[:, 3] - segments[:, 1])
     near = (f_a + f_b) / 2.0 - length <= budget_m + 2.0 * reach
     owners = obstacle_map.side_owners()

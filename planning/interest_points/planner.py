@@ -138,16 +138,26 @@ def _search_region_first(problem: PlanningProblem, use_heuristic: bool, prune: b
     spent = (0, 0, 0)
     if region is not None:
         graph = build_interest_graph(region.obstacle_map, problem.start, problem.goal, problem.rho)
-        (sx, sy), (gx, gy) = problem.start, problem.goal
-        floor_m = shadow_distance(sx, sy, gx, gy, graph.shadows) if use_heuristic else straight
+        floor_m = _floor_m(graph, problem, use_heuristic)
         if floor_m < region.budget_m:  # the search's budget is its ratio times this floor
             found = _search_once(graph, problem, use_heuristic, prune, WAY_CAP, region.budget_m / floor_m)
             if path_indices(found[1]):
                 return region, graph, found
             spent = found[2:]
     graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
-    g, prev, expansions, tested, pruned = _search(graph, problem, use_heuristic, prune)
+    if region is not None and ratio * _floor_m(graph, problem, use_heuristic) <= region.budget_m:
+        ratio = math.inf  # the region showed no path within a budget this large: none within this one
+    g, prev, expansions, tested, pruned = _search(graph, problem, use_heuristic, prune, budget_ratio=ratio)
     return None, graph, (g, prev, expansions + spent[0], tested + spent[1], pruned + spent[2])
+
+
+def _floor_m(graph, problem: PlanningProblem, use_heuristic: bool) -> float:
+    """The search's lower bound at the start (m), which its budget ratio multiplies: the way round
+    ``graph``'s shadows under A*, the straight line under Dijkstra."""
+    (sx, sy), (gx, gy) = problem.start, problem.goal
+    if use_heuristic:
+        return float(shadow_distance(sx, sy, gx, gy, graph.shadows))
+    return math.dist(problem.start, problem.goal)
 
 
 def _search_once(graph, problem: PlanningProblem, use_heuristic: bool, prune: bool, way_cap: int, budget_ratio: float):
