@@ -57,6 +57,8 @@ DETOUR = 1.5  # free-space: explore for a way this much shorter than the certifi
 LOOK_WINDOW_RHO = 3.0  # a look aims at the way's throat within 3 rho past where it leaves reach
 LOOK_STEP_RHO = 0.2  # a place is looked at again from a pose at least rho / 5 nearer to it
 LOOK_INSET_RHO = 0.05  # a look pose lies rho / 20 inside the reachable region's edge
+LOOK_AGAIN = 3  # looks at one place from no nearer pose, each after one that certified more of it
+LOOK_GAIN_SHARE = 0.001  # "more": this share of the disk of radius 2 rho round the place, certified since
 BESIDE_RHO = 0.5  # the optimistic way is followed while within rho / 2 of the reachable region
 MAX_HOPS = 2  # flights again to a nearest certifiable point within the arrival tolerance
 MAX_GIVE_UPS = 12  # places given up in one iteration before the free-space strategy says unresolved
@@ -82,7 +84,8 @@ class NavigationState(Codec):
     strategy: Strategy = Strategy.FREE_SPACE
     given_up: tuple[tuple[float, float], ...] = ()
     bug1: Bug1State = field(default_factory=Bug1State)
-    # places looked at from close up before a give-up: (x, y, the look pose's distance from it), m
+    # places looked at from close up before a give-up: (x, y, the look pose's distance from it,
+    # the area certified within 2 rho of the place then), m and m^2
     looked: tuple[tuple[float, ...], ...] = ()
     hops: int = 0  # flights to a nearest certifiable point again, the last one having stopped short
 
@@ -249,17 +252,19 @@ def free_space_step(situation: TargetInput, region) -> TargetChoice:
         if goal is not None:
             return _go(situation, goal, TargetKind.LEAVE_POINT, replace(situation.state, given_up=tuple(zones)), why)
         place = give_up_place(path, point, situation.rho)
-        section = throat(path, situation.known.evidence, point, LOOK_WINDOW_RHO * situation.rho)
+        section = _throat_round(situation, path, place)
         aim = place if section is None else section.middle
         look = _look_pose(situation, region, aim)
         if look is not None:
+            again = " again" if _earlier_looks(situation, aim) else ""
             return _go_look(
                 situation,
                 replace(situation.state, given_up=tuple(zones)),
                 look,
                 aim,
                 f"the place at ({aim[0]:.0f}, {aim[1]:.0f}) m could not be certified from here: "
-                f"looking at it from the nearest safe pose, {math.dist(look, aim):.0f} m from it, before giving it up",
+                f"looking at it{again} from the nearest safe pose, {math.dist(look, aim):.0f} m from it, "
+                "before giving it up",
             )
         zones.append(place)
     return _stop(
@@ -300,8 +305,8 @@ def _beside_leave_point(situation: TargetInput, path, region, band) -> tuple[flo
 
 def _go_look(situation: TargetInput, state: NavigationState, look, aim, reason: str) -> TargetChoice:
     """Go and look at ``aim`` from ``look``; the look is remembered as (aim, its distance from
-    ``look``) for ``_look_pose``'s nearer-each-time rule."""
-    seen_from = (*aim, math.dist(look, aim))
+    ``look``, the area certified round it now) for ``_look_pose``'s rules."""
+    seen_from = (*aim, math.dist(look, aim), _certified_round(situation, aim))
     return _go(situation, look, TargetKind.LOOK, replace(state, looked=(*state.looked, seen_from)), reason)
 
 
@@ -322,18 +327,25 @@ def _place_on_way(situation: TargetInput, way: np.ndarray, zone, keep_m: float) 
     nearest the zone's centre; at the centre itself when the way passes the zone by or no
     cross-section there has walls on both sides. The centre is where the give-up was made,
     some way past the gate; its own nearest walls would say how wide the place behind it is."""
+    section = _throat_round(situation, way, zone)
+    known = situation.known
+    if section is None:
+        return describe_place(known.evidence, known.free, zone, situation.rho, keep_m)
+    return describe_place(known.evidence, known.free, section.middle, situation.rho, keep_m, section)
+
+
+def _throat_round(situation: TargetInput, way: np.ndarray, zone):
+    """The way's narrowest cross-section (``throat``) within ``LOOK_WINDOW_RHO`` rho centred on
+    its point nearest ``zone``: where a place given up there is named and looked at. None when
+    the way passes the zone by, or no cross-section there has walls on both sides."""
     rho = situation.rho
     line = shapely.LineString(way)
     centre = shapely.Point(zone)
-    section = None
-    if line.distance(centre) <= GIVE_UP_RADIUS_RHO * rho:
-        s = line.project(centre)
-        start = line.interpolate(max(s - LOOK_WINDOW_RHO * rho / 2, 0.0))
-        section = throat(way, situation.known.evidence, (start.x, start.y), LOOK_WINDOW_RHO * rho)
-    known = situation.known
-    if section is None:
-        return describe_place(known.evidence, known.free, zone, rho, keep_m)
-    return describe_place(known.evidence, known.free, section.middle, rho, keep_m, section)
+    if line.distance(centre) > GIVE_UP_RADIUS_RHO * rho:
+        return None
+    s = line.project(centre)
+    start = line.interpolate(max(s - LOOK_WINDOW_RHO * rho / 2, 0.0))
+    return throat(way, situation.known.evidence, (start.x, start.y), LOOK_WINDOW_RHO * rho)
 
 
 def _look_pose(situation: TargetInput, region, aim) -> tuple[float, float] | None:
@@ -349,18 +361,47 @@ def _look_pose(situation: TargetInput, region, aim) -> tuple[float, float] | Non
     (within a give-up disk) stood at least ``LOOK_STEP_RHO * rho`` farther from it than this
     pose does (a look certifies more, the reachable region grows toward the place, the next
     pose is nearer: a gate is approached look by look; the distances fall by a fixed step, so
-    this ends). None when no such pose exists, or it is that close to where the UAV stands
-    (from here it saw it already): the place is then given up."""
-    radius = GIVE_UP_RADIUS_RHO * situation.rho
+    this ends). From no nearer, it is looked at again, up to ``LOOK_AGAIN`` times, while the
+    last look certified more of it (``_looked_again``). None when neither holds, or when the
+    first look's pose is that close to where the UAV stands (from here it saw it already): the
+    place is then given up."""
     step = LOOK_STEP_RHO * situation.rho
     look = _nearest_inset(situation, region, aim)
     d = math.dist(look, aim)
-    looked = situation.state.looked
+    earlier = _earlier_looks(situation, aim)
     # a log from before distances were kept has (x, y): looked at from the place itself
-    earlier = [seen[2] if len(seen) > 2 else 0.0 for seen in looked if math.dist(aim, seen[:2]) <= radius]
-    if earlier and d > min(earlier) - step:
-        return None
-    return look if math.dist(look, situation.position) >= step else None
+    nearer = not earlier or d <= min(seen[2] if len(seen) > 2 else 0.0 for seen in earlier) - step
+    if nearer and math.dist(look, situation.position) >= step:
+        return look
+    return look if earlier and _looked_again(situation, earlier) else None
+
+
+def _earlier_looks(situation: TargetInput, aim) -> list[tuple[float, ...]]:
+    """The looks so far at the place round ``aim`` (within a give-up disk), oldest first."""
+    radius = GIVE_UP_RADIUS_RHO * situation.rho
+    return [seen for seen in situation.state.looked if math.dist(aim, seen[:2]) <= radius]
+
+
+def _looked_again(situation: TargetInput, earlier) -> bool:
+    """Whether a place looked at from no nearer pose is worth another look: fewer than
+    ``LOOK_AGAIN`` looks at it so far beyond the first, and the last one certified more of it
+    (at least ``LOOK_GAIN_SHARE`` of the disk of radius 2 rho round where that look aimed,
+    certified since it was decided). Each capture's pose is
+    off by an error of its own, and each certified region is eroded by the whole margin for
+    it, so the union of two captures of a gate is wider than either by as much as their errors
+    differ across it: a look from where the UAV already stands can still certify more."""
+    last = earlier[-1]
+    if len(earlier) > LOOK_AGAIN or len(last) < 4:
+        return False
+    gain = LOOK_GAIN_SHARE * math.pi * (2 * situation.rho) ** 2
+    return _certified_round(situation, last[:2]) >= last[3] + gain
+
+
+def _certified_round(situation: TargetInput, aim) -> float:
+    """The area certified free within 2 rho of ``aim`` (m^2): a gate's walls on either side of
+    its centre and their faces some way in."""
+    disk = shapely.Point(aim).buffer(2 * situation.rho, quad_segs=16)
+    return float(situation.known.free.intersection(disk).area)
 
 
 def _bug1_unproven(situation: TargetInput, region, why: str) -> TargetChoice:

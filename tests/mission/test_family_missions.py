@@ -66,6 +66,17 @@ def test_bug1_goes_on_where_the_inset_region_parts_from_the_destination():
     assert label["label"] == "way" and summary.outcome.value == "reached", summary.reason
 
 
+def test_a_gate_is_looked_at_again_from_where_the_uav_stands_while_looks_certify_more():
+    """gap_17011 (a 24.77 m gate in 9.4 m walls, 0.5 m above the band's edge): Bug1 went round,
+    went on with free-space and looked at the gate from 13 m; that look brought it into the
+    gate's mouth with 20.10 m certified across, a hair short of the 20.1 m a way needs, and no
+    nearer pose was left, so it gave up (free-space reached it). The last look certified more
+    of the place, so it looks again from where it stands, and flies through."""
+    label, summary = fly_and_judge(FAMILIES["gap"](17011), "bug1")
+    assert label["label"] == "way" and summary.outcome.value == "reached", summary.reason
+    assert summary.target_kinds.count(TargetKind.LOOK) >= 2
+
+
 def _gate(width: float, seed: int = 0) -> dict:
     import numpy as np
 

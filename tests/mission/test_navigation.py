@@ -310,6 +310,32 @@ def test_a_place_is_looked_at_again_only_from_a_nearer_pose():
     assert _look_pose(standing, region, aim) is None  # it stands there: it saw it already
 
 
+def test_a_place_is_looked_at_again_from_no_nearer_while_the_last_look_certified_more():
+    """``_look_pose``: an earlier look's record carries the area certified round its place when
+    it was decided. From no nearer pose, even from where the UAV stands, the place is looked at
+    again when more is certified round it now, at most ``LOOK_AGAIN`` times beyond the first."""
+    from uavplan.mission.navigation import LOOK_AGAIN, _look_pose
+
+    at = (80.0, 14.0)
+    known = known_around(at, COURTYARD_24)
+    aim = (100.0, 0.0)
+    region = reachable_region(known, at, RHO)
+    base = TargetInput(known, at, (160.0, 0.0), RHO, 2.5, HORIZON, NavigationState())
+    look = _look_pose(base, region, aim)
+    d = math.dist(look, aim)
+    standing = replace(base, position=look)
+
+    def after(*areas):  # looks from the same pose, each with the area certified when decided
+        return replace(standing, state=NavigationState(looked=tuple((*aim, d, a) for a in areas)))
+
+    assert _look_pose(after(0.0), region, aim) == pytest.approx(look)  # more certified since: again
+    assert _look_pose(after(1e9), region, aim) is None  # nothing more certified: given up
+    assert _look_pose(after(*[0.0] * LOOK_AGAIN), region, aim) == pytest.approx(look)
+    assert _look_pose(after(*[0.0] * (LOOK_AGAIN + 1)), region, aim) is None  # enough looks
+    elsewhere = replace(standing, state=NavigationState(looked=((0.0, 100.0, d, 0.0),)))
+    assert _look_pose(elsewhere, region, aim) is None  # a look at another place: this one is new, seen from here
+
+
 def _ring_contour_case(mouth: float):
     """Evidence of a square bay 80 m across opening west by ``mouth`` m, the walls grown by 17 m
     (what a flyable way keeps): the growth closes the mouth and leaves the bay a hole."""
