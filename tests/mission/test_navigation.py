@@ -312,21 +312,28 @@ def test_a_place_is_looked_at_again_only_from_a_nearer_pose():
 
 def test_a_place_is_looked_at_again_from_no_nearer_while_the_last_look_certified_more():
     """``_look_pose``: an earlier look's record carries the area certified round its place when
-    it was decided. From no nearer pose, even from where the UAV stands, the place is looked at
-    again when more is certified round it now, at most ``LOOK_AGAIN`` times beyond the first."""
+    it was decided. From no nearer pose within rho of the place, even from where the UAV
+    stands, the place is looked at again when more is certified round it now, at most
+    ``LOOK_AGAIN`` times beyond the first; from farther than rho, never from no nearer."""
     from uavplan.mission.navigation import LOOK_AGAIN, _look_pose
 
     at = (80.0, 14.0)
     known = known_around(at, COURTYARD_24)
-    aim = (100.0, 0.0)
+    gate = (100.0, 0.0)
     region = reachable_region(known, at, RHO)
     base = TargetInput(known, at, (160.0, 0.0), RHO, 2.5, HORIZON, NavigationState())
+    front = _look_pose(base, region, gate)
+    far = math.dist(front, gate)
+    assert far > RHO  # the gate's centre lies more than rho beyond the nearest pose
+    toward = (np.asarray(gate) - front) / far
+    aim = tuple(np.asarray(front) + 0.5 * RHO * toward)  # a place half rho beyond that pose
     look = _look_pose(base, region, aim)
     d = math.dist(look, aim)
+    assert d <= RHO
     standing = replace(base, position=look)
 
-    def after(*areas):  # looks from the same pose, each with the area certified when decided
-        return replace(standing, state=NavigationState(looked=tuple((*aim, d, a) for a in areas)))
+    def after(*areas, place=aim, seen_from=d):  # looks from no nearer, each with the area certified then
+        return replace(standing, state=NavigationState(looked=tuple((*place, seen_from, a) for a in areas)))
 
     assert _look_pose(after(0.0), region, aim) == pytest.approx(look)  # more certified since: again
     assert _look_pose(after(1e9), region, aim) is None  # nothing more certified: given up
@@ -334,6 +341,8 @@ def test_a_place_is_looked_at_again_from_no_nearer_while_the_last_look_certified
     assert _look_pose(after(*[0.0] * (LOOK_AGAIN + 1)), region, aim) is None  # enough looks
     elsewhere = replace(standing, state=NavigationState(looked=((0.0, 100.0, d, 0.0),)))
     assert _look_pose(elsewhere, region, aim) is None  # a look at another place: this one is new, seen from here
+    from_afar = replace(after(0.0, place=gate, seen_from=far), position=front)
+    assert _look_pose(from_afar, region, gate) is None  # more than rho off: a look from no nearer is not repeated
 
 
 def _ring_contour_case(mouth: float):
