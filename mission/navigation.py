@@ -362,11 +362,10 @@ def _look_pose(situation: TargetInput, region, aim) -> tuple[float, float] | Non
     pose does (a look certifies more, the reachable region grows toward the place, the next
     pose is nearer: a gate is approached look by look; the distances fall by a fixed step, so
     this ends). From no nearer pose within rho of it (in a gate's mouth: there it is the width
-    across that is short, not the range), it is looked at again, up to ``LOOK_AGAIN`` times,
-    while the last look certified more of it (``_looked_again``); farther off, a look from no
-    nearer sees what the last one saw. None when neither holds, or when the
-    first look's pose is that close to where the UAV stands (from here it saw it already): the
-    place is then given up."""
+    across that is short, not the range), even where the UAV stands, it is looked at once, and
+    again, up to ``LOOK_AGAIN`` times, while the last look certified more of it
+    (``_looked_again``). Farther off, a look from no nearer, or from where the UAV stands, sees
+    what the last capture saw. None when no rule leaves a look: the place is then given up."""
     step = LOOK_STEP_RHO * situation.rho
     look = _nearest_inset(situation, region, aim)
     d = math.dist(look, aim)
@@ -375,7 +374,9 @@ def _look_pose(situation: TargetInput, region, aim) -> tuple[float, float] | Non
     nearer = not earlier or d <= min(seen[2] if len(seen) > 2 else 0.0 for seen in earlier) - step
     if nearer and math.dist(look, situation.position) >= step:
         return look
-    return look if earlier and d <= situation.rho and _looked_again(situation, earlier) else None
+    if d > situation.rho:
+        return None
+    return look if not earlier or _looked_again(situation, earlier) else None
 
 
 def _earlier_looks(situation: TargetInput, aim) -> list[tuple[float, ...]]:

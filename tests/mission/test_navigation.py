@@ -281,6 +281,11 @@ def test_a_place_is_looked_at_from_the_nearest_safe_pose_before_it_is_given_up()
     assert not c.state.given_up
     there = c.target.point
     again = choice(known_around(there, COURTYARD_24), there, (160.0, 0.0), state=c.state)
+    if c.target.kind == TargetKind.LEAVE_POINT:  # in the gate's mouth, never looked at: once, from here
+        assert again.verdict == Verdict.GO and again.target.kind == TargetKind.LOOK
+        assert math.dist(again.target.point, there) < 1.0
+        # the same certified region after that look (``known_around``): nothing more, given up
+        again = choice(known_around(there, COURTYARD_24), there, (160.0, 0.0), state=again.state)
     assert again.verdict == Verdict.UNRESOLVED  # looked at once: now given up, and named
     assert again.places and again.places[0].width_m is not None and abs(again.places[0].width_m - 24.0) < 3.0
 
@@ -313,7 +318,7 @@ def test_a_place_is_looked_at_again_only_from_a_nearer_pose():
 def test_a_place_is_looked_at_again_from_no_nearer_while_the_last_look_certified_more():
     """``_look_pose``: an earlier look's record carries the area certified round its place when
     it was decided. From no nearer pose within rho of the place, even from where the UAV
-    stands, the place is looked at again when more is certified round it now, at most
+    stands, the place is looked at once, and again when more is certified round it now, at most
     ``LOOK_AGAIN`` times beyond the first; from farther than rho, never from no nearer."""
     from uavplan.mission.navigation import LOOK_AGAIN, _look_pose
 
@@ -339,8 +344,9 @@ def test_a_place_is_looked_at_again_from_no_nearer_while_the_last_look_certified
     assert _look_pose(after(1e9), region, aim) is None  # nothing more certified: given up
     assert _look_pose(after(*[0.0] * LOOK_AGAIN), region, aim) == pytest.approx(look)
     assert _look_pose(after(*[0.0] * (LOOK_AGAIN + 1)), region, aim) is None  # enough looks
+    assert _look_pose(standing, region, aim) == pytest.approx(look)  # never looked at, the UAV in its mouth
     elsewhere = replace(standing, state=NavigationState(looked=((0.0, 100.0, d, 0.0),)))
-    assert _look_pose(elsewhere, region, aim) is None  # a look at another place: this one is new, seen from here
+    assert _look_pose(elsewhere, region, aim) == pytest.approx(look)  # a look at another place: this one is new
     from_afar = replace(after(0.0, place=gate, seen_from=far), position=front)
     assert _look_pose(from_afar, region, gate) is None  # more than rho off: a look from no nearer is not repeated
 
