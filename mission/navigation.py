@@ -389,10 +389,10 @@ def _looked_again(situation: TargetInput, earlier) -> bool:
     """Whether a place looked at from no nearer pose is worth another look: fewer than
     ``LOOK_AGAIN`` looks at it so far beyond the first, and the last one certified more of it
     (at least ``LOOK_GAIN_SHARE`` of the disk of radius 2 rho round where that look aimed,
-    certified since it was decided). Each capture's pose is
-    off by an error of its own, and each certified region is eroded by the whole margin for
-    it, so the union of two captures of a gate is wider than either by as much as their errors
-    differ across it: a look from where the UAV already stands can still certify more."""
+    certified since it was decided). Each capture's pose is off by an error of its own, and
+    each certified region is eroded by the whole margin for it, so the union of two captures
+    of a gate is wider than either by as much as their errors differ across it: a look from
+    where the UAV already stands can still certify more."""
     last = earlier[-1]
     if len(earlier) > LOOK_AGAIN or len(last) < 4:
         return False
