@@ -40,6 +40,7 @@ from uavplan.mission.strategies.bug1 import (
 )
 from uavplan.mission.strategies.free_space import (
     GIVE_UP_RADIUS_RHO,
+    Section,
     UncertainPlace,
     describe_place,
     exit_point,
@@ -54,10 +55,10 @@ from uavplan.mission.targets import MARGIN, NoReachableRegion, Target, TargetKin
 
 PROGRESS_RHO = 0.5  # a step shorter than half of rho (m) toward the target is no progress
 DETOUR = 1.5  # free-space: explore for a way this much shorter than the certified one (and a half horizon)
-LOOK_WINDOW_RHO = 3.0  # a look aims at the way's throat within 3 rho past where it leaves reach
+LOOK_WINDOW_RHO = 3.0  # a place is named, and looked at, at the way's throat within 3 rho round it
 LOOK_STEP_RHO = 0.2  # a place is looked at again from a pose at least rho / 5 nearer to it
 LOOK_INSET_RHO = 0.05  # a look pose lies rho / 20 inside the reachable region's edge
-LOOK_AGAIN = 3  # looks at one place from no nearer pose, each after one that certified more of it
+LOOK_AGAIN = 3  # looks at one place from no nearer pose within rho, beyond the first, each after a gain
 LOOK_GAIN_SHARE = 0.001  # "more": this share of the disk of radius 2 rho round the place, certified since
 BESIDE_RHO = 0.5  # the optimistic way is followed while within rho / 2 of the reachable region
 MAX_HOPS = 2  # flights again to a nearest certifiable point within the arrival tolerance
@@ -334,7 +335,7 @@ def _place_on_way(situation: TargetInput, way: np.ndarray, zone, keep_m: float) 
     return describe_place(known.evidence, known.free, section.middle, situation.rho, keep_m, section)
 
 
-def _throat_round(situation: TargetInput, way: np.ndarray, zone):
+def _throat_round(situation: TargetInput, way: np.ndarray, zone) -> Section | None:
     """The way's narrowest cross-section (``throat``) within ``LOOK_WINDOW_RHO`` rho centred on
     its point nearest ``zone``: where a place given up there is named and looked at. None when
     the way passes the zone by, or no cross-section there has walls on both sides."""
