@@ -1,5 +1,5 @@
-"""Convex hulls, compiled: a polygon's hull, and whether a point lies in one (O(log n)); and a
-ring's signed area.
+"""Convex hulls, compiled: a polygon's hull, and whether a point lies in one (O(log n)); a
+ring's signed area; and which of many rings are convex.
 
 ``planning.search.shadows`` bounds A*'s heuristic by hulls; ``planning.geometry.containment`` passes over the
 points outside a many-sided obstacle's hull without walking its sides (a point outside the
@@ -107,3 +107,46 @@ def outside_convex(px, py, hull, a, b):
             hi = mid
     ux, uy = hull[a + lo, 0], hull[a + lo, 1]
     return (hull[a + hi, 0] - ux) * (py - uy) - (hull[a + hi, 1] - uy) * (px - ux) < 0.0
+
+
+@njit(**LEAF)
+def _shoelace(pts, idx, a, b):
+    """Twice the signed area (m^2) of the ring ``pts[idx[a:b]]``, by the shoelace formula."""
+    total = 0.0
+    for t in range(a, b):
+        i, j = idx[t], idx[a + (t - a + 1) % (b - a)]
+        total += pts[i, 0] * pts[j, 1] - pts[j, 0] * pts[i, 1]
+    return total
+
+
+@njit(cache=True)
+def rings_convex(corners, first, count, rtol):
+    """Which rings are convex: ring k is ``corners[first[k] : first[k] + count[k]]`` (not
+    closed), and it is convex when its hull's area exceeds its own by at most ``rtol`` of it
+    (slightly concave rounding still counts). One compiled pass over every ring, for the maps of
+    tens of thousands of polygons that a Python loop per ring took seconds over.
+
+    Parameters
+    ----------
+    corners : ndarray, shape (M, 2)
+        Every ring's corners one after another (m).
+    first, count : ndarray of int, shape (K,)
+        Where each ring starts in ``corners`` and how many corners it has.
+    rtol : float
+        The relative tolerance on the area.
+
+    Returns
+    -------
+    ndarray of bool, shape (K,)
+        True for a convex ring.
+    """
+    out = np.zeros(first.shape[0], np.bool_)
+    for k in range(first.shape[0]):
+        pts = corners[first[k] : first[k] + count[k]]
+        by_y = np.argsort(pts[:, 1], kind="mergesort")
+        order = by_y[np.argsort(pts[by_y, 0], kind="mergesort")]  # by x, then y
+        hull = hull_indices(pts, order)
+        ring = np.arange(pts.shape[0])
+        own = abs(_shoelace(pts, ring, 0, pts.shape[0]))
+        out[k] = abs(_shoelace(pts, hull, 0, hull.shape[0])) <= own * (1.0 + rtol)
+    return out

@@ -16,7 +16,7 @@ import numpy as np
 from uavplan.mapping.obstacle_map import ObstacleMap, ring_is_convex
 from uavplan.planning.geometry.bridged_rings import LID_MAX, bridged_sides
 from uavplan.planning.geometry.containment import buried
-from uavplan.planning.geometry.convex_hull import hull_indices, signed_area
+from uavplan.planning.geometry.convex_hull import rings_convex
 from uavplan.planning.geometry.spatial_grid import CellIndex, GridGeometry, SubCellIndex, range_boxes, segment_boxes
 from uavplan.planning.interest_points.admissible_edges import points_clear
 from uavplan.planning.interest_points.points import interest_points
@@ -96,14 +96,13 @@ class ConvexGroups:
         convex[:n_rect] = True
         segs = obstacle_map.segments()
         rings = obstacle_map.polygon_rings()
-        exteriors = np.flatnonzero(rings[:, 2] == 1)
-        for j, poly in enumerate(obstacle_map.polygons):
-            if poly.holes:
-                continue
-            first, n, _ = rings[exteriors[j]]
-            corners = np.ascontiguousarray(segs[first : first + n, :2])
-            hull = corners[hull_indices(corners, np.lexsort((corners[:, 1], corners[:, 0])))]
-            convex[n_rect + j] = abs(signed_area(hull)) <= abs(signed_area(corners)) * (1 + CONVEX_AREA_RTOL)
+        exteriors = rings[rings[:, 2] == 1]
+        plain = np.array([not poly.holes for poly in obstacle_map.polygons], dtype=bool)
+        if plain.any():
+            corners = np.ascontiguousarray(segs[:, :2])
+            convex[n_rect + np.flatnonzero(plain)] = rings_convex(
+                corners, exteriors[plain, 0].copy(), exteriors[plain, 1].copy(), CONVEX_AREA_RTOL
+            )
         side_convex = convex[owners] if len(owners) else np.zeros(0, dtype=bool)
         members = np.flatnonzero(side_convex)
         kinds, group_of_member = np.unique(owners[members], return_inverse=True)

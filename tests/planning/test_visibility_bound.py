@@ -185,6 +185,41 @@ def test_a_convex_boundary_bounds_nothing_a_spiked_one_does():
     assert NO_BOUND not in spiked.group
 
 
+@settings(max_examples=200, deadline=None)
+@given(st.lists(st.integers(1, 12), min_size=1, max_size=6), st.integers(0, 2**32 - 1))
+def test_the_polygons_found_convex_are_those_whose_geos_hull_adds_no_area(sizes, seed):
+    """``ConvexGroups.of_map`` groups a polygon's sides as one convex obstacle exactly when
+    GEOS's convex hull of it is no larger (within 1e-6 of its area): star-shaped polygons
+    (convex ones among them), clockwise and counter-clockwise, with collinear corners and
+    corners of equal x."""
+    import shapely
+    from hypothesis import assume
+
+    from uavplan.mapping import ObstacleMap, PolygonObstacle
+    from uavplan.planning.interest_points.graph import ConvexGroups
+
+    rng = np.random.default_rng(seed)
+    polys, expect = [], []
+    for k, size in enumerate(sizes):
+        n = 3 + 3 * size
+        angle = np.sort(rng.uniform(0.0, 2 * math.pi, n))
+        radius = np.full(n, 4.0) if rng.random() < 0.5 else rng.uniform(2.0, 4.0, n)
+        ring = np.column_stack([radius * np.cos(angle), radius * np.sin(angle)]) + (20.0 * k, 0.0)
+        if rng.random() < 0.3:  # a corner on the middle of a side: still convex if the rest is
+            ring = np.insert(ring, 1, (ring[0] + ring[1]) / 2, axis=0)
+        if rng.random() < 0.4:  # corners on whole metres: equal x (and y) all over
+            ring = np.round(ring * 2.0)
+            ring = ring[np.r_[True, np.any(np.diff(ring, axis=0) != 0, axis=1)]]
+        ring = ring[::-1] if rng.random() < 0.5 else ring
+        shape = shapely.Polygon(ring)
+        assume(shape.is_valid and shape.area > 1.0)
+        polys.append(PolygonObstacle(tuple(map(tuple, ring.tolist()))))
+        expect.append(shape.convex_hull.area <= shape.area * (1 + 1e-6))
+    convex = ConvexGroups.of_map(ObstacleMap((), tuple(polys)))
+    owners = ObstacleMap((), tuple(polys)).side_owners()
+    assert [bool(convex.group[owners == j][0] >= 0) for j in range(len(polys))] == expect
+
+
 @settings(max_examples=300, deadline=None)
 @given(st.floats(-50, 50), st.floats(-50, 50), st.floats(0.5, 20), st.floats(0.5, 20), st.integers(0, 2**32 - 1))
 def test_a_box_called_hidden_holds_no_point_within_its_bins_bound(ux, uy, w, h, seed):
