@@ -132,7 +132,7 @@ def read_footprints(data, frame: LocalFrame, source: str | None = None):
     # 1. each feature's geometry parsed (errors name the feature); 2. the checks, the projection
     # and validity over all of them at once (one projection call for the whole file)
     skipped: list[tuple[int, str, str]] = []  # (feature index, id, why)
-    parsed: list[tuple[int, str, shapely.Geometry]] = []
+    polygonal: list[tuple[int, str, dict]] = []
     for i, feature in enumerate(features):
         fid = _feature_id(feature, i) if isinstance(feature, dict) else f"features[{i}]"
         geometry = feature.get("geometry") if isinstance(feature, dict) else None
@@ -140,12 +140,18 @@ def read_footprints(data, frame: LocalFrame, source: str | None = None):
             kind = geometry.get("type") if isinstance(geometry, dict) else geometry
             skipped.append((i, fid, f"not a Polygon or MultiPolygon ({kind})"))
             continue
-        try:
-            parsed.append((i, fid, shapely.geometry.shape(geometry)))
-        except Exception as e:  # shapely raises several types for bad coordinate arrays
-            raise InputError(
-                f"malformed {geometry['type']} coordinates: {e}", source, f"features[{i}] ({fid})"
-            ) from None
+        polygonal.append((i, fid, geometry))
+    built = regular_polygons([geometry for _, _, geometry in polygonal])
+    parsed: list[tuple[int, str, shapely.Geometry]] = []
+    for (i, fid, geometry), geom in zip(polygonal, built):
+        if geom is None:  # not regular: shapely's own parser, which names what is wrong
+            try:
+                geom = shapely.geometry.shape(geometry)
+            except Exception as e:  # shapely raises several types for bad coordinate arrays
+                raise InputError(
+                    f"malformed {geometry['type']} coordinates: {e}", source, f"features[{i}] ({fid})"
+                ) from None
+        parsed.append((i, fid, geom))
     geoms = np.empty(len(parsed), dtype=object)
     geoms[:] = [g for _, _, g in parsed]
     lonlat, owner = shapely.get_coordinates(geoms, return_index=True)
@@ -183,6 +189,93 @@ def read_footprints(data, frame: LocalFrame, source: str | None = None):
     return footprints, [(fid, why) for _, fid, why in sorted(skipped)]  # in file order
 
 
+def regular_polygons(geometries: list[dict]) -> list[shapely.Geometry | None]:
+    """GeoJSON Polygon / MultiPolygon geometries built by GEOS all at once (three vectorised
+    calls, not one ``shapely.geometry.shape`` per feature, which took most of the loading time
+    of a file of 10^5 buildings); None for a geometry that is not regular: any ring not a closed
+    list of at least 4 [x, y] pairs, no ring, or no polygon. The caller parses those one by one
+    (``shape`` accepts some, such as unclosed rings or [x, y, z], and names what is wrong with the
+    rest).
+
+    Parameters
+    ----------
+    geometries : list of dict
+        GeoJSON geometry objects of type Polygon or MultiPolygon.
+
+    Returns
+    -------
+    list of shapely.Polygon, shapely.MultiPolygon or None
+        One per geometry, in order: the same geometry ``shape`` gives, or None.
+    """
+    rings: list = []  # every ring's coordinate list; then, per ring, its polygon and geometry
+    ring_polygon: list[int] = []
+    polygon_geometry: list[int] = []
+    regular = np.ones(len(geometries), dtype=bool)
+    for g, geometry in enumerate(geometries):
+        coords = geometry.get("coordinates")
+        polygons = [coords] if geometry["type"] == "Polygon" else coords
+        if not isinstance(polygons, list) or not polygons:
+            regular[g] = False
+            continue
+        for polygon in polygons:
+            if not isinstance(polygon, list) or not polygon or not all(isinstance(r, list) for r in polygon):
+                regular[g] = False
+                break
+            rings.extend(polygon)
+            ring_polygon.extend([len(polygon_geometry)] * len(polygon))
+            polygon_geometry.append(g)
+    sizes = np.array([len(ring) for ring in rings], dtype=np.int64)
+    flat = [xy for ring in rings for xy in ring]
+    xy = _numbers(flat)
+    if xy.shape != (len(flat), 2):  # ragged, [x, y, z] or not numbers: which rings, one at a time
+        fine = np.array([_plain_ring(ring) for ring in rings], dtype=bool)
+    else:
+        first = np.cumsum(sizes) - sizes
+        fine = sizes >= 4
+        fine[fine] = np.all(xy[first[fine]] == xy[(first + sizes - 1)[fine]], axis=1)  # closed
+    poly_of_ring = np.array(ring_polygon, dtype=np.int64)
+    geom_of_poly = np.array(polygon_geometry, dtype=np.int64)
+    if len(rings):
+        regular[geom_of_poly[poly_of_ring[~fine]]] = False
+    out: list[shapely.Geometry | None] = [None] * len(geometries)
+    keep = regular[geom_of_poly[poly_of_ring]] if len(rings) else np.zeros(0, dtype=bool)
+    if not keep.any():
+        return out
+    if xy.shape != (len(flat), 2):
+        xy = np.array([c for ring, k in zip(rings, keep) if k for c in ring], dtype=float).reshape(-1, 2)
+    else:
+        xy = xy[np.repeat(keep, sizes)]
+    ring_shapes = np.asarray(shapely.linearrings(xy, indices=np.repeat(np.arange(int(keep.sum())), sizes[keep])))
+    polygon_kept = np.unique(poly_of_ring[keep])
+    polygons = np.asarray(shapely.polygons(ring_shapes, indices=np.searchsorted(polygon_kept, poly_of_ring[keep])))
+    owner = geom_of_poly[polygon_kept]
+    multi = np.array([geometries[g]["type"] == "MultiPolygon" for g in owner.tolist()], dtype=bool)
+    for g, polygon in zip(owner[~multi].tolist(), polygons[~multi]):
+        out[g] = polygon
+    if multi.any():
+        groups = np.unique(owner[multi])
+        parts = np.asarray(shapely.multipolygons(polygons[multi], indices=np.searchsorted(groups, owner[multi])))
+        for g, geom in zip(groups.tolist(), parts):
+            out[g] = geom
+    return out
+
+
+def _numbers(values: list) -> np.ndarray:
+    """``values`` as an array of floats when they are all numbers (ints or floats, no strings,
+    no booleans) of one nesting; else an empty array."""
+    try:
+        a = np.array(values)
+    except (TypeError, ValueError):  # ragged
+        return np.zeros(0)
+    return a.astype(float) if a.dtype.kind in "iuf" else np.zeros(0)
+
+
+def _plain_ring(ring) -> bool:
+    """Whether a GeoJSON ring is a closed list of at least 4 [x, y] number pairs."""
+    a = _numbers(ring)
+    return a.ndim == 2 and a.shape[1] == 2 and a.shape[0] >= 4 and bool(np.all(a[0] == a[-1]))
+
+
 def polygon_obstacle(part: shapely.Polygon) -> PolygonObstacle:
     """A footprint polygon's sides as an obstacle: its exterior and holes, unclosed.
 
@@ -196,10 +289,34 @@ def polygon_obstacle(part: shapely.Polygon) -> PolygonObstacle:
     PolygonObstacle
         The same rings.
     """
-    return PolygonObstacle(
-        tuple(map(tuple, np.asarray(part.exterior.coords)[:-1].tolist())),
-        tuple(tuple(map(tuple, np.asarray(h.coords)[:-1].tolist())) for h in part.interiors),
-    )
+    return polygon_obstacles([part])[0]
+
+
+def polygon_obstacles(parts) -> list[PolygonObstacle]:
+    """``polygon_obstacle`` of many polygons, their coordinates read in one GEOS call.
+
+    Parameters
+    ----------
+    parts : sequence of shapely.Polygon
+        Valid polygons (m).
+
+    Returns
+    -------
+    list of PolygonObstacle
+        One per polygon, in order.
+    """
+    geoms = np.empty(len(parts), dtype=object)
+    geoms[:] = list(parts)
+    rings, owner = shapely.get_rings(geoms, return_index=True)  # each exterior, then its holes
+    xy, ring_of = shapely.get_coordinates(rings, return_index=True)
+    sizes = np.bincount(ring_of, minlength=len(rings))
+    points = list(map(tuple, xy.tolist()))
+    ends = np.cumsum(sizes).tolist()
+    ring_tuples = [tuple(points[end - size : end - 1]) for end, size in zip(ends, sizes.tolist())]  # unclosed
+    by_part: list[list[tuple]] = [[] for _ in range(len(parts))]
+    for k, ring in zip(owner.tolist(), ring_tuples):
+        by_part[k].append(ring)
+    return [PolygonObstacle(part_rings[0], tuple(part_rings[1:])) for part_rings in by_part]
 
 
 def footprints_from_geojson(
@@ -239,14 +356,11 @@ def footprints_from_geojson(
         raise InputError(f"no usable building footprint among {len(data['features'])} features", source, "features")
     rects: list[Rectangle] = []
     polys: list[PolygonObstacle] = []
-    for fp in footprints:
-        for part in fp.parts:
-            if model == "rectangles":
-                rect = min_rotated_rectangle(part)
-                if rect is not None:
-                    rects.append(rect)
-            else:
-                polys.append(polygon_obstacle(part))
+    parts = [part for fp in footprints for part in fp.parts]
+    if model == "rectangles":
+        rects = [rect for rect in map(min_rotated_rectangle, parts) if rect is not None]
+    else:
+        polys = polygon_obstacles(parts)
     obstacles = ObstacleMap(tuple(rects), tuple(polys))
     xmin, ymin, xmax, ymax = obstacles.extent()
     boundary = box_ring(xmin - pad, ymin - pad, xmax + pad, ymax + pad)

@@ -177,3 +177,75 @@ def test_pad_widens_the_area():
     assert bb[:, 0].min() == pytest.approx(ba[:, 0].min() - 50.0)
     with pytest.raises(InputError, match="--pad"):
         footprints_from_geojson(data, LocalFrame(24.0, 60.0), pad=-1.0)
+
+
+DEFECTS = ["none", "none", "none", "unclosed", "short", "xyz", "string", "empty ring", "no ring"]
+
+
+@st.composite
+def geojson_polygonal(draw):
+    """A GeoJSON Polygon or MultiPolygon of closed rings of 4-8 [x, y] pairs, with at most one
+    defect in one ring (or the whole): unclosed, 3 pairs, [x, y, z], a string among the
+    numbers, an empty ring, no ring at all."""
+    pair = st.lists(st.floats(-100.0, 100.0, allow_nan=False) | st.integers(-100, 100), min_size=2, max_size=2)
+    ring = st.lists(pair, min_size=3, max_size=7).map(lambda r: [list(p) for p in r] + [list(r[0])])
+    kind = draw(st.sampled_from(["Polygon", "MultiPolygon"]))
+    polygons = draw(
+        st.lists(st.lists(ring, min_size=1, max_size=3), min_size=1, max_size=1 if kind == "Polygon" else 3)
+    )
+    defect = draw(st.sampled_from(DEFECTS))
+    p = draw(st.integers(0, len(polygons) - 1))
+    r = draw(st.integers(0, len(polygons[p]) - 1))
+    bad = polygons[p][r]
+    if defect == "unclosed":
+        polygons[p][r] = bad[:-1] + [[bad[0][0] + 1.0, bad[0][1]]]
+    elif defect == "short":
+        polygons[p][r] = bad[:3]  # 3 pairs, not closed (a closed 3 would be a line)
+    elif defect == "xyz":
+        polygons[p][r] = [q + [1.0] for q in bad]
+    elif defect == "string":
+        polygons[p][r] = [[str(bad[0][0]), bad[0][1]]] + bad[1:]
+    elif defect == "empty ring":
+        polygons[p][r] = []
+    elif defect == "no ring":
+        polygons[p] = []
+    return {"type": kind, "coordinates": polygons[0] if kind == "Polygon" else polygons}, defect != "none"
+
+
+@given(st.lists(geojson_polygonal(), max_size=8))
+def test_the_vectorised_parser_builds_what_shapely_shape_builds_or_hands_the_geometry_back(drawn):
+    """``regular_polygons`` gives each regular geometry exactly as ``shapely.geometry.shape``
+    does (type, rings, coordinates), and None for every geometry with a defect (a ring not a
+    closed list of >= 4 [x, y] numbers, no ring), which the loader then parses one by one."""
+    from uavplan.mapping.geojson import regular_polygons
+
+    geometries = [geometry for geometry, _ in drawn]
+    built = regular_polygons(geometries)
+    assert len(built) == len(geometries)
+    for (geometry, defective), geom in zip(drawn, built):
+        assert (geom is None) == defective, geometry
+        if geom is not None:
+            expected = shapely.geometry.shape(geometry)
+            assert geom.geom_type == expected.geom_type
+            assert shapely.equals_exact(geom, expected, tolerance=0.0), (geom, expected)
+            assert shapely.get_num_interior_rings(geom) == shapely.get_num_interior_rings(expected)
+
+
+def test_polygon_obstacles_keep_every_ring_unclosed_in_order():
+    """All parts at once: each obstacle's exterior and holes are the polygon's own rings, in
+    order, without the closing corner (GEOS's coordinates read ring by ring as the reference)."""
+    from uavplan.mapping.geojson import polygon_obstacles
+
+    rng = np.random.default_rng(5)
+    parts = []
+    for k in range(40):
+        outer = shapely.box(100.0 * k, 0.0, 100.0 * k + 60.0, 50.0)
+        holes = [shapely.box(100.0 * k + 5 + 15 * j, 5.0, 100.0 * k + 12 + 15 * j, 12.0) for j in range(k % 4)]
+        part = outer.difference(shapely.union_all(holes)) if holes else outer
+        parts.append(shapely.affinity.rotate(part, float(rng.uniform(0, 90)), origin="centroid"))
+    obstacles = polygon_obstacles(parts)
+    assert len(obstacles) == len(parts)
+    for part, obstacle in zip(parts, obstacles):
+        assert obstacle.exterior == tuple(map(tuple, np.asarray(part.exterior.coords)[:-1].tolist()))
+        assert obstacle.holes == tuple(tuple(map(tuple, np.asarray(h.coords)[:-1].tolist())) for h in part.interiors)
+        assert len(obstacle.holes) == len(part.interiors)
