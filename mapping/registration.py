@@ -4,9 +4,9 @@ on what the alignment can get wrong (issue 32, item 2; docs/ARCHITECTURE.md, "Ma
 A capture's pose error moves all of its points together: a shift and a turn about where it was
 taken. Matched to walls the map already holds, the points say that shift and turn back, up to
 their own errors. ``align_to_walls`` finds it by point-to-line least squares (Gauss-Newton on a
-shift (dx, dy) and a turn dtheta about ``centre``, each point matched to its nearest wall line
-within a gate), and bounds the error of the corrected position of any point within ``reach_m``
-of the centre. The bound is derived, not assumed:
+shift (dx, dy) and a turn dtheta about ``centre``, each point matched once, in the capture's own
+frame, to the one wall within a gate of it), and bounds the error of the corrected position of
+any point within ``reach_m`` of the centre. The bound is derived, not assumed:
 
 - The least-squares step is linear in the residuals: delta = A e with A = (J^T J)^-1 J^T (3 x N),
   J's row i being (n_x, n_y, n . perp(p_i - centre)) for point i's wall normal n. If each
@@ -22,8 +22,9 @@ of the centre. The bound is derived, not assumed:
   the turn's error bound (found again from the result, a few passes), so the bound holds for
   the exact turn.
 
-What the bound assumes, and the caller must make true: every matched point belongs to the wall
-it is matched to (the gate and ``AMBIGUITY_M`` refuse a point with two candidate walls), and
+What the bound assumes, and the caller must make true: the gate covers how far the capture's
+pose error and the point's own error can put a point from its true wall (then a point with one
+wall alone within the gate, and none within ``AMBIGUITY_M`` beyond, belongs to that wall), and
 ``point_error_m`` covers both the point's own error apart from the pose (pixels, range) and how
 far the map's wall line may be from the true face. Walls of one direction only leave the shift
 along them unknown: ``None`` then (``MIN_SPREAD``).
@@ -42,9 +43,9 @@ MIN_SPREAD = 1e-3
 """The smallest eigenvalue of J^T J over its largest (dimensionless after scaling the turn by
 the reach) that counts as two wall directions: below it the shift along the walls is unknown."""
 AMBIGUITY_M = 0.5
-"""A point is matched only when its second-nearest wall line lies this much (m) farther than the
-gate: otherwise it could belong to either, and the bound would not hold."""
-ITERATIONS = 20  # Gauss-Newton steps at most; each re-matches the points
+"""A point is matched only when its second-nearest wall lies this much (m) beyond the gate:
+otherwise it could belong to either, and the bound would not hold."""
+ITERATIONS = 20  # Gauss-Newton steps at most
 STEP_TOL = 1e-10  # m (and rad times the reach): a step this small has converged
 
 
@@ -131,8 +132,9 @@ def align_to_walls(
     reach_m : float
         The bound holds for corrected points within this distance of the centre (m).
     gate_m : float
-        A point further than this (m) from every wall is left out (m): at least the pose error
-        the capture may have plus the point's own.
+        How far (m) the capture's pose error and a point's own error can put the point from its
+        true wall, at the farthest (its shift bound, plus its heading bound times the reach,
+        plus the largest point error): a point with another wall within it is left out.
 
     Returns
     -------
@@ -146,23 +148,22 @@ def align_to_walls(
         return None
     c0 = np.asarray(centre, dtype=float)
     normals, offsets = _lines(segs)
+    # matched once, in the capture's own frame: the true wall of a point lies within the gate of
+    # it there, so a point with one wall alone within the gate has found its wall. Matching again
+    # in a frame the steps moved would lose that (a wrong wall can come nearer than the true one)
+    wall, _ = _match(pts, segs, gate_m)
+    use = wall >= 0
+    if use.sum() < 3:
+        return None
+    n_use, c_use = normals[wall[use]], offsets[wall[use]]
     x = np.zeros(3)
-    wall = np.full(len(pts), -1)
     for _ in range(ITERATIONS):
-        wall, _ = _match(_moved(pts, c0, x), segs, gate_m)
-        use = wall >= 0
-        if use.sum() < 3:
-            return None
-        jac, res = _system(pts[use], c0, x, normals[wall[use]], offsets[wall[use]])
+        jac, res = _system(pts[use], c0, x, n_use, c_use)
         step = np.linalg.lstsq(jac, -res, rcond=None)[0]
         x = x + step
         if math.hypot(step[0], step[1]) + abs(step[2]) * reach_m < STEP_TOL:
             break
-    wall, _ = _match(_moved(pts, c0, x), segs, gate_m)
-    use = wall >= 0
-    if use.sum() < 3:
-        return None
-    jac, res = _system(pts[use], c0, x, normals[wall[use]], offsets[wall[use]])
+    jac, res = _system(pts[use], c0, x, n_use, c_use)
     scaled = jac * np.array([1.0, 1.0, 1.0 / reach_m])  # the turn in metres at the reach
     eig = np.linalg.eigvalsh(scaled.T @ scaled)
     if eig[0] <= MIN_SPREAD * eig[-1]:
