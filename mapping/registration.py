@@ -18,13 +18,15 @@ any point within ``reach_m`` of the centre. The bound is derived, not assumed:
   hypot(Tx, Ty) + Theta R (|R(phi) v - v| <= phi |v|), with Tx, Ty, Theta the three bounds above.
 - The turn is linearised about the solution: a turn phi moves a point at distance r by
   phi r perp, off the true arc by at most (phi^2 / 2 + phi^3 / 6) r (the sine's and the
-  cosine's remainders). That much is added to each eps_i for phi
-  the turn's error bound (found again from the result, a few passes), so the bound holds for
-  the exact turn.
+  cosine's remainders). That much is added to each eps_i, for phi first the prior on the turn
+  plus the turn found (the truth lies within the prior), then the turn's bound so found, and so
+  on (each holds given the one before). Steps that stop short of the minimum leave A r, which is
+  added too. So x* - x = A (e - r - q) holds exactly, and the bound with it.
 
-What the bound assumes, and the caller must make true: the gate covers how far the capture's
-pose error and the point's own error can put a point from its true wall (then a point with one
-wall alone within the gate, and none within ``AMBIGUITY_M`` beyond, belongs to that wall), and
+What the bound assumes, and the caller must make true: the pose error is within the priors
+(``shift_prior_m``, ``turn_prior_rad``: then a point's true wall lies within its gate, and a
+point with one wall alone within the gate, and none within ``AMBIGUITY_M`` beyond, belongs to
+that wall; a solution the priors cannot explain is refused), and
 ``point_error_m`` covers both the point's own error apart from the pose (pixels, range) and how
 far the map's wall line may be from the true face. Walls of one direction only leave the shift
 along them unknown: ``None`` then (``MIN_SPREAD``).
@@ -78,9 +80,9 @@ class Alignment:
         )
 
 
-def _match(points: np.ndarray, walls: np.ndarray, gate_m: float) -> tuple[np.ndarray, np.ndarray]:
-    """(index of each point's wall or -1, distances): the nearest wall segment within the gate,
-    when no other lies within the gate plus ``AMBIGUITY_M``."""
+def _match(points: np.ndarray, walls: np.ndarray, gate_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(index of each point's wall or -1, distances): the nearest wall segment within the
+    point's gate (m), when no other lies within the gate plus ``AMBIGUITY_M``."""
     d = point_segment_distances(points, walls)
     order = np.argsort(d, axis=1)
     nearest = order[:, 0]
@@ -113,7 +115,8 @@ def align_to_walls(
     walls: np.ndarray,
     centre: tuple[float, float],
     reach_m: float,
-    gate_m: float,
+    shift_prior_m: float,
+    turn_prior_rad: float,
 ) -> Alignment | None:
     """The shift and turn about ``centre`` that lay ``points`` best on ``walls`` (point-to-line
     least squares), with the worst-case bound of the module's docstring.
@@ -131,15 +134,17 @@ def align_to_walls(
         Where the capture was taken (m): the turn is about it.
     reach_m : float
         The bound holds for corrected points within this distance of the centre (m).
-    gate_m : float
-        How far (m) the capture's pose error and a point's own error can put the point from its
-        true wall, at the farthest (its shift bound, plus its heading bound times the reach,
-        plus the largest point error): a point with another wall within it is left out.
+    shift_prior_m, turn_prior_rad : float
+        The most the capture's pose can be off before the alignment (m, rad: 3 sigma of GNSS
+        and of heading). A point's gate is what they and its own error can move it
+        (``shift_prior_m + turn_prior_rad |p - centre| + eps``); an alignment that lands
+        further from them than its own bound allows contradicts them, and is refused.
 
     Returns
     -------
     Alignment or None
-        None when fewer than 3 points match or the matched walls run in one direction only.
+        None when fewer than 3 points match, the matched walls run in one direction only, or
+        the solution lies outside what the priors and its bound allow.
     """
     pts = np.asarray(points, dtype=float).reshape(-1, 2)
     segs = np.asarray(walls, dtype=float).reshape(-1, 4)
@@ -148,10 +153,11 @@ def align_to_walls(
         return None
     c0 = np.asarray(centre, dtype=float)
     normals, offsets = _lines(segs)
-    # matched once, in the capture's own frame: the true wall of a point lies within the gate of
-    # it there, so a point with one wall alone within the gate has found its wall. Matching again
+    # matched once, in the capture's own frame: the true wall of a point lies within its gate
+    # there, so a point with one wall alone within the gate has found its wall. Matching again
     # in a frame the steps moved would lose that (a wrong wall can come nearer than the true one)
-    wall, _ = _match(pts, segs, gate_m)
+    arm_all = np.hypot(*(pts - c0).T)
+    wall, _ = _match(pts, segs, shift_prior_m + turn_prior_rad * arm_all + eps_all)
     use = wall >= 0
     if use.sum() < 3:
         return None
@@ -168,20 +174,23 @@ def align_to_walls(
     eig = np.linalg.eigvalsh(scaled.T @ scaled)
     if eig[0] <= MIN_SPREAD * eig[-1]:
         return None
-    sens = np.abs(np.linalg.solve(jac.T @ jac, jac.T))  # |A|, 3 x M
-    eps = eps_all[use]
-    arm = np.hypot(*(pts[use] - c0).T)
-    bounds = sens @ eps
-    for _ in range(3):  # the turn's linearisation about the solution: (phi^2 / 2 + phi^3 / 6) r more a point
-        phi = bounds[2]
-        bounds = sens @ (eps + (0.5 * phi**2 + phi**3 / 6.0) * arm)
-    # phi with g(phi) <= phi, g the turn's bound given a turn error of phi: every turn error up to
-    # phi then obeys the bound, and a true one beyond it would be past the larger root of
-    # phi = g(phi), radians off, which a matched capture cannot be
-    phi = 1.01 * bounds[2] + 1e-12
-    bounds = sens @ (eps + (0.5 * phi**2 + phi**3 / 6.0) * arm)
-    if bounds[2] > phi:
-        return None  # the turn is too loosely held for its linearisation to be bounded
+    a = np.linalg.solve(jac.T @ jac, jac.T)  # A, 3 x M
+    sens = np.abs(a)
+    left = np.abs(a @ res)  # what the steps left unsolved (0 at the least-squares minimum)
+    eps, arm = eps_all[use], arm_all[use]
+    # the truth's turn lies within the prior, so the turn's error is at most the prior plus the
+    # turn found; each bound below holds given the one before (the bound is monotone in phi)
+    phi = turn_prior_rad + abs(x[2])
+    for _ in range(4):
+        bounds = left + sens @ (eps + (0.5 * phi**2 + phi**3 / 6.0) * arm)
+        phi = min(phi, bounds[2])
+    bounds = left + sens @ (eps + (0.5 * phi**2 + phi**3 / 6.0) * arm)
+    spare = 1.0 + 1e-9  # rounding: a pose error exactly at a prior is within it
+    if (
+        abs(x[2]) > spare * (turn_prior_rad + bounds[2]) + 1e-15
+        or math.hypot(x[0], x[1]) > spare * (shift_prior_m + math.hypot(*bounds[:2])) + 1e-12
+    ):
+        return None  # no pose error within the priors is this close to the solution: a wrong fit
     shift = math.hypot(bounds[0], bounds[1])
     return Alignment(
         float(x[0]),

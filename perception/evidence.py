@@ -129,6 +129,31 @@ def column_evidence(
     return np.column_stack([x, y, radius])
 
 
+def own_error_m(evidence: np.ndarray, position, settings) -> np.ndarray:
+    """Each evidence point's uncertainty radius less the pose's share (3 sigma of GNSS and the
+    heading's at the point's distance), m: what ``column_evidence`` adds for the range and the
+    pixel alone. The heading's share is taken at the point's own distance, which is at most the
+    range's far end it was added at, so this is never less than the true remainder.
+
+    Parameters
+    ----------
+    evidence : ndarray, shape (K, 3)
+        Evidence rows x, y, u (m) of one capture.
+    position : tuple of float
+        Where the capture was taken (x, y), m.
+    settings : ExtractionSettings
+        The margins the evidence was made with.
+
+    Returns
+    -------
+    ndarray, shape (K,)
+        The radii without the pose's share (m), at least 0.
+    """
+    d = np.hypot(evidence[:, 0] - position[0], evidence[:, 1] - position[1])
+    pose = 3 * settings.gnss_sigma_m + d * math.radians(3 * settings.heading_sigma_deg)
+    return np.maximum(evidence[:, 2] - pose, 0.0)
+
+
 CHROMA_TOLERANCE = 0.04  # chromaticity a facade's pixels may differ by, beside pixel noise
 
 

@@ -570,6 +570,22 @@ MUTANTS = (
         ("tests/mapping/test_registration.py",),
     ),
     Mutant(
+        "registration_fit_against_the_priors_kept",
+        "registration bound",
+        "mapping/registration.py",
+        "        return None  # no pose error within the priors is this close to the solution: a wrong fit",
+        "        pass",
+        ("tests/pipeline/test_bench_registration.py", "tests/mapping/test_registration.py"),
+    ),
+    Mutant(
+        "registration_turn_linearised_without_the_prior",
+        "registration bound",
+        "mapping/registration.py",
+        "    phi = turn_prior_rad + abs(x[2])\n",
+        "    phi = 0.0\n",
+        ("tests/pipeline/test_bench_registration.py", "tests/mapping/test_registration.py"),
+    ),
+    Mutant(
         "registration_matches_a_corner",
         "registration bound",
         "mapping/registration.py",

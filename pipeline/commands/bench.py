@@ -119,6 +119,17 @@ def _perceive(args: argparse.Namespace) -> int:
     return run_perceive_bench(args.scenario, json_out=args.json)
 
 
+def _registration_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--seed", type=int, default=1, help="draws the pose error applied to each capture (default 1)")
+    _json(p)
+
+
+def _registration(args: argparse.Namespace) -> int:
+    from uavplan.pipeline.bench.registration import run_registration_bench
+
+    return run_registration_bench(seed=args.seed, json_out=args.json)
+
+
 def _mission_arguments(p: argparse.ArgumentParser) -> None:
     _json(p)
     p.add_argument(
@@ -348,6 +359,11 @@ BENCHES = {  # name -> (help, add its options, run it)
         "rendering and extraction of one capture, tightness over the bundled scenarios",
         _perceive_arguments,
         _perceive,
+    ),
+    "registration": (
+        "captures' wall points aligned to the true walls: the bound registration gives against today's pose margin",
+        _registration_arguments,
+        _registration,
     ),
     "mission": ("the default mission's wall time by stage", _mission_arguments, _mission),
     "missions": (

@@ -62,7 +62,8 @@ def separated(walls: np.ndarray, points: np.ndarray, owner: np.ndarray, gate: fl
 layouts = st.tuples(st.integers(0, 2**32 - 1), st.integers(3, 6))
 shifts = st.tuples(st.floats(-1.0, 1.0), st.floats(-1.0, 1.0))
 turns = st.floats(-math.radians(1.5), math.radians(1.5))
-GATE = 2.6  # m: the pose errors drawn move a point 45 m away by at most 1.42 + 1.18 m
+SHIFT_PRIOR, TURN_PRIOR = math.sqrt(2.0), math.radians(1.5)  # what the pose errors drawn stay within
+GATE = 2.6  # m: they move a point 45 m away by at most 1.42 + 1.18 m
 
 
 @settings(max_examples=60, deadline=None)
@@ -70,7 +71,7 @@ GATE = 2.6  # m: the pose errors drawn move a point 45 m away by at most 1.42 + 
 def test_exact_points_give_the_pose_error_back(drawn, shift, turn):
     walls, truth, owner = layout(*drawn)
     assume(separated(walls, truth, owner, GATE))
-    found = align_to_walls(pose_error(truth, shift, turn), 0.0, walls, (0.0, 0.0), REACH, GATE)
+    found = align_to_walls(pose_error(truth, shift, turn), 0.0, walls, (0.0, 0.0), REACH, SHIFT_PRIOR, TURN_PRIOR)
     assert found is not None
     assert np.hypot(*(found.apply(pose_error(truth, shift, turn)) - truth).T).max() < 1e-6
     assert found.bound_m < 1e-9
@@ -97,7 +98,7 @@ def test_the_bound_holds_and_the_worst_errors_attain_it(drawn, shift, turn, eps,
     else:
         e = eps * np.sign(sens[{"x": 0, "y": 1, "turn": 2}[worst]])
     seen = truth + e[:, None] * n  # each true point's residual against its wall is e_i
-    found = align_to_walls(pose_error(seen, shift, turn), eps, walls, (0.0, 0.0), REACH, gate)
+    found = align_to_walls(pose_error(seen, shift, turn), eps, walls, (0.0, 0.0), REACH, SHIFT_PRIOR, TURN_PRIOR)
     # the test's own bounds of the three components: sum_i |A_ki| eps
     allowed = np.abs(sens).sum(axis=1) * eps
     if found is None:  # refused: only where the turn is too loosely held to linearise (metres at the reach)
@@ -130,7 +131,7 @@ def test_walls_of_one_direction_leave_the_shift_along_them_unknown():
             walls[1, :2] + t[:, None] * (walls[1, 2:] - walls[1, :2]),
         ]
     )
-    assert align_to_walls(pts + (0.3, 0.2), 0.1, walls, (0.0, 0.0), REACH, 3.0) is None
+    assert align_to_walls(pts + (0.3, 0.2), 0.1, walls, (0.0, 0.0), REACH, 1.0, 0.02) is None
 
 
 def test_points_near_two_walls_are_left_out():
@@ -139,5 +140,5 @@ def test_points_near_two_walls_are_left_out():
     t = np.linspace(0.3, 0.9, 10)
     side = [walls[k, :2] + t[:, None] * (walls[k, 2:] - walls[k, :2]) for k in range(3)]
     corner = np.array([[0.5, 0.5], [1.0, 0.2]])
-    found = align_to_walls(np.vstack(side + [corner]), 0.05, walls, (10.0, 10.0), REACH, 2.0)
+    found = align_to_walls(np.vstack(side + [corner]), 0.05, walls, (10.0, 10.0), REACH, 1.0, 0.02)
     assert found is not None and found.matched == 30
