@@ -1,6 +1,7 @@
 """``uavplan bench registration``: what aligning a capture's wall points to walls already seen
-would bound (``mapping.registration``), against today's absolute pose margin, at the judging
-poses of every bundled scenario (issue 32; docs/navigation.md, "What relative margins can buy").
+would bound (``mission.registration``), against today's absolute pose margin, at the judging
+poses of every bundled scenario (issue 32; docs/navigation.md, "The band: what no sensor with
+these margins can decide").
 
 Each capture is rendered at the true pose, so its evidence sits where the walls are up to the
 points' own errors (range and pixel: ``perception.evidence.own_error_m``). A pose error of up to
@@ -18,7 +19,7 @@ import statistics
 
 import numpy as np
 
-from uavplan.mapping.registration import align_to_walls
+from uavplan.mission.registration import align_to_walls
 from uavplan.perception.camera import Camera
 from uavplan.perception.evidence import capture_evidence, own_error_m
 from uavplan.perception.extract import ExtractionSettings

@@ -10,7 +10,7 @@ import numpy as np
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from uavplan.mapping.registration import align_to_walls
+from uavplan.mission.registration import align_to_walls
 
 CENTRE = np.array([0.0, 0.0])
 REACH = 40.0

@@ -1,5 +1,6 @@
 """Registration: a capture's wall points aligned to walls already seen, with a worst-case bound
-on what the alignment can get wrong (issue 32, item 2; docs/ARCHITECTURE.md, "Mapping").
+on what the alignment can get wrong (issue 32, item 2; docs/navigation.md, "The band: what no
+sensor with these margins can decide").
 
 A capture's pose error moves all of its points together: a shift and a turn about where it was
 taken. Matched to walls the map already holds, the points say that shift and turn back, up to
@@ -69,7 +70,18 @@ class Alignment:
     residual_rms_m: float  # of the matched points after the correction
 
     def apply(self, points: np.ndarray) -> np.ndarray:
-        """The points (N, 2) corrected (m)."""
+        """The points corrected.
+
+        Parameters
+        ----------
+        points : ndarray, shape (N, 2)
+            Points of the capture (m), in the frame its own pose estimate gives.
+
+        Returns
+        -------
+        ndarray, shape (N, 2)
+            The same points in the map's frame (m).
+        """
         c, s = math.cos(self.dtheta), math.sin(self.dtheta)
         rel = np.asarray(points, dtype=float) - self.centre
         return np.column_stack(
