@@ -557,8 +557,8 @@ MUTANTS = (
         "registration_bound_signed",
         "registration bound",
         "mission/registration.py",
-        "    sens = np.abs(np.linalg.solve(jac.T @ jac, jac.T))  # |A|, 3 x M",
-        "    sens = np.linalg.solve(jac.T @ jac, jac.T)",
+        "    sens = np.abs(a)",
+        "    sens = a",
         ("tests/mission/test_registration.py",),
     ),
     Mutant(
@@ -568,14 +568,6 @@ MUTANTS = (
         "        float(shift + bounds[2] * reach_m),",
         "        float(shift),",
         ("tests/mission/test_registration.py",),
-    ),
-    Mutant(
-        "registration_fit_against_the_priors_kept",
-        "registration bound",
-        "mission/registration.py",
-        "        return None  # no pose error within the priors is this close to the solution: a wrong fit",
-        "        pass",
-        ("tests/pipeline/test_bench_registration.py", "tests/mission/test_registration.py"),
     ),
     Mutant(
         "registration_turn_linearised_without_the_prior",

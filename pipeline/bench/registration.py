@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 import statistics
+import zlib
 
 import numpy as np
 
@@ -53,7 +54,8 @@ def registration_rows(files, seed: int = 1) -> list[dict]:
     files : sequence of Path
         The scenario files.
     seed : int
-        Draws the pose error applied to each capture.
+        Draws the pose error applied to each capture (with the scenario's name and the pose's
+        index: a capture's row does not depend on which other files are given).
 
     Returns
     -------
@@ -62,14 +64,15 @@ def registration_rows(files, seed: int = 1) -> list[dict]:
         ``turn_bound_at_reach_m``, ``absolute_margin_m``, ``error_m`` (None where no alignment is
         bounded: too few points, walls of one direction, a turn too loosely held).
     """
-    rng = np.random.default_rng(seed)
     rows = []
     for path in progress(files, desc="registration", unit="scenario"):
         sc = load_scenario(str(path))
         cam, settings = Camera.of_settings(sc.camera), ExtractionSettings.for_noise(sc.noise)
         gnss, heading = 3 * settings.gnss_sigma_m, math.radians(3 * settings.heading_sigma_deg)
         walls = _tall_walls(sc)
-        for xy in judge_poses([b.to_shapely() for b in sc.world.buildings], sc.start, sc.target):
+        poses = judge_poses([b.to_shapely() for b in sc.world.buildings], sc.start, sc.target)
+        for k, xy in enumerate(poses):
+            rng = np.random.default_rng([seed, zlib.crc32(path.name.encode()), k])  # a capture's own draw
             photos = capture(sc.world, xy, sc.altitude, cam, sc.camera.photos, seed=sc.seed, max_range=sc.horizon + 50)
             ev = capture_evidence(photos, cam, settings, sc.horizon)
             eps = own_error_m(ev, xy, settings) if len(ev) else np.zeros(0)
