@@ -82,19 +82,16 @@ class Alignment:
         ndarray, shape (N, 2)
             The same points in the map's frame (m).
         """
-        c, s = math.cos(self.dtheta), math.sin(self.dtheta)
-        rel = np.asarray(points, dtype=float) - self.centre
-        return np.column_stack(
-            [
-                self.centre[0] + c * rel[:, 0] - s * rel[:, 1] + self.dx,
-                self.centre[1] + s * rel[:, 0] + c * rel[:, 1] + self.dy,
-            ]
+        return _moved(
+            np.asarray(points, dtype=float).reshape(-1, 2),
+            np.asarray(self.centre, dtype=float),
+            np.array([self.dx, self.dy, self.dtheta]),
         )
 
 
-def _match(points: np.ndarray, walls: np.ndarray, gate_m: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(index of each point's wall or -1, distances): the nearest wall segment within the
-    point's gate (m), when no other lies within the gate plus ``AMBIGUITY_M``."""
+def _match(points: np.ndarray, walls: np.ndarray, gate_m: np.ndarray) -> np.ndarray:
+    """The index of each point's wall, or -1: the nearest wall segment within the point's gate
+    (m), when no other lies within the gate plus ``AMBIGUITY_M``."""
     d = point_segment_distances(points, walls)
     order = np.argsort(d, axis=1)
     nearest = order[:, 0]
@@ -103,7 +100,7 @@ def _match(points: np.ndarray, walls: np.ndarray, gate_m: np.ndarray) -> tuple[n
     if walls.shape[0] > 1:
         second = d[np.arange(len(points)), order[:, 1]]
         ok &= second > gate_m + AMBIGUITY_M
-    return np.where(ok, nearest, -1), first
+    return np.where(ok, nearest, -1)
 
 
 def _lines(walls: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -114,6 +111,7 @@ def _lines(walls: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _moved(points: np.ndarray, centre: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """``points`` (N, 2) turned by ``x[2]`` (rad) about ``centre`` and shifted by ``x[:2]`` (m)."""
     c, s = math.cos(x[2]), math.sin(x[2])
     rel = points - centre
     return np.column_stack(
@@ -169,7 +167,7 @@ def align_to_walls(
     # there, so a point with one wall alone within the gate has found its wall. Matching again
     # in a frame the steps moved would lose that (a wrong wall can come nearer than the true one)
     arm_all = np.hypot(*(pts - c0).T)
-    wall, _ = _match(pts, segs, shift_prior_m + turn_prior_rad * arm_all + eps_all)
+    wall = _match(pts, segs, shift_prior_m + turn_prior_rad * arm_all + eps_all)
     use = wall >= 0
     if use.sum() < 3:
         return None

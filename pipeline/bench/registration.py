@@ -35,12 +35,18 @@ MIN_POINTS = 10
 
 def _tall_walls(scenario) -> np.ndarray:
     """The sides (S, 4) of the buildings taller than the flight altitude (m): what evidence marks."""
-    rings = [np.asarray(b.to_shapely().exterior.coords)[:-1] for b in scenario.world.buildings]
-    tall = [r for r, b in zip(rings, scenario.world.buildings) if b.height > scenario.altitude]
+    tall = [
+        np.asarray(b.to_shapely().exterior.coords)[:-1]
+        for b in scenario.world.buildings
+        if b.height > scenario.altitude
+    ]
     return np.vstack([np.column_stack([r, np.roll(r, -1, axis=0)]) for r in tall]) if tall else np.zeros((0, 4))
 
 
 def _turned(points: np.ndarray, centre, shift, turn: float) -> np.ndarray:
+    """The pose error applied: ``points`` turned by ``turn`` (rad) about ``centre``, then shifted
+    (m). Written apart from ``mission.registration``'s own transform on purpose: the bench is that
+    module's oracle, and a sign wrong in one would otherwise cancel in the other."""
     c, s = math.cos(turn), math.sin(turn)
     rel = points - centre
     return np.asarray(centre) + np.column_stack([c * rel[:, 0] - s * rel[:, 1], s * rel[:, 0] + c * rel[:, 1]]) + shift
