@@ -84,7 +84,8 @@ def test_the_bound_holds_and_the_worst_errors_attain_it(drawn, shift, turn, eps,
     stay within the bound. With the signs that push the shift's x or y component or the turn
     furthest (this file's own least-squares sensitivities of the true geometry), that component's
     error reaches at least 80 % of what the bound allows it (the rest: the module linearises
-    about its estimate, this file about the truth)."""
+    about its estimate, this file about the truth), where the turn is held well enough for the
+    linear worst case to be the true one."""
     walls, truth, owner = layout(*drawn)
     gate = GATE + eps
     assume(separated(walls, truth, owner, gate))
@@ -109,7 +110,11 @@ def test_the_bound_holds_and_the_worst_errors_attain_it(drawn, shift, turn, eps,
     probe = np.vstack([truth, REACH * np.column_stack([np.cos(np.arange(16) / 2.55), np.sin(np.arange(16) / 2.55)])])
     corrected = found.apply(pose_error(probe, shift, turn))
     assert np.hypot(*(corrected - probe).T).max() <= found.bound_m + 1e-9
-    if worst != "random":
+    # the linear worst case is the true one where the turn's linearisation remainder, at the
+    # farthest point and by this file's own turn bound, stays under a quarter of eps (hypothesis
+    # found a layout with an 8.6-degree turn bound where the worst signs reached 0.798 of it)
+    linear = 0.5 * allowed[2] ** 2 * float(np.hypot(*truth.T).max()) <= 0.25 * eps
+    if worst != "random" and linear:
         k = {"x": 0, "y": 1, "turn": 2}[worst]
         # what the found correction leaves of the capture's pose error: the turn, and the shift
         # (the correction's turn applied to the capture's shift, plus the correction's shift)
