@@ -122,11 +122,28 @@ def column_evidence(
     r_near = np.minimum(r_near, r_far)
     mid = (r_near + r_far) / 2
     az = az_far
-    sigma_az = math.radians(3 * settings.heading_sigma_deg)
-    radius = (r_far - r_near) / 2 + r_far * (pixel + sigma_az) + 3 * settings.gnss_sigma_m
+    gnss, sigma_az = pose_margins(settings)
+    radius = (r_far - r_near) / 2 + r_far * (pixel + sigma_az) + gnss
     x = position[0] + mid * np.cos(az)
     y = position[1] + mid * np.sin(az)
     return np.column_stack([x, y, radius])
+
+
+def pose_margins(settings) -> tuple[float, float]:
+    """What an evidence radius allows for the capture's pose: 3 sigma of GNSS (m) and of the
+    heading (rad).
+
+    Parameters
+    ----------
+    settings : ExtractionSettings
+        The margins evidence is made with.
+
+    Returns
+    -------
+    (float, float)
+        The GNSS margin (m) and the heading margin (rad).
+    """
+    return 3 * settings.gnss_sigma_m, math.radians(3 * settings.heading_sigma_deg)
 
 
 def own_error_m(evidence: np.ndarray, position, settings) -> np.ndarray:
@@ -150,8 +167,8 @@ def own_error_m(evidence: np.ndarray, position, settings) -> np.ndarray:
         The radii without the pose's share (m), at least 0.
     """
     d = np.hypot(evidence[:, 0] - position[0], evidence[:, 1] - position[1])
-    pose = 3 * settings.gnss_sigma_m + d * math.radians(3 * settings.heading_sigma_deg)
-    return np.maximum(evidence[:, 2] - pose, 0.0)
+    gnss, heading = pose_margins(settings)
+    return np.maximum(evidence[:, 2] - gnss - d * heading, 0.0)
 
 
 CHROMA_TOLERANCE = 0.04  # chromaticity a facade's pixels may differ by, beside pixel noise

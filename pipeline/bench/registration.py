@@ -22,7 +22,7 @@ import numpy as np
 
 from uavplan.mission.registration import align_to_walls
 from uavplan.perception.camera import Camera
-from uavplan.perception.evidence import capture_evidence, own_error_m
+from uavplan.perception.evidence import capture_evidence, own_error_m, pose_margins
 from uavplan.perception.extract import ExtractionSettings
 from uavplan.perception.judge import judge_poses
 from uavplan.perception.synthetic import capture
@@ -74,7 +74,7 @@ def registration_rows(files, seed: int = 1) -> list[dict]:
     for path in progress(files, desc="registration", unit="scenario"):
         sc = load_scenario(str(path))
         cam, settings = Camera.of_settings(sc.camera), ExtractionSettings.for_noise(sc.noise)
-        gnss, heading = 3 * settings.gnss_sigma_m, math.radians(3 * settings.heading_sigma_deg)
+        gnss, heading = pose_margins(settings)
         walls = _tall_walls(sc)
         poses = judge_poses([b.to_shapely() for b in sc.world.buildings], sc.start, sc.target)
         for k, xy in enumerate(poses):
