@@ -227,7 +227,8 @@ def regular_polygons(geometries: list[dict]) -> list[shapely.Geometry | None]:
     sizes = np.array([len(ring) for ring in rings], dtype=np.int64)
     flat = [xy for ring in rings for xy in ring]
     xy = _numbers(flat)
-    if xy.shape != (len(flat), 2):  # ragged, [x, y, z] or not numbers: which rings, one at a time
+    one_array = xy.shape == (len(flat), 2)
+    if not one_array:  # ragged, [x, y, z] or not numbers: which rings, one at a time
         fine = np.array([_plain_ring(ring) for ring in rings], dtype=bool)
     else:
         first = np.cumsum(sizes) - sizes
@@ -241,7 +242,7 @@ def regular_polygons(geometries: list[dict]) -> list[shapely.Geometry | None]:
     keep = regular[geom_of_poly[poly_of_ring]] if len(rings) else np.zeros(0, dtype=bool)
     if not keep.any():
         return out
-    if xy.shape != (len(flat), 2):
+    if not one_array:
         xy = np.array([c for ring, k in zip(rings, keep) if k for c in ring], dtype=float).reshape(-1, 2)
     else:
         xy = xy[np.repeat(keep, sizes)]
@@ -261,8 +262,9 @@ def regular_polygons(geometries: list[dict]) -> list[shapely.Geometry | None]:
 
 
 def _numbers(values: list) -> np.ndarray:
-    """``values`` as an array of floats when they are all numbers (ints or floats, no strings,
-    no booleans) of one nesting; else an empty array."""
+    """``values`` as an array of floats when they are all numbers of one nesting (no strings;
+    a boolean among numbers becomes 0 or 1, as in ``shape``, and booleans alone are refused);
+    else an empty array."""
     try:
         a = np.array(values)
     except (TypeError, ValueError):  # ragged
