@@ -278,24 +278,9 @@ def _plain_ring(ring) -> bool:
     return a.ndim == 2 and a.shape[1] == 2 and a.shape[0] >= 4 and bool(np.all(a[0] == a[-1]))
 
 
-def polygon_obstacle(part: shapely.Polygon) -> PolygonObstacle:
-    """A footprint polygon's sides as an obstacle: its exterior and holes, unclosed.
-
-    Parameters
-    ----------
-    part : shapely.Polygon
-        A valid polygon (m).
-
-    Returns
-    -------
-    PolygonObstacle
-        The same rings.
-    """
-    return polygon_obstacles([part])[0]
-
-
 def polygon_obstacles(parts) -> list[PolygonObstacle]:
-    """``polygon_obstacle`` of many polygons, their coordinates read in one GEOS call.
+    """Footprint polygons' sides as obstacles: each one's exterior and holes, unclosed, their
+    coordinates read in one GEOS call.
 
     Parameters
     ----------

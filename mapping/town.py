@@ -27,7 +27,7 @@ from dataclasses import dataclass
 
 from uavplan.mapping.errors import InputError
 from uavplan.mapping.geodesy import LocalFrame
-from uavplan.mapping.geojson import polygon_obstacle, read_footprints
+from uavplan.mapping.geojson import polygon_obstacles, read_footprints
 from uavplan.mapping.world import Building, World
 
 DEFAULT_HEIGHT_M = 30.0
@@ -200,7 +200,7 @@ def town_from_geojson(
     footprints, skipped = read_footprints(data, frame, source)
     if not footprints:
         raise InputError(f"no usable building footprint among {len(data['features'])} features", source, "features")
-    buildings: list[Building] = []
+    heights: list[float] = []
     owners: list[str] = []
     height_from: Counter = Counter()
     for fp in footprints:
@@ -208,8 +208,10 @@ def town_from_geojson(
             fp.properties, fp.fid, default_height_m=default_height_m, storey_height_m=storey_height_m, source=source
         )
         height_from[tag] += 1
-        buildings.extend(Building(polygon_obstacle(part), height) for part in fp.parts)
+        heights.extend(height for _ in fp.parts)
         owners.extend(fp.fid for _ in fp.parts)
+    shapes = polygon_obstacles([part for fp in footprints for part in fp.parts])  # all rings in one call
+    buildings = [Building(shape, height) for shape, height in zip(shapes, heights)]
     return Town(
         World(tuple(buildings)),
         frame,

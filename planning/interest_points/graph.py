@@ -101,7 +101,7 @@ class ConvexGroups:
         if plain.any():
             corners = np.ascontiguousarray(segs[:, :2])
             convex[n_rect + np.flatnonzero(plain)] = rings_convex(
-                corners, exteriors[plain, 0].copy(), exteriors[plain, 1].copy(), CONVEX_AREA_RTOL
+                corners, exteriors[plain, 0], exteriors[plain, 1], CONVEX_AREA_RTOL
             )
         side_convex = convex[owners] if len(owners) else np.zeros(0, dtype=bool)
         members = np.flatnonzero(side_convex)
