@@ -230,11 +230,14 @@ def fly(flight: FlightInput) -> Trajectory:
 
 @dataclass(frozen=True)
 class Clearance:
-    """How close the flown UAV came to the ground-truth obstacles (m); collision if inside one."""
+    """How close the flown UAV came to the ground-truth obstacles (m); collision if inside one.
+    ``closest_sample``: the trajectory sample nearest where it came closest (None without
+    obstacles), so a thinned track can keep it."""
 
     min_distance_m: float
     collision: bool
     first_collision_s: float | None
+    closest_sample: int | None = None
 
 
 def clearance(trajectory: Trajectory, obstacles: ObstacleMap) -> Clearance:
@@ -258,11 +261,13 @@ def clearance(trajectory: Trajectory, obstacles: ObstacleMap) -> Clearance:
     union = shapely.union_all(geoms)
     track = shapely.LineString(trajectory.uav) if len(trajectory.uav) > 1 else shapely.Point(trajectory.uav[0])
     dist = float(union.distance(track))
+    nearest = shapely.get_coordinates(shapely.shortest_line(track, union))[0]
+    closest = int(np.argmin(np.hypot(*(trajectory.uav - nearest).T)))
     if dist > 0:
-        return Clearance(dist, False, None)
+        return Clearance(dist, False, None, closest)
     inside = shapely.intersects_xy(union, trajectory.uav[:, 0], trajectory.uav[:, 1])
     first = float(trajectory.t[np.argmax(inside)]) if inside.any() else float(trajectory.t[0])
-    return Clearance(0.0, True, first)
+    return Clearance(0.0, True, first, closest)
 
 
 REPORT_EVERY_S = 0.5  # the flight report keeps the UAV's track every half second
@@ -271,8 +276,9 @@ REPORT_EVERY_S = 0.5  # the flight report keeps the UAV's track every half secon
 @json_dataclass(frozen=True)
 class FlightReport(Codec):
     """Where the flight ended and how it went (m): the UAV's track, V(t) and the tracking error
-    |V - D| every ``REPORT_EVERY_S`` (and at the end). ``min_clearance_m`` is infinite (null in
-    JSON) when there is no obstacle at all."""
+    |V - D| every ``REPORT_EVERY_S``, at the end, and where it came closest to an obstacle (so
+    the clearance measured on the track kept is the one reported). ``min_clearance_m`` is
+    infinite (null in JSON) when there is no obstacle at all."""
 
     end: tuple[float, float]
     track: tuple[tuple[float, float], ...]
@@ -303,9 +309,13 @@ class FlightReport(Codec):
         gap = clearance(trajectory, obstacles)
         dt = float(trajectory.t[1] - trajectory.t[0]) if len(trajectory.t) > 1 else REPORT_EVERY_S
         step = max(1, int(round(REPORT_EVERY_S / dt)))
+        kept = np.arange(0, len(trajectory.t), step)
+        if gap.closest_sample is not None:  # the closest approach stays in the track, where it is measured
+            kept = np.union1d(kept, [gap.closest_sample])
+        kept = np.union1d(kept, [len(trajectory.t) - 1])
 
         def every(a):
-            return np.concatenate([a[::step], a[-1:]])
+            return a[kept]
 
         length = float(np.hypot(*np.diff(trajectory.uav, axis=0).T).sum())
         return cls(

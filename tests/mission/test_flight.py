@@ -194,3 +194,27 @@ def json_round_trip(d):
     import json
 
     return json.loads(json.dumps(d))
+
+
+@pytest.mark.parametrize("theta", [40.0, 90.0, 135.0])
+def test_the_track_kept_passes_where_the_flight_came_closest(theta):
+    """The report thins the track to every half second, but keeps the sample where the UAV came
+    closest to an obstacle: the track's own distance (shapely, on the thinned polyline) is the
+    clearance reported, to within the flight's step, for a turn flown past a post outside it
+    (where the half-second chords cut away from the post and the thinned track alone would
+    report more room than the UAV had)."""
+    import shapely
+
+    from uavplan.mission.flight import FlightReport
+
+    path = corner(theta, 60.0)
+    tr = fly(FlightInput(path, 9.0))
+    a = math.radians(theta) / 2 - math.pi / 2  # the bisector out of the turn: chords cut away from it
+    mid = tr.uav[np.argmin(np.hypot(*tr.uav.T))]  # mid-turn: where the flight passes the corner
+    post = Rectangle(tuple(mid + 3.0 * np.array([math.cos(a), math.sin(a)])), 2.0, 2.0, 0.3)
+    report = FlightReport.of(tr, ObstacleMap((post,)))
+    kept = shapely.LineString(report.track).distance(shapely.Polygon(post.corners()))
+    every = fly(FlightInput(path, 9.0)).uav[:: max(1, round(0.5 / (tr.t[1] - tr.t[0])))]
+    assert len(report.track) < len(tr.uav) / 10
+    assert kept == pytest.approx(report.min_clearance_m, abs=9.0 * (tr.t[1] - tr.t[0]))
+    assert shapely.LineString(every).distance(shapely.Polygon(post.corners())) > kept  # thinning alone missed it
