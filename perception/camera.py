@@ -136,3 +136,33 @@ def ground_point(position, directions: np.ndarray) -> np.ndarray:
     with np.errstate(divide="ignore", invalid="ignore"):
         t = np.where(dz < 0, -p[2] / dz, np.nan)
     return p[:2] + t[..., None] * directions[..., :2]
+
+
+MIN_CORNER_DEG = 60.0  # the sharpest obstacle corner assumed (rectangles have 90)
+
+
+def corner_depth_share(alpha):
+    """How deep, as a share of the shorter spoke's length, an obstacle corner can poke between
+    two ground spokes ``alpha`` (rad) apart from beyond the shorter one's end: ``tan(alpha / 2)
+    / tan(theta / 2)`` for a corner of interior angle ``theta >= MIN_CORNER_DEG`` (the symmetric
+    corner whose sides pass the spokes' ends reaches deepest; a tilted one reaches less). Within
+    that share less than the shorter spoke, the wedge between two spokes that both pass over
+    ground holds no obstacle, on the assumption that an obstacle subtends more than the wedge
+    (docs/ARCHITECTURE.md, "Perception: what one capture certifies").
+
+    Parameters
+    ----------
+    alpha : float or ndarray
+        The angle between the spokes (rad), below pi.
+
+    Returns
+    -------
+    float or ndarray
+        The share of the shorter spoke's length (at least 0).
+
+    Examples
+    --------
+    >>> round(float(corner_depth_share(math.radians(1.0))), 5)
+    0.01512
+    """
+    return np.tan(np.abs(alpha) / 2) / math.tan(math.radians(MIN_CORNER_DEG) / 2)

@@ -10,11 +10,12 @@ at row ``v_g``, then transition rows (blur and erosion: neither roof- nor sky-li
 rows that certainly show a facade (neither ground-like, nor sky-like, nor roof-like) all the
 way up to above the horizon row. Then:
 
-- the centre ray of row ``v_f`` (the lowest certain facade row) is higher than the ray of
-  ``v_g`` at every distance, so it passed over everything that ray passed over: it met the
-  facade at a horizontal distance of at least ``r(v_g)`` (less the extractor's corner
-  margin: the two rays differ a little in azimuth), and at most where it would have met the
-  ground, ``r(v_f)``;
+- the centre ray of row ``v_f`` (the lowest certain facade row) met the facade at a horizontal
+  distance of at most where it would have met the ground, ``r(v_f)``, and at least as far as
+  the ground spokes of row ``v_g`` around it leave no room for a wall (``free_along``: its
+  direction lies between the spoke of its own column and a neighbour's, all three over ground
+  once the column survives the sideways erosion, and between two such spokes a corner pokes in
+  only a share of the shorter one's length, as in the extractor);
 - the neighbouring columns continue the same wall foot (``continuous``: no vertical edge
   next to the column, where the ground below a facade can lie beside it);
 - the facade reaches above the horizon row, i.e. above the flight altitude: a tall building
@@ -44,7 +45,7 @@ import numpy as np
 
 from uavplan.mapping.jit import njit
 from uavplan.mapping.known_map import thin_evidence
-from uavplan.perception.camera import Camera, ground_point
+from uavplan.perception.camera import Camera, corner_depth_share, ground_point
 from uavplan.perception.segment import facade_mask, ground_mask, roof_or_sky_mask
 
 
@@ -109,24 +110,69 @@ def column_evidence(
     c, g, f = c[keep], g[keep], f[keep]
     if len(c) == 0:
         return np.zeros((0, 3))
-    u = c + 0.5
-    near = ground_point(position, camera.rays(yaw, u, g + 0.5)) - np.asarray(position[:2])
-    far = ground_point(position, camera.rays(yaw, u, f + 0.5)) - np.asarray(position[:2])
+    if settings.erode_px < 1:  # the neighbours' spokes are needed, and only erosion vouches for them
+        keep = (c >= 1) & (c <= w - 2)
+        keep[keep] = ground[g[keep], c[keep] - 1] & ground[g[keep], c[keep] + 1]
+        c, g, f = c[keep], g[keep], f[keep]
+    far = ground_point(position, camera.rays(yaw, c + 0.5, f + 0.5)) - np.asarray(position[:2])
     r_far = np.hypot(*far.T)
-    az_near, az_far = np.arctan2(near[:, 1], near[:, 0]), np.arctan2(far[:, 1], far[:, 0])
-    daz = np.abs(np.angle(np.exp(1j * (az_far - az_near))))
+    az_far = np.arctan2(far[:, 1], far[:, 0])
+    r_near = np.minimum(free_along(position, yaw, camera, c, g, az_far), r_far)
+    keep = np.isfinite(r_near)
+    c, r_near, r_far, az_far = c[keep], r_near[keep], r_far[keep], az_far[keep]
+    if len(c) == 0:
+        return np.zeros((0, 3))
     pixel = math.atan(1.0 / camera.focal)  # a pixel's azimuth width at most (at the centre)
-    # the two rays differ a little in azimuth (a pinhole's columns fan out): a corner may poke
-    # between them, by at most the extractor's corner margin (perception.extract)
-    r_near = np.maximum(0.0, np.hypot(*near.T) - settings.corner_margin_m - np.hypot(*near.T) * (daz + 2 * pixel))
-    r_near = np.minimum(r_near, r_far)
     mid = (r_near + r_far) / 2
-    az = az_far
     gnss, sigma_az = pose_margins(settings)
     radius = (r_far - r_near) / 2 + r_far * (pixel + sigma_az) + gnss
-    x = position[0] + mid * np.cos(az)
-    y = position[1] + mid * np.sin(az)
+    x = position[0] + mid * np.cos(az_far)
+    y = position[1] + mid * np.sin(az_far)
     return np.column_stack([x, y, radius])
+
+
+def free_along(
+    position, yaw: float, camera: Camera, cols: np.ndarray, rows: np.ndarray, azimuth: np.ndarray
+) -> np.ndarray:
+    """How far along each ``azimuth`` (rad, world) no obstacle can stand (m, horizontal), from the
+    ground spokes of pixel ``(cols, rows)`` and of its two neighbours in the row, all three ground.
+
+    The direction must lie between the spoke of ``cols`` and one of its neighbours' (NaN
+    otherwise); between two spokes that pass over ground, an obstacle can only poke a corner in
+    from beyond the shorter one, and no deeper than ``perception.camera.corner_depth_share`` of
+    it. So the wedge, and every direction in it, is free out to that depth less than the shorter
+    spoke: the range where a ray along it first meets a wall is at least this.
+
+    Parameters
+    ----------
+    position : tuple of float
+        The camera (x, y, z), m.
+    yaw : float
+        The camera's heading (rad, counter-clockwise from east).
+    camera : Camera
+        The camera's intrinsics and mounting.
+    cols, rows : ndarray of int, shape (K,)
+        The ground pixels (their centres' rays are the spokes).
+    azimuth : ndarray, shape (K,)
+        The directions asked about (rad).
+
+    Returns
+    -------
+    ndarray, shape (K,)
+        The free length (m), NaN where the direction is outside both wedges.
+    """
+    origin = np.asarray(position[:2], dtype=float)
+    spokes = [ground_point(position, camera.rays(yaw, cols + 0.5 + k, rows + 0.5)) - origin for k in (-1, 0, 1)]
+    length = [np.hypot(*s.T) for s in spokes]
+    centre = np.arctan2(spokes[1][:, 1], spokes[1][:, 0])
+    turn = [np.angle(np.exp(1j * (np.arctan2(s[:, 1], s[:, 0]) - centre))) for s in (spokes[0], spokes[2])]
+    ask = np.angle(np.exp(1j * (azimuth - centre)))
+    first = np.sign(ask) == np.sign(turn[0])  # on the side of the left neighbour's spoke
+    alpha = np.where(first, turn[0], turn[1])
+    inside = (np.abs(ask) <= np.abs(alpha)) & (np.sign(turn[0]) != np.sign(turn[1]))
+    shorter = np.minimum(length[1], np.where(first, length[0], length[2]))
+    free = shorter * np.maximum(0.0, 1.0 - corner_depth_share(alpha))
+    return np.where(inside, free, np.nan)
 
 
 def pose_margins(settings) -> tuple[float, float]:

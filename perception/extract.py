@@ -55,12 +55,10 @@ from uavplan.mapping.jit import njit
 from uavplan.mapping.known_map import evidence_field, free_region, horizon_disk
 from uavplan.mapping.points import xy as point_xy
 from uavplan.mapping.rectangle import Rectangle
-from uavplan.perception.camera import Camera
+from uavplan.perception.camera import Camera, corner_depth_share
 from uavplan.perception.evidence import capture_evidence
 from uavplan.perception.segment import check_image, ground_mask, hsv_image
 from uavplan.perception.synthetic import Photo
-
-MIN_CORNER_DEG = 60.0  # the sharpest obstacle corner assumed (rectangles have 90)
 
 
 @dataclass(frozen=True)
@@ -73,7 +71,6 @@ class ExtractionSettings:
     heading_sigma_deg: float = 1.0
     erode_px: int = 1  # columns each side (perception.segment)
     blur_px: int = 0
-    corner_margin_m: float = 1.0  # perception.evidence: a corner poking between its two rays
     pixel_sigma: float = 4.0  # grey levels of sensor noise (perception.evidence: one surface per run)
     max_vertices: int = 320  # the free region's vertices at most (step 3)
 
@@ -249,7 +246,7 @@ def pixel_geometry(camera: Camera) -> tuple[np.ndarray, np.ndarray]:
     pad_r = np.pad(reach, ((0, 0), (1, 1)), mode="edge")
     alpha = np.maximum(np.abs(pad_a[:, :-3] - pad_a[:, 2:-1]), np.abs(pad_a[:, 1:-2] - pad_a[:, 3:]))
     nearest = np.minimum(np.minimum(pad_r[:, :-3], pad_r[:, 1:-2]), np.minimum(pad_r[:, 2:-1], pad_r[:, 3:]))
-    depth = np.tan(alpha / 2) / math.tan(math.radians(MIN_CORNER_DEG) / 2)
+    depth = corner_depth_share(alpha)
     wedge = nearest * np.maximum(0.0, 1.0 - depth)
     azimuth.setflags(write=False)  # shared by every photo of the camera (cached)
     wedge.setflags(write=False)

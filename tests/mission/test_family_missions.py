@@ -67,12 +67,14 @@ def test_bug1_goes_on_where_the_inset_region_parts_from_the_destination():
 
 
 def test_a_gate_is_looked_at_again_from_where_the_uav_stands_while_looks_certify_more():
-    """gap_17011 (a 24.77 m gate in 9.4 m walls, 0.5 m above the band's edge): Bug1 went round,
-    went on with free-space and looked at the gate from 13 m; that look brought it into the
-    gate's mouth with 20.10 m certified across, a hair short of the 20.1 m a way needs, and no
-    nearer pose was left, so it gave up (free-space reached it). The last look certified more
-    of the place, so it looks again from where it stands, and flies through."""
-    label, summary = fly_and_judge(FAMILIES["gap"](17011), "bug1")
+    """gap_17121 (a 24.49 m gate, 0.2 m above the band's edge): Bug1 goes round, goes on with
+    free-space and looks at the gate; one look leaves the gate's mouth a little short of the
+    certified width a way needs, and no nearer pose is left. While each look certifies more of
+    the place, it looks again from where it stands (four looks), and flies through; with no look
+    again it ends ``unresolved`` after one (measured with the look again removed). The scene
+    was gap_17011 (24.77 m) until the evidence lost its constant 1 m corner margin (2026-12-24):
+    its gate then needed one look only."""
+    label, summary = fly_and_judge(FAMILIES["gap"](17121), "bug1")
     assert label["label"] == "way" and summary.outcome.value == "reached", summary.reason
     assert summary.target_kinds.count(TargetKind.LOOK) >= 2
 
@@ -138,11 +140,13 @@ def test_a_tour_tries_an_unresolved_destination_again_after_the_others():
     assert 0.0 < place["certified_m"] <= 21.0 and place["needed_m"] > place["width_m"]
 
 
-@pytest.mark.parametrize("seed", [9016, 9704])
+@pytest.mark.parametrize("seed", [9020, 9035])
 def test_a_way_the_proof_leaves_open_by_a_hair_is_looked_at_and_proven_closed(seed):
-    """Rings found by the sweeps (docs/benchmarks.md) whose walls seen left a way 0.1-0.2 m wide
-    for a point keeping rho - u: the strategy looks at that place from nearer (smaller u) instead
-    of ending ``unresolved``, and proves the ring closed."""
+    """Rings whose walls seen leave a narrow way for a point keeping rho - u: the strategy looks
+    at that place from nearer (smaller u) instead of ending ``unresolved``, and proves the ring
+    closed; without that look both end ``unresolved`` (measured). They were rings 9016 and 9704
+    (docs/benchmarks.md) until the evidence lost its constant 1 m corner margin (2026-12-24):
+    those are now proven without a look."""
     label, summary = fly_and_judge(FAMILIES["ring"](seed), "free-space")
     assert label["label"] == "closed" and summary.outcome.value == "no_path", summary.reason
     assert TargetKind.LOOK in summary.target_kinds

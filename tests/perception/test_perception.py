@@ -206,6 +206,27 @@ def test_evidence_of_walls_lies_within_its_uncertainty_of_a_tall_building(seed, 
     assert seen > 50  # the check had something to check
 
 
+@settings(max_examples=40, deadline=None)
+@given(worlds_and_poses(), st.sampled_from([0.0, 4.0]))
+def test_evidence_lies_within_its_own_error_of_a_tall_wall_with_the_pose_exact(case, pixel_sigma):
+    """With the pose exact, each evidence point's radius less the pose's share (the range and the
+    pixel alone: ``own_error_m``) still reaches a face of a building at least as tall as the
+    flight altitude (GEOS on the ground truth): no margin for the pose hides a range drawn too
+    tight. A face, not the building: registration matches points to walls, and a point drawn
+    too deep into a building is as wrong for it as one drawn short."""
+    from uavplan.perception.evidence import own_error_m
+
+    world, pose, seed = case
+    photos = capture(world, pose, 15.0, SMALL, 8, pixel_sigma=pixel_sigma, seed=seed)
+    exact = ExtractionSettings(gnss_sigma_m=0.0, heading_sigma_deg=0.0, pixel_sigma=pixel_sigma)
+    ev = extract(photos, SMALL, 100.0, exact).evidence
+    if len(ev) == 0:
+        return
+    faces = shapely.union_all([b.to_shapely() for b in world.buildings if b.height >= 15.0]).boundary
+    off = shapely.distance(faces, shapely.points(ev[:, :2])) - own_error_m(ev, pose, exact)
+    assert off.max() <= 1e-9, ev[int(np.argmax(off))]
+
+
 @settings(max_examples=12, deadline=None)
 @given(worlds_and_poses(), st.floats(0.0, 2 * math.pi), st.sampled_from([8.0, 15.0, 30.0]))
 def test_fast_renderer_sees_what_the_reference_ray_caster_sees(case, yaw, altitude):

@@ -618,9 +618,13 @@ def test_the_mission_on_the_papers_rectangles_is_safe_and_replays(tmp_path):
     assert inputs and all(d["source"] == "rectangles" for d in inputs)
     rows, _ = replay(log)
     assert rows and all(r.match for r in rows)
-    plain, _ = run_recorded(scenario, raw, None, progress=None)
-    assert plain.map_source == MapSource.FREE_REGION
-    assert summary.known.free.area < plain.known.free.area  # the rectangles free less of what was seen
+    # the rectangles free less of what was seen: the same captures' certified regions, unioned
+    from uavplan.perception.extract import Extraction
+
+    views = [Extraction.from_dict(m[2]["data"]) for m in read_log(log).on("/stage/extract/output")]
+    seen = shapely.union_all([v.certified_region for v in views])
+    assert len(views) == summary.iterations and summary.known.free.area < seen.area
+    assert summary.known.free.difference(seen).area <= 1e-6 * seen.area
 
 
 def test_mission_map_flag(tmp_path, capsys):
