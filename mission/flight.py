@@ -30,6 +30,7 @@ from uavplan.mapping.codec import Codec, is_empty, json_dataclass, json_field
 from uavplan.mapping.jit import njit
 from uavplan.mapping.obstacle_map import ObstacleMap
 from uavplan.mapping.points import xy as point_xy
+from uavplan.mission.pose import BOUND_SIGMAS
 from uavplan.mission.virtual_point import SpeedProfile, constant_speed, piece_ends, sample, sample_pieces
 from uavplan.planning.exact.method import pieces_from_json, pieces_to_json
 
@@ -61,7 +62,9 @@ class Controller:
 
 @dataclass(frozen=True)
 class Disturbances:
-    """Wind (m/s, ENU), gusts (m/s RMS, correlation time s), GNSS noise (m RMS, correlation s)."""
+    """Wind (m/s, ENU), gusts (m/s RMS, correlation time s), GNSS noise (m RMS, correlation s).
+    ``gnss_start``: the fix's error when the flight begins (m), carried on by the same process;
+    None: a draw of its own (the flight's noise apart from the captures')."""
 
     wind: tuple[float, float] = (0.0, 0.0)
     gust_sigma: float = 0.0
@@ -69,6 +72,7 @@ class Disturbances:
     gnss_sigma: float = 0.0
     gnss_time: float = 5.0
     seed: int = 0
+    gnss_start: tuple[float, float] | None = None
 
 
 @json_dataclass(frozen=True)
@@ -98,6 +102,7 @@ class Trajectory(Codec):
     virtual: np.ndarray
     error: np.ndarray
     flight_time_s: float  # when V reached B
+    gnss_error_end: tuple[float, float] = (0.0, 0.0)  # the fix's error at the last sample (m)
 
     @property
     def max_error(self) -> float:
@@ -114,22 +119,34 @@ class Trajectory(Codec):
         return {"max_error_m": self.max_error}
 
 
-def _ou(rng: np.random.Generator, n: int, sigma: float, tau: float, dt: float) -> np.ndarray:
-    """n samples of a 2D Ornstein-Uhlenbeck process (stationary RMS ``sigma``, correlation ``tau``)."""
+def _ou(rng: np.random.Generator, n: int, sigma: float, tau: float, dt: float, start=None) -> np.ndarray:
+    """n samples of a 2D Ornstein-Uhlenbeck process (stationary RMS ``sigma``, correlation ``tau``),
+    from a stationary draw; or from ``start`` (m), and then kept within ``BOUND_SIGMAS`` sigma
+    (a step beyond is drawn back onto that circle): the captures' error carried on, inside the
+    bound their margins are sized for (``mission.pose``)."""
     if sigma <= 0 or n == 0:
-        return np.zeros((n, 2))
+        return np.zeros((n, 2)) if start is None else np.repeat(np.asarray(start, dtype=float)[None], n, axis=0)
     decay = math.exp(-dt / tau)
-    return _ou_steps(rng.standard_normal((n, 2)), sigma, decay, sigma * math.sqrt(1 - decay * decay))
+    noise = rng.standard_normal((n, 2))
+    bound = math.inf
+    if start is not None:
+        noise[0] = np.asarray(start, dtype=float) / sigma
+        bound = BOUND_SIGMAS * sigma
+    return _ou_steps(noise, sigma, decay, sigma * math.sqrt(1 - decay * decay), bound)
 
 
 @njit(cache=True)
-def _ou_steps(noise, sigma, decay, kick):
-    """``_ou``'s recursion over the standard normal draws ``noise`` (n, 2)."""
+def _ou_steps(noise, sigma, decay, kick, bound):
+    """``_ou``'s recursion over the standard normal draws ``noise`` (n, 2), from ``sigma noise[0]``,
+    each step scaled back to ``bound`` (m) when it lies beyond."""
     out = np.empty_like(noise)
     out[0, 0], out[0, 1] = sigma * noise[0, 0], sigma * noise[0, 1]
     for k in range(1, noise.shape[0]):
         for j in range(2):
             out[k, j] = decay * out[k - 1, j] + kick * noise[k, j]
+        r = math.hypot(out[k, 0], out[k, 1])
+        if r > bound:
+            out[k, 0], out[k, 1] = out[k, 0] * bound / r, out[k, 1] * bound / r
     return out
 
 
@@ -220,12 +237,12 @@ def fly(flight: FlightInput) -> Trajectory:
     d = flight.disturbances
     rng = np.random.default_rng(d.seed)
     wind = np.asarray(d.wind, dtype=float) + _ou(rng, n, d.gust_sigma, d.gust_time, flight.dt)
-    gnss = _ou(rng, n, d.gnss_sigma, d.gnss_time, flight.dt)
+    gnss = _ou(rng, n, d.gnss_sigma, d.gnss_time, flight.dt, d.gnss_start)
     start = ref_pos[0] if flight.start is None else np.asarray(flight.start, dtype=float)
     response = response_of(flight.vehicle, flight.controller)
     uav = _integrate(ref_pos, ref_vel, flight.dt, start, ref_vel[0], response, wind, gnss)
     error = np.hypot(*(ref_pos - uav).T)
-    return Trajectory(np.arange(n) * flight.dt, uav, ref_pos, error, float(t[-1]))
+    return Trajectory(np.arange(n) * flight.dt, uav, ref_pos, error, float(t[-1]), point_xy(gnss[-1]))
 
 
 @dataclass(frozen=True)
@@ -289,6 +306,7 @@ class FlightReport(Codec):
     flight_time_s: float
     virtual: tuple[tuple[float, float], ...] = ()
     errors_m: tuple[float, ...] = ()
+    gnss_error_end: tuple[float, float] = (0.0, 0.0)  # the fix's error where the flight ended (m)
 
     @classmethod
     def of(cls, trajectory: Trajectory, obstacles: ObstacleMap) -> FlightReport:
@@ -328,4 +346,5 @@ class FlightReport(Codec):
             trajectory.flight_time_s,
             tuple(map(tuple, every(trajectory.virtual).tolist())),
             tuple(float(e) for e in every(trajectory.error)),
+            trajectory.gnss_error_end,
         )

@@ -36,6 +36,7 @@ home). The tour ends
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import field
 
@@ -72,6 +73,7 @@ TRACKING_MARGIN_M = 1.0  # kept beyond rho at a temporary target, plus 3 sigma G
 FLIGHT_OVERHEAD = 0.02  # a flight's track beyond its plan, besides its ends' offsets (docs/navigation.md)
 TURN_ERROR_RHO = 0.5  # with the turn profile, V slows so that the tracking error stays under rho / 2
 HOME_SEED = 10_000  # the flight home draws its noise from seed + HOME_SEED
+FLIGHT_GNSS_STREAM = 0xF1 << 48  # a flight's step of the GNSS error draws from its seed + this
 
 
 class Outcome(TextEnum):
@@ -186,8 +188,10 @@ class Mission:
     ):
         self.scenario, self._record, self.turn_profile, self.map_source = scenario, run, turn_profile, map_source
         self.clock_s = 0.0  # mission time (s): each stage's simulated time (mission.stages), as the log's
-        # the last capture's pose error and the mission time it was taken at (gauss-markov)
+        # the last capture's pose error and the mission time it was taken at (gauss-markov); the
+        # GNSS error's last known value and time apart from it: a flight carries it on
         self._captured: tuple[tuple[float, float, float], float] | None = None
+        self._gnss: tuple[tuple[float, float], float] | None = None
         self.plan_stage = PLAN_STAGE[method]
         self.camera = Camera.of_settings(scenario.camera)
         self.settings = ExtractionSettings.for_noise(scenario.noise)
@@ -263,9 +267,38 @@ class Mission:
         noise, seed = self.scenario.noise, capture_seed(self.scenario, iteration)
         if noise.model != "gauss-markov":
             return pose_error(seed, noise.gnss_sigma_m, noise.heading_sigma_deg)
-        previous, at_s = self._captured if self._captured is not None else (None, 0.0)
         sigmas, taus = (noise.gnss_sigma_m, noise.heading_sigma_deg), (noise.gnss_tau_s, noise.heading_tau_s)
-        return gauss_markov_error(previous, self.clock_s - at_s, seed, sigmas, taus)
+        if self._captured is None or self._gnss is None:
+            return gauss_markov_error(None, 0.0, seed, sigmas, taus)
+        (_, _, dyaw), heading_at = self._captured
+        gnss, gnss_at = self._gnss
+        elapsed = (self.clock_s - gnss_at, self.clock_s - heading_at)
+        return gauss_markov_error((*gnss, dyaw), elapsed, seed, sigmas, taus)
+
+    def gnss_error_now(self, seed: int) -> tuple[float, float] | None:
+        """The GNSS fix's error now, for a flight to carry on (``gauss-markov``): the last known
+        error stepped over the mission time since (``mission.pose.gauss_markov_error``, seeded by
+        the flight's seed); None under ``independent`` or before any capture (the flight then
+        draws its own).
+
+        Parameters
+        ----------
+        seed : int
+            The flight's disturbances' seed.
+
+        Returns
+        -------
+        tuple of float or None
+            (dx, dy), m.
+        """
+        noise = self.scenario.noise
+        if noise.model != "gauss-markov" or self._gnss is None:
+            return None
+        gnss, at_s = self._gnss
+        sigmas, taus = (noise.gnss_sigma_m, 0.0), (noise.gnss_tau_s, noise.heading_tau_s)
+        own = (seed + FLIGHT_GNSS_STREAM) % 2**63  # apart from every capture's seed
+        dx, dy, _ = gauss_markov_error((*gnss, 0.0), self.clock_s - at_s, own, sigmas, taus)
+        return (dx, dy)
 
     def fix_at(self, xy, iteration: int) -> tuple[float, float]:
         """The GNSS fix the UAV has at true position ``xy`` when it takes iteration
@@ -402,7 +435,7 @@ class Mission:
                 error if sc.noise.model == "gauss-markov" else None,  # independent: drawn by the stage
             ),
         )
-        self._captured = (error, taken_at)
+        self._captured, self._gnss = (error, taken_at), ((error[0], error[1]), taken_at)
         self.fix = point_xy(photos.photos[0].position)
         extraction = self.run(StageName.EXTRACT, ExtractInput(photos, self.camera, sc.horizon, self.settings))
         self.known = self.run(StageName.BUILD_MAP, MapInput(self.known, extraction, self.map_source))
@@ -750,7 +783,10 @@ class Mission:
             polyline.
         """
         sc = self.scenario
+        carried = self.gnss_error_now(seed)  # gauss-markov: the captures' own error, carried on
         noise = Disturbances(wind=sc.wind, gnss_sigma=sc.noise.gnss_sigma_m, seed=seed)
+        if carried is not None:
+            noise = dataclasses.replace(noise, gnss_time=sc.noise.gnss_tau_s, gnss_start=carried)
         turn = TURN_ERROR_RHO * sc.rho if self.turn_profile else None
         flight = FlightInput(
             tuple(map(tuple, path)),
@@ -772,6 +808,8 @@ class Mission:
         s.max_tracking_error_m = max(s.max_tracking_error_m, report.max_error_m)
         s.flown_tracks.append([list(p) for p in report.track])
         s.position = report.end
+        if carried is not None:
+            self._gnss = (report.gnss_error_end, self.clock_s)
         self.fix = self.fix_at(report.end, s.iterations + 1)
 
     def go_home(self, reason: str) -> None:

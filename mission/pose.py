@@ -13,7 +13,9 @@ every capture; and ``gauss-markov``, the error a real receiver makes, which wand
 first-order Gauss-Markov (Ornstein-Uhlenbeck) process per axis and for the heading, with
 correlation times ``gnss_tau_s`` and ``heading_tau_s`` (``gauss_markov_error``). Its marginal is
 the same sigma and the same 3-sigma bound, so every margin stays sound; what changes is that
-two captures close in time share most of their error (the ground for relative margins, issue 32).
+two captures close in time share most of their error (the ground for relative margins, issue 32),
+and that a flight's fix carries the same error on between them (``mission.flight.Disturbances``'s
+``gnss_start``).
 """
 
 from __future__ import annotations
@@ -73,7 +75,7 @@ def _bounded(rng: np.random.Generator, centre: np.ndarray, spread: float, sigma:
 
 def gauss_markov_error(
     previous: tuple[float, float, float] | None,
-    elapsed_s: float,
+    elapsed_s: float | tuple[float, float],
     seed: int,
     sigmas: tuple[float, float],
     taus_s: tuple[float, float],
@@ -90,8 +92,10 @@ def gauss_markov_error(
     ----------
     previous : tuple of float or None
         The error at the previous capture, (dx m, dy m, dyaw rad); None: none yet.
-    elapsed_s : float
-        Mission time since then (s), >= 0.
+    elapsed_s : float or tuple of float
+        Mission time since then (s), >= 0; a pair ``(gnss_s, heading_s)`` when the GNSS error
+        was last known at another time than the heading's (the flight carries the GNSS error on,
+        not the heading's).
     seed : int
         The random seed of this capture (nothing else random is read).
     sigmas : tuple of float
@@ -115,8 +119,9 @@ def gauss_markov_error(
     if previous is None:
         return pose_error(seed, gnss_sigma_m, heading_sigma_deg)
     rng = np.random.default_rng([seed, 0x6A55])
-    a_g = math.exp(-max(elapsed_s, 0.0) / taus_s[0])
-    a_h = math.exp(-max(elapsed_s, 0.0) / taus_s[1])
+    gnss_s, heading_s = elapsed_s if isinstance(elapsed_s, tuple) else (elapsed_s, elapsed_s)
+    a_g = math.exp(-max(gnss_s, 0.0) / taus_s[0])
+    a_h = math.exp(-max(heading_s, 0.0) / taus_s[1])
     dx, dy, dyaw = previous
     if gnss_sigma_m > 0 and a_g < 1.0:
         centre = a_g * np.array(previous[:2])

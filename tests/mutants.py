@@ -578,6 +578,22 @@ MUTANTS = (
         ("tests/mission/test_flight.py",),
     ),
     Mutant(
+        "flight_gnss_error_not_carried_to_the_next_capture",
+        "pose model",
+        "mission/mission_loop.py",
+        "            self._gnss = (report.gnss_error_end, self.clock_s)\n",
+        "            pass\n",
+        ("tests/pipeline/test_mission.py",),
+    ),
+    Mutant(
+        "flight_gnss_start_ignored",
+        "pose model",
+        "mission/flight.py",
+        "    if start is not None:\n        noise[0] = np.asarray(start, dtype=float) / sigma\n",
+        "",
+        ("tests/mission/test_flight.py",),
+    ),
+    Mutant(
         "registration_bound_signed",
         "registration bound",
         "mission/registration.py",

@@ -10,9 +10,8 @@ and its heading by ``h`` = 3 sigma (rad). A UAV that keeps rho from everything i
 certified stands at least ``rho + m`` from a wall, so it sees a wall from no nearer, and the
 wall is placed within ``m = g + (rho + m) tan h`` of where it is: ``m = (g + rho tan h) /
 (1 - tan h)``, 2.14 m for the default noise and rho = 10 m (``band_margins_m``). A wall seen
-is evidence within ``e = m + RANGE_FLOOR_M`` of it at best (a wall
-foot's range is bracketed by at least the extractor's 1 m corner margin, half of it either
-way). Then:
+is evidence within ``e = m + RANGE_FLOOR_M`` of it at best (``RANGE_FLOOR_M``: a floor for the
+range bracket of a wall foot, kept above what today's evidence reaches). Then:
 
 - ``way``: a way keeping rho + m exists: certifiable from close up;
 - ``band_way``: a rho-safe way exists, but none keeping rho + m (not certifiable);
@@ -46,9 +45,14 @@ that must find the way (a Bug1 lap alone can cost three times the optimum); betw
 ``energy`` and ``reached`` are both right."""
 LABELS = (WAY, BAND_WAY, BAND_CLOSED, CLOSED)
 RANGE_FLOOR_M = 0.5
-"""Half the narrowest range bracket of a wall foot (m): the extractor places a foot between the
-last ground pixel's ray less its 1 m corner margin and the first facade pixel's
-(docs/perception.md), so a wall seen is never placed more tightly than this either way."""
+"""A floor for a wall seen's own uncertainty (m), beside the pose's. It was half the narrowest
+range bracket of a wall foot while the evidence subtracted a constant 1 m corner margin. The
+evidence now draws the near end from the ground spokes around the foot, and a wall seen face
+on from 12 m is placed within about 0.1 m (docs/navigation.md, "The band"). So
+this floor is lenient: the ``band_closed`` class begins up to 0.8 m narrower than any sensor
+with these pose margins requires. It is kept until the mission is shown to prove those gates
+closed: ``bench gates`` proves 15 m gates closed in 2 of 3 with free-space and 3 of 3 with Bug1
+(docs/benchmarks.md, "Gates")."""
 MAX_CORNERS = 15_000
 """The most buffer corners the visibility graph takes (its pairs grow as the square: 15000 corners
 are 10^8 segments, several GB with GEOS; the long_trip family's towns reach 14,100); a bigger

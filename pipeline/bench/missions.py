@@ -184,6 +184,7 @@ def one_mission(item: dict) -> dict:
         "min_clearance_m": None if not math.isfinite(summary.min_clearance_m) else summary.min_clearance_m,
         "path_min_clearance_m": path_clearance,
         "rho": scenario.rho,
+        "noise_model": scenario.noise.model,
         "way_exists": label["label"] in (WAY, BAND_WAY),
         "wall_s": time.perf_counter() - t0,
         "mission_s": timings[SIMULATED],
@@ -264,6 +265,7 @@ def error_row(item: dict, reason: str) -> dict:
         "min_clearance_m": None,
         "path_min_clearance_m": None,
         "rho": None,
+        "noise_model": None,
         "way_exists": False,
         "wall_s": 0.0,
         "mission_s": 0.0,
@@ -370,6 +372,12 @@ def scenarios(towns: int, quick: bool) -> list[tuple[str, str, dict]]:
     if quick:
         out = [(n, c, {**raw, "camera": {**raw.get("camera", {}), **QUICK_CAMERA}}) for n, c, raw in out]
     return out
+
+
+def _flown_near(row: dict) -> bool:
+    """Whether a row's mission flew with a building in range (a finite clearance, m)."""
+    value = row.get("min_clearance_m")
+    return value is not None and math.isfinite(value)
 
 
 def plot(rows: list[dict], png: Path) -> None:
@@ -488,6 +496,7 @@ def run_missions_bench(
     count: int = 32,
     seed_base: int = 0,
     bundled: bool = True,
+    noise_model: str | None = None,
 ) -> int:
     """``uavplan bench missions``: every strategy on every scene, against GEOS labels and the
     omniscient exact optimum.
@@ -520,6 +529,8 @@ def run_missions_bench(
         The families' first seed.
     bundled : bool
         Whether the bundled scenarios (and ``towns`` random towns) run too.
+    noise_model : str, optional
+        Every scene's ``noise.model`` (``independent`` or ``gauss-markov``); None: each its own.
 
     Returns
     -------
@@ -539,6 +550,11 @@ def run_missions_bench(
                 for n, c, raw, f, sd in drawn
             ]
         scenes += drawn
+    if noise_model is not None:
+        scenes = [
+            (n, c, {**raw, "noise": {**raw.get("noise", {}), "model": noise_model}}, f, sd)
+            for n, c, raw, f, sd in scenes
+        ]
     items = [
         {"name": n, "class": c, "scenario": raw, "family": fam, "seed": sd, "strategy": st, "map": m, "method": k}
         for n, c, raw, fam, sd in scenes
@@ -585,6 +601,13 @@ def run_missions_bench(
             f"{s['overdrawn']:>10}{f(s['median_ratio']):>8}"
             f"{f(s['p95_ratio']):>7}{f(s['worst_ratio']):>7}"
         )
+    for variant in dict.fromkeys(r["variant"] for r in rows):
+        flown = [r["min_clearance_m"] - r["rho"] for r in rows if r["variant"] == variant and _flown_near(r)]
+        if flown:
+            print(
+                f"{variant}: least flown clearance {min(flown):+.2f} m beyond rho, 5th percentile "
+                f"{float(np.percentile(flown, 5)):+.2f} m, {sum(f < 0 for f in flown)} of {len(flown)} flown within rho"
+            )
     print(f"wall time {wall:.0f} s for {len(rows)} missions ({workers} workers)")
     write_json(
         folder / "missions.json",

@@ -29,8 +29,9 @@ from uavplan.perception.synthetic import capture
 from uavplan.pipeline.files import bundled, load_scenario, write_json
 from uavplan.pipeline.progress import progress
 
-OWN_ERROR_MAX_M = 2.0  # evidence less certain than this (m, without the pose) is left out
+OWN_ERROR_MAX_M = 1.0  # evidence less certain than this (m, without the pose) is left out
 MIN_POINTS = 10
+DISTANCES_M = (15.0, 30.0, 60.0)  # where the bound is compared with today's margin (m from the pose)
 
 
 def _tall_walls(scenario) -> np.ndarray:
@@ -105,6 +106,11 @@ def registration_rows(files, seed: int = 1) -> list[dict]:
                     "bound_m": found.bound_m,
                     "shift_bound_m": found.shift_bound_m,
                     "turn_bound_at_reach_m": found.turn_bound_rad * reach,
+                    # at a distance d: the shift's worst error plus the turn's at d (a chord of
+                    # at most Theta d), beside today's 3 sigma of GNSS plus the heading's at d
+                    "bound_at_m": [
+                        [d, found.shift_bound_m + found.turn_bound_rad * d, gnss + d * heading] for d in DISTANCES_M
+                    ],
                     "own_error_median_m": float(np.median(eps[keep])),
                     "error_m": error,
                 }
@@ -150,6 +156,12 @@ def run_registration_bench(seed: int = 1, json_out: str | None = None) -> int:
             f"(median ratio {ratio:.2f}); error left at most {max(r['error_m'] / r['bound_m'] for r in bounded):.2f} "
             f"of the bound; {len(broken)} bounds broken"
         )
+        at = "; ".join(
+            f"{d:.0f} m: {statistics.median(r['bound_at_m'][k][1] for r in bounded):.2f} against "
+            f"{statistics.median(r['bound_at_m'][k][2] for r in bounded):.2f} m"
+            for k, d in enumerate(DISTANCES_M)
+        )
+        print(f"bound median at {at}")
     else:
         print(f"no capture of {len(rows)} aligned with a bound")
     if json_out:

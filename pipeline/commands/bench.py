@@ -185,6 +185,7 @@ def _check_sweep(args: argparse.Namespace, **counts: int) -> None:
 
 
 def _missions_arguments(p: argparse.ArgumentParser) -> None:
+    from uavplan.mapping.scenario import CHOICES
     from uavplan.mission.stages import MapSource
     from uavplan.planning.result import Method
 
@@ -230,6 +231,11 @@ def _missions_arguments(p: argparse.ArgumentParser) -> None:
         "docs/benchmarks.md says which seeds were used while developing",
     )
     p.add_argument("--bundled", action="store_true", help="with --families: the bundled scenarios too, side by side")
+    p.add_argument(
+        "--noise-model",
+        choices=CHOICES["model"],
+        help="every scene's noise.model (default: each scene's own; the families' is independent)",
+    )
 
 
 def _missions(args: argparse.Namespace) -> int:
@@ -258,6 +264,7 @@ def _missions(args: argparse.Namespace) -> int:
         count=args.count,
         seed_base=args.seed_base,
         bundled=args.bundled or not families,
+        noise_model=args.noise_model,
     )
 
 

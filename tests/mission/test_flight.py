@@ -218,3 +218,41 @@ def test_the_track_kept_passes_where_the_flight_came_closest(theta):
     assert len(report.track) < len(tr.uav) / 10
     assert kept == pytest.approx(report.min_clearance_m, abs=9.0 * (tr.t[1] - tr.t[0]))
     assert shapely.LineString(every).distance(shapely.Polygon(post.corners())) > kept  # thinning alone missed it
+
+
+def test_a_flight_carries_the_gnss_error_it_starts_with_and_reports_where_it_ended():
+    """``Disturbances.gnss_start``: the controller's fix starts off by exactly that error and wanders
+    from it by the same Ornstein-Uhlenbeck process (correlation ``gnss_time``): over a 20 s leg
+    with a 600 s correlation time it stays near its start, and the report gives its last value.
+    The UAV flies where it believes the path is, so its track is offset by about minus the error."""
+    from uavplan.mission.flight import FlightReport
+
+    start = (1.2, -0.8)
+    path = ((0.0, 0.0), (150.0, 0.0))
+    moved = []
+    for seed in range(9):
+        carried = Disturbances(gnss_sigma=1.0, gnss_time=600.0, seed=seed, gnss_start=start)
+        tr = fly(FlightInput(path, 7.0, disturbances=carried))
+        report = FlightReport.of(tr, ObstacleMap())
+        moved.append(math.hypot(report.gnss_error_end[0] - start[0], report.gnss_error_end[1] - start[1]))
+    # over about 27 s each axis moves by sigma sqrt(1 - exp(-2 t / tau)) = 0.3 m (a median of
+    # 0.35 m); an error drawn afresh would lie some 1.7 m from the start
+    assert np.median(moved) < 0.7, moved
+    cruise = (tr.t > 5) & (tr.t < tr.flight_time_s - 5)
+    assert np.median(tr.uav[cruise, 1]) == pytest.approx(0.8, abs=0.4)  # flown at minus the fix's y error
+    own = fly(FlightInput(path, 7.0, disturbances=Disturbances(gnss_sigma=1.0, gnss_time=600.0, seed=8)))
+    assert not np.allclose(own.uav, tr.uav)  # without a start, a draw of its own
+
+
+def test_the_gnss_error_carried_on_stays_within_the_bound_the_margins_are_sized_for():
+    """Carried on from a capture (``start`` given), the flight's GNSS error never leaves 3 sigma, the
+    bound every capture's margin assumes (``mission.pose.BOUND_SIGMAS``); a draw of its own (no
+    start) is the plain process, which does (100,000 steps with a 2 s correlation time)."""
+    from uavplan.mission.flight import _ou
+    from uavplan.mission.pose import BOUND_SIGMAS
+
+    carried = _ou(np.random.default_rng(3), 100_000, 0.5, 2.0, 0.05, start=(1.4, 0.3))
+    plain = _ou(np.random.default_rng(3), 100_000, 0.5, 2.0, 0.05)
+    assert tuple(carried[0]) == (1.4, 0.3)
+    assert np.hypot(*carried.T).max() <= BOUND_SIGMAS * 0.5 * (1 + 1e-12)
+    assert np.hypot(*plain.T).max() > BOUND_SIGMAS * 0.5

@@ -90,3 +90,22 @@ def test_a_mission_that_flew_more_energy_than_its_battery_is_counted():
     full = {**row, "energy_used_j": 400000.0}
     error = {**row, "outcome": "error", "battery_j": None, "energy_used_j": 0.0}
     assert summarise([row, full, error], "variant")["bug1"]["overdrawn"] == 1
+
+
+def test_the_noise_model_flag_sets_every_scenes_model_and_the_summary_says_the_least_flown(tmp_path, capsys):
+    """``bench missions --noise-model gauss-markov``: every row was flown under that model (the
+    families' own is independent), and the summary gives the least flown clearance beyond rho,
+    the same as the rows' own least."""
+    import json
+
+    from uavplan.pipeline.cli import main
+
+    argv = ["bench", "missions", "--families", "gap", "--count", "2", "--quick", "--strategy", "free-space"]
+    main([*argv, "--noise-model", "gauss-markov", "--out", str(tmp_path / "gm")])
+    rows = json.loads((tmp_path / "gm" / "missions.json").read_text())["rows"]
+    assert [r["noise_model"] for r in rows] == ["gauss-markov", "gauss-markov"]
+    least = min(r["min_clearance_m"] - r["rho"] for r in rows if r["min_clearance_m"] is not None)
+    assert f"free-space: least flown clearance {least:+.2f} m beyond rho" in capsys.readouterr().out
+    main([*argv, "--out", str(tmp_path / "own")])
+    rows = json.loads((tmp_path / "own" / "missions.json").read_text())["rows"]
+    assert [r["noise_model"] for r in rows] == ["independent", "independent"]

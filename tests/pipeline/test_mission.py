@@ -715,6 +715,22 @@ def test_a_mission_under_the_gauss_markov_pose_model_reaches_replays_and_its_err
     # independent draw would move it by about sigma sqrt(2) = 1.4 m on average
     steps = np.hypot(*np.diff(errors[:, :2], axis=0).T)
     assert np.median(steps) < 0.7, steps
+    # one process: a flight starts from the GNSS error the capture before it had (stepped over
+    # the photos' seconds) and the next capture starts where the flight's ended (no time between)
+    last_error, after_flight, checked = None, None, 0
+    for topic, _, message, _ in read_log(log).on("/stage/"):
+        data = message.get("data", {})
+        if topic == "/stage/capture/input":
+            if after_flight is not None:
+                assert data["pose_error"][:2] == pytest.approx(after_flight, abs=1e-12)
+                checked += 1
+            last_error, after_flight = data["pose_error"][:2], None
+        elif topic == "/stage/fly/input":
+            start = data["flight"]["disturbances"]["gnss_start"]
+            assert math.dist(start, last_error) < 0.6, (start, last_error)  # 0.16 m a sigma over 8 s
+        elif topic == "/stage/fly/output":
+            after_flight = data["gnss_error_end"]
+    assert checked >= 2
 
 
 def test_an_iteration_limit_says_how_far_the_uav_got_and_what_it_last_decided(tmp_path):
