@@ -64,7 +64,8 @@ from uavplan.mission.stages import (
 from uavplan.mission.targets import EscapeInput, Target, TargetKind
 from uavplan.mission.tour import TourInput
 from uavplan.perception.camera import Camera
-from uavplan.perception.extract import ExtractionSettings
+from uavplan.perception.evidence import pose_margins
+from uavplan.perception.extract import Extraction, ExtractionSettings
 from uavplan.planning.errors import GoalTooCloseError, NoPathError, PlanningError, StartTooCloseError
 from uavplan.planning.result import Method
 
@@ -192,6 +193,7 @@ class Mission:
         # GNSS error's last known value and time apart from it: a flight carries it on
         self._captured: tuple[tuple[float, float, float], float] | None = None
         self._gnss: tuple[tuple[float, float], float] | None = None
+        self.view: Extraction | None = None  # the last capture's extraction (a proof from it alone)
         self.plan_stage = PLAN_STAGE[method]
         self.camera = Camera.of_settings(scenario.camera)
         self.settings = ExtractionSettings.for_noise(scenario.noise)
@@ -438,6 +440,7 @@ class Mission:
         self._captured, self._gnss = (error, taken_at), ((error[0], error[1]), taken_at)
         self.fix = point_xy(photos.photos[0].position)
         extraction = self.run(StageName.EXTRACT, ExtractInput(photos, self.camera, sc.horizon, self.settings))
+        self.view = extraction
         self.known = self.run(StageName.BUILD_MAP, MapInput(self.known, extraction, self.map_source))
 
     def margin_m(self) -> float:
@@ -542,6 +545,8 @@ class Mission:
                 self.scenario.horizon,
                 self.state,
                 arrival_tolerance(self.scenario),
+                self.view,
+                *pose_margins(self.settings),
             ),
         )
         self.state = choice.state

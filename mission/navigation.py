@@ -26,7 +26,7 @@ from shapely.ops import nearest_points
 
 from uavplan.mapping.codec import Codec, TextEnum, is_empty, json_dataclass, json_field
 from uavplan.mapping.known_map import KnownMap
-from uavplan.mission.no_path import narrowest_gap, prove_no_path
+from uavplan.mission.no_path import Proof, narrowest_gap, prove_no_path, prove_no_path_in_view
 from uavplan.mission.strategies.bug1 import (
     Bug1Mode,
     Bug1State,
@@ -52,6 +52,7 @@ from uavplan.mission.strategies.free_space import (
     throat,
 )
 from uavplan.mission.targets import MARGIN, NoReachableRegion, Target, TargetKind, reachable_region, target_of
+from uavplan.perception.extract import Extraction
 
 PROGRESS_RHO = 0.5  # a step shorter than half of rho (m) toward the target is no progress
 DETOUR = 1.5  # free-space: explore for a way this much shorter than the certified one (and a half horizon)
@@ -103,6 +104,11 @@ class TargetInput(Codec):
     horizon_m: float
     state: NavigationState
     arrival_m: float = 0.0  # how close to the target counts as arrived (m; 0 in older logs: no hops)
+    # the last capture's extraction, when the UAV still stands where it took it, and its pose's 3
+    # sigma (GNSS m, heading rad): a proof from that view alone (mission.no_path); None in older logs
+    view: Extraction | None = None
+    view_shift_m: float = 0.0
+    view_turn_rad: float = 0.0
 
 
 @json_dataclass(frozen=True)
@@ -116,9 +122,28 @@ class TargetChoice(Codec):
     places: tuple[UncertainPlace, ...] = json_field(omit=is_empty, default=())  # an ``unresolved``'s places
 
 
+def _proven(situation: TargetInput) -> Proof:
+    """Whether the walls seen part the UAV from the target: by the known map (each wall with its
+    whole uncertainty), or else by the last view alone, in its own frame, when the UAV still
+    stands at its fix (``mission.no_path.prove_no_path_in_view``)."""
+    proof = prove_no_path(situation.known.evidence, situation.position, situation.target, situation.rho)
+    view = situation.view
+    if proof.separated or view is None or len(view.evidence) == 0 or tuple(view.center) != tuple(situation.position):
+        return proof
+    alone = prove_no_path_in_view(
+        view.evidence,
+        situation.position,
+        situation.target,
+        situation.rho,
+        situation.view_shift_m,
+        situation.view_turn_rad,
+    )
+    return alone if alone.separated else proof
+
+
 def _stop(situation: TargetInput, state: NavigationState, why: str) -> TargetChoice:
     """No way on: ``no_path`` if the walls seen prove it, else ``unresolved``."""
-    proof = prove_no_path(situation.known.evidence, situation.position, situation.target, situation.rho)
+    proof = _proven(situation)
     if proof.separated:
         return TargetChoice(Verdict.NO_PATH, None, state, f"proven: {proof.reason}")
     return TargetChoice(Verdict.UNRESOLVED, None, state, f"{why}; not proven closed: {proof.reason}")
@@ -192,7 +217,7 @@ def free_space_step(situation: TargetInput, region) -> TargetChoice:
                 break
         if path is None:
             state = replace(situation.state, given_up=tuple(zones))
-            proof = prove_no_path(situation.known.evidence, situation.position, situation.target, situation.rho)
+            proof = _proven(situation)
             if proof.separated:  # the raster (disks rounded down) may leave open what GEOS proves closed
                 return TargetChoice(Verdict.NO_PATH, None, state, f"proven: {proof.reason}")
             open_way = (
@@ -414,7 +439,7 @@ def _bug1_unproven(situation: TargetInput, region, why: str) -> TargetChoice:
     seen proving it, ``no_path``; if they do not (the obstacle as seen is not the obstacle as it
     is: a spiral's mouth looks closed from outside), the mission goes on with the free-space
     strategy, and says so: every stop that is neither a proof nor a limit goes on."""
-    proof = prove_no_path(situation.known.evidence, situation.position, situation.target, situation.rho)
+    proof = _proven(situation)
     if proof.separated:
         return TargetChoice(Verdict.NO_PATH, None, situation.state, f"proven: {proof.reason}")
     switched = replace(situation, state=replace(situation.state, strategy=Strategy.FREE_SPACE))
@@ -614,7 +639,7 @@ def _near_target(situation: TargetInput, region) -> TargetChoice | None:
     q = nearest_points(region, target)[0]
     if q.distance(target) > situation.rho:
         return None
-    proof = prove_no_path(situation.known.evidence, situation.position, situation.target, situation.rho)
+    proof = _proven(situation)
     if proof.separated:  # closer than rho to a wall seen: no rho-safe way to it at all
         return TargetChoice(Verdict.NO_PATH, None, situation.state, f"proven: {proof.reason}")
     point = _nearest_inset(situation, region, situation.target)

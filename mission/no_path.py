@@ -10,6 +10,14 @@ path exists in *any* world that agrees with the photos: ``no_path`` is proven.
 
 The check is GEOS (shapely) on the plane (a box around everything, with room to go round),
 independent of the interest-point graph and of the free-space strategy's raster.
+
+One view alone (``prove_no_path_in_view``) proves more. Its photos share one pose error, so in
+that view's own frame every wall it saw is off by its own error only (the range, the pixel and
+the heading's turn about the UAV: the evidence radius less 3 sigma of GNSS), and the UAV stands
+exactly at the fix. The true world maps onto that frame by one rigid motion, which keeps
+distances, so a rho-safe way there would be a rho-safe way in the frame. Only the target, given
+in true coordinates, is uncertain in the frame: by the GNSS shift plus the heading's turn at
+its distance. The proof holds if the disks part the UAV from every place the target can be.
 """
 
 from __future__ import annotations
@@ -60,7 +68,7 @@ def forbidden_region(evidence: np.ndarray, rho: float) -> BaseGeometry:
     return shapely.union_all(disks)
 
 
-def prove_no_path(evidence: np.ndarray, position, target, rho: float) -> Proof:
+def prove_no_path(evidence: np.ndarray, position, target, rho: float, target_within_m: float = 0.0) -> Proof:
     """Do the walls seen separate ``position`` from ``target`` for a UAV keeping ``rho`` (m)?
 
     Parameters
@@ -71,6 +79,9 @@ def prove_no_path(evidence: np.ndarray, position, target, rho: float) -> Proof:
         Where the UAV is and where it goes (m).
     rho : float
         The safety distance (m).
+    target_within_m : float
+        How far from ``target`` the target may truly lie in the evidence's frame (m): it must be
+        parted from the UAV wherever in that disk it is.
 
     Returns
     -------
@@ -81,11 +92,13 @@ def prove_no_path(evidence: np.ndarray, position, target, rho: float) -> Proof:
     ev = evidence_array(evidence)
     forbidden = forbidden_region(ev, rho)
     n = int(np.sum(ev[:, 2] < rho))
-    goal = shapely.Point(target)
+    goal: BaseGeometry = shapely.Point(target)
+    if target_within_m > 0:  # a 64-gon round the disk (circumscribed): both tests err towards "open"
+        goal = goal.buffer(target_within_m / np.cos(np.pi / 64), quad_segs=16)
     if forbidden.covers(goal):
         return Proof(True, n, f"the target is closer than rho = {rho:g} m to a wall seen")
     mine = _uavs_piece(ev, forbidden, position, target, rho)
-    if mine.covers(goal):
+    if mine.intersects(goal):
         return Proof(False, n, "the walls seen leave a way open (assuming the unseen free)")
     return Proof(
         True,
@@ -93,6 +106,41 @@ def prove_no_path(evidence: np.ndarray, position, target, rho: float) -> Proof:
         f"every way from the UAV to the target passes closer than rho = {rho:g} m to the "
         f"walls seen ({n} points of evidence), even assuming every unseen place free",
     )
+
+
+def prove_no_path_in_view(evidence: np.ndarray, position, target, rho: float, shift_m: float, turn_rad: float) -> Proof:
+    """The proof from one view alone, in its own frame (module docstring): each radius less the
+    pose's GNSS share ``shift_m``, the UAV at ``position`` (the view's fix), the target anywhere
+    within ``shift_m`` plus the turn's chord at its distance.
+
+    Parameters
+    ----------
+    evidence : numpy.ndarray
+        (K, 3) rows ``x, y, u`` (m) of one capture, ``u`` with ``shift_m`` in it.
+    position : (float, float)
+        The capture's fix, where the UAV still stands (m).
+    target : (float, float)
+        Where it goes, in true coordinates (m).
+    rho : float
+        The safety distance (m).
+    shift_m : float
+        3 sigma of GNSS (m): what the radii hold for the view's shift, and how far it may move
+        the target in the view's frame.
+    turn_rad : float
+        3 sigma of the heading (rad): how far the view may be turned about the UAV.
+
+    Returns
+    -------
+    Proof
+        As ``prove_no_path``, its reason saying it rests on one view.
+    """
+    ev = evidence_array(evidence).copy()
+    ev[:, 2] = np.maximum(ev[:, 2] - shift_m, 0.0)
+    reach = float(np.hypot(target[0] - position[0], target[1] - position[1])) + shift_m  # at most, to the UAV
+    proof = prove_no_path(ev, position, target, rho, shift_m + reach * turn_rad)
+    if not proof.separated:
+        return proof
+    return Proof(True, proof.evidence_points, f"{proof.reason}, in the frame of the last view alone")
 
 
 def _uavs_piece(ev: np.ndarray, forbidden, position, target, rho: float) -> BaseGeometry:
