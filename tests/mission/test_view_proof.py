@@ -117,3 +117,16 @@ def test_a_target_just_beyond_rho_of_a_wall_is_not_taken_for_one_the_view_brough
     seen = shapely.union_all(shapely.buffer(shapely.points(evidence[:, :2]), RHO - 0.3))
     assert seen.covers(shapely.Point(target))  # the view alone puts it within rho - u
     assert not prove_no_path_in_view(evidence, fix, target, RHO, SHIFT, TURN).separated
+
+
+def test_an_open_gate_is_never_proven_closed_however_large_each_points_own_error():
+    """A 21 m gate (open: 2 rho = 20 m) seen with 1 m of own error on every point, in the worst
+    directions among many draws: the radii keep exactly their own error, so the disks, drawn
+    rho - 1 m round points up to 1 m into the gate, reach at most rho from the true faces and
+    never close it."""
+    walls, uav, shift = ring(21.0, 0), (5.0, -12.0), np.array([0.9, 1.2])
+    fix = (uav[0] + shift[0], uav[1] + shift[1])
+    assert way_exists(walls, uav, (0.0, 150.0))
+    for seed in range(6):
+        evidence = view_of(walls, uav, 1.0, shift, TURN, np.random.default_rng(seed))
+        assert not prove_no_path_in_view(evidence, fix, (0.0, 150.0), RHO, SHIFT, TURN).separated, seed
