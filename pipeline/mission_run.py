@@ -35,7 +35,7 @@ from uavplan.pipeline.log import foxglove_messages as fx
 from uavplan.pipeline.log import topics
 from uavplan.pipeline.log.mcap_log import MISSION_SCHEMA, STAGE_SCHEMA, MissionLog
 from uavplan.pipeline.log.topics import message_name, stage_topic
-from uavplan.pipeline.signals import raise_pending
+from uavplan.pipeline.signals import deferring, raise_pending
 from uavplan.planning.result import Method
 
 MISSION_EPOCH_NS = 1_767_225_600 * 1_000_000_000  # 2026-01-01T00:00:00Z: take-off, on the log's timeline
@@ -122,6 +122,11 @@ class Recorder:
 
     def __call__(self, stage: StageName, stage_input):
         raise_pending()  # a Ctrl-C dropped where it arrived (pipeline.signals) stops the mission here
+        with deferring():  # a signal during the stage is raised when its output is recorded
+            return self._stage(stage, stage_input)
+
+    def _stage(self, stage: StageName, stage_input):
+        """One stage run and recorded: its input, its output (or its error), its views."""
         spec = STAGES[StageName(stage)]
         name = spec.name.value
         if spec.starts_iteration:

@@ -5,10 +5,18 @@ inside a finalizer, which is where numba's compiler often is when a first run co
 kernels (llvmlite disposes of its modules from ``__del__``). A mission interrupted then would
 fly on and exit 0. So the handlers record what arrived, and ``raise_pending`` raises it again
 at the next safe point (the recorder calls it before every stage).
+
+Raised inside numba's loading of a cached kernel, a signal can do worse than be dropped: it
+leaves the kernel half built, and the next step segfaults (seen: exit -11 with nothing said,
+in ``numba.core.codegen``'s ``set_env``, a Ctrl-C during a mission's first ``choose_target``).
+So within ``deferring()`` (the recorder wraps each mission stage in it) the first signal is only
+remembered, and raised when the stage is done; a second one raises at once, for a stage that
+would take too long.
 """
 
 from __future__ import annotations
 
+import contextlib
 import signal
 import sys
 from collections.abc import Callable
@@ -20,6 +28,7 @@ class Terminated(BaseException):  # like KeyboardInterrupt: no "except Exception
 
 
 _pending: list[type[BaseException]] = []
+_deferring = [0]  # how many ``deferring()`` blocks are open
 _replaced_hook = sys.unraisablehook  # the unraisable-exception hook ``install`` replaced
 
 
@@ -33,12 +42,37 @@ def _quiet_unraisable(unraisable) -> None:
 
 def _interrupt(signum, frame):
     _pending.append(KeyboardInterrupt)
-    raise KeyboardInterrupt
+    if not _deferred():
+        raise KeyboardInterrupt
 
 
 def _terminate(signum, frame):
     _pending.append(Terminated)
-    raise Terminated()
+    if not _deferred():
+        raise Terminated()
+
+
+def _deferred() -> bool:
+    """Whether the signal just remembered waits for the end of a ``deferring()`` block: the
+    first one inside it does."""
+    return _deferring[0] > 0 and len(_pending) == 1
+
+
+@contextlib.contextmanager
+def deferring():
+    """A block a signal does not break into: the first one that arrives is remembered and raised
+    when the block ends (a second one at once). The block must be short: a mission stage.
+
+    Yields
+    ------
+    None
+    """
+    _deferring[0] += 1
+    try:
+        yield
+    finally:
+        _deferring[0] -= 1
+    raise_pending()
 
 
 def install() -> tuple[dict, Callable[[Any], Any]]:

@@ -610,6 +610,14 @@ MUTANTS = (
         ("tests/mission/test_view_proof.py",),
     ),
     Mutant(
+        "signal_not_deferred_in_a_stage",
+        "signals",
+        "pipeline/signals.py",
+        "    return _deferring[0] > 0 and len(_pending) == 1",
+        "    return False",
+        ("tests/pipeline/test_faults.py",),
+    ),
+    Mutant(
         "registration_bound_signed",
         "registration bound",
         "mission/registration.py",

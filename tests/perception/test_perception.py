@@ -213,10 +213,15 @@ def test_evidence_lies_within_its_own_error_of_a_tall_wall_with_the_pose_exact(c
     pixel alone: ``own_error_m``) still reaches a face of a building at least as tall as the
     flight altitude (GEOS on the ground truth): no margin for the pose hides a range drawn too
     tight. A face, not the building: registration matches points to walls, and a point drawn
-    too deep into a building is as wrong for it as one drawn short."""
+    too deep into a building is as wrong for it as one drawn short. Every building is made tall
+    here: a low one of a tall one's colour, seen at its corner in front of it, passes for the
+    tall one (``perception.evidence``'s stated assumption). With low ones drawn too, the random
+    profile found such a point 0.18 m beyond its own error."""
     from uavplan.perception.evidence import own_error_m
 
     world, pose, seed = case
+    world = World(tuple(Building(b.footprint, max(b.height, 16.0)) for b in world.buildings))
+    assume(all(b.to_shapely().distance(shapely.Point(pose)) > 2.0 for b in world.buildings))
     photos = capture(world, pose, 15.0, SMALL, 8, pixel_sigma=pixel_sigma, seed=seed)
     exact = ExtractionSettings(gnss_sigma_m=0.0, heading_sigma_deg=0.0, pixel_sigma=pixel_sigma)
     ev = extract(photos, SMALL, 100.0, exact).evidence

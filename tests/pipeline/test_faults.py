@@ -283,3 +283,37 @@ def test_a_command_started_with_ctrl_c_ignored_keeps_it_ignored():
         restore(previous)
     finally:
         signal.signal(signal.SIGINT, inherited)
+
+
+def test_a_signal_during_a_deferring_block_is_raised_when_it_ends_and_a_second_at_once():
+    """Inside ``deferring()`` (each mission stage) the first SIGTERM is only remembered: the block
+    runs to its end and the signal is raised there; a second signal inside a block raises where
+    it arrives. Outside any block a signal raises at once, as before."""
+    from uavplan.pipeline.signals import Terminated, deferring, install, restore
+
+    def busy():  # Python work after the signal: the handler would run here
+        return sum(range(200_000))
+
+    previous = install()
+    try:
+        finished = []
+        with pytest.raises(Terminated):
+            with deferring():
+                os.kill(os.getpid(), signal.SIGTERM)
+                busy()
+                finished.append(True)
+        assert finished == [True]  # the block ran to its end first
+        reached = []
+        with pytest.raises(Terminated):
+            with deferring():
+                os.kill(os.getpid(), signal.SIGTERM)
+                busy()
+                os.kill(os.getpid(), signal.SIGTERM)
+                busy()
+                reached.append(True)
+        assert reached == []  # the second one broke in
+        with pytest.raises(Terminated):
+            os.kill(os.getpid(), signal.SIGTERM)
+            busy()
+    finally:
+        restore(previous)
