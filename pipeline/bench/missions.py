@@ -374,12 +374,6 @@ def scenarios(towns: int, quick: bool) -> list[tuple[str, str, dict]]:
     return out
 
 
-def _flown_near(row: dict) -> bool:
-    """Whether a row's mission flew with a building in range (a finite clearance, m)."""
-    value = row.get("min_clearance_m")
-    return value is not None and math.isfinite(value)
-
-
 def plot(rows: list[dict], png: Path) -> None:
     """The ratio flown / optimum by scenario class, one marker colour per strategy; misses on top.
 
@@ -450,6 +444,7 @@ def summarise(rows: list[dict], key: str) -> dict:
     for group in dict.fromkeys(r[key] for r in rows):
         sel = [r for r in rows if r[key] == group]
         ratios = sorted(r["ratio"] for r in sel if r["ratio"] is not None)
+        beyond = [r["min_clearance_m"] - r["rho"] for r in sel if r["min_clearance_m"] is not None]
         out[group] = {
             "missions": len(sel),
             "right": sum(right(r) for r in sel),
@@ -472,6 +467,11 @@ def summarise(rows: list[dict], key: str) -> dict:
             "least_path_clearance_m": min(
                 (r["path_min_clearance_m"] for r in sel if r["path_min_clearance_m"] is not None), default=None
             ),
+            # the flights' own clearance beyond rho (m; the tracking and the fix's error in it)
+            "least_flown_beyond_rho_m": min(beyond, default=None),
+            "p5_flown_beyond_rho_m": _percentile(beyond, 5),
+            "flown_within_rho": sum(b < 0 for b in beyond),
+            "flown_near_walls": len(beyond),  # missions with a tall wall in range of a leg
             "median_ratio": _percentile(ratios, 50),
             "p95_ratio": _percentile(ratios, 95),
             "worst_ratio": ratios[-1] if ratios else None,
@@ -601,12 +601,12 @@ def run_missions_bench(
             f"{s['overdrawn']:>10}{f(s['median_ratio']):>8}"
             f"{f(s['p95_ratio']):>7}{f(s['worst_ratio']):>7}"
         )
-    for variant in dict.fromkeys(r["variant"] for r in rows):
-        flown = [r["min_clearance_m"] - r["rho"] for r in rows if r["variant"] == variant and _flown_near(r)]
-        if flown:
+    for variant, s in summary.items():
+        if s["flown_near_walls"]:
             print(
-                f"{variant}: least flown clearance {min(flown):+.2f} m beyond rho, 5th percentile "
-                f"{float(np.percentile(flown, 5)):+.2f} m, {sum(f < 0 for f in flown)} of {len(flown)} flown within rho"
+                f"{variant}: least flown clearance {s['least_flown_beyond_rho_m']:+.2f} m beyond rho, "
+                f"5th percentile {s['p5_flown_beyond_rho_m']:+.2f} m, "
+                f"{s['flown_within_rho']} of {s['flown_near_walls']} flown within rho"
             )
     print(f"wall time {wall:.0f} s for {len(rows)} missions ({workers} workers)")
     write_json(
