@@ -48,7 +48,7 @@ from uavplan.mapping.scenario import Scenario
 from uavplan.mapping.world_file import PlanningProblem
 from uavplan.mission.energy import EnergyInput, check_energy
 from uavplan.mission.flight import Disturbances, FlightInput
-from uavplan.mission.navigation import NavigationState, Strategy, TargetInput, Verdict
+from uavplan.mission.navigation import NavigationState, PlaceView, Strategy, TargetInput, Verdict, views_at_places
 from uavplan.mission.pose import gauss_markov_error, pose_error
 from uavplan.mission.stages import (
     PLAN_STAGE,
@@ -194,6 +194,7 @@ class Mission:
         self._captured: tuple[tuple[float, float, float], float] | None = None
         self._gnss: tuple[tuple[float, float], float] | None = None
         self.view: Extraction | None = None  # the last capture's extraction (a proof from it alone)
+        self.views: list[PlaceView] = []  # every capture's fix and walls seen (proofs with the map)
         self.plan_stage = PLAN_STAGE[method]
         self.camera = Camera.of_settings(scenario.camera)
         self.settings = ExtractionSettings.for_noise(scenario.noise)
@@ -441,6 +442,7 @@ class Mission:
         self.fix = point_xy(photos.photos[0].position)
         extraction = self.run(StageName.EXTRACT, ExtractInput(photos, self.camera, sc.horizon, self.settings))
         self.view = extraction
+        self.views.append(PlaceView(self.fix, extraction.evidence))
         self.known = self.run(StageName.BUILD_MAP, MapInput(self.known, extraction, self.map_source))
 
     def margin_m(self) -> float:
@@ -547,6 +549,7 @@ class Mission:
                 arrival_tolerance(self.scenario),
                 self.view,
                 *pose_margins(self.settings),
+                views_at_places(self.views, self.state, self.scenario.rho),
             ),
         )
         self.state = choice.state

@@ -25,8 +25,8 @@ import shapely
 from shapely.ops import nearest_points
 
 from uavplan.mapping.codec import Codec, TextEnum, is_empty, json_dataclass, json_field
-from uavplan.mapping.known_map import KnownMap
-from uavplan.mission.no_path import Proof, narrowest_gap, prove_no_path, prove_no_path_in_view
+from uavplan.mapping.known_map import KnownMap, evidence_field
+from uavplan.mission.no_path import Proof, narrowest_gap, prove_no_path, prove_no_path_in_view, prove_no_path_with_view
 from uavplan.mission.strategies.bug1 import (
     Bug1Mode,
     Bug1State,
@@ -92,6 +92,15 @@ class NavigationState(Codec):
     hops: int = 0  # flights to a nearest certifiable point again, the last one having stopped short
 
 
+@json_dataclass(frozen=True, eq=False)
+class PlaceView(Codec):
+    """A capture kept for a proof with the map (``mission.no_path.prove_no_path_with_view``):
+    its GNSS fix (m) and its walls seen, rows x, y, u (m)."""
+
+    center: tuple[float, float]
+    evidence: np.ndarray = evidence_field()
+
+
 @dataclass(frozen=True)
 class TargetInput(Codec):
     """The ``choose_target`` stage's input: the map, where the UAV is, where it goes, its state."""
@@ -109,6 +118,9 @@ class TargetInput(Codec):
     view: Extraction | None = None
     view_shift_m: float = 0.0
     view_turn_rad: float = 0.0
+    # the capture taken nearest each place looked at (not the last): proofs with the map from
+    # where the UAV stood then; empty in older logs
+    place_views: tuple[PlaceView, ...] = json_field(omit=is_empty, default=())
 
 
 @json_dataclass(frozen=True)
@@ -122,23 +134,77 @@ class TargetChoice(Codec):
     places: tuple[UncertainPlace, ...] = json_field(omit=is_empty, default=())  # an ``unresolved``'s places
 
 
+MAX_PLACE_VIEWS = 3  # captures kept for proofs with the map: the last places looked at
+PLACE_VIEW_REACH_RHO = 4.0  # a capture farther than this many rho from a place saw nothing of it
+
+
+def views_at_places(views, state: NavigationState, rho: float) -> tuple[PlaceView, ...]:
+    """The capture taken nearest each of the last ``MAX_PLACE_VIEWS`` places looked at (within
+    ``PLACE_VIEW_REACH_RHO`` rho of it), each once, the last capture of all left out (the proof
+    has it already).
+
+    Parameters
+    ----------
+    views : sequence of PlaceView
+        Every capture so far, in order.
+    state : NavigationState
+        Its ``looked`` places (x, y, ...), m.
+    rho : float
+        The safety distance (m).
+
+    Returns
+    -------
+    tuple of PlaceView
+        The captures, the latest place's first.
+    """
+    chosen: list[int] = []
+    centres = np.array([v.center for v in views[:-1]], float).reshape(-1, 2)
+    for place in reversed(state.looked):
+        if len(chosen) == MAX_PLACE_VIEWS or len(centres) == 0:
+            break
+        d = np.hypot(centres[:, 0] - place[0], centres[:, 1] - place[1])
+        k = int(np.argmin(d))
+        if d[k] <= PLACE_VIEW_REACH_RHO * rho and k not in chosen:
+            chosen.append(k)
+    return tuple(views[k] for k in chosen)
+
+
 def _proven(situation: TargetInput) -> Proof:
     """Whether the walls seen part the UAV from the target: by the known map (each wall with its
-    whole uncertainty), or else by the last view alone, in its own frame, when the UAV still
-    stands at its fix (``mission.no_path.prove_no_path_in_view``)."""
+    whole uncertainty); or else, when the UAV still stands at its last view's fix, by that view
+    alone in its own frame (``mission.no_path.prove_no_path_in_view``); or by the map with one
+    view, the last or one taken at a place looked at (``mission.no_path.prove_no_path_with_view``)."""
     proof = prove_no_path(situation.known.evidence, situation.position, situation.target, situation.rho)
-    view = situation.view
-    if proof.separated or view is None or len(view.evidence) == 0 or tuple(view.center) != tuple(situation.position):
+    if proof.separated:
         return proof
-    alone = prove_no_path_in_view(
-        view.evidence,
-        situation.position,
-        situation.target,
-        situation.rho,
-        situation.view_shift_m,
-        situation.view_turn_rad,
-    )
-    return alone if alone.separated else proof
+    views = [PlaceView(v.center, v.evidence) for v in situation.place_views]
+    last = situation.view
+    if last is not None and len(last.evidence) and tuple(last.center) == tuple(situation.position):
+        alone = prove_no_path_in_view(
+            last.evidence,
+            situation.position,
+            situation.target,
+            situation.rho,
+            situation.view_shift_m,
+            situation.view_turn_rad,
+        )
+        if alone.separated:
+            return alone
+        views.insert(0, PlaceView(last.center, last.evidence))
+    for view in views:
+        both = prove_no_path_with_view(
+            situation.known.evidence,
+            view.evidence,
+            view.center,
+            situation.position,
+            situation.target,
+            situation.rho,
+            situation.view_shift_m,
+            situation.view_turn_rad,
+        )
+        if both.separated:
+            return both
+    return proof
 
 
 def _stop(situation: TargetInput, state: NavigationState, why: str) -> TargetChoice:

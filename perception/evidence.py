@@ -212,9 +212,31 @@ def own_error_m(evidence: np.ndarray, position, settings) -> np.ndarray:
     ndarray, shape (K,)
         The radii without the pose's share (m), at least 0.
     """
+    return less_pose_share(evidence, position, *pose_margins(settings))
+
+
+def less_pose_share(evidence: np.ndarray, position, gnss_m: float, heading_rad: float) -> np.ndarray:
+    """``own_error_m`` with the pose's margins given: each radius less ``gnss_m`` and the turn's
+    arc ``heading_rad`` at the point's distance from ``position``, at least 0 (m).
+
+    Parameters
+    ----------
+    evidence : ndarray, shape (K, 3)
+        Evidence rows x, y, u (m) of one capture.
+    position : tuple of float
+        Where the capture was taken (x, y), m.
+    gnss_m : float
+        The GNSS share every radius holds (m).
+    heading_rad : float
+        The heading's bound (rad): a radius holds its arc at the point's far range.
+
+    Returns
+    -------
+    ndarray, shape (K,)
+        The radii without the pose's share (m).
+    """
     d = np.hypot(evidence[:, 0] - position[0], evidence[:, 1] - position[1])
-    gnss, heading = pose_margins(settings)
-    return np.maximum(evidence[:, 2] - gnss - d * heading, 0.0)
+    return np.maximum(evidence[:, 2] - gnss_m - d * heading_rad, 0.0)
 
 
 CHROMA_TOLERANCE = 0.04  # chromaticity a facade's pixels may differ by, beside pixel noise
