@@ -207,8 +207,8 @@ def test_evidence_of_walls_lies_within_its_uncertainty_of_a_tall_building(seed, 
 
 
 @settings(max_examples=40, deadline=None)
-@given(worlds_and_poses(), st.sampled_from([0.0, 4.0]))
-def test_evidence_lies_within_its_own_error_of_a_tall_wall_with_the_pose_exact(case, pixel_sigma):
+@given(worlds_and_poses(), st.sampled_from([0.0, 4.0]), st.sampled_from([1, 0]))
+def test_evidence_lies_within_its_own_error_of_a_tall_wall_with_the_pose_exact(case, pixel_sigma, erode_px):
     """With the pose exact, each evidence point's radius less the pose's share (the range and the
     pixel alone: ``own_error_m``) still reaches a face of a building at least as tall as the
     flight altitude (GEOS on the ground truth): no margin for the pose hides a range drawn too
@@ -216,14 +216,15 @@ def test_evidence_lies_within_its_own_error_of_a_tall_wall_with_the_pose_exact(c
     too deep into a building is as wrong for it as one drawn short. Every building is made tall
     here: a low one of a tall one's colour, seen at its corner in front of it, passes for the
     tall one (``perception.evidence``'s stated assumption). With low ones drawn too, the random
-    profile found such a point 0.18 m beyond its own error."""
+    profile found such a point 0.18 m beyond its own error. Without the sideways erosion
+    (``erode_px`` 0) a column is kept only where its neighbours' spokes are ground too."""
     from uavplan.perception.evidence import own_error_m
 
     world, pose, seed = case
     world = World(tuple(Building(b.footprint, max(b.height, 16.0)) for b in world.buildings))
     assume(all(b.to_shapely().distance(shapely.Point(pose)) > 2.0 for b in world.buildings))
     photos = capture(world, pose, 15.0, SMALL, 8, pixel_sigma=pixel_sigma, seed=seed)
-    exact = ExtractionSettings(gnss_sigma_m=0.0, heading_sigma_deg=0.0, pixel_sigma=pixel_sigma)
+    exact = ExtractionSettings(gnss_sigma_m=0.0, heading_sigma_deg=0.0, pixel_sigma=pixel_sigma, erode_px=erode_px)
     ev = extract(photos, SMALL, 100.0, exact).evidence
     if len(ev) == 0:
         return
