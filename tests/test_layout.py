@@ -265,3 +265,12 @@ def test_no_compiled_function_takes_more_than_twelve_parameters():
                 if n > 12:
                     long.append(f"{rel}:{node.lineno} {node.name} ({n})")
     assert not long
+
+
+def test_every_planted_bug_still_applies_to_the_code():
+    """Each mutant of ``tests/mutants.py`` names text that occurs exactly once in its file: a
+    mutant whose code moved on would be reported as not applying only when someone runs it."""
+    from tests.mutants import MUTANTS
+
+    stale = [(m.name, m.path) for m in MUTANTS if (ROOT / m.path).read_text().count(m.old) != 1]
+    assert not stale, stale
