@@ -214,3 +214,16 @@ def test_the_growth_plot_draws_each_family_with_its_exponent(tmp_path, monkeypat
     assert (tmp_path / "g.png").read_bytes()[:4] == b"\x89PNG"
     labels = [d["label"] for d in drawn]
     assert "random rectangles (k = 1.00)" in labels and "tiny squares (k = 1.50)" in labels
+
+
+def test_python_dash_m_uavplan_is_the_command():
+    """``python -m uavplan`` runs the same command line (for a Python whose scripts folder is
+    not on the PATH): its help names the subcommands, and bad input exits 2 as the command does."""
+    import subprocess
+
+    ok = subprocess.run([sys.executable, "-m", "uavplan", "--help"], capture_output=True, text=True, timeout=120)
+    assert ok.returncode == 0 and "mission" in ok.stdout and "replay" in ok.stdout
+    bad = subprocess.run(
+        [sys.executable, "-m", "uavplan", "plan", "no-such-file.json"], capture_output=True, text=True, timeout=120
+    )
+    assert bad.returncode == 2 and "no-such-file.json" in bad.stderr
