@@ -193,31 +193,31 @@ def pose_margins(settings) -> tuple[float, float]:
 
 
 def own_error_m(evidence: np.ndarray, position, settings) -> np.ndarray:
-    """Each evidence point's uncertainty radius less the pose's share (3 sigma of GNSS and the
-    heading's at the point's distance), m: what ``column_evidence`` adds for the range and the
-    pixel alone. The heading's share is taken at the point's own distance, which is at most the
-    range's far end it was added at, so this is never less than the true remainder.
+    """Each evidence point's uncertainty radius less the pose's share, m: ``less_pose_share``
+    with the margins ``settings`` made the evidence with (``pose_margins``).
 
     Parameters
     ----------
     evidence : ndarray, shape (K, 3)
-        Evidence rows x, y, u (m) of one capture.
+        Evidence rows x, y, u (m) of one capture taken at ``position`` (x, y), m.
     position : tuple of float
-        Where the capture was taken (x, y), m.
+        See ``evidence``.
     settings : ExtractionSettings
         The margins the evidence was made with.
 
     Returns
     -------
     ndarray, shape (K,)
-        The radii without the pose's share (m), at least 0.
+        The radii for the range and the pixel alone (m), at least 0.
     """
     return less_pose_share(evidence, position, *pose_margins(settings))
 
 
 def less_pose_share(evidence: np.ndarray, position, gnss_m: float, heading_rad: float) -> np.ndarray:
-    """``own_error_m`` with the pose's margins given: each radius less ``gnss_m`` and the turn's
-    arc ``heading_rad`` at the point's distance from ``position``, at least 0 (m).
+    """Each radius less ``gnss_m`` and the turn's arc ``heading_rad`` at the point's distance from
+    ``position`` (m): what ``column_evidence`` adds for the range and the pixel alone. The arc is
+    taken at the point's own distance, at most the range's far end it was added at, so this is
+    never less than the true remainder.
 
     Parameters
     ----------
@@ -228,12 +228,12 @@ def less_pose_share(evidence: np.ndarray, position, gnss_m: float, heading_rad: 
     gnss_m : float
         The GNSS share every radius holds (m).
     heading_rad : float
-        The heading's bound (rad): a radius holds its arc at the point's far range.
+        The heading's bound (rad).
 
     Returns
     -------
     ndarray, shape (K,)
-        The radii without the pose's share (m).
+        The radii without the pose's share (m), at least 0.
     """
     d = np.hypot(evidence[:, 0] - position[0], evidence[:, 1] - position[1])
     return np.maximum(evidence[:, 2] - gnss_m - d * heading_rad, 0.0)
