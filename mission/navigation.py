@@ -26,7 +26,14 @@ from shapely.ops import nearest_points
 
 from uavplan.mapping.codec import Codec, TextEnum, is_empty, json_dataclass, json_field
 from uavplan.mapping.known_map import KnownMap, evidence_field
-from uavplan.mission.no_path import Proof, narrowest_gap, prove_no_path, prove_no_path_in_view, prove_no_path_with_view
+from uavplan.mission.no_path import (
+    Proof,
+    forbidden_region,
+    narrowest_gap,
+    prove_no_path,
+    prove_no_path_in_view,
+    prove_no_path_with_view,
+)
 from uavplan.mission.strategies.bug1 import (
     Bug1Mode,
     Bug1State,
@@ -174,7 +181,8 @@ def _proven(situation: TargetInput) -> Proof:
     whole uncertainty); or else, when the UAV still stands at its last view's fix, by that view
     alone in its own frame (``mission.no_path.prove_no_path_in_view``); or by the map with one
     view, the last or one taken at a place looked at (``mission.no_path.prove_no_path_with_view``)."""
-    proof = prove_no_path(situation.known.evidence, situation.position, situation.target, situation.rho)
+    forbidden = forbidden_region(situation.known.evidence, situation.rho)  # once, for every proof here
+    proof = prove_no_path(situation.known.evidence, situation.position, situation.target, situation.rho, 0.0, forbidden)
     if proof.separated:
         return proof
     views = [PlaceView(v.center, v.evidence) for v in situation.place_views]
@@ -201,6 +209,7 @@ def _proven(situation: TargetInput) -> Proof:
             situation.rho,
             situation.view_shift_m,
             situation.view_turn_rad,
+            forbidden=forbidden,
         )
         if both.separated:
             return both

@@ -88,7 +88,14 @@ def forbidden_region(evidence: np.ndarray, rho: float) -> BaseGeometry:
     return shapely.union_all(disks)
 
 
-def prove_no_path(evidence: np.ndarray, position, target, rho: float, target_within_m: float = 0.0) -> Proof:
+def prove_no_path(
+    evidence: np.ndarray,
+    position,
+    target,
+    rho: float,
+    target_within_m: float = 0.0,
+    forbidden: BaseGeometry | None = None,
+) -> Proof:
     """Do the walls seen separate ``position`` from ``target`` for a UAV keeping ``rho`` (m)?
 
     Parameters
@@ -102,6 +109,8 @@ def prove_no_path(evidence: np.ndarray, position, target, rho: float, target_wit
     target_within_m : float
         How far from ``target`` the target may truly lie in the evidence's frame (m): it must be
         parted from the UAV wherever in that disk it is.
+    forbidden : shapely.Geometry, optional
+        ``forbidden_region(evidence, rho)``, when made already.
 
     Returns
     -------
@@ -110,7 +119,7 @@ def prove_no_path(evidence: np.ndarray, position, target, rho: float, target_wit
         the reason.
     """
     ev = evidence_array(evidence)
-    forbidden = forbidden_region(ev, rho)
+    forbidden = forbidden_region(ev, rho) if forbidden is None else forbidden
     n = int(np.sum(ev[:, 2] < rho))
     goal: BaseGeometry = shapely.Point(target)
     if target_within_m > 0:  # a 64-gon round the disk (circumscribed): both tests err towards "open"
@@ -213,6 +222,7 @@ def prove_no_path_with_view(
     shift_m: float,
     turn_rad: float,
     max_cells: int = MAX_VIEW_CELLS,
+    forbidden: BaseGeometry | None = None,
 ) -> Proof:
     """The proof from the map and the last view together (module docstring): the map's
     ``evidence`` in the true frame, the ``view``'s walls placed by every rigid motion within the
@@ -240,6 +250,8 @@ def prove_no_path_with_view(
         fix now.
     max_cells : int
         How many cells the search may try before it says the proof was not found.
+    forbidden : shapely.Geometry, optional
+        ``forbidden_region(evidence, rho)``, when made already.
 
     Returns
     -------
@@ -269,13 +281,14 @@ def prove_no_path_with_view(
         blend = 2 * inner  # wide enough that the blend stays a homeomorphism while the turn is small
         return corner, cell.half_rad * (support + corner + blend), support + corner + blend
 
-    # the map's disks beyond the widest blend (the first cell's; the turn's centre, the fix less
-    # a cell's centre shift, lies within a square's half-diagonal of it) are never moved: their
-    # union is made once
+    # nothing beyond the widest blend (the first cell's; the turn's centre, the fix less a cell's
+    # centre shift, lies within a square's half-diagonal of the fix) is ever moved: the map's
+    # disks there stay whole, made once; those reaching into it are shrunk cell by cell
     outer = reach(_Cell(0.0, 0.0, shift_m, 0.0, turn_rad))[2] + shift_m * math.sqrt(2)
     ev = ev[ev[:, 2] < rho]
-    beyond = np.hypot(ev[:, 0] - fix[0], ev[:, 1] - fix[1]) - (rho - ev[:, 2]) >= outer
-    fixed, moved = forbidden_region(ev[beyond], rho), ev[~beyond]
+    moved = ev[np.hypot(ev[:, 0] - fix[0], ev[:, 1] - fix[1]) - (rho - ev[:, 2]) < outer]
+    blend = shapely.Point(fix).buffer(outer / np.cos(np.pi / 64), quad_segs=16)  # circumscribed
+    fixed = (forbidden_region(ev, rho) if forbidden is None else forbidden).difference(blend)
 
     def within(point, d: float) -> BaseGeometry:
         """Where the homeomorphism may take ``point`` (a disk of ``d``; the point beyond it)."""

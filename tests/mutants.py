@@ -626,6 +626,14 @@ MUTANTS = (
         ("tests/mission/test_view_proof.py",),
     ),
     Mutant(
+        "view_and_map_proof_map_whole_within_the_blend",
+        "no-path proof",
+        "mission/no_path.py",
+        "    fixed = (forbidden_region(ev, rho) if forbidden is None else forbidden).difference(blend)",
+        "    fixed = forbidden_region(ev, rho) if forbidden is None else forbidden",
+        ("tests/mission/test_view_proof.py",),
+    ),
+    Mutant(
         "view_and_map_proof_blend_edge_halved",
         "no-path proof",
         "mission/no_path.py",
