@@ -267,7 +267,7 @@ def prove_no_path_with_view(
     rel, own = rel[keep], own[keep]
     n = int(np.sum(ev[:, 2] < rho)) + len(own)
     if len(own) == 0:
-        return Proof(False, n, "the last view saw no wall near")
+        return Proof(False, n, "the view saw no wall near")
     pts = np.vstack([ev[:, :2], seen[keep, :2], [fix, position, target]])
     box = shapely.box(*(pts.min(axis=0) - 4 * rho), *(pts.max(axis=0) + 4 * rho))
     support = float(np.hypot(rel[:, 0], rel[:, 1]).max()) + rho  # the view's disks round the turn's centre
@@ -317,6 +317,7 @@ def prove_no_path_with_view(
         mine = [p for p in pieces if p.intersects(here)] or [min(pieces, key=lambda p: p.distance(here))]
         return not any(p.intersects(aim) for p in mine)
 
+    which = "the view taken here" if standing else f"the view taken at ({fix[0]:.0f}, {fix[1]:.0f}) m"
     cells, tried = [_Cell(0.0, 0.0, shift_m, 0.0, turn_rad)], 0
     while cells:
         cell = cells.pop()
@@ -324,18 +325,18 @@ def prove_no_path_with_view(
             continue  # no shift of this square lies within the bound
         tried += 1
         if tried > max_cells:
-            return Proof(False, n, f"the map and the last view were not shown to part them in {max_cells} cells")
+            return Proof(False, n, f"the map and {which} were not shown to part them in {max_cells} cells")
         corner, arc, _ = reach(cell)
         if parts(cell, corner + arc):
             continue
         if not parts(cell, 0.0):
-            return Proof(False, n, "the map and the last view leave a way open (assuming the unseen free)")
+            return Proof(False, n, f"the map and {which} leave a way open (assuming the unseen free)")
         cells.extend(cell.split(by_shift=corner >= arc))
     return Proof(
         True,
         n,
         f"every way from the UAV to the target passes closer than rho = {rho:g} m to the walls of the "
-        f"map and of the last view ({n} points of evidence; its shift and turn covered in {tried} cells), "
+        f"map and of {which} ({n} points of evidence; its shift and turn covered in {tried} cells), "
         "even assuming every unseen place free",
     )
 
