@@ -141,32 +141,32 @@ class TargetChoice(Codec):
     places: tuple[UncertainPlace, ...] = json_field(omit=is_empty, default=())  # an ``unresolved``'s places
 
 
-MAX_PLACE_VIEWS = 3  # captures kept for proofs with the map: the last places looked at
+MAX_PLACE_VIEWS = 4  # captures kept for proofs with the map: the last places given up or looked at
 PLACE_VIEW_REACH_RHO = 4.0  # a capture farther than this many rho from a place saw nothing of it
 
 
 def views_at_places(views, state: NavigationState, rho: float) -> tuple[PlaceView, ...]:
-    """The capture taken nearest each of the last ``MAX_PLACE_VIEWS`` places looked at (within
-    ``PLACE_VIEW_REACH_RHO`` rho of it), each once, the last capture of all left out (the proof
-    has it already).
+    """The capture taken nearest each of the last places given up and looked at (within
+    ``PLACE_VIEW_REACH_RHO`` rho of it; at most ``MAX_PLACE_VIEWS``), each once, the last
+    capture of all left out (the proof has it already).
 
     Parameters
     ----------
     views : sequence of PlaceView
         Every capture so far, in order.
     state : NavigationState
-        Its ``looked`` places (x, y, ...), m.
+        Its ``given_up`` places (x, y) and ``looked`` places (x, y, ...), m.
     rho : float
         The safety distance (m).
 
     Returns
     -------
     tuple of PlaceView
-        The captures, the latest place's first.
+        The captures: the latest place given up first, then the latest looked at.
     """
     chosen: list[int] = []
     centres = np.array([v.center for v in views[:-1]], float).reshape(-1, 2)
-    for place in reversed(state.looked):
+    for place in (*reversed(state.given_up), *reversed(state.looked)):
         if len(chosen) == MAX_PLACE_VIEWS or len(centres) == 0:
             break
         d = np.hypot(centres[:, 0] - place[0], centres[:, 1] - place[1])

@@ -532,13 +532,15 @@ def test_a_leave_point_is_progress_only_if_it_is_rho_half_away_and_half_a_rho_al
     assert _leave_is_progress(situation, region, point, along) == want
 
 
-def test_the_views_kept_for_a_proof_are_the_captures_nearest_the_last_places_looked_at():
-    """One capture per place (the nearest within 4 rho), latest place first, at most three, each
-    once, and never the last capture (the proof has it already)."""
+def test_the_views_kept_for_a_proof_are_the_captures_nearest_the_last_places_given_up_or_looked_at():
+    """One capture per place (the nearest within 4 rho), places given up first, then those looked
+    at, latest first, at most four, each once, and never the last capture (the proof has it)."""
     views = [PlaceView((float(x), 0.0), np.array([[float(x), 5.0, 1.0]])) for x in range(0, 200, 10)]
     looked = ((1.0, 0.0, 5.0, 0.0), (52.0, 3.0, 5.0, 0.0), (49.0, -2.0, 5.0, 0.0), (500.0, 0.0, 5.0, 0.0))
     got = views_at_places(views, NavigationState(looked=looked), RHO)
     assert [v.center for v in got] == [(50.0, 0.0), (0.0, 0.0)]  # 500 m: nothing near; 50 m once
+    got = views_at_places(views, NavigationState(given_up=((118.0, 30.0),), looked=looked), RHO)
+    assert [v.center for v in got] == [(120.0, 0.0), (50.0, 0.0), (0.0, 0.0)]
     many = tuple((float(x) + 1.0, 0.0, 5.0, 0.0) for x in (20, 60, 100, 140, 190))
     got = views_at_places(views, NavigationState(looked=many), RHO)
-    assert [v.center for v in got] == [(180.0, 0.0), (140.0, 0.0), (100.0, 0.0)]  # 190 is the last capture's
+    assert [v.center for v in got] == [(180.0, 0.0), (140.0, 0.0), (100.0, 0.0), (60.0, 0.0)]  # 190: the last
