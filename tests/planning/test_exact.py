@@ -303,3 +303,19 @@ def test_a_budget_under_the_lower_bound_is_refused_by_name(bad):
     graph = build_interest_graph(problem.obstacle_map, problem.start, problem.goal, problem.rho)
     with pytest.raises(ValueError, match=r"budget_ratio must be >= 1"):
         _search(graph, problem, True, True, budget_ratio=bad)
+
+
+@pytest.mark.parametrize("ratio", [1.0, 1.25])
+def test_a_trap_whose_way_out_leaves_the_budget_is_planned_over_every_disc(ratio):
+    """A U open away from the goal round the start: the way out (272 m) is far longer than the
+    budget round the straight 90 m, so the first search, over the discs within the budget,
+    finds nothing, and the second, over every disc, must run: the length is the whole tangent
+    graph's (hypothesis-drawn worlds rarely hold such a trap)."""
+    walls = [
+        Rectangle((60.0, 0.0), 10.0, 120.0, 0.0),  # the U's back, between the start and the goal
+        Rectangle((20.0, 55.0), 90.0, 10.0, 0.0),
+        Rectangle((20.0, -55.0), 90.0, 10.0, 0.0),
+    ]
+    problem = PlanningProblem(ObstacleMap(walls), start=(30.0, 0.0), goal=(120.0, 0.0), rho=5.0, speed=7.0)
+    reference = compare_with_the_whole_tangent_graph(problem, ratio)
+    assert reference > 2.5 * math.dist(problem.start, problem.goal)
