@@ -97,15 +97,17 @@ def test_a_wide_gate_is_flown_and_a_narrow_one_proven_closed():
 
 
 def _tour_with_a_band_gate() -> dict:
-    """A tour of three destinations; the nearest to the start lies in a courtyard whose only
-    gate is 21 m wide: wider than 2 rho (a rho-safe way exists, so nothing can prove it closed)
+    """A tour of three destinations; the middle one lies in a courtyard whose only gate is 21 m
+    wide: wider than 2 rho (a rho-safe way exists, so nothing can prove it closed)
     and narrower than what the stated margins let any capture certify (2 (rho + m), 24.3 m)."""
     # the wall ends' centre lines 25 m apart, 4 m thick: 21 m between the ends
     walls = [[(-90.0, 12.5), (-90.0, 40.0), (-160.0, 40.0), (-160.0, -40.0), (-90.0, -40.0), (-90.0, -12.5)]]
     buildings = walls_to_buildings(walls, 4.0, "polygon", np.random.default_rng(0), 0.0)
     raw = scenario("tour with a band gate", "", buildings, (250.0, 0.0), 0.0, np.random.default_rng(0))
     s = parse_scenario(raw, raw["name"])
-    places = [(-125.0, 0.0), (250.0, 0.0), (0.0, 300.0)]
+    # the courtyard's place in the middle of the shortest tour (541 m; every other order is
+    # 635 m): second whichever way round the tour is flown, so a destination is still to come
+    places = [(-60.0, 120.0), (-125.0, 0.0), (-60.0, -120.0)]
     lonlats = [s.frame.lonlat(p) for p in places]
     raw["targets"] = [{"lon": lon, "lat": lat, "name": f"place {i}"} for i, (lon, lat) in enumerate(lonlats)]
     del raw["target"]
@@ -114,13 +116,13 @@ def _tour_with_a_band_gate() -> dict:
 
 
 def test_a_tour_tries_an_unresolved_destination_again_after_the_others():
-    """The nearest destination lies behind a gate in the band (``_tour_with_a_band_gate``):
+    """The tour's second destination lies behind a gate in the band (``_tour_with_a_band_gate``):
     ``unresolved``. The tour defers it, visits the others, and tries it again (afresh, with the
     map they added) before giving it up: so it is settled after every destination reached, and
     its reason names the gate."""
     raw = {**_tour_with_a_band_gate(), "camera": dict(QUICK)}
     label = label_scene(raw)
-    assert label["labels"] == ["band_way", "way", "way"]  # the oracle agrees the gate is in the band
+    assert label["labels"] == ["way", "band_way", "way"]  # the oracle agrees the gate is in the band
     summary = run_unrecorded(parse_scenario(raw, raw["name"]), strategy="free-space")
     reached = [d for d in summary.destinations if d["status"].value == "reached"]
     skipped = [d for d in summary.destinations if d["status"].value == "skipped"]
@@ -128,7 +130,7 @@ def test_a_tour_tries_an_unresolved_destination_again_after_the_others():
     for d in skipped:
         assert d["reason"].startswith("unresolved")
         assert d["iteration"] > max(r["iteration"] for r in reached)
-    assert [d["name"] for d in skipped] == ["place 0"] and "walls seen" in skipped[0]["reason"]
+    assert [d["name"] for d in skipped] == ["place 1"] and "walls seen" in skipped[0]["reason"]
     # the place is named at the gate (the wall ends' middle, (-90, 0)), measured across it: 21 m
     # between the true ends, within the evidence's uncertainty either side (2 e, e = m + 0.5 m)
     (place,) = summary.uncertain_places
