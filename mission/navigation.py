@@ -185,7 +185,7 @@ def _proven(situation: TargetInput) -> Proof:
     proof = prove_no_path(situation.known.evidence, situation.position, situation.target, situation.rho, 0.0, forbidden)
     if proof.separated:
         return proof
-    views = [PlaceView(v.center, v.evidence) for v in situation.place_views]
+    views = list(situation.place_views)
     last = situation.view
     if last is not None and len(last.evidence) and tuple(last.center) == tuple(situation.position):
         alone = prove_no_path_in_view(

@@ -121,9 +121,7 @@ def prove_no_path(
     ev = evidence_array(evidence)
     forbidden = forbidden_region(ev, rho) if forbidden is None else forbidden
     n = int(np.sum(ev[:, 2] < rho))
-    goal: BaseGeometry = shapely.Point(target)
-    if target_within_m > 0:  # a 64-gon round the disk (circumscribed): both tests err towards "open"
-        goal = goal.buffer(target_within_m / np.cos(np.pi / 64), quad_segs=16)
+    goal = _disk(target, target_within_m)  # circumscribed: both tests err towards "open"
     if forbidden.covers(goal):
         return Proof(True, n, f"the target is closer than rho = {rho:g} m to a wall seen")
     mine = _uavs_piece(ev, forbidden, position, target, rho)
@@ -268,8 +266,7 @@ def prove_no_path_with_view(
     n = int(np.sum(ev[:, 2] < rho)) + len(own)
     if len(own) == 0:
         return Proof(False, n, "the view saw no wall near")
-    pts = np.vstack([ev[:, :2], seen[keep, :2], [fix, position, target]])
-    box = shapely.box(*(pts.min(axis=0) - 4 * rho), *(pts.max(axis=0) + 4 * rho))
+    box = _room_round(np.vstack([ev[:, :2], seen[keep, :2], [fix, position, target]]), rho)
     support = float(np.hypot(rel[:, 0], rel[:, 1]).max()) + rho  # the view's disks round the turn's centre
 
     def reach(cell: _Cell) -> tuple[float, float, float]:
@@ -287,15 +284,12 @@ def prove_no_path_with_view(
     outer = reach(_Cell(0.0, 0.0, shift_m, 0.0, turn_rad))[2] + shift_m * math.sqrt(2)
     ev = ev[ev[:, 2] < rho]
     moved = ev[np.hypot(ev[:, 0] - fix[0], ev[:, 1] - fix[1]) - (rho - ev[:, 2]) < outer]
-    blend = shapely.Point(fix).buffer(outer / np.cos(np.pi / 64), quad_segs=16)  # circumscribed
+    blend = _disk(fix, outer)
     fixed = (forbidden_region(ev, rho) if forbidden is None else forbidden).difference(blend)
 
-    def within(point, d: float) -> BaseGeometry:
-        """Where the homeomorphism may take ``point`` (a disk of ``d``; the point beyond it)."""
-        here = shapely.Point(point)
-        if d <= 0 or math.dist(point, fix) >= outer:
-            return here
-        return here.buffer(d / np.cos(np.pi / 64), quad_segs=16)  # circumscribed: errs towards "open"
+    def moved_by(point, d: float) -> float:
+        """How far the homeomorphism may move ``point`` (m): ``d``, or nothing beyond the blend."""
+        return 0.0 if math.dist(point, fix) >= outer else d
 
     def parts(cell: _Cell, d: float) -> bool:
         """Do the view's disks placed by the cell's centre motion and the map's shrunk by ``d``
@@ -307,13 +301,13 @@ def prove_no_path_with_view(
         shrunk = moved.copy()
         shrunk[:, 2] += d
         disks = shapely.buffer(shapely.points(placed), rho - own, quad_segs=PROOF_QUAD_SEGS)
-        forbidden = shapely.union_all([fixed, forbidden_region(shrunk, rho), *disks])
-        aim = within(target, d)
-        if forbidden.covers(aim):
+        closed = shapely.union_all([fixed, forbidden_region(shrunk, rho), *disks])
+        aim = _disk(target, moved_by(target, d))  # circumscribed: errs towards "open"
+        if closed.covers(aim):
             return True
-        free = box.difference(forbidden)
+        free = box.difference(closed)
         pieces = [p for p in getattr(free, "geoms", [free]) if not p.is_empty]
-        here = shapely.Point(centre) if standing else within(position, d).buffer(shift_m / np.cos(np.pi / 64))
+        here = shapely.Point(centre) if standing else _disk(position, shift_m + moved_by(position, d))
         mine = [p for p in pieces if p.intersects(here)] or [min(pieces, key=lambda p: p.distance(here))]
         return not any(p.intersects(aim) for p in mine)
 
@@ -341,12 +335,23 @@ def prove_no_path_with_view(
     )
 
 
+def _disk(point, radius: float) -> BaseGeometry:
+    """A 64-gon holding the whole disk of ``radius`` (m) round ``point`` (circumscribed: its sides
+    touch the circle), or the point itself for a radius of 0."""
+    here = shapely.Point(point)
+    return here if radius <= 0 else here.buffer(radius / np.cos(np.pi / 64), quad_segs=16)
+
+
+def _room_round(points: np.ndarray, rho: float) -> BaseGeometry:
+    """The box round ``points`` (m) with 4 rho of room on every side: the plane a proof works in,
+    wide enough to go round everything seen."""
+    return shapely.box(*(points.min(axis=0) - 4 * rho), *(points.max(axis=0) + 4 * rho))
+
+
 def _uavs_piece(ev: np.ndarray, forbidden, position, target, rho: float) -> BaseGeometry:
     """The piece of the plane outside ``forbidden`` (in a box round everything, with room to go
     round) that the UAV is in, or nearest to it (the UAV may stand a little inside rho)."""
-    pts = np.vstack([ev[:, :2], [position, target]])
-    lo, hi = pts.min(axis=0) - 4 * rho, pts.max(axis=0) + 4 * rho
-    free = shapely.box(*lo, *hi).difference(forbidden)
+    free = _room_round(np.vstack([ev[:, :2], [position, target]]), rho).difference(forbidden)
     pieces = [p for p in getattr(free, "geoms", [free]) if not p.is_empty]
     here = shapely.Point(position)
     return min(pieces, key=lambda p: p.distance(here))
