@@ -634,6 +634,14 @@ MUTANTS = (
         ("tests/mission/test_view_proof.py",),
     ),
     Mutant(
+        "view_and_map_proof_target_without_its_disk",
+        "no-path proof",
+        "mission/no_path.py",
+        "        aim = _disk(target, moved_by(target, d))",
+        "        aim = _disk(target, 0.0)",
+        ("tests/mission/test_view_proof.py",),
+    ),
+    Mutant(
         "view_and_map_proof_blend_edge_halved",
         "no-path proof",
         "mission/no_path.py",

@@ -240,3 +240,21 @@ def test_a_view_placed_wrongly_against_the_map_does_not_close_an_open_gate(shift
     mapped = shapely.union_all(shapely.buffer(shapely.points(known[:, :2]), RHO - u_map))
     assert placed.distance(mapped) == 0.0  # taken where they are seen, the disks would close it
     assert not prove_no_path_with_view(known, view, fix, fix, target, RHO, shift_m, TURN).separated
+
+
+def test_the_map_and_a_view_do_not_take_a_target_just_beyond_rho_for_one_the_view_brought_closer():
+    """As for the view alone: a target 0.5 m beyond rho off the ring's east wall (open 22 m gate),
+    the view shifted 3 sigma towards it and turned so the wall comes nearer. Placed by the motion's
+    centre the view's disks cover the target; only the target's disk of the cell's reach keeps
+    the proof from saying it is too close to a wall to reach."""
+    rng = np.random.default_rng(2)
+    walls, uav, target = ring(22.0, 0), (5.0, -12.0), (41.0 + RHO + 0.5, -12.0)
+    shift = np.array([SHIFT, 0.0])
+    view = view_of(walls, uav, 0.3, shift, TURN, rng)
+    known = np.vstack([map_of(walls, 2.5, rng, spread=0.0), view])
+    fix = (uav[0] + shift[0], uav[1] + shift[1])
+    assert way_exists(walls, uav, target)
+    near = view[np.hypot(view[:, 0] - fix[0], view[:, 1] - fix[1]) <= 4 * RHO]
+    seen = shapely.union_all(shapely.buffer(shapely.points(near[:, :2]), RHO - 0.3))
+    assert seen.covers(shapely.Point(target))  # where it is seen, the wall is within rho - u of it
+    assert not prove_no_path_with_view(known, view, fix, fix, target, RHO, SHIFT, TURN).separated
